@@ -14,9 +14,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from groundres import ModelError, Rotorcraft, get_example
-from groundres.examples import Example
+from groundres.model import Example
 from groundres.io import dumps_model, load_model, save_model, shipped_model_path
-from groundres.paperset import TONGUE1984
+from groundres.paper import TONGUE1984
 
 
 def test_tongue1984_file_matches_paperset():

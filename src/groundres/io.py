@@ -48,10 +48,10 @@ try:
 except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
     import tomli as tomllib
 
-from .dampers import Quadratic, damper_from_dict
+from .model.dampers import Quadratic, damper_from_dict
 from .errors import ModelError
-from .examples import Example
-from .model import Helicopter, Rotorcraft, rpm_to_rad_s
+from .model.examples import Example
+from .model.rotorcraft import Helicopter, Rotorcraft, rpm_to_rad_s
 
 __all__ = ["load_model", "save_model", "dumps_model", "shipped_model_path", "HELICOPTER_KEYS",
            "MODEL_KEYS"]
@@ -257,7 +257,7 @@ def dumps_model(example: Example) -> str:
                                        for key, (field, _) in HELICOPTER_KEYS.items()})
         rpm = example.rpm_range
         if rpm is None:
-            from .model import rad_s_to_rpm
+            from .model.rotorcraft import rad_s_to_rpm
             rpm = tuple(float(rad_s_to_rpm(heli.omega_rad_s(w))) for w in example.omega_range)
         return "\n".join(lines + _table("speeds", {"rpm": list(rpm)}))
     model = example.model

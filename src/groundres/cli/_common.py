@@ -9,10 +9,10 @@ import sys
 
 import numpy as np
 
-from .._validation import check_int, check_real
-from ..dampers import damper_from_dict
+from ..validation import check_int, check_real
+from ..model.dampers import damper_from_dict
 from ..errors import ModelError
-from ..model import Rotorcraft
+from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
     "add_model_options",
@@ -76,7 +76,7 @@ def _parse_damper(text: str):
 
 def source_example(args):
     """The :class:`~groundres.examples.Example` of ``--example`` or ``--model``, or None."""
-    from ..examples import get_example
+    from ..model.examples import get_example
     from ..io import load_model
 
     name, path = getattr(args, "example", None), getattr(args, "model", None)

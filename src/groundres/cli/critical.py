@@ -30,7 +30,7 @@ def _fill_n0(args):
 
 
 def run(args) -> int:
-    from ..junction import branch_junction
+    from ..nonlinear.junction import branch_junction
 
     _fill_n0(args)
     model = model_from_args(args)

@@ -39,8 +39,8 @@ def register(sub) -> None:
 
 
 def _solutions(response, heli):
-    from ..lco import lag_amplitude
-    from ..model import rad_s_to_rpm
+    from ..nonlinear.cycles import lag_amplitude
+    from ..model.rotorcraft import rad_s_to_rpm
 
     lag = (np.degrees(lag_amplitude(response.model, response.mode))
            if response.model.kappa is not None and response.model.n_blades >= 3 else None)
@@ -61,7 +61,7 @@ def _solutions(response, heli):
 
 
 def run(args) -> int:
-    from ..lco import lco_response
+    from ..nonlinear.cycles import lco_response
 
     model = model_from_args(args)
     omega = speeds_from_args(args)

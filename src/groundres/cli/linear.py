@@ -37,8 +37,8 @@ def register(sub) -> None:
 
 
 def _analyse(model, omega, use_floquet):
-    from ..floquet import floquet_bands, floquet_response
-    from ..linear import linear_response, max_real_part, unstable_bands
+    from ..linear.floquet import floquet_bands, floquet_response
+    from ..linear.eigen import linear_response, max_real_part, unstable_bands
 
     lo, hi = float(omega[0]), float(omega[-1])
     if use_floquet:
@@ -63,7 +63,7 @@ def _band_lists(bands, omega, growth):
 
 
 def _rpm(args, values):
-    from ..model import rad_s_to_rpm
+    from ..model.rotorcraft import rad_s_to_rpm
 
     heli = example_helicopter(args)
     if heli is None:

@@ -50,8 +50,8 @@ def _row(omega, cycle, orbit) -> dict:
 
 def run(args) -> int:
     from ..errors import ModelError
-    from ..lco import limit_cycles
-    from ..periodic import periodic_orbit
+    from ..nonlinear.cycles import limit_cycles
+    from ..timedomain.orbits import periodic_orbit
 
     model = model_from_args(args)
     omegas = speeds_from_args(args) if args.omega or args.example or args.model else None

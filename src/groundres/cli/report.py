@@ -23,7 +23,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..report import write_report
+    from ..report.page import write_report
 
     try:
         n_speeds = int(args.speeds)

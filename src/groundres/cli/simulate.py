@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 
-from .._validation import check_int, check_real
+from ..validation import check_int, check_real
 from ..errors import ModelError
 from ._common import (
     add_model_options,
@@ -67,7 +67,7 @@ def _options(args):
 
 
 def run(args) -> int:
-    from ..simulate import simulate
+    from ..timedomain.simulate import simulate
 
     model = model_from_args(args)
     omega, tau, tau_max, rtol, harmonics = _options(args)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import check_int
+from ..validation import check_int
 from ..errors import ModelError
 from ._common import emit_json, parse_float, parse_omega
 
@@ -27,7 +27,7 @@ def add_source_options(parser) -> None:
 
 def example_from_args(args):
     """The :class:`~groundres.examples.Example` named by ``--example`` / ``--model``."""
-    from ..examples import get_example
+    from ..model.examples import get_example
     from ..io import load_model
 
     if args.model:
@@ -65,7 +65,7 @@ def parse_grid(items) -> list:
 
 def speeds_from_args(args, example):
     """``--omega`` (nondimensional) or ``--rpm`` (needs a helicopter); default the range."""
-    from ..model import rpm_to_rad_s
+    from ..model.rotorcraft import rpm_to_rad_s
 
     if args.rpm is not None:
         if example.helicopter is None:
@@ -110,10 +110,10 @@ def _int_option(name, text, low):
 
 
 def run(args) -> int:
-    from ..sweep import make_spec
-    from ..sweep_run import run_sweep
+    from ..studies.spec import make_spec
+    from ..studies.run import run_sweep
 
-    from ..sweep_analyses import get_analysis
+    from ..studies.analyses import get_analysis
 
     example = example_from_args(args)
     if not get_analysis(args.analysis).uses_omega and (args.omega or args.rpm):
@@ -127,7 +127,7 @@ def run(args) -> int:
         raise ModelError("--workers applies to a local cluster, not to --scheduler")
     options = dict(chunk_size=chunk_size, progress=not args.quiet, overwrite=args.overwrite)
     if args.dask or args.scheduler or workers is not None:
-        from ..sweep_dask import dask_client
+        from ..studies.cluster import dask_client
         with dask_client(args.scheduler, workers) as client:
             result = run_sweep(spec, args.out, client=client, **options)
     else:

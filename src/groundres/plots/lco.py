@@ -135,7 +135,7 @@ def damper_waveform_plot(ax=None, *, cycles=2.0):
 
 # -- the paper's figures ---------------------------------------------------------------
 def _model():
-    from ..examples import get_example
+    from ..model.examples import get_example
 
     return get_example("tongue1984").model
 
@@ -152,7 +152,7 @@ def _fig5():
 
 
 def _fig9(omega_range=(0.5, 3.0)):
-    from ..branches import trace_branches
+    from ..nonlinear.branches import trace_branches
 
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
@@ -167,7 +167,7 @@ def _fig9(omega_range=(0.5, 3.0)):
 
 
 def _fig10():
-    from ..branches import hysteresis, trace_branches
+    from ..nonlinear.branches import hysteresis, trace_branches
 
     model = _model()
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
@@ -181,7 +181,7 @@ def _fig10():
 
 
 def _fig11():
-    from ..branches import trace_branches
+    from ..nonlinear.branches import trace_branches
 
     model = _model()
     d = trace_branches(model, (0.5, 2.4), ds_max=0.01)
@@ -200,7 +200,7 @@ def _fig11():
 
 
 def _fig12():
-    from ..branches import trace_branches
+    from ..nonlinear.branches import trace_branches
 
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
@@ -226,7 +226,7 @@ def _fig12():
 
 
 def _fig13():
-    from ..junction import junction_curve
+    from ..nonlinear.junction import junction_curve
 
     model = _model()
     curve = junction_curve(model, np.linspace(0.01, 0.1, 10), n0_values=[0.0, model.n0, 0.1])

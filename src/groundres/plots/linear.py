@@ -144,8 +144,8 @@ def floquet_figure(response):
 
 
 def _fig4():
-    from ..examples import get_example
-    from ..linear_poly import neutral_curve
+    from ..model.examples import get_example
+    from ..linear.neutral import neutral_curve
 
     model = get_example("tongue1984").model
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
@@ -159,10 +159,10 @@ def _fig4():
 
 
 def _fig7():
-    from ..examples import get_example
-    from ..linear import stability_map
+    from ..model.examples import get_example
+    from ..linear.eigen import stability_map
 
-    from ..linear_poly import required_blade_damping
+    from ..linear.neutral import required_blade_damping
 
     model = get_example("tongue1984").model
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
@@ -176,8 +176,8 @@ def _fig7():
 
 
 def _coleman():
-    from ..examples import get_example
-    from ..linear import linear_response
+    from ..model.examples import get_example
+    from ..linear.eigen import linear_response
 
     model = get_example("tongue1984").model
     return coleman_figure(linear_response(model, np.linspace(0.2, 6.0, 400)))

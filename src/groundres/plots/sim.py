@@ -113,7 +113,7 @@ def threshold_plot(result, ax=None, *, label=None):
 
 
 def _fig6():
-    from ..harmonic_content import forced_comparison
+    from ..timedomain.harmonics import forced_comparison
 
     ax = forced_phase_plot(forced_comparison(**FIG6_CASE))
     ax.figure.suptitle("Fig. 6  Nonlinear system (solid) vs quasilinearized system (dashed)",
@@ -122,8 +122,8 @@ def _fig6():
 
 
 def _figA1():
-    from ..examples import get_example
-    from ..harmonic_content import harmonic_content
+    from ..model.examples import get_example
+    from ..timedomain.harmonics import harmonic_content
 
     model = get_example("tongue1984").model.with_(kappa=FIGA1_CASE["kappa"])
     w = FIGA1_CASE["omega"]

@@ -1,0 +1,25 @@
+"""Linear stability: eigenvalues and bands, the paper's neutral curves (Eqs. 13-14), Floquet
+theory, Deutsch's criterion, design answers."""
+
+from ..exports import lazy_exports
+
+_EXPORTS = {
+    'deutsch': (
+        'resonance_speed', 'deutsch_product', 'deutsch_nb', 'deutsch_band',
+        'DeutschComparison', 'deutsch_comparison',
+    ),
+    'eigen': (
+        'MODE_LABELS', 'LinearResponse', 'Band', 'bands_of', 'StabilityMap', 'eigenvalues',
+        'max_real_part', 'linear_response', 'unstable_bands', 'stability_map',
+    ),
+    'floquet': (
+        'FloquetResponse', 'state_matrix_periodic', 'monodromy', 'floquet_response',
+        'floquet_bands', 'floquet_max_real', 'trace_integral', 'DamperDegradation',
+        'damper_degradation',
+    ),
+    'neutral': (
+        'ab_coefficients', 'eq13_residuals', 'NeutralCurve', 'neutral_curve', 'neutral_nb',
+        'neutral_speeds', 'required_blade_damping',
+    ),
+}
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

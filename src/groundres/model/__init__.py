@@ -1,0 +1,23 @@
+"""The rotorcraft: nondimensional and SI models, damper laws, the multiblade equations, built-in examples."""
+
+from ..exports import lazy_exports
+
+_EXPORTS = {
+    'dampers': (
+        'DamperLaw', 'Linear', 'Quadratic', 'Coulomb', 'PowerLaw', 'ReliefValve',
+        'damper_from_dict', 'KIND_LINEAR', 'KIND_QUADRATIC', 'KIND_COULOMB', 'KIND_POWER',
+        'KIND_RELIEF',
+    ),
+    'examples': (
+        'Example', 'get_example', 'EXAMPLES', 'HAMMOND_HYDRAULIC', 'TONGUE1984',
+        'hammond1974_helicopter',
+    ),
+    'multiblade': (
+        'mck', 'speed_matrices', 'state_matrix', 'affine_characteristic',
+        'characteristic_poly', 'determinant',
+    ),
+    'rotorcraft': (
+        'Rotorcraft', 'Helicopter', 'blade_lag_angles', 'rpm_to_rad_s', 'rad_s_to_rpm',
+    ),
+}
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -1,0 +1,361 @@
+"""The rotorcraft, nondimensional (the paper's groups) and dimensional (SI units).
+
+Tongue (1984) writes the equations of motion with a factor 2 in front of the
+dimensional damping constants (``I xi'' + 2 C_b xi' ...``) and defines
+``n_b = C_b / I``, ``n_0 = C_0 / M``. This package takes dimensional dampers in
+the ordinary convention used by Hammond (1974) and most data sheets: the damper
+moment is ``C_b * xi_dot`` and the landing-gear force is ``C_0 * x_dot``. Hence
+
+    n_b = C_b / (2 I),   n_0 = C_0 / (2 M),   nb~ = n_b / p_0,   n0~ = n_0 / p_0.
+
+The other groups follow the paper's nomenclature:
+
+    M      = m_0 + n m_b                       total mass, kg
+    p_0^2  = K_0 / M                           fuselage frequency, rad/s
+    eps    = n S^2 / (2 I M)                   hinged mass ratio
+    nu0^2  = l_vh S / I                        centrifugal lag stiffness
+    pb0~   = sqrt(K_b / I) / p_0               nonrotating lag frequency
+    gamma  = c_h / M                           1/m; hydraulic force c_h x_dot |x_dot|
+    kappa  = gamma S / M                       the group that scales blade motion
+    omega~ = Omega / p_0                       rotor speed
+
+and the amplitude scalings of Eqs. (21)-(23): ``x~ = gamma x`` and
+``eta~ = kappa eta``, ``phi~ = kappa phi``. ``kappa`` only matters where blade
+angles appear on their own: in the individual-blade nonlinear equations (A1),
+(A2) (there ``sigma = 1 / kappa``) and in the conversion to degrees.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..validation import check_int, check_real
+from .dampers import DamperLaw, Quadratic
+from ..errors import ModelError
+
+__all__ = [
+    "Rotorcraft",
+    "Helicopter",
+    "blade_lag_angles",
+    "rpm_to_rad_s",
+    "rad_s_to_rpm",
+]
+
+
+@dataclass(frozen=True)
+class Rotorcraft:
+    """The nondimensional model of Tongue (1984), Eqs. (7)-(9) and (21)-(23).
+
+    Parameters
+    ----------
+    epsilon : float
+        Hinged mass ratio ``n S^2 / (2 I M)``, in (0, 1).
+    nu0 : float
+        Centrifugal lag-stiffness parameter, ``nu0^2 = l_vh S / I``; >= 0.
+    n0 : float
+        Nondimensional linear fuselage damping ``n0~``; >= 0.
+    nb : float
+        Nondimensional blade lag damping ``nb~`` (nominal, all blades); >= 0.
+    pb0 : float, optional
+        Nondimensional nonrotating lag frequency ``p_b0 / p_0`` (lag spring); >= 0.
+        The paper's analysis has no lag spring (0).
+    n_blades : int, optional
+        Number of blades n >= 2. Enters the multiblade equations only through
+        ``epsilon``; the individual-blade equations need it.
+    blade_damping : tuple of float, optional
+        Per-blade ``nb~`` for a dissimilar rotor (one entry per blade). ``None``
+        means every blade has ``nb``.
+    kappa : float, optional
+        ``gamma S / M`` (> 0): the scale of blade angles, ``xi = xi~ / kappa``.
+        Needed only by the nonlinear individual-blade equations and for blade
+        angles in degrees; ``None`` if unknown.
+    damper : DamperLaw, optional
+        The nonlinear landing-gear damper in scaled variables; the paper's
+        hydraulic damper ``x~'|x~'|`` by default.
+    """
+
+    epsilon: float
+    nu0: float
+    n0: float
+    nb: float
+    pb0: float = 0.0
+    n_blades: int = 4
+    blade_damping: tuple[float, ...] | None = None
+    kappa: float | None = None
+    damper: DamperLaw = field(default_factory=Quadratic)
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "epsilon", check_real("epsilon", self.epsilon, 0.0, 1.0,
+                                         low_open=True, high_open=True))
+        set_(self, "nu0", check_real("nu0", self.nu0, 0.0))
+        set_(self, "n0", check_real("n0", self.n0, 0.0))
+        set_(self, "nb", check_real("nb", self.nb, 0.0))
+        set_(self, "pb0", check_real("pb0", self.pb0, 0.0))
+        set_(self, "n_blades", check_int("n_blades", self.n_blades, 2))
+        if self.blade_damping is not None:
+            values = tuple(self.blade_damping)
+            if len(values) != self.n_blades:
+                raise ModelError(
+                    f"blade_damping must have one entry per blade (n_blades = "
+                    f"{self.n_blades}), got {len(values)} entries")
+            set_(self, "blade_damping", tuple(
+                check_real(f"blade_damping[{k}]", v, 0.0) for k, v in enumerate(values)))
+        if self.kappa is not None:
+            set_(self, "kappa", check_real("kappa", self.kappa, 0.0, low_open=True))
+        if not isinstance(self.damper, DamperLaw):
+            raise ModelError(f"damper must be a groundres DamperLaw, got {self.damper!r}")
+
+    # -- derived quantities -------------------------------------------------
+    @property
+    def blade_dampings(self) -> np.ndarray:
+        """Per-blade ``nb~`` as an array of shape (n_blades,)."""
+        if self.blade_damping is None:
+            return np.full(self.n_blades, self.nb)
+        return np.asarray(self.blade_damping, dtype=float)
+
+    @property
+    def is_isotropic(self) -> bool:
+        """True when all blades are identical (the multiblade transform holds exactly)."""
+        return self.blade_damping is None or bool(np.all(self.blade_dampings == self.nb))
+
+    def omega_s2(self, omega):
+        """``omega_s~^2 = pb0~^2 + omega~^2 (nu0^2 - 1)`` (after Eq. 9)."""
+        omega = np.asarray(omega, dtype=float)
+        return self.pb0 ** 2 + omega ** 2 * (self.nu0 ** 2 - 1.0)
+
+    def omega_b2(self, omega):
+        """Rotating lag frequency squared, ``pb0~^2 + nu0^2 omega~^2``."""
+        omega = np.asarray(omega, dtype=float)
+        return self.pb0 ** 2 + self.nu0 ** 2 * omega ** 2
+
+    def require_isotropic(self, what: str) -> None:
+        """Raise ModelError if the blades differ: ``what`` needs the multiblade transform."""
+        if not self.is_isotropic:
+            raise ModelError(
+                f"blade_damping differs between blades {tuple(self.blade_dampings)}: "
+                f"{what} needs identical blades; use the individual-blade (Floquet) analysis")
+
+    def require_kappa(self, what: str) -> float:
+        """Return ``kappa`` or raise ModelError naming ``what`` needs it."""
+        if self.kappa is None:
+            raise ModelError(f"kappa (= gamma S / M) must be given (> 0) for {what}, got None")
+        return self.kappa
+
+    def with_(self, **changes) -> "Rotorcraft":
+        """A copy with some parameters changed (validated again)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """Plain-JSON representation (the damper as its name and parameters)."""
+        return {
+            "epsilon": self.epsilon, "nu0": self.nu0, "n0": self.n0, "nb": self.nb,
+            "pb0": self.pb0, "n_blades": self.n_blades,
+            "blade_damping": None if self.blade_damping is None else list(self.blade_damping),
+            "kappa": self.kappa, "damper": self.damper.to_dict(),
+        }
+
+
+@dataclass(frozen=True)
+class Helicopter:
+    """A dimensional rotorcraft in SI units (see the module docstring for conventions).
+
+    Parameters
+    ----------
+    n_blades : int
+        Number of blades, >= 2.
+    blade_mass : float
+        Mass of one blade m_b, kg, > 0.
+    lag_inertia : float
+        Blade moment of inertia about the lag hinge I, kg m^2, > 0.
+    first_moment : float
+        Blade first mass moment about the lag hinge S, kg m, > 0.
+    hinge_offset : float
+        Lag-hinge offset from the rotor axis l_vh, m, >= 0.
+    fuselage_mass : float
+        Fuselage mass m_0 (without blades), kg, > 0.
+    gear_stiffness : float
+        Landing-gear spring K_0, N/m, > 0.
+    gear_damping : float
+        Linear landing-gear damper C_0 (force ``C_0 x_dot``), N s/m, >= 0.
+    lag_damper : float
+        Linear lag damper C_b (moment ``C_b xi_dot``), N m s/rad, >= 0.
+    lag_spring : float, optional
+        Lag spring K_b, N m/rad, >= 0 (0: no spring).
+    hydraulic_coefficient : float, optional
+        c_h of the hydraulic gear damper, force ``c_h x_dot |x_dot|``, N s^2/m^2, > 0.
+    lag_dampers : tuple of float, optional
+        Per-blade C_b for a dissimilar rotor, N m s/rad.
+    """
+
+    n_blades: int
+    blade_mass: float
+    lag_inertia: float
+    first_moment: float
+    hinge_offset: float
+    fuselage_mass: float
+    gear_stiffness: float
+    gear_damping: float
+    lag_damper: float
+    lag_spring: float = 0.0
+    hydraulic_coefficient: float = 1.0
+    lag_dampers: tuple[float, ...] | None = None
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "n_blades", check_int("n_blades", self.n_blades, 2))
+        positive = ("blade_mass", "lag_inertia", "first_moment", "fuselage_mass",
+                    "gear_stiffness", "hydraulic_coefficient")
+        for name in positive:
+            set_(self, name, check_real(name, getattr(self, name), 0.0, low_open=True))
+        for name in ("hinge_offset", "gear_damping", "lag_damper", "lag_spring"):
+            set_(self, name, check_real(name, getattr(self, name), 0.0))
+        if self.lag_dampers is not None:
+            values = tuple(self.lag_dampers)
+            if len(values) != self.n_blades:
+                raise ModelError(f"lag_dampers must have {self.n_blades} entries (one per "
+                                 f"blade), got {len(values)}")
+            set_(self, "lag_dampers", tuple(
+                check_real(f"lag_dampers[{k}]", v, 0.0) for k, v in enumerate(values)))
+        eps = self.epsilon
+        if not eps < 1.0:
+            raise ModelError(
+                f"epsilon = n S^2 / (2 I M) must be < 1 (blade inertia consistent with its "
+                f"first moment), got {eps:g}")
+
+    # -- groups ---------------------------------------------------------------
+    @property
+    def total_mass(self) -> float:
+        """M = m_0 + n m_b, kg."""
+        return self.fuselage_mass + self.n_blades * self.blade_mass
+
+    @property
+    def p0(self) -> float:
+        """Fuselage natural frequency on the gear, ``sqrt(K_0 / M)``, rad/s."""
+        return math.sqrt(self.gear_stiffness / self.total_mass)
+
+    @property
+    def epsilon(self) -> float:
+        """Hinged mass ratio ``n S^2 / (2 I M)``."""
+        return self.n_blades * self.first_moment ** 2 / (
+            2.0 * self.lag_inertia * self.total_mass)
+
+    @property
+    def gamma(self) -> float:
+        """Hydraulic coefficient per unit mass ``c_h / M``, 1/m (Eq. 15)."""
+        return self.hydraulic_coefficient / self.total_mass
+
+    @property
+    def kappa(self) -> float:
+        """``gamma S / M``, the scale of the blade coordinates (Eqs. 21-23)."""
+        return self.gamma * self.first_moment / self.total_mass
+
+    def omega_tilde(self, omega_rad_s):
+        """Nondimensional rotor speed ``Omega / p_0`` from rad/s."""
+        return np.asarray(omega_rad_s, dtype=float) / self.p0
+
+    def omega_rad_s(self, omega_tilde):
+        """Rotor speed in rad/s from ``omega~``."""
+        return np.asarray(omega_tilde, dtype=float) * self.p0
+
+    def to_rotorcraft(self) -> Rotorcraft:
+        """The nondimensional model (Eqs. 21-23) of this helicopter."""
+        p0, inertia = self.p0, self.lag_inertia
+        per_blade = None
+        if self.lag_dampers is not None:
+            per_blade = tuple(c / (2.0 * inertia * p0) for c in self.lag_dampers)
+        return Rotorcraft(
+            epsilon=self.epsilon,
+            nu0=math.sqrt(self.hinge_offset * self.first_moment / inertia),
+            n0=self.gear_damping / (2.0 * self.total_mass * p0),
+            nb=self.lag_damper / (2.0 * inertia * p0),
+            pb0=math.sqrt(self.lag_spring / inertia) / p0,
+            n_blades=self.n_blades,
+            blade_damping=per_blade,
+            kappa=self.kappa,
+        )
+
+    @classmethod
+    def from_rotorcraft(cls, model: Rotorcraft, *, total_mass: float, p0: float,
+                        lag_inertia: float, blade_mass: float) -> "Helicopter":
+        """Rebuild a dimensional helicopter from the nondimensional groups.
+
+        The groups fix the helicopter only up to its scale, so the total mass M
+        (kg), the fuselage frequency p_0 (rad/s), the lag inertia I (kg m^2) and
+        the blade mass (kg) are given. ``model.kappa`` must be set.
+        """
+        total_mass = check_real("total_mass", total_mass, 0.0, low_open=True)
+        p0 = check_real("p0", p0, 0.0, low_open=True)
+        inertia = check_real("lag_inertia", lag_inertia, 0.0, low_open=True)
+        blade_mass = check_real("blade_mass", blade_mass, 0.0, low_open=True)
+        kappa = model.require_kappa("Helicopter.from_rotorcraft")
+        n = model.n_blades
+        fuselage_mass = total_mass - n * blade_mass
+        if fuselage_mass <= 0:
+            raise ModelError(f"blade_mass must be < total_mass / n_blades = "
+                             f"{total_mass / n:g}, got {blade_mass:g}")
+        s = math.sqrt(2.0 * model.epsilon * inertia * total_mass / n)
+        per_blade = None
+        if model.blade_damping is not None:
+            per_blade = tuple(2.0 * nb * inertia * p0 for nb in model.blade_damping)
+        return cls(
+            n_blades=n, blade_mass=blade_mass, lag_inertia=inertia, first_moment=s,
+            hinge_offset=model.nu0 ** 2 * inertia / s, fuselage_mass=fuselage_mass,
+            gear_stiffness=total_mass * p0 ** 2,
+            gear_damping=2.0 * model.n0 * total_mass * p0,
+            lag_damper=2.0 * model.nb * inertia * p0,
+            lag_spring=(model.pb0 * p0) ** 2 * inertia,
+            hydraulic_coefficient=kappa * total_mass ** 2 / s,
+            lag_dampers=per_blade,
+        )
+
+    # -- amplitudes -------------------------------------------------------------
+    def fuselage_m(self, x_tilde):
+        """Fuselage displacement in metres from ``x~ = gamma x``."""
+        return np.asarray(x_tilde, dtype=float) / self.gamma
+
+    def to_dict(self) -> dict:
+        return {name: getattr(self, name) for name in self.__dataclass_fields__}
+
+
+def blade_lag_angles(eta, phi, psi, n_blades: int):
+    """Individual lag angles from the multiblade coordinates (inverse of Eqs. 3-4).
+
+    For n >= 3 identical blades in the cyclic (whirling) motion that Eqs. (7)-(9)
+    describe, ``xi_k = (2 / n) (eta sin psi_k + phi cos psi_k)``.
+
+    Parameters
+    ----------
+    eta, phi : array_like, shape (m,)
+        Unscaled multiblade coordinates (rad), i.e. ``eta~ / kappa``.
+    psi : array_like, shape (m,) or (m, n)
+        Blade azimuths ``psi_k = omega t + 2 pi (k - 1) / n``; if 1-D it is the
+        azimuth of blade 1 and the others are offset.
+    n_blades : int
+        n >= 3.
+
+    Returns
+    -------
+    ndarray, shape (m, n)
+        Lag angle of each blade, rad.
+    """
+    n = check_int("n_blades", n_blades, 3)
+    eta = np.asarray(eta, dtype=float)[..., None]
+    phi = np.asarray(phi, dtype=float)[..., None]
+    psi = np.asarray(psi, dtype=float)
+    if psi.ndim == eta.ndim - 1:
+        psi = psi[..., None] + 2.0 * np.pi * np.arange(n) / n
+    return (2.0 / n) * (eta * np.sin(psi) + phi * np.cos(psi))
+
+
+def rpm_to_rad_s(rpm):
+    """Rotor speed in rad/s from rev/min."""
+    return np.asarray(rpm, dtype=float) * (2.0 * np.pi / 60.0)
+
+
+def rad_s_to_rpm(omega):
+    """Rotor speed in rev/min from rad/s."""
+    return np.asarray(omega, dtype=float) * (60.0 / (2.0 * np.pi))

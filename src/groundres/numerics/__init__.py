@@ -1,0 +1,29 @@
+"""Generic numerics that know nothing of rotors: Newton, continuation, shooting, intervals,
+polynomials, spectra, the ODE integrator, interrupts."""
+
+from ..exports import lazy_exports
+
+_EXPORTS = {
+    'continuation': ('pseudo_arclength', 'ContinuationResult', 'Fold', 'newton_corrector',),
+    'integrate': (
+        'RHS_SIGNATURE', 'RHS_TYPE', 'OdeResult', 'BatchResult', 'solve', 'solve_batch',
+    ),
+    'interrupt': (
+        'STOP', 'request_stop', 'clear_stop', 'stop_requested', 'check_stop',
+        'call_interruptible',
+    ),
+    'intervals': ('Band', 'bands_of',),
+    'polynomials': (
+        'affine_rows', 'even_odd', 'frequency_rows', 'damping_rows', 'polyval_rows',
+        'positive_roots', 'deflate_pair', 'hurwitz_quartic', 'max_real_root',
+    ),
+    'shooting': (
+        'FlowResult', 'variational_flow', 'shooting_residual', 'solve_orbit', 'ShootingResult',
+        'floquet_split',
+    ),
+    'spectra': (
+        'Cycles', 'Envelope', 'HarmonicContent', 'cycles', 'envelope', 'half_range',
+        'harmonic_content', 'spectrum',
+    ),
+}
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -1,0 +1,259 @@
+"""Adaptive Dormand-Prince 8(5,3) integration (DOP853), compiled with numba.
+
+Generic: :func:`solve` integrates any right-hand side ``rhs(t, y, p, dydt)``
+compiled with the signature :data:`RHS_SIGNATURE` (the caller supplies it and
+its flat parameter vector ``p``; see :mod:`groundres.timedomain.kernel` for the
+rotorcraft one), with scipy ``solve_ivp`` conventions: output at ``t_eval``
+from the 7th-order continuous extension, or every accepted step; failures are
+returned as a :class:`~groundres.status.Status`, never raised. An interrupted
+run (the stop flag of :mod:`groundres.numerics.interrupt`) raises
+``KeyboardInterrupt``: it is not a result. :func:`solve_batch` runs many
+parameter sets or initial states in threads (the kernels release the GIL).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...errors import ModelError
+from ...status import Status
+from ..interrupt import STOP
+from . import dop853 as _k
+from .dop853 import RHS_SIGNATURE, RHS_TYPE
+
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "BatchResult", "solve", "solve_batch"]
+
+_STATUS = {_k.DONE: Status.END_REACHED, _k.UNDERFLOW: Status.STEP_UNDERFLOW,
+           _k.MAX_STEPS: Status.MAX_STEPS, _k.NONFINITE: Status.NONFINITE,
+           _k.INTERRUPTED: Status.INTERRUPTED}
+
+
+@dataclass(frozen=True)
+class OdeResult:
+    """Result of :func:`solve` (scipy ``solve_ivp`` conventions).
+
+    Attributes
+    ----------
+    t : ndarray, shape (m,)
+        ``t_eval`` (as far as reached) if given, else the start and the end.
+    y : ndarray, shape (n, m)
+        States at ``t``.
+    t_final, y_final : float, ndarray (n,)
+        Where the integration stopped (``t_span[1]`` on success).
+    status : Status
+        ``END_REACHED``, ``STEP_UNDERFLOW``, ``MAX_STEPS`` or ``NONFINITE``.
+    nfev, nsteps, nrejected : int
+        Right-hand side calls, accepted and rejected steps.
+    """
+
+    t: np.ndarray = field(repr=False)
+    y: np.ndarray = field(repr=False)
+    t_final: float
+    y_final: np.ndarray = field(repr=False)
+    status: Status
+    nfev: int
+    nsteps: int
+    nrejected: int
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
+
+    def to_dict(self) -> dict:
+        return {"t": self.t.tolist(), "y": self.y.tolist(), "t_final": self.t_final,
+                "status": self.status.code, "success": self.success, "message": self.message,
+                "nfev": self.nfev, "nsteps": self.nsteps, "nrejected": self.nrejected}
+
+
+def _check_rhs(rhs) -> None:
+    sigs = getattr(rhs, "signatures", None)
+    if not sigs or not any(tuple(s) == tuple(RHS_SIGNATURE.args) for s in sigs):
+        raise ModelError("rhs must be a numba function compiled with "
+                         "groundres.numerics.integrate.RHS_SIGNATURE")
+
+
+def _options(n, t_span, rtol, atol, first_step, max_step, max_steps, t_eval):
+    try:
+        t0, t1 = (float(v) for v in t_span)
+    except (TypeError, ValueError):
+        raise ModelError(f"t_span must be two finite times, got {t_span!r}") from None
+    if not (math.isfinite(t0) and math.isfinite(t1)):
+        raise ModelError(f"t_span must be two finite times, got {t_span!r}")
+    if not (isinstance(rtol, (int, float, np.floating)) and 1e-15 <= rtol < 1):
+        raise ModelError(f"rtol must be in [1e-15, 1), got {rtol!r}")
+    atol = np.ascontiguousarray(np.broadcast_to(np.asarray(atol, dtype=float), (n,)))
+    if not np.all(atol >= 0) or not np.all(np.isfinite(atol)):
+        raise ModelError(f"atol must be finite and >= 0, got {atol!r}")
+    h0 = 0.0 if first_step is None else float(first_step)
+    if not (h0 >= 0 and math.isfinite(h0)) or not float(max_step) > 0:
+        raise ModelError(f"first_step must be >= 0 and max_step > 0, got {first_step!r}, "
+                         f"{max_step!r}")
+    te = np.empty(0) if t_eval is None else np.ascontiguousarray(t_eval, dtype=float).ravel()
+    if not t1 >= t0:
+        raise ModelError(f"t_span must have t0 <= t1 (forward integration), got {t_span!r}")
+    if te.size and (not np.all(np.isfinite(te)) or np.any(np.diff(te) < 0)
+                    or te[0] < t0 or te[-1] > t1):
+        raise ModelError("t_eval must be sorted and lie within t_span = "
+                         f"({t0:g}, {t1:g})")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) \
+            or max_steps < 1:
+        raise ModelError(f"max_steps must be an integer >= 1, got {max_steps!r}")
+    return t0, t1, float(rtol), atol, h0, float(max_step), int(max_steps), te
+
+
+def _run(rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, stop):
+    """One integration; returns (Status, t, y, ys, n_filled, stats)."""
+    n = y0.size
+    y, f, p = y0.copy(), np.empty(n), p.copy()      # the kernel may use p as scratch
+    stats = np.zeros(3, np.int64)
+    ys = np.full((te.size, n), np.nan)
+    ie = 0
+    while ie < te.size and te[ie] <= t0:
+        ys[ie] = y
+        ie += 1
+    code, t, _, ie = _k.steps_kernel()(rhs, t0, t1, y, f, p, rtol, atol, h0, hmax, nmax, te,
+                                       ie, ys, stop, _k.NODES, stats)
+    return _STATUS[code], t, y, ys, ie, stats
+
+
+def solve(rhs, y0, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None, first_step=None,
+          max_step=np.inf, max_steps=10_000_000, stop=None) -> OdeResult:
+    """Integrate ``y' = rhs(t, y; params)`` by DOP853.
+
+    Parameters
+    ----------
+    rhs : numba function
+        Compiled with :data:`RHS_SIGNATURE`: ``rhs(t, y, p, dydt)``.
+    y0 : array_like, shape (n,)
+        Initial state.
+    t_span : (float, float)
+        Start and end times, ``t0 <= t1``.
+    params : array_like
+        The flat parameter vector ``p`` handed to ``rhs``.
+    rtol, atol : float, float or array_like (n,)
+        Local error tolerance ``atol + rtol |y|`` per component.
+    t_eval : array_like, optional
+        Output times (sorted, within t_span); default: the start and end only.
+    first_step, max_step, max_steps
+        Initial step (default: Hairer's estimate), largest step, step budget.
+    stop : ndarray of int64, shape (1,), optional
+        The stop flag (default: :data:`groundres.numerics.interrupt.STOP`).
+
+    Returns
+    -------
+    OdeResult
+
+    Raises
+    ------
+    KeyboardInterrupt
+        When the stop flag was set during the run.
+    """
+    _check_rhs(rhs)
+    p = np.ascontiguousarray(params, dtype=float).ravel()
+    y0 = np.ascontiguousarray(y0, dtype=float).ravel()
+    if not np.all(np.isfinite(y0)):
+        raise ModelError("y0 must be finite")
+    t0, t1, rtol, atol, h0, hmax, nmax, te = _options(
+        y0.size, t_span, rtol, atol, first_step, max_step, max_steps, t_eval)
+    status, t, y, ys, filled, stats = _run(
+        rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, STOP if stop is None else stop)
+    if status is Status.INTERRUPTED:
+        raise KeyboardInterrupt
+    if te.size:
+        tt, yy = te[:filled], ys[:filled].T.copy()
+    else:
+        tt, yy = np.array([t0, t]), np.column_stack([y0, y])
+    return OdeResult(t=tt, y=yy, t_final=float(t), y_final=y, status=status,
+                     nfev=int(stats[0]), nsteps=int(stats[1]), nrejected=int(stats[2]))
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Result of :func:`solve_batch` for m runs.
+
+    Attributes
+    ----------
+    t : ndarray (k,)
+        Common output times (may be empty).
+    y : ndarray (m, k, n)
+        States of each run at ``t`` (NaN after a failure).
+    y_final : ndarray (m, n)
+        Final states.
+    status : tuple of Status
+        Per run.
+    nfev : ndarray (m,) of int
+    """
+
+    t: np.ndarray = field(repr=False)
+    y: np.ndarray = field(repr=False)
+    y_final: np.ndarray = field(repr=False)
+    status: tuple
+    nfev: np.ndarray = field(repr=False)
+
+    @property
+    def success(self) -> np.ndarray:
+        return np.array([s.success for s in self.status])
+
+    @property
+    def messages(self) -> list[str]:
+        return [s.message for s in self.status]
+
+    def to_dict(self) -> dict:
+        return {"t": self.t.tolist(), "y_final": self.y_final.tolist(),
+                "status": [s.code for s in self.status], "nfev": self.nfev.tolist(),
+                "messages": self.messages}
+
+
+def solve_batch(rhs, y0s, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None,
+                first_step=None, max_step=np.inf, max_steps=10_000_000, threads=None,
+                stop=None) -> BatchResult:
+    """Many runs of one right-hand side, in ``threads`` threads (default: the CPUs).
+
+    Parameters
+    ----------
+    y0s : array_like, shape (m, n) or (n,)
+        Initial states (one row per run; a single row is broadcast).
+    params : array_like, shape (m, p) or (p,)
+        Parameter vectors (one row per run; a single row is broadcast).
+    Other parameters as :func:`solve`; ``t_eval`` is common to all runs. Each
+    run is the same computation as :func:`solve` on its row (bit for bit).
+    """
+    _check_rhs(rhs)
+    ps = np.atleast_2d(np.asarray(params, dtype=float))
+    y0s = np.atleast_2d(np.asarray(y0s, dtype=float))
+    m = max(ps.shape[0], y0s.shape[0])
+    if ps.shape[0] not in (1, m) or y0s.shape[0] not in (1, m):
+        raise ModelError(f"y0s and params must have the same number of rows (or 1), got "
+                         f"{y0s.shape[0]} and {ps.shape[0]}")
+    ps = np.ascontiguousarray(np.broadcast_to(ps, (m, ps.shape[1])))
+    y0s = np.ascontiguousarray(np.broadcast_to(y0s, (m, y0s.shape[1])))
+    n = y0s.shape[1]
+    t0, t1, rtol, atol, h0, hmax, nmax, te = _options(
+        n, t_span, rtol, atol, first_step, max_step, max_steps,
+        np.empty(0) if t_eval is None else t_eval)
+    flag = STOP if stop is None else stop
+
+    def one(i):
+        return _run(rhs, y0s[i].copy(), ps[i], t0, t1, rtol, atol, h0, hmax, nmax, te, flag)
+
+    workers = threads or min(m, os.cpu_count() or 1)
+    if workers > 1 and m > 1:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            runs = list(pool.map(one, range(m)))
+    else:
+        runs = [one(i) for i in range(m)]
+    if any(r[0] is Status.INTERRUPTED for r in runs):
+        raise KeyboardInterrupt
+    out = np.stack([r[3] for r in runs]) if te.size else np.empty((m, 0, n))
+    return BatchResult(t=te, y=out, y_final=np.stack([r[2] for r in runs]),
+                       status=tuple(r[0] for r in runs),
+                       nfev=np.array([r[5][0] for r in runs], dtype=np.int64))

@@ -1,0 +1,192 @@
+"""Compiled kernel of the adaptive Dormand-Prince 8(5,3) integrator (DOP853).
+
+The method is the explicit Runge-Kutta pair of Hairer, Norsett & Wanner,
+*Solving Ordinary Differential Equations I*, Sec. II.10 (code DOP853): 12
+stages of order 8, an error estimate combining the embedded 5th- and 3rd-order
+formulas, and a 7th-degree continuous extension from 3 extra stages, used to
+fill the output times; the starting step of Sec. II.4. The tableau is data
+(:mod:`.tableau`, unrolled into :mod:`.stages`).
+
+The kernel knows nothing of the equations it integrates: the right-hand side is
+a first-class function ``rhs(t, y, p, dydt)`` of the signature
+:data:`RHS_SIGNATURE` (a numba ``FunctionType``), given by the caller with its
+flat parameter vector ``p``. Because the argument's type is the signature and
+not the particular function, the kernel is compiled once (on first use) and
+cached on disk for every right-hand side. It releases the GIL (``nogil``) so
+that runs proceed in threads, and checks a stop flag at every step so that an
+interrupted run returns at once with a status.
+
+Speed: the stage sums are a leaf function (it calls nothing that takes arrays),
+so numba prunes its reference counting; a view such as ``K[:, s]`` is never
+made in the loop (each costs two atomic operations). Compile time (the first
+run of a fresh install pays it): one function for the step loop, with every
+helper written out in it, and one for the unrolled stage sums.
+
+Integration runs forward in time (``t1 > t0``); the starting-step estimate is
+Hairer's with the ``y0 + h0 f0`` probe.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, types
+
+from . import tableau as _tab
+from .stages import stage_sum
+
+#: ``rhs(t, y, p, dydt)``: writes ``dy/dt`` at ``(t, y)`` with parameters ``p``.
+RHS_SIGNATURE = types.void(types.float64, types.float64[::1], types.float64[::1],
+                           types.float64[::1])
+RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
+
+N_STAGES = _tab.N_STAGES                    # 12
+#: the nodes c of the tableau (16 entries: the 12 stages, the FSAL one, 3 dense ones)
+NODES = np.ascontiguousarray(_tab.C, dtype=np.float64)
+# the error weights and the dense-output rows (read as constants by the compiled loop)
+_E5 = np.ascontiguousarray(np.r_[_tab.E5[:N_STAGES]], dtype=np.float64)
+_E3 = np.ascontiguousarray(np.r_[_tab.E3[:N_STAGES]], dtype=np.float64)
+_D = np.ascontiguousarray(_tab.D, dtype=np.float64)
+
+#: status codes returned by the kernel (the front end maps them to ``Status``)
+DONE, UNDERFLOW, MAX_STEPS, NONFINITE, INTERRUPTED = 0, -1, -2, -3, -4
+
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
+_EXPONENT = -1.0 / 8.0                       # error estimator of order 7 (Hairer II.10)
+
+
+def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
+           stop, nodes, stats):
+    """Adaptive DOP853 steps from ``(t, y)`` forward to ``t1``; output at ``t_eval``.
+
+    ``y`` and ``f = rhs(t, y)`` are updated in place (``f`` is computed first
+    when ``stats[0]`` is 0); ``h_abs <= 0`` asks for Hairer's starting step.
+    ``ys[ie]`` is filled at each ``t_eval[ie]`` from the continuous extension.
+    ``stats`` = [rhs calls, accepted steps, rejected steps]. Returns ``(status,
+    t, h_abs, ie)``: ``DONE`` at ``t1`` or a failure code; ``INTERRUPTED`` as
+    soon as ``stop[0]`` is non-zero.
+    """
+    n = y.size
+    ns = N_STAGES
+    e5w, e3w, dw = _E5, _E3, _D
+    K = np.empty((n, 16))
+    y_new, tmp, kk, coef = np.empty(n), np.empty(n), np.empty(n), np.empty((7, n))
+    if stats[0] == 0:                       # first call: f = rhs(t0, y0)
+        rhs(t, y, p, f)
+        stats[0] = 1
+    if h_abs <= 0.0:                        # starting step, Sec. II.4, order 8
+        d0, d1 = 0.0, 0.0
+        for i in range(n):
+            sc = atol[i] + abs(y[i]) * rtol
+            d0 += (y[i] / sc) ** 2
+            d1 += (f[i] / sc) ** 2
+        # d0, d1 >= 1e-5 in the RMS norm, then h0 = 0.01 d0 / d1
+        h_abs = 0.01 * math.sqrt(d0 / d1) if d0 >= 1e-10 * n and d1 >= 1e-10 * n else 1e-6
+        for i in range(n):
+            tmp[i] = y[i] + h_abs * f[i]
+        rhs(t + h_abs, tmp, p, kk)
+        stats[0] += 1
+        d2 = 0.0
+        for i in range(n):
+            d2 += ((kk[i] - f[i]) / (atol[i] + abs(y[i]) * rtol)) ** 2
+        d2 = math.sqrt(d2 / n) / h_abs
+        d1 = math.sqrt(d1 / n)
+        h1 = max(1e-6, h_abs * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else \
+            (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+        h_abs = min(100.0 * h_abs, h1)
+    ne = t_eval.size
+    status = DONE
+    while t < t1:
+        if stop[0] != 0:
+            status = INTERRUPTED
+            break
+        if stats[1] >= max_steps:
+            status = MAX_STEPS
+            break
+        h_abs = min(h_abs, max_step)
+        min_step = 10.0 * 2.220446049250313e-16 * max(abs(t), 1e-300)
+        rejected, nonfinite, last = False, False, 13
+        while True:                         # one step, retried until accepted
+            if h_abs < min_step:
+                status = NONFINITE if nonfinite else UNDERFLOW
+                break
+            t_new = min(t + h_abs, t1)
+            h = t_new - t
+            for s in range(ns + 1):         # s = 12 is the solution (c = 1): the FSAL stage
+                if s > 0:
+                    stage_sum(s, K, y, h, tmp)
+                    rhs(t + nodes[s] * h, tmp, p, kk)
+                for i in range(n):
+                    K[i, s] = f[i] if s == 0 else kk[i]
+            stats[0] += ns
+            e5, e3 = 0.0, 0.0               # Hairer's combined 5th/3rd-order error norm
+            for i in range(n):
+                y_new[i] = tmp[i]
+                a5, a3 = 0.0, 0.0
+                for j in range(ns):
+                    a5 += e5w[j] * K[i, j]
+                    a3 += e3w[j] * K[i, j]
+                sc = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
+                e5 += (a5 / sc) ** 2
+                e3 += (a3 / sc) ** 2
+            err = 0.0 if e5 == 0.0 and e3 == 0.0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            nonfinite = not math.isfinite(err)
+            if err < 1.0:
+                factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR,
+                                                            _SAFETY * err ** _EXPONENT)
+                h_next = h * (min(1.0, factor) if rejected else factor)
+                break
+            h_abs = h * (_MIN_FACTOR if nonfinite else max(_MIN_FACTOR,
+                                                          _SAFETY * err ** _EXPONENT))
+            rejected = True
+            stats[2] += 1
+        if status != DONE:
+            break
+        if ie < ne and t_eval[ie] <= t_new:
+            for s in range(ns + 1, 16):           # the three extra stages of the extension
+                stage_sum(s, K, y, h, tmp)
+                rhs(t + nodes[s] * h, tmp, p, kk)
+                for i in range(n):
+                    K[i, s] = kk[i]
+            stats[0] += 3
+            for i in range(n):                    # the 7 rows of the extension
+                dy = y_new[i] - y[i]
+                coef[0, i] = dy
+                coef[1, i] = h * K[i, 0] - dy
+                coef[2, i] = 2.0 * dy - h * (K[i, ns] + K[i, 0])
+                d0, d1, d2, d3 = 0.0, 0.0, 0.0, 0.0
+                for j in range(16):
+                    d0 += dw[0, j] * K[i, j]
+                    d1 += dw[1, j] * K[i, j]
+                    d2 += dw[2, j] * K[i, j]
+                    d3 += dw[3, j] * K[i, j]
+                coef[3, i], coef[4, i], coef[5, i], coef[6, i] = h * d0, h * d1, h * d2, h * d3
+            while ie < ne and t_eval[ie] <= t_new:
+                x = (t_eval[ie] - t) / h
+                u = 1.0 - x
+                for i in range(n):   # y + x (F0 + (1-x)(F1 + x (F2 + (1-x)(F3 + ... x F6))))
+                    v = coef[0, i] + u * (coef[1, i] + x * (coef[2, i] + u * (
+                        coef[3, i] + x * (coef[4, i] + u * (coef[5, i] + x * coef[6, i])))))
+                    ys[ie, i] = y[i] + x * v
+                ie += 1
+        t, h_abs = t_new, h_next
+        for i in range(n):
+            y[i] = y_new[i]
+            f[i] = K[i, ns]
+        stats[1] += 1
+    return status, t, h_abs, ie
+
+
+_F8, _I8 = types.float64, types.int64
+_V, _M, _IV = types.float64[::1], types.float64[:, ::1], types.int64[::1]
+_STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
+    RHS_TYPE, _F8, _F8, _V, _V, _V, _F8, _V, _F8, _F8, _I8, _V, _I8, _M, _IV, _V, _IV)
+_compiled = {}
+
+
+def steps_kernel():
+    """The compiled :func:`_steps` (compiled, or loaded from the disk cache, on first use)."""
+    kernel = _compiled.get("steps")
+    if kernel is None:
+        kernel = njit(_STEPS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(_steps)
+        _compiled["steps"] = kernel
+    return kernel

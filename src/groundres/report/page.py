@@ -1,0 +1,157 @@
+"""A self-contained HTML report of one model: every analysis on one page.
+
+:func:`build_report` runs the analyses (linear bands, limit-cycle branches and
+their stability, the jumps, the branch junction, the describing function
+against simulation; :mod:`groundres.report_sections`) and returns a
+:class:`Report` whose ``html`` embeds every figure as a base64 PNG, so the file
+can be mailed and opened anywhere without Python or network. A section that
+fails shows the reason; the rest of the page is unaffected.
+"""
+
+from __future__ import annotations
+
+import datetime
+import html
+import os
+from dataclasses import dataclass, field
+
+from .._version import __version__
+from ..model.examples import Example
+from ..model.rotorcraft import Rotorcraft
+from .common import NotApplicable, glance
+from .sections import (Context, df_section, junction_section, lco_section,
+                              linear_section, model_section)
+
+__all__ = ["Report", "build_report", "write_report", "SECTIONS"]
+
+#: (key, title, builder), in page order.
+SECTIONS = (
+    ("model", "Model", model_section),
+    ("linear", "Linear stability: unstable bands", linear_section),
+    ("lco", "Limit cycles, stability and jumps", lco_section),
+    ("junction", "Branch junction damping", junction_section),
+    ("df", "Describing function against simulation", df_section),
+)
+
+_CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:980px;
+margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
+h1{font-size:1.6em;margin-bottom:.2em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;
+margin-top:1.8em}h3{font-size:1.05em;margin-top:1.2em}
+table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
+th,td{border:1px solid #ccc;padding:.25em .6em;text-align:left}th{background:#f3f3f3}
+td.num{text-align:right;font-variant-numeric:tabular-nums}
+figure{margin:1em 0}img{max-width:100%;height:auto}figcaption{font-size:.85em;color:#555}
+.note{background:#f6f8fa;padding:.5em .8em;border-left:4px solid #8aa}
+.failed{background:#fff4e5;padding:.6em .9em;border-left:4px solid #e69a00}
+.glance li{margin:.2em 0}.ok{color:#1a6e1a}.warn{color:#a15c00}.meta{color:#666;font-size:.85em}
+nav ul{columns:2;font-size:.9em}
+"""
+
+
+@dataclass(frozen=True)
+class Report:
+    """A rendered report.
+
+    Attributes
+    ----------
+    html : str
+        The whole page.
+    status : dict
+        Per section key: ``"ok"``, ``"not applicable"`` (e.g. a multiblade
+        analysis of a dissimilar rotor) or ``"failed"`` (with the reason in
+        ``messages``).
+    summary : dict
+        Key numbers per section (bands, junction nb~, jumps, ...).
+    """
+
+    html: str = field(repr=False)
+    title: str
+    status: dict
+    messages: dict
+    summary: dict
+
+    @property
+    def success(self) -> bool:
+        return all(s in ("ok", "not applicable") for s in self.status.values())
+
+    def to_dict(self) -> dict:
+        return {"title": self.title, "status": dict(self.status),
+                "messages": dict(self.messages), "summary": dict(self.summary),
+                "success": self.success}
+
+
+def _run_section(ctx, builder):
+    try:
+        body, summary = builder(ctx)
+        return body, summary, "ok", ""
+    except NotApplicable as exc:
+        return f'<p class="note">{html.escape(str(exc))}</p>', {}, "not applicable", str(exc)
+    except Exception as exc:  # noqa: BLE001 - one failed section must not lose the page
+        reason = f"{type(exc).__name__}: {exc}"
+        return (f'<p class="failed">This section failed: {html.escape(reason)}</p>', {},
+                "failed", reason)
+
+
+def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float = 1500.0,
+                 figures: bool = True, sections=None) -> Report:
+    """Run every analysis on ``example`` and render the page.
+
+    Parameters
+    ----------
+    example : Example or Rotorcraft
+        The model (an Example with a helicopter adds dimensional units).
+    n_speeds : int
+        Speeds of the linear/limit-cycle grids.
+    df_speeds : int
+        Speeds at which the describing function is checked against simulation.
+    tau : float
+        Length of each check simulation (nondimensional time).
+    figures : bool
+        Embed the figures (False: tables only, faster).
+    sections : sequence of str, optional
+        Subset of :data:`SECTIONS` keys.
+    """
+    if isinstance(example, Rotorcraft):
+        example = Example(name="model", model=example, omega_range=(0.5, 8.0), source="user")
+    ctx = Context(example=example, n_speeds=n_speeds, df_speeds=df_speeds, tau=tau,
+                  figures=figures)
+    title = f"Ground resonance report: {example.name}"
+    status, messages, summary, parts, nav = {}, {}, {}, [], []
+    for key, heading, builder in SECTIONS:
+        if sections is not None and key not in sections:
+            continue
+        body, summ, state, reason = _run_section(ctx, builder)
+        status[key], summary[key] = state, summ
+        if reason:
+            messages[key] = reason
+        nav.append(f'<li><a href="#{key}">{html.escape(heading)}</a></li>')
+        parts.append(f'<section id="{key}"><h2>{html.escape(heading)}</h2>{body}</section>')
+    head = f'<section id="glance"><h2>At a glance</h2>{glance(summary, status, ctx.units)}' \
+           f"</section>"
+    page = _page(title, example, "".join(nav), head + "".join(parts))
+    return Report(html=page, title=title, status=status, messages=messages, summary=summary)
+
+
+def _page(title, example, nav, body) -> str:
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    meta = (f"Model: {html.escape(example.name)} &mdash; {html.escape(example.source)}. "
+            f"groundres {__version__}, {stamp}. Method: B. H. Tongue, Limit Cycle "
+            f"Oscillations of a Nonlinear Rotorcraft Model, AIAA J. 22 (1984); equation "
+            f"numbers refer to that paper.")
+    return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>"
+            f"<h1>{html.escape(title)}</h1><p class=\"meta\">{meta}</p>"
+            f"<nav><ul>{nav}</ul></nav>{body}</body></html>")
+
+
+def write_report(example, out, **options) -> Report:
+    """Build the report and write it to ``out`` (UTF-8); returns the :class:`Report`."""
+    report = build_report(example, **options)
+    out = os.fspath(out)
+    tmp = f"{out}.tmp-{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(report.html)
+    os.replace(tmp, out)
+    return report

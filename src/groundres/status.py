@@ -1,0 +1,78 @@
+"""One status type for every solver and analysis of groundres.
+
+Each member carries the message users read (its ``value``) and whether it is a
+success: a result object has ``status`` (a :class:`Status`), ``success``
+(``status.success`` unless the result says otherwise for a reason it states)
+and ``message`` (usually ``status.message``, sometimes more specific). A sweep,
+the report and the command line read every status the same way: by
+``Status.success`` and by the member's ``code`` (its name in lower case, as in
+JSON output and netCDF attributes).
+"""
+
+from __future__ import annotations
+
+import enum
+
+__all__ = ["Status"]
+
+
+class Status(enum.Enum):
+    """Outcome of a solver or an analysis (diffrax's ``RESULTS``: the value is the message)."""
+
+    # -- generic ---------------------------------------------------------------------
+    SUCCESS = ("success", True)
+    FAILED = ("the computation failed; see the message", False)
+    INTERRUPTED = ("interrupted by the user before it finished", False)
+    # -- integrators -------------------------------------------------------------------
+    END_REACHED = ("The solver successfully reached the end of the integration interval.",
+                   True)
+    STEP_UNDERFLOW = ("Required step size is less than spacing between numbers.", False)
+    MAX_STEPS = ("Maximum number of steps reached before the end of the interval.", False)
+    NONFINITE = ("The state became non-finite (the solution diverged).", False)
+    # -- Newton and other root finders ---------------------------------------------------
+    CONVERGED = ("converged", True)
+    MAX_ITERATIONS = ("iteration limit reached without convergence", False)
+    SINGULAR = ("the Jacobian is singular (no unique Newton step)", False)
+    OUT_OF_DOMAIN = ("the step could not keep the iterate in the admissible domain", False)
+    STALLED = ("the steps stalled with a large residual", False)
+    NOT_FOUND = ("no solution found from any start", False)
+    # -- continuation ---------------------------------------------------------------------
+    BOUNDS = ("the curve left the parameter bounds", True)
+    CLOSED = ("the curve closed on itself (returned to the start point)", True)
+    STEP_BUDGET = ("the requested number of continuation steps was taken", True)
+    STEP_TOO_SMALL = ("the corrector failed with the step size at its minimum", False)
+    START_FAILED = ("Newton failed to bring the start point onto the curve", False)
+    SMALL_AMPLITUDE = ("the orbit shrank onto the equilibrium (a Hopf point)", True)
+    # -- steady states of a simulation ------------------------------------------------
+    PERIODIC = ("Amplitude and period settled: a periodic steady state (limit cycle).", True)
+    QUASI_PERIODIC = ("Statistically steady, modulated motion: cycle amplitudes fluctuate "
+                      "(sidebands) but their block means no longer drift.", True)
+    DECAYED = ("The motion decayed to rest (amplitude below the floor).", True)
+    DIVERGED = ("The motion grew without bound (amplitude above the ceiling): an answer, "
+                "the machine is unstable at this amplitude.", True)
+    NOT_SETTLED = ("Amplitude or period still drifting at the time cap; values are from the "
+                   "last window.", False)
+    # -- describing functions --------------------------------------------------------------
+    NOT_ISOLATED = ("the solutions are not isolated (an element with constant equivalent "
+                    "damping makes the system linear)", False)
+    NOT_APPLICABLE = ("the analysis does not apply to this model", False)
+
+    def __init__(self, message: str, success: bool):
+        self.message = message
+        self.success = success
+
+    @property
+    def code(self) -> str:
+        """Lower-case name, as written in JSON and netCDF (``"periodic"``, ``"converged"``)."""
+        return self.name.lower()
+
+    @classmethod
+    def from_code(cls, code: str) -> "Status":
+        """The member whose :attr:`code` is ``code``."""
+        try:
+            return cls[str(code).upper()]
+        except KeyError:
+            raise ValueError(f"unknown status code {code!r}") from None
+
+    def __str__(self) -> str:
+        return self.code

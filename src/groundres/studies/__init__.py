@@ -1,0 +1,14 @@
+"""Parameter sweeps: the spec, the analyses, the resumable run, the chunk store, Dask."""
+
+from ..exports import lazy_exports
+
+_EXPORTS = {
+    'analyses': ('Variable', 'Analysis', 'ANALYSES', 'get_analysis', 'available_analyses',),
+    'cluster': ('dask_client', 'run_chunks',),
+    'run': ('SweepResult', 'run_sweep', 'sweep', 'load_sweep', 'spec_from_dict',),
+    'spec': (
+        'SweepSpec', 'make_spec', 'compute_chunk', 'warm_up', 'STATUS', 'model_parameters',
+    ),
+    'store': ('ChunkStore',),
+}
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

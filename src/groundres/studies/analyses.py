@@ -1,0 +1,268 @@
+"""The analyses a sweep can run: ``point(model, omega) -> dict`` by name.
+
+Each :class:`Analysis` wraps one engine of the package as a function of one
+sweep point and declares the variables it returns, so the sweep can lay out
+its labelled arrays before anything runs:
+
+``linear``
+    Multiblade eigenvalues, Eqs. (7)-(9): the critical (largest real part)
+    eigenvalue's growth rate, frequency and damping ratio.
+``lco``
+    Every describing-function limit cycle, Eqs. (22), (23), (27)
+    (:func:`groundres.lco.limit_cycles`), along a ``solution`` dimension.
+``junction``
+    The branch-junction blade damping (``groundres.junction``); independent of
+    the rotor speed, so it has no ``omega`` dimension.
+``simulation``
+    Steady state of the nonlinear equations (21)-(23) by time integration
+    (:func:`groundres.simulate.simulate`), next to the describing function's
+    prediction.
+
+An engine that has not landed yet keeps its entry; :func:`get_analysis` then
+raises ModelError saying so.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..errors import ModelError
+
+__all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis", "available_analyses"]
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One output of an analysis: netCDF dtype, fill value, units, meaning."""
+
+    name: str
+    dtype: str
+    fill: float
+    units: str
+    long_name: str
+    per_solution: bool = False
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """A sweep analysis: ``point(model, omega)`` returns ``{variable: value}``.
+
+    Per-solution variables are returned as sequences (at most ``n_solutions``
+    long, ascending amplitude); the others as scalars. An optional
+    ``"success"`` (bool) and ``"message"`` (str) report a solver that ran but
+    did not succeed; an exception marks the point failed with its reason.
+    ``cost`` is a rough time per point (seconds, measured on a 2-core machine)
+    used to size the chunks without a timing run. ``batch_function``, if set,
+    names ``batch(model, omegas) -> list of dict``, the same results for many
+    speeds of one model at once (vectorised).
+    """
+
+    name: str
+    variables: tuple[Variable, ...]
+    module: str
+    function: str
+    uses_omega: bool = True
+    n_solutions: int = 0
+    doc: str = ""
+    cost: float = 1e-3
+    batch_function: str | None = None
+
+    @property
+    def point(self) -> Callable:
+        """The point function (imported on use, so a spec pickles to Dask workers)."""
+        return getattr(importlib.import_module(self.module), self.function)
+
+    @property
+    def batch(self) -> Callable | None:
+        """The vectorised point function, or None."""
+        if self.batch_function is None:
+            return None
+        return getattr(importlib.import_module(self.module), self.batch_function)
+
+    def available(self) -> tuple[bool, str]:
+        """Whether the engine is importable, and why not."""
+        try:
+            self.point
+        except (ImportError, AttributeError) as exc:
+            return False, f"{type(exc).__name__}: {exc}"
+        return True, ""
+
+
+# -- point functions -----------------------------------------------------------
+
+def linear_point(model, omega: float) -> dict:
+    """Critical eigenvalue of Eqs. (7)-(9) at ``omega`` (:func:`linear.linear_response`).
+
+    ``critical_mode`` indexes :data:`groundres.linear.MODE_LABELS`.
+    """
+    from ..linear.eigen import linear_response
+
+    resp = linear_response(model, [float(omega)])
+    crit = complex(resp.critical[0])
+    idx = int(np.argmax(resp.eigenvalues[0].real + 1e-14 * resp.eigenvalues[0].imag))
+    mag = abs(crit)
+    return {"growth_rate": crit.real, "frequency": abs(crit.imag),
+            "damping_ratio": -crit.real / mag if mag > 0 else np.nan,
+            "unstable": int(crit.real > 0), "critical_mode": int(resp.labels[0, idx])}
+
+
+def lco_point(model, omega: float) -> dict:
+    """Every describing-function limit cycle at ``omega`` (:func:`lco.limit_cycles`)."""
+    return lco_batch(model, np.array([float(omega)]))[0]
+
+
+def lco_batch(model, omegas) -> list[dict]:
+    """:func:`lco_point` at many speeds of one model (:func:`lco.lco_response`, vectorised).
+
+    A speed where the solutions could not be isolated is marked unsuccessful
+    with the engine's message (its cycles are still stored).
+    """
+    from ..nonlinear.cycles import lco_response
+
+    resp = lco_response(model, omegas)
+    bounds = np.concatenate([[0], np.cumsum(resp.count)])   # entries sorted by speed
+    out = []
+    for i, w in enumerate(resp.speeds):
+        k = slice(bounds[i], bounds[i + 1])
+        tag = f"omega = {w:.17g}:"
+        msg = "; ".join(m for m in resp.messages if m.startswith(tag))
+        out.append({"n_solutions": int(resp.count[i]),
+                    "frequency": resp.frequency[k].tolist(),
+                    "amplitude": resp.amplitude[k].tolist(),
+                    "stable": resp.stable[k].astype(int).tolist(),
+                    "growth_slope": resp.growth_slope[k].tolist(),
+                    "success": not msg, "message": msg})
+    return out
+
+
+def junction_point(model, omega: float) -> dict:
+    """Junction blade damping of the LCO branches (:func:`junction.branch_junction`).
+
+    Independent of ``omega`` (and of n0~); the model's nb is ignored.
+    """
+    from ..nonlinear.junction import branch_junction
+
+    res = branch_junction(model)
+    out = {"nb_critical": res.nb, "omega_junction": res.omega,
+           "frequency_junction": res.frequency, "amplitude_junction": res.amplitude}
+    out.update(_success(res))
+    return out
+
+
+#: Simulation analysis: minimum integration length (nondimensional time; the
+#: steady-state detection may run up to 4 times longer) and the fuselage start
+#: x~(0) used where the describing function has no stable cycle.
+SIMULATION_TAU = 1000.0
+SIMULATION_X0 = 1.0
+
+
+def simulation_point(model, omega: float) -> dict:
+    """Steady state of Eqs. (21)-(23) by :func:`groundres.simulate.simulate` (Fig. A1).
+
+    Starts on the largest describing-function cycle (``lco:upper``, ``start``
+    1) when a stable one exists, else from ``x~ = SIMULATION_X0`` at rest
+    (``start`` 0), and records the settled amplitude (half peak-to-peak), its
+    first harmonic (the describing function's quantity) and frequency next to
+    the describing function's prediction. A motion still drifting at the time
+    cap, diverging or failing is recorded as unsuccessful with the reason.
+    """
+    from ..nonlinear.cycles import limit_cycles
+    from ..timedomain.simulate import simulate
+
+    omega = float(omega)
+    cycles = limit_cycles(model, omega).cycles
+    stable = bool(cycles) and cycles[-1].stable
+    init = "lco:upper" if stable else f"x0={SIMULATION_X0!r}"
+    res = simulate(model, omega, tau=SIMULATION_TAU, init=init)
+    from ..status import Status
+    from ..timedomain.simulate import OUTCOMES
+
+    ok = res.success
+    return {"amplitude": res.amplitude, "harmonic1": float(res.harmonics[0]) if
+            res.status is not Status.DECAYED else 0.0, "frequency": res.frequency,
+            "growth_rate": res.growth_rate, "sim_status": OUTCOMES.index(res.status),
+            "start": int(stable),
+            "df_amplitude": cycles[-1].amplitude if stable else 0.0,
+            "df_frequency": cycles[-1].frequency if stable else np.nan,
+            "success": ok, "message": "" if ok else f"{res.status.code}: {res.message}"}
+
+
+def _success(res) -> dict:
+    ok = bool(getattr(res, "success", True))
+    return {"success": ok, "message": "" if ok else str(getattr(res, "message", ""))}
+
+
+_I8, _F8 = "int8", "float64"
+ANALYSES = {
+    "linear": Analysis("linear", (
+        Variable("growth_rate", _F8, np.nan, "1", "real part of the critical eigenvalue"),
+        Variable("frequency", _F8, np.nan, "1", "frequency of the critical eigenvalue"),
+        Variable("damping_ratio", _F8, np.nan, "1", "damping ratio of the critical mode"),
+        Variable("unstable", _I8, -1, "1", "1 if linearly unstable"),
+        Variable("critical_mode", _I8, -1, "1",
+                 "critical mode: 0 body, 1 regressive lag, 2 progressive lag"),
+    ), __name__, "linear_point", doc="multiblade eigenvalues, Eqs. (7)-(9)", cost=3e-4),
+    "lco": Analysis("lco", (
+        Variable("n_solutions", "int16", -1, "1", "number of limit cycles"),
+        Variable("frequency", _F8, np.nan, "1", "limit-cycle frequency a~", True),
+        Variable("amplitude", _F8, np.nan, "1", "fuselage amplitude X~", True),
+        Variable("stable", _I8, -1, "1", "1 stable, 0 unstable (quasi-linear)", True),
+        Variable("growth_slope", _F8, np.nan, "1", "d Re(s) / d X~", True),
+    ), __name__, "lco_point", n_solutions=10,
+        doc="describing-function limit cycles, Eqs. (22), (23), (27)", cost=5e-5,
+        batch_function="lco_batch"),
+    "junction": Analysis("junction", (
+        Variable("nb_critical", _F8, np.nan, "1", "junction blade damping nb~"),
+        Variable("omega_junction", _F8, np.nan, "1", "rotor speed at the junction"),
+        Variable("frequency_junction", _F8, np.nan, "1", "frequency at the junction"),
+        Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
+    ), __name__, "junction_point", uses_omega=False, doc="branch junction (Fig. 13)",
+        cost=5e-3),
+    "simulation": Analysis("simulation", (
+        Variable("amplitude", _F8, np.nan, "1", "settled fuselage amplitude X~ (half p-p)"),
+        Variable("harmonic1", _F8, np.nan, "1", "first-harmonic amplitude of x~"),
+        Variable("frequency", _F8, np.nan, "1", "settled frequency a~"),
+        Variable("growth_rate", _F8, np.nan, "1", "envelope exponent of the transient"),
+        Variable("sim_status", _I8, -1, "1",
+                 "0 periodic, 1 quasi-periodic, 2 decayed, 3 diverged, 4 not settled, "
+                 "5 failed"),
+        Variable("start", _I8, -1, "1", "1 from the upper stable DF cycle, 0 from x~0"),
+        Variable("df_amplitude", _F8, np.nan, "1", "describing-function amplitude X~"),
+        Variable("df_frequency", _F8, np.nan, "1", "describing-function frequency a~"),
+    ), __name__, "simulation_point", doc="time integration of Eqs. (21)-(23)", cost=0.03),
+}
+
+
+def get_analysis(name: str) -> Analysis:
+    """The analysis ``name``; ModelError if unknown or its engine is not available."""
+    if name not in ANALYSES:
+        raise ModelError(f"analysis must be one of {sorted(ANALYSES)}, got {name!r}")
+    analysis = ANALYSES[name]
+    ok, why = _engine_ready(name)
+    if not ok:
+        raise ModelError(f"analysis {name!r} is not available in this version of groundres "
+                         f"(its engine has not landed yet: {why})")
+    return analysis
+
+
+def _engine_ready(name: str) -> tuple[bool, str]:
+    need = {"junction": ("groundres.nonlinear.junction", "branch_junction"),
+            "simulation": ("groundres.timedomain.simulate", "simulate")}.get(name)
+    if need is None:
+        return True, ""
+    try:
+        module = importlib.import_module(need[0])
+    except ImportError as exc:
+        return False, str(exc)
+    if not hasattr(module, need[1]):
+        return False, f"{need[0]} has no {need[1]}"
+    return True, ""
+
+
+def available_analyses() -> list[str]:
+    """Names of the analyses whose engines are importable now."""
+    return [name for name in ANALYSES if _engine_ready(name)[0]]

@@ -1,0 +1,260 @@
+"""Running a sweep: serially or on Dask, in chunks, resumable, to netCDF.
+
+See :mod:`groundres.sweep` for the layout of the result and
+:mod:`groundres.sweep_store` for how completed chunks survive a crash.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._version import __version__
+from ..model.dampers import damper_from_dict
+from ..errors import ModelError
+from ..model.examples import Example
+from ..model.rotorcraft import Helicopter, Rotorcraft
+from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
+                    iter_chunks, make_spec)
+from .store import ChunkStore
+
+__all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep", "spec_from_dict"]
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """What :func:`run_sweep` did, with the labelled result.
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset
+        The results (see :mod:`groundres.sweep`).
+    out : str or None
+        The netCDF file written.
+    chunk_size, n_chunks : int
+        Points per chunk and number of chunks.
+    computed_chunks, skipped_chunks : int
+        Chunks computed by this call, and found already done on disk.
+    failed_points, unsuccessful_points : int
+        Points with status 1 (an exception) and 2 (the solver reported failure).
+    elapsed : float
+        Wall-clock seconds of this call.
+    warm_up : dict
+        Dask only: seconds each worker spent warming up (compiling or loading
+        cached kernels) before its first chunk, by worker address.
+    """
+
+    dataset: object = field(repr=False)
+    out: str | None
+    chunk_size: int
+    n_chunks: int
+    computed_chunks: int
+    skipped_chunks: int
+    failed_points: int
+    unsuccessful_points: int
+    elapsed: float
+    warm_up: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        """True when every point was computed (failed points are recorded, not lost)."""
+        return bool((self.dataset["status"] >= 0).all())
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "dataset"} | {
+            "success": self.success, "n_points": int(self.dataset["status"].size)}
+
+
+def sweep(example, analysis: str, omega=None, grid=None, out=None, **options) -> SweepResult:
+    """Build the spec (:func:`groundres.sweep.make_spec`) and run it (:func:`run_sweep`)."""
+    return run_sweep(make_spec(example, analysis, omega, grid), out, **options)
+
+
+def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, client=None,
+              progress: bool = False, on_chunk=None, overwrite: bool = False) -> SweepResult:
+    """Run ``spec``, storing each chunk as it completes when ``out`` is given.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    out : str or os.PathLike, optional
+        netCDF file to write. Chunks are kept in ``OUT.parts/``; rerunning with
+        the same ``out`` and inputs computes only the chunks not yet there.
+    chunk_size : int, optional
+        Points per chunk (default: about 0.25 s of work, >= 4 chunks per
+        worker). An interrupted sweep keeps the chunk size it started with.
+    client : distributed.Client, optional
+        Run the chunks on this Dask cluster (one task per chunk).
+    progress : bool
+        Show a tqdm progress bar on stderr.
+    on_chunk : callable, optional
+        ``on_chunk(chunk, n_done, n_chunks)`` after each chunk is stored.
+    overwrite : bool
+        Discard an existing output (even of a different sweep).
+    """
+    t0 = time.perf_counter()
+    out = None if out is None else os.fspath(out)
+    store, chunk_size, done = _prepare(spec, out, chunk_size, _n_workers(client), overwrite)
+    chunks = list(iter_chunks(spec, chunk_size))
+    todo = [c for c in chunks if c not in done]
+    sink = _Sink(spec, store, chunk_size, len(chunks), done, progress, on_chunk)
+    warm = {}
+    try:
+        if client is None:
+            for chunk in todo:
+                sink(chunk, compute_chunk(spec, chunk, chunk_size))
+        else:
+            from .cluster import run_chunks
+            warm = run_chunks(client, spec, todo, chunk_size, sink)
+    finally:
+        sink.bar.close()
+    ds = assemble(spec, chunk_size, sink.stored())
+    if out is not None:
+        _write_netcdf(ds, out)
+    status = ds["status"].values
+    return SweepResult(dataset=ds, out=out, chunk_size=chunk_size, n_chunks=len(chunks),
+                       computed_chunks=len(todo), skipped_chunks=len(chunks) - len(todo),
+                       failed_points=int((status == 1).sum()),
+                       unsuccessful_points=int((status == 2).sum()),
+                       elapsed=time.perf_counter() - t0, warm_up=warm)
+
+
+def _prepare(spec, out, chunk_size, workers, overwrite):
+    """The chunk store (or None), the chunk size in force and the chunks already done."""
+    if out is None:
+        size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
+        return None, _check_chunk_size(size), set()
+    store = ChunkStore(out)
+    _check_existing_output(spec, out, store, overwrite)
+    manifest = None if overwrite else store.manifest()
+    if manifest is None or manifest.get("fingerprint") != spec.fingerprint:
+        size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
+        manifest = _manifest(spec, size)
+    size = store.open(manifest, overwrite=overwrite)["chunk_size"]
+    return store, _check_chunk_size(size), set(store.done())
+
+
+class _Sink:
+    """Receives each completed chunk: stores it, advances the bar, calls back."""
+
+    def __init__(self, spec, store, chunk_size, n_chunks, done, progress, on_chunk):
+        self.spec, self.store, self.chunk_size = spec, store, chunk_size
+        self.n_chunks, self.count, self.on_chunk = n_chunks, len(done), on_chunk
+        self.memory = {}
+        self.bar = _progress(spec, chunk_size, done, progress)
+
+    def __call__(self, chunk, arrays):
+        if self.store is not None:
+            self.store.write(chunk, arrays)
+        else:
+            self.memory[chunk] = arrays
+        self.count += 1
+        start, stop = chunk_bounds(self.spec, chunk, self.chunk_size)
+        self.bar.update(stop - start)
+        if self.on_chunk is not None:
+            self.on_chunk(chunk, self.count, self.n_chunks)
+
+    def stored(self) -> dict:
+        if self.store is None:
+            return self.memory
+        return {c: self.store.read(c) for c in self.store.done()}
+
+
+def _check_chunk_size(chunk_size) -> int:
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer)) \
+            or chunk_size < 1:
+        raise ModelError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
+    return int(chunk_size)
+
+
+def _n_workers(client) -> int:
+    if client is None:
+        return 1
+    return max(1, sum(w.get("nthreads", 1) for w in
+                      client.scheduler_info()["workers"].values()))
+
+
+def _manifest(spec: SweepSpec, chunk_size: int) -> dict:
+    return {"fingerprint": spec.fingerprint, "chunk_size": _check_chunk_size(chunk_size),
+            "n_points": spec.n_points, "groundres_version": __version__,
+            "spec": spec.to_dict()}
+
+
+def _check_existing_output(spec, out, store, overwrite) -> None:
+    """An existing netCDF output must belong to this sweep (or be overwritten)."""
+    if overwrite or not os.path.exists(out) or store.manifest() is not None:
+        return
+    import xarray as xr
+    try:
+        with xr.open_dataset(out) as old:
+            fingerprint = old.attrs.get("fingerprint")
+    except (OSError, ValueError) as exc:
+        raise ModelError(f"out {out!r} exists and is not a readable netCDF file ({exc}); "
+                         f"choose another output or overwrite") from None
+    if fingerprint != spec.fingerprint:
+        raise ModelError(f"out {out!r} exists and holds a different sweep; choose another "
+                         f"output or overwrite")
+    raise ModelError(f"out {out!r} holds this sweep but its chunk folder {store.dir!r} is "
+                     f"gone, so it cannot be resumed; it is complete if its status has no -1; "
+                     f"overwrite to recompute")
+
+
+def _progress(spec, chunk_size, done, enabled):
+    from tqdm import tqdm
+
+    initial = sum(np.subtract(*chunk_bounds(spec, c, chunk_size)[::-1]) for c in done)
+    return tqdm(total=spec.n_points, initial=int(initial), file=sys.stderr, unit="pt",
+                desc=f"{spec.analysis} sweep", disable=not enabled, smoothing=0.1)
+
+
+def _write_netcdf(ds, out: str) -> None:
+    tmp = f"{out}.tmp-{os.getpid()}"
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def spec_from_dict(data: dict) -> SweepSpec:
+    """Inverse of :meth:`SweepSpec.to_dict` (as stored in the manifest and attributes)."""
+    model = dict(data["model"])
+    model["damper"] = damper_from_dict(model["damper"])
+    if model.get("blade_damping") is not None:
+        model["blade_damping"] = tuple(model["blade_damping"])
+    heli = data.get("helicopter")
+    if heli is not None:
+        heli = dict(heli)
+        if heli.get("lag_dampers") is not None:
+            heli["lag_dampers"] = tuple(heli["lag_dampers"])
+        heli = Helicopter(**heli)
+    omega = tuple(data["omega"])
+    example = Example(name=data.get("example", "model"), model=Rotorcraft(**model),
+                      omega_range=(min(omega), max(omega)) if omega else (0.5, 8.0),
+                      source="sweep inputs", helicopter=heli)
+    return SweepSpec(example=example, analysis=data["analysis"],
+                     grid=tuple((n, tuple(v)) for n, v in data["grid"]), omega=omega)
+
+
+def load_sweep(out):
+    """The results of the sweep writing ``out``: complete, or as far as it got.
+
+    Reads the chunk folder when it exists (an interrupted sweep: points not yet
+    computed have status -1), else the netCDF file.
+    """
+    import xarray as xr
+
+    out = os.fspath(out)
+    store = ChunkStore(out)
+    manifest = store.manifest()
+    if manifest is None:
+        if not os.path.exists(out):
+            raise ModelError(f"out {out!r}: no sweep results found")
+        return xr.load_dataset(out)
+    spec = spec_from_dict(manifest["spec"])
+    return assemble(spec, manifest["chunk_size"], {c: store.read(c) for c in store.done()})

@@ -1,0 +1,34 @@
+"""The exact nonlinear equations in time: the compiled kernel, simulation, periodic orbits,
+DF-vs-exact checks, the basin threshold."""
+
+from ..exports import lazy_exports
+
+_EXPORTS = {
+    'dfcheck': ('DFComparison', 'compare_df', 'settled_first_harmonic', 'blade_state',),
+    'equations': (
+        'KINEMATICS', 'damper_element', 'mbc_params', 'blades_params', 'forced_params',
+        'quasilinear_amplitude', 'state_size',
+    ),
+    'harmonics': (
+        'ForcedComparison', 'forced_comparison', 'HarmonicContent', 'harmonic_content',
+    ),
+    'kernel': (
+        'kernel_for', 'integrate', 'integrate_batch', 'LINEAR', 'EXACT', 'SECOND_ORDER',
+        'LAWS', 'ELEMENT_WIDTH', 'pack', 'law_force', 'elastomer_force',
+    ),
+    'orbit_branches': (
+        'PeriodicBranch', 'periodic_branch', 'nearest_df_cycle', 'ExactJunction',
+        'branches_joined', 'exact_junction',
+    ),
+    'orbits': (
+        'PeriodicOrbit', 'periodic_orbit', 'orbit_from_seed', 'df_seed', 'mbc_vector_field',
+        'orbit_harmonics', 'STABILITY_MARGIN',
+    ),
+    'simulate': (
+        'EQUATIONS', 'OUTCOMES', 'DimensionalHistory', 'SimulationResult', 'initial_state',
+        'to_multiblade',
+    ),
+    'states': ('lag_degrees',),
+    'threshold': ('ThresholdResult', 'basin_threshold', 'classify_starts', 'coexisting_pair',),
+}
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

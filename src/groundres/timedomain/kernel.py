@@ -1,0 +1,436 @@
+"""The one compiled right-hand side of every rotorcraft model, driven by arrays.
+
+State ``y = (q, zeta, q', zeta')``: ``q`` the m "body" coordinates with constant
+mass matrix (fuselage degrees of freedom, and, for a multiblade model, the
+multiblade lag coordinates too), ``zeta`` the lag angles of the individual
+blades (rad; none for a multiblade model). The equations (derived with
+Lagrange's equations in ``tests/timedomain/test_kernel_derivation.py``) are
+
+    M q'' + C(W) q' + K(W, W') q + sum_e b_e F_e(b_e . q') = T^T f_rotor + f sin(w t)
+    I_k zeta_k'' + C_k zeta_k' + K_k zeta_k + e_k S_k W^2 sin(zeta_k) + F_k(zeta_k')
+        = S_k (x_h'' sigma_k - y_h'' gamma_k) - (I_k + e_k S_k cos zeta_k) W'
+
+with the rotor speed ``W(t)``, the azimuth ``psi_k = int W dt + psi0_k``, the hub's
+in-plane displacement ``(x_h, y_h) = T q``, ``C = C0 + W C1`` and ``K = K0 + W K1 +
+W^2 K2 + W' K3`` (the multiblade transform gives these polynomial speed
+dependences), ``sigma_k = sin(psi_k + zeta_k)``, ``gamma_k = cos(psi_k + zeta_k)`` and
+the rotor's force on the hub
+
+    f_x = sum_k S_k [(W' + zeta_k'') sigma_k + (W + zeta_k')^2 gamma_k]
+          + m_k e_k (W' sin psi_k + W^2 cos psi_k)
+    f_y = sum_k -S_k [(W' + zeta_k'') gamma_k - (W + zeta_k')^2 sigma_k]
+          - m_k e_k (W' cos psi_k - W^2 sin psi_k).
+
+Three kinematics: ``EXACT`` as written (Tongue's Eq. A1 for the x-only hub),
+``SECOND_ORDER`` (Eq. A2: every product kept to second order in the small
+motions) and ``LINEAR`` (Eqs. 1-2: first order, ``sin zeta = zeta``). The blade
+accelerations are eliminated exactly: ``zeta_k'' = (r_k + S_k w_k . T q'') / I_k``
+with ``w_k = (sigma_k, -gamma_k)``, leaving the m x m system
+``(M - T^T [sum_k S_k^2 / I_k w_k w_k^T] T) q'' = ...``, solved by Gaussian
+elimination at each call.
+
+Nonlinear elements ``F_e`` act on a body coordinate ``b_e . q`` or on one
+blade's lag angle; their laws (:data:`LAWS`) are evaluated from a table of
+rows, so one compiled function serves every model (cached on disk once); models
+without blades at constant speed use a second, constant-matrix kernel
+(:func:`kernel_for`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..numerics.integrate import RHS_SIGNATURE
+
+__all__ = ["kernel_for", "integrate", "integrate_batch", "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack",
+           "law_force", "elastomer_force"]
+
+LINEAR, EXACT, SECOND_ORDER = 0, 1, 2
+#: law name -> code; parameters in element columns 3.. (see :func:`law_force`)
+LAWS = {"linear": 0, "quadratic": 1, "linear_quadratic": 2, "power": 3, "coulomb": 4,
+        "smooth_friction": 5, "relief_valve": 6, "elastomer": 7}
+#: element row: target kind (0 body vector, 1 blade), target index / vector offset,
+#: law, 6 law parameters, table offset, table length, offset of M^-1 b (fast path)
+ELEMENT_WIDTH = 12
+_HEAD = 16
+_BLADE_WIDTH = 8
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def law_force(law, a, b, c, x, v):
+    """Force of element law ``law`` at displacement ``x`` and velocity ``v`` (scalars).
+
+    0 linear ``a v``; 1 quadratic ``a v|v|``; 2 linear + quadratic ``a v + b v|v|``;
+    3 power ``a |v|^b sign v``; 4 Coulomb ``a sign v``; 5 smoothed friction
+    ``a tanh(v / b)``; 6 relief valve ``a v`` up to ``|v| = b``, slope ``c`` beyond.
+    The elastomer (7) is :func:`elastomer_force`.
+    """
+    if law == 0:
+        return a * v
+    if law == 1:
+        return a * v * abs(v)
+    if law == 2:
+        return a * v + b * v * abs(v)
+    s = 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
+    if law == 3:
+        return a * s * abs(v) ** b
+    if law == 4:
+        return a * s
+    if law == 5:
+        return a * math.tanh(v / b)
+    if abs(v) <= b:
+        return a * v
+    return s * (a * b + c * (abs(v) - b))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def elastomer_force(p, tab, n_tab, w_ref, x, v):
+    """Elastomer ``K'(A) x + C(A) v``, ``A = sqrt(x^2 + (v / w_ref)^2)``, from the table.
+
+    ``p[tab:]`` holds the amplitudes ``A_i`` (ascending), storage stiffnesses
+    ``K'_i`` and dampings ``C_i = K''_i / w_ref``; linear interpolation, constant
+    beyond the ends.
+    """
+    amp = math.sqrt(x * x + (v / w_ref) ** 2)
+    k_s, c_s = p[tab + n_tab], p[tab + 2 * n_tab]
+    if amp >= p[tab + n_tab - 1]:
+        k_s, c_s = p[tab + 2 * n_tab - 1], p[tab + 3 * n_tab - 1]
+    elif amp > p[tab]:
+        j = 0
+        while p[tab + j + 1] < amp:
+            j += 1
+        u = (amp - p[tab + j]) / (p[tab + j + 1] - p[tab + j])
+        k_s = p[tab + n_tab + j] + u * (p[tab + n_tab + j + 1] - p[tab + n_tab + j])
+        c_s = p[tab + 2 * n_tab + j] + u * (p[tab + 2 * n_tab + j + 1]
+                                            - p[tab + 2 * n_tab + j])
+    return k_s * x + c_s * v
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _speed(t, p, o):
+    """Rotor speed W, its rate W' and the azimuth psi = int W dt at time t."""
+    mode = int(p[4])
+    if mode == 0:
+        return p[o], 0.0, p[o] * t
+    if mode == 1:                       # ramp: W0 from t_a to t_b at rate r, constant outside
+        w0, rate, ta, tb = p[o], p[o + 1], p[o + 2], p[o + 3]
+        if t <= ta:
+            return w0, 0.0, w0 * t
+        if t < tb:
+            return w0 + rate * (t - ta), rate, w0 * t + 0.5 * rate * (t - ta) ** 2
+        w1 = w0 + rate * (tb - ta)
+        return w1, 0.0, w0 * tb + 0.5 * rate * (tb - ta) ** 2 + w1 * (t - tb)
+    n = int(p[o])                       # table: times, speeds, azimuths at the nodes
+    tt, ww, pp = o + 1, o + 1 + n, o + 1 + 2 * n
+    if t <= p[tt]:
+        return p[ww], 0.0, p[pp] + p[ww] * (t - p[tt])
+    if t >= p[tt + n - 1]:
+        return p[ww + n - 1], 0.0, p[pp + n - 1] + p[ww + n - 1] * (t - p[tt + n - 1])
+    j = 0
+    while p[tt + j + 1] < t:
+        j += 1
+    dt = t - p[tt + j]
+    rate = (p[ww + j + 1] - p[ww + j]) / (p[tt + j + 1] - p[tt + j])
+    return p[ww + j] + rate * dt, rate, p[pp + j] + p[ww + j] * dt + 0.5 * rate * dt * dt
+
+
+def _rhs_constant(t, y, p, dydt):
+    """No blades, constant speed: ``q'' = -M^-1 (C q' + K q + sum_e b_e F_e - f sin(w t))``.
+
+    ``p[p[11]:]`` holds ``M^-1 C``, ``M^-1 K``, ``M^-1 f`` (rows) and, per element,
+    ``M^-1 b`` (built by :func:`pack`). Elements are velocity laws (no elastomer: an
+    elastomer acts on a blade's lag angle, which needs the general kernel).
+    """
+    m, n_el, oe, oa, ofo = int(p[0]), int(p[3]), int(p[7]), int(p[11]), int(p[9])
+    mm = m * m
+    fw = p[ofo]
+    sf = math.sin(fw * t) if fw != 0.0 else 1.0
+    for i in range(m):
+        acc = p[oa + 2 * mm + i] * sf
+        for j in range(m):
+            acc -= p[oa + i * m + j] * y[m + j] + p[oa + mm + i * m + j] * y[j]
+        dydt[m + i] = acc
+        dydt[i] = y[m + i]
+    for e in range(n_el):
+        row = oe + ELEMENT_WIDTH * e
+        idx, law = int(p[row + 1]), int(p[row + 2])
+        xb, vb = 0.0, 0.0
+        for j in range(m):
+            xb += p[idx + j] * y[j]
+            vb += p[idx + j] * y[m + j]
+        force = law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
+        ob = int(p[row + 11])
+        for i in range(m):
+            dydt[m + i] -= p[ob + i] * force
+
+
+def _rhs_general(t, y, p, dydt):
+    """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring)."""
+    m, nbl, kin, n_el = int(p[0]), int(p[1]), int(p[2]), int(p[3])
+    ob, obl, oe, osp, ofo, osc = int(p[5]), int(p[6]), int(p[7]), int(p[8]), int(p[9]), \
+        int(p[10])
+    mm = m * m
+    nq = m + nbl
+    w, wd, psi = _speed(t, p, osp)
+    # r_b = -C q' - K q + f sin(w_f t): in the scratch vector at osc + mm
+    fw = p[ofo]
+    sf = math.sin(fw * t) if fw != 0.0 else 0.0
+    for i in range(m):
+        acc = p[ofo + 1 + i] * sf if fw != 0.0 else p[ofo + 1 + i]
+        for j in range(m):
+            ij = i * m + j
+            c_ij = p[ob + mm + ij] + w * p[ob + 2 * mm + ij]
+            k_ij = (p[ob + 3 * mm + ij] + w * p[ob + 4 * mm + ij]
+                    + w * w * p[ob + 5 * mm + ij] + wd * p[ob + 6 * mm + ij])
+            acc -= c_ij * y[nq + j] + k_ij * y[j]
+        p[osc + mm + i] = acc
+    # blade rows: keep sigma_k in dydt[m + k] and r_k in dydt[nq + m + k] until q'' is known
+    fx, fy = 0.0, 0.0                       # rotor force on the hub (acceleration-free part)
+    wxx, wxy, wyy = 0.0, 0.0, 0.0           # sum_k S_k^2 / I_k w_k w_k^T
+    for k in range(nbl):
+        base = obl + _BLADE_WIDTH * k
+        inertia, s1, es, me = p[base], p[base + 1], p[base + 2], p[base + 3]
+        z, zd = y[m + k], y[nq + m + k]
+        ps = psi + p[base + 6]
+        sp, cp = math.sin(ps), math.cos(ps)
+        if kin == EXACT:
+            sg, cg = math.sin(ps + z), math.cos(ps + z)
+            rk = -p[base + 5] * zd - p[base + 4] * z - es * w * w * math.sin(z) \
+                - (inertia + es * math.cos(z)) * wd
+            fx += s1 * (wd * sg + (w + zd) ** 2 * cg)
+            fy += s1 * (-wd * cg + (w + zd) ** 2 * sg)
+        elif kin == SECOND_ORDER:
+            sg, cg = sp + z * cp, cp - z * sp
+            rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z \
+                - (inertia + es * (1.0 - 0.5 * z * z)) * wd
+            quad = w * w + 2.0 * w * zd + zd * zd
+            fx += s1 * (wd * (sg - 0.5 * z * z * sp) + quad * cp
+                        - (w * w * z + 2.0 * w * zd * z) * sp - 0.5 * w * w * z * z * cp)
+            fy += s1 * (-wd * (cg - 0.5 * z * z * cp) + quad * sp
+                        + (w * w * z + 2.0 * w * zd * z) * cp - 0.5 * w * w * z * z * sp)
+        else:
+            sg, cg = sp, cp
+            rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z - (inertia + es) * wd
+            fx += s1 * (wd * sp + w * w * cp + wd * z * cp + 2.0 * w * zd * cp
+                        - w * w * z * sp)
+            fy += s1 * (-wd * cp + w * w * sp + wd * z * sp + 2.0 * w * zd * sp
+                        + w * w * z * cp)
+        fx += me * (wd * sp + w * w * cp)
+        fy += me * (-wd * cp + w * w * sp)
+        g = s1 * s1 / inertia
+        wxx += g * sg * sg
+        wxy -= g * sg * cg
+        wyy += g * cg * cg
+        dydt[m + k] = sg
+        dydt[nq + m + k] = rk
+    # nonlinear elements: on a body coordinate b . q (force -b F) or on one blade
+    for e in range(n_el):
+        row = oe + ELEMENT_WIDTH * e
+        kind, idx, law = int(p[row]), int(p[row + 1]), int(p[row + 2])
+        xb, vb = 0.0, 0.0
+        if kind == 0:
+            for j in range(m):
+                xb += p[idx + j] * y[j]
+                vb += p[idx + j] * y[nq + j]
+        else:
+            xb, vb = y[m + idx], y[nq + m + idx]
+        force = elastomer_force(p, int(p[row + 9]), int(p[row + 10]), p[row + 3], xb, vb) \
+            if law == 7 else law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
+        if kind == 0:
+            for j in range(m):
+                p[osc + mm + j] -= p[idx + j] * force
+        else:
+            dydt[nq + m + idx] -= force
+    # T^T (rotor force + sum_k S_k r_k / I_k w_k) into the right-hand side; A = M - T^T W T
+    gx, gy = fx, fy
+    for k in range(nbl):
+        base = obl + _BLADE_WIDTH * k
+        sg = dydt[m + k]
+        ps = psi + p[base + 6]
+        cg = (math.cos(ps + y[m + k]) if kin == EXACT else
+              (math.cos(ps) - y[m + k] * math.sin(ps) if kin == SECOND_ORDER else math.cos(ps)))
+        fac = p[base + 1] * dydt[nq + m + k] / p[base]
+        gx += fac * sg
+        gy -= fac * cg
+    ot = ob + 7 * mm
+    for i in range(m):
+        ti_x, ti_y = p[ot + i], p[ot + m + i]
+        p[osc + mm + i] += ti_x * gx + ti_y * gy
+        for j in range(m):
+            tj_x, tj_y = p[ot + j], p[ot + m + j]
+            p[osc + i * m + j] = p[ob + i * m + j] - (
+                ti_x * (wxx * tj_x + wxy * tj_y) + ti_y * (wxy * tj_x + wyy * tj_y))
+    # Gaussian elimination with partial pivoting: A q'' = rhs (in place in the scratch)
+    a0, r0 = osc, osc + mm
+    for col in range(m):
+        piv, big = col, abs(p[a0 + col * m + col])
+        for r in range(col + 1, m):
+            if abs(p[a0 + r * m + col]) > big:
+                piv, big = r, abs(p[a0 + r * m + col])
+        if piv != col:
+            for j in range(m):
+                tmp = p[a0 + col * m + j]
+                p[a0 + col * m + j] = p[a0 + piv * m + j]
+                p[a0 + piv * m + j] = tmp
+            tmp = p[r0 + col]
+            p[r0 + col] = p[r0 + piv]
+            p[r0 + piv] = tmp
+        d = p[a0 + col * m + col]
+        for r in range(col + 1, m):
+            fct = p[a0 + r * m + col] / d
+            if fct != 0.0:
+                for j in range(col, m):
+                    p[a0 + r * m + j] -= fct * p[a0 + col * m + j]
+                p[r0 + r] -= fct * p[r0 + col]
+    for i in range(m - 1, -1, -1):
+        acc = p[r0 + i]
+        for j in range(i + 1, m):
+            acc -= p[a0 + i * m + j] * dydt[nq + j]
+        dydt[nq + i] = acc / p[a0 + i * m + i]
+    for i in range(m):
+        dydt[i] = y[nq + i]
+    # hub acceleration, then the blade accelerations
+    xh, yh = 0.0, 0.0
+    for j in range(m):
+        xh += p[ot + j] * dydt[nq + j]
+        yh += p[ot + m + j] * dydt[nq + j]
+    for k in range(nbl):
+        base = obl + _BLADE_WIDTH * k
+        sg = dydt[m + k]
+        ps = psi + p[base + 6]
+        cg = (math.cos(ps + y[m + k]) if kin == EXACT else
+              (math.cos(ps) - y[m + k] * math.sin(ps) if kin == SECOND_ORDER else math.cos(ps)))
+        dydt[nq + m + k] = (dydt[nq + m + k] + p[base + 1] * (sg * xh - cg * yh)) / p[base]
+        dydt[m + k] = y[nq + m + k]
+
+
+_compiled = {}
+
+
+def kernel_for(p):
+    """The compiled right-hand side for the packed model ``p`` (compiled on first use).
+
+    Models without individual blades at a constant speed whose elements are
+    velocity laws (the multiblade equations, Eqs. 21-23; the forced oscillator
+    of Eq. 25) use the constant-matrix kernel; every other model the general one. Both have the signature
+    :data:`groundres.numerics.integrate.RHS_SIGNATURE`.
+    """
+    name = "constant" if p[11] != 0.0 else "general"
+    kernel = _compiled.get(name)
+    if kernel is None:
+        py = _rhs_constant if name == "constant" else _rhs_general
+        kernel = njit(RHS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(py)
+        _compiled[name] = kernel
+    return kernel
+
+
+def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=None,
+         kinematics=LINEAR, elements=(), speed=(0, (0.0,)), forcing=None) -> np.ndarray:
+    """The flat parameter vector of :func:`rhs` (the only place that knows the layout).
+
+    Parameters
+    ----------
+    mass, c0, k0 : array_like (m, m)
+        Body mass matrix (the blades' masses at the hub included), damping and
+        stiffness at zero rotor speed; ``c1``, ``k1``, ``k2``, ``k3`` the speed
+        terms (default zero).
+    hub : array_like (2, m), optional
+        ``T``: hub displacement (x, y) per unit body coordinate (needed with blades).
+    blades : array_like (n, 7), optional
+        Per blade ``I, S, e S, m e, K_lag, C_lag, psi0``.
+    kinematics : {LINEAR, EXACT, SECOND_ORDER}
+    elements : sequence of (target, law, params, table)
+        ``target`` a body vector b (length m) or ``("blade", k)``; ``law`` a key
+        of :data:`LAWS`; ``params`` up to 4 floats; ``table`` None or an array
+        (3, j) of amplitudes, storage stiffnesses and dampings (elastomer).
+    speed : (mode, values)
+        ``(0, (W,))`` constant; ``(1, (W0, rate, t_a, t_b))`` a ramp; ``(2, (times,
+        speeds))`` a piecewise-linear profile.
+    forcing : (w, f), optional
+        Body force ``f sin(w t)`` (``w = 0``: the constant force f).
+    """
+    mass = np.atleast_2d(np.asarray(mass, dtype=float))
+    m = mass.shape[0]
+    zero = np.zeros((m, m))
+    mats = [mass] + [zero if x is None else np.atleast_2d(np.asarray(x, dtype=float))
+                     for x in (c0, c1, k0, k1, k2, k3)]
+    hub = np.zeros((2, m)) if hub is None else np.asarray(hub, dtype=float).reshape(2, m)
+    bl = np.zeros((0, 7)) if blades is None else np.atleast_2d(np.asarray(blades, float))
+    body = np.concatenate([x.ravel() for x in mats] + [hub.ravel()])
+    blade_block = np.zeros(_BLADE_WIDTH * bl.shape[0])
+    for k, row in enumerate(bl):
+        blade_block[_BLADE_WIDTH * k:_BLADE_WIDTH * k + 7] = row
+    speed_block = _speed_block(*speed)
+    fw, fvec = (0.0, np.zeros(m)) if forcing is None else (float(forcing[0]),
+                                                             np.asarray(forcing[1], float))
+    head = np.zeros(_HEAD)
+    head[:5] = (m, bl.shape[0], kinematics, len(elements), speed[0])
+    o_body = _HEAD
+    o_blade = o_body + body.size
+    o_elem = o_blade + blade_block.size
+    extra, rows = [], []
+    o_extra = o_elem + ELEMENT_WIDTH * len(elements)
+    for target, law, params, table in elements:
+        row = np.zeros(ELEMENT_WIDTH)
+        row[2] = LAWS[law]
+        row[3:3 + len(params)] = params
+        if isinstance(target, tuple):
+            row[0], row[1] = 1, target[1]
+        else:
+            row[1] = o_extra + sum(x.size for x in extra)
+            extra.append(np.asarray(target, dtype=float).ravel())
+        if table is not None:
+            tab = np.asarray(table, dtype=float)
+            row[9] = o_extra + sum(x.size for x in extra)
+            row[10] = tab.shape[1]
+            extra.append(tab.ravel())
+        rows.append(row)
+    o_speed = o_extra + sum(x.size for x in extra)
+    o_force = o_speed + speed_block.size
+    o_scratch = o_force + 1 + m
+    head[5:11] = (o_body, o_blade, o_elem, o_speed, o_force, o_scratch)
+    fast = []
+    velocity_laws = all(law != "elastomer" for _, law, _, _ in elements)
+    if bl.shape[0] == 0 and speed[0] == 0 and velocity_laws:   # M^-1 C, M^-1 K, M^-1 f
+        w = float(speed[1][0])
+        minv = np.linalg.inv(mats[0])
+        cw = mats[1] + w * mats[2]
+        kw = mats[3] + w * mats[4] + w * w * mats[5]
+        o_fast = o_scratch + m * m + 2 * m
+        head[11] = o_fast
+        fast = [minv @ cw, minv @ kw, minv @ fvec]
+        for r, (target, _, _, _) in zip(rows, elements):
+            r[11] = o_fast + sum(np.asarray(x).size for x in fast)
+            fast.append(minv @ np.asarray(target, dtype=float).ravel())
+    parts = [head, body, blade_block] + rows + extra + [speed_block, [fw], fvec,
+                                                         np.zeros(m * m + 2 * m)] + fast
+    return np.concatenate([np.asarray(x, dtype=float).ravel() for x in parts])
+
+
+def _speed_block(mode, values):
+    if mode == 0:
+        return np.array([float(values[0])])
+    if mode == 1:
+        return np.asarray(values, dtype=float)
+    times, speeds = (np.asarray(v, dtype=float) for v in values)
+    psi = np.concatenate([[0.0], np.cumsum(0.5 * (speeds[1:] + speeds[:-1]) * np.diff(times))])
+    psi += speeds[0] * times[0]
+    return np.concatenate([[times.size], times, speeds, psi])
+
+
+def integrate(p, y0, t_span, **options):
+    """:func:`groundres.numerics.integrate.solve` of the packed model ``p`` with its kernel."""
+    from ..numerics.integrate import solve
+
+    return solve(kernel_for(p), y0, t_span, p, **options)
+
+
+def integrate_batch(ps, y0s, t_span, **options):
+    """:func:`groundres.numerics.integrate.solve_batch` of packed models of one layout."""
+    from ..numerics.integrate import solve_batch
+
+    ps = np.atleast_2d(np.asarray(ps, dtype=float))
+    return solve_batch(kernel_for(ps[0]), y0s, t_span, ps, **options)

@@ -1,0 +1,250 @@
+"""Branches of exact periodic orbits in omega~, and the describing function checked on them.
+
+Each branch is continued from one describing-function cycle with the generic
+:func:`groundres.continuation.pseudo_arclength` applied to the shooting equations
+of :mod:`groundres.shooting` in ``u = (y0 / s, T, omega~)`` (``s`` the seed's
+largest state component, so that the unknowns are of order one). Folds of the
+branch in omega~ are located by the continuation; every point gets its Floquet
+multipliers. Along the branch the describing-function cycle nearest to the
+exact orbit at the same speed gives the DF amplitude and stability label, so the
+branch carries the DF amplitude error and where the DF labels (Tongue 1984,
+Figs. 10 and 12: solid stable, dashed unstable) agree with Floquet theory.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..numerics.continuation import pseudo_arclength
+from ..errors import ModelError
+from ..nonlinear.cycles import LimitCycle, limit_cycles
+from ..model.rotorcraft import Rotorcraft
+from .orbits import _PHASE_INDEX, _flow, _make_orbit, df_seed
+from ..numerics.shooting import shooting_residual
+
+__all__ = ["PeriodicBranch", "periodic_branch", "nearest_df_cycle", "ExactJunction",
+           "branches_joined", "exact_junction"]
+
+
+@dataclass(frozen=True)
+class PeriodicBranch:
+    """A continued branch of exact periodic orbits with the DF prediction at each point.
+
+    Arrays have one entry per continuation point (shape (m,)); ``multipliers``
+    has shape (m, 5). ``df_*`` are NaN (``df_stable`` False, ``df_found`` False)
+    where the describing function has no cycle near the exact one.
+    """
+
+    omega: np.ndarray
+    period: np.ndarray
+    frequency: np.ndarray
+    amplitude: np.ndarray
+    max_abs_x: np.ndarray
+    multipliers: np.ndarray = field(repr=False)
+    stable: np.ndarray = field(repr=False)
+    df_amplitude: np.ndarray = field(repr=False)
+    df_frequency: np.ndarray = field(repr=False)
+    df_stable: np.ndarray = field(repr=False)
+    df_found: np.ndarray = field(repr=False)
+    fold_omegas: tuple
+    success: bool
+    status: str
+    message: str
+
+    @property
+    def amplitude_error(self) -> np.ndarray:
+        """``(X_DF - X_exact) / X_exact`` (first-harmonic amplitudes)."""
+        return (self.df_amplitude - self.amplitude) / self.amplitude
+
+    @property
+    def frequency_error(self) -> np.ndarray:
+        """``(a_DF - a_exact) / a_exact``."""
+        return (self.df_frequency - self.frequency) / self.frequency
+
+    @property
+    def labels_agree(self) -> np.ndarray:
+        """Where the DF stability label equals the Floquet verdict (False where no DF cycle)."""
+        return self.df_found & (self.df_stable == self.stable)
+
+    def label_disagreements(self) -> list[tuple[float, float]]:
+        """Omega~ intervals (first, last point) where the DF label is wrong or missing."""
+        bad = ~self.labels_agree
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], bad.astype(int), [0]])))
+        return [(float(self.omega[i]), float(self.omega[j - 1]))
+                for i, j in zip(edges[::2], edges[1::2])]
+
+    def to_dict(self) -> dict:
+        out = {k: getattr(self, k).tolist() if isinstance(getattr(self, k), np.ndarray)
+               else getattr(self, k) for k in ("omega", "period", "frequency", "amplitude",
+                                                "max_abs_x", "stable", "df_amplitude",
+                                                "df_frequency", "df_stable", "df_found")}
+        out["max_multiplier"] = np.abs(self.multipliers).max(axis=1).tolist()
+        out.update(label_disagreements=self.label_disagreements(),
+                   fold_omegas=list(self.fold_omegas), success=self.success,
+                   status=self.status, message=self.message)
+        return out
+
+
+def nearest_df_cycle(model: Rotorcraft, omega: float, amplitude: float,
+                     frequency: float, *, rel_tol: float = 0.3) -> LimitCycle | None:
+    """The DF cycle at ``omega`` closest to ``(amplitude, frequency)``, or None.
+
+    Distance: ``|log(X_DF / X)| + |a_DF - a| / a``; None if it exceeds ``rel_tol``.
+    """
+    best, dist = None, np.inf
+    for c in limit_cycles(model, omega).cycles:
+        d = abs(np.log(c.amplitude / amplitude)) + abs(c.frequency - frequency) / frequency
+        if d < dist:
+            best, dist = c, d
+    return best if dist <= rel_tol else None
+
+
+class _Shooting:
+    """Residual and Jacobian of the scaled shooting equations, sharing one integration."""
+
+    def __init__(self, model: Rotorcraft, scale: float, floor: float):
+        self.flow, self.scale, self._key, self._val = _flow(model), scale, None, None
+        self.floor = floor
+
+    def _eval(self, v):
+        key = np.asarray(v, dtype=float).tobytes()
+        if key != self._key:
+            u = np.array(v, dtype=float)
+            if np.abs(u[:6]).max() < self.floor:
+                # Near a Hopf point the orbit shrinks onto the equilibrium, which
+                # solves the shooting equations for every T: refuse to go there.
+                nan = np.full(7, np.nan)
+                return nan, np.full((7, 8), np.nan)
+            u[:6] *= self.scale
+            r, jm, _ = shooting_residual(self.flow, u, _PHASE_INDEX)
+            jm[:, :6] *= self.scale
+            self._key, self._val = key, (r / self.scale, jm / self.scale)
+        return self._val
+
+    def residual(self, v):
+        return self._eval(v)[0]
+
+    def jacobian(self, v):
+        return self._eval(v)[1]
+
+
+def periodic_branch(model: Rotorcraft, seed: LimitCycle, omega_bounds, *,
+                    direction: float = 1.0, ds: float = 0.05, ds_max: float = 0.3,
+                    max_steps: int = 200, tol: float = 1e-8,
+                    min_size: float = 0.02) -> PeriodicBranch:
+    """Continue the exact orbit seeded by the DF cycle ``seed`` across ``omega_bounds``.
+
+    Parameters
+    ----------
+    model : Rotorcraft
+    seed : LimitCycle
+        A describing-function cycle (:func:`groundres.lco.limit_cycles`).
+    omega_bounds : (float, float)
+        Continuation stops when omega~ leaves this interval.
+    direction : float
+        Sign of the initial omega~ step.
+    ds, ds_max, max_steps, tol
+        Passed to :func:`groundres.continuation.pseudo_arclength` (arclength in
+        the scaled unknowns ``(y0 / s, T, omega~)``).
+    min_size : float
+        The branch ends (status ``"small_amplitude"``, a success) where the
+        orbit's largest state component falls below ``min_size`` times the
+        seed's: it is shrinking onto the equilibrium at a Hopf point, where the
+        trivial solution would otherwise capture the continuation.
+    """
+    y0, period = df_seed(seed)
+    scale = float(np.abs(y0).max())
+    shoot = _Shooting(model, scale, min_size)
+    v0 = np.concatenate([y0 / scale, [period, seed.omega]])
+    cont = pseudo_arclength(shoot.residual, v0, jacobian=shoot.jacobian, direction=direction,
+                            ds=ds, ds_max=ds_max, max_steps=max_steps,
+                            bounds=tuple(omega_bounds), tol=tol)
+    orbits = [_point_orbit(model, shoot, v) for v in cont.points]
+    status, message, success = cont.status, cont.message, cont.success
+    if status == "step_too_small" and np.abs(cont.points[-1][:6]).max() < 3 * min_size:
+        status, success = "small_amplitude", True
+        message = (f"the orbit shrank below min_size = {min_size:g} of the seed's size "
+                   f"near omega~ = {cont.points[-1][7]:.6g}: it is closing in on the "
+                   f"equilibrium, as at a Hopf point of Eqs. (21)-(23)")
+    return _assemble(model, orbits, cont, status, message, success)
+
+
+def _point_orbit(model, shoot, v):
+    r, jm = shoot._eval(v)
+    mono = jm[:6, :6] + np.eye(6)          # the scalings cancel in this block
+    return _make_orbit(model, v[7], v[:6] * shoot.scale, v[6], mono, True, "on branch",
+                       float(np.linalg.norm(r) * shoot.scale))
+
+
+def _assemble(model, orbits, cont, status, message, success) -> PeriodicBranch:
+    arr = {k: np.array([getattr(o, k) for o in orbits]) for k in
+           ("omega", "period", "frequency", "amplitude", "max_abs_x", "stable")}
+    mult = np.array([o.multipliers for o in orbits])
+    dfa, dff, dfs, found = [], [], [], []
+    for o in orbits:
+        c = nearest_df_cycle(model, o.omega, o.amplitude, o.frequency)
+        found.append(c is not None)
+        dfa.append(np.nan if c is None else c.amplitude)
+        dff.append(np.nan if c is None else c.frequency)
+        dfs.append(False if c is None else c.stable)
+    return PeriodicBranch(
+        multipliers=mult, df_amplitude=np.array(dfa), df_frequency=np.array(dff),
+        df_stable=np.array(dfs), df_found=np.array(found),
+        fold_omegas=tuple(float(f.parameter) for f in cont.folds), success=success,
+        status=status, message=message, **arr)
+
+
+@dataclass(frozen=True)
+class ExactJunction:
+    """Bracket of the blade damping nb~ where the exact left and right branches join."""
+
+    nb_joined: float
+    nb_separate: float
+    success: bool
+    message: str
+
+    @property
+    def nb(self) -> float:
+        return 0.5 * (self.nb_joined + self.nb_separate)
+
+    def to_dict(self) -> dict:
+        return {"nb": self.nb, "nb_joined": self.nb_joined, "nb_separate": self.nb_separate,
+                "success": self.success, "message": self.message}
+
+
+def branches_joined(model: Rotorcraft, seed_omega: float, omega_max: float) -> bool:
+    """True if the exact orbit from the largest DF cycle at ``seed_omega`` reaches ``omega_max``.
+
+    ``seed_omega`` must lie on the left branch (below the gap); the branches are
+    joined when the continuation runs to ``omega_max`` without folding back.
+    """
+    cycles = limit_cycles(model, seed_omega).cycles
+    if not cycles:
+        raise ModelError(f"seed_omega = {seed_omega:g}: no describing-function cycle to "
+                         f"seed from (choose a speed on the left branch)")
+    br = periodic_branch(model, cycles[-1], (0.5 * seed_omega, omega_max), direction=1.0,
+                         ds=0.1, ds_max=0.8, max_steps=600)
+    return br.status == "bounds" and br.omega[-1] >= omega_max * (1 - 1e-9)
+
+
+def exact_junction(model: Rotorcraft, nb_bracket, *, seed_omega: float, omega_max: float,
+                   tol: float = 1e-4) -> ExactJunction:
+    """Bisect nb~ for the junction of the exact branches (Tongue's "bifurcation").
+
+    ``nb_bracket = (joined, separate)``: the branches must be joined at the
+    first value and separate at the second (checked).
+    """
+    lo, hi = (float(v) for v in nb_bracket)
+    joined = {v: branches_joined(model.with_(nb=v), seed_omega, omega_max) for v in (lo, hi)}
+    if not joined[lo] or joined[hi]:
+        return ExactJunction(lo, hi, False, f"nb_bracket {nb_bracket!r} does not bracket the "
+                             f"junction (joined: {joined[lo]}, {joined[hi]})")
+    while abs(hi - lo) > tol:
+        mid = 0.5 * (lo + hi)
+        if branches_joined(model.with_(nb=mid), seed_omega, omega_max):
+            lo = mid
+        else:
+            hi = mid
+    return ExactJunction(lo, hi, True, "bracketed")

@@ -1,0 +1,222 @@
+"""The basin threshold: how large a disturbance must be to reach the large limit cycle.
+
+Where an unstable and a stable limit cycle coexist (Tongue 1984, Fig. 12, right
+branch), the unstable cycle separates the basin of the stable zero solution
+from that of the large stable cycle. The paper: "a progressively smaller
+perturbation to the system is required to drive the oscillation amplitude from
+zero, through the unstable locus and to the stable, high amplitude solution
+locus", because the unstable locus falls like ``X~ ~ 1/omega~``.
+
+A start ``y(0) = s * shape`` is simulated with the exact Eqs. (21)-(23)
+(compiled integrator, :func:`groundres.numerics.integrate.solve_batch`); its outcome is
+``"decays"`` when the fuselage motion over the last periods is below
+``decay_fraction`` of the unstable DF amplitude, ``"grows"`` when it is above
+the geometric mean of the unstable and stable DF amplitudes, otherwise
+``"undecided"``. The critical scale is found by bisection, one batch over all
+speeds per bisection step. Two perturbation shapes:
+
+``"lco"``
+    the unstable DF cycle's own state ``(Re(mode), Re(i a mode))``: the
+    critical scale is close to 1, the critical amplitude is ``s* X~_u``;
+``"x0"``
+    the fuselage displaced by ``s`` with everything else at rest (the
+    ``--init x0=VALUE`` start of the CLI): the critical amplitude is ``s*``;
+``"eta0"``
+    the blade cyclic coordinate eta~ displaced by ``s``, everything else at rest.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import check_real, check_speeds
+from ..errors import ModelError
+from ..nonlinear.cycles import limit_cycles
+from ..model.rotorcraft import Rotorcraft
+from .orbits import df_seed
+from .equations import mbc_params
+from .kernel import integrate_batch
+
+__all__ = ["ThresholdResult", "basin_threshold", "classify_starts", "coexisting_pair", "OUTCOMES"]
+
+OUTCOMES = ("decays", "grows", "undecided", "failed")
+
+
+@dataclass(frozen=True)
+class ThresholdResult:
+    """The smallest perturbation reaching the large cycle, per speed (arrays (m,)).
+
+    Attributes
+    ----------
+    omega : ndarray
+        Rotor speeds omega~.
+    shape : str
+        ``"lco"`` or ``"x0"``.
+    critical_scale : ndarray
+        Bisected scale s* (NaN where it failed); the bracket half-width is
+        below ``rel_tol * s*``.
+    critical_amplitude : ndarray
+        Fuselage displacement of the critical start: ``s* X~_u`` for ``"lco"``,
+        ``s*`` for ``"x0"``.
+    unstable_amplitude, stable_amplitude : ndarray
+        DF amplitudes of the unstable and the large stable cycle.
+    success : ndarray of bool
+    message : tuple of str
+    """
+
+    omega: np.ndarray
+    shape: str
+    critical_scale: np.ndarray
+    critical_amplitude: np.ndarray
+    unstable_amplitude: np.ndarray
+    stable_amplitude: np.ndarray
+    success: np.ndarray
+    message: tuple
+
+    def to_dict(self) -> dict:
+        return {"omega": self.omega.tolist(), "shape": self.shape,
+                "critical_scale": self.critical_scale.tolist(),
+                "critical_amplitude": self.critical_amplitude.tolist(),
+                "unstable_amplitude": self.unstable_amplitude.tolist(),
+                "stable_amplitude": self.stable_amplitude.tolist(),
+                "success": self.success.tolist(), "message": list(self.message)}
+
+
+_UNIT_SHAPES = {"x0": np.array([1.0, 0, 0, 0, 0, 0]), "eta0": np.array([0, 1.0, 0, 0, 0, 0])}
+
+
+def coexisting_pair(model, omega):
+    """(unstable cycle, largest stable cycle above it) at ``omega``, or None."""
+    cycles = limit_cycles(model, omega).cycles
+    for i, c in enumerate(cycles):
+        if not c.stable:
+            above = [d for d in cycles[i + 1:] if d.stable]
+            if above:
+                return c, above[-1]
+    return None
+
+
+def _shape_vector(pair, shape):
+    if shape == "lco":
+        return df_seed(pair[0])[0], pair[0].amplitude
+    if shape in _UNIT_SHAPES:
+        return _UNIT_SHAPES[shape], 1.0
+    raise ModelError(f"shape must be one of {['lco', *_UNIT_SHAPES]}, got {shape!r}")
+
+
+def classify_starts(model: Rotorcraft, omegas, starts, x_unstable, x_stable, *,
+                    tau: float = 1500.0, decay_fraction: float = 0.5,
+                    extensions: int = 3):
+    """Outcome of each start (``starts`` shape (m, 6), one speed per row).
+
+    A start near the basin boundary lingers by the unstable cycle for a time
+    that grows like ``log(1 / distance) / log(mu)``, long where the unstable
+    multiplier ``mu`` is near 1 (next to a fold). Undecided runs are therefore
+    continued from where they stopped, by ``tau`` each time, up to
+    ``extensions`` times.
+
+    Returns
+    -------
+    list of str
+        One of ``OUTCOMES`` per row.
+    """
+    omegas = np.atleast_1d(np.asarray(omegas, dtype=float))
+    params = np.array([mbc_params(model, w) for w in omegas])
+    xu, xs = np.asarray(x_unstable, dtype=float), np.asarray(x_stable, dtype=float)
+    out = np.array(["undecided"] * omegas.size, dtype=object)
+    state = np.array(starts, dtype=float)
+    rows = np.arange(omegas.size)
+    for _ in range(extensions + 1):
+        # the last 30 time units: several periods of any cycle here (a~ > 0.6)
+        res = integrate_batch(params[rows], state[rows], (0.0, tau), rtol=1e-9,
+                          atol=1e-12, t_eval=np.linspace(tau - 30.0, tau, 601))
+        level = np.abs(res.y[:, :, 0]).max(axis=1)
+        out[rows] = np.where(~res.success, "failed", np.where(
+            level < decay_fraction * xu[rows], "decays",
+            np.where(level > np.sqrt(xu[rows] * xs[rows]), "grows", "undecided")))
+        state[rows] = res.y_final
+        rows = rows[out[rows] == "undecided"]
+        if rows.size == 0:
+            break
+    return [str(o) for o in out]
+
+
+def _expand(run, end, rows, want, factor, times=7):
+    """Multiply ``end[rows]`` by ``factor`` until each start has outcome ``want``."""
+    for _ in range(times):
+        if not rows:
+            break
+        rows = [i for i, o in zip(rows, run(end[rows], rows)) if o != want]
+        end[rows] *= factor
+    return rows
+
+
+def _bisect(run, lo, hi, ok, msg, rel_tol, max_iter):
+    """Bisection on every row still ``ok``, one batch of runs per step (in place)."""
+    for _ in range(max_iter):
+        active = [i for i in np.nonzero(ok)[0] if hi[i] - lo[i] > rel_tol * hi[i]]
+        if not active:
+            return
+        mid = 0.5 * (lo[active] + hi[active])
+        for i, m, o in zip(active, mid, run(mid, active)):
+            if o == "decays":
+                lo[i] = m
+            elif o == "grows":
+                hi[i] = m
+            else:
+                ok[i], msg[i] = False, f"start at scale {m:.6g} {o}"
+
+
+def basin_threshold(model: Rotorcraft, omegas, *, shape: str = "lco",
+                    bracket=(0.5, 2.0), rel_tol: float = 1e-3, tau: float = 1500.0,
+                    max_iter: int = 40) -> ThresholdResult:
+    """Bisect the scale of ``shape`` between decay and growth at each speed.
+
+    Parameters
+    ----------
+    model : Rotorcraft
+    omegas : array_like
+        Speeds where the DF predicts an unstable cycle below a stable one;
+        others are recorded as failed.
+    shape : "lco", "x0" or "eta0"
+        Perturbation shape (module docstring).
+    bracket : (float, float)
+        Initial scales, expected to decay and grow; for ``"x0"`` they multiply
+        the unstable DF amplitude. The upper end is doubled (the lower end
+        halved), up to 7 times, until the start grows (decays).
+    rel_tol : float
+        Relative width at which bisection stops.
+    tau : float
+        Simulated time per start (nondimensional).
+    """
+    omegas = check_speeds("omegas", omegas)
+    rel_tol = check_real("rel_tol", rel_tol, 0.0, 0.5, low_open=True)
+    if shape not in ("lco", *_UNIT_SHAPES):
+        raise ModelError(f"shape must be one of {['lco', *_UNIT_SHAPES]}, got {shape!r}")
+    pairs = [coexisting_pair(model, w) for w in omegas]
+    ok = np.array([p is not None for p in pairs])
+    xu = np.array([p[0].amplitude if p else np.nan for p in pairs])
+    xs = np.array([p[1].amplitude if p else np.nan for p in pairs])
+    vec = [(_shape_vector(p, shape) if p else (np.zeros(6), np.nan)) for p in pairs]
+    unit = np.array([1.0 if shape == "lco" else u for u in xu])
+    lo, hi = float(bracket[0]) * unit, float(bracket[1]) * unit
+    msg = ["ok" if p else "no unstable cycle below a stable one at this speed" for p in pairs]
+    idx = np.nonzero(ok)[0]
+
+    def run(scales, rows):
+        starts = np.array([scales[k] * vec[i][0] for k, i in enumerate(rows)])
+        return classify_starts(model, omegas[rows], starts, xu[rows], xs[rows], tau=tau)
+
+    for end, want, factor in ((hi, "grows", 2.0), (lo, "decays", 0.5)):
+        bad = _expand(run, end, list(idx), want, factor)
+        for i in bad:
+            ok[i], msg[i] = False, f"no start {want} within a factor 2^7 of the bracket"
+        idx = np.nonzero(ok)[0]
+    _bisect(run, lo, hi, ok, msg, rel_tol, max_iter)
+    crit = np.where(ok, 0.5 * (lo + hi), np.nan)
+    amp = crit * (xu if shape == "lco" else 1.0)
+    return ThresholdResult(omega=omegas, shape=shape, critical_scale=crit,
+                           critical_amplitude=amp, unstable_amplitude=xu,
+                           stable_amplitude=xs, success=ok, message=tuple(msg))

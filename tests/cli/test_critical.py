@@ -1,0 +1,62 @@
+"""``groundres critical``.
+
+Oracles: the JSON equals the library's :func:`branch_junction` (same
+solver, checks the wiring and the key names of issue 3); the junction speed
+and frequency make lco's polynomial singular (independent construction, see
+test_junction); n0 changes nothing but the amplitude (the paper's Fig. 13
+claim); bad input gives exit status 2 and one line on stderr, nothing on stdout.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from numpy.polynomial import polynomial as P
+
+from groundres.cli import main
+from groundres.nonlinear import branch_junction
+from groundres.nonlinear import frequency_polynomial
+from groundres.model import Rotorcraft
+
+
+def _run(capsys, *argv):
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def test_json_output_and_n0_independence(capsys):
+    rc, out, err = _run(capsys, "critical", "--epsilon", "0.2", "--nu0", "0.3", "--json")
+    assert rc == 0 and err == ""
+    data = json.loads(out)
+    assert {"nb_critical", "omega", "frequency"} <= set(data)
+    ref = branch_junction(Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0))
+    assert data["nb_critical"] == pytest.approx(ref.nb, rel=1e-12)
+    m = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=data["nb_critical"])
+    h = frequency_polynomial(m, data["omega"])[0]
+    scale = np.abs(h).max() * (1 + data["frequency"]) ** 10
+    assert abs(P.polyval(data["frequency"], P.polyder(h))) < 1e-9 * scale
+    rc2, out2, _ = _run(capsys, "critical", "--epsilon", "0.2", "--nu0", "0.3", "--n0",
+                        "0.3", "--json")
+    d2 = json.loads(out2)
+    assert rc2 == 0 and d2["nb_critical"] == data["nb_critical"]
+    assert d2["omega"] == data["omega"] and d2["amplitude"] != data["amplitude"]
+
+
+def test_example_and_text_output(capsys):
+    rc, out, _ = _run(capsys, "critical", "--example", "tongue1984")
+    assert rc == 0 and out.startswith("nb_critical = ")
+    assert 0.036 < float(out.split()[2]) < 0.037          # the paper's interval
+
+
+@pytest.mark.parametrize("argv,fragment", [
+    (["--epsilon", "1.5", "--nu0", "0.3"], "epsilon must be in (0, 1), got 1.5"),
+    (["--nu0", "0.3"], "--epsilon is required"),
+    (["--epsilon", "x", "--nu0", "0.3"], "epsilon must be a real number"),
+    (["--epsilon", "0.2", "--nu0", "0.3", "--blade-damping", "0.1,0.1,0.2,0.1"],
+     "identical blades"),
+])
+def test_bad_input_exit_2(capsys, argv, fragment):
+    rc, out, err = _run(capsys, "critical", *argv, "--json")
+    assert rc == 2 and out == ""
+    assert fragment in err and err.count("\n") == 1

@@ -1,0 +1,107 @@
+"""``groundres lco``: JSON output, dimensional units, plot, bad input.
+
+Oracles: every printed solution zeroes f1, f2 (the characteristic equation
+after Eq. 27) to 1e-10 relative; the dimensional fields against the
+nomenclature of Tongue (1984) evaluated by hand from Hammond's (1974) data
+(``x = x~ / gamma``, ``gamma = c_h / M``, ``Omega = omega~ sqrt(K0 / M)``);
+bad input gives exit status 2, one line on stderr and nothing on stdout.
+"""
+
+import json
+import math
+
+import pytest
+
+from groundres import Rotorcraft
+from groundres.cli import main
+from groundres.model import HAMMOND_HYDRAULIC
+from groundres.nonlinear import lco_residual, residual_scale
+
+ARGS = ["lco", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
+
+
+def _run(capsys, argv):
+    status = main(argv)
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_single_speed_json(capsys):
+    status, out, err = _run(capsys, ARGS + ["--omega", "3.0", "--json"])
+    assert status == 0 and err == ""
+    data = json.loads(out)
+    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+    sols = data["solutions"]
+    assert len(sols) >= 1 and data["counts"] == [len(sols)]
+    assert data["model"]["epsilon"] == 0.2
+    for s in sols:
+        assert set(s) >= {"omega", "frequency", "amplitude", "stable"}
+        assert isinstance(s["stable"], bool) and s["omega"] == 3.0
+        f = math.hypot(*lco_residual(model, 3.0, s["amplitude"], s["frequency"]))
+        assert f <= 1e-10 * residual_scale(model, 3.0, s["amplitude"], s["frequency"])
+    assert [s["amplitude"] for s in sols] == sorted(s["amplitude"] for s in sols)
+
+
+def test_range_and_counts(capsys):
+    status, out, _ = _run(capsys, ARGS + ["--omega", "0.5:6:23", "--json"])
+    data = json.loads(out)
+    assert status == 0 and len(data["speeds"]) == 23
+    assert sum(data["counts"]) == len(data["solutions"]) > 10
+
+
+def test_dimensional_units_for_a_helicopter_example(capsys):
+    status, out, _ = _run(capsys, ["lco", "--example", "hammond1974", "--nb", "0.02",
+                                   "--omega", "5.0", "--json"])
+    data = json.loads(out)
+    assert status == 0 and data["solutions"]
+    total_mass = 8026.6 + 4 * 94.9
+    gamma = HAMMOND_HYDRAULIC / total_mass
+    p0 = math.sqrt(1_240_481.8 / total_mass)
+    for s in data["solutions"]:
+        assert s["amplitude_m"] == pytest.approx(s["amplitude"] / gamma, rel=1e-12)
+        assert s["rpm"] == pytest.approx(5.0 * p0 * 60 / (2 * math.pi), rel=1e-12)
+        assert s["frequency_hz"] == pytest.approx(s["frequency"] * p0 / (2 * math.pi), rel=1e-12)
+
+
+def test_plot_and_text_output(capsys, tmp_path):
+    path = tmp_path / "lco.png"
+    status, out, _ = _run(capsys, ARGS + ["--omega", "0.5:5:40", "--plot", str(path)])
+    assert status == 0 and "limit cycle(s)" in out and "stable" in out
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("extra,fragment", [
+    (["--epsilon", "1.2", "--omega", "2"], "epsilon must be in (0, 1), got 1.2"),
+    (["--nb", "-1", "--omega", "2"], "nb must be in [0, inf), got -1"),
+    (["--omega", "2:1"], "lo < hi"),
+    (["--omega", "abc"], "omega must be a real number"),
+    (["--omega", "0"], "omega must be in (0, inf)"),
+    (["--omega", "2", "--plot", "/no/such/folder/x.png"], "--plot folder must exist"),
+    (["--omega", "2", "--damper", "coulomb:f=-1"], "f must be in (0, inf)"),
+])
+def test_bad_input_exit_2_one_line(capsys, extra, fragment):
+    status, out, err = _run(capsys, ARGS + extra)
+    assert status == 2 and out == ""
+    assert err.count("\n") == 1 and fragment in err
+
+
+def test_missing_model_option(capsys):
+    status, out, err = _run(capsys, ["lco", "--nu0", "0.3", "--omega", "2"])
+    assert status == 2 and out == "" and "--epsilon is required" in err
+
+
+def test_other_damper_law_and_lag_angle(capsys):
+    """--damper reaches the general inversion; --kappa adds the blade lag angle."""
+    status, out, _ = _run(capsys, ARGS + ["--damper", "reliefvalve:c1=3,v_relief=0.3,c2=0.4",
+                                          "--kappa", "0.5", "--omega", "1.2:3:7", "--json"])
+    data = json.loads(out)
+    assert status == 0 and data["model"]["damper"]["law"] == "reliefvalve"
+    from groundres.model import ReliefValve
+
+    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.5,
+                       damper=ReliefValve(3.0, 0.3, 0.4))
+    assert data["solutions"]
+    for s in data["solutions"]:
+        w, x, a = s["omega"], s["amplitude"], s["frequency"]
+        assert math.hypot(*lco_residual(model, w, x, a)) <= 1e-10 * residual_scale(model, w, x, a)
+        assert s["lag_deg"] > 0

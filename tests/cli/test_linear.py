@@ -1,0 +1,118 @@
+"""``groundres linear`` on the command line.
+
+Oracles: the library functions themselves (the JSON bands must be those of
+``unstable_bands`` / ``floquet_bands`` to 1e-12), the rpm conversion of the
+example's helicopter (Omega = omega~ p0), and the bad-input contract (exit 2,
+one line on stderr naming the parameter, nothing on stdout).
+"""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from groundres import Rotorcraft, get_example
+from groundres.cli import main
+from groundres.linear import floquet_bands
+from groundres.linear import unstable_bands
+from groundres.model import rad_s_to_rpm
+
+ARGS = ["linear", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
+MODEL = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+
+
+def _json(capsys, argv):
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    assert err == "" and out.count("\n") == 1
+    return json.loads(out)
+
+
+def test_console_script_prints_one_json_object():
+    proc = subprocess.run([sys.executable, "-m", "groundres", *ARGS, "--omega", "0.2:6",
+                           "--json"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    ref = unstable_bands(MODEL, 0.2, 6.0)
+    assert len(data["unstable_bands"]) == len(ref) == 1
+    assert np.allclose(data["unstable_bands"][0], ref[0].as_list(), rtol=0, atol=1e-12)
+    assert data["route"] == "multiblade"
+    assert len(data["eigen"]["omega"]) == 200 and len(data["growth_rate"]) == 200
+
+
+def test_single_speed(capsys):
+    data = _json(capsys, ARGS + ["--omega", "1.5", "--json"])
+    assert data["unstable_bands"] == [[1.5, 1.5]] and data["unstable"] == [True]
+    data = _json(capsys, ARGS + ["--omega", "4", "--json"])
+    assert data["unstable_bands"] == [] and data["unstable"] == [False]
+
+
+def test_dissimilar_and_two_bladed_use_floquet(capsys):
+    data = _json(capsys, ARGS + ["--omega", "0.5:3:30", "--blade-damping", "0,0.04,0.04,0.04",
+                                 "--json"])
+    assert data["route"] == "floquet"
+    model = MODEL.with_(blade_damping=(0.0, 0.04, 0.04, 0.04))
+    ref = floquet_bands(model, 0.5, 3.0, n_grid=30)
+    assert np.allclose(np.array(data["unstable_bands"]),
+                       np.array([b.as_list() for b in ref]), atol=1e-12)
+    data = _json(capsys, ARGS + ["--omega", "0.5:3:20", "--n-blades", "2", "--json"])
+    assert data["route"] == "floquet" and data["model"]["n_blades"] == 2
+
+
+def test_example_with_helicopter_reports_rpm(capsys):
+    data = _json(capsys, ["linear", "--example", "hammond1974", "--omega", "1:2:20",
+                          "--blade-damping", "0,0.1543450077,0.1543450077,0.1543450077",
+                          "--json"])
+    heli = get_example("hammond1974").helicopter
+    assert len(data["unstable_bands"]) == 1
+    low, high = data["unstable_bands"][0]
+    rpm = data["unstable_bands_rpm"][0]
+    assert rpm[0] == pytest.approx(float(rad_s_to_rpm(low * heli.p0)), rel=1e-12)
+    assert rpm[1] == pytest.approx(float(rad_s_to_rpm(high * heli.p0)), rel=1e-12)
+
+
+def test_human_summary_and_plot(capsys, tmp_path):
+    png = tmp_path / "coleman.png"
+    assert main(ARGS + ["--omega", "0.2:6:60", "--plot", str(png)]) == 0
+    out, _ = capsys.readouterr()
+    assert "unstable: omega~" in out and "plot:" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["linear", "--epsilon", "0.02", "--nu0", "0.3", "--n0", "0.05", "--nb", "0.3",
+                 "--omega", "0.2:6:30"]) == 0
+    assert "no unstable speed" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("extra,fragment", [
+    (["--epsilon", "1.5"], "epsilon must be in (0, 1), got 1.5"),
+    (["--nb", "-0.1"], "nb must be in [0, inf), got -0.1"),
+    (["--n0", "-1"], "n0 must be in [0, inf), got -1"),
+    (["--n-blades", "1"], "n_blades must be an integer >= 2, got 1"),
+    (["--epsilon", "nan"], "epsilon must be a finite number"),
+    (["--omega", "6:0.2"], "omega range must have lo < hi"),
+    (["--omega", "2:2"], "omega range must have lo < hi"),
+    (["--omega", "abc"], "omega must be a real number"),
+    (["--omega", "-1"], "omega must be in (0, inf)"),
+    (["--omega", "1:2:x"], "omega count must be an integer"),
+    (["--blade-damping", "0.1,abc,0.1,0.1"], "blade_damping[1] must be a real number"),
+    (["--blade-damping", "0.1,0.1,0.1", "--n-blades", "4"], "one entry per blade"),
+    (["--blade-damping", "0.1,-0.2,0.1,0.1"], "blade_damping[1] must be in [0, inf)"),
+    (["--n-blades", "2", "--epsilon", "0.6"], "epsilon must be in (0, 0.5) for a two-bladed"),
+    (["--plot", "/nonexistent/dir/x.png"], "--plot folder must exist"),
+    (["--bogus"], "unrecognized arguments"),
+])
+def test_bad_input_exit_2_one_line(capsys, extra, fragment):
+    argv = ARGS + ["--omega", "0.5:3:10", "--json"] + extra
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err.count("\n") == 1 and fragment in err
+    assert "Traceback" not in err
+
+
+def test_missing_parameter(capsys):
+    assert main(["linear", "--epsilon", "0.2", "--n0", "0.02", "--nb", "0.04",
+                 "--omega", "1"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "--nu0 is required" in err

@@ -1,0 +1,183 @@
+"""Individual-blade Floquet analysis of Eqs. (1)-(2).
+
+Oracles and tolerances
+----------------------
+* independent method: for n >= 3 identical blades the Floquet exponents' real
+  parts are the multiblade roots' real parts (Eqs. 7-9) plus n - 2 decoupled
+  lag pairs (collective and, for even n, differential modes, which neither
+  force nor feel the fuselage): ``s^2 + 2 nb s + omega_b^2 = 0``. Tolerance
+  1e-9 (RK8 error ~1e-12 in the multipliers, divided by the period).
+* independent integrator and assembly: scipy ``solve_ivp`` (DOP853, rtol 1e-12)
+  on a right-hand side that builds M, C, K from Eqs. (1)-(2) and calls
+  ``numpy.linalg.solve`` (no Schur complement), for a two-bladed and a
+  dissimilar rotor; multipliers agree to 1e-8.
+* the cyclic symmetry of identical rotors, ``Phi(T) = (Q^T Phi(T/n))^n``,
+  against the full-period integration (1e-10);
+* Liouville's formula (exact): ``log det Phi(T) = int_0^T tr A``, the trace in
+  closed form; hypothesis over n = 2..5 and dissimilar dampings, 1e-9.
+* convergence order: halving the RK8 step divides the monodromy error by
+  2^8 (ratio between 120 and 700 accepted).
+* measured physics (numbers in docs/linear.md): one failed lag damper makes
+  Hammond's (1974) helicopter unstable where it was stable, and widens the
+  band of a light-damping rotor; a two-bladed rotor has a different answer.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+from scipy.integrate import solve_ivp
+from scipy.optimize import linear_sum_assignment
+
+from groundres import ModelError, Rotorcraft, get_example
+from groundres.linear import (damper_degradation, floquet_bands, floquet_response, monodromy,
+                               state_matrix_periodic, trace_integral)
+from groundres.linear import eigenvalues, unstable_bands
+
+LIGHT = Rotorcraft(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
+
+
+def _reference_real_parts(model, w):
+    lag = np.roots([1.0, 2.0 * model.nb, float(model.omega_b2(w))]).real
+    return np.sort(np.concatenate([eigenvalues(model, w).real,
+                                   np.tile(lag, model.n_blades - 2)]))
+
+
+@settings(max_examples=12, deadline=None)
+@given(st.integers(3, 5), st.floats(0.01, 0.4), st.floats(0.1, 0.8), st.floats(0.0, 0.2),
+       st.floats(0.0, 0.2), st.floats(0.0, 0.8), st.floats(0.2, 5.0))
+def test_identical_blades_match_multiblade(n, eps, nu0, n0, nb, pb0, w):
+    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, n_blades=n)
+    got = np.sort(floquet_response(model, [w]).exponents_real[0])
+    assert np.abs(got - _reference_real_parts(model, w)).max() < 1e-9
+
+
+def _direct_rhs(model, w):
+    """Eqs. (1)-(2) assembled as written, inertia solved numerically."""
+    n = model.n_blades
+    nbk = model.blade_dampings
+    wb2 = float(model.omega_b2(w))
+
+    def rhs(tau, y):
+        ymat = y.reshape(2 * n + 2, -1)
+        q, qd = ymat[:n + 1], ymat[n + 1:]
+        psi = w * tau + 2 * np.pi * np.arange(n) / n
+        m = np.eye(n + 1)
+        m[:n, n] = -(2 * model.epsilon / n) * np.sin(psi)          # blade: -(2 eps/n) x'' sin
+        m[n, :n] = -np.sin(psi)                                    # fuselage: -sum xi'' sin
+        force = np.empty_like(q)
+        force[:n] = -(2 * nbk[:, None] * qd[:n] + wb2 * q[:n])
+        force[n] = -(2 * model.n0 * qd[n] + q[n]
+                     + np.sin(psi) @ (w * w * q[:n]) - np.cos(psi) @ (2 * w * qd[:n]))
+        return np.concatenate([qd, np.linalg.solve(m, force)]).ravel()
+    return rhs
+
+
+@pytest.mark.parametrize("model,w", [
+    (LIGHT.with_(n_blades=2), 0.95),
+    (LIGHT.with_(blade_damping=(0.0, 0.1, 0.1, 0.1)), 1.5),
+    (LIGHT.with_(n_blades=3, blade_damping=(0.02, 0.1, 0.3), pb0=0.3), 0.6),
+])
+def test_monodromy_matches_independent_integration(model, w):
+    d = 2 * model.n_blades + 2
+    sol = solve_ivp(_direct_rhs(model, w), (0, 2 * np.pi / w), np.eye(d).ravel(),
+                    method="DOP853", rtol=1e-12, atol=1e-13)
+    ref = sol.y[:, -1].reshape(d, d)
+    phi = monodromy(model, w)
+    assert np.abs(phi - ref).max() < 1e-8 * (1 + np.abs(ref).max())
+    mu, mu_ref = np.linalg.eigvals(phi), np.linalg.eigvals(ref)
+    cost = np.abs(mu[:, None] - mu_ref[None, :])
+    i, j = linear_sum_assignment(cost)
+    assert cost[i, j].max() < 1e-7
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(2, 5), st.floats(0.01, 0.45), st.floats(0.0, 0.8), st.floats(0.0, 0.3),
+       st.lists(st.floats(0.0, 0.3), min_size=5, max_size=5), st.floats(0.2, 5.0))
+def test_liouville_formula(n, eps, nu0, n0, dampings, w):
+    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=0.1, n_blades=n,
+                       blade_damping=tuple(dampings[:n]))
+    _, logdet = np.linalg.slogdet(monodromy(model, w))
+    ref = trace_integral(model, w)
+    assert abs(logdet - ref) < 1e-9 * (1 + abs(ref))
+
+
+def test_trace_closed_form_matches_state_matrix():
+    model = LIGHT.with_(n_blades=2, blade_damping=(0.03, 0.2))
+    w = 1.3
+    tau = np.linspace(0, 2 * np.pi / w, 2048, endpoint=False)
+    tr = np.trace(state_matrix_periodic(model, w, tau), axis1=1, axis2=2)
+    assert abs(tr.mean() * 2 * np.pi / w - trace_integral(model, w)) < 1e-11
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 5])
+def test_cyclic_symmetry_shortcut(n):
+    """Phi(T) = (Q^T Phi(T/n))^n for identical blades equals the full integration."""
+    model = LIGHT.with_(n_blades=n, pb0=0.2)
+    for w in (0.4, 1.37):
+        full = monodromy(model, w, symmetry=False)
+        assert np.abs(monodromy(model, w) - full).max() < 1e-10 * (1 + np.abs(full).max())
+
+
+def test_rk8_convergence_order():
+    model = LIGHT.with_(n_blades=2, blade_damping=(0.1, 0.05))
+    w = 1.1
+    ref = monodromy(model, w, steps=400)
+    err = [np.abs(monodromy(model, w, steps=k) - ref).max() for k in (12, 24, 48)]
+    ratios = np.array(err[:-1]) / np.array(err[1:])
+    assert np.all((ratios > 120) & (ratios < 700)), ratios
+
+
+def test_failed_damper_destabilises_hammond():
+    ex = get_example("hammond1974")
+    model = ex.model
+    lo, hi = ex.omega_range
+    assert unstable_bands(model, lo, hi) == []
+    assert floquet_bands(model, lo, hi, n_grid=30) == []
+    failed = model.with_(blade_damping=(0.0,) + (model.nb,) * 3)
+    bands = floquet_bands(failed, lo, hi, n_grid=30)
+    assert len(bands) == 1 and 0.2 < bands[0].high - bands[0].low < 0.5
+    assert bands[0].peak_growth > 0
+
+
+def test_failed_damper_widens_light_damping_band():
+    lo, hi = 0.5, 3.0
+    base = unstable_bands(LIGHT, lo, hi)
+    width = lambda bands: sum(b.high - b.low for b in bands)  # noqa: E731
+    iso = floquet_bands(LIGHT, lo, hi, n_grid=30)
+    assert len(iso) == 1 and abs(iso[0].low - base[0].low) < 1e-8 \
+        and abs(iso[0].high - base[0].high) < 1e-8
+    study = damper_degradation(LIGHT, [1.0, 0.5, 0.25, 0.0], lo, hi, n_grid=30)
+    # measured: widths 0.187, 0.241, 0.261, 0.308 and peak growth 0.0056 .. 0.028
+    assert abs(study.width[0] - width(base)) < 1e-8
+    assert np.all(np.diff(study.width) > 0) and np.all(np.diff(study.peak_growth) > 0)
+    assert abs(study.peak_growth[0] - base[0].peak_growth) < 1e-9
+    assert len(study.to_dict()["bands"]) == 4
+
+
+def test_two_bladed_rotor_differs_from_multiblade():
+    two = LIGHT.with_(n_blades=2)
+    bands2 = floquet_bands(two, 0.5, 3.0, n_grid=40)
+    bands4 = unstable_bands(LIGHT, 0.5, 3.0)
+    assert bands2 and bands4
+    assert all(abs(a.low - bands4[0].low) > 0.1 for a in bands2)
+    # the multiblade prediction would be wrong pointwise too
+    w = 0.5 * (bands2[0].low + bands2[0].high)
+    resp = floquet_response(two, [w])
+    assert resp.max_real[0] > 0 > eigenvalues(LIGHT, w).real.max()
+
+
+def test_bad_input():
+    with pytest.raises(ModelError, match="two-bladed"):
+        monodromy(LIGHT.with_(n_blades=2, epsilon=0.6), 1.0)
+    with pytest.raises(ModelError, match="omega must be finite"):
+        floquet_response(LIGHT, [float("inf")])
+    with pytest.raises(ModelError, match="lo < hi"):
+        floquet_bands(LIGHT, 2.0, 2.0)
+    with pytest.raises(ModelError, match=r"fractions\[0\] must be in \[0, 1\]"):
+        damper_degradation(LIGHT, [1.5], 0.5, 3.0)
+    resp = floquet_response(LIGHT, [1.0, 2.0])
+    assert resp.to_dict()["steps"][0] >= 16
+    assert np.allclose(resp.exponents.real, resp.exponents_real)
+    assert np.allclose(np.exp(resp.exponents * 2 * np.pi / resp.omega[:, None]),
+                       resp.multipliers)
+    assert len(resp.to_dataframe()) == 2 * 10

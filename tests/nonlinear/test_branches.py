@@ -1,0 +1,205 @@
+"""Limit-cycle branches by continuation, checked against the enumeration.
+
+Oracles:
+* independent methods: every continued branch crossing of a speed is an
+  enumerated cycle of :func:`groundres.lco.limit_cycles` (polynomial roots of
+  the product-built h of lco, not the closed-form H continued here) and vice
+  versa, on a grid of speeds that are not seeding speeds; tolerance 1e-9 in
+  a~ after one Newton correction on lco's polynomial (the continuation points
+  are 1e-13 accurate; the interpolation between them is not);
+* folds: a double root of lco's h(a; omega) (h = h' = 0, relative 1e-8) and
+  a change of two in the enumerated count across the fold;
+* the closed form: H = -h exactly (relative 1e-12);
+* the paper: top branch stable, middle unstable (Fig. 10), jump A lands on
+  the zero solution which is stable by the eigenvalues of the state matrix;
+* asymptotics: the derived constants against the enumeration at omega~ up to
+  1e4 (relative 1e-6), with the error falling as omega~ grows.
+"""
+
+import numpy as np
+import pytest
+from numpy.polynomial import polynomial as P
+
+from groundres.nonlinear import large_speed_asymptotics
+from groundres.nonlinear import curve_value, hysteresis, trace_branches
+from groundres.errors import ModelError
+from groundres.nonlinear import frequency_polynomial, limit_cycles
+from groundres.model import Rotorcraft
+from groundres.model import state_matrix
+from groundres.paper import TONGUE1984
+
+MODELS = {"nb0.2": TONGUE1984.with_(nb=0.2), "nb0.04": TONGUE1984,
+          "nb0.036": TONGUE1984.with_(nb=0.036),
+          "other": Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.1)}
+
+
+@pytest.fixture(scope="module")
+def diagrams():
+    return {k: trace_branches(m, (0.5, 8.0)) for k, m in MODELS.items()}
+
+
+def _crossings(model, diagram, w):
+    """Branch crossings of speed w, corrected by Newton on lco's polynomial."""
+    h = frequency_polynomial(model, w)[0]
+    dh = P.polyder(h)
+    found = []
+    for b in diagram.branches:
+        dw = b.omega - w
+        for k in np.nonzero(dw[:-1] * dw[1:] < 0)[0]:
+            t = dw[k] / (dw[k] - dw[k + 1])
+            a = b.frequency[k] + t * (b.frequency[k + 1] - b.frequency[k])
+            for _ in range(30):
+                a -= P.polyval(a, h) / P.polyval(a, dh)
+            found.append(a)
+    return np.sort(found)
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_continuation_equals_enumeration(diagrams, name):
+    model, d = MODELS[name], diagrams[name]
+    assert d.success, d.message
+    for w in np.linspace(0.517, 7.93, 57):
+        enum = np.sort([c.frequency for c in limit_cycles(model, w)])
+        cont = _crossings(model, d, w)
+        assert cont.size == enum.size, (w, cont, enum)
+        assert np.allclose(cont, enum, rtol=1e-9, atol=0), (w, cont, enum)
+
+
+def test_closed_form_curve_is_minus_lco_polynomial():
+    m = MODELS["other"]
+    for w in (0.7, 2.3, 6.1):
+        h = frequency_polynomial(m, w)[0]
+        a = np.linspace(0.1, 5, 9)
+        H = curve_value(a, w, m.nb, m.epsilon, m.nu0, m.pb0)
+        assert np.allclose(H, -P.polyval(a, h), rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("name", ["nb0.04", "other"])
+def test_folds_are_double_roots(diagrams, name):
+    model, d = MODELS[name], diagrams[name]
+    assert d.folds
+    for b in d.branches:
+        for f in b.folds:               # the fold is a point of its branch
+            assert b.omega[f.index] == f.omega and b.frequency[f.index] == f.frequency
+    for f in d.folds:
+        h = frequency_polynomial(model, f.omega)[0]
+        scale = np.abs(h).max() * (1 + f.frequency) ** 10
+        assert abs(P.polyval(f.frequency, h)) < 1e-8 * scale
+        assert abs(P.polyval(f.frequency, P.polyder(h))) < 1e-8 * scale
+        delta = 1e-4
+        counts = [len(limit_cycles(model, f.omega + s * delta)) for s in (-1, 1)]
+        assert abs(counts[0] - counts[1]) == 2
+
+
+def test_triple_valued_stability_pattern(diagrams):
+    """nb = 0.04 left branch: stable top, unstable middle between C and A (Fig. 10)."""
+    left = min(diagrams["nb0.04"].branches, key=lambda b: b.omega_span[0])
+    assert len(left.folds) == 2
+    c_fold, a_fold = sorted(left.folds, key=lambda f: f.omega)
+    i_lo, i_hi = sorted((c_fold.index, a_fold.index))
+    middle = left.stable[i_lo + 2:i_hi - 1]
+    assert middle.size > 3 and not middle.any()
+    assert left.stable[:i_lo - 1].all()     # the top branch, coming up from omega1
+
+
+def test_hysteresis_jumps():
+    model = TONGUE1984
+    hy = hysteresis(model, (0.5, 8.0))
+    a, c = hy.jump_down, hy.jump_up
+    assert a is not None and c is not None
+    left = min(hy.diagram.branches, key=lambda b: b.omega_span[0])
+    assert a.omega == pytest.approx(left.omega_span[1], abs=1e-6)
+    assert a.direction == "increasing" and c.direction == "decreasing"
+    # A lies beyond omega2: the response lands on the zero solution, stable there
+    assert a.to_amplitude == 0.0 and np.isnan(a.to_frequency)
+    assert np.linalg.eigvals(state_matrix(model, a.omega)).real.max() < 0
+    # C -> D: D is the stable top-branch cycle at the same speed (enumeration)
+    top = max(limit_cycles(model, c.omega - 1e-6), key=lambda cy: cy.amplitude)
+    assert top.stable
+    assert c.to_amplitude == pytest.approx(top.amplitude, rel=1e-4)
+    assert c.to_frequency > c.from_frequency and c.to_amplitude > c.from_amplitude
+    assert hy.to_dict()["jump_down"]["omega"] == a.omega
+
+
+@pytest.mark.parametrize("model", [TONGUE1984, MODELS["other"],
+                                   Rotorcraft(epsilon=0.1, nu0=0.4, n0=0.05, nb=0.02)])
+def test_asymptotics_against_enumeration(model):
+    asy = large_speed_asymptotics(model)
+    errs_c, errs_s = [], []
+    for w in (1e2, 1e3, 1e4):
+        cyc = limit_cycles(model, w).cycles
+        unstable = [c for c in cyc if not c.stable]
+        stable = [c for c in cyc if c.stable]
+        assert unstable and stable
+        errs_c.append(abs(unstable[0].amplitude * w / asy.unstable_constant - 1))
+        x2 = max(c.amplitude for c in limit_cycles(model, 2 * w) if c.stable)
+        errs_s.append(abs((x2 - stable[-1].amplitude) / w / asy.stable_slope - 1))
+        assert unstable[0].frequency / w == pytest.approx(asy.unstable_ratio, rel=1e-3)
+        assert stable[-1].frequency / w == pytest.approx(asy.stable_ratio, rel=1e-3)
+    assert errs_c[-1] < 1e-6 and errs_s[-1] < 1e-6
+    assert errs_c[0] > errs_c[-1] and errs_s[0] > errs_s[-1]
+
+
+def test_bad_input():
+    with pytest.raises(ModelError, match="omega_range"):
+        trace_branches(TONGUE1984, (2.0, 1.0))
+    with pytest.raises(ModelError, match="nu0 must be in"):
+        large_speed_asymptotics(TONGUE1984.with_(nu0=1.2))
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=8, deadline=None)
+@given(eps=st.floats(0.01, 0.4), nu0=st.floats(0.1, 0.7), n0=st.floats(0.0, 0.1),
+       nb=st.floats(0.005, 0.3), pb0=st.sampled_from([0.0, 0.4]))
+def test_no_branch_missed_property(eps, nu0, n0, nb, pb0):
+    """Random models: crossings of the traced branches == enumerated count (hypothesis)."""
+    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0)
+    d = trace_branches(model, (0.3, 8.0))
+    for w in np.linspace(0.31, 7.97, 41):
+        n_enum = len(limit_cycles(model, w))
+        n_cont = sum(int(np.sum((b.omega[:-1] - w) * (b.omega[1:] - w) < 0))
+                     for b in d.branches)
+        assert n_cont == n_enum, (w, n_cont, n_enum)
+
+
+def test_hysteresis_landing_on_the_lower_branch():
+    """A case with fold A inside the linear band: B is a stable lower-branch cycle of
+    lower frequency (the paper's Fig. 10 description), D one of higher frequency."""
+    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.005, nb=0.14)
+    hy = hysteresis(model, (0.5, 8.0))
+    a, c = hy.jump_down, hy.jump_up
+    assert a.omega > c.omega
+    assert 0 < a.to_amplitude < a.from_amplitude and a.to_frequency < a.from_frequency
+    beyond = [cy for cy in limit_cycles(model, a.omega + 1e-6) if cy.stable]
+    assert any(abs(cy.amplitude - a.to_amplitude) < 1e-4 for cy in beyond)
+    assert c.to_amplitude > c.from_amplitude and c.to_frequency > c.from_frequency
+
+
+def test_subcritical_band_edges_are_jumps_up_from_rest(tmp_path):
+    """Hammond (1974) with weak dampers: at both band edges the zero solution loses
+    stability with no small stable cycle (subcritical), so hysteresis() lists a jump up
+    from rest there. Oracles: the linear eigenvalues change sign at the jump speed, and
+    direct enumeration just inside the band finds no stable cycle below the landing one.
+    The paper's set is supercritical at both edges (a stable cycle grows from zero), so it
+    has no such jump."""
+    from groundres.io import load_model, shipped_model_path
+    from groundres.linear import max_real_part
+
+    text = open(shipped_model_path("hammond1974")).read()
+    text = text.replace("gear_damping_N_s_per_m = 51078.7", "gear_damping_N_s_per_m = 4000.0")
+    text = text.replace("lag_damper_N_m_s_per_rad = 4067.5", "lag_damper_N_m_s_per_rad = 300.0")
+    (tmp_path / "weak.toml").write_text(text)
+    ex = load_model(tmp_path / "weak.toml")
+    edges = [j for j in hysteresis(ex.model, ex.omega_range).jumps if j.from_amplitude == 0.0]
+    assert [j.direction for j in edges] == ["increasing", "decreasing"]
+    for j in edges:
+        into = 1e-5 if j.direction == "increasing" else -1e-5
+        assert max_real_part(ex.model, j.omega - into) < 0 < max_real_part(ex.model, j.omega + into)
+        stable = sorted(c.amplitude for c in limit_cycles(ex.model, j.omega + into).cycles
+                        if c.stable)
+        assert stable and stable[0] > 0.1
+        assert j.to_amplitude == pytest.approx(stable[0], rel=0.02)
+    paper = hysteresis(TONGUE1984, (0.5, 8.0))
+    assert not [j for j in paper.jumps if j.from_amplitude == 0.0]

@@ -1,0 +1,235 @@
+"""The HTML report: its numbers, its dimensional units, and the page in a real browser.
+
+Oracles: (i) the paper: the junction nb~ of the built-in set lies in the
+paper's "between 0.036 and 0.037"; (ii) independent methods: the unstable
+band edges against sign changes of the largest real root of the
+characteristic polynomial (numpy.roots on a fine grid, tolerance one grid
+step); the jump speed placed on a fold against direct enumeration of the
+limit cycles (``lco.limit_cycles``) just below and above it (the stable cycle
+exists below and not above); the closed-form peak blade lag angle against
+sampling ``model.blade_lag_angles`` over time (rel. 1e-3, sampling error); the
+metre conversion against ``Helicopter.fuselage_m``; (iii) the page opened in
+headless Debian chromium: every embedded figure decodes (naturalWidth > 0),
+every section is present, and a screenshot is not blank. Skipped, with the
+reason, only if chromium is absent (``.ci/run`` installs it).
+"""
+
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from groundres import characteristic_poly, get_example
+from groundres.cli import main
+from groundres.nonlinear import limit_cycles, lco_response
+from groundres.model import blade_lag_angles
+from groundres.report import SECTIONS, build_report, write_report
+from groundres.report import Units
+
+QUICK = dict(n_speeds=200, df_speeds=2, tau=600.0)
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.fixture(scope="module")
+def tongue(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep") / "tongue.html"
+    return out, write_report(get_example("tongue1984"), out, **QUICK)
+
+
+@pytest.fixture(scope="module")
+def hammond():
+    return build_report(get_example("hammond1974"), figures=False, **QUICK)
+
+
+def test_every_section_ran(tongue, hammond):
+    for rep in (tongue[1], hammond):
+        assert rep.status == {key: "ok" for key, *_ in SECTIONS}, rep.messages
+        assert rep.success
+
+
+def test_junction_in_the_paper_interval(tongue):
+    nb = tongue[1].summary["junction"]["nb_critical"]
+    assert 0.036 < nb < 0.037
+
+
+def test_band_edges_against_polynomial_roots(tongue):
+    ex = get_example("tongue1984")
+    grid = np.linspace(*ex.omega_range, 3001)
+    growth = np.array([np.roots(characteristic_poly(ex.model, w)[::-1]).real.max()
+                       for w in grid])
+    changes = grid[np.flatnonzero(np.diff(np.sign(growth)) != 0)]
+    edges = [e for band in tongue[1].summary["linear"]["bands"] for e in band]
+    assert len(edges) == len(changes) > 0
+    np.testing.assert_allclose(edges, changes, atol=grid[1] - grid[0])
+
+
+def test_jumps_match_direct_enumeration_and_the_grid_walk(tongue):
+    """Each fold jump: the stable cycle exists on the side the speed comes from and not on the
+    other (direct enumeration at +-1e-4), and the independent grid walk of
+    ``report_jumps.find_jumps`` finds a jump in the same direction within two grid steps."""
+    from groundres.linear import linear_response
+    from groundres.nonlinear import find_jumps
+    jumps = tongue[1].summary["lco"]["jumps"]
+    model = get_example("tongue1984").model
+    assert len(jumps) >= 2, jumps
+    for j in jumps:
+        amp = j["from_amplitude"]
+
+        def near(w):
+            return [c for c in limit_cycles(model, w).cycles
+                    if c.stable and abs(c.amplitude - amp) < 0.2 * amp + 0.01]
+        side = -1 if j["direction"] == "up" else 1
+        assert near(j["omega"] + side * 1e-4), j
+        assert not near(j["omega"] - side * 1e-4), j
+    grid = np.linspace(0.5, 8.0, 1500)
+    lco = lco_response(model, grid)
+    walked = find_jumps(lco, linear_response(model, grid).critical.real)
+    for j in jumps:
+        assert any(w["direction"] == j["direction"] and abs(w["omega"] - j["omega"])
+                   < 2 * (grid[1] - grid[0]) for w in walked), (j, walked)
+
+
+def test_dimensional_units_against_independent_conversions():
+    ex = get_example("hammond1974")
+    model = ex.model.with_(nb=0.01, n0=0.02)        # damper degraded: cycles exist
+    u = Units(ex.helicopter)
+    lco = lco_response(model, np.linspace(1.0, 3.0, 20))
+    k = int(np.argmax(lco.amplitude))
+    mode, a, w = lco.mode[k], lco.frequency[k], lco.omega[k]
+    t = np.linspace(0, 400 * 2 * np.pi / a, 200_001)
+    eta = (mode[1] * np.exp(1j * a * t)).real / ex.model.kappa
+    phi = (mode[2] * np.exp(1j * a * t)).real / ex.model.kappa
+    xi = blade_lag_angles(eta, phi, w * t, 4)[:, 0]
+    assert u.lag_deg(mode, 4) == pytest.approx(np.degrees(np.abs(xi).max()), rel=1e-3)
+    assert u.metres(lco.amplitude[k]) == pytest.approx(
+        float(ex.helicopter.fuselage_m(lco.amplitude[k])), rel=1e-12)
+    assert u.rpm(ex.omega_range[1]) == pytest.approx(ex.rpm_range[1], rel=1e-12)
+
+
+def test_dimensional_page_has_si_units(hammond):
+    page = hammond.html
+    for fragment in ("50 to 400 rpm", "N m s/rad", "rad/s", "1/m"):
+        assert fragment in page
+    nondim = build_report(get_example("tongue1984"), figures=False, sections=["model"]).html
+    assert "This model is nondimensional" in nondim
+
+
+def test_a_failed_section_is_said_on_the_page_and_the_rest_is_kept(monkeypatch):
+    import groundres.report.page as page
+
+    def broken(ctx):
+        raise RuntimeError("solver exploded")
+    sections = tuple((k, t, broken if k == "junction" else b) for k, t, b in page.SECTIONS)
+    monkeypatch.setattr(page, "SECTIONS", sections)
+    rep = page.build_report(get_example("tongue1984"), figures=False,
+                            sections=["model", "junction"])
+    assert rep.status == {"model": "ok", "junction": "failed"}
+    assert not rep.success
+    assert "This section failed: RuntimeError: solver exploded" in rep.html
+    assert "hinged mass ratio" in rep.html
+
+
+def _chromium(tmp_path, *args):
+    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync",
+           "--no-first-run", "--disable-quic", f"--user-data-dir={tmp_path / 'profile'}", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs "
+                                              "Debian's chromium for this test)")
+def test_page_in_headless_chromium(tongue, tmp_path):
+    page, rep = tongue
+    n_img = rep.html.count("<img ")
+    assert n_img >= 4
+    harness = tmp_path / "harness.html"
+    harness.write_text(
+        "<!DOCTYPE html><html><body><div id='result'>pending</div>"
+        f"<iframe id='f' src='{page.as_uri()}' width='1000' height='800'></iframe><script>"
+        "document.getElementById('f').onload = function () {"
+        " var d = this.contentDocument; var imgs = Array.from(d.images);"
+        " var ok = imgs.filter(function (i) { return i.complete && i.naturalWidth > 0; });"
+        " var ids = Array.from(d.querySelectorAll('section')).map(function (s) {"
+        "   return s.id; }).join(',');"
+        " document.getElementById('result').textContent ="
+        "   'images=' + imgs.length + ' decoded=' + ok.length + ' sections=' + ids; };"
+        "</script></body></html>")
+    dom = _chromium(tmp_path, "--allow-file-access-from-files", "--virtual-time-budget=15000",
+                    "--dump-dom", harness.as_uri())
+    assert dom.returncode == 0, dom.stderr[-2000:]
+    sections = ",".join(["glance"] + [key for key, *_ in SECTIONS])
+    assert f"images={n_img} decoded={n_img} sections={sections}" in dom.stdout, dom.stdout[:500]
+    shot = tmp_path / "shot.png"
+    res = _chromium(tmp_path, f"--screenshot={shot}", "--window-size=1000,2400", page.as_uri())
+    assert res.returncode == 0 and shot.exists(), res.stderr[-2000:]
+    import matplotlib.image as mpimg
+    pixels = mpimg.imread(shot)[..., :3]
+    assert pixels.shape[:2] == (2400, 1000)
+    assert (pixels.mean(axis=2) < 0.5).mean() > 0.01     # text and plot lines, not blank
+
+
+def test_report_command(tmp_path, capsys):
+    from groundres.io import shipped_model_path
+    out = tmp_path / "h.html"
+    assert main(["report", "--model", shipped_model_path("hammond1974"), "--out", str(out),
+                 "--quick", "--speeds", "100", "--no-figures"]) == 0
+    assert "model: ok" in capsys.readouterr().out
+    assert "Ground resonance report: hammond1974" in out.read_text()
+    assert main(["report", "--example", "tongue1984", "--out", str(tmp_path / "r.txt")]) == 2
+    assert "--out must name an .html file" in capsys.readouterr().err
+    assert main(["report", "--example", "nope", "--out", str(out)]) == 2
+    assert "example must be one of" in capsys.readouterr().err
+    assert not os.path.exists(tmp_path / "r.txt")
+
+
+def test_dissimilar_rotor_uses_floquet_and_says_what_does_not_apply(tmp_path):
+    """One failed lag damper on Hammond's rotor: the page switches to the individual-blade
+    equations (1)-(2). Oracle for the band: the largest Floquet exponent changes sign at
+    its edges (checked at +-1e-3 inside/outside), and with all dampers intact the Floquet
+    route agrees with the multiblade one (no band) in the degradation table."""
+    from groundres.linear import floquet_max_real
+    from groundres.io import load_model, shipped_model_path
+    text = open(shipped_model_path("hammond1974")).read().replace(
+        "lag_spring_N_m_per_rad = 0.0", "lag_dampers_N_m_s_per_rad = [4067.5, 4067.5, 4067.5, 0.0]")
+    path = tmp_path / "failed.toml"
+    path.write_text(text)
+    ex = load_model(path)
+    rep = build_report(ex, figures=False, **QUICK)
+    assert rep.status == {"model": "ok", "linear": "ok", "lco": "not applicable",
+                          "junction": "not applicable", "df": "not applicable"}
+    assert rep.success and "need identical blades" in rep.html
+    (lo, hi), = rep.summary["linear"]["bands"]
+    for edge, sign in ((lo, -1), (hi, 1)):
+        assert floquet_max_real(ex.model, edge - sign * 1e-3) > 0     # inside
+        assert floquet_max_real(ex.model, edge + sign * 1e-3) < 0     # outside
+    intact = build_report(get_example("hammond1974"), figures=False, sections=["linear"],
+                          **QUICK)
+    assert intact.summary["linear"]["bands"] == []
+    assert '<td class="num">100 %</td><td>stable</td>' in intact.html
+
+
+def test_jump_up_at_a_subcritical_band_edge(tmp_path):
+    """Hammond's helicopter with weak dampers: spinning up from rest, the zero solution loses
+    stability at the band's lower edge where only the unstable small cycle meets it, so the
+    response must jump up to the large cycle. Oracles: the linear eigenvalues (zero stable
+    just below the edge, unstable just above) and direct enumeration of the cycles just above
+    the edge (no small stable one; the jump lands on the smallest stable one)."""
+    from groundres.io import load_model, shipped_model_path
+    from groundres.linear import max_real_part
+    text = open(shipped_model_path("hammond1974")).read()
+    text = text.replace("gear_damping_N_s_per_m = 51078.7", "gear_damping_N_s_per_m = 4000.0")
+    text = text.replace("lag_damper_N_m_s_per_rad = 4067.5", "lag_damper_N_m_s_per_rad = 300.0")
+    path = tmp_path / "weak.toml"
+    path.write_text(text)
+    ex = load_model(path)
+    rep = build_report(ex, figures=False, sections=["lco"], **QUICK)
+    ups = [j for j in rep.summary["lco"]["jumps"] if j["direction"] == "up"]
+    assert len(ups) == 1 and ups[0]["where"] == "band edge", rep.summary["lco"]["jumps"]
+    w = ups[0]["omega"]
+    assert max_real_part(ex.model, w - 1e-4) < 0 < max_real_part(ex.model, w + 1e-4)
+    stable = [c.amplitude for c in limit_cycles(ex.model, w + 1e-4).cycles if c.stable]
+    assert stable and min(stable) > 0.1
+    assert ups[0]["to_amplitude"] == pytest.approx(min(stable), rel=0.05)
+    assert "Lag angles beyond about 30 deg" in rep.html

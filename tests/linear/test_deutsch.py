@@ -73,7 +73,7 @@ def test_closed_form_error_vanishes_in_light_damping_limit():
     assert err[-1] < 1e-3
     # the exact requirement really is the threshold (independent band finder)
     m = base.with_(epsilon=float(t[1]), n0=float(table.n0[1]))
-    assert unstable_bands(m.with_(nb=float(table.nb_exact[1]) * (1 + 1e-6)), 0.7, 3.0) == []
+    assert len(unstable_bands(m.with_(nb=float(table.nb_exact[1]) * (1 + 1e-6)), 0.7, 3.0)) == 0
     assert unstable_bands(m.with_(nb=float(table.nb_exact[1]) * (1 - 1e-3)), 0.7, 3.0)
     assert set(table.to_dict()) >= {"nb_deutsch", "nb_exact", "relative_error"}
 
@@ -89,7 +89,8 @@ def test_two_mode_band_converges_to_exact_band():
                     / (exact[0].high - exact[0].low))
     assert errs[0] > errs[1] > errs[2] and errs[2] < 0.02
     stable = Rotorcraft(epsilon=0.001, nu0=0.3, n0=0.05, nb=0.05)
-    assert deutsch_band(stable) is None
+    band = deutsch_band(stable)
+    assert not band and not band.unstable and np.isnan(band.low)
 
 
 def test_bad_input():

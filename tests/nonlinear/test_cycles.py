@@ -154,7 +154,7 @@ def test_newton_from_near_a_cycle_and_its_failures():
         assert res.amplitude == pytest.approx(cyc.amplitude, rel=1e-10)
         assert res.frequency == pytest.approx(cyc.frequency, rel=1e-12)
     bad = newton_lco(model, 3.0, 1.0, 1.0, maxiter=3)
-    assert not bad.success and bad.status in (1, 3, 4) and bad.message
+    assert not bad.success and bad.status.code in ("max_iterations", "out_of_domain", "stalled") and bad.message
     assert set(bad.to_dict()) >= {"success", "iterations", "message"}
     with pytest.raises(ModelError, match="X0 must be in"):
         newton_lco(model, 3.0, -1.0, 1.0)

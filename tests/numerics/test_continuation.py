@@ -28,7 +28,7 @@ def cubic(u):
 def test_circle_points_folds_and_closure():
     res = pseudo_arclength(circle, [1.2, 0.1], ds=0.1, max_steps=500)
     assert isinstance(res, ContinuationResult)
-    assert res.success and res.status == "closed"
+    assert res.success and res.status.code == "closed"
     assert np.abs(np.hypot(*res.points.T) - 1.0).max() < 1e-9
     assert np.allclose(np.linalg.norm(res.tangents, axis=1), 1.0)
     assert len(res.folds) == 2
@@ -41,7 +41,7 @@ def test_circle_points_folds_and_closure():
 
 def test_cubic_two_folds_and_bound_landing():
     res = pseudo_arclength(cubic, [-3.0, -18.0], ds=0.1, bounds=(-20.0, 20.0))
-    assert res.success and res.status == "bounds"
+    assert res.success and res.status.code == "bounds"
     folds = [f.point for f in res.folds]
     assert len(folds) == 2 and all(f.success for f in res.folds)
     assert folds[0] == pytest.approx([-1.0, 2.0], abs=1e-8)
@@ -77,7 +77,7 @@ def test_space_curve_with_analytic_jacobian():
 
     res = pseudo_arclength(f, [-2.5, 6.0, -8.0], jacobian=jac, ds=0.05, ds_max=0.2,
                            bounds=(-10.0, 10.0))
-    assert res.status == "bounds"
+    assert res.status.code == "bounds"
     assert np.abs([f(p) for p in res.points]).max() < 1e-9
     pts = sorted(tuple(fd.point) for fd in res.folds)
     assert pts[0] == pytest.approx((-1.0, 1.0, 2.0), abs=1e-8)
@@ -89,7 +89,7 @@ def test_space_curve_with_analytic_jacobian():
 
 def test_failures_are_reported_not_raised():
     res = pseudo_arclength(lambda u: np.array([u[0] ** 2 + u[1] ** 2 + 1.0]), [0.3, 0.2])
-    assert not res.success and res.status == "start_failed"
+    assert not res.success and res.status.code == "start_failed"
     assert "start point" in res.message
     d = res.to_dict()
     assert d["status"] == "start_failed" and d["folds"] == []
@@ -114,7 +114,7 @@ def test_singular_start_and_folds_inside_bounds():
     """Start on the crossing of x^2 - y^2 = 0 (rank-deficient Jacobian): status singular.
     Folds beyond the bounds are not reported (the cubic folds at lambda = +-2)."""
     res = pseudo_arclength(lambda u: np.array([u[0] ** 2 - u[1] ** 2]), [0.0, 0.0])
-    assert res.status == "singular" and not res.success
+    assert res.status.code == "singular" and not res.success
     narrow = pseudo_arclength(cubic, [-3.0, -18.0], ds=0.5, ds_max=2.0, bounds=(-20.0, 1.9))
-    assert narrow.status == "bounds" and narrow.points[-1, 1] == pytest.approx(1.9)
+    assert narrow.status.code == "bounds" and narrow.points[-1, 1] == pytest.approx(1.9)
     assert narrow.folds == ()          # the fold at lambda = 2 lies beyond the bound

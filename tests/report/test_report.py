@@ -65,32 +65,6 @@ def test_band_edges_against_polynomial_roots(tongue):
     np.testing.assert_allclose(edges, changes, atol=grid[1] - grid[0])
 
 
-def test_jumps_match_direct_enumeration_and_the_grid_walk(tongue):
-    """Each fold jump: the stable cycle exists on the side the speed comes from and not on the
-    other (direct enumeration at +-1e-4), and the independent grid walk of
-    ``report_jumps.find_jumps`` finds a jump in the same direction within two grid steps."""
-    from groundres.linear import linear_response
-    from groundres.nonlinear import find_jumps
-    jumps = tongue[1].summary["lco"]["jumps"]
-    model = get_example("tongue1984").model
-    assert len(jumps) >= 2, jumps
-    for j in jumps:
-        amp = j["from_amplitude"]
-
-        def near(w):
-            return [c for c in limit_cycles(model, w).cycles
-                    if c.stable and abs(c.amplitude - amp) < 0.2 * amp + 0.01]
-        side = -1 if j["direction"] == "up" else 1
-        assert near(j["omega"] + side * 1e-4), j
-        assert not near(j["omega"] - side * 1e-4), j
-    grid = np.linspace(0.5, 8.0, 1500)
-    lco = lco_response(model, grid)
-    walked = find_jumps(lco, linear_response(model, grid).critical.real)
-    for j in jumps:
-        assert any(w["direction"] == j["direction"] and abs(w["omega"] - j["omega"])
-                   < 2 * (grid[1] - grid[0]) for w in walked), (j, walked)
-
-
 def test_dimensional_units_against_independent_conversions():
     ex = get_example("hammond1974")
     model = ex.model.with_(nb=0.01, n0=0.02)        # damper degraded: cycles exist

@@ -40,7 +40,7 @@ def register(sub) -> None:
 
 def _solutions(response, heli):
     from ..nonlinear.cycles import lag_amplitude
-    from ..model.rotorcraft import rad_s_to_rpm
+    from ..model.units import rad_s_to_hz, rad_s_to_rpm
 
     lag = (np.degrees(lag_amplitude(response.model, response.mode))
            if response.model.kappa is not None and response.model.n_blades >= 3 else None)
@@ -53,7 +53,7 @@ def _solutions(response, heli):
         if heli is not None:
             row["amplitude_m"] = float(heli.fuselage_m(response.amplitude[k]))
             row["rpm"] = float(rad_s_to_rpm(heli.omega_rad_s(response.omega[k])))
-            row["frequency_hz"] = float(response.frequency[k] * heli.p0 / (2 * np.pi))
+            row["frequency_hz"] = float(rad_s_to_hz(heli.omega_rad_s(response.frequency[k])))
         if lag is not None:
             row["lag_deg"] = float(lag[k])
         out.append(row)

@@ -4,13 +4,14 @@ theory, Deutsch's criterion, design answers."""
 from ..exports import lazy_exports
 
 _EXPORTS = {
+    'design': ('StabilisingDamping', 'stabilising_damping',),
     'deutsch': (
-        'resonance_speed', 'deutsch_product', 'deutsch_nb', 'deutsch_band',
+        'resonance_speed', 'deutsch_product', 'deutsch_nb', 'deutsch_band', 'DeutschBand',
         'DeutschComparison', 'deutsch_comparison',
     ),
     'eigen': (
-        'MODE_LABELS', 'LinearResponse', 'Band', 'bands_of', 'StabilityMap', 'eigenvalues',
-        'max_real_part', 'linear_response', 'unstable_bands', 'stability_map',
+        'UnstableBands', 'MODE_LABELS', 'LinearResponse', 'Band', 'bands_of', 'StabilityMap',
+        'eigenvalues', 'max_real_part', 'linear_response', 'unstable_bands', 'stability_map',
     ),
     'floquet': (
         'FloquetResponse', 'state_matrix_periodic', 'monodromy', 'floquet_response',
@@ -19,7 +20,7 @@ _EXPORTS = {
     ),
     'neutral': (
         'ab_coefficients', 'eq13_residuals', 'NeutralCurve', 'neutral_curve', 'neutral_nb',
-        'neutral_speeds', 'required_blade_damping',
+        'neutral_speeds', 'required_blade_damping', 'RequiredBladeDamping',
     ),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -48,6 +48,7 @@ __all__ = [
     "deutsch_product",
     "deutsch_nb",
     "deutsch_band",
+    "DeutschBand",
     "DeutschComparison",
     "deutsch_comparison",
 ]
@@ -87,8 +88,35 @@ def deutsch_nb(model: Rotorcraft) -> float:
     return deutsch_product(model) / model.n0
 
 
-def deutsch_band(model: Rotorcraft) -> tuple[float, float] | None:
-    """The two-mode approximation of the unstable band, or None if stable.
+@dataclass(frozen=True)
+class DeutschBand:
+    """The two-mode (Deutsch) approximation of the unstable band.
+
+    ``unstable`` False (and ``low``, ``high`` NaN) when the two-mode model is
+    stable at every speed; the object is then false in a boolean test. Unpacks
+    as ``(low, high)``.
+    """
+
+    model: Rotorcraft
+    low: float
+    high: float
+    unstable: bool
+
+    def __bool__(self):
+        return self.unstable
+
+    def __iter__(self):
+        return iter((self.low, self.high))
+
+    def __getitem__(self, k):
+        return (self.low, self.high)[k]
+
+    def to_dict(self) -> dict:
+        return {"low": self.low, "high": self.high, "unstable": self.unstable}
+
+
+def deutsch_band(model: Rotorcraft) -> DeutschBand:
+    """The two-mode approximation of the unstable band (:class:`DeutschBand`).
 
     Edges solve ``|d(w)| = (n0 + nb) sqrt(P(w) / (n0 nb) - 1)`` with
     ``d = w - omega_b(w) - 1`` and ``P = eps / (8 omega_b(w))``.
@@ -104,7 +132,7 @@ def deutsch_band(model: Rotorcraft) -> tuple[float, float] | None:
         return model.epsilon / (8.0 * wb) - n0 * nb * (1.0 + d * d / (n0 + nb) ** 2)
 
     if margin(w_res) <= 0:
-        return None
+        return DeutschBand(model=model, low=float("nan"), high=float("nan"), unstable=False)
     edges = []
     for far in (0.5 * w_res, 2.0 * w_res):         # the two-mode model's own range
         grid = np.linspace(w_res, far, 400)
@@ -113,7 +141,7 @@ def deutsch_band(model: Rotorcraft) -> tuple[float, float] | None:
         edges.append(float(brentq(margin, grid[k[0] - 1], grid[k[0]], xtol=1e-13))
                      if k.size else float(far))
     lo, hi = edges
-    return float(lo), float(hi)
+    return DeutschBand(model=model, low=float(lo), high=float(hi), unstable=True)
 
 
 @dataclass(frozen=True)

@@ -29,12 +29,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from ..status import Status
 from ..validation import check_real, check_speeds
 from ..numerics.intervals import Band, bands_of
 from ..model.rotorcraft import Rotorcraft
 from ..model.multiblade import characteristic_poly
 
 __all__ = [
+    "UnstableBands",
     "MODE_LABELS",
     "LinearResponse",
     "Band",
@@ -208,8 +210,54 @@ def linear_response(model: Rotorcraft, omegas) -> LinearResponse:
     return LinearResponse(model=model, omega=omega, eigenvalues=eig, labels=lab)
 
 
+@dataclass(frozen=True)
+class UnstableBands:
+    """The unstable rotor-speed bands of a model over ``omega_range`` (a sequence of Band).
+
+    Iterating, indexing and ``len`` act on ``bands`` (ascending in omega~), so the
+    result reads like the list of bands it holds. ``method`` is ``"multiblade"``
+    (eigenvalues of Eqs. 7-9) or ``"floquet"`` (Floquet exponents of Eqs. 1-2).
+    """
+
+    model: Rotorcraft
+    omega_range: tuple
+    bands: tuple
+    method: str = "multiblade"
+    success: bool = True
+    status: Status = Status.SUCCESS
+    message: str = ""
+
+    def __iter__(self):
+        return iter(self.bands)
+
+    def __len__(self):
+        return len(self.bands)
+
+    def __getitem__(self, k):
+        return self.bands[k]
+
+    def __eq__(self, other):
+        if isinstance(other, (list, tuple)):        # reads like the list of its bands
+            return list(self.bands) == list(other)
+        if not isinstance(other, UnstableBands):
+            return NotImplemented
+        return (self.omega_range, self.bands, self.method) == (other.omega_range, other.bands,
+                                                              other.method)
+
+    __hash__ = None
+
+    def as_lists(self) -> list:
+        """``[[low, high], ...]``."""
+        return [b.as_list() for b in self.bands]
+
+    def to_dict(self) -> dict:
+        return {"omega_range": list(self.omega_range), "method": self.method,
+                "bands": [b.to_dict() for b in self.bands], "success": self.success,
+                "status": self.status.code, "message": self.message}
+
+
 def unstable_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400,
-                   xtol: float = 1e-12, noise: float = 1e-12) -> list[Band]:
+                   xtol: float = 1e-12, noise: float = 1e-12) -> UnstableBands:
     """Unstable rotor-speed bands ``[omega1, omega2]`` of Eqs. (7)-(9) in ``[lo, hi]``.
 
     The edges are roots of the critical real part ``max Re s(omega~)`` found by
@@ -220,12 +268,13 @@ def unstable_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400
 
     Returns
     -------
-    list of Band
+    UnstableBands
         Ascending in omega~; empty if the rotor is stable on the whole range.
     """
     model.require_isotropic("unstable_bands (multiblade Eqs. 7-9)")
-    return bands_of(lambda w: max_real_part(model, w), lo, hi, n_grid=n_grid, xtol=xtol,
-                    noise=noise)
+    bands = bands_of(lambda w: max_real_part(model, w), lo, hi, n_grid=n_grid, xtol=xtol,
+                     noise=noise)
+    return UnstableBands(model=model, omega_range=(float(lo), float(hi)), bands=tuple(bands))
 
 
 @dataclass(frozen=True)

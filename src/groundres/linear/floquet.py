@@ -37,7 +37,8 @@ from scipy.integrate import DOP853
 
 from ..validation import check_real, check_speeds
 from ..errors import ModelError
-from ..numerics.intervals import Band, bands_of
+from ..numerics.intervals import bands_of
+from .eigen import UnstableBands
 from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
@@ -262,7 +263,7 @@ def floquet_max_real(model: Rotorcraft, omega: float, *, h_lambda: float = 0.15)
 
 def floquet_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 60,
                   xtol: float = 1e-9, h_lambda: float = 0.15, noise: float = 1e-11
-                  ) -> list[Band]:
+                  ) -> "UnstableBands":
     """Unstable bands of Eqs. (1)-(2) (dissimilar or two-bladed rotors).
 
     A grid of ``n_grid`` speeds brackets, Brent's method refines each edge to
@@ -271,8 +272,10 @@ def floquet_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 60,
     reported as a band of round-off.
     """
     _check_inertia(model)
-    return bands_of(lambda w: floquet_max_real(model, w, h_lambda=h_lambda), lo, hi,
-                    n_grid=n_grid, xtol=xtol, noise=noise)
+    bands = bands_of(lambda w: floquet_max_real(model, w, h_lambda=h_lambda), lo, hi,
+                     n_grid=n_grid, xtol=xtol, noise=noise)
+    return UnstableBands(model=model, omega_range=(float(lo), float(hi)), bands=tuple(bands),
+                         method="floquet")
 
 
 @dataclass(frozen=True)

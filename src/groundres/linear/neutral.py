@@ -44,6 +44,7 @@ __all__ = [
     "neutral_nb",
     "neutral_speeds",
     "required_blade_damping",
+    "RequiredBladeDamping",
 ]
 
 
@@ -216,8 +217,34 @@ def neutral_curve(model: Rotorcraft, omegas, *, nb_max: float = 2.0,
     return NeutralCurve(model=model, omega=omega, nb=nb, frequency=freq)
 
 
+@dataclass(frozen=True)
+class RequiredBladeDamping:
+    """Smallest blade damping with no unstable speed on ``omega_range`` (peak of Fig. 4).
+
+    ``nb`` is ``inf`` when no ``nb~ <= nb_max`` is enough and 0 when the neutral
+    curve has no point; ``omega`` is the speed of the peak. Unpacks as
+    ``(nb, omega)``.
+    """
+
+    model: Rotorcraft
+    omega_range: tuple
+    nb: float
+    omega: float
+    nb_max: float
+
+    def __iter__(self):
+        return iter((self.nb, self.omega))
+
+    def __getitem__(self, k):
+        return (self.nb, self.omega)[k]
+
+    def to_dict(self) -> dict:
+        return {"omega_range": list(self.omega_range), "nb": self.nb, "omega": self.omega,
+                "nb_max": self.nb_max}
+
+
 def required_blade_damping(model: Rotorcraft, lo: float, hi: float, *,
-                           n_grid: int = 60, nb_max: float = 2.0) -> tuple[float, float]:
+                           n_grid: int = 60, nb_max: float = 2.0) -> RequiredBladeDamping:
     """Smallest nb~ with no unstable speed in ``[lo, hi]``: the peak of Fig. 4.
 
     The peak of the largest neutral nb~ over omega~, by a grid and a bounded
@@ -225,11 +252,11 @@ def required_blade_damping(model: Rotorcraft, lo: float, hi: float, *,
 
     Returns
     -------
-    nb_required, omega_at_peak : float
-        ``(inf, omega)`` when the neutral curve reaches ``nb_max``: no blade
-        damping up to ``nb_max`` stabilises every speed (strongly coupled rotors
-        keep a weak instability, growth ~ 1/nb~, just below omega~ = 1).
-        ``(0, nan)`` when there is no neutral point at all.
+    RequiredBladeDamping
+        ``nb = inf`` when the neutral curve reaches ``nb_max``: no blade damping
+        up to ``nb_max`` stabilises every speed (strongly coupled rotors keep a
+        weak instability, growth ~ 1/nb~, just below omega~ = 1); ``nb = 0``
+        (omega NaN) when there is no neutral point at all.
     """
     omega = np.linspace(lo, hi, check_int("n_grid", n_grid, 3))
 
@@ -237,13 +264,17 @@ def required_blade_damping(model: Rotorcraft, lo: float, hi: float, *,
         b, _ = neutral_nb(model, float(w), nb_max=nb_max)
         return float(b.max()) if b.size else 0.0
 
+    def result(nb, w):
+        return RequiredBladeDamping(model=model, omega_range=(float(lo), float(hi)),
+                                    nb=float(nb), omega=float(w), nb_max=float(nb_max))
+
     vals = np.array([top(w) for w in omega])
     k = int(np.argmax(vals))
     if vals[k] == 0.0:
-        return 0.0, float("nan")
+        return result(0.0, float("nan"))
     a, b = omega[max(k - 1, 0)], omega[min(k + 1, omega.size - 1)]
     res = minimize_scalar(lambda w: -top(w), bounds=(a, b), method="bounded",
                           options={"xatol": 1e-9})
     if -res.fun > nb_max * (1.0 - 1e-3):
-        return float("inf"), float(res.x)
-    return float(-res.fun), float(res.x)
+        return result(float("inf"), res.x)
+    return result(-res.fun, res.x)

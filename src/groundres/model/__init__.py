@@ -19,5 +19,6 @@ _EXPORTS = {
     'rotorcraft': (
         'Rotorcraft', 'Helicopter', 'blade_lag_angles', 'rpm_to_rad_s', 'rad_s_to_rpm',
     ),
+    'units': ('peak_lag_angle', 'rad_s_to_hz',),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..validation import check_int, check_real
+from .units import blade_lag_angles, rad_s_to_rpm, rpm_to_rad_s  # noqa: F401 (re-exported)
 from .dampers import DamperLaw, Quadratic
 from ..errors import ModelError
 
@@ -319,43 +320,3 @@ class Helicopter:
 
     def to_dict(self) -> dict:
         return {name: getattr(self, name) for name in self.__dataclass_fields__}
-
-
-def blade_lag_angles(eta, phi, psi, n_blades: int):
-    """Individual lag angles from the multiblade coordinates (inverse of Eqs. 3-4).
-
-    For n >= 3 identical blades in the cyclic (whirling) motion that Eqs. (7)-(9)
-    describe, ``xi_k = (2 / n) (eta sin psi_k + phi cos psi_k)``.
-
-    Parameters
-    ----------
-    eta, phi : array_like, shape (m,)
-        Unscaled multiblade coordinates (rad), i.e. ``eta~ / kappa``.
-    psi : array_like, shape (m,) or (m, n)
-        Blade azimuths ``psi_k = omega t + 2 pi (k - 1) / n``; if 1-D it is the
-        azimuth of blade 1 and the others are offset.
-    n_blades : int
-        n >= 3.
-
-    Returns
-    -------
-    ndarray, shape (m, n)
-        Lag angle of each blade, rad.
-    """
-    n = check_int("n_blades", n_blades, 3)
-    eta = np.asarray(eta, dtype=float)[..., None]
-    phi = np.asarray(phi, dtype=float)[..., None]
-    psi = np.asarray(psi, dtype=float)
-    if psi.ndim == eta.ndim - 1:
-        psi = psi[..., None] + 2.0 * np.pi * np.arange(n) / n
-    return (2.0 / n) * (eta * np.sin(psi) + phi * np.cos(psi))
-
-
-def rpm_to_rad_s(rpm):
-    """Rotor speed in rad/s from rev/min."""
-    return np.asarray(rpm, dtype=float) * (2.0 * np.pi / 60.0)
-
-
-def rad_s_to_rpm(omega):
-    """Rotor speed in rev/min from rad/s."""
-    return np.asarray(omega, dtype=float) * (60.0 / (2.0 * np.pi))

@@ -4,23 +4,26 @@ jumps, the junction, asymptotics."""
 from ..exports import lazy_exports
 
 _EXPORTS = {
-    'asymptotics': ('Asymptotics', 'large_speed_asymptotics',),
+    'asymptotics': ('LargeSpeedAsymptotics', 'Asymptotics', 'large_speed_asymptotics',),
     'branches': (
         'curve_value', 'curve_damping', 'curve_scale', 'Branch', 'BranchFold', 'BranchDiagram',
-        'trace_branches', 'amplitude_on_curve', 'Jump', 'Hysteresis', 'hysteresis',
+        'branch_diagram', 'trace_branches', 'amplitude_on_curve',
     ),
     'curve': ('curve_residual',),
     'cycles': (
-        'LimitCycle', 'LimitCycleSet', 'LcoResponse', 'limit_cycles', 'lco_response',
-        'frequency_polynomial', 'lag_amplitude', 'lco_residual', 'lco_jacobian',
-        'residual_scale', 'newton_lco', 'NewtonResult',
+        'LimitCycle', 'LimitCycles', 'LimitCycleSet', 'LcoResponse', 'limit_cycles',
+        'lco_response', 'frequency_polynomial', 'FrequencyPolynomial', 'lag_amplitude',
+        'lco_residual', 'lco_jacobian', 'residual_scale', 'newton_lco', 'NewtonLco',
+        'NewtonResult',
     ),
     'describing': (
         'equivalent_damping', 'equivalent_damping_derivative', 'numeric_equivalent_damping',
-        'velocity_amplitudes', 'has_closed_form',
+        'velocity_amplitudes',
     ),
-    'jumps': ('find_jumps',),
-    'junction': ('Junction', 'JunctionCurve', 'branch_junction', 'junction_curve',),
-    'residual': ('newton',),
+    'jumps': ('Jump', 'Hysteresis', 'hysteresis',),
+    'junction': (
+        'BranchJunction', 'Junction', 'JunctionCurve', 'branch_junction', 'junction_curve',
+        'junction_system',
+    ),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

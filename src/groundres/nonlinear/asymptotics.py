@@ -40,11 +40,11 @@ from ..model.dampers import Quadratic
 from ..errors import ModelError
 from ..model.rotorcraft import Rotorcraft
 
-__all__ = ["Asymptotics", "large_speed_asymptotics"]
+__all__ = ["LargeSpeedAsymptotics", "Asymptotics", "large_speed_asymptotics"]
 
 
 @dataclass(frozen=True)
-class Asymptotics:
+class LargeSpeedAsymptotics:
     """Leading-order large-omega~ laws of the two right branches (module docstring).
 
     Attributes
@@ -71,12 +71,16 @@ class Asymptotics:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
+#: The former name of :class:`LargeSpeedAsymptotics`.
+Asymptotics = LargeSpeedAsymptotics
+
+
 def _balance(k, eps, nu0):
     q = ((1 + k) ** 2 - nu0 ** 2) * ((1 - k) ** 2 - nu0 ** 2)
     return q + eps * k * k * (nu0 ** 2 - 1 - k * k)
 
 
-def large_speed_asymptotics(model: Rotorcraft) -> Asymptotics:
+def large_speed_asymptotics(model: Rotorcraft) -> LargeSpeedAsymptotics:
     """X~ ~ C/omega~ (unstable branch) and dX~/domega~ -> S (stable branch), Fig. 12.
 
     Requires the quadratic damper and 0 < nu0 < 1, nb > 0.
@@ -95,6 +99,6 @@ def large_speed_asymptotics(model: Rotorcraft) -> Asymptotics:
     c_inf = -2 * nb * (eps * k * k + 2 * d + 4) / (eps * d)
     const = 3 * np.pi * (c_inf - 2 * model.n0) / (8 * g * k)
     slope = 3 * np.pi * eps * (1 - nu0) ** 2 / (32 * g * nb * nu0)
-    return Asymptotics(unstable_ratio=float(k), unstable_damping=float(c_inf),
+    return LargeSpeedAsymptotics(unstable_ratio=float(k), unstable_damping=float(c_inf),
                        unstable_constant=float(const) if const > 0 else float("nan"),
                        stable_ratio=1.0 - nu0, stable_slope=float(slope))

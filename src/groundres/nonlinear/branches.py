@@ -19,15 +19,16 @@ from ..validation import check_real
 from .curve import (_params, amplitude_on_curve, curve_damping, curve_residual,
                            curve_scale, curve_value)
 from ..numerics.continuation import pseudo_arclength
+from ..numerics.newton import newton
 from ..errors import ModelError
+from ..status import Status
 from .cycles import limit_cycles, lco_response
-from ..linear.eigen import max_real_part, unstable_bands
+from ..linear.eigen import unstable_bands
 from ..model.rotorcraft import Rotorcraft
 from ..model.multiblade import characteristic_poly
 
 __all__ = ["curve_value", "curve_damping", "curve_scale", "Branch", "BranchFold",
-           "BranchDiagram", "trace_branches", "amplitude_on_curve", "Jump", "Hysteresis",
-           "hysteresis"]
+           "BranchDiagram", "branch_diagram", "trace_branches", "amplitude_on_curve"]
 
 
 @dataclass(frozen=True)
@@ -102,7 +103,7 @@ class _Curve:
     folds: tuple                # (index, point) pairs, merged indexing
 
 
-def trace_branches(model: Rotorcraft, omega_range, *, n_seeds: int = 24,
+def branch_diagram(model: Rotorcraft, omega_range, *, n_seeds: int = 24,
                    ds_max: float | None = None) -> BranchDiagram:
     """Trace every limit-cycle branch over ``omega_range`` through its folds.
 
@@ -169,7 +170,7 @@ def _trace_component(residual, jac, seed, bounds, ds_max):
     kw = dict(jacobian=jac, bounds=bounds, ds=ds_max / 2, ds_max=ds_max, param_index=1,
               max_steps=20000, tol=1e-13)
     fwd = pseudo_arclength(residual, seed, direction=+1.0, **kw)
-    if fwd.status == "closed":
+    if fwd.status is Status.CLOSED:
         return _with_folds(fwd.points, [(f.index, f.point) for f in fwd.folds]), fwd.success
     bwd = pseudo_arclength(residual, seed, direction=-1.0, **kw)
     nb_ = len(bwd.points)
@@ -208,12 +209,10 @@ def _on_curve(residual, jac, curve, seed, rtol=1e-7):
 
 
 def _correct_at_speed(residual, jac, a, w, iters=30):
-    for _ in range(iters):
-        da = -residual([a, w])[0] / jac([a, w])[0, 0]
-        a += da
-        if abs(da) < 1e-15 * (1 + abs(a)):
-            break
-    return a
+    """The curve point at speed ``w`` near frequency ``a`` (Newton in a alone)."""
+    res = newton(lambda v: np.asarray(residual([v[0], w]), dtype=float)[:1], [a],
+                 lambda v: np.asarray(jac([v[0], w]))[:1, :1], xtol=1e-15, maxiter=iters)
+    return float(res.x[0])
 
 
 def _split(model, residual, jac, curve):
@@ -289,122 +288,5 @@ def _stability(model, a, w, x):
     return labels[nearest].astype(bool)
 
 
-# -- jumps (Fig. 10) -------------------------------------------------------------------
-@dataclass(frozen=True)
-class Jump:
-    """A jump off a fold: from the fold (A or C) to the stable state beyond it (B or D).
-
-    ``to_frequency`` is NaN and ``to_amplitude`` 0 when the response lands on
-    the (stable) zero solution. ``direction`` says which way omega~ must move.
-    """
-
-    kind: str
-    direction: str
-    omega: float
-    from_frequency: float
-    from_amplitude: float
-    to_frequency: float
-    to_amplitude: float
-
-    def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
-
-
-@dataclass(frozen=True)
-class Hysteresis:
-    """Jump-down (A -> B) and jump-up (C -> D) of the response (Fig. 10).
-
-    ``jump_down`` is the largest-amplitude jump down met with increasing
-    omega~ (A), ``jump_up`` the smallest-amplitude jump up met with decreasing
-    omega~ (C), both off folds; ``jumps`` lists every jump, off any fold (e.g. the
-    right branch's) and up from rest at subcritical band edges (``from_amplitude``
-    0).
-    """
-
-    jump_down: Jump | None
-    jump_up: Jump | None
-    jumps: tuple
-    diagram: BranchDiagram = field(repr=False)
-    success: bool = True
-    message: str = ""
-
-    def to_dict(self) -> dict:
-        return {"jump_down": None if self.jump_down is None else self.jump_down.to_dict(),
-                "jump_up": None if self.jump_up is None else self.jump_up.to_dict(),
-                "jumps": [j.to_dict() for j in self.jumps],
-                "success": self.success, "message": self.message}
-
-
-def hysteresis(model: Rotorcraft, omega_range, *, diagram: BranchDiagram | None = None
-               ) -> Hysteresis:
-    """The jumps of the response at the folds where stability changes (Fig. 10).
-
-    At each such fold the response leaves the branch when omega~ moves past the
-    fold; it lands on the nearest stable state at the same speed below (jump
-    down, from an upper fold A) or above (jump up, from a lower fold C): a
-    stable limit cycle from the enumeration, or the zero solution if stable.
-    A subcritical linear band edge is a jump too: spinning into the band, the zero
-    solution loses stability with no small stable cycle to take over, and the
-    response jumps up from rest to the smallest stable cycle (``to_amplitude``
-    inf when there is none: the motion grows without a bound the model knows).
-    """
-    d = trace_branches(model, omega_range) if diagram is None else diagram
-    jumps = [j for b in d.branches for f in b.folds
-             for j in [_jump(model, b, f)] if j is not None]
-    # Fig. 10: A is left going *up* in speed, C going *down* in speed (folds only)
-    down = [j for j in jumps if j.kind == "down" and j.direction == "increasing"]
-    up = [j for j in jumps if j.kind == "up" and j.direction == "decreasing"]
-    jumps += _edge_jumps(model, omega_range)
-    pick_down = max(down, key=lambda j: j.from_amplitude) if down else None
-    pick_up = min(up, key=lambda j: j.from_amplitude) if up else None
-    msg = "" if jumps else "no fold with a change of stability: no hysteresis"
-    return Hysteresis(jump_down=pick_down, jump_up=pick_up, jumps=tuple(jumps), diagram=d,
-                      success=d.success, message=msg or d.message)
-
-
-def _jump(model, branch, fold):
-    m = branch.omega.size
-    i_b, i_a = max(fold.index - 2, 0), min(fold.index + 2, m - 1)
-    if branch.stable[i_b] == branch.stable[i_a]:
-        return None
-    s, u = (i_b, i_a) if branch.stable[i_b] else (i_a, i_b)
-    leaves = +1.0 if branch.omega[s] < fold.omega else -1.0    # omega~ moving this way
-    down = branch.amplitude[s] > branch.amplitude[u]
-    w = fold.omega + leaves * 1e-7 * (1.0 + fold.omega)
-    states = [(c.amplitude, c.frequency) for c in limit_cycles(model, w) if c.stable]
-    if _zero_stable(model, w):
-        states.append((0.0, np.nan))
-    x_f = fold.amplitude
-    cands = [st for st in states if (st[0] < x_f if down else st[0] > x_f)]
-    if not cands:
-        return None
-    x_to, a_to = (max if down else min)(cands, key=lambda st: st[0])
-    return Jump(kind="down" if down else "up",
-                direction="increasing" if leaves > 0 else "decreasing", omega=fold.omega,
-                from_frequency=fold.frequency, from_amplitude=x_f,
-                to_frequency=float(a_to), to_amplitude=float(x_to))
-
-
-def _edge_jumps(model, omega_range, small=1e-3):
-    """Jumps up from rest at the band edges where no small stable cycle is born (Eqs. 7-9)."""
-    lo, hi = omega_range
-    out = []
-    for band in unstable_bands(model, lo, hi):
-        for edge, into, is_open in ((band.low, +1.0, band.open_low),
-                                    (band.high, -1.0, band.open_high)):
-            if is_open:
-                continue
-            w = edge + into * 1e-7 * (1.0 + edge)
-            stable = sorted((c.amplitude, c.frequency) for c in limit_cycles(model, w)
-                            if c.stable)
-            if stable and stable[0][0] < small:       # supercritical: a cycle grows from 0
-                continue
-            x_to, a_to = stable[0] if stable else (np.inf, np.nan)
-            out.append(Jump(kind="up", direction="increasing" if into > 0 else "decreasing",
-                            omega=float(edge), from_frequency=np.nan, from_amplitude=0.0,
-                            to_frequency=float(a_to), to_amplitude=float(x_to)))
-    return out
-
-
-def _zero_stable(model, omega):
-    return max_real_part(model, omega) < 0
+#: The former name of :func:`branch_diagram`.
+trace_branches = branch_diagram

@@ -7,7 +7,7 @@ quasi-linear system, Eqs. (22), (23), (27), needs
     Delta(i a, c) = R0(i a) + c R1(i a) = 0,      f1 = Re Delta,  f2 = Im Delta
 
 (:mod:`groundres.multiblade`; f1, f2 and their Newton solve live in
-:mod:`groundres.lco_newton`). Because Delta is affine in c, c is eliminated:
+:mod:`groundres.nonlinear.residual`). Because Delta is affine in c, c is eliminated:
 
     c(a) = -R0(i a) / R1(i a)       must be real, i.e.
     h(a) = Im[R0(i a) conj(R1(i a))] / a = 0,
@@ -39,13 +39,14 @@ from ..model.dampers import Coulomb, Linear, PowerLaw, Quadratic
 from .describing import equivalent_damping_derivative, velocity_amplitudes
 from ..errors import ModelError
 # f1, f2, their Jacobian and the paper's Newton solve, re-exported for users of lco
-from .residual import NewtonResult, lco_jacobian, lco_residual, newton_lco, residual_scale
+from .residual import NewtonLco, NewtonResult, lco_jacobian, lco_residual, newton_lco, residual_scale
 from ..model.rotorcraft import Rotorcraft
+from ..model.units import peak_lag_angle
 from ..model.multiblade import affine_characteristic
 
-__all__ = ["LimitCycle", "LimitCycleSet", "LcoResponse", "limit_cycles", "lco_response",
-           "frequency_polynomial", "lag_amplitude", "lco_residual", "lco_jacobian",
-           "residual_scale", "newton_lco", "NewtonResult"]
+__all__ = ["LimitCycle", "LimitCycles", "LimitCycleSet", "LcoResponse", "limit_cycles", "lco_response",
+           "frequency_polynomial", "FrequencyPolynomial", "lag_amplitude", "lco_residual", "lco_jacobian",
+           "residual_scale", "newton_lco", "NewtonLco", "NewtonResult"]
 
 
 @dataclass(frozen=True)
@@ -90,7 +91,7 @@ class LimitCycle:
 
 
 @dataclass(frozen=True)
-class LimitCycleSet:
+class LimitCycles:
     """All limit cycles at one speed, ascending in amplitude.
 
     ``message`` is empty, or says why solutions cannot be isolated (a damper
@@ -113,6 +114,10 @@ class LimitCycleSet:
     def to_dict(self) -> dict:
         return {"omega": self.omega, "solutions": [c.to_dict() for c in self.cycles],
                 "message": self.message}
+
+
+#: The former name of :class:`LimitCycles`.
+LimitCycleSet = LimitCycles
 
 
 @dataclass(frozen=True)
@@ -150,8 +155,8 @@ class LcoResponse:
     def count(self) -> np.ndarray:
         return np.bincount(self.speed_index, minlength=self.speeds.size)
 
-    def at(self, i: int) -> LimitCycleSet:
-        """The cycles at ``speeds[i]`` as a :class:`LimitCycleSet`."""
+    def at(self, i: int) -> LimitCycles:
+        """The cycles at ``speeds[i]`` as a :class:`LimitCycles`."""
         sel = np.nonzero(self.speed_index == i)[0]
         other = K.max_real_root(self.other_roots_poly[sel])
         cycles = tuple(LimitCycle(
@@ -163,7 +168,7 @@ class LcoResponse:
         tag = f"omega = {self.speeds[i]:.17g}:"
         msg = "; ".join(m for m in self.messages
                         if m.startswith(tag) or not m.startswith("omega = "))
-        return LimitCycleSet(omega=float(self.speeds[i]), cycles=cycles, message=msg)
+        return LimitCycles(omega=float(self.speeds[i]), cycles=cycles, message=msg)
 
     def to_dataframe(self):
         """One row per cycle (pandas DataFrame): omega, frequency, amplitude, stable, ..."""
@@ -185,26 +190,42 @@ class LcoResponse:
                               for k in range(self.omega.size)]}
 
 
-def frequency_polynomial(model: Rotorcraft, omega: float):
-    """``h(a)`` and the pieces to evaluate ``c(a)``.
+@dataclass(frozen=True)
+class FrequencyPolynomial:
+    """``h(a)`` whose positive roots are the limit-cycle frequencies, and ``R0, R1`` in a.
 
-    Returns
-    -------
-    h : ndarray
-        Real coefficients (increasing powers of a) of the degree-10 polynomial
-        ``Im[R0(i a) conj(R1(i a))] / a`` (odd coefficients are zero).
-    r0a, r1a : ndarray of complex
-        ``R0(i a)`` and ``R1(i a)`` as polynomials in a.
+    ``h``: real coefficients (increasing powers of a) of the degree-10 polynomial
+    ``Im[R0(i a) conj(R1(i a))] / a`` (odd coefficients are zero); ``r0a``,
+    ``r1a``: ``R0(i a)`` and ``R1(i a)`` as complex polynomials in a. Unpacks as
+    ``(h, r0a, r1a)``.
     """
+
+    omega: float
+    h: np.ndarray = field(repr=False)
+    r0a: np.ndarray = field(repr=False)
+    r1a: np.ndarray = field(repr=False)
+
+    def __iter__(self):
+        return iter((self.h, self.r0a, self.r1a))
+
+    def __getitem__(self, k):
+        return (self.h, self.r0a, self.r1a)[k]
+
+    def to_dict(self) -> dict:
+        return {"omega": self.omega, "h": self.h.tolist()}
+
+
+def frequency_polynomial(model: Rotorcraft, omega: float) -> FrequencyPolynomial:
+    """``h(a)`` and the pieces to evaluate ``c(a)`` (:class:`FrequencyPolynomial`)."""
     r0, r1 = affine_characteristic(model, omega)
     r0a = r0 * (1j ** np.arange(r0.size))
     r1a = r1 * (1j ** np.arange(r1.size))
     prod = P.polymul(r0a, np.conj(r1a))
     h = prod.imag[1:]              # divide by a: prod has no constant term (R1(0) = 0)
-    return h, r0a, r1a
+    return FrequencyPolynomial(omega=float(omega), h=h, r0a=r0a, r1a=r1a)
 
 
-def limit_cycles(model: Rotorcraft, omega: float) -> LimitCycleSet:
+def limit_cycles(model: Rotorcraft, omega: float) -> LimitCycles:
     """Every describing-function limit cycle at rotor speed ``omega``.
 
     Parameters
@@ -216,7 +237,7 @@ def limit_cycles(model: Rotorcraft, omega: float) -> LimitCycleSet:
 
     Returns
     -------
-    LimitCycleSet
+    LimitCycles
         Cycles ascending in amplitude, each with its quasi-linear stability.
     """
     return lco_response(model, np.array([float(omega)])).at(0)
@@ -258,11 +279,8 @@ def lag_amplitude(model: Rotorcraft, mode) -> np.ndarray:
     """Largest blade lag angle of a cycle, rad (needs ``model.kappa``).
 
     With ``eta~ = Re(H e^{i a tau})``, ``phi~ = Re(Phi e^{i a tau})`` and
-    ``xi_k = (2/n)(eta sin psi_k + phi cos psi_k)`` (inverse of Eqs. 3-4,
-    ``eta = eta~ / kappa``), each blade moves at the two frequencies
-    ``a +- omega`` with complex amplitudes ``(Phi -+ i H) / 4``, so its largest
-    excursion (reached over time when the two are incommensurate) is
-    ``(|Phi - i H| + |Phi + i H|) / (n kappa)``.
+    ``eta = eta~ / kappa``, the largest blade excursion is
+    :func:`groundres.model.units.peak_lag_angle` (two frequencies ``a +- omega``).
 
     Parameters
     ----------
@@ -273,8 +291,7 @@ def lag_amplitude(model: Rotorcraft, mode) -> np.ndarray:
     """
     kappa = model.require_kappa("blade lag angles")
     m = np.asarray(mode)
-    h, phi = m[..., 1], m[..., 2]
-    return (np.abs(phi - 1j * h) + np.abs(phi + 1j * h)) / (model.n_blades * kappa)
+    return peak_lag_angle(m[..., 1] / kappa, m[..., 2] / kappa, model.n_blades)
 
 
 def _require_multiblade(model: Rotorcraft) -> None:

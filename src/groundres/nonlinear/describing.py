@@ -44,15 +44,9 @@ __all__ = [
     "equivalent_damping_derivative",
     "numeric_equivalent_damping",
     "velocity_amplitudes",
-    "has_closed_form",
 ]
 
 _CLOSED = (Linear, Quadratic, Coulomb, PowerLaw, ReliefValve)
-
-
-def has_closed_form(law) -> bool:
-    """True when ``law`` is one of the built-in laws with an analytic ``c_eq``."""
-    return type(law) in _CLOSED
 
 
 def _power_factor(p: float) -> float:

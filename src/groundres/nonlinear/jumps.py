@@ -1,110 +1,143 @@
-"""Jumps of the response as the rotor speed is swept slowly up and down (Fig. 10).
+"""Jumps of the response at folds and band edges (Tongue 1984, Fig. 10): the one jump finder.
 
-At each speed of a fine grid the attainable steady states are the stable
-describing-function cycles plus the zero solution where it is linearly stable.
-Following the state the machine is in, speed step by speed step, a jump is
-where that state ceases to exist (a fold of its branch, or the zero solution
-losing stability at a band edge) and the motion must settle on another one.
-Speed increasing starts on the smallest state at the lowest speed (a quiet
-machine spinning up); speed decreasing on the largest state at the top speed
-(the worst case: already on the large cycle a disturbance can put it on).
-The jump speed is the grid interval's fold (from the traced branches) or band
-edge when one lies in it, else the interval's midpoint; the grid spacing bounds
-the error of the latter.
+A jump happens where the state the machine is in ceases to exist as the rotor
+speed moves: at a fold of a limit-cycle branch where stability changes (A, C of
+Fig. 10: the response leaves the branch and lands on the nearest stable state
+at the same speed), and at a subcritical band edge, where the zero solution
+loses stability with no small stable cycle to take over (the response jumps up
+from rest). ``tests/nonlinear/test_jumps.py`` checks the jumps against an
+independent walk of the speed grid over the enumerated states.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
-__all__ = ["find_jumps"]
+from ..linear.eigen import max_real_part, unstable_bands
+from .branches import BranchDiagram, branch_diagram
+from .cycles import limit_cycles
+from ..model.rotorcraft import Rotorcraft
+
+__all__ = ["Jump", "Hysteresis", "hysteresis"]
 
 
-def _states(lco, growth):
-    """Per speed: list of (amplitude, frequency) of the attainable states."""
+@dataclass(frozen=True)
+class Jump:
+    """A jump off a fold: from the fold (A or C) to the stable state beyond it (B or D).
+
+    ``to_frequency`` is NaN and ``to_amplitude`` 0 when the response lands on
+    the (stable) zero solution. ``direction`` says which way omega~ must move.
+    """
+
+    kind: str
+    direction: str
+    omega: float
+    from_frequency: float
+    from_amplitude: float
+    to_frequency: float
+    to_amplitude: float
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class Hysteresis:
+    """Jump-down (A -> B) and jump-up (C -> D) of the response (Fig. 10).
+
+    ``jump_down`` is the largest-amplitude jump down met with increasing
+    omega~ (A), ``jump_up`` the smallest-amplitude jump up met with decreasing
+    omega~ (C), both off folds; ``jumps`` lists every jump, off any fold (e.g. the
+    right branch's) and up from rest at subcritical band edges (``from_amplitude``
+    0).
+    """
+
+    jump_down: Jump | None
+    jump_up: Jump | None
+    jumps: tuple
+    diagram: BranchDiagram = field(repr=False)
+    success: bool = True
+    message: str = ""
+
+    def to_dict(self) -> dict:
+        return {"jump_down": None if self.jump_down is None else self.jump_down.to_dict(),
+                "jump_up": None if self.jump_up is None else self.jump_up.to_dict(),
+                "jumps": [j.to_dict() for j in self.jumps],
+                "success": self.success, "message": self.message}
+
+
+def hysteresis(model: Rotorcraft, omega_range, *, diagram: BranchDiagram | None = None
+               ) -> Hysteresis:
+    """The jumps of the response at the folds where stability changes (Fig. 10).
+
+    At each such fold the response leaves the branch when omega~ moves past the
+    fold; it lands on the nearest stable state at the same speed below (jump
+    down, from an upper fold A) or above (jump up, from a lower fold C): a
+    stable limit cycle from the enumeration, or the zero solution if stable.
+    A subcritical linear band edge is a jump too: spinning into the band, the zero
+    solution loses stability with no small stable cycle to take over, and the
+    response jumps up from rest to the smallest stable cycle (``to_amplitude``
+    inf when there is none: the motion grows without a bound the model knows).
+    """
+    d = branch_diagram(model, omega_range) if diagram is None else diagram
+    jumps = [j for b in d.branches for f in b.folds
+             for j in [_jump(model, b, f)] if j is not None]
+    # Fig. 10: A is left going *up* in speed, C going *down* in speed (folds only)
+    down = [j for j in jumps if j.kind == "down" and j.direction == "increasing"]
+    up = [j for j in jumps if j.kind == "up" and j.direction == "decreasing"]
+    jumps += _edge_jumps(model, omega_range)
+    pick_down = max(down, key=lambda j: j.from_amplitude) if down else None
+    pick_up = min(up, key=lambda j: j.from_amplitude) if up else None
+    msg = "" if jumps else "no fold with a change of stability: no hysteresis"
+    return Hysteresis(jump_down=pick_down, jump_up=pick_up, jumps=tuple(jumps), diagram=d,
+                      success=d.success, message=msg or d.message)
+
+
+def _jump(model, branch, fold):
+    m = branch.omega.size
+    i_b, i_a = max(fold.index - 2, 0), min(fold.index + 2, m - 1)
+    if branch.stable[i_b] == branch.stable[i_a]:
+        return None
+    s, u = (i_b, i_a) if branch.stable[i_b] else (i_a, i_b)
+    leaves = +1.0 if branch.omega[s] < fold.omega else -1.0    # omega~ moving this way
+    down = branch.amplitude[s] > branch.amplitude[u]
+    w = fold.omega + leaves * 1e-7 * (1.0 + fold.omega)
+    states = [(c.amplitude, c.frequency) for c in limit_cycles(model, w) if c.stable]
+    if _zero_stable(model, w):
+        states.append((0.0, np.nan))
+    x_f = fold.amplitude
+    cands = [st for st in states if (st[0] < x_f if down else st[0] > x_f)]
+    if not cands:
+        return None
+    x_to, a_to = (max if down else min)(cands, key=lambda st: st[0])
+    return Jump(kind="down" if down else "up",
+                direction="increasing" if leaves > 0 else "decreasing", omega=fold.omega,
+                from_frequency=fold.frequency, from_amplitude=x_f,
+                to_frequency=float(a_to), to_amplitude=float(x_to))
+
+
+def _edge_jumps(model, omega_range, small=1e-3):
+    """Jumps up from rest at the band edges where no small stable cycle is born (Eqs. 7-9)."""
+    lo, hi = omega_range
     out = []
-    for i in range(lco.speeds.size):
-        sel = (lco.speed_index == i) & lco.stable
-        states = [(float(a), float(f)) for a, f in zip(lco.amplitude[sel], lco.frequency[sel])]
-        if growth[i] < 0:
-            states.append((0.0, np.nan))
-        out.append(states)
+    for band in unstable_bands(model, lo, hi):
+        for edge, into, is_open in ((band.low, +1.0, band.open_low),
+                                    (band.high, -1.0, band.open_high)):
+            if is_open:
+                continue
+            w = edge + into * 1e-7 * (1.0 + edge)
+            stable = sorted((c.amplitude, c.frequency) for c in limit_cycles(model, w)
+                            if c.stable)
+            if stable and stable[0][0] < small:       # supercritical: a cycle grows from 0
+                continue
+            x_to, a_to = stable[0] if stable else (np.inf, np.nan)
+            out.append(Jump(kind="up", direction="increasing" if into > 0 else "decreasing",
+                            omega=float(edge), from_frequency=np.nan, from_amplitude=0.0,
+                            to_frequency=float(a_to), to_amplitude=float(x_to)))
     return out
 
 
-def _follow(states, order, scale, start_high):
-    """Jumps met walking the grid in ``order``: (i_before, i_after, from, to).
-
-    The walk starts on the smallest state (a quiet machine) or, with
-    ``start_high``, on the largest (the worst case: already oscillating).
-    """
-    events = []
-    current = None
-    pick = max if start_high else min
-    for prev, i in zip([None] + list(order[:-1]), order):
-        here = states[i]
-        if not here:
-            current = None
-            continue
-        if current is None:
-            current = pick(here, key=lambda s: s[0])
-            continue
-        nearest = min(here, key=lambda s: abs(s[0] - current[0]))
-        if abs(nearest[0] - current[0]) > 0.05 * scale + 0.2 * current[0]:
-            events.append((prev, i, current, nearest))
-        current = nearest
-    return events
-
-
-def _refine(w_lo, w_hi, *candidates):
-    """The first candidate list with a speed inside the interval gives the jump speed."""
-    for marks in candidates:
-        inside = [m for m in marks if w_lo - 1e-12 <= m <= w_hi + 1e-12]
-        if inside:
-            return min(inside, key=lambda m: abs(m - 0.5 * (w_lo + w_hi))), True
-    return 0.5 * (w_lo + w_hi), False
-
-
-def find_jumps(lco, growth, folds=(), edges=(), fold_amplitudes=None) -> list[dict]:
-    """Jumps up and down the speed range.
-
-    Parameters
-    ----------
-    lco : groundres.lco.LcoResponse
-        Every cycle on a fine, ascending speed grid.
-    growth : ndarray, shape (N,)
-        Critical real part of the zero solution at each speed (Eqs. 7-9).
-    folds, edges : sequence of float
-        Fold speeds of the traced branches and linear band edges, used to place
-        each jump exactly.
-    fold_amplitudes : sequence of float, optional
-        Amplitude at each fold: a jump placed on a fold starts from it.
-
-    Returns
-    -------
-    list of dict
-        ``direction`` ("up"/"down"), ``omega``, ``located`` (True if placed on a
-        fold or edge), ``from_amplitude``, ``to_amplitude``, ``from_frequency``,
-        ``to_frequency`` (NaN for the zero solution).
-    """
-    states = _states(lco, np.asarray(growth))
-    amps = [s[0] for row in states for s in row]
-    scale = max(amps) if amps else 1.0
-    w = lco.speeds
-    jumps = []
-    n = w.size
-    for direction, order in (("up", range(n)), ("down", range(n - 1, -1, -1))):
-        for i0, i1, frm, to in _follow(states, list(order), scale, direction == "down"):
-            lo, hi = sorted((w[i0], w[i1]))
-            # a cycle ends at a fold; the zero solution at a band edge, unless a small
-            # stable cycle born there folds within the same grid step (then the fold)
-            omega, located = _refine(lo, hi, folds) if frm[0] > 0 else _refine(
-                lo, hi, folds, edges)
-            start = frm[0]
-            if located and start > 0 and fold_amplitudes is not None and omega in folds:
-                start = float(fold_amplitudes[list(folds).index(omega)])
-            jumps.append({"direction": direction, "omega": float(omega), "located": located,
-                          "from_amplitude": start, "to_amplitude": to[0],
-                          "from_frequency": frm[1], "to_frequency": to[1],
-                          "grid_step": float(hi - lo)})
-    return jumps
+def _zero_stable(model, omega):
+    return max_real_part(model, omega) < 0

@@ -23,16 +23,18 @@ import numpy as np
 from ..validation import check_real
 from .curve import amplitude_on_curve, curve_damping, curve_scale, curve_value
 from ..errors import ModelError
+from ..numerics.newton import newton
 from ..status import Status
 from ..model.rotorcraft import Rotorcraft
 
-__all__ = ["Junction", "JunctionCurve", "branch_junction", "junction_curve"]
+__all__ = ["BranchJunction", "Junction", "JunctionCurve", "branch_junction", "junction_curve",
+           "junction_system"]
 
 _CS = 1e-30
 
 
 @dataclass(frozen=True)
-class Junction:
+class BranchJunction:
     """The singular point of the limit-cycle curve where the branches join.
 
     Attributes
@@ -68,7 +70,11 @@ class Junction:
         return out
 
 
-def _system(eps, nu0, pb0):
+#: The former name of :class:`BranchJunction`.
+Junction = BranchJunction
+
+
+def junction_system(eps, nu0, pb0):
     """``F(z) = (H, H_a, H_w) / scale`` at ``z = (a, w, nb)``, first derivatives exact."""
     def hn(a, w, nb):
         return curve_value(a, w, nb, eps, nu0, pb0) / curve_scale(a, w)
@@ -91,24 +97,6 @@ def _system(eps, nu0, pb0):
             cols.append((fun(zp)[1:] - fun(zm)[1:]) / (2 * h))
         return np.vstack([row0, np.column_stack(cols)])
     return fun, jac
-
-
-def _newton(fun, jac, z, tol, max_iter):
-    z = np.array(z, dtype=float)
-    for it in range(1, max_iter + 1):
-        try:
-            dz = -np.linalg.solve(jac(z), fun(z))
-        except np.linalg.LinAlgError:
-            return z, False, it
-        step = np.max(np.abs(dz / np.maximum(np.abs(z), 1e-3)))
-        if step > 0.5:                      # damped: never move more than 50 % at once
-            dz *= 0.5 / step
-        z = z + dz
-        if not np.all(np.isfinite(z)):
-            return z, False, it
-        if np.max(np.abs(dz)) <= tol * (1.0 + np.max(np.abs(z))):
-            return z, True, it
-    return z, False, max_iter
 
 
 def _seeds(model: Rotorcraft):
@@ -136,7 +124,7 @@ def _regressive_speed(a, nu0, pb0):
 
 
 def branch_junction(model: Rotorcraft, *, seed=None, tol: float = 1e-13,
-                    max_iter: int = 60) -> Junction:
+                    max_iter: int = 60) -> BranchJunction:
     """The blade damping nb~ at which the left and right branches join.
 
     Parameters
@@ -150,22 +138,24 @@ def branch_junction(model: Rotorcraft, *, seed=None, tol: float = 1e-13,
 
     Returns
     -------
-    Junction
+    BranchJunction
         ``success`` False (with a message) if no start converged to a saddle
         point of H with a~, omega~ > 0.
     """
     model.require_isotropic("the branch junction")
-    fun, jac = _system(model.epsilon, model.nu0, model.pb0)
+    fun, jac = junction_system(model.epsilon, model.nu0, model.pb0)
     starts = [tuple(seed)] if seed is not None else _seeds(model)
     total = 0
     for start in starts:
-        z, ok, it = _newton(fun, jac, start, tol, max_iter)
+        # damped: no component moves by more than 50 % of max(|z|, 1e-3) in one step
+        res = newton(fun, start, jac, xtol=tol, maxiter=max_iter, max_relative_step=0.5)
+        z, ok, it = res.x, res.success, res.iterations
         total += it
         if ok and z[0] > 0 and z[1] > 0 and abs(z[2]) > 0 and _is_saddle(jac(z)):
             return _junction(model, z, fun, total)
     hint = ("; nu0 >= 1 (stiff in-plane rotor: the regressive lag mode never meets the "
             "fuselage mode) has no such junction" if model.nu0 >= 1 else "")
-    return Junction(nb=np.nan, omega=np.nan, frequency=np.nan, amplitude=np.nan,
+    return BranchJunction(nb=np.nan, omega=np.nan, frequency=np.nan, amplitude=np.nan,
                     c_total=np.nan, epsilon=model.epsilon, nu0=model.nu0, n0=model.n0,
                     success=False, status=Status.NOT_FOUND, iterations=total, residual=np.nan,
                     message=f"Newton on H = H_a = H_w = 0 did not converge to a saddle "
@@ -186,7 +176,7 @@ def _junction(model, z, fun, iterations):
     msg = "junction found" if np.isfinite(x) else (
         f"junction found, but c = {c:.4g} <= 2 n0 = {2 * model.n0:.4g} there: "
         "the crossing lies outside the limit-cycle region for this n0")
-    return Junction(nb=nb, omega=w, frequency=a, amplitude=x, c_total=c,
+    return BranchJunction(nb=nb, omega=w, frequency=a, amplitude=x, c_total=c,
                     epsilon=model.epsilon, nu0=model.nu0, n0=model.n0, success=True,
                     status=Status.CONVERGED, message=msg, iterations=iterations,
                     residual=float(np.max(np.abs(fun(z)))))
@@ -200,9 +190,9 @@ class JunctionCurve:
     ----------
     epsilon : ndarray, shape (k,)
     nb : ndarray, shape (len(n0), k)
-        Junction nb~ for each n0~ (rows) and epsilon (columns).
+        BranchJunction nb~ for each n0~ (rows) and epsilon (columns).
     omega, frequency : ndarray, shape (k,)
-        Junction speed and frequency (first n0 row).
+        BranchJunction speed and frequency (first n0 row).
     slope, intercept : float
         Least-squares line ``nb = slope * eps + intercept`` through the first row.
     max_residual : float

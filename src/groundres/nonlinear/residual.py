@@ -20,7 +20,6 @@ needs no start and finds every solution.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from numpy.polynomial import polynomial as P
@@ -28,11 +27,13 @@ from numpy.polynomial import polynomial as P
 from ..validation import check_int, check_real
 from .describing import equivalent_damping, equivalent_damping_derivative
 from ..errors import ModelError
+from ..numerics.newton import newton
+from ..status import Status
 from ..model.rotorcraft import Rotorcraft
 from ..model.multiblade import affine_characteristic
 
-__all__ = ["lco_residual", "lco_jacobian", "residual_scale", "newton_lco", "NewtonResult",
-           "newton"]
+__all__ = ["lco_residual", "lco_jacobian", "residual_scale", "newton_lco", "NewtonLco",
+           "NewtonResult"]
 
 
 def _parts(model: Rotorcraft, omega: float, amplitude: float, frequency: float):
@@ -104,63 +105,37 @@ def lco_jacobian(model: Rotorcraft, omega: float, amplitude: float, frequency: f
 
 
 @dataclass(frozen=True)
-class NewtonResult:
-    """Outcome of a Newton-Raphson solve of f1 = f2 = 0.
+class NewtonLco:
+    """Outcome of the Newton-Raphson solve of f1 = f2 = 0 (:func:`newton_lco`).
 
-    ``residual`` is ``|f| / residual_scale`` at the last iterate; ``status`` 0
-    converged, 1 iteration limit, 2 singular Jacobian, 3 could not stay in the
-    domain X~ > 0, a~ > 0, 4 steps stalled with a large residual; ``message``
-    says the same in words.
+    ``residual`` is ``|f| / residual_scale`` at the last iterate; ``status`` a
+    :class:`~groundres.status.Status` (``CONVERGED``, ``MAX_ITERATIONS``,
+    ``SINGULAR``, ``OUT_OF_DOMAIN`` when a step could not keep X~, a~ > 0, or
+    ``STALLED`` when the steps stopped with a large residual: drifting to the
+    boundary X~ = 0).
     """
 
     omega: float
     amplitude: float
     frequency: float
     success: bool
-    status: int
+    status: Status
     message: str
     iterations: int
     residual: float
 
     def to_dict(self) -> dict:
-        return dict(self.__dict__)
+        out = dict(self.__dict__)
+        out["status"] = self.status.code
+        return out
 
 
-_MESSAGES = {0: "converged", 1: "iteration limit reached", 2: "singular Jacobian",
-             3: "step could not keep the iterate in the domain",
-             4: "steps stalled with a large residual (drifting to the boundary X~ = 0?)"}
-
-
-def newton(fun: Callable, jac: Callable, x0, *, admissible: Callable = lambda x: True,
-           xtol: float = 1e-13, maxiter: int = 50):
-    """Generic Newton-Raphson with step halving to stay ``admissible``.
-
-    Returns ``(x, status, iterations)`` with the status codes of
-    :class:`NewtonResult`. Converged when the step is below ``xtol`` relative
-    to ``x``.
-    """
-    x = np.asarray(x0, dtype=float)
-    for it in range(1, maxiter + 1):
-        try:
-            step = np.linalg.solve(jac(x), -np.asarray(fun(x)))
-        except np.linalg.LinAlgError:
-            return x, 2, it
-        if not np.all(np.isfinite(step)):
-            return x, 2, it
-        for _ in range(60):
-            if admissible(x + step):
-                break
-            step = 0.5 * step
-        else:
-            return x, 3, it
-        x = x + step
-        if np.linalg.norm(step) <= xtol * (np.linalg.norm(x) + xtol):
-            return x, 0, it
-    return x, 1, maxiter
+#: The former name of :class:`NewtonLco`.
+NewtonResult = NewtonLco
 
 
 def newton_lco(model: Rotorcraft, omega: float, X0: float, a0: float, *,
-               xtol: float = 1e-13, maxiter: int = 50) -> NewtonResult:
+               xtol: float = 1e-13, maxiter: int = 50) -> NewtonLco:
     """Solve f1 = f2 = 0 for (X~, a~) at ``omega`` from the start (X0, a0).
 
     The iteration after Eq. (27): ``J (dX, da) = -(f1, f2)``. A step that
@@ -179,11 +154,14 @@ def newton_lco(model: Rotorcraft, omega: float, X0: float, a0: float, *,
     def jac(z):
         return lco_jacobian(model, omega, z[0], z[1])
 
-    z, status, its = newton(fun, jac, [x0, a0], admissible=lambda z: bool(np.all(z > 0)),
-                            xtol=xtol, maxiter=maxiter)
+    sol = newton(fun, [x0, a0], jac, admissible=lambda z: bool(np.all(z > 0)), xtol=xtol,
+                 maxiter=maxiter)
+    z, status = sol.x, sol.status
     res = float(np.hypot(*fun(z)) / residual_scale(model, omega, z[0], z[1]))
-    if status == 0 and not res < 1e-8:
-        status = 4
-    return NewtonResult(omega=omega, amplitude=float(z[0]), frequency=float(z[1]),
-                        success=status == 0, status=status,
-                        message=_MESSAGES[status], iterations=its, residual=res)
+    if status is Status.CONVERGED and not res < 1e-8:
+        status = Status.STALLED
+    message = status.message if status is not Status.STALLED else (
+        "steps stalled with a large residual (drifting to the boundary X~ = 0?)")
+    return NewtonLco(omega=omega, amplitude=float(z[0]), frequency=float(z[1]),
+                     success=status.success, status=status, message=message,
+                     iterations=sol.iterations, residual=res)

@@ -13,6 +13,7 @@ _EXPORTS = {
         'call_interruptible',
     ),
     'intervals': ('Band', 'bands_of',),
+    'newton': ('NewtonResult', 'fd_jacobian',),
     'polynomials': (
         'affine_rows', 'even_odd', 'frequency_rows', 'damping_rows', 'polyval_rows',
         'positive_roots', 'deflate_pair', 'hurwitz_quartic', 'max_real_root',

@@ -26,17 +26,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..status import Status
+from .newton import fd_jacobian, newton
+
 __all__ = ["pseudo_arclength", "ContinuationResult", "Fold", "newton_corrector"]
 
-_STATUS_MESSAGES = {
-    "bounds": "the curve left the parameter bounds",
-    "closed": "the curve closed on itself (returned to the start point)",
-    "max_steps": "the maximum number of steps was taken",
-    "step_too_small": "the corrector failed with the step size at ds_min",
-    "start_failed": "Newton failed to bring the start point onto the curve",
-    "singular": "the Jacobian lost rank (no unique tangent)",
-}
-_SUCCESS = {"bounds", "closed", "max_steps"}
 
 
 @dataclass(frozen=True)
@@ -81,10 +75,10 @@ class ContinuationResult:
         Folds of ``u[param_index]`` met on the way, in order.
     success : bool
         True when the curve was traced without a solver failure (status
-        ``"bounds"``, ``"closed"`` or ``"max_steps"``).
-    status : str
-        One of ``bounds``, ``closed``, ``max_steps``, ``step_too_small``,
-        ``start_failed``, ``singular``.
+        ``BOUNDS``, ``CLOSED`` or ``STEP_BUDGET``).
+    status : Status
+        ``BOUNDS``, ``CLOSED``, ``STEP_BUDGET``, ``STEP_TOO_SMALL``, ``START_FAILED``
+        or ``SINGULAR``.
     message : str
         Human-readable reason for stopping.
     """
@@ -93,28 +87,13 @@ class ContinuationResult:
     tangents: np.ndarray = field(repr=False)
     folds: tuple
     success: bool
-    status: str
+    status: Status
     message: str
 
     def to_dict(self) -> dict:
         return {"points": self.points.tolist(), "tangents": self.tangents.tolist(),
                 "folds": [f.to_dict() for f in self.folds], "success": self.success,
-                "status": self.status, "message": self.message}
-
-
-def _fd_jacobian(residual):
-    """Central finite-difference Jacobian ``(n, n+1)`` (error O(h^2), h ~ eps^(1/3))."""
-    def jac(u):
-        u = np.asarray(u, dtype=float)
-        cols = []
-        for j in range(u.size):
-            h = 6e-6 * (1.0 + abs(u[j]))
-            up, um = u.copy(), u.copy()
-            up[j] += h
-            um[j] -= h
-            cols.append((np.asarray(residual(up)) - np.asarray(residual(um))) / (2 * h))
-        return np.column_stack(cols)
-    return jac
+                "status": self.status.code, "message": self.message}
 
 
 def _tangent(jac_u: np.ndarray) -> tuple[np.ndarray, float]:
@@ -130,34 +109,21 @@ def newton_corrector(residual, jacobian, u, *, tangent=None, anchor=None, tol=1e
 
     Without ``tangent`` the correction is the minimum-norm (Moore-Penrose)
     step; with it the bordering row ``tangent . (u - anchor) = 0`` closes the
-    system (Keller's pseudo-arclength equation).
+    system (Keller's pseudo-arclength equation). :func:`groundres.numerics.newton`
+    does the iteration (converged: step or residual below ``tol``).
     """
+    if tangent is None:
+        fun, jac = residual, jacobian
+    else:
+        def fun(v):
+            return np.concatenate([np.asarray(residual(v), dtype=float),
+                                   [tangent @ (v - anchor)]])
+
+        def jac(v):
+            return np.vstack([jacobian(v), tangent])
     with np.errstate(over="ignore", invalid="ignore"):   # a diverging step is a failure
-        return _newton(residual, jacobian, np.array(u, dtype=float), tangent, anchor, tol,
-                       max_iter)
-
-
-def _newton(residual, jacobian, u, tangent, anchor, tol, max_iter):
-    for it in range(1, max_iter + 1):
-        r = np.asarray(residual(u), dtype=float)
-        if not np.all(np.isfinite(r)):
-            return u, False, it
-        j = jacobian(u)
-        if tangent is None:
-            du = -np.linalg.lstsq(j, r, rcond=None)[0]
-        else:
-            a = np.vstack([j, tangent])
-            b = np.concatenate([r, [tangent @ (u - anchor)]])
-            try:
-                du = -np.linalg.solve(a, b)
-            except np.linalg.LinAlgError:
-                return u, False, it
-        u = u + du
-        r_new = np.asarray(residual(u), dtype=float)
-        small_step = np.max(np.abs(du)) <= tol * (1.0 + np.max(np.abs(u)))
-        if np.all(np.isfinite(r_new)) and (np.max(np.abs(r_new)) <= tol or small_step):
-            return u, True, it
-    return u, False, max_iter
+        res = newton(fun, u, jac, xtol=tol, ftol=tol, maxiter=max_iter)
+    return res.x, res.success, res.iterations
 
 
 def _orient(t, reference=None, direction=None, param_index=-1):
@@ -195,34 +161,9 @@ def _locate_fold(residual, jacobian, ua, ub, ta, tb, p, tol):
         return np.concatenate([np.asarray(residual(z), dtype=float),
                                [_singularity_function(jacobian, z, p, b, c)]])
 
-    aug_jac = _fd_square_jacobian(augmented)
-    ok = False
-    for _ in range(30):
-        r = augmented(u)
-        try:
-            du = -np.linalg.solve(aug_jac(u), r)
-        except np.linalg.LinAlgError:
-            break
-        u = u + du
-        if np.max(np.abs(du)) <= max(tol, 1e-13) * (1.0 + np.max(np.abs(u))):
-            ok = True
-            break
-    res = float(np.max(np.abs(residual(u))))
-    return u, bool(ok and np.all(np.isfinite(u))), res
-
-
-def _fd_square_jacobian(fun):
-    """Central differences of a square system (used for the augmented fold system)."""
-    def jac(u):
-        cols = []
-        for j in range(u.size):
-            h = 1e-6 * (1.0 + abs(u[j]))
-            up, um = u.copy(), u.copy()
-            up[j] += h
-            um[j] -= h
-            cols.append((fun(up) - fun(um)) / (2 * h))
-        return np.column_stack(cols)
-    return jac
+    res = newton(augmented, u, fd_jacobian(augmented), xtol=max(tol, 1e-13), maxiter=30)
+    u = res.x
+    return u, bool(res.success and np.all(np.isfinite(u))), float(np.max(np.abs(residual(u))))
 
 
 def _land_on_bound(residual, jacobian, ua, ub, p, value, tol):
@@ -269,15 +210,15 @@ def pseudo_arclength(residual, u0, *, jacobian=None, direction=None, ds=0.05, ds
     -------
     ContinuationResult
     """
-    jac = _fd_jacobian(residual) if jacobian is None else jacobian
+    jac = fd_jacobian(residual, 6e-6) if jacobian is None else jacobian
     u0 = np.asarray(u0, dtype=float)
     p = param_index % u0.size
     u, ok, _ = newton_corrector(residual, jac, u0, tol=tol)
     if not ok:
-        return _result([u], [np.zeros_like(u)], [], "start_failed")
+        return _result([u], [np.zeros_like(u)], [], Status.START_FAILED)
     t, ratio = _tangent(jac(u))
     if ratio <= 1e-13:                  # rank < n: a singular point, no unique tangent
-        return _result([u], [t], [], "singular")
+        return _result([u], [t], [], Status.SINGULAR)
     t = _orient(t, direction=direction, param_index=p)
     state = _Trace(residual, jac, p, bounds, tol, ds, ds_min, ds_max)
     return state.run(u, t, max_steps)
@@ -285,8 +226,8 @@ def pseudo_arclength(residual, u0, *, jacobian=None, direction=None, ds=0.05, ds
 
 def _result(points, tangents, folds, status):
     return ContinuationResult(points=np.array(points), tangents=np.array(tangents),
-                              folds=tuple(folds), success=status in _SUCCESS,
-                              status=status, message=_STATUS_MESSAGES[status])
+                              folds=tuple(folds), success=status.success, status=status,
+                              message=status.message)
 
 
 def _passes_start(u0, t0, u_prev, u_new, t_new, length):
@@ -308,11 +249,11 @@ class _Trace:
 
     def run(self, u, t, max_steps):
         points, tangents, folds = [u], [t], []
-        arclength, status = 0.0, "max_steps"
+        arclength, status = 0.0, Status.STEP_BUDGET
         for _ in range(max_steps):
             step = self._step(points[-1], tangents[-1])
             if step is None:
-                status = "step_too_small"
+                status = Status.STEP_TOO_SMALL
                 break
             u_new, t_new, length = step
             t_old = tangents[-1]
@@ -323,7 +264,7 @@ class _Trace:
                 if landed is not None:
                     points.append(landed)
                     tangents.append(t_new)
-                status = "bounds"
+                status = Status.BOUNDS
                 break
             u_prev = points[-1]
             points.append(u_new)
@@ -331,7 +272,7 @@ class _Trace:
             arclength += length
             if arclength > 4 * length and _passes_start(points[0], tangents[0], u_prev,
                                                         u_new, t_new, length):
-                status = "closed"
+                status = Status.CLOSED
                 break
         folds = [f for f in folds if f.index < len(points) - 1 and not self._outside(f.point)]
         return _result(points, tangents, folds, status)

@@ -27,6 +27,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..status import Status
+from .newton import newton
+
 __all__ = ["FlowResult", "variational_flow", "shooting_residual", "solve_orbit",
            "ShootingResult", "floquet_split"]
 
@@ -104,50 +107,48 @@ class ShootingResult:
     residual_norm: float
     iterations: int
     success: bool
+    status: Status
     message: str
 
 
 def solve_orbit(flow, y0, period, p, *, phase_index: int, tol: float = 1e-10,
                 max_iter: int = 25) -> ShootingResult:
-    """Newton's method for a periodic orbit at fixed parameter ``p``.
+    """Newton's method (:func:`groundres.numerics.newton`) for a periodic orbit at fixed ``p``.
 
-    The step is halved (up to 8 times) when it does not reduce the residual, and
-    a step that would make the period non-positive is refused. Convergence: the
-    residual norm below ``tol * (1 + |y0|)``.
+    Unknowns ``(y0, T)``; the step is halved (up to 8 times) when it does not
+    reduce the residual, and a step that would make the period non-positive is
+    refused. Convergence: the residual below ``tol (1 + |y0|)`` (max norm).
     """
     u = np.concatenate([np.asarray(y0, dtype=float), [float(period), float(p)]])
     n = u.size - 2
     phase = float(u[phase_index])
-    r, jm, res = shooting_residual(flow, u, phase_index, phase)
-    norm = float(np.linalg.norm(r))
-    for it in range(1, max_iter + 1):
+    last = {}
+
+    def fun(v):
+        r, jm, res = shooting_residual(flow, np.concatenate([v, [u[n + 1]]]), phase_index,
+                                       phase)
+        last["flow"] = res
         if not res.success:
-            return _result(u, res, norm, it, False, f"integration failed: {res.message}")
-        if norm <= tol * (1.0 + np.linalg.norm(u[:n])):
-            return _result(u, res, norm, it - 1, True, "converged")
-        du = np.linalg.lstsq(jm[:, :n + 1], -r, rcond=None)[0]
-        for _ in range(9):
-            trial = u.copy()
-            trial[:n + 1] += du
-            if trial[n] > 0:
-                r_t, jm_t, res_t = shooting_residual(flow, trial, phase_index, phase)
-                if np.linalg.norm(r_t) < max(norm, 1e-300) or not np.isfinite(norm):
-                    break
-            du = 0.5 * du
-        else:
-            return _result(u, res, norm, it, False, "Newton step did not reduce the residual")
-        u, r, jm, res = trial, r_t, jm_t, res_t
-        norm = float(np.linalg.norm(r))
-    ok = norm <= tol * (1.0 + np.linalg.norm(u[:n]))
-    return _result(u, res, norm, max_iter, ok,
-                   "converged" if ok else f"no convergence in {max_iter} iterations")
+            return np.full(n + 1, np.nan), jm[:, :n + 1]
+        return r, jm[:, :n + 1]
 
-
-def _result(u, res, norm, iterations, success, message) -> ShootingResult:
-    n = u.size - 2
-    return ShootingResult(y0=u[:n].copy(), period=float(u[n]), p=float(u[n + 1]),
-                          monodromy=res.monodromy, residual_norm=float(norm),
-                          iterations=int(iterations), success=bool(success), message=message)
+    scale = 1.0 + float(np.max(np.abs(u[:n])))
+    sol = newton(fun, u[:n + 1], True, xtol=0.0, ftol=tol * scale, maxiter=max_iter,
+                 admissible=lambda v: v[n] > 0, line_search=True)
+    flow_res = last["flow"]
+    message = sol.message
+    if sol.status is Status.NONFINITE and not flow_res.success:
+        message = f"integration failed: {flow_res.message}"
+    elif sol.status is Status.MAX_ITERATIONS:
+        message = f"no convergence in {max_iter} iterations"
+    v = np.concatenate([sol.x, [u[n + 1]]])
+    if sol.success:                          # the monodromy of the converged orbit
+        fun(sol.x)
+        flow_res = last["flow"]
+    return ShootingResult(y0=v[:n].copy(), period=float(v[n]), p=float(v[n + 1]),
+                          monodromy=flow_res.monodromy, residual_norm=float(sol.residual),
+                          iterations=sol.iterations, success=sol.success,
+                          status=sol.status, message=message)
 
 
 def floquet_split(monodromy, f0):

@@ -52,6 +52,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from ..model.examples import TONGUE1984
+from ..numerics.newton import newton
 from ..model.rotorcraft import Rotorcraft
 from ..linear.eigen import unstable_bands
 
@@ -110,26 +111,20 @@ def omega2(model: Rotorcraft) -> float:
 
 def _fold_newton(model, seed):
     """Fold in omega~ of the curve at fixed nb: H = H_a = 0 in (a, w) (Newton)."""
-    from ..nonlinear.junction import _system
+    from ..nonlinear.junction import junction_system
 
-    fun, jac = _system(model.epsilon, model.nu0, model.pb0)
-    z = np.array(seed, dtype=float)
-    for _ in range(50):
-        full = np.array([z[0], z[1], model.nb])
-        dz = -np.linalg.solve(jac(full)[:2, :2], fun(full)[:2])
-        z = z + dz
-        if not np.all(np.isfinite(z)):
-            break
-        if np.max(np.abs(dz)) < 1e-13 * (1 + np.max(np.abs(z))):
-            return z
-    return np.array([np.nan, np.nan])
+    fun, jac = junction_system(model.epsilon, model.nu0, model.pb0)
+    nb = model.nb
+    res = newton(lambda z: fun(np.array([z[0], z[1], nb]))[:2], seed,
+                 lambda z: jac(np.array([z[0], z[1], nb]))[:2, :2], xtol=1e-13, maxiter=50)
+    return res.x if res.success else np.array([np.nan, np.nan])
 
 
 def _gap_folds(model):
     """(a, w) of fold A (left branch's largest-omega fold) and the right branch's first fold."""
-    from ..nonlinear.branches import trace_branches
+    from ..nonlinear.branches import branch_diagram
 
-    d = trace_branches(model, (0.5, 8.0), n_seeds=16)
+    d = branch_diagram(model, (0.5, 8.0), n_seeds=16)
     spans = sorted(((b.omega_span, b) for b in d.branches), key=lambda t: t[0][0])
     left, right = spans[0][1], spans[1][1] if len(spans) > 1 else None
     fa = max(left.folds, key=lambda f: f.omega) if left.folds else None
@@ -186,9 +181,9 @@ def _n0_interval(model):
     """Stage 2: the n0 range where omega2 is within 0.05 of 1.6 AND the bottom branch
     of the triple-valued response exists (fold C at X > 0, i.e. n0 < c(C) / 2)."""
     from ..nonlinear.curve import curve_damping
-    from ..nonlinear.branches import trace_branches
+    from ..nonlinear.branches import branch_diagram
 
-    d = trace_branches(model.with_(n0=0.0), (0.5, 8.0), n_seeds=16)
+    d = branch_diagram(model.with_(n0=0.0), (0.5, 8.0), n_seeds=16)
     left = min(d.branches, key=lambda b: b.omega_span[0])
     fc = min(left.folds, key=lambda f: f.omega)
     n0_max = 0.5 * float(curve_damping(fc.frequency, fc.omega, model.nb, model.epsilon,
@@ -246,14 +241,14 @@ def statement_rows(model: Rotorcraft = TONGUE1984) -> tuple:
     Tolerances: the "about" values +-0.1 (read off figures), the junction
     interval exactly, the asymptotic exponent -1 +- 0.02.
     """
-    from ..nonlinear.branches import trace_branches
+    from ..nonlinear.branches import branch_diagram
     from ..nonlinear.junction import branch_junction
 
     rows = []
     jn = branch_junction(model)
     rows.append(StatementRow("branches join for nb~ between 0.036 and 0.037 (Figs. 9, 12)",
                              "0.036-0.037", f"{jn.nb:.5f}", 0.036 < jn.nb < 0.037))
-    diagrams = {nb: trace_branches(model.with_(nb=nb), (0.5, 8.0)) for nb in
+    diagrams = {nb: branch_diagram(model.with_(nb=nb), (0.5, 8.0)) for nb in
                 (0.2, 0.1, 0.04, 0.037, 0.036)}
     rows += _gap_rows(model, diagrams[0.04])
     rows += _shape_rows(model, diagrams)

@@ -152,12 +152,12 @@ def _fig5():
 
 
 def _fig9(omega_range=(0.5, 3.0)):
-    from ..nonlinear.branches import trace_branches
+    from ..nonlinear.branches import branch_diagram
 
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
     for nb, col in _NB_COLOURS.items():
-        d = trace_branches(model.with_(nb=nb), omega_range, ds_max=0.02)
+        d = branch_diagram(model.with_(nb=nb), omega_range, ds_max=0.02)
         branches_plot(d, ax, color=col, label=rf"$\tilde n_b$ = {nb:g}")
     ax.set_xlim(*omega_range)
     ax.set_ylim(bottom=0)
@@ -167,12 +167,13 @@ def _fig9(omega_range=(0.5, 3.0)):
 
 
 def _fig10():
-    from ..nonlinear.branches import hysteresis, trace_branches
+    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.jumps import hysteresis
 
     model = _model()
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     hy = hysteresis(model, (0.5, 2.4),
-                    diagram=trace_branches(model, (0.5, 2.4), ds_max=0.01))
+                    diagram=branch_diagram(model, (0.5, 2.4), ds_max=0.01))
     hysteresis_plot(hy, ax)
     ax.set_xlim(0.8, 2.1)
     ax.set_title(rf"Fig. 10  Hysteresis, $\tilde n_b$ = {model.nb:g} (B on the zero "
@@ -181,10 +182,10 @@ def _fig10():
 
 
 def _fig11():
-    from ..nonlinear.branches import trace_branches
+    from ..nonlinear.branches import branch_diagram
 
     model = _model()
-    d = trace_branches(model, (0.5, 2.4), ds_max=0.01)
+    d = branch_diagram(model, (0.5, 2.4), ds_max=0.01)
     left = min(d.branches, key=lambda b: b.omega_span[0])
     fig, (ax, axz) = plt.subplots(1, 2, figsize=(10, 4.4))
     solution_curve_plot(left, ax)
@@ -200,13 +201,13 @@ def _fig11():
 
 
 def _fig12():
-    from ..nonlinear.branches import trace_branches
+    from ..nonlinear.branches import branch_diagram
 
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
     starts = {}
     for nb, col in ((0.04, "k"), (0.037, "tab:orange")):
-        d = trace_branches(model.with_(nb=nb), (0.5, 8.0), ds_max=0.02)
+        d = branch_diagram(model.with_(nb=nb), (0.5, 8.0), ds_max=0.02)
         branches_plot(d, ax, color=col, label=rf"$\tilde n_b$ = {nb:g}")
         # the right branch: the one reaching the end of the range; its first fold
         right = [f for b in d.branches if b.omega_span[1] >= 8.0 - 1e-9

@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..model.units import rad_s_to_rpm  # noqa: E402
 from .linear import coleman_plot, floquet_figure, growth_plot  # noqa: E402
 
 __all__ = ["png_base64", "linear_figure", "branches_figure", "junction_figure",
@@ -34,7 +35,7 @@ def png_base64(fig, dpi: int = 110) -> str:
 def _rpm_axis(ax, heli):
     if heli is None:
         return
-    k = heli.p0 * 60.0 / (2.0 * np.pi)
+    k = float(rad_s_to_rpm(heli.p0))
     top = ax.secondary_xaxis("top", functions=(lambda w: w * k, lambda r: r / k))
     top.set_xlabel("rotor speed, rpm")
 

@@ -16,7 +16,7 @@ def _axes(ax):
 
 
 def time_history_plot(result, ax=None):
-    """Fuselage motion x~(tau) of a :class:`~groundres.simulate.SimulationResult`."""
+    """Fuselage motion x~(tau) of a :class:`~groundres.timedomain.simulate.Simulation`."""
     ax = _axes(ax)
     ax.plot(result.t, result.x, lw=0.6)
     if result.window:

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..model.units import peak_lag_angle, rad_s_to_hz, rad_s_to_rpm
+
 __all__ = ["Context", "Units", "table", "figure", "fig", "NotApplicable",
            "require_identical_blades", "glance"]
 
@@ -23,25 +25,22 @@ class Units:
         return self.heli is not None
 
     def rpm(self, w):
-        return float(w) * self.heli.p0 * 60.0 / (2.0 * math.pi)
+        """Rotor speed in rpm from omega~."""
+        return float(rad_s_to_rpm(self.heli.omega_rad_s(w)))
 
     def hz(self, a):
-        return float(a) * self.heli.p0 / (2.0 * math.pi)
+        """Frequency in Hz from the nondimensional a~."""
+        return float(rad_s_to_hz(self.heli.omega_rad_s(a)))
 
     def metres(self, x):
         """Fuselage displacement, m, from the scaled ``x~ = gamma x``."""
         return float(x) / self.heli.gamma
 
     def lag_deg(self, mode, n_blades):
-        """Peak blade lag angle, degrees, of a cycle with multiblade amplitudes ``mode``.
-
-        ``xi_1 = (2/n)(eta sin psi + phi cos psi)`` with ``eta = eta~/kappa``
-        (inverse of Eqs. 3-4) holds two harmonics, of amplitudes
-        ``|F - iE| / 2`` and ``|F + iE| / 2`` (``E, F`` = eta~, phi~ amplitudes).
-        """
-        e, f = complex(mode[1]), complex(mode[2])
-        peak = (abs(f - 1j * e) + abs(f + 1j * e)) / 2.0
-        return math.degrees((2.0 / n_blades) * peak / self.heli.kappa)
+        """Peak blade lag angle, degrees, of a cycle with multiblade amplitudes ``mode``."""
+        kappa = self.heli.kappa
+        return math.degrees(float(peak_lag_angle(complex(mode[1]) / kappa,
+                                                 complex(mode[2]) / kappa, n_blades)))
 
     def lag_damper(self, nb):
         """Lag damper C_b (N m s/rad) for nb~ (ordinary convention, see model.py)."""

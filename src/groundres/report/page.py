@@ -15,7 +15,7 @@ import html
 import os
 from dataclasses import dataclass, field
 
-from .._version import __version__
+from ..version import __version__
 from ..model.examples import Example
 from ..model.rotorcraft import Rotorcraft
 from .common import NotApplicable, glance

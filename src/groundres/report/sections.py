@@ -55,7 +55,7 @@ def model_section(ctx: Context):
 
 
 def linear_section(ctx: Context):
-    from ..linear.eigen import linear_response, max_real_part, unstable_bands
+    from ..linear.eigen import linear_response, unstable_bands
     from .floquet import band_rows, degradation_table, floquet_linear_section
 
     m, u = ctx.model, ctx.units
@@ -70,7 +70,7 @@ def linear_section(ctx: Context):
     out.append(table(head, rows) if bands else
                '<p class="ok">No unstable band: the zero solution is linearly stable over the '
                "whole range.</p>")
-    margin_html, nb_need, n0_need = _margins(m, u, ctx.grid(400), max_real_part)
+    margin_html, nb_need, n0_need = _margins(m, u, ctx.grid(400))
     out.append(margin_html)
     out.append(figure(ctx, lambda: _fig("linear_figure", resp, bands, u.heli),
                       "Coleman diagram and growth rates (Eqs. 7-9); unstable bands shaded."))
@@ -80,10 +80,12 @@ def linear_section(ctx: Context):
                           "n0_needed": n0_need, "method": "multiblade"}
 
 
-def _margins(m, u, grid, max_real_part):
+def _margins(m, u, grid):
     """Damping needed for linear stability over the range, each damping alone."""
-    nb = _damping_needed(m, "nb", grid, max_real_part)
-    n0 = _damping_needed(m, "n0", grid, max_real_part)
+    from ..linear.design import stabilising_damping
+
+    nb = stabilising_damping(m, "nb", grid).value
+    n0 = stabilising_damping(m, "n0", grid).value
     items = []
     if math.isfinite(nb):
         text = f"blade damping nb~ &ge; {nb:.4g} (the model has {m.nb:.4g})"
@@ -108,35 +110,18 @@ def _margins(m, u, grid, max_real_part):
             "</ul>"), nb, n0
 
 
-def _damping_needed(model, name, grid, max_real_part, hi=4.0):
-    """Smallest damping ``name`` (nb or n0) making every critical real part negative."""
-    def unstable(value):
-        mm = model.with_(**{name: value})
-        return max(max_real_part(mm, w) for w in grid) > 0
-    lo = 0.0
-    if not unstable(lo):
-        return 0.0
-    if unstable(hi):
-        return math.nan
-    for _ in range(40):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if unstable(mid) else (lo, mid)
-    return hi
-
-
 def lco_section(ctx: Context):
-    from ..nonlinear.branches import hysteresis, trace_branches
+    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.jumps import hysteresis
     from ..nonlinear.cycles import lco_response
 
     require_identical_blades(ctx, "The describing-function limit-cycle analysis")
     m, u = ctx.model, ctx.units
-    diagram = trace_branches(m, ctx.omega_range)
+    diagram = branch_diagram(m, ctx.omega_range)
     lco = lco_response(m, ctx.grid(1500))
     hyst = hysteresis(m, ctx.omega_range, diagram=diagram)
     bands = _bands(ctx)
     jumps = [_jump_dict(j) for j in hyst.jumps]
-    extra, check = _walked_jumps(ctx, lco, jumps, bands)
-    jumps = jumps + extra
     out = ["<p>Every describing-function limit cycle (Eqs. 22, 23, 27; the damper replaced "
            "by its equivalent damping, Eq. 24), stability from the quasi-linear system. "
            "Branches are traced by continuation through their folds.</p>"]
@@ -154,7 +139,7 @@ def lco_section(ctx: Context):
                "the response jumps to the nearest stable state at the same speed (a limit "
                "cycle or rest) as the rotor speed moves past the fold; where the zero solution "
                "loses stability at a band edge with no small stable cycle to take over, it "
-               "jumps up to a large one.</p>" + _jumps_table(jumps, u) + check)
+               "jumps up to a large one.</p>" + _jumps_table(jumps, u))
     out.append("<h3>Stable limit cycles at selected speeds</h3>" + _cycles_table(lco, u, m))
     st = np.flatnonzero(lco.stable)
     top = int(st[np.argmax(lco.amplitude[st])]) if st.size else None
@@ -176,34 +161,6 @@ def _jump_dict(j) -> dict:
             "from_amplitude": j.from_amplitude,
             "to_amplitude": j.to_amplitude, "from_frequency": j.from_frequency,
             "to_frequency": j.to_frequency}
-
-
-def _walked_jumps(ctx, lco, jumps, bands):
-    """Jumps met walking the speed over the enumerated states (``report_jumps``).
-
-    Returns the walked jumps not already among the fold jumps (band-edge jumps)
-    and the cross-check paragraph.
-    """
-    from ..linear.eigen import linear_response
-    from ..nonlinear.jumps import find_jumps
-
-    growth = linear_response(ctx.model, lco.speeds).critical.real
-    edges = [e for b in bands for e in (b.low, b.high)]
-    walked = find_jumps(lco, growth, edges=edges)
-    step = float(lco.speeds[1] - lco.speeds[0])
-
-    def matched(w):
-        return any(j["direction"] == w["direction"] and abs(j["omega"] - w["omega"]) < 2 * step
-                   for j in jumps)
-    extra = [dict(w, where="band edge" if w["located"] else "grid") for w in walked
-             if not matched(w)]
-    text = (f"Cross-check: walking the rotor speed up from rest and down from the largest "
-            f"state over {lco.speeds.size} speeds (the enumerated states only, no "
-            f"continuation) meets {len(walked)} jump(s), of which {len(walked) - len(extra)} "
-            f"at the fold jumps (within two grid steps, {2 * step:.2g})")
-    if extra:
-        text += f"; the other {len(extra)} (band edges) are added to the table"
-    return extra, f'<p class="note">{text}.</p>'
 
 
 def _folds_table(diagram, u):

@@ -3,7 +3,7 @@
 from ..exports import lazy_exports
 
 _EXPORTS = {
-    'analyses': ('Variable', 'Analysis', 'ANALYSES', 'get_analysis', 'available_analyses',),
+    'analyses': ('Variable', 'Analysis', 'ANALYSES', 'get_analysis',),
     'cluster': ('dask_client', 'run_chunks',),
     'run': ('SweepResult', 'run_sweep', 'sweep', 'load_sweep', 'spec_from_dict',),
     'spec': (

@@ -18,8 +18,6 @@ its labelled arrays before anything runs:
     (:func:`groundres.simulate.simulate`), next to the describing function's
     prediction.
 
-An engine that has not landed yet keeps its entry; :func:`get_analysis` then
-raises ModelError saying so.
 """
 
 from __future__ import annotations
@@ -32,7 +30,7 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis", "available_analyses"]
+__all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis"]
 
 
 @dataclass(frozen=True)
@@ -83,13 +81,6 @@ class Analysis:
             return None
         return getattr(importlib.import_module(self.module), self.batch_function)
 
-    def available(self) -> tuple[bool, str]:
-        """Whether the engine is importable, and why not."""
-        try:
-            self.point
-        except (ImportError, AttributeError) as exc:
-            return False, f"{type(exc).__name__}: {exc}"
-        return True, ""
 
 
 # -- point functions -----------------------------------------------------------
@@ -238,31 +229,7 @@ ANALYSES = {
 
 
 def get_analysis(name: str) -> Analysis:
-    """The analysis ``name``; ModelError if unknown or its engine is not available."""
+    """The analysis ``name``; ModelError listing the names if it is unknown."""
     if name not in ANALYSES:
         raise ModelError(f"analysis must be one of {sorted(ANALYSES)}, got {name!r}")
-    analysis = ANALYSES[name]
-    ok, why = _engine_ready(name)
-    if not ok:
-        raise ModelError(f"analysis {name!r} is not available in this version of groundres "
-                         f"(its engine has not landed yet: {why})")
-    return analysis
-
-
-def _engine_ready(name: str) -> tuple[bool, str]:
-    need = {"junction": ("groundres.nonlinear.junction", "branch_junction"),
-            "simulation": ("groundres.timedomain.simulate", "simulate")}.get(name)
-    if need is None:
-        return True, ""
-    try:
-        module = importlib.import_module(need[0])
-    except ImportError as exc:
-        return False, str(exc)
-    if not hasattr(module, need[1]):
-        return False, f"{need[0]} has no {need[1]}"
-    return True, ""
-
-
-def available_analyses() -> list[str]:
-    """Names of the analyses whose engines are importable now."""
-    return [name for name in ANALYSES if _engine_ready(name)[0]]
+    return ANALYSES[name]

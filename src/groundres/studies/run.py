@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._version import __version__
+from ..version import __version__
 from ..model.dampers import damper_from_dict
 from ..errors import ModelError
 from ..model.examples import Example

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._version import __version__
+from ..version import __version__
 from ..errors import ModelError
 from ..model.examples import Example
 from ..model.rotorcraft import Helicopter, Rotorcraft, rad_s_to_rpm

@@ -4,7 +4,9 @@ DF-vs-exact checks, the basin threshold."""
 from ..exports import lazy_exports
 
 _EXPORTS = {
-    'dfcheck': ('DFComparison', 'compare_df', 'settled_first_harmonic', 'blade_state',),
+    'dfcheck': (
+        'DFComparison', 'df_comparison', 'compare_df', 'settled_first_harmonic', 'blade_state',
+    ),
     'equations': (
         'KINEMATICS', 'damper_element', 'mbc_params', 'blades_params', 'forced_params',
         'quasilinear_amplitude', 'state_size',
@@ -25,10 +27,13 @@ _EXPORTS = {
         'orbit_harmonics', 'STABILITY_MARGIN',
     ),
     'simulate': (
-        'EQUATIONS', 'OUTCOMES', 'DimensionalHistory', 'SimulationResult', 'initial_state',
-        'to_multiblade',
+        'EQUATIONS', 'OUTCOMES', 'DimensionalHistory', 'Simulation', 'SimulationResult',
+        'initial_state', 'to_multiblade',
     ),
     'states': ('lag_degrees',),
-    'threshold': ('ThresholdResult', 'basin_threshold', 'classify_starts', 'coexisting_pair',),
+    'threshold': (
+        'BasinThreshold', 'ThresholdResult', 'basin_threshold', 'classify_starts',
+        'coexisting_pair',
+    ),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -34,7 +34,7 @@ from .equations import blades_params, mbc_params
 from .kernel import integrate
 from .states import blade_state
 
-__all__ = ["DFComparison", "compare_df", "settled_first_harmonic", "blade_state"]
+__all__ = ["DFComparison", "df_comparison", "compare_df", "settled_first_harmonic", "blade_state"]
 
 
 @dataclass(frozen=True)
@@ -125,7 +125,7 @@ def settled_first_harmonic(model: Rotorcraft, omega: float, y0, *, tau: float = 
     return float(np.hypot(coef[1], coef[2])), float(freq), Status.PERIODIC
 
 
-def compare_df(model: Rotorcraft, omegas, *, tau: float = 3000.0,
+def df_comparison(model: Rotorcraft, omegas, *, tau: float = 3000.0,
                simulate: bool = True) -> DFComparison:
     """DF cycles, exact orbits and (for Floquet-stable cycles) simulations at ``omegas``."""
     rows = []
@@ -147,3 +147,7 @@ def compare_df(model: Rotorcraft, omegas, *, tau: float = 3000.0,
         orbit_max_abs_x=arr[6], floquet_stable=arr[7].astype(bool), max_multiplier=arr[8],
         orbit_success=arr[9].astype(bool), sim_amplitude=arr[10], sim_frequency=arr[11],
         sim_status=tuple(cols[12]))
+
+
+#: The former name of :func:`df_comparison`.
+compare_df = df_comparison

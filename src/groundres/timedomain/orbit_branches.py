@@ -19,6 +19,7 @@ import numpy as np
 
 from ..numerics.continuation import pseudo_arclength
 from ..errors import ModelError
+from ..status import Status
 from ..nonlinear.cycles import LimitCycle, limit_cycles
 from ..model.rotorcraft import Rotorcraft
 from .orbits import _PHASE_INDEX, _flow, _make_orbit, df_seed
@@ -50,7 +51,7 @@ class PeriodicBranch:
     df_found: np.ndarray = field(repr=False)
     fold_omegas: tuple
     success: bool
-    status: str
+    status: Status
     message: str
 
     @property
@@ -83,7 +84,7 @@ class PeriodicBranch:
         out["max_multiplier"] = np.abs(self.multipliers).max(axis=1).tolist()
         out.update(label_disagreements=self.label_disagreements(),
                    fold_omegas=list(self.fold_omegas), success=self.success,
-                   status=self.status, message=self.message)
+                   status=self.status.code, message=self.message)
         return out
 
 
@@ -149,7 +150,7 @@ def periodic_branch(model: Rotorcraft, seed: LimitCycle, omega_bounds, *,
         Passed to :func:`groundres.continuation.pseudo_arclength` (arclength in
         the scaled unknowns ``(y0 / s, T, omega~)``).
     min_size : float
-        The branch ends (status ``"small_amplitude"``, a success) where the
+        The branch ends (status ``SMALL_AMPLITUDE``, a success) where the
         orbit's largest state component falls below ``min_size`` times the
         seed's: it is shrinking onto the equilibrium at a Hopf point, where the
         trivial solution would otherwise capture the continuation.
@@ -163,8 +164,8 @@ def periodic_branch(model: Rotorcraft, seed: LimitCycle, omega_bounds, *,
                             bounds=tuple(omega_bounds), tol=tol)
     orbits = [_point_orbit(model, shoot, v) for v in cont.points]
     status, message, success = cont.status, cont.message, cont.success
-    if status == "step_too_small" and np.abs(cont.points[-1][:6]).max() < 3 * min_size:
-        status, success = "small_amplitude", True
+    if status is Status.STEP_TOO_SMALL and np.abs(cont.points[-1][:6]).max() < 3 * min_size:
+        status, success = Status.SMALL_AMPLITUDE, True
         message = (f"the orbit shrank below min_size = {min_size:g} of the seed's size "
                    f"near omega~ = {cont.points[-1][7]:.6g}: it is closing in on the "
                    f"equilibrium, as at a Hopf point of Eqs. (21)-(23)")
@@ -226,7 +227,7 @@ def branches_joined(model: Rotorcraft, seed_omega: float, omega_max: float) -> b
                          f"seed from (choose a speed on the left branch)")
     br = periodic_branch(model, cycles[-1], (0.5 * seed_omega, omega_max), direction=1.0,
                          ds=0.1, ds_max=0.8, max_steps=600)
-    return br.status == "bounds" and br.omega[-1] >= omega_max * (1 - 1e-9)
+    return br.status is Status.BOUNDS and br.omega[-1] >= omega_max * (1 - 1e-9)
 
 
 def exact_junction(model: Rotorcraft, nb_bracket, *, seed_omega: float, omega_max: float,

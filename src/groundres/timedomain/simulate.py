@@ -35,6 +35,7 @@ __all__ = [
     "EQUATIONS",
     "OUTCOMES",
     "DimensionalHistory",
+    "Simulation",
     "SimulationResult",
     "blade_state",
     "initial_state",
@@ -51,7 +52,7 @@ OUTCOMES = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DECAYED, Status.DIVER
 
 
 @dataclass(frozen=True)
-class SimulationResult:
+class Simulation:
     """One simulation and its steady-state analysis (nondimensional, scaled).
 
     Attributes
@@ -123,6 +124,10 @@ class SimulationResult:
         return _dimensional(self, helicopter)
 
 
+#: The former name of :class:`Simulation`.
+SimulationResult = Simulation
+
+
 @dataclass(frozen=True)
 class DimensionalHistory:
     """A simulation in SI units: time s, fuselage m, blade lag angles deg."""
@@ -145,7 +150,7 @@ def _kind_params(model: Rotorcraft, omega: float, equations: str):
     return equations, blades_params(model, omega, EQUATIONS[equations])
 
 
-def _dimensional(res: SimulationResult, heli: Helicopter) -> DimensionalHistory:
+def _dimensional(res: Simulation, heli: Helicopter) -> DimensionalHistory:
     lag = lag_degrees(res.model, res.omega, res.equations, res.t, res.states, heli.kappa)
     x_m = heli.fuselage_m(res.x)
     tail = slice(res.window[0], None) if res.window else slice(None)
@@ -264,7 +269,7 @@ def simulate(model: Rotorcraft, omega: float, tau: float = 3000.0, init="x0=0.1"
              equations: str = "mbc", *, rtol: float = 1e-9, atol: float = 1e-12,
              tau_max: float | None = None, settle_tol: float = 1e-4, n_harmonics: int = 5,
              samples_per_period: int = 64, n_window: int = 20, floor: float = 1e-6,
-             ceiling: float = 1e6) -> SimulationResult:
+             ceiling: float = 1e6) -> Simulation:
     """Simulate Eqs. (21)-(23), (A1) or (A2) and extract the steady state.
 
     Parameters
@@ -296,7 +301,7 @@ def simulate(model: Rotorcraft, omega: float, tau: float = 3000.0, init="x0=0.1"
 
     Returns
     -------
-    SimulationResult
+    Simulation
     """
     from ..validation import check_int, check_real
 
@@ -329,7 +334,7 @@ def simulate(model: Rotorcraft, omega: float, tau: float = 3000.0, init="x0=0.1"
                                                                               hc.spectrum)
     if status is Status.DECAYED:
         harmonics = np.zeros(opts["n_harmonics"])
-    return SimulationResult(
+    return Simulation(
         model=model, omega=omega, equations=equations,
         init=init if isinstance(init, str) else "state", t=t, states=states,
         amplitude=amplitude, frequency=float(frequency), harmonics=np.asarray(harmonics),

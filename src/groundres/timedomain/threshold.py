@@ -39,13 +39,13 @@ from .orbits import df_seed
 from .equations import mbc_params
 from .kernel import integrate_batch
 
-__all__ = ["ThresholdResult", "basin_threshold", "classify_starts", "coexisting_pair", "OUTCOMES"]
+__all__ = ["BasinThreshold", "ThresholdResult", "basin_threshold", "classify_starts", "coexisting_pair", "OUTCOMES"]
 
 OUTCOMES = ("decays", "grows", "undecided", "failed")
 
 
 @dataclass(frozen=True)
-class ThresholdResult:
+class BasinThreshold:
     """The smallest perturbation reaching the large cycle, per speed (arrays (m,)).
 
     Attributes
@@ -83,6 +83,9 @@ class ThresholdResult:
                 "stable_amplitude": self.stable_amplitude.tolist(),
                 "success": self.success.tolist(), "message": list(self.message)}
 
+
+#: The former name of :class:`BasinThreshold`.
+ThresholdResult = BasinThreshold
 
 _UNIT_SHAPES = {"x0": np.array([1.0, 0, 0, 0, 0, 0]), "eta0": np.array([0, 1.0, 0, 0, 0, 0])}
 
@@ -171,7 +174,7 @@ def _bisect(run, lo, hi, ok, msg, rel_tol, max_iter):
 
 def basin_threshold(model: Rotorcraft, omegas, *, shape: str = "lco",
                     bracket=(0.5, 2.0), rel_tol: float = 1e-3, tau: float = 1500.0,
-                    max_iter: int = 40) -> ThresholdResult:
+                    max_iter: int = 40) -> BasinThreshold:
     """Bisect the scale of ``shape`` between decay and growth at each speed.
 
     Parameters
@@ -217,6 +220,6 @@ def basin_threshold(model: Rotorcraft, omegas, *, shape: str = "lco",
     _bisect(run, lo, hi, ok, msg, rel_tol, max_iter)
     crit = np.where(ok, 0.5 * (lo + hi), np.nan)
     amp = crit * (xu if shape == "lco" else 1.0)
-    return ThresholdResult(omega=omegas, shape=shape, critical_scale=crit,
+    return BasinThreshold(omega=omegas, shape=shape, critical_scale=crit,
                            critical_amplitude=amp, unstable_amplitude=xu,
                            stable_amplitude=xs, success=ok, message=tuple(msg))

@@ -1,0 +1,82 @@
+"""Units and one formula each: rotor speed in rpm, rad/s and Hz; blade lag angles.
+
+Every conversion of rotor speed or frequency and every blade-lag-angle formula
+of the package is here, so the command line, the report and the plots print
+the same number for the same quantity.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..validation import check_int
+
+__all__ = ["blade_lag_angles", "peak_lag_angle", "rpm_to_rad_s", "rad_s_to_rpm",
+           "rad_s_to_hz"]
+
+
+def blade_lag_angles(eta, phi, psi, n_blades: int):
+    """Individual lag angles from the multiblade coordinates (inverse of Eqs. 3-4).
+
+    For n >= 3 identical blades in the cyclic (whirling) motion that Eqs. (7)-(9)
+    describe, ``xi_k = (2 / n) (eta sin psi_k + phi cos psi_k)``.
+
+    Parameters
+    ----------
+    eta, phi : array_like, shape (m,)
+        Unscaled multiblade coordinates (rad), i.e. ``eta~ / kappa``.
+    psi : array_like, shape (m,) or (m, n)
+        Blade azimuths ``psi_k = omega t + 2 pi (k - 1) / n``; if 1-D it is the
+        azimuth of blade 1 and the others are offset.
+    n_blades : int
+        n >= 3.
+
+    Returns
+    -------
+    ndarray, shape (m, n)
+        Lag angle of each blade, rad.
+    """
+    n = check_int("n_blades", n_blades, 3)
+    eta = np.asarray(eta, dtype=float)[..., None]
+    phi = np.asarray(phi, dtype=float)[..., None]
+    psi = np.asarray(psi, dtype=float)
+    if psi.ndim == eta.ndim - 1:
+        psi = psi[..., None] + 2.0 * np.pi * np.arange(n) / n
+    return (2.0 / n) * (eta * np.sin(psi) + phi * np.cos(psi))
+
+
+def rpm_to_rad_s(rpm):
+    """Rotor speed in rad/s from rev/min."""
+    return np.asarray(rpm, dtype=float) * (2.0 * np.pi / 60.0)
+
+
+def rad_s_to_rpm(omega):
+    """Rotor speed in rev/min from rad/s."""
+    return np.asarray(omega, dtype=float) * (60.0 / (2.0 * np.pi))
+
+
+
+def rad_s_to_hz(omega):
+    """Frequency in Hz from rad/s."""
+    return np.asarray(omega, dtype=float) / (2.0 * np.pi)
+
+
+def peak_lag_angle(eta, phi, n_blades: int):
+    """Largest lag angle of a blade in a whirl with cyclic amplitudes ``eta``, ``phi``.
+
+    With ``eta(t) = Re(H e^{i a t})``, ``phi(t) = Re(Phi e^{i a t})`` (complex
+    amplitudes of the unscaled multiblade coordinates of Eqs. 3-4, rad) and
+    ``xi_k = (2/n)(eta sin psi_k + phi cos psi_k)`` (:func:`blade_lag_angles`),
+    each blade moves at the two frequencies ``a +- Omega`` with complex amplitudes
+    ``(Phi -+ i H) / n``, so its largest excursion (reached over time when the two
+    are incommensurate) is ``(|Phi - i H| + |Phi + i H|) / n``.
+
+    Parameters
+    ----------
+    eta, phi : array_like of complex
+        Complex amplitudes (broadcast together), rad.
+    n_blades : int
+        n >= 3.
+    """
+    h, f = np.asarray(eta), np.asarray(phi)
+    return (np.abs(f - 1j * h) + np.abs(f + 1j * h)) / check_int("n_blades", n_blades, 3)

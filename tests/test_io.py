@@ -29,7 +29,7 @@ def test_tongue1984_file_matches_paperset():
 
 
 def test_hammond1974_file_has_the_published_values():
-    ex = load_model(shipped_model_path("hammond1974"))
+    ex = load_model(shipped_model_path("hammond1974_x"))
     h = ex.helicopter
     published = dict(n_blades=4, blade_mass=94.9, first_moment=289.1, lag_inertia=1084.7,
                      hinge_offset=0.3048, fuselage_mass=8026.6, gear_stiffness=1_240_481.8,
@@ -44,7 +44,7 @@ def test_hammond1974_file_has_the_published_values():
     assert ex.model.nb == pytest.approx(4067.5 / (2 * 1084.7 * p0), rel=1e-12)
     assert ex.rpm_range == (50.0, 400.0)
     assert ex.omega_range[0] == pytest.approx(50 * 2 * math.pi / 60 / p0, rel=1e-12)
-    assert ex.model == get_example("hammond1974").model
+    assert ex.model == get_example("hammond1974_x").model
 
 
 def _write(tmp_path, text, name="m.toml"):
@@ -99,13 +99,13 @@ def test_good_nondimensional_file_and_damper_table(tmp_path):
 
 
 def test_helicopter_errors(tmp_path):
-    text = open(shipped_model_path("hammond1974")).read()
+    text = open(shipped_model_path("hammond1974_x")).read()
     cases = [
         (("lag_damper_N_m_s_per_rad = 4067.5", "lag_damper = 4067.5"),
          "[helicopter] lag_damper: unknown key"),
         (("blade_mass_kg = 94.9", "blade_mass_kg = -94.9"),
          "[helicopter]: blade_mass must be in (0, inf), got -94.9"),
-        (("n_blades = 4", "n_blades = 1"), "n_blades must be an integer >= 2, got 1"),
+        (("n_blades = 4", "n_blades = 1"), "n_blades must be an integer in [2, 10000], got 1"),
         (("rpm = [50.0, 400.0]", "omega = [1.0, 2.0]"), "[speeds] omega: unknown key"),
         (("hinge_offset_m = 0.3048\n", ""), "[helicopter] hinge_offset_m: required key"),
         (("lag_spring_N_m_per_rad = 0.0", "lag_dampers_N_m_s_per_rad = [1.0, 2.0]"),
@@ -122,13 +122,13 @@ def test_helicopter_errors(tmp_path):
 def test_missing_file_and_unknown_shipped_name(tmp_path):
     with pytest.raises(ModelError, match="model file not found"):
         load_model(tmp_path / "none.toml")
-    with pytest.raises(ModelError, match=r"shipped model must be one of \['hammond1974', "
+    with pytest.raises(ModelError, match=r"shipped model must be one of \['hammond1974', 'hammond1974_x', "
                                          r"'tongue1984'\]"):
         shipped_model_path("bell47")
 
 
 def test_per_blade_lag_dampers_make_a_dissimilar_rotor(tmp_path):
-    text = open(shipped_model_path("hammond1974")).read().replace(
+    text = open(shipped_model_path("hammond1974_x")).read().replace(
         "lag_spring_N_m_per_rad = 0.0",
         "lag_dampers_N_m_s_per_rad = [4067.5, 4067.5, 4067.5, 0.0]")
     ex = load_model(_write(tmp_path, text))
@@ -148,7 +148,7 @@ def test_round_trip_nondimensional(tmp_path_factory, eps, nu0, n0, nb, pb0, n):
 
 
 def test_round_trip_helicopter(tmp_path):
-    ex = get_example("hammond1974")
+    ex = get_example("hammond1974_x")
     back = load_model(save_model(ex, tmp_path / "h.toml"))
     assert back.helicopter == ex.helicopter and back.model == ex.model
     assert "gear_stiffness_N_per_m = 1240481.8" in dumps_model(ex)

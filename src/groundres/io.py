@@ -66,11 +66,23 @@ HELICOPTER_KEYS = {
     "fuselage_mass_kg": ("fuselage_mass", True),
     "gear_stiffness_N_per_m": ("gear_stiffness", True),
     "gear_damping_N_s_per_m": ("gear_damping", True),
-    "hydraulic_coefficient_N_s2_per_m2": ("hydraulic_coefficient", True),
+    "hydraulic_coefficient_N_s2_per_m2": ("hydraulic_coefficient", False),
     "lag_damper_N_m_s_per_rad": ("lag_damper", True),
     "lag_dampers_N_m_s_per_rad": ("lag_dampers", False),
     "lag_spring_N_m_per_rad": ("lag_spring", False),
+    "fuselage_mass_y_kg": ("fuselage_mass_y", False),
+    "gear_stiffness_y_N_per_m": ("gear_stiffness_y", False),
+    "gear_damping_y_N_s_per_m": ("gear_damping_y", False),
+    "hub_height_m": ("hub_height", False),
 }
+#: keys of the optional [helicopter.roll] and [helicopter.pitch] tables
+ROTATION_KEYS = ("inertia_kg_m2", "stiffness_N_m_per_rad", "damping_N_m_s_per_rad")
+#: keys of each [[helicopter.mode]] table (a fuselage mode; the modal form)
+MODE_KEYS = ("mass_kg", "stiffness_N_per_m", "damping_N_s_per_m", "hub_x", "hub_y")
+#: [helicopter] keys a modal fuselage does not need (it replaces them)
+_PHYSICAL_FUSELAGE = ("fuselage_mass_kg", "gear_stiffness_N_per_m", "gear_damping_N_s_per_m",
+                      "fuselage_mass_y_kg", "gear_stiffness_y_N_per_m",
+                      "gear_damping_y_N_s_per_m", "hub_height_m")
 #: TOML key of the [model] table -> required.
 MODEL_KEYS = {"epsilon": True, "nu0": True, "n0": True, "nb": True, "pb0": False,
               "n_blades": False, "kappa": False, "blade_damping": False}
@@ -128,10 +140,38 @@ def _build(f: _File, where: str, cls, kwargs):
         raise f.error(where, str(exc)) from None
 
 
+def _sub_table(f: _File, value, where: str, keys) -> tuple:
+    if not isinstance(value, dict):
+        raise f.error(where, f"must be a table, got {value!r}")
+    f.keys(value, where[1:-1], keys, keys)
+    return tuple(float(_number(f, f"{where} {k}", value[k])) for k in keys)
+
+
+def _modes(f: _File, value) -> tuple:
+    if not isinstance(value, list) or not value:
+        raise f.error("[[helicopter.mode]]", f"must be one or more tables, got {value!r}")
+    return tuple(_sub_table(f, mode, f"[helicopter.mode {k + 1}]", MODE_KEYS)
+                 for k, mode in enumerate(value))
+
+
 def _helicopter(f: _File, data: dict) -> Example:
-    table = f.table(data, "helicopter")
+    table = dict(f.table(data, "helicopter"))
+    extra = {}
+    for name in ("roll", "pitch"):
+        if name in table:
+            extra[name] = _sub_table(f, table.pop(name), f"[helicopter.{name}]", ROTATION_KEYS)
+    if "mode" in table:
+        extra["modes"] = _modes(f, table.pop("mode"))
+        bad = [k for k in _PHYSICAL_FUSELAGE if k in table]
+        if bad or "roll" in extra or "pitch" in extra:
+            raise f.error(f"[helicopter] {bad[0] if bad else 'roll/pitch'}",
+                          "a modal fuselage ([[helicopter.mode]]) replaces the physical "
+                          "description; give one or the other")
+        first = extra["modes"][0]
+        table["fuselage_mass_kg"], table["gear_stiffness_N_per_m"] = first[0], first[1]
+        table["gear_damping_N_s_per_m"] = first[2]
     f.keys(table, "helicopter", HELICOPTER_KEYS, [k for k, (_, r) in HELICOPTER_KEYS.items() if r])
-    kwargs = {}
+    kwargs = dict(extra)
     for key, value in table.items():
         field = HELICOPTER_KEYS[key][0]
         if field == "lag_dampers":
@@ -148,9 +188,14 @@ def _helicopter(f: _File, data: dict) -> Example:
     rpm = _range(f, "[speeds] rpm", speeds["rpm"])
     omega = tuple(float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
     meta = data["groundres"]
-    return Example(name=meta.get("name", os.path.basename(f.path)), model=heli.to_rotorcraft(),
+    name = meta.get("name", os.path.basename(f.path))
+    try:
+        ground = heli.to_ground(name)
+    except ModelError as exc:
+        raise f.error("[helicopter]", str(exc)) from None
+    return Example(name=name, model=heli.to_rotorcraft() if heli.is_paper_form else None,
                    omega_range=omega, source=meta.get("source", f.path), helicopter=heli,
-                   rpm_range=rpm)
+                   rpm_range=rpm, general=ground)
 
 
 def _nondimensional(f: _File, data: dict) -> Example:
@@ -253,8 +298,17 @@ def dumps_model(example: Example) -> str:
     lines = _table("groundres", meta)
     if example.helicopter is not None:
         heli = example.helicopter
-        lines += _table("helicopter", {key: getattr(heli, field)
-                                       for key, (field, _) in HELICOPTER_KEYS.items()})
+        items = {key: getattr(heli, field) for key, (field, _) in HELICOPTER_KEYS.items()}
+        if heli.modes is not None:
+            items = {k: v for k, v in items.items() if k not in _PHYSICAL_FUSELAGE}
+        if heli.fuselage_mass_y is None:
+            items.pop("gear_damping_y_N_s_per_m")
+        lines += _table("helicopter", items)
+        for name in ("roll", "pitch"):
+            if getattr(heli, name) is not None:
+                lines += _table(f"helicopter.{name}", dict(zip(ROTATION_KEYS, getattr(heli, name))))
+        for mode in heli.modes or ():
+            lines += _table("[helicopter.mode]", dict(zip(MODE_KEYS, mode)))
         rpm = example.rpm_range
         if rpm is None:
             from .model.rotorcraft import rad_s_to_rpm

@@ -50,7 +50,7 @@ def test_range_and_counts(capsys):
 
 
 def test_dimensional_units_for_a_helicopter_example(capsys):
-    status, out, _ = _run(capsys, ["lco", "--example", "hammond1974", "--nb", "0.02",
+    status, out, _ = _run(capsys, ["lco", "--example", "hammond1974_x", "--nb", "0.02",
                                    "--omega", "5.0", "--json"])
     data = json.loads(out)
     assert status == 0 and data["solutions"]

@@ -62,10 +62,10 @@ def test_dissimilar_and_two_bladed_use_floquet(capsys):
 
 
 def test_example_with_helicopter_reports_rpm(capsys):
-    data = _json(capsys, ["linear", "--example", "hammond1974", "--omega", "1:2:20",
+    data = _json(capsys, ["linear", "--example", "hammond1974_x", "--omega", "1:2:20",
                           "--blade-damping", "0,0.1543450077,0.1543450077,0.1543450077",
                           "--json"])
-    heli = get_example("hammond1974").helicopter
+    heli = get_example("hammond1974_x").helicopter
     assert len(data["unstable_bands"]) == 1
     low, high = data["unstable_bands"][0]
     rpm = data["unstable_bands_rpm"][0]

@@ -54,9 +54,9 @@ def test_model_file_gives_the_same_answer_as_the_example(capsys):
 
     from groundres.io import shipped_model_path
 
-    path = str(shipped_model_path("hammond1974"))
+    path = str(shipped_model_path("hammond1974_x"))
     results = []
-    for source in (["--model", path], ["--example", "hammond1974"]):
+    for source in (["--model", path], ["--example", "hammond1974_x"]):
         assert main(["linear", *source, "--blade-damping", "0,0.154,0.154,0.154",
                      "--omega", "1.2:1.9:30", "--json"]) == 0
         results.append(json.loads(capsys.readouterr().out))

@@ -38,7 +38,7 @@ def test_json_matches_library(capsys):
 
 def test_blades_plot_and_dimensional(capsys, tmp_path):
     png = tmp_path / "sim.png"
-    code, out, err = _run(capsys, ["simulate", "--example", "hammond1974", "--omega", "1.0",
+    code, out, err = _run(capsys, ["simulate", "--example", "hammond1974_x", "--omega", "1.0",
                                    "--tau", "60", "--equations", "blades2", "--init", "x0=0.05",
                                    "--plot", str(png), "--json"])
     assert code == 0, err

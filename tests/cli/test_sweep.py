@@ -44,7 +44,7 @@ def test_junction_sweep_command(tmp_path, capsys):
 def test_model_file_and_rpm(tmp_path, capsys):
     from groundres.io import shipped_model_path
     out = tmp_path / "h.nc"
-    assert main(["sweep", "--model", shipped_model_path("hammond1974"), "--analysis", "linear",
+    assert main(["sweep", "--model", shipped_model_path("hammond1974_x"), "--analysis", "linear",
                  "--rpm", "100:300:5", "--out", str(out), "--quiet"]) == 0
     ds = xr.load_dataset(out)
     np.testing.assert_allclose(ds["rpm"].values, np.linspace(100, 300, 5), rtol=1e-12)

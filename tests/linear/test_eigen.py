@@ -139,6 +139,9 @@ def test_band_cut_by_range_is_flagged_open():
 
 
 def test_response_consistent_with_bands_and_labels():
+    """The general response of the paper's model: its roots are the six of the
+    characteristic polynomial plus the collective and differential lag pairs
+    ``s^2 + 2 nb s + omega_b^2`` (an independent closed form), to 1e-10."""
     w = np.linspace(0.3, 6.0, 120)
     resp = linear_response(MODEL, w)
     bands = unstable_bands(MODEL, 0.3, 6.0)
@@ -147,28 +150,34 @@ def test_response_consistent_with_bands_and_labels():
         inside |= (w > b.low) & (w < b.high)
     assert np.array_equal(resp.unstable, inside)
     assert np.allclose(resp.critical.real, [max_real_part(MODEL, x) for x in w])
-    f = resp.frequency
-    assert np.all(f[:, 2] > f[:, 4])               # progressive above regressive
-    assert np.allclose(np.sort_complex(resp.eigenvalues),
-                       np.sort_complex(np.array([eigenvalues(MODEL, x) for x in w])))
+    for k, x in enumerate(w):
+        lag = np.roots([1.0, 2.0 * MODEL.nb, float(MODEL.omega_b2(x))])
+        ref = np.concatenate([eigenvalues(MODEL, x), lag, lag])
+        cost = np.abs(resp.eigenvalues[k][:, None] - ref[None, :])
+        i, j = linear_sum_assignment(cost)
+        assert cost[i, j].max() < 1e-10 * (1 + np.abs(ref).max())
     d = resp.to_dict()
-    assert d["modes"] == list(MODE_LABELS) and len(d["critical_real"]) == w.size
-    df = resp.to_dataframe()
-    assert len(df) == 6 * w.size and set(df["mode"]) == set(MODE_LABELS)
+    assert set(MODE_LABELS) <= set(d["modes"]) and len(d["critical_real"]) == w.size
+    assert {"collective lag", "differential lag"} <= set(d["modes"])
+    assert np.all(resp.mac > 0.9)                 # the modes were followed continuously
 
 
 @pytest.mark.parametrize("w", [0.3, 4.0, 6.0])
 def test_body_label_is_fuselage_motion_off_resonance(w):
+    """Labels from the shapes: at a speed off resonance the root named body is fuselage
+    motion and the roots named lag are a circular whirl of (eta, phi): checked on the
+    eigenvectors of the paper's 3x3 state matrix (an independent assembly)."""
     model = LIGHT
     resp = linear_response(model, [w])
-    s_body = resp.eigenvalues[0, 0]
     vals, vecs = np.linalg.eig(state_matrix(model, w))
-    v = vecs[:3, np.argmin(np.abs(vals - s_body))]
+    v = vecs[:3, np.argmin(np.abs(vals - resp.mode_root("body")[0]))]
     assert abs(v[0]) ** 2 / np.sum(np.abs(v) ** 2) > 0.9
-    for col in (2, 4):                  # lag-labelled roots: a circular whirl of (eta, phi)
-        v = vecs[:3, np.argmin(np.abs(vals - resp.eigenvalues[0, col]))]
+    for name in ("regressive lag", "progressive lag"):
+        v = vecs[:3, np.argmin(np.abs(vals - resp.mode_root(name)[0]))]
         zp, zm = abs(v[1] + 1j * v[2]), abs(v[1] - 1j * v[2])
         assert min(zp, zm) < 0.1 * max(zp, zm)
+    fr, fp = (abs(resp.mode_root(n)[0].imag) for n in ("regressive lag", "progressive lag"))
+    assert fp > fr                                # progressive above regressive
 
 
 def test_stability_map_matches_bands():

@@ -24,7 +24,7 @@ Oracles and tolerances
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 from scipy.integrate import solve_ivp
 from scipy.optimize import linear_sum_assignment
 
@@ -82,6 +82,11 @@ def test_monodromy_matches_independent_integration(model, w):
     sol = solve_ivp(_direct_rhs(model, w), (0, 2 * np.pi / w), np.eye(d).ravel(),
                     method="DOP853", rtol=1e-12, atol=1e-13)
     ref = sol.y[:, -1].reshape(d, d)
+    # the package orders the coordinates (x, xi_1..xi_n), the reference (xi_1..xi_n, x)
+    n = model.n_blades
+    order = np.r_[n, np.arange(n)]
+    order = np.r_[order, n + 1 + order]
+    ref = ref[np.ix_(order, order)]
     phi = monodromy(model, w)
     assert np.abs(phi - ref).max() < 1e-8 * (1 + np.abs(ref).max())
     mu, mu_ref = np.linalg.eigvals(phi), np.linalg.eigvals(ref)
@@ -96,8 +101,11 @@ def test_monodromy_matches_independent_integration(model, w):
 def test_liouville_formula(n, eps, nu0, n0, dampings, w):
     model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=0.1, n_blades=n,
                        blade_damping=tuple(dampings[:n]))
-    _, logdet = np.linalg.slogdet(monodromy(model, w))
     ref = trace_integral(model, w)
+    # det Phi = exp(ref): below e^-25 the smallest multipliers are lost in the round-off
+    # of the largest (slogdet of so ill-conditioned a matrix is good to ~1e-7 only)
+    assume(abs(ref) < 25)
+    _, logdet = np.linalg.slogdet(monodromy(model, w))
     assert abs(logdet - ref) < 1e-9 * (1 + abs(ref))
 
 
@@ -128,7 +136,7 @@ def test_rk8_convergence_order():
 
 
 def test_failed_damper_destabilises_hammond():
-    ex = get_example("hammond1974")
+    ex = get_example("hammond1974_x")
     model = ex.model
     lo, hi = ex.omega_range
     assert unstable_bands(model, lo, hi) == []

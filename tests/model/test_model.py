@@ -44,7 +44,7 @@ def test_n_blades_and_per_blade_damping_checked():
 
 def test_hammond_groups_by_hand():
     """Hammond (1974) data; groups computed from the nomenclature definitions."""
-    heli = get_example("hammond1974").helicopter
+    heli = get_example("hammond1974_x").helicopter
     M = 8026.6 + 4 * 94.9
     assert heli.total_mass == pytest.approx(M)
     assert heli.p0 == pytest.approx(math.sqrt(1_240_481.8 / M))

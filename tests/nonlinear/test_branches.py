@@ -187,7 +187,7 @@ def test_subcritical_band_edges_are_jumps_up_from_rest(tmp_path):
     from groundres.io import load_model, shipped_model_path
     from groundres.linear import max_real_part
 
-    text = open(shipped_model_path("hammond1974")).read()
+    text = open(shipped_model_path("hammond1974_x")).read()
     text = text.replace("gear_damping_N_s_per_m = 51078.7", "gear_damping_N_s_per_m = 4000.0")
     text = text.replace("lag_damper_N_m_s_per_rad = 4067.5", "lag_damper_N_m_s_per_rad = 300.0")
     (tmp_path / "weak.toml").write_text(text)

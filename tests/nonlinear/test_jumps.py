@@ -78,7 +78,7 @@ def test_fold_jumps_of_the_paper_set_match_the_walk_and_the_enumeration():
 
 
 def test_band_edge_jumps_of_a_weakly_damped_hammond_match_the_walk():
-    ex = get_example("hammond1974")
+    ex = get_example("hammond1974_x")
     model = ex.model.with_(nb=0.01, n0=0.02)
     jumps = _check(model, ex.omega_range)
     assert any(j.from_amplitude == 0.0 for j in jumps)

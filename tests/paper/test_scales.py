@@ -27,7 +27,7 @@ def test_shipped_kappa_is_the_inferred_one(scales):
 
 
 def test_scales_match_a_real_helicopter(scales):
-    heli = hammond1974_helicopter()
+    heli = hammond1974_helicopter(y=False)
     assert scales.s_over_m == pytest.approx(heli.first_moment / heli.total_mass, rel=0.2)
     assert scales.gamma == pytest.approx(heli.gamma, rel=0.2)
     assert scales.kappa == pytest.approx(heli.kappa, rel=0.2)

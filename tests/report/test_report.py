@@ -40,7 +40,7 @@ def tongue(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def hammond():
-    return build_report(get_example("hammond1974"), figures=False, **QUICK)
+    return build_report(get_example("hammond1974_x"), figures=False, **QUICK)
 
 
 def test_every_section_ran(tongue, hammond):
@@ -66,7 +66,7 @@ def test_band_edges_against_polynomial_roots(tongue):
 
 
 def test_dimensional_units_against_independent_conversions():
-    ex = get_example("hammond1974")
+    ex = get_example("hammond1974_x")
     model = ex.model.with_(nb=0.01, n0=0.02)        # damper degraded: cycles exist
     u = Units(ex.helicopter)
     lco = lco_response(model, np.linspace(1.0, 3.0, 20))
@@ -147,7 +147,7 @@ def test_page_in_headless_chromium(tongue, tmp_path):
 def test_report_command(tmp_path, capsys):
     from groundres.io import shipped_model_path
     out = tmp_path / "h.html"
-    assert main(["report", "--model", shipped_model_path("hammond1974"), "--out", str(out),
+    assert main(["report", "--model", shipped_model_path("hammond1974_x"), "--out", str(out),
                  "--quick", "--speeds", "100", "--no-figures"]) == 0
     assert "model: ok" in capsys.readouterr().out
     assert "Ground resonance report: hammond1974" in out.read_text()
@@ -165,7 +165,7 @@ def test_dissimilar_rotor_uses_floquet_and_says_what_does_not_apply(tmp_path):
     route agrees with the multiblade one (no band) in the degradation table."""
     from groundres.linear import floquet_max_real
     from groundres.io import load_model, shipped_model_path
-    text = open(shipped_model_path("hammond1974")).read().replace(
+    text = open(shipped_model_path("hammond1974_x")).read().replace(
         "lag_spring_N_m_per_rad = 0.0", "lag_dampers_N_m_s_per_rad = [4067.5, 4067.5, 4067.5, 0.0]")
     path = tmp_path / "failed.toml"
     path.write_text(text)
@@ -178,7 +178,7 @@ def test_dissimilar_rotor_uses_floquet_and_says_what_does_not_apply(tmp_path):
     for edge, sign in ((lo, -1), (hi, 1)):
         assert floquet_max_real(ex.model, edge - sign * 1e-3) > 0     # inside
         assert floquet_max_real(ex.model, edge + sign * 1e-3) < 0     # outside
-    intact = build_report(get_example("hammond1974"), figures=False, sections=["linear"],
+    intact = build_report(get_example("hammond1974_x"), figures=False, sections=["linear"],
                           **QUICK)
     assert intact.summary["linear"]["bands"] == []
     assert '<td class="num">100 %</td><td>stable</td>' in intact.html
@@ -192,7 +192,7 @@ def test_jump_up_at_a_subcritical_band_edge(tmp_path):
     the edge (no small stable one; the jump lands on the smallest stable one)."""
     from groundres.io import load_model, shipped_model_path
     from groundres.linear import max_real_part
-    text = open(shipped_model_path("hammond1974")).read()
+    text = open(shipped_model_path("hammond1974_x")).read()
     text = text.replace("gear_damping_N_s_per_m = 51078.7", "gear_damping_N_s_per_m = 4000.0")
     text = text.replace("lag_damper_N_m_s_per_rad = 4067.5", "lag_damper_N_m_s_per_rad = 300.0")
     path = tmp_path / "weak.toml"

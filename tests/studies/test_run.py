@@ -76,7 +76,7 @@ def test_attributes_carry_inputs_and_version(tmp_path):
 
 
 def test_dimensional_grid_and_rpm_coordinate():
-    ham = get_example("hammond1974")
+    ham = get_example("hammond1974_x")
     ds = sweep(ham, "linear", None, {"nb": [0.0, 0.15]}).dataset
     np.testing.assert_allclose(ds["rpm"].values[[0, -1]], ham.rpm_range, rtol=1e-12)
     by_si = sweep(ham, "linear", None, {"lag_damper": [4067.5]}).dataset

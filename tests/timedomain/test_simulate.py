@@ -121,7 +121,7 @@ def test_cycles_and_envelope_on_known_signals():
 
 
 def test_dimensional_output_hammond():
-    heli = hammond1974_helicopter()
+    heli = hammond1974_helicopter(y=False)
     model = heli.to_rotorcraft()
     omega = float(heli.omega_tilde(2 * np.pi * 200 / 60))
     r = simulate(model, omega, 200.0, "x0=0.01", tau_max=200.0)

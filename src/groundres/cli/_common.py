@@ -6,6 +6,7 @@ import json
 import math
 import os
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -15,6 +16,9 @@ from ..errors import ModelError
 from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
+    "Target",
+    "target_from_args",
+    "target_speeds",
     "add_model_options",
     "model_from_args",
     "add_omega_option",
@@ -87,11 +91,22 @@ def source_example(args):
     return get_example(name) if name else None
 
 
+_GROUPS = ("epsilon", "nu0", "n0", "nb", "pb0", "kappa", "n_blades", "blade_damping", "damper")
+
+
+def _overrides(args) -> list:
+    return [k for k in _GROUPS if getattr(args, k, None) is not None]
+
+
 def model_from_args(args) -> Rotorcraft:
-    """Build and validate the Rotorcraft named by the options."""
+    """Build and validate the paper's Rotorcraft named by the options."""
     base = {}
     example = source_example(args)
     if example is not None:
+        if example.model is None:
+            raise ModelError(f"{example.name!r} is a general model (its fuselage moves in more "
+                             f"than x): this analysis needs the paper's x-only form; use an "
+                             f"x-only model (e.g. --example hammond1974_x)")
         base = dict(example.model.to_dict())
         base.pop("damper")
         base["damper"] = example.model.damper
@@ -128,10 +143,121 @@ def _int_or_text(text):
         return text
 
 
-def add_omega_option(parser, *, default: str | None = None, help_extra: str = "") -> None:
+def add_omega_option(parser, *, default: str | None = None, help_extra: str = "",
+                     dimensional: bool = True) -> None:
     parser.add_argument("--omega", metavar="W", default=default,
-                        help="nondimensional rotor speed: a value, or a range lo:hi[:count] "
-                             f"(default count 200){help_extra}")
+                        help="nondimensional rotor speed omega~ = Omega/p0: a value, or a range "
+                             f"lo:hi[:count] (default count 200){help_extra}")
+    if dimensional:
+        parser.add_argument("--rpm", metavar="R", help="rotor speed in rpm (a dimensional "
+                                                        "model): R or LO:HI[:N]")
+        parser.add_argument("--rad-s", dest="rad_s", metavar="R",
+                            help="rotor speed in rad/s (a dimensional model): R or LO:HI[:N]")
+
+
+@dataclass(frozen=True)
+class Target:
+    """What a command analyses: the general model, and the paper's form when it exists.
+
+    ``ground`` is the GroundModel (SI for a dimensional model, the paper's scaled
+    units otherwise); ``rotorcraft`` the paper's Rotorcraft (x-only fuselage,
+    overrides applied) or None; ``helicopter`` the SI data for dimensional output,
+    None when an override changed the groups its scales depend on.
+    """
+
+    ground: object
+    rotorcraft: object
+    helicopter: object
+    example: object
+
+    @property
+    def dimensional(self) -> bool:
+        return self.ground.units == "SI"
+
+    def to_ground_speed(self, omega_tilde):
+        """omega~ -> the ground model's speed unit (rad/s for SI)."""
+        if self.dimensional:
+            return self.helicopter.omega_rad_s(omega_tilde)
+        return np.asarray(omega_tilde, dtype=float)
+
+    def to_omega_tilde(self, speeds):
+        if self.dimensional:
+            return self.helicopter.omega_tilde(speeds)
+        return np.asarray(speeds, dtype=float)
+
+
+def target_from_args(args) -> Target:
+    """The model of ``--example``/``--model`` (general) or of the nondimensional options.
+
+    Nondimensional overrides of an example (``--nb`` ...) act on its paper form; then
+    the analysis runs on that Rotorcraft's general model in scaled units, with SI
+    output kept when the override leaves the scales alone (:func:`example_helicopter`).
+    """
+    from ..model.ground import from_rotorcraft
+
+    example = source_example(args)
+    overrides = _overrides(args)
+    if example is not None and not overrides:
+        heli = example.helicopter
+        return Target(ground=example.ground, rotorcraft=example.model, helicopter=heli,
+                      example=example)
+    model = model_from_args(args)
+    heli = example_helicopter(args)
+    if heli is not None:                     # damping overrides of a dimensional x-only model
+        ground = heli.to_ground(example.name)
+        ground = _apply_damping(ground, heli, model)
+        return Target(ground=ground, rotorcraft=model, helicopter=heli, example=example)
+    return Target(ground=from_rotorcraft(model), rotorcraft=model, helicopter=None,
+                  example=example)
+
+
+def _apply_damping(ground, heli, model):
+    """The SI model with the nondimensional dampings of ``model`` (n0~, nb~ per blade)."""
+    inertia, p0, mass = heli.lag_inertia, heli.p0, heli.total_mass
+    rotor = ground.rotor
+    for k, nb in enumerate(model.blade_dampings):
+        rotor = rotor.with_blade(k, lag_damper=2.0 * nb * inertia * p0)
+    from ..model.ground import Fuselage
+
+    fus = ground.fuselage
+    damping = fus.damping.copy()
+    damping[0, 0] = 2.0 * model.n0 * mass * p0
+    fus = Fuselage(mass=fus.mass, damping=damping, stiffness=fus.stiffness, hub=fus.hub,
+                   names=fus.names)
+    return ground.with_rotor(rotor).with_fuselage(fus)
+
+
+def target_speeds(args, target: Target, *, default_count: int = 200) -> np.ndarray:
+    """Rotor speeds in the ground model's unit from ``--omega``/``--rpm``/``--rad-s``.
+
+    Default: the example's range (``default_count`` speeds).
+    """
+    from ..model.units import rpm_to_rad_s
+
+    given = [o for o in ("omega", "rpm", "rad_s") if getattr(args, o, None) is not None]
+    if len(given) > 1:
+        raise ModelError(f"give one of --omega, --rpm, --rad-s, not {len(given)} "
+                         f"({', '.join('--' + g.replace('_', '-') for g in given)})")
+    if given and given[0] in ("rpm", "rad_s") and not target.dimensional:
+        raise ModelError(f"--{given[0].replace('_', '-')} needs a dimensional model (a "
+                         f"helicopter in SI units); this one is nondimensional: use --omega")
+    if given and given[0] == "omega" and target.dimensional and target.helicopter is None:
+        raise ModelError("--omega needs the helicopter's p0; give --rpm or --rad-s")
+    if not given:
+        if target.example is None:
+            raise ModelError("--omega is required (a value or a range lo:hi[:count]) "
+                             "(or give --example NAME or --model FILE)")
+        lo, hi = target.example.speed_range if target.dimensional else \
+            target.example.omega_range
+        return np.linspace(lo, hi, default_count)
+    name = given[0]
+    values = parse_omega(getattr(args, name), default_count=default_count,
+                         name=name.replace("_", "-"))
+    if name == "rpm":
+        return np.asarray(rpm_to_rad_s(values))
+    if name == "omega":
+        return target.to_ground_speed(values)
+    return values
 
 
 def parse_omega(text: str | None, *, default_count: int = 200, name: str = "omega") -> np.ndarray:

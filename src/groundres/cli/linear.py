@@ -1,21 +1,28 @@
-"""``groundres linear``: linear ground-resonance stability against rotor speed.
+"""``groundres linear``: linear ground-resonance stability of any rotorcraft against rotor speed.
 
-Identical blades (n >= 3) use the multiblade eigenvalues (Eqs. 7-9); a
-dissimilar rotor (``--blade-damping``), a two-bladed rotor (``--n-blades 2``) or
-``--floquet`` use the individual-blade Floquet analysis (Eqs. 1-2). With
-``--json`` one JSON object is printed: ``unstable_bands`` (a list of
-``[low, high]`` in omega~), ``bands`` (the same with open-end flags and peak
-growth), and the per-speed eigen data. For a single ``--omega`` value the
-``unstable_bands`` entry is ``[[w, w]]`` if that speed is unstable, else ``[]``.
+Examples::
+
+    groundres linear --model helicopter.toml --json          # the file's [speeds] rpm
+    groundres linear --example hammond1974 --rpm 50:400:351 --plot coleman.png
+    groundres linear --epsilon 0.04 --nu0 0.25 --n0 0.025 --nb 0.04 --omega 0.2:6
+
+Identical blades (n >= 3) use the multiblade eigenvalues with modes tracked by
+their shapes (MAC); a dissimilar rotor, a two-bladed one or ``--floquet`` the
+Floquet exponents of the individual-blade equations. With ``--json`` one object
+is printed: ``unstable_bands`` (``[low, high]`` in omega~ = Omega/p0),
+``unstable_bands_rpm`` and ``unstable_bands_rad_s`` for a dimensional model,
+``bands`` (open-end flags, peak growth), ``growth_rate`` per speed and ``eigen``
+(per mode: growth, frequency in the model's unit, and Hz and rad/s for a
+dimensional model). For a single speed ``unstable_bands`` is ``[[w, w]]`` if that
+speed is unstable, else ``[]``.
 """
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from ._common import (add_model_options, add_omega_option, check_plot_path, emit_json,
-                      example_helicopter, model_from_args, save_figure, speeds_from_args)
+                      save_figure, target_from_args, target_speeds)
 
 __all__ = ["register", "run"]
 
@@ -25,100 +32,100 @@ def register(sub) -> None:
     add_model_options(p)
     add_omega_option(p, help_extra="; default: the example's range")
     p.add_argument("--floquet", action="store_true",
-                   help="use the individual-blade Floquet analysis (Eqs. 1-2) even for "
-                        "identical blades")
+                   help="use the individual-blade Floquet analysis even for identical blades")
     p.add_argument("--plot", metavar="FILE.png", help="write a Coleman diagram and growth rates")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
 
+def _analyse(ground, speeds, use_floquet):
+    from ..linear import floquet_bands, floquet_response, unstable_bands
+    from ..linear.modes import modal_response
 
-
-
-
-def _analyse(model, omega, use_floquet):
-    from ..linear.floquet import floquet_bands, floquet_response
-    from ..linear.eigen import linear_response, max_real_part, unstable_bands
-
-    lo, hi = float(omega[0]), float(omega[-1])
+    lo, hi = float(speeds[0]), float(speeds[-1])
     if use_floquet:
-        response = floquet_response(model, omega)
+        response = floquet_response(ground, speeds)
         growth = response.max_real
-        bands = (floquet_bands(model, lo, hi, n_grid=min(max(omega.size, 20), 80))
-                 if omega.size > 1 else [])
+        bands = floquet_bands(ground, lo, hi, n_grid=min(max(speeds.size, 20), 80),
+                              xtol=1e-9 * hi) if speeds.size > 1 else None
     else:
-        response = linear_response(model, omega)
-        growth = np.array([max_real_part(model, float(w)) for w in omega])
-        bands = unstable_bands(model, lo, hi, n_grid=max(400, omega.size)) \
-            if omega.size > 1 else []
-    if omega.size == 1:
-        bands = None
-    return response, growth, bands
+        response = modal_response(ground, speeds)
+        growth = response.critical.real
+        bands = unstable_bands(ground, lo, hi, n_grid=max(400, speeds.size)) \
+            if speeds.size > 1 else None
+    return response, np.asarray(growth), bands
 
 
-def _band_lists(bands, omega, growth):
-    if bands is None:                       # a single speed
-        return [[float(omega[0]), float(omega[0])]] if growth[0] > 0 else [], []
-    return [b.as_list() for b in bands], [b.to_dict() for b in bands]
+def _eigen_dict(response, target):
+    from ..model.units import rad_s_to_hz
 
-
-def _rpm(args, values):
-    from ..model.rotorcraft import rad_s_to_rpm
-
-    heli = example_helicopter(args)
-    if heli is None:
-        return None
-    return [[float(rad_s_to_rpm(heli.omega_rad_s(w))) for w in pair] for pair in values]
+    data = response.to_dict()
+    data.pop("model", None)
+    if target.dimensional and "frequency" in data:
+        freq = np.asarray(data["frequency"], dtype=float)
+        data["frequency_rad_s"] = freq.tolist()
+        data["frequency_hz"] = rad_s_to_hz(freq).tolist()
+    return data
 
 
 def run(args) -> int:
-    model = model_from_args(args)
-    omega = speeds_from_args(args)
+    from ..model.units import rad_s_to_rpm
+
+    target = target_from_args(args)
+    speeds = np.sort(target_speeds(args, target))
     check_plot_path(args.plot)
-    use_floquet = bool(args.floquet or not model.is_isotropic or model.n_blades == 2)
-    response, growth, bands = _analyse(model, omega, use_floquet)
-    pairs, details = _band_lists(bands, omega, growth)
-    out = {
-        "route": "floquet" if use_floquet else "multiblade",
-        "model": model.to_dict(),
-        "omega_range": [float(omega[0]), float(omega[-1])],
-        "unstable_bands": pairs,
-        "bands": details,
-        "growth_rate": growth.tolist(),
-        "unstable": (growth > 0).tolist(),
-        "eigen": response.to_dict(),
-    }
-    rpm = _rpm(args, pairs)
-    if rpm is not None:
-        out["unstable_bands_rpm"] = rpm
+    ground = target.ground
+    use_floquet = bool(args.floquet or not ground.has_multiblade_form)
+    response, growth, bands = _analyse(ground, speeds, use_floquet)
+    if bands is None:                        # a single speed
+        pairs = [[float(speeds[0])] * 2] if growth[0] > 0 else []
+        details = []
+    else:
+        pairs, details = bands.as_lists(), [b.to_dict() for b in bands]
+    out = {"route": "floquet" if use_floquet else "multiblade",
+           "model": (target.rotorcraft.to_dict() if target.rotorcraft is not None
+                     and not target.dimensional else ground.to_dict()),
+           "units": ground.units, "speeds": speeds.tolist(),
+           "omega_range": [float(speeds[0]), float(speeds[-1])]}
+    if target.dimensional:
+        out["unstable_bands_rad_s"] = pairs
+        out["unstable_bands_rpm"] = [rad_s_to_rpm(p).tolist() for p in pairs]
+        if target.helicopter is not None:
+            out["omega_range"] = target.to_omega_tilde(out["omega_range"]).tolist()
+            out["unstable_bands"] = [target.to_omega_tilde(p).tolist() for p in pairs]
+        out["rpm"] = rad_s_to_rpm(speeds).tolist()
+    else:
+        out["unstable_bands"] = pairs
+    out.update(bands=details, growth_rate=growth.tolist(), unstable=(growth > 0).tolist(),
+               eigen=_eigen_dict(response, target))
     if args.plot:
-        _plot(response, args.plot, use_floquet)
+        _plot(response, args.plot, use_floquet, target)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
     else:
-        _summary(out, omega, growth)
+        _summary(out, speeds, growth, target)
     return 0
 
 
-def _plot(response, path, use_floquet):
+def _plot(response, path, use_floquet, target):
     from ..plots.linear import coleman_figure, floquet_figure
 
-    save_figure(floquet_figure(response) if use_floquet else coleman_figure(response), path)
+    save_figure(floquet_figure(response) if use_floquet else
+                coleman_figure(response, rpm=target.dimensional), path)
 
 
-def _summary(out, omega, growth):
-    m = out["model"]
-    print(f"groundres linear ({out['route']}): epsilon={m['epsilon']:g} nu0={m['nu0']:g} "
-          f"n0~={m['n0']:g} nb~={m['nb']:g} pb0~={m['pb0']:g} n={m['n_blades']}")
+def _summary(out, speeds, growth, target):
+    unit = "rpm" if target.dimensional else "omega~"
+    show = np.asarray(out["rpm"]) if target.dimensional else speeds
+    print(f"groundres linear ({out['route']}): {len(speeds)} speeds, {unit} "
+          f"{show[0]:.6g}..{show[-1]:.6g}")
     k = int(np.argmax(growth))
-    print(f"speeds {omega[0]:g}..{omega[-1]:g} ({omega.size}); largest growth rate "
-          f"{growth[k]:.6g} at omega~={omega[k]:.6g}")
-    if not out["unstable_bands"]:
+    print(f"largest growth rate {growth[k]:.6g} at {unit} {show[k]:.6g}")
+    bands = out.get("unstable_bands_rpm") if target.dimensional else out["unstable_bands"]
+    if not bands:
         print("no unstable speed")
-    rpm = out.get("unstable_bands_rpm") or [None] * len(out["unstable_bands"])
-    for pair, r in zip(out["unstable_bands"], rpm):
-        extra = f"  ({r[0]:.2f} to {r[1]:.2f} rpm)" if r else ""
-        print(f"unstable: omega~ {pair[0]:.10g} to {pair[1]:.10g}{extra}")
+    for pair in bands:
+        print(f"unstable: {unit} {pair[0]:.10g} to {pair[1]:.10g}")
     if out.get("plot"):
         print(f"plot: {out['plot']}")

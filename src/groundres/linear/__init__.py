@@ -10,13 +10,16 @@ _EXPORTS = {
         'DeutschComparison', 'deutsch_comparison',
     ),
     'eigen': (
-        'UnstableBands', 'MODE_LABELS', 'LinearResponse', 'Band', 'bands_of', 'StabilityMap',
+        'UnstableBands', 'LinearResponse', 'MODE_LABELS', 'Band', 'bands_of', 'StabilityMap',
         'eigenvalues', 'max_real_part', 'linear_response', 'unstable_bands', 'stability_map',
     ),
     'floquet': (
         'FloquetResponse', 'state_matrix_periodic', 'monodromy', 'floquet_response',
         'floquet_bands', 'floquet_max_real', 'trace_integral', 'DamperDegradation',
         'damper_degradation',
+    ),
+    'modes': (
+        'ModalResponse', 'modal_response', 'state_matrix_of', 'growth_rate', 'mode_names_of',
     ),
     'neutral': (
         'ab_coefficients', 'eq13_residuals', 'NeutralCurve', 'neutral_curve', 'neutral_nb',

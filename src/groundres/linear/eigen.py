@@ -1,25 +1,14 @@
-"""Linear ground-resonance stability of the multiblade equations (7)-(9).
+"""Linear ground-resonance stability against rotor speed: roots, bands, the (omega~, nb~) map.
 
-For identical blades (n >= 3) the constant-coefficient system (7)-(9) has six
-eigenvalues at each rotor speed omega~: the eigenvalues of
-:func:`groundres.multiblade.state_matrix`, equivalently the roots of
-``Delta(s, 2 n0~)``. This module turns them into
-
-* a Coleman diagram (:func:`linear_response`): modal frequency ``|Im s|``,
-  damping ratio ``-Re s / |s|`` and the critical (largest real part) root at
-  every speed, each root labelled *body*, *regressive lag* or *progressive lag*;
-* the unstable rotor-speed bands ``[omega1, omega2]`` of Figs. 4 and 7
-  (:func:`unstable_bands`): a grid only brackets the sign changes of the
+* :func:`eigenvalues`, :func:`max_real_part`: the six roots of the paper's
+  characteristic polynomial ``Delta(s, 2 n0~)`` (Eqs. 7-9), equivalently the
+  eigenvalues of :func:`groundres.model.state_matrix`;
+* :func:`linear_response`: the Coleman diagram of any model with modes tracked
+  by their shapes (:mod:`groundres.linear.modes`);
+* :func:`unstable_bands`: the unstable rotor-speed bands ``[omega1, omega2]`` of
+  Figs. 4 and 7 for any model: a grid only brackets the sign changes of the
   critical real part, Brent's method then finds each edge to ``xtol``;
 * the stability map in the (omega~, nb~) plane of Fig. 7 (:func:`stability_map`).
-
-Mode labels follow the roots continuously from the uncoupled system
-(``epsilon -> 0``): the body pair solves ``s^2 + 2 n0 s + 1 = 0`` and the lag
-pairs solve ``(D + iG)(D - iG) = 0`` (see :mod:`groundres.multiblade`), whose
-roots are ``-nb + i (+-omega~ +- omega_bd)`` with
-``omega_bd^2 = omega_b~^2 - nb~^2``: progressive ``omega~ + omega_bd``,
-regressive ``|omega~ - omega_bd|`` in the fixed frame. The coupled roots are
-assigned to the uncoupled ones by minimum total distance.
 """
 
 from __future__ import annotations
@@ -27,18 +16,21 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from ..status import Status
 from ..validation import check_real, check_speeds
 from ..numerics.intervals import Band, bands_of
 from ..model.rotorcraft import Rotorcraft
 from ..model.multiblade import characteristic_poly
+from .modes import ModalResponse, modal_response
+
+#: The former name of :class:`~groundres.linear.modes.ModalResponse`.
+LinearResponse = ModalResponse
 
 __all__ = [
     "UnstableBands",
-    "MODE_LABELS",
     "LinearResponse",
+    "MODE_LABELS",
     "Band",
     "bands_of",
     "StabilityMap",
@@ -49,7 +41,8 @@ __all__ = [
     "stability_map",
 ]
 
-#: Labels of the six roots, in the column order of :attr:`LinearResponse.labels`.
+#: The modes of the paper's coupled system (Eqs. 7-9): fuselage, regressive and
+#: progressive lag (the general assembly adds the collective and differential lag).
 MODE_LABELS = ("body", "regressive lag", "progressive lag")
 
 
@@ -68,146 +61,18 @@ def max_real_part(model: Rotorcraft, omega: float) -> float:
     return float(eigenvalues(model, omega).real.max())
 
 
-def _uncoupled_roots(model: Rotorcraft, omega: float) -> tuple[np.ndarray, np.ndarray]:
-    """Roots of the epsilon = 0 system and their label index (0 body, 1 reg, 2 prog)."""
-    body = np.roots([1.0, 2.0 * model.n0, 1.0])
-    wbd = np.sqrt(complex(float(model.omega_b2(omega)) - model.nb ** 2))
-    # -nb + i(w +- wbd) and conjugates; wbd may be imaginary (overdamped lag)
-    prog = -model.nb + 1j * (omega + wbd)
-    reg = -model.nb + 1j * (omega - wbd)
-    refs = np.array([body[0], body[1], prog, np.conj(prog), reg, np.conj(reg)])
-    return refs, np.array([0, 0, 2, 2, 1, 1])
+def linear_response(model, omegas):
+    """Eigenvalues against rotor speed with tracked modes (a Coleman diagram), any model.
 
-
-def _labelled_roots(model: Rotorcraft, omega: float):
-    roots = eigenvalues(model, omega)
-    refs, kinds = _uncoupled_roots(model, omega)
-    upper = roots[roots.imag > 1e-12 * (1.0 + np.abs(roots))]
-    out = np.empty(6, dtype=complex)
-    if upper.size == 3:
-        # three oscillatory pairs: match the upper roots, their conjugates follow
-        ref_up = np.where(refs[0::2].imag >= refs[1::2].imag, refs[0::2], refs[1::2])
-        rows, cols = linear_sum_assignment(np.abs(upper[:, None] - ref_up[None, :]))
-        out[2 * cols] = upper[rows]
-        out[2 * cols + 1] = np.conj(upper[rows])
-    else:                      # overdamped roots on the real axis: match all six
-        rows, cols = linear_sum_assignment(np.abs(roots[:, None] - refs[None, :]))
-        out[cols] = roots[rows]
-        for j in (0, 2, 4):    # keep the upper-half-plane member first in each pair
-            if out[j].imag < out[j + 1].imag:
-                out[j], out[j + 1] = out[j + 1], out[j]
-    return out, kinds.copy()
-
-
-@dataclass(frozen=True)
-class LinearResponse:
-    """Eigen data of Eqs. (7)-(9) against rotor speed (a Coleman diagram).
-
-    Attributes
-    ----------
-    model : Rotorcraft
-        The model (identical blades).
-    omega : ndarray, shape (m,)
-        Nondimensional rotor speeds omega~.
-    eigenvalues : ndarray of complex, shape (m, 6)
-        Roots in pairs: columns (0, 1) body, (2, 3) progressive lag,
-        (4, 5) regressive lag; in each pair the upper-half-plane root first.
-    labels : ndarray of int, shape (m, 6)
-        Index into :data:`MODE_LABELS` for each column.
+    The multiblade eigenvalues of ``model`` (a Rotorcraft: Eqs. 7-9 in the general
+    assembly, with the decoupled collective and differential lag modes; a
+    GroundModel with n >= 3 identical blades), each column one mode followed by
+    eigenvector continuity: :func:`groundres.linear.modes.modal_response`.
+    ``omegas`` ascending.
     """
-
-    model: Rotorcraft
-    omega: np.ndarray
-    eigenvalues: np.ndarray = field(repr=False)
-    labels: np.ndarray = field(repr=False)
-
-    @property
-    def frequency(self) -> np.ndarray:
-        """Modal frequency ``|Im s|`` in the fixed frame, shape (m, 6)."""
-        return np.abs(self.eigenvalues.imag)
-
-    @property
-    def growth_rate(self) -> np.ndarray:
-        """``Re s`` (positive: unstable), shape (m, 6)."""
-        return self.eigenvalues.real
-
-    @property
-    def damping_ratio(self) -> np.ndarray:
-        """``-Re s / |s|``, shape (m, 6)."""
-        mag = np.abs(self.eigenvalues)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(mag > 0, -self.eigenvalues.real / mag, np.nan)
-
-    @property
-    def critical(self) -> np.ndarray:
-        """Root with the largest real part at each speed, shape (m,) complex."""
-        idx = np.argmax(self.eigenvalues.real + 1e-14 * self.eigenvalues.imag, axis=1)
-        return self.eigenvalues[np.arange(self.omega.size), idx]
-
-    @property
-    def critical_label(self) -> list[str]:
-        """Label of the critical root at each speed."""
-        idx = np.argmax(self.eigenvalues.real + 1e-14 * self.eigenvalues.imag, axis=1)
-        return [MODE_LABELS[self.labels[i, j]] for i, j in enumerate(idx)]
-
-    @property
-    def unstable(self) -> np.ndarray:
-        """Boolean (m,): some root has a positive real part."""
-        return self.critical.real > 0
-
-    def to_dict(self) -> dict:
-        """Plain-JSON data: per speed, the upper roots of each mode and the critical root."""
-        upper = self.eigenvalues[:, [0, 4, 2]]
-        crit = self.critical
-        return {
-            "model": self.model.to_dict(),
-            "omega": self.omega.tolist(),
-            "modes": list(MODE_LABELS),
-            "real": upper.real.tolist(),
-            "frequency": np.abs(upper.imag).tolist(),
-            "damping_ratio": self.damping_ratio[:, [0, 4, 2]].tolist(),
-            "critical_real": crit.real.tolist(),
-            "critical_frequency": np.abs(crit.imag).tolist(),
-            "critical_mode": self.critical_label,
-        }
-
-    def to_dataframe(self):
-        """Long-form pandas DataFrame: one row per (speed, root)."""
-        import pandas as pd
-
-        m = self.omega.size
-        return pd.DataFrame({
-            "omega": np.repeat(self.omega, 6),
-            "mode": [MODE_LABELS[k] for k in self.labels.ravel()],
-            "real": self.eigenvalues.real.ravel(),
-            "imag": self.eigenvalues.imag.ravel(),
-            "frequency": self.frequency.ravel(),
-            "damping_ratio": self.damping_ratio.ravel(),
-            "root": np.tile(np.arange(6), m),
-        })
-
-
-def linear_response(model: Rotorcraft, omegas) -> LinearResponse:
-    """Eigenvalues, modal frequencies and damping of Eqs. (7)-(9) against speed.
-
-    Parameters
-    ----------
-    model : Rotorcraft
-        Identical blades (the multiblade transform, Eqs. 3-4, needs them).
-    omegas : array_like, shape (m,) or scalar
-        Nondimensional rotor speeds omega~ > 0.
-
-    Returns
-    -------
-    LinearResponse
-    """
-    model.require_isotropic("linear_response (multiblade Eqs. 7-9)")
-    omega = check_speeds("omega", omegas)
-    eig = np.empty((omega.size, 6), dtype=complex)
-    lab = np.empty((omega.size, 6), dtype=int)
-    for i, w in enumerate(omega):
-        eig[i], lab[i] = _labelled_roots(model, float(w))
-    return LinearResponse(model=model, omega=omega, eigenvalues=eig, labels=lab)
+    if isinstance(model, Rotorcraft):
+        model.require_isotropic("linear_response (multiblade Eqs. 7-9)")
+    return modal_response(model, omegas)
 
 
 @dataclass(frozen=True)
@@ -256,9 +121,16 @@ class UnstableBands:
                 "status": self.status.code, "message": self.message}
 
 
-def unstable_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400,
-                   xtol: float = 1e-12, noise: float = 1e-12) -> UnstableBands:
-    """Unstable rotor-speed bands ``[omega1, omega2]`` of Eqs. (7)-(9) in ``[lo, hi]``.
+def unstable_bands(model, lo: float, hi: float, *, n_grid: int | None = None,
+                   xtol: float | None = None, noise: float | None = None) -> UnstableBands:
+    """Unstable rotor-speed bands ``[omega1, omega2]`` in ``[lo, hi]``, of any model.
+
+    A paper :class:`Rotorcraft` (identical blades) uses the roots of its
+    characteristic polynomial (Eqs. 7-9); a :class:`~groundres.model.GroundModel`
+    with n >= 3 identical blades the eigenvalues of its multiblade equations
+    (defaults: 400 grid speeds, edges to 1e-12); a dissimilar or two-bladed one the
+    Floquet exponents of its individual-blade equations (60 grid speeds, edges to
+    1e-9 relative to the range). Speeds in the model's units (omega~, or rad/s).
 
     The edges are roots of the critical real part ``max Re s(omega~)`` found by
     Brent's method to ``xtol`` (default 1e-12) after a grid of ``n_grid`` speeds
@@ -271,9 +143,25 @@ def unstable_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400
     UnstableBands
         Ascending in omega~; empty if the rotor is stable on the whole range.
     """
-    model.require_isotropic("unstable_bands (multiblade Eqs. 7-9)")
-    bands = bands_of(lambda w: max_real_part(model, w), lo, hi, n_grid=n_grid, xtol=xtol,
-                     noise=noise)
+    from ..model.ground import GroundModel
+
+    if isinstance(model, GroundModel):
+        if not model.has_multiblade_form:
+            from .floquet import floquet_bands
+
+            return floquet_bands(model, lo, hi, n_grid=n_grid or 60,
+                                 xtol=xtol or 1e-9 * float(hi), noise=noise or 1e-11)
+        from .modes import growth_rate
+
+        def growth(w):
+            return growth_rate(model, w)
+    else:
+        model.require_isotropic("unstable_bands (multiblade Eqs. 7-9)")
+
+        def growth(w):
+            return max_real_part(model, w)
+    bands = bands_of(growth, lo, hi, n_grid=n_grid or 400, xtol=xtol or 1e-12,
+                     noise=1e-12 if noise is None else noise)
     return UnstableBands(model=model, omega_range=(float(lo), float(hi)), bands=tuple(bands))
 
 

@@ -1,30 +1,21 @@
-"""Individual-blade linear equations (1)-(2) and their Floquet multipliers.
+"""Floquet theory of the individual-blade equations (Eqs. 1-2 in general): any rotor.
 
-In the scaled variables ``x~ = gamma x``, ``xi~_k = kappa xi_k`` (kappa drops out)
-and nondimensional time tau, Eqs. (1)-(2) read, for blade k = 1..n,
+The linear individual-blade equations of a :class:`~groundres.model.GroundModel`
+(:meth:`~groundres.model.GroundModel.periodic_matrices`; a paper
+:class:`~groundres.model.Rotorcraft` is converted) have coefficients periodic in
+time with the rotor period ``T = 2 pi / W``. Written ``y' = A(t) y`` with
+``y = (q, zeta, q', zeta')`` (fuselage coordinates, lag angles in rad), the
+monodromy matrix ``Phi(T)`` is integrated by a fixed-step explicit Runge-Kutta
+method of order 8 (the Dormand-Prince 8(5,3) tableau, :mod:`groundres.numerics.integrate.tableau`)
+on the matrix ODE; the number of steps follows from the spectral radius of A so
+that ``h |lambda| <= h_lambda``. Its eigenvalues are the Floquet multipliers
+``mu = exp(lambda T)``; the characteristic exponents' real parts ``log|mu| / T``
+are unique (the imaginary parts only modulo W). For identical blades the cyclic
+symmetry ``A(t + T/n) = Q A(t) Q^T`` (Q moves blade k to k+1) gives
+``Phi(T) = (Q^T Phi(T/n))^n``: only 1/n of the period is integrated.
 
-    xi~_k'' + 2 nb_k xi~_k' + omega_b^2 xi~_k = (2 eps / n) x~'' sin psi_k          (1)
-    x~'' + 2 n0 x~' + x~ = sum_k [(xi~_k'' - w^2 xi~_k) sin psi_k
-                                  + 2 w xi~_k' cos psi_k]                            (2)
-
-with ``psi_k = w tau + 2 pi (k - 1) / n``, ``omega_b^2 = pb0^2 + nu0^2 w^2`` and a
-damping ``nb_k`` per blade (:attr:`Rotorcraft.blade_dampings`). The coefficients
-are periodic with period ``T = 2 pi / w``. Written ``M(tau) q'' + C(tau) q' +
-K(tau) q = 0`` with ``q = (xi~_1 .. xi~_n, x~)`` the inertia is
-
-    M = [[I, -b], [-s^T, 1]],   b_k = (2 eps / n) sin psi_k,  s_k = sin psi_k,
-
-inverted in closed form by its Schur complement ``delta = 1 - s.b`` (``1 - eps``
-for n >= 3; ``1 - 2 eps sin^2 psi_1`` for n = 2, so a two-bladed rotor needs
-``eps < 1/2``, which every physical rotor satisfies: ``eps <= n m_b / 2M``).
-
-The monodromy matrix ``Phi(T)`` of ``y' = A(tau) y``, ``y = (q, q')``, is
-integrated by a fixed-step explicit Runge-Kutta method of order 8 (the
-Dormand-Prince 8(5,3) tableau of :class:`scipy.integrate.DOP853`) on the
-matrix ODE; the number of steps follows from the spectral radius of A so that
-``h |lambda| <= h_lambda``. Its eigenvalues are the Floquet multipliers
-``mu = exp(lambda T)``; the characteristic exponents' real parts
-``log|mu| / T`` are unique (the imaginary parts only modulo w).
+For the paper's model the exponents are the multiblade roots of Eqs. (7)-(9)
+plus the decoupled collective and differential lag roots (``tests/linear``).
 """
 
 from __future__ import annotations
@@ -33,13 +24,13 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import DOP853
 
-from ..validation import check_real, check_speeds
 from ..errors import ModelError
+from ..model.ground import GroundModel, from_rotorcraft
+from ..numerics.integrate import tableau as _tableau
 from ..numerics.intervals import bands_of
+from ..validation import check_real, check_speeds
 from .eigen import UnstableBands
-from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
     "FloquetResponse",
@@ -53,92 +44,77 @@ __all__ = [
     "damper_degradation",
 ]
 
-_RK_A, _RK_B, _RK_C = DOP853.A, DOP853.B, DOP853.C
+_RK_A, _RK_B, _RK_C = (_tableau.A[:_tableau.N_STAGES, :_tableau.N_STAGES],
+                       _tableau.B, _tableau.C[:_tableau.N_STAGES])
 
 
-def _check_inertia(model: Rotorcraft) -> None:
-    if model.n_blades == 2 and not model.epsilon < 0.5:
-        raise ModelError(f"epsilon must be in (0, 0.5) for a two-bladed rotor (the inertia "
-                         f"matrix of Eqs. 1-2 is singular otherwise), got {model.epsilon:g}")
+def _ground(model) -> GroundModel:
+    return model if isinstance(model, GroundModel) else from_rotorcraft(model)
 
 
-def state_matrix_periodic(model: Rotorcraft, omega: float, tau) -> np.ndarray:
-    """``A(tau)`` of Eqs. (1)-(2) as first-order system, shape (k, 2n+2, 2n+2).
+def state_matrix_periodic(model, omega: float, tau) -> np.ndarray:
+    """``A(t)`` of the individual-blade equations, shape (k, 2N, 2N), ``N = m + n``.
 
     Parameters
     ----------
-    model : Rotorcraft
-        n >= 2 blades, per-blade damping allowed.
+    model : GroundModel or Rotorcraft
+        Any n >= 2, dissimilar blades allowed.
     omega : float
-        Rotor speed omega~.
+        Rotor speed (rad/s; omega~ for a scaled model).
     tau : array_like, shape (k,)
-        Nondimensional times.
+        Times (blade 1 at azimuth ``omega tau``).
     """
-    n, w = model.n_blades, float(omega)
+    ground = _ground(model)
+    w = float(omega)
     tau = np.atleast_1d(np.asarray(tau, dtype=float))
-    psi = w * tau[:, None] + 2.0 * np.pi * np.arange(n) / n          # (k, n)
-    s, c = np.sin(psi), np.cos(psi)
-    b = (2.0 * model.epsilon / n) * s
-    delta = 1.0 - np.sum(s * b, axis=1)                              # Schur complement
-    d = n + 1
-    kk, cc = np.zeros((tau.size, d, d)), np.zeros((tau.size, d, d))
-    idx = np.arange(n)
-    kk[:, idx, idx] = float(model.omega_b2(w))
-    kk[:, n, :n] = w * w * s
-    kk[:, n, n] = 1.0
-    cc[:, idx, idx] = 2.0 * model.blade_dampings
-    cc[:, n, :n] = -2.0 * w * c
-    cc[:, n, n] = 2.0 * model.n0
-    minv = np.zeros((tau.size, d, d))
-    minv[:, idx, idx] = 1.0
-    minv[:, :n, :n] += b[:, :, None] * s[:, None, :] / delta[:, None, None]
-    minv[:, :n, n] = b / delta[:, None]
-    minv[:, n, :n] = s / delta[:, None]
-    minv[:, n, n] = 1.0 / delta
-    a = np.zeros((tau.size, 2 * d, 2 * d))
-    a[:, :d, d:] = np.eye(d)
-    a[:, d:, :d] = -minv @ kk
-    a[:, d:, d:] = -minv @ cc
+    mass, damp, stiff = ground.periodic_matrices(w, w * tau)
+    size = mass.shape[1]
+    minv = np.linalg.inv(mass)
+    a = np.zeros((tau.size, 2 * size, 2 * size))
+    a[:, :size, size:] = np.eye(size)
+    a[:, size:, :size] = -minv @ stiff
+    a[:, size:, size:] = -minv @ damp
     return a
 
 
-def _step_count(model: Rotorcraft, omega: float, h_lambda: float) -> int:
+def _step_count(ground, omega: float, h_lambda: float) -> int:
     period = 2.0 * np.pi / omega
-    probe = state_matrix_periodic(model, omega, np.linspace(0.0, period, 8, endpoint=False))
+    # 64 probes: with eps near its limit (two blades) A(t) peaks sharply twice a period
+    probe = state_matrix_periodic(ground, omega, np.linspace(0.0, period, 64, endpoint=False))
     radius = float(np.abs(np.linalg.eigvals(probe)).max())
     return max(16, int(math.ceil(period * max(radius, 1e-3) / h_lambda)))
 
 
-def monodromy(model: Rotorcraft, omega: float, *, h_lambda: float = 0.15,
+def monodromy(model, omega: float, *, h_lambda: float = 0.15,
               steps: int | None = None, symmetry: bool = True) -> np.ndarray:
-    """Monodromy matrix ``Phi(2 pi / omega~)`` of Eqs. (1)-(2), shape (2n+2, 2n+2).
+    """Monodromy matrix ``Phi(2 pi / omega)`` of the individual-blade equations, (2N, 2N).
 
     ``steps`` fixes the number of RK8 steps per period; otherwise it is chosen
-    so that ``h * (spectral radius of A) <= h_lambda``. For identical blades
-    (and ``symmetry``) the cyclic symmetry ``A(tau + T/n) = Q A(tau) Q^T`` (Q
-    moves blade k to k+1) gives ``Phi(T) = (Q^T Phi(T/n))^n``: only 1/n of the
-    period is integrated.
+    so that ``h * (spectral radius of A) <= h_lambda``. For identical blades (and
+    ``symmetry``) only 1/n of the period is integrated (module docstring).
     """
-    _check_inertia(model)
+    ground = _ground(model)
     w = check_real("omega", omega, 0.0, low_open=True)
-    n_steps = _step_count(model, w, h_lambda) if steps is None else int(steps)
-    n = model.n_blades
+    n_steps = _step_count(ground, w, h_lambda) if steps is None else int(steps)
+    n, m = ground.n_blades, ground.n_body
     period = 2.0 * np.pi / w
-    if not (symmetry and model.is_isotropic):
-        return _propagate(model, w, period, n_steps)
-    phi = _propagate(model, w, period / n, max(1, -(-n_steps // n)))
+    if not (symmetry and ground.is_identical):
+        return _propagate(ground, w, period, n_steps)
+    phi = _propagate(ground, w, period / n, max(1, -(-n_steps // n)))
     k = np.arange(n)
-    perm = np.concatenate([(k + 1) % n, [n], n + 1 + (k + 1) % n, [2 * n + 1]])
-    q = np.eye(2 * n + 2)[perm]
+    size = m + n
+    perm = np.concatenate([np.arange(m), m + (k + 1) % n])
+    perm = np.concatenate([perm, size + perm])
+    q = np.eye(2 * size)[perm]
     return np.linalg.matrix_power(q.T @ phi, n)
 
 
-def _propagate(model: Rotorcraft, w: float, t_end: float, n_steps: int) -> np.ndarray:
+def _propagate(ground, w: float, t_end: float, n_steps: int) -> np.ndarray:
     """Fundamental matrix at ``t_end`` by ``n_steps`` fixed RK8 steps (DOP853 tableau)."""
     h = t_end / n_steps
-    d = 2 * model.n_blades + 2
+    d = 2 * (ground.n_body + ground.n_blades)
     stages = (np.arange(n_steps)[:, None] + _RK_C[None, :]) * h
-    amat = state_matrix_periodic(model, w, stages.ravel()).reshape(n_steps, _RK_C.size, d, d)
+    amat = state_matrix_periodic(ground, w, stages.ravel()).reshape(n_steps, _RK_C.size, d, d)
     phi = np.eye(d)
     k = np.empty((_RK_C.size, d, d))
     for j in range(n_steps):
@@ -149,21 +125,14 @@ def _propagate(model: Rotorcraft, w: float, t_end: float, n_steps: int) -> np.nd
     return phi
 
 
-def trace_integral(model: Rotorcraft, omega: float, n_points: int = 4096) -> float:
-    """``int_0^T tr A(tau) dtau`` in closed form of the trace (Liouville's formula).
+def trace_integral(model, omega: float, n_points: int = 4096) -> float:
+    """``int_0^T tr A(t) dt`` (Liouville: ``log det Phi(T)``), by the trapezoidal rule.
 
-    ``tr A = -[sum_k 2 nb_k (1 + b_k s_k / delta) - (2 w / delta) sum_k b_k cos psi_k
-    + 2 n0 / delta]``; integrated by the trapezoidal rule, which is spectrally
-    accurate for this smooth periodic integrand.
+    The integrand is smooth and periodic, so the rule is spectrally accurate.
     """
-    n, w = model.n_blades, float(omega)
+    w = float(omega)
     tau = np.arange(n_points) * (2.0 * np.pi / w / n_points)
-    psi = w * tau[:, None] + 2.0 * np.pi * np.arange(n) / n
-    s, c = np.sin(psi), np.cos(psi)
-    b = (2.0 * model.epsilon / n) * s
-    delta = 1.0 - np.sum(s * b, axis=1)
-    tr = -(np.sum(2.0 * model.blade_dampings * (1.0 + b * s / delta[:, None]), axis=1)
-           - 2.0 * w * np.sum(b * c, axis=1) / delta + 2.0 * model.n0 / delta)
+    tr = np.trace(state_matrix_periodic(model, w, tau), axis1=1, axis2=2)
     return float(tr.mean() * 2.0 * np.pi / w)
 
 
@@ -173,15 +142,15 @@ class FloquetResponse:
 
     Attributes
     ----------
-    model : Rotorcraft
+    model : GroundModel
     omega : ndarray, shape (m,)
-    multipliers : ndarray of complex, shape (m, 2n+2)
+    multipliers : ndarray of complex, shape (m, 2N)
         Eigenvalues of the monodromy matrix, descending in modulus.
     steps : ndarray of int, shape (m,)
         RK8 steps per period used.
     """
 
-    model: Rotorcraft
+    model: GroundModel
     omega: np.ndarray
     multipliers: np.ndarray = field(repr=False)
     steps: np.ndarray = field(repr=False)
@@ -234,34 +203,34 @@ def _multipliers(model, w, h_lambda):
     return mu[np.argsort(-np.abs(mu))], steps
 
 
-def floquet_response(model: Rotorcraft, omegas, *, h_lambda: float = 0.15) -> FloquetResponse:
-    """Floquet multipliers of the individual-blade equations (1)-(2) against speed.
+def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> FloquetResponse:
+    """Floquet multipliers of the individual-blade equations against speed.
 
     Parameters
     ----------
-    model : Rotorcraft
-        Any n >= 2; per-blade damping (``blade_damping``) allowed.
+    model : GroundModel or Rotorcraft
+        Any n >= 2; dissimilar blades allowed.
     omegas : array_like, shape (m,) or scalar
-        Rotor speeds omega~ > 0.
+        Rotor speeds > 0.
     h_lambda : float
         Step-size control (see :func:`monodromy`); 0.15 gives multipliers to
         about 1e-12 relative.
     """
-    _check_inertia(model)
+    ground = _ground(model)
     omega = check_speeds("omega", omegas)
     h_lambda = check_real("h_lambda", h_lambda, 0.0, 1.0, low_open=True)
-    mus, steps = zip(*(_multipliers(model, float(w), h_lambda) for w in omega))
-    return FloquetResponse(model=model, omega=omega, multipliers=np.array(mus),
+    mus, steps = zip(*(_multipliers(ground, float(w), h_lambda) for w in omega))
+    return FloquetResponse(model=ground, omega=omega, multipliers=np.array(mus),
                            steps=np.array(steps))
 
 
-def floquet_max_real(model: Rotorcraft, omega: float, *, h_lambda: float = 0.15) -> float:
+def floquet_max_real(model, omega: float, *, h_lambda: float = 0.15) -> float:
     """Largest characteristic-exponent real part at one speed."""
-    mu, _ = _multipliers(model, float(omega), h_lambda)
+    mu, _ = _multipliers(_ground(model), float(omega), h_lambda)
     return float(np.log(np.abs(mu[0])) * omega / (2.0 * np.pi))
 
 
-def floquet_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 60,
+def floquet_bands(model, lo: float, hi: float, *, n_grid: int = 60,
                   xtol: float = 1e-9, h_lambda: float = 0.15, noise: float = 1e-11
                   ) -> "UnstableBands":
     """Unstable bands of Eqs. (1)-(2) (dissimilar or two-bladed rotors).
@@ -271,8 +240,8 @@ def floquet_bands(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 60,
     neutral mode (an undamped blade without fuselage coupling) is not
     reported as a band of round-off.
     """
-    _check_inertia(model)
-    bands = bands_of(lambda w: floquet_max_real(model, w, h_lambda=h_lambda), lo, hi,
+    ground = _ground(model)
+    bands = bands_of(lambda w: floquet_max_real(ground, w, h_lambda=h_lambda), lo, hi,
                      n_grid=n_grid, xtol=xtol, noise=noise)
     return UnstableBands(model=model, omega_range=(float(lo), float(hi)), bands=tuple(bands),
                          method="floquet")
@@ -286,7 +255,7 @@ class DamperDegradation:
     ``fractions[i]`` of its damping, the other blades intact.
     """
 
-    model: Rotorcraft
+    model: GroundModel
     blade: int
     fractions: np.ndarray
     bands: tuple = field(repr=False)
@@ -302,35 +271,34 @@ class DamperDegradation:
         return np.array([max((b.peak_growth for b in bs), default=np.nan) for bs in self.bands])
 
     def to_dict(self) -> dict:
-        return {"model": self.model.to_dict(), "blade": self.blade,
+        return {"blade": self.blade,
                 "fractions": self.fractions.tolist(),
                 "bands": [[b.to_dict() for b in bs] for bs in self.bands],
                 "width": self.width.tolist(), "peak_growth": self.peak_growth.tolist()}
 
 
-def damper_degradation(model: Rotorcraft, fractions, lo: float, hi: float, *, blade: int = 0,
+def damper_degradation(model, fractions, lo: float, hi: float, *, blade: int = 0,
                        n_grid: int = 40) -> DamperDegradation:
     """Floquet bands with one lag damper at ``fractions`` of its nominal damping.
 
     Parameters
     ----------
-    model : Rotorcraft
-        Nominal rotor (per-blade dampings taken from ``blade_dampings``).
+    model : GroundModel or Rotorcraft
+        Nominal rotor.
     fractions : array_like
         Remaining damping of blade ``blade`` (1 intact, 0 failed), each in [0, 1].
     lo, hi : float
-        Rotor-speed range omega~.
+        Rotor-speed range (the model's units).
     """
+    ground = _ground(model)
     fr = np.atleast_1d(np.asarray(fractions, dtype=float))
     for k, f in enumerate(fr):
         check_real(f"fractions[{k}]", f, 0.0, 1.0)
-    if not 0 <= int(blade) < model.n_blades:
-        raise ModelError(f"blade must be in [0, {model.n_blades - 1}], got {blade}")
-    nominal = model.blade_dampings
+    if not 0 <= int(blade) < ground.n_blades:
+        raise ModelError(f"blade must be in [0, {ground.n_blades - 1}], got {blade}")
+    nominal = ground.rotor.blades[int(blade)].lag_damper
     out = []
     for f in fr:
-        damp = nominal.copy()
-        damp[int(blade)] *= f
-        out.append(tuple(floquet_bands(model.with_(blade_damping=tuple(damp)), lo, hi,
-                                       n_grid=n_grid)))
-    return DamperDegradation(model=model, blade=int(blade), fractions=fr, bands=tuple(out))
+        trial = ground.with_rotor(ground.rotor.with_blade(int(blade), lag_damper=f * nominal))
+        out.append(tuple(floquet_bands(trial, lo, hi, n_grid=n_grid)))
+    return DamperDegradation(model=ground, blade=int(blade), fractions=fr, bands=tuple(out))

@@ -9,8 +9,12 @@ _EXPORTS = {
         'KIND_RELIEF',
     ),
     'examples': (
-        'Example', 'get_example', 'EXAMPLES', 'HAMMOND_HYDRAULIC', 'TONGUE1984',
+        'Example', 'get_example', 'EXAMPLES', 'HAMMOND_HYDRAULIC', 'HAMMOND_Y', 'TONGUE1984',
         'hammond1974_helicopter',
+    ),
+    'ground': (
+        'Blade', 'Rotor', 'Fuselage', 'GroundModel', 'from_rotorcraft',
+        'multiblade_coordinates',
     ),
     'multiblade': (
         'mck', 'speed_matrices', 'state_matrix', 'affine_characteristic',

@@ -7,20 +7,25 @@
     fails if the fit and these constants drift apart).
 ``hammond1974``
     The four-bladed helicopter of Hammond, "An Application of Floquet Theory to
-    Prediction of Mechanical Instability", J. AHS 19 (1974), in SI units, with the
-    fuselage moving in x only. Hammond's landing gear is linear; the hydraulic
-    coefficient is this package's choice (see ``HAMMOND_HYDRAULIC``).
+    Prediction of Mechanical Instability", J. AHS 19 (1974), in SI units: the hub
+    moves in x and y with the fuselage's effective masses in the two directions
+    (his pitch and roll modes), on linear gear springs and dampers.
+``hammond1974_x``
+    The same helicopter with the fuselage moving in x only (the paper's
+    idealisation), with a hydraulic gear damper added for the describing-function
+    analyses (``HAMMOND_HYDRAULIC``, this package's choice: Hammond's gear is linear).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..errors import ModelError
 from .rotorcraft import Helicopter, Rotorcraft
+from .units import rpm_to_rad_s
 
-__all__ = ["Example", "get_example", "EXAMPLES", "HAMMOND_HYDRAULIC", "TONGUE1984",
-           "hammond1974_helicopter"]
+__all__ = ["Example", "get_example", "EXAMPLES", "HAMMOND_HYDRAULIC", "HAMMOND_Y",
+           "TONGUE1984", "hammond1974_helicopter"]
 
 #: Hydraulic gear coefficient c_h (N s^2/m^2) given to Hammond's helicopter:
 #: a gear orifice damper producing 1 kN at 0.1 m/s and 100 kN at 1 m/s. Its
@@ -34,14 +39,53 @@ HAMMOND_HYDRAULIC = 1.0e5
 
 @dataclass(frozen=True)
 class Example:
-    """A named model with the rotor-speed range its study covers."""
+    """A named model with the rotor-speed range its study covers.
+
+    Attributes
+    ----------
+    name, source : str
+    model : Rotorcraft or None
+        The paper's nondimensional form (None when the fuselage is not x-only).
+    omega_range : (float, float)
+        The speed range in omega~ = Omega / p0.
+    helicopter : Helicopter or None
+        The SI description (None for a nondimensional model).
+    rpm_range : (float, float) or None
+    ground : GroundModel
+        The general assembled model: SI (rad/s) from the helicopter, else the
+        paper's scaled units (the ``general`` field if given, else built on first
+        use).
+    """
 
     name: str
-    model: Rotorcraft
+    model: Rotorcraft | None
     omega_range: tuple[float, float]
     source: str
     helicopter: Helicopter | None = None
     rpm_range: tuple[float, float] | None = None
+    general: object = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self):
+        if self.model is None and self.helicopter is None and self.general is None:
+            raise ModelError("an Example needs a model or a helicopter")
+
+    @property
+    def ground(self):
+        """The general model (built on first use from the helicopter or the model)."""
+        if self.general is None:
+            from .ground import from_rotorcraft
+
+            ground = (self.helicopter.to_ground(self.name) if self.helicopter is not None
+                      else from_rotorcraft(self.model))
+            object.__setattr__(self, "general", ground)
+        return self.general
+
+    @property
+    def speed_range(self) -> tuple[float, float]:
+        """The speed range in the general model's units: rad/s (SI) or omega~ (scaled)."""
+        if self.ground.units == "SI" and self.rpm_range is not None:
+            return tuple(float(rpm_to_rad_s(r)) for r in self.rpm_range)
+        return tuple(self.omega_range)
 
 
 #: The Tongue (1984) set: epsilon, nu0 and n0~ as printed by
@@ -61,8 +105,18 @@ def _tongue1984() -> Example:
     )
 
 
-def hammond1974_helicopter() -> Helicopter:
-    """Hammond (1974) helicopter, SI units (his values converted from slug-ft)."""
+#: Hammond's (1974) fuselage in y: effective mass (kg, without the blades), gear spring
+#: (N/m) and damper (N s/m); the x values are in :func:`hammond1974_helicopter`.
+HAMMOND_Y = (3283.6, 1_240_481.8, 25_539.3)
+
+
+def hammond1974_helicopter(*, y: bool = True) -> Helicopter:
+    """Hammond (1974) helicopter, SI units (his values converted from slug-ft).
+
+    ``y`` False gives the x-only variant with the hydraulic gear damper added.
+    """
+    extra = dict(fuselage_mass_y=HAMMOND_Y[0], gear_stiffness_y=HAMMOND_Y[1],
+                 gear_damping_y=HAMMOND_Y[2]) if y else {}
     return Helicopter(
         n_blades=4,
         blade_mass=94.9,
@@ -75,29 +129,34 @@ def hammond1974_helicopter() -> Helicopter:
         lag_damper=4067.5,
         lag_spring=0.0,
         hydraulic_coefficient=HAMMOND_HYDRAULIC,
+        **extra,
     )
+
+
+def _hammond(name: str, y: bool, source: str) -> Example:
+    heli = hammond1974_helicopter(y=y)
+    rpm = (50.0, 400.0)
+    lo, hi = (float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
+    return Example(name=name, model=heli.to_rotorcraft() if heli.is_paper_form else None,
+                   omega_range=(lo, hi), source=source, helicopter=heli, rpm_range=rpm)
 
 
 def _hammond1974() -> Example:
-    heli = hammond1974_helicopter()
-    rpm = (50.0, 400.0)
-    lo, hi = (float(heli.omega_tilde(r * 2 * 3.141592653589793 / 60)) for r in rpm)
-    return Example(
-        name="hammond1974",
-        model=heli.to_rotorcraft(),
-        omega_range=(lo, hi),
-        source="Hammond, J. AHS 19 (1974), fuselage in x only; hydraulic gear damper added",
-        helicopter=heli,
-        rpm_range=rpm,
-    )
+    return _hammond("hammond1974", True, "Hammond, J. AHS 19 (1974): hub in x and y, linear "
+                    "gear (his effective masses, springs and dampers)")
 
 
-EXAMPLES = {"tongue1984": _tongue1984, "hammond1974": _hammond1974}
+def _hammond1974_x() -> Example:
+    return _hammond("hammond1974_x", False, "Hammond, J. AHS 19 (1974), fuselage in x only; "
+                    "hydraulic gear damper c_h = 1e5 N s^2/m^2 added")
+
+
+EXAMPLES = {"tongue1984": _tongue1984, "hammond1974": _hammond1974,
+            "hammond1974_x": _hammond1974_x}
 
 
 def get_example(name: str) -> Example:
     """The built-in example ``name``; ModelError listing the names otherwise."""
-    try:
-        return EXAMPLES[name]()
-    except KeyError:
-        raise ModelError(f"example must be one of {sorted(EXAMPLES)}, got {name!r}") from None
+    if not isinstance(name, str) or name not in EXAMPLES:
+        raise ModelError(f"example must be one of {', '.join(sorted(EXAMPLES))}, got {name!r}")
+    return EXAMPLES[name]()

@@ -190,6 +190,22 @@ class Helicopter:
         c_h of the hydraulic gear damper, force ``c_h x_dot |x_dot|``, N s^2/m^2, > 0.
     lag_dampers : tuple of float, optional
         Per-blade C_b for a dissimilar rotor, N m s/rad.
+    fuselage_mass_y, gear_stiffness_y, gear_damping_y : float, optional
+        The fuselage in y (kg without the blades, N/m, N s/m): with them the hub
+        moves in x and y (Hammond 1974); without, in x only (Tongue 1984).
+    roll, pitch : (float, float, float), optional
+        Roll / pitch inertia (kg m^2), gear rotational stiffness (N m/rad) and
+        damping (N m s/rad) about the gear.
+    hub_height : float, optional
+        Height of the hub above the roll/pitch axis (m).
+    modes : tuple of (float, float, float, float, float), optional
+        The fuselage as modes instead: per mode the modal mass (kg), stiffness
+        (N/m), damping (N s/m) and the hub's x and y displacement per unit modal
+        coordinate (shake test, finite elements). Replaces the x, y, roll and
+        pitch description.
+
+    The general assembled model is :meth:`to_ground`; :meth:`to_rotorcraft` is
+    the paper's nondimensional form, which exists for the x-only fuselage.
     """
 
     n_blades: int
@@ -204,10 +220,48 @@ class Helicopter:
     lag_spring: float = 0.0
     hydraulic_coefficient: float = 1.0
     lag_dampers: tuple[float, ...] | None = None
+    fuselage_mass_y: float | None = None
+    gear_stiffness_y: float | None = None
+    gear_damping_y: float = 0.0
+    roll: tuple | None = None
+    pitch: tuple | None = None
+    hub_height: float = 0.0
+    modes: tuple | None = None
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "n_blades", check_int("n_blades", self.n_blades, 2))
+        set_(self, "n_blades", check_int("n_blades", self.n_blades, 2, 10_000))
+        for name in ("fuselage_mass_y", "gear_stiffness_y"):
+            if getattr(self, name) is not None:
+                set_(self, name, check_real(name, getattr(self, name), 0.0, low_open=True))
+        if (self.gear_stiffness_y is not None) and self.fuselage_mass_y is None:
+            raise ModelError("gear_stiffness_y needs fuselage_mass_y (the fuselage in y)")
+        set_(self, "gear_damping_y", check_real("gear_damping_y", self.gear_damping_y, 0.0))
+        set_(self, "hub_height", check_real("hub_height", self.hub_height, 0.0))
+        for name in ("roll", "pitch"):
+            spec = getattr(self, name)
+            if spec is not None:
+                vals = tuple(spec)
+                if len(vals) != 3:
+                    raise ModelError(f"{name} must be (inertia, stiffness, damping), got {spec!r}")
+                set_(self, name, (check_real(f"{name} inertia", vals[0], 0.0, low_open=True),
+                                  check_real(f"{name} stiffness", vals[1], 0.0),
+                                  check_real(f"{name} damping", vals[2], 0.0)))
+        if self.modes is not None:
+            rows = []
+            for j, mode in enumerate(self.modes):
+                vals = tuple(mode)
+                if len(vals) != 5:
+                    raise ModelError(f"modes[{j}] must be (mass, stiffness, damping, hub_x, "
+                                     f"hub_y), got {mode!r}")
+                rows.append((check_real(f"modes[{j}] mass", vals[0], 0.0, low_open=True),
+                             check_real(f"modes[{j}] stiffness", vals[1], 0.0),
+                             check_real(f"modes[{j}] damping", vals[2], 0.0),
+                             check_real(f"modes[{j}] hub_x", vals[3]),
+                             check_real(f"modes[{j}] hub_y", vals[4])))
+            if not rows:
+                raise ModelError("modes must list at least one fuselage mode")
+            set_(self, "modes", tuple(rows))
         positive = ("blade_mass", "lag_inertia", "first_moment", "fuselage_mass",
                     "gear_stiffness", "hydraulic_coefficient")
         for name in positive:
@@ -226,6 +280,42 @@ class Helicopter:
             raise ModelError(
                 f"epsilon = n S^2 / (2 I M) must be < 1 (blade inertia consistent with its "
                 f"first moment), got {eps:g}")
+
+    # -- the general model -------------------------------------------------------
+    @property
+    def is_paper_form(self) -> bool:
+        """x-only fuselage (no y, roll, pitch or modes): Tongue's Eqs. (1)-(9) apply."""
+        return (self.fuselage_mass_y is None and self.roll is None and self.pitch is None
+                and self.modes is None)
+
+    def fuselage(self):
+        """The :class:`~groundres.model.ground.Fuselage` (physical or modal form)."""
+        from .ground import Fuselage
+
+        if self.modes is not None:
+            rows = np.array(self.modes)
+            return Fuselage.modal(masses=rows[:, 0], stiffnesses=rows[:, 1],
+                                  dampings=rows[:, 2], hub_x=rows[:, 3], hub_y=rows[:, 4])
+        return Fuselage.physical(
+            mass_x=self.fuselage_mass, stiffness_x=self.gear_stiffness,
+            damping_x=self.gear_damping, mass_y=self.fuselage_mass_y,
+            stiffness_y=self.gear_stiffness_y, damping_y=self.gear_damping_y,
+            roll=self.roll, pitch=self.pitch, hub_height=self.hub_height)
+
+    def rotor(self):
+        """The :class:`~groundres.model.ground.Rotor` (per-blade lag dampers if given)."""
+        from .ground import Blade, Rotor
+
+        dampers = self.lag_dampers or (self.lag_damper,) * self.n_blades
+        return Rotor(tuple(Blade(mass=self.blade_mass, first_moment=self.first_moment,
+                                 inertia=self.lag_inertia, hinge_offset=self.hinge_offset,
+                                 lag_spring=self.lag_spring, lag_damper=c) for c in dampers))
+
+    def to_ground(self, name: str = "helicopter"):
+        """The general assembled model (SI units, speeds in rad/s)."""
+        from .ground import GroundModel
+
+        return GroundModel(fuselage=self.fuselage(), rotor=self.rotor(), name=name, units="SI")
 
     # -- groups ---------------------------------------------------------------
     @property
@@ -263,7 +353,11 @@ class Helicopter:
         return np.asarray(omega_tilde, dtype=float) * self.p0
 
     def to_rotorcraft(self) -> Rotorcraft:
-        """The nondimensional model (Eqs. 21-23) of this helicopter."""
+        """The nondimensional model (Eqs. 21-23) of this helicopter (x-only fuselage)."""
+        if not self.is_paper_form:
+            raise ModelError("the paper's nondimensional model needs a fuselage moving in x "
+                             "only; this helicopter also moves in y, rolls, pitches or is "
+                             "given as modes (use its general model, to_ground())")
         p0, inertia = self.p0, self.lag_inertia
         per_blade = None
         if self.lag_dampers is not None:
@@ -319,4 +413,9 @@ class Helicopter:
         return np.asarray(x_tilde, dtype=float) / self.gamma
 
     def to_dict(self) -> dict:
-        return {name: getattr(self, name) for name in self.__dataclass_fields__}
+        out = {}
+        for name in self.__dataclass_fields__:
+            v = getattr(self, name)
+            out[name] = [list(r) for r in v] if name == "modes" and v is not None else (
+                list(v) if isinstance(v, tuple) else v)
+        return out

@@ -21,55 +21,90 @@ __all__ = [
     "PAPER_FIGURES",
 ]
 
-_COLOURS = {"body": "tab:blue", "regressive lag": "tab:green", "progressive lag": "tab:orange"}
-_COLUMNS = {"body": 0, "regressive lag": 4, "progressive lag": 2}
-
-
 def _axes(ax):
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 4.2))
     return ax
 
 
-def coleman_plot(response, ax=None):
-    """Modal frequencies ``|Im s|`` against omega~; unstable roots drawn in red.
+def _speed_axis(response, rpm):
+    """The x values and label: rpm for a dimensional model when asked, else the unit."""
+    from ..model.units import rad_s_to_rpm
 
-    ``response`` is a :class:`groundres.linear.LinearResponse`.
+    if rpm and response.model.units == "SI":
+        return rad_s_to_rpm(response.omega), "rotor speed, rpm"
+    if response.model.units == "SI":
+        return response.omega, "rotor speed, rad/s"
+    return response.omega, r"rotor speed $\tilde\omega$"
+
+
+def _colours(modes):
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return {name: cycle[k % len(cycle)] for k, name in enumerate(modes)}
+
+
+def _mode_lines(ax, x, y, whirl, colour, label):
+    """Solid where the mode whirls with the rotor, dashed against it, dotted: no clear
+    whirl (``|whirl| < 0.5``: nearly straight, or none)."""
+    kind = np.where(whirl >= 0.5, 1, np.where(whirl <= -0.5, -1, 0))
+    styles = {1: "-", -1: "--", 0: ":"}
+    first = True
+    for sign, style in styles.items():
+        seg = np.where(kind == sign, y, np.nan)
+        if np.all(np.isnan(seg)):
+            continue
+        ax.plot(x, seg, style, color=colour, lw=1.4, label=label if first else None)
+        first = False
+
+
+def coleman_plot(response, ax=None, *, rotating: bool = False, rpm: bool = True):
+    """Modal frequencies of the tracked modes against rotor speed (Coleman diagram).
+
+    ``response`` is a :class:`groundres.linear.modes.ModalResponse`. Fixed-frame
+    ``|Im s|``, or with ``rotating`` the frequency the blades see; solid lines
+    whirl with the rotor, dashed against it; unstable roots are ringed in red.
     """
     ax = _axes(ax)
-    w = response.omega
-    for label, col in _COLUMNS.items():
-        f = np.abs(response.eigenvalues[:, col].imag)
-        # dots, not lines: a label can change where two modes exchange character
-        ax.plot(w, f, ".", ms=2.5, color=_COLOURS[label], label=label)
-    unstable = response.eigenvalues.real > 0
-    if unstable.any():
-        ax.plot(np.broadcast_to(w[:, None], unstable.shape)[unstable],
-                response.frequency[unstable], "o", ms=4, mfc="none", color="tab:red",
-                label="unstable (Re s > 0)")
-    ax.set_xlabel(r"rotor speed $\tilde\omega$")
-    ax.set_ylabel(r"modal frequency $|\mathrm{Im}\,s|$")
-    ax.set_title("Coleman diagram (Eqs. 7-9)")
+    x, xlabel = _speed_axis(response, rpm)
+    colours = _colours(response.modes)
+    for name in response.modes:
+        cols = response.mode_columns(name)
+        vals = response.eigenvalues[:, cols]
+        pick = np.argmax(vals.imag, axis=1)
+        rows = np.arange(vals.shape[0])
+        whirl = response.whirl[:, cols][rows, pick]
+        freq = response.rotating_frequency(name) if rotating else np.abs(vals[rows, pick].imag)
+        _mode_lines(ax, x, freq, whirl, colours[name], name)
+        bad = vals[rows, pick].real > 0
+        if bad.any():
+            ax.plot(x[bad], freq[bad], "o", ms=4, mfc="none", color="tab:red")
+    if not rotating:
+        ax.plot(x, response.omega, color="0.7", lw=0.8, label="1/rev")
+    unit = "rad/s" if response.model.units == "SI" else "(nondimensional)"
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(f"{'rotating' if rotating else 'fixed'}-frame frequency, {unit}")
+    ax.set_title(("Rotating" if rotating else "Fixed") + " frame: solid whirls with the rotor, "
+                 "dashed against, dotted neither; red rings: unstable", fontsize=9)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, ncol=2)
     return ax
 
 
-def growth_plot(response, ax=None):
-    """Real parts ``Re s`` of the three modes against omega~ (positive: unstable)."""
+def growth_plot(response, ax=None, *, rpm: bool = True):
+    """Real parts of the tracked modes against rotor speed (positive: unstable)."""
     ax = _axes(ax)
-    w = response.omega
-    for label, col in _COLUMNS.items():
-        ax.plot(w, response.eigenvalues[:, col].real, ".", ms=2.5, color=_COLOURS[label],
-                label=label)
+    x, xlabel = _speed_axis(response, rpm)
+    colours = _colours(response.modes)
+    for name in response.modes:
+        ax.plot(x, response.mode_root(name).real, color=colours[name], lw=1.4, label=name)
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.fill_between(w, 0, 1, where=response.unstable, color="tab:red", alpha=0.12,
+    ax.fill_between(x, 0, 1, where=response.unstable, color="tab:red", alpha=0.12,
                     transform=ax.get_xaxis_transform(), label="unstable band")
-    ax.set_xlabel(r"rotor speed $\tilde\omega$")
-    ax.set_ylabel(r"growth rate $\mathrm{Re}\,s$")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("growth rate Re s" + (", 1/s" if response.model.units == "SI" else ""))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, ncol=2)
     return ax
 
 
@@ -81,11 +116,12 @@ def floquet_plot(response, ax=None):
     ax.axhline(0.0, color="k", lw=0.8)
     ax.fill_between(response.omega, 0, 1, where=response.unstable, color="tab:red",
                     alpha=0.12, transform=ax.get_xaxis_transform(), label="unstable")
-    ax.set_xlabel(r"rotor speed $\tilde\omega$")
+    ax.set_xlabel("rotor speed, rad/s" if response.model.units == "SI"
+                  else r"rotor speed $\tilde\omega$")
     ax.set_ylabel(r"Floquet exponent $\log|\mu|/T$")
-    bd = response.model.blade_dampings
-    ax.set_title(f"Individual blades (Eqs. 1-2), n = {response.model.n_blades}, "
-                 f"nb~ = {', '.join(f'{b:g}' for b in bd)}", fontsize=9)
+    bd = response.model.rotor.column("lag_damper")
+    ax.set_title(f"Individual blades, n = {response.model.n_blades}, lag dampers "
+                 f"{', '.join(f'{b:.4g}' for b in bd)}", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return ax
@@ -123,14 +159,16 @@ def neutral_curve_plot(curve, ax=None, label=None):
     return ax
 
 
-def coleman_figure(response):
-    """Two panels: Coleman diagram and growth rates (the CLI's ``--plot``)."""
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 7.2), sharex=True)
-    coleman_plot(response, a1)
-    growth_plot(response, a2)
-    m = response.model
-    fig.suptitle(rf"$\epsilon$ = {m.epsilon:g}, $\nu_0$ = {m.nu0:g}, "
-                 rf"$\tilde n_0$ = {m.n0:g}, $\tilde n_b$ = {m.nb:g}", fontsize=10)
+def coleman_figure(response, rpm: bool = True):
+    """Three panels: fixed- and rotating-frame Coleman diagrams and growth rates."""
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(6.6, 10.0), sharex=True)
+    coleman_plot(response, a1, rpm=rpm)
+    coleman_plot(response, a2, rotating=True, rpm=rpm)
+    growth_plot(response, a3, rpm=rpm)
+    x, _ = _speed_axis(response, rpm)
+    at = float(np.interp(response.label_speed, response.omega, x))
+    fig.suptitle(f"{response.model.name}: modes tracked by their shapes (MAC), named by "
+                 f"their shapes at {at:.4g}", fontsize=10)
     fig.tight_layout()
     return fig
 

@@ -29,6 +29,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ModelError
+from ..linear.modes import MODE_VOCABULARY
 
 __all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis"]
 
@@ -86,19 +87,31 @@ class Analysis:
 # -- point functions -----------------------------------------------------------
 
 def linear_point(model, omega: float) -> dict:
-    """Critical eigenvalue of Eqs. (7)-(9) at ``omega`` (:func:`linear.linear_response`).
+    """Critical root of the general model at omega~ ``omega`` (multiblade or Floquet).
 
-    ``critical_mode`` indexes :data:`groundres.linear.MODE_LABELS`.
+    Multiblade (identical blades, n >= 3): the root of largest real part, its
+    frequency and damping ratio and its mode, an index into
+    :data:`groundres.linear.modes.MODE_VOCABULARY`. Floquet (dissimilar or two
+    blades): the largest exponent real part; frequency and mode undefined (NaN, -1).
+    Growth rate and frequency in the general model's unit (1/s for SI).
     """
-    from ..linear.eigen import linear_response
+    from ..linear.floquet import floquet_max_real
+    from ..linear.modes import MODE_VOCABULARY, modal_response
 
-    resp = linear_response(model, [float(omega)])
+    ground = model.ground
+    w = float(model.ground_speed(omega))
+    if not ground.has_multiblade_form:
+        g = floquet_max_real(ground, w)
+        return {"growth_rate": g, "frequency": np.nan, "damping_ratio": np.nan,
+                "unstable": int(g > 0), "critical_mode": -1}
+    resp = modal_response(ground, [w])
     crit = complex(resp.critical[0])
-    idx = int(np.argmax(resp.eigenvalues[0].real + 1e-14 * resp.eigenvalues[0].imag))
+    label = resp.critical_label[0]
     mag = abs(crit)
     return {"growth_rate": crit.real, "frequency": abs(crit.imag),
             "damping_ratio": -crit.real / mag if mag > 0 else np.nan,
-            "unstable": int(crit.real > 0), "critical_mode": int(resp.labels[0, idx])}
+            "unstable": int(crit.real > 0),
+            "critical_mode": MODE_VOCABULARY.index(label) if label in MODE_VOCABULARY else -1}
 
 
 def lco_point(model, omega: float) -> dict:
@@ -114,7 +127,7 @@ def lco_batch(model, omegas) -> list[dict]:
     """
     from ..nonlinear.cycles import lco_response
 
-    resp = lco_response(model, omegas)
+    resp = lco_response(_paper_model(model, "the lco analysis"), omegas)
     bounds = np.concatenate([[0], np.cumsum(resp.count)])   # entries sorted by speed
     out = []
     for i, w in enumerate(resp.speeds):
@@ -137,7 +150,7 @@ def junction_point(model, omega: float) -> dict:
     """
     from ..nonlinear.junction import branch_junction
 
-    res = branch_junction(model)
+    res = branch_junction(_paper_model(model, "the junction analysis"))
     out = {"nb_critical": res.nb, "omega_junction": res.omega,
            "frequency_junction": res.frequency, "amplitude_junction": res.amplitude}
     out.update(_success(res))
@@ -165,6 +178,7 @@ def simulation_point(model, omega: float) -> dict:
     from ..timedomain.simulate import simulate
 
     omega = float(omega)
+    model = _paper_model(model, "the simulation analysis")
     cycles = limit_cycles(model, omega).cycles
     stable = bool(cycles) and cycles[-1].stable
     init = "lco:upper" if stable else f"x0={SIMULATION_X0!r}"
@@ -182,6 +196,11 @@ def simulation_point(model, omega: float) -> dict:
             "success": ok, "message": "" if ok else f"{res.status.code}: {res.message}"}
 
 
+def _paper_model(model, what):
+    """The paper's Rotorcraft of a sweep point (or the Rotorcraft itself)."""
+    return model.require_rotorcraft(what) if hasattr(model, "require_rotorcraft") else model
+
+
 def _success(res) -> dict:
     ok = bool(getattr(res, "success", True))
     return {"success": ok, "message": "" if ok else str(getattr(res, "message", ""))}
@@ -195,7 +214,8 @@ ANALYSES = {
         Variable("damping_ratio", _F8, np.nan, "1", "damping ratio of the critical mode"),
         Variable("unstable", _I8, -1, "1", "1 if linearly unstable"),
         Variable("critical_mode", _I8, -1, "1",
-                 "critical mode: 0 body, 1 regressive lag, 2 progressive lag"),
+                 "critical mode, index into groundres.linear.modes.MODE_VOCABULARY: "
+                 + ", ".join(f"{k} {n}" for k, n in enumerate(MODE_VOCABULARY))),
     ), __name__, "linear_point", doc="multiblade eigenvalues, Eqs. (7)-(9)", cost=3e-4),
     "lco": Analysis("lco", (
         Variable("n_solutions", "int16", -1, "1", "number of limit cycles"),

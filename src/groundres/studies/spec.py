@@ -32,23 +32,27 @@ from ..model.examples import Example
 from ..model.rotorcraft import Helicopter, Rotorcraft, rad_s_to_rpm
 from .analyses import get_analysis
 
-__all__ = ["SweepSpec", "make_spec", "compute_chunk", "warm_up", "STATUS", "model_parameters"]
+__all__ = ["SweepSpec", "PointModel", "make_spec", "compute_chunk", "warm_up", "STATUS",
+           "model_parameters"]
 
 #: status codes of a sweep point and their meaning.
 STATUS = {0: "ok", 1: "failed", 2: "unsuccessful", -1: "not computed"}
 _ROTOR_PARAMS = ("epsilon", "nu0", "n0", "nb", "pb0", "kappa", "n_blades")
-_HELI_PARAMS = tuple(f.name for f in dataclasses.fields(Helicopter) if f.name != "lag_dampers")
+_HELI_PARAMS = tuple(f.name for f in dataclasses.fields(Helicopter)
+                     if f.name not in ("lag_dampers", "roll", "pitch", "modes"))
 
 
 def model_parameters(example: Example) -> list[str]:
     """Names a sweep grid may use for ``example``.
 
-    The nondimensional groups, the damper law's parameters as ``damper.NAME``
-    and, for a dimensional example, the :class:`~groundres.model.Helicopter`
-    fields (SI units) applied before the conversion.
+    The nondimensional groups and the damper law's parameters as ``damper.NAME``
+    (for a model with the paper's x-only form) and, for a dimensional example, the
+    scalar :class:`~groundres.model.Helicopter` fields (SI units).
     """
-    names = list(_ROTOR_PARAMS)
-    names += [f"damper.{k}" for k in example.model.damper.to_dict() if k != "law"]
+    names = []
+    if example.model is not None:
+        names += list(_ROTOR_PARAMS)
+        names += [f"damper.{k}" for k in example.model.damper.to_dict() if k != "law"]
     if example.helicopter is not None:
         names += list(_HELI_PARAMS)
     return names
@@ -100,7 +104,7 @@ class SweepSpec:
         idx = np.unravel_index(combo, self.grid_shape) if self.grid else ()
         return {name: values[i] for (name, values), i in zip(self.grid, idx)}
 
-    def model(self, combo: int) -> Rotorcraft:
+    def model(self, combo: int) -> "PointModel":
         """The validated model of grid combination ``combo``."""
         return apply_parameters(self.example, self.grid_values(combo))
 
@@ -120,21 +124,80 @@ class SweepSpec:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-def apply_parameters(example: Example, values: dict) -> Rotorcraft:
-    """``example.model`` with the swept ``values`` applied (helicopter fields first)."""
+@dataclass(frozen=True, eq=False)
+class PointModel:
+    """The model of one grid point: its general form, and the paper's when it exists.
+
+    ``rotorcraft`` is the paper's nondimensional Rotorcraft (None when the fuselage
+    is not x-only); ``ground`` the general model; ``helicopter`` the SI data (None
+    for a nondimensional example). Speeds of a sweep are omega~ = Omega/p0;
+    :meth:`ground_speed` converts them to the general model's unit.
+    """
+
+    rotorcraft: Rotorcraft | None
+    ground: object
+    helicopter: Helicopter | None
+
+    def ground_speed(self, omega_tilde):
+        if self.ground.units == "SI":
+            return self.helicopter.omega_rad_s(omega_tilde)
+        return np.asarray(omega_tilde, dtype=float)
+
+    def require_rotorcraft(self, what: str) -> Rotorcraft:
+        if self.rotorcraft is None:
+            raise ModelError(f"{what} needs the paper's x-only fuselage; this model moves in "
+                             f"more than x")
+        return self.rotorcraft
+
+
+def apply_parameters(example: Example, values: dict) -> PointModel:
+    """``example`` with the swept ``values`` applied (helicopter fields first)."""
     heli = example.helicopter
     heli_changes = {k: v for k, v in values.items() if heli is not None and k in _HELI_PARAMS}
     model = example.model
     if heli_changes:        # n_blades of a helicopter changes its epsilon too
         heli = dataclasses.replace(heli, **_ints(heli_changes))
-        model = dataclasses.replace(heli.to_rotorcraft(), damper=model.damper)
+        model = (dataclasses.replace(heli.to_rotorcraft(), damper=model.damper)
+                 if heli.is_paper_form else None)
     rotor = {k: v for k, v in values.items() if k in _ROTOR_PARAMS and k not in heli_changes}
     damper = {k[7:]: v for k, v in values.items() if k.startswith("damper.")}
+    if (rotor or damper) and model is None:
+        raise ModelError(f"grid parameters {sorted(rotor) + sorted(damper)} are groups of the "
+                         f"paper's x-only model; {example.name!r} is general: sweep its "
+                         f"helicopter fields instead ({', '.join(_HELI_PARAMS)})")
     if damper:
         rotor["damper"] = dataclasses.replace(model.damper, **damper)
     if "n_blades" in rotor and model.blade_damping is not None:
         rotor["blade_damping"] = None
-    return dataclasses.replace(model, **_ints(rotor)) if rotor else model
+    if rotor:
+        model = dataclasses.replace(model, **_ints(rotor))
+    if heli is not None and not rotor:
+        ground = heli.to_ground(example.name) if (heli_changes or example.general is None) \
+            else example.ground
+    elif heli is not None:
+        ground = _with_dampings(heli.to_ground(example.name), heli, model)
+    else:
+        from ..model.ground import from_rotorcraft
+
+        ground = from_rotorcraft(model)
+    return PointModel(rotorcraft=model, ground=ground, helicopter=heli if (
+        heli is not None and not any(k in rotor for k in ("epsilon", "nu0", "pb0", "kappa",
+                                                           "n_blades"))) else None)
+
+
+def _with_dampings(ground, heli, model):
+    """The SI model with the paper model's dampings (n0~, nb~ per blade): damping sweeps."""
+    from ..model.ground import Fuselage
+
+    rotor = ground.rotor
+    for k, nb in enumerate(model.blade_dampings):
+        rotor = rotor.with_blade(k, lag_damper=2.0 * nb * heli.lag_inertia * heli.p0)
+    fus = ground.fuselage
+    damping = fus.damping.copy()
+    damping[0, 0] = 2.0 * model.n0 * heli.total_mass * heli.p0
+    fus = Fuselage(mass=fus.mass, damping=damping, stiffness=fus.stiffness, hub=fus.hub,
+                   names=fus.names)
+    return ground.with_rotor(rotor).with_fuselage(fus)
 
 
 def _ints(changes: dict) -> dict:

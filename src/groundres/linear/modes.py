@@ -1,0 +1,363 @@
+"""Eigenvalues of any rotorcraft against rotor speed, with modes tracked by their shapes.
+
+For n >= 3 identical blades the multiblade equations are constant-coefficient
+(:meth:`groundres.model.GroundModel.multiblade_matrices`); their 2N eigenvalues
+at each speed are those of the first-order state matrix. Each eigenvalue keeps
+its mode from speed to speed by **eigenvector continuity**: the assignment that
+maximises the modal assurance criterion
+
+    MAC(u, v) = |u^H v|^2 / (|u|^2 |v|^2)
+
+between the mode shapes at neighbouring speeds (Hungarian algorithm; a small
+eigenvalue-distance term breaks ties between a root and its conjugate), so a
+label never jumps where two modes veer or cross. Each tracked mode gets one
+name, from its shape at the **labelling speed**: the speed of the range where
+the modes are most clearly told apart (the largest, over the speeds, of the
+smallest clarity over the modes; clarity is the energy fraction of the
+dominant coordinate group, times the circularity of the whirl for a cyclic lag
+mode). The name is the dominant group (a fuselage coordinate, the cyclic lag
+pair, the collective, a higher cyclic pair, the differential) and, for a cyclic
+lag mode, its whirl seen from the rotor: with the rotor's centre of mass
+whirling at the signed fixed-frame frequency ``nu`` (positive with the rotor),
+the blades see ``nu - W``: regressive if negative, progressive if positive.
+A mode keeps its name through a veering, where it may take on another's shape
+(the name says where the branch is clearest, not what it is everywhere).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from ..errors import ModelError
+from ..model.ground import GroundModel, from_rotorcraft, multiblade_coordinates
+from ..validation import check_speeds
+
+__all__ = ["ModalResponse", "modal_response", "state_matrix_of", "growth_rate",
+           "mode_names_of", "MODE_VOCABULARY"]
+
+#: Mode names by index, as a linear sweep stores them (netCDF ``critical_mode``).
+MODE_VOCABULARY = ("body", "regressive lag", "progressive lag", "collective lag",
+                   "differential lag", "body x", "body y", "body roll", "body pitch")
+
+
+def state_matrix_of(mass, damping, stiffness) -> np.ndarray:
+    """First-order matrix ``A`` with ``y' = A y``, ``y = (q, q')``, of ``M q'' + C q' + K q = 0``."""
+    n = mass.shape[0]
+    minv = np.linalg.inv(mass)
+    a = np.zeros((2 * n, 2 * n))
+    a[:n, n:] = np.eye(n)
+    a[n:, :n] = -minv @ stiffness
+    a[n:, n:] = -minv @ damping
+    return a
+
+
+def _as_ground(model) -> GroundModel:
+    return model if isinstance(model, GroundModel) else from_rotorcraft(model)
+
+
+def growth_rate(model, omega: float) -> float:
+    """Largest real part of the multiblade eigenvalues at rotor speed ``omega`` (1/s)."""
+    ground = _as_ground(model)
+    return float(np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(omega))).real.max())
+
+
+def _whirl(vec, m: int):
+    """``(F, G)``: the rotor centre-of-mass whirl ``F e^{i w t} + G e^{-i w t}``.
+
+    The cyclic coordinates ``a = Re(A e^{st})``, ``b = Re(B e^{st})`` put the centre
+    of mass at ``(-b, a)`` (times (n/2) S / m), so ``F = (iA - B)/2``, ``G = conj(iA + B)/2``.
+    """
+    a, b = vec[m + 1], vec[m + 2]
+    return abs(1j * a - b), abs(1j * a + b)
+
+
+def _label(vec, value, names, m, omega, single_body, inertia):
+    """``(name, clarity)`` of one eigenvector (displacement part ``vec``) at ``omega``.
+
+    The groups are weighed by kinetic energy, ``inertia_j |vec_j|^2`` (``inertia``
+    the diagonal of the mass matrix), so that the units of the coordinates (metres,
+    radians) do not decide.
+    """
+    weight = inertia * np.abs(vec) ** 2
+    groups = {}
+    for j, name in enumerate(names):
+        key = name if j < m else name.rstrip("cs") if name[-1] in "cs" else name
+        groups[key] = groups.get(key, 0.0) + weight[j]
+    key = max(groups, key=groups.get)
+    purity = groups[key] / max(sum(groups.values()), 1e-300)
+    if key in names[:m]:
+        return ("body" if single_body else f"body {key}"), purity
+    if key == "lag 0":
+        return "collective lag", purity
+    if key == "lag d":
+        return "differential lag", purity
+    f, g = _whirl(vec, m) if key == "lag 1" else _pair_whirl(vec, names, key)
+    if value.imag < 0:                       # the conjugate root: the same motion
+        f, g = g, f
+    nu = abs(value.imag) * (1.0 if f >= g else -1.0)
+    side = "regressive" if nu - omega < 0 else "progressive"
+    circular = abs(f - g) / max(f + g, 1e-300)
+    return (f"{side} lag" if key == "lag 1" else f"{side} lag {key[4:]}"), purity * circular
+
+
+def _pair_whirl(vec, names, key):
+    j = names.index(key + "c")
+    a, b = vec[j], vec[j + 1]
+    return abs(1j * a - b), abs(1j * a + b)
+
+
+def mode_names_of(ground: GroundModel) -> tuple:
+    """Every mode name the labelling can give for this model (fuselage modes first)."""
+    m = ground.n_body
+    body = ("body",) if m == 1 else tuple(f"body {x}" for x in ground.fuselage.names)
+    lags = ["regressive lag", "progressive lag", "collective lag"]
+    for h in range(2, (ground.n_blades - 1) // 2 + 1):
+        lags += [f"regressive lag {h}", f"progressive lag {h}"]
+    if ground.n_blades % 2 == 0:
+        lags.append("differential lag")
+    return body + tuple(lags)
+
+
+@dataclass(frozen=True, eq=False)
+class ModalResponse:
+    """Eigenvalues of the multiblade equations against rotor speed, modes tracked.
+
+    Attributes
+    ----------
+    model : GroundModel
+    omega : ndarray, shape (k,)
+        Rotor speeds (the model's units: rad/s, or omega~ for a scaled model).
+    eigenvalues : ndarray of complex, shape (k, 2N)
+        Column j is one tracked root at every speed.
+    labels : tuple of str, length 2N
+        The mode of each column (both roots of a complex pair share it).
+    mac : ndarray, shape (k - 1,)
+        Smallest MAC of the tracking step from each speed to the next (1: the
+        shapes are continuous).
+    label_speed : float
+        The speed whose mode shapes gave the names (module docstring).
+    whirl : ndarray of float, shape (k, 2N)
+        The mode's whirl in the fixed frame, ``(F - G) / (F + G)`` with F, G the
+        amplitudes of the circular components with and against the rotor (of the
+        hub for a fuselage mode, of the rotor's centre of mass for a cyclic lag
+        mode): +1 circular with the rotor, -1 against, 0 a straight line (or no
+        whirl at all: the collective and differential lag modes).
+    """
+
+    model: GroundModel
+    omega: np.ndarray
+    eigenvalues: np.ndarray = field(repr=False)
+    labels: tuple
+    mac: np.ndarray = field(repr=False)
+    whirl: np.ndarray = field(repr=False)
+    label_speed: float = float("nan")
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """``|Im s|``, fixed frame, shape (k, 2N)."""
+        return np.abs(self.eigenvalues.imag)
+
+    @property
+    def growth_rate(self) -> np.ndarray:
+        return self.eigenvalues.real
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        mag = np.abs(self.eigenvalues)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(mag > 0, -self.eigenvalues.real / mag, np.nan)
+
+    @property
+    def modes(self) -> tuple:
+        """Distinct mode names in column order."""
+        out = []
+        for name in self.labels:
+            if name not in out:
+                out.append(name)
+        return tuple(out)
+
+    def mode_columns(self, name: str) -> np.ndarray:
+        """Columns of mode ``name`` (two for a complex pair)."""
+        cols = [j for j, lab in enumerate(self.labels) if lab == name]
+        if not cols:
+            raise ModelError(f"mode must be one of {list(self.modes)}, got {name!r}")
+        return np.array(cols)
+
+    def mode_root(self, name: str) -> np.ndarray:
+        """The root of mode ``name`` with the larger imaginary part at each speed, (k,)."""
+        cols = self.mode_columns(name)
+        vals = self.eigenvalues[:, cols]
+        pick = np.argmax(vals.imag, axis=1)
+        return vals[np.arange(vals.shape[0]), pick]
+
+    @property
+    def critical(self) -> np.ndarray:
+        """Root with the largest real part at each speed, (k,)."""
+        idx = np.argmax(self.eigenvalues.real + 1e-14 * self.eigenvalues.imag, axis=1)
+        return self.eigenvalues[np.arange(self.omega.size), idx]
+
+    @property
+    def critical_label(self) -> list:
+        idx = np.argmax(self.eigenvalues.real + 1e-14 * self.eigenvalues.imag, axis=1)
+        return [self.labels[j] for j in idx]
+
+    @property
+    def unstable(self) -> np.ndarray:
+        return self.critical.real > 0
+
+    def rotating_frequency(self, name: str) -> np.ndarray:
+        """Frequency of mode ``name`` seen by the blades, ``|nu - W|``, shape (k,).
+
+        ``nu`` is the signed fixed-frame whirl frequency (positive with the rotor,
+        :attr:`whirl`); for the collective and differential lag modes, which have
+        no whirl, it is the frequency itself; NaN where the whirl is less than
+        half circular (``|whirl| < 0.5``: a nearly straight motion is seen by the
+        blades at two frequencies, ``|Im s| -+ W``).
+        """
+        cols = self.mode_columns(name)
+        vals = self.eigenvalues[:, cols]
+        pick = np.argmax(vals.imag, axis=1)
+        rows = np.arange(vals.shape[0])
+        freq = np.abs(vals[rows, pick].imag)
+        if name in ("collective lag", "differential lag"):
+            return freq
+        whirl = self.whirl[:, cols][rows, pick]
+        nu = np.sign(whirl) * freq
+        return np.where(np.abs(whirl) >= 0.5, np.abs(nu - self.omega), np.nan)
+
+    def to_dict(self) -> dict:
+        roots = np.column_stack([self.mode_root(name) for name in self.modes])
+        crit = self.critical
+        mag = np.abs(roots)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ratio = np.where(mag > 0, -roots.real / mag, np.nan)
+        return {"omega": self.omega.tolist(), "modes": list(self.modes),
+                "real": roots.real.tolist(), "frequency": np.abs(roots.imag).tolist(),
+                "damping_ratio": ratio.tolist(), "critical_real": crit.real.tolist(),
+                "critical_frequency": np.abs(crit.imag).tolist(),
+                "critical_mode": self.critical_label, "mac_min": self.mac.tolist(),
+                "label_speed": self.label_speed}
+
+
+def _blocks(ground):
+    """Index blocks of the multiblade equations: the coupled one (fuselage + lag 1c, 1s)
+    first, then each decoupled lag block (collective, higher cyclic pairs, differential)."""
+    names = ground.coordinate_names
+    m = ground.n_body
+    blocks = [list(range(m)) + [m + 1, m + 2]]
+    j = m
+    for name in names[m:]:
+        if name in ("lag 0", "lag d"):
+            blocks.append([j])
+        elif name.endswith("c") and name != "lag 1c":
+            blocks.append([j, j + 1])
+        j += 1
+    return blocks
+
+
+def _eig(ground, omega):
+    """Roots and unit displacement shapes, block by block (the decoupled lag blocks alone,
+    so that equal roots of different blocks never mix)."""
+    mass, damp, stiff = ground.multiblade_mck(omega)
+    n = mass.shape[0]
+    vals, vecs = [], []
+    for idx in _blocks(ground):
+        sub = np.ix_(idx, idx)
+        v, w = np.linalg.eig(state_matrix_of(mass[sub], damp[sub], stiff[sub]))
+        full = np.zeros((n, v.size), dtype=complex)
+        full[idx] = w[:len(idx)]
+        vals.append(v)
+        vecs.append(full)
+    vals, disp = np.concatenate(vals), np.hstack(vecs)
+    return vals, disp / np.linalg.norm(disp, axis=0, keepdims=True)
+
+
+def _track(prev_vals, prev_vecs, vals, vecs):
+    """Permutation of the new roots onto the old ones (max MAC), and the smallest MAC."""
+    mac = np.abs(prev_vecs.conj().T @ vecs) ** 2
+    scale = np.abs(prev_vals)[:, None] + np.abs(vals)[None, :] + 1e-12
+    cost = (1.0 - mac) + 0.5 * np.abs(prev_vals[:, None] - vals[None, :]) / scale
+    rows, cols = linear_sum_assignment(cost)
+    perm = np.empty(vals.size, dtype=int)
+    perm[rows] = cols
+    return perm, float(mac[rows, cols].min())
+
+
+def modal_response(model, omegas, *, refine: float = 0.9) -> ModalResponse:
+    """Eigenvalues of the multiblade equations with modes tracked along ``omegas`` (ascending).
+
+    Parameters
+    ----------
+    model : GroundModel or Rotorcraft
+        n >= 3 identical blades (a Rotorcraft is converted, scaled units).
+    omegas : array_like
+        Rotor speeds, ascending.
+    refine : float
+        Where the smallest MAC between neighbouring speeds falls below this, the
+        step is subdivided (up to 6 halvings) so that the tracking does not jump.
+    """
+    ground = _as_ground(model)
+    if not ground.has_multiblade_form:
+        raise ModelError("modal_response needs n >= 3 identical blades (the multiblade "
+                         "equations); a dissimilar or two-bladed rotor has periodic "
+                         "coefficients: use floquet_response")
+    omega = check_speeds("omega", omegas)
+    if np.any(np.diff(omega) <= 0):
+        raise ModelError("omega must be strictly ascending for mode tracking")
+    names = ground.coordinate_names
+    m = ground.n_body
+    vals, vecs = _eig(ground, float(omega[0]))
+    out = np.empty((omega.size, vals.size), dtype=complex)
+    shapes = np.empty((omega.size,) + vecs.shape, dtype=complex)
+    out[0], shapes[0] = vals, vecs
+    macs = np.ones(max(omega.size - 1, 0))
+    for i in range(1, omega.size):
+        vals, vecs, macs[i - 1] = _step(ground, omega[i - 1], omega[i], vals, vecs, refine)
+        out[i], shapes[i] = vals, vecs
+    # name every tracked mode at the speed where the modes are most clearly told apart
+    inertia = np.diag(ground.multiblade_matrices()[0])
+    named = [[_label(shapes[i][:, j], out[i, j], names, m, float(omega[i]), m == 1, inertia)
+              for j in range(out.shape[1])] for i in range(omega.size)]
+    best = int(np.argmax([min(c for _, c in row) for row in named]))
+    labels = tuple(name for name, _ in named[best])
+    whirl = np.array([_whirl_signs(ground, out[i], shapes[i], labels)
+                      for i in range(omega.size)])
+    return ModalResponse(model=ground, omega=omega, eigenvalues=out, labels=labels, mac=macs,
+                         whirl=whirl, label_speed=float(omega[best]))
+
+
+def _whirl_signs(ground, vals, vecs, labels):
+    """The whirl ``(F - G)/(F + G)`` of each root (hub for body modes, rotor CG for cyclic
+    lag modes), 0 for the collective and differential lag modes."""
+    m = ground.n_body
+    hub = ground.fuselage.hub @ vecs[:m]                    # (2, 2N): x_h, y_h amplitudes
+    fwd_hub, bwd_hub = np.abs(hub[0] + 1j * hub[1]), np.abs(hub[0] - 1j * hub[1])
+    signs = np.zeros(len(labels))
+    for j, lab in enumerate(labels):
+        if lab in ("collective lag", "differential lag"):
+            continue
+        if lab.startswith("body"):
+            f, g = fwd_hub[j], bwd_hub[j]
+        elif lab.endswith("lag"):
+            f, g = _whirl(vecs[:, j], m)
+        else:
+            f, g = _pair_whirl(vecs[:, j], ground.coordinate_names, "lag " + lab.split()[-1])
+        if vals[j].imag < 0:                 # the conjugate root: the same motion
+            f, g = g, f
+        signs[j] = (f - g) / max(f + g, 1e-300)
+    return signs
+
+
+def _step(ground, w0, w1, vals, vecs, refine, depth=0):
+    """Track from speed ``w0`` (roots ``vals``, shapes ``vecs``) to ``w1``."""
+    new_vals, new_vecs = _eig(ground, float(w1))
+    perm, mac = _track(vals, vecs, new_vals, new_vecs)
+    if mac < refine and depth < 6:
+        mid = 0.5 * (w0 + w1)
+        v_mid, s_mid, mac_a = _step(ground, w0, mid, vals, vecs, refine, depth + 1)
+        v_end, s_end, mac_b = _step(ground, mid, w1, v_mid, s_mid, refine, depth + 1)
+        return v_end, s_end, min(mac_a, mac_b)
+    return new_vals[perm], new_vecs[:, perm], mac

@@ -4,7 +4,11 @@ theory, Deutsch's criterion, design answers."""
 from ..exports import lazy_exports
 
 _EXPORTS = {
-    'design': ('StabilisingDamping', 'stabilising_damping',),
+    'design': (
+        'StabilisingDamping', 'stabilising_damping', 'FailedDamperStudy',
+        'failed_damper_study', 'StabilityMargin', 'stability_margin', 'peak_growth',
+        'DEGRADATION',
+    ),
     'deutsch': (
         'resonance_speed', 'deutsch_product', 'deutsch_nb', 'deutsch_band', 'DeutschBand',
         'DeutschComparison', 'deutsch_comparison',
@@ -20,6 +24,7 @@ _EXPORTS = {
     ),
     'modes': (
         'ModalResponse', 'modal_response', 'state_matrix_of', 'growth_rate', 'mode_names_of',
+        'MODE_VOCABULARY',
     ),
     'neutral': (
         'ab_coefficients', 'eq13_residuals', 'NeutralCurve', 'neutral_curve', 'neutral_nb',

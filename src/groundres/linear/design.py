@@ -1,84 +1,262 @@
-"""Design answers: the least damping that makes the rotor linearly stable over a speed range.
+"""Design answers: the damping that makes the rotor stable, failed dampers, the margin.
 
-The critical growth rate ``g(c) = max over the speed grid of max Re s`` is found as
-a function of one damping ``c`` (blade ``nb`` or fuselage ``n0``, the other held);
-the answer is the smallest ``c`` with ``g(c) < 0``, bracketed from ``c = 0`` and
-refined by bisection on the sign of ``g`` (``g`` need not be monotone far from the
-answer, but its sign change is what is wanted: with too little damping some speed
-is unstable).
+* :func:`stabilising_damping`: the least lag damping (every blade's damper) or the
+  least gear damping (the fuselage damping matrix scaled) with no unstable speed
+  on a range. The peak growth ``G(c) = max over the range of the critical real
+  part`` is found at each trial damping by a grid and a bounded search around its
+  maximum; ``c*`` is the root of ``G(c) = 0``, bracketed from the model's own value
+  (doubling or halving) and solved by Brent's method. ``G`` is continuous in ``c``
+  but need not be monotone far from the answer (more lag damping can widen a band,
+  ``docs/linear.md``): the root found is the one next to the bracket.
+* :func:`failed_damper_study`: each blade's lag damper in turn at 50, 25, 10 and 0 %
+  (Floquet theory of the individual-blade equations), with the worst case named.
+* :func:`stability_margin`: the least damping ratio over the operating range.
+
+All work on a :class:`~groundres.model.GroundModel` (a paper Rotorcraft is
+converted; the answer for it is also given as nb~ or n0~).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import ModelError
+from ..model.ground import Fuselage, GroundModel, from_rotorcraft
 from ..model.rotorcraft import Rotorcraft
-from ..validation import check_real, check_speeds
-from .eigen import max_real_part
+from ..status import Status
+from ..validation import check_int, check_real, check_speeds
 
-__all__ = ["StabilisingDamping", "stabilising_damping"]
+__all__ = ["StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
+           "failed_damper_study", "StabilityMargin", "stability_margin", "peak_growth",
+           "DEGRADATION"]
+
+#: remaining fractions of one lag damper in the failed-damper study
+DEGRADATION = (0.5, 0.25, 0.1, 0.0)
+
+
+def _ground(model) -> GroundModel:
+    return model if isinstance(model, GroundModel) else from_rotorcraft(model)
+
+
+def _growth_function(ground):
+    """``g(W)``: multiblade critical real part, or the largest Floquet exponent."""
+    if ground.has_multiblade_form:
+        from .modes import growth_rate
+        return lambda w: growth_rate(ground, w)
+    from .floquet import floquet_max_real
+    return lambda w: floquet_max_real(ground, w)
+
+
+def peak_growth(model, lo: float, hi: float, *, n_grid: int | None = None):
+    """``(G, W)``: the largest critical real part on ``[lo, hi]`` and where it is."""
+    ground = _ground(model)
+    g = _growth_function(ground)
+    n = n_grid or (120 if ground.has_multiblade_form else 40)
+    grid = np.linspace(lo, hi, check_int("n_grid", n, 3))
+    vals = np.array([g(float(w)) for w in grid])
+    k = int(np.argmax(vals))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    res = minimize_scalar(lambda w: -g(w), bounds=(a, b), method="bounded",
+                          options={"xatol": 1e-9 * max(abs(hi), 1.0)})
+    if -res.fun > vals[k]:
+        return float(-res.fun), float(res.x)
+    return float(vals[k]), float(grid[k])
+
+
+def _with_damping(ground, parameter, value):
+    if parameter == "lag":
+        return ground.with_rotor(ground.rotor.with_all(lag_damper=float(value)))
+    base = ground.fuselage
+    return ground.with_fuselage(Fuselage(mass=base.mass, damping=base.damping * float(value),
+                                         stiffness=base.stiffness, hub=base.hub,
+                                         names=base.names))
 
 
 @dataclass(frozen=True)
 class StabilisingDamping:
-    """The least ``parameter`` (``"nb"`` or ``"n0"``) stable at every speed of ``omega``.
+    """The least ``parameter`` with no unstable speed on ``speed_range``.
 
-    ``value`` is 0 when the model is stable without it and NaN when no value up
-    to ``upper`` is enough (``success`` False, the message says so).
+    ``parameter`` is ``"lag"`` (``value``: every blade's lag damper, N m s/rad in
+    SI) or ``"gear"`` (``value``: the factor on the fuselage damping matrix;
+    ``gear_damping`` the resulting diagonal, N s/m). ``value`` is 0 when the model
+    is stable without it and NaN (``success`` False) when none up to ``upper``
+    times the model's value is enough. For a paper model ``nondimensional`` is the
+    same answer as nb~ (lag) or n0~ (gear). ``current`` is the model's own value.
     """
 
-    model: Rotorcraft
     parameter: str
-    omega_range: tuple
+    speed_range: tuple
     value: float
-    upper: float
+    current: float
+    peak_speed: float
     success: bool
+    status: Status
     message: str
+    gear_damping: tuple = ()
+    nondimensional: float = float("nan")
+
+    @property
+    def margin(self) -> float:
+        """``current / value``: above 1 the model has this much more than it needs."""
+        return self.current / self.value if self.value > 0 else math.inf
 
     def to_dict(self) -> dict:
-        return {"parameter": self.parameter, "omega_range": list(self.omega_range),
-                "value": self.value, "upper": self.upper, "success": self.success,
-                "message": self.message}
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        out["status"] = self.status.code
+        out["gear_damping"] = list(self.gear_damping)
+        out["margin"] = self.margin
+        return out
 
 
-def stabilising_damping(model: Rotorcraft, parameter: str, omegas, *, upper: float = 4.0,
-                        xtol: float = 1e-10) -> StabilisingDamping:
-    """Smallest damping ``parameter`` making every speed of ``omegas`` stable (Eqs. 7-9).
+def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: float = 1e3,
+                        xtol: float = 1e-9, n_grid: int | None = None) -> StabilisingDamping:
+    """Least lag (``"lag"``) or gear (``"gear"``) damping stable on ``[lo, hi]`` (module doc).
 
     Parameters
     ----------
-    model : Rotorcraft
-        Identical blades; the other damping is held at the model's value.
-    parameter : {"nb", "n0"}
-    omegas : array_like
-        Speed grid (nondimensional omega~).
+    model : GroundModel or Rotorcraft
+    parameter : {"lag", "gear"}
+        Compatibility: ``"nb"`` and ``"n0"`` mean the same for a Rotorcraft.
+    lo, hi : float
+        Speed range (the model's units).
     upper : float
-        Largest damping tried.
+        Search up to ``upper`` times the model's own value (or up to ``upper`` itself
+        for a damping that is zero in the model).
     """
-    if parameter not in ("nb", "n0"):
-        raise ModelError(f"parameter must be 'nb' or 'n0', got {parameter!r}")
-    grid = check_speeds("omegas", omegas)
-    upper = check_real("upper", upper, 0.0, low_open=True)
+    parameter = {"nb": "lag", "n0": "gear"}.get(parameter, parameter)
+    if parameter not in ("lag", "gear"):
+        raise ModelError(f"parameter must be 'lag' or 'gear', got {parameter!r}")
+    lo = check_real("speed range low", lo, 0.0, low_open=True)
+    hi = check_real("speed range high", hi, lo, low_open=True)
+    ground = _ground(model)
+    current = (float(np.mean(ground.rotor.column("lag_damper"))) if parameter == "lag"
+               else 1.0)
 
-    def unstable(value):
-        trial = model.with_(**{parameter: value})
-        return max(max_real_part(trial, float(w)) for w in grid) > 0
+    def peak(value):
+        return peak_growth(_with_damping(ground, parameter, value), lo, hi, n_grid=n_grid)
 
-    rng = (float(grid[0]), float(grid[-1]))
-    if not unstable(0.0):
-        return StabilisingDamping(model, parameter, rng, 0.0, upper, True,
-                                  "stable at every speed without this damping")
-    if unstable(upper):
-        return StabilisingDamping(model, parameter, rng, math.nan, upper, False,
-                                  f"no {parameter} <= {upper:g} stabilises every speed with "
-                                  f"the other damping held")
-    lo, hi = 0.0, upper
-    while hi - lo > xtol * max(hi, 1e-12):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if unstable(mid) else (lo, mid)
-    return StabilisingDamping(model, parameter, rng, float(hi), upper, True,
-                              "smallest value stable at every speed of the grid")
+    def done(value, w, status, message):
+        return _result(model, ground, parameter, (lo, hi), value, current, w, status, message)
+
+    g0, w0 = peak(0.0)
+    if g0 <= 0:
+        return done(0.0, w0, Status.CONVERGED, "stable at every speed without this damping")
+    scale = current if current > 0 else 1.0
+    stable, top = None, scale
+    while top <= upper * scale:
+        g, w = peak(top)
+        if g <= 0:
+            stable = top
+            break
+        top *= 2.0
+    if stable is None:
+        return done(math.nan, w, Status.NOT_FOUND,
+                    f"no {parameter} damping up to {upper:g} times the model's stabilises "
+                    f"every speed (peak growth {g:.3g} at {w:.6g})")
+    low = stable / 2.0 if stable > scale else 0.0
+    while low > 0 and peak(low)[0] <= 0:
+        stable, low = low, low / 2.0
+    root = brentq(lambda c: peak(c)[0], low, stable, xtol=xtol * stable, rtol=1e-12)
+    return done(float(root), peak(root)[1], Status.CONVERGED,
+                "least damping with no unstable speed on the range (peak growth = 0)")
+
+
+def _result(model, ground, parameter, rng, value, current, w, status, message):
+    gear = tuple(np.diag(ground.fuselage.damping) * value) if parameter == "gear" and \
+        math.isfinite(value) else ()
+    nondim = math.nan
+    if isinstance(model, Rotorcraft) and math.isfinite(value):
+        inertia = ground.rotor.blades[0].inertia
+        nondim = value / (2.0 * inertia) if parameter == "lag" else value * model.n0
+    return StabilisingDamping(parameter=parameter, speed_range=tuple(rng), value=float(value),
+                              current=float(current), peak_speed=float(w),
+                              success=status.success, status=status, message=message,
+                              gear_damping=gear, nondimensional=float(nondim))
+
+
+@dataclass(frozen=True)
+class FailedDamperStudy:
+    """Unstable bands with each blade's lag damper degraded in turn (Floquet theory).
+
+    ``cases`` is a tuple of dicts ``{"blade", "fraction", "bands" (UnstableBands),
+    "peak_growth", "width"}``; ``worst`` the case with the largest peak growth
+    (NaN-free: a stable case has peak growth ``-inf``). ``symmetric`` says the blades
+    are identical, so that every blade gives the same bands (a cyclic relabelling
+    is a shift of time) and only blade 1 was computed.
+    """
+
+    model: GroundModel
+    speed_range: tuple
+    fractions: tuple
+    cases: tuple = field(repr=False)
+    symmetric: bool
+
+    @property
+    def worst(self) -> dict:
+        return max(self.cases, key=lambda c: (c["peak_growth"], c["width"]))
+
+    def to_dict(self) -> dict:
+        worst = self.worst
+        return {"speed_range": list(self.speed_range), "fractions": list(self.fractions),
+                "symmetric": self.symmetric,
+                "cases": [{"blade": c["blade"], "fraction": c["fraction"],
+                           "bands": c["bands"].as_lists(), "peak_growth": c["peak_growth"],
+                           "width": c["width"]} for c in self.cases],
+                "worst": {"blade": worst["blade"], "fraction": worst["fraction"],
+                          "bands": worst["bands"].as_lists(),
+                          "peak_growth": worst["peak_growth"]}}
+
+
+def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
+                        n_grid: int = 40) -> FailedDamperStudy:
+    """Each blade's lag damper at ``fractions`` of its value, the others intact."""
+    from .floquet import floquet_bands
+
+    ground = _ground(model)
+    fr = tuple(check_real(f"fractions[{k}]", f, 0.0, 1.0) for k, f in enumerate(fractions))
+    symmetric = ground.is_identical
+    blades = [0] if symmetric else list(range(ground.n_blades))
+    cases = []
+    for k in blades:
+        nominal = ground.rotor.blades[k].lag_damper
+        for f in fr:
+            trial = ground.with_rotor(ground.rotor.with_blade(k, lag_damper=f * nominal))
+            bands = floquet_bands(trial, lo, hi, n_grid=n_grid, xtol=1e-9 * hi)
+            peak = max((b.peak_growth for b in bands), default=-math.inf)
+            cases.append({"blade": k + 1, "fraction": f, "bands": bands,
+                          "peak_growth": float(peak),
+                          "width": float(sum(b.high - b.low for b in bands))})
+    return FailedDamperStudy(model=ground, speed_range=(float(lo), float(hi)), fractions=fr,
+                             cases=tuple(cases), symmetric=symmetric)
+
+
+@dataclass(frozen=True)
+class StabilityMargin:
+    """The least damping ratio of any mode over the speeds (multiblade eigenvalues).
+
+    ``damping_ratio`` ``-Re s / |s|`` of ``mode`` at ``speed``; negative: unstable.
+    """
+
+    damping_ratio: float
+    speed: float
+    mode: str
+    growth_rate: float
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+def stability_margin(model, speeds) -> StabilityMargin:
+    """Least damping ratio over ``speeds`` (identical blades, n >= 3)."""
+    from .modes import modal_response
+
+    resp = modal_response(_ground(model), check_speeds("speeds", speeds))
+    ratio = resp.damping_ratio
+    ratio = np.where(np.abs(resp.eigenvalues.imag) > 1e-12, ratio, np.inf)  # oscillatory
+    i, j = np.unravel_index(int(np.argmin(ratio)), ratio.shape)
+    return StabilityMargin(damping_ratio=float(ratio[i, j]), speed=float(resp.omega[i]),
+                           mode=resp.labels[j], growth_rate=float(resp.eigenvalues[i, j].real))

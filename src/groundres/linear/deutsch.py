@@ -73,13 +73,23 @@ def resonance_speed(model: Rotorcraft) -> tuple[float, float]:
     return w, w - 1.0
 
 
-def deutsch_product(model: Rotorcraft) -> float:
-    """The damping product ``n0~ nb~`` needed by Deutsch's criterion, ``eps / (8 wb_res)``."""
+def deutsch_product(model: Rotorcraft, *, directions: int = 1) -> float:
+    """The damping product ``n0~ nb~`` needed by Deutsch's criterion.
+
+    ``eps / (8 wb_res)`` for the paper's fuselage moving in one direction
+    (``directions=1``) and the classical ``eps / (4 wb_res)`` for an isotropic hub
+    moving in x and y alike (``directions=2``): a straight-line body mode is half a
+    forward and half a backward whirl, so only half of it meets the regressive lag
+    mode, and the coupling, hence the product needed, halves.
+    """
     _, wb = resonance_speed(model)
     if wb <= 0:
         raise ModelError(f"pb0 must be < 1 (lag frequency below the body frequency at "
                          f"resonance), got {model.pb0:g}")
-    return model.epsilon / (8.0 * wb)
+    if directions not in (1, 2):
+        raise ModelError(f"directions must be 1 (x only) or 2 (isotropic x-y), got "
+                         f"{directions!r}")
+    return model.epsilon / ((8.0 if directions == 1 else 4.0) * wb)
 
 
 def deutsch_nb(model: Rotorcraft) -> float:

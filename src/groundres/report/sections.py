@@ -84,8 +84,9 @@ def _margins(m, u, grid):
     """Damping needed for linear stability over the range, each damping alone."""
     from ..linear.design import stabilising_damping
 
-    nb = stabilising_damping(m, "nb", grid).value
-    n0 = stabilising_damping(m, "n0", grid).value
+    lo, hi = float(grid[0]), float(grid[-1])
+    nb = stabilising_damping(m, "nb", lo, hi).nondimensional
+    n0 = stabilising_damping(m, "n0", lo, hi).nondimensional
     items = []
     if math.isfinite(nb):
         text = f"blade damping nb~ &ge; {nb:.4g} (the model has {m.nb:.4g})"

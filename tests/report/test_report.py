@@ -174,14 +174,22 @@ def test_dissimilar_rotor_uses_floquet_and_says_what_does_not_apply(tmp_path):
     assert rep.status == {"model": "ok", "linear": "ok", "lco": "not applicable",
                           "junction": "not applicable", "df": "not applicable"}
     assert rep.success and "need identical blades" in rep.html
-    (lo, hi), = rep.summary["linear"]["bands"]
+    (lo, hi), = rep.summary["linear"]["bands"]                 # rad/s (a helicopter)
     for edge, sign in ((lo, -1), (hi, 1)):
-        assert floquet_max_real(ex.model, edge - sign * 1e-3) > 0     # inside
-        assert floquet_max_real(ex.model, edge + sign * 1e-3) < 0     # outside
+        assert floquet_max_real(ex.ground, edge - sign * 1e-3) > 0    # inside
+        assert floquet_max_real(ex.ground, edge + sign * 1e-3) < 0    # outside
+    (lo_rpm, hi_rpm), = rep.summary["linear"]["bands_rpm"]
+    assert lo_rpm == pytest.approx(lo * 30 / np.pi) and hi_rpm == pytest.approx(hi * 30 / np.pi)
+    # the paper's nondimensional Floquet route gives the same edges (omega~ = Omega/p0)
+    ex_scale = ex.helicopter.p0
+    assert floquet_max_real(ex.model, lo / ex_scale + 1e-4) > 0 > floquet_max_real(
+        ex.model, lo / ex_scale - 1e-4)
     intact = build_report(get_example("hammond1974_x"), figures=False, sections=["linear"],
                           **QUICK)
     assert intact.summary["linear"]["bands"] == []
-    assert '<td class="num">100 %</td><td>stable</td>' in intact.html
+    assert "<td>none (nominal)</td><td class=\"num\">100 %</td><td>stable</td>" in intact.html
+    # one failed damper on the intact page: the same band as the failed model's own page
+    assert "<td>any one</td><td class=\"num\">0 %%</td><td>%.4g-%.4g</td>" % (lo_rpm, hi_rpm) in intact.html
 
 
 def test_jump_up_at_a_subcritical_band_edge(tmp_path):

@@ -32,7 +32,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, from_rotorcraft, multiblade_coordinates
+from ..model.ground import GroundModel, from_rotorcraft
 from ..validation import check_speeds
 
 __all__ = ["ModalResponse", "modal_response", "state_matrix_of", "growth_rate",

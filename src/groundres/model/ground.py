@@ -32,7 +32,6 @@ units for a nondimensional model (omega~).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np

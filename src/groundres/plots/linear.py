@@ -73,8 +73,13 @@ def coleman_plot(response, ax=None, *, rotating: bool = False, rpm: bool = True)
         pick = np.argmax(vals.imag, axis=1)
         rows = np.arange(vals.shape[0])
         whirl = response.whirl[:, cols][rows, pick]
-        freq = response.rotating_frequency(name) if rotating else np.abs(vals[rows, pick].imag)
+        fixed = np.abs(vals[rows, pick].imag)
+        freq = response.rotating_frequency(name) if rotating else fixed
         _mode_lines(ax, x, freq, whirl, colours[name], name)
+        if rotating:        # a straight motion: the blades see |f - W| (and f + W, off scale)
+            straight = np.where(np.isnan(freq), np.abs(fixed - response.omega), np.nan)
+            if not np.all(np.isnan(straight)):
+                ax.plot(x, straight, ":", color=colours[name], lw=0.9)
         bad = vals[rows, pick].real > 0
         if bad.any():
             ax.plot(x[bad], freq[bad], "o", ms=4, mfc="none", color="tab:red")
@@ -83,8 +88,9 @@ def coleman_plot(response, ax=None, *, rotating: bool = False, rpm: bool = True)
     unit = "rad/s" if response.model.units == "SI" else "(nondimensional)"
     ax.set_xlabel(xlabel)
     ax.set_ylabel(f"{'rotating' if rotating else 'fixed'}-frame frequency, {unit}")
-    ax.set_title(("Rotating" if rotating else "Fixed") + " frame: solid whirls with the rotor, "
-                 "dashed against, dotted neither; red rings: unstable", fontsize=9)
+    ax.set_title("Rotating frame, thin dotted: a straight motion at f seen as |f - W|"
+                 if rotating else "Fixed frame: solid whirls with the rotor, dashed against, "
+                 "dotted neither; red rings: unstable", fontsize=9)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
@@ -167,8 +173,10 @@ def coleman_figure(response, rpm: bool = True):
     growth_plot(response, a3, rpm=rpm)
     x, _ = _speed_axis(response, rpm)
     at = float(np.interp(response.label_speed, response.omega, x))
+    unit = "rpm" if rpm and response.model.units == "SI" else (
+        "rad/s" if response.model.units == "SI" else "omega~")
     fig.suptitle(f"{response.model.name}: modes tracked by their shapes (MAC), named by "
-                 f"their shapes at {at:.4g}", fontsize=10)
+                 f"their shapes at {at:.4g} {unit}", fontsize=10)
     fig.tight_layout()
     return fig
 

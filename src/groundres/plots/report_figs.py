@@ -18,9 +18,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..model.units import rad_s_to_rpm  # noqa: E402
-from .linear import coleman_plot, floquet_figure, growth_plot  # noqa: E402
+from .linear import floquet_figure  # noqa: E402
 
-__all__ = ["png_base64", "linear_figure", "branches_figure", "junction_figure",
+__all__ = ["png_base64", "branches_figure", "junction_figure",
            "df_simulation_figure", "floquet_figure"]
 
 
@@ -46,24 +46,6 @@ def _metre_axis(ax, heli):
     g = heli.gamma
     right = ax.secondary_yaxis("right", functions=(lambda x: x / g, lambda m: m * g))
     right.set_ylabel("fuselage amplitude, m")
-
-
-def linear_figure(response, bands, heli=None):
-    """Coleman diagram and growth rates (Eqs. 7-9) with the unstable bands shaded."""
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.0, 7.0), sharex=True)
-    coleman_plot(response, a1)
-    growth_plot(response, a2)
-    for band in bands:
-        for ax in (a1, a2):
-            ax.axvspan(band.low, band.high, color="tab:red", alpha=0.08)
-    a1.set_title("")
-    _rpm_axis(a1, heli)
-    if heli is not None:
-        p0 = heli.p0
-        right = a2.secondary_yaxis("right", functions=(lambda s: s * p0, lambda g: g / p0))
-        right.set_ylabel("growth rate, 1/s")
-    fig.tight_layout()
-    return fig
 
 
 def _runs(mask):

@@ -7,10 +7,8 @@ _EXPORTS = {
         'Context', 'Units', 'table', 'figure', 'fig', 'NotApplicable',
         'require_identical_blades', 'glance',
     ),
-    'floquet': ('floquet_linear_section', 'degradation_table', 'band_rows',),
+    'linear': ('linear_section',),
     'page': ('Report', 'build_report', 'write_report', 'SECTIONS',),
-    'sections': (
-        'model_section', 'linear_section', 'lco_section', 'junction_section', 'df_section',
-    ),
+    'sections': ('model_section', 'lco_section', 'junction_section', 'df_section',),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

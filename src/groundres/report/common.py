@@ -64,6 +64,16 @@ class Context:
         return Units(self.example.helicopter)
 
     @property
+    def ground(self):
+        """The general model (SI for a helicopter, the paper's units otherwise)."""
+        return self.example.ground
+
+    @property
+    def speed_range(self):
+        """The speed range in the general model's unit (rad/s, or omega~)."""
+        return tuple(self.example.speed_range)
+
+    @property
     def omega_range(self):
         return tuple(self.example.omega_range)
 
@@ -117,6 +127,11 @@ class NotApplicable(Exception):
 def require_identical_blades(ctx: Context, what: str) -> None:
     """Raise NotApplicable for a dissimilar rotor: ``what`` needs the multiblade equations."""
     m = ctx.model
+    if m is None:
+        raise NotApplicable(
+            f"{what} uses the paper's model, whose fuselage moves in x only; this one also "
+            f"moves in other directions (the general nonlinear analyses: groundres lco and "
+            f"simulate on the model file).")
     if not m.is_isotropic:
         damp = ", ".join(f"{b:.4g}" for b in m.blade_dampings)
         raise NotApplicable(
@@ -135,7 +150,11 @@ def glance(summary: dict, status: dict, u: Units) -> str:
     """The findings in a few lines, for the top of the page."""
     items = []
     lin = summary.get("linear") or {}
-    if "bands" in lin:
+    if lin.get("bands_rpm") is not None:
+        spans = [f"{lo:.4g}-{hi:.4g} rpm" for lo, hi in lin["bands_rpm"]]
+        items.append("Linearly unstable: " + "; ".join(spans) if spans else
+                     "No linear instability on the range.")
+    elif "bands" in lin:
         spans = [f"omega~ {lo:.4g}-{hi:.4g}" + (f" ({u.rpm(lo):.4g}-{u.rpm(hi):.4g} rpm)"
                                                  if u.on else "") for lo, hi in lin["bands"]]
         items.append("Linearly unstable: " + "; ".join(spans) if spans else

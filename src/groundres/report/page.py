@@ -2,7 +2,7 @@
 
 :func:`build_report` runs the analyses (linear bands, limit-cycle branches and
 their stability, the jumps, the branch junction, the describing function
-against simulation; :mod:`groundres.report_sections`) and returns a
+against simulation; :mod:`groundres.report.sections`, :mod:`groundres.report.linear`) and returns a
 :class:`Report` whose ``html`` embeds every figure as a base64 PNG, so the file
 can be mailed and opened anywhere without Python or network. A section that
 fails shows the reason; the rest of the page is unaffected.
@@ -19,8 +19,8 @@ from ..version import __version__
 from ..model.examples import Example
 from ..model.rotorcraft import Rotorcraft
 from .common import NotApplicable, glance
-from .sections import (Context, df_section, junction_section, lco_section,
-                              linear_section, model_section)
+from .linear import linear_section
+from .sections import Context, df_section, junction_section, lco_section, model_section
 
 __all__ = ["Report", "build_report", "write_report", "SECTIONS"]
 

@@ -15,100 +15,77 @@ import numpy as np
 
 from .common import Context, Units, fig as _fig, figure, require_identical_blades, table
 
-__all__ = ["Context", "Units", "model_section", "linear_section", "lco_section",
-           "junction_section", "df_section"]
+__all__ = ["Context", "Units", "model_section", "lco_section", "junction_section",
+           "df_section"]
+
+
+def _general_tables(ctx: Context) -> list:
+    """The fuselage coordinates and the blades of the general model (any fuselage)."""
+    g = ctx.ground
+    si = g.units == "SI"
+    fus = g.fuselage
+    mass = g.body_mass
+    rows = []
+    for j, name in enumerate(fus.names):
+        m, k, c = mass[j, j], fus.stiffness[j, j], fus.damping[j, j]
+        w = math.sqrt(k / m) if k > 0 else 0.0
+        zeta = c / (2.0 * math.sqrt(k * m)) if k > 0 else math.nan
+        rows.append([name, m, k, c, w, zeta])
+    unit = ((" (kg or kg m^2)", " (N/m or N m/rad)", " (N s/m or N m s/rad)", ", rad/s")
+            if si else ("", "", "", ""))
+    out = [table(["fuselage coordinate", "mass with blades" + unit[0],
+                  "gear stiffness" + unit[1], "gear damping" + unit[2],
+                  "frequency" + unit[3], "damping ratio"], rows)]
+    r = g.rotor
+    blades = range(1) if r.is_identical else range(r.n_blades)
+    brows = []
+    for k in blades:
+        b = r.blades[k]
+        nu0 = math.sqrt(b.hinge_offset * b.first_moment / b.inertia)
+        brows.append(["every blade" if r.is_identical else str(k + 1), b.mass, b.first_moment,
+                      b.inertia, b.hinge_offset, b.lag_spring, b.lag_damper, nu0])
+    bu = ((" kg", " kg m", " kg m^2", " m", " N m/rad", " N m s/rad") if si else
+          ("",) * 6)
+    out.append(f"<p>{r.n_blades} blades, equally spaced{'' if r.is_identical else ', not identical'}"
+               ":</p>" + table(["blade", "mass" + bu[0], "first moment S" + bu[1],
+                                "lag inertia I" + bu[2], "hinge offset e" + bu[3],
+                                "lag spring" + bu[4], "lag damper" + bu[5],
+                                "nu0 = sqrt(e S / I)"], brows))
+    return out
 
 
 def model_section(ctx: Context):
     m, u = ctx.model, ctx.units
-    rows = [("epsilon", "hinged mass ratio n S^2/(2 I M)", m.epsilon),
-            ("nu0", "lag frequency parameter, nu0^2 = l_vh S / I", m.nu0),
-            ("n0~", "linear fuselage damping", m.n0), ("nb~", "blade lag damping", m.nb),
-            ("pb0~", "nonrotating lag frequency / p0", m.pb0), ("n", "blades", m.n_blades),
-            ("kappa", "gamma S / M (blade-angle scale)", m.kappa),
-            ("damper", "gear damper law F(x~')", m.damper.name)]
-    out = [table(["group", "meaning", "value"], rows)]
-    lo, hi = ctx.omega_range
-    speed = f"omega~ from {lo:.4g} to {hi:.4g}"
+    out = []
+    if m is not None:
+        rows = [("epsilon", "hinged mass ratio n S^2/(2 I M)", m.epsilon),
+                ("nu0", "lag frequency parameter, nu0^2 = l_vh S / I", m.nu0),
+                ("n0~", "linear fuselage damping", m.n0), ("nb~", "blade lag damping", m.nb),
+                ("pb0~", "nonrotating lag frequency / p0", m.pb0), ("n", "blades", m.n_blades),
+                ("kappa", "gamma S / M (blade-angle scale)", m.kappa),
+                ("damper", "gear damper law F(x~')", m.damper.name)]
+        out.append("<p>The paper's nondimensional groups (fuselage in x only):</p>"
+                   + table(["group", "meaning", "value"], rows))
+    lo, hi = ctx.omega_range if m is not None else ctx.speed_range
+    speed = f"omega~ from {lo:.4g} to {hi:.4g}" if m is not None else ""
     if u.on:
         h = u.heli
-        dim = [("blades", h.n_blades, ""), ("blade mass", h.blade_mass, "kg"),
-               ("first moment S", h.first_moment, "kg m"), ("lag inertia I", h.lag_inertia,
-                                                             "kg m^2"),
-               ("hinge offset", h.hinge_offset, "m"), ("fuselage mass", h.fuselage_mass, "kg"),
-               ("gear stiffness", h.gear_stiffness, "N/m"), ("gear damping", h.gear_damping,
-                                                              "N s/m"),
-               ("hydraulic coefficient c_h", h.hydraulic_coefficient, "N s^2/m^2"),
-               ("lag damper", h.lag_damper, "N m s/rad"), ("lag spring", h.lag_spring,
-                                                            "N m/rad"),
-               ("p0 = sqrt(K0/M)", h.p0, "rad/s"), ("gamma = c_h/M (x~ = gamma x)", h.gamma,
-                                                    "1/m")]
-        out.append(table(["helicopter", "value", "unit"], dim))
-        speed += f" ({u.rpm(lo):.4g} to {u.rpm(hi):.4g} rpm)"
+        out.extend(_general_tables(ctx))
+        dim = [("hydraulic gear damper c_h (x)", h.hydraulic_coefficient, "N s^2/m^2"),
+               ("p0 = sqrt(K0/M)", h.p0, "rad/s")]
+        if m is not None:
+            dim.append(("gamma = c_h/M (x~ = gamma x)", h.gamma, "1/m"))
+        out.append(table(["nonlinear gear damper and scales", "value", "unit"], dim))
+        rpm = (f"{u.rpm(lo):.4g} to {u.rpm(hi):.4g} rpm" if m is not None else
+               f"{lo * 30 / math.pi:.4g} to {hi * 30 / math.pi:.4g} rpm")
+        speed = f"{speed} ({rpm})" if speed else rpm
     else:
         out.append('<p class="note">This model is nondimensional (no helicopter data), so '
                    "the results are given in the paper's scaled units only: amplitudes X~ = "
                    "gamma x, speeds omega~ = Omega/p0. Give a dimensional TOML model for "
                    "metres, degrees and rpm.</p>")
     out.append(f"<p>Rotor-speed range studied: {speed}.</p>")
-    return "".join(out), {"dimensional": u.on}
-
-
-def linear_section(ctx: Context):
-    from ..linear.eigen import linear_response, unstable_bands
-    from .floquet import band_rows, degradation_table, floquet_linear_section
-
-    m, u = ctx.model, ctx.units
-    if not m.is_isotropic:
-        return floquet_linear_section(ctx)
-    resp = linear_response(m, ctx.grid(400))
-    bands = unstable_bands(m, *ctx.omega_range)
-    head, rows = band_rows(bands, u)
-    out = ["<p>Eigenvalues of the multiblade equations (7)-(9) with the nonlinear damper "
-           "absent (small motion). A band is a rotor-speed interval where the zero solution "
-           "is unstable; its edges are root-found to 1e-12.</p>"]
-    out.append(table(head, rows) if bands else
-               '<p class="ok">No unstable band: the zero solution is linearly stable over the '
-               "whole range.</p>")
-    margin_html, nb_need, n0_need = _margins(m, u, ctx.grid(400))
-    out.append(margin_html)
-    out.append(figure(ctx, lambda: _fig("linear_figure", resp, bands, u.heli),
-                      "Coleman diagram and growth rates (Eqs. 7-9); unstable bands shaded."))
-    if m.n_blades >= 3:
-        out.append(degradation_table(ctx))
-    return "".join(out), {"bands": [b.as_list() for b in bands], "nb_needed": nb_need,
-                          "n0_needed": n0_need, "method": "multiblade"}
-
-
-def _margins(m, u, grid):
-    """Damping needed for linear stability over the range, each damping alone."""
-    from ..linear.design import stabilising_damping
-
-    lo, hi = float(grid[0]), float(grid[-1])
-    nb = stabilising_damping(m, "nb", lo, hi).nondimensional
-    n0 = stabilising_damping(m, "n0", lo, hi).nondimensional
-    items = []
-    if math.isfinite(nb):
-        text = f"blade damping nb~ &ge; {nb:.4g} (the model has {m.nb:.4g})"
-        if u.on:
-            text += f", i.e. a lag damper of {u.lag_damper(nb):.4g} N m s/rad " \
-                    f"(has {u.heli.lag_damper:.4g})"
-        items.append(text + ", with this n0~")
-    else:
-        items.append(f"no blade damping nb~ &le; 4 stabilises the rotor with n0~ = {m.n0:.4g}: "
-                     "the fuselage damping must rise too (the product of the dampings matters, "
-                     "Deutsch's criterion)")
-    if math.isfinite(n0):
-        text = f"fuselage damping n0~ &ge; {n0:.4g} (the model has {m.n0:.4g})"
-        if u.on:
-            text += f", i.e. a gear damper of {2 * n0 * u.heli.total_mass * u.heli.p0:.4g} " \
-                    f"N s/m (has {u.heli.gear_damping:.4g})"
-        items.append(text + ", with this nb~")
-    else:
-        items.append(f"no fuselage damping n0~ &le; 4 stabilises it with nb~ = {m.nb:.4g}")
-    return ("<p>Linear stability over the whole range needs (bisection on the critical real "
-            "part over 400 speeds):</p><ul>" + "".join(f"<li>{t}.</li>" for t in items) +
-            "</ul>"), nb, n0
+    return "".join(out), {"dimensional": u.on, "coordinates": list(ctx.ground.fuselage.names)}
 
 
 def lco_section(ctx: Context):

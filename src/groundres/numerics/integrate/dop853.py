@@ -104,7 +104,7 @@ def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, 
             break
         h_abs = min(h_abs, max_step)
         min_step = 10.0 * 2.220446049250313e-16 * max(abs(t), 1e-300)
-        rejected, nonfinite, last = False, False, 13
+        rejected, nonfinite = False, False
         while True:                         # one step, retried until accepted
             if h_abs < min_step:
                 status = NONFINITE if nonfinite else UNDERFLOW

@@ -1,0 +1,165 @@
+"""The report's linear section, for any model: bands, Coleman diagram, damping needed, failed dampers.
+
+Layout only: the numbers come from :mod:`groundres.linear` (tracked modes,
+unstable bands, :mod:`groundres.linear.design`). Speeds are in the general
+model's unit (omega~ for a nondimensional model, rad/s for a helicopter, shown
+in rpm).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..model.units import rad_s_to_rpm
+from .common import Context, figure, table
+
+__all__ = ["linear_section"]
+
+
+def _speed(ctx, w) -> float:
+    """A speed of the general model as printed: rpm for SI, omega~ otherwise."""
+    return float(rad_s_to_rpm(w)) if ctx.ground.units == "SI" else float(w)
+
+
+def _band_rows(ctx, bands):
+    si = ctx.ground.units == "SI"
+    head = (["rpm 1", "rpm 2", "peak growth, 1/s", "at rpm", "doubling time, s"] if si else
+            ["omega~1", "omega~2", "peak growth Re s", "at omega~"])
+    rows = []
+    for b in bands:
+        row = [_speed(ctx, b.low), _speed(ctx, b.high), b.peak_growth, _speed(ctx, b.peak_omega)]
+        if si:
+            row.append(math.log(2.0) / b.peak_growth if b.peak_growth > 0 else math.nan)
+        rows.append(row)
+    return head, rows
+
+
+def _damping_needed(ctx, lo, hi):
+    from ..linear.design import stabilising_damping
+
+    paper = ctx.model is not None and ctx.ground.units == "scaled"
+    lag = stabilising_damping(ctx.model if paper else ctx.ground, "lag", lo, hi)
+    gear = stabilising_damping(ctx.model if paper else ctx.ground, "gear", lo, hi)
+    items = []
+    if lag.success:
+        text = (f"blade damping nb~ &ge; {lag.nondimensional:.4g} (the model has "
+                f"{ctx.model.nb:.4g})" if paper else
+                f"a lag damper on every blade of at least {lag.value:.4g} N m s/rad (each "
+                f"has {lag.current:.4g}: margin {lag.margin:.3g})"
+                if ctx.ground.units == "SI" else f"lag damper &ge; {lag.value:.4g}")
+        items.append(text + ", with the gear as it is")
+    else:
+        items.append(f"no lag damping stabilises every speed with the gear as it is "
+                     f"({lag.message})")
+    if gear.success:
+        if paper:
+            text = f"fuselage damping n0~ &ge; {gear.nondimensional:.4g} (the model has " \
+                   f"{ctx.model.n0:.4g})"
+        else:
+            names = ctx.ground.fuselage.names
+            parts = ", ".join(f"{n} {c:.4g}" for n, c in zip(names, gear.gear_damping))
+            text = f"the gear damping times {gear.value:.3g} ({parts}" + (
+                " N s/m or N m s/rad" if ctx.ground.units == "SI" else "") + ")"
+        items.append(text + ", with the lag dampers as they are")
+    else:
+        items.append(f"no gear damping stabilises every speed with the lag dampers as they "
+                     f"are ({gear.message})")
+    html = ("<p>Linear stability over the whole range needs (each damping alone; the least "
+            "value solved by Brent's method on the peak growth rate):</p><ul>"
+            + "".join(f"<li>{t}.</li>" for t in items) + "</ul>")
+    return html, {"lag_needed": lag.to_dict(), "gear_needed": gear.to_dict(),
+                  "nb_needed": lag.nondimensional if paper else None,
+                  "n0_needed": gear.nondimensional if paper else None}
+
+
+def _failed_dampers(ctx, lo, hi, nominal_bands):
+    from ..linear.design import DEGRADATION, failed_damper_study
+
+    study = failed_damper_study(ctx.ground, lo, hi)
+    si = ctx.ground.units == "SI"
+    unit = "rpm" if si else "omega~"
+
+    def spans(bands):
+        return "; ".join(f"{_speed(ctx, b.low):.4g}-{_speed(ctx, b.high):.4g}"
+                         for b in bands) or "stable"
+
+    head = ["blade", "its lag damper", f"unstable bands, {unit}",
+            "peak growth" + (", 1/s" if si else ""), f"total width, {unit}"]
+    rows = [["none (nominal)", "100 %", spans(nominal_bands),
+             max((b.peak_growth for b in nominal_bands), default=math.nan),
+             sum(_speed(ctx, b.high) - _speed(ctx, b.low) for b in nominal_bands)]]
+    for c in study.cases:
+        rows.append([("any one" if study.symmetric else str(c["blade"])),
+                     f"{100 * c['fraction']:.0f} %", spans(c["bands"]),
+                     c["peak_growth"] if math.isfinite(c["peak_growth"]) else math.nan,
+                     sum(_speed(ctx, b.high) - _speed(ctx, b.low) for b in c["bands"])])
+    worst = study.worst
+    verdict = ("stable in every case" if not math.isfinite(worst["peak_growth"]) else
+               f"worst: {'any one blade' if study.symmetric else 'blade ' + str(worst['blade'])}"
+               f" at {100 * worst['fraction']:.0f} % (peak growth {worst['peak_growth']:.4g})")
+    note = (" The blades are identical, so degrading any one of them gives the same bands "
+            "(relabelling the blades is a shift of time)." if study.symmetric else "")
+    fractions = ", ".join(f"{100 * f:.0f}" for f in DEGRADATION)
+    text = (f"<h3>Failed and degraded lag dampers</h3><p>One blade's lag damper at {fractions} "
+            "% of its value, the others intact: the rotor is then dissimilar and its stability "
+            "comes from the Floquet multipliers of the individual-blade equations." + note +
+            f" Result: {verdict}.</p>")
+    return text + table(head, rows), study.to_dict()
+
+
+def linear_section(ctx: Context):
+    from ..linear import floquet_bands, floquet_response, unstable_bands
+    from ..linear.design import stability_margin
+    from ..linear.modes import modal_response
+
+    g = ctx.ground
+    lo, hi = ctx.speed_range
+    grid = np.linspace(lo, hi, 400)
+    if g.has_multiblade_form:
+        resp = modal_response(g, grid)
+        bands = unstable_bands(g, lo, hi)
+        out = ["<p>Eigenvalues of the multiblade equations (constant coefficients: the "
+               "general form of Eqs. 7-9, with every fuselage coordinate and the collective "
+               "and differential lag modes), the nonlinear dampers absent (small motion); "
+               "modes followed from speed to speed by their shapes (MAC). A band is a "
+               "rotor-speed interval where the zero solution is unstable; its edges are "
+               "root-found to 1e-12.</p>"]
+    else:
+        resp = floquet_response(g, np.linspace(lo, hi, 120))
+        bands = floquet_bands(g, lo, hi, xtol=1e-9 * hi)
+        damp = ", ".join(f"{b:.4g}" for b in g.rotor.column("lag_damper"))
+        out = [f"<p>The blades differ (lag dampers {damp}) or there are two, so the "
+               "multiblade transform does not give constant coefficients: stability from "
+               "the Floquet multipliers of the individual-blade equations (periodic "
+               "coefficients, monodromy matrix over one revolution).</p>"]
+    head, rows = _band_rows(ctx, bands)
+    out.append(table(head, rows) if bands else
+               '<p class="ok">No unstable band: the zero solution is linearly stable over the '
+               "whole range.</p>")
+    margin_html, summary = _damping_needed(ctx, lo, hi)
+    out.append(margin_html)
+    if g.has_multiblade_form:
+        m = stability_margin(g, grid)
+        out.append(f"<p>Stability margin: the least damping ratio of any mode on the range "
+                   f"is {m.damping_ratio:.4g} ({m.mode}, at {_speed(ctx, m.speed):.4g} "
+                   f"{'rpm' if g.units == 'SI' else 'omega~'}).</p>")
+        summary["margin"] = m.to_dict()
+        from ..plots.linear import coleman_figure
+
+        out.append(figure(ctx, lambda: coleman_figure(resp, rpm=g.units == "SI"),
+                          "Coleman diagram in the fixed and the rotating frame (solid: whirl "
+                          "with the rotor, dashed: against it) and the growth rates."))
+        fail_html, summary["failed_dampers"] = _failed_dampers(ctx, lo, hi, bands)
+        out.append(fail_html)
+    else:
+        from ..plots.linear import floquet_figure
+
+        out.append(figure(ctx, lambda: floquet_figure(resp),
+                          "Real parts of the Floquet exponents against rotor speed."))
+    summary.update(bands=[b.as_list() for b in bands],
+                   bands_rpm=[[_speed(ctx, x) for x in b.as_list()] for b in bands]
+                   if g.units == "SI" else None,
+                   method="multiblade" if g.has_multiblade_form else "floquet")
+    return "".join(out), summary

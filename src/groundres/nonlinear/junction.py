@@ -196,7 +196,7 @@ class JunctionCurve:
     slope, intercept : float
         Least-squares line ``nb = slope * eps + intercept`` through the first row.
     max_residual : float
-        Largest |nb - line| over the points.
+        Largest ``|nb - line|`` over the points.
     """
 
     epsilon: np.ndarray = field(repr=False)

@@ -296,7 +296,7 @@ def simulate(model: Rotorcraft, omega: float, tau: float = 3000.0, init="x0=0.1"
         final window);
         cycles per block and periods in the final window.
     floor, ceiling : float
-        Decay is declared below ``floor`` times the run's peak |x~|; divergence
+        Decay is declared below ``floor`` times the run's peak ``|x~|``; divergence
         above ``ceiling``.
 
     Returns

@@ -1,0 +1,43 @@
+"""
+Limit-cycle branches up to omega~ = 8 (the paper's Fig. 12)
+============================================================
+
+Every describing-function limit cycle of the built-in ``tongue1984`` model
+(Tongue's parameter set), traced by continuation with
+:func:`groundres.nonlinear.branch_diagram` for two blade dampings, and drawn
+with :func:`groundres.plots.lco.branches_plot`: solid stable, dashed unstable.
+At ``nb~ = 0.04`` the large right-hand branch starts at a fold (A); at
+``nb~ = 0.037`` it starts at a lower speed (B): as the blade damping falls the
+right branch moves towards the left one, which it joins at ``nb~ = 0.0365``.
+"""
+
+import matplotlib.pyplot as plt
+
+from groundres import get_example
+from groundres.nonlinear import branch_diagram
+from groundres.plots.lco import branches_plot
+
+model = get_example("tongue1984").model
+omega_range = (0.5, 8.0)
+
+fig, ax = plt.subplots(figsize=(7.2, 4.8))
+for nb, colour in ((0.04, "k"), (0.037, "tab:orange")):
+    diagram = branch_diagram(model.with_(nb=nb), omega_range, ds_max=0.02)
+    branches_plot(diagram, ax, color=colour, label=rf"$\tilde n_b$ = {nb:g}")
+    # the right branch reaches the end of the range; it starts at its first fold
+    folds = [f for b in diagram.branches if b.omega_span[1] >= omega_range[1] - 1e-9
+             and b.omega_span[0] > 1.5 for f in b.folds]
+    start = min(folds, key=lambda f: f.omega)
+    ax.plot(start.omega, start.amplitude, "o", color="tab:red")
+    print(f"nb~ = {nb:g}: {len(diagram.branches)} branches, right branch from "
+          f"omega~ = {start.omega:.3f} (X~ = {start.amplitude:.3f})")
+
+ax.set_xlim(*omega_range)
+ax.set_ylim(bottom=0)
+ax.legend(fontsize=8, title="solid stable, dashed unstable", title_fontsize=8)
+ax.set_title("Limit cycles of the hydraulic landing-gear damper (Fig. 12)")
+plt.show()
+
+# %%
+# The same figure, annotated as in the paper, is one call:
+# ``groundres.plots.lco.PAPER_FIGURES["fig12"]()``.

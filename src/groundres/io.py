@@ -27,6 +27,15 @@ Dimensional file (``kind = "helicopter"``)::
     lag_damper_N_m_s_per_rad = 4067.5
     lag_dampers_N_m_s_per_rad = [...]           # optional, one per blade
     lag_spring_N_m_per_rad = 0.0                # optional
+    hydraulic_coefficient_y_N_s2_per_m2 = 0.0   # optional, the gear damper in y
+    lag_damper_quadratic_N_m_s2_per_rad2 = 0.0  # optional, c2 zeta'|zeta'| on every blade
+    lag_dampers_quadratic_N_m_s2_per_rad2 = [...]   # optional, one per blade
+
+    [[element]]                                 # optional, any number: a nonlinear
+    at = "lag"                                  # law on "x", "y", "roll", "pitch", a
+    blade = 2                                   # mode name, "hub x", "hub y" or "lag"
+    law = {law = "relief_valve", c1 = 4000.0, v_relief = 0.05, c2 = 400.0}   # (1-based blade;
+                                                # none = every blade)
 
     [speeds]
     rpm = [50.0, 400.0]
@@ -49,6 +58,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
     import tomli as tomllib
 
 from .model.dampers import Quadratic, damper_from_dict
+from .model.elements import element_from_dict
 from .errors import ModelError
 from .model.examples import Example
 from .model.rotorcraft import Helicopter, Rotorcraft, rpm_to_rad_s
@@ -74,7 +84,12 @@ HELICOPTER_KEYS = {
     "gear_stiffness_y_N_per_m": ("gear_stiffness_y", False),
     "gear_damping_y_N_s_per_m": ("gear_damping_y", False),
     "hub_height_m": ("hub_height", False),
+    "hydraulic_coefficient_y_N_s2_per_m2": ("hydraulic_coefficient_y", False),
+    "lag_damper_quadratic_N_m_s2_per_rad2": ("lag_damper_quadratic", False),
+    "lag_dampers_quadratic_N_m_s2_per_rad2": ("lag_dampers_quadratic", False),
 }
+#: per-blade list keys of the [helicopter] table
+_LIST_FIELDS = ("lag_dampers", "lag_dampers_quadratic")
 #: keys of the optional [helicopter.roll] and [helicopter.pitch] tables
 ROTATION_KEYS = ("inertia_kg_m2", "stiffness_N_m_per_rad", "damping_N_m_s_per_rad")
 #: keys of each [[helicopter.mode]] table (a fuselage mode; the modal form)
@@ -86,8 +101,8 @@ _PHYSICAL_FUSELAGE = ("fuselage_mass_kg", "gear_stiffness_N_per_m", "gear_dampin
 #: TOML key of the [model] table -> required.
 MODEL_KEYS = {"epsilon": True, "nu0": True, "n0": True, "nb": True, "pb0": False,
               "n_blades": False, "kappa": False, "blade_damping": False}
-_TABLES = {"helicopter": {"groundres", "helicopter", "speeds"},
-           "nondimensional": {"groundres", "model", "damper", "speeds"}}
+_TABLES = {"helicopter": {"groundres", "helicopter", "speeds", "element", "uncertainty"},
+           "nondimensional": {"groundres", "model", "damper", "speeds", "uncertainty"}}
 
 
 class _File:
@@ -154,6 +169,30 @@ def _modes(f: _File, value) -> tuple:
                  for k, mode in enumerate(value))
 
 
+def _elements(f: _File, value) -> tuple:
+    """The ``[[element]]`` tables: ``at``, optional ``blade`` (1-based), ``law`` table."""
+    if isinstance(value, dict):
+        value = [value]
+    if not isinstance(value, list):
+        raise f.error("[[element]]", f"must be an array of tables, got {value!r}")
+    out = []
+    for k, item in enumerate(value):
+        where = f"[[element]] {k + 1}"
+        if not isinstance(item, dict):
+            raise f.error(where, f"must be a table, got {item!r}")
+        item = dict(item)
+        if "blade" in item:
+            b = item["blade"]
+            if isinstance(b, bool) or not isinstance(b, int) or b < 1:
+                raise f.error(f"{where} blade", f"must be a blade number >= 1, got {b!r}")
+            item["blade"] = b - 1
+        try:
+            out.append(element_from_dict(item, where="element"))
+        except ModelError as exc:
+            raise f.error(where, str(exc)) from None
+    return tuple(out)
+
+
 def _helicopter(f: _File, data: dict) -> Example:
     table = dict(f.table(data, "helicopter"))
     extra = {}
@@ -174,7 +213,7 @@ def _helicopter(f: _File, data: dict) -> Example:
     kwargs = dict(extra)
     for key, value in table.items():
         field = HELICOPTER_KEYS[key][0]
-        if field == "lag_dampers":
+        if field in _LIST_FIELDS:
             if not isinstance(value, list):
                 raise f.error(f"[helicopter] {key}", f"must be a list of numbers, got {value!r}")
             kwargs[field] = tuple(_number(f, f"[helicopter] {key}", v) for v in value)
@@ -182,6 +221,7 @@ def _helicopter(f: _File, data: dict) -> Example:
             kwargs[field] = value
         else:
             kwargs[field] = _number(f, f"[helicopter] {key}", value)
+    kwargs["elements"] = _elements(f, data.get("element", []))
     heli = _build(f, "[helicopter]", Helicopter, kwargs)
     speeds = f.table(data, "speeds")
     f.keys(speeds, "speeds", {"rpm"}, ["rpm"])
@@ -303,12 +343,17 @@ def dumps_model(example: Example) -> str:
             items = {k: v for k, v in items.items() if k not in _PHYSICAL_FUSELAGE}
         if heli.fuselage_mass_y is None:
             items.pop("gear_damping_y_N_s_per_m")
+        items.pop("elements", None)
         lines += _table("helicopter", items)
         for name in ("roll", "pitch"):
             if getattr(heli, name) is not None:
                 lines += _table(f"helicopter.{name}", dict(zip(ROTATION_KEYS, getattr(heli, name))))
         for mode in heli.modes or ():
             lines += _table("[helicopter.mode]", dict(zip(MODE_KEYS, mode)))
+        for e in heli.elements:
+            lines += _table("[element]", {"at": e.at} | (
+                {} if e.blade is None else {"blade": e.blade + 1}))
+            lines += _table("element.law", e.law.to_dict())
         rpm = example.rpm_range
         if rpm is None:
             from .model.rotorcraft import rad_s_to_rpm

@@ -47,7 +47,7 @@ def _roll_model():
     return GroundModel(fuselage=fus, rotor=HAMMOND.rotor)
 
 
-@pytest.mark.parametrize("model", [HAMMOND, _roll_model(), HAMMOND.with_fuselage(
+@pytest.mark.parametrize("model", [HAMMOND, _roll_model(), HAMMOND.with_elements(()).with_fuselage(
     HAMMOND.fuselage.to_modal())], ids=["hammond_xy", "roll_pitch", "modal"])
 def test_floquet_equals_multiblade_for_identical_blades(model):
     for w in (8.0, 24.0, 40.0):

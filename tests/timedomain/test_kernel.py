@@ -19,7 +19,8 @@ Oracles (independent of the code under test):
 import numpy as np
 import pytest
 
-from groundres.model import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
+from groundres.model import (Coulomb, Elastomer, Linear, LinearQuadratic, PowerLaw, Quadratic,
+                             ReliefValve, SmoothFriction, Sum)
 from groundres.errors import ModelError
 from groundres.model import Rotorcraft
 from groundres.model import state_matrix
@@ -64,16 +65,29 @@ def test_mbc_quadratic_damper_adds_xdot_abs_xdot():
     np.testing.assert_allclose(d[3:], -force * np.array([1.0, eps, 0.0]) / (1 - eps), rtol=1e-12)
 
 
-@pytest.mark.parametrize("law", [Linear(0.7), Quadratic(1.3), Coulomb(0.4), PowerLaw(0.8, 1.5),
-                                 ReliefValve(1.0, 0.5, 0.1)])
+@pytest.mark.parametrize("law", [
+    Linear(0.7), Quadratic(1.3), Coulomb(0.4), PowerLaw(0.8, 1.5), ReliefValve(1.0, 0.5, 0.1),
+    LinearQuadratic(0.3, 1.1), SmoothFriction(0.6, 0.05),
+    Elastomer(amplitudes=(0.1, 0.5, 1.0), storage=(3.0, 2.0, 1.5), loss=(1.0, 0.8, 0.5),
+              frequency=2.0),
+    Sum((Coulomb(0.2), Linear(0.5)))], ids=lambda law: law.name)
 def test_element_laws_match_numpy_law(law):
+    """The compiled element table evaluates every law as its numpy definition (force_xv),
+    a Sum as the sum of its parts' rows."""
     from groundres.timedomain import LAWS
+    from groundres.timedomain.kernel import pack
 
-    _, name, params, _ = damper_element(law, [1.0])
-    params = tuple(params) + (0.0,) * (3 - len(params))
-    v = np.linspace(-3, 3, 61)
-    got = np.array([law_force(LAWS[name], *params, 0.0, float(x)) for x in v])
-    np.testing.assert_allclose(got, law.force(v), rtol=1e-14, atol=1e-14)
+    rows = damper_element(law, [1.0])
+    p = pack(mass=[[1.0]], c0=[[0.0]], k0=[[0.0]], elements=rows, speed=(1, (0.0, 0.0, 0.0, 1.0)))
+    rng = np.random.default_rng(3)
+    x, v = rng.uniform(-1.5, 1.5, 40), rng.uniform(-3, 3, 40)
+    got = []
+    for xi, vi in zip(x, v):
+        dydt = np.zeros(2)
+        kernel_for(p)(0.0, np.array([xi, vi]), p, dydt)
+        got.append(-dydt[1])                       # q'' = -F(x, v) with M = 1, no C, K
+    np.testing.assert_allclose(got, law.force_xv(x, v), rtol=1e-13, atol=1e-13)
+    assert all(name in LAWS for _, name, _, _ in rows)
 
 
 def test_constant_kernel_equals_general_kernel():
@@ -84,7 +98,7 @@ def test_constant_kernel_equals_general_kernel():
     omega = 2.0
     m, c0, c1, k0, k1, k2, k3 = speed_matrices(MODEL)
     args = dict(mass=m, c0=c0, c1=c1, k0=k0, k1=k1, k2=k2, k3=k3,
-                elements=[damper_element(MODEL.damper, [1.0, 0.0, 0.0])],
+                elements=damper_element(MODEL.damper, [1.0, 0.0, 0.0]),
                 forcing=(0.7, [0.1, 0.0, 0.2]))
     fast = pack(speed=(0, (omega,)), **args)
     general = pack(speed=(1, (omega, 0.0, 0.0, 1.0)), **args)

@@ -18,9 +18,9 @@ _EXPORTS = {
         'eigenvalues', 'max_real_part', 'linear_response', 'unstable_bands', 'stability_map',
     ),
     'floquet': (
-        'FloquetResponse', 'state_matrix_periodic', 'monodromy', 'floquet_response',
-        'floquet_bands', 'floquet_max_real', 'trace_integral', 'DamperDegradation',
-        'damper_degradation',
+        'FloquetResponse', 'state_matrix_periodic', 'monodromy', 'step_count',
+        'floquet_response', 'floquet_bands', 'floquet_max_real', 'trace_integral',
+        'DamperDegradation', 'damper_degradation',
     ),
     'modes': (
         'ModalResponse', 'modal_response', 'state_matrix_of', 'growth_rate', 'mode_names_of',

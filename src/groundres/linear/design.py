@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import ModelError
-from ..model.ground import Fuselage, GroundModel, from_rotorcraft
+from ..model.ground import Fuselage, GroundModel, as_ground
 from ..model.rotorcraft import Rotorcraft
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
@@ -39,7 +39,7 @@ DEGRADATION = (0.5, 0.25, 0.1, 0.0)
 
 
 def _ground(model) -> GroundModel:
-    return model if isinstance(model, GroundModel) else from_rotorcraft(model)
+    return as_ground(model, linear=True)
 
 
 def _growth_function(ground):

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, from_rotorcraft
+from ..model.ground import GroundModel, as_ground
 from ..numerics.integrate import tableau as _tableau
 from ..numerics.intervals import bands_of
 from ..validation import check_real, check_speeds
@@ -36,6 +36,7 @@ __all__ = [
     "FloquetResponse",
     "state_matrix_periodic",
     "monodromy",
+    "step_count",
     "floquet_response",
     "floquet_bands",
     "floquet_max_real",
@@ -49,7 +50,7 @@ _RK_A, _RK_B, _RK_C = (_tableau.A[:_tableau.N_STAGES, :_tableau.N_STAGES],
 
 
 def _ground(model) -> GroundModel:
-    return model if isinstance(model, GroundModel) else from_rotorcraft(model)
+    return as_ground(model, linear=True)
 
 
 def state_matrix_periodic(model, omega: float, tau) -> np.ndarray:
@@ -77,7 +78,9 @@ def state_matrix_periodic(model, omega: float, tau) -> np.ndarray:
     return a
 
 
-def _step_count(ground, omega: float, h_lambda: float) -> int:
+def step_count(model, omega: float, h_lambda: float = 0.15) -> int:
+    """RK8 steps per rotor period so that ``h * (spectral radius of A) <= h_lambda``."""
+    ground = _ground(model)
     period = 2.0 * np.pi / omega
     # 64 probes: with eps near its limit (two blades) A(t) peaks sharply twice a period
     probe = state_matrix_periodic(ground, omega, np.linspace(0.0, period, 64, endpoint=False))
@@ -95,7 +98,7 @@ def monodromy(model, omega: float, *, h_lambda: float = 0.15,
     """
     ground = _ground(model)
     w = check_real("omega", omega, 0.0, low_open=True)
-    n_steps = _step_count(ground, w, h_lambda) if steps is None else int(steps)
+    n_steps = step_count(ground, w, h_lambda) if steps is None else int(steps)
     n, m = ground.n_blades, ground.n_body
     period = 2.0 * np.pi / w
     if not (symmetry and ground.is_identical):
@@ -198,7 +201,7 @@ class FloquetResponse:
 
 
 def _multipliers(model, w, h_lambda):
-    steps = _step_count(model, w, h_lambda)
+    steps = step_count(model, w, h_lambda)
     mu = np.linalg.eigvals(monodromy(model, w, steps=steps))
     return mu[np.argsort(-np.abs(mu))], steps
 

@@ -32,7 +32,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, from_rotorcraft
+from ..model.ground import GroundModel, as_ground
 from ..validation import check_speeds
 
 __all__ = ["ModalResponse", "modal_response", "state_matrix_of", "growth_rate",
@@ -55,7 +55,7 @@ def state_matrix_of(mass, damping, stiffness) -> np.ndarray:
 
 
 def _as_ground(model) -> GroundModel:
-    return model if isinstance(model, GroundModel) else from_rotorcraft(model)
+    return as_ground(model, linear=True)
 
 
 def growth_rate(model, omega: float) -> float:

@@ -4,16 +4,16 @@ from ..exports import lazy_exports
 
 _EXPORTS = {
     'dampers': (
-        'DamperLaw', 'Linear', 'Quadratic', 'Coulomb', 'PowerLaw', 'ReliefValve',
-        'damper_from_dict', 'KIND_LINEAR', 'KIND_QUADRATIC', 'KIND_COULOMB', 'KIND_POWER',
-        'KIND_RELIEF',
+        'DamperLaw', 'Linear', 'Quadratic', 'LinearQuadratic', 'Coulomb', 'SmoothFriction',
+        'PowerLaw', 'ReliefValve', 'Elastomer', 'Sum', 'damper_from_dict',
     ),
+    'elements': ('Element', 'Target', 'element_from_dict', 'targets', 'linearised',),
     'examples': (
         'Example', 'get_example', 'EXAMPLES', 'HAMMOND_HYDRAULIC', 'HAMMOND_Y', 'TONGUE1984',
         'hammond1974_helicopter',
     ),
     'ground': (
-        'Blade', 'Rotor', 'Fuselage', 'GroundModel', 'from_rotorcraft',
+        'Blade', 'Rotor', 'Fuselage', 'GroundModel', 'from_rotorcraft', 'as_ground',
         'multiblade_coordinates',
     ),
     'multiblade': (

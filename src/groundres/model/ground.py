@@ -39,7 +39,7 @@ import numpy as np
 from ..errors import ModelError
 from ..validation import check_int, check_real
 
-__all__ = ["Blade", "Rotor", "Fuselage", "GroundModel", "from_rotorcraft",
+__all__ = ["Blade", "Rotor", "Fuselage", "GroundModel", "from_rotorcraft", "as_ground",
            "multiblade_coordinates"]
 
 
@@ -510,5 +510,22 @@ def from_rotorcraft(model) -> GroundModel:
                    for nb in model.blade_dampings)
     fuselage = Fuselage(mass=[[1.0]], damping=[[2.0 * model.n0]], stiffness=[[1.0]],
                         hub=[[1.0], [0.0]], names=("x",))
-    return GroundModel(fuselage=fuselage, rotor=Rotor(blades), name="rotorcraft",
+    from .elements import Element
+
+    return GroundModel(fuselage=fuselage, rotor=Rotor(blades),
+                       elements=(Element(law=model.damper, at="x"),), name="rotorcraft",
                        units="scaled")
+
+
+def as_ground(model, *, linear: bool = False) -> GroundModel:
+    """A GroundModel (a paper Rotorcraft is converted by :func:`from_rotorcraft`).
+
+    With ``linear`` the elements' small-motion stiffness and damping are added
+    (:func:`groundres.model.elements.linearised`): the model of the linear analyses.
+    """
+    ground = model if isinstance(model, GroundModel) else from_rotorcraft(model)
+    if linear:
+        from .elements import linearised
+
+        ground = linearised(ground)
+    return ground

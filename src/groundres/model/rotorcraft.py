@@ -187,7 +187,17 @@ class Helicopter:
     lag_spring : float, optional
         Lag spring K_b, N m/rad, >= 0 (0: no spring).
     hydraulic_coefficient : float, optional
-        c_h of the hydraulic gear damper, force ``c_h x_dot |x_dot|``, N s^2/m^2, > 0.
+        c_h of the hydraulic gear damper in x, force ``c_h x_dot |x_dot|``,
+        N s^2/m^2, >= 0 (0: none; the paper's scaled units need it > 0).
+    hydraulic_coefficient_y : float, optional
+        The same in y (needs the fuselage in y), N s^2/m^2, >= 0.
+    lag_damper_quadratic : float, optional
+        c2 of a quadratic part ``c2 zeta_dot |zeta_dot|`` of every lag damper,
+        N m s^2/rad^2, >= 0.
+    lag_dampers_quadratic : tuple of float, optional
+        The quadratic part per blade (replaces ``lag_damper_quadratic``).
+    elements : tuple of Element, optional
+        Further nonlinear elements (:mod:`groundres.model.elements`, SI units).
     lag_dampers : tuple of float, optional
         Per-blade C_b for a dissimilar rotor, N m s/rad.
     fuselage_mass_y, gear_stiffness_y, gear_damping_y : float, optional
@@ -227,9 +237,30 @@ class Helicopter:
     pitch: tuple | None = None
     hub_height: float = 0.0
     modes: tuple | None = None
+    hydraulic_coefficient_y: float = 0.0
+    lag_damper_quadratic: float = 0.0
+    lag_dampers_quadratic: tuple | None = None
+    elements: tuple = ()
 
     def __post_init__(self):
         set_ = object.__setattr__
+        set_(self, "hydraulic_coefficient_y",
+             check_real("hydraulic_coefficient_y", self.hydraulic_coefficient_y, 0.0))
+        if self.hydraulic_coefficient_y > 0 and (self.fuselage_mass_y is None
+                                                 or self.modes is not None):
+            raise ModelError("hydraulic_coefficient_y needs a physical fuselage in y "
+                             "(fuselage_mass_y; a modal fuselage takes element tables on its "
+                             "modes)")
+        set_(self, "lag_damper_quadratic",
+             check_real("lag_damper_quadratic", self.lag_damper_quadratic, 0.0))
+        if self.lag_dampers_quadratic is not None:
+            values = tuple(self.lag_dampers_quadratic)
+            if len(values) != check_int("n_blades", self.n_blades, 2, 10_000):
+                raise ModelError(f"lag_dampers_quadratic must have {self.n_blades} entries "
+                                 f"(one per blade), got {len(values)}")
+            set_(self, "lag_dampers_quadratic", tuple(
+                check_real(f"lag_dampers_quadratic[{k}]", v, 0.0) for k, v in enumerate(values)))
+        set_(self, "elements", tuple(self.elements))
         set_(self, "n_blades", check_int("n_blades", self.n_blades, 2, 10_000))
         for name in ("fuselage_mass_y", "gear_stiffness_y"):
             if getattr(self, name) is not None:
@@ -263,10 +294,11 @@ class Helicopter:
                 raise ModelError("modes must list at least one fuselage mode")
             set_(self, "modes", tuple(rows))
         positive = ("blade_mass", "lag_inertia", "first_moment", "fuselage_mass",
-                    "gear_stiffness", "hydraulic_coefficient")
+                    "gear_stiffness")
         for name in positive:
             set_(self, name, check_real(name, getattr(self, name), 0.0, low_open=True))
-        for name in ("hinge_offset", "gear_damping", "lag_damper", "lag_spring"):
+        for name in ("hinge_offset", "gear_damping", "lag_damper", "lag_spring",
+                     "hydraulic_coefficient"):
             set_(self, name, check_real(name, getattr(self, name), 0.0))
         if self.lag_dampers is not None:
             values = tuple(self.lag_dampers)
@@ -284,9 +316,30 @@ class Helicopter:
     # -- the general model -------------------------------------------------------
     @property
     def is_paper_form(self) -> bool:
-        """x-only fuselage (no y, roll, pitch or modes): Tongue's Eqs. (1)-(9) apply."""
+        """Tongue's model: x-only fuselage (no y, roll, pitch or modes) whose one nonlinear
+        element is the hydraulic gear damper in x (c_h > 0)."""
         return (self.fuselage_mass_y is None and self.roll is None and self.pitch is None
-                and self.modes is None)
+                and self.modes is None and self.hydraulic_coefficient > 0
+                and not self.elements and self.lag_damper_quadratic == 0
+                and not any(self.lag_dampers_quadratic or ()))
+
+    def nonlinear_elements(self) -> tuple:
+        """The nonlinear elements of the general model (hydraulic dampers, quadratic lag
+        dampers, then :attr:`elements`)."""
+        from .dampers import Quadratic
+        from .elements import Element
+
+        out = []
+        if self.hydraulic_coefficient > 0:
+            out.append(Element(Quadratic(self.hydraulic_coefficient), "x"))
+        if self.hydraulic_coefficient_y > 0:
+            out.append(Element(Quadratic(self.hydraulic_coefficient_y), "y"))
+        if self.lag_dampers_quadratic is not None:
+            out.extend(Element(Quadratic(c), "lag", k)
+                       for k, c in enumerate(self.lag_dampers_quadratic) if c > 0)
+        elif self.lag_damper_quadratic > 0:
+            out.append(Element(Quadratic(self.lag_damper_quadratic), "lag"))
+        return tuple(out) + tuple(self.elements)
 
     def fuselage(self):
         """The :class:`~groundres.model.ground.Fuselage` (physical or modal form)."""
@@ -315,7 +368,12 @@ class Helicopter:
         """The general assembled model (SI units, speeds in rad/s)."""
         from .ground import GroundModel
 
-        return GroundModel(fuselage=self.fuselage(), rotor=self.rotor(), name=name, units="SI")
+        from .elements import targets
+
+        model = GroundModel(fuselage=self.fuselage(), rotor=self.rotor(),
+                            elements=self.nonlinear_elements(), name=name, units="SI")
+        targets(model)                      # every element on a coordinate of this model
+        return model
 
     # -- groups ---------------------------------------------------------------
     @property
@@ -356,8 +414,10 @@ class Helicopter:
         """The nondimensional model (Eqs. 21-23) of this helicopter (x-only fuselage)."""
         if not self.is_paper_form:
             raise ModelError("the paper's nondimensional model needs a fuselage moving in x "
-                             "only; this helicopter also moves in y, rolls, pitches or is "
-                             "given as modes (use its general model, to_ground())")
+                             "only with the hydraulic gear damper (c_h > 0) as its one "
+                             "nonlinear element; this helicopter also moves in y, rolls, "
+                             "pitches, is given as modes or has other nonlinear elements "
+                             "(use its general model, to_ground())")
         p0, inertia = self.p0, self.lag_inertia
         per_blade = None
         if self.lag_dampers is not None:
@@ -416,6 +476,9 @@ class Helicopter:
         out = {}
         for name in self.__dataclass_fields__:
             v = getattr(self, name)
+            if name == "elements":
+                out[name] = [e.to_dict() for e in v]
+                continue
             out[name] = [list(r) for r in v] if name == "modes" and v is not None else (
                 list(v) if isinstance(v, tuple) else v)
         return out

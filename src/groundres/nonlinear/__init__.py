@@ -20,6 +20,11 @@ _EXPORTS = {
         'equivalent_damping', 'equivalent_damping_derivative', 'numeric_equivalent_damping',
         'velocity_amplitudes',
     ),
+    'equivalent': (
+        'equivalent_coefficients', 'EquivalentModel', 'EquivalentCycle', 'EquivalentCycles',
+        'EquivalentResponse', 'EquivalentBranch', 'EquivalentDiagram', 'equivalent_cycles',
+        'equivalent_response', 'equivalent_branches',
+    ),
     'jumps': ('Jump', 'Hysteresis', 'hysteresis',),
     'junction': (
         'BranchJunction', 'Junction', 'JunctionCurve', 'branch_junction', 'junction_curve',

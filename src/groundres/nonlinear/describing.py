@@ -36,7 +36,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..model.dampers import Coulomb, DamperLaw, Linear, PowerLaw, Quadratic, ReliefValve
+from ..model.dampers import (Coulomb, DamperLaw, Linear, LinearQuadratic, PowerLaw, Quadratic,
+                             ReliefValve, Sum)
 from ..errors import ModelError
 
 __all__ = [
@@ -46,7 +47,7 @@ __all__ = [
     "velocity_amplitudes",
 ]
 
-_CLOSED = (Linear, Quadratic, Coulomb, PowerLaw, ReliefValve)
+_CLOSED = (Linear, Quadratic, LinearQuadratic, Coulomb, PowerLaw, ReliefValve)
 
 
 def _power_factor(p: float) -> float:
@@ -90,6 +91,10 @@ def equivalent_damping(law, v_amplitude):
         return np.full_like(v, law.c)
     if type(law) is Quadratic:
         return law.g * 8.0 * v / (3.0 * np.pi)                    # Eq. (24)
+    if type(law) is LinearQuadratic:
+        return law.c + law.g * 8.0 * v / (3.0 * np.pi)
+    if type(law) is Sum and law.velocity_only:                    # c_eq is linear in F
+        return sum(equivalent_damping(part, v) for part in law.parts)
     if type(law) is Coulomb:
         return 4.0 * law.f / (np.pi * v)
     if type(law) is PowerLaw:
@@ -107,8 +112,10 @@ def equivalent_damping_derivative(law, v_amplitude):
     v = _check_v(v_amplitude)
     if type(law) is Linear:
         return np.zeros_like(v)
-    if type(law) is Quadratic:
+    if type(law) in (Quadratic, LinearQuadratic):
         return np.full_like(v, law.g * 8.0 / (3.0 * np.pi))
+    if type(law) is Sum and law.velocity_only:
+        return sum(equivalent_damping_derivative(part, v) for part in law.parts)
     if type(law) is Coulomb:
         return -4.0 * law.f / (np.pi * v * v)
     if type(law) is PowerLaw:
@@ -232,6 +239,11 @@ def _closed_inverse(law, target: float) -> np.ndarray:
         return _constant(law.c, target, "a linear damper")
     if type(law) is Quadratic:
         return np.array([3.0 * np.pi * target / (8.0 * law.g)]) if target > 0 else np.empty(0)
+    if type(law) is LinearQuadratic:
+        if law.g == 0:
+            return _constant(law.c, target, "a linear damper")
+        extra = target - law.c
+        return np.array([3.0 * np.pi * extra / (8.0 * law.g)]) if extra > 0 else np.empty(0)
     if type(law) is Coulomb:
         return np.array([4.0 * law.f / (np.pi * target)]) if target > 0 else np.empty(0)
     if type(law) is PowerLaw:

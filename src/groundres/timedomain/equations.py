@@ -41,20 +41,9 @@ __all__ = ["KINEMATICS", "damper_element", "mbc_params", "blades_params", "force
 KINEMATICS = {"linear": LINEAR, "exact": EXACT, "second_order": SECOND_ORDER}
 
 
-def damper_element(law: DamperLaw, target):
-    """The kernel element ``(target, law, params, table)`` of a gear damper law."""
-    name = law.name
-    if name == "linear":
-        return target, "linear", (law.c,), None
-    if name == "quadratic":
-        return target, "quadratic", (law.g,), None
-    if name == "coulomb":
-        return target, "coulomb", (law.f,), None
-    if name == "powerlaw":
-        return target, "power", (law.c, law.p), None
-    if name == "reliefvalve":
-        return target, "relief_valve", (law.c1, law.v_relief, law.c2), None
-    raise ModelError(f"damper law {name!r} has no time-domain form")
+def damper_element(law: DamperLaw, target) -> list:
+    """The kernel element rows ``(target, law, params, table)`` of a damper law."""
+    return [(target, name, params, table) for name, params, table in law.kernel_terms()]
 
 
 def _speed(omega, speed):
@@ -66,7 +55,7 @@ def mbc_params(model: Rotorcraft, omega: float, *, speed=None) -> np.ndarray:
     model.require_isotropic("the multiblade equations (21)-(23)")
     m, c0, c1, k0, k1, k2, k3 = speed_matrices(model)
     return pack(mass=m, c0=c0, c1=c1, k0=k0, k1=k1, k2=k2, k3=k3,
-                elements=[damper_element(model.damper, [1.0, 0.0, 0.0])],
+                elements=damper_element(model.damper, [1.0, 0.0, 0.0]),
                 speed=_speed(omega, speed))
 
 
@@ -85,7 +74,7 @@ def blades_params(model: Rotorcraft, omega: float, kinematics: str = "exact", *,
         psi0])
     return pack(mass=[[1.0]], c0=[[2.0 * model.n0]], k0=[[1.0]], hub=[[1.0], [0.0]],
                 blades=blades, kinematics=KINEMATICS[kinematics],
-                elements=[damper_element(model.damper, [1.0])], speed=_speed(omega, speed))
+                elements=damper_element(model.damper, [1.0]), speed=_speed(omega, speed))
 
 
 def forced_params(b: float, wn: float, force: float, w: float,

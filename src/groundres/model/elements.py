@@ -1,0 +1,172 @@
+"""Nonlinear elements: a damper law acting on one coordinate of a GroundModel.
+
+An :class:`Element` puts a law of :mod:`groundres.model.dampers` on
+
+* a fuselage coordinate (``at = "x"``, ``"y"``, ``"roll"``, ``"pitch"`` or a mode
+  name): the generalised force ``F(q_j')`` resists that coordinate's motion (the
+  gear dampers), or the hub's motion (``at = "hub x"``, ``"hub y"``: the force
+  ``F(x_h')`` at the hub, for a modal fuselage), or
+* the lag hinge of one blade (``at = "lag"``, ``blade = k``, 0-based) or of every
+  blade (``blade = None``): the moment ``F(zeta_k')`` (the lag dampers).
+
+Laws hold the nonlinear part; the linear lag damper and gear damper of the
+model stay in its :class:`~groundres.model.ground.Blade` and
+:class:`~groundres.model.ground.Fuselage` (a law with a linear part at small
+motion, such as a relief valve, adds it there for the linear analyses:
+:func:`linearised`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from .dampers import DamperLaw, damper_from_dict
+
+__all__ = ["Element", "Target", "element_from_dict", "targets", "linearised"]
+
+
+@dataclass(frozen=True)
+class Element:
+    """A nonlinear law on a fuselage coordinate or on blade lag hinges (module docstring)."""
+
+    law: DamperLaw
+    at: str
+    blade: int | None = None
+
+    def __post_init__(self):
+        if not isinstance(self.law, DamperLaw):
+            raise ModelError(f"element law must be a damper law, got {self.law!r}")
+        if not isinstance(self.at, str) or not self.at:
+            raise ModelError(f"element 'at' must name a fuselage coordinate or 'lag', got "
+                             f"{self.at!r}")
+        if self.blade is not None:
+            if self.at != "lag":
+                raise ModelError(f"element blade is only for at = 'lag', got at = {self.at!r}")
+            if isinstance(self.blade, bool) or not isinstance(self.blade, (int, np.integer)) \
+                    or self.blade < 0:
+                raise ModelError(f"element blade must be an integer >= 0 (0-based), got "
+                                 f"{self.blade!r}")
+            object.__setattr__(self, "blade", int(self.blade))
+
+    @property
+    def on_blades(self) -> bool:
+        return self.at == "lag"
+
+    @property
+    def label(self) -> str:
+        if self.at != "lag":
+            return f"gear {self.at}"
+        return "lag, every blade" if self.blade is None else f"lag, blade {self.blade + 1}"
+
+    def to_dict(self) -> dict:
+        out = {"at": self.at, "law": self.law.to_dict()}
+        if self.blade is not None:
+            out["blade"] = self.blade
+        return out
+
+
+@dataclass(frozen=True)
+class Target:
+    """One expanded element: the law on body vector ``vector`` or on blade ``blade``."""
+
+    law: DamperLaw
+    element: int
+    vector: np.ndarray | None = None
+    blade: int | None = None
+
+    @property
+    def on_blade(self) -> bool:
+        return self.blade is not None
+
+
+def element_from_dict(data: dict, where: str = "element") -> Element:
+    """``{"at": "y", "law": {...}}`` or ``{"at": "lag", "blade": 2, "law": {...}}``."""
+    if not isinstance(data, dict):
+        raise ModelError(f"{where} must be a table, got {data!r}")
+    data = dict(data)
+    unknown = set(data) - {"at", "blade", "law"}
+    if unknown:
+        raise ModelError(f"{where}: unknown key {sorted(unknown)[0]!r}; allowed: at, blade, law")
+    if "at" not in data or "law" not in data:
+        raise ModelError(f"{where} needs 'at' (a fuselage coordinate or 'lag') and 'law'")
+    try:
+        law = damper_from_dict(data["law"]) if isinstance(data["law"], dict) else None
+    except ModelError as exc:
+        raise ModelError(f"{where} law: {exc}") from None
+    if law is None:
+        raise ModelError(f"{where} law must be a table such as {{law = 'quadratic', g = 1e5}}, "
+                         f"got {data['law']!r}")
+    try:
+        return Element(law=law, at=data["at"], blade=data.get("blade"))
+    except ModelError as exc:
+        raise ModelError(f"{where}: {exc}") from None
+
+
+def targets(model) -> tuple:
+    """The elements of a GroundModel expanded to single targets, checked against it.
+
+    A fuselage coordinate name gives the unit body vector of that coordinate;
+    ``"lag"`` without a blade gives one target per blade.
+    """
+    names = model.fuselage.names
+    n = model.n_blades
+    out = []
+    for i, e in enumerate(model.elements):
+        if e.at == "lag":
+            blades = range(n) if e.blade is None else [e.blade]
+            for k in blades:
+                if k >= n:
+                    raise ModelError(f"element {i + 1} ({e.label}): blade must be in 0..{n - 1} "
+                                     f"for a {n}-bladed rotor, got {k}")
+                out.append(Target(law=e.law, element=i, blade=k))
+            continue
+        if e.at in ("hub x", "hub y"):
+            vec = np.array(model.fuselage.hub[0 if e.at == "hub x" else 1], dtype=float)
+        elif e.at in names:
+            vec = np.zeros(len(names))
+            vec[names.index(e.at)] = 1.0
+        else:
+            raise ModelError(f"element {i + 1}: at must be 'lag', 'hub x', 'hub y' or a "
+                             f"fuselage coordinate ({', '.join(names)}), got {e.at!r}")
+        out.append(Target(law=e.law, element=i, vector=vec))
+    return tuple(out)
+
+
+def linearised(model):
+    """The GroundModel with each element's small-motion stiffness and damping added.
+
+    This is the model the linear analyses see. Elements that stick at rest
+    (infinite small-motion damping: Coulomb friction, a power law below 1) are
+    left out, as are laws without a linear part (the quadratic damper): the
+    zero solution's stability is then that of the rest of the model.
+    """
+    from .ground import Fuselage
+
+    if not model.elements:
+        return model
+    fus = model.fuselage
+    damp, stiff = fus.damping.copy(), fus.stiffness.copy()
+    rotor = model.rotor
+    changed = False
+    for t in targets(model):
+        k, c = t.law.small_amplitude()
+        k = k if math.isfinite(k) else 0.0
+        c = c if math.isfinite(c) else 0.0
+        if k == 0.0 and c == 0.0:
+            continue
+        changed = True
+        if t.on_blade:
+            b = rotor.blades[t.blade]
+            rotor = rotor.with_blade(t.blade, lag_damper=b.lag_damper + c,
+                                     lag_spring=b.lag_spring + k)
+        else:
+            damp += c * np.outer(t.vector, t.vector)
+            stiff += k * np.outer(t.vector, t.vector)
+    if not changed:
+        return model
+    fus = Fuselage(mass=fus.mass, damping=damp, stiffness=stiff, hub=fus.hub, names=fus.names)
+    return model.with_fuselage(fus).with_rotor(rotor)

@@ -1,0 +1,81 @@
+"""Equivalent linearisation of any set of elements (groundres.nonlinear.equivalent).
+
+Oracles: the paper's describing-function limit cycles (an independent code path,
+the frequency polynomial of Eqs. 27-28) for the paper's model; the closed-form
+describing function of the quadratic damper (Eq. 24); direct quadrature
+(scipy.integrate.quad) for a displacement-dependent law; the long-time average
+of a two-frequency (quasi-periodic) motion for the torus average.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from groundres.io import load_model, shipped_model_path
+from groundres.model.dampers import Elastomer, Quadratic, ReliefValve
+from groundres.nonlinear import limit_cycles
+from groundres.nonlinear.equivalent import equivalent_coefficients, equivalent_cycles
+
+
+@pytest.fixture(scope="module")
+def tongue():
+    return load_model(shipped_model_path("tongue1984")).model
+
+
+@pytest.mark.parametrize("omega", [1.2, 5.0])
+def test_paper_model_equals_describing_function(tongue, omega):
+    el = equivalent_cycles(tongue, omega)
+    df = limit_cycles(tongue, omega)
+    assert len(el.cycles) == len(df.cycles) >= 1
+    for a, b in zip(el.cycles, df.cycles):
+        assert a.scale == pytest.approx(b.amplitude, rel=1e-10)
+        assert a.frequency == pytest.approx(b.frequency, rel=1e-9)
+        assert a.stable == b.stable
+
+
+def test_paper_model_no_cycle_where_none(tongue):
+    assert equivalent_cycles(tongue, 3.0).cycles == ()
+    assert limit_cycles(tongue, 3.0).cycles == ()
+
+
+def test_one_frequency_is_the_closed_form_describing_function():
+    g = 2.5
+    for v in (1e-3, 0.4, 7.0):
+        k, c = equivalent_coefficients(Quadratic(g), [0.3], [v])
+        assert k == 0.0
+        assert c == pytest.approx(8.0 * g * v / (3.0 * math.pi), rel=1e-12)
+
+
+def test_displacement_law_against_quadrature():
+    law = Elastomer(amplitudes=(0.01, 0.05, 0.2), storage=(5e4, 3e4, 2e4),
+                    loss=(2e3, 1.5e3, 1e3), frequency=10.0)
+    amp, w = 0.08, 10.0
+    p, q = amp + 0j, 1j * w * amp                   # x = A cos t, v = -A w sin t
+    k, c = equivalent_coefficients(law, [p], [q])
+
+    def force(t):
+        return float(law.force_xv(np.array([amp * math.cos(t)]),
+                                  np.array([-amp * w * math.sin(t)]))[0])
+
+    k_ref = quad(lambda t: force(t) * amp * math.cos(t), 0, 2 * math.pi, limit=200)[0] / (
+        math.pi * amp ** 2)
+    c_ref = quad(lambda t: -force(t) * amp * w * math.sin(t), 0, 2 * math.pi, limit=200)[0] / (
+        math.pi * (amp * w) ** 2)
+    assert k == pytest.approx(k_ref, rel=1e-6)
+    assert c == pytest.approx(c_ref, rel=1e-6)
+
+
+@pytest.mark.parametrize("law", [Quadratic(3.0), ReliefValve(c1=2.0, v_relief=0.5, c2=0.2)])
+def test_two_frequency_torus_average_is_the_long_time_average(law):
+    # v(t) = A cos((a - W) t) + B cos((a + W) t): Q(phi) = A e^{-i phi} + B e^{i phi}
+    a_amp, b_amp, a, w = 0.9, 0.35, 1.0, math.sqrt(2.0) / 3.0
+    phi = 2.0 * np.pi * np.arange(256) / 256
+    q = a_amp * np.exp(-1j * phi) + b_amp * np.exp(1j * phi)
+    _, c = equivalent_coefficients(law, q / 1j, q)
+    t = np.linspace(0.0, 20000.0, 4_000_001)
+    v = a_amp * np.cos((a - w) * t) + b_amp * np.cos((a + w) * t)
+    f = law.force(v)
+    c_time = float(np.mean(f * v) / np.mean(v * v))
+    assert c == pytest.approx(c_time, rel=2e-3)

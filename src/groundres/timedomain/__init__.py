@@ -8,8 +8,8 @@ _EXPORTS = {
         'DFComparison', 'df_comparison', 'compare_df', 'settled_first_harmonic', 'blade_state',
     ),
     'equations': (
-        'KINEMATICS', 'damper_element', 'mbc_params', 'blades_params', 'forced_params',
-        'quasilinear_amplitude', 'state_size',
+        'KINEMATICS', 'damper_element', 'mbc_params', 'blades_params', 'ground_params',
+        'ground_multiblade_params', 'forced_params', 'quasilinear_amplitude', 'state_size',
     ),
     'harmonics': (
         'ForcedComparison', 'forced_comparison', 'HarmonicContent', 'harmonic_content',
@@ -18,6 +18,7 @@ _EXPORTS = {
         'kernel_for', 'integrate', 'integrate_batch', 'LINEAR', 'EXACT', 'SECOND_ORDER',
         'LAWS', 'ELEMENT_WIDTH', 'pack', 'law_force', 'elastomer_force',
     ),
+    'motion': ('GroundSimulation', 'simulate_ground', 'ground_initial_state',),
     'orbit_branches': (
         'PeriodicBranch', 'periodic_branch', 'nearest_df_cycle', 'ExactJunction',
         'branches_joined', 'exact_junction',

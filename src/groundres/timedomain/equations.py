@@ -35,8 +35,8 @@ from ..model.multiblade import speed_matrices
 from ..model.rotorcraft import Rotorcraft
 from .kernel import EXACT, LINEAR, SECOND_ORDER, pack
 
-__all__ = ["KINEMATICS", "damper_element", "mbc_params", "blades_params", "forced_params",
-           "quasilinear_amplitude", "state_size"]
+__all__ = ["KINEMATICS", "damper_element", "mbc_params", "blades_params", "ground_params",
+           "ground_multiblade_params", "forced_params", "quasilinear_amplitude", "state_size"]
 
 KINEMATICS = {"linear": LINEAR, "exact": EXACT, "second_order": SECOND_ORDER}
 
@@ -75,6 +75,63 @@ def blades_params(model: Rotorcraft, omega: float, kinematics: str = "exact", *,
     return pack(mass=[[1.0]], c0=[[2.0 * model.n0]], k0=[[1.0]], hub=[[1.0], [0.0]],
                 blades=blades, kinematics=KINEMATICS[kinematics],
                 elements=damper_element(model.damper, [1.0]), speed=_speed(omega, speed))
+
+
+def ground_params(model, speed: float, kinematics: str = "linear", *,
+                  profile=None) -> np.ndarray:
+    """Kernel parameters of the individual-blade equations of a GroundModel.
+
+    State ``(q, zeta_1..zeta_n, q', zeta')``: the fuselage coordinates (the
+    model's units, SI for a helicopter) and the blades' lag angles (rad).
+    ``kinematics`` ``"linear"`` is the GroundModel's own equations (linear in the
+    small motions: the model of every linear analysis and of the equivalent
+    linearisation) with the elements' exact laws; ``"exact"`` keeps the blade
+    kinematics nonlinear (``sin zeta``, ``(W + zeta')^2``), ``"second_order"``
+    their second-order form. ``profile`` a speed profile of :func:`pack` (spin-up).
+    """
+    from ..model.elements import targets
+
+    if kinematics not in KINEMATICS:
+        raise ModelError(f"kinematics must be one of {sorted(KINEMATICS)}, got {kinematics!r}")
+    r = model.rotor
+    n = r.n_blades
+    blades = np.column_stack([
+        r.column("inertia"), r.column("first_moment"),
+        r.column("hinge_offset") * r.column("first_moment"),
+        r.column("mass") * r.column("hinge_offset"), r.column("lag_spring"),
+        r.column("lag_damper"), 2.0 * np.pi * np.arange(n) / n])
+    elements = []
+    for t in targets(model):
+        elements += damper_element(t.law, ("blade", t.blade) if t.on_blade else t.vector)
+    fus = model.fuselage
+    return pack(mass=model.body_mass, c0=fus.damping, k0=fus.stiffness, hub=fus.hub,
+                blades=blades, kinematics=KINEMATICS[kinematics], elements=elements,
+                speed=_speed(speed, profile))
+
+
+def ground_multiblade_params(model, speed: float, *, profile=None) -> np.ndarray:
+    """Kernel parameters of the multiblade equations of a GroundModel (identical blades,
+    n >= 3, elements on fuselage coordinates or the hub only).
+
+    State ``(q, lag multiblade coordinates, their rates)``
+    (:meth:`~groundres.model.ground.GroundModel.multiblade_matrices`): an
+    independent route to the same motion as :func:`ground_params` with
+    ``kinematics="linear"`` (the Coleman transform in the time domain).
+    """
+    from ..model.elements import targets
+
+    mass, c0, c1, k0, k1, k2, k3 = model.multiblade_matrices()
+    size = mass.shape[0]
+    elements = []
+    for t in targets(model):
+        if t.on_blade:
+            raise ModelError("the multiblade equations carry elements on the fuselage only; "
+                             f"element {t.element + 1} acts on a blade")
+        vec = np.zeros(size)
+        vec[:model.n_body] = t.vector
+        elements += damper_element(t.law, vec)
+    return pack(mass=mass, c0=c0, c1=c1, k0=k0, k1=k1, k2=k2, k3=k3, elements=elements,
+                speed=_speed(speed, profile))
 
 
 def forced_params(b: float, wn: float, force: float, w: float,

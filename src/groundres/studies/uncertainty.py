@@ -1,0 +1,378 @@
+"""Uncertain model parameters: the ``[uncertainty]`` table of a model file, and sampled models.
+
+A TOML model file (:mod:`groundres.io`) may carry a table that
+:func:`groundres.io.load_model` ignores and :func:`read_uncertainty` reads::
+
+    [uncertainty]
+    samples = 1024            # optional: default sample count of a study
+    method = "qmc"            # optional: "qmc" (scrambled Sobol', default) or "mc"
+    seed = 1                  # optional: integer >= 0 (default: fresh entropy)
+
+    [uncertainty.parameters]  # any numeric key of [helicopter] ([model] in a nondimensional file)
+    gear_damping_N_s_per_m = {distribution = "normal", mean = 51078.7, std = 5000.0}
+    lag_damper_N_m_s_per_rad = {distribution = "lognormal", median = 4067.5, log_std = 0.2}
+    fuselage_mass_kg = {distribution = "uniform", low = 7500.0, high = 8500.0}
+    gear_stiffness_N_per_m = {distribution = "truncated_normal", mean = 1.24e6, std = 1e5,
+                              low = 1.0e6, high = 1.5e6}
+
+    [uncertainty.lag_damper_failure]
+    probability = 0.01        # each blade's lag damper fails (is zero) independently
+
+``distribution`` (or ``dist``) is one of :data:`groundres.numerics.probability.DISTRIBUTIONS`
+(``truncated_normal`` is accepted for ``truncnorm``). A parameter's support *as
+sampled* (the ppf of the extreme uniforms a sampler can draw, about 8.2 standard
+deviations for a normal) must lie in the parameter's allowed range: a normal
+gear damping that could come out negative is refused, with the advice to
+truncate it. A failed lag damper is modelled as zero linear lag damping on that
+blade (``Rotor.with_blade(k, lag_damper=0)``, applied to the linearised model);
+the failures enter the sample as one Bernoulli input per blade,
+``lag_damper_failed_1 .. _n``.
+
+:class:`SampledModels` turns sampled values into models: one model by
+``dataclasses.replace`` on the file's :class:`~groundres.model.rotorcraft.Helicopter`
+(or :class:`~groundres.model.rotorcraft.Rotorcraft`) and
+``to_ground`` / ``as_ground(linear=True)``; many at once, for identical blades,
+as stacked multiblade matrices. Building a model validates it (about 2 ms), so
+for many samples the matrices are interpolated instead: the entries of ``M,
+C0, C1, K0, K1, K2`` are multilinear in the Helicopter's scalar fields (masses,
+springs and dampers enter linearly, the centrifugal term as hinge offset times
+first moment), so multilinear interpolation on the 2**d corners of a box of
+parameter values is exact. This is checked at two further points; where it does
+not hold (e.g. a nondimensional model, whose inertia goes as 1/epsilon) every
+sample is built and validated one by one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+from dataclasses import dataclass, field
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+import numpy as np
+
+from ..errors import ModelError
+from ..io import HELICOPTER_KEYS, MODEL_KEYS, load_model
+from ..model.ground import as_ground
+from ..numerics.probability import Bernoulli, Distribution, distribution_from_dict
+
+__all__ = ["Uncertainty", "read_uncertainty", "SampledModels", "FAILURE_PREFIX"]
+
+#: sample names of the per-blade failure indicators: ``lag_damper_failed_1`` ...
+FAILURE_PREFIX = "lag_damper_failed_"
+#: extreme uniform numbers a sampler can draw (numerics.probability clips to these)
+_U_EXTREMES = (2.0 ** -54, 1.0 - 2.0 ** -53)
+_ALIASES = {"truncated_normal": "truncnorm"}
+#: allowed ranges (low, high, low_open) of the scalar fields, by field name
+_POSITIVE = (0.0, math.inf, True)
+_NONNEGATIVE = (0.0, math.inf, False)
+_HELI_RANGES = {name: _POSITIVE for name in (
+    "blade_mass", "first_moment", "lag_inertia", "fuselage_mass", "gear_stiffness",
+    "fuselage_mass_y", "gear_stiffness_y")} | {name: _NONNEGATIVE for name in (
+        "hinge_offset", "gear_damping", "hydraulic_coefficient", "lag_damper", "lag_spring",
+        "gear_damping_y", "hub_height", "hydraulic_coefficient_y", "lag_damper_quadratic")}
+_MODEL_RANGES = {"epsilon": (0.0, 1.0, True), "nu0": _NONNEGATIVE, "n0": _NONNEGATIVE,
+                 "nb": _NONNEGATIVE, "pb0": _NONNEGATIVE, "kappa": _POSITIVE}
+
+
+@dataclass(frozen=True, eq=False)
+class Uncertainty:
+    """The uncertain inputs of a study (the ``[uncertainty]`` table).
+
+    Attributes
+    ----------
+    parameters : dict[str, Distribution]
+        File key (``gear_damping_N_s_per_m``, or ``nb`` in a nondimensional file)
+        -> its distribution, in file order.
+    fields : dict[str, str]
+        File key -> the Helicopter (or Rotorcraft) field it sets.
+    failure_probability : float
+        Probability that each blade's lag damper fails, independently (0: none).
+    n_blades : int
+    samples : int or None
+        Default sample count.
+    method : str
+        ``"qmc"`` or ``"mc"``.
+    seed : int or None
+    source : str
+        The file.
+    """
+
+    parameters: dict
+    fields: dict
+    failure_probability: float = 0.0
+    n_blades: int = 4
+    samples: int | None = None
+    method: str = "qmc"
+    seed: int | None = None
+    source: str = ""
+
+    @property
+    def failure_names(self) -> tuple:
+        """Sample names of the failure indicators (empty without failures)."""
+        if self.failure_probability <= 0.0:
+            return ()
+        return tuple(f"{FAILURE_PREFIX}{k + 1}" for k in range(self.n_blades))
+
+    def distributions(self, failures: bool = True) -> dict:
+        """Every input as ``name -> Distribution``: the parameters, then the failures."""
+        out = dict(self.parameters)
+        if failures:
+            out.update({name: Bernoulli(self.failure_probability)
+                        for name in self.failure_names})
+        return out
+
+    def to_dict(self) -> dict:
+        return {"parameters": {k: d.to_dict() for k, d in self.parameters.items()},
+                "fields": dict(self.fields), "failure_probability": self.failure_probability,
+                "n_blades": self.n_blades, "samples": self.samples, "method": self.method,
+                "seed": self.seed, "source": self.source}
+
+
+def _error(path, where: str, reason: str) -> ModelError:
+    return ModelError(f"{path}: [uncertainty{where}]: {reason}")
+
+
+def read_uncertainty(path, example=None) -> Uncertainty:
+    """Read the ``[uncertainty]`` table of a model file (module docstring for the format).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML model file.
+    example : Example, optional
+        The file's model as :func:`groundres.io.load_model` reads it (read here if
+        not given).
+
+    Raises
+    ------
+    ModelError
+        One line naming the file, the key, the value and the allowed range.
+    """
+    example = load_model(path) if example is None else example
+    with open(path, "rb") as fh:            # load_model has read it: it exists and parses
+        table = tomllib.load(fh).get("uncertainty")
+    if not isinstance(table, dict):
+        raise ModelError(f"{path}: [uncertainty]: table is missing (a reliability study "
+                         f"needs [uncertainty.parameters] or [uncertainty.lag_damper_failure]"
+                         f"; docs/index.md)")
+    allowed = ("samples", "method", "seed", "parameters", "lag_damper_failure")
+    for key in table:
+        if key not in allowed:
+            raise _error(path, "", f"unknown key {key!r}; allowed keys: {', '.join(allowed)}")
+    samples = _int(path, table, "samples", 1)
+    seed = _int(path, table, "seed", 0)
+    method = table.get("method", "qmc")
+    if method not in ("qmc", "mc"):
+        raise _error(path, "", f"method must be 'qmc' or 'mc', got {method!r}")
+    heli = example.helicopter
+    n_blades = heli.n_blades if heli is not None else example.model.n_blades
+    parameters, fields = _parameters(path, example, table.get("parameters", {}))
+    failure = _failure(path, table.get("lag_damper_failure"))
+    if not parameters and failure == 0.0:
+        raise _error(path, "", "nothing is uncertain: give [uncertainty.parameters] or a "
+                               "[uncertainty.lag_damper_failure] probability > 0")
+    out = Uncertainty(parameters=parameters, fields=fields, failure_probability=failure,
+                      n_blades=n_blades, samples=samples, method=method, seed=seed,
+                      source=str(path))
+    models = SampledModels(example, out)
+    medians = {k: d.ppf(0.5) for k, d in parameters.items()}
+    try:
+        models.model(medians)
+    except ModelError as exc:
+        raise _error(path, ".parameters", f"the model at the medians is invalid: {exc}") \
+            from None
+    return out
+
+
+def _int(path, table, key, low):
+    if key not in table:
+        return None
+    value = table[key]
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise _error(path, "", f"{key} must be an integer >= {low}, got {value!r}")
+    return value
+
+
+def _failure(path, table) -> float:
+    if table is None:
+        return 0.0
+    if not isinstance(table, dict) or set(table) != {"probability"}:
+        raise _error(path, ".lag_damper_failure", f"must be a table with the one key "
+                                                  f"'probability', got {table!r}")
+    p = table["probability"]
+    if isinstance(p, bool) or not isinstance(p, (int, float)) or not 0.0 <= p <= 1.0:
+        raise _error(path, ".lag_damper_failure", f"probability must be in [0, 1], got {p!r}")
+    return float(p)
+
+
+def _parameters(path, example, table) -> tuple[dict, dict]:
+    if not isinstance(table, dict):
+        raise _error(path, ".parameters", f"must be a table, got {table!r}")
+    if example.helicopter is not None:
+        keys = {k: f for k, (f, _) in HELICOPTER_KEYS.items() if f in _HELI_RANGES}
+        ranges, base = _HELI_RANGES, example.helicopter
+        per_blade = base.lag_dampers is not None and "lag_damper"
+    else:
+        keys = {k: k for k in MODEL_KEYS if k in _MODEL_RANGES}
+        ranges, base = _MODEL_RANGES, example.model
+        per_blade = base.blade_damping is not None and "nb"
+    parameters, fields = {}, {}
+    for key, spec in table.items():
+        where = f".parameters] [{key}"
+        if key not in keys:
+            raise _error(path, where, f"not an uncertain parameter of this file; allowed: "
+                                      f"{', '.join(keys)}")
+        if keys[key] == per_blade:
+            raise _error(path, where, "the file gives per-blade values, which override it")
+        dist = _distribution(path, where, spec)
+        _check_support(path, where, dist, ranges[keys[key]])
+        parameters[key], fields[key] = dist, keys[key]
+    return parameters, fields
+
+
+def _distribution(path, where, spec) -> Distribution:
+    if not isinstance(spec, dict):
+        raise _error(path, where, f"must be an inline table {{distribution = ..., ...}}, "
+                                  f"got {spec!r}")
+    spec = dict(spec)
+    if "distribution" in spec:
+        if "dist" in spec:
+            raise _error(path, where, "give 'distribution' or 'dist', not both")
+        spec["dist"] = spec.pop("distribution")
+    spec["dist"] = _ALIASES.get(spec.get("dist"), spec.get("dist"))
+    if spec["dist"] is None:
+        del spec["dist"]
+    return distribution_from_dict(spec, where=f"{path}: [uncertainty{where}]")
+
+
+def _check_support(path, where, dist, allowed) -> None:
+    low, high, low_open = allowed
+    lo, hi = (float(dist.ppf(u)) for u in _U_EXTREMES)
+    bad_low = lo <= low if low_open else lo < low
+    if bad_low or hi > high or (high < math.inf and hi >= high):
+        interval = f"{'(' if low_open else '['}{low:g}, {high:g})"
+        raise _error(path, where, f"{dist.kind} {dist.to_dict()} can sample values in "
+                                  f"[{lo:.6g}, {hi:.6g}], outside the allowed range {interval}; "
+                                  f"truncate it (truncated_normal with low/high) or use a "
+                                  f"bounded or lognormal distribution")
+
+
+@dataclass(frozen=True, eq=False)
+class SampledModels:
+    """The file's model at sampled parameter values (module docstring).
+
+    Parameters
+    ----------
+    example : Example
+    uncertainty : Uncertainty
+    """
+
+    example: object
+    uncertainty: Uncertainty
+    _corners: dict = field(default_factory=dict, init=False, repr=False)
+
+    @property
+    def units(self) -> str:
+        """``"SI"`` (speeds in rad/s) or ``"scaled"`` (omega~)."""
+        return "SI" if self.example.helicopter is not None else "scaled"
+
+    def model(self, values: dict, failed=()):
+        """The linear GroundModel at parameter ``values`` (file key -> float), with the lag
+        dampers of the blades ``failed`` (0-based) at zero."""
+        changes = {self.uncertainty.fields[k]: float(v) for k, v in values.items()}
+        heli = self.example.helicopter
+        if heli is not None:
+            ground = dataclasses.replace(heli, **changes).to_ground(self.example.name)
+        else:
+            ground = dataclasses.replace(self.example.model, **changes)
+        ground = as_ground(ground, linear=True)
+        rotor = ground.rotor
+        for k in failed:
+            rotor = rotor.with_blade(int(k), lag_damper=0.0)
+        return ground.with_rotor(rotor) if len(failed) else ground
+
+    def multiblade(self, values: dict, interpolate: bool = True):
+        """``M, C0, C1, K0, K1, K2`` of every sample's intact rotor, each (s, N, N).
+
+        ``values`` maps each parameter's file key to an array (s,). The matrices are
+        interpolated (module docstring) when that is exact, else built per sample.
+        Raises ModelError if a sample's model is invalid (interpolation does not
+        check: call :meth:`valid` for that).
+        """
+        keys = tuple(self.uncertainty.parameters)
+        s = int(np.size(next(iter(values.values())))) if values else 1
+        if not keys:
+            return tuple(np.broadcast_to(m, (s,) + m.shape) for m in self._matrices({}))
+        corners = self._interpolant(keys) if interpolate else None
+        x = np.column_stack([np.asarray(values[k], dtype=float) for k in keys])
+        if corners is None:
+            rows = [self._matrices(dict(zip(keys, row))) for row in x]
+            return tuple(np.array(m) for m in zip(*rows))
+        lo, hi, table = corners
+        t = (x - lo) / (hi - lo)                                  # (s, d)
+        weights = np.ones((s, 1))
+        for j in range(len(keys)):                                # corner order: itertools.product
+            weights = np.einsum("si,sj->sij", weights, np.column_stack(
+                [1.0 - t[:, j], t[:, j]])).reshape(s, -1)
+        flat = weights @ table.reshape(table.shape[0], -1)
+        return tuple(np.moveaxis(flat.reshape((s,) + table.shape[1:]), 1, 0))
+
+    def _matrices(self, values: dict):
+        return tuple(np.asarray(m) for m in self.model(values).multiblade_matrices()[:6])
+
+    def _interpolant(self, keys):
+        """``(lo, hi, corner matrices (2**d, 6, N, N))`` or None if not exact."""
+        if keys in self._corners:
+            return self._corners[keys]
+        dists = [self.uncertainty.parameters[k] for k in keys]
+        lo = np.array([d.ppf(0.25) for d in dists])
+        hi = np.array([d.ppf(0.75) for d in dists])
+        table = None
+        if len(keys) <= 10 and np.all(hi > lo):
+            table = np.array([self._matrices(dict(zip(keys, np.where(c, hi, lo))))
+                              for c in itertools.product((0, 1), repeat=len(keys))])
+            probes = [np.array([d.ppf(u) for d in dists]) for u in (0.1, 0.9)]
+            probes[1][::2] = [d.ppf(0.05) for d in dists[::2]]    # a point off the diagonal
+            for p in probes:
+                direct = np.array(self._matrices(dict(zip(keys, p))))
+                t = (p - lo) / (hi - lo)
+                w = np.array([np.prod(np.where(c, t, 1.0 - t))
+                              for c in itertools.product((0, 1), repeat=len(keys))])
+                approx = np.tensordot(w, table, axes=1)
+                scale = np.abs(direct).max(axis=(1, 2), keepdims=True) + 1e-300
+                if not np.all(np.abs(approx - direct) <= 1e-9 * scale):
+                    table = None
+                    break
+        out = None if table is None else (lo, hi, table)
+        self._corners[keys] = out
+        return out
+
+    def valid(self, values: dict) -> tuple[np.ndarray, list]:
+        """``(ok (s,), messages)``: whether each sample's parameters make a valid model.
+
+        For a helicopter, the :class:`~groundres.model.rotorcraft.Helicopter` is
+        rebuilt per sample (its checks, e.g. epsilon < 1, are what interpolation
+        skips; tens of microseconds); a nondimensional model is built whole.
+        """
+        keys = tuple(self.uncertainty.parameters)
+        s = int(np.size(next(iter(values.values())))) if values else 1
+        ok = np.ones(s, dtype=bool)
+        messages = [""] * s
+        heli = self.example.helicopter
+        fields = self.uncertainty.fields
+        for i in range(s if keys else 0):
+            row = {k: float(values[k][i]) for k in keys}
+            try:
+                if heli is not None:
+                    dataclasses.replace(heli, **{fields[k]: v for k, v in row.items()})
+                else:
+                    self.model(row)
+            except ModelError as exc:
+                ok[i], messages[i] = False, f"ModelError: {exc}"
+        return ok, messages

@@ -1,0 +1,243 @@
+"""The probability of ground resonance with uncertain parameters (studies.reliability).
+
+Oracles (none of them computed by the code under test):
+
+* **one normal parameter across a known boundary**: Hammond's helicopter with only
+  the lag damper uncertain, ``C ~ N(mu, sigma)``. At 250 rpm the rotor is unstable
+  exactly when ``C < c*``, the least lag damping for stability there, found
+  independently by Brent's method on :func:`groundres.linear.growth_rate` (the
+  precondition that the growth changes sign only there over the sampled range is
+  checked on a grid). So ``P = Phi((c* - mu) / sigma)``: it must lie in the
+  reported 95% interval, and the estimate within 0.01 of it (QMC with 4096
+  points: the error is far below the binomial one).
+* **failed dampers**: with each of the 4 dampers failing with probability p and
+  all else fixed, at a speed where any failure pattern is unstable (checked for
+  all 15 patterns by Floquet theory) and the intact rotor stable,
+  ``P = 1 - (1 - p)^4`` exactly in the limit; it must lie in the interval.
+* **the vectorised kernel** (interpolated matrices, stacked eigenvalues) against
+  the per-model multiblade eigenvalues of :func:`groundres.linear.growth_rate`,
+  to 1e-9 relative.
+* **resumability**: a run interrupted after one chunk and resumed equals an
+  uninterrupted run, bit for bit.
+* **the command line**: JSON equal to the library's result; bad inputs exit 2 with
+  one line naming the key.
+"""
+
+import dataclasses
+import itertools
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+from scipy.stats import norm
+
+from groundres.cli import main
+from groundres.errors import ModelError
+from groundres.io import load_model, shipped_model_path
+from groundres.linear import growth_rate
+from groundres.linear.floquet import floquet_max_real
+from groundres.model.ground import as_ground
+from groundres.model.units import rpm_to_rad_s
+from groundres.numerics.probability import LogNormal, Normal, Uniform
+from groundres.studies import reliability as rel
+from groundres.studies.uncertainty import SampledModels, Uncertainty, read_uncertainty
+
+W250 = float(rpm_to_rad_s(250.0))
+LAG = "lag_damper_N_m_s_per_rad"
+
+
+@pytest.fixture(scope="module")
+def hammond():
+    return load_model(shipped_model_path("hammond1974"))
+
+
+def _lag_growth(ground, c, w):
+    return growth_rate(ground.with_rotor(ground.rotor.with_all(lag_damper=c)), w)
+
+
+def test_one_normal_parameter_matches_the_normal_cdf_at_the_boundary(hammond):
+    ground = as_ground(hammond.general, linear=True)
+    c_star = brentq(lambda c: _lag_growth(ground, c, W250), 10.0, 4067.5, xtol=1e-10)
+    mu, sigma = 1.05 * c_star, 0.1 * c_star
+    grid = np.linspace(mu - 8.3 * sigma, mu + 8.3 * sigma, 41)
+    signs = np.array([_lag_growth(ground, c, W250) > 0 for c in grid])
+    assert np.array_equal(signs, grid < c_star)           # the precondition of the oracle
+    u = Uncertainty(parameters={LAG: Normal(mu, sigma)}, fields={LAG: "lag_damper"})
+    res = rel.reliability(hammond, u, [W250 * 0.8, W250], samples=4096, seed=3,
+                          sobol_samples=0)
+    exact = norm.cdf((c_star - mu) / sigma)
+    assert res.success and res.lower[1] <= exact <= res.upper[1]
+    assert abs(res.probability[1] - exact) < 0.01
+    assert res.anywhere.estimate >= res.probability[1]
+
+
+def test_failed_dampers_give_one_minus_the_survival_probability(hammond):
+    ground = as_ground(hammond.general, linear=True)
+    assert growth_rate(ground, W250) < 0
+    for pattern in itertools.product((0, 1), repeat=4):
+        if any(pattern):
+            rotor = ground.rotor
+            for k in np.flatnonzero(pattern):
+                rotor = rotor.with_blade(int(k), lag_damper=0.0)
+            assert floquet_max_real(ground.with_rotor(rotor), W250) > 0
+    p = 0.05
+    u = Uncertainty(parameters={}, fields={}, failure_probability=p, n_blades=4)
+    res = rel.reliability(hammond, u, [W250], samples=2048, seed=5, sobol_samples=0,
+                          interval="clopper-pearson")
+    exact = 1.0 - (1.0 - p) ** 4
+    assert res.lower[0] <= exact <= res.upper[0]
+    assert abs(res.probability[0] - exact) < 0.01
+    failed = np.column_stack([res.inputs[n] for n in u.failure_names]).any(axis=1)
+    assert np.array_equal(res.growth[:, 0] > 0, failed)
+
+
+def test_vectorised_kernel_equals_the_per_model_eigenvalues(hammond):
+    params = {"gear_damping_N_s_per_m": Normal(51078.7, 5000.0),
+              LAG: LogNormal(4067.5, 0.4), "fuselage_mass_kg": Uniform(7500.0, 8500.0),
+              "hinge_offset_m": Uniform(0.2, 0.4)}
+    fields = {"gear_damping_N_s_per_m": "gear_damping", LAG: "lag_damper",
+              "fuselage_mass_kg": "fuselage_mass", "hinge_offset_m": "hinge_offset"}
+    models = SampledModels(hammond, Uncertainty(parameters=params, fields=fields))
+    rng = np.random.default_rng(0)
+    values = {k: d.ppf(rng.uniform(0.01, 0.99, 6)) for k, d in params.items()}
+    speeds = rpm_to_rad_s(np.array([120.0, 250.0, 380.0]))
+    got = rel.growth_rates(models.multiblade(values), speeds, threads=2)
+    for i in range(6):
+        ground = models.model({k: v[i] for k, v in values.items()})
+        want = [growth_rate(ground, w) for w in speeds]
+        assert np.allclose(got[i], want, rtol=1e-9, atol=1e-12)
+    assert models._interpolant(tuple(params)) is not None    # the exact route was taken
+
+
+def test_an_interrupted_run_resumes_to_the_same_result(hammond, tmp_path, monkeypatch):
+    u = Uncertainty(parameters={LAG: LogNormal(3000.0, 0.3)}, fields={LAG: "lag_damper"})
+    speeds = rpm_to_rad_s(np.linspace(150.0, 350.0, 9))
+    ref = rel.reliability(hammond, u, speeds, samples=256, seed=1, chunk_size=64,
+                          sobol_samples=0)
+    out = tmp_path / "r.nc"
+    real, calls = rel.compute_chunk, []
+
+    def interrupted(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(rel, "compute_chunk", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        rel.reliability(hammond, u, speeds, samples=256, seed=1, chunk_size=64,
+                        sobol_samples=0, out=out)
+    monkeypatch.setattr(rel, "compute_chunk", real)
+    assert not out.exists()
+    res = rel.reliability(hammond, u, speeds, samples=256, seed=1, chunk_size=64,
+                          sobol_samples=0, out=out)
+    assert (res.skipped_chunks, res.computed_chunks) == (1, 3)
+    assert np.array_equal(res.growth, ref.growth)
+    import xarray as xr
+    with xr.open_dataset(out) as ds:
+        assert np.array_equal(ds["probability_unstable"].values, ref.probability)
+
+
+_FILE = """
+[groundres]
+kind = "helicopter"
+name = "small"
+
+[helicopter]
+n_blades = 4
+blade_mass_kg = 94.9
+first_moment_kg_m = 289.1
+lag_inertia_kg_m2 = 1084.7
+hinge_offset_m = 0.3048
+lag_damper_N_m_s_per_rad = 4067.5
+fuselage_mass_kg = 8026.6
+gear_stiffness_N_per_m = 1240481.8
+gear_damping_N_s_per_m = 51078.7
+
+[speeds]
+rpm = [150.0, 350.0]
+
+[uncertainty]
+samples = 256
+seed = 2
+
+[uncertainty.parameters]
+{params}
+"""
+_PARAMS = ('lag_damper_N_m_s_per_rad = {distribution = "lognormal", median = 3000.0, '
+           'log_std = 0.4}\n'
+           'gear_damping_N_s_per_m = {distribution = "truncated_normal", mean = 5.0e4, '
+           'std = 1.0e4, low = 1.0e4}')
+
+
+def _write(tmp_path, params=_PARAMS, extra=""):
+    path = tmp_path / "m.toml"
+    path.write_text(_FILE.format(params=params) + extra)
+    return str(path)
+
+
+def test_cli_json_is_the_library_result(tmp_path, capsys):
+    path = _write(tmp_path)
+    assert main(["reliability", "--model", path, "--rpm", "150:350:5", "--sobol", "64",
+                 "--json"]) == 0
+    out, err = capsys.readouterr()
+    data = json.loads(out)
+    example = load_model(path)
+    res = rel.reliability(example, read_uncertainty(path, example),
+                          rpm_to_rad_s(np.linspace(150, 350, 5)), seed=2, sobol_samples=64)
+    assert data["rpm"] == pytest.approx(list(np.linspace(150, 350, 5)))
+    assert data["probability_unstable"] == res.probability.tolist()
+    assert data["confidence_interval"]["lower"] == res.lower.tolist()
+    assert data["confidence_interval"]["upper"] == res.upper.tolist()
+    assert (data["samples"], data["method"], data["status"]) == (256, "qmc", "success")
+    assert set(data["sobol"]) == {LAG, "gear_damping_N_s_per_m"}
+    assert data["sobol"][LAG]["total"] > data["sobol"]["gear_damping_N_s_per_m"]["total"]
+
+
+@pytest.mark.parametrize("params, extra, words", [
+    ('lag_damper_N_m_s_per_rad = {distribution = "normal", mean = 3000.0, std = -1.0}', "",
+     ["lag_damper_N_m_s_per_rad", "std", "-1"]),
+    ('lag_damper_N_m_s_per_rad = {distribution = "normal", mean = 3000.0, std = 1000.0}', "",
+     ["lag_damper_N_m_s_per_rad", "allowed range", "[0, inf)"]),
+    ('blade_count = {distribution = "uniform", low = 1.0, high = 2.0}', "",
+     ["blade_count", "allowed"]),
+    ('lag_damper_N_m_s_per_rad = {distribution = "cauchy", mean = 1.0}', "",
+     ["lag_damper_N_m_s_per_rad", "cauchy"]),
+    (_PARAMS, "\n[uncertainty.lag_damper_failure]\nprobability = 1.5\n",
+     ["lag_damper_failure", "probability", "1.5", "[0, 1]"]),
+])
+def test_cli_bad_input_exits_2_with_one_line_naming_the_key(tmp_path, capsys, params, extra,
+                                                             words):
+    path = _write(tmp_path, params, extra)
+    assert main(["reliability", "--model", path, "--json"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and path in err
+    for word in words:
+        assert word in err
+
+
+def test_a_file_without_the_table_or_a_bad_option_is_refused(tmp_path, capsys):
+    path = tmp_path / "plain.toml"
+    path.write_text(_FILE.split("[uncertainty]")[0])
+    assert main(["reliability", "--model", str(path)]) == 2
+    assert "[uncertainty]" in capsys.readouterr().err
+    good = _write(tmp_path)
+    for argv, word in ((["--samples", "0"], "--samples"), (["--out", "x.txt"], "--out"),
+                       (["--confidence", "1.5"], "--confidence")):
+        assert main(["reliability", "--model", good, *argv]) == 2
+        assert word in capsys.readouterr().err
+
+
+def test_read_uncertainty_parses_the_documented_format(tmp_path):
+    path = _write(tmp_path, extra="\n[uncertainty.lag_damper_failure]\nprobability = 0.01\n")
+    u = read_uncertainty(path)
+    assert u.fields == {LAG: "lag_damper", "gear_damping_N_s_per_m": "gear_damping"}
+    assert u.parameters["gear_damping_N_s_per_m"].kind == "truncnorm"
+    assert (u.samples, u.seed, u.method, u.failure_probability) == (256, 2, "qmc", 0.01)
+    assert u.failure_names == tuple(f"lag_damper_failed_{k}" for k in range(1, 5))
+    with pytest.raises(ModelError, match="seed must be given"):
+        rel.reliability(load_model(path), dataclasses.replace(u, seed=None), [W250],
+                        out=tmp_path / "o.nc")
+    assert math.isclose(u.distributions()["lag_damper_failed_2"].p, 0.01)

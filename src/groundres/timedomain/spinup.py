@@ -1,0 +1,515 @@
+"""Rotor spin-up and run-down through the unstable band: the motion along a speed ramp.
+
+:func:`spinup` integrates the equations of motion with a prescribed rotor speed
+``W(t)`` (a linear ramp at ``rate`` or a piecewise-linear table), the azimuth
+``psi = int W dt`` and the ``W'`` terms included (the kernel's speed modes,
+:func:`groundres.timedomain.kernel.pack`):
+
+* the paper's :class:`~groundres.model.rotorcraft.Rotorcraft`: the multiblade
+  Eqs. (21)-(23) with the ``W'`` stiffness ``K3`` of the lag equations
+  (:func:`groundres.model.multiblade.speed_matrices`), or the blade Eqs. (A1),
+  (A2); nondimensional time tau, speed omega~, rate in omega~ per unit tau;
+* any :class:`~groundres.model.ground.GroundModel`: its individual-blade
+  equations (:func:`~groundres.timedomain.equations.ground_params`, linear blade
+  kinematics by default as in :func:`~groundres.timedomain.motion.simulate_ground`),
+  in the model's units (SI: s, rad/s, rad/s per s, m, rad).
+
+The result carries the history, the **envelope** (the half peak-to-peak of
+each cycle of the fuselage coordinate, against the speed at the cycle's peak),
+the peak amplitude and where it occurs, the peak blade lag angle, the **jumps**
+of the envelope (:func:`envelope_jumps`) and the **final state**, decided by
+holding the final speed (:func:`_hold`): ``rest`` (the cycle amplitude falls
+below ``floor`` times the run's peak, or decays at the linear rate of the zero
+solution), ``limit_cycle`` (the mean amplitude of the last two blocks of 10
+cycles agrees to ``settle_tol``) or ``growing`` (the zero solution is unstable and
+the motion grows at its linear rate, or leaves ``ceiling``: a linear model).
+The passage studies (peak against rate, the rate for a bound, the jump speeds
+against the describing function's) are in :mod:`groundres.timedomain.passage`'s
+functions below.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model.ground import GroundModel
+from ..model.rotorcraft import Rotorcraft
+from ..model.units import blade_lag_angles, rad_s_to_rpm
+from ..numerics.spectra import cycles, half_range
+from ..status import Status
+from ..validation import check_int, check_real
+from .kernel import integrate
+
+__all__ = ["SpinUp", "EnvelopeJump", "spinup", "envelope_jumps", "speed_history",
+           "FINAL_STATES"]
+
+#: the final states a spin-up reports
+FINAL_STATES = ("rest", "limit_cycle", "growing")
+_BLOCK = 10
+
+
+@dataclass(frozen=True)
+class EnvelopeJump:
+    """A sudden change of the envelope level (:func:`envelope_jumps`).
+
+    ``speed``, ``time``: where the envelope crosses halfway between the levels
+    before and after; ``kind`` ``"up"`` or ``"down"``; ``direction`` of the speed
+    there (``"increasing"`` or ``"decreasing"``).
+    """
+
+    speed: float
+    time: float
+    kind: str
+    direction: str
+    level_before: float
+    level_after: float
+
+    def to_dict(self) -> dict:
+        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+
+@dataclass(frozen=True)
+class SpinUp:
+    """A spin-up or run-down and what it did (module docstring).
+
+    Attributes
+    ----------
+    model : Rotorcraft or GroundModel
+    speed : tuple
+        The kernel's speed profile ``(mode, values)``; ``t_ramp`` the end of the
+        prescribed profile, after which the final speed is held.
+    t, speeds, states : ndarray (m,), (m,), (m, n)
+        Times, rotor speed W(t) and states (model units; nondimensional tau and
+        omega~ for a Rotorcraft).
+    coordinate : str
+        The fuselage coordinate whose envelope is reported.
+    env_t, env_speed, env_amplitude : ndarray (k,)
+        The envelope over the profile: cycle peak times, speeds and amplitudes.
+    peak_amplitude, peak_speed, peak_time : float
+        The largest cycle amplitude of the whole run and where it occurs.
+    peak_lag : float
+        Largest blade lag angle (rad; nan without kappa for the paper's multiblade form).
+    final_state : str
+        One of :data:`FINAL_STATES`; ``final_amplitude`` the half peak-to-peak
+        over the last 10 cycles held at the final speed.
+    jumps : tuple of EnvelopeJump
+    status : Status
+        ``SUCCESS``; ``DIVERGED`` (left ``ceiling``: an answer); ``NOT_SETTLED``
+        (the hold ended before a verdict; ``final_state`` is the trend's); ``FAILED``.
+    """
+
+    model: object = field(repr=False)
+    speed: tuple = field(repr=False)
+    init: str
+    route: str
+    t_ramp: float
+    t: np.ndarray = field(repr=False)
+    speeds: np.ndarray = field(repr=False)
+    states: np.ndarray = field(repr=False)
+    coordinate: str
+    env_t: np.ndarray = field(repr=False)
+    env_speed: np.ndarray = field(repr=False)
+    env_amplitude: np.ndarray = field(repr=False)
+    peak_amplitude: float
+    peak_speed: float
+    peak_time: float
+    peak_lag: float
+    final_state: str
+    final_amplitude: float
+    jumps: tuple
+    status: Status
+    message: str
+    nfev: int
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def si(self) -> bool:
+        return isinstance(self.model, GroundModel) and self.model.units == "SI"
+
+    @property
+    def speed_from(self) -> float:
+        return float(self.speeds[0])
+
+    @property
+    def speed_to(self) -> float:
+        return float(self.speeds[-1])
+
+    def to_dict(self) -> dict:
+        """Scalars for JSON; SI models add metres, degrees and rpm."""
+        out = {"route": self.route, "init": self.init, "coordinate": self.coordinate,
+               "peak_amplitude": self.peak_amplitude, "peak_at": self.peak_speed,
+               "peak_time": self.peak_time, "peak_lag_rad": self.peak_lag,
+               "final_state": self.final_state, "final_amplitude": self.final_amplitude,
+               "jumps": [j.speed for j in self.jumps],
+               "jump_details": [j.to_dict() for j in self.jumps],
+               "speed_from": self.speed_from, "speed_to": self.speed_to,
+               "duration": float(self.t_ramp), "status": self.status.code,
+               "success": self.success, "message": self.message, "nfev": self.nfev}
+        if self.si:
+            rpm = lambda w: float(rad_s_to_rpm(w))  # noqa: E731
+            out |= {"peak_amplitude_m": self.peak_amplitude, "peak_at": rpm(self.peak_speed),
+                    "peak_at_rad_s": self.peak_speed, "peak_time_s": self.peak_time,
+                    "peak_lag_deg": math.degrees(self.peak_lag),
+                    "final_amplitude_m": self.final_amplitude,
+                    "jumps": [rpm(j.speed) for j in self.jumps],
+                    "rpm_from": rpm(self.speed_from), "rpm_to": rpm(self.speed_to)}
+        return out
+
+
+# -- the speed profile ---------------------------------------------------------------------
+
+def _profile(speed_from, speed_to, rate, profile):
+    """``(kernel speed tuple, ramp end time, first speed, last speed)``."""
+    if profile is not None:
+        times, speeds = (np.asarray(v, dtype=float).ravel() for v in profile)
+        if times.size < 2 or times.size != speeds.size:
+            raise ModelError(f"profile needs >= 2 (time, speed) pairs of equal length, got "
+                             f"{times.size} times and {speeds.size} speeds")
+        if not (np.all(np.isfinite(times)) and np.all(np.isfinite(speeds))):
+            raise ModelError("profile times and speeds must be finite")
+        if abs(times[0]) > 0 or not np.all(np.diff(times) > 0):
+            raise ModelError(f"profile times must start at 0 and increase, got "
+                             f"{times[0]:g} .. {times[-1]:g}")
+        if not np.all(speeds > 0):
+            raise ModelError(f"profile speeds must be > 0, got min {speeds.min():g}")
+        return (2, (times, speeds)), float(times[-1]), float(speeds[0]), float(speeds[-1])
+    w0 = check_real("speed_from", speed_from, 0.0, 1e5, low_open=True)
+    w1 = check_real("speed_to", speed_to, 0.0, 1e5, low_open=True)
+    r = check_real("rate", rate, 0.0, 1e6, low_open=True)
+    if w0 == w1:
+        raise ModelError(f"speed_to must differ from speed_from, got {w1:g} for both")
+    signed = r if w1 > w0 else -r
+    t_b = abs(w1 - w0) / r
+    return (1, (w0, signed, 0.0, t_b)), t_b, w0, w1
+
+
+def speed_history(t, speed) -> tuple[np.ndarray, np.ndarray]:
+    """Rotor speed ``W(t)`` and azimuth ``psi(t) = int W dt`` of a kernel speed profile
+    (the numpy twin of the kernel's ``_speed``)."""
+    t = np.asarray(t, dtype=float)
+    mode, values = speed
+    if mode == 0:
+        return np.full_like(t, values[0]), values[0] * t
+    if mode == 1:
+        w0, rate, ta, tb = values
+        tau = np.clip(t - ta, 0.0, tb - ta)
+        w = w0 + rate * tau
+        return w, w0 * np.minimum(t, tb) + 0.5 * rate * tau ** 2 + w * np.maximum(t - tb, 0)
+    times, speeds = (np.asarray(v, dtype=float) for v in values)
+    psi_nodes = np.concatenate([[0.0], np.cumsum(0.5 * (speeds[1:] + speeds[:-1])
+                                                 * np.diff(times))]) + speeds[0] * times[0]
+    w = np.interp(t, times, speeds)
+    j = np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.size - 1)
+    dt = t - times[j]
+    inside = (t > times[0]) & (t < times[-1])
+    rate = np.where(inside, (speeds[np.minimum(j + 1, times.size - 1)] - speeds[j])
+                    / np.where(j + 1 < times.size, times[np.minimum(j + 1, times.size - 1)]
+                               - times[j], 1.0), 0.0)
+    psi = psi_nodes[j] + speeds[j] * dt + 0.5 * rate * dt * dt
+    return w, psi
+
+
+# -- the model routes --------------------------------------------------------------------
+
+def _paper_route(model, speed, w0, init, equations):
+    from .equations import blades_params, mbc_params
+    from .simulate import EQUATIONS
+    from .states import initial_state
+
+    if equations not in ("mbc", "blades", "blades2"):
+        raise ModelError(f"equations must be one of ['blades', 'blades2', 'mbc'], got "
+                         f"{equations!r}")
+    init = "x0=0.1" if init is None else init
+    y0 = initial_state(model, w0, init, equations)
+    p = (mbc_params(model, w0, speed=speed) if equations == "mbc" else
+         blades_params(model, w0, EQUATIONS[equations], speed=speed))
+    return p, y0, init, 0, 1.0, ("x",)
+
+
+def _ground_route(model, speed, init, kinematics):
+    from .equations import ground_params
+    from .motion import ground_initial_state
+
+    names = model.fuselage.names
+    if init is None:
+        scale = 0.1 if model.units == "scaled" else 0.05
+        init = ",".join(f"{c}={scale}" for c in names if c in ("x", "y")) or \
+            f"{names[0]}={scale}"
+    y0, _ = ground_initial_state(model, init)
+    w2 = np.linalg.eigvals(np.linalg.solve(model.body_mass, model.fuselage.stiffness)).real
+    high = float(np.sqrt(max(np.max(w2), 0.0)))
+    p = ground_params(model, speed[1][0] if speed[0] != 2 else speed[1][1][0], kinematics,
+                      profile=speed)
+    return p, y0, init if isinstance(init, str) else "state", model.n_body, high, names
+
+
+def _linear_rate(model, w):
+    """Largest real part of the linearised eigenvalues at speed ``w`` (None if unknown)."""
+    try:
+        if isinstance(model, Rotorcraft):
+            from ..linear.eigen import max_real_part
+
+            return max_real_part(model, w)
+        if model.has_multiblade_form:
+            from ..linear.modes import growth_rate
+
+            return growth_rate(model, w)
+    except ModelError:
+        pass
+    return None
+
+
+# -- the spin-up --------------------------------------------------------------------------
+
+def spinup(model, speed_from: float | None = None, speed_to: float | None = None,
+           rate: float | None = None, *, profile=None, init=None, equations: str = "mbc",
+           kinematics: str = "linear", rtol: float = 1e-8, atol: float = 1e-11,
+           samples_per_period: int = 32, hold: float | None = None,
+           hold_max: float | None = None, floor: float = 1e-3, settle_tol: float = 1e-3,
+           ceiling: float | None = None, jump_window: float | None = None) -> SpinUp:
+    """Spin the rotor up (or run it down) and follow the motion (module docstring).
+
+    Parameters
+    ----------
+    model : Rotorcraft or GroundModel
+    speed_from, speed_to, rate : float
+        A linear ramp from ``speed_from`` to ``speed_to`` (a run-down if lower) at
+        ``|rate|``: omega~ and omega~ per unit tau for a Rotorcraft, the model's units
+        (rad/s, rad/s per s) for a GroundModel.
+    profile : (times, speeds), optional
+        A piecewise-linear table instead (times from 0, increasing; speeds > 0).
+    init : str, optional
+        Start: a Rotorcraft as :func:`~groundres.timedomain.simulate.simulate`
+        (``"x0=0.1"`` default, ``"lco:upper"``) at the first speed; a GroundModel as
+        :func:`~groundres.timedomain.motion.simulate_ground` (``"x=0.05,y=0.05"``).
+    equations : {"mbc", "blades", "blades2"}
+        A Rotorcraft's equations (Eqs. 21-23, A1, A2).
+    kinematics : {"linear", "exact", "second_order"}
+        A GroundModel's blade kinematics.
+    hold, hold_max : float, optional
+        Time held at the final speed per chunk and in all (default 40 and 2000
+        periods of the fuselage mode) while deciding the final state.
+    floor, settle_tol, ceiling : float
+        ``rest`` below ``floor`` times the peak; ``limit_cycle`` when the mean
+        amplitude of two blocks of 10 cycles agree to ``settle_tol``; divergence
+        above ``ceiling`` (default 1e3 model units).
+    jump_window : float, optional
+        The speed interval of :func:`envelope_jumps` (default 4% of the speed path).
+    """
+    spd, t_ramp, w0, w1 = _profile(speed_from, speed_to, rate, profile)
+    if isinstance(model, Rotorcraft):
+        p, y0, init, m, high, names = _paper_route(model, spd, w0, init, equations)
+        route = "mbc" if equations == "mbc" else f"rotorcraft_{equations}"
+        lag_of = _paper_lags(model, equations)
+    elif isinstance(model, GroundModel):
+        p, y0, init, m, high, names = _ground_route(model, spd, init, kinematics)
+        route = f"ground_{kinematics}"
+        n_b = model.n_blades
+        lag_of = lambda t, s: s[:, m:m + n_b]  # noqa: E731
+    else:
+        raise ModelError(f"spinup needs a Rotorcraft or a GroundModel, got "
+                         f"{type(model).__name__}")
+    spp = check_int("samples_per_period", samples_per_period, 8, 4096)
+    w_max = max(w0, w1, float(np.max(spd[1][1])) if spd[0] == 2 else 0.0)
+    dt = 2.0 * math.pi / (spp * (max(1.0, w_max) if m == 0 else high + w_max))
+    period = 2.0 * math.pi / (1.0 if m == 0 else high)
+    hold = 40.0 * period if hold is None else check_real("hold", hold, 0.0, 1e8, low_open=True)
+    hold_max = 2000.0 * period if hold_max is None else check_real("hold_max", hold_max, hold)
+    ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, low_open=True)
+    opts = dict(rtol=rtol, atol=atol)
+    n_ramp = max(int(math.ceil(t_ramp / dt)), 8)
+    grid = np.linspace(0.0, t_ramp, n_ramp + 1)
+    res = integrate(p, y0, (0.0, t_ramp), t_eval=grid[1:], **opts)
+    t, states, nfev = np.concatenate([[0.0], res.t]), np.vstack([y0, res.y.T]), res.nfev
+    j = _envelope_coordinate(states, m, names)
+    if not res.success:
+        status = Status.DIVERGED if res.status is Status.NONFINITE else Status.FAILED
+        return _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, "growing",
+                       math.nan, status, res.message, nfev, jump_window)
+    held = _hold(p, t, states, j, dt, hold, hold_max, floor, settle_tol, ceiling,
+                 _linear_rate(model, w1), opts)
+    t, states, final, amp, status, nfev2 = held
+    return _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final, amp,
+                   status, status.message, nfev + nfev2, jump_window)
+
+
+def _paper_lags(model, equations):
+    n = model.n_blades
+    if equations != "mbc":
+        return lambda t, s: s[:, 1:n + 1]
+    if model.kappa is None:
+        return None
+    kappa = float(model.kappa)
+    return lambda t, s, psi: blade_lag_angles(s[:, 1] / kappa, s[:, 2] / kappa, psi, n)
+
+
+def _envelope_coordinate(states, m, names):
+    """The fuselage coordinate that moves most (translations x, y preferred)."""
+    if m == 0:
+        return 0
+    trans = [k for k, c in enumerate(names) if c in ("x", "y")] or list(range(m))
+    return max(trans, key=lambda k: float(np.max(np.abs(states[:, k]))))
+
+
+def _hold(p, t, states, j, dt, hold, hold_max, floor, settle_tol, ceiling, sigma, opts):
+    """Hold the final speed in chunks until the final state is clear (module docstring)."""
+    t_ramp, peak = float(t[-1]), _peak(t, states[:, j])
+    ts, ys, nfev, y = [t], [states], 0, states[-1]
+    t0, final, status = t_ramp, None, None
+    while final is None:
+        t1 = t0 + hold
+        grid = t0 + dt * np.arange(1, int(round(hold / dt)) + 1)
+        res = integrate(p, y, (t0, float(grid[-1])), t_eval=grid, **opts)
+        nfev += res.nfev
+        ts.append(res.t)
+        ys.append(res.y.T)
+        if not res.success:
+            final, status = "growing", Status.DIVERGED if res.status is Status.NONFINITE \
+                else Status.FAILED
+            break
+        t0, y = float(res.t[-1]), res.y_final
+        th, xh = np.concatenate(ts)[t.size - 1:], np.concatenate([s[:, j] for s in ys])[
+            t.size - 1:]
+        final, status = _verdict(th, xh, peak, floor, settle_tol, ceiling, sigma)
+        if final is None and t1 >= t_ramp + hold_max:
+            cyc = cycles(th, xh, level=0.0)
+            trend = len(cyc) >= 2 and cyc.amplitude[-1] < cyc.amplitude[len(cyc) // 2]
+            final, status = ("rest" if trend else "limit_cycle"), Status.NOT_SETTLED
+    t_all, s_all = np.concatenate(ts), np.vstack(ys)
+    cyc = cycles(t_all[t.size - 1:], s_all[t.size - 1:, j], level=0.0)
+    start = cyc.t_start[-min(_BLOCK, len(cyc))] if len(cyc) else t_ramp
+    tail = t_all >= start
+    amp = float(half_range(t_all[tail], s_all[tail, j])) if np.count_nonzero(tail) > 2 \
+        else math.nan
+    return t_all, s_all, final, amp, status, nfev
+
+
+def _verdict(t, x, peak, floor, settle_tol, ceiling, sigma):
+    """``(final state, status)`` of the held motion, or ``(None, None)``: not yet clear."""
+    if not np.all(np.isfinite(x)) or np.max(np.abs(x)) > ceiling:
+        return "growing", Status.DIVERGED
+    cyc = cycles(t, x, level=0.0)
+    if len(cyc) < 2 * _BLOCK:
+        return None, None
+    a = cyc.amplitude
+    if a[-1] < floor * peak:
+        return "rest", Status.SUCCESS
+    rate = np.polyfit(cyc.t_peak[-_BLOCK:], np.log(np.maximum(a[-_BLOCK:], 1e-300)), 1)[0]
+    if sigma is not None and abs(sigma) > 1e-9 and abs(rate - sigma) < 0.1 * abs(sigma) \
+            and (sigma > 0 or a[-1] < 0.1 * peak):
+        return ("growing" if sigma > 0 else "rest"), Status.SUCCESS
+    m0, m1 = a[-2 * _BLOCK:-_BLOCK].mean(), a[-_BLOCK:].mean()
+    if abs(m1 - m0) <= settle_tol * m1:
+        return "limit_cycle", Status.SUCCESS
+    return None, None
+
+
+def _peak(t, x):
+    cyc = cycles(t, x, level=0.0)
+    return float(np.max(cyc.amplitude)) if len(cyc) else float(np.max(np.abs(x)))
+
+
+def _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final, amp, status,
+            message, nfev, jump_window):
+    w, psi = speed_history(t, spd)
+    ok = np.all(np.isfinite(states), axis=1)
+    cyc = cycles(t[ok], states[ok, j], level=0.0)
+    if len(cyc):
+        k = int(np.argmax(cyc.amplitude))
+        peak, t_pk = float(cyc.amplitude[k]), float(cyc.t_peak[k])
+    else:
+        k_abs = int(np.argmax(np.abs(states[ok, j])))
+        peak, t_pk = float(abs(states[ok, j][k_abs])), float(t[ok][k_abs])
+    ramp = cyc.t_peak <= t_ramp
+    env_t, env_a = cyc.t_peak[ramp], cyc.amplitude[ramp]
+    env_w = speed_history(env_t, spd)[0]
+    if lag_of is None:
+        peak_lag = math.nan
+    else:
+        lags = lag_of(t[ok], states[ok], psi[ok]) if route == "mbc" else lag_of(t[ok],
+                                                                               states[ok])
+        peak_lag = float(np.max(np.abs(lags))) if lags.size else 0.0
+    jumps = envelope_jumps(env_t, env_w, env_a, window=jump_window)
+    return SpinUp(model=model, speed=spd, init=init if isinstance(init, str) else "state",
+                  route=route, t_ramp=float(t_ramp), t=t, speeds=w, states=states,
+                  coordinate=names[j] if j < len(names) else "x", env_t=env_t,
+                  env_speed=env_w, env_amplitude=env_a, peak_amplitude=peak,
+                  peak_speed=float(speed_history(np.array([t_pk]), spd)[0][0]),
+                  peak_time=t_pk, peak_lag=peak_lag, final_state=final, final_amplitude=amp,
+                  jumps=tuple(jumps), status=status, message=message, nfev=int(nfev))
+
+
+def envelope_jumps(t, speed, amplitude, *, window: float | None = None,
+                   ratio: float = 0.5, share: float = 0.2) -> list:
+    """The jumps of an envelope: sudden changes of its level along the speed path.
+
+    With ``u`` the distance travelled in speed and ``w`` the ``window`` (default
+    4% of the whole path), the levels before and after cycle i are the medians of
+    the envelope over ``[u_i - w, u_i)`` and ``(u_i, u_i + w]``. A jump is a run of
+    cycles where the two levels differ by at least ``ratio`` times the larger and
+    ``share`` times the envelope's peak (a steady level that moves smoothly with
+    speed changes by far less within one window); its speed is where the envelope
+    crosses halfway between the two levels of the run's largest difference.
+    """
+    t, speed, a = (np.asarray(v, dtype=float) for v in (t, speed, amplitude))
+    if a.size < 6:
+        return []
+    u = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(speed)))])
+    w = 0.04 * u[-1] if window is None else float(window)
+    if not w > 0:
+        return []
+    lo = np.searchsorted(u, u - w, side="left")
+    hi = np.searchsorted(u, u + w, side="right")
+    diff, before, after = np.zeros(a.size), np.zeros(a.size), np.zeros(a.size)
+    for i in range(a.size):
+        if i - lo[i] >= 2 and hi[i] - i - 1 >= 2:
+            before[i], after[i] = np.median(a[lo[i]:i]), np.median(a[i + 1:hi[i]])
+            diff[i] = after[i] - before[i]
+    big = (np.abs(diff) >= ratio * np.maximum(before, after)) & \
+        (np.abs(diff) >= share * np.max(a)) & (diff != 0)
+    out, i = [], 0
+    while i < a.size:
+        if not big[i]:
+            i += 1
+            continue
+        k = i
+        while k + 1 < a.size and big[k + 1] and np.sign(diff[k + 1]) == np.sign(diff[i]):
+            k += 1
+        c = i + int(np.argmax(np.abs(diff[i:k + 1])))
+        q1, mid, q3 = _crossing(t, speed, a, c, before[c], after[c], lo[c], hi[c])
+        # sudden: the middle half of the change within half a window of speed
+        if mid is not None and q1 is not None and q3 is not None and \
+                abs(q3[0] - q1[0]) <= 0.5 * w:
+            d = speed[min(c + 1, a.size - 1)] - speed[max(c - 1, 0)]
+            out.append(EnvelopeJump(
+                speed=float(mid[0]), time=float(mid[1]),
+                kind="up" if diff[c] > 0 else "down",
+                direction="increasing" if d >= 0 else "decreasing",
+                level_before=float(before[c]), level_after=float(after[c])))
+        i = k + 1
+    return out
+
+
+def _crossing(t, speed, a, c, before, after, lo, hi):
+    """The crossing of the level ``before + f (after - before)`` nearest cycle ``c``
+    within its windows, as ``(speed, time)``, for ``f`` = 1/4, 1/2, 3/4 (None: no crossing)."""
+    out = []
+    for f in (0.25, 0.5, 0.75):
+        level = before + f * (after - before)
+        s = np.sign(a - level)
+        idx = [i for i in range(max(lo, 0), min(hi, a.size) - 1) if s[i] != s[i + 1]
+               and np.sign(after - before) == s[i + 1]]
+        if not idx:
+            out.append(None)
+            continue
+        i = min(idx, key=lambda i: abs(i - c))
+        g = (level - a[i]) / (a[i + 1] - a[i])
+        out.append((speed[i] + g * (speed[i + 1] - speed[i]), t[i] + g * (t[i + 1] - t[i])))
+    return out

@@ -21,6 +21,8 @@ Oracles (none of them computed by the code under test):
   uninterrupted run, bit for bit.
 * **the command line**: JSON equal to the library's result; bad inputs exit 2 with
   one line naming the key.
+* **limit cycles above a bound**: the outcome rule against the cycles of
+  ``equivalent_cycles`` at a case with a threshold cycle below a stable one.
 """
 
 import dataclasses
@@ -241,3 +243,29 @@ def test_read_uncertainty_parses_the_documented_format(tmp_path):
         rel.reliability(load_model(path), dataclasses.replace(u, seed=None), [W250],
                         out=tmp_path / "o.nc")
     assert math.isclose(u.distributions()["lag_damper_failed_2"].p, 0.01)
+
+
+def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():
+    """Hammond x-only (hydraulic gear damper), lag damper 500 N m s/rad, gear damping
+    5000 N s/m, 200 rpm: linearly stable with an unstable cycle (the threshold, 1.6 cm)
+    below a stable one (4.6 cm), both from ``equivalent_cycles``. Oracle (property of
+    the rule): a disturbance below the threshold decays (P = 0); above it the motion
+    settles on the stable cycle, so P = 1 for a bound below that cycle, 0 above it."""
+    from groundres.nonlinear.equivalent import equivalent_cycles
+
+    example = load_model(shipped_model_path("hammond1974_x"))
+    example = dataclasses.replace(example, helicopter=dataclasses.replace(
+        example.helicopter, gear_damping=5000.0), general=None)
+    w = float(rpm_to_rad_s(200.0))
+    u = Uncertainty(parameters={LAG: Uniform(499.999, 500.001)}, fields={LAG: "lag_damper"})
+    ground = SampledModels(example, u).model({LAG: 500.0}, linear=False)
+    amps = sorted((c.body_amplitudes["x"], c.stable) for c in equivalent_cycles(ground, w))
+    assert [s for _, s in amps] == [False, True]
+    (a_u, _), (a_s, _) = amps
+    for d, bound, p in ((0.5 * a_u, 0.1 * a_u, 0.0), (0.5 * (a_u + a_s), a_u, 1.0),
+                        (0.5 * (a_u + a_s), 2.0 * a_s, 0.0)):
+        res = rel.limit_cycle_risk(example, u, [w], disturbance=d, bound=bound, samples=4,
+                                   seed=0)
+        # equivalent_cycles may miss a cycle at some samples: flagged, never counted
+        assert (res.sample_status == 0).sum() >= 2 and res.probability[0] == p
+        assert res.success or "do not alternate" in res.message

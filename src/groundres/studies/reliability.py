@@ -64,7 +64,8 @@ from ..version import __version__
 from .store import ChunkStore
 from .uncertainty import SampledModels, Uncertainty
 
-__all__ = ["ReliabilityResult", "reliability", "growth_rates", "compute_chunk"]
+__all__ = ["ReliabilityResult", "reliability", "growth_rates", "compute_chunk", "LimitCycleRisk",
+           "limit_cycle_risk"]
 
 #: per-sample status codes
 SAMPLE_STATUS = {0: "ok", 1: "failed", -1: "not computed"}
@@ -505,3 +506,141 @@ def _sobol(models: SampledModels, speeds, opts):
 
     return sobol_indices(peak, params, opts["sobol_samples"], seed=opts["seed"],
                          confidence=opts["confidence"])
+
+
+# -- limit cycles above a bound (nonlinear elements) ------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class LimitCycleRisk:
+    """Probability that a disturbance of a given size ends on a limit cycle above a bound.
+
+    The equivalent-linearisation estimate (:func:`limit_cycle_risk`), per speed.
+    ``exceed`` (n, k) is the event per sample and speed, ``sample_status`` (n, k)
+    0 ok / 1 failed (``message``); ``probability``, ``lower``, ``upper`` (k,)
+    are over the evaluated samples.
+    """
+
+    speeds: np.ndarray
+    disturbance: float
+    bound: float
+    coordinate: str
+    inputs: dict = field(repr=False)
+    exceed: np.ndarray = field(repr=False)
+    sample_status: np.ndarray = field(repr=False)
+    probability: np.ndarray = field(repr=False)
+    lower: np.ndarray = field(repr=False)
+    upper: np.ndarray = field(repr=False)
+    confidence: float = 0.95
+    status: Status = Status.SUCCESS
+    message: str = ""
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    def to_dict(self) -> dict:
+        return {"speed": self.speeds.tolist(), "disturbance": self.disturbance,
+                "bound": self.bound, "coordinate": self.coordinate,
+                "samples": int(self.exceed.shape[0]),
+                "probability": self.probability.tolist(),
+                "confidence_interval": {"lower": self.lower.tolist(),
+                                        "upper": self.upper.tolist()},
+                "status": self.status.code, "message": self.message}
+
+
+def _ends_above(cycles, unstable_at_rest: bool, d: float, bound: float, coordinate: str):
+    """The equivalent-linearisation outcome of a disturbance of amplitude ``d``.
+
+    Along the amplitude of the mode the cycles alternate in stability; the state
+    at rest counts as a stable (or, linearly unstable, an unstable) cycle of
+    amplitude 0. Below ``d`` the nearest cycle decides: a stable one attracts the
+    motion (it ends there), an unstable one repels it to the next stable cycle
+    above ``d``; no stable cycle above: the motion grows without bound.
+    """
+    amp = [(0.0, not unstable_at_rest)] + sorted(
+        (c.body_amplitudes[coordinate], c.stable) for c in cycles)
+    if any(a[1] == b[1] for a, b in zip(amp, amp[1:])):
+        return None                  # the stabilities do not alternate: a cycle was missed
+    below = [a for a in amp if a[0] <= d][-1]
+    if below[1]:
+        return below[0] > bound
+    above = [a for a, stable in amp if a > d and stable]
+    return not above or above[0] > bound
+
+
+def limit_cycle_risk(example, uncertainty: Uncertainty, speeds, *, disturbance: float,
+                     bound: float, coordinate: str = "x", samples: int = 16,
+                     method: str | None = None, seed=None, confidence: float = 0.95,
+                     interval: str = "wilson") -> LimitCycleRisk:
+    """Probability that a disturbance of size ``disturbance`` ends above ``bound``.
+
+    For each sample and speed: the zero state's linear stability (as in
+    :func:`reliability`) and every limit cycle of the equivalent linearisation
+    (:func:`groundres.nonlinear.equivalent.equivalent_cycles`, about 1 s each);
+    the disturbance reaches a cycle above the bound when the zero state is
+    unstable, or an unstable cycle (the threshold) lies below the disturbance,
+    and the stable cycle the motion then settles on is above the bound (or none
+    exists: the motion grows); rule in :func:`_ends_above`. This is the
+    one-mode equivalent-linearisation estimate, not a time simulation; affordable
+    for a few samples (default 16).
+
+    Parameters
+    ----------
+    disturbance, bound : float
+        Amplitudes of the fuselage ``coordinate`` (m or rad; the paper's scaled
+        units for a nondimensional model), > 0.
+    coordinate : str
+        A fuselage coordinate name (``"x"``, ``"y"``, ...).
+    """
+    from ..linear.floquet import floquet_max_real
+    from ..linear.modes import growth_rate
+    from ..nonlinear.equivalent import equivalent_cycles
+
+    d = check_real("disturbance", disturbance, 0.0, low_open=True)
+    b = check_real("bound", bound, 0.0, low_open=True)
+    speeds = np.sort(check_speeds("speeds", speeds))
+    n = check_int("samples", samples, 1)
+    models = SampledModels(example, uncertainty)
+    if not models.model({k: dd.ppf(0.5) for k, dd in uncertainty.parameters.items()},
+                        linear=False).elements:
+        raise ModelError("limit_cycle_risk needs a model with nonlinear elements; this one "
+                         "is linear (its probability of a large response is that of "
+                         "instability: reliability)")
+    if coordinate not in example.ground.fuselage.names:
+        raise ModelError(f"coordinate must be one of {list(example.ground.fuselage.names)}, "
+                         f"got {coordinate!r}")
+    points = sample(uncertainty.distributions(), n, method or uncertainty.method,
+                    seed=uncertainty.seed if seed is None else seed)
+    exceed = np.zeros((n, speeds.size), dtype=bool)
+    status = np.zeros((n, speeds.size), dtype="int8")
+    messages = []
+    for i in range(n):
+        row = {k: float(points[k][i]) for k in uncertainty.parameters}
+        failed = tuple(j for j, name in enumerate(uncertainty.failure_names)
+                       if points[name][i] > 0.5)
+        for j, w in enumerate(speeds):
+            check_stop()
+            try:
+                linear = models.model(row, failed)
+                g = growth_rate(linear, float(w)) if linear.has_multiblade_form else \
+                    floquet_max_real(linear, float(w))
+                cycles = equivalent_cycles(models.model(row, failed, linear=False), float(w))
+                outcome = _ends_above(cycles, g > 1e-9 * w, d, b, coordinate)
+                if outcome is None:
+                    raise ArithmeticError("the cycles' stabilities do not alternate with "
+                                          "amplitude (a cycle was missed by the search)")
+                exceed[i, j] = outcome
+            except (ModelError, ArithmeticError, np.linalg.LinAlgError) as exc:
+                status[i, j] = 1
+                messages.append(f"sample {i}, speed {w:g}: {type(exc).__name__}: {exc}")
+    ests = [probability(exceed[status[:, j] == 0, j], confidence, interval)
+            if (status[:, j] == 0).any() else None for j in range(speeds.size)]
+    pick = (lambda a: np.array([np.nan if e is None else getattr(e, a) for e in ests]))
+    st = Status.FAILED if messages else Status.SUCCESS
+    msg = (f"{len(messages)} evaluations failed (first: {messages[0]})" if messages
+           else st.message)
+    return LimitCycleRisk(speeds=speeds, disturbance=d, bound=b, coordinate=coordinate,
+                          inputs={k: np.asarray(v) for k, v in points.items()}, exceed=exceed,
+                          sample_status=status, probability=pick("estimate"),
+                          lower=pick("low"), upper=pick("high"), confidence=confidence,
+                          status=st, message=msg)

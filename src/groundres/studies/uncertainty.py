@@ -282,16 +282,17 @@ class SampledModels:
         """``"SI"`` (speeds in rad/s) or ``"scaled"`` (omega~)."""
         return "SI" if self.example.helicopter is not None else "scaled"
 
-    def model(self, values: dict, failed=()):
-        """The linear GroundModel at parameter ``values`` (file key -> float), with the lag
-        dampers of the blades ``failed`` (0-based) at zero."""
+    def model(self, values: dict, failed=(), linear: bool = True):
+        """The GroundModel at parameter ``values`` (file key -> float), with the lag
+        dampers of the blades ``failed`` (0-based) at zero; linearised (the model of the
+        linear analyses) unless ``linear`` is False."""
         changes = {self.uncertainty.fields[k]: float(v) for k, v in values.items()}
         heli = self.example.helicopter
         if heli is not None:
             ground = dataclasses.replace(heli, **changes).to_ground(self.example.name)
         else:
             ground = dataclasses.replace(self.example.model, **changes)
-        ground = as_ground(ground, linear=True)
+        ground = as_ground(ground, linear=linear)
         rotor = ground.rotor
         for k in failed:
             rotor = rotor.with_blade(int(k), lag_damper=0.0)

@@ -17,7 +17,7 @@ from ..errors import ConvergenceError, ModelError
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report", "reliability")
+COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report", "reliability", "spinup")
 
 
 class _UsageError(Exception):

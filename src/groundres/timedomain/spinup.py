@@ -23,9 +23,10 @@ below ``floor`` times the run's peak, or decays at the linear rate of the zero
 solution), ``limit_cycle`` (the mean amplitude of the last two blocks of 10
 cycles agrees to ``settle_tol``) or ``growing`` (the zero solution is unstable and
 the motion grows at its linear rate, or leaves ``ceiling``: a linear model).
-The passage studies (peak against rate, the rate for a bound, the jump speeds
-against the describing function's) are in :mod:`groundres.timedomain.passage`'s
-functions below.
+The passage studies: :func:`passage_study` (peak against rate),
+:func:`rate_for_peak` (the rate at which the peak meets a bound, by bisection),
+:func:`jump_comparison` (the jump speeds of a slow ramp against the describing
+function's, :func:`groundres.nonlinear.jumps.hysteresis`).
 """
 
 from __future__ import annotations
@@ -45,7 +46,8 @@ from ..validation import check_int, check_real
 from .kernel import integrate
 
 __all__ = ["SpinUp", "EnvelopeJump", "spinup", "envelope_jumps", "speed_history",
-           "FINAL_STATES"]
+           "FINAL_STATES", "PassageStudy", "passage_study", "RateBound", "rate_for_peak",
+           "JumpPair", "JumpComparison", "jump_comparison"]
 
 #: the final states a spin-up reports
 FINAL_STATES = ("rest", "limit_cycle", "growing")
@@ -452,14 +454,19 @@ def envelope_jumps(t, speed, amplitude, *, window: float | None = None,
 
     With ``u`` the distance travelled in speed and ``w`` the ``window`` (default
     4% of the whole path), the levels before and after cycle i are the medians of
-    the envelope over ``[u_i - w, u_i)`` and ``(u_i, u_i + w]``. A jump is a run of
-    cycles where the two levels differ by at least ``ratio`` times the larger and
-    ``share`` times the envelope's peak (a steady level that moves smoothly with
-    speed changes by far less within one window); its speed is where the envelope
-    crosses halfway between the two levels of the run's largest difference.
+    the envelope over ``[u_i - w, u_i)`` and ``(u_i, u_i + w]`` (both inside the
+    path: the last window is no jump). A jump is a run of cycles where the two
+    levels differ by at least ``ratio`` times the larger and ``share`` times the
+    envelope's peak, where the higher side is a steady level (its spread within
+    the window at most ``ratio`` times it: the decay of the start's disturbance is
+    no jump), and where the middle half of the change
+    (its 1/4 to 3/4 crossings) takes at most half a window of speed: a steady level
+    that moves with speed, even steeply as next to a Hopf point, changes more
+    slowly. Its speed is where the envelope crosses halfway between the two levels
+    of the run's largest difference.
     """
     t, speed, a = (np.asarray(v, dtype=float) for v in (t, speed, amplitude))
-    if a.size < 6:
+    if a.size < 12:
         return []
     u = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(speed)))])
     w = 0.04 * u[-1] if window is None else float(window)
@@ -469,9 +476,12 @@ def envelope_jumps(t, speed, amplitude, *, window: float | None = None,
     hi = np.searchsorted(u, u + w, side="right")
     diff, before, after = np.zeros(a.size), np.zeros(a.size), np.zeros(a.size)
     for i in range(a.size):
-        if i - lo[i] >= 2 and hi[i] - i - 1 >= 2:
+        inside = u[i] - w >= u[0] and u[i] + w <= u[-1]     # both levels seen in full
+        if inside and i - lo[i] >= 5 and hi[i] - i - 1 >= 5:     # levels of >= 5 cycles
             before[i], after[i] = np.median(a[lo[i]:i]), np.median(a[i + 1:hi[i]])
-            diff[i] = after[i] - before[i]
+            high = a[lo[i]:i] if before[i] > after[i] else a[i + 1:hi[i]]
+            if np.ptp(high) <= ratio * max(before[i], after[i]):   # a steady upper level
+                diff[i] = after[i] - before[i]
     big = (np.abs(diff) >= ratio * np.maximum(before, after)) & \
         (np.abs(diff) >= share * np.max(a)) & (diff != 0)
     out, i = [], 0
@@ -513,3 +523,204 @@ def _crossing(t, speed, a, c, before, after, lo, hi):
         g = (level - a[i]) / (a[i + 1] - a[i])
         out.append((speed[i] + g * (speed[i + 1] - speed[i]), t[i] + g * (t[i + 1] - t[i])))
     return out
+
+
+# -- passage studies ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class PassageStudy:
+    """Peak amplitude against ramp rate for one passage (:func:`passage_study`).
+
+    Arrays have one entry per rate; a rate whose spin-up failed is recorded with
+    its status and message (``peak_amplitude`` nan).
+    """
+
+    speed_from: float
+    speed_to: float
+    rates: np.ndarray
+    peak_amplitude: np.ndarray
+    peak_speed: np.ndarray
+    final_state: tuple
+    statuses: tuple
+    messages: tuple
+
+    @property
+    def success(self) -> bool:
+        return all(s.success for s in self.statuses)
+
+    def to_dict(self) -> dict:
+        return {"speed_from": self.speed_from, "speed_to": self.speed_to,
+                "rates": self.rates.tolist(), "peak_amplitude": self.peak_amplitude.tolist(),
+                "peak_at": self.peak_speed.tolist(), "final_state": list(self.final_state),
+                "status": [s.code for s in self.statuses], "messages": list(self.messages),
+                "success": self.success}
+
+
+def passage_study(model, speed_from: float, speed_to: float, rates, **options) -> PassageStudy:
+    """:func:`spinup` from ``speed_from`` to ``speed_to`` at each of ``rates``.
+
+    ``options`` go to :func:`spinup` (``init``, tolerances, ...). In the fast-ramp
+    limit the peak tends to the start's amplitude; in the slow limit to the
+    largest stable limit cycle met on the way.
+    """
+    rates = np.atleast_1d(np.asarray(rates, dtype=float))
+    rows = []
+    for r in rates:
+        try:
+            s = spinup(model, speed_from, speed_to, float(r), **options)
+            rows.append((s.peak_amplitude, s.peak_speed, s.final_state, s.status, s.message))
+        except ModelError as exc:                   # a bad point is recorded, not raised
+            rows.append((math.nan, math.nan, "", Status.FAILED, str(exc)))
+    peak, at, final, st, msg = zip(*rows) if rows else ((),) * 5
+    return PassageStudy(speed_from=float(speed_from), speed_to=float(speed_to), rates=rates,
+                        peak_amplitude=np.array(peak, dtype=float),
+                        peak_speed=np.array(at, dtype=float), final_state=tuple(final),
+                        statuses=tuple(st), messages=tuple(msg))
+
+
+@dataclass(frozen=True)
+class RateBound:
+    """The ramp rate at which the peak amplitude equals ``bound`` (:func:`rate_for_peak`).
+
+    ``safe`` says which rates keep the peak below the bound: ``"faster"`` (the
+    usual case: less time in the band, less growth; ``rate`` is then the slowest
+    admissible ramp) or ``"slower"``.
+    """
+
+    bound: float
+    rate: float
+    peak_amplitude: float
+    bracket: tuple
+    safe: str
+    iterations: int
+    status: Status
+    message: str
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    def to_dict(self) -> dict:
+        return {"bound": self.bound, "rate": self.rate, "peak_amplitude": self.peak_amplitude,
+                "bracket": list(self.bracket), "safe": self.safe,
+                "iterations": self.iterations, "status": self.status.code,
+                "success": self.success, "message": self.message}
+
+
+def rate_for_peak(model, speed_from: float, speed_to: float, bound: float, *,
+                  rate_range=(1e-4, 1.0), rtol: float = 0.01, max_iter: int = 40,
+                  **options) -> RateBound:
+    """Bisection in ``log(rate)`` for the rate whose passage peaks at ``bound``.
+
+    Within ``rate_range`` the peak must lie above the bound at one end and below
+    it at the other (else status ``NOT_FOUND``: every rate, or none, keeps the
+    peak below the bound); the rate is found to ``rtol`` (relative).
+    """
+    bound = check_real("bound", bound, 0.0, low_open=True)
+    lo, hi = (check_real("rate_range", r, 0.0, low_open=True) for r in rate_range)
+    if not hi > lo:
+        raise ModelError(f"rate_range must be (low, high) with low < high, got {rate_range!r}")
+    peak = lambda r: spinup(model, speed_from, speed_to, r, **options).peak_amplitude  # noqa
+    p_lo, p_hi = peak(lo), peak(hi)
+    if (p_lo > bound) == (p_hi > bound):
+        side = "every" if p_lo <= bound else "no"
+        return RateBound(bound=bound, rate=math.nan, peak_amplitude=math.nan,
+                         bracket=(lo, hi), safe="", iterations=0, status=Status.NOT_FOUND,
+                         message=f"{side} rate in [{lo:g}, {hi:g}] keeps the peak below "
+                                 f"{bound:g} (peaks {p_lo:.4g} and {p_hi:.4g})")
+    safe = "faster" if p_hi <= bound else "slower"
+    above, below = (lo, hi) if safe == "faster" else (hi, lo)
+    k = 0
+    for k in range(1, max_iter + 1):
+        mid = math.sqrt(above * below)
+        if peak(mid) > bound:
+            above = mid
+        else:
+            below = mid
+        if abs(math.log(above / below)) <= rtol:
+            break
+    status = Status.CONVERGED if abs(math.log(above / below)) <= rtol else \
+        Status.MAX_ITERATIONS
+    return RateBound(bound=bound, rate=below, peak_amplitude=peak(below),
+                     bracket=tuple(sorted((above, below))), safe=safe, iterations=k,
+                     status=status, message=status.message)
+
+
+@dataclass(frozen=True)
+class JumpPair:
+    """A jump of a slow ramp and the describing-function jump of the same kind nearest it."""
+
+    direction: str
+    kind: str
+    simulated: float
+    describing_function: float
+
+    @property
+    def difference(self) -> float:
+        return self.simulated - self.describing_function
+
+    def to_dict(self) -> dict:
+        return {"direction": self.direction, "kind": self.kind, "simulated": self.simulated,
+                "describing_function": self.describing_function,
+                "difference": self.difference}
+
+
+@dataclass(frozen=True)
+class JumpComparison:
+    """Jumps of a slow spin-up and run-down against the DF's (:func:`jump_comparison`)."""
+
+    rate: float
+    speed_low: float
+    speed_high: float
+    spinup: SpinUp = field(repr=False)
+    rundown: SpinUp = field(repr=False)
+    describing_function: tuple
+    pairs: tuple
+
+    def to_dict(self) -> dict:
+        return {"rate": self.rate, "speed_low": self.speed_low, "speed_high": self.speed_high,
+                "spinup": self.spinup.to_dict(), "rundown": self.rundown.to_dict(),
+                "describing_function": [j.to_dict() for j in self.describing_function],
+                "pairs": [p.to_dict() for p in self.pairs]}
+
+
+def jump_comparison(model: Rotorcraft, speed_low: float, speed_high: float, rate: float, *,
+                    init_up: str | None = None, init_down: str | None = None,
+                    pair_tol: float = 0.1, **options) -> JumpComparison:
+    """Where a slow spin-up and run-down of the paper's model jump, against the
+    describing-function jumps (:func:`groundres.nonlinear.jumps.hysteresis`).
+
+    Each ramp starts on the largest stable DF cycle at its first speed when one
+    exists (the default of ``init_up``, ``init_down``), else from ``x0=0.1``.
+    Each simulated jump is paired with the DF jump of the same kind and direction
+    nearest in speed, if within ``pair_tol`` (relative; nan: the DF has none there). A slow ramp lags behind the steady
+    picture: past a fold by ``~ rate^(2/3)`` (the slow passage through a
+    saddle-node), and far past a band edge it enters from rest (a delayed
+    instability, set by how small the motion has become), so a jump up from rest
+    is not expected at the DF's speed.
+    """
+    from ..nonlinear.cycles import limit_cycles
+    from ..nonlinear.jumps import hysteresis
+
+    if not isinstance(model, Rotorcraft):
+        raise ModelError("jump_comparison needs the paper's Rotorcraft (the describing "
+                         "function of Eqs. 21-23)")
+    def start(w, init):
+        if init is not None:
+            return init
+        return "lco:upper" if any(c.stable for c in limit_cycles(model, w)) else "x0=0.1"
+
+    init_up, init_down = start(speed_low, init_up), start(speed_high, init_down)
+    up = spinup(model, speed_low, speed_high, rate, init=init_up, **options)
+    down = spinup(model, speed_high, speed_low, rate, init=init_down, **options)
+    df = hysteresis(model, (speed_low, speed_high)).jumps
+    pairs = []
+    for j in up.jumps + down.jumps:
+        same = [d.omega for d in df if d.kind == j.kind and d.direction == j.direction]
+        near = min(same, key=lambda w: abs(w - j.speed)) if same else math.nan
+        near = near if abs(near - j.speed) <= pair_tol * j.speed else math.nan
+        pairs.append(JumpPair(direction=j.direction, kind=j.kind, simulated=j.speed,
+                              describing_function=float(near)))
+    return JumpComparison(rate=float(rate), speed_low=float(speed_low),
+                          speed_high=float(speed_high), spinup=up, rundown=down,
+                          describing_function=tuple(df), pairs=tuple(pairs))

@@ -1,0 +1,170 @@
+"""``groundres spinup``: spin the rotor up (or run it down) through the unstable band.
+
+Two routes, as ``groundres simulate``. A dimensional model (``--model FILE``,
+``--example NAME`` of a helicopter): its GroundModel in SI units
+(:func:`groundres.timedomain.spinup.spinup`), speeds ``--rpm-from``, ``--rpm-to``
+and ``--rate`` in rpm/s, output in m, deg and rpm. The paper's nondimensional model
+(``--example tongue1984`` or ``--epsilon ... --nb``): Eqs. (21)-(23) with the W'
+terms, ``--omega-from``, ``--omega-to`` and ``--rate`` in omega~ per unit tau.
+``--profile FILE.csv`` (columns ``time_s,rpm``, or ``tau,omega`` for the paper's
+model; a header line is skipped) replaces the ramp.
+
+JSON keys: ``peak_amplitude`` (x~, or metres), ``peak_amplitude_m`` and
+``peak_lag_deg`` (dimensional), ``peak_at`` (omega~ or rpm), ``final_state``
+(``rest``, ``limit_cycle``, ``growing``), ``final_amplitude``, ``jumps`` (speeds
+where the envelope jumps), ``status``.
+
+Examples::
+
+    groundres spinup --example tongue1984 --omega-from 0.8 --omega-to 2.2 --rate 1e-3 --json
+    groundres spinup --example hammond1974_x --nb 0.02 --n0 0.02 --rpm-from 100 \\
+        --rpm-to 300 --rate 5 --plot spin.png
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..errors import ModelError
+from ..validation import check_real
+from ._common import (add_model_options, check_plot_path, emit_json, parse_float,
+                      save_figure, target_from_args)
+
+__all__ = ["register", "run", "read_profile"]
+
+
+def register(sub) -> None:
+    p = sub.add_parser("spinup", help="spin the rotor up or run it down through the band")
+    add_model_options(p)
+    p.add_argument("--rpm-from", dest="rpm_from", metavar="A", help="start speed, rpm")
+    p.add_argument("--rpm-to", dest="rpm_to", metavar="B", help="end speed, rpm (below "
+                                                                  "--rpm-from: a run-down)")
+    p.add_argument("--omega-from", dest="omega_from", metavar="A",
+                   help="start speed omega~ (nondimensional model)")
+    p.add_argument("--omega-to", dest="omega_to", metavar="B", help="end speed omega~")
+    p.add_argument("--rate", metavar="R", help="ramp rate: rpm/s, or omega~ per unit tau")
+    p.add_argument("--profile", metavar="FILE.csv",
+                   help="speed table instead of a ramp: time_s,rpm (tau,omega for a "
+                        "nondimensional model), times from 0 increasing")
+    p.add_argument("--init", metavar="SPEC",
+                   help="start, as in simulate: x0=VALUE or lco:upper (paper's model, default "
+                        "x0=0.1); NAME=VALUE,... (m, rad; lag1.. deg) for a dimensional model "
+                        "(default x=0.05,y=0.05)")
+    p.add_argument("--equations", default="mbc", choices=("mbc", "blades", "blades2"),
+                   help="as in simulate: mbc (default) = the model's equations, blades = "
+                        "exact blade kinematics, blades2 = second order")
+    p.add_argument("--rtol", default="1e-8", metavar="R", help="integrator rtol (default 1e-8)")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="write the envelope over the limit-cycle diagram and the history")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=run)
+
+
+def read_profile(path: str, dimensional: bool):
+    """``(times, speeds)`` from a two-column CSV (rpm -> rad/s when ``dimensional``)."""
+    from ..model.units import rpm_to_rad_s
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            lines = [ln.strip() for ln in fh if ln.strip() and not ln.startswith("#")]
+    except OSError as exc:
+        raise ModelError(f"--profile: cannot read {path!r}: {exc.strerror}") from None
+    rows = []
+    for k, line in enumerate(lines):
+        cells = [c.strip() for c in line.split(",")]
+        try:
+            rows.append([float(c) for c in cells[:2]] if len(cells) >= 2 else None)
+        except ValueError:
+            if k == 0:
+                continue                     # the header
+            raise ModelError(f"--profile {path!r} line {k + 1}: expected two numbers, "
+                             f"got {line!r}") from None
+        if rows[-1] is None:
+            raise ModelError(f"--profile {path!r} line {k + 1}: expected two columns, "
+                             f"got {line!r}")
+    if len(rows) < 2:
+        raise ModelError(f"--profile {path!r} needs at least 2 rows, got {len(rows)}")
+    data = np.array(rows)
+    speeds = rpm_to_rad_s(data[:, 1]) if dimensional else data[:, 1]
+    return data[:, 0], np.asarray(speeds)
+
+
+def _ramp(args, dimensional):
+    from ..model.units import rpm_to_rad_s
+
+    names = ("--rpm-from", "--rpm-to") if dimensional else ("--omega-from", "--omega-to")
+    other = ("omega_from", "omega_to") if dimensional else ("rpm_from", "rpm_to")
+    if any(getattr(args, o) is not None for o in other):
+        kind = "dimensional (give --rpm-from/--rpm-to)" if dimensional else \
+            "nondimensional (give --omega-from/--omega-to)"
+        raise ModelError(f"this model is {kind}")
+    values = [getattr(args, n[2:].replace("-", "_")) for n in names]
+    if args.profile is not None:
+        if any(v is not None for v in values) or args.rate is not None:
+            raise ModelError("give --profile or a ramp (from, to, --rate), not both")
+        return None
+    for n, v in zip(names + ("--rate",), values + [args.rate]):
+        if v is None:
+            raise ModelError(f"{n} is required (or give --profile FILE.csv)")
+    hi = 1e5 if dimensional else 1e3
+    a, b = (check_real(n, parse_float(n, v), 0.0, hi, low_open=True)
+            for n, v in zip(names, values))
+    if a == b:
+        raise ModelError(f"{names[1]} must differ from {names[0]}, got {b:g} for both")
+    rate = check_real("--rate", parse_float("--rate", args.rate), 0.0, 1e6, low_open=True)
+    if dimensional:
+        return float(rpm_to_rad_s(a)), float(rpm_to_rad_s(b)), float(rpm_to_rad_s(rate))
+    return a, b, rate
+
+
+_KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
+
+
+def run(args) -> int:
+    from ..timedomain.spinup import spinup
+
+    target = target_from_args(args)
+    dimensional = target.dimensional
+    ramp = _ramp(args, dimensional)
+    rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
+    check_plot_path(args.plot)
+    profile = None if ramp is not None else read_profile(args.profile, dimensional)
+    ramp = ramp or (None, None, None)
+    start = time.perf_counter()
+    if target.rotorcraft is not None and not dimensional:
+        if args.equations != "mbc":
+            target.rotorcraft.require_kappa(f"--equations {args.equations}")
+        res = spinup(target.rotorcraft, *ramp, profile=profile, init=args.init,
+                     equations=args.equations, rtol=rtol, atol=rtol * 1e-3)
+    else:
+        if args.init is not None and args.init.startswith(("x0=", "lco:")):
+            raise ModelError(f"--init {args.init!r} is for the nondimensional model; this "
+                             f"one takes NAME=VALUE,... (e.g. x=0.05)")
+        res = spinup(target.ground, *ramp, profile=profile, init=args.init,
+                     kinematics=_KINEMATICS[args.equations], rtol=rtol, atol=rtol * 1e-3)
+    out = {"model": target.ground.name} | res.to_dict()
+    out["elapsed_s"] = time.perf_counter() - start
+    if args.plot:
+        from ..plots.spinup import spinup_figure
+
+        save_figure(spinup_figure(res), args.plot, dpi=110)
+        out["plot"] = args.plot
+    if args.json:
+        emit_json(out)
+    else:
+        _print(out, dimensional)
+    return 0 if res.success else 3
+
+
+def _print(out, si):
+    unit = " rpm" if si else ""
+    print(f"status         {out['status']}: {out['message']}")
+    peak = f"{out['peak_amplitude']:.6g}" + (" m" if si else " (x~)")
+    print(f"peak           {peak} at {out['peak_at']:.6g}{unit}")
+    if si:
+        print(f"peak lag       {out['peak_lag_deg']:.4g} deg")
+    print(f"final state    {out['final_state']}, amplitude {out['final_amplitude']:.4g}")
+    jumps = ", ".join(f"{j:.5g}" for j in out["jumps"]) or "none"
+    print(f"jumps at       {jumps}{unit if out['jumps'] else ''}")

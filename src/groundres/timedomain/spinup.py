@@ -381,9 +381,10 @@ def _hold(p, t, states, j, dt, hold, hold_max, floor, settle_tol, ceiling, sigma
             t.size - 1:]
         final, status = _verdict(th, xh, peak, floor, settle_tol, ceiling, sigma)
         if final is None and t1 >= t_ramp + hold_max:
-            cyc = cycles(th, xh, level=0.0)
-            trend = len(cyc) >= 2 and cyc.amplitude[-1] < cyc.amplitude[len(cyc) // 2]
-            final, status = ("rest" if trend else "limit_cycle"), Status.NOT_SETTLED
+            a = cycles(th, xh, level=0.0).amplitude
+            trend = a[-1] / a[a.size // 2] if a.size >= 2 and a[a.size // 2] > 0 else 1.0
+            final = "rest" if trend < 0.9 else ("growing" if trend > 1.1 else "limit_cycle")
+            status = Status.NOT_SETTLED
     t_all, s_all = np.concatenate(ts), np.vstack(ys)
     cyc = cycles(t_all[t.size - 1:], s_all[t.size - 1:, j], level=0.0)
     start = cyc.t_start[-min(_BLOCK, len(cyc))] if len(cyc) else t_ramp

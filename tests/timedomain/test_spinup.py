@@ -1,0 +1,246 @@
+"""Spin-up and run-down through the unstable band (groundres.timedomain.spinup).
+
+Oracles and tolerance policy
+----------------------------
+* Linear growth along the ramp (independent method: the linear eigenvalues,
+  ``groundres.linear.eigen.max_real_part``): with a linear gear damper the log
+  of the envelope ratio over the ramp equals the integral of the largest
+  Re(lambda(W(t))) dt (the adiabatic, WKB limit). The remainder is O(1) (the mode
+  shape's change) while the integral grows like 1/rate, so the relative error
+  must fall like the rate: below 1% at rate 1e-3 (measured 0.21%) and halving
+  within 0.4-0.6 when the rate is halved (measured 0.52).
+* Slow passage through a saddle-node of cycles (theory: the jump lags the fold by
+  c rate^(2/3)): the exponent from three rates is 2/3 within 0.08 (measured
+  0.61-0.66), and the Richardson extrapolation of the jump speed to rate 0 lands
+  on the exact folds of the periodic orbits (docs/periodic_orbits.md, continued
+  by ``periodic_branch``: 1.8463 and 3.2263) within 0.3% (measured 0.08% and
+  0.3%). The describing-function folds (``nonlinear.jumps.hysteresis``: 1.8744,
+  3.0545) differ from the exact ones by 1.5% and 5.6%; the slow jumps must lie
+  within that error plus the measured lag.
+* A slow ramp started on the describing-function cycle follows the DF stable
+  branch within the DF's own amplitude error there (3-5% at omega~ 1.3-1.6,
+  docs/periodic_orbits.md) plus the lag of the ramp: 6%.
+* Fast-ramp limit: at rate 1e4 the speed step is instantaneous, so the run equals
+  a constant-speed integration at the final speed from the same start (another
+  kernel path, the constant-matrix one) to 1e-6, and the peak is at most the start.
+* Two routes: the paper's multiblade Eqs. (21)-(23) with the W' terms vs the
+  individual-blade equations of the same model as a GroundModel (the scaled
+  ``from_rotorcraft`` and the SI ``hammond1974_x``): peaks to 1e-5 relative (the
+  integrator tolerance is 1e-8 on different state vectors and sampling grids).
+"""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+import groundres.io as gio
+from groundres.cli import main
+from groundres.errors import ModelError
+from groundres.linear.eigen import max_real_part
+from groundres.model.dampers import Linear
+from groundres.model.ground import from_rotorcraft
+from groundres.model.units import rpm_to_rad_s
+from groundres.nonlinear import limit_cycles
+from groundres.timedomain.equations import mbc_params
+from groundres.timedomain.kernel import integrate
+from groundres.timedomain.spinup import (envelope_jumps, jump_comparison, passage_study,
+                                         rate_for_peak, speed_history, spinup)
+from groundres.numerics.spectra import cycles
+
+TONGUE = gio.load_model(gio.shipped_model_path("tongue1984")).model
+EXACT_FOLD_A, EXACT_FOLD_RIGHT = 1.8463, 3.2263     # docs/periodic_orbits.md
+DF_FOLD_A, DF_FOLD_RIGHT = 1.8744, 3.0545
+
+
+def _log_growth(model, rate):
+    r = spinup(model, 1.05, 1.55, rate, init="x0=1e-8", ceiling=1e300, hold=50.0,
+               hold_max=50.0)
+    i1, i2 = np.searchsorted(r.env_t, [0.1 * r.t_ramp, 0.9 * r.t_ramp])
+    t1, t2 = r.env_t[i1], r.env_t[i2]
+    w = lambda t: speed_history(np.array([t]), r.speed)[0][0]  # noqa: E731
+    integral = quad(lambda t: max_real_part(model, w(t)), t1, t2, limit=200)[0]
+    return math.log(r.env_amplitude[i2] / r.env_amplitude[i1]), integral
+
+
+def test_linear_damper_grows_by_the_integrated_growth_rate():
+    model = TONGUE.with_(damper=Linear(c=0.0))
+    errs = []
+    for rate in (1e-3, 5e-4):
+        measured, integral = _log_growth(model, rate)
+        assert integral > 20
+        errs.append(abs(measured - integral) / integral)
+    assert errs[0] < 1e-2
+    assert 0.4 < errs[1] / errs[0] < 0.6
+
+
+def _jump_speed(lo, hi, rate):
+    r = spinup(TONGUE, lo, hi, rate, init="lco:upper")
+    downs = [j for j in r.jumps if j.kind == "down"]
+    assert len(downs) == 1, r.jumps
+    assert r.final_state == "rest"
+    return downs[0].speed
+
+
+@pytest.mark.parametrize("lo, hi, rates, exact, df", [
+    (1.75, 2.1, (1e-4, 3e-5, 1e-5), EXACT_FOLD_A, DF_FOLD_A),
+    (3.4, 2.95, (1e-4, 5e-5, 2.5e-5), EXACT_FOLD_RIGHT, DF_FOLD_RIGHT),
+])
+def test_slow_ramp_jumps_at_the_fold_with_the_saddle_node_lag(lo, hi, rates, exact, df):
+    w = np.array([_jump_speed(lo, hi, r) for r in rates])
+    lag = np.abs(w - exact)
+    assert np.all(np.sign(w - exact) == np.sign(hi - lo))     # the ramp overshoots the fold
+    order = np.log(lag[:-1] / lag[1:]) / np.log(np.array(rates[:-1]) / np.array(rates[1:]))
+    assert np.all(np.abs(order - 2.0 / 3.0) < 0.08), order
+    q = (rates[-2] / rates[-1]) ** (2.0 / 3.0)
+    extrapolated = (q * w[-1] - w[-2]) / (q - 1.0)
+    assert abs(extrapolated - exact) < 3e-3 * exact
+    assert abs(w[-1] - df) <= abs(exact - df) + lag[-1] + 1e-3
+
+
+def test_slow_ramp_follows_the_describing_function_branch():
+    r = spinup(TONGUE, 1.25, 1.65, 1e-4, init="lco:upper")
+    for w in (1.3, 1.4, 1.5, 1.6):
+        k = int(np.argmin(np.abs(r.env_speed - w)))
+        df = max(c.amplitude for c in limit_cycles(TONGUE, r.env_speed[k]) if c.stable)
+        assert abs(r.env_amplitude[k] - df) < 0.06 * df
+    assert r.final_state == "limit_cycle"
+    assert r.jumps == ()
+
+
+def test_fast_ramp_is_a_speed_step():
+    r = spinup(TONGUE, 0.8, 2.0, 1e4, init="x0=0.01", hold=400.0, hold_max=400.0)
+    y0 = np.zeros(6)
+    y0[0] = 0.01
+    p = mbc_params(TONGUE, 2.0)
+    t = r.t[r.t > r.t_ramp]
+    res = integrate(p, y0, (0.0, float(t[-1])), rtol=1e-10, atol=1e-13, t_eval=t)
+    ref = cycles(res.t, res.y[0], level=0.0).amplitude.max()
+    assert r.peak_amplitude == pytest.approx(ref, rel=1e-6)
+    assert r.peak_amplitude <= 0.01
+    assert r.final_state == "rest"
+
+
+def test_paper_route_equals_the_ground_model_route():
+    a = spinup(TONGUE, 0.8, 2.0, 2e-3, init="x0=0.1")
+    b = spinup(from_rotorcraft(TONGUE), 0.8, 2.0, 2e-3, init="x=0.1")
+    assert b.peak_amplitude == pytest.approx(a.peak_amplitude, rel=1e-5)
+    assert b.peak_speed == pytest.approx(a.peak_speed, abs=1e-4)
+    assert a.final_state == b.final_state == "rest"
+
+
+def test_dimensional_routes_agree_in_si():
+    ex = gio.load_model(gio.shipped_model_path("hammond1974_x"))
+    heli = ex.helicopter
+    w0, w1, rate = (float(rpm_to_rad_s(v)) for v in (100.0, 300.0, 20.0))
+    si = spinup(ex.ground, w0, w1, rate, init="x=0.05")
+    paper = spinup(ex.model, w0 / heli.p0, w1 / heli.p0, rate / heli.p0 ** 2,
+                   init=f"x0={0.05 * heli.gamma}")
+    assert si.peak_amplitude == pytest.approx(float(heli.fuselage_m(paper.peak_amplitude)),
+                                              rel=1e-5)
+    assert si.peak_time == pytest.approx(paper.peak_time / heli.p0, rel=1e-4)
+    # the blades' cyclic lag; the individual blades also carry the collective lag of
+    # the drive torque, I W' (the multiblade Eqs. 21-23 have no collective mode)
+    m, n = ex.ground.n_body, ex.ground.n_blades
+    zeta = si.states[:, m:m + n]
+    cyclic = np.max(np.abs(zeta - zeta.mean(axis=1, keepdims=True)))
+    assert cyclic == pytest.approx(paper.peak_lag, rel=2e-3)
+    assert si.peak_lag > cyclic
+    d = si.to_dict()
+    assert d["peak_amplitude_m"] == d["peak_amplitude"]
+    assert d["rpm_from"] == pytest.approx(100.0)
+
+
+def test_table_profile_equals_the_ramp():
+    a = spinup(TONGUE, 0.8, 2.0, 2e-3)
+    b = spinup(TONGUE, profile=([0.0, 600.0], [0.8, 2.0]))
+    assert b.peak_amplitude == pytest.approx(a.peak_amplitude, rel=1e-7)
+    t = np.linspace(-1.0, 700.0, 2001)
+    for spd in (a.speed, b.speed):
+        w, psi = speed_history(t, spd)
+        num = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))])
+        assert np.allclose(psi - psi[0], num, atol=1e-3)
+
+
+def test_envelope_jumps_on_synthetic_envelopes():
+    w = np.linspace(1.0, 2.0, 400)
+    step = np.where(w < 1.5, 0.8, 0.01)
+    (j,) = envelope_jumps(w, w, step)
+    assert j.kind == "down" and j.direction == "increasing" and abs(j.speed - 1.5) < 3e-3
+    assert envelope_jumps(w, w, 0.8 * np.sqrt(w - 1.0)) == []        # a Hopf branch
+    assert envelope_jumps(w, w, 0.5 + 0.1 * w) == []
+
+
+def test_passage_study_and_rate_for_a_bound():
+    rates = [3e-3, 1e-2, 3e-2, 1e-1]
+    s = passage_study(TONGUE, 0.8, 2.0, rates, init="x0=0.01")
+    assert s.success and np.all(np.diff(s.peak_amplitude) < 0)
+    b = rate_for_peak(TONGUE, 0.8, 2.0, 0.1, init="x0=0.01", rate_range=(3e-3, 0.1))
+    assert b.success and b.safe == "faster" and 1e-2 < b.rate < 3e-2
+    assert b.peak_amplitude <= 0.1
+    assert spinup(TONGUE, 0.8, 2.0, b.bracket[0], init="x0=0.01").peak_amplitude > 0.1
+    none = rate_for_peak(TONGUE, 0.8, 2.0, 5.0, init="x0=0.01", rate_range=(3e-3, 0.1))
+    assert not none.success
+
+
+def test_jump_comparison_pairs_the_fold_jump():
+    c = jump_comparison(TONGUE, 1.7, 2.1, 3e-5)
+    (pair,) = [p for p in c.pairs if p.direction == "increasing"]
+    assert pair.kind == "down" and abs(pair.difference) < 0.03
+    assert pair.describing_function == pytest.approx(DF_FOLD_A, abs=1e-3)
+
+
+def test_bad_input():
+    with pytest.raises(ModelError, match="speed_to"):
+        spinup(TONGUE, 1.0, 1.0, 1e-3)
+    with pytest.raises(ModelError, match="rate"):
+        spinup(TONGUE, 1.0, 2.0, -1.0)
+    with pytest.raises(ModelError, match="profile"):
+        spinup(TONGUE, profile=([0.0, 0.0], [1.0, 2.0]))
+
+
+def _cli(capsys, *argv):
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def test_cli_json_nondimensional(capsys, tmp_path):
+    png = tmp_path / "s.png"
+    rc, out, _ = _cli(capsys, "spinup", "--example", "tongue1984", "--omega-from", "0.8",
+                      "--omega-to", "2.0", "--rate", "2e-3", "--json", "--plot", str(png))
+    d = json.loads(out)
+    assert rc == 0 and png.stat().st_size > 0
+    for key in ("peak_amplitude", "peak_at", "final_state", "final_amplitude", "jumps",
+                "status"):
+        assert key in d
+    assert 1.0 < d["peak_at"] < 2.0 and d["final_state"] == "rest"
+
+
+def test_cli_json_dimensional_and_profile(capsys, tmp_path):
+    csv = tmp_path / "p.csv"
+    csv.write_text("time_s,rpm\n0,100\n10,300\n")
+    for ramp in (["--rpm-from", "100", "--rpm-to", "300", "--rate", "20"],
+                 ["--profile", str(csv)]):
+        rc, out, _ = _cli(capsys, "spinup", "--example", "hammond1974_x", *ramp, "--json")
+        d = json.loads(out)
+        assert rc == 0
+        assert {"peak_amplitude_m", "peak_lag_deg", "peak_at", "jumps"} <= set(d)
+        assert 100.0 <= d["peak_at"] <= 300.0
+
+
+@pytest.mark.parametrize("argv, name", [
+    (["--example", "tongue1984", "--omega-from", "1", "--omega-to", "2", "--rate", "0"],
+     "--rate"),
+    (["--example", "tongue1984", "--rpm-from", "1", "--rpm-to", "2", "--rate", "1"],
+     "--omega-from"),
+    (["--example", "hammond1974_x", "--rpm-from", "100", "--rate", "1"], "--rpm-to"),
+    (["--example", "hammond1974_x", "--rpm-from", "abc", "--rpm-to", "2", "--rate", "1"],
+     "--rpm-from"),
+    (["--example", "hammond1974_x", "--profile", "/nonexistent.csv"], "--profile"),
+])
+def test_cli_bad_input_exits_2(capsys, argv, name):
+    rc, out, err = _cli(capsys, "spinup", *argv)
+    assert rc == 2 and out == "" and name in err and len(err.strip().splitlines()) == 1

@@ -19,8 +19,9 @@ each cycle of the fuselage coordinate, against the speed at the cycle's peak),
 the peak amplitude and where it occurs, the peak blade lag angle, the **jumps**
 of the envelope (:func:`envelope_jumps`) and the **final state**, decided by
 holding the final speed (:func:`_hold`): ``rest`` (the cycle amplitude falls
-below ``floor`` times the run's peak, or decays at the linear rate of the zero
-solution), ``limit_cycle`` (the mean amplitude of the last two blocks of 10
+below ``floor`` times the run's peak, or, below a tenth of the peak with the zero
+solution stable, decays at its linear rate or at one rate over two blocks of 10
+cycles, not levelling off onto a cycle), ``limit_cycle`` (the mean amplitude of the last two blocks of 10
 cycles agrees to ``settle_tol``) or ``growing`` (the zero solution is unstable and
 the motion grows at its linear rate, or leaves ``ceiling``: a linear model).
 The passage studies: :func:`passage_study` (peak against rate),
@@ -296,7 +297,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     kinematics : {"linear", "exact", "second_order"}
         A GroundModel's blade kinematics.
     hold, hold_max : float, optional
-        Time held at the final speed per chunk and in all (default 40 and 2000
+        Time held at the final speed per chunk and in all (default 20 and 2000
         periods of the fuselage mode) while deciding the final state.
     floor, settle_tol, ceiling : float
         ``rest`` below ``floor`` times the peak; ``limit_cycle`` when the mean
@@ -322,7 +323,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     w_max = max(w0, w1, float(np.max(spd[1][1])) if spd[0] == 2 else 0.0)
     dt = 2.0 * math.pi / (spp * (max(1.0, w_max) if m == 0 else high + w_max))
     period = 2.0 * math.pi / (1.0 if m == 0 else high)
-    hold = 40.0 * period if hold is None else check_real("hold", hold, 0.0, 1e8, low_open=True)
+    hold = 20.0 * period if hold is None else check_real("hold", hold, 0.0, 1e8, low_open=True)
     hold_max = 2000.0 * period if hold_max is None else check_real("hold_max", hold_max, hold)
     ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, low_open=True)
     opts = dict(rtol=rtol, atol=atol)
@@ -408,6 +409,13 @@ def _verdict(t, x, peak, floor, settle_tol, ceiling, sigma):
     if sigma is not None and abs(sigma) > 1e-9 and abs(rate - sigma) < 0.1 * abs(sigma) \
             and (sigma > 0 or a[-1] < 0.1 * peak):
         return ("growing" if sigma > 0 else "rest"), Status.SUCCESS
+    # a steady exponential decay (two blocks at one rate, no levelling off onto a
+    # cycle) of a small motion with the zero solution stable: rest
+    older = np.polyfit(cyc.t_peak[-2 * _BLOCK:-_BLOCK],
+                       np.log(np.maximum(a[-2 * _BLOCK:-_BLOCK], 1e-300)), 1)[0]
+    if sigma is not None and sigma < 0 and a[-1] < 0.1 * peak and rate < 0 and older < 0 \
+            and abs(rate - older) < 0.2 * abs(older):
+        return "rest", Status.SUCCESS
     m0, m1 = a[-2 * _BLOCK:-_BLOCK].mean(), a[-_BLOCK:].mean()
     if abs(m1 - m0) <= settle_tol * m1:
         return "limit_cycle", Status.SUCCESS
@@ -476,15 +484,20 @@ def envelope_jumps(t, speed, amplitude, *, window: float | None = None,
     lo = np.searchsorted(u, u - w, side="left")
     hi = np.searchsorted(u, u + w, side="right")
     diff, before, after = np.zeros(a.size), np.zeros(a.size), np.zeros(a.size)
+    top = float(np.max(a))
     for i in range(a.size):
         inside = u[i] - w >= u[0] and u[i] + w <= u[-1]     # both levels seen in full
-        if inside and i - lo[i] >= 5 and hi[i] - i - 1 >= 5:     # levels of >= 5 cycles
-            before[i], after[i] = np.median(a[lo[i]:i]), np.median(a[i + 1:hi[i]])
-            high = a[lo[i]:i] if before[i] > after[i] else a[i + 1:hi[i]]
-            if np.ptp(high) <= ratio * max(before[i], after[i]):   # a steady upper level
-                diff[i] = after[i] - before[i]
+        if not (inside and i - lo[i] >= 5 and hi[i] - i - 1 >= 5):    # >= 5 cycles each
+            continue
+        b_win, a_win = a[lo[i]:i], a[i + 1:hi[i]]
+        if max(b_win.max() - a_win.min(), a_win.max() - b_win.min()) < share * top:
+            continue                                    # no level change can be large
+        before[i], after[i] = np.median(b_win), np.median(a_win)
+        high = b_win if before[i] > after[i] else a_win
+        if np.ptp(high) <= ratio * max(before[i], after[i]):       # a steady upper level
+            diff[i] = after[i] - before[i]
     big = (np.abs(diff) >= ratio * np.maximum(before, after)) & \
-        (np.abs(diff) >= share * np.max(a)) & (diff != 0)
+        (np.abs(diff) >= share * top) & (diff != 0)
     out, i = [], 0
     while i < a.size:
         if not big[i]:

@@ -122,8 +122,8 @@ def test_helicopter_errors(tmp_path):
 def test_missing_file_and_unknown_shipped_name(tmp_path):
     with pytest.raises(ModelError, match="model file not found"):
         load_model(tmp_path / "none.toml")
-    with pytest.raises(ModelError, match=r"shipped model must be one of \['hammond1974', 'hammond1974_x', "
-                                         r"'tongue1984'\]"):
+    with pytest.raises(ModelError, match=r"shipped model must be one of \['hammond1974', "
+                                         r"'hammond1974_failed', .*'tongue1984'\]"):
         shipped_model_path("bell47")
 
 
@@ -152,3 +152,54 @@ def test_round_trip_helicopter(tmp_path):
     back = load_model(save_model(ex, tmp_path / "h.toml"))
     assert back.helicopter == ex.helicopter and back.model == ex.model
     assert "gear_stiffness_N_per_m = 1240481.8" in dumps_model(ex)
+
+
+@pytest.mark.parametrize("name", ["hammond1974_hydraulic", "hammond1974_lagdampers",
+                                  "hammond1974_failed"])
+def test_shipped_nonlinear_variants_match_the_built_in_examples(name):
+    from groundres.model.examples import get_example
+
+    a, b = load_model(shipped_model_path(name)), get_example(name)
+    da, db = a.helicopter.to_dict(), b.helicopter.to_dict()
+    assert da.keys() == db.keys()
+    for key in da:
+        if isinstance(db[key], float):
+            assert da[key] == pytest.approx(db[key], rel=1e-9), key
+        else:
+            assert da[key] == db[key], key
+    assert a.rpm_range == b.rpm_range
+    assert len(a.general.elements) == len(b.ground.elements) >= 2
+
+
+def test_element_tables_and_new_keys_round_trip(tmp_path):
+    text = open(shipped_model_path("hammond1974_failed")).read() + """
+[[element]]
+at = "lag"
+blade = 3
+law = {law = "relief_valve", c1 = 4000.0, v_relief = 0.05, c2 = 400.0}
+"""
+    path = _write(tmp_path, text)
+    ex = load_model(path)
+    extra = ex.helicopter.elements
+    assert len(extra) == 1 and extra[0].blade == 2 and extra[0].at == "lag"
+    back = load_model(save_model(ex, tmp_path / "back.toml"))
+    assert back.helicopter.to_dict() == ex.helicopter.to_dict()
+
+
+@pytest.mark.parametrize("edit, needle", [
+    (('blade = 3', 'blade = 0'), "blade number >= 1"),
+    (('blade = 3', 'blade = 9'), "blade must be in 0..3"),
+    (('at = "lag"', 'at = "z"'), "only for at = 'lag'"),
+    (('c2 = 400.0', 'c3 = 400.0'), "no parameter 'c3'"),
+])
+def test_element_table_errors_name_file_and_key(tmp_path, edit, needle):
+    text = open(shipped_model_path("hammond1974_failed")).read() + """
+[[element]]
+at = "lag"
+blade = 3
+law = {law = "relief_valve", c1 = 4000.0, v_relief = 0.05, c2 = 400.0}
+"""
+    path = _write(tmp_path, text.replace(*edit))
+    with pytest.raises(ModelError, match="element") as info:
+        load_model(path)
+    assert needle in str(info.value) and str(path) in str(info.value)

@@ -186,10 +186,7 @@ def _elements(f: _File, value) -> tuple:
             if isinstance(b, bool) or not isinstance(b, int) or b < 1:
                 raise f.error(f"{where} blade", f"must be a blade number >= 1, got {b!r}")
             item["blade"] = b - 1
-        try:
-            out.append(element_from_dict(item, where="element"))
-        except ModelError as exc:
-            raise f.error(where, str(exc)) from None
+        out.append(element_from_dict(item, where=f"{f.path}: {where}"))
     return tuple(out)
 
 

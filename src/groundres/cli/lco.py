@@ -1,5 +1,14 @@
 """``groundres lco``: every describing-function limit cycle at the given speeds.
 
+A model not of the paper's form (a fuselage moving in x and y, nonlinear lag
+dampers, several elements), or any dimensional model at ``--rpm``/``--rad-s``,
+takes the general route: the equivalent linearisation of every element
+(:func:`groundres.nonlinear.equivalent.equivalent_cycles`), whose JSON has
+``{"model", "speeds_rpm", "counts", "solutions": [{"rpm", "rad_s",
+"frequency_rad_s", "frequency_hz", "amplitude_x_m", "amplitude_y_m",
+"hub_amplitude_x_m", "hub_amplitude_y_m", "lag_amplitude_deg", "stable", ...}]}``
+(amplitudes half peak-to-peak; nondimensional keys for a scaled model).
+
 ``--omega`` is a value or a range ``lo:hi[:count]`` (default: the example's
 range). With ``--json`` one JSON object is printed:
 ``{"model": ..., "speeds": [...], "counts": [...], "solutions": [{"omega",
@@ -16,8 +25,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ModelError
 from ._common import (add_model_options, add_omega_option, check_plot_path, emit_json,
-                      example_helicopter, model_from_args, save_figure, speeds_from_args)
+                      example_helicopter, save_figure, speeds_from_args, target_from_args,
+                      target_speeds)
 
 __all__ = ["register", "run"]
 
@@ -60,10 +71,124 @@ def _solutions(response, heli):
     return out
 
 
+_GENERAL_COUNT = 12
+
+
+def _general_row(cycle, si: bool) -> dict:
+    import math
+
+    from ..model.units import rad_s_to_rpm
+
+    row = {"rad_s" if si else "omega": cycle.speed}
+    if si:
+        row = {"rpm": float(rad_s_to_rpm(cycle.speed))} | row
+        row["frequency_rad_s"] = cycle.frequency
+        row["frequency_hz"] = cycle.frequency / (2.0 * math.pi)
+        for name, a in cycle.body_amplitudes.items():
+            if name in ("roll", "pitch"):
+                row[f"amplitude_{name}_deg"] = math.degrees(a)
+            else:
+                row[f"amplitude_{name}_m"] = a
+        row["hub_amplitude_x_m"], row["hub_amplitude_y_m"] = cycle.hub_amplitudes
+        row.setdefault("amplitude_x_m", cycle.hub_amplitudes[0])
+        row.setdefault("amplitude_y_m", cycle.hub_amplitudes[1])
+        row["lag_amplitude_deg"] = math.degrees(cycle.lag_amplitude)
+        row["lag_amplitudes_deg"] = [math.degrees(v) for v in cycle.lag_amplitudes]
+    else:
+        row["frequency"] = cycle.frequency
+        row |= {f"amplitude_{k}": v for k, v in cycle.body_amplitudes.items()}
+        row["lag_amplitude_rad"] = cycle.lag_amplitude
+    row.update({"stable": bool(cycle.stable), "growth_slope": cycle.growth_slope,
+                "others_stable": bool(cycle.others_stable), "status": cycle.status.code,
+                "coefficients": [{"element": lab, "stiffness": k, "damping": c}
+                                 for lab, k, c in cycle.coefficients]})
+    return row
+
+
+def _general(args, target) -> int:
+    from ..model.units import rad_s_to_rpm
+    from ..nonlinear.equivalent import EquivalentModel, equivalent_cycles
+
+    g = target.ground
+    if not g.elements:
+        raise ModelError(f"{g.name!r} has no nonlinear element: no limit cycle to find (add "
+                         f"e.g. hydraulic_coefficient_N_s2_per_m2 or an [[element]] table)")
+    speeds = target_speeds(args, target, default_count=_GENERAL_COUNT)
+    if speeds.size > _MAX_GENERAL:
+        raise ModelError(f"the general route takes at most {_MAX_GENERAL} speeds (about a "
+                         f"second or more each), got {speeds.size}")
+    check_plot_path(args.plot)
+    em = EquivalentModel(g)
+    si = g.units == "SI"
+    rows, counts, messages = [], [], []
+    for w in speeds:
+        res = equivalent_cycles(em, float(w))
+        counts.append(len(res.cycles))
+        rows += [_general_row(c, si) for c in res.cycles]
+        messages += list(res.messages)
+    out = {"model": g.name, "route": "equivalent linearisation",
+           "speeds_rpm" if si else "speeds": (rad_s_to_rpm(speeds) if si else speeds).tolist(),
+           "counts": counts, "solutions": rows, "messages": messages}
+    if args.plot:
+        _plot_general(out, args.plot, si)
+        out["plot"] = args.plot
+    if args.json:
+        emit_json(out)
+    else:
+        _summary_general(out, si)
+    return 0
+
+
+def _plot_general(out, path, si):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    key = "rpm" if si else "omega"
+    for s in out["solutions"]:
+        style = dict(marker="o" if s["stable"] else "x", color="C0" if s["stable"] else "C3")
+        amp = [v for k, v in s.items() if k.startswith("amplitude_")]
+        axes[0].plot(s[key], max(amp), ls="none", **style)
+        axes[1].plot(s[key], s["lag_amplitude_deg" if si else "lag_amplitude_rad"], ls="none",
+                     **style)
+    axes[0].set_ylabel("largest fuselage amplitude" + (" (m)" if si else ""))
+    axes[1].set_ylabel("largest lag amplitude" + (" (deg)" if si else " (rad)"))
+    for a in axes:
+        a.set_xlabel("rotor speed" + (" (rpm)" if si else r" $\tilde\omega$"))
+        a.grid(alpha=0.3)
+    axes[0].set_title("limit cycles (o stable, x unstable)", fontsize="small")
+    save_figure(fig, path)
+
+
+def _summary_general(out, si):
+    print(f"groundres lco: {out['model']}, equivalent linearisation; "
+          f"{len(out['counts'])} speed(s), {len(out['solutions'])} limit cycle(s)")
+    for s in out["solutions"]:
+        amps = ", ".join(f"{k[10:]} {v:.4g}" for k, v in s.items()
+                         if k.startswith("amplitude_"))
+        speed = f"{s['rpm']:8.2f} rpm" if si else f"omega~ {s['omega']:.5g}"
+        lag = (f"lag {s['lag_amplitude_deg']:.3g} deg" if si else
+               f"lag {s['lag_amplitude_rad']:.3g} rad")
+        freq = s["frequency_rad_s" if si else "frequency"]
+        print(f"{speed}  {amps}, {lag}, {freq:.5g} {'rad/s' if si else ''}  "
+              f"{'stable' if s['stable'] else 'unstable'}")
+    for msg in out["messages"]:
+        print(f"note: {msg}")
+
+
+_MAX_GENERAL = 400
+
+
 def run(args) -> int:
     from ..nonlinear.cycles import lco_response
 
-    model = model_from_args(args)
+    target = target_from_args(args)
+    if target.rotorcraft is None or getattr(args, "rpm", None) is not None or \
+            getattr(args, "rad_s", None) is not None:
+        return _general(args, target)
+    model = target.rotorcraft
     omega = speeds_from_args(args)
     check_plot_path(args.plot)
     response = lco_response(model, omega)

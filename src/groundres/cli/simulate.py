@@ -1,9 +1,21 @@
-"""``groundres simulate``: time simulation of Eqs. (21)-(23), (A1) or (A2), steady state.
+"""``groundres simulate``: time simulation to a steady state.
 
-Example::
+Two routes. The paper's model (``--omega``, nondimensional): Eqs. (21)-(23), (A1)
+or (A2) (:func:`groundres.timedomain.simulate.simulate`). Any model file or
+example at a dimensional speed (``--rpm``/``--rad-s``), and every model that is
+not of the paper's form (a fuselage moving in x and y, nonlinear lag dampers,
+...): the individual-blade equations of the general model
+(:func:`groundres.timedomain.motion.simulate_ground`), whose JSON has
+``amplitude_x_m``, ``amplitude_y_m`` (half peak-to-peak of the settled motion),
+``lag_amplitude_deg`` (largest over the blades), ``frequency_rad_s`` (dominant
+fuselage frequency), ``status`` and, for a motion that grows without bound
+(``diverged``), ``growth_rate_per_s``.
+
+Examples::
 
     groundres simulate --epsilon 0.2 --nu0 0.3 --n0 0.02 --nb 0.04 --omega 2 \\
         --tau 3000 --init lco:upper --json
+    groundres simulate --example hammond1974_hydraulic --rpm 260 --json
 """
 
 from __future__ import annotations
@@ -14,12 +26,14 @@ from ..validation import check_int, check_real
 from ..errors import ModelError
 from ._common import (
     add_model_options,
+    check_plot_path,
     emit_json,
     example_helicopter,
     save_figure,
-    model_from_args,
     parse_float,
     parse_omega,
+    target_from_args,
+    target_speeds,
 )
 
 __all__ = ["register", "run"]
@@ -29,16 +43,29 @@ def register(sub) -> None:
     p = sub.add_parser("simulate", help="simulate the nonlinear equations to a steady state")
     add_model_options(p)
     p.add_argument("--omega", metavar="W", help="nondimensional rotor speed omega~ (one value)")
+    p.add_argument("--rpm", metavar="R", help="rotor speed in rpm (a dimensional model)")
+    p.add_argument("--rad-s", dest="rad_s", metavar="R",
+                   help="rotor speed in rad/s (a dimensional model)")
+    p.add_argument("--time", metavar="S", help="general route: least simulated time (model "
+                                               "units, s; default 300 periods of the slowest "
+                                               "fuselage mode), extended up to --time-max "
+                                               "(default 4x) until the motion settles")
+    p.add_argument("--time-max", metavar="S", help="general route: cap on the simulated time")
     p.add_argument("--tau", default="3000", metavar="T",
                    help="simulated time (nondimensional, p0 t), default 3000; extended up to "
                         "--tau-max until the amplitude and period settle")
     p.add_argument("--tau-max", metavar="T", help="cap on the simulated time (default 4 tau)")
-    p.add_argument("--init", default="x0=0.1", metavar="SPEC",
-                   help="start: x0=VALUE (fuselage displacement, all else at rest) or the "
-                        "describing-function cycle lco:upper, lco:lower, lco:lower:1.1")
+    p.add_argument("--init", metavar="SPEC",
+                   help="start. Paper route: x0=VALUE (fuselage displacement x~, default "
+                        "x0=0.1) or the describing-function cycle lco:upper, lco:lower, "
+                        "lco:lower:1.1. General route: NAME=VALUE,... for fuselage "
+                        "coordinates (m, rad), lag1..lagN (deg) and NAME_dot rates (default "
+                        "x=0.05,y=0.05 m)")
     p.add_argument("--equations", default="mbc", choices=("mbc", "blades", "blades2"),
                    help="multiblade Eqs. 21-23 (default), full blades (A1), or second "
-                        "order (A2); the blade equations need --kappa")
+                        "order (A2); the blade equations need --kappa. General route: mbc = "
+                        "the model's equations (linear in the small motions), blades = exact "
+                        "blade kinematics, blades2 = second order")
     p.add_argument("--rtol", default="1e-9", metavar="R", help="integrator rtol (default 1e-9)")
     p.add_argument("--harmonics", default="5", metavar="H", help="harmonics to report")
     p.add_argument("--plot", metavar="FILE.png",
@@ -66,10 +93,69 @@ def _options(args):
 
 
 
+_KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
+
+
+def _general(args, target) -> int:
+    from ..timedomain.motion import simulate_ground
+
+    if args.tau != "3000" or args.tau_max is not None:
+        raise ModelError("--tau and --tau-max are nondimensional (the paper's route, --omega); "
+                         "give --time and --time-max in seconds for this model")
+    speeds = target_speeds(args, target, default_count=2)
+    if speeds.size != 1 or not (args.omega or args.rpm or args.rad_s):
+        raise ModelError("simulate needs one rotor speed: --rpm R or --rad-s R")
+    t_end = None if args.time is None else check_real(
+        "--time", parse_float("--time", args.time), 0.0, 1e6, low_open=True)
+    t_max = None
+    if args.time_max is not None:
+        t_max = check_real("--time-max", parse_float("--time-max", args.time_max),
+                           t_end or 0.0, 1e7, low_open=True)
+    rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
+    if args.plot:
+        check_plot_path(args.plot)
+    start = time.perf_counter()
+    res = simulate_ground(target.ground, float(speeds[0]), init=args.init,
+                          kinematics=_KINEMATICS[args.equations], t_end=t_end, t_max=t_max,
+                          rtol=rtol, atol=rtol * 1e-3)
+    out = {"model": target.ground.name} | res.to_dict()
+    out["elapsed_s"] = time.perf_counter() - start
+    if args.plot:
+        from ..plots.sim_basic import ground_simulation_figure
+
+        save_figure(ground_simulation_figure(res), args.plot, dpi=110)
+        out["plot"] = args.plot
+    if args.json:
+        emit_json(out)
+    else:
+        _print_general(out)
+    return 0 if res.success else 3
+
+
+def _print_general(out):
+    si = "rpm" in out
+    print(f"status      {out['status']}: {out['message']}")
+    for key, value in out.items():
+        if key.startswith(("amplitude_", "hub_amplitude_")) or key == "lag_amplitude_deg":
+            print(f"{key:20} {value:.6g}")
+    freq = out["frequency_rad_s" if si else "frequency"]
+    print(f"frequency            {freq:.6g}" + (" rad/s" if si else ""))
+    rate = out["growth_rate_per_s" if si else "growth_rate"]
+    print(f"growth rate          {rate:.4g}" + (" 1/s" if si else ""))
+
+
 def run(args) -> int:
     from ..timedomain.simulate import simulate
 
-    model = model_from_args(args)
+    target = target_from_args(args)
+    if target.rotorcraft is None or args.rpm is not None or args.rad_s is not None:
+        return _general(args, target)
+    if args.time is not None or args.time_max is not None:
+        raise ModelError("--time and --time-max are for a dimensional speed (--rpm, --rad-s); "
+                         "with --omega give --tau and --tau-max")
+    if args.init is None:
+        args.init = "x0=0.1"
+    model = target.rotorcraft
     omega, tau, tau_max, rtol, harmonics = _options(args)
     if args.equations != "mbc":
         model.require_kappa(f"--equations {args.equations}")

@@ -151,8 +151,46 @@ def _hammond1974_x() -> Example:
                     "hydraulic gear damper c_h = 1e5 N s^2/m^2 added")
 
 
+def _variant(name: str, source: str, **changes) -> Example:
+    from dataclasses import replace
+
+    heli = replace(hammond1974_helicopter(y=True), **changes)
+    rpm = (150.0, 350.0)
+    lo, hi = (float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
+    return Example(name=name, model=None, omega_range=(lo, hi), source=source,
+                   helicopter=heli, rpm_range=rpm)
+
+
+def _hammond1974_hydraulic() -> Example:
+    base = hammond1974_helicopter(y=True)
+    return _variant("hammond1974_hydraulic", "Hammond (1974) x-y helicopter; gear dampers "
+                    "hydraulic in x and y (linear parts at 10 %, quadratic 2e5 and 1e5 "
+                    "N s^2/m^2): unstable at rest in the band, limit cycles",
+                    gear_damping=0.1 * base.gear_damping,
+                    gear_damping_y=0.1 * base.gear_damping_y,
+                    hydraulic_coefficient=2.0e5, hydraulic_coefficient_y=1.0e5)
+
+
+def _hammond1974_lagdampers() -> Example:
+    return _variant("hammond1974_lagdampers", "Hammond (1974) x-y helicopter; nonlinear lag "
+                    "dampers 1500 N m s/rad + 2e4 N m s^2/rad^2 (quadratic) on every blade: "
+                    "unstable at rest in the band, limit cycles",
+                    lag_damper=1500.0, lag_damper_quadratic=2.0e4)
+
+
+def _hammond1974_failed() -> Example:
+    base = hammond1974_helicopter(y=True)
+    return _variant("hammond1974_failed", "Hammond (1974) x-y helicopter; blade 1's lag "
+                    "damper failed, hydraulic gear dampers (quadratic 2e5 and 1e5 N s^2/m^2) "
+                    "in x and y on the linear ones: quasi-periodic limit cycles",
+                    lag_dampers=(0.0,) + (base.lag_damper,) * 3,
+                    hydraulic_coefficient=2.0e5, hydraulic_coefficient_y=1.0e5)
+
+
 EXAMPLES = {"tongue1984": _tongue1984, "hammond1974": _hammond1974,
-            "hammond1974_x": _hammond1974_x}
+            "hammond1974_x": _hammond1974_x, "hammond1974_hydraulic": _hammond1974_hydraulic,
+            "hammond1974_lagdampers": _hammond1974_lagdampers,
+            "hammond1974_failed": _hammond1974_failed}
 
 
 def get_example(name: str) -> Example:

@@ -352,6 +352,9 @@ class EquivalentModel:
                 y = phi + h * np.tensordot(a_rk[i, :i], k[:i], axes=1) if i else phi
                 k[i] = amat[j, i] @ y
             phi = phi + h * np.tensordot(b_rk, k, axes=1)
+            if not np.all(np.isfinite(phi)):    # coefficients too stiff for the steps:
+                nan = np.full(2 * size, np.nan)  # no answer here (the caller backs off)
+                return nan.astype(complex), np.full((2 * size, 2 * size), np.nan, complex)
         mu, vec = np.linalg.eig(phi)
         lam = np.log(mu.astype(complex)) / s["period"]
         self._history = (omega, history, s["period"], n_steps)
@@ -487,6 +490,8 @@ class _Track:
         return self.em.phasors(omega, lam, vec, all_blades=all_blades, ref=self.group)
 
     def pick(self, lam, vec):
+        if not np.all(np.isfinite(lam)):
+            return 0                    # no eigen-solution here: keep the reference
         best, score = 0, -1.0
         n = vec.shape[0] // (1 if not self.em.multiblade else 2)
         for j in range(lam.size):
@@ -786,7 +791,11 @@ def _inner(em, track, u, s, w):
     r = math.exp(s)
 
     def fun(x):
+        if not np.all(np.isfinite(x)):
+            return np.full(x.size, np.nan)
         lam, vec, j = track.mode(w, x)
+        if not np.isfinite(lam[j]):
+            return np.full(x.size, np.nan)
         ph, _, _ = track.phasors(w, lam[j], vec[:, j])
         return x - em.coefficients_at(r, ph)
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["phase_plane_plot", "simulation_figure", "spectrum_plot", "time_history_plot"]
+__all__ = ["phase_plane_plot", "simulation_figure", "spectrum_plot", "time_history_plot",
+           "ground_simulation_figure"]
 
 
 def _axes(ax):
@@ -72,3 +73,52 @@ def simulation_figure(result):
     fig.tight_layout()
     return fig
 
+
+
+def ground_simulation_figure(result):
+    """A :class:`~groundres.timedomain.motion.GroundSimulation`: fuselage coordinates and
+    blade lag angles against time, the hub's orbit over the final window; returns the Figure."""
+    import matplotlib.pyplot as plt
+
+    g = result.model
+    m, n = g.n_body, g.n_blades
+    si = g.units == "SI"
+    fig = plt.figure(figsize=(11, 8))
+    grid = fig.add_gridspec(3, 2)
+    ax = fig.add_subplot(grid[0, :])
+    for j, name in enumerate(g.fuselage.names):
+        ax.plot(result.t, result.states[:, j], lw=0.5, label=name)
+    ax.set_ylabel("fuselage (m, rad)" if si else "fuselage (scaled)")
+    ax.legend(loc="upper right", fontsize="small", ncol=m)
+    speed = f"{result.to_dict().get('rpm', result.speed):.5g} {'rpm' if si else ''}"
+    ax.set_title(f"{g.name}, {speed}, {result.kinematics} kinematics: {result.status.code}")
+    ax = fig.add_subplot(grid[1, :])
+    for k in range(n):
+        ax.plot(result.t, np.degrees(result.states[:, m + k]), lw=0.5, label=f"blade {k + 1}")
+    ax.set_ylabel("lag angle (deg)")
+    ax.set_xlabel("time (s)" if si else "time (scaled)")
+    ax.legend(loc="upper right", fontsize="small", ncol=n)
+    for a in fig.axes:
+        if result.window:
+            a.axvspan(result.t[result.window[0]], result.t[-1], color="0.9", zorder=0)
+    ax = fig.add_subplot(grid[2, 0])
+    tail = slice(result.window[0], None) if result.window else slice(None)
+    hub = result.states[tail, :m] @ g.fuselage.hub.T
+    ax.plot(hub[:, 0], hub[:, 1], lw=0.6)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("hub x")
+    ax.set_ylabel("hub y")
+    ax.set_title("hub orbit (final window)", fontsize="small")
+    ax = fig.add_subplot(grid[2, 1])
+    j = int(np.argmax(np.std(result.states[tail, :m], axis=0)))
+    from ..numerics.spectra import spectrum
+
+    if result.window:
+        f, amp = spectrum(result.t[tail], result.states[tail, j])
+        ax.semilogy(f[1:], np.maximum(amp[1:], 1e-12), lw=0.7)
+        ax.set_xlim(0, 3 * max(result.frequency, 1e-9) if np.isfinite(result.frequency)
+                    else None)
+    ax.set_xlabel("frequency (rad/s)" if si else "frequency")
+    ax.set_ylabel(f"amplitude of {g.fuselage.names[j]}")
+    fig.tight_layout()
+    return fig

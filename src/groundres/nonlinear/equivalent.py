@@ -328,6 +328,10 @@ class EquivalentModel:
         return out
 
     def _floquet_eigen(self, omega, u):
+        with np.errstate(all="ignore"):         # overflow is detected and answered below
+            return self._floquet_eigen_raw(omega, u)
+
+    def _floquet_eigen_raw(self, omega, u):
         s = self._floquet_setup(omega)
         size, n_steps, h = s["size"], s["n_steps"], s["h"]
         damp, stiff = s["damp"].copy(), s["stiff"].copy()
@@ -343,18 +347,23 @@ class EquivalentModel:
         amat[:, size:, :size] = -s["minv"] @ stiff
         amat[:, size:, size:] = -s["minv"] @ damp
         amat = amat.reshape(n_steps, st, 2 * size, 2 * size)
-        phi = np.eye(2 * size)
+        # a linear system's Runge-Kutta step is a matrix: k_i = K_i phi with
+        # K_i = A_i (I + h sum_l a_il K_l), phi_{j+1} = (I + h sum_i b_i K_i) phi_j;
+        # the K_i of every step at once, then the product along the period
+        eye = np.eye(2 * size)
+        kk = np.empty((st, n_steps, 2 * size, 2 * size))
+        for i in range(st):
+            y = eye + h * np.tensordot(a_rk[i, :i], kk[:i], axes=1) if i else eye
+            kk[i] = amat[:, i] @ y
+        steps = eye + h * np.tensordot(b_rk, kk, axes=1)
+        phi = eye
         history = np.empty((n_steps, 2 * size, 2 * size))
-        k = np.empty((st, 2 * size, 2 * size))
         for j in range(n_steps):
             history[j] = phi
-            for i in range(st):
-                y = phi + h * np.tensordot(a_rk[i, :i], k[:i], axes=1) if i else phi
-                k[i] = amat[j, i] @ y
-            phi = phi + h * np.tensordot(b_rk, k, axes=1)
-            if not np.all(np.isfinite(phi)):    # coefficients too stiff for the steps:
-                nan = np.full(2 * size, np.nan)  # no answer here (the caller backs off)
-                return nan.astype(complex), np.full((2 * size, 2 * size), np.nan, complex)
+            phi = steps[j] @ phi
+        if not np.all(np.isfinite(phi)):        # coefficients too stiff for the steps:
+            nan = np.full(2 * size, np.nan)      # no answer here (the caller backs off)
+            return nan.astype(complex), np.full((2 * size, 2 * size), np.nan, complex)
         mu, vec = np.linalg.eig(phi)
         lam = np.log(mu.astype(complex)) / s["period"]
         self._history = (omega, history, s["period"], n_steps)
@@ -441,12 +450,16 @@ class EquivalentModel:
     def reference_group(self, omega, lam, vec) -> int | None:
         """The group that moves most in mode ``vec`` (energy ``k_ref <|p|^2>``), or None
         when no element moves (the mode is untouched by the elements)."""
-        ph, _, _ = self.phasors(omega, lam, vec)
+        ph, body, zeta = self.phasors(omega, lam, vec)
         energy = [g.k_ref * float(np.mean(np.abs(p) ** 2)) for g, (p, _) in
                   zip(self.groups, ph)]
         j = int(np.argmax(energy))
-        total = sum(energy)
-        return j if total > 0 and energy[j] > 1e-12 * total else None
+        # untouched: the elements' motion is round-off next to the mode's own (e.g. the
+        # collective and differential lag modes of identical blades, which leave the hub)
+        size = max(float(np.max(np.abs(body), initial=0.0)),
+                   float(np.max(np.abs(zeta), initial=0.0)))
+        moving = max(float(np.sqrt(np.mean(np.abs(p) ** 2))) for p, _ in ph)
+        return j if sum(energy) > 0 and moving > 1e-9 * size else None
 
     def coefficients_at(self, r, ph):
         """Equivalent coefficients (scaled unknowns) of every group at mode scale ``r``."""
@@ -698,9 +711,8 @@ def _start_modes(em: EquivalentModel, omega):
 
 def _scan_bounds(em: EquivalentModel, omega):
     """``log r`` range of the scan: mode scales from negligible to saturating elements."""
-    g = em.model
-    scale = 1.0 if g.units == "scaled" else 1.0
-    return math.log(1e-8 * scale), math.log(1e3 * scale)
+    high = 1e3 if em.model.units == "scaled" else 10.0      # SI: 10 m or 10 rad
+    return math.log(1e-8), math.log(high)
 
 
 def equivalent_cycles(model, speed: float, *, n_scan: int = 120) -> EquivalentCycles:
@@ -750,7 +762,7 @@ def _scan(em, track, u0, grid, w, min_mac: float = 0.9, max_halvings: int = 4):
     repeated, so that its shape is arbitrary) is not held back.
     """
     n = track.ref.size // 2 if em.multiblade else track.ref.size
-    u, prev = np.asarray(u0, float), None
+    u, prev, before = np.asarray(u0, float), None, None
     for s_target in grid:
         s_from = prev[0] if prev is not None else s_target
         step = s_target - s_from
@@ -758,7 +770,7 @@ def _scan(em, track, u0, grid, w, min_mac: float = 0.9, max_halvings: int = 4):
         halvings = 0
         while True:
             saved = (track.ref.copy(), track.lam)
-            u_new, ok = _inner(em, track, u, s, w)
+            u_new, ok = _inner(em, track, _predict(before, prev, u, s), s, w)
             if ok:
                 lam, vec, j = track.mode(w, u_new)
                 if prev is None or halvings >= max_halvings or \
@@ -769,7 +781,7 @@ def _scan(em, track, u0, grid, w, min_mac: float = 0.9, max_halvings: int = 4):
                         return              # overdamped: no oscillation, no cycle beyond
                     if prev is not None:
                         yield prev, point
-                    prev, u = point, u_new
+                    before, prev, u = prev, point, u_new
                     if s >= s_target:
                         break
                     if halvings:                # the shape turns less: lengthen again
@@ -784,6 +796,18 @@ def _scan(em, track, u0, grid, w, min_mac: float = 0.9, max_halvings: int = 4):
             halvings += 1
             step *= 0.5
             s = prev[0] + step
+
+
+def _predict(before, prev, u, s):
+    """Start for the coefficients at scale ``s``: extrapolated from the last two scan
+    points (in log for positive coefficients, a power law in the scale)."""
+    if before is None or prev is None or prev[0] == before[0]:
+        return u
+    t = (s - prev[0]) / (prev[0] - before[0])
+    u1, u2 = before[1], prev[1]
+    if np.all(u1 > 0) and np.all(u2 > 0):
+        return np.exp(np.log(u2) + t * (np.log(u2) - np.log(u1)))
+    return u2 + t * (u2 - u1)
 
 
 def _inner(em, track, u, s, w):
@@ -801,17 +825,20 @@ def _inner(em, track, u, s, w):
 
     x = np.asarray(u, float)
     f = fun(x)
-    for _ in range(4):              # fixed point: one step when the scale element is alone
+    tol = 1e-9                      # the scan brackets only; _refine polishes the roots
+    if np.max(np.abs(f)) <= tol * (1.0 + np.max(np.abs(x))):
+        return x, True
+    for _ in range(12):             # fixed point: one step when the scale element is alone
         if not np.all(np.isfinite(f)):
             break
         x_new = x - f
         f_new = fun(x_new)
-        if np.max(np.abs(f_new)) <= 1e-11 * (1.0 + np.max(np.abs(x_new))):
+        if np.max(np.abs(f_new)) <= tol * (1.0 + np.max(np.abs(x_new))):
             return x_new, True
-        if np.max(np.abs(f_new)) > 0.5 * np.max(np.abs(f)):
-            break                   # not contracting fast: Newton
+        if np.max(np.abs(f_new)) > 0.8 * np.max(np.abs(f)):
+            break                   # not contracting: Newton
         x, f = x_new, f_new
-    res = newton(fun, x, None, xtol=1e-12, maxiter=20)
+    res = newton(fun, x, None, xtol=1e-10, maxiter=20)
     return (res.x, True) if res.success else (u, False)
 
 
@@ -829,8 +856,9 @@ def _refine(em, a, b, w, group):
 
     res = newton(fun, np.concatenate([u0, [s0]]), None, xtol=1e-13, maxiter=40,
                  line_search=True)
-    if not res.success:
-        return None
+    if not res.success:             # round-off floor below the step tolerance: accept
+        if not (np.all(np.isfinite(res.x)) and np.max(np.abs(fun(res.x))) < 1e-10):
+            return None
     u, s = res.x[:-1], res.x[-1]
     if not (min(sa, sb) - 1.0 <= s <= max(sa, sb) + 1.0):
         return None

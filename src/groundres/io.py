@@ -101,8 +101,8 @@ _PHYSICAL_FUSELAGE = ("fuselage_mass_kg", "gear_stiffness_N_per_m", "gear_dampin
 #: TOML key of the [model] table -> required.
 MODEL_KEYS = {"epsilon": True, "nu0": True, "n0": True, "nb": True, "pb0": False,
               "n_blades": False, "kappa": False, "blade_damping": False}
-_TABLES = {"helicopter": {"groundres", "helicopter", "speeds", "element", "uncertainty"},
-           "nondimensional": {"groundres", "model", "damper", "speeds", "uncertainty"}}
+_TABLES = {"helicopter": {"groundres", "helicopter", "speeds", "element", "uncertainty", "report"},
+           "nondimensional": {"groundres", "model", "damper", "speeds", "uncertainty", "report"}}
 
 
 class _File:

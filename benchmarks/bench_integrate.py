@@ -34,7 +34,7 @@ def problem():
 
 
 def scipy_rhs_numpy(model, omega):
-    from groundres.multiblade import mck
+    from groundres.model import mck
 
     m, c, k = mck(model, omega)
     minv = np.linalg.inv(m)
@@ -73,15 +73,14 @@ def best_of(fn, repeat):
 def bench_single():
     from scipy.integrate import solve_ivp
 
-    from groundres.integrate import solve
-    from groundres.rhs import mbc_params
+    from groundres.timedomain import integrate as solve, mbc_params
 
     model, omega = problem()
     p = mbc_params(model, omega)
     t0 = time.perf_counter()
-    solve("mbc", Y0, (0.0, 1.0), p, rtol=RTOL, atol=ATOL)
+    solve(p, Y0, (0.0, 1.0), rtol=RTOL, atol=ATOL)
     first = time.perf_counter() - t0
-    ours, r = best_of(lambda: solve("mbc", Y0, (0.0, TAU), p, rtol=RTOL, atol=ATOL), 5)
+    ours, r = best_of(lambda: solve(p, Y0, (0.0, TAU), rtol=RTOL, atol=ATOL), 5)
     print(f"first call (compile or cache load): {first:.3f} s")
     print(f"groundres DOP853 : {ours * 1e3:8.2f} ms  nfev {r.nfev}  steps {r.nsteps}")
     ratios = []
@@ -99,15 +98,14 @@ def bench_single():
 def bench_batch(m=1000):
     import numba
 
-    from groundres.integrate import solve_batch
-    from groundres.rhs import mbc_params
+    from groundres.timedomain import integrate_batch, mbc_params
 
     model, _ = problem()
     omegas = np.linspace(0.5, 6.0, m)
     ps = np.array([mbc_params(model, w) for w in omegas])
-    solve_batch("mbc", Y0, (0.0, 1.0), ps[:2], rtol=RTOL, atol=ATOL)
+    integrate_batch(ps[:2], Y0, (0.0, 1.0), rtol=RTOL, atol=ATOL)
     t0 = time.perf_counter()
-    res = solve_batch("mbc", Y0, (0.0, TAU), ps, rtol=RTOL, atol=ATOL, t_eval=[TAU])
+    res = integrate_batch(ps, Y0, (0.0, TAU), rtol=RTOL, atol=ATOL, t_eval=[TAU])
     dt = time.perf_counter() - t0
     print(f"batch: {m} runs x {TAU:g} time units (omega~ 0.5..6) on "
           f"{numba.get_num_threads()} threads: {dt:.2f} s; {int(res.success.sum())} succeeded; "
@@ -115,14 +113,15 @@ def bench_batch(m=1000):
 
 
 def bench_compile():
-    code = ("import time; t=time.perf_counter(); from groundres.integrate import warmup; "
-            "w=warmup(); print(f'{time.perf_counter()-t:.2f} {w:.2f}')")
-    with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        for label in ("cold (empty cache, compiles)", "second process (cache load)"):
-            out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                                 text=True, check=True).stdout.split()
-            print(f"{label}: import+warmup {out[0]} s, of which warmup {out[1]} s")
+    """Cold and warm CLI start: benchmarks/bench_cold_start.py."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    subprocess.run([sys.executable, os.path.join(here, "bench_cold_start.py"), "--no-single"],
+                   check=True)
+
+
+def single_run_ratio():
+    """The single-run comparison (used by bench_cold_start.py)."""
+    bench_single()
 
 
 def main():

@@ -14,9 +14,9 @@ import time
 
 import numpy as np
 
-from groundres.junction import branch_junction
-from groundres.lco import limit_cycles
-from groundres.paperset import TONGUE1984
+from groundres.nonlinear import branch_junction
+from groundres.nonlinear import limit_cycles
+from groundres.paper import TONGUE1984
 
 
 def _joined(model, speeds):

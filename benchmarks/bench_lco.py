@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import fsolve
 
 from groundres import get_example
-from groundres.lco import lco_residual, lco_response, residual_scale
+from groundres.nonlinear import lco_residual, lco_response, residual_scale
 
 NB = (0.2, 0.1, 0.04, 0.037, 0.036)
 

@@ -18,8 +18,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from groundres import get_example
-from groundres.lco import limit_cycles
-from groundres.periodic import df_seed, mbc_vector_field, periodic_orbit
+from groundres.nonlinear import limit_cycles
+from groundres.timedomain import df_seed, mbc_vector_field, periodic_orbit
 
 
 def baseline(model, omega, tau=3000.0):

@@ -22,9 +22,9 @@ import time
 import numpy as np
 
 from groundres import get_example
-from groundres.sweep import make_spec, warm_up
-from groundres.sweep_dask import dask_client
-from groundres.sweep_run import run_sweep
+from groundres.studies import make_spec, warm_up
+from groundres.studies import dask_client
+from groundres.studies import run_sweep
 
 
 def main(argv=None) -> None:

@@ -16,9 +16,9 @@ import mpmath as mp
 import numpy as np
 
 from groundres import Rotorcraft, get_example, state_matrix
-from groundres.dampers import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
-from groundres.describing import equivalent_damping, numeric_equivalent_damping
-from groundres.lco import (lco_residual, lco_response, limit_cycles, newton_lco,
+from groundres.model import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
+from groundres.nonlinear import equivalent_damping, numeric_equivalent_damping
+from groundres.nonlinear import (lco_residual, lco_response, limit_cycles, newton_lco,
                            residual_scale)
 
 SETS = [dict(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),

@@ -5,9 +5,9 @@ Run: ``python benchmarks/linear_tables.py`` (about 20 s on 2 cores).
 import numpy as np, time
 from groundres import Rotorcraft, get_example
 from groundres.linear import unstable_bands, eigenvalues
-from groundres.floquet import floquet_bands, floquet_response, monodromy, trace_integral
-from groundres.linear_poly import required_blade_damping
-from groundres.deutsch import deutsch_comparison, resonance_speed, deutsch_nb, deutsch_band
+from groundres.linear import floquet_bands, floquet_response, monodromy, trace_integral
+from groundres.linear import required_blade_damping
+from groundres.linear import deutsch_comparison, resonance_speed, deutsch_nb, deutsch_band
 from groundres.model import rad_s_to_rpm
 fmt=lambda bs: ", ".join(f"[{b.low:.8f}, {b.high:.8f}]" for b in bs) or "none"
 wid=lambda bs: sum(b.high-b.low for b in bs)
@@ -59,7 +59,7 @@ print('tongue deutsch', deutsch_nb(m), required_blade_damping(m,0.5,4.0))
 for e,d in [(0.02,0.05),(0.005,0.02),(0.001,0.01)]:
     mm=Rotorcraft(epsilon=e,nu0=0.3,n0=d,nb=d); print('band', e,d, deutsch_band(mm), fmt(unstable_bands(mm,0.5,3)))
 # one damper degrading (floquet.damper_degradation)
-from groundres.floquet import damper_degradation
+from groundres.linear import damper_degradation
 for name, m, (lo, hi) in [("light", LIGHT, (0.5, 3.0)),
                           ("hammond1974", get_example("hammond1974").model,
                            get_example("hammond1974").omega_range),

@@ -8,8 +8,8 @@ fold; they are separate when it folds back (and ends at the Hopf point).
 """
 
 from groundres import get_example
-from groundres.junction import branch_junction
-from groundres.periodic_branches import exact_junction
+from groundres.nonlinear import branch_junction
+from groundres.timedomain import exact_junction
 
 model = get_example("tongue1984").model
 print("describing function:", branch_junction(model))

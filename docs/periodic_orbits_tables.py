@@ -8,12 +8,12 @@ import time
 import numpy as np
 
 from groundres import get_example
-from groundres.branches import trace_branches
-from groundres.df_check import compare_df
-from groundres.lco import limit_cycles
-from groundres.periodic import periodic_orbit
-from groundres.periodic_branches import periodic_branch
-from groundres.threshold import basin_threshold
+from groundres.nonlinear import trace_branches
+from groundres.timedomain import compare_df
+from groundres.nonlinear import limit_cycles
+from groundres.timedomain import periodic_orbit
+from groundres.timedomain import periodic_branch
+from groundres.timedomain import basin_threshold
 
 EX = get_example("tongue1984")
 MODEL = EX.model

@@ -1,0 +1,70 @@
+"""Benchmark: the first ``simulate`` of a fresh install, a warm CLI call, the single-run speed.
+
+Three numbers against baselines measured in the same run (issue 11, part 4):
+
+1. cold start: ``groundres simulate`` in a new process with an empty numba cache
+   (``NUMBA_CACHE_DIR`` a fresh folder: every compiled function is compiled), for the
+   paper's model (``--example tongue1984 --omega 2``) and for a general model
+   (``--example hammond1974_hydraulic --rpm 260``: the other kernel);
+2. warm: the same commands again with that cache filled;
+3. single run: the compiled kernel against scipy ``solve_ivp`` DOP853 with a Python
+   right-hand side (``benchmarks/bench_integrate.py``'s problem).
+
+Baseline for 1 and 2: ``python -c "import numpy, scipy.integrate, numba"`` in a new
+process (what any numba program pays before its own work).
+
+    python benchmarks/bench_cold_start.py
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+COMMANDS = {
+    "paper (tongue1984, omega~ 2)": ["simulate", "--example", "tongue1984", "--omega", "2",
+                                    "--json"],
+    "general (hammond1974_hydraulic, 260 rpm)": ["simulate", "--example",
+                                                 "hammond1974_hydraulic", "--rpm", "260",
+                                                 "--json"],
+}
+
+
+def _run(argv, cache) -> float:
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+    start = time.perf_counter()
+    done = subprocess.run(argv, env=env, capture_output=True, text=True)
+    elapsed = time.perf_counter() - start
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(argv)} failed: {done.stderr.strip()}")
+    return elapsed
+
+
+def main() -> None:
+    py = sys.executable
+    single = "--no-single" not in sys.argv
+    with tempfile.TemporaryDirectory() as empty:
+        base = min(_run([py, "-c", "import numpy, scipy.integrate, numba"], empty)
+                   for _ in range(3))
+    print(f"baseline: python -c 'import numpy, scipy.integrate, numba'  {base:6.2f} s")
+    for label, args in COMMANDS.items():
+        with tempfile.TemporaryDirectory() as cache:
+            cold = _run([py, "-m", "groundres", *args], cache)
+            warm = min(_run([py, "-m", "groundres", *args], cache) for _ in range(3))
+        print(f"{label}:")
+        print(f"  cold (empty cache)  {cold:6.2f} s   {cold / base:5.1f}x baseline   "
+              f"(target 5 s)")
+        print(f"  warm                {warm:6.2f} s   {warm / base:5.1f}x baseline   "
+              f"(target 1 s; the simulation itself included)")
+    if single:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import bench_integrate
+
+        bench_integrate.single_run_ratio()
+
+
+if __name__ == "__main__":
+    main()

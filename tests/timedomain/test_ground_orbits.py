@@ -171,3 +171,65 @@ def test_models_without_a_periodic_steady_state_are_refused(hammond):
         ground_periodic_orbits(hammond.with_elements(()), W260)
     with pytest.raises(ModelError, match="12 entries"):
         ground_orbit_from_seed(hammond, W260, np.zeros(5), 0.3)
+
+
+# -- groundres orbit, the general route -----------------------------------------------------
+def _cli(capsys, *argv):
+    import json
+
+    from groundres.cli import main
+
+    status = main(["orbit", *argv])
+    out, err = capsys.readouterr()
+    return status, (json.loads(out) if "--json" in argv and status in (0, 3) else out), err
+
+
+def test_cli_general_route_reports_the_library_orbit(capsys, hammond_orbits):
+    status, out, _ = _cli(capsys, "--example", "hammond1974_hydraulic", "--rpm", "260",
+                          "--json")
+    assert status == 0 and out["model"] == "hammond1974_hydraulic"
+    assert out["speeds_rpm"] == [pytest.approx(260.0)]
+    (row,) = out["solutions"]
+    orbit = hammond_orbits[0]
+    assert row["success"] and row["stable"] and row["max_multiplier"] < 1
+    assert row["amplitude_x_m"] == pytest.approx(orbit.amplitudes["x"], rel=1e-9)
+    assert row["hub_amplitude_y_m"] == pytest.approx(orbit.hub_amplitudes[1], rel=1e-9)
+    assert row["frequency_hz"] == pytest.approx(row["frequency_rad_s"] / (2 * math.pi))
+    assert row["period_s"] == pytest.approx(orbit.period, rel=1e-9)
+    assert row["lag_amplitude_deg"] == pytest.approx(math.degrees(orbit.lag_amplitude), rel=1e-9)
+    el = row["el"]
+    assert el["stable"] and el["amplitude_y_m"] == pytest.approx(
+        orbit.seed.body_amplitudes["y"], rel=1e-6)           # y moves most: the error's axis
+    assert row["amplitude_error_percent"] == pytest.approx(
+        100 * (el["amplitude_y_m"] - row["amplitude_y_m"]) / row["amplitude_y_m"], rel=1e-6)
+    status, text, _ = _cli(capsys, "--example", "hammond1974_hydraulic", "--rpm", "260")
+    assert status == 0 and "stable" in text and "EL error" in text
+
+
+@pytest.mark.parametrize("example, match", [("hammond1974_failed", "dissimilar"),
+                                            ("hammond1974_lagdampers", "acts on a blade")])
+def test_cli_models_without_periodic_orbits_exit_2(capsys, example, match):
+    status, out, err = _cli(capsys, "--example", example, "--rpm", "260", "--json")
+    assert status == 2 and out == "" and err.count("\n") == 1
+    assert match in err and "simulate" in err
+
+
+def test_cli_exits_3_when_no_predicted_orbit_converges(capsys, monkeypatch):
+    from groundres.status import Status
+    from groundres.timedomain import ground_orbits
+
+    real = ground_orbits.solve_orbit
+
+    def one_iteration(*args, **kwargs):          # Newton stopped early: a failed shooting
+        res = real(*args, **(kwargs | {"max_iter": 1}))
+        assert not res.success
+        return res
+
+    monkeypatch.setattr(ground_orbits, "solve_orbit", one_iteration)
+    status, out, _ = _cli(capsys, "--example", "hammond1974_hydraulic", "--rpm", "260",
+                          "--json")
+    assert status == 3
+    (row,) = out["solutions"]
+    assert row["success"] is False and row["status"] == Status.MAX_ITERATIONS.code
+    assert row["amplitude_x_m"] is None and row["stable"] is None and row["message"]
+    assert row["el"]["stable"] and row["amplitude_error_percent"] is None

@@ -8,7 +8,12 @@ kappa within 20 % of the inferred ones; (3) the paper's nb~ = 0.02 fuselage rang
 (0.3 m) is met within 15 % (the speed range of Fig. 9 is not printed).
 """
 
+import numpy as np
 import pytest
+
+from scipy.optimize import minimize_scalar
+
+from groundres.nonlinear import branch_diagram, limit_cycles
 
 from groundres.model import hammond1974_helicopter
 from groundres.paper import infer_scales, peak_response
@@ -22,8 +27,24 @@ def scales():
 
 def test_shipped_kappa_is_the_inferred_one(scales):
     assert scales.kappa == pytest.approx(TONGUE1984.kappa, rel=0.01)
-    x20, lag20 = peak_response(TONGUE1984, 0.20)
-    assert x20 / scales.gamma == pytest.approx(0.013, rel=1e-12)
+
+
+def test_peak_response_is_the_branch_maximum():
+    # independent of peak_response's grid: continuation of the branch (branch_diagram),
+    # then the maximum along it by bounded Brent on the speed (a grid sample cannot
+    # exceed it, and its error is second order in the grid step)
+    x20, _ = peak_response(TONGUE1984, 0.20)
+    model = TONGUE1984.with_(nb=0.20, kappa=1.0)
+    (branch,) = branch_diagram(model, (0.5, 3.0)).branches
+    w0 = float(branch.omega[np.argmax(branch.amplitude)])
+
+    def minus_amplitude(w):
+        return -max((c.amplitude for c in limit_cycles(model, float(w)).cycles), default=0.0)
+
+    best = minimize_scalar(minus_amplitude, bounds=(w0 - 0.05, w0 + 0.05), method="bounded",
+                           options={"xatol": 1e-7})
+    assert x20 <= -best.fun * (1 + 1e-9)
+    assert x20 == pytest.approx(-best.fun, rel=1e-4)
 
 
 def test_scales_match_a_real_helicopter(scales):

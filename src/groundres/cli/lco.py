@@ -140,26 +140,9 @@ def _general(args, target) -> int:
 
 
 def _plot_general(out, path, si):
-    import matplotlib
+    from ..plots.lco_points import equivalent_points_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    key = "rpm" if si else "omega"
-    for s in out["solutions"]:
-        style = dict(marker="o" if s["stable"] else "x", color="C0" if s["stable"] else "C3")
-        amp = [v for k, v in s.items() if k.startswith("amplitude_")]
-        axes[0].plot(s[key], max(amp), ls="none", **style)
-        axes[1].plot(s[key], s["lag_amplitude_deg" if si else "lag_amplitude_rad"], ls="none",
-                     **style)
-    axes[0].set_ylabel("largest fuselage amplitude" + (" (m)" if si else ""))
-    axes[1].set_ylabel("largest lag amplitude" + (" (deg)" if si else " (rad)"))
-    for a in axes:
-        a.set_xlabel("rotor speed" + (" (rpm)" if si else r" $\tilde\omega$"))
-        a.grid(alpha=0.3)
-    axes[0].set_title("limit cycles (o stable, x unstable)", fontsize="small")
-    save_figure(fig, path)
+    save_figure(equivalent_points_figure(out["solutions"], si), path)
 
 
 def _summary_general(out, si):

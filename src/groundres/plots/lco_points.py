@@ -11,7 +11,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["lco_points_plot", "lco_points_figure"]
+__all__ = ["lco_points_plot", "lco_points_figure", "equivalent_points_figure"]
 
 
 def lco_points_plot(response, ax=None, *, quantity: str = "amplitude"):
@@ -49,4 +49,26 @@ def lco_points_figure(response):
                   rf"$\nu_0$={m.nu0:g}, $\tilde n_0$={m.n0:g}, $\tilde n_b$={m.nb:g}")
     bottom.set_xlabel(r"rotor speed $\tilde\omega$")
     fig.tight_layout()
+    return fig
+
+
+def equivalent_points_figure(solutions, si: bool = True):
+    """Equivalent-linearisation cycles (rows of ``groundres lco``'s general route):
+    largest fuselage amplitude and largest lag amplitude against rotor speed."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    key = "rpm" if si else "omega"
+    for s in solutions:
+        style = dict(marker="o" if s["stable"] else "x", color="C0" if s["stable"] else "C3")
+        amp = [v for k, v in s.items() if k.startswith("amplitude_")]
+        axes[0].plot(s[key], max(amp), ls="none", **style)
+        axes[1].plot(s[key], s["lag_amplitude_deg" if si else "lag_amplitude_rad"], ls="none",
+                     **style)
+    axes[0].set_ylabel("largest fuselage amplitude" + (" (m)" if si else ""))
+    axes[1].set_ylabel("largest lag amplitude" + (" (deg)" if si else " (rad)"))
+    for a in axes:
+        a.set_xlabel("rotor speed" + (" (rpm)" if si else r" $\tilde\omega$"))
+        a.grid(alpha=0.3)
+    axes[0].set_title("limit cycles (o stable, x unstable)", fontsize="small")
     return fig

@@ -1,0 +1,93 @@
+"""The package layout holds in fact (issue 8): subpackages import only from the layers
+below them, generic numerics know nothing of rotors, no private name crosses a
+subpackage boundary, matplotlib only in plots/ (and the CLI's figure saving).
+
+Oracle: the import statements themselves, parsed with ``ast`` from the source files.
+"""
+
+import ast
+import os
+
+import groundres
+
+ROOT = os.path.dirname(groundres.__file__)
+#: the core at the top level, importable from anywhere, importing no subpackage
+CORE = {"errors", "status", "validation", "version", "exports"}
+#: layer of each subpackage: imports go to strictly lower layers (or the core)
+LAYERS = {"numerics": 1, "model": 1, "linear": 2, "nonlinear": 3, "timedomain": 4,
+          "paper": 5, "studies": 5, "plots": 6, "report": 7, "cli": 8}
+
+
+def _imports():
+    for folder, _, files in os.walk(ROOT):
+        for name in files:
+            if not name.endswith(".py"):
+                continue
+            path = os.path.join(folder, name)
+            parts = os.path.relpath(path, ROOT).split(os.sep)
+            package = ["groundres"] + parts[:-1]
+            tree = ast.parse(open(path, encoding="utf-8").read())
+            for node in ast.walk(tree):
+                if isinstance(node, ast.ImportFrom):
+                    if node.level:
+                        base = package[:len(package) - node.level + 1]
+                        module = base + (node.module.split(".") if node.module else [])
+                    elif node.module and node.module.split(".")[0] == "groundres":
+                        module = node.module.split(".")
+                    else:
+                        module = None
+                    names = [a.name for a in node.names]
+                elif isinstance(node, ast.Import):
+                    module, names = None, [a.name for a in node.names]
+                else:
+                    continue
+                yield parts, module, names
+
+
+def _unit(parts):
+    """The subpackage of a path inside groundres, or the top-level module name."""
+    if len(parts) > 1:
+        return parts[0]
+    return parts[0][:-3] if parts[0].endswith(".py") else parts[0]
+
+
+def test_layers():
+    bad = []
+    for parts, module, _ in _imports():
+        if module is None or len(module) < 2:
+            continue
+        src, dst = _unit(parts), module[1]
+        if src == dst:
+            continue
+        if src in CORE:
+            if dst not in CORE:
+                bad.append((parts, module))
+        elif src in LAYERS and dst in LAYERS and LAYERS[dst] >= LAYERS[src]:
+            bad.append((parts, module))
+    assert not bad, bad
+
+
+def test_numerics_know_nothing_of_rotors():
+    for parts, module, _ in _imports():
+        if parts[0] == "numerics" and module and len(module) > 1:
+            assert module[1] in CORE | {"numerics"}, (parts, module)
+
+
+def test_no_private_name_crosses_a_subpackage():
+    bad = []
+    for parts, module, names in _imports():
+        if module is None or len(module) < 2 or _unit(parts) == module[1]:
+            continue
+        bad += [(parts, module, n) for n in names if n.startswith("_") and not n.startswith("__")]
+    assert not bad, bad
+
+
+def test_matplotlib_stays_at_the_edge():
+    for parts, module, names in _imports():
+        if module is None and any(n.split(".")[0] == "matplotlib" for n in names):
+            assert parts[0] in ("plots", "cli"), parts
+
+
+def test_top_level_is_small():
+    files = [f for f in os.listdir(ROOT) if f.endswith(".py")]
+    assert len(files) <= 12, files

@@ -155,7 +155,7 @@ def _variant(name: str, source: str, **changes) -> Example:
     from dataclasses import replace
 
     heli = replace(hammond1974_helicopter(y=True), **changes)
-    rpm = (150.0, 350.0)
+    rpm = (100.0, 350.0)
     lo, hi = (float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
     return Example(name=name, model=None, omega_range=(lo, hi), source=source,
                    helicopter=heli, rpm_range=rpm)

@@ -33,7 +33,7 @@ SPEEDS = {
     "hammond1974_hydraulic": np.linspace(150.0, 350.0, 11),
     "hammond1974_lagdampers": np.linspace(150.0, 350.0, 11),
     "hammond1974_failed": np.linspace(150.0, 350.0, 11),
-    "hammond1974_x": np.linspace(150.0, 350.0, 11),
+    "hammond1974_x": np.linspace(50.0, 400.0, 8),
     "tongue1984": np.linspace(1.0, 5.0, 9),
 }
 

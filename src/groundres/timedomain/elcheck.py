@@ -32,6 +32,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from ..errors import GroundResError
 from ..model.ground import GroundModel, as_ground
 from ..model.units import rad_s_to_rpm
@@ -173,7 +175,12 @@ def _row(em, g, w, init, kinematics) -> ELRow:
                      message=f"equivalent linearisation failed: {exc}")
     stable = [c for c in cycles if c.stable]
     el = max(stable, key=lambda c: c.scale) if stable else None
-    start = init if init is not None else (_start(g, el) if el is not None else None)
+    start = init
+    if start is None and el is not None:
+        try:
+            start = _start(em, g, el)
+        except (GroundResError, ArithmeticError, ValueError, np.linalg.LinAlgError):
+            start = _amplitude_start(el)
     try:
         sim = simulate_ground(g, w, init=start, kinematics=kinematics)
     except (GroundResError, ArithmeticError, ValueError) as exc:
@@ -188,8 +195,39 @@ def _row(em, g, w, init, kinematics) -> ELRow:
                  el_cycles=cycles, status=status, message=message)
 
 
-def _start(g, el) -> dict:
-    """Start at the cycle's fuselage amplitudes in x and y (or every coordinate)."""
+def _start(em, g, el) -> dict:
+    """The state of cycle ``el`` at t = 0 (azimuth 0), as a simulation start.
+
+    The mode is ``y(t) = Re[r p(W t) e^{i a t}]`` (module docstring of
+    :mod:`groundres.nonlinear.equivalent`), so ``y(0) = Re[r p(0)]`` and
+    ``y'(0) = Re[r (i a p(0) + W dp/dphi(0))]``, the azimuth derivative spectral
+    over the phasor's samples. A start on the cycle's own shape matters where rest is
+    stable too: a start of the right size in the wrong shape can fall inside the
+    basin of rest.
+    """
+    lam, vec = em.eigen(el.speed, el.unknowns)
+    ref = np.asarray(el.vector)
+    j = int(np.argmax([abs(np.vdot(ref, vec[:, k])) / (np.linalg.norm(vec[:, k]) or 1.0)
+                       for k in range(lam.size)]))
+    _, body, zeta = em.phasors(el.speed, lam[j], vec[:, j], all_blades=True,
+                               ref=el.reference)
+    shape = el.scale * np.vstack([body if body.shape[1] == zeta.shape[1]
+                                  else np.repeat(body, zeta.shape[1], axis=1), zeta])
+    k = np.fft.fftfreq(shape.shape[1], 1.0 / shape.shape[1])
+    dphi = np.fft.ifft(1j * k * np.fft.fft(shape, axis=1), axis=1)[:, 0]
+    disp = shape[:, 0].real
+    rate = (1j * float(lam[j].imag) * shape[:, 0] + el.speed * dphi).real
+    names = list(g.fuselage.names) + [f"lag{b + 1}" for b in range(g.n_blades)]
+    mb = g.n_body
+    out = {}
+    for i, name in enumerate(names):
+        conv = math.degrees if i >= mb else float
+        out[name], out[f"{name}_dot"] = conv(float(disp[i])), conv(float(rate[i]))
+    return out
+
+
+def _amplitude_start(el) -> dict | None:
+    """Fallback start: the cycle's fuselage amplitudes in x and y (or every coordinate)."""
     amps = el.body_amplitudes
     picked = {k: v for k, v in amps.items() if k in ("x", "y")} or dict(amps)
     return {k: float(v) for k, v in picked.items() if v > 0} or None

@@ -15,22 +15,36 @@ import html
 import os
 from dataclasses import dataclass, field
 
+from ..errors import ModelError
 from ..version import __version__
 from ..model.examples import Example
 from ..model.rotorcraft import Rotorcraft
 from .common import NotApplicable, glance
 from .linear import linear_section
-from .sections import Context, df_section, junction_section, lco_section, model_section
+from .nonlinear_general import (ReportContext, df_any, junction_any, lco_any,
+                                read_report_options, reliability_section, spinup_section)
+from .sections import model_section
 
-__all__ = ["Report", "build_report", "write_report", "SECTIONS"]
+__all__ = ["Report", "build_report", "write_report", "SECTIONS", "OPTIONAL_SECTIONS"]
 
-#: (key, title, builder), in page order.
+#: (key, title, builder), in page order. ``lco``, ``junction`` and ``df`` run the paper's
+#: analyses on a model of its form and the general ones otherwise
+#: (:mod:`groundres.report.nonlinear_general`).
 SECTIONS = (
     ("model", "Model", model_section),
     ("linear", "Linear stability: unstable bands", linear_section),
-    ("lco", "Limit cycles, stability and jumps", lco_section),
-    ("junction", "Branch junction damping", junction_section),
-    ("df", "Describing function against simulation", df_section),
+    ("lco", "Limit cycles, stability and jumps", lco_any),
+    ("junction", "Branch junction damping", junction_any),
+    ("df", "Describing function against simulation", df_any),
+)
+
+#: Titles of a general model (not of the paper's form), where they differ.
+_GENERAL_TITLES = {"df": "Equivalent linearisation against simulation"}
+
+#: (key, title, builder): on the page only when the model file's ``[report]`` table asks.
+OPTIONAL_SECTIONS = (
+    ("spinup", "Spin-up through the band", spinup_section),
+    ("reliability", "Reliability: probability of instability", reliability_section),
 )
 
 _CSS = """
@@ -94,7 +108,7 @@ def _run_section(ctx, builder):
 
 
 def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float = 1500.0,
-                 figures: bool = True, sections=None) -> Report:
+                 figures: bool = True, sections=None, model_file=None) -> Report:
     """Run every analysis on ``example`` and render the page.
 
     Parameters
@@ -110,17 +124,26 @@ def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float
     figures : bool
         Embed the figures (False: tables only, faster).
     sections : sequence of str, optional
-        Subset of :data:`SECTIONS` keys.
+        Subset of :data:`SECTIONS` and :data:`OPTIONAL_SECTIONS` keys.
+    model_file : str or os.PathLike, optional
+        The TOML file ``example`` was read from: its ``[report]`` table adds the
+        :data:`OPTIONAL_SECTIONS` it names (read before anything is computed).
     """
     if isinstance(example, Rotorcraft):
         example = Example(name="model", model=example, omega_range=(0.5, 8.0), source="user")
-    ctx = Context(example=example, n_speeds=n_speeds, df_speeds=df_speeds, tau=tau,
-                  figures=figures)
+    options = read_report_options(model_file)
+    ctx = ReportContext(example=example, n_speeds=n_speeds, df_speeds=df_speeds, tau=tau,
+                        figures=figures,
+                        model_file=None if model_file is None else os.fspath(model_file),
+                        options=options)
     title = f"Ground resonance report: {example.name}"
     status, messages, summary, parts, nav = {}, {}, {}, [], []
-    for key, heading, builder in SECTIONS:
+    asked = tuple(s for s in OPTIONAL_SECTIONS if s[0] in options)
+    for key, heading, builder in SECTIONS + asked:
         if sections is not None and key not in sections:
             continue
+        if example.model is None:
+            heading = _GENERAL_TITLES.get(key, heading)
         body, summ, state, reason = _run_section(ctx, builder)
         status[key], summary[key] = state, summ
         if reason:
@@ -146,12 +169,32 @@ def _page(title, example, nav, body) -> str:
             f"<nav><ul>{nav}</ul></nav>{body}</body></html>")
 
 
+def _check_out(out: str) -> None:
+    """Fail before computing when ``out`` cannot be written (minutes of work not lost)."""
+    folder = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(folder):
+        raise ModelError(f"--out {out!r}: folder {folder!r} does not exist")
+    if os.path.isdir(out):
+        raise ModelError(f"--out {out!r} is a folder; give the .html file to write")
+    if not os.access(folder, os.W_OK):
+        raise ModelError(f"--out {out!r}: folder {folder!r} is not writable")
+
+
 def write_report(example, out, **options) -> Report:
-    """Build the report and write it to ``out`` (UTF-8); returns the :class:`Report`."""
-    report = build_report(example, **options)
+    """Build the report and write it to ``out`` (UTF-8); returns the :class:`Report`.
+
+    ``out`` is checked before anything is computed; the page goes through a
+    temporary file, so an interrupted run leaves no partial page.
+    """
     out = os.fspath(out)
+    _check_out(out)
+    report = build_report(example, **options)
     tmp = f"{out}.tmp-{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(report.html)
-    os.replace(tmp, out)
+    try:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(report.html)
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
     return report

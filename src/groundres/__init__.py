@@ -26,6 +26,22 @@ from .version import __version__
 
 #: public name -> submodule that defines it (loaded on first access)
 _LAZY = {
+    # the general model and its elements
+    "model.ground": ("GroundModel", "Fuselage", "Rotor", "Blade", "from_rotorcraft",
+                     "as_ground"),
+    "model.elements": ("Element",),
+    "model.dampers": ("LinearQuadratic", "SmoothFriction", "Elastomer", "Sum",
+                      "damper_from_dict"),
+    "linear.modes": ("modal_response", "ModalResponse", "growth_rate"),
+    "linear.design": ("stabilising_damping", "StabilisingDamping", "failed_damper_study",
+                      "FailedDamperStudy", "stability_margin", "StabilityMargin"),
+    "nonlinear.equivalent": ("equivalent_cycles", "EquivalentCycles", "EquivalentCycle",
+                             "equivalent_response", "EquivalentResponse", "EquivalentModel"),
+    "timedomain.motion": ("simulate_ground", "GroundSimulation"),
+    "timedomain.ground_orbits": ("ground_periodic_orbits", "GroundOrbits", "GroundOrbit"),
+    "timedomain.elcheck": ("el_vs_exact", "ELComparison"),
+    "timedomain.spinup": ("spinup", "SpinUp", "passage_study", "PassageStudy"),
+    "studies.reliability": ("reliability", "ReliabilityResult"),
     # linear stability
     "linear.eigen": ("LinearResponse", "linear_response", "Band", "UnstableBands",
                      "unstable_bands", "StabilityMap", "stability_map", "eigenvalues",
@@ -36,7 +52,6 @@ _LAZY = {
                        "DamperDegradation", "damper_degradation"),
     "linear.deutsch": ("resonance_speed", "deutsch_product", "deutsch_nb", "deutsch_band",
                        "DeutschBand", "DeutschComparison", "deutsch_comparison"),
-    "linear.design": ("stabilising_damping", "StabilisingDamping"),
     # describing-function limit cycles
     "nonlinear.describing": ("equivalent_damping", "equivalent_damping_derivative",
                              "numeric_equivalent_damping", "velocity_amplitudes"),

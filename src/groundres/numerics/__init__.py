@@ -18,6 +18,12 @@ _EXPORTS = {
         'affine_rows', 'even_odd', 'frequency_rows', 'damping_rows', 'polyval_rows',
         'positive_roots', 'deflate_pair', 'hurwitz_quartic', 'max_real_root',
     ),
+    'probability': (
+        'Distribution', 'Normal', 'Uniform', 'LogNormal', 'TruncatedNormal', 'Bernoulli',
+        'DISTRIBUTIONS', 'distribution_from_dict', 'Sample', 'sample', 'ProbabilityEstimate',
+        'RQMCEstimate', 'probability_rqmc', 'Convergence', 'convergence',
+        'SobolIndices', 'sobol_indices',
+    ),
     'shooting': (
         'FlowResult', 'variational_flow', 'shooting_residual', 'solve_orbit', 'ShootingResult',
         'floquet_split',

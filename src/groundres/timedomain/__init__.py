@@ -7,10 +7,17 @@ _EXPORTS = {
     'dfcheck': (
         'DFComparison', 'df_comparison', 'compare_df', 'settled_first_harmonic', 'blade_state',
     ),
+    'elcheck': ('ELRow', 'ELComparison', 'el_vs_exact',),
     'equations': (
         'KINEMATICS', 'damper_element', 'mbc_params', 'blades_params', 'ground_params',
         'ground_multiblade_params', 'forced_params', 'quasilinear_amplitude', 'state_size',
     ),
+    'ground_orbits': (
+        'GroundOrbit', 'GroundOrbits', 'ground_periodic_orbits', 'ground_orbit_from_seed',
+        'multiblade_vector_field', 'equivalent_seed',
+    ),
+    'ground_threshold': ('GroundThreshold', 'ground_threshold', 'start_outcome',
+                         'cyclic_lag_direction',),
     'harmonics': (
         'ForcedComparison', 'forced_comparison', 'HarmonicContent', 'harmonic_content',
     ),
@@ -30,6 +37,11 @@ _EXPORTS = {
     'simulate': (
         'EQUATIONS', 'OUTCOMES', 'DimensionalHistory', 'Simulation', 'SimulationResult',
         'initial_state', 'to_multiblade',
+    ),
+    'spinup': (
+        'SpinUp', 'EnvelopeJump', 'envelope_jumps', 'speed_history', 'FINAL_STATES',
+        'PassageStudy', 'passage_study', 'RateBound', 'rate_for_peak', 'JumpPair',
+        'JumpComparison', 'jump_comparison',
     ),
     'states': ('lag_degrees',),
     'threshold': (

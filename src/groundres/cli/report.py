@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..errors import ModelError
-from ._common import emit_json
+from ._common import check_out_path, emit_json
 from .sweep import add_source_options, example_from_args
 
 __all__ = ["register", "run"]
@@ -32,10 +32,10 @@ def run(args) -> int:
             from None
     if not 50 <= n_speeds <= 20000:
         raise ModelError(f"--speeds must be an integer in [50, 20000], got {n_speeds}")
-    if not str(args.out).lower().endswith((".html", ".htm")):
-        raise ModelError(f"--out must name an .html file, got {args.out!r}")
+    check_out_path("--out", args.out, (".html", ".htm"))
     example = example_from_args(args)
-    options = dict(n_speeds=n_speeds, figures=not args.no_figures)
+    options = dict(n_speeds=n_speeds, figures=not args.no_figures,
+                   model_file=getattr(args, "model", None))
     if args.quick:
         options.update(df_speeds=3, tau=800.0)
     report = write_report(example, args.out, **options)

@@ -86,7 +86,7 @@ def law_force(law, a, b, c, x, v):
     return s * (a * b + c * (abs(v) - b))
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, error_model="numpy")
 def elastomer_force(p, tab, n_tab, w_ref, x, v):
     """Elastomer ``K'(A) x + C(A) v``, ``A = sqrt(x^2 + (v / w_ref)^2)``, from the table.
 
@@ -109,7 +109,7 @@ def elastomer_force(p, tab, n_tab, w_ref, x, v):
     return k_s * x + c_s * v
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, error_model="numpy")
 def _speed(t, p, o):
     """Rotor speed W, its rate W' and the azimuth psi = int W dt at time t."""
     mode = int(p[4])

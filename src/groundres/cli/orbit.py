@@ -31,6 +31,8 @@ when cycles were predicted and no orbit at all converged.
 
 from __future__ import annotations
 
+import numpy as np
+
 import math
 
 from ._common import (add_model_options, add_omega_option, emit_json, model_from_args,
@@ -39,6 +41,7 @@ from ._common import (add_model_options, add_omega_option, emit_json, model_from
 __all__ = ["register", "run"]
 
 _MAX_SPEEDS = 50
+_DEFAULT_SPEEDS = 12
 _GENERAL_COUNT = 8        # speeds of the example's range when none is given (general route)
 
 
@@ -60,6 +63,8 @@ def _row(omega, cycle, orbit) -> dict:
                "stable": cycle.stable},
         "exact": {"frequency": exact["frequency"] if ok else None,
                   "amplitude": exact["amplitude"] if ok else None,
+                  "first_harmonic_amplitude": exact["amplitude"] if ok else None,
+                  "max_abs_x": exact["max_abs_x"] if ok else None,
                   "stable": exact["stable"] if ok else None,
                   "max_multiplier": orbit.max_multiplier if ok else None,
                   "success": ok, "message": orbit.message},
@@ -78,7 +83,11 @@ def run(args) -> int:
             getattr(args, "rad_s", None) is not None:
         return _general(args, target)
     model = model_from_args(args)
-    omegas = speeds_from_args(args) if args.omega or args.example or args.model else None
+    if args.omega is None and (args.example or args.model):
+        lo, hi = target.example.omega_range          # the example's range, a few speeds
+        omegas = np.linspace(lo, hi, _DEFAULT_SPEEDS)
+    else:
+        omegas = speeds_from_args(args) if args.omega else None
     if omegas is None or omegas.size > _MAX_SPEEDS:
         got = "none" if omegas is None else f"{omegas.size} speeds"
         raise ModelError(f"--omega must give 1 to {_MAX_SPEEDS} speeds for orbit, got {got}")

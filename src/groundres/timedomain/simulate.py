@@ -109,7 +109,10 @@ class Simulation:
 
     def to_dict(self) -> dict:
         return {"omega": self.omega, "equations": self.equations, "init": self.init,
-                "amplitude": self.amplitude, "frequency": self.frequency,
+                "amplitude": self.amplitude, "half_peak_to_peak": self.amplitude,
+                "first_harmonic_amplitude": (float(self.harmonics[0]) if self.harmonics.size
+                                             else 0.0),
+                "frequency": self.frequency,
                 "harmonics": self.harmonics.tolist(), "status": self.status.code,
                 "success": self.success, "message": self.message,
                 "growth_rate": self.growth_rate, "nfev": self.nfev,

@@ -242,7 +242,8 @@ def df_section(ctx: Context):
     rows = []
     for k in range(cmp.omega.size):
         row = [cmp.omega[k], cmp.df_amplitude[k], cmp.orbit_amplitude[k], cmp.sim_amplitude[k],
-               f"{100 * cmp.df_amplitude_error[k]:+.2f} %", cmp.df_frequency[k],
+               (f"{100 * cmp.df_amplitude_error[k]:+.2f} %" if cmp.orbit_success[k]
+                else "no orbit"), cmp.df_frequency[k],
                cmp.orbit_frequency[k], bool(cmp.df_stable[k]), bool(cmp.floquet_stable[k])]
         if u.on:
             row += [u.rpm(cmp.omega[k]), u.metres(cmp.df_amplitude[k]), u.metres(cmp.sim_amplitude[k])]

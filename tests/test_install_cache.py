@@ -30,7 +30,8 @@ def test_read_only_install_caches_in_the_user_cache(tmp_path):
     env["XDG_CACHE_HOME"] = str(tmp_path)
     done = subprocess.run([sys.executable, "-c", CODE], env=env, capture_output=True,
                           text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
-    assert '"status"' in done.stdout
+    # tau 50 is too short to settle: exit 3 with the result printed (the CLI contract)
+    assert done.returncode == 3, done.stderr
+    assert '"status": "not_settled"' in done.stdout
     cached = [f for _, _, files in os.walk(tmp_path) for f in files if f.endswith(".nbi")]
     assert any("_rhs_constant" in f for f in cached), cached

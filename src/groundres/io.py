@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from importlib import resources
 
 try:
@@ -60,6 +61,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 from .model.dampers import Quadratic, damper_from_dict
 from .model.elements import element_from_dict
 from .errors import ModelError
+from .validation import LARGE
 from .model.examples import Example
 from .model.rotorcraft import Helicopter, Rotorcraft, rpm_to_rad_s
 
@@ -143,16 +145,22 @@ def _range(f: _File, where: str, value) -> tuple[float, float]:
     if not (isinstance(value, list) and len(value) == 2):
         raise f.error(where, f"must be a list [low, high] of two numbers, got {value!r}")
     lo, hi = (float(_number(f, where, v)) for v in value)
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise f.error(where, f"must satisfy 0 < low < high (finite), got [{lo:g}, {hi:g}]")
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi <= LARGE):
+        raise f.error(where, f"must satisfy 0 < low < high <= {LARGE:g}, got [{lo:g}, {hi:g}]")
     return lo, hi
 
 
-def _build(f: _File, where: str, cls, kwargs):
+def _build(f: _File, where: str, cls, kwargs, keys=None):
+    """``cls(**kwargs)``; its ModelError names the file and, when ``keys`` maps the
+    field the message starts with to its TOML key, that key."""
     try:
         return cls(**kwargs)
     except ModelError as exc:
-        raise f.error(where, str(exc)) from None
+        text = str(exc)
+        field = re.match(r"[A-Za-z_]+", text)
+        if keys and field and field.group() in keys:
+            where = f"{where} {keys[field.group()]}"
+        raise f.error(where, text) from None
 
 
 def _sub_table(f: _File, value, where: str, keys) -> tuple:
@@ -219,7 +227,8 @@ def _helicopter(f: _File, data: dict) -> Example:
         else:
             kwargs[field] = _number(f, f"[helicopter] {key}", value)
     kwargs["elements"] = _elements(f, data.get("element", []))
-    heli = _build(f, "[helicopter]", Helicopter, kwargs)
+    heli = _build(f, "[helicopter]", Helicopter, kwargs,
+                  {field: key for key, (field, _) in HELICOPTER_KEYS.items()})
     speeds = f.table(data, "speeds")
     f.keys(speeds, "speeds", {"rpm"}, ["rpm"])
     rpm = _range(f, "[speeds] rpm", speeds["rpm"])
@@ -285,12 +294,17 @@ def load_model(path) -> Example:
         raise ModelError(f"{path}: model file not found") from None
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ModelError(f"{path}: not a text file (TOML is UTF-8; byte {exc.start} is "
+                         f"not)") from None
+    except IsADirectoryError:
+        raise ModelError(f"{path}: is a folder, not a model file") from None
     except OSError as exc:
         raise ModelError(f"{path}: cannot read model file: {exc.strerror}") from None
     meta = f.table(data, "groundres")
     f.keys(meta, "groundres", {"kind", "name", "source", "description"}, ["kind"])
     kind = meta["kind"]
-    if kind not in _TABLES:
+    if not isinstance(kind, str) or kind not in _TABLES:
         raise f.error("[groundres] kind", f"must be one of {sorted(_TABLES)}, got {kind!r}")
     unknown = sorted(set(data) - _TABLES[kind])
     if unknown:

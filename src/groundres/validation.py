@@ -14,7 +14,16 @@ import numpy as np
 
 from .errors import ModelError
 
-__all__ = ["check_real", "check_int", "check_speeds"]
+__all__ = ["check_real", "check_int", "check_speeds", "check_blades", "LARGE", "MAX_BLADES"]
+
+#: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
+#: squares and products of the model's coefficients overflow double precision
+#: (1e300 ** 2) or swamp the other terms of the equations; no helicopter quantity
+#: in SI units (a gear stiffness ~1e6 N/m, a fuselage mass ~1e4 kg) comes near it.
+LARGE = 1e12
+#: Most blades of any rotor groundres builds (real rotors have 2 to 8); the
+#: individual-blade equations grow as the square of the count.
+MAX_BLADES = 100
 
 
 def _fmt(value) -> str:
@@ -26,7 +35,8 @@ def check_real(name: str, value, low: float = -math.inf, high: float = math.inf,
     """Return ``value`` as a float after checking it is finite and inside the range.
 
     The range is ``[low, high]`` with either end open on request; an infinite
-    end is always open. NaN, infinities, booleans and non-numbers are rejected.
+    end is always open, and stands for :data:`LARGE` in magnitude (1e300 is
+    rejected). NaN, infinities, booleans and non-numbers are rejected.
     """
     interval = (("(" if low_open or math.isinf(low) else "[")
                 + _end(low) + ", " + _end(high)
@@ -40,6 +50,9 @@ def check_real(name: str, value, low: float = -math.inf, high: float = math.inf,
     too_high = v >= high if high_open else v > high
     if too_low or too_high:
         raise ModelError(f"{name} must be in {interval}, got {v:g}")
+    if (math.isinf(low) and v < -LARGE) or (math.isinf(high) and v > LARGE):
+        raise ModelError(f"{name} must be in {interval} and at most {LARGE:g} in magnitude, "
+                         f"got {v:g}")
     return v
 
 
@@ -59,8 +72,13 @@ def check_int(name: str, value, low: int, high: int | None = None) -> int:
             raise ModelError(f"{name} must be {allowed}, got {_fmt(value)}")
     v = int(value)
     if v < low or (high is not None and v > high):
-        raise ModelError(f"{name} must be {allowed}, got {v}")
+        raise ModelError(f"{name} must be {allowed}, got {v if abs(v) < 1e15 else f'{v:.3g}'}")
     return v
+
+
+def check_blades(name: str, value) -> int:
+    """Return a number of blades, an integer in ``[2, MAX_BLADES]``."""
+    return check_int(name, value, 2, MAX_BLADES)
 
 
 def check_speeds(name: str, omega) -> np.ndarray:
@@ -71,7 +89,7 @@ def check_speeds(name: str, omega) -> np.ndarray:
     arr = np.atleast_1d(np.asarray(omega, dtype=float))
     if arr.ndim != 1 or arr.size == 0:
         raise ModelError(f"{name} must be a non-empty 1-D set of speeds, got shape {arr.shape}")
-    bad = ~np.isfinite(arr) | (arr <= 0)
+    bad = ~np.isfinite(arr) | (arr <= 0) | (arr > LARGE)
     if bad.any():
-        raise ModelError(f"{name} must be finite and in (0, inf), got {arr[bad][0]:g}")
+        raise ModelError(f"{name} must be finite and in (0, {LARGE:g}], got {arr[bad][0]:g}")
     return arr

@@ -4,14 +4,18 @@ Each command lives in its own module ``groundres.cli.<command>`` with two
 functions, ``register(subparsers)`` and ``run(args) -> int``. Bad input
 (:class:`~groundres.errors.ModelError`, or an option argparse cannot parse)
 ends with exit status 2 and one line on stderr, before anything is printed on
-stdout.
+stdout. A solver that cannot answer exits 3 (its result, when there is one,
+still printed); Ctrl-C exits 130 and SIGTERM 143, each with one line.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
+import warnings
 
 from ..errors import ConvergenceError, ModelError
 
@@ -20,8 +24,32 @@ __all__ = ["main", "COMMANDS"]
 COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report", "reliability", "spinup")
 
 
+EXIT_STATUSES = """exit status:
+  0    ok
+  2    bad input (one line on stderr naming the option or file key, its value and range)
+  3    a solver could not answer (the result, when there is one, is still printed)
+  130  interrupted (Ctrl-C)
+  143  terminated (SIGTERM)"""
+
+
 class _UsageError(Exception):
     pass
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where Ctrl-C would be: the same clean unwinding, status 143."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated
+
+
+#: Numerical failures a kernel may raise on input that passed validation (an
+#: overflow, a singular matrix): the solver could not answer, status 3.
+def _numerical_errors() -> tuple:
+    import numpy as np
+
+    return (ArithmeticError, np.linalg.LinAlgError)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -35,7 +63,10 @@ def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
 
     parser = _Parser(prog="groundres", description=(
-        "Helicopter ground resonance with nonlinear dampers (Tongue 1984 and beyond)."))
+        "Helicopter ground resonance with nonlinear dampers (Tongue 1984 and beyond)."),
+        epilog="examples:\n  groundres linear --example hammond1974 --json\n"
+               "  groundres simulate --help\n\n" + EXIT_STATUSES,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"groundres {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
@@ -46,10 +77,32 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``groundres`` console script; returns the exit status."""
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        return _main(argv)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv) -> int:
+    parser = None
     try:
         parser = build_parser()
+        argv = sys.argv[1:] if argv is None else list(argv)
+        if not argv:
+            parser.print_usage(sys.stderr)
+            print(f"groundres: error: give a command: {', '.join(COMMANDS)} "
+                  f"(groundres COMMAND --help)", file=sys.stderr)
+            return 2
         args = parser.parse_args(argv)
-        return int(args.run(args) or 0)
+        with warnings.catch_warnings():
+            # numpy's overflow/invalid-value warnings are several lines each; the
+            # result (or the status-3 line) already says what went wrong
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return int(args.run(args) or 0)
     except (_UsageError, ModelError) as exc:
         text = str(exc) if isinstance(exc, _UsageError) else f"groundres: error: {exc}"
         print(text.replace("\n", " "), file=sys.stderr)
@@ -57,9 +110,16 @@ def main(argv: list[str] | None = None) -> int:
     except ConvergenceError as exc:
         print(f"groundres: solver failed: {exc}".replace("\n", " "), file=sys.stderr)
         return 3
+    except _Terminated:
+        print("groundres: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print("groundres: interrupted", file=sys.stderr)
         return 130
+    except _numerical_errors() as exc:
+        print(f"groundres: solver failed: {type(exc).__name__}: {exc}".replace("\n", " "),
+              file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":  # pragma: no cover

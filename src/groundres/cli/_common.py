@@ -30,6 +30,9 @@ __all__ = [
     "source_example",
     "example_helicopter",
     "check_plot_path",
+    "check_out_path",
+    "check_out_folder",
+    "MAX_SPEEDS",
     "save_figure",
 ]
 
@@ -84,11 +87,11 @@ def source_example(args):
     from ..io import load_model
 
     name, path = getattr(args, "example", None), getattr(args, "model", None)
-    if name and path:
+    if name is not None and path is not None:
         raise ModelError(f"give --example or --model, not both (got {name!r} and {path!r})")
-    if path:
+    if path is not None:
         return load_model(path)
-    return get_example(name) if name else None
+    return get_example(name) if name is not None else None
 
 
 _GROUPS = ("epsilon", "nu0", "n0", "nb", "pb0", "kappa", "n_blades", "blade_damping", "damper")
@@ -260,6 +263,11 @@ def target_speeds(args, target: Target, *, default_count: int = 200) -> np.ndarr
     return values
 
 
+#: Most speeds of one range: a linear analysis of 20000 speeds takes seconds; a
+#: million takes minutes and resolves nothing more.
+MAX_SPEEDS = 20_000
+
+
 def parse_omega(text: str | None, *, default_count: int = 200, name: str = "omega") -> np.ndarray:
     """``'1.5'`` -> [1.5]; ``'0.2:6'`` -> 200 speeds; ``'0.2:6:50'`` -> 50 speeds."""
     if text is None:
@@ -280,7 +288,7 @@ def parse_omega(text: str | None, *, default_count: int = 200, name: str = "omeg
             count = int(parts[2])
         except ValueError:
             raise ModelError(f"{name} count must be an integer >= 2, got {parts[2]!r}") from None
-        check_int(f"{name} count", count, 2, 1_000_000)
+        check_int(f"{name} count", count, 2, MAX_SPEEDS)
     return np.linspace(lo, hi, count)
 
 
@@ -308,15 +316,41 @@ def example_helicopter(args):
     return None if explicit else example.helicopter
 
 
-def check_plot_path(path) -> None:
-    """ModelError unless ``path`` is None or a ``.png`` file in an existing folder."""
+def check_out_path(option: str, path, suffixes: tuple) -> None:
+    """ModelError unless ``path`` is None or a new or plain file ending in one of
+    ``suffixes``, in a folder that exists: checked before any computing."""
     if path is None:
         return
+    kinds = " or ".join(suffixes)
+    if not str(path).strip() or not str(path).lower().endswith(suffixes):
+        raise ModelError(f"{option} must name a {kinds} file, got {path!r}")
+    if os.path.isdir(path):
+        raise ModelError(f"{option} must name a {kinds} file, got the folder {path!r}")
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
-        raise ModelError(f"--plot folder must exist, got {folder!r}")
-    if not path.lower().endswith(".png"):
-        raise ModelError(f"--plot must name a .png file, got {path!r}")
+        what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"
+        raise ModelError(f"{option} folder must exist, got {folder!r} (it {what})")
+    if not os.access(folder, os.W_OK):
+        raise ModelError(f"{option} folder must be writable, got {folder!r}")
+
+
+def check_out_folder(option: str, path) -> None:
+    """ModelError unless ``path`` is a folder, or can be created as one."""
+    if not str(path).strip():
+        raise ModelError(f"{option} must name a folder, got {path!r}")
+    probe = os.path.abspath(path)
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    if not os.path.isdir(probe):
+        raise ModelError(f"{option} must be a folder or a new path, got {path!r} "
+                         f"({probe!r} is a file)")
+    if not os.access(probe, os.W_OK):
+        raise ModelError(f"{option} folder must be writable, got {probe!r}")
+
+
+def check_plot_path(path) -> None:
+    """ModelError unless ``path`` is None or a ``.png`` file in an existing folder."""
+    check_out_path("--plot", path, (".png",))
 
 
 def save_figure(fig, path: str, dpi: int = 120) -> None:

@@ -6,7 +6,7 @@ import importlib
 import os
 
 from ..errors import ModelError
-from ._common import emit_json
+from ._common import check_out_folder, emit_json
 
 __all__ = ["register", "run", "paper_figures"]
 
@@ -46,6 +46,9 @@ def run(args) -> int:
     names = list(builders)
     if args.only:
         names = [n.strip() for n in args.only.split(",") if n.strip()]
+        if not names:
+            raise ModelError(f"--only must name figures among {sorted(builders)}, "
+                             f"got {args.only!r}")
         unknown = [n for n in names if n not in builders]
         if unknown:
             raise ModelError(f"--only must name figures among {sorted(builders)}, "
@@ -56,6 +59,7 @@ def run(args) -> int:
         raise ModelError(f"--dpi must be an integer in [30, 600], got {args.dpi!r}") from None
     if not 30 <= dpi <= 600:
         raise ModelError(f"--dpi must be an integer in [30, 600], got {dpi}")
+    check_out_folder("--out", args.out)
     os.makedirs(args.out, exist_ok=True)
     written = {}
     for name in names:

@@ -17,12 +17,10 @@ chunks. ``--json`` prints one object: ``rpm``, ``probability_unstable``,
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
 from ..errors import ModelError
-from ._common import emit_json, parse_float, parse_omega
+from ._common import check_out_path, emit_json, parse_float, parse_omega
 
 __all__ = ["register", "run"]
 
@@ -65,16 +63,6 @@ def _int(name: str, text, low: int):
     return value
 
 
-def _check_out(path) -> None:
-    if path is None:
-        return
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ModelError(f"--out folder must exist, got {folder!r}")
-    if not path.endswith(".nc"):
-        raise ModelError(f"--out must name a .nc file, got {path!r}")
-
-
 def _speeds(args, example):
     from ..model.units import rpm_to_rad_s
 
@@ -99,7 +87,7 @@ def run(args) -> int:
     from ..studies.reliability import reliability
     from ..studies.uncertainty import read_uncertainty
 
-    _check_out(args.out)
+    check_out_path("--out", args.out, (".nc",))
     example = load_model(args.model)
     uncertainty = read_uncertainty(args.model, example)
     speeds = _speeds(args, example)

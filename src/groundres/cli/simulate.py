@@ -112,15 +112,14 @@ def _general(args, target) -> int:
         t_max = check_real("--time-max", parse_float("--time-max", args.time_max),
                            t_end or 0.0, 1e7, low_open=True)
     rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
-    if args.plot:
-        check_plot_path(args.plot)
+    check_plot_path(args.plot)
     start = time.perf_counter()
     res = simulate_ground(target.ground, float(speeds[0]), init=args.init,
                           kinematics=_KINEMATICS[args.equations], t_end=t_end, t_max=t_max,
                           rtol=rtol, atol=rtol * 1e-3)
     out = {"model": target.ground.name} | res.to_dict()
     out["elapsed_s"] = time.perf_counter() - start
-    if args.plot:
+    if args.plot is not None:
         from ..plots.sim_basic import ground_simulation_figure
 
         save_figure(ground_simulation_figure(res), args.plot, dpi=110)
@@ -157,6 +156,7 @@ def run(args) -> int:
         args.init = "x0=0.1"
     model = target.rotorcraft
     omega, tau, tau_max, rtol, harmonics = _options(args)
+    check_plot_path(args.plot)
     if args.equations != "mbc":
         model.require_kappa(f"--equations {args.equations}")
     start = time.perf_counter()
@@ -167,14 +167,14 @@ def run(args) -> int:
     heli = example_helicopter(args)
     if heli is not None:
         out.update(res.dimensional(heli).to_dict())
-    if args.plot:
+    if args.plot is not None:
         _plot(res, args.plot)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
     else:
         _print(out)
-    return 0
+    return 0 if res.success else 3
 
 
 def _plot(res, path):

@@ -28,7 +28,7 @@ import time
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_real
+from ..validation import check_real, check_speeds
 from ._common import (add_model_options, check_plot_path, emit_json, parse_float,
                       save_figure, target_from_args)
 
@@ -69,6 +69,8 @@ def read_profile(path: str, dimensional: bool):
     try:
         with open(path, encoding="utf-8") as fh:
             lines = [ln.strip() for ln in fh if ln.strip() and not ln.startswith("#")]
+    except UnicodeDecodeError:
+        raise ModelError(f"--profile {path!r}: not a text file (CSV is UTF-8)") from None
     except OSError as exc:
         raise ModelError(f"--profile: cannot read {path!r}: {exc.strerror}") from None
     rows = []
@@ -87,6 +89,14 @@ def read_profile(path: str, dimensional: bool):
     if len(rows) < 2:
         raise ModelError(f"--profile {path!r} needs at least 2 rows, got {len(rows)}")
     data = np.array(rows)
+    unit = ("time_s", "rpm") if dimensional else ("tau", "omega")
+    check_real(f"--profile {path!r} first {unit[0]}", data[0, 0], 0.0, 0.0)
+    for k in range(1, len(rows)):
+        check_real(f"--profile {path!r} line {k + 1} {unit[0]}", data[k, 0], data[k - 1, 0],
+                   1e7, low_open=True)
+    check_speeds(f"--profile {path!r} {unit[1]}", data[:, 1])
+    check_real(f"--profile {path!r} largest {unit[1]}", float(data[:, 1].max()), 0.0,
+               1e5 if dimensional else 1e3)
     speeds = rpm_to_rad_s(data[:, 1]) if dimensional else data[:, 1]
     return data[:, 0], np.asarray(speeds)
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..validation import check_int
 from ..errors import ModelError
-from ._common import emit_json, parse_float, parse_omega
+from ._common import check_out_path, emit_json, parse_float, parse_omega
 
 __all__ = ["register", "run", "add_source_options", "example_from_args", "parse_grid"]
 
@@ -30,7 +30,7 @@ def example_from_args(args):
     from ..model.examples import get_example
     from ..io import load_model
 
-    if args.model:
+    if args.model is not None:
         return load_model(args.model)
     return get_example(args.example)
 
@@ -115,6 +115,7 @@ def run(args) -> int:
 
     from ..studies.analyses import get_analysis
 
+    check_out_path("--out", args.out, (".nc",))
     example = example_from_args(args)
     if not get_analysis(args.analysis).uses_omega and (args.omega or args.rpm):
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..validation import check_int, check_real
+from ..validation import check_blades, check_int, check_real
 from .units import blade_lag_angles, rad_s_to_rpm, rpm_to_rad_s  # noqa: F401 (re-exported)
 from .dampers import DamperLaw, Quadratic
 from ..errors import ModelError
@@ -96,7 +96,7 @@ class Rotorcraft:
         set_(self, "n0", check_real("n0", self.n0, 0.0))
         set_(self, "nb", check_real("nb", self.nb, 0.0))
         set_(self, "pb0", check_real("pb0", self.pb0, 0.0))
-        set_(self, "n_blades", check_int("n_blades", self.n_blades, 2))
+        set_(self, "n_blades", check_blades("n_blades", self.n_blades))
         if self.blade_damping is not None:
             values = tuple(self.blade_damping)
             if len(values) != self.n_blades:
@@ -255,13 +255,13 @@ class Helicopter:
              check_real("lag_damper_quadratic", self.lag_damper_quadratic, 0.0))
         if self.lag_dampers_quadratic is not None:
             values = tuple(self.lag_dampers_quadratic)
-            if len(values) != check_int("n_blades", self.n_blades, 2, 10_000):
+            if len(values) != check_blades("n_blades", self.n_blades):
                 raise ModelError(f"lag_dampers_quadratic must have {self.n_blades} entries "
                                  f"(one per blade), got {len(values)}")
             set_(self, "lag_dampers_quadratic", tuple(
                 check_real(f"lag_dampers_quadratic[{k}]", v, 0.0) for k, v in enumerate(values)))
         set_(self, "elements", tuple(self.elements))
-        set_(self, "n_blades", check_int("n_blades", self.n_blades, 2, 10_000))
+        set_(self, "n_blades", check_blades("n_blades", self.n_blades))
         for name in ("fuselage_mass_y", "gear_stiffness_y"):
             if getattr(self, name) is not None:
                 set_(self, name, check_real(name, getattr(self, name), 0.0, low_open=True))

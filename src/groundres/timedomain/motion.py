@@ -126,6 +126,8 @@ def ground_initial_state(model: GroundModel, init) -> tuple[np.ndarray, dict]:
             key, sep, value = part.partition("=")
             if not sep:
                 raise ModelError(f"init: expected NAME=VALUE, got {part!r}")
+            if key.strip() in items:
+                raise ModelError(f"init {key.strip()}: given twice in {init!r}")
             try:
                 items[key.strip()] = float(value)
             except ValueError:

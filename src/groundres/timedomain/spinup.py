@@ -325,7 +325,8 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     period = 2.0 * math.pi / (1.0 if m == 0 else high)
     hold = 20.0 * period if hold is None else check_real("hold", hold, 0.0, 1e8, low_open=True)
     hold_max = 2000.0 * period if hold_max is None else check_real("hold_max", hold_max, hold)
-    ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, low_open=True)
+    ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, 1e300,
+                                                                 low_open=True)
     opts = dict(rtol=rtol, atol=atol)
     n_ramp = max(int(math.ceil(t_ramp / dt)), 8)
     grid = np.linspace(0.0, t_ramp, n_ramp + 1)

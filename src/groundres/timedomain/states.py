@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
+from ..validation import check_real
 from ..model.rotorcraft import Rotorcraft, blade_lag_angles
 
 __all__ = ["blade_state", "initial_state", "lag_degrees", "to_multiblade"]
@@ -28,8 +29,7 @@ def _lco_state(model: Rotorcraft, omega: float, spec: str) -> np.ndarray:
             scale = float(parts[2])
         except ValueError:
             raise ModelError(f"init scale must be a number > 0, got {parts[2]!r}") from None
-        if not (np.isfinite(scale) and scale > 0):
-            raise ModelError(f"init scale must be a number > 0, got {parts[2]!r}")
+        check_real("init scale", scale, 0.0, 1e3, low_open=True)
     found = limit_cycles(model, omega).cycles
     if not found:
         raise ModelError(f"init {spec!r}: no describing-function limit cycle at omega = "
@@ -44,9 +44,8 @@ def _x0_state(spec: str) -> float:
         value = float(spec.split("=", 1)[1])
     except (IndexError, ValueError):
         raise ModelError(f"init must be x0=VALUE or lco:upper|lower[:scale], got {spec!r}")
-    if not np.isfinite(value):
-        raise ModelError(f"init x0 must be a finite number, got {spec!r}")
-    return value
+    # the bound of the general route's starts (motion.ground_initial_state)
+    return check_real("init x0", value, -1e3, 1e3)
 
 
 def initial_state(model: Rotorcraft, omega: float, init, equations: str = "mbc") -> np.ndarray:

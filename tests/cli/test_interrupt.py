@@ -1,0 +1,35 @@
+"""Ctrl-C and SIGTERM during a long simulation: one line, status 130 / 143.
+
+Oracle: the command-line contract (``groundres --help``, exit statuses): an
+interrupted run ends with exit status 130 (SIGINT) or 143 (SIGTERM), one line
+on stderr, no traceback, nothing half-computed on stdout, and is not killed by
+the signal itself (no core dump: the return code is not negative).
+"""
+
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+LONG = [sys.executable, "-m", "groundres", "simulate", "--example", "tongue1984",
+        "--omega", "2", "--tau", "1e6"]
+
+
+@pytest.mark.parametrize("sig,status,word", [(signal.SIGINT, 130, "interrupted"),
+                                             (signal.SIGTERM, 143, "terminated")])
+def test_signal_during_a_long_simulation(sig, status, word):
+    proc = subprocess.Popen(LONG, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    assert proc.poll() is None, "the simulation ended before the signal"
+    proc.send_signal(sig)
+    try:
+        out, err = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        pytest.fail(f"{sig.name} did not stop the simulation within 20 s")
+    assert proc.returncode == status, (proc.returncode, err)
+    assert out == ""
+    assert err.count("\n") == 1 and word in err and "Traceback" not in err, err

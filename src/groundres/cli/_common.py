@@ -321,11 +321,11 @@ def check_out_path(option: str, path, suffixes: tuple) -> None:
     ``suffixes``, in a folder that exists: checked before any computing."""
     if path is None:
         return
-    kinds = " or ".join(suffixes)
+    kinds = ("an " if suffixes[0][1:2] in "aeiouh" else "a ") + suffixes[0]
     if not str(path).strip() or not str(path).lower().endswith(suffixes):
-        raise ModelError(f"{option} must name a {kinds} file, got {path!r}")
+        raise ModelError(f"{option} must name {kinds} file, got {path!r}")
     if os.path.isdir(path):
-        raise ModelError(f"{option} must name a {kinds} file, got the folder {path!r}")
+        raise ModelError(f"{option} must name {kinds} file, got the folder {path!r}")
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"

@@ -69,3 +69,18 @@ def test_model_file_gives_the_same_answer_as_the_example(capsys):
 def test_example_and_model_together_are_refused(capsys):
     assert main(["lco", "--example", "tongue1984", "--model", "x.toml", "--omega", "1"]) == 2
     assert "not both" in capsys.readouterr().err
+
+
+def test_every_help_example_parses():
+    import shlex
+
+    from groundres.cli import COMMANDS, EXAMPLES, build_parser
+
+    parser = build_parser()
+    assert set(EXAMPLES) == set(COMMANDS)
+    for name in COMMANDS:
+        assert EXAMPLES[name], name
+        for text in EXAMPLES[name]:
+            argv = shlex.split(text.split("   (")[0])[1:]
+            args = parser.parse_args(argv)
+            assert args.command == name

@@ -21,7 +21,39 @@ from ..errors import ConvergenceError, ModelError
 
 __all__ = ["main", "COMMANDS"]
 
-COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report", "reliability", "spinup")
+COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report",
+            "reliability", "spinup")
+
+#: examples shown at the end of each command's --help (tests/cli check that they parse)
+EXAMPLES = {
+    "linear": ("groundres linear --example tongue1984 --json",
+               "groundres linear --example hammond1974 --rpm 50:400:351 --plot coleman.png",
+               "groundres linear --epsilon 0.04 --nu0 0.25 --n0 0.025 --nb 0.04 --omega 0.2:6"),
+    "lco": ("groundres lco --example tongue1984 --omega 0.5:8 --json",
+            "groundres lco --example hammond1974_hydraulic --rpm 260 --json"),
+    "critical": ("groundres critical --example tongue1984 --json",
+                 "groundres critical --epsilon 0.04 --nu0 0.25 --n0 0.025"),
+    "simulate": ("groundres simulate --example tongue1984 --omega 1.5 --init lco:upper --json",
+                 "groundres simulate --example hammond1974_lagdampers --rpm 260 --json",
+                 "groundres simulate --example hammond1974_hydraulic --rpm 260 --init "
+                 "x=0.01,lag2=3 --equations blades --plot sim.png"),
+    "orbit": ("groundres orbit --example tongue1984 --omega 1.5:3.5:5",
+              "groundres orbit --example hammond1974_hydraulic --rpm 260 --json"),
+    "figures": ("groundres figures --out figs", "groundres figures --out figs --only fig12"),
+    "sweep": ("groundres sweep --example tongue1984 --analysis lco --grid nb=0.02:0.2:10 "
+              "--out r.nc",
+              "groundres sweep --example tongue1984 --analysis linear --grid n0=0.01,0.05 "
+              "--out r.nc --dask   (rerun the same command to resume)"),
+    "report": ("groundres report --example tongue1984 --out report.html",
+               "groundres report --example hammond1974_hydraulic --rpm 150:330 --out h.html "
+               "--quick"),
+    "reliability": ("groundres reliability --model heli.toml --samples 4096 --out rel.nc",
+                    "groundres reliability --model heli.toml --samples 10000 --dask --json"),
+    "spinup": ("groundres spinup --example tongue1984 --omega-from 0.8 --omega-to 2 --rate 1e-3 "
+               "--json",
+               "groundres spinup --example hammond1974_hydraulic --rpm-from 150 --rpm-to 330 "
+               "--rate 5 --plot spin.png"),
+}
 
 
 EXIT_STATUSES = """exit status:
@@ -72,6 +104,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for name in COMMANDS:
         importlib.import_module(f"{__name__}.{name}").register(sub)
+        command = sub.choices[name]
+        command.formatter_class = argparse.RawDescriptionHelpFormatter
+        command.epilog = ("examples:\n" + "\n".join(f"  {e}" for e in EXAMPLES[name]) +
+                          "\n\nexit status: 0 done, 2 bad input, 3 the solver could not "
+                          "answer, 130 interrupted, 143 terminated")
     return parser
 
 

@@ -355,11 +355,14 @@ def _paper_lags(model, equations):
 
 
 def _envelope_coordinate(states, m, names):
-    """The fuselage coordinate that moves most (translations x, y preferred)."""
+    """The fuselage coordinate that moves most after the start (translations x, y
+    preferred): the largest motion over the last 80 % of the run, so that the initial
+    disturbance does not pick it."""
     if m == 0:
         return 0
     trans = [k for k, c in enumerate(names) if c in ("x", "y")] or list(range(m))
-    return max(trans, key=lambda k: float(np.max(np.abs(states[:, k]))))
+    late = states[states.shape[0] // 5:] if states.shape[0] >= 10 else states
+    return max(trans, key=lambda k: float(np.max(np.abs(late[:, k]))))
 
 
 def _hold(p, t, states, j, dt, hold, hold_max, floor, settle_tol, ceiling, sigma, opts):

@@ -4,10 +4,15 @@
         --grid nb=0.02:0.2:10 --grid n0=0.01,0.05 --out results.nc [--dask] \\
         [--scheduler tcp://HOST:PORT] [--workers N]
 
-Rerunning the same command after an interruption computes only what is missing.
+Rerunning the same command after an interruption computes only what is missing;
+stored chunks that are missing, damaged or without a checksum are computed again
+(one line on stderr says how many). ``--overwrite`` recomputes everything, also
+a sweep whose ``OUT.parts`` folder was deleted.
 """
 
 from __future__ import annotations
+
+import sys
 
 import numpy as np
 
@@ -93,7 +98,8 @@ def register(sub) -> None:
     p.add_argument("--dask", action="store_true", help="run on a local Dask cluster")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask cluster")
     p.add_argument("--workers", metavar="N", help="workers of the local cluster (default: CPUs)")
-    p.add_argument("--overwrite", action="store_true", help="discard an existing output")
+    p.add_argument("--overwrite", action="store_true", help="discard an existing output and "
+                   "recompute (also when its OUT.parts folder is gone)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(run=run)
@@ -133,6 +139,8 @@ def run(args) -> int:
             result = run_sweep(spec, args.out, client=client, **options)
     else:
         result = run_sweep(spec, args.out, **options)
+    if result.message:
+        print(f"groundres sweep: warning: {result.message}", file=sys.stderr)
     summary = result.to_dict() | {"analysis": spec.analysis, "shape": list(spec.shape),
                                   "dims": list(result.dataset["status"].dims)}
     if args.json:

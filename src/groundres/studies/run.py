@@ -1,7 +1,10 @@
 """Running a sweep: serially or on Dask, in chunks, resumable, to netCDF.
 
-See :mod:`groundres.sweep` for the layout of the result and
-:mod:`groundres.sweep_store` for how completed chunks survive a crash.
+See :mod:`groundres.studies.spec` for the layout of the result and
+:mod:`groundres.studies.store` for how completed chunks survive a crash and
+why a damaged chunk is computed again rather than trusted. A sweep's result
+does not depend on how often it was interrupted: every point is computed by the
+same pure function of the inputs, whichever run computes it.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from ..model.examples import Example
 from ..model.rotorcraft import Helicopter, Rotorcraft
 from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
                     iter_chunks, make_spec)
-from .store import ChunkStore
+from .store import ChunkStore, fsync_folder, temporary_path
 
 __all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep", "spec_from_dict"]
 
@@ -39,6 +42,9 @@ class SweepResult:
         Points per chunk and number of chunks.
     computed_chunks, skipped_chunks : int
         Chunks computed by this call, and found already done on disk.
+    recomputed_chunks : int
+        Of ``computed_chunks``, those that had been stored but were found
+        missing, damaged or without a checksum, so computed again.
     failed_points, unsuccessful_points : int
         Points with status 1 (an exception) and 2 (the solver reported failure).
     elapsed : float
@@ -46,6 +52,8 @@ class SweepResult:
     warm_up : dict
         Dask only: seconds each worker spent warming up (compiling or loading
         cached kernels) before its first chunk, by worker address.
+    message : str
+        What was recomputed and why (empty when nothing was).
     """
 
     dataset: object = field(repr=False)
@@ -58,6 +66,8 @@ class SweepResult:
     unsuccessful_points: int
     elapsed: float
     warm_up: dict = field(default_factory=dict)
+    recomputed_chunks: int = 0
+    message: str = ""
 
     @property
     def success(self) -> bool:
@@ -94,11 +104,13 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
     on_chunk : callable, optional
         ``on_chunk(chunk, n_done, n_chunks)`` after each chunk is stored.
     overwrite : bool
-        Discard an existing output (even of a different sweep).
+        Discard an existing output (even of a different sweep), or recompute a
+        sweep whose chunk folder is gone.
     """
     t0 = time.perf_counter()
     out = None if out is None else os.fspath(out)
     store, chunk_size, done = _prepare(spec, out, chunk_size, _n_workers(client), overwrite)
+    recomputed = {} if store is None else store.recomputed
     chunks = list(iter_chunks(spec, chunk_size))
     todo = [c for c in chunks if c not in done]
     sink = _Sink(spec, store, chunk_size, len(chunks), done, progress, on_chunk)
@@ -120,7 +132,8 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
                        computed_chunks=len(todo), skipped_chunks=len(chunks) - len(todo),
                        failed_points=int((status == 1).sum()),
                        unsuccessful_points=int((status == 2).sum()),
-                       elapsed=time.perf_counter() - t0, warm_up=warm)
+                       elapsed=time.perf_counter() - t0, warm_up=warm,
+                       recomputed_chunks=len(recomputed), message=_recomputed_message(recomputed))
 
 
 def _prepare(spec, out, chunk_size, workers, overwrite):
@@ -130,12 +143,19 @@ def _prepare(spec, out, chunk_size, workers, overwrite):
         return None, _check_chunk_size(size), set()
     store = ChunkStore(out)
     _check_existing_output(spec, out, store, overwrite)
-    manifest = None if overwrite else store.manifest()
-    if manifest is None or manifest.get("fingerprint") != spec.fingerprint:
-        size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
-        manifest = _manifest(spec, size)
-    size = store.open(manifest, overwrite=overwrite)["chunk_size"]
+    size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
+    size = store.open(_manifest(spec, size), overwrite=overwrite)["chunk_size"]
     return store, _check_chunk_size(size), set(store.done())
+
+
+def _recomputed_message(recomputed: dict) -> str:
+    """``"3 stored chunks recomputed (not trusted): 2 checksum mismatch, 1 missing"``."""
+    if not recomputed:
+        return ""
+    reasons = list(recomputed.values())
+    counts = ", ".join(f"{reasons.count(r)} {r}" for r in dict.fromkeys(reasons))
+    return (f"{len(recomputed)} stored chunk{'s' * (len(recomputed) != 1)} recomputed "
+            f"(not trusted): {counts}")
 
 
 class _Sink:
@@ -185,22 +205,30 @@ def _manifest(spec: SweepSpec, chunk_size: int) -> dict:
 
 
 def _check_existing_output(spec, out, store, overwrite) -> None:
-    """An existing netCDF output must belong to this sweep (or be overwritten)."""
-    if overwrite or not os.path.exists(out) or store.manifest() is not None:
+    """An existing netCDF output must belong to this sweep (or be overwritten).
+
+    With its chunk folder gone the sweep cannot be resumed (the netCDF file is
+    not trusted as a store: it carries no checksums); only ``overwrite``
+    recomputes it.
+    """
+    if overwrite or not os.path.exists(out) or store.exists():
         return
     import xarray as xr
     try:
         with xr.open_dataset(out) as old:
             fingerprint = old.attrs.get("fingerprint")
+            missing = int((old["status"] == -1).sum()) if "status" in old else -1
     except (OSError, ValueError) as exc:
         raise ModelError(f"out {out!r} exists and is not a readable netCDF file ({exc}); "
                          f"choose another output or overwrite") from None
     if fingerprint != spec.fingerprint:
         raise ModelError(f"out {out!r} exists and holds a different sweep; choose another "
                          f"output or overwrite")
-    raise ModelError(f"out {out!r} holds this sweep but its chunk folder {store.dir!r} is "
-                     f"gone, so it cannot be resumed; it is complete if its status has no -1; "
-                     f"overwrite to recompute")
+    state = "complete" if missing == 0 else (
+        f"{missing} points not computed" if missing > 0 else "unreadable status")
+    raise ModelError(f"out {out!r} holds this sweep ({state}) but its chunk folder "
+                     f"{store.dir!r} is gone, so it cannot be resumed; recompute it with "
+                     f"--overwrite (overwrite=True)")
 
 
 def _progress(spec, chunk_size, done, enabled):
@@ -212,13 +240,16 @@ def _progress(spec, chunk_size, done, enabled):
 
 
 def _write_netcdf(ds, out: str) -> None:
-    tmp = f"{out}.tmp-{os.getpid()}"
+    tmp = temporary_path(out)
     try:
         ds.to_netcdf(tmp, engine="netcdf4")
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
         os.replace(tmp, out)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+    fsync_folder(os.path.dirname(out))
 
 
 def spec_from_dict(data: dict) -> SweepSpec:
@@ -245,7 +276,8 @@ def load_sweep(out):
     """The results of the sweep writing ``out``: complete, or as far as it got.
 
     Reads the chunk folder when it exists (an interrupted sweep: points not yet
-    computed have status -1), else the netCDF file.
+    computed have status -1, as have the points of a chunk that fails its
+    checksum), else the netCDF file.
     """
     import xarray as xr
 

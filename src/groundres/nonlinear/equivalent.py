@@ -52,8 +52,8 @@ element group and ``Re lambda = 0``. At one speed every solution is found by a
 scan in ``r`` (log grid) on every oscillatory mode, the element coefficients
 solved self-consistently (Newton) at each ``r`` and the mode followed by its
 shape; each sign change of ``Re lambda`` is refined by Newton on the whole
-system. Branches are continued in speed by pseudo-arclength through folds
-(:mod:`groundres.numerics.continuation`). Stability is Loeb's criterion as in
+system. Branches are continued in speed by pseudo-arclength through folds in
+:mod:`groundres.nonlinear.equivalent_branches`. Stability is Loeb's criterion as in
 :mod:`groundres.nonlinear.cycles`: growing the amplitude at fixed mode shape
 must make the mode decay (``d Re lambda / d r < 0``), and every other root of
 the equivalent model must be stable.
@@ -70,16 +70,14 @@ from ..errors import ModelError
 from ..model.elements import targets
 from ..model.ground import GroundModel, as_ground
 from ..model.units import rad_s_to_rpm
-from ..numerics.continuation import pseudo_arclength
-from ..numerics.newton import newton
+from ..numerics.newton import fd_jacobian, newton
 from ..status import Status
 from ..validation import check_real, check_speeds
 from .describing import equivalent_damping
 
 __all__ = ["equivalent_coefficients", "EquivalentModel", "EquivalentCycle",
-           "EquivalentCycles", "EquivalentResponse", "EquivalentBranch",
-           "EquivalentDiagram", "equivalent_cycles", "equivalent_response",
-           "equivalent_branches"]
+           "EquivalentCycles", "EquivalentResponse", "equivalent_cycles",
+           "equivalent_response"]
 
 _N_THETA = 64            # fast angle samples for laws that need the 2-D torus average
 _N_PHI = 64              # azimuth samples of a blade's phasor (multiblade form)
@@ -498,6 +496,7 @@ class _Track:
         self.ref = np.asarray(ref_vec, complex)
         self.lam = complex(ref_lam)
         self.group = group          # the element group whose amplitude is the scale r
+        self.chord = None           # a Jacobian of the inner solve, reused along the scan
 
     def phasors(self, omega, lam, vec, all_blades=False):
         return self.em.phasors(omega, lam, vec, all_blades=all_blades, ref=self.group)
@@ -838,6 +837,16 @@ def _inner(em, track, u, s, w):
         if np.max(np.abs(f_new)) > 0.8 * np.max(np.abs(f)):
             break                   # not contracting: Newton
         x, f = x_new, f_new
+    # chord Newton: the Jacobian of an earlier scan point (one evaluation per step), then
+    # a fresh one at this point, then full Newton
+    if x.size > 1:
+        for fresh in (False, True):
+            if fresh or track.chord is None or track.chord.shape != (x.size, x.size):
+                track.chord = fd_jacobian(fun)(x)
+            chord = track.chord
+            res = newton(fun, x, lambda _: chord, xtol=1e-8, maxiter=8)
+            if res.success:
+                return res.x, True
     res = newton(fun, x, None, xtol=1e-10, maxiter=20)
     return (res.x, True) if res.success else (u, False)
 
@@ -883,104 +892,10 @@ def equivalent_response(model, speeds, *, n_scan: int = 120) -> EquivalentRespon
                               at_speed=tuple(_cycles_at(em, float(x), n_scan) for x in w))
 
 
-# -- branches in speed -------------------------------------------------------------------------
+def __getattr__(name):
+    # the branches in speed live in groundres.nonlinear.equivalent_branches
+    if name in ("EquivalentBranch", "EquivalentDiagram", "equivalent_branches"):
+        from importlib import import_module
 
-@dataclass(frozen=True)
-class EquivalentBranch:
-    """A branch of cycles continued in speed (arclength order)."""
-
-    cycles: tuple = field(repr=False)
-    folds: tuple
-    status: Status
-
-    @property
-    def speed(self) -> np.ndarray:
-        return np.array([c.speed for c in self.cycles])
-
-    @property
-    def stable(self) -> np.ndarray:
-        return np.array([c.stable for c in self.cycles])
-
-    def amplitude(self, coordinate: str = "x") -> np.ndarray:
-        return np.array([c.body_amplitudes[coordinate] for c in self.cycles])
-
-    @property
-    def lag_amplitude(self) -> np.ndarray:
-        return np.array([c.lag_amplitude for c in self.cycles])
-
-
-@dataclass(frozen=True)
-class EquivalentDiagram:
-    """Every branch on a speed range."""
-
-    model: GroundModel = field(repr=False)
-    speed_range: tuple
-    branches: tuple
-    seeds: EquivalentResponse = field(repr=False)
-
-    @property
-    def success(self) -> bool:
-        return all(b.status.success for b in self.branches)
-
-
-def equivalent_branches(model, lo: float, hi: float, *, n_seeds: int = 12,
-                        n_scan: int = 160, max_steps: int = 400) -> EquivalentDiagram:
-    """The limit-cycle branches on ``[lo, hi]``: seeds at ``n_seeds`` speeds, continued.
-
-    Each seed cycle not already on a traced branch is continued both ways in
-    speed by pseudo-arclength on ``(u, log r, speed)``, through folds.
-    """
-    em = model if isinstance(model, EquivalentModel) else EquivalentModel(model)
-    lo = check_real("lo", lo, 0.0, low_open=True)
-    hi = check_real("hi", hi, lo, low_open=True)
-    seeds = equivalent_response(em, np.linspace(lo, hi, n_seeds), n_scan=n_scan)
-    branches = []
-    w_ref = em.reference_frequency
-    for cycle in seeds.cycles:
-        if any(_on_branch(cycle, b) for b in branches):
-            continue
-        pieces = []
-        for direction in (-1.0, 1.0):
-            track = _Track(em, cycle.vector, complex(0.0, cycle.frequency), cycle.reference)
-
-            def fun(x, track=track):
-                return track.residual(x[:-2], x[-2], x[-1] * w_ref)
-
-            u0 = np.concatenate([cycle.unknowns, [math.log(cycle.scale), cycle.speed / w_ref]])
-            res = pseudo_arclength(fun, u0, direction=direction, ds=0.02, ds_max=0.2,
-                                   max_steps=max_steps, bounds=(lo / w_ref, hi / w_ref),
-                                   tol=1e-10)
-            pieces.append((res, track))
-        cycles, folds, status = _join(em, pieces, w_ref)
-        branches.append(EquivalentBranch(cycles=tuple(cycles), folds=tuple(folds),
-                                         status=status))
-    return EquivalentDiagram(model=em.model, speed_range=(lo, hi), branches=tuple(branches),
-                             seeds=seeds)
-
-
-def _join(em, pieces, w_ref):
-    (back, tb), (fwd, tf) = pieces
-    cycles, folds = [], []
-    for res, track, rev in ((back, tb, True), (fwd, tf, False)):
-        pts = res.points[::-1] if rev else res.points
-        if not rev:
-            pts = pts[1:]
-        for x in pts:
-            track_pt = track
-            cycles.append(_cycle(em, track_pt, x[:-2], x[-2], x[-1] * w_ref, Status.CONVERGED))
-        folds.extend(float(f.parameter * w_ref) for f in res.folds if f.success)
-    status = back.status if not back.success else fwd.status
-    return cycles, sorted(set(folds)), status
-
-
-def _on_branch(cycle, branch) -> bool:
-    sp = branch.speed
-    if sp.size < 2 or not (sp.min() - 1e-9 <= cycle.speed <= sp.max() + 1e-9):
-        return False
-    for a, b in zip(branch.cycles[:-1], branch.cycles[1:]):
-        if min(a.speed, b.speed) - 1e-12 <= cycle.speed <= max(a.speed, b.speed) + 1e-12:
-            t = 0.0 if b.speed == a.speed else (cycle.speed - a.speed) / (b.speed - a.speed)
-            s = math.log(a.scale) + t * (math.log(b.scale) - math.log(a.scale))
-            if abs(s - math.log(cycle.scale)) < 0.02:
-                return True
-    return False
+        return getattr(import_module(f"{__package__}.equivalent_branches"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

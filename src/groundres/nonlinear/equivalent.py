@@ -701,8 +701,9 @@ def _start_modes(em: EquivalentModel, omega):
         picked = []
         for lam_j, v in seeds:
             if any(abs(lam_j.real - q[0].real) < 1e-9 * em.reference_frequency and
-                   _mac(v, np.conj(q[1])) > 0.99 for q in picked):
-                continue
+                   (_mac(v, np.conj(q[1])) > 0.99 or abs(lam_j - q[0]) < 1e-9 * abs(q[0]))
+                   for q in picked):
+                continue                # a conjugate, or a repeated multiplier's twin
             picked.append((lam_j, v))
         seeds = picked[:3]
     return u0, seeds
@@ -839,7 +840,7 @@ def _inner(em, track, u, s, w):
         x, f = x_new, f_new
     # chord Newton: the Jacobian of an earlier scan point (one evaluation per step), then
     # a fresh one at this point, then full Newton
-    if x.size > 1:
+    if x.size > 1 and em.multiblade:     # (measured slower in the Floquet form)
         for fresh in (False, True):
             if fresh or track.chord is None or track.chord.shape != (x.size, x.size):
                 track.chord = fd_jacobian(fun)(x)

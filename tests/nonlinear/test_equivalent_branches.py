@@ -33,7 +33,7 @@ from groundres.model.units import rpm_to_rad_s
 from groundres.nonlinear import branch_diagram, limit_cycles
 from groundres.nonlinear.curve import amplitude_on_curve
 from groundres.nonlinear.equivalent import equivalent_cycles
-from groundres.nonlinear.equivalent_branches import equivalent_branches
+from groundres.nonlinear.equivalent_continuation import equivalent_branches
 from groundres.status import Status
 
 

@@ -22,9 +22,10 @@ _EXPORTS = {
     ),
     'equivalent': (
         'equivalent_coefficients', 'EquivalentModel', 'EquivalentCycle', 'EquivalentCycles',
-        'EquivalentResponse', 'EquivalentBranch', 'EquivalentDiagram', 'equivalent_cycles',
-        'equivalent_response', 'equivalent_branches',
+        'EquivalentResponse', 'equivalent_cycles', 'equivalent_response',
     ),
+    'equivalent_continuation': ('EquivalentFold', 'EquivalentBranch', 'EquivalentDiagram',
+                                'equivalent_branches',),
     'jumps': ('Jump', 'Hysteresis', 'hysteresis',),
     'junction': (
         'BranchJunction', 'Junction', 'JunctionCurve', 'branch_junction', 'junction_curve',

@@ -53,7 +53,7 @@ scan in ``r`` (log grid) on every oscillatory mode, the element coefficients
 solved self-consistently (Newton) at each ``r`` and the mode followed by its
 shape; each sign change of ``Re lambda`` is refined by Newton on the whole
 system. Branches are continued in speed by pseudo-arclength through folds in
-:mod:`groundres.nonlinear.equivalent_branches`. Stability is Loeb's criterion as in
+:mod:`groundres.nonlinear.equivalent_continuation`. Stability is Loeb's criterion as in
 :mod:`groundres.nonlinear.cycles`: growing the amplitude at fixed mode shape
 must make the mode decay (``d Re lambda / d r < 0``), and every other root of
 the equivalent model must be stable.
@@ -892,11 +892,3 @@ def equivalent_response(model, speeds, *, n_scan: int = 120) -> EquivalentRespon
     return EquivalentResponse(model=em.model, speeds=w,
                               at_speed=tuple(_cycles_at(em, float(x), n_scan) for x in w))
 
-
-def __getattr__(name):
-    # the branches in speed live in groundres.nonlinear.equivalent_branches
-    if name in ("EquivalentBranch", "EquivalentDiagram", "equivalent_branches"):
-        from importlib import import_module
-
-        return getattr(import_module(f"{__package__}.equivalent_branches"), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -12,6 +12,7 @@ _EXPORTS = {
         'KINEMATICS', 'damper_element', 'mbc_params', 'blades_params', 'ground_params',
         'ground_multiblade_params', 'forced_params', 'quasilinear_amplitude', 'state_size',
     ),
+    'ground_orbit_branches': ('GroundOrbitBranch', 'ground_orbit_branch',),
     'ground_orbits': (
         'GroundOrbit', 'GroundOrbits', 'ground_periodic_orbits', 'ground_orbit_from_seed',
         'multiblade_vector_field', 'equivalent_seed',

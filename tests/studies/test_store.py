@@ -126,6 +126,17 @@ def test_a_damaged_manifest_discards_the_store(tmp_path, reference, what):
     _same(out, reference)
 
 
+def test_a_damaged_store_does_not_hide_another_sweeps_output(tmp_path):
+    out, parts = _finished(tmp_path)
+    _flip(parts / MANIFEST)
+    other = make_spec(get_example("tongue1984"), "linear", np.linspace(0.5, 8.0, 40),
+                      {"nb": [0.3]})
+    before = out.read_bytes()
+    with pytest.raises(ModelError, match="exists and holds a different sweep"):
+        run_sweep(other, out)
+    assert out.read_bytes() == before
+
+
 @pytest.mark.parametrize("complete", [True, False])
 def test_a_deleted_chunk_folder_needs_overwrite(tmp_path, reference, complete):
     out, parts = _finished(tmp_path)

@@ -209,9 +209,10 @@ def _check_existing_output(spec, out, store, overwrite) -> None:
 
     With its chunk folder gone the sweep cannot be resumed (the netCDF file is
     not trusted as a store: it carries no checksums); only ``overwrite``
-    recomputes it.
+    recomputes it. A chunk folder whose manifest cannot be trusted says
+    nothing about whose output this is, so the netCDF file decides.
     """
-    if overwrite or not os.path.exists(out) or store.exists():
+    if overwrite or not os.path.exists(out) or _trusted_store(store):
         return
     import xarray as xr
     try:
@@ -224,11 +225,20 @@ def _check_existing_output(spec, out, store, overwrite) -> None:
     if fingerprint != spec.fingerprint:
         raise ModelError(f"out {out!r} exists and holds a different sweep; choose another "
                          f"output or overwrite")
+    if store.exists():
+        return                  # this sweep's damaged store: recomputed by store.open
     state = "complete" if missing == 0 else (
         f"{missing} points not computed" if missing > 0 else "unreadable status")
     raise ModelError(f"out {out!r} holds this sweep ({state}) but its chunk folder "
                      f"{store.dir!r} is gone, so it cannot be resumed; recompute it with "
                      f"--overwrite (overwrite=True)")
+
+
+def _trusted_store(store) -> bool:
+    try:
+        return store.manifest() is not None
+    except ModelError:
+        return False
 
 
 def _progress(spec, chunk_size, done, enabled):

@@ -32,7 +32,7 @@ def test_bad_parameters_are_named(field, value, fragment):
 
 
 def test_n_blades_and_per_blade_damping_checked():
-    with pytest.raises(ModelError, match="n_blades must be an integer in \[2, 100\], got 1"):
+    with pytest.raises(ModelError, match=r"n_blades must be an integer in \[2, 100\], got 1"):
         Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0, n_blades=1)
     with pytest.raises(ModelError, match="one entry per blade"):
         Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0, blade_damping=(0.1, 0.1))

@@ -76,7 +76,13 @@ def test_small_epsilon_decouples(p, w):
                           np.roots(lag_minus)])
     cost = np.abs(roots[:, None] - ref[None, :])
     i, j = linear_sum_assignment(cost)
-    assert cost[i, j].max() < np.sqrt(1e-8) * (1 + np.abs(ref).max())
+    # a coupling of size eps moves a simple root by O(eps) and a k-fold root (the
+    # uncoupled fuselage and lag roots coincide, e.g. nu0 = pb0 = 0 at w = 1) by
+    # O(eps^(1/k)) (perturbation of a multiple root); the bound below is the k = 2 one
+    # for simple and double roots and follows the cluster size beyond
+    cluster = int(np.max(np.sum(np.abs(ref[:, None] - ref[None, :]) < 1e-2, axis=1)))
+    bound = np.sqrt(1e-8) if cluster <= 2 else 2.0 * 1e-8 ** (1.0 / cluster)
+    assert cost[i, j].max() < bound * (1 + np.abs(ref).max())
 
 
 @settings(max_examples=30, deadline=None)

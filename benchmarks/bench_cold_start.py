@@ -5,7 +5,9 @@ Three numbers against baselines measured in the same run (issue 11, part 4):
 1. cold start: ``groundres simulate`` in a new process with an empty numba cache
    (``NUMBA_CACHE_DIR`` a fresh folder: every compiled function is compiled), for the
    paper's model (``--example tongue1984 --omega 2``) and for a general model
-   (``--example hammond1974_hydraulic --rpm 260``: the other kernel);
+   (``--example hammond1974_hydraulic --rpm 260``: gear dampers on identical blades, run
+   on the multiblade equations by the same constant-matrix kernel) and a model with
+   lag dampers (``hammond1974_lagdampers``: the general kernel);
 2. warm: the same commands again with that cache filled;
 3. single run: the compiled kernel against scipy ``solve_ivp`` DOP853 with a Python
    right-hand side (``benchmarks/bench_integrate.py``'s problem).
@@ -27,9 +29,10 @@ import time
 COMMANDS = {
     "paper (tongue1984, omega~ 2)": ["simulate", "--example", "tongue1984", "--omega", "2",
                                     "--json"],
-    "general (hammond1974_hydraulic, 260 rpm)": ["simulate", "--example",
-                                                 "hammond1974_hydraulic", "--rpm", "260",
-                                                 "--json"],
+    "general, gear dampers (hammond1974_hydraulic, 260 rpm; multiblade equations)": [
+        "simulate", "--example", "hammond1974_hydraulic", "--rpm", "260", "--json"],
+    "general, lag dampers (hammond1974_lagdampers, 260 rpm; the general kernel)": [
+        "simulate", "--example", "hammond1974_lagdampers", "--rpm", "260", "--json"],
 }
 
 

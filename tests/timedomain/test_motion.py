@@ -157,3 +157,23 @@ def test_cli_general_route_bad_input(argv, needle, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert needle in err and err.count("\n") == 1
+
+
+def test_multiblade_route_equals_the_blade_route(monkeypatch):
+    # gear dampers on identical blades run on the multiblade equations (constant
+    # coefficients); the inverse Coleman transform gives the blade angles back. Oracle:
+    # the individual-blade equations from the same start (lag angles and rates too)
+    import groundres.timedomain.motion as motion
+
+    g = get_example("hammond1974_hydraulic").ground
+    assert motion._multiblade_applies(g, "linear")
+    assert not motion._multiblade_applies(get_example("hammond1974_lagdampers").ground, "linear")
+    init = "x=0.01,lag2=3,lag1_dot=2"
+    a = simulate_ground(g, W260, init=init, t_end=30.0, t_max=30.0)
+    monkeypatch.setattr(motion, "_multiblade_applies", lambda *_: False)
+    b = simulate_ground(g, W260, init=init, t_end=30.0, t_max=30.0)
+    n = min(a.t.size, b.t.size)
+    np.testing.assert_array_equal(a.t[:n], b.t[:n])
+    scale = np.max(np.abs(b.states[:n]), axis=0) + 1e-12
+    assert np.max(np.abs(a.states[:n] - b.states[:n]) / scale) < 1e-5
+    assert a.amplitudes["y"] == pytest.approx(b.amplitudes["y"], rel=1e-6)

@@ -9,6 +9,13 @@ steady state as :class:`~groundres.status.Status` ``PERIODIC``,
 on an anisotropic fuselage see two frequencies), ``DECAYED``, ``DIVERGED``
 (with its growth rate: an answer, not a failure) or ``NOT_SETTLED``.
 
+Gear dampers (velocity laws on fuselage coordinates) on identical blades (n >= 3)
+with linear kinematics: the multiblade (Coleman) equations hold the same motion
+with constant coefficients; they are integrated instead (by the constant-matrix
+kernel, faster and already compiled by the paper's route) and the blade angles
+recovered by the inverse transform (tests/timedomain/test_motion.py: the two
+routes agree to 1e-6 from the same start).
+
 Amplitudes are half the peak-to-peak of each coordinate over a final window of
 at least ``n_window`` periods and a quarter of the run (the envelope of a
 modulated motion); the frequency is that of the fuselage coordinate that moves
@@ -29,7 +36,9 @@ from ..model.units import rad_s_to_rpm
 from ..numerics.spectra import cycles, spectrum
 from ..status import Status
 from ..validation import check_int, check_real
-from .equations import ground_params
+from ..model.elements import targets
+from ..model.ground import multiblade_coordinates
+from .equations import ground_multiblade_params, ground_params
 from .kernel import integrate
 from .simulate import _growth, _verdict
 
@@ -204,7 +213,12 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
     t_max = 4.0 * t_end if t_max is None else check_real("t_max", t_max, t_end, 1e8)
     n_window = check_int("n_window", n_window, 2, 10000)
     ceiling = (1e6 if g.units == "scaled" else 10.0) if ceiling is None else ceiling
-    p = ground_params(g, w, kinematics)
+    multiblade = _multiblade_applies(g, kinematics)
+    if multiblade:          # the same motion, constant coefficients (module docstring)
+        p = ground_multiblade_params(g, w)
+        y0 = _blades_to_multiblade(g, w, y0)
+    else:
+        p = ground_params(g, w, kinematics)
     dt = 2.0 * math.pi / (check_int("samples_per_period", samples_per_period, 8, 4096)
                           * (high + w))
     m, n = g.n_body, g.n_blades
@@ -250,11 +264,68 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
         if res.success:
             window = (t.size, t.size + res.t.size)
             t, states = np.concatenate([t, res.t]), np.vstack([states, res.y.T])
+    if multiblade:
+        states = _multiblade_to_blades(g, w, t, states)
     amps, hub, lag, freq = _steady(g, t, states, window, status, j)
     return GroundSimulation(model=g, speed=w, kinematics=kinematics, init=parsed, t=t,
                             states=states, amplitudes=amps, hub_amplitudes=hub,
                             lag_amplitudes=lag, frequency=freq, growth_rate=growth,
                             status=status, message=message, nfev=int(nfev), window=window)
+
+
+def _multiblade_applies(g, kinematics) -> bool:
+    """Identical blades (n >= 3), linear kinematics, velocity laws on the fuselage only:
+    the multiblade equations hold the same motion with constant coefficients, run by
+    the constant-matrix kernel (faster, and the one kernel the paper's route compiles)."""
+    if kinematics != "linear" or not g.has_multiblade_form:
+        return False
+    return all(t.vector is not None and t.law.velocity_only for t in targets(g))
+
+
+def _harmonics(n):
+    """Per multiblade lag coordinate: (kind, h) with kind 0 collective, 'c', 's', 'd'."""
+    out = []
+    for name in multiblade_coordinates(n):
+        tag = name[4:]
+        out.append(("0", 0) if tag == "0" else ("d", 0) if tag == "d" else (tag[-1], int(tag[:-1])))
+    return out
+
+
+def _blade_matrix(n, psi):
+    """``zeta_k = sum_c B[..., k, c] z_c`` and ``d B / d psi`` at blade-1 azimuths ``psi``
+    (any shape): the inverse multiblade (Coleman) transform."""
+    psi = np.asarray(psi, dtype=float)[..., None]
+    az = psi + 2.0 * np.pi * np.arange(n) / n                    # (..., n)
+    b = np.zeros(az.shape + (n,))
+    db = np.zeros_like(b)
+    for c, (kind, h) in enumerate(_harmonics(n)):
+        if kind == "0":
+            b[..., c] = 1.0
+        elif kind == "d":
+            b[..., c] = (-1.0) ** np.arange(n)
+        elif kind == "c":
+            b[..., c], db[..., c] = np.cos(h * az), -h * np.sin(h * az)
+        else:
+            b[..., c], db[..., c] = np.sin(h * az), h * np.cos(h * az)
+    return b, db
+
+
+def _blades_to_multiblade(g, w, y):
+    m, n = g.n_body, g.n_blades
+    b, db = _blade_matrix(n, 0.0)
+    z = np.linalg.solve(b, y[m:m + n])
+    zd = np.linalg.solve(b, y[2 * m + n:] - w * db @ z)
+    return np.concatenate([y[:m], z, y[m + n:2 * m + n], zd])
+
+
+def _multiblade_to_blades(g, w, t, states):
+    m, n = g.n_body, g.n_blades
+    b, db = _blade_matrix(n, w * np.asarray(t, dtype=float))      # (T, n, n)
+    z, zd = states[:, m:m + n], states[:, 2 * m + n:]
+    out = states.copy()
+    out[:, m:m + n] = np.einsum("tkc,tc->tk", b, z)
+    out[:, 2 * m + n:] = np.einsum("tkc,tc->tk", b, zd) + w * np.einsum("tkc,tc->tk", db, z)
+    return out
 
 
 def _steady(g, t, states, window, status, j):

@@ -203,3 +203,15 @@ law = {law = "relief_valve", c1 = 4000.0, v_relief = 0.05, c2 = 400.0}
     with pytest.raises(ModelError, match="element") as info:
         load_model(path)
     assert needle in str(info.value) and str(path) in str(info.value)
+
+
+def test_bad_element_target_names_its_table(tmp_path):
+    text = open(shipped_model_path("hammond1974_failed")).read() + """
+[[element]]
+at = "q"
+law = {law = "quadratic", g = 1.0}
+"""
+    path = _write(tmp_path, text)
+    with pytest.raises(ModelError, match=r"\[\[element\]\] 1: at must be") as info:
+        load_model(path)
+    assert str(path) in str(info.value) and "'q'" in str(info.value)

@@ -221,3 +221,17 @@ def test_shooting_agrees_with_harmonic_balance(orbits):
         assert xk[1::2].max() < 1e-12 * xk[0]
         # the third harmonic agrees with the shot orbit's FFT
         assert abs(xk[2] - orb.harmonics[3]) < 1e-3 * orb.amplitude
+
+
+def test_huge_df_cycle_is_not_shot_and_says_why():
+    # nu0 = 0: the DF finds a second cycle at X~ ~ 7e6 (a nearly neutral, saturated mode);
+    # shooting that stiff orbit took minutes. It is reported as not shot, the small one
+    # is still shot
+    from groundres import Rotorcraft
+    from groundres.timedomain.orbits import MAX_SEED_AMPLITUDE, periodic_orbit
+
+    model = Rotorcraft(epsilon=0.04, nu0=0.0, n0=0.025, nb=0.04)
+    small, huge = periodic_orbit(model, 1.5, "all")
+    assert small.success and small.amplitude < 1.0
+    assert not huge.success and "not shot" in huge.message
+    assert f"{MAX_SEED_AMPLITUDE:g}" in huge.message

@@ -26,6 +26,8 @@ n >= 3 blades, so the orbits here are also those of the individual blades.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -246,7 +248,7 @@ def periodic_orbit(model: Rotorcraft, omega: float, which: str | int = "all", *,
     """
     cycles = limit_cycles(model, omega).cycles
     if which == "all":
-        return [orbit_from_seed(model, omega, *df_seed(c), tol=tol) for c in cycles]
+        return [_shoot(model, omega, c, tol) for c in cycles]
     if not cycles:
         raise ModelError(f"omega = {omega:g}: the describing function predicts no limit "
                          f"cycle to seed from (which = {which!r})")
@@ -254,4 +256,22 @@ def periodic_orbit(model: Rotorcraft, omega: float, which: str | int = "all", *,
     if not isinstance(index, int) or not -len(cycles) <= index < len(cycles):
         raise ModelError(f"which must be 'all', 'upper', 'lower' or an index in "
                          f"[0, {len(cycles) - 1}], got {which!r}")
-    return orbit_from_seed(model, omega, *df_seed(cycles[index]), tol=tol)
+    return _shoot(model, omega, cycles[index], tol)
+
+
+#: DF cycles larger than this (x~) are not shot: far outside the small-motion model
+#: (x~ = gamma x, gamma ~ 10 1/m), and the stiff orbit would take the integrator minutes
+MAX_SEED_AMPLITUDE = 1e4
+
+
+def _shoot(model, omega, cycle, tol):
+    y0, period = df_seed(cycle)
+    if cycle.amplitude <= MAX_SEED_AMPLITUDE:
+        return orbit_from_seed(model, omega, y0, period, tol=tol)
+    return PeriodicOrbit(
+        omega=float(omega), period=float(period), frequency=2 * np.pi / period,
+        amplitude=math.nan, max_abs_x=math.nan, harmonics=np.full(6, math.nan),
+        y0=np.asarray(y0, float), multipliers=np.zeros(0, complex),
+        trivial_multiplier=complex(math.nan), stable=False, success=False,
+        message=(f"not shot: the describing-function cycle X~ = {cycle.amplitude:.3g} is "
+                 f"beyond {MAX_SEED_AMPLITUDE:g}, outside the small-motion model"))

@@ -16,6 +16,7 @@ from ..errors import ModelError
 from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
+    "int_option",
     "Target",
     "target_from_args",
     "target_speeds",
@@ -137,6 +138,17 @@ def model_from_args(args) -> Rotorcraft:
     if base["blade_damping"] is not None:
         base["blade_damping"] = tuple(base["blade_damping"])
     return Rotorcraft(**base)
+
+
+def int_option(name: str, text, low: int):
+    """An integer option ``--name`` (None when not given), ModelError below ``low``."""
+    if text is None:
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        raise ModelError(f"--{name} must be an integer >= {low}, got {text!r}") from None
+    return check_int(f"--{name}", value, low)
 
 
 def _int_or_text(text):

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
-from ._common import check_out_path, emit_json, parse_float, parse_omega
+from ._common import check_out_path, emit_json, int_option, parse_float, parse_omega
 
 __all__ = ["register", "run"]
 
@@ -51,18 +51,6 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def _int(name: str, text, low: int):
-    if text is None:
-        return None
-    try:
-        value = int(text)
-    except ValueError:
-        raise ModelError(f"--{name} must be an integer >= {low}, got {text!r}") from None
-    if value < low:
-        raise ModelError(f"--{name} must be an integer >= {low}, got {value}")
-    return value
-
-
 def _speeds(args, example):
     from ..model.units import rpm_to_rad_s
 
@@ -91,18 +79,18 @@ def run(args) -> int:
     example = load_model(args.model)
     uncertainty = read_uncertainty(args.model, example)
     speeds = _speeds(args, example)
-    samples = _int("samples", args.samples, 1)
-    seed = _int("seed", args.seed, 0)
+    samples = int_option("samples", args.samples, 1)
+    seed = int_option("seed", args.seed, 0)
     seed = seed if seed is not None else (uncertainty.seed if uncertainty.seed is not None
                                           else 0)
     confidence = parse_float("--confidence", args.confidence)
     if not 0.0 < confidence < 1.0:
         raise ModelError(f"--confidence must be in (0, 1), got {confidence:g}")
     options = dict(samples=samples, method=args.method, seed=seed, confidence=confidence,
-                   interval=args.interval, sobol_samples=_int("sobol", args.sobol, 0),
-                   chunk_size=_int("chunk-size", args.chunk_size, 1), out=args.out,
+                   interval=args.interval, sobol_samples=int_option("sobol", args.sobol, 0),
+                   chunk_size=int_option("chunk-size", args.chunk_size, 1), out=args.out,
                    overwrite=args.overwrite)
-    workers = _int("workers", args.workers, 1)
+    workers = int_option("workers", args.workers, 1)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)       # power of two: said in --help
         if args.dask or workers is not None:

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..validation import check_int
 from ..errors import ModelError
-from ._common import check_out_path, emit_json, parse_float, parse_omega
+from ._common import check_out_path, emit_json, int_option, parse_float, parse_omega
 
 __all__ = ["register", "run", "add_source_options", "example_from_args", "parse_grid"]
 
@@ -109,16 +109,6 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def _int_option(name, text, low):
-    if text is None:
-        return None
-    try:
-        value = int(text)
-    except ValueError:
-        raise ModelError(f"--{name} must be an integer >= {low}, got {text!r}") from None
-    return check_int(f"--{name}", value, low)
-
-
 @contextlib.contextmanager
 def _quiet_on_signals():
     """Ctrl-C or SIGTERM silences logging, then interrupts as it would have.
@@ -164,8 +154,8 @@ def run(args) -> int:
                          f"drop --omega/--rpm (sweep it with --grid)")
     spec = make_spec(example, args.analysis, speeds_from_args(args, example),
                      parse_grid(args.grid))
-    chunk_size = _int_option("chunk-size", args.chunk_size, 1)
-    workers = _int_option("workers", args.workers, 1)
+    chunk_size = int_option("chunk-size", args.chunk_size, 1)
+    workers = int_option("workers", args.workers, 1)
     if args.scheduler and workers is not None:
         raise ModelError("--workers applies to a local cluster, not to --scheduler")
     options = dict(chunk_size=chunk_size, progress=not args.quiet, overwrite=args.overwrite)

@@ -77,26 +77,19 @@ _GENERAL_COUNT = 12
 def _general_row(cycle, si: bool) -> dict:
     import math
 
-    from ..model.units import rad_s_to_rpm
+    from ..model.units import amplitude_keys, rad_s_to_rpm
 
     row = {"rad_s" if si else "omega": cycle.speed}
     if si:
         row = {"rpm": float(rad_s_to_rpm(cycle.speed))} | row
         row["frequency_rad_s"] = cycle.frequency
         row["frequency_hz"] = cycle.frequency / (2.0 * math.pi)
-        for name, a in cycle.body_amplitudes.items():
-            if name in ("roll", "pitch"):
-                row[f"amplitude_{name}_deg"] = math.degrees(a)
-            else:
-                row[f"amplitude_{name}_m"] = a
-        row["hub_amplitude_x_m"], row["hub_amplitude_y_m"] = cycle.hub_amplitudes
-        row.setdefault("amplitude_x_m", cycle.hub_amplitudes[0])
-        row.setdefault("amplitude_y_m", cycle.hub_amplitudes[1])
+        row |= amplitude_keys(cycle.body_amplitudes, cycle.hub_amplitudes)
         row["lag_amplitude_deg"] = math.degrees(cycle.lag_amplitude)
         row["lag_amplitudes_deg"] = [math.degrees(v) for v in cycle.lag_amplitudes]
     else:
         row["frequency"] = cycle.frequency
-        row |= {f"amplitude_{k}": v for k, v in cycle.body_amplitudes.items()}
+        row |= amplitude_keys(cycle.body_amplitudes, cycle.hub_amplitudes, si=False)
         row["lag_amplitude_rad"] = cycle.lag_amplitude
     row.update({"stable": bool(cycle.stable), "growth_slope": cycle.growth_slope,
                 "others_stable": bool(cycle.others_stable), "status": cycle.status.code,

@@ -7,12 +7,14 @@ the same number for the same quantity.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..validation import check_int
 
 __all__ = ["blade_lag_angles", "peak_lag_angle", "rpm_to_rad_s", "rad_s_to_rpm",
-           "rad_s_to_hz"]
+           "rad_s_to_hz", "amplitude_keys"]
 
 
 def blade_lag_angles(eta, phi, psi, n_blades: int):
@@ -80,3 +82,25 @@ def peak_lag_angle(eta, phi, n_blades: int):
     """
     h, f = np.asarray(eta), np.asarray(phi)
     return (np.abs(f - 1j * h) + np.abs(f + 1j * h)) / check_int("n_blades", n_blades, 3)
+
+
+def amplitude_keys(amplitudes: dict, hub, si: bool = True) -> dict:
+    """Output keys of fuselage amplitudes (coordinate -> amplitude) and the hub's (x, y).
+
+    SI: ``amplitude_<coordinate>_m`` (translations, modes) or ``_deg`` (roll, pitch),
+    ``hub_amplitude_x_m``, ``hub_amplitude_y_m``, and ``amplitude_x_m``,
+    ``amplitude_y_m`` taken from the hub where the fuselage has no such coordinate
+    (a modal fuselage). Nondimensional: ``amplitude_<coordinate>``.
+    """
+    if not si:
+        return {f"amplitude_{name}": a for name, a in amplitudes.items()}
+    out = {}
+    for name, a in amplitudes.items():
+        if name in ("roll", "pitch"):
+            out[f"amplitude_{name}_deg"] = math.degrees(a)
+        else:
+            out[f"amplitude_{name}_m"] = a
+    out["hub_amplitude_x_m"], out["hub_amplitude_y_m"] = hub
+    out.setdefault("amplitude_x_m", hub[0])
+    out.setdefault("amplitude_y_m", hub[1])
+    return out

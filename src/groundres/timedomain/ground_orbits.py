@@ -53,7 +53,7 @@ from scipy.integrate import solve_ivp
 from ..errors import ModelError
 from ..model.elements import targets
 from ..model.ground import GroundModel, as_ground
-from ..model.units import rad_s_to_rpm
+from ..model.units import amplitude_keys, rad_s_to_rpm
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
 from ..status import Status
 from ..validation import check_real
@@ -127,19 +127,12 @@ class GroundOrbit:
                    "frequency_rad_s": self.frequency,
                    "frequency_hz": self.frequency / (2.0 * math.pi),
                    "period_s": self.period} | out
-            for name, a in self.amplitudes.items():
-                if name in ("roll", "pitch"):
-                    out[f"amplitude_{name}_deg"] = math.degrees(a)
-                else:
-                    out[f"amplitude_{name}_m"] = a
-            out["hub_amplitude_x_m"], out["hub_amplitude_y_m"] = self.hub_amplitudes
-            out.setdefault("amplitude_x_m", self.hub_amplitudes[0])
-            out.setdefault("amplitude_y_m", self.hub_amplitudes[1])
+            out |= amplitude_keys(self.amplitudes, self.hub_amplitudes)
             out["lag_amplitude_deg"] = math.degrees(self.lag_amplitude)
         else:
             out = {"omega": self.speed, "frequency": self.frequency,
                    "period": self.period} | out
-            out |= {f"amplitude_{k}": v for k, v in self.amplitudes.items()}
+            out |= amplitude_keys(self.amplitudes, self.hub_amplitudes, si=False)
             out["hub_amplitude_x"], out["hub_amplitude_y"] = self.hub_amplitudes
             out["lag_amplitude_rad"] = self.lag_amplitude
         return out

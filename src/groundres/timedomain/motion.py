@@ -32,7 +32,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_ground
-from ..model.units import rad_s_to_rpm
+from ..model.units import amplitude_keys, rad_s_to_rpm
 from ..numerics.spectra import cycles, spectrum
 from ..status import Status
 from ..validation import check_int, check_real
@@ -108,18 +108,12 @@ class GroundSimulation:
         if si:
             out = {"rpm": float(rad_s_to_rpm(self.speed)), "rad_s": self.speed} | out
             out["frequency_hz"] = self.frequency / (2.0 * math.pi)
-            for name, a in self.amplitudes.items():
-                unit = "deg" if name in ("roll", "pitch") else "m"
-                out[f"amplitude_{name}_{unit}"] = math.degrees(a) if unit == "deg" else a
-            out["hub_amplitude_x_m"], out["hub_amplitude_y_m"] = self.hub_amplitudes
-            if "amplitude_x_m" not in out:
-                out["amplitude_x_m"], out["amplitude_y_m"] = self.hub_amplitudes
-            out.setdefault("amplitude_y_m", self.hub_amplitudes[1])
+            out |= amplitude_keys(self.amplitudes, self.hub_amplitudes)
             out["lag_amplitude_deg"] = math.degrees(self.lag_amplitude)
             out["lag_amplitudes_deg"] = np.degrees(self.lag_amplitudes).tolist()
         else:
             out = {"omega": self.speed} | out
-            out |= {f"amplitude_{k}": v for k, v in self.amplitudes.items()}
+            out |= amplitude_keys(self.amplitudes, self.hub_amplitudes, si=False)
             out["lag_amplitude_rad"] = self.lag_amplitude
         return out
 

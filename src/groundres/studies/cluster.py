@@ -55,8 +55,11 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
         raise ModelError(f"workers must be an integer >= 1, got {workers!r}")
     # the workers' statistical profiler samples every 10 ms: CPU taken from the sweep
     with dask.config.set({"distributed.worker.profile.enabled": False}):
+        # worker processes log at CRITICAL only: a task's failure reaches the caller as its
+        # exception; at ERROR, a worker whose scheduler went away on Ctrl-C printed
+        # heartbeat tracebacks after the command's one line
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=None, silence_logs=logging.CRITICAL)
         with contextlib.closing(cluster), contextlib.closing(Client(cluster)) as client:
             yield client
 

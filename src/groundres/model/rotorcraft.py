@@ -32,7 +32,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..validation import check_blades, check_int, check_real
+from ..validation import check_blades, check_real
 from .units import blade_lag_angles, rad_s_to_rpm, rpm_to_rad_s  # noqa: F401 (re-exported)
 from .dampers import DamperLaw, Quadratic
 from ..errors import ModelError

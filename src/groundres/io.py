@@ -198,16 +198,15 @@ def _elements(f: _File, value) -> tuple:
     return tuple(out)
 
 
-def _element_where(heli, message: str) -> tuple[str, str]:
-    """Where an error of the assembled model belongs: ``element K`` counts the elements
-    the [helicopter] keys make first, then the ``[[element]]`` tables; name the table."""
-    import re
-
-    hit = re.match(r"element (\d+)( \([^)]*\))?: (.*)", message)
+def _element_where(heli, exc: ModelError) -> tuple[str, str]:
+    """Where an error of the assembled model belongs: an element made by an
+    ``[[element]]`` table is named by its table (the [helicopter] keys' elements come
+    first, :meth:`Helicopter.nonlinear_elements`)."""
     keyed = len(heli.nonlinear_elements()) - len(heli.elements)
-    if hit and int(hit.group(1)) > keyed:
-        return f"[[element]] {int(hit.group(1)) - keyed}", hit.group(3)
-    return "[helicopter]", message
+    index = getattr(exc, "element", None)
+    if index is not None and index >= keyed:
+        return f"[[element]] {index - keyed + 1}", exc.reason
+    return "[helicopter]", str(exc)
 
 
 def _helicopter(f: _File, data: dict) -> Example:
@@ -250,7 +249,7 @@ def _helicopter(f: _File, data: dict) -> Example:
     try:
         ground = heli.to_ground(name)
     except ModelError as exc:
-        raise f.error(*_element_where(heli, str(exc))) from None
+        raise f.error(*_element_where(heli, exc)) from None
     return Example(name=name, model=heli.to_rotorcraft() if heli.is_paper_form else None,
                    omega_range=omega, source=meta.get("source", f.path), helicopter=heli,
                    rpm_range=rpm, general=ground)

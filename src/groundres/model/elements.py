@@ -106,6 +106,14 @@ def element_from_dict(data: dict, where: str = "element") -> Element:
         raise ModelError(f"{where}: {exc}") from None
 
 
+def _element_error(index: int, where: str, reason: str) -> ModelError:
+    """``where: reason``, carrying the element's index and the reason for callers that
+    name the element their own way (a model file names its ``[[element]]`` table)."""
+    exc = ModelError(f"{where}: {reason}")
+    exc.element, exc.reason = index, reason
+    return exc
+
+
 def targets(model) -> tuple:
     """The elements of a GroundModel expanded to single targets, checked against it.
 
@@ -120,8 +128,9 @@ def targets(model) -> tuple:
             blades = range(n) if e.blade is None else [e.blade]
             for k in blades:
                 if k >= n:
-                    raise ModelError(f"element {i + 1} ({e.label}): blade must be in 0..{n - 1} "
-                                     f"for a {n}-bladed rotor, got {k}")
+                    raise _element_error(i, f"element {i + 1} ({e.label})",
+                                         f"blade must be in 0..{n - 1} for a {n}-bladed "
+                                         f"rotor, got {k}")
                 out.append(Target(law=e.law, element=i, blade=k))
             continue
         if e.at in ("hub x", "hub y"):
@@ -130,8 +139,9 @@ def targets(model) -> tuple:
             vec = np.zeros(len(names))
             vec[names.index(e.at)] = 1.0
         else:
-            raise ModelError(f"element {i + 1}: at must be 'lag', 'hub x', 'hub y' or a "
-                             f"fuselage coordinate ({', '.join(names)}), got {e.at!r}")
+            raise _element_error(i, f"element {i + 1}",
+                                 f"at must be 'lag', 'hub x', 'hub y' or a fuselage "
+                                 f"coordinate ({', '.join(names)}), got {e.at!r}")
         out.append(Target(law=e.law, element=i, vector=vec))
     return tuple(out)
 

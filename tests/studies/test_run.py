@@ -28,7 +28,7 @@ from groundres.errors import ConvergenceError
 from groundres.nonlinear import limit_cycles
 from groundres.studies import STATUS, make_spec
 from groundres.studies import ANALYSES, Analysis, Variable
-from groundres.studies import load_sweep, run_sweep, spec_from_dict, sweep
+from groundres.studies import ChunkStore, load_sweep, run_sweep, spec_from_dict, sweep
 
 EX = get_example("tongue1984")
 OMEGA = np.linspace(0.5, 8.0, 40)
@@ -204,7 +204,10 @@ def test_killed_process_loses_no_stored_chunk(tmp_path):
     assert proc.poll() is None, "the sweep finished before it could be killed"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    stored = {p.name for p in parts.glob("chunk_*.npz")}
+    # stored = the chunks whose file matches its recorded checksum; a kill between a
+    # chunk's rename and its checksum line leaves one whole file not yet recorded, which
+    # the store recomputes (tests/studies/test_store.py covers that window)
+    stored = ChunkStore(out).done()
     assert len(stored) >= 5 and not out.exists()
     partial = load_sweep(out)                    # every stored chunk is whole and readable
     n_ok = int((partial["status"] == 0).sum())

@@ -195,20 +195,20 @@ def test_killed_process_loses_no_stored_chunk(tmp_path):
            "--analysis", "linear", "--omega", "0.5:8:500", "--grid", "nb=0.03:0.2:8",
            "--chunk-size", "20", "--out", str(out), "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    parts = tmp_path / "k.nc.parts"
     deadline = time.monotonic() + 60
+    trusted: list[int] = []
     while time.monotonic() < deadline and proc.poll() is None:
-        if len(list(parts.glob("chunk_*.npz"))) >= 5:
+        # stored = the chunks whose file matches its recorded checksum (a chunk renamed into
+        # place but not yet recorded is recomputed by design: tests/studies/test_store.py)
+        trusted = ChunkStore(out).done()
+        if len(trusted) >= 5:
             break
-        time.sleep(0.01)
+        time.sleep(0.02)
     assert proc.poll() is None, "the sweep finished before it could be killed"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    # stored = the chunks whose file matches its recorded checksum; a kill between a
-    # chunk's rename and its checksum line leaves one whole file not yet recorded, which
-    # the store recomputes (tests/studies/test_store.py covers that window)
     stored = ChunkStore(out).done()
-    assert len(stored) >= 5 and not out.exists()
+    assert set(trusted) <= set(stored) and not out.exists()   # nothing stored was lost
     partial = load_sweep(out)                    # every stored chunk is whole and readable
     n_ok = int((partial["status"] == 0).sum())
     assert n_ok == 20 * len(stored)

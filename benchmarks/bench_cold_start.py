@@ -12,6 +12,11 @@ Three numbers against baselines measured in the same run (issue 11, part 4):
 3. single run: the compiled kernel against scipy ``solve_ivp`` DOP853 with a Python
    right-hand side (``benchmarks/bench_integrate.py``'s problem).
 
+On a cold cache the right-hand side compiles in a second process while the
+integrator compiles in this one (``groundres.numerics.jit``); the "one process"
+line is the same cold start with that switched off
+(``GROUNDRES_NO_BACKGROUND_COMPILE=1``).
+
 Baseline for 1 and 2: ``python -c "import numpy, scipy.integrate, numba"`` in a new
 process (what any numba program pays before its own work).
 
@@ -36,8 +41,8 @@ COMMANDS = {
 }
 
 
-def _run(argv, cache) -> float:
-    env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+def _run(argv, cache, **env_extra) -> float:
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache, **env_extra)
     start = time.perf_counter()
     done = subprocess.run(argv, env=env, capture_output=True, text=True)
     elapsed = time.perf_counter() - start
@@ -57,9 +62,14 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as cache:
             cold = _run([py, "-m", "groundres", *args], cache)
             warm = min(_run([py, "-m", "groundres", *args], cache) for _ in range(3))
+        with tempfile.TemporaryDirectory() as cache:
+            serial = _run([py, "-m", "groundres", *args], cache,
+                          GROUNDRES_NO_BACKGROUND_COMPILE="1")
         print(f"{label}:")
         print(f"  cold (empty cache)  {cold:6.2f} s   {cold / base:5.1f}x baseline   "
               f"(target 5 s)")
+        print(f"  cold, one process   {serial:6.2f} s   {serial / cold:5.2f}x the cold start "
+              f"above (kernel and integrator compiled one after the other)")
         print(f"  warm                {warm:6.2f} s   {warm / base:5.1f}x baseline   "
               f"(target 1 s; the simulation itself included)")
     if single:

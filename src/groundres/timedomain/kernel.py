@@ -45,8 +45,9 @@ from numba import njit
 
 from ..numerics.integrate import RHS_SIGNATURE
 
-__all__ = ["kernel_for", "integrate", "integrate_batch", "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack",
-           "law_force", "elastomer_force"]
+__all__ = ["kernel_for", "compile_general", "compile_constant", "integrate", "integrate_batch",
+           "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force",
+           "elastomer_force"]
 
 LINEAR, EXACT, SECOND_ORDER = 0, 1, 2
 #: law name -> code; parameters in element columns 3.. (see :func:`law_force`)
@@ -308,6 +309,7 @@ def _rhs_general(t, y, p, dydt):
 
 
 _compiled = {}
+_PYTHON = {"constant": _rhs_constant, "general": _rhs_general}
 
 
 def kernel_for(p):
@@ -315,16 +317,35 @@ def kernel_for(p):
 
     Models without individual blades at a constant speed whose elements are
     velocity laws (the multiblade equations, Eqs. 21-23; the forced oscillator
-    of Eq. 25) use the constant-matrix kernel; every other model the general one. Both have the signature
-    :data:`groundres.numerics.integrate.RHS_SIGNATURE`.
+    of Eq. 25) use the constant-matrix kernel; every other model the general one.
+    Both have the signature :data:`groundres.numerics.integrate.RHS_SIGNATURE`.
+    On a cold cache the kernel compiles in a second process while this one
+    compiles the integrator (:func:`groundres.numerics.integrate.compile_alongside`).
     """
     name = "constant" if p[11] != 0.0 else "general"
+    if name not in _compiled:
+        from ..numerics.integrate import compile_alongside
+
+        compile_alongside(f"{__name__}:compile_{name}", [_PYTHON[name]])
+    return _compile(name)
+
+
+def _compile(name):
     kernel = _compiled.get(name)
     if kernel is None:
-        py = _rhs_constant if name == "constant" else _rhs_general
-        kernel = njit(RHS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(py)
+        kernel = njit(RHS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(_PYTHON[name])
         _compiled[name] = kernel
     return kernel
+
+
+def compile_general():
+    """Compile (or load from numba's disk cache) the general kernel."""
+    _compile("general")
+
+
+def compile_constant():
+    """Compile (or load from numba's disk cache) the constant-matrix kernel."""
+    _compile("constant")
 
 
 def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=None,

@@ -23,10 +23,12 @@ import numpy as np
 from ...errors import ModelError
 from ...status import Status
 from ..interrupt import STOP
+from ..jit import cached, compile_elsewhere
 from . import dop853 as _k
 from .dop853 import RHS_SIGNATURE, RHS_TYPE
 
-__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "BatchResult", "solve", "solve_batch"]
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "BatchResult", "solve", "solve_batch",
+           "compile_alongside"]
 
 _STATUS = {_k.DONE: Status.END_REACHED, _k.UNDERFLOW: Status.STEP_UNDERFLOW,
            _k.MAX_STEPS: Status.MAX_STEPS, _k.NONFINITE: Status.NONFINITE,
@@ -72,6 +74,23 @@ class OdeResult:
         return {"t": self.t.tolist(), "y": self.y.tolist(), "t_final": self.t_final,
                 "status": self.status.code, "success": self.success, "message": self.message,
                 "nfev": self.nfev, "nsteps": self.nsteps, "nrejected": self.nrejected}
+
+
+def compile_alongside(target: str, py_funcs) -> None:
+    """Compile the step loop, and meanwhile the caller's right-hand side in a second process.
+
+    Call before the right-hand side's first compilation. ``target``
+    (``"module:function"``) compiles it into numba's disk cache; ``py_funcs``
+    are the plain functions it compiles. Does nothing when the step loop is
+    already compiled or cached; the second process starts only if one of
+    ``py_funcs`` is not cached (:func:`groundres.numerics.jit.compile_elsewhere`).
+    The caller then compiles as usual, loading from the cache what the second
+    process wrote.
+    """
+    if _k.steps_compiled() or cached(_k.steps_function()):
+        return
+    with compile_elsewhere(target, py_funcs=py_funcs):
+        _k.steps_kernel()
 
 
 def _check_rhs(rhs) -> None:

@@ -183,6 +183,16 @@ _STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
 _compiled = {}
 
 
+def steps_compiled() -> bool:
+    """True once :func:`steps_kernel` has compiled or loaded the step loop in this process."""
+    return "steps" in _compiled
+
+
+def steps_function():
+    """The plain Python step loop (what :func:`steps_kernel` compiles)."""
+    return _steps
+
+
 def steps_kernel():
     """The compiled :func:`_steps` (compiled, or loaded from the disk cache, on first use)."""
     kernel = _compiled.get("steps")

@@ -1,0 +1,113 @@
+"""Compiling numba functions on a cold cache: two at once, in two processes.
+
+Generic (nothing here knows about rotors). numba compiles one function at a
+time per process (a global compiler lock), and a cold start of a simulation
+compiles two independent functions: the integrator's step loop and the
+caller's right-hand side, each for seconds. On a machine with two or more
+cores :func:`compile_elsewhere` compiles one of them in a second Python process
+while this one compiles the other; the second process writes numba's disk
+cache, from which this process then loads the function (a fraction of a
+second). With a warm cache nothing is started.
+
+The second process is a plain ``python -c`` that imports a module and calls
+one function of it (``"package.module:function"``); it inherits the
+environment (so ``NUMBA_CACHE_DIR`` and the cache location numba picks are the
+same), prints nothing, and is killed if this process is interrupted or fails
+before it finishes. If it fails, the caller simply compiles the function
+itself: the result is the same, only slower.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+__all__ = ["cached", "compile_elsewhere", "BackgroundCompile"]
+
+_RUN = ("import importlib, sys; m, f = sys.argv[1].split(':'); "
+        "getattr(importlib.import_module(m), f)()")
+
+
+def cached(py_func) -> bool:
+    """True when numba's disk cache holds a current compiled version of ``py_func``.
+
+    ``py_func`` is the plain Python function (before ``njit``). False when its
+    cache index is missing or stale (the source changed). If numba's cache
+    cannot be inspected, True: the caller then compiles in-process, as
+    without this module.
+    """
+    try:
+        from numba.core.caching import FunctionCache
+
+        return bool(FunctionCache(py_func)._cache_file._load_index())
+    except Exception:                   # noqa: BLE001 - an internal API: fall back safely
+        return True
+
+
+class BackgroundCompile:
+    """A second process compiling one function into numba's disk cache.
+
+    Use as a context manager around the work done meanwhile: on a normal exit
+    it waits for the process (at most ``timeout`` seconds); on an exception
+    (``KeyboardInterrupt`` included) it kills it. :attr:`ok` tells whether the
+    process finished with exit status 0.
+    """
+
+    def __init__(self, target: str, timeout: float = 300.0):
+        self.target = target
+        self.timeout = float(timeout)
+        self.ok = False
+        self._proc = subprocess.Popen([sys.executable, "-c", _RUN, target],
+                                      stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL)
+
+    def __enter__(self) -> BackgroundCompile:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.wait()
+        else:
+            self.cancel()
+
+    def wait(self) -> bool:
+        try:
+            self.ok = self._proc.wait(self.timeout) == 0
+        except BaseException:
+            self.cancel()
+            raise
+        return self.ok
+
+    def cancel(self) -> None:
+        if self._proc.poll() is None:
+            self._proc.kill()
+            self._proc.wait()
+        self.ok = False
+
+
+class _Nothing:
+    ok = False
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        return None
+
+
+def compile_elsewhere(target: str, *, py_funcs=()):
+    """Compile ``target`` (``"module:function"``) in a second process, if it helps.
+
+    Returns a context manager (:class:`BackgroundCompile`, or one that does
+    nothing): started only when this machine has two or more cores and any of
+    ``py_funcs`` (the plain functions the target compiles) is missing from
+    numba's disk cache. ``GROUNDRES_NO_BACKGROUND_COMPILE=1`` turns it off.
+    """
+    if (os.environ.get("GROUNDRES_NO_BACKGROUND_COMPILE") == "1" or (os.cpu_count() or 1) < 2
+            or all(cached(f) for f in py_funcs)):
+        return _Nothing()
+    try:
+        return BackgroundCompile(target)
+    except OSError:                     # no process could be started: compile here
+        return _Nothing()

@@ -84,3 +84,30 @@ def test_every_help_example_parses():
             argv = shlex.split(text.split("   (")[0])[1:]
             args = parser.parse_args(argv)
             assert args.command == name
+
+
+def test_every_option_has_help_naming_its_default():
+    """Issue 9, part 6: every option has help text; an option with a default states it."""
+    import argparse
+
+    from groundres.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, parser in sub.choices.items():
+        for action in parser._actions:
+            if "-h" in action.option_strings:
+                continue
+            where = f"{name} {action.option_strings}"
+            assert action.help and action.help != argparse.SUPPRESS, where
+            if action.default not in (None, False):
+                assert "default" in action.help and str(action.default) in action.help, where
+
+
+def test_example_help_lists_every_shipped_example(capsys):
+    from groundres.model.examples import EXAMPLES
+
+    for command in ("linear", "sweep"):
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        text = " ".join(capsys.readouterr().out.split())
+        assert all(name in text for name in EXAMPLES), command

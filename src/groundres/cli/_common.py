@@ -10,13 +10,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import check_int, check_real
+from ..validation import MAX_BLADES, check_int, check_real
 from ..model.dampers import damper_from_dict
 from ..errors import ModelError
 from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
     "int_option",
+    "example_names",
     "Target",
     "target_from_args",
     "target_speeds",
@@ -38,22 +39,36 @@ __all__ = [
 ]
 
 
+def example_names() -> str:
+    """The built-in examples, comma-separated (for help texts)."""
+    from ..model.examples import EXAMPLES
+
+    return ", ".join(sorted(EXAMPLES))
+
+
 def add_model_options(parser, *, nb_required: bool = True) -> None:
     """The nondimensional model: ``--example`` or ``--epsilon --nu0 --n0 --nb``."""
     g = parser.add_argument_group("model (nondimensional, Tongue 1984)")
     g.add_argument("--example", metavar="NAME",
-                   help="built-in model (e.g. tongue1984); explicit options override it")
+                   help=f"built-in model, one of {example_names()}; explicit options "
+                        "override it")
     g.add_argument("--model", metavar="FILE.toml",
-                   help="TOML model file (docs/index.md); explicit options override it")
+                   help="TOML model file (keys: docs/index.md); explicit options override it")
     g.add_argument("--epsilon", metavar="E", help="hinged mass ratio n S^2/(2 I M), in (0, 1)")
-    g.add_argument("--nu0", metavar="V", help="lag frequency parameter, nu0^2 = l_vh S / I")
+    g.add_argument("--nu0", metavar="V", help="lag frequency parameter, nu0^2 = l_vh S / I, "
+                                              ">= 0")
     g.add_argument("--n0", metavar="A", help="fuselage damping n0~ >= 0")
     g.add_argument("--nb", metavar="B", help="blade damping nb~ >= 0")
-    g.add_argument("--pb0", metavar="P", help="nonrotating lag frequency p_b0/p_0 (default 0)")
-    g.add_argument("--n-blades", metavar="N", help="number of blades (default 4)")
+    g.add_argument("--pb0", metavar="P", help="nonrotating lag frequency p_b0/p_0 >= 0 "
+                                              "(default 0)")
+    g.add_argument("--n-blades", metavar="N", help=f"number of blades, an integer in "
+                                                   f"[2, {MAX_BLADES}] (default 4)")
     g.add_argument("--blade-damping", metavar="B1,B2,...",
-                   help="per-blade nb~ for a dissimilar rotor, one value per blade")
-    g.add_argument("--kappa", metavar="K", help="gamma S / M, the blade-angle scale")
+                   help="per-blade nb~ >= 0 for a dissimilar rotor, one value per blade "
+                        "(default: nb~ on every blade)")
+    g.add_argument("--kappa", metavar="K", help="gamma S / M > 0, the blade-angle scale "
+                                                "(needed for blade angles in degrees and the "
+                                                "blade equations)")
     g.add_argument("--damper", metavar="LAW[:k=v,...]",
                    help="gear damper law: quadratic (default), linear:c=1, coulomb:f=1, "
                         "powerlaw:c=1,p=1.5, reliefvalve:c1=1,v_relief=1,c2=0.1")
@@ -161,13 +176,16 @@ def _int_or_text(text):
 def add_omega_option(parser, *, default: str | None = None, help_extra: str = "",
                      dimensional: bool = True) -> None:
     parser.add_argument("--omega", metavar="W", default=default,
-                        help="nondimensional rotor speed omega~ = Omega/p0: a value, or a range "
-                             f"lo:hi[:count] (default count 200){help_extra}")
+                        help="nondimensional rotor speed omega~ = Omega/p0 > 0: a value, or a "
+                             f"range lo:hi[:count], count in [2, {MAX_SPEEDS}] (default 200)"
+                             f"{help_extra}")
     if dimensional:
         parser.add_argument("--rpm", metavar="R", help="rotor speed in rpm (a dimensional "
-                                                        "model): R or LO:HI[:N]")
+                                                        f"model): R or LO:HI[:N], > 0, N in [2, {MAX_SPEEDS}] "
+                                                        "(default 200)")
         parser.add_argument("--rad-s", dest="rad_s", metavar="R",
-                            help="rotor speed in rad/s (a dimensional model): R or LO:HI[:N]")
+                            help="rotor speed in rad/s (a dimensional model): R or LO:HI[:N], "
+                                 "as --rpm")
 
 
 @dataclass(frozen=True)

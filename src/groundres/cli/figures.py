@@ -29,9 +29,12 @@ def paper_figures() -> dict:
 
 def register(sub) -> None:
     p = sub.add_parser("figures", help="write the paper's figures as PNG files")
-    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
-    p.add_argument("--only", metavar="NAMES", help="comma-separated subset, e.g. fig4,fig9")
-    p.add_argument("--dpi", default="120", metavar="DPI")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output folder (created if missing; existing figures are replaced)")
+    p.add_argument("--only", metavar="NAMES", help="comma-separated subset of the paper's "
+                                                   "figures, e.g. fig4,fig9 (default: all)")
+    p.add_argument("--dpi", default="120", metavar="DPI",
+                   help="resolution, an integer in [30, 600] (default 120)")
     p.add_argument("--json", action="store_true", help="print the written files as JSON")
     p.set_defaults(run=run)
 

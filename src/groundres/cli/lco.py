@@ -38,7 +38,7 @@ def register(sub) -> None:
     add_model_options(p)
     add_omega_option(p, help_extra="; default: the example's range")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="write amplitude and frequency of every cycle against speed")
+                   help="write amplitude and frequency of every cycle against speed to this PNG")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 

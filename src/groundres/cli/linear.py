@@ -33,7 +33,7 @@ def register(sub) -> None:
     add_omega_option(p, help_extra="; default: the example's range")
     p.add_argument("--floquet", action="store_true",
                    help="use the individual-blade Floquet analysis even for identical blades")
-    p.add_argument("--plot", metavar="FILE.png", help="write a Coleman diagram and growth rates")
+    p.add_argument("--plot", metavar="FILE.png", help="write a Coleman diagram and growth rates to this PNG (the folder must exist)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 

@@ -31,21 +31,34 @@ def register(sub) -> None:
     p = sub.add_parser("reliability", help="probability of instability with uncertain "
                                            "parameters (the file's [uncertainty] table)")
     p.add_argument("--model", required=True, metavar="FILE", help="TOML model file with an "
-                                                                 "[uncertainty] table")
-    p.add_argument("--samples", metavar="N", help="number of samples (default: the file's, "
-                                                  "else 1024; a power of two for qmc)")
-    p.add_argument("--method", choices=("qmc", "mc"), help="scrambled Sobol' or Monte Carlo")
+                                                                 "[uncertainty] table "
+                                                                 "(docs/index.md)")
+    p.add_argument("--samples", metavar="N", help="number of samples, an integer >= 1 "
+                                                  "(default: the file's, else 1024; a power of "
+                                                  "two for qmc)")
+    p.add_argument("--method", choices=("qmc", "mc"), help="scrambled Sobol' (qmc) or Monte "
+                                                           "Carlo (mc) (default: the file's, "
+                                                           "else qmc)")
     p.add_argument("--seed", metavar="S", help="integer seed >= 0 (default: the file's, else 0)")
-    p.add_argument("--rpm", metavar="LO:HI[:N]", help="rotor speeds, rpm (a helicopter)")
-    p.add_argument("--omega", metavar="LO:HI[:N]", help="speeds omega~ (a nondimensional file)")
-    p.add_argument("--confidence", metavar="C", default="0.95", help="interval level in (0, 1)")
-    p.add_argument("--interval", choices=("wilson", "clopper-pearson"), default="wilson")
+    p.add_argument("--rpm", metavar="LO:HI[:N]", help="rotor speeds, rpm > 0 (a helicopter; "
+                                                      "default: the file's [speeds])")
+    p.add_argument("--omega", metavar="LO:HI[:N]", help="speeds omega~ > 0 (a nondimensional "
+                                                        "file; default: the file's [speeds])")
+    p.add_argument("--confidence", metavar="C", default="0.95",
+                   help="confidence level of the intervals, in (0, 1) (default 0.95)")
+    p.add_argument("--interval", choices=("wilson", "clopper-pearson"), default="wilson",
+                   help="binomial confidence interval of the probabilities (default wilson)")
     p.add_argument("--sobol", metavar="N", default="256",
                    help="base sample count of the Sobol' indices (0: none; default 256)")
-    p.add_argument("--chunk-size", metavar="N", default="1024", help="samples per chunk")
+    p.add_argument("--chunk-size", metavar="N", default="1024", help="samples per chunk, an "
+                                                                             "integer >= 1 "
+                                                                             "(default 1024)")
     p.add_argument("--dask", action="store_true", help="run the chunks on a local Dask cluster")
-    p.add_argument("--workers", metavar="N", help="workers of the local cluster (default: CPUs)")
-    p.add_argument("--out", metavar="FILE.nc", help="netCDF output (resumable)")
+    p.add_argument("--workers", metavar="N", help="workers of the local cluster, an integer "
+                                                  ">= 1 (default: CPUs)")
+    p.add_argument("--out", metavar="FILE.nc",
+                   help="netCDF output; chunks are kept in FILE.nc.parts until done, so the "
+                        "same command resumes an interrupted run")
     p.add_argument("--overwrite", action="store_true", help="discard stored chunks of another run")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)

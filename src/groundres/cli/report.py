@@ -12,17 +12,19 @@ __all__ = ["register", "run"]
 def register(sub) -> None:
     p = sub.add_parser("report", help="write a self-contained HTML report of one model")
     add_source_options(p)
-    p.add_argument("--out", required=True, metavar="FILE.html", help="the page to write")
+    p.add_argument("--out", required=True, metavar="FILE.html", help="the page to write (its folder must exist; checked "
+                                                         "before computing)")
     p.add_argument("--rpm", metavar="LO:HI",
                    help="rotor-speed range of the report in rpm (a dimensional model; default "
                         "the file's [speeds] rpm)")
     p.add_argument("--rad-s", dest="rad_s", metavar="LO:HI",
-                   help="the same in rad/s")
+                   help="the same in rad/s (> 0, LO < HI)")
     p.add_argument("--omega", metavar="LO:HI",
                    help="the range as omega~ (a nondimensional model, or a helicopter of the "
                         "paper's form)")
     p.add_argument("--speeds", default="600", metavar="N",
-                   help="speeds of the linear / limit-cycle grids (default 600)")
+                   help="speeds of the linear / limit-cycle grids, an integer in "
+                        "[50, 20000] (default 600)")
     p.add_argument("--quick", action="store_true",
                    help="fewer check simulations (3 speeds, 800 time units)")
     p.add_argument("--no-figures", action="store_true", help="tables only (faster)")

@@ -42,19 +42,24 @@ __all__ = ["register", "run"]
 def register(sub) -> None:
     p = sub.add_parser("simulate", help="simulate the nonlinear equations to a steady state")
     add_model_options(p)
-    p.add_argument("--omega", metavar="W", help="nondimensional rotor speed omega~ (one value)")
-    p.add_argument("--rpm", metavar="R", help="rotor speed in rpm (a dimensional model)")
+    p.add_argument("--omega", metavar="W", help="nondimensional rotor speed omega~ > 0 (one "
+                                                "value; the paper's route)")
+    p.add_argument("--rpm", metavar="R", help="rotor speed in rpm > 0 (a dimensional model; "
+                                              "one value)")
     p.add_argument("--rad-s", dest="rad_s", metavar="R",
-                   help="rotor speed in rad/s (a dimensional model)")
+                   help="rotor speed in rad/s > 0 (a dimensional model; one value)")
     p.add_argument("--time", metavar="S", help="general route: least simulated time (model "
                                                "units, s; default 300 periods of the slowest "
                                                "fuselage mode), extended up to --time-max "
                                                "(default 4x) until the motion settles")
-    p.add_argument("--time-max", metavar="S", help="general route: cap on the simulated time")
+    p.add_argument("--time-max", metavar="S", help="general route: cap on the simulated time, "
+                                                   "in [--time, 1e7] s (default 4 --time)")
     p.add_argument("--tau", default="3000", metavar="T",
-                   help="simulated time (nondimensional, p0 t), default 3000; extended up to "
-                        "--tau-max until the amplitude and period settle")
-    p.add_argument("--tau-max", metavar="T", help="cap on the simulated time (default 4 tau)")
+                   help="paper's route: simulated time (nondimensional, p0 t) in (0, 1e7], "
+                        "default 3000; extended up to --tau-max until the amplitude and "
+                        "period settle")
+    p.add_argument("--tau-max", metavar="T", help="paper's route: cap on the simulated time, in "
+                                                  "[--tau, 1e8] (default 4 tau)")
     p.add_argument("--init", metavar="SPEC",
                    help="start. Paper route: x0=VALUE (fuselage displacement x~, default "
                         "x0=0.1) or the describing-function cycle lco:upper, lco:lower, "
@@ -66,10 +71,14 @@ def register(sub) -> None:
                         "order (A2); the blade equations need --kappa. General route: mbc = "
                         "the model's equations (linear in the small motions), blades = exact "
                         "blade kinematics, blades2 = second order")
-    p.add_argument("--rtol", default="1e-9", metavar="R", help="integrator rtol (default 1e-9)")
-    p.add_argument("--harmonics", default="5", metavar="H", help="harmonics to report")
+    p.add_argument("--rtol", default="1e-9", metavar="R", help="integrator relative tolerance in [1e-14, "
+                                                                 "1e-3] (default 1e-9)")
+    p.add_argument("--harmonics", default="5", metavar="H",
+                   help="paper's route: harmonics of the settled motion to report, an integer "
+                        "in [1, 100] (default 5)")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="write time history, phase plane and spectrum to FILE.png")
+                   help="write time history, phase plane and spectrum to FILE.png (the folder "
+                        "must exist)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 

@@ -38,13 +38,17 @@ __all__ = ["register", "run", "read_profile"]
 def register(sub) -> None:
     p = sub.add_parser("spinup", help="spin the rotor up or run it down through the band")
     add_model_options(p)
-    p.add_argument("--rpm-from", dest="rpm_from", metavar="A", help="start speed, rpm")
-    p.add_argument("--rpm-to", dest="rpm_to", metavar="B", help="end speed, rpm (below "
-                                                                  "--rpm-from: a run-down)")
+    p.add_argument("--rpm-from", dest="rpm_from", metavar="A", help="start speed, rpm, in "
+                                                                     "(0, 1e5]")
+    p.add_argument("--rpm-to", dest="rpm_to", metavar="B", help="end speed, rpm, in (0, "
+                                                                  "1e5] (below --rpm-from: a "
+                                                                  "run-down)")
     p.add_argument("--omega-from", dest="omega_from", metavar="A",
-                   help="start speed omega~ (nondimensional model)")
-    p.add_argument("--omega-to", dest="omega_to", metavar="B", help="end speed omega~")
-    p.add_argument("--rate", metavar="R", help="ramp rate: rpm/s, or omega~ per unit tau")
+                   help="start speed omega~ (nondimensional model), in (0, 1e3]")
+    p.add_argument("--omega-to", dest="omega_to", metavar="B", help="end speed omega~, in "
+                                                                      "(0, 1e3]")
+    p.add_argument("--rate", metavar="R", help="ramp rate > 0, at most 1e6: rpm/s, or omega~ "
+                                               "per unit tau (the sign follows from and to)")
     p.add_argument("--profile", metavar="FILE.csv",
                    help="speed table instead of a ramp: time_s,rpm (tau,omega for a "
                         "nondimensional model), times from 0 increasing")
@@ -55,9 +59,12 @@ def register(sub) -> None:
     p.add_argument("--equations", default="mbc", choices=("mbc", "blades", "blades2"),
                    help="as in simulate: mbc (default) = the model's equations, blades = "
                         "exact blade kinematics, blades2 = second order")
-    p.add_argument("--rtol", default="1e-8", metavar="R", help="integrator rtol (default 1e-8)")
+    p.add_argument("--rtol", default="1e-8", metavar="R", help="integrator relative tolerance in "
+                                                                 "[1e-14, 1e-3] (default "
+                                                                 "1e-8)")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="write the envelope over the limit-cycle diagram and the history")
+                   help="write the envelope over the limit-cycle diagram and the history "
+                        "to this PNG")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 

@@ -22,7 +22,8 @@ import numpy as np
 
 from ..validation import check_int
 from ..errors import ModelError
-from ._common import check_out_path, emit_json, int_option, parse_float, parse_omega
+from ._common import (check_out_path, emit_json, example_names, int_option, parse_float,
+                      parse_omega)
 
 __all__ = ["register", "run", "add_source_options", "example_from_args", "parse_grid"]
 
@@ -30,8 +31,9 @@ __all__ = ["register", "run", "add_source_options", "example_from_args", "parse_
 def add_source_options(parser) -> None:
     """``--example NAME`` or ``--model FILE.toml`` (one of them required)."""
     g = parser.add_mutually_exclusive_group(required=True)
-    g.add_argument("--example", metavar="NAME", help="built-in model (tongue1984, hammond1974)")
-    g.add_argument("--model", metavar="FILE", help="TOML model file (see docs/index.md)")
+    g.add_argument("--example", metavar="NAME",
+                   help=f"built-in model, one of {example_names()}")
+    g.add_argument("--model", metavar="FILE", help="TOML model file (keys: docs/index.md)")
 
 
 def example_from_args(args):
@@ -92,16 +94,28 @@ def register(sub) -> None:
     add_source_options(p)
     p.add_argument("--analysis", required=True, metavar="NAME",
                    help="linear, lco, junction or simulation")
-    p.add_argument("--omega", metavar="W", help="nondimensional speeds: value or lo:hi[:count] "
-                                                "(default: the model's range, 200 speeds)")
-    p.add_argument("--rpm", metavar="R", help="rotor speeds in rpm (dimensional models)")
+    p.add_argument("--omega", metavar="W", help="nondimensional speeds > 0: value or "
+                                                "lo:hi[:count] (default: the model's range, "
+                                                "200 speeds)")
+    p.add_argument("--rpm", metavar="R", help="rotor speeds in rpm > 0 (dimensional models): "
+                                              "value or lo:hi[:count]")
     p.add_argument("--grid", action="append", metavar="NAME=VALUES",
-                   help="swept parameter, lo:hi:count or v1,v2,...; repeatable")
-    p.add_argument("--out", required=True, metavar="FILE.nc", help="netCDF output")
-    p.add_argument("--chunk-size", metavar="N", help="points per chunk (default: automatic)")
+                   help="a swept model parameter as lo:hi:count (count in [2, 100000]) or "
+                        "v1,v2,...; repeatable (the points are the product of the grids). "
+                        "NAME: a nondimensional model's epsilon, nu0, n0, nb, pb0, kappa, "
+                        "n_blades, damper.<parameter>; a helicopter file's numeric keys "
+                        "without units (gear_stiffness, lag_damper, ...); a wrong name lists "
+                        "them")
+    p.add_argument("--out", required=True, metavar="FILE.nc",
+                   help="netCDF output; its chunks are kept in FILE.nc.parts until the sweep "
+                        "is complete, so the same command resumes an interrupted sweep")
+    p.add_argument("--chunk-size", metavar="N", help="points per chunk, an integer >= 1 "
+                                                     "(default: automatic)")
     p.add_argument("--dask", action="store_true", help="run on a local Dask cluster")
-    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="run on this Dask cluster")
-    p.add_argument("--workers", metavar="N", help="workers of the local cluster (default: CPUs)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run on this running Dask scheduler instead of a local cluster")
+    p.add_argument("--workers", metavar="N", help="workers of the local cluster, an integer "
+                                                  ">= 1 (default: CPUs)")
     p.add_argument("--overwrite", action="store_true", help="discard an existing output and "
                    "recompute (also when its OUT.parts folder is gone)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -16,6 +16,7 @@ them. ``H`` is even in nb, so ``|nb|`` is reported.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -151,7 +152,8 @@ def branch_junction(model: Rotorcraft, *, seed=None, tol: float = 1e-13,
         res = newton(fun, start, jac, xtol=tol, maxiter=max_iter, max_relative_step=0.5)
         z, ok, it = res.x, res.success, res.iterations
         total += it
-        if ok and z[0] > 0 and z[1] > 0 and abs(z[2]) > 0 and _is_saddle(jac(z)):
+        if (ok and z[0] > 0 and z[1] > 0 and abs(z[2]) > 0 and _is_saddle(jac(z))
+                and np.isfinite(_damping_at(model, z))):
             return _junction(model, z, fun, total)
     hint = ("; nu0 >= 1 (stiff in-plane rotor: the regressive lag mode never meets the "
             "fuselage mode) has no such junction" if model.nu0 >= 1 else "")
@@ -160,6 +162,15 @@ def branch_junction(model: Rotorcraft, *, seed=None, tol: float = 1e-13,
                     success=False, status=Status.NOT_FOUND, iterations=total, residual=np.nan,
                     message=f"Newton on H = H_a = H_w = 0 did not converge to a saddle "
                             f"from {len(starts)} start(s){hint}")
+
+
+def _damping_at(model, z) -> float:
+    """c on the curve at z; NaN where it is undefined (a spurious root on a pole of c)."""
+    try:
+        return float(curve_damping(float(z[0]), float(z[1]), abs(float(z[2])), model.epsilon,
+                                   model.nu0, model.pb0))
+    except ZeroDivisionError:
+        return math.nan
 
 
 def _is_saddle(j):

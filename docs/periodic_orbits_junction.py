@@ -1,17 +1,22 @@
-"""The branch junction of the exact equations (21)-(23), by bisection on nb~ (~2 CPU min).
+"""The branch junction of the exact equations (21)-(23), solved directly (~15 CPU s).
 
-The left and right branches are joined when the exact orbit continued from
-the left branch's stable cycle at omega~ = 1.25 runs to omega~ = 6 without a
-fold; they are separate when it folds back (and ends at the Hopf point).
+The junction is the singular point of the shooting equations in (orbit, omega~,
+nb~) (:func:`groundres.timedomain.exact_junction`, seeded from the
+describing-function junction). The continuation check
+(:func:`groundres.timedomain.branches_joined`, the orbit continued from the
+left branch's stable cycle at omega~ = 1.8 to omega~ = 3 on one stable arc)
+confirms it: joined just below the solved nb~, separate just above.
 
     python docs/periodic_orbits_junction.py
 """
 
 from groundres import get_example
 from groundres.nonlinear import branch_junction
-from groundres.timedomain import exact_junction
+from groundres.timedomain import branches_joined, exact_junction
 
 model = get_example("tongue1984").model
 print("describing function:", branch_junction(model))
-print("exact equations:", exact_junction(model, (0.033, 0.036), seed_omega=1.25,
-                                         omega_max=6.0, tol=1e-4).to_dict())
+jn = exact_junction(model)
+print("exact equations:", jn.to_dict())
+for nb in (jn.nb - 2e-4, jn.nb + 2e-4):
+    print(f"nb~ = {nb:.6f}: joined = {branches_joined(model.with_(nb=nb), 1.8, 3.0)}")

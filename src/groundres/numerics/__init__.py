@@ -28,6 +28,7 @@ _EXPORTS = {
         'FlowResult', 'variational_flow', 'shooting_residual', 'solve_orbit', 'ShootingResult',
         'floquet_split',
     ),
+    'singular': ('SingularPointResult', 'singular_point', 'left_null_vector', 'extended_system',),
     'spectra': (
         'Cycles', 'Envelope', 'HarmonicContent', 'cycles', 'envelope', 'half_range',
         'harmonic_content', 'spectrum',

@@ -28,9 +28,9 @@ _EXPORTS = {
     ),
     'motion': ('GroundSimulation', 'simulate_ground', 'ground_initial_state',),
     'orbit_branches': (
-        'PeriodicBranch', 'periodic_branch', 'nearest_df_cycle', 'ExactJunction',
-        'branches_joined', 'exact_junction',
+        'PeriodicBranch', 'periodic_branch', 'nearest_df_cycle', 'branches_joined',
     ),
+    'orbit_junction': ('ExactJunction', 'exact_junction',),
     'orbits': (
         'PeriodicOrbit', 'periodic_orbit', 'orbit_from_seed', 'df_seed', 'mbc_vector_field',
         'orbit_harmonics', 'STABILITY_MARGIN',

@@ -17,16 +17,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..numerics.continuation import pseudo_arclength
 from ..errors import ModelError
-from ..status import Status
-from ..nonlinear.cycles import LimitCycle, limit_cycles
 from ..model.rotorcraft import Rotorcraft
-from .orbits import _PHASE_INDEX, _flow, _make_orbit, df_seed
+from ..nonlinear.cycles import LimitCycle, limit_cycles
+from ..numerics.continuation import pseudo_arclength
 from ..numerics.shooting import shooting_residual
+from ..status import Status
+from .orbits import _PHASE_INDEX, _flow, _make_orbit, df_seed
 
-__all__ = ["PeriodicBranch", "periodic_branch", "nearest_df_cycle", "ExactJunction",
-           "branches_joined", "exact_junction"]
+__all__ = ["PeriodicBranch", "branches_joined", "nearest_df_cycle", "periodic_branch"]
 
 
 @dataclass(frozen=True)
@@ -105,13 +104,15 @@ def nearest_df_cycle(model: Rotorcraft, omega: float, amplitude: float,
 class _Shooting:
     """Residual and Jacobian of the scaled shooting equations, sharing one integration."""
 
+    _CACHE = 64          # recent points kept (a continuation chunk revisits its points)
+
     def __init__(self, model: Rotorcraft, scale: float, floor: float):
-        self.flow, self.scale, self._key, self._val = _flow(model), scale, None, None
+        self.flow, self.scale, self._cache = _flow(model), scale, {}
         self.floor = floor
 
     def _eval(self, v):
         key = np.asarray(v, dtype=float).tobytes()
-        if key != self._key:
+        if key not in self._cache:
             u = np.array(v, dtype=float)
             if np.abs(u[:6]).max() < self.floor:
                 # Near a Hopf point the orbit shrinks onto the equilibrium, which
@@ -121,8 +122,10 @@ class _Shooting:
             u[:6] *= self.scale
             r, jm, _ = shooting_residual(self.flow, u, _PHASE_INDEX)
             jm[:, :6] *= self.scale
-            self._key, self._val = key, (r / self.scale, jm / self.scale)
-        return self._val
+            if len(self._cache) >= self._CACHE:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = (r / self.scale, jm / self.scale)
+        return self._cache[key]
 
     def residual(self, v):
         return self._eval(v)[0]
@@ -197,55 +200,79 @@ def _assemble(model, orbits, cont, status, message, success) -> PeriodicBranch:
         status=status, message=message, **arr)
 
 
-@dataclass(frozen=True)
-class ExactJunction:
-    """Bracket of the blade damping nb~ where the exact left and right branches join."""
+def branches_joined(model: Rotorcraft, seed_omega: float, omega_max: float, *,
+                    ds_max: float = 0.3, max_steps: int = 300) -> bool:
+    """True if one stable, continuous arc of exact orbits runs from the left branch to ``omega_max``.
 
-    nb_joined: float
-    nb_separate: float
-    success: bool
-    message: str
+    The orbit seeded by the largest DF cycle at ``seed_omega`` (which must lie
+    on the left branch, below the junction) is continued towards larger omega~.
+    The branches are joined (Tongue 1984, Fig. 9) when the continuation reaches
+    ``omega_max`` while at every point
 
-    @property
-    def nb(self) -> float:
-        return 0.5 * (self.nb_joined + self.nb_separate)
+    * the orbit is stable (Floquet): the joined branch links the stable left
+      cycle to the stable right arc; a fold turns onto the unstable middle arc
+      of a separate left branch;
+    * the orientation ``sign det [F_v; t^T]`` of the curve is unchanged: a step
+      that hops across the narrow gap of a near-crossing onto another arc
+      (the right branch's, stable or not) flips it (Allgower and Georg,
+      *Introduction to Numerical Continuation Methods*, Sec. 8.1);
+    * consecutive points differ in first-harmonic amplitude (relative to the
+      seed's size) and period by at most 3 ``ds_max``: no jump.
 
-    def to_dict(self) -> dict:
-        return {"nb": self.nb, "nb_joined": self.nb_joined, "nb_separate": self.nb_separate,
-                "success": self.success, "message": self.message}
-
-
-def branches_joined(model: Rotorcraft, seed_omega: float, omega_max: float) -> bool:
-    """True if the exact orbit from the largest DF cycle at ``seed_omega`` reaches ``omega_max``.
-
-    ``seed_omega`` must lie on the left branch (below the gap); the branches are
-    joined when the continuation runs to ``omega_max`` without folding back.
+    The continuation stops at the first point that fails a test (False).
     """
+    joined, _ = _join_verdict(model, seed_omega, omega_max, ds_max, max_steps)
+    return joined
+
+
+def _join_verdict(model, seed_omega, omega_max, ds_max, max_steps, chunk=6):
+    """``(joined, reason)``; continuation in chunks of ``chunk`` steps, checked as it goes."""
     cycles = limit_cycles(model, seed_omega).cycles
     if not cycles:
         raise ModelError(f"seed_omega = {seed_omega:g}: no describing-function cycle to "
                          f"seed from (choose a speed on the left branch)")
-    br = periodic_branch(model, cycles[-1], (0.5 * seed_omega, omega_max), direction=1.0,
-                         ds=0.1, ds_max=0.8, max_steps=600)
-    return br.status is Status.BOUNDS and br.omega[-1] >= omega_max * (1 - 1e-9)
+    y0, period = df_seed(cycles[-1])
+    scale = float(np.abs(y0).max())
+    shoot = _Shooting(model, scale, 0.02)
+    v, direction, ds, prev, steps = np.concatenate([y0 / scale, [period, seed_omega]]), \
+        1.0, 0.1, None, 0
+    while steps < max_steps:
+        cont = pseudo_arclength(shoot.residual, v, jacobian=shoot.jacobian,
+                                direction=direction, ds=ds, ds_max=ds_max, max_steps=chunk,
+                                bounds=(0.5 * seed_omega, omega_max), tol=1e-8)
+        start = 0 if prev is None else 1       # a restart repeats the last point
+        for v_k, t_k in zip(cont.points[start:], cont.tangents[start:]):
+            now = _join_point(model, shoot, v_k, t_k)
+            bad = _join_break(prev, now, 3 * ds_max)
+            if bad:
+                return False, f"{bad} at omega~ = {v_k[7]:.6g}"
+            prev = now
+        if cont.status is Status.BOUNDS:
+            return bool(cont.points[-1][7] >= omega_max * (1 - 1e-9)), "reached the bound"
+        if cont.status is not Status.STEP_BUDGET:
+            return False, cont.message
+        steps += len(cont.points) - 1
+        v, direction = cont.points[-1], cont.tangents[-1]
+        ds = max(float(np.linalg.norm(cont.points[-1] - cont.points[-2])), 1e-3)
+    return False, f"omega_max not reached in {max_steps} steps"
 
 
-def exact_junction(model: Rotorcraft, nb_bracket, *, seed_omega: float, omega_max: float,
-                   tol: float = 1e-4) -> ExactJunction:
-    """Bisect nb~ for the junction of the exact branches (Tongue's "bifurcation").
+def _join_point(model, shoot, v, t):
+    orbit = _point_orbit(model, shoot, v)
+    jm = shoot.jacobian(v)
+    orient = float(np.sign(np.linalg.det(np.vstack([jm, t]))))
+    return {"stable": orbit.stable, "orient": orient, "x": orbit.amplitude / shoot.scale,
+            "T": orbit.period}
 
-    ``nb_bracket = (joined, separate)``: the branches must be joined at the
-    first value and separate at the second (checked).
-    """
-    lo, hi = (float(v) for v in nb_bracket)
-    joined = {v: branches_joined(model.with_(nb=v), seed_omega, omega_max) for v in (lo, hi)}
-    if not joined[lo] or joined[hi]:
-        return ExactJunction(lo, hi, False, f"nb_bracket {nb_bracket!r} does not bracket the "
-                             f"junction (joined: {joined[lo]}, {joined[hi]})")
-    while abs(hi - lo) > tol:
-        mid = 0.5 * (lo + hi)
-        if branches_joined(model.with_(nb=mid), seed_omega, omega_max):
-            lo = mid
-        else:
-            hi = mid
-    return ExactJunction(lo, hi, True, "bracketed")
+
+def _join_break(prev, now, jump):
+    """The reason the path is not one stable arc, or "" if the point continues it."""
+    if not now["stable"]:
+        return "unstable orbit"
+    if prev is None:
+        return ""
+    if now["orient"] != prev["orient"]:
+        return "orientation flip (hop to another arc)"
+    if abs(now["x"] - prev["x"]) > jump or abs(now["T"] - prev["T"]) > jump:
+        return "jump in amplitude or period"
+    return ""

@@ -218,6 +218,12 @@ NASTY = [
     ["reliability", "--model", shipped_model_path("hammond1974_failed"), "--confidence", "1"],
     ["reliability", "--model", shipped_model_path("hammond1974_failed"), "--omega", "1:2"],
     ["linear", *TONGUE, "--omega"],
+    # runs whose output could not be stored: refused before computing (they raised a
+    # MemoryError / IndexError / ValueError traceback)
+    ["simulate", *TONGUE, "--omega", "1e11", "--tau", "100"],
+    ["simulate", *TONGUE, "--omega", "1.5", "--tau", "1e-300"],
+    ["simulate", "--example", "hammond1974_lagdampers", "--rpm", "99999"],
+    ["spinup", *TONGUE, "--omega-from", "0.5", "--omega-to", "2", "--rate", "1e-300"],
     ["nope"],
 ]
 

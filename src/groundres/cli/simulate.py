@@ -55,7 +55,7 @@ def register(sub) -> None:
     p.add_argument("--time-max", metavar="S", help="general route: cap on the simulated time, "
                                                    "in [--time, 1e7] s (default 4 --time)")
     p.add_argument("--tau", default="3000", metavar="T",
-                   help="paper's route: simulated time (nondimensional, p0 t) in (0, 1e7], "
+                   help="paper's route: simulated time (nondimensional, p0 t) in [1, 1e7], "
                         "default 3000; extended up to --tau-max until the amplitude and "
                         "period settle")
     p.add_argument("--tau-max", metavar="T", help="paper's route: cap on the simulated time, in "
@@ -87,7 +87,7 @@ def _options(args):
     omega = parse_omega(args.omega)
     if omega.size != 1:
         raise ModelError(f"--omega must be one value for simulate, got {args.omega!r}")
-    tau = check_real("--tau", parse_float("--tau", args.tau), 0.0, 1e7, low_open=True)
+    tau = check_real("--tau", parse_float("--tau", args.tau), 1.0, 1e7)
     tau_max = None
     if args.tau_max is not None:
         tau_max = check_real("--tau-max", parse_float("--tau-max", args.tau_max), tau, 1e8)

@@ -39,6 +39,7 @@ from ..validation import check_int, check_real
 from ..model.elements import targets
 from ..model.ground import multiblade_coordinates
 from .equations import ground_multiblade_params, ground_params
+from ..numerics.integrate import output_grid
 from .kernel import integrate
 from .simulate import _growth, _verdict
 
@@ -215,12 +216,14 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
         p = ground_params(g, w, kinematics)
     dt = 2.0 * math.pi / (check_int("samples_per_period", samples_per_period, 8, 4096)
                           * (high + w))
+    output_grid(0.0, t_max, dt, what=f"t_max (--time-max) = {t_max:g} at speed {w:g}",
+                hint="shorten t_end and t_max (--time, --time-max), or lower the speed")
     m, n = g.n_body, g.n_blades
     ts, ys, nfev, t0, y, status, message = [np.zeros(1)], [y0[None, :]], 0, 0.0, y0, None, ""
     t1 = t_end
     peak = 0.0
     while status is None:
-        grid = t0 + dt * np.arange(1, int(np.floor((t1 - t0) / dt + 1e-9)) + 1)
+        grid = output_grid(t0, t1, dt)
         res = integrate(p, y, (t0, float(grid[-1])), rtol=rtol, atol=atol, t_eval=grid)
         nfev += res.nfev
         ts.append(res.t)
@@ -251,7 +254,7 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
     window = ()
     if status in (Status.PERIODIC, Status.QUASI_PERIODIC, Status.NOT_SETTLED):
         span = max(n_window * period, 0.25 * t[-1])
-        grid = t[-1] + dt * np.arange(1, int(span / dt) + 1)
+        grid = output_grid(t[-1], t[-1] + span, dt)
         res = integrate(p, states[-1], (t[-1], float(grid[-1])), rtol=rtol, atol=atol,
                         t_eval=grid)
         nfev += res.nfev

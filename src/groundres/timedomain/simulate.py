@@ -27,6 +27,7 @@ from ..errors import ModelError
 from ..status import Status
 from ..model.rotorcraft import Helicopter, Rotorcraft
 from .equations import blades_params, mbc_params
+from ..numerics.integrate import output_grid
 from .kernel import integrate
 from .states import blade_state, initial_state, lag_degrees, to_multiblade
 from ..numerics.spectra import cycles, envelope, half_range, harmonic_content
@@ -195,7 +196,7 @@ def _verdict(t, x, n_cycles, settle_tol, floor, ceiling, peak):
 
 
 def _run(kind, p, y0, t0, t1, dt, rtol, atol):
-    grid = t0 + dt * np.arange(1, int(np.floor((t1 - t0) / dt + 1e-9)) + 1)
+    grid = output_grid(t0, t1, dt)
     return integrate(p, y0, (t0, float(grid[-1])), rtol=rtol, atol=atol, t_eval=grid)
 
 
@@ -206,6 +207,10 @@ def _integrate_until_settled(kind, p, y0, tau, tau_max, opts):
     frequency a~ lies below max(1, omega~) on every branch of Eqs. 21-23).
     """
     dt = 2.0 * np.pi / (opts["samples_per_period"] * max(1.0, opts["omega"]))
+    output_grid(0.0, tau_max, dt, what=f"tau_max (--tau-max) = {tau_max:g} at omega~ = {opts['omega']:g} "
+                f"({opts['samples_per_period']} samples per period)",
+                hint="shorten tau and tau_max (--tau, --tau-max), or lower "
+                                  "omega~")
     ts, ys, nfev, t0, y, status = [np.zeros(1)], [y0[None, :]], 0, 0.0, y0, None
     t1 = tau
     while status is None:
@@ -309,7 +314,7 @@ def simulate(model: Rotorcraft, omega: float, tau: float = 3000.0, init="x0=0.1"
     from ..validation import check_int, check_real
 
     omega = check_real("omega", omega, 0.0, low_open=True)
-    tau = check_real("tau", tau, 0.0, 1e7, low_open=True)
+    tau = check_real("tau", tau, 1.0, 1e7)
     tau_max = 4.0 * tau if tau_max is None else check_real("tau_max", tau_max, tau, 1e8)
     opts = {"omega": omega, "rtol": rtol, "atol": atol, "settle_tol": check_real("settle_tol", settle_tol, 0.0,
                                                                  low_open=True),

@@ -32,7 +32,8 @@ EXAMPLES = {
     "lco": ("groundres lco --example tongue1984 --omega 0.5:8 --json",
             "groundres lco --example hammond1974_hydraulic --rpm 260 --json"),
     "critical": ("groundres critical --example tongue1984 --json",
-                 "groundres critical --epsilon 0.04 --nu0 0.25 --n0 0.025"),
+                 "groundres critical --epsilon 0.04 --nu0 0.25 --n0 0.025",
+                 "groundres critical --epsilon 0.04 --nu0 0.25 --n0 0.05 --exact --json"),
     "simulate": ("groundres simulate --example tongue1984 --omega 1.5 --init lco:upper --json",
                  "groundres simulate --example hammond1974_lagdampers --rpm 260 --json",
                  "groundres simulate --example hammond1974_hydraulic --rpm 260 --init "

@@ -7,6 +7,14 @@ the amplitude reported at the junction. ``--nb`` is ignored. With ``--json``
 one object is printed: ``{"nb_critical", "omega", "frequency", "amplitude",
 "epsilon", "nu0", "n0", "success", "message"}``. Exit status 3 if Newton
 fails (the JSON is still printed, with ``success: false``).
+
+``--exact`` adds the junction of the exact periodic orbits of Eqs. (21)-(23)
+(:func:`groundres.timedomain.exact_junction`: a singular point of the shooting
+equations, seeded from the describing-function junction; a few seconds). It
+depends slightly on n0~. The JSON gains ``exact_nb_critical``, ``exact_omega``,
+``exact_frequency``, ``exact_period``, ``exact_amplitude`` (first harmonic X~),
+``exact_max_abs_x``, ``exact_unit_multiplier_gap``, ``exact_success``,
+``exact_message``; exit status 3 if either solver fails.
 """
 
 from __future__ import annotations
@@ -19,6 +27,11 @@ __all__ = ["register", "run"]
 def register(sub) -> None:
     p = sub.add_parser("critical", help="blade damping nb~ at which the LCO branches join")
     add_model_options(p, nb_required=False)
+    p.add_argument("--exact", action="store_true",
+                   help="also solve the junction of the exact periodic orbits (shooting "
+                        "on Eqs. 21-23, seeded from the describing function; depends "
+                        "slightly on --n0; costs a few seconds, about 20 integrations "
+                        "per Newton step)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
@@ -29,21 +42,60 @@ def _fill_n0(args):
         args.n0 = "0"
 
 
+def _check_exact(model) -> None:
+    from ..errors import ModelError
+    from ..model.dampers import Quadratic
+
+    if not isinstance(model.damper, Quadratic):
+        raise ModelError(f"--exact needs the paper's quadratic gear damper (Eq. 21), got "
+                         f"{model.damper.to_dict().get('law')!r}")
+
+
+def _exact_keys(ex) -> dict:
+    return {"exact_nb_critical": ex.nb, "exact_omega": ex.omega,
+            "exact_frequency": ex.frequency, "exact_period": ex.period,
+            "exact_amplitude": ex.amplitude, "exact_max_abs_x": ex.max_abs_x,
+            "exact_unit_multiplier_gap": ex.unit_multiplier_gap,
+            "exact_success": ex.success, "exact_message": ex.message}
+
+
+def _exact_line(ex) -> str:
+    if not ex.success:
+        return f"exact orbits: no junction found: {ex.message}"
+    return (f"exact orbits: nb_critical = {ex.nb:.10g} at omega~ = {ex.omega:.8g}, "
+            f"frequency = {ex.frequency:.8g} (X~ = {ex.amplitude:.6g}, max |x~| = "
+            f"{ex.max_abs_x:.6g}); {ex.message}")
+
+
 def run(args) -> int:
     from ..nonlinear.junction import branch_junction
 
     _fill_n0(args)
     model = model_from_args(args)
+    if args.exact:
+        model.require_isotropic("--exact")
+        _check_exact(model)
     jn = branch_junction(model)
     out = {"nb_critical": jn.nb, "omega": jn.omega, "frequency": jn.frequency,
            "amplitude": jn.amplitude, "epsilon": jn.epsilon, "nu0": jn.nu0, "n0": jn.n0,
            "success": jn.success, "message": jn.message}
+    ok = jn.success
+    ex = None
+    if args.exact:
+        from ..timedomain.orbit_junction import exact_junction
+
+        ex = exact_junction(model, seed=jn)
+        out.update(_exact_keys(ex))
+        ok = ok and ex.success
     if args.json:
         emit_json(out)
-    elif jn.success:
-        print(f"nb_critical = {jn.nb:.10g} at omega~ = {jn.omega:.8g}, "
-              f"frequency a~ = {jn.frequency:.8g} (X~ = {jn.amplitude:.6g} for n0~ = "
-              f"{jn.n0:g}); {jn.message}")
     else:
-        print(f"no junction found: {jn.message}")
-    return 0 if jn.success else 3
+        if jn.success:
+            print(f"nb_critical = {jn.nb:.10g} at omega~ = {jn.omega:.8g}, "
+                  f"frequency a~ = {jn.frequency:.8g} (X~ = {jn.amplitude:.6g} for n0~ = "
+                  f"{jn.n0:g}); {jn.message}")
+        else:
+            print(f"no junction found: {jn.message}")
+        if ex is not None:
+            print(_exact_line(ex))
+    return 0 if ok else 3

@@ -9,6 +9,11 @@ multipliers. Along the branch the describing-function cycle nearest to the
 exact orbit at the same speed gives the DF amplitude and stability label, so the
 branch carries the DF amplitude error and where the DF labels (Tongue 1984,
 Figs. 10 and 12: solid stable, dashed unstable) agree with Floquet theory.
+
+:func:`branches_joined` decides by continuation whether the left and right
+branches are joined (one stable arc from the left branch to high speed); it
+is the independent check of the junction solved directly in
+:mod:`groundres.timedomain.orbit_junction`.
 """
 
 from __future__ import annotations
@@ -234,8 +239,8 @@ def _join_verdict(model, seed_omega, omega_max, ds_max, max_steps, chunk=6):
     y0, period = df_seed(cycles[-1])
     scale = float(np.abs(y0).max())
     shoot = _Shooting(model, scale, 0.02)
-    v, direction, ds, prev, steps = np.concatenate([y0 / scale, [period, seed_omega]]), \
-        1.0, 0.1, None, 0
+    v = np.concatenate([y0 / scale, [period, seed_omega]])
+    direction, ds, prev, steps = 1.0, 0.1, None, 0
     while steps < max_steps:
         cont = pseudo_arclength(shoot.residual, v, jacobian=shoot.jacobian,
                                 direction=direction, ds=ds, ds_max=ds_max, max_steps=chunk,

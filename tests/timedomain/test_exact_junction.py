@@ -1,0 +1,132 @@
+"""The junction of the exact orbit branches, solved directly (:func:`exact_junction`).
+
+Oracles:
+
+* an independent method: pseudo-arclength continuation of the exact orbits
+  from the left branch (:func:`branches_joined`, which knows nothing of the
+  singular point) finds the branches joined at ``nb_exact - DELTA`` and
+  separate at ``nb_exact + DELTA``;
+* properties of a singular point: the smallest singular value of the shooting
+  Jacobian ``[F_u F_omega]`` vanishes relative to the largest, and the monodromy,
+  integrated afresh, has the multiplier 1 twice. (``F_u`` singular means that
+  ``f(y0)``, the null vector of ``Phi - I``, is also in its range: a Jordan chain
+  of the multiplier 1, Seydel, *Practical Bifurcation and Stability Analysis*,
+  Sec. 7.4. The two computed multipliers then split by about the square root
+  of the monodromy's error, 1e-6 here; a regular orbit on the branch has one.)
+* the describing function as a neighbour: the exact junction lies 1.5-4 %
+  below the DF's (measured: 2.6 % for tongue1984, 2.4 % for epsilon 0.04,
+  nu0 0.25, n0 0.05; docs/periodic_orbits.md), at a speed and frequency within
+  2 % of the DF's;
+* the command line returns the library's numbers (same solver: wiring, keys).
+
+Tolerances: the singular-value ratio and the multiplier gap are bounded far
+above what converged Newton gives (1e-13, 1e-6) and far below a regular orbit's.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from groundres import Rotorcraft, Status, get_example
+from groundres.cli import main
+from groundres.numerics.shooting import variational_flow
+from groundres.timedomain import (
+    branches_joined,
+    exact_junction,
+    mbc_vector_field,
+    periodic_orbit,
+)
+
+DELTA = 2e-4          # 0.6 % of nb~; the continuation tells the two sides apart at 1e-4
+PAPER04 = Rotorcraft(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)
+
+
+@pytest.fixture(scope="module")
+def tongue():
+    model = get_example("tongue1984").model
+    return model, exact_junction(model)
+
+
+@pytest.fixture(scope="module")
+def paper04():
+    return PAPER04, exact_junction(PAPER04)
+
+
+def test_continuation_joined_below_separate_above(tongue):
+    model, jn = tongue
+    assert jn.success and jn.status is Status.CONVERGED, jn.message
+    assert branches_joined(model.with_(nb=jn.nb - DELTA), 1.8, 3.0)
+    assert not branches_joined(model.with_(nb=jn.nb + DELTA), 1.8, 3.0)
+
+
+def test_singular_jacobian_and_double_unit_multiplier(tongue):
+    model, jn = tongue
+    s = jn.singular_values
+    assert s[-1] < 1e-9 * s[0] and s[-2] > 1e-2 * s[0]
+    fun, jac, dfdp = mbc_vector_field(model.with_(nb=jn.nb))
+    res = variational_flow(fun, jac, dfdp)(jn.y0, jn.period, jn.omega)
+    assert np.abs(res.y_end - jn.y0).max() < 1e-8 * np.abs(jn.y0).max()
+    mu = np.linalg.eigvals(res.monodromy)
+    assert np.sum(np.abs(mu - 1.0) < 1e-4) == 2
+    assert jn.unit_multiplier_gap < 1e-4
+    assert np.abs(jn.multipliers[1:]).max() < 0.9          # the others decay
+    # a regular orbit of the joined branch (lower nb~, same speed) has one unit multiplier
+    regular = periodic_orbit(model.with_(nb=0.9 * jn.nb), jn.omega, "upper")
+    assert regular.success and np.abs(regular.multipliers - 1.0).min() > 1e-2
+
+
+@pytest.mark.parametrize("case", ["tongue", "paper04"])
+def test_exact_junction_below_the_describing_function(case, request):
+    _, jn = request.getfixturevalue(case)
+    assert jn.success
+    assert 0.015 < (jn.df_nb - jn.nb) / jn.df_nb < 0.04
+    assert abs(jn.omega / jn.df_omega - 1) < 0.02
+    assert abs(jn.frequency / jn.df_frequency - 1) < 0.02
+    assert abs(jn.amplitude / jn.df_amplitude - 1) < 0.05
+    assert jn.max_abs_x >= jn.amplitude
+    assert jn.period == pytest.approx(2 * np.pi / jn.frequency, rel=1e-12)
+
+
+def test_issue9_case_finishes_and_agrees_with_continuation(paper04):
+    model, jn = paper04
+    assert jn.success and jn.iterations < 15
+    assert branches_joined(model.with_(nb=jn.nb - DELTA), 1.8, 3.0)
+    assert not branches_joined(model.with_(nb=jn.nb + DELTA), 1.8, 3.0)
+
+
+def test_cli_exact_json_matches_the_library(paper04, capsys):
+    _, jn = paper04
+    rc = main(["critical", "--epsilon", "0.04", "--nu0", "0.25", "--n0", "0.05", "--exact",
+               "--json"])
+    out, err = capsys.readouterr()
+    assert rc == 0 and err == ""
+    data = json.loads(out)
+    assert data["exact_success"] is True and data["exact_message"] == jn.message
+    for key, value in (("exact_nb_critical", jn.nb), ("exact_omega", jn.omega),
+                       ("exact_frequency", jn.frequency), ("exact_amplitude", jn.amplitude),
+                       ("exact_max_abs_x", jn.max_abs_x)):
+        assert data[key] == pytest.approx(value, rel=1e-9), key
+    assert data["nb_critical"] == pytest.approx(jn.df_nb, rel=1e-12)
+
+
+def test_cli_exact_failure_is_exit_3_with_json(capsys):
+    rc = main(["critical", "--epsilon", "0.04", "--nu0", "1.2", "--exact", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert rc == 3 and data["exact_success"] is False and data["exact_nb_critical"] is None
+
+
+@pytest.mark.parametrize("argv,fragment", [
+    (["--damper", "linear:c=1"], "--exact needs the paper's quadratic gear damper"),
+    (["--blade-damping", "0.1,0.1,0.2,0.1"], "--exact needs identical blades"),
+    (["--epsilon", "1.5"], "epsilon must be in (0, 1), got 1.5"),
+    (["--n0", "x"], "n0 must be a real number"),
+])
+def test_cli_bad_input_exit_2(capsys, argv, fragment):
+    base = {"--epsilon": "0.04", "--nu0": "0.25", "--n0": "0.05"}
+    for opt, val in zip(argv[::2], argv[1::2]):
+        base[opt] = val
+    rc = main(["critical", *[t for kv in base.items() for t in kv], "--exact", "--json"])
+    out, err = capsys.readouterr()
+    assert rc == 2 and out == ""
+    assert fragment in err and err.count("\n") == 1

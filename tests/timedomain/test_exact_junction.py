@@ -17,6 +17,8 @@ Oracles:
   below the DF's (measured: 2.6 % for tongue1984, 2.4 % for epsilon 0.04,
   nu0 0.25, n0 0.05; docs/periodic_orbits.md), at a speed and frequency within
   2 % of the DF's;
+* a closed form for the generic solver: ``x^2 - (y - 1)^2 + (lam - 0.3)`` has
+  its crossing at ``(0, 1)``, ``lam = 0.3``;
 * the command line returns the library's numbers (same solver: wiring, keys).
 
 Tolerances: the singular-value ratio and the multiplier gap are bounded far
@@ -31,6 +33,7 @@ import pytest
 from groundres import Rotorcraft, Status, get_example
 from groundres.cli import main
 from groundres.numerics.shooting import variational_flow
+from groundres.numerics.singular import singular_point
 from groundres.timedomain import (
     branches_joined,
     exact_junction,
@@ -40,6 +43,17 @@ from groundres.timedomain import (
 
 DELTA = 2e-4          # 0.6 % of nb~; the continuation tells the two sides apart at 1e-4
 PAPER04 = Rotorcraft(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)
+
+
+def test_generic_solver_finds_the_crossing_of_a_hyperbola():
+    def fun(x, lam):
+        g = x[0] ** 2 - (x[1] - 1) ** 2 + (lam - 0.3) + 0.2 * x[0] ** 3
+        return np.array([g]), np.array([[2 * x[0] + 0.6 * x[0] ** 2, -2 * (x[1] - 1)]])
+
+    res = singular_point(fun, [0.2, 1.15], 0.25)
+    assert res.success and res.status is Status.CONVERGED
+    assert np.allclose(res.x, [0.0, 1.0], atol=1e-9) and res.lam == pytest.approx(0.3, abs=1e-9)
+    assert abs(abs(res.psi[0]) - 1) < 1e-12 and res.singular_values[-1] < 1e-9
 
 
 @pytest.fixture(scope="module")

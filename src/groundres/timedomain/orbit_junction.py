@@ -186,7 +186,8 @@ def exact_junction(model: Rotorcraft, *, seed: BranchJunction | None = None,
     df = branch_junction(model) if seed is None else seed
     cycle = _seed_cycle(model, df) if df.success and np.isfinite(df.amplitude) else None
     if cycle is None:
-        why = df.message if not df.success else "no describing-function cycle there"
+        why = (df.message if not (df.success and np.isfinite(df.amplitude))
+               else "no describing-function cycle there")
         return _failed(model, df, Status.NOT_FOUND, f"no seed from the DF junction: {why}")
     y0, period = df_seed(cycle)
     scale = float(np.abs(y0).max())

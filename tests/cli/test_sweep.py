@@ -86,3 +86,27 @@ def test_progress_bar_goes_to_stderr_only(tmp_path, capsys):
     captured = capsys.readouterr()
     json.loads(captured.out)                       # stdout: the JSON summary only
     assert "linear sweep" in captured.err and "20/20" in captured.err
+
+
+def test_points_that_did_not_succeed_exit_3_and_are_stored(tmp_path, capsys):
+    # nu0 = 1.2: a stiff in-plane rotor has no branch junction (branch_junction says so)
+    out = tmp_path / "j.nc"
+    code = main(["sweep", "--example", "tongue1984", "--analysis", "junction", "--grid",
+                 "nu0=0.25,1.2", "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 3 and len(err) == 1 and "1 did not succeed" in err[0]
+    ds = xr.load_dataset(out)
+    assert ds["status"].values.tolist() == [0, 2]
+
+
+def test_paper_only_analysis_of_a_general_model_is_refused_before_it_starts(tmp_path, capsys):
+    out = tmp_path / "g.nc"
+    code = main(["sweep", "--example", "hammond1974_hydraulic", "--analysis", "lco", "--rpm",
+                 "200:300:3", "--out", str(out)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "paper's form" in err[0]
+    assert not out.exists() and not (tmp_path / "g.nc.parts").exists()
+    # the linear analysis takes it (its header once failed on the missing paper form)
+    assert main(["sweep", "--example", "hammond1974_hydraulic", "--analysis", "linear",
+                 "--rpm", "200:300:3", "--out", str(out), "--quiet"]) == 0
+    assert xr.load_dataset(out)["growth_rate"].shape == (3,)

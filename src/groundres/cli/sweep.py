@@ -7,7 +7,9 @@
 Rerunning the same command after an interruption computes only what is missing;
 stored chunks that are missing, damaged or without a checksum are computed again
 (one line on stderr says how many). ``--overwrite`` recomputes everything, also
-a sweep whose ``OUT.parts`` folder was deleted.
+a sweep whose ``OUT.parts`` folder was deleted. Exit status 3 (one line on stderr)
+when points failed or their solver did not succeed; the output is complete and holds
+each point's status and message.
 """
 
 from __future__ import annotations
@@ -190,4 +192,25 @@ def run(args) -> int:
         print(f"{args.out}: {summary['n_points']} points, {result.computed_chunks} chunks "
               f"computed, {result.skipped_chunks} already done, {result.failed_points} failed"
               + (f", {missing} not computed (rerun the command to complete)" if missing else ""))
-    return 0
+    return _failures(result)
+
+
+def _failures(result) -> int:
+    """Exit status 3 (one line on stderr) when points failed or their solver did not succeed.
+
+    The sweep is complete and stored either way: each point's status and message are
+    in the output.
+    """
+    bad = result.failed_points + result.unsuccessful_points
+    if not bad:
+        return 0
+    ds = result.dataset
+    status = ds["status"].values.ravel()
+    first = ""
+    if "message" in ds:
+        messages = ds["message"].values.ravel()
+        first = next((str(m) for m, s in zip(messages, status) if s in (1, 2) and str(m)), "")
+    print(f"groundres sweep: {result.failed_points} points failed and "
+          f"{result.unsuccessful_points} did not succeed (status and message stored per "
+          f"point)" + (f"; first: {first[:160]}" if first else ""), file=sys.stderr)
+    return 3

@@ -57,7 +57,9 @@ class Analysis:
     ``cost`` is a rough time per point (seconds, measured on a 2-core machine)
     used to size the chunks without a timing run. ``batch_function``, if set,
     names ``batch(model, omegas) -> list of dict``, the same results for many
-    speeds of one model at once (vectorised).
+    speeds of one model at once (vectorised). ``paper_only``: the analysis needs the
+    paper's form of the model (x-only fuselage, identical blades) at every point; a
+    sweep of another model is refused before it starts.
     """
 
     name: str
@@ -69,6 +71,7 @@ class Analysis:
     doc: str = ""
     cost: float = 1e-3
     batch_function: str | None = None
+    paper_only: bool = False
 
     @property
     def point(self) -> Callable:
@@ -225,14 +228,14 @@ ANALYSES = {
         Variable("growth_slope", _F8, np.nan, "1", "d Re(s) / d X~", True),
     ), __name__, "lco_point", n_solutions=10,
         doc="describing-function limit cycles, Eqs. (22), (23), (27)", cost=5e-5,
-        batch_function="lco_batch"),
+        batch_function="lco_batch", paper_only=True),
     "junction": Analysis("junction", (
         Variable("nb_critical", _F8, np.nan, "1", "junction blade damping nb~"),
         Variable("omega_junction", _F8, np.nan, "1", "rotor speed at the junction"),
         Variable("frequency_junction", _F8, np.nan, "1", "frequency at the junction"),
         Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
     ), __name__, "junction_point", uses_omega=False, doc="branch junction (Fig. 13)",
-        cost=5e-3),
+        cost=5e-3, paper_only=True),
     "simulation": Analysis("simulation", (
         Variable("amplitude", _F8, np.nan, "1", "settled fuselage amplitude X~ (half p-p)"),
         Variable("harmonic1", _F8, np.nan, "1", "first-harmonic amplitude of x~"),
@@ -244,7 +247,8 @@ ANALYSES = {
         Variable("start", _I8, -1, "1", "1 from the upper stable DF cycle, 0 from x~0"),
         Variable("df_amplitude", _F8, np.nan, "1", "describing-function amplitude X~"),
         Variable("df_frequency", _F8, np.nan, "1", "describing-function frequency a~"),
-    ), __name__, "simulation_point", doc="time integration of Eqs. (21)-(23)", cost=0.03),
+    ), __name__, "simulation_point", doc="time integration of Eqs. (21)-(23)", cost=0.03,
+        paper_only=True),
 }
 
 

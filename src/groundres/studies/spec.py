@@ -109,9 +109,9 @@ class SweepSpec:
         return apply_parameters(self.example, self.grid_values(combo))
 
     def to_dict(self) -> dict:
-        heli = self.example.helicopter
+        heli, paper = self.example.helicopter, self.example.model
         return {"analysis": self.analysis,
-                "model": self.example.model.to_dict(),
+                "model": None if paper is None else paper.to_dict(),
                 "helicopter": None if heli is None else heli.to_dict(),
                 "example": self.example.name,
                 "grid": [[name, list(values)] for name, values in self.grid],
@@ -232,9 +232,16 @@ def make_spec(example: Example, analysis: str, omega=None, grid=None) -> SweepSp
     spec = SweepSpec(example=example, analysis=analysis, grid=grid, omega=speeds)
     for combo in range(math.prod(spec.grid_shape)):
         try:
-            spec.model(combo)
+            point = spec.model(combo)
         except (ModelError, TypeError) as exc:
             raise ModelError(f"grid point {spec.grid_values(combo)}: {exc}") from None
+        if spec_analysis.paper_only and point.rotorcraft is None:
+            at = f" at grid point {spec.grid_values(combo)}" if spec.grid else ""
+            raise ModelError(
+                f"analysis {analysis!r} needs the paper's form of the model (x-only "
+                f"fuselage, identical blades); {example.name}{at} is not: sweep it with "
+                f"--analysis linear, or use the commands lco, simulate and orbit at each "
+                f"speed")
     return spec
 
 

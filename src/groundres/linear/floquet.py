@@ -78,6 +78,11 @@ def state_matrix_periodic(model, omega: float, tau) -> np.ndarray:
     return a
 
 
+#: Most RK8 steps per rotor period (at very low speeds a rotor period spans thousands
+#: of fuselage cycles; the steps' matrices would take gigabytes).
+MAX_PERIOD_STEPS = 100_000
+
+
 def step_count(model, omega: float, h_lambda: float = 0.15) -> int:
     """RK8 steps per rotor period so that ``h * (spectral radius of A) <= h_lambda``."""
     ground = _ground(model)
@@ -85,7 +90,14 @@ def step_count(model, omega: float, h_lambda: float = 0.15) -> int:
     # 64 probes: with eps near its limit (two blades) A(t) peaks sharply twice a period
     probe = state_matrix_periodic(ground, omega, np.linspace(0.0, period, 64, endpoint=False))
     radius = float(np.abs(np.linalg.eigvals(probe)).max())
-    return max(16, int(math.ceil(period * max(radius, 1e-3) / h_lambda)))
+    steps = period * max(radius, 1e-3) / h_lambda
+    if not steps <= MAX_PERIOD_STEPS:
+        lowest = 2.0 * np.pi * max(radius, 1e-3) / (h_lambda * MAX_PERIOD_STEPS)
+        raise ModelError(f"rotor speed {omega:.6g} (rad/s; omega~ if scaled) is too low for "
+                         f"the Floquet analysis: one rotor period would take {steps:.3g} integration "
+                         f"steps (limit {MAX_PERIOD_STEPS:g}); analyse speeds above about "
+                         f"{lowest:.3g}")
+    return max(16, int(math.ceil(steps)))
 
 
 def monodromy(model, omega: float, *, h_lambda: float = 0.15,

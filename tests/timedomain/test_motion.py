@@ -33,7 +33,7 @@ def hydraulic():
 
 
 def _scipy_rhs(heli, w):
-    """x-y hub, n blades, linear kinematics, quadratic gear dampers: by hand."""
+    """x-y hub, n blades, linear kinematics, quadratic gear and lag dampers: by hand."""
     n = heli.n_blades
     mx = heli.fuselage_mass + n * heli.blade_mass
     my = heli.fuselage_mass_y + n * heli.blade_mass
@@ -42,6 +42,8 @@ def _scipy_rhs(heli, w):
     cx, cy = heli.gear_damping, heli.gear_damping_y
     kx, ky = heli.gear_stiffness, heli.gear_stiffness_y
     gx, gy = heli.hydraulic_coefficient, heli.hydraulic_coefficient_y
+    cq = np.array(heli.lag_dampers_quadratic if heli.lag_dampers_quadratic
+                  else [heli.lag_damper_quadratic] * n)
 
     def rhs(t, y):
         x, yy, z = y[0], y[1], y[2:2 + n]
@@ -60,14 +62,15 @@ def _scipy_rhs(heli, w):
         for k in range(n):
             a[2 + k, 2 + k] = inertia
             a[2 + k, 0], a[2 + k, 1] = -s1 * s[k], s1 * c[k]
-            b[2 + k] = -cz[k] * vz[k] - es * w * w * z[k]
+            b[2 + k] = -cz[k] * vz[k] - cq[k] * vz[k] * abs(vz[k]) - es * w * w * z[k]
         acc = np.linalg.solve(a, b)
         return np.concatenate([y[2 + n:], acc])
 
     return rhs
 
 
-@pytest.mark.parametrize("name", ["hammond1974_hydraulic", "hammond1974_failed"])
+@pytest.mark.parametrize("name", ["hammond1974_hydraulic", "hammond1974_failed",
+                                  "hammond1974_lagdampers"])
 def test_kernel_against_hand_written_scipy_equations(name):
     ex = get_example(name)
     g = ex.ground

@@ -222,7 +222,6 @@ NASTY = [
     # MemoryError / IndexError / ValueError traceback)
     ["simulate", *TONGUE, "--omega", "1e11", "--tau", "100"],
     ["simulate", *TONGUE, "--omega", "1.5", "--tau", "1e-300"],
-    ["simulate", "--example", "hammond1974_lagdampers", "--rpm", "99999"],
     ["spinup", *TONGUE, "--omega-from", "0.5", "--omega-to", "2", "--rate", "1e-300"],
     ["linear", "--example", "hammond1974_failed", "--rpm", "0.001"],
     ["lco", "--example", "hammond1974_failed", "--rpm", "1e-300:1:3"],

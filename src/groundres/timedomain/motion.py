@@ -39,7 +39,7 @@ from ..validation import check_int, check_real
 from ..model.elements import targets
 from ..model.ground import multiblade_coordinates
 from .equations import ground_multiblade_params, ground_params
-from ..numerics.integrate import output_grid
+from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 from .simulate import _growth, _verdict
 
@@ -216,8 +216,9 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
         p = ground_params(g, w, kinematics)
     dt = 2.0 * math.pi / (check_int("samples_per_period", samples_per_period, 8, 4096)
                           * (high + w))
-    output_grid(0.0, t_max, dt, what=f"t_max (--time-max) = {t_max:g} at speed {w:g}",
-                hint="shorten t_end and t_max (--time, --time-max), or lower the speed")
+    output_grid(0.0, t_end, dt, what=f"t_end (--time) = {t_end:g} at speed {w:g}",
+                hint="shorten t_end (--time), or lower the speed")
+    t_max = max(storable_end(t_max, dt), t_end)
     m, n = g.n_body, g.n_blades
     ts, ys, nfev, t0, y, status, message = [np.zeros(1)], [y0[None, :]], 0, 0.0, y0, None, ""
     t1 = t_end

@@ -27,7 +27,7 @@ from ..errors import ModelError
 from ..status import Status
 from ..model.rotorcraft import Helicopter, Rotorcraft
 from .equations import blades_params, mbc_params
-from ..numerics.integrate import output_grid
+from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 from .states import blade_state, initial_state, lag_degrees, to_multiblade
 from ..numerics.spectra import cycles, envelope, half_range, harmonic_content
@@ -207,10 +207,10 @@ def _integrate_until_settled(kind, p, y0, tau, tau_max, opts):
     frequency a~ lies below max(1, omega~) on every branch of Eqs. 21-23).
     """
     dt = 2.0 * np.pi / (opts["samples_per_period"] * max(1.0, opts["omega"]))
-    output_grid(0.0, tau_max, dt, what=f"tau_max (--tau-max) = {tau_max:g} at omega~ = {opts['omega']:g} "
+    output_grid(0.0, tau, dt, what=f"tau (--tau) = {tau:g} at omega~ = {opts['omega']:g} "
                 f"({opts['samples_per_period']} samples per period)",
-                hint="shorten tau and tau_max (--tau, --tau-max), or lower "
-                                  "omega~")
+                hint="shorten tau (--tau), or lower omega~")
+    tau_max = storable_end(tau_max, dt)
     ts, ys, nfev, t0, y, status = [np.zeros(1)], [y0[None, :]], 0, 0.0, y0, None
     t1 = tau
     while status is None:

@@ -44,7 +44,7 @@ from ..model.units import blade_lag_angles, rad_s_to_rpm
 from ..numerics.spectra import cycles, half_range
 from ..status import Status
 from ..validation import check_int, check_real
-from ..numerics.integrate import output_grid
+from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 
 __all__ = ["SpinUp", "EnvelopeJump", "spinup", "envelope_jumps", "speed_history",
@@ -329,9 +329,10 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, 1e300,
                                                                  low_open=True)
     opts = dict(rtol=rtol, atol=atol)
-    output_grid(0.0, t_ramp + hold_max, dt, what=f"a ramp of {t_ramp:g} time units "
-                f"(and up to {hold_max:g} held at the end)",
+    output_grid(0.0, t_ramp + hold, dt, what=f"a ramp of {t_ramp:g} time units (and "
+                f"{hold:g} held at the end)",
                 hint="raise the rate (--rate), or narrow the speed range")
+    hold_max = max(storable_end(t_ramp + hold_max, dt) - t_ramp, hold)
     n_ramp = max(int(math.ceil(t_ramp / dt)), 8)
     grid = np.linspace(0.0, t_ramp, n_ramp + 1)
     res = integrate(p, y0, (0.0, t_ramp), t_eval=grid[1:], **opts)

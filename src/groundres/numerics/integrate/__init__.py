@@ -28,11 +28,11 @@ from . import dop853 as _k
 from .dop853 import RHS_SIGNATURE, RHS_TYPE
 
 __all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "BatchResult", "solve", "solve_batch",
-           "compile_alongside", "output_grid", "MAX_SAMPLES"]
+           "compile_alongside", "output_grid", "storable_end", "MAX_SAMPLES"]
 
-#: Most output times one run may store: 10 million (0.4 GB for five states, more for
-#: individual blades); beyond it a simulation takes hours and its result gigabytes.
-MAX_SAMPLES = 10_000_000
+#: Most output times one run may store: 50 million (2 GB for five states); beyond it
+#: a simulation takes hours and its result more memory than a workstation has.
+MAX_SAMPLES = 50_000_000
 
 _STATUS = {_k.DONE: Status.END_REACHED, _k.UNDERFLOW: Status.STEP_UNDERFLOW,
            _k.MAX_STEPS: Status.MAX_STEPS, _k.NONFINITE: Status.NONFINITE,
@@ -101,9 +101,10 @@ def output_grid(t0: float, t1: float, dt: float, *, what: str = "the run",
                 hint: str = "shorten it") -> np.ndarray:
     """Output times ``t0 + dt, t0 + 2 dt, ...`` up to ``t1``: at least one, at most MAX_SAMPLES.
 
-    Call it with the whole planned span first (``t0 = 0``, ``t1`` the cap) to
-    refuse a run that could not be stored before computing anything; ``what``
-    and ``hint`` go into that ModelError (what was asked, how to ask less).
+    Call it with the least span asked for first (``t0 = 0``) to refuse a run
+    that could not be stored before computing anything; ``what`` and ``hint`` go
+    into that ModelError (what was asked, how to ask less). A cap on later
+    extensions is :func:`storable_end`.
     """
     n = (float(t1) - float(t0)) / float(dt)
     if not n <= MAX_SAMPLES:
@@ -111,6 +112,11 @@ def output_grid(t0: float, t1: float, dt: float, *, what: str = "the run",
                          f"{MAX_SAMPLES:.0e}): {hint}")
     count = max(1, int(math.floor(n + 1e-9)))
     return t0 + dt * np.arange(1, count + 1)
+
+
+def storable_end(t_cap: float, dt: float) -> float:
+    """``t_cap``, or less: the latest end whose output (step ``dt`` from 0) can be stored."""
+    return min(float(t_cap), MAX_SAMPLES * float(dt))
 
 
 def _check_rhs(rhs) -> None:

@@ -269,3 +269,34 @@ def test_damper_and_blade_grids_follow_the_scaling_laws():
                                np.broadcast_to(ds["amplitude"].sel(n_blades=4).values,
                                                ds["amplitude"].shape), rtol=1e-9)
     assert int(ds["n_solutions"].sum()) > 0
+
+
+def test_simulation_status_names_follow_the_outcomes():
+    from groundres.studies.analyses import _SIM_STATUS
+    from groundres.timedomain import OUTCOMES
+
+    names = [s.code.replace("_", " ").replace("quasi periodic", "quasi-periodic")
+             for s in OUTCOMES]
+    assert _SIM_STATUS == ", ".join(f"{k} {n}" for k, n in enumerate(names))
+
+
+def test_general_model_sweeps_equivalent_linearisation_against_simulation(tmp_path):
+    """Any model: the 'equivalent' analysis (describing functions with several inputs) and
+    the 'motion' analysis (time integration) are independent methods; on Hammond's x-y
+    helicopter with hydraulic gear dampers (identical linear blades, a periodic steady
+    state) the stable cycle's hub amplitudes agree with the simulated ones to 2 %."""
+    from groundres.cli import main
+
+    files = {}
+    for analysis in ("equivalent", "motion"):
+        files[analysis] = tmp_path / f"{analysis}.nc"
+        assert main(["sweep", "--example", "hammond1974_hydraulic", "--analysis", analysis,
+                     "--rpm", "200:250:2", "--out", str(files[analysis]), "--quiet"]) == 0
+    el, sim = (xr.load_dataset(files[a]) for a in ("equivalent", "motion"))
+    assert el["rpm"].values.tolist() == sim["rpm"].values.tolist() == [200.0, 250.0]
+    assert (sim["sim_status"] == 0).all()                         # periodic
+    for i in range(2):
+        stable = el["stable"].values[i] == 1
+        assert stable.sum() == 1
+        for c in ("hub_amplitude_x", "hub_amplitude_y"):
+            np.testing.assert_allclose(el[c].values[i][stable][0], sim[c].values[i], rtol=0.02)

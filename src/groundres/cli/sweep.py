@@ -95,7 +95,9 @@ def register(sub) -> None:
     p = sub.add_parser("sweep", help="sweep model parameters and rotor speed to netCDF")
     add_source_options(p)
     p.add_argument("--analysis", required=True, metavar="NAME",
-                   help="linear, lco, junction or simulation")
+                   help="linear (any model), lco, junction, simulation (the paper's form), "
+                        "equivalent (equivalent-linearisation limit cycles) or motion "
+                        "(simulated steady state; both any model)")
     p.add_argument("--omega", metavar="W", help="nondimensional speeds > 0: value or "
                                                 "lo:hi[:count] (default: the model's range, "
                                                 "200 speeds)")

@@ -17,6 +17,17 @@ its labelled arrays before anything runs:
     Steady state of the nonlinear equations (21)-(23) by time integration
     (:func:`groundres.simulate.simulate`), next to the describing function's
     prediction.
+``equivalent``
+    Any model with nonlinear elements: every equivalent-linearisation limit
+    cycle (:func:`groundres.nonlinear.equivalent.equivalent_cycles`), with the
+    hub's x and y amplitudes and the largest blade lag amplitude.
+``motion``
+    Any model: the steady state of the individual-blade (or multiblade)
+    equations by time integration (:func:`groundres.timedomain.motion.simulate_ground`)
+    and its classification.
+
+The first four need the paper's form of the model (``paper_only``); the last
+two take any model, in its own units (SI: m, rad, rad/s).
 
 """
 
@@ -199,6 +210,53 @@ def simulation_point(model, omega: float) -> dict:
             "success": ok, "message": "" if ok else f"{res.status.code}: {res.message}"}
 
 
+def equivalent_point(model, omega: float) -> dict:
+    """Every equivalent-linearisation cycle of the general model at ``omega`` (any model).
+
+    Amplitudes of the hub in x and y (m for an SI model), the largest blade lag
+    amplitude (rad) and the frequency (rad/s) of each cycle, ascending in size,
+    with its stability. A speed where a cycle's status is not a success is marked
+    unsuccessful with the engine's messages.
+    """
+    from ..nonlinear.equivalent import equivalent_cycles
+
+    ground = model.ground
+    if not ground.elements:
+        raise ModelError(f"{ground.name!r} has no nonlinear element: no limit cycle to find")
+    res = equivalent_cycles(ground, float(model.ground_speed(omega)))
+    cyc = res.cycles
+    return {"n_solutions": len(cyc), "frequency": [c.frequency for c in cyc],
+            "hub_amplitude_x": [c.hub_amplitudes[0] for c in cyc],
+            "hub_amplitude_y": [c.hub_amplitudes[1] for c in cyc],
+            "lag_amplitude": [c.lag_amplitude for c in cyc],
+            "stable": [int(c.stable) for c in cyc],
+            "success": res.success, "message": "; ".join(res.messages)}
+
+
+def motion_point(model, omega: float) -> dict:
+    """Steady state of the general model at ``omega`` by time integration (any model).
+
+    :func:`groundres.timedomain.motion.simulate_ground` from its default start:
+    the classification (``sim_status``), half peak-to-peak amplitudes of the hub
+    and the largest blade lag angle over the settled window, the dominant
+    frequency and the envelope exponent. Decayed and diverged motions are answers
+    (success); a motion still drifting at the time cap, or a failed integration,
+    is unsuccessful.
+    """
+    from ..status import Status
+    from ..timedomain.motion import simulate_ground
+    from ..timedomain.simulate import OUTCOMES
+
+    res = simulate_ground(model.ground, float(model.ground_speed(omega)))
+    ok = res.success or res.status in (Status.DECAYED, Status.DIVERGED)
+    return {"sim_status": OUTCOMES.index(res.status) if res.status in OUTCOMES
+            else OUTCOMES.index(Status.FAILED),
+            "hub_amplitude_x": res.hub_amplitudes[0], "hub_amplitude_y": res.hub_amplitudes[1],
+            "lag_amplitude": res.lag_amplitude, "frequency": res.frequency,
+            "growth_rate": res.growth_rate,
+            "success": ok, "message": "" if ok else f"{res.status.code}: {res.message}"}
+
+
 def _paper_model(model, what):
     """The paper's Rotorcraft of a sweep point (or the Rotorcraft itself)."""
     return model.require_rotorcraft(what) if hasattr(model, "require_rotorcraft") else model
@@ -210,6 +268,8 @@ def _success(res) -> dict:
 
 
 _I8, _F8 = "int8", "float64"
+#: timedomain.simulate.OUTCOMES, by index (checked in tests/studies/test_run.py)
+_SIM_STATUS = "0 periodic, 1 quasi-periodic, 2 decayed, 3 diverged, 4 not settled, 5 failed"
 ANALYSES = {
     "linear": Analysis("linear", (
         Variable("growth_rate", _F8, np.nan, "1", "real part of the critical eigenvalue"),
@@ -241,14 +301,35 @@ ANALYSES = {
         Variable("harmonic1", _F8, np.nan, "1", "first-harmonic amplitude of x~"),
         Variable("frequency", _F8, np.nan, "1", "settled frequency a~"),
         Variable("growth_rate", _F8, np.nan, "1", "envelope exponent of the transient"),
-        Variable("sim_status", _I8, -1, "1",
-                 "0 periodic, 1 quasi-periodic, 2 decayed, 3 diverged, 4 not settled, "
-                 "5 failed"),
+        Variable("sim_status", _I8, -1, "1", _SIM_STATUS),
         Variable("start", _I8, -1, "1", "1 from the upper stable DF cycle, 0 from x~0"),
         Variable("df_amplitude", _F8, np.nan, "1", "describing-function amplitude X~"),
         Variable("df_frequency", _F8, np.nan, "1", "describing-function frequency a~"),
     ), __name__, "simulation_point", doc="time integration of Eqs. (21)-(23)", cost=0.03,
         paper_only=True),
+    "equivalent": Analysis("equivalent", (
+        Variable("n_solutions", "int16", -1, "1", "number of limit cycles"),
+        Variable("frequency", _F8, np.nan, "rad/s (model units)", "limit-cycle frequency",
+                 True),
+        Variable("hub_amplitude_x", _F8, np.nan, "m (model units)", "hub amplitude in x",
+                 True),
+        Variable("hub_amplitude_y", _F8, np.nan, "m (model units)", "hub amplitude in y",
+                 True),
+        Variable("lag_amplitude", _F8, np.nan, "rad", "largest blade lag amplitude", True),
+        Variable("stable", _I8, -1, "1", "1 stable, 0 unstable", True),
+    ), __name__, "equivalent_point", n_solutions=10,
+        doc="equivalent-linearisation limit cycles of any model", cost=1.0),
+    "motion": Analysis("motion", (
+        Variable("sim_status", _I8, -1, "1", _SIM_STATUS),
+        Variable("hub_amplitude_x", _F8, np.nan, "m (model units)",
+                 "settled hub amplitude in x (half peak-to-peak)"),
+        Variable("hub_amplitude_y", _F8, np.nan, "m (model units)",
+                 "settled hub amplitude in y (half peak-to-peak)"),
+        Variable("lag_amplitude", _F8, np.nan, "rad", "largest settled blade lag amplitude"),
+        Variable("frequency", _F8, np.nan, "rad/s (model units)", "dominant frequency"),
+        Variable("growth_rate", _F8, np.nan, "1/s (model units)",
+                 "envelope exponent of the transient"),
+    ), __name__, "motion_point", doc="time integration of any model", cost=1.0),
 }
 
 

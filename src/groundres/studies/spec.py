@@ -240,8 +240,8 @@ def make_spec(example: Example, analysis: str, omega=None, grid=None) -> SweepSp
             raise ModelError(
                 f"analysis {analysis!r} needs the paper's form of the model (x-only "
                 f"fuselage, identical blades); {example.name}{at} is not: sweep it with "
-                f"--analysis linear, or use the commands lco, simulate and orbit at each "
-                f"speed")
+                f"--analysis linear, equivalent (its limit cycles) or motion (its "
+                f"simulated steady state)")
     return spec
 
 

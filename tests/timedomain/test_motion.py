@@ -180,3 +180,26 @@ def test_multiblade_route_equals_the_blade_route(monkeypatch):
     scale = np.max(np.abs(b.states[:n]), axis=0) + 1e-12
     assert np.max(np.abs(a.states[:n] - b.states[:n]) / scale) < 1e-5
     assert a.amplitudes["y"] == pytest.approx(b.amplitudes["y"], rel=1e-6)
+
+
+def test_slow_decay_under_modulation_is_not_called_steady():
+    """A modulated motion decaying at 0.4 %/s (envelope known in closed form) has a
+    significant trend; the same modulation without decay has none."""
+    from groundres.timedomain.simulate import _trend
+
+    t = np.arange(200) * 0.33                      # cycle start times, ~3 Hz
+    beat = 1.0 + 0.1 * np.sin(2 * np.pi * t / 7.3)  # sidebands: 10 % modulation
+    assert _trend(t, beat * np.exp(-0.004 * t), 1e-4)
+    assert not _trend(t, beat, 1e-4)
+
+
+def test_failed_damper_just_below_the_band_decays_slowly():
+    """hammond1974_failed at 210 rpm, 0.37 rpm below its linear band: the motion decays
+    (negative envelope exponent, equivalent linearisation finds no cycle) too slowly to
+    reach rest in the time cap; it was once called quasi-periodic at 1.5 mm."""
+    g = get_example("hammond1974_failed").ground
+    w = 210.0 * np.pi / 30.0
+    sim = simulate_ground(g, w)
+    assert sim.status.code in ("not_settled", "decayed")
+    assert sim.growth_rate < 0
+    assert len(equivalent_cycles(g, w).cycles) == 0

@@ -192,7 +192,33 @@ def _verdict(t, x, n_cycles, settle_tol, floor, ceiling, peak):
     se_p = 3.0 * np.sqrt(2.0 / n_cycles) * max(np.std(per[b]) for b in blocks)
     steady = all(abs(a[k] - a[k + 1]) <= se_a and abs(p[k] - p[k + 1]) <= se_p + settle_tol * p[0]
                  for k in range(2))
+    if steady and _trend(cyc.t_start, cyc.amplitude, settle_tol):
+        return None             # a slow decay (or growth) under the modulation: not steady
     return Status.QUASI_PERIODIC if steady else None
+
+
+def _trend(t, amp, settle_tol) -> bool:
+    """True when log(cycle amplitude) has a significant linear trend over the cycles given.
+
+    Least squares of ``log A`` on ``t``: significant when the slope exceeds 4 of its
+    standard errors and changes the amplitude by more than ``10 settle_tol`` over
+    the span. Near a stability boundary a modulated motion can decay by a few
+    tenths of a per cent per cycle while consecutive blocks still agree within
+    their spread (hammond1974_failed at 210 rpm: -0.0045 1/s, 24 standard errors
+    over 200 cycles); a quasi-periodic motion has no trend (within 1 error).
+    """
+    ok = amp > 0
+    t, la = t[ok], np.log(amp[ok])
+    if t.size < 8:
+        return False
+    tc = t - t.mean()
+    sxx = float(np.sum(tc * tc))
+    if not sxx > 0:
+        return False
+    slope = float(np.sum(tc * (la - la.mean())) / sxx)
+    resid = la - la.mean() - slope * tc
+    se = float(np.sqrt(np.sum(resid * resid) / (t.size - 2) / sxx))
+    return abs(slope) > 4.0 * se and abs(slope) * (t[-1] - t[0]) > 10.0 * settle_tol
 
 
 def _run(kind, p, y0, t0, t1, dt, rtol, atol):

@@ -38,6 +38,10 @@ def test_stable_orbit_is_where_the_simulation_settles(capsys):
     assert sim.status.code == "periodic"
     assert sim.harmonics[0] == pytest.approx(exact["amplitude"], rel=1e-3)
     assert sim.frequency == pytest.approx(exact["frequency"], rel=1e-3)
+    # both measures, named for what they are, agree between the two commands' engines
+    assert sim.amplitude == pytest.approx(exact["half_peak_to_peak"], rel=1e-3)
+    assert exact["first_harmonic_amplitude"] == exact["amplitude"]
+    assert exact["half_peak_to_peak"] != pytest.approx(exact["amplitude"], rel=1e-3)
 
 
 def test_cycles_the_exact_equations_lack_are_reported_as_failures(capsys):

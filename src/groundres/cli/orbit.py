@@ -5,9 +5,10 @@ shooting solve of the exact nonlinear equations (21)-(23)
 (:func:`groundres.periodic.periodic_orbit`); the orbit's Floquet multipliers
 give its true stability. With ``--json`` one JSON object is printed:
 ``{"model": ..., "cycles": [{"omega", "df": {"frequency", "amplitude",
-"stable"}, "exact": {"frequency", "amplitude", "stable", "max_multiplier",
-"success", "message"}, "amplitude_error", "labels_agree"}, ...]}``; the
-amplitude error is ``(X_DF - X_exact) / X_exact`` (first harmonics). Where the
+"stable"}, "exact": {"frequency", "amplitude" (= "first_harmonic_amplitude"),
+"half_peak_to_peak" (what ``simulate`` calls the amplitude), "max_abs_x", "stable",
+"max_multiplier", "success", "message"}, "amplitude_error", "labels_agree"}, ...]}``;
+the amplitude error is ``(X_DF - X_exact) / X_exact`` (first harmonics). Where the
 describing function predicts a cycle the exact equations do not have, the
 shooting fails and says so (``success: false``).
 
@@ -64,6 +65,7 @@ def _row(omega, cycle, orbit) -> dict:
         "exact": {"frequency": exact["frequency"] if ok else None,
                   "amplitude": exact["amplitude"] if ok else None,
                   "first_harmonic_amplitude": exact["amplitude"] if ok else None,
+                  "half_peak_to_peak": exact["half_peak_to_peak"] if ok else None,
                   "max_abs_x": exact["max_abs_x"] if ok else None,
                   "stable": exact["stable"] if ok else None,
                   "max_multiplier": orbit.max_multiplier if ok else None,
@@ -109,12 +111,15 @@ def _fmt(value, spec):
 
 
 def _summary(rows) -> None:
-    print(f"{'omega~':>8} {'X~ DF':>10} {'X~ exact':>10} {'error':>8} {'DF':>9} "
+    print("X~: first-harmonic amplitudes (the DF's quantity); p-p/2: half peak-to-peak of "
+          "the exact orbit (simulate's amplitude)")
+    print(f"{'omega~':>8} {'X~ DF':>10} {'X~ exact':>10} {'p-p/2':>10} {'error':>8} {'DF':>9} "
           f"{'Floquet':>9} {'max|mu|':>8}")
     for r in rows:
         df, ex = r["df"], r["exact"]
         verdict = "-" if ex["stable"] is None else ("stable" if ex["stable"] else "unstable")
         print(f"{r['omega']:8.4g} {df['amplitude']:10.5g} {_fmt(ex['amplitude'], '10.5g')} "
+              f"{_fmt(ex['half_peak_to_peak'], '10.5g')} "
               f"{_fmt(r['amplitude_error'], '8.2%')} "
               f"{'stable' if df['stable'] else 'unstable':>9} {verdict:>9} "
               f"{_fmt(ex['max_multiplier'], '8.4f')}")

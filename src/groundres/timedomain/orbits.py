@@ -67,6 +67,9 @@ class PeriodicOrbit:
         First-harmonic amplitude of x~ (the DF's X~ is this quantity).
     max_abs_x : float
         ``max |x~(tau)|`` over the orbit.
+    half_peak_to_peak : float
+        ``(max x~ - min x~) / 2`` over the orbit: what ``simulate`` reports as
+        the amplitude (the first harmonic differs by the higher harmonics).
     harmonics : ndarray, shape (6,)
         Amplitudes of harmonics 0 (mean) .. 5 of x~.
     y0 : ndarray, shape (6,)
@@ -99,6 +102,7 @@ class PeriodicOrbit:
     success: bool
     message: str
     residual_norm: float = 0.0
+    half_peak_to_peak: float = math.nan
 
     @property
     def max_multiplier(self) -> float:
@@ -108,6 +112,7 @@ class PeriodicOrbit:
     def to_dict(self) -> dict:
         return {"omega": self.omega, "period": self.period, "frequency": self.frequency,
                 "amplitude": self.amplitude, "max_abs_x": self.max_abs_x,
+                "half_peak_to_peak": self.half_peak_to_peak,
                 "harmonics": self.harmonics.tolist(), "y0": self.y0.tolist(),
                 "multipliers_abs": np.abs(self.multipliers).tolist(),
                 "trivial_multiplier": abs(self.trivial_multiplier), "stable": self.stable,
@@ -182,19 +187,22 @@ def orbit_harmonics(model: Rotorcraft, omega: float, y0, period: float, *,
     harmonics : ndarray, shape (6,)
         Amplitudes of harmonics 0..5 of x~ (0: the mean).
     max_abs_x : float
-        ``max |x~|`` over the samples. Both NaN if the integration fails.
+        ``max |x~|`` over the samples.
+    half_peak_to_peak : float
+        ``(max x~ - min x~) / 2`` over the samples (``simulate``'s amplitude).
+        All NaN if the integration fails.
     """
     fun, _, _ = mbc_vector_field(model)
     t = np.linspace(0.0, period, samples, endpoint=False)
     sol = solve_ivp(lambda _t, y: fun(y, omega), (0.0, period), np.asarray(y0, float),
                     method="DOP853", rtol=1e-11, atol=1e-12, t_eval=t)
     if not sol.success or sol.y.shape[1] != samples:
-        return np.full(6, np.nan), float("nan")
+        return np.full(6, np.nan), float("nan"), float("nan")
     x = sol.y[0]
     spec = np.fft.rfft(x) / samples
     amps = np.abs(spec[:6]) * 2.0
     amps[0] /= 2.0
-    return amps, float(np.abs(x).max())
+    return amps, float(np.abs(x).max()), float(0.5 * np.ptp(x))
 
 
 # -- one orbit ---------------------------------------------------------------------------
@@ -211,14 +219,14 @@ def orbit_from_seed(model: Rotorcraft, omega: float, y0, period: float, *,
 def _make_orbit(model, omega, y0, period, monodromy, success, message, residual=0.0):
     fun, _, _ = mbc_vector_field(model)
     trivial, others = floquet_split(monodromy, fun(y0, omega))
-    harmonics, xmax = orbit_harmonics(model, omega, y0, period)
+    harmonics, xmax, half = orbit_harmonics(model, omega, y0, period)
     stable = bool(np.all(np.abs(others) < 1.0 + STABILITY_MARGIN))
     return PeriodicOrbit(omega=float(omega), period=float(period),
                          frequency=2 * np.pi / period, amplitude=float(harmonics[1]),
                          max_abs_x=xmax, harmonics=harmonics, y0=np.asarray(y0, float),
                          multipliers=others, trivial_multiplier=trivial, stable=stable,
                          success=bool(success), message=message,
-                         residual_norm=float(residual))
+                         residual_norm=float(residual), half_peak_to_peak=half)
 
 
 def df_seed(cycle: LimitCycle):

@@ -115,4 +115,27 @@ def test_outcome_of_each_status():
     assert start_outcome(Sim(Status.DECAYED)) == "rest"
     for s in (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DIVERGED):
         assert start_outcome(Sim(s)) == "cycle"
-    assert start_outcome(Sim(Status.NOT_SETTLED)) == "undecided"
+    assert start_outcome(Sim(Status.FAILED)) == "undecided"
+
+
+def test_threshold_near_a_band_edge_where_rest_is_barely_stable():
+    """hammond1974_failed at 308.3 rpm (1.2 rpm above its band): small starts decay at about
+    1 %/s, never reaching the rest floor within the time cap; they are called by their
+    decaying envelope, so the bisection finishes (it failed: 'did not settle'). Oracle:
+    equivalent linearisation (independent of the simulations) has an unstable cycle
+    below a stable one there; the threshold lies near the unstable cycle's lag amplitude
+    (measured 0.324 deg against 0.373 deg) and far below the stable one's (9.8 deg)."""
+    from groundres import get_example
+
+    g = get_example("hammond1974_failed").ground
+    w = rpm_to_rad_s(308.3)
+    cyc = equivalent_cycles(g, w).cycles
+    unstable = [c for c in cyc if not c.stable]
+    stable = [c for c in cyc if c.stable]
+    assert unstable and stable
+    lag_u, lag_s = (math.degrees(c[0].lag_amplitude) for c in (unstable, stable))
+    res = ground_threshold(g, w, low=0.25 * lag_u, high=max(lag_s, 2 * lag_u),
+                           direction=cyclic_lag_direction(g.n_blades))
+    assert res.success, res.message
+    assert 0.6 * lag_u < res.threshold < 1.2 * lag_u < 0.1 * lag_s
+    assert any(st["outcome"] == "rest" and st["status"] == "not_settled" for st in res.starts)

@@ -23,6 +23,7 @@ __all__ = [
     "envelope",
     "half_range",
     "harmonic_content",
+    "log_linear_fit",
     "spectrum",
 ]
 
@@ -174,7 +175,8 @@ def spectrum(t, x, *, window: str = "hann"):
 class Envelope:
     """Exponential fit ``A(t) ~ A0 exp(rate t)`` of cycle amplitudes.
 
-    ``success`` is False when fewer than 3 cycles were available.
+    ``success`` is False when fewer than 3 cycles were available; ``rate_error``
+    is the standard error of ``rate`` (NaN with fewer than 3 cycles).
     """
 
     rate: float
@@ -182,9 +184,11 @@ class Envelope:
     t: np.ndarray = field(repr=False)
     amplitude: np.ndarray = field(repr=False)
     success: bool
+    rate_error: float = np.nan
 
     def to_dict(self) -> dict:
-        return {"rate": self.rate, "log_a0": self.log_a0, "success": self.success,
+        return {"rate": self.rate, "rate_error": self.rate_error, "log_a0": self.log_a0,
+                "success": self.success,
                 "t": self.t.tolist(), "amplitude": self.amplitude.tolist()}
 
 
@@ -201,5 +205,26 @@ def envelope(t, x, *, t_max: float | None = None) -> Envelope:
     tp, amp = cyc.t_peak[keep], cyc.amplitude[keep]
     if tp.size < 3:
         return Envelope(np.nan, np.nan, tp, amp, False)
-    rate, log_a0 = np.polyfit(tp, np.log(amp), 1)
-    return Envelope(float(rate), float(log_a0), tp, amp, True)
+    rate, log_a0, error = log_linear_fit(tp, amp)
+    return Envelope(rate, log_a0, tp, amp, True, error)
+
+
+def log_linear_fit(t, amp) -> tuple[float, float, float]:
+    """Least squares ``log amp = log_a0 + rate t``: ``(rate, log_a0, standard error of rate)``.
+
+    ``amp`` must be positive; with fewer than 3 points (or one time) the error is
+    NaN (and so the rate too, with fewer than 2).
+    """
+    t, la = np.asarray(t, float), np.log(np.asarray(amp, float))
+    if t.size < 2:
+        return np.nan, np.nan, np.nan
+    tc = t - t.mean()
+    sxx = float(np.sum(tc * tc))
+    if not sxx > 0:
+        return np.nan, float(la.mean()), np.nan
+    rate = float(np.sum(tc * (la - la.mean())) / sxx)
+    log_a0 = float(la.mean() - rate * t.mean())
+    if t.size < 3:
+        return rate, log_a0, np.nan
+    resid = la - log_a0 - rate * t
+    return rate, log_a0, float(np.sqrt(np.sum(resid * resid) / (t.size - 2) / sxx))

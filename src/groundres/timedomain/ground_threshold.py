@@ -16,7 +16,15 @@ step. A start's outcome is
     (:attr:`Status.DIVERGED`: no bounding cycle; the rest state was left all the
     same);
 ``"undecided"``
-    it did not settle (:attr:`Status.NOT_SETTLED`) or the integration failed.
+    the integration failed, or the motion did not settle (:attr:`Status.NOT_SETTLED`)
+    and its course is not clear. A motion still going at the time cap is called
+    by where it is heading: ``"rest"`` when the envelope of its second half decays
+    significantly (rate below -4 standard errors) and its size (largest lag
+    amplitude, or fuselage amplitude without blades) is below half that of the
+    large start's cycle; ``"cycle"`` when the envelope grows significantly or its
+    size has reached half the cycle's. Near a band edge the rest state is barely
+    stable and a small start decays at 1 %/s: it would not reach the rest floor
+    in any sensible time (hammond1974_failed at 308.3 rpm).
 
 ``direction`` maps coordinates to weights, in the units of
 :func:`~groundres.timedomain.motion.ground_initial_state`: fuselage coordinates in
@@ -32,27 +40,59 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_ground
 from ..model.units import rad_s_to_rpm
 from ..status import Status
+from ..numerics.spectra import envelope
 from ..validation import check_int, check_real
 from .motion import simulate_ground
 
-__all__ = ["GroundThreshold", "ground_threshold", "start_outcome", "cyclic_lag_direction",
-           "OUTCOMES"]
+__all__ = ["GroundThreshold", "ground_threshold", "start_outcome", "motion_size",
+           "cyclic_lag_direction", "OUTCOMES"]
 
 #: the outcomes of one start (module docstring)
 OUTCOMES = ("rest", "cycle", "undecided")
 
 
-def start_outcome(sim) -> str:
-    """``"rest"``, ``"cycle"`` or ``"undecided"`` of one simulation (module docstring)."""
+def start_outcome(sim, reference: float | None = None) -> str:
+    """``"rest"``, ``"cycle"`` or ``"undecided"`` of one simulation (module docstring).
+
+    ``reference``: the size (:func:`motion_size`) of the cycle the large start
+    reached, used to call a motion that did not settle.
+    """
     if sim.status is Status.DECAYED:
         return "rest"
     if sim.status in (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DIVERGED):
         return "cycle"
+    if sim.status is not Status.NOT_SETTLED:
+        return "undecided"
+    size = motion_size(sim)
+    near = reference is not None and size >= 0.5 * reference
+    env = _late_envelope(sim)
+    if env.success and env.rate < -4.0 * env.rate_error and not near:
+        return "rest"
+    if near or (env.success and env.rate > 4.0 * env.rate_error):
+        return "cycle"
     return "undecided"
+
+
+def motion_size(sim) -> float:
+    """The largest blade lag amplitude of a simulation (its largest fuselage amplitude
+    for a model without blades), over its final window."""
+    if sim.lag_amplitudes.size:
+        return sim.lag_amplitude
+    return max(sim.amplitudes.values(), default=0.0)
+
+
+def _late_envelope(sim):
+    """Envelope fit of the fuselage coordinate that moves most, over the second half."""
+    t, s, m = sim.t, sim.states, sim.model.n_body
+    half = t >= 0.5 * t[-1]
+    j = int(np.argmax(np.std(s[half, :m], axis=0)))
+    return envelope(t[half], s[half, j])
 
 
 def cyclic_lag_direction(n_blades: int) -> dict:
@@ -169,18 +209,22 @@ def ground_threshold(model, speed: float, *, low: float, high: float, direction=
     max_iter = check_int("max_iter", max_iter, 1, 200)
     direction = _check_direction(g, direction)
     starts, sims = [], {}
+    reference = [None]
 
     def run(s):
         sim = simulate_ground(g, w, init={k: s * v for k, v in direction.items()},
                               **simulate_options)
-        out = start_outcome(sim)
+        out = start_outcome(sim, reference[0])
         starts.append({"size": s, "outcome": out, "status": sim.status.code,
                        "amplitudes": dict(sim.amplitudes),
                        "lag_amplitude": sim.lag_amplitude})
         sims[s] = sim
         return out
 
-    ends = (run(low), run(high))
+    high_end = run(high)                # first: its cycle's size calls unsettled starts
+    if high_end == "cycle":
+        reference[0] = motion_size(sims[high])
+    ends = (run(low), high_end)
     if ends != ("rest", "cycle"):
         status, message = _bad_bracket(ends, low, high)
         return _result(g, w, direction, low, high, math.nan, math.nan, starts, None, status,

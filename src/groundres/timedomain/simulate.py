@@ -30,7 +30,7 @@ from .equations import blades_params, mbc_params
 from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 from .states import blade_state, initial_state, lag_degrees, to_multiblade
-from ..numerics.spectra import cycles, envelope, half_range, harmonic_content
+from ..numerics.spectra import cycles, envelope, half_range, harmonic_content, log_linear_fit
 
 __all__ = [
     "EQUATIONS",
@@ -208,17 +208,11 @@ def _trend(t, amp, settle_tol) -> bool:
     over 200 cycles); a quasi-periodic motion has no trend (within 1 error).
     """
     ok = amp > 0
-    t, la = t[ok], np.log(amp[ok])
+    t = t[ok]
     if t.size < 8:
         return False
-    tc = t - t.mean()
-    sxx = float(np.sum(tc * tc))
-    if not sxx > 0:
-        return False
-    slope = float(np.sum(tc * (la - la.mean())) / sxx)
-    resid = la - la.mean() - slope * tc
-    se = float(np.sqrt(np.sum(resid * resid) / (t.size - 2) / sxx))
-    return abs(slope) > 4.0 * se and abs(slope) * (t[-1] - t[0]) > 10.0 * settle_tol
+    slope, _, se = log_linear_fit(t, amp[ok])
+    return bool(abs(slope) > 4.0 * se and abs(slope) * (t[-1] - t[0]) > 10.0 * settle_tol)
 
 
 def _run(kind, p, y0, t0, t1, dt, rtol, atol):

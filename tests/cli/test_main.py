@@ -111,3 +111,33 @@ def test_example_help_lists_every_shipped_example(capsys):
             main([command, "--help"])
         text = " ".join(capsys.readouterr().out.split())
         assert all(name in text for name in EXAMPLES), command
+
+
+def test_unwritable_folder_is_refused_before_computing(tmp_path, monkeypatch, capsys):
+    """A read-only folder (os.access says no: as root, only a read-only mount does, so the
+    check is exercised by making os.access say so)."""
+    import os
+
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode, **kw: False if os.path.samefile(
+        p, tmp_path) and mode == os.W_OK else real(p, mode, **kw))
+    out = tmp_path / "r.html"
+    assert main(["report", "--example", "tongue1984", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "writable" in err[0] and not out.exists()
+
+
+def test_write_failure_after_the_checks_is_one_line(tmp_path, monkeypatch, capsys):
+    """Disk full (or the folder gone) while writing: exit 2, one line, no traceback."""
+    import errno
+
+    import matplotlib.figure
+
+    def full(*_a, **_k):
+        raise OSError(errno.ENOSPC, "No space left on device", str(tmp_path / "x.png"))
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+    code = main(["linear", "--example", "tongue1984", "--omega", "0.5:3:20", "--plot",
+                 str(tmp_path / "x.png")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "No space left" in err[0]

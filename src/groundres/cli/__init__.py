@@ -59,7 +59,8 @@ EXAMPLES = {
 
 EXIT_STATUSES = """exit status:
   0    ok
-  2    bad input (one line on stderr naming the option or file key, its value and range)
+  2    bad input (one line on stderr naming the option or file key, its value and range),
+       or a file that could not be read or written
   3    a solver could not answer (the result, when there is one, is still printed)
   130  interrupted (Ctrl-C)
   143  terminated (SIGTERM)"""
@@ -158,6 +159,11 @@ def _main(argv) -> int:
         print(f"groundres: solver failed: {type(exc).__name__}: {exc}".replace("\n", " "),
               file=sys.stderr)
         return 3
+    except OSError as exc:      # a file that could not be read or written after the checks
+        where = f" {exc.filename!r}" if exc.filename else ""
+        print(f"groundres: error: could not access{where}: {exc.strerror or exc}"
+              .replace("\n", " "), file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -269,3 +269,20 @@ def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():
         # equivalent_cycles may miss a cycle at some samples: flagged, never counted
         assert (res.sample_status == 0).sum() >= 2 and res.probability[0] == p
         assert res.success or "do not alternate" in res.message
+
+
+def test_a_damaged_stored_chunk_is_recomputed_and_counted(hammond, tmp_path):
+    """A chunk file altered on disk fails its checksum: recomputed, counted, said, and
+    the result equals the undamaged one bit for bit."""
+    u = Uncertainty(parameters={LAG: LogNormal(3000.0, 0.3)}, fields={LAG: "lag_damper"})
+    speeds = rpm_to_rad_s(np.linspace(150.0, 350.0, 5))
+    out = tmp_path / "d.nc"
+    kw = dict(samples=128, seed=3, chunk_size=32, sobol_samples=0)
+    partial = rel.reliability(hammond, u, speeds, out=out, **kw)
+    out.unlink()                                  # as after an interruption: parts kept
+    chunk = next((tmp_path / "d.nc.parts").glob("chunk_*.npz"))
+    chunk.write_bytes(chunk.read_bytes()[:-7] + b"damaged")
+    res = rel.reliability(hammond, u, speeds, out=out, **kw)
+    assert res.recomputed_chunks == 1 and "1 stored chunk recomputed" in res.store_message
+    assert (res.skipped_chunks, res.computed_chunks) == (3, 1)
+    assert np.array_equal(res.growth, partial.growth)

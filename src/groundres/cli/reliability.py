@@ -17,6 +17,8 @@ chunks. ``--json`` prints one object: ``rpm``, ``probability_unstable``,
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from ..errors import ModelError
@@ -113,11 +115,13 @@ def run(args) -> int:
                 result = reliability(example, uncertainty, speeds, client=client, **options)
         else:
             result = reliability(example, uncertainty, speeds, **options)
+    if result.store_message:
+        print(f"groundres reliability: warning: {result.store_message}", file=sys.stderr)
     if args.json:
         emit_json(result.to_dict())
     else:
         _summary(result)
-    return 0
+    return 0 if result.success else 3
 
 
 def _summary(result) -> None:

@@ -61,7 +61,7 @@ from ..numerics.probability import convergence, probability, sample, sobol_indic
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
 from ..version import __version__
-from .store import ChunkStore
+from .store import ChunkStore, recomputed_message
 from .uncertainty import SampledModels, Uncertainty
 
 __all__ = ["ReliabilityResult", "reliability", "growth_rates", "compute_chunk", "LimitCycleRisk",
@@ -238,6 +238,8 @@ class ReliabilityResult:
     computed_chunks: int = 0
     skipped_chunks: int = 0
     out: str | None = None
+    recomputed_chunks: int = 0
+    store_message: str = ""
 
     @property
     def success(self) -> bool:
@@ -268,7 +270,10 @@ class ReliabilityResult:
                 "sobol_message": None if self.sobol is None else self.sobol.message,
                 "uncertainty": self.uncertainty.to_dict(), "status": self.status.code,
                 "success": self.success, "message": self.message,
-                "elapsed": self.elapsed, "out": self.out}
+                "elapsed": self.elapsed, "out": self.out,
+                "computed_chunks": self.computed_chunks, "skipped_chunks": self.skipped_chunks,
+                "recomputed_chunks": self.recomputed_chunks,
+                "store_message": self.store_message}
 
     def to_dataset(self):
         """The result as an :class:`xarray.Dataset` (dims ``sample``, ``speed``, ...)."""
@@ -377,8 +382,11 @@ def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | Non
     result = _summarise(example, uncertainty, models, speeds, points, growth, status, message,
                         dict(n=n, method=method, seed=seed, confidence=confidence,
                              interval=interval, sobol_samples=sobol_samples, threads=threads))
+    recomputed = store.recomputed if store else {}
     result = _replace(result, elapsed=time.perf_counter() - t0, computed_chunks=len(todo),
-                      skipped_chunks=len(done), out=None if out is None else os.fspath(out))
+                      skipped_chunks=len(done), out=None if out is None else os.fspath(out),
+                      recomputed_chunks=len(recomputed),
+                      store_message=recomputed_message(recomputed))
     if out is not None:
         result.to_netcdf(out)
     return result

@@ -23,7 +23,7 @@ from ..model.examples import Example
 from ..model.rotorcraft import Helicopter, Rotorcraft
 from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
                     iter_chunks, make_spec)
-from .store import ChunkStore, fsync_folder, temporary_path
+from .store import ChunkStore, fsync_folder, recomputed_message, temporary_path
 
 __all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep", "spec_from_dict"]
 
@@ -133,7 +133,7 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
                        failed_points=int((status == 1).sum()),
                        unsuccessful_points=int((status == 2).sum()),
                        elapsed=time.perf_counter() - t0, warm_up=warm,
-                       recomputed_chunks=len(recomputed), message=_recomputed_message(recomputed))
+                       recomputed_chunks=len(recomputed), message=recomputed_message(recomputed))
 
 
 def _prepare(spec, out, chunk_size, workers, overwrite):
@@ -146,16 +146,6 @@ def _prepare(spec, out, chunk_size, workers, overwrite):
     size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
     size = store.open(_manifest(spec, size), overwrite=overwrite)["chunk_size"]
     return store, _check_chunk_size(size), set(store.done())
-
-
-def _recomputed_message(recomputed: dict) -> str:
-    """``"3 stored chunks recomputed (not trusted): 2 checksum mismatch, 1 missing"``."""
-    if not recomputed:
-        return ""
-    reasons = list(recomputed.values())
-    counts = ", ".join(f"{reasons.count(r)} {r}" for r in dict.fromkeys(reasons))
-    return (f"{len(recomputed)} stored chunk{'s' * (len(recomputed) != 1)} recomputed "
-            f"(not trusted): {counts}")
 
 
 class _Sink:

@@ -49,7 +49,7 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["ChunkStore", "atomic_write", "temporary_path"]
+__all__ = ["ChunkStore", "atomic_write", "temporary_path", "recomputed_message"]
 
 _CHUNK = re.compile(r"^chunk_(\d{6,})\.npz$")
 _LINE = re.compile(r"^([0-9a-f]{64})  (\S+)$")
@@ -307,3 +307,11 @@ def _owner_alive(path: str) -> bool:
     return True
 
 
+def recomputed_message(recomputed: dict) -> str:
+    """``"3 stored chunks recomputed (not trusted): 2 checksum mismatch, 1 missing"``."""
+    if not recomputed:
+        return ""
+    reasons = list(recomputed.values())
+    counts = ", ".join(f"{reasons.count(r)} {r}" for r in dict.fromkeys(reasons))
+    return (f"{len(recomputed)} stored chunk{'s' * (len(recomputed) != 1)} recomputed "
+            f"(not trusted): {counts}")

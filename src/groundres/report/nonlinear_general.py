@@ -43,7 +43,7 @@ __all__ = ["ReportContext", "read_report_options", "lco_any", "junction_any", "d
 REPORT_KEYS = {"spinup": ({"rpm_from", "rpm_to", "rate_rpm_s"}, {"omega_from", "omega_to",
                                                                   "rate"}),
                "reliability": (set(), {"samples", "seed"})}
-_N_LCO, _N_LCO_FLOQUET = 15, 7       # EL speeds: ~1-3 s each, ~10 s each (Floquet)
+_N_LCO, _N_LCO_FLOQUET = 15, 10      # EL speeds: ~1-3 s each, ~7 s each (Floquet)
 
 
 @dataclass(frozen=True)
@@ -141,7 +141,26 @@ def _require_elements(ctx):
                             "says, with no limit cycle.")
 
 
-def _response(ctx):
+def _lco_speeds(lo, hi, bands, n):
+    """``n`` speeds on ``[lo, hi]``: a third spread over the range, the rest over the
+    unstable bands and 5 % of the range either side (where the cycles are), and one
+    0.5 % of the range outside each band edge; all spread when nothing is unstable."""
+    found = tuple(getattr(bands, "bands", ()))
+    if not found:
+        return np.linspace(lo, hi, n)
+    margin = 0.05 * (hi - lo)
+    a = max(lo, min(band.low for band in found) - margin)
+    b = min(hi, max(band.high for band in found) + margin)
+    wide = max(3, n // 3)
+    # just outside each band edge (0.5 % of the range): where a stable cycle can coexist
+    # with stable rest above an unstable one (the basin threshold's speeds)
+    step = 0.005 * (hi - lo)
+    edges = [x for band in found for x in (band.low - step, band.high + step) if lo <= x <= hi]
+    return np.unique(np.concatenate([np.linspace(lo, hi, wide), np.linspace(a, b, n - wide),
+                                     edges]))
+
+
+def _response(ctx, bands):
     """EL cycles at the report's speeds; a speed that fails is recorded, not fatal."""
     from ..nonlinear.equivalent import EquivalentModel, EquivalentResponse, equivalent_cycles
 
@@ -149,7 +168,7 @@ def _response(ctx):
     em = EquivalentModel(g)
     n = _N_LCO if g.has_multiblade_form else _N_LCO_FLOQUET
     speeds, at, failed = [], [], []
-    for w in np.linspace(*ctx.speed_range, n):
+    for w in _lco_speeds(*ctx.speed_range, bands, n):
         try:
             at.append(equivalent_cycles(em, float(w)))
             speeds.append(float(w))
@@ -184,8 +203,8 @@ def general_lco_section(ctx):
     _require_elements(ctx)
     g = ctx.ground
     lo, hi = ctx.speed_range
-    resp, failed = _response(ctx)
     bands = unstable_bands(g, lo, hi)
+    resp, failed = _response(ctx, bands)
     route = ("multiblade equations (constant coefficients)" if g.has_multiblade_form else
              "Floquet modes of the individual-blade equations (dissimilar blades)")
     out = [f"<p>Every limit cycle at {resp.speeds.size} speeds by equivalent linearisation: "

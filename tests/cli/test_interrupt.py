@@ -33,3 +33,27 @@ def test_signal_during_a_long_simulation(sig, status, word):
     assert proc.returncode == status, (proc.returncode, err)
     assert out == ""
     assert err.count("\n") == 1 and word in err and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize("sig,status,word", [(signal.SIGINT, 130, "interrupted"),
+                                             (signal.SIGTERM, 143, "terminated")])
+def test_signal_while_the_kernels_compile(sig, status, word, tmp_path):
+    """A fresh cache: the signal lands while numba compiles (about 3 s from 1 s on). An
+    exception raised in numba's C callbacks was lost ("Exception ignored ...", exit 1);
+    the compile is shielded and the signal takes effect right after it."""
+    import os
+
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    proc = subprocess.Popen(LONG, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env)
+    time.sleep(1.8)
+    assert proc.poll() is None
+    proc.send_signal(sig)
+    try:
+        out, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        pytest.fail(f"{sig.name} did not stop the compiling command within 30 s")
+    assert proc.returncode == status, (proc.returncode, err)
+    assert out == "" and err.count("\n") == 1 and word in err and "Exception" not in err, err

@@ -44,6 +44,7 @@ import numpy as np
 from numba import njit
 
 from ..numerics.integrate import RHS_SIGNATURE
+from ..numerics.interrupt import shielded
 
 __all__ = ["kernel_for", "compile_general", "compile_constant", "integrate", "integrate_batch",
            "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force",
@@ -333,7 +334,9 @@ def kernel_for(p):
 def _compile(name):
     kernel = _compiled.get(name)
     if kernel is None:
-        kernel = njit(RHS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(_PYTHON[name])
+        with shielded():                # numba calls back into Python: no interrupt inside
+            kernel = njit(RHS_SIGNATURE, cache=True, nogil=True,
+                          error_model="numpy")(_PYTHON[name])
         _compiled[name] = kernel
     return kernel
 

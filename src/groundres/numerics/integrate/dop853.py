@@ -32,6 +32,7 @@ import numpy as np
 from numba import njit, types
 
 from . import tableau as _tab
+from ..interrupt import shielded
 from .stages import stage_sum
 
 #: ``rhs(t, y, p, dydt)``: writes ``dy/dt`` at ``(t, y)`` with parameters ``p``.
@@ -197,6 +198,7 @@ def steps_kernel():
     """The compiled :func:`_steps` (compiled, or loaded from the disk cache, on first use)."""
     kernel = _compiled.get("steps")
     if kernel is None:
-        kernel = njit(_STEPS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(_steps)
+        with shielded():                # numba calls back into Python: no interrupt inside
+            kernel = njit(_STEPS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(_steps)
         _compiled["steps"] = kernel
     return kernel

@@ -180,7 +180,9 @@ def glance(summary: dict, status: dict, u: Units) -> str:
     if df.get("max_df_error") is not None:
         items.append(f"Describing function vs exact orbit: amplitude error up to "
                      f"{100 * df['max_df_error']:.1f} %; stability labels agree on "
-                     f"{df['labels_agree']} of {df['n_compared']} cycles.")
+                     f"{df['labels_agree']} of {df['n_compared']} cycles"
+                     + (f"; {df['no_orbit']} DF cycle(s) with no exact orbit"
+                        if df.get("no_orbit") else "") + ".")
     items += [f"Section {k}: {v}." for k, v in status.items() if v != "ok"]
     return "<ul class=\"glance\">" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + \
         "</ul>"

@@ -241,24 +241,32 @@ def df_section(ctx: Context):
         head += ["rpm", "DF, m", "simulated, m"]
     rows = []
     for k in range(cmp.omega.size):
-        row = [cmp.omega[k], cmp.df_amplitude[k], cmp.orbit_amplitude[k], cmp.sim_amplitude[k],
-               (f"{100 * cmp.df_amplitude_error[k]:+.2f} %" if cmp.orbit_success[k]
-                else "no orbit"), cmp.df_frequency[k],
-               cmp.orbit_frequency[k], bool(cmp.df_stable[k]), bool(cmp.floquet_stable[k])]
+        ok = bool(cmp.orbit_success[k])     # a failed shooting's last iterate is no orbit
+        row = [cmp.omega[k], cmp.df_amplitude[k], cmp.orbit_amplitude[k] if ok else "–",
+               cmp.sim_amplitude[k],
+               f"{100 * cmp.df_amplitude_error[k]:+.2f} %" if ok else "no orbit",
+               cmp.df_frequency[k], cmp.orbit_frequency[k] if ok else "–",
+               bool(cmp.df_stable[k]), bool(cmp.floquet_stable[k]) if ok else "–"]
         if u.on:
             row += [u.rpm(cmp.omega[k]), u.metres(cmp.df_amplitude[k]), u.metres(cmp.sim_amplitude[k])]
         rows.append(row)
-    agree = int(np.sum(cmp.labels_agree))
+    found = np.asarray(cmp.orbit_success, bool)
+    agree = int(np.sum(cmp.labels_agree & found))    # labels compare only where an orbit is
+    missing = int(cmp.omega.size - found.sum())
+    absent = (f" {missing} DF cycle{'s' * (missing != 1)} ha{'ve' if missing != 1 else 's'} "
+              "no exact orbit: the shooting from the DF shape does not converge (near a fold "
+              "the exact branch can end before the DF's does)." if missing else "")
     out = ["<p>Each describing-function (DF) cycle at a few speeds against the exact periodic "
            "orbit of the nonlinear equations (21)-(23) (shooting, Floquet stability) and, for "
            f"the Floquet-stable ones, a time simulation of {ctx.tau:g} time units started on "
            "the DF shape (compiled Dormand-Prince integrator). 'DF error' is the DF amplitude "
            f"relative to the exact orbit. Stability labels agree on {agree} of "
-           f"{cmp.omega.size} cycles.</p>", table(head, rows),
+           f"{int(found.sum())} cycles with an exact orbit.{absent}</p>", table(head, rows),
            figure(ctx, lambda: _fig("df_simulation_figure", lco, cmp, u.heli),
                   "Describing function against exact orbits and simulations.")]
     err = np.abs(cmp.df_amplitude_error[cmp.orbit_success])
-    return "".join(out), {"n_compared": int(cmp.omega.size), "labels_agree": agree,
+    return "".join(out), {"n_compared": int(found.sum()), "labels_agree": agree,
+                          "no_orbit": missing,
                           "max_df_error": float(err.max()) if err.size else None}
 
 

@@ -134,13 +134,13 @@ def call_interruptible(fn, *args, grace: float = 10.0, poll: float = 0.05, **kwa
 
     clear_stop()
     worker = threading.Thread(target=target, name="groundres-worker", daemon=True)
-    worker.start()
     try:
+        worker.start()                  # inside: a signal during start still stops the worker
         while not finished.wait(poll):
             pass
     except BaseException:
         request_stop()
-        if not finished.is_set():
+        if worker.ident is not None and not finished.is_set():
             _interrupt(worker)
             finished.wait(grace)
         raise

@@ -40,15 +40,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_ground
 from ..model.units import rad_s_to_rpm
 from ..status import Status
 from ..numerics.spectra import envelope
 from ..validation import check_int, check_real
-from .motion import simulate_ground
+from .motion import dominant_coordinate, simulate_ground
 
 __all__ = ["GroundThreshold", "ground_threshold", "start_outcome", "motion_size",
            "cyclic_lag_direction", "OUTCOMES"]
@@ -89,9 +87,9 @@ def motion_size(sim) -> float:
 
 def _late_envelope(sim):
     """Envelope fit of the fuselage coordinate that moves most, over the second half."""
-    t, s, m = sim.t, sim.states, sim.model.n_body
+    t, s = sim.t, sim.states
+    j = dominant_coordinate(t, s, sim.model.n_body)
     half = t >= 0.5 * t[-1]
-    j = int(np.argmax(np.std(s[half, :m], axis=0)))
     return envelope(t[half], s[half, j])
 
 

@@ -43,7 +43,8 @@ from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 from .simulate import _growth, _verdict
 
-__all__ = ["GroundSimulation", "simulate_ground", "ground_initial_state"]
+__all__ = ["GroundSimulation", "simulate_ground", "ground_initial_state",
+           "dominant_coordinate"]
 
 
 @dataclass(frozen=True)
@@ -239,7 +240,7 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
             status = Status.DIVERGED
             break
         recent = t_all >= 0.5 * t0
-        j = int(np.argmax(np.std(s_all[recent, :m], axis=0)))
+        j = dominant_coordinate(t_all, s_all, m)
         peak = max(peak, float(np.max(np.abs(s_all[:, j]))))
         status = _verdict(t_all[recent], s_all[recent, j], n_window, settle_tol, floor,
                           math.inf, peak)
@@ -248,8 +249,7 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
         t1 = min(t0 + 0.5 * t_end, t_max)
     t, states = np.concatenate(ts), np.vstack(ys)
     message = message or status.message
-    j = int(np.argmax(np.std(states[t >= 0.5 * t[-1], :m], axis=0))) if np.all(
-        np.isfinite(states)) else 0
+    j = dominant_coordinate(t, states, m) if np.all(np.isfinite(states)) else 0
     growth = float(_growth(t[np.all(np.isfinite(states), axis=1)],
                            states[np.all(np.isfinite(states), axis=1), j]))
     window = ()
@@ -269,6 +269,13 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
                             states=states, amplitudes=amps, hub_amplitudes=hub,
                             lag_amplitudes=lag, frequency=freq, growth_rate=growth,
                             status=status, message=message, nfev=int(nfev), window=window)
+
+
+def dominant_coordinate(t, states, m: int) -> int:
+    """The body coordinate (of the first ``m`` states) that moves most over the second
+    half of the samples: the one a steady state is judged on."""
+    recent = t >= 0.5 * t[-1]
+    return int(np.argmax(np.std(states[recent, :m], axis=0)))
 
 
 def _multiblade_applies(g, kinematics) -> bool:

@@ -220,10 +220,8 @@ def equivalent_point(model, omega: float) -> dict:
     """
     from ..nonlinear.equivalent import equivalent_cycles
 
-    ground = model.ground
-    if not ground.elements:
-        raise ModelError(f"{ground.name!r} has no nonlinear element: no limit cycle to find")
-    res = equivalent_cycles(ground, float(model.ground_speed(omega)))
+    # a model without nonlinear elements: equivalent_cycles raises ModelError (point failed)
+    res = equivalent_cycles(model.ground, float(model.ground_speed(omega)))
     cyc = res.cycles
     return {"n_solutions": len(cyc), "frequency": [c.frequency for c in cyc],
             "hub_amplitude_x": [c.hub_amplitudes[0] for c in cyc],

@@ -43,7 +43,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..numerics.integrate import RHS_SIGNATURE
+from ..numerics.integrate import RHS_SIGNATURE, compile_alongside
 from ..numerics.interrupt import shielded
 
 __all__ = ["kernel_for", "compile_general", "compile_constant", "integrate", "integrate_batch",
@@ -325,8 +325,6 @@ def kernel_for(p):
     """
     name = "constant" if p[11] != 0.0 else "general"
     if name not in _compiled:
-        from ..numerics.integrate import compile_alongside
-
         compile_alongside(f"{__name__}:compile_{name}", [_PYTHON[name]])
     return _compile(name)
 

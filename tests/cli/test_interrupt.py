@@ -17,26 +17,34 @@ LONG = [sys.executable, "-m", "groundres", "simulate", "--example", "tongue1984"
         "--omega", "2", "--tau", "1e6"]
 
 
-@pytest.mark.parametrize("sig,status,word", [(signal.SIGINT, 130, "interrupted"),
-                                             (signal.SIGTERM, 143, "terminated")])
-def test_signal_during_a_long_simulation(sig, status, word):
-    proc = subprocess.Popen(LONG, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)
+SIGNALS = [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")]
+
+
+def _signal_after(delay, sig, status, word, timeout, env=None):
+    """Start the long simulation, send ``sig`` after ``delay`` s; check the one-line exit."""
+    proc = subprocess.Popen(LONG, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env)
+    time.sleep(delay)
     assert proc.poll() is None, "the simulation ended before the signal"
     proc.send_signal(sig)
     try:
-        out, err = proc.communicate(timeout=20)
+        out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.communicate()
-        pytest.fail(f"{sig.name} did not stop the simulation within 20 s")
+        pytest.fail(f"{sig.name} did not stop the simulation within {timeout} s")
     assert proc.returncode == status, (proc.returncode, err)
     assert out == ""
-    assert err.count("\n") == 1 and word in err and "Traceback" not in err, err
+    assert err.count("\n") == 1 and word in err, err
+    assert "Traceback" not in err and "Exception" not in err, err
 
 
-@pytest.mark.parametrize("sig,status,word", [(signal.SIGINT, 130, "interrupted"),
-                                             (signal.SIGTERM, 143, "terminated")])
+@pytest.mark.parametrize("sig,status,word", SIGNALS)
+def test_signal_during_a_long_simulation(sig, status, word):
+    _signal_after(3.0, sig, status, word, timeout=20)
+
+
+@pytest.mark.parametrize("sig,status,word", SIGNALS)
 def test_signal_while_the_kernels_compile(sig, status, word, tmp_path):
     """A fresh cache: the signal lands while numba compiles (about 3 s from 1 s on). An
     exception raised in numba's C callbacks was lost ("Exception ignored ...", exit 1);
@@ -44,16 +52,4 @@ def test_signal_while_the_kernels_compile(sig, status, word, tmp_path):
     import os
 
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
-    proc = subprocess.Popen(LONG, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env)
-    time.sleep(1.8)
-    assert proc.poll() is None
-    proc.send_signal(sig)
-    try:
-        out, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        proc.communicate()
-        pytest.fail(f"{sig.name} did not stop the compiling command within 30 s")
-    assert proc.returncode == status, (proc.returncode, err)
-    assert out == "" and err.count("\n") == 1 and word in err and "Exception" not in err, err
+    _signal_after(1.8, sig, status, word, timeout=30, env=env)

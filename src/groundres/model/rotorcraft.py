@@ -137,7 +137,7 @@ class Rotorcraft:
         """Raise ModelError if the blades differ: ``what`` needs the multiblade transform."""
         if not self.is_isotropic:
             raise ModelError(
-                f"blade_damping differs between blades {tuple(self.blade_dampings)}: "
+                f"blade_damping differs between blades ({', '.join(f'{float(v):g}' for v in self.blade_dampings)}): "
                 f"{what} needs identical blades; use the individual-blade (Floquet) analysis")
 
     def require_kappa(self, what: str) -> float:

@@ -114,7 +114,8 @@ def test_tableau_is_scipys_and_stage_sums_are_current():
 
     from scipy.integrate._ivp import dop853_coefficients as ref
 
-    from groundres.numerics.integrate import generate, tableau
+    from groundres.numerics import tableau
+    from groundres.numerics.integrate import generate
 
     for name in ("A", "B", "C", "E3", "E5", "D"):
         np.testing.assert_array_equal(getattr(tableau, name), getattr(ref, name))

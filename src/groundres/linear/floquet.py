@@ -6,7 +6,7 @@ The linear individual-blade equations of a :class:`~groundres.model.GroundModel`
 time with the rotor period ``T = 2 pi / W``. Written ``y' = A(t) y`` with
 ``y = (q, zeta, q', zeta')`` (fuselage coordinates, lag angles in rad), the
 monodromy matrix ``Phi(T)`` is integrated by a fixed-step explicit Runge-Kutta
-method of order 8 (the Dormand-Prince 8(5,3) tableau, :mod:`groundres.numerics.integrate.tableau`)
+method of order 8 (the Dormand-Prince 8(5,3) tableau, :mod:`groundres.numerics.tableau`)
 on the matrix ODE; the number of steps follows from the spectral radius of A so
 that ``h |lambda| <= h_lambda``. Its eigenvalues are the Floquet multipliers
 ``mu = exp(lambda T)``; the characteristic exponents' real parts ``log|mu| / T``
@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_ground
-from ..numerics.integrate import tableau as _tableau
+from ..numerics import tableau as _tableau
 from ..numerics.intervals import bands_of
 from ..validation import check_real, check_speeds
 from .eigen import UnstableBands

@@ -292,7 +292,7 @@ class EquivalentModel:
 
     def _floquet_setup(self, omega):
         from ..linear.floquet import step_count
-        from ..numerics.integrate import tableau
+        from ..numerics import tableau
 
         if self._floquet_cache is not None and self._floquet_cache[0] == omega:
             return self._floquet_cache[1]

@@ -5,7 +5,7 @@ The method is the explicit Runge-Kutta pair of Hairer, Norsett & Wanner,
 stages of order 8, an error estimate combining the embedded 5th- and 3rd-order
 formulas, and a 7th-degree continuous extension from 3 extra stages, used to
 fill the output times; the starting step of Sec. II.4. The tableau is data
-(:mod:`.tableau`, unrolled into :mod:`.stages`).
+(:mod:`groundres.numerics.tableau`, unrolled into :mod:`.stages`).
 
 The kernel knows nothing of the equations it integrates: the right-hand side is
 a first-class function ``rhs(t, y, p, dydt)`` of the signature
@@ -31,7 +31,7 @@ import math
 import numpy as np
 from numba import njit, types
 
-from . import tableau as _tab
+from .. import tableau as _tab
 from ..interrupt import shielded
 from .stages import stage_sum
 

@@ -9,7 +9,7 @@ loop, for 6 states). Regenerate with
 that the file is current).
 """
 
-from . import tableau as _tab
+from .. import tableau as _tab
 
 
 def _terms(row, indent: str) -> str:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import pkgutil
 import sys
 from pathlib import Path
 
@@ -83,14 +84,9 @@ API_PACKAGES = [
     "groundres.cli",
 ]
 #: the plotting modules (``groundres.plots`` itself only names its areas)
-PLOT_MODULES = [
-    "groundres.plots.linear",
-    "groundres.plots.lco",
-    "groundres.plots.lco_points",
-    "groundres.plots.sim",
-    "groundres.plots.sim_basic",
-    "groundres.plots.report_figs",
-]
+#: every module of groundres.plots (found, not listed: a new one cannot be left out)
+PLOT_MODULES = sorted(f"groundres.plots.{m.name}" for m in pkgutil.iter_modules(
+    importlib.import_module("groundres.plots").__path__) if not m.name.startswith("_"))
 
 
 def _public_names(modname: str) -> list[str]:

@@ -55,9 +55,12 @@ EXACT_FOLD_A, EXACT_FOLD_RIGHT = 1.8463, 3.2263     # docs/periodic_orbits.md
 DF_FOLD_A, DF_FOLD_RIGHT = 1.8744, 3.0545
 
 
-def _log_growth(model, rate):
-    r = spinup(model, 1.05, 1.55, rate, init="x0=1e-8", ceiling=1e300, hold=50.0,
-               hold_max=50.0)
+def _log_growth(model, rate, r=None):
+    """(log of the envelope ratio, integral of max Re(lambda) dt) between 10% and 90% of
+    the ramp of ``r`` (default a ramp over 1.05-1.55 at ``rate``)."""
+    if r is None:
+        r = spinup(model, 1.05, 1.55, rate, init="x0=1e-8", ceiling=1e300, hold=50.0,
+                   hold_max=50.0)
     i1, i2 = np.searchsorted(r.env_t, [0.1 * r.t_ramp, 0.9 * r.t_ramp])
     t1, t2 = r.env_t[i1], r.env_t[i2]
     w = lambda t: speed_history(np.array([t]), r.speed)[0][0]  # noqa: E731
@@ -74,6 +77,18 @@ def test_linear_damper_grows_by_the_integrated_growth_rate():
         errs.append(abs(measured - integral) / integral)
     assert errs[0] < 1e-2
     assert 0.4 < errs[1] / errs[0] < 0.6
+
+
+def test_linear_run_out_of_the_band_ends_at_rest():
+    """Oracle: the integrated linear growth; the run leaves the band growing by ~e^30,
+    above the default ceiling, yet the final speed is stable: the verdict is ``rest``
+    (a linear problem is scale-free), not ``growing``."""
+    model = TONGUE.with_(damper=Linear(c=0.0))
+    r = spinup(model, 0.8, 2.0, 2e-3, init="x0=0.1")
+    assert r.peak_amplitude > 1e3 and max_real_part(model, 2.0) < 0
+    assert r.final_state == "rest" and r.status.success, (r.final_state, r.status)
+    measured, integral = _log_growth(model, None, r)
+    assert abs(measured - integral) < 0.02 * abs(integral)
 
 
 def _jump_speed(lo, hi, rate):

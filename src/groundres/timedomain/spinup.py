@@ -406,9 +406,11 @@ def _hold(p, t, states, j, dt, hold, hold_max, floor, settle_tol, ceiling, sigma
 
 def _verdict(t, x, peak, floor, settle_tol, ceiling, sigma):
     """``(final state, status)`` of the held motion, or ``(None, None)``: not yet clear."""
-    if not np.all(np.isfinite(x)) or np.max(np.abs(x)) > ceiling:
+    if not np.all(np.isfinite(x)):
         return "growing", Status.DIVERGED
     cyc = cycles(t, x, level=0.0)
+    if np.max(np.abs(x)) > ceiling and not _decaying(cyc, sigma):
+        return "growing", Status.DIVERGED
     if len(cyc) < 2 * _BLOCK:
         return None, None
     a = cyc.amplitude
@@ -429,6 +431,16 @@ def _verdict(t, x, peak, floor, settle_tol, ceiling, sigma):
     if abs(m1 - m0) <= settle_tol * m1:
         return "limit_cycle", Status.SUCCESS
     return None, None
+
+
+def _decaying(cyc, sigma):
+    """The held motion dies away with the zero solution stable: then ``ceiling`` does not
+    apply (a linear model is scale-free; a large but decaying motion is no divergence)."""
+    if (sigma is not None and sigma > 0) or len(cyc) < 4:
+        return False
+    a = cyc.amplitude
+    rate = np.polyfit(cyc.t_peak[-4:], np.log(np.maximum(a[-4:], 1e-300)), 1)[0]
+    return bool(a[-1] < a[0] and rate < 0)
 
 
 def _peak(t, x):

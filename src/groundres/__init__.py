@@ -73,8 +73,8 @@ _LAZY = {
     # generic numerics
     "numerics.continuation": ("pseudo_arclength", "ContinuationResult", "Fold"),
     "numerics.integrate": ("solve", "solve_batch", "OdeResult", "BatchResult",
-                           "RHS_SIGNATURE"),
-    "numerics.spectra": ("spectrum", "envelope", "Envelope", "cycles", "Cycles"),
+                           "RHS_SIGNATURE", "DenseSolution"),
+    "numerics.spectra": ("spectrum", "Spectrum", "envelope", "Envelope", "cycles", "Cycles"),
     # time domain
     "timedomain.simulate": ("simulate", "Simulation", "SimulationResult",
                             "DimensionalHistory", "initial_state", "to_multiblade"),

@@ -12,8 +12,11 @@ that are not periodic (transients, quasi-periodic motion).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
+
+from ..status import Status
 
 __all__ = [
     "Cycles",
@@ -25,6 +28,7 @@ __all__ = [
     "harmonic_content",
     "log_linear_fit",
     "spectrum",
+    "Spectrum",
 ]
 
 
@@ -158,37 +162,60 @@ def harmonic_content(x, period: float, n_periods: int, n_harmonics: int = 5) -> 
         freqs=2.0 * np.pi * np.fft.rfftfreq(n, dt), spectrum=amp)
 
 
-def spectrum(t, x, *, window: str = "hann"):
+class Spectrum(NamedTuple):
+    """One-sided amplitude spectrum; unpacks as ``(omega, amplitude)``.
+
+    ``omega``: angular frequencies (1 / the time unit of ``t``), shape (m,);
+    ``amplitude``: amplitudes at them, shape (m,).
+    """
+
+    omega: np.ndarray
+    amplitude: np.ndarray
+
+
+def spectrum(t, x, *, window: str = "hann") -> Spectrum:
     """One-sided amplitude spectrum of a uniformly sampled signal.
 
-    Returns ``(omega, amplitude)``: angular frequencies and amplitudes scaled
-    so that a sinusoid of amplitude A on a bin shows A (window ``"hann"`` or
-    ``"none"``).
+    Returns a :class:`Spectrum` ``(omega, amplitude)``: angular frequencies and
+    amplitudes scaled so that a sinusoid of amplitude A on a bin shows A
+    (window ``"hann"`` or ``"none"``).
     """
     t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
     w = np.hanning(x.size) if window == "hann" else np.ones(x.size)
     c = np.fft.rfft((x - x.mean()) * w) / w.sum()
-    return 2.0 * np.pi * np.fft.rfftfreq(x.size, t[1] - t[0]), 2.0 * np.abs(c)
+    return Spectrum(2.0 * np.pi * np.fft.rfftfreq(x.size, t[1] - t[0]), 2.0 * np.abs(c))
 
 
 @dataclass(frozen=True)
 class Envelope:
     """Exponential fit ``A(t) ~ A0 exp(rate t)`` of cycle amplitudes.
 
-    ``success`` is False when fewer than 3 cycles were available; ``rate_error``
-    is the standard error of ``rate`` (NaN with fewer than 3 cycles).
+    ``status`` is ``NOT_FOUND`` (``success`` False) when fewer than 3 cycles
+    were available, else ``SUCCESS``; ``rate_error`` is the standard error of
+    ``rate`` (NaN with fewer than 3 cycles).
     """
 
     rate: float
     log_a0: float
     t: np.ndarray = field(repr=False)
     amplitude: np.ndarray = field(repr=False)
-    success: bool
+    status: Status
     rate_error: float = np.nan
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        if self.status is Status.NOT_FOUND:
+            return "fewer than 3 cycles to fit"
+        return self.status.message
 
     def to_dict(self) -> dict:
         return {"rate": self.rate, "rate_error": self.rate_error, "log_a0": self.log_a0,
-                "success": self.success,
+                "success": self.success, "status": self.status.code,
+                "message": self.message,
                 "t": self.t.tolist(), "amplitude": self.amplitude.tolist()}
 
 
@@ -204,9 +231,9 @@ def envelope(t, x, *, t_max: float | None = None) -> Envelope:
         keep &= cyc.t_start + cyc.period <= t_max
     tp, amp = cyc.t_peak[keep], cyc.amplitude[keep]
     if tp.size < 3:
-        return Envelope(np.nan, np.nan, tp, amp, False)
+        return Envelope(np.nan, np.nan, tp, amp, Status.NOT_FOUND)
     rate, log_a0, error = log_linear_fit(tp, amp)
-    return Envelope(rate, log_a0, tp, amp, True, error)
+    return Envelope(rate, log_a0, tp, amp, Status.SUCCESS, error)
 
 
 def log_linear_fit(t, amp) -> tuple[float, float, float]:

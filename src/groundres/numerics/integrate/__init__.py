@@ -27,8 +27,8 @@ from ..jit import cached, compile_elsewhere
 from . import dop853 as _k
 from .dop853 import RHS_SIGNATURE, RHS_TYPE
 
-__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "BatchResult", "solve", "solve_batch",
-           "compile_alongside", "output_grid", "storable_end", "MAX_SAMPLES"]
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "DenseSolution", "BatchResult", "solve",
+           "solve_batch", "compile_alongside", "output_grid", "storable_end", "MAX_SAMPLES"]
 
 #: Most output times one run may store: 50 million (2 GB for five states); beyond it
 #: a simulation takes hours and its result more memory than a workstation has.
@@ -78,6 +78,13 @@ class OdeResult:
         return {"t": self.t.tolist(), "y": self.y.tolist(), "t_final": self.t_final,
                 "status": self.status.code, "success": self.success, "message": self.message,
                 "nfev": self.nfev, "nsteps": self.nsteps, "nrejected": self.nrejected}
+
+
+#: The former name (groundres 0.1's top-level ``DenseSolution``, the per-step interpolant of
+#: a run). The integrator now evaluates its continuous extension at ``t_eval`` while it
+#: runs, so the states at any requested times are in an :class:`OdeResult`; the name is
+#: kept so that imports of it keep working.
+DenseSolution = OdeResult
 
 
 def compile_alongside(target: str, py_funcs) -> None:

@@ -133,9 +133,21 @@ def test_fast_ramp_is_a_speed_step():
     t = r.t[r.t > r.t_ramp]
     res = integrate(p, y0, (0.0, float(t[-1])), rtol=1e-10, atol=1e-13, t_eval=t)
     ref = cycles(res.t, res.y[0], level=0.0).amplitude.max()
-    assert r.peak_amplitude == pytest.approx(ref, rel=1e-6)
-    assert r.peak_amplitude <= 0.01
+    held = cycles(t, r.states[r.t > r.t_ramp, 0], level=0.0).amplitude.max()
+    assert held == pytest.approx(ref, rel=1e-6)
+    # the fast limit of the peak is the start's disturbance, seen before the first cycle
+    assert r.peak_amplitude == pytest.approx(0.01, rel=1e-12) and ref < 0.01
     assert r.final_state == "rest"
+
+
+def test_fast_ramp_peak_is_the_initial_disturbance_dimensional():
+    """Oracle: the fast-ramp limit (issue 12): the peak is the start, 0.05 m, although
+    the hydraulic damper kills it within the first half cycle (the cycles saw 0.0089 m)."""
+    ex = gio.load_model(gio.shipped_model_path("hammond1974_hydraulic"))
+    w0, w1, rate = (float(rpm_to_rad_s(v)) for v in (100.0, 350.0, 1e4))
+    r = spinup(ex.ground, w0, w1, rate, init="x=0.05,y=0.05")
+    assert r.peak_amplitude == pytest.approx(0.05, rel=0.03)
+    assert r.peak_time < r.t_ramp + 0.1 and r.final_state == "rest"
 
 
 def test_paper_route_equals_the_ground_model_route():

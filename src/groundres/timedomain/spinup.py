@@ -372,7 +372,7 @@ def _envelope_coordinate(states, m, names):
 
 def _hold(p, t, states, j, dt, hold, hold_max, floor, settle_tol, ceiling, sigma, opts):
     """Hold the final speed in chunks until the final state is clear (module docstring)."""
-    t_ramp, peak = float(t[-1]), _peak(t, states[:, j])
+    t_ramp, peak = float(t[-1]), _peak(t, states[:, j])[0]
     ts, ys, nfev, y = [t], [states], 0, states[-1]
     t0, final, status = t_ramp, None, None
     while final is None:
@@ -443,9 +443,18 @@ def _decaying(cyc, sigma):
     return bool(a[-1] < a[0] and rate < 0)
 
 
-def _peak(t, x):
-    cyc = cycles(t, x, level=0.0)
-    return float(np.max(cyc.amplitude)) if len(cyc) else float(np.max(np.abs(x)))
+def _peak(t, x, cyc=None):
+    """``(amplitude, time)`` of the largest motion: the largest cycle amplitude, or the
+    largest ``|x|`` before the first whole cycle (the start's disturbance, which the
+    zero-crossing cycles miss when it decays within a cycle: a fast ramp)."""
+    cyc = cycles(t, x, level=0.0) if cyc is None else cyc
+    first = t < cyc.t_start[0] if len(cyc) else np.ones(t.size, dtype=bool)
+    k = int(np.argmax(np.abs(np.where(first, x, 0.0))))
+    peak, t_pk = float(abs(x[k])), float(t[k])
+    if len(cyc) and np.max(cyc.amplitude) >= peak:
+        i = int(np.argmax(cyc.amplitude))
+        peak, t_pk = float(cyc.amplitude[i]), float(cyc.t_peak[i])
+    return peak, t_pk
 
 
 def _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final, amp, status,
@@ -453,12 +462,7 @@ def _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final,
     w, psi = speed_history(t, spd)
     ok = np.all(np.isfinite(states), axis=1)
     cyc = cycles(t[ok], states[ok, j], level=0.0)
-    if len(cyc):
-        k = int(np.argmax(cyc.amplitude))
-        peak, t_pk = float(cyc.amplitude[k]), float(cyc.t_peak[k])
-    else:
-        k_abs = int(np.argmax(np.abs(states[ok, j])))
-        peak, t_pk = float(abs(states[ok, j][k_abs])), float(t[ok][k_abs])
+    peak, t_pk = _peak(t[ok], states[ok, j], cyc)
     ramp = cyc.t_peak <= t_ramp
     env_t, env_a = cyc.t_peak[ramp], cyc.amplitude[ramp]
     env_w = speed_history(env_t, spd)[0]

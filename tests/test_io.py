@@ -215,3 +215,55 @@ law = {law = "quadratic", g = 1.0}
     with pytest.raises(ModelError, match=r"\[\[element\]\] 1: at must be") as info:
         load_model(path)
     assert str(path) in str(info.value) and "'q'" in str(info.value)
+
+
+XY_KEYS = ("fuselage_mass_y_kg = 3283.6", "gear_stiffness_y_N_per_m = 1240481.8",
+           "gear_damping_y_N_s_per_m = 25539.3")
+ROLL = ("\n[helicopter.roll]\ninertia_kg_m2 = 9000.0\nstiffness_N_m_per_rad = 3e6\n"
+        "damping_N_m_s_per_rad = 2e4\n")
+
+
+@pytest.mark.parametrize("drop, add, fragment", [
+    # keys that used to be dropped or defaulted silently (audit of issue 10)
+    ((0, 1), "", "[helicopter] gear_damping_y_N_s_per_m: needs fuselage_mass_y_kg"),
+    ((0,), "", "[helicopter] gear_stiffness_y_N_per_m: needs fuselage_mass_y_kg"),
+    ((1,), "", "[helicopter] gear_stiffness_y_N_per_m: required key is missing"),
+    ((), "hub_height_m = 1.8\n", "[helicopter] hub_height_m: acts only through roll or pitch"),
+    ((), "hub_height_m = 1.8\n" + ROLL.replace("9000.0", "-9000.0"),
+     "[helicopter.roll] inertia_kg_m2: roll inertia must be in (0, inf), got -9000"),
+    ((), ROLL.replace("3e6", "-3e6").replace("roll", "pitch"),
+     "[helicopter.pitch] stiffness_N_m_per_rad: pitch stiffness must be in [0, inf)"),
+])
+def test_dependent_keys_are_refused_not_dropped(tmp_path, drop, add, fragment):
+    text = open(shipped_model_path("hammond1974")).read()
+    for k in drop:
+        assert XY_KEYS[k] in text
+        text = text.replace(XY_KEYS[k], "")
+    text = text.replace("[speeds]", add + "\n[speeds]")
+    with pytest.raises(ModelError) as info:
+        load_model(_write(tmp_path, text))
+    assert fragment in str(info.value), str(info.value)
+
+
+def test_roll_and_hub_height_accepted_and_round_trip(tmp_path):
+    text = open(shipped_model_path("hammond1974")).read().replace(
+        "[speeds]", "hub_height_m = 1.8\n" + ROLL + "\n[speeds]")
+    ex = load_model(_write(tmp_path, text))
+    assert ex.helicopter.roll == (9000.0, 3e6, 2e4) and ex.helicopter.hub_height == 1.8
+    back = load_model(save_model(ex, tmp_path / "back.toml"))
+    assert back.helicopter == ex.helicopter
+
+
+def test_every_accepted_key_is_documented():
+    """docs/index.md (model files) must name every key io.py accepts, so the two
+    cannot drift; the oracle is the documentation text, read at test time."""
+    import pathlib
+    from groundres import io
+    doc = (pathlib.Path(__file__).parents[1] / "docs" / "index.md").read_text()
+    keys = (list(io.HELICOPTER_KEYS) + list(io.ROTATION_KEYS) + list(io.MODE_KEYS)
+            + list(io.MODEL_KEYS) + ["[helicopter.roll]", "[helicopter.pitch]",
+                                     "[[helicopter.mode]]", "[[element]]", "[speeds]"])
+    missing = [k for k in keys if f"`{k}" not in doc and f"{k} =" not in doc]
+    assert not missing, f"keys accepted by io.py but not in docs/index.md: {missing}"
+    for key in keys:  # and in the module docstring
+        assert key in io.__doc__, key

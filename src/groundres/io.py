@@ -27,9 +27,30 @@ Dimensional file (``kind = "helicopter"``)::
     lag_damper_N_m_s_per_rad = 4067.5
     lag_dampers_N_m_s_per_rad = [...]           # optional, one per blade
     lag_spring_N_m_per_rad = 0.0                # optional
-    hydraulic_coefficient_y_N_s2_per_m2 = 0.0   # optional, the gear damper in y
     lag_damper_quadratic_N_m_s2_per_rad2 = 0.0  # optional, c2 zeta'|zeta'| on every blade
     lag_dampers_quadratic_N_m_s2_per_rad2 = [...]   # optional, one per blade
+    fuselage_mass_y_kg = 3283.6                 # optional: the fuselage moves in y too
+    gear_stiffness_y_N_per_m = 1240481.8        # required with fuselage_mass_y_kg
+    gear_damping_y_N_s_per_m = 25539.3          # optional (0), only with fuselage_mass_y_kg
+    hydraulic_coefficient_y_N_s2_per_m2 = 0.0   # optional (0), only with fuselage_mass_y_kg
+    hub_height_m = 1.8                          # optional, only with roll or pitch
+
+    [helicopter.roll]                           # optional, about x (moves the hub by -h phi in y)
+    inertia_kg_m2 = 9000.0                      # > 0; all three keys required
+    stiffness_N_m_per_rad = 3.0e6               # >= 0
+    damping_N_m_s_per_rad = 2.0e4               # >= 0
+
+    [helicopter.pitch]                          # optional, about y (moves the hub by +h theta in x)
+    inertia_kg_m2 = 20000.0
+    stiffness_N_m_per_rad = 6.0e6
+    damping_N_m_s_per_rad = 3.0e4
+
+    [[helicopter.mode]]                         # or: the fuselage as modes (one table each,
+    mass_kg = 8026.6                            # all five keys); replaces fuselage_mass_kg,
+    stiffness_N_per_m = 1240481.8               # the gear keys, the y keys, hub_height_m,
+    damping_N_s_per_m = 51078.7                 # roll and pitch
+    hub_x = 1.0                                 # hub motion in x per unit modal coordinate
+    hub_y = 0.0                                 # hub motion in y per unit modal coordinate
 
     [[element]]                                 # optional, any number: a nonlinear
     at = "lag"                                  # law on "x", "y", "roll", "pitch", a
@@ -39,6 +60,11 @@ Dimensional file (``kind = "helicopter"``)::
 
     [speeds]
     rpm = [50.0, 400.0]
+
+A key that would have no effect (a y gear key without ``fuselage_mass_y_kg``, a
+hub height without roll or pitch) is refused rather than dropped; the y gear
+stiffness has no default from x. The keys are tabulated in docs/index.md (a
+test checks that every key accepted here is there).
 
 Nondimensional file (``kind = "nondimensional"``): ``[model]`` with
 ``epsilon, nu0, n0, nb`` and optional ``pb0, n_blades, kappa, blade_damping``;
@@ -157,9 +183,12 @@ def _build(f: _File, where: str, cls, kwargs, keys=None):
         return cls(**kwargs)
     except ModelError as exc:
         text = str(exc)
-        field = re.match(r"[A-Za-z_]+", text)
-        if keys and field and field.group() in keys:
-            where = f"{where} {keys[field.group()]}"
+        # the longest match first: "roll inertia ..." is [helicopter.roll] inertia_kg_m2
+        for field in (re.match(r"[\w\[\]]+ \w+", text), re.match(r"[A-Za-z_]+", text)):
+            if keys and field and field.group() in keys:
+                key = keys[field.group()]
+                where = key if key.startswith("[") else f"{where} {key}"
+                break
         raise f.error(where, text) from None
 
 
@@ -209,6 +238,40 @@ def _element_where(heli, exc: ModelError) -> tuple[str, str]:
     return "[helicopter]", str(exc)
 
 
+def _check_dependent_keys(f: _File, table: dict, extra: dict) -> None:
+    """Refuse keys that would otherwise be dropped or defaulted silently: the y gear
+    (stiffness and damping) needs the fuselage in y and vice versa, and the hub height
+    acts only through roll or pitch."""
+    if "fuselage_mass_y_kg" in table and "gear_stiffness_y_N_per_m" not in table:
+        raise f.error("[helicopter] gear_stiffness_y_N_per_m",
+                      "required key is missing: a fuselage in y (fuselage_mass_y_kg) "
+                      "needs its own gear stiffness (> 0); give it even when equal to "
+                      "gear_stiffness_N_per_m")
+    for key in ("gear_stiffness_y_N_per_m", "gear_damping_y_N_s_per_m",
+                "hydraulic_coefficient_y_N_s2_per_m2"):
+        if key in table and "fuselage_mass_y_kg" not in table:
+            raise f.error(f"[helicopter] {key}",
+                          f"needs fuselage_mass_y_kg (the fuselage in y), got {table[key]!r} "
+                          f"without it")
+    if "hub_height_m" in table and "roll" not in extra and "pitch" not in extra:
+        raise f.error("[helicopter] hub_height_m",
+                      f"acts only through roll or pitch; give [helicopter.roll] or "
+                      f"[helicopter.pitch], got {table['hub_height_m']!r} without them")
+
+
+def _field_keys(n_modes: int) -> dict:
+    """Helicopter field (as its error messages start) -> the file's table and key."""
+    keys = {field: key for key, (field, _) in HELICOPTER_KEYS.items()}
+    for name in ("roll", "pitch"):
+        for key in ROTATION_KEYS:
+            keys[f"{name} {key.split('_')[0]}"] = f"[helicopter.{name}] {key}"
+    for j in range(n_modes):
+        for key in MODE_KEYS:
+            field = key if key.startswith("hub") else key.split("_")[0]
+            keys[f"modes[{j}] {field}"] = f"[helicopter.mode {j + 1}] {key}"
+    return keys
+
+
 def _helicopter(f: _File, data: dict) -> Example:
     table = dict(f.table(data, "helicopter"))
     extra = {}
@@ -226,6 +289,8 @@ def _helicopter(f: _File, data: dict) -> Example:
         table["fuselage_mass_kg"], table["gear_stiffness_N_per_m"] = first[0], first[1]
         table["gear_damping_N_s_per_m"] = first[2]
     f.keys(table, "helicopter", HELICOPTER_KEYS, [k for k, (_, r) in HELICOPTER_KEYS.items() if r])
+    if "modes" not in extra:
+        _check_dependent_keys(f, table, extra)
     kwargs = dict(extra)
     for key, value in table.items():
         field = HELICOPTER_KEYS[key][0]
@@ -239,7 +304,7 @@ def _helicopter(f: _File, data: dict) -> Example:
             kwargs[field] = _number(f, f"[helicopter] {key}", value)
     kwargs["elements"] = _elements(f, data.get("element", []))
     heli = _build(f, "[helicopter]", Helicopter, kwargs,
-                  {field: key for key, (field, _) in HELICOPTER_KEYS.items()})
+                  _field_keys(len(extra.get("modes", ()))))
     speeds = f.table(data, "speeds")
     f.keys(speeds, "speeds", {"rpm"}, ["rpm"])
     rpm = _range(f, "[speeds] rpm", speeds["rpm"])
@@ -364,7 +429,10 @@ def dumps_model(example: Example) -> str:
         if heli.modes is not None:
             items = {k: v for k, v in items.items() if k not in _PHYSICAL_FUSELAGE}
         if heli.fuselage_mass_y is None:
-            items.pop("gear_damping_y_N_s_per_m")
+            for key in ("gear_damping_y_N_s_per_m", "hydraulic_coefficient_y_N_s2_per_m2"):
+                items.pop(key)
+        if heli.roll is None and heli.pitch is None:
+            items.pop("hub_height_m", None)
         items.pop("elements", None)
         lines += _table("helicopter", items)
         for name in ("roll", "pitch"):

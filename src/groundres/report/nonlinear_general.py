@@ -27,12 +27,14 @@ from __future__ import annotations
 import html
 import math
 import tomllib
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ModelError
 from ..model.units import rad_s_to_rpm, rpm_to_rad_s
+from ..validation import check_int, check_real
 from .common import Context, NotApplicable, figure, table
 
 __all__ = ["ReportContext", "read_report_options", "lco_any", "junction_any", "df_any",
@@ -54,8 +56,24 @@ class ReportContext(Context):
     options: dict = field(default_factory=dict)
 
 
-def read_report_options(path) -> dict:
-    """The ``[report]`` table of the model file ``path`` (``{}`` if none), validated."""
+def read_report_options(path, example=None) -> dict:
+    """The ``[report]`` table of the model file ``path`` (``{}`` if none), validated.
+
+    Keys, types and values are checked here, before anything is computed: the
+    ramp's speeds and rate in the ranges of ``groundres spinup`` (speeds in
+    ``(0, 1e5]`` rpm or ``(0, 1e3]`` omega~, rate in ``(0, 1e6]``, the two speeds
+    different), ``samples`` an integer >= 1 and ``seed`` >= 0 as
+    :func:`~groundres.studies.reliability.reliability` takes them. With
+    ``example`` (the file's model) the ramp's units must be the model's, and
+    ``reliability`` needs the file's ``[uncertainty]`` table
+    (:func:`~groundres.studies.uncertainty.read_uncertainty`, read here; the
+    section uses it from :attr:`ReportContext.options`).
+
+    Raises
+    ------
+    ModelError
+        One line naming the file, the key, the value and the allowed range.
+    """
     if path is None:
         return {}
     try:
@@ -85,8 +103,60 @@ def read_report_options(path) -> dict:
         for k, v in value.items():
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise ModelError(f"{path}: [report] {key} {k}: must be a number, got {v!r}")
-        out[key] = dict(value)
+        out[key] = (_check_ramp(path, value) if key == "spinup" else
+                    _check_sampling(path, value))
+    if example is not None:
+        _check_against_model(path, out, example)
     return out
+
+
+#: The ramp's ranges, those of ``groundres spinup`` (cli/spinup.py): (largest speed,
+#: largest rate), per unit of the ``[report] spinup`` keys.
+_RAMP_LIMITS = {"rpm_from": 1e5, "rpm_to": 1e5, "rate_rpm_s": 1e6,
+                "omega_from": 1e3, "omega_to": 1e3, "rate": 1e6}
+
+
+def _check_ramp(path, value) -> dict:
+    where = f"{path}: [report] spinup"
+    out = {k: check_real(f"{where} {k}", v, 0.0, _RAMP_LIMITS[k], low_open=True)
+           for k, v in value.items()}
+    a, b = ("rpm_from", "rpm_to") if "rpm_from" in out else ("omega_from", "omega_to")
+    if out[a] == out[b]:
+        raise ModelError(f"{where}: {b} must differ from {a}, got {out[b]:g} for both")
+    return out
+
+
+def _check_sampling(path, value) -> dict:
+    where = f"{path}: [report] reliability"
+    out = dict(value)
+    if "samples" in out:
+        out["samples"] = check_int(f"{where} samples", out["samples"], 1)
+    if "seed" in out:
+        out["seed"] = check_int(f"{where} seed", out["seed"], 0)
+    return out
+
+
+def _check_against_model(path, options, example) -> None:
+    """The ramp in the model's units; the ``[uncertainty]`` table read (into ``options``)."""
+    from ..studies.uncertainty import read_uncertainty
+
+    ramp = options.get("spinup")
+    if ramp is not None:
+        si = example.ground.units == "SI"
+        if si != ("rpm_from" in ramp):
+            given = ", ".join(sorted(ramp))
+            want = ("rpm_from, rpm_to, rate_rpm_s (a helicopter file)" if si else
+                    "omega_from, omega_to, rate (a nondimensional file)")
+            raise ModelError(f"{path}: [report] spinup: {given} do not fit this model; "
+                             f"give {want}")
+    if "reliability" in options:
+        try:
+            unc = read_uncertainty(path, example)
+        except ModelError as exc:
+            reason = str(exc).removeprefix(f"{path}: ")
+            raise ModelError(f"{path}: [report] reliability needs a valid [uncertainty] "
+                             f"table: {reason}") from None
+        options["reliability"] = options["reliability"] | {"uncertainty": unc}
 
 
 def _general(ctx) -> bool:
@@ -338,16 +408,11 @@ def _cell(v):
 
 # -- sections the model file asks for -------------------------------------------------------
 
-def _ramp(ctx, opts):
+def _ramp(opts):
+    """``(from, to, rate)`` in the model's units (checked by :func:`read_report_options`)."""
     if "rpm_from" in opts:
-        if not _si(ctx):
-            raise ModelError("[report] spinup rpm_from/rpm_to/rate_rpm_s need a helicopter "
-                             "file; a nondimensional one takes omega_from/omega_to/rate")
         return tuple(float(rpm_to_rad_s(opts[k])) for k in ("rpm_from", "rpm_to",
                                                             "rate_rpm_s"))
-    if _si(ctx):
-        raise ModelError("[report] spinup of a helicopter file takes rpm_from, rpm_to and "
-                         "rate_rpm_s")
     return float(opts["omega_from"]), float(opts["omega_to"]), float(opts["rate"])
 
 
@@ -359,7 +424,7 @@ def spinup_section(ctx):
     opts = ctx.options.get("spinup")
     if opts is None:
         raise NotApplicable("The model file has no [report] spinup table.")
-    w0, w1, rate = _ramp(ctx, opts)
+    w0, w1, rate = _ramp(opts)
     res = spinup(ctx.ground, w0, w1, rate)
     d = res.to_dict()
     si = _si(ctx)
@@ -393,13 +458,19 @@ def reliability_section(ctx):
     opts = ctx.options.get("reliability")
     if opts is None:
         raise NotApplicable("The model file has no [report] reliability table.")
-    unc = read_uncertainty(ctx.model_file, ctx.example)
+    unc = opts.get("uncertainty")
+    if unc is None:                         # options read without the model
+        unc = read_uncertainty(ctx.model_file, ctx.example)
     lo, hi = ctx.speed_range
     speeds = np.linspace(lo, hi, 36)
     samples = int(opts.get("samples", unc.samples or 1024))
     seed = opts.get("seed", unc.seed if unc.seed is not None else 0)
-    res = reliability(ctx.example, unc, speeds, samples=samples, seed=int(seed),
-                      sobol_samples=0)
+    with warnings.catch_warnings(record=True) as caught:    # a note on the page instead
+        warnings.simplefilter("always", UserWarning)
+        res = reliability(ctx.example, unc, speeds, samples=samples, seed=int(seed),
+                          sobol_samples=0)
+    notes = list(dict.fromkeys(str(w.message) for w in caught
+                               if issubclass(w.category, UserWarning)))
     any_ = res.anywhere
     k = int(np.argmax(res.probability))
     pick = np.unique(np.linspace(0, speeds.size - 1, 9).round().astype(int))
@@ -412,6 +483,7 @@ def reliability_section(ctx):
            f"interval {any_.low:.4g} to {any_.high:.4g}); largest at one speed "
            f"{res.probability[k]:.4g} at {_speed(ctx, speeds[k]):.4g} {_unit(ctx)}.</p>",
            table([_unit(ctx), "P(unstable)", "lower", "upper"], rows)]
+    out += [f'<p class="note">Note: {html.escape(n.rstrip("."))}.</p>' for n in notes]
     if not res.success:
         out.append(f'<p class="warn">{html.escape(res.message)}</p>')
     return "".join(out), {"samples": res.n, "anywhere": any_.estimate,

@@ -131,7 +131,7 @@ def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float
     """
     if isinstance(example, Rotorcraft):
         example = Example(name="model", model=example, omega_range=(0.5, 8.0), source="user")
-    options = read_report_options(model_file)
+    options = read_report_options(model_file, example)
     ctx = ReportContext(example=example, n_speeds=n_speeds, df_speeds=df_speeds, tau=tau,
                         figures=figures,
                         model_file=None if model_file is None else os.fspath(model_file),

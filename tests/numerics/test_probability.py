@@ -17,7 +17,13 @@ Oracles (none computed by the code under test):
 * additive models ``y = sum a_i x_i``: S1 = ST = ``a_i^2 Var(x_i) / sum``, with the
   variances in closed form (normal, uniform, lognormal, truncated normal, Bernoulli);
 * ``ppf`` round trips against scipy.stats distributions built here from the
-  parameters, and means against closed forms.
+  parameters, and means against closed forms;
+* the other spellings (a lognormal by its own mean and std, ``truncated`` /
+  ``truncnormal``): the moments of 2**14 QMC samples against the moments asked for
+  (std to 1 %, mean to 0.2 %), and scipy's ``lognorm`` built here from the mean and
+  std by the closed form ``sigma^2 = ln(1 + cv^2)``;
+* the convergence table of a 2-D indicator with failed points: each column against
+  :func:`probability` on the valid points among the first m, computed here.
 """
 
 import math
@@ -156,6 +162,7 @@ def test_convergence_table():
     widths = conv.high - conv.low
     assert widths[-1] < widths[0] / 5
     assert conv.rows()[-1]["n"] == 5000
+    assert np.array_equal(conv.half_width, 0.5 * (conv.high - conv.low))
     custom = convergence(ind, sizes=[10, 100, 1000], interval="clopper-pearson")
     assert custom.sizes.tolist() == [10, 100, 1000]
     with pytest.raises(ModelError, match="sizes"):
@@ -454,3 +461,72 @@ def test_truncnorm_dict_keys_are_the_parent_mean_and_std():
     assert d == TruncatedNormal(mu=1.0, sigma=0.3, low=0.0, high=math.inf)
     assert d.bounds == (0.0, math.inf) and d.mean > 1.0
 
+
+
+def test_convergence_per_column_counts_only_the_valid_points():
+    rng = np.random.default_rng(7)
+    ind = rng.random((300, 3)) < [0.1, 0.5, 0.9]
+    valid = rng.random((300, 3)) > 0.2
+    valid[:40, 2] = False                         # column 2: nothing valid in the first 32
+    conv = convergence(ind, valid=valid, interval="clopper-pearson")
+    assert conv.sizes.tolist() == [16, 32, 64, 128, 256, 300]
+    assert conv.estimates.shape == (6, 3)
+    for i, m in enumerate(conv.sizes):
+        for j in range(3):
+            ok = valid[:m, j]
+            assert conv.counts[i, j] == ok.sum()
+            if not ok.any():
+                assert np.isnan(conv.estimates[i, j]) and np.isnan(conv.low[i, j])
+                continue
+            ref = probability(ind[:m, j][ok], interval="clopper-pearson")
+            assert (conv.estimates[i, j], conv.low[i, j], conv.high[i, j]) == \
+                (ref.estimate, ref.low, ref.high)
+    col = conv.column(1)
+    assert col.estimates.shape == (6,) and col.rows()[-1]["n"] == 300
+    with pytest.raises(ModelError, match="valid"):
+        convergence(ind, valid=valid[:10])
+
+
+@pytest.mark.parametrize("spelling", ["truncnorm", "truncated", "truncnormal",
+                                      "truncated_normal"])
+def test_truncated_normal_spellings_are_one_distribution(spelling):
+    d = distribution_from_dict({"dist": spelling, "mean": 1.0, "std": 0.3, "low": 0.5})
+    ref = stats.truncnorm((0.5 - 1.0) / 0.3, math.inf, loc=1.0, scale=0.3)
+    assert d == TruncatedNormal(1.0, 0.3, low=0.5) and d.to_dict()["dist"] == "truncnorm"
+    x = sample({"x": d}, 2 ** 14, "qmc", seed=1)["x"]
+    assert x.min() >= 0.5
+    assert x.mean() == pytest.approx(ref.mean(), rel=2e-3)
+    assert x.std() == pytest.approx(ref.std(), rel=1e-2)
+
+
+def test_lognormal_by_its_own_mean_and_std_has_those_moments():
+    mean, std = 3000.0, 900.0
+    d = distribution_from_dict({"dist": "lognormal", "mean": mean, "std": std})
+    s2 = math.log1p((std / mean) ** 2)                # closed form, not from_mean_cv
+    ref = stats.lognorm(s=math.sqrt(s2), scale=mean * math.exp(-s2 / 2.0))
+    assert (ref.mean(), ref.std()) == pytest.approx((mean, std), rel=1e-12)
+    assert d.median == pytest.approx(ref.median(), rel=1e-12)
+    assert d.mean == pytest.approx(mean, rel=1e-12)
+    assert math.sqrt(d.variance) == pytest.approx(std, rel=1e-12)
+    x = sample({"x": d}, 2 ** 14, "qmc", seed=4)["x"]
+    assert x.mean() == pytest.approx(mean, rel=2e-3)
+    assert x.std() == pytest.approx(std, rel=1e-2)
+    assert distribution_from_dict(d.to_dict()) == d     # stored as median and log_std
+
+
+@pytest.mark.parametrize("d, words", [
+    ({"dist": "lognormal", "mean": 3.0, "log_std": 0.2}, ["mean = 3.0", "log_std = 0.2", "mix"]),
+    ({"dist": "lognormal", "median": 3.0, "std": 0.2}, ["median = 3.0", "std = 0.2", "mix"]),
+    ({"dist": "lognormal", "median": 3.0, "log_std": 0.2, "mean": 3.1}, ["mean = 3.1"]),
+    ({"dist": "lognormal", "mean": 3.0}, ["'std'"]),
+    ({"dist": "lognormal", "mean": -3.0, "std": 1.0}, ["mean must be in (0, inf), got -3"]),
+    ({"dist": "lognormal", "mean": 3.0, "std": 0.0}, ["std must be in (0, inf), got 0"]),
+    ({"dist": "truncate", "mean": 3.0, "std": 1.0}, ["'truncate'", "'truncated'"]),
+])
+def test_ambiguous_or_bad_spellings_are_refused_in_one_line(d, words):
+    with pytest.raises(ModelError) as info:
+        distribution_from_dict(d, where=WHERE)
+    msg = str(info.value)
+    assert msg.startswith(WHERE + ": ") and "\n" not in msg
+    for word in words:
+        assert word in msg

@@ -42,7 +42,7 @@ from groundres.linear import growth_rate
 from groundres.linear.floquet import floquet_max_real
 from groundres.model.ground import as_ground
 from groundres.model.units import rpm_to_rad_s
-from groundres.numerics.probability import LogNormal, Normal, Uniform
+from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
 from groundres.studies import reliability as rel
 from groundres.studies.uncertainty import SampledModels, Uncertainty, read_uncertainty
 
@@ -207,6 +207,10 @@ def test_cli_json_is_the_library_result(tmp_path, capsys):
      ["blade_count", "allowed"]),
     ('lag_damper_N_m_s_per_rad = {distribution = "cauchy", mean = 1.0}', "",
      ["lag_damper_N_m_s_per_rad", "cauchy"]),
+    ('lag_damper_N_m_s_per_rad = {distribution = "lognormal", mean = 3000.0, log_std = 0.2}',
+     "", ["lag_damper_N_m_s_per_rad", "mean = 3000.0", "log_std = 0.2", "not a mix"]),
+    ('lag_damper_N_m_s_per_rad = {distribution = "truncnorml", mean = 3000.0, std = 100.0}',
+     "", ["lag_damper_N_m_s_per_rad", "'truncnorml'", "'truncated'"]),
     (_PARAMS, "\n[uncertainty.lag_damper_failure]\nprobability = 1.5\n",
      ["lag_damper_failure", "probability", "1.5", "[0, 1]"]),
 ])
@@ -243,6 +247,20 @@ def test_read_uncertainty_parses_the_documented_format(tmp_path):
         rel.reliability(load_model(path), dataclasses.replace(u, seed=None), [W250],
                         out=tmp_path / "o.nc")
     assert math.isclose(u.distributions()["lag_damper_failed_2"].p, 0.01)
+
+
+def test_other_spellings_of_lognormal_and_truncated_normal_are_read(tmp_path):
+    """Oracle: the distributions built by hand from the same numbers."""
+    path = _write(tmp_path, 'lag_damper_N_m_s_per_rad = {distribution = "lognormal", '
+                            'mean = 3000.0, std = 600.0}\n'
+                            'gear_damping_N_s_per_m = {dist = "truncated", mean = 5.0e4, '
+                            'std = 1.0e4, low = 1.0e4}\n'
+                            'fuselage_mass_kg = {dist = "truncnormal", mean = 8000.0, '
+                            'std = 300.0, low = 7000.0, high = 9000.0}')
+    u = read_uncertainty(path)
+    assert u.parameters[LAG] == LogNormal.from_mean_cv(3000.0, 0.2)
+    assert u.parameters["gear_damping_N_s_per_m"] == TruncatedNormal(5.0e4, 1.0e4, low=1.0e4)
+    assert u.parameters["fuselage_mass_kg"] == TruncatedNormal(8000.0, 300.0, 7000.0, 9000.0)
 
 
 def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():

@@ -21,8 +21,12 @@ A distribution is parsed from a ``dict`` (a TOML table) by
     {"dist": "normal", "mean": 1.0, "std": 0.1}
     {"dist": "uniform", "low": 0.8, "high": 1.2}
     {"dist": "lognormal", "median": 1.0, "log_std": 0.2}
+    {"dist": "lognormal", "mean": 1.0, "std": 0.2}                     # its own mean and std
     {"dist": "truncnorm", "mean": 1.0, "std": 0.3, "low": 0.0}        # high omitted: +inf
     {"dist": "bernoulli", "p": 0.01}
+
+``"truncated"``, ``"truncnormal"`` and ``"truncated_normal"`` are accepted for
+``"truncnorm"`` (:data:`ALIASES`).
 """
 
 from __future__ import annotations
@@ -43,7 +47,7 @@ from ..validation import check_int, check_real
 
 __all__ = [
     "Distribution", "Normal", "Uniform", "LogNormal", "TruncatedNormal", "Bernoulli",
-    "DISTRIBUTIONS", "distribution_from_dict",
+    "DISTRIBUTIONS", "ALIASES", "distribution_from_dict",
     "Sample", "sample",
     "ProbabilityEstimate", "probability", "RQMCEstimate", "probability_rqmc",
     "Convergence", "convergence",
@@ -321,6 +325,37 @@ class Bernoulli(Distribution):
 #: ``"dist"`` name -> class, for :func:`distribution_from_dict`
 DISTRIBUTIONS: dict[str, type[Distribution]] = {
     cls.kind: cls for cls in (Normal, Uniform, LogNormal, TruncatedNormal, Bernoulli)}
+#: other spellings of a ``"dist"`` name -> the name in :data:`DISTRIBUTIONS`
+ALIASES: dict[str, str] = {"truncated": "truncnorm", "truncnormal": "truncnorm",
+                           "truncated_normal": "truncnorm"}
+
+
+def _lognormal_keys(d: Mapping, where: str) -> Mapping:
+    """A lognormal given by its own ``mean`` and ``std`` as ``median``, ``log_std``.
+
+    ``mean``/``std`` are the moments of X itself (not of ln X), converted by
+    :meth:`LogNormal.from_mean_cv`; a mix of the two parametrisations is refused
+    (``mean`` with ``log_std`` reads as the mean of X or of ln X).
+    """
+    given = [k for k in ("median", "log_std", "mean", "std") if k in d]
+    if not {"mean", "std"} & set(given):
+        return d
+    if {"median", "log_std"} & set(given):
+        shown = ", ".join(f"{k} = {d[k]!r}" for k in given)
+        raise ModelError(f"{where}: lognormal takes median and log_std, or mean and std (of "
+                         f"the variable itself), not a mix; got {shown}")
+    for key in ("mean", "std"):
+        if key not in d:
+            raise ModelError(f"{where}: dist 'lognormal' with {given[0]!r} needs key {key!r} "
+                             f"(or give median and log_std)")
+    try:
+        mean = check_real("mean", d["mean"], 0.0, low_open=True)
+        std = check_real("std", d["std"], 0.0, low_open=True)
+    except ModelError as exc:
+        raise ModelError(f"{where}: {exc}") from None
+    dist = LogNormal.from_mean_cv(mean, std / mean)
+    return {k: v for k, v in d.items() if k not in ("mean", "std")} | {
+        "median": dist.median, "log_std": dist.log_std}
 
 
 def distribution_from_dict(d, where: str = "distribution") -> Distribution:
@@ -330,8 +365,9 @@ def distribution_from_dict(d, where: str = "distribution") -> Distribution:
     ----------
     d : Mapping
         ``dist`` is one of ``normal`` (``mean``, ``std``), ``uniform`` (``low``,
-        ``high``), ``lognormal`` (``median``, ``log_std``), ``truncnorm``
-        (``mean``, ``std``, optional ``low``, ``high``), ``bernoulli`` (``p``).
+        ``high``), ``lognormal`` (``median``, ``log_std``; or ``mean``, ``std`` of
+        the variable itself), ``truncnorm`` (``mean``, ``std``, optional ``low``,
+        ``high``; also spelt as in :data:`ALIASES`), ``bernoulli`` (``p``).
     where : str
         Where ``d`` came from, put in front of every error message, e.g.
         ``"model.toml [uncertain.lag_damper]"``.
@@ -353,14 +389,19 @@ def distribution_from_dict(d, where: str = "distribution") -> Distribution:
                          f"got {d!r}")
     if "dist" not in d:
         raise ModelError(f"{where}: missing key 'dist' (one of {kinds})")
-    kind = d["dist"]
+    kind = ALIASES.get(d["dist"], d["dist"]) if isinstance(d["dist"], str) else d["dist"]
     cls = DISTRIBUTIONS.get(kind) if isinstance(kind, str) else None
     if cls is None:
-        raise ModelError(f"{where}: dist must be one of {kinds}, got {kind!r}")
+        aliases = ", ".join(repr(k) for k in ALIASES)
+        raise ModelError(f"{where}: dist must be one of {kinds} (or {aliases} for "
+                         f"'truncnorm'), got {d['dist']!r}")
+    if cls is LogNormal:
+        d = _lognormal_keys(d, where)
     allowed = {key: name for key, name, _ in cls._keys}
     for key in d:
         if key != "dist" and key not in allowed:
             names = ", ".join(repr(k) for k in allowed)
+            names += "; or 'mean', 'std'" if cls is LogNormal else ""
             raise ModelError(f"{where}: unknown key {key!r} for dist {kind!r} "
                              f"(allowed: {names})")
     for key, _, required in cls._keys:
@@ -777,12 +818,15 @@ class Convergence:
 
     Attributes
     ----------
-    sizes : ndarray of int
-        Sample counts ``m``; row ``i`` uses the first ``sizes[i]`` points.
-    estimates, low, high : ndarray
-        As :func:`probability` on ``indicator[:m]``.
+    sizes : ndarray of int, shape (m,)
+        Sample counts; row ``i`` uses the first ``sizes[i]`` points drawn.
+    estimates, low, high : ndarray, shape (m,) or (m, k)
+        As :func:`probability` on the valid points among the first ``sizes[i]``,
+        one column per event of a 2-D indicator (NaN where no point is valid).
     confidence : float
     interval : str
+    counts : ndarray of int, shape as ``estimates``
+        Valid points among the first ``sizes[i]`` (the ``n`` of each estimate).
     """
 
     sizes: np.ndarray
@@ -791,9 +835,26 @@ class Convergence:
     high: np.ndarray
     confidence: float
     interval: str
+    counts: np.ndarray | None = None
+
+    @property
+    def half_width(self) -> np.ndarray:
+        """``(high - low) / 2``, shape as ``estimates``."""
+        return 0.5 * (self.high - self.low)
+
+    def column(self, j: int) -> "Convergence":
+        """The table of event ``j`` of a 2-D indicator (a 1-D one: itself)."""
+        if self.estimates.ndim == 1:
+            return self
+        pick = (lambda a: None if a is None else _readonly(a[:, j]))
+        return Convergence(sizes=self.sizes, estimates=pick(self.estimates),
+                           low=pick(self.low), high=pick(self.high),
+                           confidence=self.confidence, interval=self.interval,
+                           counts=pick(self.counts))
 
     def rows(self) -> list[dict]:
-        """One dict per size (``n``, ``estimate``, ``low``, ``high``), for a table."""
+        """One dict per size (``n``, ``estimate``, ``low``, ``high``), for a table
+        (of a 1-D indicator: see :meth:`column`)."""
         return [{"n": int(m), "estimate": float(e), "low": float(lo), "high": float(hi)}
                 for m, e, lo, hi in zip(self.sizes, self.estimates, self.low, self.high)]
 
@@ -803,48 +864,63 @@ class Convergence:
                 "confidence": self.confidence, "interval": self.interval}
 
 
-def convergence(indicator, sizes=None, confidence: float = 0.95, interval: str = "wilson"
-                ) -> Convergence:
+def _default_sizes(n: int) -> list[int]:
+    """Powers of two from 16 (from 1 when ``n < 16``) up to ``n``, and ``n`` itself."""
+    start = 16 if n >= 16 else 1
+    sz = [1 << k for k in range(start.bit_length() - 1, n.bit_length()) if 1 << k <= n]
+    return sz if sz[-1] == n else sz + [n]
+
+
+def convergence(indicator, sizes=None, confidence: float = 0.95, interval: str = "wilson",
+                valid=None) -> Convergence:
     """Estimate and interval on the first ``m`` points, for each ``m`` in ``sizes``.
 
     Parameters
     ----------
-    indicator : array_like of bool, shape (n,)
+    indicator : array_like of bool, shape (n,) or (n, k)
         In sampling order (for QMC points, the Sobol' order: its first ``2**k``
-        points are balanced, so powers of two are the natural sizes).
+        points are balanced, so powers of two are the natural sizes); a 2-D
+        indicator holds ``k`` events over the same points (e.g. one per speed).
     sizes : sequence of int, optional
         Strictly increasing counts in ``[1, n]``; default the powers of two from 16
         (or from 1 when ``n < 16``) up to ``n``, and ``n`` itself.
     confidence, interval
         As :func:`probability`.
+    valid : array_like of bool, shape as ``indicator``, optional
+        Points to count (e.g. the evaluations that succeeded); a size ``m`` is
+        still the first ``m`` points drawn, its estimate over the valid ones.
 
     Returns
     -------
     Convergence
     """
-    ind = _check_indicator(indicator)
+    arr = np.asarray(indicator)
+    if arr.ndim not in (1, 2) or arr.size == 0:
+        raise ModelError(f"indicator must be a non-empty 1-D or 2-D array of booleans, "
+                         f"got shape {arr.shape}")
+    ind = _check_indicator(arr.reshape(-1)).reshape(arr.shape)
+    ok = np.ones(ind.shape, bool) if valid is None else \
+        _check_indicator(np.asarray(valid).reshape(-1), "valid", ind.size).reshape(ind.shape)
     confidence = _check_confidence(confidence)
     interval = _check_interval(interval)
-    n = int(ind.size)
+    n = int(ind.shape[0])
     if sizes is None:
-        start = 16 if n >= 16 else 1
-        sz = [1 << k for k in range(start.bit_length() - 1, n.bit_length()) if 1 << k <= n]
-        if sz[-1] != n:
-            sz.append(n)
+        sz = _default_sizes(n)
     else:
         sz = [check_int("sizes[]", m, 1, n) for m in np.atleast_1d(sizes).tolist()]
         if not sz or any(b <= a for a, b in zip(sz, sz[1:])):
             raise ModelError(f"sizes must be a non-empty, strictly increasing sequence, "
                              f"got {sz}")
-    hits = np.cumsum(ind)
-    rows = []
-    for m in sz:
-        k = int(hits[m - 1])
-        rows.append((k / m, *_binomial_interval(k, m, confidence, interval)))
-    est, low, high = (np.array(c) for c in zip(*rows))
+    hits = np.cumsum(ind & ok, axis=0)[np.array(sz) - 1]
+    counts = np.cumsum(ok, axis=0)[np.array(sz) - 1]
+    est, low, high = (np.full(hits.shape, np.nan) for _ in range(3))
+    for idx in zip(*np.nonzero(counts)):
+        k, m = int(hits[idx]), int(counts[idx])
+        est[idx] = k / m
+        low[idx], high[idx] = _binomial_interval(k, m, confidence, interval)
     return Convergence(sizes=_readonly(np.array(sz, dtype=np.int64)), estimates=_readonly(est),
                        low=_readonly(low), high=_readonly(high), confidence=confidence,
-                       interval=interval)
+                       interval=interval, counts=_readonly(counts.astype(np.int64)))
 
 
 # ---------------------------------------------------------------------------------------

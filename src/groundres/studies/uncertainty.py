@@ -19,7 +19,9 @@ A TOML model file (:mod:`groundres.io`) may carry a table that
     probability = 0.01        # each blade's lag damper fails (is zero) independently
 
 ``distribution`` (or ``dist``) is one of :data:`groundres.numerics.probability.DISTRIBUTIONS`
-(``truncated_normal`` is accepted for ``truncnorm``). A parameter's support *as
+(``truncated_normal``, ``truncated`` and ``truncnormal`` are accepted for
+``truncnorm``). A lognormal is given by ``median`` and ``log_std`` (of ln X) or by
+the ``mean`` and ``std`` of the parameter itself, not a mix. A parameter's support *as
 sampled* (the ppf of the extreme uniforms a sampler can draw, about 8.2 standard
 deviations for a normal) must lie in the parameter's allowed range: a normal
 gear damping that could come out negative is refused, with the advice to
@@ -67,7 +69,6 @@ __all__ = ["Uncertainty", "read_uncertainty", "SampledModels", "FAILURE_PREFIX"]
 FAILURE_PREFIX = "lag_damper_failed_"
 #: extreme uniform numbers a sampler can draw (numerics.probability clips to these)
 _U_EXTREMES = (2.0 ** -54, 1.0 - 2.0 ** -53)
-_ALIASES = {"truncated_normal": "truncnorm"}
 #: allowed ranges (low, high, low_open) of the scalar fields, by field name
 _POSITIVE = (0.0, math.inf, True)
 _NONNEGATIVE = (0.0, math.inf, False)
@@ -245,9 +246,6 @@ def _distribution(path, where, spec) -> Distribution:
         if "dist" in spec:
             raise _error(path, where, "give 'distribution' or 'dist', not both")
         spec["dist"] = spec.pop("distribution")
-    spec["dist"] = _ALIASES.get(spec.get("dist"), spec.get("dist"))
-    if spec["dist"] is None:
-        del spec["dist"]
     return distribution_from_dict(spec, where=f"{path}: [uncertainty{where}]")
 
 

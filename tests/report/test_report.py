@@ -27,6 +27,7 @@ from groundres.nonlinear import limit_cycles, lco_response
 from groundres.model import blade_lag_angles
 from groundres.report import SECTIONS, build_report, write_report
 from groundres.report import Units
+from groundres.status import Status
 
 QUICK = dict(n_speeds=200, df_speeds=2, tau=600.0)
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -45,8 +46,8 @@ def hammond():
 
 def test_every_section_ran(tongue, hammond):
     for rep in (tongue[1], hammond):
-        assert rep.status == {key: "ok" for key, *_ in SECTIONS}, rep.messages
-        assert rep.success
+        assert rep.sections == {key: Status.SUCCESS for key, *_ in SECTIONS}, rep.messages
+        assert rep.status is Status.SUCCESS and rep.success and rep.message == "success"
 
 
 def test_junction_in_the_paper_interval(tongue):
@@ -99,8 +100,13 @@ def test_a_failed_section_is_said_on_the_page_and_the_rest_is_kept(monkeypatch):
     monkeypatch.setattr(page, "SECTIONS", sections)
     rep = page.build_report(get_example("tongue1984"), figures=False,
                             sections=["model", "junction"])
-    assert rep.status == {"model": "ok", "junction": "failed"}
-    assert not rep.success
+    assert rep.sections == {"model": Status.SUCCESS, "junction": Status.FAILED}
+    assert rep.status is Status.FAILED and not rep.success
+    assert rep.message == "section junction failed: RuntimeError: solver exploded"
+    d = rep.to_dict()
+    assert (d["status"], d["success"], d["sections"]) == (
+        "failed", False, {"model": "success", "junction": "failed"})
+    assert "Section junction: failed." in rep.html
     assert "This section failed: RuntimeError: solver exploded" in rep.html
     assert "hinged mass ratio" in rep.html
 
@@ -171,8 +177,9 @@ def test_dissimilar_rotor_uses_floquet_and_says_what_does_not_apply(tmp_path):
     path.write_text(text)
     ex = load_model(path)
     rep = build_report(ex, figures=False, **QUICK)
-    assert rep.status == {"model": "ok", "linear": "ok", "lco": "not applicable",
-                          "junction": "not applicable", "df": "not applicable"}
+    assert rep.labels() == {"model": "ok", "linear": "ok", "lco": "not applicable",
+                            "junction": "not applicable", "df": "not applicable"}
+    assert rep.sections["lco"] is Status.NOT_APPLICABLE and rep.status is Status.SUCCESS
     assert rep.success and "need identical blades" in rep.html
     (lo, hi), = rep.summary["linear"]["bands"]                 # rad/s (a helicopter)
     for edge, sign in ((lo, -1), (hi, 1)):

@@ -39,7 +39,7 @@ def hydraulic():
 
 def test_general_lco_section_and_its_cycles_against_simulation(hydraulic):
     rep = hydraulic
-    assert rep.status == {"lco": "ok", "junction": "not applicable"}, rep.messages
+    assert rep.labels() == {"lco": "ok", "junction": "not applicable"}, rep.messages
     lco = rep.summary["lco"]
     assert lco["n_stable"] >= 5 and lco["failed_speeds"] == []
     assert rep.html.count("<img ") == 1 and "Limit-cycle amplitudes against rotor speed" in \
@@ -77,7 +77,7 @@ def bistable_example():
 def test_basin_threshold_in_the_report_of_a_bistable_model(monkeypatch):
     monkeypatch.setattr(nonlinear_general, "_N_LCO", 3)
     rep = build_report(bistable_example(), figures=False, sections=["lco"], **FAST)
-    assert rep.status == {"lco": "ok"}, rep.messages
+    assert rep.labels() == {"lco": "ok"}, rep.messages
     lco = rep.summary["lco"]
     assert lco["bands"] == []                        # rest stable at every speed
     thresholds = lco["thresholds"]
@@ -120,7 +120,7 @@ def test_spinup_and_reliability_when_the_file_asks(tmp_path):
     path = _file(tmp_path)
     ex = load_model(path)
     rep = build_report(ex, model_file=path, sections=["spinup", "reliability"], **FAST)
-    assert rep.status == {"spinup": "ok", "reliability": "ok"}, rep.messages
+    assert rep.labels() == {"spinup": "ok", "reliability": "ok"}, rep.messages
     spin = rep.summary["spinup"]
     assert spin["final_state"] == "limit_cycle"
     (cycle,) = [c for c in equivalent_cycles(ex.ground, float(rpm_to_rad_s(250.0)))
@@ -147,7 +147,7 @@ def test_a_linear_general_model_has_no_nonlinear_sections():
                  general=None)
     assert ex.ground.elements == ()
     rep = build_report(ex, figures=False, sections=["lco", "df", "spinup"], **FAST)
-    assert rep.status == {"lco": "not applicable", "df": "not applicable"}
+    assert rep.labels() == {"lco": "not applicable", "df": "not applicable"}
     assert "no nonlinear element" in rep.messages["lco"]
 
 

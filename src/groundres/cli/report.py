@@ -52,7 +52,7 @@ def run(args) -> int:
     if args.json:
         emit_json(report.to_dict() | {"out": args.out})
     else:
-        states = ", ".join(f"{k}: {v}" for k, v in report.status.items())
+        states = ", ".join(f"{k}: {v}" for k, v in report.labels().items())
         print(f"{args.out}: {states}")
     return 0
 

@@ -146,8 +146,9 @@ def _rpm(u, w):
     return f" ({u.rpm(w):.4g} rpm)" if u.on else ""
 
 
-def glance(summary: dict, status: dict, u: Units) -> str:
-    """The findings in a few lines, for the top of the page."""
+def glance(summary: dict, labels: dict, u: Units) -> str:
+    """The findings in a few lines, for the top of the page (``labels``: per section key,
+    its status as worded on the page, ``"ok"`` or else)."""
     items = []
     lin = summary.get("linear") or {}
     if lin.get("bands_rpm") is not None:
@@ -183,6 +184,6 @@ def glance(summary: dict, status: dict, u: Units) -> str:
                      f"{df['labels_agree']} of {df['n_compared']} cycles"
                      + (f"; {df['no_orbit']} DF cycle(s) with no exact orbit"
                         if df.get("no_orbit") else "") + ".")
-    items += [f"Section {k}: {v}." for k, v in status.items() if v != "ok"]
+    items += [f"Section {k}: {v}." for k, v in labels.items() if v != "ok"]
     return "<ul class=\"glance\">" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + \
         "</ul>"

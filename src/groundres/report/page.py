@@ -16,6 +16,7 @@ import os
 from dataclasses import dataclass, field
 
 from ..errors import ModelError
+from ..status import Status
 from ..version import __version__
 from ..model.examples import Example
 from ..model.rotorcraft import Rotorcraft
@@ -25,7 +26,8 @@ from .nonlinear_general import (ReportContext, df_any, junction_any, lco_any,
                                 read_report_options, reliability_section, spinup_section)
 from .sections import model_section
 
-__all__ = ["Report", "build_report", "write_report", "SECTIONS", "OPTIONAL_SECTIONS"]
+__all__ = ["Report", "build_report", "write_report", "SECTIONS", "OPTIONAL_SECTIONS",
+           "SECTION_LABELS"]
 
 #: (key, title, builder), in page order. ``lco``, ``junction`` and ``df`` run the paper's
 #: analyses on a model of its form and the general ones otherwise
@@ -63,6 +65,11 @@ nav ul{columns:2;font-size:.9em}
 """
 
 
+#: How a section's status reads on the page and on the line ``groundres report`` prints.
+SECTION_LABELS = {Status.SUCCESS: "ok", Status.NOT_APPLICABLE: "not applicable",
+                  Status.FAILED: "failed"}
+
+
 @dataclass(frozen=True)
 class Report:
     """A rendered report.
@@ -71,40 +78,63 @@ class Report:
     ----------
     html : str
         The whole page.
-    status : dict
-        Per section key: ``"ok"``, ``"not applicable"`` (e.g. a multiblade
-        analysis of a dissimilar rotor) or ``"failed"`` (with the reason in
-        ``messages``).
+    title : str
+    sections : dict
+        Per section key, a :class:`~groundres.status.Status`: ``SUCCESS``,
+        ``NOT_APPLICABLE`` (e.g. a multiblade analysis of a dissimilar rotor; the
+        reason in ``messages``) or ``FAILED`` (the reason in ``messages``).
+    messages : dict
+        Per section key that did not succeed, the reason.
     summary : dict
         Key numbers per section (bands, junction nb~, jumps, ...).
+    status : Status
+        ``SUCCESS`` when no section failed (a section that does not apply is no
+        failure), else ``FAILED``.
+    message : str
+        ``status.message``, or which sections failed and why.
     """
 
     html: str = field(repr=False)
     title: str
-    status: dict
+    sections: dict
     messages: dict
     summary: dict
+    status: Status
+    message: str
 
     @property
     def success(self) -> bool:
-        return all(s in ("ok", "not applicable") for s in self.status.values())
+        return self.status.success
+
+    def labels(self) -> dict:
+        """Per section key, its status as the page words it (``"ok"``, ``"failed"``, ...)."""
+        return {k: SECTION_LABELS[s] for k, s in self.sections.items()}
 
     def to_dict(self) -> dict:
-        return {"title": self.title, "status": dict(self.status),
-                "messages": dict(self.messages), "summary": dict(self.summary),
-                "success": self.success}
+        return {"title": self.title, "status": self.status.code, "success": self.success,
+                "message": self.message,
+                "sections": {k: s.code for k, s in self.sections.items()},
+                "messages": dict(self.messages), "summary": dict(self.summary)}
+
+
+def _overall(sections: dict, messages: dict) -> tuple[Status, str]:
+    failed = [k for k, s in sections.items() if s is Status.FAILED]
+    if not failed:
+        return Status.SUCCESS, Status.SUCCESS.message
+    return Status.FAILED, "; ".join(f"section {k} failed: {messages[k]}" for k in failed)
 
 
 def _run_section(ctx, builder):
     try:
         body, summary = builder(ctx)
-        return body, summary, "ok", ""
+        return body, summary, Status.SUCCESS, ""
     except NotApplicable as exc:
-        return f'<p class="note">{html.escape(str(exc))}</p>', {}, "not applicable", str(exc)
+        return (f'<p class="note">{html.escape(str(exc))}</p>', {}, Status.NOT_APPLICABLE,
+                str(exc))
     except Exception as exc:  # noqa: BLE001 - one failed section must not lose the page
         reason = f"{type(exc).__name__}: {exc}"
         return (f'<p class="failed">This section failed: {html.escape(reason)}</p>', {},
-                "failed", reason)
+                Status.FAILED, reason)
 
 
 def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float = 1500.0,
@@ -150,10 +180,13 @@ def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float
             messages[key] = reason
         nav.append(f'<li><a href="#{key}">{html.escape(heading)}</a></li>')
         parts.append(f'<section id="{key}"><h2>{html.escape(heading)}</h2>{body}</section>')
-    head = f'<section id="glance"><h2>At a glance</h2>{glance(summary, status, ctx.units)}' \
+    labels = {k: SECTION_LABELS[s] for k, s in status.items()}
+    head = f'<section id="glance"><h2>At a glance</h2>{glance(summary, labels, ctx.units)}' \
            f"</section>"
     page = _page(title, example, "".join(nav), head + "".join(parts))
-    return Report(html=page, title=title, status=status, messages=messages, summary=summary)
+    overall, message = _overall(status, messages)
+    return Report(html=page, title=title, sections=status, messages=messages,
+                  summary=summary, status=overall, message=message)
 
 
 def _page(title, example, nav, body) -> str:

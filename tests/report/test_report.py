@@ -8,7 +8,8 @@ step); the jump speed placed on a fold against direct enumeration of the
 limit cycles (``lco.limit_cycles``) just below and above it (the stable cycle
 exists below and not above); the closed-form peak blade lag angle against
 sampling ``model.blade_lag_angles`` over time (rel. 1e-3, sampling error); the
-metre conversion against ``Helicopter.fuselage_m``; (iii) the page opened in
+metre conversion against ``Helicopter.fuselage_m`` and the lag damper of nb~ against
+the model file's (through ``Helicopter.to_rotorcraft``); (iii) the page opened in
 headless Debian chromium: every embedded figure decodes (naturalWidth > 0),
 every section is present, and a screenshot is not blank. Skipped, with the
 reason, only if chromium is absent (``.ci/run`` installs it).
@@ -81,6 +82,9 @@ def test_dimensional_units_against_independent_conversions():
     assert u.metres(lco.amplitude[k]) == pytest.approx(
         float(ex.helicopter.fuselage_m(lco.amplitude[k])), rel=1e-12)
     assert u.rpm(ex.omega_range[1]) == pytest.approx(ex.rpm_range[1], rel=1e-12)
+    # the lag damper of nb~ against the file's damper through Helicopter.to_rotorcraft
+    assert ex.helicopter.lag_damper == 4067.5
+    assert u.lag_damper(ex.model.nb) == pytest.approx(4067.5, rel=1e-12)
 
 
 def test_dimensional_page_has_si_units(hammond):

@@ -77,13 +77,13 @@ _GENERAL_COUNT = 12
 def _general_row(cycle, si: bool) -> dict:
     import math
 
-    from ..model.units import amplitude_keys, rad_s_to_rpm
+    from ..model.units import amplitude_keys, rad_s_to_hz, rad_s_to_rpm
 
     row = {"rad_s" if si else "omega": cycle.speed}
     if si:
         row = {"rpm": float(rad_s_to_rpm(cycle.speed))} | row
         row["frequency_rad_s"] = cycle.frequency
-        row["frequency_hz"] = cycle.frequency / (2.0 * math.pi)
+        row["frequency_hz"] = float(rad_s_to_hz(cycle.frequency))
         row |= amplitude_keys(cycle.body_amplitudes, cycle.hub_amplitudes)
         row["lag_amplitude_deg"] = math.degrees(cycle.lag_amplitude)
         row["lag_amplitudes_deg"] = [math.degrees(v) for v in cycle.lag_amplitudes]

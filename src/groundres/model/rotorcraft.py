@@ -410,6 +410,12 @@ class Helicopter:
         """Rotor speed in rad/s from ``omega~``."""
         return np.asarray(omega_tilde, dtype=float) * self.p0
 
+    def lag_damper_for(self, nb: float) -> float:
+        """Lag damper ``C_b = 2 nb~ I p_0``, N m s/rad, of the blade damping ``nb~``
+        (nondimensional; the ordinary convention ``nb~ = C_b / (2 I p_0)``, module
+        docstring)."""
+        return 2.0 * float(nb) * self.lag_inertia * self.p0
+
     def to_rotorcraft(self) -> Rotorcraft:
         """The nondimensional model (Eqs. 21-23) of this helicopter (x-only fuselage)."""
         if not self.is_paper_form:

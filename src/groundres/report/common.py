@@ -43,8 +43,8 @@ class Units:
                                                  complex(mode[2]) / kappa, n_blades)))
 
     def lag_damper(self, nb):
-        """Lag damper C_b (N m s/rad) for nb~ (ordinary convention, see model.py)."""
-        return 2.0 * float(nb) * self.heli.lag_inertia * self.heli.p0
+        """Lag damper C_b (N m s/rad) for nb~ (:meth:`~groundres.model.rotorcraft.Helicopter.lag_damper_for`)."""
+        return self.heli.lag_damper_for(nb)
 
 
 @dataclass(frozen=True)

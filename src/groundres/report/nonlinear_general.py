@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.units import rad_s_to_rpm, rpm_to_rad_s
+from ..model.units import rad_s_to_hz, rad_s_to_rpm, rpm_to_rad_s
 from ..validation import check_int, check_real
 from .common import Context, NotApplicable, figure, table
 
@@ -254,7 +254,7 @@ def _cycle_rows(ctx, resp):
     for cs in resp.at_speed:
         for c in cs:
             amps = [c.body_amplitudes[k] for k in names]
-            rows.append([_speed(ctx, c.speed), c.frequency / (2 * math.pi) if si else
+            rows.append([_speed(ctx, c.speed), float(rad_s_to_hz(c.frequency)) if si else
                          c.frequency] + amps + [math.degrees(c.lag_amplitude) if si else
                                                 c.lag_amplitude,
                                                 "stable" if c.stable else "unstable"])

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from ..model.units import rad_s_to_rpm
 from .common import Context, Units, fig as _fig, figure, require_identical_blades, table
 
 __all__ = ["Context", "Units", "model_section", "lco_section", "junction_section",
@@ -77,7 +78,7 @@ def model_section(ctx: Context):
             dim.append(("gamma = c_h/M (x~ = gamma x)", h.gamma, "1/m"))
         out.append(table(["nonlinear gear damper and scales", "value", "unit"], dim))
         rpm = (f"{u.rpm(lo):.4g} to {u.rpm(hi):.4g} rpm" if m is not None else
-               f"{lo * 30 / math.pi:.4g} to {hi * 30 / math.pi:.4g} rpm")
+               f"{float(rad_s_to_rpm(lo)):.4g} to {float(rad_s_to_rpm(hi)):.4g} rpm")
         speed = f"{speed} ({rpm})" if speed else rpm
     else:
         out.append('<p class="note">This model is nondimensional (no helicopter data), so '

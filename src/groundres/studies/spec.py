@@ -191,7 +191,7 @@ def _with_dampings(ground, heli, model):
 
     rotor = ground.rotor
     for k, nb in enumerate(model.blade_dampings):
-        rotor = rotor.with_blade(k, lag_damper=2.0 * nb * heli.lag_inertia * heli.p0)
+        rotor = rotor.with_blade(k, lag_damper=heli.lag_damper_for(nb))
     fus = ground.fuselage
     damping = fus.damping.copy()
     damping[0, 0] = 2.0 * model.n0 * heli.total_mass * heli.p0

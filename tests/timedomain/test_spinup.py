@@ -82,11 +82,13 @@ def test_linear_damper_grows_by_the_integrated_growth_rate():
 def test_linear_run_out_of_the_band_ends_at_rest():
     """Oracle: the integrated linear growth; the run leaves the band growing by ~e^30,
     above the default ceiling, yet the final speed is stable: the verdict is ``rest``
-    (a linear problem is scale-free), not ``growing``."""
+    (a linear problem is scale-free), not ``growing``. A linear problem has no folds:
+    its envelope's level changes are at the linear rate, no jumps."""
     model = TONGUE.with_(damper=Linear(c=0.0))
-    r = spinup(model, 0.8, 2.0, 2e-3, init="x0=0.1")
+    r = spinup(model, 0.8, 2.0, 1e-3, init="x0=0.1")
     assert r.peak_amplitude > 1e3 and max_real_part(model, 2.0) < 0
     assert r.final_state == "rest" and r.status.success, (r.final_state, r.status)
+    assert r.jumps == () and len(r.linear_changes) >= 1
     measured, integral = _log_growth(model, None, r)
     assert abs(measured - integral) < 0.02 * abs(integral)
 
@@ -189,6 +191,21 @@ def test_table_profile_equals_the_ramp():
         w, psi = speed_history(t, spd)
         num = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))])
         assert np.allclose(psi - psi[0], num, atol=1e-3)
+
+
+def test_delayed_onset_on_a_single_valued_branch_is_no_jump():
+    """hammond1974_hydraulic has one smooth cycle branch over its band (no folds, `groundres
+    lco`): the rise from rest into it grows at the linear rate (oracle: the integrated
+    multiblade growth rate, ``linear.modes.growth_rate``) and is a linear change, no jump."""
+    ex = gio.load_model(gio.shipped_model_path("hammond1974_hydraulic"))
+    w0, w1, rate = (float(rpm_to_rad_s(v)) for v in (100.0, 350.0, 5.0))
+    r = spinup(ex.ground, w0, w1, rate, init="x=0.05,y=0.05")
+    assert r.jumps == ()
+    (c,) = r.linear_changes
+    assert c.kind == "up" and 240.0 < r.to_dict()["linear_changes"][0] < 290.0
+    # the same envelope without the growth rates: the old, spurious jump
+    (j,) = envelope_jumps(r.env_t, r.env_speed, r.env_amplitude)
+    assert not j.linear and j.speed == pytest.approx(c.speed)
 
 
 def test_envelope_jumps_on_synthetic_envelopes():

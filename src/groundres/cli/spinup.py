@@ -12,7 +12,8 @@ model; a header line is skipped) replaces the ramp.
 JSON keys: ``peak_amplitude`` (x~, or metres), ``peak_amplitude_m`` and
 ``peak_lag_deg`` (dimensional), ``peak_at`` (omega~ or rpm), ``final_state``
 (``rest``, ``limit_cycle``, ``growing``), ``final_amplitude``, ``jumps`` (speeds
-where the envelope jumps), ``status``.
+where the envelope jumps), ``linear_changes`` (level changes at the linear growth
+rate: a delayed onset from rest, a decay after the band; no jumps), ``status``.
 
 Examples::
 
@@ -185,3 +186,6 @@ def _print(out, si):
     print(f"final state    {out['final_state']}, amplitude {out['final_amplitude']:.4g}")
     jumps = ", ".join(f"{j:.5g}" for j in out["jumps"]) or "none"
     print(f"jumps at       {jumps}{unit if out['jumps'] else ''}")
+    if out["linear_changes"]:
+        onsets = ", ".join(f"{j:.5g}" for j in out["linear_changes"])
+        print(f"linear changes {onsets}{unit} (delayed onset or decay at the linear rate)")

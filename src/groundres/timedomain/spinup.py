@@ -62,7 +62,9 @@ class EnvelopeJump:
 
     ``speed``, ``time``: where the envelope crosses halfway between the levels
     before and after; ``kind`` ``"up"`` or ``"down"``; ``direction`` of the speed
-    there (``"increasing"`` or ``"decreasing"``).
+    there (``"increasing"`` or ``"decreasing"``); ``linear``: the level before the
+    change moved at the linear growth rate (:func:`_follows_linear`): a delayed onset
+    (growth from rest into the band) or a decay at the linear rate, no jump.
     """
 
     speed: float
@@ -71,6 +73,7 @@ class EnvelopeJump:
     direction: str
     level_before: float
     level_after: float
+    linear: bool = False
 
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -101,6 +104,10 @@ class SpinUp:
         One of :data:`FINAL_STATES`; ``final_amplitude`` the half peak-to-peak
         over the last 10 cycles held at the final speed.
     jumps : tuple of EnvelopeJump
+        Sudden level changes (nonlinear: a fold of the cycles).
+    linear_changes : tuple of EnvelopeJump
+        Level changes at the linear growth rate (``linear``): a delayed onset from
+        rest inside the band, a decay at the linear rate after it; no jumps.
     status : Status
         ``SUCCESS``; ``DIVERGED`` (left ``ceiling``: an answer); ``NOT_SETTLED``
         (the hold ended before a verdict; ``final_state`` is the trend's); ``FAILED``.
@@ -125,6 +132,7 @@ class SpinUp:
     final_state: str
     final_amplitude: float
     jumps: tuple
+    linear_changes: tuple
     status: Status
     message: str
     nfev: int
@@ -153,6 +161,8 @@ class SpinUp:
                "final_state": self.final_state, "final_amplitude": self.final_amplitude,
                "jumps": [j.speed for j in self.jumps],
                "jump_details": [j.to_dict() for j in self.jumps],
+               "linear_changes": [j.speed for j in self.linear_changes],
+               "linear_change_details": [j.to_dict() for j in self.linear_changes],
                "speed_from": self.speed_from, "speed_to": self.speed_to,
                "duration": float(self.t_ramp), "status": self.status.code,
                "success": self.success, "message": self.message, "nfev": self.nfev}
@@ -163,6 +173,7 @@ class SpinUp:
                     "peak_lag_deg": math.degrees(self.peak_lag),
                     "final_amplitude_m": self.final_amplitude,
                     "jumps": [rpm(j.speed) for j in self.jumps],
+                    "linear_changes": [rpm(j.speed) for j in self.linear_changes],
                     "rpm_from": rpm(self.speed_from), "rpm_to": rpm(self.speed_to)}
         return out
 
@@ -472,18 +483,22 @@ def _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final,
         lags = lag_of(t[ok], states[ok], psi[ok]) if route == "mbc" else lag_of(t[ok],
                                                                                states[ok])
         peak_lag = float(np.max(np.abs(lags))) if lags.size else 0.0
-    jumps = envelope_jumps(env_t, env_w, env_a, window=jump_window)
+    growth = lambda ws: [_linear_rate(model, float(w)) for w in ws]
+    found = envelope_jumps(env_t, env_w, env_a, window=jump_window, growth=growth)
+    jumps = [j for j in found if not j.linear]
+    linear = tuple(j for j in found if j.linear)
     return SpinUp(model=model, speed=spd, init=init if isinstance(init, str) else "state",
                   route=route, t_ramp=float(t_ramp), t=t, speeds=w, states=states,
                   coordinate=names[j] if j < len(names) else "x", env_t=env_t,
                   env_speed=env_w, env_amplitude=env_a, peak_amplitude=peak,
                   peak_speed=float(speed_history(np.array([t_pk]), spd)[0][0]),
                   peak_time=t_pk, peak_lag=peak_lag, final_state=final, final_amplitude=amp,
-                  jumps=tuple(jumps), status=status, message=message, nfev=int(nfev))
+                  jumps=tuple(jumps), linear_changes=linear, status=status,
+                  message=message, nfev=int(nfev))
 
 
 def envelope_jumps(t, speed, amplitude, *, window: float | None = None,
-                   ratio: float = 0.5, share: float = 0.2) -> list:
+                   ratio: float = 0.5, share: float = 0.2, growth=None) -> list:
     """The jumps of an envelope: sudden changes of its level along the speed path.
 
     With ``u`` the distance travelled in speed and ``w`` the ``window`` (default
@@ -498,6 +513,10 @@ def envelope_jumps(t, speed, amplitude, *, window: float | None = None,
     that moves with speed, even steeply as next to a Hopf point, changes more
     slowly. Its speed is where the envelope crosses halfway between the two levels
     of the run's largest difference.
+
+    ``growth`` (optional): a callable giving the linear growth rate at an array of
+    speeds; a change whose preceding level moved at that rate is flagged ``linear``
+    (:func:`_follows_linear`).
     """
     t, speed, a = (np.asarray(v, dtype=float) for v in (t, speed, amplitude))
     if a.size < 12:
@@ -541,9 +560,35 @@ def envelope_jumps(t, speed, amplitude, *, window: float | None = None,
                 speed=float(mid[0]), time=float(mid[1]),
                 kind="up" if diff[c] > 0 else "down",
                 direction="increasing" if d >= 0 else "decreasing",
-                level_before=float(before[c]), level_after=float(after[c])))
+                level_before=float(before[c]), level_after=float(after[c]),
+                linear=growth is not None and _follows_linear(t, speed, a, lo[c], c,
+                                                              growth)))
         i = k + 1
     return out
+
+
+def _follows_linear(t, speed, a, lo, c, growth, band=(0.45, 1.5), least=0.3):
+    """Did the envelope over the window before cycle ``c`` change at the linear rate?
+
+    The log change ``log(a_c / a_lo)`` against ``int sigma dt`` over the same cycles
+    (sigma the linear growth rate, trapezoids on 9 speeds): within ``band`` of it and
+    ``int sigma dt`` at least ``least``. A level change so explained is a delayed
+    onset (the motion grows from rest at sigma > 0 and saturates on the cycle) or the
+    decay after the band, not a jump: on a slow ramp over a fold the level before the
+    jump is a cycle, steady while sigma < 0 (measured ratio 0.01-0.15 on tongue1984's
+    folds; 0.72-0.81 on hammond1974_hydraulic's delayed onset, 0.53-1.08 for a linear
+    damper).
+    """
+    idx = np.unique(np.linspace(lo, c, 9).astype(int))
+    if idx.size < 3 or not (a[lo] > 0 and a[c] > 0):
+        return False
+    sig = np.array([np.nan if g is None else g for g in growth(speed[idx])], dtype=float)
+    if not np.all(np.isfinite(sig)):
+        return False
+    integral = float(np.sum(0.5 * (sig[1:] + sig[:-1]) * np.diff(t[idx])))
+    if abs(integral) < least:
+        return False
+    return band[0] <= math.log(a[c] / a[lo]) / integral <= band[1]
 
 
 def _crossing(t, speed, a, c, before, after, lo, hi):

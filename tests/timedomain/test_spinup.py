@@ -202,7 +202,12 @@ def test_delayed_onset_on_a_single_valued_branch_is_no_jump():
     r = spinup(ex.ground, w0, w1, rate, init="x=0.05,y=0.05")
     assert r.jumps == ()
     (c,) = r.linear_changes
-    assert c.kind == "up" and 240.0 < r.to_dict()["linear_changes"][0] < 290.0
+    d = r.to_dict()
+    assert c.kind == "up" and 240.0 < d["linear_changes"][0] < 290.0
+    # SI: the details' speed in rpm, as the list's
+    assert d["linear_change_details"][0]["speed"] == d["linear_changes"][0]
+    assert d["linear_change_details"][0]["speed_rad_s"] == pytest.approx(
+        float(rpm_to_rad_s(d["linear_changes"][0])))
     # the same envelope without the growth rates: the old, spurious jump
     (j,) = envelope_jumps(r.env_t, r.env_speed, r.env_amplitude)
     assert not j.linear and j.speed == pytest.approx(c.speed)

@@ -154,7 +154,8 @@ class SpinUp:
         return float(self.speeds[-1])
 
     def to_dict(self) -> dict:
-        """Scalars for JSON; SI models add metres, degrees and rpm."""
+        """Scalars for JSON; SI models add metres, degrees and rpm (every speed in rpm,
+        also in ``jump_details``, with ``*_rad_s`` twins)."""
         out = {"route": self.route, "init": self.init, "coordinate": self.coordinate,
                "peak_amplitude": self.peak_amplitude, "peak_at": self.peak_speed,
                "peak_time": self.peak_time, "peak_lag_rad": self.peak_lag,
@@ -173,9 +174,18 @@ class SpinUp:
                     "peak_lag_deg": math.degrees(self.peak_lag),
                     "final_amplitude_m": self.final_amplitude,
                     "jumps": [rpm(j.speed) for j in self.jumps],
+                    "jump_details": [_rpm_details(j) for j in self.jumps],
                     "linear_changes": [rpm(j.speed) for j in self.linear_changes],
+                    "linear_change_details": [_rpm_details(j) for j in self.linear_changes],
                     "rpm_from": rpm(self.speed_from), "rpm_to": rpm(self.speed_to)}
         return out
+
+
+def _rpm_details(jump):
+    """An SI jump's dict with ``speed`` in rpm (as ``jumps`` and ``peak_at``) and
+    ``speed_rad_s``."""
+    return jump.to_dict() | {"speed": float(rad_s_to_rpm(jump.speed)),
+                             "speed_rad_s": jump.speed}
 
 
 # -- the speed profile ---------------------------------------------------------------------

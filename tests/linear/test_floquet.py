@@ -17,6 +17,10 @@ Oracles and tolerances
   closed form; hypothesis over n = 2..5 and dissimilar dampings, 1e-9.
 * convergence order: halving the RK8 step divides the monodromy error by
   2^8 (ratio between 120 and 700 accepted).
+* the paper's model through the Floquet route: its band edges equal the
+  roots of the characteristic polynomial (Eqs. 7-9) to 1e-10 relative, on any
+  grid (issue 10 part 4; before the edges were refined to 1e-12 they moved by
+  ~5e-10 with the grid).
 * measured physics (numbers in docs/linear.md): one failed lag damper makes
   Hammond's (1974) helicopter unstable where it was stable, and widens the
   band of a light-damping rotor; a two-bladed rotor has a different answer.
@@ -133,6 +137,16 @@ def test_rk8_convergence_order():
     err = [np.abs(monodromy(model, w, steps=k) - ref).max() for k in (12, 24, 48)]
     ratios = np.array(err[:-1]) / np.array(err[1:])
     assert np.all((ratios > 120) & (ratios < 700)), ratios
+
+
+@pytest.mark.parametrize("n_grid", [40, 57])
+def test_floquet_bands_reproduce_the_polynomial_bands(n_grid):
+    ex = get_example("tongue1984")
+    lo, hi = ex.omega_range
+    exact = unstable_bands(ex.model, lo, hi).as_lists()          # Eqs. 7-9 polynomial
+    floq = floquet_bands(ex.model, lo, hi, n_grid=n_grid).as_lists()
+    assert len(floq) == len(exact) == 1
+    np.testing.assert_allclose(floq, exact, rtol=1e-10, atol=0)
 
 
 def test_failed_damper_destabilises_hammond():

@@ -47,7 +47,7 @@ def _analyse(ground, speeds, use_floquet):
         response = floquet_response(ground, speeds)
         growth = response.max_real
         bands = floquet_bands(ground, lo, hi, n_grid=min(max(speeds.size, 20), 80),
-                              xtol=1e-9 * hi) if speeds.size > 1 else None
+                              xtol=1e-12 * hi) if speeds.size > 1 else None
     else:
         response = modal_response(ground, speeds)
         growth = response.critical.real

@@ -225,7 +225,7 @@ def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
         nominal = ground.rotor.blades[k].lag_damper
         for f in fr:
             trial = ground.with_rotor(ground.rotor.with_blade(k, lag_damper=f * nominal))
-            bands = floquet_bands(trial, lo, hi, n_grid=n_grid, xtol=1e-9 * hi)
+            bands = floquet_bands(trial, lo, hi, n_grid=n_grid, xtol=1e-12 * hi)
             peak = max((b.peak_growth for b in bands), default=-math.inf)
             cases.append({"blade": k + 1, "fraction": f, "bands": bands,
                           "peak_growth": float(peak),

@@ -130,7 +130,7 @@ def unstable_bands(model, lo: float, hi: float, *, n_grid: int | None = None,
     with n >= 3 identical blades the eigenvalues of its multiblade equations
     (defaults: 400 grid speeds, edges to 1e-12); a dissimilar or two-bladed one the
     Floquet exponents of its individual-blade equations (60 grid speeds, edges to
-    1e-9 relative to the range). Speeds in the model's units (omega~, or rad/s).
+    1e-12 relative to the range). Speeds in the model's units (omega~, or rad/s).
 
     The edges are roots of the critical real part ``max Re s(omega~)`` found by
     Brent's method to ``xtol`` (default 1e-12) after a grid of ``n_grid`` speeds
@@ -150,7 +150,7 @@ def unstable_bands(model, lo: float, hi: float, *, n_grid: int | None = None,
             from .floquet import floquet_bands
 
             return floquet_bands(model, lo, hi, n_grid=n_grid or 60,
-                                 xtol=xtol or 1e-9 * float(hi), noise=noise or 1e-11)
+                                 xtol=xtol or 1e-12 * float(hi), noise=noise or 1e-11)
         from .modes import growth_rate
 
         def growth(w):

@@ -246,18 +246,21 @@ def floquet_max_real(model, omega: float, *, h_lambda: float = 0.15) -> float:
 
 
 def floquet_bands(model, lo: float, hi: float, *, n_grid: int = 60,
-                  xtol: float = 1e-9, h_lambda: float = 0.15, noise: float = 1e-11
+                  xtol: float | None = None, h_lambda: float = 0.15, noise: float = 1e-11
                   ) -> "UnstableBands":
     """Unstable bands of Eqs. (1)-(2) (dissimilar or two-bladed rotors).
 
     A grid of ``n_grid`` speeds brackets, Brent's method refines each edge to
-    ``xtol``. Grid values below ``noise / 2`` count as stable, so an exactly
+    ``xtol`` (default ``1e-12 * hi``: the edges are then independent of the grid
+    and of the route, matching the multiblade bands to ~1e-11 relative, issue 10
+    part 4). Grid values below ``noise / 2`` count as stable, so an exactly
     neutral mode (an undamped blade without fuselage coupling) is not
     reported as a band of round-off.
     """
     ground = _ground(model)
     bands = bands_of(lambda w: floquet_max_real(ground, w, h_lambda=h_lambda), lo, hi,
-                     n_grid=n_grid, xtol=xtol, noise=noise)
+                     n_grid=n_grid, xtol=1e-12 * float(hi) if xtol is None else xtol,
+                     noise=noise)
     return UnstableBands(model=model, omega_range=(float(lo), float(hi)), bands=tuple(bands),
                          method="floquet")
 

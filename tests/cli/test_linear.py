@@ -116,3 +116,36 @@ def test_missing_parameter(capsys):
                  "--omega", "1"]) == 2
     out, err = capsys.readouterr()
     assert out == "" and "--nu0 is required" in err
+
+
+def test_lag_dampers_in_si_on_a_general_and_an_x_only_model(capsys):
+    """Oracles: the shipped hammond1974_failed file (its own lag_dampers list, read by
+    io), and for the x-only variant --blade-damping with nb~ = Cb / (2 I p0) computed
+    here from the published values (M = 8026.6 + 4 * 94.9 kg)."""
+    fail = "0,4067.5,4067.5,4067.5"
+    rng = ["--rpm", "200:230:5", "--json"]
+    got = _json(capsys, ["linear", "--example", "hammond1974", "--lag-dampers", fail] + rng)
+    ref = _json(capsys, ["linear", "--example", "hammond1974_failed"] + rng)
+    assert got["unstable_bands_rpm"] == ref["unstable_bands_rpm"] and got["bands"]
+    nb = 4067.5 / (2 * 1084.7 * float(np.sqrt(1240481.8 / (8026.6 + 4 * 94.9))))
+    rng = ["--rpm", "150:170:5", "--json"]
+    got = _json(capsys, ["linear", "--example", "hammond1974_x", "--lag-dampers", fail] + rng)
+    ref = _json(capsys, ["linear", "--example", "hammond1974_x", "--blade-damping",
+                         f"0,{nb!r},{nb!r},{nb!r}"] + rng)
+    np.testing.assert_allclose(got["unstable_bands_rpm"], ref["unstable_bands_rpm"],
+                               rtol=1e-12)
+    assert got["unstable_bands_rpm"][0][0] == pytest.approx(160.11, abs=0.01)
+
+
+@pytest.mark.parametrize("extra, fragment", [
+    (["--example", "hammond1974", "--lag-dampers", "0,1,1"], "--lag-dampers must have 4 values"),
+    (["--example", "hammond1974", "--lag-dampers", "0,1,-1,1"],
+     "--lag-dampers[3] (N m s/rad) must be in [0, inf), got -1"),
+    (["--example", "tongue1984", "--lag-dampers", "0,1,1,1"], "needs a dimensional model"),
+    (["--example", "hammond1974_x", "--lag-dampers", "0,1,1,1", "--nb", "0.1"],
+     "cannot be combined with the nondimensional --nb"),
+])
+def test_lag_dampers_bad_input(capsys, extra, fragment):
+    assert main(["linear", "--rpm", "100"] + extra) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and fragment in err, err

@@ -30,6 +30,7 @@ __all__ = [
     "jsonable",
     "speeds_from_args",
     "source_example",
+    "parse_lag_dampers",
     "example_helicopter",
     "check_plot_path",
     "check_out_path",
@@ -66,6 +67,9 @@ def add_model_options(parser, *, nb_required: bool = True) -> None:
     g.add_argument("--blade-damping", metavar="B1,B2,...",
                    help="per-blade nb~ >= 0 for a dissimilar rotor, one value per blade "
                         "(default: nb~ on every blade)")
+    g.add_argument("--lag-dampers", dest="lag_dampers", metavar="C1,C2,...",
+                   help="per-blade lag dampers in N m s/rad (>= 0, one per blade) of a "
+                        "dimensional --example or --model, general ones included")
     g.add_argument("--kappa", metavar="K", help="gamma S / M > 0, the blade-angle scale "
                                                 "(needed for blade angles in degrees and the "
                                                 "blade equations)")
@@ -141,6 +145,9 @@ def model_from_args(args) -> Rotorcraft:
             parse_float(f"blade_damping[{k}]", p) for k, p in enumerate(parts))
         if args.n_blades is None and example is None:
             base["n_blades"] = len(parts)
+    if getattr(args, "lag_dampers", None) is not None:
+        target = _lag_dampers_target(args, example, _overrides(args))
+        base["blade_damping"] = target.rotorcraft.blade_damping
     if args.damper is not None:
         base["damper"] = _parse_damper(args.damper)
     required = ["epsilon", "nu0", "n0"] + (["nb"] if args._nb_required else [])
@@ -230,6 +237,8 @@ def target_from_args(args) -> Target:
 
     example = source_example(args)
     overrides = _overrides(args)
+    if getattr(args, "lag_dampers", None) is not None:
+        return _lag_dampers_target(args, example, overrides)
     if example is not None and not overrides:
         heli = example.helicopter
         return Target(ground=example.ground, rotorcraft=example.model, helicopter=heli,
@@ -241,6 +250,38 @@ def target_from_args(args) -> Target:
         ground = _apply_damping(ground, heli, model)
         return Target(ground=ground, rotorcraft=model, helicopter=heli, example=example)
     return Target(ground=from_rotorcraft(model), rotorcraft=model, helicopter=None,
+                  example=example)
+
+
+def parse_lag_dampers(text: str, heli) -> tuple:
+    """``--lag-dampers C1,C2,...`` (N m s/rad): one value >= 0 per blade of ``heli``."""
+    parts = [p for p in text.split(",") if p.strip()]
+    if len(parts) != heli.n_blades:
+        raise ModelError(f"--lag-dampers must have {heli.n_blades} values (one per blade, "
+                         f"N m s/rad), got {len(parts)} in {text!r}")
+    return tuple(check_real(f"--lag-dampers[{k + 1}] (N m s/rad)",
+                            parse_float("--lag-dampers", p), 0.0) for k, p in enumerate(parts))
+
+
+def _lag_dampers_target(args, example, overrides) -> Target:
+    """The example's SI model with each blade's lag damper from ``--lag-dampers``."""
+    heli = example.helicopter if example is not None else None
+    if heli is None:
+        raise ModelError("--lag-dampers needs a dimensional model (--example or --model of "
+                         "a helicopter in SI units); for a nondimensional one use "
+                         "--blade-damping")
+    if overrides:
+        raise ModelError(f"--lag-dampers (SI) cannot be combined with the nondimensional "
+                         f"--{overrides[0].replace('_', '-')}; give the dampers in one form")
+    values = parse_lag_dampers(args.lag_dampers, heli)
+    rotor = example.ground.rotor
+    for k, c in enumerate(values):
+        rotor = rotor.with_blade(k, lag_damper=c)
+    model = example.model
+    if model is not None:                    # the paper form: nb~ = Cb / (2 I p0) per blade
+        model = model.with_(blade_damping=tuple(
+            c / (2.0 * heli.lag_inertia * heli.p0) for c in values))
+    return Target(ground=example.ground.with_rotor(rotor), rotorcraft=model, helicopter=heli,
                   example=example)
 
 

@@ -21,7 +21,7 @@ import pytest
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from groundres import ModelError
+from groundres import ModelError, Status
 from groundres.numerics import RHS_SIGNATURE, solve, solve_batch
 
 WN = 1.3
@@ -133,7 +133,9 @@ def test_batch_matches_single_runs_and_records_failures():
     for i in range(3):
         single = solve(oscillator, y0[i], (0, 5), ps[i], rtol=1e-9, atol=1e-12, t_eval=t)
         np.testing.assert_array_equal(batch.y[i], single.y.T)
-    assert list(batch.success) == [True, True, True, False]
+    assert list(batch.row_success) == [True, True, True, False]
+    assert not batch.success and batch.statuses[3] is not Status.END_REACHED
+    assert batch.message.startswith("run 3: ")
     bad = solve(oscillator, y0[3], (0, 5), ps[3])
     assert not bad.success and abs(bad.t_final - 1.0) < 1e-3
     assert bad.status.code in ("step_underflow", "nonfinite")

@@ -21,7 +21,7 @@ The speeds are taken relative to the example's range, not hard-coded values.
 import numpy as np
 import pytest
 
-from groundres import ModelError, get_example
+from groundres import ModelError, Status, get_example
 from groundres.timedomain import df_seed, periodic_orbit
 from groundres.timedomain import basin_threshold, classify_starts, coexisting_pair
 
@@ -51,7 +51,7 @@ def threshold():
 
 
 def test_threshold_lands_on_the_exact_unstable_orbit(threshold):
-    assert threshold.success.all(), threshold.message
+    assert threshold.success and threshold.row_success.all(), threshold.message
     for w, amp in zip(threshold.omega, threshold.critical_amplitude):
         orbit = periodic_orbit(EX.model, w, "lower")
         assert orbit.success and not orbit.stable
@@ -67,7 +67,8 @@ def test_progressively_smaller_perturbation(threshold):
 
 def test_failures_recorded_and_bad_shape_named():
     res = basin_threshold(EX.model, [EX.omega_range[0]], shape="eta0")
-    assert not res.success[0] and "no unstable cycle" in res.message[0]
+    assert not res.success and not res.row_success[0]
+    assert res.statuses[0] is Status.NOT_APPLICABLE and "no unstable cycle" in res.messages[0]
     assert np.isnan(res.critical_scale[0])
     with pytest.raises(ModelError, match="shape must be one of"):
         basin_threshold(EX.model, [HI], shape="phi9")

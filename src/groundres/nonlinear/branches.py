@@ -54,7 +54,7 @@ class Branch:
     omega, frequency, amplitude : ndarray, shape (m,)
         Rotor speed, frequency a~ and amplitude X~ along the branch.
     stable : ndarray of bool, shape (m,)
-        Quasi-linear stability (as in :func:`groundres.lco.limit_cycles`).
+        Quasi-linear stability (as in :func:`groundres.nonlinear.cycles.limit_cycles`).
     folds : tuple of BranchFold
         Folds in omega~ inside the branch.
     """
@@ -77,14 +77,22 @@ class Branch:
 
 @dataclass(frozen=True)
 class BranchDiagram:
-    """Every branch over ``omega_range`` (the result of :func:`trace_branches`)."""
+    """Every branch over ``omega_range`` (the result of :func:`trace_branches`).
+
+    ``status`` is ``FAILED`` when a continuation stopped early (``message`` names
+    the seeds), else ``SUCCESS`` (``message`` empty).
+    """
 
     model: Rotorcraft
     omega_range: tuple[float, float]
     branches: tuple
     curves: tuple = field(repr=False)
-    success: bool = True
+    status: Status = Status.SUCCESS
     message: str = ""
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
     @property
     def folds(self) -> list:
@@ -93,7 +101,8 @@ class BranchDiagram:
     def to_dict(self) -> dict:
         return {"model": self.model.to_dict(), "omega_range": list(self.omega_range),
                 "branches": [b.to_dict() for b in self.branches],
-                "success": self.success, "message": self.message}
+                "success": self.success, "message": self.message,
+                "status": self.status.code}
 
 
 # -- tracing ---------------------------------------------------------------------------
@@ -107,7 +116,7 @@ def branch_diagram(model: Rotorcraft, omega_range, *, n_seeds: int = 24,
                    ds_max: float | None = None) -> BranchDiagram:
     """Trace every limit-cycle branch over ``omega_range`` through its folds.
 
-    Seeds are the enumerated cycles (:func:`groundres.lco.limit_cycles`) at
+    Seeds are the enumerated cycles (:func:`groundres.nonlinear.cycles.limit_cycles`) at
     ``n_seeds`` speeds and the zero-amplitude points at the linear stability
     boundaries; each seed not already on a traced curve starts a
     continuation of ``H(a, omega) = 0`` both ways to the ends of the range.
@@ -146,7 +155,8 @@ def branch_diagram(model: Rotorcraft, omega_range, *, n_seeds: int = 24,
     branches = tuple(b for c in curves for b in _split(model, residual, jac, c))
     msg = "" if not failed else f"continuation stopped early from seeds at omega {failed}"
     return BranchDiagram(model=model, omega_range=(lo, hi), branches=branches,
-                         curves=tuple(curves), success=not failed, message=msg)
+                         curves=tuple(curves),
+                         status=Status.FAILED if failed else Status.SUCCESS, message=msg)
 
 
 def _neutral_seeds(model, lo, hi, count=400):

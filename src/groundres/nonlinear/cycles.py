@@ -38,6 +38,7 @@ from ..validation import check_speeds
 from ..model.dampers import Coulomb, Linear, PowerLaw, Quadratic
 from .describing import equivalent_damping_derivative, velocity_amplitudes
 from ..errors import ModelError
+from ..status import Status
 # f1, f2, their Jacobian and the paper's Newton solve, re-exported for users of lco
 from .residual import NewtonLco, NewtonResult, lco_jacobian, lco_residual, newton_lco, residual_scale
 from ..model.rotorcraft import Rotorcraft
@@ -95,12 +96,21 @@ class LimitCycles:
     """All limit cycles at one speed, ascending in amplitude.
 
     ``message`` is empty, or says why solutions cannot be isolated (a damper
-    whose ``c_eq`` is constant on the relevant range).
+    whose ``c_eq`` is constant on the relevant range); ``status`` is then
+    ``NOT_ISOLATED``, else ``SUCCESS`` (also when there is no cycle: an answer).
     """
 
     omega: float
     cycles: tuple[LimitCycle, ...]
     message: str = ""
+
+    @property
+    def status(self) -> Status:
+        return Status.NOT_ISOLATED if self.message else Status.SUCCESS
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
     def __len__(self):
         return len(self.cycles)
@@ -113,7 +123,8 @@ class LimitCycles:
 
     def to_dict(self) -> dict:
         return {"omega": self.omega, "solutions": [c.to_dict() for c in self.cycles],
-                "message": self.message}
+                "message": self.message, "status": self.status.code,
+                "success": self.success}
 
 
 #: The former name of :class:`LimitCycles`.
@@ -129,7 +140,8 @@ class LcoResponse:
     ``stable = (growth_slope < 0) & others_stable``, the second by the
     Routh-Hurwitz test of ``Delta(s, c) / (s^2 + a^2)``; ``other_max_real``
     (computed on access) is that quartic's largest real part.
-    ``messages`` lists speeds where solutions could not be isolated.
+    ``messages`` lists speeds where solutions could not be isolated; ``status``
+    is then ``NOT_ISOLATED`` (``message`` joins them), else ``SUCCESS``.
     """
 
     model: Rotorcraft
@@ -145,6 +157,18 @@ class LcoResponse:
     mode: np.ndarray = field(repr=False)
     messages: tuple[str, ...] = ()
     other_roots_poly: np.ndarray = field(default=None, repr=False)
+
+    @property
+    def status(self) -> Status:
+        return Status.NOT_ISOLATED if self.messages else Status.SUCCESS
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return "; ".join(self.messages) if self.messages else self.status.message
 
     @property
     def other_max_real(self) -> np.ndarray:
@@ -181,6 +205,7 @@ class LcoResponse:
 
     def to_dict(self) -> dict:
         return {"model": self.model.to_dict(), "messages": list(self.messages),
+                "status": self.status.code, "success": self.success,
                 "solutions": [{"omega": float(self.omega[k]),
                                "frequency": float(self.frequency[k]),
                                "amplitude": float(self.amplitude[k]),

@@ -19,6 +19,7 @@ from ..linear.eigen import max_real_part, unstable_bands
 from .branches import BranchDiagram, branch_diagram
 from .cycles import limit_cycles
 from ..model.rotorcraft import Rotorcraft
+from ..status import Status
 
 __all__ = ["Jump", "Hysteresis", "hysteresis"]
 
@@ -51,21 +52,27 @@ class Hysteresis:
     omega~ (A), ``jump_up`` the smallest-amplitude jump up met with decreasing
     omega~ (C), both off folds; ``jumps`` lists every jump, off any fold (e.g. the
     right branch's) and up from rest at subcritical band edges (``from_amplitude``
-    0).
+    0). ``status`` is the branch diagram's (``FAILED`` when a continuation
+    stopped early); ``message`` also says when there is no hysteresis.
     """
 
     jump_down: Jump | None
     jump_up: Jump | None
     jumps: tuple
     diagram: BranchDiagram = field(repr=False)
-    success: bool = True
+    status: Status = Status.SUCCESS
     message: str = ""
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
     def to_dict(self) -> dict:
         return {"jump_down": None if self.jump_down is None else self.jump_down.to_dict(),
                 "jump_up": None if self.jump_up is None else self.jump_up.to_dict(),
                 "jumps": [j.to_dict() for j in self.jumps],
-                "success": self.success, "message": self.message}
+                "success": self.success, "message": self.message,
+                "status": self.status.code}
 
 
 def hysteresis(model: Rotorcraft, omega_range, *, diagram: BranchDiagram | None = None
@@ -92,7 +99,7 @@ def hysteresis(model: Rotorcraft, omega_range, *, diagram: BranchDiagram | None 
     pick_up = min(up, key=lambda j: j.from_amplitude) if up else None
     msg = "" if jumps else "no fold with a change of stability: no hysteresis"
     return Hysteresis(jump_down=pick_down, jump_up=pick_up, jumps=tuple(jumps), diagram=d,
-                      success=d.success, message=msg or d.message)
+                      status=d.status, message=msg or d.message)
 
 
 def _jump(model, branch, fold):

@@ -208,6 +208,11 @@ class JunctionCurve:
         Least-squares line ``nb = slope * eps + intercept`` through the first row.
     max_residual : float
         Largest ``|nb - line|`` over the points.
+    status : Status
+        ``SUCCESS``, or ``NOT_FOUND`` when the junction was not found at some
+        epsilon (those entries of ``nb`` are NaN).
+    success, message
+        Derived from ``status`` (``message`` empty on success).
     """
 
     epsilon: np.ndarray = field(repr=False)
@@ -218,15 +223,20 @@ class JunctionCurve:
     slope: float
     intercept: float
     max_residual: float
-    success: bool
+    status: Status
     message: str
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
     def to_dict(self) -> dict:
         return {"epsilon": self.epsilon.tolist(), "n0": self.n0.tolist(),
                 "nb": self.nb.tolist(), "omega": self.omega.tolist(),
                 "frequency": self.frequency.tolist(), "slope": self.slope,
                 "intercept": self.intercept, "max_residual": self.max_residual,
-                "success": self.success, "message": self.message}
+                "success": self.success, "message": self.message,
+                "status": self.status.code}
 
 
 def junction_curve(model: Rotorcraft, epsilons, n0_values=None) -> JunctionCurve:
@@ -261,5 +271,6 @@ def junction_curve(model: Rotorcraft, epsilons, n0_values=None) -> JunctionCurve
     ok = bool(np.all(np.isfinite(nb)))
     return JunctionCurve(epsilon=eps, n0=n0s, nb=nb, omega=w, frequency=a,
                          slope=float(slope), intercept=float(intercept),
-                         max_residual=resid, success=ok,
+                         max_residual=resid,
+                         status=Status.SUCCESS if ok else Status.NOT_FOUND,
                          message="" if ok else "junction not found at some epsilon")

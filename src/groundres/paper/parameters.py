@@ -5,7 +5,7 @@ this analysis the spring is absent"). They are fitted here to its sharp
 quantitative statements, with nb~ = 0.04 (the Fig. 12 case):
 
 1. the branches join for nb~ between 0.036 and 0.037 (root solve: junction
-   nb~ = 0.0365; the junction does not depend on n0~, see :mod:`groundres.junction`);
+   nb~ = 0.0365; the junction does not depend on n0~, see :mod:`groundres.nonlinear.junction`);
 2. for nb~ = 0.04 "zero is the only solution from about omega~ = 1.8 up to 3.1":
    the left branch's last fold (A) and the right branch's first fold;
 3. "the zero solution is stable for all omega~ above about 1.6": the linear
@@ -16,7 +16,7 @@ off the figures, so each is taken as +-0.05) are fitted in least squares over
 (nu0, n0~). Items 2 do not depend on n0~ either, so they fix nu0 and item 3
 fixes n0~. Reproduce the fit with::
 
-    python -c "from groundres.paperset import fit_paper_parameters as f; print(f())"
+    python -c "from groundres.paper.parameters import fit_paper_parameters as f; print(f())"
 
 Statement table (regenerate with :func:`statement_rows`; see also
 ``docs/limit_cycles.md``):
@@ -55,6 +55,7 @@ from ..model.examples import TONGUE1984
 from ..numerics.newton import newton
 from ..model.rotorcraft import Rotorcraft
 from ..linear.eigen import unstable_bands
+from ..status import Status
 
 __all__ = ["TONGUE1984", "PaperFit", "fit_paper_parameters", "paper_features", "StatementRow",
            "statement_rows", "omega2", "linear_band_edges",
@@ -72,21 +73,30 @@ TARGETS = (("omega_left_end", 1.8, 0.05), ("omega_right_start", 3.1, 0.05),
 
 @dataclass(frozen=True)
 class PaperFit:
-    """Result of :func:`fit_paper_parameters`."""
+    """Result of :func:`fit_paper_parameters`.
+
+    ``status``: ``CONVERGED``, or ``FAILED`` when the nu0 fit did not converge or
+    the admissible n0 interval is empty (``message`` says which).
+    """
 
     epsilon: float
     nu0: float
     n0: float
     features: dict
     residuals: tuple
-    success: bool
+    status: Status
     message: str
     nfev: int
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
     def to_dict(self) -> dict:
         return {"epsilon": self.epsilon, "nu0": self.nu0, "n0": self.n0,
                 "features": dict(self.features), "residuals": list(self.residuals),
-                "success": self.success, "message": self.message, "nfev": self.nfev}
+                "success": self.success, "message": self.message, "nfev": self.nfev,
+                "status": self.status.code}
 
 
 def linear_band_edges(model: Rotorcraft, omega_range=(0.2, 8.0), count=200) -> list:
@@ -216,9 +226,13 @@ def fit_paper_parameters(nu0_bracket=(0.18, 0.32)) -> PaperFit:
     feats.pop("seeds")
     feats["n0_interval"] = (n0_lo, n0_max)
     res = tuple(float((feats[k] - v) / tol) for k, v, tol in TARGETS)
+    message = str(getattr(sol, "message", ""))
+    if not n0_lo < n0_max:
+        message = f"empty n0 interval [{n0_lo:g}, {n0_max:g}]; {message}"
+    ok = bool(sol.success) and n0_lo < n0_max
     return PaperFit(epsilon=eps, nu0=nu0, n0=n0, features=feats, residuals=res,
-                    success=bool(sol.success) and n0_lo < n0_max,
-                    message=str(getattr(sol, "message", "")), nfev=int(sol.nfev))
+                    status=Status.CONVERGED if ok else Status.FAILED, message=message,
+                    nfev=int(sol.nfev))
 
 
 # -- the statement table ---------------------------------------------------------------

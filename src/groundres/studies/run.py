@@ -21,6 +21,7 @@ from ..model.dampers import damper_from_dict
 from ..errors import ModelError
 from ..model.examples import Example
 from ..model.rotorcraft import Helicopter, Rotorcraft
+from ..status import Status
 from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
                     iter_chunks, make_spec)
 from .store import ChunkStore, fsync_folder, recomputed_message, temporary_path
@@ -35,7 +36,7 @@ class SweepResult:
     Attributes
     ----------
     dataset : xarray.Dataset
-        The results (see :mod:`groundres.sweep`).
+        The results (see :mod:`groundres.studies.spec`).
     out : str or None
         The netCDF file written.
     chunk_size, n_chunks : int
@@ -52,6 +53,11 @@ class SweepResult:
     warm_up : dict
         Dask only: seconds each worker spent warming up (compiling or loading
         cached kernels) before its first chunk, by worker address.
+    status : Status
+        ``SUCCESS`` when every point was computed (failed points are recorded,
+        not lost), ``INTERRUPTED`` when some chunks are missing (status -1).
+    success : bool
+        ``status.success``.
     message : str
         What was recomputed and why (empty when nothing was).
     """
@@ -70,17 +76,23 @@ class SweepResult:
     message: str = ""
 
     @property
+    def status(self) -> Status:
+        return (Status.SUCCESS if bool((self.dataset["status"] >= 0).all())
+                else Status.INTERRUPTED)
+
+    @property
     def success(self) -> bool:
         """True when every point was computed (failed points are recorded, not lost)."""
-        return bool((self.dataset["status"] >= 0).all())
+        return self.status.success
 
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "dataset"} | {
-            "success": self.success, "n_points": int(self.dataset["status"].size)}
+            "success": self.success, "n_points": int(self.dataset["status"].size),
+            "status": self.status.code}
 
 
 def sweep(example, analysis: str, omega=None, grid=None, out=None, **options) -> SweepResult:
-    """Build the spec (:func:`groundres.sweep.make_spec`) and run it (:func:`run_sweep`)."""
+    """Build the spec (:func:`groundres.studies.spec.make_spec`) and run it (:func:`run_sweep`)."""
     return run_sweep(make_spec(example, analysis, omega, grid), out, **options)
 
 

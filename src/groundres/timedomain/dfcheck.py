@@ -1,14 +1,14 @@
 """The describing function checked against the true nonlinear equations (21)-(23).
 
 For every describing-function cycle at each speed (Eqs. 24, 27;
-:func:`groundres.lco.limit_cycles`) three answers are put side by side:
+:func:`groundres.nonlinear.cycles.limit_cycles`) three answers are put side by side:
 
 * the DF prediction: amplitude X~, frequency a~, quasi-linear stability label;
 * the exact periodic orbit of Eqs. (21)-(23) by shooting
-  (:mod:`groundres.periodic`): first-harmonic amplitude, frequency, Floquet
+  (:mod:`groundres.timedomain.orbits`): first-harmonic amplitude, frequency, Floquet
   stability;
 * for the cycles the Floquet multipliers call stable, a long time simulation
-  from the DF shape with the compiled integrator (:mod:`groundres.integrate`):
+  from the DF shape with the compiled integrator (:mod:`groundres.timedomain.kernel`):
   the first harmonic and frequency of the settled motion, fitted over its last
   ``fit_periods`` periods. This is the check the paper made ("the amplitudes
   and frequencies found from numerical integrations agreed with the results of
@@ -39,7 +39,12 @@ __all__ = ["DFComparison", "df_comparison", "compare_df", "settled_first_harmoni
 
 @dataclass(frozen=True)
 class DFComparison:
-    """One row per DF cycle (arrays of shape (m,)); ``sim_*`` NaN where not simulated."""
+    """One row per DF cycle (arrays of shape (m,)); ``sim_*`` NaN where not simulated.
+
+    ``status``: ``SUCCESS`` when every shooting converged (or there was no cycle),
+    ``FAILED`` otherwise, with the failed speeds in ``message``; ``orbit_success``
+    and ``sim_status`` are the per-row outcomes.
+    """
 
     omega: np.ndarray
     df_amplitude: np.ndarray
@@ -54,6 +59,21 @@ class DFComparison:
     sim_amplitude: np.ndarray = field(repr=False)
     sim_frequency: np.ndarray = field(repr=False)
     sim_status: tuple = field(repr=False)
+
+    @property
+    def status(self) -> Status:
+        return Status.SUCCESS if bool(np.all(self.orbit_success)) else Status.FAILED
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        failed = self.omega[~np.asarray(self.orbit_success, bool)]
+        if failed.size == 0:
+            return self.status.message
+        return "shooting failed at omega = " + ", ".join(f"{w:.6g}" for w in failed)
 
     @property
     def df_amplitude_error(self) -> np.ndarray:
@@ -80,7 +100,8 @@ class DFComparison:
         out.update(sim_status=[s.code for s in self.sim_status],
                    df_amplitude_error=self.df_amplitude_error.tolist(),
                    df_frequency_error=self.df_frequency_error.tolist(),
-                   labels_agree=self.labels_agree.tolist())
+                   labels_agree=self.labels_agree.tolist(), status=self.status.code,
+                   success=self.success, message=self.message)
         return out
 
 
@@ -101,7 +122,7 @@ def settled_first_harmonic(model: Rotorcraft, omega: float, y0, *, tau: float = 
     -------
     amplitude, frequency : float
         NaN if the run failed or the motion has no zero crossings (it decayed).
-    status : str
+    status : Status
         ``Status.PERIODIC``, ``Status.DECAYED`` or the integrator's failure status.
     """
     tau = check_real("tau", tau, 0.0, low_open=True)

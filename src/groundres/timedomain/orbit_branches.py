@@ -183,7 +183,7 @@ def periodic_branch(model: Rotorcraft, seed: LimitCycle, omega_bounds, *,
 def _point_orbit(model, shoot, v):
     r, jm = shoot._eval(v)
     mono = jm[:6, :6] + np.eye(6)          # the scalings cancel in this block
-    return _make_orbit(model, v[7], v[:6] * shoot.scale, v[6], mono, True, "on branch",
+    return _make_orbit(model, v[7], v[:6] * shoot.scale, v[6], mono, Status.CONVERGED, "on branch",
                        float(np.linalg.norm(r) * shoot.scale))
 
 

@@ -205,7 +205,7 @@ def _solved(model, df, problem, sol) -> ExactJunction:
     _, jm = problem(x, nb)
     mono = jm[:6, :6] + np.eye(6)          # the scalings cancel in this block
     m = model.with_(nb=nb)
-    orbit = _make_orbit(m, x[7], x[:6] * problem.scale, x[6], mono, True, "junction")
+    orbit = _make_orbit(m, x[7], x[:6] * problem.scale, x[6], mono, Status.CONVERGED, "junction")
     return ExactJunction(
         epsilon=model.epsilon, nu0=model.nu0, n0=model.n0, pb0=model.pb0, nb=float(nb),
         omega=orbit.omega, period=orbit.period, frequency=float(orbit.frequency),

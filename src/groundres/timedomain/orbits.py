@@ -40,6 +40,7 @@ from ..nonlinear.cycles import LimitCycle, limit_cycles
 from ..model.rotorcraft import Rotorcraft
 from ..model.multiblade import mck, state_matrix
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
+from ..status import Status
 
 __all__ = ["PeriodicOrbit", "periodic_orbit", "orbit_from_seed", "df_seed", "mbc_vector_field",
            "orbit_harmonics", "STABILITY_MARGIN"]
@@ -81,12 +82,16 @@ class PeriodicOrbit:
     stable : bool
         All non-trivial ``|mu| < 1 + STABILITY_MARGIN``; meaningful only when
         ``success`` (otherwise it describes the last Newton iterate).
+    status : Status
+        Newton's outcome on the shooting equations (``CONVERGED``, or the failure:
+        ``STALLED``, ``MAX_ITERATIONS``, ... ; ``NOT_APPLICABLE`` for a seed too
+        large to shoot).
     success : bool
-        Newton converged (residual below tolerance). False, with the reason in
-        ``message``, e.g. where the DF predicts a cycle the exact equations do
-        not have (tongue1984 at omega~ = 3.1).
+        ``status.success``: Newton converged (residual below tolerance). False,
+        with the reason in ``message``, e.g. where the DF predicts a cycle the
+        exact equations do not have (tongue1984 at omega~ = 3.1).
     message : str
-        Solver message.
+        Solver message (more specific than ``status.message``).
     """
 
     omega: float
@@ -99,10 +104,14 @@ class PeriodicOrbit:
     multipliers: np.ndarray = field(repr=False)
     trivial_multiplier: complex
     stable: bool
-    success: bool
+    status: Status
     message: str
     residual_norm: float = 0.0
     half_peak_to_peak: float = math.nan
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
     @property
     def max_multiplier(self) -> float:
@@ -117,7 +126,7 @@ class PeriodicOrbit:
                 "multipliers_abs": np.abs(self.multipliers).tolist(),
                 "trivial_multiplier": abs(self.trivial_multiplier), "stable": self.stable,
                 "success": self.success, "message": self.message,
-                "residual_norm": self.residual_norm}
+                "residual_norm": self.residual_norm, "status": self.status.code}
 
 
 # -- the vector field of Eqs. (21)-(23) ------------------------------------------------
@@ -212,11 +221,11 @@ def orbit_from_seed(model: Rotorcraft, omega: float, y0, period: float, *,
     omega = check_real("omega", omega, 0.0, low_open=True)
     flow = _flow(model) if flow is None else flow
     res = solve_orbit(flow, y0, period, omega, phase_index=_PHASE_INDEX, tol=tol)
-    return _make_orbit(model, omega, res.y0, res.period, res.monodromy, res.success,
+    return _make_orbit(model, omega, res.y0, res.period, res.monodromy, res.status,
                        res.message, res.residual_norm)
 
 
-def _make_orbit(model, omega, y0, period, monodromy, success, message, residual=0.0):
+def _make_orbit(model, omega, y0, period, monodromy, status, message, residual=0.0):
     fun, _, _ = mbc_vector_field(model)
     trivial, others = floquet_split(monodromy, fun(y0, omega))
     harmonics, xmax, half = orbit_harmonics(model, omega, y0, period)
@@ -225,7 +234,7 @@ def _make_orbit(model, omega, y0, period, monodromy, success, message, residual=
                          frequency=2 * np.pi / period, amplitude=float(harmonics[1]),
                          max_abs_x=xmax, harmonics=harmonics, y0=np.asarray(y0, float),
                          multipliers=others, trivial_multiplier=trivial, stable=stable,
-                         success=bool(success), message=message,
+                         status=status, message=message,
                          residual_norm=float(residual), half_peak_to_peak=half)
 
 
@@ -280,6 +289,6 @@ def _shoot(model, omega, cycle, tol):
         omega=float(omega), period=float(period), frequency=2 * np.pi / period,
         amplitude=math.nan, max_abs_x=math.nan, harmonics=np.full(6, math.nan),
         y0=np.asarray(y0, float), multipliers=np.zeros(0, complex),
-        trivial_multiplier=complex(math.nan), stable=False, success=False,
+        trivial_multiplier=complex(math.nan), stable=False, status=Status.NOT_APPLICABLE,
         message=(f"not shot: the describing-function cycle X~ = {cycle.amplitude:.3g} is "
                  f"beyond {MAX_SEED_AMPLITUDE:g}, outside the small-motion model"))

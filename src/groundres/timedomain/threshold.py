@@ -35,6 +35,7 @@ from ..validation import check_real, check_speeds
 from ..errors import ModelError
 from ..nonlinear.cycles import limit_cycles
 from ..model.rotorcraft import Rotorcraft
+from ..status import Status
 from .orbits import df_seed
 from .equations import mbc_params
 from .kernel import integrate_batch
@@ -62,8 +63,17 @@ class BasinThreshold:
         ``s*`` for ``"x0"``.
     unstable_amplitude, stable_amplitude : ndarray
         DF amplitudes of the unstable and the large stable cycle.
-    success : ndarray of bool
-    message : tuple of str
+    statuses : tuple of Status
+        Per speed: ``SUCCESS``, ``NOT_APPLICABLE`` (no unstable cycle below a
+        stable one) or ``FAILED`` (no bracket, or a start neither grew nor decayed).
+    messages : tuple of str
+        Per speed: ``"ok"`` or the reason.
+    status : Status
+        ``SUCCESS`` when every speed succeeded, else ``FAILED``.
+    success : bool
+        ``status.success``; per speed, :attr:`row_success`.
+    message : str
+        ``status.message``, or the failed speeds and their reasons.
     """
 
     omega: np.ndarray
@@ -72,8 +82,27 @@ class BasinThreshold:
     critical_amplitude: np.ndarray
     unstable_amplitude: np.ndarray
     stable_amplitude: np.ndarray
-    success: np.ndarray
-    message: tuple
+    statuses: tuple
+    messages: tuple
+
+    @property
+    def row_success(self) -> np.ndarray:
+        """Per speed, ``statuses[i].success`` (bool array, shape (m,))."""
+        return np.array([s.success for s in self.statuses], dtype=bool)
+
+    @property
+    def status(self) -> Status:
+        return Status.SUCCESS if all(s.success for s in self.statuses) else Status.FAILED
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        failed = [f"omega = {w:.6g}: {m}" for w, s, m in
+                  zip(self.omega, self.statuses, self.messages) if not s.success]
+        return "; ".join(failed) if failed else self.status.message
 
     def to_dict(self) -> dict:
         return {"omega": self.omega.tolist(), "shape": self.shape,
@@ -81,7 +110,8 @@ class BasinThreshold:
                 "critical_amplitude": self.critical_amplitude.tolist(),
                 "unstable_amplitude": self.unstable_amplitude.tolist(),
                 "stable_amplitude": self.stable_amplitude.tolist(),
-                "success": self.success.tolist(), "message": list(self.message)}
+                "success": self.row_success.tolist(), "message": list(self.messages),
+                "status": self.status.code, "statuses": [s.code for s in self.statuses]}
 
 
 #: The former name of :class:`BasinThreshold`.
@@ -136,7 +166,7 @@ def classify_starts(model: Rotorcraft, omegas, starts, x_unstable, x_stable, *,
         res = integrate_batch(params[rows], state[rows], (0.0, tau), rtol=1e-9,
                           atol=1e-12, t_eval=np.linspace(tau - 30.0, tau, 601))
         level = np.abs(res.y[:, :, 0]).max(axis=1)
-        out[rows] = np.where(~res.success, "failed", np.where(
+        out[rows] = np.where(~res.row_success, "failed", np.where(
             level < decay_fraction * xu[rows], "decays",
             np.where(level > np.sqrt(xu[rows] * xs[rows]), "grows", "undecided")))
         state[rows] = res.y_final
@@ -220,6 +250,8 @@ def basin_threshold(model: Rotorcraft, omegas, *, shape: str = "lco",
     _bisect(run, lo, hi, ok, msg, rel_tol, max_iter)
     crit = np.where(ok, 0.5 * (lo + hi), np.nan)
     amp = crit * (xu if shape == "lco" else 1.0)
+    statuses = tuple(Status.SUCCESS if good else Status.NOT_APPLICABLE if p is None
+                     else Status.FAILED for good, p in zip(ok, pairs))
     return BasinThreshold(omega=omegas, shape=shape, critical_scale=crit,
                            critical_amplitude=amp, unstable_amplitude=xu,
-                           stable_amplitude=xs, success=ok, message=tuple(msg))
+                           stable_amplitude=xs, statuses=statuses, messages=tuple(msg))

@@ -240,29 +240,50 @@ class BatchResult:
         States of each run at ``t`` (NaN after a failure).
     y_final : ndarray (m, n)
         Final states.
-    status : tuple of Status
-        Per run.
+    statuses : tuple of Status
+        Per run (``row_success``, ``messages``: its success and message).
     nfev : ndarray (m,) of int
+    status : Status
+        ``END_REACHED`` when every run reached the end, else ``FAILED``.
+    success, message
+        Derived from ``status``; ``message`` names the failed runs.
     """
 
     t: np.ndarray = field(repr=False)
     y: np.ndarray = field(repr=False)
     y_final: np.ndarray = field(repr=False)
-    status: tuple
+    statuses: tuple
     nfev: np.ndarray = field(repr=False)
 
     @property
-    def success(self) -> np.ndarray:
-        return np.array([s.success for s in self.status])
+    def status(self) -> Status:
+        return (Status.END_REACHED if all(s.success for s in self.statuses)
+                else Status.FAILED)
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        failed = [f"run {i}: {s.message}" for i, s in enumerate(self.statuses)
+                  if not s.success]
+        return "; ".join(failed) if failed else self.status.message
+
+    @property
+    def row_success(self) -> np.ndarray:
+        """Per run, ``statuses[i].success`` (bool array, shape (m,))."""
+        return np.array([s.success for s in self.statuses], dtype=bool)
 
     @property
     def messages(self) -> list[str]:
-        return [s.message for s in self.status]
+        return [s.message for s in self.statuses]
 
     def to_dict(self) -> dict:
         return {"t": self.t.tolist(), "y_final": self.y_final.tolist(),
-                "status": [s.code for s in self.status], "nfev": self.nfev.tolist(),
-                "messages": self.messages}
+                "statuses": [s.code for s in self.statuses], "nfev": self.nfev.tolist(),
+                "messages": self.messages, "status": self.status.code,
+                "success": self.success, "message": self.message}
 
 
 def solve_batch(rhs, y0s, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None,
@@ -307,5 +328,5 @@ def solve_batch(rhs, y0s, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None,
         raise KeyboardInterrupt
     out = np.stack([r[3] for r in runs]) if te.size else np.empty((m, 0, n))
     return BatchResult(t=te, y=out, y_final=np.stack([r[2] for r in runs]),
-                       status=tuple(r[0] for r in runs),
+                       statuses=tuple(r[0] for r in runs),
                        nfev=np.array([r[5][0] for r in runs], dtype=np.int64))

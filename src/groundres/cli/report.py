@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 from ..errors import ModelError
-from ._common import check_out_path, emit_json
+from ..validation import check_int
+from ._common import check_out_path, emit_json, parse_omega
 from .sweep import add_source_options, example_from_args
 
 __all__ = ["register", "run"]
+
+_SPEEDS = (50, 20000)          # the grids' speed count: fewer misses bands, more is slow
+_DEFAULT_SPEEDS = 600
 
 
 def register(sub) -> None:
@@ -14,17 +18,18 @@ def register(sub) -> None:
     add_source_options(p)
     p.add_argument("--out", required=True, metavar="FILE.html", help="the page to write (its folder must exist; checked "
                                                          "before computing)")
-    p.add_argument("--rpm", metavar="LO:HI",
-                   help="rotor-speed range of the report in rpm (a dimensional model; default "
-                        "the file's [speeds] rpm)")
-    p.add_argument("--rad-s", dest="rad_s", metavar="LO:HI",
-                   help="the same in rad/s (> 0, LO < HI)")
-    p.add_argument("--omega", metavar="LO:HI",
+    p.add_argument("--rpm", metavar="LO:HI[:N]",
+                   help="rotor-speed range of the report in rpm, > 0, LO < HI (a dimensional "
+                        "model; default the file's [speeds] rpm); N: the speeds of the grids, "
+                        "as --speeds. The report needs a range: one speed R is refused")
+    p.add_argument("--rad-s", dest="rad_s", metavar="LO:HI[:N]",
+                   help="the same in rad/s")
+    p.add_argument("--omega", metavar="LO:HI[:N]",
                    help="the range as omega~ (a nondimensional model, or a helicopter of the "
                         "paper's form)")
-    p.add_argument("--speeds", default="600", metavar="N",
-                   help="speeds of the linear / limit-cycle grids, an integer in "
-                        "[50, 20000] (default 600)")
+    p.add_argument("--speeds", metavar="N",
+                   help=f"speeds of the linear / limit-cycle grids, an integer in "
+                        f"[{_SPEEDS[0]}, {_SPEEDS[1]}] (default {_DEFAULT_SPEEDS})")
     p.add_argument("--quick", action="store_true",
                    help="fewer check simulations (3 speeds, 800 time units)")
     p.add_argument("--no-figures", action="store_true", help="tables only (faster)")
@@ -35,15 +40,10 @@ def register(sub) -> None:
 def run(args) -> int:
     from ..report.page import write_report
 
-    try:
-        n_speeds = int(args.speeds)
-    except ValueError:
-        raise ModelError(f"--speeds must be an integer in [50, 20000], got {args.speeds!r}") \
-            from None
-    if not 50 <= n_speeds <= 20000:
-        raise ModelError(f"--speeds must be an integer in [50, 20000], got {n_speeds}")
+    given = _speed_option(args)
+    n_speeds = _n_speeds(args.speeds, given)
     check_out_path("--out", args.out, (".html", ".htm"))
-    example = _with_range(example_from_args(args), args)
+    example = _with_range(example_from_args(args), given)
     options = dict(n_speeds=n_speeds, figures=not args.no_figures,
                    model_file=getattr(args, "model", None))
     if args.quick:
@@ -57,26 +57,56 @@ def run(args) -> int:
     return 0
 
 
-def _with_range(example, args):
+def _speed_option(args):
+    """``(option name, speeds)`` of ``--rpm``, ``--rad-s`` or ``--omega``, or None.
+
+    The forms of the other commands (``R``, ``LO:HI[:N]``, :func:`parse_omega`); a
+    report covers a range, so one speed ``R`` is refused here.
+    """
+    given = [o for o in ("rpm", "rad_s", "omega") if getattr(args, o, None) is not None]
+    if not given:
+        return None
+    if len(given) > 1:
+        raise ModelError("give one of --rpm, --rad-s, --omega")
+    name = "--" + given[0].replace("_", "-")
+    text = getattr(args, given[0])
+    values = parse_omega(text, default_count=2, name=name[2:])
+    if values.size == 1:
+        raise ModelError(f"{name} must be a range LO:HI[:N] for the report (it covers a "
+                         f"range of speeds), got the one speed {text!r}")
+    count = values.size if text.count(":") == 2 else None
+    return name, float(values[0]), float(values[-1]), count
+
+
+def _n_speeds(text, given) -> int:
+    """The grids' speed count: ``--speeds``, or the ``N`` of ``LO:HI:N`` (not both)."""
+    count = None if given is None else given[3]
+    if text is not None and count is not None:
+        raise ModelError(f"give the number of speeds once: --speeds {text} or the N of "
+                         f"{given[0]} LO:HI:N, not both")
+    if count is not None:
+        return check_int(f"{given[0]} count N", count, *_SPEEDS)
+    if text is None:
+        return _DEFAULT_SPEEDS
+    try:
+        n_speeds = int(text)
+    except ValueError:
+        raise ModelError(f"--speeds must be an integer in [{_SPEEDS[0]}, {_SPEEDS[1]}], got "
+                         f"{text!r}") from None
+    return check_int("--speeds", n_speeds, *_SPEEDS)
+
+
+def _with_range(example, given):
     """The example with the speed range of ``--rpm``, ``--rad-s`` or ``--omega``."""
     from dataclasses import replace
 
     from ..model.units import rad_s_to_rpm, rpm_to_rad_s
-    from ._common import parse_omega
 
-    given = [o for o in ("rpm", "rad_s", "omega") if getattr(args, o, None) is not None]
-    if not given:
+    if given is None:
         return example
-    if len(given) > 1:
-        raise ModelError("give one of --rpm, --rad-s, --omega")
-    name = given[0]
-    values = parse_omega(getattr(args, name), default_count=2, name=name.replace("_", "-"))
-    if values.size != 2:
-        raise ModelError(f"--{name.replace('_', '-')} must be a range LO:HI for the report, "
-                         f"got {getattr(args, name)!r}")
-    lo, hi = float(values[0]), float(values[-1])
+    name, lo, hi, _ = given
     heli = example.helicopter
-    if name == "omega":
+    if name == "--omega":
         if heli is None:
             return replace(example, omega_range=(lo, hi))
         if example.model is None:
@@ -85,8 +115,8 @@ def _with_range(example, args):
         rpm = tuple(float(rad_s_to_rpm(heli.omega_rad_s(w))) for w in (lo, hi))
     else:
         if heli is None:
-            raise ModelError(f"--{name.replace('_', '-')} needs a dimensional model (a "
-                             f"helicopter in SI units); this one is nondimensional: use --omega")
-        rpm = (lo, hi) if name == "rpm" else tuple(float(rad_s_to_rpm(w)) for w in (lo, hi))
+            raise ModelError(f"{name} needs a dimensional model (a helicopter in SI units); "
+                             f"this one is nondimensional: use --omega")
+        rpm = (lo, hi) if name == "--rpm" else tuple(float(rad_s_to_rpm(w)) for w in (lo, hi))
     omega = tuple(float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
     return replace(example, rpm_range=rpm, omega_range=omega, general=example.general)

@@ -1,0 +1,70 @@
+"""``groundres report``: the speed options take the forms of the other commands.
+
+Oracles: the forms the other commands accept (``R`` and ``LO:HI[:N]``, the parser of
+``groundres lco --rpm``), the documented count range of ``--speeds`` ([50, 20000]) and
+independent conversions (``Helicopter.omega_tilde`` of ``rpm_to_rad_s``). The report
+itself is not rendered: ``write_report`` is replaced by a recorder, so each case checks
+what the command would compute with (``n_speeds``, the example's ranges). Bad input:
+exit 2, one line, nothing computed.
+"""
+
+import pytest
+
+import groundres.report.page as page
+from groundres.cli import main
+from groundres.model.examples import get_example
+from groundres.model.units import rpm_to_rad_s
+
+
+@pytest.fixture
+def recorded(monkeypatch, tmp_path):
+    calls = []
+
+    class Fake:
+        def labels(self):
+            return {"model": "ok"}
+
+    def record(example, out, **options):
+        calls.append((example, options))
+        return Fake()
+    monkeypatch.setattr(page, "write_report", record)
+    return calls, str(tmp_path / "r.html")
+
+
+def test_lo_hi_n_sets_the_range_and_the_grid(recorded):
+    calls, out = recorded
+    assert main(["report", "--example", "hammond1974_x", "--rpm", "150:300:120",
+                 "--out", out]) == 0
+    (example, options), = calls
+    heli = get_example("hammond1974_x").helicopter
+    assert options["n_speeds"] == 120
+    assert example.rpm_range == (150.0, 300.0)
+    assert example.omega_range == pytest.approx(
+        tuple(float(heli.omega_tilde(rpm_to_rad_s(r))) for r in (150.0, 300.0)), rel=1e-12)
+
+
+def test_lo_hi_keeps_speeds_and_its_default(recorded):
+    calls, out = recorded
+    assert main(["report", "--example", "tongue1984", "--omega", "1:3", "--out", out]) == 0
+    assert main(["report", "--example", "tongue1984", "--omega", "1:3", "--speeds", "80",
+                 "--out", out]) == 0
+    assert [c[1]["n_speeds"] for c in calls] == [600, 80]
+    assert calls[0][0].omega_range == (1.0, 3.0)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--rpm", "200"], "--rpm must be a range LO:HI[:N] for the report"),
+    (["--rpm", "150:300:10"], "--rpm count N must be an integer in [50, 20000], got 10"),
+    (["--rpm", "150:300:100", "--speeds", "100"], "give the number of speeds once"),
+    (["--rpm", "300:150"], "rpm range must have lo < hi"),
+    (["--rad-s=-1:20"], "rad-s lower end must be in (0, inf)"),
+    (["--speeds", "10"], "--speeds must be an integer in [50, 20000], got 10"),
+    (["--speeds", "1e9"], "--speeds must be an integer in [50, 20000], got '1e9'"),
+    (["--rpm", "150:300", "--omega", "1:2"], "give one of --rpm, --rad-s, --omega"),
+])
+def test_bad_speed_options_exit_2_with_one_line(recorded, capsys, argv, message):
+    calls, out = recorded
+    assert main(["report", "--example", "hammond1974_x", *argv, "--out", out]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err, err
+    assert calls == []

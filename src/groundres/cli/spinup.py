@@ -24,6 +24,7 @@ Examples::
 
 from __future__ import annotations
 
+import re
 import time
 
 import numpy as np
@@ -36,8 +37,15 @@ from ._common import (add_model_options, check_plot_path, emit_json, parse_float
 __all__ = ["register", "run", "read_profile"]
 
 
+#: argparse takes only ``-5`` and ``-.5`` for negative numbers, so ``--rate -1e-3``
+#: died as "expected one argument"; with the exponent forms too the value reaches
+#: the range check, which names the parameter and the allowed range.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
 def register(sub) -> None:
     p = sub.add_parser("spinup", help="spin the rotor up or run it down through the band")
+    p._negative_number_matcher = _NEGATIVE_NUMBER
     add_model_options(p)
     p.add_argument("--rpm-from", dest="rpm_from", metavar="A", help="start speed, rpm, in "
                                                                      "(0, 1e5]")
@@ -76,32 +84,36 @@ def read_profile(path: str, dimensional: bool):
 
     try:
         with open(path, encoding="utf-8") as fh:
-            lines = [ln.strip() for ln in fh if ln.strip() and not ln.startswith("#")]
+            lines = [(n, ln.strip()) for n, ln in enumerate(fh, 1)
+                     if ln.strip() and not ln.startswith("#")]
     except UnicodeDecodeError:
         raise ModelError(f"--profile {path!r}: not a text file (CSV is UTF-8)") from None
     except OSError as exc:
         raise ModelError(f"--profile: cannot read {path!r}: {exc.strerror}") from None
-    rows = []
-    for k, line in enumerate(lines):
+    unit = ("time_s", "rpm") if dimensional else ("tau", "omega")
+    form = ",".join(unit)
+    rows, numbers = [], []
+    for k, (n, line) in enumerate(lines):
         cells = [c.strip() for c in line.split(",")]
         try:
-            rows.append([float(c) for c in cells[:2]] if len(cells) >= 2 else None)
+            values = [float(c) for c in cells]
         except ValueError:
             if k == 0:
                 continue                     # the header
-            raise ModelError(f"--profile {path!r} line {k + 1}: expected two numbers, "
-                             f"got {line!r}") from None
-        if rows[-1] is None:
-            raise ModelError(f"--profile {path!r} line {k + 1}: expected two columns, "
-                             f"got {line!r}")
+            raise ModelError(f"--profile {path!r} line {n}: expected two numbers "
+                             f"{form}, got {line!r}") from None
+        if len(values) != 2:
+            raise ModelError(f"--profile {path!r} line {n}: expected two columns "
+                             f"{form}, got {len(values)}: {line!r}")
+        rows.append(values)
+        numbers.append(n)
     if len(rows) < 2:
         raise ModelError(f"--profile {path!r} needs at least 2 rows, got {len(rows)}")
     data = np.array(rows)
-    unit = ("time_s", "rpm") if dimensional else ("tau", "omega")
     check_real(f"--profile {path!r} first {unit[0]}", data[0, 0], 0.0, 0.0)
     for k in range(1, len(rows)):
-        check_real(f"--profile {path!r} line {k + 1} {unit[0]}", data[k, 0], data[k - 1, 0],
-                   1e7, low_open=True)
+        check_real(f"--profile {path!r} line {numbers[k]} {unit[0]}", data[k, 0],
+                   data[k - 1, 0], 1e7, low_open=True)
     check_speeds(f"--profile {path!r} {unit[1]}", data[:, 1])
     check_real(f"--profile {path!r} largest {unit[1]}", float(data[:, 1].max()), 0.0,
                1e5 if dimensional else 1e3)

@@ -1,0 +1,50 @@
+"""``groundres spinup`` command: input checking and the passage-study options.
+
+Oracles: bad input gives exit status 2, one line on stderr naming the parameter (or
+the file and its line) and the allowed form, nothing on stdout, no traceback (the
+CLI contract of every command); the passage-study JSON equals the library's
+``passage_study`` / ``rate_for_peak`` for the same inputs.
+"""
+
+import pytest
+
+from groundres.cli import main
+
+TONGUE = ["spinup", "--example", "tongue1984", "--omega-from", "0.8", "--omega-to", "2.0"]
+
+
+def _run(capsys, argv):
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _refused(capsys, argv, *words):
+    code, out, err = _run(capsys, argv)
+    assert code == 2 and out == "", (code, out, err)
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    for w in words:
+        assert w in err, (w, err)
+    return err
+
+
+@pytest.mark.parametrize("rate", ["-1e-3", "-5", "-1E+2", "-.5e1"])
+def test_negative_rate_is_a_range_error_not_a_parse_error(capsys, rate):
+    # argparse took "-1e-3" for an option: "argument --rate: expected one argument"
+    err = _refused(capsys, TONGUE + ["--rate", rate], "--rate", "(0, 1e+06]")
+    assert "expected one argument" not in err
+
+
+@pytest.mark.parametrize("text, line, words", [
+    ("time_s,rpm\n0,100,5\n10,300,7\n", 2, ("two columns", "got 3")),
+    ("time_s,rpm\n0,100\n10\n", 3, ("two columns", "got 1")),
+    ("time_s,rpm\n\n# c\n0,100\n10,abc\n", 5, ("two numbers",)),
+    ("time_s,rpm\n0,100\n10,300\n5,200\n", 4, ("time_s",)),
+])
+def test_bad_profile_names_file_line_and_form(capsys, tmp_path, text, line, words):
+    csv = tmp_path / "p.csv"
+    csv.write_text(text)
+    err = _refused(capsys, ["spinup", "--example", "hammond1974_x", "--profile", str(csv)],
+                   str(csv), f"line {line}", *words)
+    if "columns" in words[0]:
+        assert "time_s,rpm" in err

@@ -577,6 +577,14 @@ class EquivalentCycle:
     reference: int = 0
 
     @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
+
+    @property
     def lag_amplitude(self) -> float:
         """Largest peak lag angle over the blades, rad."""
         return float(np.max(self.lag_amplitudes)) if self.lag_amplitudes.size else 0.0
@@ -599,7 +607,11 @@ class EquivalentCycle:
 
 @dataclass(frozen=True)
 class EquivalentCycles:
-    """Every equivalent-linearisation limit cycle at one speed, ascending in scale."""
+    """Every equivalent-linearisation limit cycle at one speed, ascending in scale.
+
+    ``success``: every cycle's status is a success (True when there is none);
+    ``status`` ``SUCCESS`` or ``FAILED``; ``message`` joins ``messages``.
+    """
 
     model: GroundModel = field(repr=False)
     speed: float
@@ -618,6 +630,14 @@ class EquivalentCycles:
     @property
     def success(self) -> bool:
         return all(c.status.success for c in self.cycles)
+
+    @property
+    def status(self) -> Status:
+        return Status.SUCCESS if self.success else Status.FAILED
+
+    @property
+    def message(self) -> str:
+        return "; ".join(self.messages) if self.messages else self.status.message
 
 
 @dataclass(frozen=True)

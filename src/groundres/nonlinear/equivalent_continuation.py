@@ -44,17 +44,28 @@ __all__ = ["EquivalentFold", "EquivalentBranch", "EquivalentDiagram", "equivalen
 
 @dataclass(frozen=True)
 class EquivalentFold:
-    """A fold (turning point in speed) of a branch; ``index`` is its row in the branch."""
+    """A fold (turning point in speed) of a branch; ``index`` is its row in the branch.
+
+    ``status``: ``CONVERGED`` when the fold was located, else ``FAILED``.
+    """
 
     speed: float
     frequency: float
     scale: float
     index: int
-    success: bool
+    status: Status
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
 
     def to_dict(self) -> dict:
         return {"speed": self.speed, "frequency": self.frequency, "scale": self.scale,
-                "index": self.index, "success": self.success}
+                "index": self.index, "success": self.success, "status": self.status.code}
 
 
 @dataclass(frozen=True)
@@ -274,7 +285,9 @@ def _assemble(runs) -> EquivalentBranch:
         edges = [back_edge] + edges
     status, message = _worst([(r[3], r[4]) for r in runs])
     out_folds = tuple(EquivalentFold(speed=c.speed, frequency=c.frequency, scale=c.scale,
-                                     index=k, success=ok) for k, c, ok in folds)
+                                     index=k,
+                                     status=Status.CONVERGED if ok else Status.FAILED)
+                      for k, c, ok in folds)
     return EquivalentBranch.from_cycles(cycles, out_folds,
                                         tuple(e for e in edges if e is not None),
                                         status, message)

@@ -45,8 +45,10 @@ class Fold:
         The fold lies between ``points[index]`` and ``points[index + 1]``.
     parameter : float
         ``point[param_index]``.
-    success : bool
-        Whether the augmented Newton iteration converged.
+    status : Status
+        ``CONVERGED`` when the augmented Newton iteration converged, else ``FAILED``.
+    success, message : bool, str
+        Derived from ``status``.
     residual : float
         ``max |F(point)|`` at the returned point.
     """
@@ -54,8 +56,16 @@ class Fold:
     point: np.ndarray = field(repr=False)
     index: int
     parameter: float
-    success: bool
+    status: Status
     residual: float
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
 
     def to_dict(self) -> dict:
         return {"point": self.point.tolist(), "index": self.index,
@@ -304,4 +314,5 @@ class _Trace:
 
     def _fold(self, ua, ub, ta, tb, index):
         u, ok, res = _locate_fold(self.residual, self.jac, ua, ub, ta, tb, self.p, self.tol)
-        return Fold(point=u, index=index, parameter=float(u[self.p]), success=ok, residual=res)
+        return Fold(point=u, index=index, parameter=float(u[self.p]),
+                    status=Status.CONVERGED if ok else Status.FAILED, residual=res)

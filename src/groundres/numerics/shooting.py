@@ -36,14 +36,22 @@ __all__ = ["FlowResult", "variational_flow", "shooting_residual", "solve_orbit",
 
 @dataclass(frozen=True)
 class FlowResult:
-    """The flow over one period guess: state, monodromy and parameter sensitivity."""
+    """The flow over one period guess: state, monodromy and parameter sensitivity.
+
+    ``status``: ``END_REACHED``, or ``FAILED`` when scipy's integrator stopped
+    (its message in ``message``).
+    """
 
     y_end: np.ndarray
     monodromy: np.ndarray
     dy_dp: np.ndarray
     f_end: np.ndarray
-    success: bool
+    status: Status
     message: str
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
 
 def variational_flow(fun, jac, dfdp, *, rtol=1e-11, atol=1e-12):
@@ -73,7 +81,8 @@ def variational_flow(fun, jac, dfdp, *, rtol=1e-11, atol=1e-12):
         y = z[:n]
         return FlowResult(y_end=y, monodromy=z[n:n + n * n].reshape(n, n),
                           dy_dp=z[n + n * n:], f_end=np.asarray(fun(y, p), dtype=float),
-                          success=bool(sol.success), message=str(sol.message))
+                          status=Status.END_REACHED if sol.success else Status.FAILED,
+                          message=str(sol.message))
 
     return flow
 

@@ -120,6 +120,10 @@ class ELComparison:
         return all(r.success for r in self.rows)
 
     @property
+    def status(self) -> Status:
+        return Status.SUCCESS if self.success else Status.FAILED
+
+    @property
     def message(self) -> str:
         bad = [r for r in self.rows if not r.success]
         if not bad:

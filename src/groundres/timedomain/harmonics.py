@@ -95,6 +95,14 @@ class HarmonicContent:
     status: Status
 
     @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
+
+    @property
     def peak(self) -> tuple[float, float]:
         """(frequency, amplitude) of the largest spectral line (NaN if the run failed)."""
         if self.amplitude.size == 0:

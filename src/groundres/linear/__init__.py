@@ -20,8 +20,9 @@ _EXPORTS = {
     'floquet': (
         'FloquetResponse', 'state_matrix_periodic', 'monodromy', 'step_count',
         'floquet_response', 'floquet_bands', 'floquet_max_real', 'trace_integral',
-        'DamperDegradation', 'damper_degradation',
+        'DamperDegradation', 'damper_degradation', 'fundamental_samples',
     ),
+    'floquet_modes': ('fixed_frame_exponents',),
     'modes': (
         'ModalResponse', 'modal_response', 'state_matrix_of', 'growth_rate', 'mode_names_of',
         'MODE_VOCABULARY',

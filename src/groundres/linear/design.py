@@ -10,7 +10,9 @@
   ``docs/linear.md``): the root found is the one next to the bracket.
 * :func:`failed_damper_study`: each blade's lag damper in turn at 50, 25, 10 and 0 %
   (Floquet theory of the individual-blade equations), with the worst case named.
-* :func:`stability_margin`: the least damping ratio over the operating range.
+* :func:`stability_margin`: the least damping ratio over the operating range, the
+  grid minimum refined by a bounded scalar minimiser; multiblade eigenvalues for
+  identical blades, Floquet exponents otherwise.
 
 All work on a :class:`~groundres.model.GroundModel` (a paper Rotorcraft is
 converted; the answer for it is also given as nb~ or n0~).
@@ -183,10 +185,12 @@ class FailedDamperStudy:
     """Unstable bands with each blade's lag damper degraded in turn (Floquet theory).
 
     ``cases`` is a tuple of dicts ``{"blade", "fraction", "bands" (UnstableBands),
-    "peak_growth", "width"}``; ``worst`` the case with the largest peak growth
-    (NaN-free: a stable case has peak growth ``-inf``). ``symmetric`` says the blades
-    are identical, so that every blade gives the same bands (a cyclic relabelling
-    is a shift of time) and only blade 1 was computed.
+    "peak_growth", "width"}``; ``all_cases`` the same with every blade's damper at the
+    fraction (``"blade": "all"``; empty unless asked for). ``worst`` is the case of
+    either kind with the largest peak growth (NaN-free: a stable case has peak growth
+    ``-inf``). ``symmetric`` says the blades are identical, so that every blade gives
+    the same bands (a cyclic relabelling is a shift of time) and only blade 1 was
+    computed.
     """
 
     model: GroundModel
@@ -194,26 +198,39 @@ class FailedDamperStudy:
     fractions: tuple
     cases: tuple = field(repr=False)
     symmetric: bool
+    all_cases: tuple = field(default=(), repr=False)
 
     @property
     def worst(self) -> dict:
-        return max(self.cases, key=lambda c: (c["peak_growth"], c["width"]))
+        return max(self.cases + self.all_cases, key=lambda c: (c["peak_growth"], c["width"]))
+
+    @staticmethod
+    def _case(c) -> dict:
+        return {"blade": c["blade"], "fraction": c["fraction"], "bands": c["bands"].as_lists(),
+                "peak_growth": c["peak_growth"], "width": c["width"]}
 
     def to_dict(self) -> dict:
-        worst = self.worst
-        return {"speed_range": list(self.speed_range), "fractions": list(self.fractions),
-                "symmetric": self.symmetric,
-                "cases": [{"blade": c["blade"], "fraction": c["fraction"],
-                           "bands": c["bands"].as_lists(), "peak_growth": c["peak_growth"],
-                           "width": c["width"]} for c in self.cases],
-                "worst": {"blade": worst["blade"], "fraction": worst["fraction"],
-                          "bands": worst["bands"].as_lists(),
-                          "peak_growth": worst["peak_growth"]}}
+        worst = self._case(self.worst)
+        worst.pop("width")
+        out = {"speed_range": list(self.speed_range), "fractions": list(self.fractions),
+               "symmetric": self.symmetric, "cases": [self._case(c) for c in self.cases],
+               "worst": worst}
+        if self.all_cases:
+            out["all_blades"] = [self._case(c) for c in self.all_cases]
+        return out
+
+
+def _case(blade, fraction, bands) -> dict:
+    peak = max((b.peak_growth for b in bands), default=-math.inf)
+    return {"blade": blade, "fraction": fraction, "bands": bands, "peak_growth": float(peak),
+            "width": float(sum(b.high - b.low for b in bands))}
 
 
 def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
-                        n_grid: int = 40) -> FailedDamperStudy:
-    """Each blade's lag damper at ``fractions`` of its value, the others intact."""
+                        n_grid: int = 40, all_blades: bool = False) -> FailedDamperStudy:
+    """Each blade's lag damper at ``fractions`` of its value, the others intact; with
+    ``all_blades`` also every blade's damper at each fraction together."""
+    from .eigen import unstable_bands
     from .floquet import floquet_bands
 
     ground = _ground(model)
@@ -225,38 +242,91 @@ def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
         nominal = ground.rotor.blades[k].lag_damper
         for f in fr:
             trial = ground.with_rotor(ground.rotor.with_blade(k, lag_damper=f * nominal))
-            bands = floquet_bands(trial, lo, hi, n_grid=n_grid, xtol=1e-12 * hi)
-            peak = max((b.peak_growth for b in bands), default=-math.inf)
-            cases.append({"blade": k + 1, "fraction": f, "bands": bands,
-                          "peak_growth": float(peak),
-                          "width": float(sum(b.high - b.low for b in bands))})
+            cases.append(_case(k + 1, f, floquet_bands(trial, lo, hi, n_grid=n_grid,
+                                                       xtol=1e-12 * hi)))
+    together = []
+    for f in fr if all_blades else ():
+        rotor = ground.rotor
+        for k in range(ground.n_blades):
+            rotor = rotor.with_blade(k, lag_damper=f * ground.rotor.blades[k].lag_damper)
+        # identical blades stay identical: the multiblade route (its own defaults)
+        together.append(_case("all", f, unstable_bands(ground.with_rotor(rotor), lo, hi)))
     return FailedDamperStudy(model=ground, speed_range=(float(lo), float(hi)), fractions=fr,
-                             cases=tuple(cases), symmetric=symmetric)
+                             cases=tuple(cases), symmetric=symmetric, all_cases=tuple(together))
 
 
 @dataclass(frozen=True)
 class StabilityMargin:
-    """The least damping ratio of any mode over the speeds (multiblade eigenvalues).
+    """The least damping ratio of any oscillatory mode over the speeds.
 
     ``damping_ratio`` ``-Re s / |s|`` of ``mode`` at ``speed``; negative: unstable.
+    ``route`` is ``"multiblade"`` (eigenvalues of the multiblade equations) or
+    ``"floquet"`` (characteristic exponents of the individual-blade equations, the
+    frequency of each taken from its dominant fixed-frame harmonic,
+    :func:`groundres.linear.floquet_modes.fixed_frame_exponents`; ``mode`` is then
+    ``"floquet k"``, k the exponent's index by decreasing real part).
     """
 
     damping_ratio: float
     speed: float
     mode: str
     growth_rate: float
+    route: str = "multiblade"
 
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def stability_margin(model, speeds) -> StabilityMargin:
-    """Least damping ratio over ``speeds`` (identical blades, n >= 3)."""
-    from .modes import modal_response
+def _least_ratio(roots) -> tuple:
+    """``(ratio, k)``: the least ``-Re s/|s|`` among the oscillatory roots, and which."""
+    ratio = np.where(np.abs(roots.imag) > 1e-12, -roots.real / np.abs(roots), np.inf)
+    k = int(np.argmin(ratio))
+    return float(ratio[k]), k
 
-    resp = modal_response(_ground(model), check_speeds("speeds", speeds))
+
+def _refine(f, grid, i, ratio):
+    """Bounded minimisation of ``f`` between the grid neighbours of the grid minimum
+    ``grid[i]`` (value ``ratio``); ``(ratio, speed)``, never worse than the grid."""
+    a, b = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
+    if not b > a:
+        return ratio, float(grid[i])
+    res = minimize_scalar(f, bounds=(float(a), float(b)), method="bounded",
+                          options={"xatol": 1e-10 * float(grid[-1])})
+    return (float(res.fun), float(res.x)) if res.fun < ratio else (ratio, float(grid[i]))
+
+
+def stability_margin(model, speeds) -> StabilityMargin:
+    """Least damping ratio over the range of ``speeds`` (the grid minimum refined by a
+    bounded scalar minimiser between its neighbours). Identical blades, n >= 3: the
+    multiblade eigenvalues; otherwise the Floquet exponents (:class:`StabilityMargin`)."""
+    ground = _ground(model)
+    grid = check_speeds("speeds", speeds)
+    if not ground.has_multiblade_form:
+        return _floquet_margin(ground, grid)
+    from .modes import modal_response, state_matrix_of
+
+    resp = modal_response(ground, grid)
     ratio = resp.damping_ratio
     ratio = np.where(np.abs(resp.eigenvalues.imag) > 1e-12, ratio, np.inf)  # oscillatory
     i, j = np.unravel_index(int(np.argmin(ratio)), ratio.shape)
-    return StabilityMargin(damping_ratio=float(ratio[i, j]), speed=float(resp.omega[i]),
-                           mode=resp.labels[j], growth_rate=float(resp.eigenvalues[i, j].real))
+
+    def roots(w):
+        return np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(float(w))))
+
+    best, speed = _refine(lambda w: _least_ratio(roots(w))[0], resp.omega, i, ratio[i, j])
+    at = roots(speed)
+    return StabilityMargin(damping_ratio=best, speed=speed, mode=resp.labels[j],
+                           growth_rate=float(at[_least_ratio(at)[1]].real))
+
+
+def _floquet_margin(ground, grid) -> StabilityMargin:
+    from .floquet_modes import fixed_frame_exponents
+
+    values = [_least_ratio(fixed_frame_exponents(ground, float(w))) for w in grid]
+    i = int(np.argmin([v[0] for v in values]))
+    best, speed = _refine(lambda w: _least_ratio(fixed_frame_exponents(ground, w))[0],
+                          grid, i, values[i][0])
+    lam = fixed_frame_exponents(ground, speed)
+    k = _least_ratio(lam)[1]
+    return StabilityMargin(damping_ratio=best, speed=speed, mode=f"floquet {k + 1}",
+                           growth_rate=float(lam[k].real), route="floquet")

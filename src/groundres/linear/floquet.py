@@ -29,13 +29,14 @@ from ..errors import ModelError
 from ..model.ground import GroundModel, as_ground
 from ..numerics import tableau as _tableau
 from ..numerics.intervals import bands_of
-from ..validation import check_real, check_speeds
+from ..validation import check_int, check_real, check_speeds
 from .eigen import UnstableBands
 
 __all__ = [
     "FloquetResponse",
     "state_matrix_periodic",
     "monodromy",
+    "fundamental_samples",
     "step_count",
     "floquet_response",
     "floquet_bands",
@@ -124,8 +125,22 @@ def monodromy(model, omega: float, *, h_lambda: float = 0.15,
     return np.linalg.matrix_power(q.T @ phi, n)
 
 
-def _propagate(ground, w: float, t_end: float, n_steps: int) -> np.ndarray:
-    """Fundamental matrix at ``t_end`` by ``n_steps`` fixed RK8 steps (DOP853 tableau)."""
+def fundamental_samples(model, omega: float, n_samples: int, *, h_lambda: float = 0.15):
+    """``(tau, Phi)``: the fundamental matrix at ``n_samples`` equally spaced times of one
+    rotor period, ``tau = 0, T/n_samples, ...`` (shape (n_samples,)), and ``Phi`` of
+    shape (n_samples + 1, 2N, 2N), the last the monodromy matrix ``Phi(T)``."""
+    ground = _ground(model)
+    w = check_real("omega", omega, 0.0, low_open=True)
+    n = check_int("n_samples", n_samples, 1)
+    every = -(-step_count(ground, w, h_lambda) // n)
+    saved = []
+    phi = _propagate(ground, w, 2.0 * np.pi / w, every * n, record=(every, saved))
+    return np.arange(n) * (2.0 * np.pi / w / n), np.array(saved + [phi])
+
+
+def _propagate(ground, w: float, t_end: float, n_steps: int, record=None) -> np.ndarray:
+    """Fundamental matrix at ``t_end`` by ``n_steps`` fixed RK8 steps (DOP853 tableau);
+    ``record = (every, list)`` appends the matrix before every ``every``-th step."""
     h = t_end / n_steps
     d = 2 * (ground.n_body + ground.n_blades)
     stages = (np.arange(n_steps)[:, None] + _RK_C[None, :]) * h
@@ -133,6 +148,8 @@ def _propagate(ground, w: float, t_end: float, n_steps: int) -> np.ndarray:
     phi = np.eye(d)
     k = np.empty((_RK_C.size, d, d))
     for j in range(n_steps):
+        if record is not None and j % record[0] == 0:
+            record[1].append(phi)
         for i in range(_RK_C.size):
             y = phi + h * np.tensordot(_RK_A[i, :i], k[:i], axes=1) if i else phi
             k[i] = amat[j, i] @ y

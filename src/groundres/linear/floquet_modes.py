@@ -1,0 +1,82 @@
+"""Floquet exponents with a frequency: the dominant fixed-frame harmonic of each mode.
+
+A characteristic exponent ``lambda = log(mu) / T`` of the periodic individual-blade
+equations is defined only modulo ``i W`` (W the rotor speed): the Floquet solution
+``y(t) = exp(lambda t) p(t)``, ``p`` T-periodic, can trade any harmonic
+``exp(i k W t)`` of ``p`` into the exponent. A damping ratio ``-Re lambda / |lambda|``
+needs one choice. Following the usual rotorcraft practice (Peters and Hohenemser,
+J. AHS 16, 1971; Bauchau and Nikishkov, J. AHS 46, 2001) the frequency is that of
+the harmonic carrying most of the mode's kinetic energy, here seen in the **fixed
+frame**: the fuselage coordinates as they are and the blade lags through their
+multiblade (Coleman) combinations, collective ``(1/n) sum zeta_k``, cyclic
+``(2/n) sum zeta_k (cos, sin)(h psi_k)`` and, for even n, differential
+``(1/n) sum (-1)^k zeta_k``. For identical blades (n >= 3) the periodic part in
+these coordinates is a single harmonic, so the exponents are exactly the
+multiblade eigenvalues (the test's oracle). For a two-bladed rotor the cyclic
+pair is not independent of the collective and differential; the choice is then
+the same rule applied to a redundant set of signals.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.ground import GroundModel, as_ground
+from .floquet import fundamental_samples
+
+__all__ = ["fixed_frame_exponents"]
+
+
+def _fixed_frame(ground: GroundModel, psi, q):
+    """Fixed-frame signals and their kinetic weights from displacements ``q`` (k, N, c)
+    at blade-1 azimuths ``psi`` (k,): ``(signals (k, S, c), weights (S,))``."""
+    n, m = ground.n_blades, ground.n_body
+    inertia = float(np.mean(ground.rotor.column("inertia")))
+    az = psi[:, None] + 2.0 * np.pi * np.arange(n) / n                 # (k, n)
+    lag = q[:, m:, :]
+    rows = [q[:, :m, :], lag.mean(axis=1, keepdims=True)]
+    weights = [np.diag(ground.body_mass), [n * inertia]]
+    for h in range(1, max(1, (n - 1) // 2) + 1):
+        for trig in (np.cos, np.sin):
+            rows.append((2.0 / n) * np.einsum("kb,kbc->kc", trig(h * az), lag)[:, None, :])
+            weights.append([0.5 * n * inertia])
+    if n % 2 == 0:
+        rows.append((lag * ((-1.0) ** np.arange(n))[None, :, None]).mean(axis=1,
+                                                                       keepdims=True))
+        weights.append([n * inertia])
+    return np.concatenate(rows, axis=1), np.concatenate([np.ravel(w) for w in weights])
+
+
+def fixed_frame_exponents(model, omega: float, *, h_lambda: float = 0.15) -> np.ndarray:
+    """Characteristic exponents at rotor speed ``omega``, each with the imaginary part of
+    its dominant fixed-frame harmonic (module docstring), by decreasing real part.
+
+    Parameters
+    ----------
+    model : GroundModel or Rotorcraft
+        Any n >= 2; dissimilar blades allowed.
+    omega : float
+        Rotor speed (rad/s; omega~ for a scaled model).
+
+    Returns
+    -------
+    ndarray of complex, shape (2N,)
+    """
+    ground = as_ground(model, linear=True)
+    w = float(omega)
+    size = ground.n_body + ground.n_blades
+    # enough samples for the harmonics of the fastest mode (|s| / W) with a margin
+    mass, damp, stiff = ground.periodic_matrices(w, np.zeros(1))
+    fastest = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(mass[0], stiff[0]))).max())
+    n_samples = int(max(32, 2 ** np.ceil(np.log2(4.0 * fastest / w + 8.0))))
+    tau, phi = fundamental_samples(ground, w, n_samples, h_lambda=h_lambda)
+    mu, vecs = np.linalg.eig(phi[-1])
+    lam0 = np.log(mu.astype(complex)) * w / (2.0 * np.pi)
+    states = phi[:-1] @ vecs                                            # (k, 2N, 2N)
+    periodic = states[:, :size, :] * np.exp(-lam0[None, None, :] * tau[:, None, None])
+    signals, weights = _fixed_frame(ground, w * tau, periodic)
+    spectrum = np.fft.fft(signals, axis=0) / n_samples                  # (k, S, 2N)
+    energy = np.einsum("s,ksc->kc", weights, np.abs(spectrum) ** 2)
+    harmonic = np.fft.fftfreq(n_samples, d=1.0 / n_samples)[np.argmax(energy, axis=0)]
+    lam = lam0 + 1j * harmonic * w
+    return lam[np.argsort(-lam.real, kind="stable")]

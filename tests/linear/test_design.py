@@ -1,0 +1,70 @@
+"""Design answers: the stability margin (refined) and its Floquet form.
+
+Oracles
+-------
+* the margin's refinement against a brute-force scan of the multiblade
+  eigenvalues on a fine grid (3001 speeds round the minimum): equal to 1e-9;
+* the Floquet exponents with their dominant fixed-frame harmonic against the
+  multiblade eigenvalues of identical rotors (n = 3 and 4, where the periodic part
+  in multiblade coordinates is one harmonic): every exponent to 1e-9 relative;
+* the Floquet margin of a nearly identical rotor (blade 1's damper 1e-6 smaller, so
+  that the Floquet route is taken) against the multiblade margin (1e-6),
+  and a failed damper (unstable band, independent bands) giving a negative one.
+"""
+
+import numpy as np
+import pytest
+
+from groundres import get_example
+from groundres.linear import unstable_bands
+from groundres.linear.design import stability_margin
+from groundres.linear.floquet_modes import fixed_frame_exponents
+from groundres.linear.modes import state_matrix_of
+
+EX = get_example("hammond1974")
+G = EX.ground
+LO, HI = EX.speed_range
+
+
+def _multiblade_roots(ground, w):
+    return np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(w)))
+
+
+def test_margin_refined_to_the_true_minimum():
+    m = stability_margin(G, np.linspace(LO, HI, 200))
+    fine = np.linspace(m.speed - 0.05, m.speed + 0.05, 3001)
+    ratios = []
+    for w in fine:
+        s = _multiblade_roots(G, w)
+        s = s[np.abs(s.imag) > 1e-12]
+        ratios.append((-s.real / np.abs(s)).min())
+    k = int(np.argmin(ratios))
+    assert 0 < k < fine.size - 1                   # an interior minimum
+    assert m.damping_ratio == pytest.approx(ratios[k], abs=1e-9)
+    assert m.speed == pytest.approx(fine[k], abs=1e-4)
+    assert m.mode == "regressive lag" and m.route == "multiblade"
+
+
+@pytest.mark.parametrize("n_blades, w", [(3, 20.0), (4, 7.0), (4, 30.0)])
+def test_fixed_frame_exponents_are_the_multiblade_roots(n_blades, w):
+    blade = G.rotor.blades[0]
+    from groundres.model.ground import Rotor
+    ground = G.with_rotor(Rotor.identical(n_blades, blade))
+    lam = fixed_frame_exponents(ground, w)
+    ref = _multiblade_roots(ground, w)
+    for value in ref:
+        assert np.min(np.abs(lam - value)) <= 1e-9 * np.abs(value).max() + 1e-9, value
+
+
+def test_floquet_margin():
+    grid = np.linspace(20.0, 32.0, 7)
+    mb = stability_margin(G, grid)
+    floq = stability_margin(G.with_rotor(G.rotor.with_blade(0, lag_damper=4067.5 * 0.999999)),
+                            grid)
+    assert floq.route == "floquet"
+    assert floq.damping_ratio == pytest.approx(mb.damping_ratio, abs=1e-6)
+    failed = G.with_rotor(G.rotor.with_blade(0, lag_damper=0.0))
+    band = unstable_bands(failed, 20.0, 32.5)
+    m = stability_margin(failed, grid)
+    assert m.damping_ratio < 0 and m.growth_rate > 0
+    assert band[0].low < m.speed < band[0].high

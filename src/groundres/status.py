@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ["Status"]
+__all__ = ["Status", "Outcome"]
 
 
 class Status(enum.Enum):
@@ -76,3 +76,21 @@ class Status(enum.Enum):
 
     def __str__(self) -> str:
         return self.code
+
+
+class Outcome:
+    """Mixin for a result whose ``success`` and ``message`` are its ``status``'s.
+
+    The dataclass using it declares ``status: Status``; a result with a more
+    specific message declares its own ``message`` field instead.
+    """
+
+    __slots__ = ()
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message

@@ -71,7 +71,7 @@ from ..model.elements import targets
 from ..model.ground import GroundModel, as_ground
 from ..model.units import rad_s_to_rpm
 from ..numerics.newton import fd_jacobian, newton
-from ..status import Status
+from ..status import Outcome, Status
 from ..validation import check_real, check_speeds
 from .describing import equivalent_damping
 
@@ -534,7 +534,7 @@ class _Track:
 # -- results ------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class EquivalentCycle:
+class EquivalentCycle(Outcome):
     """One limit cycle of the equivalent linearisation.
 
     Attributes
@@ -575,14 +575,6 @@ class EquivalentCycle:
     vector: np.ndarray = field(repr=False, default=None)
     unknowns: np.ndarray = field(repr=False, default=None)
     reference: int = 0
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     @property
     def lag_amplitude(self) -> float:

@@ -34,7 +34,7 @@ from ..model.ground import GroundModel
 from ..model.units import rad_s_to_rpm
 from ..numerics.continuation import pseudo_arclength
 from ..numerics.newton import fd_jacobian, newton
-from ..status import Status
+from ..status import Outcome, Status
 from ..validation import check_real
 from .equivalent import (EquivalentModel, EquivalentResponse, _cycle, _Track,
                          equivalent_response)
@@ -43,7 +43,7 @@ __all__ = ["EquivalentFold", "EquivalentBranch", "EquivalentDiagram", "equivalen
 
 
 @dataclass(frozen=True)
-class EquivalentFold:
+class EquivalentFold(Outcome):
     """A fold (turning point in speed) of a branch; ``index`` is its row in the branch.
 
     ``status``: ``CONVERGED`` when the fold was located, else ``FAILED``.
@@ -54,14 +54,6 @@ class EquivalentFold:
     scale: float
     index: int
     status: Status
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     def to_dict(self) -> dict:
         return {"speed": self.speed, "frequency": self.frequency, "scale": self.scale,

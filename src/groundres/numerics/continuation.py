@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..status import Status
+from ..status import Outcome, Status
 from .newton import fd_jacobian, newton
 
 __all__ = ["pseudo_arclength", "ContinuationResult", "Fold", "newton_corrector"]
@@ -34,7 +34,7 @@ __all__ = ["pseudo_arclength", "ContinuationResult", "Fold", "newton_corrector"]
 
 
 @dataclass(frozen=True)
-class Fold:
+class Fold(Outcome):
     """A fold (turning point) of the parameter ``u[param_index]`` along the curve.
 
     Attributes
@@ -58,14 +58,6 @@ class Fold:
     parameter: float
     status: Status
     residual: float
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     def to_dict(self) -> dict:
         return {"point": self.point.tolist(), "index": self.index,

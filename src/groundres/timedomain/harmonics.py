@@ -27,7 +27,7 @@ from ..numerics.spectra import spectrum
 from ..errors import ModelError
 from ..nonlinear.cycles import limit_cycles
 from ..model.rotorcraft import Rotorcraft
-from ..status import Status
+from ..status import Outcome, Status
 from .orbits import df_seed
 from .equations import blades_params, forced_params, mbc_params, quasilinear_amplitude
 from .kernel import integrate
@@ -83,7 +83,7 @@ def forced_comparison(b: float, wn: float, force: float, w: float, *,
 
 
 @dataclass(frozen=True)
-class HarmonicContent:
+class HarmonicContent(Outcome):
     """Amplitude spectrum of the settled x~ and the DF line (Fig. A1)."""
 
     omega: float
@@ -93,14 +93,6 @@ class HarmonicContent:
     df_frequency: float
     df_amplitude: float
     status: Status
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     @property
     def peak(self) -> tuple[float, float]:

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...errors import ModelError
-from ...status import Status
+from ...status import Outcome, Status
 from ..interrupt import STOP
 from ..jit import cached, compile_elsewhere
 from . import dop853 as _k
@@ -40,7 +40,7 @@ _STATUS = {_k.DONE: Status.END_REACHED, _k.UNDERFLOW: Status.STEP_UNDERFLOW,
 
 
 @dataclass(frozen=True)
-class OdeResult:
+class OdeResult(Outcome):
     """Result of :func:`solve` (scipy ``solve_ivp`` conventions).
 
     Attributes
@@ -65,14 +65,6 @@ class OdeResult:
     nfev: int
     nsteps: int
     nrejected: int
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     def to_dict(self) -> dict:
         return {"t": self.t.tolist(), "y": self.y.tolist(), "t_final": self.t_final,

@@ -125,6 +125,26 @@ def test_slow_ramp_follows_the_describing_function_branch():
         assert abs(r.env_amplitude[k] - df) < 0.06 * df
     assert r.final_state == "limit_cycle"
     assert r.jumps == ()
+    # which cycle: the stable (upper, #1 of 2) DF cycle at 1.65, held within its 6%
+    fc = r.final_cycle
+    df = limit_cycles(TONGUE, 1.65)
+    assert fc.method == "describing_function" and (fc.index, fc.n_cycles) == (1, len(df))
+    assert fc.amplitude == df[1].amplitude and df[1].stable
+    assert abs(fc.to_dict()["relative_difference"]) < 0.06
+
+
+def test_final_cycle_of_a_ground_model_is_the_equivalent_cycle():
+    """Oracle: the equivalent linearisation of the paper's model as a GroundModel is its
+    describing function (same cycle to 1e-8), and the held cycle is on it within the
+    DF's own error (6%, as above)."""
+    r = spinup(from_rotorcraft(TONGUE), 1.6, 1.65, 1e-3, init="x=0.8")
+    assert r.final_state == "limit_cycle"
+    fc = r.final_cycle
+    df = max(c.amplitude for c in limit_cycles(TONGUE, 1.65) if c.stable)
+    assert fc.method == "equivalent_linearisation" and fc.branch == "only"
+    assert fc.amplitude == pytest.approx(df, rel=1e-8)
+    assert abs(fc.held_amplitude / fc.amplitude - 1.0) < 0.06
+    assert r.to_dict()["final_cycle"]["index"] == fc.index
 
 
 def test_fast_ramp_is_a_speed_step():

@@ -11,7 +11,9 @@ model; a header line is skipped) replaces the ramp.
 
 JSON keys: ``peak_amplitude`` (x~, or metres), ``peak_amplitude_m`` and
 ``peak_lag_deg`` (dimensional), ``peak_at`` (omega~ or rpm), ``final_state``
-(``rest``, ``limit_cycle``, ``growing``), ``final_amplitude``, ``jumps`` (speeds
+(``rest``, ``limit_cycle``, ``growing``), ``final_amplitude``, ``final_cycle`` (which
+fixed-speed cycle a ``limit_cycle`` is: describing-function or equivalent-linearisation
+cycles at the final speed), ``jumps`` (speeds
 where the envelope jumps), ``linear_changes`` (level changes at the linear growth
 rate: a delayed onset from rest, a decay after the band; no jumps), ``status``.
 
@@ -196,6 +198,11 @@ def _print(out, si):
     if si:
         print(f"peak lag       {out['peak_lag_deg']:.4g} deg")
     print(f"final state    {out['final_state']}, amplitude {out['final_amplitude']:.4g}")
+    fc = out.get("final_cycle")
+    if fc is not None:
+        what = (f"{fc['branch']} stable cycle (#{fc['index']} of {fc['n_cycles']}), "
+                f"amplitude {fc['amplitude']:.4g}" if fc["index"] >= 0 else fc["message"])
+        print(f"final cycle    {fc['method'].replace('_', ' ')}: {what}")
     jumps = ", ".join(f"{j:.5g}" for j in out["jumps"]) or "none"
     print(f"jumps at       {jumps}{unit if out['jumps'] else ''}")
     if out["linear_changes"]:

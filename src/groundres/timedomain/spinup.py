@@ -33,7 +33,7 @@ function's, :func:`groundres.nonlinear.jumps.hysteresis`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -47,7 +47,7 @@ from ..validation import check_int, check_real
 from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 
-__all__ = ["SpinUp", "EnvelopeJump", "spinup", "envelope_jumps", "speed_history",
+__all__ = ["SpinUp", "EnvelopeJump", "FinalCycle", "final_cycle", "spinup", "envelope_jumps", "speed_history",
            "FINAL_STATES", "PassageStudy", "passage_study", "RateBound", "rate_for_peak",
            "JumpPair", "JumpComparison", "jump_comparison"]
 
@@ -80,6 +80,64 @@ class EnvelopeJump:
 
 
 @dataclass(frozen=True)
+class FinalCycle:
+    """The fixed-speed limit cycle a run ends on (:func:`final_cycle`).
+
+    The stable cycle at the final speed whose amplitude (of the envelope coordinate)
+    is nearest the held ``final_amplitude``: describing-function cycles
+    (:func:`groundres.nonlinear.limit_cycles`) for the paper's model, equivalent-
+    linearisation cycles (:func:`groundres.nonlinear.equivalent_cycles`) for a
+    GroundModel. ``index`` is its place among all ``n_cycles`` cycles at that speed
+    (ascending in amplitude; -1: none stable, ``message`` says why), ``branch`` among
+    the stable ones (``"only"``, ``"lower"``, ``"upper"``, ``"middle"``).
+    """
+
+    method: str
+    speed: float
+    index: int
+    n_cycles: int
+    branch: str
+    amplitude: float
+    frequency: float
+    held_amplitude: float
+    message: str = ""
+
+    def to_dict(self, si: bool = False) -> dict:
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        out["relative_difference"] = (self.held_amplitude / self.amplitude - 1.0
+                                      if self.amplitude > 0 else math.nan)
+        if si:
+            out |= {"speed": float(rad_s_to_rpm(self.speed)), "speed_rad_s": self.speed,
+                    "amplitude_m": self.amplitude,
+                    "frequency_hz": self.frequency / (2.0 * math.pi)}
+        return out
+
+
+def final_cycle(model, speed: float, coordinate: str, held: float) -> FinalCycle:
+    """The stable fixed-speed cycle at ``speed`` nearest the held amplitude ``held``
+    (:class:`FinalCycle`)."""
+    from ..nonlinear import equivalent_cycles, limit_cycles
+
+    paper = isinstance(model, Rotorcraft)
+    method = "describing_function" if paper else "equivalent_linearisation"
+    try:
+        found = limit_cycles(model, speed) if paper else equivalent_cycles(model, speed)
+    except ModelError as exc:
+        return FinalCycle(method, float(speed), -1, 0, "", math.nan, math.nan, held, str(exc))
+    amp = [c.amplitude if paper else c.body_amplitudes.get(coordinate, math.nan)
+           for c in found]
+    stable = [k for k, c in enumerate(found) if c.stable and np.isfinite(amp[k])]
+    if not stable:
+        return FinalCycle(method, float(speed), -1, len(amp), "", math.nan, math.nan, held,
+                          f"no stable {method.replace('_', ' ')} cycle at speed {speed:g}")
+    k = min(stable, key=lambda i: abs(amp[i] - held))
+    branch = ("only" if len(stable) == 1 else "lower" if k == stable[0] else
+              "upper" if k == stable[-1] else "middle")
+    return FinalCycle(method, float(speed), k, len(amp), branch, float(amp[k]),
+                      float(found[k].frequency), held)
+
+
+@dataclass(frozen=True)
 class SpinUp:
     """A spin-up or run-down and what it did (module docstring).
 
@@ -102,7 +160,8 @@ class SpinUp:
         Largest blade lag angle (rad; nan without kappa for the paper's multiblade form).
     final_state : str
         One of :data:`FINAL_STATES`; ``final_amplitude`` the half peak-to-peak
-        over the last 10 cycles held at the final speed.
+        over the last 10 cycles held at the final speed; ``final_cycle`` (a
+        :class:`FinalCycle`, or None) which fixed-speed cycle a ``limit_cycle`` is.
     jumps : tuple of EnvelopeJump
         Sudden level changes (nonlinear: a fold of the cycles).
     linear_changes : tuple of EnvelopeJump
@@ -136,6 +195,7 @@ class SpinUp:
     status: Status
     message: str
     nfev: int
+    final_cycle: FinalCycle | None = None
 
     @property
     def success(self) -> bool:
@@ -165,6 +225,8 @@ class SpinUp:
                "linear_changes": [j.speed for j in self.linear_changes],
                "linear_change_details": [j.to_dict() for j in self.linear_changes],
                "speed_from": self.speed_from, "speed_to": self.speed_to,
+               "final_cycle": None if self.final_cycle is None else
+               self.final_cycle.to_dict(self.si),
                "duration": float(self.t_ramp), "status": self.status.code,
                "success": self.success, "message": self.message, "nfev": self.nfev}
         if self.si:
@@ -298,7 +360,8 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
            kinematics: str = "linear", rtol: float = 1e-8, atol: float = 1e-11,
            samples_per_period: int = 32, hold: float | None = None,
            hold_max: float | None = None, floor: float = 1e-3, settle_tol: float = 1e-3,
-           ceiling: float | None = None, jump_window: float | None = None) -> SpinUp:
+           ceiling: float | None = None, jump_window: float | None = None,
+           identify: bool = True) -> SpinUp:
     """Spin the rotor up (or run it down) and follow the motion (module docstring).
 
     Parameters
@@ -327,6 +390,9 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         above ``ceiling`` (default 1e3 model units).
     jump_window : float, optional
         The speed interval of :func:`envelope_jumps` (default 4% of the speed path).
+    identify : bool
+        Name the fixed-speed cycle a ``limit_cycle`` ends on (:func:`final_cycle`;
+        about 1 s for a GroundModel's equivalent cycles, off in the passage studies).
     """
     spd, t_ramp, w0, w1 = _profile(speed_from, speed_to, rate, profile)
     if isinstance(model, Rotorcraft):
@@ -366,8 +432,11 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     held = _hold(p, t, states, j, dt, hold, hold_max, floor, settle_tol, ceiling,
                  _linear_rate(model, w1), opts)
     t, states, final, amp, status, nfev2 = held
-    return _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final, amp,
-                   status, status.message, nfev + nfev2, jump_window)
+    res = _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final, amp,
+                  status, status.message, nfev + nfev2, jump_window)
+    if identify and final == "limit_cycle":
+        res = replace(res, final_cycle=final_cycle(model, w1, res.coordinate, amp))
+    return res
 
 
 def _paper_lags(model, equations):
@@ -658,6 +727,7 @@ def passage_study(model, speed_from: float, speed_to: float, rates, **options) -
     largest stable limit cycle met on the way.
     """
     rates = np.atleast_1d(np.asarray(rates, dtype=float))
+    options.setdefault("identify", False)
     rows = []
     for r in rates:
         try:
@@ -714,6 +784,7 @@ def rate_for_peak(model, speed_from: float, speed_to: float, bound: float, *,
     lo, hi = (check_real("rate_range", r, 0.0, low_open=True) for r in rate_range)
     if not hi > lo:
         raise ModelError(f"rate_range must be (low, high) with low < high, got {rate_range!r}")
+    options.setdefault("identify", False)
     peak = lambda r: spinup(model, speed_from, speed_to, r, **options).peak_amplitude  # noqa
     p_lo, p_hi = peak(lo), peak(hi)
     if (p_lo > bound) == (p_hi > bound):

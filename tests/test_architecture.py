@@ -1,12 +1,14 @@
-"""The package layout holds in fact (issue 8): subpackages import only from the layers
-below them, generic numerics know nothing of rotors, no private name crosses a
-subpackage boundary, matplotlib only in plots/ (and the CLI's figure saving).
+"""The package layout holds in fact: subpackages import only from the layers below them,
+generic numerics know nothing of rotors, no private name crosses a subpackage boundary,
+matplotlib only in plots/ (and the CLI's figure saving), and no two modules import each
+other, directly or round a loop, counting imports inside functions.
 
 Oracle: the import statements themselves, parsed with ``ast`` from the source files.
 """
 
 import ast
 import os
+import sys
 
 import groundres
 
@@ -91,3 +93,75 @@ def test_matplotlib_stays_at_the_edge():
 def test_top_level_is_small():
     files = [f for f in os.listdir(ROOT) if f.endswith(".py")]
     assert len(files) <= 12, files
+
+
+#: The one module cycle left, through function-level imports: linear.eigen imports
+#: linear.floquet (the individual-blade bands) and floquet imports eigen back.
+ALLOWED_CYCLES = [{"linear.eigen", "linear.floquet"}]
+
+
+def _module_graph():
+    """``{module: {module it imports}}``, dotted below groundres, every import counted."""
+    def exists(parts, suffix):
+        return bool(parts) and os.path.isfile(os.path.join(ROOT, *parts) + suffix)
+
+    graph = {}
+    for parts, module, names in _imports():
+        me = ".".join(parts[:-1] + ([] if parts[-1] == "__init__.py" else [parts[-1][:-3]]))
+        out = graph.setdefault(me or "groundres", set())
+        if module is None:          # ``import groundres.x.y`` (rare) or a third party
+            targets = [n.split(".")[1:] for n in names if n.split(".")[0] == "groundres"]
+        else:
+            inside = module[1:]
+            targets = [inside] + [inside + [n] for n in names
+                                  if exists(inside + [n], ".py")
+                                  or exists(inside + [n], os.sep + "__init__.py")]
+        out.update(t for t in (".".join(t) or "groundres" for t in targets) if t != me)
+    return graph
+
+
+def _strongly_connected(graph):
+    """Tarjan's components of more than one module (each one holds a cycle)."""
+    index, low, stack, on, found = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = set()
+            while not comp or w != v:
+                w = stack.pop()
+                on.discard(w)
+                comp.add(w)
+            if len(comp) > 1:
+                found.append(comp)
+
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(limit, 10 * len(graph)))
+    try:
+        for v in list(graph):
+            if v not in index:
+                visit(v)
+    finally:
+        sys.setrecursionlimit(limit)
+    return found
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    """The check below can fail: a constructed loop a -> b -> c -> a is found."""
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert _strongly_connected(graph) == [{"a", "b", "c"}]
+
+
+def test_no_import_cycles_counting_function_level_imports():
+    graph = _module_graph()
+    assert "model.ground" in graph and "model.elements" in graph["model.ground"]
+    cycles = _strongly_connected(graph)
+    assert [c for c in cycles if c not in ALLOWED_CYCLES] == []

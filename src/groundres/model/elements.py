@@ -19,7 +19,7 @@ motion, such as a relief valve, adds it there for the linear analyses:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -154,8 +154,6 @@ def linearised(model):
     left out, as are laws without a linear part (the quadratic damper): the
     zero solution's stability is then that of the rest of the model.
     """
-    from .ground import Fuselage
-
     if not model.elements:
         return model
     fus = model.fuselage
@@ -178,5 +176,6 @@ def linearised(model):
             stiff += k * np.outer(t.vector, t.vector)
     if not changed:
         return model
-    fus = Fuselage(mass=fus.mass, damping=damp, stiffness=stiff, hub=fus.hub, names=fus.names)
-    return model.with_fuselage(fus).with_rotor(rotor)
+    # replace, not Fuselage(...): this module knows the model only through its
+    # attributes, so that model.ground imports it and not the other way round
+    return model.with_fuselage(replace(fus, damping=damp, stiffness=stiff)).with_rotor(rotor)

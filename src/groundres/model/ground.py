@@ -38,6 +38,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_int, check_real
+from .elements import Element, linearised
 
 __all__ = ["Blade", "Rotor", "Fuselage", "GroundModel", "from_rotorcraft", "as_ground",
            "multiblade_coordinates"]
@@ -510,8 +511,6 @@ def from_rotorcraft(model) -> GroundModel:
                    for nb in model.blade_dampings)
     fuselage = Fuselage(mass=[[1.0]], damping=[[2.0 * model.n0]], stiffness=[[1.0]],
                         hub=[[1.0], [0.0]], names=("x",))
-    from .elements import Element
-
     return GroundModel(fuselage=fuselage, rotor=Rotor(blades),
                        elements=(Element(law=model.damper, at="x"),), name="rotorcraft",
                        units="scaled")
@@ -525,7 +524,5 @@ def as_ground(model, *, linear: bool = False) -> GroundModel:
     """
     ground = model if isinstance(model, GroundModel) else from_rotorcraft(model)
     if linear:
-        from .elements import linearised
-
         ground = linearised(ground)
     return ground

@@ -196,7 +196,7 @@ def test_dimensional_routes_agree_in_si():
     zeta = si.states[:, m:m + n]
     cyclic = np.max(np.abs(zeta - zeta.mean(axis=1, keepdims=True)))
     assert cyclic == pytest.approx(paper.peak_lag, rel=2e-3)
-    assert si.peak_lag > cyclic
+    assert si.peak_lag_dynamic == cyclic and si.peak_lag > cyclic
     d = si.to_dict()
     assert d["peak_amplitude_m"] == d["peak_amplitude"]
     assert d["rpm_from"] == pytest.approx(100.0)
@@ -298,6 +298,8 @@ def test_cli_json_dimensional_and_profile(capsys, tmp_path):
         assert rc == 0
         assert {"peak_amplitude_m", "peak_lag_deg", "peak_at", "jumps"} <= set(d)
         assert 100.0 <= d["peak_at"] <= 300.0
+        # the total includes the collective lag the drive torque I W' bends the blades to
+        assert d["peak_lag_dynamic_deg"] < d["peak_lag_deg"]
 
 
 @pytest.mark.parametrize("argv, name", [

@@ -9,8 +9,9 @@ terms, ``--omega-from``, ``--omega-to`` and ``--rate`` in omega~ per unit tau.
 ``--profile FILE.csv`` (columns ``time_s,rpm``, or ``tau,omega`` for the paper's
 model; a header line is skipped) replaces the ramp.
 
-JSON keys: ``peak_amplitude`` (x~, or metres), ``peak_amplitude_m`` and
-``peak_lag_deg`` (dimensional), ``peak_at`` (omega~ or rpm), ``final_state``
+JSON keys: ``peak_amplitude`` (x~, or metres), ``peak_amplitude_m``, ``peak_lag_deg``
+and ``peak_lag_dynamic_deg`` (dimensional: all the blade lag, and its ground-resonance
+part without the collective lag the drive torque bends the blades to), ``peak_at`` (omega~ or rpm), ``final_state``
 (``rest``, ``limit_cycle``, ``growing``), ``final_amplitude``, ``final_cycle`` (which
 fixed-speed cycle a ``limit_cycle`` is: describing-function or equivalent-linearisation
 cycles at the final speed), ``jumps`` (speeds
@@ -196,7 +197,8 @@ def _print(out, si):
     peak = f"{out['peak_amplitude']:.6g}" + (" m" if si else " (x~)")
     print(f"peak           {peak} at {out['peak_at']:.6g}{unit}")
     if si:
-        print(f"peak lag       {out['peak_lag_deg']:.4g} deg")
+        print(f"peak lag       {out['peak_lag_deg']:.4g} deg (with the drive torque's "
+              f"collective lag), ground resonance {out['peak_lag_dynamic_deg']:.4g} deg")
     print(f"final state    {out['final_state']}, amplitude {out['final_amplitude']:.4g}")
     fc = out.get("final_cycle")
     if fc is not None:

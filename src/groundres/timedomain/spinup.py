@@ -156,8 +156,13 @@ class SpinUp:
         The envelope over the profile: cycle peak times, speeds and amplitudes.
     peak_amplitude, peak_speed, peak_time : float
         The largest cycle amplitude of the whole run and where it occurs.
-    peak_lag : float
-        Largest blade lag angle (rad; nan without kappa for the paper's multiblade form).
+    peak_lag, peak_lag_dynamic : float
+        Largest blade lag angle (rad; nan without kappa for the paper's multiblade
+        form); ``peak_lag`` all of it, ``peak_lag_dynamic`` the ground-resonance part,
+        the lags less their mean over the blades: an individual-blade model also
+        carries the collective lag the drive torque ``I W'`` bends the blades to
+        (quasi-static, no hub motion; 13 deg of hammond1974's 100->300 rpm in 10 s),
+        which the multiblade Eqs. (21)-(23) do not have.
     final_state : str
         One of :data:`FINAL_STATES`; ``final_amplitude`` the half peak-to-peak
         over the last 10 cycles held at the final speed; ``final_cycle`` (a
@@ -196,6 +201,7 @@ class SpinUp:
     message: str
     nfev: int
     final_cycle: FinalCycle | None = None
+    peak_lag_dynamic: float = math.nan
 
     @property
     def success(self) -> bool:
@@ -219,6 +225,7 @@ class SpinUp:
         out = {"route": self.route, "init": self.init, "coordinate": self.coordinate,
                "peak_amplitude": self.peak_amplitude, "peak_at": self.peak_speed,
                "peak_time": self.peak_time, "peak_lag_rad": self.peak_lag,
+               "peak_lag_dynamic_rad": self.peak_lag_dynamic,
                "final_state": self.final_state, "final_amplitude": self.final_amplitude,
                "jumps": [j.speed for j in self.jumps],
                "jump_details": [j.to_dict() for j in self.jumps],
@@ -234,6 +241,7 @@ class SpinUp:
             out |= {"peak_amplitude_m": self.peak_amplitude, "peak_at": rpm(self.peak_speed),
                     "peak_at_rad_s": self.peak_speed, "peak_time_s": self.peak_time,
                     "peak_lag_deg": math.degrees(self.peak_lag),
+                    "peak_lag_dynamic_deg": math.degrees(self.peak_lag_dynamic),
                     "final_amplitude_m": self.final_amplitude,
                     "jumps": [rpm(j.speed) for j in self.jumps],
                     "jump_details": [_rpm_details(j) for j in self.jumps],
@@ -556,12 +564,13 @@ def _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final,
     ramp = cyc.t_peak <= t_ramp
     env_t, env_a = cyc.t_peak[ramp], cyc.amplitude[ramp]
     env_w = speed_history(env_t, spd)[0]
-    if lag_of is None:
-        peak_lag = math.nan
-    else:
+    peak_lag = dynamic = math.nan
+    if lag_of is not None:
         lags = lag_of(t[ok], states[ok], psi[ok]) if route == "mbc" else lag_of(t[ok],
                                                                                states[ok])
         peak_lag = float(np.max(np.abs(lags))) if lags.size else 0.0
+        dynamic = float(np.max(np.abs(lags - lags.mean(axis=1, keepdims=True)))) \
+            if lags.size else 0.0
     growth = lambda ws: [_linear_rate(model, float(w)) for w in ws]
     found = envelope_jumps(env_t, env_w, env_a, window=jump_window, growth=growth)
     jumps = [j for j in found if not j.linear]
@@ -573,7 +582,7 @@ def _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final,
                   peak_speed=float(speed_history(np.array([t_pk]), spd)[0][0]),
                   peak_time=t_pk, peak_lag=peak_lag, final_state=final, final_amplitude=amp,
                   jumps=tuple(jumps), linear_changes=linear, status=status,
-                  message=message, nfev=int(nfev))
+                  message=message, nfev=int(nfev), peak_lag_dynamic=dynamic)
 
 
 def envelope_jumps(t, speed, amplitude, *, window: float | None = None,

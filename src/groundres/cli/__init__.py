@@ -22,7 +22,7 @@ from ..errors import ConvergenceError, ModelError
 __all__ = ["main", "COMMANDS"]
 
 COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report",
-            "reliability", "spinup")
+            "reliability", "spinup", "design")
 
 #: examples shown at the end of each command's --help (tests/cli check that they parse)
 EXAMPLES = {
@@ -50,6 +50,9 @@ EXAMPLES = {
                "--quick"),
     "reliability": ("groundres reliability --model heli.toml --samples 4096 --out rel.nc",
                     "groundres reliability --model heli.toml --samples 10000 --dask --json"),
+    "design": ("groundres design --example hammond1974",
+               "groundres design --model heli.toml --rpm 150:350 --json",
+               "groundres design --example hammond1974 --only lag,margin --json"),
     "spinup": ("groundres spinup --example tongue1984 --omega-from 0.8 --omega-to 2 --rate 1e-3 "
                "--json",
                "groundres spinup --example hammond1974_hydraulic --rpm-from 150 --rpm-to 330 "

@@ -6,6 +6,8 @@ CLI contract of every command); the passage-study JSON equals the library's
 ``passage_study`` / ``rate_for_peak`` for the same inputs.
 """
 
+import math
+
 import pytest
 
 from groundres.cli import main
@@ -48,3 +50,46 @@ def test_bad_profile_names_file_line_and_form(capsys, tmp_path, text, line, word
                    str(csv), f"line {line}", *words)
     if "columns" in words[0]:
         assert "time_s,rpm" in err
+
+
+def test_rates_and_peak_bound_equal_the_library(capsys):
+    import json
+
+    import groundres.io as gio
+    from groundres.timedomain.spinup import passage_study, rate_for_peak
+
+    code, out, err = _run(capsys, TONGUE + ["--init", "x0=0.01", "--rates", "1e-2,3e-2,0.1",
+                                            "--peak-bound", "0.1", "--json"])
+    assert code == 0, err
+    d = json.loads(out)
+    model = gio.load_model(gio.shipped_model_path("tongue1984")).model
+    opts = dict(init="x0=0.01", rtol=1e-8, atol=1e-8 * 1e-3)       # as the CLI
+    ref = passage_study(model, 0.8, 2.0, [1e-2, 3e-2, 0.1], **opts)
+    assert d["passage"]["peak_amplitude"] == ref.peak_amplitude.tolist()
+    assert d["passage"]["final_state"] == list(ref.final_state)
+    rb = rate_for_peak(model, 0.8, 2.0, 0.1, rate_range=(1e-2, 0.1), **opts)
+    assert d["rate_bound"]["rate"] == rb.rate and rb.safe == d["rate_bound"]["safe"]
+
+
+def test_rates_of_a_dimensional_model_are_rpm_per_s(capsys):
+    import json
+
+    code, out, err = _run(capsys, ["spinup", "--example", "hammond1974_hydraulic",
+                                   "--rpm-from", "200", "--rpm-to", "300", "--init",
+                                   "x=0.001,y=0.001", "--rates", "50,500", "--json"])
+    assert code == 0, err
+    ps = json.loads(out)["passage"]
+    assert ps["rates"] == pytest.approx([50.0, 500.0])
+    assert ps["rates_rad_s2"] == pytest.approx([50.0 * math.pi / 30, 500.0 * math.pi / 30])
+    assert all(200.0 <= w <= 300.0 for w in ps["peak_at"])
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--rates", "1e-2", "--rate", "1e-2"], ("--rate",)),
+    (["--rates", "1e-2,abc"], ("--rates", "'abc'")),
+    (["--rates", "1e-2,-1"], ("--rates", "(0, 1e+06]")),
+    (["--peak-bound", "-1"], ("--peak-bound",)),
+    (["--peak-bound", "0.1", "--rates", "1e-2"], ("--peak-bound", "LOW,HIGH")),
+])
+def test_bad_study_input(capsys, extra, words):
+    _refused(capsys, TONGUE + extra, *words)

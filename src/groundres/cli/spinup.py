@@ -61,6 +61,14 @@ def register(sub) -> None:
                                                                       "(0, 1e3]")
     p.add_argument("--rate", metavar="R", help="ramp rate > 0, at most 1e6: rpm/s, or omega~ "
                                                "per unit tau (the sign follows from and to)")
+    p.add_argument("--rates", metavar="R1,R2,...",
+                   help="passage study instead of one ramp: the peak at each rate (units "
+                        "of --rate); with --peak-bound the bracket searched (lowest, "
+                        "highest)")
+    p.add_argument("--peak-bound", dest="peak_bound", metavar="B",
+                   help="the ramp rate at which the peak meets B (m, or x~), by bisection "
+                        "in log rate over --rates (default 1e-4..1 per tau, 0.1..1000 "
+                        "rpm/s): faster ramps are usually the safe side")
     p.add_argument("--profile", metavar="FILE.csv",
                    help="speed table instead of a ramp: time_s,rpm (tau,omega for a "
                         "nondimensional model), times from 0 increasing")
@@ -134,11 +142,15 @@ def _ramp(args, dimensional):
             "nondimensional (give --omega-from/--omega-to)"
         raise ModelError(f"this model is {kind}")
     values = [getattr(args, n[2:].replace("-", "_")) for n in names]
+    study = args.rates is not None or args.peak_bound is not None
+    if study and (args.profile is not None or args.rate is not None):
+        raise ModelError("--rates/--peak-bound take the place of --rate (and of --profile): "
+                         "give from, to and the rates")
     if args.profile is not None:
         if any(v is not None for v in values) or args.rate is not None:
             raise ModelError("give --profile or a ramp (from, to, --rate), not both")
         return None
-    for n, v in zip(names + ("--rate",), values + [args.rate]):
+    for n, v in zip(names + ("--rate",), values + ["study" if study else args.rate]):
         if v is None:
             raise ModelError(f"{n} is required (or give --profile FILE.csv)")
     hi = 1e5 if dimensional else 1e3
@@ -146,13 +158,49 @@ def _ramp(args, dimensional):
             for n, v in zip(names, values))
     if a == b:
         raise ModelError(f"{names[1]} must differ from {names[0]}, got {b:g} for both")
-    rate = check_real("--rate", parse_float("--rate", args.rate), 0.0, 1e6, low_open=True)
-    if dimensional:
-        return float(rpm_to_rad_s(a)), float(rpm_to_rad_s(b)), float(rpm_to_rad_s(rate))
-    return a, b, rate
+    rate = None if study else _rate("--rate", args.rate)
+    conv = (lambda v: float(rpm_to_rad_s(v))) if dimensional else float
+    return conv(a), conv(b), None if rate is None else conv(rate)
+
+
+def _rate(name, text):
+    return check_real(name, parse_float(name, text), 0.0, 1e6, low_open=True)
+
+
+def _rates(args, dimensional):
+    """``(rates or None, bracket)`` of a passage study, in model units."""
+    from ..model.units import rpm_to_rad_s
+
+    rates = None
+    if args.rates is not None:
+        rates = [_rate("--rates", v.strip()) for v in args.rates.split(",") if v.strip()]
+        if not rates:
+            raise ModelError(f"--rates must be a list R1,R2,... of rates > 0, got "
+                             f"{args.rates!r}")
+    bracket = (min(rates), max(rates)) if rates else \
+        ((0.1, 1000.0) if dimensional else (1e-4, 1.0))
+    if args.peak_bound is not None and not bracket[1] > bracket[0]:
+        raise ModelError(f"--peak-bound needs --rates LOW,HIGH with LOW < HIGH (the rates "
+                         f"searched), got {args.rates!r}")
+    conv = (lambda v: np.asarray(rpm_to_rad_s(v), dtype=float)) if dimensional else \
+        np.asarray
+    return (None if rates is None else conv(rates)), tuple(float(v) for v in conv(bracket))
 
 
 _KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
+
+
+def _model(args, target, rtol):
+    """``(model, spinup options)`` of the route (paper's Rotorcraft or a GroundModel)."""
+    opts = dict(init=args.init, rtol=rtol, atol=rtol * 1e-3)
+    if target.rotorcraft is not None and not target.dimensional:
+        if args.equations != "mbc":
+            target.rotorcraft.require_kappa(f"--equations {args.equations}")
+        return target.rotorcraft, opts | {"equations": args.equations}
+    if args.init is not None and args.init.startswith(("x0=", "lco:")):
+        raise ModelError(f"--init {args.init!r} is for the nondimensional model; this "
+                         f"one takes NAME=VALUE,... (e.g. x=0.05)")
+    return target.ground, opts | {"kinematics": _KINEMATICS[args.equations]}
 
 
 def run(args) -> int:
@@ -163,20 +211,13 @@ def run(args) -> int:
     ramp = _ramp(args, dimensional)
     rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
     check_plot_path(args.plot)
+    if args.rates is not None or args.peak_bound is not None:
+        return _study(args, target, ramp[:2], rtol)
     profile = None if ramp is not None else read_profile(args.profile, dimensional)
     ramp = ramp or (None, None, None)
     start = time.perf_counter()
-    if target.rotorcraft is not None and not dimensional:
-        if args.equations != "mbc":
-            target.rotorcraft.require_kappa(f"--equations {args.equations}")
-        res = spinup(target.rotorcraft, *ramp, profile=profile, init=args.init,
-                     equations=args.equations, rtol=rtol, atol=rtol * 1e-3)
-    else:
-        if args.init is not None and args.init.startswith(("x0=", "lco:")):
-            raise ModelError(f"--init {args.init!r} is for the nondimensional model; this "
-                             f"one takes NAME=VALUE,... (e.g. x=0.05)")
-        res = spinup(target.ground, *ramp, profile=profile, init=args.init,
-                     kinematics=_KINEMATICS[args.equations], rtol=rtol, atol=rtol * 1e-3)
+    model, opts = _model(args, target, rtol)
+    res = spinup(model, *ramp, profile=profile, **opts)
     out = {"model": target.ground.name} | res.to_dict()
     out["elapsed_s"] = time.perf_counter() - start
     if args.plot:
@@ -189,6 +230,52 @@ def run(args) -> int:
     else:
         _print(out, dimensional)
     return 0 if res.success else 3
+
+
+def _study(args, target, ramp, rtol) -> int:
+    """``--rates`` (peak against rate) and ``--peak-bound`` (the rate meeting a bound)."""
+    from ..timedomain.spinup import passage_study, rate_for_peak
+
+    si = target.dimensional
+    if args.plot:
+        raise ModelError("--plot draws one ramp; not with --rates/--peak-bound")
+    rates, bracket = _rates(args, si)
+    bound = None if args.peak_bound is None else check_real(
+        "--peak-bound", parse_float("--peak-bound", args.peak_bound), 0.0, 1e6,
+        low_open=True)
+    model, opts = _model(args, target, rtol)
+    start = time.perf_counter()
+    out, ok = {"model": target.ground.name}, True
+    if rates is not None:
+        study = passage_study(model, *ramp, rates, **opts)
+        out["passage"], ok = study.to_dict(si), study.success
+    if bound is not None:
+        rb = rate_for_peak(model, *ramp, bound, rate_range=bracket, **opts)
+        out["rate_bound"], ok = rb.to_dict(si), ok and rb.success
+    out["elapsed_s"] = time.perf_counter() - start
+    if args.json:
+        emit_json(out)
+    else:
+        _print_study(out, si)
+    return 0 if ok else 3
+
+
+def _print_study(out, si):
+    per = "rpm/s" if si else "per tau"
+    if "passage" in out:
+        ps = out["passage"]
+        print(f"{'rate, ' + per:>16} {'peak':>12} {'at':>10}  final")
+        for r, a, w, f in zip(ps["rates"], ps["peak_amplitude"], ps["peak_at"],
+                              ps["final_state"]):
+            print(f"{r:16.6g} {a:12.6g} {w:10.6g}  {f}")
+    if "rate_bound" in out:
+        rb = out["rate_bound"]
+        if rb["success"]:
+            side = "faster" if rb["safe"] == "faster" else "slower"
+            print(f"peak {rb['bound']:g}{' m' if si else ''} at rate {rb['rate']:.5g} {per}: "
+                  f"{side} ramps keep the peak below it (peak {rb['peak_amplitude']:.5g})")
+        else:
+            print(f"peak bound: {rb['message']}")
 
 
 def _print(out, si):

@@ -720,12 +720,20 @@ class PassageStudy:
     def success(self) -> bool:
         return all(s.success for s in self.statuses)
 
-    def to_dict(self) -> dict:
-        return {"speed_from": self.speed_from, "speed_to": self.speed_to,
-                "rates": self.rates.tolist(), "peak_amplitude": self.peak_amplitude.tolist(),
-                "peak_at": self.peak_speed.tolist(), "final_state": list(self.final_state),
-                "status": [s.code for s in self.statuses], "messages": list(self.messages),
-                "success": self.success}
+    def to_dict(self, si: bool = False) -> dict:
+        """Lists for JSON; ``si``: speeds in rpm and rates in rpm/s (``*_rad_s`` twins)."""
+        out = {"speed_from": self.speed_from, "speed_to": self.speed_to,
+               "rates": self.rates.tolist(), "peak_amplitude": self.peak_amplitude.tolist(),
+               "peak_at": self.peak_speed.tolist(), "final_state": list(self.final_state),
+               "status": [s.code for s in self.statuses], "messages": list(self.messages),
+               "success": self.success}
+        if si:
+            rpm = lambda w: np.asarray(rad_s_to_rpm(w), dtype=float).tolist()  # noqa: E731
+            out |= {"rates": rpm(self.rates), "rates_rad_s2": self.rates.tolist(),
+                    "peak_at": rpm(self.peak_speed), "peak_at_rad_s": out["peak_at"],
+                    "peak_amplitude_m": out["peak_amplitude"],
+                    "rpm_from": rpm(self.speed_from), "rpm_to": rpm(self.speed_to)}
+        return out
 
 
 def passage_study(model, speed_from: float, speed_to: float, rates, **options) -> PassageStudy:
@@ -773,11 +781,17 @@ class RateBound:
     def success(self) -> bool:
         return self.status.success
 
-    def to_dict(self) -> dict:
-        return {"bound": self.bound, "rate": self.rate, "peak_amplitude": self.peak_amplitude,
-                "bracket": list(self.bracket), "safe": self.safe,
-                "iterations": self.iterations, "status": self.status.code,
-                "success": self.success, "message": self.message}
+    def to_dict(self, si: bool = False) -> dict:
+        """Scalars for JSON; ``si``: rates in rpm/s (``*_rad_s2`` twins)."""
+        out = {"bound": self.bound, "rate": self.rate, "peak_amplitude": self.peak_amplitude,
+               "bracket": list(self.bracket), "safe": self.safe,
+               "iterations": self.iterations, "status": self.status.code,
+               "success": self.success, "message": self.message}
+        if si:
+            out |= {"rate": float(rad_s_to_rpm(self.rate)), "rate_rad_s2": self.rate,
+                    "bracket": [float(rad_s_to_rpm(r)) for r in self.bracket],
+                    "bracket_rad_s2": list(self.bracket), "bound_m": self.bound}
+        return out
 
 
 def rate_for_peak(model, speed_from: float, speed_to: float, bound: float, *,

@@ -51,6 +51,22 @@ def test_model_file_and_rpm(tmp_path, capsys):
     assert "5 points" in capsys.readouterr().out
 
 
+def test_rad_s_is_the_same_axis_as_rpm(tmp_path, capsys):
+    """--rad-s R equals --rpm R 30/pi (the oracle: the unit conversion by hand)."""
+    from groundres.io import shipped_model_path
+    path = shipped_model_path("hammond1974_x")
+    a, b = tmp_path / "a.nc", tmp_path / "b.nc"
+    assert main(["sweep", "--model", path, "--analysis", "linear", "--rad-s", "20:30:3",
+                 "--out", str(a), "--quiet"]) == 0
+    rpm = ":".join(repr(w * 30 / np.pi) for w in (20.0, 30.0))
+    assert main(["sweep", "--model", path, "--analysis", "linear", "--rpm", rpm + ":3",
+                 "--out", str(b), "--quiet"]) == 0
+    da, db = xr.load_dataset(a), xr.load_dataset(b)
+    np.testing.assert_allclose(da["rpm"].values, np.linspace(20, 30, 3) * 30 / np.pi,
+                               rtol=1e-12)
+    np.testing.assert_allclose(da["omega"].values, db["omega"].values, rtol=1e-12)
+
+
 @pytest.mark.parametrize("extra,fragment", [
     (["--analysis", "eigen"], "analysis must be one of"),
     (["--analysis", "lco", "--grid", "nb"], "--grid must be NAME=lo:hi:count"),
@@ -60,6 +76,8 @@ def test_model_file_and_rpm(tmp_path, capsys):
     (["--analysis", "lco", "--grid", "nb=-1"], "nb must be in [0, inf), got -1"),
     (["--analysis", "lco", "--omega", "8:0.5"], "omega range must have lo < hi"),
     (["--analysis", "lco", "--rpm", "100:200"], "--rpm needs a dimensional model"),
+    (["--analysis", "lco", "--rad-s", "10:20"], "--rad-s needs a dimensional model"),
+    (["--analysis", "lco", "--rpm", "100", "--omega", "1"], "give one of --omega, --rpm"),
     (["--analysis", "lco", "--chunk-size", "0"], "--chunk-size must be an integer >= 1"),
     (["--analysis", "lco", "--workers", "x"], "--workers must be an integer >= 1"),
     (["--analysis", "lco", "--scheduler", "nohost"], "scheduler must be an address like"),

@@ -21,6 +21,7 @@ __all__ = [
     "Target",
     "target_from_args",
     "target_speeds",
+    "example_omega_tilde",
     "add_model_options",
     "model_from_args",
     "add_omega_option",
@@ -332,6 +333,18 @@ def target_speeds(args, target: Target, *, default_count: int = 200) -> np.ndarr
     if name == "omega":
         return target.to_ground_speed(values)
     return values
+
+
+def example_omega_tilde(args, example, *, default_count: int = 200) -> np.ndarray:
+    """omega~ of ``--omega``/``--rpm``/``--rad-s`` for ``example`` (as :func:`target_speeds`,
+    the same checks and messages); default its range, ``default_count`` speeds."""
+    target = Target(ground=example.ground, rotorcraft=example.model,
+                    helicopter=example.helicopter, example=example)
+    speeds = target_speeds(args, target, default_count=default_count)
+    if target.dimensional and target.helicopter is None:
+        raise ModelError(f"{example.name!r} has no helicopter p0 for omega~; this analysis "
+                         f"needs one")
+    return np.asarray(target.to_omega_tilde(speeds), dtype=float)
 
 
 #: Most speeds of one range: a linear analysis of 20000 speeds takes seconds; a

@@ -24,8 +24,8 @@ import numpy as np
 
 from ..validation import check_int
 from ..errors import ModelError
-from ._common import (check_out_path, emit_json, example_names, int_option, parse_float,
-                      parse_omega)
+from ._common import (add_omega_option, check_out_path, emit_json, example_names,
+                      example_omega_tilde, int_option, parse_float)
 
 __all__ = ["register", "run", "add_source_options", "example_from_args", "parse_grid"]
 
@@ -76,21 +76,6 @@ def parse_grid(items) -> list:
     return grid
 
 
-def speeds_from_args(args, example):
-    """``--omega`` (nondimensional) or ``--rpm`` (needs a helicopter); default the range."""
-    from ..model.rotorcraft import rpm_to_rad_s
-
-    if args.rpm is not None:
-        if example.helicopter is None:
-            raise ModelError(f"--rpm needs a dimensional model (a helicopter); "
-                             f"{example.name!r} is nondimensional, use --omega")
-        rpm = parse_omega(args.rpm, name="rpm")
-        return example.helicopter.omega_tilde(rpm_to_rad_s(rpm))
-    if args.omega is None:
-        return np.linspace(*example.omega_range, 200)
-    return parse_omega(args.omega)
-
-
 def register(sub) -> None:
     p = sub.add_parser("sweep", help="sweep model parameters and rotor speed to netCDF")
     add_source_options(p)
@@ -98,11 +83,7 @@ def register(sub) -> None:
                    help="linear (any model), lco, junction, simulation (the paper's form), "
                         "equivalent (equivalent-linearisation limit cycles) or motion "
                         "(simulated steady state; both any model)")
-    p.add_argument("--omega", metavar="W", help="nondimensional speeds > 0: value or "
-                                                "lo:hi[:count] (default: the model's range, "
-                                                "200 speeds)")
-    p.add_argument("--rpm", metavar="R", help="rotor speeds in rpm > 0 (dimensional models): "
-                                              "value or lo:hi[:count]")
+    add_omega_option(p, help_extra="; default: the model's range, 200 speeds")
     p.add_argument("--grid", action="append", metavar="NAME=VALUES",
                    help="a swept model parameter as lo:hi:count (count in [2, 100000]) or "
                         "v1,v2,...; repeatable (the points are the product of the grids). "
@@ -167,10 +148,10 @@ def run(args) -> int:
 
     check_out_path("--out", args.out, (".nc",))
     example = example_from_args(args)
-    if not get_analysis(args.analysis).uses_omega and (args.omega or args.rpm):
+    if not get_analysis(args.analysis).uses_omega and (args.omega or args.rpm or args.rad_s):
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "
-                         f"drop --omega/--rpm (sweep it with --grid)")
-    spec = make_spec(example, args.analysis, speeds_from_args(args, example),
+                         f"drop --omega/--rpm/--rad-s (sweep it with --grid)")
+    spec = make_spec(example, args.analysis, example_omega_tilde(args, example),
                      parse_grid(args.grid))
     chunk_size = int_option("chunk-size", args.chunk_size, 1)
     workers = int_option("workers", args.workers, 1)

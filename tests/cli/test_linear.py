@@ -149,3 +149,21 @@ def test_lag_dampers_bad_input(capsys, extra, fragment):
     assert main(["linear", "--rpm", "100"] + extra) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and fragment in err, err
+
+
+def test_floquet_plot_speed_axis_is_rpm_like_the_text():
+    """The --plot of the Floquet route: x in rpm for a dimensional model (the oracle:
+    rpm = rad/s * 30 / pi by hand), omega~ for a scaled one."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from groundres.linear import floquet_response
+    from groundres.plots.linear import floquet_plot
+    failed = get_example("hammond1974_failed").ground
+    resp = floquet_response(failed, [25.0, 30.0])
+    ax = floquet_plot(resp)
+    np.testing.assert_allclose(ax.lines[0].get_xdata(), [25 * 30 / np.pi, 30 * 30 / np.pi],
+                               rtol=1e-12)
+    assert "rpm" in ax.get_xlabel()
+    scaled = floquet_plot(floquet_response(Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04,
+                                                      n_blades=2), [1.0]))
+    assert "omega" in scaled.get_xlabel() and "rpm" not in scaled.get_xlabel()

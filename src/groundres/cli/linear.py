@@ -111,7 +111,7 @@ def run(args) -> int:
 def _plot(response, path, use_floquet, target):
     from ..plots.linear import coleman_figure, floquet_figure
 
-    save_figure(floquet_figure(response) if use_floquet else
+    save_figure(floquet_figure(response, rpm=target.dimensional) if use_floquet else
                 coleman_figure(response, rpm=target.dimensional), path)
 
 

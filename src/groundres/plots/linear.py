@@ -114,16 +114,17 @@ def growth_plot(response, ax=None, *, rpm: bool = True):
     return ax
 
 
-def floquet_plot(response, ax=None):
-    """Real parts of the Floquet exponents against omega~ (Eqs. 1-2)."""
+def floquet_plot(response, ax=None, *, rpm: bool = True):
+    """Real parts of the Floquet exponents against rotor speed (Eqs. 1-2): rpm for a
+    dimensional model (as the text output), unless ``rpm`` is False; else omega~."""
     ax = _axes(ax)
-    ax.plot(response.omega, response.exponents_real, color="0.6", lw=0.8)
-    ax.plot(response.omega, response.max_real, color="tab:red", lw=1.8, label="largest")
+    x, xlabel = _speed_axis(response, rpm)
+    ax.plot(x, response.exponents_real, color="0.6", lw=0.8)
+    ax.plot(x, response.max_real, color="tab:red", lw=1.8, label="largest")
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.fill_between(response.omega, 0, 1, where=response.unstable, color="tab:red",
+    ax.fill_between(x, 0, 1, where=response.unstable, color="tab:red",
                     alpha=0.12, transform=ax.get_xaxis_transform(), label="unstable")
-    ax.set_xlabel("rotor speed, rad/s" if response.model.units == "SI"
-                  else r"rotor speed $\tilde\omega$")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel(r"Floquet exponent $\log|\mu|/T$")
     bd = response.model.rotor.column("lag_damper")
     ax.set_title(f"Individual blades, n = {response.model.n_blades}, lag dampers "
@@ -181,10 +182,10 @@ def coleman_figure(response, rpm: bool = True):
     return fig
 
 
-def floquet_figure(response):
+def floquet_figure(response, rpm: bool = True):
     """One panel of Floquet exponent real parts (the CLI's ``--plot`` for Eqs. 1-2)."""
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    floquet_plot(response, ax)
+    floquet_plot(response, ax, rpm=rpm)
     fig.tight_layout()
     return fig
 

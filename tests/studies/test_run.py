@@ -272,12 +272,17 @@ def test_damper_and_blade_grids_follow_the_scaling_laws():
 
 
 def test_simulation_status_names_follow_the_outcomes():
-    from groundres.studies.analyses import _SIM_STATUS
+    """The meaning stored with ``sim_status`` (both analyses that write it) lists the
+    simulation outcomes in the order of their codes."""
+    from groundres.studies.analyses import get_analysis
     from groundres.timedomain import OUTCOMES
 
     names = [s.code.replace("_", " ").replace("quasi periodic", "quasi-periodic")
              for s in OUTCOMES]
-    assert _SIM_STATUS == ", ".join(f"{k} {n}" for k, n in enumerate(names))
+    want = ", ".join(f"{k} {n}" for k, n in enumerate(names))
+    for analysis in ("simulation", "motion"):
+        var = {v.name: v for v in get_analysis(analysis).variables}["sim_status"]
+        assert var.long_name == want
 
 
 def test_general_model_sweeps_equivalent_linearisation_against_simulation(tmp_path):

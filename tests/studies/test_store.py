@@ -21,7 +21,7 @@ import pytest
 import xarray as xr
 
 from groundres import ModelError, get_example
-from groundres.studies import ChunkStore, load_sweep, make_spec, run_sweep
+from groundres.studies import load_sweep, make_spec, run_sweep
 from groundres.studies.store import CHECKSUMS, MANIFEST
 
 SPEC = make_spec(get_example("tongue1984"), "linear", np.linspace(0.5, 8.0, 40),
@@ -195,21 +195,26 @@ class _Kill(BaseException):
     pass
 
 
-def test_interrupted_between_rename_and_checksum(tmp_path, reference, monkeypatch):
-    """The one window where a whole chunk file has no checksum yet: recomputed."""
+def test_interrupted_between_rename_and_checksum(tmp_path, reference):
+    """The one window where a whole chunk file has no checksum yet: recomputed.
+
+    The kill comes after chunk 3 is stored (``on_chunk``); the state the window
+    leaves (chunk 4's whole file in place, its checksum not yet appended) is made
+    by copying chunk 4 of a finished run of the same sweep into the folder.
+    """
+    (tmp_path / "whole").mkdir()
+    _, finished = _finished(tmp_path / "whole")
     out = tmp_path / "r.nc"
-    record = ChunkStore._record
 
-    def record_then_die(self, name, digest):
-        if name == "chunk_000004.npz":
+    def die_after_chunk_3(chunk, n_done, n_chunks):
+        if chunk == 3:
             raise _Kill
-        record(self, name, digest)
 
-    monkeypatch.setattr(ChunkStore, "_record", record_then_die)
     with pytest.raises(_Kill):
-        run_sweep(SPEC, out, chunk_size=SIZE)
-    monkeypatch.undo()
-    assert (tmp_path / "r.nc.parts" / "chunk_000004.npz").exists()
+        run_sweep(SPEC, out, chunk_size=SIZE, on_chunk=die_after_chunk_3)
+    parts = tmp_path / "r.nc.parts"
+    assert not (parts / "chunk_000004.npz").exists()
+    shutil.copyfile(finished / "chunk_000004.npz", parts / "chunk_000004.npz")
     res = run_sweep(SPEC, out)
     assert res.recomputed_chunks == 1 and res.computed_chunks == 8
     assert res.message.endswith("1 no checksum")

@@ -137,7 +137,6 @@ def test_df_predicts_cycles_the_exact_equations_do_not_have():
     # fold of the right branch (3.05) and the exact fold (3.23) the DF predicts a
     # stable and an unstable cycle; the exact equations have neither.
     from groundres import Rotorcraft
-    from groundres.timedomain import integrate
     from groundres.nonlinear import limit_cycles
     from groundres.timedomain import df_seed
     from groundres.timedomain import mbc_params

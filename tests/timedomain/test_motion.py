@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from groundres import ModelError
 from groundres.cli import main
 from groundres.linear.modes import growth_rate
 from groundres.model.examples import get_example
@@ -22,7 +23,7 @@ from groundres.model.units import rpm_to_rad_s
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.timedomain.equations import ground_multiblade_params, ground_params
 from groundres.timedomain.kernel import integrate
-from groundres.timedomain.motion import ground_initial_state, simulate_ground
+from groundres.timedomain.motion import ground_initial_state, multiblade_applies, simulate_ground
 
 W260 = float(rpm_to_rad_s(260.0))
 
@@ -162,19 +163,18 @@ def test_cli_general_route_bad_input(argv, needle, capsys):
     assert needle in err and err.count("\n") == 1
 
 
-def test_multiblade_route_equals_the_blade_route(monkeypatch):
+def test_multiblade_route_equals_the_blade_route():
     # gear dampers on identical blades run on the multiblade equations (constant
     # coefficients); the inverse Coleman transform gives the blade angles back. Oracle:
     # the individual-blade equations from the same start (lag angles and rates too)
-    import groundres.timedomain.motion as motion
-
     g = get_example("hammond1974_hydraulic").ground
-    assert motion._multiblade_applies(g, "linear")
-    assert not motion._multiblade_applies(get_example("hammond1974_lagdampers").ground, "linear")
+    lag_dampers = get_example("hammond1974_lagdampers").ground
+    assert multiblade_applies(g) and not multiblade_applies(lag_dampers)
+    with pytest.raises(ModelError, match="multiblade=True"):
+        simulate_ground(lag_dampers, W260, multiblade=True)
     init = "x=0.01,lag2=3,lag1_dot=2"
     a = simulate_ground(g, W260, init=init, t_end=30.0, t_max=30.0)
-    monkeypatch.setattr(motion, "_multiblade_applies", lambda *_: False)
-    b = simulate_ground(g, W260, init=init, t_end=30.0, t_max=30.0)
+    b = simulate_ground(g, W260, init=init, t_end=30.0, t_max=30.0, multiblade=False)
     n = min(a.t.size, b.t.size)
     np.testing.assert_array_equal(a.t[:n], b.t[:n])
     scale = np.max(np.abs(b.states[:n]), axis=0) + 1e-12
@@ -185,12 +185,12 @@ def test_multiblade_route_equals_the_blade_route(monkeypatch):
 def test_slow_decay_under_modulation_is_not_called_steady():
     """A modulated motion decaying at 0.4 %/s (envelope known in closed form) has a
     significant trend; the same modulation without decay has none."""
-    from groundres.timedomain.simulate import _trend
+    from groundres.numerics.spectra import significant_trend
 
     t = np.arange(200) * 0.33                      # cycle start times, ~3 Hz
     beat = 1.0 + 0.1 * np.sin(2 * np.pi * t / 7.3)  # sidebands: 10 % modulation
-    assert _trend(t, beat * np.exp(-0.004 * t), 1e-4)
-    assert not _trend(t, beat, 1e-4)
+    assert significant_trend(t, beat * np.exp(-0.004 * t), 1e-4)
+    assert not significant_trend(t, beat, 1e-4)
 
 
 def test_failed_damper_just_below_the_band_decays_slowly():

@@ -39,7 +39,6 @@ from scipy.optimize import brentq
 from groundres import ModelError, Rotorcraft, state_matrix
 from groundres.timedomain import integrate
 from groundres.nonlinear import limit_cycles
-from groundres.timedomain import integrate
 from groundres.timedomain import mbc_vector_field, periodic_orbit
 from groundres.timedomain import periodic_branch
 from groundres.timedomain import mbc_params

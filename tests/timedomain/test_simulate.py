@@ -164,7 +164,6 @@ def test_dissimilar_rotor_cyclic_relabelling_is_a_time_shift():
     blade k-1 is the same rotor seen 2 pi / (n w) later (psi_k(tau) = psi_{k-1}(tau +
     2 pi / (n w))). From a start symmetric in the blades (x0 only) the fuselage
     histories must coincide after the shift (to 1e-7 of the motion)."""
-    from groundres.timedomain import integrate
     from groundres.timedomain import blades_params
 
     nbs = (0.02, 0.2, 0.05, 0.1)

@@ -31,7 +31,7 @@ _EXPORTS = {
     'singular': ('SingularPointResult', 'singular_point', 'left_null_vector', 'extended_system',),
     'spectra': (
         'Cycles', 'Envelope', 'HarmonicContent', 'cycles', 'envelope', 'half_range',
-        'harmonic_content', 'spectrum', 'Spectrum',
+        'harmonic_content', 'spectrum', 'Spectrum', 'log_linear_fit', 'significant_trend',
     ),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

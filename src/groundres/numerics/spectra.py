@@ -27,6 +27,7 @@ __all__ = [
     "half_range",
     "harmonic_content",
     "log_linear_fit",
+    "significant_trend",
     "spectrum",
     "Spectrum",
 ]
@@ -255,3 +256,24 @@ def log_linear_fit(t, amp) -> tuple[float, float, float]:
         return rate, log_a0, np.nan
     resid = la - log_a0 - rate * t
     return rate, log_a0, float(np.sqrt(np.sum(resid * resid) / (t.size - 2) / sxx))
+
+
+def significant_trend(t, amp, settle_tol) -> bool:
+    """True when log(cycle amplitude) has a significant linear trend over the cycles given.
+
+    ``t``, ``amp``: cycle times and amplitudes, shape (m,). Least squares of
+    ``log A`` on ``t`` (:func:`log_linear_fit`, positive amplitudes, at least 8):
+    significant when the slope exceeds 4 of its standard errors and changes the
+    amplitude by more than ``10 settle_tol`` over the span. Near a stability
+    boundary a modulated motion can decay by a few tenths of a per cent per cycle
+    while consecutive blocks still agree within their spread (hammond1974_failed at
+    210 rpm: -0.0045 1/s, 24 standard errors over 200 cycles); a quasi-periodic
+    motion has no trend (within 1 error).
+    """
+    t, amp = np.asarray(t, dtype=float), np.asarray(amp, dtype=float)
+    ok = amp > 0
+    t = t[ok]
+    if t.size < 8:
+        return False
+    slope, _, se = log_linear_fit(t, amp[ok])
+    return bool(abs(slope) > 4.0 * se and abs(slope) * (t[-1] - t[0]) > 10.0 * settle_tol)

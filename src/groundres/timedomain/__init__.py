@@ -26,7 +26,8 @@ _EXPORTS = {
         'kernel_for', 'integrate', 'integrate_batch', 'LINEAR', 'EXACT', 'SECOND_ORDER',
         'LAWS', 'ELEMENT_WIDTH', 'pack', 'law_force', 'elastomer_force',
     ),
-    'motion': ('GroundSimulation', 'simulate_ground', 'ground_initial_state',),
+    'motion': ('GroundSimulation', 'simulate_ground', 'ground_initial_state',
+               'multiblade_applies',),
     'orbit_branches': (
         'PeriodicBranch', 'periodic_branch', 'nearest_df_cycle', 'branches_joined',
     ),

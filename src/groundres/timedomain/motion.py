@@ -44,7 +44,7 @@ from .kernel import integrate
 from .simulate import _growth, _verdict
 
 __all__ = ["GroundSimulation", "simulate_ground", "ground_initial_state",
-           "dominant_coordinate"]
+           "dominant_coordinate", "multiblade_applies"]
 
 
 @dataclass(frozen=True)
@@ -175,7 +175,8 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
                     t_end: float | None = None, t_max: float | None = None,
                     rtol: float = 1e-9, atol: float = 1e-12, settle_tol: float = 1e-4,
                     n_window: int = 20, samples_per_period: int = 32,
-                    floor: float = 1e-6, ceiling: float | None = None) -> GroundSimulation:
+                    floor: float = 1e-6, ceiling: float | None = None,
+                    multiblade: bool | None = None) -> GroundSimulation:
     """Simulate a GroundModel at a constant rotor speed and classify its steady state.
 
     Parameters
@@ -193,6 +194,10 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
     settle_tol, n_window, floor, ceiling
         As in :func:`groundres.timedomain.simulate.simulate`; ``ceiling`` (default
         10 model units, 1e6 scaled) bounds every coordinate.
+    multiblade : bool, optional
+        Integrate the multiblade equations (constant coefficients; the same motion,
+        faster) or the individual-blade ones; default: the multiblade ones where
+        they hold (:func:`multiblade_applies`). True where they do not: ModelError.
     """
     g = as_ground(model)
     w = check_real("speed", speed, 0.0, 1e5, low_open=True)
@@ -209,7 +214,7 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
     t_max = 4.0 * t_end if t_max is None else check_real("t_max", t_max, t_end, 1e8)
     n_window = check_int("n_window", n_window, 2, 10000)
     ceiling = (1e6 if g.units == "scaled" else 10.0) if ceiling is None else ceiling
-    multiblade = _multiblade_applies(g, kinematics)
+    multiblade = _route(g, kinematics, multiblade)
     if multiblade:          # the same motion, constant coefficients (module docstring)
         p = ground_multiblade_params(g, w)
         y0 = _blades_to_multiblade(g, w, y0)
@@ -278,13 +283,27 @@ def dominant_coordinate(t, states, m: int) -> int:
     return int(np.argmax(np.std(states[recent, :m], axis=0)))
 
 
-def _multiblade_applies(g, kinematics) -> bool:
-    """Identical blades (n >= 3), linear kinematics, velocity laws on the fuselage only:
-    the multiblade equations hold the same motion with constant coefficients, run by
-    the constant-matrix kernel (faster, and the one kernel the paper's route compiles)."""
+def multiblade_applies(model, kinematics: str = "linear") -> bool:
+    """Whether the multiblade equations hold the motion of ``model`` with constant coefficients.
+
+    Identical blades (n >= 3), linear kinematics, velocity laws on the fuselage only:
+    then :func:`simulate_ground` runs them by the constant-matrix kernel (faster, and
+    the one kernel the paper's route compiles).
+    """
+    g = as_ground(model)
     if kinematics != "linear" or not g.has_multiblade_form:
         return False
     return all(t.vector is not None and t.law.velocity_only for t in targets(g))
+
+
+def _route(g, kinematics, multiblade) -> bool:
+    applies = multiblade_applies(g, kinematics)
+    if multiblade is None:
+        return applies
+    if multiblade and not applies:
+        raise ModelError("multiblade=True needs identical blades (n >= 3), linear "
+                         "kinematics and velocity laws on the fuselage only")
+    return bool(multiblade)
 
 
 def _harmonics(n):

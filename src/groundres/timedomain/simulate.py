@@ -30,7 +30,8 @@ from .equations import blades_params, mbc_params
 from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 from .states import blade_state, initial_state, lag_degrees, to_multiblade
-from ..numerics.spectra import cycles, envelope, half_range, harmonic_content, log_linear_fit
+from ..numerics.spectra import (cycles, envelope, half_range, harmonic_content,
+                                significant_trend)
 
 __all__ = [
     "EQUATIONS",
@@ -192,27 +193,9 @@ def _verdict(t, x, n_cycles, settle_tol, floor, ceiling, peak):
     se_p = 3.0 * np.sqrt(2.0 / n_cycles) * max(np.std(per[b]) for b in blocks)
     steady = all(abs(a[k] - a[k + 1]) <= se_a and abs(p[k] - p[k + 1]) <= se_p + settle_tol * p[0]
                  for k in range(2))
-    if steady and _trend(cyc.t_start, cyc.amplitude, settle_tol):
+    if steady and significant_trend(cyc.t_start, cyc.amplitude, settle_tol):
         return None             # a slow decay (or growth) under the modulation: not steady
     return Status.QUASI_PERIODIC if steady else None
-
-
-def _trend(t, amp, settle_tol) -> bool:
-    """True when log(cycle amplitude) has a significant linear trend over the cycles given.
-
-    Least squares of ``log A`` on ``t``: significant when the slope exceeds 4 of its
-    standard errors and changes the amplitude by more than ``10 settle_tol`` over
-    the span. Near a stability boundary a modulated motion can decay by a few
-    tenths of a per cent per cycle while consecutive blocks still agree within
-    their spread (hammond1974_failed at 210 rpm: -0.0045 1/s, 24 standard errors
-    over 200 cycles); a quasi-periodic motion has no trend (within 1 error).
-    """
-    ok = amp > 0
-    t = t[ok]
-    if t.size < 8:
-        return False
-    slope, _, se = log_linear_fit(t, amp[ok])
-    return bool(abs(slope) > 4.0 * se and abs(slope) * (t[-1] - t[0]) > 10.0 * settle_tol)
 
 
 def _run(kind, p, y0, t0, t1, dt, rtol, atol):

@@ -315,3 +315,25 @@ def test_cli_json_dimensional_and_profile(capsys, tmp_path):
 def test_cli_bad_input_exits_2(capsys, argv, name):
     rc, out, err = _cli(capsys, "spinup", *argv)
     assert rc == 2 and out == "" and name in err and len(err.strip().splitlines()) == 1
+
+
+def test_plot_draws_equivalent_cycles_of_a_ground_model_in_rpm():
+    """The EL branches under the envelope of an SI run (oracle: the rpm of the given
+    speeds; the stable and unstable parts split where ``stable`` changes)."""
+    from types import SimpleNamespace
+
+    import matplotlib
+    matplotlib.use("Agg")
+    from groundres.plots.spinup import spinup_plot
+
+    ex = gio.load_model(gio.shipped_model_path("hammond1974_x"))
+    w0, w1 = (float(rpm_to_rad_s(v)) for v in (100.0, 300.0))
+    r = spinup(ex.ground, w0, w1, float(rpm_to_rad_s(200.0)), init="x=0.05")
+    speed = rpm_to_rad_s(np.array([150.0, 200.0, 250.0]))
+    branch = SimpleNamespace(speed=speed, amplitudes={"x": np.array([0.1, 0.2, 0.1])},
+                             stable=np.array([True, True, False]))
+    ax = spinup_plot(r, diagram=SimpleNamespace(branches=(branch,)))
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert np.allclose(lines["EL stable"].get_xdata(), [150.0, 200.0, 250.0])
+    assert np.allclose(lines["EL unstable"].get_xdata(), [250.0])
+    assert "envelope jumps" not in lines

@@ -1,9 +1,9 @@
 """Plots of a spin-up or run-down (``groundres spinup --plot``).
 
 :func:`spinup_plot` draws the envelope of the motion against the rotor speed on
-top of the describing-function limit cycles of the paper's model (stable solid,
-unstable dashed, as in Tongue 1984, Figs. 10 and 12) and marks the envelope's
-jumps; :func:`history_plot` the fuselage motion and the speed against time;
+top of the fixed-speed limit cycles (stable solid, unstable dashed, as in Tongue
+1984, Figs. 10 and 12): the describing-function branches of the paper's model, the
+equivalent-linearisation branches of a GroundModel; and marks the envelope's jumps; :func:`history_plot` the fuselage motion and the speed against time;
 :func:`passage_plot` the peak amplitude against the ramp rate.
 """
 
@@ -32,25 +32,26 @@ def _speed_axis(result):
 
 
 def spinup_plot(result, ax=None, *, diagram=None):
-    """Envelope against speed over the DF branches (``diagram``: a BranchDiagram;
-    computed over the run's speeds for a Rotorcraft when not given)."""
-    from ..model.rotorcraft import Rotorcraft
-
+    """Envelope against speed over the fixed-speed limit cycles: ``diagram`` a
+    BranchDiagram (describing function) or an EquivalentDiagram (equivalent
+    linearisation), computed over the run's speeds when not given (:func:`_diagram`)."""
     ax = _axes(ax)
     conv, label = _speed_axis(result)
-    if diagram is None and isinstance(result.model, Rotorcraft):
-        from ..nonlinear.branches import branch_diagram
-
-        lo, hi = float(np.min(result.speeds)), float(np.max(result.speeds))
-        diagram = branch_diagram(result.model, (lo, hi))
+    diagram = _diagram(result) if diagram is None else diagram
     seen = set()
     for b in () if diagram is None else diagram.branches:
-        _branch(ax, b, seen)
+        if hasattr(b, "omega"):                         # describing function, omega~
+            _branch(ax, b.omega, b.amplitude, b.stable, "DF", seen)
+        else:                                           # equivalent linearisation
+            amp = b.amplitudes.get(result.coordinate)
+            if amp is not None:
+                _branch(ax, conv(b.speed), amp, b.stable, "EL", seen)
     ax.plot(conv(result.env_speed), result.env_amplitude, color="C3", lw=1.0,
             label=f"envelope ({'spin-up' if result.speed_to > result.speed_from else 'run-down'})")
     for j in result.jumps:
         ax.axvline(float(conv(j.speed)), color="C3", lw=0.6, ls=":")
-    ax.plot([], [], color="C3", lw=0.6, ls=":", label="envelope jumps")
+    if result.jumps:
+        ax.plot([], [], color="C3", lw=0.6, ls=":", label="envelope jumps")
     ax.set_xlabel(label)
     ax.set_ylabel("fuselage amplitude, m" if result.si else r"fuselage amplitude $\tilde X$")
     ax.set_ylim(bottom=0.0)
@@ -58,15 +59,39 @@ def spinup_plot(result, ax=None, *, diagram=None):
     return ax
 
 
-def _branch(ax, b, seen):
-    cuts = np.nonzero(np.diff(b.stable.astype(int)))[0] + 1
-    bounds = np.concatenate([[0], cuts, [b.stable.size]])
+def _diagram(result):
+    """The limit-cycle diagram over the run's speeds: the DF branches of the paper's
+    model (Tongue 1984, Figs. 10, 12); for a GroundModel its equivalent-linearisation
+    branches, cheaply (4 seeds, coarse scan and steps: a few seconds; None when the
+    model has no nonlinear element)."""
+    from ..errors import ModelError
+    from ..model.rotorcraft import Rotorcraft
+
+    lo, hi = float(np.min(result.speeds)), float(np.max(result.speeds))
+    if isinstance(result.model, Rotorcraft):
+        from ..nonlinear.branches import branch_diagram
+
+        return branch_diagram(result.model, (lo, hi))
+    from ..nonlinear import equivalent_branches
+
+    try:
+        return equivalent_branches(result.model, lo, hi, n_seeds=4, n_scan=40, ds=0.05,
+                                   ds_max=0.4)
+    except ModelError:
+        return None
+
+
+def _branch(ax, speed, amplitude, stable, method, seen):
+    """One branch, stable parts solid and unstable dashed."""
+    stable = np.asarray(stable, dtype=bool)
+    cuts = np.nonzero(np.diff(stable.astype(int)))[0] + 1
+    bounds = np.concatenate([[0], cuts, [stable.size]])
     for i, j in zip(bounds[:-1], bounds[1:]):
-        seg = slice(i, min(j + 1, b.stable.size))
-        stable = bool(b.stable[i])
-        name = "DF stable" if stable else "DF unstable"
-        ax.plot(b.omega[seg], b.amplitude[seg], color="k", lw=1.2 if stable else 0.9,
-                ls="-" if stable else "--", label=None if name in seen else name)
+        seg = slice(i, min(j + 1, stable.size))
+        name = f"{method} {'stable' if stable[i] else 'unstable'}"
+        ax.plot(np.asarray(speed)[seg], np.asarray(amplitude)[seg], color="k",
+                lw=1.2 if stable[i] else 0.9, ls="-" if stable[i] else "--",
+                label=None if name in seen else name)
         seen.add(name)
 
 

@@ -16,14 +16,19 @@
 
 The result carries the history, the **envelope** (the half peak-to-peak of
 each cycle of the fuselage coordinate, against the speed at the cycle's peak),
-the peak amplitude and where it occurs, the peak blade lag angle, the **jumps**
-of the envelope (:func:`envelope_jumps`) and the **final state**, decided by
-holding the final speed (:func:`_hold`): ``rest`` (the cycle amplitude falls
+the peak amplitude (the largest cycle, or the start's disturbance before the first
+whole cycle: :func:`_peak`) and where it occurs, the peak blade lag angle (all of it,
+and the ground-resonance part without the drive torque's collective lag), the **jumps**
+of the envelope (:func:`envelope_jumps`; the level changes at the linear growth rate
+apart, :func:`_follows_linear`) and the **final state**, decided by
+holding the final speed (:func:`_hold`), with the fixed-speed cycle it is on
+(:func:`final_cycle`): ``rest`` (the cycle amplitude falls
 below ``floor`` times the run's peak, or, below a tenth of the peak with the zero
 solution stable, decays at its linear rate or at one rate over two blocks of 10
 cycles, not levelling off onto a cycle), ``limit_cycle`` (the mean amplitude of the last two blocks of 10
 cycles agrees to ``settle_tol``) or ``growing`` (the zero solution is unstable and
-the motion grows at its linear rate, or leaves ``ceiling``: a linear model).
+the motion grows at its linear rate, or leaves ``ceiling`` while not decaying at a
+stable final speed: a linear model is scale-free).
 The passage studies: :func:`passage_study` (peak against rate),
 :func:`rate_for_peak` (the rate at which the peak meets a bound, by bisection),
 :func:`jump_comparison` (the jump speeds of a slow ramp against the describing

@@ -167,3 +167,30 @@ def test_floquet_plot_speed_axis_is_rpm_like_the_text():
     scaled = floquet_plot(floquet_response(Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04,
                                                       n_blades=2), [1.0]))
     assert "omega" in scaled.get_xlabel() and "rpm" not in scaled.get_xlabel()
+
+
+def test_critical_branch_and_shapes_of_hammond1974(capsys):
+    """Oracles: the multiblade eigenvalues computed here at each speed (numpy eigvals of
+    the state matrix) for the critical root; the physics of the branches: at 50 rpm
+    the branch named "body x" oscillates near 1/rev (5.24 rad/s), far from the x
+    gear frequency sqrt(K_x / (M_x + 4 m_b)) = 12.15 rad/s, so its shape there is a
+    lag motion; at 400 rpm it is within 5 % of that gear frequency and a body shape."""
+    from groundres.linear.modes import state_matrix_of
+    d = _json(capsys, ["linear", "--example", "hammond1974", "--rpm", "50:400:60", "--json"])
+    e = d["eigen"]
+    ground = get_example("hammond1974").ground
+    branch, modes = e["critical_branch"], e["modes"]
+    for k, w in enumerate(d["speeds"]):
+        s = np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(w)))
+        assert e["critical_real"][k] == pytest.approx(s.real.max(), abs=1e-10)
+        assert modes[branch[k]] == e["critical_mode"][k]
+        assert e["real"][k][branch[k]] == pytest.approx(s.real.max(), abs=1e-10)
+    assert len(set(branch)) > 1                    # a different branch becomes least damped
+    j = modes.index("body x")
+    gear = np.sqrt(1240481.8 / (8026.6 + 4 * 94.9))
+    assert e["frequency"][0][j] == pytest.approx(50 * np.pi / 30, rel=0.05)
+    assert "lag" in e["shape"][0][j]
+    assert e["frequency"][-1][j] == pytest.approx(gear, rel=0.05)
+    assert e["shape"][-1][j] == "body x"
+    assert main(["linear", "--example", "hammond1974", "--rpm", "50:400:60"]) == 0
+    assert "least-damped branch changes along speed" in capsys.readouterr().out

@@ -13,7 +13,11 @@ is printed: ``unstable_bands`` (``[low, high]`` in omega~ = Omega/p0),
 ``unstable_bands_rpm`` and ``unstable_bands_rad_s`` for a dimensional model,
 ``bands`` (open-end flags, peak growth), ``growth_rate`` per speed and ``eigen``
 (per mode: growth, frequency in the model's unit, and Hz and rad/s for a
-dimensional model). For a single speed ``unstable_bands`` is ``[[w, w]]`` if that
+dimensional model; on the multiblade route ``critical_mode``, the name of the
+least-damped tracked branch at each speed, ``critical_branch``, its index in
+``modes``, and ``shape``/``critical_shape``, what each branch's eigenvector is at
+that speed by its energy share; the text output says where the least-damped
+branch changes). For a single speed ``unstable_bands`` is ``[[w, w]]`` if that
 speed is unstable, else ``[]``.
 """
 
@@ -115,6 +119,20 @@ def _plot(response, path, use_floquet, target):
                 coleman_figure(response, rpm=target.dimensional), path)
 
 
+def _critical_branches(eigen, show, unit):
+    """One line per stretch of speeds on which one tracked branch is the least damped
+    (a change is another mode becoming the least damped, not a label jumping)."""
+    branch = eigen.get("critical_branch")
+    if not branch:
+        return
+    cuts = [0] + [i for i in range(1, len(branch)) if branch[i] != branch[i - 1]]
+    if len(cuts) > 1:
+        print("least-damped branch changes along speed:")
+    for a, b in zip(cuts, cuts[1:] + [len(branch)]):
+        print(f"{'  ' if len(cuts) > 1 else ''}least damped: {eigen['modes'][branch[a]]} "
+              f"(branch {branch[a]}), {unit} {show[a]:.6g} to {show[b - 1]:.6g}")
+
+
 def _summary(out, speeds, growth, target):
     unit = "rpm" if target.dimensional else "omega~"
     show = np.asarray(out["rpm"]) if target.dimensional else speeds
@@ -127,5 +145,6 @@ def _summary(out, speeds, growth, target):
         print("no unstable speed")
     for pair in bands:
         print(f"unstable: {unit} {pair[0]:.10g} to {pair[1]:.10g}")
+    _critical_branches(out["eigen"], show, unit)
     if out.get("plot"):
         print(f"plot: {out['plot']}")

@@ -21,7 +21,15 @@ lag mode, its whirl seen from the rotor: with the rotor's centre of mass
 whirling at the signed fixed-frame frequency ``nu`` (positive with the rotor),
 the blades see ``nu - W``: regressive if negative, progressive if positive.
 A mode keeps its name through a veering, where it may take on another's shape
-(the name says where the branch is clearest, not what it is everywhere).
+(the name says where the branch is clearest, not what it is everywhere). What a
+branch is at each speed is its **shape**: the same rule applied to its
+eigenvector at that speed alone (the dominant group by kinetic-energy share).
+For ``hammond1974`` the branch named "body x" (clearest at 400 rpm) is at 50 rpm
+a cyclic lag motion near 1/rev (its lag energy share is 1.0): its shape there
+says so. The critical (least-damped) root may also change branch along speed,
+where another mode becomes the least damped; ``critical_branch`` gives the
+branch, so that a change of ``critical_mode`` is seen to be a change of branch
+and not a label jumping on one branch.
 """
 
 from __future__ import annotations
@@ -139,6 +147,9 @@ class ModalResponse:
         shapes are continuous).
     label_speed : float
         The speed whose mode shapes gave the names (module docstring).
+    shapes : tuple of tuple of str, shape (k, 2N)
+        What each root's eigenvector is at each speed by itself (its dominant group by
+        kinetic-energy share, the naming rule at that speed alone).
     whirl : ndarray of float, shape (k, 2N)
         The mode's whirl in the fixed frame, ``(F - G) / (F + G)`` with F, G the
         amplitudes of the circular components with and against the rotor (of the
@@ -154,6 +165,7 @@ class ModalResponse:
     mac: np.ndarray = field(repr=False)
     whirl: np.ndarray = field(repr=False)
     label_speed: float = float("nan")
+    shapes: tuple = field(default=(), repr=False)
 
     @property
     def frequency(self) -> np.ndarray:
@@ -200,9 +212,18 @@ class ModalResponse:
         return self.eigenvalues[np.arange(self.omega.size), idx]
 
     @property
+    def critical_column(self) -> np.ndarray:
+        """Column (tracked root) of the critical root at each speed, (k,)."""
+        return np.argmax(self.eigenvalues.real + 1e-14 * self.eigenvalues.imag, axis=1)
+
+    @property
     def critical_label(self) -> list:
-        idx = np.argmax(self.eigenvalues.real + 1e-14 * self.eigenvalues.imag, axis=1)
-        return [self.labels[j] for j in idx]
+        return [self.labels[j] for j in self.critical_column]
+
+    @property
+    def critical_branch(self) -> list:
+        """Index into :attr:`modes` of the critical root's tracked branch at each speed."""
+        return [self.modes.index(self.labels[j]) for j in self.critical_column]
 
     @property
     def unstable(self) -> np.ndarray:
@@ -238,8 +259,12 @@ class ModalResponse:
                 "real": roots.real.tolist(), "frequency": np.abs(roots.imag).tolist(),
                 "damping_ratio": ratio.tolist(), "critical_real": crit.real.tolist(),
                 "critical_frequency": np.abs(crit.imag).tolist(),
-                "critical_mode": self.critical_label, "mac_min": self.mac.tolist(),
-                "label_speed": self.label_speed}
+                "critical_mode": self.critical_label, "critical_branch": self.critical_branch,
+                "mac_min": self.mac.tolist(), "label_speed": self.label_speed,
+                "shape": [[row[self.labels.index(name)] for name in self.modes]
+                          for row in self.shapes] if self.shapes else [],
+                "critical_shape": [row[j] for row, j in zip(self.shapes, self.critical_column)]
+                if self.shapes else []}
 
 
 def _blocks(ground):
@@ -326,7 +351,8 @@ def modal_response(model, omegas, *, refine: float = 0.9) -> ModalResponse:
     whirl = np.array([_whirl_signs(ground, out[i], shapes[i], labels)
                       for i in range(omega.size)])
     return ModalResponse(model=ground, omega=omega, eigenvalues=out, labels=labels, mac=macs,
-                         whirl=whirl, label_speed=float(omega[best]))
+                         whirl=whirl, label_speed=float(omega[best]),
+                         shapes=tuple(tuple(name for name, _ in row) for row in named))
 
 
 def _whirl_signs(ground, vals, vecs, labels):

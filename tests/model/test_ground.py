@@ -164,7 +164,7 @@ def test_bad_models_are_refused_with_reasons():
 
 def test_hammond_examples_hold_the_published_values():
     """Hammond (1974): M_x 8026.6, M_y 3283.6 kg without blades; K 1240481.8 N/m both;
-    C_x 51078.7, C_y 25539.3 N s/m; four blades of 94.9 kg (issue 10)."""
+    C_x 51078.7, C_y 25539.3 N s/m; four blades of 94.9 kg."""
     g = get_example("hammond1974").ground
     np.testing.assert_allclose(np.diag(g.fuselage.mass), [8026.6, 3283.6])
     np.testing.assert_allclose(np.diag(g.fuselage.stiffness), [1240481.8, 1240481.8])

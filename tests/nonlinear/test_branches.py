@@ -2,7 +2,7 @@
 
 Oracles:
 * independent methods: every continued branch crossing of a speed is an
-  enumerated cycle of :func:`groundres.lco.limit_cycles` (polynomial roots of
+  enumerated cycle of :func:`groundres.nonlinear.cycles.limit_cycles` (polynomial roots of
   the product-built h of lco, not the closed-form H continued here) and vice
   versa, on a grid of speeds that are not seeding speeds; tolerance 1e-9 in
   a~ after one Newton correction on lco's polynomial (the continuation points

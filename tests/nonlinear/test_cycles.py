@@ -10,7 +10,7 @@ Oracles and tolerances:
   grid of starts find no converged solution that the enumeration lacks.
 - Jacobian: central finite differences of f1, f2 (1e-6 relative).
 - Stability: the quasi-linear growth slope against a finite difference of the
-  critical eigenvalue of ``multiblade.state_matrix`` as the amplitude is
+  critical eigenvalue of ``model.multiblade.state_matrix`` as the amplitude is
   perturbed (1e-5 relative); the other roots against the state-matrix
   eigenvalues (1e-8); the identity det J = -|Delta_s|^2 * growth_slope, so the
   label flips exactly at folds; stable/unstable/stable in triple-valued regions

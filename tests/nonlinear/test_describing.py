@@ -1,7 +1,7 @@
 """Describing functions and their inversion.
 
 Oracles:
-- Closed forms derived by hand (module docstring of ``groundres.describing``):
+- Closed forms derived by hand (module docstring of ``groundres.nonlinear.describing``):
   Eq. (24) of Tongue (1984) for ``v|v|`` (``8/(3 pi)``), ``4 f / (pi V)`` for
   Coulomb friction, the Gamma-function power law, the saturation-type form of
   the relief valve; against the numeric quadrature over the period, for random

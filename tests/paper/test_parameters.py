@@ -2,7 +2,7 @@
 
 Oracles: the paper's own statements (PAPER_NOTES "Quantitative statements"),
 each checked at the shipped set with the tolerance stated in
-:func:`groundres.paperset.statement_rows` (junction interval exact; "about"
+:func:`groundres.paper.parameters.statement_rows` (junction interval exact; "about"
 values +-0.1, which is the reading precision of a printed figure doubled;
 asymptotic exponent -1 +- 0.02). The dimensional statements cannot be checked
 (the paper prints no dimensional data) and are reported as such. The fit is

@@ -1,4 +1,4 @@
-"""Dimensional scales of the paper's helicopter (groundres.paperscales).
+"""Dimensional scales of the paper's helicopter (groundres.paper.scales).
 
 Oracles: (1) the paper's ranges at nb~ = 0.20 (1.3 cm, 2 deg) define gamma and
 kappa, and the shipped ``TONGUE1984.kappa`` must be what the inference gives

@@ -3,7 +3,7 @@
 Oracles: (i) independent methods per point: the ``linear`` sweep's growth rate
 against the roots of the characteristic polynomial ``Delta(s, 2 n0)``
 (numpy.roots, not the state-matrix eigenvalues the sweep uses), the ``lco``
-sweep against direct calls of ``lco.limit_cycles`` (identity: the sweep must
+sweep against direct calls of ``nonlinear.cycles.limit_cycles`` (identity: the sweep must
 not alter what it stores); tolerance 1e-9 relative (root-finding round-off).
 (ii) Properties: the result does not depend on the chunk size (hypothesis);
 an interrupted-then-resumed sweep is identical to an uninterrupted one and
@@ -235,7 +235,7 @@ def test_junction_sweep_is_independent_of_n0_and_in_the_paper_interval():
 def test_simulation_sweep_against_the_describing_function():
     """Independent method: time integration of Eqs. (21)-(23) vs the DF cycle it starts on.
     Tolerance 10% on the first-harmonic amplitude, 1% on the frequency (the single-harmonic
-    error of the DF on this case is a few per cent; issue 4 measures it). Where no stable DF
+    error of the DF on this case is a few per cent). Where no stable DF
     cycle exists and the zero solution is linearly stable the motion must decay."""
     omega = [0.5, 2.5, 4.0, 6.0]
     ds = sweep(EX, "simulation", omega, chunk_size=2).dataset

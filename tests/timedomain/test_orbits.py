@@ -3,7 +3,7 @@
 Oracles and tolerance policy
 ----------------------------
 * Independent integrator: the shot orbit, integrated over several periods by the
-  package's compiled DOP853 (:mod:`groundres.integrate`, no Newton, no
+  package's compiled DOP853 (:mod:`groundres.numerics.integrate`, no Newton, no
   variational equations), returns to its start to 1e-7 relative (shooting at
   rtol 1e-11, Newton tolerance 1e-9).
 * Independent method for stable *and* unstable orbits: a multi-harmonic balance

@@ -5,8 +5,8 @@ Oracles and tolerance policy:
   amplitude (an independent set of equations): started on the linearly unstable
   eigenvector with x~ ~ 1e-7 (1e-4 after 80 time units), the fuselage histories agree to 1e-3 relative and
   the fitted growth rates agree with each other and with Re(s) of the linear
-  eigenvalue (``multiblade.state_matrix``) to 2e-3 absolute;
-- describing function (``lco.limit_cycles``) vs simulation for tongue1984 at two
+  eigenvalue (``model.multiblade.state_matrix``) to 2e-3 absolute;
+- describing function (``nonlinear.cycles.limit_cycles``) vs simulation for tongue1984 at two
   speeds: fundamental amplitude within 5 %, frequency within 0.5 % (single-harmonic
   balance neglects the 3rd harmonic, about 4 % of the fundamental here);
 - spectra on synthetic signals built from known harmonics: exact to 1e-10;

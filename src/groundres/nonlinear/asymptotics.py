@@ -1,6 +1,6 @@
 """Large-speed behaviour of the right solution branches (Fig. 12: X~ ~ 1/omega~).
 
-Leading-order expansion of the curve of :mod:`groundres.branches`,
+Leading-order expansion of the curve of :mod:`groundres.nonlinear.branches`,
 ``1 - a^2 = eps a^4 Re(D/Q)`` and ``c = eps a^3 Im(D/Q)`` (eliminated Eq. 27),
 for omega~ -> infinity. With ``D/Q = (1/P + 1/M)/2``, ``P = D - iG`` (the
 regressive lag operator, ``P = nu0^2 w^2 - (w - a)^2 + 2 i nb (a - w)`` at

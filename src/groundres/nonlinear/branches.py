@@ -1,10 +1,10 @@
 """Limit-cycle branches over rotor speed: continuation through folds, jumps (Fig. 10).
 
 The describing-function limit cycles (Eqs. 22, 23, 27) lie on the real
-algebraic curve ``H(a~, omega~) = 0`` of :mod:`groundres.branch_curve` (the
-closed form of :func:`groundres.lco.frequency_polynomial`, independent of n0~;
+algebraic curve ``H(a~, omega~) = 0`` of :mod:`groundres.nonlinear.curve` (the
+closed form of :func:`groundres.nonlinear.cycles.frequency_polynomial`, independent of n0~;
 ``X~ = 3 pi (c - 2 n0~) / (8 a~)``). The curve is continued in
-``u = (a~, omega~)`` with :func:`groundres.continuation.pseudo_arclength`; each
+``u = (a~, omega~)`` with :func:`groundres.numerics.continuation.pseudo_arclength`; each
 maximal run with ``X~ > 0`` is a :class:`Branch`.
 """
 

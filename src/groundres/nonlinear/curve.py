@@ -1,7 +1,7 @@
 """The limit-cycle curve H(a~, omega~) = 0 in closed form (Eqs. 22, 23, 27 with Eq. 24).
 
 Writing ``D = s^2 + 2 nb s + ws2`` and ``G = 2 w (s + nb)`` at ``s = i a``
-(:mod:`groundres.multiblade`), ``Q = D^2 + G^2`` and eliminating the fuselage
+(:mod:`groundres.model.multiblade`), ``Q = D^2 + G^2`` and eliminating the fuselage
 damping ``c`` from ``Delta = (s^2 + c s + 1) Q - eps s^4 D = 0`` gives
 
     H(a, w) = (1 - a^2) |Q|^2 - eps a^4 Re(D conj Q) = 0     (= -h of lco, exactly)

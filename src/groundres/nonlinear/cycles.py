@@ -6,7 +6,7 @@ quasi-linear system, Eqs. (22), (23), (27), needs
 
     Delta(i a, c) = R0(i a) + c R1(i a) = 0,      f1 = Re Delta,  f2 = Im Delta
 
-(:mod:`groundres.multiblade`; f1, f2 and their Newton solve live in
+(:mod:`groundres.model.multiblade`; f1, f2 and their Newton solve live in
 :mod:`groundres.nonlinear.residual`). Because Delta is affine in c, c is eliminated:
 
     c(a) = -R0(i a) / R1(i a)       must be real, i.e.
@@ -15,7 +15,7 @@ quasi-linear system, Eqs. (22), (23), (27), needs
 a real polynomial of degree 10 in a, and of degree 5 in ``b = a^2`` (only even
 powers occur). Every positive root a with ``c(a) - 2 n0~`` in the range of the
 damper's ``c_eq`` gives the amplitude(s) by inverting ``c_eq(V) = c(a) - 2 n0~``
-(:func:`groundres.describing.velocity_amplitudes`), ``X~ = V / a``. No starting
+(:func:`groundres.nonlinear.describing.velocity_amplitudes`), ``X~ = V / a``. No starting
 guess, no missed branch; many speeds are solved at once (stacked companion
 matrices) in :func:`lco_response`.
 
@@ -274,7 +274,7 @@ def lco_response(model: Rotorcraft, omegas) -> LcoResponse:
     Parameters
     ----------
     model : Rotorcraft
-        Identical blades; any damper law of :mod:`groundres.dampers`.
+        Identical blades; any damper law of :mod:`groundres.model.dampers`.
     omegas : array_like, shape (N,)
         Nondimensional rotor speeds, each > 0.
     """

@@ -23,7 +23,7 @@ ReliefValve    ``c1`` for ``V <= v_r``; beyond, with ``r = v_r / V``,
 (The power law follows from ``int_0^{pi/2} sin^{p+1} = (sqrt(pi)/2)
 Gamma(p/2+1)/Gamma(p/2+3/2)``; the relief valve by splitting the quarter period at
 ``theta_0 = arcsin(v_r/V)``, where the valve opens.) Any other odd law (a
-:class:`~groundres.dampers.DamperLaw` subclass, or a plain callable) goes through
+:class:`~groundres.model.dampers.DamperLaw` subclass, or a plain callable) goes through
 :func:`numeric_equivalent_damping`: tanh-sinh quadrature on the quarter period,
 split at the law's kinks, which converges exponentially even with the algebraic
 endpoint behaviour of ``|v|^p`` and the kink of a relief valve.

@@ -1,7 +1,7 @@
 """The branch junction ("bifurcation" of Tongue 1984, Figs. 9, 12, 13), solved directly.
 
 The left and right solution branches lie on the curve ``H(a~, omega~) = 0`` of
-:mod:`groundres.branches`. They touch when the curve has a singular point
+:mod:`groundres.nonlinear.branches`. They touch when the curve has a singular point
 (a crossing):
 
     H = dH/da = dH/domega = 0          in the unknowns (a~, omega~, nb~).

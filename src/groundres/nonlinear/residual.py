@@ -4,16 +4,16 @@ With ``x~ = X~ e^{i a~ tau}`` substituted in Eqs. (22), (23), (27) the
 characteristic equation after Eq. (27) is ``Delta(i a, c) = 0`` with
 ``c = 2 n0~ + c_eq(a~ X~)`` (``8 a X / (3 pi)`` for the paper's damper, Eq. 24).
 Its real and imaginary parts are f1 and f2. (The printed equation is
-``-Re Delta + i (-Im Delta) / (2 a)``, see ``tests/test_printed_polynomial.py``:
+``-Re Delta + i (-Im Delta) / (2 a)``, see ``tests/nonlinear/test_printed_polynomial.py``:
 the same zero set for a > 0.) The Jacobian of the Newton step after Eq. (27),
 
     J = [[df1/dX, df1/da], [df2/dX, df2/da]],
     dDelta/dX = c_eq'(V) a R1(i a),
     dDelta/da = i (R0'(i a) + c R1'(i a)) + c_eq'(V) X R1(i a),     V = a X,
 
-is analytic here (``R0``, ``R1`` of :func:`groundres.multiblade.affine_characteristic`,
+is analytic here (``R0``, ``R1`` of :func:`groundres.model.multiblade.affine_characteristic`,
 evaluated in their factored closed form).
-:func:`newton_lco` is the paper's iteration; :func:`groundres.lco.limit_cycles`
+:func:`newton_lco` is the paper's iteration; :func:`groundres.nonlinear.cycles.limit_cycles`
 needs no start and finds every solution.
 """
 
@@ -40,7 +40,7 @@ def _parts(model: Rotorcraft, omega: float, amplitude: float, frequency: float):
     """``R0, R1, R0', R1'`` at ``s = i a`` in closed form, and ``c``, ``V``.
 
     ``R1 = s Q``, ``R0 = (s^2 + 1) Q - eps s^4 D``, ``Q = D^2 + G^2``,
-    ``D = s^2 + 2 nb s + ws2``, ``G = 2 w (s + nb)`` (see :mod:`groundres.multiblade`).
+    ``D = s^2 + 2 nb s + ws2``, ``G = 2 w (s + nb)`` (see :mod:`groundres.model.multiblade`).
     """
     model.require_isotropic("the limit-cycle equations f1, f2")
     if model.n_blades < 3:
@@ -141,7 +141,7 @@ def newton_lco(model: Rotorcraft, omega: float, X0: float, a0: float, *,
     The iteration after Eq. (27): ``J (dX, da) = -(f1, f2)``. A step that
     would leave ``X~ > 0, a~ > 0`` is halved. Which solution is reached
     depends on the start (the paper's difficulty with the middle branch);
-    :func:`groundres.lco.limit_cycles` needs none.
+    :func:`groundres.nonlinear.cycles.limit_cycles` needs none.
     """
     omega = check_real("omega", omega, 0.0, low_open=True)
     x0 = check_real("X0", X0, 0.0, low_open=True)

@@ -5,7 +5,7 @@ Generic (knows nothing of rotors): :func:`bands_of` takes any continuous
 exponents) and returns the intervals where it is positive, each edge a root
 found by :func:`scipy.optimize.brentq`. Used by
 :func:`groundres.linear.unstable_bands` (multiblade, Eqs. 7-9) and
-:func:`groundres.floquet.floquet_bands` (individual blades, Eqs. 1-2).
+:func:`groundres.linear.floquet.floquet_bands` (individual blades, Eqs. 1-2).
 """
 
 from __future__ import annotations

@@ -4,14 +4,14 @@ Everything here works on many rotor speeds at once: coefficient arrays have
 shape (N, m), increasing powers, one row per speed. With ``s = i a`` and
 ``b = a^2`` a real polynomial ``r(s)`` splits as ``r(i a) = E(b) + i a O(b)``
 with ``E_j = (-1)^j r_{2j}`` and ``O_j = (-1)^j r_{2j+1}``. For
-``Delta = R0 + c R1`` (:func:`groundres.multiblade.affine_characteristic`),
+``Delta = R0 + c R1`` (:func:`groundres.model.multiblade.affine_characteristic`),
 
     h(b) = Im[R0(i a) conj(R1(i a))] / a = O0 E1 - E0 O1          (degree 5 in b)
     c(b) = -Re[R0 / R1](i a) = -(E0 E1 + b O0 O1) / (E1^2 + b O1^2)
 
 so the admissible frequencies are ``a = sqrt(b)`` for the positive real roots
 b of a quintic whose leading coefficient is ``1 - epsilon`` at every speed.
-(The degree-10 polynomial of :func:`groundres.lco.frequency_polynomial` is the
+(The degree-10 polynomial of :func:`groundres.nonlinear.cycles.frequency_polynomial` is the
 same polynomial in a: only even powers occur because ``R0``, ``R1`` are real.)
 """
 
@@ -37,7 +37,7 @@ def _conv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def affine_rows(model, omegas: np.ndarray):
     """``R0`` (N, 7) and ``R1`` (N, 6) of Eqs. (22), (23), (27) at each speed.
 
-    Same construction as :func:`groundres.multiblade.affine_characteristic`:
+    Same construction as :func:`groundres.model.multiblade.affine_characteristic`:
     ``R0 = (s^2 + 1) Q - eps s^4 D``, ``R1 = s Q``, ``Q = D^2 + G^2``,
     ``D = s^2 + 2 nb s + ws2``, ``G = 2 w (s + nb)``.
     """

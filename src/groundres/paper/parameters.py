@@ -38,9 +38,9 @@ The remaining qualitative statements (single hump at nb~ = 0.2, gradual end
 at 0.10, triple-valued at 0.04, abrupt end at 0.037, joined at 0.036, the
 right branch starting lower at 0.037, X~ ~ 1/omega~ on the unstable branch,
 Fig. 13 independent of n0~ and nearly linear) are checked by
-:func:`statement_rows` and ``tests/test_paperset.py``. The dimensional
+:func:`statement_rows` and ``tests/paper/test_parameters.py``. The dimensional
 statements (1.3 cm and 2 deg at nb~ = 0.2) fix the two scales gamma and kappa
-(:mod:`groundres.paperscales`; kappa = 0.46 is shipped); the nb~ = 0.02 ranges
+(:mod:`groundres.paper.scales`; kappa = 0.46 is shipped); the nb~ = 0.02 ranges
 then check them: 0.32 m against 0.3 m, but 762 deg against 360 deg.
 """
 

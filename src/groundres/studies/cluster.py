@@ -1,9 +1,9 @@
 """Sweep chunks on a Dask cluster: one task per chunk, results stored as they arrive.
 
 Compiled kernels (numba, ``cache=True`` on disk) are warmed up once per worker
-with :func:`groundres.sweep.warm_up` before any chunk runs, so no task pays a
+with :func:`groundres.studies.spec.warm_up` before any chunk runs, so no task pays a
 compilation and a worker process loads the on-disk cache instead of compiling.
-Chunks are sized (:func:`groundres.sweep.auto_chunk_size`) so that the ~2 ms a
+Chunks are sized (:func:`groundres.studies.spec.auto_chunk_size`) so that the ~2 ms a
 task costs is under 1% of its work.
 """
 

@@ -1,6 +1,6 @@
 """The paper's equation sets as parameter vectors of the one compiled kernel.
 
-Each builder returns the flat ``p`` of :func:`groundres.timedomain.kernel.rhs`
+Each builder returns the flat ``p`` of :func:`groundres.timedomain.kernel.integrate`
 (time ``tau = p0 t``, the paper's scaled variables):
 
 ``mbc_params``

@@ -1,8 +1,8 @@
 """Branches of exact periodic orbits in omega~, and the describing function checked on them.
 
 Each branch is continued from one describing-function cycle with the generic
-:func:`groundres.continuation.pseudo_arclength` applied to the shooting equations
-of :mod:`groundres.shooting` in ``u = (y0 / s, T, omega~)`` (``s`` the seed's
+:func:`groundres.numerics.continuation.pseudo_arclength` applied to the shooting equations
+of :mod:`groundres.numerics.shooting` in ``u = (y0 / s, T, omega~)`` (``s`` the seed's
 largest state component, so that the unknowns are of order one). Folds of the
 branch in omega~ are located by the continuation; every point gets its Floquet
 multipliers. Along the branch the describing-function cycle nearest to the
@@ -149,13 +149,13 @@ def periodic_branch(model: Rotorcraft, seed: LimitCycle, omega_bounds, *,
     ----------
     model : Rotorcraft
     seed : LimitCycle
-        A describing-function cycle (:func:`groundres.lco.limit_cycles`).
+        A describing-function cycle (:func:`groundres.nonlinear.cycles.limit_cycles`).
     omega_bounds : (float, float)
         Continuation stops when omega~ leaves this interval.
     direction : float
         Sign of the initial omega~ step.
     ds, ds_max, max_steps, tol
-        Passed to :func:`groundres.continuation.pseudo_arclength` (arclength in
+        Passed to :func:`groundres.numerics.continuation.pseudo_arclength` (arclength in
         the scaled unknowns ``(y0 / s, T, omega~)``).
     min_size : float
         The branch ends (status ``SMALL_AMPLITUDE``, a success) where the

@@ -1,6 +1,6 @@
 """Exact periodic orbits of the nonlinear multiblade equations (21)-(23), by shooting.
 
-The describing function (Eqs. 24, 27; :mod:`groundres.lco`) replaces ``x~'|x~'|``
+The describing function (Eqs. 24, 27; :mod:`groundres.nonlinear.cycles`) replaces ``x~'|x~'|``
 by ``(8 / 3 pi) a~ X~ x~'``. Here the limit cycle of the *unapproximated*
 equations (21)-(23) is solved instead: in first-order form, with
 ``y = (x~, eta~, phi~, x~', eta~', phi~')``,
@@ -9,10 +9,10 @@ equations (21)-(23) is solved instead: in first-order form, with
 
 where ``A`` is the linear state matrix of Eqs. (7)-(9) (fuselage damping 2 n0~)
 and ``F`` the damper law (``v|v|`` for Eq. 21). The orbit is found by single
-shooting (:mod:`groundres.shooting`) seeded from the describing-function cycle
+shooting (:mod:`groundres.numerics.shooting`) seeded from the describing-function cycle
 (phase condition ``x~'(0) = 0``: the cycle starts at a fuselage extreme, as the
 DF shape ``Re(mode e^{i a tau})`` does), continued in omega~ with
-:func:`groundres.continuation.pseudo_arclength`, and its true stability comes
+:func:`groundres.numerics.continuation.pseudo_arclength`, and its true stability comes
 from the Floquet multipliers of the monodromy matrix (the trivial multiplier 1
 excluded).
 
@@ -256,7 +256,7 @@ def periodic_orbit(model: Rotorcraft, omega: float, which: str | int = "all", *,
         Rotor speed omega~ (> 0).
     which : "all", "upper", "lower" or int
         Which DF cycle(s) to seed from: all (ascending amplitude), the largest,
-        the smallest, or the index into :func:`groundres.lco.limit_cycles`.
+        the smallest, or the index into :func:`groundres.nonlinear.cycles.limit_cycles`.
 
     Returns
     -------

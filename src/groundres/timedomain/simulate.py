@@ -1,7 +1,7 @@
 """Time simulation of the nonlinear rotorcraft: steady state, amplitude, frequency, harmonics.
 
 :func:`simulate` integrates one of three equation sets with the compiled DOP853
-of :mod:`groundres.integrate`:
+of :mod:`groundres.numerics.integrate`:
 
 ``"mbc"``
     the multiblade Eqs. (21)-(23) with the exact damper law (``x~'|x~'|``);
@@ -14,7 +14,7 @@ It runs at least ``tau`` time units, then continues in chunks until the
 cycle amplitude and period of the fuselage motion x~ settle (or the motion
 decays to rest), up to ``tau_max``; the status says which. The amplitude is half
 the peak-to-peak x~ and the harmonics are the FFT of a final window of an
-integer number of periods (:mod:`groundres.spectra`).
+integer number of periods (:mod:`groundres.numerics.spectra`).
 """
 
 from __future__ import annotations
@@ -238,7 +238,7 @@ def _integrate_until_settled(kind, p, y0, tau, tau_max, opts):
 
 
 def _growth(t, x):
-    """Envelope exponent of the transient (``spectra.envelope``).
+    """Envelope exponent of the transient (``numerics.spectra.envelope``).
 
     Fitted over the cycles before x~ first reaches half its final level (a
     growing start), or over the cycles above 1e-4 of the largest (a decay:

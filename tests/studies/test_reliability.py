@@ -22,7 +22,10 @@ Oracles (none of them computed by the code under test):
 * **the command line**: JSON equal to the library's result; bad inputs exit 2 with
   one line naming the key.
 * **limit cycles above a bound**: the outcome rule against the cycles of
-  ``equivalent_cycles`` at a case with a threshold cycle below a stable one.
+  ``equivalent_cycles`` at a case with a threshold cycle below a stable one; and
+  the probability for the paper's model against the describing-function threshold
+  (closed-form polynomial route), sample by sample and as a stratified count.
+* **other spellings** of the distributions: the same objects built by hand.
 """
 
 import dataclasses
@@ -268,7 +271,9 @@ def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():
     5000 N s/m, 200 rpm: linearly stable with an unstable cycle (the threshold, 1.6 cm)
     below a stable one (4.6 cm), both from ``equivalent_cycles``. Oracle (property of
     the rule): a disturbance below the threshold decays (P = 0); above it the motion
-    settles on the stable cycle, so P = 1 for a bound below that cycle, 0 above it."""
+    settles on the stable cycle, so P = 1 for a bound below that cycle, 0 above it.
+    The rule is checked on the three cases, the whole path (sampled SI models,
+    chunks) on the middle one."""
     from groundres.nonlinear.equivalent import equivalent_cycles
 
     example = load_model(shipped_model_path("hammond1974_x"))
@@ -277,16 +282,50 @@ def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():
     w = float(rpm_to_rad_s(200.0))
     u = Uncertainty(parameters={LAG: Uniform(499.999, 500.001)}, fields={LAG: "lag_damper"})
     ground = SampledModels(example, u).model({LAG: 500.0}, linear=False)
-    amps = sorted((c.body_amplitudes["x"], c.stable) for c in equivalent_cycles(ground, w))
+    cycles = equivalent_cycles(ground, w)
+    amps = sorted((c.body_amplitudes["x"], c.stable) for c in cycles)
     assert [s for _, s in amps] == [False, True]
     (a_u, _), (a_s, _) = amps
     for d, bound, p in ((0.5 * a_u, 0.1 * a_u, 0.0), (0.5 * (a_u + a_s), a_u, 1.0),
                         (0.5 * (a_u + a_s), 2.0 * a_s, 0.0)):
-        res = rel.limit_cycle_risk(example, u, [w], disturbance=d, bound=bound, samples=4,
-                                   seed=0)
-        # equivalent_cycles may miss a cycle at some samples: flagged, never counted
-        assert (res.sample_status == 0).sum() >= 2 and res.probability[0] == p
-        assert res.success or "do not alternate" in res.message
+        assert rel._ends_above(cycles, False, d, bound, "x") == bool(p)
+    res = rel.limit_cycle_risk(example, u, [w], disturbance=0.5 * (a_u + a_s), bound=a_u,
+                               samples=2, seed=0)
+    # equivalent_cycles may miss a cycle at some samples: flagged, never counted
+    assert (res.sample_status == 0).sum() >= 1 and res.probability[0] == 1.0
+    assert res.success or "do not alternate" in res.message
+
+
+def test_limit_cycle_risk_of_a_disturbance_against_the_describing_function_threshold():
+    """The paper's model at omega~ 5, nb ~ U(0.02, 0.05): rest is linearly stable, with
+    an unstable describing-function cycle (the threshold a_u(nb)) below a stable one
+    (above x~ 1.9) for every nb of the range. A disturbance of x~ 0.4 with a bound of
+    x~ 1 ends on the stable cycle exactly when a_u(nb) < 0.4, i.e. nb < nb*, nb* found
+    here by Brent's method on :func:`groundres.nonlinear.cycles.limit_cycles` (the
+    closed-form polynomial route, independent of the equivalent linearisation under
+    test). Oracle: each sample's outcome is the describing function's, and the count
+    over 4 scrambled Sobol' points (one per quarter of the range) is floor or ceil of
+    4 P, P = (nb* - 0.02) / 0.03."""
+    from groundres.nonlinear.cycles import limit_cycles
+
+    example = load_model(shipped_model_path("tongue1984"))
+
+    def df(nb):
+        return limit_cycles(dataclasses.replace(example.model, nb=nb), 5.0).cycles
+
+    for nb in (0.02, 0.05):
+        assert [c.stable for c in df(nb)] == [False, True] and df(nb)[1].amplitude > 1.9
+    nb_star = brentq(lambda nb: df(nb)[0].amplitude - 0.4, 0.02, 0.05, xtol=1e-12)
+    exact = (nb_star - 0.02) / 0.03
+    u = Uncertainty(parameters={"nb": Uniform(0.02, 0.05)}, fields={"nb": "nb"})
+    res = rel.limit_cycle_risk(example, u, [5.0], disturbance=0.4, bound=1.0, samples=4,
+                               seed=0)
+    nb = res.inputs["nb"]
+    assert res.success and np.abs(nb - nb_star).min() > 2e-4
+    assert np.array_equal(res.exceed[:, 0], nb < nb_star)
+    assert math.floor(4 * exact) <= 4 * res.probability[0] <= math.ceil(4 * exact)
+    assert res.lower[0] <= exact <= res.upper[0]
+    assert res.convergence.estimates[-1, 0] == res.probability[0]
 
 
 def test_a_damaged_stored_chunk_is_recomputed_and_counted(hammond, tmp_path):

@@ -2,21 +2,32 @@
 
     groundres reliability --model heli.toml --samples 4096 [--method qmc|mc] [--seed S] \\
         [--rpm LO:HI[:N]] [--confidence 0.95] [--interval wilson] [--sobol N] \\
+        [--disturbance D --bound B [--coordinate x]] \\
         [--dask [--workers N]] [--out FILE.nc [--overwrite]] [--json]
 
 The model file's ``[uncertainty]`` table names the uncertain parameters and the
 lag-damper failure probability (:mod:`groundres.studies.uncertainty`,
-docs/index.md). Speeds default to the file's range, 36 speeds (``--rpm`` for a
-helicopter, ``--omega`` for a nondimensional file); the samples, method and seed
-default to the table's (else 1024 samples, qmc, seed 0). With ``--out`` the run
-is resumable: the same command after an interruption computes only the missing
-chunks. ``--json`` prints one object: ``rpm``, ``probability_unstable``,
-``confidence_interval`` (``lower``, ``upper``), ``samples``, ``method``,
-``sobol`` (per parameter ``first`` and ``total`` order), ``status`` and more.
+docs/reliability.md). Speeds default to the file's range, 36 speeds (9 with
+``--disturbance``; ``--rpm`` for a helicopter, ``--omega`` for a nondimensional
+file); the samples, method and seed default to the table's (else 1024 samples,
+qmc, seed 0). ``--disturbance D --bound B`` also estimates, by equivalent
+linearisation, the probability that a disturbance of amplitude D of the fuselage
+coordinate ends on a limit cycle above B (or grows without one): metres (degrees
+for roll and pitch) for a helicopter, the paper's scaled x~ for a nondimensional
+file; about 0.4 s per sample and speed. With ``--out`` the run is resumable: the
+same command after an interruption computes only the missing chunks; the chunks
+stay in ``FILE.nc.parts`` after the run (the same command again computes
+nothing). ``--json`` prints one object: ``rpm``, ``probability_unstable``,
+``confidence_interval`` (``lower``, ``upper``), ``convergence`` (``n``,
+``estimate``, ``low``, ``high``) and ``convergence_per_speed``, ``samples``,
+``method``, ``sobol`` (per parameter ``first`` and ``total`` order),
+``limit_cycle`` (``probability``, ``confidence_interval``, ``disturbance``,
+``bound``, ``unit``), ``status`` and more.
 """
 
 from __future__ import annotations
 
+import math
 import sys
 
 import numpy as np
@@ -26,7 +37,7 @@ from ._common import check_out_path, emit_json, int_option, parse_float, parse_o
 
 __all__ = ["register", "run"]
 
-_DEFAULT_SPEEDS = 36
+_DEFAULT_SPEEDS, _DEFAULT_SPEEDS_LC = 36, 9
 
 
 def register(sub) -> None:
@@ -34,7 +45,7 @@ def register(sub) -> None:
                                            "parameters (the file's [uncertainty] table)")
     p.add_argument("--model", required=True, metavar="FILE", help="TOML model file with an "
                                                                  "[uncertainty] table "
-                                                                 "(docs/index.md)")
+                                                                 "(docs/reliability.md)")
     p.add_argument("--samples", metavar="N", help="number of samples, an integer >= 1 "
                                                   "(default: the file's, else 1024; a power of "
                                                   "two for qmc)")
@@ -43,30 +54,42 @@ def register(sub) -> None:
                                                            "else qmc)")
     p.add_argument("--seed", metavar="S", help="integer seed >= 0 (default: the file's, else 0)")
     p.add_argument("--rpm", metavar="LO:HI[:N]", help="rotor speeds, rpm > 0 (a helicopter; "
-                                                      "default: the file's [speeds])")
+                                                      "default: the file's [speeds], 36 "
+                                                      "speeds, 9 with --disturbance)")
     p.add_argument("--omega", metavar="LO:HI[:N]", help="speeds omega~ > 0 (a nondimensional "
-                                                        "file; default: the file's [speeds])")
+                                                        "file; default: as --rpm)")
     p.add_argument("--confidence", metavar="C", default="0.95",
                    help="confidence level of the intervals, in (0, 1) (default 0.95)")
     p.add_argument("--interval", choices=("wilson", "clopper-pearson"), default="wilson",
                    help="binomial confidence interval of the probabilities (default wilson)")
     p.add_argument("--sobol", metavar="N", default="256",
-                   help="base sample count of the Sobol' indices (0: none; default 256)")
-    p.add_argument("--chunk-size", metavar="N", default="1024", help="samples per chunk, an "
-                                                                             "integer >= 1 "
-                                                                             "(default 1024)")
+                   help="base sample count of the Sobol' indices: 0 (none) or an integer >= 2, "
+                        "a power of two preferred (default 256)")
+    g = p.add_argument_group("limit cycles above a bound (a model with nonlinear elements)")
+    g.add_argument("--disturbance", metavar="D", help="amplitude of the initial disturbance "
+                   "of the fuselage coordinate, > 0: m (deg for roll, pitch) for a helicopter, "
+                   "x~ for a nondimensional file; needs --bound")
+    g.add_argument("--bound", metavar="B", help="limit-cycle amplitude counted as too large, "
+                   "> 0, in the unit of --disturbance")
+    g.add_argument("--coordinate", metavar="NAME", help="fuselage coordinate of --disturbance "
+                   "and --bound (default x)")
+    p.add_argument("--chunk-size", metavar="N", help="samples per chunk, an integer >= 1 "
+                                                     "(default 1024; with --disturbance, "
+                                                     "32 / speeds)")
     p.add_argument("--dask", action="store_true", help="run the chunks on a local Dask cluster")
     p.add_argument("--workers", metavar="N", help="workers of the local cluster, an integer "
                                                   ">= 1 (default: CPUs)")
     p.add_argument("--out", metavar="FILE.nc",
-                   help="netCDF output; chunks are kept in FILE.nc.parts until done, so the "
-                        "same command resumes an interrupted run")
+                   help="netCDF output; each finished chunk is stored in FILE.nc.parts, so the "
+                        "same command resumes an interrupted run; the folder is kept after "
+                        "the run (the same command again computes nothing; delete it to free "
+                        "the space)")
     p.add_argument("--overwrite", action="store_true", help="discard stored chunks of another run")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
 
-def _speeds(args, example):
+def _speeds(args, example, count):
     from ..model.units import rpm_to_rad_s
 
     if example.helicopter is not None:
@@ -74,13 +97,57 @@ def _speeds(args, example):
             raise ModelError("--omega is for a nondimensional file; give --rpm for a "
                              "helicopter")
         text = args.rpm or "{!r}:{!r}".format(*example.rpm_range)
-        return np.asarray(rpm_to_rad_s(parse_omega(text, default_count=_DEFAULT_SPEEDS,
-                                                   name="rpm")))
+        return np.asarray(rpm_to_rad_s(parse_omega(text, default_count=count, name="rpm")))
     if args.rpm is not None:
         raise ModelError("--rpm needs a helicopter file; this one is nondimensional: "
                          "give --omega")
     text = args.omega or "{!r}:{!r}".format(*example.omega_range)
-    return parse_omega(text, default_count=_DEFAULT_SPEEDS, name="omega")
+    return parse_omega(text, default_count=count, name="omega")
+
+
+def _sobol(text) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value < 0 or value == 1:
+        raise ModelError(f"--sobol must be 0 (no Sobol' indices) or an integer >= 2 (a power "
+                         f"of two preferred), got {text!r}")
+    return value
+
+
+def _limit_cycle(args, example):
+    """The :class:`LimitCycleBound` of ``--disturbance``/``--bound`` (None without them)."""
+    from ..studies.reliability import LimitCycleBound
+
+    given = [o for o in ("disturbance", "bound") if getattr(args, o) is not None]
+    if not given:
+        if args.coordinate is not None:
+            raise ModelError(f"--coordinate needs --disturbance and --bound, got "
+                             f"--coordinate {args.coordinate!r} alone")
+        return None
+    if len(given) == 1:
+        other = "bound" if given[0] == "disturbance" else "disturbance"
+        raise ModelError(f"--{given[0]} needs --{other} (both amplitudes of the limit-cycle "
+                         f"question)")
+    coordinate = args.coordinate or "x"
+    names = list(example.ground.fuselage.names)
+    if coordinate not in names:
+        raise ModelError(f"--coordinate must be one of {names}, got {coordinate!r}")
+    unit = _unit(example, coordinate)
+    values = []
+    for option in ("disturbance", "bound"):
+        value = parse_float(f"--{option}", getattr(args, option))
+        if not value > 0.0:
+            raise ModelError(f"--{option} must be > 0 ({unit}), got {value:g}")
+        values.append(math.radians(value) if unit == "deg" else value)
+    return LimitCycleBound(*values, coordinate=coordinate)
+
+
+def _unit(example, coordinate) -> str:
+    if example.helicopter is None:
+        return "x~"
+    return "deg" if coordinate in ("roll", "pitch") else "m"
 
 
 def run(args) -> int:
@@ -93,7 +160,9 @@ def run(args) -> int:
     check_out_path("--out", args.out, (".nc",))
     example = load_model(args.model)
     uncertainty = read_uncertainty(args.model, example)
-    speeds = _speeds(args, example)
+    limit_cycle = _limit_cycle(args, example)
+    speeds = _speeds(args, example, _DEFAULT_SPEEDS if limit_cycle is None
+                     else _DEFAULT_SPEEDS_LC)
     samples = int_option("samples", args.samples, 1)
     seed = int_option("seed", args.seed, 0)
     seed = seed if seed is not None else (uncertainty.seed if uncertainty.seed is not None
@@ -102,9 +171,9 @@ def run(args) -> int:
     if not 0.0 < confidence < 1.0:
         raise ModelError(f"--confidence must be in (0, 1), got {confidence:g}")
     options = dict(samples=samples, method=args.method, seed=seed, confidence=confidence,
-                   interval=args.interval, sobol_samples=int_option("sobol", args.sobol, 0),
+                   interval=args.interval, sobol_samples=_sobol(args.sobol),
                    chunk_size=int_option("chunk-size", args.chunk_size, 1), out=args.out,
-                   overwrite=args.overwrite)
+                   overwrite=args.overwrite, limit_cycle=limit_cycle)
     workers = int_option("workers", args.workers, 1)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)       # power of two: said in --help
@@ -118,27 +187,64 @@ def run(args) -> int:
     if result.store_message:
         print(f"groundres reliability: warning: {result.store_message}", file=sys.stderr)
     if args.json:
-        emit_json(result.to_dict())
+        emit_json(_json(result, example))
     else:
-        _summary(result)
+        _summary(result, example)
     return 0 if result.success else 3
 
 
-def _summary(result) -> None:
+def _json(result, example) -> dict:
+    out = result.to_dict()
+    lc = out["limit_cycle"]
+    if lc is not None and _unit(example, lc["coordinate"]) == "deg":
+        lc |= {"disturbance_deg": math.degrees(lc["disturbance"]),
+               "bound_deg": math.degrees(lc["bound"])}
+    return out
+
+
+def _summary(result, example) -> None:
     unit, show = ("rpm", result.rpm) if result.rpm is not None else ("omega~", result.speeds)
     any_ = result.anywhere
+    level = f"{100 * result.confidence:g}% {result.interval}"
     print(f"groundres reliability: {result.n} samples ({result.method}), {show.size} speeds, "
           f"{unit} {show[0]:.6g}..{show[-1]:.6g}; status {result.status.code}")
     print(f"P(unstable somewhere) = {any_.estimate:.4g}  [{any_.low:.4g}, {any_.high:.4g}] "
-          f"({100 * result.confidence:g}% {result.interval})")
+          f"({level})")
     k = int(np.argmax(result.probability))
     print(f"largest P(unstable) = {result.probability[k]:.4g}  [{result.lower[k]:.4g}, "
           f"{result.upper[k]:.4g}] at {unit} {show[k]:.6g}")
+    lc = result.limit_cycle
+    columns = [("unstable somewhere", result.convergence),
+               (f"unstable at {unit} {show[k]:.4g}", result.convergence_per_speed.column(k))]
+    if lc is not None:
+        j = int(np.nanargmax(np.nan_to_num(lc.probability, nan=-1.0)))
+        u = _unit(example, lc.coordinate)
+        scale = math.degrees if u == "deg" else float
+        print(f"P(disturbance {scale(lc.disturbance):.4g} {u} in {lc.coordinate} ends on a "
+              f"limit cycle above {scale(lc.bound):.4g} {u}), largest = "
+              f"{lc.probability[j]:.4g}  [{lc.lower[j]:.4g}, {lc.upper[j]:.4g}] at {unit} "
+              f"{show[j]:.6g} (equivalent linearisation)")
+        columns.append((f"limit cycle at {unit} {show[j]:.4g}", lc.convergence.column(j)))
     if result.sobol is not None and result.sobol.success:
         print("Sobol' indices of the peak growth rate (first, total):")
         for row in sorted(result.sobol.rows(), key=lambda r: -r["ST"]):
             print(f"  {row['name']}: {row['S1']:.3f}, {row['ST']:.3f}")
+    _convergence_table(columns, level)
     if not result.success:
         print(result.message)
     if result.out:
         print(f"written: {result.out}")
+
+
+def _convergence_table(columns, level) -> None:
+    """``N`` and, per probability, the estimate +- the half-width of its interval."""
+    print(f"convergence with the sample count (estimate +- half-width of the {level} "
+          f"interval):")
+    width = [max(len(title), 19) for title, _ in columns]
+    print(("  " + f"{'N':>7}  " + "  ".join(f"{t:<{w}}" for (t, _), w in zip(columns, width)))
+          .rstrip())
+    for i, n in enumerate(columns[0][1].sizes):
+        cells = [f"{c.estimates[i]:.4g} +- {c.half_width[i]:.2g}" if np.isfinite(
+            c.estimates[i]) else "-" for _, c in columns]
+        print(("  " + f"{n:>7}  " + "  ".join(f"{t:<{w}}" for t, w in zip(cells, width)))
+              .rstrip())

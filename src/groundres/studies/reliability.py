@@ -11,6 +11,12 @@ linear stability at every rotor speed and returns a :class:`ReliabilityResult`:
   :func:`~groundres.numerics.probability.probability`), and of instability
   anywhere on the range;
 * the convergence of the "anywhere" estimate with the sample count;
+* the convergence of every estimate with the sample count (the first N samples
+  drawn, N = 16, 32, ... a power of two, and n): of "anywhere" and per speed;
+* optionally (``limit_cycle``, a :class:`LimitCycleBound`) the probability that a
+  disturbance of a given size ends on a limit cycle above a bound (or grows
+  without one), per speed, by equivalent linearisation (:func:`_ends_above`):
+  :class:`LimitCycleRisk`;
 * Sobol' indices (SALib, :func:`~groundres.numerics.probability.sobol_indices`)
   of the peak growth rate over the range, for the continuous parameters of the
   intact rotor. The failure indicators are left out: Saltelli's design mixes
@@ -30,13 +36,15 @@ and speed's first-order matrix of each block are found by one
 failed damper has dissimilar blades: the largest Floquet exponent of its
 individual-blade equations (:func:`~groundres.linear.floquet.floquet_max_real`),
 cached by parameter values and failure pattern. A sample is unstable at a speed
-when its growth rate exceeds ``1e-9 W`` (round-off of a neutral mode).
+when its growth rate exceeds ``NEUTRAL W = 1e-9 W`` (round-off of a neutral mode).
 
 **Running.** The samples are drawn at once (reproducibly by seed) and computed
 in chunks; with an output file each finished chunk is stored atomically in
 ``OUT.parts/`` (:class:`~groundres.studies.store.ChunkStore`) and a rerun
 computes only the missing chunks: an interrupted chunk is never stored. With a
-Dask client each chunk is a task. The existing sweep runner
+Dask client each chunk is a task. The chunks stay in ``OUT.parts/`` after the
+run, so the same call again computes nothing (delete the folder to free it). The
+existing sweep runner
 (:mod:`groundres.studies.run`) is a grid of parameter values times speeds with
 a fingerprint of a :class:`~groundres.studies.spec.SweepSpec`; a sample set is
 not a grid, so the chunks are run here on the same store and cluster.
@@ -44,6 +52,7 @@ not a grid, so the chunks are run here on the same store and cluster.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -65,10 +74,14 @@ from .store import ChunkStore, recomputed_message
 from .uncertainty import SampledModels, Uncertainty
 
 __all__ = ["ReliabilityResult", "reliability", "growth_rates", "compute_chunk", "LimitCycleRisk",
-           "limit_cycle_risk"]
+           "LimitCycleBound", "limit_cycle_risk"]
 
 #: per-sample status codes
 SAMPLE_STATUS = {0: "ok", 1: "failed", -1: "not computed"}
+#: a growth rate above ``NEUTRAL * W`` is unstable (round-off of a neutral mode is below)
+NEUTRAL = 1e-9
+#: default samples per chunk: the linear study; the limit-cycle study (sample-speeds)
+_CHUNK, _CHUNK_LC = 1024, 32
 
 
 # -- the stability kernel ---------------------------------------------------------------
@@ -135,7 +148,8 @@ def _floquet_growth(models: SampledModels, row: dict, failed: tuple, speeds, cac
 
 
 def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speeds,
-                  threads: int = 1, cache: dict | None = None) -> dict:
+                  threads: int = 1, cache: dict | None = None,
+                  limit_cycle: "LimitCycleBound | None" = None) -> dict:
     """Growth rates of one chunk of samples (pure: run serially and on Dask).
 
     Parameters
@@ -147,12 +161,16 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
         Failed lag dampers.
     speeds : ndarray (k,)
         Rotor speeds (the model's unit).
+    limit_cycle : LimitCycleBound, optional
+        Also each sample's limit-cycle outcome at each speed (:func:`_ends_above`).
 
     Returns
     -------
     dict
         ``growth`` (s, k) (NaN where a sample failed), ``status`` (s,) int8
-        (:data:`SAMPLE_STATUS`), ``message`` (s,) str.
+        (:data:`SAMPLE_STATUS`), ``message`` (s,) str; with ``limit_cycle`` also
+        ``exceed`` (s, k) int8 (1 ends above the bound, 0 not, -1 not evaluated)
+        and ``lc_message`` (s,) str (the first evaluation that failed).
     """
     cache = {} if cache is None else cache
     s = failed.shape[0]
@@ -172,10 +190,69 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
                                         cache)
         except ModelError as exc:
             status[i], messages[i] = 1, f"ModelError: {exc}"[:500]
-    return {"growth": growth, "status": status, "message": np.asarray(messages, dtype=str)}
+    out = {"growth": growth, "status": status, "message": np.asarray(messages, dtype=str)}
+    if limit_cycle is not None:
+        rows = [_limit_cycle_outcomes(models, {k: float(v[i]) for k, v in values.items()},
+                                      tuple(np.flatnonzero(failed[i])), speeds, growth[i],
+                                      limit_cycle) if status[i] == 0
+                else (np.full(len(speeds), -1, dtype="int8"), "") for i in range(s)]
+        out["exceed"] = np.array([r[0] for r in rows], dtype="int8").reshape(s, len(speeds))
+        out["lc_message"] = np.asarray([r[1] for r in rows], dtype=str)
+    return out
+
+
+def _limit_cycle_outcomes(models, row, failed, speeds, growth, question):
+    """One sample's :func:`_ends_above` at each speed: ``(exceed (k,) int8, message)``."""
+    from ..nonlinear.equivalent import EquivalentModel, equivalent_cycles
+
+    exceed, message = np.full(len(speeds), -1, dtype="int8"), ""
+    try:
+        em = EquivalentModel(models.model(row, failed, linear=False))
+    except ModelError as exc:
+        return exceed, f"ModelError: {exc}"[:500]
+    for j, w in enumerate(speeds):
+        check_stop()
+        try:
+            cycles = equivalent_cycles(em, float(w))
+            outcome = _ends_above(cycles, growth[j] > NEUTRAL * w, question.disturbance,
+                                  question.bound, question.coordinate)
+            if outcome is None:
+                raise ArithmeticError("the cycles' stabilities do not alternate with "
+                                      "amplitude (a cycle was missed by the search)")
+            exceed[j] = outcome
+        except (ModelError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            message = message or f"speed {w:g}: {type(exc).__name__}: {exc}"[:500]
+    return exceed, message
 
 
 # -- the result ---------------------------------------------------------------------------
+
+def _var(dims, values, units, long_name, **attrs):
+    """An xarray variable tuple with its ``units`` (None: text, no units) and ``long_name``."""
+    meta = {"long_name": long_name} | ({} if units is None else {"units": units}) | attrs
+    return (dims, values, meta)
+
+
+def _estimates(prefix, what, dims, estimate, low, high, confidence):
+    """The variables of an estimate and its interval: ``prefix``, ``_lower``, ``_upper``."""
+    level = f"{100 * confidence:g} % confidence interval"
+    return {prefix: _var(dims, estimate, "1", what),
+            f"{prefix}_lower": _var(dims, low, "1", f"{what}: lower end of the {level}"),
+            f"{prefix}_upper": _var(dims, high, "1", f"{what}: upper end of the {level}")}
+
+
+_FLAGS = {"flag_values": np.array([-1, 0, 1], dtype="int8")}
+#: units of the [helicopter] keys, by their ending (longest first)
+_KEY_UNITS = (("_N_m_s2_per_rad2", "N m s2 rad-2"), ("_N_s2_per_m2", "N s2 m-2"),
+              ("_N_m_s_per_rad", "N m s rad-1"), ("_N_m_per_rad", "N m rad-1"),
+              ("_N_s_per_m", "N s m-1"), ("_N_per_m", "N m-1"), ("_kg_m2", "kg m2"),
+              ("_kg_m", "kg m"), ("_kg", "kg"), ("_m", "m"))
+
+
+def _key_units(key: str, si: bool) -> str:
+    """The unit of an uncertain parameter's file key (nondimensional keys: "1")."""
+    return next((u for end, u in _KEY_UNITS if si and key.endswith(end)), "1")
+
 
 @dataclass(frozen=True, eq=False)
 class ReliabilityResult:
@@ -205,11 +282,16 @@ class ReliabilityResult:
         Probability of instability at some speed of the range.
     convergence : Convergence
         Of ``anywhere`` against the sample count.
+    convergence_per_speed : Convergence
+        Of ``probability`` against the sample count, (sizes, k).
     sobol : SobolIndices or None
         Of the peak growth rate (intact rotor, continuous parameters).
+    limit_cycle : LimitCycleRisk or None
+        The limit-cycle question's answer when it was asked.
     status : Status
-        ``SUCCESS``; ``FAILED`` when some samples could not be evaluated (then
-        the probabilities are over the others; see ``message``).
+        ``SUCCESS``; ``FAILED`` when some samples (or limit-cycle evaluations)
+        could not be evaluated (then the probabilities are over the others; see
+        ``message``).
     """
 
     name: str
@@ -231,7 +313,9 @@ class ReliabilityResult:
     upper: np.ndarray = field(repr=False)
     anywhere: object = None
     convergence: object = field(default=None, repr=False)
+    convergence_per_speed: object = field(default=None, repr=False)
     sobol: object = field(default=None, repr=False)
+    limit_cycle: object = field(default=None, repr=False)
     status: Status = Status.SUCCESS
     message: str = ""
     elapsed: float = math.nan
@@ -263,11 +347,13 @@ class ReliabilityResult:
                                         "upper": self.upper.tolist()},
                 "confidence": self.confidence, "interval": self.interval,
                 "probability_unstable_anywhere": self.anywhere.to_dict(),
-                "convergence": self.convergence.rows(), "samples": self.n,
-                "failed_samples": int((self.sample_status == 1).sum()),
+                "convergence": self.convergence.rows(),
+                "convergence_per_speed": self.convergence_per_speed.to_dict(),
+                "samples": self.n, "failed_samples": int((self.sample_status == 1).sum()),
                 "method": self.method, "seed": self.seed, "sobol": sobol,
                 "sobol_status": None if self.sobol is None else self.sobol.status.code,
                 "sobol_message": None if self.sobol is None else self.sobol.message,
+                "limit_cycle": None if self.limit_cycle is None else self.limit_cycle.to_dict(),
                 "uncertainty": self.uncertainty.to_dict(), "status": self.status.code,
                 "success": self.success, "message": self.message,
                 "elapsed": self.elapsed, "out": self.out,
@@ -276,32 +362,59 @@ class ReliabilityResult:
                 "store_message": self.store_message}
 
     def to_dataset(self):
-        """The result as an :class:`xarray.Dataset` (dims ``sample``, ``speed``, ...)."""
+        """The result as an :class:`xarray.Dataset` (dims ``sample``, ``speed``, ``size``,
+        ``parameter``); every numeric variable has ``units`` and ``long_name``, the text
+        variables ``long_name`` (docs/reliability.md lists them)."""
         import xarray as xr
 
-        coords = {"speed": ("speed", self.speeds, {"units": "rad/s" if self.units == "SI"
-                                                   else "1 (omega~)"})}
+        si, conv, c = self.units == "SI", self.convergence, self.confidence
+        coords = {"speed": _var("speed", self.speeds, "rad/s" if si else "1",
+                                "rotor speed" if si else "rotor speed omega~ = Omega/p0"),
+                  "size": _var("size", conv.sizes, "1", "samples drawn (the first N) of a "
+                                                        "convergence table")}
         if self.rpm is not None:
-            coords["rpm"] = ("speed", self.rpm, {"units": "rev/min"})
-        conv = self.convergence
-        data = {"growth_rate": (("sample", "speed"), self.growth),
-                "sample_status": ("sample", self.sample_status),
-                "sample_message": ("sample", self.sample_message.astype(object)),
-                "probability_unstable": ("speed", self.probability),
-                "ci_lower": ("speed", self.lower), "ci_upper": ("speed", self.upper),
-                "convergence_estimate": ("size", conv.estimates),
-                "convergence_lower": ("size", conv.low),
-                "convergence_upper": ("size", conv.high)}
-        coords["size"] = ("size", conv.sizes)
+            coords["rpm"] = _var("speed", self.rpm, "rpm", "rotor speed")
+        any_ = self.anywhere
+        data = {"growth_rate": _var(("sample", "speed"), self.growth, "1/s" if si else "1",
+                                    "largest real part of the eigenvalues (Floquet exponents "
+                                    "with a failed damper); > 0 unstable, NaN not evaluated"),
+                "sample_status": _var("sample", self.sample_status, "1", "sample status",
+                                      flag_meanings="not_computed ok failed", **_FLAGS),
+                "sample_message": _var("sample", self.sample_message.astype(object), None,
+                                       "why the sample could not be evaluated (empty: it "
+                                       "was)")}
+        data |= _estimates("probability_unstable", "probability of linear instability",
+                           "speed", self.probability, self.lower, self.upper, c)
+        data |= _estimates("probability_unstable_anywhere", "probability of linear "
+                           "instability somewhere on the speed range", (), any_.estimate,
+                           any_.low, any_.high, c)
+        data |= _estimates("convergence_estimate", "probability of instability somewhere "
+                           "over the first N samples", "size", conv.estimates, conv.low,
+                           conv.high, c)
+        per = self.convergence_per_speed
+        data |= _estimates("convergence_unstable", "probability of linear instability over "
+                           "the first N samples", ("size", "speed"), per.estimates, per.low,
+                           per.high, c)
         for name, arr in self.inputs.items():
-            data[f"input_{name}"] = ("sample", np.asarray(arr, dtype=float))
+            fails = name in self.uncertainty.failure_names
+            data[f"input_{name}"] = _var(
+                "sample", np.asarray(arr, dtype=float), "1" if fails else _key_units(name, si),
+                "lag damper failed (1) or working (0)" if fails else f"sampled {name}")
         if self.sobol is not None:
-            coords["parameter"] = ("parameter", list(self.sobol.names))
-            for key in ("S1", "S1_conf", "ST", "ST_conf"):
-                data[f"sobol_{key}"] = ("parameter", getattr(self.sobol, key))
+            coords["parameter"] = _var("parameter", list(self.sobol.names), None,
+                                       "uncertain parameter (file key)")
+            for key, what in (("S1", "first-order"), ("ST", "total")):
+                long = f"{what} Sobol' index of the peak growth rate"
+                data[f"sobol_{key}"] = _var("parameter", getattr(self.sobol, key), "1", long)
+                data[f"sobol_{key}_conf"] = _var("parameter", getattr(self.sobol, key + "_conf"),
+                                                 "1", f"{long}: bootstrap half-width at "
+                                                      f"{100 * c:g} %")
+        if self.limit_cycle is not None:
+            data |= self.limit_cycle.variables(si)
         attrs = {"title": "groundres reliability", "groundres_version": __version__,
                  "status": self.status.code, "message": self.message,
-                 "summary": json.dumps(self.to_dict() | {"convergence": None},
+                 "summary": json.dumps(self.to_dict() | {"convergence": None,
+                                                         "convergence_per_speed": None},
                                        default=repr)}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -323,8 +436,9 @@ class ReliabilityResult:
 def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | None = None,
                 method: str | None = None, seed=None, confidence: float = 0.95,
                 interval: str = "wilson", sobol_samples: int = 256, out=None, client=None,
-                chunk_size: int = 1024, threads: int | None = None,
-                overwrite: bool = False) -> ReliabilityResult:
+                chunk_size: int | None = None, threads: int | None = None,
+                overwrite: bool = False,
+                limit_cycle: "LimitCycleBound | None" = None) -> ReliabilityResult:
     """The probability of linear instability at each speed (module docstring).
 
     Parameters
@@ -342,46 +456,46 @@ def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | Non
     confidence, interval
         Of the binomial intervals.
     sobol_samples : int
-        Base sample count N of the Sobol' indices (0: none).
+        Base sample count N of the Sobol' indices: 0 (none) or >= 2.
     out : str, optional
-        netCDF output; the chunks are kept in ``OUT.parts/`` (resumable).
+        netCDF output; the chunks are kept in ``OUT.parts/`` (resumable; they stay
+        after the run, so the same call again computes nothing).
     client : distributed.Client, optional
         Run the chunks on Dask.
-    chunk_size : int
-        Samples per chunk.
+    chunk_size : int, optional
+        Samples per chunk (default 1024; with ``limit_cycle`` about 32 sample-speeds).
     threads : int, optional
         Threads of the eigenvalue calls in this process (default: the CPUs).
     overwrite : bool
         Discard stored chunks of an earlier run with other inputs.
+    limit_cycle : LimitCycleBound, optional
+        Also the probability that this disturbance ends on a limit cycle above this
+        bound (:class:`LimitCycleRisk`; about 0.4 s per sample and speed).
     """
     t0 = time.perf_counter()
     n = check_int("samples", samples or uncertainty.samples or 1024, 1)
     method = method or uncertainty.method
     seed = uncertainty.seed if seed is None else seed
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
-    chunk_size = check_int("chunk_size", chunk_size, 1)
+    sobol_samples = _check_sobol(sobol_samples)
     speeds = np.sort(check_speeds("speeds", speeds))
+    default = _CHUNK if limit_cycle is None else math.ceil(_CHUNK_LC / speeds.size)
+    chunk_size = check_int("chunk_size", default if chunk_size is None else chunk_size, 1)
     if out is not None and seed is None:
         raise ModelError("seed must be given with an output file (a resumed run must draw "
                          "the same samples), got None")
     models = SampledModels(example, uncertainty)
+    if limit_cycle is not None:
+        _check_limit_cycle(models, limit_cycle)
     points = sample(uncertainty.distributions(), n, method, seed=seed)
-    values = {k: np.asarray(points[k]) for k in uncertainty.parameters}
-    failed = np.column_stack([np.asarray(points[k]) > 0.5 for k in uncertainty.failure_names]) \
-        if uncertainty.failure_names else np.zeros((n, uncertainty.n_blades), dtype=bool)
-    run = _Run(models, values, failed, speeds, chunk_size, threads)
+    run = _Run(models, points, speeds, chunk_size, threads, limit_cycle)
     store = _open_store(out, run.fingerprint(n, method, seed), overwrite)
-    done = set(store.done()) if store else set()
-    todo = [c for c in range(run.n_chunks) if c not in done]
-    chunks = {c: store.read(c) for c in done} if store else {}
-    for c, arrays in run.compute(todo, client):
-        if store is not None:
-            store.write(c, arrays)
-        chunks[c] = arrays
-    growth, status, message = run.assemble(chunks)
-    result = _summarise(example, uncertainty, models, speeds, points, growth, status, message,
+    chunks, todo, done = run.all_chunks(store, client)
+    arrays = run.assemble(chunks)
+    result = _summarise(example, uncertainty, models, speeds, points, arrays,
                         dict(n=n, method=method, seed=seed, confidence=confidence,
-                             interval=interval, sobol_samples=sobol_samples, threads=threads))
+                             interval=interval, sobol_samples=sobol_samples, threads=threads,
+                             limit_cycle=limit_cycle))
     recomputed = store.recomputed if store else {}
     result = _replace(result, elapsed=time.perf_counter() - t0, computed_chunks=len(todo),
                       skipped_chunks=len(done), out=None if out is None else os.fspath(out),
@@ -392,9 +506,14 @@ def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | Non
     return result
 
 
-def _replace(result, **changes):
-    import dataclasses
+def _check_sobol(n) -> int:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0 or n == 1:
+        raise ModelError(f"sobol_samples must be 0 (no Sobol' indices) or an integer >= 2 "
+                         f"(a power of two preferred), got {n!r}")
+    return int(n)
 
+
+def _replace(result, **changes):
     return dataclasses.replace(result, **changes)
 
 
@@ -410,27 +529,49 @@ def _open_store(out, fingerprint, overwrite):
 class _Run:
     """The chunks of one run: their inputs, computing them, putting them together."""
 
-    def __init__(self, models, values, failed, speeds, chunk_size, threads):
-        self.models, self.values, self.failed = models, values, failed
-        self.speeds, self.chunk_size, self.threads = speeds, chunk_size, threads
-        self.n = failed.shape[0]
+    def __init__(self, models, points, speeds, chunk_size, threads, limit_cycle):
+        unc = models.uncertainty
+        self.models, self.speeds, self.chunk_size = models, speeds, chunk_size
+        self.threads, self.limit_cycle = threads, limit_cycle
+        self.values = {k: np.asarray(points[k]) for k in unc.parameters}
+        self.n = points.n
+        self.failed = np.column_stack([np.asarray(points[k]) > 0.5
+                                       for k in unc.failure_names]) \
+            if unc.failure_names else np.zeros((self.n, unc.n_blades), dtype=bool)
         self.n_chunks = math.ceil(self.n / chunk_size)
         self.cache = {}
 
     def fingerprint(self, n, method, seed) -> str:
         ex = self.models.example
         heli = ex.helicopter
-        text = json.dumps({"model": ex.ground.to_dict(), "name": ex.name,
-                           "helicopter": None if heli is None else heli.to_dict(),
-                           "uncertainty": self.models.uncertainty.to_dict() | {"source": ""},
-                           "speeds": self.speeds.tolist(), "n": n, "method": method,
-                           "seed": seed, "chunk_size": self.chunk_size},
-                          sort_keys=True, default=repr)
+        inputs = {"model": ex.ground.to_dict(), "name": ex.name,
+                  "helicopter": None if heli is None else heli.to_dict(),
+                  "uncertainty": self.models.uncertainty.to_dict() | {"source": ""},
+                  "speeds": self.speeds.tolist(), "n": n, "method": method,
+                  "seed": seed, "chunk_size": self.chunk_size}
+        if self.limit_cycle is not None:          # absent otherwise: older stores still match
+            inputs["limit_cycle"] = dataclasses.asdict(self.limit_cycle)
+        text = json.dumps(inputs, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()
 
+    def _slice(self, c):
+        return slice(c * self.chunk_size, min((c + 1) * self.chunk_size, self.n))
+
     def inputs(self, c):
-        sl = slice(c * self.chunk_size, min((c + 1) * self.chunk_size, self.n))
+        sl = self._slice(c)
         return {k: v[sl] for k, v in self.values.items()}, self.failed[sl]
+
+    def all_chunks(self, store, client):
+        """``(chunks, todo, done)``: the stored chunks read, the others computed (and
+        stored as each finishes)."""
+        done = set(store.done()) if store else set()
+        todo = [c for c in range(self.n_chunks) if c not in done]
+        chunks = {c: store.read(c) for c in done} if store else {}
+        for c, arrays in self.compute(todo, client):
+            if store is not None:
+                store.write(c, arrays)
+            chunks[c] = arrays
+        return chunks, todo, done
 
     def compute(self, todo, client):
         """Yield ``(chunk, arrays)`` as chunks finish."""
@@ -439,13 +580,13 @@ class _Run:
                 check_stop()
                 yield c, compute_chunk(self.models, *self.inputs(c), self.speeds,
                                        threads=self.threads or os.cpu_count() or 1,
-                                       cache=self.cache)
+                                       cache=self.cache, limit_cycle=self.limit_cycle)
             return
         from distributed import as_completed
 
         remote = client.scatter(self.models, broadcast=True, hash=False)
         futures = {client.submit(compute_chunk, remote, *self.inputs(c), self.speeds,
-                                 pure=False): c for c in todo}
+                                 limit_cycle=self.limit_cycle, pure=False): c for c in todo}
         try:
             for future in as_completed(futures):
                 yield futures[future], future.result()
@@ -453,30 +594,38 @@ class _Run:
         finally:
             client.cancel(list(futures))
 
-    def assemble(self, chunks):
-        growth = np.full((self.n, self.speeds.size), np.nan)
-        status = np.full(self.n, -1, dtype="int8")
-        message = np.full(self.n, "not computed", dtype=object)
+    def assemble(self, chunks) -> dict:
+        """The chunks' arrays over all samples (``status`` -1 where not computed)."""
+        k = self.speeds.size
+        out = {"growth": np.full((self.n, k), np.nan),
+               "status": np.full(self.n, -1, dtype="int8"),
+               "message": np.full(self.n, "not computed", dtype=object)}
+        if self.limit_cycle is not None:
+            out |= {"exceed": np.full((self.n, k), -1, dtype="int8"),
+                    "lc_message": np.full(self.n, "", dtype=object)}
         for c, arrays in chunks.items():
-            sl = slice(c * self.chunk_size, min((c + 1) * self.chunk_size, self.n))
-            growth[sl], status[sl] = arrays["growth"], arrays["status"]
-            message[sl] = arrays["message"]
-        return growth, status, message
+            for key in out:
+                out[key][self._slice(c)] = arrays[key]
+        return out
 
 
-def _summarise(example, uncertainty, models, speeds, points, growth, status, message, opts):
+def _summarise(example, uncertainty, models, speeds, points, arrays, opts):
     from ..model.units import rad_s_to_rpm
 
+    growth, status, message = arrays["growth"], arrays["status"], arrays["message"]
     valid = status == 0
     if not valid.any():
         raise ModelError(f"no sample could be evaluated: {message[0]}")
-    unstable = growth[valid] > 1e-9 * speeds[None, :]
-    per_speed = [probability(unstable[:, j], opts["confidence"], opts["interval"])
+    unstable = growth > NEUTRAL * speeds[None, :]
+    per_speed = [probability(unstable[valid, j], opts["confidence"], opts["interval"])
                  for j in range(speeds.size)]
-    anywhere = probability(unstable.any(axis=1), opts["confidence"], opts["interval"])
-    conv = convergence(unstable.any(axis=1), confidence=opts["confidence"],
-                       interval=opts["interval"])
+    level = dict(confidence=opts["confidence"], interval=opts["interval"])
+    anywhere = probability(unstable[valid].any(axis=1), **level)
+    conv = convergence(unstable.any(axis=1), valid=valid, **level)
+    conv_speed = convergence(unstable, valid=np.repeat(valid[:, None], speeds.size, 1), **level)
     sobol = _sobol(models, speeds, opts) if opts["sobol_samples"] else None
+    risk = None if opts["limit_cycle"] is None else _risk(
+        speeds, opts["limit_cycle"], points, arrays, valid, models.units, level)
     n_bad = int((~valid).sum())
     status_, msg = Status.SUCCESS, Status.SUCCESS.message
     if n_bad:
@@ -484,6 +633,8 @@ def _summarise(example, uncertainty, models, speeds, points, growth, status, mes
         status_ = Status.FAILED
         msg = (f"{n_bad} of {valid.size} samples could not be evaluated (first: {first}); "
                f"the probabilities are over the {int(valid.sum())} others")
+    if risk is not None and not risk.success:
+        status_, msg = Status.FAILED, (msg + "; " if n_bad else "") + risk.message
     return ReliabilityResult(
         name=example.name, uncertainty=uncertainty, speeds=speeds,
         rpm=rad_s_to_rpm(speeds) if models.units == "SI" else None, units=models.units,
@@ -493,7 +644,8 @@ def _summarise(example, uncertainty, models, speeds, points, growth, status, mes
         probability=np.array([p.estimate for p in per_speed]),
         lower=np.array([p.low for p in per_speed]),
         upper=np.array([p.high for p in per_speed]), anywhere=anywhere, convergence=conv,
-        sobol=sobol, status=status_, message=msg)
+        convergence_per_speed=conv_speed, sobol=sobol, limit_cycle=risk, status=status_,
+        message=msg)
 
 
 def _sobol(models: SampledModels, speeds, opts):
@@ -518,14 +670,48 @@ def _sobol(models: SampledModels, speeds, opts):
 
 # -- limit cycles above a bound (nonlinear elements) ------------------------------------------
 
+@dataclass(frozen=True)
+class LimitCycleBound:
+    """The limit-cycle question: does a disturbance of size ``disturbance`` end on a limit
+    cycle above ``bound`` (or grow without one)?
+
+    Parameters
+    ----------
+    disturbance, bound : float
+        Amplitudes (half peak-to-peak) of the fuselage ``coordinate``, > 0: m (or
+        rad for ``roll``/``pitch``) for a helicopter, the paper's scaled x~ for a
+        nondimensional model.
+    coordinate : str
+        A fuselage coordinate name (``"x"``, ``"y"``, ``"roll"``, ``"mode 1"``, ...).
+    """
+
+    disturbance: float
+    bound: float
+    coordinate: str = "x"
+
+    def __post_init__(self):
+        object.__setattr__(self, "disturbance",
+                           check_real("disturbance", self.disturbance, 0.0, low_open=True))
+        object.__setattr__(self, "bound", check_real("bound", self.bound, 0.0, low_open=True))
+        if not isinstance(self.coordinate, str):
+            raise ModelError(f"coordinate must be a fuselage coordinate name, got "
+                             f"{self.coordinate!r}")
+
+
+def coordinate_unit(coordinate: str, si: bool) -> str:
+    """The unit of a fuselage coordinate's amplitude: m, rad, or "1" (scaled)."""
+    return ("rad" if coordinate in ("roll", "pitch") else "m") if si else "1"
+
+
 @dataclass(frozen=True, eq=False)
 class LimitCycleRisk:
     """Probability that a disturbance of a given size ends on a limit cycle above a bound.
 
-    The equivalent-linearisation estimate (:func:`limit_cycle_risk`), per speed.
+    The equivalent-linearisation estimate (:func:`_ends_above`), per speed.
     ``exceed`` (n, k) is the event per sample and speed, ``sample_status`` (n, k)
-    0 ok / 1 failed (``message``); ``probability``, ``lower``, ``upper`` (k,)
-    are over the evaluated samples.
+    0 ok / 1 failed / -1 not computed (``message``); ``probability``, ``lower``,
+    ``upper`` (k,) are over the evaluated samples, ``convergence`` their table
+    against the sample count, (sizes, k).
     """
 
     speeds: np.ndarray
@@ -541,19 +727,84 @@ class LimitCycleRisk:
     confidence: float = 0.95
     status: Status = Status.SUCCESS
     message: str = ""
+    convergence: object = field(default=None, repr=False)
+    sample_message: np.ndarray = field(default=None, repr=False)
+    units: str = "SI"
 
     @property
     def success(self) -> bool:
         return self.status.success
 
     def to_dict(self) -> dict:
+        unit = coordinate_unit(self.coordinate, self.units == "SI")
         return {"speed": self.speeds.tolist(), "disturbance": self.disturbance,
-                "bound": self.bound, "coordinate": self.coordinate,
-                "samples": int(self.exceed.shape[0]),
+                "bound": self.bound, "coordinate": self.coordinate, "unit": unit,
+                "method": "equivalent linearisation", "samples": int(self.exceed.shape[0]),
+                "evaluated": (self.sample_status == 0).sum(axis=0).tolist(),
                 "probability": self.probability.tolist(),
                 "confidence_interval": {"lower": self.lower.tolist(),
                                         "upper": self.upper.tolist()},
                 "status": self.status.code, "message": self.message}
+
+    def variables(self, si: bool) -> dict:
+        """The netCDF variables of :meth:`ReliabilityResult.to_dataset`."""
+        unit = coordinate_unit(self.coordinate, si)
+        what = (f"probability that a {self.coordinate} disturbance of {self.disturbance:g} "
+                f"{unit} ends on a limit cycle above {self.bound:g} {unit} (equivalent "
+                f"linearisation)")
+        conv, c = self.convergence, self.confidence
+        code = np.where(self.sample_status == 0, self.exceed.astype("int8"), -1).astype("int8")
+        out = {"limit_cycle_disturbance": _var((), self.disturbance, unit, f"amplitude of the "
+                                               f"{self.coordinate} disturbance"),
+               "limit_cycle_bound": _var((), self.bound, unit, f"bound on the {self.coordinate} "
+                                                               f"limit-cycle amplitude"),
+               "limit_cycle_exceeds": _var(("sample", "speed"), code, "1", what + ": per "
+                                           "sample", flag_meanings="not_evaluated no yes",
+                                           **_FLAGS),
+               "limit_cycle_message": _var("sample", self.sample_message.astype(object), None,
+                                           "why a limit-cycle evaluation failed (empty: none)")}
+        out |= _estimates("probability_limit_cycle", what, "speed", self.probability,
+                          self.lower, self.upper, c)
+        out |= _estimates("convergence_limit_cycle", what + ", over the first N samples",
+                          ("size", "speed"), conv.estimates, conv.low, conv.high, c)
+        return out
+
+
+def _check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> None:
+    names = list(models.example.ground.fuselage.names)
+    if question.coordinate not in names:
+        raise ModelError(f"coordinate must be one of {names}, got {question.coordinate!r}")
+    medians = {k: d.ppf(0.5) for k, d in models.uncertainty.parameters.items()}
+    if not models.model(medians, linear=False).elements:
+        raise ModelError("the limit-cycle risk needs a model with nonlinear elements; this "
+                         "one is linear (its probability of a large response is that of "
+                         "instability)")
+
+
+def _risk(speeds, question, points, arrays, valid, units, level) -> LimitCycleRisk:
+    """The :class:`LimitCycleRisk` of the assembled chunks."""
+    exceed = arrays["exceed"]
+    status = np.where(exceed >= 0, 0, np.where(valid[:, None], 1, -1)).astype("int8")
+    ok = status == 0
+    ests = [probability(exceed[ok[:, j], j] == 1, **level) if ok[:, j].any() else None
+            for j in range(speeds.size)]
+    pick = (lambda a: np.array([np.nan if e is None else getattr(e, a) for e in ests]))
+    failed = np.flatnonzero((status == 1).any(axis=1))
+    st, msg = Status.SUCCESS, Status.SUCCESS.message
+    if failed.size:
+        first = arrays["lc_message"][failed[0]]
+        st = Status.FAILED
+        msg = (f"{int((status == 1).sum())} of {status.size} limit-cycle evaluations failed "
+               f"(first: sample {failed[0]}, {first}); that probability is over the others")
+    return LimitCycleRisk(speeds=speeds, disturbance=question.disturbance, bound=question.bound,
+                          coordinate=question.coordinate,
+                          inputs={k: np.asarray(v) for k, v in points.items()},
+                          exceed=exceed == 1, sample_status=status, probability=pick("estimate"),
+                          lower=pick("low"), upper=pick("high"),
+                          confidence=level["confidence"], status=st, message=msg,
+                          convergence=convergence(exceed == 1, valid=ok, **level),
+                          sample_message=np.asarray(arrays["lc_message"], dtype=str),
+                          units=units)
 
 
 def _ends_above(cycles, unstable_at_rest: bool, d: float, bound: float, coordinate: str):
@@ -579,18 +830,20 @@ def _ends_above(cycles, unstable_at_rest: bool, d: float, bound: float, coordina
 def limit_cycle_risk(example, uncertainty: Uncertainty, speeds, *, disturbance: float,
                      bound: float, coordinate: str = "x", samples: int = 16,
                      method: str | None = None, seed=None, confidence: float = 0.95,
-                     interval: str = "wilson") -> LimitCycleRisk:
+                     interval: str = "wilson", **run) -> LimitCycleRisk:
     """Probability that a disturbance of size ``disturbance`` ends above ``bound``.
 
     For each sample and speed: the zero state's linear stability (as in
     :func:`reliability`) and every limit cycle of the equivalent linearisation
-    (:func:`groundres.nonlinear.equivalent.equivalent_cycles`, about 1 s each);
+    (:func:`groundres.nonlinear.equivalent.equivalent_cycles`, about 0.4 s each);
     the disturbance reaches a cycle above the bound when the zero state is
     unstable, or an unstable cycle (the threshold) lies below the disturbance,
     and the stable cycle the motion then settles on is above the bound (or none
     exists: the motion grows); rule in :func:`_ends_above`. This is the
     one-mode equivalent-linearisation estimate, not a time simulation; affordable
-    for a few samples (default 16).
+    for a few samples (default 16). It is :func:`reliability` with
+    ``limit_cycle=LimitCycleBound(disturbance, bound, coordinate)`` (``run``:
+    its ``out``, ``client``, ``chunk_size``, ...), without Sobol' indices.
 
     Parameters
     ----------
@@ -600,55 +853,8 @@ def limit_cycle_risk(example, uncertainty: Uncertainty, speeds, *, disturbance: 
     coordinate : str
         A fuselage coordinate name (``"x"``, ``"y"``, ...).
     """
-    from ..linear.floquet import floquet_max_real
-    from ..linear.modes import growth_rate
-    from ..nonlinear.equivalent import equivalent_cycles
-
-    d = check_real("disturbance", disturbance, 0.0, low_open=True)
-    b = check_real("bound", bound, 0.0, low_open=True)
-    speeds = np.sort(check_speeds("speeds", speeds))
-    n = check_int("samples", samples, 1)
-    models = SampledModels(example, uncertainty)
-    if not models.model({k: dd.ppf(0.5) for k, dd in uncertainty.parameters.items()},
-                        linear=False).elements:
-        raise ModelError("limit_cycle_risk needs a model with nonlinear elements; this one "
-                         "is linear (its probability of a large response is that of "
-                         "instability: reliability)")
-    if coordinate not in example.ground.fuselage.names:
-        raise ModelError(f"coordinate must be one of {list(example.ground.fuselage.names)}, "
-                         f"got {coordinate!r}")
-    points = sample(uncertainty.distributions(), n, method or uncertainty.method,
-                    seed=uncertainty.seed if seed is None else seed)
-    exceed = np.zeros((n, speeds.size), dtype=bool)
-    status = np.zeros((n, speeds.size), dtype="int8")
-    messages = []
-    for i in range(n):
-        row = {k: float(points[k][i]) for k in uncertainty.parameters}
-        failed = tuple(j for j, name in enumerate(uncertainty.failure_names)
-                       if points[name][i] > 0.5)
-        for j, w in enumerate(speeds):
-            check_stop()
-            try:
-                linear = models.model(row, failed)
-                g = growth_rate(linear, float(w)) if linear.has_multiblade_form else \
-                    floquet_max_real(linear, float(w))
-                cycles = equivalent_cycles(models.model(row, failed, linear=False), float(w))
-                outcome = _ends_above(cycles, g > 1e-9 * w, d, b, coordinate)
-                if outcome is None:
-                    raise ArithmeticError("the cycles' stabilities do not alternate with "
-                                          "amplitude (a cycle was missed by the search)")
-                exceed[i, j] = outcome
-            except (ModelError, ArithmeticError, np.linalg.LinAlgError) as exc:
-                status[i, j] = 1
-                messages.append(f"sample {i}, speed {w:g}: {type(exc).__name__}: {exc}")
-    ests = [probability(exceed[status[:, j] == 0, j], confidence, interval)
-            if (status[:, j] == 0).any() else None for j in range(speeds.size)]
-    pick = (lambda a: np.array([np.nan if e is None else getattr(e, a) for e in ests]))
-    st = Status.FAILED if messages else Status.SUCCESS
-    msg = (f"{len(messages)} evaluations failed (first: {messages[0]})" if messages
-           else st.message)
-    return LimitCycleRisk(speeds=speeds, disturbance=d, bound=b, coordinate=coordinate,
-                          inputs={k: np.asarray(v) for k, v in points.items()}, exceed=exceed,
-                          sample_status=status, probability=pick("estimate"),
-                          lower=pick("low"), upper=pick("high"), confidence=confidence,
-                          status=st, message=msg)
+    question = LimitCycleBound(disturbance, bound, coordinate)
+    res = reliability(example, uncertainty, speeds, samples=check_int("samples", samples, 1),
+                      method=method, seed=seed, confidence=confidence, interval=interval,
+                      sobol_samples=0, limit_cycle=question, **run)
+    return res.limit_cycle

@@ -118,7 +118,7 @@ def test_slow_ramp_jumps_at_the_fold_with_the_saddle_node_lag(lo, hi, rates, exa
 
 
 def test_slow_ramp_follows_the_describing_function_branch():
-    r = spinup(TONGUE, 1.25, 1.65, 1e-4, init="lco:upper")
+    r = spinup(TONGUE, 1.25, 1.65, 1e-4, init="lco:upper", identify=True)
     for w in (1.3, 1.4, 1.5, 1.6):
         k = int(np.argmin(np.abs(r.env_speed - w)))
         df = max(c.amplitude for c in limit_cycles(TONGUE, r.env_speed[k]) if c.stable)
@@ -137,7 +137,7 @@ def test_final_cycle_of_a_ground_model_is_the_equivalent_cycle():
     """Oracle: the equivalent linearisation of the paper's model as a GroundModel is its
     describing function (same cycle to 1e-8), and the held cycle is on it within the
     DF's own error (6%, as above)."""
-    r = spinup(from_rotorcraft(TONGUE), 1.6, 1.65, 1e-3, init="x=0.8")
+    r = spinup(from_rotorcraft(TONGUE), 1.6, 1.65, 1e-3, init="x=0.8", identify=True)
     assert r.final_state == "limit_cycle"
     fc = r.final_cycle
     df = max(c.amplitude for c in limit_cycles(TONGUE, 1.65) if c.stable)

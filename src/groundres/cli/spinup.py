@@ -217,13 +217,13 @@ def run(args) -> int:
     ramp = ramp or (None, None, None)
     start = time.perf_counter()
     model, opts = _model(args, target, rtol)
-    res = spinup(model, *ramp, profile=profile, **opts)
+    res = spinup(model, *ramp, profile=profile, identify=True, **opts)
     out = {"model": target.ground.name} | res.to_dict()
     out["elapsed_s"] = time.perf_counter() - start
     if args.plot:
         from ..plots.spinup import spinup_figure
 
-        save_figure(spinup_figure(res), args.plot, dpi=110)
+        save_figure(spinup_figure(res, equivalent=True), args.plot, dpi=110)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)

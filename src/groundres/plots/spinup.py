@@ -31,13 +31,14 @@ def _speed_axis(result):
     return (lambda w: np.asarray(w)), r"rotor speed $\tilde\omega$"
 
 
-def spinup_plot(result, ax=None, *, diagram=None):
+def spinup_plot(result, ax=None, *, diagram=None, equivalent: bool = False):
     """Envelope against speed over the fixed-speed limit cycles: ``diagram`` a
     BranchDiagram (describing function) or an EquivalentDiagram (equivalent
-    linearisation), computed over the run's speeds when not given (:func:`_diagram`)."""
+    linearisation); when not given, computed over the run's speeds (:func:`_diagram`)
+    for a Rotorcraft, and for a GroundModel with ``equivalent`` (a few seconds)."""
     ax = _axes(ax)
     conv, label = _speed_axis(result)
-    diagram = _diagram(result) if diagram is None else diagram
+    diagram = _diagram(result, equivalent) if diagram is None else diagram
     seen = set()
     for b in () if diagram is None else diagram.branches:
         if hasattr(b, "omega"):                         # describing function, omega~
@@ -59,7 +60,7 @@ def spinup_plot(result, ax=None, *, diagram=None):
     return ax
 
 
-def _diagram(result):
+def _diagram(result, equivalent):
     """The limit-cycle diagram over the run's speeds: the DF branches of the paper's
     model (Tongue 1984, Figs. 10, 12); for a GroundModel its equivalent-linearisation
     branches, cheaply (4 seeds, coarse scan and steps: a few seconds; None when the
@@ -72,6 +73,8 @@ def _diagram(result):
         from ..nonlinear.branches import branch_diagram
 
         return branch_diagram(result.model, (lo, hi))
+    if not equivalent:
+        return None
     from ..nonlinear import equivalent_branches
 
     try:
@@ -126,12 +129,13 @@ def passage_plot(study, ax=None):
     return ax
 
 
-def spinup_figure(result, diagram=None):
-    """Two panels: the envelope over the DF diagram, and the time history."""
+def spinup_figure(result, diagram=None, equivalent: bool = False):
+    """Two panels: the envelope over the limit-cycle diagram (:func:`spinup_plot`), and
+    the time history."""
     import matplotlib.pyplot as plt
 
     fig, (a, b) = plt.subplots(2, 1, figsize=(7.0, 7.6))
-    spinup_plot(result, a, diagram=diagram)
+    spinup_plot(result, a, diagram=diagram, equivalent=equivalent)
     history_plot(result, b)
     fig.tight_layout()
     return fig

@@ -374,7 +374,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
            samples_per_period: int = 32, hold: float | None = None,
            hold_max: float | None = None, floor: float = 1e-3, settle_tol: float = 1e-3,
            ceiling: float | None = None, jump_window: float | None = None,
-           identify: bool = True) -> SpinUp:
+           identify: bool = False) -> SpinUp:
     """Spin the rotor up (or run it down) and follow the motion (module docstring).
 
     Parameters
@@ -404,8 +404,9 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     jump_window : float, optional
         The speed interval of :func:`envelope_jumps` (default 4% of the speed path).
     identify : bool
-        Name the fixed-speed cycle a ``limit_cycle`` ends on (:func:`final_cycle`;
-        about 1 s for a GroundModel's equivalent cycles, off in the passage studies).
+        Name the fixed-speed cycle a ``limit_cycle`` ends on (``final_cycle``, by
+        :func:`final_cycle`; about 1 s for a GroundModel's equivalent cycles, so opt-in:
+        ``groundres spinup`` asks for it).
     """
     spd, t_ramp, w0, w1 = _profile(speed_from, speed_to, rate, profile)
     if isinstance(model, Rotorcraft):
@@ -749,7 +750,6 @@ def passage_study(model, speed_from: float, speed_to: float, rates, **options) -
     largest stable limit cycle met on the way.
     """
     rates = np.atleast_1d(np.asarray(rates, dtype=float))
-    options.setdefault("identify", False)
     rows = []
     for r in rates:
         try:
@@ -812,7 +812,6 @@ def rate_for_peak(model, speed_from: float, speed_to: float, bound: float, *,
     lo, hi = (check_real("rate_range", r, 0.0, low_open=True) for r in rate_range)
     if not hi > lo:
         raise ModelError(f"rate_range must be (low, high) with low < high, got {rate_range!r}")
-    options.setdefault("identify", False)
     peak = lambda r: spinup(model, speed_from, speed_to, r, **options).peak_amplitude  # noqa
     p_lo, p_hi = peak(lo), peak(hi)
     if (p_lo > bound) == (p_hi > bound):

@@ -11,12 +11,15 @@ model; a header line is skipped) replaces the ramp.
 
 JSON keys: ``peak_amplitude`` (x~, or metres), ``peak_amplitude_m``, ``peak_lag_deg``
 and ``peak_lag_dynamic_deg`` (dimensional: all the blade lag, and its ground-resonance
-part without the collective lag the drive torque bends the blades to), ``peak_at`` (omega~ or rpm), ``final_state``
-(``rest``, ``limit_cycle``, ``growing``), ``final_amplitude``, ``final_cycle`` (which
-fixed-speed cycle a ``limit_cycle`` is: describing-function or equivalent-linearisation
-cycles at the final speed), ``jumps`` (speeds
-where the envelope jumps), ``linear_changes`` (level changes at the linear growth
+part without the collective lag the drive torque bends the blades to), ``peak_at``
+(omega~ or rpm), ``final_state`` (``rest``, ``limit_cycle``, ``growing``),
+``final_amplitude``, ``final_cycle`` (which fixed-speed cycle a ``limit_cycle`` is:
+describing-function or equivalent-linearisation cycles at the final speed), ``jumps``
+(speeds where the envelope jumps), ``linear_changes`` (level changes at the linear growth
 rate: a delayed onset from rest, a decay after the band; no jumps), ``status``.
+
+``--rates R1,R2,...`` (peak against rate) and ``--peak-bound B`` (the rate at which the
+peak meets B) replace ``--rate`` with a passage study (JSON ``passage``, ``rate_bound``).
 
 Examples::
 

@@ -3,7 +3,8 @@
 :func:`spinup_plot` draws the envelope of the motion against the rotor speed on
 top of the fixed-speed limit cycles (stable solid, unstable dashed, as in Tongue
 1984, Figs. 10 and 12): the describing-function branches of the paper's model, the
-equivalent-linearisation branches of a GroundModel; and marks the envelope's jumps; :func:`history_plot` the fuselage motion and the speed against time;
+equivalent-linearisation branches of a GroundModel (on request); and marks the
+envelope's jumps; :func:`history_plot` the fuselage motion and the speed against time;
 :func:`passage_plot` the peak amplitude against the ramp rate.
 """
 

@@ -22,12 +22,12 @@ and the ground-resonance part without the drive torque's collective lag), the **
 of the envelope (:func:`envelope_jumps`; the level changes at the linear growth rate
 apart, :func:`_follows_linear`) and the **final state**, decided by
 holding the final speed (:func:`_hold`), with the fixed-speed cycle it is on
-(:func:`final_cycle`): ``rest`` (the cycle amplitude falls
-below ``floor`` times the run's peak, or, below a tenth of the peak with the zero
-solution stable, decays at its linear rate or at one rate over two blocks of 10
-cycles, not levelling off onto a cycle), ``limit_cycle`` (the mean amplitude of the last two blocks of 10
-cycles agrees to ``settle_tol``) or ``growing`` (the zero solution is unstable and
-the motion grows at its linear rate, or leaves ``ceiling`` while not decaying at a
+(:func:`final_cycle`): ``rest`` (the cycle amplitude falls below ``floor`` times the
+run's peak, or, below a tenth of the peak with the zero solution stable, decays at
+its linear rate or at one rate over two blocks of 10 cycles, not levelling off onto
+a cycle), ``limit_cycle`` (the mean amplitude of the last two blocks of 10 cycles
+agrees to ``settle_tol``) or ``growing`` (the zero solution is unstable and the
+motion grows at its linear rate, or leaves ``ceiling`` while not decaying at a
 stable final speed: a linear model is scale-free).
 The passage studies: :func:`passage_study` (peak against rate),
 :func:`rate_for_peak` (the rate at which the peak meets a bound, by bisection),
@@ -52,7 +52,8 @@ from ..validation import check_int, check_real
 from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
 
-__all__ = ["SpinUp", "EnvelopeJump", "FinalCycle", "final_cycle", "spinup", "envelope_jumps", "speed_history",
+__all__ = ["SpinUp", "EnvelopeJump", "FinalCycle", "final_cycle", "spinup", "envelope_jumps",
+           "speed_history",
            "FINAL_STATES", "PassageStudy", "passage_study", "RateBound", "rate_for_peak",
            "JumpPair", "JumpComparison", "jump_comparison"]
 
@@ -885,8 +886,8 @@ def jump_comparison(model: Rotorcraft, speed_low: float, speed_high: float, rate
     Each ramp starts on the largest stable DF cycle at its first speed when one
     exists (the default of ``init_up``, ``init_down``), else from ``x0=0.1``.
     Each simulated jump is paired with the DF jump of the same kind and direction
-    nearest in speed, if within ``pair_tol`` (relative; nan: the DF has none there). A slow ramp lags behind the steady
-    picture: past a fold by ``~ rate^(2/3)`` (the slow passage through a
+    nearest in speed, if within ``pair_tol`` (relative; nan: the DF has none there).
+    A slow ramp lags behind the steady picture: past a fold by ``~ rate^(2/3)`` (the slow passage through a
     saddle-node), and far past a band edge it enters from rest (a delayed
     instability, set by how small the motion has become), so a jump up from rest
     is not expected at the DF's speed.

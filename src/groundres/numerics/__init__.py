@@ -26,12 +26,13 @@ _EXPORTS = {
     ),
     'shooting': (
         'FlowResult', 'variational_flow', 'shooting_residual', 'solve_orbit', 'ShootingResult',
-        'floquet_split',
+        'floquet_split', 'FloquetSplit',
     ),
     'singular': ('SingularPointResult', 'singular_point', 'left_null_vector', 'extended_system',),
     'spectra': (
         'Cycles', 'Envelope', 'HarmonicContent', 'cycles', 'envelope', 'half_range',
-        'harmonic_content', 'spectrum', 'Spectrum', 'log_linear_fit', 'significant_trend',
+        'harmonic_content', 'spectrum', 'Spectrum', 'log_linear_fit',
+        'LogLinearFit', 'significant_trend',
     ),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

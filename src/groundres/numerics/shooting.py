@@ -23,6 +23,7 @@ stability verdict.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -31,7 +32,7 @@ from ..status import Status
 from .newton import newton
 
 __all__ = ["FlowResult", "variational_flow", "shooting_residual", "solve_orbit",
-           "ShootingResult", "floquet_split"]
+           "ShootingResult", "floquet_split", "FloquetSplit"]
 
 
 @dataclass(frozen=True)
@@ -160,7 +161,18 @@ def solve_orbit(flow, y0, period, p, *, phase_index: int, tol: float = 1e-10,
                           status=sol.status, message=message)
 
 
-def floquet_split(monodromy, f0):
+class FloquetSplit(NamedTuple):
+    """The Floquet multipliers split; unpacks as ``(trivial, others)``.
+
+    ``trivial``: the phase-shift multiplier (complex, ideally 1); ``others``:
+    the remaining ones by decreasing modulus, complex, shape (n - 1,).
+    """
+
+    trivial: complex
+    others: np.ndarray
+
+
+def floquet_split(monodromy, f0) -> FloquetSplit:
     """Split the Floquet multipliers into the trivial one and the others.
 
     The trivial multiplier belongs to the eigenvector most nearly parallel to
@@ -168,10 +180,10 @@ def floquet_split(monodromy, f0):
 
     Returns
     -------
-    trivial : complex
-        The multiplier identified as the phase-shift multiplier (ideally 1).
-    others : ndarray of complex, shape (n - 1,)
-        The remaining multipliers, by decreasing modulus.
+    FloquetSplit
+        ``trivial`` (complex): the multiplier identified as the phase-shift
+        multiplier (ideally 1); ``others`` (complex, shape (n - 1,)): the
+        remaining multipliers, by decreasing modulus.
     """
     mu, vec = np.linalg.eig(np.asarray(monodromy))
     f0 = np.asarray(f0, dtype=float)
@@ -181,4 +193,4 @@ def floquet_split(monodromy, f0):
     score = align - 1e-3 * np.abs(mu - 1.0)
     k = int(np.argmax(score))
     others = np.delete(mu, k)
-    return complex(mu[k]), others[np.argsort(-np.abs(others))]
+    return FloquetSplit(complex(mu[k]), others[np.argsort(-np.abs(others))])

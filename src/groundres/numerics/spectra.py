@@ -27,6 +27,7 @@ __all__ = [
     "half_range",
     "harmonic_content",
     "log_linear_fit",
+    "LogLinearFit",
     "significant_trend",
     "spectrum",
     "Spectrum",
@@ -237,25 +238,38 @@ def envelope(t, x, *, t_max: float | None = None) -> Envelope:
     return Envelope(rate, log_a0, tp, amp, Status.SUCCESS, error)
 
 
-def log_linear_fit(t, amp) -> tuple[float, float, float]:
-    """Least squares ``log amp = log_a0 + rate t``: ``(rate, log_a0, standard error of rate)``.
+class LogLinearFit(NamedTuple):
+    """``log amp = log_a0 + rate t``; unpacks as ``(rate, log_a0, rate_error)``.
+
+    ``rate`` in 1 / the unit of t; ``rate_error`` its standard error (NaN with
+    fewer than 3 points).
+    """
+
+    rate: float
+    log_a0: float
+    rate_error: float
+
+
+def log_linear_fit(t, amp) -> LogLinearFit:
+    """Least squares ``log amp = log_a0 + rate t``: a :class:`LogLinearFit`.
 
     ``amp`` must be positive; with fewer than 3 points (or one time) the error is
     NaN (and so the rate too, with fewer than 2).
     """
     t, la = np.asarray(t, float), np.log(np.asarray(amp, float))
     if t.size < 2:
-        return np.nan, np.nan, np.nan
+        return LogLinearFit(np.nan, np.nan, np.nan)
     tc = t - t.mean()
     sxx = float(np.sum(tc * tc))
     if not sxx > 0:
-        return np.nan, float(la.mean()), np.nan
+        return LogLinearFit(np.nan, float(la.mean()), np.nan)
     rate = float(np.sum(tc * (la - la.mean())) / sxx)
     log_a0 = float(la.mean() - rate * t.mean())
     if t.size < 3:
-        return rate, log_a0, np.nan
+        return LogLinearFit(rate, log_a0, np.nan)
     resid = la - log_a0 - rate * t
-    return rate, log_a0, float(np.sqrt(np.sum(resid * resid) / (t.size - 2) / sxx))
+    error = float(np.sqrt(np.sum(resid * resid) / (t.size - 2) / sxx))
+    return LogLinearFit(rate, log_a0, error)
 
 
 def significant_trend(t, amp, settle_tol) -> bool:

@@ -5,7 +5,8 @@ from ..exports import lazy_exports
 
 _EXPORTS = {
     'dfcheck': (
-        'DFComparison', 'df_comparison', 'compare_df', 'settled_first_harmonic', 'blade_state',
+        'DFComparison', 'df_comparison', 'compare_df', 'settled_first_harmonic', 'SettledHarmonic',
+        'blade_state',
     ),
     'elcheck': ('ELRow', 'ELComparison', 'el_vs_exact',),
     'equations': (
@@ -33,8 +34,8 @@ _EXPORTS = {
     ),
     'orbit_junction': ('ExactJunction', 'exact_junction',),
     'orbits': (
-        'PeriodicOrbit', 'periodic_orbit', 'orbit_from_seed', 'df_seed', 'mbc_vector_field',
-        'orbit_harmonics', 'STABILITY_MARGIN',
+        'PeriodicOrbit', 'periodic_orbit', 'orbit_from_seed', 'df_seed', 'ShootingSeed',
+        'mbc_vector_field', 'orbit_harmonics', 'STABILITY_MARGIN',
     ),
     'simulate': (
         'EQUATIONS', 'OUTCOMES', 'DimensionalHistory', 'Simulation', 'SimulationResult',

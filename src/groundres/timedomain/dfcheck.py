@@ -22,6 +22,7 @@ reference for the DF error on unstable cycles, which no simulation can reach.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -34,7 +35,8 @@ from .equations import blades_params, mbc_params
 from .kernel import integrate
 from .states import blade_state
 
-__all__ = ["DFComparison", "df_comparison", "compare_df", "settled_first_harmonic", "blade_state"]
+__all__ = ["DFComparison", "df_comparison", "compare_df", "settled_first_harmonic",
+           "SettledHarmonic", "blade_state"]
 
 
 @dataclass(frozen=True)
@@ -107,9 +109,21 @@ class DFComparison:
 
 
 
+class SettledHarmonic(NamedTuple):
+    """First harmonic of a settled simulation; unpacks as ``(amplitude, frequency, status)``.
+
+    ``amplitude`` of x~ and ``frequency`` (nondimensional; NaN if the run failed or
+    decayed); ``status`` ``PERIODIC``, ``DECAYED`` or the integrator's failure.
+    """
+
+    amplitude: float
+    frequency: float
+    status: Status
+
+
 def settled_first_harmonic(model: Rotorcraft, omega: float, y0, *, tau: float = 3000.0,
                            period_guess: float, fit_periods: int = 20,
-                           equations: str = "mbc"):
+                           equations: str = "mbc") -> SettledHarmonic:
     """Simulate Eqs. (21)-(23) (or (A1), (A2)) and fit the first harmonic of x~ at the end.
 
     ``equations`` is ``"mbc"`` (state of Eqs. 21-23), ``"blades"`` (A1) or
@@ -120,10 +134,10 @@ def settled_first_harmonic(model: Rotorcraft, omega: float, y0, *, tau: float = 
 
     Returns
     -------
-    amplitude, frequency : float
-        NaN if the run failed or the motion has no zero crossings (it decayed).
-    status : Status
-        ``Status.PERIODIC``, ``Status.DECAYED`` or the integrator's failure status.
+    SettledHarmonic
+        ``amplitude``, ``frequency`` (float, NaN if the run failed or the motion
+        has no zero crossings: it decayed) and ``status`` (``Status.PERIODIC``,
+        ``Status.DECAYED`` or the integrator's failure status).
     """
     tau = check_real("tau", tau, 0.0, low_open=True)
     window = fit_periods * period_guess
@@ -132,18 +146,18 @@ def settled_first_harmonic(model: Rotorcraft, omega: float, y0, *, tau: float = 
               blades_params(model, omega, {"blades": "exact", "blades2": "second_order"}[equations]))
     res = integrate(params, y0, (0.0, tau), rtol=1e-10, atol=1e-12, t_eval=t)
     if not res.success:
-        return np.nan, np.nan, res.status
+        return SettledHarmonic(np.nan, np.nan, res.status)
     x = res.y[0] - res.y[0].mean()
     up = np.nonzero((x[:-1] < 0) & (x[1:] >= 0))[0]
     if up.size < 3 or np.abs(x).max() < 1e-9:
-        return np.nan, np.nan, Status.DECAYED
+        return SettledHarmonic(np.nan, np.nan, Status.DECAYED)
     crossings = t[up] - x[up] * (t[up + 1] - t[up]) / (x[up + 1] - x[up])
     freq = 2 * np.pi * (up.size - 1) / (crossings[-1] - crossings[0])
     cols = [np.ones_like(t)]
     for k in (1, 2, 3):
         cols += [np.cos(k * freq * t), np.sin(k * freq * t)]
     coef = np.linalg.lstsq(np.column_stack(cols), res.y[0], rcond=None)[0]
-    return float(np.hypot(coef[1], coef[2])), float(freq), Status.PERIODIC
+    return SettledHarmonic(float(np.hypot(coef[1], coef[2])), float(freq), Status.PERIODIC)
 
 
 def df_comparison(model: Rotorcraft, omegas, *, tau: float = 3000.0,

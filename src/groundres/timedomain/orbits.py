@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -42,8 +43,8 @@ from ..model.multiblade import mck, state_matrix
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
 from ..status import Status
 
-__all__ = ["PeriodicOrbit", "periodic_orbit", "orbit_from_seed", "df_seed", "mbc_vector_field",
-           "orbit_harmonics", "STABILITY_MARGIN"]
+__all__ = ["PeriodicOrbit", "periodic_orbit", "orbit_from_seed", "df_seed", "ShootingSeed",
+           "mbc_vector_field", "orbit_harmonics", "STABILITY_MARGIN"]
 
 #: A non-trivial multiplier counts as unstable when ``|mu| > 1 + STABILITY_MARGIN``
 #: (the multipliers are computed to about 1e-8 from an rtol 1e-11 monodromy).
@@ -238,11 +239,18 @@ def _make_orbit(model, omega, y0, period, monodromy, status, message, residual=0
                          residual_norm=float(residual), half_peak_to_peak=half)
 
 
-def df_seed(cycle: LimitCycle):
+class ShootingSeed(NamedTuple):
+    """A shooting guess; unpacks as ``(y0, period)``: state (6,) and period (tau)."""
+
+    y0: np.ndarray
+    period: float
+
+
+def df_seed(cycle: LimitCycle) -> ShootingSeed:
     """Shooting guess ``(y0, period)`` from a DF cycle: ``q = Re(mode e^{i a tau})`` at 0."""
     mode = np.asarray(cycle.mode)
     y0 = np.concatenate([mode.real, (1j * cycle.frequency * mode).real])
-    return y0, 2 * np.pi / cycle.frequency
+    return ShootingSeed(y0, 2 * np.pi / cycle.frequency)
 
 
 def periodic_orbit(model: Rotorcraft, omega: float, which: str | int = "all", *,

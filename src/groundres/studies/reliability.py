@@ -233,12 +233,18 @@ def _var(dims, values, units, long_name, **attrs):
     return (dims, values, meta)
 
 
-def _estimates(prefix, what, dims, estimate, low, high, confidence):
-    """The variables of an estimate and its interval: ``prefix``, ``_lower``, ``_upper``."""
+def _estimates(names, what, dims, estimate, low, high, confidence):
+    """The variables ``names`` (estimate, lower end, upper end) of an estimate and its
+    interval."""
     level = f"{100 * confidence:g} % confidence interval"
-    return {prefix: _var(dims, estimate, "1", what),
-            f"{prefix}_lower": _var(dims, low, "1", f"{what}: lower end of the {level}"),
-            f"{prefix}_upper": _var(dims, high, "1", f"{what}: upper end of the {level}")}
+    return {names[0]: _var(dims, estimate, "1", what),
+            names[1]: _var(dims, low, "1", f"{what}: lower end of the {level}"),
+            names[2]: _var(dims, high, "1", f"{what}: upper end of the {level}")}
+
+
+def _names(prefix):
+    """``prefix`` and its ``_lower``, ``_upper``."""
+    return prefix, f"{prefix}_lower", f"{prefix}_upper"
 
 
 _FLAGS = {"flag_values": np.array([-1, 0, 1], dtype="int8")}
@@ -378,23 +384,27 @@ class ReliabilityResult:
         data = {"growth_rate": _var(("sample", "speed"), self.growth, "1/s" if si else "1",
                                     "largest real part of the eigenvalues (Floquet exponents "
                                     "with a failed damper); > 0 unstable, NaN not evaluated"),
-                "sample_status": _var("sample", self.sample_status, "1", "sample status",
+                "sample_status": _var("sample", self.sample_status, "1", "sample status "
+                                      "(-1 not computed, 0 ok, 1 failed)",
                                       flag_meanings="not_computed ok failed", **_FLAGS),
                 "sample_message": _var("sample", self.sample_message.astype(object), None,
                                        "why the sample could not be evaluated (empty: it "
                                        "was)")}
-        data |= _estimates("probability_unstable", "probability of linear instability",
-                           "speed", self.probability, self.lower, self.upper, c)
-        data |= _estimates("probability_unstable_anywhere", "probability of linear "
-                           "instability somewhere on the speed range", (), any_.estimate,
-                           any_.low, any_.high, c)
-        data |= _estimates("convergence_estimate", "probability of instability somewhere "
+        data |= _estimates(("probability_unstable", "ci_lower", "ci_upper"),
+                           "probability of linear instability", "speed", self.probability,
+                           self.lower, self.upper, c)
+        data |= _estimates(("probability_unstable_anywhere", "anywhere_ci_lower",
+                            "anywhere_ci_upper"), "probability of linear instability "
+                           "somewhere on the speed range", (), any_.estimate, any_.low,
+                           any_.high, c)
+        data |= _estimates(("convergence_estimate", "convergence_lower", "convergence_upper"),
+                           "probability of linear instability somewhere on the speed range, "
                            "over the first N samples", "size", conv.estimates, conv.low,
                            conv.high, c)
         per = self.convergence_per_speed
-        data |= _estimates("convergence_unstable", "probability of linear instability over "
-                           "the first N samples", ("size", "speed"), per.estimates, per.low,
-                           per.high, c)
+        data |= _estimates(_names("convergence_unstable"), "probability of linear "
+                           "instability, over the first N samples", ("size", "speed"),
+                           per.estimates, per.low, per.high, c)
         for name, arr in self.inputs.items():
             fails = name in self.uncertainty.failure_names
             data[f"input_{name}"] = _var(
@@ -749,24 +759,26 @@ class LimitCycleRisk:
     def variables(self, si: bool) -> dict:
         """The netCDF variables of :meth:`ReliabilityResult.to_dataset`."""
         unit = coordinate_unit(self.coordinate, si)
-        what = (f"probability that a {self.coordinate} disturbance of {self.disturbance:g} "
-                f"{unit} ends on a limit cycle above {self.bound:g} {unit} (equivalent "
-                f"linearisation)")
+        what = (f"probability that a disturbance of {self.disturbance:g} {unit} in "
+                f"{self.coordinate} ends on a limit cycle above {self.bound:g} {unit} "
+                f"(equivalent linearisation)")
         conv, c = self.convergence, self.confidence
         code = np.where(self.sample_status == 0, self.exceed.astype("int8"), -1).astype("int8")
         out = {"limit_cycle_disturbance": _var((), self.disturbance, unit, f"amplitude of the "
                                                f"{self.coordinate} disturbance"),
                "limit_cycle_bound": _var((), self.bound, unit, f"bound on the {self.coordinate} "
                                                                f"limit-cycle amplitude"),
-               "limit_cycle_exceeds": _var(("sample", "speed"), code, "1", what + ": per "
-                                           "sample", flag_meanings="not_evaluated no yes",
+               "limit_cycle_exceeds": _var(("sample", "speed"), code, "1", what + ", per sample "
+                                           "(-1 not evaluated, 0 no, 1 yes)",
+                                           flag_meanings="not_evaluated no yes",
                                            **_FLAGS),
                "limit_cycle_message": _var("sample", self.sample_message.astype(object), None,
                                            "why a limit-cycle evaluation failed (empty: none)")}
-        out |= _estimates("probability_limit_cycle", what, "speed", self.probability,
+        out |= _estimates(("probability_limit_cycle", "limit_cycle_ci_lower",
+                           "limit_cycle_ci_upper"), what, "speed", self.probability,
                           self.lower, self.upper, c)
-        out |= _estimates("convergence_limit_cycle", what + ", over the first N samples",
-                          ("size", "speed"), conv.estimates, conv.low, conv.high, c)
+        out |= _estimates(_names("convergence_limit_cycle"), what + ", over the first N "
+                          "samples", ("size", "speed"), conv.estimates, conv.low, conv.high, c)
         return out
 
 

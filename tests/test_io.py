@@ -233,6 +233,9 @@ ROLL = ("\n[helicopter.roll]\ninertia_kg_m2 = 9000.0\nstiffness_N_m_per_rad = 3e
      "[helicopter.roll] inertia_kg_m2: roll inertia must be in (0, inf), got -9000"),
     ((), ROLL.replace("3e6", "-3e6").replace("roll", "pitch"),
      "[helicopter.pitch] stiffness_N_m_per_rad: pitch stiffness must be in [0, inf)"),
+    ((), ROLL.replace("roll", "rol"), "[helicopter] rol: unknown key; allowed keys: "
+                                      "[[helicopter.mode]], [helicopter.pitch], "
+                                      "[helicopter.roll], blade_mass_kg"),
 ])
 def test_dependent_keys_are_refused_not_dropped(tmp_path, drop, add, fragment):
     text = open(shipped_model_path("hammond1974")).read()

@@ -288,7 +288,10 @@ def _helicopter(f: _File, data: dict) -> Example:
         first = extra["modes"][0]
         table["fuselage_mass_kg"], table["gear_stiffness_N_per_m"] = first[0], first[1]
         table["gear_damping_N_s_per_m"] = first[2]
-    f.keys(table, "helicopter", HELICOPTER_KEYS, [k for k, (_, r) in HELICOPTER_KEYS.items() if r])
+    # the sub-tables are listed with the keys so that a misspelt one is told where to look
+    f.keys(table, "helicopter", list(HELICOPTER_KEYS) + [
+        "[helicopter.roll]", "[helicopter.pitch]", "[[helicopter.mode]]"],
+        [k for k, (_, r) in HELICOPTER_KEYS.items() if r])
     if "modes" not in extra:
         _check_dependent_keys(f, table, extra)
     kwargs = dict(extra)

@@ -61,8 +61,8 @@ for e,d in [(0.02,0.05),(0.005,0.02),(0.001,0.01)]:
 # one damper degrading (floquet.damper_degradation)
 from groundres.linear import damper_degradation
 for name, m, (lo, hi) in [("light", LIGHT, (0.5, 3.0)),
-                          ("hammond1974", get_example("hammond1974").model,
-                           get_example("hammond1974").omega_range),
+                          ("hammond1974_x", get_example("hammond1974_x").model,
+                           get_example("hammond1974_x").omega_range),
                           ("tongue1984", get_example("tongue1984").model, (0.5, 3.0))]:
     st = damper_degradation(m, [1.0, 0.75, 0.5, 0.25, 0.1, 0.05, 0.0], lo, hi)
     print("degradation", name)

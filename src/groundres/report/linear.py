@@ -128,7 +128,7 @@ def linear_section(ctx: Context):
                "root-found to 1e-12.</p>"]
     else:
         resp = floquet_response(g, np.linspace(lo, hi, 120))
-        bands = floquet_bands(g, lo, hi, xtol=1e-9 * hi)
+        bands = floquet_bands(g, lo, hi)
         damp = ", ".join(f"{b:.4g}" for b in g.rotor.column("lag_damper"))
         out = [f"<p>The blades differ (lag dampers {damp}) or there are two, so the "
                "multiblade transform does not give constant coefficients: stability from "

@@ -12,7 +12,7 @@ from groundres.model import rad_s_to_rpm
 fmt=lambda bs: ", ".join(f"[{b.low:.8f}, {b.high:.8f}]" for b in bs) or "none"
 wid=lambda bs: sum(b.high-b.low for b in bs)
 LIGHT=Rotorcraft(epsilon=0.02,nu0=0.3,n0=0.05,nb=0.1)
-for name in ['tongue1984','hammond1974']:
+for name in ['tongue1984','hammond1974_x']:
     ex=get_example(name); m=ex.model; lo,hi=ex.omega_range
     print('##',name, m.epsilon,m.nu0,m.n0,m.nb, lo,hi)
     mb=unstable_bands(m,lo,hi); print('multiblade', fmt(mb), wid(mb))

@@ -266,6 +266,30 @@ def test_other_spellings_of_lognormal_and_truncated_normal_are_read(tmp_path):
     assert u.parameters["fuselage_mass_kg"] == TruncatedNormal(8000.0, 300.0, 7000.0, 9000.0)
 
 
+def test_the_documented_uncertainty_block_reads_as_documented(tmp_path):
+    """docs/reliability.md's TOML blocks, appended to hammond1974.toml and
+    hammond1974_x.toml as the page says. Oracle: the distributions the page's table
+    describes, built by hand."""
+    import pathlib
+    import re
+
+    doc = pathlib.Path(__file__).parents[2] / "docs" / "reliability.md"
+    blocks = re.findall(r"```toml\n(.*?)```", doc.read_text(), re.S)
+    path = tmp_path / "heli.toml"
+    path.write_text(open(shipped_model_path("hammond1974")).read() + "\n" + blocks[0])
+    u = read_uncertainty(path)
+    assert (u.samples, u.method, u.seed, u.failure_probability) == (4096, "qmc", 1, 0.01)
+    assert u.parameters == {
+        LAG: LogNormal.from_mean_cv(4067.5, 1200.0 / 4067.5),
+        "gear_damping_N_s_per_m": TruncatedNormal(51078.7, 8000.0, low=20000.0),
+        "fuselage_mass_kg": Uniform(7500.0, 8500.0),
+        "gear_stiffness_N_per_m": Normal(1.24e6, 5.0e4)}
+    path.write_text(open(shipped_model_path("hammond1974_x")).read() + "\n" + blocks[1])
+    assert read_uncertainty(path).parameters == {
+        LAG: LogNormal.from_mean_cv(600.0, 0.25),
+        "gear_damping_N_s_per_m": Uniform(4000.0, 6000.0)}
+
+
 def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():
     """Hammond x-only (hydraulic gear damper), lag damper 500 N m s/rad, gear damping
     5000 N s/m, 200 rpm: linearly stable with an unstable cycle (the threshold, 1.6 cm)

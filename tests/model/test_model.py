@@ -42,6 +42,21 @@ def test_n_blades_and_per_blade_damping_checked():
         state_matrix(m, 1.0)
 
 
+@pytest.mark.parametrize("changes, fragment", [
+    ({"gear_damping_y": 25539.3}, "gear_damping_y = 25539.3 needs fuselage_mass_y"),
+    ({"fuselage_mass_y": 3283.6}, "fuselage_mass_y needs gear_stiffness_y"),
+    ({"hub_height": 1.8}, "hub_height = 1.8 needs roll or pitch"),
+])
+def test_a_y_or_height_value_without_its_direction_is_refused(changes, fragment):
+    """A value that no coordinate of the model can carry is refused from Python, as from a
+    model file (it used to be dropped, or the y stiffness taken from x)."""
+    import dataclasses
+
+    heli = get_example("hammond1974_x").helicopter
+    with pytest.raises(ModelError, match=fragment):
+        dataclasses.replace(heli, **changes)
+
+
 def test_hammond_groups_by_hand():
     """Hammond (1974) data; groups computed from the nomenclature definitions."""
     heli = get_example("hammond1974_x").helicopter

@@ -267,8 +267,17 @@ class Helicopter:
                 set_(self, name, check_real(name, getattr(self, name), 0.0, low_open=True))
         if (self.gear_stiffness_y is not None) and self.fuselage_mass_y is None:
             raise ModelError("gear_stiffness_y needs fuselage_mass_y (the fuselage in y)")
+        if self.fuselage_mass_y is not None and self.gear_stiffness_y is None:
+            raise ModelError("fuselage_mass_y needs gear_stiffness_y (the gear in y); it is "
+                             "not taken from the x direction")
         set_(self, "gear_damping_y", check_real("gear_damping_y", self.gear_damping_y, 0.0))
+        if self.gear_damping_y > 0 and self.fuselage_mass_y is None:
+            raise ModelError(f"gear_damping_y = {self.gear_damping_y} needs fuselage_mass_y "
+                             "(the fuselage in y)")
         set_(self, "hub_height", check_real("hub_height", self.hub_height, 0.0))
+        if self.hub_height > 0 and self.roll is None and self.pitch is None:
+            raise ModelError(f"hub_height = {self.hub_height} needs roll or pitch (the height "
+                             "acts only through the fuselage's rotations)")
         for name in ("roll", "pitch"):
             spec = getattr(self, name)
             if spec is not None:

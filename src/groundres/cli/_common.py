@@ -14,6 +14,7 @@ from ..validation import MAX_BLADES, check_int, check_real
 from ..model.dampers import damper_from_dict
 from ..errors import ModelError
 from ..model.rotorcraft import Rotorcraft
+from ..model.units import blade_damping_nd, lag_damper_si
 
 __all__ = [
     "int_option",
@@ -281,7 +282,7 @@ def _lag_dampers_target(args, example, overrides) -> Target:
     model = example.model
     if model is not None:                    # the paper form: nb~ = Cb / (2 I p0) per blade
         model = model.with_(blade_damping=tuple(
-            c / (2.0 * heli.lag_inertia * heli.p0) for c in values))
+            blade_damping_nd(c, heli.lag_inertia, heli.p0) for c in values))
     return Target(ground=example.ground.with_rotor(rotor), rotorcraft=model, helicopter=heli,
                   example=example)
 
@@ -291,7 +292,7 @@ def _apply_damping(ground, heli, model):
     inertia, p0, mass = heli.lag_inertia, heli.p0, heli.total_mass
     rotor = ground.rotor
     for k, nb in enumerate(model.blade_dampings):
-        rotor = rotor.with_blade(k, lag_damper=2.0 * nb * inertia * p0)
+        rotor = rotor.with_blade(k, lag_damper=lag_damper_si(nb, inertia, p0))
     from ..model.ground import Fuselage
 
     fus = ground.fuselage

@@ -35,6 +35,7 @@ import numpy as np
 from ..validation import check_blades, check_real
 from .units import blade_lag_angles, rad_s_to_rpm, rpm_to_rad_s  # noqa: F401 (re-exported)
 from .dampers import DamperLaw, Quadratic
+from .units import blade_damping_nd, lag_damper_si
 from ..errors import ModelError
 
 __all__ = [
@@ -423,7 +424,7 @@ class Helicopter:
         """Lag damper ``C_b = 2 nb~ I p_0``, N m s/rad, of the blade damping ``nb~``
         (nondimensional; the ordinary convention ``nb~ = C_b / (2 I p_0)``, module
         docstring)."""
-        return 2.0 * float(nb) * self.lag_inertia * self.p0
+        return lag_damper_si(float(nb), self.lag_inertia, self.p0)
 
     def to_rotorcraft(self) -> Rotorcraft:
         """The nondimensional model (Eqs. 21-23) of this helicopter (x-only fuselage)."""
@@ -436,12 +437,12 @@ class Helicopter:
         p0, inertia = self.p0, self.lag_inertia
         per_blade = None
         if self.lag_dampers is not None:
-            per_blade = tuple(c / (2.0 * inertia * p0) for c in self.lag_dampers)
+            per_blade = tuple(blade_damping_nd(c, inertia, p0) for c in self.lag_dampers)
         return Rotorcraft(
             epsilon=self.epsilon,
             nu0=math.sqrt(self.hinge_offset * self.first_moment / inertia),
             n0=self.gear_damping / (2.0 * self.total_mass * p0),
-            nb=self.lag_damper / (2.0 * inertia * p0),
+            nb=blade_damping_nd(self.lag_damper, inertia, p0),
             pb0=math.sqrt(self.lag_spring / inertia) / p0,
             n_blades=self.n_blades,
             blade_damping=per_blade,
@@ -470,7 +471,7 @@ class Helicopter:
         s = math.sqrt(2.0 * model.epsilon * inertia * total_mass / n)
         per_blade = None
         if model.blade_damping is not None:
-            per_blade = tuple(2.0 * nb * inertia * p0 for nb in model.blade_damping)
+            per_blade = tuple(lag_damper_si(nb, inertia, p0) for nb in model.blade_damping)
         return cls(
             n_blades=n, blade_mass=blade_mass, lag_inertia=inertia, first_moment=s,
             hinge_offset=model.nu0 ** 2 * inertia / s, fuselage_mass=fuselage_mass,

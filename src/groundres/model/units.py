@@ -1,7 +1,8 @@
-"""Units and one formula each: rotor speed in rpm, rad/s and Hz; blade lag angles.
+"""Units and one formula each: rotor speed in rpm, rad/s and Hz; blade lag angles; the
+lag damper in SI against the nondimensional blade damping nb~.
 
-Every conversion of rotor speed or frequency and every blade-lag-angle formula
-of the package is here, so the command line, the report and the plots print
+Every conversion of rotor speed or frequency, every blade-lag-angle formula and the
+lag-damper scaling of the package are here, so the command line, the report and the plots print
 the same number for the same quantity.
 """
 
@@ -14,7 +15,7 @@ import numpy as np
 from ..validation import check_int
 
 __all__ = ["blade_lag_angles", "peak_lag_angle", "rpm_to_rad_s", "rad_s_to_rpm",
-           "rad_s_to_hz", "amplitude_keys"]
+           "rad_s_to_hz", "amplitude_keys", "lag_damper_si", "blade_damping_nd"]
 
 
 def blade_lag_angles(eta, phi, psi, n_blades: int):
@@ -61,6 +62,21 @@ def rad_s_to_rpm(omega):
 def rad_s_to_hz(omega):
     """Frequency in Hz from rad/s."""
     return np.asarray(omega, dtype=float) / (2.0 * np.pi)
+
+
+def lag_damper_si(nb, lag_inertia: float, p0: float):
+    """Lag damper ``C_b = 2 nb~ I p_0`` (N m s/rad) of the blade damping ``nb~``.
+
+    ``I`` is the blade's lag inertia about its hinge (kg m^2), ``p_0`` the fuselage's
+    natural frequency (rad/s): the convention ``nb~ = C_b / (2 I p_0)`` of the paper's
+    nondimensional groups (:class:`groundres.model.rotorcraft.Helicopter`)."""
+    return 2.0 * nb * lag_inertia * p0
+
+
+def blade_damping_nd(lag_damper, lag_inertia: float, p0: float):
+    """Blade damping ``nb~ = C_b / (2 I p_0)`` of the lag damper ``C_b`` (N m s/rad); the
+    inverse of :func:`lag_damper_si`."""
+    return lag_damper / (2.0 * lag_inertia * p0)
 
 
 def peak_lag_angle(eta, phi, n_blades: int):

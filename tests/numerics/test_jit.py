@@ -79,9 +79,9 @@ def test_interrupted_work_kills_the_second_process(tmp_path, monkeypatch):
     (tmp_path / "slow.py").write_text("import time\ndef nap():\n    time.sleep(60)\n")
     monkeypatch.setenv("PYTHONPATH", str(tmp_path) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     with pytest.raises(KeyboardInterrupt), BackgroundCompile("slow:nap") as job:
-        proc = job._proc
+        assert job.running                 # the 60 s nap has started
         raise KeyboardInterrupt
-    assert proc.poll() is not None and not job.ok
+    assert not job.running and not job.ok
 
 
 def test_uninspectable_function_counts_as_cached():

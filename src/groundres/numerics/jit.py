@@ -51,7 +51,7 @@ class BackgroundCompile:
     Use as a context manager around the work done meanwhile: on a normal exit
     it waits for the process (at most ``timeout`` seconds); on an exception
     (``KeyboardInterrupt`` included) it kills it. :attr:`ok` tells whether the
-    process finished with exit status 0.
+    process finished with exit status 0, :attr:`running` whether it is still going.
     """
 
     def __init__(self, target: str, timeout: float = 300.0):
@@ -61,6 +61,11 @@ class BackgroundCompile:
         self._proc = subprocess.Popen([sys.executable, "-c", _RUN, target],
                                       stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                       stderr=subprocess.DEVNULL)
+
+    @property
+    def running(self) -> bool:
+        """True while the second process has not exited."""
+        return self._proc.poll() is None
 
     def __enter__(self) -> BackgroundCompile:
         return self

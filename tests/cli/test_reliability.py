@@ -92,6 +92,7 @@ def test_limit_cycle_risk_resumes_and_matches_the_describing_function(tmp_path, 
         assert ds["convergence_limit_cycle"].shape == (3, 1)      # sizes 1, 2, 4
     lc = data["limit_cycle"]
     assert lc["probability"] == [p] and lc["method"] == "equivalent linearisation"
+    assert lc["convergence"]["sizes"] == [1, 2, 4] and lc["convergence"]["estimates"][-1] == [p]
     assert math.floor(4 * exact) <= 4 * p <= math.ceil(4 * exact)
     assert lc["confidence_interval"]["lower"][0] <= exact <= lc["confidence_interval"]["upper"][0]
 

@@ -405,20 +405,11 @@ class ReliabilityResult:
         data |= _estimates(_names("convergence_unstable"), "probability of linear "
                            "instability, over the first N samples", ("size", "speed"),
                            per.estimates, per.low, per.high, c)
-        for name, arr in self.inputs.items():
-            fails = name in self.uncertainty.failure_names
-            data[f"input_{name}"] = _var(
-                "sample", np.asarray(arr, dtype=float), "1" if fails else _key_units(name, si),
-                "lag damper failed (1) or working (0)" if fails else f"sampled {name}")
+        data |= self._input_variables(si)
         if self.sobol is not None:
             coords["parameter"] = _var("parameter", list(self.sobol.names), None,
                                        "uncertain parameter (file key)")
-            for key, what in (("S1", "first-order"), ("ST", "total")):
-                long = f"{what} Sobol' index of the peak growth rate"
-                data[f"sobol_{key}"] = _var("parameter", getattr(self.sobol, key), "1", long)
-                data[f"sobol_{key}_conf"] = _var("parameter", getattr(self.sobol, key + "_conf"),
-                                                 "1", f"{long}: bootstrap half-width at "
-                                                      f"{100 * c:g} %")
+            data |= self._sobol_variables()
         if self.limit_cycle is not None:
             data |= self.limit_cycle.variables(si)
         attrs = {"title": "groundres reliability", "groundres_version": __version__,
@@ -427,6 +418,25 @@ class ReliabilityResult:
                                                          "convergence_per_speed": None},
                                        default=repr)}
         return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def _input_variables(self, si: bool) -> dict:
+        out = {}
+        for name, arr in self.inputs.items():
+            fails = name in self.uncertainty.failure_names
+            out[f"input_{name}"] = _var(
+                "sample", np.asarray(arr, dtype=float), "1" if fails else _key_units(name, si),
+                "lag damper failed (1) or working (0)" if fails else f"sampled {name}")
+        return out
+
+    def _sobol_variables(self) -> dict:
+        out = {}
+        for key, what in (("S1", "first-order"), ("ST", "total")):
+            long = f"{what} Sobol' index of the peak growth rate"
+            out[f"sobol_{key}"] = _var("parameter", getattr(self.sobol, key), "1", long)
+            out[f"sobol_{key}_conf"] = _var("parameter", getattr(self.sobol, key + "_conf"),
+                                            "1", f"{long}: bootstrap half-width at "
+                                                 f"{100 * self.confidence:g} %")
+        return out
 
     def to_netcdf(self, path) -> str:
         """Write :meth:`to_dataset` to ``path`` (through a temporary file: atomic)."""
@@ -754,6 +764,7 @@ class LimitCycleRisk:
                 "probability": self.probability.tolist(),
                 "confidence_interval": {"lower": self.lower.tolist(),
                                         "upper": self.upper.tolist()},
+                "convergence": None if self.convergence is None else self.convergence.to_dict(),
                 "status": self.status.code, "message": self.message}
 
     def variables(self, si: bool) -> dict:

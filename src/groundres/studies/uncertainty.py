@@ -161,7 +161,7 @@ def read_uncertainty(path, example=None) -> Uncertainty:
     if not isinstance(table, dict):
         raise ModelError(f"{path}: [uncertainty]: table is missing (a reliability study "
                          f"needs [uncertainty.parameters] or [uncertainty.lag_damper_failure]"
-                         f"; docs/index.md)")
+                         f"; docs/reliability.md)")
     allowed = ("samples", "method", "seed", "parameters", "lag_damper_failure")
     for key in table:
         if key not in allowed:

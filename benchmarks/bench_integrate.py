@@ -108,7 +108,7 @@ def bench_batch(m=1000):
     res = integrate_batch(ps, Y0, (0.0, TAU), rtol=RTOL, atol=ATOL, t_eval=[TAU])
     dt = time.perf_counter() - t0
     print(f"batch: {m} runs x {TAU:g} time units (omega~ 0.5..6) on "
-          f"{numba.get_num_threads()} threads: {dt:.2f} s; {int(res.success.sum())} succeeded; "
+          f"{numba.get_num_threads()} threads: {dt:.2f} s; {int(res.row_success.sum())} succeeded; "
           f"mean nfev {res.nfev.mean():.0f}; {dt / m * 1e3:.2f} ms per run")
 
 

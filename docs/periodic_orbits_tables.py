@@ -79,7 +79,7 @@ def branch_table():
               f"{b.status} | {folds} | {wr} | {100 * es:.1f}% / {100 * eu:.1f}% | {dt:.0f} |")
     diagram = trace_branches(MODEL, EX.omega_range)
     print()
-    print("DF folds (groundres.branches.trace_branches): "
+    print("DF folds (groundres.nonlinear.trace_branches): "
           + ", ".join(f"{f.omega:.4f} (X~ {f.amplitude:.4f})" for f in diagram.folds))
 
 
@@ -93,7 +93,7 @@ def threshold_table():
         orb = periodic_orbit(MODEL, w, "lower")
         lco, eta = res["lco"], res["eta0"]
         x0 = res["x0"]
-        x0s = f"{x0.critical_scale[i]:.4f}" if x0.success[i] else f"none ({x0.message[i]})"
+        x0s = f"{x0.critical_scale[i]:.4f}" if x0.row_success[i] else f"none ({x0.messages[i]})"
         print(f"| {w:g} | {lco.unstable_amplitude[i]:.4f} | {orb.amplitude:.4f} | "
               f"{lco.critical_scale[i]:.4f} | {lco.critical_amplitude[i]:.4f} | "
               f"{w * lco.critical_amplitude[i]:.3f} | {eta.critical_scale[i]:.4f} | {x0s} |")

@@ -68,7 +68,7 @@ test checks that every key accepted here is there).
 
 Nondimensional file (``kind = "nondimensional"``): ``[model]`` with
 ``epsilon, nu0, n0, nb`` and optional ``pb0, n_blades, kappa, blade_damping``;
-``[damper]`` with ``law`` and its parameters (see :mod:`groundres.dampers`);
+``[damper]`` with ``law`` and its parameters (see :mod:`groundres.model.dampers`);
 ``[speeds]`` with ``omega = [lo, hi]`` (nondimensional).
 """
 

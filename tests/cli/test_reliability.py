@@ -168,3 +168,21 @@ def test_bad_options_exit_2_with_one_line(tmp_path, capsys, extra, words):
     assert out == "" and err.count("\n") == 1 and "Traceback" not in err
     for word in words:
         assert word in err
+
+
+def test_roll_amplitudes_are_given_in_degrees_and_stored_in_radians(tmp_path, capsys):
+    """Oracle: pi / 180 (math.radians) and the unit attribute of the stored amplitudes."""
+    text = open(shipped_model_path("hammond1974")).read().replace("[speeds]", (
+        "hub_height_m = 1.8\n\n[helicopter.roll]\ninertia_kg_m2 = 9000.0\n"
+        "stiffness_N_m_per_rad = 3.0e6\ndamping_N_m_s_per_rad = 2.0e4\n\n[speeds]"))
+    path, out = tmp_path / "roll.toml", tmp_path / "roll.nc"
+    path.write_text(text + UNCERTAIN)
+    assert main(["reliability", "--model", str(path), "--samples", "1", "--rpm", "200",
+                 "--disturbance", "0.5", "--bound", "1", "--coordinate", "roll",
+                 "--sobol", "0", "--out", str(out), "--json"]) == 0
+    lc = json.loads(capsys.readouterr().out)["limit_cycle"]
+    assert (lc["unit"], lc["disturbance_deg"], lc["bound_deg"]) == ("rad", 0.5, 1.0)
+    assert lc["disturbance"] == pytest.approx(0.5 * math.pi / 180, rel=1e-15)
+    with xr.open_dataset(out) as ds:
+        assert ds["limit_cycle_bound"].attrs["units"] == "rad"
+        assert float(ds["limit_cycle_bound"]) == pytest.approx(math.pi / 180, rel=1e-15)

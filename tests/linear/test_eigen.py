@@ -31,8 +31,8 @@ from hypothesis import given, settings, strategies as st
 from scipy.optimize import linear_sum_assignment
 
 from groundres import ModelError, Rotorcraft, state_matrix
-from groundres.linear import (MODE_LABELS, bands_of, eigenvalues, linear_response,
-                              max_real_part, stability_map, unstable_bands)
+from groundres.linear import (MODE_LABELS, eigenvalues, linear_response, max_real_part,
+                              stability_map, unstable_bands)
 
 MODEL = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
 LIGHT = Rotorcraft(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.05)
@@ -118,16 +118,6 @@ def test_narrow_band_between_grid_points_is_found():
     assert len(coarse) == 1
     assert abs(coarse[0].low - fine[0].low) < 1e-10
     assert abs(coarse[0].high - fine[0].high) < 1e-10
-
-
-def test_generic_bracketing_finds_hidden_band_and_hidden_gap():
-    """Closed-form growth functions: edges at 2 -+ 0.01, grid spacing 0.22."""
-    band = bands_of(lambda w: 0.01 - abs(w - 2.0), 1.0, 3.0, n_grid=10)
-    assert len(band) == 1 and abs(band[0].low - 1.99) < 1e-12 and abs(band[0].high - 2.01) < 1e-12
-    assert abs(band[0].peak_omega - 2.0) < 1e-7 and abs(band[0].peak_growth - 0.01) < 1e-7
-    gap = bands_of(lambda w: abs(w - 2.0) - 0.01, 1.0, 3.0, n_grid=10)
-    assert [(b.open_low, b.open_high) for b in gap] == [(True, False), (False, True)]
-    assert abs(gap[0].high - 1.99) < 1e-12 and abs(gap[1].low - 2.01) < 1e-12
 
 
 def test_band_cut_by_range_is_flagged_open():

@@ -35,7 +35,7 @@ from groundres.linear import (deutsch_product, floquet_bands, floquet_response, 
 from groundres.linear.design import (failed_damper_study, stabilising_damping,
                                      stability_margin)
 from groundres.linear.modes import modal_response
-from groundres.model import Blade, Fuselage, GroundModel, Rotor, from_rotorcraft, rad_s_to_rpm
+from groundres.model import Fuselage, GroundModel, from_rotorcraft, rad_s_to_rpm
 
 HAMMOND = get_example("hammond1974").ground
 

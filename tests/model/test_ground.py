@@ -92,7 +92,6 @@ def test_multiblade_matrices_are_the_coleman_transform(n):
     # blade motion and its time derivatives by differentiating B(psi(t)) z(t)
     h = 1e-4
     def zeta(tt, order):
-        ww = w0 + rate * tt
         pp = w0 * tt + 0.5 * rate * tt * tt
         zz = q[m:] + qd[m:] * (tt - t) + 0.5 * qdd[m:] * (tt - t) ** 2
         return _mb_basis(n, pp) @ zz

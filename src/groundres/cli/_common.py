@@ -104,7 +104,7 @@ def _parse_damper(text: str):
 
 
 def source_example(args):
-    """The :class:`~groundres.examples.Example` of ``--example`` or ``--model``, or None."""
+    """The :class:`~groundres.model.examples.Example` of ``--example`` or ``--model``, or None."""
     from ..model.examples import get_example
     from ..io import load_model
 

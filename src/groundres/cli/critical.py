@@ -1,7 +1,7 @@
 """``groundres critical``: the blade damping at which the LCO branches join.
 
 Solves the singular point of the limit-cycle curve directly
-(:func:`groundres.junction.branch_junction`). The fuselage damping ``--n0`` is
+(:func:`groundres.nonlinear.junction.branch_junction`). The fuselage damping ``--n0`` is
 accepted but does not change nb~_crit (Fig. 13 of Tongue 1984); it only sets
 the amplitude reported at the junction. ``--nb`` is ignored. With ``--json``
 one object is printed: ``{"nb_critical", "omega", "frequency", "amplitude",

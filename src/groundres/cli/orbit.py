@@ -2,7 +2,7 @@
 
 At each speed every describing-function limit cycle (Eqs. 22, 23, 27) seeds a
 shooting solve of the exact nonlinear equations (21)-(23)
-(:func:`groundres.periodic.periodic_orbit`); the orbit's Floquet multipliers
+(:func:`groundres.timedomain.orbits.periodic_orbit`); the orbit's Floquet multipliers
 give its true stability. With ``--json`` one JSON object is printed:
 ``{"model": ..., "cycles": [{"omega", "df": {"frequency", "amplitude",
 "stable"}, "exact": {"frequency", "amplitude" (= "first_harmonic_amplitude"),

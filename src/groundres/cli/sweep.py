@@ -39,7 +39,7 @@ def add_source_options(parser) -> None:
 
 
 def example_from_args(args):
-    """The :class:`~groundres.examples.Example` named by ``--example`` / ``--model``."""
+    """The :class:`~groundres.model.examples.Example` named by ``--example`` / ``--model``."""
     from ..model.examples import get_example
     from ..io import load_model
 

@@ -3,7 +3,7 @@
 Derivation (verified in ``tests/test_deutsch.py``). With ``z = eta~ + i phi~``
 Eqs. (8)-(9) become one complex equation whose fixed-frame operators are
 ``L+- (s) = (s +- i w)^2 + 2 nb (s +- i w) + omega_b^2 = D +- i G`` (the factors of
-``D^2 + G^2`` in :mod:`groundres.multiblade`), so that
+``D^2 + G^2`` in :mod:`groundres.model.multiblade`), so that
 
     Delta(s) = (s^2 + 2 n0 s + 1) L+ L- - (eps / 2) s^4 (L+ + L-).
 
@@ -193,7 +193,7 @@ class DeutschComparison:
 def deutsch_comparison(base: Rotorcraft, epsilons, n0s) -> DeutschComparison:
     """Tabulate Deutsch's nb~ against the exact requirement for pairs (eps, n0).
 
-    The exact requirement is :func:`groundres.linear_poly.required_blade_damping`
+    The exact requirement is :func:`groundres.linear.neutral.required_blade_damping`
     on ``[omega_res / 2, 2 omega_res]`` (the neutral curve's peak, Eqs. 13-14).
     """
     eps = np.atleast_1d(np.asarray(epsilons, dtype=float))

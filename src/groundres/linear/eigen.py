@@ -50,7 +50,7 @@ def eigenvalues(model: Rotorcraft, omega: float) -> np.ndarray:
     """The six roots of ``Delta(s, 2 n0~)`` (Eqs. 7-9) at one speed, shape (6,).
 
     The roots of the characteristic polynomial are the eigenvalues of
-    :func:`~groundres.multiblade.state_matrix` (``det M = 1 - epsilon``).
+    :func:`~groundres.model.multiblade.state_matrix` (``det M = 1 - epsilon``).
     """
     coeffs = characteristic_poly(model, omega)
     return np.roots(coeffs[::-1])

@@ -3,7 +3,7 @@
 With ``x~ = X e^{i a tau}`` etc. the determinant of Eqs. (10)-(12) (coupling
 derived from Eq. 8, i.e. ``2 omega~ (nb~ + i a)``, not the printed
 ``2 omega~ (2 nb~ + i a)``) is ``Delta(i a, 2 n0~)``. Derived with sympy from
-``(s^2 + 2 n0 s + 1)(D^2 + G^2) - eps s^4 D`` (:mod:`groundres.multiblade`),
+``(s^2 + 2 n0 s + 1)(D^2 + G^2) - eps s^4 D`` (:mod:`groundres.model.multiblade`),
 and in the sign convention of the paper's printed characteristic equation after
 Eq. (27) (which reduces to this one at X~ = 0):
 

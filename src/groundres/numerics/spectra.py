@@ -1,7 +1,7 @@
 """Cycles, harmonic content and envelopes of sampled time histories.
 
 Generic signal kernels (no rotorcraft): the steady-state detection of
-:mod:`groundres.simulate` and the harmonic content of Fig. A1 (Tongue 1984,
+:mod:`groundres.timedomain.simulate` and the harmonic content of Fig. A1 (Tongue 1984,
 Appendix: "the Fourier series coefficients of the resulting data") are built
 on them. For a periodic signal sampled uniformly over an integer number K of
 periods, the DFT bin ``k K`` is exactly the k-th harmonic (no leakage), so no

@@ -3,7 +3,7 @@
 Every ``*_plot`` takes a result and an optional ``ax`` and returns the axes;
 stable limit cycles are solid, unstable ones dashed, as in the paper.
 ``PAPER_FIGURES`` builds the paper's figures from the built-in ``tongue1984``
-model (the inferred parameter set, :mod:`groundres.paperset`) at call time.
+model (the inferred parameter set, :mod:`groundres.paper.parameters`) at call time.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ def _branch_lines(ax, branch, x, y, color, label):
 
 
 def branches_plot(diagram, ax=None, *, color="k", label=None):
-    """X~ against omega~ for every branch of a :class:`~groundres.branches.BranchDiagram`."""
+    """X~ against omega~ for every branch of a :class:`~groundres.nonlinear.branches.BranchDiagram`."""
     ax = _axes(ax)
     for b in diagram.branches:
         _branch_lines(ax, b, b.omega, b.amplitude, color, label)

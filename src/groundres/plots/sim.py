@@ -33,7 +33,7 @@ def _axes(ax, size=(6.0, 4.4)):
 
 
 def forced_phase_plot(comparison, ax=None):
-    """Phase plane ``(x, x')`` of a :class:`~groundres.harmonic_content.ForcedComparison`."""
+    """Phase plane ``(x, x')`` of a :class:`~groundres.timedomain.harmonics.ForcedComparison`."""
     ax = _axes(ax, (5.2, 5.0))
     c = comparison
     ax.plot(c.x, c.v, "-", color="k", lw=1.6, label=r"nonlinear, Eq. (25): $b\dot x|\dot x|$")
@@ -51,7 +51,7 @@ def forced_phase_plot(comparison, ax=None):
 
 
 def harmonic_content_plot(contents, ax=None, *, log=True):
-    """Spectra of :class:`~groundres.harmonic_content.HarmonicContent` results and the DF line.
+    """Spectra of :class:`~groundres.timedomain.harmonics.HarmonicContent` results and the DF line.
 
     ``contents``: one result or a sequence; the DF line is drawn from the first.
     """

@@ -9,13 +9,13 @@ its labelled arrays before anything runs:
     eigenvalue's growth rate, frequency and damping ratio.
 ``lco``
     Every describing-function limit cycle, Eqs. (22), (23), (27)
-    (:func:`groundres.lco.limit_cycles`), along a ``solution`` dimension.
+    (:func:`groundres.nonlinear.cycles.limit_cycles`), along a ``solution`` dimension.
 ``junction``
-    The branch-junction blade damping (``groundres.junction``); independent of
+    The branch-junction blade damping (``groundres.nonlinear.junction``); independent of
     the rotor speed, so it has no ``omega`` dimension.
 ``simulation``
     Steady state of the nonlinear equations (21)-(23) by time integration
-    (:func:`groundres.simulate.simulate`), next to the describing function's
+    (:func:`groundres.timedomain.simulate.simulate`), next to the describing function's
     prediction.
 ``equivalent``
     Any model with nonlinear elements: every equivalent-linearisation limit
@@ -179,7 +179,7 @@ SIMULATION_X0 = 1.0
 
 
 def simulation_point(model, omega: float) -> dict:
-    """Steady state of Eqs. (21)-(23) by :func:`groundres.simulate.simulate` (Fig. A1).
+    """Steady state of Eqs. (21)-(23) by :func:`groundres.timedomain.simulate.simulate` (Fig. A1).
 
     Starts on the largest describing-function cycle (``lco:upper``, ``start``
     1) when a stable one exists, else from ``x~ = SIMULATION_X0`` at rest

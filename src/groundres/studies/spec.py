@@ -1,7 +1,7 @@
 """Parameter sweeps: any model parameters times rotor speed, to xarray/netCDF.
 
 A sweep is a :class:`SweepSpec` (what to compute: the base model, the analysis
-of :mod:`groundres.sweep_analyses`, the grid, the speeds) run by
+of :mod:`groundres.studies.analyses`, the grid, the speeds) run by
 :func:`run_sweep` (how: serially or on Dask, in chunks, resumable). The result
 is an :class:`xarray.Dataset` with one dimension per swept parameter (in the
 order given), then ``omega`` (unless the analysis does not depend on the rotor
@@ -11,7 +11,7 @@ success, -1 not computed) and a ``message`` with the reason; the inputs and the
 package version as attributes.
 
 With an output file the completed chunks are stored as they finish
-(:mod:`groundres.sweep_store`) and a rerun with the same output and inputs
+(:mod:`groundres.studies.store`) and a rerun with the same output and inputs
 computes only the missing chunks.
 """
 
@@ -67,7 +67,7 @@ class SweepSpec:
     example : Example
         The base model (and helicopter, if dimensional).
     analysis : str
-        A name of :data:`groundres.sweep_analyses.ANALYSES`.
+        A name of :data:`groundres.studies.analyses.ANALYSES`.
     grid : tuple of (str, tuple of float)
         Swept parameters and their values, outermost first.
     omega : tuple of float

@@ -1,4 +1,4 @@
-"""Initial states and coordinate conversions for :mod:`groundres.simulate`.
+"""Initial states and coordinate conversions for :mod:`groundres.timedomain.simulate`.
 
 Multiblade coordinates (Eqs. 3-4, scaled as in Eqs. 21-23) to and from the
 individual lag angles of Eqs. (A1), (A2): ``eta~ = kappa sum_k xi_k sin psi_k``,

@@ -95,9 +95,9 @@ def test_top_level_is_small():
     assert len(files) <= 12, files
 
 
-#: The one module cycle left, through function-level imports: linear.eigen imports
-#: linear.floquet (the individual-blade bands) and floquet imports eigen back.
-ALLOWED_CYCLES = [{"linear.eigen", "linear.floquet"}]
+#: No module cycle is allowed (the last one, linear.eigen <-> linear.floquet, went when
+#: UnstableBands moved to the leaf module linear.bands).
+ALLOWED_CYCLES: list = []
 
 
 def _module_graph():

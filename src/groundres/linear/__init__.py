@@ -10,11 +10,12 @@ _EXPORTS = {
         'DEGRADATION',
     ),
     'deutsch': (
-        'resonance_speed', 'deutsch_product', 'deutsch_nb', 'deutsch_band', 'DeutschBand',
-        'DeutschComparison', 'deutsch_comparison',
+        'ResonanceSpeed', 'resonance_speed', 'deutsch_product', 'deutsch_nb', 'deutsch_band',
+        'DeutschBand', 'DeutschComparison', 'deutsch_comparison',
     ),
+    'bands': ('UnstableBands',),
     'eigen': (
-        'UnstableBands', 'LinearResponse', 'MODE_LABELS', 'Band', 'bands_of', 'StabilityMap',
+        'LinearResponse', 'MODE_LABELS', 'Band', 'bands_of', 'StabilityMap',
         'eigenvalues', 'max_real_part', 'linear_response', 'unstable_bands', 'stability_map',
     ),
     'floquet': (
@@ -28,8 +29,9 @@ _EXPORTS = {
         'MODE_VOCABULARY',
     ),
     'neutral': (
-        'ab_coefficients', 'eq13_residuals', 'NeutralCurve', 'neutral_curve', 'neutral_nb',
-        'neutral_speeds', 'required_blade_damping', 'RequiredBladeDamping',
+        'ABCoefficients', 'NeutralPoints', 'ab_coefficients', 'eq13_residuals', 'NeutralCurve',
+        'neutral_curve', 'neutral_nb', 'neutral_speeds', 'required_blade_damping',
+        'RequiredBladeDamping',
     ),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq
@@ -44,6 +45,7 @@ from .neutral import required_blade_damping
 from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
+    "ResonanceSpeed",
     "resonance_speed",
     "deutsch_product",
     "deutsch_nb",
@@ -54,7 +56,16 @@ __all__ = [
 ]
 
 
-def resonance_speed(model: Rotorcraft) -> tuple[float, float]:
+class ResonanceSpeed(NamedTuple):
+    """The speed of the regressive-lag resonance (unpacks as ``omega, omega_b``)."""
+
+    omega: float
+    """omega~ where the regressive lag frequency equals the body frequency."""
+    omega_b: float
+    """The lag frequency omega_b~ (rotating frame) there."""
+
+
+def resonance_speed(model: Rotorcraft) -> ResonanceSpeed:
     """Speed where the regressive lag frequency equals the body frequency.
 
     Solves ``omega~ - omega_b~(omega~) = 1`` with ``omega_b~^2 = pb0~^2 + nu0^2
@@ -70,7 +81,7 @@ def resonance_speed(model: Rotorcraft) -> tuple[float, float]:
         raise ModelError(f"nu0 must be < 1 for a regressive-lag resonance, got {model.nu0:g}")
     disc = nu2 + p2 * (1.0 - nu2)          # = 1 - (1 - nu2)(1 - p2), no cancellation
     w = (1.0 + math.sqrt(disc)) / (1.0 - nu2)
-    return w, w - 1.0
+    return ResonanceSpeed(w, w - 1.0)
 
 
 def deutsch_product(model: Rotorcraft, *, directions: int = 1) -> float:

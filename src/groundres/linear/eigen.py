@@ -17,18 +17,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..status import Status
 from ..validation import check_real, check_speeds
 from ..numerics.intervals import Band, bands_of
 from ..model.rotorcraft import Rotorcraft
 from ..model.multiblade import characteristic_poly
+from .bands import UnstableBands
 from .modes import ModalResponse, modal_response
 
 #: The former name of :class:`~groundres.linear.modes.ModalResponse`.
 LinearResponse = ModalResponse
 
 __all__ = [
-    "UnstableBands",
     "LinearResponse",
     "MODE_LABELS",
     "Band",
@@ -73,52 +72,6 @@ def linear_response(model, omegas):
     if isinstance(model, Rotorcraft):
         model.require_isotropic("linear_response (multiblade Eqs. 7-9)")
     return modal_response(model, omegas)
-
-
-@dataclass(frozen=True)
-class UnstableBands:
-    """The unstable rotor-speed bands of a model over ``omega_range`` (a sequence of Band).
-
-    Iterating, indexing and ``len`` act on ``bands`` (ascending in omega~), so the
-    result reads like the list of bands it holds. ``method`` is ``"multiblade"``
-    (eigenvalues of Eqs. 7-9) or ``"floquet"`` (Floquet exponents of Eqs. 1-2).
-    """
-
-    model: Rotorcraft
-    omega_range: tuple
-    bands: tuple
-    method: str = "multiblade"
-    success: bool = True
-    status: Status = Status.SUCCESS
-    message: str = ""
-
-    def __iter__(self):
-        return iter(self.bands)
-
-    def __len__(self):
-        return len(self.bands)
-
-    def __getitem__(self, k):
-        return self.bands[k]
-
-    def __eq__(self, other):
-        if isinstance(other, (list, tuple)):        # reads like the list of its bands
-            return list(self.bands) == list(other)
-        if not isinstance(other, UnstableBands):
-            return NotImplemented
-        return (self.omega_range, self.bands, self.method) == (other.omega_range, other.bands,
-                                                              other.method)
-
-    __hash__ = None
-
-    def as_lists(self) -> list:
-        """``[[low, high], ...]``."""
-        return [b.as_list() for b in self.bands]
-
-    def to_dict(self) -> dict:
-        return {"omega_range": list(self.omega_range), "method": self.method,
-                "bands": [b.to_dict() for b in self.bands], "success": self.success,
-                "status": self.status.code, "message": self.message}
 
 
 def unstable_bands(model, lo: float, hi: float, *, n_grid: int | None = None,

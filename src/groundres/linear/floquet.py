@@ -30,7 +30,7 @@ from ..model.ground import GroundModel, as_ground
 from ..numerics import tableau as _tableau
 from ..numerics.intervals import bands_of
 from ..validation import check_int, check_real, check_speeds
-from .eigen import UnstableBands
+from .bands import UnstableBands
 
 __all__ = [
     "FloquetResponse",

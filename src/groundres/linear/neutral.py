@@ -29,6 +29,7 @@ along each root branch of Eq. 14), giving the neutral curve nb~(omega~) of Fig. 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
@@ -37,8 +38,10 @@ from ..validation import check_int, check_real, check_speeds
 from ..model.rotorcraft import Rotorcraft
 
 __all__ = [
+    "ABCoefficients",
     "ab_coefficients",
     "eq13_residuals",
+    "NeutralPoints",
     "NeutralCurve",
     "neutral_curve",
     "neutral_nb",
@@ -48,7 +51,27 @@ __all__ = [
 ]
 
 
-def ab_coefficients(model: Rotorcraft, omega: float, nb: float | None = None):
+class ABCoefficients(NamedTuple):
+    """The coefficients of Eqs. (13)-(14) at one speed (unpacks as ``a, b``)."""
+
+    a: tuple
+    """``(A1, A2, A3, A4)`` of Eq. (14)."""
+    b: tuple
+    """``(B1, B2, B3)`` of Eq. (13)."""
+
+
+class NeutralPoints(NamedTuple):
+    """Neutral points found along one parameter (unpacks as ``value, frequency``)."""
+
+    value: np.ndarray
+    """The neutral speeds omega~ (:func:`neutral_speeds`) or blade dampings nb~
+    (:func:`neutral_nb`), ascending."""
+    frequency: np.ndarray
+    """The neutral frequency a~ at each."""
+
+
+def ab_coefficients(model: Rotorcraft, omega: float, nb: float | None = None
+                    ) -> ABCoefficients:
     """``(A1, A2, A3, A4), (B1, B2, B3)`` of Eqs. (13)-(14) at one speed.
 
     Parameters
@@ -71,7 +94,7 @@ def ab_coefficients(model: Rotorcraft, omega: float, nb: float | None = None):
     bb = (b * (2 - eps) + n0,
           -2 * (ws2 * (n0 + b) + b * (1 + 2 * n0 * b) + 2 * w * w * (b + n0)),
           ws2 * (ws2 * n0 + 2 * b) + 4 * b * w * w * (1 + b * n0))
-    return a, bb
+    return ABCoefficients(a, bb)
 
 
 def eq13_residuals(model: Rotorcraft, omega: float, nb: float | None = None):
@@ -128,7 +151,7 @@ class NeutralCurve:
 
 
 def neutral_nb(model: Rotorcraft, omega: float, *, nb_max: float = 2.0,
-               n_grid: int = 200, xtol: float = 1e-13):
+               n_grid: int = 200, xtol: float = 1e-13) -> NeutralPoints:
     """All neutral blade dampings at one speed by the route of Eqs. (13)-(14).
 
     nb~ is scanned on a grid (geometric near 0) up to ``nb_max``; along each
@@ -159,11 +182,11 @@ def neutral_nb(model: Rotorcraft, omega: float, *, nb_max: float = 2.0,
                 continue             # a NaN (vanished branch) fooled the bracket
             found.append((root, float(np.sqrt(u[branch]))))
     found.sort()
-    return np.array([f[0] for f in found]), np.array([f[1] for f in found])
+    return NeutralPoints(np.array([f[0] for f in found]), np.array([f[1] for f in found]))
 
 
 def neutral_speeds(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400,
-                   xtol: float = 1e-13):
+                   xtol: float = 1e-13) -> NeutralPoints:
     """Rotor speeds where the model is neutrally stable, by the paper's route.
 
     As the paper describes after Eq. (14): at fixed parameters omega~ "is altered
@@ -193,7 +216,7 @@ def neutral_speeds(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400
             if np.isfinite(r0[branch]) and abs(r0[branch]) < 1e-9:
                 found.append((w0, float(np.sqrt(u[branch]))))
     found.sort()
-    return np.array([f[0] for f in found]), np.array([f[1] for f in found])
+    return NeutralPoints(np.array([f[0] for f in found]), np.array([f[1] for f in found]))
 
 
 def neutral_curve(model: Rotorcraft, omegas, *, nb_max: float = 2.0,

@@ -38,10 +38,6 @@ def test_no_public_name_is_shadowed_by_a_submodule():
 AUDITED = ("PeriodicOrbit", "LimitCycles", "LcoResponse", "BranchDiagram", "Hysteresis",
            "JunctionCurve", "PaperFit", "SweepResult", "BasinThreshold", "BatchResult")
 
-#: Modules whose results do not follow the convention yet (maintained apart from this
-#: change): ``report.page.Report.status`` is a dict of per-section codes;
-#: ``timedomain.spinup.PassageStudy`` has ``success`` only, ``FinalCycle`` ``message`` only.
-NOT_YET = ("groundres.report.page.", "groundres.timedomain.spinup.")
 
 _TYPES = {"status": "Status", "success": "bool", "message": "str"}
 
@@ -85,8 +81,6 @@ def test_every_result_carries_a_status_with_success_and_message():
     assert set(AUDITED) <= names
     wrong = []
     for key, cls in classes.items():
-        if key.startswith(NOT_YET):
-            continue
         if not (cls.__name__ in AUDITED or any(_declared_type(cls, a) for a in _TYPES)):
             continue
         if not cls.__dataclass_params__.frozen:

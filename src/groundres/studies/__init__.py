@@ -6,7 +6,7 @@ _EXPORTS = {
     'analyses': ('Variable', 'Analysis', 'ANALYSES', 'get_analysis',),
     'cluster': ('dask_client', 'run_chunks',),
     'reliability': ('ReliabilityResult', 'growth_rates', 'LimitCycleRisk',
-                    'limit_cycle_risk',),
+                    'LimitCycleBound', 'limit_cycle_risk',),
     'run': ('SweepResult', 'run_sweep', 'sweep', 'load_sweep', 'spec_from_dict',),
     'spec': (
         'SweepSpec', 'make_spec', 'compute_chunk', 'warm_up', 'STATUS', 'model_parameters',

@@ -42,9 +42,9 @@ _EXPORTS = {
         'initial_state', 'to_multiblade',
     ),
     'spinup': (
-        'SpinUp', 'EnvelopeJump', 'envelope_jumps', 'speed_history', 'FINAL_STATES',
-        'PassageStudy', 'passage_study', 'RateBound', 'rate_for_peak', 'JumpPair',
-        'JumpComparison', 'jump_comparison',
+        'SpinUp', 'EnvelopeJump', 'FinalCycle', 'final_cycle', 'envelope_jumps',
+        'speed_history', 'FINAL_STATES', 'PassageStudy', 'passage_study', 'RateBound',
+        'rate_for_peak', 'JumpPair', 'JumpComparison', 'jump_comparison',
     ),
     'states': ('lag_degrees',),
     'threshold': (

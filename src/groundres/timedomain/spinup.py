@@ -94,8 +94,9 @@ class FinalCycle:
     (:func:`groundres.nonlinear.limit_cycles`) for the paper's model, equivalent-
     linearisation cycles (:func:`groundres.nonlinear.equivalent_cycles`) for a
     GroundModel. ``index`` is its place among all ``n_cycles`` cycles at that speed
-    (ascending in amplitude; -1: none stable, ``message`` says why), ``branch`` among
-    the stable ones (``"only"``, ``"lower"``, ``"upper"``, ``"middle"``).
+    (ascending in amplitude; -1: none stable, ``status`` ``NOT_FOUND`` or ``FAILED``
+    and ``message`` say why), ``branch`` among the stable ones (``"only"``,
+    ``"lower"``, ``"upper"``, ``"middle"``).
     """
 
     method: str
@@ -106,10 +107,16 @@ class FinalCycle:
     amplitude: float
     frequency: float
     held_amplitude: float
+    status: Status = Status.SUCCESS
     message: str = ""
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
     def to_dict(self, si: bool = False) -> dict:
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        out |= {"status": self.status.code, "success": self.success}
         out["relative_difference"] = (self.held_amplitude / self.amplitude - 1.0
                                       if self.amplitude > 0 else math.nan)
         if si:
@@ -129,12 +136,14 @@ def final_cycle(model, speed: float, coordinate: str, held: float) -> FinalCycle
     try:
         found = limit_cycles(model, speed) if paper else equivalent_cycles(model, speed)
     except ModelError as exc:
-        return FinalCycle(method, float(speed), -1, 0, "", math.nan, math.nan, held, str(exc))
+        return FinalCycle(method, float(speed), -1, 0, "", math.nan, math.nan, held,
+                          Status.FAILED, str(exc))
     amp = [c.amplitude if paper else c.body_amplitudes.get(coordinate, math.nan)
            for c in found]
     stable = [k for k, c in enumerate(found) if c.stable and np.isfinite(amp[k])]
     if not stable:
         return FinalCycle(method, float(speed), -1, len(amp), "", math.nan, math.nan, held,
+                          Status.NOT_FOUND,
                           f"no stable {method.replace('_', ' ')} cycle at speed {speed:g}")
     k = min(stable, key=lambda i: abs(amp[i] - held))
     branch = ("only" if len(stable) == 1 else "lower" if k == stable[0] else
@@ -724,16 +733,28 @@ class PassageStudy:
     messages: tuple
 
     @property
+    def status(self) -> Status:
+        """``SUCCESS`` when the spin-up at every rate succeeded, else ``FAILED``."""
+        return Status.SUCCESS if all(s.success for s in self.statuses) else Status.FAILED
+
+    @property
     def success(self) -> bool:
-        return all(s.success for s in self.statuses)
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        """The failed rates and why, or the status's message."""
+        failed = [f"rate {r:g}: {m}" for r, s, m in zip(self.rates, self.statuses,
+                                                         self.messages) if not s.success]
+        return "; ".join(failed) if failed else self.status.message
 
     def to_dict(self, si: bool = False) -> dict:
         """Lists for JSON; ``si``: speeds in rpm and rates in rpm/s (``*_rad_s`` twins)."""
         out = {"speed_from": self.speed_from, "speed_to": self.speed_to,
                "rates": self.rates.tolist(), "peak_amplitude": self.peak_amplitude.tolist(),
                "peak_at": self.peak_speed.tolist(), "final_state": list(self.final_state),
-               "status": [s.code for s in self.statuses], "messages": list(self.messages),
-               "success": self.success}
+               "status": self.status.code, "success": self.success, "message": self.message,
+               "statuses": [s.code for s in self.statuses], "messages": list(self.messages)}
         if si:
             rpm = lambda w: np.asarray(rad_s_to_rpm(w), dtype=float).tolist()  # noqa: E731
             out |= {"rates": rpm(self.rates), "rates_rad_s2": self.rates.tolist(),

@@ -49,7 +49,9 @@ EXAMPLES = {
                "groundres report --example hammond1974_hydraulic --rpm 150:330 --out h.html "
                "--quick"),
     "reliability": ("groundres reliability --model heli.toml --samples 4096 --out rel.nc",
-                    "groundres reliability --model heli.toml --samples 10000 --dask --json"),
+                    "groundres reliability --model heli.toml --samples 10000 --dask --json",
+                    "groundres reliability --model heli.toml --samples 256 --rpm 180:260:5 "
+                    "--disturbance 0.02 --bound 0.03 --out risk.nc"),
     "design": ("groundres design --example hammond1974",
                "groundres design --model heli.toml --rpm 150:350 --json",
                "groundres design --example hammond1974 --only lag,margin --json"),

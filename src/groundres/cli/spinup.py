@@ -78,7 +78,7 @@ def register(sub) -> None:
     p.add_argument("--init", metavar="SPEC",
                    help="start, as in simulate: x0=VALUE or lco:upper (paper's model, default "
                         "x0=0.1); NAME=VALUE,... (m, rad; lag1.. deg) for a dimensional model "
-                        "(default x=0.05,y=0.05)")
+                        "(default x=0.001,y=0.001: 1 mm, a small disturbance)")
     p.add_argument("--equations", default="mbc", choices=("mbc", "blades", "blades2"),
                    help="as in simulate: mbc (default) = the model's equations, blades = "
                         "exact blade kinematics, blades2 = second order")

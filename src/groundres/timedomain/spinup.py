@@ -349,7 +349,10 @@ def _ground_route(model, speed, init, kinematics):
 
     names = model.fuselage.names
     if init is None:
-        scale = 0.1 if model.units == "scaled" else 0.05
+        # a small disturbance: below the limit cycles the band can grow it into (Hammond's
+        # are millimetres to centimetres), so that the peak measures the passage and not
+        # the start (the peak counts the start: the fast-ramp limit)
+        scale = 0.1 if model.units == "scaled" else 0.001
         init = ",".join(f"{c}={scale}" for c in names if c in ("x", "y")) or \
             f"{names[0]}={scale}"
     y0, _ = ground_initial_state(model, init)
@@ -399,7 +402,8 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     init : str, optional
         Start: a Rotorcraft as :func:`~groundres.timedomain.simulate.simulate`
         (``"x0=0.1"`` default, ``"lco:upper"``) at the first speed; a GroundModel as
-        :func:`~groundres.timedomain.motion.simulate_ground` (``"x=0.05,y=0.05"``).
+        :func:`~groundres.timedomain.motion.simulate_ground` (default ``"x=0.001,y=0.001"``,
+        1 mm: a small disturbance, below the limit cycles it can grow into).
     equations : {"mbc", "blades", "blades2"}
         A Rotorcraft's equations (Eqs. 21-23, A1, A2).
     kinematics : {"linear", "exact", "second_order"}

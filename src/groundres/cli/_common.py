@@ -103,6 +103,14 @@ def _parse_damper(text: str):
     return damper_from_dict(data)
 
 
+def add_source_options(parser) -> None:
+    """``--example NAME`` or ``--model FILE.toml`` (one of them required)."""
+    g = parser.add_mutually_exclusive_group(required=True)
+    g.add_argument("--example", metavar="NAME",
+                   help=f"built-in model, one of {example_names()}")
+    g.add_argument("--model", metavar="FILE", help="TOML model file (keys: docs/index.md)")
+
+
 def source_example(args):
     """The :class:`~groundres.model.examples.Example` of ``--example`` or ``--model``, or None."""
     from ..model.examples import get_example

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from ..errors import ModelError
 from ..validation import check_int
-from ._common import check_out_path, emit_json, parse_omega
-from .sweep import add_source_options, example_from_args
+from ._common import add_source_options, check_out_path, emit_json, parse_omega, source_example
 
 __all__ = ["register", "run"]
 
@@ -43,7 +42,7 @@ def run(args) -> int:
     given = _speed_option(args)
     n_speeds = _n_speeds(args.speeds, given)
     check_out_path("--out", args.out, (".html", ".htm"))
-    example = _with_range(example_from_args(args), given)
+    example = _with_range(source_example(args), given)
     options = dict(n_speeds=n_speeds, figures=not args.no_figures,
                    model_file=getattr(args, "model", None))
     if args.quick:

@@ -24,28 +24,10 @@ import numpy as np
 
 from ..validation import check_int
 from ..errors import ModelError
-from ._common import (add_omega_option, check_out_path, emit_json, example_names,
-                      example_omega_tilde, int_option, parse_float)
+from ._common import (add_omega_option, add_source_options, check_out_path, emit_json,
+                      example_omega_tilde, int_option, parse_float, source_example)
 
-__all__ = ["register", "run", "add_source_options", "example_from_args", "parse_grid"]
-
-
-def add_source_options(parser) -> None:
-    """``--example NAME`` or ``--model FILE.toml`` (one of them required)."""
-    g = parser.add_mutually_exclusive_group(required=True)
-    g.add_argument("--example", metavar="NAME",
-                   help=f"built-in model, one of {example_names()}")
-    g.add_argument("--model", metavar="FILE", help="TOML model file (keys: docs/index.md)")
-
-
-def example_from_args(args):
-    """The :class:`~groundres.model.examples.Example` named by ``--example`` / ``--model``."""
-    from ..model.examples import get_example
-    from ..io import load_model
-
-    if args.model is not None:
-        return load_model(args.model)
-    return get_example(args.example)
+__all__ = ["register", "run", "parse_grid"]
 
 
 def parse_grid(items) -> list:
@@ -147,7 +129,7 @@ def run(args) -> int:
     from ..studies.analyses import get_analysis
 
     check_out_path("--out", args.out, (".nc",))
-    example = example_from_args(args)
+    example = source_example(args)
     if not get_analysis(args.analysis).uses_omega and (args.omega or args.rpm or args.rad_s):
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "
                          f"drop --omega/--rpm/--rad-s (sweep it with --grid)")

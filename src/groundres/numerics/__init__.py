@@ -1,5 +1,6 @@
 """Generic numerics that know nothing of rotors: Newton, continuation, shooting, intervals,
-polynomials, spectra, the ODE integrator, interrupts."""
+polynomials, spectra, the ODE integrator, interrupts, distributions, sampling, probabilities
+and Sobol' indices."""
 
 from ..exports import lazy_exports
 
@@ -18,12 +19,15 @@ _EXPORTS = {
         'affine_rows', 'even_odd', 'frequency_rows', 'damping_rows', 'polyval_rows',
         'positive_roots', 'deflate_pair', 'hurwitz_quartic', 'max_real_root',
     ),
-    'probability': (
+    'distributions': (
         'Distribution', 'Normal', 'Uniform', 'LogNormal', 'TruncatedNormal', 'Bernoulli',
-        'DISTRIBUTIONS', 'distribution_from_dict', 'Sample', 'sample', 'ProbabilityEstimate',
-        'RQMCEstimate', 'probability_rqmc', 'Convergence', 'convergence',
-        'SobolIndices', 'sobol_indices',
+        'DISTRIBUTIONS', 'distribution_from_dict',
     ),
+    'sampling': ('Sample', 'sample',),
+    'probability': (
+        'ProbabilityEstimate', 'RQMCEstimate', 'probability_rqmc', 'Convergence', 'convergence',
+    ),
+    'sobol': ('SobolIndices', 'sobol_indices',),
     'shooting': (
         'FlowResult', 'variational_flow', 'shooting_residual', 'solve_orbit', 'ShootingResult',
         'floquet_split', 'FloquetSplit',

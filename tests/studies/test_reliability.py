@@ -47,6 +47,7 @@ from groundres.model.ground import as_ground
 from groundres.model.units import rpm_to_rad_s
 from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
 from groundres.studies import reliability as rel
+from groundres.studies.cycle_risk import _ends_above
 from groundres.studies.uncertainty import SampledModels, Uncertainty, read_uncertainty
 
 W250 = float(rpm_to_rad_s(250.0))
@@ -312,7 +313,7 @@ def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():
     (a_u, _), (a_s, _) = amps
     for d, bound, p in ((0.5 * a_u, 0.1 * a_u, 0.0), (0.5 * (a_u + a_s), a_u, 1.0),
                         (0.5 * (a_u + a_s), 2.0 * a_s, 0.0)):
-        assert rel._ends_above(cycles, False, d, bound, "x") == bool(p)
+        assert _ends_above(cycles, False, d, bound, "x") == bool(p)
     res = rel.limit_cycle_risk(example, u, [w], disturbance=0.5 * (a_u + a_s), bound=a_u,
                                samples=2, seed=0)
     # equivalent_cycles may miss a cycle at some samples: flagged, never counted

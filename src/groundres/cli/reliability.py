@@ -118,7 +118,7 @@ def _sobol(text) -> int:
 
 def _limit_cycle(args, example):
     """The :class:`LimitCycleBound` of ``--disturbance``/``--bound`` (None without them)."""
-    from ..studies.reliability import LimitCycleBound
+    from ..studies.cycle_risk import LimitCycleBound
 
     given = [o for o in ("disturbance", "bound") if getattr(args, o) is not None]
     if not given:

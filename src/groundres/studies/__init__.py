@@ -5,8 +5,9 @@ from ..exports import lazy_exports
 _EXPORTS = {
     'analyses': ('Variable', 'Analysis', 'ANALYSES', 'get_analysis',),
     'cluster': ('dask_client', 'run_chunks',),
-    'reliability': ('ReliabilityResult', 'growth_rates', 'LimitCycleRisk',
-                    'LimitCycleBound', 'limit_cycle_risk',),
+    'cycle_risk': ('LimitCycleRisk', 'LimitCycleBound',),
+    'growth': ('growth_rates',),
+    'reliability': ('ReliabilityResult', 'limit_cycle_risk',),
     'run': ('SweepResult', 'run_sweep', 'sweep', 'load_sweep', 'spec_from_dict',),
     'spec': (
         'SweepSpec', 'make_spec', 'compute_chunk', 'warm_up', 'STATUS', 'model_parameters',

@@ -18,7 +18,7 @@ A TOML model file (:mod:`groundres.io`) may carry a table that
     [uncertainty.lag_damper_failure]
     probability = 0.01        # each blade's lag damper fails (is zero) independently
 
-``distribution`` (or ``dist``) is one of :data:`groundres.numerics.probability.DISTRIBUTIONS`
+``distribution`` (or ``dist``) is one of :data:`groundres.numerics.distributions.DISTRIBUTIONS`
 (``truncated_normal``, ``truncated`` and ``truncnormal`` are accepted for
 ``truncnorm``). A lognormal is given by ``median`` and ``log_std`` (of ln X) or by
 the ``mean`` and ``std`` of the parameter itself, not a mix. A parameter's support *as
@@ -61,14 +61,15 @@ import numpy as np
 from ..errors import ModelError
 from ..io import HELICOPTER_KEYS, MODEL_KEYS, load_model
 from ..model.ground import as_ground
-from ..numerics.probability import Bernoulli, Distribution, distribution_from_dict
+from ..numerics.distributions import Bernoulli, Distribution, distribution_from_dict
+from ..numerics.sampling import U_MAX, U_MIN
 
 __all__ = ["Uncertainty", "read_uncertainty", "SampledModels", "FAILURE_PREFIX"]
 
 #: sample names of the per-blade failure indicators: ``lag_damper_failed_1`` ...
 FAILURE_PREFIX = "lag_damper_failed_"
-#: extreme uniform numbers a sampler can draw (numerics.probability clips to these)
-_U_EXTREMES = (2.0 ** -54, 1.0 - 2.0 ** -53)
+#: extreme uniform numbers a sampler can draw (numerics.sampling clips to these)
+_U_EXTREMES = (U_MIN, U_MAX)
 #: allowed ranges (low, high, low_open) of the scalar fields, by field name
 _POSITIVE = (0.0, math.inf, True)
 _NONNEGATIVE = (0.0, math.inf, False)

@@ -1,0 +1,220 @@
+"""Whether a disturbance ends on a limit cycle above a bound, with uncertain parameters.
+
+The question (:class:`LimitCycleBound`: a disturbance of amplitude ``d`` of a
+fuselage coordinate, a bound on the amplitude it may end at), its answer for one
+sample at each speed by equivalent linearisation (:func:`limit_cycle_outcomes`,
+the rule in :func:`_ends_above`) and over all samples (:class:`LimitCycleRisk`:
+the probability per speed, its interval and convergence table). The samples are
+drawn and run by :func:`groundres.studies.reliability.reliability` (with
+``limit_cycle=``), whose :func:`~groundres.studies.reliability.limit_cycle_risk`
+asks only this question.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ModelError
+from ..numerics.interrupt import check_stop
+from ..numerics.probability import convergence, probability
+from ..status import Status
+from ..validation import check_real
+from .netcdf import FLAGS, estimate_variables, interval_names, variable
+from .uncertainty import SampledModels
+
+__all__ = ["LimitCycleBound", "LimitCycleRisk", "coordinate_unit"]
+
+
+@dataclass(frozen=True)
+class LimitCycleBound:
+    """The limit-cycle question: does a disturbance of size ``disturbance`` end on a limit
+    cycle above ``bound`` (or grow without one)?
+
+    Parameters
+    ----------
+    disturbance, bound : float
+        Amplitudes (half peak-to-peak) of the fuselage ``coordinate``, > 0: m (or
+        rad for ``roll``/``pitch``) for a helicopter, the paper's scaled x~ for a
+        nondimensional model.
+    coordinate : str
+        A fuselage coordinate name (``"x"``, ``"y"``, ``"roll"``, ``"mode 1"``, ...).
+    """
+
+    disturbance: float
+    bound: float
+    coordinate: str = "x"
+
+    def __post_init__(self):
+        object.__setattr__(self, "disturbance",
+                           check_real("disturbance", self.disturbance, 0.0, low_open=True))
+        object.__setattr__(self, "bound", check_real("bound", self.bound, 0.0, low_open=True))
+        if not isinstance(self.coordinate, str):
+            raise ModelError(f"coordinate must be a fuselage coordinate name, got "
+                             f"{self.coordinate!r}")
+
+
+def coordinate_unit(coordinate: str, si: bool) -> str:
+    """The unit of a fuselage coordinate's amplitude: m, rad, or "1" (scaled)."""
+    return ("rad" if coordinate in ("roll", "pitch") else "m") if si else "1"
+
+
+@dataclass(frozen=True, eq=False)
+class LimitCycleRisk:
+    """Probability that a disturbance of a given size ends on a limit cycle above a bound.
+
+    The equivalent-linearisation estimate (:func:`_ends_above`), per speed.
+    ``exceed`` (n, k) is the event per sample and speed, ``sample_status`` (n, k)
+    0 ok / 1 failed / -1 not computed (``message``); ``probability``, ``lower``,
+    ``upper`` (k,) are over the evaluated samples, ``convergence`` their table
+    against the sample count, (sizes, k).
+    """
+
+    speeds: np.ndarray
+    disturbance: float
+    bound: float
+    coordinate: str
+    inputs: dict = field(repr=False)
+    exceed: np.ndarray = field(repr=False)
+    sample_status: np.ndarray = field(repr=False)
+    probability: np.ndarray = field(repr=False)
+    lower: np.ndarray = field(repr=False)
+    upper: np.ndarray = field(repr=False)
+    confidence: float = 0.95
+    status: Status = Status.SUCCESS
+    message: str = ""
+    convergence: object = field(default=None, repr=False)
+    sample_message: np.ndarray = field(default=None, repr=False)
+    units: str = "SI"
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    def to_dict(self) -> dict:
+        unit = coordinate_unit(self.coordinate, self.units == "SI")
+        return {"speed": self.speeds.tolist(), "disturbance": self.disturbance,
+                "bound": self.bound, "coordinate": self.coordinate, "unit": unit,
+                "method": "equivalent linearisation", "samples": int(self.exceed.shape[0]),
+                "evaluated": (self.sample_status == 0).sum(axis=0).tolist(),
+                "probability": self.probability.tolist(),
+                "confidence_interval": {"lower": self.lower.tolist(),
+                                        "upper": self.upper.tolist()},
+                "convergence": None if self.convergence is None else self.convergence.to_dict(),
+                "status": self.status.code, "message": self.message}
+
+    def variables(self, si: bool) -> dict:
+        """The netCDF variables of
+        :meth:`~groundres.studies.reliability.ReliabilityResult.to_dataset`."""
+        unit = coordinate_unit(self.coordinate, si)
+        what = (f"probability that a disturbance of {self.disturbance:g} {unit} in "
+                f"{self.coordinate} ends on a limit cycle above {self.bound:g} {unit} "
+                f"(equivalent linearisation)")
+        conv, c = self.convergence, self.confidence
+        code = np.where(self.sample_status == 0, self.exceed.astype("int8"), -1).astype("int8")
+        out = {"limit_cycle_disturbance": variable((), self.disturbance, unit, f"amplitude of "
+                                                   f"the {self.coordinate} disturbance"),
+               "limit_cycle_bound": variable((), self.bound, unit, f"bound on the "
+                                                   f"{self.coordinate} limit-cycle amplitude"),
+               "limit_cycle_exceeds": variable(("sample", "speed"), code, "1", what + ", per "
+                                               "sample (-1 not evaluated, 0 no, 1 yes)",
+                                               flag_meanings="not_evaluated no yes", **FLAGS),
+               "limit_cycle_message": variable("sample", self.sample_message.astype(object),
+                                               None, "why a limit-cycle evaluation failed "
+                                                     "(empty: none)")}
+        out |= estimate_variables(("probability_limit_cycle", "limit_cycle_ci_lower",
+                                   "limit_cycle_ci_upper"), what, "speed", self.probability,
+                                  self.lower, self.upper, c)
+        out |= estimate_variables(interval_names("convergence_limit_cycle"), what + ", over the "
+                                  "first N samples", ("size", "speed"), conv.estimates,
+                                  conv.low, conv.high, c)
+        return out
+
+
+def limit_cycle_outcomes(models, row, failed, speeds, unstable, question):
+    """One sample's :func:`_ends_above` at each speed: ``(exceed (k,) int8, message)``.
+
+    ``row`` holds the sample's parameter values, ``failed`` its failed dampers and
+    ``unstable`` (k,) whether its state at rest is linearly unstable at each speed.
+    """
+    from ..nonlinear.equivalent import EquivalentModel, equivalent_cycles
+
+    exceed, message = np.full(len(speeds), -1, dtype="int8"), ""
+    try:
+        em = EquivalentModel(models.model(row, failed, linear=False))
+    except ModelError as exc:
+        return exceed, f"ModelError: {exc}"[:500]
+    for j, w in enumerate(speeds):
+        check_stop()
+        try:
+            cycles = equivalent_cycles(em, float(w))
+            outcome = _ends_above(cycles, unstable[j], question.disturbance,
+                                  question.bound, question.coordinate)
+            if outcome is None:
+                raise ArithmeticError("the cycles' stabilities do not alternate with "
+                                      "amplitude (a cycle was missed by the search)")
+            exceed[j] = outcome
+        except (ModelError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            message = message or f"speed {w:g}: {type(exc).__name__}: {exc}"[:500]
+    return exceed, message
+
+
+def check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> None:
+    """Refuse a question the model cannot answer: an unknown coordinate, no nonlinear
+    element (:class:`~groundres.errors.ModelError`)."""
+    names = list(models.example.ground.fuselage.names)
+    if question.coordinate not in names:
+        raise ModelError(f"coordinate must be one of {names}, got {question.coordinate!r}")
+    medians = {k: d.ppf(0.5) for k, d in models.uncertainty.parameters.items()}
+    if not models.model(medians, linear=False).elements:
+        raise ModelError("the limit-cycle risk needs a model with nonlinear elements; this "
+                         "one is linear (its probability of a large response is that of "
+                         "instability)")
+
+
+def limit_cycle_summary(speeds, question, points, arrays, valid, units, level
+                        ) -> LimitCycleRisk:
+    """The :class:`LimitCycleRisk` of the assembled chunks (``exceed``, ``lc_message``)."""
+    exceed = arrays["exceed"]
+    status = np.where(exceed >= 0, 0, np.where(valid[:, None], 1, -1)).astype("int8")
+    ok = status == 0
+    ests = [probability(exceed[ok[:, j], j] == 1, **level) if ok[:, j].any() else None
+            for j in range(speeds.size)]
+    pick = (lambda a: np.array([np.nan if e is None else getattr(e, a) for e in ests]))
+    failed = np.flatnonzero((status == 1).any(axis=1))
+    st, msg = Status.SUCCESS, Status.SUCCESS.message
+    if failed.size:
+        first = arrays["lc_message"][failed[0]]
+        st = Status.FAILED
+        msg = (f"{int((status == 1).sum())} of {status.size} limit-cycle evaluations failed "
+               f"(first: sample {failed[0]}, {first}); that probability is over the others")
+    return LimitCycleRisk(speeds=speeds, disturbance=question.disturbance, bound=question.bound,
+                          coordinate=question.coordinate,
+                          inputs={k: np.asarray(v) for k, v in points.items()},
+                          exceed=exceed == 1, sample_status=status, probability=pick("estimate"),
+                          lower=pick("low"), upper=pick("high"),
+                          confidence=level["confidence"], status=st, message=msg,
+                          convergence=convergence(exceed == 1, valid=ok, **level),
+                          sample_message=np.asarray(arrays["lc_message"], dtype=str),
+                          units=units)
+
+
+def _ends_above(cycles, unstable_at_rest: bool, d: float, bound: float, coordinate: str):
+    """The equivalent-linearisation outcome of a disturbance of amplitude ``d``.
+
+    Along the amplitude of the mode the cycles alternate in stability; the state
+    at rest counts as a stable (or, linearly unstable, an unstable) cycle of
+    amplitude 0. Below ``d`` the nearest cycle decides: a stable one attracts the
+    motion (it ends there), an unstable one repels it to the next stable cycle
+    above ``d``; no stable cycle above: the motion grows without bound.
+    """
+    amp = [(0.0, not unstable_at_rest)] + sorted(
+        (c.body_amplitudes[coordinate], c.stable) for c in cycles)
+    if any(a[1] == b[1] for a, b in zip(amp, amp[1:])):
+        return None                  # the stabilities do not alternate: a cycle was missed
+    below = [a for a in amp if a[0] <= d][-1]
+    if below[1]:
+        return below[0] > bound
+    above = [a for a, stable in amp if a > d and stable]
+    return not above or above[0] > bound

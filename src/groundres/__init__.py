@@ -40,8 +40,8 @@ _LAZY = {
     "timedomain.motion": ("simulate_ground", "GroundSimulation"),
     "timedomain.ground_orbits": ("ground_periodic_orbits", "GroundOrbits", "GroundOrbit"),
     "timedomain.elcheck": ("el_vs_exact", "ELComparison"),
-    "timedomain.spinup": ("spinup", "SpinUp", "passage_study", "PassageStudy", "rate_for_peak",
-                          "RateBound"),
+    "timedomain.ramp": ("spinup", "SpinUp"),
+    "timedomain.passage": ("passage_study", "PassageStudy", "rate_for_peak", "RateBound"),
     "studies.reliability": ("reliability", "ReliabilityResult"),
     # linear stability
     "linear.eigen": ("LinearResponse", "linear_response", "Band", "UnstableBands",

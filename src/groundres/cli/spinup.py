@@ -207,7 +207,7 @@ def _model(args, target, rtol):
 
 
 def run(args) -> int:
-    from ..timedomain.spinup import spinup
+    from ..timedomain.ramp import spinup
 
     target = target_from_args(args)
     dimensional = target.dimensional
@@ -237,7 +237,7 @@ def run(args) -> int:
 
 def _study(args, target, ramp, rtol) -> int:
     """``--rates`` (peak against rate) and ``--peak-bound`` (the rate meeting a bound)."""
-    from ..timedomain.spinup import passage_study, rate_for_peak
+    from ..timedomain.passage import passage_study, rate_for_peak
 
     si = target.dimensional
     if args.plot:

@@ -9,10 +9,13 @@ _EXPORTS = {
         'blade_state',
     ),
     'elcheck': ('ELRow', 'ELComparison', 'el_vs_exact',),
+    'end_cycle': ('FinalCycle', 'final_cycle',),
+    'envelope': ('EnvelopeJump', 'envelope_jumps',),
     'equations': (
         'KINEMATICS', 'damper_element', 'mbc_params', 'blades_params', 'ground_params',
         'ground_multiblade_params', 'forced_params', 'quasilinear_amplitude', 'state_size',
     ),
+    'final_state': ('FINAL_STATES',),
     'ground_orbit_branches': ('GroundOrbitBranch', 'ground_orbit_branch',),
     'ground_orbits': (
         'GroundOrbit', 'GroundOrbits', 'ground_periodic_orbits', 'ground_orbit_from_seed',
@@ -37,15 +40,16 @@ _EXPORTS = {
         'PeriodicOrbit', 'periodic_orbit', 'orbit_from_seed', 'df_seed', 'ShootingSeed',
         'mbc_vector_field', 'orbit_harmonics', 'STABILITY_MARGIN',
     ),
+    'passage': (
+        'PassageStudy', 'passage_study', 'RateBound', 'rate_for_peak', 'JumpPair',
+        'JumpComparison', 'jump_comparison',
+    ),
+    'ramp': ('SpinUp',),
     'simulate': (
         'EQUATIONS', 'OUTCOMES', 'DimensionalHistory', 'Simulation', 'SimulationResult',
         'initial_state', 'to_multiblade',
     ),
-    'spinup': (
-        'SpinUp', 'EnvelopeJump', 'FinalCycle', 'final_cycle', 'envelope_jumps',
-        'speed_history', 'FINAL_STATES', 'PassageStudy', 'passage_study', 'RateBound',
-        'rate_for_peak', 'JumpPair', 'JumpComparison', 'jump_comparison',
-    ),
+    'speed_profile': ('speed_history',),
     'states': ('lag_degrees',),
     'threshold': (
         'BasinThreshold', 'ThresholdResult', 'basin_threshold', 'classify_starts',

@@ -28,12 +28,17 @@ progressive and regressive lag operators ``(D + iG)(D - iG)``.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numpy.polynomial import polynomial as P
 
+from .ground import multiblade_coordinates
 from .rotorcraft import Rotorcraft
 
 __all__ = [
+    "InverseColeman",
+    "inverse_coleman",
     "mck",
     "speed_matrices",
     "state_matrix",
@@ -130,3 +135,61 @@ def determinant(model: Rotorcraft, omega: float, a, c: float | None = None):
     ``a`` is the (possibly complex) nondimensional frequency; array_like.
     """
     return P.polyval(1j * np.asarray(a), characteristic_poly(model, omega, c))
+
+
+class InverseColeman(NamedTuple):
+    """The inverse multiblade transform at some azimuths (:func:`inverse_coleman`).
+
+    ``matrix[..., k, c]`` is blade k's lag angle per unit of multiblade lag coordinate c,
+    ``rate[..., k, c]`` its derivative in the azimuth psi (per rad).
+    """
+
+    matrix: np.ndarray
+    rate: np.ndarray
+
+
+def inverse_coleman(n_blades: int, psi) -> InverseColeman:
+    """Individual blade lag angles from the multiblade lag coordinates of n >= 3 blades.
+
+    The general inverse Coleman transform (whose cyclic pair inverts Eqs. 3-4): with blade k at azimuth ``psi_k = psi + 2 pi k / n`` (k = 0 .. n-1, ``psi`` that of
+    the first blade),
+
+        zeta_k = z_0 + sum_h (z_hc cos h psi_k + z_hs sin h psi_k) + z_d (-1)^k,
+
+    h = 1 .. (n - 1) // 2, the differential ``z_d`` for even n only, the coordinates in
+    the order of :func:`~groundres.model.ground.multiblade_coordinates`. The blade rates
+    are ``zeta_k' = sum_c (matrix[k, c] z_c' + psi' rate[k, c] z_c)``.
+    (:func:`~groundres.model.units.blade_lag_angles` is the paper's scaled form of the
+    cyclic pair alone: ``xi_k = (2/n)(eta sin psi_k + phi cos psi_k)``, i.e.
+    ``z_1c = (2/n) phi``, ``z_1s = (2/n) eta``.)
+
+    Parameters
+    ----------
+    n_blades : int
+        n >= 3.
+    psi : array_like, any shape
+        Azimuth of the first blade, rad.
+
+    Returns
+    -------
+    InverseColeman
+        ``matrix`` and ``rate``, each of shape ``psi.shape + (n, n)``: (blade, coordinate).
+    """
+    names = multiblade_coordinates(n_blades)
+    n = len(names)
+    az = np.asarray(psi, dtype=float)[..., None] + 2.0 * np.pi * np.arange(n) / n
+    b = np.zeros(az.shape + (n,))
+    db = np.zeros_like(b)
+    for c, name in enumerate(names):
+        tag = name[4:]
+        if tag == "0":
+            b[..., c] = 1.0
+        elif tag == "d":
+            b[..., c] = (-1.0) ** np.arange(n)
+        else:
+            h = int(tag[:-1])
+            if tag.endswith("c"):
+                b[..., c], db[..., c] = np.cos(h * az), -h * np.sin(h * az)
+            else:
+                b[..., c], db[..., c] = np.sin(h * az), h * np.cos(h * az)
+    return InverseColeman(b, db)

@@ -69,6 +69,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.elements import targets
 from ..model.ground import GroundModel, as_ground
+from ..model.multiblade import inverse_coleman
 from ..model.units import rad_s_to_rpm
 from ..numerics.newton import fd_jacobian, newton
 from ..status import Outcome, Status
@@ -371,26 +372,10 @@ class EquivalentModel:
     def _trig(self):
         """Per blade and multiblade lag coordinate: the displacement and d/dphi factors."""
         if getattr(self, "_trig_cache", None) is None:
-            g = self.base
-            mb, n = g.n_body, g.n_blades
-            names = g.coordinate_names[mb:]
             phi = 2.0 * np.pi * np.arange(_N_PHI) / _N_PHI
-            disp = np.zeros((n, len(names), _N_PHI))
-            rate = np.zeros_like(disp)
-            for k in range(n):
-                psi = phi + 2.0 * np.pi * k / n
-                for j, name in enumerate(names):
-                    if name == "lag 0":
-                        disp[k, j] = 1.0
-                    elif name == "lag d":
-                        disp[k, j] = (-1.0) ** k
-                    else:
-                        h = int(name[4:-1])
-                        if name.endswith("c"):
-                            disp[k, j], rate[k, j] = np.cos(h * psi), -h * np.sin(h * psi)
-                        else:
-                            disp[k, j], rate[k, j] = np.sin(h * psi), h * np.cos(h * psi)
-            self._trig_cache = (disp, rate)
+            # (azimuth, blade, coordinate) -> (blade, coordinate, azimuth)
+            self._trig_cache = tuple(np.ascontiguousarray(np.moveaxis(f, 0, -1)) for f in
+                                     inverse_coleman(self.base.n_blades, phi))
         return self._trig_cache
 
     def phasors(self, omega, lam, vec, *, all_blades: bool = True, ref: int | None = None):

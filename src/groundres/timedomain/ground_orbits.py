@@ -53,6 +53,7 @@ from scipy.integrate import solve_ivp
 from ..errors import ModelError
 from ..model.elements import targets
 from ..model.ground import GroundModel, as_ground
+from ..model.multiblade import inverse_coleman
 from ..model.units import amplitude_keys, rad_s_to_rpm
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
 from ..status import Status
@@ -283,24 +284,6 @@ def multiblade_vector_field(model):
 
 
 # -- amplitudes over one period --------------------------------------------------------------
-def _lag_factors(g: GroundModel, phi):
-    """(n, n_lag, k): blade k's lag angle per multiblade lag coordinate at azimuths ``phi``."""
-    names = g.coordinate_names[g.n_body:]
-    n = g.n_blades
-    out = np.zeros((n, len(names), phi.size))
-    for k in range(n):
-        psi = phi + 2.0 * np.pi * k / n
-        for j, name in enumerate(names):
-            if name == "lag 0":
-                out[k, j] = 1.0
-            elif name == "lag d":
-                out[k, j] = (-1.0) ** k
-            else:
-                h = int(name[4:-1])
-                out[k, j] = np.cos(h * psi) if name.endswith("c") else np.sin(h * psi)
-    return out
-
-
 def _amplitudes(g, fun, w, y0, period):
     """Fuselage, hub and largest blade amplitudes (half peak-to-peak) over one period."""
     t = np.linspace(0.0, period, _SAMPLES, endpoint=False)
@@ -316,7 +299,8 @@ def _amplitudes(g, fun, w, y0, period):
     hub = 0.5 * np.ptp(g.fuselage.hub @ q, axis=1)
     lag = sol.y[m:g.n_body + g.n_blades]                       # multiblade lag coordinates
     phi = 2.0 * np.pi * np.arange(_AZIMUTHS) / _AZIMUTHS
-    zeta = np.einsum("kjp,jt->ktp", _lag_factors(g, phi), lag)  # (blade, time, azimuth)
+    factors = np.moveaxis(inverse_coleman(g.n_blades, phi).matrix, 0, -1)  # (blade, coord, az.)
+    zeta = np.einsum("kjp,jt->ktp", np.ascontiguousarray(factors), lag)  # (blade, time, az.)
     lag_amp = float(np.max(0.5 * (zeta.max(axis=(1, 2)) - zeta.min(axis=(1, 2)))))
     return ({c: float(v) for c, v in zip(g.fuselage.names, half)},
             (float(hub[0]), float(hub[1])), lag_amp)

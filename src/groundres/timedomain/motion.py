@@ -37,7 +37,7 @@ from ..numerics.spectra import cycles, spectrum
 from ..status import Status
 from ..validation import check_int, check_real
 from ..model.elements import targets
-from ..model.ground import multiblade_coordinates
+from ..model.multiblade import inverse_coleman
 from .equations import ground_multiblade_params, ground_params
 from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
@@ -306,37 +306,9 @@ def _route(g, kinematics, multiblade) -> bool:
     return bool(multiblade)
 
 
-def _harmonics(n):
-    """Per multiblade lag coordinate: (kind, h) with kind 0 collective, 'c', 's', 'd'."""
-    out = []
-    for name in multiblade_coordinates(n):
-        tag = name[4:]
-        out.append(("0", 0) if tag == "0" else ("d", 0) if tag == "d" else (tag[-1], int(tag[:-1])))
-    return out
-
-
-def _blade_matrix(n, psi):
-    """``zeta_k = sum_c B[..., k, c] z_c`` and ``d B / d psi`` at blade-1 azimuths ``psi``
-    (any shape): the inverse multiblade (Coleman) transform."""
-    psi = np.asarray(psi, dtype=float)[..., None]
-    az = psi + 2.0 * np.pi * np.arange(n) / n                    # (..., n)
-    b = np.zeros(az.shape + (n,))
-    db = np.zeros_like(b)
-    for c, (kind, h) in enumerate(_harmonics(n)):
-        if kind == "0":
-            b[..., c] = 1.0
-        elif kind == "d":
-            b[..., c] = (-1.0) ** np.arange(n)
-        elif kind == "c":
-            b[..., c], db[..., c] = np.cos(h * az), -h * np.sin(h * az)
-        else:
-            b[..., c], db[..., c] = np.sin(h * az), h * np.cos(h * az)
-    return b, db
-
-
 def _blades_to_multiblade(g, w, y):
     m, n = g.n_body, g.n_blades
-    b, db = _blade_matrix(n, 0.0)
+    b, db = inverse_coleman(n, 0.0)
     z = np.linalg.solve(b, y[m:m + n])
     zd = np.linalg.solve(b, y[2 * m + n:] - w * db @ z)
     return np.concatenate([y[:m], z, y[m + n:2 * m + n], zd])
@@ -344,7 +316,7 @@ def _blades_to_multiblade(g, w, y):
 
 def _multiblade_to_blades(g, w, t, states):
     m, n = g.n_body, g.n_blades
-    b, db = _blade_matrix(n, w * np.asarray(t, dtype=float))      # (T, n, n)
+    b, db = inverse_coleman(n, w * np.asarray(t, dtype=float))    # (T, n, n)
     z, zd = states[:, m:m + n], states[:, 2 * m + n:]
     out = states.copy()
     out[:, m:m + n] = np.einsum("tkc,tc->tk", b, z)

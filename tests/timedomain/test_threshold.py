@@ -72,3 +72,11 @@ def test_failures_recorded_and_bad_shape_named():
     assert np.isnan(res.critical_scale[0])
     with pytest.raises(ModelError, match="shape must be one of"):
         basin_threshold(EX.model, [HI], shape="phi9")
+
+
+def test_bisection_cut_short_is_not_a_threshold():
+    """Two halvings of the bracket (0.5, 2) leave it 0.375 wide, far above rel_tol: the
+    speed is MAX_ITERATIONS with no critical scale, not a number of that precision."""
+    res = basin_threshold(EX.model, [HI], shape="lco", max_iter=2)
+    assert res.statuses == (Status.MAX_ITERATIONS,) and not res.success
+    assert np.isnan(res.critical_scale[0]) and "after 2 bisection steps" in res.messages[0]

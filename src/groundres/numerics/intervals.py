@@ -1,4 +1,4 @@
-"""Unstable intervals of a scalar growth function: grid brackets, Brent refines.
+"""Intervals of a scalar function: unstable bands of a growth rate, the switch of an outcome.
 
 Generic (knows nothing of rotors): :func:`bands_of` takes any continuous
 ``growth(omega)`` (the largest real part of eigenvalues or of Floquet
@@ -6,6 +6,12 @@ exponents) and returns the intervals where it is positive, each edge a root
 found by :func:`scipy.optimize.brentq`. Used by
 :func:`groundres.linear.unstable_bands` (multiblade, Eqs. 7-9) and
 :func:`groundres.linear.floquet.floquet_bands` (individual blades, Eqs. 1-2).
+
+:func:`bisect_outcome` bisects where a monotone two-outcome classifier switches (an
+outcome has no sign to hand to brentq), several problems at once so that the caller
+can run each step's classifications as one batch. Used by the basin thresholds
+(:func:`groundres.timedomain.threshold.basin_threshold`,
+:func:`groundres.timedomain.ground_threshold.ground_threshold`).
 """
 
 from __future__ import annotations
@@ -17,8 +23,9 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..validation import check_int, check_real
 from ..errors import ModelError
+from ..status import Status
 
-__all__ = ["Band", "bands_of"]
+__all__ = ["Band", "bands_of", "OutcomeBisection", "bisect_outcome"]
 
 
 @dataclass(frozen=True)
@@ -145,3 +152,144 @@ def _add_hidden_peaks(growth, grid, g, noise):
     return np.concatenate([grid, w_new])[order], np.concatenate([g, g_new])[order]
 
 
+# -- the switch of a two-outcome classifier -------------------------------------------------
+
+@dataclass(frozen=True)
+class OutcomeBisection:
+    """Final brackets of :func:`bisect_outcome`, one row per problem (arrays shape (m,)).
+
+    Attributes
+    ----------
+    lower, upper : ndarray
+        The final bracket: the largest point classified ``outcomes[0]`` and the smallest
+        classified ``outcomes[1]`` (the given ends where no midpoint was).
+    log : bool
+        Whether the bisection was on ``log x``.
+    statuses : tuple of Status
+        Per row: ``CONVERGED`` (bracket narrower than ``rtol``), ``MAX_ITERATIONS``, or
+        ``FAILED`` (a midpoint had neither outcome; the bracket is the one before it).
+    stopped_at : ndarray
+        That midpoint (nan on the other rows).
+    stopped_on : tuple
+        Its outcome (None on the other rows).
+    iterations : int
+        Steps taken (calls of the classifier).
+    """
+
+    lower: np.ndarray
+    upper: np.ndarray
+    log: bool
+    statuses: tuple
+    stopped_at: np.ndarray
+    stopped_on: tuple
+    iterations: int
+
+    @property
+    def estimate(self) -> np.ndarray:
+        """Middle of the final bracket: geometric on a log scale, arithmetic otherwise."""
+        return _middle(self.lower, self.upper, self.log)
+
+    @property
+    def row_success(self) -> np.ndarray:
+        """Per row, ``statuses[i].success`` (bool array, shape (m,))."""
+        return np.array([st.success for st in self.statuses], dtype=bool)
+
+    @property
+    def status(self) -> Status:
+        if all(st.success for st in self.statuses):
+            return Status.CONVERGED
+        return Status.FAILED if Status.FAILED in self.statuses else Status.MAX_ITERATIONS
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        bad = [f"row {i}: " + (f"outcome {o!r} at {x:.6g}" if st is Status.FAILED else
+                               f"{st.message}, bracket [{lo:.6g}, {hi:.6g}]")
+               for i, (st, o, x, lo, hi) in enumerate(zip(
+                   self.statuses, self.stopped_on, self.stopped_at, self.lower, self.upper))
+               if not st.success]
+        return "; ".join(bad) if bad else self.status.message
+
+    def to_dict(self) -> dict:
+        return {"lower": self.lower.tolist(), "upper": self.upper.tolist(), "log": self.log,
+                "estimate": self.estimate.tolist(), "stopped_at": self.stopped_at.tolist(),
+                "stopped_on": list(self.stopped_on), "iterations": self.iterations,
+                "status": self.status.code, "statuses": [st.code for st in self.statuses],
+                "success": self.success, "message": self.message}
+
+
+def _middle(lo, hi, log):
+    return np.sqrt(lo * hi) if log else 0.5 * (lo + hi)
+
+
+def _narrow(lo, hi, rtol, log):
+    """Whether the bracket is narrower than ``rtol``: in the ratio, ``hi / lo - 1``, on a
+    log scale; relative to the larger end's magnitude on a linear one."""
+    if log:
+        return hi / lo - 1.0 < rtol
+    return ~(hi - lo > rtol * np.maximum(np.abs(lo), np.abs(hi)))
+
+
+def bisect_outcome(classify, low, high, *, rtol: float, max_iter: int = 40,
+                   outcomes=(False, True), log: bool = False) -> OutcomeBisection:
+    """Bisect where a monotone two-outcome classifier switches, for m problems at once.
+
+    Each problem i has a point ``x*`` with outcome ``outcomes[0]`` below it and
+    ``outcomes[1]`` above; ``[low[i], high[i]]`` must bracket it (not checked: the
+    caller has classified the ends, or widened them until they differ). Each step
+    halves every bracket still wider than ``rtol`` (arithmetic midpoint, or geometric
+    with ``log``); a midpoint with any other outcome stops its problem (``FAILED``).
+
+    Parameters
+    ----------
+    classify : callable
+        ``classify(x, rows) -> sequence of outcomes``: ``x`` (k,) the midpoints of the
+        problems ``rows`` (k,) (indices into ``low``), called once per step, so that the
+        k classifications can run as one batch.
+    low, high : float or array_like, shape (m,)
+        The brackets, ``low < high`` (``0 < low`` with ``log``).
+    rtol : float
+        Stop a problem once ``hi / lo - 1 < rtol`` (``log``) or
+        ``hi - lo <= rtol max(|lo|, |hi|)`` (linear).
+    max_iter : int
+        Steps at most (``MAX_ITERATIONS`` for a problem still wider).
+    outcomes : (below, above)
+        The classifier's two outcomes (compared with ``==``).
+    log : bool
+        Bisect ``log x``: for a switch whose scale is unknown within decades.
+    """
+    lo = np.array(low, dtype=float, ndmin=1)
+    hi = np.array(high, dtype=float, ndmin=1)
+    rtol = check_real("rtol", rtol, 0.0, low_open=True)
+    max_iter = check_int("max_iter", max_iter, 1)
+    if lo.shape != hi.shape or lo.ndim != 1:
+        raise ModelError(f"low and high must have one shape (m,), got {lo.shape} and {hi.shape}")
+    if not np.all(lo < hi) or (log and not np.all(lo > 0)):
+        raise ModelError(f"every bracket must have {'0 < ' if log else ''}low < high")
+    below, above = outcomes
+    failed = np.zeros(lo.size, dtype=bool)
+    stopped_at = np.full(lo.size, np.nan)
+    stopped_on = [None] * lo.size
+    steps = 0
+    for _ in range(max_iter):
+        rows = np.nonzero(~failed & ~_narrow(lo, hi, rtol, log))[0]
+        if rows.size == 0:
+            break
+        mid = _middle(lo[rows], hi[rows], log)
+        steps += 1
+        for i, x, out in zip(rows, mid, classify(mid, rows)):
+            if out == below:
+                lo[i] = x
+            elif out == above:
+                hi[i] = x
+            else:
+                failed[i], stopped_at[i], stopped_on[i] = True, x, out
+    narrow = _narrow(lo, hi, rtol, log)
+    statuses = tuple(Status.FAILED if f else Status.CONVERGED if n else Status.MAX_ITERATIONS
+                     for f, n in zip(failed, narrow))
+    return OutcomeBisection(lower=lo, upper=hi, log=bool(log), statuses=statuses,
+                            stopped_at=stopped_at, stopped_on=tuple(stopped_on),
+                            iterations=steps)

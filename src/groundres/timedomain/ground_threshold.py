@@ -6,8 +6,8 @@ paper's model: :mod:`groundres.timedomain.threshold`). For any
 :class:`~groundres.model.ground.GroundModel` (any fuselage, dissimilar blades,
 nonlinear elements anywhere) :func:`ground_threshold` finds the size ``s*`` of
 the smallest start ``s * direction`` whose motion reaches a cycle, by bisection
-on ``log s`` with one :func:`~groundres.timedomain.motion.simulate_ground` per
-step. A start's outcome is
+on ``log s`` (:func:`groundres.numerics.intervals.bisect_outcome`) with one
+:func:`~groundres.timedomain.motion.simulate_ground` per step. A start's outcome is
 
 ``"rest"``
     the motion decayed (:attr:`Status.DECAYED`);
@@ -44,6 +44,7 @@ from ..errors import ModelError
 from ..model.ground import GroundModel, as_ground
 from ..model.units import rad_s_to_rpm
 from ..status import Status
+from ..numerics.intervals import bisect_outcome
 from ..numerics.spectra import envelope
 from ..validation import check_int, check_real
 from .motion import dominant_coordinate, simulate_ground
@@ -227,22 +228,15 @@ def ground_threshold(model, speed: float, *, low: float, high: float, direction=
         status, message = _bad_bracket(ends, low, high)
         return _result(g, w, direction, low, high, math.nan, math.nan, starts, None, status,
                        message)
-    lo, hi = low, high
-    status = Status.MAX_ITERATIONS
-    for _ in range(max_iter):
-        if hi / lo - 1.0 < rel_tol:
-            status = Status.CONVERGED
-            break
-        mid = math.sqrt(lo * hi)
-        out = run(mid)
-        if out == "undecided":
-            return _result(g, w, direction, low, high, lo, hi, starts, sims[hi],
-                           Status.FAILED, f"the start of size {mid:.6g} did not settle "
-                           f"({sims[mid].message}); bracket [{lo:.6g}, {hi:.6g}]")
-        lo, hi = (mid, hi) if out == "rest" else (lo, mid)
-    else:
-        if hi / lo - 1.0 < rel_tol:
-            status = Status.CONVERGED
+    # one start per step: bisect log s (the threshold's scale is not known in advance)
+    bis = bisect_outcome(lambda x, rows: [run(float(x[0]))], low, high, rtol=rel_tol,
+                         max_iter=max_iter, outcomes=("rest", "cycle"), log=True)
+    lo, hi, status = float(bis.lower[0]), float(bis.upper[0]), bis.statuses[0]
+    if status is Status.FAILED:
+        mid = float(bis.stopped_at[0])
+        return _result(g, w, direction, low, high, lo, hi, starts, sims[hi], status,
+                       f"the start of size {mid:.6g} did not settle ({sims[mid].message}); "
+                       f"bracket [{lo:.6g}, {hi:.6g}]")
     message = (f"threshold bracketed to {100 * (hi / lo - 1):.2g} %" if status.success else
                f"{status.message}; bracket [{lo:.6g}, {hi:.6g}]")
     return _result(g, w, direction, low, high, lo, hi, starts, sims[hi], status, message)

@@ -12,8 +12,9 @@ A start ``y(0) = s * shape`` is simulated with the exact Eqs. (21)-(23)
 ``"decays"`` when the fuselage motion over the last periods is below
 ``decay_fraction`` of the unstable DF amplitude, ``"grows"`` when it is above
 the geometric mean of the unstable and stable DF amplitudes, otherwise
-``"undecided"``. The critical scale is found by bisection, one batch over all
-speeds per bisection step. Two perturbation shapes:
+``"undecided"``. The critical scale is found by bisection
+(:func:`groundres.numerics.intervals.bisect_outcome`, on the scale itself), one batch
+over all speeds per bisection step. Two perturbation shapes:
 
 ``"lco"``
     the unstable DF cycle's own state ``(Re(mode), Re(i a mode))``: the
@@ -35,6 +36,7 @@ from ..validation import check_real, check_speeds
 from ..errors import ModelError
 from ..nonlinear.cycles import limit_cycles
 from ..model.rotorcraft import Rotorcraft
+from ..numerics.intervals import bisect_outcome
 from ..status import Status
 from .orbits import df_seed
 from .equations import mbc_params
@@ -65,7 +67,8 @@ class BasinThreshold:
         DF amplitudes of the unstable and the large stable cycle.
     statuses : tuple of Status
         Per speed: ``SUCCESS``, ``NOT_APPLICABLE`` (no unstable cycle below a
-        stable one) or ``FAILED`` (no bracket, or a start neither grew nor decayed).
+        stable one), ``FAILED`` (no bracket, or a start neither grew nor decayed) or
+        ``MAX_ITERATIONS`` (bracket still wider than ``rel_tol`` after ``max_iter`` steps).
     messages : tuple of str
         Per speed: ``"ok"`` or the reason.
     status : Status
@@ -186,20 +189,22 @@ def _expand(run, end, rows, want, factor, times=7):
     return rows
 
 
-def _bisect(run, lo, hi, ok, msg, rel_tol, max_iter):
-    """Bisection on every row still ``ok``, one batch of runs per step (in place)."""
-    for _ in range(max_iter):
-        active = [i for i in np.nonzero(ok)[0] if hi[i] - lo[i] > rel_tol * hi[i]]
-        if not active:
-            return
-        mid = 0.5 * (lo[active] + hi[active])
-        for i, m, o in zip(active, mid, run(mid, active)):
-            if o == "decays":
-                lo[i] = m
-            elif o == "grows":
-                hi[i] = m
-            else:
-                ok[i], msg[i] = False, f"start at scale {m:.6g} {o}"
+def _bisect(run, lo, hi, idx, rel_tol, max_iter, statuses, msg):
+    """Critical scales (NaN where not found) of the rows ``idx``, one batch of runs over
+    the rows still open per step; ``statuses``, ``msg`` updated in place."""
+    bis = bisect_outcome(lambda x, rows: run(x, idx[rows]), lo[idx], hi[idx], rtol=rel_tol,
+                         max_iter=max_iter, outcomes=("decays", "grows"))
+    crit = np.full(lo.size, np.nan)
+    for i, st, lower, upper, x, o in zip(idx, bis.statuses, bis.lower, bis.upper,
+                                         bis.stopped_at, bis.stopped_on):
+        if st is Status.CONVERGED:
+            crit[i] = 0.5 * (lower + upper)
+        elif st is Status.FAILED:
+            statuses[i], msg[i] = st, f"start at scale {x:.6g} {o}"
+        else:
+            statuses[i], msg[i] = st, (f"bracket [{lower:.6g}, {upper:.6g}] after "
+                                       f"{max_iter} bisection steps")
+    return crit
 
 
 def basin_threshold(model: Rotorcraft, omegas, *, shape: str = "lco",
@@ -247,11 +252,11 @@ def basin_threshold(model: Rotorcraft, omegas, *, shape: str = "lco",
         for i in bad:
             ok[i], msg[i] = False, f"no start {want} within a factor 2^7 of the bracket"
         idx = np.nonzero(ok)[0]
-    _bisect(run, lo, hi, ok, msg, rel_tol, max_iter)
-    crit = np.where(ok, 0.5 * (lo + hi), np.nan)
+    statuses = [Status.SUCCESS if good else Status.NOT_APPLICABLE if p is None
+                else Status.FAILED for good, p in zip(ok, pairs)]
+    crit = _bisect(run, lo, hi, idx, rel_tol, max_iter, statuses, msg)
     amp = crit * (xu if shape == "lco" else 1.0)
-    statuses = tuple(Status.SUCCESS if good else Status.NOT_APPLICABLE if p is None
-                     else Status.FAILED for good, p in zip(ok, pairs))
+    statuses = tuple(statuses)
     return BasinThreshold(omega=omegas, shape=shape, critical_scale=crit,
                            critical_amplitude=amp, unstable_amplitude=xu,
                            stable_amplitude=xs, statuses=statuses, messages=tuple(msg))

@@ -124,13 +124,25 @@ _UNIT_SHAPES = {"x0": np.array([1.0, 0, 0, 0, 0, 0]), "eta0": np.array([0, 1.0, 
 
 
 def coexisting_pair(model, omega):
-    """(unstable cycle, largest stable cycle above it) at ``omega``, or None."""
+    """(lowest unstable cycle, nearest stable cycle above it) at ``omega``, or None.
+
+    The nearest, not the largest: the lowest unstable cycle bounds the basin of rest,
+    and a start just beyond it ends on the next stable cycle up; a larger stable cycle
+    lies behind a further unstable one. The bisection classifies a start against this
+    pair (it "grows" above the geometric mean of their amplitudes), so the pair must be
+    adjacent: with the largest, a start that settled on a nearer stable cycle below
+    that mean would stay "undecided" and the speed fail. On the paper's model
+    (tongue1984, 300 speeds over omega~ = 0.5 to 8) at most one stable cycle lies above
+    the lowest unstable one, so both rules pick the same cycle and no number changes;
+    the report's rule for a GroundModel (``report.nonlinear_general._bistable``) is the
+    same.
+    """
     cycles = limit_cycles(model, omega).cycles
     for i, c in enumerate(cycles):
         if not c.stable:
             above = [d for d in cycles[i + 1:] if d.stable]
             if above:
-                return c, above[-1]
+                return c, above[0]
     return None
 
 

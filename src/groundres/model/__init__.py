@@ -17,7 +17,7 @@ _EXPORTS = {
         'multiblade_coordinates',
     ),
     'multiblade': (
-        'mck', 'speed_matrices', 'state_matrix', 'affine_characteristic',
+        'InverseColeman', 'inverse_coleman', 'mck', 'speed_matrices', 'state_matrix', 'affine_characteristic',
         'characteristic_poly', 'determinant',
     ),
     'rotorcraft': (

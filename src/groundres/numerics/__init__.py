@@ -13,7 +13,7 @@ _EXPORTS = {
         'STOP', 'request_stop', 'clear_stop', 'stop_requested', 'check_stop',
         'call_interruptible',
     ),
-    'intervals': ('Band', 'bands_of',),
+    'intervals': ('Band', 'bands_of', 'OutcomeBisection', 'bisect_outcome',),
     'newton': ('NewtonResult', 'fd_jacobian',),
     'polynomials': (
         'affine_rows', 'even_odd', 'frequency_rows', 'damping_rows', 'polyval_rows',

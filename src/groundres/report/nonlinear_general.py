@@ -315,11 +315,11 @@ def _bistable(resp, bands):
 
     Not :func:`groundres.timedomain.threshold.coexisting_pair`: that one enumerates the
     paper model's describing-function cycles (a Rotorcraft), these are the equivalent
-    linearisation's of a GroundModel. Its rule differs too (the largest stable cycle
-    above, ``above[-1]``); here the nearest, ``above[0]``: with rest stable the basin
-    boundary of rest is the lowest unstable cycle, and a start just beyond it ends on
-    the next stable cycle up, not on a larger one behind a further unstable cycle. That
-    nearest cycle sets the upper bracket of the bisection
+    linearisation's of a GroundModel. The rule is the same (the nearest stable cycle
+    above, ``above[0]``): with rest stable the basin boundary of rest is the lowest
+    unstable cycle, and a start just beyond it ends on the next stable cycle up, not on
+    a larger one behind a further unstable cycle. That nearest cycle sets the upper
+    bracket of the bisection
     (:func:`~groundres.timedomain.ground_threshold.ground_threshold`)."""
     found = []
     for cs in resp.at_speed:

@@ -17,8 +17,8 @@ _EXPORTS = {
         'multiblade_coordinates',
     ),
     'multiblade': (
-        'InverseColeman', 'inverse_coleman', 'mck', 'speed_matrices', 'state_matrix', 'affine_characteristic',
-        'characteristic_poly', 'determinant',
+        'InverseColeman', 'inverse_coleman', 'mck', 'speed_matrices', 'state_matrix',
+        'affine_characteristic', 'characteristic_poly', 'determinant',
     ),
     'rotorcraft': (
         'Rotorcraft', 'Helicopter', 'blade_lag_angles', 'rpm_to_rad_s', 'rad_s_to_rpm',

@@ -410,12 +410,16 @@ class EquivalentModel:
             _, history, period, n_steps = self._history
             t = np.arange(n_steps) * (period / n_steps)
             y = history @ vec                                  # (steps, 2N)
-            y = y * np.exp(-lam * t)[:, None]                  # the periodic factor
-            size = mb + n
-            body, dbody = y[:, :mb].T, y[:, size:size + mb].T
-            zeta, dzeta = y[:, mb:size].T, y[:, size + mb:].T
-            norm = math.sqrt(float(np.sum(weights[:, None] * np.abs(body) ** 2)
-                                   / (weights.sum() * body.shape[1])))
+            # the periodic factor; for a mode damped by more than e^-700 per revolution
+            # it is not representable (exp overflows where the history underflowed): its
+            # phasors come out non-finite, as before, without a warning per scan point
+            with np.errstate(over="ignore", invalid="ignore"):
+                y = y * np.exp(-lam * t)[:, None]
+                size = mb + n
+                body, dbody = y[:, :mb].T, y[:, size:size + mb].T
+                zeta, dzeta = y[:, mb:size].T, y[:, size + mb:].T
+                norm = math.sqrt(float(np.sum(weights[:, None] * np.abs(body) ** 2)
+                                       / (weights.sum() * body.shape[1])))
         out = []
         for grp in self.groups:
             if grp.vector is not None:

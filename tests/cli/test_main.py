@@ -141,3 +141,15 @@ def test_write_failure_after_the_checks_is_one_line(tmp_path, monkeypatch, capsy
                  str(tmp_path / "x.png")])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "No space left" in err[0]
+
+
+def test_a_closed_output_pipe_ends_quietly():
+    """Oracle: the shell's convention for ``cmd | head`` (128 + SIGPIPE = 141, nothing on
+    stderr): the reader closes the pipe before the command writes its 110 kB of JSON."""
+    proc = subprocess.Popen([sys.executable, "-m", "groundres", "linear", "--example",
+                             "tongue1984", "--json"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 141 and err == ""
+

@@ -5,7 +5,8 @@ functions, ``register(subparsers)`` and ``run(args) -> int``. Bad input
 (:class:`~groundres.errors.ModelError`, or an option argparse cannot parse)
 ends with exit status 2 and one line on stderr, before anything is printed on
 stdout. A solver that cannot answer exits 3 (its result, when there is one,
-still printed); Ctrl-C exits 130 and SIGTERM 143, each with one line.
+still printed); Ctrl-C exits 130 and SIGTERM 143, each with one line. A reader
+that closes stdout early (``groundres ... | head``) ends the command quietly with 141.
 """
 
 from __future__ import annotations
@@ -115,7 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
         command.formatter_class = argparse.RawDescriptionHelpFormatter
         command.epilog = ("examples:\n" + "\n".join(f"  {e}" for e in EXAMPLES[name]) +
                           "\n\nexit status: 0 done, 2 bad input, 3 the solver could not "
-                          "answer, 130 interrupted, 143 terminated")
+                          "answer, 130 interrupted, 141 output pipe closed, 143 terminated")
     return parser
 
 
@@ -164,11 +165,25 @@ def _main(argv) -> int:
         print(f"groundres: solver failed: {type(exc).__name__}: {exc}".replace("\n", " "),
               file=sys.stderr)
         return 3
+    except BrokenPipeError:     # the reader of stdout left (``groundres ... | head``): quietly
+        _stdout_to_devnull()
+        return 141              # 128 + SIGPIPE, what a shell reports for a broken pipe
     except OSError as exc:      # a file that could not be read or written after the checks
         where = f" {exc.filename!r}" if exc.filename else ""
         print(f"groundres: error: could not access{where}: {exc.strerror or exc}"
               .replace("\n", " "), file=sys.stderr)
         return 2
+
+
+def _stdout_to_devnull() -> None:
+    """Point stdout at /dev/null, so that flushing it at exit raises nothing more."""
+    import os
+
+    try:
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

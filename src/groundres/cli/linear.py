@@ -133,11 +133,26 @@ def _critical_branches(eigen, show, unit):
               f"(branch {branch[a]}), {unit} {show[a]:.6g} to {show[b - 1]:.6g}")
 
 
+def _model_line(m: dict) -> str:
+    """The model in one line: the paper's groups, or the coordinates and the dampers."""
+    if "epsilon" in m:
+        return (f"epsilon={m['epsilon']:g} nu0={m['nu0']:g} n0~={m['n0']:g} nb~={m['nb']:g} "
+                f"pb0~={m['pb0']:g} n={m['n_blades']}"
+                + ("" if m.get("blade_damping") is None else
+                   " nb~ per blade " + ",".join(f"{b:g}" for b in m["blade_damping"])))
+    blades = m["rotor"]["blades"]
+    unit = " N m s/rad" if m.get("units") == "SI" else ""
+    dampers = ",".join(f"{b['lag_damper']:g}" for b in blades)
+    return (f"{m.get('name') or 'model'}: fuselage {'+'.join(m['fuselage']['names'])}, "
+            f"{len(blades)} blades, lag dampers {dampers}{unit}")
+
+
 def _summary(out, speeds, growth, target):
     unit = "rpm" if target.dimensional else "omega~"
     show = np.asarray(out["rpm"]) if target.dimensional else speeds
     print(f"groundres linear ({out['route']}): {len(speeds)} speeds, {unit} "
           f"{show[0]:.6g}..{show[-1]:.6g}")
+    print(f"model: {_model_line(out['model'])}")
     k = int(np.argmax(growth))
     print(f"largest growth rate {growth[k]:.6g} at {unit} {show[k]:.6g}")
     bands = out.get("unstable_bands_rpm") if target.dimensional else out["unstable_bands"]

@@ -37,7 +37,7 @@ def _file(tmp_path, table, uncertainty=UNCERTAINTY, model="hammond1974_hydraulic
 @pytest.fixture
 def no_engines(monkeypatch):
     import groundres.studies.reliability as rel
-    import groundres.timedomain.spinup as spin
+    import groundres.timedomain.ramp as spin
 
     def boom(*a, **k):
         raise AssertionError("computed before the [report] table was checked")

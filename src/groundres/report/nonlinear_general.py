@@ -428,7 +428,7 @@ def _ramp(opts):
 def spinup_section(ctx):
     """A spin-up (or run-down) along the ramp of ``[report] spinup``."""
     from ..plots.spinup import spinup_figure
-    from ..timedomain.spinup import spinup
+    from ..timedomain.ramp import spinup
 
     opts = ctx.options.get("spinup")
     if opts is None:

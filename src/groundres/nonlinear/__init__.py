@@ -20,10 +20,9 @@ _EXPORTS = {
         'equivalent_damping', 'equivalent_damping_derivative', 'numeric_equivalent_damping',
         'velocity_amplitudes',
     ),
-    'equivalent': (
-        'equivalent_coefficients', 'EquivalentModel', 'EquivalentCycle', 'EquivalentCycles',
-        'EquivalentResponse', 'equivalent_cycles', 'equivalent_response',
-    ),
+    'equivalent': ('equivalent_cycles', 'equivalent_response',),
+    'equivalent_model': ('equivalent_coefficients', 'EquivalentModel',),
+    'equivalent_results': ('EquivalentCycle', 'EquivalentCycles', 'EquivalentResponse',),
     'equivalent_continuation': ('EquivalentFold', 'EquivalentBranch', 'EquivalentDiagram',
                                 'equivalent_branches',),
     'jumps': ('Jump', 'Hysteresis', 'hysteresis',),

@@ -26,6 +26,7 @@ _EXPORTS = {
     'equivalent_continuation': ('EquivalentFold', 'EquivalentBranch', 'EquivalentDiagram',
                                 'equivalent_branches',),
     'jumps': ('Jump', 'Hysteresis', 'hysteresis',),
+    'speed_choice': ('cycle_speeds', 'stable_cycle_speeds',),
     'junction': (
         'BranchJunction', 'Junction', 'JunctionCurve', 'branch_junction', 'junction_curve',
         'junction_system',

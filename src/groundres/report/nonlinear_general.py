@@ -211,34 +211,16 @@ def _require_elements(ctx):
                             "says, with no limit cycle.")
 
 
-def _lco_speeds(lo, hi, bands, n):
-    """``n`` speeds on ``[lo, hi]``: a third spread over the range, the rest over the
-    unstable bands and 5 % of the range either side (where the cycles are), and one
-    0.5 % of the range outside each band edge; all spread when nothing is unstable."""
-    found = tuple(getattr(bands, "bands", ()))
-    if not found:
-        return np.linspace(lo, hi, n)
-    margin = 0.05 * (hi - lo)
-    a = max(lo, min(band.low for band in found) - margin)
-    b = min(hi, max(band.high for band in found) + margin)
-    wide = max(3, n // 3)
-    # just outside each band edge (0.5 % of the range): where a stable cycle can coexist
-    # with stable rest above an unstable one (the basin threshold's speeds)
-    step = 0.005 * (hi - lo)
-    edges = [x for band in found for x in (band.low - step, band.high + step) if lo <= x <= hi]
-    return np.unique(np.concatenate([np.linspace(lo, hi, wide), np.linspace(a, b, n - wide),
-                                     edges]))
-
-
 def _response(ctx, bands):
     """EL cycles at the report's speeds; a speed that fails is recorded, not fatal."""
     from ..nonlinear.equivalent import EquivalentModel, EquivalentResponse, equivalent_cycles
+    from ..nonlinear.speed_choice import cycle_speeds
 
     g = ctx.ground
     em = EquivalentModel(g)
     n = _N_LCO if g.has_multiblade_form else _N_LCO_FLOQUET
     speeds, at, failed = [], [], []
-    for w in _lco_speeds(*ctx.speed_range, bands, n):
+    for w in cycle_speeds(g, *ctx.speed_range, n, bands=bands):
         try:
             at.append(equivalent_cycles(em, float(w)))
             speeds.append(float(w))
@@ -373,19 +355,10 @@ def _threshold_part(ctx, resp, bands, count: int = 2):
 
 # -- equivalent linearisation against simulation ------------------------------------------
 
-def _check_speeds(ctx):
-    """Up to ``df_speeds`` speeds with a stable cycle, else a few across the range."""
-    from ..nonlinear.equivalent import equivalent_cycles
-
-    lo, hi = ctx.speed_range
-    grid = np.linspace(lo, hi, max(ctx.df_speeds + 2, 5))[1:-1]
-    with_cycle = [w for w in grid if any(c.stable for c in equivalent_cycles(ctx.ground,
-                                                                             float(w)))]
-    return (with_cycle or list(grid))[:ctx.df_speeds]
-
-
 def el_check_section(ctx):
     """The EL cycles against simulation of the individual-blade equations."""
+    from ..nonlinear.speed_choice import stable_cycle_speeds
+
     try:
         from ..timedomain.elcheck import el_vs_exact
     except ImportError:
@@ -393,7 +366,7 @@ def el_check_section(ctx):
                             "(groundres.timedomain.elcheck) is not in this installation.") \
             from None
     _require_elements(ctx)
-    speeds = _check_speeds(ctx)
+    speeds = stable_cycle_speeds(ctx.ground, *ctx.speed_range, ctx.df_speeds)
     cmp = el_vs_exact(ctx.ground, speeds)
     rows = cmp.table_rows()
     out = ["<p>The equivalent-linearisation (EL) cycle at a few speeds against a time "

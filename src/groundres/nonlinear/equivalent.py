@@ -85,9 +85,6 @@ __all__ = ["equivalent_coefficients", "EquivalentModel", "EquivalentCycle",
            "EquivalentCycles", "EquivalentResponse", "equivalent_cycles",
            "equivalent_response"]
 
-# the names groundres.nonlinear.equivalent_continuation imports from here
-_Track, _cycle = ModeTrack, cycle_from_point
-
 
 # -- all cycles at one speed ----------------------------------------------------------------
 

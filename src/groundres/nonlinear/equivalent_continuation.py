@@ -36,8 +36,8 @@ from ..numerics.continuation import pseudo_arclength
 from ..numerics.newton import fd_jacobian, newton
 from ..status import Outcome, Status
 from ..validation import check_real
-from .equivalent import (EquivalentModel, EquivalentResponse, _cycle, _Track,
-                         equivalent_response)
+from .equivalent import EquivalentModel, EquivalentResponse, equivalent_response
+from .equivalent_track import ModeTrack, cycle_from_point
 
 __all__ = ["EquivalentFold", "EquivalentBranch", "EquivalentDiagram", "equivalent_branches"]
 
@@ -227,7 +227,7 @@ def _branch(em, cycle, bounds, *, max_steps, ds, ds_max, min_scale) -> Equivalen
 
 
 def _seed_track(em, cycle):
-    return _Track(em, cycle.vector, complex(0.0, cycle.frequency), cycle.reference)
+    return ModeTrack(em, cycle.vector, complex(0.0, cycle.frequency), cycle.reference)
 
 
 def _walk(em, cycle, res, floor, w_ref):
@@ -238,7 +238,7 @@ def _walk(em, cycle, res, floor, w_ref):
     track = _seed_track(em, cycle)
     cycles, folds = [], []
     for x, f in rows:
-        c = _cycle(em, track, x[:-2], x[-2], x[-1] * w_ref, Status.CONVERGED)
+        c = cycle_from_point(em, track, x[:-2], x[-2], x[-1] * w_ref, Status.CONVERGED)
         cycles.append(c)
         if f is not None:
             folds.append((len(cycles) - 1, c, f.success))

@@ -94,3 +94,47 @@ class Outcome:
     @property
     def message(self) -> str:
         return self.status.message
+
+
+class RowsOutcome:
+    """Mixin for a result of many runs (speeds, rates, initial states), each with its own
+    ``Status`` in the tuple ``statuses``.
+
+    The overall ``status`` is :attr:`all_succeeded` (``SUCCESS`` unless the class says
+    otherwise) when every run succeeded, else ``FAILED``; ``message`` names each failed
+    run by :meth:`row_label` with its message (``messages[i]`` when the class has
+    per-run messages, else the status's); ``row_success`` is the per-run success.
+    """
+
+    __slots__ = ()
+
+    #: the overall status when every run succeeded
+    all_succeeded = Status.SUCCESS
+
+    def row_label(self, i: int) -> str:
+        """How the message names run ``i``."""
+        return f"run {i}"
+
+    @property
+    def status(self) -> Status:
+        return (self.all_succeeded if all(s.success for s in self.statuses)
+                else Status.FAILED)
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        texts = getattr(self, "messages", None) or [s.message for s in self.statuses]
+        failed = [f"{self.row_label(i)}: {m}" for i, (s, m) in
+                  enumerate(zip(self.statuses, texts)) if not s.success]
+        return "; ".join(failed) if failed else self.status.message
+
+    @property
+    def row_success(self):
+        """Per run, ``statuses[i].success`` (a bool array)."""
+        import numpy as np
+
+        return np.array([s.success for s in self.statuses], dtype=bool)
+

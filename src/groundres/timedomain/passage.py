@@ -18,7 +18,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.rotorcraft import Rotorcraft
 from ..model.units import rad_s_to_rpm
-from ..status import Status
+from ..status import RowsOutcome, Status
 from ..validation import check_real
 from .ramp import SpinUp, spinup
 
@@ -27,7 +27,7 @@ __all__ = ["PassageStudy", "passage_study", "RateBound", "rate_for_peak", "JumpP
 
 
 @dataclass(frozen=True)
-class PassageStudy:
+class PassageStudy(RowsOutcome):
     """Peak amplitude against ramp rate for one passage (:func:`passage_study`).
 
     Arrays have one entry per rate; a rate whose spin-up failed is recorded with
@@ -43,21 +43,8 @@ class PassageStudy:
     statuses: tuple
     messages: tuple
 
-    @property
-    def status(self) -> Status:
-        """``SUCCESS`` when the spin-up at every rate succeeded, else ``FAILED``."""
-        return Status.SUCCESS if all(s.success for s in self.statuses) else Status.FAILED
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        """The failed rates and why, or the status's message."""
-        failed = [f"rate {r:g}: {m}" for r, s, m in zip(self.rates, self.statuses,
-                                                         self.messages) if not s.success]
-        return "; ".join(failed) if failed else self.status.message
+    def row_label(self, i: int) -> str:
+        return f"rate {self.rates[i]:g}"
 
     def to_dict(self, si: bool = False) -> dict:
         """Lists for JSON; ``si``: speeds in rpm and rates in rpm/s (``*_rad_s`` twins)."""

@@ -37,7 +37,7 @@ from ..errors import ModelError
 from ..nonlinear.cycles import limit_cycles
 from ..model.rotorcraft import Rotorcraft
 from ..numerics.intervals import bisect_outcome
-from ..status import Status
+from ..status import RowsOutcome, Status
 from .orbits import df_seed
 from .equations import mbc_params
 from .kernel import integrate_batch
@@ -48,7 +48,7 @@ OUTCOMES = ("decays", "grows", "undecided", "failed")
 
 
 @dataclass(frozen=True)
-class BasinThreshold:
+class BasinThreshold(RowsOutcome):
     """The smallest perturbation reaching the large cycle, per speed (arrays (m,)).
 
     Attributes
@@ -88,24 +88,8 @@ class BasinThreshold:
     statuses: tuple
     messages: tuple
 
-    @property
-    def row_success(self) -> np.ndarray:
-        """Per speed, ``statuses[i].success`` (bool array, shape (m,))."""
-        return np.array([s.success for s in self.statuses], dtype=bool)
-
-    @property
-    def status(self) -> Status:
-        return Status.SUCCESS if all(s.success for s in self.statuses) else Status.FAILED
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        failed = [f"omega = {w:.6g}: {m}" for w, s, m in
-                  zip(self.omega, self.statuses, self.messages) if not s.success]
-        return "; ".join(failed) if failed else self.status.message
+    def row_label(self, i: int) -> str:
+        return f"omega = {self.omega[i]:.6g}"
 
     def to_dict(self) -> dict:
         return {"omega": self.omega.tolist(), "shape": self.shape,

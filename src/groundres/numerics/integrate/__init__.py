@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...errors import ModelError
-from ...status import Outcome, Status
+from ...status import Outcome, RowsOutcome, Status
 from ..interrupt import STOP
 from ..jit import cached, compile_elsewhere
 from . import dop853 as _k
@@ -221,7 +221,7 @@ def solve(rhs, y0, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None, first_
 
 
 @dataclass(frozen=True)
-class BatchResult:
+class BatchResult(RowsOutcome):
     """Result of :func:`solve_batch` for m runs.
 
     Attributes
@@ -247,25 +247,7 @@ class BatchResult:
     statuses: tuple
     nfev: np.ndarray = field(repr=False)
 
-    @property
-    def status(self) -> Status:
-        return (Status.END_REACHED if all(s.success for s in self.statuses)
-                else Status.FAILED)
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        failed = [f"run {i}: {s.message}" for i, s in enumerate(self.statuses)
-                  if not s.success]
-        return "; ".join(failed) if failed else self.status.message
-
-    @property
-    def row_success(self) -> np.ndarray:
-        """Per run, ``statuses[i].success`` (bool array, shape (m,))."""
-        return np.array([s.success for s in self.statuses], dtype=bool)
+    all_succeeded = Status.END_REACHED
 
     @property
     def messages(self) -> list[str]:

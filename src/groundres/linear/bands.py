@@ -1,6 +1,6 @@
 """The unstable rotor-speed bands of a model: one result type for every linear route.
 
-A leaf module (it imports no analysis), so that the multiblade route
+A leaf module (it imports no model and no analysis), so that the multiblade route
 (:mod:`groundres.linear.eigen`) and the Floquet route (:mod:`groundres.linear.floquet`)
 return the same type without importing each other.
 """
@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..status import Status
-from ..model.rotorcraft import Rotorcraft
 
 __all__ = ["UnstableBands"]
 
@@ -22,9 +21,10 @@ class UnstableBands:
     Iterating, indexing and ``len`` act on ``bands`` (ascending in omega~), so the
     result reads like the list of bands it holds. ``method`` is ``"multiblade"``
     (eigenvalues of Eqs. 7-9) or ``"floquet"`` (Floquet exponents of Eqs. 1-2).
+    ``model`` is the model analysed (a Rotorcraft or a GroundModel).
     """
 
-    model: Rotorcraft
+    model: object
     omega_range: tuple
     bands: tuple
     method: str = "multiblade"

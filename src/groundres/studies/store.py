@@ -48,6 +48,7 @@ import uuid
 import numpy as np
 
 from ..errors import ModelError
+from ..numerics.interrupt import shielded
 
 __all__ = ["ChunkStore", "atomic_write", "temporary_path", "recomputed_message"]
 
@@ -120,12 +121,17 @@ class ChunkStore:
         return os.path.join(self.dir, self._name(chunk))
 
     def write(self, chunk: int, arrays: dict) -> None:
-        """Store one completed chunk atomically, then record its checksum."""
-        buffer = io.BytesIO()
-        np.savez(buffer, **arrays)
-        content = buffer.getvalue()
-        atomic_write(self.path(chunk), content)
-        self._record(self._name(chunk), hashlib.sha256(content).hexdigest())
+        """Store one completed chunk atomically, then record its checksum.
+
+        Ctrl-C and SIGTERM wait for it (milliseconds): a KeyboardInterrupt inside
+        ``np.savez`` made zipfile's cleanup raise a ValueError in its place, and the
+        command ended in a traceback instead of exit 130 (seen once in CI)."""
+        with shielded():
+            buffer = io.BytesIO()
+            np.savez(buffer, **arrays)
+            content = buffer.getvalue()
+            atomic_write(self.path(chunk), content)
+            self._record(self._name(chunk), hashlib.sha256(content).hexdigest())
 
     def read(self, chunk: int) -> dict:
         """The arrays of one stored chunk; ModelError if it no longer matches its checksum."""

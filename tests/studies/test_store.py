@@ -241,6 +241,31 @@ def test_interrupted_write_leaves_no_temporary(tmp_path, reference, monkeypatch)
     _same(out, reference)
 
 
+def test_ctrl_c_during_a_chunk_write_takes_effect_after_it(tmp_path, reference, monkeypatch):
+    """A real SIGINT delivered while chunk 2 is serialised (inside ``np.savez``, where
+    zipfile's cleanup used to replace the KeyboardInterrupt by a ValueError): the run
+    still stops with KeyboardInterrupt, after chunk 2 is whole and has its checksum."""
+    import signal
+
+    out, parts = tmp_path / "r.nc", tmp_path / "r.nc.parts"
+    savez, calls = np.savez, []
+
+    def signal_inside(file, **arrays):
+        calls.append(1)
+        if len(calls) == 3:                       # the third chunk written: chunk 2
+            signal.raise_signal(signal.SIGINT)
+        savez(file, **arrays)
+
+    monkeypatch.setattr(np, "savez", signal_inside)
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(SPEC, out, chunk_size=SIZE)
+    monkeypatch.undo()
+    assert len(calls) == 3 and not list(parts.glob(".tmp-*")) and not out.exists()
+    res = run_sweep(SPEC, out)
+    assert res.computed_chunks == 12 - 3 and res.recomputed_chunks == 0
+    _same(out, reference)
+
+
 def test_checksums_agree_with_sha256sum(tmp_path):
     if shutil.which("sha256sum") is None:
         pytest.skip("sha256sum is not installed")

@@ -5,18 +5,18 @@
 :class:`xarray.Dataset` (the limit-cycle variables from
 :meth:`~groundres.studies.cycle_risk.LimitCycleRisk.variables`), with the
 helpers both use (:func:`variable`, :func:`estimate_variables`);
-:func:`write_netcdf` writes a dataset atomically. docs/reliability.md lists the
-variables.
+:func:`write_netcdf` (the package's one atomic netCDF writer, from :mod:`.store`)
+writes a dataset. docs/reliability.md lists the variables.
 """
 
 from __future__ import annotations
 
 import json
-import os
 
 import numpy as np
 
 from ..version import __version__
+from .store import write_netcdf
 
 __all__ = ["reliability_dataset", "write_netcdf", "variable", "estimate_variables",
            "interval_names", "key_units", "FLAGS"]
@@ -129,17 +129,4 @@ def _sobol_variables(result) -> dict:
                                             "1", f"{long}: bootstrap half-width at "
                                                  f"{100 * result.confidence:g} %")
     return out
-
-
-def write_netcdf(dataset, path) -> str:
-    """Write ``dataset`` to ``path`` (through a temporary file: atomic); the path."""
-    path = os.fspath(path)
-    tmp = f"{path}.tmp-{os.getpid()}"
-    try:
-        dataset.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
 

@@ -24,7 +24,7 @@ from ..model.rotorcraft import Helicopter, Rotorcraft
 from ..status import Status
 from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
                     iter_chunks, make_spec)
-from .store import ChunkStore, fsync_folder, recomputed_message, temporary_path
+from .store import ChunkStore, recomputed_message, write_netcdf
 
 __all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep", "spec_from_dict"]
 
@@ -138,7 +138,7 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
         sink.bar.close()
     ds = assemble(spec, chunk_size, sink.stored())
     if out is not None:
-        _write_netcdf(ds, out)
+        write_netcdf(ds, out)
     status = ds["status"].values
     return SweepResult(dataset=ds, out=out, chunk_size=chunk_size, n_chunks=len(chunks),
                        computed_chunks=len(todo), skipped_chunks=len(chunks) - len(todo),
@@ -249,19 +249,6 @@ def _progress(spec, chunk_size, done, enabled):
     initial = sum(np.subtract(*chunk_bounds(spec, c, chunk_size)[::-1]) for c in done)
     return tqdm(total=spec.n_points, initial=int(initial), file=sys.stderr, unit="pt",
                 desc=f"{spec.analysis} sweep", disable=not enabled, smoothing=0.1)
-
-
-def _write_netcdf(ds, out: str) -> None:
-    tmp = temporary_path(out)
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    fsync_folder(os.path.dirname(out))
 
 
 def spec_from_dict(data: dict) -> SweepSpec:

@@ -283,6 +283,25 @@ def atomic_write(path: str, content: bytes) -> None:
     fsync_folder(os.path.dirname(path))
 
 
+def write_netcdf(dataset, path) -> str:
+    """Write an xarray ``dataset`` to ``path`` atomically (a temporary file next to it,
+    flushed, then renamed: a kill or Ctrl-C leaves the old file or the new, whole);
+    returns the path. The temporary carries this process's id like the chunks' do, so
+    a killed run's leftover is recognised as stale."""
+    path = os.fspath(path)
+    tmp = temporary_path(path)
+    try:
+        dataset.to_netcdf(tmp, engine="netcdf4")
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    fsync_folder(os.path.dirname(path))
+    return path
+
+
 def fsync_folder(folder: str) -> None:
     """Make a rename in ``folder`` durable (a no-op where folders cannot be opened)."""
     try:

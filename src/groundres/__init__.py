@@ -27,8 +27,8 @@ from .version import __version__
 #: public name -> submodule that defines it (loaded on first access)
 _LAZY = {
     # the general model and its elements
-    "model.ground": ("GroundModel", "Fuselage", "Rotor", "Blade", "from_rotorcraft",
-                     "as_ground"),
+    "model.ground": ("GroundModel", "from_rotorcraft", "as_ground"),
+    "model.components": ("Fuselage", "Rotor", "Blade"),
     "model.elements": ("Element",),
     "model.dampers": ("LinearQuadratic", "SmoothFriction", "Elastomer", "Sum",
                       "damper_from_dict"),

@@ -12,17 +12,15 @@ _EXPORTS = {
         'Example', 'get_example', 'EXAMPLES', 'HAMMOND_HYDRAULIC', 'HAMMOND_Y', 'TONGUE1984',
         'hammond1974_helicopter',
     ),
-    'ground': (
-        'Blade', 'Rotor', 'Fuselage', 'GroundModel', 'from_rotorcraft', 'as_ground',
-        'multiblade_coordinates',
-    ),
+    'components': ('Blade', 'Rotor', 'Fuselage',),
+    'ground': ('GroundModel', 'from_rotorcraft', 'as_ground', 'multiblade_coordinates',),
     'multiblade': (
         'InverseColeman', 'inverse_coleman', 'mck', 'speed_matrices', 'state_matrix',
         'affine_characteristic', 'characteristic_poly', 'determinant',
     ),
-    'rotorcraft': (
-        'Rotorcraft', 'Helicopter', 'blade_lag_angles', 'rpm_to_rad_s', 'rad_s_to_rpm',
-    ),
+    'nondimensional': ('Rotorcraft',),
+    'helicopter': ('Helicopter',),
+    'rotorcraft': ('blade_lag_angles', 'rpm_to_rad_s', 'rad_s_to_rpm',),
     'units': ('peak_lag_angle', 'rad_s_to_hz',),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

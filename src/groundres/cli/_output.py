@@ -1,0 +1,95 @@
+"""Where a command's output goes and in what form: output paths checked early, JSON, figures."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+from ..errors import ModelError
+
+__all__ = [
+    "check_plot_path",
+    "check_out_path",
+    "check_out_folder",
+    "save_figure",
+    "jsonable",
+    "emit_json",
+]
+
+
+def check_out_path(option: str, path, suffixes: tuple) -> None:
+    """ModelError unless ``path`` is None or a new or plain file ending in one of
+    ``suffixes``, in a folder that exists: checked before any computing."""
+    if path is None:
+        return
+    kinds = ("an " if suffixes[0][1:2] in "aeiouh" else "a ") + suffixes[0]
+    if not str(path).strip() or not str(path).lower().endswith(suffixes):
+        raise ModelError(f"{option} must name {kinds} file, got {path!r}")
+    if os.path.isdir(path):
+        raise ModelError(f"{option} must name {kinds} file, got the folder {path!r}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"
+        raise ModelError(f"{option} folder must exist, got {folder!r} (it {what})")
+    if not os.access(folder, os.W_OK):
+        raise ModelError(f"{option} folder must be writable, got {folder!r}")
+
+
+def check_out_folder(option: str, path) -> None:
+    """ModelError unless ``path`` is a folder, or can be created as one."""
+    if not str(path).strip():
+        raise ModelError(f"{option} must name a folder, got {path!r}")
+    probe = os.path.abspath(path)
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    if not os.path.isdir(probe):
+        raise ModelError(f"{option} must be a folder or a new path, got {path!r} "
+                         f"({probe!r} is a file)")
+    if not os.access(probe, os.W_OK):
+        raise ModelError(f"{option} folder must be writable, got {probe!r}")
+
+
+def check_plot_path(path) -> None:
+    """ModelError unless ``path`` is None or a ``.png`` file in an existing folder."""
+    check_out_path("--plot", path, (".png",))
+
+
+def save_figure(fig, path: str, dpi: int = 120) -> None:
+    """Write a matplotlib figure (non-interactive backend) and close it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+
+
+def jsonable(obj):
+    """Convert numpy scalars/arrays and non-finite floats (-> None) for JSON."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, complex):
+        return {"re": jsonable(obj.real), "im": jsonable(obj.imag)}
+    return obj
+
+
+def emit_json(obj, stream=None) -> None:
+    """Print one JSON object on stdout (non-finite numbers become null)."""
+    stream = sys.stdout if stream is None else stream
+    stream.write(json.dumps(jsonable(obj), allow_nan=False) + "\n")

@@ -1,0 +1,141 @@
+"""What the model file's ``[report]`` table asks of the report, read and validated.
+
+A model file may ask for more in a ``[report]`` table (read here from the raw
+file; :func:`groundres.io.load_model` accepts and ignores it)::
+
+    [report]
+    spinup = {rpm_from = 150.0, rpm_to = 350.0, rate_rpm_s = 2.0}
+    reliability = {samples = 2000}     # needs the file's [uncertainty] table
+
+(a nondimensional file: ``spinup = {omega_from, omega_to, rate}``). Every value is
+checked before anything is computed; the sections themselves are in
+:mod:`groundres.report.requested`.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+
+from ..errors import ModelError
+from ..validation import check_int, check_real
+from .common import Context
+
+__all__ = ["ReportContext", "read_report_options", "REPORT_KEYS"]
+
+#: ``[report]`` keys -> the keys of their inline tables (required, optional)
+REPORT_KEYS = {"spinup": ({"rpm_from", "rpm_to", "rate_rpm_s"}, {"omega_from", "omega_to",
+                                                                  "rate"}),
+               "reliability": (set(), {"samples", "seed"})}
+
+
+@dataclass(frozen=True)
+class ReportContext(Context):
+    """:class:`~groundres.report.common.Context` with the model file and its ``[report]``."""
+
+    model_file: str | None = None
+    options: dict = field(default_factory=dict)
+
+
+def read_report_options(path, example=None) -> dict:
+    """The ``[report]`` table of the model file ``path`` (``{}`` if none), validated.
+
+    Keys, types and values are checked here, before anything is computed: the
+    ramp's speeds and rate in the ranges of ``groundres spinup`` (speeds in
+    ``(0, 1e5]`` rpm or ``(0, 1e3]`` omega~, rate in ``(0, 1e6]``, the two speeds
+    different), ``samples`` an integer >= 1 and ``seed`` >= 0 as
+    :func:`~groundres.studies.reliability.reliability` takes them. With
+    ``example`` (the file's model) the ramp's units must be the model's, and
+    ``reliability`` needs the file's ``[uncertainty]`` table
+    (:func:`~groundres.studies.uncertainty.read_uncertainty`, read here; the
+    section uses it from :attr:`ReportContext.options`).
+
+    Raises
+    ------
+    ModelError
+        One line naming the file, the key, the value and the allowed range.
+    """
+    if path is None:
+        return {}
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise ModelError(f"{path}: cannot read the [report] table: {exc}") from None
+    rep = data.get("report", {})
+    if not isinstance(rep, dict):
+        raise ModelError(f"{path}: [report]: must be a table, got {rep!r}")
+    out = {}
+    for key, value in rep.items():
+        if key not in REPORT_KEYS:
+            raise ModelError(f"{path}: [report] {key}: unknown key; allowed keys: "
+                             f"{', '.join(sorted(REPORT_KEYS))}")
+        if not isinstance(value, dict):
+            raise ModelError(f"{path}: [report] {key}: must be a table, got {value!r}")
+        si, other = REPORT_KEYS[key]
+        keys = set(value)
+        if key == "spinup" and keys not in (si, other):
+            raise ModelError(f"{path}: [report] spinup: give {', '.join(sorted(si))} (a "
+                             f"helicopter) or {', '.join(sorted(other))}, got "
+                             f"{', '.join(sorted(keys)) or 'nothing'}")
+        if key == "reliability" and not keys <= other:
+            raise ModelError(f"{path}: [report] reliability: allowed keys: "
+                             f"{', '.join(sorted(other))}")
+        for k, v in value.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ModelError(f"{path}: [report] {key} {k}: must be a number, got {v!r}")
+        out[key] = (_check_ramp(path, value) if key == "spinup" else
+                    _check_sampling(path, value))
+    if example is not None:
+        _check_against_model(path, out, example)
+    return out
+
+
+#: The ramp's ranges, those of ``groundres spinup`` (cli/spinup.py): (largest speed,
+#: largest rate), per unit of the ``[report] spinup`` keys.
+_RAMP_LIMITS = {"rpm_from": 1e5, "rpm_to": 1e5, "rate_rpm_s": 1e6,
+                "omega_from": 1e3, "omega_to": 1e3, "rate": 1e6}
+
+
+def _check_ramp(path, value) -> dict:
+    where = f"{path}: [report] spinup"
+    out = {k: check_real(f"{where} {k}", v, 0.0, _RAMP_LIMITS[k], low_open=True)
+           for k, v in value.items()}
+    a, b = ("rpm_from", "rpm_to") if "rpm_from" in out else ("omega_from", "omega_to")
+    if out[a] == out[b]:
+        raise ModelError(f"{where}: {b} must differ from {a}, got {out[b]:g} for both")
+    return out
+
+
+def _check_sampling(path, value) -> dict:
+    where = f"{path}: [report] reliability"
+    out = dict(value)
+    if "samples" in out:
+        out["samples"] = check_int(f"{where} samples", out["samples"], 1)
+    if "seed" in out:
+        out["seed"] = check_int(f"{where} seed", out["seed"], 0)
+    return out
+
+
+def _check_against_model(path, options, example) -> None:
+    """The ramp in the model's units; the ``[uncertainty]`` table read (into ``options``)."""
+    from ..studies.uncertainty import read_uncertainty
+
+    ramp = options.get("spinup")
+    if ramp is not None:
+        si = example.ground.units == "SI"
+        if si != ("rpm_from" in ramp):
+            given = ", ".join(sorted(ramp))
+            want = ("rpm_from, rpm_to, rate_rpm_s (a helicopter file)" if si else
+                    "omega_from, omega_to, rate (a nondimensional file)")
+            raise ModelError(f"{path}: [report] spinup: {given} do not fit this model; "
+                             f"give {want}")
+    if "reliability" in options:
+        try:
+            unc = read_uncertainty(path, example)
+        except ModelError as exc:
+            reason = str(exc).removeprefix(f"{path}: ")
+            raise ModelError(f"{path}: [report] reliability needs a valid [uncertainty] "
+                             f"table: {reason}") from None
+        options["reliability"] = options["reliability"] | {"uncertainty": unc}

@@ -70,6 +70,9 @@ Nondimensional file (``kind = "nondimensional"``): ``[model]`` with
 ``epsilon, nu0, n0, nb`` and optional ``pb0, n_blades, kappa, blade_damping``;
 ``[damper]`` with ``law`` and its parameters (see :mod:`groundres.model.dampers`);
 ``[speeds]`` with ``omega = [lo, hi]`` (nondimensional).
+
+The key tables are in :mod:`groundres.toml_keys`, the writer (:func:`dumps_model`,
+:func:`save_model`, re-exported here) in :mod:`groundres.toml_writer`.
 """
 
 from __future__ import annotations
@@ -90,47 +93,12 @@ from .errors import ModelError
 from .validation import LARGE
 from .model.examples import Example
 from .model.rotorcraft import Helicopter, Rotorcraft, rpm_to_rad_s
+from .toml_keys import (HELICOPTER_KEYS, LIST_FIELDS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE,
+                        ROTATION_KEYS, TABLES)
+from .toml_writer import dumps_model, save_model
 
 __all__ = ["load_model", "save_model", "dumps_model", "shipped_model_path", "HELICOPTER_KEYS",
            "MODEL_KEYS"]
-
-#: TOML key of the [helicopter] table -> (Helicopter field, required).
-HELICOPTER_KEYS = {
-    "n_blades": ("n_blades", True),
-    "blade_mass_kg": ("blade_mass", True),
-    "first_moment_kg_m": ("first_moment", True),
-    "lag_inertia_kg_m2": ("lag_inertia", True),
-    "hinge_offset_m": ("hinge_offset", True),
-    "fuselage_mass_kg": ("fuselage_mass", True),
-    "gear_stiffness_N_per_m": ("gear_stiffness", True),
-    "gear_damping_N_s_per_m": ("gear_damping", True),
-    "hydraulic_coefficient_N_s2_per_m2": ("hydraulic_coefficient", False),
-    "lag_damper_N_m_s_per_rad": ("lag_damper", True),
-    "lag_dampers_N_m_s_per_rad": ("lag_dampers", False),
-    "lag_spring_N_m_per_rad": ("lag_spring", False),
-    "fuselage_mass_y_kg": ("fuselage_mass_y", False),
-    "gear_stiffness_y_N_per_m": ("gear_stiffness_y", False),
-    "gear_damping_y_N_s_per_m": ("gear_damping_y", False),
-    "hub_height_m": ("hub_height", False),
-    "hydraulic_coefficient_y_N_s2_per_m2": ("hydraulic_coefficient_y", False),
-    "lag_damper_quadratic_N_m_s2_per_rad2": ("lag_damper_quadratic", False),
-    "lag_dampers_quadratic_N_m_s2_per_rad2": ("lag_dampers_quadratic", False),
-}
-#: per-blade list keys of the [helicopter] table
-_LIST_FIELDS = ("lag_dampers", "lag_dampers_quadratic")
-#: keys of the optional [helicopter.roll] and [helicopter.pitch] tables
-ROTATION_KEYS = ("inertia_kg_m2", "stiffness_N_m_per_rad", "damping_N_m_s_per_rad")
-#: keys of each [[helicopter.mode]] table (a fuselage mode; the modal form)
-MODE_KEYS = ("mass_kg", "stiffness_N_per_m", "damping_N_s_per_m", "hub_x", "hub_y")
-#: [helicopter] keys a modal fuselage does not need (it replaces them)
-_PHYSICAL_FUSELAGE = ("fuselage_mass_kg", "gear_stiffness_N_per_m", "gear_damping_N_s_per_m",
-                      "fuselage_mass_y_kg", "gear_stiffness_y_N_per_m",
-                      "gear_damping_y_N_s_per_m", "hub_height_m")
-#: TOML key of the [model] table -> required.
-MODEL_KEYS = {"epsilon": True, "nu0": True, "n0": True, "nb": True, "pb0": False,
-              "n_blades": False, "kappa": False, "blade_damping": False}
-_TABLES = {"helicopter": {"groundres", "helicopter", "speeds", "element", "uncertainty", "report"},
-           "nondimensional": {"groundres", "model", "damper", "speeds", "uncertainty", "report"}}
 
 
 class _File:
@@ -280,7 +248,7 @@ def _helicopter(f: _File, data: dict) -> Example:
             extra[name] = _sub_table(f, table.pop(name), f"[helicopter.{name}]", ROTATION_KEYS)
     if "mode" in table:
         extra["modes"] = _modes(f, table.pop("mode"))
-        bad = [k for k in _PHYSICAL_FUSELAGE if k in table]
+        bad = [k for k in PHYSICAL_FUSELAGE if k in table]
         if bad or "roll" in extra or "pitch" in extra:
             raise f.error(f"[helicopter] {bad[0] if bad else 'roll/pitch'}",
                           "a modal fuselage ([[helicopter.mode]]) replaces the physical "
@@ -297,7 +265,7 @@ def _helicopter(f: _File, data: dict) -> Example:
     kwargs = dict(extra)
     for key, value in table.items():
         field = HELICOPTER_KEYS[key][0]
-        if field in _LIST_FIELDS:
+        if field in LIST_FIELDS:
             if not isinstance(value, list):
                 raise f.error(f"[helicopter] {key}", f"must be a list of numbers, got {value!r}")
             kwargs[field] = tuple(_number(f, f"[helicopter] {key}", v) for v in value)
@@ -383,12 +351,12 @@ def load_model(path) -> Example:
     meta = f.table(data, "groundres")
     f.keys(meta, "groundres", {"kind", "name", "source", "description"}, ["kind"])
     kind = meta["kind"]
-    if not isinstance(kind, str) or kind not in _TABLES:
-        raise f.error("[groundres] kind", f"must be one of {sorted(_TABLES)}, got {kind!r}")
-    unknown = sorted(set(data) - _TABLES[kind])
+    if not isinstance(kind, str) or kind not in TABLES:
+        raise f.error("[groundres] kind", f"must be one of {sorted(TABLES)}, got {kind!r}")
+    unknown = sorted(set(data) - TABLES[kind])
     if unknown:
         raise f.error(f"[{unknown[0]}]", f"unknown table for kind {kind!r}; allowed: "
-                      f"{', '.join(sorted(_TABLES[kind]))}")
+                      f"{', '.join(sorted(TABLES[kind]))}")
     for key in ("name", "source", "description"):
         if key in meta and not isinstance(meta[key], str):
             raise f.error(f"[groundres] {key}", f"must be a string, got {meta[key]!r}")
@@ -402,64 +370,3 @@ def shipped_model_path(name: str) -> str:
     if name not in names:
         raise ModelError(f"shipped model must be one of {names}, got {name!r}")
     return str(base / f"{name}.toml")
-
-
-def _toml_value(value) -> str:
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    if isinstance(value, int):
-        return str(value)
-    return repr(float(value))
-
-
-def _table(name: str, items: dict) -> list[str]:
-    return [f"[{name}]"] + [f"{k} = {_toml_value(v)}" for k, v in items.items()
-                            if v is not None] + [""]
-
-
-def dumps_model(example: Example) -> str:
-    """TOML text of ``example`` that :func:`load_model` reads back to the same model."""
-    meta = {"kind": "helicopter" if example.helicopter is not None else "nondimensional",
-            "name": example.name, "source": example.source}
-    lines = _table("groundres", meta)
-    if example.helicopter is not None:
-        heli = example.helicopter
-        items = {key: getattr(heli, field) for key, (field, _) in HELICOPTER_KEYS.items()}
-        if heli.modes is not None:
-            items = {k: v for k, v in items.items() if k not in _PHYSICAL_FUSELAGE}
-        if heli.fuselage_mass_y is None:
-            for key in ("gear_damping_y_N_s_per_m", "hydraulic_coefficient_y_N_s2_per_m2"):
-                items.pop(key)
-        if heli.roll is None and heli.pitch is None:
-            items.pop("hub_height_m", None)
-        items.pop("elements", None)
-        lines += _table("helicopter", items)
-        for name in ("roll", "pitch"):
-            if getattr(heli, name) is not None:
-                lines += _table(f"helicopter.{name}", dict(zip(ROTATION_KEYS, getattr(heli, name))))
-        for mode in heli.modes or ():
-            lines += _table("[helicopter.mode]", dict(zip(MODE_KEYS, mode)))
-        for e in heli.elements:
-            lines += _table("[element]", {"at": e.at} | (
-                {} if e.blade is None else {"blade": e.blade + 1}))
-            lines += _table("element.law", e.law.to_dict())
-        rpm = example.rpm_range
-        if rpm is None:
-            from .model.rotorcraft import rad_s_to_rpm
-            rpm = tuple(float(rad_s_to_rpm(heli.omega_rad_s(w))) for w in example.omega_range)
-        return "\n".join(lines + _table("speeds", {"rpm": list(rpm)}))
-    model = example.model
-    lines += _table("model", {k: getattr(model, k) for k in MODEL_KEYS})
-    lines += _table("damper", model.damper.to_dict())
-    return "\n".join(lines + _table("speeds", {"omega": list(example.omega_range)}))
-
-
-def save_model(example: Example, path) -> str:
-    """Write ``example`` as a TOML model file; returns the path."""
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(dumps_model(example))
-    return str(path)

@@ -92,7 +92,9 @@ from .model.elements import element_from_dict
 from .errors import ModelError
 from .validation import LARGE
 from .model.examples import Example
-from .model.rotorcraft import Helicopter, Rotorcraft, rpm_to_rad_s
+from .model.helicopter import Helicopter
+from .model.nondimensional import Rotorcraft
+from .model.units import rpm_to_rad_s
 from .toml_keys import (HELICOPTER_KEYS, LIST_FIELDS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE,
                         ROTATION_KEYS, TABLES)
 from .toml_writer import dumps_model, save_model

@@ -54,7 +54,7 @@ def dumps_model(example: Example) -> str:
             lines += _table("element.law", e.law.to_dict())
         rpm = example.rpm_range
         if rpm is None:
-            from .model.rotorcraft import rad_s_to_rpm
+            from .model.units import rad_s_to_rpm
             rpm = tuple(float(rad_s_to_rpm(heli.omega_rad_s(w))) for w in example.omega_range)
         return "\n".join(lines + _table("speeds", {"rpm": list(rpm)}))
     model = example.model

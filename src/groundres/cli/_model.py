@@ -15,7 +15,7 @@ import numpy as np
 from ..validation import MAX_BLADES, check_int, check_real
 from ..model.dampers import damper_from_dict
 from ..errors import ModelError
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.units import blade_damping_nd, lag_damper_si
 
 __all__ = [

@@ -28,7 +28,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import ModelError
 from ..model.ground import Fuselage, GroundModel, as_ground
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
 

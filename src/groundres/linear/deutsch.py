@@ -42,7 +42,7 @@ from scipy.optimize import brentq
 from ..validation import check_real
 from ..errors import ModelError
 from .neutral import required_blade_damping
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 
 __all__ = [
     "ResonanceSpeed",

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..validation import check_real, check_speeds
 from ..numerics.intervals import Band, bands_of
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.multiblade import characteristic_poly
 from .bands import UnstableBands
 from .modes import ModalResponse, modal_response

@@ -35,7 +35,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from ..validation import check_int, check_real, check_speeds
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 
 __all__ = [
     "ABCoefficients",

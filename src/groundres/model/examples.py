@@ -21,7 +21,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..errors import ModelError
-from .rotorcraft import Helicopter, Rotorcraft
+from .helicopter import Helicopter
+from .nondimensional import Rotorcraft
 from .units import rpm_to_rad_s
 
 __all__ = ["Example", "get_example", "EXAMPLES", "HAMMOND_HYDRAULIC", "HAMMOND_Y",

@@ -34,7 +34,7 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from .ground import multiblade_coordinates
-from .rotorcraft import Rotorcraft
+from .nondimensional import Rotorcraft
 
 __all__ = [
     "InverseColeman",

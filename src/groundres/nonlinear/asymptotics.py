@@ -38,7 +38,7 @@ from scipy.optimize import brentq
 
 from ..model.dampers import Quadratic
 from ..errors import ModelError
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 
 __all__ = ["LargeSpeedAsymptotics", "Asymptotics", "large_speed_asymptotics"]
 

@@ -24,7 +24,7 @@ from ..errors import ModelError
 from ..status import Status
 from .cycles import limit_cycles, lco_response
 from ..linear.eigen import unstable_bands
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.multiblade import characteristic_poly
 
 __all__ = ["curve_value", "curve_damping", "curve_scale", "Branch", "BranchFold",

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .describing import velocity_amplitudes
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 
 __all__ = ["curve_value", "curve_scale", "curve_damping", "amplitude_on_curve",
            "curve_residual"]

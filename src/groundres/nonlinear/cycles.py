@@ -41,7 +41,7 @@ from ..errors import ModelError
 from ..status import Status
 # f1, f2, their Jacobian and the paper's Newton solve, re-exported for users of lco
 from .residual import NewtonLco, NewtonResult, lco_jacobian, lco_residual, newton_lco, residual_scale
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.units import peak_lag_angle
 from ..model.multiblade import affine_characteristic
 

@@ -18,7 +18,7 @@ import numpy as np
 from ..linear.eigen import max_real_part, unstable_bands
 from .branches import BranchDiagram, branch_diagram
 from .cycles import limit_cycles
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..status import Status
 
 __all__ = ["Jump", "Hysteresis", "hysteresis"]

@@ -26,7 +26,7 @@ from .curve import amplitude_on_curve, curve_damping, curve_scale, curve_value
 from ..errors import ModelError
 from ..numerics.newton import newton
 from ..status import Status
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 
 __all__ = ["BranchJunction", "Junction", "JunctionCurve", "branch_junction", "junction_curve",
            "junction_system"]

@@ -29,7 +29,7 @@ from .describing import equivalent_damping, equivalent_damping_derivative
 from ..errors import ModelError
 from ..numerics.newton import newton
 from ..status import Status
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.multiblade import affine_characteristic
 
 __all__ = ["lco_residual", "lco_jacobian", "residual_scale", "newton_lco", "NewtonLco",

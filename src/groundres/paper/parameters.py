@@ -53,7 +53,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..model.examples import TONGUE1984
 from ..numerics.newton import newton
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..linear.eigen import unstable_bands
 from ..status import Status
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..nonlinear.cycles import lag_amplitude, lco_response
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 
 __all__ = ["PAPER_RANGES", "DimensionalScales", "infer_scales", "peak_response"]
 

@@ -67,7 +67,7 @@ def _diagram(result, equivalent):
     branches, cheaply (4 seeds, coarse scan and steps: a few seconds; None when the
     model has no nonlinear element)."""
     from ..errors import ModelError
-    from ..model.rotorcraft import Rotorcraft
+    from ..model.nondimensional import Rotorcraft
 
     lo, hi = float(np.min(result.speeds)), float(np.max(result.speeds))
     if isinstance(result.model, Rotorcraft):

@@ -19,7 +19,7 @@ from ..errors import ModelError
 from ..status import Status
 from ..version import __version__
 from ..model.examples import Example
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from .common import NotApplicable, glance
 from .linear import linear_section
 from .nonlinear_general import (ReportContext, df_any, junction_any, lco_any,

@@ -20,7 +20,8 @@ from ..version import __version__
 from ..model.dampers import damper_from_dict
 from ..errors import ModelError
 from ..model.examples import Example
-from ..model.rotorcraft import Helicopter, Rotorcraft
+from ..model.helicopter import Helicopter
+from ..model.nondimensional import Rotorcraft
 from ..status import Status
 from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
                     iter_chunks, make_spec)

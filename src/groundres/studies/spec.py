@@ -29,7 +29,9 @@ import numpy as np
 from ..version import __version__
 from ..errors import ModelError
 from ..model.examples import Example
-from ..model.rotorcraft import Helicopter, Rotorcraft, rad_s_to_rpm
+from ..model.helicopter import Helicopter
+from ..model.nondimensional import Rotorcraft
+from ..model.units import rad_s_to_rpm
 from .analyses import get_analysis
 
 __all__ = ["SweepSpec", "PointModel", "make_spec", "compute_chunk", "warm_up", "STATUS",

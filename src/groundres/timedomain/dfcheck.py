@@ -28,7 +28,7 @@ import numpy as np
 
 from ..validation import check_real, check_speeds
 from ..nonlinear.cycles import limit_cycles
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..status import Status
 from .orbits import df_seed, orbit_from_seed
 from .equations import blades_params, mbc_params

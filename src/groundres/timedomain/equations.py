@@ -32,7 +32,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.dampers import DamperLaw
 from ..model.multiblade import speed_matrices
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from .kernel import EXACT, LINEAR, SECOND_ORDER, pack
 
 __all__ = ["KINEMATICS", "damper_element", "mbc_params", "blades_params", "ground_params",

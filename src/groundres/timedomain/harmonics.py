@@ -26,7 +26,7 @@ from .states import blade_state
 from ..numerics.spectra import spectrum
 from ..errors import ModelError
 from ..nonlinear.cycles import limit_cycles
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..status import Outcome, Status
 from .orbits import df_seed
 from .equations import blades_params, forced_params, mbc_params, quasilinear_amplitude

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..nonlinear.cycles import LimitCycle, limit_cycles
 from ..numerics.continuation import pseudo_arclength
 from ..numerics.shooting import shooting_residual

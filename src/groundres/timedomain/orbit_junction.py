@@ -31,7 +31,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.dampers import Quadratic
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..nonlinear.cycles import limit_cycles
 from ..nonlinear.junction import BranchJunction, branch_junction
 from ..numerics.shooting import shooting_residual

@@ -38,7 +38,7 @@ from ..validation import check_real
 from ..model.dampers import Quadratic
 from ..errors import ModelError
 from ..nonlinear.cycles import LimitCycle, limit_cycles
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.multiblade import mck, state_matrix
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
 from ..status import Status

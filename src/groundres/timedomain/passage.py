@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.units import rad_s_to_rpm
 from ..status import RowsOutcome, Status
 from ..validation import check_real

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..model.units import blade_lag_angles, rad_s_to_rpm
 from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles

@@ -25,7 +25,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..status import Status
-from ..model.rotorcraft import Helicopter, Rotorcraft
+from ..model.helicopter import Helicopter
+from ..model.nondimensional import Rotorcraft
 from .equations import blades_params, mbc_params
 from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate

@@ -11,7 +11,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_real
-from ..model.rotorcraft import Rotorcraft, blade_lag_angles
+from ..model.nondimensional import Rotorcraft
+from ..model.units import blade_lag_angles
 
 __all__ = ["blade_state", "initial_state", "lag_degrees", "to_multiblade"]
 

@@ -35,7 +35,7 @@ import numpy as np
 from ..validation import check_real, check_speeds
 from ..errors import ModelError
 from ..nonlinear.cycles import limit_cycles
-from ..model.rotorcraft import Rotorcraft
+from ..model.nondimensional import Rotorcraft
 from ..numerics.intervals import bisect_outcome
 from ..status import RowsOutcome, Status
 from .orbits import df_seed

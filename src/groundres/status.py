@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ["Status", "Outcome"]
+import numpy as np
+
+__all__ = ["Status", "Outcome", "RowsOutcome"]
 
 
 class Status(enum.Enum):
@@ -132,9 +134,7 @@ class RowsOutcome:
         return "; ".join(failed) if failed else self.status.message
 
     @property
-    def row_success(self):
+    def row_success(self) -> np.ndarray:
         """Per run, ``statuses[i].success`` (a bool array)."""
-        import numpy as np
-
         return np.array([s.success for s in self.statuses], dtype=bool)
 

@@ -23,7 +23,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..validation import check_int, check_real
 from ..errors import ModelError
-from ..status import Status
+from ..status import RowsOutcome, Status
 
 __all__ = ["Band", "bands_of", "OutcomeBisection", "bisect_outcome"]
 
@@ -155,7 +155,7 @@ def _add_hidden_peaks(growth, grid, g, noise):
 # -- the switch of a two-outcome classifier -------------------------------------------------
 
 @dataclass(frozen=True)
-class OutcomeBisection:
+class OutcomeBisection(RowsOutcome):
     """Final brackets of :func:`bisect_outcome`, one row per problem (arrays shape (m,)).
 
     Attributes
@@ -189,20 +189,15 @@ class OutcomeBisection:
         """Middle of the final bracket: geometric on a log scale, arithmetic otherwise."""
         return _middle(self.lower, self.upper, self.log)
 
-    @property
-    def row_success(self) -> np.ndarray:
-        """Per row, ``statuses[i].success`` (bool array, shape (m,))."""
-        return np.array([st.success for st in self.statuses], dtype=bool)
+    all_succeeded = Status.CONVERGED
 
     @property
     def status(self) -> Status:
+        """``CONVERGED`` when every row did, else ``FAILED`` if a row stopped on another
+        outcome, else ``MAX_ITERATIONS``."""
         if all(st.success for st in self.statuses):
-            return Status.CONVERGED
+            return self.all_succeeded
         return Status.FAILED if Status.FAILED in self.statuses else Status.MAX_ITERATIONS
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
 
     @property
     def message(self) -> str:

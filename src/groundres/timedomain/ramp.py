@@ -278,7 +278,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         p, y0, init, m, high, names = _ground_route(model, spd, init, kinematics)
         route = f"ground_{kinematics}"
         n_b = model.n_blades
-        lag_of = lambda t, s: s[:, m:m + n_b]  # noqa: E731
+        lag_of = lambda t, s, psi: s[:, m:m + n_b]  # noqa: E731
     else:
         raise ModelError(f"spinup needs a Rotorcraft or a GroundModel, got "
                          f"{type(model).__name__}")
@@ -317,7 +317,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
 def _paper_lags(model, equations):
     n = model.n_blades
     if equations != "mbc":
-        return lambda t, s: s[:, 1:n + 1]
+        return lambda t, s, psi: s[:, 1:n + 1]
     if model.kappa is None:
         return None
     kappa = float(model.kappa)
@@ -333,6 +333,7 @@ def _envelope_coordinate(states, m, names):
     trans = [k for k, c in enumerate(names) if c in ("x", "y")] or list(range(m))
     late = states[states.shape[0] // 5:] if states.shape[0] >= 10 else states
     return max(trans, key=lambda k: float(np.max(np.abs(late[:, k]))))
+
 
 def _peak(t, x, cyc=None):
     """``(amplitude, time)`` of the largest motion: the largest cycle amplitude, or the
@@ -359,8 +360,7 @@ def _result(model, spd, init, route, t_ramp, t, states, j, names, lag_of, final,
     env_w = speed_history(env_t, spd)[0]
     peak_lag = dynamic = math.nan
     if lag_of is not None:
-        lags = lag_of(t[ok], states[ok], psi[ok]) if route == "mbc" else lag_of(t[ok],
-                                                                               states[ok])
+        lags = lag_of(t[ok], states[ok], psi[ok])
         peak_lag = float(np.max(np.abs(lags))) if lags.size else 0.0
         dynamic = float(np.max(np.abs(lags - lags.mean(axis=1, keepdims=True)))) \
             if lags.size else 0.0

@@ -41,6 +41,7 @@ def hold_final_speed(p, t, states, j, peak, dt, hold, hold_max, floor, settle_to
     """
     t_ramp = float(t[-1])
     ts, ys, nfev, y = [t], [states], 0, states[-1]
+    held_t, held_x = [t[-1:]], [states[-1:, j]]      # the held motion, from the ramp's end
     t0, final, status = t_ramp, None, None
     while final is None:
         t1 = t0 + hold
@@ -54,8 +55,9 @@ def hold_final_speed(p, t, states, j, peak, dt, hold, hold_max, floor, settle_to
                 else Status.FAILED
             break
         t0, y = float(res.t[-1]), res.y_final
-        th, xh = np.concatenate(ts)[t.size - 1:], np.concatenate([s[:, j] for s in ys])[
-            t.size - 1:]
+        held_t.append(res.t)
+        held_x.append(res.y[j])
+        th, xh = np.concatenate(held_t), np.concatenate(held_x)
         final, status = _verdict(th, xh, peak, floor, settle_tol, ceiling, sigma)
         if final is None and t1 >= t_ramp + hold_max:
             a = cycles(th, xh, level=0.0).amplitude

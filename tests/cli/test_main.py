@@ -31,6 +31,10 @@ def test_every_command_module_exists(name):
     (["lco", "--example", "tongue1984", "--omega", "1", "--damper", "spring"],
      "damper law must be one of"),
     (["simulate", "--example", "tongue1984", "--omega", "1", "--bogus"], "unrecognized"),
+    # a negative number in exponent form reaches the range check of any command (argparse
+    # alone reads "-1e-3" as an option and says "expected one argument")
+    (["lco", "--epsilon", "0.04", "--nu0", "0.3", "--n0", "-1e-3", "--nb", "0.04",
+      "--omega", "1"], "n0 must be in [0, inf), got -0.001"),
 ])
 def test_bad_input_is_one_line_and_status_2(argv, fragment, capsys):
     assert main(argv) == 2

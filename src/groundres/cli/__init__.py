@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import signal
 import sys
 import threading
@@ -92,8 +93,19 @@ def _numerical_errors() -> tuple:
     return (ArithmeticError, np.linalg.LinAlgError)
 
 
+#: argparse takes only ``-5`` and ``-.5`` for negative numbers, so ``--rate -1e-3`` or
+#: ``--n0 -1e-3`` died as "expected one argument"; with the exponent forms too the value
+#: reaches the range check, which names the parameter and the allowed range.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
 class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are one line and exit status 2."""
+    """An ArgumentParser whose errors are one line and exit status 2, and which reads
+    ``-1e-3`` as a (negative) number, not as an option."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message):  # noqa: D401 - argparse API
         raise _UsageError(f"{self.prog}: error: {message}")

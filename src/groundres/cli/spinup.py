@@ -30,7 +30,6 @@ Examples::
 
 from __future__ import annotations
 
-import re
 import time
 
 import numpy as np
@@ -43,15 +42,8 @@ from ._common import (add_model_options, check_plot_path, emit_json, parse_float
 __all__ = ["register", "run", "read_profile"]
 
 
-#: argparse takes only ``-5`` and ``-.5`` for negative numbers, so ``--rate -1e-3``
-#: died as "expected one argument"; with the exponent forms too the value reaches
-#: the range check, which names the parameter and the allowed range.
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
-
-
 def register(sub) -> None:
     p = sub.add_parser("spinup", help="spin the rotor up or run it down through the band")
-    p._negative_number_matcher = _NEGATIVE_NUMBER
     add_model_options(p)
     p.add_argument("--rpm-from", dest="rpm_from", metavar="A", help="start speed, rpm, in "
                                                                      "(0, 1e5]")

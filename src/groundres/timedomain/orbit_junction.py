@@ -142,8 +142,17 @@ class _Problem:
 
 
 def _seed_cycle(model: Rotorcraft, df: BranchJunction):
-    """The DF cycle at the DF junction (the two that meet there coincide)."""
-    cycles = limit_cycles(model.with_(nb=df.nb), df.omega).cycles
+    """The DF cycle at the DF junction (the two that meet there coincide).
+
+    At the junction itself the frequency polynomial has a double root, which
+    rounding may turn into a complex pair (no cycle); then the cycles a relative
+    1e-9 of nb~ to either side, one of which has the two nearly coincident ones.
+    """
+    cycles = ()
+    for factor in (1.0, 1.0 - 1e-9, 1.0 + 1e-9):
+        cycles = limit_cycles(model.with_(nb=df.nb * factor), df.omega).cycles
+        if cycles:
+            break
     if not cycles:
         return None
     dist = [abs(np.log(c.amplitude / df.amplitude)) + abs(c.frequency - df.frequency)

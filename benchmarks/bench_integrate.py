@@ -28,9 +28,9 @@ Y0 = [0.1, 0.0, 0.0, 0.0, 0.0, 0.0]
 
 
 def problem():
-    from groundres.model import Rotorcraft
+    from groundres.model import PaperForm
 
-    return Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04), 2.0
+    return PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04), 2.0
 
 
 def scipy_rhs_numpy(model, omega):

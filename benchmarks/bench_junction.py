@@ -4,7 +4,7 @@ Run: ``python benchmarks/bench_junction.py``. Prints the time of
 :func:`groundres.junction.branch_junction` (target: under 50 ms) and of the
 baseline a user would write without it: bisection on nb~ where each step
 asks "is there a zero-only gap between the branches?" by enumerating the
-limit cycles (``lco.limit_cycles``) on a grid of speeds; both in this
+limit cycles (``lco.polynomial_cycles``) on a grid of speeds; both in this
 process, with the ratio.
 """
 
@@ -15,12 +15,12 @@ import time
 import numpy as np
 
 from groundres.nonlinear import branch_junction
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.paper import TONGUE1984
 
 
 def _joined(model, speeds):
-    counts = [len(limit_cycles(model, w)) for w in speeds]
+    counts = [len(polynomial_cycles(model, w)) for w in speeds]
     first = next(i for i, c in enumerate(counts) if c)
     return all(c > 0 for c in counts[first:])
 

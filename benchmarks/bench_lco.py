@@ -1,6 +1,6 @@
 """Benchmark: the whole Fig. 12 diagram, every limit cycle at every speed.
 
-Ours: :func:`groundres.lco.lco_response` (the degree-5 polynomial in a^2,
+Ours: :func:`groundres.lco.polynomial_response` (the degree-5 polynomial in a^2,
 stacked companion matrices, polished roots, quasi-linear stability) for
 nb~ in {0.2, 0.1, 0.04, 0.037, 0.036} on 2,000 speeds in [0.5, 8].
 
@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import fsolve
 
 from groundres import get_example
-from groundres.nonlinear import lco_residual, lco_response, residual_scale
+from groundres.nonlinear import lco_residual, polynomial_response, residual_scale
 
 NB = (0.2, 0.1, 0.04, 0.037, 0.036)
 
@@ -34,7 +34,7 @@ def ours(models, speeds, repeat=7):
     best, out = np.inf, None
     for _ in range(repeat):
         t0 = time.perf_counter()
-        out = [lco_response(m, speeds) for m in models]
+        out = [polynomial_response(m, speeds) for m in models]
         best = min(best, time.perf_counter() - t0)
     return best, out
 
@@ -106,7 +106,7 @@ def main():
     base = get_example("tongue1984").model
     models = [base.with_(nb=nb) for nb in NB]
     speeds = np.linspace(0.5, 8.0, args.count)
-    lco_response(models[0], speeds[:10])                       # warm-up (imports)
+    polynomial_response(models[0], speeds[:10])                       # warm-up (imports)
     check = user_residual(models[2], 3.0)([0.7, 2.1])
     assert np.allclose(check, lco_residual(models[2], 3.0, 0.7, 2.1), rtol=1e-13)
     t_ours, ref = ours(models, speeds)

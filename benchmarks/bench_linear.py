@@ -17,11 +17,11 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from groundres import Rotorcraft, state_matrix
+from groundres import PaperForm, state_matrix
 from groundres.linear import monodromy, state_matrix_periodic
 from groundres.linear import unstable_bands
 
-MODEL = Rotorcraft(epsilon=0.0397419, nu0=0.24673, n0=0.0247757, nb=0.04)
+MODEL = PaperForm(epsilon=0.0397419, nu0=0.24673, n0=0.0247757, nb=0.04)
 
 
 def _timed(fn, repeat=3):

@@ -18,13 +18,13 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from groundres import get_example
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.timedomain import df_seed, mbc_vector_field, periodic_orbit
 
 
 def baseline(model, omega, tau=3000.0):
     fun, _, _ = mbc_vector_field(model)
-    cyc = limit_cycles(model, omega).cycles[-1]
+    cyc = polynomial_cycles(model, omega).cycles[-1]
     y0, period = df_seed(cyc)
     t = np.linspace(tau - 3 * period, tau, 600)
     sol = solve_ivp(lambda _t, y: fun(y, omega), (0.0, tau), y0, method="DOP853",

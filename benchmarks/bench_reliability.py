@@ -30,7 +30,7 @@ import scipy.linalg
 
 from groundres.io import load_model, shipped_model_path
 from groundres.linear.modes import state_matrix_of
-from groundres.model.ground import as_ground
+from groundres.model.ground import as_model
 from groundres.model.units import rpm_to_rad_s
 from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
 from groundres.studies.reliability import reliability
@@ -48,7 +48,7 @@ def baseline(example, fields, values, speeds, rows):
     for r, i in enumerate(rows):
         changes = {fields[k]: float(v[i]) for k, v in values.items()}
         heli = dataclasses.replace(example.helicopter, **changes)
-        ground = as_ground(heli.to_ground(example.name), linear=True)
+        ground = as_model(heli.to_ground(example.name), linear=True)
         for j, w in enumerate(speeds):
             a = state_matrix_of(*ground.multiblade_mck(w))
             out[r, j] = scipy.linalg.eigvals(a).real.max()

@@ -15,10 +15,10 @@ from __future__ import annotations
 import mpmath as mp
 import numpy as np
 
-from groundres import Rotorcraft, get_example, state_matrix
+from groundres import PaperForm, get_example, state_matrix
 from groundres.model import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
 from groundres.nonlinear import equivalent_damping, numeric_equivalent_damping
-from groundres.nonlinear import (lco_residual, lco_response, limit_cycles, newton_lco,
+from groundres.nonlinear import (lco_residual, polynomial_response, polynomial_cycles, newton_lco,
                            residual_scale)
 
 SETS = [dict(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),
@@ -70,8 +70,8 @@ def enumeration_checks():
     worst_freq = worst_res = worst_amp = 0.0
     n = 0
     for params in SETS:
-        model = Rotorcraft(**params)
-        r = lco_response(model, np.linspace(0.5, 8.0, 31))
+        model = PaperForm(**params)
+        r = polynomial_response(model, np.linspace(0.5, 8.0, 31))
         for w, x, a in zip(r.omega, r.amplitude, r.frequency):
             exact = mp.findroot(lambda z: _mp_h(model, w, z), mp.mpf(a))
             worst_freq = max(worst_freq, abs(float((exact - a) / exact)))
@@ -86,9 +86,9 @@ def enumeration_checks():
 def newton_grid():
     solves = converged = missing = 0
     for params in SETS:
-        model = Rotorcraft(**params)
+        model = PaperForm(**params)
         for w in (0.9, 1.6, 2.5, 4.0, 6.0):
-            known = limit_cycles(model, w)
+            known = polynomial_cycles(model, w)
             for x0 in np.geomspace(0.005, 20.0, 8):
                 for a0 in np.linspace(0.3, 0.9 * w + 1.0, 8):
                     res = newton_lco(model, w, x0, a0)
@@ -103,8 +103,8 @@ def newton_grid():
 def slope_check():
     worst = 0.0
     for params in SETS[:3]:
-        model = Rotorcraft(**params)
-        r = lco_response(model, np.linspace(0.6, 6.0, 12))
+        model = PaperForm(**params)
+        r = polynomial_response(model, np.linspace(0.6, 6.0, 12))
         for w, a, x, slope in zip(r.omega, r.frequency, r.amplitude, r.growth_slope):
             def crit(xx):
                 lam = np.linalg.eigvals(state_matrix(
@@ -118,7 +118,7 @@ def slope_check():
 
 def triple_region():
     model = get_example("tongue1984").model.with_(nb=0.04)
-    r = lco_response(model, np.linspace(1.63, 1.65, 2001))
+    r = polynomial_response(model, np.linspace(1.63, 1.65, 2001))
     idx = np.nonzero(r.count == 3)[0]
     if idx.size == 0:
         return None

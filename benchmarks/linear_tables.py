@@ -3,7 +3,7 @@
 Run: ``python benchmarks/linear_tables.py`` (about 20 s on 2 cores).
 """
 import numpy as np, time
-from groundres import Rotorcraft, get_example
+from groundres import PaperForm, get_example
 from groundres.linear import unstable_bands, eigenvalues
 from groundres.linear import floquet_bands, floquet_response, monodromy, trace_integral
 from groundres.linear import required_blade_damping
@@ -11,7 +11,7 @@ from groundres.linear import deutsch_comparison, resonance_speed, deutsch_nb, de
 from groundres.model import rad_s_to_rpm
 fmt=lambda bs: ", ".join(f"[{b.low:.8f}, {b.high:.8f}]" for b in bs) or "none"
 wid=lambda bs: sum(b.high-b.low for b in bs)
-LIGHT=Rotorcraft(epsilon=0.02,nu0=0.3,n0=0.05,nb=0.1)
+LIGHT=PaperForm(epsilon=0.02,nu0=0.3,n0=0.05,nb=0.1)
 for name in ['tongue1984','hammond1974_x']:
     ex=get_example(name); m=ex.model; lo,hi=ex.omega_range
     print('##',name, m.epsilon,m.nu0,m.n0,m.nb, lo,hi)
@@ -57,7 +57,7 @@ print('deutsch n0=0.05'); [print(f"{a:.5f} {b:.5f} {c:.6f} {d:.6f} {e:.4f} {f:+.
 m=get_example('tongue1984').model
 print('tongue deutsch', deutsch_nb(m), required_blade_damping(m,0.5,4.0))
 for e,d in [(0.02,0.05),(0.005,0.02),(0.001,0.01)]:
-    mm=Rotorcraft(epsilon=e,nu0=0.3,n0=d,nb=d); print('band', e,d, deutsch_band(mm), fmt(unstable_bands(mm,0.5,3)))
+    mm=PaperForm(epsilon=e,nu0=0.3,n0=d,nb=d); print('band', e,d, deutsch_band(mm), fmt(unstable_bands(mm,0.5,3)))
 # one damper degrading (floquet.damper_degradation)
 from groundres.linear import damper_degradation
 for name, m, (lo, hi) in [("light", LIGHT, (0.5, 3.0)),

@@ -10,7 +10,7 @@ import numpy as np
 from groundres import get_example
 from groundres.nonlinear import trace_branches
 from groundres.timedomain import compare_df
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.timedomain import periodic_orbit
 from groundres.timedomain import periodic_branch
 from groundres.timedomain import basin_threshold
@@ -65,7 +65,7 @@ def branch_table():
     print("|---|---|---|---|---|---|---|---|")
     for name, w, idx, d, bounds in cases:
         t = time.perf_counter()
-        seed = limit_cycles(MODEL, w).cycles[idx]
+        seed = polynomial_cycles(MODEL, w).cycles[idx]
         b = periodic_branch(MODEL, seed, bounds, direction=d, ds=0.1, ds_max=0.8,
                             max_steps=400)
         dt = time.perf_counter() - t

@@ -13,7 +13,7 @@ import math
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from groundres import ModelError, Rotorcraft, get_example
+from groundres import ModelError, PaperForm, get_example
 from groundres.model import Example
 from groundres.io import dumps_model, load_model, save_model, shipped_model_path
 from groundres.paper import TONGUE1984
@@ -141,7 +141,7 @@ def test_per_blade_lag_dampers_make_a_dissimilar_rotor(tmp_path):
 @given(eps=st.floats(1e-3, 0.99), nu0=st.floats(0, 2), n0=st.floats(0, 1),
        nb=st.floats(0, 1), pb0=st.floats(0, 2), n=st.integers(2, 8))
 def test_round_trip_nondimensional(tmp_path_factory, eps, nu0, n0, nb, pb0, n):
-    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, n_blades=n)
+    model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, n_blades=n)
     ex = Example(name="rt", model=model, omega_range=(0.3, 5.0), source="test")
     path = tmp_path_factory.mktemp("rt") / "m.toml"
     assert load_model(save_model(ex, path)).model == model

@@ -35,7 +35,7 @@ def test_no_public_name_is_shadowed_by_a_submodule():
 
 # -- one result convention (house style, habit 3) ---------------------------------------
 #: Results the audit found without a ``status``: each must now carry one.
-AUDITED = ("PeriodicOrbit", "LimitCycles", "LcoResponse", "BranchDiagram", "Hysteresis",
+AUDITED = ("PeriodicOrbit", "PolynomialCycles", "PolynomialResponse", "BranchDiagram", "Hysteresis",
            "JunctionCurve", "PaperFit", "SweepResult", "BasinThreshold", "BatchResult")
 
 
@@ -94,11 +94,11 @@ def test_every_result_carries_a_status_with_success_and_message():
 
 def test_a_result_instance_has_the_declared_types():
     """Oracle: habit 3, on instances (the annotations above are only promises)."""
-    from groundres import Status, get_example, limit_cycles
+    from groundres import Status, get_example, polynomial_cycles
     from groundres.numerics.spectra import envelope
 
     ex = get_example("tongue1984")
-    for res in (limit_cycles(ex.model, 2.0), envelope([0.0, 1.0], [0.0, 0.0])):
+    for res in (polynomial_cycles(ex.model, 2.0), envelope([0.0, 1.0], [0.0, 0.0])):
         assert isinstance(res.status, Status)
         assert type(res.success) is bool and isinstance(res.message, str)
         assert res.success is res.status.success

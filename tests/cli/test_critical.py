@@ -16,7 +16,7 @@ from numpy.polynomial import polynomial as P
 from groundres.cli import main
 from groundres.nonlinear import branch_junction
 from groundres.nonlinear import frequency_polynomial
-from groundres.model import Rotorcraft
+from groundres.model import PaperForm
 
 
 def _run(capsys, *argv):
@@ -30,9 +30,9 @@ def test_json_output_and_n0_independence(capsys):
     assert rc == 0 and err == ""
     data = json.loads(out)
     assert {"nb_critical", "omega", "frequency"} <= set(data)
-    ref = branch_junction(Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0))
+    ref = branch_junction(PaperForm(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0))
     assert data["nb_critical"] == pytest.approx(ref.nb, rel=1e-12)
-    m = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=data["nb_critical"])
+    m = PaperForm(epsilon=0.2, nu0=0.3, n0=0.0, nb=data["nb_critical"])
     h = frequency_polynomial(m, data["omega"])[0]
     scale = np.abs(h).max() * (1 + data["frequency"]) ** 10
     assert abs(P.polyval(data["frequency"], P.polyder(h))) < 1e-9 * scale

@@ -12,7 +12,7 @@ import math
 
 import pytest
 
-from groundres import Rotorcraft
+from groundres import PaperForm
 from groundres.cli import main
 from groundres.model import HAMMOND_HYDRAULIC
 from groundres.nonlinear import lco_residual, residual_scale
@@ -30,7 +30,7 @@ def test_single_speed_json(capsys):
     status, out, err = _run(capsys, ARGS + ["--omega", "3.0", "--json"])
     assert status == 0 and err == ""
     data = json.loads(out)
-    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+    model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
     sols = data["solutions"]
     assert len(sols) >= 1 and data["counts"] == [len(sols)]
     assert data["model"]["epsilon"] == 0.2
@@ -98,7 +98,7 @@ def test_other_damper_law_and_lag_angle(capsys):
     assert status == 0 and data["model"]["damper"]["law"] == "reliefvalve"
     from groundres.model import ReliefValve
 
-    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.5,
+    model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.5,
                        damper=ReliefValve(3.0, 0.3, 0.4))
     assert data["solutions"]
     for s in data["solutions"]:

@@ -13,14 +13,14 @@ import sys
 import numpy as np
 import pytest
 
-from groundres import Rotorcraft, get_example
+from groundres import PaperForm, get_example
 from groundres.cli import main
 from groundres.linear import floquet_bands
 from groundres.linear import unstable_bands
 from groundres.model import rad_s_to_rpm
 
 ARGS = ["linear", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
-MODEL = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
 
 
 def _json(capsys, argv):
@@ -164,7 +164,7 @@ def test_floquet_plot_speed_axis_is_rpm_like_the_text():
     np.testing.assert_allclose(ax.lines[0].get_xdata(), [25 * 30 / np.pi, 30 * 30 / np.pi],
                                rtol=1e-12)
     assert "rpm" in ax.get_xlabel()
-    scaled = floquet_plot(floquet_response(Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04,
+    scaled = floquet_plot(floquet_response(PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04,
                                                       n_blades=2), [1.0]))
     assert "omega" in scaled.get_xlabel() and "rpm" not in scaled.get_xlabel()
 

@@ -8,7 +8,7 @@ Oracles (none computed by the code under test):
   for nb below a fold nb_f and none above (rest is linearly stable throughout). A
   disturbance above every cycle (x~ 10) with a bound below them (x~ 0.1) therefore
   ends on a cycle above the bound exactly when nb < nb_f. ``nb_f`` is found here by
-  bisection on the existence of :func:`groundres.nonlinear.cycles.limit_cycles`
+  bisection on the existence of :func:`groundres.nonlinear.polynomial.polynomial_cycles`
   (the closed-form polynomial route, independent of the equivalent linearisation
   the command uses). With nb ~ U(lo, hi): P = (nb_f - lo) / (hi - lo); each sample's
   outcome must be the describing function's at its nb, and, the first coordinate of
@@ -31,7 +31,7 @@ import xarray as xr
 from groundres.cli import main
 from groundres.io import load_model, shipped_model_path
 from groundres.nonlinear import equivalent
-from groundres.nonlinear.cycles import limit_cycles
+from groundres.nonlinear.polynomial import polynomial_cycles
 
 NB_LO, NB_HI, OMEGA = 0.043, 0.053, 4.0
 
@@ -48,11 +48,11 @@ def _tongue_file(tmp_path, extra=""):
 def _df_fold(model):
     """nb where the describing-function cycles at OMEGA disappear (bisection)."""
     lo, hi = 0.040, 0.050
-    assert limit_cycles(dataclasses.replace(model, nb=lo), OMEGA).cycles
-    assert not limit_cycles(dataclasses.replace(model, nb=hi), OMEGA).cycles
+    assert polynomial_cycles(dataclasses.replace(model, nb=lo), OMEGA).cycles
+    assert not polynomial_cycles(dataclasses.replace(model, nb=hi), OMEGA).cycles
     for _ in range(40):
         mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if limit_cycles(dataclasses.replace(model, nb=mid), OMEGA).cycles \
+        lo, hi = (mid, hi) if polynomial_cycles(dataclasses.replace(model, nb=mid), OMEGA).cycles \
             else (lo, mid)
     return 0.5 * (lo + hi)
 

@@ -11,7 +11,7 @@ import json
 import pytest
 
 from groundres.cli import main
-from groundres.model import Rotorcraft
+from groundres.model import PaperForm
 from groundres import simulate
 
 BASE = ["simulate", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
@@ -29,7 +29,7 @@ def test_json_matches_library(capsys):
     assert code == 0, err
     data = json.loads(out)
     assert {"amplitude", "frequency", "harmonics", "status"} <= set(data)
-    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+    model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
     ref = simulate(model, 2.0, 400.0, "lco:upper", rtol=1e-9, atol=1e-9 * 1e-3)
     assert data["status"] == ref.status.code == "periodic"
     assert data["amplitude"] == ref.amplitude

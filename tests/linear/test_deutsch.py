@@ -22,7 +22,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.optimize import brentq
 
-from groundres import ModelError, Rotorcraft
+from groundres import ModelError, PaperForm
 from groundres.linear import (deutsch_band, deutsch_comparison, deutsch_nb, deutsch_product,
                                resonance_speed)
 from groundres.linear import eigenvalues, unstable_bands
@@ -31,7 +31,7 @@ from groundres.linear import eigenvalues, unstable_bands
 @settings(max_examples=40, deadline=None)
 @given(st.floats(0.0, 0.9), st.floats(0.0, 0.95))
 def test_resonance_speed_solves_the_coalescence(nu0, pb0):
-    model = Rotorcraft(epsilon=0.05, nu0=nu0, n0=0.05, nb=0.05, pb0=pb0)
+    model = PaperForm(epsilon=0.05, nu0=nu0, n0=0.05, nb=0.05, pb0=pb0)
     w, wb = resonance_speed(model)
     f = lambda x: x - math.sqrt(pb0 ** 2 + nu0 ** 2 * x * x) - 1.0  # noqa: E731
     assert abs(w - brentq(f, 1.0, 1e3, xtol=1e-14)) < 1e-10 * w
@@ -39,7 +39,7 @@ def test_resonance_speed_solves_the_coalescence(nu0, pb0):
 
 
 def test_resonance_without_lag_spring():
-    model = Rotorcraft(epsilon=0.05, nu0=0.3, n0=0.05, nb=0.05)
+    model = PaperForm(epsilon=0.05, nu0=0.3, n0=0.05, nb=0.05)
     w, wb = resonance_speed(model)
     assert w == pytest.approx(1 / 0.7, rel=1e-14) and wb == pytest.approx(0.3 / 0.7, rel=1e-14)
     assert deutsch_product(model) == pytest.approx(0.05 * 0.7 / (8 * 0.3), rel=1e-14)
@@ -48,7 +48,7 @@ def test_resonance_without_lag_spring():
 def test_two_mode_equation_approaches_exact_roots():
     ratios = []
     for scale in (1.0, 0.25, 0.0625):
-        model = Rotorcraft(epsilon=0.04 * scale, nu0=0.3, n0=0.05 * math.sqrt(scale),
+        model = PaperForm(epsilon=0.04 * scale, nu0=0.3, n0=0.05 * math.sqrt(scale),
                            nb=0.07 * math.sqrt(scale))
         w, wb = resonance_speed(model)
         # ((a - 1) - i n0)((a - 1) - i nb) = -eps / (8 wb) at exact resonance
@@ -63,7 +63,7 @@ def test_two_mode_equation_approaches_exact_roots():
 
 
 def test_closed_form_error_vanishes_in_light_damping_limit():
-    base = Rotorcraft(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
+    base = PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
     _, wb = resonance_speed(base)
     t = np.array([0.04, 0.02, 0.01, 0.005])
     table = deutsch_comparison(base, t, np.sqrt(t / (8 * wb)))
@@ -81,20 +81,20 @@ def test_closed_form_error_vanishes_in_light_damping_limit():
 def test_two_mode_band_converges_to_exact_band():
     errs = []
     for e, d in ((0.02, 0.05), (0.005, 0.02), (0.001, 0.01)):
-        model = Rotorcraft(epsilon=e, nu0=0.3, n0=d, nb=d)
+        model = PaperForm(epsilon=e, nu0=0.3, n0=d, nb=d)
         lo, hi = deutsch_band(model)
         exact = unstable_bands(model, 0.5, 3.0)
         assert len(exact) == 1
         errs.append(max(abs(lo - exact[0].low), abs(hi - exact[0].high))
                     / (exact[0].high - exact[0].low))
     assert errs[0] > errs[1] > errs[2] and errs[2] < 0.02
-    stable = Rotorcraft(epsilon=0.001, nu0=0.3, n0=0.05, nb=0.05)
+    stable = PaperForm(epsilon=0.001, nu0=0.3, n0=0.05, nb=0.05)
     band = deutsch_band(stable)
     assert not band and not band.unstable and np.isnan(band.low)
 
 
 def test_bad_input():
     with pytest.raises(ModelError, match="nu0 must be < 1"):
-        resonance_speed(Rotorcraft(epsilon=0.1, nu0=1.2, n0=0.1, nb=0.1))
+        resonance_speed(PaperForm(epsilon=0.1, nu0=1.2, n0=0.1, nb=0.1))
     with pytest.raises(ModelError, match="n0 must be in"):
-        deutsch_nb(Rotorcraft(epsilon=0.1, nu0=0.3, n0=0.0, nb=0.1))
+        deutsch_nb(PaperForm(epsilon=0.1, nu0=0.3, n0=0.0, nb=0.1))

@@ -30,12 +30,12 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.optimize import linear_sum_assignment
 
-from groundres import ModelError, Rotorcraft, state_matrix
+from groundres import ModelError, PaperForm, state_matrix
 from groundres.linear import (MODE_LABELS, eigenvalues, linear_response, max_real_part,
                               stability_map, unstable_bands)
 
-MODEL = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
-LIGHT = Rotorcraft(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.05)
+MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+LIGHT = PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.05)
 
 params = st.fixed_dictionaries({
     "epsilon": st.floats(0.001, 0.9), "nu0": st.floats(0.0, 1.2), "n0": st.floats(0.0, 0.5),
@@ -45,7 +45,7 @@ params = st.fixed_dictionaries({
 @settings(max_examples=50, deadline=None)
 @given(params, st.floats(0.05, 8.0))
 def test_roots_equal_state_matrix_eigenvalues(p, w):
-    model = Rotorcraft(**p)
+    model = PaperForm(**p)
     roots = eigenvalues(model, w)
     eig = np.linalg.eigvals(state_matrix(model, w))
     cost = np.abs(roots[:, None] - eig[None, :])
@@ -56,7 +56,7 @@ def test_roots_equal_state_matrix_eigenvalues(p, w):
 @settings(max_examples=50, deadline=None)
 @given(params, st.floats(0.05, 8.0))
 def test_vieta_sum_of_roots(p, w):
-    model = Rotorcraft(**p)
+    model = PaperForm(**p)
     total = eigenvalues(model, w).sum()
     expected = -2 * (p["n0"] + p["nb"] * (2 - p["epsilon"])) / (1 - p["epsilon"])
     assert abs(total - expected) < 1e-8 * (1 + abs(w) ** 2)
@@ -66,7 +66,7 @@ def test_vieta_sum_of_roots(p, w):
 @given(params, st.floats(0.05, 8.0))
 def test_small_epsilon_decouples(p, w):
     p = dict(p, epsilon=1e-8)
-    model = Rotorcraft(**p)
+    model = PaperForm(**p)
     roots = eigenvalues(model, w)
     wb2 = float(model.omega_b2(w))
     nb = p["nb"]
@@ -88,7 +88,7 @@ def test_small_epsilon_decouples(p, w):
 @settings(max_examples=30, deadline=None)
 @given(st.floats(0.001, 0.9), st.floats(0.0, 1.2), st.floats(0.0, 1.5), st.floats(0.05, 8.0))
 def test_undamped_spectrum_is_symmetric(eps, nu0, pb0, w):
-    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=0.0, nb=0.0, pb0=pb0)
+    model = PaperForm(epsilon=eps, nu0=nu0, n0=0.0, nb=0.0, pb0=pb0)
     roots = eigenvalues(model, w)
     cost = np.abs(roots[:, None] + roots[None, :])
     i, j = linear_sum_assignment(cost)
@@ -111,7 +111,7 @@ def test_band_edges_are_sign_changes_to_1e_9(model):
 
 
 def test_narrow_band_between_grid_points_is_found():
-    model = Rotorcraft(epsilon=0.001, nu0=0.3, n0=0.01, nb=0.01)
+    model = PaperForm(epsilon=0.001, nu0=0.3, n0=0.01, nb=0.01)
     fine = unstable_bands(model, 0.5, 3.0)
     assert len(fine) == 1 and fine[0].high - fine[0].low < 0.1
     coarse = unstable_bands(model, 0.5, 3.0, n_grid=5)      # spacing 0.625

@@ -32,12 +32,12 @@ from hypothesis import assume, given, settings, strategies as st
 from scipy.integrate import solve_ivp
 from scipy.optimize import linear_sum_assignment
 
-from groundres import ModelError, Rotorcraft, get_example
+from groundres import ModelError, PaperForm, get_example
 from groundres.linear import (damper_degradation, floquet_bands, floquet_response, monodromy,
                                state_matrix_periodic, trace_integral)
 from groundres.linear import eigenvalues, unstable_bands
 
-LIGHT = Rotorcraft(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
+LIGHT = PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
 
 
 def _reference_real_parts(model, w):
@@ -50,7 +50,7 @@ def _reference_real_parts(model, w):
 @given(st.integers(3, 5), st.floats(0.01, 0.4), st.floats(0.1, 0.8), st.floats(0.0, 0.2),
        st.floats(0.0, 0.2), st.floats(0.0, 0.8), st.floats(0.2, 5.0))
 def test_identical_blades_match_multiblade(n, eps, nu0, n0, nb, pb0, w):
-    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, n_blades=n)
+    model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, n_blades=n)
     got = np.sort(floquet_response(model, [w]).exponents_real[0])
     assert np.abs(got - _reference_real_parts(model, w)).max() < 1e-9
 
@@ -103,7 +103,7 @@ def test_monodromy_matches_independent_integration(model, w):
 @given(st.integers(2, 5), st.floats(0.01, 0.45), st.floats(0.0, 0.8), st.floats(0.0, 0.3),
        st.lists(st.floats(0.0, 0.3), min_size=5, max_size=5), st.floats(0.2, 5.0))
 def test_liouville_formula(n, eps, nu0, n0, dampings, w):
-    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=0.1, n_blades=n,
+    model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=0.1, n_blades=n,
                        blade_damping=tuple(dampings[:n]))
     ref = trace_integral(model, w)
     # det Phi = exp(ref): below e^-25 the smallest multipliers are lost in the round-off

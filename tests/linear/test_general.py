@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from groundres import Rotorcraft, get_example
+from groundres import PaperForm, get_example
 from groundres.linear import (deutsch_product, floquet_bands, floquet_response, monodromy,
                               resonance_speed, trace_integral, unstable_bands)
 from groundres.linear.design import (failed_damper_study, stabilising_damping,
@@ -74,9 +74,9 @@ def test_liouville_on_a_dissimilar_xy_rotor():
 def test_paper_model_through_the_general_one():
     """Special case: every band of the paper's model equal through the general assembly."""
     for model in (get_example("tongue1984").model,
-                  Rotorcraft(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.05, pb0=0.5)):
+                  PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.05, pb0=0.5)):
         paper = unstable_bands(model, 0.3, 6.0)
-        general = unstable_bands(from_rotorcraft(model), 0.3, 6.0)
+        general = unstable_bands(GroundModel.from_paper(model), 0.3, 6.0)
         assert len(paper) == len(general) > 0
         for a, b in zip(paper, general):
             assert abs(a.low - b.low) < 1e-10 and abs(a.high - b.high) < 1e-10
@@ -153,8 +153,8 @@ def test_deutsch_light_damping_limits():
     """exact / Deutsch -> 1 as eps and the dampings shrink, for one and two directions."""
     errs = {1: [], 2: []}
     for t in (0.01, 0.0025):
-        base = Rotorcraft(epsilon=t, nu0=0.3, n0=np.sqrt(t / 8), nb=0.05)
-        g = from_rotorcraft(base)
+        base = PaperForm(epsilon=t, nu0=0.3, n0=np.sqrt(t / 8), nb=0.05)
+        g = GroundModel.from_paper(base)
         w_res, _ = resonance_speed(base)
         iso = GroundModel(fuselage=Fuselage(mass=np.eye(2), damping=2 * base.n0 * np.eye(2),
                                             stiffness=np.eye(2), hub=np.eye(2),

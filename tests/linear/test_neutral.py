@@ -22,7 +22,7 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings, strategies as st
 
-from groundres import Rotorcraft
+from groundres import PaperForm
 from groundres.linear import eigenvalues, unstable_bands
 from groundres.linear import (ab_coefficients, eq13_residuals, neutral_curve,
                                    neutral_nb, neutral_speeds, required_blade_damping)
@@ -67,7 +67,7 @@ params = st.fixed_dictionaries({
 @settings(max_examples=60, deadline=None)
 @given(params, st.floats(0.05, 8.0))
 def test_ab_match_sympy_derivation_and_printed_equation(p, w):
-    model = Rotorcraft(**p)
+    model = PaperForm(**p)
     a, b = ab_coefficients(model, w)
     ws2 = float(model.omega_s2(w))
     args = (w, p["nb"], p["n0"], p["epsilon"], ws2)
@@ -83,7 +83,7 @@ def test_ab_reproduce_delta_on_imaginary_axis(p, w, a):
     """-Re Delta(i a) = A(a^2), Im Delta(i a) = 2 a B(a^2) (Delta from multiblade)."""
     from groundres.model import determinant
 
-    model = Rotorcraft(**p)
+    model = PaperForm(**p)
     (a1, a2, a3, a4), (b1, b2, b3) = ab_coefficients(model, w)
     d = determinant(model, w, a)
     u = a * a
@@ -92,8 +92,8 @@ def test_ab_reproduce_delta_on_imaginary_axis(p, w, a):
     assert abs(d.imag - 2 * a * ((b1 * u + b2) * u + b3)) < 1e-11 * scale * (1 + a)
 
 
-LIGHT = Rotorcraft(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
-STRONG = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+LIGHT = PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
+STRONG = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
 
 
 @pytest.mark.parametrize("model", [LIGHT, STRONG, LIGHT.with_(pb0=0.4)])
@@ -134,7 +134,7 @@ def test_required_damping_is_the_stability_threshold(model):
 
 
 @pytest.mark.parametrize("model", [LIGHT, LIGHT.with_(nb=0.05, pb0=0.3), STRONG,
-                                   Rotorcraft(epsilon=0.04, nu0=0.25, n0=0.025, nb=0.04)])
+                                   PaperForm(epsilon=0.04, nu0=0.25, n0=0.025, nb=0.04)])
 def test_band_edges_by_the_papers_route(model):
     speeds, freqs = neutral_speeds(model, 0.3, 6.0)
     edges = [e for b in unstable_bands(model, 0.3, 6.0) for e in (b.low, b.high)]

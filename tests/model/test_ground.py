@@ -19,7 +19,7 @@ Oracles (each independent of what it checks):
 import numpy as np
 import pytest
 
-from groundres import ModelError, Rotorcraft, get_example, mck
+from groundres import ModelError, PaperForm, get_example, mck
 from groundres.model import Blade, Fuselage, GroundModel, Rotor, from_rotorcraft
 from groundres.timedomain import LINEAR, kernel_for, pack
 
@@ -129,8 +129,8 @@ def test_modal_form_has_the_physical_eigenvalues():
 
 def test_paper_model_matrices_are_eqs_7_to_9():
     """In the paper's coordinates (x~, eta~ = kappa n/2 zeta_1s, phi~ = kappa n/2 zeta_1c)."""
-    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, pb0=0.1, kappa=0.5, n_blades=4)
-    g = from_rotorcraft(model)
+    model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, pb0=0.1, kappa=0.5, n_blades=4)
+    g = GroundModel.from_paper(model)
     names = g.coordinate_names
     idx = [names.index(x) for x in ("x", "lag 1s", "lag 1c")]
     scale = np.diag([1.0, 1.0 / (model.kappa * 2.0), 1.0 / (model.kappa * 2.0)])

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from groundres import (Helicopter, ModelError, Rotorcraft, characteristic_poly,
+from groundres import (Helicopter, ModelError, PaperForm, characteristic_poly,
                        determinant, get_example, state_matrix)
 from groundres.model import blade_lag_angles
 
@@ -27,16 +27,16 @@ def test_bad_parameters_are_named(field, value, fragment):
     params = dict(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
     params[field] = value
     with pytest.raises(ModelError) as info:
-        Rotorcraft(**params)
+        PaperForm(**params)
     assert fragment in str(info.value)
 
 
 def test_n_blades_and_per_blade_damping_checked():
     with pytest.raises(ModelError, match=r"n_blades must be an integer in \[2, 100\], got 1"):
-        Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0, n_blades=1)
+        PaperForm(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0, n_blades=1)
     with pytest.raises(ModelError, match="one entry per blade"):
-        Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0, blade_damping=(0.1, 0.1))
-    m = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.1, blade_damping=(0.1, 0.1, 0.0, 0.1))
+        PaperForm(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.0, blade_damping=(0.1, 0.1))
+    m = PaperForm(epsilon=0.2, nu0=0.3, n0=0.0, nb=0.1, blade_damping=(0.1, 0.1, 0.0, 0.1))
     assert not m.is_isotropic
     with pytest.raises(ModelError, match="identical blades"):
         state_matrix(m, 1.0)
@@ -74,9 +74,9 @@ def test_hammond_groups_by_hand():
 @given(eps=st.floats(0.01, 0.9), nu0=st.floats(0.05, 0.9), n0=st.floats(0, 0.3),
        nb=st.floats(0, 0.3), pb0=st.floats(0, 1.0), kappa=st.floats(0.01, 10))
 def test_round_trip_dimensional(eps, nu0, n0, nb, pb0, kappa):
-    """Rotorcraft -> Helicopter -> Rotorcraft is the identity (property)."""
-    rc = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, kappa=kappa)
-    heli = Helicopter.from_rotorcraft(rc, total_mass=8000.0, p0=12.0, lag_inertia=1000.0,
+    """PaperForm -> Helicopter -> PaperForm is the identity (property)."""
+    rc = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, kappa=kappa)
+    heli = Helicopter.GroundModel.from_paper(rc, total_mass=8000.0, p0=12.0, lag_inertia=1000.0,
                                       blade_mass=90.0)
     back = heli.to_rotorcraft()
     for key in ("epsilon", "nu0", "n0", "nb", "pb0", "kappa"):
@@ -88,7 +88,7 @@ def test_round_trip_dimensional(eps, nu0, n0, nb, pb0, kappa):
        nb=st.floats(0, 0.3), w=st.floats(0.1, 8.0))
 def test_characteristic_poly_roots_are_eigenvalues(eps, nu0, n0, nb, w):
     """det(s^2 M + s C + K) roots == eigenvalues of the first-order matrix (independent)."""
-    rc = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb)
+    rc = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb)
     ev = np.linalg.eigvals(state_matrix(rc, w))
     coeffs = characteristic_poly(rc, w)
     assert coeffs[-1] == pytest.approx(1 - eps)

@@ -2,7 +2,7 @@
 
 Oracles:
 * independent methods: every continued branch crossing of a speed is an
-  enumerated cycle of :func:`groundres.nonlinear.cycles.limit_cycles` (polynomial roots of
+  enumerated cycle of :func:`groundres.nonlinear.polynomial.polynomial_cycles` (polynomial roots of
   the product-built h of lco, not the closed-form H continued here) and vice
   versa, on a grid of speeds that are not seeding speeds; tolerance 1e-9 in
   a~ after one Newton correction on lco's polynomial (the continuation points
@@ -23,14 +23,14 @@ from numpy.polynomial import polynomial as P
 from groundres.nonlinear import large_speed_asymptotics
 from groundres.nonlinear import curve_value, hysteresis, trace_branches
 from groundres.errors import ModelError
-from groundres.nonlinear import frequency_polynomial, limit_cycles
-from groundres.model import Rotorcraft
+from groundres.nonlinear import frequency_polynomial, polynomial_cycles
+from groundres.model import PaperForm
 from groundres.model import state_matrix
 from groundres.paper import TONGUE1984
 
 MODELS = {"nb0.2": TONGUE1984.with_(nb=0.2), "nb0.04": TONGUE1984,
           "nb0.036": TONGUE1984.with_(nb=0.036),
-          "other": Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.1)}
+          "other": PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.1)}
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +59,7 @@ def test_continuation_equals_enumeration(diagrams, name):
     model, d = MODELS[name], diagrams[name]
     assert d.success, d.message
     for w in np.linspace(0.517, 7.93, 57):
-        enum = np.sort([c.frequency for c in limit_cycles(model, w)])
+        enum = np.sort([c.frequency for c in polynomial_cycles(model, w)])
         cont = _crossings(model, d, w)
         assert cont.size == enum.size, (w, cont, enum)
         assert np.allclose(cont, enum, rtol=1e-9, atol=0), (w, cont, enum)
@@ -87,7 +87,7 @@ def test_folds_are_double_roots(diagrams, name):
         assert abs(P.polyval(f.frequency, h)) < 1e-8 * scale
         assert abs(P.polyval(f.frequency, P.polyder(h))) < 1e-8 * scale
         delta = 1e-4
-        counts = [len(limit_cycles(model, f.omega + s * delta)) for s in (-1, 1)]
+        counts = [len(polynomial_cycles(model, f.omega + s * delta)) for s in (-1, 1)]
         assert abs(counts[0] - counts[1]) == 2
 
 
@@ -114,7 +114,7 @@ def test_hysteresis_jumps():
     assert a.to_amplitude == 0.0 and np.isnan(a.to_frequency)
     assert np.linalg.eigvals(state_matrix(model, a.omega)).real.max() < 0
     # C -> D: D is the stable top-branch cycle at the same speed (enumeration)
-    top = max(limit_cycles(model, c.omega - 1e-6), key=lambda cy: cy.amplitude)
+    top = max(polynomial_cycles(model, c.omega - 1e-6), key=lambda cy: cy.amplitude)
     assert top.stable
     assert c.to_amplitude == pytest.approx(top.amplitude, rel=1e-4)
     assert c.to_frequency > c.from_frequency and c.to_amplitude > c.from_amplitude
@@ -122,17 +122,17 @@ def test_hysteresis_jumps():
 
 
 @pytest.mark.parametrize("model", [TONGUE1984, MODELS["other"],
-                                   Rotorcraft(epsilon=0.1, nu0=0.4, n0=0.05, nb=0.02)])
+                                   PaperForm(epsilon=0.1, nu0=0.4, n0=0.05, nb=0.02)])
 def test_asymptotics_against_enumeration(model):
     asy = large_speed_asymptotics(model)
     errs_c, errs_s = [], []
     for w in (1e2, 1e3, 1e4):
-        cyc = limit_cycles(model, w).cycles
+        cyc = polynomial_cycles(model, w).cycles
         unstable = [c for c in cyc if not c.stable]
         stable = [c for c in cyc if c.stable]
         assert unstable and stable
         errs_c.append(abs(unstable[0].amplitude * w / asy.unstable_constant - 1))
-        x2 = max(c.amplitude for c in limit_cycles(model, 2 * w) if c.stable)
+        x2 = max(c.amplitude for c in polynomial_cycles(model, 2 * w) if c.stable)
         errs_s.append(abs((x2 - stable[-1].amplitude) / w / asy.stable_slope - 1))
         assert unstable[0].frequency / w == pytest.approx(asy.unstable_ratio, rel=1e-3)
         assert stable[-1].frequency / w == pytest.approx(asy.stable_ratio, rel=1e-3)
@@ -155,10 +155,10 @@ from hypothesis import given, settings, strategies as st  # noqa: E402
        nb=st.floats(0.005, 0.3), pb0=st.sampled_from([0.0, 0.4]))
 def test_no_branch_missed_property(eps, nu0, n0, nb, pb0):
     """Random models: crossings of the traced branches == enumerated count (hypothesis)."""
-    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0)
+    model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0)
     d = trace_branches(model, (0.3, 8.0))
     for w in np.linspace(0.31, 7.97, 41):
-        n_enum = len(limit_cycles(model, w))
+        n_enum = len(polynomial_cycles(model, w))
         n_cont = sum(int(np.sum((b.omega[:-1] - w) * (b.omega[1:] - w) < 0))
                      for b in d.branches)
         assert n_cont == n_enum, (w, n_cont, n_enum)
@@ -167,12 +167,12 @@ def test_no_branch_missed_property(eps, nu0, n0, nb, pb0):
 def test_hysteresis_landing_on_the_lower_branch():
     """A case with fold A inside the linear band: B is a stable lower-branch cycle of
     lower frequency (the paper's Fig. 10 description), D one of higher frequency."""
-    model = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.005, nb=0.14)
+    model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.005, nb=0.14)
     hy = hysteresis(model, (0.5, 8.0))
     a, c = hy.jump_down, hy.jump_up
     assert a.omega > c.omega
     assert 0 < a.to_amplitude < a.from_amplitude and a.to_frequency < a.from_frequency
-    beyond = [cy for cy in limit_cycles(model, a.omega + 1e-6) if cy.stable]
+    beyond = [cy for cy in polynomial_cycles(model, a.omega + 1e-6) if cy.stable]
     assert any(abs(cy.amplitude - a.to_amplitude) < 1e-4 for cy in beyond)
     assert c.to_amplitude > c.from_amplitude and c.to_frequency > c.from_frequency
 
@@ -197,7 +197,7 @@ def test_subcritical_band_edges_are_jumps_up_from_rest(tmp_path):
     for j in edges:
         into = 1e-5 if j.direction == "increasing" else -1e-5
         assert max_real_part(ex.model, j.omega - into) < 0 < max_real_part(ex.model, j.omega + into)
-        stable = sorted(c.amplitude for c in limit_cycles(ex.model, j.omega + into).cycles
+        stable = sorted(c.amplitude for c in polynomial_cycles(ex.model, j.omega + into).cycles
                         if c.stable)
         assert stable and stable[0] > 0.1
         assert j.to_amplitude == pytest.approx(stable[0], rel=0.02)

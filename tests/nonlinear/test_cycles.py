@@ -30,13 +30,13 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.optimize import fsolve
 
-from groundres import ModelError, Rotorcraft, state_matrix
+from groundres import ModelError, PaperForm, state_matrix
 from groundres import numerics as K
 from groundres.model import Coulomb, DamperLaw, Linear, PowerLaw, Quadratic, ReliefValve
 from groundres.nonlinear import equivalent_damping
 from groundres.nonlinear import (frequency_polynomial, lag_amplitude, lco_jacobian, lco_residual,
-                           lco_response,
-                           limit_cycles, newton_lco, residual_scale)
+                           polynomial_response,
+                           polynomial_cycles, newton_lco, residual_scale)
 from groundres.model import affine_characteristic, mck
 
 SETS = [dict(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),
@@ -62,8 +62,8 @@ LAWS = [Quadratic(1.0), Coulomb(0.05), PowerLaw(0.8, 1.5), ReliefValve(3.0, 0.3,
 def test_every_solution_zeroes_f1_f2(law):
     total = 0
     for params in SETS[:3]:
-        model = Rotorcraft(**params, damper=law)
-        r = lco_response(model, np.linspace(0.4, 7.0, 23))
+        model = PaperForm(**params, damper=law)
+        r = polynomial_response(model, np.linspace(0.4, 7.0, 23))
         total += r.omega.size
         for w, x, a in zip(r.omega, r.amplitude, r.frequency):
             f = np.hypot(*lco_residual(model, w, x, a))
@@ -73,8 +73,8 @@ def test_every_solution_zeroes_f1_f2(law):
 
 def test_numeric_law_route_equals_closed_form_route():
     w = np.linspace(0.5, 6.0, 12)
-    fast = lco_response(Rotorcraft(**SETS[0]), w)
-    slow = lco_response(Rotorcraft(**SETS[0], damper=SlowQuadratic()), w)
+    fast = polynomial_response(PaperForm(**SETS[0]), w)
+    slow = polynomial_response(PaperForm(**SETS[0], damper=SlowQuadratic()), w)
     assert np.array_equal(fast.speed_index, slow.speed_index)
     assert np.allclose(slow.amplitude, fast.amplitude, rtol=1e-11, atol=0)
     assert np.array_equal(slow.stable, fast.stable)
@@ -95,8 +95,8 @@ def test_frequencies_against_multiprecision():
     mp.mp.dps = 40
     worst = 0.0
     for params in SETS:
-        model = Rotorcraft(**params)
-        r = lco_response(model, np.linspace(0.5, 8.0, 9))
+        model = PaperForm(**params)
+        r = polynomial_response(model, np.linspace(0.5, 8.0, 9))
         for w, a in zip(r.omega, r.frequency):
             def h(x):
                 r0 = _mp_delta(model, w, x, 0)
@@ -108,9 +108,9 @@ def test_frequencies_against_multiprecision():
 
 @pytest.mark.parametrize("params", SETS, ids=lambda p: f"eps{p['epsilon']}-nb{p['nb']}")
 def test_none_missed_by_newton_from_a_grid(params):
-    model = Rotorcraft(**params)
+    model = PaperForm(**params)
     for w in (0.9, 1.6, 2.5, 4.0):
-        known = limit_cycles(model, w)
+        known = polynomial_cycles(model, w)
         for x0 in np.geomspace(0.005, 20.0, 6):
             for a0 in np.linspace(0.3, 0.9 * w + 1.0, 6):
                 res = newton_lco(model, w, x0, a0, maxiter=40)
@@ -121,9 +121,9 @@ def test_none_missed_by_newton_from_a_grid(params):
 
 
 def test_none_missed_by_fsolve_from_a_grid():
-    model = Rotorcraft(**SETS[1])
+    model = PaperForm(**SETS[1])
     for w in np.linspace(1.2, 2.4, 5):
-        known = limit_cycles(model, w)
+        known = polynomial_cycles(model, w)
         for x0 in np.geomspace(0.01, 5.0, 5):
             for a0 in np.linspace(0.6, 1.8, 5):
                 sol, info, ier, _ = fsolve(lambda z: lco_residual(model, w, z[0], z[1]),
@@ -135,7 +135,7 @@ def test_none_missed_by_fsolve_from_a_grid():
 
 @pytest.mark.parametrize("law", LAWS[:4], ids=lambda l: type(l).__name__)
 def test_jacobian_against_finite_differences(law):
-    model = Rotorcraft(**SETS[0], damper=law)
+    model = PaperForm(**SETS[0], damper=law)
     for w, x, a in [(1.3, 0.7, 0.9), (3.0, 2.5, 1.9), (0.8, 0.05, 0.7)]:
         jac = lco_jacobian(model, w, x, a)
         fd = np.empty((2, 2))
@@ -147,8 +147,8 @@ def test_jacobian_against_finite_differences(law):
 
 
 def test_newton_from_near_a_cycle_and_its_failures():
-    model = Rotorcraft(**SETS[0])
-    for cyc in limit_cycles(model, 3.0):
+    model = PaperForm(**SETS[0])
+    for cyc in polynomial_cycles(model, 3.0):
         res = newton_lco(model, 3.0, 1.05 * cyc.amplitude, 0.98 * cyc.frequency)
         assert res.success and res.message == "converged" and res.iterations < 15
         assert res.amplitude == pytest.approx(cyc.amplitude, rel=1e-10)
@@ -167,8 +167,8 @@ def _critical_eigenvalue(model, w, c, a):
 
 @pytest.mark.parametrize("params", SETS[:3], ids=lambda p: f"eps{p['epsilon']}-nb{p['nb']}")
 def test_growth_slope_against_state_matrix_eigenvalues(params):
-    model = Rotorcraft(**params)
-    r = lco_response(model, np.linspace(0.6, 6.0, 7))
+    model = PaperForm(**params)
+    r = polynomial_response(model, np.linspace(0.6, 6.0, 7))
     assert r.omega.size >= 4
     for w, a, x, slope, other in zip(r.omega, r.frequency, r.amplitude, r.growth_slope,
                                      r.other_max_real):
@@ -188,7 +188,7 @@ def test_hurwitz_test_agrees_with_eigenvalues():
     """Routh-Hurwitz on the deflated quartic vs its companion eigenvalues."""
     n = 0
     for params in SETS:
-        r = lco_response(Rotorcraft(**params), np.linspace(0.3, 8.0, 300))
+        r = polynomial_response(PaperForm(**params), np.linspace(0.3, 8.0, 300))
         assert np.array_equal(r.others_stable, r.other_max_real < 0)
         assert np.array_equal(r.stable, (r.growth_slope < 0) & (r.other_max_real < 0))
         n += r.omega.size
@@ -197,8 +197,8 @@ def test_hurwitz_test_agrees_with_eigenvalues():
 
 def test_stability_flips_exactly_where_the_jacobian_is_singular():
     """det J = -|Delta_s(i a)|^2 * growth_slope (Loeb's criterion and the fold condition)."""
-    model = Rotorcraft(**SETS[1])
-    r = lco_response(model, np.linspace(0.6, 4.0, 40))
+    model = PaperForm(**SETS[1])
+    r = polynomial_response(model, np.linspace(0.6, 4.0, 40))
     for w, a, x, slope in zip(r.omega, r.frequency, r.amplitude, r.growth_slope):
         r0, r1 = affine_characteristic(model, w)
         c = 2 * model.n0 + 8 * a * x / (3 * np.pi)
@@ -209,12 +209,12 @@ def test_stability_flips_exactly_where_the_jacobian_is_singular():
 
 def _triple_region_labels(model, speeds):
     """Labels at every speed with three cycles; each count change is refined 400x."""
-    coarse = lco_response(model, speeds)
+    coarse = polynomial_response(model, speeds)
     grids = [speeds] + [np.linspace(speeds[max(i - 1, 0)], speeds[min(i + 2, speeds.size - 1)],
                                     400) for i in np.nonzero(np.diff(coarse.count))[0]]
     labels = []
     for grid in grids:
-        r = lco_response(model, grid)
+        r = polynomial_response(model, grid)
         for i in np.nonzero(r.count == 3)[0]:
             cyc = r.at(i).cycles
             if all(c.other_max_real < 0 for c in cyc):
@@ -234,7 +234,7 @@ def test_triple_valued_region_is_stable_unstable_stable(source):
     else:
         labels = []
         for nb in (0.2, 0.1, 0.05, 0.02):
-            model = Rotorcraft(epsilon=0.1, nu0=0.2, n0=0.02, nb=nb)
+            model = PaperForm(epsilon=0.1, nu0=0.2, n0=0.02, nb=nb)
             labels += _triple_region_labels(model, np.linspace(0.5, 4.0, 400))
         assert len(labels) >= 5
     assert all(lab == [True, False, True] for lab in labels)
@@ -242,8 +242,8 @@ def test_triple_valued_region_is_stable_unstable_stable(source):
 
 def test_labels_flip_across_a_fold():
     """Follow the count: where 1 cycle becomes 3 the two new ones are born with opposite labels."""
-    model = Rotorcraft(epsilon=0.1, nu0=0.2, n0=0.02, nb=0.1)
-    r = lco_response(model, np.linspace(1.6, 2.0, 4001))
+    model = PaperForm(epsilon=0.1, nu0=0.2, n0=0.02, nb=0.1)
+    r = polynomial_response(model, np.linspace(1.6, 2.0, 4001))
     c = r.count
     births = np.nonzero(np.diff(c) == 2)[0]
     assert births.size >= 1
@@ -278,8 +278,8 @@ def test_close_pairs_neither_lost_nor_duplicated(root, gap, kind):
 
 def test_agrees_with_degree10_roots_and_no_duplicates():
     for params in SETS:
-        model = Rotorcraft(**params)
-        r = lco_response(model, np.linspace(0.5, 8.0, 60))
+        model = PaperForm(**params)
+        r = polynomial_response(model, np.linspace(0.5, 8.0, 60))
         for i, w in enumerate(r.speeds):
             h, r0a, r1a = frequency_polynomial(model, w)
             roots = np.polynomial.polynomial.polyroots(np.trim_zeros(h, "b"))
@@ -292,8 +292,8 @@ def test_agrees_with_degree10_roots_and_no_duplicates():
 
 
 def test_mode_is_a_null_vector():
-    model = Rotorcraft(**SETS[0])
-    for cyc in limit_cycles(model, 3.5):
+    model = PaperForm(**SETS[0])
+    for cyc in polynomial_cycles(model, 3.5):
         m, d, k = mck(model, 3.5, cyc.c_total)
         a = cyc.frequency
         z = -a * a * m + 1j * a * d + k
@@ -302,29 +302,29 @@ def test_mode_is_a_null_vector():
 
 
 def test_linear_damper_has_no_isolated_cycles_and_says_so():
-    model = Rotorcraft(**SETS[0], damper=Linear(0.1))
-    s = limit_cycles(model, 1.5)
+    model = PaperForm(**SETS[0], damper=Linear(0.1))
+    s = polynomial_cycles(model, 1.5)
     assert len(s) == 0 and "no isolated limit cycles" in s.message
 
 
 def test_results_and_bad_input():
-    model = Rotorcraft(**SETS[0])
-    s = limit_cycles(model, 3.0)
+    model = PaperForm(**SETS[0])
+    s = polynomial_cycles(model, 3.0)
     amps = [c.amplitude for c in s]
     assert amps == sorted(amps) and s.to_dict()["solutions"][0]["omega"] == 3.0
-    r = lco_response(model, [1.0, 3.0])
+    r = polynomial_response(model, [1.0, 3.0])
     assert r.at(1).cycles[0].amplitude == s.cycles[0].amplitude
     assert len(r.to_dict()["solutions"]) == r.omega.size
     frame = r.to_dataframe()
     assert len(frame) == r.omega.size and frame["amplitude"].iloc[-1] == r.amplitude[-1]
     with pytest.raises(ModelError, match="omega must be finite and in"):
-        lco_response(model, [1.0, -2.0])
-    odd = Rotorcraft(**SETS[0], blade_damping=(0.04, 0.04, 0.0, 0.04))
+        polynomial_response(model, [1.0, -2.0])
+    odd = PaperForm(**SETS[0], blade_damping=(0.04, 0.04, 0.0, 0.04))
     with pytest.raises(ModelError, match="identical blades"):
-        limit_cycles(odd, 2.0)
-    two = Rotorcraft(**SETS[0], n_blades=2)
+        polynomial_cycles(odd, 2.0)
+    two = PaperForm(**SETS[0], n_blades=2)
     with pytest.raises(ModelError, match="n_blades must be >= 3"):
-        limit_cycles(two, 2.0)
+        polynomial_cycles(two, 2.0)
     with pytest.raises(ModelError, match="n_blades must be >= 3"):
         lco_residual(two, 2.0, 1.0, 1.0)
 
@@ -334,47 +334,47 @@ def test_results_and_bad_input():
        nb=st.floats(0.005, 0.3), w=st.floats(0.3, 8.0))
 def test_random_models_residual_and_newton_return(eps, nu0, n0, nb, w):
     """Property: each cycle solves f1 = f2 = 0 and Newton started 2% off returns to it."""
-    model = Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=nb)
-    for cyc in limit_cycles(model, w):
+    model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb)
+    for cyc in polynomial_cycles(model, w):
         x, a = cyc.amplitude, cyc.frequency
         assert np.hypot(*lco_residual(model, w, x, a)) <= 1e-10 * residual_scale(model, w, x, a)
         res = newton_lco(model, w, 1.02 * x, 0.999 * a)
         if res.success:                  # may go to a neighbour on a near-fold; then it is known
             assert any(abs(c.frequency / res.frequency - 1) < 1e-8
-                       for c in limit_cycles(model, w))
+                       for c in polynomial_cycles(model, w))
 
 
 def test_count_does_not_flicker_at_a_fold():
     """Within 1e-6 of a fold the number of cycles changes once (no lost or doubled root)."""
-    model = Rotorcraft(epsilon=0.1, nu0=0.2, n0=0.02, nb=0.1)
+    model = PaperForm(epsilon=0.1, nu0=0.2, n0=0.02, nb=0.1)
     lo, hi = 1.6, 2.0
-    r = lco_response(model, np.linspace(lo, hi, 801))
+    r = polynomial_response(model, np.linspace(lo, hi, 801))
     i = np.nonzero(np.diff(r.count) == 2)[0][0]
     lo, hi = r.speeds[i], r.speeds[i + 1]
     n_lo, n_hi = r.count[i], r.count[i + 1]
     for _ in range(40):                                     # bisect the fold speed
         mid = 0.5 * (lo + hi)
-        if len(limit_cycles(model, mid)) == n_lo:
+        if len(polynomial_cycles(model, mid)) == n_lo:
             lo = mid
         else:
             hi = mid
-    fine = lco_response(model, np.linspace(lo - 1e-6, hi + 1e-6, 301)).count
+    fine = polynomial_response(model, np.linspace(lo - 1e-6, hi + 1e-6, 301)).count
     assert set(np.unique(fine)) == {n_lo, n_hi}
     assert np.count_nonzero(np.diff(fine)) == 1
     # 1e-12 .. 1e-8 from the fold the merging roots are 1e-6 .. 1e-4 apart (relative):
     # the close-pair branch of the root finder decides them
     dist = np.geomspace(1e-12, 1e-8, 9) * (1 + hi)
-    assert np.all(lco_response(model, lo - dist).count == n_lo)
-    assert np.all(lco_response(model, hi + dist).count == n_hi)
+    assert np.all(polynomial_response(model, lo - dist).count == n_lo)
+    assert np.all(polynomial_response(model, hi + dist).count == n_hi)
 
 
 def test_lag_amplitude_against_sampled_blade_angles():
     """Closed form vs max |xi_k| of ``model.blade_lag_angles`` over a long time (oracle)."""
     from groundres.model import blade_lag_angles
 
-    model = Rotorcraft(**SETS[0], kappa=0.4)
+    model = PaperForm(**SETS[0], kappa=0.4)
     w = 3.5
-    for cyc in limit_cycles(model, w):
+    for cyc in polynomial_cycles(model, w):
         tau = np.linspace(0.0, 3000.0, 400_001)
         rot = np.exp(1j * cyc.frequency * tau)
         eta = (cyc.mode[1] * rot).real / model.kappa
@@ -384,14 +384,14 @@ def test_lag_amplitude_against_sampled_blade_angles():
         assert np.abs(xi).max() <= bound * (1 + 1e-12)
         assert np.abs(xi).max() >= bound * (1 - 5e-3)
     with pytest.raises(ModelError, match="kappa"):
-        lag_amplitude(Rotorcraft(**SETS[0]), cyc.mode)
+        lag_amplitude(PaperForm(**SETS[0]), cyc.mode)
 
 
 def test_large_speeds_stay_accurate_and_unstable_branch_goes_like_one_over_omega():
     """Paper, Fig. 12: the unstable locus behaves like X~ ~ 1/omega~; residuals up to 1e4."""
-    model = Rotorcraft(**SETS[0])
+    model = PaperForm(**SETS[0])
     w = np.geomspace(10.0, 1e4, 13)
-    r = lco_response(model, w)
+    r = polynomial_response(model, w)
     assert np.all(r.count == 2)
     for ww, x, a in zip(r.omega, r.amplitude, r.frequency):
         assert np.hypot(*lco_residual(model, ww, x, a)) <= 1e-12 * residual_scale(model, ww, x, a)

@@ -15,7 +15,7 @@ from scipy.integrate import quad
 
 from groundres.io import load_model, shipped_model_path
 from groundres.model.dampers import Elastomer, Quadratic, ReliefValve
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.nonlinear.equivalent import equivalent_coefficients, equivalent_cycles
 
 
@@ -27,7 +27,7 @@ def tongue():
 @pytest.mark.parametrize("omega", [1.2, 5.0])
 def test_paper_model_equals_describing_function(tongue, omega):
     el = equivalent_cycles(tongue, omega)
-    df = limit_cycles(tongue, omega)
+    df = polynomial_cycles(tongue, omega)
     assert len(el.cycles) == len(df.cycles) >= 1
     for a, b in zip(el.cycles, df.cycles):
         assert a.scale == pytest.approx(b.amplitude, rel=1e-10)
@@ -37,7 +37,7 @@ def test_paper_model_equals_describing_function(tongue, omega):
 
 def test_paper_model_no_cycle_where_none(tongue):
     assert equivalent_cycles(tongue, 3.0).cycles == ()
-    assert limit_cycles(tongue, 3.0).cycles == ()
+    assert polynomial_cycles(tongue, 3.0).cycles == ()
 
 
 def test_one_frequency_is_the_closed_form_describing_function():

@@ -2,7 +2,7 @@
 
 Oracles and tolerance policy:
 
-* the paper's model as a GroundModel (``from_rotorcraft(tongue1984)``), where the
+* the paper's model as a GroundModel (``GroundModel.from_paper(tongue1984)``), where the
   equivalent linearisation is the describing function exactly: an independent
   route, the closed-form curve ``H(a~, omega~) = 0`` continued by
   :func:`groundres.nonlinear.branch_diagram`. Fold speeds to 1e-6 (measured
@@ -10,7 +10,7 @@ Oracles and tolerance policy:
   curve with the curve's amplitude ``X~(a~, omega~)`` (Eq. 24) to 1e-8 relative
   (the continuation's tolerance 1e-11 on scaled residuals), the Loeb stability
   label that of the cycle of the same frequency enumerated at that speed
-  (:func:`limit_cycles`, whose labels ``branch_diagram`` carries) away from the
+  (:func:`polynomial_cycles`, whose labels ``branch_diagram`` carries) away from the
   folds, and flipping at the folds only;
 * ``hammond1974_hydraulic`` (SI, two gear dampers): points of the continued
   branch equal :func:`equivalent_cycles` solved afresh at their speed (the scan
@@ -30,7 +30,7 @@ from groundres.linear import unstable_bands
 from groundres.model.examples import get_example
 from groundres.model.ground import from_rotorcraft
 from groundres.model.units import rpm_to_rad_s
-from groundres.nonlinear import branch_diagram, limit_cycles
+from groundres.nonlinear import branch_diagram, polynomial_cycles
 from groundres.nonlinear.curve import amplitude_on_curve
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.equivalent_continuation import equivalent_branches
@@ -40,7 +40,7 @@ from groundres.status import Status
 @pytest.fixture(scope="module")
 def paper():
     rc = gio.load_model(gio.shipped_model_path("tongue1984")).model
-    return rc, equivalent_branches(from_rotorcraft(rc), 0.5, 8.0, n_seeds=7, n_scan=100), branch_diagram(rc, (0.5, 8.0))
+    return rc, equivalent_branches(GroundModel.from_paper(rc), 0.5, 8.0, n_seeds=7, n_scan=100), branch_diagram(rc, (0.5, 8.0))
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +72,7 @@ def test_paper_points_lie_on_the_curve_with_its_labels(paper):
         for k in range(0, b.speed.size, 3):
             if folds.size and np.min(np.abs(folds - b.speed[k])) < 2e-3:
                 continue
-            df_cycles = limit_cycles(rc, float(b.speed[k])).cycles
+            df_cycles = polynomial_cycles(rc, float(b.speed[k])).cycles
             c = min(df_cycles, key=lambda c: abs(c.frequency - b.frequency[k]))
             assert c.frequency == pytest.approx(b.frequency[k], rel=1e-8)
             assert b.stable[k] == c.stable, (b.speed[k], b.frequency[k])

@@ -15,12 +15,12 @@ import numpy as np
 
 from groundres import get_example
 from groundres.linear import linear_response
-from groundres.nonlinear import hysteresis, lco_response, limit_cycles
+from groundres.nonlinear import hysteresis, polynomial_response, polynomial_cycles
 
 
 def walk(model, grid):
     """``(direction, omega)`` of every jump met walking the grid up and down."""
-    lco = lco_response(model, grid)
+    lco = polynomial_response(model, grid)
     growth = linear_response(model, grid).critical.real
     states = []
     for i in range(grid.size):
@@ -70,7 +70,7 @@ def test_fold_jumps_of_the_paper_set_match_the_walk_and_the_enumeration():
         amp = j.from_amplitude
 
         def near(w):
-            return [c for c in limit_cycles(model, w).cycles
+            return [c for c in polynomial_cycles(model, w).cycles
                     if c.stable and abs(c.amplitude - amp) < 0.2 * amp + 0.01]
         side = -1 if j.direction == "increasing" else 1
         assert near(j.omega + side * 1e-4), j

@@ -21,12 +21,12 @@ from numpy.polynomial import polynomial as P
 from groundres.nonlinear import trace_branches
 from groundres.nonlinear import branch_junction, junction_curve
 from groundres.nonlinear import frequency_polynomial
-from groundres.model import Rotorcraft
+from groundres.model import PaperForm
 from groundres.paper import TONGUE1984
 
-CASES = [TONGUE1984, Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),
-         Rotorcraft(epsilon=0.1, nu0=0.45, n0=0.05, nb=0.1),
-         Rotorcraft(epsilon=0.05, nu0=0.3, n0=0.01, nb=0.04, pb0=0.3)]
+CASES = [TONGUE1984, PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),
+         PaperForm(epsilon=0.1, nu0=0.45, n0=0.05, nb=0.1),
+         PaperForm(epsilon=0.05, nu0=0.3, n0=0.01, nb=0.04, pb0=0.3)]
 
 
 @pytest.mark.parametrize("model", CASES)

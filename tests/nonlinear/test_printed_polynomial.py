@@ -33,7 +33,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from groundres import Rotorcraft
+from groundres import PaperForm
 from groundres.nonlinear import lco_residual
 from groundres.model import affine_characteristic
 
@@ -122,7 +122,7 @@ def test_printed_eq11_coupling_is_inconsistent_with_the_printed_polynomial():
 def test_package_determinant_equals_the_derivation(derived):
     """``affine_characteristic`` and ``lco_residual`` against the sympy determinant."""
     re, im = derived
-    model = Rotorcraft(epsilon=0.23, nu0=0.37, n0=0.031, nb=0.057, pb0=0.2)
+    model = PaperForm(epsilon=0.23, nu0=0.37, n0=0.031, nb=0.057, pb0=0.2)
     omega, amp, freq = 1.7, 0.83, 1.13
     subs = {a: freq, X: amp, nb: model.nb, n0: model.n0, w: omega, eps: model.epsilon,
             ws2: float(model.omega_s2(omega))}

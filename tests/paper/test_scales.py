@@ -13,7 +13,7 @@ import pytest
 
 from scipy.optimize import minimize_scalar
 
-from groundres.nonlinear import branch_diagram, limit_cycles
+from groundres.nonlinear import branch_diagram, polynomial_cycles
 
 from groundres.model import hammond1974_helicopter
 from groundres.paper import infer_scales, peak_response
@@ -39,7 +39,7 @@ def test_peak_response_is_the_branch_maximum():
     w0 = float(branch.omega[np.argmax(branch.amplitude)])
 
     def minus_amplitude(w):
-        return -max((c.amplitude for c in limit_cycles(model, float(w)).cycles), default=0.0)
+        return -max((c.amplitude for c in polynomial_cycles(model, float(w)).cycles), default=0.0)
 
     best = minimize_scalar(minus_amplitude, bounds=(w0 - 0.05, w0 + 0.05), method="bounded",
                            options={"xatol": 1e-7})

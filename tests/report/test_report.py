@@ -5,7 +5,7 @@ paper's "between 0.036 and 0.037"; (ii) independent methods: the unstable
 band edges against sign changes of the largest real root of the
 characteristic polynomial (numpy.roots on a fine grid, tolerance one grid
 step); the jump speed placed on a fold against direct enumeration of the
-limit cycles (``lco.limit_cycles``) just below and above it (the stable cycle
+limit cycles (``lco.polynomial_cycles``) just below and above it (the stable cycle
 exists below and not above); the closed-form peak blade lag angle against
 sampling ``model.blade_lag_angles`` over time (rel. 1e-3, sampling error); the
 metre conversion against ``Helicopter.fuselage_m`` and the lag damper of nb~ against
@@ -24,7 +24,7 @@ import pytest
 
 from groundres import characteristic_poly, get_example
 from groundres.cli import main
-from groundres.nonlinear import limit_cycles, lco_response
+from groundres.nonlinear import polynomial_cycles, polynomial_response
 from groundres.model import blade_lag_angles
 from groundres.report import SECTIONS, build_report, write_report
 from groundres.report import Units
@@ -71,7 +71,7 @@ def test_dimensional_units_against_independent_conversions():
     ex = get_example("hammond1974_x")
     model = ex.model.with_(nb=0.01, n0=0.02)        # damper degraded: cycles exist
     u = Units(ex.helicopter)
-    lco = lco_response(model, np.linspace(1.0, 3.0, 20))
+    lco = polynomial_response(model, np.linspace(1.0, 3.0, 20))
     k = int(np.argmax(lco.amplitude))
     mode, a, w = lco.mode[k], lco.frequency[k], lco.omega[k]
     t = np.linspace(0, 400 * 2 * np.pi / a, 200_001)
@@ -222,7 +222,7 @@ def test_jump_up_at_a_subcritical_band_edge(tmp_path):
     assert len(ups) == 1 and ups[0]["where"] == "band edge", rep.summary["lco"]["jumps"]
     w = ups[0]["omega"]
     assert max_real_part(ex.model, w - 1e-4) < 0 < max_real_part(ex.model, w + 1e-4)
-    stable = [c.amplitude for c in limit_cycles(ex.model, w + 1e-4).cycles if c.stable]
+    stable = [c.amplitude for c in polynomial_cycles(ex.model, w + 1e-4).cycles if c.stable]
     assert stable and min(stable) > 0.1
     assert ups[0]["to_amplitude"] == pytest.approx(min(stable), rel=0.05)
     assert "Lag angles beyond about 30 deg" in rep.html

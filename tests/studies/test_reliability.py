@@ -43,7 +43,7 @@ from groundres.errors import ModelError
 from groundres.io import load_model, shipped_model_path
 from groundres.linear import growth_rate
 from groundres.linear.floquet import floquet_max_real
-from groundres.model.ground import as_ground
+from groundres.model.ground import as_model
 from groundres.model.units import rpm_to_rad_s
 from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
 from groundres.studies import reliability as rel
@@ -64,7 +64,7 @@ def _lag_growth(ground, c, w):
 
 
 def test_one_normal_parameter_matches_the_normal_cdf_at_the_boundary(hammond):
-    ground = as_ground(hammond.general, linear=True)
+    ground = as_model(hammond.general, linear=True)
     c_star = brentq(lambda c: _lag_growth(ground, c, W250), 10.0, 4067.5, xtol=1e-10)
     mu, sigma = 1.05 * c_star, 0.1 * c_star
     grid = np.linspace(mu - 8.3 * sigma, mu + 8.3 * sigma, 41)
@@ -80,7 +80,7 @@ def test_one_normal_parameter_matches_the_normal_cdf_at_the_boundary(hammond):
 
 
 def test_failed_dampers_give_one_minus_the_survival_probability(hammond):
-    ground = as_ground(hammond.general, linear=True)
+    ground = as_model(hammond.general, linear=True)
     assert growth_rate(ground, W250) < 0
     for pattern in itertools.product((0, 1), repeat=4):
         if any(pattern):
@@ -326,17 +326,17 @@ def test_limit_cycle_risk_of_a_disturbance_against_the_describing_function_thres
     an unstable describing-function cycle (the threshold a_u(nb)) below a stable one
     (above x~ 1.9) for every nb of the range. A disturbance of x~ 0.4 with a bound of
     x~ 1 ends on the stable cycle exactly when a_u(nb) < 0.4, i.e. nb < nb*, nb* found
-    here by Brent's method on :func:`groundres.nonlinear.cycles.limit_cycles` (the
+    here by Brent's method on :func:`groundres.nonlinear.polynomial.polynomial_cycles` (the
     closed-form polynomial route, independent of the equivalent linearisation under
     test). Oracle: each sample's outcome is the describing function's, and the count
     over 4 scrambled Sobol' points (one per quarter of the range) is floor or ceil of
     4 P, P = (nb* - 0.02) / 0.03."""
-    from groundres.nonlinear.cycles import limit_cycles
+    from groundres.nonlinear.polynomial import polynomial_cycles
 
     example = load_model(shipped_model_path("tongue1984"))
 
     def df(nb):
-        return limit_cycles(dataclasses.replace(example.model, nb=nb), 5.0).cycles
+        return polynomial_cycles(dataclasses.replace(example.model, nb=nb), 5.0).cycles
 
     for nb in (0.02, 0.05):
         assert [c.stable for c in df(nb)] == [False, True] and df(nb)[1].amplitude > 1.9

@@ -3,7 +3,7 @@
 Oracles: (i) independent methods per point: the ``linear`` sweep's growth rate
 against the roots of the characteristic polynomial ``Delta(s, 2 n0)``
 (numpy.roots, not the state-matrix eigenvalues the sweep uses), the ``lco``
-sweep against direct calls of ``nonlinear.cycles.limit_cycles`` (identity: the sweep must
+sweep against direct calls of ``nonlinear.polynomial.polynomial_cycles`` (identity: the sweep must
 not alter what it stores); tolerance 1e-9 relative (root-finding round-off).
 (ii) Properties: the result does not depend on the chunk size (hypothesis);
 an interrupted-then-resumed sweep is identical to an uninterrupted one and
@@ -25,7 +25,7 @@ from hypothesis import given, settings, strategies as st
 
 from groundres import ModelError, characteristic_poly, get_example
 from groundres.errors import ConvergenceError
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.studies import STATUS, make_spec
 from groundres.studies import ANALYSES, Analysis, Variable
 from groundres.studies import ChunkStore, load_sweep, run_sweep, spec_from_dict, sweep
@@ -53,7 +53,7 @@ def test_lco_sweep_stores_every_cycle_by_solution_index():
     assert ds["amplitude"].dims == ("nb", "omega", "solution")
     for nb in (0.04, 0.1):
         for k, w in enumerate(OMEGA):
-            cycles = limit_cycles(EX.model.with_(nb=nb), w).cycles
+            cycles = polynomial_cycles(EX.model.with_(nb=nb), w).cycles
             row = ds.sel(nb=nb).isel(omega=k)
             assert int(row["n_solutions"]) == len(cycles)
             np.testing.assert_allclose(row["amplitude"].values[: len(cycles)],

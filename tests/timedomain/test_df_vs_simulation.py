@@ -115,9 +115,9 @@ def test_figA1_fundamental_unchanged_by_blade_nonlinearities():
 
     ex = get_example("tongue1984")
     omega = 0.75 * ex.omega_range[1]
-    from groundres.nonlinear import limit_cycles
+    from groundres.nonlinear import polynomial_cycles
 
-    cyc = limit_cycles(ex.model, omega).cycles[-1]
+    cyc = polynomial_cycles(ex.model, omega).cycles[-1]
     # kappa such that the blade lag amplitude (2/n)|eta~|/kappa is 0.3 rad
     model = ex.model.with_(kappa=2.0 / ex.model.n_blades * abs(cyc.mode[1]) / 0.3)
     a2 = harmonic_content(model, omega, equations="blades2", settle=1500.0)
@@ -136,13 +136,13 @@ def test_df_predicts_cycles_the_exact_equations_do_not_have():
     # Explicit model (the tongue1984 set as fitted on 2026-12-12): between the DF
     # fold of the right branch (3.05) and the exact fold (3.23) the DF predicts a
     # stable and an unstable cycle; the exact equations have neither.
-    from groundres import Rotorcraft
-    from groundres.nonlinear import limit_cycles
+    from groundres import PaperForm
+    from groundres.nonlinear import polynomial_cycles
     from groundres.timedomain import df_seed
     from groundres.timedomain import mbc_params
 
-    model = Rotorcraft(epsilon=0.03974191, nu0=0.24673004, n0=0.02477575, nb=0.04)
-    cycles = limit_cycles(model, 3.1).cycles
+    model = PaperForm(epsilon=0.03974191, nu0=0.24673004, n0=0.02477575, nb=0.04)
+    cycles = polynomial_cycles(model, 3.1).cycles
     assert [c.stable for c in cycles] == [False, True]
     assert not any(o.success for o in periodic_orbit(model, 3.1))
     y0, _ = df_seed(cycles[1])

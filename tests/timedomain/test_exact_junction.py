@@ -30,7 +30,7 @@ import json
 import numpy as np
 import pytest
 
-from groundres import Rotorcraft, Status, get_example
+from groundres import PaperForm, Status, get_example
 from groundres.cli import main
 from groundres.numerics.shooting import variational_flow
 from groundres.numerics.singular import singular_point
@@ -42,7 +42,7 @@ from groundres.timedomain import (
 )
 
 DELTA = 2e-4          # 0.6 % of nb~; the continuation tells the two sides apart at 1e-4
-PAPER04 = Rotorcraft(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)
+PAPER04 = PaperForm(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)
 
 
 def test_generic_solver_finds_the_crossing_of_a_hyperbola():

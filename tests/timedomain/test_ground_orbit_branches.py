@@ -2,7 +2,7 @@
 
 Oracles and tolerance policy:
 
-* the paper's model as a GroundModel (``from_rotorcraft(tongue1984)``, the
+* the paper's model as a GroundModel (``GroundModel.from_paper(tongue1984)``, the
   individual coordinates' multiblade assembly) against the paper route
   (:func:`groundres.timedomain.orbit_branches.periodic_branch` on Eqs. 21-23,
   other equations assembly, other scaling of the unknowns): the fold of the upper
@@ -21,7 +21,7 @@ import groundres.io as gio
 from groundres.model.examples import get_example
 from groundres.model.ground import from_rotorcraft
 from groundres.model.units import rpm_to_rad_s
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.timedomain.ground_orbit_branches import ground_orbit_branch
 from groundres.timedomain.ground_orbits import ground_periodic_orbits
 from groundres.timedomain.orbit_branches import periodic_branch
@@ -29,8 +29,8 @@ from groundres.timedomain.orbit_branches import periodic_branch
 
 def test_paper_fold_equals_the_paper_route():
     rc = gio.load_model(gio.shipped_model_path("tongue1984")).model
-    g = from_rotorcraft(rc)
-    ref = periodic_branch(rc, limit_cycles(rc, 1.8).cycles[-1], (1.78, 1.9), direction=1.0)
+    g = GroundModel.from_paper(rc)
+    ref = periodic_branch(rc, polynomial_cycles(rc, 1.8).cycles[-1], (1.78, 1.9), direction=1.0)
     seed = max(ground_periodic_orbits(g, 1.8).converged, key=lambda o: o.amplitudes["x"])
     br = ground_orbit_branch(g, seed, (1.78, 1.9), direction=1.0)
     assert br.success and ref.success, (br.message, ref.message)

@@ -55,7 +55,7 @@ def hammond_orbits(hammond):
 @pytest.fixture(scope="module")
 def paper():
     rc = gio.load_model(gio.shipped_model_path("tongue1984")).model
-    return rc, from_rotorcraft(rc)
+    return rc, GroundModel.from_paper(rc)
 
 
 def _blade_init(g, y, speed) -> dict:

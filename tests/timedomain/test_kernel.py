@@ -22,13 +22,13 @@ import pytest
 from groundres.model import (Coulomb, Elastomer, Linear, LinearQuadratic, PowerLaw, Quadratic,
                              ReliefValve, SmoothFriction, Sum)
 from groundres.errors import ModelError
-from groundres.model import Rotorcraft
+from groundres.model import PaperForm
 from groundres.model import state_matrix
 from groundres.timedomain import (blade_state, blades_params, damper_element, forced_params,
                                   kernel_for, mbc_params, pack,
                                   quasilinear_amplitude)
 
-MODEL = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.4, n_blades=4)
+MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.4, n_blades=4)
 KIND_MBC, KIND_BLADES, KIND_BLADES2 = "mbc", "exact", "second_order"
 
 

@@ -36,15 +36,15 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from groundres import ModelError, Rotorcraft, state_matrix
+from groundres import ModelError, PaperForm, state_matrix
 from groundres.timedomain import integrate
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.timedomain import mbc_vector_field, periodic_orbit
 from groundres.timedomain import periodic_branch
 from groundres.timedomain import mbc_params
 
-MODEL = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
-FOLDED = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.12)   # triple-valued near 2.1
+MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+FOLDED = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.12)   # triple-valued near 2.1
 
 
 @pytest.fixture(scope="module")
@@ -101,7 +101,7 @@ def test_hopf_limit_of_the_unstable_branch():
     amps, offsets = [], []
     for delta in (1e-3, 1e-4, 1e-5):
         orb = periodic_orbit(MODEL, w2 + delta, "lower")
-        df = limit_cycles(MODEL, w2 + delta).cycles[0]
+        df = polynomial_cycles(MODEL, w2 + delta).cycles[0]
         assert orb.success and not orb.stable
         assert orb.max_multiplier - 1.0 < 10 * delta ** 0.5     # weakly unstable
         assert abs(df.amplitude - orb.amplitude) < 0.01 * orb.amplitude
@@ -112,7 +112,7 @@ def test_hopf_limit_of_the_unstable_branch():
 
 
 def test_continuation_through_a_fold_flips_floquet_stability():
-    seed = limit_cycles(FOLDED, 2.1).cycles[0]           # lowest: stable lower branch
+    seed = polynomial_cycles(FOLDED, 2.1).cycles[0]           # lowest: stable lower branch
     br = periodic_branch(FOLDED, seed, (2.0, 2.15), direction=-1.0, ds=0.1, ds_max=0.5)
     assert br.success, br.message
     assert len(br.fold_omegas) == 1
@@ -142,10 +142,10 @@ def test_exact_branches_join_below_the_df_junction():
     # (docs/periodic_orbits_junction.py brackets it at 0.03558).
     from groundres.timedomain import branches_joined
 
-    model = Rotorcraft(epsilon=0.03974191, nu0=0.24673004, n0=0.02477575, nb=0.04)
+    model = PaperForm(epsilon=0.03974191, nu0=0.24673004, n0=0.02477575, nb=0.04)
     assert branches_joined(model.with_(nb=0.033), 1.25, 4.0)
     assert not branches_joined(model.with_(nb=0.036), 1.25, 4.0)
-    assert len(limit_cycles(model.with_(nb=0.036), 2.5)) > 0       # DF: joined, no gap
+    assert len(polynomial_cycles(model.with_(nb=0.036), 2.5)) > 0       # DF: joined, no gap
 
 
 def test_label_disagreement_intervals_by_hand():
@@ -167,7 +167,7 @@ def test_other_damper_law_power_law():
     from groundres import PowerLaw
 
     model = MODEL.with_(damper=PowerLaw(c=1.0, p=1.5))
-    cycles = limit_cycles(model, 3.0).cycles
+    cycles = polynomial_cycles(model, 3.0).cycles
     orbits = periodic_orbit(model, 3.0)
     assert len(orbits) == len(cycles) == 2
     for orb, cyc in zip(orbits, cycles):
@@ -208,7 +208,7 @@ def _harmonic_balance(model, omega, cycle, n_harm, n_time=256):
 
 
 def test_shooting_agrees_with_harmonic_balance(orbits):
-    cycles = limit_cycles(MODEL, 3.0).cycles
+    cycles = polynomial_cycles(MODEL, 3.0).cycles
     for cyc, orb in zip(cycles, orbits):
         errs = []
         for n_harm in (11, 21):
@@ -226,10 +226,10 @@ def test_huge_df_cycle_is_not_shot_and_says_why():
     # nu0 = 0: the DF finds a second cycle at X~ ~ 7e6 (a nearly neutral, saturated mode);
     # shooting that stiff orbit took minutes. It is reported as not shot, the small one
     # is still shot
-    from groundres import Rotorcraft
+    from groundres import PaperForm
     from groundres.timedomain.orbits import MAX_SEED_AMPLITUDE, periodic_orbit
 
-    model = Rotorcraft(epsilon=0.04, nu0=0.0, n0=0.025, nb=0.04)
+    model = PaperForm(epsilon=0.04, nu0=0.0, n0=0.025, nb=0.04)
     small, huge = periodic_orbit(model, 1.5, "all")
     assert small.success and small.amplitude < 1.0
     assert not huge.success and "not shot" in huge.message

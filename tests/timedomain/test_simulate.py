@@ -6,7 +6,7 @@ Oracles and tolerance policy:
   eigenvector with x~ ~ 1e-7 (1e-4 after 80 time units), the fuselage histories agree to 1e-3 relative and
   the fitted growth rates agree with each other and with Re(s) of the linear
   eigenvalue (``model.multiblade.state_matrix``) to 2e-3 absolute;
-- describing function (``nonlinear.cycles.limit_cycles``) vs simulation for tongue1984 at two
+- describing function (``nonlinear.polynomial.polynomial_cycles``) vs simulation for tongue1984 at two
   speeds: fundamental amplitude within 5 %, frequency within 0.5 % (single-harmonic
   balance neglects the 3rd harmonic, about 4 % of the fundamental here);
 - spectra on synthetic signals built from known harmonics: exact to 1e-10;
@@ -19,15 +19,15 @@ import pytest
 
 from groundres.errors import ModelError
 from groundres.model import get_example, hammond1974_helicopter
-from groundres.nonlinear import limit_cycles
-from groundres.model import Rotorcraft
+from groundres.nonlinear import polynomial_cycles
+from groundres.model import PaperForm
 from groundres.model import state_matrix
 from groundres import simulate
 from groundres.timedomain import integrate
 from groundres.timedomain import blade_state, initial_state
 from groundres.numerics import cycles, envelope, harmonic_content, spectrum
 
-MODEL = Rotorcraft(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.4, n_blades=4)
+MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.4, n_blades=4)
 
 
 def _unstable_start(model, omega, size):
@@ -59,7 +59,7 @@ def test_blades_reproduce_multiblade_at_small_amplitude():
 @pytest.mark.parametrize("omega", [1.5, 4.5])
 def test_describing_function_vs_simulation_tongue1984(omega):
     model = get_example("tongue1984").model
-    df = [c for c in limit_cycles(model, omega) if c.stable]
+    df = [c for c in polynomial_cycles(model, omega) if c.stable]
     assert df, f"no stable describing-function cycle at omega = {omega}"
     r = simulate(model, omega, 1000.0, "lco:upper")
     assert r.status.code == "periodic", r.message
@@ -71,7 +71,7 @@ def test_describing_function_vs_simulation_tongue1984(omega):
 
 def test_decay_outside_band_and_cap_status():
     model = get_example("tongue1984").model
-    assert len(limit_cycles(model, 2.4)) == 0
+    assert len(polynomial_cycles(model, 2.4)) == 0
     r = simulate(model, 2.4, 500.0, "x0=0.5")
     assert r.status.code == "decayed" and r.success and r.amplitude == 0.0
     assert r.growth_rate < 0
@@ -82,7 +82,7 @@ def test_decay_outside_band_and_cap_status():
 def test_initial_states():
     y = initial_state(MODEL, 2.0, "x0=0.25")
     assert y[0] == 0.25 and np.all(y[1:] == 0)
-    cyc = limit_cycles(MODEL, 2.0).cycles[-1]
+    cyc = polynomial_cycles(MODEL, 2.0).cycles[-1]
     y = initial_state(MODEL, 2.0, "lco:upper:1.1")
     np.testing.assert_allclose(y[:3], 1.1 * cyc.mode.real)
     np.testing.assert_allclose(y[3:], 1.1 * (1j * cyc.frequency * cyc.mode).real)

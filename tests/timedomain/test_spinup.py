@@ -43,7 +43,7 @@ from groundres.linear.eigen import max_real_part
 from groundres.model.dampers import Linear
 from groundres.model.ground import from_rotorcraft
 from groundres.model.units import rpm_to_rad_s
-from groundres.nonlinear import limit_cycles
+from groundres.nonlinear import polynomial_cycles
 from groundres.timedomain.equations import mbc_params
 from groundres.timedomain.kernel import integrate
 from groundres.timedomain.spinup import (envelope_jumps, jump_comparison, passage_study,
@@ -121,13 +121,13 @@ def test_slow_ramp_follows_the_describing_function_branch():
     r = spinup(TONGUE, 1.25, 1.65, 1e-4, init="lco:upper", identify=True)
     for w in (1.3, 1.4, 1.5, 1.6):
         k = int(np.argmin(np.abs(r.env_speed - w)))
-        df = max(c.amplitude for c in limit_cycles(TONGUE, r.env_speed[k]) if c.stable)
+        df = max(c.amplitude for c in polynomial_cycles(TONGUE, r.env_speed[k]) if c.stable)
         assert abs(r.env_amplitude[k] - df) < 0.06 * df
     assert r.final_state == "limit_cycle"
     assert r.jumps == ()
     # which cycle: the stable (upper, #1 of 2) DF cycle at 1.65, held within its 6%
     fc = r.final_cycle
-    df = limit_cycles(TONGUE, 1.65)
+    df = polynomial_cycles(TONGUE, 1.65)
     assert fc.method == "describing_function" and (fc.index, fc.n_cycles) == (1, len(df))
     assert fc.amplitude == df[1].amplitude and df[1].stable
     assert abs(fc.to_dict()["relative_difference"]) < 0.06
@@ -137,10 +137,10 @@ def test_final_cycle_of_a_ground_model_is_the_equivalent_cycle():
     """Oracle: the equivalent linearisation of the paper's model as a GroundModel is its
     describing function (same cycle to 1e-8), and the held cycle is on it within the
     DF's own error (6%, as above)."""
-    r = spinup(from_rotorcraft(TONGUE), 1.6, 1.65, 1e-3, init="x=0.8", identify=True)
+    r = spinup(GroundModel.from_paper(TONGUE), 1.6, 1.65, 1e-3, init="x=0.8", identify=True)
     assert r.final_state == "limit_cycle"
     fc = r.final_cycle
-    df = max(c.amplitude for c in limit_cycles(TONGUE, 1.65) if c.stable)
+    df = max(c.amplitude for c in polynomial_cycles(TONGUE, 1.65) if c.stable)
     assert fc.method == "equivalent_linearisation" and fc.branch == "only"
     assert fc.amplitude == pytest.approx(df, rel=1e-8)
     assert abs(fc.held_amplitude / fc.amplitude - 1.0) < 0.06
@@ -174,7 +174,7 @@ def test_fast_ramp_peak_is_the_initial_disturbance_dimensional():
 
 def test_paper_route_equals_the_ground_model_route():
     a = spinup(TONGUE, 0.8, 2.0, 2e-3, init="x0=0.1")
-    b = spinup(from_rotorcraft(TONGUE), 0.8, 2.0, 2e-3, init="x=0.1")
+    b = spinup(GroundModel.from_paper(TONGUE), 0.8, 2.0, 2e-3, init="x=0.1")
     assert b.peak_amplitude == pytest.approx(a.peak_amplitude, rel=1e-5)
     assert b.peak_speed == pytest.approx(a.peak_speed, abs=1e-4)
     assert a.final_state == b.final_state == "rest"

@@ -1,7 +1,7 @@
 """Which model a command analyses: the model options, and the model or target built from them.
 
 ``--example``/``--model`` and the nondimensional options (``--epsilon`` ...) give the
-paper's :class:`~groundres.model.rotorcraft.Rotorcraft` (:func:`model_from_args`) or a
+paper's :class:`~groundres.model.rotorcraft.PaperForm` (:func:`model_from_args`) or a
 :class:`Target`, the general model with its paper form and SI data (:func:`target_from_args`).
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 from ..validation import MAX_BLADES, check_int, check_real
 from ..model.dampers import damper_from_dict
 from ..errors import ModelError
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.units import blade_damping_nd, lag_damper_si
 
 __all__ = [
@@ -105,7 +105,7 @@ def add_source_options(parser) -> None:
 def source_example(args):
     """The :class:`~groundres.model.examples.Example` of ``--example`` or ``--model``, or None."""
     from ..model.examples import get_example
-    from ..io import load_model
+    from ..io.reader import load_model
 
     name, path = getattr(args, "example", None), getattr(args, "model", None)
     if name is not None and path is not None:
@@ -122,8 +122,8 @@ def _overrides(args) -> list:
     return [k for k in _GROUPS if getattr(args, k, None) is not None]
 
 
-def model_from_args(args) -> Rotorcraft:
-    """Build and validate the paper's Rotorcraft named by the options."""
+def model_from_args(args) -> PaperForm:
+    """Build and validate the paper's PaperForm named by the options."""
     base = {}
     example = source_example(args)
     if example is not None:
@@ -160,7 +160,7 @@ def model_from_args(args) -> Rotorcraft:
     base.setdefault("blade_damping", None)
     if base["blade_damping"] is not None:
         base["blade_damping"] = tuple(base["blade_damping"])
-    return Rotorcraft(**base)
+    return PaperForm(**base)
 
 
 def int_option(name: str, text, low: int):
@@ -185,7 +185,7 @@ class Target:
     """What a command analyses: the general model, and the paper's form when it exists.
 
     ``ground`` is the GroundModel (SI for a dimensional model, the paper's scaled
-    units otherwise); ``rotorcraft`` the paper's Rotorcraft (x-only fuselage,
+    units otherwise); ``rotorcraft`` the paper's PaperForm (x-only fuselage,
     overrides applied) or None; ``helicopter`` the SI data for dimensional output,
     None when an override changed the groups its scales depend on.
     """
@@ -215,7 +215,7 @@ def target_from_args(args) -> Target:
     """The model of ``--example``/``--model`` (general) or of the nondimensional options.
 
     Nondimensional overrides of an example (``--nb`` ...) act on its paper form; then
-    the analysis runs on that Rotorcraft's general model in scaled units, with SI
+    the analysis runs on that PaperForm's general model in scaled units, with SI
     output kept when the override leaves the scales alone (:func:`example_helicopter`).
     """
     from ..model.ground import from_rotorcraft
@@ -234,7 +234,7 @@ def target_from_args(args) -> Target:
         ground = heli.to_ground(example.name)
         ground = _apply_damping(ground, heli, model)
         return Target(ground=ground, rotorcraft=model, helicopter=heli, example=example)
-    return Target(ground=from_rotorcraft(model), rotorcraft=model, helicopter=None,
+    return Target(ground=GroundModel.from_paper(model), rotorcraft=model, helicopter=None,
                   example=example)
 
 
@@ -276,7 +276,7 @@ def _apply_damping(ground, heli, model):
     rotor = ground.rotor
     for k, nb in enumerate(model.blade_dampings):
         rotor = rotor.with_blade(k, lag_damper=lag_damper_si(nb, inertia, p0))
-    from ..model.ground import Fuselage
+    from ..model.components import Fuselage
 
     fus = ground.fuselage
     damping = fus.damping.copy()

@@ -50,7 +50,7 @@ def register(sub) -> None:
 
 
 def _solutions(response, heli):
-    from ..nonlinear.cycles import lag_amplitude
+    from ..nonlinear.polynomial import lag_amplitude
     from ..model.units import rad_s_to_hz, rad_s_to_rpm
 
     lag = (np.degrees(lag_amplitude(response.model, response.mode))
@@ -158,7 +158,7 @@ _MAX_GENERAL = 400
 
 
 def run(args) -> int:
-    from ..nonlinear.cycles import lco_response
+    from ..nonlinear.polynomial import polynomial_response
 
     target = target_from_args(args)
     if target.rotorcraft is None or getattr(args, "rpm", None) is not None or \
@@ -167,7 +167,7 @@ def run(args) -> int:
     model = target.rotorcraft
     omega = speeds_from_args(args)
     check_plot_path(args.plot)
-    response = lco_response(model, omega)
+    response = polynomial_response(model, omega)
     heli = example_helicopter(args)
     out = {"model": model.to_dict(), "speeds": omega.tolist(),
            "counts": response.count.tolist(), "solutions": _solutions(response, heli),

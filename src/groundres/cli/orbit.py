@@ -77,7 +77,7 @@ def _row(omega, cycle, orbit) -> dict:
 
 def run(args) -> int:
     from ..errors import ModelError
-    from ..nonlinear.cycles import limit_cycles
+    from ..nonlinear.polynomial import polynomial_cycles
     from ..timedomain.orbits import periodic_orbit
 
     target = target_from_args(args)
@@ -95,7 +95,7 @@ def run(args) -> int:
         raise ModelError(f"--omega must give 1 to {_MAX_SPEEDS} speeds for orbit, got {got}")
     rows = []
     for w in omegas:
-        cycles = limit_cycles(model, float(w)).cycles
+        cycles = polynomial_cycles(model, float(w)).cycles
         orbits = periodic_orbit(model, float(w), "all")
         rows += [_row(w, c, o) for c, o in zip(cycles, orbits)]
     out = {"model": model.to_dict(), "speeds": omegas.tolist(), "cycles": rows}

@@ -153,7 +153,7 @@ def _unit(example, coordinate) -> str:
 def run(args) -> int:
     import warnings
 
-    from ..io import load_model
+    from ..io.reader import load_model
     from ..studies.reliability import reliability
     from ..studies.uncertainty import read_uncertainty
 

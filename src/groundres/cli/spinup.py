@@ -186,7 +186,7 @@ _KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
 
 
 def _model(args, target, rtol):
-    """``(model, spinup options)`` of the route (paper's Rotorcraft or a GroundModel)."""
+    """``(model, spinup options)`` of the route (paper's PaperForm or a GroundModel)."""
     opts = dict(init=args.init, rtol=rtol, atol=rtol * 1e-3)
     if target.rotorcraft is not None and not target.dimensional:
         if args.equations != "mbc":

@@ -1,36 +1,57 @@
-"""The unstable rotor-speed bands of a model: one result type for every linear route.
+"""Where is a model linearly unstable: the unstable rotor-speed bands, by one function for every model.
 
-A leaf module (it imports no model and no analysis), so that the multiblade route
-(:mod:`groundres.linear.eigen`) and the Floquet route (:mod:`groundres.linear.floquet`)
-return the same type without importing each other.
+:func:`unstable_bands` takes any model and chooses its method from it (``method="auto"``):
+the eigenvalues of the multiblade equations for identical blades (n >= 3), the Floquet
+exponents of the individual-blade equations otherwise (dissimilar blades, a failed
+damper, two blades); the paper's characteristic polynomial (Eqs. 7-9) is a third,
+equivalent method for a model of the paper's form. Each band edge is a root of the
+growth rate found by Brent's method after a grid brackets it
+(:func:`groundres.numerics.intervals.bands_of`); the three methods agree to ~1e-11
+(``tests/linear``). :func:`growth_rate` is the largest real part at one speed, by the
+same choice.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..status import Status
+import numpy as np
 
-__all__ = ["UnstableBands"]
+from ..errors import ModelError
+from ..model.ground import as_model
+from ..numerics.intervals import bands_of
+from ..status import Status
+from ..validation import check_real
+
+__all__ = ["UnstableBands", "unstable_bands", "growth_rate", "METHODS", "method_for"]
+
+#: the linear methods
+METHODS = ("multiblade", "floquet", "polynomial")
 
 
 @dataclass(frozen=True)
 class UnstableBands:
-    """The unstable rotor-speed bands of a model over ``omega_range`` (a sequence of Band).
+    """The unstable rotor-speed bands of a model over ``speed_range``.
 
-    Iterating, indexing and ``len`` act on ``bands`` (ascending in omega~), so the
-    result reads like the list of bands it holds. ``method`` is ``"multiblade"``
-    (eigenvalues of Eqs. 7-9) or ``"floquet"`` (Floquet exponents of Eqs. 1-2).
-    ``model`` is the model analysed (a Rotorcraft or a GroundModel).
+    ``bands`` is a sequence of :class:`~groundres.numerics.intervals.Band`, each the pair
+    ``(low, high)`` in the model's speed unit (rad/s, or omega~), ascending, with its
+    open-end flags and peak growth rate; iterating, indexing and ``len`` act on it.
+    ``method`` is ``"multiblade"``, ``"floquet"`` or ``"polynomial"``.
     """
 
     model: object
-    omega_range: tuple
+    speed_range: tuple
     bands: tuple
     method: str = "multiblade"
-    success: bool = True
     status: Status = Status.SUCCESS
-    message: str = ""
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
 
     def __iter__(self):
         return iter(self.bands)
@@ -41,21 +62,106 @@ class UnstableBands:
     def __getitem__(self, k):
         return self.bands[k]
 
-    def __eq__(self, other):
-        if isinstance(other, (list, tuple)):        # reads like the list of its bands
-            return list(self.bands) == list(other)
-        if not isinstance(other, UnstableBands):
-            return NotImplemented
-        return (self.omega_range, self.bands, self.method) == (other.omega_range, other.bands,
-                                                              other.method)
-
-    __hash__ = None
-
     def as_lists(self) -> list:
         """``[[low, high], ...]``."""
         return [b.as_list() for b in self.bands]
 
     def to_dict(self) -> dict:
-        return {"omega_range": list(self.omega_range), "method": self.method,
+        return {"speed_range": list(self.speed_range), "method": self.method,
                 "bands": [b.to_dict() for b in self.bands], "success": self.success,
                 "status": self.status.code, "message": self.message}
+
+
+def method_for(model, method: str = "auto") -> str:
+    """The linear method ``method`` resolves to for ``model`` (ModelError if it cannot apply)."""
+    g = as_model(model)
+    if method == "auto":
+        return "multiblade" if g.has_multiblade_form else "floquet"
+    if method not in METHODS:
+        raise ModelError(f"method must be 'auto' or one of {', '.join(METHODS)}, got "
+                         f"{method!r}")
+    if method == "multiblade" and not g.has_multiblade_form:
+        raise ModelError(f"the multiblade method needs n >= 3 identical blades; "
+                         f"{g.name!r} has {g.n_blades} "
+                         f"{'identical' if g.is_identical else 'dissimilar'} blades (use "
+                         f"method='floquet')")
+    if method == "polynomial":
+        p = g.paper
+        if p is None or not p.is_isotropic or p.n_blades < 3:
+            raise ModelError(f"the polynomial method needs the paper's form with identical "
+                             f"blades (n >= 3); {g.name!r} has none (use 'auto')")
+    return method
+
+
+def growth_rate(model, speed: float, *, method: str = "auto") -> float:
+    """The largest real part of the model's linear roots at one speed (1/s, or 1/tau).
+
+    For the Floquet method, the largest real part of the characteristic exponents.
+    """
+    g = as_model(model)
+    method = method_for(g, method)
+    w = check_real("speed", speed, 0.0, low_open=True)
+    if method == "multiblade":
+        from .modes import growth_rate as multiblade_growth
+
+        return multiblade_growth(g, w)
+    if method == "floquet":
+        from .floquet import floquet_max_real
+
+        return floquet_max_real(g, w)
+    from .eigen import max_real_part
+
+    return max_real_part(g.paper, w / g.scales.speed) * g.scales.speed
+
+
+def unstable_bands(model, lo: float | None = None, hi: float | None = None, *,
+                   method: str = "auto", n_grid: int | None = None, xtol: float | None = None,
+                   noise: float | None = None) -> UnstableBands:
+    """The unstable rotor-speed bands of ``model`` on ``[lo, hi]`` (module docstring).
+
+    Parameters
+    ----------
+    model : GroundModel
+        Any model (its nonlinear elements enter by their small-motion damping).
+    lo, hi : float, optional
+        Speed range in the model's unit; default ``model.speed_range``.
+    method : {"auto", "multiblade", "floquet", "polynomial"}
+    n_grid : int, optional
+        Grid speeds that bracket the edges (400 multiblade or polynomial, 60 Floquet).
+    xtol : float, optional
+        Edge tolerance (1e-12; 1e-12 relative to ``hi`` for Floquet).
+    noise : float, optional
+        Growth rates below ``noise / 2`` count as neutral (an undamped rotor has
+        roots on the imaginary axis to round-off).
+
+    Returns
+    -------
+    UnstableBands
+        Ascending; empty when the model is stable on the whole range.
+    """
+    g = as_model(model)
+    if lo is None and hi is None:
+        if g.speed_range is None:
+            raise ModelError(f"give lo and hi: {g.name!r} has no speed_range")
+        lo, hi = g.speed_range
+    lo = check_real("lo", lo, 0.0, low_open=True)
+    hi = check_real("hi", hi, 0.0, low_open=True)
+    if not hi > lo:
+        raise ModelError(f"the speed range must have lo < hi, got [{lo:g}, {hi:g}]")
+    method = method_for(g, method)
+    if method == "floquet":
+        from .floquet import floquet_max_real
+
+        bands = bands_of(lambda w: floquet_max_real(g, w), lo, hi, n_grid=n_grid or 60,
+                         xtol=xtol or 1e-12 * hi, noise=noise or 1e-11)
+    elif method == "multiblade":
+        from .modes import growth_rate as multiblade_growth
+
+        bands = bands_of(lambda w: multiblade_growth(g, w), lo, hi, n_grid=n_grid or 400,
+                         xtol=xtol or 1e-12, noise=1e-12 if noise is None else noise)
+    else:
+        from .eigen import paper_bands
+
+        bands = paper_bands(g.paper, lo / g.scales.speed, hi / g.scales.speed,
+                            n_grid=n_grid, xtol=xtol, noise=noise, scale=g.scales.speed)
+    return UnstableBands(model=g, speed_range=(lo, hi), bands=tuple(bands), method=method)

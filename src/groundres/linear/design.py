@@ -14,7 +14,7 @@
   grid minimum refined by a bounded scalar minimiser; multiblade eigenvalues for
   identical blades, Floquet exponents otherwise.
 
-All work on a :class:`~groundres.model.GroundModel` (a paper Rotorcraft is
+All work on a :class:`~groundres.model.GroundModel` (a paper PaperForm is
 converted; the answer for it is also given as nb~ or n0~).
 """
 
@@ -27,8 +27,9 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import ModelError
-from ..model.ground import Fuselage, GroundModel, as_ground
-from ..model.nondimensional import Rotorcraft
+from ..model.components import Fuselage
+from ..model.ground import GroundModel, as_model
+from ..model.paper_form import PaperForm
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
 
@@ -41,7 +42,7 @@ DEGRADATION = (0.5, 0.25, 0.1, 0.0)
 
 
 def _ground(model) -> GroundModel:
-    return as_ground(model, linear=True)
+    return as_model(model, linear=True)
 
 
 def _growth_function(ground):
@@ -120,9 +121,9 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
     parameter : {"lag", "gear"}
-        Compatibility: ``"nb"`` and ``"n0"`` mean the same for a Rotorcraft.
+        Compatibility: ``"nb"`` and ``"n0"`` mean the same for a PaperForm.
     lo, hi : float
         Speed range (the model's units).
     upper : float
@@ -171,7 +172,7 @@ def _result(model, ground, parameter, rng, value, current, w, status, message):
     gear = tuple(np.diag(ground.fuselage.damping) * value) if parameter == "gear" and \
         math.isfinite(value) else ()
     nondim = math.nan
-    if isinstance(model, Rotorcraft) and math.isfinite(value):
+    if isinstance(model, PaperForm) and math.isfinite(value):
         inertia = ground.rotor.blades[0].inertia
         nondim = value / (2.0 * inertia) if parameter == "lag" else value * model.n0
     return StabilisingDamping(parameter=parameter, speed_range=tuple(rng), value=float(value),
@@ -230,8 +231,7 @@ def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
                         n_grid: int = 40, all_blades: bool = False) -> FailedDamperStudy:
     """Each blade's lag damper at ``fractions`` of its value, the others intact; with
     ``all_blades`` also every blade's damper at each fraction together."""
-    from .eigen import unstable_bands
-    from .floquet import floquet_bands
+    from .bands import unstable_bands
 
     ground = _ground(model)
     fr = tuple(check_real(f"fractions[{k}]", f, 0.0, 1.0) for k, f in enumerate(fractions))
@@ -242,8 +242,8 @@ def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
         nominal = ground.rotor.blades[k].lag_damper
         for f in fr:
             trial = ground.with_rotor(ground.rotor.with_blade(k, lag_damper=f * nominal))
-            cases.append(_case(k + 1, f, floquet_bands(trial, lo, hi, n_grid=n_grid,
-                                                       xtol=1e-12 * hi)))
+            cases.append(_case(k + 1, f, unstable_bands(trial, lo, hi, method="floquet",
+                                                        n_grid=n_grid, xtol=1e-12 * hi)))
     together = []
     for f in fr if all_blades else ():
         rotor = ground.rotor

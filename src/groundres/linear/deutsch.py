@@ -42,7 +42,7 @@ from scipy.optimize import brentq
 from ..validation import check_real
 from ..errors import ModelError
 from .neutral import required_blade_damping
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 
 __all__ = [
     "ResonanceSpeed",
@@ -65,7 +65,7 @@ class ResonanceSpeed(NamedTuple):
     """The lag frequency omega_b~ (rotating frame) there."""
 
 
-def resonance_speed(model: Rotorcraft) -> ResonanceSpeed:
+def resonance_speed(model: PaperForm) -> ResonanceSpeed:
     """Speed where the regressive lag frequency equals the body frequency.
 
     Solves ``omega~ - omega_b~(omega~) = 1`` with ``omega_b~^2 = pb0~^2 + nu0^2
@@ -84,7 +84,7 @@ def resonance_speed(model: Rotorcraft) -> ResonanceSpeed:
     return ResonanceSpeed(w, w - 1.0)
 
 
-def deutsch_product(model: Rotorcraft, *, directions: int = 1) -> float:
+def deutsch_product(model: PaperForm, *, directions: int = 1) -> float:
     """The damping product ``n0~ nb~`` needed by Deutsch's criterion.
 
     ``eps / (8 wb_res)`` for the paper's fuselage moving in one direction
@@ -103,7 +103,7 @@ def deutsch_product(model: Rotorcraft, *, directions: int = 1) -> float:
     return model.epsilon / ((8.0 if directions == 1 else 4.0) * wb)
 
 
-def deutsch_nb(model: Rotorcraft) -> float:
+def deutsch_nb(model: PaperForm) -> float:
     """Blade damping nb~ that Deutsch's criterion asks for at the model's n0~ > 0."""
     check_real("n0", model.n0, 0.0, low_open=True)
     return deutsch_product(model) / model.n0
@@ -118,7 +118,7 @@ class DeutschBand:
     as ``(low, high)``.
     """
 
-    model: Rotorcraft
+    model: PaperForm
     low: float
     high: float
     unstable: bool
@@ -136,7 +136,7 @@ class DeutschBand:
         return {"low": self.low, "high": self.high, "unstable": self.unstable}
 
 
-def deutsch_band(model: Rotorcraft) -> DeutschBand:
+def deutsch_band(model: PaperForm) -> DeutschBand:
     """The two-mode approximation of the unstable band (:class:`DeutschBand`).
 
     Edges solve ``|d(w)| = (n0 + nb) sqrt(P(w) / (n0 nb) - 1)`` with
@@ -182,7 +182,7 @@ class DeutschComparison:
         Rotor speed of that peak.
     """
 
-    base: Rotorcraft
+    base: PaperForm
     epsilon: np.ndarray
     n0: np.ndarray
     nb_deutsch: np.ndarray = field(repr=False)
@@ -201,7 +201,7 @@ class DeutschComparison:
                 "relative_error": self.relative_error.tolist()}
 
 
-def deutsch_comparison(base: Rotorcraft, epsilons, n0s) -> DeutschComparison:
+def deutsch_comparison(base: PaperForm, epsilons, n0s) -> DeutschComparison:
     """Tabulate Deutsch's nb~ against the exact requirement for pairs (eps, n0).
 
     The exact requirement is :func:`groundres.linear.neutral.required_blade_damping`

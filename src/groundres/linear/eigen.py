@@ -1,13 +1,11 @@
-"""Linear ground-resonance stability against rotor speed: roots, bands, the (omega~, nb~) map.
+"""The paper's linear route: the roots of its characteristic polynomial, its bands, the (omega~, nb~) map.
 
 * :func:`eigenvalues`, :func:`max_real_part`: the six roots of the paper's
   characteristic polynomial ``Delta(s, 2 n0~)`` (Eqs. 7-9), equivalently the
   eigenvalues of :func:`groundres.model.state_matrix`;
-* :func:`linear_response`: the Coleman diagram of any model with modes tracked
-  by their shapes (:mod:`groundres.linear.modes`);
-* :func:`unstable_bands`: the unstable rotor-speed bands ``[omega1, omega2]`` of
-  Figs. 4 and 7 for any model: a grid only brackets the sign changes of the
-  critical real part, Brent's method then finds each edge to ``xtol``;
+* :func:`paper_bands`: the unstable rotor-speed bands ``[omega1, omega2]`` of
+  Figs. 4 and 7 from those roots (the ``"polynomial"`` method of
+  :func:`groundres.linear.bands.unstable_bands`);
 * the stability map in the (omega~, nb~) plane of Fig. 7 (:func:`stability_map`).
 """
 
@@ -17,35 +15,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..validation import check_real, check_speeds
+from ..validation import check_speeds
 from ..numerics.intervals import Band, bands_of
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.multiblade import characteristic_poly
-from .bands import UnstableBands
-from .modes import ModalResponse, modal_response
 
-#: The former name of :class:`~groundres.linear.modes.ModalResponse`.
-LinearResponse = ModalResponse
-
-__all__ = [
-    "LinearResponse",
-    "MODE_LABELS",
-    "Band",
-    "bands_of",
-    "StabilityMap",
-    "eigenvalues",
-    "max_real_part",
-    "linear_response",
-    "unstable_bands",
-    "stability_map",
-]
+__all__ = ["MODE_LABELS", "StabilityMap", "eigenvalues", "max_real_part", "paper_bands",
+           "stability_map"]
 
 #: The modes of the paper's coupled system (Eqs. 7-9): fuselage, regressive and
 #: progressive lag (the general assembly adds the collective and differential lag).
 MODE_LABELS = ("body", "regressive lag", "progressive lag")
 
 
-def eigenvalues(model: Rotorcraft, omega: float) -> np.ndarray:
+def eigenvalues(model: PaperForm, omega: float) -> np.ndarray:
     """The six roots of ``Delta(s, 2 n0~)`` (Eqs. 7-9) at one speed, shape (6,).
 
     The roots of the characteristic polynomial are the eigenvalues of
@@ -55,67 +38,27 @@ def eigenvalues(model: Rotorcraft, omega: float) -> np.ndarray:
     return np.roots(coeffs[::-1])
 
 
-def max_real_part(model: Rotorcraft, omega: float) -> float:
+def max_real_part(model: PaperForm, omega: float) -> float:
     """Largest real part of the six roots at ``omega`` (the growth rate, 1/tau)."""
     return float(eigenvalues(model, omega).real.max())
 
 
-def linear_response(model, omegas):
-    """Eigenvalues against rotor speed with tracked modes (a Coleman diagram), any model.
+def paper_bands(model: PaperForm, lo: float, hi: float, *, n_grid: int | None = None,
+                xtol: float | None = None, noise: float | None = None,
+                scale: float = 1.0) -> list:
+    """Unstable bands ``[omega1, omega2]`` of the paper's Eqs. (7)-(9) in ``[lo, hi]`` (omega~).
 
-    The multiblade eigenvalues of ``model`` (a Rotorcraft: Eqs. 7-9 in the general
-    assembly, with the decoupled collective and differential lag modes; a
-    GroundModel with n >= 3 identical blades), each column one mode followed by
-    eigenvector continuity: :func:`groundres.linear.modes.modal_response`.
-    ``omegas`` ascending.
+    The edges are roots of ``max Re s(omega~)`` of the characteristic polynomial found
+    by Brent's method to ``xtol`` (default 1e-12) after ``n_grid`` speeds (400) bracket
+    them; ``scale`` (p0) turns the bands into the model's speed unit.
     """
-    if isinstance(model, Rotorcraft):
-        model.require_isotropic("linear_response (multiblade Eqs. 7-9)")
-    return modal_response(model, omegas)
-
-
-def unstable_bands(model, lo: float, hi: float, *, n_grid: int | None = None,
-                   xtol: float | None = None, noise: float | None = None) -> UnstableBands:
-    """Unstable rotor-speed bands ``[omega1, omega2]`` in ``[lo, hi]``, of any model.
-
-    A paper :class:`Rotorcraft` (identical blades) uses the roots of its
-    characteristic polynomial (Eqs. 7-9); a :class:`~groundres.model.GroundModel`
-    with n >= 3 identical blades the eigenvalues of its multiblade equations
-    (defaults: 400 grid speeds, edges to 1e-12); a dissimilar or two-bladed one the
-    Floquet exponents of its individual-blade equations (60 grid speeds, edges to
-    1e-12 relative to the range). Speeds in the model's units (omega~, or rad/s).
-
-    The edges are roots of the critical real part ``max Re s(omega~)`` found by
-    Brent's method to ``xtol`` (default 1e-12) after a grid of ``n_grid`` speeds
-    brackets them. A band touching ``lo`` or ``hi`` is flagged open there.
-    Growth rates below ``noise / 2`` count as neutral (an undamped rotor has
-    eigenvalues exactly on the imaginary axis, computed to round-off).
-
-    Returns
-    -------
-    UnstableBands
-        Ascending in omega~; empty if the rotor is stable on the whole range.
-    """
-    from ..model.ground import GroundModel
-
-    if isinstance(model, GroundModel):
-        if not model.has_multiblade_form:
-            from .floquet import floquet_bands
-
-            return floquet_bands(model, lo, hi, n_grid=n_grid or 60,
-                                 xtol=xtol or 1e-12 * float(hi), noise=noise or 1e-11)
-        from .modes import growth_rate
-
-        def growth(w):
-            return growth_rate(model, w)
-    else:
-        model.require_isotropic("unstable_bands (multiblade Eqs. 7-9)")
-
-        def growth(w):
-            return max_real_part(model, w)
-    bands = bands_of(growth, lo, hi, n_grid=n_grid or 400, xtol=xtol or 1e-12,
-                     noise=1e-12 if noise is None else noise)
-    return UnstableBands(model=model, omega_range=(float(lo), float(hi)), bands=tuple(bands))
+    model.require_isotropic("unstable_bands (multiblade Eqs. 7-9)")
+    bands = bands_of(lambda w: max_real_part(model, w), lo, hi, n_grid=n_grid or 400,
+                     xtol=xtol or 1e-12, noise=1e-12 if noise is None else noise)
+    if scale == 1.0:
+        return bands
+    return [Band(b.low * scale, b.high * scale, b.open_low, b.open_high,
+                 b.peak_growth * scale, b.peak_omega * scale) for b in bands]
 
 
 @dataclass(frozen=True)
@@ -126,7 +69,7 @@ class StabilityMap:
     ``growth > 0``.
     """
 
-    model: Rotorcraft
+    model: PaperForm
     omega: np.ndarray
     nb: np.ndarray
     growth: np.ndarray = field(repr=False)
@@ -149,12 +92,12 @@ class StabilityMap:
                             name="growth_rate", attrs={"model": str(self.model.to_dict())})
 
 
-def stability_map(model: Rotorcraft, omegas, nbs) -> StabilityMap:
+def stability_map(model: PaperForm, omegas, nbs) -> StabilityMap:
     """``max Re s`` of Eqs. (7)-(9) over the (omega~, nb~) plane (Fig. 7).
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Everything but ``nb`` is taken from it.
     omegas : array_like, shape (m,)
         Rotor speeds omega~ > 0.

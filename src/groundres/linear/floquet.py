@@ -2,7 +2,7 @@
 
 The linear individual-blade equations of a :class:`~groundres.model.GroundModel`
 (:meth:`~groundres.model.GroundModel.periodic_matrices`; a paper
-:class:`~groundres.model.Rotorcraft` is converted) have coefficients periodic in
+:class:`~groundres.model.PaperForm` is converted) have coefficients periodic in
 time with the rotor period ``T = 2 pi / W``. Written ``y' = A(t) y`` with
 ``y = (q, zeta, q', zeta')`` (fuselage coordinates, lag angles in rad), the
 monodromy matrix ``Phi(T)`` is integrated by a fixed-step explicit Runge-Kutta
@@ -26,11 +26,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..numerics import tableau as _tableau
 from ..numerics.intervals import bands_of
 from ..validation import check_int, check_real, check_speeds
-from .bands import UnstableBands
 
 __all__ = [
     "FloquetResponse",
@@ -39,11 +38,8 @@ __all__ = [
     "fundamental_samples",
     "step_count",
     "floquet_response",
-    "floquet_bands",
     "floquet_max_real",
     "trace_integral",
-    "DamperDegradation",
-    "damper_degradation",
 ]
 
 _RK_A, _RK_B, _RK_C = (_tableau.A[:_tableau.N_STAGES, :_tableau.N_STAGES],
@@ -51,7 +47,7 @@ _RK_A, _RK_B, _RK_C = (_tableau.A[:_tableau.N_STAGES, :_tableau.N_STAGES],
 
 
 def _ground(model) -> GroundModel:
-    return as_ground(model, linear=True)
+    return as_model(model, linear=True)
 
 
 def state_matrix_periodic(model, omega: float, tau) -> np.ndarray:
@@ -59,7 +55,7 @@ def state_matrix_periodic(model, omega: float, tau) -> np.ndarray:
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
         Any n >= 2, dissimilar blades allowed.
     omega : float
         Rotor speed (rad/s; omega~ for a scaled model).
@@ -240,7 +236,7 @@ def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> FloquetRespons
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
         Any n >= 2; dissimilar blades allowed.
     omegas : array_like, shape (m,) or scalar
         Rotor speeds > 0.
@@ -260,80 +256,3 @@ def floquet_max_real(model, omega: float, *, h_lambda: float = 0.15) -> float:
     """Largest characteristic-exponent real part at one speed."""
     mu, _ = _multipliers(_ground(model), float(omega), h_lambda)
     return float(np.log(np.abs(mu[0])) * omega / (2.0 * np.pi))
-
-
-def floquet_bands(model, lo: float, hi: float, *, n_grid: int = 60,
-                  xtol: float | None = None, h_lambda: float = 0.15, noise: float = 1e-11
-                  ) -> "UnstableBands":
-    """Unstable bands of Eqs. (1)-(2) (dissimilar or two-bladed rotors).
-
-    A grid of ``n_grid`` speeds brackets, Brent's method refines each edge to
-    ``xtol`` (default ``1e-12 * hi``: the edges are then independent of the grid
-    and of the route, matching the multiblade bands to ~1e-11 relative, issue 10
-    part 4). Grid values below ``noise / 2`` count as stable, so an exactly
-    neutral mode (an undamped blade without fuselage coupling) is not
-    reported as a band of round-off.
-    """
-    ground = _ground(model)
-    bands = bands_of(lambda w: floquet_max_real(ground, w, h_lambda=h_lambda), lo, hi,
-                     n_grid=n_grid, xtol=1e-12 * float(hi) if xtol is None else xtol,
-                     noise=noise)
-    return UnstableBands(model=model, omega_range=(float(lo), float(hi)), bands=tuple(bands),
-                         method="floquet")
-
-
-@dataclass(frozen=True)
-class DamperDegradation:
-    """Unstable bands as one blade's lag damper degrades (a certification case).
-
-    ``bands[i]`` are the Floquet bands (Eqs. 1-2) with blade ``blade`` at
-    ``fractions[i]`` of its damping, the other blades intact.
-    """
-
-    model: GroundModel
-    blade: int
-    fractions: np.ndarray
-    bands: tuple = field(repr=False)
-
-    @property
-    def width(self) -> np.ndarray:
-        """Total unstable width in omega~ at each fraction."""
-        return np.array([sum(b.high - b.low for b in bs) for bs in self.bands])
-
-    @property
-    def peak_growth(self) -> np.ndarray:
-        """Largest growth rate at each fraction (NaN if stable)."""
-        return np.array([max((b.peak_growth for b in bs), default=np.nan) for bs in self.bands])
-
-    def to_dict(self) -> dict:
-        return {"blade": self.blade,
-                "fractions": self.fractions.tolist(),
-                "bands": [[b.to_dict() for b in bs] for bs in self.bands],
-                "width": self.width.tolist(), "peak_growth": self.peak_growth.tolist()}
-
-
-def damper_degradation(model, fractions, lo: float, hi: float, *, blade: int = 0,
-                       n_grid: int = 40) -> DamperDegradation:
-    """Floquet bands with one lag damper at ``fractions`` of its nominal damping.
-
-    Parameters
-    ----------
-    model : GroundModel or Rotorcraft
-        Nominal rotor.
-    fractions : array_like
-        Remaining damping of blade ``blade`` (1 intact, 0 failed), each in [0, 1].
-    lo, hi : float
-        Rotor-speed range (the model's units).
-    """
-    ground = _ground(model)
-    fr = np.atleast_1d(np.asarray(fractions, dtype=float))
-    for k, f in enumerate(fr):
-        check_real(f"fractions[{k}]", f, 0.0, 1.0)
-    if not 0 <= int(blade) < ground.n_blades:
-        raise ModelError(f"blade must be in [0, {ground.n_blades - 1}], got {blade}")
-    nominal = ground.rotor.blades[int(blade)].lag_damper
-    out = []
-    for f in fr:
-        trial = ground.with_rotor(ground.rotor.with_blade(int(blade), lag_damper=f * nominal))
-        out.append(tuple(floquet_bands(trial, lo, hi, n_grid=n_grid)))
-    return DamperDegradation(model=ground, blade=int(blade), fractions=fr, bands=tuple(out))

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from .floquet import fundamental_samples
 
 __all__ = ["fixed_frame_exponents"]
@@ -53,7 +53,7 @@ def fixed_frame_exponents(model, omega: float, *, h_lambda: float = 0.15) -> np.
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
         Any n >= 2; dissimilar blades allowed.
     omega : float
         Rotor speed (rad/s; omega~ for a scaled model).
@@ -62,7 +62,7 @@ def fixed_frame_exponents(model, omega: float, *, h_lambda: float = 0.15) -> np.
     -------
     ndarray of complex, shape (2N,)
     """
-    ground = as_ground(model, linear=True)
+    ground = as_model(model, linear=True)
     w = float(omega)
     size = ground.n_body + ground.n_blades
     # enough samples for the harmonics of the fastest mode (|s| / W) with a margin

@@ -40,7 +40,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..validation import check_speeds
 
 __all__ = ["ModalResponse", "modal_response", "state_matrix_of", "growth_rate",
@@ -63,7 +63,7 @@ def state_matrix_of(mass, damping, stiffness) -> np.ndarray:
 
 
 def _as_ground(model) -> GroundModel:
-    return as_ground(model, linear=True)
+    return as_model(model, linear=True)
 
 
 def growth_rate(model, omega: float) -> float:
@@ -316,8 +316,8 @@ def modal_response(model, omegas, *, refine: float = 0.9) -> ModalResponse:
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
-        n >= 3 identical blades (a Rotorcraft is converted, scaled units).
+    model : GroundModel or PaperForm
+        n >= 3 identical blades (a PaperForm is converted, scaled units).
     omegas : array_like
         Rotor speeds, ascending.
     refine : float

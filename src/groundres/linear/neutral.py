@@ -35,7 +35,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from ..validation import check_int, check_real, check_speeds
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 
 __all__ = [
     "ABCoefficients",
@@ -70,13 +70,13 @@ class NeutralPoints(NamedTuple):
     """The neutral frequency a~ at each."""
 
 
-def ab_coefficients(model: Rotorcraft, omega: float, nb: float | None = None
+def ab_coefficients(model: PaperForm, omega: float, nb: float | None = None
                     ) -> ABCoefficients:
     """``(A1, A2, A3, A4), (B1, B2, B3)`` of Eqs. (13)-(14) at one speed.
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         epsilon, nu0, pb0, n0 (and nb unless given).
     omega : float
         Nondimensional rotor speed omega~.
@@ -97,7 +97,7 @@ def ab_coefficients(model: Rotorcraft, omega: float, nb: float | None = None
     return ABCoefficients(a, bb)
 
 
-def eq13_residuals(model: Rotorcraft, omega: float, nb: float | None = None):
+def eq13_residuals(model: PaperForm, omega: float, nb: float | None = None):
     """The positive roots ``a^2`` of Eq. (14) and Eq. (13) evaluated at each.
 
     Returns
@@ -133,7 +133,7 @@ class NeutralCurve:
     unstable is read from :func:`groundres.linear.stability_map`, not assumed.
     """
 
-    model: Rotorcraft
+    model: PaperForm
     omega: np.ndarray
     nb: np.ndarray = field(repr=False)
     frequency: np.ndarray = field(repr=False)
@@ -150,7 +150,7 @@ class NeutralCurve:
                 "nb": self.nb.tolist(), "frequency": self.frequency.tolist()}
 
 
-def neutral_nb(model: Rotorcraft, omega: float, *, nb_max: float = 2.0,
+def neutral_nb(model: PaperForm, omega: float, *, nb_max: float = 2.0,
                n_grid: int = 200, xtol: float = 1e-13) -> NeutralPoints:
     """All neutral blade dampings at one speed by the route of Eqs. (13)-(14).
 
@@ -185,7 +185,7 @@ def neutral_nb(model: Rotorcraft, omega: float, *, nb_max: float = 2.0,
     return NeutralPoints(np.array([f[0] for f in found]), np.array([f[1] for f in found]))
 
 
-def neutral_speeds(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400,
+def neutral_speeds(model: PaperForm, lo: float, hi: float, *, n_grid: int = 400,
                    xtol: float = 1e-13) -> NeutralPoints:
     """Rotor speeds where the model is neutrally stable, by the paper's route.
 
@@ -219,13 +219,13 @@ def neutral_speeds(model: Rotorcraft, lo: float, hi: float, *, n_grid: int = 400
     return NeutralPoints(np.array([f[0] for f in found]), np.array([f[1] for f in found]))
 
 
-def neutral_curve(model: Rotorcraft, omegas, *, nb_max: float = 2.0,
+def neutral_curve(model: PaperForm, omegas, *, nb_max: float = 2.0,
                   n_grid: int = 200) -> NeutralCurve:
     """Neutral-stability curve nb~(omega~) for the model's n0~ (Fig. 4).
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         epsilon, nu0, pb0, n0; ``nb`` is ignored.
     omegas : array_like, shape (m,)
         Rotor speeds omega~ > 0.
@@ -249,7 +249,7 @@ class RequiredBladeDamping:
     ``(nb, omega)``.
     """
 
-    model: Rotorcraft
+    model: PaperForm
     omega_range: tuple
     nb: float
     omega: float
@@ -266,7 +266,7 @@ class RequiredBladeDamping:
                 "nb_max": self.nb_max}
 
 
-def required_blade_damping(model: Rotorcraft, lo: float, hi: float, *,
+def required_blade_damping(model: PaperForm, lo: float, hi: float, *,
                            n_grid: int = 60, nb_max: float = 2.0) -> RequiredBladeDamping:
     """Smallest nb~ with no unstable speed in ``[lo, hi]``: the peak of Fig. 4.
 

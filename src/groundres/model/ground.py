@@ -33,17 +33,20 @@ units for a nondimensional model (omega~).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_int
 from .components import Blade, Fuselage, Rotor, frozen_array
-from .elements import Element, linearised
+from .dampers import Quadratic
+from .elements import Element, linearised, targets
+from .paper_form import PaperForm, Scales
 
-__all__ = ["Blade", "Rotor", "Fuselage", "GroundModel", "from_rotorcraft", "as_ground",
-           "multiblade_coordinates"]
+__all__ = ["GroundModel", "as_model", "multiblade_coordinates", "paper_form", "model_speeds"]
 
 
 def multiblade_coordinates(n_blades: int) -> tuple:
@@ -66,15 +69,27 @@ def multiblade_coordinates(n_blades: int) -> tuple:
 class GroundModel:
     """A rotorcraft on its landing gear (module docstring): fuselage + rotor (+ elements).
 
+    The one model of every analysis. Build it from its parts, from the paper's
+    nondimensional groups (:meth:`from_paper`), from SI data
+    (:class:`groundres.io.Helicopter`), from a model file
+    (:func:`groundres.io.load_model`) or take a built-in one
+    (:func:`groundres.io.example`).
+
     Attributes
     ----------
     fuselage : Fuselage
     rotor : Rotor
     elements : tuple
         Nonlinear elements (:mod:`groundres.model.elements`), empty for a linear model.
-    name : str
+    name, source : str
     units : str
         ``"SI"`` (speeds in rad/s) or ``"scaled"`` (the paper's omega~).
+    speed_range : (float, float) or None
+        The speed range its study covers, in the model's speed unit
+        (:attr:`speed_unit`).
+    parameters : PaperForm or Helicopter or None
+        The description the model was built from (what :meth:`with_parameters`
+        changes); None for a model built from its parts or changed since.
     """
 
     fuselage: Fuselage
@@ -82,6 +97,9 @@ class GroundModel:
     elements: tuple = ()
     name: str = "model"
     units: str = "SI"
+    source: str = ""
+    speed_range: tuple | None = None
+    parameters: object = field(default=None, repr=False)
     body_mass: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -90,10 +108,77 @@ class GroundModel:
         if self.units not in ("SI", "scaled"):
             raise ModelError(f"units must be 'SI' or 'scaled', got {self.units!r}")
         object.__setattr__(self, "elements", tuple(self.elements))
+        if self.speed_range is not None:
+            lo, hi = (float(v) for v in self.speed_range)
+            if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+                raise ModelError(f"speed_range must be (low, high) with 0 < low < high, got "
+                                 f"{self.speed_range!r}")
+            object.__setattr__(self, "speed_range", (lo, hi))
         t = self.fuselage.hub
         object.__setattr__(self, "body_mass",
                            frozen_array(self.fuselage.mass + self.rotor.mass * (t.T @ t)))
         self._check_effective_mass()
+
+    # -- building -----------------------------------------------------------------
+    @classmethod
+    def from_paper(cls, paper: PaperForm | None = None, *, name: str = "paper model",
+                   source: str = "", speed_range=None, **groups) -> "GroundModel":
+        """The paper's nondimensional model (Tongue 1984) from its groups.
+
+        ``paper`` is a :class:`PaperForm`, or the groups are given as keywords
+        (``epsilon``, ``nu0``, ``n0``, ``nb``, and optionally ``pb0``, ``n_blades``,
+        ``blade_damping``, ``kappa``, ``damper``). In the paper's scaled units: total
+        mass 1, gear stiffness 1 (p0 = 1), fuselage damping ``2 n0~``; blade first
+        moment ``S = kappa`` (1 if unknown: it scales the lag coordinates only),
+        inertia ``I = n kappa^2 / (2 eps)`` (so ``n S^2 / (2 I M) = eps``), ``e S =
+        nu0^2 I``, lag spring ``pb0^2 I``, lag damper ``2 nb_k I``; the blades' mass
+        is put in the fuselage (M = 1 already holds it). The linear lag coordinates
+        are then the paper's: ``eta~ = kappa (n/2) zeta_1s``, ``phi~ = kappa (n/2)
+        zeta_1c``.
+        """
+        if paper is None:
+            paper = PaperForm(**groups)
+        elif groups:
+            paper = paper.with_(**groups)
+        if not isinstance(paper, PaperForm):
+            raise ModelError(f"from_paper needs a PaperForm or the paper's groups, got "
+                             f"{paper!r}")
+        kappa = 1.0 if paper.kappa is None else float(paper.kappa)
+        n = paper.n_blades
+        if n == 2 and not paper.epsilon < 0.5:
+            raise ModelError(f"epsilon must be in (0, 0.5) for a two-bladed rotor (the "
+                             f"inertia matrix of Eqs. 1-2 is singular otherwise), got "
+                             f"{paper.epsilon:g}")
+        inertia = n * kappa ** 2 / (2.0 * paper.epsilon)
+        blades = tuple(Blade(mass=0.0, first_moment=kappa, inertia=inertia,
+                             hinge_offset=paper.nu0 ** 2 * inertia / kappa,
+                             lag_spring=paper.pb0 ** 2 * inertia,
+                             lag_damper=2.0 * nb * inertia)
+                       for nb in paper.blade_dampings)
+        fuselage = Fuselage(mass=[[1.0]], damping=[[2.0 * paper.n0]], stiffness=[[1.0]],
+                            hub=[[1.0], [0.0]], names=("x",))
+        return cls(fuselage=fuselage, rotor=Rotor(blades),
+                   elements=(Element(law=paper.damper, at="x"),), name=name,
+                   units="scaled", source=source, speed_range=speed_range, parameters=paper)
+
+    def with_parameters(self, **changes) -> "GroundModel":
+        """The model rebuilt from :attr:`parameters` with some of them changed
+        (``lag_damper=2000.0`` for a helicopter, ``nb=0.05`` for a paper model)."""
+        p = self.parameters
+        if p is None:
+            raise ModelError(f"model {self.name!r} was not built from a description "
+                             f"(PaperForm or Helicopter): change its parts instead "
+                             f"(with_rotor, with_fuselage, with_elements)")
+        meta = {"name": self.name, "source": self.source, "speed_range": self.speed_range}
+        if isinstance(p, PaperForm):
+            return GroundModel.from_paper(p.with_(**changes), **meta)
+        return replace(p, **changes).build(**meta)
+
+    def with_name(self, name: str) -> "GroundModel":
+        return replace(self, name=str(name))
+
+    def with_speed_range(self, speed_range) -> "GroundModel":
+        return replace(self, speed_range=speed_range)
 
     def _check_effective_mass(self) -> None:
         """The coupled mass matrix must stay positive definite at every azimuth."""
@@ -124,14 +209,66 @@ class GroundModel:
     def has_multiblade_form(self) -> bool:
         return self.is_identical and self.n_blades >= 3
 
+    @property
+    def is_autonomous(self) -> bool:
+        """The multiblade equations with every element have constant coefficients:
+        identical blades (n >= 3) and velocity laws on fuselage coordinates only. Its
+        limit cycles are then periodic; otherwise (dissimilar blades, lag dampers)
+        the steady states are quasi-periodic in general (tori with the rotor speed)."""
+        if not self.has_multiblade_form:
+            return False
+        return all(t.vector is not None and t.law.velocity_only for t in targets(self))
+
     def with_rotor(self, rotor: Rotor) -> "GroundModel":
-        return replace(self, rotor=rotor)
+        """A copy with another rotor (no longer described by :attr:`parameters`)."""
+        return replace(self, rotor=rotor, parameters=None)
 
     def with_fuselage(self, fuselage: Fuselage) -> "GroundModel":
-        return replace(self, fuselage=fuselage)
+        """A copy with another fuselage (no longer described by :attr:`parameters`)."""
+        return replace(self, fuselage=fuselage, parameters=None)
 
     def with_elements(self, elements) -> "GroundModel":
-        return replace(self, elements=tuple(elements))
+        """A copy with other nonlinear elements (no longer described by :attr:`parameters`)."""
+        return replace(self, elements=tuple(elements), parameters=None)
+
+    # -- speeds and the paper's form ----------------------------------------------------
+    @property
+    def speed_unit(self) -> str:
+        """``"rad/s"`` for an SI model, ``"omega~"`` for the paper's scaled units."""
+        return "rad/s" if self.units == "SI" else "omega~"
+
+    @cached_property
+    def scales(self) -> Scales:
+        """The paper's scales (:class:`~groundres.model.paper_form.Scales`): ``speed`` = p0
+        (model speed unit per omega~), ``length`` = gamma (x~ per model length, None
+        without the paper's form)."""
+        return _scales(self)
+
+    @property
+    def reference_frequency(self) -> float:
+        """p0, the rotor speed of omega~ = 1: the first fuselage coordinate's frequency
+        ``sqrt(K_11 / M_11)`` (blades included), 1 in the paper's scaled units."""
+        return self.scales.speed
+
+    def to_omega(self, speed):
+        """omega~ = speed / p0 of speeds in the model's unit."""
+        return np.asarray(speed, dtype=float) / self.scales.speed
+
+    def from_omega(self, omega):
+        """Speeds in the model's unit of omega~ values."""
+        return np.asarray(omega, dtype=float) * self.scales.speed
+
+    @cached_property
+    def paper(self) -> PaperForm | None:
+        """The paper's nondimensional form (Tongue 1984, Eqs. 7-9, 21-23), or None.
+
+        It exists for a fuselage moving in x only (one coordinate, the hub's x) with
+        identical blades but for their lag dampers, whose one nonlinear element is the
+        gear damper in x: any velocity law in the paper's scaled units, the quadratic
+        (hydraulic) damper in SI units (scaled out by gamma = c_h / M).
+        """
+        return paper_form(self)
+
 
     # -- the individual-blade equations -----------------------------------------------
     def _blade_arrays(self):
@@ -245,46 +382,107 @@ class GroundModel:
 
     # -- export ---------------------------------------------------------------------
     def to_dict(self) -> dict:
-        return {"name": self.name, "units": self.units, "fuselage": self.fuselage.to_dict(),
-                "rotor": self.rotor.to_dict(),
+        return {"name": self.name, "units": self.units, "source": self.source,
+                "speed_range": None if self.speed_range is None else list(self.speed_range),
+                "fuselage": self.fuselage.to_dict(), "rotor": self.rotor.to_dict(),
                 "elements": [e.to_dict() for e in self.elements]}
 
 
-def from_rotorcraft(model) -> GroundModel:
-    """The paper's nondimensional model (:class:`~groundres.model.Rotorcraft`) as a GroundModel.
+def _paper_elements_ok(model) -> bool:
+    """The model's elements are the paper's one gear damper in x."""
+    if len(model.elements) != 1:
+        return False
+    (target,) = targets(model)
+    law = target.law
+    if target.vector is None or not law.velocity_only:
+        return False
+    return model.units == "scaled" or type(law) is Quadratic
 
-    In the paper's scaled units: total mass 1, gear stiffness 1 (p0 = 1), fuselage
-    damping ``2 n0~``; blade first moment ``S = kappa`` (1 if unknown: it scales the
-    lag coordinates only), inertia ``I = n kappa^2 / (2 eps)`` (so ``n S^2 / (2 I M) =
-    eps``), ``e S = nu0^2 I``, lag spring ``pb0^2 I``, lag damper ``2 nb_k I``; the
-    blades' mass is put in the fuselage (M = 1 already holds it). The linear lag
-    coordinates are then the paper's: ``eta~ = kappa (n/2) zeta_1s``,
-    ``phi~ = kappa (n/2) zeta_1c``.
-    """
-    kappa = 1.0 if model.kappa is None else float(model.kappa)
+
+def _has_paper_shape(model) -> bool:
+    fus, rotor = model.fuselage, model.rotor
+    if fus.n_coordinates != 1 or not np.array_equal(fus.hub, [[1.0], [0.0]]):
+        return False
+    first = rotor.blades[0]
+    same = all(b.with_(lag_damper=first.lag_damper) == first for b in rotor.blades)
+    return same and fus.stiffness[0, 0] > 0 and _paper_elements_ok(model)
+
+
+def _scales(model) -> Scales:
+    p = model.parameters
+    if isinstance(p, PaperForm):
+        return Scales(speed=1.0, length=1.0)
+    if p is not None and hasattr(p, "scales"):
+        return p.scales()
+    mass = float(model.body_mass[0, 0])
+    k = float(model.fuselage.stiffness[0, 0])
+    speed = math.sqrt(k / mass) if k > 0 else 1.0
+    if model.units == "scaled":
+        return Scales(speed=speed, length=1.0)
+    length = model.elements[0].law.g / mass if _has_paper_shape(model) else None
+    return Scales(speed=speed, length=length)
+
+
+def paper_form(model) -> PaperForm | None:
+    """The paper's nondimensional form of a GroundModel (:attr:`GroundModel.paper`), or None."""
+    p = model.parameters
+    if isinstance(p, PaperForm):
+        return p
+    if p is not None and hasattr(p, "to_paper"):
+        return p.to_paper() if p.is_paper_form else None
+    if not _has_paper_shape(model):
+        return None
+    mass = float(model.body_mass[0, 0])
+    sc = _scales(model)
+    p0 = sc.speed
+    blade = model.rotor.blades[0]
+    inertia, s1 = blade.inertia, blade.first_moment
+    nbs = tuple(b.lag_damper / (2.0 * inertia * p0) for b in model.rotor.blades)
     n = model.n_blades
-    if n == 2 and not model.epsilon < 0.5:
-        raise ModelError(f"epsilon must be in (0, 0.5) for a two-bladed rotor (the inertia "
-                         f"matrix of Eqs. 1-2 is singular otherwise), got {model.epsilon:g}")
-    inertia = n * kappa ** 2 / (2.0 * model.epsilon)
-    blades = tuple(Blade(mass=0.0, first_moment=kappa, inertia=inertia,
-                         hinge_offset=model.nu0 ** 2 * inertia / kappa,
-                         lag_spring=model.pb0 ** 2 * inertia, lag_damper=2.0 * nb * inertia)
-                   for nb in model.blade_dampings)
-    fuselage = Fuselage(mass=[[1.0]], damping=[[2.0 * model.n0]], stiffness=[[1.0]],
-                        hub=[[1.0], [0.0]], names=("x",))
-    return GroundModel(fuselage=fuselage, rotor=Rotor(blades),
-                       elements=(Element(law=model.damper, at="x"),), name="rotorcraft",
-                       units="scaled")
+    law = model.elements[0].law
+    return PaperForm(epsilon=n * s1 ** 2 / (2.0 * inertia * mass),
+                     nu0=math.sqrt(blade.hinge_offset * s1 / inertia),
+                     n0=float(model.fuselage.damping[0, 0]) / (2.0 * mass * p0),
+                     nb=nbs[0], pb0=math.sqrt(blade.lag_spring / inertia) / p0, n_blades=n,
+                     blade_damping=None if len(set(nbs)) == 1 else nbs,
+                     kappa=sc.length * s1 / mass,
+                     damper=law if model.units == "scaled" else Quadratic())
 
 
-def as_ground(model, *, linear: bool = False) -> GroundModel:
-    """A GroundModel (a paper Rotorcraft is converted by :func:`from_rotorcraft`).
+def as_model(model, *, linear: bool = False) -> GroundModel:
+    """A GroundModel (a :class:`PaperForm` is built by :meth:`GroundModel.from_paper`).
 
     With ``linear`` the elements' small-motion stiffness and damping are added
     (:func:`groundres.model.elements.linearised`): the model of the linear analyses.
     """
-    ground = model if isinstance(model, GroundModel) else from_rotorcraft(model)
+    if isinstance(model, GroundModel):
+        ground = model
+    elif isinstance(model, PaperForm):
+        ground = GroundModel.from_paper(model)
+    else:
+        raise ModelError(f"expected a GroundModel (or the paper's PaperForm), got "
+                         f"{type(model).__name__}")
     if linear:
         ground = linearised(ground)
     return ground
+
+
+def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed"):
+    """Rotor speeds in the model's unit, from ``speed`` (that unit) or ``rpm`` (SI models).
+
+    One of the two must be given; a scalar gives a length-1 array. ModelError names
+    the parameter otherwise (``rpm`` on a model in the paper's scaled units, both,
+    neither, a speed that is not finite and > 0).
+    """
+    from ..validation import check_speeds
+    from .units import rpm_to_rad_s
+
+    if (speed is None) == (rpm is None):
+        raise ModelError(f"give {name} (in the model's unit, {model.speed_unit}) or rpm, "
+                         f"{'not both' if speed is not None else 'one of them'}")
+    if rpm is not None:
+        if model.units != "SI":
+            raise ModelError(f"rpm needs a model in SI units; {model.name!r} is in the "
+                             f"paper's scaled units: give {name} as omega~")
+        return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm)), dtype=float)
+    return check_speeds(name, speed)

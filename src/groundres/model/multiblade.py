@@ -34,7 +34,7 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from .ground import multiblade_coordinates
-from .nondimensional import Rotorcraft
+from .paper_form import PaperForm
 
 __all__ = [
     "InverseColeman",
@@ -48,12 +48,12 @@ __all__ = [
 ]
 
 
-def mck(model: Rotorcraft, omega: float, c: float | None = None):
+def mck(model: PaperForm, omega: float, c: float | None = None):
     """Mass, damping and stiffness matrices of Eqs. (7)-(9), each shape (3, 3).
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Identical blades required.
     omega : float
         Nondimensional rotor speed omega~.
@@ -71,7 +71,7 @@ def mck(model: Rotorcraft, omega: float, c: float | None = None):
     return m, d, k
 
 
-def speed_matrices(model: Rotorcraft, c: float | None = None):
+def speed_matrices(model: PaperForm, c: float | None = None):
     """``M, C0, C1, K0, K1, K2, K3`` with ``C = C0 + w C1``, ``K = K0 + w K1 + w^2 K2 + w' K3``.
 
     The speed dependence of Eqs. (7)-(9) (``mck(model, w) = (M, C0 + w C1, K0 + w K1 +
@@ -91,7 +91,7 @@ def speed_matrices(model: Rotorcraft, c: float | None = None):
     return m, c0, 2.0 * skew, k0, 2.0 * nb * skew, k2, skew
 
 
-def state_matrix(model: Rotorcraft, omega: float, c: float | None = None) -> np.ndarray:
+def state_matrix(model: PaperForm, omega: float, c: float | None = None) -> np.ndarray:
     """First-order matrix A (6, 6) with ``y' = A y``, ``y = (q, q')``."""
     m, d, k = mck(model, omega, c)
     minv = np.linalg.inv(m)
@@ -102,7 +102,7 @@ def state_matrix(model: Rotorcraft, omega: float, c: float | None = None) -> np.
     return a
 
 
-def affine_characteristic(model: Rotorcraft, omega: float):
+def affine_characteristic(model: PaperForm, omega: float):
     """The two real polynomials with ``Delta(s, c) = R0(s) + c R1(s)``.
 
     Returns
@@ -122,14 +122,14 @@ def affine_characteristic(model: Rotorcraft, omega: float):
     return r0, r1
 
 
-def characteristic_poly(model: Rotorcraft, omega: float, c: float | None = None) -> np.ndarray:
+def characteristic_poly(model: PaperForm, omega: float, c: float | None = None) -> np.ndarray:
     """Coefficients of ``Delta(s, c)`` in increasing powers of s, length 7."""
     c = 2.0 * model.n0 if c is None else float(c)
     r0, r1 = affine_characteristic(model, omega)
     return P.polyadd(r0, c * r1)
 
 
-def determinant(model: Rotorcraft, omega: float, a, c: float | None = None):
+def determinant(model: PaperForm, omega: float, a, c: float | None = None):
     """``Delta(i a, c)``: the determinant of Eqs. (10)-(12) / (22), (23), (27).
 
     ``a`` is the (possibly complex) nondimensional frequency; array_like.

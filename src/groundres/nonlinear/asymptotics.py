@@ -1,6 +1,6 @@
 """Large-speed behaviour of the right solution branches (Fig. 12: X~ ~ 1/omega~).
 
-Leading-order expansion of the curve of :mod:`groundres.nonlinear.branches`,
+Leading-order expansion of the curve of :mod:`groundres.nonlinear.polynomial_branches`,
 ``1 - a^2 = eps a^4 Re(D/Q)`` and ``c = eps a^3 Im(D/Q)`` (eliminated Eq. 27),
 for omega~ -> infinity. With ``D/Q = (1/P + 1/M)/2``, ``P = D - iG`` (the
 regressive lag operator, ``P = nu0^2 w^2 - (w - a)^2 + 2 i nb (a - w)`` at
@@ -38,7 +38,7 @@ from scipy.optimize import brentq
 
 from ..model.dampers import Quadratic
 from ..errors import ModelError
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 
 __all__ = ["LargeSpeedAsymptotics", "Asymptotics", "large_speed_asymptotics"]
 
@@ -80,7 +80,7 @@ def _balance(k, eps, nu0):
     return q + eps * k * k * (nu0 ** 2 - 1 - k * k)
 
 
-def large_speed_asymptotics(model: Rotorcraft) -> LargeSpeedAsymptotics:
+def large_speed_asymptotics(model: PaperForm) -> LargeSpeedAsymptotics:
     """X~ ~ C/omega~ (unstable branch) and dX~/domega~ -> S (stable branch), Fig. 12.
 
     Requires the quadratic damper and 0 < nu0 < 1, nb > 0.

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .describing import velocity_amplitudes
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 
 __all__ = ["curve_value", "curve_scale", "curve_damping", "amplitude_on_curve",
            "curve_residual"]
@@ -49,12 +49,12 @@ def curve_damping(a, omega, nb, epsilon, nu0, pb0=0.0):
     return epsilon * a ** 3 * (di * qr - dr * qi) / (qr * qr + qi * qi)
 
 
-def _params(model: Rotorcraft):
+def _params(model: PaperForm):
     model.require_isotropic("the limit-cycle curve")
     return model.nb, model.epsilon, model.nu0, model.pb0
 
 
-def amplitude_on_curve(model: Rotorcraft, a, omega):
+def amplitude_on_curve(model: PaperForm, a, omega):
     """``X~`` at curve points (NaN where ``c <= 2 n0~``: no limit cycle), Eq. (24)."""
     c = curve_damping(np.asarray(a, float), np.asarray(omega, float), *_params(model))
     out = np.full(np.shape(c), np.nan)

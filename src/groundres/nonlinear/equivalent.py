@@ -57,7 +57,7 @@ solved self-consistently (Newton) at each ``r`` and the mode followed by its
 shape; each sign change of ``Re lambda`` is refined by Newton on the whole
 system. Branches are continued in speed by pseudo-arclength through folds in
 :mod:`groundres.nonlinear.equivalent_continuation`. Stability is Loeb's criterion as in
-:mod:`groundres.nonlinear.cycles`: growing the amplitude at fixed mode shape
+:mod:`groundres.nonlinear.polynomial`: growing the amplitude at fixed mode shape
 must make the mode decay (``d Re lambda / d r < 0``), and every other root of
 the equivalent model must be stable.
 
@@ -121,7 +121,7 @@ def equivalent_cycles(model, speed: float, *, n_scan: int = 120) -> EquivalentCy
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
         With one or more nonlinear elements.
     speed : float
         Rotor speed (rad/s for an SI model; omega~ for a scaled one).

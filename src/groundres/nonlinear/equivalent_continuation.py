@@ -169,7 +169,7 @@ def equivalent_branches(model, lo: float, hi: float, *, n_seeds: int = 12,
 
     Parameters
     ----------
-    model : GroundModel, Rotorcraft or EquivalentModel
+    model : GroundModel, PaperForm or EquivalentModel
         With one or more nonlinear elements.
     lo, hi : float
         Speed range (rad/s for an SI model, omega~ for a scaled one), ``0 < lo < hi``.

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.elements import targets
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..model.multiblade import inverse_coleman
 from .describing import equivalent_damping
 from .equivalent_floquet import floquet_eigen, floquet_phasors, floquet_setup
@@ -92,7 +92,7 @@ class EquivalentModel:
     """
 
     def __init__(self, model):
-        ground = as_ground(model)
+        ground = as_model(model)
         if not ground.elements:
             raise ModelError("the model has no nonlinear elements: its limit cycles are those "
                              "of a linear system (none isolated); add a gear or lag damper law")
@@ -171,7 +171,7 @@ class EquivalentModel:
 
     def equivalent_linear_model(self, u) -> GroundModel:
         """The linear GroundModel with coefficients ``u`` in place of the elements."""
-        from ..model.ground import Fuselage
+        from ..model.components import Fuselage
 
         base = self.base
         fus, rotor = base.fuselage, base.rotor

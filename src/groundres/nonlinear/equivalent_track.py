@@ -6,7 +6,7 @@ coefficients, the one whose shape (MAC) and eigenvalue stay closest to the last;
 scale is the RMS displacement of one element group. :func:`cycle_from_point` turns a
 solution of the self-consistency equations into an
 :class:`~groundres.nonlinear.equivalent_results.EquivalentCycle`. Stability is Loeb's
-criterion as in :mod:`groundres.nonlinear.cycles`: growing the amplitude at fixed mode
+criterion as in :mod:`groundres.nonlinear.polynomial`: growing the amplitude at fixed mode
 shape must make the mode decay (``d Re lambda / d r < 0``), and every other root of the
 equivalent model must be stable.
 """

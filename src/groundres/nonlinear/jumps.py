@@ -1,150 +1,116 @@
-"""Jumps of the response at folds and band edges (Tongue 1984, Fig. 10): the one jump finder.
+"""Where does the response jump: at folds and band edges (Tongue 1984, Fig. 10), one rule for every method.
 
-A jump happens where the state the machine is in ceases to exist as the rotor
-speed moves: at a fold of a limit-cycle branch where stability changes (A, C of
-Fig. 10: the response leaves the branch and lands on the nearest stable state
-at the same speed), and at a subcritical band edge, where the zero solution
-loses stability with no small stable cycle to take over (the response jumps up
-from rest). ``tests/nonlinear/test_jumps.py`` checks the jumps against an
+A jump happens where the state the machine is in ceases to exist as the rotor speed
+moves: at a fold of a limit-cycle branch where stability changes (A, C of Fig. 10: the
+response leaves the branch and lands on the nearest stable state at the same speed),
+and at a subcritical band edge, where the zero solution loses stability with no small
+stable cycle growing from it (the response jumps up from rest). The states at the
+speed just past a fold are the stable limit cycles there, by the branches' own method
+(:func:`~groundres.nonlinear.limit_cycles.limit_cycles`), and rest where the linear
+model is stable (:func:`~groundres.linear.bands.growth_rate`); amplitudes are the first
+fuselage coordinate's. ``tests/nonlinear/test_jumps.py`` checks the jumps against an
 independent walk of the speed grid over the enumerated states.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from ..linear.eigen import max_real_part, unstable_bands
-from .branches import BranchDiagram, branch_diagram
-from .cycles import limit_cycles
-from ..model.nondimensional import Rotorcraft
-from ..status import Status
+from ..linear.bands import growth_rate, unstable_bands
+from .limit_cycles import limit_cycles
 
-__all__ = ["Jump", "Hysteresis", "hysteresis"]
+__all__ = ["Jump", "find_jumps"]
 
 
 @dataclass(frozen=True)
 class Jump:
-    """A jump off a fold: from the fold (A or C) to the stable state beyond it (B or D).
+    """A jump of the response: off a fold (A or C) to the stable state beyond it (B or D),
+    or up from rest at a band edge (``from_amplitude`` 0).
 
-    ``to_frequency`` is NaN and ``to_amplitude`` 0 when the response lands on
-    the (stable) zero solution. ``direction`` says which way omega~ must move.
+    ``to_frequency`` is NaN and ``to_amplitude`` 0 when the response lands on the
+    (stable) zero solution; ``to_amplitude`` is inf when no stable state is known
+    (the motion grows). ``direction`` says which way the speed must move. Speeds and
+    frequencies in the model's unit, amplitudes of the first fuselage coordinate.
     """
 
     kind: str
     direction: str
-    omega: float
+    speed: float
     from_frequency: float
     from_amplitude: float
     to_frequency: float
     to_amplitude: float
 
     def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                for k, v in ((k, getattr(self, k)) for k in self.__dataclass_fields__)}
 
 
-@dataclass(frozen=True)
-class Hysteresis:
-    """Jump-down (A -> B) and jump-up (C -> D) of the response (Fig. 10).
-
-    ``jump_down`` is the largest-amplitude jump down met with increasing
-    omega~ (A), ``jump_up`` the smallest-amplitude jump up met with decreasing
-    omega~ (C), both off folds; ``jumps`` lists every jump, off any fold (e.g. the
-    right branch's) and up from rest at subcritical band edges (``from_amplitude``
-    0). ``status`` is the branch diagram's (``FAILED`` when a continuation
-    stopped early); ``message`` also says when there is no hysteresis.
-    """
-
-    jump_down: Jump | None
-    jump_up: Jump | None
-    jumps: tuple
-    diagram: BranchDiagram = field(repr=False)
-    status: Status = Status.SUCCESS
-    message: str = ""
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    def to_dict(self) -> dict:
-        return {"jump_down": None if self.jump_down is None else self.jump_down.to_dict(),
-                "jump_up": None if self.jump_up is None else self.jump_up.to_dict(),
-                "jumps": [j.to_dict() for j in self.jumps],
-                "success": self.success, "message": self.message,
-                "status": self.status.code}
+def find_jumps(diagram) -> tuple:
+    """Every jump of the response over a :class:`~groundres.nonlinear.branches.Branches`."""
+    jumps = [j for b in diagram.branches for f in b.folds
+             for j in [_fold_jump(diagram, b, f)] if j is not None]
+    return tuple(jumps + _edge_jumps(diagram))
 
 
-def hysteresis(model: Rotorcraft, omega_range, *, diagram: BranchDiagram | None = None
-               ) -> Hysteresis:
-    """The jumps of the response at the folds where stability changes (Fig. 10).
-
-    At each such fold the response leaves the branch when omega~ moves past the
-    fold; it lands on the nearest stable state at the same speed below (jump
-    down, from an upper fold A) or above (jump up, from a lower fold C): a
-    stable limit cycle from the enumeration, or the zero solution if stable.
-    A subcritical linear band edge is a jump too: spinning into the band, the zero
-    solution loses stability with no small stable cycle to take over, and the
-    response jumps up from rest to the smallest stable cycle (``to_amplitude``
-    inf when there is none: the motion grows without a bound the model knows).
-    """
-    d = branch_diagram(model, omega_range) if diagram is None else diagram
-    jumps = [j for b in d.branches for f in b.folds
-             for j in [_jump(model, b, f)] if j is not None]
-    # Fig. 10: A is left going *up* in speed, C going *down* in speed (folds only)
-    down = [j for j in jumps if j.kind == "down" and j.direction == "increasing"]
-    up = [j for j in jumps if j.kind == "up" and j.direction == "decreasing"]
-    jumps += _edge_jumps(model, omega_range)
-    pick_down = max(down, key=lambda j: j.from_amplitude) if down else None
-    pick_up = min(up, key=lambda j: j.from_amplitude) if up else None
-    msg = "" if jumps else "no fold with a change of stability: no hysteresis"
-    return Hysteresis(jump_down=pick_down, jump_up=pick_up, jumps=tuple(jumps), diagram=d,
-                      status=d.status, message=msg or d.message)
+def _stable_states(diagram, w) -> list:
+    """``(amplitude, frequency)`` of every stable state at speed ``w``, rest included."""
+    found = limit_cycles(diagram.model, w, method=diagram.method)
+    states = [(c.amplitude, c.frequency) for c in found.cycles if c.stable]
+    if growth_rate(diagram.model, w) < 0:
+        states.append((0.0, math.nan))
+    return states
 
 
-def _jump(model, branch, fold):
-    m = branch.omega.size
+def _fold_jump(diagram, branch, fold):
+    m = branch.speed.size
     i_b, i_a = max(fold.index - 2, 0), min(fold.index + 2, m - 1)
     if branch.stable[i_b] == branch.stable[i_a]:
         return None
     s, u = (i_b, i_a) if branch.stable[i_b] else (i_a, i_b)
-    leaves = +1.0 if branch.omega[s] < fold.omega else -1.0    # omega~ moving this way
-    down = branch.amplitude[s] > branch.amplitude[u]
-    w = fold.omega + leaves * 1e-7 * (1.0 + fold.omega)
-    states = [(c.amplitude, c.frequency) for c in limit_cycles(model, w) if c.stable]
-    if _zero_stable(model, w):
-        states.append((0.0, np.nan))
+    amp = branch.amplitude
+    leaves = +1.0 if branch.speed[s] < fold.speed else -1.0      # the speed moving this way
+    down = amp[s] > amp[u]
+    w = fold.speed + leaves * 1e-7 * (1.0 + fold.speed)
     x_f = fold.amplitude
-    cands = [st for st in states if (st[0] < x_f if down else st[0] > x_f)]
+    cands = [st for st in _stable_states(diagram, w) if (st[0] < x_f if down else st[0] > x_f)]
     if not cands:
         return None
     x_to, a_to = (max if down else min)(cands, key=lambda st: st[0])
     return Jump(kind="down" if down else "up",
-                direction="increasing" if leaves > 0 else "decreasing", omega=fold.omega,
+                direction="increasing" if leaves > 0 else "decreasing", speed=fold.speed,
                 from_frequency=fold.frequency, from_amplitude=x_f,
                 to_frequency=float(a_to), to_amplitude=float(x_to))
 
 
-def _edge_jumps(model, omega_range, small=1e-3):
-    """Jumps up from rest at the band edges where no small stable cycle is born (Eqs. 7-9)."""
-    lo, hi = omega_range
+def _supercritical(diagram, edge) -> bool:
+    """A stable branch grows out of rest at this band edge (one of its ``edges``)."""
+    tol = 1e-6 * (1.0 + abs(edge))
+    for b in diagram.branches:
+        for e in b.edges:
+            if abs(e - edge) <= tol and b.speed.size > 1:
+                first = abs(b.speed[0] - e) <= abs(b.speed[-1] - e)
+                if b.stable[1 if first else -2]:
+                    return True
+    return False
+
+
+def _edge_jumps(diagram) -> list:
+    """Jumps up from rest at the band edges where no stable cycle grows out of rest."""
+    lo, hi = diagram.speed_range
     out = []
-    for band in unstable_bands(model, lo, hi):
+    for band in unstable_bands(diagram.model, lo, hi):
         for edge, into, is_open in ((band.low, +1.0, band.open_low),
                                     (band.high, -1.0, band.open_high)):
-            if is_open:
+            if is_open or _supercritical(diagram, edge):
                 continue
             w = edge + into * 1e-7 * (1.0 + edge)
-            stable = sorted((c.amplitude, c.frequency) for c in limit_cycles(model, w)
-                            if c.stable)
-            if stable and stable[0][0] < small:       # supercritical: a cycle grows from 0
-                continue
+            stable = sorted(st for st in _stable_states(diagram, w) if st[0] > 0)
             x_to, a_to = stable[0] if stable else (np.inf, np.nan)
             out.append(Jump(kind="up", direction="increasing" if into > 0 else "decreasing",
-                            omega=float(edge), from_frequency=np.nan, from_amplitude=0.0,
+                            speed=float(edge), from_frequency=math.nan, from_amplitude=0.0,
                             to_frequency=float(a_to), to_amplitude=float(x_to)))
     return out
-
-
-def _zero_stable(model, omega):
-    return max_real_part(model, omega) < 0

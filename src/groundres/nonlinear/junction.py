@@ -1,7 +1,7 @@
 """The branch junction ("bifurcation" of Tongue 1984, Figs. 9, 12, 13), solved directly.
 
 The left and right solution branches lie on the curve ``H(a~, omega~) = 0`` of
-:mod:`groundres.nonlinear.branches`. They touch when the curve has a singular point
+:mod:`groundres.nonlinear.polynomial_branches`. They touch when the curve has a singular point
 (a crossing):
 
     H = dH/da = dH/domega = 0          in the unknowns (a~, omega~, nb~).
@@ -26,7 +26,7 @@ from .curve import amplitude_on_curve, curve_damping, curve_scale, curve_value
 from ..errors import ModelError
 from ..numerics.newton import newton
 from ..status import Status
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 
 __all__ = ["BranchJunction", "Junction", "JunctionCurve", "branch_junction", "junction_curve",
            "junction_system"]
@@ -100,7 +100,7 @@ def junction_system(eps, nu0, pb0):
     return fun, jac
 
 
-def _seeds(model: Rotorcraft):
+def _seeds(model: PaperForm):
     """Starts near the crossing of the regressive lag line ``a = w - w_b(w)`` with a ~ 1.7.
 
     Observed over eps in [0.02, 0.4], nu0 in [0.2, 0.5]: the junction frequency
@@ -124,13 +124,13 @@ def _regressive_speed(a, nu0, pb0):
     return (-qb + np.sqrt(disc)) / (2 * qa)
 
 
-def branch_junction(model: Rotorcraft, *, seed=None, tol: float = 1e-13,
+def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
                     max_iter: int = 60) -> BranchJunction:
     """The blade damping nb~ at which the left and right branches join.
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Supplies epsilon, nu0, pb0 (and n0~ for the amplitude); its nb is ignored.
     seed : (a, omega, nb), optional
         Newton start; by default a short list of starts (see ``_seeds``).
@@ -239,7 +239,7 @@ class JunctionCurve:
                 "status": self.status.code}
 
 
-def junction_curve(model: Rotorcraft, epsilons, n0_values=None) -> JunctionCurve:
+def junction_curve(model: PaperForm, epsilons, n0_values=None) -> JunctionCurve:
     """Fig. 13: the junction nb~ over ``epsilons`` for each fuselage damping in ``n0_values``.
 
     Each point is continued from the previous one's solution (a natural

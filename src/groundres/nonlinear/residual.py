@@ -13,7 +13,7 @@ the same zero set for a > 0.) The Jacobian of the Newton step after Eq. (27),
 
 is analytic here (``R0``, ``R1`` of :func:`groundres.model.multiblade.affine_characteristic`,
 evaluated in their factored closed form).
-:func:`newton_lco` is the paper's iteration; :func:`groundres.nonlinear.cycles.limit_cycles`
+:func:`newton_lco` is the paper's iteration; :func:`groundres.nonlinear.polynomial.polynomial_cycles`
 needs no start and finds every solution.
 """
 
@@ -29,14 +29,14 @@ from .describing import equivalent_damping, equivalent_damping_derivative
 from ..errors import ModelError
 from ..numerics.newton import newton
 from ..status import Status
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.multiblade import affine_characteristic
 
 __all__ = ["lco_residual", "lco_jacobian", "residual_scale", "newton_lco", "NewtonLco",
            "NewtonResult"]
 
 
-def _parts(model: Rotorcraft, omega: float, amplitude: float, frequency: float):
+def _parts(model: PaperForm, omega: float, amplitude: float, frequency: float):
     """``R0, R1, R0', R1'`` at ``s = i a`` in closed form, and ``c``, ``V``.
 
     ``R1 = s Q``, ``R0 = (s^2 + 1) Q - eps s^4 D``, ``Q = D^2 + G^2``,
@@ -63,12 +63,12 @@ def _parts(model: Rotorcraft, omega: float, amplitude: float, frequency: float):
     return r0, s * q, dr0, q + s * dq, 2.0 * model.n0 + ceq, v
 
 
-def lco_residual(model: Rotorcraft, omega: float, amplitude: float, frequency: float):
+def lco_residual(model: PaperForm, omega: float, amplitude: float, frequency: float):
     """``(f1, f2) = (Re, Im) Delta(i a~, 2 n0~ + c_eq(a~ X~))`` (after Eq. 27).
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Identical blades, any damper law.
     omega, amplitude, frequency : float
         Rotor speed omega~, fuselage amplitude X~ (the damper sees ``|a X|``)
@@ -79,7 +79,7 @@ def lco_residual(model: Rotorcraft, omega: float, amplitude: float, frequency: f
     return float(d.real), float(d.imag)
 
 
-def residual_scale(model: Rotorcraft, omega: float, amplitude: float, frequency: float):
+def residual_scale(model: PaperForm, omega: float, amplitude: float, frequency: float):
     """``sum_k |r0_k| a^k + |c| sum_k |r1_k| a^k``: the size of the terms that cancel.
 
     A residual below ~1e-15 of this is at the rounding level of evaluating
@@ -91,7 +91,7 @@ def residual_scale(model: Rotorcraft, omega: float, amplitude: float, frequency:
     return float(P.polyval(a, np.abs(r0)) + abs(c) * P.polyval(a, np.abs(r1)))
 
 
-def lco_jacobian(model: Rotorcraft, omega: float, amplitude: float, frequency: float):
+def lco_jacobian(model: PaperForm, omega: float, amplitude: float, frequency: float):
     """Analytic ``J = d(f1, f2) / d(X~, a~)``, shape (2, 2) (the paper's J after Eq. 27).
 
     Needs ``a X > 0`` (the damper's describing function is not smooth at V = 0).
@@ -134,14 +134,14 @@ class NewtonLco:
 NewtonResult = NewtonLco
 
 
-def newton_lco(model: Rotorcraft, omega: float, X0: float, a0: float, *,
+def newton_lco(model: PaperForm, omega: float, X0: float, a0: float, *,
                xtol: float = 1e-13, maxiter: int = 50) -> NewtonLco:
     """Solve f1 = f2 = 0 for (X~, a~) at ``omega`` from the start (X0, a0).
 
     The iteration after Eq. (27): ``J (dX, da) = -(f1, f2)``. A step that
     would leave ``X~ > 0, a~ > 0`` is halved. Which solution is reached
     depends on the start (the paper's difficulty with the middle branch);
-    :func:`groundres.nonlinear.cycles.limit_cycles` needs none.
+    :func:`groundres.nonlinear.polynomial.polynomial_cycles` needs none.
     """
     omega = check_real("omega", omega, 0.0, low_open=True)
     x0 = check_real("X0", X0, 0.0, low_open=True)

@@ -28,7 +28,7 @@ def cycle_speeds(model, lo: float, hi: float, n: int = 15, *, bands=None) -> np.
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
     lo, hi : float
         Speed range (rad/s for an SI model, omega~ for a scaled one), ``lo < hi``.
     n : int
@@ -46,7 +46,7 @@ def cycle_speeds(model, lo: float, hi: float, n: int = 15, *, bands=None) -> np.
     hi = check_real("hi", hi, lo, low_open=True)
     n = check_int("n", n, 3)
     if bands is None:
-        from ..linear import unstable_bands
+        from ..linear.bands import unstable_bands
 
         bands = unstable_bands(model, lo, hi)
     found = tuple(getattr(bands, "bands", ()))
@@ -67,7 +67,7 @@ def stable_cycle_speeds(model, lo: float, hi: float, count: int = 6) -> list:
     cycle, from ``max(count + 2, 5)`` equally spaced ones with the ends left out; the
     first ``count`` of those when none has one.
 
-    ``model``: a GroundModel or Rotorcraft with nonlinear elements; ``lo``, ``hi`` in its
+    ``model``: a GroundModel or PaperForm with nonlinear elements; ``lo``, ``hi`` in its
     speed unit (rad/s, or omega~).
     """
     lo = check_real("lo", lo)

@@ -28,34 +28,34 @@ from ..status import RowsOutcome, Status
 __all__ = ["Band", "bands_of", "OutcomeBisection", "bisect_outcome"]
 
 
-@dataclass(frozen=True)
-class Band:
-    """One unstable rotor-speed interval ``[low, high]`` (nondimensional omega~).
+class Band(tuple):
+    """One unstable interval ``(low, high)``: a pair of floats, with what is known of it.
 
-    ``open_low``/``open_high`` say the band was cut by the end of the searched
-    range (the true edge lies beyond it). ``peak_growth`` is the largest real
-    part found inside, at ``peak_omega``.
+    It compares, unpacks and indexes as the pair. ``open_low``/``open_high`` say the band
+    was cut by the end of the searched range (the true edge lies beyond it).
+    ``peak_growth`` is the largest growth rate found inside, at ``peak_omega``.
     """
 
-    low: float
-    high: float
-    open_low: bool = False
-    open_high: bool = False
-    peak_growth: float = float("nan")
-    peak_omega: float = float("nan")
+    def __new__(cls, low: float, high: float, open_low: bool = False, open_high: bool = False,
+                peak_growth: float = float("nan"), peak_omega: float = float("nan")):
+        self = super().__new__(cls, (float(low), float(high)))
+        self.open_low, self.open_high = bool(open_low), bool(open_high)
+        self.peak_growth, self.peak_omega = float(peak_growth), float(peak_omega)
+        return self
+
+    def __reduce__(self):
+        return (Band, (self.low, self.high, self.open_low, self.open_high, self.peak_growth,
+                       self.peak_omega))
+
+    low = property(lambda self: self[0])
+    high = property(lambda self: self[1])
 
     def as_list(self) -> list[float]:
         return [self.low, self.high]
 
-    # a Band unpacks and indexes like the pair [omega1, omega2]
-    def __iter__(self):
-        return iter((self.low, self.high))
-
-    def __getitem__(self, k):
-        return (self.low, self.high)[k]
-
-    def __len__(self):
-        return 2
+    def __repr__(self):
+        return (f"Band(low={self.low!r}, high={self.high!r}, open_low={self.open_low}, "
+                f"open_high={self.open_high}, peak_growth={self.peak_growth!r})")
 
     def to_dict(self) -> dict:
         return {"low": self.low, "high": self.high, "open_low": self.open_low,

@@ -11,7 +11,7 @@ with ``E_j = (-1)^j r_{2j}`` and ``O_j = (-1)^j r_{2j+1}``. For
 
 so the admissible frequencies are ``a = sqrt(b)`` for the positive real roots
 b of a quintic whose leading coefficient is ``1 - epsilon`` at every speed.
-(The degree-10 polynomial of :func:`groundres.nonlinear.cycles.frequency_polynomial` is the
+(The degree-10 polynomial of :func:`groundres.nonlinear.polynomial.frequency_polynomial` is the
 same polynomial in a: only even powers occur because ``R0``, ``R1`` are real.)
 """
 

@@ -19,7 +19,7 @@ fixes n0~. Reproduce the fit with::
     python -c "from groundres.paper.parameters import fit_paper_parameters as f; print(f())"
 
 Statement table (regenerate with :func:`statement_rows`; see also
-``docs/limit_cycles.md``):
+``docs/polynomial_cycles.md``):
 
 ======================================================  ============  ==========
 statement                                               paper         reproduced
@@ -51,10 +51,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from ..model.examples import TONGUE1984
 from ..numerics.newton import newton
-from ..model.nondimensional import Rotorcraft
-from ..linear.eigen import unstable_bands
+from ..model.paper_form import PaperForm
+from ..linear.eigen import paper_bands
 from ..status import Status
 
 __all__ = ["TONGUE1984", "PaperFit", "fit_paper_parameters", "paper_features", "StatementRow",
@@ -67,8 +66,14 @@ NB_JUNCTION_TARGET = 0.0365
 TARGETS = (("omega_left_end", 1.8, 0.05), ("omega_right_start", 3.1, 0.05),
            ("omega2", 1.6, 0.05))
 
-# The fitted set is a built-in example (groundres.model.examples); the fit below
-# reproduces it (tests/paper re-fits and compares).
+#: The Tongue (1984) set: epsilon, nu0 and n0~ as printed by :func:`fit_paper_parameters`
+#: (tests/paper re-fits them and fails if the fit and these constants drift apart);
+#: nb~ = 0.04 is the Fig. 12 case and kappa = gamma S / M = 0.46 comes from the paper's
+#: dimensional ranges (:func:`groundres.paper.infer_scales`). The built-in example
+#: ``tongue1984`` (``groundres/data/tongue1984.toml``) holds the same values
+#: (tests/test_io.py).
+TONGUE1984 = PaperForm(epsilon=0.03974191, nu0=0.24673004, n0=0.02477575, nb=0.04, pb0=0.0,
+                       n_blades=4, kappa=0.46)
 
 
 @dataclass(frozen=True)
@@ -99,21 +104,21 @@ class PaperFit:
                 "status": self.status.code}
 
 
-def linear_band_edges(model: Rotorcraft, omega_range=(0.2, 8.0), count=200) -> list:
+def linear_band_edges(model: PaperForm, omega_range=(0.2, 8.0), count=200) -> list:
     """Speeds where the zero solution changes stability (Eqs. 7-9), ascending.
 
     The interior edges of :func:`groundres.linear.unstable_bands` on a grid of
     ``count`` speeds (edges root-found to 1e-12).
     """
-    bands = unstable_bands(model, *omega_range, n_grid=count)
+    bands = paper_bands(model, *omega_range, n_grid=count)
     return sorted([b.low for b in bands if not b.open_low]
                   + [b.high for b in bands if not b.open_high])
 
 
-def omega2(model: Rotorcraft) -> float:
+def omega2(model: PaperForm) -> float:
     """The linear upper stability limit: the first speed where the zero solution
     becomes stable again (upper edge of the first band), NaN if none."""
-    for band in unstable_bands(model, 0.2, 8.0, n_grid=200):
+    for band in paper_bands(model, 0.2, 8.0, n_grid=200):
         if not band.open_high:
             return band.high
     return float("nan")
@@ -132,7 +137,7 @@ def _fold_newton(model, seed):
 
 def _gap_folds(model):
     """(a, w) of fold A (left branch's largest-omega fold) and the right branch's first fold."""
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
 
     d = branch_diagram(model, (0.5, 8.0), n_seeds=16)
     spans = sorted(((b.omega_span, b) for b in d.branches), key=lambda t: t[0][0])
@@ -148,7 +153,7 @@ def _folds_from(model, seeds):
                  for sd in seeds)
 
 
-def paper_features(model: Rotorcraft, seeds=None) -> dict:
+def paper_features(model: PaperForm, seeds=None) -> dict:
     """The fitted quantities at ``model`` (nb taken from the model)."""
     from ..nonlinear.junction import branch_junction
 
@@ -167,18 +172,18 @@ def _epsilon_for(nu0, target=NB_JUNCTION_TARGET):
     from ..nonlinear.junction import branch_junction
 
     def f(e):
-        return branch_junction(Rotorcraft(epsilon=e, nu0=nu0, n0=0.0, nb=0.0)).nb - target
+        return branch_junction(PaperForm(epsilon=e, nu0=nu0, n0=0.0, nb=0.0)).nb - target
     return brentq(f, 1e-3, 0.9, xtol=1e-13)
 
 
 def _fit_nu0(bracket=(0.18, 0.32)):
     """Stage 1: nu0 (epsilon slaved to the junction) from the two gap ends (1-D least squares)."""
     mid = 0.5 * (bracket[0] + bracket[1])
-    model0 = Rotorcraft(epsilon=_epsilon_for(mid), nu0=mid, n0=0.0, nb=0.04)
+    model0 = PaperForm(epsilon=_epsilon_for(mid), nu0=mid, n0=0.0, nb=0.04)
     state = {"seeds": _gap_folds(model0)}
 
     def cost(nu0):
-        model = Rotorcraft(epsilon=_epsilon_for(nu0), nu0=nu0, n0=0.0, nb=0.04)
+        model = PaperForm(epsilon=_epsilon_for(nu0), nu0=nu0, n0=0.0, nb=0.04)
         feats = paper_features(model, state["seeds"])
         state["seeds"] = feats["seeds"]
         return float(sum(((feats[k] - v) / tol) ** 2 for k, v, tol in TARGETS[:2]))
@@ -191,7 +196,7 @@ def _n0_interval(model):
     """Stage 2: the n0 range where omega2 is within 0.05 of 1.6 AND the bottom branch
     of the triple-valued response exists (fold C at X > 0, i.e. n0 < c(C) / 2)."""
     from ..nonlinear.curve import curve_damping
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
 
     d = branch_diagram(model.with_(n0=0.0), (0.5, 8.0), n_seeds=16)
     left = min(d.branches, key=lambda b: b.omega_span[0])
@@ -220,9 +225,9 @@ def fit_paper_parameters(nu0_bracket=(0.18, 0.32)) -> PaperFit:
     sol = _fit_nu0(nu0_bracket)
     nu0 = float(sol.x)
     eps = _epsilon_for(nu0)
-    n0_lo, n0_max = _n0_interval(Rotorcraft(epsilon=eps, nu0=nu0, n0=0.0, nb=0.04))
+    n0_lo, n0_max = _n0_interval(PaperForm(epsilon=eps, nu0=nu0, n0=0.0, nb=0.04))
     n0 = 0.5 * (n0_lo + n0_max)
-    feats = paper_features(Rotorcraft(epsilon=eps, nu0=nu0, n0=n0, nb=0.04))
+    feats = paper_features(PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=0.04))
     feats.pop("seeds")
     feats["n0_interval"] = (n0_lo, n0_max)
     res = tuple(float((feats[k] - v) / tol) for k, v, tol in TARGETS)
@@ -249,13 +254,13 @@ class StatementRow:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def statement_rows(model: Rotorcraft = TONGUE1984) -> tuple:
+def statement_rows(model: PaperForm = TONGUE1984) -> tuple:
     """Each statement of the paper (PAPER_NOTES "Quantitative statements") checked at ``model``.
 
     Tolerances: the "about" values +-0.1 (read off figures), the junction
     interval exactly, the asymptotic exponent -1 +- 0.02.
     """
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
     from ..nonlinear.junction import branch_junction
 
     rows = []
@@ -312,9 +317,9 @@ def _gap_rows(model, d04):
 
 
 def _kinds(model, w):
-    from ..nonlinear.cycles import limit_cycles
+    from ..nonlinear.polynomial import polynomial_cycles
 
-    return tuple(sorted((c.stable for c in limit_cycles(model, w)), reverse=True))
+    return tuple(sorted((c.stable for c in polynomial_cycles(model, w)), reverse=True))
 
 
 def _left(d):
@@ -357,10 +362,10 @@ def _shape_rows(model, ds):
 
 
 def _asymptotic_rows(model):
-    from ..nonlinear.cycles import limit_cycles
+    from ..nonlinear.polynomial import polynomial_cycles
 
     ws = np.array([20.0, 200.0])
-    xs = [min(c.amplitude for c in limit_cycles(model, w) if not c.stable) for w in ws]
+    xs = [min(c.amplitude for c in polynomial_cycles(model, w) if not c.stable) for w in ws]
     slope = float(np.diff(np.log(xs))[0] / np.diff(np.log(ws))[0])
     return [StatementRow("unstable branch X~ ~ 1/omega~ as omega~ -> infinity (Fig. 12)",
                          "exponent -1", f"exponent {slope:.4f} (omega 20 -> 200)",

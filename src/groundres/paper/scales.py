@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..nonlinear.cycles import lag_amplitude, lco_response
-from ..model.nondimensional import Rotorcraft
+from ..nonlinear.polynomial import lag_amplitude, polynomial_response
+from ..model.paper_form import PaperForm
 
 __all__ = ["PAPER_RANGES", "DimensionalScales", "infer_scales", "peak_response"]
 
@@ -50,26 +50,26 @@ class DimensionalScales:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def peak_response(model: Rotorcraft, nb: float, omega_max: float = 3.0,
+def peak_response(model: PaperForm, nb: float, omega_max: float = 3.0,
                   count: int = 600) -> tuple[float, float]:
     """Largest X~ and largest blade lag (rad, at kappa = 1) over the limit cycles.
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         The nondimensional set; ``nb`` replaces its blade damping.
     omega_max : float
         Upper end of the speed range (from omega~ = 0.5); ``count`` speeds.
     """
     m = model.with_(nb=nb, kappa=1.0)
-    resp = lco_response(m, np.linspace(0.5, omega_max, count))
+    resp = polynomial_response(m, np.linspace(0.5, omega_max, count))
     if resp.amplitude.size == 0:
         return 0.0, 0.0
     lag = lag_amplitude(m, resp.mode)
     return float(resp.amplitude.max()), float(np.max(lag))
 
 
-def infer_scales(model: Rotorcraft, omega_max: float = 3.0) -> DimensionalScales:
+def infer_scales(model: PaperForm, omega_max: float = 3.0) -> DimensionalScales:
     """gamma and kappa from the nb~ = 0.20 ranges; the nb~ = 0.02 ranges as the check."""
     x_m, lag_deg = PAPER_RANGES[0.20]
     x20, lag20 = peak_response(model, 0.20, omega_max)

@@ -39,7 +39,7 @@ def _branch_lines(ax, branch, x, y, color, label):
 
 
 def branches_plot(diagram, ax=None, *, color="k", label=None):
-    """X~ against omega~ for every branch of a :class:`~groundres.nonlinear.branches.BranchDiagram`."""
+    """X~ against omega~ for every branch of a :class:`~groundres.nonlinear.polynomial_branches.BranchDiagram`."""
     ax = _axes(ax)
     for b in diagram.branches:
         _branch_lines(ax, b, b.omega, b.amplitude, color, label)
@@ -135,9 +135,9 @@ def damper_waveform_plot(ax=None, *, cycles=2.0):
 
 # -- the paper's figures ---------------------------------------------------------------
 def _model():
-    from ..model.examples import get_example
+    from ..paper.parameters import TONGUE1984
 
-    return get_example("tongue1984").model
+    return TONGUE1984
 
 
 _NB_COLOURS = {0.2: "tab:blue", 0.1: "tab:green", 0.04: "k", 0.037: "tab:orange",
@@ -152,7 +152,7 @@ def _fig5():
 
 
 def _fig9(omega_range=(0.5, 3.0)):
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
 
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
@@ -167,7 +167,7 @@ def _fig9(omega_range=(0.5, 3.0)):
 
 
 def _fig10():
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
     from ..nonlinear.jumps import hysteresis
 
     model = _model()
@@ -182,7 +182,7 @@ def _fig10():
 
 
 def _fig11():
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
 
     model = _model()
     d = branch_diagram(model, (0.5, 2.4), ds_max=0.01)
@@ -201,7 +201,7 @@ def _fig11():
 
 
 def _fig12():
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
 
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))

@@ -1,6 +1,6 @@
 """Every describing-function limit cycle as points: amplitude and frequency vs speed.
 
-A direct picture of :func:`groundres.nonlinear.cycles.lco_response` (no branch tracing):
+A direct picture of :func:`groundres.nonlinear.polynomial.polynomial_response` (no branch tracing):
 stable cycles filled, unstable hollow, as the paper draws stable solid and
 unstable dashed. Branch curves and the paper's Figs. 9-12 are in
 :mod:`groundres.plots.lco`.
@@ -19,7 +19,7 @@ def lco_points_plot(response, ax=None, *, quantity: str = "amplitude"):
 
     Parameters
     ----------
-    response : groundres.nonlinear.cycles.LcoResponse
+    response : groundres.nonlinear.polynomial.PolynomialResponse
     ax : matplotlib Axes, optional
     quantity : {"amplitude", "frequency"}
     """

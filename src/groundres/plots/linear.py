@@ -191,10 +191,10 @@ def floquet_figure(response, rpm: bool = True):
 
 
 def _fig4():
-    from ..model.examples import get_example
+    from ..paper.parameters import TONGUE1984
     from ..linear.neutral import neutral_curve
 
-    model = get_example("tongue1984").model
+    model = TONGUE1984
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     omega = np.linspace(0.4, 4.0, 361)
     for n0 in (model.n0, 2 * model.n0, 4 * model.n0):
@@ -206,12 +206,12 @@ def _fig4():
 
 
 def _fig7():
-    from ..model.examples import get_example
+    from ..paper.parameters import TONGUE1984
     from ..linear.eigen import stability_map
 
     from ..linear.neutral import required_blade_damping
 
-    model = get_example("tongue1984").model
+    model = TONGUE1984
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     nb_top = 1.3 * min(required_blade_damping(model, 0.5, 4.0)[0], 2.0)
     smap = stability_map(model, np.linspace(0.4, 4.0, 241), np.linspace(0.0, nb_top, 151))
@@ -223,10 +223,10 @@ def _fig7():
 
 
 def _coleman():
-    from ..model.examples import get_example
+    from ..paper.parameters import TONGUE1984
     from ..linear.eigen import linear_response
 
-    model = get_example("tongue1984").model
+    model = TONGUE1984
     return coleman_figure(linear_response(model, np.linspace(0.2, 6.0, 400)))
 
 

@@ -122,10 +122,10 @@ def _fig6():
 
 
 def _figA1():
-    from ..model.examples import get_example
+    from ..paper.parameters import TONGUE1984
     from ..timedomain.harmonics import harmonic_content
 
-    model = get_example("tongue1984").model.with_(kappa=FIGA1_CASE["kappa"])
+    model = TONGUE1984.with_(kappa=FIGA1_CASE["kappa"])
     w = FIGA1_CASE["omega"]
     runs = [harmonic_content(model, w, equations=eq) for eq in ("blades2", "mbc")]
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 7.2), sharex=True)

@@ -36,7 +36,7 @@ def spinup_plot(result, ax=None, *, diagram=None, equivalent: bool = False):
     """Envelope against speed over the fixed-speed limit cycles: ``diagram`` a
     BranchDiagram (describing function) or an EquivalentDiagram (equivalent
     linearisation); when not given, computed over the run's speeds (:func:`_diagram`)
-    for a Rotorcraft, and for a GroundModel with ``equivalent`` (a few seconds)."""
+    for a PaperForm, and for a GroundModel with ``equivalent`` (a few seconds)."""
     ax = _axes(ax)
     conv, label = _speed_axis(result)
     diagram = _diagram(result, equivalent) if diagram is None else diagram
@@ -67,11 +67,11 @@ def _diagram(result, equivalent):
     branches, cheaply (4 seeds, coarse scan and steps: a few seconds; None when the
     model has no nonlinear element)."""
     from ..errors import ModelError
-    from ..model.nondimensional import Rotorcraft
+    from ..model.paper_form import PaperForm
 
     lo, hi = float(np.min(result.speeds)), float(np.max(result.speeds))
-    if isinstance(result.model, Rotorcraft):
-        from ..nonlinear.branches import branch_diagram
+    if isinstance(result.model, PaperForm):
+        from ..nonlinear.polynomial_branches import branch_diagram
 
         return branch_diagram(result.model, (lo, hi))
     if not equivalent:

@@ -159,7 +159,7 @@ def _bistable(resp, bands):
     ``(cycles_at_speed, unstable, stable)``.
 
     Not :func:`groundres.timedomain.threshold.coexisting_pair`: that one enumerates the
-    paper model's describing-function cycles (a Rotorcraft), these are the equivalent
+    paper model's describing-function cycles (a PaperForm), these are the equivalent
     linearisation's of a GroundModel. The rule is the same (the nearest stable cycle
     above, ``above[0]``): with rest stable the basin boundary of rest is the lowest
     unstable cycle, and a start just beyond it ends on the next stable cycle up, not on

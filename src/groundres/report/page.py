@@ -19,7 +19,7 @@ from ..errors import ModelError
 from ..status import Status
 from ..version import __version__
 from ..model.examples import Example
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from .common import NotApplicable, glance
 from .linear import linear_section
 from .nonlinear_general import (ReportContext, df_any, junction_any, lco_any,
@@ -143,7 +143,7 @@ def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float
 
     Parameters
     ----------
-    example : Example or Rotorcraft
+    example : Example or PaperForm
         The model (an Example with a helicopter adds dimensional units).
     n_speeds : int
         Speeds of the linear/limit-cycle grids.
@@ -159,7 +159,7 @@ def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float
         The TOML file ``example`` was read from: its ``[report]`` table adds the
         :data:`OPTIONAL_SECTIONS` it names (read before anything is computed).
     """
-    if isinstance(example, Rotorcraft):
+    if isinstance(example, PaperForm):
         example = Example(name="model", model=example, omega_range=(0.5, 8.0), source="user")
     options = read_report_options(model_file, example)
     ctx = ReportContext(example=example, n_speeds=n_speeds, df_speeds=df_speeds, tau=tau,
@@ -193,7 +193,7 @@ def _page(title, example, nav, body) -> str:
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     meta = (f"Model: {html.escape(example.name)} &mdash; {html.escape(example.source)}. "
             f"groundres {__version__}, {stamp}. Method: B. H. Tongue, Limit Cycle "
-            f"Oscillations of a Nonlinear Rotorcraft Model, AIAA J. 22 (1984); equation "
+            f"Oscillations of a Nonlinear PaperForm Model, AIAA J. 22 (1984); equation "
             f"numbers refer to that paper.")
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'

@@ -90,14 +90,14 @@ def model_section(ctx: Context):
 
 
 def lco_section(ctx: Context):
-    from ..nonlinear.branches import branch_diagram
+    from ..nonlinear.polynomial_branches import branch_diagram
     from ..nonlinear.jumps import hysteresis
-    from ..nonlinear.cycles import lco_response
+    from ..nonlinear.polynomial import polynomial_response
 
     require_identical_blades(ctx, "The describing-function limit-cycle analysis")
     m, u = ctx.model, ctx.units
     diagram = branch_diagram(m, ctx.omega_range)
-    lco = lco_response(m, ctx.grid(1500))
+    lco = polynomial_response(m, ctx.grid(1500))
     hyst = hysteresis(m, ctx.omega_range, diagram=diagram)
     bands = _bands(ctx)
     jumps = [_jump_dict(j) for j in hyst.jumps]
@@ -225,11 +225,11 @@ def junction_section(ctx: Context):
 
 def df_section(ctx: Context):
     from ..timedomain.dfcheck import compare_df
-    from ..nonlinear.cycles import lco_response
+    from ..nonlinear.polynomial import polynomial_response
 
     require_identical_blades(ctx, "The describing-function check")
     m, u = ctx.model, ctx.units
-    lco = lco_response(m, ctx.grid(800))
+    lco = polynomial_response(m, ctx.grid(800))
     speeds = np.unique(lco.omega[lco.stable])
     if speeds.size == 0:
         return _decay_check(ctx)

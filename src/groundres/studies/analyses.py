@@ -9,7 +9,7 @@ its labelled arrays before anything runs:
     eigenvalue's growth rate, frequency and damping ratio.
 ``lco``
     Every describing-function limit cycle, Eqs. (22), (23), (27)
-    (:func:`groundres.nonlinear.cycles.limit_cycles`), along a ``solution`` dimension.
+    (:func:`groundres.nonlinear.polynomial.polynomial_cycles`), along a ``solution`` dimension.
 ``junction``
     The branch-junction blade damping (``groundres.nonlinear.junction``); independent of
     the rotor speed, so it has no ``omega`` dimension.
@@ -129,19 +129,19 @@ def linear_point(model, omega: float) -> dict:
 
 
 def lco_point(model, omega: float) -> dict:
-    """Every describing-function limit cycle at ``omega`` (:func:`lco.limit_cycles`)."""
+    """Every describing-function limit cycle at ``omega`` (:func:`lco.polynomial_cycles`)."""
     return lco_batch(model, np.array([float(omega)]))[0]
 
 
 def lco_batch(model, omegas) -> list[dict]:
-    """:func:`lco_point` at many speeds of one model (:func:`lco.lco_response`, vectorised).
+    """:func:`lco_point` at many speeds of one model (:func:`lco.polynomial_response`, vectorised).
 
     A speed where the solutions could not be isolated is marked unsuccessful
     with the engine's message (its cycles are still stored).
     """
-    from ..nonlinear.cycles import lco_response
+    from ..nonlinear.polynomial import polynomial_response
 
-    resp = lco_response(_paper_model(model, "the lco analysis"), omegas)
+    resp = polynomial_response(_paper_model(model, "the lco analysis"), omegas)
     bounds = np.concatenate([[0], np.cumsum(resp.count)])   # entries sorted by speed
     out = []
     for i, w in enumerate(resp.speeds):
@@ -188,12 +188,12 @@ def simulation_point(model, omega: float) -> dict:
     the describing function's prediction. A motion still drifting at the time
     cap, diverging or failing is recorded as unsuccessful with the reason.
     """
-    from ..nonlinear.cycles import limit_cycles
+    from ..nonlinear.polynomial import polynomial_cycles
     from ..timedomain.simulate import simulate
 
     omega = float(omega)
     model = _paper_model(model, "the simulation analysis")
-    cycles = limit_cycles(model, omega).cycles
+    cycles = polynomial_cycles(model, omega).cycles
     stable = bool(cycles) and cycles[-1].stable
     init = "lco:upper" if stable else f"x0={SIMULATION_X0!r}"
     res = simulate(model, omega, tau=SIMULATION_TAU, init=init)
@@ -256,7 +256,7 @@ def motion_point(model, omega: float) -> dict:
 
 
 def _paper_model(model, what):
-    """The paper's Rotorcraft of a sweep point (or the Rotorcraft itself)."""
+    """The paper's PaperForm of a sweep point (or the PaperForm itself)."""
     return model.require_rotorcraft(what) if hasattr(model, "require_rotorcraft") else model
 
 

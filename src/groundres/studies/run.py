@@ -21,7 +21,7 @@ from ..model.dampers import damper_from_dict
 from ..errors import ModelError
 from ..model.examples import Example
 from ..model.helicopter import Helicopter
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..status import Status
 from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
                     iter_chunks, make_spec)
@@ -265,7 +265,7 @@ def spec_from_dict(data: dict) -> SweepSpec:
             heli["lag_dampers"] = tuple(heli["lag_dampers"])
         heli = Helicopter(**heli)
     omega = tuple(data["omega"])
-    example = Example(name=data.get("example", "model"), model=Rotorcraft(**model),
+    example = Example(name=data.get("example", "model"), model=PaperForm(**model),
                       omega_range=(min(omega), max(omega)) if omega else (0.5, 8.0),
                       source="sweep inputs", helicopter=heli)
     return SweepSpec(example=example, analysis=data["analysis"],

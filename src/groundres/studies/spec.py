@@ -30,7 +30,7 @@ from ..version import __version__
 from ..errors import ModelError
 from ..model.examples import Example
 from ..model.helicopter import Helicopter
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.units import rad_s_to_rpm
 from .analyses import get_analysis
 
@@ -130,13 +130,13 @@ class SweepSpec:
 class PointModel:
     """The model of one grid point: its general form, and the paper's when it exists.
 
-    ``rotorcraft`` is the paper's nondimensional Rotorcraft (None when the fuselage
+    ``rotorcraft`` is the paper's nondimensional PaperForm (None when the fuselage
     is not x-only); ``ground`` the general model; ``helicopter`` the SI data (None
     for a nondimensional example). Speeds of a sweep are omega~ = Omega/p0;
     :meth:`ground_speed` converts them to the general model's unit.
     """
 
-    rotorcraft: Rotorcraft | None
+    rotorcraft: PaperForm | None
     ground: object
     helicopter: Helicopter | None
 
@@ -145,7 +145,7 @@ class PointModel:
             return self.helicopter.omega_rad_s(omega_tilde)
         return np.asarray(omega_tilde, dtype=float)
 
-    def require_rotorcraft(self, what: str) -> Rotorcraft:
+    def require_rotorcraft(self, what: str) -> PaperForm:
         if self.rotorcraft is None:
             raise ModelError(f"{what} needs the paper's x-only fuselage; this model moves in "
                              f"more than x")
@@ -181,7 +181,7 @@ def apply_parameters(example: Example, values: dict) -> PointModel:
     else:
         from ..model.ground import from_rotorcraft
 
-        ground = from_rotorcraft(model)
+        ground = GroundModel.from_paper(model)
     return PointModel(rotorcraft=model, ground=ground, helicopter=heli if (
         heli is not None and not any(k in rotor for k in ("epsilon", "nu0", "pb0", "kappa",
                                                            "n_blades"))) else None)
@@ -189,7 +189,7 @@ def apply_parameters(example: Example, values: dict) -> PointModel:
 
 def _with_dampings(ground, heli, model):
     """The SI model with the paper model's dampings (n0~, nb~ per blade): damping sweeps."""
-    from ..model.ground import Fuselage
+    from ..model.components import Fuselage
 
     rotor = ground.rotor
     for k, nb in enumerate(model.blade_dampings):
@@ -211,7 +211,7 @@ def make_spec(example: Example, analysis: str, omega=None, grid=None) -> SweepSp
 
     Parameters
     ----------
-    example : Example or Rotorcraft
+    example : Example or PaperForm
         The base model.
     analysis : str
         Analysis name (``"linear"``, ``"lco"``, ``"junction"``, ``"simulation"``).
@@ -221,7 +221,7 @@ def make_spec(example: Example, analysis: str, omega=None, grid=None) -> SweepSp
     grid : dict or sequence of (name, values), optional
         Swept parameters (see :func:`model_parameters`), outermost first.
     """
-    if isinstance(example, Rotorcraft):
+    if isinstance(example, PaperForm):
         example = Example(name="model", model=example, omega_range=(0.5, 8.0), source="user")
     spec_analysis = get_analysis(analysis)
     grid = _check_grid(example, grid)

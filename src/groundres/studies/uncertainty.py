@@ -32,8 +32,8 @@ the failures enter the sample as one Bernoulli input per blade,
 
 :class:`SampledModels` turns sampled values into models: one model by
 ``dataclasses.replace`` on the file's :class:`~groundres.model.rotorcraft.Helicopter`
-(or :class:`~groundres.model.rotorcraft.Rotorcraft`) and
-``to_ground`` / ``as_ground(linear=True)``; many at once, for identical blades,
+(or :class:`~groundres.model.rotorcraft.PaperForm`) and
+``to_ground`` / ``as_model(linear=True)``; many at once, for identical blades,
 as stacked multiblade matrices. Building a model validates it (about 2 ms), so
 for many samples the matrices are interpolated instead: the entries of ``M,
 C0, C1, K0, K1, K2`` are multilinear in the Helicopter's scalar fields (masses,
@@ -59,8 +59,9 @@ except ModuleNotFoundError:  # Python 3.10
 import numpy as np
 
 from ..errors import ModelError
-from ..io import HELICOPTER_KEYS, MODEL_KEYS, load_model
-from ..model.ground import as_ground
+from ..io.keys import HELICOPTER_KEYS, MODEL_KEYS
+from ..io.reader import load_model
+from ..model.ground import as_model
 from ..numerics.distributions import Bernoulli, Distribution, distribution_from_dict
 from ..numerics.sampling import U_MAX, U_MIN
 
@@ -92,7 +93,7 @@ class Uncertainty:
         File key (``gear_damping_N_s_per_m``, or ``nb`` in a nondimensional file)
         -> its distribution, in file order.
     fields : dict[str, str]
-        File key -> the Helicopter (or Rotorcraft) field it sets.
+        File key -> the Helicopter (or PaperForm) field it sets.
     failure_probability : float
         Probability that each blade's lag damper fails, independently (0: none).
     n_blades : int
@@ -291,7 +292,7 @@ class SampledModels:
             ground = dataclasses.replace(heli, **changes).to_ground(self.example.name)
         else:
             ground = dataclasses.replace(self.example.model, **changes)
-        ground = as_ground(ground, linear=linear)
+        ground = as_model(ground, linear=linear)
         rotor = ground.rotor
         for k in failed:
             rotor = rotor.with_blade(int(k), lag_damper=0.0)

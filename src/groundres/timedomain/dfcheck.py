@@ -1,7 +1,7 @@
 """The describing function checked against the true nonlinear equations (21)-(23).
 
 For every describing-function cycle at each speed (Eqs. 24, 27;
-:func:`groundres.nonlinear.cycles.limit_cycles`) three answers are put side by side:
+:func:`groundres.nonlinear.polynomial.polynomial_cycles`) three answers are put side by side:
 
 * the DF prediction: amplitude X~, frequency a~, quasi-linear stability label;
 * the exact periodic orbit of Eqs. (21)-(23) by shooting
@@ -27,8 +27,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ..validation import check_real, check_speeds
-from ..nonlinear.cycles import limit_cycles
-from ..model.nondimensional import Rotorcraft
+from ..nonlinear.polynomial import polynomial_cycles
+from ..model.paper_form import PaperForm
 from ..status import Status
 from .orbits import df_seed, orbit_from_seed
 from .equations import blades_params, mbc_params
@@ -121,7 +121,7 @@ class SettledHarmonic(NamedTuple):
     status: Status
 
 
-def settled_first_harmonic(model: Rotorcraft, omega: float, y0, *, tau: float = 3000.0,
+def settled_first_harmonic(model: PaperForm, omega: float, y0, *, tau: float = 3000.0,
                            period_guess: float, fit_periods: int = 20,
                            equations: str = "mbc") -> SettledHarmonic:
     """Simulate Eqs. (21)-(23) (or (A1), (A2)) and fit the first harmonic of x~ at the end.
@@ -160,12 +160,12 @@ def settled_first_harmonic(model: Rotorcraft, omega: float, y0, *, tau: float = 
     return SettledHarmonic(float(np.hypot(coef[1], coef[2])), float(freq), Status.PERIODIC)
 
 
-def df_comparison(model: Rotorcraft, omegas, *, tau: float = 3000.0,
+def df_comparison(model: PaperForm, omegas, *, tau: float = 3000.0,
                simulate: bool = True) -> DFComparison:
     """DF cycles, exact orbits and (for Floquet-stable cycles) simulations at ``omegas``."""
     rows = []
     for w in check_speeds("omegas", omegas):
-        for cyc in limit_cycles(model, w).cycles:
+        for cyc in polynomial_cycles(model, w).cycles:
             y0, period = df_seed(cyc)
             orb = orbit_from_seed(model, w, y0, period)
             sim = (np.nan, np.nan, Status.NOT_APPLICABLE)

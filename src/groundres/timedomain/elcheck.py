@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import GroundResError
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..model.units import rad_s_to_rpm
 from ..nonlinear.equivalent import EquivalentCycle, EquivalentModel, equivalent_cycles
 from ..status import Status
@@ -151,7 +151,7 @@ def el_vs_exact(model, speeds, *, init=None, kinematics: str = "linear") -> ELCo
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
         With one or more nonlinear elements.
     speeds : float or array_like
         Rotor speeds (rad/s for an SI model, omega~ for a scaled one), each > 0.
@@ -162,7 +162,7 @@ def el_vs_exact(model, speeds, *, init=None, kinematics: str = "linear") -> ELCo
     kinematics : {"linear", "exact", "second_order"}
         Blade kinematics of the simulation.
     """
-    g = as_ground(model)
+    g = as_model(model)
     ws = check_speeds("speeds", speeds)
     em = EquivalentModel(g)
     rows = tuple(_row(em, g, float(w), init, kinematics) for w in ws)

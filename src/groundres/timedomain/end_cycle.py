@@ -1,8 +1,8 @@
 """Which fixed-speed limit cycle a spin-up ends on: the stable cycle at its final speed
 nearest the amplitude it was held at.
 
-Describing-function cycles (:func:`groundres.nonlinear.limit_cycles`) for the
-paper's :class:`~groundres.model.rotorcraft.Rotorcraft`, equivalent-linearisation
+Describing-function cycles (:func:`groundres.nonlinear.polynomial_cycles`) for the
+paper's :class:`~groundres.model.rotorcraft.PaperForm`, equivalent-linearisation
 cycles (:func:`groundres.nonlinear.equivalent_cycles`) for a
 :class:`~groundres.model.ground.GroundModel`.
 """
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.units import rad_s_to_rpm
 from ..status import Status
 
@@ -28,7 +28,7 @@ class FinalCycle:
 
     The stable cycle at the final speed whose amplitude (of the envelope coordinate)
     is nearest the held ``final_amplitude``: describing-function cycles
-    (:func:`groundres.nonlinear.limit_cycles`) for the paper's model, equivalent-
+    (:func:`groundres.nonlinear.polynomial_cycles`) for the paper's model, equivalent-
     linearisation cycles (:func:`groundres.nonlinear.equivalent_cycles`) for a
     GroundModel. ``index`` is its place among all ``n_cycles`` cycles at that speed
     (ascending in amplitude; -1: none stable, ``status`` ``NOT_FOUND`` or ``FAILED``
@@ -66,12 +66,12 @@ class FinalCycle:
 def final_cycle(model, speed: float, coordinate: str, held: float) -> FinalCycle:
     """The stable fixed-speed cycle at ``speed`` nearest the held amplitude ``held``
     (:class:`FinalCycle`)."""
-    from ..nonlinear import equivalent_cycles, limit_cycles
+    from ..nonlinear import equivalent_cycles, polynomial_cycles
 
-    paper = isinstance(model, Rotorcraft)
+    paper = isinstance(model, PaperForm)
     method = "describing_function" if paper else "equivalent_linearisation"
     try:
-        found = limit_cycles(model, speed) if paper else equivalent_cycles(model, speed)
+        found = polynomial_cycles(model, speed) if paper else equivalent_cycles(model, speed)
     except ModelError as exc:
         return FinalCycle(method, float(speed), -1, 0, "", math.nan, math.nan, held,
                           Status.FAILED, str(exc))

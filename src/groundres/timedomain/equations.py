@@ -32,7 +32,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.dampers import DamperLaw
 from ..model.multiblade import speed_matrices
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from .kernel import EXACT, LINEAR, SECOND_ORDER, pack
 
 __all__ = ["KINEMATICS", "damper_element", "mbc_params", "blades_params", "ground_params",
@@ -50,7 +50,7 @@ def _speed(omega, speed):
     return (0, (float(omega),)) if speed is None else speed
 
 
-def mbc_params(model: Rotorcraft, omega: float, *, speed=None) -> np.ndarray:
+def mbc_params(model: PaperForm, omega: float, *, speed=None) -> np.ndarray:
     """Kernel parameters of the multiblade Eqs. (21)-(23) at rotor speed ``omega``."""
     model.require_isotropic("the multiblade equations (21)-(23)")
     m, c0, c1, k0, k1, k2, k3 = speed_matrices(model)
@@ -59,7 +59,7 @@ def mbc_params(model: Rotorcraft, omega: float, *, speed=None) -> np.ndarray:
                 speed=_speed(omega, speed))
 
 
-def blades_params(model: Rotorcraft, omega: float, kinematics: str = "exact", *,
+def blades_params(model: PaperForm, omega: float, kinematics: str = "exact", *,
                   speed=None) -> np.ndarray:
     """Kernel parameters of the individual-blade equations (A1), (A2) or (1)-(2)."""
     if kinematics not in KINEMATICS:

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.ground import as_ground
+from ..model.ground import as_model
 from ..model.units import rad_s_to_rpm
 from ..numerics.continuation import pseudo_arclength
 from ..numerics.shooting import shooting_residual, variational_flow
@@ -129,7 +129,7 @@ def ground_orbit_branch(model, seed, speed_bounds, *, direction: float = 1.0,
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
         Identical blades, n >= 3, elements on fuselage coordinates (else ModelError).
     seed : GroundOrbit or EquivalentCycle
         A converged orbit (:func:`ground_periodic_orbits`) or an equivalent-
@@ -144,7 +144,7 @@ def ground_orbit_branch(model, seed, speed_bounds, *, direction: float = 1.0,
     min_size : float
         Fraction of the seed's largest displacement below which the branch ends.
     """
-    g = as_ground(model)
+    g = as_model(model)
     if not isinstance(seed, GroundOrbit):
         y0, period = equivalent_seed(g, seed)
         seed = ground_orbit_from_seed(g, seed.speed, y0, period, seed=seed)

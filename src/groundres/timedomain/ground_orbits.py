@@ -52,7 +52,7 @@ from scipy.integrate import solve_ivp
 
 from ..errors import ModelError
 from ..model.elements import targets
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..model.multiblade import inverse_coleman
 from ..model.units import amplitude_keys, rad_s_to_rpm
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
@@ -190,7 +190,7 @@ class GroundOrbits:
 
 # -- the vector field ----------------------------------------------------------------------
 def _check_form(model) -> GroundModel:
-    g = as_ground(model)
+    g = as_model(model)
     if not g.has_multiblade_form:
         raise ModelError(
             f"periodic orbits need n >= 3 identical blades (autonomous multiblade equations); "
@@ -313,7 +313,7 @@ def equivalent_seed(model, cycle):
     ``y0 = Re(s v e^{i theta})``: the cycle's state eigenvector ``v`` scaled so that the
     fuselage coordinate that moves most has the cycle's amplitude, at its extreme.
     """
-    g = as_ground(model)
+    g = as_model(model)
     m = g.n_body
     vec = np.asarray(cycle.vector, dtype=complex)
     names = g.fuselage.names
@@ -378,7 +378,7 @@ def ground_periodic_orbits(model, speed: float, *, seeds=None, tol: float = 1e-9
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
         Identical blades, n >= 3, elements on fuselage coordinates (else ModelError).
     speed : float
         Rotor speed (rad/s for an SI model, omega~ for a scaled one).

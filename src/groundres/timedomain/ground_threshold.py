@@ -41,7 +41,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..model.units import rad_s_to_rpm
 from ..status import Status
 from ..numerics.intervals import bisect_outcome
@@ -183,7 +183,7 @@ def ground_threshold(model, speed: float, *, low: float, high: float, direction=
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
     speed : float
         Rotor speed (rad/s for an SI model, omega~ for a scaled one).
     low, high : float
@@ -200,7 +200,7 @@ def ground_threshold(model, speed: float, *, low: float, high: float, direction=
         Passed to :func:`~groundres.timedomain.motion.simulate_ground`
         (``kinematics``, ``t_end``, ...).
     """
-    g = as_ground(model)
+    g = as_model(model)
     w = check_real("speed", speed, 0.0, low_open=True)
     low = check_real("low", low, 0.0, low_open=True)
     high = check_real("high", high, low, low_open=True)

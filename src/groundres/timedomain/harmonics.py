@@ -25,8 +25,8 @@ from ..validation import check_int, check_real
 from .states import blade_state
 from ..numerics.spectra import spectrum
 from ..errors import ModelError
-from ..nonlinear.cycles import limit_cycles
-from ..model.nondimensional import Rotorcraft
+from ..nonlinear.polynomial import polynomial_cycles
+from ..model.paper_form import PaperForm
 from ..status import Outcome, Status
 from .orbits import df_seed
 from .equations import blades_params, forced_params, mbc_params, quasilinear_amplitude
@@ -109,7 +109,7 @@ class HarmonicContent(Outcome):
                 "peak": list(self.peak), "status": self.status.code}
 
 
-def harmonic_content(model: Rotorcraft, omega: float, *, equations: str = "blades2",
+def harmonic_content(model: PaperForm, omega: float, *, equations: str = "blades2",
                      which: int = -1, settle: float = 2000.0,
                      window_periods: int = 64) -> HarmonicContent:
     """Spectrum of x~ after ``settle`` time units, started from DF cycle ``which``.
@@ -120,7 +120,7 @@ def harmonic_content(model: Rotorcraft, omega: float, *, equations: str = "blade
     """
     if equations not in ("mbc", "blades", "blades2"):
         raise ModelError(f"equations must be 'mbc', 'blades' or 'blades2', got {equations!r}")
-    cycles = limit_cycles(model, omega).cycles
+    cycles = polynomial_cycles(model, omega).cycles
     if not cycles:
         raise ModelError(f"omega = {omega:g}: no describing-function cycle to start from")
     cyc = cycles[which]

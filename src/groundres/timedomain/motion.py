@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..model.units import amplitude_keys, rad_s_to_rpm
 from ..numerics.spectra import cycles, spectrum
 from ..status import Status
@@ -181,7 +181,7 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
 
     Parameters
     ----------
-    model : GroundModel or Rotorcraft
+    model : GroundModel or PaperForm
     speed : float
         Rotor speed (rad/s for an SI model, omega~ for a scaled one).
     init : str or dict, optional
@@ -199,7 +199,7 @@ def simulate_ground(model, speed: float, *, init=None, kinematics: str = "linear
         faster) or the individual-blade ones; default: the multiblade ones where
         they hold (:func:`multiblade_applies`). True where they do not: ModelError.
     """
-    g = as_ground(model)
+    g = as_model(model)
     w = check_real("speed", speed, 0.0, 1e5, low_open=True)
     init = _default_init(g) if init is None else init
     y0, parsed = ground_initial_state(g, init)
@@ -290,7 +290,7 @@ def multiblade_applies(model, kinematics: str = "linear") -> bool:
     then :func:`simulate_ground` runs them by the constant-matrix kernel (faster, and
     the one kernel the paper's route compiles).
     """
-    g = as_ground(model)
+    g = as_model(model)
     if kinematics != "linear" or not g.has_multiblade_form:
         return False
     return all(t.vector is not None and t.law.velocity_only for t in targets(g))

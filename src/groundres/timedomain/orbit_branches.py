@@ -23,8 +23,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.nondimensional import Rotorcraft
-from ..nonlinear.cycles import LimitCycle, limit_cycles
+from ..model.paper_form import PaperForm
+from ..nonlinear.polynomial import PolynomialCycle, polynomial_cycles
 from ..numerics.continuation import pseudo_arclength
 from ..numerics.shooting import shooting_residual
 from ..status import Status
@@ -92,14 +92,14 @@ class PeriodicBranch:
         return out
 
 
-def nearest_df_cycle(model: Rotorcraft, omega: float, amplitude: float,
-                     frequency: float, *, rel_tol: float = 0.3) -> LimitCycle | None:
+def nearest_df_cycle(model: PaperForm, omega: float, amplitude: float,
+                     frequency: float, *, rel_tol: float = 0.3) -> PolynomialCycle | None:
     """The DF cycle at ``omega`` closest to ``(amplitude, frequency)``, or None.
 
     Distance: ``|log(X_DF / X)| + |a_DF - a| / a``; None if it exceeds ``rel_tol``.
     """
     best, dist = None, np.inf
-    for c in limit_cycles(model, omega).cycles:
+    for c in polynomial_cycles(model, omega).cycles:
         d = abs(np.log(c.amplitude / amplitude)) + abs(c.frequency - frequency) / frequency
         if d < dist:
             best, dist = c, d
@@ -111,7 +111,7 @@ class _Shooting:
 
     _CACHE = 64          # recent points kept (a continuation chunk revisits its points)
 
-    def __init__(self, model: Rotorcraft, scale: float, floor: float):
+    def __init__(self, model: PaperForm, scale: float, floor: float):
         self.flow, self.scale, self._cache = _flow(model), scale, {}
         self.floor = floor
 
@@ -139,7 +139,7 @@ class _Shooting:
         return self._eval(v)[1]
 
 
-def periodic_branch(model: Rotorcraft, seed: LimitCycle, omega_bounds, *,
+def periodic_branch(model: PaperForm, seed: PolynomialCycle, omega_bounds, *,
                     direction: float = 1.0, ds: float = 0.05, ds_max: float = 0.3,
                     max_steps: int = 200, tol: float = 1e-8,
                     min_size: float = 0.02) -> PeriodicBranch:
@@ -147,9 +147,9 @@ def periodic_branch(model: Rotorcraft, seed: LimitCycle, omega_bounds, *,
 
     Parameters
     ----------
-    model : Rotorcraft
-    seed : LimitCycle
-        A describing-function cycle (:func:`groundres.nonlinear.cycles.limit_cycles`).
+    model : PaperForm
+    seed : PolynomialCycle
+        A describing-function cycle (:func:`groundres.nonlinear.polynomial.polynomial_cycles`).
     omega_bounds : (float, float)
         Continuation stops when omega~ leaves this interval.
     direction : float
@@ -205,7 +205,7 @@ def _assemble(model, orbits, cont, status, message, success) -> PeriodicBranch:
         status=status, message=message, **arr)
 
 
-def branches_joined(model: Rotorcraft, seed_omega: float, omega_max: float, *,
+def branches_joined(model: PaperForm, seed_omega: float, omega_max: float, *,
                     ds_max: float = 0.3, max_steps: int = 300) -> bool:
     """True if one stable, continuous arc of exact orbits runs from the left branch to ``omega_max``.
 
@@ -232,7 +232,7 @@ def branches_joined(model: Rotorcraft, seed_omega: float, omega_max: float, *,
 
 def _join_verdict(model, seed_omega, omega_max, ds_max, max_steps, chunk=6):
     """``(joined, reason)``; continuation in chunks of ``chunk`` steps, checked as it goes."""
-    cycles = limit_cycles(model, seed_omega).cycles
+    cycles = polynomial_cycles(model, seed_omega).cycles
     if not cycles:
         raise ModelError(f"seed_omega = {seed_omega:g}: no describing-function cycle to "
                          f"seed from (choose a speed on the left branch)")

@@ -31,8 +31,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.dampers import Quadratic
-from ..model.nondimensional import Rotorcraft
-from ..nonlinear.cycles import limit_cycles
+from ..model.paper_form import PaperForm
+from ..nonlinear.polynomial import polynomial_cycles
 from ..nonlinear.junction import BranchJunction, branch_junction
 from ..numerics.shooting import shooting_residual
 from ..numerics.singular import singular_point
@@ -118,7 +118,7 @@ class ExactJunction:
 class _Problem:
     """``G(x, nb) = (F, F_x)`` with ``x = (y0 / s, T, omega~)``, scaled as in orbit_branches."""
 
-    def __init__(self, model: Rotorcraft, scale: float):
+    def __init__(self, model: PaperForm, scale: float):
         self.model, self.scale, self._flows = model, scale, {}
 
     def flow(self, nb: float):
@@ -141,7 +141,7 @@ class _Problem:
         return r / self.scale, jm / self.scale
 
 
-def _seed_cycle(model: Rotorcraft, df: BranchJunction):
+def _seed_cycle(model: PaperForm, df: BranchJunction):
     """The DF cycle at the DF junction (the two that meet there coincide).
 
     At the junction itself the frequency polynomial has a double root, which
@@ -150,7 +150,7 @@ def _seed_cycle(model: Rotorcraft, df: BranchJunction):
     """
     cycles = ()
     for factor in (1.0, 1.0 - 1e-9, 1.0 + 1e-9):
-        cycles = limit_cycles(model.with_(nb=df.nb * factor), df.omega).cycles
+        cycles = polynomial_cycles(model.with_(nb=df.nb * factor), df.omega).cycles
         if cycles:
             break
     if not cycles:
@@ -160,20 +160,20 @@ def _seed_cycle(model: Rotorcraft, df: BranchJunction):
     return cycles[int(np.argmin(dist))]
 
 
-def _check_model(model: Rotorcraft) -> None:
+def _check_model(model: PaperForm) -> None:
     model.require_isotropic("the exact branch junction")
     if not isinstance(model.damper, Quadratic):
         raise ModelError(f"the exact branch junction needs the quadratic gear damper of "
                          f"Eq. (21), got {model.damper.to_dict().get('law', model.damper)!r}")
 
 
-def exact_junction(model: Rotorcraft, *, seed: BranchJunction | None = None,
+def exact_junction(model: PaperForm, *, seed: BranchJunction | None = None,
                    tol: float = 1e-11, maxiter: int = 30) -> ExactJunction:
     """The blade damping nb~ at which the exact left and right orbit branches join.
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Nondimensional paper model with identical blades and the quadratic
         damper (Eq. 21); its nb~ is ignored.
     seed : BranchJunction, optional

@@ -1,6 +1,6 @@
 """Exact periodic orbits of the nonlinear multiblade equations (21)-(23), by shooting.
 
-The describing function (Eqs. 24, 27; :mod:`groundres.nonlinear.cycles`) replaces ``x~'|x~'|``
+The describing function (Eqs. 24, 27; :mod:`groundres.nonlinear.polynomial`) replaces ``x~'|x~'|``
 by ``(8 / 3 pi) a~ X~ x~'``. Here the limit cycle of the *unapproximated*
 equations (21)-(23) is solved instead: in first-order form, with
 ``y = (x~, eta~, phi~, x~', eta~', phi~')``,
@@ -37,8 +37,8 @@ from scipy.integrate import solve_ivp
 from ..validation import check_real
 from ..model.dampers import Quadratic
 from ..errors import ModelError
-from ..nonlinear.cycles import LimitCycle, limit_cycles
-from ..model.nondimensional import Rotorcraft
+from ..nonlinear.polynomial import PolynomialCycle, polynomial_cycles
+from ..model.paper_form import PaperForm
 from ..model.multiblade import mck, state_matrix
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
 from ..status import Status
@@ -134,7 +134,7 @@ class PeriodicOrbit:
 class _MbcField:
     """``f(y, omega) = A(omega) y + g F(y[3])``, its Jacobian and ``df/domega``."""
 
-    def __init__(self, model: Rotorcraft):
+    def __init__(self, model: PaperForm):
         model.require_isotropic("periodic orbits of the multiblade equations")
         self.model = model
         m, _, _ = mck(model, 1.0)
@@ -177,18 +177,18 @@ def _numeric_slope(law):
     return slope
 
 
-def mbc_vector_field(model: Rotorcraft):
+def mbc_vector_field(model: PaperForm):
     """``(fun, jac, dfdp)`` of Eqs. (21)-(23) in first-order form (see module doc)."""
     fld = _MbcField(model)
     return fld.fun, fld.jac, fld.dfdp
 
 
-def _flow(model: Rotorcraft):
+def _flow(model: PaperForm):
     return variational_flow(*mbc_vector_field(model))
 
 
 # -- harmonics of an orbit ---------------------------------------------------------------
-def orbit_harmonics(model: Rotorcraft, omega: float, y0, period: float, *,
+def orbit_harmonics(model: PaperForm, omega: float, y0, period: float, *,
                     samples: int = 256):
     """Sample one period of Eqs. (21)-(23) from ``y0``.
 
@@ -216,7 +216,7 @@ def orbit_harmonics(model: Rotorcraft, omega: float, y0, period: float, *,
 
 
 # -- one orbit ---------------------------------------------------------------------------
-def orbit_from_seed(model: Rotorcraft, omega: float, y0, period: float, *,
+def orbit_from_seed(model: PaperForm, omega: float, y0, period: float, *,
                     tol: float = 1e-9, flow=None) -> PeriodicOrbit:
     """Newton's method on the shooting equations from the guess ``(y0, period)``."""
     omega = check_real("omega", omega, 0.0, low_open=True)
@@ -246,32 +246,32 @@ class ShootingSeed(NamedTuple):
     period: float
 
 
-def df_seed(cycle: LimitCycle) -> ShootingSeed:
+def df_seed(cycle: PolynomialCycle) -> ShootingSeed:
     """Shooting guess ``(y0, period)`` from a DF cycle: ``q = Re(mode e^{i a tau})`` at 0."""
     mode = np.asarray(cycle.mode)
     y0 = np.concatenate([mode.real, (1j * cycle.frequency * mode).real])
     return ShootingSeed(y0, 2 * np.pi / cycle.frequency)
 
 
-def periodic_orbit(model: Rotorcraft, omega: float, which: str | int = "all", *,
+def periodic_orbit(model: PaperForm, omega: float, which: str | int = "all", *,
                    tol: float = 1e-9):
     """Exact periodic orbit(s) at ``omega``, each seeded from a DF limit cycle.
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
     omega : float
         Rotor speed omega~ (> 0).
     which : "all", "upper", "lower" or int
         Which DF cycle(s) to seed from: all (ascending amplitude), the largest,
-        the smallest, or the index into :func:`groundres.nonlinear.cycles.limit_cycles`.
+        the smallest, or the index into :func:`groundres.nonlinear.polynomial.polynomial_cycles`.
 
     Returns
     -------
     PeriodicOrbit or list of PeriodicOrbit
         A list for ``which="all"`` (empty when the DF predicts no cycle).
     """
-    cycles = limit_cycles(model, omega).cycles
+    cycles = polynomial_cycles(model, omega).cycles
     if which == "all":
         return [_shoot(model, omega, c, tol) for c in cycles]
     if not cycles:

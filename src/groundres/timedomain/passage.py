@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.units import rad_s_to_rpm
 from ..status import RowsOutcome, Status
 from ..validation import check_real
@@ -196,7 +196,7 @@ class JumpComparison:
                 "pairs": [p.to_dict() for p in self.pairs]}
 
 
-def jump_comparison(model: Rotorcraft, speed_low: float, speed_high: float, rate: float, *,
+def jump_comparison(model: PaperForm, speed_low: float, speed_high: float, rate: float, *,
                     init_up: str | None = None, init_down: str | None = None,
                     pair_tol: float = 0.1, **options) -> JumpComparison:
     """Where a slow spin-up and run-down of the paper's model jump, against the
@@ -211,16 +211,16 @@ def jump_comparison(model: Rotorcraft, speed_low: float, speed_high: float, rate
     instability, set by how small the motion has become), so a jump up from rest
     is not expected at the DF's speed.
     """
-    from ..nonlinear.cycles import limit_cycles
+    from ..nonlinear.polynomial import polynomial_cycles
     from ..nonlinear.jumps import hysteresis
 
-    if not isinstance(model, Rotorcraft):
-        raise ModelError("jump_comparison needs the paper's Rotorcraft (the describing "
+    if not isinstance(model, PaperForm):
+        raise ModelError("jump_comparison needs the paper's PaperForm (the describing "
                          "function of Eqs. 21-23)")
     def start(w, init):
         if init is not None:
             return init
-        return "lco:upper" if any(c.stable for c in limit_cycles(model, w)) else "x0=0.1"
+        return "lco:upper" if any(c.stable for c in polynomial_cycles(model, w)) else "x0=0.1"
 
     init_up, init_down = start(speed_low, init_up), start(speed_high, init_down)
     up = spinup(model, speed_low, speed_high, rate, init=init_up, **options)

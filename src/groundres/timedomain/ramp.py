@@ -7,7 +7,7 @@ it did (:class:`SpinUp`, :func:`spinup`).
 the ``W'`` terms included (the kernel's speed modes,
 :func:`groundres.timedomain.kernel.pack`):
 
-* the paper's :class:`~groundres.model.rotorcraft.Rotorcraft`: the multiblade
+* the paper's :class:`~groundres.model.rotorcraft.PaperForm`: the multiblade
   Eqs. (21)-(23) with the ``W'`` stiffness ``K3`` of the lag equations
   (:func:`groundres.model.multiblade.speed_matrices`), or the blade Eqs. (A1),
   (A2); nondimensional time tau, speed omega~, rate in omega~ per unit tau;
@@ -37,7 +37,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.units import blade_lag_angles, rad_s_to_rpm
 from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles
@@ -58,13 +58,13 @@ class SpinUp:
 
     Attributes
     ----------
-    model : Rotorcraft or GroundModel
+    model : PaperForm or GroundModel
     speed : tuple
         The kernel's speed profile ``(mode, values)``; ``t_ramp`` the end of the
         prescribed profile, after which the final speed is held.
     t, speeds, states : ndarray (m,), (m,), (m, n)
         Times, rotor speed W(t) and states (model units; nondimensional tau and
-        omega~ for a Rotorcraft).
+        omega~ for a PaperForm).
     coordinate : str
         The fuselage coordinate whose envelope is reported.
     env_t, env_speed, env_amplitude : ndarray (k,)
@@ -213,7 +213,7 @@ def _ground_route(model, speed, init, kinematics):
 def _linear_rate(model, w):
     """Largest real part of the linearised eigenvalues at speed ``w`` (None if unknown)."""
     try:
-        if isinstance(model, Rotorcraft):
+        if isinstance(model, PaperForm):
             from ..linear.eigen import max_real_part
 
             return max_real_part(model, w)
@@ -239,20 +239,20 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
 
     Parameters
     ----------
-    model : Rotorcraft or GroundModel
+    model : PaperForm or GroundModel
     speed_from, speed_to, rate : float
         A linear ramp from ``speed_from`` to ``speed_to`` (a run-down if lower) at
-        ``|rate|``: omega~ and omega~ per unit tau for a Rotorcraft, the model's units
+        ``|rate|``: omega~ and omega~ per unit tau for a PaperForm, the model's units
         (rad/s, rad/s per s) for a GroundModel.
     profile : (times, speeds), optional
         A piecewise-linear table instead (times from 0, increasing; speeds > 0).
     init : str, optional
-        Start: a Rotorcraft as :func:`~groundres.timedomain.simulate.simulate`
+        Start: a PaperForm as :func:`~groundres.timedomain.simulate.simulate`
         (``"x0=0.1"`` default, ``"lco:upper"``) at the first speed; a GroundModel as
         :func:`~groundres.timedomain.motion.simulate_ground` (default ``"x=0.001,y=0.001"``,
         1 mm: a small disturbance, below the limit cycles it can grow into).
     equations : {"mbc", "blades", "blades2"}
-        A Rotorcraft's equations (Eqs. 21-23, A1, A2).
+        A PaperForm's equations (Eqs. 21-23, A1, A2).
     kinematics : {"linear", "exact", "second_order"}
         A GroundModel's blade kinematics.
     hold, hold_max : float, optional
@@ -270,7 +270,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         ``groundres spinup`` asks for it).
     """
     spd, t_ramp, w0, w1 = ramp_profile(speed_from, speed_to, rate, profile)
-    if isinstance(model, Rotorcraft):
+    if isinstance(model, PaperForm):
         p, y0, init, m, high, names = _paper_route(model, spd, w0, init, equations)
         route = "mbc" if equations == "mbc" else f"rotorcraft_{equations}"
         lag_of = _paper_lags(model, equations)
@@ -280,7 +280,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         n_b = model.n_blades
         lag_of = lambda t, s, psi: s[:, m:m + n_b]  # noqa: E731
     else:
-        raise ModelError(f"spinup needs a Rotorcraft or a GroundModel, got "
+        raise ModelError(f"spinup needs a PaperForm or a GroundModel, got "
                          f"{type(model).__name__}")
     spp = check_int("samples_per_period", samples_per_period, 8, 4096)
     w_max = max(w0, w1, float(np.max(spd[1][1])) if spd[0] == 2 else 0.0)

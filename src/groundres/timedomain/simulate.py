@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import ModelError
 from ..status import Status
 from ..model.helicopter import Helicopter
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from .equations import blades_params, mbc_params
 from ..numerics.integrate import output_grid, storable_end
 from .kernel import integrate
@@ -80,7 +80,7 @@ class Simulation:
         Fitted exponent of the cycle-amplitude envelope of the initial transient.
     """
 
-    model: Rotorcraft = field(repr=False)
+    model: PaperForm = field(repr=False)
     omega: float
     equations: str
     init: str
@@ -148,7 +148,7 @@ class DimensionalHistory:
         return {"amplitude_m": self.amplitude_m, "lag_amplitude_deg": self.lag_amplitude_deg}
 
 
-def _kind_params(model: Rotorcraft, omega: float, equations: str):
+def _kind_params(model: PaperForm, omega: float, equations: str):
     if equations not in EQUATIONS:
         raise ModelError(f"equations must be one of {sorted(EQUATIONS)}, got {equations!r}")
     if equations == "mbc":
@@ -277,7 +277,7 @@ def _final_window(kind, p, t, states, opts):
     return res, hc, period
 
 
-def simulate(model: Rotorcraft, omega: float, tau: float = 3000.0, init="x0=0.1",
+def simulate(model: PaperForm, omega: float, tau: float = 3000.0, init="x0=0.1",
              equations: str = "mbc", *, rtol: float = 1e-9, atol: float = 1e-12,
              tau_max: float | None = None, settle_tol: float = 1e-4, n_harmonics: int = 5,
              samples_per_period: int = 64, n_window: int = 20, floor: float = 1e-6,
@@ -286,7 +286,7 @@ def simulate(model: Rotorcraft, omega: float, tau: float = 3000.0, init="x0=0.1"
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Nondimensional model (``kappa`` needed for the blade equations).
     omega : float
         Rotor speed omega~ > 0.

@@ -11,15 +11,15 @@ import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_real
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.units import blade_lag_angles
 
 __all__ = ["blade_state", "initial_state", "lag_degrees", "to_multiblade"]
 
 
-def _lco_state(model: Rotorcraft, omega: float, spec: str) -> np.ndarray:
+def _lco_state(model: PaperForm, omega: float, spec: str) -> np.ndarray:
     """``lco:upper|lower[:scale]`` -> (q, q') at tau = 0 of ``Re(mode e^{i a tau})``."""
-    from ..nonlinear.cycles import limit_cycles
+    from ..nonlinear.polynomial import polynomial_cycles
 
     parts = spec.split(":")
     if len(parts) not in (2, 3) or parts[1] not in ("upper", "lower"):
@@ -31,7 +31,7 @@ def _lco_state(model: Rotorcraft, omega: float, spec: str) -> np.ndarray:
         except ValueError:
             raise ModelError(f"init scale must be a number > 0, got {parts[2]!r}") from None
         check_real("init scale", scale, 0.0, 1e3, low_open=True)
-    found = limit_cycles(model, omega).cycles
+    found = polynomial_cycles(model, omega).cycles
     if not found:
         raise ModelError(f"init {spec!r}: no describing-function limit cycle at omega = "
                          f"{omega:g}; use x0=VALUE")
@@ -49,7 +49,7 @@ def _x0_state(spec: str) -> float:
     return check_real("init x0", value, -1e3, 1e3)
 
 
-def initial_state(model: Rotorcraft, omega: float, init, equations: str = "mbc") -> np.ndarray:
+def initial_state(model: PaperForm, omega: float, init, equations: str = "mbc") -> np.ndarray:
     """The initial state vector for ``init`` (a spec string, or a state array).
 
     ``"x0=VALUE"``: fuselage displacement x~ = VALUE, all else at rest.
@@ -92,7 +92,7 @@ def blade_state(model, omega, q):
     return np.concatenate([[q[0]], xi, [q[3]], dxi])
 
 
-def to_multiblade(model: Rotorcraft, omega: float, equations: str, t, states) -> np.ndarray:
+def to_multiblade(model: PaperForm, omega: float, equations: str, t, states) -> np.ndarray:
     """``(x~, eta~, phi~)`` histories (m, 3): ``eta~ = kappa sum_k xi_k sin psi_k`` etc."""
     states = np.asarray(states)
     if equations == "mbc":

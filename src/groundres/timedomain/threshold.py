@@ -34,8 +34,8 @@ import numpy as np
 
 from ..validation import check_real, check_speeds
 from ..errors import ModelError
-from ..nonlinear.cycles import limit_cycles
-from ..model.nondimensional import Rotorcraft
+from ..nonlinear.polynomial import polynomial_cycles
+from ..model.paper_form import PaperForm
 from ..numerics.intervals import bisect_outcome
 from ..status import RowsOutcome, Status
 from .orbits import df_seed
@@ -121,7 +121,7 @@ def coexisting_pair(model, omega):
     the report's rule for a GroundModel (``report.nonlinear_general._bistable``) is the
     same.
     """
-    cycles = limit_cycles(model, omega).cycles
+    cycles = polynomial_cycles(model, omega).cycles
     for i, c in enumerate(cycles):
         if not c.stable:
             above = [d for d in cycles[i + 1:] if d.stable]
@@ -138,7 +138,7 @@ def _shape_vector(pair, shape):
     raise ModelError(f"shape must be one of {['lco', *_UNIT_SHAPES]}, got {shape!r}")
 
 
-def classify_starts(model: Rotorcraft, omegas, starts, x_unstable, x_stable, *,
+def classify_starts(model: PaperForm, omegas, starts, x_unstable, x_stable, *,
                     tau: float = 1500.0, decay_fraction: float = 0.5,
                     extensions: int = 3):
     """Outcome of each start (``starts`` shape (m, 6), one speed per row).
@@ -203,14 +203,14 @@ def _bisect(run, lo, hi, idx, rel_tol, max_iter, statuses, msg):
     return crit
 
 
-def basin_threshold(model: Rotorcraft, omegas, *, shape: str = "lco",
+def basin_threshold(model: PaperForm, omegas, *, shape: str = "lco",
                     bracket=(0.5, 2.0), rel_tol: float = 1e-3, tau: float = 1500.0,
                     max_iter: int = 40) -> BasinThreshold:
     """Bisect the scale of ``shape`` between decay and growth at each speed.
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
     omegas : array_like
         Speeds where the DF predicts an unstable cycle below a stable one;
         others are recorded as failed.

@@ -1,6 +1,6 @@
 """What the paper's nondimensional rotorcraft is: Tongue's (1984) groups and gear damper law, validated.
 
-:class:`Rotorcraft` holds the groups of Eqs. (7)-(9) and (21)-(23) (eps, nu0,
+:class:`PaperForm` holds the groups of Eqs. (7)-(9) and (21)-(23) (eps, nu0,
 n0~, nb~, pb0~, n, kappa) and the landing-gear damper in scaled variables; the
 groups' definitions from the dimensional helicopter and the damping convention
 are in :mod:`groundres.model.helicopter`.
@@ -16,11 +16,24 @@ from ..errors import ModelError
 from ..validation import check_blades, check_real
 from .dampers import DamperLaw, Quadratic
 
-__all__ = ["Rotorcraft"]
+__all__ = ["PaperForm", "Scales"]
 
 
 @dataclass(frozen=True)
-class Rotorcraft:
+class Scales:
+    """The paper's scales of a model: ``omega~ = Omega / speed`` and ``x~ = length * x``.
+
+    ``speed`` is p0 (rad/s for an SI model, 1 in the paper's scaled units);
+    ``length`` is gamma = c_h / M (1/m for an SI model with the hydraulic gear
+    damper, 1 in scaled units, None where the model has no paper form).
+    """
+
+    speed: float
+    length: float | None = None
+
+
+@dataclass(frozen=True)
+class PaperForm:
     """The nondimensional model of Tongue (1984), Eqs. (7)-(9) and (21)-(23).
 
     Every parameter is a nondimensional group; :class:`~groundres.model.helicopter.Helicopter`
@@ -122,7 +135,7 @@ class Rotorcraft:
             raise ModelError(f"kappa (= gamma S / M) must be given (> 0) for {what}, got None")
         return self.kappa
 
-    def with_(self, **changes) -> "Rotorcraft":
+    def with_(self, **changes) -> "PaperForm":
         """A copy with some parameters changed (validated again)."""
         return replace(self, **changes)
 

@@ -1,9 +1,9 @@
-"""TOML model files: a dimensional helicopter or a nondimensional model.
+"""Reading TOML model files: a dimensional helicopter or a nondimensional model, as a GroundModel.
 
 A file has a ``[groundres]`` table naming its ``kind`` and either a
 ``[helicopter]`` table (SI units, the unit in every key name) or a ``[model]``
-table (the paper's nondimensional groups), plus an optional ``[damper]`` table
-and a ``[speeds]`` table. Every key is checked: an unknown key, a missing
+table (the paper's nondimensional groups) with its ``[damper]`` table, and a
+``[speeds]`` table. Every key is checked: an unknown key, a missing
 key, a wrong type or a value out of range raises
 :class:`~groundres.errors.ModelError` naming the file, the key and the reason.
 
@@ -68,11 +68,10 @@ test checks that every key accepted here is there).
 
 Nondimensional file (``kind = "nondimensional"``): ``[model]`` with
 ``epsilon, nu0, n0, nb`` and optional ``pb0, n_blades, kappa, blade_damping``;
-``[damper]`` with ``law`` and its parameters (see :mod:`groundres.model.dampers`);
+``[damper]`` (required) with ``law`` and its parameters (see :mod:`groundres.model.dampers`);
 ``[speeds]`` with ``omega = [lo, hi]`` (nondimensional).
 
-The key tables are in :mod:`groundres.toml_keys`, the writer (:func:`dumps_model`,
-:func:`save_model`, re-exported here) in :mod:`groundres.toml_writer`.
+The key tables are in :mod:`groundres.io.keys`, the writer in :mod:`groundres.io.writer`.
 """
 
 from __future__ import annotations
@@ -87,20 +86,18 @@ try:
 except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
     import tomli as tomllib
 
-from .model.dampers import Quadratic, damper_from_dict
-from .model.elements import element_from_dict
-from .errors import ModelError
-from .validation import LARGE
-from .model.examples import Example
-from .model.helicopter import Helicopter
-from .model.nondimensional import Rotorcraft
-from .model.units import rpm_to_rad_s
-from .toml_keys import (HELICOPTER_KEYS, LIST_FIELDS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE,
-                        ROTATION_KEYS, TABLES)
-from .toml_writer import dumps_model, save_model
+from ..errors import ModelError
+from ..model.dampers import damper_from_dict
+from ..model.elements import element_from_dict
+from ..model.ground import GroundModel
+from ..model.paper_form import PaperForm
+from ..model.units import rpm_to_rad_s
+from ..validation import LARGE
+from .helicopter import Helicopter
+from .keys import (HELICOPTER_KEYS, LIST_FIELDS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE,
+                   ROTATION_KEYS, TABLES)
 
-__all__ = ["load_model", "save_model", "dumps_model", "shipped_model_path", "HELICOPTER_KEYS",
-           "MODEL_KEYS"]
+__all__ = ["load_model", "shipped_model_path", "example", "EXAMPLES"]
 
 
 class _File:
@@ -242,7 +239,7 @@ def _field_keys(n_modes: int) -> dict:
     return keys
 
 
-def _helicopter(f: _File, data: dict) -> Example:
+def _helicopter(f: _File, data: dict) -> GroundModel:
     table = dict(f.table(data, "helicopter"))
     extra = {}
     for name in ("roll", "pitch"):
@@ -281,19 +278,16 @@ def _helicopter(f: _File, data: dict) -> Example:
     speeds = f.table(data, "speeds")
     f.keys(speeds, "speeds", {"rpm"}, ["rpm"])
     rpm = _range(f, "[speeds] rpm", speeds["rpm"])
-    omega = tuple(float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
     meta = data["groundres"]
     name = meta.get("name", os.path.basename(f.path))
     try:
-        ground = heli.to_ground(name)
+        return heli.build(name, source=meta.get("source", f.path),
+                          speed_range=tuple(float(rpm_to_rad_s(r)) for r in rpm))
     except ModelError as exc:
         raise f.error(*_element_where(heli, exc)) from None
-    return Example(name=name, model=heli.to_rotorcraft() if heli.is_paper_form else None,
-                   omega_range=omega, source=meta.get("source", f.path), helicopter=heli,
-                   rpm_range=rpm, general=ground)
 
 
-def _nondimensional(f: _File, data: dict) -> Example:
+def _nondimensional(f: _File, data: dict) -> GroundModel:
     table = f.table(data, "model")
     f.keys(table, "model", MODEL_KEYS, [k for k, r in MODEL_KEYS.items() if r])
     kwargs = {}
@@ -306,21 +300,21 @@ def _nondimensional(f: _File, data: dict) -> Example:
             kwargs[key] = value
     if "blade_damping" in kwargs and "n_blades" not in kwargs:
         kwargs["n_blades"] = len(kwargs["blade_damping"])
-    damper = f.table(data, "damper", required=False)
+    damper = f.table(data, "damper")
     try:
-        kwargs["damper"] = damper_from_dict(damper) if damper else Quadratic()
+        kwargs["damper"] = damper_from_dict(damper)
     except (ModelError, TypeError) as exc:
         raise f.error("[damper]", str(exc)) from None
-    model = _build(f, "[model]", Rotorcraft, kwargs)
+    paper = _build(f, "[model]", PaperForm, kwargs)
     speeds = f.table(data, "speeds")
     f.keys(speeds, "speeds", {"omega"}, ["omega"])
     meta = data["groundres"]
-    return Example(name=meta.get("name", os.path.basename(f.path)), model=model,
-                   omega_range=_range(f, "[speeds] omega", speeds["omega"]),
-                   source=meta.get("source", f.path))
+    return GroundModel.from_paper(paper, name=meta.get("name", os.path.basename(f.path)),
+                                  source=meta.get("source", f.path),
+                                  speed_range=_range(f, "[speeds] omega", speeds["omega"]))
 
 
-def load_model(path) -> Example:
+def load_model(path) -> GroundModel:
     """Read and validate a TOML model file.
 
     Parameters
@@ -331,9 +325,10 @@ def load_model(path) -> Example:
 
     Returns
     -------
-    Example
-        The nondimensional model, its speed range (nondimensional; and rpm with
-        the helicopter for a dimensional file).
+    GroundModel
+        The model, with the file's name, source and speed range (rad/s for a
+        helicopter, whose ``[speeds] rpm`` are converted; omega~ otherwise) and the
+        description it was built from as its ``parameters``.
     """
     f = _File(path)
     try:
@@ -365,10 +360,33 @@ def load_model(path) -> Example:
     return _helicopter(f, data) if kind == "helicopter" else _nondimensional(f, data)
 
 
+#: The built-in examples: the model files shipped in ``groundres/data``.
+EXAMPLES = ("tongue1984", "hammond1974", "hammond1974_x", "hammond1974_hydraulic",
+            "hammond1974_lagdampers", "hammond1974_failed")
+
+
 def shipped_model_path(name: str) -> str:
     """Path of a model file shipped in ``groundres/data`` (``name`` without ``.toml``)."""
-    base = resources.files("groundres") / "data"
-    names = sorted(p.name[:-5] for p in base.iterdir() if p.name.endswith(".toml"))
-    if name not in names:
-        raise ModelError(f"shipped model must be one of {names}, got {name!r}")
-    return str(base / f"{name}.toml")
+    if not isinstance(name, str) or name not in EXAMPLES:
+        raise ModelError(f"example must be one of {', '.join(sorted(EXAMPLES))}, got "
+                         f"{name!r}")
+    return str(resources.files("groundres") / "data" / f"{name}.toml")
+
+
+def example(name: str) -> GroundModel:
+    """The built-in example ``name``, each from the literature with its source (:data:`EXAMPLES`).
+
+    ``tongue1984``
+        The nondimensional set behind Figs. 9-13 of Tongue (1984), inferred from the
+        paper's statements (:mod:`groundres.paper`); omega~ 0.5-8.
+    ``hammond1974``
+        The four-bladed helicopter of Hammond, J. AHS 19 (1974), in SI units: the hub
+        moves in x and y on linear gear springs and dampers; 50-400 rpm.
+    ``hammond1974_x``
+        The same with the fuselage in x only (the paper's form), a hydraulic gear damper
+        c_h = 1e5 N s^2/m^2 added (this package's choice).
+    ``hammond1974_hydraulic``, ``hammond1974_lagdampers``, ``hammond1974_failed``
+        The x-y helicopter with quadratic gear dampers in x and y; with quadratic lag
+        dampers; with blade 1's lag damper failed (and the gear dampers); 100-350 rpm.
+    """
+    return load_model(shipped_model_path(name))

@@ -1,8 +1,11 @@
-"""What a helicopter is in SI units: its validated description, its general assembled model and its nondimensional groups.
+"""A helicopter in SI units: the description a model file gives, and the model built from it.
 
-:class:`Helicopter` converts to the general :class:`~groundres.model.ground.GroundModel`
-(:meth:`Helicopter.to_ground`) and to and from the paper's nondimensional
-:class:`~groundres.model.nondimensional.Rotorcraft`, with these conventions.
+:class:`Helicopter` is a builder at the file edge: it validates the SI data of a
+``[helicopter]`` table and builds the one :class:`~groundres.model.ground.GroundModel`
+(:meth:`Helicopter.build`), which keeps it as its ``parameters`` (so that a sweep or a
+fit can change a key and build again). Its nondimensional groups are the paper's
+:class:`~groundres.model.paper_form.PaperForm` (:meth:`Helicopter.to_paper`), with these
+conventions.
 
 Tongue (1984) writes the equations of motion with a factor 2 in front of the
 dimensional damping constants (``I xi'' + 2 C_b xi' ...``) and defines
@@ -37,9 +40,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
+from ..model.paper_form import PaperForm, Scales
+from ..model.units import blade_damping_nd, lag_damper_si
 from ..validation import check_blades, check_real
-from .nondimensional import Rotorcraft
-from .units import blade_damping_nd, lag_damper_si
 
 __all__ = ["Helicopter"]
 
@@ -98,8 +101,8 @@ class Helicopter:
         coordinate (shake test, finite elements). Replaces the x, y, roll and
         pitch description.
 
-    The general assembled model is :meth:`to_ground`; :meth:`to_rotorcraft` is
-    the paper's nondimensional form, which exists for the x-only fuselage.
+    The model is :meth:`build`; :meth:`to_paper` is the paper's nondimensional
+    form, which exists for the x-only fuselage with the hydraulic gear damper.
     """
 
     n_blades: int
@@ -112,7 +115,7 @@ class Helicopter:
     gear_damping: float
     lag_damper: float
     lag_spring: float = 0.0
-    hydraulic_coefficient: float = 1.0
+    hydraulic_coefficient: float = 0.0
     lag_dampers: tuple[float, ...] | None = None
     fuselage_mass_y: float | None = None
     gear_stiffness_y: float | None = None
@@ -219,8 +222,8 @@ class Helicopter:
     def nonlinear_elements(self) -> tuple:
         """The nonlinear elements of the general model (hydraulic dampers, quadratic lag
         dampers, then :attr:`elements`)."""
-        from .dampers import Quadratic
-        from .elements import Element
+        from ..model.dampers import Quadratic
+        from ..model.elements import Element
 
         out = []
         if self.hydraulic_coefficient > 0:
@@ -236,7 +239,7 @@ class Helicopter:
 
     def fuselage(self):
         """The :class:`~groundres.model.components.Fuselage` (physical or modal form)."""
-        from .components import Fuselage
+        from ..model.components import Fuselage
 
         if self.modes is not None:
             rows = np.array(self.modes)
@@ -250,23 +253,28 @@ class Helicopter:
 
     def rotor(self):
         """The :class:`~groundres.model.components.Rotor` (per-blade lag dampers if given)."""
-        from .components import Blade, Rotor
+        from ..model.components import Blade, Rotor
 
         dampers = self.lag_dampers or (self.lag_damper,) * self.n_blades
         return Rotor(tuple(Blade(mass=self.blade_mass, first_moment=self.first_moment,
                                  inertia=self.lag_inertia, hinge_offset=self.hinge_offset,
                                  lag_spring=self.lag_spring, lag_damper=c) for c in dampers))
 
-    def to_ground(self, name: str = "helicopter"):
-        """The general assembled model (SI units, speeds in rad/s)."""
-        from .ground import GroundModel
-
-        from .elements import targets
+    def build(self, name: str = "helicopter", *, source: str = "", speed_range=None):
+        """The model (SI units, speeds in rad/s), with this description as its
+        ``parameters``; ``speed_range`` in rad/s."""
+        from ..model.elements import targets
+        from ..model.ground import GroundModel
 
         model = GroundModel(fuselage=self.fuselage(), rotor=self.rotor(),
-                            elements=self.nonlinear_elements(), name=name, units="SI")
+                            elements=self.nonlinear_elements(), name=name, units="SI",
+                            source=source, speed_range=speed_range, parameters=self)
         targets(model)                      # every element on a coordinate of this model
         return model
+
+    def scales(self) -> Scales:
+        """The paper's scales: p0 (rad/s) and, for the paper's form, gamma = c_h / M (1/m)."""
+        return Scales(speed=self.p0, length=self.gamma if self.is_paper_form else None)
 
     # -- groups ---------------------------------------------------------------
     @property
@@ -309,19 +317,19 @@ class Helicopter:
         docstring)."""
         return lag_damper_si(float(nb), self.lag_inertia, self.p0)
 
-    def to_rotorcraft(self) -> Rotorcraft:
+    def to_paper(self) -> PaperForm:
         """The nondimensional model (Eqs. 21-23) of this helicopter (x-only fuselage)."""
         if not self.is_paper_form:
             raise ModelError("the paper's nondimensional model needs a fuselage moving in x "
                              "only with the hydraulic gear damper (c_h > 0) as its one "
                              "nonlinear element; this helicopter also moves in y, rolls, "
                              "pitches, is given as modes or has other nonlinear elements "
-                             "(use its general model, to_ground())")
+                             "(use its model, build())")
         p0, inertia = self.p0, self.lag_inertia
         per_blade = None
         if self.lag_dampers is not None:
             per_blade = tuple(blade_damping_nd(c, inertia, p0) for c in self.lag_dampers)
-        return Rotorcraft(
+        return PaperForm(
             epsilon=self.epsilon,
             nu0=math.sqrt(self.hinge_offset * self.first_moment / inertia),
             n0=self.gear_damping / (2.0 * self.total_mass * p0),
@@ -333,7 +341,7 @@ class Helicopter:
         )
 
     @classmethod
-    def from_rotorcraft(cls, model: Rotorcraft, *, total_mass: float, p0: float,
+    def from_paper(cls, model: PaperForm, *, total_mass: float, p0: float,
                         lag_inertia: float, blade_mass: float) -> "Helicopter":
         """Rebuild a dimensional helicopter from the nondimensional groups.
 
@@ -345,7 +353,7 @@ class Helicopter:
         p0 = check_real("p0", p0, 0.0, low_open=True)
         inertia = check_real("lag_inertia", lag_inertia, 0.0, low_open=True)
         blade_mass = check_real("blade_mass", blade_mass, 0.0, low_open=True)
-        kappa = model.require_kappa("Helicopter.from_rotorcraft")
+        kappa = model.require_kappa("Helicopter.from_paper")
         n = model.n_blades
         fuselage_mass = total_mass - n * blade_mass
         if fuselage_mass <= 0:

@@ -1,4 +1,8 @@
-"""Describing-function limit cycles: all of them, at each rotor speed.
+"""The paper's fast path to every describing-function limit cycle: a polynomial in the frequency.
+
+For a model of the paper's form (:attr:`groundres.model.ground.GroundModel.paper`) this
+enumerates every cycle at thousands of speeds at once; :func:`groundres.nonlinear.limit_cycles.limit_cycles`
+uses it as its ``"polynomial"`` method.
 
 With the damper replaced by its describing function the fuselage damping is
 ``c = 2 n0~ + c_eq(a~ X~)`` (Eq. 27) and a harmonic solution ``s = i a`` of the
@@ -17,7 +21,7 @@ powers occur). Every positive root a with ``c(a) - 2 n0~`` in the range of the
 damper's ``c_eq`` gives the amplitude(s) by inverting ``c_eq(V) = c(a) - 2 n0~``
 (:func:`groundres.nonlinear.describing.velocity_amplitudes`), ``X~ = V / a``. No starting
 guess, no missed branch; many speeds are solved at once (stacked companion
-matrices) in :func:`lco_response`.
+matrices) in :func:`polynomial_response`.
 
 Stability is the quasi-linear criterion (Loeb's criterion for describing
 functions): perturbing the amplitude by dX changes c by ``c_eq'(V) a dX``; the
@@ -39,19 +43,16 @@ from ..model.dampers import Coulomb, Linear, PowerLaw, Quadratic
 from .describing import equivalent_damping_derivative, velocity_amplitudes
 from ..errors import ModelError
 from ..status import Status
-# f1, f2, their Jacobian and the paper's Newton solve, re-exported for users of lco
-from .residual import NewtonLco, NewtonResult, lco_jacobian, lco_residual, newton_lco, residual_scale
-from ..model.nondimensional import Rotorcraft
+from ..model.paper_form import PaperForm
 from ..model.units import peak_lag_angle
 from ..model.multiblade import affine_characteristic
 
-__all__ = ["LimitCycle", "LimitCycles", "LimitCycleSet", "LcoResponse", "limit_cycles", "lco_response",
-           "frequency_polynomial", "FrequencyPolynomial", "lag_amplitude", "lco_residual", "lco_jacobian",
-           "residual_scale", "newton_lco", "NewtonLco", "NewtonResult"]
+__all__ = ["PolynomialCycle", "PolynomialCycles", "PolynomialResponse", "polynomial_cycles",
+           "polynomial_response", "frequency_polynomial", "FrequencyPolynomial", "lag_amplitude"]
 
 
 @dataclass(frozen=True)
-class LimitCycle:
+class PolynomialCycle:
     """One describing-function limit cycle at rotor speed ``omega``.
 
     Attributes
@@ -92,7 +93,7 @@ class LimitCycle:
 
 
 @dataclass(frozen=True)
-class LimitCycles:
+class PolynomialCycles:
     """All limit cycles at one speed, ascending in amplitude.
 
     ``message`` is empty, or says why solutions cannot be isolated (a damper
@@ -101,7 +102,7 @@ class LimitCycles:
     """
 
     omega: float
-    cycles: tuple[LimitCycle, ...]
+    cycles: tuple[PolynomialCycle, ...]
     message: str = ""
 
     @property
@@ -127,12 +128,8 @@ class LimitCycles:
                 "success": self.success}
 
 
-#: The former name of :class:`LimitCycles`.
-LimitCycleSet = LimitCycles
-
-
 @dataclass(frozen=True)
-class LcoResponse:
+class PolynomialResponse:
     """Every limit cycle at every speed of a sweep (flat arrays, one entry per cycle).
 
     Entries are sorted by speed, then amplitude. ``speed_index[k]`` points into
@@ -144,7 +141,7 @@ class LcoResponse:
     is then ``NOT_ISOLATED`` (``message`` joins them), else ``SUCCESS``.
     """
 
-    model: Rotorcraft
+    model: PaperForm
     speeds: np.ndarray
     speed_index: np.ndarray
     omega: np.ndarray
@@ -179,11 +176,11 @@ class LcoResponse:
     def count(self) -> np.ndarray:
         return np.bincount(self.speed_index, minlength=self.speeds.size)
 
-    def at(self, i: int) -> LimitCycles:
-        """The cycles at ``speeds[i]`` as a :class:`LimitCycles`."""
+    def at(self, i: int) -> PolynomialCycles:
+        """The cycles at ``speeds[i]`` as a :class:`PolynomialCycles`."""
         sel = np.nonzero(self.speed_index == i)[0]
         other = K.max_real_root(self.other_roots_poly[sel])
-        cycles = tuple(LimitCycle(
+        cycles = tuple(PolynomialCycle(
             omega=float(self.omega[k]), frequency=float(self.frequency[k]),
             amplitude=float(self.amplitude[k]), c_total=float(self.c_total[k]),
             mode=self.mode[k].copy(), stable=bool(self.stable[k]),
@@ -192,7 +189,7 @@ class LcoResponse:
         tag = f"omega = {self.speeds[i]:.17g}:"
         msg = "; ".join(m for m in self.messages
                         if m.startswith(tag) or not m.startswith("omega = "))
-        return LimitCycles(omega=float(self.speeds[i]), cycles=cycles, message=msg)
+        return PolynomialCycles(omega=float(self.speeds[i]), cycles=cycles, message=msg)
 
     def to_dataframe(self):
         """One row per cycle (pandas DataFrame): omega, frequency, amplitude, stable, ..."""
@@ -240,7 +237,7 @@ class FrequencyPolynomial:
         return {"omega": self.omega, "h": self.h.tolist()}
 
 
-def frequency_polynomial(model: Rotorcraft, omega: float) -> FrequencyPolynomial:
+def frequency_polynomial(model: PaperForm, omega: float) -> FrequencyPolynomial:
     """``h(a)`` and the pieces to evaluate ``c(a)`` (:class:`FrequencyPolynomial`)."""
     r0, r1 = affine_characteristic(model, omega)
     r0a = r0 * (1j ** np.arange(r0.size))
@@ -250,30 +247,30 @@ def frequency_polynomial(model: Rotorcraft, omega: float) -> FrequencyPolynomial
     return FrequencyPolynomial(omega=float(omega), h=h, r0a=r0a, r1a=r1a)
 
 
-def limit_cycles(model: Rotorcraft, omega: float) -> LimitCycles:
+def polynomial_cycles(model: PaperForm, omega: float) -> PolynomialCycles:
     """Every describing-function limit cycle at rotor speed ``omega``.
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Identical blades; any damper law.
     omega : float
         Nondimensional rotor speed omega~ > 0.
 
     Returns
     -------
-    LimitCycles
+    PolynomialCycles
         Cycles ascending in amplitude, each with its quasi-linear stability.
     """
-    return lco_response(model, np.array([float(omega)])).at(0)
+    return polynomial_response(model, np.array([float(omega)])).at(0)
 
 
-def lco_response(model: Rotorcraft, omegas) -> LcoResponse:
+def polynomial_response(model: PaperForm, omegas) -> PolynomialResponse:
     """Every limit cycle at every speed of ``omegas``, vectorised (module docstring).
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         Identical blades; any damper law of :mod:`groundres.model.dampers`.
     omegas : array_like, shape (N,)
         Nondimensional rotor speeds, each > 0.
@@ -293,14 +290,14 @@ def lco_response(model: Rotorcraft, omegas) -> LcoResponse:
     order = np.lexsort((amp, rows))
     rows, a, amp, c, slope, quartic = (x[order] for x in (rows, a, amp, c, slope, quartic))
     others = K.hurwitz_quartic(quartic)
-    return LcoResponse(
+    return PolynomialResponse(
         model=model, speeds=w, speed_index=rows, omega=w[rows], frequency=a,
         amplitude=amp, c_total=c, stable=(slope < 0) & others, growth_slope=slope,
         others_stable=others, mode=_modes(model, w[rows], a, amp, c),
         messages=tuple(messages), other_roots_poly=quartic)
 
 
-def lag_amplitude(model: Rotorcraft, mode) -> np.ndarray:
+def lag_amplitude(model: PaperForm, mode) -> np.ndarray:
     """Largest blade lag angle of a cycle, rad (needs ``model.kappa``).
 
     With ``eta~ = Re(H e^{i a tau})``, ``phi~ = Re(Phi e^{i a tau})`` and
@@ -309,17 +306,17 @@ def lag_amplitude(model: Rotorcraft, mode) -> np.ndarray:
 
     Parameters
     ----------
-    model : Rotorcraft
+    model : PaperForm
         With ``kappa`` set (ModelError otherwise); n >= 3 identical blades.
     mode : array_like of complex, shape (..., 3)
-        ``LimitCycle.mode`` or ``LcoResponse.mode``.
+        ``PolynomialCycle.mode`` or ``PolynomialResponse.mode``.
     """
     kappa = model.require_kappa("blade lag angles")
     m = np.asarray(mode)
     return peak_lag_angle(m[..., 1] / kappa, m[..., 2] / kappa, model.n_blades)
 
 
-def _require_multiblade(model: Rotorcraft) -> None:
+def _require_multiblade(model: PaperForm) -> None:
     """Eqs. (22), (23) hold for n >= 3 identical blades (constant coefficients)."""
     model.require_isotropic("the describing-function limit cycles")
     if model.n_blades < 3:

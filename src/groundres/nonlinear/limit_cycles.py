@@ -1,0 +1,312 @@
+"""Which limit cycles does a model have at a rotor speed, how large are they, are they stable?
+
+One question for every model, :func:`limit_cycles`, answered by one of three methods,
+chosen from the model (``method="auto"``) and recorded in the result:
+
+``"polynomial"``
+    The paper's describing function (Tongue 1984, Eqs. 22-28) with every cycle found at
+    once as the positive roots of a polynomial in the frequency
+    (:mod:`groundres.nonlinear.polynomial`): thousands of speeds in milliseconds. It
+    needs the paper's form (:attr:`GroundModel.paper <groundres.model.ground.GroundModel.paper>`,
+    identical blades, n >= 3). The default there.
+``"el"``
+    Equivalent linearisation of every nonlinear element (:mod:`groundres.nonlinear.equivalent`):
+    any model, one harmonic of one mode; seconds a speed.
+``"hb"``
+    Harmonic balance of the exact equations (:mod:`groundres.nonlinear.harmonic`), when
+    available: periodic and quasi-periodic steady states, exact to the harmonic count.
+
+Every method gives :class:`LimitCycle` objects with the same fields, in the model's
+units: speed and frequency (rad/s, or omega~ and a~ in the paper's scaled units), the
+half peak-to-peak amplitude of each fuselage coordinate and of the hub (m, rad; x~ in
+scaled units), each blade's lag amplitude (rad) and the stability. Where the paper's
+method agrees with equivalent linearisation (the paper's model, where the element sees
+one frequency) both give the same cycles (``tests/nonlinear/test_limit_cycles.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model.ground import GroundModel, as_model, model_speeds
+from ..status import Status
+
+__all__ = ["LimitCycle", "LimitCycles", "limit_cycles", "METHODS", "methods_for",
+           "polynomial_mode"]
+
+#: the methods, in the order ``"auto"`` prefers them
+METHODS = ("polynomial", "el")
+
+
+@dataclass(frozen=True)
+class LimitCycle:
+    """One limit cycle (a periodic or quasi-periodic steady state) at one rotor speed.
+
+    Attributes
+    ----------
+    speed, frequency : float
+        Rotor speed and the fixed-frame fundamental frequency of the motion, in the
+        model's unit (rad/s; omega~ and a~ in the paper's scaled units).
+    amplitudes : dict
+        Fuselage coordinate -> half peak-to-peak amplitude (m or rad; scaled x~).
+    hub_amplitudes : (float, float)
+        Of the hub's x and y motion.
+    lag_amplitudes : ndarray (n,)
+        Each blade's lag amplitude, rad (NaN when the model cannot tell: the paper's
+        scaled model without its blade scale kappa).
+    stable : bool
+    method : str
+        ``"polynomial"``, ``"el"`` or ``"hb"``.
+    quasi_periodic : bool
+        The motion is quasi-periodic (a torus with the rotor speed), not periodic.
+    mode : ndarray of complex or None
+        For a periodic cycle, the complex amplitudes of the multiblade coordinates
+        (:attr:`~groundres.model.ground.GroundModel.coordinate_names`): ``q(t) =
+        Re(mode e^{i frequency t})`` to first harmonic; None otherwise.
+    details : dict
+        The method's own numbers (the polynomial method's ``c_total`` and
+        ``growth_slope``, equivalent linearisation's coefficients, ...).
+    """
+
+    speed: float
+    frequency: float
+    amplitudes: dict
+    hub_amplitudes: tuple
+    lag_amplitudes: np.ndarray = field(repr=False)
+    stable: bool
+    method: str
+    quasi_periodic: bool = False
+    mode: np.ndarray | None = field(default=None, repr=False)
+    details: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def lag_amplitude(self) -> float:
+        """The largest blade lag amplitude, rad (NaN when unknown)."""
+        lag = np.asarray(self.lag_amplitudes, dtype=float)
+        return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
+
+    @property
+    def amplitude(self) -> float:
+        """The amplitude of the first fuselage coordinate (x): the paper's X~ in scaled
+        units, metres for a helicopter."""
+        return float(next(iter(self.amplitudes.values())))
+
+    def to_dict(self) -> dict:
+        return {"speed": self.speed, "frequency": self.frequency,
+                "amplitudes": dict(self.amplitudes), "hub_amplitudes": list(self.hub_amplitudes),
+                "lag_amplitudes_rad": _floats(self.lag_amplitudes),
+                "lag_amplitude_rad": _float(self.lag_amplitude), "stable": bool(self.stable),
+                "method": self.method, "quasi_periodic": bool(self.quasi_periodic),
+                "details": {k: v for k, v in self.details.items() if _plain(v)}}
+
+
+@dataclass(frozen=True)
+class LimitCycles:
+    """Every limit cycle found at one or more rotor speeds, by speed then amplitude.
+
+    ``cycles`` holds them all (each with its ``speed``); :meth:`at` gives those at one
+    speed, ``counts`` how many there are at each. ``status`` is ``SUCCESS`` (also when
+    there is no cycle: an answer), ``NOT_ISOLATED`` where the cycles cannot be
+    isolated (a law whose equivalent damping is constant makes the model linear) and
+    ``FAILED`` where a solve failed; ``messages`` say where.
+    """
+
+    model: GroundModel = field(repr=False)
+    speeds: np.ndarray
+    cycles: tuple
+    method: str
+    messages: tuple = ()
+    status: Status = Status.SUCCESS
+
+    def __len__(self):
+        return len(self.cycles)
+
+    def __iter__(self):
+        return iter(self.cycles)
+
+    def __getitem__(self, k):
+        return self.cycles[k]
+
+    @property
+    def speed(self) -> float:
+        """The speed, when there is one (ModelError otherwise)."""
+        if self.speeds.size != 1:
+            raise ModelError(f"these limit cycles are at {self.speeds.size} speeds; use "
+                             f"speeds, or at(i) for one of them")
+        return float(self.speeds[0])
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return "; ".join(self.messages) if self.messages else self.status.message
+
+    @property
+    def counts(self) -> np.ndarray:
+        index = {float(w): i for i, w in enumerate(self.speeds)}
+        out = np.zeros(self.speeds.size, dtype=int)
+        for c in self.cycles:
+            out[index[c.speed]] += 1
+        return out
+
+    def at(self, i: int) -> "LimitCycles":
+        """The cycles at ``speeds[i]``."""
+        w = float(self.speeds[i])
+        return LimitCycles(model=self.model, speeds=self.speeds[i:i + 1],
+                           cycles=tuple(c for c in self.cycles if c.speed == w),
+                           method=self.method, messages=self.messages, status=self.status)
+
+    def to_dict(self) -> dict:
+        return {"model": self.model.name, "method": self.method, "speeds": self.speeds.tolist(),
+                "counts": self.counts.tolist(), "cycles": [c.to_dict() for c in self.cycles],
+                "status": self.status.code, "success": self.success, "messages": list(self.messages)}
+
+
+def methods_for(model) -> tuple:
+    """The methods of :func:`limit_cycles` that apply to ``model``, preferred first."""
+    g = as_model(model)
+    out = []
+    paper = g.paper
+    if paper is not None and paper.is_isotropic and paper.n_blades >= 3:
+        out.append("polynomial")
+    if g.elements:
+        out.append("el")
+    return tuple(out)
+
+
+def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options) -> LimitCycles:
+    """Every limit cycle of ``model`` at rotor speed ``speed``, stable and unstable.
+
+    Parameters
+    ----------
+    model : GroundModel
+        Any model with at least one nonlinear element (a PaperForm is accepted too).
+    speed : float or array_like
+        Rotor speed(s) in the model's unit (rad/s; omega~ for the paper's scaled units).
+    rpm : float or array_like, optional
+        Instead of ``speed``, for a model in SI units.
+    method : {"auto", "polynomial", "el"}
+        ``"auto"``: the paper's polynomial enumeration where the model has the paper's
+        form, else equivalent linearisation (module docstring).
+    **options
+        Passed to the method (``n_scan`` for ``"el"``).
+
+    Returns
+    -------
+    LimitCycles
+    """
+    g = as_model(model)
+    speeds = model_speeds(g, speed, rpm)
+    if not g.elements:
+        raise ModelError(f"{g.name!r} has no nonlinear element: it has no limit cycle to find "
+                         f"(add a nonlinear damper, e.g. hydraulic_coefficient_N_s2_per_m2 or "
+                         f"an [[element]] table)")
+    available = methods_for(g)
+    if method == "auto":
+        method = available[0]
+    if method not in METHODS:
+        raise ModelError(f"method must be 'auto' or one of {', '.join(METHODS)}, got {method!r}")
+    if method not in available:
+        raise ModelError(f"method {method!r} does not apply to {g.name!r}: the polynomial "
+                         f"method needs the paper's form (fuselage in x only, identical "
+                         f"blades, one gear damper in x); use one of {', '.join(available)}")
+    if method == "polynomial":
+        return _polynomial(g, speeds)
+    return _equivalent(g, speeds, **options)
+
+
+# -- the paper's polynomial ---------------------------------------------------------------
+def polynomial_mode(model: GroundModel, paper_mode) -> np.ndarray:
+    """The paper's complex amplitudes ``(x~, eta~, phi~)`` as the model's multiblade
+    coordinates (``x = x~ / gamma``, ``zeta_1c = 2 phi~ / (n kappa)``, ``zeta_1s = 2 eta~ /
+    (n kappa)``, :meth:`GroundModel.from_paper <groundres.model.ground.GroundModel.from_paper>`),
+    shape ``paper_mode.shape[:-1] + (1 + n,)``."""
+    paper = model.paper
+    n = model.n_blades
+    kappa = 1.0 if paper.kappa is None else paper.kappa
+    m = np.asarray(paper_mode, dtype=complex)
+    out = np.zeros(m.shape[:-1] + (1 + n,), dtype=complex)
+    out[..., 0] = m[..., 0] / model.scales.length
+    out[..., 2] = m[..., 2] * 2.0 / (n * kappa)
+    out[..., 3] = m[..., 1] * 2.0 / (n * kappa)
+    return out
+
+
+def _polynomial(g: GroundModel, speeds) -> LimitCycles:
+    from .polynomial import lag_amplitude, polynomial_response
+
+    paper, sc = g.paper, g.scales
+    resp = polynomial_response(paper, speeds / sc.speed)
+    n = g.n_blades
+    if paper.kappa is None:
+        lag = np.full(resp.omega.size, math.nan)
+    else:
+        lag = lag_amplitude(paper, resp.mode)
+    modes = polynomial_mode(g, resp.mode)
+    name = g.fuselage.names[0]
+    cycles = []
+    for k in range(resp.omega.size):
+        x = float(resp.amplitude[k]) / sc.length
+        cycles.append(LimitCycle(
+            speed=float(speeds[resp.speed_index[k]]), frequency=float(resp.frequency[k]) * sc.speed,
+            amplitudes={name: x}, hub_amplitudes=(x, 0.0), lag_amplitudes=np.full(n, lag[k]),
+            stable=bool(resp.stable[k]), method="polynomial", mode=modes[k],
+            details={"omega": float(resp.omega[k]), "frequency_scaled": float(resp.frequency[k]),
+                     "amplitude_scaled": float(resp.amplitude[k]),
+                     "c_total": float(resp.c_total[k]),
+                     "growth_slope": float(resp.growth_slope[k])}))
+    return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="polynomial",
+                       messages=resp.messages, status=resp.status)
+
+
+# -- equivalent linearisation --------------------------------------------------------------
+def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
+    from .equivalent import EquivalentModel, equivalent_cycles
+
+    em = EquivalentModel(g)
+    cycles, messages, ok = [], [], True
+    for w in speeds:
+        res = equivalent_cycles(em, float(w), **options)
+        cycles += [_from_equivalent(g, c, float(w)) for c in res.cycles]
+        messages += list(res.messages)
+        ok = ok and res.success
+    return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="el",
+                       messages=tuple(messages),
+                       status=Status.SUCCESS if ok else Status.FAILED)
+
+
+def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
+    mode = None
+    if g.has_multiblade_form and c.vector is not None:
+        m, size = g.n_body, g.n_body + g.n_blades
+        vec = np.asarray(c.vector, dtype=complex)[:size]
+        j = int(np.argmax(np.abs(vec[:m])))
+        amp = c.body_amplitudes[g.fuselage.names[j]]
+        mode = vec * (amp / abs(vec[j])) * np.exp(-1j * np.angle(vec[j]))
+    return LimitCycle(
+        speed=speed, frequency=float(c.frequency), amplitudes=dict(c.body_amplitudes),
+        hub_amplitudes=tuple(float(v) for v in c.hub_amplitudes),
+        lag_amplitudes=np.asarray(c.lag_amplitudes, dtype=float), stable=bool(c.stable),
+        method="el", quasi_periodic=not g.is_autonomous, mode=mode,
+        details={"growth_slope": float(c.growth_slope), "others_stable": bool(c.others_stable),
+                 "scale": float(c.scale), "status": c.status.code,
+                 "coefficients": [{"element": lab, "stiffness": k, "damping": d}
+                                  for lab, k, d in c.coefficients]})
+
+
+def _float(v):
+    return None if not math.isfinite(v) else float(v)
+
+
+def _floats(values):
+    return [_float(float(v)) for v in np.asarray(values, dtype=float)]
+
+
+def _plain(v) -> bool:
+    return isinstance(v, (bool, int, float, str, list, dict))

@@ -1,48 +1,43 @@
-"""Which model a command analyses: the model options, and the model or target built from them.
+"""Which model a command analyses: the model options, and the one GroundModel built from them.
 
-``--example``/``--model`` and the nondimensional options (``--epsilon`` ...) give the
-paper's :class:`~groundres.model.rotorcraft.PaperForm` (:func:`model_from_args`) or a
-:class:`Target`, the general model with its paper form and SI data (:func:`target_from_args`).
+``--example NAME`` or ``--model FILE.toml`` give a model; the paper's nondimensional
+options (``--epsilon`` ...) build one in the paper's scaled units or change an
+example's paper form: damping options (``--n0``, ``--nb``, ``--blade-damping``) on a
+helicopter of the paper's form change its SI dampers (the SI output stays), any other
+group gives the paper's scaled model. ``--lag-dampers`` sets an SI model's dampers.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
-import numpy as np
-
-from ..validation import MAX_BLADES, check_int, check_real
-from ..model.dampers import damper_from_dict
 from ..errors import ModelError
+from ..model.dampers import damper_from_dict
+from ..model.ground import GroundModel
 from ..model.paper_form import PaperForm
-from ..model.units import blade_damping_nd, lag_damper_si
+from ..model.units import lag_damper_si
+from ..validation import MAX_BLADES, check_int, check_real
 
-__all__ = [
-    "int_option",
-    "example_names",
-    "Target",
-    "target_from_args",
-    "add_model_options",
-    "add_source_options",
-    "model_from_args",
-    "parse_float",
-    "source_example",
-    "parse_lag_dampers",
-    "example_helicopter",
-]
+__all__ = ["add_model_options", "add_source_options", "model_from_args", "source_model",
+           "example_names", "parse_float", "int_option"]
+
+#: the paper's groups an option can set, as PaperForm fields
+_GROUPS = ("epsilon", "nu0", "n0", "nb", "pb0", "kappa", "n_blades", "blade_damping", "damper")
+#: the groups that change only dampers: an SI model of the paper's form keeps its units
+_DAMPING = ("n0", "nb", "blade_damping")
 
 
 def example_names() -> str:
     """The built-in examples, comma-separated (for help texts)."""
-    from ..model.examples import EXAMPLES
+    from ..io.reader import EXAMPLES
 
     return ", ".join(sorted(EXAMPLES))
 
 
 def add_model_options(parser, *, nb_required: bool = True) -> None:
-    """The nondimensional model: ``--example`` or ``--epsilon --nu0 --n0 --nb``."""
-    g = parser.add_argument_group("model (nondimensional, Tongue 1984)")
+    """The model: ``--example``/``--model``, or the paper's groups ``--epsilon --nu0 --n0 --nb``."""
+    g = parser.add_argument_group("model (a built-in example, a model file, or the paper's "
+                                  "nondimensional groups)")
     g.add_argument("--example", metavar="NAME",
                    help=f"built-in model, one of {example_names()}; explicit options "
                         "override it")
@@ -62,14 +57,21 @@ def add_model_options(parser, *, nb_required: bool = True) -> None:
                         "(default: nb~ on every blade)")
     g.add_argument("--lag-dampers", dest="lag_dampers", metavar="C1,C2,...",
                    help="per-blade lag dampers in N m s/rad (>= 0, one per blade) of a "
-                        "dimensional --example or --model, general ones included")
+                        "dimensional --example or --model")
     g.add_argument("--kappa", metavar="K", help="gamma S / M > 0, the blade-angle scale "
-                                                "(needed for blade angles in degrees and the "
-                                                "blade equations)")
+                                                "(needed for blade angles in degrees)")
     g.add_argument("--damper", metavar="LAW[:k=v,...]",
-                   help="gear damper law: quadratic (default), linear:c=1, coulomb:f=1, "
-                        "powerlaw:c=1,p=1.5, reliefvalve:c1=1,v_relief=1,c2=0.1")
+                   help="gear damper law: quadratic:g=1 (the paper's), linear:c=1, "
+                        "coulomb:f=1, powerlaw:c=1,p=1.5, reliefvalve:c1=1,v_relief=1,c2=0.1")
     parser.set_defaults(_nb_required=nb_required)
+
+
+def add_source_options(parser) -> None:
+    """``--example NAME`` or ``--model FILE.toml`` (one of them required)."""
+    g = parser.add_mutually_exclusive_group(required=True)
+    g.add_argument("--example", metavar="NAME",
+                   help=f"built-in model, one of {example_names()}")
+    g.add_argument("--model", metavar="FILE", help="TOML model file (keys: docs/index.md)")
 
 
 def parse_float(name: str, text: str) -> float:
@@ -83,6 +85,30 @@ def parse_float(name: str, text: str) -> float:
     return value
 
 
+def int_option(name: str, text, low: int, high: int | None = None):
+    """An integer option ``--name`` (None when not given), ModelError outside the range."""
+    if text is None:
+        return None
+    try:
+        value = int(text)
+    except (TypeError, ValueError):
+        allowed = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise ModelError(f"--{name} must be an integer {allowed}, got {text!r}") from None
+    return check_int(f"--{name}", value, low, high)
+
+
+def source_model(args) -> GroundModel | None:
+    """The model of ``--example`` or ``--model``, or None."""
+    from ..io.reader import example, load_model
+
+    name, path = getattr(args, "example", None), getattr(args, "model", None)
+    if name is not None and path is not None:
+        raise ModelError(f"give --example or --model, not both (got {name!r} and {path!r})")
+    if path is not None:
+        return load_model(path)
+    return example(name) if name is not None else None
+
+
 def _parse_damper(text: str):
     law, _, rest = text.partition(":")
     data = {"law": law.strip().lower()}
@@ -94,206 +120,96 @@ def _parse_damper(text: str):
     return damper_from_dict(data)
 
 
-def add_source_options(parser) -> None:
-    """``--example NAME`` or ``--model FILE.toml`` (one of them required)."""
-    g = parser.add_mutually_exclusive_group(required=True)
-    g.add_argument("--example", metavar="NAME",
-                   help=f"built-in model, one of {example_names()}")
-    g.add_argument("--model", metavar="FILE", help="TOML model file (keys: docs/index.md)")
-
-
-def source_example(args):
-    """The :class:`~groundres.model.examples.Example` of ``--example`` or ``--model``, or None."""
-    from ..model.examples import get_example
-    from ..io.reader import load_model
-
-    name, path = getattr(args, "example", None), getattr(args, "model", None)
-    if name is not None and path is not None:
-        raise ModelError(f"give --example or --model, not both (got {name!r} and {path!r})")
-    if path is not None:
-        return load_model(path)
-    return get_example(name) if name is not None else None
-
-
-_GROUPS = ("epsilon", "nu0", "n0", "nb", "pb0", "kappa", "n_blades", "blade_damping", "damper")
-
-
-def _overrides(args) -> list:
-    return [k for k in _GROUPS if getattr(args, k, None) is not None]
-
-
-def model_from_args(args) -> PaperForm:
-    """Build and validate the paper's PaperForm named by the options."""
-    base = {}
-    example = source_example(args)
-    if example is not None:
-        if example.model is None:
-            raise ModelError(f"{example.name!r} is a general model (its fuselage moves in more "
-                             f"than x): this analysis needs the paper's x-only form; use an "
-                             f"x-only model (e.g. --example hammond1974_x)")
-        base = dict(example.model.to_dict())
-        base.pop("damper")
-        base["damper"] = example.model.damper
+def _given(args) -> dict:
+    """The paper's groups given on the command line, parsed."""
+    out = {}
     for key in ("epsilon", "nu0", "n0", "nb", "pb0", "kappa"):
-        text = getattr(args, key)
+        text = getattr(args, key, None)
         if text is not None:
-            base[key] = parse_float(key, text)
-    if args.n_blades is not None:
-        base["n_blades"] = check_int("n_blades", _int_or_text(args.n_blades), 2)
-    if args.blade_damping is not None:
+            out[key] = parse_float(f"--{key}", text)
+    if getattr(args, "n_blades", None) is not None:
+        out["n_blades"] = int_option("n-blades", args.n_blades, 2, MAX_BLADES)
+    if getattr(args, "blade_damping", None) is not None:
         parts = [p for p in args.blade_damping.split(",") if p.strip()]
-        base["blade_damping"] = tuple(
-            parse_float(f"blade_damping[{k}]", p) for k, p in enumerate(parts))
-        if args.n_blades is None and example is None:
-            base["n_blades"] = len(parts)
+        out["blade_damping"] = tuple(parse_float(f"--blade-damping[{k + 1}]", p)
+                                     for k, p in enumerate(parts))
+    if getattr(args, "damper", None) is not None:
+        out["damper"] = _parse_damper(args.damper)
+    return out
+
+
+def model_from_args(args) -> GroundModel:
+    """The GroundModel named by the options (module docstring)."""
+    base = source_model(args)
+    given = _given(args)
     if getattr(args, "lag_dampers", None) is not None:
-        target = _lag_dampers_target(args, example, _overrides(args))
-        base["blade_damping"] = target.rotorcraft.blade_damping
-    if args.damper is not None:
-        base["damper"] = _parse_damper(args.damper)
-    required = ["epsilon", "nu0", "n0"] + (["nb"] if args._nb_required else [])
-    if "nb" not in base and not args._nb_required:
-        base["nb"] = 0.0
-    missing = [k for k in required if k not in base]
+        if given:
+            raise ModelError(f"--lag-dampers (SI) cannot be combined with the nondimensional "
+                             f"--{sorted(given)[0].replace('_', '-')}; give the dampers in "
+                             f"one form")
+        return _with_lag_dampers(base, args.lag_dampers)
+    if base is not None and not given:
+        return base
+    if base is None:
+        return _paper_model(args, given)
+    paper = base.paper
+    if paper is None:
+        raise ModelError(f"--{sorted(given)[0].replace('_', '-')} sets one of the paper's "
+                         f"nondimensional groups, and {base.name!r} has no paper form (its "
+                         f"fuselage moves in more than x, or it has other nonlinear "
+                         f"elements); change its model file instead (or --lag-dampers)")
+    if "blade_damping" in given and "n_blades" not in given and len(given["blade_damping"]) \
+            != paper.n_blades:
+        raise ModelError(f"--blade-damping must have {paper.n_blades} values (one per "
+                         f"blade), got {len(given['blade_damping'])}")
+    changed = paper.with_(**given)
+    if base.units == "SI" and set(given) <= set(_DAMPING) and base.parameters is not None:
+        return _si_damping(base, changed)
+    lo_hi = None if base.speed_range is None else tuple(base.to_omega(base.speed_range))
+    return GroundModel.from_paper(changed, name=base.name, source=base.source,
+                                  speed_range=lo_hi)
+
+
+def _paper_model(args, given) -> GroundModel:
+    if not getattr(args, "_nb_required", True):
+        given.setdefault("nb", 0.0)
+    missing = [k for k in ("epsilon", "nu0", "n0", "nb") if k not in given]
     if missing:
         raise ModelError(f"--{missing[0]} is required (or give --example NAME or --model FILE)")
-    base.setdefault("blade_damping", None)
-    if base["blade_damping"] is not None:
-        base["blade_damping"] = tuple(base["blade_damping"])
-    return PaperForm(**base)
+    if "blade_damping" in given and "n_blades" not in given:
+        given["n_blades"] = len(given["blade_damping"])
+    return GroundModel.from_paper(PaperForm(**given), name="paper model",
+                                  source="command-line groups")
 
 
-def int_option(name: str, text, low: int):
-    """An integer option ``--name`` (None when not given), ModelError below ``low``."""
-    if text is None:
-        return None
-    try:
-        value = int(text)
-    except ValueError:
-        raise ModelError(f"--{name} must be an integer >= {low}, got {text!r}") from None
-    return check_int(f"--{name}", value, low)
+def _si_damping(base, paper) -> GroundModel:
+    """The SI helicopter with the paper form's dampings (``C0 = 2 n0~ M p0``, ``C_b =
+    2 nb~ I p0``): only the dampers change, the SI units stay."""
+    heli = base.parameters
+    p0, inertia = heli.p0, heli.lag_inertia
+    per_blade = None if paper.blade_damping is None else tuple(
+        lag_damper_si(nb, inertia, p0) for nb in paper.blade_damping)
+    return base.with_parameters(gear_damping=2.0 * paper.n0 * heli.total_mass * p0,
+                                lag_damper=lag_damper_si(paper.nb, inertia, p0),
+                                lag_dampers=per_blade)
 
 
-def _int_or_text(text):
-    try:
-        return int(text)
-    except ValueError:
-        return text
-
-@dataclass(frozen=True)
-class Target:
-    """What a command analyses: the general model, and the paper's form when it exists.
-
-    ``ground`` is the GroundModel (SI for a dimensional model, the paper's scaled
-    units otherwise); ``rotorcraft`` the paper's PaperForm (x-only fuselage,
-    overrides applied) or None; ``helicopter`` the SI data for dimensional output,
-    None when an override changed the groups its scales depend on.
-    """
-
-    ground: object
-    rotorcraft: object
-    helicopter: object
-    example: object
-
-    @property
-    def dimensional(self) -> bool:
-        return self.ground.units == "SI"
-
-    def to_ground_speed(self, omega_tilde):
-        """omega~ -> the ground model's speed unit (rad/s for SI)."""
-        if self.dimensional:
-            return self.helicopter.omega_rad_s(omega_tilde)
-        return np.asarray(omega_tilde, dtype=float)
-
-    def to_omega_tilde(self, speeds):
-        if self.dimensional:
-            return self.helicopter.omega_tilde(speeds)
-        return np.asarray(speeds, dtype=float)
-
-
-def target_from_args(args) -> Target:
-    """The model of ``--example``/``--model`` (general) or of the nondimensional options.
-
-    Nondimensional overrides of an example (``--nb`` ...) act on its paper form; then
-    the analysis runs on that PaperForm's general model in scaled units, with SI
-    output kept when the override leaves the scales alone (:func:`example_helicopter`).
-    """
-    from ..model.ground import from_rotorcraft
-
-    example = source_example(args)
-    overrides = _overrides(args)
-    if getattr(args, "lag_dampers", None) is not None:
-        return _lag_dampers_target(args, example, overrides)
-    if example is not None and not overrides:
-        heli = example.helicopter
-        return Target(ground=example.ground, rotorcraft=example.model, helicopter=heli,
-                      example=example)
-    model = model_from_args(args)
-    heli = example_helicopter(args)
-    if heli is not None:                     # damping overrides of a dimensional x-only model
-        ground = heli.to_ground(example.name)
-        ground = _apply_damping(ground, heli, model)
-        return Target(ground=ground, rotorcraft=model, helicopter=heli, example=example)
-    return Target(ground=GroundModel.from_paper(model), rotorcraft=model, helicopter=None,
-                  example=example)
-
-
-def parse_lag_dampers(text: str, heli) -> tuple:
-    """``--lag-dampers C1,C2,...`` (N m s/rad): one value >= 0 per blade of ``heli``."""
-    parts = [p for p in text.split(",") if p.strip()]
-    if len(parts) != heli.n_blades:
-        raise ModelError(f"--lag-dampers must have {heli.n_blades} values (one per blade, "
-                         f"N m s/rad), got {len(parts)} in {text!r}")
-    return tuple(check_real(f"--lag-dampers[{k + 1}] (N m s/rad)",
-                            parse_float("--lag-dampers", p), 0.0) for k, p in enumerate(parts))
-
-
-def _lag_dampers_target(args, example, overrides) -> Target:
-    """The example's SI model with each blade's lag damper from ``--lag-dampers``."""
-    heli = example.helicopter if example is not None else None
-    if heli is None:
+def _with_lag_dampers(base, text) -> GroundModel:
+    """The SI model with each blade's lag damper from ``--lag-dampers`` (N m s/rad)."""
+    if base is None or base.units != "SI":
         raise ModelError("--lag-dampers needs a dimensional model (--example or --model of "
                          "a helicopter in SI units); for a nondimensional one use "
                          "--blade-damping")
-    if overrides:
-        raise ModelError(f"--lag-dampers (SI) cannot be combined with the nondimensional "
-                         f"--{overrides[0].replace('_', '-')}; give the dampers in one form")
-    values = parse_lag_dampers(args.lag_dampers, heli)
-    rotor = example.ground.rotor
+    parts = [p for p in text.split(",") if p.strip()]
+    if len(parts) != base.n_blades:
+        raise ModelError(f"--lag-dampers must have {base.n_blades} values (one per blade, "
+                         f"N m s/rad), got {len(parts)} in {text!r}")
+    values = tuple(check_real(f"--lag-dampers[{k + 1}] (N m s/rad)",
+                              parse_float("--lag-dampers", p), 0.0)
+                   for k, p in enumerate(parts))
+    if base.parameters is not None and hasattr(base.parameters, "lag_dampers"):
+        return base.with_parameters(lag_dampers=values)
+    rotor = base.rotor
     for k, c in enumerate(values):
         rotor = rotor.with_blade(k, lag_damper=c)
-    model = example.model
-    if model is not None:                    # the paper form: nb~ = Cb / (2 I p0) per blade
-        model = model.with_(blade_damping=tuple(
-            blade_damping_nd(c, heli.lag_inertia, heli.p0) for c in values))
-    return Target(ground=example.ground.with_rotor(rotor), rotorcraft=model, helicopter=heli,
-                  example=example)
-
-
-def _apply_damping(ground, heli, model):
-    """The SI model with the nondimensional dampings of ``model`` (n0~, nb~ per blade)."""
-    inertia, p0, mass = heli.lag_inertia, heli.p0, heli.total_mass
-    rotor = ground.rotor
-    for k, nb in enumerate(model.blade_dampings):
-        rotor = rotor.with_blade(k, lag_damper=lag_damper_si(nb, inertia, p0))
-    from ..model.components import Fuselage
-
-    fus = ground.fuselage
-    damping = fus.damping.copy()
-    damping[0, 0] = 2.0 * model.n0 * mass * p0
-    fus = Fuselage(mass=fus.mass, damping=damping, stiffness=fus.stiffness, hub=fus.hub,
-                   names=fus.names)
-    return ground.with_rotor(rotor).with_fuselage(fus)
-
-def example_helicopter(args):
-    """The example's SI helicopter for dimensional output, or None.
-
-    None without an example, or when an option changes a group the SI scales
-    depend on (gamma, p0, kappa); damping overrides keep the scales valid.
-    """
-    example = source_example(args)
-    if example is None:
-        return None
-    keys = ("epsilon", "nu0", "pb0", "kappa", "n_blades", "damper")
-    explicit = any(getattr(args, k, None) is not None for k in keys)
-    return None if explicit else example.helicopter
+    return base.with_rotor(rotor)

@@ -19,7 +19,9 @@ depends slightly on n0~. The JSON gains ``exact_nb_critical``, ``exact_omega``,
 
 from __future__ import annotations
 
-from ._common import add_model_options, emit_json, model_from_args
+from ..errors import ModelError
+from ._model import add_model_options, model_from_args
+from ._output import emit_json
 
 __all__ = ["register", "run"]
 
@@ -43,7 +45,6 @@ def _fill_n0(args):
 
 
 def _check_exact(model) -> None:
-    from ..errors import ModelError
     from ..model.dampers import Quadratic
 
     if not isinstance(model.damper, Quadratic):
@@ -71,12 +72,17 @@ def run(args) -> int:
     from ..nonlinear.junction import branch_junction
 
     _fill_n0(args)
-    model = model_from_args(args)
+    full = model_from_args(args)
+    model = full.paper
+    if model is None:
+        raise ModelError(f"the branch junction is a question of the paper's form (Tongue "
+                         f"1984, Figs. 9, 12, 13); {full.name!r} has none (its fuselage "
+                         f"moves in more than x, or it has other nonlinear elements)")
     if args.exact:
         model.require_isotropic("--exact")
         _check_exact(model)
     jn = branch_junction(model)
-    out = {"nb_critical": jn.nb, "omega": jn.omega, "frequency": jn.frequency,
+    out = {"command": "critical", "model": full.name, "nb_critical": jn.nb, "omega": jn.omega, "frequency": jn.frequency,
            "amplitude": jn.amplitude, "epsilon": jn.epsilon, "nu0": jn.nu0, "n0": jn.n0,
            "success": jn.success, "message": jn.message}
     ok = jn.success

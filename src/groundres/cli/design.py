@@ -31,20 +31,20 @@ import math
 import numpy as np
 
 from ..errors import ModelError
-from ._common import add_model_options, add_omega_option, emit_json, target_from_args, \
-    target_speeds
+from ..io.units import Units, model_summary
+from ..linear.design import PARTS
+from ._model import add_model_options, model_from_args
+from ._output import emit_json
+from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
-__all__ = ["register", "run", "PARTS"]
-
-#: the answers, in the order printed
-PARTS = ("lag", "gear", "failed", "margin")
+__all__ = ["register", "run"]
 
 
 def register(sub) -> None:
     p = sub.add_parser("design", help="design answers: the lag and gear damping needed, "
                                       "failed dampers, the stability margin")
     add_model_options(p)
-    add_omega_option(p, help_extra="; default: the model's range")
+    add_speed_options(p, help_extra="; default: the model's range")
     p.add_argument("--only", metavar="PART,...",
                    help=f"compute only these, comma-separated from {', '.join(PARTS)} "
                         "(default: all)")
@@ -63,57 +63,40 @@ def _parts(text) -> tuple:
 
 
 class _Speeds:
-    """The ground model's speeds as the output shows them (rpm and rad/s, or omega~)."""
+    """Speeds as the output shows them: the unit typed, and rpm and rad/s for an SI model."""
 
-    def __init__(self, target):
-        self.si = target.dimensional
+    def __init__(self, units: Units):
+        self.units = units
+        self.si = units.si
 
     def __call__(self, key: str, value) -> dict:
-        from ..model.units import rad_s_to_rpm
-
-        value = np.asarray(value, dtype=float)
-        if not self.si:
-            return {key: value.tolist()}
-        return {f"{key}_rpm": rad_s_to_rpm(value).tolist(), f"{key}_rad_s": value.tolist()}
+        return self.units.speed_keys(value, key=key)
 
     def bands(self, bands) -> dict:
-        return self("bands", np.reshape(bands.as_lists(), (-1, 2)))
+        return self("bands", np.reshape(bands.as_lists() if hasattr(bands, "as_lists") else
+                                        [list(b) for b in bands], (-1, 2)))
 
     def text(self, value) -> str:
-        from ..model.units import rad_s_to_rpm
-
-        return f"{rad_s_to_rpm(value):.6g} rpm" if self.si else f"omega~ {value:.6g}"
+        return f"{float(self.units.speed(value)):.6g} {self.units.speed_unit}"
 
 
-def _lag(model, lo, hi, speeds, si):
-    from ..linear.design import stabilising_damping
-
-    r = stabilising_damping(model, "lag", lo, hi)
+def _lag(r, speeds, si):
     unit = "N_m_s_per_rad" if si else "scaled"
     out = {f"least_{unit}": r.value, f"current_{unit}": r.current, "margin": r.margin,
            "success": r.success, "message": r.message} | speeds("peak_speed", r.peak_speed)
-    if math.isfinite(r.nondimensional):
-        out["nb"] = r.nondimensional
+    out["nb"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     return out
 
 
-def _gear(model, lo, hi, speeds, si):
-    from ..linear.design import stabilising_damping
-
-    r = stabilising_damping(model, "gear", lo, hi)
+def _gear(r, speeds, si):
     key = "gear_damping_N_s_per_m" if si else "gear_damping_scaled"
     out = {"least_scale": r.value, "margin": r.margin, key: list(r.gear_damping),
            "success": r.success, "message": r.message} | speeds("peak_speed", r.peak_speed)
-    if math.isfinite(r.nondimensional):
-        out["n0"] = r.nondimensional
+    out["n0"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     return out
 
 
-def _failed(ground, lo, hi, speeds):
-    from ..linear.design import failed_damper_study
-
-    study = failed_damper_study(ground, lo, hi, all_blades=True)
-
+def _failed(study, speeds):
     def case(c):
         peak = c["peak_growth"]
         return {"blade": c["blade"], "fraction": c["fraction"],
@@ -129,36 +112,32 @@ def _failed(ground, lo, hi, speeds):
             "worst": worst(study.cases + study.all_cases), "worst_one_blade": worst(study.cases)}
 
 
-def _margin(ground, grid, speeds):
-    from ..linear.design import stability_margin
-
-    m = stability_margin(ground, grid)
+def _margin(m, speeds):
     return {"damping_ratio": m.damping_ratio, "mode": m.mode, "growth_rate": m.growth_rate,
-            "route": m.route} | speeds("speed", m.speed)
+            "method": m.route} | speeds("speed", m.speed)
 
 
 def run(args) -> int:
+    from ..linear.design import design
+
     parts = _parts(args.only)
-    target = target_from_args(args)
-    grid = np.sort(target_speeds(args, target))
+    model = model_from_args(args)
+    units = Units(model, typed_unit(args, model))
+    grid = np.sort(speeds_from_args(args, model))
     if grid.size < 2:
         raise ModelError("design needs a speed range (--rpm LO:HI[:N], --rad-s LO:HI[:N] or "
                          "--omega lo:hi[:count]), got a single speed")
     lo, hi = float(grid[0]), float(grid[-1])
-    ground, si = target.ground, target.dimensional
-    # a paper model's answers are also given as nb~ and n0~
-    model = target.rotorcraft if (target.rotorcraft is not None and not si) else ground
-    speeds = _Speeds(target)
-    name = target.example.name if target.example is not None else ground.name
-    out = {"model": name, "units": ground.units} | speeds("speed_range", [lo, hi])
-    if "lag" in parts:
-        out["lag_damping"] = _lag(model, lo, hi, speeds, si)
-    if "gear" in parts:
-        out["gear_damping"] = _gear(model, lo, hi, speeds, si)
-    if "failed" in parts:
-        out["failed_dampers"] = _failed(ground, lo, hi, speeds)
-    if "margin" in parts:
-        out["stability_margin"] = _margin(ground, grid, speeds)
+    result = design(model, lo, hi, parts=parts, n_speeds=grid.size)
+    si = units.si
+    speeds = _Speeds(units)
+    out = {"command": "design", "model": model_summary(model), "units": units.block()}
+    out |= speeds("speed_range", [lo, hi])
+    out |= {"lag_damping": _lag(result.lag, speeds, si) if result.lag else None,
+            "gear_damping": _gear(result.gear, speeds, si) if result.gear else None,
+            "failed_dampers": _failed(result.failed, speeds) if result.failed else None,
+            "stability_margin": _margin(result.margin, speeds) if result.margin else None,
+            "status": result.status.code, "success": result.success}
     if args.json:
         emit_json(out)
     else:
@@ -167,7 +146,7 @@ def run(args) -> int:
 
 
 def _summary(out, speeds, si, lo, hi):
-    print(f"groundres design: {out['model']}, {speeds.text(lo)} to {speeds.text(hi)}")
+    print(f"groundres design: {out['model']['name']}, {speeds.text(lo)} to {speeds.text(hi)}")
     lag, gear = out.get("lag_damping"), out.get("gear_damping")
     unit = " N m s/rad" if si else " (scaled units)"
     if lag:
@@ -187,16 +166,15 @@ def _summary(out, speeds, si, lo, hi):
         _failed_summary(failed, speeds, si)
     margin = out.get("stability_margin")
     if margin:
-        where = margin.get("speed_rpm", margin.get("speed"))
         print(f"stability margin: least damping ratio {margin['damping_ratio']:.6g} "
-              f"({margin['mode']}, {margin['route']}) at "
-              f"{where:.6g} {'rpm' if si else 'omega~'}")
+              f"({margin['mode']}, {margin['method']}) at "
+              f"{margin['speed']:.6g} {speeds.units.speed_unit}")
 
 
 def _failed_summary(failed, speeds, si):
-    key = "bands_rpm" if si else "bands"
+    key = "bands"
     print("failed and degraded lag dampers (unstable bands, "
-          f"{'rpm' if si else 'omega~'}):")
+          f"{speeds.units.speed_unit}):")
     for c in failed["one_blade"] + failed["all_blades"]:
         who = ("every blade" if c["blade"] == "all" else
                "any one blade" if failed["symmetric"] else f"blade {c['blade']}")

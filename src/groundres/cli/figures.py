@@ -6,7 +6,7 @@ import importlib
 import os
 
 from ..errors import ModelError
-from ._common import check_out_folder, emit_json
+from ._output import check_out_folder, emit_json
 
 __all__ = ["register", "run", "paper_figures"]
 

@@ -1,207 +1,112 @@
-"""``groundres lco``: every describing-function limit cycle at the given speeds.
+"""``groundres lco``: every limit cycle at the given speeds, stable and unstable.
 
-A model not of the paper's form (a fuselage moving in x and y, nonlinear lag
-dampers, several elements), or any dimensional model at ``--rpm``/``--rad-s``,
-takes the general route: the equivalent linearisation of every element
-(:func:`groundres.nonlinear.equivalent.equivalent_cycles`), whose JSON has
-``{"model", "speeds_rpm", "counts", "solutions": [{"rpm", "rad_s",
-"frequency_rad_s", "frequency_hz", "amplitude_x_m", "amplitude_y_m",
-"hub_amplitude_x_m", "hub_amplitude_y_m", "lag_amplitude_deg", "stable", ...}]}``
-(amplitudes half peak-to-peak; nondimensional keys for a scaled model).
-
-``--omega`` is a value or a range ``lo:hi[:count]`` (default: the example's
-range). With ``--json`` one JSON object is printed:
-``{"model": ..., "speeds": [...], "counts": [...], "solutions": [{"omega",
-"frequency", "amplitude", "stable", "c_total", "growth_slope"}, ...],
-"messages": [...]}`` with the nondimensional X~ and a~ (Eqs. 22, 23, 27). For
-an ``--example`` that has a dimensional helicopter each solution also carries
-``amplitude_m`` (fuselage amplitude, metres, ``x = x~ / gamma``), ``rpm`` (rotor
-speed) and ``frequency_hz``; a model with ``kappa`` (``--kappa`` or such an
-example) adds ``lag_deg``, the largest blade lag angle in degrees.
+One command for every model (:func:`groundres.nonlinear.limit_cycles.limit_cycles`):
+the method comes from the model (``--method auto``: the paper's polynomial enumeration
+for a model of the paper's form, equivalent linearisation otherwise), never from the
+unit typed. ``--omega``/``--rpm``/``--rad-s`` is a value or a range ``lo:hi[:count]``
+(default: the model's range). With ``--json`` one object (schema:
+``docs/schemas/lco.json``): ``command``, ``model``, ``method``, ``units``, ``speeds``
+(the unit typed) with ``speeds_omega`` (and ``speeds_rpm``, ``speeds_rad_s`` for an SI
+model), ``counts``, ``solutions`` and ``messages``. Each solution has ``speed``,
+``omega`` (``rpm``, ``rad_s``), ``frequency`` (``frequency_rad_s``,
+``frequency_hz``), ``amplitude`` and ``amplitudes`` (model units; ``amplitude_x_m``,
+``amplitude_y_m``, ``hub_amplitude_*_m`` for an SI model), ``lag_amplitude_deg``,
+``lag_amplitudes_deg`` (null where unknown), ``stable``, ``method``,
+``quasi_periodic`` and the method's own numbers (``c_total``, ``growth_slope`` ...).
 """
 
 from __future__ import annotations
 
-
-import numpy as np
+import time
 
 from ..errors import ModelError
-from ._common import (add_model_options, add_omega_option, check_plot_path, emit_json,
-                      example_helicopter, save_figure, speeds_from_args, target_from_args,
-                      target_speeds)
+from ..io.units import Units, model_summary
+from ._model import add_model_options, model_from_args
+from ._output import check_plot_path, emit_json, save_figure
+from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "solution_row"]
+
+#: speeds by default, and at most, for a method that costs seconds a speed
+_SLOW_DEFAULT, _SLOW_MAX = 12, 400
 
 
 def register(sub) -> None:
-    p = sub.add_parser("lco", help="every describing-function limit cycle and its stability")
+    p = sub.add_parser("lco", help="every limit cycle and its stability")
     add_model_options(p)
-    add_omega_option(p, help_extra="; default: the example's range")
+    add_speed_options(p, help_extra="; default: the model's range")
+    p.add_argument("--method", default="auto", choices=("auto", "polynomial", "el"),
+                   help="auto (default: the paper's polynomial where the model has the "
+                        "paper's form, else equivalent linearisation), polynomial, el")
     p.add_argument("--plot", metavar="FILE.png",
                    help="write amplitude and frequency of every cycle against speed to this PNG")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
 
-
-
-
-
-
-
-def _solutions(response, heli):
-    from ..nonlinear.polynomial import lag_amplitude
-    from ..model.units import rad_s_to_hz, rad_s_to_rpm
-
-    lag = (np.degrees(lag_amplitude(response.model, response.mode))
-           if response.model.kappa is not None and response.model.n_blades >= 3 else None)
-    out = []
-    for k in range(response.omega.size):
-        row = {"omega": float(response.omega[k]), "frequency": float(response.frequency[k]),
-               "amplitude": float(response.amplitude[k]), "stable": bool(response.stable[k]),
-               "c_total": float(response.c_total[k]),
-               "growth_slope": float(response.growth_slope[k])}
-        if heli is not None:
-            row["amplitude_m"] = float(heli.fuselage_m(response.amplitude[k]))
-            row["rpm"] = float(rad_s_to_rpm(heli.omega_rad_s(response.omega[k])))
-            row["frequency_hz"] = float(rad_s_to_hz(heli.omega_rad_s(response.frequency[k])))
-        if lag is not None:
-            row["lag_deg"] = float(lag[k])
-        out.append(row)
-    return out
-
-
-_GENERAL_COUNT = 12
-
-
-def _general_row(cycle, si: bool) -> dict:
-    import math
-
-    from ..model.units import amplitude_keys, rad_s_to_hz, rad_s_to_rpm
-
-    row = {"rad_s" if si else "omega": cycle.speed}
-    if si:
-        row = {"rpm": float(rad_s_to_rpm(cycle.speed))} | row
-        row["frequency_rad_s"] = cycle.frequency
-        row["frequency_hz"] = float(rad_s_to_hz(cycle.frequency))
-        row |= amplitude_keys(cycle.body_amplitudes, cycle.hub_amplitudes)
-        row["lag_amplitude_deg"] = math.degrees(cycle.lag_amplitude)
-        row["lag_amplitudes_deg"] = [math.degrees(v) for v in cycle.lag_amplitudes]
-    else:
-        row["frequency"] = cycle.frequency
-        row |= amplitude_keys(cycle.body_amplitudes, cycle.hub_amplitudes, si=False)
-        row["lag_amplitude_rad"] = cycle.lag_amplitude
-    row.update({"stable": bool(cycle.stable), "growth_slope": cycle.growth_slope,
-                "others_stable": bool(cycle.others_stable), "status": cycle.status.code,
-                "coefficients": [{"element": lab, "stiffness": k, "damping": c}
-                                 for lab, k, c in cycle.coefficients]})
+def solution_row(units: Units, cycle) -> dict:
+    """One limit cycle as printed (module docstring)."""
+    row = units.speed_keys(cycle.speed)
+    row |= units.frequency_keys(cycle.frequency)
+    row |= units.amplitude_keys(cycle.amplitudes, cycle.hub_amplitudes)
+    row |= units.lag_keys(cycle.lag_amplitudes)
+    row |= {"stable": bool(cycle.stable), "method": cycle.method,
+            "quasi_periodic": bool(cycle.quasi_periodic)}
+    row |= {k: v for k, v in cycle.details.items() if k not in row}
     return row
 
 
-def _general(args, target) -> int:
-    from ..model.units import rad_s_to_rpm
-    from ..nonlinear.equivalent import EquivalentModel, equivalent_cycles
-
-    g = target.ground
-    if not g.elements:
-        raise ModelError(f"{g.name!r} has no nonlinear element: no limit cycle to find (add "
-                         f"e.g. hydraulic_coefficient_N_s2_per_m2 or an [[element]] table)")
-    speeds = target_speeds(args, target, default_count=_GENERAL_COUNT)
-    if speeds.size > _MAX_GENERAL:
-        raise ModelError(f"the general route takes at most {_MAX_GENERAL} speeds (about a "
-                         f"second or more each), got {speeds.size}")
-    check_plot_path(args.plot)
-    em = EquivalentModel(g)
-    si = g.units == "SI"
-    rows, counts, messages = [], [], []
-    for w in speeds:
-        res = equivalent_cycles(em, float(w))
-        counts.append(len(res.cycles))
-        rows += [_general_row(c, si) for c in res.cycles]
-        messages += list(res.messages)
-    out = {"model": g.name, "route": "equivalent linearisation",
-           "speeds_rpm" if si else "speeds": (rad_s_to_rpm(speeds) if si else speeds).tolist(),
-           "counts": counts, "solutions": rows, "messages": messages}
-    if args.plot:
-        _plot_general(out, args.plot, si)
-        out["plot"] = args.plot
-    if args.json:
-        emit_json(out)
-    else:
-        _summary_general(out, si)
-    return 0
-
-
-def _plot_general(out, path, si):
-    from ..plots.lco_points import equivalent_points_figure
-
-    save_figure(equivalent_points_figure(out["solutions"], si), path)
-
-
-def _summary_general(out, si):
-    print(f"groundres lco: {out['model']}, equivalent linearisation; "
-          f"{len(out['counts'])} speed(s), {len(out['solutions'])} limit cycle(s)")
-    for s in out["solutions"]:
-        amps = ", ".join(f"{k[10:]} {v:.4g}" for k, v in s.items()
-                         if k.startswith("amplitude_"))
-        speed = f"{s['rpm']:8.2f} rpm" if si else f"omega~ {s['omega']:.5g}"
-        lag = (f"lag {s['lag_amplitude_deg']:.3g} deg" if si else
-               f"lag {s['lag_amplitude_rad']:.3g} rad")
-        freq = s["frequency_rad_s" if si else "frequency"]
-        print(f"{speed}  {amps}, {lag}, {freq:.5g} {'rad/s' if si else ''}  "
-              f"{'stable' if s['stable'] else 'unstable'}")
-    for msg in out["messages"]:
-        print(f"note: {msg}")
-
-
-_MAX_GENERAL = 400
-
-
 def run(args) -> int:
-    from ..nonlinear.polynomial import polynomial_response
+    from ..nonlinear.limit_cycles import limit_cycles, methods_for
 
-    target = target_from_args(args)
-    if target.rotorcraft is None or getattr(args, "rpm", None) is not None or \
-            getattr(args, "rad_s", None) is not None:
-        return _general(args, target)
-    model = target.rotorcraft
-    omega = speeds_from_args(args)
+    model = model_from_args(args)
+    if not model.elements:
+        raise ModelError(f"{model.name!r} has no nonlinear element: no limit cycle to find "
+                         f"(add e.g. hydraulic_coefficient_N_s2_per_m2 or an [[element]] "
+                         f"table)")
+    units = Units(model, typed_unit(args, model))
+    available = methods_for(model)
+    method = available[0] if args.method == "auto" else args.method
+    if method not in available:
+        raise ModelError(f"--method {method} does not apply to {model.name!r}; use one of "
+                         f"{', '.join(available)}")
+    slow = method != "polynomial"
+    speeds = speeds_from_args(args, model, default_count=_SLOW_DEFAULT if slow else 200,
+                              max_count=_SLOW_MAX if slow else None)
     check_plot_path(args.plot)
-    response = polynomial_response(model, omega)
-    heli = example_helicopter(args)
-    out = {"model": model.to_dict(), "speeds": omega.tolist(),
-           "counts": response.count.tolist(), "solutions": _solutions(response, heli),
-           "messages": list(response.messages)}
-    if heli is not None:
-        out["helicopter"] = heli.to_dict()
+    start = time.perf_counter()
+    result = limit_cycles(model, speeds, method=method)
+    out = {"command": "lco", "model": model_summary(model), "method": result.method,
+           "units": units.block()}
+    out |= units.speed_keys(speeds, key="speeds")
+    out |= {"counts": result.counts.tolist(),
+            "solutions": [solution_row(units, c) for c in result.cycles],
+            "messages": list(result.messages), "status": result.status.code,
+            "success": result.success, "elapsed_s": time.perf_counter() - start}
     if args.plot:
-        _plot(response, args.plot)
+        from ..plots.limit_cycles import limit_cycles_figure
+
+        save_figure(limit_cycles_figure(result, units), args.plot)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
     else:
-        _summary(out)
-    return 0
+        _summary(out, units)
+    return 0 if result.success else 3
 
 
-def _plot(response, path):
-    from ..plots.lco_points import lco_points_figure
-
-    save_figure(lco_points_figure(response), path)
-
-
-def _summary(out):
-    m = out["model"]
-    print(f"groundres lco: epsilon={m['epsilon']:g} nu0={m['nu0']:g} n0~={m['n0']:g} "
-          f"nb~={m['nb']:g} pb0~={m['pb0']:g}; {len(out['speeds'])} speed(s), "
-          f"{len(out['solutions'])} limit cycle(s)")
-    print(f"{'omega~':>12} {'a~':>12} {'X~':>14}  stability" + (
-        f" {'X (m)':>12} {'rpm':>9} {'lag (deg)':>10}" if out.get("helicopter") else ""))
+def _summary(out, units: Units) -> None:
+    print(f"groundres lco: {out['model']['name']} ({out['method']}); "
+          f"{len(out['speeds'])} speed(s), {len(out['solutions'])} limit cycle(s)")
+    length = "m" if units.si else "x~"
+    print(f"{units.speed_unit:>12} {'frequency':>12} {'amplitude (' + length + ')':>30} "
+          f"{'lag (deg)':>10}  stability")
     for s in out["solutions"]:
-        extra = (f" {s['amplitude_m']:12.5g} {s['rpm']:9.2f} {s.get('lag_deg', 0):10.4g}"
-                 if "rpm" in s else "")
-        print(f"{s['omega']:12.6g} {s['frequency']:12.8g} {s['amplitude']:14.8g}  "
-              f"{'stable' if s['stable'] else 'unstable':9}{extra}")
+        amps = ", ".join(f"{k} {v:.5g}" for k, v in s["amplitudes"].items())
+        lag = "-" if s["lag_amplitude_deg"] is None else f"{s['lag_amplitude_deg']:.4g}"
+        print(f"{s['speed']:12.6g} {s['frequency']:12.8g} {amps:>30} {lag:>10}  "
+              f"{'stable' if s['stable'] else 'unstable'}"
+              f"{' (quasi-periodic)' if s['quasi_periodic'] else ''}")
     for msg in out["messages"]:
         print(f"note: {msg}")
     if out.get("plot"):

@@ -9,9 +9,10 @@ Examples::
 Identical blades (n >= 3) use the multiblade eigenvalues with modes tracked by
 their shapes (MAC); a dissimilar rotor, a two-bladed one or ``--floquet`` the
 Floquet exponents of the individual-blade equations. With ``--json`` one object
-is printed: ``unstable_bands`` (``[low, high]`` in omega~ = Omega/p0),
-``unstable_bands_rpm`` and ``unstable_bands_rad_s`` for a dimensional model,
-``bands`` (open-end flags, peak growth), ``growth_rate`` per speed and ``eigen``
+is printed (schema ``docs/schemas/linear.json``): ``unstable_bands`` (``[low,
+high]`` in the unit typed), ``unstable_bands_omega`` (omega~ = Omega/p0),
+``unstable_bands_rpm`` and ``unstable_bands_rad_s`` for an SI model,
+``bands`` (model units, open-end flags, peak growth), ``growth_rate`` per speed and ``eigen``
 (per mode: growth, frequency in the model's unit, and Hz and rad/s for a
 dimensional model; on the multiblade route ``critical_mode``, the name of the
 least-damped tracked branch at each speed, ``critical_branch``, its index in
@@ -25,8 +26,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._common import (add_model_options, add_omega_option, check_plot_path, emit_json,
-                      save_figure, target_from_args, target_speeds)
+from ..model.units import rad_s_to_rpm
+
+from ..io.units import Units, model_summary
+from ._model import add_model_options, model_from_args
+from ._output import check_plot_path, emit_json, save_figure
+from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run"]
 
@@ -34,7 +39,7 @@ __all__ = ["register", "run"]
 def register(sub) -> None:
     p = sub.add_parser("linear", help="linear stability: eigenvalues, unstable speed bands")
     add_model_options(p)
-    add_omega_option(p, help_extra="; default: the example's range")
+    add_speed_options(p, help_extra="; default: the model's range")
     p.add_argument("--floquet", action="store_true",
                    help="use the individual-blade Floquet analysis even for identical blades")
     p.add_argument("--plot", metavar="FILE.png", help="write a Coleman diagram and growth rates to this PNG (the folder must exist)")
@@ -42,30 +47,31 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def _analyse(ground, speeds, use_floquet):
-    from ..linear import floquet_bands, floquet_response, unstable_bands
+def _analyse(model, speeds, use_floquet):
+    from ..linear.bands import unstable_bands
+    from ..linear.floquet import floquet_response
     from ..linear.modes import modal_response
 
     lo, hi = float(speeds[0]), float(speeds[-1])
     if use_floquet:
-        response = floquet_response(ground, speeds)
+        response = floquet_response(model, speeds)
         growth = response.max_real
-        bands = floquet_bands(ground, lo, hi, n_grid=min(max(speeds.size, 20), 80),
-                              xtol=1e-12 * hi) if speeds.size > 1 else None
+        bands = unstable_bands(model, lo, hi, method="floquet",
+                               n_grid=min(max(speeds.size, 20), 80)) if speeds.size > 1 else None
     else:
-        response = modal_response(ground, speeds)
+        response = modal_response(model, speeds)
         growth = response.critical.real
-        bands = unstable_bands(ground, lo, hi, n_grid=max(400, speeds.size)) \
-            if speeds.size > 1 else None
+        bands = unstable_bands(model, lo, hi, method="multiblade",
+                               n_grid=max(400, speeds.size)) if speeds.size > 1 else None
     return response, np.asarray(growth), bands
 
 
-def _eigen_dict(response, target):
+def _eigen_dict(response, units):
     from ..model.units import rad_s_to_hz
 
     data = response.to_dict()
     data.pop("model", None)
-    if target.dimensional and "frequency" in data:
+    if units.si and "frequency" in data:
         freq = np.asarray(data["frequency"], dtype=float)
         data["frequency_rad_s"] = freq.tolist()
         data["frequency_hz"] = rad_s_to_hz(freq).tolist()
@@ -73,50 +79,43 @@ def _eigen_dict(response, target):
 
 
 def run(args) -> int:
-    from ..model.units import rad_s_to_rpm
-
-    target = target_from_args(args)
-    speeds = np.sort(target_speeds(args, target))
+    model = model_from_args(args)
+    units = Units(model, typed_unit(args, model))
+    speeds = np.sort(speeds_from_args(args, model))
     check_plot_path(args.plot)
-    ground = target.ground
-    use_floquet = bool(args.floquet or not ground.has_multiblade_form)
-    response, growth, bands = _analyse(ground, speeds, use_floquet)
+    use_floquet = bool(args.floquet or not model.has_multiblade_form)
+    response, growth, bands = _analyse(model, speeds, use_floquet)
     if bands is None:                        # a single speed
         pairs = [[float(speeds[0])] * 2] if growth[0] > 0 else []
         details = []
     else:
         pairs, details = bands.as_lists(), [b.to_dict() for b in bands]
-    out = {"route": "floquet" if use_floquet else "multiblade",
-           "model": (target.rotorcraft.to_dict() if target.rotorcraft is not None
-                     and not target.dimensional else ground.to_dict()),
-           "units": ground.units, "speeds": speeds.tolist(),
-           "omega_range": [float(speeds[0]), float(speeds[-1])]}
-    if target.dimensional:
+    out = {"command": "linear", "model": model_summary(model),
+           "method": "floquet" if use_floquet else "multiblade", "units": units.block()}
+    out |= units.speed_keys(speeds, key="speeds")
+    out |= units.speed_keys([speeds[0], speeds[-1]], key="speed_range")
+    out["unstable_bands"] = [units.speed(p).tolist() for p in pairs]
+    out["unstable_bands_omega"] = [model.to_omega(p).tolist() for p in pairs]
+    if units.si:
         out["unstable_bands_rad_s"] = pairs
         out["unstable_bands_rpm"] = [rad_s_to_rpm(p).tolist() for p in pairs]
-        if target.helicopter is not None:
-            out["omega_range"] = target.to_omega_tilde(out["omega_range"]).tolist()
-            out["unstable_bands"] = [target.to_omega_tilde(p).tolist() for p in pairs]
-        out["rpm"] = rad_s_to_rpm(speeds).tolist()
-    else:
-        out["unstable_bands"] = pairs
     out.update(bands=details, growth_rate=growth.tolist(), unstable=(growth > 0).tolist(),
-               eigen=_eigen_dict(response, target))
+               eigen=_eigen_dict(response, units))
     if args.plot:
-        _plot(response, args.plot, use_floquet, target)
+        _plot(response, args.plot, use_floquet, units)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
     else:
-        _summary(out, speeds, growth, target)
+        _summary(out, speeds, growth, units)
     return 0
 
 
-def _plot(response, path, use_floquet, target):
+def _plot(response, path, use_floquet, units):
     from ..plots.linear import coleman_figure, floquet_figure
 
-    save_figure(floquet_figure(response, rpm=target.dimensional) if use_floquet else
-                coleman_figure(response, rpm=target.dimensional), path)
+    save_figure(floquet_figure(response, rpm=units.si) if use_floquet else
+                coleman_figure(response, rpm=units.si), path)
 
 
 def _critical_branches(eigen, show, unit):
@@ -134,31 +133,28 @@ def _critical_branches(eigen, show, unit):
 
 
 def _model_line(m: dict) -> str:
-    """The model in one line: the paper's groups, or the coordinates and the dampers."""
-    if "epsilon" in m:
-        return (f"epsilon={m['epsilon']:g} nu0={m['nu0']:g} n0~={m['n0']:g} nb~={m['nb']:g} "
-                f"pb0~={m['pb0']:g} n={m['n_blades']}"
-                + ("" if m.get("blade_damping") is None else
-                   " nb~ per blade " + ",".join(f"{b:g}" for b in m["blade_damping"])))
-    blades = m["rotor"]["blades"]
-    unit = " N m s/rad" if m.get("units") == "SI" else ""
-    dampers = ",".join(f"{b['lag_damper']:g}" for b in blades)
-    return (f"{m.get('name') or 'model'}: fuselage {'+'.join(m['fuselage']['names'])}, "
-            f"{len(blades)} blades, lag dampers {dampers}{unit}")
+    """The model in one line: the paper's groups, or the coordinates and the blades."""
+    p = m.get("paper")
+    if p is not None and m["units"] != "SI":
+        return (f"epsilon={p['epsilon']:g} nu0={p['nu0']:g} n0~={p['n0']:g} nb~={p['nb']:g} "
+                f"pb0~={p['pb0']:g} n={p['n_blades']}"
+                + ("" if p.get("blade_damping") is None else
+                   " nb~ per blade " + ",".join(f"{b:g}" for b in p["blade_damping"])))
+    return (f"{m['name']}: fuselage {'+'.join(m['coordinates'])}, {m['n_blades']} blades, "
+            f"{m['units']} units")
 
 
-def _summary(out, speeds, growth, target):
-    unit = "rpm" if target.dimensional else "omega~"
-    show = np.asarray(out["rpm"]) if target.dimensional else speeds
-    print(f"groundres linear ({out['route']}): {len(speeds)} speeds, {unit} "
+def _summary(out, speeds, growth, units):
+    show = np.asarray(out["speeds"])
+    unit = units.speed_unit
+    print(f"groundres linear ({out['method']}): {len(speeds)} speeds, {unit} "
           f"{show[0]:.6g}..{show[-1]:.6g}")
     print(f"model: {_model_line(out['model'])}")
     k = int(np.argmax(growth))
     print(f"largest growth rate {growth[k]:.6g} at {unit} {show[k]:.6g}")
-    bands = out.get("unstable_bands_rpm") if target.dimensional else out["unstable_bands"]
-    if not bands:
+    if not out["unstable_bands"]:
         print("no unstable speed")
-    for pair in bands:
+    for pair in out["unstable_bands"]:
         print(f"unstable: {unit} {pair[0]:.10g} to {pair[1]:.10g}")
     _critical_branches(out["eigen"], show, unit)
     if out.get("plot"):

@@ -36,8 +36,9 @@ import numpy as np
 
 import math
 
-from ._common import (add_model_options, add_omega_option, emit_json, model_from_args,
-                      speeds_from_args, target_from_args, target_speeds)
+from ._model import add_model_options, model_from_args
+from ._output import emit_json
+from ._speeds import add_speed_options, speeds_from_args
 
 __all__ = ["register", "run"]
 
@@ -50,7 +51,7 @@ def register(sub) -> None:
     p = sub.add_parser("orbit", help="exact periodic orbits (shooting, Floquet) vs the "
                                      "describing function")
     add_model_options(p)
-    add_omega_option(p, help_extra=f"; at most {_MAX_SPEEDS} speeds (shooting is per cycle)")
+    add_speed_options(p, help_extra=f"; at most {_MAX_SPEEDS} speeds (shooting is per cycle)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 

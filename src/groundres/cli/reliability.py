@@ -33,7 +33,9 @@ import sys
 import numpy as np
 
 from ..errors import ModelError
-from ._common import check_out_path, emit_json, int_option, parse_float, parse_omega
+from ._model import int_option, parse_float
+from ._output import check_out_path, emit_json
+from ._speeds import parse_range
 
 __all__ = ["register", "run"]
 
@@ -97,12 +99,12 @@ def _speeds(args, example, count):
             raise ModelError("--omega is for a nondimensional file; give --rpm for a "
                              "helicopter")
         text = args.rpm or "{!r}:{!r}".format(*example.rpm_range)
-        return np.asarray(rpm_to_rad_s(parse_omega(text, default_count=count, name="rpm")))
+        return np.asarray(rpm_to_rad_s(parse_range(text, default_count=count, name="rpm")))
     if args.rpm is not None:
         raise ModelError("--rpm needs a helicopter file; this one is nondimensional: "
                          "give --omega")
     text = args.omega or "{!r}:{!r}".format(*example.omega_range)
-    return parse_omega(text, default_count=count, name="omega")
+    return parse_range(text, default_count=count, name="omega")
 
 
 def _sobol(text) -> int:

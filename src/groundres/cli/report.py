@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from ..errors import ModelError
 from ..validation import check_int
-from ._common import add_source_options, check_out_path, emit_json, parse_omega, source_example
+from ._model import add_source_options, source_model
+from ._output import check_out_path, emit_json
+from ._speeds import parse_range
 
 __all__ = ["register", "run"]
 
@@ -42,7 +44,7 @@ def run(args) -> int:
     given = _speed_option(args)
     n_speeds = _n_speeds(args.speeds, given)
     check_out_path("--out", args.out, (".html", ".htm"))
-    example = _with_range(source_example(args), given)
+    example = _with_range(source_model(args), given)
     options = dict(n_speeds=n_speeds, figures=not args.no_figures,
                    model_file=getattr(args, "model", None))
     if args.quick:
@@ -69,7 +71,7 @@ def _speed_option(args):
         raise ModelError("give one of --rpm, --rad-s, --omega")
     name = "--" + given[0].replace("_", "-")
     text = getattr(args, given[0])
-    values = parse_omega(text, default_count=2, name=name[2:])
+    values = parse_range(text, default_count=2, name=name[2:])
     if values.size == 1:
         raise ModelError(f"{name} must be a range LO:HI[:N] for the report (it covers a "
                          f"range of speeds), got the one speed {text!r}")

@@ -24,17 +24,9 @@ import time
 
 from ..validation import check_int, check_real
 from ..errors import ModelError
-from ._common import (
-    add_model_options,
-    check_plot_path,
-    emit_json,
-    example_helicopter,
-    save_figure,
-    parse_float,
-    parse_omega,
-    target_from_args,
-    target_speeds,
-)
+from ._model import add_model_options, model_from_args, parse_float
+from ._output import check_plot_path, emit_json, save_figure
+from ._speeds import parse_range, speeds_from_args
 
 __all__ = ["register", "run"]
 
@@ -84,7 +76,7 @@ def register(sub) -> None:
 
 
 def _options(args):
-    omega = parse_omega(args.omega)
+    omega = parse_range(args.omega)
     if omega.size != 1:
         raise ModelError(f"--omega must be one value for simulate, got {args.omega!r}")
     tau = check_real("--tau", parse_float("--tau", args.tau), 1.0, 1e7)

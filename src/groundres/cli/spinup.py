@@ -36,8 +36,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_real, check_speeds
-from ._common import (add_model_options, check_plot_path, emit_json, parse_float,
-                      save_figure, target_from_args)
+from ._model import add_model_options, model_from_args, parse_float
+from ._output import check_plot_path, emit_json, save_figure
 
 __all__ = ["register", "run", "read_profile"]
 

@@ -24,8 +24,9 @@ import numpy as np
 
 from ..validation import check_int
 from ..errors import ModelError
-from ._common import (add_omega_option, add_source_options, check_out_path, emit_json,
-                      example_omega_tilde, int_option, parse_float, source_example)
+from ._model import add_source_options, int_option, parse_float, source_model
+from ._output import check_out_path, emit_json
+from ._speeds import add_speed_options
 
 __all__ = ["register", "run", "parse_grid"]
 
@@ -65,7 +66,7 @@ def register(sub) -> None:
                    help="linear (any model), lco, junction, simulation (the paper's form), "
                         "equivalent (equivalent-linearisation limit cycles) or motion "
                         "(simulated steady state; both any model)")
-    add_omega_option(p, help_extra="; default: the model's range, 200 speeds")
+    add_speed_options(p, help_extra="; default: the model's range, 200 speeds")
     p.add_argument("--grid", action="append", metavar="NAME=VALUES",
                    help="a swept model parameter as lo:hi:count (count in [2, 100000]) or "
                         "v1,v2,...; repeatable (the points are the product of the grids). "
@@ -129,7 +130,7 @@ def run(args) -> int:
     from ..studies.analyses import get_analysis
 
     check_out_path("--out", args.out, (".nc",))
-    example = source_example(args)
+    example = source_model(args)
     if not get_analysis(args.analysis).uses_omega and (args.omega or args.rpm or args.rad_s):
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "
                          f"drop --omega/--rpm/--rad-s (sweep it with --grid)")

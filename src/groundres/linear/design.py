@@ -33,7 +33,7 @@ from ..model.paper_form import PaperForm
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
 
-__all__ = ["StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
+__all__ = ["Design", "design", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
            "failed_damper_study", "StabilityMargin", "stability_margin", "peak_growth",
            "DEGRADATION"]
 
@@ -172,9 +172,12 @@ def _result(model, ground, parameter, rng, value, current, w, status, message):
     gear = tuple(np.diag(ground.fuselage.damping) * value) if parameter == "gear" and \
         math.isfinite(value) else ()
     nondim = math.nan
-    if isinstance(model, PaperForm) and math.isfinite(value):
+    full = as_model(model)
+    paper = full.paper
+    if paper is not None and math.isfinite(value):
         inertia = ground.rotor.blades[0].inertia
-        nondim = value / (2.0 * inertia) if parameter == "lag" else value * model.n0
+        nondim = (value / (2.0 * inertia * full.scales.speed) if parameter == "lag"
+                  else value * paper.n0)
     return StabilisingDamping(parameter=parameter, speed_range=tuple(rng), value=float(value),
                               current=float(current), peak_speed=float(w),
                               success=status.success, status=status, message=message,
@@ -330,3 +333,83 @@ def _floquet_margin(ground, grid) -> StabilityMargin:
     k = _least_ratio(lam)[1]
     return StabilityMargin(damping_ratio=best, speed=speed, mode=f"floquet {k + 1}",
                            growth_rate=float(lam[k].real), route="floquet")
+
+
+#: the parts of :func:`design`, in the order printed
+PARTS = ("lag", "gear", "failed", "margin")
+
+
+@dataclass(frozen=True)
+class Design:
+    """How much damping the model needs on ``speed_range``, how failed dampers change it,
+    and its stability margin: the parts asked for (None for the others).
+
+    ``status`` is ``SUCCESS`` when every part asked for succeeded, else ``FAILED``
+    (``message`` names the part).
+    """
+
+    model: GroundModel = field(repr=False)
+    speed_range: tuple
+    lag: StabilisingDamping | None = None
+    gear: StabilisingDamping | None = None
+    failed: FailedDamperStudy | None = None
+    margin: StabilityMargin | None = None
+
+    @property
+    def status(self) -> Status:
+        bad = [p for p in ("lag", "gear") if getattr(self, p) is not None
+               and not getattr(self, p).success]
+        return Status.FAILED if bad else Status.SUCCESS
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        bad = [f"{p}: {getattr(self, p).message}" for p in ("lag", "gear")
+               if getattr(self, p) is not None and not getattr(self, p).success]
+        return "; ".join(bad) if bad else self.status.message
+
+    def to_dict(self) -> dict:
+        return {"speed_range": list(self.speed_range), "status": self.status.code,
+                "success": self.success, "message": self.message} | {
+            p: (None if getattr(self, p) is None else getattr(self, p).to_dict())
+            for p in PARTS}
+
+
+def design(model, lo: float | None = None, hi: float | None = None, *, parts=PARTS,
+           n_speeds: int = 200) -> Design:
+    """The design answers for ``model`` on ``[lo, hi]`` (default ``model.speed_range``).
+
+    Parameters
+    ----------
+    model : GroundModel
+    lo, hi : float, optional
+        Speed range in the model's unit.
+    parts : sequence of {"lag", "gear", "failed", "margin"}
+        ``lag``: the least lag damper on every blade with no unstable speed
+        (:func:`stabilising_damping`); ``gear``: the least factor on the gear damping;
+        ``failed``: each blade's lag damper degraded to 50, 25, 10 and 0 % in turn and
+        every blade's together (:func:`failed_damper_study`); ``margin``: the least
+        damping ratio of any mode and where (:func:`stability_margin`, on ``n_speeds``
+        speeds).
+    """
+    g = as_model(model)
+    if lo is None and hi is None:
+        if g.speed_range is None:
+            raise ModelError(f"give lo and hi: {g.name!r} has no speed_range")
+        lo, hi = g.speed_range
+    lo = check_real("lo", lo, 0.0, low_open=True)
+    hi = check_real("hi", hi, lo, low_open=True)
+    parts = tuple(parts)
+    bad = [p for p in parts if p not in PARTS]
+    if bad or not parts:
+        raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")
+    grid = np.linspace(lo, hi, check_int("n_speeds", n_speeds, 2))
+    return Design(model=g, speed_range=(lo, hi),
+                  lag=stabilising_damping(g, "lag", lo, hi) if "lag" in parts else None,
+                  gear=stabilising_damping(g, "gear", lo, hi) if "gear" in parts else None,
+                  failed=(failed_damper_study(g, lo, hi, all_blades=True)
+                          if "failed" in parts else None),
+                  margin=stability_margin(g, grid) if "margin" in parts else None)

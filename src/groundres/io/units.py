@@ -1,0 +1,142 @@
+"""How a result is stated for a reader: the speed in the unit typed, the SI keys, the units block.
+
+One convention for every command's JSON and for the report. A speed is printed in the
+unit the user typed (``--rpm``, ``--rad-s``, ``--omega``; the model's own by default:
+rpm for a model in SI units, omega~ otherwise) under the key ``speed`` (and the fixed
+keys ``rpm``, ``rad_s``, ``omega`` for an SI model, ``omega`` for a scaled one); the
+frequency under ``frequency`` in the same family (a~ = frequency / p0 when omega~ was
+typed, rad/s otherwise) and always ``frequency_rad_s``, ``frequency_hz`` for an SI
+model; lengths in the model's unit (m, or x~) with the SI keys ``amplitude_x_m`` ...
+for an SI model. The ``units`` block says which. The unit typed changes numbers and
+that block, never the keys: the keys depend on the command and on whether the model
+is in SI units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.units import rad_s_to_hz, rad_s_to_rpm
+
+__all__ = ["Units", "model_summary"]
+
+_SPEED = {"rpm": "rpm", "rad_s": "rad/s", "omega": "omega~"}
+
+
+@dataclass(frozen=True)
+class Units:
+    """Printing conventions for ``model`` with the speed unit ``typed`` (module docstring)."""
+
+    model: object
+    typed: str = "auto"
+
+    def __post_init__(self):
+        if self.typed == "auto":
+            object.__setattr__(self, "typed", "rpm" if self.si else "omega")
+
+    @property
+    def si(self) -> bool:
+        return self.model.units == "SI"
+
+    @property
+    def speed_unit(self) -> str:
+        return _SPEED[self.typed]
+
+    def block(self) -> dict:
+        """The ``units`` block of a JSON output."""
+        nondim = self.typed == "omega"
+        return {"speed": self.speed_unit,
+                "frequency": ("a~ (frequency / p0)" if nondim and self.si else
+                              "a~" if nondim else "rad/s"),
+                "length": "m" if self.si else "x~ (scaled)",
+                "angle": "deg", "time": "s" if self.si else "tau (p0 t)",
+                "model": self.model.units}
+
+    # -- numbers ---------------------------------------------------------------------
+    def speed(self, w):
+        """A speed (model unit) in the typed unit."""
+        w = np.asarray(w, dtype=float)
+        if self.typed == "rpm":
+            return rad_s_to_rpm(w)
+        if self.typed == "omega" and self.si:
+            return self.model.to_omega(w)
+        return w
+
+    def frequency(self, f):
+        """A frequency (model unit) in the typed family: a~ for omega~, else rad/s."""
+        f = np.asarray(f, dtype=float)
+        return self.model.to_omega(f) if self.typed == "omega" and self.si else f
+
+    # -- keys ------------------------------------------------------------------------
+    def speed_keys(self, w, key: str = "speed") -> dict:
+        """``{key: typed value, "omega": ..., ["rpm", "rad_s"]}`` of one speed or an array."""
+        out = {key: _num(self.speed(w)), f"{_prefix(key)}omega": _num(self.model.to_omega(w))}
+        if self.si:
+            out[f"{_prefix(key)}rpm"] = _num(rad_s_to_rpm(w))
+            out[f"{_prefix(key)}rad_s"] = _num(w)
+        return out
+
+    def frequency_keys(self, f, key: str = "frequency") -> dict:
+        out = {key: _num(self.frequency(f))}
+        if self.si:
+            out[f"{key}_rad_s"] = _num(f)
+            out[f"{key}_hz"] = _num(rad_s_to_hz(np.asarray(f, dtype=float)))
+        return out
+
+    def amplitude_keys(self, amplitudes: dict, hub=None) -> dict:
+        """``amplitude`` (first coordinate), ``amplitudes`` {coordinate: value} in the model's
+        units, and for an SI model ``amplitude_<c>_m`` (``_deg`` for roll and pitch),
+        ``hub_amplitude_x_m``, ``hub_amplitude_y_m`` (and ``amplitude_x_m``,
+        ``amplitude_y_m`` from the hub where the fuselage has no such coordinate)."""
+        out = {"amplitude": _num(next(iter(amplitudes.values()))) if amplitudes else None,
+               "amplitudes": {k: _num(v) for k, v in amplitudes.items()}}
+        if not self.si:
+            return out
+        for name, a in amplitudes.items():
+            if name in ("roll", "pitch"):
+                out[f"amplitude_{name}_deg"] = _num(np.degrees(a))
+            else:
+                out[f"amplitude_{name}_m"] = _num(a)
+        hub = (math.nan, math.nan) if hub is None else hub
+        out["hub_amplitude_x_m"], out["hub_amplitude_y_m"] = _num(hub[0]), _num(hub[1])
+        out.setdefault("amplitude_x_m", _num(hub[0]))
+        out.setdefault("amplitude_y_m", _num(hub[1]))
+        return out
+
+    def lag_keys(self, lag_amplitudes) -> dict:
+        """``lag_amplitude_deg`` (largest blade) and ``lag_amplitudes_deg`` (each), null
+        where not known."""
+        lag = np.degrees(np.asarray(lag_amplitudes, dtype=float))
+        known = lag.size and np.all(np.isfinite(lag))
+        return {"lag_amplitude_deg": _num(np.max(lag)) if known else None,
+                "lag_amplitudes_deg": _num(lag)}
+
+
+def model_summary(model) -> dict:
+    """The ``model`` block of a JSON output: name, units, source, the paper's groups (null
+    where the model has no paper form) and the description it was built from."""
+    paper = model.paper
+    params = model.parameters
+    return {"name": model.name, "units": model.units, "source": model.source,
+            "speed_range": _num(model.speed_range) if model.speed_range else None,
+            "n_blades": model.n_blades, "coordinates": list(model.fuselage.names),
+            "paper": None if paper is None else paper.to_dict(),
+            "parameters": None if params is None or params is paper else params.to_dict()}
+
+
+def _prefix(key: str) -> str:
+    """``speed`` -> ``""`` (keys ``omega``, ``rpm``, ``rad_s``), ``peak_speed`` -> ``peak_speed_``."""
+    return "" if key == "speed" else key + "_"
+
+
+def _num(v):
+    """Floats (None for NaN/inf) from a number or an array."""
+    a = np.asarray(v, dtype=float)
+    if a.ndim == 0:
+        x = float(a)
+        return x if math.isfinite(x) else None
+    return [None if not math.isfinite(x) else float(x) for x in a.ravel().tolist()] \
+        if a.ndim == 1 else [_num(row) for row in a]

@@ -1,20 +1,28 @@
-"""Damper laws: the force (or moment) of a nonlinear element against its motion.
+"""The damper laws: the force (or moment) of a nonlinear element against its motion, each with
+its describing function in closed form.
 
-A law is a frozen object with a vectorised :meth:`DamperLaw.force` of the
-velocity ``v`` (and :meth:`DamperLaw.force_xv` of displacement and velocity,
-which only the elastomer uses). The coefficients are in the units of the model
-the law sits in: SI for a helicopter (N s/m, N s^2/m^2, N m s/rad, ...), the
-paper's scaled variables otherwise, where the hydraulic damper of Eqs.
-(21)-(23) is ``F(x~') = x~' |x~'|`` (coefficient 1: gamma has been scaled out).
+The coefficients are in the units of the model the law sits in: SI for a helicopter
+(N s/m, N s^2/m^2, N m s/rad, ...), the paper's scaled variables otherwise, where the
+hydraulic damper of Eqs. (21)-(23) is ``F(x~') = x~' |x~'|`` (coefficient 1: gamma has
+been scaled out). Each law owns its mathematics (:class:`~groundres.model.damper_law.DamperLaw`:
+the describing function ``c_eq(V)``, its derivative and inverse, the slope, the
+small-motion linearisation, the kernel's rows); the closed forms:
 
-Laws: :class:`Linear`, :class:`Quadratic`, :class:`LinearQuadratic`,
-:class:`PowerLaw`, :class:`Coulomb`, :class:`SmoothFriction`,
-:class:`ReliefValve`, :class:`Elastomer` (amplitude-dependent stiffness and
-loss from a table of test data) and :class:`Sum` of any of them.
-:meth:`DamperLaw.kernel_terms` gives the rows of the compiled kernel's element
-table (:mod:`groundres.timedomain.kernel`); describing functions and equivalent
-linearisation live in :mod:`groundres.nonlinear.describing` and
-:mod:`groundres.nonlinear.equivalent`.
+=============  =====================================================================
+law            c_eq(V)
+=============  =====================================================================
+Linear         ``c``
+Quadratic      ``8 g V / (3 pi)``                                       (Eq. 24)
+Coulomb        ``4 f / (pi V)``
+PowerLaw       ``(2 c V^(p-1) / sqrt(pi)) Gamma(p/2 + 1) / Gamma(p/2 + 3/2)``
+ReliefValve    ``c1`` for ``V <= v_r``; beyond, with ``r = v_r / V``,
+               ``c2 + (c1 - c2) (2 / pi) (arcsin r + r sqrt(1 - r^2))``
+=============  =====================================================================
+
+(The power law from ``int_0^{pi/2} sin^{p+1} = (sqrt(pi)/2) Gamma(p/2+1)/Gamma(p/2+3/2)``;
+the relief valve by splitting the quarter period where the valve opens.)
+:class:`SmoothFriction` and :class:`Elastomer` (amplitude-dependent stiffness and loss
+from test data) use the base class's quadrature; :class:`Sum` adds its parts.
 """
 
 from __future__ import annotations
@@ -27,59 +35,28 @@ import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_real
+from .damper_law import DamperLaw, check_velocity_amplitude
 
-__all__ = [
-    "DamperLaw",
-    "Linear",
-    "Quadratic",
-    "LinearQuadratic",
-    "Coulomb",
-    "SmoothFriction",
-    "PowerLaw",
-    "ReliefValve",
-    "Elastomer",
-    "Sum",
-    "damper_from_dict",
-]
+__all__ = ["DamperLaw", "Linear", "Quadratic", "LinearQuadratic", "Coulomb", "SmoothFriction",
+           "PowerLaw", "ReliefValve", "Elastomer", "Sum", "damper_from_dict"]
+
+_QUAD = 8.0 / (3.0 * np.pi)          # c_eq of v|v| per unit V (Eq. 24)
 
 
-@dataclass(frozen=True)
-class DamperLaw:
-    """Base class: an odd force-velocity law ``F(v)``."""
+def _power_factor(p: float) -> float:
+    """``(4/pi) int_0^{pi/2} sin^{p+1}``, so ``c_eq = c V^(p-1) * factor``."""
+    from scipy.special import gammaln      # imported here: scipy.special costs ~0.1 s
 
-    #: the force depends on the velocity only (False: the elastomer)
-    velocity_only = True
+    return 2.0 / math.sqrt(math.pi) * math.exp(gammaln(p / 2 + 1) - gammaln(p / 2 + 1.5))
 
-    def force(self, v):
-        """Damper force for velocity ``v`` (array_like), same shape as ``v``."""
-        raise NotImplementedError
 
-    def force_xv(self, x, v):
-        """Force at displacement ``x`` and velocity ``v`` (the velocity laws ignore x)."""
-        return self.force(v)
+def _relief_shape(r):
+    """``(2/pi)(arcsin r + r sqrt(1 - r^2))``: 0 at r = 0, 1 at r = 1."""
+    return (2.0 / np.pi) * (np.arcsin(r) + r * np.sqrt(np.clip(1.0 - r * r, 0.0, None)))
 
-    def kernel_terms(self) -> list:
-        """Rows ``(law name, params, table)`` of the compiled kernel's element table."""
-        raise NotImplementedError
 
-    def small_amplitude(self) -> tuple[float, float]:
-        """``(stiffness, damping)`` of the law linearised at vanishing motion.
-
-        The linear analyses add these to the model (a relief valve's ``c1``, the
-        linear part of :class:`LinearQuadratic`); ``inf`` damping (Coulomb, a
-        power law below 1) means the element sticks: the linear analyses leave
-        it out.
-        """
-        raise NotImplementedError
-
-    @property
-    def name(self) -> str:
-        return type(self).__name__.lower()
-
-    def to_dict(self) -> dict:
-        data = {"law": self.name}
-        data.update({k: getattr(self, k) for k in self.__dataclass_fields__})
-        return data
+def _one(value: float) -> np.ndarray:
+    return np.array([value])
 
 
 @dataclass(frozen=True)
@@ -100,6 +77,19 @@ class Linear(DamperLaw):
     def small_amplitude(self):
         return 0.0, self.c
 
+    def slope(self, v):
+        return np.full_like(np.asarray(v, dtype=float), self.c)
+
+    @property
+    def constant_damping(self):
+        return self.c
+
+    def equivalent_damping(self, v_amplitude):
+        return np.full_like(check_velocity_amplitude(v_amplitude), self.c)
+
+    def equivalent_damping_derivative(self, v_amplitude):
+        return np.zeros_like(check_velocity_amplitude(v_amplitude))
+
 
 @dataclass(frozen=True)
 class Quadratic(DamperLaw):
@@ -119,6 +109,23 @@ class Quadratic(DamperLaw):
 
     def small_amplitude(self):
         return 0.0, 0.0
+
+    def slope(self, v):
+        return 2.0 * self.g * np.abs(np.asarray(v, dtype=float))
+
+    def equivalent_damping(self, v_amplitude):
+        return self.g * _QUAD * check_velocity_amplitude(v_amplitude)        # Eq. (24)
+
+    def equivalent_damping_derivative(self, v_amplitude):
+        return np.full_like(check_velocity_amplitude(v_amplitude), self.g * _QUAD)
+
+    def velocity_amplitudes(self, c_eq, **_):
+        return _one(c_eq / (self.g * _QUAD)) if c_eq > 0 else np.empty(0)
+
+    def invert_many(self, targets):
+        t = np.asarray(targets, dtype=float)
+        keep = np.nonzero(t > 0)[0]
+        return keep, t[keep] / (self.g * _QUAD)
 
 
 @dataclass(frozen=True)
@@ -146,6 +153,25 @@ class LinearQuadratic(DamperLaw):
     def small_amplitude(self):
         return 0.0, self.c
 
+    def slope(self, v):
+        return self.c + 2.0 * self.g * np.abs(np.asarray(v, dtype=float))
+
+    @property
+    def constant_damping(self):
+        return self.c if self.g == 0 else None
+
+    def equivalent_damping(self, v_amplitude):
+        return self.c + self.g * _QUAD * check_velocity_amplitude(v_amplitude)
+
+    def equivalent_damping_derivative(self, v_amplitude):
+        return np.full_like(check_velocity_amplitude(v_amplitude), self.g * _QUAD)
+
+    def velocity_amplitudes(self, c_eq, **options):
+        if self.g == 0:
+            return super().velocity_amplitudes(c_eq, **options)
+        extra = c_eq - self.c
+        return _one(extra / (self.g * _QUAD)) if extra > 0 else np.empty(0)
+
 
 @dataclass(frozen=True)
 class Coulomb(DamperLaw):
@@ -164,6 +190,24 @@ class Coulomb(DamperLaw):
 
     def small_amplitude(self):
         return 0.0, math.inf
+
+    def slope(self, v):
+        return np.zeros_like(np.asarray(v, dtype=float))
+
+    def equivalent_damping(self, v_amplitude):
+        return 4.0 * self.f / (np.pi * check_velocity_amplitude(v_amplitude))
+
+    def equivalent_damping_derivative(self, v_amplitude):
+        v = check_velocity_amplitude(v_amplitude)
+        return -4.0 * self.f / (np.pi * v * v)
+
+    def velocity_amplitudes(self, c_eq, **_):
+        return _one(4.0 * self.f / (np.pi * c_eq)) if c_eq > 0 else np.empty(0)
+
+    def invert_many(self, targets):
+        t = np.asarray(targets, dtype=float)
+        keep = np.nonzero(t > 0)[0]
+        return keep, 4.0 * self.f / (np.pi * t[keep])
 
 
 @dataclass(frozen=True)
@@ -190,6 +234,9 @@ class SmoothFriction(DamperLaw):
     def small_amplitude(self):
         return 0.0, self.f / self.v0
 
+    def slope(self, v):
+        return self.f / self.v0 / np.cosh(np.asarray(v, dtype=float) / self.v0) ** 2
+
 
 @dataclass(frozen=True)
 class PowerLaw(DamperLaw):
@@ -211,6 +258,30 @@ class PowerLaw(DamperLaw):
 
     def small_amplitude(self):
         return 0.0, (self.c if self.p == 1.0 else (0.0 if self.p > 1.0 else math.inf))
+
+    def slope(self, v):
+        return self.c * self.p * np.abs(np.asarray(v, dtype=float)) ** (self.p - 1.0)
+
+    @property
+    def constant_damping(self):
+        return self.c if self.p == 1.0 else None
+
+    def equivalent_damping(self, v_amplitude):
+        v = check_velocity_amplitude(v_amplitude)
+        if self.p == 1.0:
+            return np.full_like(v, self.c)
+        return self.c * _power_factor(self.p) * v ** (self.p - 1.0)
+
+    def equivalent_damping_derivative(self, v_amplitude):
+        v = check_velocity_amplitude(v_amplitude)
+        return (self.p - 1.0) * self.c * _power_factor(self.p) * v ** (self.p - 2.0)
+
+    def velocity_amplitudes(self, c_eq, **options):
+        if self.p == 1.0:
+            return super().velocity_amplitudes(c_eq, **options)
+        if c_eq <= 0:
+            return np.empty(0)
+        return _one((c_eq / (self.c * _power_factor(self.p))) ** (1.0 / (self.p - 1.0)))
 
 
 @dataclass(frozen=True)
@@ -243,6 +314,39 @@ class ReliefValve(DamperLaw):
     def small_amplitude(self):
         return 0.0, self.c1
 
+    def slope(self, v):
+        return np.where(np.abs(np.asarray(v, dtype=float)) <= self.v_relief, self.c1, self.c2)
+
+    @property
+    def kinks(self):
+        return (self.v_relief,)
+
+    def equivalent_damping(self, v_amplitude):
+        v = check_velocity_amplitude(v_amplitude)
+        r = np.minimum(self.v_relief / v, 1.0)
+        return np.where(r < 1.0, self.c2 + (self.c1 - self.c2) * _relief_shape(r), self.c1)
+
+    def equivalent_damping_derivative(self, v_amplitude):
+        v = check_velocity_amplitude(v_amplitude)
+        r = np.minimum(self.v_relief / v, 1.0)
+        return -(4.0 / np.pi) * (self.c1 - self.c2) * r * np.sqrt(1.0 - r * r) / v
+
+    def velocity_amplitudes(self, c_eq, **_):
+        """Invert ``c2 + (c1 - c2) shape(v_r / V)`` on the open-valve part V > v_r."""
+        if c_eq == self.c1:
+            raise ModelError(f"c_eq of a closed relief valve (V <= {self.v_relief:g}) is the "
+                             f"constant {self.c1:g}: every velocity amplitude V solves "
+                             f"c_eq(V) = {c_eq:g} (amplitude undetermined)")
+        if self.c1 == self.c2:
+            return np.empty(0)
+        y = (c_eq - self.c2) / (self.c1 - self.c2)
+        if not 0.0 < y < 1.0:
+            return np.empty(0)
+        from scipy.optimize import brentq     # here: scipy.optimize costs ~0.4 s to import
+
+        r = brentq(lambda r: _relief_shape(r) - y, 0.0, 1.0, xtol=1e-17, rtol=1e-15)
+        return _one(self.v_relief / r)
+
 
 @dataclass(frozen=True)
 class Elastomer(DamperLaw):
@@ -266,9 +370,17 @@ class Elastomer(DamperLaw):
 
     def __post_init__(self):
         set_ = object.__setattr__
-        amp = np.atleast_1d(np.asarray(self.amplitudes, dtype=float))
+        try:
+            amp = np.atleast_1d(np.asarray(self.amplitudes, dtype=float))
+        except (TypeError, ValueError):
+            raise ModelError(f"elastomer amplitudes must be a list of numbers, got "
+                             f"{self.amplitudes!r}") from None
         for name in ("amplitudes", "storage", "loss"):
-            arr = np.atleast_1d(np.asarray(getattr(self, name), dtype=float))
+            try:
+                arr = np.atleast_1d(np.asarray(getattr(self, name), dtype=float))
+            except (TypeError, ValueError):
+                raise ModelError(f"elastomer {name} must be a list of numbers, got "
+                                 f"{getattr(self, name)!r}") from None
             if arr.ndim != 1 or arr.size != amp.size or arr.size < 1:
                 raise ModelError(f"elastomer {name} must be a list of {amp.size} numbers "
                                  f"(one per amplitude), got {getattr(self, name)!r}")
@@ -339,6 +451,28 @@ class Sum(DamperLaw):
         pairs = [p.small_amplitude() for p in self.parts]
         return sum(k for k, _ in pairs), sum(c for _, c in pairs)
 
+    def slope(self, v):
+        return sum(p.slope(v) for p in self.parts)
+
+    @property
+    def kinks(self):
+        return tuple(sorted({k for p in self.parts for k in p.kinks}))
+
+    @property
+    def constant_damping(self):
+        values = [p.constant_damping for p in self.parts]
+        return None if any(c is None for c in values) else sum(values)
+
+    def equivalent_damping(self, v_amplitude):
+        if not self.velocity_only:
+            return super().equivalent_damping(v_amplitude)
+        return sum(p.equivalent_damping(v_amplitude) for p in self.parts)   # linear in F
+
+    def equivalent_damping_derivative(self, v_amplitude):
+        if not self.velocity_only:
+            return super().equivalent_damping_derivative(v_amplitude)
+        return sum(p.equivalent_damping_derivative(v_amplitude) for p in self.parts)
+
     def to_dict(self) -> dict:
         return {"law": "sum", "parts": [p.to_dict() for p in self.parts]}
 
@@ -347,34 +481,69 @@ _LAWS = {"linear": Linear, "quadratic": Quadratic, "linear_quadratic": LinearQua
          "coulomb": Coulomb, "smooth_friction": SmoothFriction, "powerlaw": PowerLaw,
          "reliefvalve": ReliefValve, "elastomer": Elastomer, "sum": Sum}
 #: spellings accepted on input
-_ALIASES = {"power": "powerlaw", "power_law": "powerlaw", "relief_valve": "reliefvalve",
-            "linearquadratic": "linear_quadratic", "smoothfriction": "smooth_friction",
-            "friction": "coulomb"}
+_SPELLINGS = {"power": "powerlaw", "power_law": "powerlaw", "relief_valve": "reliefvalve",
+              "linearquadratic": "linear_quadratic", "smoothfriction": "smooth_friction",
+              "friction": "coulomb"}
+#: how deep a ``sum`` law may nest other ``sum`` laws in a file
+MAX_DEPTH = 8
+_TABLES = ("amplitudes", "storage", "loss")
 
 
-def damper_from_dict(data: dict) -> DamperLaw:
-    """Inverse of :meth:`DamperLaw.to_dict` (``{"law": "quadratic", "g": 1.0}``)."""
+def _number(law: str, key: str, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ModelError(f"damper law {law!r}: {key} must be a number, got {value!r}")
+    return value
+
+
+def damper_from_dict(data: dict, *, depth: int = 0) -> DamperLaw:
+    """Inverse of :meth:`DamperLaw.to_dict` (``{"law": "quadratic", "g": 1.0}``).
+
+    Every parameter of the law must be given (a file states its laws whole: no
+    parameter takes a value the user did not write), each a number (an elastomer's
+    ``amplitudes``, ``storage``, ``loss``: lists of numbers); a ``sum`` law's
+    ``parts`` are law tables, nested at most :data:`MAX_DEPTH` deep.
+    """
+    if not isinstance(data, dict):
+        raise ModelError(f"a damper law must be a table such as {{law = 'quadratic', g = 1.0}}, "
+                         f"got {data!r}")
     data = dict(data)
     law = data.pop("law", None)
-    law = _ALIASES.get(law, law) if isinstance(law, str) else law
+    law = _SPELLINGS.get(law, law) if isinstance(law, str) else law
     if law not in _LAWS:
         raise ModelError(f"damper law must be one of {sorted(_LAWS)}, got {law!r}")
     cls = _LAWS[law]
     if cls is Sum:
-        parts = data.pop("parts", None)
-        if data or not isinstance(parts, list) or not parts:
-            raise ModelError("a 'sum' law needs 'parts', a list of laws, and nothing else")
-        return Sum(tuple(damper_from_dict(p) for p in parts))
-    unknown = set(data) - set(cls.__dataclass_fields__)
+        return _sum_from_dict(data, depth)
+    fields = cls.__dataclass_fields__
+    unknown = set(data) - set(fields)
     if unknown:
         raise ModelError(f"damper law {law!r} has no parameter {sorted(unknown)[0]!r}; "
-                         f"allowed: {sorted(cls.__dataclass_fields__)}")
-    missing = [k for k, f in cls.__dataclass_fields__.items()
-               if f.default is dataclasses.MISSING and k not in data]
+                         f"allowed: {sorted(fields)}")
+    missing = [k for k in fields if k not in data]
     if missing:
-        raise ModelError(f"damper law {law!r} needs {', '.join(repr(k) for k in missing)}")
+        raise ModelError(f"damper law {law!r} needs {', '.join(repr(k) for k in missing)} "
+                         f"(every parameter of a law is given; allowed: {sorted(fields)})")
     for key, value in data.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float, list, tuple)):
-            raise ModelError(f"damper law {law!r}: {key} must be a number (or a list of "
-                             f"numbers for a table), got {value!r}")
+        if key in _TABLES:
+            if not isinstance(value, (list, tuple)) or not value:
+                raise ModelError(f"damper law {law!r}: {key} must be a list of numbers, got "
+                                 f"{value!r}")
+            data[key] = tuple(_number(law, f"{key}[{i}]", v) for i, v in enumerate(value))
+        else:
+            _number(law, key, value)
     return cls(**data)
+
+
+def _sum_from_dict(data: dict, depth: int) -> Sum:
+    parts = data.pop("parts", None)
+    if data:
+        raise ModelError(f"a 'sum' law has only 'parts', got also {sorted(data)[0]!r}")
+    if not isinstance(parts, (list, tuple)) or not parts:
+        raise ModelError(f"a 'sum' law needs 'parts', a list of law tables, got {parts!r}")
+    if depth >= MAX_DEPTH:
+        raise ModelError(f"'sum' laws nest at most {MAX_DEPTH} deep")
+    for i, part in enumerate(parts):
+        if not isinstance(part, dict):
+            raise ModelError(f"a 'sum' law's parts[{i}] must be a law table such as "
+                             f"{{law = 'linear', c = 1.0}}, got {part!r}")
+    return Sum(tuple(damper_from_dict(p, depth=depth + 1) for p in parts))

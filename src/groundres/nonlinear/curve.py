@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .describing import velocity_amplitudes
 from ..model.paper_form import PaperForm
 
 __all__ = ["curve_value", "curve_scale", "curve_damping", "amplitude_on_curve",
@@ -60,7 +59,7 @@ def amplitude_on_curve(model: PaperForm, a, omega):
     out = np.full(np.shape(c), np.nan)
     flat_c, flat_a, flat = np.ravel(c), np.ravel(np.broadcast_to(a, np.shape(c))), out.ravel()
     for k, (ck, ak) in enumerate(zip(flat_c, flat_a)):
-        v = velocity_amplitudes(model.damper, float(ck) - 2.0 * model.n0)
+        v = model.damper.velocity_amplitudes(float(ck) - 2.0 * model.n0)
         if v.size == 1:
             flat[k] = v[0] / ak
     return out

@@ -21,7 +21,6 @@ from ..errors import ModelError
 from ..model.elements import targets
 from ..model.ground import GroundModel, as_model
 from ..model.multiblade import inverse_coleman
-from .describing import equivalent_damping
 from .equivalent_floquet import floquet_eigen, floquet_phasors, floquet_setup
 
 __all__ = ["equivalent_coefficients", "rest_coefficients", "ElementGroup", "EquivalentModel"]
@@ -48,7 +47,7 @@ def equivalent_coefficients(law, p, q) -> tuple[float, float]:
         if not total > 0:
             return rest_coefficients(law)
         keep = v > 1e-300
-        c = float(np.sum(w[keep] * equivalent_damping(law, v[keep])) / total)
+        c = float(np.sum(w[keep] * law.equivalent_damping(v[keep])) / total)
         return 0.0, c
     theta = 2.0 * np.pi * np.arange(_N_THETA) / _N_THETA
     e = np.exp(1j * theta)

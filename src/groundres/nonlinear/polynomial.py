@@ -19,7 +19,7 @@ quasi-linear system, Eqs. (22), (23), (27), needs
 a real polynomial of degree 10 in a, and of degree 5 in ``b = a^2`` (only even
 powers occur). Every positive root a with ``c(a) - 2 n0~`` in the range of the
 damper's ``c_eq`` gives the amplitude(s) by inverting ``c_eq(V) = c(a) - 2 n0~``
-(:func:`groundres.nonlinear.describing.velocity_amplitudes`), ``X~ = V / a``. No starting
+(:meth:`DamperLaw.velocity_amplitudes <groundres.model.damper_law.DamperLaw.velocity_amplitudes>`), ``X~ = V / a``. No starting
 guess, no missed branch; many speeds are solved at once (stacked companion
 matrices) in :func:`polynomial_response`.
 
@@ -39,8 +39,6 @@ from numpy.polynomial import polynomial as P
 
 from ..numerics import polynomials as K
 from ..validation import check_speeds
-from ..model.dampers import Coulomb, Linear, PowerLaw, Quadratic
-from .describing import equivalent_damping_derivative, velocity_amplitudes
 from ..errors import ModelError
 from ..status import Status
 from ..model.paper_form import PaperForm
@@ -326,28 +324,23 @@ def _require_multiblade(model: PaperForm) -> None:
 
 
 def _invert(model, w, rows, target):
-    """Velocity amplitudes of the damper law for each target ``c_eq``.
-
-    Returns the index (into the roots) of each solution, its V, and messages.
-    """
+    """Velocity amplitudes of the damper law for each target ``c_eq`` (the law's own
+    inverse). Returns the index (into the roots) of each solution, its V, and messages."""
     law = model.damper
-    if type(law) is Quadratic:
-        keep = np.nonzero(target > 0)[0]
-        return keep, 3.0 * np.pi * target[keep] / (8.0 * law.g), []
-    if type(law) is Coulomb or (type(law) is PowerLaw and law.p != 1.0):
-        keep = np.nonzero(target > 0)[0]
-        v = np.concatenate([velocity_amplitudes(law, t) for t in target[keep]] or [[]])
-        return keep, v, []
-    idx, vs, messages = [], [], []
-    for k, t in enumerate(target):
-        try:
-            found = velocity_amplitudes(law, t)
-        except ModelError as exc:
-            messages.append(f"omega = {w[rows[k]]:.17g}: {exc}")
-            continue
-        idx.extend([k] * found.size)
-        vs.extend(found)
-    if type(law) is Linear or (type(law) is PowerLaw and law.p == 1.0):
+    messages = []
+    try:
+        idx, vs = law.invert_many(target)
+    except ModelError:                   # a target every V solves: say where, keep the rest
+        idx, vs = [], []
+        for k, t in enumerate(target):
+            try:
+                found = law.velocity_amplitudes(t)
+            except ModelError as exc:
+                messages.append(f"omega = {w[rows[k]]:.17g}: {exc}")
+                continue
+            idx.extend([k] * found.size)
+            vs.extend(found)
+    if law.constant_damping is not None:
         messages.append("a damper with constant c_eq makes the system linear: "
                         "no isolated limit cycles (neutral modes only)")
     return np.asarray(idx, dtype=int), np.asarray(vs, dtype=float), messages
@@ -363,7 +356,7 @@ def _stability(model, r0, r1, a, b, c, v):
     k = np.arange(7)
     d_delta = delta[:, 1:] * k[1:]
     ds_dc = -K.polyval_rows(r1, s) / K.polyval_rows(d_delta, s)
-    slope = (ds_dc.real * equivalent_damping_derivative(model.damper, v) * a)
+    slope = (ds_dc.real * model.damper.equivalent_damping_derivative(v) * a)
     return slope, K.deflate_pair(delta, b)
 
 

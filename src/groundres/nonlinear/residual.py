@@ -25,7 +25,6 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from ..validation import check_int, check_real
-from .describing import equivalent_damping, equivalent_damping_derivative
 from ..errors import ModelError
 from ..numerics.newton import newton
 from ..status import Status
@@ -59,7 +58,7 @@ def _parts(model: PaperForm, omega: float, amplitude: float, frequency: float):
         4.0 * s ** 3 * d + s4 * (2.0 * s + 2.0 * model.nb))
     v = abs(a * x)
     # at V = 0 the describing function is its limit V -> 0+ (0 for v|v|)
-    ceq = float(equivalent_damping(model.damper, max(v, 1e-300)))
+    ceq = float(model.damper.equivalent_damping(max(v, 1e-300)))
     return r0, s * q, dr0, q + s * dq, 2.0 * model.n0 + ceq, v
 
 
@@ -98,7 +97,7 @@ def lco_jacobian(model: PaperForm, omega: float, amplitude: float, frequency: fl
     """
     r0, r1, dr0, dr1, c, v = _parts(model, omega, amplitude, frequency)
     x, a = float(amplitude), float(frequency)
-    dceq = float(equivalent_damping_derivative(model.damper, v)) * np.sign(a * x)
+    dceq = float(model.damper.equivalent_damping_derivative(v)) * np.sign(a * x)
     d_x = dceq * a * r1
     d_a = 1j * (dr0 + c * dr1) + dceq * x * r1
     return np.array([[d_x.real, d_a.real], [d_x.imag, d_a.imag]])

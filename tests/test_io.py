@@ -15,8 +15,9 @@ from hypothesis import given, settings, strategies as st
 
 from groundres import ModelError, PaperForm, get_example
 from groundres.model import Example
-from groundres.io import dumps_model, load_model, save_model, shipped_model_path
-from groundres.paper import TONGUE1984
+from groundres.io.writer import dumps_model, save_model
+from groundres.io.reader import load_model, shipped_model_path
+from groundres.paper.parameters import TONGUE1984
 
 
 def test_tongue1984_file_matches_paperset():

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from groundres import get_example
-from groundres.linear import unstable_bands
+from groundres.linear.bands import unstable_bands
 from groundres.linear.design import stability_margin
 from groundres.linear.floquet_modes import fixed_frame_exponents
 from groundres.linear.modes import state_matrix_of

@@ -23,9 +23,9 @@ from hypothesis import given, settings, strategies as st
 from scipy.optimize import brentq
 
 from groundres import ModelError, PaperForm
-from groundres.linear import (deutsch_band, deutsch_comparison, deutsch_nb, deutsch_product,
-                               resonance_speed)
-from groundres.linear import eigenvalues, unstable_bands
+from groundres.linear.deutsch import deutsch_band, deutsch_comparison, deutsch_nb, deutsch_product, resonance_speed
+from groundres.linear.eigen import eigenvalues
+from groundres.linear.bands import unstable_bands
 
 
 @settings(max_examples=40, deadline=None)

@@ -31,8 +31,9 @@ from hypothesis import given, settings, strategies as st
 from scipy.optimize import linear_sum_assignment
 
 from groundres import ModelError, PaperForm, state_matrix
-from groundres.linear import (MODE_LABELS, eigenvalues, linear_response, max_real_part,
-                              stability_map, unstable_bands)
+from groundres.linear.eigen import MODE_LABELS, eigenvalues, max_real_part, stability_map
+from groundres.linear import linear_response
+from groundres.linear.bands import unstable_bands
 
 MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
 LIGHT = PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.05)

@@ -33,9 +33,10 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import linear_sum_assignment
 
 from groundres import ModelError, PaperForm, get_example
-from groundres.linear import (damper_degradation, floquet_bands, floquet_response, monodromy,
-                               state_matrix_periodic, trace_integral)
-from groundres.linear import eigenvalues, unstable_bands
+from groundres.linear import damper_degradation, floquet_bands
+from groundres.linear.floquet import floquet_response, monodromy, state_matrix_periodic, trace_integral
+from groundres.linear.eigen import eigenvalues
+from groundres.linear.bands import unstable_bands
 
 LIGHT = PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.1)
 

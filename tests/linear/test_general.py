@@ -30,12 +30,17 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from groundres import PaperForm, get_example
-from groundres.linear import (deutsch_product, floquet_bands, floquet_response, monodromy,
-                              resonance_speed, trace_integral, unstable_bands)
+from groundres.linear.deutsch import deutsch_product, resonance_speed
+from groundres.linear import floquet_bands
+from groundres.linear.floquet import floquet_response, monodromy, trace_integral
+from groundres.linear.bands import unstable_bands
 from groundres.linear.design import (failed_damper_study, stabilising_damping,
                                      stability_margin)
 from groundres.linear.modes import modal_response
-from groundres.model import Fuselage, GroundModel, from_rotorcraft, rad_s_to_rpm
+from groundres.model.components import Fuselage
+from groundres.model.ground import GroundModel
+from groundres.model import from_rotorcraft
+from groundres.model.units import rad_s_to_rpm
 
 HAMMOND = get_example("hammond1974").ground
 

@@ -23,9 +23,9 @@ import sympy as sp
 from hypothesis import given, settings, strategies as st
 
 from groundres import PaperForm
-from groundres.linear import eigenvalues, unstable_bands
-from groundres.linear import (ab_coefficients, eq13_residuals, neutral_curve,
-                                   neutral_nb, neutral_speeds, required_blade_damping)
+from groundres.linear.eigen import eigenvalues
+from groundres.linear.bands import unstable_bands
+from groundres.linear.neutral import ab_coefficients, eq13_residuals, neutral_curve, neutral_nb, neutral_speeds, required_blade_damping
 
 A_, W_, NB_, N0_, EPS_, WS2_ = sp.symbols("a w nb n0 eps ws2", real=True)
 
@@ -81,7 +81,7 @@ def test_ab_match_sympy_derivation_and_printed_equation(p, w):
 @given(params, st.floats(0.05, 8.0), st.floats(0.0, 3.0))
 def test_ab_reproduce_delta_on_imaginary_axis(p, w, a):
     """-Re Delta(i a) = A(a^2), Im Delta(i a) = 2 a B(a^2) (Delta from multiblade)."""
-    from groundres.model import determinant
+    from groundres.model.multiblade import determinant
 
     model = PaperForm(**p)
     (a1, a2, a3, a4), (b1, b2, b3) = ab_coefficients(model, w)

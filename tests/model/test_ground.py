@@ -20,8 +20,11 @@ import numpy as np
 import pytest
 
 from groundres import ModelError, PaperForm, get_example, mck
-from groundres.model import Blade, Fuselage, GroundModel, Rotor, from_rotorcraft
-from groundres.timedomain import LINEAR, kernel_for, pack
+from groundres.model.components import Blade, Fuselage, Rotor
+from groundres.model.ground import GroundModel
+from groundres.model import from_rotorcraft
+from groundres.timedomain import LINEAR
+from groundres.timedomain.kernel import kernel_for, pack
 
 
 def _xy_model(n=4, dissimilar=False):

@@ -13,7 +13,7 @@ from hypothesis import given, settings, strategies as st
 
 from groundres import (Helicopter, ModelError, PaperForm, characteristic_poly,
                        determinant, get_example, state_matrix)
-from groundres.model import blade_lag_angles
+from groundres.model.units import blade_lag_angles
 
 
 @pytest.mark.parametrize("field,value,fragment", [

@@ -12,7 +12,8 @@ truncation ~h^2 and round-off ~1e-16/h, h = 1e-5); (iii) the paper's scaled cycl
 import numpy as np
 import pytest
 
-from groundres.model import blade_lag_angles, multiblade_coordinates
+from groundres.model.units import blade_lag_angles
+from groundres.model.ground import multiblade_coordinates
 from groundres.model.multiblade import inverse_coleman
 
 

@@ -11,7 +11,9 @@ Oracles:
   a change of two in the enumerated count across the fold;
 * the closed form: H = -h exactly (relative 1e-12);
 * the paper: top branch stable, middle unstable (Fig. 10), jump A lands on
-  the zero solution which is stable by the eigenvalues of the state matrix;
+  the zero solution which is stable by the eigenvalues of the state matrix (the jumps
+  of :func:`groundres.nonlinear.branches.branches`, found by the one rule of
+  :mod:`groundres.nonlinear.jumps`, on the paper's model in scaled units);
 * asymptotics: the derived constants against the enumeration at omega~ up to
   1e4 (relative 1e-6), with the error falling as omega~ grows.
 """
@@ -20,13 +22,16 @@ import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
 
-from groundres.nonlinear import large_speed_asymptotics
-from groundres.nonlinear import curve_value, hysteresis, trace_branches
+from groundres.nonlinear.asymptotics import large_speed_asymptotics
+from groundres.nonlinear.curve import curve_value
+from groundres.model.ground import GroundModel
+from groundres.nonlinear.branches import branches
+from groundres.nonlinear.polynomial_branches import branch_diagram as trace_branches
 from groundres.errors import ModelError
-from groundres.nonlinear import frequency_polynomial, polynomial_cycles
-from groundres.model import PaperForm
-from groundres.model import state_matrix
-from groundres.paper import TONGUE1984
+from groundres.nonlinear.polynomial import frequency_polynomial, polynomial_cycles
+from groundres.model.paper_form import PaperForm
+from groundres.model.multiblade import state_matrix
+from groundres.paper.parameters import TONGUE1984
 
 MODELS = {"nb0.2": TONGUE1984.with_(nb=0.2), "nb0.04": TONGUE1984,
           "nb0.036": TONGUE1984.with_(nb=0.036),
@@ -104,21 +109,21 @@ def test_triple_valued_stability_pattern(diagrams):
 
 def test_hysteresis_jumps():
     model = TONGUE1984
-    hy = hysteresis(model, (0.5, 8.0))
+    hy = branches(GroundModel.from_paper(model), 0.5, 8.0)
     a, c = hy.jump_down, hy.jump_up
     assert a is not None and c is not None
-    left = min(hy.diagram.branches, key=lambda b: b.omega_span[0])
-    assert a.omega == pytest.approx(left.omega_span[1], abs=1e-6)
+    left = min(hy.branches, key=lambda b: b.speed_span[0])
+    assert a.speed == pytest.approx(left.speed_span[1], abs=1e-6)
     assert a.direction == "increasing" and c.direction == "decreasing"
     # A lies beyond omega2: the response lands on the zero solution, stable there
     assert a.to_amplitude == 0.0 and np.isnan(a.to_frequency)
-    assert np.linalg.eigvals(state_matrix(model, a.omega)).real.max() < 0
+    assert np.linalg.eigvals(state_matrix(model, a.speed)).real.max() < 0
     # C -> D: D is the stable top-branch cycle at the same speed (enumeration)
-    top = max(polynomial_cycles(model, c.omega - 1e-6), key=lambda cy: cy.amplitude)
+    top = max(polynomial_cycles(model, c.speed - 1e-6), key=lambda cy: cy.amplitude)
     assert top.stable
     assert c.to_amplitude == pytest.approx(top.amplitude, rel=1e-4)
     assert c.to_frequency > c.from_frequency and c.to_amplitude > c.from_amplitude
-    assert hy.to_dict()["jump_down"]["omega"] == a.omega
+    assert hy.to_dict()["jumps"][[j.kind for j in hy.jumps].index("down")]["speed"] == a.speed
 
 
 @pytest.mark.parametrize("model", [TONGUE1984, MODELS["other"],
@@ -147,10 +152,12 @@ def test_bad_input():
         large_speed_asymptotics(TONGUE1984.with_(nu0=1.2))
 
 
-from hypothesis import given, settings, strategies as st  # noqa: E402
+from hypothesis import example, given, settings, strategies as st  # noqa: E402
 
 
 @settings(max_examples=8, deadline=None)
+# a curve ending on the range bound to round-off was traced twice (found in CI)
+@example(eps=0.4, nu0=0.6731371063755072, n0=0.0625, nb=0.006675563764147724, pb0=0.0)
 @given(eps=st.floats(0.01, 0.4), nu0=st.floats(0.1, 0.7), n0=st.floats(0.0, 0.1),
        nb=st.floats(0.005, 0.3), pb0=st.sampled_from([0.0, 0.4]))
 def test_no_branch_missed_property(eps, nu0, n0, nb, pb0):
@@ -168,11 +175,11 @@ def test_hysteresis_landing_on_the_lower_branch():
     """A case with fold A inside the linear band: B is a stable lower-branch cycle of
     lower frequency (the paper's Fig. 10 description), D one of higher frequency."""
     model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.005, nb=0.14)
-    hy = hysteresis(model, (0.5, 8.0))
+    hy = branches(GroundModel.from_paper(model), 0.5, 8.0)
     a, c = hy.jump_down, hy.jump_up
-    assert a.omega > c.omega
+    assert a.speed > c.speed
     assert 0 < a.to_amplitude < a.from_amplitude and a.to_frequency < a.from_frequency
-    beyond = [cy for cy in polynomial_cycles(model, a.omega + 1e-6) if cy.stable]
+    beyond = [cy for cy in polynomial_cycles(model, a.speed + 1e-6) if cy.stable]
     assert any(abs(cy.amplitude - a.to_amplitude) < 1e-4 for cy in beyond)
     assert c.to_amplitude > c.from_amplitude and c.to_frequency > c.from_frequency
 
@@ -184,22 +191,25 @@ def test_subcritical_band_edges_are_jumps_up_from_rest(tmp_path):
     direct enumeration just inside the band finds no stable cycle below the landing one.
     The paper's set is supercritical at both edges (a stable cycle grows from zero), so it
     has no such jump."""
-    from groundres.io import load_model, shipped_model_path
-    from groundres.linear import max_real_part
+    from groundres.io.reader import load_model, shipped_model_path
+    from groundres.linear.eigen import max_real_part
 
     text = open(shipped_model_path("hammond1974_x")).read()
     text = text.replace("gear_damping_N_s_per_m = 51078.7", "gear_damping_N_s_per_m = 4000.0")
     text = text.replace("lag_damper_N_m_s_per_rad = 4067.5", "lag_damper_N_m_s_per_rad = 300.0")
     (tmp_path / "weak.toml").write_text(text)
-    ex = load_model(tmp_path / "weak.toml")
-    edges = [j for j in hysteresis(ex.model, ex.omega_range).jumps if j.from_amplitude == 0.0]
+    weak = load_model(tmp_path / "weak.toml")
+    # in the paper's scaled units, so that the enumeration below speaks the same units
+    model = GroundModel.from_paper(weak.paper, speed_range=weak.to_omega(weak.speed_range))
+    edges = [j for j in branches(model).jumps if j.from_amplitude == 0.0]
     assert [j.direction for j in edges] == ["increasing", "decreasing"]
     for j in edges:
         into = 1e-5 if j.direction == "increasing" else -1e-5
-        assert max_real_part(ex.model, j.omega - into) < 0 < max_real_part(ex.model, j.omega + into)
-        stable = sorted(c.amplitude for c in polynomial_cycles(ex.model, j.omega + into).cycles
+        w = j.speed
+        assert max_real_part(weak.paper, w - into) < 0 < max_real_part(weak.paper, w + into)
+        stable = sorted(c.amplitude for c in polynomial_cycles(weak.paper, w + into).cycles
                         if c.stable)
         assert stable and stable[0] > 0.1
         assert j.to_amplitude == pytest.approx(stable[0], rel=0.02)
-    paper = hysteresis(TONGUE1984, (0.5, 8.0))
+    paper = branches(GroundModel.from_paper(TONGUE1984), 0.5, 8.0)
     assert not [j for j in paper.jumps if j.from_amplitude == 0.0]

@@ -32,12 +32,12 @@ from scipy.optimize import fsolve
 
 from groundres import ModelError, PaperForm, state_matrix
 from groundres import numerics as K
-from groundres.model import Coulomb, DamperLaw, Linear, PowerLaw, Quadratic, ReliefValve
+from groundres.model.dampers import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
+from groundres.model.damper_law import DamperLaw
 from groundres.nonlinear import equivalent_damping
-from groundres.nonlinear import (frequency_polynomial, lag_amplitude, lco_jacobian, lco_residual,
-                           polynomial_response,
-                           polynomial_cycles, newton_lco, residual_scale)
-from groundres.model import affine_characteristic, mck
+from groundres.nonlinear.polynomial import frequency_polynomial, lag_amplitude, polynomial_response, polynomial_cycles
+from groundres.nonlinear.residual import lco_jacobian, lco_residual, newton_lco, residual_scale
+from groundres.model.multiblade import affine_characteristic, mck
 
 SETS = [dict(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),
         dict(epsilon=0.1, nu0=0.2, n0=0.02, nb=0.1),
@@ -370,7 +370,7 @@ def test_count_does_not_flicker_at_a_fold():
 
 def test_lag_amplitude_against_sampled_blade_angles():
     """Closed form vs max |xi_k| of ``model.blade_lag_angles`` over a long time (oracle)."""
-    from groundres.model import blade_lag_angles
+    from groundres.model.units import blade_lag_angles
 
     model = PaperForm(**SETS[0], kappa=0.4)
     w = 3.5

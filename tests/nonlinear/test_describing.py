@@ -23,9 +23,10 @@ from hypothesis import given, settings, strategies as st
 from scipy.integrate import quad
 
 from groundres import ModelError
-from groundres.model import Coulomb, DamperLaw, Linear, PowerLaw, Quadratic, ReliefValve
-from groundres.nonlinear import (equivalent_damping, equivalent_damping_derivative,
-                                  numeric_equivalent_damping, velocity_amplitudes)
+from groundres.model.dampers import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
+from groundres.model.damper_law import DamperLaw
+from groundres.nonlinear import equivalent_damping, equivalent_damping_derivative, velocity_amplitudes
+from groundres.model.damper_law import numeric_equivalent_damping
 
 pos = st.floats(0.05, 20.0)
 vel = st.floats(1e-3, 1e3)

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from groundres.io import load_model, shipped_model_path
+from groundres.io.reader import load_model, shipped_model_path
 from groundres.model.dampers import Elastomer, Quadratic, ReliefValve
-from groundres.nonlinear import polynomial_cycles
+from groundres.nonlinear.polynomial import polynomial_cycles
 from groundres.nonlinear.equivalent import equivalent_coefficients, equivalent_cycles
 
 

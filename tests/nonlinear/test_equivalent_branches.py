@@ -26,11 +26,12 @@ import numpy as np
 import pytest
 
 import groundres.io as gio
-from groundres.linear import unstable_bands
+from groundres.linear.bands import unstable_bands
 from groundres.model.examples import get_example
 from groundres.model.ground import from_rotorcraft
 from groundres.model.units import rpm_to_rad_s
-from groundres.nonlinear import branch_diagram, polynomial_cycles
+from groundres.nonlinear.polynomial_branches import branch_diagram
+from groundres.nonlinear.polynomial import polynomial_cycles
 from groundres.nonlinear.curve import amplitude_on_curve
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.equivalent_continuation import equivalent_branches

@@ -15,7 +15,8 @@ import numpy as np
 
 from groundres import get_example
 from groundres.linear import linear_response
-from groundres.nonlinear import hysteresis, polynomial_response, polynomial_cycles
+from groundres.nonlinear import hysteresis
+from groundres.nonlinear.polynomial import polynomial_response, polynomial_cycles
 
 
 def walk(model, grid):

@@ -18,11 +18,11 @@ import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
 
-from groundres.nonlinear import trace_branches
-from groundres.nonlinear import branch_junction, junction_curve
-from groundres.nonlinear import frequency_polynomial
-from groundres.model import PaperForm
-from groundres.paper import TONGUE1984
+from groundres.nonlinear.polynomial_branches import trace_branches
+from groundres.nonlinear.junction import branch_junction, junction_curve
+from groundres.nonlinear.polynomial import frequency_polynomial
+from groundres.model.paper_form import PaperForm
+from groundres.paper.parameters import TONGUE1984
 
 CASES = [TONGUE1984, PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),
          PaperForm(epsilon=0.1, nu0=0.45, n0=0.05, nb=0.1),

@@ -34,8 +34,8 @@ import pytest
 import sympy as sp
 
 from groundres import PaperForm
-from groundres.nonlinear import lco_residual
-from groundres.model import affine_characteristic
+from groundres.nonlinear.residual import lco_residual
+from groundres.model.multiblade import affine_characteristic
 
 a, X, nb, n0, w, ws2, eps = sp.symbols("a X n_b n_0 omega omega_s2 epsilon", real=True)
 PI = sp.pi

@@ -12,9 +12,9 @@ import pytest
 
 from groundres import get_example
 from groundres.errors import ModelError
-from groundres.linear import unstable_bands
+from groundres.linear.bands import unstable_bands
 from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s
-from groundres.nonlinear import cycle_speeds
+from groundres.nonlinear.speed_choice import cycle_speeds
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from groundres.numerics import ContinuationResult, pseudo_arclength
+from groundres.numerics.continuation import ContinuationResult, pseudo_arclength
 
 
 def circle(u):

@@ -22,7 +22,8 @@ from numba import njit
 from scipy.integrate import solve_ivp
 
 from groundres import ModelError, Status
-from groundres.numerics import RHS_SIGNATURE, solve, solve_batch
+from groundres.numerics.integrate.dop853 import RHS_SIGNATURE
+from groundres.numerics.integrate import solve, solve_batch
 
 WN = 1.3
 

@@ -13,8 +13,7 @@ they are stored to 8 significant digits).
 import pytest
 
 from groundres.model import get_example
-from groundres.paper import (TONGUE1984, fit_paper_parameters, omega2, paper_features,
-                                statement_rows)
+from groundres.paper.parameters import TONGUE1984, fit_paper_parameters, omega2, paper_features, statement_rows
 
 
 @pytest.fixture(scope="module")

@@ -13,11 +13,12 @@ import pytest
 
 from scipy.optimize import minimize_scalar
 
-from groundres.nonlinear import branch_diagram, polynomial_cycles
+from groundres.nonlinear.polynomial_branches import branch_diagram
+from groundres.nonlinear.polynomial import polynomial_cycles
 
 from groundres.model import hammond1974_helicopter
-from groundres.paper import infer_scales, peak_response
-from groundres.paper import TONGUE1984
+from groundres.paper.scales import infer_scales, peak_response
+from groundres.paper.parameters import TONGUE1984
 
 
 @pytest.fixture(scope="module")

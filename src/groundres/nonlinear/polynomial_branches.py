@@ -207,6 +207,10 @@ def _on_curve(residual, jac, curve, seed, rtol=1e-7):
     a_s, w_s = seed
     pts = curve.points
     dw = pts[:, 1] - w_s
+    # a curve ends on the range's bound to round-off (7.999999999999999 for 8): a seed
+    # there lies on its end point, which the strict sign test would miss (the same curve
+    # was then traced twice, from both ends)
+    dw[np.abs(dw) <= 1e-12 * (1.0 + abs(w_s))] = 0.0
     for k in np.nonzero(dw[:-1] * dw[1:] <= 0)[0]:
         t = 0.0 if dw[k] == dw[k + 1] else dw[k] / (dw[k] - dw[k + 1])
         a0 = pts[k, 0] + t * (pts[k + 1, 0] - pts[k, 0])

@@ -24,7 +24,7 @@ import time
 import numpy as np
 from scipy.optimize import fsolve
 
-from groundres import get_example
+from groundres import example
 from groundres.nonlinear import lco_residual, polynomial_response, residual_scale
 
 NB = (0.2, 0.1, 0.04, 0.037, 0.036)
@@ -103,7 +103,7 @@ def main():
     p.add_argument("--starts", type=int, default=4, help="starts per axis (grid k x k)")
     p.add_argument("--count", type=int, default=2000, help="number of speeds")
     args = p.parse_args()
-    base = get_example("tongue1984").model
+    base = example("tongue1984").paper
     models = [base.with_(nb=nb) for nb in NB]
     speeds = np.linspace(0.5, 8.0, args.count)
     polynomial_response(models[0], speeds[:10])                       # warm-up (imports)

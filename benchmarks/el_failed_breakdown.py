@@ -21,13 +21,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from groundres import get_example
+from groundres import example
 from groundres.numerics.spectra import cycles
 from groundres.timedomain.elcheck import el_vs_exact
 
 
 def main(speeds=(230, 250, 270, 290, 310)) -> None:
-    ex = get_example("hammond1974_failed")
+    ex = example("hammond1974_failed")
     g, heli = ex.ground, ex.helicopter
     nq = g.n_body + g.n_blades
     rows = el_vs_exact(g, np.asarray(speeds, float) * np.pi / 30.0).rows

@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 
-from groundres.model.examples import get_example
+from groundres.model.examples import example
 from groundres.model.units import rpm_to_rad_s
 from groundres.timedomain.elcheck import el_vs_exact
 
@@ -80,7 +80,7 @@ def table(name: str, comparison) -> str:
 def run(names) -> str:
     parts = []
     for name in names:
-        g = get_example(name).ground
+        g = example(name).ground
         speeds = SPEEDS[name]
         ws = rpm_to_rad_s(speeds) if g.units == "SI" else speeds
         start = time.perf_counter()

@@ -15,7 +15,7 @@ from __future__ import annotations
 import mpmath as mp
 import numpy as np
 
-from groundres import PaperForm, get_example, state_matrix
+from groundres import PaperForm, example, state_matrix
 from groundres.model import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
 from groundres.nonlinear import equivalent_damping, numeric_equivalent_damping
 from groundres.nonlinear import (lco_residual, polynomial_response, polynomial_cycles, newton_lco,
@@ -117,7 +117,7 @@ def slope_check():
 
 
 def triple_region():
-    model = get_example("tongue1984").model.with_(nb=0.04)
+    model = example("tongue1984").paper.with_(nb=0.04)
     r = polynomial_response(model, np.linspace(1.63, 1.65, 2001))
     idx = np.nonzero(r.count == 3)[0]
     if idx.size == 0:

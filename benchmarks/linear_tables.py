@@ -3,7 +3,7 @@
 Run: ``python benchmarks/linear_tables.py`` (about 20 s on 2 cores).
 """
 import numpy as np, time
-from groundres import PaperForm, get_example
+from groundres import PaperForm, example
 from groundres.linear import unstable_bands, eigenvalues
 from groundres.linear import floquet_bands, floquet_response, monodromy, trace_integral
 from groundres.linear import required_blade_damping
@@ -13,7 +13,7 @@ fmt=lambda bs: ", ".join(f"[{b.low:.8f}, {b.high:.8f}]" for b in bs) or "none"
 wid=lambda bs: sum(b.high-b.low for b in bs)
 LIGHT=PaperForm(epsilon=0.02,nu0=0.3,n0=0.05,nb=0.1)
 for name in ['tongue1984','hammond1974_x']:
-    ex=get_example(name); m=ex.model; lo,hi=ex.omega_range
+    ex=example(name); m=ex.model; lo,hi=ex.omega_range
     print('##',name, m.epsilon,m.nu0,m.n0,m.nb, lo,hi)
     mb=unstable_bands(m,lo,hi); print('multiblade', fmt(mb), wid(mb))
     fb=floquet_bands(m,lo,hi); print('floquet   ', fmt(fb), wid(fb))
@@ -54,16 +54,16 @@ r=deutsch_comparison(LIGHT,t,np.sqrt(t/(8*wb)))
 print('deutsch scaled'); [print(f"{a:.5f} {b:.5f} {c:.6f} {d:.6f} {e:.4f} {f:+.2e}") for a,b,c,d,e,f in zip(r.epsilon,r.n0,r.nb_deutsch,r.nb_exact,r.omega_exact,r.relative_error)]
 r=deutsch_comparison(LIGHT,t,0.05)
 print('deutsch n0=0.05'); [print(f"{a:.5f} {b:.5f} {c:.6f} {d:.6f} {e:.4f} {f:+.2e}") for a,b,c,d,e,f in zip(r.epsilon,r.n0,r.nb_deutsch,r.nb_exact,r.omega_exact,r.relative_error)]
-m=get_example('tongue1984').model
+m=example('tongue1984').model
 print('tongue deutsch', deutsch_nb(m), required_blade_damping(m,0.5,4.0))
 for e,d in [(0.02,0.05),(0.005,0.02),(0.001,0.01)]:
     mm=PaperForm(epsilon=e,nu0=0.3,n0=d,nb=d); print('band', e,d, deutsch_band(mm), fmt(unstable_bands(mm,0.5,3)))
 # one damper degrading (floquet.damper_degradation)
 from groundres.linear import damper_degradation
 for name, m, (lo, hi) in [("light", LIGHT, (0.5, 3.0)),
-                          ("hammond1974_x", get_example("hammond1974_x").model,
-                           get_example("hammond1974_x").omega_range),
-                          ("tongue1984", get_example("tongue1984").model, (0.5, 3.0))]:
+                          ("hammond1974_x", example("hammond1974_x").paper,
+                           example("hammond1974_x").omega_range),
+                          ("tongue1984", example("tongue1984").paper, (0.5, 3.0))]:
     st = damper_degradation(m, [1.0, 0.75, 0.5, 0.25, 0.1, 0.05, 0.0], lo, hi)
     print("degradation", name)
     for f, bs, wd, pg in zip(st.fractions, st.bands, st.width, st.peak_growth):

@@ -10,11 +10,11 @@ confirms it: joined just below the solved nb~, separate just above.
     python docs/periodic_orbits_junction.py
 """
 
-from groundres import get_example
+from groundres import example
 from groundres.nonlinear import branch_junction
 from groundres.timedomain import branches_joined, exact_junction
 
-model = get_example("tongue1984").model
+model = example("tongue1984").paper
 print("describing function:", branch_junction(model))
 jn = exact_junction(model)
 print("exact equations:", jn.to_dict())

@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 
-from groundres import get_example
+from groundres import example
 from groundres.nonlinear import trace_branches
 from groundres.timedomain import compare_df
 from groundres.nonlinear import polynomial_cycles
@@ -15,7 +15,7 @@ from groundres.timedomain import periodic_orbit
 from groundres.timedomain import periodic_branch
 from groundres.timedomain import basin_threshold
 
-EX = get_example("tongue1984")
+EX = example("tongue1984")
 MODEL = EX.model
 GRID = [1.0, 1.25, 1.5, 1.75, 1.8, 1.84, 3.0, 3.1, 3.25, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0]
 

@@ -13,7 +13,8 @@ import math
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from groundres import ModelError, PaperForm, get_example
+from groundres import ModelError, PaperForm
+from groundres import example
 from groundres.model import Example
 from groundres.io.writer import dumps_model, save_model
 from groundres.io.reader import load_model, shipped_model_path
@@ -26,7 +27,7 @@ def test_tongue1984_file_matches_paperset():
     assert ex.model == TONGUE1984, (
         "src/groundres/data/tongue1984.toml no longer matches groundres.paperset.TONGUE1984: "
         f"file {ex.model} vs paperset {TONGUE1984}")
-    assert ex.omega_range == get_example("tongue1984").omega_range
+    assert ex.omega_range == example("tongue1984").omega_range
 
 
 def test_hammond1974_file_has_the_published_values():
@@ -45,7 +46,7 @@ def test_hammond1974_file_has_the_published_values():
     assert ex.model.nb == pytest.approx(4067.5 / (2 * 1084.7 * p0), rel=1e-12)
     assert ex.rpm_range == (50.0, 400.0)
     assert ex.omega_range[0] == pytest.approx(50 * 2 * math.pi / 60 / p0, rel=1e-12)
-    assert ex.model == get_example("hammond1974_x").model
+    assert ex.model == example("hammond1974_x").paper
 
 
 def _write(tmp_path, text, name="m.toml"):
@@ -149,7 +150,7 @@ def test_round_trip_nondimensional(tmp_path_factory, eps, nu0, n0, nb, pb0, n):
 
 
 def test_round_trip_helicopter(tmp_path):
-    ex = get_example("hammond1974_x")
+    ex = example("hammond1974_x")
     back = load_model(save_model(ex, tmp_path / "h.toml"))
     assert back.helicopter == ex.helicopter and back.model == ex.model
     assert "gear_stiffness_N_per_m = 1240481.8" in dumps_model(ex)
@@ -158,9 +159,9 @@ def test_round_trip_helicopter(tmp_path):
 @pytest.mark.parametrize("name", ["hammond1974_hydraulic", "hammond1974_lagdampers",
                                   "hammond1974_failed"])
 def test_shipped_nonlinear_variants_match_the_built_in_examples(name):
-    from groundres.model.examples import get_example
+    from groundres.model.examples import example
 
-    a, b = load_model(shipped_model_path(name)), get_example(name)
+    a, b = load_model(shipped_model_path(name)), example(name)
     da, db = a.helicopter.to_dict(), b.helicopter.to_dict()
     assert da.keys() == db.keys()
     for key in da:

@@ -94,10 +94,10 @@ def test_every_result_carries_a_status_with_success_and_message():
 
 def test_a_result_instance_has_the_declared_types():
     """Oracle: habit 3, on instances (the annotations above are only promises)."""
-    from groundres import Status, get_example, polynomial_cycles
+    from groundres import Status, example, polynomial_cycles
     from groundres.numerics.spectra import envelope
 
-    ex = get_example("tongue1984")
+    ex = example("tongue1984")
     for res in (polynomial_cycles(ex.model, 2.0), envelope([0.0, 1.0], [0.0, 0.0])):
         assert isinstance(res.status, Status)
         assert type(res.success) is bool and isinstance(res.message, str)

@@ -15,10 +15,10 @@ finish and resume after an interruption.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from groundres import get_example
+from groundres import example
 from groundres.studies import dask_client, make_spec, run_sweep
 
-spec = make_spec(get_example("tongue1984"), "lco", omega=np.linspace(0.5, 8.0, 60),
+spec = make_spec(example("tongue1984"), "lco", omega=np.linspace(0.5, 8.0, 60),
                  grid={"nb": [0.036, 0.037, 0.04]})
 with dask_client(workers=2, processes=False) as client:
     res = run_sweep(spec, client=client)

@@ -10,10 +10,10 @@ multiblade equations are periodic. Identical blades give the same bands for
 every blade, so only blade 1 is computed.
 """
 
-from groundres import get_example, rad_s_to_rpm
+from groundres import example, rad_s_to_rpm
 from groundres.linear.design import failed_damper_study
 
-ex = get_example("hammond1974")
+ex = example("hammond1974")
 study = failed_damper_study(ex.ground, *ex.speed_range)
 
 print(f"rotor speeds {rad_s_to_rpm(ex.speed_range[0]):.0f}-"

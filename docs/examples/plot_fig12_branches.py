@@ -13,11 +13,11 @@ right branch moves towards the left one, which it joins at ``nb~ = 0.0365``.
 
 import matplotlib.pyplot as plt
 
-from groundres import get_example
+from groundres import example
 from groundres.nonlinear import branch_diagram
 from groundres.plots.lco import branches_plot
 
-model = get_example("tongue1984").model
+model = example("tongue1984").paper
 omega_range = (0.5, 8.0)
 
 fig, ax = plt.subplots(figsize=(7.2, 4.8))

@@ -12,11 +12,11 @@ draws the fixed- and rotating-frame frequencies and the growth rates.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from groundres import get_example
+from groundres import example
 from groundres.linear import modal_response
 from groundres.plots.linear import coleman_figure
 
-ex = get_example("hammond1974")
+ex = example("hammond1974")
 speeds = np.linspace(*ex.speed_range, 200)  # rotor speeds, rad/s
 resp = modal_response(ex.ground, speeds)
 

@@ -13,7 +13,7 @@ import sys
 import numpy as np
 import pytest
 
-from groundres import PaperForm, get_example
+from groundres import PaperForm, example
 from groundres.cli import main
 from groundres.linear import floquet_bands
 from groundres.linear import unstable_bands
@@ -65,7 +65,7 @@ def test_example_with_helicopter_reports_rpm(capsys):
     data = _json(capsys, ["linear", "--example", "hammond1974_x", "--omega", "1:2:20",
                           "--blade-damping", "0,0.1543450077,0.1543450077,0.1543450077",
                           "--json"])
-    heli = get_example("hammond1974_x").helicopter
+    heli = example("hammond1974_x").parameters
     assert len(data["unstable_bands"]) == 1
     low, high = data["unstable_bands"][0]
     rpm = data["unstable_bands_rpm"][0]
@@ -158,7 +158,7 @@ def test_floquet_plot_speed_axis_is_rpm_like_the_text():
     matplotlib.use("Agg")
     from groundres.linear import floquet_response
     from groundres.plots.linear import floquet_plot
-    failed = get_example("hammond1974_failed").ground
+    failed = example("hammond1974_failed")
     resp = floquet_response(failed, [25.0, 30.0])
     ax = floquet_plot(resp)
     np.testing.assert_allclose(ax.lines[0].get_xdata(), [25 * 30 / np.pi, 30 * 30 / np.pi],
@@ -178,7 +178,7 @@ def test_critical_branch_and_shapes_of_hammond1974(capsys):
     from groundres.linear.modes import state_matrix_of
     d = _json(capsys, ["linear", "--example", "hammond1974", "--rpm", "50:400:60", "--json"])
     e = d["eigen"]
-    ground = get_example("hammond1974").ground
+    ground = example("hammond1974")
     branch, modes = e["critical_branch"], e["modes"]
     for k, w in enumerate(d["speeds"]):
         s = np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(w)))

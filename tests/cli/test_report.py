@@ -12,7 +12,7 @@ import pytest
 
 import groundres.report.page as page
 from groundres.cli import main
-from groundres.model.examples import get_example
+from groundres.model.examples import example
 from groundres.model.units import rpm_to_rad_s
 
 
@@ -36,7 +36,7 @@ def test_lo_hi_n_sets_the_range_and_the_grid(recorded):
     assert main(["report", "--example", "hammond1974_x", "--rpm", "150:300:120",
                  "--out", out]) == 0
     (example, options), = calls
-    heli = get_example("hammond1974_x").helicopter
+    heli = example("hammond1974_x").parameters
     assert options["n_speeds"] == 120
     assert example.rpm_range == (150.0, 300.0)
     assert example.omega_range == pytest.approx(

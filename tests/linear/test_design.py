@@ -15,14 +15,14 @@ Oracles
 import numpy as np
 import pytest
 
-from groundres import get_example
+from groundres import example
 from groundres.linear.bands import unstable_bands
 from groundres.linear.design import stability_margin
 from groundres.linear.floquet_modes import fixed_frame_exponents
 from groundres.linear.modes import state_matrix_of
 
-EX = get_example("hammond1974")
-G = EX.ground
+EX = example("hammond1974")
+G = EX
 LO, HI = EX.speed_range
 
 
@@ -48,7 +48,7 @@ def test_margin_refined_to_the_true_minimum():
 @pytest.mark.parametrize("n_blades, w", [(3, 20.0), (4, 7.0), (4, 30.0)])
 def test_fixed_frame_exponents_are_the_multiblade_roots(n_blades, w):
     blade = G.rotor.blades[0]
-    from groundres.model.ground import Rotor
+    from groundres.model.components import Rotor
     ground = G.with_rotor(Rotor.identical(n_blades, blade))
     lam = fixed_frame_exponents(ground, w)
     ref = _multiblade_roots(ground, w)

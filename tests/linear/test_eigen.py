@@ -30,9 +30,10 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.optimize import linear_sum_assignment
 
-from groundres import ModelError, PaperForm, state_matrix
+from groundres import ModelError, PaperForm
+from groundres.model.multiblade import state_matrix
 from groundres.linear.eigen import MODE_LABELS, eigenvalues, max_real_part, stability_map
-from groundres.linear import linear_response
+from groundres.linear.bands import linear_response
 from groundres.linear.bands import unstable_bands
 
 MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
@@ -99,13 +100,13 @@ def test_undamped_spectrum_is_symmetric(eps, nu0, pb0, w):
 
 @pytest.mark.parametrize("model", [MODEL, LIGHT, LIGHT.with_(pb0=0.5)])
 def test_band_edges_are_sign_changes_to_1e_9(model):
-    bands = unstable_bands(model, 0.3, 6.0)
+    bands = unstable_bands(model, 0.3, 6.0, method="polynomial")
     assert bands
     for band in bands:
         for edge, inside in ((band.low, +1), (band.high, -1)):
             assert max_real_part(model, edge - inside * 1e-9) < 0 < \
                 max_real_part(model, edge + inside * 1e-9)
-    coarse = unstable_bands(model, 0.3, 6.0, n_grid=37)
+    coarse = unstable_bands(model, 0.3, 6.0, n_grid=37, method="polynomial")
     assert len(coarse) == len(bands)
     for a, b in zip(coarse, bands):
         assert abs(a.low - b.low) < 1e-10 and abs(a.high - b.high) < 1e-10
@@ -113,19 +114,19 @@ def test_band_edges_are_sign_changes_to_1e_9(model):
 
 def test_narrow_band_between_grid_points_is_found():
     model = PaperForm(epsilon=0.001, nu0=0.3, n0=0.01, nb=0.01)
-    fine = unstable_bands(model, 0.5, 3.0)
+    fine = unstable_bands(model, 0.5, 3.0, method="polynomial")
     assert len(fine) == 1 and fine[0].high - fine[0].low < 0.1
-    coarse = unstable_bands(model, 0.5, 3.0, n_grid=5)      # spacing 0.625
+    coarse = unstable_bands(model, 0.5, 3.0, n_grid=5, method="polynomial")      # spacing 0.625
     assert len(coarse) == 1
     assert abs(coarse[0].low - fine[0].low) < 1e-10
     assert abs(coarse[0].high - fine[0].high) < 1e-10
 
 
 def test_band_cut_by_range_is_flagged_open():
-    full = unstable_bands(MODEL, 0.3, 6.0)[0]
+    full = unstable_bands(MODEL, 0.3, 6.0, method="polynomial")[0]
     mid = 0.5 * (full.low + full.high)
-    left = unstable_bands(MODEL, mid, 6.0)
-    right = unstable_bands(MODEL, 0.3, mid)
+    left = unstable_bands(MODEL, mid, 6.0, method="polynomial")
+    right = unstable_bands(MODEL, 0.3, mid, method="polynomial")
     assert left[0].open_low and not left[0].open_high
     assert left[0].low == mid and abs(left[0].high - full.high) < 1e-10
     assert right[0].open_high and not right[0].open_low
@@ -141,7 +142,7 @@ def test_response_consistent_with_bands_and_labels():
     ``s^2 + 2 nb s + omega_b^2`` (an independent closed form), to 1e-10."""
     w = np.linspace(0.3, 6.0, 120)
     resp = linear_response(MODEL, w)
-    bands = unstable_bands(MODEL, 0.3, 6.0)
+    bands = unstable_bands(MODEL, 0.3, 6.0, method="polynomial")
     inside = np.zeros(w.size, bool)
     for b in bands:
         inside |= (w > b.low) & (w < b.high)
@@ -182,7 +183,7 @@ def test_stability_map_matches_bands():
     nbs = np.array([0.02, 0.05, 0.2])
     smap = stability_map(LIGHT, omega, nbs)
     for i, nb in enumerate(nbs):
-        bands = unstable_bands(LIGHT.with_(nb=nb), 0.3, 4.0)
+        bands = unstable_bands(LIGHT.with_(nb=nb), 0.3, 4.0, method="polynomial")
         inside = np.zeros(omega.size, bool)
         for b in bands:
             inside |= (omega > b.low) & (omega < b.high)
@@ -192,11 +193,12 @@ def test_stability_map_matches_bands():
 
 def test_bad_input():
     with pytest.raises(ModelError, match="lo < hi"):
-        unstable_bands(MODEL, 2.0, 1.0)
-    with pytest.raises(ModelError, match="omega lower end must be in"):
-        unstable_bands(MODEL, -1.0, 1.0)
+        unstable_bands(MODEL, 2.0, 1.0, method="polynomial")
+    with pytest.raises(ModelError, match="lo must be in"):
+        unstable_bands(MODEL, -1.0, 1.0, method="polynomial")
     with pytest.raises(ModelError, match="identical blades"):
-        linear_response(MODEL.with_(blade_damping=(0.0, 0.04, 0.04, 0.04)), [1.0])
+        linear_response(MODEL.with_(blade_damping=(0.0, 0.04, 0.04, 0.04)), [1.0],
+                        method="multiblade")
     with pytest.raises(ModelError, match="omega must be finite"):
         linear_response(MODEL, [1.0, float("nan")])
     with pytest.raises(ModelError, match=r"nb\[1\] must be in"):

@@ -32,8 +32,9 @@ from hypothesis import assume, given, settings, strategies as st
 from scipy.integrate import solve_ivp
 from scipy.optimize import linear_sum_assignment
 
-from groundres import ModelError, PaperForm, get_example
-from groundres.linear import damper_degradation, floquet_bands
+from groundres import ModelError, PaperForm
+from groundres import example
+from groundres.linear.design import failed_damper_study
 from groundres.linear.floquet import floquet_response, monodromy, state_matrix_periodic, trace_integral
 from groundres.linear.eigen import eigenvalues
 from groundres.linear.bands import unstable_bands
@@ -52,7 +53,7 @@ def _reference_real_parts(model, w):
        st.floats(0.0, 0.2), st.floats(0.0, 0.8), st.floats(0.2, 5.0))
 def test_identical_blades_match_multiblade(n, eps, nu0, n0, nb, pb0, w):
     model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, n_blades=n)
-    got = np.sort(floquet_response(model, [w]).exponents_real[0])
+    got = np.sort(floquet_response(model, [w]).growth_rate[0])
     assert np.abs(got - _reference_real_parts(model, w)).max() < 1e-9
 
 
@@ -142,22 +143,22 @@ def test_rk8_convergence_order():
 
 @pytest.mark.parametrize("n_grid", [40, 57])
 def test_floquet_bands_reproduce_the_polynomial_bands(n_grid):
-    ex = get_example("tongue1984")
-    lo, hi = ex.omega_range
-    exact = unstable_bands(ex.model, lo, hi).as_lists()          # Eqs. 7-9 polynomial
-    floq = floquet_bands(ex.model, lo, hi, n_grid=n_grid).as_lists()
+    ex = example("tongue1984")
+    lo, hi = ex.speed_range
+    exact = unstable_bands(ex.paper, lo, hi, method="polynomial").as_lists()   # Eqs. 7-9
+    floq = unstable_bands(ex.paper, lo, hi, n_grid=n_grid, method="floquet").as_lists()
     assert len(floq) == len(exact) == 1
     np.testing.assert_allclose(floq, exact, rtol=1e-10, atol=0)
 
 
 def test_failed_damper_destabilises_hammond():
-    ex = get_example("hammond1974_x")
-    model = ex.model
-    lo, hi = ex.omega_range
+    ex = example("hammond1974_x")
+    model = ex.paper
+    lo, hi = ex.to_omega(ex.speed_range)
     assert unstable_bands(model, lo, hi) == []
-    assert floquet_bands(model, lo, hi, n_grid=30) == []
+    assert unstable_bands(model, lo, hi, n_grid=30, method="floquet") == []
     failed = model.with_(blade_damping=(0.0,) + (model.nb,) * 3)
-    bands = floquet_bands(failed, lo, hi, n_grid=30)
+    bands = unstable_bands(failed, lo, hi, n_grid=30, method="floquet")
     assert len(bands) == 1 and 0.2 < bands[0].high - bands[0].low < 0.5
     assert bands[0].peak_growth > 0
 
@@ -166,27 +167,29 @@ def test_failed_damper_widens_light_damping_band():
     lo, hi = 0.5, 3.0
     base = unstable_bands(LIGHT, lo, hi)
     width = lambda bands: sum(b.high - b.low for b in bands)  # noqa: E731
-    iso = floquet_bands(LIGHT, lo, hi, n_grid=30)
+    iso = unstable_bands(LIGHT, lo, hi, n_grid=30, method="floquet")
     assert len(iso) == 1 and abs(iso[0].low - base[0].low) < 1e-8 \
         and abs(iso[0].high - base[0].high) < 1e-8
-    study = damper_degradation(LIGHT, [1.0, 0.5, 0.25, 0.0], lo, hi, n_grid=30)
+    study = failed_damper_study(LIGHT, lo, hi, fractions=[1.0, 0.5, 0.25, 0.0], n_grid=30)
+    widths = np.array([c["width"] for c in study.cases])
+    peaks = np.array([c["peak_growth"] for c in study.cases])
     # measured: widths 0.187, 0.241, 0.261, 0.308 and peak growth 0.0056 .. 0.028
-    assert abs(study.width[0] - width(base)) < 1e-8
-    assert np.all(np.diff(study.width) > 0) and np.all(np.diff(study.peak_growth) > 0)
-    assert abs(study.peak_growth[0] - base[0].peak_growth) < 1e-9
-    assert len(study.to_dict()["bands"]) == 4
+    assert abs(widths[0] - width(base)) < 1e-8
+    assert np.all(np.diff(widths) > 0) and np.all(np.diff(peaks) > 0)
+    assert abs(peaks[0] - base[0].peak_growth) < 1e-9
+    assert len(study.cases) == 4
 
 
 def test_two_bladed_rotor_differs_from_multiblade():
     two = LIGHT.with_(n_blades=2)
-    bands2 = floquet_bands(two, 0.5, 3.0, n_grid=40)
+    bands2 = unstable_bands(two, 0.5, 3.0, n_grid=40, method="floquet")
     bands4 = unstable_bands(LIGHT, 0.5, 3.0)
     assert bands2 and bands4
     assert all(abs(a.low - bands4[0].low) > 0.1 for a in bands2)
     # the multiblade prediction would be wrong pointwise too
     w = 0.5 * (bands2[0].low + bands2[0].high)
     resp = floquet_response(two, [w])
-    assert resp.max_real[0] > 0 > eigenvalues(LIGHT, w).real.max()
+    assert resp.critical.real[0] > 0 > eigenvalues(LIGHT, w).real.max()
 
 
 def test_bad_input():
@@ -195,12 +198,12 @@ def test_bad_input():
     with pytest.raises(ModelError, match="omega must be finite"):
         floquet_response(LIGHT, [float("inf")])
     with pytest.raises(ModelError, match="lo < hi"):
-        floquet_bands(LIGHT, 2.0, 2.0)
+        unstable_bands(LIGHT, 2.0, 2.0, method="floquet")
     with pytest.raises(ModelError, match=r"fractions\[0\] must be in \[0, 1\]"):
-        damper_degradation(LIGHT, [1.5], 0.5, 3.0)
+        failed_damper_study(LIGHT, 0.5, 3.0, fractions=[1.5])
     resp = floquet_response(LIGHT, [1.0, 2.0])
     assert resp.to_dict()["steps"][0] >= 16
-    assert np.allclose(resp.exponents.real, resp.exponents_real)
-    assert np.allclose(np.exp(resp.exponents * 2 * np.pi / resp.omega[:, None]),
+    assert np.allclose(resp.eigenvalues.real, resp.growth_rate)
+    assert np.allclose(np.exp(resp.eigenvalues * 2 * np.pi / resp.speeds[:, None]),
                        resp.multipliers)
     assert len(resp.to_dataframe()) == 2 * 10

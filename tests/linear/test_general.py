@@ -29,9 +29,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from groundres import PaperForm, get_example
+from groundres import PaperForm
+from groundres import example
 from groundres.linear.deutsch import deutsch_product, resonance_speed
-from groundres.linear import floquet_bands
 from groundres.linear.floquet import floquet_response, monodromy, trace_integral
 from groundres.linear.bands import unstable_bands
 from groundres.linear.design import (failed_damper_study, stabilising_damping,
@@ -39,10 +39,9 @@ from groundres.linear.design import (failed_damper_study, stabilising_damping,
 from groundres.linear.modes import modal_response
 from groundres.model.components import Fuselage
 from groundres.model.ground import GroundModel
-from groundres.model import from_rotorcraft
 from groundres.model.units import rad_s_to_rpm
 
-HAMMOND = get_example("hammond1974").ground
+HAMMOND = example("hammond1974")
 
 
 def _roll_model():
@@ -57,7 +56,7 @@ def _roll_model():
 def test_floquet_equals_multiblade_for_identical_blades(model):
     for w in (8.0, 24.0, 40.0):
         mb = np.sort(np.linalg.eigvals(_state(model, w)).real)
-        fl = np.sort(floquet_response(model, [w]).exponents_real[0])
+        fl = np.sort(floquet_response(model, [w]).growth_rate[0])
         assert np.abs(mb - fl).max() < 1e-8 * np.abs(mb).max()
 
 
@@ -78,19 +77,19 @@ def test_liouville_on_a_dissimilar_xy_rotor():
 
 def test_paper_model_through_the_general_one():
     """Special case: every band of the paper's model equal through the general assembly."""
-    for model in (get_example("tongue1984").model,
+    for model in (example("tongue1984").paper,
                   PaperForm(epsilon=0.02, nu0=0.3, n0=0.05, nb=0.05, pb0=0.5)):
         paper = unstable_bands(model, 0.3, 6.0)
         general = unstable_bands(GroundModel.from_paper(model), 0.3, 6.0)
         assert len(paper) == len(general) > 0
         for a, b in zip(paper, general):
             assert abs(a.low - b.low) < 1e-10 and abs(a.high - b.high) < 1e-10
-    ex = get_example("hammond1974_x")
-    heli = ex.helicopter
-    failed = ex.model.with_(blade_damping=(0.0,) + (ex.model.nb,) * 3)
-    nondim = floquet_bands(failed, *ex.omega_range, xtol=1e-12)
-    si = ex.ground.with_rotor(ex.ground.rotor.with_blade(0, lag_damper=0.0))
-    dim = floquet_bands(si, *ex.speed_range, xtol=1e-12)
+    ex = example("hammond1974_x")
+    heli = ex.parameters
+    failed = ex.paper.with_(blade_damping=(0.0,) + (ex.paper.nb,) * 3)
+    nondim = unstable_bands(failed, *ex.to_omega(ex.speed_range), xtol=1e-12, method="floquet")
+    si = ex.with_rotor(ex.rotor.with_blade(0, lag_damper=0.0))
+    dim = unstable_bands(si, *ex.speed_range, xtol=1e-12, method="floquet")
     assert len(nondim) == len(dim) == 1
     np.testing.assert_allclose(heli.omega_rad_s(np.array(nondim[0].as_list())),
                                dim[0].as_list(), rtol=1e-8)
@@ -134,7 +133,7 @@ def _direct_monodromy(model, w):
 def test_failed_damper_band_edges_by_independent_integration():
     failed = HAMMOND.with_rotor(HAMMOND.rotor.with_blade(0, lag_damper=0.0))
     lo, hi = (float(x) for x in (rad_s_to_rpm(0) + 50 * np.pi / 30, 400 * np.pi / 30))
-    (band,) = floquet_bands(failed, lo, hi, xtol=1e-10)
+    (band,) = unstable_bands(failed, lo, hi, xtol=1e-10, method="floquet")
     assert 200 < float(rad_s_to_rpm(band.low)) < float(rad_s_to_rpm(band.high)) < 320
     for edge in (band.low, band.high):
         mu = np.abs(np.linalg.eigvals(_direct_monodromy(failed, edge))).max()

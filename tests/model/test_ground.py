@@ -19,7 +19,9 @@ Oracles (each independent of what it checks):
 import numpy as np
 import pytest
 
-from groundres import ModelError, PaperForm, get_example, mck
+from groundres import ModelError, PaperForm
+from groundres import example
+from groundres.model.multiblade import mck
 from groundres.model.components import Blade, Fuselage, Rotor
 from groundres.model.ground import GroundModel
 from groundres.model import from_rotorcraft
@@ -167,9 +169,9 @@ def test_bad_models_are_refused_with_reasons():
 def test_hammond_examples_hold_the_published_values():
     """Hammond (1974): M_x 8026.6, M_y 3283.6 kg without blades; K 1240481.8 N/m both;
     C_x 51078.7, C_y 25539.3 N s/m; four blades of 94.9 kg."""
-    g = get_example("hammond1974").ground
+    g = example("hammond1974")
     np.testing.assert_allclose(np.diag(g.fuselage.mass), [8026.6, 3283.6])
     np.testing.assert_allclose(np.diag(g.fuselage.stiffness), [1240481.8, 1240481.8])
     np.testing.assert_allclose(np.diag(g.fuselage.damping), [51078.7, 25539.3])
     np.testing.assert_allclose(np.diag(g.body_mass), [8026.6 + 4 * 94.9, 3283.6 + 4 * 94.9])
-    assert get_example("hammond1974_x").ground.fuselage.names == ("x",)
+    assert example("hammond1974_x").fuselage.names == ("x",)

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from groundres import (Helicopter, ModelError, PaperForm, characteristic_poly,
-                       determinant, get_example, state_matrix)
+from groundres import Helicopter, ModelError, PaperForm
+from groundres.model.multiblade import characteristic_poly, determinant, state_matrix
+from groundres import example
 from groundres.model.units import blade_lag_angles
 
 
@@ -52,14 +53,14 @@ def test_a_y_or_height_value_without_its_direction_is_refused(changes, fragment)
     model file (it used to be dropped, or the y stiffness taken from x)."""
     import dataclasses
 
-    heli = get_example("hammond1974_x").helicopter
+    heli = example("hammond1974_x").parameters
     with pytest.raises(ModelError, match=fragment):
         dataclasses.replace(heli, **changes)
 
 
 def test_hammond_groups_by_hand():
     """Hammond (1974) data; groups computed from the nomenclature definitions."""
-    heli = get_example("hammond1974_x").helicopter
+    heli = example("hammond1974_x").parameters
     M = 8026.6 + 4 * 94.9
     assert heli.total_mass == pytest.approx(M)
     assert heli.p0 == pytest.approx(math.sqrt(1_240_481.8 / M))

@@ -30,11 +30,12 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy.optimize import fsolve
 
-from groundres import ModelError, PaperForm, state_matrix
-from groundres import numerics as K
+from groundres import ModelError, PaperForm
+from groundres.model.multiblade import state_matrix
+from groundres.numerics import polynomials as K
 from groundres.model.dampers import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
 from groundres.model.damper_law import DamperLaw
-from groundres.nonlinear import equivalent_damping
+
 from groundres.nonlinear.polynomial import frequency_polynomial, lag_amplitude, polynomial_response, polynomial_cycles
 from groundres.nonlinear.residual import lco_jacobian, lco_residual, newton_lco, residual_scale
 from groundres.model.multiblade import affine_characteristic, mck
@@ -173,7 +174,7 @@ def test_growth_slope_against_state_matrix_eigenvalues(params):
     for w, a, x, slope, other in zip(r.omega, r.frequency, r.amplitude, r.growth_slope,
                                      r.other_max_real):
         dx = 1e-5 * x
-        c_of = lambda xx: 2 * model.n0 + float(equivalent_damping(model.damper, a * xx))
+        c_of = lambda xx: 2 * model.n0 + float(model.damper.equivalent_damping(a * xx))
         lam0 = _critical_eigenvalue(model, w, c_of(x), a)
         assert abs(lam0 - 1j * a) < 1e-9 * (1 + a)            # the cycle is neutral
         fd = (_critical_eigenvalue(model, w, c_of(x + dx), a).real
@@ -224,10 +225,10 @@ def _triple_region_labels(model, speeds):
 
 @pytest.mark.parametrize("source", ["tongue1984", "searched"])
 def test_triple_valued_region_is_stable_unstable_stable(source):
-    from groundres import get_example
+    from groundres import example
 
     if source == "tongue1984":
-        model = get_example("tongue1984").model.with_(nb=0.04)
+        model = example("tongue1984").paper.with_(nb=0.04)
         labels = _triple_region_labels(model, np.linspace(0.5, 8.0, 600))
         if not labels:
             pytest.skip("the current tongue1984 set has no triple-valued region at nb = 0.04")

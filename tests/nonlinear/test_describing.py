@@ -1,7 +1,8 @@
-"""Describing functions and their inversion.
+"""Describing functions and their inversion: each law's own (closed forms) against the
+base class's numeric fallback.
 
 Oracles:
-- Closed forms derived by hand (module docstring of ``groundres.nonlinear.describing``):
+- Closed forms derived by hand (module docstring of ``groundres.model.dampers``):
   Eq. (24) of Tongue (1984) for ``v|v|`` (``8/(3 pi)``), ``4 f / (pi V)`` for
   Coulomb friction, the Gamma-function power law, the saturation-type form of
   the relief valve; against the numeric quadrature over the period, for random
@@ -25,8 +26,26 @@ from scipy.integrate import quad
 from groundres import ModelError
 from groundres.model.dampers import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
 from groundres.model.damper_law import DamperLaw
-from groundres.nonlinear import equivalent_damping, equivalent_damping_derivative, velocity_amplitudes
-from groundres.model.damper_law import numeric_equivalent_damping
+from groundres.model.damper_law import numeric_equivalent_damping as _numeric
+
+
+def equivalent_damping(law, v):
+    return law.equivalent_damping(v)
+
+
+def equivalent_damping_derivative(law, v):
+    return law.equivalent_damping_derivative(v)
+
+
+def velocity_amplitudes(law, c_eq):
+    return law.velocity_amplitudes(c_eq)
+
+
+def numeric_equivalent_damping(law, v):
+    """The base class's quadrature (what a law without a closed form gets)."""
+    if isinstance(law, DamperLaw):
+        return _numeric(law.force, v, law.kinks)
+    return _numeric(law, v)
 
 pos = st.floats(0.05, 20.0)
 vel = st.floats(1e-3, 1e3)

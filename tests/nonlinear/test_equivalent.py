@@ -21,7 +21,7 @@ from groundres.nonlinear.equivalent import equivalent_coefficients, equivalent_c
 
 @pytest.fixture(scope="module")
 def tongue():
-    return load_model(shipped_model_path("tongue1984")).model
+    return load_model(shipped_model_path("tongue1984")).paper
 
 
 @pytest.mark.parametrize("omega", [1.2, 5.0])

@@ -25,10 +25,9 @@ import math
 import numpy as np
 import pytest
 
-import groundres.io as gio
+from groundres.io.reader import example
 from groundres.linear.bands import unstable_bands
-from groundres.model.examples import get_example
-from groundres.model.ground import from_rotorcraft
+from groundres.model.ground import GroundModel
 from groundres.model.units import rpm_to_rad_s
 from groundres.nonlinear.polynomial_branches import branch_diagram
 from groundres.nonlinear.polynomial import polynomial_cycles
@@ -40,13 +39,13 @@ from groundres.status import Status
 
 @pytest.fixture(scope="module")
 def paper():
-    rc = gio.load_model(gio.shipped_model_path("tongue1984")).model
+    rc = example("tongue1984").paper
     return rc, equivalent_branches(GroundModel.from_paper(rc), 0.5, 8.0, n_seeds=7, n_scan=100), branch_diagram(rc, (0.5, 8.0))
 
 
 @pytest.fixture(scope="module")
 def hammond():
-    g = get_example("hammond1974_hydraulic").ground
+    g = example("hammond1974_hydraulic")
     lo, hi = float(rpm_to_rad_s(100.0)), float(rpm_to_rad_s(340.0))
     return g, equivalent_branches(g, lo, hi, n_seeds=5, n_scan=100)
 

@@ -1,28 +1,29 @@
-"""The jumps of Fig. 10 (``groundres.nonlinear.hysteresis``) against an independent method.
+"""The jumps of Fig. 10 (the ``jumps`` of ``groundres.nonlinear.branches.branches``) against an independent method.
 
 Oracle: a slow walk of the rotor speed over a fine grid, up and down, each starting on
 the smallest and on the largest state, following whichever attainable state (a stable limit cycle from the
 enumeration, or rest where the zero solution is linearly stable) is nearest to the
 current one; a jump is where that state disappears. It uses no continuation, no fold
-location and no band edge, so it cannot share a mistake with ``hysteresis``, which
+location and no band edge, so it cannot share a mistake with ``jumps``, which
 works from the traced branches and the linear bands. Tolerance: the walk places a
-jump within two grid steps; every jump of ``hysteresis`` must be met by a walk in the
-same direction and every walked jump must be one of ``hysteresis``; the direct enumeration at +-1e-4 of each fold jump must show
+jump within two grid steps; every jump of ``jumps`` must be met by a walk in the
+same direction and every walked jump must be one of ``jumps``; the direct enumeration at +-1e-4 of each fold jump must show
 the stable cycle on the side the speed comes from only.
 """
 
 import numpy as np
 
-from groundres import get_example
-from groundres.linear import linear_response
-from groundres.nonlinear import hysteresis
+from groundres import example
+from groundres.linear.modes import modal_response
+from groundres.model.ground import GroundModel
+from groundres.nonlinear.branches import branches
 from groundres.nonlinear.polynomial import polynomial_response, polynomial_cycles
 
 
 def walk(model, grid):
     """``(direction, omega)`` of every jump met walking the grid up and down."""
     lco = polynomial_response(model, grid)
-    growth = linear_response(model, grid).critical.real
+    growth = modal_response(model, grid).critical.real
     states = []
     for i in range(grid.size):
         sel = (lco.speed_index == i) & lco.stable
@@ -53,19 +54,19 @@ def _check(model, omega_range, n=1500):
     grid = np.linspace(*omega_range, n)
     step = grid[1] - grid[0]
     walked = walk(model, grid)
-    jumps = hysteresis(model, omega_range).jumps
+    jumps = branches(GroundModel.from_paper(model), *omega_range).jumps
     assert jumps
     for j in jumps:
         way = "up" if j.direction == "increasing" else "down"
-        assert any(d == way and abs(w - j.omega) < 2 * step for d, w in walked), (j, walked)
+        assert any(d == way and abs(w - j.speed) < 2 * step for d, w in walked), (j, walked)
     for d, w in walked:
         assert any(d == ("up" if j.direction == "increasing" else "down")
-                   and abs(w - j.omega) < 2 * step for j in jumps), ((d, w), jumps)
+                   and abs(w - j.speed) < 2 * step for j in jumps), ((d, w), jumps)
     return jumps
 
 
 def test_fold_jumps_of_the_paper_set_match_the_walk_and_the_enumeration():
-    model = get_example("tongue1984").model
+    model = example("tongue1984").paper
     jumps = _check(model, (0.5, 8.0))
     for j in jumps:
         amp = j.from_amplitude
@@ -74,12 +75,12 @@ def test_fold_jumps_of_the_paper_set_match_the_walk_and_the_enumeration():
             return [c for c in polynomial_cycles(model, w).cycles
                     if c.stable and abs(c.amplitude - amp) < 0.2 * amp + 0.01]
         side = -1 if j.direction == "increasing" else 1
-        assert near(j.omega + side * 1e-4), j
-        assert not near(j.omega - side * 1e-4), j
+        assert near(j.speed + side * 1e-4), j
+        assert not near(j.speed - side * 1e-4), j
 
 
 def test_band_edge_jumps_of_a_weakly_damped_hammond_match_the_walk():
-    ex = get_example("hammond1974_x")
-    model = ex.model.with_(nb=0.01, n0=0.02)
-    jumps = _check(model, ex.omega_range)
+    ex = example("hammond1974_x")
+    model = ex.paper.with_(nb=0.01, n0=0.02)
+    jumps = _check(model, tuple(ex.to_omega(ex.speed_range)))
     assert any(j.from_amplitude == 0.0 for j in jumps)

@@ -10,7 +10,7 @@ nothing is unstable and the speeds are equally spaced.
 import numpy as np
 import pytest
 
-from groundres import get_example
+from groundres import example
 from groundres.errors import ModelError
 from groundres.linear.bands import unstable_bands
 from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s
@@ -19,9 +19,9 @@ from groundres.nonlinear.speed_choice import cycle_speeds
 
 @pytest.fixture(scope="module")
 def failed():
-    ex = get_example("hammond1974_failed")
+    ex = example("hammond1974_failed")
     lo, hi = ex.speed_range
-    return ex.ground, lo, hi, unstable_bands(ex.ground, lo, hi)
+    return ex, lo, hi, unstable_bands(ex, lo, hi)
 
 
 def test_speeds_inside_the_band_and_just_outside_each_edge(failed):

@@ -22,7 +22,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from groundres import characteristic_poly, get_example
+from groundres import characteristic_poly, example
 from groundres.cli import main
 from groundres.nonlinear import polynomial_cycles, polynomial_response
 from groundres.model import blade_lag_angles
@@ -37,12 +37,12 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 @pytest.fixture(scope="module")
 def tongue(tmp_path_factory):
     out = tmp_path_factory.mktemp("rep") / "tongue.html"
-    return out, write_report(get_example("tongue1984"), out, **QUICK)
+    return out, write_report(example("tongue1984"), out, **QUICK)
 
 
 @pytest.fixture(scope="module")
 def hammond():
-    return build_report(get_example("hammond1974_x"), figures=False, **QUICK)
+    return build_report(example("hammond1974_x"), figures=False, **QUICK)
 
 
 def test_every_section_ran(tongue, hammond):
@@ -57,7 +57,7 @@ def test_junction_in_the_paper_interval(tongue):
 
 
 def test_band_edges_against_polynomial_roots(tongue):
-    ex = get_example("tongue1984")
+    ex = example("tongue1984")
     grid = np.linspace(*ex.omega_range, 3001)
     growth = np.array([np.roots(characteristic_poly(ex.model, w)[::-1]).real.max()
                        for w in grid])
@@ -68,7 +68,7 @@ def test_band_edges_against_polynomial_roots(tongue):
 
 
 def test_dimensional_units_against_independent_conversions():
-    ex = get_example("hammond1974_x")
+    ex = example("hammond1974_x")
     model = ex.model.with_(nb=0.01, n0=0.02)        # damper degraded: cycles exist
     u = Units(ex.helicopter)
     lco = polynomial_response(model, np.linspace(1.0, 3.0, 20))
@@ -91,7 +91,7 @@ def test_dimensional_page_has_si_units(hammond):
     page = hammond.html
     for fragment in ("50 to 400 rpm", "N m s/rad", "rad/s", "1/m"):
         assert fragment in page
-    nondim = build_report(get_example("tongue1984"), figures=False, sections=["model"]).html
+    nondim = build_report(example("tongue1984"), figures=False, sections=["model"]).html
     assert "This model is nondimensional" in nondim
 
 
@@ -102,7 +102,7 @@ def test_a_failed_section_is_said_on_the_page_and_the_rest_is_kept(monkeypatch):
         raise RuntimeError("solver exploded")
     sections = tuple((k, t, broken if k == "junction" else b) for k, t, b in page.SECTIONS)
     monkeypatch.setattr(page, "SECTIONS", sections)
-    rep = page.build_report(get_example("tongue1984"), figures=False,
+    rep = page.build_report(example("tongue1984"), figures=False,
                             sections=["model", "junction"])
     assert rep.sections == {"model": Status.SUCCESS, "junction": Status.FAILED}
     assert rep.status is Status.FAILED and not rep.success
@@ -195,7 +195,7 @@ def test_dissimilar_rotor_uses_floquet_and_says_what_does_not_apply(tmp_path):
     ex_scale = ex.helicopter.p0
     assert floquet_max_real(ex.model, lo / ex_scale + 1e-4) > 0 > floquet_max_real(
         ex.model, lo / ex_scale - 1e-4)
-    intact = build_report(get_example("hammond1974_x"), figures=False, sections=["linear"],
+    intact = build_report(example("hammond1974_x"), figures=False, sections=["linear"],
                           **QUICK)
     assert intact.summary["linear"]["bands"] == []
     assert "<td>none (nominal)</td><td class=\"num\">100 %</td><td>stable</td>" in intact.html

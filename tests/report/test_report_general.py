@@ -22,7 +22,7 @@ import pytest
 from groundres.cli import main
 from groundres.errors import ModelError
 from groundres.io import load_model, shipped_model_path
-from groundres.model.examples import Example, get_example
+from groundres.model.examples import Example, example
 from groundres.model.units import rpm_to_rad_s
 from groundres.report import build_report, write_report
 from groundres.report import nonlinear_general
@@ -33,7 +33,7 @@ FAST = dict(n_speeds=100, df_speeds=2, tau=600.0)
 
 @pytest.fixture(scope="module")
 def hydraulic():
-    return build_report(get_example("hammond1974_hydraulic"), sections=["lco", "junction"],
+    return build_report(example("hammond1974_hydraulic"), sections=["lco", "junction"],
                         **FAST)
 
 
@@ -47,7 +47,7 @@ def test_general_lco_section_and_its_cycles_against_simulation(hydraulic):
     for c in lco["cycles"]:                 # supercritical: cycles only where rest is unstable
         assert any(lo <= c["speed"] <= hi for lo, hi in lco["bands"]), c["rpm"]
     top = lco["largest_stable"]
-    sim = simulate_ground(get_example("hammond1974_hydraulic").ground, top["speed"])
+    sim = simulate_ground(example("hammond1974_hydraulic"), top["speed"])
     assert sim.status.code == "periodic"
     for k in ("x", "y"):
         assert sim.amplitudes[k] == pytest.approx(top["body_amplitudes"][k], rel=0.03)
@@ -142,7 +142,7 @@ def test_spinup_and_reliability_when_the_file_asks(tmp_path):
 def test_a_linear_general_model_has_no_nonlinear_sections():
     from dataclasses import replace
 
-    ex = get_example("hammond1974")
+    ex = example("hammond1974")
     ex = replace(ex, helicopter=replace(ex.helicopter, hydraulic_coefficient=0.0),
                  general=None)
     assert ex.ground.elements == ()
@@ -163,7 +163,7 @@ def test_bad_report_table_and_out_fail_before_computing(tmp_path, monkeypatch):
         build_report(load_model(bad2), model_file=bad2)
     out = tmp_path / "missing" / "r.html"
     with pytest.raises(ModelError, match="does not exist"):
-        write_report(get_example("hammond1974_hydraulic"), out, sections=["lco"])
+        write_report(example("hammond1974_hydraulic"), out, sections=["lco"])
     assert not out.parent.exists()
     assert main(["report", "--example", "hammond1974_hydraulic", "--out", str(out)]) == 2
     assert not [p for p in os.listdir(tmp_path) if ".tmp-" in p]

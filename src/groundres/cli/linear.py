@@ -55,7 +55,7 @@ def _analyse(model, speeds, use_floquet):
     lo, hi = float(speeds[0]), float(speeds[-1])
     if use_floquet:
         response = floquet_response(model, speeds)
-        growth = response.max_real
+        growth = response.critical.real
         bands = unstable_bands(model, lo, hi, method="floquet",
                                n_grid=min(max(speeds.size, 20), 80)) if speeds.size > 1 else None
     else:

@@ -23,7 +23,8 @@ from ..numerics.intervals import bands_of
 from ..status import Status
 from ..validation import check_real
 
-__all__ = ["UnstableBands", "unstable_bands", "growth_rate", "METHODS", "method_for"]
+__all__ = ["UnstableBands", "unstable_bands", "growth_rate", "linear_response", "METHODS",
+           "method_for"]
 
 #: the linear methods
 METHODS = ("multiblade", "floquet", "polynomial")
@@ -62,6 +63,16 @@ class UnstableBands:
     def __getitem__(self, k):
         return self.bands[k]
 
+    def __eq__(self, other):
+        if isinstance(other, (list, tuple)):        # reads like the list of its bands
+            return list(self.bands) == list(other)
+        if not isinstance(other, UnstableBands):
+            return NotImplemented
+        return (self.speed_range, self.bands, self.method) == (other.speed_range,
+                                                              other.bands, other.method)
+
+    __hash__ = None
+
     def as_lists(self) -> list:
         """``[[low, high], ...]``."""
         return [b.as_list() for b in self.bands]
@@ -95,6 +106,7 @@ def method_for(model, method: str = "auto") -> str:
 
 def growth_rate(model, speed: float, *, method: str = "auto") -> float:
     """The largest real part of the model's linear roots at one speed (1/s, or 1/tau).
+
 
     For the Floquet method, the largest real part of the characteristic exponents.
     """
@@ -165,3 +177,23 @@ def unstable_bands(model, lo: float | None = None, hi: float | None = None, *,
         bands = paper_bands(g.paper, lo / g.scales.speed, hi / g.scales.speed,
                             n_grid=n_grid, xtol=xtol, noise=noise, scale=g.scales.speed)
     return UnstableBands(model=g, speed_range=(lo, hi), bands=tuple(bands), method=method)
+
+
+def linear_response(model, speeds, *, method: str = "auto"):
+    """The linear roots of ``model`` against rotor speed (a Coleman diagram), any model.
+
+    ``"multiblade"`` (identical blades, n >= 3): the eigenvalues of the multiblade
+    equations, each mode tracked by its shape (:func:`groundres.linear.modes.modal_response`);
+    ``"floquet"``: the characteristic exponents of the individual-blade equations
+    (:func:`groundres.linear.floquet.floquet_response`). ``speeds`` ascending, in the
+    model's unit. Returns a :class:`~groundres.linear.modes.LinearResponse`.
+    """
+    g = as_model(model)
+    method = method_for(g, method)
+    if method == "floquet":
+        from .floquet import floquet_response
+
+        return floquet_response(g, speeds)
+    from .modes import modal_response
+
+    return modal_response(g, speeds)

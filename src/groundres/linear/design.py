@@ -316,7 +316,7 @@ def stability_margin(model, speeds) -> StabilityMargin:
     def roots(w):
         return np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(float(w))))
 
-    best, speed = _refine(lambda w: _least_ratio(roots(w))[0], resp.omega, i, ratio[i, j])
+    best, speed = _refine(lambda w: _least_ratio(roots(w))[0], resp.speeds, i, ratio[i, j])
     at = roots(speed)
     return StabilityMargin(damping_ratio=best, speed=speed, mode=resp.labels[j],
                            growth_rate=float(at[_least_ratio(at)[1]].real))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..validation import check_speeds
+from ..validation import check_real, check_speeds
 from ..numerics.intervals import Band, bands_of
 from ..model.paper_form import PaperForm
 from ..model.multiblade import characteristic_poly

@@ -30,9 +30,9 @@ from ..model.ground import GroundModel, as_model
 from ..numerics import tableau as _tableau
 from ..numerics.intervals import bands_of
 from ..validation import check_int, check_real, check_speeds
+from .modes import LinearResponse
 
 __all__ = [
-    "FloquetResponse",
     "state_matrix_periodic",
     "monodromy",
     "fundamental_samples",
@@ -164,74 +164,13 @@ def trace_integral(model, omega: float, n_points: int = 4096) -> float:
     return float(tr.mean() * 2.0 * np.pi / w)
 
 
-@dataclass(frozen=True)
-class FloquetResponse:
-    """Floquet multipliers of Eqs. (1)-(2) against rotor speed.
-
-    Attributes
-    ----------
-    model : GroundModel
-    omega : ndarray, shape (m,)
-    multipliers : ndarray of complex, shape (m, 2N)
-        Eigenvalues of the monodromy matrix, descending in modulus.
-    steps : ndarray of int, shape (m,)
-        RK8 steps per period used.
-    """
-
-    model: GroundModel
-    omega: np.ndarray
-    multipliers: np.ndarray = field(repr=False)
-    steps: np.ndarray = field(repr=False)
-
-    @property
-    def exponents_real(self) -> np.ndarray:
-        """Real parts ``log|mu| / T`` of the characteristic exponents, (m, 2n+2)."""
-        period = 2.0 * np.pi / self.omega
-        return np.log(np.abs(self.multipliers)) / period[:, None]
-
-    @property
-    def exponents(self) -> np.ndarray:
-        """Characteristic exponents ``log(mu) / T`` (principal branch: the
-        imaginary parts are defined only modulo omega~), shape (m, 2n+2)."""
-        period = 2.0 * np.pi / self.omega
-        return np.log(self.multipliers.astype(complex)) / period[:, None]
-
-    @property
-    def max_real(self) -> np.ndarray:
-        """Largest real part at each speed (growth rate, 1/tau), shape (m,)."""
-        return self.exponents_real.max(axis=1)
-
-    @property
-    def unstable(self) -> np.ndarray:
-        return self.max_real > 0
-
-    def to_dataframe(self):
-        """Long-form pandas DataFrame: one row per (speed, multiplier)."""
-        import pandas as pd
-
-        k = self.multipliers.shape[1]
-        return pd.DataFrame({
-            "omega": np.repeat(self.omega, k),
-            "multiplier_real": self.multipliers.real.ravel(),
-            "multiplier_imag": self.multipliers.imag.ravel(),
-            "exponent_real": self.exponents_real.ravel(),
-            "index": np.tile(np.arange(k), self.omega.size),
-        })
-
-    def to_dict(self) -> dict:
-        return {"model": self.model.to_dict(), "omega": self.omega.tolist(),
-                "multipliers_abs": np.abs(self.multipliers).tolist(),
-                "exponents_real": self.exponents_real.tolist(),
-                "max_real": self.max_real.tolist(), "steps": self.steps.tolist()}
-
-
 def _multipliers(model, w, h_lambda):
     steps = step_count(model, w, h_lambda)
     mu = np.linalg.eigvals(monodromy(model, w, steps=steps))
     return mu[np.argsort(-np.abs(mu))], steps
 
 
-def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> FloquetResponse:
+def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> LinearResponse:
     """Floquet multipliers of the individual-blade equations against speed.
 
     Parameters
@@ -248,8 +187,11 @@ def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> FloquetRespons
     omega = check_speeds("omega", omegas)
     h_lambda = check_real("h_lambda", h_lambda, 0.0, 1.0, low_open=True)
     mus, steps = zip(*(_multipliers(ground, float(w), h_lambda) for w in omega))
-    return FloquetResponse(model=ground, omega=omega, multipliers=np.array(mus),
-                           steps=np.array(steps))
+    mus = np.array(mus)
+    exponents = np.log(mus.astype(complex)) / (2.0 * np.pi / omega)[:, None]
+    return LinearResponse(model=ground, speeds=omega, eigenvalues=exponents, method="floquet",
+                          labels=tuple(f"exponent {j + 1}" for j in range(mus.shape[1])),
+                          multipliers=mus, steps=np.array(steps))
 
 
 def floquet_max_real(model, omega: float, *, h_lambda: float = 0.15) -> float:

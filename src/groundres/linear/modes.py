@@ -43,7 +43,7 @@ from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
 from ..validation import check_speeds
 
-__all__ = ["ModalResponse", "modal_response", "state_matrix_of", "growth_rate",
+__all__ = ["LinearResponse", "modal_response", "state_matrix_of", "growth_rate",
            "mode_names_of", "MODE_VOCABULARY"]
 
 #: Mode names by index, as a linear sweep stores them (netCDF ``critical_mode``).
@@ -130,21 +130,28 @@ def mode_names_of(ground: GroundModel) -> tuple:
 
 
 @dataclass(frozen=True, eq=False)
-class ModalResponse:
-    """Eigenvalues of the multiblade equations against rotor speed, modes tracked.
+class LinearResponse:
+    """The linear roots of a model against rotor speed: one result for every method.
 
     Attributes
     ----------
     model : GroundModel
-    omega : ndarray, shape (k,)
+    speeds : ndarray, shape (k,)
         Rotor speeds (the model's units: rad/s, or omega~ for a scaled model).
     eigenvalues : ndarray of complex, shape (k, 2N)
-        Column j is one tracked root at every speed.
+        ``"multiblade"``: the eigenvalues of the multiblade equations, column j one
+        tracked root at every speed; ``"floquet"``: the characteristic exponents
+        ``log(mu) / T`` of the individual-blade equations (principal branch: their
+        imaginary parts are defined only modulo the rotor speed), by decreasing
+        multiplier modulus.
+    method : str
+        ``"multiblade"`` or ``"floquet"``.
     labels : tuple of str, length 2N
-        The mode of each column (both roots of a complex pair share it).
+        The mode of each column (both roots of a complex pair share it); Floquet:
+        ``"exponent 1"``, ...
     mac : ndarray, shape (k - 1,)
         Smallest MAC of the tracking step from each speed to the next (1: the
-        shapes are continuous).
+        shapes are continuous); empty for Floquet.
     label_speed : float
         The speed whose mode shapes gave the names (module docstring).
     shapes : tuple of tuple of str, shape (k, 2N)
@@ -156,16 +163,23 @@ class ModalResponse:
         hub for a fuselage mode, of the rotor's centre of mass for a cyclic lag
         mode): +1 circular with the rotor, -1 against, 0 a straight line (or no
         whirl at all: the collective and differential lag modes).
+    multipliers : ndarray of complex, shape (k, 2N), or None
+        Floquet: the eigenvalues of the monodromy matrix.
+    steps : ndarray of int, shape (k,), or None
+        Floquet: RK8 steps per period used.
     """
 
     model: GroundModel
-    omega: np.ndarray
+    speeds: np.ndarray
     eigenvalues: np.ndarray = field(repr=False)
-    labels: tuple
-    mac: np.ndarray = field(repr=False)
-    whirl: np.ndarray = field(repr=False)
+    method: str = "multiblade"
+    labels: tuple = ()
+    mac: np.ndarray = field(default=None, repr=False)
+    whirl: np.ndarray = field(default=None, repr=False)
     label_speed: float = float("nan")
     shapes: tuple = field(default=(), repr=False)
+    multipliers: np.ndarray = field(default=None, repr=False)
+    steps: np.ndarray = field(default=None, repr=False)
 
     @property
     def frequency(self) -> np.ndarray:
@@ -209,7 +223,7 @@ class ModalResponse:
     def critical(self) -> np.ndarray:
         """Root with the largest real part at each speed, (k,)."""
         idx = np.argmax(self.eigenvalues.real + 1e-14 * self.eigenvalues.imag, axis=1)
-        return self.eigenvalues[np.arange(self.omega.size), idx]
+        return self.eigenvalues[np.arange(self.speeds.size), idx]
 
     @property
     def critical_column(self) -> np.ndarray:
@@ -247,15 +261,33 @@ class ModalResponse:
             return freq
         whirl = self.whirl[:, cols][rows, pick]
         nu = np.sign(whirl) * freq
-        return np.where(np.abs(whirl) >= 0.5, np.abs(nu - self.omega), np.nan)
+        return np.where(np.abs(whirl) >= 0.5, np.abs(nu - self.speeds), np.nan)
+
+    def to_dataframe(self):
+        """Long-form pandas DataFrame: one row per (speed, root)."""
+        import pandas as pd
+
+        k = self.eigenvalues.shape[1]
+        return pd.DataFrame({"speed": np.repeat(self.speeds, k),
+                             "real": self.eigenvalues.real.ravel(),
+                             "imag": self.eigenvalues.imag.ravel(),
+                             "label": np.tile(np.array(self.labels, dtype=object),
+                                              self.speeds.size),
+                             "index": np.tile(np.arange(k), self.speeds.size)})
 
     def to_dict(self) -> dict:
-        roots = np.column_stack([self.mode_root(name) for name in self.modes])
         crit = self.critical
+        if self.method == "floquet":
+            return {"method": self.method, "speeds": self.speeds.tolist(),
+                    "multipliers_abs": np.abs(self.multipliers).tolist(),
+                    "exponents_real": self.growth_rate.tolist(),
+                    "critical_real": crit.real.tolist(), "steps": self.steps.tolist()}
+        roots = np.column_stack([self.mode_root(name) for name in self.modes])
         mag = np.abs(roots)
         with np.errstate(invalid="ignore", divide="ignore"):
             ratio = np.where(mag > 0, -roots.real / mag, np.nan)
-        return {"omega": self.omega.tolist(), "modes": list(self.modes),
+        return {"method": self.method, "speeds": self.speeds.tolist(),
+                "modes": list(self.modes),
                 "real": roots.real.tolist(), "frequency": np.abs(roots.imag).tolist(),
                 "damping_ratio": ratio.tolist(), "critical_real": crit.real.tolist(),
                 "critical_frequency": np.abs(crit.imag).tolist(),
@@ -311,7 +343,7 @@ def _track(prev_vals, prev_vecs, vals, vecs):
     return perm, float(mac[rows, cols].min())
 
 
-def modal_response(model, omegas, *, refine: float = 0.9) -> ModalResponse:
+def modal_response(model, omegas, *, refine: float = 0.9) -> LinearResponse:
     """Eigenvalues of the multiblade equations with modes tracked along ``omegas`` (ascending).
 
     Parameters
@@ -328,7 +360,7 @@ def modal_response(model, omegas, *, refine: float = 0.9) -> ModalResponse:
     if not ground.has_multiblade_form:
         raise ModelError("modal_response needs n >= 3 identical blades (the multiblade "
                          "equations); a dissimilar or two-bladed rotor has periodic "
-                         "coefficients: use floquet_response")
+                         "coefficients: use linear_response(model, speeds, method='floquet')")
     omega = check_speeds("omega", omegas)
     if np.any(np.diff(omega) <= 0):
         raise ModelError("omega must be strictly ascending for mode tracking")
@@ -350,7 +382,7 @@ def modal_response(model, omegas, *, refine: float = 0.9) -> ModalResponse:
     labels = tuple(name for name, _ in named[best])
     whirl = np.array([_whirl_signs(ground, out[i], shapes[i], labels)
                       for i in range(omega.size)])
-    return ModalResponse(model=ground, omega=omega, eigenvalues=out, labels=labels, mac=macs,
+    return LinearResponse(model=ground, speeds=omega, eigenvalues=out, labels=labels, mac=macs,
                          whirl=whirl, label_speed=float(omega[best]),
                          shapes=tuple(tuple(name for name, _ in row) for row in named))
 

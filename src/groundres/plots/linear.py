@@ -32,10 +32,10 @@ def _speed_axis(response, rpm):
     from ..model.units import rad_s_to_rpm
 
     if rpm and response.model.units == "SI":
-        return rad_s_to_rpm(response.omega), "rotor speed, rpm"
+        return rad_s_to_rpm(response.speeds), "rotor speed, rpm"
     if response.model.units == "SI":
-        return response.omega, "rotor speed, rad/s"
-    return response.omega, r"rotor speed $\tilde\omega$"
+        return response.speeds, "rotor speed, rad/s"
+    return response.speeds, r"rotor speed $\tilde\omega$"
 
 
 def _colours(modes):
@@ -77,14 +77,14 @@ def coleman_plot(response, ax=None, *, rotating: bool = False, rpm: bool = True)
         freq = response.rotating_frequency(name) if rotating else fixed
         _mode_lines(ax, x, freq, whirl, colours[name], name)
         if rotating:        # a straight motion: the blades see |f - W| (and f + W, off scale)
-            straight = np.where(np.isnan(freq), np.abs(fixed - response.omega), np.nan)
+            straight = np.where(np.isnan(freq), np.abs(fixed - response.speeds), np.nan)
             if not np.all(np.isnan(straight)):
                 ax.plot(x, straight, ":", color=colours[name], lw=0.9)
         bad = vals[rows, pick].real > 0
         if bad.any():
             ax.plot(x[bad], freq[bad], "o", ms=4, mfc="none", color="tab:red")
     if not rotating:
-        ax.plot(x, response.omega, color="0.7", lw=0.8, label="1/rev")
+        ax.plot(x, response.speeds, color="0.7", lw=0.8, label="1/rev")
     unit = "rad/s" if response.model.units == "SI" else "(nondimensional)"
     ax.set_xlabel(xlabel)
     ax.set_ylabel(f"{'rotating' if rotating else 'fixed'}-frame frequency, {unit}")
@@ -119,8 +119,8 @@ def floquet_plot(response, ax=None, *, rpm: bool = True):
     dimensional model (as the text output), unless ``rpm`` is False; else omega~."""
     ax = _axes(ax)
     x, xlabel = _speed_axis(response, rpm)
-    ax.plot(x, response.exponents_real, color="0.6", lw=0.8)
-    ax.plot(x, response.max_real, color="tab:red", lw=1.8, label="largest")
+    ax.plot(x, response.growth_rate, color="0.6", lw=0.8)
+    ax.plot(x, response.critical.real, color="tab:red", lw=1.8, label="largest")
     ax.axhline(0.0, color="k", lw=0.8)
     ax.fill_between(x, 0, 1, where=response.unstable, color="tab:red",
                     alpha=0.12, transform=ax.get_xaxis_transform(), label="unstable")
@@ -173,7 +173,7 @@ def coleman_figure(response, rpm: bool = True):
     coleman_plot(response, a2, rotating=True, rpm=rpm)
     growth_plot(response, a3, rpm=rpm)
     x, _ = _speed_axis(response, rpm)
-    at = float(np.interp(response.label_speed, response.omega, x))
+    at = float(np.interp(response.label_speed, response.speeds, x))
     unit = "rpm" if rpm and response.model.units == "SI" else (
         "rad/s" if response.model.units == "SI" else "omega~")
     fig.suptitle(f"{response.model.name}: modes tracked by their shapes (MAC), named by "
@@ -224,10 +224,9 @@ def _fig7():
 
 def _coleman():
     from ..paper.parameters import TONGUE1984
-    from ..linear.eigen import linear_response
+    from ..linear.modes import modal_response
 
-    model = TONGUE1984
-    return coleman_figure(linear_response(model, np.linspace(0.2, 6.0, 400)))
+    return coleman_figure(modal_response(TONGUE1984, np.linspace(0.2, 6.0, 400)))
 
 
 PAPER_FIGURES = {"fig4": _fig4, "fig7": _fig7, "coleman": _coleman}

@@ -1,9 +1,10 @@
 """TOML model files: the shipped files, strict validation, round trips.
 
-Oracles: the shipped ``tongue1984.toml`` against ``groundres.paperset.TONGUE1984``
+Oracles: the shipped ``tongue1984.toml`` against ``groundres.paper.parameters.TONGUE1984``
 read at test time (fails if the inferred set drifts from the file); the
 shipped ``hammond1974.toml`` against the values printed in issue 5 (Hammond
-1974, SI) typed here independently of ``groundres.examples``; error messages
+1974, SI) typed here; the nonlinear variants against the base file and the changes
+their sources state; error messages
 must name the file, the key and the reason (exact fragments); a hypothesis
 round trip ``load(dump(model)) == model`` (exact: floats are written with repr).
 """
@@ -14,8 +15,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from groundres import ModelError, PaperForm
-from groundres import example
-from groundres.model import Example
+from groundres import GroundModel, example
 from groundres.io.writer import dumps_model, save_model
 from groundres.io.reader import load_model, shipped_model_path
 from groundres.paper.parameters import TONGUE1984
@@ -24,15 +24,15 @@ from groundres.paper.parameters import TONGUE1984
 def test_tongue1984_file_matches_paperset():
     """If the inferred set (issue 3, part B) changes, data/tongue1984.toml must follow."""
     ex = load_model(shipped_model_path("tongue1984"))
-    assert ex.model == TONGUE1984, (
-        "src/groundres/data/tongue1984.toml no longer matches groundres.paperset.TONGUE1984: "
-        f"file {ex.model} vs paperset {TONGUE1984}")
-    assert ex.omega_range == example("tongue1984").omega_range
+    assert ex.paper == TONGUE1984, (
+        "src/groundres/data/tongue1984.toml no longer matches groundres.paper.TONGUE1984: "
+        f"file {ex.paper} vs paper {TONGUE1984}")
+    assert ex.speed_range == (0.5, 8.0) and ex.units == "scaled"
 
 
 def test_hammond1974_file_has_the_published_values():
     ex = load_model(shipped_model_path("hammond1974_x"))
-    h = ex.helicopter
+    h = ex.parameters
     published = dict(n_blades=4, blade_mass=94.9, first_moment=289.1, lag_inertia=1084.7,
                      hinge_offset=0.3048, fuselage_mass=8026.6, gear_stiffness=1_240_481.8,
                      gear_damping=51_078.7, lag_damper=4067.5, lag_spring=0.0)
@@ -42,11 +42,13 @@ def test_hammond1974_file_has_the_published_values():
     # nondimensional groups by hand from the nomenclature (M = m0 + n m_b)
     m_total = 8026.6 + 4 * 94.9
     p0 = math.sqrt(1_240_481.8 / m_total)
-    assert ex.model.epsilon == pytest.approx(4 * 289.1 ** 2 / (2 * 1084.7 * m_total), rel=1e-12)
-    assert ex.model.nb == pytest.approx(4067.5 / (2 * 1084.7 * p0), rel=1e-12)
-    assert ex.rpm_range == (50.0, 400.0)
-    assert ex.omega_range[0] == pytest.approx(50 * 2 * math.pi / 60 / p0, rel=1e-12)
-    assert ex.model == example("hammond1974_x").paper
+    assert ex.paper.epsilon == pytest.approx(4 * 289.1 ** 2 / (2 * 1084.7 * m_total), rel=1e-12)
+    assert ex.paper.nb == pytest.approx(4067.5 / (2 * 1084.7 * p0), rel=1e-12)
+    assert ex.speed_range == pytest.approx((50 * 2 * math.pi / 60, 400 * 2 * math.pi / 60),
+                                           rel=1e-15)
+    assert ex.to_omega(ex.speed_range[0]) == pytest.approx(50 * 2 * math.pi / 60 / p0,
+                                                            rel=1e-12)
+    assert ex.paper == example("hammond1974_x").paper
 
 
 def _write(tmp_path, text, name="m.toml"):
@@ -63,6 +65,9 @@ epsilon = 0.2
 nu0 = 0.3
 n0 = 0.02
 nb = 0.04
+[damper]
+law = "quadratic"
+g = 1.0
 [speeds]
 omega = [0.5, 8.0]
 """
@@ -77,9 +82,10 @@ omega = [0.5, 8.0]
     (("[0.5, 8.0]", "[0.5]"), "[speeds] omega: must be a list [low, high]"),
     (('"nondimensional"', '"blimp"'), "[groundres] kind: must be one of"),
     (("[speeds]", "[rotor]\nx = 1\n[speeds]"), "[rotor]: unknown table"),
-    (("[speeds]", "[damper]\nlaw = \"sticky\"\n[speeds]"), "[damper]: damper law must be"),
-    (("[speeds]", "[damper]\nlaw = \"quadratic\"\nh = 2\n[speeds]"),
-     "[damper]: damper law 'quadratic' has no parameter 'h'"),
+    (('law = "quadratic"', 'law = "sticky"'), "[damper]: damper law must be"),
+    (("g = 1.0", "g = 1.0\nh = 2"), "[damper]: damper law 'quadratic' has no parameter 'h'"),
+    (("g = 1.0", ""), "[damper]: damper law 'quadratic' needs 'g'"),
+    (('[damper]\nlaw = "quadratic"\ng = 1.0\n', ""), "[damper]: table is missing"),
     (("nb = 0.04", "nb = 0.04\nblade_damping = [0.1, 0.1, 0.1]\nn_blades = 4"),
      "blade_damping must have one entry per blade"),
     (("epsilon = 0.2", "epsilon = = 0.2"), "not valid TOML"),
@@ -94,10 +100,10 @@ def test_nondimensional_errors_name_file_key_reason(tmp_path, edit, fragment):
 
 
 def test_good_nondimensional_file_and_damper_table(tmp_path):
-    text = GOOD_ND + '[damper]\nlaw = "powerlaw"\nc = 0.5\np = 1.5\n'
+    text = GOOD_ND.replace('law = "quadratic"\ng = 1.0', 'law = "powerlaw"\nc = 0.5\np = 1.5')
     ex = load_model(_write(tmp_path, text))
-    assert ex.model.damper.to_dict() == {"law": "powerlaw", "c": 0.5, "p": 1.5}
-    assert ex.helicopter is None and ex.omega_range == (0.5, 8.0)
+    assert ex.paper.damper.to_dict() == {"law": "powerlaw", "c": 0.5, "p": 1.5}
+    assert ex.units == "scaled" and ex.speed_range == (0.5, 8.0)
 
 
 def test_helicopter_errors(tmp_path):
@@ -124,9 +130,11 @@ def test_helicopter_errors(tmp_path):
 def test_missing_file_and_unknown_shipped_name(tmp_path):
     with pytest.raises(ModelError, match="model file not found"):
         load_model(tmp_path / "none.toml")
-    with pytest.raises(ModelError, match=r"shipped model must be one of \['hammond1974', "
-                                         r"'hammond1974_failed', .*'tongue1984'\]"):
+    with pytest.raises(ModelError, match=r"example must be one of hammond1974, "
+                                         r"hammond1974_failed, .*tongue1984, got 'bell47'"):
         shipped_model_path("bell47")
+    with pytest.raises(ModelError, match=r"example must be one of"):
+        example("bell47")
 
 
 def test_per_blade_lag_dampers_make_a_dissimilar_rotor(tmp_path):
@@ -134,43 +142,53 @@ def test_per_blade_lag_dampers_make_a_dissimilar_rotor(tmp_path):
         "lag_spring_N_m_per_rad = 0.0",
         "lag_dampers_N_m_s_per_rad = [4067.5, 4067.5, 4067.5, 0.0]")
     ex = load_model(_write(tmp_path, text))
-    assert not ex.model.is_isotropic
-    assert ex.model.blade_dampings[3] == 0.0
-    assert ex.model.blade_dampings[0] == pytest.approx(ex.model.nb)
+    assert not ex.paper.is_isotropic
+    assert ex.paper.blade_dampings[3] == 0.0
+    assert ex.paper.blade_dampings[0] == pytest.approx(ex.paper.nb)
 
 
 @settings(max_examples=30, deadline=None)
 @given(eps=st.floats(1e-3, 0.99), nu0=st.floats(0, 2), n0=st.floats(0, 1),
        nb=st.floats(0, 1), pb0=st.floats(0, 2), n=st.integers(2, 8))
 def test_round_trip_nondimensional(tmp_path_factory, eps, nu0, n0, nb, pb0, n):
+    if n == 2:                  # a two-bladed rotor's inertia matrix needs eps < 1/2
+        eps = min(eps, 0.49)
     model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, n_blades=n)
-    ex = Example(name="rt", model=model, omega_range=(0.3, 5.0), source="test")
+    ex = GroundModel.from_paper(model, name="rt", source="test", speed_range=(0.3, 5.0))
     path = tmp_path_factory.mktemp("rt") / "m.toml"
-    assert load_model(save_model(ex, path)).model == model
+    back = load_model(save_model(ex, path))
+    assert back.paper == model and back.speed_range == (0.3, 5.0) and back.name == "rt"
 
 
 def test_round_trip_helicopter(tmp_path):
     ex = example("hammond1974_x")
     back = load_model(save_model(ex, tmp_path / "h.toml"))
-    assert back.helicopter == ex.helicopter and back.model == ex.model
+    assert back.parameters == ex.parameters and back.paper == ex.paper
+    assert back.speed_range == pytest.approx(ex.speed_range, rel=1e-15)
     assert "gear_stiffness_N_per_m = 1240481.8" in dumps_model(ex)
 
 
-@pytest.mark.parametrize("name", ["hammond1974_hydraulic", "hammond1974_lagdampers",
-                                  "hammond1974_failed"])
-def test_shipped_nonlinear_variants_match_the_built_in_examples(name):
-    from groundres.model.examples import example
+#: each variant's changes from hammond1974.toml, as its source states them
+VARIANTS = {
+    "hammond1974_hydraulic": dict(gear_damping=5107.87, gear_damping_y=2553.93,
+                                  hydraulic_coefficient=2e5, hydraulic_coefficient_y=1e5),
+    "hammond1974_lagdampers": dict(lag_damper=1500.0, lag_damper_quadratic=2e4,
+                                   hydraulic_coefficient=1e5),
+    "hammond1974_failed": dict(lag_dampers=(0.0, 4067.5, 4067.5, 4067.5),
+                               hydraulic_coefficient=2e5, hydraulic_coefficient_y=1e5),
+}
 
-    a, b = load_model(shipped_model_path(name)), example(name)
-    da, db = a.helicopter.to_dict(), b.helicopter.to_dict()
-    assert da.keys() == db.keys()
-    for key in da:
-        if isinstance(db[key], float):
-            assert da[key] == pytest.approx(db[key], rel=1e-9), key
-        else:
-            assert da[key] == db[key], key
-    assert a.rpm_range == b.rpm_range
-    assert len(a.general.elements) == len(b.ground.elements) >= 2
+
+@pytest.mark.parametrize("name", sorted(VARIANTS))
+def test_shipped_nonlinear_variants_are_hammond_with_their_stated_changes(name):
+    base = example("hammond1974").parameters.to_dict()
+    variant = example(name)
+    expected = base | {k: list(v) if isinstance(v, tuple) else v
+                       for k, v in VARIANTS[name].items()}
+    assert variant.parameters.to_dict() == expected
+    assert variant.speed_range == pytest.approx((100 * math.pi / 30, 350 * math.pi / 30),
+                                                rel=1e-15)
+    assert len(variant.elements) >= 2
 
 
 def test_element_tables_and_new_keys_round_trip(tmp_path):
@@ -182,10 +200,10 @@ law = {law = "relief_valve", c1 = 4000.0, v_relief = 0.05, c2 = 400.0}
 """
     path = _write(tmp_path, text)
     ex = load_model(path)
-    extra = ex.helicopter.elements
+    extra = ex.parameters.elements
     assert len(extra) == 1 and extra[0].blade == 2 and extra[0].at == "lag"
     back = load_model(save_model(ex, tmp_path / "back.toml"))
-    assert back.helicopter.to_dict() == ex.helicopter.to_dict()
+    assert back.parameters.to_dict() == ex.parameters.to_dict()
 
 
 @pytest.mark.parametrize("edit, needle", [
@@ -254,21 +272,22 @@ def test_roll_and_hub_height_accepted_and_round_trip(tmp_path):
     text = open(shipped_model_path("hammond1974")).read().replace(
         "[speeds]", "hub_height_m = 1.8\n" + ROLL + "\n[speeds]")
     ex = load_model(_write(tmp_path, text))
-    assert ex.helicopter.roll == (9000.0, 3e6, 2e4) and ex.helicopter.hub_height == 1.8
+    assert ex.parameters.roll == (9000.0, 3e6, 2e4) and ex.parameters.hub_height == 1.8
     back = load_model(save_model(ex, tmp_path / "back.toml"))
-    assert back.helicopter == ex.helicopter
+    assert back.parameters == ex.parameters
 
 
 def test_every_accepted_key_is_documented():
     """docs/index.md (model files) must name every key io.py accepts, so the two
     cannot drift; the oracle is the documentation text, read at test time."""
     import pathlib
-    from groundres import io
+    from groundres.io import keys as io
+    from groundres.io import reader
     doc = (pathlib.Path(__file__).parents[1] / "docs" / "index.md").read_text()
     keys = (list(io.HELICOPTER_KEYS) + list(io.ROTATION_KEYS) + list(io.MODE_KEYS)
             + list(io.MODEL_KEYS) + ["[helicopter.roll]", "[helicopter.pitch]",
                                      "[[helicopter.mode]]", "[[element]]", "[speeds]"])
     missing = [k for k in keys if f"`{k}" not in doc and f"{k} =" not in doc]
     assert not missing, f"keys accepted by io.py but not in docs/index.md: {missing}"
-    for key in keys:  # and in the module docstring
-        assert key in io.__doc__, key
+    for key in keys:  # and in the reader's docstring
+        assert key in reader.__doc__, key

@@ -12,7 +12,7 @@ Oracles (each independent of what it checks):
   multiblade basis agree to 1e-12), including the W' terms of a varying speed;
 - coordinate invariance: the physical and the modal form of a fuselage give the same
   eigenvalues of the whole rotorcraft (1e-9 relative);
-- the paper's model: ``from_rotorcraft`` reproduces the paper's mass, damping and
+- the paper's model: ``GroundModel.from_paper`` reproduces the paper's mass, damping and
   stiffness matrices of Eqs. (7)-(9) (``groundres.model.mck``) in its coordinates.
 """
 
@@ -24,9 +24,7 @@ from groundres import example
 from groundres.model.multiblade import mck
 from groundres.model.components import Blade, Fuselage, Rotor
 from groundres.model.ground import GroundModel
-from groundres.model import from_rotorcraft
-from groundres.timedomain import LINEAR
-from groundres.timedomain.kernel import kernel_for, pack
+from groundres.timedomain.kernel import LINEAR, kernel_for, pack
 
 
 def _xy_model(n=4, dissimilar=False):

@@ -64,7 +64,7 @@ def test_hammond_groups_by_hand():
     M = 8026.6 + 4 * 94.9
     assert heli.total_mass == pytest.approx(M)
     assert heli.p0 == pytest.approx(math.sqrt(1_240_481.8 / M))
-    rc = heli.to_rotorcraft()
+    rc = heli.to_paper()
     assert rc.epsilon == pytest.approx(4 * 289.1 ** 2 / (2 * 1084.7 * M))
     assert rc.nu0 ** 2 == pytest.approx(0.3048 * 289.1 / 1084.7)
     assert rc.n0 == pytest.approx(51_078.7 / (2 * M * heli.p0))
@@ -77,9 +77,9 @@ def test_hammond_groups_by_hand():
 def test_round_trip_dimensional(eps, nu0, n0, nb, pb0, kappa):
     """PaperForm -> Helicopter -> PaperForm is the identity (property)."""
     rc = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0, kappa=kappa)
-    heli = Helicopter.GroundModel.from_paper(rc, total_mass=8000.0, p0=12.0, lag_inertia=1000.0,
+    heli = Helicopter.from_paper(rc, total_mass=8000.0, p0=12.0, lag_inertia=1000.0,
                                       blade_mass=90.0)
-    back = heli.to_rotorcraft()
+    back = heli.to_paper()
     for key in ("epsilon", "nu0", "n0", "nb", "pb0", "kappa"):
         assert getattr(back, key) == pytest.approx(getattr(rc, key), rel=1e-12, abs=1e-14)
 

@@ -12,7 +12,7 @@ they are stored to 8 significant digits).
 
 import pytest
 
-from groundres.model import example
+from groundres.io.reader import example
 from groundres.paper.parameters import TONGUE1984, fit_paper_parameters, omega2, paper_features, statement_rows
 
 
@@ -43,7 +43,7 @@ def test_sharp_statements_numerically():
 
 def test_example_is_the_paper_set():
     ex = example("tongue1984")
-    assert ex.model == TONGUE1984
+    assert ex.paper == TONGUE1984
     assert TONGUE1984.pb0 == 0.0 and TONGUE1984.nb == 0.04
 
 

@@ -16,7 +16,7 @@ from scipy.optimize import minimize_scalar
 from groundres.nonlinear.polynomial_branches import branch_diagram
 from groundres.nonlinear.polynomial import polynomial_cycles
 
-from groundres.model import hammond1974_helicopter
+from groundres.io.reader import example
 from groundres.paper.scales import infer_scales, peak_response
 from groundres.paper.parameters import TONGUE1984
 
@@ -49,7 +49,7 @@ def test_peak_response_is_the_branch_maximum():
 
 
 def test_scales_match_a_real_helicopter(scales):
-    heli = hammond1974_helicopter(y=False)
+    heli = example("hammond1974_x").parameters
     assert scales.s_over_m == pytest.approx(heli.first_moment / heli.total_mass, rel=0.2)
     assert scales.gamma == pytest.approx(heli.gamma, rel=0.2)
     assert scales.kappa == pytest.approx(heli.kappa, rel=0.2)

@@ -1,19 +1,96 @@
-"""The public API: every name in ``groundres.__all__`` resolves.
+"""The public API: a newcomer's API, one path to each name, no aliases, no re-export shims.
 
-Oracle: the contract of house-style habit 9 (the public API is what
-``__init__`` re-exports); a name listed but not importable is a defect this test
-catches.
+Oracles: the contract of house-style habit 9 and of issue 16 part 4 (the public API is
+what ``groundres/__init__.py`` exports, at most ~60 names; each name has one documented
+path: ``groundres.X`` for the API, the defining module otherwise; no alias; no module
+that only re-exports), checked on the objects and on the source (``ast``).
 """
 
+import ast
+import os
 import subprocess
 import sys
 
 import groundres
 
+ROOT = os.path.dirname(groundres.__file__)
+
 
 def test_every_public_name_resolves():
     missing = [name for name in groundres.__all__ if not hasattr(groundres, name)]
     assert missing == []
+
+
+def test_the_api_is_small_and_has_no_alias():
+    assert len(groundres.__all__) <= 60, len(groundres.__all__)
+    objects = {}
+    for name in groundres.__all__:
+        obj = getattr(groundres, name)
+        if isinstance(obj, str):
+            continue
+        assert id(obj) not in objects, f"{name} is an alias of {objects[id(obj)]}"
+        objects[id(obj)] = name
+
+
+def _modules():
+    for folder, _, files in os.walk(ROOT):
+        for f in files:
+            if f.endswith(".py"):
+                path = os.path.join(folder, f)
+                yield os.path.relpath(path, ROOT), ast.parse(open(path, encoding="utf-8").read())
+
+
+def test_subpackages_export_nothing():
+    """A subpackage's ``__init__`` holds its docstring only: its names are reached by the
+    module that defines them (one path each)."""
+    bad = []
+    for rel, tree in _modules():
+        if rel.endswith("__init__.py") and os.sep in rel and not rel.startswith(("cli", "numerics" + os.sep + "integrate")):
+            body = [n for n in tree.body if not (isinstance(n, ast.Expr) and
+                                                 isinstance(n.value, ast.Constant))]
+            if body:
+                bad.append(rel)
+    assert bad == []
+
+
+def test_no_module_only_re_exports():
+    """Every module defines something (a function, a class or a constant) of its own."""
+    bad = []
+    for rel, tree in _modules():
+        if rel.endswith("__init__.py") or rel == "__main__.py":
+            continue
+        own = [n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef,
+                                                       ast.AsyncFunctionDef))
+               or (isinstance(n, (ast.Assign, ast.AnnAssign)) and not _is_all(n))]
+        if not own:
+            bad.append(rel)
+    assert bad == []
+
+
+def _is_all(node) -> bool:
+    targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+    return all(isinstance(t, ast.Name) and t.id == "__all__" for t in targets)
+
+
+def test_no_module_binds_two_public_names_to_one_object():
+    """No alias anywhere: a module's ``__all__`` names distinct objects."""
+    import importlib
+
+    bad = []
+    for rel, _ in _modules():
+        if rel.startswith("cli") or rel.endswith("__main__.py"):
+            continue
+        name = ("groundres." + rel[:-3].replace(os.sep, ".")).removesuffix(".__init__")
+        module = importlib.import_module(name)
+        seen = {}
+        for attr in getattr(module, "__all__", ()):
+            obj = getattr(module, attr, None)
+            if obj is None or isinstance(obj, (str, int, float, tuple, dict, frozenset)):
+                continue
+            if id(obj) in seen:
+                bad.append(f"{name}: {attr} is {seen[id(obj)]}")
+            seen[id(obj)] = attr
+    assert bad == []
 
 
 def test_import_does_not_load_the_heavy_engines():
@@ -35,8 +112,8 @@ def test_no_public_name_is_shadowed_by_a_submodule():
 
 # -- one result convention (house style, habit 3) ---------------------------------------
 #: Results the audit found without a ``status``: each must now carry one.
-AUDITED = ("PeriodicOrbit", "PolynomialCycles", "PolynomialResponse", "BranchDiagram", "Hysteresis",
-           "JunctionCurve", "PaperFit", "SweepResult", "BasinThreshold", "BatchResult")
+AUDITED = ("PolynomialCycles", "PolynomialResponse", "BranchDiagram", "LimitCycles", "Branches",
+           "JunctionCurve", "PaperFit", "BatchResult", "UnstableBands", "Design")
 
 
 _TYPES = {"status": "Status", "success": "bool", "message": "str"}
@@ -94,16 +171,11 @@ def test_every_result_carries_a_status_with_success_and_message():
 
 def test_a_result_instance_has_the_declared_types():
     """Oracle: habit 3, on instances (the annotations above are only promises)."""
-    from groundres import Status, example, polynomial_cycles
+    from groundres import Status, example, limit_cycles
     from groundres.numerics.spectra import envelope
 
     ex = example("tongue1984")
-    for res in (polynomial_cycles(ex.model, 2.0), envelope([0.0, 1.0], [0.0, 0.0])):
+    for res in (limit_cycles(ex, 2.0), envelope([0.0, 1.0], [0.0, 0.0])):
         assert isinstance(res.status, Status)
         assert type(res.success) is bool and isinstance(res.message, str)
         assert res.success is res.status.success
-
-
-def test_dense_solution_keeps_its_old_name():
-    """The 0.1 top-level name ``DenseSolution`` resolves (to today's OdeResult)."""
-    assert groundres.DenseSolution is groundres.OdeResult

@@ -1,84 +1,77 @@
-"""Shared pieces of the report: the context, dimensional units, tables, figures."""
+"""Shared pieces of the report: its context (the model and how numbers are stated), tables, figures.
+
+Numbers are stated as :class:`groundres.io.units.Units` says (rpm, metres and degrees
+for a model in SI units, the paper's scaled units otherwise), tables have headers in
+words with their units, and every table sits in a scrolling box so that the page fits
+a 1280 px screen and reflows on a 480 px one.
+"""
 
 from __future__ import annotations
 
 import html
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.units import peak_lag_angle, rad_s_to_hz, rad_s_to_rpm
+from ..io.units import Units
 
-__all__ = ["Context", "Units", "table", "figure", "fig", "NotApplicable",
-           "require_identical_blades", "glance"]
+__all__ = ["Context", "table", "figure", "NotApplicable", "nothing", "glance", "CSS"]
 
-
-@dataclass(frozen=True)
-class Units:
-    """Conversions of the nondimensional results for a helicopter (None: not available)."""
-
-    heli: object = None
-
-    @property
-    def on(self) -> bool:
-        return self.heli is not None
-
-    def rpm(self, w):
-        """Rotor speed in rpm from omega~."""
-        return float(rad_s_to_rpm(self.heli.omega_rad_s(w)))
-
-    def hz(self, a):
-        """Frequency in Hz from the nondimensional a~."""
-        return float(rad_s_to_hz(self.heli.omega_rad_s(a)))
-
-    def metres(self, x):
-        """Fuselage displacement, m, from the scaled ``x~ = gamma x``."""
-        return float(x) / self.heli.gamma
-
-    def lag_deg(self, mode, n_blades):
-        """Peak blade lag angle, degrees, of a cycle with multiblade amplitudes ``mode``."""
-        kappa = self.heli.kappa
-        return math.degrees(float(peak_lag_angle(complex(mode[1]) / kappa,
-                                                 complex(mode[2]) / kappa, n_blades)))
-
-    def lag_damper(self, nb):
-        """Lag damper C_b (N m s/rad) for nb~ (:meth:`~groundres.model.rotorcraft.Helicopter.lag_damper_for`)."""
-        return self.heli.lag_damper_for(nb)
+CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:980px;
+margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
+h1{font-size:1.6em;margin-bottom:.2em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;
+margin-top:1.8em}h3{font-size:1.05em;margin-top:1.2em}
+.scroll{overflow-x:auto;max-width:100%}
+table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
+th,td{border:1px solid #ccc;padding:.25em .6em;text-align:left}
+th{background:#f3f3f3;font-weight:600;max-width:11em}
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+figure{margin:1em 0}img{max-width:100%;height:auto}figcaption{font-size:.85em;color:#555}
+.note{background:#f6f8fa;padding:.5em .8em;border-left:4px solid #8aa}
+.failed{background:#fff4e5;padding:.6em .9em;border-left:4px solid #e69a00}
+.glance li{margin:.2em 0}.ok{color:#1a6e1a}.warn{color:#a15c00}.meta{color:#666;font-size:.85em}
+nav ul{columns:2;font-size:.9em}
+@media (max-width:600px){body{margin:1em auto;padding:0 .5em}nav ul{columns:1}
+table{font-size:.8em}th,td{padding:.2em .35em}}
+"""
 
 
 @dataclass(frozen=True)
 class Context:
-    example: object
-    n_speeds: int = 600
-    df_speeds: int = 6
-    tau: float = 1500.0
-    figures: bool = True
+    """What every section needs: the model, its speed range, how numbers are stated."""
 
-    @property
-    def model(self):
-        return self.example.model
+    model: object
+    speed_range: tuple
+    n_speeds: int = 600
+    check_speeds: int = 6
+    figures: bool = True
+    options: dict = field(default_factory=dict)
+    model_file: str | None = None
 
     @property
     def units(self) -> Units:
-        return Units(self.example.helicopter)
+        return Units(self.model)
 
     @property
-    def ground(self):
-        """The general model (SI for a helicopter, the paper's units otherwise)."""
-        return self.example.ground
-
-    @property
-    def speed_range(self):
-        """The speed range in the general model's unit (rad/s, or omega~)."""
-        return tuple(self.example.speed_range)
-
-    @property
-    def omega_range(self):
-        return tuple(self.example.omega_range)
+    def si(self) -> bool:
+        return self.model.units == "SI"
 
     def grid(self, n=None):
-        return np.linspace(*self.omega_range, n or self.n_speeds)
+        return np.linspace(*self.speed_range, n or self.n_speeds)
+
+    def speed(self, w) -> float:
+        """A speed (model unit) as shown: rpm for an SI model, omega~ otherwise."""
+        return float(self.units.speed(w))
+
+    @property
+    def speed_label(self) -> str:
+        return "rotor speed, rpm" if self.si else "rotor speed, omega~"
+
+    @property
+    def length_label(self) -> str:
+        return "m" if self.si else "x~ (scaled)"
 
 
 def _fmt(x, digits=4):
@@ -94,13 +87,15 @@ def _fmt(x, digits=4):
 
 
 def table(headers, rows, cls="data") -> str:
-    """An HTML table; cells are formatted numbers or escaped strings."""
-    head = "".join(f"<th>{h}</th>" for h in headers)
+    """An HTML table in a scrolling box; cells are formatted numbers or escaped strings."""
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in headers)
+
     def cell(c):
         num = not isinstance(c, str) or c.endswith("%")
         return f'<td class="num">{_fmt(c)}</td>' if num else f"<td>{_fmt(c)}</td>"
     body = "".join("<tr>" + "".join(cell(c) for c in r) + "</tr>" for r in rows)
-    return f'<table class="{cls}"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>'
+    return (f'<div class="scroll"><table class="{cls}"><thead><tr>{head}</tr></thead>'
+            f"<tbody>{body}</tbody></table></div>")
 
 
 def figure(ctx: Context, build, caption: str) -> str:
@@ -111,79 +106,50 @@ def figure(ctx: Context, build, caption: str) -> str:
 
     data = png_base64(build())
     return (f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
-            f"<figcaption>{caption}</figcaption></figure>")
-
-
-def fig(name, *args):
-    from ..plots import report_figs
-
-    return getattr(report_figs, name)(*args)
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
 
 
 class NotApplicable(Exception):
     """A section that does not apply to this model; the message says why (shown as a note)."""
 
 
-def require_identical_blades(ctx: Context, what: str) -> None:
-    """Raise NotApplicable for a dissimilar rotor: ``what`` needs the multiblade equations."""
-    m = ctx.model
-    if m is None:
-        raise NotApplicable(
-            f"{what} uses the paper's model, whose fuselage moves in x only; this one also "
-            f"moves in other directions (the general nonlinear analyses: groundres lco and "
-            f"simulate on the model file).")
-    if not m.is_isotropic:
-        damp = ", ".join(f"{b:.4g}" for b in m.blade_dampings)
-        raise NotApplicable(
-            f"{what} uses the multiblade equations (Eqs. 3-9), which need identical blades; "
-            f"this rotor's blade dampings differ (nb~ = {damp}). The linear section above uses "
-            f"the individual-blade equations (1)-(2) instead; for the nonlinear motion "
-            f"simulate the individual-blade equations (A1): groundres simulate --equations "
-            f"blades.")
+def nothing(sentence: str) -> str:
+    """A section (or part) with nothing to show: one sentence saying so and why."""
+    return f'<p class="note">{html.escape(sentence)}</p>'
 
 
-def _rpm(u, w):
-    return f" ({u.rpm(w):.4g} rpm)" if u.on else ""
-
-
-def glance(summary: dict, labels: dict, u: Units) -> str:
+def glance(summary: dict, labels: dict, ctx: Context) -> str:
     """The findings in a few lines, for the top of the page (``labels``: per section key,
     its status as worded on the page, ``"ok"`` or else)."""
+    unit = "rpm" if ctx.si else "omega~"
     items = []
     lin = summary.get("linear") or {}
-    if lin.get("bands_rpm") is not None:
-        spans = [f"{lo:.4g}-{hi:.4g} rpm" for lo, hi in lin["bands_rpm"]]
+    if "bands" in lin:
+        spans = [f"{ctx.speed(lo):.4g}-{ctx.speed(hi):.4g} {unit}" for lo, hi in lin["bands"]]
         items.append("Linearly unstable: " + "; ".join(spans) if spans else
                      "No linear instability on the range.")
-    elif "bands" in lin:
-        spans = [f"omega~ {lo:.4g}-{hi:.4g}" + (f" ({u.rpm(lo):.4g}-{u.rpm(hi):.4g} rpm)"
-                                                 if u.on else "") for lo, hi in lin["bands"]]
-        items.append("Linearly unstable: " + "; ".join(spans) if spans else
-                     "No linear instability on the range.")
-    lco = summary.get("lco") or {}
-    if lco.get("max_stable"):
-        w, x = lco["max_stable"]
-        dim = f", {u.metres(x):.3g} m" if u.on else ""
-        items.append(f"Largest stable limit cycle: X~ = {x:.4g}{dim} at omega~ = {w:.4g}"
-                     f"{_rpm(u, w)}.")
-    elif "n_branches" in lco:
+    cyc = summary.get("lco") or {}
+    top = cyc.get("largest_stable")
+    if top:
+        items.append(f"Largest stable limit cycle: {top['amplitude']:.4g} {ctx.length_label} "
+                     f"({top['coordinate']}) at {ctx.speed(top['speed']):.4g} {unit}"
+                     + (f", largest blade lag {top['lag_deg']:.3g} deg"
+                        if top.get("lag_deg") is not None else "") + ".")
+    elif "n_cycles" in cyc:
         items.append("No stable limit cycle on the range.")
-    for j in lco.get("jumps", []):
-        way = "increasing" if j["direction"] == "up" else "decreasing"
-        items.append(f"Jump with speed {way} at omega~ = {j['omega']:.4g}{_rpm(u, j['omega'])}"
-                     f": X~ {j['from_amplitude']:.3g} to {j['to_amplitude']:.3g}.")
+    for j in cyc.get("jumps", []):
+        way = "increasing" if j["direction"] == "increasing" else "decreasing"
+        items.append(f"Jump with speed {way} at {ctx.speed(j['speed']):.4g} {unit}: "
+                     f"{j['from_amplitude']:.3g} to {j['to_amplitude']:.3g} "
+                     f"{ctx.length_label}.")
     jun = summary.get("junction") or {}
     if jun.get("nb_critical"):
-        items.append(f"Branches join at blade damping nb~ = {jun['nb_critical']:.5g}"
-                     + (f" (lag damper {u.lag_damper(jun['nb_critical']):.4g} N m s/rad)"
-                        if u.on else "") + ".")
-    df = summary.get("df") or {}
-    if df.get("max_df_error") is not None:
-        items.append(f"Describing function vs exact orbit: amplitude error up to "
-                     f"{100 * df['max_df_error']:.1f} %; stability labels agree on "
-                     f"{df['labels_agree']} of {df['n_compared']} cycles"
-                     + (f"; {df['no_orbit']} DF cycle(s) with no exact orbit"
-                        if df.get("no_orbit") else "") + ".")
+        items.append(f"Branches join at blade damping nb~ = {jun['nb_critical']:.5g}.")
+    chk = summary.get("check") or {}
+    if chk.get("max_error_percent") is not None:
+        items.append(f"Approximation against the exact answer: amplitude error up to "
+                     f"{chk['max_error_percent']:.1f} % at the {chk['n_compared']} speeds "
+                     f"checked.")
     items += [f"Section {k}: {v}." for k, v in labels.items() if v != "ok"]
     return "<ul class=\"glance\">" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + \
         "</ul>"

@@ -1,9 +1,8 @@
 """The report's linear section, for any model: bands, Coleman diagram, damping needed, failed dampers.
 
 Layout only: the numbers come from :mod:`groundres.linear` (tracked modes,
-unstable bands, :mod:`groundres.linear.design`). Speeds are in the general
-model's unit (omega~ for a nondimensional model, rad/s for a helicopter, shown
-in rpm).
+unstable bands, :mod:`groundres.linear.design`). Speeds are in the model's unit
+(omega~ for a nondimensional model, rad/s for a helicopter, shown in rpm).
 """
 
 from __future__ import annotations
@@ -12,21 +11,21 @@ import math
 
 import numpy as np
 
-from ..model.units import rad_s_to_rpm
 from .common import Context, figure, table
 
 __all__ = ["linear_section"]
 
 
 def _speed(ctx, w) -> float:
-    """A speed of the general model as printed: rpm for SI, omega~ otherwise."""
-    return float(rad_s_to_rpm(w)) if ctx.ground.units == "SI" else float(w)
+    return ctx.speed(w)
 
 
 def _band_rows(ctx, bands):
-    si = ctx.ground.units == "SI"
-    head = (["rpm 1", "rpm 2", "peak growth, 1/s", "at rpm", "doubling time, s"] if si else
-            ["omega~1", "omega~2", "peak growth Re s", "at omega~"])
+    si = ctx.si
+    head = (["band starts, rpm", "band ends, rpm", "peak growth rate, 1/s", "at, rpm",
+             "amplitude doubles in, s"] if si else
+            ["band starts, omega~", "band ends, omega~", "peak growth rate, 1/tau",
+             "at, omega~"])
     rows = []
     for b in bands:
         row = [_speed(ctx, b.low), _speed(ctx, b.high), b.peak_growth, _speed(ctx, b.peak_omega)]
@@ -39,16 +38,16 @@ def _band_rows(ctx, bands):
 def _damping_needed(ctx, lo, hi):
     from ..linear.design import stabilising_damping
 
-    paper = ctx.model is not None and ctx.ground.units == "scaled"
-    lag = stabilising_damping(ctx.model if paper else ctx.ground, "lag", lo, hi)
-    gear = stabilising_damping(ctx.model if paper else ctx.ground, "gear", lo, hi)
+    paper = ctx.model.paper if ctx.model.units == "scaled" else None
+    lag = stabilising_damping(ctx.model, "lag", lo, hi)
+    gear = stabilising_damping(ctx.model, "gear", lo, hi)
     items = []
     if lag.success:
         text = (f"blade damping nb~ &ge; {lag.nondimensional:.4g} (the model has "
-                f"{ctx.model.nb:.4g})" if paper else
+                f"{paper.nb:.4g})" if paper else
                 f"a lag damper on every blade of at least {lag.value:.4g} N m s/rad (each "
                 f"has {lag.current:.4g}: margin {lag.margin:.3g})"
-                if ctx.ground.units == "SI" else f"lag damper &ge; {lag.value:.4g}")
+                if ctx.si else f"lag damper &ge; {lag.value:.4g}")
         items.append(text + ", with the gear as it is")
     else:
         items.append(f"no lag damping stabilises every speed with the gear as it is "
@@ -56,12 +55,12 @@ def _damping_needed(ctx, lo, hi):
     if gear.success:
         if paper:
             text = f"fuselage damping n0~ &ge; {gear.nondimensional:.4g} (the model has " \
-                   f"{ctx.model.n0:.4g})"
+                   f"{paper.n0:.4g})"
         else:
-            names = ctx.ground.fuselage.names
+            names = ctx.model.fuselage.names
             parts = ", ".join(f"{n} {c:.4g}" for n, c in zip(names, gear.gear_damping))
             text = f"the gear damping times {gear.value:.3g} ({parts}" + (
-                " N s/m or N m s/rad" if ctx.ground.units == "SI" else "") + ")"
+                " N s/m or N m s/rad" if ctx.si else "") + ")"
         items.append(text + ", with the lag dampers as they are")
     else:
         items.append(f"no gear damping stabilises every speed with the lag dampers as they "
@@ -77,8 +76,8 @@ def _damping_needed(ctx, lo, hi):
 def _failed_dampers(ctx, lo, hi, nominal_bands):
     from ..linear.design import DEGRADATION, failed_damper_study
 
-    study = failed_damper_study(ctx.ground, lo, hi)
-    si = ctx.ground.units == "SI"
+    study = failed_damper_study(ctx.model, lo, hi)
+    si = ctx.si
     unit = "rpm" if si else "omega~"
 
     def spans(bands):
@@ -86,7 +85,7 @@ def _failed_dampers(ctx, lo, hi, nominal_bands):
                          for b in bands) or "stable"
 
     head = ["blade", "its lag damper", f"unstable bands, {unit}",
-            "peak growth" + (", 1/s" if si else ""), f"total width, {unit}"]
+            "peak growth rate" + (", 1/s" if si else ""), f"total width, {unit}"]
     rows = [["none (nominal)", "100 %", spans(nominal_bands),
              max((b.peak_growth for b in nominal_bands), default=math.nan),
              sum(_speed(ctx, b.high) - _speed(ctx, b.low) for b in nominal_bands)]]
@@ -110,15 +109,14 @@ def _failed_dampers(ctx, lo, hi, nominal_bands):
 
 
 def linear_section(ctx: Context):
-    from ..linear import floquet_bands, floquet_response, unstable_bands
+    from ..linear.bands import linear_response, unstable_bands
     from ..linear.design import stability_margin
-    from ..linear.modes import modal_response
 
-    g = ctx.ground
+    g = ctx.model
     lo, hi = ctx.speed_range
     grid = np.linspace(lo, hi, 400)
     if g.has_multiblade_form:
-        resp = modal_response(g, grid)
+        resp = linear_response(g, grid)
         bands = unstable_bands(g, lo, hi)
         out = ["<p>Eigenvalues of the multiblade equations (constant coefficients: the "
                "general form of Eqs. 7-9, with every fuselage coordinate and the collective "
@@ -127,8 +125,8 @@ def linear_section(ctx: Context):
                "rotor-speed interval where the zero solution is unstable; its edges are "
                "root-found to 1e-12.</p>"]
     else:
-        resp = floquet_response(g, np.linspace(lo, hi, 120))
-        bands = floquet_bands(g, lo, hi)
+        resp = linear_response(g, np.linspace(lo, hi, 120))
+        bands = unstable_bands(g, lo, hi)
         damp = ", ".join(f"{b:.4g}" for b in g.rotor.column("lag_damper"))
         out = [f"<p>The blades differ (lag dampers {damp}) or there are two, so the "
                "multiblade transform does not give constant coefficients: stability from "
@@ -136,19 +134,19 @@ def linear_section(ctx: Context):
                "coefficients, monodromy matrix over one revolution).</p>"]
     head, rows = _band_rows(ctx, bands)
     out.append(table(head, rows) if bands else
-               '<p class="ok">No unstable band: the zero solution is linearly stable over the '
-               "whole range.</p>")
+               '<p class="ok">No unstable band: rest is linearly stable over the whole '
+               "range.</p>")
     margin_html, summary = _damping_needed(ctx, lo, hi)
     out.append(margin_html)
     if g.has_multiblade_form:
         m = stability_margin(g, grid)
         out.append(f"<p>Stability margin: the least damping ratio of any mode on the range "
                    f"is {m.damping_ratio:.4g} ({m.mode}, at {_speed(ctx, m.speed):.4g} "
-                   f"{'rpm' if g.units == 'SI' else 'omega~'}).</p>")
+                   f"{'rpm' if ctx.si else 'omega~'}).</p>")
         summary["margin"] = m.to_dict()
         from ..plots.linear import coleman_figure
 
-        out.append(figure(ctx, lambda: coleman_figure(resp, rpm=g.units == "SI"),
+        out.append(figure(ctx, lambda: coleman_figure(resp, rpm=ctx.si),
                           "Coleman diagram in the fixed and the rotating frame (solid: whirl "
                           "with the rotor, dashed: against it) and the growth rates."))
         fail_html, summary["failed_dampers"] = _failed_dampers(ctx, lo, hi, bands)
@@ -160,6 +158,6 @@ def linear_section(ctx: Context):
                           "Real parts of the Floquet exponents against rotor speed."))
     summary.update(bands=[b.as_list() for b in bands],
                    bands_rpm=[[_speed(ctx, x) for x in b.as_list()] for b in bands]
-                   if g.units == "SI" else None,
+                   if ctx.si else None,
                    method="multiblade" if g.has_multiblade_form else "floquet")
     return "".join(out), summary

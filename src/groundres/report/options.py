@@ -16,13 +16,11 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, field
 
 from ..errors import ModelError
 from ..validation import check_int, check_real
-from .common import Context
 
-__all__ = ["ReportContext", "read_report_options", "REPORT_KEYS"]
+__all__ = ["read_report_options", "REPORT_KEYS"]
 
 #: ``[report]`` keys -> the keys of their inline tables (required, optional)
 REPORT_KEYS = {"spinup": ({"rpm_from", "rpm_to", "rate_rpm_s"}, {"omega_from", "omega_to",
@@ -30,15 +28,7 @@ REPORT_KEYS = {"spinup": ({"rpm_from", "rpm_to", "rate_rpm_s"}, {"omega_from", "
                "reliability": (set(), {"samples", "seed"})}
 
 
-@dataclass(frozen=True)
-class ReportContext(Context):
-    """:class:`~groundres.report.common.Context` with the model file and its ``[report]``."""
-
-    model_file: str | None = None
-    options: dict = field(default_factory=dict)
-
-
-def read_report_options(path, example=None) -> dict:
+def read_report_options(path, model=None) -> dict:
     """The ``[report]`` table of the model file ``path`` (``{}`` if none), validated.
 
     Keys, types and values are checked here, before anything is computed: the
@@ -46,10 +36,10 @@ def read_report_options(path, example=None) -> dict:
     ``(0, 1e5]`` rpm or ``(0, 1e3]`` omega~, rate in ``(0, 1e6]``, the two speeds
     different), ``samples`` an integer >= 1 and ``seed`` >= 0 as
     :func:`~groundres.studies.reliability.reliability` takes them. With
-    ``example`` (the file's model) the ramp's units must be the model's, and
+    ``model`` (the file's) the ramp's units must be the model's, and
     ``reliability`` needs the file's ``[uncertainty]`` table
     (:func:`~groundres.studies.uncertainty.read_uncertainty`, read here; the
-    section uses it from :attr:`ReportContext.options`).
+    section uses it from the context's ``options``).
 
     Raises
     ------
@@ -87,8 +77,8 @@ def read_report_options(path, example=None) -> dict:
                 raise ModelError(f"{path}: [report] {key} {k}: must be a number, got {v!r}")
         out[key] = (_check_ramp(path, value) if key == "spinup" else
                     _check_sampling(path, value))
-    if example is not None:
-        _check_against_model(path, out, example)
+    if model is not None:
+        _check_against_model(path, out, model)
     return out
 
 
@@ -118,13 +108,13 @@ def _check_sampling(path, value) -> dict:
     return out
 
 
-def _check_against_model(path, options, example) -> None:
+def _check_against_model(path, options, model) -> None:
     """The ramp in the model's units; the ``[uncertainty]`` table read (into ``options``)."""
     from ..studies.uncertainty import read_uncertainty
 
     ramp = options.get("spinup")
     if ramp is not None:
-        si = example.ground.units == "SI"
+        si = model.units == "SI"
         if si != ("rpm_from" in ramp):
             given = ", ".join(sorted(ramp))
             want = ("rpm_from, rpm_to, rate_rpm_s (a helicopter file)" if si else
@@ -133,7 +123,7 @@ def _check_against_model(path, options, example) -> None:
                              f"give {want}")
     if "reliability" in options:
         try:
-            unc = read_uncertainty(path, example)
+            unc = read_uncertainty(path, model)
         except ModelError as exc:
             reason = str(exc).removeprefix(f"{path}: ")
             raise ModelError(f"{path}: [report] reliability needs a valid [uncertainty] "

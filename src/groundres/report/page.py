@@ -1,8 +1,9 @@
 """A self-contained HTML report of one model: every analysis on one page.
 
-:func:`build_report` runs the analyses (linear bands, limit-cycle branches and
-their stability, the jumps, the branch junction, the describing function
-against simulation; :mod:`groundres.report.sections`, :mod:`groundres.report.linear`) and returns a
+:func:`build_report` runs the analyses on any model (linear bands, limit-cycle
+branches and their stability, the jumps, the branch junction, the approximation
+against the exact answer; :mod:`groundres.report.sections`,
+:mod:`groundres.report.linear`, :mod:`groundres.report.check`) and returns a
 :class:`Report` whose ``html`` embeds every figure as a base64 PNG, so the file
 can be mailed and opened anywhere without Python or network. A section that
 fails shows the reason; the rest of the page is unaffected.
@@ -16,54 +17,32 @@ import os
 from dataclasses import dataclass, field
 
 from ..errors import ModelError
+from ..model.ground import as_model
 from ..status import Status
 from ..version import __version__
-from ..model.examples import Example
-from ..model.paper_form import PaperForm
-from .common import NotApplicable, glance
+from .common import CSS, Context, NotApplicable, glance
 from .linear import linear_section
-from .nonlinear_general import (ReportContext, df_any, junction_any, lco_any,
-                                read_report_options, reliability_section, spinup_section)
-from .sections import model_section
+from .options import read_report_options
+from .requested import reliability_section, spinup_section
+from .sections import cycles_section, junction_section, model_section
 
 __all__ = ["Report", "build_report", "write_report", "SECTIONS", "OPTIONAL_SECTIONS",
            "SECTION_LABELS"]
 
-#: (key, title, builder), in page order. ``lco``, ``junction`` and ``df`` run the paper's
-#: analyses on a model of its form and the general ones otherwise
-#: (:mod:`groundres.report.nonlinear_general`).
+#: (key, title, builder), in page order: each section answers its question for any model
+#: by the method the model allows (the paper's fast paths where it has the paper's form).
 SECTIONS = (
     ("model", "Model", model_section),
     ("linear", "Linear stability: unstable bands", linear_section),
-    ("lco", "Limit cycles, stability and jumps", lco_any),
-    ("junction", "Branch junction damping", junction_any),
-    ("df", "Describing function against simulation", df_any),
+    ("lco", "Limit cycles, stability and jumps", cycles_section),
+    ("junction", "Branch junction damping", junction_section),
 )
-
-#: Titles of a general model (not of the paper's form), where they differ.
-_GENERAL_TITLES = {"df": "Equivalent linearisation against simulation"}
 
 #: (key, title, builder): on the page only when the model file's ``[report]`` table asks.
 OPTIONAL_SECTIONS = (
     ("spinup", "Spin-up through the band", spinup_section),
     ("reliability", "Reliability: probability of instability", reliability_section),
 )
-
-_CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:980px;
-margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
-h1{font-size:1.6em;margin-bottom:.2em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;
-margin-top:1.8em}h3{font-size:1.05em;margin-top:1.2em}
-table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
-th,td{border:1px solid #ccc;padding:.25em .6em;text-align:left}th{background:#f3f3f3}
-td.num{text-align:right;font-variant-numeric:tabular-nums}
-figure{margin:1em 0}img{max-width:100%;height:auto}figcaption{font-size:.85em;color:#555}
-.note{background:#f6f8fa;padding:.5em .8em;border-left:4px solid #8aa}
-.failed{background:#fff4e5;padding:.6em .9em;border-left:4px solid #e69a00}
-.glance li{margin:.2em 0}.ok{color:#1a6e1a}.warn{color:#a15c00}.meta{color:#666;font-size:.85em}
-nav ul{columns:2;font-size:.9em}
-"""
-
 
 #: How a section's status reads on the page and on the line ``groundres report`` prints.
 SECTION_LABELS = {Status.SUCCESS: "ok", Status.NOT_APPLICABLE: "not applicable",
@@ -137,43 +116,42 @@ def _run_section(ctx, builder):
                 Status.FAILED, reason)
 
 
-def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float = 1500.0,
-                 figures: bool = True, sections=None, model_file=None) -> Report:
-    """Run every analysis on ``example`` and render the page.
+def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: bool = True,
+                 sections=None, model_file=None, speed_range=None) -> Report:
+    """Run every analysis on ``model`` and render the page.
 
     Parameters
     ----------
-    example : Example or PaperForm
-        The model (an Example with a helicopter adds dimensional units).
+    model : GroundModel
+        Any model (a PaperForm is accepted too).
     n_speeds : int
-        Speeds of the linear/limit-cycle grids.
-    df_speeds : int
-        Speeds at which the describing function is checked against simulation.
-    tau : float
-        Length of each check simulation (nondimensional time).
+        Speeds of the linear and limit-cycle grids.
+    check_speeds : int
+        Speeds at which the approximation is checked against the exact answer.
     figures : bool
         Embed the figures (False: tables only, faster).
     sections : sequence of str, optional
         Subset of :data:`SECTIONS` and :data:`OPTIONAL_SECTIONS` keys.
     model_file : str or os.PathLike, optional
-        The TOML file ``example`` was read from: its ``[report]`` table adds the
+        The TOML file ``model`` was read from: its ``[report]`` table adds the
         :data:`OPTIONAL_SECTIONS` it names (read before anything is computed).
+    speed_range : (float, float), optional
+        In the model's unit; default ``model.speed_range``.
     """
-    if isinstance(example, PaperForm):
-        example = Example(name="model", model=example, omega_range=(0.5, 8.0), source="user")
-    options = read_report_options(model_file, example)
-    ctx = ReportContext(example=example, n_speeds=n_speeds, df_speeds=df_speeds, tau=tau,
-                        figures=figures,
-                        model_file=None if model_file is None else os.fspath(model_file),
-                        options=options)
-    title = f"Ground resonance report: {example.name}"
+    model = as_model(model)
+    rng = model.speed_range if speed_range is None else tuple(speed_range)
+    if rng is None:
+        raise ModelError(f"model {model.name!r} has no speed_range: give speed_range")
+    options = read_report_options(model_file, model)
+    ctx = Context(model=model, speed_range=tuple(float(w) for w in rng), n_speeds=n_speeds,
+                  check_speeds=check_speeds, figures=figures, options=options,
+                  model_file=None if model_file is None else os.fspath(model_file))
+    title = f"Ground resonance report: {model.name}"
     status, messages, summary, parts, nav = {}, {}, {}, [], []
     asked = tuple(s for s in OPTIONAL_SECTIONS if s[0] in options)
     for key, heading, builder in SECTIONS + asked:
         if sections is not None and key not in sections:
             continue
-        if example.model is None:
-            heading = _GENERAL_TITLES.get(key, heading)
         body, summ, state, reason = _run_section(ctx, builder)
         status[key], summary[key] = state, summ
         if reason:
@@ -181,23 +159,23 @@ def build_report(example, *, n_speeds: int = 600, df_speeds: int = 6, tau: float
         nav.append(f'<li><a href="#{key}">{html.escape(heading)}</a></li>')
         parts.append(f'<section id="{key}"><h2>{html.escape(heading)}</h2>{body}</section>')
     labels = {k: SECTION_LABELS[s] for k, s in status.items()}
-    head = f'<section id="glance"><h2>At a glance</h2>{glance(summary, labels, ctx.units)}' \
+    head = f'<section id="glance"><h2>At a glance</h2>{glance(summary, labels, ctx)}' \
            f"</section>"
-    page = _page(title, example, "".join(nav), head + "".join(parts))
+    page = _page(title, model, "".join(nav), head + "".join(parts))
     overall, message = _overall(status, messages)
     return Report(html=page, title=title, sections=status, messages=messages,
                   summary=summary, status=overall, message=message)
 
 
-def _page(title, example, nav, body) -> str:
+def _page(title, model, nav, body) -> str:
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    meta = (f"Model: {html.escape(example.name)} &mdash; {html.escape(example.source)}. "
+    meta = (f"Model: {html.escape(model.name)} &mdash; {html.escape(model.source)}. "
             f"groundres {__version__}, {stamp}. Method: B. H. Tongue, Limit Cycle "
-            f"Oscillations of a Nonlinear PaperForm Model, AIAA J. 22 (1984); equation "
-            f"numbers refer to that paper.")
+            f"Oscillations of a Nonlinear Rotorcraft Model, AIAA J. 22 (1984), extended to "
+            f"any helicopter; equation numbers refer to that paper.")
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'
-            f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>"
+            f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>"
             f"<h1>{html.escape(title)}</h1><p class=\"meta\">{meta}</p>"
             f"<nav><ul>{nav}</ul></nav>{body}</body></html>")
 
@@ -213,7 +191,7 @@ def _check_out(out: str) -> None:
         raise ModelError(f"--out {out!r}: folder {folder!r} is not writable")
 
 
-def write_report(example, out, **options) -> Report:
+def write_report(model, out, **options) -> Report:
     """Build the report and write it to ``out`` (UTF-8); returns the :class:`Report`.
 
     ``out`` is checked before anything is computed; the page goes through a
@@ -221,7 +199,7 @@ def write_report(example, out, **options) -> Report:
     """
     out = os.fspath(out)
     _check_out(out)
-    report = build_report(example, **options)
+    report = build_report(model, **options)
     tmp = f"{out}.tmp-{os.getpid()}"
     try:
         with open(tmp, "w", encoding="utf-8") as fh:

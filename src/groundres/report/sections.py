@@ -1,9 +1,11 @@
-"""The sections of the HTML report: each computes its results and returns HTML.
+"""The sections of the HTML report that describe the model and its limit cycles, for any model.
 
-Every ``*_section(ctx)`` returns ``(html, summary)``; ``summary`` is a small
-dict of the key numbers (for ``Report.to_dict`` and the tests). Dimensional
-columns (rpm, Hz, metres, degrees, N m s/rad) appear when the model has a
-helicopter (:class:`Units`).
+Every ``*_section(ctx)`` returns ``(html, summary)``; ``summary`` is a small dict of the
+key numbers (for ``Report.to_dict`` and the tests). The numbers come from the one
+function per question (:func:`groundres.nonlinear.branches.branches`,
+:func:`groundres.nonlinear.limit_cycles.limit_cycles`,
+:func:`groundres.nonlinear.junction.branch_junction`); units as
+:class:`~groundres.report.common.Context` states them.
 """
 
 from __future__ import annotations
@@ -13,282 +15,268 @@ import math
 
 import numpy as np
 
-from ..model.units import rad_s_to_rpm
-from .common import Context, Units, fig as _fig, figure, require_identical_blades, table
+from .common import Context, NotApplicable, figure, nothing, table
 
-__all__ = ["Context", "Units", "model_section", "lco_section", "junction_section",
-           "df_section"]
+__all__ = ["model_section", "cycles_section", "junction_section"]
+
+#: speeds of the limit-cycle scan where a model has no fast continuation
+_SCAN = 15
 
 
-def _general_tables(ctx: Context) -> list:
-    """The fuselage coordinates and the blades of the general model (any fuselage)."""
-    g = ctx.ground
-    si = g.units == "SI"
-    fus = g.fuselage
-    mass = g.body_mass
+def model_section(ctx: Context):
+    g, out = ctx.model, []
+    paper = g.paper
+    if paper is not None:
+        rows = [("epsilon", "hinged mass ratio n S^2/(2 I M)", paper.epsilon),
+                ("nu0", "lag frequency parameter, nu0^2 = l_vh S / I", paper.nu0),
+                ("n0~", "linear fuselage damping", paper.n0),
+                ("nb~", "blade lag damping", paper.nb),
+                ("pb0~", "nonrotating lag frequency / p0", paper.pb0),
+                ("n", "blades", paper.n_blades),
+                ("kappa", "gamma S / M (blade-angle scale)", paper.kappa),
+                ("damper", "gear damper law F(x~')", paper.damper.name)]
+        out.append("<p>The paper's nondimensional groups (fuselage in x only):</p>"
+                   + table(["group", "meaning", "value"], rows))
+    out.extend(_parts_tables(g, ctx.si))
+    if ctx.si:
+        sc = g.scales
+        scales = [("p0 = sqrt(K/M) of the first coordinate", sc.speed, "rad/s")]
+        if sc.length is not None:
+            scales.append(("gamma = c_h/M (x~ = gamma x)", sc.length, "1/m"))
+        out.append(table(["scale", "value", "unit"], scales))
+    else:
+        out.append(nothing("This model is nondimensional (no helicopter data): the results are "
+                           "in the paper's scaled units (amplitudes x~ = gamma x, speeds "
+                           "omega~ = Omega/p0); a model file in SI units gives metres, degrees "
+                           "and rpm."))
+    if g.elements:
+        rows = [[e.label, e.law.name, ", ".join(f"{k} {v:g}" for k, v in e.law.to_dict().items()
+                                                if k != "law" and isinstance(v, (int, float)))]
+                for e in g.elements]
+        out.append("<p>Nonlinear elements:</p>" + table(["where", "law", "parameters"], rows))
+    lo, hi = ctx.speed_range
+    unit = "rpm" if ctx.si else "omega~"
+    out.append(f"<p>Rotor-speed range studied: {ctx.speed(lo):.4g} to {ctx.speed(hi):.4g} "
+               f"{unit}.</p>")
+    return "".join(out), {"dimensional": ctx.si, "coordinates": list(g.fuselage.names),
+                          "paper_form": paper is not None}
+
+
+def _parts_tables(g, si):
+    """The fuselage coordinates and the blades (any fuselage)."""
+    fus, mass = g.fuselage, g.body_mass
     rows = []
     for j, name in enumerate(fus.names):
         m, k, c = mass[j, j], fus.stiffness[j, j], fus.damping[j, j]
         w = math.sqrt(k / m) if k > 0 else 0.0
         zeta = c / (2.0 * math.sqrt(k * m)) if k > 0 else math.nan
         rows.append([name, m, k, c, w, zeta])
-    unit = ((" (kg or kg m^2)", " (N/m or N m/rad)", " (N s/m or N m s/rad)", ", rad/s")
-            if si else ("", "", "", ""))
-    out = [table(["fuselage coordinate", "mass with blades" + unit[0],
-                  "gear stiffness" + unit[1], "gear damping" + unit[2],
-                  "frequency" + unit[3], "damping ratio"], rows)]
+    u = ((", kg or kg m^2", ", N/m or N m/rad", ", N s/m or N m s/rad", ", rad/s") if si
+         else ("", "", "", ""))
+    out = [table(["fuselage coordinate", "mass with blades" + u[0], "gear stiffness" + u[1],
+                  "gear damping" + u[2], "natural frequency" + u[3], "damping ratio"], rows)]
     r = g.rotor
-    blades = range(1) if r.is_identical else range(r.n_blades)
     brows = []
-    for k in blades:
+    for k in range(1) if r.is_identical else range(r.n_blades):
         b = r.blades[k]
         nu0 = math.sqrt(b.hinge_offset * b.first_moment / b.inertia)
         brows.append(["every blade" if r.is_identical else str(k + 1), b.mass, b.first_moment,
                       b.inertia, b.hinge_offset, b.lag_spring, b.lag_damper, nu0])
-    bu = ((" kg", " kg m", " kg m^2", " m", " N m/rad", " N m s/rad") if si else
-          ("",) * 6)
-    out.append(f"<p>{r.n_blades} blades, equally spaced{'' if r.is_identical else ', not identical'}"
-               ":</p>" + table(["blade", "mass" + bu[0], "first moment S" + bu[1],
-                                "lag inertia I" + bu[2], "hinge offset e" + bu[3],
-                                "lag spring" + bu[4], "lag damper" + bu[5],
-                                "nu0 = sqrt(e S / I)"], brows))
+    bu = ((", kg", ", kg m", ", kg m^2", ", m", ", N m/rad", ", N m s/rad") if si else ("",) * 6)
+    out.append(f"<p>{r.n_blades} blades, equally spaced"
+               f"{'' if r.is_identical else ', not identical'}:</p>"
+               + table(["blade", "mass" + bu[0], "first moment S" + bu[1],
+                        "lag inertia I" + bu[2], "hinge offset e" + bu[3],
+                        "lag spring" + bu[4], "lag damper" + bu[5], "nu0 = sqrt(e S / I)"],
+                       brows))
     return out
 
 
-def model_section(ctx: Context):
-    m, u = ctx.model, ctx.units
-    out = []
-    if m is not None:
-        rows = [("epsilon", "hinged mass ratio n S^2/(2 I M)", m.epsilon),
-                ("nu0", "lag frequency parameter, nu0^2 = l_vh S / I", m.nu0),
-                ("n0~", "linear fuselage damping", m.n0), ("nb~", "blade lag damping", m.nb),
-                ("pb0~", "nonrotating lag frequency / p0", m.pb0), ("n", "blades", m.n_blades),
-                ("kappa", "gamma S / M (blade-angle scale)", m.kappa),
-                ("damper", "gear damper law F(x~')", m.damper.name)]
-        out.append("<p>The paper's nondimensional groups (fuselage in x only):</p>"
-                   + table(["group", "meaning", "value"], rows))
-    lo, hi = ctx.omega_range if m is not None else ctx.speed_range
-    speed = f"omega~ from {lo:.4g} to {hi:.4g}" if m is not None else ""
-    if u.on:
-        h = u.heli
-        out.extend(_general_tables(ctx))
-        dim = [("hydraulic gear damper c_h (x)", h.hydraulic_coefficient, "N s^2/m^2"),
-               ("p0 = sqrt(K0/M)", h.p0, "rad/s")]
-        if m is not None:
-            dim.append(("gamma = c_h/M (x~ = gamma x)", h.gamma, "1/m"))
-        out.append(table(["nonlinear gear damper and scales", "value", "unit"], dim))
-        rpm = (f"{u.rpm(lo):.4g} to {u.rpm(hi):.4g} rpm" if m is not None else
-               f"{float(rad_s_to_rpm(lo)):.4g} to {float(rad_s_to_rpm(hi)):.4g} rpm")
-        speed = f"{speed} ({rpm})" if speed else rpm
+# -- limit cycles -------------------------------------------------------------------------
+def cycles_section(ctx: Context):
+    """Every limit cycle over the range, its stability, the branches and the jumps."""
+    from ..linear.bands import unstable_bands
+    from ..nonlinear.limit_cycles import methods_for
+
+    g = ctx.model
+    if not g.elements:
+        raise NotApplicable("This model has no nonlinear element (every damper and spring is "
+                            "linear): the motion grows or decays as the linear section says, "
+                            "with no limit cycle to show.")
+    bands = unstable_bands(g, *ctx.speed_range)
+    method = methods_for(g)[0]
+    if method == "polynomial":
+        return _branches_part(ctx, bands)
+    return _scan_part(ctx, bands, method)
+
+
+def _method_text(method: str, g) -> str:
+    if method == "polynomial":
+        return ("the paper's describing function (Eqs. 22-28; the damper replaced by its "
+                "equivalent damping, Eq. 24), every cycle the positive root of a polynomial in "
+                "the frequency; branches traced by continuation through their folds")
+    route = ("multiblade equations (constant coefficients)" if g.has_multiblade_form else
+             "Floquet modes of the individual-blade equations (dissimilar blades)")
+    return ("equivalent linearisation: each nonlinear element replaced by the stiffness and "
+            "damping that match, on average over the motion it sees, the force of its law; a "
+            f"cycle is a neutral mode of the resulting linear model ({route}), stable by "
+            "Loeb's criterion")
+
+
+def _no_cycle(ctx, bands) -> str:
+    if not bands:
+        return ("No limit cycle on the range: rest is linearly stable at every speed and no "
+                "cycle (stable or unstable) was found, so every small motion dies out.")
+    return ("No limit cycle was found on the range although rest is unstable in a band: the "
+            "motion there grows beyond the range of the nonlinear dampers (see the check "
+            "against simulation below).")
+
+
+def _largest(ctx, cycles):
+    stable = [c for c in cycles if c.stable]
+    if not stable:
+        return None
+    top = max(stable, key=lambda c: c.amplitude)
+    name = ctx.model.fuselage.names[0]
+    lag = top.lag_amplitude
+    return {"speed": top.speed, "amplitude": top.amplitude, "coordinate": name,
+            "lag_deg": math.degrees(lag) if math.isfinite(lag) else None}
+
+
+def _branches_part(ctx, bands):
+    from ..nonlinear.branches import branches
+    from ..nonlinear.limit_cycles import limit_cycles
+
+    g = ctx.model
+    d = branches(g, *ctx.speed_range)
+    out = [f"<p>Every limit cycle by {_method_text(d.method, g)}.</p>"]
+    if not d.branches:
+        out.append(nothing(_no_cycle(ctx, bands)))
+        return "".join(out), {"n_branches": 0, "n_cycles": 0, "jumps": [],
+                              "largest_stable": None}
+    if not d.success:
+        out.append(f'<p class="warn">{html.escape(d.message)}</p>')
+    jumps = [j.to_dict() for j in d.jumps]
+    out.append(figure(ctx, lambda: _figure(ctx, "branches_figure", d, bands),
+                      "Limit-cycle amplitude against rotor speed: stable solid, unstable "
+                      "dashed; A-D the jumps of Fig. 10; shaded where rest is unstable."))
+    out.append(_folds_table(ctx, d.folds))
+    out.append("<h3>Jumps</h3><p>Where a stable branch ends at a fold the response jumps to "
+               "the nearest stable state at the same speed (a limit cycle or rest) as the "
+               "rotor speed moves past the fold; where rest loses stability at a band edge "
+               "with no small stable cycle growing from it, it jumps up to a large one.</p>"
+               + _jumps_table(ctx, d.jumps))
+    cycles = limit_cycles(g, ctx.grid(400)).cycles
+    out.append("<h3>Stable limit cycles at selected speeds</h3>" + _cycles_table(ctx, cycles))
+    return "".join(out), {"n_branches": len(d.branches), "n_cycles": len(cycles),
+                          "jumps": jumps, "folds": [f.speed for f in d.folds],
+                          "largest_stable": _largest(ctx, cycles), "method": d.method}
+
+
+def _scan_part(ctx, bands, method):
+    from ..nonlinear.limit_cycles import limit_cycles
+    from ..nonlinear.speed_choice import cycle_speeds
+    from ..plots.limit_cycles import limit_cycles_figure
+
+    g = ctx.model
+    speeds = cycle_speeds(g, *ctx.speed_range, _SCAN, bands=bands)
+    result = limit_cycles(g, speeds, method=method)
+    out = [f"<p>Every limit cycle at {speeds.size} speeds by {_method_text(method, g)}.</p>"]
+    out += [f'<p class="warn">{html.escape(m)}</p>' for m in result.messages]
+    if not result.cycles:
+        out.append(nothing(_no_cycle(ctx, bands)))
     else:
-        out.append('<p class="note">This model is nondimensional (no helicopter data), so '
-                   "the results are given in the paper's scaled units only: amplitudes X~ = "
-                   "gamma x, speeds omega~ = Omega/p0. Give a dimensional TOML model for "
-                   "metres, degrees and rpm.</p>")
-    out.append(f"<p>Rotor-speed range studied: {speed}.</p>")
-    return "".join(out), {"dimensional": u.on, "coordinates": list(ctx.ground.fuselage.names)}
+        out.append(figure(ctx, lambda: limit_cycles_figure(result, bands=tuple(bands)),
+                          "Limit-cycle amplitudes against rotor speed: stable filled and "
+                          "solid, unstable open and dashed; shaded where rest is unstable."))
+        out.append(_cycles_table(ctx, result.cycles, every=True))
+    return "".join(out), {"n_speeds": int(speeds.size), "n_cycles": len(result.cycles),
+                          "n_stable": sum(c.stable for c in result.cycles), "jumps": [],
+                          "largest_stable": _largest(ctx, result.cycles), "method": method}
 
 
-def lco_section(ctx: Context):
-    from ..nonlinear.polynomial_branches import branch_diagram
-    from ..nonlinear.jumps import hysteresis
-    from ..nonlinear.polynomial import polynomial_response
+def _figure(ctx, name, *args):
+    from ..plots import report_figs
 
-    require_identical_blades(ctx, "The describing-function limit-cycle analysis")
-    m, u = ctx.model, ctx.units
-    diagram = branch_diagram(m, ctx.omega_range)
-    lco = polynomial_response(m, ctx.grid(1500))
-    hyst = hysteresis(m, ctx.omega_range, diagram=diagram)
-    bands = _bands(ctx)
-    jumps = [_jump_dict(j) for j in hyst.jumps]
-    out = ["<p>Every describing-function limit cycle (Eqs. 22, 23, 27; the damper replaced "
-           "by its equivalent damping, Eq. 24), stability from the quasi-linear system. "
-           "Branches are traced by continuation through their folds.</p>"]
-    if not diagram.branches:
-        out.append('<p class="ok">No limit cycle in the range: with the nonlinear damper the '
-                   "rotor has no self-sustained oscillation here.</p>")
-    if not diagram.success:
-        out.append(f'<p class="warn">{html.escape(diagram.message)}</p>')
-    if diagram.branches:
-        out.append(figure(ctx, lambda: _fig("branches_figure", diagram, jumps, bands, u.heli),
-                          "Limit-cycle amplitude against rotor speed: stable solid, unstable "
-                          "dashed; arrows are the jumps; red: zero solution unstable."))
-    out.append(_folds_table(diagram, u))
-    out.append("<h3>Jumps (hysteresis, Fig. 10)</h3><p>Where a stable branch ends at a fold "
-               "the response jumps to the nearest stable state at the same speed (a limit "
-               "cycle or rest) as the rotor speed moves past the fold; where the zero solution "
-               "loses stability at a band edge with no small stable cycle to take over, it "
-               "jumps up to a large one.</p>" + _jumps_table(jumps, u))
-    out.append("<h3>Stable limit cycles at selected speeds</h3>" + _cycles_table(lco, u, m))
-    st = np.flatnonzero(lco.stable)
-    top = int(st[np.argmax(lco.amplitude[st])]) if st.size else None
-    return "".join(out), {"n_branches": len(diagram.branches), "jumps": jumps,
-                          "folds": [f.omega for f in diagram.folds],
-                          "max_stable": None if top is None else
-                          (float(lco.omega[top]), float(lco.amplitude[top]))}
+    return getattr(report_figs, name)(*args, ctx.units)
 
 
-def _bands(ctx):
-    from ..linear.eigen import unstable_bands
-
-    return unstable_bands(ctx.model, *ctx.omega_range)
-
-
-def _jump_dict(j) -> dict:
-    return {"direction": "up" if j.direction == "increasing" else "down",
-            "omega": j.omega, "where": "band edge" if j.from_amplitude == 0.0 else "fold",
-            "from_amplitude": j.from_amplitude,
-            "to_amplitude": j.to_amplitude, "from_frequency": j.from_frequency,
-            "to_frequency": j.to_frequency}
-
-
-def _folds_table(diagram, u):
-    folds = diagram.folds
+def _folds_table(ctx, folds):
     if not folds:
         return "<p>No fold on any branch.</p>"
-    head = ["fold omega~", "frequency a~", "amplitude X~"] + (["rpm", "m"] if u.on else [])
-    rows = [[f.omega, f.frequency, f.amplitude] + ([u.rpm(f.omega), u.metres(f.amplitude)]
-                                                    if u.on else []) for f in folds]
-    return "<h3>Folds (turning points)</h3>" + table(head, rows)
+    rows = [[ctx.speed(f.speed), float(ctx.units.frequency(f.frequency)), f.amplitude]
+            for f in folds]
+    return "<h3>Folds (turning points)</h3>" + table(
+        [ctx.speed_label, "frequency, " + ctx.units.block()["frequency"],
+         f"amplitude, {ctx.length_label}"], rows)
 
 
-def _jumps_table(jumps, u):
+def _jumps_table(ctx, jumps):
     if not jumps:
-        return "<p>No jump: no fold where a branch changes stability.</p>"
-    head = ["rotor speed", "omega~", "at", "X~ before", "X~ after", "a~ before", "a~ after"]
-    if u.on:
-        head += ["rpm", "m before", "m after"]
-    rows = []
-    for j in sorted(jumps, key=lambda j: (j["direction"], j["omega"])):
-        row = ["increasing" if j["direction"] == "up" else "decreasing", j["omega"],
-               j.get("where", "fold"), j["from_amplitude"], j["to_amplitude"],
-               j["from_frequency"], j["to_frequency"]]
-        if u.on:
-            row += [u.rpm(j["omega"]), u.metres(j["from_amplitude"]),
-                    u.metres(j["to_amplitude"])]
-        rows.append(row)
-    return table(head, rows)
+        return "<p>No jump: no fold where a branch changes stability, and no band edge " \
+               "without a small stable cycle.</p>"
+    rows = [["increasing" if j.direction == "increasing" else "decreasing", ctx.speed(j.speed),
+             "band edge" if j.from_amplitude == 0.0 else "fold", j.from_amplitude,
+             j.to_amplitude] for j in sorted(jumps, key=lambda j: (j.direction, j.speed))]
+    return table(["rotor speed", ctx.speed_label, "where", f"amplitude before, "
+                  f"{ctx.length_label}", f"amplitude after, {ctx.length_label}"], rows)
 
 
-def _cycles_table(lco, u, m, count=8):
-    idx = np.flatnonzero(lco.stable)
-    if idx.size == 0:
+def _cycles_table(ctx, cycles, count: int = 8, every: bool = False):
+    chosen = list(cycles) if every else [c for c in cycles if c.stable]
+    if not chosen:
         return "<p>No stable limit cycle.</p>"
-    pick = idx[np.unique(np.linspace(0, idx.size - 1, count).round().astype(int))]
-    head = ["omega~", "frequency a~", "X~"]
-    if u.on:
-        head += ["rpm", "Hz", "fuselage, m", "peak blade lag, deg"]
+    if not every:
+        chosen = [chosen[i] for i in np.unique(np.linspace(0, len(chosen) - 1, count)
+                                               .round().astype(int))]
+    names = list(ctx.model.fuselage.names)
+    u = ctx.units
     rows, big = [], False
-    for k in pick:
-        row = [lco.omega[k], lco.frequency[k], lco.amplitude[k]]
-        if u.on:
-            lag = u.lag_deg(lco.mode[k], m.n_blades)
-            big |= lag > 30.0
-            row += [u.rpm(lco.omega[k]), u.hz(lco.frequency[k]), u.metres(lco.amplitude[k]),
-                    lag]
-        rows.append(row)
+    for c in chosen:
+        lag = math.degrees(c.lag_amplitude)
+        big |= math.isfinite(lag) and lag > 30.0
+        rows.append([ctx.speed(c.speed), float(u.frequency(c.frequency))]
+                    + [c.amplitudes[k] for k in names] + [lag, "stable" if c.stable else
+                                                          "unstable"])
+    head = [ctx.speed_label, "frequency, " + u.block()["frequency"]] + \
+        [f"{k} amplitude, {'rad' if k in ('roll', 'pitch') else ctx.length_label}"
+         for k in names] + ["largest blade lag, deg", "cycle"]
     note = ('<p class="warn">Lag angles beyond about 30 deg are outside the small-angle '
-            "multiblade model (Eqs. 3-9): read them as a violent resonance, not a "
-            "prediction. The paper says the same of its own case (x up to 0.3 m, lag up to "
-            "360 deg: 'the results may not always be physically meaningful').</p>"
-            if big else "")
+            "model: read them as a violent resonance, not a prediction. The paper says the "
+            "same of its own case (x up to 0.3 m, lag up to 360 deg: 'the results may not "
+            "always be physically meaningful').</p>" if big else "")
     return table(head, rows) + note
 
 
+# -- the junction -----------------------------------------------------------------------------
 def junction_section(ctx: Context):
     from ..nonlinear.junction import branch_junction, junction_curve
 
-    require_identical_blades(ctx, "The branch junction")
-    m, u = ctx.model, ctx.units
-    j = branch_junction(m)
+    paper = ctx.model.paper
+    if paper is None or not paper.is_isotropic:
+        raise NotApplicable("The branch junction (the blade damping at which the left and "
+                            "right limit-cycle branches join, Tongue 1984, Figs. 9, 12, 13) "
+                            "is a question of the paper's form: a fuselage in x only with "
+                            "identical blades and one gear damper; this model has none.")
+    j = branch_junction(paper)
     if not j.success:
         return f'<p class="warn">Junction not found: {html.escape(j.message)}</p>', {
             "nb_critical": None}
-    side = "separate (where they exist)" if m.nb > j.nb else \
+    side = "separate (where they exist)" if paper.nb > j.nb else \
         "joined into one (no gap of zero-only response between them)"
+    speed = ctx.speed(ctx.model.from_omega(j.omega))
     out = [f"<p>The left and right limit-cycle branches join at blade damping "
-           f"<b>nb~ = {j.nb:.6f}</b> (the paper's 'bifurcation'), at omega~ = {j.omega:.4f}, "
-           f"frequency a~ = {j.frequency:.4f}; it does not depend on n0~. With the model's "
-           f"nb~ = {m.nb:g} the branches are {side}.</p>"]
-    if u.on:
-        out.append(f"<p>Dimensional: lag damper {u.lag_damper(j.nb):.5g} N m s/rad at "
-                   f"{u.rpm(j.omega):.4g} rpm, {u.hz(j.frequency):.4g} Hz.</p>")
-    eps = np.linspace(max(0.2 * m.epsilon, 1e-3), min(2.0 * m.epsilon, 0.9), 9)
-    curve = junction_curve(m, eps, [m.n0, 0.0, 2.0 * m.n0 + 0.05])
+           f"<b>nb~ = {j.nb:.6f}</b> (the paper's 'bifurcation'), at "
+           f"{speed:.4g} {'rpm' if ctx.si else 'omega~'}; it does not depend on n0~. With "
+           f"the model's nb~ = {paper.nb:g} the branches are {side}.</p>"]
+    if ctx.si:
+        heli = ctx.model.parameters
+        out.append(f"<p>As a lag damper: {heli.lag_damper_for(j.nb):.5g} N m s/rad.</p>")
+    eps = np.linspace(max(0.2 * paper.epsilon, 1e-3), min(2.0 * paper.epsilon, 0.9), 9)
+    curve = junction_curve(paper, eps, [paper.n0, 0.0, 2.0 * paper.n0 + 0.05])
     out.append(f"<p>Junction against epsilon (Fig. 13): nb~_crit = {curve.slope:.4f} eps + "
                f"{curve.intercept:.5f}, largest residual of the line {curve.max_residual:.2g}; "
                f"the n0~ rows coincide.</p>")
-    out.append(figure(ctx, lambda: _fig("junction_figure", curve, m.epsilon, j),
+    out.append(figure(ctx, lambda: _figure(ctx, "junction_figure", curve, paper.epsilon, j),
                       "Junction blade damping against epsilon for three n0~ (Fig. 13)."))
     return "".join(out), {"nb_critical": j.nb, "omega": j.omega, "frequency": j.frequency}
-
-
-def df_section(ctx: Context):
-    from ..timedomain.dfcheck import compare_df
-    from ..nonlinear.polynomial import polynomial_response
-
-    require_identical_blades(ctx, "The describing-function check")
-    m, u = ctx.model, ctx.units
-    lco = polynomial_response(m, ctx.grid(800))
-    speeds = np.unique(lco.omega[lco.stable])
-    if speeds.size == 0:
-        return _decay_check(ctx)
-    targets = np.linspace(speeds.min(), speeds.max(), ctx.df_speeds)
-    pick = np.unique(speeds[np.abs(speeds[None, :] - targets[:, None]).argmin(axis=1)])
-    cmp = compare_df(m, pick, tau=ctx.tau)
-    head = ["omega~", "DF X~", "orbit X~", "simulated X~", "DF error", "DF a~", "orbit a~",
-            "DF stable", "Floquet stable"]
-    if u.on:
-        head += ["rpm", "DF, m", "simulated, m"]
-    rows = []
-    for k in range(cmp.omega.size):
-        ok = bool(cmp.orbit_success[k])     # a failed shooting's last iterate is no orbit
-        row = [cmp.omega[k], cmp.df_amplitude[k], cmp.orbit_amplitude[k] if ok else "–",
-               cmp.sim_amplitude[k],
-               f"{100 * cmp.df_amplitude_error[k]:+.2f} %" if ok else "no orbit",
-               cmp.df_frequency[k], cmp.orbit_frequency[k] if ok else "–",
-               bool(cmp.df_stable[k]), bool(cmp.floquet_stable[k]) if ok else "–"]
-        if u.on:
-            row += [u.rpm(cmp.omega[k]), u.metres(cmp.df_amplitude[k]), u.metres(cmp.sim_amplitude[k])]
-        rows.append(row)
-    found = np.asarray(cmp.orbit_success, bool)
-    agree = int(np.sum(cmp.labels_agree & found))    # labels compare only where an orbit is
-    missing = int(cmp.omega.size - found.sum())
-    absent = (f" {missing} DF cycle{'s' * (missing != 1)} ha{'ve' if missing != 1 else 's'} "
-              "no exact orbit: the shooting from the DF shape does not converge (near a fold "
-              "the exact branch can end before the DF's does)." if missing else "")
-    out = ["<p>Each describing-function (DF) cycle at a few speeds against the exact periodic "
-           "orbit of the nonlinear equations (21)-(23) (shooting, Floquet stability) and, for "
-           f"the Floquet-stable ones, a time simulation of {ctx.tau:g} time units started on "
-           "the DF shape (compiled Dormand-Prince integrator). 'DF error' is the DF amplitude "
-           f"relative to the exact orbit. Stability labels agree on {agree} of "
-           f"{int(found.sum())} cycles with an exact orbit.{absent}</p>", table(head, rows),
-           figure(ctx, lambda: _fig("df_simulation_figure", lco, cmp, u.heli),
-                  "Describing function against exact orbits and simulations.")]
-    err = np.abs(cmp.df_amplitude_error[cmp.orbit_success])
-    return "".join(out), {"n_compared": int(found.sum()), "labels_agree": agree,
-                          "no_orbit": missing,
-                          "max_df_error": float(err.max()) if err.size else None}
-
-
-def _decay_check(ctx: Context):
-    """No stable DF cycle: simulate from x~(0) = 1 at a few speeds and report the decay."""
-    from ..studies.analyses import simulation_point
-
-    from ..timedomain.simulate import OUTCOMES
-
-    rows = []
-    for w in ctx.grid(ctx.df_speeds):
-        r = simulation_point(ctx.model, w)
-        outcome = OUTCOMES[r["sim_status"]].code.replace("_", " ")
-        rows.append([w, r["amplitude"], outcome]
-                    + ([ctx.units.rpm(w)] if ctx.units.on else []))
-    head = ["omega~", "settled X~", "outcome"] + (["rpm"] if ctx.units.on else [])
-    decayed = sum(r[2] == "decayed" for r in rows)
-    verdict = ("the motion decays at every one, as predicted" if decayed == len(rows) else
-               f"the motion decays at {decayed} of {len(rows)} speeds: where it settles the "
-               f"describing function misses a cycle")
-    return ("<p>The describing function predicts no stable limit cycle here. A time "
-            "simulation of Eqs. (21)-(23) from x~(0) = 1 at rest, at a few speeds: "
-            f"{verdict}.</p>" + table(head, rows)), {"n_compared": 0, "decayed": decayed,
-                                                      "simulated": len(rows)}

@@ -11,10 +11,12 @@ from ._output import check_out_folder, emit_json
 __all__ = ["register", "run", "paper_figures"]
 
 
+#: the plot modules that hold paper figures (``PAPER_FIGURES``)
+AREAS = ("linear", "lco", "sim")
+
+
 def paper_figures() -> dict:
     """Every figure builder of ``groundres.plots.<area>.PAPER_FIGURES``, by name."""
-    from ..plots import AREAS
-
     figures = {}
     for area in AREAS:
         try:
@@ -47,7 +49,7 @@ def run(args) -> int:
 
     builders = paper_figures()
     names = list(builders)
-    if args.only:
+    if args.only is not None:          # "--only ''" names nothing: refused, not "all"
         names = [n.strip() for n in args.only.split(",") if n.strip()]
         if not names:
             raise ModelError(f"--only must name figures among {sorted(builders)}, "

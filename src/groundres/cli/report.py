@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..errors import ModelError
 from ..validation import check_int
 from ._model import add_source_options, source_model
@@ -32,7 +34,7 @@ def register(sub) -> None:
                    help=f"speeds of the linear / limit-cycle grids, an integer in "
                         f"[{_SPEEDS[0]}, {_SPEEDS[1]}] (default {_DEFAULT_SPEEDS})")
     p.add_argument("--quick", action="store_true",
-                   help="fewer check simulations (3 speeds, 800 time units)")
+                   help="fewer checks against the exact answer (3 speeds)")
     p.add_argument("--no-figures", action="store_true", help="tables only (faster)")
     p.add_argument("--json", action="store_true", help="print the section status as JSON")
     p.set_defaults(run=run)
@@ -44,12 +46,13 @@ def run(args) -> int:
     given = _speed_option(args)
     n_speeds = _n_speeds(args.speeds, given)
     check_out_path("--out", args.out, (".html", ".htm"))
-    example = _with_range(source_model(args), given)
+    model = source_model(args)
     options = dict(n_speeds=n_speeds, figures=not args.no_figures,
-                   model_file=getattr(args, "model", None))
+                   model_file=getattr(args, "model", None),
+                   speed_range=_speed_range(model, given))
     if args.quick:
-        options.update(df_speeds=3, tau=800.0)
-    report = write_report(example, args.out, **options)
+        options.update(check_speeds=3)
+    report = write_report(model, args.out, **options)
     if args.json:
         emit_json(report.to_dict() | {"out": args.out})
     else:
@@ -97,27 +100,19 @@ def _n_speeds(text, given) -> int:
     return check_int("--speeds", n_speeds, *_SPEEDS)
 
 
-def _with_range(example, given):
-    """The example with the speed range of ``--rpm``, ``--rad-s`` or ``--omega``."""
-    from dataclasses import replace
-
-    from ..model.units import rad_s_to_rpm, rpm_to_rad_s
+def _speed_range(model, given):
+    """The report's speed range in the model's unit, from ``--rpm``, ``--rad-s`` or
+    ``--omega`` (default the model's own)."""
+    from ..model.units import rpm_to_rad_s
 
     if given is None:
-        return example
+        return None
     name, lo, hi, _ = given
-    heli = example.helicopter
+    if name != "--omega" and model.units != "SI":
+        raise ModelError(f"{name} needs a model in SI units; {model.name!r} is in the paper's "
+                         f"scaled units: use --omega")
     if name == "--omega":
-        if heli is None:
-            return replace(example, omega_range=(lo, hi))
-        if example.model is None:
-            raise ModelError("--omega needs the paper's form; give --rpm or --rad-s for "
-                             "this helicopter")
-        rpm = tuple(float(rad_s_to_rpm(heli.omega_rad_s(w))) for w in (lo, hi))
-    else:
-        if heli is None:
-            raise ModelError(f"{name} needs a dimensional model (a helicopter in SI units); "
-                             f"this one is nondimensional: use --omega")
-        rpm = (lo, hi) if name == "--rpm" else tuple(float(rad_s_to_rpm(w)) for w in (lo, hi))
-    omega = tuple(float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
-    return replace(example, rpm_range=rpm, omega_range=omega, general=example.general)
+        return tuple(float(w) for w in model.from_omega([lo, hi]))
+    if name == "--rpm":
+        return tuple(float(w) for w in rpm_to_rad_s(np.array([lo, hi])))
+    return lo, hi

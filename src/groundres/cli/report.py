@@ -7,7 +7,7 @@ import numpy as np
 from ..errors import ModelError
 from ..validation import check_int
 from ._model import add_source_options, source_model
-from ._output import check_out_path, emit_json
+from ._output import emit_json
 from ._speeds import parse_range
 
 __all__ = ["register", "run"]
@@ -36,6 +36,8 @@ def register(sub) -> None:
     p.add_argument("--quick", action="store_true",
                    help="fewer checks against the exact answer (3 speeds)")
     p.add_argument("--no-figures", action="store_true", help="tables only (faster)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace an existing file that is not a groundres report")
     p.add_argument("--json", action="store_true", help="print the section status as JSON")
     p.set_defaults(run=run)
 
@@ -45,14 +47,18 @@ def run(args) -> int:
 
     given = _speed_option(args)
     n_speeds = _n_speeds(args.speeds, given)
-    check_out_path("--out", args.out, (".html", ".htm"))
+    from ..io.files import check_output
+    from ..report.page import is_report
+
+    check_output("--out", args.out, (".html", ".htm"), own=is_report,
+                 overwrite=args.overwrite)
     model = source_model(args)
     options = dict(n_speeds=n_speeds, figures=not args.no_figures,
                    model_file=getattr(args, "model", None),
                    speed_range=_speed_range(model, given))
     if args.quick:
         options.update(check_speeds=3)
-    report = write_report(model, args.out, **options)
+    report = write_report(model, args.out, overwrite=args.overwrite, **options)
     if args.json:
         emit_json(report.to_dict() | {"out": args.out})
     else:

@@ -81,11 +81,6 @@ import os
 import re
 from importlib import resources
 
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
-    import tomli as tomllib
-
 from ..errors import ModelError
 from ..model.dampers import damper_from_dict
 from ..model.elements import element_from_dict
@@ -93,6 +88,7 @@ from ..model.ground import GroundModel
 from ..model.paper_form import PaperForm
 from ..model.units import rpm_to_rad_s
 from ..validation import LARGE
+from .files import read_toml
 from .helicopter import Helicopter
 from .keys import (HELICOPTER_KEYS, LIST_FIELDS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE,
                    ROTATION_KEYS, TABLES)
@@ -331,20 +327,7 @@ def load_model(path) -> GroundModel:
         description it was built from as its ``parameters``.
     """
     f = _File(path)
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ModelError(f"{path}: model file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"{path}: not valid TOML: {exc}") from None
-    except UnicodeDecodeError as exc:
-        raise ModelError(f"{path}: not a text file (TOML is UTF-8; byte {exc.start} is "
-                         f"not)") from None
-    except IsADirectoryError:
-        raise ModelError(f"{path}: is a folder, not a model file") from None
-    except OSError as exc:
-        raise ModelError(f"{path}: cannot read model file: {exc.strerror}") from None
+    data = read_toml(path)
     meta = f.table(data, "groundres")
     f.keys(meta, "groundres", {"kind", "name", "source", "description"}, ["kind"])
     kind = meta["kind"]

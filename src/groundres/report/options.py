@@ -15,7 +15,6 @@ checked before anything is computed; the sections themselves are in
 from __future__ import annotations
 
 import math
-import tomllib
 
 from ..errors import ModelError
 from ..validation import check_int, check_real
@@ -48,11 +47,9 @@ def read_report_options(path, model=None) -> dict:
     """
     if path is None:
         return {}
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        raise ModelError(f"{path}: cannot read the [report] table: {exc}") from None
+    from ..io.files import read_toml
+
+    data = read_toml(path)
     rep = data.get("report", {})
     if not isinstance(rep, dict):
         raise ModelError(f"{path}: [report]: must be a table, got {rep!r}")

@@ -175,31 +175,41 @@ def _page(title, model, nav, body) -> str:
             f"any helicopter; equation numbers refer to that paper.")
     return (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f'{GENERATOR} {__version__}">'
             f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>"
             f"<h1>{html.escape(title)}</h1><p class=\"meta\">{meta}</p>"
             f"<nav><ul>{nav}</ul></nav>{body}</body></html>")
 
 
-def _check_out(out: str) -> None:
-    """Fail before computing when ``out`` cannot be written (minutes of work not lost)."""
-    folder = os.path.dirname(os.path.abspath(out))
-    if not os.path.isdir(folder):
-        raise ModelError(f"--out {out!r}: folder {folder!r} does not exist")
-    if os.path.isdir(out):
-        raise ModelError(f"--out {out!r} is a folder; give the .html file to write")
-    if not os.access(folder, os.W_OK):
-        raise ModelError(f"--out {out!r}: folder {folder!r} is not writable")
+#: the mark of a page groundres wrote (the report replaces only its own pages)
+GENERATOR = '<meta name="generator" content="groundres'
 
 
-def write_report(model, out, **options) -> Report:
+def is_report(path) -> bool:
+    """Whether the file at ``path`` is a report groundres wrote."""
+    from ..io.files import read_regular_file
+
+    try:
+        head = read_regular_file(path, what="report", max_bytes=1 << 28)[:2048]
+    except ModelError:
+        return False
+    return GENERATOR.encode() in head
+
+
+def write_report(model, out, *, overwrite: bool = False, **options) -> Report:
     """Build the report and write it to ``out`` (UTF-8); returns the :class:`Report`.
 
-    ``out`` is checked before anything is computed; the page goes through a
-    temporary file, so an interrupted run leaves no partial page.
+    ``out`` is checked before anything is computed and again before it is replaced
+    (:func:`groundres.io.files.check_output`: a report groundres wrote is replaced, any
+    other existing file only with ``overwrite``, never anything but a regular file); the
+    page goes through a temporary file, so an interrupted run leaves no partial page.
     """
+    from ..io.files import check_output
+
     out = os.fspath(out)
-    _check_out(out)
+    check_output("--out", out, (".html", ".htm"), own=is_report, overwrite=overwrite)
     report = build_report(model, **options)
+    check_output("--out", out, (".html", ".htm"), own=is_report, overwrite=overwrite)
     tmp = f"{out}.tmp-{os.getpid()}"
     try:
         with open(tmp, "w", encoding="utf-8") as fh:

@@ -1,0 +1,149 @@
+"""Reading and writing files safely: regular files only, bounded sizes and nesting, one overwrite rule.
+
+Every file groundres reads (a model file, a speed profile, a record) goes through
+:func:`read_regular_file`: it refuses anything that is not a regular file (a FIFO would
+block the read forever, ``/dev/zero`` would fill the memory) without blocking on it, and
+reads at most a stated number of bytes. :func:`read_toml` adds the parse, with the
+nesting of arrays and tables bounded.
+
+Every file groundres writes follows one rule (:func:`check_output`, before anything is
+computed, and again when the file is replaced): nothing that is not a regular file is
+ever replaced (a device node, a FIFO, a folder); an existing regular file is replaced
+only when the writer recognises it as its own kind of output (``own``), or when the user
+says ``--overwrite``; the folder must exist and be writable.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
+    import tomli as tomllib
+
+from ..errors import ModelError
+
+__all__ = ["read_regular_file", "read_toml", "check_output", "MAX_MODEL_BYTES", "MAX_DEPTH",
+           "kind_of"]
+
+#: the largest model file read (a model with every optional table is a few kB)
+MAX_MODEL_BYTES = 1 << 20
+#: the deepest nesting of arrays and tables a model file may have
+MAX_DEPTH = 16
+
+
+def kind_of(mode: int) -> str:
+    """What a file is, in words, from its ``st_mode``."""
+    for test, word in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return word
+    return "not a regular file"
+
+
+def read_regular_file(path, *, what: str = "file", max_bytes: int = MAX_MODEL_BYTES) -> bytes:
+    """The bytes of the regular file ``path``, at most ``max_bytes`` (ModelError otherwise).
+
+    The file is opened without blocking (``O_NONBLOCK``: a FIFO with no writer would
+    otherwise hang the open) and checked with ``fstat`` before anything is read.
+    """
+    path = os.fspath(path)
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except FileNotFoundError:
+        raise ModelError(f"{path}: {what} not found") from None
+    except IsADirectoryError:
+        raise ModelError(f"{path}: is a folder, not a {what}") from None
+    except OSError as exc:
+        raise ModelError(f"{path}: cannot read {what}: {exc.strerror}") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise ModelError(f"{path}: is {kind_of(info.st_mode)}, not a {what} (only regular "
+                             f"files are read)")
+        if info.st_size > max_bytes:
+            raise ModelError(f"{path}: {what} is {info.st_size} bytes, more than the "
+                             f"{max_bytes} read")
+        with os.fdopen(fd, "rb", closefd=False) as fh:
+            data = fh.read(max_bytes + 1)
+    finally:
+        os.close(fd)
+    if len(data) > max_bytes:
+        raise ModelError(f"{path}: {what} is more than the {max_bytes} bytes read")
+    return data
+
+
+def _depth(value, level: int = 0) -> int:
+    if isinstance(value, dict):
+        return max((_depth(v, level + 1) for v in value.values()), default=level + 1)
+    if isinstance(value, list):
+        return max((_depth(v, level + 1) for v in value), default=level + 1)
+    return level
+
+
+def read_toml(path, *, what: str = "model file") -> dict:
+    """The parsed TOML of a regular file of at most :data:`MAX_MODEL_BYTES`, nested at most
+    :data:`MAX_DEPTH` deep (ModelError naming the file otherwise)."""
+    data = read_regular_file(path, what=what)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ModelError(f"{path}: not a text file (TOML is UTF-8; byte {exc.start} is "
+                         f"not)") from None
+    try:
+        parsed = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
+                         f"levels)") from None
+    if _depth(parsed) > MAX_DEPTH:
+        raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
+                         f"levels)")
+    return parsed
+
+
+def check_output(option: str, path, suffixes: tuple, *, own=None,
+                 overwrite: bool = False) -> None:
+    """ModelError unless ``path`` may be written (module docstring), checked before computing.
+
+    Parameters
+    ----------
+    option : str
+        The option that named the file (``--out``), for the message.
+    suffixes : tuple of str
+        The endings allowed (``(".html", ".htm")``).
+    own : callable, optional
+        ``own(path) -> bool``: the existing file is this writer's own kind of output (a
+        report it wrote, a netCDF file of a sweep), which it may replace.
+    overwrite : bool
+        The user allows replacing an existing regular file of any kind.
+    """
+    if path is None:
+        return
+    text = os.fspath(path)
+    kind = ("an " if suffixes[0][1:2] in "aeiouh" else "a ") + suffixes[0]
+    if not text.strip() or not text.lower().endswith(tuple(suffixes)):
+        raise ModelError(f"{option} must name {kind} file, got {text!r}")
+    try:
+        info = os.stat(text)
+    except FileNotFoundError:
+        info = None
+    except OSError as exc:
+        raise ModelError(f"{option} {text!r}: cannot use it: {exc.strerror}") from None
+    if info is not None:
+        if not stat.S_ISREG(info.st_mode):
+            raise ModelError(f"{option} {text!r} is {kind_of(info.st_mode)}: groundres never "
+                             f"replaces anything but a regular file")
+        if not overwrite and not (own is not None and own(text)):
+            raise ModelError(f"{option} {text!r} exists and is not an output of this command; "
+                             f"give --overwrite to replace it")
+    folder = os.path.dirname(os.path.abspath(text))
+    if not os.path.isdir(folder):
+        what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"
+        raise ModelError(f"{option} folder must exist, got {folder!r} (it {what})")
+    if not os.access(folder, os.W_OK):
+        raise ModelError(f"{option} folder must be writable, got {folder!r}")

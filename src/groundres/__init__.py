@@ -37,8 +37,14 @@ _LAZY = {
     "io.reader": ("example", "load_model"),
     "io.writer": ("save_model",),
     "io.helicopter": ("Helicopter",),
-    # the questions
+    # the questions, one function each
+    "linear.bands": ("unstable_bands", "UnstableBands", "linear_response"),
+    "linear.modes": ("LinearResponse",),
+    "linear.design": ("design", "Design"),
     "nonlinear.limit_cycles": ("limit_cycles", "LimitCycles", "LimitCycle"),
+    "nonlinear.branches": ("branches", "Branches", "Branch"),
+    "nonlinear.junction": ("junction", "BranchJunction"),
+    "report.page": ("write_report", "Report"),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _LAZY, eager=(
     "__version__", "GroundResError", "ModelError", "ConvergenceError", "Status",

@@ -28,7 +28,7 @@ from ..numerics.newton import newton
 from ..status import Status
 from ..model.paper_form import PaperForm
 
-__all__ = ["BranchJunction", "Junction", "JunctionCurve", "branch_junction", "junction_curve",
+__all__ = ["BranchJunction", "JunctionCurve", "junction", "branch_junction", "junction_curve",
            "junction_system"]
 
 _CS = 1e-30
@@ -69,10 +69,6 @@ class BranchJunction:
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}
         out["status"] = self.status.code
         return out
-
-
-#: The former name of :class:`BranchJunction`.
-Junction = BranchJunction
 
 
 def junction_system(eps, nu0, pb0):
@@ -274,3 +270,21 @@ def junction_curve(model: PaperForm, epsilons, n0_values=None) -> JunctionCurve:
                          max_residual=resid,
                          status=Status.SUCCESS if ok else Status.NOT_FOUND,
                          message="" if ok else "junction not found at some epsilon")
+
+
+def junction(model, **options) -> BranchJunction:
+    """The blade damping at which the limit-cycle branches of ``model`` join (Figs. 9, 12, 13).
+
+    A question of the paper's form (:attr:`GroundModel.paper
+    <groundres.model.ground.GroundModel.paper>`: a fuselage in x only, identical blades,
+    one gear damper): ModelError for a model without it. The answer is in the paper's
+    groups (nb~, omega~, a~, X~); ``options`` go to :func:`branch_junction`.
+    """
+    from ..model.ground import as_model
+
+    g = as_model(model)
+    paper = g.paper
+    if paper is None:
+        raise ModelError(f"the branch junction is a question of the paper's form (a fuselage "
+                         f"in x only, identical blades, one gear damper); {g.name!r} has none")
+    return branch_junction(paper, **options)

@@ -5,11 +5,11 @@ paper's "between 0.036 and 0.037"; (ii) independent methods: the unstable
 band edges against sign changes of the largest real root of the
 characteristic polynomial (numpy.roots on a fine grid, tolerance one grid
 step); the jump speed placed on a fold against direct enumeration of the
-limit cycles (``lco.polynomial_cycles``) just below and above it (the stable cycle
-exists below and not above); the closed-form peak blade lag angle against
-sampling ``model.blade_lag_angles`` over time (rel. 1e-3, sampling error); the
-metre conversion against ``Helicopter.fuselage_m`` and the lag damper of nb~ against
-the model file's (through ``Helicopter.to_rotorcraft``); (iii) the page opened in
+limit cycles (``polynomial_cycles``) just below and above it (the stable cycle
+exists below and not above); a helicopter's limit cycle in SI units (``limit_cycles``
+on the model in rad/s) against its paper form by hand: the closed-form peak blade lag
+angle against sampling ``blade_lag_angles`` over time (rel. 1e-3, sampling error), the
+metres against ``x = x~ / gamma`` and the speeds against ``p0 omega~``; (iii) the page opened in
 headless Debian chromium: every embedded figure decodes (naturalWidth > 0),
 every section is present, and a screenshot is not blank. Skipped, with the
 reason, only if chromium is absent (``.ci/run`` installs it).
@@ -22,15 +22,15 @@ import subprocess
 import numpy as np
 import pytest
 
-from groundres import characteristic_poly, example
+from groundres import example, limit_cycles
 from groundres.cli import main
-from groundres.nonlinear import polynomial_cycles, polynomial_response
-from groundres.model import blade_lag_angles
-from groundres.report import SECTIONS, build_report, write_report
-from groundres.report import Units
+from groundres.model.multiblade import characteristic_poly
+from groundres.model.units import blade_lag_angles
+from groundres.nonlinear.polynomial import polynomial_cycles, polynomial_response
+from groundres.report.page import SECTIONS, build_report, write_report
 from groundres.status import Status
 
-QUICK = dict(n_speeds=200, df_speeds=2, tau=600.0)
+QUICK = dict(n_speeds=200, check_speeds=2)
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
@@ -58,8 +58,8 @@ def test_junction_in_the_paper_interval(tongue):
 
 def test_band_edges_against_polynomial_roots(tongue):
     ex = example("tongue1984")
-    grid = np.linspace(*ex.omega_range, 3001)
-    growth = np.array([np.roots(characteristic_poly(ex.model, w)[::-1]).real.max()
+    grid = np.linspace(*ex.speed_range, 3001)
+    growth = np.array([np.roots(characteristic_poly(ex.paper, w)[::-1]).real.max()
                        for w in grid])
     changes = grid[np.flatnonzero(np.diff(np.sign(growth)) != 0)]
     edges = [e for band in tongue[1].summary["linear"]["bands"] for e in band]
@@ -69,22 +69,25 @@ def test_band_edges_against_polynomial_roots(tongue):
 
 def test_dimensional_units_against_independent_conversions():
     ex = example("hammond1974_x")
-    model = ex.model.with_(nb=0.01, n0=0.02)        # damper degraded: cycles exist
-    u = Units(ex.helicopter)
-    lco = polynomial_response(model, np.linspace(1.0, 3.0, 20))
+    heli = ex.parameters
+    model = ex.with_parameters(lag_damper=heli.lag_damper_for(0.01),      # damper degraded:
+                               gear_damping=2 * 0.02 * heli.total_mass * heli.p0)  # cycles
+    paper = model.paper
+    omega = np.linspace(1.0, 3.0, 20)
+    lco = polynomial_response(paper, omega)
     k = int(np.argmax(lco.amplitude))
     mode, a, w = lco.mode[k], lco.frequency[k], lco.omega[k]
     t = np.linspace(0, 400 * 2 * np.pi / a, 200_001)
-    eta = (mode[1] * np.exp(1j * a * t)).real / ex.model.kappa
-    phi = (mode[2] * np.exp(1j * a * t)).real / ex.model.kappa
+    eta = (mode[1] * np.exp(1j * a * t)).real / paper.kappa
+    phi = (mode[2] * np.exp(1j * a * t)).real / paper.kappa
     xi = blade_lag_angles(eta, phi, w * t, 4)[:, 0]
-    assert u.lag_deg(mode, 4) == pytest.approx(np.degrees(np.abs(xi).max()), rel=1e-3)
-    assert u.metres(lco.amplitude[k]) == pytest.approx(
-        float(ex.helicopter.fuselage_m(lco.amplitude[k])), rel=1e-12)
-    assert u.rpm(ex.omega_range[1]) == pytest.approx(ex.rpm_range[1], rel=1e-12)
-    # the lag damper of nb~ against the file's damper through Helicopter.to_rotorcraft
-    assert ex.helicopter.lag_damper == 4067.5
-    assert u.lag_damper(ex.model.nb) == pytest.approx(4067.5, rel=1e-12)
+    si = limit_cycles(model, omega * heli.p0)          # the same cycles, in SI units
+    c = max(si.cycles, key=lambda c: c.amplitude)
+    assert c.lag_amplitude == pytest.approx(np.abs(xi).max(), rel=1e-3)
+    assert c.amplitudes["x"] == pytest.approx(lco.amplitude[k] / heli.gamma, rel=1e-12)
+    assert c.speed == pytest.approx(w * heli.p0, rel=1e-12)
+    assert c.frequency == pytest.approx(a * heli.p0, rel=1e-12)
+    assert heli.lag_damper_for(ex.paper.nb) == pytest.approx(4067.5, rel=1e-12)
 
 
 def test_dimensional_page_has_si_units(hammond):
@@ -155,7 +158,7 @@ def test_page_in_headless_chromium(tongue, tmp_path):
 
 
 def test_report_command(tmp_path, capsys):
-    from groundres.io import shipped_model_path
+    from groundres.io.reader import shipped_model_path
     out = tmp_path / "h.html"
     assert main(["report", "--model", shipped_model_path("hammond1974_x"), "--out", str(out),
                  "--quick", "--speeds", "100", "--no-figures"]) == 0
@@ -173,28 +176,27 @@ def test_dissimilar_rotor_uses_floquet_and_says_what_does_not_apply(tmp_path):
     equations (1)-(2). Oracle for the band: the largest Floquet exponent changes sign at
     its edges (checked at +-1e-3 inside/outside), and with all dampers intact the Floquet
     route agrees with the multiblade one (no band) in the degradation table."""
-    from groundres.linear import floquet_max_real
-    from groundres.io import load_model, shipped_model_path
+    from groundres.linear.floquet import floquet_max_real
+    from groundres.io.reader import load_model, shipped_model_path
     text = open(shipped_model_path("hammond1974_x")).read().replace(
         "lag_spring_N_m_per_rad = 0.0", "lag_dampers_N_m_s_per_rad = [4067.5, 4067.5, 4067.5, 0.0]")
     path = tmp_path / "failed.toml"
     path.write_text(text)
     ex = load_model(path)
-    rep = build_report(ex, figures=False, **QUICK)
-    assert rep.labels() == {"model": "ok", "linear": "ok", "lco": "not applicable",
-                            "junction": "not applicable", "df": "not applicable"}
-    assert rep.sections["lco"] is Status.NOT_APPLICABLE and rep.status is Status.SUCCESS
-    assert rep.success and "need identical blades" in rep.html
+    rep = build_report(ex, figures=False, sections=["model", "linear", "junction"], **QUICK)
+    assert rep.labels() == {"model": "ok", "linear": "ok", "junction": "not applicable"}
+    assert rep.sections["junction"] is Status.NOT_APPLICABLE and rep.status is Status.SUCCESS
+    assert rep.success and "question of the paper" in rep.html
     (lo, hi), = rep.summary["linear"]["bands"]                 # rad/s (a helicopter)
     for edge, sign in ((lo, -1), (hi, 1)):
-        assert floquet_max_real(ex.ground, edge - sign * 1e-3) > 0    # inside
-        assert floquet_max_real(ex.ground, edge + sign * 1e-3) < 0    # outside
+        assert floquet_max_real(ex, edge - sign * 1e-3) > 0    # inside
+        assert floquet_max_real(ex, edge + sign * 1e-3) < 0    # outside
     (lo_rpm, hi_rpm), = rep.summary["linear"]["bands_rpm"]
     assert lo_rpm == pytest.approx(lo * 30 / np.pi) and hi_rpm == pytest.approx(hi * 30 / np.pi)
     # the paper's nondimensional Floquet route gives the same edges (omega~ = Omega/p0)
-    ex_scale = ex.helicopter.p0
-    assert floquet_max_real(ex.model, lo / ex_scale + 1e-4) > 0 > floquet_max_real(
-        ex.model, lo / ex_scale - 1e-4)
+    ex_scale = ex.parameters.p0
+    assert floquet_max_real(ex.paper, lo / ex_scale + 1e-4) > 0 > floquet_max_real(
+        ex.paper, lo / ex_scale - 1e-4)
     intact = build_report(example("hammond1974_x"), figures=False, sections=["linear"],
                           **QUICK)
     assert intact.summary["linear"]["bands"] == []
@@ -209,8 +211,8 @@ def test_jump_up_at_a_subcritical_band_edge(tmp_path):
     response must jump up to the large cycle. Oracles: the linear eigenvalues (zero stable
     just below the edge, unstable just above) and direct enumeration of the cycles just above
     the edge (no small stable one; the jump lands on the smallest stable one)."""
-    from groundres.io import load_model, shipped_model_path
-    from groundres.linear import max_real_part
+    from groundres.io.reader import load_model, shipped_model_path
+    from groundres.linear.eigen import max_real_part
     text = open(shipped_model_path("hammond1974_x")).read()
     text = text.replace("gear_damping_N_s_per_m = 51078.7", "gear_damping_N_s_per_m = 4000.0")
     text = text.replace("lag_damper_N_m_s_per_rad = 4067.5", "lag_damper_N_m_s_per_rad = 300.0")
@@ -218,11 +220,12 @@ def test_jump_up_at_a_subcritical_band_edge(tmp_path):
     path.write_text(text)
     ex = load_model(path)
     rep = build_report(ex, figures=False, sections=["lco"], **QUICK)
-    ups = [j for j in rep.summary["lco"]["jumps"] if j["direction"] == "up"]
-    assert len(ups) == 1 and ups[0]["where"] == "band edge", rep.summary["lco"]["jumps"]
-    w = ups[0]["omega"]
-    assert max_real_part(ex.model, w - 1e-4) < 0 < max_real_part(ex.model, w + 1e-4)
-    stable = [c.amplitude for c in polynomial_cycles(ex.model, w + 1e-4).cycles if c.stable]
+    ups = [j for j in rep.summary["lco"]["jumps"]
+           if j["kind"] == "up" and j["direction"] == "increasing"]
+    assert len(ups) == 1 and ups[0]["from_amplitude"] == 0.0, rep.summary["lco"]["jumps"]
+    w = ups[0]["speed"] / ex.parameters.p0           # rad/s -> the paper's omega~
+    assert max_real_part(ex.paper, w - 1e-4) < 0 < max_real_part(ex.paper, w + 1e-4)
+    stable = [c.amplitude for c in polynomial_cycles(ex.paper, w + 1e-4).cycles if c.stable]
     assert stable and min(stable) > 0.1
-    assert ups[0]["to_amplitude"] == pytest.approx(min(stable), rel=0.05)
+    assert ups[0]["to_amplitude"] * ex.parameters.gamma == pytest.approx(min(stable), rel=0.05)
     assert "Lag angles beyond about 30 deg" in rep.html

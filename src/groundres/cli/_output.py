@@ -12,6 +12,8 @@ import numpy as np
 from ..errors import ModelError
 
 __all__ = [
+    "exit_status",
+    "Progress",
     "check_plot_path",
     "check_out_path",
     "check_out_folder",
@@ -93,3 +95,41 @@ def emit_json(obj, stream=None) -> None:
     """Print one JSON object on stdout (non-finite numbers become null)."""
     stream = sys.stdout if stream is None else stream
     stream.write(json.dumps(jsonable(obj), allow_nan=False) + "\n")
+
+
+def exit_status(success: bool, message: str, command: str = "") -> int:
+    """0, or 3 with one line on stderr naming what failed (the result is printed on stdout
+    all the same)."""
+    if success:
+        return 0
+    where = f"{command}: " if command else ""
+    print(f"groundres: {where}{message}".replace("\n", " "), file=sys.stderr)
+    return 3
+
+
+class Progress:
+    """One line of progress on stderr while a long command runs, only when stderr is a
+    terminal; cleared (not left as a second line) when done or interrupted."""
+
+    def __init__(self, command: str, total: int):
+        self.command, self.total, self.done = command, int(total), 0
+        self.on = self.total > 1 and hasattr(sys.stderr, "isatty") and sys.stderr.isatty()
+
+    def step(self, what: str = "") -> None:
+        self.done += 1
+        if self.on:
+            sys.stderr.write(f"\r\033[Kgroundres {self.command}: {self.done}/{self.total}"
+                             f"{' ' + what if what else ''}")
+            sys.stderr.flush()
+
+    def clear(self) -> None:
+        if self.on:
+            sys.stderr.write("\r\033[K")
+            sys.stderr.flush()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.clear()
+        return False

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from ..errors import ModelError
 from ._model import add_model_options, model_from_args
-from ._output import emit_json
+from ._output import emit_json, exit_status
 
 __all__ = ["register", "run"]
 
@@ -104,4 +104,5 @@ def run(args) -> int:
             print(f"no junction found: {jn.message}")
         if ex is not None:
             print(_exact_line(ex))
-    return 0 if ok else 3
+    why = jn.message if not jn.success else (ex.message if ex is not None else "")
+    return exit_status(ok, why, "critical")

@@ -22,7 +22,7 @@ import time
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ._model import add_model_options, model_from_args
-from ._output import check_plot_path, emit_json, save_figure
+from ._output import check_plot_path, emit_json, exit_status, save_figure
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run", "solution_row"]
@@ -75,7 +75,7 @@ def run(args) -> int:
                               max_count=_SLOW_MAX if slow else None)
     check_plot_path(args.plot)
     start = time.perf_counter()
-    result = limit_cycles(model, speeds, method=method)
+    result = _solve(model, speeds, method)
     out = {"command": "lco", "model": model_summary(model), "method": result.method,
            "units": units.block()}
     out |= units.speed_keys(speeds, key="speeds")
@@ -92,7 +92,28 @@ def run(args) -> int:
         emit_json(out)
     else:
         _summary(out, units)
-    return 0 if result.success else 3
+    return exit_status(result.success, result.message, "lco")
+
+
+def _solve(model, speeds, method):
+    """Every cycle at every speed: at once by the fast path, speed by speed (with a progress
+    line on a terminal) by a method that costs seconds a speed."""
+    from ..nonlinear.limit_cycles import LimitCycles, limit_cycles
+    from ..status import Status
+    from ._output import Progress
+
+    if method == "polynomial" or speeds.size == 1:
+        return limit_cycles(model, speeds, method=method)
+    cycles, messages, ok = [], [], True
+    with Progress("lco", speeds.size) as bar:
+        for w in speeds:
+            one = limit_cycles(model, float(w), method=method)
+            cycles += list(one.cycles)
+            messages += list(one.messages)
+            ok = ok and one.success
+            bar.step()
+    return LimitCycles(model=model, speeds=speeds, cycles=tuple(cycles), method=method,
+                       messages=tuple(messages), status=Status.SUCCESS if ok else Status.FAILED)
 
 
 def _summary(out, units: Units) -> None:

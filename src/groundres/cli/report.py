@@ -58,7 +58,12 @@ def run(args) -> int:
                    speed_range=_speed_range(model, given))
     if args.quick:
         options.update(check_speeds=3)
-    report = write_report(model, args.out, overwrite=args.overwrite, **options)
+    from ..report.page import SECTIONS
+    from ._output import Progress
+
+    with Progress("report", len(SECTIONS)) as bar:
+        report = write_report(model, args.out, overwrite=args.overwrite,
+                              progress=lambda key: bar.step(key), **options)
     if args.json:
         emit_json(report.to_dict() | {"out": args.out})
     else:

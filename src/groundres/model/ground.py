@@ -150,13 +150,19 @@ class GroundModel:
                              f"inertia matrix of Eqs. 1-2 is singular otherwise), got "
                              f"{paper.epsilon:g}")
         inertia = n * kappa ** 2 / (2.0 * paper.epsilon)
-        blades = tuple(Blade(mass=0.0, first_moment=kappa, inertia=inertia,
-                             hinge_offset=paper.nu0 ** 2 * inertia / kappa,
-                             lag_spring=paper.pb0 ** 2 * inertia,
-                             lag_damper=2.0 * nb * inertia)
-                       for nb in paper.blade_dampings)
-        fuselage = Fuselage(mass=[[1.0]], damping=[[2.0 * paper.n0]], stiffness=[[1.0]],
-                            hub=[[1.0], [0.0]], names=("x",))
+        try:
+            blades = tuple(Blade(mass=0.0, first_moment=kappa, inertia=inertia,
+                                 hinge_offset=paper.nu0 ** 2 * inertia / kappa,
+                                 lag_spring=paper.pb0 ** 2 * inertia,
+                                 lag_damper=2.0 * nb * inertia)
+                           for nb in paper.blade_dampings)
+            fuselage = Fuselage(mass=[[1.0]], damping=[[2.0 * paper.n0]], stiffness=[[1.0]],
+                                hub=[[1.0], [0.0]], names=("x",))
+        except ModelError as exc:       # name what the user gave, not a derived quantity
+            raise ModelError(f"the paper's groups epsilon = {paper.epsilon:g}, nu0 = "
+                             f"{paper.nu0:g}, pb0 = {paper.pb0:g}, nb = {paper.nb:g}, kappa = "
+                             f"{kappa:g} are beyond what the model can hold in double "
+                             f"precision ({exc})") from None
         return cls(fuselage=fuselage, rotor=Rotor(blades),
                    elements=(Element(law=paper.damper, at="x"),), name=name,
                    units="scaled", source=source, speed_range=speed_range, parameters=paper)

@@ -117,7 +117,7 @@ def _run_section(ctx, builder):
 
 
 def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: bool = True,
-                 sections=None, model_file=None, speed_range=None) -> Report:
+                 sections=None, model_file=None, speed_range=None, progress=None) -> Report:
     """Run every analysis on ``model`` and render the page.
 
     Parameters
@@ -137,6 +137,8 @@ def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: 
         :data:`OPTIONAL_SECTIONS` it names (read before anything is computed).
     speed_range : (float, float), optional
         In the model's unit; default ``model.speed_range``.
+    progress : callable, optional
+        ``progress(key)`` before each section runs (the command line's progress line).
     """
     model = as_model(model)
     rng = model.speed_range if speed_range is None else tuple(speed_range)
@@ -152,6 +154,8 @@ def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: 
     for key, heading, builder in SECTIONS + asked:
         if sections is not None and key not in sections:
             continue
+        if progress is not None:
+            progress(key)
         body, summ, state, reason = _run_section(ctx, builder)
         status[key], summary[key] = state, summ
         if reason:

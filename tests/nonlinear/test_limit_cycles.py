@@ -1,0 +1,94 @@
+"""One question, several methods: every limit cycle of any model, with the same fields.
+
+Oracles:
+* independent methods on the paper's model: the fast path (the polynomial enumeration,
+  ``method="polynomial"``) against equivalent linearisation of the general model
+  (``method="el"``, a scan of neutral modes: a different algorithm, sharing only the
+  describing function of the quadratic damper, Eq. 24); same count, amplitude and
+  frequency to 1e-9 relative, same stability, and the lag amplitude to 1e-4 (the EL
+  takes its peak over a grid of azimuths);
+* the physics: the paper's cycle as the model's multiblade mode (:func:`polynomial_mode`)
+  is a null vector of the general model's quasi-linear dynamic matrix
+  ``-a^2 M + i a (C + c_eq e_x e_x^T) + K`` (residual 1e-10 relative);
+* units: the same helicopter in SI units and in its paper form by hand give the same
+  cycles (speed and frequency times p0, amplitude divided by gamma);
+* the questions that do not apply raise ModelError with one sentence.
+"""
+
+import numpy as np
+import pytest
+
+from groundres import GroundModel, ModelError, example, limit_cycles
+from groundres.model.dampers import Linear
+from groundres.nonlinear.limit_cycles import methods_for, polynomial_mode
+
+TONGUE = example("tongue1984")
+
+
+@pytest.mark.parametrize("speed", [1.3, 1.8, 5.0])
+def test_fast_path_equals_equivalent_linearisation_on_the_papers_model(speed):
+    fast = limit_cycles(TONGUE, speed)
+    slow = limit_cycles(TONGUE, speed, method="el")
+    assert fast.method == "polynomial" and slow.method == "el"
+    assert len(fast) == len(slow) > 0
+    for a, b in zip(sorted(fast, key=lambda c: c.amplitude),
+                    sorted(slow, key=lambda c: c.amplitude)):
+        assert a.amplitude == pytest.approx(b.amplitude, rel=1e-9)
+        assert a.frequency == pytest.approx(b.frequency, rel=1e-9)
+        assert a.stable == b.stable
+        assert a.lag_amplitude == pytest.approx(b.lag_amplitude, rel=1e-4)
+        assert not a.quasi_periodic and not b.quasi_periodic
+
+
+def test_the_papers_mode_is_a_null_vector_of_the_general_model():
+    model = TONGUE
+    law = model.elements[0].law
+    for c in limit_cycles(model, np.linspace(1.2, 7.5, 7)).cycles:
+        a = c.frequency
+        v = a * abs(c.mode[0])                       # the fuselage velocity amplitude
+        mass, damp, stiff = model.multiblade_mck(c.speed)
+        damp = damp.copy()
+        damp[0, 0] += law.equivalent_damping(v)      # Eq. (27)
+        residual = (-a * a * mass + 1j * a * damp + stiff) @ c.mode
+        scale = np.abs(-a * a * mass + stiff).max() * np.abs(c.mode).max()
+        assert np.abs(residual).max() < 1e-10 * scale
+        assert c.mode[0] == pytest.approx(c.amplitude, rel=1e-12)     # x real, = X~
+    paper_mode = np.array([2.0, 1j, 0.5])
+    mode = polynomial_mode(model, paper_mode)
+    assert mode[0] == 2.0 and mode[3] == pytest.approx(2j / (4 * model.paper.kappa))
+
+
+def test_si_helicopter_equals_its_paper_form_by_hand():
+    heli_model = example("hammond1974_x")
+    heli = heli_model.parameters
+    weak = heli_model.with_parameters(lag_damper=heli.lag_damper_for(0.01),
+                                      gear_damping=2 * 0.02 * heli.total_mass * heli.p0)
+    omega = np.linspace(1.2, 3.0, 7)
+    paper = limit_cycles(GroundModel.from_paper(weak.paper), omega)
+    si = limit_cycles(weak, rpm=omega * heli.p0 * 30 / np.pi)
+    assert len(si) == len(paper) > 0 and si.method == paper.method == "polynomial"
+    for a, b in zip(si, paper):
+        assert a.speed == pytest.approx(b.speed * heli.p0, rel=1e-12)
+        assert a.frequency == pytest.approx(b.frequency * heli.p0, rel=1e-12)
+        assert a.amplitudes["x"] == pytest.approx(b.amplitudes["x"] / heli.gamma, rel=1e-12)
+        assert a.lag_amplitude == pytest.approx(b.lag_amplitude, rel=1e-9)
+
+
+def test_the_method_comes_from_the_model():
+    assert methods_for(TONGUE) == ("polynomial", "el")
+    assert methods_for(example("hammond1974_failed")) == ("el",)
+    with pytest.raises(ModelError, match="no nonlinear element"):
+        limit_cycles(TONGUE.with_elements(()), 2.0)
+    with pytest.raises(ModelError, match="does not apply"):
+        limit_cycles(example("hammond1974_failed"), rpm=260, method="polynomial")
+    with pytest.raises(ModelError, match="rpm needs a model in SI units"):
+        limit_cycles(TONGUE, rpm=100)
+    with pytest.raises(ModelError, match="not both"):
+        limit_cycles(example("hammond1974_x"), 20.0, rpm=100)
+
+
+def test_a_linear_law_gives_no_isolated_cycle():
+    model = GroundModel.from_paper(TONGUE.paper.with_(damper=Linear(c=0.1)))
+    res = limit_cycles(model, 2.0)
+    assert res.status.code == "not_isolated" and not res.success and len(res) == 0
+    assert "constant c_eq" in res.message

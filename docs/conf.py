@@ -5,12 +5,13 @@ Build (warnings are errors, as in CI)::
     pip install -e ".[docs]"
     python -m sphinx -W --keep-going -b html docs docs/_build/html
 
-The API reference is generated at every build from each public subpackage's
-``__all__`` (the package re-exports lazily, PEP 562, so autosummary cannot find
-the names by inspecting the module namespace): :func:`write_api_pages` writes
-one page per subpackage under ``docs/generated/`` listing every public name in
-an ``autosummary`` table, and autosummary writes one stub page per name next to
-it. Nothing under ``docs/generated/`` is committed.
+The API reference is generated at every build: :func:`write_api_pages` writes the
+page of the public API (``groundres.__all__``: each name documented as
+``groundres.NAME``) and one page per subpackage listing, module by module, the
+names each module defines in its ``__all__`` for users who reach further (each
+documented at its module path; a name also in the public API links there), under
+``docs/generated/``; autosummary writes one stub page per name next to them.
+Each name has one documented path. Nothing under ``docs/generated/`` is committed.
 """
 
 from __future__ import annotations
@@ -71,30 +72,18 @@ numpydoc_show_class_members = False  # the class template lists members (autodoc
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
 
-#: the public subpackages, in the order of the reference; each defines ``__all__``
-API_PACKAGES = [
-    "groundres.model",
-    "groundres.linear",
-    "groundres.nonlinear",
-    "groundres.timedomain",
-    "groundres.numerics",
-    "groundres.paper",
-    "groundres.studies",
-    "groundres.report",
-    "groundres.cli",
-]
-#: the plotting modules (``groundres.plots`` itself only names its areas)
-#: every module of groundres.plots (found, not listed: a new one cannot be left out)
-PLOT_MODULES = sorted(f"groundres.plots.{m.name}" for m in pkgutil.iter_modules(
-    importlib.import_module("groundres.plots").__path__) if not m.name.startswith("_"))
+#: the subpackages, in the order of the reference (the command line has its own page)
+API_PACKAGES = ["groundres.model", "groundres.linear", "groundres.nonlinear",
+                "groundres.timedomain", "groundres.numerics", "groundres.paper",
+                "groundres.io", "groundres.studies", "groundres.identify", "groundres.plots",
+                "groundres.report"]
 
 
-def _public_names(modname: str) -> list[str]:
-    mod = importlib.import_module(modname)
-    names = list(getattr(mod, "__all__", ()))
-    if not names:
-        raise RuntimeError(f"{modname} defines no __all__: nothing to document")
-    return names
+def _modules_of(package: str) -> list[str]:
+    """Every module under ``package`` (subpackages' modules included), sorted."""
+    pkg = importlib.import_module(package)
+    return sorted(m.name for m in pkgutil.walk_packages(pkg.__path__, package + ".")
+                  if not m.ispkg and not m.name.rsplit(".", 1)[1].startswith("_"))
 
 
 def _write(path: Path, text: str) -> None:
@@ -103,95 +92,56 @@ def _write(path: Path, text: str) -> None:
         path.write_text(text, encoding="utf-8")
 
 
-def _module_page(modname: str, names: list[str], elsewhere: dict[str, str],
-                 title: str | None = None) -> str:
-    """A subpackage's page: its docstring, then every public name.
-
-    ``elsewhere`` maps a re-exported name to the module where it is documented
-    (a class or function defined in another documented subpackage), so that one
-    object has one page.
-    """
-    title = title or modname
-    own = [n for n in names if n not in elsewhere]
-    lines = [title, "=" * len(title), "",
-             f".. automodule:: {modname}", "   :no-members:", "",
-             f".. currentmodule:: {modname}", "",
-             ".. autosummary::", "   :toctree: .", "   :nosignatures:", ""]
-    lines += [f"   {name}" for name in own]
-    lines += [""]
-    if elsewhere:
-        lines += [f"Also importable from ``{modname}``, documented with the module that "
-                  "defines it:", ""]
-        lines += [f"- :obj:`{n} <{elsewhere[n]}.{n}>`" for n in names if n in elsewhere]
-        lines += [""]
-    return "\n".join(lines)
+def _autosummary(names) -> list[str]:
+    return [".. autosummary::", "   :toctree: .", "   :nosignatures:", ""] + \
+        [f"   {n}" for n in names] + [""]
 
 
-def _top_level_page(documented: dict[str, list]) -> str:
-    """The top-level namespace: each re-export linked to where it is documented."""
-    names = list(groundres.__all__)
-    where = {}
-    for n in names:
-        obj = getattr(groundres, n)
-        for m, documented_obj in documented.get(n, ()):
-            if documented_obj is obj:
-                where[n] = m
-                break
-    own = [n for n in names if n not in where]
+def _top_level_page() -> str:
     title = "groundres"
-    lines = [title, "=" * len(title), "",
-             ".. automodule:: groundres", "   :no-members:", "",
-             ".. currentmodule:: groundres", ""]
-    if own:
-        lines += ["Defined at the top level", "------------------------", "",
-                  ".. autosummary::", "   :toctree: .", "   :nosignatures:", ""]
-        lines += [f"   {name}" for name in own]
-        lines += [""]
-    lines += ["Re-exported from the subpackages", "--------------------------------", "",
-              "``groundres.NAME`` is the same object as the one linked.", "",
-              ".. list-table::", "   :header-rows: 1", "   :widths: 40 60", "",
-              "   * - name", "     - documented as"]
-    for n in names:
-        if n in where:
-            lines += [f"   * - ``{n}``", f"     - :obj:`{where[n]}.{n}`"]
-    return "\n".join(lines) + "\n"
+    return "\n".join([title, "=" * len(title), "", ".. automodule:: groundres",
+                      "   :no-members:", "", ".. currentmodule:: groundres", ""]
+                     + _autosummary(groundres.__all__))
 
 
-def _home(obj, exporters: list[str]) -> str:
-    """Where a class or function exported by several modules is documented: the
-    exporting module its ``__module__`` lies in (the longest match), else the first."""
-    where = getattr(obj, "__module__", None) or ""
-    inside = [m for m in exporters if where == m or where.startswith(m + ".")]
-    return max(inside, key=len) if inside else exporters[0]
+def _package_page(package: str, top: dict) -> tuple[str, dict]:
+    """A subpackage's page: its docstring, then each module's own public names."""
+    title = package
+    lines = [title, "=" * len(title), "", f".. automodule:: {package}", "   :no-members:", ""]
+    public = {}
+    for modname in _modules_of(package):
+        mod = importlib.import_module(modname)
+        names = [n for n in getattr(mod, "__all__", ())
+                 if getattr(getattr(mod, n, None), "__module__", modname) == modname
+                 or not (inspect.isclass(getattr(mod, n, None))
+                         or inspect.isroutine(getattr(mod, n, None)))]
+        own = [n for n in names if top.get(n) is not getattr(mod, n, None)]
+        shared = [n for n in names if n not in own]
+        if not names:
+            continue
+        public[modname] = own
+        head = modname.removeprefix(package + ".")
+        lines += [head, "-" * len(head), "", f".. automodule:: {modname}", "   :no-members:",
+                  "", f".. currentmodule:: {modname}", ""]
+        if own:
+            lines += _autosummary(own)
+        if shared:
+            lines += ["In the public API: " + ", ".join(f":obj:`groundres.{n}`" for n in shared)
+                      + ".", ""]
+    return "\n".join(lines) + "\n", public
 
 
 def write_api_pages() -> dict[str, list[str]]:
-    """Write ``docs/generated/<module>.rst`` for every documented module; return the
-    public names by module."""
+    """Write ``docs/generated/*.rst``; return the documented names by module."""
     out = HERE / "generated"
     out.mkdir(exist_ok=True)
-    modules = API_PACKAGES + PLOT_MODULES
-    public = {m: _public_names(m) for m in modules}
-    # a broken __all__ (a name its module cannot give) fails the build here
-    objects = {(m, n): getattr(importlib.import_module(m), n)
-               for m in modules for n in public[m]}
-    # classes and functions exported by more than one module are documented once
-    exporters: dict[tuple, list[str]] = {}
-    for (m, n), obj in objects.items():
-        if inspect.isclass(obj) or inspect.isroutine(obj):
-            exporters.setdefault((id(obj), n), []).append(m)
-    documented: dict[str, list] = {}
-    for m in modules:
-        elsewhere = {}
-        for n in public[m]:
-            obj = objects[(m, n)]
-            home = _home(obj, exporters.get((id(obj), n), [m]))
-            if home != m:
-                elsewhere[n] = home
-            else:
-                documented.setdefault(n, []).append((m, obj))
-        _write(out / f"{m}.rst", _module_page(m, public[m], elsewhere))
-    _write(out / "groundres.rst", _top_level_page(documented))
+    top = {n: getattr(groundres, n) for n in groundres.__all__}
+    public = {"groundres": list(groundres.__all__)}
+    _write(out / "groundres.rst", _top_level_page())
+    for package in API_PACKAGES:
+        text, names = _package_page(package, top)
+        public.update(names)
+        _write(out / f"{package}.rst", text)
     return public
 
 

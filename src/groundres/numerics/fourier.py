@@ -1,0 +1,290 @@
+"""Truncated real Fourier series on a d-torus and the alternating frequency-time method.
+
+A real signal on the torus ``theta in [0, 2 pi)^d`` (``theta = omega t`` for the base
+frequencies ``omega``: d = 1 periodic, d = 2 quasi-periodic) is written
+
+    u(theta) = c_0 + sum_{k in K} (a_k cos(k . theta) + b_k sin(k . theta))
+
+with ``K`` a *half set* of nonzero integer vectors (the first nonzero component of each
+is positive, so that ``k`` and ``-k`` are not both in it) and the mean ``c_0`` kept or
+not (an odd basis drops it). One signal's coefficient vector is laid out
+``[c_0 (if kept), a_1 .. a_K, b_1 .. b_K]``; ``n`` signals are an ``(n, n_coefficients)``
+array. Krack & Gross, *Harmonic Balance for Nonlinear Vibration Problems* (2019), Sec. 2.4
+(quasi-periodic bases on a torus) and Sec. 3.2 (the alternating frequency-time scheme).
+
+**AFT** (Cameron & Griffin, J. Appl. Mech. 56, 1989): the coefficients are synthesised on a
+grid of ``N_1 x .. x N_d`` points by an inverse FFT, a nonlinear law is applied pointwise
+and the result is projected back by an FFT (:meth:`TorusBasis.synthesis`,
+:meth:`TorusBasis.analysis`). The projection of ``g(theta) u(theta)`` onto the basis, for a
+grid function ``g`` (the pointwise derivative of a law), is linear in the coefficients of
+``u``: its matrix (:meth:`TorusBasis.galerkin`) comes from the discrete Fourier
+coefficients ``g^_m`` of ``g`` alone, by the product-to-sum identities,
+
+    [a_k, a_l] = Re g^_{k-l} + Re g^_{k+l}     [a_k, b_l] = Im g^_{k-l} - Im g^_{k+l}
+    [b_k, a_l] = -Im g^_{k-l} - Im g^_{k+l}    [b_k, b_l] = Re g^_{k-l} - Re g^_{k+l}
+    [a_k, c_0] = 2 Re g^_k,  [b_k, c_0] = -2 Im g^_k,  [c_0, a_l] = Re g^_l,
+    [c_0, b_l] = -Im g^_l,   [c_0, c_0] = g^_0,
+
+(indices modulo the grid) which is exactly the Jacobian of the discrete AFT projection
+(no O(grid) sum per entry; Krack & Gross Sec. 3.2.3 build it as ``E^T diag(g) E``). The
+discrete basis is orthogonal when ``N_j > 2 max |k_j|``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import fft as sfft
+
+from ..errors import ModelError
+
+__all__ = ["TorusBasis", "grid_interpolate"]
+
+
+def _default_points(h: int) -> int:
+    """Grid points along an angle with harmonics up to ``h``: four per harmonic (the
+    aliasing of a non-polynomial law falls on harmonics above the basis), at least 8."""
+    return int(sfft.next_fast_len(max(8, 4 * int(h) + 4)))
+
+
+@dataclass(frozen=True, eq=False)
+class TorusBasis:
+    """A truncated real Fourier basis on a d-torus and its grid (module docstring).
+
+    Parameters
+    ----------
+    harmonics : array_like of int, shape (K, d)
+        The half set of nonzero wave vectors (first nonzero component positive), unique.
+    mean : bool
+        Keep the constant ``c_0``.
+    grid : tuple of int
+        Grid points per angle, each ``> 2 max |k_j|``.
+    """
+
+    harmonics: np.ndarray
+    mean: bool
+    grid: tuple
+    _pos: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        k = np.atleast_2d(np.asarray(self.harmonics, dtype=int))
+        if k.size == 0:
+            k = np.zeros((0, len(self.grid)), dtype=int)
+        grid = tuple(int(n) for n in self.grid)
+        if k.shape[1] != len(grid) or len(grid) < 1:
+            raise ModelError(f"harmonics must have shape (K, {len(grid)}) for a grid of "
+                             f"{len(grid)} angles, got {k.shape}")
+        first = np.array([row[np.flatnonzero(row)[0]] if np.any(row) else 0 for row in k])
+        if np.any(first <= 0):
+            raise ModelError("harmonics must be nonzero with their first nonzero component "
+                             "positive (a half set)")
+        if len({tuple(r) for r in k}) != len(k):
+            raise ModelError("harmonics must be unique")
+        for j, n in enumerate(grid):
+            need = 2 * int(np.max(np.abs(k[:, j]), initial=0)) + 1
+            if n < need:
+                raise ModelError(f"grid[{j}] must be at least {need} for harmonics up to "
+                                 f"{(need - 1) // 2} along angle {j}, got {n}")
+        k.flags.writeable = False
+        set_ = object.__setattr__
+        set_(self, "harmonics", k)
+        set_(self, "grid", grid)
+        set_(self, "mean", bool(self.mean))
+        set_(self, "_pos", self._flat(k))
+
+    # -- construction ---------------------------------------------------------------
+    @classmethod
+    def periodic(cls, n_harmonics: int, *, odd: bool = False, grid: int | None = None):
+        """Harmonics 1..H of one angle (odd ones only, and no mean, when ``odd``)."""
+        h = int(n_harmonics)
+        if h < 1:
+            raise ModelError(f"n_harmonics must be an integer >= 1, got {n_harmonics!r}")
+        ks = np.arange(1, h + 1, 2 if odd else 1)[:, None]
+        return cls(ks, not odd, (grid or _default_points(h),))
+
+    @classmethod
+    def torus(cls, h1: int, h2: int, *, odd: bool = False, grid=None):
+        """The rectangle ``|k_1| <= h1``, ``|k_2| <= h2`` of a 2-torus (half set).
+
+        ``odd``: ``k_1`` odd only (no mean, no ``k_1 = 0`` harmonics), the basis of a
+        solution with ``u(theta_1 + pi, theta_2) = -u(theta_1, theta_2)``.
+        """
+        h1, h2 = int(h1), int(h2)
+        if h1 < 1 or h2 < 0:
+            raise ModelError(f"torus harmonics need h1 >= 1 and h2 >= 0, got ({h1}, {h2})")
+        rows = [] if odd else [(0, j) for j in range(1, h2 + 1)]
+        rows += [(i, j) for i in range(1, h1 + 1, 2 if odd else 1) for j in range(-h2, h2 + 1)]
+        grid = grid or (_default_points(h1), _default_points(max(h2, 1)))
+        return cls(np.array(rows, dtype=int), not odd, tuple(grid))
+
+    def _flat(self, k):
+        """Flat grid index of each wave vector (modulo the grid)."""
+        return np.ravel_multi_index(tuple((k % np.array(self.grid)).T), self.grid) \
+            if k.size else np.zeros(0, dtype=int)
+
+    # -- sizes and layout ---------------------------------------------------------------
+    @property
+    def dimension(self) -> int:
+        return len(self.grid)
+
+    @property
+    def n_harmonics(self) -> int:
+        return self.harmonics.shape[0]
+
+    @property
+    def n_coefficients(self) -> int:
+        return int(self.mean) + 2 * self.n_harmonics
+
+    @property
+    def n_points(self) -> int:
+        return int(np.prod(self.grid))
+
+    def positions(self, subset=None, *, mean: bool | None = None) -> np.ndarray:
+        """Layout positions of the harmonics ``subset`` (indices into ``harmonics``, default
+        all): ``[c_0 (if ``mean``, default: when kept)], a's, b's``."""
+        idx = np.arange(self.n_harmonics) if subset is None else np.asarray(subset, int)
+        m = int(self.mean)
+        head = [0] if (self.mean if mean is None else mean and self.mean) else []
+        return np.concatenate([np.array(head, dtype=int), m + idx,
+                               m + self.n_harmonics + idx]).astype(int)
+
+    def wave_numbers(self, omega) -> np.ndarray:
+        """``k . omega`` of every harmonic, shape (K,)."""
+        return self.harmonics @ np.asarray(omega, dtype=float)
+
+    def angles(self) -> tuple:
+        """The grid's angles, one array per dimension."""
+        return tuple(2.0 * np.pi * np.arange(n) / n for n in self.grid)
+
+    # -- the time derivative ---------------------------------------------------------------
+    def derivative_parts(self) -> np.ndarray:
+        """``D_j`` (d, nc, nc): ``d/dt = sum_j omega_j D_j`` on the coefficients
+        (``a_k' = (k . omega) b_k``, ``b_k' = -(k . omega) a_k``)."""
+        nc, m, kk = self.n_coefficients, int(self.mean), self.n_harmonics
+        out = np.zeros((self.dimension, nc, nc))
+        i = np.arange(kk)
+        for j in range(self.dimension):
+            out[j, m + i, m + kk + i] = self.harmonics[:, j]
+            out[j, m + kk + i, m + i] = -self.harmonics[:, j]
+        return out
+
+    def derivative(self, omega) -> np.ndarray:
+        """``D(omega)`` (nc, nc), the matrix of d/dt."""
+        return np.tensordot(np.asarray(omega, dtype=float), self.derivative_parts(), axes=1)
+
+    def differentiate(self, coefficients, omega, order: int = 1) -> np.ndarray:
+        """Coefficients of the ``order``-th time derivative, same shape as ``coefficients``."""
+        x = np.array(coefficients, dtype=float)
+        m, kk = int(self.mean), self.n_harmonics
+        kw = self.wave_numbers(omega)
+        for _ in range(int(order)):
+            a, b = x[..., m:m + kk].copy(), x[..., m + kk:].copy()
+            x[..., m:m + kk], x[..., m + kk:] = kw * b, -kw * a
+            if m:
+                x[..., 0] = 0.0
+        return x
+
+    # -- synthesis and analysis (the AFT) ------------------------------------------------
+    def synthesis(self, coefficients, grid=None) -> np.ndarray:
+        """Values on the grid (or on a finer ``grid``): ``(..., nc) -> (..., *grid)``."""
+        x = np.asarray(coefficients, dtype=float)
+        grid = self.grid if grid is None else tuple(int(g) for g in grid)
+        pos = self._pos if grid == self.grid else np.ravel_multi_index(
+            tuple((self.harmonics % np.array(grid)).T), grid)
+        neg = np.ravel_multi_index(tuple(((-self.harmonics) % np.array(grid)).T), grid) \
+            if self.n_harmonics else pos
+        m, kk = int(self.mean), self.n_harmonics
+        spec = np.zeros(x.shape[:-1] + (int(np.prod(grid)),), dtype=complex)
+        half = 0.5 * (x[..., m:m + kk] - 1j * x[..., m + kk:])
+        spec[..., pos] = half
+        spec[..., neg] += np.conj(half)
+        if m:
+            spec[..., 0] += x[..., 0]
+        spec = spec.reshape(x.shape[:-1] + grid)
+        axes = tuple(range(-len(grid), 0))
+        return sfft.ifftn(spec, axes=axes, norm="forward").real
+
+    def analysis(self, values) -> np.ndarray:
+        """Coefficients of the projection of grid values: ``(..., *grid) -> (..., nc)``."""
+        v = np.asarray(values, dtype=float)
+        d = self.dimension
+        spec = sfft.fftn(v, axes=tuple(range(-d, 0)), norm="forward")
+        spec = spec.reshape(v.shape[:-d] + (self.n_points,))
+        z = spec[..., self._pos]
+        parts = [2.0 * z.real, -2.0 * z.imag]
+        if self.mean:
+            parts.insert(0, spec[..., :1].real)
+        return np.concatenate(parts, axis=-1)
+
+    def galerkin(self, g, rows=None, cols=None) -> np.ndarray:
+        """Matrix of ``X -> analysis(g * synthesis(X))`` (module docstring).
+
+        Parameters
+        ----------
+        g : array_like, shape (..., *grid)
+            Grid functions (a batch).
+        rows, cols : array_like of int, optional
+            Harmonic subsets (indices into ``harmonics``) of the rows and columns; the
+            mean is included in both when the basis keeps it.
+
+        Returns
+        -------
+        ndarray, shape (..., len(positions(rows)), len(positions(cols)))
+        """
+        gv = np.asarray(g, dtype=float)
+        d = self.dimension
+        spec = sfft.fftn(gv, axes=tuple(range(-d, 0)), norm="forward")
+        spec = spec.reshape(gv.shape[:-d] + (self.n_points,))
+        kr = self.harmonics if rows is None else self.harmonics[np.asarray(rows, int)]
+        kc = self.harmonics if cols is None else self.harmonics[np.asarray(cols, int)]
+        diff = self._flat((kr[:, None, :] - kc[None, :, :]).reshape(-1, d)).reshape(
+            len(kr), len(kc))
+        summ = self._flat((kr[:, None, :] + kc[None, :, :]).reshape(-1, d)).reshape(
+            len(kr), len(kc))
+        gd, gs = spec[..., diff], spec[..., summ]
+        top = np.concatenate([gd.real + gs.real, gd.imag - gs.imag], axis=-1)
+        bottom = np.concatenate([-gd.imag - gs.imag, gd.real - gs.real], axis=-1)
+        out = np.concatenate([top, bottom], axis=-2)
+        if not self.mean:
+            return out
+        gr, gc = spec[..., self._flat(kr)], spec[..., self._flat(kc)]
+        col = np.concatenate([2.0 * gr.real, -2.0 * gr.imag], axis=-1)[..., :, None]
+        row = np.concatenate([gc.real, -gc.imag], axis=-1)[..., None, :]
+        corner = spec[..., :1].real[..., None]
+        return np.concatenate([np.concatenate([corner, row], axis=-1),
+                               np.concatenate([col, out], axis=-1)], axis=-2)
+
+    def evaluate(self, coefficients, theta) -> np.ndarray:
+        """Values at arbitrary angles ``theta`` (P, d): ``(..., nc) -> (..., P)``."""
+        x = np.asarray(coefficients, dtype=float)
+        phase = np.atleast_2d(np.asarray(theta, dtype=float)) @ self.harmonics.T  # (P, K)
+        m, kk = int(self.mean), self.n_harmonics
+        out = x[..., m:m + kk] @ np.cos(phase).T + x[..., m + kk:] @ np.sin(phase).T
+        if m:
+            out = out + x[..., :1]
+        return out
+
+
+def grid_interpolate(values, theta, *, rtol: float = 1e-13) -> np.ndarray:
+    """Trigonometric interpolation of grid samples at arbitrary angles.
+
+    ``values`` (..., *grid) are samples of smooth periodic functions on a uniform grid of
+    ``d = theta.shape[1]`` angles; the discrete Fourier modes above ``rtol`` of the largest
+    are summed at the points ``theta`` (P, d): exact for trigonometric polynomials the grid
+    resolves (periodic coefficient matrices). Returns (..., P).
+    """
+    th = np.atleast_2d(np.asarray(theta, dtype=float))
+    d = th.shape[1]
+    v = np.asarray(values, dtype=float)
+    grid = v.shape[-d:]
+    spec = sfft.fftn(v, axes=tuple(range(-d, 0)), norm="forward").reshape(
+        v.shape[:-d] + (-1,))
+    size = np.max(np.abs(spec), axis=tuple(range(spec.ndim - 1))) if spec.ndim > 1 \
+        else np.abs(spec)
+    keep = np.flatnonzero(size > rtol * max(float(np.max(size, initial=0.0)), 1e-300))
+    idx = np.array(np.unravel_index(keep, grid)).T                       # (M, d)
+    n = np.array(grid)
+    k = np.where(idx > n // 2, idx - n, idx)                             # signed wave numbers
+    phase = np.exp(1j * (th @ k.T))                                      # (P, M)
+    return (spec[..., keep] @ phase.T).real

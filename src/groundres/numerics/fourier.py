@@ -217,7 +217,7 @@ class TorusBasis:
             parts.insert(0, spec[..., :1].real)
         return np.concatenate(parts, axis=-1)
 
-    def galerkin(self, g, rows=None, cols=None) -> np.ndarray:
+    def galerkin(self, g, rows=None, cols=None, *, mean: bool | None = None) -> np.ndarray:
         """Matrix of ``X -> analysis(g * synthesis(X))`` (module docstring).
 
         Parameters
@@ -225,8 +225,10 @@ class TorusBasis:
         g : array_like, shape (..., *grid)
             Grid functions (a batch).
         rows, cols : array_like of int, optional
-            Harmonic subsets (indices into ``harmonics``) of the rows and columns; the
-            mean is included in both when the basis keeps it.
+            Harmonic subsets (indices into ``harmonics``) of the rows and columns.
+        mean : bool, optional
+            Include the mean in both (default: when the basis keeps it); the layout is
+            that of :meth:`positions` with the same arguments.
 
         Returns
         -------
@@ -246,7 +248,7 @@ class TorusBasis:
         top = np.concatenate([gd.real + gs.real, gd.imag - gs.imag], axis=-1)
         bottom = np.concatenate([-gd.imag - gs.imag, gd.real - gs.real], axis=-1)
         out = np.concatenate([top, bottom], axis=-2)
-        if not self.mean:
+        if not (self.mean if mean is None else mean and self.mean):
             return out
         gr, gc = spec[..., self._flat(kr)], spec[..., self._flat(kc)]
         col = np.concatenate([2.0 * gr.real, -2.0 * gr.imag], axis=-1)[..., :, None]

@@ -1,0 +1,302 @@
+"""Stability of harmonic-balance solutions: Hill's method (periodic) and the normal
+behaviour of the invariant curve of the stroboscopic map (quasi-periodic).
+
+Both work on the linearisation of Eq. (1) of :mod:`groundres.numerics.harmonic_balance`
+about the solution, ``sum_j Q_j(theta) du^(j) = 0`` with ``Q_j = P_j + df/du^(j)``
+(:func:`linearisation`).
+
+**Periodic** (d = 1, Hill's method; Lazarus & Thomas, C. R. Mecanique 338, 2010;
+Peletan et al., Nonlinear Dyn. 71, 2013): with ``du = e^{lambda t} sum_k v_k e^{i k w t}``,
+``|k| <= H``, the projected linearisation is the polynomial eigenproblem
+``sum_j G[Q_j] (lambda + D)^j v = 0`` (``G[Q]_{kl} = Q^_{k-l}``, ``D = diag(i k w)``). Each
+Floquet exponent appears once per harmonic shift ``lambda + i m w``; the truncation adds
+spurious ones. The exponents kept are the J n (state dimension) whose eigenvectors are the
+most central (energy centroid over k nearest 0: Lazarus & Thomas's symmetry criterion),
+whose multipliers ``mu = exp(lambda T)`` are then those of the monodromy (the test: shooting).
+For an autonomous orbit the trivial one (eigenvector along ``u'``) is set apart.
+
+**Quasi-periodic** (d = 2, one free angle theta_f, one forcing angle theta_s of period
+``T_s = 2 pi / w_s``): the torus meets ``theta_s = 0`` in an invariant curve of the
+stroboscopic map, rotated by ``rho = w_f T_s`` each period. With ``Phi(theta)`` the
+fundamental matrix over one period of the variational equations started at phase theta on
+the curve, the normal behaviour is the generalised eigenproblem
+``Phi(theta) v(theta) = mu v(theta + rho)`` (Jorba, Nonlinearity 14, 2001, Sec. 2-3): for a
+reducible curve the eigenvalues lie on circles ``|mu| = const`` (``mu e^{-i m rho}``, one per
+harmonic of v); the radii are the multipliers (Lyapunov exponents ``log|mu| / T_s``). ``Phi`` is
+integrated at K phases by the classical Runge-Kutta method (vectorised over the phases),
+``v`` truncated to ``|k| <= H``; the most central eigenvectors are kept as above and the
+trivial one (along the curve's tangent, ``|mu| = 1``) set apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from math import comb
+
+import numpy as np
+from scipy import fft as sfft
+
+from ..errors import ModelError
+from ..status import Outcome, Status
+from .fourier import grid_interpolate
+
+__all__ = ["linearisation", "Multipliers", "hill_multipliers", "torus_multipliers"]
+
+
+def linearisation(solution, theta) -> list:
+    """``Q_j`` at the angles ``theta`` (P, d): a list of J + 1 arrays (P, n, n)."""
+    sys_ = solution.system
+    b = sys_.basis
+    th = np.atleast_2d(np.asarray(theta, dtype=float))
+    n = sys_.n_signals
+    out = []
+    for p in sys_.linear_at(solution.parameter):
+        if p.ndim == 2:
+            out.append(np.broadcast_to(p, (th.shape[0], n, n)).copy())
+        else:
+            vals = grid_interpolate(np.moveaxis(p, (-2, -1), (0, 1)), th)     # (n, n, P)
+            out.append(np.moveaxis(vals, -1, 0))
+    if sys_.nonlinear is not None and sys_.nonlinear_signals:
+        kept = list(sys_.nonlinear_signals)
+        x = solution.coefficients[kept]
+        u = b.evaluate(x, th).T
+        v = b.evaluate(b.differentiate(x, solution.frequencies), th).T
+        _, fu, fv = sys_.nonlinear(u, v)
+        ix = np.ix_(range(th.shape[0]), kept, kept)
+        for j, deriv in ((0, fu), (1, fv)):
+            if deriv is not None:
+                out[j][ix] += deriv
+    return out
+
+
+@dataclass(frozen=True)
+class Multipliers(Outcome):
+    """Floquet (periodic) or normal (quasi-periodic) multipliers of a solution.
+
+    Attributes
+    ----------
+    multipliers : ndarray of complex
+        The non-trivial multipliers, by decreasing modulus (over the period ``period``).
+    trivial : complex
+        The phase multiplier set apart (ideally 1; nan without a free angle).
+    period : float
+        The time the multipliers are over: the orbit's period, or ``T_s``.
+    exponents : ndarray
+        ``log|mu| / period`` of ``multipliers`` (1/time): Re of the Floquet exponents, or
+        the Lyapunov exponents of the torus.
+    max_modulus : float
+    stable : bool
+        ``max_modulus < 1 - margin``... strictly: every non-trivial ``|mu| < 1 + margin``
+        with ``margin`` the caller's (a marginal multiplier counts as stable).
+    spectrum : ndarray of complex
+        Every eigenvalue of the truncated problem (diagnostics).
+    status : Status
+        ``SUCCESS``, or ``FAILED`` when the eigenproblem was not finite.
+    """
+
+    multipliers: np.ndarray
+    trivial: complex
+    period: float
+    exponents: np.ndarray
+    max_modulus: float
+    stable: bool
+    spectrum: np.ndarray = field(repr=False)
+    status: Status = Status.SUCCESS
+
+
+def _centroids(vecs, n_blocks, harmonics):
+    """Energy centroid over the harmonics of each eigenvector (columns of ``vecs``)."""
+    w = np.abs(vecs.reshape(n_blocks, harmonics.size, -1)) ** 2
+    w = w.sum(axis=0)
+    return (harmonics[:, None] * w).sum(axis=0) / np.maximum(w.sum(axis=0), 1e-300)
+
+
+def _select(vals, vecs, n_blocks, harmonics, count, tangent):
+    """The ``count`` most central eigenpairs, and the index among them of the trivial one
+    (largest alignment with the shifts of ``tangent``; None without)."""
+    cent = np.abs(_centroids(vecs, n_blocks, harmonics))
+    order = np.argsort(cent, kind="stable")[:count]
+    trivial = None
+    if tangent is not None:
+        t = tangent.reshape(n_blocks, harmonics.size)
+        v = vecs[:, order].reshape(n_blocks, harmonics.size, -1)
+        best = np.zeros(order.size)
+        for s in range(-harmonics.size + 1, harmonics.size):    # shifted tangents
+            ts = np.roll(t, s, axis=1)
+            if s > 0:
+                ts[:, :s] = 0.0
+            elif s < 0:
+                ts[:, s:] = 0.0
+            num = np.abs(np.einsum("bk,bkj->j", ts.conj(), v))
+            den = np.linalg.norm(ts) * np.linalg.norm(v.reshape(-1, order.size), axis=0)
+            best = np.maximum(best, num / np.maximum(den, 1e-300))
+        trivial = int(np.argmax(best))
+    return order, trivial
+
+
+def _result(mu, trivial, period, spectrum, margin):
+    others = mu if trivial is None else np.delete(mu, trivial)
+    others = others[np.argsort(-np.abs(others), kind="stable")]
+    top = float(np.max(np.abs(others), initial=0.0))
+    finite = bool(np.all(np.isfinite(mu)))
+    with np.errstate(divide="ignore"):
+        expo = np.log(np.abs(others)) / period
+    return Multipliers(multipliers=others, trivial=complex(mu[trivial]) if trivial is not None
+                       else complex(np.nan), period=float(period), exponents=expo,
+                       max_modulus=top, stable=bool(finite and top < 1.0 + margin),
+                       spectrum=spectrum, status=Status.SUCCESS if finite else Status.FAILED)
+
+
+def _complex_coefficients(basis, x, h):
+    """``Z_k``, k = -h..h, of real 1-D coefficients ``x`` (n, nc): shape (n, 2h + 1)."""
+    n = x.shape[0]
+    z = np.zeros((n, 2 * h + 1), dtype=complex)
+    m, kk = int(basis.mean), basis.n_harmonics
+    if m:
+        z[:, h] = x[:, 0]
+    for i, k in enumerate(basis.harmonics[:, 0]):
+        if k <= h:
+            z[:, h + k] = 0.5 * (x[:, m + i] - 1j * x[:, m + kk + i])
+            z[:, h - k] = np.conj(z[:, h + k])
+    return z
+
+
+def hill_multipliers(solution, *, n_harmonics: int | None = None,
+                     margin: float = 1e-6) -> Multipliers:
+    """Floquet multipliers of a periodic harmonic-balance solution by Hill's method.
+
+    ``n_harmonics`` H of the perturbation (default: the basis' highest harmonic); every
+    harmonic ``|k| <= H`` (even ones too: the perturbation need not share the orbit's
+    symmetry). Module docstring.
+    """
+    b = solution.basis
+    if b.dimension != 1:
+        raise ModelError(f"hill_multipliers needs a periodic solution (d = 1), got d = "
+                         f"{b.dimension}: use torus_multipliers")
+    h = int(n_harmonics or np.max(b.harmonics))
+    w = float(solution.frequencies[0])
+    npts = int(sfft.next_fast_len(4 * h + 4))
+    theta = (2.0 * np.pi * np.arange(npts) / npts)[:, None]
+    q = linearisation(solution, theta)
+    n, order = q[0].shape[1], len(q) - 1
+    spec = sfft.fft(np.moveaxis(np.array(q), 1, -1), axis=-1, norm="forward")  # (J+1,n,n,N)
+    ks = np.arange(-h, h + 1)
+    conv = spec[..., (ks[:, None] - ks[None, :]) % npts]               # (J+1, n, n, K, K)
+    size = n * ks.size
+    gal = conv.transpose(0, 1, 3, 2, 4).reshape(order + 1, size, size)
+    dvec = np.tile(1j * ks * w, n)
+    coef = [sum(comb(i, j) * gal[i] * dvec[None, :] ** (i - j) for i in range(j, order + 1))
+            for j in range(order + 1)]                                  # sum_j lambda^j A_j
+    vals, vecs = _polyeig(coef)
+    tangent = None
+    if solution.free:
+        z = _complex_coefficients(b, b.differentiate(solution.coefficients, [w]), h)
+        tangent = z.ravel()
+    order_, trivial = _select(vals, vecs[:size], n, ks, order * n, tangent)
+    period = 2.0 * np.pi / w
+    mu = np.exp(vals[order_] * period)
+    return _result(mu, trivial, period, np.exp(vals * period), margin)
+
+
+def _polyeig(coef):
+    """Eigenpairs of ``sum_j lambda^j A_j v = 0`` by the companion form (A_J invertible)."""
+    order = len(coef) - 1
+    size = coef[0].shape[0]
+    top = np.linalg.solve(coef[-1], np.hstack(coef[:-1]))
+    comp = np.zeros((order * size, order * size), dtype=complex)
+    comp[:-size, size:] = np.eye((order - 1) * size)
+    comp[-size:, :] = -top
+    return np.linalg.eig(comp)
+
+
+def _state_matrices(q):
+    """First-order ``A`` (P, Jn, Jn) of ``sum_j Q_j u^(j) = 0``, ``y = (u, .., u^(J-1))``."""
+    order = len(q) - 1
+    p, n = q[0].shape[0], q[0].shape[1]
+    rhs = -np.linalg.solve(q[-1], np.concatenate(q[:-1], axis=2))      # (P, n, J n)
+    a = np.zeros((p, order * n, order * n))
+    a[:, :-n, n:] = np.eye((order - 1) * n)
+    a[:, -n:, :] = rhs
+    return a
+
+
+def _monodromies(solution, free, strobe, phases, steps):
+    """``Phi(theta_j)`` (K, Jn, Jn) over one period of the strobe angle (RK4)."""
+    w = solution.frequencies
+    period = 2.0 * np.pi / w[strobe]
+    h = period / steps
+    t = np.arange(2 * steps + 1) * (0.5 * h)                              # half steps
+    th = np.zeros((phases.size, t.size, w.size))
+    th[..., free] = phases[:, None] + w[free] * t[None, :]
+    th[..., strobe] = w[strobe] * t[None, :]
+    a = _state_matrices(linearisation(solution, th.reshape(-1, w.size)))
+    a = a.reshape(phases.size, t.size, *a.shape[1:])
+    phi = np.broadcast_to(np.eye(a.shape[-1]), a.shape[:1] + a.shape[2:]).copy()
+    for s in range(steps):
+        a0, a1, a2 = a[:, 2 * s], a[:, 2 * s + 1], a[:, 2 * s + 2]
+        k1 = a0 @ phi
+        k2 = a1 @ (phi + 0.5 * h * k1)
+        k3 = a1 @ (phi + 0.5 * h * k2)
+        k4 = a2 @ (phi + h * k3)
+        phi = phi + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return phi, period
+
+
+def torus_multipliers(solution, *, n_harmonics: int | None = None, n_phases: int | None = None,
+                      n_steps: int = 96, margin: float = 1e-4) -> Multipliers:
+    """Normal multipliers of a quasi-periodic solution on a 2-torus (module docstring).
+
+    Parameters
+    ----------
+    solution : HarmonicSolution
+        d = 2 with exactly one free angle; the other is the stroboscopic one.
+    n_harmonics : int, optional
+        H of the invariant-curve eigenfunctions (default: the basis' highest harmonic along
+        the free angle).
+    n_phases : int, optional
+        Phases K of the curve at which ``Phi`` is integrated (default ``4 H + 4``).
+    n_steps : int
+        Runge-Kutta steps per period ``T_s``.
+    margin : float
+        Tolerance of the verdict on ``|mu| < 1`` (the integration's error).
+    """
+    b = solution.basis
+    if b.dimension != 2 or len(solution.free) != 1:
+        raise ModelError("torus_multipliers needs a solution on a 2-torus with one free angle")
+    free = solution.free[0]
+    strobe = 1 - free
+    h = int(n_harmonics or np.max(np.abs(b.harmonics[:, free])))
+    k_ph = int(n_phases or sfft.next_fast_len(4 * h + 4))
+    phases = 2.0 * np.pi * np.arange(k_ph) / k_ph
+    phi, period = _monodromies(solution, free, strobe, phases, int(n_steps))
+    size = phi.shape[1]
+    spec = sfft.fft(phi, axis=0, norm="forward")                          # (K, size, size)
+    ks = np.arange(-h, h + 1)
+    rho = solution.frequencies[free] * period
+    blocks = spec[(ks[:, None] - ks[None, :]) % k_ph]                     # (k, l, s, s)
+    mat = (np.exp(-1j * ks * rho)[:, None, None, None] * blocks)
+    mat = mat.transpose(2, 0, 3, 1).reshape(size * ks.size, size * ks.size)
+    vals, vecs = np.linalg.eig(mat)
+    tangent = _curve_tangent(solution, free, strobe, h, size)
+    order, trivial = _select(vals, vecs, size, ks, size, tangent)
+    return _result(vals[order], trivial, period, vals, margin)
+
+
+def _curve_tangent(solution, free, strobe, h, size):
+    """Fourier coefficients in the free angle (|k| <= h) of ``d y / d theta_f`` on the curve
+    ``theta_s = 0``, ``y = (u, u', ..)``: shape (size * (2h + 1),), state-major."""
+    b = solution.basis
+    k_ph = int(sfft.next_fast_len(4 * h + 4))
+    th = np.zeros((k_ph, 2))
+    th[:, free] = 2.0 * np.pi * np.arange(k_ph) / k_ph
+    x = solution.coefficients
+    order = size // x.shape[0]
+    rows = [x]
+    for _ in range(order - 1):
+        rows.append(b.differentiate(rows[-1], solution.frequencies))
+    unit = np.zeros(2)
+    unit[free] = 1.0
+    y = np.concatenate([b.evaluate(b.differentiate(r, unit), th) for r in rows])  # (size, K)
+    z = sfft.fft(y, axis=1, norm="forward")
+    ks = np.arange(-h, h + 1)
+    return z[:, ks % k_ph].ravel()

@@ -267,6 +267,59 @@ class TorusBasis:
             out = out + x[..., :1]
         return out
 
+    def transfer(self, coefficients, other: "TorusBasis") -> np.ndarray:
+        """The same series in the basis ``other``: shared harmonics copied, others zero
+        (a continuation seed at another truncation). ``(..., nc) -> (..., other nc)``."""
+        x = np.asarray(coefficients, dtype=float)
+        out = np.zeros(x.shape[:-1] + (other.n_coefficients,))
+        here = {tuple(k): i for i, k in enumerate(self.harmonics)}
+        m, kk, mo, ko = int(self.mean), self.n_harmonics, int(other.mean), other.n_harmonics
+        for j, k in enumerate(other.harmonics):
+            i = here.get(tuple(k))
+            if i is not None:
+                out[..., mo + j], out[..., mo + ko + j] = x[..., m + i], x[..., m + kk + i]
+        if m and mo:
+            out[..., 0] = x[..., 0]
+        return out
+
+    def extremes(self, coefficients, *, refine: int = 4) -> tuple:
+        """``(min, max)`` of each signal over the whole torus, shape (n,) each.
+
+        The extremes of a grid twice as fine as the basis grid, each refined by ``refine``
+        Newton steps on the gradient of the series (its Hessian from the same
+        coefficients); a step that does not improve the value is not taken.
+        """
+        x = np.atleast_2d(np.asarray(coefficients, dtype=float))
+        fine = tuple(2 * n for n in self.grid)
+        vals = self.synthesis(x, grid=fine).reshape(x.shape[0], -1)
+        angles = np.array(np.meshgrid(*[2.0 * np.pi * np.arange(n) / n for n in fine],
+                                      indexing="ij")).reshape(len(fine), -1).T
+        lo, hi = np.empty(x.shape[0]), np.empty(x.shape[0])
+        for s in range(x.shape[0]):
+            for sign, out in ((1.0, hi), (-1.0, lo)):
+                j = int(np.argmax(sign * vals[s]))
+                out[s] = self._polish(x[s], angles[j], float(vals[s, j]), sign, refine)
+        return lo, hi
+
+    def _polish(self, x, theta, value, sign, steps):
+        m, kk = int(self.mean), self.n_harmonics
+        a, b, k = x[m:m + kk], x[m + kk:], self.harmonics.astype(float)
+        for _ in range(steps):
+            ph = k @ theta
+            c, s = np.cos(ph), np.sin(ph)
+            grad = k.T @ (-a * s + b * c)
+            hess = -(k.T * (a * c + b * s)) @ k
+            try:
+                step = -np.linalg.solve(hess, grad)
+            except np.linalg.LinAlgError:
+                break
+            trial = theta + step
+            v = float(self.evaluate(x, trial[None, :])[0])
+            if sign * v <= sign * value:
+                break
+            theta, value = trial, v
+        return value
+
 
 def grid_interpolate(values, theta, *, rtol: float = 1e-13) -> np.ndarray:
     """Trigonometric interpolation of grid samples at arbitrary angles.

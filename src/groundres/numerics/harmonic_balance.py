@@ -169,22 +169,12 @@ class HarmonicSolution(Outcome):
         return self.system.basis
 
 
-def _power(dparts, omega, j):
-    """``D^j`` and its derivatives in each ``omega_i`` (``D = sum_i omega_i D_i``)."""
-    d = np.tensordot(omega, dparts, axes=1)
-    eye = np.eye(d.shape[0])
-    pw, dpw = eye, [np.zeros_like(eye) for _ in dparts]
-    for _ in range(j):
-        dpw = [di @ pw + d @ dp for di, dp in zip(dparts, dpw)]
-        pw = d @ pw
-    return pw, dpw
-
-
 class _Group:
     """One block of the linear operator (harmonics it couples) and its condensation."""
 
     def __init__(self, system, idx, mean):
         b, n = system.basis, system.n_signals
+        self.harmonics = tuple(int(i) for i in idx)
         self.pos = b.positions(idx, mean=mean)
         c = self.pos.size
         kept = system.kept
@@ -192,8 +182,19 @@ class _Group:
         self.elim = np.setdiff1d(np.arange(n * c), self.keep)
         self.target = np.concatenate([r * b.n_coefficients + self.pos
                                       for r in range(len(kept))]).astype(int)
-        dp = b.derivative_parts()[:, self.pos][:, :, self.pos]
-        self.dparts = np.array([np.kron(np.eye(n), x) for x in dp])
+        # d/dt on a harmonic's (a, b) columns is (k . omega) R, R = [[0, 1], [-1, 0]]:
+        # G D^j = (k . omega)^j G R^j, a column permutation and scaling (no matmul)
+        m, kk = int(b.mean), b.n_harmonics
+        local = self.pos - m
+        is_a = (self.pos >= m) & (local < kk)
+        harm = np.where(self.pos < m, 0, np.where(is_a, local, local - kk))
+        kcol = np.where((self.pos < m)[:, None], 0, b.harmonics[harm])     # (c, d)
+        self.kcol = np.tile(kcol.T, (1, n))                                 # (d, n c)
+        where = {int(q): i for i, q in enumerate(self.pos)}
+        partner = [where.get(int(q + kk) if a else int(q - kk), i) if q >= m else i
+                   for i, (q, a) in enumerate(zip(self.pos, is_a))]
+        self.swap = np.concatenate([s * c + np.array(partner, dtype=int) for s in range(n)])
+        self.sign = np.tile(np.where(self.pos < m, 0.0, np.where(is_a, -1.0, 1.0)), n)
         self.gal = [[self._galerkin(system, p, idx, mean) for p in row]
                     for row in system.linear]
         self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])
@@ -215,20 +216,28 @@ class _Group:
             return x[:, self.pos]
         return b.analysis(np.moveaxis(g, -1, 0))[:, self.pos]
 
+    def _turn(self, g, j):
+        """``G R^j`` (R^2 = -I on the harmonics; zero on the mean for j > 0)."""
+        if j % 2:
+            g = g[:, self.swap] * self.sign
+        return -g if j % 4 in (2, 3) else g
+
     def operator(self, omega, p, angles):
         """``L``, ``dL/d omega_i`` (i in ``angles``), ``dL/dp`` at fixed omega, ``b``,
         ``db/dp``; the coefficients are polynomial in p."""
         size = self.keep.size + self.elim.size
+        kappa = np.asarray(omega, dtype=float) @ self.kcol                    # (size,)
         lin, dlin_p = np.zeros((size, size)), np.zeros((size, size))
         dlin = [np.zeros((size, size)) for _ in angles]
         for j, row in enumerate(self.gal):
-            pw, dpw = _power(self.dparts, omega, j)
             coef = sum(p ** m * g for m, g in enumerate(row))
-            lin += coef @ pw
-            for a, i in enumerate(angles):
-                dlin[a] += coef @ dpw[i]
+            turned = self._turn(coef, j)
+            lin += turned * kappa ** j
+            if j:
+                for a, i in enumerate(angles):
+                    dlin[a] += turned * (j * kappa ** (j - 1) * self.kcol[i])
             for m, g in enumerate(row[1:], start=1):
-                dlin_p += m * p ** (m - 1) * g @ pw
+                dlin_p += m * p ** (m - 1) * self._turn(g, j) * kappa ** j
         force, dforce = np.zeros(size), np.zeros(size)
         for m, g in enumerate(self.force):
             force += p ** m * g
@@ -381,6 +390,24 @@ class HarmonicEquations:
                 full[s, g.pos] = xl[r * c:(r + 1) * c]
         return full
 
+    def linear_null_vector(self, omega, p, harmonic: int):
+        """The near-null vector of the linear operator's block holding harmonic
+        ``harmonic`` (index into the basis) at ``omega``, ``p``: a neutral mode of the linear
+        part (every signal, shape (n, nc)) and ``sigma_min / sigma_max`` of the block."""
+        sys_ = self.system
+        for g in self.groups:
+            if harmonic in g.harmonics:
+                break
+        else:
+            raise ModelError(f"harmonic must index the basis, got {harmonic!r}")
+        lin = g.operator(np.asarray(omega, float), p, ())[0]
+        _, sv, vt = np.linalg.svd(lin)
+        c = g.pos.size
+        full = np.zeros((sys_.n_signals, sys_.basis.n_coefficients))
+        for s in range(sys_.n_signals):
+            full[s, g.pos] = vt[-1, s * c:(s + 1) * c]
+        return full, float(sv[-1] / sv[0])
+
     def phase_position(self, xn, angle: int, phase=None) -> int:
         """Position in ``X_N`` of the sine coefficient fixed to zero along ``angle``:
         harmonic ``e_angle`` of the kept signal ``phase`` (default: whose is largest)."""
@@ -472,12 +499,15 @@ def harmonic_balance(system: HarmonicSystem, coefficients, frequencies, *, free=
     z = res.x
     omega[list(free)] = z[eq.size:] * ws
     xn = z[:eq.size] * xs
-    status = res.status
-    if res.success and float(np.max(np.abs(xn))) < 1e-8 * xs:
-        status = Status.FAILED               # the trivial solution u = 0
     r, *_ = eq.evaluate(xn, omega, parameter)
     s = eq.condensed(omega, parameter)[0]
     scale = max(float(np.max(np.abs(s @ xn))), 1e-300)
+    status = res.status
+    if status in (Status.STALLED, Status.MAX_ITERATIONS) and np.all(np.isfinite(r)) and \
+            float(np.max(np.abs(r))) <= 1e-11 * scale:
+        status = Status.CONVERGED            # the line search met the round-off floor
+    if status.success and float(np.max(np.abs(xn))) < 1e-8 * xs:
+        status = Status.FAILED               # the trivial solution u = 0
     return HarmonicSolution(system=system, coefficients=eq.recover(xn, omega, parameter),
                             frequencies=omega.copy(), parameter=float(parameter), free=free,
                             status=status, iterations=res.iterations,

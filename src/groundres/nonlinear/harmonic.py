@@ -1,0 +1,267 @@
+"""What are the exact steady states of a GroundModel at one rotor speed, periodic or
+quasi-periodic, and are they stable? Harmonic balance.
+
+The equations are those the time simulation integrates (linear blade kinematics, every
+element's exact law: :mod:`groundres.nonlinear.harmonic_model`); their steady states are
+truncated Fourier series, periodic in multiblade coordinates where
+``simulate_ground``'s multiblade route applies (identical blades n >= 3, velocity laws on the
+fuselage), otherwise on the 2-torus ``(a t, W t)`` of the self-excited frequency a and the
+rotor speed W, solved by harmonic balance with the alternating frequency-time method
+(:mod:`groundres.numerics.harmonic_balance`; Krack & Gross 2019, Ch. 2-3).
+
+**Seeds.** Each equivalent-linearisation cycle
+(:func:`~groundres.nonlinear.equivalent.equivalent_cycles`) seeds one solve: its equivalent
+linear model (the elements replaced by their equivalent coefficients) is neutral at its
+frequency a, so its harmonic-balance operator at a has a null vector (the neutral mode with
+all its azimuthal harmonics, :meth:`~groundres.numerics.harmonic_balance.HarmonicEquations.
+linear_null_vector`), scaled to the cycle's fuselage amplitude. A previous
+:class:`~groundres.nonlinear.harmonic_results.HarmonicCycle` (another speed, another
+truncation) seeds by its coefficients.
+
+**Harmonics.** Without ``harmonics`` the count starts at :data:`START` and is raised (by 4,
+or by 2 in each angle on the torus) until every fuselage and blade amplitude changes by less
+than ``tol`` relative (default 1e-3), each solve seeded by the last; the count, the last
+change and the history are in the result.
+
+**Stability.** Periodic: Hill's method (Lazarus & Thomas 2010) with the central-eigenvector
+selection; quasi-periodic: the normal multipliers of the torus's invariant curve of the
+once-per-revolution map (Jorba 2001), :mod:`groundres.numerics.hill`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model.ground import as_ground
+from ..numerics.harmonic_balance import HarmonicEquations, harmonic_balance
+from ..numerics.hill import hill_multipliers, torus_multipliers
+from ..validation import check_real
+from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, harmonic_route, \
+    signal_names
+from .harmonic_results import HarmonicCycle, HarmonicCycles, cycle_amplitudes
+
+__all__ = ["START", "LARGEST", "HarmonicSolver", "harmonic_cycle", "harmonic_cycles",
+           "HarmonicCycle", "HarmonicCycles"]
+
+#: first harmonic count of each route, and the largest one the raising goes to
+START = {MULTIBLADE: (7,), TORUS: (5, 3)}
+LARGEST = {MULTIBLADE: (41,), TORUS: (15, 13)}
+
+
+def _raised(route, h):
+    return (h[0] + 4,) if route == MULTIBLADE else (h[0] + 2, h[1] + 2)
+
+
+class HarmonicSolver:
+    """The harmonic-balance equations of one model on one route, kept per harmonic count
+    (a sweep or a branch reuses them at every speed: they are polynomial in W)."""
+
+    def __init__(self, model, route: str | None = None):
+        self.model = as_ground(model)
+        if not self.model.elements:
+            raise ModelError("the model has no nonlinear element: no isolated steady state "
+                             "(add a gear or lag damper law)")
+        self.route = harmonic_route(self.model, route)
+        self.names = signal_names(self.model, self.route)
+        self._eqs = {}
+        self._equivalent = None
+
+    def equations(self, harmonics) -> HarmonicEquations:
+        h = tuple(int(x) for x in np.atleast_1d(harmonics))
+        if h not in self._eqs:
+            basis = basis_for(self.model, self.route, h)
+            self._eqs[h] = HarmonicEquations(ground_system(self.model, basis, self.route))
+        return self._eqs[h]
+
+    def omega(self, a, speed):
+        return np.array([a, speed]) if self.route == TORUS else np.array([a])
+
+    # -- seeds -------------------------------------------------------------------
+    def seed(self, source, speed, harmonics):
+        """``(coefficients, frequencies)`` in the basis of ``harmonics`` from an
+        equivalent-linearisation cycle or a HarmonicCycle (module docstring)."""
+        basis = self.equations(harmonics).system.basis
+        if isinstance(source, HarmonicCycle):
+            return source.basis.transfer(source.coefficients, basis), \
+                self.omega(source.frequencies[0], speed)
+        from .equivalent_model import EquivalentModel
+
+        if self._equivalent is None:
+            self._equivalent = EquivalentModel(self.model)
+        linear = self._equivalent.equivalent_linear_model(source.unknowns)
+        eq = HarmonicEquations(ground_system(linear, basis, self.route))
+        unit = (1, 0) if self.route == TORUS else (1,)
+        h = int(np.flatnonzero(np.all(basis.harmonics == unit, axis=1))[0])
+        x, _ = eq.linear_null_vector(self.omega(source.frequency, speed), speed, h)
+        m = self.model.n_body
+        lo, hi = basis.extremes(x[:m])
+        j = int(np.argmax(hi - lo))
+        target = source.body_amplitudes[self.model.fuselage.names[j]]
+        return x * (2.0 * target / max(hi[j] - lo[j], 1e-300)), \
+            self.omega(source.frequency, speed)
+
+    # -- one solve, the raising, the result ------------------------------------------
+    def solve(self, speed, harmonics, x0, omega0, tol=1e-10):
+        eq = self.equations(harmonics)
+        return harmonic_balance(eq.system, x0, omega0, free=(0,), parameter=speed, tol=tol,
+                                equations=eq)
+
+    def converge(self, speed, start, x0, omega0, tol):
+        """Solve at ``start`` and raise the count until the amplitudes settle."""
+        h = tuple(int(x) for x in np.atleast_1d(start))
+        sol = self.solve(speed, h, x0, omega0)
+        history = [(h, cycle_amplitudes(self.model, self.route, sol))] if sol.success else []
+        change = math.nan
+        while sol.success and tol is not None and change_above(change, tol):
+            nxt = _raised(self.route, h)
+            if any(a > b for a, b in zip(nxt, LARGEST[self.route])):
+                break
+            x1 = sol.basis.transfer(sol.coefficients, self.equations(nxt).system.basis)
+            new = self.solve(speed, nxt, x1, sol.frequencies)
+            if not new.success:
+                break
+            amps = cycle_amplitudes(self.model, self.route, new)
+            change = _relative_change(history[-1][1], amps)
+            history.append((nxt, amps))
+            h, sol = nxt, new
+        return sol, h, change, history
+
+    def cycle(self, speed, solution, harmonics, change, history, tol, stability=True,
+              seed=None) -> HarmonicCycle:
+        body, hub, lag, quasi = cycle_amplitudes(self.model, self.route, solution)
+        stable, top, period, mult = False, math.nan, math.nan, np.zeros(0, complex)
+        if stability and solution.success:
+            res = (hill_multipliers(solution, n_harmonics=min(harmonics[0], 11))
+                   if self.route == MULTIBLADE else
+                   torus_multipliers(solution, n_harmonics=min(harmonics[0], 7)))
+            stable, top, period, mult = res.stable, res.max_modulus, res.period, \
+                res.multipliers
+        converged = bool(tol is not None and math.isfinite(change) and change < tol)
+        message = solution.message
+        if solution.success and tol is not None and not converged:
+            message = (f"the amplitudes still changed by {change:.2g} (relative) at "
+                       f"harmonics {harmonics}" if math.isfinite(change) else
+                       f"the harmonic count was not raised past {harmonics}")
+        return HarmonicCycle(
+            model=self.model, speed=float(speed), frequency=self._frequency(solution),
+            frequencies=solution.frequencies.copy(), body_amplitudes=body, hub_amplitudes=hub,
+            lag_amplitudes=lag, stable=bool(stable), max_multiplier=float(top),
+            stability_period=float(period), multipliers=mult, quasi_periodic=quasi,
+            harmonics=tuple(harmonics), harmonics_converged=converged,
+            harmonic_change=float(change),
+            history=tuple((hh, max(a[0].values()), float(np.max(a[2]))) for hh, a in history),
+            route=self.route, coordinates=self.names, coefficients=solution.coefficients,
+            basis=solution.basis, status=solution.status, message=message,
+            residual=solution.residual, iterations=solution.iterations, seed=seed)
+
+    def _frequency(self, solution) -> float:
+        """Fixed-frame fundamental: ``|a + j W|`` for the fuselage's strongest (1, j)."""
+        a = float(solution.frequencies[0])
+        if self.route == MULTIBLADE:
+            return abs(a)
+        b, x = solution.basis, solution.coefficients[:self.model.n_body]
+        m, kk = int(b.mean), b.n_harmonics
+        first = np.flatnonzero(b.harmonics[:, 0] == 1)
+        energy = (x[:, m + first] ** 2 + x[:, m + kk + first] ** 2).sum(axis=0)
+        j = int(b.harmonics[first[int(np.argmax(energy))], 1])
+        return abs(a + j * float(solution.frequencies[1]))
+
+
+def change_above(change, tol) -> bool:
+    """Still raising: no change measured yet, or the last one at or above ``tol``."""
+    return not math.isfinite(change) or change >= tol
+
+
+def _relative_change(old, new) -> float:
+    """Largest relative change of the fuselage and blade amplitudes (each relative to
+    itself, with a floor of 1e-3 of the largest of its kind)."""
+    out = 0.0
+    for a, b in ((np.array(list(old[0].values())), np.array(list(new[0].values()))),
+                 (np.asarray(old[2]), np.asarray(new[2]))):
+        floor = 1e-3 * max(float(np.max(np.abs(b), initial=0.0)), 1e-300)
+        out = max(out, float(np.max(np.abs(b - a) / np.maximum(np.abs(b), floor),
+                                    initial=0.0)))
+    return out
+
+
+def _start(solver, harmonics, seed):
+    if harmonics is not None:
+        return tuple(int(x) for x in np.atleast_1d(harmonics))
+    if isinstance(seed, HarmonicCycle) and seed.route == solver.route:
+        return tuple(seed.harmonics)
+    return START[solver.route]
+
+
+def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | None = 1e-3,
+                   route: str | None = None, stability: bool = True,
+                   solver: HarmonicSolver | None = None) -> HarmonicCycle:
+    """One harmonic-balance steady state from one seed.
+
+    Parameters
+    ----------
+    model : GroundModel or Rotorcraft
+    speed : float
+        Rotor speed (rad/s for an SI model, omega~ for a scaled one).
+    seed : EquivalentCycle or HarmonicCycle
+    harmonics : int or (int, int), optional
+        The (first) harmonic count; default :data:`START` (or the seed's own).
+    tol : float or None
+        Relative amplitude tolerance of the raising; None: solve at ``harmonics`` only.
+    route : {"multiblade", "torus"}, optional
+        Default: multiblade where it holds (module docstring).
+    stability : bool
+        Compute the multipliers (Hill / invariant curve).
+    """
+    s = solver or HarmonicSolver(model, route)
+    w = check_real("speed", speed, 0.0, 1e5, low_open=True)
+    if tol is not None:
+        tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
+    h = _start(s, harmonics, seed)
+    x0, om0 = s.seed(seed, w, h)
+    sol, h, change, history = s.converge(w, h, x0, om0, tol)
+    return s.cycle(w, sol, h, change, history, tol, stability, seed)
+
+
+def _same(a: HarmonicCycle, b: HarmonicCycle, rtol: float = 1e-4) -> bool:
+    if abs(a.frequency - b.frequency) > rtol * max(a.frequency, 1e-300):
+        return False
+    big = max(max(a.body_amplitudes.values()), 1e-300)
+    return all(abs(a.body_amplitudes[c] - b.body_amplitudes[c]) <= rtol * big
+               for c in a.body_amplitudes)
+
+
+def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 1e-3,
+                    seeds=None, route: str | None = None, stability: bool = True,
+                    cycles=None) -> HarmonicCycles:
+    """Every harmonic-balance steady state of ``model`` at rotor speed ``speed``.
+
+    Each seed (default: every cycle of
+    :func:`~groundres.nonlinear.equivalent.equivalent_cycles` at this speed, or the
+    precomputed ``cycles``) gives one solve (:func:`harmonic_cycle`); duplicates are
+    merged. Returns the distinct converged steady states by ascending amplitude and the
+    failed solves.
+    """
+    s = HarmonicSolver(model, route)
+    w = check_real("speed", speed, 0.0, 1e5, low_open=True)
+    messages = ()
+    if seeds is None:
+        if cycles is None:
+            from .equivalent import equivalent_cycles
+
+            cycles = equivalent_cycles(s.model, w)
+        seeds, messages = tuple(cycles), tuple(getattr(cycles, "messages", ()))
+    found, failed = [], []
+    for seed in seeds:
+        c = harmonic_cycle(s.model, w, seed, harmonics=harmonics, tol=tol,
+                           stability=stability, solver=s)
+        if not c.success:
+            failed.append(c)
+        elif not any(_same(c, d) for d in found):
+            found.append(c)
+    found.sort(key=lambda c: max(c.body_amplitudes.values()))
+    return HarmonicCycles(model=s.model, speed=w, cycles=tuple(found), failed=tuple(failed),
+                          messages=messages)
+

@@ -1,0 +1,198 @@
+"""What are a GroundModel's equations as a harmonic-balance system: periodic in multiblade
+coordinates, or on a 2-torus in individual-blade coordinates?
+
+The equations are those :func:`groundres.timedomain.motion.simulate_ground` integrates with
+``kinematics="linear"`` (:mod:`groundres.timedomain.kernel`, LINEAR): the linear
+individual-blade equations of :meth:`~groundres.model.ground.GroundModel.periodic_matrices`,
+the rotor's steady centrifugal force on the hub and every element's exact law,
+
+    M(psi) u'' + C(psi; W) u' + K(psi; W) u + sum_e b_e F_e(b_e . u, b_e . u')
+        = T^T sum_k (S_k + m_k e_k) W^2 (cos psi_k, sin psi_k),        u = (q, zeta),
+
+``psi = W t`` the azimuth of blade 1 (``psi_k = psi + 2 pi k / n``), ``C = C_0 + W C_1``,
+``K = K_0 + W^2 K_2``: polynomial in the rotor speed W, which is also the base frequency of
+the second angle of the torus ``(theta_1, theta_2) = (a t, W t)`` (``a`` the unknown
+self-excited frequency). The force on the right is the imbalance of dissimilar blades (zero
+for identical first moments and masses); without it every law of
+:mod:`groundres.model.dampers` being odd, the solution has the symmetry
+``u(theta_1 + pi, theta_2) = -u(theta_1, theta_2)`` and only odd ``k_1`` are kept.
+
+**Multiblade route** (identical blades, n >= 3, velocity laws on fuselage coordinates only:
+the condition of ``simulate_ground``'s multiblade route): in the Coleman coordinates of
+:meth:`~groundres.model.ground.GroundModel.multiblade_matrices` the equations have constant
+coefficients ``M q'' + (C0 + W C1) q' + (K0 + W K1 + W^2 K2) q + sum_e b_e F_e = 0``: a
+periodic solution, one angle ``a t``.
+
+Element laws have no derivative in their API: their slopes are central differences of the
+scalar law at each grid point (step ``1e-7 (1 + |v|)``, exact to rounding for the quadratic
+damper), as in :mod:`groundres.timedomain.ground_orbits`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model.elements import targets
+from ..model.ground import GroundModel, as_ground
+from ..numerics.fourier import TorusBasis
+from ..numerics.harmonic_balance import HarmonicSystem
+
+__all__ = ["MULTIBLADE", "TORUS", "multiblade_form", "harmonic_route", "law_slopes",
+           "ground_system", "signal_names", "basis_for", "is_odd"]
+
+MULTIBLADE, TORUS = "multiblade", "torus"
+
+
+def multiblade_form(model) -> bool:
+    """Identical blades (n >= 3) and velocity laws on fuselage coordinates only: the
+    multiblade equations hold the motion with constant coefficients."""
+    g = as_ground(model)
+    if not g.has_multiblade_form:
+        return False
+    return all(t.vector is not None and t.law.velocity_only for t in targets(g))
+
+
+def harmonic_route(model, route: str | None = None) -> str:
+    """``route`` checked against the model, or the default: multiblade where it holds."""
+    applies = multiblade_form(model)
+    if route is None:
+        return MULTIBLADE if applies else TORUS
+    if route not in (MULTIBLADE, TORUS):
+        raise ModelError(f"route must be {MULTIBLADE!r} or {TORUS!r}, got {route!r}")
+    if route == MULTIBLADE and not applies:
+        raise ModelError("route 'multiblade' needs identical blades (n >= 3) and velocity "
+                         "laws on fuselage coordinates only")
+    return route
+
+
+def law_slopes(law, x, v):
+    """``(F, dF/dx, dF/dv)`` of a damper law at arrays ``x``, ``v`` (module docstring);
+    ``dF/dx`` is None for a velocity law."""
+    x, v = np.asarray(x, dtype=float), np.asarray(v, dtype=float)
+    hv = 1e-7 * (1.0 + np.abs(v))
+    if law.velocity_only:
+        f = law.force(v)
+        return f, None, (law.force(v + hv) - law.force(v - hv)) / (2.0 * hv)
+    hx = 1e-7 * (1.0 + np.abs(x))
+    f = law.force_xv(x, v)
+    return (f, (law.force_xv(x + hx, v) - law.force_xv(x - hx, v)) / (2.0 * hx),
+            (law.force_xv(x, v + hv) - law.force_xv(x, v - hv)) / (2.0 * hv))
+
+
+def is_odd(law) -> bool:
+    """``F(-x, -v) = -F(x, v)`` at sample points (every shipped law is odd)."""
+    x = np.array([0.3, -1.2, 2.5, 1e-3, 0.0])
+    v = np.array([0.7, 0.1, -3.0, -2e-3, 1.5])
+    f = np.asarray(law.force_xv(x, v), dtype=float)
+    return bool(np.allclose(np.asarray(law.force_xv(-x, -v), dtype=float), -f,
+                            rtol=1e-12, atol=1e-12 * max(1.0, float(np.max(np.abs(f))))))
+
+
+class _Elements:
+    """``f(u, v)`` and its derivatives for the kept signals (the nonlinear callable)."""
+
+    def __init__(self, laws, vectors):
+        self.laws = laws
+        self.vectors = vectors          # (n_el, k): each element's direction in kept signals
+
+    def __call__(self, u, v):
+        k = u.shape[1]
+        f = np.zeros_like(u)
+        fu = np.zeros((u.shape[0], k, k))
+        fv = np.zeros_like(fu)
+        any_x = False
+        for law, b in zip(self.laws, self.vectors):
+            force, dx, dv = law_slopes(law, u @ b, v @ b)
+            bb = np.outer(b, b)
+            f += force[:, None] * b[None, :]
+            fv += dv[:, None, None] * bb[None]
+            if dx is not None:
+                any_x = True
+                fu += dx[:, None, None] * bb[None]
+        return f, (fu if any_x else None), fv
+
+
+def signal_names(model: GroundModel, route: str) -> tuple:
+    """Names of the signals: multiblade coordinates, or fuselage then ``lag1..lagn``."""
+    if route == MULTIBLADE:
+        return model.coordinate_names
+    return model.fuselage.names + tuple(f"lag{k + 1}" for k in range(model.n_blades))
+
+
+def _elements(model: GroundModel, route: str):
+    size = len(signal_names(model, route))
+    m = model.n_body
+    laws, full = [], []
+    for t in targets(model):
+        b = np.zeros(size)
+        if t.on_blade:
+            b[m + t.blade] = 1.0
+        else:
+            b[:m] = t.vector
+        laws.append(t.law)
+        full.append(b)
+    if not full:
+        return None, ()
+    full = np.array(full)
+    kept = tuple(int(j) for j in np.flatnonzero(np.any(full != 0.0, axis=0)))
+    return _Elements(laws, full[:, kept]), kept
+
+
+def _imbalance(model: GroundModel, psi) -> np.ndarray:
+    """``T^T sum_k (S_k + m_k e_k) (cos psi_k, sin psi_k)`` per unit W^2, (len(psi), m + n)."""
+    r = model.rotor
+    n, m = model.n_blades, model.n_body
+    w = r.column("first_moment") + r.column("mass") * r.column("hinge_offset")
+    az = psi[:, None] + 2.0 * np.pi * np.arange(n) / n
+    fx, fy = (w * np.cos(az)).sum(axis=1), (w * np.sin(az)).sum(axis=1)
+    out = np.zeros((psi.size, m + n))
+    out[:, :m] = fx[:, None] * model.fuselage.hub[0] + fy[:, None] * model.fuselage.hub[1]
+    return out
+
+
+def has_imbalance(model: GroundModel) -> bool:
+    """Dissimilar first moments or masses: a steady hub force at the rotor frequency."""
+    psi = np.linspace(0.0, 2.0 * np.pi, 7, endpoint=False)
+    f = _imbalance(model, psi)
+    r = model.rotor
+    scale = float(np.max(r.column("first_moment")))
+    return bool(np.max(np.abs(f)) > 1e-12 * scale)
+
+
+def basis_for(model: GroundModel, route: str, harmonics) -> TorusBasis:
+    """The basis of ``route`` with ``harmonics`` (H, or (H1, H2) on the torus): odd in the
+    self-excited angle unless the blades' imbalance forces the rotor frequency."""
+    g = as_ground(model)
+    odd = all(is_odd(t.law) for t in targets(g)) and not (route == TORUS and has_imbalance(g))
+    if route == MULTIBLADE:
+        h = int(np.atleast_1d(harmonics)[0])
+        return TorusBasis.periodic(h, odd=odd)
+    h1, h2 = (int(x) for x in np.broadcast_to(np.atleast_1d(harmonics), (2,)))
+    return TorusBasis.torus(h1, h2, odd=odd)
+
+
+def ground_system(model, basis: TorusBasis, route: str) -> HarmonicSystem:
+    """The harmonic-balance system of ``model`` (module docstring), polynomial in the rotor
+    speed ``p = W``: one system serves every speed."""
+    g = as_ground(model)
+    fun, kept = _elements(g, route)
+    if route == MULTIBLADE:
+        mass, c0, c1, k0, k1, k2, _ = g.multiblade_matrices()
+        return HarmonicSystem(basis, linear=((k0, k1, k2), (c0, c1), mass), nonlinear=fun,
+                              nonlinear_signals=kept)
+    psi = basis.angles()[1]
+    m0, c0, k0 = g.periodic_matrices(0.0, psi)
+    _, c1, k1 = g.periodic_matrices(1.0, psi)
+    shape = basis.grid + m0.shape[1:]
+
+    def grid(a):
+        return np.broadcast_to(a[None], shape).copy()
+
+    linear = ((grid(k0), np.zeros(shape), grid(k1 - k0)), (grid(c0), grid(c1 - c0)), grid(m0))
+    forcing = ()
+    if has_imbalance(g):
+        f = np.broadcast_to(_imbalance(g, psi)[None], basis.grid + (m0.shape[1],)).copy()
+        forcing = (np.zeros(m0.shape[1]), np.zeros(m0.shape[1]), f)
+    return HarmonicSystem(basis, linear=linear, nonlinear=fun, nonlinear_signals=kept,
+                          forcing=forcing, parameter_angles=(1,))

@@ -139,17 +139,25 @@ def _orient(t, reference=None, direction=None, param_index=-1):
 
 
 # -- fold location (minimally augmented system) ---------------------------------------
-def _singularity_function(jacobian, u, p, b, c):
-    """``g(u)`` from ``[[J_x, b], [c^T, 0]] [v; g] = [0; 1]``; g = 0 where J_x is singular."""
-    jx = np.delete(jacobian(u), p, axis=1)
+def _augmented_jacobian(jacobian, z, p, b, c):
+    """``(J, g, grad g)``: the Jacobian, the singularity function and its gradient
+    ``g_z = -w^T (J_x)_z v`` (Govaerts 2000, Sec. 3.4; ``w`` from the transposed bordered
+    system), the second derivative by one central difference of J along ``v`` (J's
+    derivative along v is ``(J_x)_z v`` by the symmetry of second derivatives): two
+    Jacobians instead of a finite-difference Jacobian of the whole augmented system."""
+    jz = np.asarray(jacobian(z), dtype=float)
+    jx = np.delete(jz, p, axis=1)
     n = jx.shape[0]
     border = np.zeros((n + 1, n + 1))
-    border[:n, :n] = jx
-    border[:n, n] = b
-    border[n, :n] = c
+    border[:n, :n], border[:n, n], border[n, :n] = jx, b, c
     rhs = np.zeros(n + 1)
     rhs[n] = 1.0
-    return np.linalg.solve(border, rhs)[n]
+    vg, wh = np.linalg.solve(border, rhs), np.linalg.solve(border.T, rhs)
+    v = np.insert(vg[:n], p, 0.0)
+    eps = 1e-7 * (1.0 + float(np.max(np.abs(z)))) / max(float(np.max(np.abs(v))), 1e-300)
+    grad = -(wh[:n] @ (np.asarray(jacobian(z + eps * v), dtype=float)
+                       - np.asarray(jacobian(z - eps * v), dtype=float))) / (2.0 * eps)
+    return jz, float(vg[n]), grad
 
 
 def _locate_fold(residual, jacobian, ua, ub, ta, tb, p, tol):
@@ -160,10 +168,11 @@ def _locate_fold(residual, jacobian, ua, ub, ta, tb, p, tol):
     b, c = u_svd[:, -1], vt[-1]
 
     def augmented(z):
-        return np.concatenate([np.asarray(residual(z), dtype=float),
-                               [_singularity_function(jacobian, z, p, b, c)]])
+        jz, g, grad = _augmented_jacobian(jacobian, z, p, b, c)
+        return (np.concatenate([np.asarray(residual(z), dtype=float), [g]]),
+                np.vstack([jz, grad]))
 
-    res = newton(augmented, u, fd_jacobian(augmented), xtol=max(tol, 1e-13), maxiter=30)
+    res = newton(augmented, u, True, xtol=max(tol, 1e-13), maxiter=30)
     u = res.x
     return u, bool(res.success and np.all(np.isfinite(u))), float(np.max(np.abs(residual(u))))
 

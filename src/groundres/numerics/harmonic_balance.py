@@ -35,13 +35,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import lu_factor, lu_solve
 
 from ..errors import ModelError
 from ..status import Outcome, Status
 from .fourier import TorusBasis
 from .newton import newton
 
-__all__ = ["HarmonicSystem", "HarmonicEquations", "HarmonicSolution", "harmonic_balance"]
+__all__ = ["HarmonicSystem", "HarmonicEquations", "HarmonicSolution", "harmonic_balance",
+           "align_phase"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -182,6 +184,7 @@ class _Group:
         self.elim = np.setdiff1d(np.arange(n * c), self.keep)
         self.target = np.concatenate([r * b.n_coefficients + self.pos
                                       for r in range(len(kept))]).astype(int)
+        order = np.concatenate([self.keep, self.elim])
         # d/dt on a harmonic's (a, b) columns is (k . omega) R, R = [[0, 1], [-1, 0]]:
         # G D^j = (k . omega)^j G R^j, a column permutation and scaling (no matmul)
         m, kk = int(b.mean), b.n_harmonics
@@ -193,11 +196,17 @@ class _Group:
         where = {int(q): i for i, q in enumerate(self.pos)}
         partner = [where.get(int(q + kk) if a else int(q - kk), i) if q >= m else i
                    for i, (q, a) in enumerate(zip(self.pos, is_a))]
-        self.swap = np.concatenate([s * c + np.array(partner, dtype=int) for s in range(n)])
-        self.sign = np.tile(np.where(self.pos < m, 0.0, np.where(is_a, -1.0, 1.0)), n)
-        self.gal = [[self._galerkin(system, p, idx, mean) for p in row]
+        swap = np.concatenate([s * c + np.array(partner, dtype=int) for s in range(n)])
+        inverse = np.empty(n * c, dtype=int)
+        inverse[order] = np.arange(n * c)
+        self.swap = inverse[swap[order]]
+        self.sign = np.tile(np.where(self.pos < m, 0.0, np.where(is_a, -1.0, 1.0)), n)[order]
+        self.kcol = self.kcol[:, order]
+        # the group's rows and columns ordered kept signals first: slices, not gathers
+        self.n_keep, self.order = self.keep.size, order
+        self.gal = [[self._galerkin(system, p, idx, mean)[np.ix_(order, order)] for p in row]
                     for row in system.linear]
-        self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])
+        self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
                       for g in system.forcing]
 
     def _galerkin(self, system, p, idx, mean):
@@ -247,22 +256,22 @@ class _Group:
 
     def condense(self, lin, dlins, force, dforces):
         """Schur complement onto the kept signals with its derivatives (module docstring)."""
-        k, e = self.keep, self.elim
-        if e.size == 0:
+        k = self.n_keep
+        if k == lin.shape[0]:
             return lin, list(dlins), force, list(dforces), None, None
-        lnn, lnl, lln, lll = (lin[np.ix_(k, k)], lin[np.ix_(k, e)], lin[np.ix_(e, k)],
-                              lin[np.ix_(e, e)])
-        sol = np.linalg.solve(lll, np.column_stack([lln, force[e]]))
+        lnn, lnl, lln, lll = lin[:k, :k], lin[:k, k:], lin[k:, :k], lin[k:, k:]
+        lu = lu_factor(lll, check_finite=False)
+        sol = lu_solve(lu, np.column_stack([lln, force[k:]]), check_finite=False)
         y, z = sol[:, :-1], sol[:, -1]
-        w = np.linalg.solve(lll.T, lnl.T).T
+        w = lu_solve(lu, lnl.T, trans=1, check_finite=False).T
         s = lnn - lnl @ y
         ds, db = [], []
         for dl, df in zip(dlins, dforces):
-            dnn, dnl, dln, dll = (dl[np.ix_(k, k)], dl[np.ix_(k, e)], dl[np.ix_(e, k)],
-                                  dl[np.ix_(e, e)])
-            ds.append(dnn - dnl @ y - w @ dln + w @ (dll @ y))
-            db.append(df[k] - dnl @ z + w @ (dll @ z) - w @ df[e])
-        return s, ds, force[k] - w @ force[e], db, y, z
+            dnn, dnl, dln, dll = dl[:k, :k], dl[:k, k:], dl[k:, :k], dl[k:, k:]
+            wd = w @ dll
+            ds.append(dnn - dnl @ y - w @ dln + wd @ y)
+            db.append(df[:k] - dnl @ z + wd @ z - w @ df[k:])
+        return s, ds, force[:k] - w @ force[k:], db, y, z
 
 
 class HarmonicEquations:
@@ -290,6 +299,7 @@ class HarmonicEquations:
         self.groups = [_Group(system, idx, mean) for idx, mean in items]
         self.n_kept = len(system.kept)
         self.size = self.n_kept * b.n_coefficients
+        self._parts = b.derivative_parts()
         self._cache = None
 
     def condensed(self, omega, p):
@@ -322,36 +332,42 @@ class HarmonicEquations:
         self._cache = (key, out)
         return out
 
-    def _grid_values(self, x, omega):
-        b = self.system.basis
-        u = b.synthesis(x).reshape(self.n_kept, -1).T
-        v = b.synthesis(b.differentiate(x, omega)).reshape(self.n_kept, -1).T
-        return u, v
-
-    def evaluate(self, xn, omega, p):
-        """``(R, dR/dX_N, dR/d omega (d, size), dR/dp)`` at ``X_N`` (flat), ``omega``, ``p``."""
+    def evaluate(self, xn, omega, p, jacobian: bool = True):
+        """``(R, dR/dX_N, dR/d omega (d, size), dR/dp)`` at ``X_N`` (flat), ``omega``, ``p``
+        (without ``jacobian``: ``R`` and three Nones)."""
         omega = np.asarray(omega, dtype=float)
         s, ds, bc, dbc, _ = self.condensed(omega, p)
         res = s @ xn - bc
+        fun = self.system.nonlinear
+        live = fun is not None and bool(self.system.nonlinear_signals)
+        if not jacobian:
+            return (res + self._nonlinear(xn, omega, False)[0] if live else res), None, \
+                None, None
         jac = s.copy()
         dw = np.array([ds[i] @ xn - dbc[i] for i in range(omega.size)])
         dp = ds[-1] @ xn - dbc[-1]
-        fun = self.system.nonlinear
-        if fun is not None and self.system.nonlinear_signals:
-            f_res, f_jac, f_dw = self._nonlinear(xn, omega)
+        if live:
+            f_res, f_jac, f_dw = self._nonlinear(xn, omega, True)
             res, jac, dw = res + f_res, jac + f_jac, dw + f_dw
             dp = dp + sum(f_dw[i] for i in self.system.parameter_angles)
         return res, jac, dw, dp
 
-    def _nonlinear(self, xn, omega):
+    def _nonlinear(self, xn, omega, jacobian):
         b = self.system.basis
-        k, nc = self.n_kept, b.n_coefficients
+        k, nc, d = self.n_kept, b.n_coefficients, omega.size
         x = xn.reshape(k, nc)
-        u, v = self._grid_values(x, omega)
+        # u and its derivative along each angle in one synthesis: u' = sum_a omega_a u_a
+        parts = self._parts
+        stack = np.concatenate([x[None], np.einsum("anm,km->akn", parts, x)])
+        vals = b.synthesis(stack).reshape(d + 1, k, -1).transpose(0, 2, 1)   # (1+d, P, k)
+        u, rates = vals[0], vals[1:]
+        v = np.tensordot(omega, rates, axes=1)
         f, fu, fv = self.system.nonlinear(u, v)
         res = b.analysis(np.asarray(f).T.reshape((k,) + b.grid)).ravel()
+        if not jacobian:
+            return res, None, None
         jac = np.zeros((self.size, self.size))
-        dw = np.zeros((omega.size, self.size))
+        dw = np.zeros((d, self.size))
         pairs = [(i, j) for i in range(k) for j in range(k)]
         for which, deriv in ((0, fu), (1, fv)):
             if deriv is None:
@@ -366,11 +382,8 @@ class HarmonicEquations:
             for (i, j), g in zip(live, gal):
                 jac[i * nc:(i + 1) * nc, j * nc:(j + 1) * nc] += g
             if which:
-                parts = b.derivative_parts()
-                for a in range(omega.size):
-                    vel = b.synthesis(x @ parts[a].T).reshape(k, -1).T     # (P, k)
-                    dw[a] = b.analysis(np.einsum("pij,pj->ip", deriv, vel).reshape(
-                        (k,) + b.grid)).ravel()
+                pull = np.einsum("pij,apj->aip", deriv, rates).reshape((d, k) + b.grid)
+                dw = b.analysis(pull).reshape(d, -1)
         return res, jac, dw
 
     def recover(self, xn, omega, p) -> np.ndarray:
@@ -403,9 +416,11 @@ class HarmonicEquations:
         lin = g.operator(np.asarray(omega, float), p, ())[0]
         _, sv, vt = np.linalg.svd(lin)
         c = g.pos.size
+        vec = np.empty(vt.shape[1])
+        vec[g.order] = vt[-1]
         full = np.zeros((sys_.n_signals, sys_.basis.n_coefficients))
         for s in range(sys_.n_signals):
-            full[s, g.pos] = vt[-1, s * c:(s + 1) * c]
+            full[s, g.pos] = vec[s * c:(s + 1) * c]
         return full, float(sv[-1] / sv[0])
 
     def phase_position(self, xn, angle: int, phase=None) -> int:
@@ -428,8 +443,10 @@ class HarmonicEquations:
         return phase * nc + m + kk + h
 
 
-def _rotate(basis, x, angle, pos_b, nc):
-    """Shift the solution along ``angle`` so that the phase coefficient vanishes."""
+def align_phase(basis, x, angle: int, pos_b: int, nc: int) -> np.ndarray:
+    """Shift the series ``x`` (kept signals, (k, nc)) along ``angle`` so that the sine
+    coefficient at flat position ``pos_b`` (:meth:`HarmonicEquations.phase_position`)
+    vanishes and its cosine partner is positive."""
     h = (pos_b % nc) - int(basis.mean) - basis.n_harmonics
     row = pos_b // nc
     m, kk = int(basis.mean), basis.n_harmonics
@@ -480,7 +497,7 @@ def harmonic_balance(system: HarmonicSystem, coefficients, frequencies, *, free=
     positions = []
     for j, i in enumerate(free):
         pos = eq.phase_position(x.ravel(), i, None if phase is None else phase[j])
-        x = _rotate(b, x, i, pos, nc)
+        x = align_phase(b, x, i, pos, nc)
         positions.append(pos)
     xs = max(float(np.max(np.abs(x))), 1e-300)
     ws = np.array([max(abs(omega[i]), 1e-300) for i in free])

@@ -243,7 +243,7 @@ def _monodromies(solution, free, strobe, phases, steps):
 
 
 def torus_multipliers(solution, *, n_harmonics: int | None = None, n_phases: int | None = None,
-                      n_steps: int = 96, margin: float = 1e-4) -> Multipliers:
+                      n_steps: int = 48, margin: float = 1e-4) -> Multipliers:
     """Normal multipliers of a quasi-periodic solution on a 2-torus (module docstring).
 
     Parameters
@@ -273,13 +273,33 @@ def torus_multipliers(solution, *, n_harmonics: int | None = None, n_phases: int
     spec = sfft.fft(phi, axis=0, norm="forward")                          # (K, size, size)
     ks = np.arange(-h, h + 1)
     rho = solution.frequencies[free] * period
-    blocks = spec[(ks[:, None] - ks[None, :]) % k_ph]                     # (k, l, s, s)
-    mat = (np.exp(-1j * ks * rho)[:, None, None, None] * blocks)
-    mat = mat.transpose(2, 0, 3, 1).reshape(size * ks.size, size * ks.size)
-    vals, vecs = np.linalg.eig(mat)
+    vals, vecs = _curve_eigen(spec, ks, rho, size)
     tangent = _curve_tangent(solution, free, strobe, h, size)
     order, trivial = _select(vals, vecs, size, ks, size, tangent)
     return _result(vals[order], trivial, period, vals, margin)
+
+
+def _curve_eigen(spec, ks, rho, size):
+    """Eigenpairs of ``e^{-i k rho} Phi^_{k-l}`` (rows k, columns l); when ``Phi`` has only
+    even harmonics in the curve's angle (a solution odd under a half-turn of it: its
+    linearisation repeats every half-turn) the even and odd k decouple and are solved
+    apart. Eigenvectors over every k (state-major)."""
+    k_ph = spec.shape[0]
+    odd = float(np.max(np.abs(spec[1::2]))) if k_ph % 2 == 0 else np.inf
+    classes = [ks % 2 == 0, ks % 2 == 1] if odd <= 1e-9 * float(np.max(np.abs(spec))) \
+        else [np.ones(ks.size, dtype=bool)]
+    vals, vecs = [], []
+    for mask in classes:
+        kc = ks[mask]
+        blocks = spec[(kc[:, None] - kc[None, :]) % k_ph]                 # (k, l, s, s)
+        mat = np.exp(-1j * kc * rho)[:, None, None, None] * blocks
+        mat = mat.transpose(2, 0, 3, 1).reshape(size * kc.size, size * kc.size)
+        lam, vec = np.linalg.eig(mat)
+        full = np.zeros((size, ks.size, lam.size), dtype=complex)
+        full[:, mask] = vec.reshape(size, kc.size, lam.size)
+        vals.append(lam)
+        vecs.append(full.reshape(size * ks.size, lam.size))
+    return np.concatenate(vals), np.concatenate(vecs, axis=1)
 
 
 def _curve_tangent(solution, free, strobe, h, size):

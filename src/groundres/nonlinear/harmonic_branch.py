@@ -1,0 +1,280 @@
+"""How does a harmonic-balance steady state change with the rotor speed (or any model
+parameter), through its folds, and where does it lose stability?
+
+A branch is the curve ``R(X_N, a; lambda) = 0`` (the condensed harmonic-balance equations of
+:mod:`groundres.numerics.harmonic_balance` and the phase condition, the unknown frequency a)
+traced by :func:`groundres.numerics.continuation.pseudo_arclength` (Keller's method: the
+continuation knows nothing of harmonic balance, this module is the glue). The unknowns are
+scaled to O(1) on the branch: the coefficients by the start's largest, a by its start value,
+``lambda`` by the length of ``[lo, hi]``.
+
+* ``lambda`` the rotor speed W: the equations are polynomial in W and their derivative in
+  it is exact (:meth:`~groundres.numerics.harmonic_balance.HarmonicEquations.evaluate`);
+* ``lambda`` any scalar through ``model_at(value) -> GroundModel`` at a fixed speed: the
+  equations are rebuilt at each value and their derivative in it is a central difference
+  of the residual (step ``1e-6`` of the range).
+
+The harmonic count is the start's along the whole branch. Every point carries its
+amplitudes and stability (:class:`~groundres.nonlinear.harmonic_results.HarmonicCycle`);
+folds are those of ``lambda``, located by the continuation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ModelError
+from ..model.ground import GroundModel
+from ..numerics.continuation import pseudo_arclength
+from ..numerics.harmonic_balance import HarmonicEquations, HarmonicSolution, align_phase
+from ..status import Status
+from ..validation import check_int, check_real
+from .harmonic import HarmonicSolver
+from .harmonic_model import basis_for, ground_system
+from .harmonic_results import HarmonicCycle
+
+__all__ = ["HarmonicBranch", "harmonic_branch"]
+
+
+@dataclass(frozen=True)
+class HarmonicBranch:
+    """A branch of harmonic-balance steady states (module docstring).
+
+    Attributes
+    ----------
+    parameter : str
+        ``"speed"`` or ``"value"`` (a parameter of ``model_at``).
+    values : ndarray
+        The parameter at the points, in arclength order.
+    cycles : tuple of HarmonicCycle
+        The steady state at each point (amplitudes, frequency, stability).
+    folds : tuple of (float, HarmonicCycle)
+        Each fold's parameter value and steady state.
+    stability_changes : tuple of int
+        Indices i where ``cycles[i].stable != cycles[i + 1].stable``.
+    status : Status
+        The continuation's (``BOUNDS``, ``STEP_BUDGET``, ``STEP_TOO_SMALL``, ...).
+    message : str
+    """
+
+    model: GroundModel = field(repr=False)
+    parameter: str
+    values: np.ndarray
+    cycles: tuple = field(repr=False)
+    folds: tuple = ()
+    stability_changes: tuple = ()
+    status: Status = Status.BOUNDS
+    message: str = ""
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    def __len__(self):
+        return len(self.cycles)
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        return np.array([c.frequency for c in self.cycles])
+
+    @property
+    def stable(self) -> np.ndarray:
+        return np.array([c.stable for c in self.cycles], dtype=bool)
+
+    def amplitudes(self, coordinate: str) -> np.ndarray:
+        """A fuselage coordinate's amplitude (or ``"lag"``: the largest blade's) per point."""
+        if coordinate == "lag":
+            return np.array([c.lag_amplitude for c in self.cycles])
+        return np.array([c.body_amplitudes[coordinate] for c in self.cycles])
+
+    def to_dict(self) -> dict:
+        return {"parameter": self.parameter, "values": self.values.tolist(),
+                "cycles": [c.to_dict() for c in self.cycles],
+                "folds": [{"value": v, "cycle": c.to_dict()} for v, c in self.folds],
+                "stability_changes": list(self.stability_changes),
+                "status": self.status.code, "success": self.success, "message": self.message}
+
+
+class _Curve:
+    """``F(u)`` and its Jacobian for pseudo_arclength: ``u = (X_N / xs, a / as, lambda~)``."""
+
+    def __init__(self, solver, start, lo, hi, model_at, value):
+        self.solver, self.model_at = solver, model_at
+        self.h = tuple(start.harmonics)
+        self.eq = solver.equations(self.h)
+        self.kept = list(self.eq.system.kept)
+        b = self.eq.system.basis
+        nc = b.n_coefficients
+        x = start.basis.transfer(start.coefficients, b)[self.kept]
+        self.pos = self.eq.phase_position(x.ravel(), 0)
+        self.n_harmonics = b.n_harmonics          # the sine position minus this: the cosine
+        x = align_phase(b, x, 0, self.pos, nc)
+        self.xs = float(np.max(np.abs(x)))
+        self.ws = abs(float(start.frequencies[0]))
+        self.lo, self.span = lo, hi - lo
+        self.speed = start.speed
+        p0 = start.speed if model_at is None else value
+        self.u0 = np.concatenate([x.ravel() / self.xs, [start.frequencies[0] / self.ws,
+                                                        (p0 - lo) / self.span]])
+        self._eqs = {}
+
+    def cosine(self, u) -> float:
+        """The phase harmonic's cosine coefficient relative to the start's (1 at the start;
+        0 on the equilibrium)."""
+        return float(u[self.pos - self.n_harmonics]) / float(self.u0[self.pos -
+                                                                      self.n_harmonics])
+
+    def parameter(self, u) -> float:
+        return self.lo + self.span * float(u[-1])
+
+    def _equations(self, value) -> HarmonicEquations:
+        if value not in self._eqs:
+            if len(self._eqs) > 8:
+                self._eqs.clear()
+            g = self.model_at(value)
+            basis = basis_for(g, self.solver.route, self.h)
+            self._eqs[value] = HarmonicEquations(ground_system(g, basis, self.solver.route))
+        return self._eqs[value]
+
+    def _at(self, u):
+        """``(equations, omega, speed)`` of point u."""
+        lam = self.parameter(u)
+        if self.model_at is None:
+            return self.eq, self.solver.omega(u[-2] * self.ws, lam), lam
+        return self._equations(lam), self.solver.omega(u[-2] * self.ws, self.speed), \
+            self.speed
+
+    def residual(self, u):
+        eq, om, w = self._at(u)
+        r, *_ = eq.evaluate(u[:-2] * self.xs, om, w, jacobian=False)
+        return np.concatenate([r, [u[self.pos]]])
+
+    def jacobian(self, u):
+        eq, om, w = self._at(u)
+        xn = u[:-2] * self.xs
+        _, jx, dw, dp = eq.evaluate(xn, om, w)
+        if self.model_at is not None:
+            lam, step = self.parameter(u), 1e-6 * self.span
+            up, dn = (self._equations(lam + s).evaluate(xn, om, w, jacobian=False)[0]
+                      for s in (step, -step))
+            dp = (up - dn) / (2.0 * step)
+        top = np.column_stack([jx * self.xs, dw[0] * self.ws, dp * self.span])
+        row = np.zeros(u.size)
+        row[self.pos] = 1.0
+        return np.vstack([top, row])
+
+    def solution(self, u) -> HarmonicSolution:
+        eq, om, w = self._at(u)
+        xn = u[:-2] * self.xs
+        r, *_ = eq.evaluate(xn, om, w, jacobian=False)
+        return HarmonicSolution(system=eq.system, coefficients=eq.recover(xn, om, w),
+                                frequencies=om, parameter=w, free=(0,),
+                                status=Status.CONVERGED, iterations=0,
+                                residual=float(np.max(np.abs(r))))
+
+
+def _trace(curve, direction, ds, ds_max, max_steps, segment: int = 25):
+    """Points and folds towards ``direction``, in segments of ``segment`` steps so that the
+    branch stops where it reaches the equilibrium (the phase harmonic's cosine coefficient,
+    positive along the branch, reaches zero: a Hopf point) instead of running on along the
+    mirror image or the trivial solution. Returns ``(points, folds, status)``."""
+    points, folds, status = [curve.u0], [], Status.STEP_BUDGET
+    orient, step = float(direction), ds
+    while len(points) - 1 < max_steps:
+        res = pseudo_arclength(curve.residual, points[-1], jacobian=curve.jacobian,
+                               direction=orient, ds=step, ds_min=1e-6 * ds_max,
+                               ds_max=ds_max, max_steps=min(segment, max_steps + 1 -
+                                                            len(points)),
+                               bounds=(0.0, 1.0), tol=1e-9)
+        new = list(res.points[1:])
+        small = [i for i, u in enumerate(new) if curve.cosine(u) <= 1e-6]
+        keep = small[0] if small else len(new)
+        folds += [f.point for f in res.folds if f.success and f.index < keep and
+                  curve.cosine(f.point) > 1e-6]
+        points += new[:keep]
+        if small:
+            return points, folds, Status.SMALL_AMPLITUDE
+        if res.status is not Status.STEP_BUDGET or len(new) < 2:
+            return points, folds, res.status if new or not res.success else Status.STALLED
+        orient = res.tangents[-1]
+        step = min(ds_max, float(np.linalg.norm(new[-1] - new[-2])))
+    return points, folds, status
+
+
+def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_at=None,
+                    value: float | None = None, direction: int | None = None,
+                    ds: float = 0.01, ds_max: float = 0.02, max_steps: int = 400,
+                    stability: bool = True) -> HarmonicBranch:
+    """Continue the steady state ``start`` in rotor speed (or in ``value``) over ``[lo, hi]``.
+
+    Parameters
+    ----------
+    model : GroundModel
+        The model of ``start`` (at ``value`` when ``model_at`` is given).
+    start : HarmonicCycle
+        A converged steady state (its harmonic count is kept).
+    lo, hi : float
+        Parameter range: speeds (model units), or values of ``model_at``.
+    model_at : callable, optional
+        ``model_at(value) -> GroundModel`` at the start's speed; ``value`` is the start's.
+    direction : {1, -1}, optional
+        Trace towards ``hi`` or ``lo``; default both (joined in order).
+    ds, ds_max : float
+        First and largest arclength step in the scaled unknowns (the range has length 1):
+        ``ds_max = 1 / 200`` gives about 200 points over a gently varying branch.
+    max_steps : int
+        Steps per direction.
+    stability : bool
+        Multipliers at every point.
+    """
+    if not isinstance(start, HarmonicCycle) or not start.success:
+        raise ModelError("start must be a converged HarmonicCycle (harmonic_cycles)")
+    lo, hi = check_real("lo", lo), check_real("hi", hi)
+    if not hi > lo:
+        raise ModelError(f"hi must be greater than lo, got [{lo:g}, {hi:g}]")
+    if model_at is not None and value is None:
+        raise ModelError("value (the start's parameter value) is needed with model_at")
+    p0 = start.speed if model_at is None else check_real("value", value)
+    if not lo <= p0 <= hi:
+        raise ModelError(f"the start ({p0:g}) must lie in [{lo:g}, {hi:g}]")
+    max_steps = check_int("max_steps", max_steps, 1, 100000)
+    solver = HarmonicSolver(model, start.route)
+    curve = _Curve(solver, start, lo, hi, model_at, value)
+    runs = [direction] if direction in (1, -1) else [-1, 1]
+    points, folds, statuses, messages = [], [], [], []
+    for d in runs:
+        pts, found, st = _trace(curve, float(d), ds, ds_max, max_steps)
+        end = curve.parameter(pts[-1])
+        pts = pts[::-1] if d == -1 and len(runs) == 2 else pts
+        points = pts if not points else points + pts[1:]
+        folds += found
+        where = "hi" if d > 0 else "lo"
+        if st is Status.SMALL_AMPLITUDE:
+            messages.append(f"towards {where}: the branch reached the equilibrium (a Hopf "
+                            f"point) at {end:.6g}")
+        elif not st.success:
+            messages.append(f"towards {where}: {st.message}")
+        statuses.append(st)
+    failures = [st for st in statuses if not st.success]
+    others = [st for st in statuses if st is not Status.BOUNDS]
+    status = failures[0] if failures else (others[0] if others else Status.BOUNDS)
+    name = "speed" if model_at is None else "value"
+    cycles = tuple(_cycle(solver, curve, u, start, stability) for u in points)
+    fold_cycles = tuple((curve.parameter(u), _cycle(solver, curve, u, start, stability))
+                        for u in folds)
+    flips = tuple(i for i in range(len(cycles) - 1) if cycles[i].stable != cycles[i + 1].stable)
+    return HarmonicBranch(model=solver.model, parameter=name,
+                          values=np.array([curve.parameter(u) for u in points]), cycles=cycles,
+                          folds=fold_cycles, stability_changes=flips, status=status,
+                          message="; ".join(messages) or status.message)
+
+
+def _cycle(solver, curve, u, start, stability) -> HarmonicCycle:
+    sol = curve.solution(u)
+    return solver.cycle(sol.parameter, sol, curve.h, math.nan, (), None, stability,
+                        seed=start) if curve.model_at is None else \
+        HarmonicSolver(curve.model_at(curve.parameter(u)), solver.route).cycle(
+            sol.parameter, sol, curve.h, math.nan, (), None, stability, seed=start)

@@ -209,11 +209,13 @@ def _polyeig(coef):
     return np.linalg.eig(comp)
 
 
-def _state_matrices(q):
-    """First-order ``A`` (P, Jn, Jn) of ``sum_j Q_j u^(j) = 0``, ``y = (u, .., u^(J-1))``."""
+def _state_matrices(q, inverse=None):
+    """First-order ``A`` (P, Jn, Jn) of ``sum_j Q_j u^(j) = 0``, ``y = (u, .., u^(J-1))``;
+    ``inverse``: ``Q_J^-1`` when known (broadcast against the points)."""
     order = len(q) - 1
     p, n = q[0].shape[0], q[0].shape[1]
-    rhs = -np.linalg.solve(q[-1], np.concatenate(q[:-1], axis=2))      # (P, n, J n)
+    lower = np.concatenate(q[:-1], axis=2)
+    rhs = -(inverse @ lower if inverse is not None else np.linalg.solve(q[-1], lower))
     a = np.zeros((p, order * n, order * n))
     a[:, :-n, n:] = np.eye((order - 1) * n)
     a[:, -n:, :] = rhs
@@ -229,7 +231,14 @@ def _monodromies(solution, free, strobe, phases, steps):
     th = np.zeros((phases.size, t.size, w.size))
     th[..., free] = phases[:, None] + w[free] * t[None, :]
     th[..., strobe] = w[strobe] * t[None, :]
-    a = _state_matrices(linearisation(solution, th.reshape(-1, w.size)))
+    q = linearisation(solution, th.reshape(-1, w.size))
+    inverse = None
+    if free not in solution.system.coupled_angles():
+        # Q_J is linear (the law takes no acceleration) and constant along the curve's
+        # angle: one inverse per time, shared by every phase
+        top = q[-1].reshape(phases.size, t.size, *q[-1].shape[1:])[0]
+        inverse = np.tile(np.linalg.inv(top), (phases.size, 1, 1))
+    a = _state_matrices(q, inverse)
     a = a.reshape(phases.size, t.size, *a.shape[1:])
     phi = np.broadcast_to(np.eye(a.shape[-1]), a.shape[:1] + a.shape[2:]).copy()
     for s in range(steps):
@@ -266,9 +275,15 @@ def torus_multipliers(solution, *, n_harmonics: int | None = None, n_phases: int
     free = solution.free[0]
     strobe = 1 - free
     h = int(n_harmonics or np.max(np.abs(b.harmonics[:, free])))
-    k_ph = int(n_phases or sfft.next_fast_len(4 * h + 4))
+    k_ph = 2 * ((int(n_phases or sfft.next_fast_len(4 * h + 4)) + 1) // 2)
     phases = 2.0 * np.pi * np.arange(k_ph) / k_ph
-    phi, period = _monodromies(solution, free, strobe, phases, int(n_steps))
+    if not b.mean and np.all(b.harmonics[:, free] % 2 == 1):
+        # an odd solution (odd laws): its linearisation repeats every half-turn of the
+        # curve's angle, Phi(theta + pi) = Phi(theta); half the phases are integrated
+        half, period = _monodromies(solution, free, strobe, phases[:k_ph // 2], int(n_steps))
+        phi = np.concatenate([half, half])
+    else:
+        phi, period = _monodromies(solution, free, strobe, phases, int(n_steps))
     size = phi.shape[1]
     spec = sfft.fft(phi, axis=0, norm="forward")                          # (K, size, size)
     ks = np.arange(-h, h + 1)

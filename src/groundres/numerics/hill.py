@@ -38,7 +38,7 @@ from scipy import fft as sfft
 
 from ..errors import ModelError
 from ..status import Outcome, Status
-from .fourier import grid_interpolate
+from .fourier import TorusBasis, grid_interpolate
 
 __all__ = ["linearisation", "Multipliers", "hill_multipliers", "torus_multipliers"]
 
@@ -147,27 +147,14 @@ def _result(mu, trivial, period, spectrum, margin):
                        spectrum=spectrum, status=Status.SUCCESS if finite else Status.FAILED)
 
 
-def _complex_coefficients(basis, x, h):
-    """``Z_k``, k = -h..h, of real 1-D coefficients ``x`` (n, nc): shape (n, 2h + 1)."""
-    n = x.shape[0]
-    z = np.zeros((n, 2 * h + 1), dtype=complex)
-    m, kk = int(basis.mean), basis.n_harmonics
-    if m:
-        z[:, h] = x[:, 0]
-    for i, k in enumerate(basis.harmonics[:, 0]):
-        if k <= h:
-            z[:, h + k] = 0.5 * (x[:, m + i] - 1j * x[:, m + kk + i])
-            z[:, h - k] = np.conj(z[:, h + k])
-    return z
-
-
 def hill_multipliers(solution, *, n_harmonics: int | None = None,
                      margin: float = 1e-6) -> Multipliers:
     """Floquet multipliers of a periodic harmonic-balance solution by Hill's method.
 
     ``n_harmonics`` H of the perturbation (default: the basis' highest harmonic); every
     harmonic ``|k| <= H`` (even ones too: the perturbation need not share the orbit's
-    symmetry). Module docstring.
+    symmetry). Module docstring; the eigenproblem is solved in the real basis
+    ``(1, cos k w t, sin k w t)``, which spans the same space as ``e^{i k w t}``.
     """
     b = solution.basis
     if b.dimension != 1:
@@ -175,27 +162,65 @@ def hill_multipliers(solution, *, n_harmonics: int | None = None,
                          f"{b.dimension}: use torus_multipliers")
     h = int(n_harmonics or np.max(b.harmonics))
     w = float(solution.frequencies[0])
-    npts = int(sfft.next_fast_len(4 * h + 4))
-    theta = (2.0 * np.pi * np.arange(npts) / npts)[:, None]
-    q = linearisation(solution, theta)
-    n, order = q[0].shape[1], len(q) - 1
-    spec = sfft.fft(np.moveaxis(np.array(q), 1, -1), axis=-1, norm="forward")  # (J+1,n,n,N)
+    hb = TorusBasis.periodic(h, grid=int(sfft.next_fast_len(4 * h + 4)))
+    q = np.array(linearisation(solution, hb.angles()[0][:, None]))          # (J+1, N, n, n)
+    n, order = q.shape[2], q.shape[0] - 1
+    vals, vecs = [], []
+    for sub, mean in _classes(hb, q, axis=1):
+        pos = hb.positions(sub, mean=mean)
+        gal = hb.galerkin(np.moveaxis(q, 1, -1), sub, sub, mean=mean)      # (J+1,n,n,c,c)
+        size = n * pos.size
+        gal = gal.transpose(0, 1, 3, 2, 4).reshape(order + 1, size, size)
+        dk = np.kron(np.eye(n), hb.derivative([w])[np.ix_(pos, pos)])
+        powers = [np.eye(size)]
+        for _ in range(order):
+            powers.append(powers[-1] @ dk)
+        coef = [sum(comb(i, j) * gal[i] @ powers[i - j] for i in range(j, order + 1))
+                for j in range(order + 1)]                                  # sum_j lambda^j A_j
+        lam, vec = _polyeig(coef)
+        vals.append(lam)
+        vecs.append(_complex_harmonics(hb, vec[:size].reshape(n, pos.size, -1), sub, mean, h))
+    vals, vecs = np.concatenate(vals), np.concatenate(vecs, axis=-1)
     ks = np.arange(-h, h + 1)
-    conv = spec[..., (ks[:, None] - ks[None, :]) % npts]               # (J+1, n, n, K, K)
-    size = n * ks.size
-    gal = conv.transpose(0, 1, 3, 2, 4).reshape(order + 1, size, size)
-    dvec = np.tile(1j * ks * w, n)
-    coef = [sum(comb(i, j) * gal[i] * dvec[None, :] ** (i - j) for i in range(j, order + 1))
-            for j in range(order + 1)]                                  # sum_j lambda^j A_j
-    vals, vecs = _polyeig(coef)
     tangent = None
     if solution.free:
-        z = _complex_coefficients(b, b.differentiate(solution.coefficients, [w]), h)
-        tangent = z.ravel()
-    order_, trivial = _select(vals, vecs[:size], n, ks, order * n, tangent)
+        du = b.transfer(b.differentiate(solution.coefficients, [w]), hb)
+        tangent = _complex_harmonics(hb, du[:, :, None], None, True, h)[..., 0].ravel()
+    order_, trivial = _select(vals, vecs.reshape(-1, vals.size), n, ks, order * n, tangent)
     period = 2.0 * np.pi / w
     mu = np.exp(vals[order_] * period)
     return _result(mu, trivial, period, np.exp(vals * period), margin)
+
+
+def _classes(hb, values, axis):
+    """``(harmonic subset, mean)`` classes of a 1-D real basis that the grid functions
+    ``values`` (grid along ``axis``) do not couple: even and odd harmonics apart when the
+    functions have only even harmonics (they repeat every half-turn: the linearisation of
+    an odd solution of odd laws), else one class."""
+    spec = sfft.fft(values, axis=axis, norm="forward")
+    n = values.shape[axis]
+    odd = float(np.max(np.abs(np.take(spec, np.arange(1, n, 2), axis=axis)))) \
+        if n % 2 == 0 else np.inf
+    k = hb.harmonics[:, 0]
+    if odd <= 1e-9 * float(np.max(np.abs(spec))):
+        return [(np.flatnonzero(k % 2 == 0), True), (np.flatnonzero(k % 2 == 1), False)]
+    return [(np.arange(k.size), True)]
+
+
+def _complex_harmonics(hb, vec, sub, mean, h):
+    """Complex amplitudes ``Z_k``, k = -h..h, of real-basis vectors ``vec`` (blocks, c, m)
+    laid out as ``hb.positions(sub, mean)``: (blocks, 2h + 1, m)."""
+    blocks, _, m = vec.shape
+    sub = np.arange(hb.n_harmonics) if sub is None else np.asarray(sub, dtype=int)
+    z = np.zeros((blocks, 2 * h + 1, m), dtype=complex)
+    j0 = int(bool(mean and hb.mean))
+    if j0:
+        z[:, h] = vec[:, 0]
+    ks = hb.harmonics[sub, 0]
+    a, bb = vec[:, j0:j0 + ks.size], vec[:, j0 + ks.size:]
+    z[:, h + ks] = 0.5 * (a - 1j * bb)
+    z[:, h - ks] = 0.5 * (a + 1j * bb)
+    return z
 
 
 def _polyeig(coef):
@@ -285,36 +310,37 @@ def torus_multipliers(solution, *, n_harmonics: int | None = None, n_phases: int
     else:
         phi, period = _monodromies(solution, free, strobe, phases, int(n_steps))
     size = phi.shape[1]
-    spec = sfft.fft(phi, axis=0, norm="forward")                          # (K, size, size)
     ks = np.arange(-h, h + 1)
     rho = solution.frequencies[free] * period
-    vals, vecs = _curve_eigen(spec, ks, rho, size)
+    vals, vecs = _curve_eigen(phi, h, rho)
     tangent = _curve_tangent(solution, free, strobe, h, size)
     order, trivial = _select(vals, vecs, size, ks, size, tangent)
     return _result(vals[order], trivial, period, vals, margin)
 
 
-def _curve_eigen(spec, ks, rho, size):
-    """Eigenpairs of ``e^{-i k rho} Phi^_{k-l}`` (rows k, columns l); when ``Phi`` has only
-    even harmonics in the curve's angle (a solution odd under a half-turn of it: its
-    linearisation repeats every half-turn) the even and odd k decouple and are solved
-    apart. Eigenvectors over every k (state-major)."""
-    k_ph = spec.shape[0]
-    odd = float(np.max(np.abs(spec[1::2]))) if k_ph % 2 == 0 else np.inf
-    classes = [ks % 2 == 0, ks % 2 == 1] if odd <= 1e-9 * float(np.max(np.abs(spec))) \
-        else [np.ones(ks.size, dtype=bool)]
+def _curve_eigen(phi, h, rho):
+    """Eigenpairs of ``G[Phi] v = mu S(rho) v`` in the real basis of the curve's angle
+    (``S(rho)`` the shift ``v(theta) -> v(theta + rho)``, a rotation of each harmonic's
+    (cos, sin) pair), even and odd harmonics apart when ``Phi`` repeats every half-turn;
+    eigenvectors as complex amplitudes over k = -h..h, state-major."""
+    k_ph, size = phi.shape[0], phi.shape[1]
+    hb = TorusBasis.periodic(h, grid=k_ph)
     vals, vecs = [], []
-    for mask in classes:
-        kc = ks[mask]
-        blocks = spec[(kc[:, None] - kc[None, :]) % k_ph]                 # (k, l, s, s)
-        mat = np.exp(-1j * kc * rho)[:, None, None, None] * blocks
-        mat = mat.transpose(2, 0, 3, 1).reshape(size * kc.size, size * kc.size)
-        lam, vec = np.linalg.eig(mat)
-        full = np.zeros((size, ks.size, lam.size), dtype=complex)
-        full[:, mask] = vec.reshape(size, kc.size, lam.size)
+    for sub, mean in _classes(hb, phi, axis=0):
+        pos = hb.positions(sub, mean=mean)
+        gal = hb.galerkin(np.moveaxis(phi, 0, -1), sub, sub, mean=mean)       # (s, s, c, c)
+        c = pos.size
+        mat = gal.transpose(0, 2, 1, 3).reshape(size * c, size * c)
+        ks = hb.harmonics[sub, 0]
+        cs, sn = np.cos(ks * rho), np.sin(ks * rho)
+        j0 = int(bool(mean))
+        back = np.eye(c)                                                      # S(rho)^-1
+        i, j = j0 + np.arange(ks.size), j0 + ks.size + np.arange(ks.size)
+        back[i, i], back[i, j], back[j, i], back[j, j] = cs, -sn, sn, cs
+        lam, vec = np.linalg.eig(np.kron(np.eye(size), back) @ mat)
         vals.append(lam)
-        vecs.append(full.reshape(size * ks.size, lam.size))
-    return np.concatenate(vals), np.concatenate(vecs, axis=1)
+        vecs.append(_complex_harmonics(hb, vec.reshape(size, c, -1), sub, mean, h))
+    return np.concatenate(vals), np.concatenate(vecs, axis=-1).reshape(size * (2 * h + 1), -1)
 
 
 def _curve_tangent(solution, free, strobe, h, size):

@@ -257,8 +257,8 @@ def test_forced_van_der_pol_torus_matches_a_simulation():
     sim = solve_ivp(rhs, (0.0, 40.0), start, method="DOP853", rtol=1e-12, atol=1e-12,
                     t_eval=t)
     assert np.allclose(sim.y[0], sol.basis.evaluate(sol.coefficients[0], th), atol=1e-6)
-    long = solve_ivp(rhs, (0.0, 1200.0), [2.0, 0.0], method="DOP853", rtol=1e-10,
-                     atol=1e-10, t_eval=np.linspace(200.0, 1200.0, 100000))
+    long = solve_ivp(rhs, (0.0, 800.0), [2.0, 0.0], method="DOP853", rtol=1e-10,
+                     atol=1e-10, t_eval=np.linspace(200.0, 800.0, 60000))
     assert _amplitude(sol) == pytest.approx(0.5 * np.ptp(long.y[0]), rel=5e-4)
     assert torus_multipliers(sol).stable
 

@@ -11,8 +11,9 @@ scaled to O(1) on the branch: the coefficients by the start's largest, a by its 
 * ``lambda`` the rotor speed W: the equations are polynomial in W and their derivative in
   it is exact (:meth:`~groundres.numerics.harmonic_balance.HarmonicEquations.evaluate`);
 * ``lambda`` any scalar through ``model_at(value) -> GroundModel`` at a fixed speed: the
-  equations are rebuilt at each value and their derivative in it is a central difference
-  of the residual (step ``1e-6`` of the range).
+  equations are rebuilt at each value and their derivative in it is a forward difference
+  of the residual (step ``1e-7`` of the range: only the corrector's convergence rate
+  depends on it, not the points).
 
 The harmonic count is the start's along the whole branch. Every point carries its
 amplitudes and stability (:class:`~groundres.nonlinear.harmonic_results.HarmonicCycle`);
@@ -132,7 +133,7 @@ class _Curve:
 
     def _equations(self, value) -> HarmonicEquations:
         if value not in self._eqs:
-            if len(self._eqs) > 8:
+            if len(self._eqs) > 32:
                 self._eqs.clear()
             g = self.model_at(value)
             basis = basis_for(g, self.solver.route, self.h)
@@ -156,11 +157,10 @@ class _Curve:
         eq, om, w = self._at(u)
         xn = u[:-2] * self.xs
         _, jx, dw, dp = eq.evaluate(xn, om, w)
-        if self.model_at is not None:
-            lam, step = self.parameter(u), 1e-6 * self.span
-            up, dn = (self._equations(lam + s).evaluate(xn, om, w, jacobian=False)[0]
-                      for s in (step, -step))
-            dp = (up - dn) / (2.0 * step)
+        if self.model_at is not None:       # one more model per Jacobian: a forward step
+            lam, step = self.parameter(u), 1e-7 * self.span
+            up = self._equations(lam + step).evaluate(xn, om, w, jacobian=False)[0]
+            dp = (up - eq.evaluate(xn, om, w, jacobian=False)[0]) / step
         top = np.column_stack([jx * self.xs, dw[0] * self.ws, dp * self.span])
         row = np.zeros(u.size)
         row[self.pos] = 1.0

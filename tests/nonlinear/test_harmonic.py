@@ -1,0 +1,233 @@
+"""Harmonic balance of GroundModels: periodic (multiblade) and quasi-periodic (2-torus)
+steady states, their stability and their branches.
+
+Oracles and tolerance policy:
+
+* two formulations of one physics: on the identical-blade ``hammond1974_hydraulic`` the
+  periodic HB in multiblade coordinates and the 2-torus HB in individual-blade coordinates
+  give the same cycle (frequency 1e-5, amplitudes 2e-4: each at its own converged harmonic
+  count, measured 5e-5) and the same Floquet exponents (2e-3 relative; the torus' per
+  revolution, Hill's per period);
+* an independent method, single shooting of the multiblade equations
+  (:func:`groundres.timedomain.ground_orbits.ground_periodic_orbits`: time integration,
+  Floquet multipliers of the monodromy): frequency 1e-5 (measured 2e-6), amplitudes 3e-4
+  (measured 1e-4 and 2.4e-4: the HB truncation at its 1e-3 amplitude tolerance), Hill's
+  largest multiplier 1e-3 (measured 1e-4), the same stability, on Hammond's helicopter and
+  on the paper's model at omega~ = 5 (an unstable and a stable cycle);
+* the HB residual of the shooting orbit (an exact periodic solution of the ODE, sampled)
+  is its Fourier truncation: below 5e-6 of the linear forces at 31 harmonics, falling by
+  more than 5 per doubling of the count (measured 8: the ``k^-3`` decay of ``v|v|``);
+* the simulation of the individual-blade equations (``simulate_ground``, compiled kernel,
+  another integrator): started on the failed-damper torus it stays on it (0.5 % of each
+  displacement's amplitude over 3 s at (9, 7) harmonics, error falling with the count); a
+  long simulation (300 s, a 75 s window) settles on the HB amplitudes (0.2 %, measured
+  0.05 %; a 30 s window still falls 0.7 % short of the torus's peaks); started 3 % inside the paper model's
+  unstable cycle it decays, 3 % outside it reaches the stable one (which HB labels unstable
+  and stable);
+* a closed form for the branch in a model parameter: every gear law quadratic and scaled by
+  ``s``, the motion scales as ``1 / s`` exactly (``u -> u / s`` maps the equations onto
+  themselves), so ``s x amplitude`` and the frequency stay constant (1e-8) along the branch;
+  a speed branch's points are the steady states solved there directly (1e-7), and its fold
+  is where the stability changes.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import groundres.io as gio
+from groundres.errors import ModelError
+from groundres.model.dampers import Quadratic
+from groundres.model.elements import Element
+from groundres.model.examples import get_example
+from groundres.model.ground import from_rotorcraft
+from groundres.model.units import rpm_to_rad_s
+from groundres.nonlinear.equivalent import equivalent_cycles
+from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
+from groundres.nonlinear.harmonic_branch import harmonic_branch
+from groundres.timedomain.ground_orbits import ground_periodic_orbits, multiblade_vector_field
+from groundres.timedomain.motion import simulate_ground
+
+W260 = float(rpm_to_rad_s(260.0))
+
+
+@pytest.fixture(scope="module")
+def hydraulic():
+    g = get_example("hammond1974_hydraulic").ground
+    el = equivalent_cycles(g, W260)
+    return g, el, harmonic_cycles(g, W260, cycles=el)
+
+
+@pytest.fixture(scope="module")
+def failed():
+    g = get_example("hammond1974_failed").ground
+    return g, equivalent_cycles(g, W260)
+
+
+@pytest.fixture(scope="module")
+def paper():
+    g = from_rotorcraft(gio.load_model(gio.shipped_model_path("tongue1984")).model)
+    el = equivalent_cycles(g, 5.0)
+    return g, el, harmonic_cycles(g, 5.0, cycles=el)
+
+
+def _init(g, y):
+    """simulate_ground's start (lag angles and rates in degrees) from a state vector."""
+    m, n = g.n_body, g.n_blades
+    out = {}
+    for j, name in enumerate(g.fuselage.names):
+        out[name], out[name + "_dot"] = y[j], y[m + n + j]
+    for k in range(n):
+        out[f"lag{k + 1}"] = math.degrees(y[m + k])
+        out[f"lag{k + 1}_dot"] = math.degrees(y[2 * m + n + k])
+    return out
+
+
+def test_multiblade_and_torus_formulations_give_one_cycle(hydraulic):
+    g, el, periodic = hydraulic
+    torus = harmonic_cycles(g, W260, cycles=el, route="torus")
+    (a,), (b,) = periodic.cycles, torus.cycles
+    assert a.route == "multiblade" and b.route == "torus" and a.harmonics_converged
+    assert not a.quasi_periodic and not b.quasi_periodic     # a circular whirl in x, y
+    assert b.frequency == pytest.approx(a.frequency, rel=1e-5)
+    for c in ("x", "y"):
+        assert b.body_amplitudes[c] == pytest.approx(a.body_amplitudes[c], rel=2e-4)
+    assert b.lag_amplitudes == pytest.approx(a.lag_amplitudes, rel=2e-4)
+    exp_a = np.sort(np.log(np.abs(a.multipliers)) / a.stability_period)[::-1][:3]
+    exp_b = np.sort(np.log(np.abs(b.multipliers)) / b.stability_period)[::-1][:3]
+    assert exp_b == pytest.approx(exp_a, rel=2e-3)
+    assert a.stable and b.stable
+
+
+def test_periodic_cycle_matches_shooting(hydraulic):
+    g, el, hb = hydraulic
+    (orbit,) = ground_periodic_orbits(g, W260, cycles=el).orbits
+    (c,) = hb.cycles
+    assert c.frequency == pytest.approx(orbit.frequency, rel=1e-5)
+    for name in ("x", "y"):
+        assert c.body_amplitudes[name] == pytest.approx(orbit.amplitudes[name], rel=3e-4)
+    assert c.lag_amplitude == pytest.approx(orbit.lag_amplitude, rel=3e-4)
+    assert c.max_multiplier == pytest.approx(orbit.max_multiplier, abs=1e-3)
+    assert c.stable == orbit.stable
+
+
+def test_the_residual_of_the_shooting_orbit_is_its_truncation(hydraulic):
+    g, el, hb = hydraulic
+    (orbit,) = ground_periodic_orbits(g, W260, cycles=el).orbits
+    fun, _, _ = multiblade_vector_field(g)
+    solver = HarmonicSolver(g)
+    rel = []
+    for h in (7, 15, 31):
+        eq = solver.equations((h,))
+        b = eq.system.basis
+        t = np.arange(b.grid[0]) * orbit.period / b.grid[0]
+        sol = solve_ivp(lambda _t, y: fun(y, W260), (0.0, t[-1]), orbit.y0, method="DOP853",
+                        rtol=1e-13, atol=1e-16, t_eval=t)
+        x = b.analysis(sol.y[:orbit.y0.size // 2])               # multiblade coordinates
+        xn = x[list(eq.system.kept)].ravel()
+        r, *_ = eq.evaluate(xn, [orbit.frequency], W260, jacobian=False)
+        s = eq.condensed([orbit.frequency], W260)[0]
+        rel.append(np.max(np.abs(r)) / np.max(np.abs(s @ xn)))
+    # v|v| has Fourier coefficients ~ k^-3: the residual falls ~8x per doubling
+    assert rel[2] < 5e-6 and rel[1] < rel[0] / 5 and rel[2] < rel[1] / 5
+
+
+def test_torus_stays_with_a_simulation_of_the_failed_damper(failed):
+    g, el = failed
+    errors = []
+    for h in ((5, 3), (9, 7)):
+        c = harmonic_cycle(g, W260, el[0], harmonics=h, tol=None)
+        assert c.success and c.quasi_periodic and c.route == "torus"
+        sim = simulate_ground(g, W260, init=_init(g, c.time_history([0.0])[0]), t_end=3.0,
+                              multiblade=False, rtol=1e-10, atol=1e-13)
+        keep = sim.t <= 3.0
+        ref = c.time_history(sim.t[keep])[:, :g.n_body + g.n_blades]
+        got = sim.states[keep, :g.n_body + g.n_blades]
+        errors.append(np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)))
+    assert errors[1] < 5e-3 and errors[1] < errors[0] / 3
+
+
+def test_failed_damper_amplitudes_match_a_long_simulation(failed):
+    g, el = failed
+    (c,) = harmonic_cycles(g, W260, cycles=el).cycles
+    assert c.harmonics_converged and c.harmonic_change < 1e-3 and c.stable
+    assert len(c.history) >= 2 and c.history[-1][0] == c.harmonics
+    sim = simulate_ground(g, W260, init=_init(g, c.time_history([0.0])[0]), t_end=300.0,
+                          multiblade=False, rtol=1e-10, atol=1e-13)
+    assert sim.status.code == "quasi_periodic"
+    for name in ("x", "y"):                  # the window's peaks approach the torus's from below
+        assert c.body_amplitudes[name] == pytest.approx(sim.amplitudes[name], rel=2e-3)
+    assert c.lag_amplitudes == pytest.approx(sim.lag_amplitudes, rel=2e-3)
+    assert c.frequency == pytest.approx(sim.frequency, rel=1e-3)
+
+
+def test_unstable_cycle_is_unstable_and_a_simulation_leaves_it(paper):
+    g, el, hb = paper
+    small, big = hb.cycles
+    shoot_small, shoot_big = ground_periodic_orbits(g, 5.0, cycles=el).orbits
+    assert not small.stable and big.stable
+    assert small.max_multiplier == pytest.approx(shoot_small.max_multiplier, abs=1e-3)
+    assert big.max_multiplier == pytest.approx(shoot_big.max_multiplier, abs=1e-3)
+    torus = harmonic_cycles(g, 5.0, cycles=el, route="torus")
+    assert [c.stable for c in torus.cycles] == [False, True]
+    y0 = small.time_history([0.0])[0]
+    for factor, settles_at in ((0.97, None), (1.03, big.body_amplitudes["x"])):
+        sim = simulate_ground(g, 5.0, init=_init(g, factor * y0))
+        if settles_at is None:
+            assert sim.status.code == "decayed"
+        else:
+            assert sim.status.code == "periodic"
+            assert sim.amplitudes["x"] == pytest.approx(settles_at, rel=1e-3)
+
+
+def test_speed_branch_points_and_fold(paper):
+    g, _, hb = paper
+    _, big = hb.cycles
+    br = harmonic_branch(g, big, 3.0, 5.0, ds_max=0.2, direction=-1)
+    assert br.success and len(br) > 8
+    (fold,) = br.folds
+    value, at_fold = fold
+    assert 3.0 < value < 3.5 and abs(at_fold.max_multiplier - 1.0) < 2e-3
+    (flip,) = br.stability_changes
+    assert min(br.values[flip], br.values[flip + 1]) >= value - 1e-9
+    assert br.stable[0] and not br.stable[-1]         # from the big cycle round to the small
+    solver = HarmonicSolver(g)
+    for i in (3, len(br) - 3):
+        c = br.cycles[i]
+        direct = harmonic_cycle(g, br.values[i], c, tol=None, stability=False, solver=solver)
+        assert direct.body_amplitudes["x"] == pytest.approx(c.body_amplitudes["x"], rel=1e-7)
+
+
+def test_branch_in_a_model_parameter_follows_the_scaling_law(hydraulic):
+    g, el, _ = hydraulic
+    start = harmonic_cycle(g, W260, el[0], harmonics=5, tol=None, stability=False)
+    laws = [e.law.g for e in g.elements]
+
+    def model_at(s):
+        return g.with_elements(tuple(dataclasses.replace(e, law=Quadratic(g=s * law))
+                                     for e, law in zip(g.elements, laws)))
+
+    assert all(isinstance(e.law, Quadratic) for e in g.elements)
+    br = harmonic_branch(model_at(1.0), start, 0.5, 2.0, model_at=model_at, value=1.0,
+                         ds_max=0.3, stability=False)
+    assert br.success and br.values.min() == pytest.approx(0.5) and \
+        br.values.max() == pytest.approx(2.0)
+    scaled = br.values * br.amplitudes("y")
+    assert scaled == pytest.approx(scaled[0], rel=1e-8)
+    assert br.frequencies == pytest.approx(start.frequency, rel=1e-8)
+
+
+def test_bad_input_is_refused(hydraulic):
+    g, el, hb = hydraulic
+    with pytest.raises(ModelError, match="no nonlinear element"):
+        harmonic_cycles(g.with_elements(()), W260, seeds=[])
+    with pytest.raises(ModelError, match="route 'multiblade' needs"):
+        harmonic_cycles(g.with_elements(g.elements + (Element(law=Quadratic(1.0), at="lag"),)),
+                        W260, seeds=[], route="multiblade")
+    with pytest.raises(ModelError, match="speed must be in"):
+        harmonic_cycles(g, -1.0, seeds=[])
+    with pytest.raises(ModelError, match="hi must be greater"):
+        harmonic_branch(g, hb[0], 30.0, 20.0)

@@ -20,8 +20,10 @@ Oracles and tolerance policy:
 * the simulation of the individual-blade equations (``simulate_ground``, compiled kernel,
   another integrator): started on the failed-damper torus it stays on it (0.5 % of each
   displacement's amplitude over 3 s at (9, 7) harmonics, error falling with the count); a
-  long simulation (300 s, a 75 s window) settles on the HB amplitudes (0.2 %, measured
-  0.05 %; a 30 s window still falls 0.7 % short of the torus's peaks); started 3 % inside the paper model's
+  long simulation (300 s, a 75 s window) settles on the HB torus: its window's peaks are
+  below the torus's (5e-4, the HB truncation) and within 0.4 % of them (measured 0.05 to
+  0.25 %: a window meets the torus's peaks only approximately; 30 s fall 0.7 % short);
+  started 3 % inside the paper model's
   unstable cycle it decays, 3 % outside it reaches the stable one (which HB labels unstable
   and stable);
 * a closed form for the branch in a model parameter: every gear law quadratic and scaled by
@@ -158,9 +160,10 @@ def test_failed_damper_amplitudes_match_a_long_simulation(failed):
     sim = simulate_ground(g, W260, init=_init(g, c.time_history([0.0])[0]), t_end=300.0,
                           multiblade=False, rtol=1e-10, atol=1e-13)
     assert sim.status.code == "quasi_periodic"
-    for name in ("x", "y"):                  # the window's peaks approach the torus's from below
-        assert c.body_amplitudes[name] == pytest.approx(sim.amplitudes[name], rel=2e-3)
-    assert c.lag_amplitudes == pytest.approx(sim.lag_amplitudes, rel=2e-3)
+    # the window's peaks are points of the torus: below its peaks, and approaching them
+    got = np.array([c.body_amplitudes["x"], c.body_amplitudes["y"], *c.lag_amplitudes])
+    seen = np.array([sim.amplitudes["x"], sim.amplitudes["y"], *sim.lag_amplitudes])
+    assert np.all(seen <= got * (1 + 5e-4)) and np.all(seen >= got * (1 - 4e-3))
     assert c.frequency == pytest.approx(sim.frequency, rel=1e-3)
 
 

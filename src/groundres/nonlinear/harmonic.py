@@ -36,7 +36,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import as_ground
-from ..numerics.harmonic_balance import HarmonicEquations, harmonic_balance
+from ..numerics.harmonic_balance import HarmonicEquations, HarmonicSystem, harmonic_balance
 from ..numerics.hill import hill_multipliers, torus_multipliers
 from ..validation import check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, harmonic_route, \
@@ -87,14 +87,9 @@ class HarmonicSolver:
         if isinstance(source, HarmonicCycle):
             return source.basis.transfer(source.coefficients, basis), \
                 self.omega(source.frequencies[0], speed)
-        from .equivalent_model import EquivalentModel
-
-        if self._equivalent is None:
-            self._equivalent = EquivalentModel(self.model)
-        linear = self._equivalent.equivalent_linear_model(source.unknowns)
-        eq = HarmonicEquations(ground_system(linear, basis, self.route))
         unit = (1, 0) if self.route == TORUS else (1,)
         h = int(np.flatnonzero(np.all(basis.harmonics == unit, axis=1))[0])
+        eq = HarmonicEquations(self._equivalent_system(source, harmonics), only=[h])
         x, _ = eq.linear_null_vector(self.omega(source.frequency, speed), speed, h)
         m = self.model.n_body
         lo, hi = basis.extremes(x[:m])
@@ -103,8 +98,34 @@ class HarmonicSolver:
         return x * (2.0 * target / max(hi[j] - lo[j], 1e-300)), \
             self.omega(source.frequency, speed)
 
+    def _equivalent_system(self, cycle, harmonics) -> HarmonicSystem:
+        """The linear part of the model's system with each element group's equivalent
+        stiffness and damping (the equivalent linear model of ``cycle``) added."""
+        from .equivalent_model import EquivalentModel
+
+        if self._equivalent is None:
+            self._equivalent = EquivalentModel(self.model)
+        em = self._equivalent
+        sys_ = self.equations(harmonics).system
+        n, m = sys_.n_signals, self.model.n_body
+        extra = [np.zeros((n, n)), np.zeros((n, n))]          # stiffness, damping
+        for grp, (k, c) in zip(em.groups, em.split_unknowns(np.asarray(cycle.unknowns))):
+            if grp.vector is not None:
+                b = np.zeros(n)
+                b[:m] = grp.vector
+                extra[0] += k * np.outer(b, b)
+                extra[1] += c * np.outer(b, b)
+            for blade in grp.blades:
+                extra[0][m + blade, m + blade] += k
+                extra[1][m + blade, m + blade] += c
+        linear = list(sys_.linear)
+        for j in (0, 1):
+            linear[j] = (linear[j][0] + extra[j],) + tuple(linear[j][1:])
+        return HarmonicSystem(sys_.basis, linear=tuple(linear), forcing=sys_.forcing,
+                              parameter_angles=sys_.parameter_angles)
+
     # -- one solve, the raising, the result ------------------------------------------
-    def solve(self, speed, harmonics, x0, omega0, tol=1e-10):
+    def solve(self, speed, harmonics, x0, omega0, tol=1e-8):
         eq = self.equations(harmonics)
         return harmonic_balance(eq.system, x0, omega0, free=(0,), parameter=speed, tol=tol,
                                 equations=eq)
@@ -131,7 +152,9 @@ class HarmonicSolver:
 
     def cycle(self, speed, solution, harmonics, change, history, tol, stability=True,
               seed=None) -> HarmonicCycle:
-        body, hub, lag, quasi = cycle_amplitudes(self.model, self.route, solution)
+        body, hub, lag, quasi = history[-1][1] if history and \
+            tuple(history[-1][0]) == tuple(harmonics) else \
+            cycle_amplitudes(self.model, self.route, solution)
         stable, top, period, mult = False, math.nan, math.nan, np.zeros(0, complex)
         if stability and solution.success:
             res = (hill_multipliers(solution, n_harmonics=min(harmonics[0], 11))

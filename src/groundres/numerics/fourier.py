@@ -294,30 +294,42 @@ class TorusBasis:
         vals = self.synthesis(x, grid=fine).reshape(x.shape[0], -1)
         angles = np.array(np.meshgrid(*[2.0 * np.pi * np.arange(n) / n for n in fine],
                                       indexing="ij")).reshape(len(fine), -1).T
-        lo, hi = np.empty(x.shape[0]), np.empty(x.shape[0])
-        for s in range(x.shape[0]):
-            for sign, out in ((1.0, hi), (-1.0, lo)):
-                j = int(np.argmax(sign * vals[s]))
-                out[s] = self._polish(x[s], angles[j], float(vals[s, j]), sign, refine)
-        return lo, hi
+        n = x.shape[0]
+        sign = np.repeat([1.0, -1.0], n)
+        both = np.concatenate([vals, -vals])
+        start = np.argmax(both.reshape(2, n, -1), axis=-1).ravel()
+        value = self._polish(np.concatenate([x, x]), angles[start], sign, refine)
+        return value[n:], value[:n]
 
-    def _polish(self, x, theta, value, sign, steps):
+    def _polish(self, x, theta, sign, steps):
+        """Newton steps towards the extrema (``sign`` +1 max, -1 min) of each row's series
+        from ``theta`` (rows, d); a step that does not improve a row is not taken."""
         m, kk = int(self.mean), self.n_harmonics
-        a, b, k = x[m:m + kk], x[m + kk:], self.harmonics.astype(float)
-        for _ in range(steps):
-            ph = k @ theta
+        a, b, k = x[:, m:m + kk], x[:, m + kk:], self.harmonics.astype(float)
+        mean = x[:, 0] if m else 0.0
+
+        def at(th):
+            ph = th @ k.T
             c, s = np.cos(ph), np.sin(ph)
-            grad = k.T @ (-a * s + b * c)
-            hess = -(k.T * (a * c + b * s)) @ k
+            return c, s, np.sum(a * c + b * s, axis=1) + mean
+
+        c, s, value = at(theta)
+        for _ in range(steps):
+            grad = (-a * s + b * c) @ k
+            hess = -np.einsum("rk,ki,kj->rij", a * c + b * s, k, k)
+            hess -= 1e-300 * np.eye(k.shape[1])
             try:
-                step = -np.linalg.solve(hess, grad)
+                step = -np.linalg.solve(hess, grad[:, :, None])[:, :, 0]
             except np.linalg.LinAlgError:
                 break
-            trial = theta + step
-            v = float(self.evaluate(x, trial[None, :])[0])
-            if sign * v <= sign * value:
+            trial = theta + np.where(np.isfinite(step), step, 0.0)
+            c2, s2, v2 = at(trial)
+            better = sign * v2 > sign * value
+            if not np.any(better):
                 break
-            theta, value = trial, v
+            theta = np.where(better[:, None], trial, theta)
+            value = np.where(better, v2, value)
+            c, s = np.where(better[:, None], c2, c), np.where(better[:, None], s2, s)
         return value
 
 

@@ -231,27 +231,41 @@ class _Group:
             g = g[:, self.swap] * self.sign
         return -g if j % 4 in (2, 3) else g
 
-    def operator(self, omega, p, angles):
-        """``L``, ``dL/d omega_i`` (i in ``angles``), ``dL/dp`` at fixed omega, ``b``,
-        ``db/dp``; the coefficients are polynomial in p."""
+    def _at_parameter(self, p):
+        """``P_j(p) R^j`` and ``P_j'(p) R^j`` per j, ``b(p)``, ``b'(p)`` (kept for the last p:
+        a solve at one speed changes only omega)."""
+        if getattr(self, "_pcache", None) is not None and self._pcache[0] == p:
+            return self._pcache[1]
         size = self.keep.size + self.elim.size
-        kappa = np.asarray(omega, dtype=float) @ self.kcol                    # (size,)
-        lin, dlin_p = np.zeros((size, size)), np.zeros((size, size))
-        dlin = [np.zeros((size, size)) for _ in angles]
+        turned, dturned = [], []
         for j, row in enumerate(self.gal):
-            coef = sum(p ** m * g for m, g in enumerate(row))
-            turned = self._turn(coef, j)
-            lin += turned * kappa ** j
-            if j:
-                for a, i in enumerate(angles):
-                    dlin[a] += turned * (j * kappa ** (j - 1) * self.kcol[i])
-            for m, g in enumerate(row[1:], start=1):
-                dlin_p += m * p ** (m - 1) * self._turn(g, j) * kappa ** j
+            turned.append(self._turn(sum(p ** m * g for m, g in enumerate(row)), j))
+            dturned.append(self._turn(sum(m * p ** (m - 1) * g for m, g in enumerate(row)
+                                          if m), j) if len(row) > 1 else None)
         force, dforce = np.zeros(size), np.zeros(size)
         for m, g in enumerate(self.force):
             force += p ** m * g
             if m:
                 dforce += m * p ** (m - 1) * g
+        out = (turned, dturned, force, dforce)
+        self._pcache = (p, out)
+        return out
+
+    def operator(self, omega, p, angles, parameter=True):
+        """``L``, ``dL/d omega_i`` (i in ``angles``), ``dL/dp`` at fixed omega (None without
+        ``parameter``), ``b``, ``db/dp``; the coefficients are polynomial in p."""
+        kappa = np.asarray(omega, dtype=float) @ self.kcol                    # (size,)
+        turned, dturned, force, dforce = self._at_parameter(p)
+        lin = turned[0].copy()
+        dlin = [np.zeros_like(lin) for _ in angles]
+        dlin_p = (dturned[0].copy() if dturned[0] is not None else np.zeros_like(lin)) \
+            if parameter else None
+        for j in range(1, len(turned)):
+            lin += turned[j] * kappa ** j
+            for a, i in enumerate(angles):
+                dlin[a] += turned[j] * (j * kappa ** (j - 1) * self.kcol[i])
+            if parameter and dturned[j] is not None:
+                dlin_p += dturned[j] * kappa ** j
         return lin, dlin, dlin_p, force, dforce
 
     def condense(self, lin, dlins, force, dforces):
@@ -282,7 +296,9 @@ class HarmonicEquations:
     ``X_N``, in every base frequency and in ``p``.
     """
 
-    def __init__(self, system: HarmonicSystem):
+    def __init__(self, system: HarmonicSystem, only=None):
+        """``only``: build the blocks holding these harmonics (indices) alone, for
+        :meth:`linear_null_vector` (the residual then needs every block)."""
         self.system = system
         b = system.basis
         coupled = system.coupled_angles()
@@ -296,34 +312,45 @@ class HarmonicEquations:
         items = [(np.array(v, dtype=int), key == zero) for key, v in keys.items()]
         if b.mean and zero not in keys:
             items.append((np.zeros(0, dtype=int), True))
+        if only is not None:
+            want = {int(i) for i in np.atleast_1d(only)}
+            items = [(idx, mean) for idx, mean in items if want & set(idx.tolist())]
         self.groups = [_Group(system, idx, mean) for idx, mean in items]
         self.n_kept = len(system.kept)
         self.size = self.n_kept * b.n_coefficients
         self._parts = b.derivative_parts()
         self._cache = None
 
-    def condensed(self, omega, p):
-        """``S``, ``[dS/d omega_i for every angle] + [dS/dp]``, ``b``, the same of ``b``."""
-        key = (tuple(np.asarray(omega, float)), float(p))
-        if self._cache is not None and self._cache[0] == key:
-            return self._cache[1]
+    def condensed(self, omega, p, angles=None, parameter: bool = True):
+        """``S``, ``dS`` (a row per angle of ``angles``, default every angle, then ``dS/dp``
+        with ``parameter``), ``b``, ``db`` (the same rows), and the recovery data."""
         omega = np.asarray(omega, dtype=float)
         d = omega.size
-        n = self.size
+        angles = tuple(range(d)) if angles is None else tuple(int(i) for i in angles)
+        key = (tuple(omega), float(p), angles, bool(parameter))
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        n, rows = self.size, len(angles) + int(parameter)
         s = np.zeros((n, n))
-        ds = np.zeros((d + 1, n, n))
+        ds = np.zeros((rows, n, n))
         bc = np.zeros(n)
-        dbc = np.zeros((d + 1, n))
+        dbc = np.zeros((rows, n))
         recover = []
         for g in self.groups:
-            lin, dl, dlp, force, dforce = g.operator(omega, p, range(d))
-            dl_p = dlp + sum(dl[i] for i in self.system.parameter_angles)
+            lin, dl, dlp, force, dforce = g.operator(omega, p, angles, parameter)
             zeros = np.zeros_like(force)
-            sg, dsg, bg, dbg, y, z = g.condense(lin, dl + [dl_p], force,
-                                                [zeros] * d + [dforce])
+            dforces = [zeros] * len(angles)
+            if parameter:
+                extra = [g.operator(omega, p, (i,), False)[1][0]
+                         for i in self.system.parameter_angles if i not in angles]
+                dl = dl + [dlp + sum(dl[angles.index(i)] for i in
+                                     self.system.parameter_angles if i in angles)
+                           + sum(extra)]
+                dforces = dforces + [dforce]
+            sg, dsg, bg, dbg, y, z = g.condense(lin, dl, force, dforces)
             ix = np.ix_(g.target, g.target)
             s[ix] = sg
-            for i in range(d + 1):
+            for i in range(rows):
                 ds[i][ix] = dsg[i]
                 dbc[i, g.target] = dbg[i]
             bc[g.target] = bg
@@ -332,24 +359,38 @@ class HarmonicEquations:
         self._cache = (key, out)
         return out
 
-    def evaluate(self, xn, omega, p, jacobian: bool = True):
-        """``(R, dR/dX_N, dR/d omega (d, size), dR/dp)`` at ``X_N`` (flat), ``omega``, ``p``
-        (without ``jacobian``: ``R`` and three Nones)."""
+    def evaluate(self, xn, omega, p, jacobian: bool = True, angles=None,
+                 parameter: bool = True):
+        """``(R, dR/dX_N, dR/d omega (d, size), dR/dp)`` at ``X_N`` (flat), ``omega``, ``p``.
+
+        ``angles``: the frequencies whose derivative is wanted (default all; the other rows
+        of ``dR/d omega`` are zero); ``parameter``: compute ``dR/dp`` (else None); without
+        ``jacobian``: ``R`` and three Nones.
+        """
         omega = np.asarray(omega, dtype=float)
-        s, ds, bc, dbc, _ = self.condensed(omega, p)
-        res = s @ xn - bc
+        d = omega.size
+        angles = tuple(range(d)) if angles is None else tuple(int(i) for i in angles)
         fun = self.system.nonlinear
         live = fun is not None and bool(self.system.nonlinear_signals)
         if not jacobian:
+            s, _, bc, _, _ = self.condensed(omega, p, (), False) if self._cache is None or \
+                self._cache[0][:2] != (tuple(omega), float(p)) else self._cache[1]
+            res = s @ xn - bc
             return (res + self._nonlinear(xn, omega, False)[0] if live else res), None, \
                 None, None
+        s, ds, bc, dbc, _ = self.condensed(omega, p, angles, parameter)
+        res = s @ xn - bc
         jac = s.copy()
-        dw = np.array([ds[i] @ xn - dbc[i] for i in range(omega.size)])
-        dp = ds[-1] @ xn - dbc[-1]
+        dw = np.zeros((d, self.size))
+        for r, i in enumerate(angles):
+            dw[i] = ds[r] @ xn - dbc[r]
+        dp = ds[-1] @ xn - dbc[-1] if parameter else None
         if live:
             f_res, f_jac, f_dw = self._nonlinear(xn, omega, True)
-            res, jac, dw = res + f_res, jac + f_jac, dw + f_dw
-            dp = dp + sum(f_dw[i] for i in self.system.parameter_angles)
+            res, jac = res + f_res, jac + f_jac
+            dw[list(angles)] += f_dw[list(angles)]
+            if parameter:
+                dp = dp + sum(f_dw[i] for i in self.system.parameter_angles)
         return res, jac, dw, dp
 
     def _nonlinear(self, xn, omega, jacobian):
@@ -389,7 +430,10 @@ class HarmonicEquations:
     def recover(self, xn, omega, p) -> np.ndarray:
         """Every signal's coefficients (n, nc) from the kept ones."""
         b, sys_ = self.system.basis, self.system
-        _, _, _, _, rec = self.condensed(omega, p)
+        omega = np.asarray(omega, dtype=float)
+        rec = self._cache[1][4] if self._cache is not None and \
+            self._cache[0][:2] == (tuple(omega), float(p)) else \
+            self.condensed(omega, p, (), False)[4]
         full = np.zeros((sys_.n_signals, b.n_coefficients))
         full[list(sys_.kept)] = xn.reshape(self.n_kept, -1)
         for g, (y, z) in zip(self.groups, rec):
@@ -504,7 +548,8 @@ def harmonic_balance(system: HarmonicSystem, coefficients, frequencies, *, free=
 
     def fun(z):
         omega[list(free)] = z[eq.size:] * ws
-        r, jx, dw, _ = eq.evaluate(z[:eq.size] * xs, omega, parameter)
+        r, jx, dw, _ = eq.evaluate(z[:eq.size] * xs, omega, parameter, angles=free,
+                                   parameter=False)
         rows = np.zeros((len(free), z.size))
         rows[np.arange(len(free)), positions] = 1.0
         jac = np.vstack([np.column_stack([jx * xs] + [dw[i] * w for i, w in zip(free, ws)]),
@@ -516,8 +561,8 @@ def harmonic_balance(system: HarmonicSystem, coefficients, frequencies, *, free=
     z = res.x
     omega[list(free)] = z[eq.size:] * ws
     xn = z[:eq.size] * xs
-    r, *_ = eq.evaluate(xn, omega, parameter)
-    s = eq.condensed(omega, parameter)[0]
+    r, *_ = eq.evaluate(xn, omega, parameter, jacobian=False)
+    s = eq.condensed(omega, parameter, (), False)[0]
     scale = max(float(np.max(np.abs(s @ xn))), 1e-300)
     status = res.status
     if status in (Status.STALLED, Status.MAX_ITERATIONS) and np.all(np.isfinite(r)) and \

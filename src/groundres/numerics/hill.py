@@ -164,6 +164,52 @@ def hill_multipliers(solution, *, n_harmonics: int | None = None,
     w = float(solution.frequencies[0])
     hb = TorusBasis.periodic(h, grid=int(sfft.next_fast_len(4 * h + 4)))
     q = np.array(linearisation(solution, hb.angles()[0][:, None]))          # (J+1, N, n, n)
+    order = q.shape[0] - 1
+    ks = np.arange(-h, h + 1)
+    du = None
+    if solution.free:
+        du = _complex_harmonics(hb, b.transfer(b.differentiate(solution.coefficients, [w]),
+                                               hb)[:, :, None], None, True, h)[..., 0]
+    period = 2.0 * np.pi / w
+    mus, spectrum, trivial = [], [], None
+    for part in _components(q):          # signals the linearisation does not couple
+        vals, vecs = _hill_eigen(hb, q[:, :, part][:, :, :, part], w, h)
+        n = part.size
+        tangent = None if du is None or not np.any(du[part]) else du[part].ravel()
+        order_, triv = _select(vals, vecs, n, ks, order * n, tangent)
+        mu = np.exp(vals[order_] * period)
+        if triv is not None and trivial is None:
+            trivial = sum(m.size for m in mus) + triv
+        mus.append(mu)
+        spectrum.append(np.exp(vals * period))
+    return _result(np.concatenate(mus), trivial, period, np.concatenate(spectrum), margin)
+
+
+def _components(q):
+    """Groups of signals coupled by some ``Q_j`` (connected components of the pattern)."""
+    n = q.shape[-1]
+    link = np.any(q != 0.0, axis=(0, 1)) | np.eye(n, dtype=bool)
+    link = link | link.T
+    seen, out = set(), []
+    for start in range(n):
+        if start in seen:
+            continue
+        stack, comp = [start], set()
+        while stack:
+            i = stack.pop()
+            if i in comp:
+                continue
+            comp.add(i)
+            stack += [int(j) for j in np.flatnonzero(link[i]) if j not in comp]
+        seen |= comp
+        out.append(np.array(sorted(comp), dtype=int))
+    return out
+
+
+def _hill_eigen(hb, q, w, h):
+    """Eigenpairs of the Hill problem of ``Q_j`` (J+1, N, n, n) in the real basis ``hb``,
+    each parity class apart (:func:`_classes`); eigenvectors as complex amplitudes over
+    k = -h..h, signal-major (n (2h + 1), m)."""
     n, order = q.shape[2], q.shape[0] - 1
     vals, vecs = [], []
     for sub, mean in _classes(hb, q, axis=1):
@@ -180,16 +226,7 @@ def hill_multipliers(solution, *, n_harmonics: int | None = None,
         lam, vec = _polyeig(coef)
         vals.append(lam)
         vecs.append(_complex_harmonics(hb, vec[:size].reshape(n, pos.size, -1), sub, mean, h))
-    vals, vecs = np.concatenate(vals), np.concatenate(vecs, axis=-1)
-    ks = np.arange(-h, h + 1)
-    tangent = None
-    if solution.free:
-        du = b.transfer(b.differentiate(solution.coefficients, [w]), hb)
-        tangent = _complex_harmonics(hb, du[:, :, None], None, True, h)[..., 0].ravel()
-    order_, trivial = _select(vals, vecs.reshape(-1, vals.size), n, ks, order * n, tangent)
-    period = 2.0 * np.pi / w
-    mu = np.exp(vals[order_] * period)
-    return _result(mu, trivial, period, np.exp(vals * period), margin)
+    return np.concatenate(vals), np.concatenate(vecs, axis=-1).reshape(n * (2 * h + 1), -1)
 
 
 def _classes(hb, values, axis):
@@ -228,7 +265,7 @@ def _polyeig(coef):
     order = len(coef) - 1
     size = coef[0].shape[0]
     top = np.linalg.solve(coef[-1], np.hstack(coef[:-1]))
-    comp = np.zeros((order * size, order * size), dtype=complex)
+    comp = np.zeros((order * size, order * size), dtype=top.dtype)
     comp[:-size, size:] = np.eye((order - 1) * size)
     comp[-size:, :] = -top
     return np.linalg.eig(comp)

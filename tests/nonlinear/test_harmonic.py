@@ -19,7 +19,9 @@ Oracles and tolerance policy:
   more than 5 per doubling of the count (measured 8: the ``k^-3`` decay of ``v|v|``);
 * the simulation of the individual-blade equations (``simulate_ground``, compiled kernel,
   another integrator): started on the failed-damper torus it stays on it (0.5 % of each
-  displacement's amplitude over 3 s at (9, 7) harmonics, error falling with the count); a
+  displacement's amplitude over 3 s at (9, 7) harmonics, error falling with the count;
+  1 % with a 5 % heavier blade, whose imbalance force at the rotor frequency brings the
+  even harmonics and the mean into the basis, measured 0.7 %); a
   long simulation (300 s, a 75 s window) settles on the HB torus: its window's peaks are
   below the torus's (5e-4, the HB truncation) and within 0.4 % of them (measured 0.05 to
   0.25 %: a window meets the torus's peaks only approximately; 30 s fall 0.7 % short);
@@ -150,6 +152,20 @@ def test_torus_stays_with_a_simulation_of_the_failed_damper(failed):
         got = sim.states[keep, :g.n_body + g.n_blades]
         errors.append(np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)))
     assert errors[1] < 5e-3 and errors[1] < errors[0] / 3
+
+
+def test_a_blade_imbalance_forces_the_torus_and_a_simulation_follows(failed):
+    g, el = failed
+    blade = g.rotor.blades[1]
+    heavy = g.with_rotor(g.rotor.with_blade(1, first_moment=1.05 * blade.first_moment))
+    c = harmonic_cycle(heavy, W260, el[0], harmonics=(9, 7), tol=None, stability=False)
+    assert c.success and c.basis.mean                # even harmonics: the forced response
+    sim = simulate_ground(heavy, W260, init=_init(heavy, c.time_history([0.0])[0]),
+                          t_end=3.0, multiblade=False, rtol=1e-10, atol=1e-13)
+    keep = sim.t <= 3.0
+    ref = c.time_history(sim.t[keep])[:, :heavy.n_body + heavy.n_blades]
+    got = sim.states[keep, :heavy.n_body + heavy.n_blades]
+    assert np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)) < 1e-2
 
 
 def test_failed_damper_amplitudes_match_a_long_simulation(failed):

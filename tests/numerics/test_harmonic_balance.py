@@ -37,8 +37,9 @@ from scipy.integrate import solve_ivp
 
 from groundres.errors import ModelError
 from groundres.numerics.fourier import TorusBasis, grid_interpolate
-from groundres.numerics.harmonic_balance import HarmonicEquations, HarmonicSystem, \
-    harmonic_balance
+from groundres.numerics.harmonic_balance import harmonic_balance
+from groundres.numerics.harmonic_equations import HarmonicEquations
+from groundres.numerics.harmonic_system import HarmonicSystem
 from groundres.numerics.hill import hill_multipliers, torus_multipliers
 from groundres.numerics.shooting import floquet_split, solve_orbit, variational_flow
 

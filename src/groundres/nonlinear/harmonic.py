@@ -36,7 +36,9 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import as_ground
-from ..numerics.harmonic_balance import HarmonicEquations, HarmonicSystem, harmonic_balance
+from ..numerics.harmonic_balance import harmonic_balance
+from ..numerics.harmonic_equations import HarmonicEquations
+from ..numerics.harmonic_system import HarmonicSystem
 from ..numerics.hill import hill_multipliers, torus_multipliers
 from ..validation import check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, harmonic_route, \

@@ -30,7 +30,8 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel
 from ..numerics.continuation import pseudo_arclength
-from ..numerics.harmonic_balance import HarmonicEquations, HarmonicSolution, align_phase
+from ..numerics.harmonic_balance import HarmonicSolution, align_phase
+from ..numerics.harmonic_equations import HarmonicEquations
 from ..status import Status
 from ..validation import check_int, check_real
 from .harmonic import HarmonicSolver
@@ -244,6 +245,22 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
     solver = HarmonicSolver(model, start.route)
     curve = _Curve(solver, start, lo, hi, model_at, value)
     runs = [direction] if direction in (1, -1) else [-1, 1]
+    points, folds, status, message = _runs(curve, runs, ds, ds_max, max_steps)
+    name = "speed" if model_at is None else "value"
+    cycles = tuple(_cycle(solver, curve, u, start, stability) for u in points)
+    fold_cycles = tuple((curve.parameter(u), _cycle(solver, curve, u, start, stability))
+                        for u in folds)
+    flips = tuple(i for i in range(len(cycles) - 1) if cycles[i].stable != cycles[i + 1].stable)
+    return HarmonicBranch(model=solver.model, parameter=name,
+                          values=np.array([curve.parameter(u) for u in points]), cycles=cycles,
+                          folds=fold_cycles, stability_changes=flips, status=status,
+                          message=message)
+
+
+def _runs(curve, runs, ds, ds_max, max_steps):
+    """Trace each direction and join them in parameter order: ``(points, folds, status,
+    message)``; the status is the first failure's, else the first end that is not a bound
+    (a Hopf point, the step budget)."""
     points, folds, statuses, messages = [], [], [], []
     for d in runs:
         pts, found, st = _trace(curve, float(d), ds, ds_max, max_steps)
@@ -261,15 +278,7 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
     failures = [st for st in statuses if not st.success]
     others = [st for st in statuses if st is not Status.BOUNDS]
     status = failures[0] if failures else (others[0] if others else Status.BOUNDS)
-    name = "speed" if model_at is None else "value"
-    cycles = tuple(_cycle(solver, curve, u, start, stability) for u in points)
-    fold_cycles = tuple((curve.parameter(u), _cycle(solver, curve, u, start, stability))
-                        for u in folds)
-    flips = tuple(i for i in range(len(cycles) - 1) if cycles[i].stable != cycles[i + 1].stable)
-    return HarmonicBranch(model=solver.model, parameter=name,
-                          values=np.array([curve.parameter(u) for u in points]), cycles=cycles,
-                          folds=fold_cycles, stability_changes=flips, status=status,
-                          message="; ".join(messages) or status.message)
+    return points, folds, status, "; ".join(messages) or status.message
 
 
 def _cycle(solver, curve, u, start, stability) -> HarmonicCycle:

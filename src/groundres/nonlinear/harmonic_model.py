@@ -36,7 +36,7 @@ from ..errors import ModelError
 from ..model.elements import targets
 from ..model.ground import GroundModel, as_ground
 from ..numerics.fourier import TorusBasis
-from ..numerics.harmonic_balance import HarmonicSystem
+from ..numerics.harmonic_system import HarmonicSystem
 
 __all__ = ["MULTIBLADE", "TORUS", "multiblade_form", "harmonic_route", "law_slopes",
            "ground_system", "signal_names", "basis_for", "is_odd"]

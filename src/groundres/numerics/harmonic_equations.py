@@ -1,0 +1,355 @@
+"""What harmonic balance solves: the system on a d-torus, its projected equations, their
+exact condensation onto the nonlinear signals and their Jacobians.
+
+The system, for n real signals ``u(theta)`` on a d-torus with ``theta = omega t``
+(d = 1: a periodic solution, d = 2: a quasi-periodic one), is
+
+    r = sum_{j=0}^{J} P_j(theta; p) u^(j) + f(u_N, u_N') - g(theta; p) = 0          (1)
+
+``u^(j)`` the j-th time derivative (``d/dt = sum_i omega_i d/dtheta_i``), ``P_j`` linear
+coefficient matrices (constant, or sampled on the torus grid: periodic coefficients),
+``f`` a pointwise nonlinear law acting on, and depending on, the few signals ``N`` only,
+``g`` a forcing, all polynomial in a scalar parameter ``p`` (``P_j = sum_m p^m P_jm``); the
+base frequencies of ``parameter_angles`` equal ``p`` (the rotor speed of a rotor on a
+2-torus).
+
+**Projection** (Krack & Gross, *Harmonic Balance for Nonlinear Vibration Problems*, 2019,
+Eqs. 2.25-2.28 and Sec. 2.4 for a torus): ``u`` is a truncated Fourier series
+(:class:`~groundres.numerics.fourier.TorusBasis`) and (1) is projected on the same basis.
+The linear part is exact in the frequency domain; ``f`` goes through the alternating
+frequency-time scheme and its Jacobian through the Galerkin matrices of the pointwise
+derivatives ``df/du``, ``df/du'`` (Sec. 3.2.3): no finite difference of the residual.
+
+**Exact condensation** onto the nonlinear signals (Krack & Gross Sec. 3.4.1): with
+constant or periodic coefficients the linear operator ``L(omega, p)`` is block diagonal over
+groups of harmonics (harmonics that agree along the angles the coefficients do not depend
+on); in each block the linear signals are eliminated, ``S = L_NN - L_Nl L_ll^-1 L_lN``, so
+the unknowns are the coefficients of ``N`` alone and the rest follow by
+``X_l = L_ll^-1 (b_l - L_lN X_N)``. The solver is :mod:`groundres.numerics.harmonic_balance`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import lu_factor, lu_solve
+
+from ..errors import ModelError
+from .harmonic_system import HarmonicSystem
+
+__all__ = ["HarmonicEquations", "HarmonicSystem"]
+
+
+class _Group:
+    """One block of the linear operator (harmonics it couples) and its condensation."""
+
+    def __init__(self, system, idx, mean):
+        b, n = system.basis, system.n_signals
+        self.harmonics = tuple(int(i) for i in idx)
+        self.pos = b.positions(idx, mean=mean)
+        c = self.pos.size
+        kept = system.kept
+        self.keep = np.concatenate([s * c + np.arange(c) for s in kept]).astype(int)
+        self.elim = np.setdiff1d(np.arange(n * c), self.keep)
+        self.target = np.concatenate([r * b.n_coefficients + self.pos
+                                      for r in range(len(kept))]).astype(int)
+        order = np.concatenate([self.keep, self.elim])
+        # d/dt on a harmonic's (a, b) columns is (k . omega) R, R = [[0, 1], [-1, 0]]:
+        # G D^j = (k . omega)^j G R^j, a column permutation and scaling (no matmul)
+        m, kk = int(b.mean), b.n_harmonics
+        local = self.pos - m
+        is_a = (self.pos >= m) & (local < kk)
+        harm = np.where(self.pos < m, 0, np.where(is_a, local, local - kk))
+        kcol = np.where((self.pos < m)[:, None], 0, b.harmonics[harm])     # (c, d)
+        self.kcol = np.tile(kcol.T, (1, n))                                 # (d, n c)
+        where = {int(q): i for i, q in enumerate(self.pos)}
+        partner = [where.get(int(q + kk) if a else int(q - kk), i) if q >= m else i
+                   for i, (q, a) in enumerate(zip(self.pos, is_a))]
+        swap = np.concatenate([s * c + np.array(partner, dtype=int) for s in range(n)])
+        inverse = np.empty(n * c, dtype=int)
+        inverse[order] = np.arange(n * c)
+        self.swap = inverse[swap[order]]
+        self.sign = np.tile(np.where(self.pos < m, 0.0, np.where(is_a, -1.0, 1.0)), n)[order]
+        self.kcol = self.kcol[:, order]
+        # the group's rows and columns ordered kept signals first: slices, not gathers
+        self.n_keep, self.order = self.keep.size, order
+        self.gal = [[self._galerkin(system, p, idx, mean)[np.ix_(order, order)] for p in row]
+                    for row in system.linear]
+        self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
+                      for g in system.forcing]
+
+    def _galerkin(self, system, p, idx, mean):
+        c, n = self.pos.size, system.n_signals
+        if p.ndim == 2:
+            return np.kron(p, np.eye(c))
+        g = system.basis.galerkin(np.moveaxis(p, (-2, -1), (0, 1)), idx, idx, mean=mean)
+        return g.transpose(0, 2, 1, 3).reshape(n * c, n * c)
+
+    def _project(self, system, g):
+        b = system.basis
+        if g.ndim == 1:
+            x = np.zeros((g.size, b.n_coefficients))
+            if b.mean:
+                x[:, 0] = g
+            return x[:, self.pos]
+        return b.analysis(np.moveaxis(g, -1, 0))[:, self.pos]
+
+    def _turn(self, g, j):
+        """``G R^j`` (R^2 = -I on the harmonics; zero on the mean for j > 0)."""
+        if j % 2:
+            g = g[:, self.swap] * self.sign
+        return -g if j % 4 in (2, 3) else g
+
+    def _at_parameter(self, p):
+        """``P_j(p) R^j`` and ``P_j'(p) R^j`` per j, ``b(p)``, ``b'(p)`` (kept for the last p:
+        a solve at one speed changes only omega)."""
+        if getattr(self, "_pcache", None) is not None and self._pcache[0] == p:
+            return self._pcache[1]
+        size = self.keep.size + self.elim.size
+        turned, dturned = [], []
+        for j, row in enumerate(self.gal):
+            turned.append(self._turn(sum(p ** m * g for m, g in enumerate(row)), j))
+            dturned.append(self._turn(sum(m * p ** (m - 1) * g for m, g in enumerate(row)
+                                          if m), j) if len(row) > 1 else None)
+        force, dforce = np.zeros(size), np.zeros(size)
+        for m, g in enumerate(self.force):
+            force += p ** m * g
+            if m:
+                dforce += m * p ** (m - 1) * g
+        out = (turned, dturned, force, dforce)
+        self._pcache = (p, out)
+        return out
+
+    def operator(self, omega, p, angles, parameter=True):
+        """``L``, ``dL/d omega_i`` (i in ``angles``), ``dL/dp`` at fixed omega (None without
+        ``parameter``), ``b``, ``db/dp``; the coefficients are polynomial in p."""
+        kappa = np.asarray(omega, dtype=float) @ self.kcol                    # (size,)
+        turned, dturned, force, dforce = self._at_parameter(p)
+        lin = turned[0].copy()
+        dlin = [np.zeros_like(lin) for _ in angles]
+        dlin_p = (dturned[0].copy() if dturned[0] is not None else np.zeros_like(lin)) \
+            if parameter else None
+        for j in range(1, len(turned)):
+            lin += turned[j] * kappa ** j
+            for a, i in enumerate(angles):
+                dlin[a] += turned[j] * (j * kappa ** (j - 1) * self.kcol[i])
+            if parameter and dturned[j] is not None:
+                dlin_p += dturned[j] * kappa ** j
+        return lin, dlin, dlin_p, force, dforce
+
+    def condense(self, lin, dlins, force, dforces):
+        """Schur complement onto the kept signals with its derivatives (module docstring)."""
+        k = self.n_keep
+        if k == lin.shape[0]:
+            return lin, list(dlins), force, list(dforces), None, None
+        lnn, lnl, lln, lll = lin[:k, :k], lin[:k, k:], lin[k:, :k], lin[k:, k:]
+        lu = lu_factor(lll, check_finite=False)
+        sol = lu_solve(lu, np.column_stack([lln, force[k:]]), check_finite=False)
+        y, z = sol[:, :-1], sol[:, -1]
+        w = lu_solve(lu, lnl.T, trans=1, check_finite=False).T
+        s = lnn - lnl @ y
+        ds, db = [], []
+        for dl, df in zip(dlins, dforces):
+            dnn, dnl, dln, dll = dl[:k, :k], dl[:k, k:], dl[k:, :k], dl[k:, k:]
+            wd = w @ dll
+            ds.append(dnn - dnl @ y - w @ dln + wd @ y)
+            db.append(df[:k] - dnl @ z + wd @ z - w @ df[k:])
+        return s, ds, force[:k] - w @ force[k:], db, y, z
+
+
+class HarmonicEquations:
+    """The projected, condensed equations of a :class:`HarmonicSystem` and their Jacobians.
+
+    Unknowns: the coefficients ``X_N`` of the kept signals (flattened, signal-major) and
+    the free frequencies; :meth:`evaluate` returns the residual and its derivatives in
+    ``X_N``, in every base frequency and in ``p``.
+    """
+
+    def __init__(self, system: HarmonicSystem, only=None):
+        """``only``: build the blocks holding these harmonics (indices) alone, for
+        :meth:`linear_null_vector` (the residual then needs every block)."""
+        self.system = system
+        b = system.basis
+        coupled = system.coupled_angles()
+        free_axes = [j for j in range(b.dimension) if j not in coupled]
+        keys = {}
+        for i, k in enumerate(b.harmonics):
+            u = k[free_axes]
+            nz = np.flatnonzero(u)
+            keys.setdefault(tuple(-u if nz.size and u[nz[0]] < 0 else u), []).append(i)
+        zero = (0,) * len(free_axes)
+        items = [(np.array(v, dtype=int), key == zero) for key, v in keys.items()]
+        if b.mean and zero not in keys:
+            items.append((np.zeros(0, dtype=int), True))
+        if only is not None:
+            want = {int(i) for i in np.atleast_1d(only)}
+            items = [(idx, mean) for idx, mean in items if want & set(idx.tolist())]
+        self.groups = [_Group(system, idx, mean) for idx, mean in items]
+        self.n_kept = len(system.kept)
+        self.size = self.n_kept * b.n_coefficients
+        self._parts = b.derivative_parts()
+        self._cache = None
+
+    def condensed(self, omega, p, angles=None, parameter: bool = True):
+        """``S``, ``dS`` (a row per angle of ``angles``, default every angle, then ``dS/dp``
+        with ``parameter``), ``b``, ``db`` (the same rows), and the recovery data."""
+        omega = np.asarray(omega, dtype=float)
+        d = omega.size
+        angles = tuple(range(d)) if angles is None else tuple(int(i) for i in angles)
+        key = (tuple(omega), float(p), angles, bool(parameter))
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        n, rows = self.size, len(angles) + int(parameter)
+        s = np.zeros((n, n))
+        ds = np.zeros((rows, n, n))
+        bc = np.zeros(n)
+        dbc = np.zeros((rows, n))
+        recover = []
+        for g in self.groups:
+            lin, dl, dlp, force, dforce = g.operator(omega, p, angles, parameter)
+            zeros = np.zeros_like(force)
+            dforces = [zeros] * len(angles)
+            if parameter:
+                extra = [g.operator(omega, p, (i,), False)[1][0]
+                         for i in self.system.parameter_angles if i not in angles]
+                dl = dl + [dlp + sum(dl[angles.index(i)] for i in
+                                     self.system.parameter_angles if i in angles)
+                           + sum(extra)]
+                dforces = dforces + [dforce]
+            sg, dsg, bg, dbg, y, z = g.condense(lin, dl, force, dforces)
+            ix = np.ix_(g.target, g.target)
+            s[ix] = sg
+            for i in range(rows):
+                ds[i][ix] = dsg[i]
+                dbc[i, g.target] = dbg[i]
+            bc[g.target] = bg
+            recover.append((y, z))
+        out = (s, ds, bc, dbc, recover)
+        self._cache = (key, out)
+        return out
+
+    def evaluate(self, xn, omega, p, jacobian: bool = True, angles=None,
+                 parameter: bool = True):
+        """``(R, dR/dX_N, dR/d omega (d, size), dR/dp)`` at ``X_N`` (flat), ``omega``, ``p``.
+
+        ``angles``: the frequencies whose derivative is wanted (default all; the other rows
+        of ``dR/d omega`` are zero); ``parameter``: compute ``dR/dp`` (else None); without
+        ``jacobian``: ``R`` and three Nones.
+        """
+        omega = np.asarray(omega, dtype=float)
+        d = omega.size
+        angles = tuple(range(d)) if angles is None else tuple(int(i) for i in angles)
+        fun = self.system.nonlinear
+        live = fun is not None and bool(self.system.nonlinear_signals)
+        if not jacobian:
+            s, _, bc, _, _ = self.condensed(omega, p, (), False) if self._cache is None or \
+                self._cache[0][:2] != (tuple(omega), float(p)) else self._cache[1]
+            res = s @ xn - bc
+            return (res + self._nonlinear(xn, omega, False)[0] if live else res), None, \
+                None, None
+        s, ds, bc, dbc, _ = self.condensed(omega, p, angles, parameter)
+        res = s @ xn - bc
+        jac = s.copy()
+        dw = np.zeros((d, self.size))
+        for r, i in enumerate(angles):
+            dw[i] = ds[r] @ xn - dbc[r]
+        dp = ds[-1] @ xn - dbc[-1] if parameter else None
+        if live:
+            f_res, f_jac, f_dw = self._nonlinear(xn, omega, True)
+            res, jac = res + f_res, jac + f_jac
+            dw[list(angles)] += f_dw[list(angles)]
+            if parameter:
+                dp = dp + sum(f_dw[i] for i in self.system.parameter_angles)
+        return res, jac, dw, dp
+
+    def _nonlinear(self, xn, omega, jacobian):
+        b = self.system.basis
+        k, nc, d = self.n_kept, b.n_coefficients, omega.size
+        x = xn.reshape(k, nc)
+        # u and its derivative along each angle in one synthesis: u' = sum_a omega_a u_a
+        parts = self._parts
+        stack = np.concatenate([x[None], np.einsum("anm,km->akn", parts, x)])
+        vals = b.synthesis(stack).reshape(d + 1, k, -1).transpose(0, 2, 1)   # (1+d, P, k)
+        u, rates = vals[0], vals[1:]
+        v = np.tensordot(omega, rates, axes=1)
+        f, fu, fv = self.system.nonlinear(u, v)
+        res = b.analysis(np.asarray(f).T.reshape((k,) + b.grid)).ravel()
+        if not jacobian:
+            return res, None, None
+        jac = np.zeros((self.size, self.size))
+        dw = np.zeros((d, self.size))
+        pairs = [(i, j) for i in range(k) for j in range(k)]
+        for which, deriv in ((0, fu), (1, fv)):
+            if deriv is None:
+                continue
+            live = [(i, j) for i, j in pairs if np.any(deriv[:, i, j])]
+            if not live:
+                continue
+            grids = np.array([deriv[:, i, j].reshape(b.grid) for i, j in live])
+            gal = b.galerkin(grids)
+            if which:       # times D: G D = -(D applied to G's rows), D antisymmetric
+                gal = -b.differentiate(gal, omega)
+            for (i, j), g in zip(live, gal):
+                jac[i * nc:(i + 1) * nc, j * nc:(j + 1) * nc] += g
+            if which:
+                pull = np.einsum("pij,apj->aip", deriv, rates).reshape((d, k) + b.grid)
+                dw = b.analysis(pull).reshape(d, -1)
+        return res, jac, dw
+
+    def recover(self, xn, omega, p) -> np.ndarray:
+        """Every signal's coefficients (n, nc) from the kept ones."""
+        b, sys_ = self.system.basis, self.system
+        omega = np.asarray(omega, dtype=float)
+        rec = self._cache[1][4] if self._cache is not None and \
+            self._cache[0][:2] == (tuple(omega), float(p)) else \
+            self.condensed(omega, p, (), False)[4]
+        full = np.zeros((sys_.n_signals, b.n_coefficients))
+        full[list(sys_.kept)] = xn.reshape(self.n_kept, -1)
+        for g, (y, z) in zip(self.groups, rec):
+            if y is None:
+                continue
+            c = g.pos.size
+            xk = xn[g.target]
+            xl = z - y @ xk
+            others = [s for s in range(sys_.n_signals) if s not in sys_.kept]
+            for r, s in enumerate(others):
+                full[s, g.pos] = xl[r * c:(r + 1) * c]
+        return full
+
+    def linear_null_vector(self, omega, p, harmonic: int):
+        """The near-null vector of the linear operator's block holding harmonic
+        ``harmonic`` (index into the basis) at ``omega``, ``p``: a neutral mode of the linear
+        part (every signal, shape (n, nc)) and ``sigma_min / sigma_max`` of the block."""
+        sys_ = self.system
+        for g in self.groups:
+            if harmonic in g.harmonics:
+                break
+        else:
+            raise ModelError(f"harmonic must index the basis, got {harmonic!r}")
+        lin = g.operator(np.asarray(omega, float), p, ())[0]
+        _, sv, vt = np.linalg.svd(lin)
+        c = g.pos.size
+        vec = np.empty(vt.shape[1])
+        vec[g.order] = vt[-1]
+        full = np.zeros((sys_.n_signals, sys_.basis.n_coefficients))
+        for s in range(sys_.n_signals):
+            full[s, g.pos] = vec[s * c:(s + 1) * c]
+        return full, float(sv[-1] / sv[0])
+
+    def phase_position(self, xn, angle: int, phase=None) -> int:
+        """Position in ``X_N`` of the sine coefficient fixed to zero along ``angle``:
+        harmonic ``e_angle`` of the kept signal ``phase`` (default: whose is largest)."""
+        b = self.system.basis
+        unit = np.zeros(b.dimension, dtype=int)
+        unit[angle] = 1
+        hits = np.flatnonzero(np.all(b.harmonics == unit, axis=1))
+        if not hits.size:
+            raise ModelError(f"a free angle {angle} needs the harmonic {tuple(unit)} in the "
+                             "basis (for its phase condition)")
+        h, m, kk, nc = int(hits[0]), int(b.mean), b.n_harmonics, b.n_coefficients
+        x = np.asarray(xn).reshape(self.n_kept, nc)
+        if phase is None:
+            amp = np.hypot(x[:, m + h], x[:, m + kk + h])
+            phase = int(np.argmax(amp))
+        else:
+            phase = list(self.system.kept).index(int(phase))
+        return phase * nc + m + kk + h

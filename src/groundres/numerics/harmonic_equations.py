@@ -196,8 +196,9 @@ class HarmonicEquations:
         d = omega.size
         angles = tuple(range(d)) if angles is None else tuple(int(i) for i in angles)
         key = (tuple(omega), float(p), angles, bool(parameter))
-        if self._cache is not None and self._cache[0] == key:
-            return self._cache[1]
+        if self._cache is not None and (self._cache[0] == key or (
+                not angles and not parameter and self._cache[0][:2] == key[:2])):
+            return self._cache[1]               # (S and b alone: any cached derivatives)
         n, rows = self.size, len(angles) + int(parameter)
         s = np.zeros((n, n))
         ds = np.zeros((rows, n, n))
@@ -241,8 +242,7 @@ class HarmonicEquations:
         fun = self.system.nonlinear
         live = fun is not None and bool(self.system.nonlinear_signals)
         if not jacobian:
-            s, _, bc, _, _ = self.condensed(omega, p, (), False) if self._cache is None or \
-                self._cache[0][:2] != (tuple(omega), float(p)) else self._cache[1]
+            s, _, bc, _, _ = self.condensed(omega, p, (), False)
             res = s @ xn - bc
             return (res + self._nonlinear(xn, omega, False)[0] if live else res), None, \
                 None, None
@@ -298,10 +298,7 @@ class HarmonicEquations:
     def recover(self, xn, omega, p) -> np.ndarray:
         """Every signal's coefficients (n, nc) from the kept ones."""
         b, sys_ = self.system.basis, self.system
-        omega = np.asarray(omega, dtype=float)
-        rec = self._cache[1][4] if self._cache is not None and \
-            self._cache[0][:2] == (tuple(omega), float(p)) else \
-            self.condensed(omega, p, (), False)[4]
+        rec = self.condensed(omega, p, (), False)[4]
         full = np.zeros((sys_.n_signals, b.n_coefficients))
         full[list(sys_.kept)] = xn.reshape(self.n_kept, -1)
         for g, (y, z) in zip(self.groups, rec):

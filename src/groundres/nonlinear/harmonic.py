@@ -38,7 +38,6 @@ from ..errors import ModelError
 from ..model.ground import as_ground
 from ..numerics.harmonic_balance import harmonic_balance
 from ..numerics.harmonic_equations import HarmonicEquations
-from ..numerics.harmonic_system import HarmonicSystem
 from ..numerics.hill import hill_multipliers, torus_multipliers
 from ..validation import check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, harmonic_route, \
@@ -91,8 +90,9 @@ class HarmonicSolver:
                 self.omega(source.frequencies[0], speed)
         unit = (1, 0) if self.route == TORUS else (1,)
         h = int(np.flatnonzero(np.all(basis.harmonics == unit, axis=1))[0])
-        eq = HarmonicEquations(self._equivalent_system(source, harmonics), only=[h])
-        x, _ = eq.linear_null_vector(self.omega(source.frequency, speed), speed, h)
+        x, _ = self.equations(harmonics).linear_null_vector(
+            self.omega(source.frequency, speed), speed, h,
+            extra=self._equivalent_terms(source))
         m = self.model.n_body
         lo, hi = basis.extremes(x[:m])
         j = int(np.argmax(hi - lo))
@@ -100,16 +100,15 @@ class HarmonicSolver:
         return x * (2.0 * target / max(hi[j] - lo[j], 1e-300)), \
             self.omega(source.frequency, speed)
 
-    def _equivalent_system(self, cycle, harmonics) -> HarmonicSystem:
-        """The linear part of the model's system with each element group's equivalent
-        stiffness and damping (the equivalent linear model of ``cycle``) added."""
+    def _equivalent_terms(self, cycle):
+        """Each element group's equivalent stiffness and damping as (n, n) matrices on the
+        route's signals (added to ``P_0`` and ``P_1``: the equivalent linear model)."""
         from .equivalent_model import EquivalentModel
 
         if self._equivalent is None:
             self._equivalent = EquivalentModel(self.model)
         em = self._equivalent
-        sys_ = self.equations(harmonics).system
-        n, m = sys_.n_signals, self.model.n_body
+        n, m = len(self.names), self.model.n_body
         extra = [np.zeros((n, n)), np.zeros((n, n))]          # stiffness, damping
         for grp, (k, c) in zip(em.groups, em.split_unknowns(np.asarray(cycle.unknowns))):
             if grp.vector is not None:
@@ -120,11 +119,7 @@ class HarmonicSolver:
             for blade in grp.blades:
                 extra[0][m + blade, m + blade] += k
                 extra[1][m + blade, m + blade] += c
-        linear = list(sys_.linear)
-        for j in (0, 1):
-            linear[j] = (linear[j][0] + extra[j],) + tuple(linear[j][1:])
-        return HarmonicSystem(sys_.basis, linear=tuple(linear), forcing=sys_.forcing,
-                              parameter_angles=sys_.parameter_angles)
+        return extra
 
     # -- one solve, the raising, the result ------------------------------------------
     def solve(self, speed, harmonics, x0, omega0, tol=1e-8):

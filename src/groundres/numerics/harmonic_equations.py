@@ -93,8 +93,9 @@ class _Group:
             return x[:, self.pos]
         return b.analysis(np.moveaxis(g, -1, 0))[:, self.pos]
 
-    def _turn(self, g, j):
-        """``G R^j`` (R^2 = -I on the harmonics; zero on the mean for j > 0)."""
+    def turned(self, g, j):
+        """``G R^j`` (R^2 = -I on the harmonics; zero on the mean for j > 0), G in the
+        block's kept-first layout."""
         if j % 2:
             g = g[:, self.swap] * self.sign
         return -g if j % 4 in (2, 3) else g
@@ -107,8 +108,8 @@ class _Group:
         size = self.keep.size + self.elim.size
         turned, dturned = [], []
         for j, row in enumerate(self.gal):
-            turned.append(self._turn(sum(p ** m * g for m, g in enumerate(row)), j))
-            dturned.append(self._turn(sum(m * p ** (m - 1) * g for m, g in enumerate(row)
+            turned.append(self.turned(sum(p ** m * g for m, g in enumerate(row)), j))
+            dturned.append(self.turned(sum(m * p ** (m - 1) * g for m, g in enumerate(row)
                                           if m), j) if len(row) > 1 else None)
         force, dforce = np.zeros(size), np.zeros(size)
         for m, g in enumerate(self.force):
@@ -164,9 +165,7 @@ class HarmonicEquations:
     ``X_N``, in every base frequency and in ``p``.
     """
 
-    def __init__(self, system: HarmonicSystem, only=None):
-        """``only``: build the blocks holding these harmonics (indices) alone, for
-        :meth:`linear_null_vector` (the residual then needs every block)."""
+    def __init__(self, system: HarmonicSystem):
         self.system = system
         b = system.basis
         coupled = system.coupled_angles()
@@ -180,9 +179,6 @@ class HarmonicEquations:
         items = [(np.array(v, dtype=int), key == zero) for key, v in keys.items()]
         if b.mean and zero not in keys:
             items.append((np.zeros(0, dtype=int), True))
-        if only is not None:
-            want = {int(i) for i in np.atleast_1d(only)}
-            items = [(idx, mean) for idx, mean in items if want & set(idx.tolist())]
         self.groups = [_Group(system, idx, mean) for idx, mean in items]
         self.n_kept = len(system.kept)
         self.size = self.n_kept * b.n_coefficients
@@ -312,19 +308,28 @@ class HarmonicEquations:
                 full[s, g.pos] = xl[r * c:(r + 1) * c]
         return full
 
-    def linear_null_vector(self, omega, p, harmonic: int):
+    def linear_null_vector(self, omega, p, harmonic: int, extra=()):
         """The near-null vector of the linear operator's block holding harmonic
         ``harmonic`` (index into the basis) at ``omega``, ``p``: a neutral mode of the linear
-        part (every signal, shape (n, nc)) and ``sigma_min / sigma_max`` of the block."""
+        part (every signal, shape (n, nc)) and ``sigma_min / sigma_max`` of the block.
+
+        ``extra``: constant (n, n) matrices added to ``P_0, P_1, ..`` (an equivalent
+        linear model: the law replaced by a stiffness and a damping).
+        """
         sys_ = self.system
         for g in self.groups:
             if harmonic in g.harmonics:
                 break
         else:
             raise ModelError(f"harmonic must index the basis, got {harmonic!r}")
-        lin = g.operator(np.asarray(omega, float), p, ())[0]
-        _, sv, vt = np.linalg.svd(lin)
+        omega = np.asarray(omega, float)
+        lin = g.operator(omega, p, (), False)[0]
         c = g.pos.size
+        kappa = omega @ g.kcol
+        for j, e in enumerate(extra):
+            block = np.kron(np.asarray(e, dtype=float), np.eye(c))[np.ix_(g.order, g.order)]
+            lin = lin + g.turned(block, j) * kappa ** j
+        _, sv, vt = np.linalg.svd(lin)
         vec = np.empty(vt.shape[1])
         vec[g.order] = vt[-1]
         full = np.zeros((sys_.n_signals, sys_.basis.n_coefficients))

@@ -132,7 +132,8 @@ def test_the_residual_of_the_shooting_orbit_is_its_truncation(hydraulic):
                         rtol=1e-13, atol=1e-16, t_eval=t)
         x = b.analysis(sol.y[:orbit.y0.size // 2])               # multiblade coordinates
         xn = x[list(eq.system.kept)].ravel()
-        r, *_ = eq.evaluate(xn, [orbit.frequency], W260, jacobian=False)
+        r, *_ = eq.evaluate(xn, [orbit.frequency], W260, jacobian=False, angles=(),
+                            parameter=False)
         s = eq.condensed([orbit.frequency], W260)[0]
         rel.append(np.max(np.abs(r)) / np.max(np.abs(s @ xn)))
     # v|v| has Fourier coefficients ~ k^-3: the residual falls ~8x per doubling

@@ -151,17 +151,21 @@ class _Curve:
 
     def residual(self, u):
         eq, om, w = self._at(u)
-        r, *_ = eq.evaluate(u[:-2] * self.xs, om, w, jacobian=False)
+        # the derivatives the Jacobian at this point will want: one condensation for both
+        r, *_ = eq.evaluate(u[:-2] * self.xs, om, w, jacobian=False, angles=(0,),
+                            parameter=self.model_at is None)
         return np.concatenate([r, [u[self.pos]]])
 
     def jacobian(self, u):
         eq, om, w = self._at(u)
         xn = u[:-2] * self.xs
-        _, jx, dw, dp = eq.evaluate(xn, om, w)
+        _, jx, dw, dp = eq.evaluate(xn, om, w, angles=(0,), parameter=self.model_at is None)
         if self.model_at is not None:       # one more model per Jacobian: a forward step
             lam, step = self.parameter(u), 1e-7 * self.span
-            up = self._equations(lam + step).evaluate(xn, om, w, jacobian=False)[0]
-            dp = (up - eq.evaluate(xn, om, w, jacobian=False)[0]) / step
+            up = self._equations(lam + step).evaluate(xn, om, w, jacobian=False, angles=(),
+                                                      parameter=False)[0]
+            dp = (up - eq.evaluate(xn, om, w, jacobian=False, angles=(0,),
+                                   parameter=False)[0]) / step
         top = np.column_stack([jx * self.xs, dw[0] * self.ws, dp * self.span])
         row = np.zeros(u.size)
         row[self.pos] = 1.0
@@ -170,7 +174,7 @@ class _Curve:
     def solution(self, u) -> HarmonicSolution:
         eq, om, w = self._at(u)
         xn = u[:-2] * self.xs
-        r, *_ = eq.evaluate(xn, om, w, jacobian=False)
+        r, *_ = eq.evaluate(xn, om, w, jacobian=False, angles=(), parameter=False)
         return HarmonicSolution(system=eq.system, coefficients=eq.recover(xn, om, w),
                                 frequencies=om, parameter=w, free=(0,),
                                 status=Status.CONVERGED, iterations=0,

@@ -148,7 +148,7 @@ def _aligned_start(eq, coefficients, free, phase):
 def _solution(eq, res, xn, omega, parameter, free, xs) -> HarmonicSolution:
     """The result of Newton's ``res``: its status checked against the residual's round-off
     floor (a stalled line search at 1e-11 is converged) and against ``u = 0``."""
-    r, *_ = eq.evaluate(xn, omega, parameter, jacobian=False)
+    r, *_ = eq.evaluate(xn, omega, parameter, jacobian=False, angles=(), parameter=False)
     s = eq.condensed(omega, parameter, (), False)[0]
     scale = max(float(np.max(np.abs(s @ xn))), 1e-300)
     status = res.status

@@ -230,7 +230,9 @@ class HarmonicEquations:
 
         ``angles``: the frequencies whose derivative is wanted (default all; the other rows
         of ``dR/d omega`` are zero); ``parameter``: compute ``dR/dp`` (else None); without
-        ``jacobian``: ``R`` and three Nones.
+        ``jacobian``: ``R`` and three Nones (the condensation is still done for ``angles``
+        and ``parameter``, and kept: a Jacobian at the same point reuses it; pass ``()`` and
+        False for a residual alone).
         """
         omega = np.asarray(omega, dtype=float)
         d = omega.size
@@ -238,7 +240,7 @@ class HarmonicEquations:
         fun = self.system.nonlinear
         live = fun is not None and bool(self.system.nonlinear_signals)
         if not jacobian:
-            s, _, bc, _, _ = self.condensed(omega, p, (), False)
+            s, _, bc, _, _ = self.condensed(omega, p, angles, parameter)
             res = s @ xn - bc
             return (res + self._nonlinear(xn, omega, False)[0] if live else res), None, \
                 None, None

@@ -21,7 +21,8 @@ Oracles and tolerance policy:
   another integrator): started on the failed-damper torus it stays on it (0.5 % of each
   displacement's amplitude over 3 s at (9, 7) harmonics, error falling with the count;
   1 % with a 5 % heavier blade, whose imbalance force at the rotor frequency brings the
-  even harmonics and the mean into the basis, measured 0.7 %); a
+  even harmonics and the mean into the basis, measured 0.7 %; 0.5 % with an elastomer,
+  a law of displacement and velocity, on the failed blade, measured 0.12 %); a
   long simulation (300 s, a 75 s window) settles on the HB torus: its window's peaks are
   below the torus's (5e-4, the HB truncation) and within 0.4 % of them (measured 0.05 to
   0.25 %: a window meets the torus's peaks only approximately; 30 s fall 0.7 % short);
@@ -44,7 +45,7 @@ from scipy.integrate import solve_ivp
 
 import groundres.io as gio
 from groundres.errors import ModelError
-from groundres.model.dampers import Quadratic
+from groundres.model.dampers import Elastomer, Quadratic
 from groundres.model.elements import Element
 from groundres.model.examples import get_example
 from groundres.model.ground import from_rotorcraft
@@ -167,6 +168,25 @@ def test_a_blade_imbalance_forces_the_torus_and_a_simulation_follows(failed):
     ref = c.time_history(sim.t[keep])[:, :heavy.n_body + heavy.n_blades]
     got = sim.states[keep, :heavy.n_body + heavy.n_blades]
     assert np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)) < 1e-2
+
+
+def test_a_displacement_dependent_lag_law_and_a_simulation_agree(failed):
+    """An elastomer (stiffness and loss from a test table, a function of x and v) on the
+    failed blade, seeded by the failed-damper torus (a HarmonicCycle seed)."""
+    g, el = failed
+    law = Elastomer(amplitudes=(0.01, 0.1, 0.3), storage=(3e3, 2e3, 1e3),
+                    loss=(1e3, 1.5e3, 2e3), frequency=8.0)
+    soft = g.with_elements(g.elements + (Element(law=law, at="lag", blade=0),))
+    seed = harmonic_cycle(g, W260, el[0], harmonics=(9, 7), tol=None, stability=False)
+    c = harmonic_cycle(soft, W260, seed, tol=None, stability=False)
+    assert c.success and c.harmonics == (9, 7)
+    assert c.body_amplitudes["y"] < 0.6 * seed.body_amplitudes["y"]
+    sim = simulate_ground(soft, W260, init=_init(soft, c.time_history([0.0])[0]), t_end=3.0,
+                          multiblade=False, rtol=1e-10, atol=1e-13)
+    keep = sim.t <= 3.0
+    ref = c.time_history(sim.t[keep])[:, :soft.n_body + soft.n_blades]
+    got = sim.states[keep, :soft.n_body + soft.n_blades]
+    assert np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)) < 5e-3
 
 
 def test_failed_damper_amplitudes_match_a_long_simulation(failed):

@@ -271,3 +271,7 @@ def test_bad_input_is_refused(hydraulic):
         harmonic_cycles(g, -1.0, seeds=[])
     with pytest.raises(ModelError, match="hi must be greater"):
         harmonic_branch(g, hb[0], 30.0, 20.0)
+    with pytest.raises(ModelError, match="route 'multiblade' against 'torus'"):
+        harmonic_cycle(g, W260, hb[0], route="torus")
+    with pytest.raises(ModelError, match="EquivalentCycle or a HarmonicCycle"):
+        harmonic_cycle(g, W260, (1.0, 2.0))

@@ -86,8 +86,15 @@ class HarmonicSolver:
         equivalent-linearisation cycle or a HarmonicCycle (module docstring)."""
         basis = self.equations(harmonics).system.basis
         if isinstance(source, HarmonicCycle):
+            if tuple(source.coordinates) != tuple(self.names):
+                raise ModelError(f"a HarmonicCycle seed must have this route's coordinates "
+                                 f"({', '.join(self.names)}), got ({', '.join(source.coordinates)}"
+                                 f"): route {source.route!r} against {self.route!r}")
             return source.basis.transfer(source.coefficients, basis), \
                 self.omega(source.frequencies[0], speed)
+        if getattr(source, "unknowns", None) is None:
+            raise ModelError(f"seed must be an EquivalentCycle or a HarmonicCycle, got "
+                             f"{type(source).__name__}")
         unit = (1, 0) if self.route == TORUS else (1,)
         h = int(np.flatnonzero(np.all(basis.harmonics == unit, axis=1))[0])
         x, _ = self.equations(harmonics).linear_null_vector(

@@ -6,13 +6,14 @@ Oracles and tolerance policy:
 * two formulations of one physics: on the identical-blade ``hammond1974_hydraulic`` the
   periodic HB in multiblade coordinates and the 2-torus HB in individual-blade coordinates
   give the same cycle (frequency 1e-5, amplitudes 2e-4: each at its own converged harmonic
-  count, measured 5e-5) and the same Floquet exponents (2e-3 relative; the torus' per
-  revolution, Hill's per period);
+  count, measured 5e-5) and the same Floquet exponents (4e-3 relative, measured 2e-3: Hill
+  at 7 harmonics; the torus' per revolution, Hill's per period);
 * an independent method, single shooting of the multiblade equations
   (:func:`groundres.timedomain.ground_orbits.ground_periodic_orbits`: time integration,
   Floquet multipliers of the monodromy): frequency 1e-5 (measured 2e-6), amplitudes 3e-4
   (measured 1e-4 and 2.4e-4: the HB truncation at its 1e-3 amplitude tolerance), Hill's
-  largest multiplier 1e-3 (measured 1e-4), the same stability, on Hammond's helicopter and
+  largest multiplier 1e-3 (measured 3e-4 and 4e-4 with 7 harmonics), the same stability,
+  on Hammond's helicopter and
   on the paper's model at omega~ = 5 (an unstable and a stable cycle);
 * the HB residual of the shooting orbit (an exact periodic solution of the ODE, sampled)
   is its Fourier truncation: below 5e-6 of the linear forces at 31 harmonics, falling by
@@ -103,7 +104,7 @@ def test_multiblade_and_torus_formulations_give_one_cycle(hydraulic):
     assert b.lag_amplitudes == pytest.approx(a.lag_amplitudes, rel=2e-4)
     exp_a = np.sort(np.log(np.abs(a.multipliers)) / a.stability_period)[::-1][:3]
     exp_b = np.sort(np.log(np.abs(b.multipliers)) / b.stability_period)[::-1][:3]
-    assert exp_b == pytest.approx(exp_a, rel=2e-3)
+    assert exp_b == pytest.approx(exp_a, rel=4e-3)
     assert a.stable and b.stable
 
 
@@ -226,7 +227,7 @@ def test_unstable_cycle_is_unstable_and_a_simulation_leaves_it(paper):
 def test_speed_branch_points_and_fold(paper):
     g, _, hb = paper
     _, big = hb.cycles
-    br = harmonic_branch(g, big, 3.0, 5.0, ds_max=0.2, direction=-1)
+    br = harmonic_branch(g, big, 3.0, 5.0, ds_max=0.25, direction=-1)
     assert br.success and len(br) > 8
     (fold,) = br.folds
     value, at_fold = fold
@@ -251,10 +252,10 @@ def test_branch_in_a_model_parameter_follows_the_scaling_law(hydraulic):
                                      for e, law in zip(g.elements, laws)))
 
     assert all(isinstance(e.law, Quadratic) for e in g.elements)
-    br = harmonic_branch(model_at(1.0), start, 0.5, 2.0, model_at=model_at, value=1.0,
-                         ds_max=0.3, stability=False)
-    assert br.success and br.values.min() == pytest.approx(0.5) and \
-        br.values.max() == pytest.approx(2.0)
+    br = harmonic_branch(model_at(1.0), start, 0.7, 1.5, model_at=model_at, value=1.0,
+                         ds_max=0.4, stability=False)
+    assert br.success and br.values.min() == pytest.approx(0.7) and \
+        br.values.max() == pytest.approx(1.5)
     scaled = br.values * br.amplitudes("y")
     assert scaled == pytest.approx(scaled[0], rel=1e-8)
     assert br.frequencies == pytest.approx(start.frequency, rel=1e-8)

@@ -161,7 +161,10 @@ class HarmonicSolver:
             cycle_amplitudes(self.model, self.route, solution)
         stable, top, period, mult = False, math.nan, math.nan, np.zeros(0, complex)
         if stability and solution.success:
-            res = (hill_multipliers(solution, n_harmonics=min(harmonics[0], 11))
+            # Hill with up to 7 harmonics: multipliers within 5e-4 of shooting's on the
+            # shipped examples (tests/nonlinear/test_harmonic.py), eigenproblems of size
+            # 2 n 8 at most
+            res = (hill_multipliers(solution, n_harmonics=min(harmonics[0], 7))
                    if self.route == MULTIBLADE else
                    torus_multipliers(solution, n_harmonics=min(harmonics[0], 7)))
             stable, top, period, mult = res.stable, res.max_modulus, res.period, \

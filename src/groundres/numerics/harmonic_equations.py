@@ -31,12 +31,36 @@ the unknowns are the coefficients of ``N`` alone and the rest follow by
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
 
 from ..errors import ModelError
 from .harmonic_system import HarmonicSystem
 
 __all__ = ["HarmonicEquations", "HarmonicSystem"]
+
+
+def _pattern(system) -> np.ndarray:
+    """Signal-level coupling of the linear part: ``[s, t]`` when some ``P_jm`` couples them."""
+    n = system.n_signals
+    out = np.eye(n, dtype=bool)
+    for row in system.linear:
+        for p in row:
+            out |= np.any(p.reshape(-1, n, n) != 0.0, axis=0)
+    return out | out.T
+
+
+def _components(pattern, signals) -> list:
+    """Connected components of ``pattern`` restricted to ``signals`` (sorted lists)."""
+    left, out = list(signals), []
+    while left:
+        comp, stack = set(), [left[0]]
+        while stack:
+            i = stack.pop()
+            if i not in comp:
+                comp.add(i)
+                stack += [j for j in left if pattern[i, j] and j not in comp]
+        out.append(sorted(comp))
+        left = [t for t in left if t not in comp]
+    return out
 
 
 class _Group:
@@ -72,6 +96,11 @@ class _Group:
         self.kcol = self.kcol[:, order]
         # the group's rows and columns ordered kept signals first: slices, not gathers
         self.n_keep, self.order = self.keep.size, order
+        # the eliminated signals the linear part couples (blades couple through the hub
+        # only): L_ll is block diagonal over these components, solved block by block
+        others = [t for t in range(n) if t not in kept]
+        self.blocks = [np.concatenate([others.index(t) * c + np.arange(c) for t in comp])
+                       for comp in _components(_pattern(system), others)]
         self.gal = [[self._galerkin(system, p, idx, mean)[np.ix_(order, order)] for p in row]
                     for row in system.linear]
         self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
@@ -143,10 +172,15 @@ class _Group:
         if k == lin.shape[0]:
             return lin, list(dlins), force, list(dforces), None, None
         lnn, lnl, lln, lll = lin[:k, :k], lin[:k, k:], lin[k:, :k], lin[k:, k:]
-        lu = lu_factor(lll, check_finite=False)
-        sol = lu_solve(lu, np.column_stack([lln, force[k:]]), check_finite=False)
+        rhs = np.column_stack([lln, force[k:]])
+        sol, w = np.empty_like(rhs), np.empty_like(lnl)
+        # block by block, by numpy's solve (LAPACK gesv): scipy's lu_solve costs 0.3-0.5 ms
+        # on these small blocks where its BLAS threads contend (measured on 2 shared cores)
+        for b in self.blocks:
+            blk = lll[np.ix_(b, b)]
+            sol[b] = np.linalg.solve(blk, rhs[b])
+            w[:, b] = np.linalg.solve(blk.T, lnl[:, b].T).T
         y, z = sol[:, :-1], sol[:, -1]
-        w = lu_solve(lu, lnl.T, trans=1, check_finite=False).T
         s = lnn - lnl @ y
         ds, db = [], []
         for dl, df in zip(dlins, dforces):

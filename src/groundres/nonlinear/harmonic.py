@@ -140,7 +140,7 @@ class HarmonicSolver:
         sol = self.solve(speed, h, x0, omega0)
         history = [(h, cycle_amplitudes(self.model, self.route, sol))] if sol.success else []
         change = math.nan
-        while sol.success and tol is not None and change_above(change, tol):
+        while sol.success and tol is not None and _change_above(change, tol):
             nxt = _raised(self.route, h)
             if any(a > b for a, b in zip(nxt, LARGEST[self.route])):
                 break
@@ -200,7 +200,7 @@ class HarmonicSolver:
         return abs(a + j * float(solution.frequencies[1]))
 
 
-def change_above(change, tol) -> bool:
+def _change_above(change, tol) -> bool:
     """Still raising: no change measured yet, or the last one at or above ``tol``."""
     return not math.isfinite(change) or change >= tol
 

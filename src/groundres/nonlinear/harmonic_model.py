@@ -39,6 +39,7 @@ from ..numerics.fourier import TorusBasis
 from ..numerics.harmonic_system import HarmonicSystem
 
 __all__ = ["MULTIBLADE", "TORUS", "multiblade_form", "harmonic_route", "law_slopes",
+           "has_imbalance",
            "ground_system", "signal_names", "basis_for", "is_odd"]
 
 MULTIBLADE, TORUS = "multiblade", "torus"

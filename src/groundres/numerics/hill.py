@@ -86,8 +86,8 @@ class Multipliers(Outcome):
         the Lyapunov exponents of the torus.
     max_modulus : float
     stable : bool
-        ``max_modulus < 1 - margin``... strictly: every non-trivial ``|mu| < 1 + margin``
-        with ``margin`` the caller's (a marginal multiplier counts as stable).
+        Every non-trivial ``|mu| < 1 + margin`` (the caller's margin: a multiplier within
+        the numerical error of the unit circle, a marginal one, counts as stable).
     spectrum : ndarray of complex
         Every eigenvalue of the truncated problem (diagnostics).
     status : Status

@@ -166,7 +166,7 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, method:
         With one or more nonlinear elements.
     lo, hi : float, optional
         Speed range in the model's unit (default: ``model.speed_range``).
-    method : {"auto", "polynomial", "el"}
+    method : {"auto", "polynomial", "hb", "el"}
         As :func:`~groundres.nonlinear.limit_cycles.limit_cycles`.
     jumps : bool
         Also find the jumps (:func:`groundres.nonlinear.jumps.find_jumps`; they cost a
@@ -183,8 +183,8 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, method:
     if method not in available:
         raise ModelError(f"method must be 'auto' or one of {', '.join(available)} for "
                          f"{g.name!r}, got {method!r}")
-    out = _polynomial(g, lo, hi, **options) if method == "polynomial" else \
-        _equivalent(g, lo, hi, **options)
+    build = {"polynomial": _polynomial, "hb": _harmonic, "el": _equivalent}[method]
+    out = build(g, lo, hi, **options)
     if jumps:
         from .jumps import find_jumps
 
@@ -247,3 +247,75 @@ def _equivalent(g: GroundModel, lo, hi, **options) -> Branches:
                           edges=b.edges, status=b.status, message=b.message))
     return Branches(model=g, speed_range=(lo, hi), method="el", branches=tuple(out),
                     status=d.status, message=d.message, raw=d)
+
+
+#: harmonic counts of a branch (fixed along it): x and lag within 0.4 % of the converged
+#: answer on hammond1974_failed (docs/nonlinear_elements.md)
+BRANCH_HARMONICS = {"multiblade": (11,), "torus": (7, 5)}
+
+
+def _seed_speeds(g, lo, hi, n_seeds):
+    """Where the continuation starts: the centre of each unstable band (a branch born at a
+    band edge passes there), else ``n_seeds`` speeds over the range (a subcritical branch
+    of a model stable at rest); ``n_seeds`` more over the range when asked."""
+    from ..linear.bands import unstable_bands
+
+    centres = [0.5 * (b.low + b.high) for b in unstable_bands(g, lo, hi)]
+    spread = np.linspace(lo, hi, n_seeds) if (n_seeds and not centres) else []
+    return np.unique(np.concatenate([centres, spread]))
+
+
+def _on(branch, cycle) -> bool:
+    """Is ``cycle`` a point of ``branch`` (its speed inside, its amplitude within 1 %)?"""
+    w, x = cycle.speed, max(cycle.body_amplitudes.values())
+    sizes = np.array([max(c.body_amplitudes.values()) for c in branch.cycles])
+    sp = branch.values
+    for k in range(sp.size - 1):
+        a, b = sp[k], sp[k + 1]
+        if min(a, b) - 1e-12 <= w <= max(a, b) + 1e-12:
+            t = 0.0 if b == a else (w - a) / (b - a)
+            if abs(sizes[k] + t * (sizes[k + 1] - sizes[k]) - x) <= 0.01 * x:
+                return True
+    return False
+
+
+def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branches:
+    from .harmonic import harmonic_cycles
+    from .harmonic_branch import harmonic_branch
+    from .harmonic_model import harmonic_route
+
+    h = BRANCH_HARMONICS[harmonic_route(g)]
+    traced, out, bad = [], [], []
+    for w in _seed_speeds(g, lo, hi, n_seeds):
+        for start in harmonic_cycles(g, float(w), harmonics=h, tol=None).cycles:
+            if any(_on(b, start) for b in traced):
+                continue
+            hb = harmonic_branch(g, start, lo, hi, **options)
+            traced.append(hb)
+            out.append(_from_harmonic_branch(g, hb))
+            if not hb.success:
+                bad.append(hb.message)
+    status = Status.FAILED if bad else Status.SUCCESS
+    return Branches(model=g, speed_range=(lo, hi), method="hb", branches=tuple(out),
+                    status=status, message="; ".join(bad), raw=tuple(traced))
+
+
+def _from_harmonic_branch(g, hb) -> Branch:
+    names = g.fuselage.names
+    cyc = hb.cycles
+    speed = np.asarray(hb.values, dtype=float)
+    amps = {n: np.array([c.body_amplitudes[n] for c in cyc]) for n in names}
+    folds = []
+    for value, c in hb.folds:
+        k = int(np.argmin(np.abs(speed - value) + np.abs(np.array(
+            [c2.frequency for c2 in cyc]) - c.frequency) / max(c.frequency, 1e-300)))
+        folds.append(Fold(speed=float(value), frequency=float(c.frequency),
+                          amplitude=float(c.body_amplitudes[names[0]]), index=k))
+    edges = ()
+    if hb.status is Status.SMALL_AMPLITUDE:
+        size = np.array([max(c.body_amplitudes.values()) for c in cyc])
+        edges = tuple(float(speed[k]) for k in (0, -1) if size[k] < 1e-3 * size.max())
+    return Branch(speed=speed, frequency=np.array([c.frequency for c in cyc]), amplitudes=amps,
+                  lag_amplitude=np.array([c.lag_amplitude for c in cyc]),
+                  stable=np.array([c.stable for c in cyc]), folds=tuple(folds), edges=edges,
+                  status=hb.status, message=hb.message)

@@ -78,6 +78,7 @@ import numpy as np
 from ..numerics.newton import fd_jacobian, newton
 from ..validation import check_real, check_speeds
 from .equivalent_model import EquivalentModel, equivalent_coefficients
+from ..numerics.threads import single_blas_thread
 from .equivalent_results import EquivalentCycle, EquivalentCycles, EquivalentResponse
 from .equivalent_track import ModeTrack, cycle_from_point, mac
 
@@ -116,6 +117,7 @@ def _scan_bounds(em: EquivalentModel, omega):
     return math.log(1e-8), math.log(high)
 
 
+@single_blas_thread
 def equivalent_cycles(model, speed: float, *, n_scan: int = 120) -> EquivalentCycles:
     """Every limit cycle of the equivalent linearisation at rotor speed ``speed``.
 

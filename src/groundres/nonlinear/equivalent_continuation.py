@@ -38,6 +38,7 @@ from ..status import Outcome, Status
 from ..validation import check_real
 from .equivalent import EquivalentModel, EquivalentResponse, equivalent_response
 from .equivalent_track import ModeTrack, cycle_from_point
+from ..numerics.threads import single_blas_thread
 
 __all__ = ["EquivalentFold", "EquivalentBranch", "EquivalentDiagram", "equivalent_branches"]
 
@@ -162,6 +163,7 @@ class EquivalentDiagram:
                 "branches": [b.to_dict(units) for b in self.branches]}
 
 
+@single_blas_thread
 def equivalent_branches(model, lo: float, hi: float, *, n_seeds: int = 12,
                         n_scan: int = 160, max_steps: int = 400, ds: float = 0.02,
                         ds_max: float = 0.2, min_scale: float = 1e-6) -> EquivalentDiagram:

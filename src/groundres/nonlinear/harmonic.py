@@ -35,7 +35,7 @@ import math
 import numpy as np
 
 from ..errors import ModelError
-from ..model.ground import as_ground
+from ..model.ground import as_model
 from ..numerics.harmonic_balance import harmonic_balance
 from ..numerics.harmonic_equations import HarmonicEquations
 from ..numerics.hill import hill_multipliers, torus_multipliers
@@ -43,6 +43,7 @@ from ..validation import check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, harmonic_route, \
     signal_names
 from .harmonic_results import HarmonicCycle, HarmonicCycles, cycle_amplitudes
+from ..numerics.threads import single_blas_thread
 
 __all__ = ["START", "LARGEST", "HarmonicSolver", "harmonic_cycle", "harmonic_cycles",
            "HarmonicCycle", "HarmonicCycles"]
@@ -61,7 +62,7 @@ class HarmonicSolver:
     (a sweep or a branch reuses them at every speed: they are polynomial in W)."""
 
     def __init__(self, model, route: str | None = None):
-        self.model = as_ground(model)
+        self.model = as_model(model)
         if not self.model.elements:
             raise ModelError("the model has no nonlinear element: no isolated steady state "
                              "(add a gear or lag damper law)")
@@ -225,6 +226,7 @@ def _start(solver, harmonics, seed):
     return START[solver.route]
 
 
+@single_blas_thread
 def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | None = 1e-3,
                    route: str | None = None, stability: bool = True,
                    solver: HarmonicSolver | None = None) -> HarmonicCycle:
@@ -263,6 +265,7 @@ def _same(a: HarmonicCycle, b: HarmonicCycle, rtol: float = 1e-4) -> bool:
                for c in a.body_amplitudes)
 
 
+@single_blas_thread
 def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 1e-3,
                     seeds=None, route: str | None = None, stability: bool = True,
                     cycles=None) -> HarmonicCycles:

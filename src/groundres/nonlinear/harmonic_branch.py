@@ -37,6 +37,7 @@ from ..validation import check_int, check_real
 from .harmonic import HarmonicSolver
 from .harmonic_model import basis_for, ground_system
 from .harmonic_results import HarmonicCycle
+from ..numerics.threads import single_blas_thread
 
 __all__ = ["HarmonicBranch", "harmonic_branch"]
 
@@ -209,6 +210,7 @@ def _trace(curve, direction, ds, ds_max, max_steps, segment: int = 25):
     return points, folds, status
 
 
+@single_blas_thread
 def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_at=None,
                     value: float | None = None, direction: int | None = None,
                     ds: float = 0.01, ds_max: float = 0.02, max_steps: int = 400,

@@ -18,14 +18,15 @@ for identical first moments and masses); without it every law of
 ``u(theta_1 + pi, theta_2) = -u(theta_1, theta_2)`` and only odd ``k_1`` are kept.
 
 **Multiblade route** (identical blades, n >= 3, velocity laws on fuselage coordinates only:
-the condition of ``simulate_ground``'s multiblade route): in the Coleman coordinates of
+the condition of the simulation's multiblade route): in the Coleman coordinates of
 :meth:`~groundres.model.ground.GroundModel.multiblade_matrices` the equations have constant
 coefficients ``M q'' + (C0 + W C1) q' + (K0 + W K1 + W^2 K2) q + sum_e b_e F_e = 0``: a
 periodic solution, one angle ``a t``.
 
-Element laws have no derivative in their API: their slopes are central differences of the
-scalar law at each grid point (step ``1e-7 (1 + |v|)``, exact to rounding for the quadratic
-damper), as in :mod:`groundres.timedomain.ground_orbits`.
+A velocity law's slope is its own (:meth:`DamperLaw.slope
+<groundres.model.damper_law.DamperLaw.slope>`: closed forms, a central difference in the
+base class); a law of displacement and velocity (the elastomer) is differenced at each grid
+point (step ``1e-7 (1 + |x|)``).
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.elements import targets
-from ..model.ground import GroundModel, as_ground
+from ..model.ground import GroundModel, as_model
 from ..numerics.fourier import TorusBasis
 from ..numerics.harmonic_system import HarmonicSystem
 
@@ -48,7 +49,7 @@ MULTIBLADE, TORUS = "multiblade", "torus"
 def multiblade_form(model) -> bool:
     """Identical blades (n >= 3) and velocity laws on fuselage coordinates only: the
     multiblade equations hold the motion with constant coefficients."""
-    g = as_ground(model)
+    g = as_model(model)
     if not g.has_multiblade_form:
         return False
     return all(t.vector is not None and t.law.velocity_only for t in targets(g))
@@ -73,8 +74,7 @@ def law_slopes(law, x, v):
     x, v = np.asarray(x, dtype=float), np.asarray(v, dtype=float)
     hv = 1e-7 * (1.0 + np.abs(v))
     if law.velocity_only:
-        f = law.force(v)
-        return f, None, (law.force(v + hv) - law.force(v - hv)) / (2.0 * hv)
+        return law.force(v), None, law.slope(v)
     hx = 1e-7 * (1.0 + np.abs(x))
     f = law.force_xv(x, v)
     return (f, (law.force_xv(x + hx, v) - law.force_xv(x - hx, v)) / (2.0 * hx),
@@ -164,7 +164,7 @@ def has_imbalance(model: GroundModel) -> bool:
 def basis_for(model: GroundModel, route: str, harmonics) -> TorusBasis:
     """The basis of ``route`` with ``harmonics`` (H, or (H1, H2) on the torus): odd in the
     self-excited angle unless the blades' imbalance forces the rotor frequency."""
-    g = as_ground(model)
+    g = as_model(model)
     odd = all(is_odd(t.law) for t in targets(g)) and not (route == TORUS and has_imbalance(g))
     if route == MULTIBLADE:
         h = int(np.atleast_1d(harmonics)[0])
@@ -176,7 +176,7 @@ def basis_for(model: GroundModel, route: str, harmonics) -> TorusBasis:
 def ground_system(model, basis: TorusBasis, route: str) -> HarmonicSystem:
     """The harmonic-balance system of ``model`` (module docstring), polynomial in the rotor
     speed ``p = W``: one system serves every speed."""
-    g = as_ground(model)
+    g = as_model(model)
     fun, kept = _elements(g, route)
     if route == MULTIBLADE:
         mass, c0, c1, k0, k1, k2, _ = g.multiblade_matrices()

@@ -13,8 +13,11 @@ chosen from the model (``method="auto"``) and recorded in the result:
     Equivalent linearisation of every nonlinear element (:mod:`groundres.nonlinear.equivalent`):
     any model, one harmonic of one mode; seconds a speed.
 ``"hb"``
-    Harmonic balance of the exact equations (:mod:`groundres.nonlinear.harmonic`), when
-    available: periodic and quasi-periodic steady states, exact to the harmonic count.
+    Harmonic balance of the exact equations (:mod:`groundres.nonlinear.harmonic`):
+    periodic and quasi-periodic steady states, exact to the harmonic count (raised until
+    the amplitudes settle), each seeded by an equivalent-linearisation cycle, with its
+    stability (Hill's method, or the torus's invariant-curve multipliers). The default for
+    a model without the paper's form.
 
 Every method gives :class:`LimitCycle` objects with the same fields, in the model's
 units: speed and frequency (rad/s, or omega~ and a~ in the paper's scaled units), the
@@ -36,10 +39,10 @@ from ..model.ground import GroundModel, as_model, model_speeds
 from ..status import Status
 
 __all__ = ["LimitCycle", "LimitCycles", "limit_cycles", "METHODS", "methods_for",
-           "polynomial_mode"]
+           "polynomial_mode", "from_harmonic"]
 
 #: the methods, in the order ``"auto"`` prefers them
-METHODS = ("polynomial", "el")
+METHODS = ("polynomial", "hb", "el")
 
 
 @dataclass(frozen=True)
@@ -176,7 +179,7 @@ def methods_for(model) -> tuple:
     if paper is not None and paper.is_isotropic and paper.n_blades >= 3:
         out.append("polynomial")
     if g.elements:
-        out.append("el")
+        out += ["hb", "el"]
     return tuple(out)
 
 
@@ -191,11 +194,11 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
         Rotor speed(s) in the model's unit (rad/s; omega~ for the paper's scaled units).
     rpm : float or array_like, optional
         Instead of ``speed``, for a model in SI units.
-    method : {"auto", "polynomial", "el"}
+    method : {"auto", "polynomial", "hb", "el"}
         ``"auto"``: the paper's polynomial enumeration where the model has the paper's
-        form, else equivalent linearisation (module docstring).
+        form, else harmonic balance (module docstring).
     **options
-        Passed to the method (``n_scan`` for ``"el"``).
+        Passed to the method (``n_scan`` for ``"el"``; ``harmonics``, ``tol`` for ``"hb"``).
 
     Returns
     -------
@@ -218,6 +221,8 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
                          f"blades, one gear damper in x); use one of {', '.join(available)}")
     if method == "polynomial":
         return _polynomial(g, speeds)
+    if method == "hb":
+        return _harmonic(g, speeds, **options)
     return _equivalent(g, speeds, **options)
 
 
@@ -298,6 +303,35 @@ def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
                  "scale": float(c.scale), "status": c.status.code,
                  "coefficients": [{"element": lab, "stiffness": k, "damping": d}
                                   for lab, k, d in c.coefficients]})
+
+
+# -- harmonic balance ------------------------------------------------------------------------
+def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
+    from .harmonic import harmonic_cycles
+
+    cycles, messages, ok = [], [], True
+    for w in speeds:
+        res = harmonic_cycles(g, float(w), **options)
+        cycles += [from_harmonic(c, float(w)) for c in res.cycles]
+        messages += [f"at {float(w):.6g}: {c.message}" for c in res.failed] + \
+            list(res.messages)
+        ok = ok and res.success
+    return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="hb",
+                       messages=tuple(messages),
+                       status=Status.SUCCESS if ok else Status.FAILED)
+
+
+def from_harmonic(c, speed: float) -> LimitCycle:
+    """A :class:`~groundres.nonlinear.harmonic_results.HarmonicCycle` as a LimitCycle."""
+    return LimitCycle(
+        speed=speed, frequency=float(c.frequency), amplitudes=dict(c.body_amplitudes),
+        hub_amplitudes=tuple(float(v) for v in c.hub_amplitudes),
+        lag_amplitudes=np.asarray(c.lag_amplitudes, dtype=float), stable=bool(c.stable),
+        method="hb", quasi_periodic=bool(c.quasi_periodic),
+        details={"harmonics": list(c.harmonics), "harmonics_converged": c.harmonics_converged,
+                 "harmonic_change": _float(c.harmonic_change),
+                 "max_multiplier": _float(c.max_multiplier), "route": c.route,
+                 "residual": _float(c.residual), "status": c.status.code})
 
 
 def _float(v):

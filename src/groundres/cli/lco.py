@@ -35,9 +35,14 @@ def register(sub) -> None:
     p = sub.add_parser("lco", help="every limit cycle and its stability")
     add_model_options(p)
     add_speed_options(p, help_extra="; default: the model's range")
-    p.add_argument("--method", default="auto", choices=("auto", "polynomial", "el"),
+    p.add_argument("--method", default="auto", choices=("auto", "polynomial", "hb", "el"),
                    help="auto (default: the paper's polynomial where the model has the "
-                        "paper's form, else equivalent linearisation), polynomial, el")
+                        "paper's form, else harmonic balance), polynomial, hb (harmonic "
+                        "balance of the exact equations), el (equivalent linearisation)")
+    p.add_argument("--harmonics", metavar="N",
+                   help="harmonic balance: the harmonic count, an odd integer in [1, 41] (on "
+                        "a torus N in the self-excited angle and N - 2 in the azimuth); "
+                        "default: raised until the amplitudes change by less than 1e-3")
     p.add_argument("--plot", metavar="FILE.png",
                    help="write amplitude and frequency of every cycle against speed to this PNG")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -73,9 +78,10 @@ def run(args) -> int:
     slow = method != "polynomial"
     speeds = speeds_from_args(args, model, default_count=_SLOW_DEFAULT if slow else 200,
                               max_count=_SLOW_MAX if slow else None)
+    options = _harmonic_options(args, model, method)
     check_plot_path(args.plot)
     start = time.perf_counter()
-    result = _solve(model, speeds, method)
+    result = _solve(model, speeds, method, options)
     out = {"command": "lco", "model": model_summary(model), "method": result.method,
            "units": units.block()}
     out |= units.speed_keys(speeds, key="speeds")
@@ -95,7 +101,24 @@ def run(args) -> int:
     return exit_status(result.success, result.message, "lco")
 
 
-def _solve(model, speeds, method):
+def _harmonic_options(args, model, method) -> dict:
+    if args.harmonics is None:
+        return {}
+    from ..nonlinear.harmonic_model import TORUS, harmonic_route
+    from ._model import int_option
+
+    if method != "hb":
+        raise ModelError(f"--harmonics is for harmonic balance (--method hb); the method "
+                         f"here is {method}")
+    n = int_option("harmonics", args.harmonics, 1, 41)
+    if n % 2 == 0:
+        raise ModelError(f"--harmonics must be odd (the laws are odd: even harmonics vanish), "
+                         f"got {n}")
+    torus = harmonic_route(model) == TORUS
+    return {"harmonics": (n, max(n - 2, 1)) if torus else (n,), "tol": None}
+
+
+def _solve(model, speeds, method, options):
     """Every cycle at every speed: at once by the fast path, speed by speed (with a progress
     line on a terminal) by a method that costs seconds a speed."""
     from ..nonlinear.limit_cycles import LimitCycles, limit_cycles
@@ -103,11 +126,11 @@ def _solve(model, speeds, method):
     from ._output import Progress
 
     if method == "polynomial" or speeds.size == 1:
-        return limit_cycles(model, speeds, method=method)
+        return limit_cycles(model, speeds, method=method, **options)
     cycles, messages, ok = [], [], True
     with Progress("lco", speeds.size) as bar:
         for w in speeds:
-            one = limit_cycles(model, float(w), method=method)
+            one = limit_cycles(model, float(w), method=method, **options)
             cycles += list(one.cycles)
             messages += list(one.messages)
             ok = ok and one.success

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..status import Status
-from ..model.helicopter import Helicopter
+from ..io.helicopter import Helicopter
 from ..model.paper_form import PaperForm
 from .equations import blades_params, mbc_params
 from ..numerics.integrate import output_grid, storable_end

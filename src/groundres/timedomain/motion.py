@@ -149,7 +149,7 @@ def ground_initial_state(model: GroundModel, init) -> tuple[np.ndarray, dict]:
         if base not in allowed:
             raise ModelError(f"init: unknown coordinate {key!r}; allowed: "
                              f"{', '.join(allowed)} (and NAME_dot for a rate)")
-        v = check_real(f"init {key}", value, -1e3, 1e3)
+        v = check_real(f"init {key}", value, -1e6, 1e6)
         if base in names:
             j = names.index(base)
         else:

@@ -1,28 +1,31 @@
 """``groundres reliability``: the probability of ground resonance with uncertain parameters.
 
     groundres reliability --model heli.toml --samples 4096 [--method qmc|mc] [--seed S] \\
-        [--rpm LO:HI[:N]] [--confidence 0.95] [--interval wilson] [--sobol N] \\
+        [--rpm|--rad-s|--omega LO:HI[:N]] [--confidence 0.95] [--interval wilson] [--sobol N] \\
         [--disturbance D --bound B [--coordinate x]] \\
         [--dask [--workers N]] [--out FILE.nc [--overwrite]] [--json]
 
 The model file's ``[uncertainty]`` table names the uncertain parameters and the
 lag-damper failure probability (:mod:`groundres.studies.uncertainty`,
 docs/reliability.md). Speeds default to the file's range, 36 speeds (9 with
-``--disturbance``; ``--rpm`` for a helicopter, ``--omega`` for a nondimensional
-file); the samples, method and seed default to the table's (else 1024 samples,
-qmc, seed 0). ``--disturbance D --bound B`` also estimates, by equivalent
-linearisation, the probability that a disturbance of amplitude D of the fuselage
-coordinate ends on a limit cycle above B (or grows without one): metres (degrees
-for roll and pitch) for a helicopter, the paper's scaled x~ for a nondimensional
-file; about 0.4 s per sample and speed. With ``--out`` the run is resumable: the
-same command after an interruption computes only the missing chunks; the chunks
-stay in ``FILE.nc.parts`` after the run (the same command again computes
-nothing). ``--json`` prints one object: ``rpm``, ``probability_unstable``,
-``confidence_interval`` (``lower``, ``upper``), ``convergence`` (``n``,
-``estimate``, ``low``, ``high``) and ``convergence_per_speed``, ``samples``,
-``method``, ``sobol`` (per parameter ``first`` and ``total`` order),
-``limit_cycle`` (``probability``, ``confidence_interval``, ``disturbance``,
-``bound``, ``unit``), ``status`` and more.
+``--disturbance``), in the unit typed (``--rpm``, ``--rad-s`` for a model in SI
+units, ``--omega`` for any); the samples, method and seed default to the table's
+(else 1024 samples, qmc, seed 0). ``--disturbance D --bound B`` also estimates the
+probability that a disturbance of amplitude D of the fuselage coordinate ends on a
+limit cycle above B (or grows without one), from each sample's limit cycles (the
+paper's polynomial where the model has the paper's form, milliseconds; else
+equivalent linearisation, about 0.4 s per sample and speed): metres (degrees for
+roll and pitch) for a helicopter, the paper's scaled x~ for a nondimensional file.
+With ``--out`` the run is resumable: the same command after an interruption
+computes only the missing chunks; the chunks stay in ``FILE.nc.parts`` after the
+run (the same command again computes nothing). ``--json`` prints one object:
+``command``, ``model``, ``method`` (the sampling), ``units``, ``speeds`` (the unit
+typed) with ``speeds_omega`` (and ``speeds_rpm``, ``speeds_rad_s`` for an SI model),
+``probability_unstable``, ``confidence_interval`` (``lower``, ``upper``),
+``convergence`` (``n``, ``estimate``, ``low``, ``high``) and
+``convergence_per_speed``, ``samples``, ``sobol`` (per parameter ``first`` and
+``total`` order), ``limit_cycle`` (``probability``, ``confidence_interval``,
+``disturbance``, ``bound``, ``unit``, ``method``), ``status`` and more.
 """
 
 from __future__ import annotations
@@ -33,9 +36,10 @@ import sys
 import numpy as np
 
 from ..errors import ModelError
+from ..io.units import Units, model_summary
 from ._model import int_option, parse_float
 from ._output import check_out_path, emit_json
-from ._speeds import parse_range
+from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run"]
 
@@ -55,11 +59,8 @@ def register(sub) -> None:
                                                            "Carlo (mc) (default: the file's, "
                                                            "else qmc)")
     p.add_argument("--seed", metavar="S", help="integer seed >= 0 (default: the file's, else 0)")
-    p.add_argument("--rpm", metavar="LO:HI[:N]", help="rotor speeds, rpm > 0 (a helicopter; "
-                                                      "default: the file's [speeds], 36 "
-                                                      "speeds, 9 with --disturbance)")
-    p.add_argument("--omega", metavar="LO:HI[:N]", help="speeds omega~ > 0 (a nondimensional "
-                                                        "file; default: as --rpm)")
+    add_speed_options(p, help_extra="; default: the file's [speeds], 36 speeds, 9 with "
+                                    "--disturbance")
     p.add_argument("--confidence", metavar="C", default="0.95",
                    help="confidence level of the intervals, in (0, 1) (default 0.95)")
     p.add_argument("--interval", choices=("wilson", "clopper-pearson"), default="wilson",
@@ -91,22 +92,6 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def _speeds(args, example, count):
-    from ..model.units import rpm_to_rad_s
-
-    if example.helicopter is not None:
-        if args.omega is not None:
-            raise ModelError("--omega is for a nondimensional file; give --rpm for a "
-                             "helicopter")
-        text = args.rpm or "{!r}:{!r}".format(*example.rpm_range)
-        return np.asarray(rpm_to_rad_s(parse_range(text, default_count=count, name="rpm")))
-    if args.rpm is not None:
-        raise ModelError("--rpm needs a helicopter file; this one is nondimensional: "
-                         "give --omega")
-    text = args.omega or "{!r}:{!r}".format(*example.omega_range)
-    return parse_range(text, default_count=count, name="omega")
-
-
 def _sobol(text) -> int:
     try:
         value = int(text)
@@ -118,7 +103,7 @@ def _sobol(text) -> int:
     return value
 
 
-def _limit_cycle(args, example):
+def _limit_cycle(args, model):
     """The :class:`LimitCycleBound` of ``--disturbance``/``--bound`` (None without them)."""
     from ..studies.cycle_risk import LimitCycleBound
 
@@ -133,10 +118,10 @@ def _limit_cycle(args, example):
         raise ModelError(f"--{given[0]} needs --{other} (both amplitudes of the limit-cycle "
                          f"question)")
     coordinate = args.coordinate or "x"
-    names = list(example.ground.fuselage.names)
+    names = list(model.fuselage.names)
     if coordinate not in names:
         raise ModelError(f"--coordinate must be one of {names}, got {coordinate!r}")
-    unit = _unit(example, coordinate)
+    unit = _unit(model, coordinate)
     values = []
     for option in ("disturbance", "bound"):
         value = parse_float(f"--{option}", getattr(args, option))
@@ -146,8 +131,8 @@ def _limit_cycle(args, example):
     return LimitCycleBound(*values, coordinate=coordinate)
 
 
-def _unit(example, coordinate) -> str:
-    if example.helicopter is None:
+def _unit(model, coordinate) -> str:
+    if model.units != "SI":
         return "x~"
     return "deg" if coordinate in ("roll", "pitch") else "m"
 
@@ -160,11 +145,12 @@ def run(args) -> int:
     from ..studies.uncertainty import read_uncertainty
 
     check_out_path("--out", args.out, (".nc",))
-    example = load_model(args.model)
-    uncertainty = read_uncertainty(args.model, example)
-    limit_cycle = _limit_cycle(args, example)
-    speeds = _speeds(args, example, _DEFAULT_SPEEDS if limit_cycle is None
-                     else _DEFAULT_SPEEDS_LC)
+    model = load_model(args.model)
+    uncertainty = read_uncertainty(args.model, model)
+    limit_cycle = _limit_cycle(args, model)
+    units = Units(model, typed_unit(args, model))
+    speeds = speeds_from_args(args, model, default_count=_DEFAULT_SPEEDS if limit_cycle is None
+                              else _DEFAULT_SPEEDS_LC)
     samples = int_option("samples", args.samples, 1)
     seed = int_option("seed", args.seed, 0)
     seed = seed if seed is not None else (uncertainty.seed if uncertainty.seed is not None
@@ -183,29 +169,33 @@ def run(args) -> int:
             from ..studies.cluster import dask_client
 
             with dask_client(None, workers) as client:
-                result = reliability(example, uncertainty, speeds, client=client, **options)
+                result = reliability(model, uncertainty, speeds, client=client, **options)
         else:
-            result = reliability(example, uncertainty, speeds, **options)
+            result = reliability(model, uncertainty, speeds, **options)
     if result.store_message:
         print(f"groundres reliability: warning: {result.store_message}", file=sys.stderr)
     if args.json:
-        emit_json(_json(result, example))
+        emit_json(_json(result, model, units))
     else:
-        _summary(result, example)
+        _summary(result, model, units)
     return 0 if result.success else 3
 
 
-def _json(result, example) -> dict:
-    out = result.to_dict()
+def _json(result, model, units) -> dict:
+    out = {"command": "reliability", "model": model_summary(model), "method": result.method,
+           "units": units.block()} | units.speed_keys(result.speeds, key="speeds")
+    out |= {k: v for k, v in result.to_dict().items() if k != "speeds"}
     lc = out["limit_cycle"]
-    if lc is not None and _unit(example, lc["coordinate"]) == "deg":
-        lc |= {"disturbance_deg": math.degrees(lc["disturbance"]),
-               "bound_deg": math.degrees(lc["bound"])}
+    if lc is not None:
+        lc.pop("speed")
+        if _unit(model, lc["coordinate"]) == "deg":
+            lc |= {"disturbance_deg": math.degrees(lc["disturbance"]),
+                   "bound_deg": math.degrees(lc["bound"])}
     return out
 
 
-def _summary(result, example) -> None:
-    unit, show = ("rpm", result.rpm) if result.rpm is not None else ("omega~", result.speeds)
+def _summary(result, model, units) -> None:
+    unit, show = units.speed_unit, units.speed(result.speeds)
     any_ = result.anywhere
     level = f"{100 * result.confidence:g}% {result.interval}"
     print(f"groundres reliability: {result.n} samples ({result.method}), {show.size} speeds, "
@@ -220,12 +210,12 @@ def _summary(result, example) -> None:
                (f"unstable at {unit} {show[k]:.4g}", result.convergence_per_speed.column(k))]
     if lc is not None:
         j = int(np.nanargmax(np.nan_to_num(lc.probability, nan=-1.0)))
-        u = _unit(example, lc.coordinate)
+        u = _unit(model, lc.coordinate)
         scale = math.degrees if u == "deg" else float
         print(f"P(disturbance {scale(lc.disturbance):.4g} {u} in {lc.coordinate} ends on a "
               f"limit cycle above {scale(lc.bound):.4g} {u}), largest = "
               f"{lc.probability[j]:.4g}  [{lc.lower[j]:.4g}, {lc.upper[j]:.4g}] at {unit} "
-              f"{show[j]:.6g} (equivalent linearisation)")
+              f"{show[j]:.6g} (limit cycles by {lc.method})")
         columns.append((f"limit cycle at {unit} {show[j]:.4g}", lc.convergence.column(j)))
     if result.sobol is not None and result.sobol.success:
         print("Sobol' indices of the peak growth rate (first, total):")

@@ -4,7 +4,13 @@
         --grid nb=0.02:0.2:10 --grid n0=0.01,0.05 --out results.nc [--dask] \\
         [--scheduler tcp://HOST:PORT] [--workers N]
 
-Rerunning the same command after an interruption computes only what is missing;
+``--grid`` names are the model's parameters (a helicopter's numeric fields without
+units, the paper's groups, ``damper.<parameter>``); the speeds (``--omega``, ``--rpm``,
+``--rad-s``) reach the sweep in the model's unit, and the file holds the model's units
+whatever unit was typed. With ``--json`` one object: ``command``, ``model``,
+``analysis``, ``method``, ``units``, ``speeds`` (the unit typed) with
+``speeds_omega`` (and ``speeds_rpm``, ``speeds_rad_s`` for an SI model), ``dims``,
+``shape``, ``counts`` (points per status name) and the run's numbers. Rerunning the same command after an interruption computes only what is missing;
 stored chunks that are missing, damaged or without a checksum are computed again
 (one line on stderr says how many). ``--overwrite`` recomputes everything, also
 a sweep whose ``OUT.parts`` folder was deleted. Exit status 3 (one line on stderr)
@@ -22,11 +28,13 @@ import threading
 
 import numpy as np
 
-from ..validation import check_int
 from ..errors import ModelError
+from ..io.units import Units, model_summary
+from ..status import Status
+from ..validation import check_int
 from ._model import add_source_options, int_option, parse_float, source_model
 from ._output import check_out_path, emit_json
-from ._speeds import add_speed_options
+from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run", "parse_grid"]
 
@@ -63,15 +71,15 @@ def register(sub) -> None:
     p = sub.add_parser("sweep", help="sweep model parameters and rotor speed to netCDF")
     add_source_options(p)
     p.add_argument("--analysis", required=True, metavar="NAME",
-                   help="linear (any model), lco, junction, simulation (the paper's form), "
-                        "equivalent (equivalent-linearisation limit cycles) or motion "
-                        "(simulated steady state; both any model)")
+                   help="linear (the critical root), lco (every limit cycle), simulation "
+                        "(the simulated steady state), junction (the branch junction: the "
+                        "paper's form only)")
     add_speed_options(p, help_extra="; default: the model's range, 200 speeds")
     p.add_argument("--grid", action="append", metavar="NAME=VALUES",
                    help="a swept model parameter as lo:hi:count (count in [2, 100000]) or "
                         "v1,v2,...; repeatable (the points are the product of the grids). "
-                        "NAME: a nondimensional model's epsilon, nu0, n0, nb, pb0, kappa, "
-                        "n_blades, damper.<parameter>; a helicopter file's numeric keys "
+                        "NAME: a model parameter: the paper's epsilon, nu0, n0, nb, pb0, "
+                        "kappa, n_blades, damper.<parameter>; a helicopter's numeric fields "
                         "without units (gear_stiffness, lag_damper, ...); a wrong name lists "
                         "them")
     p.add_argument("--out", required=True, metavar="FILE.nc",
@@ -124,18 +132,21 @@ def _quiet_on_signals():
 
 
 def run(args) -> int:
-    from ..studies.spec import make_spec
-    from ..studies.run import run_sweep
-
     from ..studies.analyses import get_analysis
+    from ..studies.run import run_sweep
+    from ..studies.spec import make_spec
 
     check_out_path("--out", args.out, (".nc",))
-    example = source_model(args)
-    if not get_analysis(args.analysis).uses_omega and (args.omega or args.rpm or args.rad_s):
+    model = source_model(args)
+    analysis = get_analysis(args.analysis)
+    units = Units(model, typed_unit(args, model))
+    speeds = None
+    if analysis.uses_speed:
+        speeds = speeds_from_args(args, model)
+    elif args.omega or args.rpm or args.rad_s:
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "
                          f"drop --omega/--rpm/--rad-s (sweep it with --grid)")
-    spec = make_spec(example, args.analysis, example_omega_tilde(args, example),
-                     parse_grid(args.grid))
+    spec = make_spec(model, args.analysis, speeds, parse_grid(args.grid))
     chunk_size = int_option("chunk-size", args.chunk_size, 1)
     workers = int_option("workers", args.workers, 1)
     if args.scheduler and workers is not None:
@@ -149,15 +160,19 @@ def run(args) -> int:
         result = run_sweep(spec, args.out, **options)
     if result.message:
         print(f"groundres sweep: warning: {result.message}", file=sys.stderr)
-    summary = result.to_dict() | {"analysis": spec.analysis, "shape": list(spec.shape),
-                                  "dims": list(result.dataset["status"].dims)}
     if args.json:
-        emit_json(summary)
+        out = {"command": "sweep", "model": model_summary(model), "analysis": spec.analysis,
+               "method": analysis.method(model), "units": units.block()}
+        if speeds is not None:
+            out |= units.speed_keys(speeds, key="speeds")
+        emit_json(out | {"dims": list(result.dataset["status"].dims),
+                         "shape": list(spec.shape)} | result.to_dict())
     else:
-        missing = int((result.dataset["status"] == -1).sum())
-        print(f"{args.out}: {summary['n_points']} points, {result.computed_chunks} chunks "
-              f"computed, {result.skipped_chunks} already done, {result.failed_points} failed"
-              + (f", {missing} not computed (rerun the command to complete)" if missing else ""))
+        missing = result.counts.get("interrupted", 0)
+        print(f"{args.out}: {spec.n_points} points, {result.computed_chunks} chunks "
+              f"computed, {result.skipped_chunks} already done, {result.failed_points} without "
+              f"success" + (f", {missing} not computed (rerun the command to complete)"
+                            if missing else ""))
     return _failures(result)
 
 
@@ -167,16 +182,15 @@ def _failures(result) -> int:
     The sweep is complete and stored either way: each point's status and message are
     in the output.
     """
-    bad = result.failed_points + result.unsuccessful_points
-    if not bad:
+    if not result.failed_points:
         return 0
     ds = result.dataset
-    status = ds["status"].values.ravel()
-    first = ""
-    if "message" in ds:
-        messages = ds["message"].values.ravel()
-        first = next((str(m) for m, s in zip(messages, status) if s in (1, 2) and str(m)), "")
-    print(f"groundres sweep: {result.failed_points} points failed and "
-          f"{result.unsuccessful_points} did not succeed (status and message stored per "
-          f"point)" + (f"; first: {first[:160]}" if first else ""), file=sys.stderr)
+    first = next((f"{s.code}: {m}" for s, m in zip(ds["status"].values.ravel(),
+                                                   ds["message"].values.ravel())
+                  if not s.success and s.code != "interrupted"), "")
+    counts = ", ".join(f"{n} {code}" for code, n in result.counts.items()
+                       if code not in ("success", "interrupted")
+                       and not Status.from_code(code).success)
+    print(f"groundres sweep: {result.failed_points} points without success ({counts}; status "
+          f"and message stored per point); first: {first[:160]}", file=sys.stderr)
     return 3

@@ -1,39 +1,40 @@
-"""The analyses a sweep can run: ``point(model, omega) -> dict`` by name.
+"""The analyses a sweep can run, one per question: ``point(model, speed) -> dict`` by name.
 
-Each :class:`Analysis` wraps one engine of the package as a function of one
-sweep point and declares the variables it returns, so the sweep can lay out
-its labelled arrays before anything runs:
+Each :class:`Analysis` wraps one function of the package as a function of one sweep
+point (a model and a rotor speed in the model's unit) and declares the variables it
+returns, so the sweep can lay out its labelled arrays before anything runs; the
+values are in the model's units (:data:`UNITS`: SI, or the paper's scaled units):
 
 ``linear``
-    Multiblade eigenvalues, Eqs. (7)-(9): the critical (largest real part)
-    eigenvalue's growth rate, frequency and damping ratio.
+    The critical (largest real part) root of the linear equations: multiblade
+    eigenvalues (:func:`groundres.linear.modes.modal_response`, Eqs. 7-9 in general)
+    with its frequency, damping ratio and mode; Floquet exponents for dissimilar or
+    two blades (:func:`groundres.linear.bands.growth_rate`).
 ``lco``
-    Every describing-function limit cycle, Eqs. (22), (23), (27)
-    (:func:`groundres.nonlinear.polynomial.polynomial_cycles`), along a ``solution`` dimension.
+    Every limit cycle (:func:`groundres.nonlinear.limit_cycles.limit_cycles`, the
+    method chosen from the model: the paper's polynomial enumeration, Eqs. 22-28,
+    vectorised over the speeds, or equivalent linearisation), along a ``solution``
+    dimension.
 ``junction``
-    The branch-junction blade damping (``groundres.nonlinear.junction``); independent of
-    the rotor speed, so it has no ``omega`` dimension.
+    The branch-junction blade damping (:func:`groundres.nonlinear.junction.branch_junction`,
+    Figs. 12-13): the paper's form only; no speed dimension.
 ``simulation``
-    Steady state of the nonlinear equations (21)-(23) by time integration
-    (:func:`groundres.timedomain.simulate.simulate`), next to the describing function's
-    prediction.
-``equivalent``
-    Any model with nonlinear elements: every equivalent-linearisation limit
-    cycle (:func:`groundres.nonlinear.equivalent.equivalent_cycles`), with the
-    hub's x and y amplitudes and the largest blade lag amplitude.
-``motion``
-    Any model: the steady state of the individual-blade (or multiblade)
-    equations by time integration (:func:`groundres.timedomain.motion.simulate_ground`)
-    and its classification.
+    The steady state by time integration (``groundres.timedomain.simulate.simulate``)
+    and its class as the point's status (``periodic``, ``quasi_periodic``,
+    ``decayed``, ``diverged``, ``not_settled``), started on the largest stable limit
+    cycle where the paper's enumeration finds one at once (Fig. A1), else from the
+    simulation's default disturbance.
 
-The first four need the paper's form of the model (``paper_only``); the last
-two take any model, in its own units (SI: m, rad, rad/s).
-
+A point's ``"status"`` (a :class:`~groundres.status.Status`, stored by name) and
+``"message"`` report a solver that ran but did not succeed; an exception marks the
+point ``"failed"`` with its reason.
 """
 
 from __future__ import annotations
 
 import importlib
+import inspect
+import math
 from dataclasses import dataclass
 from typing import Callable
 
@@ -41,13 +42,19 @@ import numpy as np
 
 from ..errors import ModelError
 from ..linear.modes import MODE_VOCABULARY
+from ..status import Status
 
-__all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis"]
+__all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis", "UNITS"]
+
+#: units of a variable by kind: (a model in SI units, one in the paper's scaled units)
+UNITS = {"speed": ("rad/s", "omega~"), "length": ("m", "x~"), "rate": ("1/s", "1/tau"),
+         "rad": ("rad", "rad"), "1": ("1", "1")}
 
 
 @dataclass(frozen=True)
 class Variable:
-    """One output of an analysis: netCDF dtype, fill value, units, meaning."""
+    """One output of an analysis: netCDF dtype, fill value, unit kind (:data:`UNITS`),
+    meaning."""
 
     name: str
     dtype: str
@@ -56,278 +63,279 @@ class Variable:
     long_name: str
     per_solution: bool = False
 
+    def unit(self, model_units: str) -> str:
+        """The unit for a model in ``"SI"`` or ``"scaled"`` units."""
+        return UNITS[self.units][model_units != "SI"]
+
 
 @dataclass(frozen=True)
 class Analysis:
-    """A sweep analysis: ``point(model, omega)`` returns ``{variable: value}``.
+    """A sweep analysis: ``point(model, speed)`` returns ``{variable: value}``.
 
     Per-solution variables are returned as sequences (at most ``n_solutions``
-    long, ascending amplitude); the others as scalars. An optional
-    ``"success"`` (bool) and ``"message"`` (str) report a solver that ran but
-    did not succeed; an exception marks the point failed with its reason.
-    ``cost`` is a rough time per point (seconds, measured on a 2-core machine)
-    used to size the chunks without a timing run. ``batch_function``, if set,
-    names ``batch(model, omegas) -> list of dict``, the same results for many
-    speeds of one model at once (vectorised). ``paper_only``: the analysis needs the
-    paper's form of the model (x-only fuselage, identical blades) at every point; a
-    sweep of another model is refused before it starts.
+    long, ascending amplitude); the others as scalars; an optional ``"status"``
+    (:class:`~groundres.status.Status`) and ``"message"``. ``batch_function``, if set,
+    names ``batch(model, speeds) -> list of dict``, the same results for many speeds of
+    one model at once. ``check_function`` names ``check(model)``, which raises
+    ModelError (one sentence why) when the analysis does not apply to ``model``: a
+    sweep is refused before it starts. ``method_function`` names ``method(model)``,
+    the method the analysis uses on ``model``; ``cost`` is a rough time per point
+    (seconds on a 2-core machine), a number or one per method, used to size the
+    chunks without a timing run.
     """
 
     name: str
     variables: tuple[Variable, ...]
     module: str
     function: str
-    uses_omega: bool = True
+    uses_speed: bool = True
     n_solutions: int = 0
     doc: str = ""
-    cost: float = 1e-3
+    cost: float | dict = 1e-3
     batch_function: str | None = None
-    paper_only: bool = False
+    check_function: str | None = None
+    method_function: str | None = None
+
+    def _get(self, name: str | None) -> Callable | None:
+        """A function of the analysis's module (imported on use: a spec pickles to Dask)."""
+        return None if name is None else getattr(importlib.import_module(self.module), name)
 
     @property
     def point(self) -> Callable:
-        """The point function (imported on use, so a spec pickles to Dask workers)."""
-        return getattr(importlib.import_module(self.module), self.function)
+        return self._get(self.function)
 
     @property
     def batch(self) -> Callable | None:
-        """The vectorised point function, or None."""
-        if self.batch_function is None:
-            return None
-        return getattr(importlib.import_module(self.module), self.batch_function)
+        return self._get(self.batch_function)
+
+    def check(self, model) -> None:
+        if self.check_function is not None:
+            self._get(self.check_function)(model)
+
+    def method(self, model) -> str | None:
+        return None if self.method_function is None else self._get(self.method_function)(model)
+
+    def cost_for(self, model) -> float:
+        return self.cost[self.method(model)] if isinstance(self.cost, dict) else self.cost
 
 
+# -- linear ------------------------------------------------------------------------
 
-# -- point functions -----------------------------------------------------------
+def linear_method(model) -> str:
+    from ..linear.bands import method_for
 
-def linear_point(model, omega: float) -> dict:
-    """Critical root of the general model at omega~ ``omega`` (multiblade or Floquet).
+    return method_for(model)
 
-    Multiblade (identical blades, n >= 3): the root of largest real part, its
-    frequency and damping ratio and its mode, an index into
-    :data:`groundres.linear.modes.MODE_VOCABULARY`. Floquet (dissimilar or two
-    blades): the largest exponent real part; frequency and mode undefined (NaN, -1).
-    Growth rate and frequency in the general model's unit (1/s for SI).
-    """
-    from ..linear.floquet import floquet_max_real
-    from ..linear.modes import MODE_VOCABULARY, modal_response
 
-    ground = model.ground
-    w = float(model.ground_speed(omega))
-    if not ground.has_multiblade_form:
-        g = floquet_max_real(ground, w)
-        return {"growth_rate": g, "frequency": np.nan, "damping_ratio": np.nan,
-                "unstable": int(g > 0), "critical_mode": -1}
-    resp = modal_response(ground, [w])
-    crit = complex(resp.critical[0])
-    label = resp.critical_label[0]
-    mag = abs(crit)
-    return {"growth_rate": crit.real, "frequency": abs(crit.imag),
-            "damping_ratio": -crit.real / mag if mag > 0 else np.nan,
-            "unstable": int(crit.real > 0),
+def linear_point(model, speed: float) -> dict:
+    """The critical root at ``speed`` (module docstring); growth rate and frequency in the
+    model's unit (1/s, rad/s for SI). Floquet: the largest exponent's real part only
+    (frequency, damping ratio and mode undefined: NaN, -1)."""
+    from ..linear.bands import growth_rate
+    from ..linear.modes import modal_response
+
+    if linear_method(model) == "floquet":
+        g = growth_rate(model, speed)
+        return {"growth_rate": g, "unstable": int(g > 0)}
+    resp = modal_response(model, [speed])
+    root, label = complex(resp.critical[0]), resp.critical_label[0]
+    mag = abs(root)
+    return {"growth_rate": root.real, "frequency": abs(root.imag),
+            "damping_ratio": -root.real / mag if mag > 0 else np.nan,
+            "unstable": int(root.real > 0),
             "critical_mode": MODE_VOCABULARY.index(label) if label in MODE_VOCABULARY else -1}
 
 
-def lco_point(model, omega: float) -> dict:
-    """Every describing-function limit cycle at ``omega`` (:func:`lco.polynomial_cycles`)."""
-    return lco_batch(model, np.array([float(omega)]))[0]
+# -- limit cycles --------------------------------------------------------------------
+
+def lco_check(model) -> None:
+    if not model.elements:
+        raise ModelError(f"the lco analysis needs a nonlinear element; {model.name!r} is "
+                         f"linear (no limit cycle to find)")
 
 
-def lco_batch(model, omegas) -> list[dict]:
-    """:func:`lco_point` at many speeds of one model (:func:`lco.polynomial_response`, vectorised).
+def lco_method(model) -> str:
+    from ..nonlinear.limit_cycles import methods_for
 
-    A speed where the solutions could not be isolated is marked unsuccessful
-    with the engine's message (its cycles are still stored).
-    """
-    from ..nonlinear.polynomial import polynomial_response
-
-    resp = polynomial_response(_paper_model(model, "the lco analysis"), omegas)
-    bounds = np.concatenate([[0], np.cumsum(resp.count)])   # entries sorted by speed
-    out = []
-    for i, w in enumerate(resp.speeds):
-        k = slice(bounds[i], bounds[i + 1])
-        tag = f"omega = {w:.17g}:"
-        msg = "; ".join(m for m in resp.messages if m.startswith(tag))
-        out.append({"n_solutions": int(resp.count[i]),
-                    "frequency": resp.frequency[k].tolist(),
-                    "amplitude": resp.amplitude[k].tolist(),
-                    "stable": resp.stable[k].astype(int).tolist(),
-                    "growth_slope": resp.growth_slope[k].tolist(),
-                    "success": not msg, "message": msg})
-    return out
+    return methods_for(model)[0]
 
 
-def junction_point(model, omega: float) -> dict:
-    """Junction blade damping of the LCO branches (:func:`junction.branch_junction`).
+def lco_point(model, speed: float) -> dict:
+    """Every limit cycle at ``speed`` (:func:`lco_batch` of one speed)."""
+    return lco_batch(model, [speed])[0]
 
-    Independent of ``omega`` (and of n0~); the model's nb is ignored.
-    """
+
+def lco_batch(model, speeds) -> list[dict]:
+    """Every limit cycle at each of ``speeds`` (one call of ``limit_cycles``: the paper's
+    enumeration is vectorised). Its status is that of the whole call, so where it is not
+    a success (or a speed repeats) the speeds are redone one by one to tell which."""
+    from ..nonlinear.limit_cycles import limit_cycles
+
+    speeds = np.asarray(speeds, dtype=float)
+    res = limit_cycles(model, speeds)
+    if speeds.size > 1 and (not res.success or np.unique(speeds).size != speeds.size):
+        raise ArithmeticError("the batch's status is not one speed's")
+    at = {float(w): [] for w in speeds}
+    for c in res.cycles:
+        at[c.speed].append(c)
+    return [{"n_solutions": len(cyc), "frequency": [c.frequency for c in cyc],
+             "amplitude": [c.amplitude for c in cyc],
+             "hub_amplitude_x": [c.hub_amplitudes[0] for c in cyc],
+             "hub_amplitude_y": [c.hub_amplitudes[1] for c in cyc],
+             "lag_amplitude": [c.lag_amplitude for c in cyc],
+             "stable": [int(c.stable) for c in cyc],
+             "growth_slope": [c.details.get("growth_slope", math.nan) for c in cyc],
+             "status": res.status, "message": "" if res.success else res.message}
+            for cyc in (at[float(w)] for w in speeds)]
+
+
+# -- the branch junction ----------------------------------------------------------------
+
+def junction_check(model):
+    """The model's paper form (identical blades), or ModelError."""
+    paper = model.paper
+    if paper is None or not paper.is_isotropic:
+        raise ModelError(f"the junction analysis needs the paper's form with identical blades "
+                         f"(fuselage in x only, one gear damper in x); {model.name!r} has "
+                         f"none: sweep it with the lco analysis instead")
+    return paper
+
+
+def junction_point(model, speed: float) -> dict:
+    """Junction blade damping of the limit-cycle branches; independent of the speed (and of
+    n0~); the model's nb is ignored. The paper's scaled numbers (nb~, omega~, a~, X~)."""
     from ..nonlinear.junction import branch_junction
 
-    res = branch_junction(_paper_model(model, "the junction analysis"))
-    out = {"nb_critical": res.nb, "omega_junction": res.omega,
-           "frequency_junction": res.frequency, "amplitude_junction": res.amplitude}
-    out.update(_success(res))
+    res = branch_junction(junction_check(model))
+    return {"nb_critical": res.nb, "omega_junction": res.omega,
+            "frequency_junction": res.frequency, "amplitude_junction": res.amplitude,
+            "status": res.status, "message": res.message}
+
+
+# -- simulation -------------------------------------------------------------------------
+
+def simulation_point(model, speed: float) -> dict:
+    """The steady state at ``speed`` by time integration (module docstring).
+
+    Half peak-to-peak amplitudes over the settled window (0 when the motion decayed),
+    the dominant frequency, the envelope exponent and the simulation's class as the
+    point's status; ``start`` 1 and the cycle's amplitude and frequency when it started
+    on a limit cycle, 0 and NaN otherwise.
+    """
+    cycle = _start_cycle(model, speed)
+    res = _simulate(model, speed, None if cycle is None else _cycle_state(model, cycle))
+    lag = np.asarray(res.lag_amplitudes, dtype=float)
+    return {"amplitude": res.amplitudes[model.fuselage.names[0]],
+            "hub_amplitude_x": res.hub_amplitudes[0], "hub_amplitude_y": res.hub_amplitudes[1],
+            "lag_amplitude": float(lag.max()) if lag.size else math.nan,
+            "frequency": res.frequency, "growth_rate": res.growth_rate,
+            "modulation": getattr(res, "modulation", math.nan), "start": int(cycle is not None),
+            "cycle_amplitude": math.nan if cycle is None else cycle.amplitude,
+            "cycle_frequency": math.nan if cycle is None else cycle.frequency,
+            "status": res.status, "message": res.message}
+
+
+def _start_cycle(model, speed):
+    """The largest stable limit cycle, where the paper's enumeration finds it at once (an
+    equivalent linearisation costs as much as the simulation), else None."""
+    from ..nonlinear.limit_cycles import limit_cycles, methods_for
+
+    if "polynomial" not in methods_for(model):
+        return None
+    stable = [c for c in limit_cycles(model, speed, method="polynomial").cycles
+              if c.stable and c.mode is not None]
+    return stable[-1] if stable else None
+
+
+def _cycle_state(model, cycle) -> dict:
+    """The cycle's state at t = 0 as a start: q = Re(mode), q' = Re(i f mode) in
+    multiblade coordinates, the blade angles by the inverse Coleman transform at azimuth
+    0 (:func:`~groundres.model.multiblade.inverse_coleman`; lag angles in degrees)."""
+    from ..model.multiblade import inverse_coleman
+
+    m, names = model.n_body, model.fuselage.names
+    q, rate = cycle.mode.real, (1j * cycle.frequency * cycle.mode).real
+    ic = inverse_coleman(model.n_blades, 0.0)
+    zeta = ic.matrix @ q[m:]
+    zeta_dot = ic.matrix @ rate[m:] + cycle.speed * ic.rate @ q[m:]
+    out = {}
+    for j, name in enumerate(names):
+        out[name], out[f"{name}_dot"] = float(q[j]), float(rate[j])
+    for k in range(model.n_blades):
+        out[f"lag{k + 1}"] = math.degrees(zeta[k])
+        out[f"lag{k + 1}_dot"] = math.degrees(zeta_dot[k])
     return out
 
 
-#: Simulation analysis: minimum integration length (nondimensional time; the
-#: steady-state detection may run up to 4 times longer) and the fuselage start
-#: x~(0) used where the describing function has no stable cycle.
+#: Least simulated time, in the paper's time unit tau = p0 t (the paper's Fig. A1 runs;
+#: the simulation goes on, up to 4 times longer, until the motion settles)
 SIMULATION_TAU = 1000.0
-SIMULATION_X0 = 1.0
 
 
-def simulation_point(model, omega: float) -> dict:
-    """Steady state of Eqs. (21)-(23) by :func:`groundres.timedomain.simulate.simulate` (Fig. A1).
+def _simulate(model, speed, init):
+    """``timedomain.simulate.simulate(model, speed, init=..., t_end=...)`` (issue 16's one
+    simulate); until that is on main, ``timedomain.motion.simulate_ground`` (the same
+    fields), for :data:`SIMULATION_TAU` in the model's time unit."""
+    from ..timedomain import simulate as simulation
 
-    Starts on the largest describing-function cycle (``lco:upper``, ``start``
-    1) when a stable one exists, else from ``x~ = SIMULATION_X0`` at rest
-    (``start`` 0), and records the settled amplitude (half peak-to-peak), its
-    first harmonic (the describing function's quantity) and frequency next to
-    the describing function's prediction. A motion still drifting at the time
-    cap, diverging or failing is recorded as unsuccessful with the reason.
-    """
-    from ..nonlinear.polynomial import polynomial_cycles
-    from ..timedomain.simulate import simulate
-
-    omega = float(omega)
-    model = _paper_model(model, "the simulation analysis")
-    cycles = polynomial_cycles(model, omega).cycles
-    stable = bool(cycles) and cycles[-1].stable
-    init = "lco:upper" if stable else f"x0={SIMULATION_X0!r}"
-    res = simulate(model, omega, tau=SIMULATION_TAU, init=init)
-    from ..status import Status
-    from ..timedomain.simulate import OUTCOMES
-
-    ok = res.success
-    return {"amplitude": res.amplitude, "harmonic1": float(res.harmonics[0]) if
-            res.status is not Status.DECAYED else 0.0, "frequency": res.frequency,
-            "growth_rate": res.growth_rate, "sim_status": OUTCOMES.index(res.status),
-            "start": int(stable),
-            "df_amplitude": cycles[-1].amplitude if stable else 0.0,
-            "df_frequency": cycles[-1].frequency if stable else np.nan,
-            "success": ok, "message": "" if ok else f"{res.status.code}: {res.message}"}
-
-
-def equivalent_point(model, omega: float) -> dict:
-    """Every equivalent-linearisation cycle of the general model at ``omega`` (any model).
-
-    Amplitudes of the hub in x and y (m for an SI model), the largest blade lag
-    amplitude (rad) and the frequency (rad/s) of each cycle, ascending in size,
-    with its stability. A speed where a cycle's status is not a success is marked
-    unsuccessful with the engine's messages.
-    """
-    from ..nonlinear.equivalent import equivalent_cycles
-
-    # a model without nonlinear elements: equivalent_cycles raises ModelError (point failed)
-    res = equivalent_cycles(model.ground, float(model.ground_speed(omega)))
-    cyc = res.cycles
-    return {"n_solutions": len(cyc), "frequency": [c.frequency for c in cyc],
-            "hub_amplitude_x": [c.hub_amplitudes[0] for c in cyc],
-            "hub_amplitude_y": [c.hub_amplitudes[1] for c in cyc],
-            "lag_amplitude": [c.lag_amplitude for c in cyc],
-            "stable": [int(c.stable) for c in cyc],
-            "success": res.success, "message": "; ".join(res.messages)}
-
-
-def motion_point(model, omega: float) -> dict:
-    """Steady state of the general model at ``omega`` by time integration (any model).
-
-    :func:`groundres.timedomain.motion.simulate_ground` from its default start:
-    the classification (``sim_status``), half peak-to-peak amplitudes of the hub
-    and the largest blade lag angle over the settled window, the dominant
-    frequency and the envelope exponent. Decayed and diverged motions are answers
-    (success); a motion still drifting at the time cap, or a failed integration,
-    is unsuccessful.
-    """
-    from ..status import Status
+    kwargs = {"t_end": SIMULATION_TAU / model.reference_frequency}
+    if init is not None:
+        kwargs["init"] = init
+    if "t_end" in inspect.signature(simulation.simulate).parameters:
+        return simulation.simulate(model, speed, **kwargs)
     from ..timedomain.motion import simulate_ground
-    from ..timedomain.simulate import OUTCOMES
 
-    res = simulate_ground(model.ground, float(model.ground_speed(omega)))
-    ok = res.success or res.status in (Status.DECAYED, Status.DIVERGED)
-    return {"sim_status": OUTCOMES.index(res.status) if res.status in OUTCOMES
-            else OUTCOMES.index(Status.FAILED),
-            "hub_amplitude_x": res.hub_amplitudes[0], "hub_amplitude_y": res.hub_amplitudes[1],
-            "lag_amplitude": res.lag_amplitude, "frequency": res.frequency,
-            "growth_rate": res.growth_rate,
-            "success": ok, "message": "" if ok else f"{res.status.code}: {res.message}"}
-
-
-def _paper_model(model, what):
-    """The paper's PaperForm of a sweep point (or the PaperForm itself)."""
-    return model.require_rotorcraft(what) if hasattr(model, "require_rotorcraft") else model
-
-
-def _success(res) -> dict:
-    ok = bool(getattr(res, "success", True))
-    return {"success": ok, "message": "" if ok else str(getattr(res, "message", ""))}
+    return simulate_ground(model, speed, **kwargs)
 
 
 _I8, _F8 = "int8", "float64"
-#: timedomain.simulate.OUTCOMES, by index (checked in tests/studies/test_run.py)
-_SIM_STATUS = "0 periodic, 1 quasi-periodic, 2 decayed, 3 diverged, 4 not settled, 5 failed"
 ANALYSES = {
     "linear": Analysis("linear", (
-        Variable("growth_rate", _F8, np.nan, "1", "real part of the critical eigenvalue"),
-        Variable("frequency", _F8, np.nan, "1", "frequency of the critical eigenvalue"),
-        Variable("damping_ratio", _F8, np.nan, "1", "damping ratio of the critical mode"),
+        Variable("growth_rate", _F8, np.nan, "rate", "real part of the critical root"),
+        Variable("frequency", _F8, np.nan, "speed", "frequency of the critical root"),
+        Variable("damping_ratio", _F8, np.nan, "1", "damping ratio of the critical root"),
         Variable("unstable", _I8, -1, "1", "1 if linearly unstable"),
         Variable("critical_mode", _I8, -1, "1",
                  "critical mode, index into groundres.linear.modes.MODE_VOCABULARY: "
                  + ", ".join(f"{k} {n}" for k, n in enumerate(MODE_VOCABULARY))),
-    ), __name__, "linear_point", doc="multiblade eigenvalues, Eqs. (7)-(9)", cost=3e-4),
+    ), __name__, "linear_point", doc="critical root of the linear equations",
+        cost={"multiblade": 3e-4, "floquet": 0.05}, method_function="linear_method"),
     "lco": Analysis("lco", (
         Variable("n_solutions", "int16", -1, "1", "number of limit cycles"),
-        Variable("frequency", _F8, np.nan, "1", "limit-cycle frequency a~", True),
-        Variable("amplitude", _F8, np.nan, "1", "fuselage amplitude X~", True),
-        Variable("stable", _I8, -1, "1", "1 stable, 0 unstable (quasi-linear)", True),
-        Variable("growth_slope", _F8, np.nan, "1", "d Re(s) / d X~", True),
-    ), __name__, "lco_point", n_solutions=10,
-        doc="describing-function limit cycles, Eqs. (22), (23), (27)", cost=5e-5,
-        batch_function="lco_batch", paper_only=True),
-    "junction": Analysis("junction", (
-        Variable("nb_critical", _F8, np.nan, "1", "junction blade damping nb~"),
-        Variable("omega_junction", _F8, np.nan, "1", "rotor speed at the junction"),
-        Variable("frequency_junction", _F8, np.nan, "1", "frequency at the junction"),
-        Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
-    ), __name__, "junction_point", uses_omega=False, doc="branch junction (Fig. 13)",
-        cost=5e-3, paper_only=True),
-    "simulation": Analysis("simulation", (
-        Variable("amplitude", _F8, np.nan, "1", "settled fuselage amplitude X~ (half p-p)"),
-        Variable("harmonic1", _F8, np.nan, "1", "first-harmonic amplitude of x~"),
-        Variable("frequency", _F8, np.nan, "1", "settled frequency a~"),
-        Variable("growth_rate", _F8, np.nan, "1", "envelope exponent of the transient"),
-        Variable("sim_status", _I8, -1, "1", _SIM_STATUS),
-        Variable("start", _I8, -1, "1", "1 from the upper stable DF cycle, 0 from x~0"),
-        Variable("df_amplitude", _F8, np.nan, "1", "describing-function amplitude X~"),
-        Variable("df_frequency", _F8, np.nan, "1", "describing-function frequency a~"),
-    ), __name__, "simulation_point", doc="time integration of Eqs. (21)-(23)", cost=0.03,
-        paper_only=True),
-    "equivalent": Analysis("equivalent", (
-        Variable("n_solutions", "int16", -1, "1", "number of limit cycles"),
-        Variable("frequency", _F8, np.nan, "rad/s (model units)", "limit-cycle frequency",
-                 True),
-        Variable("hub_amplitude_x", _F8, np.nan, "m (model units)", "hub amplitude in x",
-                 True),
-        Variable("hub_amplitude_y", _F8, np.nan, "m (model units)", "hub amplitude in y",
-                 True),
+        Variable("frequency", _F8, np.nan, "speed", "limit-cycle frequency", True),
+        Variable("amplitude", _F8, np.nan, "length",
+                 "amplitude of the first fuselage coordinate (half peak-to-peak)", True),
+        Variable("hub_amplitude_x", _F8, np.nan, "length", "hub amplitude in x", True),
+        Variable("hub_amplitude_y", _F8, np.nan, "length", "hub amplitude in y", True),
         Variable("lag_amplitude", _F8, np.nan, "rad", "largest blade lag amplitude", True),
         Variable("stable", _I8, -1, "1", "1 stable, 0 unstable", True),
-    ), __name__, "equivalent_point", n_solutions=10,
-        doc="equivalent-linearisation limit cycles of any model", cost=1.0),
-    "motion": Analysis("motion", (
-        Variable("sim_status", _I8, -1, "1", _SIM_STATUS),
-        Variable("hub_amplitude_x", _F8, np.nan, "m (model units)",
-                 "settled hub amplitude in x (half peak-to-peak)"),
-        Variable("hub_amplitude_y", _F8, np.nan, "m (model units)",
-                 "settled hub amplitude in y (half peak-to-peak)"),
+        Variable("growth_slope", _F8, np.nan, "1",
+                 "d Re(s) / d amplitude of the method (its own units)", True),
+    ), __name__, "lco_point", n_solutions=10, doc="every limit cycle",
+        cost={"polynomial": 5e-5, "el": 1.0}, batch_function="lco_batch",
+        check_function="lco_check", method_function="lco_method"),
+    "junction": Analysis("junction", (
+        Variable("nb_critical", _F8, np.nan, "1", "junction blade damping nb~"),
+        Variable("omega_junction", _F8, np.nan, "1", "rotor speed omega~ at the junction"),
+        Variable("frequency_junction", _F8, np.nan, "1", "frequency a~ at the junction"),
+        Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
+    ), __name__, "junction_point", uses_speed=False, doc="branch junction (Fig. 13)",
+        cost=5e-3, check_function="junction_check"),
+    "simulation": Analysis("simulation", (
+        Variable("amplitude", _F8, np.nan, "length",
+                 "settled amplitude of the first fuselage coordinate (half peak-to-peak)"),
+        Variable("hub_amplitude_x", _F8, np.nan, "length", "settled hub amplitude in x"),
+        Variable("hub_amplitude_y", _F8, np.nan, "length", "settled hub amplitude in y"),
         Variable("lag_amplitude", _F8, np.nan, "rad", "largest settled blade lag amplitude"),
-        Variable("frequency", _F8, np.nan, "rad/s (model units)", "dominant frequency"),
-        Variable("growth_rate", _F8, np.nan, "1/s (model units)",
-                 "envelope exponent of the transient"),
-    ), __name__, "motion_point", doc="time integration of any model", cost=1.0),
+        Variable("frequency", _F8, np.nan, "speed", "dominant frequency"),
+        Variable("growth_rate", _F8, np.nan, "rate", "envelope exponent of the transient"),
+        Variable("modulation", _F8, np.nan, "1", "amplitude modulation of the settled motion"),
+        Variable("start", _I8, -1, "1", "1 from the largest stable limit cycle, 0 from the "
+                                         "default disturbance"),
+        Variable("cycle_amplitude", _F8, np.nan, "length", "amplitude of the start cycle"),
+        Variable("cycle_frequency", _F8, np.nan, "speed", "frequency of the start cycle"),
+    ), __name__, "simulation_point", doc="time integration of the equations of motion",
+        cost=0.1),
 }
 
 

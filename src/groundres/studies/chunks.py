@@ -6,10 +6,9 @@ an output file each finished chunk is stored atomically in ``OUT.parts/``
 run's inputs) and a rerun computes only the missing chunks: an interrupted chunk
 is never stored. With a Dask client each chunk is a task. The chunks stay in
 ``OUT.parts/`` after the run, so the same call again computes nothing (delete
-the folder to free it). The existing sweep runner (:mod:`groundres.studies.run`)
-is a grid of parameter values times speeds with a fingerprint of a
-:class:`~groundres.studies.spec.SweepSpec`; a sample set is not a grid, so its
-chunks are run here on the same store and cluster.
+the folder to free it). The sweep runner (:mod:`groundres.studies.run`) is a grid
+of parameter values times speeds; a sample set is not a grid, so its chunks are
+run here on the same store and cluster.
 """
 
 from __future__ import annotations
@@ -24,6 +23,8 @@ import numpy as np
 
 from ..numerics.interrupt import check_stop
 from ..version import __version__
+from .netcdf import NOT_COMPUTED
+from .spec import model_inputs
 from .store import ChunkStore
 
 __all__ = ["SampleRun", "open_store"]
@@ -62,14 +63,12 @@ class SampleRun:
         self.compute_chunk = compute_chunk
 
     def fingerprint(self, n, method, seed) -> str:
-        ex = self.models.example
-        heli = ex.helicopter
-        inputs = {"model": ex.ground.to_dict(), "name": ex.name,
-                  "helicopter": None if heli is None else heli.to_dict(),
+        base = self.models.base
+        inputs = {"model": model_inputs(base), "name": base.name,
                   "uncertainty": self.models.uncertainty.to_dict() | {"source": ""},
                   "speeds": self.speeds.tolist(), "n": n, "method": method,
                   "seed": seed, "chunk_size": self.chunk_size}
-        if self.limit_cycle is not None:          # absent otherwise: older stores still match
+        if self.limit_cycle is not None:
             inputs["limit_cycle"] = dataclasses.asdict(self.limit_cycle)
         text = json.dumps(inputs, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()
@@ -115,10 +114,11 @@ class SampleRun:
             client.cancel(list(futures))
 
     def assemble(self, chunks) -> dict:
-        """The chunks' arrays over all samples (``status`` -1 where not computed)."""
+        """The chunks' arrays over all samples (``status`` :data:`NOT_COMPUTED` where not
+        computed)."""
         k = self.speeds.size
         out = {"growth": np.full((self.n, k), np.nan),
-               "status": np.full(self.n, -1, dtype="int8"),
+               "status": np.full(self.n, NOT_COMPUTED.code, dtype="U20"),
                "message": np.full(self.n, "not computed", dtype=object)}
         if self.limit_cycle is not None:
             out |= {"exceed": np.full((self.n, k), -1, dtype="int8"),

@@ -17,7 +17,9 @@ import uuid
 import numpy as np
 
 from ..errors import ModelError
-from .spec import SweepSpec, _empty, chunk_bounds, compute_chunk, get_analysis, warm_up
+from ..status import Status
+from .analyses import get_analysis
+from .spec import SweepSpec, chunk_bounds, compute_chunk, empty_arrays, warm_up
 
 __all__ = ["dask_client", "run_chunks"]
 
@@ -68,7 +70,7 @@ def run_chunks(client, spec: SweepSpec, todo, chunk_size: int, handle) -> dict:
     """Compute the chunks ``todo`` on ``client``; ``handle(chunk, arrays)`` as each finishes.
 
     A task that fails as a whole (a worker lost) is recorded: its points get
-    status 1 and the reason. Interrupting (an exception from ``handle``,
+    status ``"failed"`` and the reason. Interrupting (an exception from ``handle``,
     Ctrl-C) cancels the tasks not yet finished; stored chunks stay stored.
 
     Returns
@@ -107,7 +109,6 @@ def run_chunks(client, spec: SweepSpec, todo, chunk_size: int, handle) -> dict:
 
 def _failed_chunk(spec, chunk, chunk_size, exc) -> dict:
     start, stop = chunk_bounds(spec, chunk, chunk_size)
-    out = _empty(get_analysis(spec.analysis), stop - start)
-    out["status"][:] = 1
+    out = empty_arrays(get_analysis(spec.analysis), stop - start, Status.FAILED)
     out["message"] = np.full(stop - start, f"task failed: {type(exc).__name__}: {exc}"[:500])
     return out

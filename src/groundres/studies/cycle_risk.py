@@ -2,8 +2,9 @@
 
 The question (:class:`LimitCycleBound`: a disturbance of amplitude ``d`` of a
 fuselage coordinate, a bound on the amplitude it may end at), its answer for one
-sample at each speed by equivalent linearisation (:func:`limit_cycle_outcomes`,
-the rule in :func:`_ends_above`) and over all samples (:class:`LimitCycleRisk`:
+sample at each speed from the sample's limit cycles
+(:func:`groundres.nonlinear.limit_cycles.limit_cycles`, the method chosen from the
+model: :func:`limit_cycle_outcomes`, the rule in :func:`_ends_above`) and over all samples (:class:`LimitCycleRisk`:
 the probability per speed, its interval and convergence table). The samples are
 drawn and run by :func:`groundres.studies.reliability.reliability` (with
 ``limit_cycle=``), whose :func:`~groundres.studies.reliability.limit_cycle_risk`
@@ -12,6 +13,7 @@ asks only this question.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,7 +23,7 @@ from ..numerics.interrupt import check_stop
 from ..numerics.probability import convergence, probability
 from ..status import Status
 from ..validation import check_real
-from .netcdf import FLAGS, estimate_variables, interval_names, variable
+from .netcdf import FLAGS, NOT_COMPUTED, estimate_variables, interval_names, variable
 from .uncertainty import SampledModels
 
 __all__ = ["LimitCycleBound", "LimitCycleRisk", "coordinate_unit"]
@@ -40,11 +42,16 @@ class LimitCycleBound:
         nondimensional model.
     coordinate : str
         A fuselage coordinate name (``"x"``, ``"y"``, ``"roll"``, ``"mode 1"``, ...).
+    method : str
+        Of :func:`~groundres.nonlinear.limit_cycles.limit_cycles`: ``"auto"`` (the
+        paper's polynomial where the model has the paper's form, else equivalent
+        linearisation; resolved by :func:`check_limit_cycle`), ``"polynomial"``, ``"el"``.
     """
 
     disturbance: float
     bound: float
     coordinate: str = "x"
+    method: str = "auto"
 
     def __post_init__(self):
         object.__setattr__(self, "disturbance",
@@ -64,9 +71,10 @@ def coordinate_unit(coordinate: str, si: bool) -> str:
 class LimitCycleRisk:
     """Probability that a disturbance of a given size ends on a limit cycle above a bound.
 
-    The equivalent-linearisation estimate (:func:`_ends_above`), per speed.
-    ``exceed`` (n, k) is the event per sample and speed, ``sample_status`` (n, k)
-    0 ok / 1 failed / -1 not computed (``message``); ``probability``, ``lower``,
+    The one-mode estimate of the limit cycles (:func:`_ends_above`) by ``method``, per
+    speed. ``exceed`` (n, k) is the event per sample and speed, ``sample_status`` (n, k)
+    its Status (``SUCCESS``, ``FAILED`` with ``sample_message``, ``INTERRUPTED`` not
+    computed); ``probability``, ``lower``,
     ``upper`` (k,) are over the evaluated samples, ``convergence`` their table
     against the sample count, (sizes, k).
     """
@@ -87,6 +95,7 @@ class LimitCycleRisk:
     convergence: object = field(default=None, repr=False)
     sample_message: np.ndarray = field(default=None, repr=False)
     units: str = "SI"
+    method: str = "el"
 
     @property
     def success(self) -> bool:
@@ -96,8 +105,8 @@ class LimitCycleRisk:
         unit = coordinate_unit(self.coordinate, self.units == "SI")
         return {"speed": self.speeds.tolist(), "disturbance": self.disturbance,
                 "bound": self.bound, "coordinate": self.coordinate, "unit": unit,
-                "method": "equivalent linearisation", "samples": int(self.exceed.shape[0]),
-                "evaluated": (self.sample_status == 0).sum(axis=0).tolist(),
+                "method": self.method, "samples": int(self.exceed.shape[0]),
+                "evaluated": (self.sample_status == Status.SUCCESS).sum(axis=0).tolist(),
                 "probability": self.probability.tolist(),
                 "confidence_interval": {"lower": self.lower.tolist(),
                                         "upper": self.upper.tolist()},
@@ -110,9 +119,10 @@ class LimitCycleRisk:
         unit = coordinate_unit(self.coordinate, si)
         what = (f"probability that a disturbance of {self.disturbance:g} {unit} in "
                 f"{self.coordinate} ends on a limit cycle above {self.bound:g} {unit} "
-                f"(equivalent linearisation)")
+                f"(limit cycles by {self.method})")
         conv, c = self.convergence, self.confidence
-        code = np.where(self.sample_status == 0, self.exceed.astype("int8"), -1).astype("int8")
+        code = np.where(self.sample_status == Status.SUCCESS, self.exceed.astype("int8"),
+                        -1).astype("int8")
         out = {"limit_cycle_disturbance": variable((), self.disturbance, unit, f"amplitude of "
                                                    f"the {self.coordinate} disturbance"),
                "limit_cycle_bound": variable((), self.bound, unit, f"bound on the "
@@ -138,17 +148,17 @@ def limit_cycle_outcomes(models, row, failed, speeds, unstable, question):
     ``row`` holds the sample's parameter values, ``failed`` its failed dampers and
     ``unstable`` (k,) whether its state at rest is linearly unstable at each speed.
     """
-    from ..nonlinear.equivalent import EquivalentModel, equivalent_cycles
+    from ..nonlinear.limit_cycles import limit_cycles
 
     exceed, message = np.full(len(speeds), -1, dtype="int8"), ""
     try:
-        em = EquivalentModel(models.model(row, failed, linear=False))
+        model = models.model(row, failed, linear=False)
     except ModelError as exc:
         return exceed, f"ModelError: {exc}"[:500]
     for j, w in enumerate(speeds):
         check_stop()
         try:
-            cycles = equivalent_cycles(em, float(w))
+            cycles = limit_cycles(model, float(w), method=question.method).cycles
             outcome = _ends_above(cycles, unstable[j], question.disturbance,
                                   question.bound, question.coordinate)
             if outcome is None:
@@ -160,34 +170,46 @@ def limit_cycle_outcomes(models, row, failed, speeds, unstable, question):
     return exceed, message
 
 
-def check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> None:
-    """Refuse a question the model cannot answer: an unknown coordinate, no nonlinear
-    element (:class:`~groundres.errors.ModelError`)."""
-    names = list(models.example.ground.fuselage.names)
+def check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> LimitCycleBound:
+    """The question with its method resolved for the model at the medians; ModelError for
+    a question the model cannot answer (an unknown coordinate, no nonlinear element, a
+    method that does not apply)."""
+    from ..nonlinear.limit_cycles import methods_for
+
+    names = list(models.base.fuselage.names)
     if question.coordinate not in names:
         raise ModelError(f"coordinate must be one of {names}, got {question.coordinate!r}")
     medians = {k: d.ppf(0.5) for k, d in models.uncertainty.parameters.items()}
-    if not models.model(medians, linear=False).elements:
+    model = models.model(medians, linear=False)
+    if not model.elements:
         raise ModelError("the limit-cycle risk needs a model with nonlinear elements; this "
                          "one is linear (its probability of a large response is that of "
                          "instability)")
+    available = methods_for(model)
+    method = available[0] if question.method == "auto" else question.method
+    if method not in available:
+        raise ModelError(f"method {method!r} does not apply to {model.name!r}; use one of "
+                         f"{', '.join(available)}")
+    return dataclasses.replace(question, method=method)
 
 
 def limit_cycle_summary(speeds, question, points, arrays, valid, units, level
                         ) -> LimitCycleRisk:
     """The :class:`LimitCycleRisk` of the assembled chunks (``exceed``, ``lc_message``)."""
     exceed = arrays["exceed"]
-    status = np.where(exceed >= 0, 0, np.where(valid[:, None], 1, -1)).astype("int8")
-    ok = status == 0
+    ok = exceed >= 0
+    status = np.where(ok, Status.SUCCESS, np.where(valid[:, None], Status.FAILED,
+                                                   NOT_COMPUTED)).astype(object)
     ests = [probability(exceed[ok[:, j], j] == 1, **level) if ok[:, j].any() else None
             for j in range(speeds.size)]
     pick = (lambda a: np.array([np.nan if e is None else getattr(e, a) for e in ests]))
-    failed = np.flatnonzero((status == 1).any(axis=1))
+    bad = status == Status.FAILED
+    failed = np.flatnonzero(bad.any(axis=1))
     st, msg = Status.SUCCESS, Status.SUCCESS.message
     if failed.size:
         first = arrays["lc_message"][failed[0]]
         st = Status.FAILED
-        msg = (f"{int((status == 1).sum())} of {status.size} limit-cycle evaluations failed "
+        msg = (f"{int(bad.sum())} of {status.size} limit-cycle evaluations failed "
                f"(first: sample {failed[0]}, {first}); that probability is over the others")
     return LimitCycleRisk(speeds=speeds, disturbance=question.disturbance, bound=question.bound,
                           coordinate=question.coordinate,
@@ -197,11 +219,11 @@ def limit_cycle_summary(speeds, question, points, arrays, valid, units, level
                           confidence=level["confidence"], status=st, message=msg,
                           convergence=convergence(exceed == 1, valid=ok, **level),
                           sample_message=np.asarray(arrays["lc_message"], dtype=str),
-                          units=units)
+                          units=units, method=question.method)
 
 
 def _ends_above(cycles, unstable_at_rest: bool, d: float, bound: float, coordinate: str):
-    """The equivalent-linearisation outcome of a disturbance of amplitude ``d``.
+    """The outcome of a disturbance of amplitude ``d`` among the limit ``cycles``.
 
     Along the amplitude of the mode the cycles alternate in stability; the state
     at rest counts as a stable (or, linearly unstable, an unstable) cycle of
@@ -210,7 +232,7 @@ def _ends_above(cycles, unstable_at_rest: bool, d: float, bound: float, coordina
     above ``d``; no stable cycle above: the motion grows without bound.
     """
     amp = [(0.0, not unstable_at_rest)] + sorted(
-        (c.body_amplitudes[coordinate], c.stable) for c in cycles)
+        (c.amplitudes[coordinate], c.stable) for c in cycles)
     if any(a[1] == b[1] for a, b in zip(amp, amp[1:])):
         return None                  # the stabilities do not alternate: a cycle was missed
     below = [a for a in amp if a[0] <= d][-1]

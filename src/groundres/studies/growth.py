@@ -26,13 +26,12 @@ import numpy as np
 from scipy.sparse.csgraph import connected_components
 
 from ..errors import ModelError
+from ..status import Status
 from .cycle_risk import LimitCycleBound, limit_cycle_outcomes
 from .uncertainty import SampledModels
 
-__all__ = ["growth_rates", "compute_chunk", "SAMPLE_STATUS", "NEUTRAL"]
+__all__ = ["growth_rates", "compute_chunk", "NEUTRAL"]
 
-#: per-sample status codes
-SAMPLE_STATUS = {0: "ok", 1: "failed", -1: "not computed"}
 #: a growth rate above ``NEUTRAL * W`` is unstable (round-off of a neutral mode is below)
 NEUTRAL = 1e-9
 
@@ -119,8 +118,8 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
     Returns
     -------
     dict
-        ``growth`` (s, k) (NaN where a sample failed), ``status`` (s,) int8
-        (:data:`SAMPLE_STATUS`), ``message`` (s,) str; with ``limit_cycle`` also
+        ``growth`` (s, k) (NaN where a sample failed), ``status`` (s,) the status names
+        (``"success"``, ``"failed"``), ``message`` (s,) str; with ``limit_cycle`` also
         ``exceed`` (s, k) int8 (1 ends above the bound, 0 not, -1 not evaluated)
         and ``lc_message`` (s,) str (the first evaluation that failed).
     """
@@ -128,9 +127,8 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
     s = failed.shape[0]
     growth = np.full((s, len(speeds)), np.nan)
     ok, messages = models.valid(values)
-    status = np.where(ok, 0, 1).astype("int8")
     intact = ok & ~failed.any(axis=1)
-    multiblade = models.example.ground.has_multiblade_form   # intact: identical blades
+    multiblade = models.base.has_multiblade_form   # intact: identical blades
     if intact.any() and multiblade:
         mats = models.multiblade({k: v[intact] for k, v in values.items()})
         growth[intact] = growth_rates(mats, speeds, threads=threads)
@@ -141,13 +139,14 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
             growth[i] = _floquet_growth(models, row, tuple(np.flatnonzero(failed[i])), speeds,
                                         cache)
         except ModelError as exc:
-            status[i], messages[i] = 1, f"ModelError: {exc}"[:500]
+            ok[i], messages[i] = False, f"ModelError: {exc}"[:500]
+    status = np.where(ok, Status.SUCCESS.code, Status.FAILED.code)
     out = {"growth": growth, "status": status, "message": np.asarray(messages, dtype=str)}
     if limit_cycle is not None:
         unstable = growth > NEUTRAL * np.asarray(speeds, dtype=float)[None, :]
         rows = [limit_cycle_outcomes(models, {k: float(v[i]) for k, v in values.items()},
                                      tuple(np.flatnonzero(failed[i])), speeds, unstable[i],
-                                     limit_cycle) if status[i] == 0
+                                     limit_cycle) if ok[i]
                 else (np.full(len(speeds), -1, dtype="int8"), "") for i in range(s)]
         out["exceed"] = np.array([r[0] for r in rows], dtype="int8").reshape(s, len(speeds))
         out["lc_message"] = np.asarray([r[1] for r in rows], dtype=str)

@@ -1,12 +1,17 @@
-"""How a reliability study is written as netCDF: each variable with its units and long name.
+"""How studies are written as netCDF: sweeps and reliability studies, statuses by name.
 
-:func:`reliability_dataset` lays a
-:class:`~groundres.studies.reliability.ReliabilityResult` out as an
-:class:`xarray.Dataset` (the limit-cycle variables from
-:meth:`~groundres.studies.cycle_risk.LimitCycleRisk.variables`), with the
-helpers both use (:func:`variable`, :func:`estimate_variables`);
+:func:`sweep_dataset` lays the flat arrays of a sweep's chunks out as an
+:class:`xarray.Dataset` (one dimension per swept parameter, then ``speed`` in the
+model's unit with ``omega`` and, for an SI model, ``rpm`` beside it, then
+``solution``); :func:`reliability_dataset` does the same for a
+:class:`~groundres.studies.reliability.ReliabilityResult` (the limit-cycle variables
+from :meth:`~groundres.studies.cycle_risk.LimitCycleRisk.variables`).
+Statuses are :class:`~groundres.status.Status` members in memory and their names
+(``Status.code``) in files and chunk stores (:func:`status_codes`,
+:func:`statuses`), so that a file tells ``singular`` from ``max_iterations``.
 :func:`write_netcdf` (the package's one atomic netCDF writer, from :mod:`.store`)
-writes a dataset. docs/reliability.md lists the variables.
+writes a dataset with the names. docs/studies.md and docs/reliability.md list the
+variables.
 """
 
 from __future__ import annotations
@@ -15,11 +20,104 @@ import json
 
 import numpy as np
 
+from ..model.units import rad_s_to_rpm
+from ..status import Status
 from ..version import __version__
-from .store import write_netcdf
+from . import store
 
-__all__ = ["reliability_dataset", "write_netcdf", "variable", "estimate_variables",
-           "interval_names", "key_units", "FLAGS"]
+__all__ = ["sweep_dataset", "reliability_dataset", "write_netcdf", "variable",
+           "estimate_variables", "interval_names", "key_units", "FLAGS", "statuses",
+           "status_codes", "NOT_COMPUTED"]
+
+#: the status of a point or sample not (yet) computed
+NOT_COMPUTED = Status.INTERRUPTED
+_MEMBERS = {s.code: s for s in Status}
+
+
+def statuses(codes) -> np.ndarray:
+    """Status members (object array) of an array of status names."""
+    codes = np.asarray(codes)
+    if codes.dtype.kind not in "UO":
+        raise TypeError(f"statuses are stored by name; got {codes.dtype} codes (a file "
+                        f"of groundres < 0.2)")
+    names, inverse = np.unique(codes.astype(str), return_inverse=True)
+    members = np.empty(names.size, dtype=object)
+    members[:] = [Status.from_code(n) for n in names]
+    return members[inverse].reshape(codes.shape)
+
+
+def status_codes(values) -> np.ndarray:
+    """The names (``Status.code``) of an array of Status members."""
+    values = np.asarray(values, dtype=object)
+    return np.array([s.code for s in values.ravel()], dtype=str).reshape(values.shape)
+
+
+def _status_attrs(what: str) -> dict:
+    return {"long_name": f"status of the {what} (groundres.status.Status, by name)",
+            "status_names": " ".join(_MEMBERS)}
+
+
+def write_netcdf(dataset, path) -> str:
+    """Write ``dataset`` atomically (:func:`groundres.studies.store.write_netcdf`), with
+    every variable of Status members written as their names."""
+    out = dataset.copy()
+    for name, var in dataset.variables.items():
+        if var.dtype == object and var.size and isinstance(var.values.flat[0], Status):
+            out[name] = var.copy(data=status_codes(var.values).astype(object))
+    return store.write_netcdf(out, path)
+
+
+def sweep_dataset(layout, chunk_size: int, chunks: dict, attrs: dict):
+    """The labelled Dataset of a sweep from ``{chunk: arrays}``; the points of missing
+    chunks have status :data:`NOT_COMPUTED`.
+
+    ``layout`` is a :class:`~groundres.studies.spec.Layout`; ``attrs`` the dataset's
+    attributes.
+    """
+    import xarray as xr
+
+    from .analyses import get_analysis
+    from .spec import chunk_bounds, empty_arrays
+
+    analysis = get_analysis(layout.analysis)
+    full = empty_arrays(analysis, layout.n_points, NOT_COMPUTED)
+    full["message"] = np.full(layout.n_points, "not computed", dtype=object)
+    for chunk, arrays in chunks.items():
+        start, stop = chunk_bounds(layout, chunk, chunk_size)
+        for name, arr in arrays.items():
+            full[name][start:stop] = arr
+    dims = tuple(name for name, _ in layout.grid) + (("speed",) if layout.uses_speed else ())
+    coords = {name: list(values) for name, values in layout.grid}
+    if layout.uses_speed:
+        coords |= _speed_coords(layout)
+    if analysis.n_solutions:
+        coords["solution"] = np.arange(analysis.n_solutions)
+    data = {}
+    for var in analysis.variables:
+        extra = ("solution",) if var.per_solution else ()
+        shape = layout.shape + ((analysis.n_solutions,) if var.per_solution else ())
+        data[var.name] = (dims + extra, full[var.name].reshape(shape),
+                          {"units": var.unit(layout.units), "long_name": var.long_name})
+    data["status"] = (dims, statuses(full["status"]).reshape(layout.shape),
+                      _status_attrs("point"))
+    data["message"] = (dims, full["message"].astype(object).reshape(layout.shape))
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _speed_coords(layout) -> dict:
+    """``speed`` in the model's unit; ``omega`` beside it where p0 is the same at every grid
+    point; ``rpm`` for an SI model."""
+    speed = np.asarray(layout.speeds)
+    si = layout.units == "SI"
+    out = {"speed": ("speed", speed, {"units": "rad/s" if si else "omega~",
+                                      "long_name": "rotor speed"})}
+    if layout.speed_scale is not None:
+        out["omega"] = ("speed", speed / layout.speed_scale,
+                        {"units": "1", "long_name": "rotor speed omega~ = Omega / p0"})
+    if si:
+        out["rpm"] = ("speed", rad_s_to_rpm(speed), {"units": "rev/min",
+                                                     "long_name": "rotor speed"})
+    return out
 
 
 def variable(dims, values, units, long_name, **attrs):
@@ -68,15 +166,13 @@ def reliability_dataset(result):
                                 "rotor speed" if si else "rotor speed omega~ = Omega/p0"),
               "size": variable("size", conv.sizes, "1", "samples drawn (the first N) of a "
                                                         "convergence table")}
-    if result.rpm is not None:
-        coords["rpm"] = variable("speed", result.rpm, "rpm", "rotor speed")
+    if si:
+        coords["rpm"] = variable("speed", rad_s_to_rpm(result.speeds), "rpm", "rotor speed")
     any_ = result.anywhere
     data = {"growth_rate": variable(("sample", "speed"), result.growth, "1/s" if si else "1",
                                     "largest real part of the eigenvalues (Floquet exponents "
                                     "with a failed damper); > 0 unstable, NaN not evaluated"),
-            "sample_status": variable("sample", result.sample_status, "1", "sample status "
-                                      "(-1 not computed, 0 ok, 1 failed)",
-                                      flag_meanings="not_computed ok failed", **FLAGS),
+            "sample_status": ("sample", result.sample_status, _status_attrs("sample")),
             "sample_message": variable("sample", result.sample_message.astype(object), None,
                                        "why the sample could not be evaluated (empty: it "
                                        "was)")}

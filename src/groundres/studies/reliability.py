@@ -15,7 +15,8 @@ linear stability at every rotor speed and returns a :class:`ReliabilityResult`:
   drawn, N = 16, 32, ... a power of two, and n): of "anywhere" and per speed;
 * optionally (``limit_cycle``, a :class:`~groundres.studies.cycle_risk.LimitCycleBound`)
   the probability that a disturbance of a given size ends on a limit cycle above
-  a bound (or grows without one), per speed, by equivalent linearisation:
+  a bound (or grows without one), per speed, from each sample's limit cycles
+  (the paper's polynomial or equivalent linearisation, chosen from the model):
   :class:`~groundres.studies.cycle_risk.LimitCycleRisk`;
 * Sobol' indices (SALib, :func:`~groundres.numerics.sobol.sobol_indices`)
   of the peak growth rate over the range, for the continuous parameters of the
@@ -52,15 +53,12 @@ from ..status import Status
 from ..validation import check_int, check_real, check_speeds
 from .chunks import SampleRun, open_store
 from .cycle_risk import LimitCycleBound, LimitCycleRisk, check_limit_cycle, limit_cycle_summary
-from .growth import NEUTRAL, SAMPLE_STATUS, compute_chunk, growth_rates
-from .netcdf import reliability_dataset, write_netcdf
+from .growth import NEUTRAL, compute_chunk, growth_rates
+from .netcdf import reliability_dataset, statuses, write_netcdf
 from .store import recomputed_message
 from .uncertainty import SampledModels, Uncertainty
 
-__all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk",
-           # re-exported: their modules' names, here before the split
-           "growth_rates", "compute_chunk", "SAMPLE_STATUS", "NEUTRAL", "LimitCycleRisk",
-           "LimitCycleBound"]
+__all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk"]
 
 #: default samples per chunk: the linear study; the limit-cycle study (sample-speeds)
 _CHUNK, _CHUNK_LC = 1024, 32
@@ -76,8 +74,7 @@ class ReliabilityResult:
         The model's name.
     uncertainty : Uncertainty
     speeds : ndarray (k,)
-        Rotor speeds, rad/s (SI) or omega~ (a nondimensional model).
-    rpm : ndarray (k,) or None
+        Rotor speeds in the model's unit: rad/s (SI) or omega~ (the paper's scaled units).
     units : str
     n, method, seed, confidence, interval
         The sampling and the interval asked for.
@@ -85,9 +82,9 @@ class ReliabilityResult:
         Every sample's inputs (parameters, then failure indicators 0/1).
     growth : ndarray (n, k)
         Growth rate of each sample at each speed (NaN: not evaluated).
-    sample_status : ndarray (n,) int8
-        :data:`~groundres.studies.growth.SAMPLE_STATUS`; ``sample_message`` says why a
-        sample failed.
+    sample_status : ndarray (n,) of Status
+        ``SUCCESS``, ``FAILED`` (``sample_message`` says why) or ``INTERRUPTED`` (not
+        computed); stored by name.
     probability, lower, upper : ndarray (k,)
         Probability of instability at each speed and its confidence interval,
         over the valid samples.
@@ -110,7 +107,6 @@ class ReliabilityResult:
     name: str
     uncertainty: Uncertainty
     speeds: np.ndarray
-    rpm: np.ndarray | None
     units: str
     n: int
     method: str
@@ -153,8 +149,7 @@ class ReliabilityResult:
             sobol = {r["name"]: {"first": r["S1"], "first_conf": r["S1_conf"],
                                  "total": r["ST"], "total_conf": r["ST_conf"]}
                      for r in self.sobol.rows()}
-        return {"name": self.name, "units": self.units, "speed": self.speeds.tolist(),
-                "rpm": None if self.rpm is None else self.rpm.tolist(),
+        return {"name": self.name, "units": self.units, "speeds": self.speeds.tolist(),
                 "probability_unstable": self.probability.tolist(),
                 "confidence_interval": {"lower": self.lower.tolist(),
                                         "upper": self.upper.tolist()},
@@ -162,7 +157,8 @@ class ReliabilityResult:
                 "probability_unstable_anywhere": self.anywhere.to_dict(),
                 "convergence": self.convergence.rows(),
                 "convergence_per_speed": self.convergence_per_speed.to_dict(),
-                "samples": self.n, "failed_samples": int((self.sample_status == 1).sum()),
+                "samples": self.n,
+                "failed_samples": int((self.sample_status == Status.FAILED).sum()),
                 "method": self.method, "seed": self.seed, "sobol": sobol,
                 "sobol_status": None if self.sobol is None else self.sobol.status.code,
                 "sobol_message": None if self.sobol is None else self.sobol.message,
@@ -188,7 +184,7 @@ class ReliabilityResult:
 
 # -- the run --------------------------------------------------------------------------------
 
-def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | None = None,
+def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None = None,
                 method: str | None = None, seed=None, confidence: float = 0.95,
                 interval: str = "wilson", sobol_samples: int = 256, out=None, client=None,
                 chunk_size: int | None = None, threads: int | None = None,
@@ -198,12 +194,14 @@ def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | Non
 
     Parameters
     ----------
-    example : Example
-        The model (:func:`groundres.io.load_model`).
+    model : GroundModel
+        The model (:func:`groundres.io.load_model`); the uncertain parameters are its
+        ``parameters``.
     uncertainty : Uncertainty
         :func:`groundres.studies.uncertainty.read_uncertainty`.
     speeds : array_like
-        Rotor speeds, rad/s for a helicopter, omega~ for a nondimensional model.
+        Rotor speeds in the model's unit (rad/s for a helicopter, omega~ for the paper's
+        scaled model).
     samples, method, seed
         Default: the uncertainty's (1024 samples, ``"qmc"``); ``seed`` None draws
         fresh entropy, not allowed with ``out`` (a resumed run must draw the same
@@ -226,7 +224,8 @@ def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | Non
     limit_cycle : LimitCycleBound, optional
         Also the probability that this disturbance ends on a limit cycle above this
         bound (:class:`~groundres.studies.cycle_risk.LimitCycleRisk`; about 0.4 s per
-        sample and speed).
+        sample and speed by equivalent linearisation, milliseconds by the paper's
+        polynomial).
     """
     t0 = time.perf_counter()
     n = check_int("samples", samples or uncertainty.samples or 1024, 1)
@@ -240,15 +239,15 @@ def reliability(example, uncertainty: Uncertainty, speeds, *, samples: int | Non
     if out is not None and seed is None:
         raise ModelError("seed must be given with an output file (a resumed run must draw "
                          "the same samples), got None")
-    models = SampledModels(example, uncertainty)
+    models = SampledModels(model, uncertainty)
     if limit_cycle is not None:
-        check_limit_cycle(models, limit_cycle)
+        limit_cycle = check_limit_cycle(models, limit_cycle)
     points = sample(uncertainty.distributions(), n, method, seed=seed)
     run = SampleRun(models, points, speeds, chunk_size, threads, limit_cycle, compute_chunk)
     store = open_store(out, run.fingerprint(n, method, seed), overwrite)
     chunks, todo, done = run.all_chunks(store, client)
     arrays = run.assemble(chunks)
-    result = _summarise(example, uncertainty, models, speeds, points, arrays,
+    result = _summarise(model, uncertainty, models, speeds, points, arrays,
                         dict(n=n, method=method, seed=seed, confidence=confidence,
                              interval=interval, sobol_samples=sobol_samples, threads=threads,
                              limit_cycle=limit_cycle))
@@ -273,11 +272,9 @@ def _replace(result, **changes):
     return dataclasses.replace(result, **changes)
 
 
-def _summarise(example, uncertainty, models, speeds, points, arrays, opts):
-    from ..model.units import rad_s_to_rpm
-
+def _summarise(model, uncertainty, models, speeds, points, arrays, opts):
     growth, status, message = arrays["growth"], arrays["status"], arrays["message"]
-    valid = status == 0
+    valid = status == Status.SUCCESS.code
     if not valid.any():
         raise ModelError(f"no sample could be evaluated: {message[0]}")
     unstable = growth > NEUTRAL * speeds[None, :]
@@ -300,11 +297,10 @@ def _summarise(example, uncertainty, models, speeds, points, arrays, opts):
     if risk is not None and not risk.success:
         status_, msg = Status.FAILED, (msg + "; " if n_bad else "") + risk.message
     return ReliabilityResult(
-        name=example.name, uncertainty=uncertainty, speeds=speeds,
-        rpm=rad_s_to_rpm(speeds) if models.units == "SI" else None, units=models.units,
+        name=model.name, uncertainty=uncertainty, speeds=speeds, units=models.units,
         n=opts["n"], method=opts["method"], seed=opts["seed"], confidence=opts["confidence"],
         interval=opts["interval"], inputs={k: np.asarray(v) for k, v in points.items()},
-        growth=growth, sample_status=status, sample_message=np.asarray(message, dtype=str),
+        growth=growth, sample_status=statuses(status), sample_message=np.asarray(message, dtype=str),
         probability=np.array([p.estimate for p in per_speed]),
         lower=np.array([p.low for p in per_speed]),
         upper=np.array([p.high for p in per_speed]), anywhere=anywhere, convergence=conv,
@@ -317,7 +313,7 @@ def _sobol(models: SampledModels, speeds, opts):
     params = models.uncertainty.parameters
     if not params:
         return None
-    if not models.example.ground.has_multiblade_form:
+    if not models.base.has_multiblade_form:
         return None
 
     def peak(inputs):
@@ -334,24 +330,27 @@ def _sobol(models: SampledModels, speeds, opts):
 
 # Here, not in cycle_risk: it runs reliability(), whose chunks ask cycle_risk for each
 # sample's outcome (cycle_risk importing this module would close an import loop).
-def limit_cycle_risk(example, uncertainty: Uncertainty, speeds, *, disturbance: float,
-                     bound: float, coordinate: str = "x", samples: int = 16,
-                     method: str | None = None, seed=None, confidence: float = 0.95,
-                     interval: str = "wilson", **run) -> LimitCycleRisk:
+def limit_cycle_risk(model, uncertainty: Uncertainty, speeds, *, disturbance: float,
+                     bound: float, coordinate: str = "x", cycle_method: str = "auto",
+                     samples: int = 16, method: str | None = None,
+                     seed=None, confidence: float = 0.95, interval: str = "wilson",
+                     **run) -> LimitCycleRisk:
     """Probability that a disturbance of size ``disturbance`` ends above ``bound``.
 
     For each sample and speed: the zero state's linear stability (as in
-    :func:`reliability`) and every limit cycle of the equivalent linearisation
-    (:func:`groundres.nonlinear.equivalent.equivalent_cycles`, about 0.4 s each);
+    :func:`reliability`) and every limit cycle
+    (:func:`groundres.nonlinear.limit_cycles.limit_cycles` by ``cycle_method``: the paper's
+    polynomial, milliseconds, or equivalent linearisation, about 0.4 s each);
     the disturbance reaches a cycle above the bound when the zero state is
     unstable, or an unstable cycle (the threshold) lies below the disturbance,
     and the stable cycle the motion then settles on is above the bound (or none
     exists: the motion grows); rule in
     :func:`groundres.studies.cycle_risk._ends_above`. This is the
-    one-mode equivalent-linearisation estimate, not a time simulation; affordable
-    for a few samples (default 16). It is :func:`reliability` with
-    ``limit_cycle=LimitCycleBound(disturbance, bound, coordinate)`` (``run``:
-    its ``out``, ``client``, ``chunk_size``, ...), without Sobol' indices.
+    one-mode estimate of the cycles, not a time simulation; with equivalent
+    linearisation affordable for a few samples (default 16). It is
+    :func:`reliability` with ``limit_cycle=LimitCycleBound(disturbance, bound,
+    coordinate, cycle_method)`` (``run``: its ``out``, ``client``, ``chunk_size``, ...),
+    without Sobol' indices.
 
     Parameters
     ----------
@@ -361,8 +360,8 @@ def limit_cycle_risk(example, uncertainty: Uncertainty, speeds, *, disturbance: 
     coordinate : str
         A fuselage coordinate name (``"x"``, ``"y"``, ...).
     """
-    question = LimitCycleBound(disturbance, bound, coordinate)
-    res = reliability(example, uncertainty, speeds, samples=check_int("samples", samples, 1),
+    question = LimitCycleBound(disturbance, bound, coordinate, cycle_method)
+    res = reliability(model, uncertainty, speeds, samples=check_int("samples", samples, 1),
                       method=method, seed=seed, confidence=confidence, interval=interval,
                       sobol_samples=0, limit_cycle=question, **run)
     return res.limit_cycle

@@ -1,6 +1,7 @@
 """Running a sweep: serially or on Dask, in chunks, resumable, to netCDF.
 
-See :mod:`groundres.studies.spec` for the layout of the result and
+See :mod:`groundres.studies.spec` for what a sweep computes,
+:mod:`groundres.studies.netcdf` for the layout of the result and
 :mod:`groundres.studies.store` for how completed chunks survive a crash and
 why a damaged chunk is computed again rather than trusted. A sweep's result
 does not depend on how often it was interrupted: every point is computed by the
@@ -9,6 +10,8 @@ same pure function of the inputs, whichever run computes it.
 
 from __future__ import annotations
 
+import collections
+import json
 import os
 import sys
 import time
@@ -17,17 +20,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..version import __version__
-from ..model.dampers import damper_from_dict
 from ..errors import ModelError
-from ..model.examples import Example
-from ..model.helicopter import Helicopter
-from ..model.paper_form import PaperForm
 from ..status import Status
-from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
-                    iter_chunks, make_spec)
-from .store import ChunkStore, recomputed_message, write_netcdf
+from .netcdf import NOT_COMPUTED, statuses, sweep_dataset, write_netcdf
+from .analyses import get_analysis
+from .spec import (Layout, SweepSpec, auto_chunk_size, chunk_bounds, compute_chunk,
+                   iter_chunks, make_spec)
+from .store import ChunkStore, recomputed_message
 
-__all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep", "spec_from_dict"]
+__all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep"]
 
 
 @dataclass(frozen=True)
@@ -37,7 +38,8 @@ class SweepResult:
     Attributes
     ----------
     dataset : xarray.Dataset
-        The results (see :mod:`groundres.studies.spec`).
+        The results (:func:`groundres.studies.netcdf.sweep_dataset`); its ``status``
+        holds :class:`~groundres.status.Status` members (their names in the file).
     out : str or None
         The netCDF file written.
     chunk_size, n_chunks : int
@@ -47,8 +49,11 @@ class SweepResult:
     recomputed_chunks : int
         Of ``computed_chunks``, those that had been stored but were found
         missing, damaged or without a checksum, so computed again.
-    failed_points, unsuccessful_points : int
-        Points with status 1 (an exception) and 2 (the solver reported failure).
+    counts : dict
+        Points per status name (``{"success": 380, "failed": 2}``).
+    failed_points : int
+        Points computed without success (an exception, ``"failed"``, or a solver
+        that did not succeed: ``"max_iterations"``, ``"not_settled"`` ...).
     elapsed : float
         Wall-clock seconds of this call.
     warm_up : dict
@@ -56,7 +61,7 @@ class SweepResult:
         cached kernels) before its first chunk, by worker address.
     status : Status
         ``SUCCESS`` when every point was computed (failed points are recorded,
-        not lost), ``INTERRUPTED`` when some chunks are missing (status -1).
+        not lost), ``INTERRUPTED`` when some chunks are missing.
     success : bool
         ``status.success``.
     message : str
@@ -69,17 +74,24 @@ class SweepResult:
     n_chunks: int
     computed_chunks: int
     skipped_chunks: int
-    failed_points: int
-    unsuccessful_points: int
     elapsed: float
     warm_up: dict = field(default_factory=dict)
     recomputed_chunks: int = 0
     message: str = ""
 
     @property
+    def counts(self) -> dict:
+        return dict(sorted(collections.Counter(
+            s.code for s in self.dataset["status"].values.ravel()).items()))
+
+    @property
+    def failed_points(self) -> int:
+        return sum(n for code, n in self.counts.items()
+                   if not Status.from_code(code).success and code != NOT_COMPUTED.code)
+
+    @property
     def status(self) -> Status:
-        return (Status.SUCCESS if bool((self.dataset["status"] >= 0).all())
-                else Status.INTERRUPTED)
+        return Status.INTERRUPTED if NOT_COMPUTED.code in self.counts else Status.SUCCESS
 
     @property
     def success(self) -> bool:
@@ -89,12 +101,32 @@ class SweepResult:
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "dataset"} | {
             "success": self.success, "n_points": int(self.dataset["status"].size),
+            "counts": self.counts, "failed_points": self.failed_points,
             "status": self.status.code}
 
 
-def sweep(example, analysis: str, omega=None, grid=None, out=None, **options) -> SweepResult:
-    """Build the spec (:func:`groundres.studies.spec.make_spec`) and run it (:func:`run_sweep`)."""
-    return run_sweep(make_spec(example, analysis, omega, grid), out, **options)
+def sweep(model, analysis: str, speeds=None, grid=None, out=None, **options) -> SweepResult:
+    """A parameter sweep of ``model``: ``analysis`` at every point of ``grid`` x ``speeds``.
+
+    Parameters
+    ----------
+    model : GroundModel
+        The model; the grid's names are its parameters
+        (:func:`~groundres.studies.spec.sweep_parameters`).
+    analysis : str
+        ``"linear"``, ``"lco"``, ``"junction"`` or ``"simulation"``
+        (:mod:`groundres.studies.analyses`).
+    speeds : array_like, optional
+        Rotor speeds in the model's unit (rad/s, or omega~); default 200 over its range.
+    grid : dict, optional
+        ``{parameter: values}``, outermost first.
+    out : str or os.PathLike, optional
+        netCDF output (resumable: :func:`run_sweep`).
+    **options
+        :func:`run_sweep`'s ``chunk_size``, ``client``, ``progress``, ``on_chunk``,
+        ``overwrite``.
+    """
+    return run_sweep(make_spec(model, analysis, speeds, grid), out, **options)
 
 
 def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, client=None,
@@ -137,14 +169,11 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
             warm = run_chunks(client, spec, todo, chunk_size, sink)
     finally:
         sink.bar.close()
-    ds = assemble(spec, chunk_size, sink.stored())
+    ds = sweep_dataset(spec, chunk_size, sink.stored(), _attrs(spec, chunk_size))
     if out is not None:
         write_netcdf(ds, out)
-    status = ds["status"].values
     return SweepResult(dataset=ds, out=out, chunk_size=chunk_size, n_chunks=len(chunks),
                        computed_chunks=len(todo), skipped_chunks=len(chunks) - len(todo),
-                       failed_points=int((status == 1).sum()),
-                       unsuccessful_points=int((status == 2).sum()),
                        elapsed=time.perf_counter() - t0, warm_up=warm,
                        recomputed_chunks=len(recomputed), message=recomputed_message(recomputed))
 
@@ -155,6 +184,8 @@ def _prepare(spec, out, chunk_size, workers, overwrite):
         size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
         return None, _check_chunk_size(size), set()
     store = ChunkStore(out)
+    if not overwrite:
+        store.check_format()    # a store of groundres < 0.2 is refused, naming --overwrite
     _check_existing_output(spec, out, store, overwrite)
     size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
     size = store.open(_manifest(spec, size), overwrite=overwrite)["chunk_size"]
@@ -204,7 +235,17 @@ def _n_workers(client) -> int:
 def _manifest(spec: SweepSpec, chunk_size: int) -> dict:
     return {"fingerprint": spec.fingerprint, "chunk_size": _check_chunk_size(chunk_size),
             "n_points": spec.n_points, "groundres_version": __version__,
-            "spec": spec.to_dict()}
+            "layout": spec.layout_dict(), "attrs": _attrs(spec, chunk_size)}
+
+
+def _attrs(spec: SweepSpec, chunk_size: int) -> dict:
+    """The dataset's attributes: the inputs (as JSON) and their fingerprint."""
+    method = get_analysis(spec.analysis).method(spec.model)
+    return {"title": f"groundres {spec.analysis} sweep", "groundres_version": __version__,
+            "analysis": spec.analysis, "method": method or "", "model": spec.name,
+            "source": spec.source, "units": spec.units,
+            "inputs": json.dumps(spec.to_dict(), default=repr),
+            "fingerprint": spec.fingerprint, "chunk_size": int(chunk_size)}
 
 
 def _check_existing_output(spec, out, store, overwrite) -> None:
@@ -221,7 +262,8 @@ def _check_existing_output(spec, out, store, overwrite) -> None:
     try:
         with xr.open_dataset(out) as old:
             fingerprint = old.attrs.get("fingerprint")
-            missing = int((old["status"] == -1).sum()) if "status" in old else -1
+            missing = (int((old["status"] == NOT_COMPUTED.code).sum()) if "status" in old
+                       else -1)
     except (OSError, ValueError) as exc:
         raise ModelError(f"out {out!r} exists and is not a readable netCDF file ({exc}); "
                          f"choose another output or overwrite") from None
@@ -252,41 +294,28 @@ def _progress(spec, chunk_size, done, enabled):
                 desc=f"{spec.analysis} sweep", disable=not enabled, smoothing=0.1)
 
 
-def spec_from_dict(data: dict) -> SweepSpec:
-    """Inverse of :meth:`SweepSpec.to_dict` (as stored in the manifest and attributes)."""
-    model = dict(data["model"])
-    model["damper"] = damper_from_dict(model["damper"])
-    if model.get("blade_damping") is not None:
-        model["blade_damping"] = tuple(model["blade_damping"])
-    heli = data.get("helicopter")
-    if heli is not None:
-        heli = dict(heli)
-        if heli.get("lag_dampers") is not None:
-            heli["lag_dampers"] = tuple(heli["lag_dampers"])
-        heli = Helicopter(**heli)
-    omega = tuple(data["omega"])
-    example = Example(name=data.get("example", "model"), model=PaperForm(**model),
-                      omega_range=(min(omega), max(omega)) if omega else (0.5, 8.0),
-                      source="sweep inputs", helicopter=heli)
-    return SweepSpec(example=example, analysis=data["analysis"],
-                     grid=tuple((n, tuple(v)) for n, v in data["grid"]), omega=omega)
-
-
 def load_sweep(out):
     """The results of the sweep writing ``out``: complete, or as far as it got.
 
     Reads the chunk folder when it exists (an interrupted sweep: points not yet
-    computed have status -1, as have the points of a chunk that fails its
-    checksum), else the netCDF file.
+    computed, and those of a chunk that fails its checksum, have status
+    ``INTERRUPTED``), else the netCDF file; the ``status`` variable holds
+    :class:`~groundres.status.Status` members. A store or file of groundres < 0.2
+    (integer status codes) is refused (ModelError).
     """
     import xarray as xr
 
     out = os.fspath(out)
     store = ChunkStore(out)
     manifest = store.manifest()
-    if manifest is None:
-        if not os.path.exists(out):
-            raise ModelError(f"out {out!r}: no sweep results found")
-        return xr.load_dataset(out)
-    spec = spec_from_dict(manifest["spec"])
-    return assemble(spec, manifest["chunk_size"], {c: store.read(c) for c in store.done()})
+    if manifest is not None:
+        layout = Layout.from_dict(manifest["layout"])
+        return sweep_dataset(layout, manifest["chunk_size"],
+                             {c: store.read(c) for c in store.done()}, manifest["attrs"])
+    if not os.path.exists(out):
+        raise ModelError(f"out {out!r}: no sweep results found")
+    ds = xr.load_dataset(out)
+    try:
+        return ds.assign(status=ds["status"].copy(data=statuses(ds["status"].values)))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ModelError(f"out {out!r}: not a sweep of groundres >= 0.2 ({exc})") from None

@@ -1,18 +1,18 @@
-"""Parameter sweeps: any model parameters times rotor speed, to xarray/netCDF.
+"""What a sweep computes: a model, an analysis, a grid of the model's parameters, rotor speeds.
 
-A sweep is a :class:`SweepSpec` (what to compute: the base model, the analysis
-of :mod:`groundres.studies.analyses`, the grid, the speeds) run by
-:func:`run_sweep` (how: serially or on Dask, in chunks, resumable). The result
-is an :class:`xarray.Dataset` with one dimension per swept parameter (in the
-order given), then ``omega`` (unless the analysis does not depend on the rotor
-speed), then ``solution`` for per-solution variables (limit cycles); a
-``status`` variable (0 ok, 1 failed with an exception, 2 the solver reported no
-success, -1 not computed) and a ``message`` with the reason; the inputs and the
-package version as attributes.
-
-With an output file the completed chunks are stored as they finish
-(:mod:`groundres.studies.store`) and a rerun with the same output and inputs
-computes only the missing chunks.
+A sweep is a :class:`SweepSpec` (what to compute: the model, an analysis of
+:mod:`groundres.studies.analyses`, the grid, the speeds in the model's unit) run by
+:func:`groundres.studies.run.run_sweep` (how: serially or on Dask, in chunks,
+resumable). The grid's names are the model's parameters (:func:`sweep_parameters`):
+the numeric fields of the description it was built from (a
+:class:`~groundres.io.helicopter.Helicopter`'s SI fields, the
+:class:`~groundres.model.paper_form.PaperForm`'s groups) and a damper law's
+parameters as ``damper.g``; a grid point is ``model.with_parameters(...)`` of its
+values (:func:`apply_values`), one mechanism for every model. A point is computed by
+:func:`compute_chunk`, which records its :class:`~groundres.status.Status` by name
+(``"converged"``, ``"periodic"``, ``"failed"`` with the exception, ...): a sweep
+survives a bad point. The result's layout and netCDF form:
+:mod:`groundres.studies.netcdf`.
 """
 
 from __future__ import annotations
@@ -22,68 +22,109 @@ import hashlib
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..version import __version__
 from ..errors import ModelError
-from ..model.examples import Example
-from ..model.helicopter import Helicopter
-from ..model.paper_form import PaperForm
-from ..model.units import rad_s_to_rpm
+from ..model.dampers import DamperLaw
+from ..model.ground import GroundModel, as_model
+from ..status import Status
+from ..validation import check_speeds
 from .analyses import get_analysis
 
-__all__ = ["SweepSpec", "PointModel", "make_spec", "compute_chunk", "warm_up", "STATUS",
-           "model_parameters"]
+__all__ = ["Layout", "SweepSpec", "make_spec", "sweep_parameters", "apply_values",
+           "model_inputs", "compute_chunk", "warm_up", "MAX_POINTS", "PER_BLADE"]
 
-#: status codes of a sweep point and their meaning.
-STATUS = {0: "ok", 1: "failed", 2: "unsuccessful", -1: "not computed"}
-_ROTOR_PARAMS = ("epsilon", "nu0", "n0", "nb", "pb0", "kappa", "n_blades")
-_HELI_PARAMS = tuple(f.name for f in dataclasses.fields(Helicopter)
-                     if f.name not in ("lag_dampers", "roll", "pitch", "modes"))
+#: Most points of one sweep: 10^7 points of an ``lco`` sweep hold ~5 GB of results.
+MAX_POINTS = 10_000_000
+#: a scalar field that a per-blade field overrides when that one is set
+PER_BLADE = {"nb": "blade_damping", "lag_damper": "lag_dampers",
+              "lag_damper_quadratic": "lag_dampers_quadratic"}
 
 
-def model_parameters(example: Example) -> list[str]:
-    """Names a sweep grid may use for ``example``.
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
-    The nondimensional groups and the damper law's parameters as ``damper.NAME``
-    (for a model with the paper's x-only form) and, for a dimensional example, the
-    scalar :class:`~groundres.model.Helicopter` fields (SI units).
+
+def sweep_parameters(model: GroundModel) -> tuple[str, ...]:
+    """Names a sweep grid (or an uncertainty) may change on ``model``.
+
+    The numeric fields of ``model.parameters`` (not those a per-blade field set on it
+    overrides) and, for a field holding a damper law, its numeric parameters as
+    ``FIELD.PARAMETER`` (``damper.g``). ModelError for a model without parameters.
     """
+    desc = model.parameters
+    if desc is None:
+        raise ModelError(f"model {model.name!r} was built from its parts (or changed since), "
+                         f"so it has no parameters to sweep or sample: build it from a "
+                         f"helicopter description or the paper's groups (a model file, "
+                         f"Helicopter.build, GroundModel.from_paper)")
     names = []
-    if example.model is not None:
-        names += list(_ROTOR_PARAMS)
-        names += [f"damper.{k}" for k in example.model.damper.to_dict() if k != "law"]
-    if example.helicopter is not None:
-        names += list(_HELI_PARAMS)
-    return names
+    for f in dataclasses.fields(desc):
+        value = getattr(desc, f.name)
+        if _number(value) and getattr(desc, PER_BLADE.get(f.name, ""), None) is None:
+            names.append(f.name)
+        elif isinstance(value, DamperLaw):
+            names += [f"{f.name}.{k}" for k, v in value.to_dict().items() if _number(v)]
+    return tuple(names)
+
+
+def apply_values(model: GroundModel, values: dict) -> GroundModel:
+    """``model.with_parameters`` of ``values`` (:func:`sweep_parameters` names)."""
+    if not values:
+        return model
+    changes = {}
+    for name, value in values.items():
+        head, _, key = name.partition(".")
+        if key:                                         # a damper law's parameter
+            law = changes.get(head, getattr(model.parameters, head))
+            changes[head] = dataclasses.replace(law, **{key: value})
+        else:
+            changes[name] = value
+    return model.with_parameters(**changes)
+
+
+def model_inputs(model: GroundModel) -> dict:
+    """What defines ``model`` for a fingerprint: its description and assembled form."""
+    desc = model.parameters
+    return {"description": None if desc is None else
+            {"type": type(desc).__name__} | desc.to_dict(), "assembled": model.to_dict()}
 
 
 @dataclass(frozen=True)
-class SweepSpec:
-    """What a sweep computes.
+class Layout:
+    """The shape of a sweep's results: what a stored sweep needs to be read back.
 
     Attributes
     ----------
-    example : Example
-        The base model (and helicopter, if dimensional).
     analysis : str
         A name of :data:`groundres.studies.analyses.ANALYSES`.
-    grid : tuple of (str, tuple of float)
+    grid : tuple of (str, tuple)
         Swept parameters and their values, outermost first.
-    omega : tuple of float
-        Nondimensional rotor speeds (empty for an analysis without omega).
+    speeds : tuple of float
+        Rotor speeds in the model's unit (rad/s, or omega~); empty for an analysis
+        without speed.
+    units : str
+        The model's: ``"SI"`` or ``"scaled"``.
+    speed_scale : float or None
+        p0 (model speed unit per omega~) when it is the same at every grid point
+        (then the results carry an ``omega`` coordinate), else None.
+    name, source : str
+        The model's.
     """
 
-    example: Example
     analysis: str
     grid: tuple
-    omega: tuple
+    speeds: tuple
+    units: str
+    speed_scale: float | None
+    name: str = "model"
+    source: str = ""
 
     @property
-    def uses_omega(self) -> bool:
-        return get_analysis(self.analysis).uses_omega
+    def uses_speed(self) -> bool:
+        return get_analysis(self.analysis).uses_speed
 
     @property
     def grid_shape(self) -> tuple[int, ...]:
@@ -91,7 +132,7 @@ class SweepSpec:
 
     @property
     def shape(self) -> tuple[int, ...]:
-        return self.grid_shape + ((len(self.omega),) if self.uses_omega else ())
+        return self.grid_shape + ((len(self.speeds),) if self.uses_speed else ())
 
     @property
     def n_points(self) -> int:
@@ -99,25 +140,37 @@ class SweepSpec:
 
     @property
     def n_speeds(self) -> int:
-        return len(self.omega) if self.uses_omega else 1
+        return len(self.speeds) if self.uses_speed else 1
 
     def grid_values(self, combo: int) -> dict:
         """Parameter values of grid combination ``combo`` (C order)."""
         idx = np.unravel_index(combo, self.grid_shape) if self.grid else ()
         return {name: values[i] for (name, values), i in zip(self.grid, idx)}
 
-    def model(self, combo: int) -> "PointModel":
-        """The validated model of grid combination ``combo``."""
-        return apply_parameters(self.example, self.grid_values(combo))
+    def layout_dict(self) -> dict:
+        return {"analysis": self.analysis, "grid": [[n, list(v)] for n, v in self.grid],
+                "speeds": list(self.speeds), "units": self.units,
+                "speed_scale": self.speed_scale, "name": self.name, "source": self.source}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Layout":
+        """Inverse of :meth:`layout_dict` (as stored in a manifest)."""
+        return cls(**(data | {"grid": tuple((n, tuple(v)) for n, v in data["grid"]),
+                              "speeds": tuple(data["speeds"])}))
+
+
+@dataclass(frozen=True, eq=False)
+class SweepSpec(Layout):
+    """What a sweep computes: :class:`Layout` and the model whose parameters it sweeps."""
+
+    model: GroundModel = field(default=None, repr=False)
+
+    def model_at(self, combo: int) -> GroundModel:
+        """The model of grid combination ``combo``."""
+        return apply_values(self.model, self.grid_values(combo))
 
     def to_dict(self) -> dict:
-        heli, paper = self.example.helicopter, self.example.model
-        return {"analysis": self.analysis,
-                "model": None if paper is None else paper.to_dict(),
-                "helicopter": None if heli is None else heli.to_dict(),
-                "example": self.example.name,
-                "grid": [[name, list(values)] for name, values in self.grid],
-                "omega": list(self.omega)}
+        return {"layout": self.layout_dict(), "model": model_inputs(self.model)}
 
     @property
     def fingerprint(self) -> str:
@@ -126,152 +179,87 @@ class SweepSpec:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-@dataclass(frozen=True, eq=False)
-class PointModel:
-    """The model of one grid point: its general form, and the paper's when it exists.
-
-    ``rotorcraft`` is the paper's nondimensional PaperForm (None when the fuselage
-    is not x-only); ``ground`` the general model; ``helicopter`` the SI data (None
-    for a nondimensional example). Speeds of a sweep are omega~ = Omega/p0;
-    :meth:`ground_speed` converts them to the general model's unit.
-    """
-
-    rotorcraft: PaperForm | None
-    ground: object
-    helicopter: Helicopter | None
-
-    def ground_speed(self, omega_tilde):
-        if self.ground.units == "SI":
-            return self.helicopter.omega_rad_s(omega_tilde)
-        return np.asarray(omega_tilde, dtype=float)
-
-    def require_rotorcraft(self, what: str) -> PaperForm:
-        if self.rotorcraft is None:
-            raise ModelError(f"{what} needs the paper's x-only fuselage; this model moves in "
-                             f"more than x")
-        return self.rotorcraft
-
-
-def apply_parameters(example: Example, values: dict) -> PointModel:
-    """``example`` with the swept ``values`` applied (helicopter fields first)."""
-    heli = example.helicopter
-    heli_changes = {k: v for k, v in values.items() if heli is not None and k in _HELI_PARAMS}
-    model = example.model
-    if heli_changes:        # n_blades of a helicopter changes its epsilon too
-        heli = dataclasses.replace(heli, **_ints(heli_changes))
-        model = (dataclasses.replace(heli.to_rotorcraft(), damper=model.damper)
-                 if heli.is_paper_form else None)
-    rotor = {k: v for k, v in values.items() if k in _ROTOR_PARAMS and k not in heli_changes}
-    damper = {k[7:]: v for k, v in values.items() if k.startswith("damper.")}
-    if (rotor or damper) and model is None:
-        raise ModelError(f"grid parameters {sorted(rotor) + sorted(damper)} are groups of the "
-                         f"paper's x-only model; {example.name!r} is general: sweep its "
-                         f"helicopter fields instead ({', '.join(_HELI_PARAMS)})")
-    if damper:
-        rotor["damper"] = dataclasses.replace(model.damper, **damper)
-    if "n_blades" in rotor and model.blade_damping is not None:
-        rotor["blade_damping"] = None
-    if rotor:
-        model = dataclasses.replace(model, **_ints(rotor))
-    if heli is not None and not rotor:
-        ground = heli.to_ground(example.name) if (heli_changes or example.general is None) \
-            else example.ground
-    elif heli is not None:
-        ground = _with_dampings(heli.to_ground(example.name), heli, model)
-    else:
-        from ..model.ground import from_rotorcraft
-
-        ground = GroundModel.from_paper(model)
-    return PointModel(rotorcraft=model, ground=ground, helicopter=heli if (
-        heli is not None and not any(k in rotor for k in ("epsilon", "nu0", "pb0", "kappa",
-                                                           "n_blades"))) else None)
-
-
-def _with_dampings(ground, heli, model):
-    """The SI model with the paper model's dampings (n0~, nb~ per blade): damping sweeps."""
-    from ..model.components import Fuselage
-
-    rotor = ground.rotor
-    for k, nb in enumerate(model.blade_dampings):
-        rotor = rotor.with_blade(k, lag_damper=heli.lag_damper_for(nb))
-    fus = ground.fuselage
-    damping = fus.damping.copy()
-    damping[0, 0] = 2.0 * model.n0 * heli.total_mass * heli.p0
-    fus = Fuselage(mass=fus.mass, damping=damping, stiffness=fus.stiffness, hub=fus.hub,
-                   names=fus.names)
-    return ground.with_rotor(rotor).with_fuselage(fus)
-
-
-def _ints(changes: dict) -> dict:
-    return {k: (int(v) if k == "n_blades" else v) for k, v in changes.items()}
-
-
-def make_spec(example: Example, analysis: str, omega=None, grid=None) -> SweepSpec:
-    """Build and check a :class:`SweepSpec`; every grid model is validated now.
+def make_spec(model, analysis: str, speeds=None, grid=None) -> SweepSpec:
+    """Build and check a :class:`SweepSpec`; every grid point's model is built now.
 
     Parameters
     ----------
-    example : Example or PaperForm
-        The base model.
+    model : GroundModel (or PaperForm)
     analysis : str
-        Analysis name (``"linear"``, ``"lco"``, ``"junction"``, ``"simulation"``).
-    omega : array_like, optional
-        Nondimensional speeds, finite and > 0; default 200 speeds over the
-        example's range. Ignored by analyses without omega.
+        ``"linear"``, ``"lco"``, ``"junction"`` or ``"simulation"``.
+    speeds : array_like, optional
+        Rotor speeds in the model's unit, finite and > 0; default 200 over the model's
+        ``speed_range``. Ignored by an analysis without speed.
     grid : dict or sequence of (name, values), optional
-        Swept parameters (see :func:`model_parameters`), outermost first.
+        Swept parameters (:func:`sweep_parameters`), outermost first.
     """
-    if isinstance(example, PaperForm):
-        example = Example(name="model", model=example, omega_range=(0.5, 8.0), source="user")
+    model = as_model(model)
     spec_analysis = get_analysis(analysis)
-    grid = _check_grid(example, grid)
-    speeds = ()
-    if spec_analysis.uses_omega:
-        from ..validation import check_speeds
-        if omega is None:
-            omega = np.linspace(*example.omega_range, 200)
-        speeds = tuple(float(w) for w in check_speeds("omega", omega))
-    spec = SweepSpec(example=example, analysis=analysis, grid=grid, omega=speeds)
-    for combo in range(math.prod(spec.grid_shape)):
+    grid = _check_grid(model, grid)
+    values = ()
+    if spec_analysis.uses_speed:
+        if speeds is None:
+            if model.speed_range is None:
+                raise ModelError(f"speeds must be given: model {model.name!r} has no "
+                                 f"speed_range")
+            speeds = np.linspace(*model.speed_range, 200)
+        values = tuple(float(w) for w in check_speeds("speeds", speeds))
+    n_points = math.prod([len(v) for _, v in grid] + [max(len(values), 1)])
+    if n_points > MAX_POINTS:
+        raise ModelError(f"a sweep holds at most {MAX_POINTS} points, got {n_points}; split "
+                         f"the grid into several sweeps (several outputs)")
+    scales = set()
+    layout = Layout(analysis, grid, values, model.units, None)
+    for combo in range(math.prod(layout.grid_shape)):
+        at = f"grid point {layout.grid_values(combo)}: " if grid else ""
         try:
-            point = spec.model(combo)
+            point = apply_values(model, layout.grid_values(combo))
+            spec_analysis.check(point)
         except (ModelError, TypeError) as exc:
-            raise ModelError(f"grid point {spec.grid_values(combo)}: {exc}") from None
-        if spec_analysis.paper_only and point.rotorcraft is None:
-            at = f" at grid point {spec.grid_values(combo)}" if spec.grid else ""
-            raise ModelError(
-                f"analysis {analysis!r} needs the paper's form of the model (x-only "
-                f"fuselage, identical blades); {example.name}{at} is not: sweep it with "
-                f"--analysis linear, equivalent (its limit cycles) or motion (its "
-                f"simulated steady state)")
-    return spec
+            raise ModelError(f"{at}{exc}") from None
+        scales.add(point.reference_frequency)
+    return SweepSpec(analysis, grid, values, model.units,
+                     scales.pop() if len(scales) == 1 else None, model.name, model.source,
+                     model=model)
 
 
-def _check_grid(example: Example, grid) -> tuple:
+def _check_grid(model: GroundModel, grid) -> tuple:
     items = list(grid.items()) if isinstance(grid, dict) else list(grid or ())
-    allowed = model_parameters(example)
-    seen = set()
-    out = []
+    allowed = sweep_parameters(model) if items else ()
+    seen, out = set(), []
     for name, values in items:
         if name not in allowed:
-            raise ModelError(f"grid parameter must be one of {allowed}, got {name!r}")
+            raise ModelError(f"grid parameter must be one of {list(allowed)}, got {name!r}")
         if name in seen:
             raise ModelError(f"grid parameter {name!r} is given twice")
         seen.add(name)
-        arr = np.atleast_1d(np.asarray(values, dtype=float))
+        try:
+            arr = np.atleast_1d(np.asarray(values, dtype=float))
+        except (TypeError, ValueError):
+            arr = np.array([np.nan])
         if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
             raise ModelError(f"grid {name} must be a non-empty list of finite numbers, "
                              f"got {values!r}")
-        out.append((name, tuple(float(v) for v in arr)))
+        if isinstance(getattr(model.parameters, name, None), int):
+            if not np.all(arr == np.round(arr)):
+                raise ModelError(f"grid {name} must be integers, got {values!r}")
+            out.append((name, tuple(int(v) for v in arr)))
+        else:
+            out.append((name, tuple(float(v) for v in arr)))
     return tuple(out)
 
 
 # -- computing ------------------------------------------------------------------
 
-def chunk_bounds(spec: SweepSpec, chunk: int, chunk_size: int) -> tuple[int, int]:
+def chunk_bounds(layout: Layout, chunk: int, chunk_size: int) -> tuple[int, int]:
     """Flat point indices ``[start, stop)`` of chunk ``chunk``."""
     start = chunk * chunk_size
-    return start, min(start + chunk_size, spec.n_points)
+    return start, min(start + chunk_size, layout.n_points)
+
+
+def iter_chunks(layout: Layout, chunk_size: int):
+    """Chunk indices of the sweep, in order."""
+    return range(math.ceil(layout.n_points / chunk_size))
 
 
 def compute_chunk(spec: SweepSpec, chunk: int, chunk_size: int) -> dict:
@@ -280,12 +268,12 @@ def compute_chunk(spec: SweepSpec, chunk: int, chunk_size: int) -> dict:
     Runs of points sharing a model go through the analysis's vectorised batch
     function when it has one; if the batch raises, its points are redone one by
     one so that only the bad ones fail. A point whose analysis raises is
-    recorded with status 1 and the exception as its message; the chunk always
+    recorded as ``"failed"`` with the exception as its message; the chunk always
     completes.
     """
     analysis = get_analysis(spec.analysis)
     start, stop = chunk_bounds(spec, chunk, chunk_size)
-    out = _empty(analysis, stop - start)
+    out = empty_arrays(analysis, stop - start)
     flat = np.arange(start, stop)
     combos = flat // spec.n_speeds
     for combo in np.unique(combos):
@@ -297,23 +285,23 @@ def compute_chunk(spec: SweepSpec, chunk: int, chunk_size: int) -> dict:
 
 def _compute_run(spec, analysis, combo, rows, speed_idx, out) -> None:
     """Points ``rows`` of the chunk, all of grid combination ``combo``."""
-    omegas = np.array([spec.omega[k] if spec.uses_omega else math.nan for k in speed_idx])
+    speeds = np.array([spec.speeds[k] if spec.uses_speed else math.nan for k in speed_idx])
     try:
-        model = spec.model(combo)
+        model = spec.model_at(combo)
     except Exception as exc:  # noqa: BLE001 - recorded, the sweep goes on
         for j in rows:
             _fail(out, j, exc)
         return
-    if analysis.batch is not None and spec.uses_omega:
+    if analysis.batch is not None and spec.uses_speed:
         try:
-            for j, values in zip(rows, analysis.batch(model, omegas)):
+            for j, values in zip(rows, analysis.batch(model, speeds), strict=True):
                 _store(analysis, out, j, values)
             return
         except Exception:  # noqa: BLE001 - redo point by point to isolate the bad ones
             pass
-    for j, omega in zip(rows, omegas):
+    for j, speed in zip(rows, speeds):
         try:
-            values = analysis.point(model, omega)
+            values = analysis.point(model, speed)
         except Exception as exc:  # noqa: BLE001 - a sweep survives any bad point (habit 3)
             _fail(out, j, exc)
             continue
@@ -321,16 +309,17 @@ def _compute_run(spec, analysis, combo, rows, speed_idx, out) -> None:
 
 
 def _fail(out, j, exc) -> None:
-    out["status"][j] = 1
+    out["status"][j] = Status.FAILED.code
     out["message"][j] = f"{type(exc).__name__}: {exc}"[:500]
 
 
-def _empty(analysis, n: int) -> dict:
+def empty_arrays(analysis, n: int, status: Status = Status.SUCCESS) -> dict:
+    """The flat arrays of ``n`` points, filled; ``status`` by name."""
     out = {}
     for var in analysis.variables:
         shape = (n, analysis.n_solutions) if var.per_solution else (n,)
         out[var.name] = np.full(shape, var.fill, dtype=var.dtype)
-    out["status"] = np.zeros(n, dtype="int8")
+    out["status"] = np.full(n, status.code, dtype="U20")
     out["message"] = [""] * n
     return out
 
@@ -343,10 +332,11 @@ def _store(analysis, out: dict, j: int, values: dict) -> None:
             out[var.name][j, : len(seq)] = seq
         else:
             out[var.name][j] = value
-    if not values.get("success", True):
-        out["status"][j] = 2
-        out["message"][j] = str(values.get("message", ""))[:500]
-    elif "n_solutions" in values and values["n_solutions"] > analysis.n_solutions:
+    status = values.get("status", Status.SUCCESS)
+    out["status"][j] = status.code
+    if not status.success:
+        out["message"][j] = str(values.get("message") or status.message)[:500]
+    elif values.get("n_solutions", 0) > analysis.n_solutions:
         out["message"][j] = (f"{values['n_solutions']} solutions, the first "
                              f"{analysis.n_solutions} kept")
 
@@ -363,64 +353,10 @@ def auto_chunk_size(spec: SweepSpec, workers: int, target_s: float = 0.5) -> int
 
     A Dask task costs 2-6 ms here (measured by ``benchmarks/bench_sweep.py``);
     0.5 s chunks keep that near 1%, and 8 chunks per worker even out chunks of
-    unequal cost. The work per point is the analysis's ``cost`` estimate (no
-    timing run, so the layout is the same on every run of the same spec).
+    unequal cost. The work per point is the analysis's cost estimate for the
+    model's method (no timing run, so the layout is the same on every run of the
+    same spec).
     """
-    by_time = math.ceil(target_s / get_analysis(spec.analysis).cost)
+    by_time = math.ceil(target_s / get_analysis(spec.analysis).cost_for(spec.model))
     by_balance = math.ceil(spec.n_points / (8 * max(workers, 1)))
     return max(1, min(by_time, by_balance))
-
-
-def assemble(spec: SweepSpec, chunk_size: int, chunks: dict):
-    """The labelled Dataset from ``{chunk: arrays}``; missing chunks are status -1."""
-    import xarray as xr
-
-    analysis = get_analysis(spec.analysis)
-    full = _empty(analysis, spec.n_points)
-    full["status"][:] = -1
-    full["message"] = np.full(spec.n_points, "not computed", dtype=object)
-    for chunk, arrays in chunks.items():
-        start, stop = chunk_bounds(spec, chunk, chunk_size)
-        for name, arr in arrays.items():
-            full[name][start:stop] = arr
-    dims = tuple(name for name, _ in spec.grid) + (("omega",) if spec.uses_omega else ())
-    coords = {name: list(values) for name, values in spec.grid}
-    if spec.uses_omega:
-        coords["omega"] = list(spec.omega)
-    if analysis.n_solutions:
-        coords["solution"] = np.arange(analysis.n_solutions)
-    data = {}
-    for var in analysis.variables:
-        extra = ("solution",) if var.per_solution else ()
-        shape = spec.shape + ((analysis.n_solutions,) if var.per_solution else ())
-        attrs = {"units": var.units, "long_name": var.long_name}
-        data[var.name] = (dims + extra, full[var.name].reshape(shape), attrs)
-    data["status"] = (dims, full["status"].reshape(spec.shape),
-                      {"flag_values": list(STATUS), "flag_meanings": " ".join(
-                          s.replace(" ", "_") for s in STATUS.values())})
-    data["message"] = (dims, full["message"].astype(object).reshape(spec.shape))
-    ds = xr.Dataset(data, coords=coords, attrs=_attrs(spec, chunk_size))
-    return _add_rpm(ds, spec)
-
-
-def _attrs(spec: SweepSpec, chunk_size: int) -> dict:
-    return {"title": f"groundres {spec.analysis} sweep", "groundres_version": __version__,
-            "analysis": spec.analysis, "example": spec.example.name,
-            "source": spec.example.source, "inputs": json.dumps(spec.to_dict(), default=repr),
-            "fingerprint": spec.fingerprint, "chunk_size": int(chunk_size),
-            "status_codes": json.dumps(STATUS)}
-
-
-def _add_rpm(ds, spec: SweepSpec):
-    """Rotor speed in rpm along omega when the helicopter's p0 is not swept."""
-    heli = spec.example.helicopter
-    if heli is None or not spec.uses_omega or any(n in _HELI_PARAMS for n, _ in spec.grid):
-        return ds
-    rpm = rad_s_to_rpm(heli.omega_rad_s(np.asarray(spec.omega)))
-    return ds.assign_coords(rpm=("omega", rpm, {"units": "rev/min"}))
-
-
-def iter_chunks(spec: SweepSpec, chunk_size: int):
-    """Chunk indices of the sweep, in order."""
-    return range(math.ceil(spec.n_points / chunk_size))
-

@@ -29,6 +29,11 @@ are recomputed, not trusted (the reason given is ``"no checksum (older
 store)"``). Temporary files left by a killed process are removed at the next
 open.
 
+A store records that its chunks hold statuses by name (``"status": "names"`` in the
+manifest); a store of groundres < 0.2, whose chunks hold integer status codes, is
+refused, naming ``--overwrite`` (its analyses' variables and units differ too, so
+its chunks are not converted).
+
 HDF5-based netCDF files are not safe against a kill mid-write, which is why the
 netCDF file is assembled from the chunks rather than appended to.
 """
@@ -56,6 +61,8 @@ _CHUNK = re.compile(r"^chunk_(\d{6,})\.npz$")
 _LINE = re.compile(r"^([0-9a-f]{64})  (\S+)$")
 _TMP = re.compile(r"\.tmp-(\d+)(?:-|$)")
 MANIFEST, CHECKSUMS = "manifest.json", "checksums.sha256"
+#: the manifest's mark of chunks holding statuses by name (groundres >= 0.2)
+STATUS_FORMAT = "names"
 MISSING, ALTERED, UNRECORDED, OLDER = ("missing", "checksum mismatch", "no checksum",
                                        "no checksum (older store)")
 
@@ -88,7 +95,19 @@ class ChunkStore:
         if problem is not None:
             raise ModelError(f"{self.manifest_path}: {problem}; rerun the sweep to recompute "
                              f"it, or delete {self.dir}")
+        self._check_format(manifest)
         return manifest
+
+    def check_format(self) -> None:
+        """ModelError for a store of groundres < 0.2 (a damaged manifest is left to
+        :meth:`open`, which recomputes the store)."""
+        self._check_format(self._read_manifest()[0])
+
+    def _check_format(self, manifest) -> None:
+        if manifest is not None and manifest.get("status") != STATUS_FORMAT:
+            raise ModelError(f"{self.dir} was written by groundres < 0.2 (integer status "
+                             f"codes) and cannot be resumed or read; recompute it with "
+                             f"--overwrite (overwrite=True), or delete it")
 
     def open(self, manifest: dict, *, overwrite: bool = False) -> dict:
         """Create the store, or check an existing one belongs to the same sweep.
@@ -101,6 +120,7 @@ class ChunkStore:
         self.remove_stale_temporaries()
         old, problem = (None, None) if overwrite else self._read_manifest()
         if old is not None:
+            self._check_format(old)
             if old.get("fingerprint") != manifest["fingerprint"]:
                 raise ModelError(
                     f"out {self.out!r} holds a different sweep (its inputs differ: fingerprint "
@@ -167,7 +187,7 @@ class ChunkStore:
     def _create(self, manifest: dict) -> dict:
         self.remove()
         os.makedirs(self.dir)
-        manifest = manifest | {"checksums": CHECKSUMS}
+        manifest = manifest | {"checksums": CHECKSUMS, "status": STATUS_FORMAT}
         content = json.dumps(manifest, indent=1, sort_keys=True).encode()
         atomic_write(self.manifest_path, content)
         self._sums = {MANIFEST: hashlib.sha256(content).hexdigest()}

@@ -18,7 +18,9 @@ A TOML model file (:mod:`groundres.io`) may carry a table that
     [uncertainty.lag_damper_failure]
     probability = 0.01        # each blade's lag damper fails (is zero) independently
 
-``distribution`` (or ``dist``) is one of :data:`groundres.numerics.distributions.DISTRIBUTIONS`
+The keys are the file's: a helicopter file's ``[helicopter]`` keys with units, a
+nondimensional file's groups; each sets one of the model's parameters
+(:func:`~groundres.studies.spec.sweep_parameters`). ``distribution`` (or ``dist``) is one of :data:`groundres.numerics.distributions.DISTRIBUTIONS`
 (``truncated_normal``, ``truncated`` and ``truncnormal`` are accepted for
 ``truncnorm``). A lognormal is given by ``median`` and ``log_std`` (of ln X) or by
 the ``mean`` and ``std`` of the parameter itself, not a mix. A parameter's support *as
@@ -31,10 +33,9 @@ the failures enter the sample as one Bernoulli input per blade,
 ``lag_damper_failed_1 .. _n``.
 
 :class:`SampledModels` turns sampled values into models: one model by
-``dataclasses.replace`` on the file's :class:`~groundres.model.rotorcraft.Helicopter`
-(or :class:`~groundres.model.rotorcraft.PaperForm`) and
-``to_ground`` / ``as_model(linear=True)``; many at once, for identical blades,
-as stacked multiblade matrices. Building a model validates it (about 2 ms), so
+``model.with_parameters`` (the file's :class:`~groundres.io.helicopter.Helicopter` or
+:class:`~groundres.model.paper_form.PaperForm` changed) and ``as_model(linear=True)``;
+many at once, for identical blades, as stacked multiblade matrices. Building a model validates it (about 2 ms), so
 for many samples the matrices are interpolated instead: the entries of ``M,
 C0, C1, K0, K1, K2`` are multilinear in the Helicopter's scalar fields (masses,
 springs and dampers enter linearly, the centrifugal term as hinge offset times
@@ -62,6 +63,7 @@ from ..errors import ModelError
 from ..io.keys import HELICOPTER_KEYS, MODEL_KEYS
 from ..io.reader import load_model
 from ..model.ground import as_model
+from ..model.paper_form import PaperForm
 from ..numerics.distributions import Bernoulli, Distribution, distribution_from_dict
 from ..numerics.sampling import U_MAX, U_MIN
 
@@ -93,7 +95,7 @@ class Uncertainty:
         File key (``gear_damping_N_s_per_m``, or ``nb`` in a nondimensional file)
         -> its distribution, in file order.
     fields : dict[str, str]
-        File key -> the Helicopter (or PaperForm) field it sets.
+        File key -> the model's parameter it sets (a Helicopter or PaperForm field).
     failure_probability : float
         Probability that each blade's lag damper fails, independently (0: none).
     n_blades : int
@@ -141,14 +143,14 @@ def _error(path, where: str, reason: str) -> ModelError:
     return ModelError(f"{path}: [uncertainty{where}]: {reason}")
 
 
-def read_uncertainty(path, example=None) -> Uncertainty:
+def read_uncertainty(path, model=None) -> Uncertainty:
     """Read the ``[uncertainty]`` table of a model file (module docstring for the format).
 
     Parameters
     ----------
     path : str or os.PathLike
         The TOML model file.
-    example : Example, optional
+    model : GroundModel, optional
         The file's model as :func:`groundres.io.load_model` reads it (read here if
         not given).
 
@@ -157,7 +159,7 @@ def read_uncertainty(path, example=None) -> Uncertainty:
     ModelError
         One line naming the file, the key, the value and the allowed range.
     """
-    example = load_model(path) if example is None else example
+    model = load_model(path) if model is None else model
     with open(path, "rb") as fh:            # load_model has read it: it exists and parses
         table = tomllib.load(fh).get("uncertainty")
     if not isinstance(table, dict):
@@ -173,17 +175,15 @@ def read_uncertainty(path, example=None) -> Uncertainty:
     method = table.get("method", "qmc")
     if method not in ("qmc", "mc"):
         raise _error(path, "", f"method must be 'qmc' or 'mc', got {method!r}")
-    heli = example.helicopter
-    n_blades = heli.n_blades if heli is not None else example.model.n_blades
-    parameters, fields = _parameters(path, example, table.get("parameters", {}))
+    parameters, fields = _parameters(path, model, table.get("parameters", {}))
     failure = _failure(path, table.get("lag_damper_failure"))
     if not parameters and failure == 0.0:
         raise _error(path, "", "nothing is uncertain: give [uncertainty.parameters] or a "
                                "[uncertainty.lag_damper_failure] probability > 0")
     out = Uncertainty(parameters=parameters, fields=fields, failure_probability=failure,
-                      n_blades=n_blades, samples=samples, method=method, seed=seed,
+                      n_blades=model.n_blades, samples=samples, method=method, seed=seed,
                       source=str(path))
-    models = SampledModels(example, out)
+    models = SampledModels(model, out)
     medians = {k: d.ppf(0.5) for k, d in parameters.items()}
     try:
         models.model(medians)
@@ -214,25 +214,29 @@ def _failure(path, table) -> float:
     return float(p)
 
 
-def _parameters(path, example, table) -> tuple[dict, dict]:
+def _parameters(path, model, table) -> tuple[dict, dict]:
+    from .spec import PER_BLADE, sweep_parameters
+
     if not isinstance(table, dict):
         raise _error(path, ".parameters", f"must be a table, got {table!r}")
-    if example.helicopter is not None:
-        keys = {k: f for k, (f, _) in HELICOPTER_KEYS.items() if f in _HELI_RANGES}
-        ranges, base = _HELI_RANGES, example.helicopter
-        per_blade = base.lag_dampers is not None and "lag_damper"
+    if table and model.parameters is None:
+        raise _error(path, ".parameters", "the model has no parameters to sample (built "
+                                          "from its parts)")
+    if isinstance(model.parameters, PaperForm):
+        keys, ranges = {k: k for k in MODEL_KEYS if k in _MODEL_RANGES}, _MODEL_RANGES
     else:
-        keys = {k: k for k in MODEL_KEYS if k in _MODEL_RANGES}
-        ranges, base = _MODEL_RANGES, example.model
-        per_blade = base.blade_damping is not None and "nb"
+        keys = {k: f for k, (f, _) in HELICOPTER_KEYS.items() if f in _HELI_RANGES}
+        ranges = _HELI_RANGES
+    free = sweep_parameters(model) if table else ()
     parameters, fields = {}, {}
     for key, spec in table.items():
         where = f".parameters] [{key}"
         if key not in keys:
             raise _error(path, where, f"not an uncertain parameter of this file; allowed: "
                                       f"{', '.join(keys)}")
-        if keys[key] == per_blade:
-            raise _error(path, where, "the file gives per-blade values, which override it")
+        if keys[key] not in free:
+            raise _error(path, where, "the file gives per-blade values, which override it"
+                         if keys[key] in PER_BLADE else "the model has no such part to vary")
         dist = _distribution(path, where, spec)
         _check_support(path, where, dist, ranges[keys[key]])
         parameters[key], fields[key] = dist, keys[key]
@@ -269,29 +273,27 @@ class SampledModels:
 
     Parameters
     ----------
-    example : Example
+    base : GroundModel
     uncertainty : Uncertainty
     """
 
-    example: object
+    base: object
     uncertainty: Uncertainty
     _corners: dict = field(default_factory=dict, init=False, repr=False)
 
     @property
     def units(self) -> str:
         """``"SI"`` (speeds in rad/s) or ``"scaled"`` (omega~)."""
-        return "SI" if self.example.helicopter is not None else "scaled"
+        return self.base.units
+
+    def _changes(self, values: dict) -> dict:
+        return {self.uncertainty.fields[k]: float(v) for k, v in values.items()}
 
     def model(self, values: dict, failed=(), linear: bool = True):
         """The GroundModel at parameter ``values`` (file key -> float), with the lag
         dampers of the blades ``failed`` (0-based) at zero; linearised (the model of the
         linear analyses) unless ``linear`` is False."""
-        changes = {self.uncertainty.fields[k]: float(v) for k, v in values.items()}
-        heli = self.example.helicopter
-        if heli is not None:
-            ground = dataclasses.replace(heli, **changes).to_ground(self.example.name)
-        else:
-            ground = dataclasses.replace(self.example.model, **changes)
+        ground = self.base.with_parameters(**self._changes(values)) if values else self.base
         ground = as_model(ground, linear=linear)
         rotor = ground.rotor
         for k in failed:
@@ -357,23 +359,18 @@ class SampledModels:
     def valid(self, values: dict) -> tuple[np.ndarray, list]:
         """``(ok (s,), messages)``: whether each sample's parameters make a valid model.
 
-        For a helicopter, the :class:`~groundres.model.rotorcraft.Helicopter` is
-        rebuilt per sample (its checks, e.g. epsilon < 1, are what interpolation
-        skips; tens of microseconds); a nondimensional model is built whole.
+        The model's description (:class:`~groundres.io.helicopter.Helicopter` or
+        :class:`~groundres.model.paper_form.PaperForm`) is rebuilt per sample: its checks
+        (e.g. epsilon < 1) are what interpolation skips; tens of microseconds.
         """
         keys = tuple(self.uncertainty.parameters)
         s = int(np.size(next(iter(values.values())))) if values else 1
         ok = np.ones(s, dtype=bool)
         messages = [""] * s
-        heli = self.example.helicopter
-        fields = self.uncertainty.fields
         for i in range(s if keys else 0):
-            row = {k: float(values[k][i]) for k in keys}
             try:
-                if heli is not None:
-                    dataclasses.replace(heli, **{fields[k]: v for k, v in row.items()})
-                else:
-                    self.model(row)
+                dataclasses.replace(self.base.parameters, **self._changes(
+                    {k: values[k][i] for k in keys}))
             except ModelError as exc:
                 ok[i], messages[i] = False, f"ModelError: {exc}"
         return ok, messages

@@ -10,7 +10,8 @@ Oracles (none computed by the code under test):
   ends on a cycle above the bound exactly when nb < nb_f. ``nb_f`` is found here by
   bisection on the existence of :func:`groundres.nonlinear.polynomial.polynomial_cycles`
   (the closed-form polynomial route, independent of the equivalent linearisation
-  the command uses). With nb ~ U(lo, hi): P = (nb_f - lo) / (hi - lo); each sample's
+  the command uses with ``--cycle-method el``). The default (the polynomial, the
+  fast path on this model) gives the same outcome at every sample. With nb ~ U(lo, hi): P = (nb_f - lo) / (hi - lo); each sample's
   outcome must be the describing function's at its nb, and, the first coordinate of
   4 scrambled Sobol' points holding one point per quarter, the count of events is
   floor or ceil of 4 P (an error bound, not a tolerance).
@@ -29,7 +30,7 @@ import pytest
 import xarray as xr
 
 from groundres.cli import main
-from groundres.io import load_model, shipped_model_path
+from groundres.io.reader import load_model, shipped_model_path
 from groundres.nonlinear import equivalent
 from groundres.nonlinear.polynomial import polynomial_cycles
 
@@ -62,7 +63,7 @@ def test_limit_cycle_risk_resumes_and_matches_the_describing_function(tmp_path, 
     path, out = _tongue_file(tmp_path), tmp_path / "lc.nc"
     argv = ["reliability", "--model", path, "--samples", "4", "--omega", str(OMEGA),
             "--disturbance", "10", "--bound", "0.1", "--sobol", "0", "--chunk-size", "1",
-            "--out", str(out), "--json"]
+            "--cycle-method", "el", "--out", str(out), "--json"]
     real, calls = equivalent.equivalent_cycles, []
 
     def interrupted(*args, **kwargs):
@@ -80,7 +81,7 @@ def test_limit_cycle_risk_resumes_and_matches_the_describing_function(tmp_path, 
     data = json.loads(capsys.readouterr().out)
     assert (data["computed_chunks"], data["skipped_chunks"]) == (2, 2)
 
-    fold = _df_fold(load_model(path).model)
+    fold = _df_fold(load_model(path).paper)
     exact = (fold - NB_LO) / (NB_HI - NB_LO)
     assert 0.3 < exact < 0.7                       # the oracle is not trivially 0 or 1
     with xr.open_dataset(out) as ds:
@@ -91,10 +92,14 @@ def test_limit_cycle_risk_resumes_and_matches_the_describing_function(tmp_path, 
         assert ds["limit_cycle_disturbance"].attrs["units"] == "1"
         assert ds["convergence_limit_cycle"].shape == (3, 1)      # sizes 1, 2, 4
     lc = data["limit_cycle"]
-    assert lc["probability"] == [p] and lc["method"] == "equivalent linearisation"
+    assert lc["probability"] == [p] and lc["method"] == "el"
     assert lc["convergence"]["sizes"] == [1, 2, 4] and lc["convergence"]["estimates"][-1] == [p]
     assert math.floor(4 * exact) <= 4 * p <= math.ceil(4 * exact)
     assert lc["confidence_interval"]["lower"][0] <= exact <= lc["confidence_interval"]["upper"][0]
+    fast = argv[:argv.index("--cycle-method")] + ["--json"]
+    assert main(fast) == 0
+    quick = json.loads(capsys.readouterr().out)["limit_cycle"]
+    assert quick["method"] == "polynomial" and quick["probability"] == [p]
 
 
 UNCERTAIN = """

@@ -1,8 +1,10 @@
 """``groundres sweep`` on the command line: the output file, the summary, bad input.
 
 Oracles: the netCDF written by the command against the in-process sweep of the
-same inputs (identical); bad input must exit with status 2 and print exactly
-one line on stderr naming the option or parameter, and nothing on stdout.
+same inputs (identical); the unit typed changes numbers, never the JSON's keys or the
+file (``--rpm``, ``--rad-s`` and ``--omega`` of the same speeds: the same file, the
+same keys); bad input must exit with status 2 and print exactly one line on stderr
+naming the option or parameter, and nothing on stdout.
 """
 
 import json
@@ -11,9 +13,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from groundres import get_example
+from groundres import Status
 from groundres.cli import main
-from groundres.studies import sweep
+from groundres.io.reader import example, shipped_model_path
+from groundres.studies.run import load_sweep, sweep
 
 
 def test_sweep_command_writes_the_labelled_file(tmp_path, capsys):
@@ -22,9 +25,11 @@ def test_sweep_command_writes_the_labelled_file(tmp_path, capsys):
             "--grid", "nb=0.02:0.2:4", "--grid", "n0=0.01,0.05", "--out", str(out), "--json"]
     assert main(argv) == 0
     summary = json.loads(capsys.readouterr().out)
-    assert summary["dims"] == ["nb", "n0", "omega"] and summary["shape"] == [4, 2, 30]
-    ds = xr.load_dataset(out)
-    ref = sweep(get_example("tongue1984"), "linear", np.linspace(0.5, 8, 30),
+    assert summary["dims"] == ["nb", "n0", "speed"] and summary["shape"] == [4, 2, 30]
+    assert summary["command"] == "sweep" and summary["model"]["name"] == "tongue1984"
+    assert summary["counts"] == {"success": 240} and summary["method"] == "multiblade"
+    ds = load_sweep(out)
+    ref = sweep(example("tongue1984"), "linear", np.linspace(0.5, 8, 30),
                 {"nb": np.linspace(0.02, 0.2, 4), "n0": [0.01, 0.05]}).dataset
     xr.testing.assert_identical(ds.drop_attrs(), ref.drop_attrs())
     assert main(argv) == 0                          # rerun: nothing left to do
@@ -37,12 +42,11 @@ def test_junction_sweep_command(tmp_path, capsys):
     assert main(["sweep", "--example", "tongue1984", "--analysis", "junction", "--grid",
                  "epsilon=0.02,0.04", "--out", str(out), "--quiet", "--json"]) == 0
     ds = xr.load_dataset(out)
-    assert ds["nb_critical"].dims == ("epsilon",) and (ds["status"] == 0).all()
+    assert ds["nb_critical"].dims == ("epsilon",) and (ds["status"] == "converged").all()
     assert float(ds["nb_critical"][0]) < float(ds["nb_critical"][1])   # Fig. 13 rises
 
 
 def test_model_file_and_rpm(tmp_path, capsys):
-    from groundres.io import shipped_model_path
     out = tmp_path / "h.nc"
     assert main(["sweep", "--model", shipped_model_path("hammond1974_x"), "--analysis", "linear",
                  "--rpm", "100:300:5", "--out", str(out), "--quiet"]) == 0
@@ -51,20 +55,29 @@ def test_model_file_and_rpm(tmp_path, capsys):
     assert "5 points" in capsys.readouterr().out
 
 
-def test_rad_s_is_the_same_axis_as_rpm(tmp_path, capsys):
-    """--rad-s R equals --rpm R 30/pi (the oracle: the unit conversion by hand)."""
-    from groundres.io import shipped_model_path
+def test_the_unit_typed_changes_neither_the_file_nor_the_keys(tmp_path, capsys):
+    """--rad-s R, --rpm R 30/pi and --omega R/p0 are the same speeds (the oracle: the unit
+    conversions by hand): the same file (speeds in rad/s), the same JSON keys."""
     path = shipped_model_path("hammond1974_x")
-    a, b = tmp_path / "a.nc", tmp_path / "b.nc"
-    assert main(["sweep", "--model", path, "--analysis", "linear", "--rad-s", "20:30:3",
-                 "--out", str(a), "--quiet"]) == 0
+    p0 = example("hammond1974_x").reference_frequency
     rpm = ":".join(repr(w * 30 / np.pi) for w in (20.0, 30.0))
-    assert main(["sweep", "--model", path, "--analysis", "linear", "--rpm", rpm + ":3",
-                 "--out", str(b), "--quiet"]) == 0
-    da, db = xr.load_dataset(a), xr.load_dataset(b)
+    omega = ":".join(repr(w / p0) for w in (20.0, 30.0))
+    files, keys = {}, {}
+    for unit, text in (("--rad-s", "20:30"), ("--rpm", rpm), ("--omega", omega)):
+        files[unit] = tmp_path / f"{unit[2:]}.nc"
+        assert main(["sweep", "--model", path, "--analysis", "linear", unit, text + ":3",
+                     "--out", str(files[unit]), "--quiet", "--json"]) == 0
+        data = json.loads(capsys.readouterr().out)
+        keys[unit] = sorted(data)
+        np.testing.assert_allclose(data["speeds_rad_s"], np.linspace(20, 30, 3), rtol=1e-12)
+    assert keys["--rad-s"] == keys["--rpm"] == keys["--omega"]
+    da, db, dc = (xr.load_dataset(files[u]) for u in ("--rad-s", "--rpm", "--omega"))
     np.testing.assert_allclose(da["rpm"].values, np.linspace(20, 30, 3) * 30 / np.pi,
                                rtol=1e-12)
-    np.testing.assert_allclose(da["omega"].values, db["omega"].values, rtol=1e-12)
+    for other in (db, dc):
+        np.testing.assert_allclose(other["speed"].values, da["speed"].values, rtol=1e-12)
+        np.testing.assert_allclose(other["growth_rate"].values, da["growth_rate"].values,
+                                   rtol=1e-9)
 
 
 @pytest.mark.parametrize("extra,fragment", [
@@ -75,8 +88,10 @@ def test_rad_s_is_the_same_axis_as_rpm(tmp_path, capsys):
     (["--analysis", "lco", "--grid", "zeta=1"], "grid parameter must be one of"),
     (["--analysis", "lco", "--grid", "nb=-1"], "nb must be in [0, inf), got -1"),
     (["--analysis", "lco", "--omega", "8:0.5"], "omega range must have lo < hi"),
-    (["--analysis", "lco", "--rpm", "100:200"], "--rpm needs a dimensional model"),
-    (["--analysis", "lco", "--rad-s", "10:20"], "--rad-s needs a dimensional model"),
+    (["--analysis", "lco", "--rpm", "100:200"], "--rpm needs a model in SI units"),
+    (["--analysis", "lco", "--rad-s", "10:20"], "--rad-s needs a model in SI units"),
+    (["--analysis", "lco", "--grid", "n_blades=3.5"], "grid n_blades must be integers"),
+    (["--analysis", "lco", "--grid", "lag_damper=1"], "grid parameter must be one of"),
     (["--analysis", "lco", "--rpm", "100", "--omega", "1"], "give one of --omega, --rpm"),
     (["--analysis", "lco", "--chunk-size", "0"], "--chunk-size must be an integer >= 1"),
     (["--analysis", "lco", "--workers", "x"], "--workers must be an integer >= 1"),
@@ -112,15 +127,16 @@ def test_points_that_did_not_succeed_exit_3_and_are_stored(tmp_path, capsys):
     code = main(["sweep", "--example", "tongue1984", "--analysis", "junction", "--grid",
                  "nu0=0.25,1.2", "--out", str(out), "--quiet"])
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 3 and len(err) == 1 and "1 did not succeed" in err[0]
+    assert code == 3 and len(err) == 1 and "1 points without success (1 not_found" in err[0]
     ds = xr.load_dataset(out)
-    assert ds["status"].values.tolist() == [0, 2]
+    assert ds["status"].values.tolist() == ["converged", "not_found"]
+    assert load_sweep(out)["status"].values.tolist() == [Status.CONVERGED, Status.NOT_FOUND]
 
 
 def test_paper_only_analysis_of_a_general_model_is_refused_before_it_starts(tmp_path, capsys):
     out = tmp_path / "g.nc"
-    code = main(["sweep", "--example", "hammond1974_hydraulic", "--analysis", "lco", "--rpm",
-                 "200:300:3", "--out", str(out)])
+    code = main(["sweep", "--example", "hammond1974_hydraulic", "--analysis", "junction",
+                 "--out", str(out)])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "paper's form" in err[0]
     assert not out.exists() and not (tmp_path / "g.nc.parts").exists()

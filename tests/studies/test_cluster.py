@@ -16,13 +16,14 @@ import xarray as xr
 
 distributed = pytest.importorskip("distributed")
 
-from groundres import ModelError, get_example  # noqa: E402
+from groundres import ModelError, Status  # noqa: E402
 from groundres.cli import main  # noqa: E402
-from groundres.studies import make_spec  # noqa: E402
-from groundres.studies import dask_client  # noqa: E402
-from groundres.studies import run_sweep  # noqa: E402
+from groundres.io.reader import example  # noqa: E402
+from groundres.studies.cluster import dask_client  # noqa: E402
+from groundres.studies.run import load_sweep, run_sweep  # noqa: E402
+from groundres.studies.spec import make_spec  # noqa: E402
 
-EX = get_example("tongue1984")
+EX = example("tongue1984")
 OMEGA = np.linspace(0.5, 8.0, 60)
 
 
@@ -46,7 +47,7 @@ def serial(spec):
 
 def test_dask_equals_serial_and_warms_each_worker_once(client, spec, serial, tmp_path):
     res = run_sweep(spec, tmp_path / "d.nc", client=client, chunk_size=17)
-    xr.testing.assert_identical(xr.load_dataset(tmp_path / "d.nc").drop_attrs(), serial)
+    xr.testing.assert_identical(load_sweep(tmp_path / "d.nc").drop_attrs(), serial)
     assert set(res.warm_up) == set(client.scheduler_info()["workers"])
     assert res.computed_chunks == res.n_chunks and res.success
 
@@ -68,7 +69,7 @@ def test_interrupted_dask_sweep_resumes(client, spec, serial, tmp_path):
     assert stored == 3
     res = run_sweep(spec, out, client=client)
     assert res.skipped_chunks == 3 and res.computed_chunks == res.n_chunks - 3
-    xr.testing.assert_identical(xr.load_dataset(out).drop_attrs(), serial)
+    xr.testing.assert_identical(load_sweep(out).drop_attrs(), serial)
 
 
 def test_cli_reaches_the_cluster_by_address(client, serial, tmp_path):
@@ -79,7 +80,7 @@ def test_cli_reaches_the_cluster_by_address(client, serial, tmp_path):
             "--grid", "nb=0.036,0.04,0.1", "--out", str(out), "--scheduler", address,
             "--quiet", "--chunk-size", "17"]
     assert main(argv) == 0
-    xr.testing.assert_identical(xr.load_dataset(out).drop_attrs(), serial)
+    xr.testing.assert_identical(load_sweep(out).drop_attrs(), serial)
 
 
 def test_auto_chunks_balance_two_workers(client, spec):
@@ -112,8 +113,9 @@ def test_a_task_that_fails_as_a_whole_is_recorded(client, spec, serial, monkeypa
     res = run_sweep(spec, client=client, chunk_size=17)
     status = res.dataset["status"].values.ravel()
     msgs = res.dataset["message"].values.ravel()
-    assert (status[17:34] == 1).all() and (np.delete(status, np.s_[17:34]) == 0).all()
+    assert (status[17:34] == Status.FAILED).all()
+    assert (np.delete(status, np.s_[17:34]) == Status.SUCCESS).all()
     assert all(m == "task failed: RuntimeError: worker lost" for m in msgs[17:34])
-    ok = res.dataset.where(res.dataset["status"] == 0)
-    xr.testing.assert_identical(ok.drop_vars("message").drop_attrs(),
-                                serial.where(res.dataset["status"] == 0).drop_vars("message"))
+    ok = res.dataset.where(res.dataset["status"] == Status.SUCCESS)
+    xr.testing.assert_identical(ok.drop_vars("message").drop_attrs(), serial.where(
+        res.dataset["status"] == Status.SUCCESS).drop_vars("message"))

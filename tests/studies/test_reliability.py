@@ -22,9 +22,11 @@ Oracles (none of them computed by the code under test):
 * **the command line**: JSON equal to the library's result; bad inputs exit 2 with
   one line naming the key.
 * **limit cycles above a bound**: the outcome rule against the cycles of
-  ``equivalent_cycles`` at a case with a threshold cycle below a stable one; and
-  the probability for the paper's model against the describing-function threshold
-  (closed-form polynomial route), sample by sample and as a stratified count.
+  equivalent linearisation at a case with a threshold cycle below a stable one; and
+  the probability for the paper's model by equivalent linearisation against the
+  describing-function threshold (closed-form polynomial route), sample by sample and
+  as a stratified count; the fast path (``method="auto"``: the paper's polynomial on
+  that model) gives the same outcome for every sample.
 * **other spellings** of the distributions: the same objects built by hand.
 """
 
@@ -38,15 +40,16 @@ import pytest
 from scipy.optimize import brentq
 from scipy.stats import norm
 
+from groundres import Status
 from groundres.cli import main
 from groundres.errors import ModelError
-from groundres.io import load_model, shipped_model_path
-from groundres.linear import growth_rate
+from groundres.io.reader import load_model, shipped_model_path
+from groundres.linear.bands import growth_rate
 from groundres.linear.floquet import floquet_max_real
 from groundres.model.ground import as_model
 from groundres.model.units import rpm_to_rad_s
 from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
-from groundres.studies import reliability as rel
+from groundres.studies import growth, reliability as rel
 from groundres.studies.cycle_risk import _ends_above
 from groundres.studies.uncertainty import SampledModels, Uncertainty, read_uncertainty
 
@@ -64,7 +67,7 @@ def _lag_growth(ground, c, w):
 
 
 def test_one_normal_parameter_matches_the_normal_cdf_at_the_boundary(hammond):
-    ground = as_model(hammond.general, linear=True)
+    ground = as_model(hammond, linear=True)
     c_star = brentq(lambda c: _lag_growth(ground, c, W250), 10.0, 4067.5, xtol=1e-10)
     mu, sigma = 1.05 * c_star, 0.1 * c_star
     grid = np.linspace(mu - 8.3 * sigma, mu + 8.3 * sigma, 41)
@@ -80,7 +83,7 @@ def test_one_normal_parameter_matches_the_normal_cdf_at_the_boundary(hammond):
 
 
 def test_failed_dampers_give_one_minus_the_survival_probability(hammond):
-    ground = as_model(hammond.general, linear=True)
+    ground = as_model(hammond, linear=True)
     assert growth_rate(ground, W250) < 0
     for pattern in itertools.product((0, 1), repeat=4):
         if any(pattern):
@@ -109,7 +112,7 @@ def test_vectorised_kernel_equals_the_per_model_eigenvalues(hammond):
     rng = np.random.default_rng(0)
     values = {k: d.ppf(rng.uniform(0.01, 0.99, 6)) for k, d in params.items()}
     speeds = rpm_to_rad_s(np.array([120.0, 250.0, 380.0]))
-    got = rel.growth_rates(models.multiblade(values), speeds, threads=2)
+    got = growth.growth_rates(models.multiblade(values), speeds, threads=2)
     for i in range(6):
         ground = models.model({k: v[i] for k, v in values.items()})
         want = [growth_rate(ground, w) for w in speeds]
@@ -144,6 +147,8 @@ def test_an_interrupted_run_resumes_to_the_same_result(hammond, tmp_path, monkey
     import xarray as xr
     with xr.open_dataset(out) as ds:
         assert np.array_equal(ds["probability_unstable"].values, ref.probability)
+        assert set(ds["sample_status"].values) == {"success"}          # names in the file
+    assert (res.sample_status == Status.SUCCESS).all()
 
 
 _FILE = """
@@ -190,10 +195,13 @@ def test_cli_json_is_the_library_result(tmp_path, capsys):
                  "--json"]) == 0
     out, err = capsys.readouterr()
     data = json.loads(out)
-    example = load_model(path)
-    res = rel.reliability(example, read_uncertainty(path, example),
+    model = load_model(path)
+    res = rel.reliability(model, read_uncertainty(path, model),
                           rpm_to_rad_s(np.linspace(150, 350, 5)), seed=2, sobol_samples=64)
-    assert data["rpm"] == pytest.approx(list(np.linspace(150, 350, 5)))
+    assert data["command"] == "reliability" and data["model"]["name"] == "small"
+    assert data["units"]["speed"] == "rpm"
+    assert data["speeds"] == pytest.approx(list(np.linspace(150, 350, 5)))
+    assert data["speeds_rpm"] == pytest.approx(list(np.linspace(150, 350, 5)))
     assert data["probability_unstable"] == res.probability.tolist()
     assert data["confidence_interval"]["lower"] == res.lower.tolist()
     assert data["confidence_interval"]["upper"] == res.upper.tolist()
@@ -294,31 +302,33 @@ def test_the_documented_uncertainty_block_reads_as_documented(tmp_path):
 def test_limit_cycle_risk_follows_the_cycles_of_the_equivalent_linearisation():
     """Hammond x-only (hydraulic gear damper), lag damper 500 N m s/rad, gear damping
     5000 N s/m, 200 rpm: linearly stable with an unstable cycle (the threshold, 1.6 cm)
-    below a stable one (4.6 cm), both from ``equivalent_cycles``. Oracle (property of
+    below a stable one (4.6 cm), both from equivalent linearisation. Oracle (property of
     the rule): a disturbance below the threshold decays (P = 0); above it the motion
     settles on the stable cycle, so P = 1 for a bound below that cycle, 0 above it.
     The rule is checked on the three cases, the whole path (sampled SI models,
-    chunks) on the middle one."""
-    from groundres.nonlinear.equivalent import equivalent_cycles
+    chunks) on the middle one, by equivalent linearisation and by the fast path."""
+    from groundres.nonlinear.limit_cycles import limit_cycles
 
-    example = load_model(shipped_model_path("hammond1974_x"))
-    example = dataclasses.replace(example, helicopter=dataclasses.replace(
-        example.helicopter, gear_damping=5000.0), general=None)
+    model = load_model(shipped_model_path("hammond1974_x")).with_parameters(
+        gear_damping=5000.0)
     w = float(rpm_to_rad_s(200.0))
     u = Uncertainty(parameters={LAG: Uniform(499.999, 500.001)}, fields={LAG: "lag_damper"})
-    ground = SampledModels(example, u).model({LAG: 500.0}, linear=False)
-    cycles = equivalent_cycles(ground, w)
-    amps = sorted((c.body_amplitudes["x"], c.stable) for c in cycles)
+    ground = SampledModels(model, u).model({LAG: 500.0}, linear=False)
+    cycles = limit_cycles(ground, w, method="el").cycles
+    amps = sorted((c.amplitudes["x"], c.stable) for c in cycles)
     assert [s for _, s in amps] == [False, True]
     (a_u, _), (a_s, _) = amps
     for d, bound, p in ((0.5 * a_u, 0.1 * a_u, 0.0), (0.5 * (a_u + a_s), a_u, 1.0),
                         (0.5 * (a_u + a_s), 2.0 * a_s, 0.0)):
         assert _ends_above(cycles, False, d, bound, "x") == bool(p)
-    res = rel.limit_cycle_risk(example, u, [w], disturbance=0.5 * (a_u + a_s), bound=a_u,
-                               samples=2, seed=0)
-    # equivalent_cycles may miss a cycle at some samples: flagged, never counted
-    assert (res.sample_status == 0).sum() >= 1 and res.probability[0] == 1.0
-    assert res.success or "do not alternate" in res.message
+    for method in ("el", "auto"):
+        res = rel.limit_cycle_risk(model, u, [w], disturbance=0.5 * (a_u + a_s), bound=a_u,
+                                   samples=2, seed=0, cycle_method=method)
+        assert res.method == {"el": "el", "auto": "polynomial"}[method]
+        # equivalent_cycles may miss a cycle at some samples: flagged, never counted
+        assert (res.sample_status == Status.SUCCESS).sum() >= 1
+        assert res.probability[0] == 1.0
+        assert res.success or "do not alternate" in res.message
 
 
 def test_limit_cycle_risk_of_a_disturbance_against_the_describing_function_threshold():
@@ -330,27 +340,30 @@ def test_limit_cycle_risk_of_a_disturbance_against_the_describing_function_thres
     closed-form polynomial route, independent of the equivalent linearisation under
     test). Oracle: each sample's outcome is the describing function's, and the count
     over 4 scrambled Sobol' points (one per quarter of the range) is floor or ceil of
-    4 P, P = (nb* - 0.02) / 0.03."""
+    4 P, P = (nb* - 0.02) / 0.03. The fast path (the polynomial, chosen by "auto") gives
+    the same outcome at every sample."""
     from groundres.nonlinear.polynomial import polynomial_cycles
 
-    example = load_model(shipped_model_path("tongue1984"))
+    model = load_model(shipped_model_path("tongue1984"))
 
     def df(nb):
-        return polynomial_cycles(dataclasses.replace(example.model, nb=nb), 5.0).cycles
+        return polynomial_cycles(model.paper.with_(nb=nb), 5.0).cycles
 
     for nb in (0.02, 0.05):
         assert [c.stable for c in df(nb)] == [False, True] and df(nb)[1].amplitude > 1.9
     nb_star = brentq(lambda nb: df(nb)[0].amplitude - 0.4, 0.02, 0.05, xtol=1e-12)
     exact = (nb_star - 0.02) / 0.03
     u = Uncertainty(parameters={"nb": Uniform(0.02, 0.05)}, fields={"nb": "nb"})
-    res = rel.limit_cycle_risk(example, u, [5.0], disturbance=0.4, bound=1.0, samples=4,
-                               seed=0)
+    res = rel.limit_cycle_risk(model, u, [5.0], disturbance=0.4, bound=1.0, samples=4,
+                               seed=0, cycle_method="el")
     nb = res.inputs["nb"]
     assert res.success and np.abs(nb - nb_star).min() > 2e-4
     assert np.array_equal(res.exceed[:, 0], nb < nb_star)
     assert math.floor(4 * exact) <= 4 * res.probability[0] <= math.ceil(4 * exact)
     assert res.lower[0] <= exact <= res.upper[0]
     assert res.convergence.estimates[-1, 0] == res.probability[0]
+    fast = rel.limit_cycle_risk(model, u, [5.0], disturbance=0.4, bound=1.0, samples=4, seed=0)
+    assert fast.method == "polynomial" and np.array_equal(fast.exceed, res.exceed)
 
 
 def test_a_damaged_stored_chunk_is_recomputed_and_counted(hammond, tmp_path):

@@ -20,11 +20,14 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from groundres import ModelError, get_example
-from groundres.studies import load_sweep, make_spec, run_sweep
+from groundres import ModelError, Status
+from groundres.io.reader import example
+from groundres.studies.netcdf import write_netcdf
+from groundres.studies.run import load_sweep, run_sweep
+from groundres.studies.spec import make_spec
 from groundres.studies.store import CHECKSUMS, MANIFEST
 
-SPEC = make_spec(get_example("tongue1984"), "linear", np.linspace(0.5, 8.0, 40),
+SPEC = make_spec(example("tongue1984"), "linear", np.linspace(0.5, 8.0, 40),
                  {"nb": [0.04, 0.1, 0.2]})
 SIZE = 10                                        # 12 chunks
 
@@ -73,8 +76,8 @@ def test_a_damaged_chunk_is_recomputed(tmp_path, reference, damage, reason):
     os.unlink(out)
     damage(parts / "chunk_000003.npz")
     partial = load_sweep(out)                    # the damaged chunk reads as not computed
-    assert (partial["status"].values.reshape(-1)[30:40] == -1).all()
-    assert int((partial["status"] == 0).sum()) == SPEC.n_points - SIZE
+    assert (partial["status"].values.reshape(-1)[30:40] == Status.INTERRUPTED).all()
+    assert int((partial["status"] == Status.SUCCESS).sum()) == SPEC.n_points - SIZE
     computed = []
     res = run_sweep(SPEC, out, on_chunk=lambda c, *_: computed.append(c))
     assert computed == [3] and res.recomputed_chunks == 1 and res.skipped_chunks == 11
@@ -129,7 +132,7 @@ def test_a_damaged_manifest_discards_the_store(tmp_path, reference, what):
 def test_a_damaged_store_does_not_hide_another_sweeps_output(tmp_path):
     out, parts = _finished(tmp_path)
     _flip(parts / MANIFEST)
-    other = make_spec(get_example("tongue1984"), "linear", np.linspace(0.5, 8.0, 40),
+    other = make_spec(example("tongue1984"), "linear", np.linspace(0.5, 8.0, 40),
                       {"nb": [0.3]})
     before = out.read_bytes()
     with pytest.raises(ModelError, match="exists and holds a different sweep"):
@@ -143,7 +146,7 @@ def test_a_deleted_chunk_folder_needs_overwrite(tmp_path, reference, complete):
     if not complete:                             # the .nc of an unfinished sweep
         for c in (2, 4):
             os.unlink(parts / f"chunk_{c:06d}.npz")
-        load_sweep(out).to_netcdf(out)
+        write_netcdf(load_sweep(out), out)
     shutil.rmtree(parts)
     state = "complete" if complete else f"{2 * SIZE} points not computed"
     with pytest.raises(ModelError, match=rf"\({state}\) but its chunk folder .* is gone, so "

@@ -76,6 +76,10 @@ def register(sub) -> None:
                    "> 0, in the unit of --disturbance")
     g.add_argument("--coordinate", metavar="NAME", help="fuselage coordinate of --disturbance "
                    "and --bound (default x)")
+    g.add_argument("--cycle-method", default="auto", choices=("auto", "polynomial", "el"),
+                   help="how each sample's limit cycles are found: auto (default: the "
+                        "paper's polynomial where the model has the paper's form, else "
+                        "equivalent linearisation), polynomial, el")
     p.add_argument("--chunk-size", metavar="N", help="samples per chunk, an integer >= 1 "
                                                      "(default 1024; with --disturbance, "
                                                      "32 / speeds)")
@@ -128,7 +132,7 @@ def _limit_cycle(args, model):
         if not value > 0.0:
             raise ModelError(f"--{option} must be > 0 ({unit}), got {value:g}")
         values.append(math.radians(value) if unit == "deg" else value)
-    return LimitCycleBound(*values, coordinate=coordinate)
+    return LimitCycleBound(*values, coordinate=coordinate, method=args.cycle_method)
 
 
 def _unit(model, coordinate) -> str:
@@ -184,7 +188,7 @@ def run(args) -> int:
 def _json(result, model, units) -> dict:
     out = {"command": "reliability", "model": model_summary(model), "method": result.method,
            "units": units.block()} | units.speed_keys(result.speeds, key="speeds")
-    out |= {k: v for k, v in result.to_dict().items() if k != "speeds"}
+    out |= {k: v for k, v in result.to_dict().items() if k not in ("speeds", "units", "name")}
     lc = out["limit_cycle"]
     if lc is not None:
         lc.pop("speed")

@@ -101,7 +101,7 @@ def test_bad_scheduler_and_workers():
 def test_a_task_that_fails_as_a_whole_is_recorded(client, spec, serial, monkeypatch):
     """A task-level failure (here: the chunk function itself raising, as when a worker is
     lost) marks that chunk's points failed with the reason; every other chunk is intact."""
-    import groundres.studies.cluster as sd
+    import groundres.studies.run as sd
 
     real = sd.compute_chunk
 

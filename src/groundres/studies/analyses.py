@@ -73,15 +73,14 @@ class Analysis:
     """A sweep analysis: ``point(model, speed)`` returns ``{variable: value}``.
 
     Per-solution variables are returned as sequences (at most ``n_solutions``
-    long, ascending amplitude); the others as scalars; an optional ``"status"``
-    (:class:`~groundres.status.Status`) and ``"message"``. ``batch_function``, if set,
-    names ``batch(model, speeds) -> list of dict``, the same results for many speeds of
-    one model at once. ``check_function`` names ``check(model)``, which raises
-    ModelError (one sentence why) when the analysis does not apply to ``model``: a
-    sweep is refused before it starts. ``method_function`` names ``method(model)``,
-    the method the analysis uses on ``model``; ``cost`` is a rough time per point
-    (seconds on a 2-core machine), a number or one per method, used to size the
-    chunks without a timing run.
+    long, ascending amplitude), the others as scalars, with an optional ``"status"``
+    (:class:`~groundres.status.Status`) and ``"message"``. The other functions are
+    named (and imported on use, so a spec pickles to Dask workers): ``batch(model,
+    speeds) -> list of dict``, the same for many speeds of one model at once;
+    ``check(model)``, raising ModelError (one sentence why) where the analysis does not
+    apply, so that a sweep is refused before it starts; ``method(model)``, the method
+    used on ``model``. ``cost``: seconds per point on a 2-core machine, a number or
+    one per method, to size the chunks without a timing run.
     """
 
     name: str
@@ -97,16 +96,10 @@ class Analysis:
     method_function: str | None = None
 
     def _get(self, name: str | None) -> Callable | None:
-        """A function of the analysis's module (imported on use: a spec pickles to Dask)."""
         return None if name is None else getattr(importlib.import_module(self.module), name)
 
-    @property
-    def point(self) -> Callable:
-        return self._get(self.function)
-
-    @property
-    def batch(self) -> Callable | None:
-        return self._get(self.batch_function)
+    point = property(lambda self: self._get(self.function))
+    batch = property(lambda self: self._get(self.batch_function))
 
     def check(self, model) -> None:
         if self.check_function is not None:

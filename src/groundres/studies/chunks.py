@@ -1,130 +1,97 @@
-"""How a set of samples is computed: in chunks, each stored as it finishes, here or on Dask.
+"""How a study's chunks are computed: in order here or as tasks on Dask, each stored as it finishes.
 
-The samples are drawn at once (reproducibly by seed) and computed in chunks; with
-an output file each finished chunk is stored atomically in ``OUT.parts/``
-(:class:`~groundres.studies.store.ChunkStore`, keyed by a fingerprint of the
-run's inputs) and a rerun computes only the missing chunks: an interrupted chunk
-is never stored. With a Dask client each chunk is a task. The chunks stay in
-``OUT.parts/`` after the run, so the same call again computes nothing (delete
-the folder to free it). The sweep runner (:mod:`groundres.studies.run`) is a grid
-of parameter values times speeds; a sample set is not a grid, so its chunks are
-run here on the same store and cluster.
+A sweep (:mod:`groundres.studies.run`) and a reliability study
+(:mod:`groundres.studies.reliability`) split their points or samples into chunks,
+each a pure function of the inputs. With an output file each finished chunk is
+stored atomically in ``OUT.parts/`` (:class:`~groundres.studies.store.ChunkStore`,
+keyed by the fingerprint of the inputs) and a rerun computes only the missing
+chunks: an interrupted chunk is never stored, so a study's result does not depend
+on how often it was interrupted. The chunks stay in ``OUT.parts/`` after the run,
+so the same call again computes nothing (delete the folder to free it). One rule
+for every writer: an existing output must hold the same study, or be overwritten.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
-import json
-import math
 import os
 
-import numpy as np
-
+from ..errors import ModelError
 from ..numerics.interrupt import check_stop
-from ..version import __version__
 from .netcdf import NOT_COMPUTED
-from .spec import model_inputs
 from .store import ChunkStore
 
-__all__ = ["SampleRun", "open_store"]
+__all__ = ["open_store", "run_chunks"]
 
 
-def open_store(out, fingerprint, overwrite):
-    """The :class:`~groundres.studies.store.ChunkStore` of ``out`` opened for this run
-    (None without ``out``)."""
+def open_store(out, manifest: dict, overwrite: bool):
+    """``(store, manifest in force)``: the chunk store of ``out`` opened for ``manifest``
+    (an existing store keeps its own: a resumed sweep its chunk size), ``(None,
+    manifest)`` without ``out``. ModelError for a store of groundres < 0.2, an output
+    of another study, or one whose chunk folder is gone (unless ``overwrite``)."""
     if out is None:
-        return None
+        return None, manifest
     store = ChunkStore(out)
-    store.open({"fingerprint": fingerprint, "groundres_version": __version__,
-                "kind": "reliability"}, overwrite=overwrite)
-    return store
+    if not overwrite:
+        store.check_format()
+        _check_existing_output(os.fspath(out), manifest["fingerprint"], store)
+    return store, store.open(manifest, overwrite=overwrite)
 
 
-class SampleRun:
-    """The chunks of one run: their inputs, computing them, putting them together.
+def _check_existing_output(out, fingerprint, store) -> None:
+    """An existing netCDF output must hold this study.
 
-    ``compute_chunk`` computes one chunk (the caller passes
-    :func:`groundres.studies.growth.compute_chunk`, looked up when the run starts).
+    With its chunk folder gone the study cannot be resumed (the netCDF file is not
+    trusted as a store: it carries no checksums); only ``overwrite`` recomputes it.
+    A chunk folder whose manifest cannot be trusted says nothing about whose output
+    this is, so the netCDF file decides.
     """
+    if not os.path.exists(out) or store.trusted():
+        return
+    import xarray as xr
+    try:
+        with xr.open_dataset(out) as old:
+            theirs = old.attrs.get("fingerprint")
+            missing = sum(int((old[v] == NOT_COMPUTED.code).sum())
+                          for v in ("status", "sample_status") if v in old)
+    except (OSError, ValueError) as exc:
+        raise ModelError(f"out {out!r} exists and is not a readable netCDF file ({exc}); "
+                         f"choose another output or overwrite") from None
+    if theirs != fingerprint:
+        raise ModelError(f"out {out!r} exists and holds a different sweep; choose another "
+                         f"output or overwrite")
+    if store.exists():
+        return                  # this study's damaged store: recomputed by store.open
+    state = "complete" if missing == 0 else f"{missing} points not computed"
+    raise ModelError(f"out {out!r} holds this sweep ({state}) but its chunk folder "
+                     f"{store.dir!r} is gone, so it cannot be resumed; recompute it with "
+                     f"--overwrite (overwrite=True)")
 
-    def __init__(self, models, points, speeds, chunk_size, threads, limit_cycle,
-                 compute_chunk):
-        unc = models.uncertainty
-        self.models, self.speeds, self.chunk_size = models, speeds, chunk_size
-        self.threads, self.limit_cycle = threads, limit_cycle
-        self.values = {k: np.asarray(points[k]) for k in unc.parameters}
-        self.n = points.n
-        self.failed = np.column_stack([np.asarray(points[k]) > 0.5
-                                       for k in unc.failure_names]) \
-            if unc.failure_names else np.zeros((self.n, unc.n_blades), dtype=bool)
-        self.n_chunks = math.ceil(self.n / chunk_size)
-        self.cache = {}
-        self.compute_chunk = compute_chunk
 
-    def fingerprint(self, n, method, seed) -> str:
-        base = self.models.base
-        inputs = {"model": model_inputs(base), "name": base.name,
-                  "uncertainty": self.models.uncertainty.to_dict() | {"source": ""},
-                  "speeds": self.speeds.tolist(), "n": n, "method": method,
-                  "seed": seed, "chunk_size": self.chunk_size}
-        if self.limit_cycle is not None:
-            inputs["limit_cycle"] = dataclasses.asdict(self.limit_cycle)
-        text = json.dumps(inputs, sort_keys=True, default=repr)
-        return hashlib.sha256(text.encode()).hexdigest()
+def run_chunks(todo, compute, *, store=None, client=None, task=None, on_chunk=None) -> dict:
+    """``{chunk: arrays}`` of the chunks ``todo``, each stored in ``store`` and reported to
+    ``on_chunk(chunk)`` as it finishes.
 
-    def _slice(self, c):
-        return slice(c * self.chunk_size, min((c + 1) * self.chunk_size, self.n))
+    Here ``compute(chunk)`` one after the other (a stop request is honoured between
+    chunks); with a Dask ``client``, the tasks of :func:`groundres.studies.cluster.tasks`
+    with the keywords ``task`` (function, payload, args, failed, kwargs).
+    """
+    if client is None:
+        finished = _in_order(todo, compute)
+    else:
+        from .cluster import tasks
 
-    def inputs(self, c):
-        sl = self._slice(c)
-        return {k: v[sl] for k, v in self.values.items()}, self.failed[sl]
+        finished = tasks(client, todo, **task)
+    out = {}
+    for c, arrays in finished:
+        if store is not None:
+            store.write(c, arrays)
+        out[c] = arrays
+        if on_chunk is not None:
+            on_chunk(c)
+    return out
 
-    def all_chunks(self, store, client):
-        """``(chunks, todo, done)``: the stored chunks read, the others computed (and
-        stored as each finishes)."""
-        done = set(store.done()) if store else set()
-        todo = [c for c in range(self.n_chunks) if c not in done]
-        chunks = {c: store.read(c) for c in done} if store else {}
-        for c, arrays in self.compute(todo, client):
-            if store is not None:
-                store.write(c, arrays)
-            chunks[c] = arrays
-        return chunks, todo, done
 
-    def compute(self, todo, client):
-        """Yield ``(chunk, arrays)`` as chunks finish."""
-        if client is None:
-            for c in todo:
-                check_stop()
-                yield c, self.compute_chunk(self.models, *self.inputs(c), self.speeds,
-                                            threads=self.threads or os.cpu_count() or 1,
-                                            cache=self.cache, limit_cycle=self.limit_cycle)
-            return
-        from distributed import as_completed
-
-        remote = client.scatter(self.models, broadcast=True, hash=False)
-        futures = {client.submit(self.compute_chunk, remote, *self.inputs(c), self.speeds,
-                                 limit_cycle=self.limit_cycle, pure=False): c for c in todo}
-        try:
-            for future in as_completed(futures):
-                yield futures[future], future.result()
-                future.release()
-        finally:
-            client.cancel(list(futures))
-
-    def assemble(self, chunks) -> dict:
-        """The chunks' arrays over all samples (``status`` :data:`NOT_COMPUTED` where not
-        computed)."""
-        k = self.speeds.size
-        out = {"growth": np.full((self.n, k), np.nan),
-               "status": np.full(self.n, NOT_COMPUTED.code, dtype="U20"),
-               "message": np.full(self.n, "not computed", dtype=object)}
-        if self.limit_cycle is not None:
-            out |= {"exceed": np.full((self.n, k), -1, dtype="int8"),
-                    "lc_message": np.full(self.n, "", dtype=object)}
-        for c, arrays in chunks.items():
-            for key in out:
-                out[key][self._slice(c)] = arrays[key]
-        return out
-
+def _in_order(todo, compute):
+    for c in todo:
+        check_stop()
+        yield c, compute(c)

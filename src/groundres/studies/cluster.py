@@ -1,8 +1,11 @@
-"""Sweep chunks on a Dask cluster: one task per chunk, results stored as they arrive.
+"""Chunks on a Dask cluster: one task per chunk, results stored as they arrive.
+
+:func:`tasks` runs the chunks of a sweep and of a reliability study alike
+(:func:`groundres.studies.chunks.run_chunks`).
 
 Compiled kernels (numba, ``cache=True`` on disk) are warmed up once per worker
-with :func:`groundres.studies.spec.warm_up` before any chunk runs, so no task pays a
-compilation and a worker process loads the on-disk cache instead of compiling.
+with :func:`groundres.studies.spec.warm_up` before a sweep's chunks run, so no task
+pays a compilation and a worker process loads the on-disk cache instead of compiling.
 Chunks are sized (:func:`groundres.studies.spec.auto_chunk_size`) so that the ~2 ms a
 task costs is under 1% of its work.
 """
@@ -14,14 +17,9 @@ import logging
 import os
 import uuid
 
-import numpy as np
-
 from ..errors import ModelError
-from ..status import Status
-from .analyses import get_analysis
-from .spec import SweepSpec, chunk_bounds, compute_chunk, empty_arrays, warm_up
 
-__all__ = ["dask_client", "run_chunks"]
+__all__ = ["dask_client", "tasks"]
 
 
 @contextlib.contextmanager
@@ -66,30 +64,23 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
             yield client
 
 
-def run_chunks(client, spec: SweepSpec, todo, chunk_size: int, handle) -> dict:
-    """Compute the chunks ``todo`` on ``client``; ``handle(chunk, arrays)`` as each finishes.
+def tasks(client, todo, function, payload, args, failed=None, kwargs=None):
+    """Yield ``(chunk, function(payload, *args(chunk), **kwargs))`` as the tasks finish.
 
-    A task that fails as a whole (a worker lost) is recorded: its points get
-    status ``"failed"`` and the reason. Interrupting (an exception from ``handle``,
-    Ctrl-C) cancels the tasks not yet finished; stored chunks stay stored.
-
-    Returns
-    -------
-    dict
-        Seconds of the warm-up on each worker, by worker address.
+    ``payload`` is sent to every worker once. A task that fails as a whole (a worker
+    lost) yields ``failed(chunk, exc)`` (raises without ``failed``); one cancelled from
+    outside yields nothing (a rerun computes it). Interrupting (an exception from the
+    caller, Ctrl-C) cancels the tasks not yet finished.
     """
     from distributed import as_completed
     from distributed.client import CancelledError
 
-    if not todo:
-        return {}
-    warm = client.run(warm_up, spec)
     # fresh keys per run (hash=False, a uuid): a rerun right after an interruption
     # must not meet the previous run's data or futures while the scheduler is still
     # releasing them (seen: its tasks were cancelled with them)
-    remote = client.scatter(spec, broadcast=True, hash=False)
-    tag = f"{spec.fingerprint[:10]}-{uuid.uuid4().hex[:8]}"
-    futures = {client.submit(compute_chunk, remote, c, chunk_size, pure=False,
+    remote = client.scatter(payload, broadcast=True, hash=False)
+    tag = uuid.uuid4().hex[:12]
+    futures = {client.submit(function, remote, *args(c), pure=False, **(kwargs or {}),
                              key=f"groundres-{tag}-chunk-{c}"): c for c in todo}
     try:
         for future in as_completed(futures):
@@ -97,18 +88,12 @@ def run_chunks(client, spec: SweepSpec, todo, chunk_size: int, handle) -> dict:
             try:
                 arrays = future.result()
             except CancelledError:
-                continue            # cancelled from outside: not stored, a rerun computes it
+                continue
             except Exception as exc:  # noqa: BLE001 - any task failure is recorded
-                arrays = _failed_chunk(spec, chunk, chunk_size, exc)
+                if failed is None:
+                    raise
+                arrays = failed(chunk, exc)
             future.release()
-            handle(chunk, arrays)
+            yield chunk, arrays
     finally:
         client.cancel(list(futures))
-    return warm
-
-
-def _failed_chunk(spec, chunk, chunk_size, exc) -> dict:
-    start, stop = chunk_bounds(spec, chunk, chunk_size)
-    out = empty_arrays(get_analysis(spec.analysis), stop - start, Status.FAILED)
-    out["message"] = np.full(stop - start, f"task failed: {type(exc).__name__}: {exc}"[:500])
-    return out

@@ -14,11 +14,16 @@ individual-blade equations (:func:`~groundres.linear.floquet.floquet_max_real`),
 cached by parameter values and failure pattern. A sample is unstable at a speed
 when its growth rate exceeds ``NEUTRAL W = 1e-9 W`` (round-off of a neutral mode).
 :func:`compute_chunk` is the unit of work of
-:func:`groundres.studies.reliability.reliability` (pure: run serially and on Dask).
+:func:`groundres.studies.reliability.reliability` (pure: run serially and on Dask);
+:class:`SampleRun` splits the samples into chunks and puts them together.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 
@@ -28,9 +33,11 @@ from scipy.sparse.csgraph import connected_components
 from ..errors import ModelError
 from ..status import Status
 from .cycle_risk import LimitCycleBound, limit_cycle_outcomes
+from .netcdf import NOT_COMPUTED
+from .spec import model_inputs
 from .uncertainty import SampledModels
 
-__all__ = ["growth_rates", "compute_chunk", "NEUTRAL"]
+__all__ = ["growth_rates", "compute_chunk", "NEUTRAL", "SampleRun"]
 
 #: a growth rate above ``NEUTRAL * W`` is unstable (round-off of a neutral mode is below)
 NEUTRAL = 1e-9
@@ -151,3 +158,53 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
         out["exceed"] = np.array([r[0] for r in rows], dtype="int8").reshape(s, len(speeds))
         out["lc_message"] = np.asarray([r[1] for r in rows], dtype=str)
     return out
+
+
+class SampleRun:
+    """The chunks of one study's samples: their inputs, their fingerprint, putting them
+    together (:func:`compute_chunk` computes one)."""
+
+    def __init__(self, models, points, speeds, chunk_size, limit_cycle):
+        unc = models.uncertainty
+        self.models, self.speeds, self.chunk_size = models, speeds, chunk_size
+        self.limit_cycle = limit_cycle
+        self.values = {k: np.asarray(points[k]) for k in unc.parameters}
+        self.n = points.n
+        self.failed = np.column_stack([np.asarray(points[k]) > 0.5
+                                       for k in unc.failure_names]) \
+            if unc.failure_names else np.zeros((self.n, unc.n_blades), dtype=bool)
+        self.n_chunks = math.ceil(self.n / chunk_size)
+        self.cache = {}
+
+    def fingerprint(self, n, method, seed) -> str:
+        base = self.models.base
+        inputs = {"model": model_inputs(base), "name": base.name,
+                  "uncertainty": self.models.uncertainty.to_dict() | {"source": ""},
+                  "speeds": self.speeds.tolist(), "n": n, "method": method,
+                  "seed": seed, "chunk_size": self.chunk_size}
+        if self.limit_cycle is not None:
+            inputs["limit_cycle"] = dataclasses.asdict(self.limit_cycle)
+        text = json.dumps(inputs, sort_keys=True, default=repr)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def _slice(self, c):
+        return slice(c * self.chunk_size, min((c + 1) * self.chunk_size, self.n))
+
+    def inputs(self, c):
+        sl = self._slice(c)
+        return {k: v[sl] for k, v in self.values.items()}, self.failed[sl]
+
+    def assemble(self, chunks) -> dict:
+        """The chunks' arrays over all samples (``status`` :data:`NOT_COMPUTED` where not
+        computed)."""
+        k = self.speeds.size
+        out = {"growth": np.full((self.n, k), np.nan),
+               "status": np.full(self.n, NOT_COMPUTED.code, dtype="U20"),
+               "message": np.full(self.n, "not computed", dtype=object)}
+        if self.limit_cycle is not None:
+            out |= {"exceed": np.full((self.n, k), -1, dtype="int8"),
+                    "lc_message": np.full(self.n, "", dtype=object)}
+        for c, arrays in chunks.items():
+            for key in out:
+                out[key][self._slice(c)] = arrays[key]
+        return out

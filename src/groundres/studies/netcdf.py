@@ -199,7 +199,7 @@ def reliability_dataset(result):
     if result.limit_cycle is not None:
         data |= result.limit_cycle.variables(si)
     attrs = {"title": "groundres reliability", "groundres_version": __version__,
-             "status": result.status.code, "message": result.message,
+             "fingerprint": result.fingerprint, "status": result.status.code, "message": result.message,
              "summary": json.dumps(result.to_dict() | {"convergence": None,
                                                        "convergence_per_speed": None},
                                    default=repr)}

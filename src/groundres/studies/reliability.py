@@ -51,9 +51,10 @@ from ..numerics.sampling import sample
 from ..numerics.sobol import sobol_indices
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
-from .chunks import SampleRun, open_store
+from ..version import __version__
+from .chunks import open_store, run_chunks
 from .cycle_risk import LimitCycleBound, LimitCycleRisk, check_limit_cycle, limit_cycle_summary
-from .growth import NEUTRAL, compute_chunk, growth_rates
+from .growth import NEUTRAL, SampleRun, compute_chunk, growth_rates
 from .netcdf import reliability_dataset, statuses, write_netcdf
 from .store import recomputed_message
 from .uncertainty import SampledModels, Uncertainty
@@ -133,6 +134,7 @@ class ReliabilityResult:
     out: str | None = None
     recomputed_chunks: int = 0
     store_message: str = ""
+    fingerprint: str = ""
 
     @property
     def success(self) -> bool:
@@ -243,19 +245,32 @@ def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None 
     if limit_cycle is not None:
         limit_cycle = check_limit_cycle(models, limit_cycle)
     points = sample(uncertainty.distributions(), n, method, seed=seed)
-    run = SampleRun(models, points, speeds, chunk_size, threads, limit_cycle, compute_chunk)
-    store = open_store(out, run.fingerprint(n, method, seed), overwrite)
-    chunks, todo, done = run.all_chunks(store, client)
-    arrays = run.assemble(chunks)
+    run = SampleRun(models, points, speeds, chunk_size, limit_cycle)
+    fingerprint = run.fingerprint(n, method, seed)
+    store, _ = open_store(out, {"fingerprint": fingerprint, "kind": "reliability",
+                                "groundres_version": __version__}, overwrite)
+    done = set(store.done()) if store is not None else set()
+    todo = [c for c in range(run.n_chunks) if c not in done]
+
+    def here(c):
+        return compute_chunk(models, *run.inputs(c), speeds, cache=run.cache,
+                             threads=threads or os.cpu_count() or 1, limit_cycle=limit_cycle)
+
+    computed = run_chunks(todo, here, store=store, client=client, task=dict(
+        function=compute_chunk, payload=models, args=lambda c: (*run.inputs(c), speeds),
+        kwargs={"limit_cycle": limit_cycle}))
+    arrays = run.assemble(({c: store.read(c) for c in done} if store is not None else {})
+                          | computed)
     result = _summarise(model, uncertainty, models, speeds, points, arrays,
                         dict(n=n, method=method, seed=seed, confidence=confidence,
                              interval=interval, sobol_samples=sobol_samples, threads=threads,
                              limit_cycle=limit_cycle))
     recomputed = store.recomputed if store else {}
-    result = _replace(result, elapsed=time.perf_counter() - t0, computed_chunks=len(todo),
-                      skipped_chunks=len(done), out=None if out is None else os.fspath(out),
-                      recomputed_chunks=len(recomputed),
-                      store_message=recomputed_message(recomputed))
+    result = dataclasses.replace(
+        result, elapsed=time.perf_counter() - t0, computed_chunks=len(todo),
+        skipped_chunks=len(done), out=None if out is None else os.fspath(out),
+        recomputed_chunks=len(recomputed), store_message=recomputed_message(recomputed),
+        fingerprint=fingerprint)
     if out is not None:
         result.to_netcdf(out)
     return result
@@ -266,10 +281,6 @@ def _check_sobol(n) -> int:
         raise ModelError(f"sobol_samples must be 0 (no Sobol' indices) or an integer >= 2 "
                          f"(a power of two preferred), got {n!r}")
     return int(n)
-
-
-def _replace(result, **changes):
-    return dataclasses.replace(result, **changes)
 
 
 def _summarise(model, uncertainty, models, speeds, points, arrays, opts):

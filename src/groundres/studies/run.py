@@ -24,8 +24,9 @@ from ..errors import ModelError
 from ..status import Status
 from .netcdf import NOT_COMPUTED, statuses, sweep_dataset, write_netcdf
 from .analyses import get_analysis
+from .chunks import open_store, run_chunks
 from .spec import (Layout, SweepSpec, auto_chunk_size, chunk_bounds, compute_chunk,
-                   iter_chunks, make_spec)
+                   empty_arrays, iter_chunks, make_spec, warm_up)
 from .store import ChunkStore, recomputed_message
 
 __all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep"]
@@ -35,37 +36,17 @@ __all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep"]
 class SweepResult:
     """What :func:`run_sweep` did, with the labelled result.
 
-    Attributes
-    ----------
-    dataset : xarray.Dataset
-        The results (:func:`groundres.studies.netcdf.sweep_dataset`); its ``status``
-        holds :class:`~groundres.status.Status` members (their names in the file).
-    out : str or None
-        The netCDF file written.
-    chunk_size, n_chunks : int
-        Points per chunk and number of chunks.
-    computed_chunks, skipped_chunks : int
-        Chunks computed by this call, and found already done on disk.
-    recomputed_chunks : int
-        Of ``computed_chunks``, those that had been stored but were found
-        missing, damaged or without a checksum, so computed again.
-    counts : dict
-        Points per status name (``{"success": 380, "failed": 2}``).
-    failed_points : int
-        Points computed without success (an exception, ``"failed"``, or a solver
-        that did not succeed: ``"max_iterations"``, ``"not_settled"`` ...).
-    elapsed : float
-        Wall-clock seconds of this call.
-    warm_up : dict
-        Dask only: seconds each worker spent warming up (compiling or loading
-        cached kernels) before its first chunk, by worker address.
-    status : Status
-        ``SUCCESS`` when every point was computed (failed points are recorded,
-        not lost), ``INTERRUPTED`` when some chunks are missing.
-    success : bool
-        ``status.success``.
-    message : str
-        What was recomputed and why (empty when nothing was).
+    ``dataset`` holds the results (:func:`groundres.studies.netcdf.sweep_dataset`; its
+    ``status`` the points' :class:`~groundres.status.Status`), ``out`` the netCDF file
+    written. Of the ``n_chunks`` chunks of ``chunk_size`` points, this call computed
+    ``computed_chunks`` (``recomputed_chunks`` of them stored before but missing,
+    damaged or without a checksum: ``message`` says which) and found
+    ``skipped_chunks`` done. ``counts`` gives the points per status name,
+    ``failed_points`` those computed without success (an exception, ``"failed"``, or a
+    solver's ``"max_iterations"``, ``"not_settled"`` ...). ``status`` is ``SUCCESS``
+    when every point was computed (failed points are recorded, not lost),
+    ``INTERRUPTED`` when some are missing. ``warm_up`` (Dask): the seconds each worker
+    spent loading or compiling kernels before its first chunk, by address.
     """
 
     dataset: object = field(repr=False)
@@ -95,7 +76,6 @@ class SweepResult:
 
     @property
     def success(self) -> bool:
-        """True when every point was computed (failed points are recorded, not lost)."""
         return self.status.success
 
     def to_dict(self) -> dict:
@@ -154,68 +134,46 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
     """
     t0 = time.perf_counter()
     out = None if out is None else os.fspath(out)
-    store, chunk_size, done = _prepare(spec, out, chunk_size, _n_workers(client), overwrite)
-    recomputed = {} if store is None else store.recomputed
+    size = auto_chunk_size(spec, _n_workers(client)) if chunk_size is None else chunk_size
+    store, manifest = open_store(out, _manifest(spec, _check_chunk_size(size)), overwrite)
+    chunk_size = _check_chunk_size(manifest["chunk_size"])
     chunks = list(iter_chunks(spec, chunk_size))
+    done = set(store.done()) if store is not None else set()
     todo = [c for c in chunks if c not in done]
-    sink = _Sink(spec, store, chunk_size, len(chunks), done, progress, on_chunk)
-    warm = {}
+    bar = _progress(spec, chunk_size, done, progress)
+    count = [len(done)]
+
+    def stored(chunk):
+        start, stop = chunk_bounds(spec, chunk, chunk_size)
+        bar.update(stop - start)
+        count[0] += 1
+        if on_chunk is not None:
+            on_chunk(chunk, count[0], len(chunks))
+
+    def failed(chunk, exc):                 # a task lost as a whole (Dask)
+        start, stop = chunk_bounds(spec, chunk, chunk_size)
+        arrays = empty_arrays(get_analysis(spec.analysis), stop - start, Status.FAILED)
+        arrays["message"] = np.full(stop - start, f"task failed: {type(exc).__name__}: "
+                                                  f"{exc}"[:500])
+        return arrays
+
+    warm = client.run(warm_up, spec) if client is not None and todo else {}
     try:
-        if client is None:
-            for chunk in todo:
-                sink(chunk, compute_chunk(spec, chunk, chunk_size))
-        else:
-            from .cluster import run_chunks
-            warm = run_chunks(client, spec, todo, chunk_size, sink)
+        computed = run_chunks(todo, lambda c: compute_chunk(spec, c, chunk_size), store=store,
+                              client=client, on_chunk=stored, task=dict(
+                                  function=compute_chunk, payload=spec, failed=failed,
+                                  args=lambda c: (c, chunk_size)))
     finally:
-        sink.bar.close()
-    ds = sweep_dataset(spec, chunk_size, sink.stored(), _attrs(spec, chunk_size))
+        bar.close()
+    arrays = ({c: store.read(c) for c in done} if store is not None else {}) | computed
+    ds = sweep_dataset(spec, chunk_size, arrays, manifest["attrs"])
     if out is not None:
         write_netcdf(ds, out)
+    recomputed = {} if store is None else store.recomputed
     return SweepResult(dataset=ds, out=out, chunk_size=chunk_size, n_chunks=len(chunks),
                        computed_chunks=len(todo), skipped_chunks=len(chunks) - len(todo),
                        elapsed=time.perf_counter() - t0, warm_up=warm,
                        recomputed_chunks=len(recomputed), message=recomputed_message(recomputed))
-
-
-def _prepare(spec, out, chunk_size, workers, overwrite):
-    """The chunk store (or None), the chunk size in force and the chunks already done."""
-    if out is None:
-        size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
-        return None, _check_chunk_size(size), set()
-    store = ChunkStore(out)
-    if not overwrite:
-        store.check_format()    # a store of groundres < 0.2 is refused, naming --overwrite
-    _check_existing_output(spec, out, store, overwrite)
-    size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
-    size = store.open(_manifest(spec, size), overwrite=overwrite)["chunk_size"]
-    return store, _check_chunk_size(size), set(store.done())
-
-
-class _Sink:
-    """Receives each completed chunk: stores it, advances the bar, calls back."""
-
-    def __init__(self, spec, store, chunk_size, n_chunks, done, progress, on_chunk):
-        self.spec, self.store, self.chunk_size = spec, store, chunk_size
-        self.n_chunks, self.count, self.on_chunk = n_chunks, len(done), on_chunk
-        self.memory = {}
-        self.bar = _progress(spec, chunk_size, done, progress)
-
-    def __call__(self, chunk, arrays):
-        if self.store is not None:
-            self.store.write(chunk, arrays)
-        else:
-            self.memory[chunk] = arrays
-        self.count += 1
-        start, stop = chunk_bounds(self.spec, chunk, self.chunk_size)
-        self.bar.update(stop - start)
-        if self.on_chunk is not None:
-            self.on_chunk(chunk, self.count, self.n_chunks)
-
-    def stored(self) -> dict:
-        if self.store is None:
-            return self.memory
-        return {c: self.store.read(c) for c in self.store.done()}
 
 
 def _check_chunk_size(chunk_size) -> int:
@@ -246,44 +204,6 @@ def _attrs(spec: SweepSpec, chunk_size: int) -> dict:
             "source": spec.source, "units": spec.units,
             "inputs": json.dumps(spec.to_dict(), default=repr),
             "fingerprint": spec.fingerprint, "chunk_size": int(chunk_size)}
-
-
-def _check_existing_output(spec, out, store, overwrite) -> None:
-    """An existing netCDF output must belong to this sweep (or be overwritten).
-
-    With its chunk folder gone the sweep cannot be resumed (the netCDF file is
-    not trusted as a store: it carries no checksums); only ``overwrite``
-    recomputes it. A chunk folder whose manifest cannot be trusted says
-    nothing about whose output this is, so the netCDF file decides.
-    """
-    if overwrite or not os.path.exists(out) or _trusted_store(store):
-        return
-    import xarray as xr
-    try:
-        with xr.open_dataset(out) as old:
-            fingerprint = old.attrs.get("fingerprint")
-            missing = (int((old["status"] == NOT_COMPUTED.code).sum()) if "status" in old
-                       else -1)
-    except (OSError, ValueError) as exc:
-        raise ModelError(f"out {out!r} exists and is not a readable netCDF file ({exc}); "
-                         f"choose another output or overwrite") from None
-    if fingerprint != spec.fingerprint:
-        raise ModelError(f"out {out!r} exists and holds a different sweep; choose another "
-                         f"output or overwrite")
-    if store.exists():
-        return                  # this sweep's damaged store: recomputed by store.open
-    state = "complete" if missing == 0 else (
-        f"{missing} points not computed" if missing > 0 else "unreadable status")
-    raise ModelError(f"out {out!r} holds this sweep ({state}) but its chunk folder "
-                     f"{store.dir!r} is gone, so it cannot be resumed; recompute it with "
-                     f"--overwrite (overwrite=True)")
-
-
-def _trusted_store(store) -> bool:
-    try:
-        return store.manifest() is not None
-    except ModelError:
-        return False
 
 
 def _progress(spec, chunk_size, done, enabled):

@@ -95,15 +95,17 @@ class ChunkStore:
         if problem is not None:
             raise ModelError(f"{self.manifest_path}: {problem}; rerun the sweep to recompute "
                              f"it, or delete {self.dir}")
-        self._check_format(manifest)
+        self.check_format(manifest)
         return manifest
 
-    def check_format(self) -> None:
+    def trusted(self) -> bool:
+        """Whether the store's manifest is there and can be trusted."""
+        return self._read_manifest()[0] is not None
+
+    def check_format(self, manifest=None) -> None:
         """ModelError for a store of groundres < 0.2 (a damaged manifest is left to
         :meth:`open`, which recomputes the store)."""
-        self._check_format(self._read_manifest()[0])
-
-    def _check_format(self, manifest) -> None:
+        manifest = self._read_manifest()[0] if manifest is None else manifest
         if manifest is not None and manifest.get("status") != STATUS_FORMAT:
             raise ModelError(f"{self.dir} was written by groundres < 0.2 (integer status "
                              f"codes) and cannot be resumed or read; recompute it with "
@@ -120,7 +122,7 @@ class ChunkStore:
         self.remove_stale_temporaries()
         old, problem = (None, None) if overwrite else self._read_manifest()
         if old is not None:
-            self._check_format(old)
+            self.check_format(old)
             if old.get("fingerprint") != manifest["fingerprint"]:
                 raise ModelError(
                     f"out {self.out!r} holds a different sweep (its inputs differ: fingerprint "

@@ -4,17 +4,17 @@ netCDF variables and their units, the kept chunk folder, bad options.
 Oracles (none computed by the code under test):
 
 * **the limit-cycle risk against the describing function**: the paper's model
-  (tongue1984) at omega~ 4 has a threshold and a stable describing-function cycle
-  for nb below a fold nb_f and none above (rest is linearly stable throughout). A
-  disturbance above every cycle (x~ 10) with a bound below them (x~ 0.1) therefore
-  ends on a cycle above the bound exactly when nb < nb_f. ``nb_f`` is found here by
-  bisection on the existence of :func:`groundres.nonlinear.polynomial.polynomial_cycles`
-  (the closed-form polynomial route, independent of the equivalent linearisation
-  the command uses with ``--cycle-method el``). The default (the polynomial, the
-  fast path on this model) gives the same outcome at every sample. With nb ~ U(lo, hi): P = (nb_f - lo) / (hi - lo); each sample's
-  outcome must be the describing function's at its nb, and, the first coordinate of
-  4 scrambled Sobol' points holding one point per quarter, the count of events is
-  floor or ceil of 4 P (an error bound, not a tolerance).
+  (tongue1984) at omega~ 4 has a threshold and a stable describing-function cycle for nb
+  below a fold nb_f and none above (rest is linearly stable throughout). A disturbance
+  above every cycle (x~ 10) with a bound below them (x~ 0.1) therefore ends on a cycle
+  above the bound exactly when nb < nb_f. ``nb_f`` is found here by bisection on the
+  existence of :func:`groundres.nonlinear.polynomial.polynomial_cycles` (the closed-form
+  polynomial route, independent of the equivalent linearisation the command uses with
+  ``--cycle-method el``). The default (the polynomial, the fast path on this model)
+  gives the same outcome at every sample. With nb ~ U(lo, hi): P = (nb_f - lo) / (hi -
+  lo); each sample's outcome must be the describing function's at its nb, and, the first
+  coordinate of 4 scrambled Sobol' points holding one point per quarter, the count of
+  events is floor or ceil of 4 P (an error bound, not a tolerance).
 * **resumption**: interrupted after 2 of 4 chunks (Ctrl-C, exit 130, no .nc), the
   same command computes only the 2 others.
 * **units**: every numeric variable of the .nc carries ``units`` and ``long_name``

@@ -8,14 +8,14 @@
 units, the paper's groups, ``damper.<parameter>``); the speeds (``--omega``, ``--rpm``,
 ``--rad-s``) reach the sweep in the model's unit, and the file holds the model's units
 whatever unit was typed. With ``--json`` one object: ``command``, ``model``,
-``analysis``, ``method``, ``units``, ``speeds`` (the unit typed) with
-``speeds_omega`` (and ``speeds_rpm``, ``speeds_rad_s`` for an SI model), ``dims``,
-``shape``, ``counts`` (points per status name) and the run's numbers. Rerunning the same command after an interruption computes only what is missing;
-stored chunks that are missing, damaged or without a checksum are computed again
-(one line on stderr says how many). ``--overwrite`` recomputes everything, also
-a sweep whose ``OUT.parts`` folder was deleted. Exit status 3 (one line on stderr)
-when points failed or their solver did not succeed; the output is complete and holds
-each point's status and message.
+``analysis``, ``method``, ``units``, ``speeds`` (the unit typed) with ``speeds_omega``
+(and ``speeds_rpm``, ``speeds_rad_s`` for an SI model), ``dims``, ``shape``, ``counts``
+(points per status name) and the run's numbers. Rerunning the same command after an
+interruption computes only what is missing; stored chunks that are missing, damaged or
+without a checksum are computed again (one line on stderr says how many).
+``--overwrite`` recomputes everything, also a sweep whose ``OUT.parts`` folder was
+deleted. Exit status 3 (one line on stderr) when points failed or their solver did not
+succeed; the output is complete and holds each point's status and message.
 """
 
 from __future__ import annotations

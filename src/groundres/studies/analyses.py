@@ -1,20 +1,18 @@
 """The analyses a sweep can run, one per question: ``point(model, speed) -> dict`` by name.
 
 Each :class:`Analysis` wraps one function of the package as a function of one sweep
-point (a model and a rotor speed in the model's unit) and declares the variables it
-returns, so the sweep can lay out its labelled arrays before anything runs; the
-values are in the model's units (:data:`UNITS`: SI, or the paper's scaled units):
+point (a model, a rotor speed in the model's unit) and declares the variables it
+returns, in the model's units (:data:`UNITS`), so that the sweep lays out its arrays
+before anything runs:
 
 ``linear``
-    The critical (largest real part) root of the linear equations: multiblade
-    eigenvalues (:func:`groundres.linear.modes.modal_response`, Eqs. 7-9 in general)
-    with its frequency, damping ratio and mode; Floquet exponents for dissimilar or
-    two blades (:func:`groundres.linear.bands.growth_rate`).
+    The critical root: multiblade eigenvalues (:func:`groundres.linear.modes.modal_response`,
+    Eqs. 7-9 in general) with its frequency, damping ratio and mode; Floquet exponents
+    for dissimilar or two blades (:func:`groundres.linear.bands.growth_rate`).
 ``lco``
-    Every limit cycle (:func:`groundres.nonlinear.limit_cycles.limit_cycles`, the
-    method chosen from the model: the paper's polynomial enumeration, Eqs. 22-28,
-    vectorised over the speeds, or equivalent linearisation), along a ``solution``
-    dimension.
+    Every limit cycle, along a ``solution`` dimension
+    (:func:`groundres.nonlinear.limit_cycles.limit_cycles`: the paper's polynomial
+    enumeration, Eqs. 22-28, vectorised over the speeds, or equivalent linearisation).
 ``junction``
     The branch-junction blade damping (:func:`groundres.nonlinear.junction.branch_junction`,
     Figs. 12-13): the paper's form only; no speed dimension.
@@ -86,10 +84,9 @@ class Analysis:
     name: str
     variables: tuple[Variable, ...]
     module: str
-    function: str
+    function: str | None
     uses_speed: bool = True
     n_solutions: int = 0
-    doc: str = ""
     cost: float | dict = 1e-3
     batch_function: str | None = None
     check_function: str | None = None
@@ -98,7 +95,13 @@ class Analysis:
     def _get(self, name: str | None) -> Callable | None:
         return None if name is None else getattr(importlib.import_module(self.module), name)
 
-    point = property(lambda self: self._get(self.function))
+    @property
+    def point(self) -> Callable:
+        """``point(model, speed)``; without a point function, the batch of one speed."""
+        if self.function is None:
+            return lambda model, speed: self.batch(model, [speed])[0]
+        return self._get(self.function)
+
     batch = property(lambda self: self._get(self.batch_function))
 
     def check(self, model) -> None:
@@ -151,11 +154,6 @@ def lco_method(model) -> str:
     from ..nonlinear.limit_cycles import methods_for
 
     return methods_for(model)[0]
-
-
-def lco_point(model, speed: float) -> dict:
-    """Every limit cycle at ``speed`` (:func:`lco_batch` of one speed)."""
-    return lco_batch(model, [speed])[0]
 
 
 def lco_batch(model, speeds) -> list[dict]:
@@ -291,8 +289,8 @@ ANALYSES = {
         Variable("critical_mode", _I8, -1, "1",
                  "critical mode, index into groundres.linear.modes.MODE_VOCABULARY: "
                  + ", ".join(f"{k} {n}" for k, n in enumerate(MODE_VOCABULARY))),
-    ), __name__, "linear_point", doc="critical root of the linear equations",
-        cost={"multiblade": 3e-4, "floquet": 0.05}, method_function="linear_method"),
+    ), __name__, "linear_point", cost={"multiblade": 3e-4, "floquet": 0.05},
+        method_function="linear_method"),
     "lco": Analysis("lco", (
         Variable("n_solutions", "int16", -1, "1", "number of limit cycles"),
         Variable("frequency", _F8, np.nan, "speed", "limit-cycle frequency", True),
@@ -304,16 +302,16 @@ ANALYSES = {
         Variable("stable", _I8, -1, "1", "1 stable, 0 unstable", True),
         Variable("growth_slope", _F8, np.nan, "1",
                  "d Re(s) / d amplitude of the method (its own units)", True),
-    ), __name__, "lco_point", n_solutions=10, doc="every limit cycle",
-        cost={"polynomial": 5e-5, "el": 1.0}, batch_function="lco_batch",
+    ), __name__, None, n_solutions=10, cost={"polynomial": 5e-5, "el": 1.0},
+        batch_function="lco_batch",
         check_function="lco_check", method_function="lco_method"),
     "junction": Analysis("junction", (
         Variable("nb_critical", _F8, np.nan, "1", "junction blade damping nb~"),
         Variable("omega_junction", _F8, np.nan, "1", "rotor speed omega~ at the junction"),
         Variable("frequency_junction", _F8, np.nan, "1", "frequency a~ at the junction"),
         Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
-    ), __name__, "junction_point", uses_speed=False, doc="branch junction (Fig. 13)",
-        cost=5e-3, check_function="junction_check"),
+    ), __name__, "junction_point", uses_speed=False, cost=5e-3,
+        check_function="junction_check"),
     "simulation": Analysis("simulation", (
         Variable("amplitude", _F8, np.nan, "length",
                  "settled amplitude of the first fuselage coordinate (half peak-to-peak)"),
@@ -327,8 +325,7 @@ ANALYSES = {
                                          "default disturbance"),
         Variable("cycle_amplitude", _F8, np.nan, "length", "amplitude of the start cycle"),
         Variable("cycle_frequency", _F8, np.nan, "speed", "frequency of the start cycle"),
-    ), __name__, "simulation_point", doc="time integration of the equations of motion",
-        cost=0.1),
+    ), __name__, "simulation_point", cost=0.1),
 }
 
 

@@ -1,4 +1,4 @@
-"""How a study's chunks are computed: in order here or as tasks on Dask, each stored as it finishes.
+"""How a study's chunks are computed, here or on Dask, each stored as it finishes.
 
 A sweep (:mod:`groundres.studies.run`) and a reliability study
 (:mod:`groundres.studies.reliability`) split their points or samples into chunks,
@@ -31,8 +31,7 @@ def open_store(out, manifest: dict, overwrite: bool):
     if out is None:
         return None, manifest
     store = ChunkStore(out)
-    if not overwrite:
-        store.check_format()
+    if not overwrite and not store.check_format():
         _check_existing_output(os.fspath(out), manifest["fingerprint"], store)
     return store, store.open(manifest, overwrite=overwrite)
 
@@ -45,7 +44,7 @@ def _check_existing_output(out, fingerprint, store) -> None:
     A chunk folder whose manifest cannot be trusted says nothing about whose output
     this is, so the netCDF file decides.
     """
-    if not os.path.exists(out) or store.trusted():
+    if not os.path.exists(out):
         return
     import xarray as xr
     try:

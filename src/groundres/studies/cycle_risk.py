@@ -1,14 +1,14 @@
 """Whether a disturbance ends on a limit cycle above a bound, with uncertain parameters.
 
-The question (:class:`LimitCycleBound`: a disturbance of amplitude ``d`` of a
-fuselage coordinate, a bound on the amplitude it may end at), its answer for one
-sample at each speed from the sample's limit cycles
+The question (:class:`LimitCycleBound`: a disturbance of amplitude ``d`` of a fuselage
+coordinate, a bound on the amplitude it may end at), its answer for one sample at each
+speed from the sample's limit cycles
 (:func:`groundres.nonlinear.limit_cycles.limit_cycles`, the method chosen from the
-model: :func:`limit_cycle_outcomes`, the rule in :func:`_ends_above`) and over all samples (:class:`LimitCycleRisk`:
-the probability per speed, its interval and convergence table). The samples are
-drawn and run by :func:`groundres.studies.reliability.reliability` (with
-``limit_cycle=``), whose :func:`~groundres.studies.reliability.limit_cycle_risk`
-asks only this question.
+model: :func:`limit_cycle_outcomes`, the rule in :func:`_ends_above`) and over all
+samples (:class:`LimitCycleRisk`: the probability per speed, its interval and
+convergence table). The samples are drawn and run by
+:func:`groundres.studies.reliability.reliability` (with ``limit_cycle=``), whose
+:func:`~groundres.studies.reliability.limit_cycle_risk` asks only this question.
 """
 
 from __future__ import annotations

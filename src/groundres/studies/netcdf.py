@@ -2,16 +2,15 @@
 
 :func:`sweep_dataset` lays the flat arrays of a sweep's chunks out as an
 :class:`xarray.Dataset` (one dimension per swept parameter, then ``speed`` in the
-model's unit with ``omega`` and, for an SI model, ``rpm`` beside it, then
-``solution``); :func:`reliability_dataset` does the same for a
+model's unit with ``omega`` and, for an SI model, ``rpm`` beside it, then ``solution``);
+:func:`reliability_dataset` does the same for a
 :class:`~groundres.studies.reliability.ReliabilityResult` (the limit-cycle variables
-from :meth:`~groundres.studies.cycle_risk.LimitCycleRisk.variables`).
-Statuses are :class:`~groundres.status.Status` members in memory and their names
-(``Status.code``) in files and chunk stores (:func:`status_codes`,
-:func:`statuses`), so that a file tells ``singular`` from ``max_iterations``.
-:func:`write_netcdf` (the package's one atomic netCDF writer, from :mod:`.store`)
-writes a dataset with the names. docs/studies.md and docs/reliability.md list the
-variables.
+from :meth:`~groundres.studies.cycle_risk.LimitCycleRisk.variables`). Statuses are
+:class:`~groundres.status.Status` members in memory and their names (``Status.code``) in
+files and chunk stores (:func:`statuses` reads them), so that a file tells ``singular``
+from ``max_iterations``. :func:`write_netcdf` (the package's one atomic netCDF writer,
+from :mod:`.store`) writes a dataset with the names. docs/studies.md and
+docs/reliability.md list the variables.
 """
 
 from __future__ import annotations
@@ -27,7 +26,7 @@ from . import store
 
 __all__ = ["sweep_dataset", "reliability_dataset", "write_netcdf", "variable",
            "estimate_variables", "interval_names", "key_units", "FLAGS", "statuses",
-           "status_codes", "NOT_COMPUTED"]
+           "NOT_COMPUTED"]
 
 #: the status of a point or sample not (yet) computed
 NOT_COMPUTED = Status.INTERRUPTED
@@ -46,12 +45,6 @@ def statuses(codes) -> np.ndarray:
     return members[inverse].reshape(codes.shape)
 
 
-def status_codes(values) -> np.ndarray:
-    """The names (``Status.code``) of an array of Status members."""
-    values = np.asarray(values, dtype=object)
-    return np.array([s.code for s in values.ravel()], dtype=str).reshape(values.shape)
-
-
 def _status_attrs(what: str) -> dict:
     return {"long_name": f"status of the {what} (groundres.status.Status, by name)",
             "status_names": " ".join(_MEMBERS)}
@@ -63,7 +56,8 @@ def write_netcdf(dataset, path) -> str:
     out = dataset.copy()
     for name, var in dataset.variables.items():
         if var.dtype == object and var.size and isinstance(var.values.flat[0], Status):
-            out[name] = var.copy(data=status_codes(var.values).astype(object))
+            out[name] = var.copy(data=np.vectorize(lambda s: s.code, otypes=[object])(
+                var.values))
     return store.write_netcdf(out, path)
 
 
@@ -199,7 +193,8 @@ def reliability_dataset(result):
     if result.limit_cycle is not None:
         data |= result.limit_cycle.variables(si)
     attrs = {"title": "groundres reliability", "groundres_version": __version__,
-             "fingerprint": result.fingerprint, "status": result.status.code, "message": result.message,
+             "fingerprint": result.fingerprint, "status": result.status.code,
+             "message": result.message,
              "summary": json.dumps(result.to_dict() | {"convergence": None,
                                                        "convergence_per_speed": None},
                                    default=repr)}

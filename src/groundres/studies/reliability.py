@@ -25,14 +25,10 @@ linear stability at every rotor speed and returns a :class:`ReliabilityResult`:
   each needing Floquet theory at every speed; the failures' effect is read
   from the probabilities themselves.
 
-**Stability of a sample**: :mod:`groundres.studies.growth` (multiblade
-eigenvalues with every damper working, Floquet exponents with a failed one). The
-limit-cycle question and its answer: :mod:`groundres.studies.cycle_risk`; the
-netCDF layout: :mod:`groundres.studies.netcdf`.
-
-**Running.** The samples are drawn at once (reproducibly by seed) and computed
-in chunks, resumable with an output file, on Dask with a client
-(:mod:`groundres.studies.chunks`).
+The stability of a sample: :mod:`groundres.studies.growth`; the limit-cycle question:
+:mod:`groundres.studies.cycle_risk`; the netCDF layout: :mod:`groundres.studies.netcdf`.
+The samples are drawn at once (reproducibly by seed) and computed in chunks,
+resumable with an output file, on Dask with a client (:mod:`groundres.studies.chunks`).
 """
 
 from __future__ import annotations
@@ -311,7 +307,8 @@ def _summarise(model, uncertainty, models, speeds, points, arrays, opts):
         name=model.name, uncertainty=uncertainty, speeds=speeds, units=models.units,
         n=opts["n"], method=opts["method"], seed=opts["seed"], confidence=opts["confidence"],
         interval=opts["interval"], inputs={k: np.asarray(v) for k, v in points.items()},
-        growth=growth, sample_status=statuses(status), sample_message=np.asarray(message, dtype=str),
+        growth=growth, sample_status=statuses(status),
+        sample_message=np.asarray(message, dtype=str),
         probability=np.array([p.estimate for p in per_speed]),
         lower=np.array([p.low for p in per_speed]),
         upper=np.array([p.high for p in per_speed]), anywhere=anywhere, convergence=conv,
@@ -348,20 +345,13 @@ def limit_cycle_risk(model, uncertainty: Uncertainty, speeds, *, disturbance: fl
                      **run) -> LimitCycleRisk:
     """Probability that a disturbance of size ``disturbance`` ends above ``bound``.
 
-    For each sample and speed: the zero state's linear stability (as in
-    :func:`reliability`) and every limit cycle
-    (:func:`groundres.nonlinear.limit_cycles.limit_cycles` by ``cycle_method``: the paper's
-    polynomial, milliseconds, or equivalent linearisation, about 0.4 s each);
-    the disturbance reaches a cycle above the bound when the zero state is
-    unstable, or an unstable cycle (the threshold) lies below the disturbance,
-    and the stable cycle the motion then settles on is above the bound (or none
-    exists: the motion grows); rule in
-    :func:`groundres.studies.cycle_risk._ends_above`. This is the
-    one-mode estimate of the cycles, not a time simulation; with equivalent
-    linearisation affordable for a few samples (default 16). It is
     :func:`reliability` with ``limit_cycle=LimitCycleBound(disturbance, bound,
-    coordinate, cycle_method)`` (``run``: its ``out``, ``client``, ``chunk_size``, ...),
-    without Sobol' indices.
+    coordinate, cycle_method)`` (``run``: its ``out``, ``client``, ``chunk_size``, ...)
+    and without Sobol' indices: for each sample and speed, the zero state's linear
+    stability and every limit cycle (the paper's polynomial, milliseconds, or
+    equivalent linearisation, about 0.4 s each: a few samples, default 16), by the rule
+    of :func:`groundres.studies.cycle_risk._ends_above`. A one-mode estimate of the
+    cycles, not a time simulation.
 
     Parameters
     ----------

@@ -22,6 +22,7 @@ import numpy as np
 from ..version import __version__
 from ..errors import ModelError
 from ..status import Status
+from ..validation import check_int
 from .netcdf import NOT_COMPUTED, statuses, sweep_dataset, write_netcdf
 from .analyses import get_analysis
 from .chunks import open_store, run_chunks
@@ -135,8 +136,9 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
     t0 = time.perf_counter()
     out = None if out is None else os.fspath(out)
     size = auto_chunk_size(spec, _n_workers(client)) if chunk_size is None else chunk_size
-    store, manifest = open_store(out, _manifest(spec, _check_chunk_size(size)), overwrite)
-    chunk_size = _check_chunk_size(manifest["chunk_size"])
+    size = check_int("chunk_size", size, 1)
+    store, manifest = open_store(out, _manifest(spec, size), overwrite)
+    chunk_size = manifest["chunk_size"]
     chunks = list(iter_chunks(spec, chunk_size))
     done = set(store.done()) if store is not None else set()
     todo = [c for c in chunks if c not in done]
@@ -176,13 +178,6 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
                        recomputed_chunks=len(recomputed), message=recomputed_message(recomputed))
 
 
-def _check_chunk_size(chunk_size) -> int:
-    if isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer)) \
-            or chunk_size < 1:
-        raise ModelError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
-    return int(chunk_size)
-
-
 def _n_workers(client) -> int:
     if client is None:
         return 1
@@ -191,19 +186,16 @@ def _n_workers(client) -> int:
 
 
 def _manifest(spec: SweepSpec, chunk_size: int) -> dict:
-    return {"fingerprint": spec.fingerprint, "chunk_size": _check_chunk_size(chunk_size),
-            "n_points": spec.n_points, "groundres_version": __version__,
-            "layout": spec.layout_dict(), "attrs": _attrs(spec, chunk_size)}
-
-
-def _attrs(spec: SweepSpec, chunk_size: int) -> dict:
-    """The dataset's attributes: the inputs (as JSON) and their fingerprint."""
-    method = get_analysis(spec.analysis).method(spec.model)
-    return {"title": f"groundres {spec.analysis} sweep", "groundres_version": __version__,
-            "analysis": spec.analysis, "method": method or "", "model": spec.name,
-            "source": spec.source, "units": spec.units,
-            "inputs": json.dumps(spec.to_dict(), default=repr),
-            "fingerprint": spec.fingerprint, "chunk_size": int(chunk_size)}
+    """The store's manifest, with the layout and the dataset's attributes (the inputs as
+    JSON and their fingerprint)."""
+    attrs = {"title": f"groundres {spec.analysis} sweep", "groundres_version": __version__,
+             "analysis": spec.analysis, "method": get_analysis(spec.analysis).method(
+                 spec.model) or "", "model": spec.name, "source": spec.source,
+             "units": spec.units, "inputs": json.dumps(spec.to_dict(), default=repr),
+             "fingerprint": spec.fingerprint, "chunk_size": chunk_size}
+    return {"fingerprint": spec.fingerprint, "chunk_size": chunk_size, "n_points":
+            spec.n_points, "groundres_version": __version__, "layout": spec.layout_dict(),
+            "attrs": attrs}
 
 
 def _progress(spec, chunk_size, done, enabled):

@@ -96,22 +96,12 @@ def model_inputs(model: GroundModel) -> dict:
 class Layout:
     """The shape of a sweep's results: what a stored sweep needs to be read back.
 
-    Attributes
-    ----------
-    analysis : str
-        A name of :data:`groundres.studies.analyses.ANALYSES`.
-    grid : tuple of (str, tuple)
-        Swept parameters and their values, outermost first.
-    speeds : tuple of float
-        Rotor speeds in the model's unit (rad/s, or omega~); empty for an analysis
-        without speed.
-    units : str
-        The model's: ``"SI"`` or ``"scaled"``.
-    speed_scale : float or None
-        p0 (model speed unit per omega~) when it is the same at every grid point
-        (then the results carry an ``omega`` coordinate), else None.
-    name, source : str
-        The model's.
+    ``analysis`` (a name of :data:`groundres.studies.analyses.ANALYSES`); ``grid``, the
+    swept parameters and their values, outermost first; ``speeds`` in the model's unit
+    (rad/s, or omega~; empty for an analysis without speed); the model's ``units``
+    (``"SI"`` or ``"scaled"``), ``name`` and ``source``; ``speed_scale``, p0 (model speed
+    unit per omega~) when it is the same at every grid point (then the results carry an
+    ``omega`` coordinate), else None.
     """
 
     analysis: str
@@ -148,9 +138,7 @@ class Layout:
         return {name: values[i] for (name, values), i in zip(self.grid, idx)}
 
     def layout_dict(self) -> dict:
-        return {"analysis": self.analysis, "grid": [[n, list(v)] for n, v in self.grid],
-                "speeds": list(self.speeds), "units": self.units,
-                "speed_scale": self.speed_scale, "name": self.name, "source": self.source}
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(Layout)}
 
     @classmethod
     def from_dict(cls, data: dict) -> "Layout":
@@ -204,12 +192,11 @@ def make_spec(model, analysis: str, speeds=None, grid=None) -> SweepSpec:
                                  f"speed_range")
             speeds = np.linspace(*model.speed_range, 200)
         values = tuple(float(w) for w in check_speeds("speeds", speeds))
-    n_points = math.prod([len(v) for _, v in grid] + [max(len(values), 1)])
-    if n_points > MAX_POINTS:
-        raise ModelError(f"a sweep holds at most {MAX_POINTS} points, got {n_points}; split "
-                         f"the grid into several sweeps (several outputs)")
-    scales = set()
     layout = Layout(analysis, grid, values, model.units, None)
+    if layout.n_points > MAX_POINTS:
+        raise ModelError(f"a sweep holds at most {MAX_POINTS} points, got {layout.n_points}; "
+                         f"split the grid into several sweeps (several outputs)")
+    scales = set()
     for combo in range(math.prod(layout.grid_shape)):
         at = f"grid point {layout.grid_values(combo)}: " if grid else ""
         try:

@@ -98,18 +98,16 @@ class ChunkStore:
         self.check_format(manifest)
         return manifest
 
-    def trusted(self) -> bool:
-        """Whether the store's manifest is there and can be trusted."""
-        return self._read_manifest()[0] is not None
-
-    def check_format(self, manifest=None) -> None:
-        """ModelError for a store of groundres < 0.2 (a damaged manifest is left to
-        :meth:`open`, which recomputes the store)."""
+    def check_format(self, manifest=None) -> bool:
+        """Whether the store's manifest is there and can be trusted (a damaged one is left
+        to :meth:`open`, which recomputes the store); ModelError for a store of
+        groundres < 0.2."""
         manifest = self._read_manifest()[0] if manifest is None else manifest
         if manifest is not None and manifest.get("status") != STATUS_FORMAT:
             raise ModelError(f"{self.dir} was written by groundres < 0.2 (integer status "
                              f"codes) and cannot be resumed or read; recompute it with "
                              f"--overwrite (overwrite=True), or delete it")
+        return manifest is not None
 
     def open(self, manifest: dict, *, overwrite: bool = False) -> dict:
         """Create the store, or check an existing one belongs to the same sweep.

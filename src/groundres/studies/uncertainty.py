@@ -20,29 +20,29 @@ A TOML model file (:mod:`groundres.io`) may carry a table that
 
 The keys are the file's: a helicopter file's ``[helicopter]`` keys with units, a
 nondimensional file's groups; each sets one of the model's parameters
-(:func:`~groundres.studies.spec.sweep_parameters`). ``distribution`` (or ``dist``) is one of :data:`groundres.numerics.distributions.DISTRIBUTIONS`
-(``truncated_normal``, ``truncated`` and ``truncnormal`` are accepted for
-``truncnorm``). A lognormal is given by ``median`` and ``log_std`` (of ln X) or by
-the ``mean`` and ``std`` of the parameter itself, not a mix. A parameter's support *as
-sampled* (the ppf of the extreme uniforms a sampler can draw, about 8.2 standard
-deviations for a normal) must lie in the parameter's allowed range: a normal
-gear damping that could come out negative is refused, with the advice to
-truncate it. A failed lag damper is modelled as zero linear lag damping on that
-blade (``Rotor.with_blade(k, lag_damper=0)``, applied to the linearised model);
-the failures enter the sample as one Bernoulli input per blade,
+(:func:`~groundres.studies.spec.sweep_parameters`). ``distribution`` (or ``dist``) is
+one of :data:`groundres.numerics.distributions.DISTRIBUTIONS` (``truncated_normal``,
+``truncated`` and ``truncnormal`` are accepted for ``truncnorm``). A lognormal is given
+by ``median`` and ``log_std`` (of ln X) or by the ``mean`` and ``std`` of the parameter
+itself, not a mix. A parameter's support *as sampled* (the ppf of the extreme uniforms a
+sampler can draw, about 8.2 standard deviations for a normal) must lie in the
+parameter's allowed range: a normal gear damping that could come out negative is
+refused, with the advice to truncate it. A failed lag damper is modelled as zero linear
+lag damping on that blade (``Rotor.with_blade(k, lag_damper=0)``, applied to the
+linearised model); the failures enter the sample as one Bernoulli input per blade,
 ``lag_damper_failed_1 .. _n``.
 
 :class:`SampledModels` turns sampled values into models: one model by
 ``model.with_parameters`` (the file's :class:`~groundres.io.helicopter.Helicopter` or
 :class:`~groundres.model.paper_form.PaperForm` changed) and ``as_model(linear=True)``;
-many at once, for identical blades, as stacked multiblade matrices. Building a model validates it (about 2 ms), so
-for many samples the matrices are interpolated instead: the entries of ``M,
-C0, C1, K0, K1, K2`` are multilinear in the Helicopter's scalar fields (masses,
-springs and dampers enter linearly, the centrifugal term as hinge offset times
-first moment), so multilinear interpolation on the 2**d corners of a box of
-parameter values is exact. This is checked at two further points; where it does
-not hold (e.g. a nondimensional model, whose inertia goes as 1/epsilon) every
-sample is built and validated one by one.
+many at once, for identical blades, as stacked multiblade matrices. Building a model
+validates it (about 2 ms), so for many samples the matrices are interpolated instead:
+the entries of ``M, C0, C1, K0, K1, K2`` are multilinear in the Helicopter's scalar
+fields (masses, springs and dampers enter linearly, the centrifugal term as hinge offset
+times first moment), so multilinear interpolation on the 2**d corners of a box of
+parameter values is exact. This is checked at two further points; where it does not hold
+(e.g. a nondimensional model, whose inertia goes as 1/epsilon) every sample is built and
+validated one by one.
 """
 
 from __future__ import annotations
@@ -133,10 +133,8 @@ class Uncertainty:
         return out
 
     def to_dict(self) -> dict:
-        return {"parameters": {k: d.to_dict() for k, d in self.parameters.items()},
-                "fields": dict(self.fields), "failure_probability": self.failure_probability,
-                "n_blades": self.n_blades, "samples": self.samples, "method": self.method,
-                "seed": self.seed, "source": self.source}
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)} | {
+            "parameters": {k: d.to_dict() for k, d in self.parameters.items()}}
 
 
 def _error(path, where: str, reason: str) -> ModelError:

@@ -11,7 +11,7 @@ speed range 50-400 rpm at 36 speeds:
   matrices by exact interpolation, stacked ``numpy.linalg.eigvals`` in threads,
   probabilities and convergence; Sobol' indices off, they are timed apart);
 * baseline: the same stability numbers per sample with a Python loop: the
-  model by ``dataclasses.replace`` + ``to_ground`` (linearised), then for each
+  model by ``model.with_parameters`` (linearised), then for each
   speed ``scipy.linalg.eigvals`` of the multiblade state matrix. Measured on
   the first 200 samples and extrapolated linearly (it has no per-run set-up).
 
@@ -20,7 +20,6 @@ the measured subset (they must agree to round-off).
 """
 
 import argparse
-import dataclasses
 import os
 import time
 import warnings
@@ -28,10 +27,10 @@ import warnings
 import numpy as np
 import scipy.linalg
 
-from groundres.io import load_model, shipped_model_path
+from groundres.io.reader import load_model, shipped_model_path
 from groundres.linear.modes import state_matrix_of
 from groundres.model.ground import as_model
-from groundres.model.units import rpm_to_rad_s
+from groundres.model.units import rad_s_to_rpm
 from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
 from groundres.studies.reliability import reliability
 from groundres.studies.uncertainty import Uncertainty
@@ -43,12 +42,11 @@ PARAMS = {"gear_damping_N_s_per_m": (Normal(51078.7, 5000.0), "gear_damping"),
                                      "gear_stiffness")}
 
 
-def baseline(example, fields, values, speeds, rows):
+def baseline(model, fields, values, speeds, rows):
     out = np.empty((len(rows), speeds.size))
     for r, i in enumerate(rows):
         changes = {fields[k]: float(v[i]) for k, v in values.items()}
-        heli = dataclasses.replace(example.helicopter, **changes)
-        ground = as_model(heli.to_ground(example.name), linear=True)
+        ground = as_model(model.with_parameters(**changes), linear=True)
         for j, w in enumerate(speeds):
             a = state_matrix_of(*ground.multiblade_mck(w))
             out[r, j] = scipy.linalg.eigvals(a).real.max()
@@ -62,25 +60,26 @@ def main():
     parser.add_argument("--subset", type=int, default=200)
     args = parser.parse_args()
     warnings.simplefilter("ignore", UserWarning)           # 10,000 is not a power of two
-    example = load_model(shipped_model_path("hammond1974"))
+    model = load_model(shipped_model_path("hammond1974"))
     u = Uncertainty(parameters={k: d for k, (d, _) in PARAMS.items()},
                     fields={k: f for k, (_, f) in PARAMS.items()})
-    speeds = rpm_to_rad_s(np.linspace(*example.rpm_range, args.speeds))
-    reliability(example, u, speeds, samples=64, seed=0, sobol_samples=0)   # imports, caches
+    speeds = np.linspace(*model.speed_range, args.speeds)
+    rpm = rad_s_to_rpm(np.asarray(model.speed_range))
+    reliability(model, u, speeds, samples=64, seed=0, sobol_samples=0)   # imports, caches
     t0 = time.perf_counter()
-    res = reliability(example, u, speeds, samples=args.samples, seed=1, sobol_samples=0)
+    res = reliability(model, u, speeds, samples=args.samples, seed=1, sobol_samples=0)
     t_ours = time.perf_counter() - t0
     t0 = time.perf_counter()
-    reliability(example, u, speeds, samples=64, seed=1, sobol_samples=256)
+    reliability(model, u, speeds, samples=64, seed=1, sobol_samples=256)
     t_sobol = time.perf_counter() - t0
     rows = np.arange(min(args.subset, args.samples))
     values = {k: res.inputs[k] for k in PARAMS}
     t0 = time.perf_counter()
-    base = baseline(example, u.fields, values, speeds, rows)
+    base = baseline(model, u.fields, values, speeds, rows)
     t_base = (time.perf_counter() - t0) * args.samples / rows.size
     diff = np.abs(base - res.growth[rows]).max()
-    print(f"reliability of {example.name}: {args.samples} samples x {args.speeds} speeds "
-          f"({example.rpm_range[0]:g}-{example.rpm_range[1]:g} rpm), {os.cpu_count()} CPUs")
+    print(f"reliability of {model.name}: {args.samples} samples x {args.speeds} speeds "
+          f"({rpm[0]:g}-{rpm[1]:g} rpm), {os.cpu_count()} CPUs")
     print(f"ours {t_ours:.2f} s (P unstable somewhere {res.anywhere.estimate:.4f}); "
           f"baseline loop of scipy.linalg.eigvals {t_base:.1f} s (from {rows.size} samples); "
           f"ratio {t_base / t_ours:.1f}x; max growth-rate difference {diff:.1e} 1/s")

@@ -21,10 +21,10 @@ import time
 
 import numpy as np
 
-from groundres import get_example
-from groundres.studies import make_spec, warm_up
-from groundres.studies import dask_client
-from groundres.studies import run_sweep
+from groundres.io.reader import example
+from groundres.studies.cluster import dask_client
+from groundres.studies.run import run_sweep
+from groundres.studies.spec import make_spec, warm_up
 
 
 def main(argv=None) -> None:
@@ -33,7 +33,7 @@ def main(argv=None) -> None:
     ap.add_argument("--speeds", type=int, default=64)
     ap.add_argument("--analysis", default="simulation")
     args = ap.parse_args(argv)
-    ex = get_example("tongue1984")
+    ex = example("tongue1984")
     spec = make_spec(ex, args.analysis, np.linspace(1.0, 8.0, args.speeds),
                      {"nb": [0.04, 0.1, 0.2]})
     warm_up(spec)

@@ -70,11 +70,13 @@ class Variable:
 class Analysis:
     """A sweep analysis: ``point(model, speed)`` returns ``{variable: value}``.
 
-    Per-solution variables are returned as sequences (at most ``n_solutions``
-    long, ascending amplitude), the others as scalars, with an optional ``"status"``
-    (:class:`~groundres.status.Status`) and ``"message"``. The other functions are
-    named (and imported on use, so a spec pickles to Dask workers): ``batch(model,
-    speeds) -> list of dict``, the same for many speeds of one model at once;
+    Per-solution variables are returned as sequences (ascending amplitude), the others
+    as scalars, with an optional ``"status"`` (:class:`~groundres.status.Status`) and
+    ``"message"``. The other functions are named (and imported on use, so a spec
+    pickles to Dask workers): ``batch(model, speeds) -> dict``, the same for many speeds
+    of one model at once as columns (a value per speed; per-solution variables an array
+    (speeds, solutions) padded with NaN; ``status`` and ``message`` lists), in place of
+    ``point``;
     ``check(model)``, raising ModelError (one sentence why) where the analysis does not
     apply, so that a sweep is refused before it starts; ``method(model)``, the method
     used on ``model``. ``cost``: seconds per point on a 2-core machine, a number or
@@ -95,13 +97,7 @@ class Analysis:
     def _get(self, name: str | None) -> Callable | None:
         return None if name is None else getattr(importlib.import_module(self.module), name)
 
-    @property
-    def point(self) -> Callable:
-        """``point(model, speed)``; without a point function, the batch of one speed."""
-        if self.function is None:
-            return lambda model, speed: self.batch(model, [speed])[0]
-        return self._get(self.function)
-
+    point = property(lambda self: self._get(self.function))
     batch = property(lambda self: self._get(self.batch_function))
 
     def check(self, model) -> None:
@@ -156,28 +152,34 @@ def lco_method(model) -> str:
     return methods_for(model)[0]
 
 
-def lco_batch(model, speeds) -> list[dict]:
-    """Every limit cycle at each of ``speeds`` (one call of ``limit_cycles``: the paper's
-    enumeration is vectorised). Its status is that of the whole call, so where it is not
-    a success (or a speed repeats) the speeds are redone one by one to tell which."""
+def lco_batch(model, speeds) -> dict:
+    """Every limit cycle at each of ``speeds`` as columns (one call of ``limit_cycles``:
+    the paper's enumeration is vectorised). Its status is that of the whole call, so where
+    it is not a success (or a speed repeats) the speeds are redone one by one."""
     from ..nonlinear.limit_cycles import limit_cycles
 
     speeds = np.asarray(speeds, dtype=float)
     res = limit_cycles(model, speeds)
     if speeds.size > 1 and (not res.success or np.unique(speeds).size != speeds.size):
         raise ArithmeticError("the batch's status is not one speed's")
-    at = {float(w): [] for w in speeds}
-    for c in res.cycles:
-        at[c.speed].append(c)
-    return [{"n_solutions": len(cyc), "frequency": [c.frequency for c in cyc],
-             "amplitude": [c.amplitude for c in cyc],
-             "hub_amplitude_x": [c.hub_amplitudes[0] for c in cyc],
-             "hub_amplitude_y": [c.hub_amplitudes[1] for c in cyc],
-             "lag_amplitude": [c.lag_amplitude for c in cyc],
-             "stable": [int(c.stable) for c in cyc],
-             "growth_slope": [c.details.get("growth_slope", math.nan) for c in cyc],
-             "status": res.status, "message": "" if res.success else res.message}
-            for cyc in (at[float(w)] for w in speeds)]
+    cyc, counts = res.cycles, res.counts        # the cycles in the order of the speeds
+    lag = np.array([c.lag_amplitudes for c in cyc], dtype=float).reshape(len(cyc),
+                                                                          model.n_blades)
+    values = {"frequency": [c.frequency for c in cyc], "amplitude": [c.amplitude for c in cyc],
+              "hub_amplitude_x": [c.hub_amplitudes[0] for c in cyc],
+              "hub_amplitude_y": [c.hub_amplitudes[1] for c in cyc],
+              "lag_amplitude": np.where(np.isfinite(lag).all(axis=1), lag.max(axis=1,
+                                        initial=-np.inf), np.nan),
+              "stable": [c.stable for c in cyc],
+              "growth_slope": [c.details.get("growth_slope", math.nan) for c in cyc]}
+    slot = np.arange(len(cyc)) - np.repeat(np.cumsum(counts) - counts, counts)
+    out = {"n_solutions": counts, "status": [res.status] * speeds.size,
+           "message": ["" if res.success else res.message] * speeds.size}
+    for name, v in values.items():
+        column = np.full((speeds.size, max(counts.max(initial=0), 1)), np.nan)
+        column[np.repeat(np.arange(speeds.size), counts), slot] = v
+        out[name] = np.where(np.isnan(column), -1, column) if name == "stable" else column
+    return out
 
 
 # -- the branch junction ----------------------------------------------------------------

@@ -38,6 +38,8 @@ __all__ = ["Layout", "SweepSpec", "make_spec", "sweep_parameters", "apply_values
 
 #: Most points of one sweep: 10^7 points of an ``lco`` sweep hold ~5 GB of results.
 MAX_POINTS = 10_000_000
+#: grid models make_spec keeps for the computation (each a few kB)
+_KEEP = 1024
 #: a scalar field that a per-blade field overrides when that one is set
 PER_BLADE = {"nb": "blade_damping", "lag_damper": "lag_dampers",
               "lag_damper_quadratic": "lag_dampers_quadratic"}
@@ -152,10 +154,17 @@ class SweepSpec(Layout):
     """What a sweep computes: :class:`Layout` and the model whose parameters it sweeps."""
 
     model: GroundModel = field(default=None, repr=False)
+    #: models built by make_spec, by combination (kept in this process: not pickled)
+    _built: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __getstate__(self):
+        return self.__dict__ | {"_built": {}}
 
     def model_at(self, combo: int) -> GroundModel:
         """The model of grid combination ``combo``."""
-        return apply_values(self.model, self.grid_values(combo))
+        if combo not in self._built:
+            return apply_values(self.model, self.grid_values(combo))
+        return self._built[combo]
 
     def to_dict(self) -> dict:
         return {"layout": self.layout_dict(), "model": model_inputs(self.model)}
@@ -196,7 +205,7 @@ def make_spec(model, analysis: str, speeds=None, grid=None) -> SweepSpec:
     if layout.n_points > MAX_POINTS:
         raise ModelError(f"a sweep holds at most {MAX_POINTS} points, got {layout.n_points}; "
                          f"split the grid into several sweeps (several outputs)")
-    scales = set()
+    scales, built = set(), {}
     for combo in range(math.prod(layout.grid_shape)):
         at = f"grid point {layout.grid_values(combo)}: " if grid else ""
         try:
@@ -205,9 +214,11 @@ def make_spec(model, analysis: str, speeds=None, grid=None) -> SweepSpec:
         except (ModelError, TypeError) as exc:
             raise ModelError(f"{at}{exc}") from None
         scales.add(point.reference_frequency)
+        if combo < _KEEP:
+            built[combo] = point
     return SweepSpec(analysis, grid, values, model.units,
                      scales.pop() if len(scales) == 1 else None, model.name, model.source,
-                     model=model)
+                     model=model, _built=built)
 
 
 def _check_grid(model: GroundModel, grid) -> tuple:
@@ -272,27 +283,27 @@ def compute_chunk(spec: SweepSpec, chunk: int, chunk_size: int) -> dict:
 
 def _compute_run(spec, analysis, combo, rows, speed_idx, out) -> None:
     """Points ``rows`` of the chunk, all of grid combination ``combo``."""
-    speeds = np.array([spec.speeds[k] if spec.uses_speed else math.nan for k in speed_idx])
+    speeds = (np.asarray(spec.speeds)[speed_idx] if spec.uses_speed else
+              np.full(len(rows), math.nan))
     try:
         model = spec.model_at(combo)
     except Exception as exc:  # noqa: BLE001 - recorded, the sweep goes on
         for j in rows:
             _fail(out, j, exc)
         return
-    if analysis.batch is not None and spec.uses_speed:
+    batch = analysis.batch if spec.uses_speed else None
+    if batch is not None and len(rows) > 1:
         try:
-            for j, values in zip(rows, analysis.batch(model, speeds), strict=True):
-                _store(analysis, out, j, values)
+            _store(analysis, out, rows, batch(model, speeds))
             return
         except Exception:  # noqa: BLE001 - redo point by point to isolate the bad ones
             pass
     for j, speed in zip(rows, speeds):
         try:
-            values = analysis.point(model, speed)
+            _store(analysis, out, [j], batch(model, [speed]) if batch is not None else
+                   {k: [v] for k, v in analysis.point(model, speed).items()})
         except Exception as exc:  # noqa: BLE001 - a sweep survives any bad point (habit 3)
             _fail(out, j, exc)
-            continue
-        _store(analysis, out, j, values)
 
 
 def _fail(out, j, exc) -> None:
@@ -311,21 +322,24 @@ def empty_arrays(analysis, n: int, status: Status = Status.SUCCESS) -> dict:
     return out
 
 
-def _store(analysis, out: dict, j: int, values: dict) -> None:
+def _store(analysis, out: dict, rows, columns: dict) -> None:
+    """Points ``rows`` from ``columns``: a value per row (an array of rows, per-solution
+    variables (rows, solutions)), ``status`` and ``message`` a list per row."""
     for var in analysis.variables:
-        value = values.get(var.name, var.fill)
+        value = np.asarray(columns.get(var.name, [var.fill] * len(rows)), dtype=var.dtype)
         if var.per_solution:
-            seq = list(value)[: analysis.n_solutions]
-            out[var.name][j, : len(seq)] = seq
+            value = value.reshape(len(rows), -1)[:, :analysis.n_solutions]
+            out[var.name][rows, :value.shape[1]] = value
         else:
-            out[var.name][j] = value
-    status = values.get("status", Status.SUCCESS)
-    out["status"][j] = status.code
-    if not status.success:
-        out["message"][j] = str(values.get("message") or status.message)[:500]
-    elif values.get("n_solutions", 0) > analysis.n_solutions:
-        out["message"][j] = (f"{values['n_solutions']} solutions, the first "
-                             f"{analysis.n_solutions} kept")
+            out[var.name][rows] = value
+    count = columns.get("n_solutions", [0] * len(rows))
+    for j, status, message, n in zip(rows, columns.get("status", [Status.SUCCESS] * len(rows)),
+                                     columns.get("message", [""] * len(rows)), count):
+        out["status"][j] = status.code
+        if not status.success:
+            out["message"][j] = str(message or status.message)[:500]
+        elif n > analysis.n_solutions:
+            out["message"][j] = f"{n} solutions, the first {analysis.n_solutions} kept"
 
 
 def warm_up(spec: SweepSpec) -> float:

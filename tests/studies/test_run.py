@@ -155,7 +155,7 @@ def _flaky_point(model, speed):
 @pytest.fixture
 def flaky(monkeypatch):
     analysis = Analysis("flaky", (Variable("value", "float64", np.nan, "speed", "omega"),),
-                        __name__, "_flaky_point")
+                        _flaky_point)
     monkeypatch.setitem(ANALYSES, "flaky", analysis)
     return "flaky"
 

@@ -30,7 +30,6 @@ point ``"failed"`` with its reason.
 
 from __future__ import annotations
 
-import importlib
 import inspect
 import math
 from dataclasses import dataclass
@@ -39,8 +38,11 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ModelError
-from ..linear.modes import MODE_VOCABULARY
-from ..status import Status
+from ..linear.bands import growth_rate, method_for
+from ..linear.modes import MODE_VOCABULARY, modal_response
+from ..model.multiblade import inverse_coleman
+from ..nonlinear.junction import branch_junction
+from ..nonlinear.limit_cycles import limit_cycles, methods_for
 
 __all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis", "UNITS"]
 
@@ -72,40 +74,30 @@ class Analysis:
 
     Per-solution variables are returned as sequences (ascending amplitude), the others
     as scalars, with an optional ``"status"`` (:class:`~groundres.status.Status`) and
-    ``"message"``. The other functions are named (and imported on use, so a spec
-    pickles to Dask workers): ``batch(model, speeds) -> dict``, the same for many speeds
-    of one model at once as columns (a value per speed; per-solution variables an array
-    (speeds, solutions) padded with NaN; ``status`` and ``message`` lists), in place of
-    ``point``;
-    ``check(model)``, raising ModelError (one sentence why) where the analysis does not
-    apply, so that a sweep is refused before it starts; ``method(model)``, the method
-    used on ``model``. ``cost``: seconds per point on a 2-core machine, a number or
-    one per method, to size the chunks without a timing run.
+    ``"message"``. ``batch(model, speeds) -> dict``, in place of ``point``, gives the
+    same for many speeds of one model at once as columns (a value per speed;
+    per-solution variables an array (speeds, solutions) padded with NaN; ``status``
+    and ``message`` lists). ``requires(model)`` raises ModelError (one sentence why)
+    where the analysis does not apply, so that a sweep is refused before it starts;
+    ``method(model)`` names the method used on ``model``. ``cost``: seconds per point
+    on a 2-core machine, a number or one per method, to size the chunks without a
+    timing run. A spec names its analysis (a key of :data:`ANALYSES`), so that it
+    pickles to Dask workers.
     """
 
     name: str
     variables: tuple[Variable, ...]
-    module: str
-    function: str | None
+    point: Callable | None = None
+    batch: Callable | None = None
+    requires: Callable | None = None
+    method: Callable = lambda model: None
     uses_speed: bool = True
     n_solutions: int = 0
     cost: float | dict = 1e-3
-    batch_function: str | None = None
-    check_function: str | None = None
-    method_function: str | None = None
-
-    def _get(self, name: str | None) -> Callable | None:
-        return None if name is None else getattr(importlib.import_module(self.module), name)
-
-    point = property(lambda self: self._get(self.function))
-    batch = property(lambda self: self._get(self.batch_function))
 
     def check(self, model) -> None:
-        if self.check_function is not None:
-            self._get(self.check_function)(model)
-
-    def method(self, model) -> str | None:
-        return None if self.method_function is None else self._get(self.method_function)(model)
+        if self.requires is not None:
+            self.requires(model)
 
     def cost_for(self, model) -> float:
         return self.cost[self.method(model)] if isinstance(self.cost, dict) else self.cost
@@ -113,20 +105,11 @@ class Analysis:
 
 # -- linear ------------------------------------------------------------------------
 
-def linear_method(model) -> str:
-    from ..linear.bands import method_for
-
-    return method_for(model)
-
-
 def linear_point(model, speed: float) -> dict:
     """The critical root at ``speed`` (module docstring); growth rate and frequency in the
     model's unit (1/s, rad/s for SI). Floquet: the largest exponent's real part only
     (frequency, damping ratio and mode undefined: NaN, -1)."""
-    from ..linear.bands import growth_rate
-    from ..linear.modes import modal_response
-
-    if linear_method(model) == "floquet":
+    if method_for(model) == "floquet":
         g = growth_rate(model, speed)
         return {"growth_rate": g, "unstable": int(g > 0)}
     resp = modal_response(model, [speed])
@@ -146,18 +129,10 @@ def lco_check(model) -> None:
                          f"linear (no limit cycle to find)")
 
 
-def lco_method(model) -> str:
-    from ..nonlinear.limit_cycles import methods_for
-
-    return methods_for(model)[0]
-
-
 def lco_batch(model, speeds) -> dict:
     """Every limit cycle at each of ``speeds`` as columns (one call of ``limit_cycles``:
     the paper's enumeration is vectorised). Its status is that of the whole call, so where
     it is not a success (or a speed repeats) the speeds are redone one by one."""
-    from ..nonlinear.limit_cycles import limit_cycles
-
     speeds = np.asarray(speeds, dtype=float)
     res = limit_cycles(model, speeds)
     if speeds.size > 1 and (not res.success or np.unique(speeds).size != speeds.size):
@@ -197,8 +172,6 @@ def junction_check(model):
 def junction_point(model, speed: float) -> dict:
     """Junction blade damping of the limit-cycle branches; independent of the speed (and of
     n0~); the model's nb is ignored. The paper's scaled numbers (nb~, omega~, a~, X~)."""
-    from ..nonlinear.junction import branch_junction
-
     res = branch_junction(junction_check(model))
     return {"nb_critical": res.nb, "omega_junction": res.omega,
             "frequency_junction": res.frequency, "amplitude_junction": res.amplitude,
@@ -231,8 +204,6 @@ def simulation_point(model, speed: float) -> dict:
 def _start_cycle(model, speed):
     """The largest stable limit cycle, where the paper's enumeration finds it at once (an
     equivalent linearisation costs as much as the simulation), else None."""
-    from ..nonlinear.limit_cycles import limit_cycles, methods_for
-
     if "polynomial" not in methods_for(model):
         return None
     stable = [c for c in limit_cycles(model, speed, method="polynomial").cycles
@@ -244,8 +215,6 @@ def _cycle_state(model, cycle) -> dict:
     """The cycle's state at t = 0 as a start: q = Re(mode), q' = Re(i f mode) in
     multiblade coordinates, the blade angles by the inverse Coleman transform at azimuth
     0 (:func:`~groundres.model.multiblade.inverse_coleman`; lag angles in degrees)."""
-    from ..model.multiblade import inverse_coleman
-
     m, names = model.n_body, model.fuselage.names
     q, rate = cycle.mode.real, (1j * cycle.frequency * cycle.mode).real
     ic = inverse_coleman(model.n_blades, 0.0)
@@ -291,8 +260,7 @@ ANALYSES = {
         Variable("critical_mode", _I8, -1, "1",
                  "critical mode, index into groundres.linear.modes.MODE_VOCABULARY: "
                  + ", ".join(f"{k} {n}" for k, n in enumerate(MODE_VOCABULARY))),
-    ), __name__, "linear_point", cost={"multiblade": 3e-4, "floquet": 0.05},
-        method_function="linear_method"),
+    ), linear_point, method=method_for, cost={"multiblade": 3e-4, "floquet": 0.05}),
     "lco": Analysis("lco", (
         Variable("n_solutions", "int16", -1, "1", "number of limit cycles"),
         Variable("frequency", _F8, np.nan, "speed", "limit-cycle frequency", True),
@@ -304,16 +272,14 @@ ANALYSES = {
         Variable("stable", _I8, -1, "1", "1 stable, 0 unstable", True),
         Variable("growth_slope", _F8, np.nan, "1",
                  "d Re(s) / d amplitude of the method (its own units)", True),
-    ), __name__, None, n_solutions=10, cost={"polynomial": 5e-5, "el": 1.0},
-        batch_function="lco_batch",
-        check_function="lco_check", method_function="lco_method"),
+    ), batch=lco_batch, requires=lco_check, method=lambda model: methods_for(model)[0],
+        n_solutions=10, cost={"polynomial": 5e-5, "el": 1.0}),
     "junction": Analysis("junction", (
         Variable("nb_critical", _F8, np.nan, "1", "junction blade damping nb~"),
         Variable("omega_junction", _F8, np.nan, "1", "rotor speed omega~ at the junction"),
         Variable("frequency_junction", _F8, np.nan, "1", "frequency a~ at the junction"),
         Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
-    ), __name__, "junction_point", uses_speed=False, cost=5e-3,
-        check_function="junction_check"),
+    ), junction_point, requires=junction_check, uses_speed=False, cost=5e-3),
     "simulation": Analysis("simulation", (
         Variable("amplitude", _F8, np.nan, "length",
                  "settled amplitude of the first fuselage coordinate (half peak-to-peak)"),
@@ -327,7 +293,7 @@ ANALYSES = {
                                          "default disturbance"),
         Variable("cycle_amplitude", _F8, np.nan, "length", "amplitude of the start cycle"),
         Variable("cycle_frequency", _F8, np.nan, "speed", "frequency of the start cycle"),
-    ), __name__, "simulation_point", cost=0.1),
+    ), simulation_point, cost=0.1),
 }
 
 

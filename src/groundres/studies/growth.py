@@ -21,8 +21,6 @@ when its growth rate exceeds ``NEUTRAL W = 1e-9 W`` (round-off of a neutral mode
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
 import math
 import os
 from concurrent.futures import ThreadPoolExecutor
@@ -34,7 +32,7 @@ from ..errors import ModelError
 from ..status import Status
 from .cycle_risk import LimitCycleBound, limit_cycle_outcomes
 from .netcdf import NOT_COMPUTED
-from .spec import model_inputs
+from .spec import fingerprint, model_inputs
 from .uncertainty import SampledModels
 
 __all__ = ["growth_rates", "compute_chunk", "NEUTRAL", "SampleRun"]
@@ -184,8 +182,7 @@ class SampleRun:
                   "seed": seed, "chunk_size": self.chunk_size}
         if self.limit_cycle is not None:
             inputs["limit_cycle"] = dataclasses.asdict(self.limit_cycle)
-        text = json.dumps(inputs, sort_keys=True, default=repr)
-        return hashlib.sha256(text.encode()).hexdigest()
+        return fingerprint(inputs)
 
     def _slice(self, c):
         return slice(c * self.chunk_size, min((c + 1) * self.chunk_size, self.n))

@@ -34,7 +34,7 @@ from ..validation import check_speeds
 from .analyses import get_analysis
 
 __all__ = ["Layout", "SweepSpec", "make_spec", "sweep_parameters", "apply_values",
-           "model_inputs", "compute_chunk", "warm_up", "MAX_POINTS", "PER_BLADE"]
+           "model_inputs", "fingerprint", "compute_chunk", "warm_up", "MAX_POINTS", "PER_BLADE"]
 
 #: Most points of one sweep: 10^7 points of an ``lco`` sweep hold ~5 GB of results.
 MAX_POINTS = 10_000_000
@@ -85,6 +85,12 @@ def apply_values(model: GroundModel, values: dict) -> GroundModel:
         else:
             changes[name] = value
     return model.with_parameters(**changes)
+
+
+def fingerprint(inputs: dict) -> str:
+    """SHA-256 of ``inputs`` as JSON (keys sorted): a resumed study must have the same one;
+    the model in them as :func:`model_inputs`."""
+    return hashlib.sha256(json.dumps(inputs, sort_keys=True, default=repr).encode()).hexdigest()
 
 
 def model_inputs(model: GroundModel) -> dict:
@@ -171,9 +177,7 @@ class SweepSpec(Layout):
 
     @property
     def fingerprint(self) -> str:
-        """SHA-256 of the inputs: a resumed sweep must have the same one."""
-        text = json.dumps(self.to_dict(), sort_keys=True, default=repr)
-        return hashlib.sha256(text.encode()).hexdigest()
+        return fingerprint(self.to_dict())
 
 
 def make_spec(model, analysis: str, speeds=None, grid=None) -> SweepSpec:
@@ -263,11 +267,9 @@ def iter_chunks(layout: Layout, chunk_size: int):
 def compute_chunk(spec: SweepSpec, chunk: int, chunk_size: int) -> dict:
     """Every point of one chunk, as flat arrays (pure: used serially and on Dask).
 
-    Runs of points sharing a model go through the analysis's vectorised batch
-    function when it has one; if the batch raises, its points are redone one by
-    one so that only the bad ones fail. A point whose analysis raises is
-    recorded as ``"failed"`` with the exception as its message; the chunk always
-    completes.
+    Runs of points sharing a model go through the analysis's batch function when it
+    has one; if the batch raises, its points are redone one by one so that only the
+    bad ones fail, recorded as ``"failed"`` with the exception: the chunk completes.
     """
     analysis = get_analysis(spec.analysis)
     start, stop = chunk_bounds(spec, chunk, chunk_size)
@@ -352,11 +354,10 @@ def warm_up(spec: SweepSpec) -> float:
 def auto_chunk_size(spec: SweepSpec, workers: int, target_s: float = 0.5) -> int:
     """Points per chunk: about ``target_s`` seconds of work, yet >= 8 chunks per worker.
 
-    A Dask task costs 2-6 ms here (measured by ``benchmarks/bench_sweep.py``);
-    0.5 s chunks keep that near 1%, and 8 chunks per worker even out chunks of
-    unequal cost. The work per point is the analysis's cost estimate for the
-    model's method (no timing run, so the layout is the same on every run of the
-    same spec).
+    A Dask task costs 2-6 ms (``benchmarks/bench_sweep.py``): 0.5 s chunks keep that
+    near 1%; 8 chunks per worker even out unequal chunks. The work per point is the
+    analysis's estimate for the model's method (no timing run: the same layout on
+    every run of the same spec).
     """
     by_time = math.ceil(target_s / get_analysis(spec.analysis).cost_for(spec.model))
     by_balance = math.ceil(spec.n_points / (8 * max(workers, 1)))

@@ -59,6 +59,8 @@ __all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk"]
 
 #: default samples per chunk: the linear study; the limit-cycle study (sample-speeds)
 _CHUNK, _CHUNK_LC = 1024, 32
+#: most growth rates (samples x speeds) of one study, allocated at once (0.8 GB)
+MAX_VALUES = 100_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -232,6 +234,10 @@ def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None 
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
     sobol_samples = _check_sobol(sobol_samples)
     speeds = np.sort(check_speeds("speeds", speeds))
+    if n * speeds.size > MAX_VALUES or sobol_samples > MAX_VALUES // 64:
+        raise ModelError(f"samples x speeds = {n} x {speeds.size} must be at most {MAX_VALUES} "
+                         f"and sobol_samples at most {MAX_VALUES // 64}, got {sobol_samples} "
+                         f"(8 bytes each): run fewer samples or speeds, or several studies")
     default = _CHUNK if limit_cycle is None else math.ceil(_CHUNK_LC / speeds.size)
     chunk_size = check_int("chunk_size", default if chunk_size is None else chunk_size, 1)
     if out is not None and seed is None:

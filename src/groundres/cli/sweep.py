@@ -38,6 +38,9 @@ from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run", "parse_grid"]
 
+#: speeds by default for an analysis costing at least _SLOW_COST s a point (as groundres lco)
+_SLOW_DEFAULT, _SLOW_COST = 12, 0.1
+
 
 def parse_grid(items) -> list:
     """``["nb=0.02:0.2:10", "n0=0.01,0.05"]`` -> ``[("nb", array), ("n0", array)]``."""
@@ -74,7 +77,9 @@ def register(sub) -> None:
                    help="linear (the critical root), lco (every limit cycle), simulation "
                         "(the simulated steady state), junction (the branch junction: the "
                         "paper's form only)")
-    add_speed_options(p, help_extra="; default: the model's range, 200 speeds")
+    add_speed_options(p, help_extra="; default: the model's range, 200 speeds (12 for an "
+                                    "analysis of about a second a point: lco by equivalent "
+                                    "linearisation, simulation)")
     p.add_argument("--grid", action="append", metavar="NAME=VALUES",
                    help="a swept model parameter as lo:hi:count (count in [2, 100000]) or "
                         "v1,v2,...; repeatable (the points are the product of the grids). "
@@ -142,7 +147,8 @@ def run(args) -> int:
     units = Units(model, typed_unit(args, model))
     speeds = None
     if analysis.uses_speed:
-        speeds = speeds_from_args(args, model)
+        slow = analysis.cost_for(model) >= _SLOW_COST
+        speeds = speeds_from_args(args, model, default_count=_SLOW_DEFAULT if slow else 200)
     elif args.omega or args.rpm or args.rad_s:
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "
                          f"drop --omega/--rpm/--rad-s (sweep it with --grid)")

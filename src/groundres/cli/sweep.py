@@ -20,11 +20,7 @@ succeed; the output is complete and holds each point's status and message.
 
 from __future__ import annotations
 
-import contextlib
-import logging
-import signal
 import sys
-import threading
 
 import numpy as np
 
@@ -104,38 +100,6 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-@contextlib.contextmanager
-def _quiet_on_signals():
-    """Ctrl-C or SIGTERM silences logging, then interrupts as it would have.
-
-    Interrupting a Dask client mid-call, and closing a LocalCluster with tasks
-    in flight, log tracebacks (tornado callbacks, closed comms) at ERROR and
-    CRITICAL, above the cluster's ``silence_logs``; the interrupted run's
-    stderr must stay one line, and the process ends right after.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
-
-    def quietly(signum, frame):
-        handler = previous[signum]
-        if handler == signal.SIG_IGN:
-            return
-        logging.disable(logging.CRITICAL)
-        if callable(handler):
-            handler(signum, frame)      # raises KeyboardInterrupt (or the CLI's SIGTERM one)
-        raise KeyboardInterrupt
-
-    for sig in previous:
-        signal.signal(sig, quietly)
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-
-
 def run(args) -> int:
     from ..studies.analyses import get_analysis
     from ..studies.run import run_sweep
@@ -160,7 +124,7 @@ def run(args) -> int:
     options = dict(chunk_size=chunk_size, progress=not args.quiet, overwrite=args.overwrite)
     if args.dask or args.scheduler or workers is not None:
         from ..studies.cluster import dask_client
-        with _quiet_on_signals(), dask_client(args.scheduler, workers) as client:
+        with dask_client(args.scheduler, workers) as client:
             result = run_sweep(spec, args.out, client=client, **options)
     else:
         result = run_sweep(spec, args.out, **options)

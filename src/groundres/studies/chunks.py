@@ -13,6 +13,7 @@ for every writer: an existing output must hold the same study, or be overwritten
 
 from __future__ import annotations
 
+import contextlib
 import os
 
 from ..errors import ModelError
@@ -81,12 +82,15 @@ def run_chunks(todo, compute, *, store=None, client=None, task=None, on_chunk=No
 
         finished = tasks(client, todo, **task)
     out = {}
-    for c, arrays in finished:
-        if store is not None:
-            store.write(c, arrays)
-        out[c] = arrays
-        if on_chunk is not None:
-            on_chunk(c)
+    # closed at once when this loop ends by an exception (Ctrl-C): the Dask tasks are
+    # cancelled while the client is still open, not when the generator is collected
+    with contextlib.closing(finished):
+        for c, arrays in finished:
+            if store is not None:
+                store.write(c, arrays)
+            out[c] = arrays
+            if on_chunk is not None:
+                on_chunk(c)
     return out
 
 

@@ -171,8 +171,9 @@ def run(args) -> int:
         warnings.simplefilter("ignore", UserWarning)       # power of two: said in --help
         if args.dask or workers is not None:
             from ..studies.cluster import dask_client
+            from .sweep import quiet_on_signals
 
-            with dask_client(None, workers) as client:
+            with quiet_on_signals(), dask_client(None, workers) as client:
                 result = reliability(model, uncertainty, speeds, client=client, **options)
         else:
             result = reliability(model, uncertainty, speeds, **options)

@@ -20,7 +20,11 @@ succeed; the output is complete and holds each point's status and message.
 
 from __future__ import annotations
 
+import contextlib
+import logging
+import signal
 import sys
+import threading
 
 import numpy as np
 
@@ -32,7 +36,7 @@ from ._model import add_source_options, int_option, parse_float, source_model
 from ._output import check_out_path, emit_json
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
-__all__ = ["register", "run", "parse_grid"]
+__all__ = ["register", "run", "parse_grid", "quiet_on_signals"]
 
 #: speeds by default for an analysis costing at least _SLOW_COST s a point (as groundres lco)
 _SLOW_DEFAULT, _SLOW_COST = 12, 0.1
@@ -100,6 +104,35 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
+@contextlib.contextmanager
+def quiet_on_signals():
+    """Ctrl-C or SIGTERM first silences logging, then interrupts as it would have: an
+    interrupted Dask client and a LocalCluster closed with tasks in flight log
+    tracebacks (tornado callbacks, closed comms) above the cluster's ``silence_logs``,
+    and the interrupted run's stderr must stay one line (the process ends right after).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    def quietly(signum, frame):
+        handler = previous[signum]
+        if handler != signal.SIG_IGN:
+            logging.disable(logging.CRITICAL)
+            if callable(handler):
+                handler(signum, frame)      # raises KeyboardInterrupt (or the CLI's SIGTERM one)
+            raise KeyboardInterrupt
+
+    for sig in previous:
+        signal.signal(sig, quietly)
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
 def run(args) -> int:
     from ..studies.analyses import get_analysis
     from ..studies.run import run_sweep
@@ -124,7 +157,7 @@ def run(args) -> int:
     options = dict(chunk_size=chunk_size, progress=not args.quiet, overwrite=args.overwrite)
     if args.dask or args.scheduler or workers is not None:
         from ..studies.cluster import dask_client
-        with dask_client(args.scheduler, workers) as client:
+        with quiet_on_signals(), dask_client(args.scheduler, workers) as client:
             result = run_sweep(spec, args.out, client=client, **options)
     else:
         result = run_sweep(spec, args.out, **options)

@@ -15,8 +15,6 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
-import signal
-import threading
 import uuid
 
 from ..errors import ModelError
@@ -38,11 +36,6 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
     processes : bool
         Local workers as processes (True) or threads in this process.
     """
-    with _quiet_on_signals():
-        yield from _client(scheduler, workers, processes)
-
-
-def _client(scheduler, workers, processes):
     import dask
     from distributed import Client, LocalCluster
 
@@ -69,38 +62,6 @@ def _client(scheduler, workers, processes):
                                dashboard_address=None, silence_logs=logging.CRITICAL)
         with contextlib.closing(cluster), contextlib.closing(Client(cluster)) as client:
             yield client
-
-
-@contextlib.contextmanager
-def _quiet_on_signals():
-    """Ctrl-C or SIGTERM silences logging, then interrupts as it would have.
-
-    Interrupting a Dask client mid-call, and closing a LocalCluster with tasks
-    in flight, log tracebacks (tornado callbacks, closed comms) at ERROR and
-    CRITICAL, above the cluster's ``silence_logs``; the interrupted run's
-    stderr must stay one line, and the process ends right after.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
-
-    def quietly(signum, frame):
-        handler = previous[signum]
-        if handler == signal.SIG_IGN:
-            return
-        logging.disable(logging.CRITICAL)
-        if callable(handler):
-            handler(signum, frame)      # raises KeyboardInterrupt (or the CLI's SIGTERM one)
-        raise KeyboardInterrupt
-
-    for sig in previous:
-        signal.signal(sig, quietly)
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
 
 
 def tasks(client, todo, function, payload, args, failed=None, kwargs=None):

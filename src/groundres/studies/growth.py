@@ -14,11 +14,14 @@ individual-blade equations (:func:`~groundres.linear.floquet.floquet_max_real`),
 cached by parameter values and failure pattern. A sample is unstable at a speed
 when its growth rate exceeds ``NEUTRAL W = 1e-9 W`` (round-off of a neutral mode).
 :func:`compute_chunk` is the unit of work of
-:func:`groundres.studies.reliability.reliability` (pure: run serially and on Dask).
+:func:`groundres.studies.reliability.reliability` (pure: run serially and on Dask);
+:class:`SampleRun` splits the samples into chunks and puts them together.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 
@@ -26,13 +29,14 @@ import numpy as np
 from scipy.sparse.csgraph import connected_components
 
 from ..errors import ModelError
+from ..status import Status
 from .cycle_risk import LimitCycleBound, limit_cycle_outcomes
+from .netcdf import NOT_COMPUTED
+from .spec import fingerprint, model_inputs
 from .uncertainty import SampledModels
 
-__all__ = ["growth_rates", "compute_chunk", "SAMPLE_STATUS", "NEUTRAL"]
+__all__ = ["growth_rates", "compute_chunk", "NEUTRAL", "SampleRun"]
 
-#: per-sample status codes
-SAMPLE_STATUS = {0: "ok", 1: "failed", -1: "not computed"}
 #: a growth rate above ``NEUTRAL * W`` is unstable (round-off of a neutral mode is below)
 NEUTRAL = 1e-9
 
@@ -119,8 +123,8 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
     Returns
     -------
     dict
-        ``growth`` (s, k) (NaN where a sample failed), ``status`` (s,) int8
-        (:data:`SAMPLE_STATUS`), ``message`` (s,) str; with ``limit_cycle`` also
+        ``growth`` (s, k) (NaN where a sample failed), ``status`` (s,) the status names
+        (``"success"``, ``"failed"``), ``message`` (s,) str; with ``limit_cycle`` also
         ``exceed`` (s, k) int8 (1 ends above the bound, 0 not, -1 not evaluated)
         and ``lc_message`` (s,) str (the first evaluation that failed).
     """
@@ -128,9 +132,8 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
     s = failed.shape[0]
     growth = np.full((s, len(speeds)), np.nan)
     ok, messages = models.valid(values)
-    status = np.where(ok, 0, 1).astype("int8")
     intact = ok & ~failed.any(axis=1)
-    multiblade = models.example.ground.has_multiblade_form   # intact: identical blades
+    multiblade = models.base.has_multiblade_form   # intact: identical blades
     if intact.any() and multiblade:
         mats = models.multiblade({k: v[intact] for k, v in values.items()})
         growth[intact] = growth_rates(mats, speeds, threads=threads)
@@ -141,14 +144,64 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
             growth[i] = _floquet_growth(models, row, tuple(np.flatnonzero(failed[i])), speeds,
                                         cache)
         except ModelError as exc:
-            status[i], messages[i] = 1, f"ModelError: {exc}"[:500]
+            ok[i], messages[i] = False, f"ModelError: {exc}"[:500]
+    status = np.where(ok, Status.SUCCESS.code, Status.FAILED.code)
     out = {"growth": growth, "status": status, "message": np.asarray(messages, dtype=str)}
     if limit_cycle is not None:
         unstable = growth > NEUTRAL * np.asarray(speeds, dtype=float)[None, :]
         rows = [limit_cycle_outcomes(models, {k: float(v[i]) for k, v in values.items()},
                                      tuple(np.flatnonzero(failed[i])), speeds, unstable[i],
-                                     limit_cycle) if status[i] == 0
+                                     limit_cycle) if ok[i]
                 else (np.full(len(speeds), -1, dtype="int8"), "") for i in range(s)]
         out["exceed"] = np.array([r[0] for r in rows], dtype="int8").reshape(s, len(speeds))
         out["lc_message"] = np.asarray([r[1] for r in rows], dtype=str)
     return out
+
+
+class SampleRun:
+    """The chunks of one study's samples: their inputs, their fingerprint, putting them
+    together (:func:`compute_chunk` computes one)."""
+
+    def __init__(self, models, points, speeds, chunk_size, limit_cycle):
+        unc = models.uncertainty
+        self.models, self.speeds, self.chunk_size = models, speeds, chunk_size
+        self.limit_cycle = limit_cycle
+        self.values = {k: np.asarray(points[k]) for k in unc.parameters}
+        self.n = points.n
+        self.failed = np.column_stack([np.asarray(points[k]) > 0.5
+                                       for k in unc.failure_names]) \
+            if unc.failure_names else np.zeros((self.n, unc.n_blades), dtype=bool)
+        self.n_chunks = math.ceil(self.n / chunk_size)
+        self.cache = {}
+
+    def fingerprint(self, n, method, seed) -> str:
+        base = self.models.base
+        inputs = {"model": model_inputs(base), "name": base.name,
+                  "uncertainty": self.models.uncertainty.to_dict() | {"source": ""},
+                  "speeds": self.speeds.tolist(), "n": n, "method": method,
+                  "seed": seed, "chunk_size": self.chunk_size}
+        if self.limit_cycle is not None:
+            inputs["limit_cycle"] = dataclasses.asdict(self.limit_cycle)
+        return fingerprint(inputs)
+
+    def _slice(self, c):
+        return slice(c * self.chunk_size, min((c + 1) * self.chunk_size, self.n))
+
+    def inputs(self, c):
+        sl = self._slice(c)
+        return {k: v[sl] for k, v in self.values.items()}, self.failed[sl]
+
+    def assemble(self, chunks) -> dict:
+        """The chunks' arrays over all samples (``status`` :data:`NOT_COMPUTED` where not
+        computed)."""
+        k = self.speeds.size
+        out = {"growth": np.full((self.n, k), np.nan),
+               "status": np.full(self.n, NOT_COMPUTED.code, dtype="U20"),
+               "message": np.full(self.n, "not computed", dtype=object)}
+        if self.limit_cycle is not None:
+            out |= {"exceed": np.full((self.n, k), -1, dtype="int8"),
+                    "lc_message": np.full(self.n, "", dtype=object)}
+        for c, arrays in chunks.items():
+            for key in out:
+                out[key][self._slice(c)] = arrays[key]
+        return out

@@ -1,6 +1,7 @@
 """Running a sweep: serially or on Dask, in chunks, resumable, to netCDF.
 
-See :mod:`groundres.studies.spec` for the layout of the result and
+See :mod:`groundres.studies.spec` for what a sweep computes,
+:mod:`groundres.studies.netcdf` for the layout of the result and
 :mod:`groundres.studies.store` for how completed chunks survive a crash and
 why a damaged chunk is computed again rather than trusted. A sweep's result
 does not depend on how often it was interrupted: every point is computed by the
@@ -9,6 +10,8 @@ same pure function of the inputs, whichever run computes it.
 
 from __future__ import annotations
 
+import collections
+import json
 import os
 import sys
 import time
@@ -17,50 +20,34 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..version import __version__
-from ..model.dampers import damper_from_dict
 from ..errors import ModelError
-from ..model.examples import Example
-from ..model.helicopter import Helicopter
-from ..model.paper_form import PaperForm
 from ..status import Status
-from .spec import (SweepSpec, assemble, auto_chunk_size, chunk_bounds, compute_chunk,
-                    iter_chunks, make_spec)
-from .store import ChunkStore, recomputed_message, write_netcdf
+from ..validation import check_int
+from .netcdf import NOT_COMPUTED, statuses, sweep_dataset, write_netcdf
+from .analyses import get_analysis
+from .chunks import open_store, run_chunks
+from .spec import (Layout, SweepSpec, auto_chunk_size, chunk_bounds, compute_chunk,
+                   empty_arrays, iter_chunks, make_spec, warm_up)
+from .store import ChunkStore, recomputed_message
 
-__all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep", "spec_from_dict"]
+__all__ = ["SweepResult", "run_sweep", "sweep", "load_sweep"]
 
 
 @dataclass(frozen=True)
 class SweepResult:
     """What :func:`run_sweep` did, with the labelled result.
 
-    Attributes
-    ----------
-    dataset : xarray.Dataset
-        The results (see :mod:`groundres.studies.spec`).
-    out : str or None
-        The netCDF file written.
-    chunk_size, n_chunks : int
-        Points per chunk and number of chunks.
-    computed_chunks, skipped_chunks : int
-        Chunks computed by this call, and found already done on disk.
-    recomputed_chunks : int
-        Of ``computed_chunks``, those that had been stored but were found
-        missing, damaged or without a checksum, so computed again.
-    failed_points, unsuccessful_points : int
-        Points with status 1 (an exception) and 2 (the solver reported failure).
-    elapsed : float
-        Wall-clock seconds of this call.
-    warm_up : dict
-        Dask only: seconds each worker spent warming up (compiling or loading
-        cached kernels) before its first chunk, by worker address.
-    status : Status
-        ``SUCCESS`` when every point was computed (failed points are recorded,
-        not lost), ``INTERRUPTED`` when some chunks are missing (status -1).
-    success : bool
-        ``status.success``.
-    message : str
-        What was recomputed and why (empty when nothing was).
+    ``dataset`` holds the results (:func:`groundres.studies.netcdf.sweep_dataset`; its
+    ``status`` the points' :class:`~groundres.status.Status`), ``out`` the netCDF file
+    written. Of the ``n_chunks`` chunks of ``chunk_size`` points, this call computed
+    ``computed_chunks`` (``recomputed_chunks`` of them stored before but missing,
+    damaged or without a checksum: ``message`` says which) and found
+    ``skipped_chunks`` done. ``counts`` gives the points per status name,
+    ``failed_points`` those computed without success (an exception, ``"failed"``, or a
+    solver's ``"max_iterations"``, ``"not_settled"`` ...). ``status`` is ``SUCCESS``
+    when every point was computed (failed points are recorded, not lost),
+    ``INTERRUPTED`` when some are missing. ``warm_up`` (Dask): the seconds each worker
+    spent loading or compiling kernels before its first chunk, by address.
     """
 
     dataset: object = field(repr=False)
@@ -69,32 +56,58 @@ class SweepResult:
     n_chunks: int
     computed_chunks: int
     skipped_chunks: int
-    failed_points: int
-    unsuccessful_points: int
     elapsed: float
     warm_up: dict = field(default_factory=dict)
     recomputed_chunks: int = 0
     message: str = ""
 
     @property
+    def counts(self) -> dict:
+        return dict(sorted(collections.Counter(
+            s.code for s in self.dataset["status"].values.ravel()).items()))
+
+    @property
+    def failed_points(self) -> int:
+        return sum(n for code, n in self.counts.items()
+                   if not Status.from_code(code).success and code != NOT_COMPUTED.code)
+
+    @property
     def status(self) -> Status:
-        return (Status.SUCCESS if bool((self.dataset["status"] >= 0).all())
-                else Status.INTERRUPTED)
+        return Status.INTERRUPTED if NOT_COMPUTED.code in self.counts else Status.SUCCESS
 
     @property
     def success(self) -> bool:
-        """True when every point was computed (failed points are recorded, not lost)."""
         return self.status.success
 
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "dataset"} | {
             "success": self.success, "n_points": int(self.dataset["status"].size),
+            "counts": self.counts, "failed_points": self.failed_points,
             "status": self.status.code}
 
 
-def sweep(example, analysis: str, omega=None, grid=None, out=None, **options) -> SweepResult:
-    """Build the spec (:func:`groundres.studies.spec.make_spec`) and run it (:func:`run_sweep`)."""
-    return run_sweep(make_spec(example, analysis, omega, grid), out, **options)
+def sweep(model, analysis: str, speeds=None, grid=None, out=None, **options) -> SweepResult:
+    """A parameter sweep of ``model``: ``analysis`` at every point of ``grid`` x ``speeds``.
+
+    Parameters
+    ----------
+    model : GroundModel
+        The model; the grid's names are its parameters
+        (:func:`~groundres.studies.spec.sweep_parameters`).
+    analysis : str
+        ``"linear"``, ``"lco"``, ``"junction"`` or ``"simulation"``
+        (:mod:`groundres.studies.analyses`).
+    speeds : array_like, optional
+        Rotor speeds in the model's unit (rad/s, or omega~); default 200 over its range.
+    grid : dict, optional
+        ``{parameter: values}``, outermost first.
+    out : str or os.PathLike, optional
+        netCDF output (resumable: :func:`run_sweep`).
+    **options
+        :func:`run_sweep`'s ``chunk_size``, ``client``, ``progress``, ``on_chunk``,
+        ``overwrite``.
+    """
+    return run_sweep(make_spec(model, analysis, speeds, grid), out, **options)
 
 
 def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, client=None,
@@ -122,76 +135,47 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
     """
     t0 = time.perf_counter()
     out = None if out is None else os.fspath(out)
-    store, chunk_size, done = _prepare(spec, out, chunk_size, _n_workers(client), overwrite)
-    recomputed = {} if store is None else store.recomputed
+    size = auto_chunk_size(spec, _n_workers(client)) if chunk_size is None else chunk_size
+    size = check_int("chunk_size", size, 1)
+    store, manifest = open_store(out, _manifest(spec, size), overwrite)
+    chunk_size = manifest["chunk_size"]
     chunks = list(iter_chunks(spec, chunk_size))
+    done = set(store.done()) if store is not None else set()
     todo = [c for c in chunks if c not in done]
-    sink = _Sink(spec, store, chunk_size, len(chunks), done, progress, on_chunk)
-    warm = {}
+    bar = _progress(spec, chunk_size, done, progress)
+    count = [len(done)]
+
+    def stored(chunk):
+        start, stop = chunk_bounds(spec, chunk, chunk_size)
+        bar.update(stop - start)
+        count[0] += 1
+        if on_chunk is not None:
+            on_chunk(chunk, count[0], len(chunks))
+
+    def failed(chunk, exc):                 # a task lost as a whole (Dask)
+        start, stop = chunk_bounds(spec, chunk, chunk_size)
+        arrays = empty_arrays(get_analysis(spec.analysis), stop - start, Status.FAILED)
+        arrays["message"] = np.full(stop - start, f"task failed: {type(exc).__name__}: "
+                                                  f"{exc}"[:500])
+        return arrays
+
+    warm = client.run(warm_up, spec) if client is not None and todo else {}
     try:
-        if client is None:
-            for chunk in todo:
-                sink(chunk, compute_chunk(spec, chunk, chunk_size))
-        else:
-            from .cluster import run_chunks
-            warm = run_chunks(client, spec, todo, chunk_size, sink)
+        computed = run_chunks(todo, lambda c: compute_chunk(spec, c, chunk_size), store=store,
+                              client=client, on_chunk=stored, task=dict(
+                                  function=compute_chunk, payload=spec, failed=failed,
+                                  args=lambda c: (c, chunk_size)))
     finally:
-        sink.bar.close()
-    ds = assemble(spec, chunk_size, sink.stored())
+        bar.close()
+    arrays = ({c: store.read(c) for c in done} if store is not None else {}) | computed
+    ds = sweep_dataset(spec, chunk_size, arrays, manifest["attrs"])
     if out is not None:
         write_netcdf(ds, out)
-    status = ds["status"].values
+    recomputed = {} if store is None else store.recomputed
     return SweepResult(dataset=ds, out=out, chunk_size=chunk_size, n_chunks=len(chunks),
                        computed_chunks=len(todo), skipped_chunks=len(chunks) - len(todo),
-                       failed_points=int((status == 1).sum()),
-                       unsuccessful_points=int((status == 2).sum()),
                        elapsed=time.perf_counter() - t0, warm_up=warm,
                        recomputed_chunks=len(recomputed), message=recomputed_message(recomputed))
-
-
-def _prepare(spec, out, chunk_size, workers, overwrite):
-    """The chunk store (or None), the chunk size in force and the chunks already done."""
-    if out is None:
-        size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
-        return None, _check_chunk_size(size), set()
-    store = ChunkStore(out)
-    _check_existing_output(spec, out, store, overwrite)
-    size = auto_chunk_size(spec, workers) if chunk_size is None else chunk_size
-    size = store.open(_manifest(spec, size), overwrite=overwrite)["chunk_size"]
-    return store, _check_chunk_size(size), set(store.done())
-
-
-class _Sink:
-    """Receives each completed chunk: stores it, advances the bar, calls back."""
-
-    def __init__(self, spec, store, chunk_size, n_chunks, done, progress, on_chunk):
-        self.spec, self.store, self.chunk_size = spec, store, chunk_size
-        self.n_chunks, self.count, self.on_chunk = n_chunks, len(done), on_chunk
-        self.memory = {}
-        self.bar = _progress(spec, chunk_size, done, progress)
-
-    def __call__(self, chunk, arrays):
-        if self.store is not None:
-            self.store.write(chunk, arrays)
-        else:
-            self.memory[chunk] = arrays
-        self.count += 1
-        start, stop = chunk_bounds(self.spec, chunk, self.chunk_size)
-        self.bar.update(stop - start)
-        if self.on_chunk is not None:
-            self.on_chunk(chunk, self.count, self.n_chunks)
-
-    def stored(self) -> dict:
-        if self.store is None:
-            return self.memory
-        return {c: self.store.read(c) for c in self.store.done()}
-
-
-def _check_chunk_size(chunk_size) -> int:
-    if isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer)) \
-            or chunk_size < 1:
-        raise ModelError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
-    return int(chunk_size)
 
 
 def _n_workers(client) -> int:
@@ -202,46 +186,16 @@ def _n_workers(client) -> int:
 
 
 def _manifest(spec: SweepSpec, chunk_size: int) -> dict:
-    return {"fingerprint": spec.fingerprint, "chunk_size": _check_chunk_size(chunk_size),
-            "n_points": spec.n_points, "groundres_version": __version__,
-            "spec": spec.to_dict()}
-
-
-def _check_existing_output(spec, out, store, overwrite) -> None:
-    """An existing netCDF output must belong to this sweep (or be overwritten).
-
-    With its chunk folder gone the sweep cannot be resumed (the netCDF file is
-    not trusted as a store: it carries no checksums); only ``overwrite``
-    recomputes it. A chunk folder whose manifest cannot be trusted says
-    nothing about whose output this is, so the netCDF file decides.
-    """
-    if overwrite or not os.path.exists(out) or _trusted_store(store):
-        return
-    import xarray as xr
-    try:
-        with xr.open_dataset(out) as old:
-            fingerprint = old.attrs.get("fingerprint")
-            missing = int((old["status"] == -1).sum()) if "status" in old else -1
-    except (OSError, ValueError) as exc:
-        raise ModelError(f"out {out!r} exists and is not a readable netCDF file ({exc}); "
-                         f"choose another output or overwrite") from None
-    if fingerprint != spec.fingerprint:
-        raise ModelError(f"out {out!r} exists and holds a different sweep; choose another "
-                         f"output or overwrite")
-    if store.exists():
-        return                  # this sweep's damaged store: recomputed by store.open
-    state = "complete" if missing == 0 else (
-        f"{missing} points not computed" if missing > 0 else "unreadable status")
-    raise ModelError(f"out {out!r} holds this sweep ({state}) but its chunk folder "
-                     f"{store.dir!r} is gone, so it cannot be resumed; recompute it with "
-                     f"--overwrite (overwrite=True)")
-
-
-def _trusted_store(store) -> bool:
-    try:
-        return store.manifest() is not None
-    except ModelError:
-        return False
+    """The store's manifest, with the layout and the dataset's attributes (the inputs as
+    JSON and their fingerprint)."""
+    attrs = {"title": f"groundres {spec.analysis} sweep", "groundres_version": __version__,
+             "analysis": spec.analysis, "method": get_analysis(spec.analysis).method(
+                 spec.model) or "", "model": spec.name, "source": spec.source,
+             "units": spec.units, "inputs": json.dumps(spec.to_dict(), default=repr),
+             "fingerprint": spec.fingerprint, "chunk_size": chunk_size}
+    return {"fingerprint": spec.fingerprint, "chunk_size": chunk_size, "n_points":
+            spec.n_points, "groundres_version": __version__, "layout": spec.layout_dict(),
+            "attrs": attrs}
 
 
 def _progress(spec, chunk_size, done, enabled):
@@ -252,41 +206,28 @@ def _progress(spec, chunk_size, done, enabled):
                 desc=f"{spec.analysis} sweep", disable=not enabled, smoothing=0.1)
 
 
-def spec_from_dict(data: dict) -> SweepSpec:
-    """Inverse of :meth:`SweepSpec.to_dict` (as stored in the manifest and attributes)."""
-    model = dict(data["model"])
-    model["damper"] = damper_from_dict(model["damper"])
-    if model.get("blade_damping") is not None:
-        model["blade_damping"] = tuple(model["blade_damping"])
-    heli = data.get("helicopter")
-    if heli is not None:
-        heli = dict(heli)
-        if heli.get("lag_dampers") is not None:
-            heli["lag_dampers"] = tuple(heli["lag_dampers"])
-        heli = Helicopter(**heli)
-    omega = tuple(data["omega"])
-    example = Example(name=data.get("example", "model"), model=PaperForm(**model),
-                      omega_range=(min(omega), max(omega)) if omega else (0.5, 8.0),
-                      source="sweep inputs", helicopter=heli)
-    return SweepSpec(example=example, analysis=data["analysis"],
-                     grid=tuple((n, tuple(v)) for n, v in data["grid"]), omega=omega)
-
-
 def load_sweep(out):
     """The results of the sweep writing ``out``: complete, or as far as it got.
 
     Reads the chunk folder when it exists (an interrupted sweep: points not yet
-    computed have status -1, as have the points of a chunk that fails its
-    checksum), else the netCDF file.
+    computed, and those of a chunk that fails its checksum, have status
+    ``INTERRUPTED``), else the netCDF file; the ``status`` variable holds
+    :class:`~groundres.status.Status` members. A store or file of groundres < 0.2
+    (integer status codes) is refused (ModelError).
     """
     import xarray as xr
 
     out = os.fspath(out)
     store = ChunkStore(out)
     manifest = store.manifest()
-    if manifest is None:
-        if not os.path.exists(out):
-            raise ModelError(f"out {out!r}: no sweep results found")
-        return xr.load_dataset(out)
-    spec = spec_from_dict(manifest["spec"])
-    return assemble(spec, manifest["chunk_size"], {c: store.read(c) for c in store.done()})
+    if manifest is not None:
+        layout = Layout.from_dict(manifest["layout"])
+        return sweep_dataset(layout, manifest["chunk_size"],
+                             {c: store.read(c) for c in store.done()}, manifest["attrs"])
+    if not os.path.exists(out):
+        raise ModelError(f"out {out!r}: no sweep results found")
+    ds = xr.load_dataset(out)
+    try:
+        return ds.assign(status=ds["status"].copy(data=statuses(ds["status"].values)))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ModelError(f"out {out!r}: not a sweep of groundres >= 0.2 ({exc})") from None

@@ -44,6 +44,9 @@ _LAZY = {
     "nonlinear.limit_cycles": ("limit_cycles", "LimitCycles", "LimitCycle"),
     "nonlinear.branches": ("branches", "Branches", "Branch"),
     "nonlinear.junction": ("junction", "BranchJunction"),
+    "studies.run": ("sweep", "SweepResult", "load_sweep"),
+    "studies.reliability": ("reliability", "ReliabilityResult"),
+    "studies.uncertainty": ("read_uncertainty", "Uncertainty"),
     "report.page": ("write_report", "Report"),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _LAZY, eager=(

@@ -44,12 +44,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-import groundres.io as gio
 from groundres.errors import ModelError
+from groundres.io.reader import example
 from groundres.model.dampers import Elastomer, Quadratic
 from groundres.model.elements import Element
-from groundres.model.examples import get_example
-from groundres.model.ground import from_rotorcraft
 from groundres.model.units import rpm_to_rad_s
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
@@ -62,20 +60,20 @@ W260 = float(rpm_to_rad_s(260.0))
 
 @pytest.fixture(scope="module")
 def hydraulic():
-    g = get_example("hammond1974_hydraulic").ground
+    g = example("hammond1974_hydraulic")
     el = equivalent_cycles(g, W260)
     return g, el, harmonic_cycles(g, W260, cycles=el)
 
 
 @pytest.fixture(scope="module")
 def failed():
-    g = get_example("hammond1974_failed").ground
+    g = example("hammond1974_failed")
     return g, equivalent_cycles(g, W260)
 
 
 @pytest.fixture(scope="module")
 def paper():
-    g = from_rotorcraft(gio.load_model(gio.shipped_model_path("tongue1984")).model)
+    g = example("tongue1984")
     el = equivalent_cycles(g, 5.0)
     return g, el, harmonic_cycles(g, 5.0, cycles=el)
 

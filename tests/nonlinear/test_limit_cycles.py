@@ -75,8 +75,8 @@ def test_si_helicopter_equals_its_paper_form_by_hand():
 
 
 def test_the_method_comes_from_the_model():
-    assert methods_for(TONGUE) == ("polynomial", "el")
-    assert methods_for(example("hammond1974_failed")) == ("el",)
+    assert methods_for(TONGUE) == ("polynomial", "hb", "el")
+    assert methods_for(example("hammond1974_failed")) == ("hb", "el")
     with pytest.raises(ModelError, match="no nonlinear element"):
         limit_cycles(TONGUE.with_elements(()), 2.0)
     with pytest.raises(ModelError, match="does not apply"):

@@ -386,12 +386,12 @@ def test_damper_and_blade_grids_follow_the_scaling_laws():
     assert int(ds["n_solutions"].sum()) > 0
 
 
-def test_general_model_sweeps_equivalent_linearisation_against_simulation(tmp_path):
-    """Any model: the lco analysis (equivalent linearisation, the model having no paper
-    form) and the simulation analysis (time integration) are independent methods; on
-    Hammond's x-y helicopter with hydraulic gear dampers (identical linear blades, a
-    periodic steady state) the stable cycle's hub amplitudes agree with the simulated ones
-    to 2 %."""
+def test_general_model_sweeps_harmonic_balance_against_simulation(tmp_path):
+    """Any model: the lco analysis (harmonic balance, the model having no paper form) and
+    the simulation analysis (time integration) are independent methods; on Hammond's x-y
+    helicopter with hydraulic gear dampers (identical linear blades, a periodic steady
+    state) the stable cycle's hub amplitudes agree with the simulated ones to 0.5 % (the
+    simulation's window amplitude approaches the orbit's from below)."""
     from groundres.cli import main
 
     files = {}
@@ -400,11 +400,11 @@ def test_general_model_sweeps_equivalent_linearisation_against_simulation(tmp_pa
         assert main(["sweep", "--example", "hammond1974_hydraulic", "--analysis", analysis,
                      "--rpm", "200:250:2", "--out", str(files[analysis]), "--quiet"]) == 0
     el, sim = (xr.load_dataset(files[a]) for a in ("lco", "simulation"))
-    assert el.attrs["method"] == "el"
+    assert el.attrs["method"] == "hb"
     assert el["rpm"].values.tolist() == sim["rpm"].values.tolist() == [200.0, 250.0]
     assert (sim["status"] == "periodic").all() and (sim["start"] == 0).all()
     for i in range(2):
         stable = el["stable"].values[i] == 1
         assert stable.sum() == 1
         for c in ("hub_amplitude_x", "hub_amplitude_y"):
-            np.testing.assert_allclose(el[c].values[i][stable][0], sim[c].values[i], rtol=0.02)
+            np.testing.assert_allclose(el[c].values[i][stable][0], sim[c].values[i], rtol=0.005)

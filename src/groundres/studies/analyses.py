@@ -273,7 +273,7 @@ ANALYSES = {
         Variable("growth_slope", _F8, np.nan, "1",
                  "d Re(s) / d amplitude of the method (its own units)", True),
     ), batch=lco_batch, requires=lco_check, method=lambda model: methods_for(model)[0],
-        n_solutions=10, cost={"polynomial": 5e-5, "el": 1.0}),
+        n_solutions=10, cost={"polynomial": 5e-5, "hb": 2.0, "el": 1.0}),
     "junction": Analysis("junction", (
         Variable("nb_critical", _F8, np.nan, "1", "junction blade damping nb~"),
         Variable("omega_junction", _F8, np.nan, "1", "rotor speed omega~ at the junction"),

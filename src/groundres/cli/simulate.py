@@ -1,20 +1,27 @@
-"""``groundres simulate``: time simulation to a steady state.
+"""``groundres simulate``: time simulation to a steady state, for every model.
 
-Two routes. The paper's model (``--omega``, nondimensional): Eqs. (21)-(23), (A1)
-or (A2) (:func:`groundres.timedomain.simulate.simulate`). Any model file or
-example at a dimensional speed (``--rpm``/``--rad-s``), and every model that is
-not of the paper's form (a fuselage moving in x and y, nonlinear lag dampers,
-...): the individual-blade equations of the general model
-(:func:`groundres.timedomain.motion.simulate_ground`), whose JSON has
-``amplitude_x_m``, ``amplitude_y_m`` (half peak-to-peak of the settled motion),
-``lag_amplitude_deg`` (largest over the blades), ``frequency_rad_s`` (dominant
-fuselage frequency), ``status`` and, for a motion that grows without bound
-(``diverged``), ``growth_rate_per_s``.
+One route (:func:`groundres.timedomain.simulate.simulate`): the method comes from the model
+(the multiblade equations where they hold, the paper's Eqs. 21-23 for a model of its form;
+the individual-blade equations otherwise), never from the unit typed. ``--time`` and
+``--time-max`` are in the model's time unit (s, or tau), ``--tau`` and ``--tau-max`` in the
+paper's nondimensional time ``p0 t`` for any model (``t = tau / p0``); the two pairs are
+exclusive. ``--equations`` chooses the blade kinematics: ``mbc`` (linear, the model's own
+equations; default), ``blades`` (exact, Eq. A1), ``blades2`` (second order, Eq. A2).
+
+With ``--json`` one object: ``command``, ``model``, ``method``, ``units``, the speed
+(``speed`` in the unit typed, ``omega``; ``rpm``, ``rad_s`` for an SI model),
+``kinematics``, ``init``, ``status`` (``periodic``, ``quasi_periodic``, ``decayed``,
+``diverged``, ``not_settled``, ``failed``), ``message``, ``frequency``
+(``frequency_rad_s``, ``frequency_hz``), ``amplitude``, ``amplitudes`` (half peak-to-peak
+of the settled motion; ``amplitude_x_m``, ``amplitude_y_m``, ``hub_amplitude_*_m``),
+``lag_amplitude_deg``, ``lag_amplitudes_deg``, ``harmonics`` (of the coordinate that moves
+most, model units; empty unless periodic), ``modulation``, ``growth_rate``
+(``growth_rate_per_s``), ``time`` (``time_s``), ``tau``, ``nfev``, ``elapsed_s``. A value
+that was not measured (a diverged motion's amplitudes) is null.
 
 Examples::
 
-    groundres simulate --epsilon 0.2 --nu0 0.3 --n0 0.02 --nb 0.04 --omega 2 \\
-        --tau 3000 --init lco:upper --json
+    groundres simulate --example tongue1984 --omega 1.5 --init lco:upper --tau 3000 --json
     groundres simulate --example hammond1974_hydraulic --rpm 260 --json
 """
 
@@ -22,173 +29,141 @@ from __future__ import annotations
 
 import time
 
-from ..validation import check_int, check_real
 from ..errors import ModelError
-from ._model import add_model_options, model_from_args, parse_float
+from ..io.units import Units, model_summary
+from ..validation import check_real
+from ._model import add_model_options, int_option, model_from_args, parse_float
 from ._output import check_plot_path, emit_json, save_figure
-from ._speeds import parse_range, speeds_from_args
+from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "simulation_json"]
+
+_KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
 
 
 def register(sub) -> None:
     p = sub.add_parser("simulate", help="simulate the nonlinear equations to a steady state")
     add_model_options(p)
-    p.add_argument("--omega", metavar="W", help="nondimensional rotor speed omega~ > 0 (one "
-                                                "value; the paper's route)")
-    p.add_argument("--rpm", metavar="R", help="rotor speed in rpm > 0 (a dimensional model; "
-                                              "one value)")
-    p.add_argument("--rad-s", dest="rad_s", metavar="R",
-                   help="rotor speed in rad/s > 0 (a dimensional model; one value)")
-    p.add_argument("--time", metavar="S", help="general route: least simulated time (model "
-                                               "units, s; default 300 periods of the slowest "
+    add_speed_options(p, single=True)
+    p.add_argument("--time", metavar="T", help="least simulated time in the model's unit (s, "
+                                               "or tau; default 300 periods of the slowest "
                                                "fuselage mode), extended up to --time-max "
-                                               "(default 4x) until the motion settles")
-    p.add_argument("--time-max", metavar="S", help="general route: cap on the simulated time, "
-                                                   "in [--time, 1e7] s (default 4 --time)")
-    p.add_argument("--tau", default="3000", metavar="T",
-                   help="paper's route: simulated time (nondimensional, p0 t) in [1, 1e7], "
-                        "default 3000; extended up to --tau-max until the amplitude and "
-                        "period settle")
-    p.add_argument("--tau-max", metavar="T", help="paper's route: cap on the simulated time, in "
-                                                  "[--tau, 1e8] (default 4 tau)")
+                                               "until the motion settles")
+    p.add_argument("--time-max", metavar="T", help="cap on the simulated time (default 4 "
+                                                   "--time)")
+    p.add_argument("--tau", metavar="T", help="least simulated time as tau = p0 t, any model "
+                                              "(instead of --time)")
+    p.add_argument("--tau-max", metavar="T", help="cap as tau = p0 t (instead of --time-max)")
     p.add_argument("--init", metavar="SPEC",
-                   help="start. Paper route: x0=VALUE (fuselage displacement x~, default "
-                        "x0=0.1) or the describing-function cycle lco:upper, lco:lower, "
-                        "lco:lower:1.1. General route: NAME=VALUE,... for fuselage "
-                        "coordinates (m, rad), lag1..lagN (deg) and NAME_dot rates (default "
-                        "x=0.05,y=0.05 m)")
-    p.add_argument("--equations", default="mbc", choices=("mbc", "blades", "blades2"),
-                   help="multiblade Eqs. 21-23 (default), full blades (A1), or second "
-                        "order (A2); the blade equations need --kappa. General route: mbc = "
-                        "the model's equations (linear in the small motions), blades = exact "
-                        "blade kinematics, blades2 = second order")
-    p.add_argument("--rtol", default="1e-9", metavar="R", help="integrator relative tolerance in [1e-14, "
-                                                                 "1e-3] (default 1e-9)")
+                   help="start: NAME=VALUE,... for fuselage coordinates (model units; x0 "
+                        "names the first), lag1..lagN (deg) and NAME_dot rates (default "
+                        "x=0.05,y=0.05 m, or 0.1 in scaled units); or a limit cycle "
+                        "lco:upper, lco:lower, lco:lower:1.1 (its shape, scaled)")
+    p.add_argument("--equations", default="mbc", choices=tuple(_KINEMATICS),
+                   help="blade kinematics: mbc = linear, the model's equations (default), "
+                        "blades = exact (Eq. A1), blades2 = second order (Eq. A2)")
+    p.add_argument("--method", default="auto", choices=("auto", "multiblade", "blades"),
+                   help="equations integrated: auto (default: multiblade where they hold), "
+                        "multiblade, blades")
+    p.add_argument("--rtol", default="1e-9", metavar="R",
+                   help="integrator relative tolerance in [1e-14, 1e-3] (default 1e-9)")
     p.add_argument("--harmonics", default="5", metavar="H",
-                   help="paper's route: harmonics of the settled motion to report, an integer "
-                        "in [1, 100] (default 5)")
+                   help="harmonics of the settled motion to report, in [1, 100] (default 5)")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="write time history, phase plane and spectrum to FILE.png (the folder "
-                        "must exist)")
+                   help="write time histories, the hub orbit and the spectrum to FILE.png")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
 
-def _options(args):
-    omega = parse_range(args.omega)
-    if omega.size != 1:
-        raise ModelError(f"--omega must be one value for simulate, got {args.omega!r}")
-    tau = check_real("--tau", parse_float("--tau", args.tau), 1.0, 1e7)
-    tau_max = None
-    if args.tau_max is not None:
-        tau_max = check_real("--tau-max", parse_float("--tau-max", args.tau_max), tau, 1e8)
-    rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
-    try:
-        harmonics = int(args.harmonics)
-    except ValueError:
-        raise ModelError(f"--harmonics must be an integer in [1, 100], got "
-                         f"{args.harmonics!r}") from None
-    return float(omega[0]), tau, tau_max, rtol, check_int("--harmonics", harmonics, 1, 100)
+def _times(args, model):
+    """``(t_end, t_max)`` in the model's time unit from --time/--time-max or --tau/--tau-max."""
+    tau = args.tau is not None or args.tau_max is not None
+    if tau and (args.time is not None or args.time_max is not None):
+        raise ModelError("give --time/--time-max (model units) or --tau/--tau-max (p0 t), "
+                         "not both")
+    names = ("--tau", "--tau-max") if tau else ("--time", "--time-max")
+    values = (args.tau, args.tau_max) if tau else (args.time, args.time_max)
+    scale = model.reference_frequency if tau else 1.0
+    t_end = None if values[0] is None else check_real(
+        names[0], parse_float(names[0], values[0]), 0.0, 1e7, low_open=True)
+    t_max = None if values[1] is None else check_real(
+        names[1], parse_float(names[1], values[1]), t_end or 0.0, 1e8, low_open=True)
+    return tuple(None if v is None else v / scale for v in (t_end, t_max))
 
 
+def simulation_json(res, units: Units) -> dict:
+    """The keys of one simulation (module docstring), after ``command``/``model``/``units``."""
+    si = units.si
+    out = units.speed_keys(res.speed)
+    out |= {"kinematics": res.kinematics, "init": dict(res.init), "status": res.status.code,
+            "success": res.success, "message": res.message}
+    out |= units.frequency_keys(res.frequency)
+    out |= units.amplitude_keys(res.amplitudes, res.hub_amplitudes)
+    out |= units.lag_keys(res.lag_amplitudes)
+    t = float(res.t[-1]) if res.t.size else 0.0
+    out |= {"harmonics": [float(h) for h in res.harmonics],
+            "modulation": _num(res.modulation),
+            "growth_rate": _num(float(units.frequency(res.growth_rate)))}
+    if si:
+        out["growth_rate_per_s"] = _num(res.growth_rate)
+    out["time"] = t
+    if si:
+        out["time_s"] = t
+    out |= {"tau": t * res.model.reference_frequency, "nfev": res.nfev}
+    return out
 
 
-_KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
-
-
-def _general(args, target) -> int:
-    from ..timedomain.motion import simulate_ground
-
-    if args.tau != "3000" or args.tau_max is not None:
-        raise ModelError("--tau and --tau-max are nondimensional (the paper's route, --omega); "
-                         "give --time and --time-max in seconds for this model")
-    speeds = target_speeds(args, target, default_count=2)
-    if speeds.size != 1 or not (args.omega or args.rpm or args.rad_s):
-        raise ModelError("simulate needs one rotor speed: --rpm R or --rad-s R")
-    t_end = None if args.time is None else check_real(
-        "--time", parse_float("--time", args.time), 0.0, 1e6, low_open=True)
-    t_max = None
-    if args.time_max is not None:
-        t_max = check_real("--time-max", parse_float("--time-max", args.time_max),
-                           t_end or 0.0, 1e7, low_open=True)
-    rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
-    check_plot_path(args.plot)
-    start = time.perf_counter()
-    res = simulate_ground(target.ground, float(speeds[0]), init=args.init,
-                          kinematics=_KINEMATICS[args.equations], t_end=t_end, t_max=t_max,
-                          rtol=rtol, atol=rtol * 1e-3)
-    out = {"model": target.ground.name} | res.to_dict()
-    out["elapsed_s"] = time.perf_counter() - start
-    if args.plot is not None:
-        from ..plots.sim_basic import ground_simulation_figure
-
-        save_figure(ground_simulation_figure(res), args.plot, dpi=110)
-        out["plot"] = args.plot
-    if args.json:
-        emit_json(out)
-    else:
-        _print_general(out)
-    return 0 if res.success else 3
-
-
-def _print_general(out):
-    si = "rpm" in out
-    print(f"status      {out['status']}: {out['message']}")
-    for key, value in out.items():
-        if key.startswith(("amplitude_", "hub_amplitude_")) or key == "lag_amplitude_deg":
-            print(f"{key:20} {value:.6g}")
-    freq = out["frequency_rad_s" if si else "frequency"]
-    print(f"frequency            {freq:.6g}" + (" rad/s" if si else ""))
-    rate = out["growth_rate_per_s" if si else "growth_rate"]
-    print(f"growth rate          {rate:.4g}" + (" 1/s" if si else ""))
+def _num(v):
+    return None if v is None or v != v or v in (float("inf"), float("-inf")) else float(v)
 
 
 def run(args) -> int:
     from ..timedomain.simulate import simulate
 
-    target = target_from_args(args)
-    if target.rotorcraft is None or args.rpm is not None or args.rad_s is not None:
-        return _general(args, target)
-    if args.time is not None or args.time_max is not None:
-        raise ModelError("--time and --time-max are for a dimensional speed (--rpm, --rad-s); "
-                         "with --omega give --tau and --tau-max")
-    if args.init is None:
-        args.init = "x0=0.1"
-    model = target.rotorcraft
-    omega, tau, tau_max, rtol, harmonics = _options(args)
+    model = model_from_args(args)
+    units = Units(model, typed_unit(args, model))
+    (speed,) = speeds_from_args(args, model, single=True)
+    t_end, t_max = _times(args, model)
+    rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
+    harmonics = int_option("harmonics", args.harmonics, 1, 100)
     check_plot_path(args.plot)
-    if args.equations != "mbc":
-        model.require_kappa(f"--equations {args.equations}")
     start = time.perf_counter()
-    res = simulate(model, omega, tau, args.init, args.equations, rtol=rtol, atol=rtol * 1e-3,
-                   tau_max=tau_max, n_harmonics=harmonics)
-    out = res.to_dict()
+    res = simulate(model, float(speed), init=args.init, t_end=t_end, t_max=t_max,
+                   kinematics=_KINEMATICS[args.equations], method=args.method, rtol=rtol,
+                   atol=rtol * 1e-3, n_harmonics=harmonics)
+    out = {"command": "simulate", "model": model_summary(model), "method": res.method,
+           "units": units.block()}
+    out |= simulation_json(res, units)
     out["elapsed_s"] = time.perf_counter() - start
-    heli = example_helicopter(args)
-    if heli is not None:
-        out.update(res.dimensional(heli).to_dict())
     if args.plot is not None:
-        _plot(res, args.plot)
+        from ..plots.sim_basic import simulation_figure
+
+        save_figure(simulation_figure(res, units), args.plot, dpi=110)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
     else:
-        _print(out)
+        _print(out, units)
     return 0 if res.success else 3
 
 
-def _plot(res, path):
-    from ..plots.sim_basic import simulation_figure
-
-    save_figure(simulation_figure(res), path, dpi=110)
-
-
-def _print(out):
+def _print(out, units: Units) -> None:
+    print(f"groundres simulate: {out['model']['name']} at {out['speed']:.6g} "
+          f"{units.speed_unit} ({out['method']}, {out['kinematics']} kinematics)")
     print(f"status      {out['status']}: {out['message']}")
-    print(f"amplitude   {out['amplitude']:.6g}  (x~, half peak-to-peak)")
-    print(f"frequency   {out['frequency']:.6g}")
-    print("harmonics   " + " ".join(f"{h:.4g}" for h in out["harmonics"]))
-    print(f"growth rate {out['growth_rate']:.4g}   tau {out['tau']:.6g}   nfev {out['nfev']}")
-    if "amplitude_m" in out:
-        print(f"dimensional {out['amplitude_m']:.4g} m, lag {out['lag_amplitude_deg']:.4g} deg")
+    length = "m" if units.si else "x~"
+    for name, value in out["amplitudes"].items():
+        print(f"amplitude   {name} {_fmt(value)} {length}  (half peak-to-peak)")
+    print(f"lag         {_fmt(out['lag_amplitude_deg'])} deg")
+    print(f"frequency   {_fmt(out['frequency'])}"
+          + (f" ({_fmt(out['frequency_rad_s'])} rad/s)" if units.si else ""))
+    if out["harmonics"]:
+        print("harmonics   " + " ".join(f"{h:.4g}" for h in out["harmonics"]))
+    print(f"modulation  {_fmt(out['modulation'])}   growth rate {_fmt(out['growth_rate'])}   "
+          f"time {out['time']:.6g}   nfev {out['nfev']}")
+    if out.get("plot"):
+        print(f"plot: {out['plot']}")
+
+
+def _fmt(v) -> str:
+    return "-" if v is None else f"{v:.6g}"

@@ -1,354 +1,459 @@
-"""Time simulation of the nonlinear rotorcraft: steady state, amplitude, frequency, harmonics.
+"""Time simulation of any model at a constant rotor speed, to its steady state.
 
-:func:`simulate` integrates one of three equation sets with the compiled DOP853
-of :mod:`groundres.numerics.integrate`:
+:func:`simulate` integrates the model's equations of motion with the compiled kernel in one
+of the forms of :mod:`groundres.timedomain.forms` (``method``): the multiblade equations
+where they hold (identical blades, linear kinematics, velocity laws on fuselage coordinates;
+for a model of the paper's form these are Tongue's Eqs. 21-23, the fast path), the
+individual-blade equations otherwise (any model; ``kinematics`` ``"exact"`` is Eq. A1,
+``"second_order"`` Eq. A2). It runs at least ``t_end``, checking the motion for runaway
+growth every few periods (:func:`~groundres.timedomain.steady.runaway`, the ceiling), then
+continues in chunks of ``t_end / 2`` until the verdict
+(:func:`~groundres.timedomain.steady.verdict` on the fuselage coordinate that moves most)
+or ``t_max``. A settled motion is measured over a final window of a whole number of
+periods, at least ``n_window`` and a quarter of the run (the envelope of a modulated
+motion): half peak-to-peak amplitudes, frequency, harmonics, modulation
+(:func:`~groundres.timedomain.steady.measures`).
 
-``"mbc"``
-    the multiblade Eqs. (21)-(23) with the exact damper law (``x~'|x~'|``);
-``"blades"``
-    the full nonlinear individual-blade equations (A1) (needs ``model.kappa``);
-``"blades2"``
-    their second-order form (A2) (needs ``model.kappa``).
-
-It runs at least ``tau`` time units, then continues in chunks until the
-cycle amplitude and period of the fuselage motion x~ settle (or the motion
-decays to rest), up to ``tau_max``; the status says which. The amplitude is half
-the peak-to-peak x~ and the harmonics are the FFT of a final window of an
-integer number of periods (:mod:`groundres.numerics.spectra`).
+Everything is in the model's units: SI (s, m, rad, rad/s) for a helicopter, the paper's
+scaled units (tau, x~, omega~) for the paper's model; the states are always the
+individual-blade coordinates ``(q, zeta, q', zeta')``, whatever form was integrated.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import ModelError
-from ..status import Status
-from ..model.helicopter import Helicopter
-from ..model.paper_form import PaperForm
-from .equations import blades_params, mbc_params
+from ..model.ground import GroundModel, as_model, model_speeds
 from ..numerics.integrate import output_grid, storable_end
+from ..numerics.spectra import cycles
+from ..status import Status
+from ..validation import check_int, check_real
+from .forms import Form, form_for
 from .kernel import integrate
-from .states import blade_state, initial_state, lag_degrees, to_multiblade
-from ..numerics.spectra import (cycles, envelope, half_range, harmonic_content,
-                                significant_trend)
+from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
+                     verdict)
 
-__all__ = [
-    "EQUATIONS",
-    "OUTCOMES",
-    "DimensionalHistory",
-    "Simulation",
-    "SimulationResult",
-    "blade_state",
-    "initial_state",
-    "simulate",
-    "to_multiblade",
-]
+__all__ = ["Simulation", "simulate", "initial_state", "OUTCOMES"]
 
-#: equation set -> kinematics of the individual-blade kernel (None: multiblade)
-EQUATIONS = {"mbc": None, "blades": "exact", "blades2": "second_order", "blades1": "linear"}
-
-#: the steady-state outcomes of a simulation
+#: the steady-state classes of a simulation (its ``status``)
 OUTCOMES = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DECAYED, Status.DIVERGED,
             Status.NOT_SETTLED, Status.FAILED)
+_PROBE = 10          # periods of the slowest fuselage mode between runaway checks
 
 
 @dataclass(frozen=True)
 class Simulation:
-    """One simulation and its steady-state analysis (nondimensional, scaled).
+    """One simulation and its steady state (module docstring), in the model's units.
 
     Attributes
     ----------
-    t : ndarray (m,)
-        Sample times tau (uniform within each chunk).
-    states : ndarray (m, n)
-        States: ``(x~, eta~, phi~, x~', eta~', phi~')`` for ``"mbc"``;
-        ``(x~, xi_1..xi_n, x~', xi_1'..xi_n')`` (xi in rad) for the blade equations.
-    amplitude : float
-        Steady fuselage amplitude X~ (half peak-to-peak of x~), 0 if decayed.
+    model : GroundModel
+    speed : float
+        Rotor speed (rad/s, or omega~).
+    method, kinematics : str
+        ``"multiblade"`` or ``"blades"``; ``"linear"``, ``"exact"`` or ``"second_order"``.
+    init : dict
+        The start: coordinate -> value (fuselage in model units, ``lagK`` in degrees,
+        ``NAME_dot`` rates), nonzero entries; passing it back as ``init`` repeats the run.
+    t, states : ndarray (T,), (T, 2 (m + n))
+        Sample times and individual-blade states ``(q, zeta, q', zeta')``.
+    amplitudes : dict
+        Fuselage coordinate -> half peak-to-peak over the final window; 0.0 when decayed
+        (measured), NaN when not measured (diverged, failed).
+    hub_amplitudes : (float, float)
+        Of the hub's x and y motion.
+    lag_amplitudes : ndarray (n,)
+        Each blade's lag amplitude, rad.
     frequency : float
-        Steady angular frequency a~ of x~ (nan if decayed).
+        Dominant angular frequency of the fuselage motion (NaN when decayed or not measured).
     harmonics : ndarray (h,)
-        Amplitudes of the harmonics k a~ (k = 1..h) of x~ over the final window.
+        Amplitudes of harmonics 1..h of the dominant fuselage coordinate over the final
+        window (a whole number of periods); empty unless periodic.
+    modulation : float
+        Spread of the cycle maxima of that coordinate over the final window,
+        ``(max - min) / (max + min)`` (NaN when not measured).
+    growth_rate : float
+        Envelope exponent of the transient (per model time unit): the divergence rate
+        when diverged.
     status : Status
         One of :data:`OUTCOMES`: ``PERIODIC``, ``QUASI_PERIODIC``, ``DECAYED`` and
-        ``DIVERGED`` are answers (``success``); ``NOT_SETTLED`` (the time cap came
-        first) and ``FAILED`` (the integrator failed) are not.
-    message : str
-    growth_rate : float
-        Fitted exponent of the cycle-amplitude envelope of the initial transient.
+        ``DIVERGED`` are answers; ``NOT_SETTLED`` (values from the last window) and
+        ``FAILED`` are not.
+    window : (int, int)
+        Sample range of the final window (empty when none).
     """
 
-    model: PaperForm = field(repr=False)
-    omega: float
-    equations: str
-    init: str
+    model: GroundModel = field(repr=False)
+    speed: float
+    method: str
+    kinematics: str
+    init: dict
     t: np.ndarray = field(repr=False)
     states: np.ndarray = field(repr=False)
-    amplitude: float
+    amplitudes: dict
+    hub_amplitudes: tuple
+    lag_amplitudes: np.ndarray
     frequency: float
     harmonics: np.ndarray
+    modulation: float
+    growth_rate: float
     status: Status
     message: str
-    growth_rate: float
     nfev: int
     window: tuple = field(repr=False, default=())
-    spectrum: tuple = field(repr=False, default=())
 
     @property
     def success(self) -> bool:
         return self.status.success
 
     @property
-    def x(self) -> np.ndarray:
-        """Fuselage history x~ (scaled, ``x~ = gamma x``)."""
-        return self.states[:, 0]
+    def amplitude(self) -> float:
+        """The amplitude of the first fuselage coordinate."""
+        return float(next(iter(self.amplitudes.values())))
 
     @property
-    def xdot(self) -> np.ndarray:
-        """Fuselage velocity history x~'."""
-        return self.states[:, self.states.shape[1] // 2]
+    def lag_amplitude(self) -> float:
+        """The largest blade lag amplitude, rad (NaN when not measured)."""
+        lag = np.asarray(self.lag_amplitudes, dtype=float)
+        return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
 
     def to_dict(self) -> dict:
-        return {"omega": self.omega, "equations": self.equations, "init": self.init,
-                "amplitude": self.amplitude, "half_peak_to_peak": self.amplitude,
-                "first_harmonic_amplitude": (float(self.harmonics[0]) if self.harmonics.size
-                                             else 0.0),
-                "frequency": self.frequency,
-                "harmonics": self.harmonics.tolist(), "status": self.status.code,
-                "success": self.success, "message": self.message,
-                "growth_rate": self.growth_rate, "nfev": self.nfev,
-                "tau": float(self.t[-1]) if self.t.size else 0.0}
-
-    def multiblade(self) -> np.ndarray:
-        """``(x~, eta~, phi~)`` histories, shape (m, 3), whatever the equations."""
-        return to_multiblade(self.model, self.omega, self.equations, self.t, self.states)
-
-    def dimensional(self, helicopter: Helicopter) -> DimensionalHistory:
-        """Fuselage motion in metres and blade lag angles in degrees."""
-        return _dimensional(self, helicopter)
+        """Scalars in the model's units (NaN as None)."""
+        return {"speed": self.speed, "method": self.method, "kinematics": self.kinematics,
+                "init": dict(self.init), "status": self.status.code, "success": self.success,
+                "message": self.message, "amplitudes": _clean(self.amplitudes),
+                "hub_amplitudes": _clean(list(self.hub_amplitudes)),
+                "lag_amplitudes_rad": _clean(self.lag_amplitudes.tolist()),
+                "frequency": _clean(self.frequency), "harmonics": self.harmonics.tolist(),
+                "modulation": _clean(self.modulation), "growth_rate": _clean(self.growth_rate),
+                "time": float(self.t[-1]) if self.t.size else 0.0, "nfev": self.nfev}
 
 
-#: The former name of :class:`Simulation`.
-SimulationResult = Simulation
+def _clean(v):
+    if isinstance(v, dict):
+        return {k: _clean(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_clean(x) for x in v]
+    return float(v) if math.isfinite(v) else None
 
 
-@dataclass(frozen=True)
-class DimensionalHistory:
-    """A simulation in SI units: time s, fuselage m, blade lag angles deg."""
+# -- the start -----------------------------------------------------------------------------
+def initial_state(model, speed: float, init) -> tuple[np.ndarray, dict]:
+    """The individual-blade state at t = 0 of ``init`` and its dict form (:class:`Simulation`).
 
-    t_s: np.ndarray = field(repr=False)
-    x_m: np.ndarray = field(repr=False)
-    lag_deg: np.ndarray = field(repr=False)
-    amplitude_m: float
-    lag_amplitude_deg: float
-
-    def to_dict(self) -> dict:
-        return {"amplitude_m": self.amplitude_m, "lag_amplitude_deg": self.lag_amplitude_deg}
-
-
-def _kind_params(model: PaperForm, omega: float, equations: str):
-    if equations not in EQUATIONS:
-        raise ModelError(f"equations must be one of {sorted(EQUATIONS)}, got {equations!r}")
-    if equations == "mbc":
-        return equations, mbc_params(model, omega)
-    return equations, blades_params(model, omega, EQUATIONS[equations])
-
-
-def _dimensional(res: Simulation, heli: Helicopter) -> DimensionalHistory:
-    lag = lag_degrees(res.model, res.omega, res.equations, res.t, res.states, heli.kappa)
-    x_m = heli.fuselage_m(res.x)
-    tail = slice(res.window[0], None) if res.window else slice(None)
-    amp_m = 0.5 * float(np.ptp(x_m[tail])) if x_m.size else 0.0
-    amp_deg = float(np.max(np.abs(lag[tail]))) if lag.size else 0.0
-    return DimensionalHistory(t_s=res.t / heli.p0, x_m=x_m, lag_deg=lag,
-                              amplitude_m=amp_m if res.status is not Status.DECAYED else 0.0,
-                              lag_amplitude_deg=amp_deg if res.status is not Status.DECAYED else 0.0)
-
-
-def _verdict(t, x, n_cycles, settle_tol, floor, ceiling, peak):
-    """Steady-state test on the recent history: a Status or None (keep going).
-
-    ``settled``: the mean cycle amplitude and period of the last ``n_cycles``
-    cycles differ from the block before by less than ``settle_tol`` (relative).
-    ``quasi_periodic``: cycle amplitudes fluctuate (spread > 10 settle_tol, e.g. the
-    sidebands the blade nonlinearities of Eq. A1 add) but the means of the last
-    three blocks agree within three standard errors: statistically steady.
+    ``init``: ``"NAME=VALUE,..."`` or a dict (fuselage coordinates in model units,
+    ``lag1..lagN`` in degrees, ``NAME_dot`` rates; ``x0`` names the first fuselage
+    coordinate, the paper's syntax), a state array ``(q, zeta, q', zeta')``, or
+    ``"lco:upper"``, ``"lco:lower"``, ``"lco:lower:1.1"``: the largest (smallest) limit
+    cycle of :func:`~groundres.nonlinear.limit_cycles.limit_cycles` at ``speed``, its mode
+    ``Re(mode e^{i a t})`` at t = 0, scaled.
     """
-    if not np.all(np.isfinite(x)) or np.max(np.abs(x)) > ceiling:
-        return Status.DIVERGED
-    if np.max(np.abs(x[-max(8, x.size // 10):])) < floor * max(peak, 1e-300):
-        return Status.DECAYED
-    cyc = cycles(t, x)
-    if len(cyc) < 2 * n_cycles:
-        return None
-    amp, per = (v[-3 * n_cycles:][::-1] for v in (cyc.amplitude, cyc.period))
-    blocks = [slice(k * n_cycles, (k + 1) * n_cycles) for k in range(len(amp) // n_cycles)]
-    a, p = [amp[b].mean() for b in blocks], [per[b].mean() for b in blocks]
-    if abs(a[0] - a[1]) <= settle_tol * a[0] and abs(p[0] - p[1]) <= settle_tol * p[0]:
-        return Status.PERIODIC
-    if len(blocks) < 3 or np.std(amp[blocks[0]]) <= 10 * settle_tol * a[0]:
-        return None
-    se_a = 3.0 * np.sqrt(2.0 / n_cycles) * max(np.std(amp[b]) for b in blocks)
-    se_p = 3.0 * np.sqrt(2.0 / n_cycles) * max(np.std(per[b]) for b in blocks)
-    steady = all(abs(a[k] - a[k + 1]) <= se_a and abs(p[k] - p[k + 1]) <= se_p + settle_tol * p[0]
-                 for k in range(2))
-    if steady and significant_trend(cyc.t_start, cyc.amplitude, settle_tol):
-        return None             # a slow decay (or growth) under the modulation: not steady
-    return Status.QUASI_PERIODIC if steady else None
-
-
-def _run(kind, p, y0, t0, t1, dt, rtol, atol):
-    grid = output_grid(t0, t1, dt)
-    return integrate(p, y0, (t0, float(grid[-1])), rtol=rtol, atol=atol, t_eval=grid)
-
-
-def _integrate_until_settled(kind, p, y0, tau, tau_max, opts):
-    """Chunks of integration until the verdict; returns (t, states, status, nfev).
-
-    Sampling: ``samples_per_period`` per 2 pi / max(1, omega~) (the fuselage
-    frequency a~ lies below max(1, omega~) on every branch of Eqs. 21-23).
-    """
-    dt = 2.0 * np.pi / (opts["samples_per_period"] * max(1.0, opts["omega"]))
-    output_grid(0.0, tau, dt, what=f"tau (--tau) = {tau:g} at omega~ = {opts['omega']:g} "
-                f"({opts['samples_per_period']} samples per period)",
-                hint="shorten tau (--tau), or lower omega~")
-    tau_max = storable_end(tau_max, dt)
-    ts, ys, nfev, t0, y, status = [np.zeros(1)], [y0[None, :]], 0, 0.0, y0, None
-    t1 = tau
-    while status is None:
-        res = _run(kind, p, y, t0, t1, dt, opts["rtol"], opts["atol"])
-        nfev += res.nfev
-        ts.append(res.t)
-        ys.append(res.y.T)
-        if not res.success:
-            hint = ("" if kind != "blades2" else " The second-order Eqs. (A2) hold for "
-                    "small lag angles only; their mass matrix can become singular.")
-            status = Status.DIVERGED if res.status is Status.NONFINITE else Status.FAILED
-            return np.concatenate(ts), np.vstack(ys), status, nfev, res.message + hint
-        t0, y = float(res.t[-1]), res.y_final
-        t_all, x_all = np.concatenate(ts), np.concatenate([s[:, 0] for s in ys])
-        recent = t_all >= 0.5 * t0                 # the second half of the run so far
-        status = _verdict(t_all[recent], x_all[recent], opts["n_window"], opts["settle_tol"],
-                          opts["floor"], opts["ceiling"], np.max(np.abs(x_all)))
-        if status is None and t0 >= tau_max - dt:
-            status = Status.NOT_SETTLED
-        t1 = min(t0 + max(0.5 * tau, 200.0), tau_max)
-    return np.concatenate(ts), np.vstack(ys), status, nfev, status.message
-
-
-def _growth(t, x):
-    """Envelope exponent of the transient (``numerics.spectra.envelope``).
-
-    Fitted over the cycles before x~ first reaches half its final level (a
-    growing start), or over the cycles above 1e-4 of the largest (a decay:
-    cycles near round-off carry no information).
-    """
-    cyc = cycles(t, x, level=0.0)
-    if len(cyc) < 3:
-        return np.nan
-    amp = cyc.amplitude
-    if amp[-1] > amp[0]:
-        big = np.nonzero(amp > 0.5 * amp[-1])[0]
-        t_max = cyc.t_start[big[0]] if big[0] >= 3 else None
+    g = as_model(model)
+    m, n = g.n_body, g.n_blades
+    if isinstance(init, str) and init.strip().startswith("lco:"):
+        y = _lco_state(g, speed, init.strip())
+    elif isinstance(init, (str, dict)):
+        y = _named_state(g, _items(init))
     else:
-        small = np.nonzero(amp < 1e-4 * amp.max())[0]
-        t_max = cyc.t_start[small[0]] if small.size and small[0] >= 3 else None
-    return envelope(t, x, t_max=t_max).rate
+        y = np.asarray(init, dtype=float).ravel()
+        if y.size != 2 * (m + n) or not np.all(np.isfinite(y)):
+            raise ModelError(f"init state must have {2 * (m + n)} finite entries (q, zeta, "
+                             f"q', zeta'), got {y.size}")
+    return y, _state_dict(g, y)
 
 
-def _final_window(kind, p, t, states, opts):
-    """Integrate ``n_window`` more periods on an exact grid; harmonics of x~ there."""
-    cyc = cycles(t[t >= 0.5 * t[-1]], states[t >= 0.5 * t[-1], 0])
-    m = min(opts["n_window"], len(cyc))
-    if m < 1:
+def _items(init) -> dict:
+    if isinstance(init, dict):
+        return dict(init)
+    items = {}
+    for part in filter(None, (p.strip() for p in init.split(","))):
+        key, sep, value = part.partition("=")
+        key = key.strip()
+        if not sep:
+            raise ModelError(f"init: expected NAME=VALUE or lco:upper|lower[:scale], got "
+                             f"{part!r}")
+        if key in items:
+            raise ModelError(f"init {key}: given twice in {init!r}")
+        try:
+            items[key] = float(value)
+        except ValueError:
+            raise ModelError(f"init {key}: not a number: {value.strip()!r}") from None
+    return items
+
+
+def _names(g) -> list:
+    return list(g.fuselage.names) + [f"lag{k + 1}" for k in range(g.n_blades)]
+
+
+def _named_state(g, items: dict) -> np.ndarray:
+    m, n = g.n_body, g.n_blades
+    names = _names(g)
+    y = np.zeros(2 * (m + n))
+    for key, value in items.items():
+        rate = key.endswith("_dot")
+        base = key[:-4] if rate else key
+        if base == "x0" and "x0" not in names:
+            base = names[0]
+        if base not in names:
+            raise ModelError(f"init: unknown coordinate {key!r}; allowed: {', '.join(names)} "
+                             f"(and NAME_dot for a rate)")
+        v = check_real(f"init {key}", value, -1e3, 1e3)
+        j = names.index(base)
+        y[j + (m + n if rate else 0)] = math.radians(v) if j >= m else v
+    return y
+
+
+def _state_dict(g, y) -> dict:
+    m, n = g.n_body, g.n_blades
+    out = {}
+    for j, name in enumerate(_names(g)):
+        for key, v in ((name, y[j]), (f"{name}_dot", y[m + n + j])):
+            if v != 0.0:
+                out[key] = math.degrees(v) if j >= m else float(v)
+    return out
+
+
+def _lco_state(g, speed, spec: str) -> np.ndarray:
+    from ..nonlinear.limit_cycles import limit_cycles
+
+    parts = spec.split(":")
+    if len(parts) not in (2, 3) or parts[1] not in ("upper", "lower"):
+        raise ModelError(f"init must be NAME=VALUE,... or lco:upper|lower[:scale], got {spec!r}")
+    scale = 1.0
+    if len(parts) == 3:
+        try:
+            scale = float(parts[2])
+        except ValueError:
+            raise ModelError(f"init scale must be a number > 0, got {parts[2]!r}") from None
+        check_real("init scale", scale, 0.0, 1e3, low_open=True)
+    found = [c for c in limit_cycles(g, speed).cycles if c.mode is not None]
+    if not found:
+        raise ModelError(f"init {spec!r}: no limit cycle with a periodic mode at speed "
+                         f"{speed:g}; start from NAME=VALUE instead")
+    size = [max(c.amplitudes.values()) for c in found]
+    cyc = found[int(np.argmax(size) if parts[1] == "upper" else np.argmin(size))]
+    mode = scale * np.asarray(cyc.mode, dtype=complex)
+    mb = np.concatenate([mode.real, (1j * cyc.frequency * mode).real])
+    basis = np.eye(g.n_body + g.n_blades)
+    return Form("multiblade", g, np.zeros(0), basis=basis).blades(mb, [0.0], [speed])[0]
+
+
+def _default_init(g: GroundModel) -> str:
+    scale = 0.1 if g.units == "scaled" else 0.05
+    return ",".join(f"{c}={scale}" for c in g.fuselage.names if c in ("x", "y")) or \
+        f"{g.fuselage.names[0]}={scale}"
+
+
+# -- the run -------------------------------------------------------------------------------
+def _fuselage_frequencies(g: GroundModel) -> np.ndarray:
+    w2 = np.linalg.eigvals(np.linalg.solve(g.body_mass, g.fuselage.stiffness)).real
+    return np.sqrt(np.maximum(w2, 0.0))
+
+
+class _Run:
+    """The history so far, in model time and individual-blade states."""
+
+    def __init__(self, form, y0_kernel, y0, speed, opts):
+        self.form, self.w, self.o = form, speed, opts
+        self.ts, self.ys = [np.zeros(1)], [y0[None, :]]
+        self.t0, self.y, self.nfev, self.steps = 0.0, y0_kernel, 0, 0
+        self.peak, self.message = 0.0, ""
+
+    def advance(self, t1: float) -> bool:
+        """Integrate to ``t1`` (the grid's last point below it); False on a failure."""
+        c, dt = self.form.clock, self.o["dt"]
+        grid = output_grid(self.t0, t1, dt)
+        budget = max(200_000, 50 * self.steps)       # a runaway stiffens: fail early
+        res = integrate(self.form.params, self.y, (c * self.t0, c * float(grid[-1])),
+                        rtol=self.o["rtol"], atol=self.o["atol"], t_eval=c * grid,
+                        max_steps=budget)
+        self.nfev += res.nfev
+        self.steps = max(self.steps, res.nfev // 12)
+        t = res.t / c
+        self.ts.append(t)
+        self.ys.append(self.form.blades(res.y.T, self.w * t, np.full(t.size, self.w)))
+        if res.success:
+            self.t0, self.y = float(t[-1]), res.y_final
+        else:
+            self.status, self.message = res.status, res.message
+        return res.success
+
+    def history(self):
+        return np.concatenate(self.ts), np.vstack(self.ys)
+
+    def tail(self, pieces: int):
+        """The last ``pieces`` integrations (no copy of the whole history)."""
+        return np.concatenate(self.ts[-pieces:]), np.vstack(self.ys[-pieces:])
+
+
+def _integrate(run: _Run, m: int, o: dict):
+    """Probes and chunks until the verdict: ``(status, message)``."""
+    t_end, t_max, ceiling = o["t_end"], o["t_max"], o["ceiling"]
+    next_check = t_end
+    while True:
+        t1 = min(next_check, run.t0 + o["probe"])
+        if not run.advance(t1):
+            t, s = run.history()
+            ok = np.all(np.isfinite(s), axis=1)
+            grows = run.status is Status.NONFINITE or _growing(t[ok], s[ok], m)
+            return (Status.DIVERGED, f"{Status.DIVERGED.message} (the integrator stopped: "
+                    f"{run.message})") if grows else (Status.FAILED, run.message)
+        last = run.ys[-1]
+        if not np.all(np.isfinite(last)) or np.max(np.abs(last[:, :last.shape[1] // 2])) \
+                > ceiling:
+            return Status.DIVERGED, Status.DIVERGED.message
+        run.peak = max(run.peak, float(np.max(np.abs(last[:, :m]))))
+        if run.t0 < next_check - o["dt"]:
+            t, s = run.tail(4)
+            if t.size > 16 and runaway(t, s[:, dominant_coordinate(t, s, m)], ceiling):
+                return Status.DIVERGED, Status.DIVERGED.message
+            continue
+        t, s = run.history()
+        recent = t >= 0.5 * run.t0
+        j = dominant_coordinate(t, s, m)
+        status = verdict(t[recent], s[recent, j], o["n_window"], o["settle_tol"], o["floor"],
+                         run.peak)
+        if status is not None:
+            return status, status.message
+        if run.t0 >= t_max - o["dt"]:
+            return Status.NOT_SETTLED, Status.NOT_SETTLED.message
+        next_check = min(run.t0 + 0.5 * t_end, t_max)
+
+
+def _growing(t, s, m) -> bool:
+    if t.size < 16:
+        return False
+    x = s[:, dominant_coordinate(t, s, m)]
+    a = cycles(t, x, level=0.0).amplitude
+    return bool(a.size >= 3 and a[-1] > a[0])
+
+
+def _final_window(run: _Run, m: int, o: dict):
+    """Whole periods of the settled motion on an exact grid; ``(window, periods)`` or None."""
+    t, s = run.history()
+    recent = t >= 0.5 * t[-1]
+    j = dominant_coordinate(t, s, m)
+    cyc = cycles(t[recent], s[recent, j])
+    k = min(o["n_window"], len(cyc))
+    if k < 1:
         return None
-    period = float(cyc.period[-m:].mean())
-    spp = opts["samples_per_period"]
-    grid = t[-1] + period * np.arange(1, m * spp + 1) / spp
-    res = integrate(p, states[-1], (t[-1], grid[-1]), rtol=opts["rtol"], atol=opts["atol"],
-                t_eval=grid)
+    period = float(np.mean(cyc.period[-k:]))
+    periods = max(o["n_window"], int(math.ceil(0.25 * t[-1] / period)))
+    per = max(4 * o["samples_per_period"], int(math.ceil(period / o["dt"])))
+    start = t.size - 1
+    grid = t[-1] + period * np.arange(1, periods * per + 1) / per
+    c = run.form.clock
+    res = integrate(run.form.params, run.y, (c * t[-1], c * float(grid[-1])),
+                    rtol=o["rtol"], atol=o["atol"], t_eval=c * grid)
+    run.nfev += res.nfev
     if not res.success:
         return None
-    # samples t[-1] .. grid[-2]: exactly m periods, end point excluded
-    x = np.concatenate([[states[-1, 0]], res.y[0, :-1]])
-    hc = harmonic_content(x, period, m, opts["n_harmonics"])
-    return res, hc, period
+    tt = res.t / c
+    run.ts.append(tt)
+    run.ys.append(run.form.blades(res.y.T, run.w * tt, np.full(tt.size, run.w)))
+    return (start, start + 1 + tt.size), periods
 
 
-def simulate(model: PaperForm, omega: float, tau: float = 3000.0, init="x0=0.1",
-             equations: str = "mbc", *, rtol: float = 1e-9, atol: float = 1e-12,
-             tau_max: float | None = None, settle_tol: float = 1e-4, n_harmonics: int = 5,
-             samples_per_period: int = 64, n_window: int = 20, floor: float = 1e-6,
-             ceiling: float = 1e6) -> Simulation:
-    """Simulate Eqs. (21)-(23), (A1) or (A2) and extract the steady state.
+def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = None,
+             t_max: float | None = None, kinematics: str = "linear", method: str = "auto",
+             rtol: float = 1e-9, atol: float = 1e-12, settle_tol: float = 1e-4,
+             n_window: int = 20, samples_per_period: int = 32, n_harmonics: int = 5,
+             floor: float = 1e-6, ceiling: float | None = None) -> Simulation:
+    """Simulate ``model`` at one rotor speed and classify its steady state (module docstring).
 
     Parameters
     ----------
-    model : PaperForm
-        Nondimensional model (``kappa`` needed for the blade equations).
-    omega : float
-        Rotor speed omega~ > 0.
-    tau : float
-        Minimum simulated time (nondimensional, ``tau = p_0 t``).
-    init : str or array_like
-        Start, see :func:`initial_state`.
-    equations : {"mbc", "blades", "blades2"}
-        Eqs. (21)-(23), (A1) or (A2).
+    model : GroundModel
+        Any model (a PaperForm is accepted too).
+    speed : float
+        Rotor speed in the model's unit (rad/s, or omega~); or ``rpm`` for an SI model.
+    init : str, dict or array_like, optional
+        The start (:func:`initial_state`); default 0.05 m (0.1 in scaled units) in x and y.
+    t_end, t_max : float, optional
+        Least simulated time and the cap while waiting for a steady state, in the model's
+        time unit (default 300 and 1200 periods of the slowest fuselage mode).
+    kinematics : {"linear", "exact", "second_order"}
+        The blade kinematics (Eqs. 1-2, A1, A2).
+    method : {"auto", "multiblade", "blades"}
+        The equations integrated (:mod:`groundres.timedomain.forms`); ``"auto"``: the
+        multiblade ones where they hold.
     rtol, atol : float
         Integrator tolerances.
-    tau_max : float, optional
-        Cap on the simulated time while waiting for a steady state (default 4 tau).
-    settle_tol : float
-        Relative change of the mean amplitude and period between the last two
-        blocks of ``n_window`` cycles that counts as settled.
-    n_harmonics, samples_per_period, n_window : int
-        Harmonics reported; samples per 2 pi / max(1, omega~) (per period in the
-        final window);
-        cycles per block and periods in the final window.
+    settle_tol, n_window : float, int
+        Relative change of the block means (``n_window`` cycles a block) that counts as
+        settled; periods in the final window at least.
+    samples_per_period, n_harmonics : int
+        Samples per period of the fastest motion (the fastest fuselage mode plus the
+        rotor speed) and per period in the final window; harmonics reported.
     floor, ceiling : float
-        Decay is declared below ``floor`` times the run's peak ``|x~|``; divergence
-        above ``ceiling``.
-
-    Returns
-    -------
-    Simulation
+        Decay below ``floor`` times the run's peak; divergence beyond ``ceiling`` in any
+        displacement (default 1 model unit: 1 m, 1 rad; 1e6 in scaled units).
     """
-    from ..validation import check_int, check_real
+    g = as_model(model)
+    speeds = model_speeds(g, speed, rpm)
+    if speeds.size != 1:
+        raise ModelError(f"simulate takes one rotor speed, got {speeds.size}")
+    w = float(check_real("speed", speeds[0], 0.0, 1e5, low_open=True))
+    y0, parsed = initial_state(g, w, _default_init(g) if init is None else init)
+    form = form_for(g, w, kinematics=kinematics, method=method, start=y0)
+    freqs = _fuselage_frequencies(g)
+    low, high = float(np.min(freqs)), float(np.max(freqs))
+    if not low > 0:
+        raise ModelError("the fuselage needs a stiffness in every coordinate to simulate "
+                         "(a zero-frequency mode cannot settle)")
+    period = 2.0 * math.pi / low
+    t_end = 300.0 * period if t_end is None else check_real("t_end", t_end, 0.0, 1e7,
+                                                            low_open=True)
+    t_max = 4.0 * t_end if t_max is None else check_real("t_max", t_max, t_end, 1e8)
+    spp = check_int("samples_per_period", samples_per_period, 8, 4096)
+    dt = 2.0 * math.pi / (spp * (high + w))
+    output_grid(0.0, t_end, dt, what=f"t_end = {t_end:g} at speed {w:g}",
+                hint="shorten t_end, or lower the speed")
+    o = {"t_end": t_end, "t_max": max(storable_end(t_max, dt), t_end), "dt": dt,
+         "probe": _PROBE * period, "rtol": rtol, "atol": atol,
+         "settle_tol": check_real("settle_tol", settle_tol, 0.0, low_open=True),
+         "n_window": check_int("n_window", n_window, 2, 10000), "floor": floor,
+         "ceiling": (1e6 if g.units == "scaled" else 1.0) if ceiling is None else
+         check_real("ceiling", ceiling, 0.0, low_open=True),
+         "samples_per_period": spp}
+    n_harmonics = check_int("n_harmonics", n_harmonics, 1, 100)
+    run = _Run(form, form.start(y0, w), y0, w, o)
+    status, message = _integrate(run, g.n_body, o)
+    return _result(g, w, form, kinematics, parsed, run, status, message, o, n_harmonics)
 
-    omega = check_real("omega", omega, 0.0, low_open=True)
-    tau = check_real("tau", tau, 1.0, 1e7)
-    tau_max = 4.0 * tau if tau_max is None else check_real("tau_max", tau_max, tau, 1e8)
-    opts = {"omega": omega, "rtol": rtol, "atol": atol, "settle_tol": check_real("settle_tol", settle_tol, 0.0,
-                                                                 low_open=True),
-            "n_harmonics": check_int("n_harmonics", n_harmonics, 1, 100),
-            "samples_per_period": check_int("samples_per_period", samples_per_period, 16,
-                                            4096),
-            "n_window": check_int("n_window", n_window, 2, 10000),
-            "floor": floor, "ceiling": ceiling}
-    kind, p = _kind_params(model, omega, equations)
-    y0 = initial_state(model, omega, init, equations)
-    t, states, status, nfev, message = _integrate_until_settled(kind, p, y0, tau, tau_max,
-                                                                opts)
-    growth = _growth(t, states[:, 0])
-    amplitude, frequency, harmonics, window = 0.0, np.nan, np.zeros(0), ()
-    spec = ()
+
+def _result(g, w, form, kinematics, parsed, run, status, message, o, n_harmonics):
+    m, n = g.n_body, g.n_blades
+    window, periods = (), 0
     if status in (Status.PERIODIC, Status.QUASI_PERIODIC, Status.NOT_SETTLED):
-        final = _final_window(kind, p, t, states, opts)
+        final = _final_window(run, m, o)
         if final is not None:
-            res, hc, period = final
-            window = (t.size, t.size + res.t.size)
-            t, states, nfev = np.concatenate([t, res.t]), np.vstack([states, res.y.T]), \
-                nfev + res.nfev
-            amplitude = float(half_range(t[window[0] - 1:], states[window[0] - 1:, 0]))
-            frequency, harmonics, spec = 2.0 * np.pi / period, hc.amplitudes, (hc.freqs,
-                                                                              hc.spectrum)
+            window, periods = final
+    t, s = run.history()
+    ok = np.all(np.isfinite(s), axis=1)
+    j = dominant_coordinate(t[ok], s[ok], m) if np.count_nonzero(ok) > 1 else 0
+    rate = growth(t[ok], s[ok, j])
+    nan = math.nan
+    amps, hub, lag = {c: nan for c in g.fuselage.names}, (nan, nan), np.full(n, nan)
+    freq, harmonics, mod = nan, np.zeros(0), nan
     if status is Status.DECAYED:
-        harmonics = np.zeros(opts["n_harmonics"])
-    return Simulation(
-        model=model, omega=omega, equations=equations,
-        init=init if isinstance(init, str) else "state", t=t, states=states,
-        amplitude=amplitude, frequency=float(frequency), harmonics=np.asarray(harmonics),
-        status=status, message=message, growth_rate=float(growth), nfev=int(nfev),
-        window=window, spectrum=spec)
+        amps, hub, lag = {c: 0.0 for c in g.fuselage.names}, (0.0, 0.0), np.zeros(n)
+    elif window:
+        win = slice(*window)
+        amps, hub, lag, freq, harmonics, mod = measures(
+            g, t[win], s[win], j, status is Status.PERIODIC, periods, n_harmonics)
+        if status is Status.PERIODIC and not (kinematics == "linear" and g.is_autonomous) \
+                and mod > modulation_noise(o["rtol"]):
+            status, harmonics = Status.QUASI_PERIODIC, np.zeros(0)
+            message = (f"{Status.QUASI_PERIODIC.message} The cycle means settled, but this "
+                       f"model's motion is a torus: modulation {mod:.2g}")
+    return Simulation(model=g, speed=w, method=form.method, kinematics=kinematics,
+                      init=parsed, t=t, states=s, amplitudes=amps, hub_amplitudes=hub,
+                      lag_amplitudes=np.asarray(lag, dtype=float), frequency=float(freq),
+                      harmonics=np.asarray(harmonics, dtype=float), modulation=float(mod),
+                      growth_rate=float(rate), status=status, message=message,
+                      nfev=int(run.nfev), window=window)

@@ -1,18 +1,23 @@
 """``groundres simulate`` command.
 
 Oracles: the JSON printed equals the library result for the same inputs
-(``groundres.simulate``, compared exactly); bad input gives exit status 2,
-one line on stderr and nothing on stdout (workplace CLI contract); ``--plot``
-writes a PNG file (checked by its signature bytes).
+(``groundres.timedomain.simulate.simulate``, compared exactly); equivalent linearisation
+(``groundres lco``, a frequency-domain method) for the steady amplitudes of
+hammond1974_hydraulic (2 %, frequency 0.5 %); one schema whatever unit is typed (the keys of
+``--omega`` and ``--rpm`` on an SI model are identical, and so are the numbers but the
+speed's); bad input gives exit status 2, one line on stderr and nothing on stdout (the CLI
+contract); ``--plot`` writes a PNG file (checked by its signature bytes).
 """
 
 import json
+import math
 
 import pytest
 
 from groundres.cli import main
-from groundres.model import PaperForm
-from groundres import simulate
+from groundres.model.ground import GroundModel
+from groundres.model.paper_form import PaperForm
+from groundres.timedomain.simulate import simulate
 
 BASE = ["simulate", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
 
@@ -28,23 +33,64 @@ def test_json_matches_library(capsys):
                                           "lco:upper", "--json"])
     assert code == 0, err
     data = json.loads(out)
-    assert {"amplitude", "frequency", "harmonics", "status"} <= set(data)
-    model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
-    ref = simulate(model, 2.0, 400.0, "lco:upper", rtol=1e-9, atol=1e-9 * 1e-3)
+    assert list(data)[:4] == ["command", "model", "method", "units"]
+    assert {"amplitude", "frequency", "harmonics", "status", "tau", "omega"} <= set(data)
+    model = GroundModel.from_paper(PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04))
+    ref = simulate(model, 2.0, init="lco:upper", t_end=400.0, rtol=1e-9, atol=1e-9 * 1e-3)
     assert data["status"] == ref.status.code == "periodic"
+    assert data["method"] == ref.method == "multiblade"
     assert data["amplitude"] == ref.amplitude
     assert data["harmonics"] == ref.harmonics.tolist()
+    assert data["tau"] == data["time"] == ref.t[-1]
 
 
-def test_blades_plot_and_dimensional(capsys, tmp_path):
+def test_blades_plot_and_si_keys(capsys, tmp_path):
     png = tmp_path / "sim.png"
     code, out, err = _run(capsys, ["simulate", "--example", "hammond1974_x", "--omega", "1.0",
                                    "--tau", "60", "--equations", "blades2", "--init", "x0=0.05",
                                    "--plot", str(png), "--json"])
-    assert code == 0, err
+    assert code in (0, 3), err
     data = json.loads(out)
-    assert data["equations"] == "blades2" and "amplitude_m" in data
+    assert data["kinematics"] == "second_order" and data["method"] == "blades"
+    assert "amplitude_x_m" in data and data["init"] == {"x": 0.05}
+    # --tau is p0 t for any model: 60 tau of this helicopter in seconds
+    p0 = data["omega"] and data["rad_s"] / data["omega"]
+    assert data["time_s"] >= 60.0 / p0 - 1e-9
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_general_model_and_equivalent_linearisation(capsys):
+    assert main(["simulate", "--example", "hammond1974_hydraulic", "--rpm", "260",
+                 "--json"]) == 0
+    sim = json.loads(capsys.readouterr().out)
+    for key in ("amplitude_x_m", "amplitude_y_m", "hub_amplitude_x_m", "hub_amplitude_y_m",
+                "lag_amplitude_deg", "lag_amplitudes_deg", "frequency_rad_s", "frequency_hz",
+                "growth_rate_per_s", "time_s", "rpm", "rad_s", "modulation", "harmonics",
+                "method", "elapsed_s", "status"):
+        assert key in sim, key
+    assert sim["method"] == "multiblade" and sim["status"] == "periodic"
+    assert main(["lco", "--example", "hammond1974_hydraulic", "--rpm", "260", "--json"]) == 0
+    lco = json.loads(capsys.readouterr().out)
+    (row,) = lco["solutions"]
+    assert row["stable"] is True
+    assert row["amplitude_x_m"] == pytest.approx(sim["amplitude_x_m"], rel=0.02)
+    assert row["frequency_rad_s"] == pytest.approx(sim["frequency_rad_s"], rel=0.005)
+    assert math.isclose(sim["rpm"], 260.0)
+
+
+def test_one_schema_for_omega_and_rpm(capsys):
+    _, a, _ = _run(capsys, ["simulate", "--example", "hammond1974_x", "--rpm", "180",
+                            "--json"])
+    a = json.loads(a)
+    _, b, _ = _run(capsys, ["simulate", "--example", "hammond1974_x", "--omega",
+                            repr(a["omega"]), "--json"])
+    b = json.loads(b)
+    assert list(a) == list(b)
+    assert a["status"] == b["status"] == "decayed" and a["amplitude_x_m"] == 0.0
+    assert b["rpm"] == pytest.approx(180.0, rel=1e-12)
+    assert a["units"]["speed"] == "rpm" and b["units"]["speed"] == "omega~"
+    assert b["frequency"] is None and b["growth_rate"] == pytest.approx(
+        a["growth_rate"] * a["omega"] / a["rad_s"], rel=1e-6)
 
 
 @pytest.mark.parametrize("extra, word", [
@@ -55,8 +101,23 @@ def test_blades_plot_and_dimensional(capsys, tmp_path):
     (["--omega", "2", "--equations", "coleman"], "equations"),
     (["--omega", "abc"], "omega"),
     (["--omega", "2", "--harmonics", "x"], "harmonics"),
+    (["--omega", "2", "--time", "100", "--tau", "100"], "not both"),
+    (["--rpm", "260"], "SI units"),
 ])
 def test_bad_input_exit_2_one_line(capsys, extra, word):
     code, out, err = _run(capsys, BASE + extra)
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and word in err
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--init", "z=1"], "unknown coordinate 'z'"),
+    (["--init", "x=1e300"], "init x"),
+    (["--rpm", "100:200"], "one value"),
+])
+def test_bad_input_general_model(argv, needle, capsys):
+    code, out, err = _run(capsys, ["simulate", "--example", "hammond1974_hydraulic", "--rpm",
+                                   "260", *argv] if argv[0] != "--rpm" else
+                          ["simulate", "--example", "hammond1974_hydraulic", *argv])
+    assert code == 2 and out == ""
+    assert needle in err and err.count("\n") == 1

@@ -163,6 +163,10 @@ def form_for(model: GroundModel, speed: float, *, kinematics: str = "linear",
     if method not in ("auto", *METHODS):
         raise ModelError(f"method must be 'auto' or one of {', '.join(METHODS)}, got "
                          f"{method!r}")
+    paper = model.parameters
+    if kinematics != "linear" and getattr(paper, "kappa", 0.0) is None:
+        raise ModelError(f"kappa (= gamma S / M) must be given (> 0) for the {kinematics} blade "
+                         f"kinematics: it sets the blades' lag angles, got None")
     applies = multiblade_applies(model, kinematics)
     if method == "multiblade" and not applies:
         raise ModelError("method 'multiblade' needs identical blades (n >= 3), linear "

@@ -201,7 +201,7 @@ def _named_state(g, items: dict) -> np.ndarray:
         if base not in names:
             raise ModelError(f"init: unknown coordinate {key!r}; allowed: {', '.join(names)} "
                              f"(and NAME_dot for a rate)")
-        v = check_real(f"init {key}", value, -1e3, 1e3)
+        v = check_real(f"init {key}", value, -1e6, 1e6)
         j = names.index(base)
         y[j + (m + n if rate else 0)] = math.radians(v) if j >= m else v
     return y
@@ -267,12 +267,12 @@ class _Run:
         """Integrate to ``t1`` (the grid's last point below it); False on a failure."""
         c, dt = self.form.clock, self.o["dt"]
         grid = output_grid(self.t0, t1, dt)
-        budget = max(200_000, 50 * self.steps)       # a runaway stiffens: fail early
+        budget = max(200_000, 50 * self.steps)       # a runaway stiffens: stop it early
         res = integrate(self.form.params, self.y, (c * self.t0, c * float(grid[-1])),
                         rtol=self.o["rtol"], atol=self.o["atol"], t_eval=c * grid,
                         max_steps=budget)
         self.nfev += res.nfev
-        self.steps = max(self.steps, res.nfev // 12)
+        self.steps = self.steps or res.nfev // 12      # the first probe's: the normal cost
         t = res.t / c
         self.ts.append(t)
         self.ys.append(self.form.blades(res.y.T, self.w * t, np.full(t.size, self.w)))
@@ -300,17 +300,21 @@ def _integrate(run: _Run, m: int, o: dict):
             t, s = run.history()
             ok = np.all(np.isfinite(s), axis=1)
             grows = run.status is Status.NONFINITE or _growing(t[ok], s[ok], m)
-            return (Status.DIVERGED, f"{Status.DIVERGED.message} (the integrator stopped: "
-                    f"{run.message})") if grows else (Status.FAILED, run.message)
+            return (Status.DIVERGED, f"The motion grew without bound: the integrator stopped "
+                    f"on the growing motion at t = {run.t0:.6g} ({run.message})") if grows \
+                else (Status.FAILED, run.message)
         last = run.ys[-1]
         if not np.all(np.isfinite(last)) or np.max(np.abs(last[:, :last.shape[1] // 2])) \
                 > ceiling:
-            return Status.DIVERGED, Status.DIVERGED.message
+            return Status.DIVERGED, (f"{Status.DIVERGED.message} (a displacement beyond "
+                                     f"{ceiling:g} by t = {run.t0:.6g})")
         run.peak = max(run.peak, float(np.max(np.abs(last[:, :m]))))
         if run.t0 < next_check - o["dt"]:
             t, s = run.tail(4)
             if t.size > 16 and runaway(t, s[:, dominant_coordinate(t, s, m)], ceiling):
-                return Status.DIVERGED, Status.DIVERGED.message
+                return Status.DIVERGED, ("The motion grew without bound: steady exponential "
+                                         f"growth past a tenth of the ceiling by t = "
+                                         f"{run.t0:.6g}")
             continue
         t, s = run.history()
         recent = t >= 0.5 * run.t0
@@ -428,15 +432,16 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
 
 def _result(g, w, form, kinematics, parsed, run, status, message, o, n_harmonics):
     m, n = g.n_body, g.n_blades
+    t, s = run.history()
+    ok = np.all(np.isfinite(s), axis=1)
+    j = dominant_coordinate(t[ok], s[ok], m) if np.count_nonzero(ok) > 1 else 0
+    rate = growth(t[ok], s[ok, j])              # the transient, before the final window
     window, periods = (), 0
     if status in (Status.PERIODIC, Status.QUASI_PERIODIC, Status.NOT_SETTLED):
         final = _final_window(run, m, o)
         if final is not None:
             window, periods = final
-    t, s = run.history()
-    ok = np.all(np.isfinite(s), axis=1)
-    j = dominant_coordinate(t[ok], s[ok], m) if np.count_nonzero(ok) > 1 else 0
-    rate = growth(t[ok], s[ok, j])
+            t, s = run.history()
     nan = math.nan
     amps, hub, lag = {c: nan for c in g.fuselage.names}, (nan, nan), np.full(n, nan)
     freq, harmonics, mod = nan, np.zeros(0), nan

@@ -2,8 +2,9 @@
 
 Oracles and tolerance policy
 ----------------------------
-* Independent integrator: the shot orbit, integrated over several periods by the
-  package's compiled DOP853 (:mod:`groundres.numerics.integrate`, no Newton, no
+* Independent integrator: the shot orbit (in the paper's coordinates, scipy), integrated
+  over several periods by the package's compiled DOP853 on the model's multiblade
+  equations (:mod:`groundres.numerics.integrate`, another assembly, no Newton, no
   variational equations), returns to its start to 1e-7 relative (shooting at
   rtol 1e-11, Newton tolerance 1e-9).
 * Independent method for stable *and* unstable orbits: a multi-harmonic balance
@@ -36,28 +37,36 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from groundres import ModelError, PaperForm, state_matrix
-from groundres.timedomain import integrate
-from groundres.nonlinear import polynomial_cycles
-from groundres.timedomain import mbc_vector_field, periodic_orbit
-from groundres.timedomain import periodic_branch
-from groundres.timedomain import mbc_params
+from groundres.errors import ModelError
+from groundres.io.reader import example
+from groundres.model.ground import GroundModel
+from groundres.model.multiblade import mck, state_matrix
+from groundres.model.paper_form import PaperForm
+from groundres.nonlinear.limit_cycles import limit_cycles
+from groundres.nonlinear.polynomial import polynomial_cycles
+from groundres.timedomain.equations import ground_multiblade_params, mbc_params
+from groundres.timedomain.kernel import integrate
+from groundres.timedomain.orbit_branches import OrbitBranch, branches_joined, orbit_branch
+from groundres.timedomain.orbits import OrbitField, periodic_orbits
 
-MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
-FOLDED = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.12)   # triple-valued near 2.1
+PAPER = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
+MODEL = GroundModel.from_paper(PAPER)
+FOLDED = GroundModel.from_paper(PAPER.with_(nb=0.12))   # triple-valued near 2.1
 
 
 @pytest.fixture(scope="module")
 def orbits():
-    return periodic_orbit(MODEL, 3.0)
+    return periodic_orbits(MODEL, 3.0).orbits
 
 
 def test_orbit_returns_to_start_with_independent_integrator(orbits):
+    # the orbits are shot in the paper's coordinates (scipy); the compiled kernel
+    # integrates the model's multiblade equations (another assembly)
     assert len(orbits) == 2
     for orb in orbits:
-        assert orb.success, orb.message
-        res = integrate(mbc_params(MODEL, 3.0), orb.y0, (0.0, 5 * orb.period),
-                    rtol=1e-11, atol=1e-13)
+        assert orb.success, orb.message and orb.method == "paper"
+        res = integrate(ground_multiblade_params(MODEL, 3.0), orb.y0, (0.0, 5 * orb.period),
+                        rtol=1e-11, atol=1e-13)
         scale = np.abs(orb.y0).max()
         assert np.abs(res.y_final - orb.y0).max() < 1e-7 * scale
 
@@ -74,13 +83,14 @@ def test_trivial_multiplier_is_one_and_stability_split(orbits):
 def test_liouville_formula(orbits):
     # Only where det Phi is resolvable in double precision: the large cycle's
     # determinant (~1e-34) sits far below the rounding of its O(1) entries.
-    fun, jac, _ = mbc_vector_field(MODEL)
+    fld = OrbitField(MODEL, "paper")
+    fun, jac = fld.fun, fld.jac
     small = orbits[0]
     assert np.prod(np.abs(small.multipliers)) > 1e-3
     for orb in [small]:
         t = np.linspace(0.0, orb.period, 4001)
-        y = integrate(mbc_params(MODEL, 3.0), orb.y0, (0.0, orb.period),
-                  rtol=1e-11, atol=1e-13, t_eval=t).y
+        y = integrate(mbc_params(PAPER, 3.0), fld.from_model(orb.y0), (0.0, orb.period),
+                      rtol=1e-11, atol=1e-13, t_eval=t).y
         trace = np.array([np.trace(jac(y[:, k], 3.0)) for k in range(t.size)])
         expected = np.exp(np.trapezoid(trace, t))
         product = np.prod(orb.multipliers) * orb.trivial_multiplier
@@ -95,30 +105,32 @@ def _omega2(model):
 
 
 def test_hopf_limit_of_the_unstable_branch():
-    w2 = _omega2(MODEL)
-    eig = np.linalg.eigvals(state_matrix(MODEL, w2))
+    w2 = _omega2(PAPER)
+    eig = np.linalg.eigvals(state_matrix(PAPER, w2))
     neutral = np.abs(eig[np.argmin(np.abs(eig.real))].imag)
     amps, offsets = [], []
     for delta in (1e-3, 1e-4, 1e-5):
-        orb = periodic_orbit(MODEL, w2 + delta, "lower")
-        df = polynomial_cycles(MODEL, w2 + delta).cycles[0]
+        orb = periodic_orbits(MODEL, w2 + delta).orbits[0]               # the lower one
+        df = limit_cycles(MODEL, w2 + delta).cycles[0]
         assert orb.success and not orb.stable
         assert orb.max_multiplier - 1.0 < 10 * delta ** 0.5     # weakly unstable
-        assert abs(df.amplitude - orb.amplitude) < 0.01 * orb.amplitude
-        amps.append(orb.amplitude)
+        first = orb.harmonics[0]                                 # the DF's X~
+        assert abs(df.amplitude - first) < 0.01 * first
+        amps.append(first)
         offsets.append(abs(orb.frequency - neutral))
     assert amps[0] > amps[1] > amps[2] and amps[2] < 1e-3
     assert offsets[0] > offsets[1] > offsets[2] and offsets[2] < 3e-3 * neutral
 
 
 def test_continuation_through_a_fold_flips_floquet_stability():
-    seed = polynomial_cycles(FOLDED, 2.1).cycles[0]           # lowest: stable lower branch
-    br = periodic_branch(FOLDED, seed, (2.0, 2.15), direction=-1.0, ds=0.1, ds_max=0.5)
+    seed = limit_cycles(FOLDED, 2.1).cycles[0]                 # lowest: stable lower branch
+    br = orbit_branch(FOLDED, seed, (2.0, 2.15), direction=-1.0, ds=0.1, ds_max=0.5)
     assert br.success, br.message
-    assert len(br.fold_omegas) == 1
-    fold = br.fold_omegas[0]
-    assert abs(fold - br.omega.min()) < 2e-3
-    k = int(np.argmin(br.omega))
+    assert br.method == "paper" and br.approx_found.any()
+    assert len(br.folds) == 1
+    fold = br.folds[0]
+    assert abs(fold - br.speed.min()) < 2e-3
+    k = int(np.argmin(br.speed))
     before, after = br.stable[:max(k - 1, 1)], br.stable[k + 2:]
     assert before.all() and not after.any()
     # the largest multiplier approaches 1 at the fold from both sides
@@ -127,12 +139,14 @@ def test_continuation_through_a_fold_flips_floquet_stability():
 
 
 def test_bad_input_named():
-    with pytest.raises(ModelError, match="omega must be"):
-        periodic_orbit(MODEL, -1.0, "upper")
-    with pytest.raises(ModelError, match="which must be"):
-        periodic_orbit(MODEL, 3.0, "middle")
-    with pytest.raises(ModelError, match="predicts no limit cycle"):
-        periodic_orbit(MODEL, 0.5, "upper")
+    with pytest.raises(ModelError, match="speed must be"):
+        periodic_orbits(MODEL, -1.0)
+    with pytest.raises(ModelError, match="method must be"):
+        periodic_orbits(MODEL, 3.0, method="middle")
+    with pytest.raises(ModelError, match="method 'paper'"):
+        periodic_orbits(example("hammond1974_hydraulic"), 27.0, method="paper")
+    none = periodic_orbits(MODEL, 0.5)                 # no limit cycle to seed from
+    assert len(none) == 0 and none.success and none.counts.tolist() == [0]
 
 
 def test_exact_branches_join_below_the_df_junction():
@@ -140,41 +154,41 @@ def test_exact_branches_join_below_the_df_junction():
     # nb~ = 0.0365). The exact branches are joined at 0.033 and still separate
     # at 0.036, where the DF has them joined: the exact junction lies lower
     # (docs/periodic_orbits_junction.py brackets it at 0.03558).
-    from groundres.timedomain import branches_joined
-
     model = PaperForm(epsilon=0.03974191, nu0=0.24673004, n0=0.02477575, nb=0.04)
-    assert branches_joined(model.with_(nb=0.033), 1.25, 4.0)
-    assert not branches_joined(model.with_(nb=0.036), 1.25, 4.0)
+    assert branches_joined(GroundModel.from_paper(model.with_(nb=0.033)), 1.25, 4.0)
+    assert not branches_joined(GroundModel.from_paper(model.with_(nb=0.036)), 1.25, 4.0)
     assert len(polynomial_cycles(model.with_(nb=0.036), 2.5)) > 0       # DF: joined, no gap
 
 
 def test_label_disagreement_intervals_by_hand():
-    from groundres.timedomain import PeriodicBranch
+    from groundres.status import Status
 
     z = np.zeros(5)
-    br = PeriodicBranch(
-        omega=np.arange(5.0), period=z, frequency=z + 1, amplitude=z + 1, max_abs_x=z,
-        multipliers=np.zeros((5, 5)), stable=np.array([1, 1, 0, 0, 1], bool),
-        df_amplitude=z + 1, df_frequency=z + 1, df_stable=np.array([1, 0, 0, 1, 1], bool),
-        df_found=np.array([1, 1, 1, 1, 0], bool), fold_omegas=(), success=True,
-        status="bounds", message="")
+    br = OrbitBranch(
+        orbits=(), speed=np.arange(5.0), period=z, frequency=z + 1, amplitudes={"x": z + 1},
+        harmonic=z + 1, lag_amplitude=z, max_multiplier=z,
+        stable=np.array([1, 1, 0, 0, 1], bool), approx_amplitude=z + 1,
+        approx_frequency=z + 1, approx_stable=np.array([1, 0, 0, 1, 1], bool),
+        approx_found=np.array([1, 1, 1, 1, 0], bool), folds=(), method="paper",
+        status=Status.BOUNDS, message="")
     assert br.label_disagreements() == [(1.0, 1.0), (3.0, 4.0)]
 
 
 def test_other_damper_law_power_law():
     # |v|^1.5 sign(v): the slope is taken by central differences; the orbits
     # still converge, the trivial multiplier is 1 and the DF labels hold.
-    from groundres import PowerLaw
+    from groundres.model.dampers import PowerLaw
 
-    model = MODEL.with_(damper=PowerLaw(c=1.0, p=1.5))
-    cycles = polynomial_cycles(model, 3.0).cycles
-    orbits = periodic_orbit(model, 3.0)
+    model = GroundModel.from_paper(PAPER.with_(damper=PowerLaw(c=1.0, p=1.5)))
+    cycles = limit_cycles(model, 3.0).cycles
+    orbits = periodic_orbits(model, 3.0).orbits
     assert len(orbits) == len(cycles) == 2
     for orb, cyc in zip(orbits, cycles):
         assert orb.success, orb.message
+        assert orb.seed.amplitude == cyc.amplitude
         assert abs(orb.trivial_multiplier - 1.0) < 1e-6
         assert orb.stable == cyc.stable
-        assert abs(orb.amplitude - cyc.amplitude) < 0.05 * orb.amplitude
+        assert abs(orb.harmonics[0] - cyc.amplitude) < 0.05 * orb.harmonics[0]
 
 
 def _harmonic_balance(model, omega, cycle, n_harm, n_time=256):
@@ -182,7 +196,6 @@ def _harmonic_balance(model, omega, cycle, n_harm, n_time=256):
     frequency/time for F(v) = v|v|, phase Im X_1 = 0, scipy ``root``.
     Returns (first-harmonic amplitude of x~, frequency, |X_k| for k = 1..n_harm)."""
     from scipy.optimize import root
-    from groundres import mck
 
     m, c, k = mck(model, omega)
     ks = np.arange(1, n_harm + 1)
@@ -208,29 +221,29 @@ def _harmonic_balance(model, omega, cycle, n_harm, n_time=256):
 
 
 def test_shooting_agrees_with_harmonic_balance(orbits):
-    cycles = polynomial_cycles(MODEL, 3.0).cycles
+    cycles = polynomial_cycles(PAPER, 3.0).cycles          # seeds in the paper's coordinates
     for cyc, orb in zip(cycles, orbits):
+        first = orb.harmonics[0]
         errs = []
         for n_harm in (11, 21):
-            amp, freq, xk = _harmonic_balance(MODEL, 3.0, cyc, n_harm)
-            errs.append(abs(amp - orb.amplitude) / orb.amplitude)
+            amp, freq, xk = _harmonic_balance(PAPER, 3.0, cyc, n_harm)
+            errs.append(abs(amp - first) / first)
         assert errs[1] < 1e-4 and errs[1] <= errs[0]
         assert abs(freq - orb.frequency) < 1e-5 * orb.frequency
         # half-wave symmetry of an odd nonlinearity: no even harmonics
         assert xk[1::2].max() < 1e-12 * xk[0]
         # the third harmonic agrees with the shot orbit's FFT
-        assert abs(xk[2] - orb.harmonics[3]) < 1e-3 * orb.amplitude
+        assert abs(xk[2] - orb.harmonics[2]) < 1e-3 * first
 
 
 def test_huge_df_cycle_is_not_shot_and_says_why():
     # nu0 = 0: the DF finds a second cycle at X~ ~ 7e6 (a nearly neutral, saturated mode);
     # shooting that stiff orbit took minutes. It is reported as not shot, the small one
     # is still shot
-    from groundres import PaperForm
-    from groundres.timedomain.orbits import MAX_SEED_AMPLITUDE, periodic_orbit
+    from groundres.timedomain.orbits import MAX_SEED_AMPLITUDE
 
-    model = PaperForm(epsilon=0.04, nu0=0.0, n0=0.025, nb=0.04)
-    small, huge = periodic_orbit(model, 1.5, "all")
+    model = GroundModel.from_paper(epsilon=0.04, nu0=0.0, n0=0.025, nb=0.04)
+    small, huge = periodic_orbits(model, 1.5).orbits
     assert small.success and small.amplitude < 1.0
     assert not huge.success and "not shot" in huge.message
     assert f"{MAX_SEED_AMPLITUDE:g}" in huge.message

@@ -41,7 +41,7 @@ from ..model.multiblade import inverse_coleman
 from .equations import KINEMATICS, ground_multiblade_params, ground_params, mbc_params
 
 __all__ = ["Form", "form_for", "multiblade_applies", "paper_applies", "paper_coordinates",
-           "METHODS"]
+           "lags_known", "METHODS"]
 
 #: the methods of a time integration (``"paper"`` is the fast path of ``"multiblade"``)
 METHODS = ("multiblade", "blades")
@@ -57,6 +57,12 @@ def paper_applies(model: GroundModel, kinematics: str = "linear") -> bool:
     paper = model.paper
     return (multiblade_applies(model, kinematics) and paper is not None
             and paper.is_isotropic and paper.n_blades >= 3)
+
+
+def lags_known(model: GroundModel) -> bool:
+    """False for the paper's scaled model without kappa: its blades' lag angles are then
+    in an arbitrary scale (S = 1), and their amplitudes unknown (NaN)."""
+    return getattr(model.parameters, "kappa", 1.0) is not None
 
 
 def paper_coordinates(model: GroundModel) -> np.ndarray:

@@ -14,8 +14,9 @@ there the curves cross, and the 7 x 8 Jacobian ``[F_u F_omega]`` loses rank.
 The junction is thus the singular point of the two-parameter problem
 ``F(u, omega~; nb~) = 0``, solved directly with
 :func:`groundres.numerics.singular.singular_point` in ``(u, omega~, nb~, psi)``,
-seeded from the describing-function junction (its cycle seeds ``u``,
-:func:`groundres.timedomain.orbits.df_seed`).
+seeded from the describing-function junction (its cycle's state ``Re(mode)``, ``Re(i a
+mode)`` seeds ``u``), the shooting in the paper's coordinates of
+:class:`~groundres.timedomain.orbits.OrbitField`.
 
 Since ``F_u`` is singular there, the monodromy has the multiplier 1 twice
 (``det F_u`` is, up to a nonzero factor, the product of ``mu_i - 1`` over the
@@ -31,13 +32,15 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.dampers import Quadratic
-from ..model.paper_form import PaperForm
-from ..nonlinear.polynomial import polynomial_cycles
+from ..model.ground import GroundModel, as_model
 from ..nonlinear.junction import BranchJunction, branch_junction
+from ..nonlinear.polynomial import polynomial_cycles
 from ..numerics.shooting import shooting_residual
 from ..numerics.singular import singular_point
 from ..status import Status
-from .orbits import _PHASE_INDEX, _flow, _make_orbit, df_seed
+from .orbits import OrbitField, make_orbit
+
+_PHASE_INDEX = 3          # x~'(0) = 0
 
 __all__ = ["ExactJunction", "exact_junction"]
 
@@ -59,7 +62,7 @@ class ExactJunction:
     amplitude : float
         First-harmonic amplitude X~ of x~ (the DF's X~).
     max_abs_x : float
-        ``max |x~|`` over the orbit.
+        ``max |x~|`` over the orbit (its half peak-to-peak: the orbit is odd).
     y0 : ndarray, shape (6,)
         State at tau = 0 (``x~'(0) = 0``).
     multipliers : ndarray of complex, shape (5,)
@@ -118,15 +121,16 @@ class ExactJunction:
 class _Problem:
     """``G(x, nb) = (F, F_x)`` with ``x = (y0 / s, T, omega~)``, scaled as in orbit_branches."""
 
-    def __init__(self, model: PaperForm, scale: float):
-        self.model, self.scale, self._flows = model, scale, {}
+    def __init__(self, paper, scale: float):
+        self.paper, self.scale, self._fields = paper, scale, {}
 
-    def flow(self, nb: float):
-        if nb not in self._flows:
-            if len(self._flows) > 40:
-                self._flows.clear()
-            self._flows[nb] = _flow(self.model.with_(nb=nb))
-        return self._flows[nb]
+    def field(self, nb: float) -> OrbitField:
+        if nb not in self._fields:
+            if len(self._fields) > 40:
+                self._fields.clear()
+            self._fields[nb] = OrbitField(GroundModel.from_paper(self.paper.with_(nb=nb)),
+                                          "paper")
+        return self._fields[nb]
 
     def __call__(self, x, nb):
         x = np.asarray(x, dtype=float)
@@ -134,14 +138,21 @@ class _Problem:
             return np.full(7, np.nan), np.full((7, 8), np.nan)
         u = x.copy()
         u[:6] *= self.scale
-        r, jm, res = shooting_residual(self.flow(float(nb)), u, _PHASE_INDEX)
+        r, jm, res = shooting_residual(self.field(float(nb)).flow(1.0), u, _PHASE_INDEX)
         if not res.success:
             return np.full(7, np.nan), np.full((7, 8), np.nan)
         jm[:, :6] *= self.scale
         return r / self.scale, jm / self.scale
 
 
-def _seed_cycle(model: PaperForm, df: BranchJunction):
+def _df_state(cycle):
+    """The paper's state ``(Re(mode), Re(i a mode))`` at tau = 0 and the period of a DF cycle."""
+    mode = np.asarray(cycle.mode)
+    return np.concatenate([mode.real, (1j * cycle.frequency * mode).real]), \
+        2 * np.pi / cycle.frequency
+
+
+def _seed_cycle(model, df: BranchJunction):
     """The DF cycle at the DF junction (the two that meet there coincide).
 
     At the junction itself the frequency polynomial has a double root, which
@@ -160,22 +171,29 @@ def _seed_cycle(model: PaperForm, df: BranchJunction):
     return cycles[int(np.argmin(dist))]
 
 
-def _check_model(model: PaperForm) -> None:
-    model.require_isotropic("the exact branch junction")
+def _check_model(model):
+    """The paper's form of ``model`` (a GroundModel or a PaperForm), checked."""
+    paper = as_model(model).paper
+    if paper is None:
+        raise ModelError("the exact branch junction is a question of the paper's form (Tongue "
+                         "1984, Figs. 9, 12, 13); this model has none")
+    paper.require_isotropic("the exact branch junction")
+    model = paper
     if not isinstance(model.damper, Quadratic):
         raise ModelError(f"the exact branch junction needs the quadratic gear damper of "
                          f"Eq. (21), got {model.damper.to_dict().get('law', model.damper)!r}")
+    return paper
 
 
-def exact_junction(model: PaperForm, *, seed: BranchJunction | None = None,
+def exact_junction(model, *, seed: BranchJunction | None = None,
                    tol: float = 1e-11, maxiter: int = 30) -> ExactJunction:
     """The blade damping nb~ at which the exact left and right orbit branches join.
 
     Parameters
     ----------
-    model : PaperForm
-        Nondimensional paper model with identical blades and the quadratic
-        damper (Eq. 21); its nb~ is ignored.
+    model : GroundModel or PaperForm
+        A model of the paper's form with identical blades and the quadratic
+        damper (Eq. 21), or that form itself; its nb~ is ignored.
     seed : BranchJunction, optional
         The describing-function junction to start from (by default
         :func:`groundres.nonlinear.junction.branch_junction` of ``model``).
@@ -191,14 +209,14 @@ def exact_junction(model: PaperForm, *, seed: BranchJunction | None = None,
         ``success`` False, with the reason, if the DF junction is missing or
         has no cycle to seed from, or Newton fails.
     """
-    _check_model(model)
+    model = _check_model(model)
     df = branch_junction(model) if seed is None else seed
     cycle = _seed_cycle(model, df) if df.success and np.isfinite(df.amplitude) else None
     if cycle is None:
         why = (df.message if not (df.success and np.isfinite(df.amplitude))
                else "no describing-function cycle there")
         return _failed(model, df, Status.NOT_FOUND, f"no seed from the DF junction: {why}")
-    y0, period = df_seed(cycle)
+    y0, period = _df_state(cycle)
     scale = float(np.abs(y0).max())
     problem = _Problem(model, scale)
     x0 = np.concatenate([y0 / scale, [period, df.omega]])
@@ -213,12 +231,13 @@ def _solved(model, df, problem, sol) -> ExactJunction:
     x, nb = sol.x, sol.lam
     _, jm = problem(x, nb)
     mono = jm[:6, :6] + np.eye(6)          # the scalings cancel in this block
-    m = model.with_(nb=nb)
-    orbit = _make_orbit(m, x[7], x[:6] * problem.scale, x[6], mono, Status.CONVERGED, "junction")
+    y0 = x[:6] * problem.scale
+    orbit = make_orbit(problem.field(float(nb)), x[7], y0, x[6], mono, Status.CONVERGED,
+                       "junction")
     return ExactJunction(
         epsilon=model.epsilon, nu0=model.nu0, n0=model.n0, pb0=model.pb0, nb=float(nb),
-        omega=orbit.omega, period=orbit.period, frequency=float(orbit.frequency),
-        amplitude=orbit.amplitude, max_abs_x=float(orbit.max_abs_x), y0=orbit.y0,
+        omega=orbit.speed, period=orbit.period, frequency=float(orbit.frequency),
+        amplitude=float(orbit.harmonics[0]), max_abs_x=orbit.amplitudes["x"], y0=y0,
         multipliers=orbit.multipliers, trivial_multiplier=orbit.trivial_multiplier,
         singular_values=sol.singular_values, df_nb=df.nb, df_omega=df.omega,
         df_frequency=df.frequency, df_amplitude=df.amplitude, success=True,

@@ -1,105 +1,97 @@
-"""Exact periodic orbits of the nonlinear multiblade equations (21)-(23), by shooting.
+"""Exact periodic orbits of a model's multiblade equations, by shooting, and their stability.
 
-The describing function (Eqs. 24, 27; :mod:`groundres.nonlinear.polynomial`) replaces ``x~'|x~'|``
-by ``(8 / 3 pi) a~ X~ x~'``. Here the limit cycle of the *unapproximated*
-equations (21)-(23) is solved instead: in first-order form, with
-``y = (x~, eta~, phi~, x~', eta~', phi~')``,
+With identical linear blades (n >= 3) and the nonlinear elements on fuselage coordinates
+(gear dampers), the multiblade equations are autonomous at a constant rotor speed W: in
+first-order form, ``y = (q, q')``,
 
-    y' = A(omega~) y + g F(x~'),      g = -(0, 0, 0, M^-1 e_1),
+    y' = A(W) y + sum_e g_e F_e(b_e . q, b_e . q'),     g_e = -(0, M^-1 b_e),
 
-where ``A`` is the linear state matrix of Eqs. (7)-(9) (fuselage damping 2 n0~)
-and ``F`` the damper law (``v|v|`` for Eq. 21). The orbit is found by single
-shooting (:mod:`groundres.numerics.shooting`) seeded from the describing-function cycle
-(phase condition ``x~'(0) = 0``: the cycle starts at a fuselage extreme, as the
-DF shape ``Re(mode e^{i a tau})`` does), continued in omega~ with
-:func:`groundres.numerics.continuation.pseudo_arclength`, and its true stability comes
-from the Floquet multipliers of the monodromy matrix (the trivial multiplier 1
-excluded).
+``A`` the state matrix of ``M q'' + (C0 + W C1) q' + (K0 + W K1 + W^2 K2) q = 0``. A limit
+cycle is a periodic orbit of this autonomous ODE, found by single shooting
+(:func:`groundres.numerics.shooting.solve_orbit`: Newton on ``y(T; y0) - y0 = 0`` with a
+phase condition on the velocity of the fuselage coordinate that moves most), seeded by each
+cycle of :func:`~groundres.nonlinear.limit_cycles.limit_cycles` (any method: the state
+``Re(mode e^{i a t})`` at t = 0, where that coordinate is at its extreme); its stability is
+read from the Floquet multipliers of the monodromy (the trivial multiplier 1 excluded).
 
-Only the multiblade equations are shot. The individual-blade equations (A1)
-are periodic in time with the rotor period; their response to a whirling limit
-cycle of frequency a~ is quasi-periodic unless ``a~ / omega~`` is rational, so
-it has no isolated periodic orbit to shoot for (see ``docs/periodic_orbits.md``).
-With the blade equations linearised, the multiblade transform is exact for
-n >= 3 blades, so the orbits here are also those of the individual blades.
+Two coordinate systems (``method``), one vector field:
+
+``"paper"``
+    For a model of the paper's form, Tongue's Eqs. (21)-(23) in ``(x~, eta~, phi~)`` and
+    ``tau = p0 t`` (:func:`~groundres.timedomain.forms.paper_coordinates`): 6 states
+    instead of 2 (1 + n), and the paper's scaling, which the continuation of the orbit
+    branches and the exact junction (:mod:`~groundres.timedomain.orbit_branches`,
+    :mod:`~groundres.timedomain.orbit_junction`) are tuned in. The default there.
+``"multiblade"``
+    The model's multiblade coordinates (:meth:`GroundModel.multiblade_matrices
+    <groundres.model.ground.GroundModel.multiblade_matrices>`), its units.
+
+**Jacobian.** The linear part is exact (``dA/dW`` from ``C1``, ``K1``, ``K2``); the element
+slopes ``dF/dv`` (and ``dF/dx`` for a displacement-dependent law) are central differences of
+the scalar law, step ``1e-7 (1 + |v|)`` (exact to rounding for the quadratic damper); the
+monodromy comes from the variational equations (scipy DOP853, rtol 1e-11).
+
+**Outside this form** (dissimilar or two blades, a nonlinear lag damper) the motion is a
+torus, with no isolated periodic orbit to shoot for: ModelError, pointing to ``simulate``.
+
+Amplitudes are half the peak-to-peak over one period (as ``simulate`` reports them), the
+blades' over the torus of orbit phase and azimuth (a blade meets the orbit at every azimuth);
+``harmonics`` are those of the fuselage coordinate that moves most (the describing
+function's X~ is the first).
 """
 
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..validation import check_real
-from ..model.dampers import Quadratic
 from ..errors import ModelError
-from ..nonlinear.polynomial import PolynomialCycle, polynomial_cycles
-from ..model.paper_form import PaperForm
-from ..model.multiblade import mck, state_matrix
+from ..model.elements import targets
+from ..model.ground import GroundModel, as_model, model_speeds
+from ..model.multiblade import inverse_coleman, speed_matrices
 from ..numerics.shooting import floquet_split, solve_orbit, variational_flow
 from ..status import Status
+from .forms import lags_known, paper_applies, paper_coordinates
 
-__all__ = ["PeriodicOrbit", "periodic_orbit", "orbit_from_seed", "df_seed", "ShootingSeed",
-           "mbc_vector_field", "orbit_harmonics", "STABILITY_MARGIN"]
+__all__ = ["PeriodicOrbit", "PeriodicOrbits", "periodic_orbits", "orbit_from_seed",
+           "make_orbit", "check_form", "choose_method", "OrbitField", "STABILITY_MARGIN",
+           "MAX_SEED_AMPLITUDE"]
 
 #: A non-trivial multiplier counts as unstable when ``|mu| > 1 + STABILITY_MARGIN``
 #: (the multipliers are computed to about 1e-8 from an rtol 1e-11 monodromy).
 STABILITY_MARGIN = 1e-7
-
-_PHASE_INDEX = 3          # x~'(0) = 0
+#: seeds larger than this (x~, the paper's scaled units) are not shot: far outside the
+#: small-motion model, and the stiff orbit would take the integrator minutes
+MAX_SEED_AMPLITUDE = 1e4
+_SAMPLES = 1024          # samples of one period for the amplitudes
+_AZIMUTHS = 128          # azimuth samples of the blades' torus
+_HARMONICS = 5
 
 
 @dataclass(frozen=True)
 class PeriodicOrbit:
-    """A periodic orbit of Eqs. (21)-(23) at one rotor speed.
+    """One periodic orbit at one rotor speed, in the model's units (module docstring).
 
-    Attributes
-    ----------
-    omega : float
-        Nondimensional rotor speed omega~.
-    period : float
-        Period in nondimensional time tau.
-    frequency : float
-        ``2 pi / period`` (comparable with the DF frequency a~).
-    amplitude : float
-        First-harmonic amplitude of x~ (the DF's X~ is this quantity).
-    max_abs_x : float
-        ``max |x~(tau)|`` over the orbit.
-    half_peak_to_peak : float
-        ``(max x~ - min x~) / 2`` over the orbit: what ``simulate`` reports as
-        the amplitude (the first harmonic differs by the higher harmonics).
-    harmonics : ndarray, shape (6,)
-        Amplitudes of harmonics 0 (mean) .. 5 of x~.
-    y0 : ndarray, shape (6,)
-        State at tau = 0 (where x~' = 0).
-    multipliers : ndarray of complex, shape (5,)
-        Non-trivial Floquet multipliers, by decreasing modulus.
-    trivial_multiplier : complex
-        The multiplier identified as the phase shift (1 in exact arithmetic).
-    stable : bool
-        All non-trivial ``|mu| < 1 + STABILITY_MARGIN``; meaningful only when
-        ``success`` (otherwise it describes the last Newton iterate).
-    status : Status
-        Newton's outcome on the shooting equations (``CONVERGED``, or the failure:
-        ``STALLED``, ``MAX_ITERATIONS``, ... ; ``NOT_APPLICABLE`` for a seed too
-        large to shoot).
-    success : bool
-        ``status.success``: Newton converged (residual below tolerance). False,
-        with the reason in ``message``, e.g. where the DF predicts a cycle the
-        exact equations do not have (tongue1984 at omega~ = 3.1).
-    message : str
-        Solver message (more specific than ``status.message``).
+    ``amplitudes`` (fuselage coordinate -> half peak-to-peak), ``hub_amplitudes``,
+    ``lag_amplitudes`` (rad, per blade; NaN where the model cannot tell), ``harmonics``
+    (harmonics 1..5 of the fuselage coordinate that moves most), ``y0`` the multiblade
+    state ``(q, q')`` at t = 0, ``multipliers`` the non-trivial Floquet multipliers by
+    decreasing modulus; ``stable`` (meaningful when ``success``); ``seed`` the limit cycle
+    it was shot from (None for a given state) and ``approximation_error`` the seed's
+    relative amplitude error against the orbit, ``(A_seed - A) / A`` in the coordinate that
+    moves most; ``status`` Newton's (``CONVERGED``, or the failure; ``NOT_APPLICABLE`` for a
+    seed too large to shoot).
     """
 
-    omega: float
+    speed: float
     period: float
     frequency: float
-    amplitude: float
-    max_abs_x: float
+    amplitudes: dict
+    hub_amplitudes: tuple
+    lag_amplitudes: np.ndarray = field(repr=False)
     harmonics: np.ndarray = field(repr=False)
     y0: np.ndarray = field(repr=False)
     multipliers: np.ndarray = field(repr=False)
@@ -107,196 +99,424 @@ class PeriodicOrbit:
     stable: bool
     status: Status
     message: str
+    method: str = "multiblade"
+    seed: object = field(repr=False, default=None)
+    approximation_error: float = math.nan
     residual_norm: float = 0.0
-    half_peak_to_peak: float = math.nan
+    iterations: int = 0
 
     @property
     def success(self) -> bool:
         return self.status.success
 
     @property
+    def amplitude(self) -> float:
+        """The amplitude of the first fuselage coordinate."""
+        return float(next(iter(self.amplitudes.values())))
+
+    @property
+    def lag_amplitude(self) -> float:
+        lag = np.asarray(self.lag_amplitudes, dtype=float)
+        return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
+
+    @property
     def max_multiplier(self) -> float:
         """Largest modulus of the non-trivial multipliers."""
-        return float(np.abs(self.multipliers).max())
+        return float(np.abs(self.multipliers).max()) if self.multipliers.size else math.nan
 
     def to_dict(self) -> dict:
-        return {"omega": self.omega, "period": self.period, "frequency": self.frequency,
-                "amplitude": self.amplitude, "max_abs_x": self.max_abs_x,
-                "half_peak_to_peak": self.half_peak_to_peak,
-                "harmonics": self.harmonics.tolist(), "y0": self.y0.tolist(),
+        def num(v):
+            return float(v) if math.isfinite(v) else None
+        return {"speed": self.speed, "period": self.period, "frequency": self.frequency,
+                "amplitudes": {k: num(v) for k, v in self.amplitudes.items()},
+                "hub_amplitudes": [num(v) for v in self.hub_amplitudes],
+                "lag_amplitudes_rad": [num(v) for v in self.lag_amplitudes],
+                "harmonics": [num(v) for v in self.harmonics],
                 "multipliers_abs": np.abs(self.multipliers).tolist(),
-                "trivial_multiplier": abs(self.trivial_multiplier), "stable": self.stable,
-                "success": self.success, "message": self.message,
-                "residual_norm": self.residual_norm, "status": self.status.code}
+                "max_multiplier": num(self.max_multiplier), "stable": self.stable,
+                "approximation_error": num(self.approximation_error), "method": self.method,
+                "status": self.status.code, "success": self.success, "message": self.message,
+                "residual_norm": self.residual_norm, "iterations": self.iterations}
 
 
-# -- the vector field of Eqs. (21)-(23) ------------------------------------------------
-class _MbcField:
-    """``f(y, omega) = A(omega) y + g F(y[3])``, its Jacobian and ``df/domega``."""
+@dataclass(frozen=True)
+class PeriodicOrbits:
+    """Every distinct periodic orbit found at the speeds (converged by amplitude, then the
+    failed seeds). ``status``: ``SUCCESS`` when every seed converged (also when there was
+    none), ``NOT_FOUND`` when none did, ``FAILED`` otherwise; ``messages`` those of the
+    limit cycles that seeded them."""
 
-    def __init__(self, model: PaperForm):
-        model.require_isotropic("periodic orbits of the multiblade equations")
-        self.model = model
-        m, _, _ = mck(model, 1.0)
-        self.g = np.concatenate([np.zeros(3), -np.linalg.inv(m)[:, 0]])
-        self._omega = None
-        law = model.damper
-        self.force = law.force
-        self.slope = ((lambda v: 2.0 * law.g * abs(v)) if isinstance(law, Quadratic)
-                      else _numeric_slope(law))
+    model: GroundModel = field(repr=False)
+    speeds: np.ndarray
+    orbits: tuple
+    method: str
+    messages: tuple = ()
 
-    def _matrices(self, omega):
-        if omega != self._omega:
-            a = state_matrix(self.model, omega)
-            # A is quadratic in omega: the central difference is exact up to rounding.
-            h = 1e-3
-            self._da = (state_matrix(self.model, omega + h)
-                        - state_matrix(self.model, omega - h)) / (2 * h)
-            self._a, self._omega = a, omega
+    def __len__(self):
+        return len(self.orbits)
+
+    def __iter__(self):
+        return iter(self.orbits)
+
+    def __getitem__(self, k):
+        return self.orbits[k]
+
+    @property
+    def converged(self) -> tuple:
+        return tuple(o for o in self.orbits if o.success)
+
+    @property
+    def counts(self) -> np.ndarray:
+        """Converged orbits at each speed."""
+        return np.array([sum(o.success and o.speed == w for o in self.orbits)
+                         for w in self.speeds], dtype=int)
+
+    def at(self, i: int) -> "PeriodicOrbits":
+        w = float(self.speeds[i])
+        return PeriodicOrbits(self.model, self.speeds[i:i + 1],
+                              tuple(o for o in self.orbits if o.speed == w), self.method,
+                              self.messages)
+
+    @property
+    def status(self) -> Status:
+        if all(o.success for o in self.orbits):
+            return Status.SUCCESS
+        return Status.FAILED if self.converged else Status.NOT_FOUND
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        failed = [o.message for o in self.orbits if not o.success]
+        return "; ".join(failed) if failed else self.status.message
+
+    def to_dict(self) -> dict:
+        return {"model": self.model.name, "method": self.method, "speeds": self.speeds.tolist(),
+                "counts": self.counts.tolist(), "orbits": [o.to_dict() for o in self.orbits],
+                "status": self.status.code, "success": self.success, "message": self.message,
+                "messages": list(self.messages)}
+
+
+# -- the vector field ----------------------------------------------------------------------
+def check_form(model) -> GroundModel:
+    """The model, if its multiblade equations are autonomous (module docstring)."""
+    g = as_model(model)
+    if not g.has_multiblade_form:
+        raise ModelError(
+            f"periodic orbits need n >= 3 identical blades (autonomous multiblade equations); "
+            f"this rotor has {g.n_blades} {'identical' if g.is_identical else 'dissimilar'} "
+            f"blades: its steady state is quasi-periodic, use simulate")
+    if not g.elements:
+        raise ModelError("the model has no nonlinear element: no isolated periodic orbit "
+                         "(add a gear damper law)")
+    for t in targets(g):
+        if t.on_blade:
+            raise ModelError(
+                f"periodic orbits are supported with elements on fuselage coordinates only; "
+                f"element {t.element + 1} ({g.elements[t.element].label}) acts on a blade, "
+                f"which makes the steady state quasi-periodic: use simulate")
+    return g
+
+
+def _slopes(law):
+    """``(dF/dx, dF/dv)`` by central differences of the scalar law (module docstring)."""
+    def slopes(x, v):
+        hv = 1e-7 * (1.0 + abs(v))
+        dv = float(law.force_xv(x, v + hv) - law.force_xv(x, v - hv)) / (2.0 * hv)
+        if law.velocity_only:
+            return 0.0, dv
+        hx = 1e-7 * (1.0 + abs(x))
+        return float(law.force_xv(x + hx, v) - law.force_xv(x - hx, v)) / (2.0 * hx), dv
+    return slopes
+
+
+class OrbitField:
+    """``f(y, p)``, ``df/dy``, ``df/dp`` of the multiblade equations in one coordinate system.
+
+    ``p`` is the rotor speed in the field's unit (omega~ for ``"paper"``, the model's
+    otherwise); ``clock`` the field's time per model time (p0, or 1) and ``basis`` the
+    model's multiblade coordinates per field coordinate.
+    """
+
+    def __init__(self, model: GroundModel, method: str):
+        g = check_form(model)
+        self.model, self.method = g, method
+        if method == "paper":
+            paper = g.paper
+            mass, c0, c1, k0, k1, k2, _ = speed_matrices(paper)
+            vectors, laws = np.array([[1.0, 0.0, 0.0]]), [paper.damper]
+            self.clock, self.basis = g.reference_frequency, paper_coordinates(g)
+        else:
+            mass, c0, c1, k0, k1, k2, _ = g.multiblade_matrices()
+            tg = targets(g)
+            vectors = np.zeros((len(tg), mass.shape[0]))
+            for i, t in enumerate(tg):
+                vectors[i, :g.n_body] = t.vector
+            laws = [t.law for t in tg]
+            self.clock, self.basis = 1.0, np.eye(mass.shape[0])
+        self.size = size = mass.shape[0]
+        minv = np.linalg.inv(mass)
+        self._mats = (minv, c0, c1, k0, k1, k2)
+        self.b, self.g = vectors, -(minv @ vectors.T)
+        self.laws, self.slopes = laws, [_slopes(law) for law in laws]
+        self._w = None
+
+    def _linear(self, w):
+        if w != self._w:
+            minv, c0, c1, k0, k1, k2 = self._mats
+            n = self.size
+            a = np.zeros((2 * n, 2 * n))
+            a[:n, n:] = np.eye(n)
+            a[n:, :n] = -minv @ (k0 + w * k1 + w * w * k2)
+            a[n:, n:] = -minv @ (c0 + w * c1)
+            da = np.zeros_like(a)
+            da[n:, :n] = -minv @ (k1 + 2.0 * w * k2)
+            da[n:, n:] = -minv @ c1
+            self._a, self._da, self._w = a, da, w
         return self._a, self._da
 
-    def fun(self, y, omega):
-        a, _ = self._matrices(omega)
-        return a @ y + self.g * float(self.force(y[3]))
+    def fun(self, y, w):
+        a, _ = self._linear(w)
+        n = self.size
+        out = a @ y
+        x, v = self.b @ y[:n], self.b @ y[n:]
+        for e, law in enumerate(self.laws):
+            out[n:] += self.g[:, e] * float(law.force_xv(x[e], v[e]))
+        return out
 
-    def jac(self, y, omega):
-        a, _ = self._matrices(omega)
+    def jac(self, y, w):
+        a, _ = self._linear(w)
+        n = self.size
         jm = a.copy()
-        jm[:, 3] += self.g * self.slope(y[3])
+        x, v = self.b @ y[:n], self.b @ y[n:]
+        for e, slopes in enumerate(self.slopes):
+            kx, kv = slopes(x[e], v[e])
+            if kx:
+                jm[n:, :n] += kx * np.outer(self.g[:, e], self.b[e])
+            jm[n:, n:] += kv * np.outer(self.g[:, e], self.b[e])
         return jm
 
-    def dfdp(self, y, omega):
-        _, da = self._matrices(omega)
+    def dfdp(self, y, w):
+        _, da = self._linear(w)
         return da @ y
 
+    def flow(self, size: float):
+        """The variational flow; the paper's tolerances in its scaled units, else an
+        absolute tolerance relative to the state's ``size``."""
+        atol = 1e-12 if self.method == "paper" else 1e-13 * max(size, 1e-300)
+        return variational_flow(self.fun, self.jac, self.dfdp, rtol=1e-11, atol=atol)
 
-def _numeric_slope(law):
-    def slope(v):
-        h = 1e-7 * (1.0 + abs(v))
-        return float((law.force(v + h) - law.force(v - h)) / (2 * h))
-    return slope
+    # -- coordinates ----------------------------------------------------------------------
+    def from_model(self, y):
+        """Field state of a model multiblade state ``(q, q')`` (model time)."""
+        n = self.basis.shape[0]
+        pinv = np.linalg.pinv(self.basis)
+        return np.concatenate([pinv @ y[:n], pinv @ y[n:] / self.clock])
+
+    def to_model(self, u):
+        """Model multiblade states ``(q, q')`` of field states ``u`` (..., 2 size)."""
+        u = np.asarray(u, dtype=float)
+        k = self.size
+        return np.concatenate([u[..., :k] @ self.basis.T,
+                               self.clock * (u[..., k:] @ self.basis.T)], axis=-1)
+
+    def seed(self, cycle):
+        """Field state and period of a limit cycle's mode at t = 0, and the phase index."""
+        mode = np.linalg.pinv(self.basis) @ np.asarray(cycle.mode, dtype=complex)
+        a = cycle.frequency / self.clock
+        m = self.model.n_body if self.method != "paper" else 1
+        j = int(np.argmax(np.abs(mode[:m])))
+        mode = mode * np.exp(-1j * np.angle(mode[j]))
+        y0 = np.concatenate([mode.real, (1j * a * mode).real])
+        y0[self.size + j] = 0.0
+        return y0, 2.0 * math.pi / a, self.size + j
+
+    def phase_index(self, y0, w) -> int:
+        """The velocity of the fuselage coordinate whose acceleration is largest at ``y0``."""
+        m = self.model.n_body if self.method != "paper" else 1
+        acc = self.fun(np.asarray(y0, float), w)[self.size + np.arange(m)]
+        return self.size + int(np.argmax(np.abs(acc)))
 
 
-def mbc_vector_field(model: PaperForm):
-    """``(fun, jac, dfdp)`` of Eqs. (21)-(23) in first-order form (see module doc)."""
-    fld = _MbcField(model)
-    return fld.fun, fld.jac, fld.dfdp
+def choose_method(g, method: str) -> str:
+    """``"paper"`` or ``"multiblade"`` for ``method`` (``"auto"``: the paper's where it applies)."""
+    if method == "auto":
+        return "paper" if paper_applies(g) else "multiblade"
+    if method not in ("paper", "multiblade"):
+        raise ModelError(f"method must be 'auto', 'paper' or 'multiblade', got {method!r}")
+    if method == "paper" and not paper_applies(g):
+        raise ModelError(f"method 'paper' needs the paper's form (fuselage in x, identical "
+                         f"blades, one gear damper in x); {g.name!r} has none: use "
+                         f"'multiblade'")
+    return method
 
 
-def _flow(model: PaperForm):
-    return variational_flow(*mbc_vector_field(model))
+# -- one orbit -----------------------------------------------------------------------------
+def _measure(fld: OrbitField, y0, period, w):
+    """Amplitudes, hub, lag, harmonics over one period (field time), model units."""
+    g = fld.model
+    m, n = g.n_body, g.n_blades
+    t = np.linspace(0.0, period, _SAMPLES, endpoint=False)
+    size = float(np.max(np.abs(y0)))
+    atol = 1e-12 if fld.method == "paper" else 1e-14 * (1.0 + size)
+    sol = solve_ivp(lambda _t, y: fld.fun(y, w), (0.0, period), np.asarray(y0, float),
+                    method="DOP853", rtol=1e-11, atol=atol, t_eval=t)
+    nan = math.nan
+    if not sol.success or sol.y.shape[1] != _SAMPLES:
+        return ({c: nan for c in g.fuselage.names}, (nan, nan), np.full(n, nan),
+                np.full(_HARMONICS, nan))
+    q = fld.to_model(sol.y.T)[:, :m + n].T                  # (m + n, samples)
+    fus = q[:m]
+    amps = {c: _half_range(x) for c, x in zip(g.fuselage.names, fus)}
+    hub = tuple(_half_range(x) for x in g.fuselage.hub @ fus)
+    phi = 2.0 * np.pi * np.arange(_AZIMUTHS) / _AZIMUTHS
+    factors = np.moveaxis(inverse_coleman(n, phi).matrix, 0, -1)     # (blade, coord, az.)
+    zeta = np.einsum("kjp,jt->ktp", np.ascontiguousarray(factors), q[m:])
+    lag = float(np.max(0.5 * (zeta.max(axis=(1, 2)) - zeta.min(axis=(1, 2)))))
+    lag = np.full(n, lag if lags_known(g) else nan)
+    j = int(np.argmax([amps[c] for c in g.fuselage.names]))
+    spec = 2.0 * np.abs(np.fft.rfft(fus[j])) / _SAMPLES
+    return amps, hub, lag, spec[1:_HARMONICS + 1]
 
 
-# -- harmonics of an orbit ---------------------------------------------------------------
-def orbit_harmonics(model: PaperForm, omega: float, y0, period: float, *,
-                    samples: int = 256):
-    """Sample one period of Eqs. (21)-(23) from ``y0``.
+def _half_range(x) -> float:
+    """Half peak-to-peak of one period sampled uniformly, extremes refined by parabolas
+    through the neighbouring samples (periodic)."""
+    out = []
+    for k in (int(np.argmax(x)), int(np.argmin(x))):
+        y0, y1, y2 = x[k - 1], x[k], x[(k + 1) % x.size]
+        den = y0 - 2.0 * y1 + y2
+        out.append(y1 - (0.125 * (y0 - y2) ** 2 / den if den != 0.0 else 0.0))
+    return 0.5 * float(out[0] - out[1])
 
-    Returns
-    -------
-    harmonics : ndarray, shape (6,)
-        Amplitudes of harmonics 0..5 of x~ (0: the mean).
-    max_abs_x : float
-        ``max |x~|`` over the samples.
-    half_peak_to_peak : float
-        ``(max x~ - min x~) / 2`` over the samples (``simulate``'s amplitude).
-        All NaN if the integration fails.
+
+def orbit_from_seed(model, speed: float, y0, period: float, *, method: str = "auto",
+                    tol: float = 1e-9, seed=None, orbit_field=None,
+                    phase_index: int | None = None) -> PeriodicOrbit:
+    """Newton's method on the shooting equations from the guess ``(y0, period)``.
+
+    ``y0`` the model's multiblade state ``(q, q')`` and ``period`` in model time (or, with
+    ``orbit_field``, the field's own state and time); ``tol`` the residual tolerance
+    (relative to the state's size outside the paper's scaled units).
     """
-    fun, _, _ = mbc_vector_field(model)
-    t = np.linspace(0.0, period, samples, endpoint=False)
-    sol = solve_ivp(lambda _t, y: fun(y, omega), (0.0, period), np.asarray(y0, float),
-                    method="DOP853", rtol=1e-11, atol=1e-12, t_eval=t)
-    if not sol.success or sol.y.shape[1] != samples:
-        return np.full(6, np.nan), float("nan"), float("nan")
-    x = sol.y[0]
-    spec = np.fft.rfft(x) / samples
-    amps = np.abs(spec[:6]) * 2.0
-    amps[0] /= 2.0
-    return amps, float(np.abs(x).max()), float(0.5 * np.ptp(x))
+    fld = orbit_field or OrbitField(as_model(model), choose_method(as_model(model), method))
+    w = float(speed) / fld.clock
+    y0 = np.asarray(y0, dtype=float)
+    if orbit_field is None:
+        if y0.shape != (2 * fld.basis.shape[0],):
+            raise ModelError(f"seed state must have {2 * fld.basis.shape[0]} entries (q, q' "
+                             f"in {', '.join(fld.model.coordinate_names)}), got shape "
+                             f"{y0.shape}")
+        y0, period = fld.from_model(y0), float(period) * fld.clock
+    size = float(np.max(np.abs(y0)))
+    k = fld.phase_index(y0, w) if phase_index is None else phase_index
+    ftol = tol if fld.method == "paper" else tol * size / (1.0 + max(size, period))
+    res = solve_orbit(fld.flow(size), y0, period, w, phase_index=k, tol=ftol)
+    status, message = res.status, res.message
+    if res.success and float(np.max(np.abs(res.y0))) < 1e-6 * size:
+        status = Status.FAILED
+        message = "the shooting converged onto the equilibrium (no orbit from this seed)"
+    return make_orbit(fld, w, res.y0, res.period, res.monodromy, status, message, seed,
+                      res.residual_norm, res.iterations)
 
 
-# -- one orbit ---------------------------------------------------------------------------
-def orbit_from_seed(model: PaperForm, omega: float, y0, period: float, *,
-                    tol: float = 1e-9, flow=None) -> PeriodicOrbit:
-    """Newton's method on the shooting equations from the guess ``(y0, period)``."""
-    omega = check_real("omega", omega, 0.0, low_open=True)
-    flow = _flow(model) if flow is None else flow
-    res = solve_orbit(flow, y0, period, omega, phase_index=_PHASE_INDEX, tol=tol)
-    return _make_orbit(model, omega, res.y0, res.period, res.monodromy, res.status,
-                       res.message, res.residual_norm)
+def make_orbit(fld: OrbitField, w, y0, period, monodromy, status, message, seed=None,
+               residual=0.0, iterations=0) -> PeriodicOrbit:
+    """The orbit of the converged field state ``y0`` at field speed ``w`` (field time)."""
+    trivial, others = floquet_split(monodromy, fld.fun(np.asarray(y0, float), w))
+    amps, hub, lag, harmonics = _measure(fld, y0, period, w)
+    error = math.nan
+    if seed is not None and hasattr(seed, "amplitudes"):
+        c = max(amps, key=lambda k: amps[k] if math.isfinite(amps[k]) else -1.0)
+        error = (seed.amplitudes[c] - amps[c]) / amps[c] if amps[c] > 0 else math.nan
+    t_model = float(period) / fld.clock
+    return PeriodicOrbit(
+        speed=float(w * fld.clock), period=t_model, frequency=2.0 * math.pi / t_model,
+        amplitudes=amps, hub_amplitudes=hub, lag_amplitudes=lag, harmonics=harmonics,
+        y0=fld.to_model(y0), multipliers=others, trivial_multiplier=trivial,
+        stable=bool(np.all(np.abs(others) < 1.0 + STABILITY_MARGIN)), status=status,
+        message=message, method=fld.method, seed=seed, approximation_error=float(error),
+        residual_norm=float(residual), iterations=int(iterations))
 
 
-def _make_orbit(model, omega, y0, period, monodromy, status, message, residual=0.0):
-    fun, _, _ = mbc_vector_field(model)
-    trivial, others = floquet_split(monodromy, fun(y0, omega))
-    harmonics, xmax, half = orbit_harmonics(model, omega, y0, period)
-    stable = bool(np.all(np.abs(others) < 1.0 + STABILITY_MARGIN))
-    return PeriodicOrbit(omega=float(omega), period=float(period),
-                         frequency=2 * np.pi / period, amplitude=float(harmonics[1]),
-                         max_abs_x=xmax, harmonics=harmonics, y0=np.asarray(y0, float),
-                         multipliers=others, trivial_multiplier=trivial, stable=stable,
-                         status=status, message=message,
-                         residual_norm=float(residual), half_peak_to_peak=half)
+def _shoot(fld, speed, cycle, tol) -> PeriodicOrbit:
+    y0, period, k = fld.seed(cycle)
+    w = speed / fld.clock
+    too_large = (fld.method == "paper" and float(np.max(np.abs(y0[:fld.size])))
+                 > MAX_SEED_AMPLITUDE)
+    if not too_large:
+        return orbit_from_seed(fld.model, speed, y0, period, tol=tol, seed=cycle, orbit_field=fld,
+                               phase_index=k)
+    nan = math.nan
+    g = fld.model
+    return PeriodicOrbit(
+        speed=float(speed), period=period / fld.clock, frequency=cycle.frequency,
+        amplitudes={c: nan for c in g.fuselage.names}, hub_amplitudes=(nan, nan),
+        lag_amplitudes=np.full(g.n_blades, nan), harmonics=np.full(_HARMONICS, nan),
+        y0=fld.to_model(y0), multipliers=np.zeros(0, complex), trivial_multiplier=complex(nan),
+        stable=False, status=Status.NOT_APPLICABLE, method=fld.method, seed=cycle,
+        message=(f"not shot: the seed's x~ = {np.max(np.abs(y0[:fld.size])):.3g} is beyond "
+                 f"{MAX_SEED_AMPLITUDE:g}, outside the small-motion model"))
 
 
-class ShootingSeed(NamedTuple):
-    """A shooting guess; unpacks as ``(y0, period)``: state (6,) and period (tau)."""
-
-    y0: np.ndarray
-    period: float
-
-
-def df_seed(cycle: PolynomialCycle) -> ShootingSeed:
-    """Shooting guess ``(y0, period)`` from a DF cycle: ``q = Re(mode e^{i a tau})`` at 0."""
-    mode = np.asarray(cycle.mode)
-    y0 = np.concatenate([mode.real, (1j * cycle.frequency * mode).real])
-    return ShootingSeed(y0, 2 * np.pi / cycle.frequency)
+def _same(a: PeriodicOrbit, b: PeriodicOrbit, rtol: float = 1e-5) -> bool:
+    if abs(a.period - b.period) > rtol * a.period:
+        return False
+    big = max(max(a.amplitudes.values()), 1e-300)
+    return all(abs(a.amplitudes[c] - b.amplitudes[c]) <= rtol * big for c in a.amplitudes)
 
 
-def periodic_orbit(model: PaperForm, omega: float, which: str | int = "all", *,
-                   tol: float = 1e-9):
-    """Exact periodic orbit(s) at ``omega``, each seeded from a DF limit cycle.
+def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "auto",
+                    tol: float = 1e-9, cycles=None) -> PeriodicOrbits:
+    """Exact periodic orbits of ``model`` at rotor speed(s) ``speed`` (module docstring).
 
     Parameters
     ----------
-    model : PaperForm
-    omega : float
-        Rotor speed omega~ (> 0).
-    which : "all", "upper", "lower" or int
-        Which DF cycle(s) to seed from: all (ascending amplitude), the largest,
-        the smallest, or the index into :func:`groundres.nonlinear.polynomial.polynomial_cycles`.
-
-    Returns
-    -------
-    PeriodicOrbit or list of PeriodicOrbit
-        A list for ``which="all"`` (empty when the DF predicts no cycle).
+    model : GroundModel
+        Identical blades (n >= 3), elements on fuselage coordinates (else ModelError).
+    speed : float or array_like
+        Rotor speed(s) in the model's unit; or ``rpm`` for an SI model.
+    seeds : iterable, optional
+        Limit cycles, or ``(y0, period)`` pairs (model multiblade states, model time; one
+        speed only); default every cycle of
+        :func:`~groundres.nonlinear.limit_cycles.limit_cycles` at each speed (or of
+        ``cycles``, a precomputed :class:`~groundres.nonlinear.limit_cycles.LimitCycles`).
+    method : {"auto", "paper", "multiblade"}
+        The coordinates shot in (module docstring); ``"auto"``: the paper's where it applies.
+    tol : float
+        Newton's residual tolerance.
     """
-    cycles = polynomial_cycles(model, omega).cycles
-    if which == "all":
-        return [_shoot(model, omega, c, tol) for c in cycles]
-    if not cycles:
-        raise ModelError(f"omega = {omega:g}: the describing function predicts no limit "
-                         f"cycle to seed from (which = {which!r})")
-    index = {"upper": -1, "lower": 0}.get(which, which)
-    if not isinstance(index, int) or not -len(cycles) <= index < len(cycles):
-        raise ModelError(f"which must be 'all', 'upper', 'lower' or an index in "
-                         f"[0, {len(cycles) - 1}], got {which!r}")
-    return _shoot(model, omega, cycles[index], tol)
+    g = check_form(model)
+    speeds = model_speeds(g, speed, rpm)
+    fld = OrbitField(g, choose_method(g, method))
+    messages = ()
+    if seeds is None:
+        if cycles is None:
+            from ..nonlinear.limit_cycles import limit_cycles
 
-
-#: DF cycles larger than this (x~) are not shot: far outside the small-motion model
-#: (x~ = gamma x, gamma ~ 10 1/m), and the stiff orbit would take the integrator minutes
-MAX_SEED_AMPLITUDE = 1e4
-
-
-def _shoot(model, omega, cycle, tol):
-    y0, period = df_seed(cycle)
-    if cycle.amplitude <= MAX_SEED_AMPLITUDE:
-        return orbit_from_seed(model, omega, y0, period, tol=tol)
-    return PeriodicOrbit(
-        omega=float(omega), period=float(period), frequency=2 * np.pi / period,
-        amplitude=math.nan, max_abs_x=math.nan, harmonics=np.full(6, math.nan),
-        y0=np.asarray(y0, float), multipliers=np.zeros(0, complex),
-        trivial_multiplier=complex(math.nan), stable=False, status=Status.NOT_APPLICABLE,
-        message=(f"not shot: the describing-function cycle X~ = {cycle.amplitude:.3g} is "
-                 f"beyond {MAX_SEED_AMPLITUDE:g}, outside the small-motion model"))
+            cycles = limit_cycles(g, speeds)
+        seeds, messages = [c for c in cycles.cycles if c.mode is not None], cycles.messages
+        pairs = [(c.speed, c) for c in seeds]
+    elif speeds.size != 1:
+        raise ModelError("seeds are for one speed; give one speed with them")
+    else:
+        pairs = [(float(speeds[0]), s) for s in seeds]
+    found, failed = [], []
+    for w in speeds:
+        here = []
+        for s_w, s in pairs:
+            if s_w != float(w):
+                continue
+            if isinstance(s, tuple):
+                orbit = orbit_from_seed(g, float(w), s[0], s[1], method=fld.method, tol=tol)
+            else:
+                orbit = _shoot(fld, float(w), s, tol)
+            if not orbit.success:
+                failed.append(orbit)
+            elif not any(_same(orbit, o) for o in here):
+                here.append(orbit)
+        found += sorted(here, key=lambda o: max(o.amplitudes.values()))
+    return PeriodicOrbits(model=g, speeds=speeds, orbits=tuple(found + failed),
+                          method=fld.method, messages=tuple(messages))

@@ -32,7 +32,7 @@ from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles
 from ..status import Status
 from ..validation import check_int, check_real
-from .forms import Form, form_for
+from .forms import Form, form_for, lags_known
 from .kernel import integrate
 from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
                      verdict)
@@ -451,6 +451,8 @@ def _result(g, w, form, kinematics, parsed, run, status, message, o, n_harmonics
         win = slice(*window)
         amps, hub, lag, freq, harmonics, mod = measures(
             g, t[win], s[win], j, status is Status.PERIODIC, periods, n_harmonics)
+        if not lags_known(g):
+            lag = np.full(n, nan)
         if status is Status.PERIODIC and not (kinematics == "linear" and g.is_autonomous) \
                 and mod > modulation_noise(o["rtol"]):
             status, harmonics = Status.QUASI_PERIODIC, np.zeros(0)

@@ -1,12 +1,12 @@
-"""``groundres orbit``: exact periodic orbits next to the describing function.
+"""``groundres orbit``: exact periodic orbits next to the limit cycles that seed them.
 
-Oracles: an independent long time simulation of Eqs. (21)-(23) (compiled
-DOP853 + FFT first harmonic, groundres.simulate) must land on the stable exact
-orbit the command reports (relative 1e-3); at omega~ = 3.1 the describing
-function predicts two cycles that the exact equations do not have (the
-simulation from the DF's stable shape decays, see tests/test_periodic.py), so
-the command must report the shooting failure instead of an orbit. Bad input:
-exit 2 and one line.
+Oracles: an independent long time simulation (compiled DOP853, groundres simulate's
+engine) must land on the stable exact orbit the command reports (relative 1e-3: first
+harmonic, frequency and half peak-to-peak); at omega~ = 3.1 the describing function
+predicts two cycles that the exact equations do not have (the simulation from the DF's
+stable shape decays, tests/timedomain/test_compare.py), so the command must report the
+shooting failures instead of orbits (exit 3: nothing converged). Bad input: exit 2 and one
+line.
 """
 
 import json
@@ -14,7 +14,8 @@ import json
 import pytest
 
 from groundres.cli import main
-from groundres import simulate
+from groundres.io.reader import example
+from groundres.timedomain.simulate import simulate
 
 
 def _orbit(capsys, *argv):
@@ -26,31 +27,29 @@ def _orbit(capsys, *argv):
 def test_stable_orbit_is_where_the_simulation_settles(capsys):
     status, out, _ = _orbit(capsys, "--omega", "1.5")
     assert status == 0
-    (row,) = json.loads(out)["cycles"]
-    exact = row["exact"]
-    assert exact["success"] and exact["stable"] and row["df"]["stable"] and row["labels_agree"]
-    assert exact["max_multiplier"] < 1
-    assert row["amplitude_error"] == pytest.approx(
-        (row["df"]["amplitude"] - exact["amplitude"]) / exact["amplitude"], rel=1e-12)
-    from groundres import get_example
-
-    sim = simulate(get_example("tongue1984").model, 1.5, tau=3000.0, init="lco:upper")
+    data = json.loads(out)
+    assert data["method"] == "paper"
+    (row,) = data["solutions"]
+    assert row["success"] and row["stable"] and row["seed"]["stable"]
+    assert row["max_multiplier"] < 1
+    assert row["approximation_error"] == pytest.approx(
+        (row["seed"]["amplitude"] - row["amplitude"]) / row["amplitude"], rel=1e-12)
+    sim = simulate(example("tongue1984"), 1.5, t_end=3000.0, init="lco:upper")
     assert sim.status.code == "periodic"
-    assert sim.harmonics[0] == pytest.approx(exact["amplitude"], rel=1e-3)
-    assert sim.frequency == pytest.approx(exact["frequency"], rel=1e-3)
+    assert sim.harmonics[0] == pytest.approx(row["harmonics"][0], rel=1e-3)
+    assert sim.frequency == pytest.approx(row["frequency"], rel=1e-3)
     # both measures, named for what they are, agree between the two commands' engines
-    assert sim.amplitude == pytest.approx(exact["half_peak_to_peak"], rel=1e-3)
-    assert exact["first_harmonic_amplitude"] == exact["amplitude"]
-    assert exact["half_peak_to_peak"] != pytest.approx(exact["amplitude"], rel=1e-3)
+    assert sim.amplitude == pytest.approx(row["amplitude"], rel=1e-3)
+    assert row["amplitude"] != pytest.approx(row["harmonics"][0], rel=1e-3)
 
 
 def test_cycles_the_exact_equations_lack_are_reported_as_failures(capsys):
     status, out, _ = _orbit(capsys, "--omega", "3.1")
-    assert status == 0
-    rows = json.loads(out)["cycles"]
+    assert status == 3
+    rows = json.loads(out)["solutions"]
     assert len(rows) == 2                                    # the DF's stable/unstable pair
-    assert all(not r["exact"]["success"] and r["exact"]["message"] for r in rows)
-    assert all(r["amplitude_error"] is None for r in rows)
+    assert all(not r["success"] and r["message"] for r in rows)
+    assert all(r["approximation_error"] is None for r in rows)
 
 
 def test_too_many_speeds_is_bad_input(capsys):

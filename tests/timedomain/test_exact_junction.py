@@ -30,16 +30,16 @@ import json
 import numpy as np
 import pytest
 
-from groundres import PaperForm, Status, get_example
 from groundres.cli import main
+from groundres.io.reader import example
+from groundres.model.ground import GroundModel
+from groundres.model.paper_form import PaperForm
 from groundres.numerics.shooting import variational_flow
 from groundres.numerics.singular import singular_point
-from groundres.timedomain import (
-    branches_joined,
-    exact_junction,
-    mbc_vector_field,
-    periodic_orbit,
-)
+from groundres.status import Status
+from groundres.timedomain.orbit_branches import branches_joined
+from groundres.timedomain.orbit_junction import exact_junction
+from groundres.timedomain.orbits import OrbitField, periodic_orbits
 
 DELTA = 2e-4          # 0.6 % of nb~; the continuation tells the two sides apart at 1e-4
 PAPER04 = PaperForm(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)
@@ -56,10 +56,14 @@ def test_generic_solver_finds_the_crossing_of_a_hyperbola():
     assert abs(abs(res.psi[0]) - 1) < 1e-12 and res.singular_values[-1] < 1e-9
 
 
+def _joined(paper, nb, lo, hi):
+    return branches_joined(GroundModel.from_paper(paper.with_(nb=nb)), lo, hi)
+
+
 @pytest.fixture(scope="module")
 def tongue():
-    model = get_example("tongue1984").model
-    return model, exact_junction(model)
+    model = example("tongue1984").paper
+    return model, exact_junction(example("tongue1984"))
 
 
 @pytest.fixture(scope="module")
@@ -70,23 +74,24 @@ def paper04():
 def test_continuation_joined_below_separate_above(tongue):
     model, jn = tongue
     assert jn.success and jn.status is Status.CONVERGED, jn.message
-    assert branches_joined(model.with_(nb=jn.nb - DELTA), 1.8, 3.0)
-    assert not branches_joined(model.with_(nb=jn.nb + DELTA), 1.8, 3.0)
+    assert _joined(model, jn.nb - DELTA, 1.8, 3.0)
+    assert not _joined(model, jn.nb + DELTA, 1.8, 3.0)
 
 
 def test_singular_jacobian_and_double_unit_multiplier(tongue):
     model, jn = tongue
     s = jn.singular_values
     assert s[-1] < 1e-9 * s[0] and s[-2] > 1e-2 * s[0]
-    fun, jac, dfdp = mbc_vector_field(model.with_(nb=jn.nb))
-    res = variational_flow(fun, jac, dfdp)(jn.y0, jn.period, jn.omega)
+    fld = OrbitField(GroundModel.from_paper(model.with_(nb=jn.nb)), "paper")
+    res = variational_flow(fld.fun, fld.jac, fld.dfdp)(jn.y0, jn.period, jn.omega)
     assert np.abs(res.y_end - jn.y0).max() < 1e-8 * np.abs(jn.y0).max()
     mu = np.linalg.eigvals(res.monodromy)
     assert np.sum(np.abs(mu - 1.0) < 1e-4) == 2
     assert jn.unit_multiplier_gap < 1e-4
     assert np.abs(jn.multipliers[1:]).max() < 0.9          # the others decay
     # a regular orbit of the joined branch (lower nb~, same speed) has one unit multiplier
-    regular = periodic_orbit(model.with_(nb=0.9 * jn.nb), jn.omega, "upper")
+    regular = max(periodic_orbits(GroundModel.from_paper(model.with_(nb=0.9 * jn.nb)),
+                                  jn.omega).orbits, key=lambda o: o.amplitude)
     assert regular.success and np.abs(regular.multipliers - 1.0).min() > 1e-2
 
 
@@ -105,8 +110,8 @@ def test_exact_junction_below_the_describing_function(case, request):
 def test_issue9_case_finishes_and_agrees_with_continuation(paper04):
     model, jn = paper04
     assert jn.success and jn.iterations < 15
-    assert branches_joined(model.with_(nb=jn.nb - DELTA), 1.8, 3.0)
-    assert not branches_joined(model.with_(nb=jn.nb + DELTA), 1.8, 3.0)
+    assert _joined(model, jn.nb - DELTA, 1.8, 3.0)
+    assert not _joined(model, jn.nb + DELTA, 1.8, 3.0)
 
 
 def test_cli_exact_json_matches_the_library(paper04, capsys):

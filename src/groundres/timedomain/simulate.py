@@ -37,7 +37,7 @@ from .kernel import integrate
 from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
                      verdict)
 
-__all__ = ["Simulation", "simulate", "initial_state", "OUTCOMES"]
+__all__ = ["Simulation", "simulate", "initial_state", "cycle_state", "OUTCOMES"]
 
 #: the steady-state classes of a simulation (its ``status``)
 OUTCOMES = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DECAYED, Status.DIVERGED,
@@ -235,11 +235,19 @@ def _lco_state(g, speed, spec: str) -> np.ndarray:
         raise ModelError(f"init {spec!r}: no limit cycle with a periodic mode at speed "
                          f"{speed:g}; start from NAME=VALUE instead")
     size = [max(c.amplitudes.values()) for c in found]
-    cyc = found[int(np.argmax(size) if parts[1] == "upper" else np.argmin(size))]
-    mode = scale * np.asarray(cyc.mode, dtype=complex)
-    mb = np.concatenate([mode.real, (1j * cyc.frequency * mode).real])
+    return cycle_state(g, found[int(np.argmax(size) if parts[1] == "upper" else
+                                    np.argmin(size))], scale)
+
+
+def cycle_state(model, cycle, scale: float = 1.0) -> np.ndarray:
+    """The individual-blade state at t = 0 of a limit cycle's mode ``Re(mode e^{i a t})``,
+    scaled (the cycle's speed: the blades' azimuth rate)."""
+    g = as_model(model)
+    mode = scale * np.asarray(cycle.mode, dtype=complex)
+    mb = np.concatenate([mode.real, (1j * cycle.frequency * mode).real])
     basis = np.eye(g.n_body + g.n_blades)
-    return Form("multiblade", g, np.zeros(0), basis=basis).blades(mb, [0.0], [speed])[0]
+    return Form("multiblade", g, np.zeros(0), basis=basis).blades(mb, [0.0],
+                                                                  [cycle.speed])[0]
 
 
 def _default_init(g: GroundModel) -> str:

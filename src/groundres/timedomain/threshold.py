@@ -1,127 +1,211 @@
-"""The basin threshold: how large a disturbance must be to reach the large limit cycle.
+"""The basin threshold: how large a disturbance must be to leave rest for a limit cycle.
 
-Where an unstable and a stable limit cycle coexist (Tongue 1984, Fig. 12, right
-branch), the unstable cycle separates the basin of the stable zero solution
-from that of the large stable cycle. The paper: "a progressively smaller
-perturbation to the system is required to drive the oscillation amplitude from
-zero, through the unstable locus and to the stable, high amplitude solution
-locus", because the unstable locus falls like ``X~ ~ 1/omega~``.
+Where the rest state is stable and a stable limit cycle coexists with it, an unstable cycle
+separates the two basins (Tongue 1984, Fig. 12, right branch: "a progressively smaller
+perturbation to the system is required to drive the oscillation amplitude from zero, through
+the unstable locus and to the stable, high amplitude solution locus"). :func:`basin_threshold`
+finds the size ``s*`` of the smallest start ``s * direction`` whose motion reaches a cycle,
+by bisection (:func:`groundres.numerics.intervals.bisect_outcome`), at each speed. The start's
+:class:`Outcome` is ``REST``, ``CYCLE`` (a stable cycle reached, or growth without bound:
+rest was left all the same), ``UNDECIDED`` or ``FAILED``.
 
-A start ``y(0) = s * shape`` is simulated with the exact Eqs. (21)-(23)
-(compiled integrator, :func:`groundres.numerics.integrate.solve_batch`); its outcome is
-``"decays"`` when the fuselage motion over the last periods is below
-``decay_fraction`` of the unstable DF amplitude, ``"grows"`` when it is above
-the geometric mean of the unstable and stable DF amplitudes, otherwise
-``"undecided"``. The critical scale is found by bisection
-(:func:`groundres.numerics.intervals.bisect_outcome`, on the scale itself), one batch
-over all speeds per bisection step. Two perturbation shapes:
+``direction``
+    ``"cycle"``: the lowest unstable limit cycle below a stable one
+    (:func:`coexisting_pair`, cycles of :func:`~groundres.nonlinear.limit_cycles.limit_cycles`):
+    its own state at t = 0, so that ``s* ~ 1`` and the critical amplitude is ``s*`` times
+    its amplitude; or a dict coordinate -> weight in the units of
+    :func:`~groundres.timedomain.simulate.initial_state` (fuselage coordinates in model
+    units, ``lag1..lagn`` in degrees, ``NAME_dot`` rates). :func:`cyclic_lag_direction`
+    starts the blades in the whirling pattern of the regressive lag mode that drives ground
+    resonance; a fuselage displacement mostly excites the well-damped fuselage mode.
 
-``"lco"``
-    the unstable DF cycle's own state ``(Re(mode), Re(i a mode))``: the
-    critical scale is close to 1, the critical amplitude is ``s* X~_u``;
-``"x0"``
-    the fuselage displaced by ``s`` with everything else at rest (the
-    ``--init x0=VALUE`` start of the CLI): the critical amplitude is ``s*``;
-``"eta0"``
-    the blade cyclic coordinate eta~ displaced by ``s``, everything else at rest.
+Two methods (``method``):
+
+``"batch"``
+    For a model of the paper's form: every start of a bisection step, over all speeds, is
+    one batch of the paper's Eqs. (21)-(23) (:func:`~groundres.timedomain.kernel.integrate_batch`,
+    ``t_end`` 1500 tau, extended 3 times while undecided: a start near the boundary lingers
+    by the unstable cycle for ``log(1 / distance) / log(mu)``); a start decays when the
+    fuselage motion over the last 30 tau is below half the unstable cycle's amplitude and
+    reaches the cycle above the geometric mean of the pair's amplitudes. Linear bisection of
+    the scale to ``rel_tol`` (default 1e-3); the threshold is the bracket's midpoint.
+``"simulate"``
+    Any model: one :func:`~groundres.timedomain.simulate.simulate` per start, its steady
+    state the outcome (:func:`start_outcome`); bisection of ``log s`` to ``rel_tol``
+    (default 0.02), the threshold the bracket's geometric mean.
+
+With no bracket given (``low``, ``high``) it is ``(0.5, 2)`` times the unstable cycle's size
+along the direction (its scale for ``"cycle"``), widened (the upper end doubled, the lower
+halved, up to 7 times) until its ends differ; a given bracket is used as it is (NOT_FOUND
+when its ends do not differ).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import enum
+import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..validation import check_real, check_speeds
 from ..errors import ModelError
-from ..nonlinear.polynomial import polynomial_cycles
-from ..model.paper_form import PaperForm
+from ..model.ground import GroundModel, as_model, model_speeds
+from ..model.units import rad_s_to_rpm
 from ..numerics.intervals import bisect_outcome
+from ..numerics.spectra import envelope
 from ..status import RowsOutcome, Status
-from .orbits import df_seed
-from .equations import mbc_params
-from .kernel import integrate_batch
+from ..validation import check_int, check_real
+from .forms import Form, paper_applies, paper_coordinates
+from .steady import dominant_coordinate
 
-__all__ = ["BasinThreshold", "ThresholdResult", "basin_threshold", "classify_starts", "coexisting_pair", "OUTCOMES"]
+__all__ = ["Outcome", "BasinThreshold", "ThresholdRow", "basin_threshold", "start_outcome",
+           "coexisting_pair", "cyclic_lag_direction", "motion_size"]
 
-OUTCOMES = ("decays", "grows", "undecided", "failed")
+
+class Outcome(enum.Enum):
+    """Where one start ended (module docstring)."""
+
+    REST = "rest"
+    CYCLE = "cycle"
+    UNDECIDED = "undecided"
+    FAILED = "failed"
+
+
+@dataclass(frozen=True)
+class ThresholdRow:
+    """The threshold at one speed.
+
+    ``lower``, ``upper``: the final bracket (the largest size that came to rest, the
+    smallest that reached a cycle; NaN where not found); ``threshold`` its midpoint
+    (geometric for ``"simulate"``; NaN unless ``success``); ``critical_amplitude`` the first
+    fuselage coordinate's amplitude in the critical start; ``unstable_amplitude``,
+    ``stable_amplitude`` the coexisting cycles' (NaN where not sought); ``starts`` every start
+    run (size, outcome, and for ``"simulate"`` status, amplitudes, lag amplitude);
+    ``cycle_amplitudes``, ``cycle_lag_amplitude`` the cycle the upper start reached
+    (``"simulate"``); ``status`` ``CONVERGED``, ``NOT_APPLICABLE`` (no unstable cycle below a
+    stable one, for a direction or a bracket that needs one), ``NOT_FOUND`` (the bracket's
+    ends do not differ), ``MAX_ITERATIONS`` or ``FAILED``.
+    """
+
+    speed: float
+    lower: float
+    upper: float
+    threshold: float
+    critical_amplitude: float
+    unstable_amplitude: float
+    stable_amplitude: float
+    starts: tuple = field(repr=False)
+    cycle_amplitudes: dict = field(repr=False)
+    cycle_lag_amplitude: float
+    status: Status
+    message: str
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    def to_dict(self, si: bool = False) -> dict:
+        out = {k: getattr(self, k) for k in ("speed", "lower", "upper", "threshold",
+                                             "critical_amplitude", "unstable_amplitude",
+                                             "stable_amplitude", "cycle_lag_amplitude")}
+        out = {k: (v if math.isfinite(v) else None) for k, v in out.items()}
+        out |= {"cycle_amplitudes": dict(self.cycle_amplitudes),
+                "starts": [dict(s) for s in self.starts], "status": self.status.code,
+                "success": self.success, "message": self.message}
+        if si:
+            out["rpm"] = float(rad_s_to_rpm(self.speed))
+        return out
 
 
 @dataclass(frozen=True)
 class BasinThreshold(RowsOutcome):
-    """The smallest perturbation reaching the large cycle, per speed (arrays (m,)).
+    """The basin threshold at each speed (one :class:`ThresholdRow` a speed)."""
 
-    Attributes
-    ----------
-    omega : ndarray
-        Rotor speeds omega~.
-    shape : str
-        ``"lco"`` or ``"x0"``.
-    critical_scale : ndarray
-        Bisected scale s* (NaN where it failed); the bracket half-width is
-        below ``rel_tol * s*``.
-    critical_amplitude : ndarray
-        Fuselage displacement of the critical start: ``s* X~_u`` for ``"lco"``,
-        ``s*`` for ``"x0"``.
-    unstable_amplitude, stable_amplitude : ndarray
-        DF amplitudes of the unstable and the large stable cycle.
-    statuses : tuple of Status
-        Per speed: ``SUCCESS``, ``NOT_APPLICABLE`` (no unstable cycle below a
-        stable one), ``FAILED`` (no bracket, or a start neither grew nor decayed) or
-        ``MAX_ITERATIONS`` (bracket still wider than ``rel_tol`` after ``max_iter`` steps).
-    messages : tuple of str
-        Per speed: ``"ok"`` or the reason.
-    status : Status
-        ``SUCCESS`` when every speed succeeded, else ``FAILED``.
-    success : bool
-        ``status.success``; per speed, :attr:`row_success`.
-    message : str
-        ``status.message``, or the failed speeds and their reasons.
-    """
+    model: GroundModel = field(repr=False)
+    speeds: np.ndarray
+    direction: object
+    method: str
+    rows: tuple
 
-    omega: np.ndarray
-    shape: str
-    critical_scale: np.ndarray
-    critical_amplitude: np.ndarray
-    unstable_amplitude: np.ndarray
-    stable_amplitude: np.ndarray
-    statuses: tuple
-    messages: tuple
+    @property
+    def statuses(self) -> tuple:
+        return tuple(r.status for r in self.rows)
+
+    @property
+    def messages(self) -> tuple:
+        return tuple(r.message for r in self.rows)
 
     def row_label(self, i: int) -> str:
-        return f"omega = {self.omega[i]:.6g}"
+        return f"speed {self.speeds[i]:.6g}"
+
+    def column(self, name: str) -> np.ndarray:
+        """One field of every row, as an array (``"threshold"``, ``"lower"``, ...)."""
+        return np.array([getattr(r, name) for r in self.rows], dtype=float)
+
+    @property
+    def threshold(self) -> np.ndarray:
+        return self.column("threshold")
+
+    @property
+    def critical_amplitude(self) -> np.ndarray:
+        return self.column("critical_amplitude")
 
     def to_dict(self) -> dict:
-        return {"omega": self.omega.tolist(), "shape": self.shape,
-                "critical_scale": self.critical_scale.tolist(),
-                "critical_amplitude": self.critical_amplitude.tolist(),
-                "unstable_amplitude": self.unstable_amplitude.tolist(),
-                "stable_amplitude": self.stable_amplitude.tolist(),
-                "success": self.row_success.tolist(), "message": list(self.messages),
-                "status": self.status.code, "statuses": [s.code for s in self.statuses]}
+        si = self.model.units == "SI"
+        return {"model": self.model.name, "method": self.method,
+                "direction": self.direction, "speeds": self.speeds.tolist(),
+                "rows": [r.to_dict(si) for r in self.rows], "status": self.status.code,
+                "success": self.success, "message": self.message}
 
 
-#: The former name of :class:`BasinThreshold`.
-ThresholdResult = BasinThreshold
+# -- outcomes of one start -------------------------------------------------------------------
+def start_outcome(sim, reference: float | None = None) -> Outcome:
+    """The outcome of one simulation.
 
-_UNIT_SHAPES = {"x0": np.array([1.0, 0, 0, 0, 0, 0]), "eta0": np.array([0, 1.0, 0, 0, 0, 0])}
-
-
-def coexisting_pair(model, omega):
-    """(lowest unstable cycle, nearest stable cycle above it) at ``omega``, or None.
-
-    The nearest, not the largest: the lowest unstable cycle bounds the basin of rest,
-    and a start just beyond it ends on the next stable cycle up; a larger stable cycle
-    lies behind a further unstable one. The bisection classifies a start against this
-    pair (it "grows" above the geometric mean of their amplitudes), so the pair must be
-    adjacent: with the largest, a start that settled on a nearer stable cycle below
-    that mean would stay "undecided" and the speed fail. On the paper's model
-    (tongue1984, 300 speeds over omega~ = 0.5 to 8) at most one stable cycle lies above
-    the lowest unstable one, so both rules pick the same cycle and no number changes;
-    the report's rule for a GroundModel (``report.nonlinear_general._bistable``) is the
-    same.
+    ``REST`` decayed, ``CYCLE`` periodic, quasi-periodic or diverged, ``UNDECIDED`` when the
+    integration failed or the motion did not settle and its course is not clear. A motion
+    still going at the time cap is called by where it is heading: ``REST`` when the envelope
+    of its second half decays significantly (rate below -4 standard errors) and its size
+    (:func:`motion_size`) is below half ``reference`` (the large start's cycle), ``CYCLE``
+    when the envelope grows significantly or its size has reached half the cycle's. Near a
+    band edge the rest state is barely stable and a small start decays at 1 %/s: it would
+    not reach the rest floor in any sensible time (hammond1974_failed at 308.3 rpm).
     """
-    cycles = polynomial_cycles(model, omega).cycles
+    if sim.status is Status.DECAYED:
+        return Outcome.REST
+    if sim.status in (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DIVERGED):
+        return Outcome.CYCLE
+    if sim.status is not Status.NOT_SETTLED:
+        return Outcome.UNDECIDED
+    near = reference is not None and motion_size(sim) >= 0.5 * reference
+    half = sim.t >= 0.5 * sim.t[-1]
+    j = dominant_coordinate(sim.t, sim.states, sim.model.n_body)
+    env = envelope(sim.t[half], sim.states[half, j])
+    if env.success and env.rate < -4.0 * env.rate_error and not near:
+        return Outcome.REST
+    if near or (env.success and env.rate > 4.0 * env.rate_error):
+        return Outcome.CYCLE
+    return Outcome.UNDECIDED
+
+
+def motion_size(sim) -> float:
+    """The largest blade lag amplitude of a simulation (its largest fuselage amplitude for a
+    model without blades), over its final window."""
+    if sim.lag_amplitudes.size and np.all(np.isfinite(sim.lag_amplitudes)):
+        return sim.lag_amplitude
+    return max(sim.amplitudes.values(), default=0.0)
+
+
+def coexisting_pair(cycles):
+    """(lowest unstable cycle, nearest stable cycle above it) among ``cycles`` (one speed,
+    ascending amplitude), or None.
+
+    The nearest, not the largest: the lowest unstable cycle bounds the basin of rest, and a
+    start just beyond it ends on the next stable cycle up; a larger stable cycle lies behind
+    a further unstable one (on tongue1984, 300 speeds over omega~ = 0.5 to 8, at most one
+    stable cycle lies above the lowest unstable one).
+    """
+    cycles = sorted(cycles, key=lambda c: max(c.amplitudes.values()))
     for i, c in enumerate(cycles):
         if not c.stable:
             above = [d for d in cycles[i + 1:] if d.stable]
@@ -130,129 +214,262 @@ def coexisting_pair(model, omega):
     return None
 
 
-def _shape_vector(pair, shape):
-    if shape == "lco":
-        return df_seed(pair[0])[0], pair[0].amplitude
-    if shape in _UNIT_SHAPES:
-        return _UNIT_SHAPES[shape], 1.0
-    raise ModelError(f"shape must be one of {['lco', *_UNIT_SHAPES]}, got {shape!r}")
+def cyclic_lag_direction(n_blades: int) -> dict:
+    """``{"lag1": 1, "lag2": cos(2 pi / n), ...}``: the blades displaced in a cyclic
+    (whirling) pattern, unit peak angle (degrees in the start)."""
+    n = check_int("n_blades", n_blades, 2)
+    return {f"lag{k + 1}": round(math.cos(2.0 * math.pi * k / n), 15) for k in range(n)}
 
 
-def classify_starts(model: PaperForm, omegas, starts, x_unstable, x_stable, *,
-                    tau: float = 1500.0, decay_fraction: float = 0.5,
-                    extensions: int = 3):
-    """Outcome of each start (``starts`` shape (m, 6), one speed per row).
+# -- the two methods ---------------------------------------------------------------------------
+class _Simulations:
+    """One simulate per start; outcomes by :func:`start_outcome`."""
 
-    A start near the basin boundary lingers by the unstable cycle for a time
-    that grows like ``log(1 / distance) / log(mu)``, long where the unstable
-    multiplier ``mu`` is near 1 (next to a fold). Undecided runs are therefore
-    continued from where they stopped, by ``tau`` each time, up to
-    ``extensions`` times.
+    def __init__(self, g, speeds, units, options):
+        self.g, self.speeds, self.units, self.options = g, speeds, units, options
+        self.reference = [None] * speeds.size
+        self.starts = [[] for _ in speeds]
+        self.sims = [{} for _ in speeds]
 
-    Returns
-    -------
-    list of str
-        One of ``OUTCOMES`` per row.
-    """
-    omegas = np.atleast_1d(np.asarray(omegas, dtype=float))
-    params = np.array([mbc_params(model, w) for w in omegas])
-    xu, xs = np.asarray(x_unstable, dtype=float), np.asarray(x_stable, dtype=float)
-    out = np.array(["undecided"] * omegas.size, dtype=object)
-    state = np.array(starts, dtype=float)
-    rows = np.arange(omegas.size)
-    for _ in range(extensions + 1):
-        # the last 30 time units: several periods of any cycle here (a~ > 0.6)
-        res = integrate_batch(params[rows], state[rows], (0.0, tau), rtol=1e-9,
-                          atol=1e-12, t_eval=np.linspace(tau - 30.0, tau, 601))
-        level = np.abs(res.y[:, :, 0]).max(axis=1)
-        out[rows] = np.where(~res.row_success, "failed", np.where(
-            level < decay_fraction * xu[rows], "decays",
-            np.where(level > np.sqrt(xu[rows] * xs[rows]), "grows", "undecided")))
-        state[rows] = res.y_final
-        rows = rows[out[rows] == "undecided"]
-        if rows.size == 0:
-            break
-    return [str(o) for o in out]
+    def run(self, sizes, rows):
+        from .simulate import simulate
+
+        out = []
+        for s, i in zip(sizes, rows):
+            sim = simulate(self.g, float(self.speeds[i]), init=float(s) * self.units[i],
+                           **self.options)
+            o = start_outcome(sim, self.reference[i])
+            self.starts[i].append({"size": float(s), "outcome": o.value,
+                                   "status": sim.status.code, "amplitudes": dict(sim.amplitudes),
+                                   "lag_amplitude": sim.lag_amplitude})
+            self.sims[i][float(s)] = sim
+            if self.reference[i] is None and o is Outcome.CYCLE:
+                self.reference[i] = motion_size(sim)   # the large start's cycle, run first
+            out.append(o)
+        return out
+
+    def reached(self, i, size):
+        sim = self.sims[i].get(float(size))
+        return ({}, math.nan) if sim is None else (dict(sim.amplitudes), sim.lag_amplitude)
 
 
-def _expand(run, end, rows, want, factor, times=7):
-    """Multiply ``end[rows]`` by ``factor`` until each start has outcome ``want``."""
-    for _ in range(times):
-        if not rows:
-            break
-        rows = [i for i, o in zip(rows, run(end[rows], rows)) if o != want]
-        end[rows] *= factor
-    return rows
+class _Batch:
+    """The paper's Eqs. (21)-(23), every start of a step in one batch (module docstring)."""
+
+    def __init__(self, g, speeds, units, pairs, t_end, decay_fraction=0.5, extensions=3):
+        from .equations import mbc_params
+
+        p0 = g.reference_frequency
+        self.form = [Form("paper", g, mbc_params(g.paper, w / p0), clock=p0,
+                          basis=paper_coordinates(g)) for w in speeds]
+        self.units = [f.start(u, w) for f, u, w in zip(self.form, units, speeds)]
+        if any(u is None for u in self.units):
+            raise ModelError("method 'batch' runs the paper's Eqs. (21)-(23): the direction "
+                             "must not move the collective or differential lag; use "
+                             "method 'simulate'")
+        x_scale = 1.0 / paper_coordinates(g)[0, 0]                # x~ per model unit
+        self.xu = np.array([p[0].amplitude * x_scale if p else np.nan for p in pairs])
+        self.xs = np.array([p[1].amplitude * x_scale if p else np.nan for p in pairs])
+        self.tau = 1500.0 if t_end is None else float(t_end) * p0
+        self.decay, self.extensions = decay_fraction, extensions
+        self.starts = [[] for _ in speeds]
+
+    def run(self, sizes, rows):
+        from .kernel import integrate_batch
+
+        rows = np.asarray(rows, dtype=int)
+        params = np.array([self.form[i].params for i in rows])
+        state = np.array([s * self.units[i] for s, i in zip(sizes, rows)])
+        out = np.array([Outcome.UNDECIDED] * rows.size, dtype=object)
+        open_ = np.arange(rows.size)
+        tau = self.tau
+        for _ in range(self.extensions + 1):
+            # the last 30 tau: several periods of any cycle here (a~ > 0.6)
+            res = integrate_batch(params[open_], state[open_], (0.0, tau), rtol=1e-9,
+                                  atol=1e-12, t_eval=np.linspace(tau - 30.0, tau, 601))
+            level = np.abs(res.y[:, :, 0]).max(axis=1)
+            xu, xs = self.xu[rows[open_]], self.xs[rows[open_]]
+            out[open_] = np.where(~res.row_success, Outcome.FAILED, np.where(
+                level < self.decay * xu, Outcome.REST,
+                np.where(level > np.sqrt(xu * xs), Outcome.CYCLE, Outcome.UNDECIDED)))
+            state[open_] = res.y_final
+            open_ = open_[out[open_] == Outcome.UNDECIDED]
+            if open_.size == 0:
+                break
+        for s, i, o in zip(sizes, rows, out):
+            self.starts[i].append({"size": float(s), "outcome": o.value})
+        return list(out)
+
+    def reached(self, i, size):
+        return {}, math.nan
 
 
-def _bisect(run, lo, hi, idx, rel_tol, max_iter, statuses, msg):
-    """Critical scales (NaN where not found) of the rows ``idx``, one batch of runs over
-    the rows still open per step; ``statuses``, ``msg`` updated in place."""
-    bis = bisect_outcome(lambda x, rows: run(x, idx[rows]), lo[idx], hi[idx], rtol=rel_tol,
-                         max_iter=max_iter, outcomes=("decays", "grows"))
-    crit = np.full(lo.size, np.nan)
-    for i, st, lower, upper, x, o in zip(idx, bis.statuses, bis.lower, bis.upper,
-                                         bis.stopped_at, bis.stopped_on):
-        if st is Status.CONVERGED:
-            crit[i] = 0.5 * (lower + upper)
-        elif st is Status.FAILED:
-            statuses[i], msg[i] = st, f"start at scale {x:.6g} {o}"
-        else:
-            statuses[i], msg[i] = st, (f"bracket [{lower:.6g}, {upper:.6g}] after "
-                                       f"{max_iter} bisection steps")
-    return crit
-
-
-def basin_threshold(model: PaperForm, omegas, *, shape: str = "lco",
-                    bracket=(0.5, 2.0), rel_tol: float = 1e-3, tau: float = 1500.0,
-                    max_iter: int = 40) -> BasinThreshold:
-    """Bisect the scale of ``shape`` between decay and growth at each speed.
+# -- the threshold ---------------------------------------------------------------------------
+def basin_threshold(model, speed=None, *, rpm=None, direction="cycle", low=None, high=None,
+                    rel_tol: float | None = None, max_iter: int = 40, method: str = "auto",
+                    t_end: float | None = None, **simulate_options) -> BasinThreshold:
+    """The smallest start ``s * direction`` whose motion reaches a limit cycle, per speed.
 
     Parameters
     ----------
-    model : PaperForm
-    omegas : array_like
-        Speeds where the DF predicts an unstable cycle below a stable one;
-        others are recorded as failed.
-    shape : "lco", "x0" or "eta0"
-        Perturbation shape (module docstring).
-    bracket : (float, float)
-        Initial scales, expected to decay and grow; for ``"x0"`` they multiply
-        the unstable DF amplitude. The upper end is doubled (the lower end
-        halved), up to 7 times, until the start grows (decays).
-    rel_tol : float
-        Relative width at which bisection stops.
-    tau : float
-        Simulated time per start (nondimensional).
+    model : GroundModel
+    speed : float or array_like
+        Rotor speed(s) in the model's unit; or ``rpm`` for an SI model.
+    direction : "cycle" or dict
+        The start's shape (module docstring).
+    low, high : float, optional
+        Sizes bracketing the threshold (default: from the unstable cycle, widened).
+    rel_tol : float, optional
+        Relative bracket width to stop at (default 1e-3 ``"batch"``, 0.02 ``"simulate"``).
+    max_iter : int
+        Bisection steps at most.
+    method : {"auto", "batch", "simulate"}
+        ``"auto"``: ``"batch"`` for a model of the paper's form, else ``"simulate"``.
+    t_end : float, optional
+        Simulated time per start (model unit; ``"batch"`` default 1500 tau).
+    **simulate_options
+        Passed to :func:`~groundres.timedomain.simulate.simulate` (``"simulate"``).
     """
-    omegas = check_speeds("omegas", omegas)
-    rel_tol = check_real("rel_tol", rel_tol, 0.0, 0.5, low_open=True)
-    if shape not in ("lco", *_UNIT_SHAPES):
-        raise ModelError(f"shape must be one of {['lco', *_UNIT_SHAPES]}, got {shape!r}")
-    pairs = [coexisting_pair(model, w) for w in omegas]
-    ok = np.array([p is not None for p in pairs])
-    xu = np.array([p[0].amplitude if p else np.nan for p in pairs])
-    xs = np.array([p[1].amplitude if p else np.nan for p in pairs])
-    vec = [(_shape_vector(p, shape) if p else (np.zeros(6), np.nan)) for p in pairs]
-    unit = np.array([1.0 if shape == "lco" else u for u in xu])
-    lo, hi = float(bracket[0]) * unit, float(bracket[1]) * unit
-    msg = ["ok" if p else "no unstable cycle below a stable one at this speed" for p in pairs]
-    idx = np.nonzero(ok)[0]
+    from .simulate import cycle_state, initial_state
 
-    def run(scales, rows):
-        starts = np.array([scales[k] * vec[i][0] for k, i in enumerate(rows)])
-        return classify_starts(model, omegas[rows], starts, xu[rows], xs[rows], tau=tau)
+    g = as_model(model)
+    speeds = model_speeds(g, speed, rpm)
+    method = _method(g, method)
+    max_iter = check_int("max_iter", max_iter, 1, 200)
+    rel_tol = check_real("rel_tol", (1e-3 if method == "batch" else 0.02) if rel_tol is None
+                         else rel_tol, 0.0, 1.0, low_open=True)
+    direction = _check_direction(direction)
+    given = low is not None and high is not None
+    if given:
+        low = check_real("low", low, 0.0, low_open=True)
+        high = check_real("high", high, low, low_open=True)
+    pairs = [None] * speeds.size
+    if direction == "cycle" or not given or method == "batch":
+        from ..nonlinear.limit_cycles import limit_cycles
 
-    for end, want, factor in ((hi, "grows", 2.0), (lo, "decays", 0.5)):
-        bad = _expand(run, end, list(idx), want, factor)
-        for i in bad:
-            ok[i], msg[i] = False, f"no start {want} within a factor 2^7 of the bracket"
-        idx = np.nonzero(ok)[0]
-    statuses = [Status.SUCCESS if good else Status.NOT_APPLICABLE if p is None
-                else Status.FAILED for good, p in zip(ok, pairs)]
-    crit = _bisect(run, lo, hi, idx, rel_tol, max_iter, statuses, msg)
-    amp = crit * (xu if shape == "lco" else 1.0)
-    statuses = tuple(statuses)
-    return BasinThreshold(omega=omegas, shape=shape, critical_scale=crit,
-                           critical_amplitude=amp, unstable_amplitude=xu,
-                           stable_amplitude=xs, statuses=statuses, messages=tuple(msg))
+        found = limit_cycles(g, speeds)
+        pairs = [coexisting_pair(found.at(i).cycles) for i in range(speeds.size)]
+    units, unit_size, status, msg = [], [], [None] * speeds.size, [""] * speeds.size
+    for i, (w, pair) in enumerate(zip(speeds, pairs)):
+        if pair is None and (direction == "cycle" or not given or method == "batch"):
+            status[i] = Status.NOT_APPLICABLE
+            msg[i] = "no unstable cycle below a stable one at this speed"
+            units.append(np.zeros(2 * (g.n_body + g.n_blades)))
+            unit_size.append(math.nan)
+            continue
+        if direction == "cycle":
+            units.append(cycle_state(g, pair[0]))
+            unit_size.append(1.0)
+        else:
+            units.append(initial_state(g, float(w), direction)[0])
+            unit_size.append(math.nan if pair is None else _size_along(pair[0], direction))
+    if method == "batch":
+        runner = _Batch(g, speeds, units, pairs, t_end)
+    else:
+        options = dict(simulate_options) | ({} if t_end is None else {"t_end": t_end})
+        runner = _Simulations(g, speeds, units, options)
+    lo = np.array([low if given else 0.5 * u for u in unit_size], dtype=float)
+    hi = np.array([high if given else 2.0 * u for u in unit_size], dtype=float)
+    rows = [i for i in range(speeds.size) if status[i] is None]
+    for end, want, factor in ((hi, Outcome.CYCLE, 2.0), (lo, Outcome.REST, 0.5)):
+        bad = _expand(runner.run, end, rows, want, factor, 1 if given else 7)
+        for i, o in bad:
+            status[i], msg[i] = _bad_end(want, o, end[i], given)
+        rows = [i for i in rows if status[i] is None]
+    log = method == "simulate"
+    if rows:
+        idx = np.array(rows)
+        bis = bisect_outcome(lambda x, r: runner.run(x, idx[r]), lo[idx], hi[idx],
+                             rtol=rel_tol, max_iter=max_iter,
+                             outcomes=(Outcome.REST, Outcome.CYCLE), log=log)
+        for k, i in enumerate(idx):
+            lo[i], hi[i], status[i] = bis.lower[k], bis.upper[k], bis.statuses[k]
+            msg[i] = _bisection_message(bis, k, max_iter)
+    out = []
+    for i, w in enumerate(speeds):
+        ok = status[i] is Status.CONVERGED
+        mid = (math.sqrt(lo[i] * hi[i]) if log else 0.5 * (lo[i] + hi[i])) if ok else math.nan
+        first = g.fuselage.names[0]
+        along = (pairs[i][0].amplitude if direction == "cycle" and pairs[i] else
+                 direction.get(first, math.nan) if isinstance(direction, dict) else math.nan)
+        cyc, lag = runner.reached(i, hi[i]) if ok else ({}, math.nan)
+        out.append(ThresholdRow(
+            speed=float(w), lower=float(lo[i]) if ok else math.nan,
+            upper=float(hi[i]) if ok else math.nan, threshold=float(mid),
+            critical_amplitude=float(mid * along),
+            unstable_amplitude=pairs[i][0].amplitude if pairs[i] else math.nan,
+            stable_amplitude=pairs[i][1].amplitude if pairs[i] else math.nan,
+            starts=tuple(runner.starts[i]), cycle_amplitudes=cyc, cycle_lag_amplitude=lag,
+            status=status[i], message=msg[i]))
+    return BasinThreshold(model=g, speeds=speeds, direction=direction, method=method,
+                          rows=tuple(out))
+
+
+def _method(g, method):
+    if method == "auto":
+        return "batch" if paper_applies(g) else "simulate"
+    if method not in ("batch", "simulate"):
+        raise ModelError(f"method must be 'auto', 'batch' or 'simulate', got {method!r}")
+    if method == "batch" and not paper_applies(g):
+        raise ModelError("method 'batch' needs the paper's form (Eqs. 21-23); use 'simulate'")
+    return method
+
+
+def _check_direction(direction):
+    if direction == "cycle":
+        return direction
+    if not isinstance(direction, dict) or not direction:
+        raise ModelError(f"direction must be 'cycle' or a non-empty dict coordinate -> weight, "
+                         f"got {direction!r}")
+    out = {str(k): check_real(f"direction {k}", v, -1e3, 1e3) for k, v in direction.items()}
+    if not any(v != 0.0 for v in out.values()):
+        raise ModelError("direction must have a nonzero weight")
+    return out
+
+
+def _size_along(cycle, direction: dict) -> float:
+    """The unstable cycle's size in the direction's units: its amplitude in the direction's
+    first coordinate (degrees for a lag angle) per unit weight."""
+    name, weight = next((k, v) for k, v in direction.items() if v != 0.0)
+    base = name[:-4] if name.endswith("_dot") else name
+    size = cycle.amplitudes.get(base)
+    if size is None:
+        size = math.degrees(cycle.lag_amplitude)
+    return abs(size / weight) if math.isfinite(size) and size > 0 else math.nan
+
+
+def _expand(run, end, rows, want, factor, times):
+    """Run ``end[rows]``, multiplying by ``factor`` (``times`` runs at most) until each
+    start has outcome ``want``; the rows that never did, with their last outcome."""
+    last = {}
+    for k in range(times):
+        if not rows:
+            break
+        outs = run(end[rows], rows)
+        last = dict(zip(rows, outs))
+        rows = [i for i, o in zip(rows, outs) if o is not want]
+        if k + 1 < times:
+            end[rows] *= factor
+    return [(i, last[i]) for i in rows]
+
+
+def _bad_end(want, got, size, given):
+    if got in (Outcome.UNDECIDED, Outcome.FAILED):
+        return Status.FAILED, f"the start of size {size:.6g} did not settle ({got.value})"
+    if not given:
+        return Status.FAILED, f"no start reaches {want.value} within a factor 2^7 of the bracket"
+    if want is Outcome.CYCLE:
+        return Status.NOT_FOUND, (f"even the largest start ({size:.6g}) comes to rest: no "
+                                  f"threshold below it")
+    return Status.NOT_FOUND, (f"already the smallest start ({size:.6g}) reaches a cycle: no "
+                              f"threshold above it")
+
+
+def _bisection_message(bis, k, max_iter) -> str:
+    st, lower, upper = bis.statuses[k], bis.lower[k], bis.upper[k]
+    if st is Status.CONVERGED:
+        return f"threshold bracketed to {100 * (upper / lower - 1):.2g} %"
+    if st is Status.FAILED:
+        return f"the start of size {bis.stopped_at[k]:.6g} {bis.stopped_on[k].value}; " \
+               f"bracket [{lower:.6g}, {upper:.6g}]"
+    return f"bracket [{lower:.6g}, {upper:.6g}] after {max_iter} bisection steps"

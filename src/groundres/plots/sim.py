@@ -57,20 +57,20 @@ def harmonic_content_plot(contents, ax=None, *, log=True):
     """
     ax = _axes(ax)
     contents = [contents] if not isinstance(contents, (list, tuple)) else list(contents)
-    styles = {"blades2": ("-", "k", "simulation, blade nonlinearities (A2)"),
-              "blades": ("-", "tab:red", "simulation, full equations (A1)"),
-              "mbc": (":", "tab:blue", "simulation, Eqs. (21)-(23)")}
+    styles = {"second_order": ("-", "k", "simulation, blade nonlinearities (A2)"),
+              "exact": ("-", "tab:red", "simulation, full equations (A1)"),
+              "linear": (":", "tab:blue", "simulation, Eqs. (21)-(23)")}
     for h in contents:
-        ls, color, label = styles[h.equations]
+        ls, color, label = styles[h.kinematics]
         ax.plot(h.frequency, h.amplitude, ls, color=color, lw=1.2, label=label)
     first = contents[0]
-    ax.vlines(first.df_frequency, 1e-12 if log else 0.0, first.df_amplitude, color="k",
+    ax.vlines(first.cycle_frequency, 1e-12 if log else 0.0, first.cycle_amplitude, color="k",
               lw=3.0, alpha=0.45, label="limit cycle analysis (describing function)")
-    ax.plot([first.df_frequency], [first.df_amplitude], "o", color="k", ms=5, alpha=0.6)
+    ax.plot([first.cycle_frequency], [first.cycle_amplitude], "o", color="k", ms=5, alpha=0.6)
     if log:
         ax.set_yscale("log")
-        ax.set_ylim(first.df_amplitude * 1e-6, first.df_amplitude * 3)
-    ax.set_xlim(0, 4 * first.df_frequency)
+        ax.set_ylim(first.cycle_amplitude * 1e-6, first.cycle_amplitude * 3)
+    ax.set_xlim(0, 4 * first.cycle_frequency)
     ax.set_xlabel(r"frequency $\tilde a$")
     ax.set_ylabel(r"amplitude of $\tilde x$")
     ax.legend(fontsize=8)
@@ -79,34 +79,36 @@ def harmonic_content_plot(contents, ax=None, *, log=True):
 
 
 def periodic_branch_plot(branch, ax=None, *, color="k", df=True):
-    """Exact-orbit amplitude vs omega~ (solid Floquet-stable, dashed unstable), with DF dots."""
+    """First-harmonic amplitude of an :class:`~groundres.timedomain.orbit_branches.OrbitBranch`
+    against speed (solid Floquet-stable, dashed unstable), with the limit cycles' dots."""
     ax = _axes(ax)
     st = branch.stable
     cuts = np.nonzero(np.diff(st.astype(int)))[0] + 1
     edges = np.concatenate([[0], cuts, [st.size]])
     for i0, i1 in zip(edges[:-1], edges[1:]):
         j1 = min(i1 + 1, st.size)
-        ax.plot(branch.omega[i0:j1], branch.amplitude[i0:j1], "-" if st[i0] else "--",
+        ax.plot(branch.speed[i0:j1], branch.harmonic[i0:j1], "-" if st[i0] else "--",
                 color=color, lw=1.6)
     if df:
-        good = branch.df_found
-        ax.plot(branch.omega[good], branch.df_amplitude[good], ".", color="tab:orange",
-                ms=3, label="describing function")
-    for f in branch.fold_omegas:
+        good = branch.approx_found
+        ax.plot(branch.speed[good], branch.approx_amplitude[good], ".", color="tab:orange",
+                ms=3, label="limit cycles (approximation)")
+    for f in branch.folds:
         ax.axvline(f, color=color, lw=0.6, alpha=0.5)
-    ax.set_xlabel(r"nondimensional rotor speed $\tilde\omega$")
+    ax.set_xlabel(r"rotor speed ($\tilde\omega$ or rad/s)")
     ax.set_ylabel(r"first-harmonic amplitude $\tilde X$")
     ax.grid(alpha=0.3)
     return ax
 
 
 def threshold_plot(result, ax=None, *, label=None):
-    """Critical perturbation amplitude vs omega~ of a threshold result."""
+    """Critical perturbation amplitude against speed of a
+    :class:`~groundres.timedomain.threshold.BasinThreshold`."""
     ax = _axes(ax)
-    ok = result.success
-    ax.plot(result.omega[ok], result.critical_amplitude[ok], "o-", ms=4,
-            label=label or f"shape {result.shape!r}")
-    ax.set_xlabel(r"nondimensional rotor speed $\tilde\omega$")
+    ok = result.row_success
+    ax.plot(result.speeds[ok], result.critical_amplitude[ok], "o-", ms=4,
+            label=label or f"direction {result.direction!r}")
+    ax.set_xlabel(r"rotor speed ($\tilde\omega$ or rad/s)")
     ax.set_ylabel("smallest perturbation reaching the large cycle")
     ax.grid(alpha=0.3)
     return ax
@@ -122,19 +124,21 @@ def _fig6():
 
 
 def _figA1():
+    from ..model.ground import GroundModel
     from ..paper.parameters import TONGUE1984
     from ..timedomain.harmonics import harmonic_content
 
-    model = TONGUE1984.with_(kappa=FIGA1_CASE["kappa"])
+    paper = TONGUE1984.with_(kappa=FIGA1_CASE["kappa"])
+    model = GroundModel.from_paper(paper)
     w = FIGA1_CASE["omega"]
-    runs = [harmonic_content(model, w, equations=eq) for eq in ("blades2", "mbc")]
+    runs = [harmonic_content(model, w, kinematics=k) for k in ("second_order", "linear")]
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 7.2), sharex=True)
     harmonic_content_plot(runs, top, log=False)
     harmonic_content_plot(runs, bottom, log=True)
     top.set_xlabel("")
     fig.suptitle(f"Fig. A1  Harmonic content of steady-state motion, tongue1984, "
-                 f"$\\tilde n_b$ = {model.nb:g}, $\\tilde\\omega$ = {w:g}, "
-                 f"$\\kappa$ = {model.kappa:g}", fontsize=10)
+                 f"$\\tilde n_b$ = {paper.nb:g}, $\\tilde\\omega$ = {w:g}, "
+                 f"$\\kappa$ = {paper.kappa:g}", fontsize=10)
     return fig
 
 

@@ -8,9 +8,9 @@
     noncircularity of the nonlinear one is the higher harmonics the damper
     generates.
 ``harmonic_content``
-    The amplitude spectrum of the settled fuselage motion x~ of the
-    individual-blade equations (A2) (or A1, or the multiblade Eqs. 21-23)
-    against the describing-function cycle's single line at (a~, X~) (Fig. A1).
+    The amplitude spectrum of the settled fuselage motion of the individual-blade
+    equations (A2) (or A1, or the multiblade Eqs. 21-23) against the limit cycle's single
+    line at (a~, X~) (Fig. A1).
     The spectrum uses a Hann window over an integer number of periods and is
     scaled so that a sinusoid of amplitude A shows a peak of height A.
 """
@@ -21,15 +21,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..validation import check_int, check_real
-from .states import blade_state
-from ..numerics.spectra import spectrum
 from ..errors import ModelError
-from ..nonlinear.polynomial import polynomial_cycles
-from ..model.paper_form import PaperForm
+from ..model.ground import as_model
+from ..numerics.spectra import spectrum
 from ..status import Outcome, Status
-from .orbits import df_seed
-from .equations import blades_params, forced_params, mbc_params, quasilinear_amplitude
+from ..validation import check_int, check_real
+from .equations import forced_params, quasilinear_amplitude
 from .kernel import integrate
 
 __all__ = ["ForcedComparison", "forced_comparison", "HarmonicContent", "harmonic_content"]
@@ -84,14 +81,14 @@ def forced_comparison(b: float, wn: float, force: float, w: float, *,
 
 @dataclass(frozen=True)
 class HarmonicContent(Outcome):
-    """Amplitude spectrum of the settled x~ and the DF line (Fig. A1)."""
+    """Amplitude spectrum of the settled fuselage motion and the limit cycle's line (Fig. A1)."""
 
-    omega: float
-    equations: str
+    speed: float
+    kinematics: str
     frequency: np.ndarray = field(repr=False)
     amplitude: np.ndarray = field(repr=False)
-    df_frequency: float
-    df_amplitude: float
+    cycle_frequency: float
+    cycle_amplitude: float
     status: Status
 
     @property
@@ -103,43 +100,48 @@ class HarmonicContent(Outcome):
         return float(self.frequency[k]), float(self.amplitude[k])
 
     def to_dict(self) -> dict:
-        return {"omega": self.omega, "equations": self.equations,
+        return {"speed": self.speed, "kinematics": self.kinematics,
                 "frequency": self.frequency.tolist(), "amplitude": self.amplitude.tolist(),
-                "df_frequency": self.df_frequency, "df_amplitude": self.df_amplitude,
+                "cycle_frequency": self.cycle_frequency, "cycle_amplitude": self.cycle_amplitude,
                 "peak": list(self.peak), "status": self.status.code}
 
 
-def harmonic_content(model: PaperForm, omega: float, *, equations: str = "blades2",
+def harmonic_content(model, speed: float, *, kinematics: str = "second_order",
                      which: int = -1, settle: float = 2000.0,
                      window_periods: int = 64) -> HarmonicContent:
-    """Spectrum of x~ after ``settle`` time units, started from DF cycle ``which``.
+    """Spectrum of the first fuselage coordinate after ``settle`` (model time), started on
+    limit cycle ``which`` (ascending amplitude) of
+    :func:`~groundres.nonlinear.limit_cycles.limit_cycles`.
 
-    ``equations``: ``"blades2"`` (A2), ``"blades"`` (A1; both need
-    ``model.kappa``) or ``"mbc"`` (Eqs. 21-23). The window spans
-    ``window_periods`` periods of the DF cycle, sampled 32 times a period.
+    ``kinematics``: ``"second_order"`` (Eq. A2), ``"exact"`` (A1; both need the paper's
+    kappa) or ``"linear"`` (the multiblade Eqs. 21-23 for the paper's model). The window
+    spans ``window_periods`` periods of the cycle, sampled 32 times a period.
     """
-    if equations not in ("mbc", "blades", "blades2"):
-        raise ModelError(f"equations must be 'mbc', 'blades' or 'blades2', got {equations!r}")
-    cycles = polynomial_cycles(model, omega).cycles
+    from ..nonlinear.limit_cycles import limit_cycles
+    from .forms import form_for
+    from .simulate import cycle_state
+
+    g = as_model(model)
+    w = check_real("speed", speed, 0.0, low_open=True)
+    cycles = sorted((c for c in limit_cycles(g, w).cycles if c.mode is not None),
+                    key=lambda c: c.amplitude)
     if not cycles:
-        raise ModelError(f"omega = {omega:g}: no describing-function cycle to start from")
+        raise ModelError(f"speed {w:g}: no limit cycle to start from")
     cyc = cycles[which]
-    y0, period = df_seed(cyc)
-    params = mbc_params(model, omega)
-    if equations != "mbc":
-        kin = {"blades": "exact", "blades2": "second_order"}[equations]
-        y0, params = blade_state(model, omega, y0), blades_params(model, omega, kin)
-    n = 32 * window_periods
+    y0 = cycle_state(g, cyc)
+    form = form_for(g, w, kinematics=kinematics, start=y0)
+    period = 2.0 * np.pi / cyc.frequency
+    n = 32 * check_int("window_periods", window_periods, 1)
     t = settle + period * window_periods * np.arange(n) / n
-    res = integrate(params, y0, (0.0, float(t[-1])), rtol=1e-10, atol=1e-12,
-                t_eval=t)
+    c = form.clock
+    res = integrate(form.params, form.start(y0, w), (0.0, c * float(t[-1])), rtol=1e-10,
+                    atol=1e-12, t_eval=c * t)
     if not res.success:
-        return HarmonicContent(omega=float(omega), equations=equations,
-                               frequency=np.empty(0), amplitude=np.empty(0),
-                               df_frequency=cyc.frequency, df_amplitude=cyc.amplitude,
-                               status=res.status)
-    freq, spec = spectrum(t, res.y[0])
-    return HarmonicContent(omega=float(omega), equations=equations, frequency=freq,
-                           amplitude=spec, df_frequency=cyc.frequency,
-                           df_amplitude=cyc.amplitude,
+        return HarmonicContent(speed=w, kinematics=kinematics, frequency=np.empty(0),
+                               amplitude=np.empty(0), cycle_frequency=cyc.frequency,
+                               cycle_amplitude=cyc.amplitude, status=res.status)
+    x = form.blades(res.y.T, w * t, np.full(t.size, w))[:, 0]
+    freq, spec = spectrum(t, x)
+    return HarmonicContent(speed=w, kinematics=kinematics, frequency=freq, amplitude=spec,
+                           cycle_frequency=cyc.frequency, cycle_amplitude=cyc.amplitude,
                            status=Status.PERIODIC)

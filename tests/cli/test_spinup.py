@@ -55,14 +55,14 @@ def test_bad_profile_names_file_line_and_form(capsys, tmp_path, text, line, word
 def test_rates_and_peak_bound_equal_the_library(capsys):
     import json
 
-    import groundres.io as gio
-    from groundres.timedomain.spinup import passage_study, rate_for_peak
+    from groundres.io.reader import example
+    from groundres.timedomain.passage import passage_study, rate_for_peak
 
     code, out, err = _run(capsys, TONGUE + ["--init", "x0=0.01", "--rates", "1e-2,3e-2,0.1",
                                             "--peak-bound", "0.1", "--json"])
     assert code == 0, err
     d = json.loads(out)
-    model = gio.load_model(gio.shipped_model_path("tongue1984")).model
+    model = example("tongue1984")
     opts = dict(init="x0=0.01", rtol=1e-8, atol=1e-8 * 1e-3)       # as the CLI
     ref = passage_study(model, 0.8, 2.0, [1e-2, 3e-2, 0.1], **opts)
     assert d["passage"]["peak_amplitude"] == ref.peak_amplitude.tolist()

@@ -1,4 +1,4 @@
-"""Spin-up and run-down through the unstable band (groundres.timedomain.spinup).
+"""Spin-up and run-down through the unstable band (groundres.timedomain.ramp, passage).
 
 Oracles and tolerance policy
 ----------------------------
@@ -23,10 +23,12 @@ Oracles and tolerance policy
 * Fast-ramp limit: at rate 1e4 the speed step is instantaneous, so the run equals
   a constant-speed integration at the final speed from the same start (another
   kernel path, the constant-matrix one) to 1e-6, and the peak is at most the start.
-* Two routes: the paper's multiblade Eqs. (21)-(23) with the W' terms vs the
-  individual-blade equations of the same model as a GroundModel (the scaled
-  ``from_rotorcraft`` and the SI ``hammond1974_x``): peaks to 1e-5 relative (the
-  integrator tolerance is 1e-8 on different state vectors and sampling grids).
+* Two methods: the paper's multiblade Eqs. (21)-(23) with the W' terms (the fast path)
+  vs the individual-blade equations of the same model (the scaled tongue1984 and the SI
+  ``hammond1974_x``): peaks to 1e-5 relative (the integrator tolerance is 1e-8 on
+  different state vectors); the blades also carry the drive torque's collective lag.
+* Equivalent linearisation of the paper's model is its describing function: the cycle a
+  slow ramp ends on is the same for both (1e-8).
 """
 
 import json
@@ -36,21 +38,24 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-import groundres.io as gio
 from groundres.cli import main
 from groundres.errors import ModelError
+from groundres.io.reader import example
 from groundres.linear.eigen import max_real_part
 from groundres.model.dampers import Linear
-from groundres.model.ground import from_rotorcraft
-from groundres.model.units import rpm_to_rad_s
-from groundres.nonlinear import polynomial_cycles
-from groundres.timedomain.equations import mbc_params
-from groundres.timedomain.kernel import integrate
-from groundres.timedomain.spinup import (envelope_jumps, jump_comparison, passage_study,
-                                         rate_for_peak, speed_history, spinup)
+from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s
+from groundres.nonlinear.limit_cycles import limit_cycles
 from groundres.numerics.spectra import cycles
+from groundres.timedomain.end_cycle import final_cycle
+from groundres.timedomain.envelope import envelope_jumps
+from groundres.timedomain.equations import mbc_params
+from groundres.timedomain.final_state import FinalState
+from groundres.timedomain.kernel import integrate
+from groundres.timedomain.passage import jump_comparison, passage_study, rate_for_peak
+from groundres.timedomain.ramp import spinup
+from groundres.timedomain.speed_profile import speed_history
 
-TONGUE = gio.load_model(gio.shipped_model_path("tongue1984")).model
+TONGUE = example("tongue1984")
 EXACT_FOLD_A, EXACT_FOLD_RIGHT = 1.8463, 3.2263     # docs/periodic_orbits.md
 DF_FOLD_A, DF_FOLD_RIGHT = 1.8744, 3.0545
 
@@ -64,12 +69,12 @@ def _log_growth(model, rate, r=None):
     i1, i2 = np.searchsorted(r.env_t, [0.1 * r.t_ramp, 0.9 * r.t_ramp])
     t1, t2 = r.env_t[i1], r.env_t[i2]
     w = lambda t: speed_history(np.array([t]), r.speed)[0][0]  # noqa: E731
-    integral = quad(lambda t: max_real_part(model, w(t)), t1, t2, limit=200)[0]
+    integral = quad(lambda t: max_real_part(model.paper, w(t)), t1, t2, limit=200)[0]
     return math.log(r.env_amplitude[i2] / r.env_amplitude[i1]), integral
 
 
 def test_linear_damper_grows_by_the_integrated_growth_rate():
-    model = TONGUE.with_(damper=Linear(c=0.0))
+    model = TONGUE.with_parameters(damper=Linear(c=0.0))
     errs = []
     for rate in (1e-3, 5e-4):
         measured, integral = _log_growth(model, rate)
@@ -84,10 +89,10 @@ def test_linear_run_out_of_the_band_ends_at_rest():
     above the default ceiling, yet the final speed is stable: the verdict is ``rest``
     (a linear problem is scale-free), not ``growing``. A linear problem has no folds:
     its envelope's level changes are at the linear rate, no jumps."""
-    model = TONGUE.with_(damper=Linear(c=0.0))
+    model = TONGUE.with_parameters(damper=Linear(c=0.0))
     r = spinup(model, 0.8, 2.0, 1e-3, init="x0=0.1")
-    assert r.peak_amplitude > 1e3 and max_real_part(model, 2.0) < 0
-    assert r.final_state == "rest" and r.status.success, (r.final_state, r.status)
+    assert r.peak_amplitude > 1e3 and max_real_part(model.paper, 2.0) < 0
+    assert r.final_state is FinalState.REST and r.status.success, (r.final_state, r.status)
     assert r.jumps == () and len(r.linear_changes) >= 1
     measured, integral = _log_growth(model, None, r)
     assert abs(measured - integral) < 0.02 * abs(integral)
@@ -97,7 +102,7 @@ def _jump_speed(lo, hi, rate):
     r = spinup(TONGUE, lo, hi, rate, init="lco:upper")
     downs = [j for j in r.jumps if j.kind == "down"]
     assert len(downs) == 1, r.jumps
-    assert r.final_state == "rest"
+    assert r.final_state is FinalState.REST
     return downs[0].speed
 
 
@@ -119,39 +124,40 @@ def test_slow_ramp_jumps_at_the_fold_with_the_saddle_node_lag(lo, hi, rates, exa
 
 def test_slow_ramp_follows_the_describing_function_branch():
     r = spinup(TONGUE, 1.25, 1.65, 1e-4, init="lco:upper", identify=True)
+    assert r.method == "multiblade"
     for w in (1.3, 1.4, 1.5, 1.6):
         k = int(np.argmin(np.abs(r.env_speed - w)))
-        df = max(c.amplitude for c in polynomial_cycles(TONGUE, r.env_speed[k]) if c.stable)
+        df = max(c.amplitude for c in limit_cycles(TONGUE, r.env_speed[k]).cycles if c.stable)
         assert abs(r.env_amplitude[k] - df) < 0.06 * df
-    assert r.final_state == "limit_cycle"
+    assert r.final_state is FinalState.LIMIT_CYCLE
     assert r.jumps == ()
     # which cycle: the stable (upper, #1 of 2) DF cycle at 1.65, held within its 6%
     fc = r.final_cycle
-    df = polynomial_cycles(TONGUE, 1.65)
-    assert fc.method == "describing_function" and (fc.index, fc.n_cycles) == (1, len(df))
+    df = limit_cycles(TONGUE, 1.65).cycles
+    assert fc.method == "polynomial" and (fc.index, fc.n_cycles) == (1, len(df))
     assert fc.amplitude == df[1].amplitude and df[1].stable
     assert abs(fc.to_dict()["relative_difference"]) < 0.06
 
 
-def test_final_cycle_of_a_ground_model_is_the_equivalent_cycle():
-    """Oracle: the equivalent linearisation of the paper's model as a GroundModel is its
-    describing function (same cycle to 1e-8), and the held cycle is on it within the
-    DF's own error (6%, as above)."""
-    r = spinup(GroundModel.from_paper(TONGUE), 1.6, 1.65, 1e-3, init="x=0.8", identify=True)
-    assert r.final_state == "limit_cycle"
-    fc = r.final_cycle
-    df = max(c.amplitude for c in polynomial_cycles(TONGUE, 1.65) if c.stable)
-    assert fc.method == "equivalent_linearisation" and fc.branch == "only"
+def test_final_cycle_by_equivalent_linearisation_is_the_df_cycle():
+    """Oracle: the equivalent linearisation of the paper's model is its describing
+    function (same cycle to 1e-8), and the held cycle is on it within the DF's own error
+    (6%, as above)."""
+    r = spinup(TONGUE, 1.6, 1.65, 1e-3, init="x=0.8", method="blades", identify=True)
+    assert r.final_state is FinalState.LIMIT_CYCLE and r.method == "blades"
+    fc = final_cycle(TONGUE, 1.65, r.coordinate, r.final_amplitude, method="el")
+    df = max(c.amplitude for c in limit_cycles(TONGUE, 1.65).cycles if c.stable)
+    assert fc.method == "el" and fc.branch == "only"
     assert fc.amplitude == pytest.approx(df, rel=1e-8)
     assert abs(fc.held_amplitude / fc.amplitude - 1.0) < 0.06
-    assert r.to_dict()["final_cycle"]["index"] == fc.index
+    assert r.to_dict()["final_cycle"]["amplitude"] == pytest.approx(fc.amplitude, rel=1e-8)
 
 
 def test_fast_ramp_is_a_speed_step():
     r = spinup(TONGUE, 0.8, 2.0, 1e4, init="x0=0.01", hold=400.0, hold_max=400.0)
     y0 = np.zeros(6)
     y0[0] = 0.01
-    p = mbc_params(TONGUE, 2.0)
+    p = mbc_params(TONGUE.paper, 2.0)
     t = r.t[r.t > r.t_ramp]
     res = integrate(p, y0, (0.0, float(t[-1])), rtol=1e-10, atol=1e-13, t_eval=t)
     ref = cycles(res.t, res.y[0], level=0.0).amplitude.max()
@@ -159,47 +165,45 @@ def test_fast_ramp_is_a_speed_step():
     assert held == pytest.approx(ref, rel=1e-6)
     # the fast limit of the peak is the start's disturbance, seen before the first cycle
     assert r.peak_amplitude == pytest.approx(0.01, rel=1e-12) and ref < 0.01
-    assert r.final_state == "rest"
+    assert r.final_state is FinalState.REST
 
 
 def test_fast_ramp_peak_is_the_initial_disturbance_dimensional():
     """Oracle: the fast-ramp limit (issue 12): the peak is the start, 0.05 m, although
     the hydraulic damper kills it within the first half cycle (the cycles saw 0.0089 m)."""
-    ex = gio.load_model(gio.shipped_model_path("hammond1974_hydraulic"))
+    g = example("hammond1974_hydraulic")
     w0, w1, rate = (float(rpm_to_rad_s(v)) for v in (100.0, 350.0, 1e4))
-    r = spinup(ex.ground, w0, w1, rate, init="x=0.05,y=0.05")
+    r = spinup(g, w0, w1, rate, init="x=0.05,y=0.05")
     assert r.peak_amplitude == pytest.approx(0.05, rel=0.03)
-    assert r.peak_time < r.t_ramp + 0.1 and r.final_state == "rest"
+    assert r.peak_time < r.t_ramp + 0.1 and r.final_state is FinalState.REST
 
 
-def test_paper_route_equals_the_ground_model_route():
+def test_paper_equations_equal_the_individual_blades():
     a = spinup(TONGUE, 0.8, 2.0, 2e-3, init="x0=0.1")
-    b = spinup(GroundModel.from_paper(TONGUE), 0.8, 2.0, 2e-3, init="x=0.1")
+    b = spinup(TONGUE, 0.8, 2.0, 2e-3, init="x=0.1", method="blades")
+    assert (a.method, b.method) == ("multiblade", "blades")
     assert b.peak_amplitude == pytest.approx(a.peak_amplitude, rel=1e-5)
     assert b.peak_speed == pytest.approx(a.peak_speed, abs=1e-4)
-    assert a.final_state == b.final_state == "rest"
+    assert a.final_state is b.final_state is FinalState.REST
 
 
-def test_dimensional_routes_agree_in_si():
-    ex = gio.load_model(gio.shipped_model_path("hammond1974_x"))
-    heli = ex.helicopter
+def test_paper_equations_of_an_si_model_agree_in_si():
+    g = example("hammond1974_x")
     w0, w1, rate = (float(rpm_to_rad_s(v)) for v in (100.0, 300.0, 20.0))
-    si = spinup(ex.ground, w0, w1, rate, init="x=0.05")
-    paper = spinup(ex.model, w0 / heli.p0, w1 / heli.p0, rate / heli.p0 ** 2,
-                   init=f"x0={0.05 * heli.gamma}")
-    assert si.peak_amplitude == pytest.approx(float(heli.fuselage_m(paper.peak_amplitude)),
-                                              rel=1e-5)
-    assert si.peak_time == pytest.approx(paper.peak_time / heli.p0, rel=1e-4)
+    si = spinup(g, w0, w1, rate, init="x=0.05")
+    paper = spinup(g, w0, w1, rate, init="x=0.05", method="multiblade")
+    assert (si.method, paper.method) == ("blades", "multiblade")
+    assert si.peak_amplitude == pytest.approx(paper.peak_amplitude, rel=1e-5)
+    assert si.peak_time == pytest.approx(paper.peak_time, rel=1e-4)
     # the blades' cyclic lag; the individual blades also carry the collective lag of
     # the drive torque, I W' (the multiblade Eqs. 21-23 have no collective mode)
-    m, n = ex.ground.n_body, ex.ground.n_blades
+    m, n = g.n_body, g.n_blades
     zeta = si.states[:, m:m + n]
     cyclic = np.max(np.abs(zeta - zeta.mean(axis=1, keepdims=True)))
     assert cyclic == pytest.approx(paper.peak_lag, rel=2e-3)
+    assert paper.peak_lag_dynamic == pytest.approx(paper.peak_lag, rel=1e-9)
     assert si.peak_lag_dynamic == cyclic and si.peak_lag > cyclic
-    d = si.to_dict()
-    assert d["peak_amplitude_m"] == d["peak_amplitude"]
-    assert d["rpm_from"] == pytest.approx(100.0)
+    assert si.to_dict()["speed_from"] == pytest.approx(w0)
 
 
 def test_table_profile_equals_the_ramp():
@@ -217,17 +221,14 @@ def test_delayed_onset_on_a_single_valued_branch_is_no_jump():
     """hammond1974_hydraulic has one smooth cycle branch over its band (no folds, `groundres
     lco`): the rise from rest into it grows at the linear rate (oracle: the integrated
     multiblade growth rate, ``linear.modes.growth_rate``) and is a linear change, no jump."""
-    ex = gio.load_model(gio.shipped_model_path("hammond1974_hydraulic"))
+    g = example("hammond1974_hydraulic")
     w0, w1, rate = (float(rpm_to_rad_s(v)) for v in (100.0, 350.0, 5.0))
-    r = spinup(ex.ground, w0, w1, rate, init="x=0.05,y=0.05")
+    r = spinup(g, w0, w1, rate, init="x=0.05,y=0.05")
     assert r.jumps == ()
     (c,) = r.linear_changes
     d = r.to_dict()
-    assert c.kind == "up" and 240.0 < d["linear_changes"][0] < 290.0
-    # SI: the details' speed in rpm, as the list's
-    assert d["linear_change_details"][0]["speed"] == d["linear_changes"][0]
-    assert d["linear_change_details"][0]["speed_rad_s"] == pytest.approx(
-        float(rpm_to_rad_s(d["linear_changes"][0])))
+    assert c.kind == "up" and 240.0 < float(rad_s_to_rpm(c.speed)) < 290.0
+    assert d["linear_changes"][0]["speed"] == c.speed and d["linear_changes"][0]["linear"]
     # the same envelope without the growth rates: the old, spurious jump
     (j,) = envelope_jumps(r.env_t, r.env_speed, r.env_amplitude)
     assert not j.linear and j.speed == pytest.approx(c.speed)
@@ -256,9 +257,10 @@ def test_passage_study_and_rate_for_a_bound():
 
 def test_jump_comparison_pairs_the_fold_jump():
     c = jump_comparison(TONGUE, 1.7, 2.1, 3e-5)
+    assert c.method == "polynomial"
     (pair,) = [p for p in c.pairs if p.direction == "increasing"]
     assert pair.kind == "down" and abs(pair.difference) < 0.03
-    assert pair.describing_function == pytest.approx(DF_FOLD_A, abs=1e-3)
+    assert pair.predicted == pytest.approx(DF_FOLD_A, abs=1e-3)
 
 
 def test_bad_input():
@@ -317,23 +319,23 @@ def test_cli_bad_input_exits_2(capsys, argv, name):
     assert rc == 2 and out == "" and name in err and len(err.strip().splitlines()) == 1
 
 
-def test_plot_draws_equivalent_cycles_of_a_ground_model_in_rpm():
-    """The EL branches under the envelope of an SI run (oracle: the rpm of the given
-    speeds; the stable and unstable parts split where ``stable`` changes)."""
+def test_plot_draws_the_branches_of_a_ground_model_in_rpm():
+    """The branches under the envelope of an SI run (oracle: the rpm of the given speeds;
+    the stable and unstable parts split where ``stable`` changes)."""
     from types import SimpleNamespace
 
     import matplotlib
     matplotlib.use("Agg")
     from groundres.plots.spinup import spinup_plot
 
-    ex = gio.load_model(gio.shipped_model_path("hammond1974_x"))
+    g = example("hammond1974_x")
     w0, w1 = (float(rpm_to_rad_s(v)) for v in (100.0, 300.0))
-    r = spinup(ex.ground, w0, w1, float(rpm_to_rad_s(200.0)), init="x=0.05")
+    r = spinup(g, w0, w1, float(rpm_to_rad_s(200.0)), init="x=0.05")
     speed = rpm_to_rad_s(np.array([150.0, 200.0, 250.0]))
     branch = SimpleNamespace(speed=speed, amplitudes={"x": np.array([0.1, 0.2, 0.1])},
                              stable=np.array([True, True, False]))
     ax = spinup_plot(r, diagram=SimpleNamespace(branches=(branch,)))
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
-    assert np.allclose(lines["EL stable"].get_xdata(), [150.0, 200.0, 250.0])
-    assert np.allclose(lines["EL unstable"].get_xdata(), [250.0])
+    assert np.allclose(lines["limit cycles stable"].get_xdata(), [150.0, 200.0, 250.0])
+    assert np.allclose(lines["limit cycles unstable"].get_xdata(), [250.0])
     assert "envelope jumps" not in lines

@@ -1,22 +1,25 @@
 """``groundres spinup``: spin the rotor up (or run it down) through the unstable band.
 
-Two routes, as ``groundres simulate``. A dimensional model (``--model FILE``,
-``--example NAME`` of a helicopter): its GroundModel in SI units
-(:func:`groundres.timedomain.spinup.spinup`), speeds ``--rpm-from``, ``--rpm-to``
-and ``--rate`` in rpm/s, output in m, deg and rpm. The paper's nondimensional model
-(``--example tongue1984`` or ``--epsilon ... --nb``): Eqs. (21)-(23) with the W'
-terms, ``--omega-from``, ``--omega-to`` and ``--rate`` in omega~ per unit tau.
-``--profile FILE.csv`` (columns ``time_s,rpm``, or ``tau,omega`` for the paper's
-model; a header line is skipped) replaces the ramp.
+One route for every model (:func:`groundres.timedomain.ramp.spinup`): the paper's Eqs.
+(21)-(23) with the W' terms for the paper's nondimensional model, the individual-blade
+equations otherwise (they carry the drive torque's collective lag). The ramp is
+``--rpm-from``/``--rpm-to`` with ``--rate`` in rpm/s (a model in SI units), or
+``--omega-from``/``--omega-to`` with ``--rate`` in omega~ per unit tau (any model: ``W =
+p0 omega~``, ``t = tau / p0``); ``--profile FILE.csv`` (columns ``time_s,rpm``, or
+``tau,omega`` for a model in scaled units; a header line is skipped) replaces it.
 
-JSON keys: ``peak_amplitude`` (x~, or metres), ``peak_amplitude_m``, ``peak_lag_deg``
-and ``peak_lag_dynamic_deg`` (dimensional: all the blade lag, and its ground-resonance
-part without the collective lag the drive torque bends the blades to), ``peak_at``
-(omega~ or rpm), ``final_state`` (``rest``, ``limit_cycle``, ``growing``),
-``final_amplitude``, ``final_cycle`` (which fixed-speed cycle a ``limit_cycle`` is:
-describing-function or equivalent-linearisation cycles at the final speed), ``jumps``
-(speeds where the envelope jumps), ``linear_changes`` (level changes at the linear growth
-rate: a delayed onset from rest, a decay after the band; no jumps), ``status``.
+With ``--json`` one object: ``command``, ``model``, ``method``, ``units``, ``speed_from``,
+``speed_to`` (the unit typed; ``*_omega``, ``*_rpm``, ``*_rad_s``), ``rate``,
+``kinematics``, ``init``, ``coordinate``, ``duration`` (``duration_s``), ``peak_amplitude``
+(model units; ``peak_amplitude_m``), ``peak_at`` (the speed of the peak, unit typed;
+``peak_at_omega``, ``peak_at_rpm``, ``peak_at_rad_s``), ``peak_time`` (``peak_time_s``),
+``peak_lag_deg`` and ``peak_lag_dynamic_deg`` (all the blade lag, and its ground-resonance
+part without the collective lag), ``final_state`` (``rest``, ``limit_cycle``, ``growing``),
+``final_amplitude`` (``final_amplitude_m``), ``final_cycle`` (which fixed-speed limit cycle a
+``limit_cycle`` is), ``jumps`` (speeds where the envelope jumps, unit typed),
+``jump_details``, ``linear_changes`` (level changes at the linear growth rate: a delayed
+onset from rest, a decay after the band; no jumps), ``linear_change_details``, ``status``,
+``nfev``, ``elapsed_s``.
 
 ``--rates R1,R2,...`` (peak against rate) and ``--peak-bound B`` (the rate at which the
 peak meets B) replace ``--rate`` with a passage study (JSON ``passage``, ``rate_bound``).
@@ -30,16 +33,21 @@ Examples::
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 
 from ..errors import ModelError
+from ..io.units import Units, model_summary
+from ..model.units import rpm_to_rad_s
 from ..validation import check_real, check_speeds
 from ._model import add_model_options, model_from_args, parse_float
 from ._output import check_plot_path, emit_json, save_figure
 
 __all__ = ["register", "run", "read_profile"]
+
+_KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
 
 
 def register(sub) -> None:
@@ -51,7 +59,7 @@ def register(sub) -> None:
                                                                   "1e5] (below --rpm-from: a "
                                                                   "run-down)")
     p.add_argument("--omega-from", dest="omega_from", metavar="A",
-                   help="start speed omega~ (nondimensional model), in (0, 1e3]")
+                   help="start speed omega~ = W / p0 (any model), in (0, 1e3]")
     p.add_argument("--omega-to", dest="omega_to", metavar="B", help="end speed omega~, in "
                                                                       "(0, 1e3]")
     p.add_argument("--rate", metavar="R", help="ramp rate > 0, at most 1e6: rpm/s, or omega~ "
@@ -68,12 +76,15 @@ def register(sub) -> None:
                    help="speed table instead of a ramp: time_s,rpm (tau,omega for a "
                         "nondimensional model), times from 0 increasing")
     p.add_argument("--init", metavar="SPEC",
-                   help="start, as in simulate: x0=VALUE or lco:upper (paper's model, default "
-                        "x0=0.1); NAME=VALUE,... (m, rad; lag1.. deg) for a dimensional model "
-                        "(default x=0.001,y=0.001: 1 mm, a small disturbance)")
-    p.add_argument("--equations", default="mbc", choices=("mbc", "blades", "blades2"),
+                   help="start, as in simulate: NAME=VALUE,... (model units; lag1.. deg; x0 "
+                        "the first coordinate) or lco:upper (default 1 mm in x and y, 0.1 in "
+                        "scaled units: a small disturbance)")
+    p.add_argument("--equations", default="mbc", choices=tuple(_KINEMATICS),
                    help="as in simulate: mbc (default) = the model's equations, blades = "
                         "exact blade kinematics, blades2 = second order")
+    p.add_argument("--method", default="auto", choices=("auto", "multiblade", "blades"),
+                   help="auto (default: Eqs. 21-23 for the paper's scaled model, the "
+                        "individual blades otherwise), multiblade, blades")
     p.add_argument("--rtol", default="1e-8", metavar="R", help="integrator relative tolerance in "
                                                                  "[1e-14, 1e-3] (default "
                                                                  "1e-8)")
@@ -127,15 +138,30 @@ def read_profile(path: str, dimensional: bool):
     return data[:, 0], np.asarray(speeds)
 
 
-def _ramp(args, dimensional):
-    from ..model.units import rpm_to_rad_s
+def _typed(args, model) -> str:
+    """``"rpm"`` or ``"omega"``: the unit of the ramp typed (the model's own by default)."""
+    rpm = any(getattr(args, k) is not None for k in ("rpm_from", "rpm_to"))
+    omega = any(getattr(args, k) is not None for k in ("omega_from", "omega_to"))
+    if rpm and omega:
+        raise ModelError("give --rpm-from/--rpm-to or --omega-from/--omega-to, not both")
+    if rpm and model.units != "SI":
+        raise ModelError(f"--rpm-from/--rpm-to need a model in SI units; {model.name!r} is in "
+                         f"the paper's scaled units: give --omega-from/--omega-to")
+    if omega or model.units != "SI":
+        return "omega"
+    return "rpm"
 
-    names = ("--rpm-from", "--rpm-to") if dimensional else ("--omega-from", "--omega-to")
-    other = ("omega_from", "omega_to") if dimensional else ("rpm_from", "rpm_to")
-    if any(getattr(args, o) is not None for o in other):
-        kind = "dimensional (give --rpm-from/--rpm-to)" if dimensional else \
-            "nondimensional (give --omega-from/--omega-to)"
-        raise ModelError(f"this model is {kind}")
+
+def _to_model(model, unit: str):
+    """``(speed, rate)`` converters from the typed unit to the model's."""
+    if unit == "rpm":
+        return (lambda v: float(rpm_to_rad_s(v))), (lambda r: float(rpm_to_rad_s(r)))
+    p0 = model.reference_frequency
+    return (lambda v: float(v) * p0), (lambda r: float(r) * p0 * p0)
+
+
+def _ramp(args, unit: str, model):
+    names = ("--rpm-from", "--rpm-to") if unit == "rpm" else ("--omega-from", "--omega-to")
     values = [getattr(args, n[2:].replace("-", "_")) for n in names]
     study = args.rates is not None or args.peak_bound is not None
     if study and (args.profile is not None or args.rate is not None):
@@ -148,24 +174,22 @@ def _ramp(args, dimensional):
     for n, v in zip(names + ("--rate",), values + ["study" if study else args.rate]):
         if v is None:
             raise ModelError(f"{n} is required (or give --profile FILE.csv)")
-    hi = 1e5 if dimensional else 1e3
+    hi = 1e5 if unit == "rpm" else 1e3
     a, b = (check_real(n, parse_float(n, v), 0.0, hi, low_open=True)
             for n, v in zip(names, values))
     if a == b:
         raise ModelError(f"{names[1]} must differ from {names[0]}, got {b:g} for both")
     rate = None if study else _rate("--rate", args.rate)
-    conv = (lambda v: float(rpm_to_rad_s(v))) if dimensional else float
-    return conv(a), conv(b), None if rate is None else conv(rate)
+    speed, per = _to_model(model, unit)
+    return speed(a), speed(b), None if rate is None else per(rate)
 
 
 def _rate(name, text):
     return check_real(name, parse_float(name, text), 0.0, 1e6, low_open=True)
 
 
-def _rates(args, dimensional):
+def _rates(args, unit: str, model):
     """``(rates or None, bracket)`` of a passage study, in model units."""
-    from ..model.units import rpm_to_rad_s
-
     rates = None
     if args.rates is not None:
         rates = [_rate("--rates", v.strip()) for v in args.rates.split(",") if v.strip()]
@@ -173,80 +197,132 @@ def _rates(args, dimensional):
             raise ModelError(f"--rates must be a list R1,R2,... of rates > 0, got "
                              f"{args.rates!r}")
     bracket = (min(rates), max(rates)) if rates else \
-        ((0.1, 1000.0) if dimensional else (1e-4, 1.0))
+        ((0.1, 1000.0) if unit == "rpm" else (1e-4, 1.0))
     if args.peak_bound is not None and not bracket[1] > bracket[0]:
         raise ModelError(f"--peak-bound needs --rates LOW,HIGH with LOW < HIGH (the rates "
                          f"searched), got {args.rates!r}")
-    conv = (lambda v: np.asarray(rpm_to_rad_s(v), dtype=float)) if dimensional else \
-        np.asarray
-    return (None if rates is None else conv(rates)), tuple(float(v) for v in conv(bracket))
+    _, per = _to_model(model, unit)
+    return (None if rates is None else np.array([per(r) for r in rates])), \
+        tuple(per(v) for v in bracket)
 
 
-_KINEMATICS = {"mbc": "linear", "blades": "exact", "blades2": "second_order"}
-
-
-def _model(args, target, rtol):
-    """``(model, spinup options)`` of the route (paper's PaperForm or a GroundModel)."""
-    opts = dict(init=args.init, rtol=rtol, atol=rtol * 1e-3)
-    if target.rotorcraft is not None and not target.dimensional:
-        if args.equations != "mbc":
-            target.rotorcraft.require_kappa(f"--equations {args.equations}")
-        return target.rotorcraft, opts | {"equations": args.equations}
-    if args.init is not None and args.init.startswith(("x0=", "lco:")):
-        raise ModelError(f"--init {args.init!r} is for the nondimensional model; this "
-                         f"one takes NAME=VALUE,... (e.g. x=0.05)")
-    return target.ground, opts | {"kinematics": _KINEMATICS[args.equations]}
+def _options(args, rtol):
+    return dict(init=args.init, rtol=rtol, atol=rtol * 1e-3,
+                kinematics=_KINEMATICS[args.equations], method=args.method)
 
 
 def run(args) -> int:
     from ..timedomain.ramp import spinup
 
-    target = target_from_args(args)
-    dimensional = target.dimensional
-    ramp = _ramp(args, dimensional)
+    model = model_from_args(args)
+    unit = _typed(args, model)
+    units = Units(model, unit)
+    ramp = _ramp(args, unit, model)
     rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
     check_plot_path(args.plot)
     if args.rates is not None or args.peak_bound is not None:
-        return _study(args, target, ramp[:2], rtol)
-    profile = None if ramp is not None else read_profile(args.profile, dimensional)
+        return _study(args, model, units, ramp[:2], rtol)
+    profile = None if ramp is not None else read_profile(args.profile, model.units == "SI")
     ramp = ramp or (None, None, None)
     start = time.perf_counter()
-    model, opts = _model(args, target, rtol)
-    res = spinup(model, *ramp, profile=profile, identify=True, **opts)
-    out = {"model": target.ground.name} | res.to_dict()
+    res = spinup(model, *ramp, profile=profile, identify=True, **_options(args, rtol))
+    out = {"command": "spinup", "model": model_summary(model), "method": res.method,
+           "units": units.block()}
+    out |= spinup_json(res, units, ramp[2])
     out["elapsed_s"] = time.perf_counter() - start
     if args.plot:
         from ..plots.spinup import spinup_figure
 
-        save_figure(spinup_figure(res, equivalent=True), args.plot, dpi=110)
+        save_figure(spinup_figure(res, units=units), args.plot, dpi=110)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
     else:
-        _print(out, dimensional)
+        _print(out, units)
     return 0 if res.success else 3
 
 
-def _study(args, target, ramp, rtol) -> int:
+def _per_time(units: Units, rate):
+    """A rate of speed (model units per model time) in the typed unit: rpm/s, omega~/tau."""
+    if rate is None:
+        return None
+    if units.typed == "rpm":
+        return float(rate) * 30.0 / math.pi
+    p0 = units.model.reference_frequency
+    return float(rate) / (p0 * p0) if units.typed == "omega" else float(rate)
+
+
+def _jump(units: Units, jump) -> dict:
+    d = jump.to_dict()
+    return units.speed_keys(jump.speed) | {k: d[k] for k in (
+        "time", "kind", "direction", "level_before", "level_after", "linear")}
+
+
+def spinup_json(res, units: Units, rate=None) -> dict:
+    """The keys of one spin-up (module docstring), after ``command``/``model``/``units``."""
+    si = units.si
+    d = res.to_dict()
+    deg = lambda v: None if v is None else math.degrees(v)        # noqa: E731
+    out = units.speed_keys(res.speed_from, key="speed_from")
+    out |= units.speed_keys(res.speed_to, key="speed_to")
+    out |= {"rate": _per_time(units, rate), "kinematics": res.kinematics,
+            "init": dict(res.init), "coordinate": res.coordinate, "duration": d["duration"]}
+    if si:
+        out["duration_s"] = d["duration"]
+    out["peak_amplitude"] = d["peak_amplitude"]
+    if si:
+        out["peak_amplitude_m"] = d["peak_amplitude"]
+    out |= units.speed_keys(res.peak_speed, key="peak_at")
+    out["peak_time"] = d["peak_time"]
+    if si:
+        out["peak_time_s"] = d["peak_time"]
+    out |= {"peak_lag_deg": deg(d["peak_lag_rad"]),
+            "peak_lag_dynamic_deg": deg(d["peak_lag_dynamic_rad"]),
+            "final_state": d["final_state"], "final_amplitude": d["final_amplitude"]}
+    if si:
+        out["final_amplitude_m"] = d["final_amplitude"]
+    fc = res.final_cycle
+    out["final_cycle"] = None if fc is None else (
+        fc.to_dict() | units.speed_keys(fc.speed) | units.frequency_keys(fc.frequency))
+    out |= {"jumps": [float(units.speed(j.speed)) for j in res.jumps],
+            "jump_details": [_jump(units, j) for j in res.jumps],
+            "linear_changes": [float(units.speed(j.speed)) for j in res.linear_changes],
+            "linear_change_details": [_jump(units, j) for j in res.linear_changes],
+            "status": d["status"], "success": d["success"], "message": d["message"],
+            "nfev": d["nfev"]}
+    return out
+
+
+def _study(args, model, units, ramp, rtol) -> int:
     """``--rates`` (peak against rate) and ``--peak-bound`` (the rate meeting a bound)."""
     from ..timedomain.passage import passage_study, rate_for_peak
 
-    si = target.dimensional
+    si = units.si
     if args.plot:
         raise ModelError("--plot draws one ramp; not with --rates/--peak-bound")
-    rates, bracket = _rates(args, si)
+    rates, bracket = _rates(args, units.typed, model)
     bound = None if args.peak_bound is None else check_real(
         "--peak-bound", parse_float("--peak-bound", args.peak_bound), 0.0, 1e6,
         low_open=True)
-    model, opts = _model(args, target, rtol)
+    opts = _options(args, rtol)
     start = time.perf_counter()
-    out, ok = {"model": target.ground.name}, True
+    out, ok = {"command": "spinup", "model": model_summary(model), "units": units.block()}, True
     if rates is not None:
         study = passage_study(model, *ramp, rates, **opts)
-        out["passage"], ok = study.to_dict(si), study.success
+        d = study.to_dict()
+        d |= {"rates": [_per_time(units, r) for r in study.rates],
+              "peak_at": [float(units.speed(w)) if math.isfinite(w) else None
+                          for w in study.peak_speed]}
+        if si:
+            d |= {"rates_rad_s2": study.rates.tolist(), "peak_amplitude_m": d["peak_amplitude"]}
+        out["passage"], ok = d, study.success
     if bound is not None:
         rb = rate_for_peak(model, *ramp, bound, rate_range=bracket, **opts)
-        out["rate_bound"], ok = rb.to_dict(si), ok and rb.success
+        d = rb.to_dict() | {"rate": _per_time(units, rb.rate),
+                            "bracket": [_per_time(units, r) for r in rb.bracket]}
+        if si:
+            d |= {"rate_rad_s2": rb.rate, "bracket_rad_s2": list(rb.bracket), "bound_m": bound}
+        out["rate_bound"], ok = d, ok and rb.success
     out["elapsed_s"] = time.perf_counter() - start
     if args.json:
         emit_json(out)
@@ -273,12 +349,12 @@ def _print_study(out, si):
             print(f"peak bound: {rb['message']}")
 
 
-def _print(out, si):
-    unit = " rpm" if si else ""
+def _print(out, units: Units):
+    si, unit = units.si, f" {units.speed_unit}"
     print(f"status         {out['status']}: {out['message']}")
     peak = f"{out['peak_amplitude']:.6g}" + (" m" if si else " (x~)")
     print(f"peak           {peak} at {out['peak_at']:.6g}{unit}")
-    if si:
+    if out["peak_lag_deg"] is not None:
         print(f"peak lag       {out['peak_lag_deg']:.4g} deg (with the drive torque's "
               f"collective lag), ground resonance {out['peak_lag_dynamic_deg']:.4g} deg")
     print(f"final state    {out['final_state']}, amplitude {out['final_amplitude']:.4g}")
@@ -286,7 +362,7 @@ def _print(out, si):
     if fc is not None:
         what = (f"{fc['branch']} stable cycle (#{fc['index']} of {fc['n_cycles']}), "
                 f"amplitude {fc['amplitude']:.4g}" if fc["index"] >= 0 else fc["message"])
-        print(f"final cycle    {fc['method'].replace('_', ' ')}: {what}")
+        print(f"final cycle    {fc['method']}: {what}")
     jumps = ", ".join(f"{j:.5g}" for j in out["jumps"]) or "none"
     print(f"jumps at       {jumps}{unit if out['jumps'] else ''}")
     if out["linear_changes"]:

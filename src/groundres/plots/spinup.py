@@ -2,9 +2,9 @@
 
 :func:`spinup_plot` draws the envelope of the motion against the rotor speed on
 top of the fixed-speed limit cycles (stable solid, unstable dashed, as in Tongue
-1984, Figs. 10 and 12): the describing-function branches of the paper's model, the
-equivalent-linearisation branches of a GroundModel (on request); and marks the
-envelope's jumps; :func:`history_plot` the fuselage motion and the speed against time;
+1984, Figs. 10 and 12): the branches of :func:`groundres.nonlinear.branches.branches`
+(the describing function's for the paper's model, computed at once; equivalent
+linearisation's for another, seconds, on request); and marks the envelope's jumps; :func:`history_plot` the fuselage motion and the speed against time;
 :func:`passage_plot` the peak amplitude against the ramp rate.
 """
 
@@ -23,64 +23,56 @@ def _axes(ax):
     return ax
 
 
-def _speed_axis(result):
-    """Speeds in the plot's unit (rpm for an SI model) and the axis label."""
-    if result.si:
-        from ..model.units import rad_s_to_rpm
+def _speed_axis(result, units=None):
+    """Speeds in the plot's unit (the unit typed, else rpm for an SI model) and the label."""
+    if units is None:
+        from ..io.units import Units
 
-        return (lambda w: np.asarray(rad_s_to_rpm(w))), "rotor speed, rpm"
-    return (lambda w: np.asarray(w)), r"rotor speed $\tilde\omega$"
+        units = Units(result.model)
+    label = {"rpm": "rotor speed, rpm", "rad_s": "rotor speed, rad/s",
+             "omega": r"rotor speed $\tilde\omega$"}[units.typed]
+    return (lambda w: np.asarray(units.speed(w))), label
 
 
-def spinup_plot(result, ax=None, *, diagram=None, equivalent: bool = False):
+def spinup_plot(result, ax=None, *, diagram=None, equivalent: bool = False, units=None):
     """Envelope against speed over the fixed-speed limit cycles: ``diagram`` a
-    BranchDiagram (describing function) or an EquivalentDiagram (equivalent
-    linearisation); when not given, computed over the run's speeds (:func:`_diagram`)
-    for a PaperForm, and for a GroundModel with ``equivalent`` (a few seconds)."""
+    :class:`~groundres.nonlinear.branches.Branches`; when not given, computed over the
+    run's speeds where it is cheap (the paper's polynomial) or with ``equivalent``."""
     ax = _axes(ax)
-    conv, label = _speed_axis(result)
+    conv, label = _speed_axis(result, units)
     diagram = _diagram(result, equivalent) if diagram is None else diagram
     seen = set()
     for b in () if diagram is None else diagram.branches:
-        if hasattr(b, "omega"):                         # describing function, omega~
-            _branch(ax, b.omega, b.amplitude, b.stable, "DF", seen)
-        else:                                           # equivalent linearisation
-            amp = b.amplitudes.get(result.coordinate)
-            if amp is not None:
-                _branch(ax, conv(b.speed), amp, b.stable, "EL", seen)
+        amp = b.amplitudes.get(result.coordinate)
+        if amp is not None:
+            _branch(ax, conv(b.speed), amp, b.stable, "limit cycles", seen)
     ax.plot(conv(result.env_speed), result.env_amplitude, color="C3", lw=1.0,
             label=f"envelope ({'spin-up' if result.speed_to > result.speed_from else 'run-down'})")
     for j in result.jumps:
         ax.axvline(float(conv(j.speed)), color="C3", lw=0.6, ls=":")
     if result.jumps:
         ax.plot([], [], color="C3", lw=0.6, ls=":", label="envelope jumps")
+    si = result.model.units == "SI"
     ax.set_xlabel(label)
-    ax.set_ylabel("fuselage amplitude, m" if result.si else r"fuselage amplitude $\tilde X$")
+    ax.set_ylabel("fuselage amplitude, m" if si else r"fuselage amplitude $\tilde X$")
     ax.set_ylim(bottom=0.0)
     ax.legend(loc="best", fontsize="small")
     return ax
 
 
 def _diagram(result, equivalent):
-    """The limit-cycle diagram over the run's speeds: the DF branches of the paper's
-    model (Tongue 1984, Figs. 10, 12); for a GroundModel its equivalent-linearisation
-    branches, cheaply (4 seeds, coarse scan and steps: a few seconds; None when the
-    model has no nonlinear element)."""
+    """The limit-cycle branches over the run's speeds (None where the model has no
+    nonlinear element, or they would cost seconds and were not asked for)."""
     from ..errors import ModelError
-    from ..model.paper_form import PaperForm
+    from ..nonlinear.branches import branches
+    from ..nonlinear.limit_cycles import methods_for
 
     lo, hi = float(np.min(result.speeds)), float(np.max(result.speeds))
-    if isinstance(result.model, PaperForm):
-        from ..nonlinear.polynomial_branches import branch_diagram
-
-        return branch_diagram(result.model, (lo, hi))
-    if not equivalent:
+    if not result.model.elements or not (equivalent or
+                                         methods_for(result.model)[:1] == ("polynomial",)):
         return None
-    from ..nonlinear import equivalent_branches
-
     try:
-        return equivalent_branches(result.model, lo, hi, n_seeds=4, n_scan=40, ds=0.05,
-                                   ds_max=0.4)
+        return branches(result.model, lo, hi)
     except ModelError:
         return None
 
@@ -99,25 +91,20 @@ def _branch(ax, speed, amplitude, stable, method, seen):
         seen.add(name)
 
 
-def history_plot(result, ax=None):
+def history_plot(result, ax=None, *, units=None):
     """Fuselage coordinate and rotor speed (twin axis) against time."""
     ax = _axes(ax)
-    conv, label = _speed_axis(result)
-    j = 0 if not result.coordinate else _index(result)
+    conv, label = _speed_axis(result, units)
+    si = result.model.units == "SI"
+    j = result.model.fuselage.names.index(result.coordinate)
     ax.plot(result.t, result.states[:, j], lw=0.4, color="C0")
     ax.axvline(result.t_ramp, color="0.5", lw=0.6, ls=":")
-    ax.set_xlabel("time, s" if result.si else r"$\tau = p_0 t$")
-    ax.set_ylabel(f"{result.coordinate}" + (", m" if result.si else r" ($\tilde x$)"))
+    ax.set_xlabel("time, s" if si else r"$\tau = p_0 t$")
+    ax.set_ylabel(f"{result.coordinate}" + (", m" if si else r" ($\tilde x$)"))
     twin = ax.twinx()
     twin.plot(result.t, conv(result.speeds), color="C1", lw=1.0)
     twin.set_ylabel(label, color="C1")
     return ax
-
-
-def _index(result):
-    names = getattr(result.model, "fuselage", None)
-    names = names.names if names is not None else ("x",)
-    return names.index(result.coordinate) if result.coordinate in names else 0
 
 
 def passage_plot(study, ax=None):
@@ -130,13 +117,13 @@ def passage_plot(study, ax=None):
     return ax
 
 
-def spinup_figure(result, diagram=None, equivalent: bool = False):
+def spinup_figure(result, diagram=None, equivalent: bool = False, units=None):
     """Two panels: the envelope over the limit-cycle diagram (:func:`spinup_plot`), and
     the time history."""
     import matplotlib.pyplot as plt
 
     fig, (a, b) = plt.subplots(2, 1, figsize=(7.0, 7.6))
-    spinup_plot(result, a, diagram=diagram, equivalent=equivalent)
-    history_plot(result, b)
+    spinup_plot(result, a, diagram=diagram, equivalent=equivalent, units=units)
+    history_plot(result, b, units=units)
     fig.tight_layout()
     return fig

@@ -3,9 +3,9 @@ jumps against the describing function.
 
 :func:`passage_study` (peak against rate), :func:`rate_for_peak` (the rate at
 which the peak meets a bound, by bisection), :func:`jump_comparison` (the jump
-speeds of a slow ramp against the describing function's,
-:func:`groundres.nonlinear.jumps.hysteresis`); each runs
-:func:`~groundres.timedomain.ramp.spinup`.
+speeds of a slow ramp against those of the limit-cycle branches,
+:func:`groundres.nonlinear.branches.branches`); each runs
+:func:`~groundres.timedomain.ramp.spinup`. Speeds and rates in the model's units.
 """
 
 from __future__ import annotations
@@ -16,8 +16,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.paper_form import PaperForm
-from ..model.units import rad_s_to_rpm
 from ..status import RowsOutcome, Status
 from ..validation import check_real
 from .ramp import SpinUp, spinup
@@ -46,20 +44,13 @@ class PassageStudy(RowsOutcome):
     def row_label(self, i: int) -> str:
         return f"rate {self.rates[i]:g}"
 
-    def to_dict(self, si: bool = False) -> dict:
-        """Lists for JSON; ``si``: speeds in rpm and rates in rpm/s (``*_rad_s`` twins)."""
-        out = {"speed_from": self.speed_from, "speed_to": self.speed_to,
-               "rates": self.rates.tolist(), "peak_amplitude": self.peak_amplitude.tolist(),
-               "peak_at": self.peak_speed.tolist(), "final_state": list(self.final_state),
-               "status": self.status.code, "success": self.success, "message": self.message,
-               "statuses": [s.code for s in self.statuses], "messages": list(self.messages)}
-        if si:
-            rpm = lambda w: np.asarray(rad_s_to_rpm(w), dtype=float).tolist()  # noqa: E731
-            out |= {"rates": rpm(self.rates), "rates_rad_s2": self.rates.tolist(),
-                    "peak_at": rpm(self.peak_speed), "peak_at_rad_s": out["peak_at"],
-                    "peak_amplitude_m": out["peak_amplitude"],
-                    "rpm_from": rpm(self.speed_from), "rpm_to": rpm(self.speed_to)}
-        return out
+    def to_dict(self) -> dict:
+        """Lists for JSON, in the model's units."""
+        return {"speed_from": self.speed_from, "speed_to": self.speed_to,
+                "rates": self.rates.tolist(), "peak_amplitude": self.peak_amplitude.tolist(),
+                "peak_speed": self.peak_speed.tolist(), "final_state": list(self.final_state),
+                "status": self.status.code, "success": self.success, "message": self.message,
+                "statuses": [s.code for s in self.statuses], "messages": list(self.messages)}
 
 
 def passage_study(model, speed_from: float, speed_to: float, rates, **options) -> PassageStudy:
@@ -74,7 +65,8 @@ def passage_study(model, speed_from: float, speed_to: float, rates, **options) -
     for r in rates:
         try:
             s = spinup(model, speed_from, speed_to, float(r), **options)
-            rows.append((s.peak_amplitude, s.peak_speed, s.final_state, s.status, s.message))
+            rows.append((s.peak_amplitude, s.peak_speed, s.final_state.value, s.status,
+                         s.message))
         except ModelError as exc:                   # a bad point is recorded, not raised
             rows.append((math.nan, math.nan, "", Status.FAILED, str(exc)))
     peak, at, final, st, msg = zip(*rows) if rows else ((),) * 5
@@ -106,17 +98,12 @@ class RateBound:
     def success(self) -> bool:
         return self.status.success
 
-    def to_dict(self, si: bool = False) -> dict:
-        """Scalars for JSON; ``si``: rates in rpm/s (``*_rad_s2`` twins)."""
-        out = {"bound": self.bound, "rate": self.rate, "peak_amplitude": self.peak_amplitude,
-               "bracket": list(self.bracket), "safe": self.safe,
-               "iterations": self.iterations, "status": self.status.code,
-               "success": self.success, "message": self.message}
-        if si:
-            out |= {"rate": float(rad_s_to_rpm(self.rate)), "rate_rad_s2": self.rate,
-                    "bracket": [float(rad_s_to_rpm(r)) for r in self.bracket],
-                    "bracket_rad_s2": list(self.bracket), "bound_m": self.bound}
-        return out
+    def to_dict(self) -> dict:
+        """Scalars for JSON, in the model's units."""
+        return {"bound": self.bound, "rate": self.rate, "peak_amplitude": self.peak_amplitude,
+                "bracket": list(self.bracket), "safe": self.safe,
+                "iterations": self.iterations, "status": self.status.code,
+                "success": self.success, "message": self.message}
 
 
 def rate_for_peak(model, speed_from: float, speed_to: float, bound: float, *,
@@ -160,79 +147,78 @@ def rate_for_peak(model, speed_from: float, speed_to: float, bound: float, *,
 
 @dataclass(frozen=True)
 class JumpPair:
-    """A jump of a slow ramp and the describing-function jump of the same kind nearest it."""
+    """A jump of a slow ramp and the branches' jump of the same kind nearest it."""
 
     direction: str
     kind: str
     simulated: float
-    describing_function: float
+    predicted: float
 
     @property
     def difference(self) -> float:
-        return self.simulated - self.describing_function
+        return self.simulated - self.predicted
 
     def to_dict(self) -> dict:
         return {"direction": self.direction, "kind": self.kind, "simulated": self.simulated,
-                "describing_function": self.describing_function,
-                "difference": self.difference}
+                "predicted": self.predicted, "difference": self.difference}
 
 
 @dataclass(frozen=True)
 class JumpComparison:
-    """Jumps of a slow spin-up and run-down against the DF's (:func:`jump_comparison`)."""
+    """Jumps of a slow spin-up and run-down against the branches' (:func:`jump_comparison`)."""
 
     rate: float
     speed_low: float
     speed_high: float
     spinup: SpinUp = field(repr=False)
     rundown: SpinUp = field(repr=False)
-    describing_function: tuple
+    predicted: tuple
+    method: str
     pairs: tuple
 
     def to_dict(self) -> dict:
         return {"rate": self.rate, "speed_low": self.speed_low, "speed_high": self.speed_high,
                 "spinup": self.spinup.to_dict(), "rundown": self.rundown.to_dict(),
-                "describing_function": [j.to_dict() for j in self.describing_function],
+                "predicted": [j.to_dict() for j in self.predicted], "method": self.method,
                 "pairs": [p.to_dict() for p in self.pairs]}
 
 
-def jump_comparison(model: PaperForm, speed_low: float, speed_high: float, rate: float, *,
-                    init_up: str | None = None, init_down: str | None = None,
-                    pair_tol: float = 0.1, **options) -> JumpComparison:
-    """Where a slow spin-up and run-down of the paper's model jump, against the
-    describing-function jumps (:func:`groundres.nonlinear.jumps.hysteresis`).
+def jump_comparison(model, speed_low: float, speed_high: float, rate: float, *,
+                    init_up=None, init_down=None, pair_tol: float = 0.1,
+                    **options) -> JumpComparison:
+    """Where a slow spin-up and run-down jump, against the jumps of the limit-cycle branches
+    (:func:`groundres.nonlinear.branches.branches`: the describing function's for the
+    paper's model).
 
-    Each ramp starts on the largest stable DF cycle at its first speed when one
-    exists (the default of ``init_up``, ``init_down``), else from ``x0=0.1``.
-    Each simulated jump is paired with the DF jump of the same kind and direction
-    nearest in speed, if within ``pair_tol`` (relative; nan: the DF has none there).
-    A slow ramp lags behind the steady picture: past a fold by ``~ rate^(2/3)`` (the slow passage through a
-    saddle-node), and far past a band edge it enters from rest (a delayed
-    instability, set by how small the motion has become), so a jump up from rest
-    is not expected at the DF's speed.
+    Each ramp starts on the largest stable limit cycle at its first speed when one exists
+    (the default of ``init_up``, ``init_down``), else from the spin-up's default start.
+    Each simulated jump is paired with the predicted jump of the same kind and direction
+    nearest in speed, if within ``pair_tol`` (relative; nan: none there). A slow ramp lags
+    behind the steady picture: past a fold by ``~ rate^(2/3)`` (the slow passage through a
+    saddle-node), and far past a band edge it enters from rest (a delayed instability, set
+    by how small the motion has become), so a jump up from rest is not expected at the
+    predicted speed.
     """
-    from ..nonlinear.polynomial import polynomial_cycles
-    from ..nonlinear.jumps import hysteresis
+    from ..nonlinear.branches import branches
+    from ..nonlinear.limit_cycles import limit_cycles
 
-    if not isinstance(model, PaperForm):
-        raise ModelError("jump_comparison needs the paper's PaperForm (the describing "
-                         "function of Eqs. 21-23)")
     def start(w, init):
         if init is not None:
             return init
-        return "lco:upper" if any(c.stable for c in polynomial_cycles(model, w)) else "x0=0.1"
+        return "lco:upper" if any(c.stable for c in limit_cycles(model, w).cycles) else None
 
     init_up, init_down = start(speed_low, init_up), start(speed_high, init_down)
     up = spinup(model, speed_low, speed_high, rate, init=init_up, **options)
     down = spinup(model, speed_high, speed_low, rate, init=init_down, **options)
-    df = hysteresis(model, (speed_low, speed_high)).jumps
+    diagram = branches(model, speed_low, speed_high)
     pairs = []
     for j in up.jumps + down.jumps:
-        same = [d.omega for d in df if d.kind == j.kind and d.direction == j.direction]
+        same = [d.speed for d in diagram.jumps if d.kind == j.kind and d.direction == j.direction]
         near = min(same, key=lambda w: abs(w - j.speed)) if same else math.nan
         near = near if abs(near - j.speed) <= pair_tol * j.speed else math.nan
         pairs.append(JumpPair(direction=j.direction, kind=j.kind, simulated=j.speed,
-                              describing_function=float(near)))
+                              predicted=float(near)))
     return JumpComparison(rate=float(rate), speed_low=float(speed_low),
                           speed_high=float(speed_high), spinup=up, rundown=down,
-                          describing_function=tuple(df), pairs=tuple(pairs))
+                          predicted=tuple(diagram.jumps), method=diagram.method,
+                          pairs=tuple(pairs))

@@ -50,7 +50,8 @@ from groundres.timedomain.equations import mbc_params
 from groundres.timedomain.forms import form_for
 from groundres.timedomain.kernel import integrate
 from groundres.timedomain.orbits import periodic_orbits
-from groundres.timedomain.simulate import cycle_state, simulate
+from groundres.timedomain.simulate import simulate
+from groundres.timedomain.starts import cycle_state
 
 TONGUE = example("tongue1984")
 

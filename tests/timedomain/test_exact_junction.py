@@ -39,7 +39,8 @@ from groundres.numerics.singular import singular_point
 from groundres.status import Status
 from groundres.timedomain.orbit_branches import branches_joined
 from groundres.timedomain.orbit_junction import exact_junction
-from groundres.timedomain.orbits import OrbitField, periodic_orbits
+from groundres.timedomain.field import OrbitField
+from groundres.timedomain.orbits import periodic_orbits
 
 DELTA = 2e-4          # 0.6 % of nb~; the continuation tells the two sides apart at 1e-4
 PAPER04 = PaperForm(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)

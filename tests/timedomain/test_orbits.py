@@ -47,7 +47,8 @@ from groundres.nonlinear.polynomial import polynomial_cycles
 from groundres.timedomain.equations import ground_multiblade_params, mbc_params
 from groundres.timedomain.kernel import integrate
 from groundres.timedomain.orbit_branches import OrbitBranch, branches_joined, orbit_branch
-from groundres.timedomain.orbits import OrbitField, periodic_orbits
+from groundres.timedomain.field import OrbitField
+from groundres.timedomain.orbits import periodic_orbits
 
 PAPER = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
 MODEL = GroundModel.from_paper(PAPER)

@@ -35,7 +35,8 @@ from groundres.model.units import rpm_to_rad_s
 from groundres.nonlinear.limit_cycles import limit_cycles
 from groundres.status import Status
 from groundres.timedomain.forms import Form
-from groundres.timedomain.orbits import OrbitField, orbit_from_seed, periodic_orbits
+from groundres.timedomain.field import OrbitField
+from groundres.timedomain.orbits import orbit_from_seed, periodic_orbits
 from groundres.timedomain.simulate import simulate
 
 W260 = float(rpm_to_rad_s(260.0))

@@ -43,7 +43,8 @@ from groundres.timedomain.equations import (ground_multiblade_params, ground_par
                                             mbc_params)
 from groundres.timedomain.forms import Form, form_for, multiblade_applies, paper_coordinates
 from groundres.timedomain.kernel import integrate
-from groundres.timedomain.simulate import initial_state, simulate
+from groundres.timedomain.simulate import simulate
+from groundres.timedomain.starts import initial_state
 from groundres.timedomain.steady import modulation_noise
 
 PAPER = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.4, n_blades=4)

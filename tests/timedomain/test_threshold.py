@@ -45,7 +45,8 @@ from groundres.model.units import rpm_to_rad_s
 from groundres.nonlinear.limit_cycles import limit_cycles
 from groundres.status import Status
 from groundres.timedomain.orbits import periodic_orbits
-from groundres.timedomain.simulate import cycle_state, simulate
+from groundres.timedomain.simulate import simulate
+from groundres.timedomain.starts import cycle_state
 from groundres.timedomain.threshold import (Outcome, basin_threshold, coexisting_pair,
                                             cyclic_lag_direction, start_outcome)
 

@@ -75,7 +75,8 @@ def _row(units: Units, orbit) -> dict:
 
 
 def run(args) -> int:
-    from ..timedomain.orbits import check_form, choose_method, periodic_orbits
+    from ..timedomain.field import check_form
+    from ..timedomain.orbits import choose_method, periodic_orbits
 
     model = model_from_args(args)
     check_form(model)

@@ -180,7 +180,7 @@ def _simulate(g, w, init, opts):
 
 def _cycle_row(g, w, cycle, shoot, opts) -> ComparisonRow:
     from .orbits import periodic_orbits
-    from .simulate import cycle_state
+    from .starts import cycle_state
 
     orbit = None
     if shoot and cycle.mode is not None:

@@ -119,7 +119,7 @@ def harmonic_content(model, speed: float, *, kinematics: str = "second_order",
     """
     from ..nonlinear.limit_cycles import limit_cycles
     from .forms import form_for
-    from .simulate import cycle_state
+    from .starts import cycle_state
 
     g = as_model(model)
     w = check_real("speed", speed, 0.0, low_open=True)

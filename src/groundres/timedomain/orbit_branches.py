@@ -35,7 +35,8 @@ from ..model.ground import as_model
 from ..numerics.continuation import pseudo_arclength
 from ..numerics.shooting import shooting_residual
 from ..status import Status
-from .orbits import OrbitField, PeriodicOrbit, choose_method, make_orbit
+from .field import OrbitField
+from .orbits import PeriodicOrbit, choose_method, make_orbit
 
 __all__ = ["OrbitBranch", "orbit_branch", "branches_joined", "ScaledShooting"]
 

@@ -38,7 +38,8 @@ from ..nonlinear.polynomial import polynomial_cycles
 from ..numerics.shooting import shooting_residual
 from ..numerics.singular import singular_point
 from ..status import Status
-from .orbits import OrbitField, make_orbit
+from .field import OrbitField
+from .orbits import make_orbit
 
 _PHASE_INDEX = 3          # x~'(0) = 0
 

@@ -49,6 +49,7 @@ from .final_state import FinalState, hold_final_speed
 from .forms import form_for, lags_known, paper_applies
 from .kernel import integrate
 from .speed_profile import ramp_profile, speed_history
+from .starts import default_init, initial_state
 
 __all__ = ["SpinUp", "spinup"]
 
@@ -180,15 +181,6 @@ def _linear_rate(model, w):
         return None
 
 
-def _default_init(g) -> str:
-    """A small disturbance: below the limit cycles the band can grow it into (Hammond's
-    are millimetres to centimetres), so that the peak measures the passage and not the
-    start (the peak counts the start: the fast-ramp limit)."""
-    scale = 0.1 if g.units == "scaled" else 0.001
-    names = g.fuselage.names
-    return ",".join(f"{c}={scale}" for c in names if c in ("x", "y")) or f"{names[0]}={scale}"
-
-
 # -- the spin-up --------------------------------------------------------------------------
 def spinup(model, speed_from: float | None = None, speed_to: float | None = None,
            rate: float | None = None, *, profile=None, init=None, kinematics: str = "linear",
@@ -229,14 +221,14 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         Name the fixed-speed cycle a ``limit_cycle`` ends on (``final_cycle``; about 1 s for
         equivalent linearisation, so opt-in: ``groundres spinup`` asks for it).
     """
-    from .simulate import initial_state
-
     g = as_model(model)
     spd, t_ramp, w0, w1 = ramp_profile(speed_from, speed_to, rate, profile)
     if method == "auto":
         method = "multiblade" if paper_applies(g, kinematics) and g.units == "scaled" \
             else "blades"
-    y0, parsed = initial_state(g, w0, _default_init(g) if init is None else init)
+    # a small disturbance: below the limit cycles the band can grow it into (Hammond's are
+    # millimetres to centimetres), so that the peak measures the passage and not the start
+    y0, parsed = initial_state(g, w0, default_init(g, 0.001) if init is None else init)
     form = form_for(g, w0, kinematics=kinematics, method=method, start=y0, profile=spd)
     m = g.n_body
     w2 = np.linalg.eigvals(np.linalg.solve(g.body_mass, g.fuselage.stiffness)).real

@@ -32,12 +32,13 @@ from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles
 from ..status import Status
 from ..validation import check_int, check_real
-from .forms import Form, form_for, lags_known
+from .forms import form_for, lags_known
 from .kernel import integrate
+from .starts import default_init, initial_state
 from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
                      verdict)
 
-__all__ = ["Simulation", "simulate", "initial_state", "cycle_state", "OUTCOMES"]
+__all__ = ["Simulation", "simulate", "OUTCOMES"]
 
 #: the steady-state classes of a simulation (its ``status``)
 OUTCOMES = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DECAYED, Status.DIVERGED,
@@ -139,121 +140,6 @@ def _clean(v):
     if isinstance(v, list):
         return [_clean(x) for x in v]
     return float(v) if math.isfinite(v) else None
-
-
-# -- the start -----------------------------------------------------------------------------
-def initial_state(model, speed: float, init) -> tuple[np.ndarray, dict]:
-    """The individual-blade state at t = 0 of ``init`` and its dict form (:class:`Simulation`).
-
-    ``init``: ``"NAME=VALUE,..."`` or a dict (fuselage coordinates in model units,
-    ``lag1..lagN`` in degrees, ``NAME_dot`` rates; ``x0`` names the first fuselage
-    coordinate, the paper's syntax), a state array ``(q, zeta, q', zeta')``, or
-    ``"lco:upper"``, ``"lco:lower"``, ``"lco:lower:1.1"``: the largest (smallest) limit
-    cycle of :func:`~groundres.nonlinear.limit_cycles.limit_cycles` at ``speed``, its mode
-    ``Re(mode e^{i a t})`` at t = 0, scaled.
-    """
-    g = as_model(model)
-    m, n = g.n_body, g.n_blades
-    if isinstance(init, str) and init.strip().startswith("lco:"):
-        y = _lco_state(g, speed, init.strip())
-    elif isinstance(init, (str, dict)):
-        y = _named_state(g, _items(init))
-    else:
-        y = np.asarray(init, dtype=float).ravel()
-        if y.size != 2 * (m + n) or not np.all(np.isfinite(y)):
-            raise ModelError(f"init state must have {2 * (m + n)} finite entries (q, zeta, "
-                             f"q', zeta'), got {y.size}")
-    return y, _state_dict(g, y)
-
-
-def _items(init) -> dict:
-    if isinstance(init, dict):
-        return dict(init)
-    items = {}
-    for part in filter(None, (p.strip() for p in init.split(","))):
-        key, sep, value = part.partition("=")
-        key = key.strip()
-        if not sep:
-            raise ModelError(f"init: expected NAME=VALUE or lco:upper|lower[:scale], got "
-                             f"{part!r}")
-        if key in items:
-            raise ModelError(f"init {key}: given twice in {init!r}")
-        try:
-            items[key] = float(value)
-        except ValueError:
-            raise ModelError(f"init {key}: not a number: {value.strip()!r}") from None
-    return items
-
-
-def _names(g) -> list:
-    return list(g.fuselage.names) + [f"lag{k + 1}" for k in range(g.n_blades)]
-
-
-def _named_state(g, items: dict) -> np.ndarray:
-    m, n = g.n_body, g.n_blades
-    names = _names(g)
-    y = np.zeros(2 * (m + n))
-    for key, value in items.items():
-        rate = key.endswith("_dot")
-        base = key[:-4] if rate else key
-        if base == "x0" and "x0" not in names:
-            base = names[0]
-        if base not in names:
-            raise ModelError(f"init: unknown coordinate {key!r}; allowed: {', '.join(names)} "
-                             f"(and NAME_dot for a rate)")
-        v = check_real(f"init {key}", value, -1e6, 1e6)
-        j = names.index(base)
-        y[j + (m + n if rate else 0)] = math.radians(v) if j >= m else v
-    return y
-
-
-def _state_dict(g, y) -> dict:
-    m, n = g.n_body, g.n_blades
-    out = {}
-    for j, name in enumerate(_names(g)):
-        for key, v in ((name, y[j]), (f"{name}_dot", y[m + n + j])):
-            if v != 0.0:
-                out[key] = math.degrees(v) if j >= m else float(v)
-    return out
-
-
-def _lco_state(g, speed, spec: str) -> np.ndarray:
-    from ..nonlinear.limit_cycles import limit_cycles
-
-    parts = spec.split(":")
-    if len(parts) not in (2, 3) or parts[1] not in ("upper", "lower"):
-        raise ModelError(f"init must be NAME=VALUE,... or lco:upper|lower[:scale], got {spec!r}")
-    scale = 1.0
-    if len(parts) == 3:
-        try:
-            scale = float(parts[2])
-        except ValueError:
-            raise ModelError(f"init scale must be a number > 0, got {parts[2]!r}") from None
-        check_real("init scale", scale, 0.0, 1e3, low_open=True)
-    found = [c for c in limit_cycles(g, speed).cycles if c.mode is not None]
-    if not found:
-        raise ModelError(f"init {spec!r}: no limit cycle with a periodic mode at speed "
-                         f"{speed:g}; start from NAME=VALUE instead")
-    size = [max(c.amplitudes.values()) for c in found]
-    return cycle_state(g, found[int(np.argmax(size) if parts[1] == "upper" else
-                                    np.argmin(size))], scale)
-
-
-def cycle_state(model, cycle, scale: float = 1.0) -> np.ndarray:
-    """The individual-blade state at t = 0 of a limit cycle's mode ``Re(mode e^{i a t})``,
-    scaled (the cycle's speed: the blades' azimuth rate)."""
-    g = as_model(model)
-    mode = scale * np.asarray(cycle.mode, dtype=complex)
-    mb = np.concatenate([mode.real, (1j * cycle.frequency * mode).real])
-    basis = np.eye(g.n_body + g.n_blades)
-    return Form("multiblade", g, np.zeros(0), basis=basis).blades(mb, [0.0],
-                                                                  [cycle.speed])[0]
-
-
-def _default_init(g: GroundModel) -> str:
-    scale = 0.1 if g.units == "scaled" else 0.05
-    return ",".join(f"{c}={scale}" for c in g.fuselage.names if c in ("x", "y")) or \
-        f"{g.fuselage.names[0]}={scale}"
 
 
 # -- the run -------------------------------------------------------------------------------
@@ -384,7 +270,8 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     speed : float
         Rotor speed in the model's unit (rad/s, or omega~); or ``rpm`` for an SI model.
     init : str, dict or array_like, optional
-        The start (:func:`initial_state`); default 0.05 m (0.1 in scaled units) in x and y.
+        The start (:func:`~groundres.timedomain.starts.initial_state`); default 0.05 m
+        (0.1 in scaled units) in x and y.
     t_end, t_max : float, optional
         Least simulated time and the cap while waiting for a steady state, in the model's
         time unit (default 300 and 1200 periods of the slowest fuselage mode).
@@ -410,7 +297,7 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     if speeds.size != 1:
         raise ModelError(f"simulate takes one rotor speed, got {speeds.size}")
     w = float(check_real("speed", speeds[0], 0.0, 1e5, low_open=True))
-    y0, parsed = initial_state(g, w, _default_init(g) if init is None else init)
+    y0, parsed = initial_state(g, w, default_init(g, 0.05) if init is None else init)
     form = form_for(g, w, kinematics=kinematics, method=method, start=y0)
     freqs = _fuselage_frequencies(g)
     low, high = float(np.min(freqs)), float(np.max(freqs))

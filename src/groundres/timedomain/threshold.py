@@ -330,7 +330,7 @@ def basin_threshold(model, speed=None, *, rpm=None, direction="cycle", low=None,
     **simulate_options
         Passed to :func:`~groundres.timedomain.simulate.simulate` (``"simulate"``).
     """
-    from .simulate import cycle_state, initial_state
+    from .starts import cycle_state, initial_state
 
     g = as_model(model)
     speeds = model_speeds(g, speed, rpm)

@@ -17,15 +17,16 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from groundres import get_example
-from groundres.nonlinear import polynomial_cycles
-from groundres.timedomain import df_seed, mbc_vector_field, periodic_orbit
+from groundres.io.reader import example
+from groundres.nonlinear.limit_cycles import limit_cycles
+from groundres.timedomain.field import OrbitField
+from groundres.timedomain.orbits import periodic_orbits
 
 
 def baseline(model, omega, tau=3000.0):
-    fun, _, _ = mbc_vector_field(model)
-    cyc = polynomial_cycles(model, omega).cycles[-1]
-    y0, period = df_seed(cyc)
+    fld = OrbitField(model, "paper")
+    fun = fld.fun
+    y0, period, _ = fld.seed(limit_cycles(model, omega).cycles[-1])
     t = np.linspace(tau - 3 * period, tau, 600)
     sol = solve_ivp(lambda _t, y: fun(y, omega), (0.0, tau), y0, method="DOP853",
                     rtol=1e-9, atol=1e-12, t_eval=t)
@@ -33,16 +34,17 @@ def baseline(model, omega, tau=3000.0):
 
 
 def main():
-    model = get_example("tongue1984").model
+    model = example("tongue1984")
     omega = 6.0
-    periodic_orbit(model, omega, "upper")          # warm caches
+    upper = limit_cycles(model, omega).cycles[-1]
+    periodic_orbits(model, omega, seeds=[upper])   # warm caches
     t0 = time.process_time()
-    orb = periodic_orbit(model, omega, "upper")
+    (orb,) = periodic_orbits(model, omega, seeds=[upper]).orbits
     t_shoot = time.process_time() - t0
     t0 = time.process_time()
     xmax = baseline(model, omega)
     t_base = time.process_time() - t0
-    print(f"shooting: {t_shoot:.3f} s, max|x~| = {orb.max_abs_x:.6f}, "
+    print(f"shooting: {t_shoot:.3f} s, max|x~| = {orb.amplitude:.6f}, "
           f"max |mu| = {orb.max_multiplier:.4f}")
     print(f"baseline simulation (scipy, 3000 tau): {t_base:.3f} s, max|x~| = {xmax:.6f}")
     print(f"ratio baseline / shooting: {t_base / t_shoot:.1f}x")

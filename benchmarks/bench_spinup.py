@@ -6,7 +6,7 @@ from 0.8 to 2.0 at 1e-3 per unit tau (1200 time units through the band
 0.98-1.64), start x~ = 0.1, rtol 1e-8, atol 1e-11. Prints
 
 * the ramp's integration by the compiled DOP853 (``kernel.integrate``),
-* the whole :func:`groundres.timedomain.spinup.spinup` (ramp, envelope, jumps,
+* the whole :func:`groundres.timedomain.ramp.spinup` (ramp, envelope, jumps,
   the hold at 2.0 that decides the final state),
 * scipy ``solve_ivp(DOP853)`` with a Python right-hand side of the same equations,
 
@@ -53,14 +53,15 @@ def scipy_rhs(model):
 
 
 def main():
-    import groundres.io as gio
     from scipy.integrate import solve_ivp
 
+    from groundres.io.reader import example
     from groundres.timedomain.equations import mbc_params
     from groundres.timedomain.kernel import integrate
-    from groundres.timedomain.spinup import spinup
+    from groundres.timedomain.ramp import spinup
 
-    model = gio.load_model(gio.shipped_model_path("tongue1984")).model
+    ground = example("tongue1984")
+    model = ground.paper
     t_b = (W1 - W0) / RATE
     p = mbc_params(model, W0, speed=(1, (W0, RATE, 0.0, t_b)))
     y0 = np.zeros(6)
@@ -71,7 +72,7 @@ def main():
     first = time.perf_counter() - t0
     t_ours, res = best_of(lambda: integrate(p, y0, (0.0, t_b), rtol=RTOL, atol=ATOL,
                                             t_eval=grid))
-    t_full, full = best_of(lambda: spinup(model, W0, W1, RATE, rtol=RTOL, atol=ATOL))
+    t_full, full = best_of(lambda: spinup(ground, W0, W1, RATE, rtol=RTOL, atol=ATOL))
     rhs, _ = scipy_rhs(model)
     t_scipy, ref = best_of(lambda: solve_ivp(rhs, (0.0, t_b), y0, method="DOP853",
                                              rtol=RTOL, atol=ATOL, t_eval=grid), repeat=2)
@@ -82,7 +83,7 @@ def main():
     print(f"  compiled ramp integration           {t_ours * 1e3:8.1f} ms  "
           f"(nfev {res.nfev})")
     print(f"  spinup() with envelope and hold     {t_full * 1e3:8.1f} ms  "
-          f"(peak {full.peak_amplitude:.4f} at {full.peak_speed:.4f}, {full.final_state})")
+          f"(peak {full.peak_amplitude:.4f} at {full.peak_speed:.4f}, {full.final_state.value})")
     print(f"  scipy solve_ivp DOP853, Python rhs  {t_scipy * 1e3:8.1f} ms  "
           f"(nfev {ref.nfev})")
     print(f"  ratio scipy / compiled ramp         {t_scipy / t_ours:8.1f}x")

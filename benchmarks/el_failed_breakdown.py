@@ -9,7 +9,7 @@ window (docs/nonlinear_elements.md). This script splits that number, per speed:
   centre, while EL's amplitude is the largest excursion of one Floquet mode over
   the rotor period. Compared: the largest and the mean per-cycle amplitude
   (half the range within each cycle, ``numerics.spectra.cycles``);
-* the gain (the simulations start on the EL cycle, as in ``el_vs_exact``): the equivalent damping of each gear damper measured on the simulated
+* the gain (the simulations start on the EL cycle, as in ``compare``): the equivalent damping of each gear damper measured on the simulated
   motion, ``c = g <|v|^3> / <v^2>`` (energy balance), against EL's coefficient
   scaled to the simulated amplitude (a quadratic damper's gain is proportional
   to amplitude).
@@ -21,21 +21,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from groundres import get_example
+from groundres.io.reader import example
 from groundres.numerics.spectra import cycles
-from groundres.timedomain.elcheck import el_vs_exact
+from groundres.timedomain.compare import compare
 
 
 def main(speeds=(230, 250, 270, 290, 310)) -> None:
-    ex = get_example("hammond1974_failed")
-    g, heli = ex.ground, ex.helicopter
+    g = example("hammond1974_failed")
+    heli = g.parameters
     nq = g.n_body + g.n_blades
-    rows = el_vs_exact(g, np.asarray(speeds, float) * np.pi / 30.0).rows
+    rows = [r for r in compare(g, np.asarray(speeds, float) * np.pi / 30.0, method="el").rows
+            if r.cycle is None or r.cycle.stable]
     print("| rpm | y EL (mm) | y sim half p-p | err % | y sim largest cycle | err % | "
           "y sim mean cycle | err % | gear x c sim/EL | gear y c sim/EL |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for rpm, row in zip(speeds, rows):      # the simulation starts on the EL cycle
-        el, sim = row.el, row.simulation
+        el, sim = row.cycle, row.simulation
         if el is None or sim is None or not sim.window:
             print(f"| {rpm} | {row.verdict} |")
             continue
@@ -47,7 +48,7 @@ def main(speeds=(230, 250, 270, 290, 310)) -> None:
         for k, coef in enumerate((heli.hydraulic_coefficient, heli.hydraulic_coefficient_y)):
             v = s[:, nq + k]
             c_sim = coef * np.mean(np.abs(v) ** 3) / np.mean(v * v)
-            gains.append(c_sim / (el.coefficients[k][2] * ratio[k]))
+            gains.append(c_sim / (el.details["coefficients"][k]["damping"] * ratio[k]))
         y_el = el.hub_amplitudes[1]
 
         def err(ref):

@@ -1,6 +1,6 @@
 """Tables of docs/nonlinear_elements.md: equivalent linearisation against time simulation.
 
-For each shipped example with nonlinear elements, :func:`groundres.timedomain.elcheck.el_vs_exact`
+For each shipped example with nonlinear elements, :func:`groundres.timedomain.compare.compare` (equivalent linearisation)
 along its speed range (including speeds where the machine is stable at rest):
 the largest stable EL cycle, a simulation started at its fuselage amplitudes,
 and the errors ``(EL - exact) / exact`` in per cent of the x and y amplitudes,
@@ -21,9 +21,9 @@ import time
 
 import numpy as np
 
-from groundres.model.examples import get_example
+from groundres.io.reader import example
 from groundres.model.units import rpm_to_rad_s
-from groundres.timedomain.elcheck import el_vs_exact
+from groundres.timedomain.compare import compare
 
 DOC = pathlib.Path(__file__).resolve().parents[1] / "docs" / "nonlinear_elements.md"
 BEGIN, END = "<!-- el-vs-exact:begin -->", "<!-- el-vs-exact:end -->"
@@ -50,28 +50,29 @@ def table(name: str, comparison) -> str:
     """One markdown table (amplitudes in mm and deg for an SI model)."""
     rows = comparison.table_rows()
     si = comparison.model.units == "SI"
-    coords = [c for c in ("x", "y") if any(k.startswith(f"{c}_el") for k in rows[0])]
+    coords = [c for c in ("x", "y") if any(k.startswith(f"{c}_approx") for k in rows[0])]
     sfx, lag_sfx, f_sfx = ("_m", "_deg", "_rad_s") if si else ("", "_rad", "")
     scale, unit = (1e3, " (mm)") if si else (1.0, "")
     head = ["rpm" if si else "omega~"]
     for c in coords:
-        head += [f"{c} EL{unit}", f"{c} sim{unit}", f"{c} err %"]
-    head += ["lag EL" + (" (deg)" if si else " (rad)"), "lag sim", "lag err %",
-             "freq EL" + (" (rad/s)" if si else ""), "freq sim", "freq err %", "simulation",
-             "verdict"]
+        head += [f"{c} EL{unit}", f"{c} exact{unit}", f"{c} err %"]
+    head += ["lag EL" + (" (deg)" if si else " (rad)"), "lag exact", "lag err %",
+             "freq EL" + (" (rad/s)" if si else ""), "freq exact", "freq err %", "exact",
+             "simulation", "verdict"]
     lines = [f"**{name}**", "", "| " + " | ".join(head) + " |",
              "|" + "---|" * len(head)]
     for r in rows:
         cells = [f"{r['rpm']:.0f}" if si else f"{r['omega']:.3g}"]
         for c in coords:
-            cells += [_num(r[f"{c}_el{sfx}"], scale), _num(r[f"{c}_sim{sfx}"], scale),
+            cells += [_num(r[f"{c}_approx{sfx}"], scale), _num(r[f"{c}_exact{sfx}"], scale),
                       _err(r[f"error_{c}_pct"])]
-        cells += [_num(r[f"lag_el{lag_sfx}"]), _num(r[f"lag_sim{lag_sfx}"]),
-                  _err(r["error_lag_pct"]), _num(r[f"frequency_el{f_sfx}"], digits=4),
-                  _num(r[f"frequency_sim{f_sfx}"], digits=4), _err(r["error_frequency_pct"]),
-                  r["sim_status"].replace("_", "-"), r["verdict"]]
+        cells += [_num(r[f"lag_approx{lag_sfx}"]), _num(r[f"lag_exact{lag_sfx}"]),
+                  _err(r["error_lag_pct"]), _num(r[f"frequency_approx{f_sfx}"], digits=4),
+                  _num(r[f"frequency_exact{f_sfx}"], digits=4), _err(r["error_frequency_pct"]),
+                  r["reference"] or "-", (r["sim_status"] or "-").replace("_", "-"),
+                  r["verdict"]]
         lines.append("| " + " | ".join(cells) + " |")
-    worst = {k: comparison.max_abs_error(k) for k in coords + ["lag", "frequency"]}
+    worst = {k: 100.0 * comparison.max_abs_error(k) for k in coords + ["lag", "frequency"]}
     lines += ["", "Largest |error|: " + ", ".join(
         f"{k} {v:.1f} %" if math.isfinite(v) else f"{k} -" for k, v in worst.items()) + "."]
     return "\n".join(lines)
@@ -80,11 +81,11 @@ def table(name: str, comparison) -> str:
 def run(names) -> str:
     parts = []
     for name in names:
-        g = get_example(name).ground
+        g = example(name)
         speeds = SPEEDS[name]
         ws = rpm_to_rad_s(speeds) if g.units == "SI" else speeds
         start = time.perf_counter()
-        comparison = el_vs_exact(g, ws)
+        comparison = compare(g, ws, method="el")
         elapsed = time.perf_counter() - start
         text = table(name, comparison)
         print(text, f"\n({elapsed:.0f} s)\n", flush=True)

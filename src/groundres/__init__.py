@@ -39,6 +39,11 @@ _LAZY = {
     "io.helicopter": ("Helicopter",),
     # the questions
     "nonlinear.limit_cycles": ("limit_cycles", "LimitCycles", "LimitCycle"),
+    "timedomain.simulate": ("simulate", "Simulation"),
+    "timedomain.orbits": ("periodic_orbits",),
+    "timedomain.threshold": ("basin_threshold",),
+    "timedomain.compare": ("compare",),
+    "timedomain.ramp": ("spinup",),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _LAZY, eager=(
     "__version__", "GroundResError", "ModelError", "ConvergenceError", "Status",

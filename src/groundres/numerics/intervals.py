@@ -9,9 +9,8 @@ found by :func:`scipy.optimize.brentq`. Used by
 
 :func:`bisect_outcome` bisects where a monotone two-outcome classifier switches (an
 outcome has no sign to hand to brentq), several problems at once so that the caller
-can run each step's classifications as one batch. Used by the basin thresholds
-(:func:`groundres.timedomain.threshold.basin_threshold`,
-:func:`groundres.timedomain.ground_threshold.ground_threshold`).
+can run each step's classifications as one batch. Used by the basin threshold
+(:func:`groundres.timedomain.threshold.basin_threshold`).
 """
 
 from __future__ import annotations

@@ -25,7 +25,7 @@ blade azimuths ``psi_k = W t + 2 pi k / n`` and ``s_k, c_k = sin psi_k, cos psi_
 
 where M includes the blades' masses at the hub (``M = M_fuselage + sum m_k T^T T``).
 The paper's model is the case m = 1, ``T = (1, 0)``, identical blades
-(:func:`from_rotorcraft`, in the paper's scaled units: total mass 1, p0 = 1).
+(:meth:`GroundModel.from_paper`, in the paper's scaled units: total mass 1, p0 = 1).
 
 Units are consistent but free: SI for a helicopter (rad/s), the paper's scaled
 units for a nondimensional model (omega~).

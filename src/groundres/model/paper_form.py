@@ -37,7 +37,8 @@ class PaperForm:
     """The nondimensional model of Tongue (1984), Eqs. (7)-(9) and (21)-(23).
 
     Every parameter is a nondimensional group; :class:`~groundres.model.helicopter.Helicopter`
-    converts to and from SI (``to_rotorcraft``, ``from_rotorcraft``).
+    converts to and from SI (``to_paper``, ``from_paper``); a model is built from it by
+    :meth:`GroundModel.from_paper <groundres.model.ground.GroundModel.from_paper>`.
 
     Parameters
     ----------

@@ -311,10 +311,9 @@ def _from_harmonic_branch(g, hb) -> Branch:
             [c2.frequency for c2 in cyc]) - c.frequency) / max(c.frequency, 1e-300)))
         folds.append(Fold(speed=float(value), frequency=float(c.frequency),
                           amplitude=float(c.body_amplitudes[names[0]]), index=k))
-    edges = ()
-    if hb.status is Status.SMALL_AMPLITUDE:
-        size = np.array([max(c.body_amplitudes.values()) for c in cyc])
-        edges = tuple(float(speed[k]) for k in (0, -1) if size[k] < 1e-3 * size.max())
+    size = np.array([max(c.body_amplitudes.values()) for c in cyc])
+    # an end where the branch shrank onto rest: a Hopf point (the continuation stops there)
+    edges = tuple(float(speed[k]) for k in (0, -1) if size[k] < 0.05 * size.max())
     return Branch(speed=speed, frequency=np.array([c.frequency for c in cyc]), amplitudes=amps,
                   lag_amplitude=np.array([c.lag_amplitude for c in cyc]),
                   stable=np.array([c.stable for c in cyc]), folds=tuple(folds), edges=edges,

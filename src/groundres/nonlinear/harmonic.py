@@ -4,7 +4,7 @@ quasi-periodic, and are they stable? Harmonic balance.
 The equations are those the time simulation integrates (linear blade kinematics, every
 element's exact law: :mod:`groundres.nonlinear.harmonic_model`); their steady states are
 truncated Fourier series, periodic in multiblade coordinates where
-``simulate_ground``'s multiblade route applies (identical blades n >= 3, velocity laws on the
+the simulation's multiblade route applies (identical blades n >= 3, velocity laws on the
 fuselage), otherwise on the 2-torus ``(a t, W t)`` of the self-excited frequency a and the
 rotor speed W, solved by harmonic balance with the alternating frequency-time method
 (:mod:`groundres.numerics.harmonic_balance`; Krack & Gross 2019, Ch. 2-3).

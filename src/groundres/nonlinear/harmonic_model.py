@@ -1,7 +1,7 @@
 """What are a GroundModel's equations as a harmonic-balance system: periodic in multiblade
 coordinates, or on a 2-torus in individual-blade coordinates?
 
-The equations are those :func:`groundres.timedomain.motion.simulate_ground` integrates with
+The equations are those :func:`groundres.timedomain.simulate.simulate` integrates with
 ``kinematics="linear"`` (:mod:`groundres.timedomain.kernel`, LINEAR): the linear
 individual-blade equations of :meth:`~groundres.model.ground.GroundModel.periodic_matrices`,
 the rotor's steady centrifugal force on the hub and every element's exact law,

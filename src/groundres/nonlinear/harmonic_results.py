@@ -4,7 +4,7 @@ over the whole torus, its time history, every one found at a speed?
 The results of :func:`~groundres.nonlinear.harmonic.harmonic_cycles`. Amplitudes are half
 the peak-to-peak of each coordinate over the whole steady state (the extremes of the
 Fourier series over the torus, :meth:`~groundres.numerics.fourier.TorusBasis.extremes`): what
-:func:`~groundres.timedomain.motion.simulate_ground` measures over its final window, which
+:func:`~groundres.timedomain.simulate.simulate` measures over its final window, which
 approaches them from below as the window meets more of the torus.
 """
 
@@ -149,7 +149,7 @@ class HarmonicCycle:
 
     def time_history(self, t) -> np.ndarray:
         """States ``(q, zeta, q', zeta')`` at times ``t`` (shape (len(t), 2 (m + n))), the
-        individual-blade coordinates of :func:`~groundres.timedomain.motion.simulate_ground`
+        individual-blade coordinates of :func:`~groundres.timedomain.simulate.simulate`
         (blade 1 at azimuth ``W t``; the orbit's phase is that of the coefficients)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         b, w = self.basis, self.frequencies

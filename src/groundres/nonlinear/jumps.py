@@ -57,12 +57,30 @@ def find_jumps(diagram) -> tuple:
 
 
 def _stable_states(diagram, w) -> list:
-    """``(amplitude, frequency)`` of every stable state at speed ``w``, rest included."""
-    found = limit_cycles(diagram.model, w, method=diagram.method)
-    states = [(c.amplitude, c.frequency) for c in found.cycles if c.stable]
+    """``(amplitude, frequency)`` of every stable state at speed ``w``, rest included: the
+    paper's enumeration there (cheap, exact), or the stable crossings of the branches
+    themselves (a method whose solve at one speed costs seconds), interpolated."""
+    if diagram.method == "polynomial":
+        found = limit_cycles(diagram.model, w, method=diagram.method)
+        states = [(c.amplitude, c.frequency) for c in found.cycles if c.stable]
+    else:
+        states = _crossings(diagram, w)
     if growth_rate(diagram.model, w) < 0:
         states.append((0.0, math.nan))
     return states
+
+
+def _crossings(diagram, w) -> list:
+    out = []
+    for b in diagram.branches:
+        sp = b.speed
+        for k in np.flatnonzero((sp[:-1] - w) * (sp[1:] - w) <= 0):
+            if not (b.stable[k] and b.stable[k + 1]):
+                continue
+            t = 0.0 if sp[k + 1] == sp[k] else (w - sp[k]) / (sp[k + 1] - sp[k])
+            out.append((float(b.amplitude[k] + t * (b.amplitude[k + 1] - b.amplitude[k])),
+                        float(b.frequency[k] + t * (b.frequency[k + 1] - b.frequency[k]))))
+    return out
 
 
 def _fold_jump(diagram, branch, fold):
@@ -87,8 +105,11 @@ def _fold_jump(diagram, branch, fold):
 
 
 def _supercritical(diagram, edge) -> bool:
-    """A stable branch grows out of rest at this band edge (one of its ``edges``)."""
-    tol = 1e-6 * (1.0 + abs(edge))
+    """A stable branch grows out of rest at this band edge (one of its ``edges``: exact for
+    the paper's curve, where a continuation stopped at the Hopf point otherwise)."""
+    lo, hi = diagram.speed_range
+    tol = (1e-6 * (1.0 + abs(edge)) if diagram.method == "polynomial" else
+           2e-3 * (hi - lo))
     for b in diagram.branches:
         for e in b.edges:
             if abs(e - edge) <= tol and b.speed.size > 1:

@@ -49,6 +49,8 @@ class Context:
     figures: bool = True
     options: dict = field(default_factory=dict)
     model_file: str | None = None
+    #: results one section computes and a later one reuses (the limit cycles of the scan)
+    cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def units(self) -> Units:
@@ -139,9 +141,10 @@ def glance(summary: dict, labels: dict, ctx: Context) -> str:
         items.append("No stable limit cycle on the range.")
     for j in cyc.get("jumps", []):
         way = "increasing" if j["direction"] == "increasing" else "decreasing"
+        to = ("a motion that grows (no stable state known)" if j["to_amplitude"] is None
+              else f"{j['to_amplitude']:.3g} {ctx.length_label}")
         items.append(f"Jump with speed {way} at {ctx.speed(j['speed']):.4g} {unit}: "
-                     f"{j['from_amplitude']:.3g} to {j['to_amplitude']:.3g} "
-                     f"{ctx.length_label}.")
+                     f"{j['from_amplitude']:.3g} {ctx.length_label} to {to}.")
     jun = summary.get("junction") or {}
     if jun.get("nb_critical"):
         items.append(f"Branches join at blade damping nb~ = {jun['nb_critical']:.5g}.")

@@ -20,6 +20,7 @@ from ..errors import ModelError
 from ..model.ground import as_model
 from ..status import Status
 from ..version import __version__
+from .check import check_section
 from .common import CSS, Context, NotApplicable, glance
 from .linear import linear_section
 from .options import read_report_options
@@ -36,6 +37,7 @@ SECTIONS = (
     ("linear", "Linear stability: unstable bands", linear_section),
     ("lco", "Limit cycles, stability and jumps", cycles_section),
     ("junction", "Branch junction damping", junction_section),
+    ("check", "The approximation against the exact answer", check_section),
 )
 
 #: (key, title, builder): on the page only when the model file's ``[report]`` table asks.

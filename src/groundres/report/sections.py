@@ -105,7 +105,7 @@ def cycles_section(ctx: Context):
                             "with no limit cycle to show.")
     bands = unstable_bands(g, *ctx.speed_range)
     method = methods_for(g)[0]
-    if method == "polynomial":
+    if method in ("polynomial", "hb"):
         return _branches_part(ctx, bands)
     return _scan_part(ctx, bands, method)
 
@@ -115,6 +115,14 @@ def _method_text(method: str, g) -> str:
         return ("the paper's describing function (Eqs. 22-28; the damper replaced by its "
                 "equivalent damping, Eq. 24), every cycle the positive root of a polynomial in "
                 "the frequency; branches traced by continuation through their folds")
+    if method == "hb":
+        kind = ("periodic, in multiblade coordinates" if g.is_autonomous else
+                "quasi-periodic, on the torus of the self-excited frequency and the rotor "
+                "speed")
+        return ("harmonic balance of the exact equations (every element's law evaluated in "
+                f"time; the steady states {kind}), stability from Hill's method or the "
+                "torus's multipliers, branches continued in speed through their folds from "
+                "the steady states at the centre of each unstable band")
     route = ("multiblade equations (constant coefficients)" if g.has_multiblade_form else
              "Floquet modes of the individual-blade equations (dissimilar blades)")
     return ("equivalent linearisation: each nonlinear element replaced by the stiffness and "
@@ -166,11 +174,24 @@ def _branches_part(ctx, bands):
                "rotor speed moves past the fold; where rest loses stability at a band edge "
                "with no small stable cycle growing from it, it jumps up to a large one.</p>"
                + _jumps_table(ctx, d.jumps))
-    cycles = limit_cycles(g, ctx.grid(400)).cycles
+    ctx.cache["branches"] = d
+    if d.method == "polynomial":
+        found = limit_cycles(g, ctx.grid(400))
+        ctx.cache["cycles"] = found
+        cycles = found.cycles
+    else:
+        cycles = _branch_points(g, d)
     out.append("<h3>Stable limit cycles at selected speeds</h3>" + _cycles_table(ctx, cycles))
     return "".join(out), {"n_branches": len(d.branches), "n_cycles": len(cycles),
                           "jumps": jumps, "folds": [f.speed for f in d.folds],
                           "largest_stable": _largest(ctx, cycles), "method": d.method}
+
+
+def _branch_points(g, d) -> list:
+    """The points of the harmonic-balance branches as LimitCycles (for the table)."""
+    from ..nonlinear.limit_cycles import from_harmonic
+
+    return [from_harmonic(c, float(c.speed)) for hb in d.raw for c in hb.cycles]
 
 
 def _scan_part(ctx, bands, method):
@@ -181,6 +202,7 @@ def _scan_part(ctx, bands, method):
     g = ctx.model
     speeds = cycle_speeds(g, *ctx.speed_range, _SCAN, bands=bands)
     result = limit_cycles(g, speeds, method=method)
+    ctx.cache["cycles"] = result
     out = [f"<p>Every limit cycle at {speeds.size} speeds by {_method_text(method, g)}.</p>"]
     out += [f'<p class="warn">{html.escape(m)}</p>' for m in result.messages]
     if not result.cycles:
@@ -217,7 +239,8 @@ def _jumps_table(ctx, jumps):
                "without a small stable cycle.</p>"
     rows = [["increasing" if j.direction == "increasing" else "decreasing", ctx.speed(j.speed),
              "band edge" if j.from_amplitude == 0.0 else "fold", j.from_amplitude,
-             j.to_amplitude] for j in sorted(jumps, key=lambda j: (j.direction, j.speed))]
+             j.to_amplitude if math.isfinite(j.to_amplitude) else "grows"]
+            for j in sorted(jumps, key=lambda j: (j.direction, j.speed))]
     return table(["rotor speed", ctx.speed_label, "where", f"amplitude before, "
                   f"{ctx.length_label}", f"amplitude after, {ctx.length_label}"], rows)
 

@@ -30,7 +30,6 @@ point ``"failed"`` with its reason.
 
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import dataclass
 from typing import Callable
@@ -235,19 +234,14 @@ SIMULATION_TAU = 1000.0
 
 
 def _simulate(model, speed, init):
-    """``timedomain.simulate.simulate(model, speed, init=..., t_end=...)`` (issue 16's one
-    simulate); until that is on main, ``timedomain.motion.simulate_ground`` (the same
-    fields), for :data:`SIMULATION_TAU` in the model's time unit."""
-    from ..timedomain import simulate as simulation
+    """:func:`groundres.timedomain.simulate.simulate` for :data:`SIMULATION_TAU` in the
+    model's time unit."""
+    from ..timedomain.simulate import simulate
 
     kwargs = {"t_end": SIMULATION_TAU / model.reference_frequency}
     if init is not None:
         kwargs["init"] = init
-    if "t_end" in inspect.signature(simulation.simulate).parameters:
-        return simulation.simulate(model, speed, **kwargs)
-    from ..timedomain.motion import simulate_ground
-
-    return simulate_ground(model, speed, **kwargs)
+    return simulate(model, speed, **kwargs)
 
 
 _I8, _F8 = "int8", "float64"

@@ -144,7 +144,10 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     speed : float or array_like
         Rotor speed(s) in the model's unit; or ``rpm`` for an SI model.
     method : str
-        The approximation (:func:`~groundres.nonlinear.limit_cycles.limit_cycles`).
+        The approximation (:func:`~groundres.nonlinear.limit_cycles.limit_cycles`);
+        ``"auto"``: the paper's describing function where the model has the paper's form,
+        else equivalent linearisation (harmonic balance, exact to its harmonic count, may be
+        checked too with ``method="hb"``).
     init : str or dict, optional
         Start of the simulation where the approximation has no stable cycle.
     kinematics : str
@@ -154,8 +157,12 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     """
     from ..nonlinear.limit_cycles import limit_cycles
 
+    from ..nonlinear.limit_cycles import methods_for
+
     g = as_model(model)
     speeds = model_speeds(g, speed, rpm)
+    if method == "auto":
+        method = next(m for m in methods_for(g) if m != "hb")
     found = limit_cycles(g, speeds, method=method)
     shoot = kinematics == "linear" and g.is_autonomous
     opts = dict(simulate_options, kinematics=kinematics)

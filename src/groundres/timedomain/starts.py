@@ -123,6 +123,10 @@ def cycle_state(model, cycle, scale: float = 1.0) -> np.ndarray:
     """The individual-blade state at t = 0 of a limit cycle's mode ``Re(mode e^{i a t})``,
     scaled (the cycle's speed: the blades' azimuth rate)."""
     g = as_model(model)
+    if cycle.mode is None:
+        raise ModelError(f"the {'quasi-periodic ' if cycle.quasi_periodic else ''}limit cycle "
+                         f"at speed {cycle.speed:g} has no periodic mode to start from; give "
+                         f"the start's shape (a direction, or NAME=VALUE)")
     mode = scale * np.asarray(cycle.mode, dtype=complex)
     mb = np.concatenate([mode.real, (1j * cycle.frequency * mode).real])
     basis = np.eye(g.n_body + g.n_blades)

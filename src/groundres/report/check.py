@@ -1,0 +1,148 @@
+"""The report's check of the approximation against the exact answer, and the basin threshold.
+
+Layout only: the numbers come from :func:`groundres.timedomain.compare.compare` (each
+approximate cycle at a few speeds against the exact periodic orbit and a simulation of the
+exact equations) and :func:`groundres.timedomain.threshold.basin_threshold` (where rest and a
+stable cycle coexist, the smallest disturbance that leaves rest).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .common import Context, NotApplicable, nothing, table
+
+__all__ = ["check_section"]
+
+_APPROXIMATION = {"polynomial": "the describing function (the paper's polynomial)",
+                  "el": "equivalent linearisation", "hb": "harmonic balance"}
+
+
+def _speeds(ctx: Context, method: str):
+    """Speeds with a stable cycle of the approximation (at most ``check_speeds``), else a few
+    over the range."""
+    from ..nonlinear.limit_cycles import limit_cycles
+    from ..nonlinear.speed_choice import stable_cycle_speeds
+
+    if method == "polynomial":
+        found = limit_cycles(ctx.model, ctx.grid(400))
+        stable = np.unique([c.speed for c in found.cycles if c.stable])
+        if stable.size:
+            targets = np.linspace(stable.min(), stable.max(), ctx.check_speeds)
+            return np.unique(stable[np.abs(stable[None, :] - targets[:, None]).argmin(axis=1)])
+    else:
+        picked = stable_cycle_speeds(ctx.model, *ctx.speed_range, ctx.check_speeds)
+        if len(picked):
+            return np.asarray(picked, dtype=float)
+    return ctx.grid(min(ctx.check_speeds, 3))
+
+
+def check_section(ctx: Context):
+    from ..nonlinear.limit_cycles import methods_for
+    from ..timedomain.compare import compare
+
+    g = ctx.model
+    if not g.elements:
+        raise NotApplicable("This model has no nonlinear element: there is no approximate "
+                            "limit cycle to check (the linear section is exact).")
+    method = next(m for m in methods_for(g) if m != "hb")
+    cmp = compare(g, _speeds(ctx, method), method=method)
+    names = [c for c in ("x", "y") if c in g.fuselage.names] or list(g.fuselage.names[:1])
+    rows = [_row(ctx, r, names) for r in cmp.rows]
+    length = ctx.length_label
+    head = [ctx.speed_label] + [f"{c} approximate, {length}" for c in names] + \
+        [f"{c} exact, {length}" for c in names] + \
+        ["largest lag approximate, deg", "largest lag exact, deg"] + \
+        [f"{c} error, %" for c in names] + ["exact answer from", "verdict"]
+    errors = [abs(e) for r in cmp.rows for k, e in r.errors.items() if e is not None
+              and k != "frequency"]
+    out = [f"<p>Each cycle of {_APPROXIMATION[method]} at a few speeds against the exact "
+           "answer: the exact periodic orbit of the nonlinear equations (shooting, Floquet "
+           "stability) where the motion is periodic, and a time simulation of the exact "
+           "equations started on each stable cycle (a speed without one: from a small "
+           "disturbance). Errors are of the approximation relative to the exact amplitude "
+           "(half peak-to-peak).</p>", table(head, rows)]
+    out += [f'<p class="warn">{r.message}</p>' for r in cmp.rows if not r.success]
+    thr, summary_thr = _threshold_part(ctx)
+    out.append(thr)
+    return "".join(out), {"method": method, "n_compared": len(cmp.rows),
+                          "max_error_percent": 100.0 * max(errors) if errors else None,
+                          "verdicts": [r.verdict for r in cmp.rows],
+                          "thresholds": summary_thr}
+
+
+def _row(ctx, r, names):
+    ref = r.orbit if r.reference == "orbit" else r.simulation if r.reference else None
+    lag = (lambda v: math.degrees(v) if math.isfinite(v) else math.nan)
+    approx = [r.cycle.amplitudes[c] if r.cycle is not None else math.nan for c in names]
+    exact = [ref.amplitudes[c] if ref is not None else math.nan for c in names]
+    errs = [100.0 * r.errors[c] if r.errors.get(c) is not None else math.nan for c in names]
+    source = {"orbit": "periodic orbit", "simulation": "simulation"}.get(r.reference, "none")
+    return ([ctx.speed(r.speed)] + approx + exact +
+            [lag(r.cycle.lag_amplitude) if r.cycle is not None else math.nan,
+             lag(ref.lag_amplitude) if ref is not None else math.nan] + errs +
+            [source, r.verdict])
+
+
+def _bistable(diagram, bands, grid) -> list:
+    """Speeds of ``grid`` outside the bands where a branch crossing below another is
+    unstable and the one above it stable (rest stable, an unstable cycle bounding its
+    basin, a stable cycle beyond)."""
+    out = []
+    for w in grid:
+        if any(lo <= w <= hi for lo, hi in bands):
+            continue
+        states = []
+        for b in diagram.branches:
+            for k in np.flatnonzero((b.speed[:-1] - w) * (b.speed[1:] - w) <= 0):
+                states.append((float(b.amplitude[k]), bool(b.stable[k])))
+        states.sort()
+        if any(not s1 and s2 for (_, s1), (_, s2) in zip(states, states[1:])):
+            out.append(float(w))
+    return out
+
+
+def _threshold_part(ctx, count: int = 2):
+    """The basin threshold at up to ``count`` speeds where rest and a stable cycle coexist."""
+    from ..linear.bands import unstable_bands
+    from ..nonlinear.limit_cycles import limit_cycles
+    from ..timedomain.threshold import basin_threshold, coexisting_pair
+
+    g = ctx.model
+    bands = unstable_bands(g, *ctx.speed_range)
+    found = ctx.cache.get("cycles")
+    if found is not None:
+        bistable = [float(w) for i, w in enumerate(found.speeds)
+                    if not any(lo <= w <= hi for lo, hi in bands)
+                    and coexisting_pair(found.at(i).cycles) is not None]
+    else:
+        diagram = ctx.cache.get("branches")
+        bistable = [] if diagram is None else _bistable(diagram, bands, ctx.grid(60))
+    head = "<h3>Basin threshold</h3>"
+    if not bistable:
+        return head + nothing("At no speed of the range does a stable rest state coexist with "
+                              "a stable limit cycle above an unstable one, so no disturbance "
+                              "size separates rest from a cycle: outside the unstable bands "
+                              "every motion comes to rest, inside them every motion ends on "
+                              "the cycle."), []
+    pick = [bistable[i] for i in np.unique(np.linspace(0, len(bistable) - 1, count)
+                                           .round().astype(int))]
+    if g.is_autonomous:
+        res = basin_threshold(g, np.array(pick))
+        shape = ("along the unstable cycle's own shape (scale s of it)", "threshold scale s")
+    else:                       # a torus has no periodic mode: the blades in a whirl
+        from ..timedomain.threshold import cyclic_lag_direction
+
+        res = basin_threshold(g, np.array(pick), direction=cyclic_lag_direction(g.n_blades))
+        shape = ("with the blades displaced in a whirling pattern (blade k at A cos(2 pi "
+                 "(k-1)/n), fuselage at rest)", "threshold A, deg")
+    rows = [[ctx.speed(row.speed), row.critical_amplitude, row.threshold, row.status.code]
+            for row in res.rows]
+    text = ("<p>Where rest is linearly stable but an unstable cycle lies below a stable one, "
+            "a small disturbance dies out and a large one ends on the stable cycle. The "
+            f"threshold: the smallest start {shape[0]} whose simulated motion reaches the "
+            "stable cycle, by bisection.</p>")
+    return head + text + table([ctx.speed_label, f"critical amplitude, {ctx.length_label}",
+                                shape[1], "bisection"], rows), [r.to_dict() for r in res.rows]

@@ -4,7 +4,7 @@ Limit-cycle branches up to omega~ = 8 (the paper's Fig. 12)
 
 Every describing-function limit cycle of the built-in ``tongue1984`` model
 (Tongue's parameter set), traced by continuation with
-:func:`groundres.nonlinear.branch_diagram` for two blade dampings, and drawn
+:func:`groundres.branches` for two blade dampings, and drawn
 with :func:`groundres.plots.lco.branches_plot`: solid stable, dashed unstable.
 At ``nb~ = 0.04`` the large right-hand branch starts at a fold (A); at
 ``nb~ = 0.037`` it starts at a lower speed (B): as the blade damping falls the
@@ -13,8 +13,7 @@ right branch moves towards the left one, which it joins at ``nb~ = 0.0365``.
 
 import matplotlib.pyplot as plt
 
-from groundres import example
-from groundres.nonlinear import branch_diagram
+from groundres import branches, example
 from groundres.plots.lco import branches_plot
 
 model = example("tongue1984").paper
@@ -22,15 +21,16 @@ omega_range = (0.5, 8.0)
 
 fig, ax = plt.subplots(figsize=(7.2, 4.8))
 for nb, colour in ((0.04, "k"), (0.037, "tab:orange")):
-    diagram = branch_diagram(model.with_(nb=nb), omega_range, ds_max=0.02)
+    diagram = branches(model.with_(nb=nb), *omega_range, method="polynomial", ds_max=0.02,
+                       jumps=False)
     branches_plot(diagram, ax, color=colour, label=rf"$\tilde n_b$ = {nb:g}")
     # the right branch reaches the end of the range; it starts at its first fold
-    folds = [f for b in diagram.branches if b.omega_span[1] >= omega_range[1] - 1e-9
-             and b.omega_span[0] > 1.5 for f in b.folds]
-    start = min(folds, key=lambda f: f.omega)
-    ax.plot(start.omega, start.amplitude, "o", color="tab:red")
+    folds = [f for b in diagram.branches if b.speed_span[1] >= omega_range[1] - 1e-9
+             and b.speed_span[0] > 1.5 for f in b.folds]
+    start = min(folds, key=lambda f: f.speed)
+    ax.plot(start.speed, start.amplitude, "o", color="tab:red")
     print(f"nb~ = {nb:g}: {len(diagram.branches)} branches, right branch from "
-          f"omega~ = {start.omega:.3f} (X~ = {start.amplitude:.3f})")
+          f"omega~ = {start.speed:.3f} (X~ = {start.amplitude:.3f})")
 
 ax.set_xlim(*omega_range)
 ax.set_ylim(bottom=0)

@@ -14,9 +14,9 @@ import pytest
 from numpy.polynomial import polynomial as P
 
 from groundres.cli import main
-from groundres.nonlinear import branch_junction
-from groundres.nonlinear import frequency_polynomial
-from groundres.model import PaperForm
+from groundres.nonlinear.junction import branch_junction
+from groundres.nonlinear.polynomial import frequency_polynomial
+from groundres.model.paper_form import PaperForm
 
 
 def _run(capsys, *argv):

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from groundres.cli import main
-from groundres.io import shipped_model_path
+from groundres.io.reader import shipped_model_path
 
 
 def _json(capsys, argv):

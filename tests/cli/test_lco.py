@@ -14,8 +14,8 @@ import pytest
 
 from groundres import PaperForm
 from groundres.cli import main
-from groundres.model import HAMMOND_HYDRAULIC
-from groundres.nonlinear import lco_residual, residual_scale
+from groundres import example
+from groundres.nonlinear.residual import lco_residual, residual_scale
 
 ARGS = ["lco", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
 
@@ -33,7 +33,7 @@ def test_single_speed_json(capsys):
     model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
     sols = data["solutions"]
     assert len(sols) >= 1 and data["counts"] == [len(sols)]
-    assert data["model"]["epsilon"] == 0.2
+    assert data["model"]["paper"]["epsilon"] == 0.2
     for s in sols:
         assert set(s) >= {"omega", "frequency", "amplitude", "stable"}
         assert isinstance(s["stable"], bool) and s["omega"] == 3.0
@@ -55,10 +55,11 @@ def test_dimensional_units_for_a_helicopter_example(capsys):
     data = json.loads(out)
     assert status == 0 and data["solutions"]
     total_mass = 8026.6 + 4 * 94.9
-    gamma = HAMMOND_HYDRAULIC / total_mass
+    gamma = example("hammond1974_x").parameters.hydraulic_coefficient / total_mass
     p0 = math.sqrt(1_240_481.8 / total_mass)
     for s in data["solutions"]:
-        assert s["amplitude_m"] == pytest.approx(s["amplitude"] / gamma, rel=1e-12)
+        assert s["amplitude_x_m"] == pytest.approx(s["amplitude_scaled"] / gamma, rel=1e-12)
+        assert s["amplitude"] == s["amplitude_x_m"]
         assert s["rpm"] == pytest.approx(5.0 * p0 * 60 / (2 * math.pi), rel=1e-12)
         assert s["frequency_hz"] == pytest.approx(s["frequency"] * p0 / (2 * math.pi), rel=1e-12)
 
@@ -95,8 +96,8 @@ def test_other_damper_law_and_lag_angle(capsys):
     status, out, _ = _run(capsys, ARGS + ["--damper", "reliefvalve:c1=3,v_relief=0.3,c2=0.4",
                                           "--kappa", "0.5", "--omega", "1.2:3:7", "--json"])
     data = json.loads(out)
-    assert status == 0 and data["model"]["damper"]["law"] == "reliefvalve"
-    from groundres.model import ReliefValve
+    assert status == 0 and data["model"]["paper"]["damper"]["law"] == "reliefvalve"
+    from groundres.model.dampers import ReliefValve
 
     model = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.5,
                        damper=ReliefValve(3.0, 0.3, 0.4))
@@ -104,4 +105,4 @@ def test_other_damper_law_and_lag_angle(capsys):
     for s in data["solutions"]:
         w, x, a = s["omega"], s["amplitude"], s["frequency"]
         assert math.hypot(*lco_residual(model, w, x, a)) <= 1e-10 * residual_scale(model, w, x, a)
-        assert s["lag_deg"] > 0
+        assert s["lag_amplitude_deg"] > 0

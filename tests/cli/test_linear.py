@@ -1,7 +1,7 @@
 """``groundres linear`` on the command line.
 
 Oracles: the library functions themselves (the JSON bands must be those of
-``unstable_bands`` / ``floquet_bands`` to 1e-12), the rpm conversion of the
+``unstable_bands`` (multiblade or Floquet) to 1e-12), the rpm conversion of the
 example's helicopter (Omega = omega~ p0), and the bad-input contract (exit 2,
 one line on stderr naming the parameter, nothing on stdout).
 """
@@ -15,9 +15,8 @@ import pytest
 
 from groundres import PaperForm, example
 from groundres.cli import main
-from groundres.linear import floquet_bands
-from groundres.linear import unstable_bands
-from groundres.model import rad_s_to_rpm
+from groundres.linear.bands import unstable_bands
+from groundres.model.units import rad_s_to_rpm
 
 ARGS = ["linear", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
 MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
@@ -54,7 +53,7 @@ def test_dissimilar_and_two_bladed_use_floquet(capsys):
                                  "--json"])
     assert data["route"] == "floquet"
     model = MODEL.with_(blade_damping=(0.0, 0.04, 0.04, 0.04))
-    ref = floquet_bands(model, 0.5, 3.0, n_grid=30)
+    ref = unstable_bands(model, 0.5, 3.0, method="floquet", n_grid=30)
     assert np.allclose(np.array(data["unstable_bands"]),
                        np.array([b.as_list() for b in ref]), atol=1e-12)
     data = _json(capsys, ARGS + ["--omega", "0.5:3:20", "--n-blades", "2", "--json"])
@@ -156,7 +155,7 @@ def test_floquet_plot_speed_axis_is_rpm_like_the_text():
     rpm = rad/s * 30 / pi by hand), omega~ for a scaled one."""
     import matplotlib
     matplotlib.use("Agg")
-    from groundres.linear import floquet_response
+    from groundres.linear.floquet import floquet_response
     from groundres.plots.linear import floquet_plot
     failed = example("hammond1974_failed")
     resp = floquet_response(failed, [25.0, 30.0])

@@ -1,7 +1,7 @@
 """Smoke and content checks of the limit-cycle figures.
 
 Oracles: properties of what is drawn - the Fig. 10 markers sit at the jump
-points computed by :func:`groundres.branches.hysteresis`; stable runs are
+points computed by :func:`groundres.branches` (its jumps); stable runs are
 solid and unstable runs dashed; every paper figure is registered with
 ``groundres figures``; Fig. 5's curves are sin and sin|sin|.
 """
@@ -13,9 +13,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from groundres.nonlinear import hysteresis  # noqa: E402
+from groundres import branches  # noqa: E402
 from groundres.cli.figures import paper_figures  # noqa: E402
-from groundres.paper import TONGUE1984  # noqa: E402
+from groundres.paper.parameters import TONGUE1984  # noqa: E402
 from groundres.plots import lco  # noqa: E402
 
 
@@ -33,12 +33,12 @@ def test_fig5_curves():
 
 
 def test_hysteresis_markers_and_styles():
-    hy = hysteresis(TONGUE1984, (0.5, 2.4))
+    hy = branches(TONGUE1984, 0.5, 2.4, method="polynomial")
     ax = lco.hysteresis_plot(hy)
     texts = {t.get_text(): t.xy for t in ax.texts}
     assert set("ABCD") <= set(texts)
-    assert texts["A"] == (hy.jump_down.omega, hy.jump_down.from_amplitude)
-    assert texts["D"] == (hy.jump_up.omega, hy.jump_up.to_amplitude)
+    assert texts["A"] == (hy.jump_down.speed, hy.jump_down.from_amplitude)
+    assert texts["D"] == (hy.jump_up.speed, hy.jump_up.to_amplitude)
     styles = {ln.get_linestyle() for ln in ax.get_lines() if len(ln.get_xdata()) > 1}
     assert {"-", "--"} <= styles
     assert ax.get_ylim()[0] == 0

@@ -1,16 +1,19 @@
-"""The report's nonlinear sections for a general model and the ``[report]`` table.
+"""The report's nonlinear sections for a model without the paper's form, and ``[report]``.
 
 Oracles: (i) an independent method, time simulation of the individual-blade equations
-(timedomain.motion.simulate_ground): the largest stable limit cycle the report lists
-(equivalent linearisation) is the simulated steady state at its speed to 3 % in x, y and
-lag; (ii) the linear bands: every cycle of the supercritical hydraulic model lies in a
-band where rest is unstable, and its spin-up held inside the band ends on the EL cycle
+(:func:`groundres.timedomain.simulate.simulate`): the largest stable limit cycle the
+report lists for the x-y helicopter with hydraulic gear dampers (harmonic balance of the
+exact equations) is the simulated steady state at its speed to 1 % in x and lag (the
+harmonic-balance and simulation tolerances, measured 0.01 %); (ii) the linear bands: that
+model's dampers are supercritical (the limit cycles grow from the band edges), so the
+report finds no jump, and a spin-up held inside the band ends on the limit cycle there
 (final amplitude to 5 %) and held beyond the band ends at rest; the reliability section
-with a lag damper known to +-2 % (a band far wider than its spread) gives probability 1 at
-the band centre and 0 far outside; (iii) the basin threshold on a constructed bistable
-model (relief-valve lag dampers, tests/timedomain/test_ground_threshold.py) lies between
-the unstable and the stable cycle's lag amplitude; (iv) a bad [report] table or an
-unwritable --out fails before any computation and leaves no file.
+with a lag damper known to +-2 % (a band far wider than its spread) gives probability 1
+at the band centre and 0 far outside; (iii) the basin threshold on a constructed bistable
+model (relief-valve lag dampers, ``tests/timedomain/test_threshold.py``) lies between the
+unstable and the stable cycle's lag amplitude (equivalent linearisation, independent of
+the simulations that bisect the threshold); (iv) a bad ``[report]`` table or an
+unwritable ``--out`` fails before any computation and leaves no file.
 """
 
 import math
@@ -19,16 +22,17 @@ import os
 import numpy as np
 import pytest
 
+from groundres import example, limit_cycles, simulate, unstable_bands
 from groundres.cli import main
 from groundres.errors import ModelError
-from groundres.io import load_model, shipped_model_path
-from groundres.model.examples import Example, example
+from groundres.io.reader import load_model, shipped_model_path
+from groundres.model.dampers import ReliefValve
+from groundres.model.elements import Element
 from groundres.model.units import rpm_to_rad_s
-from groundres.report import build_report, write_report
-from groundres.report import nonlinear_general
-from groundres.timedomain.motion import simulate_ground
+from groundres.report import page
+from groundres.report.page import build_report, write_report
 
-FAST = dict(n_speeds=100, df_speeds=2, tau=600.0)
+FAST = dict(n_speeds=100, check_speeds=2)
 
 
 @pytest.fixture(scope="module")
@@ -37,55 +41,44 @@ def hydraulic():
                         **FAST)
 
 
-def test_general_lco_section_and_its_cycles_against_simulation(hydraulic):
+def test_lco_section_of_the_hydraulic_model_against_simulation(hydraulic):
     rep = hydraulic
     assert rep.labels() == {"lco": "ok", "junction": "not applicable"}, rep.messages
     lco = rep.summary["lco"]
-    assert lco["n_stable"] >= 5 and lco["failed_speeds"] == []
-    assert rep.html.count("<img ") == 1 and "Limit-cycle amplitudes against rotor speed" in \
-        rep.html
-    for c in lco["cycles"]:                 # supercritical: cycles only where rest is unstable
-        assert any(lo <= c["speed"] <= hi for lo, hi in lco["bands"]), c["rpm"]
+    assert lco["method"] == "hb" and lco["n_branches"] >= 1 and lco["n_cycles"] >= 5
+    assert lco["jumps"] == []                     # supercritical: no jump
+    assert rep.html.count("<img ") == 1
     top = lco["largest_stable"]
-    sim = simulate_ground(example("hammond1974_hydraulic"), top["speed"])
-    assert sim.status.code == "periodic"
-    for k in ("x", "y"):
-        assert sim.amplitudes[k] == pytest.approx(top["body_amplitudes"][k], rel=0.03)
-    assert sim.lag_amplitude == pytest.approx(top["lag_amplitude_rad"], rel=0.03)
-    assert "no disturbance size separates rest from a cycle" in rep.html
-    assert "Branch junction" not in rep.messages["junction"] and \
-        "x only" in rep.messages["junction"]
+    g = example("hammond1974_hydraulic")
+    bands = unstable_bands(g)
+    assert any(b.low <= top["speed"] <= b.high for b in bands)
+    sim = simulate(g, top["speed"])
+    assert sim.status.code == "periodic", sim.message
+    assert sim.amplitudes[top["coordinate"]] == pytest.approx(top["amplitude"], rel=0.01)
+    assert math.degrees(sim.lag_amplitude) == pytest.approx(top["lag_deg"], rel=0.01)
+    assert "x only" in rep.messages["junction"]
 
 
-def bistable_example():
-    from dataclasses import replace
-
-    from groundres.model.dampers import ReliefValve
-    from groundres.model.elements import Element
-    from groundres.model.examples import hammond1974_helicopter
-
-    heli = replace(hammond1974_helicopter(y=True), lag_damper=0.0,
-                   hydraulic_coefficient=2e5, hydraulic_coefficient_y=1e5,
-                   elements=(Element(ReliefValve(c1=4067.5, v_relief=0.02, c2=1500.0),
-                                     "lag"),))
+def bistable_model():
     rpm = (225.0, 265.0)
-    omega = tuple(float(heli.omega_tilde(rpm_to_rad_s(r))) for r in rpm)
-    return Example(name="bistable", model=None, omega_range=omega, source="test",
-                   helicopter=heli, rpm_range=rpm)
+    return example("hammond1974").with_parameters(
+        lag_damper=0.0, hydraulic_coefficient=2e5, hydraulic_coefficient_y=1e5,
+        elements=(Element(ReliefValve(c1=4067.5, v_relief=0.02, c2=1500.0), "lag"),),
+    ).with_speed_range(tuple(float(rpm_to_rad_s(r)) for r in rpm))
 
 
-def test_basin_threshold_in_the_report_of_a_bistable_model(monkeypatch):
-    monkeypatch.setattr(nonlinear_general, "_N_LCO", 3)
-    rep = build_report(bistable_example(), figures=False, sections=["lco"], **FAST)
-    assert rep.labels() == {"lco": "ok"}, rep.messages
-    lco = rep.summary["lco"]
-    assert lco["bands"] == []                        # rest stable at every speed
-    thresholds = lco["thresholds"]
+def test_basin_threshold_in_the_report_of_a_bistable_model():
+    g = bistable_model()
+    rep = build_report(g, figures=False, sections=["check"], **FAST)
+    assert rep.labels() == {"check": "ok"}, rep.messages
+    assert unstable_bands(g).bands == ()               # rest stable at every speed
+    thresholds = rep.summary["check"]["thresholds"]
     assert thresholds and all(t["status"] == "converged" for t in thresholds)
     for t in thresholds:
-        cycles = [c for c in lco["cycles"] if c["speed"] == t["speed"]]
-        (unstable,), (stable,) = ([c for c in cycles if c["stable"] is s] for s in (False, True))
-        assert unstable["lag_amplitude_deg"] < t["threshold"] < stable["lag_amplitude_deg"]
+        unstable, stable = limit_cycles(g, t["speed"], method="el").cycles
+        assert not unstable.stable and stable.stable
+        lag = [math.degrees(c.lag_amplitude) for c in (unstable, stable)]
+        assert lag[0] < t["threshold"] < lag[1]
     assert "Basin threshold" in rep.html and "threshold A, deg" in rep.html
 
 
@@ -108,53 +101,43 @@ def _file(tmp_path, rpm_to=250.0, table=REPORT_TABLE):
     return path
 
 
-def rep_bands(ex):
-    from groundres.linear import unstable_bands
-
-    return [b.as_list() for b in unstable_bands(ex.ground, *ex.speed_range)]
-
-
 def test_spinup_and_reliability_when_the_file_asks(tmp_path):
-    from groundres.nonlinear.equivalent import equivalent_cycles
-
     path = _file(tmp_path)
-    ex = load_model(path)
-    rep = build_report(ex, model_file=path, sections=["spinup", "reliability"], **FAST)
+    g = load_model(path)
+    rep = build_report(g, model_file=path, sections=["spinup", "reliability"], **FAST)
     assert rep.labels() == {"spinup": "ok", "reliability": "ok"}, rep.messages
     spin = rep.summary["spinup"]
     assert spin["final_state"] == "limit_cycle"
-    (cycle,) = [c for c in equivalent_cycles(ex.ground, float(rpm_to_rad_s(250.0)))
-                if c.stable]
-    assert spin["final_amplitude"] == pytest.approx(
-        cycle.body_amplitudes[spin["coordinate"]], rel=0.05)
+    (cycle,) = [c for c in limit_cycles(g, float(rpm_to_rad_s(250.0))).cycles if c.stable]
+    assert spin["final_amplitude"] == pytest.approx(cycle.amplitudes[spin["coordinate"]],
+                                                    rel=0.05)
     assert "Spin-up through the band" in rep.html and rep.html.count("<img ") == 1
     rel = rep.summary["reliability"]
     assert rel["samples"] == 256 and rel["anywhere"] == 1.0
     rpm, prob = np.array(rel["speeds"]), np.array(rel["probability"])
-    lo, hi = (x * 30 / math.pi for x in max(rep_bands(ex), key=lambda b: b[1] - b[0]))
+    widest = max(unstable_bands(g), key=lambda b: b.high - b.low)
+    lo, hi = (x * 30 / math.pi for x in widest)
     assert prob[np.argmin(abs(rpm - 0.5 * (lo + hi)))] == 1.0
     assert np.all(prob[rpm > hi + 20.0] == 0.0) and np.any(rpm > hi + 20.0)
-    beyond = build_report(load_model(_file(tmp_path, 350.0)), model_file=_file(tmp_path, 350.0),
-                          figures=False, sections=["spinup"], **FAST)
-    assert beyond.summary["spinup"]["final_state"] == "rest", beyond.messages
+    beyond = _file(tmp_path, 350.0)
+    rep = build_report(load_model(beyond), model_file=beyond, figures=False,
+                       sections=["spinup"], **FAST)
+    assert rep.summary["spinup"]["final_state"] == "rest", rep.messages
 
 
-def test_a_linear_general_model_has_no_nonlinear_sections():
-    from dataclasses import replace
-
-    ex = example("hammond1974")
-    ex = replace(ex, helicopter=replace(ex.helicopter, hydraulic_coefficient=0.0),
-                 general=None)
-    assert ex.ground.elements == ()
-    rep = build_report(ex, figures=False, sections=["lco", "df", "spinup"], **FAST)
-    assert rep.labels() == {"lco": "not applicable", "df": "not applicable"}
+def test_a_linear_model_has_no_nonlinear_sections():
+    g = example("hammond1974").with_parameters(hydraulic_coefficient=0.0,
+                                               hydraulic_coefficient_y=0.0)
+    assert g.elements == ()
+    rep = build_report(g, figures=False, sections=["lco", "check", "spinup"], **FAST)
+    assert rep.labels() == {"lco": "not applicable", "check": "not applicable"}
     assert "no nonlinear element" in rep.messages["lco"]
 
 
 def test_bad_report_table_and_out_fail_before_computing(tmp_path, monkeypatch):
     def boom(*a, **k):
         raise AssertionError("computed before the inputs were checked")
-    monkeypatch.setattr(nonlinear_general, "_response", boom)
+    monkeypatch.setattr(page, "_run_section", boom)
     bad = _file(tmp_path, table="\n[report]\nspinup = {rpm_from = 1.0}\n")
     with pytest.raises(ModelError, match=r"\[report\] spinup"):
         build_report(load_model(bad), model_file=bad, sections=["lco"])

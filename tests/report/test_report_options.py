@@ -15,10 +15,11 @@ import pytest
 
 from groundres.cli import main
 from groundres.errors import ModelError
-from groundres.io import load_model, shipped_model_path
-from groundres.report import build_report
-from groundres.report.nonlinear_general import (ReportContext, read_report_options,
-                                                reliability_section)
+from groundres.io.reader import load_model, shipped_model_path
+from groundres.report.page import build_report
+from groundres.report.common import Context
+from groundres.report.options import read_report_options
+from groundres.report.requested import reliability_section
 
 UNCERTAINTY = """
 [uncertainty]
@@ -102,9 +103,9 @@ def test_the_command_exits_2_with_one_line(tmp_path, no_engines, capsys):
 
 def test_power_of_two_warning_is_a_note_on_the_page(tmp_path):
     path = _file(tmp_path, "reliability = {samples = 20, seed = 1}")
-    ex = load_model(path)
-    ctx = ReportContext(example=ex, figures=False, model_file=str(path),
-                        options=read_report_options(path, ex))
+    g = load_model(path)
+    ctx = Context(model=g, speed_range=g.speed_range, figures=False, model_file=str(path),
+                  options=read_report_options(path, g))
     with warnings.catch_warnings():
         warnings.simplefilter("error", UserWarning)     # a leaked warning fails the test
         body, summary = reliability_section(ctx)

@@ -19,14 +19,13 @@ Oracles (independent of the code under test):
 import numpy as np
 import pytest
 
-from groundres.model import (Coulomb, Elastomer, Linear, LinearQuadratic, PowerLaw, Quadratic,
-                             ReliefValve, SmoothFriction, Sum)
+from groundres.model.dampers import Coulomb, Elastomer, Linear, LinearQuadratic, PowerLaw, Quadratic, ReliefValve, SmoothFriction, Sum
 from groundres.errors import ModelError
-from groundres.model import PaperForm
-from groundres.model import state_matrix
-from groundres.timedomain import (blade_state, blades_params, damper_element, forced_params,
-                                  kernel_for, mbc_params, pack,
-                                  quasilinear_amplitude)
+from groundres.model.paper_form import PaperForm
+from groundres.model.multiblade import state_matrix
+from groundres.model.units import blade_lag_angles
+from groundres.timedomain.equations import blades_params, damper_element, forced_params, mbc_params, quasilinear_amplitude
+from groundres.timedomain.kernel import kernel_for, pack
 
 MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04, kappa=0.4, n_blades=4)
 KIND_MBC, KIND_BLADES, KIND_BLADES2 = "mbc", "exact", "second_order"
@@ -74,7 +73,7 @@ def test_mbc_quadratic_damper_adds_xdot_abs_xdot():
 def test_element_laws_match_numpy_law(law):
     """The compiled element table evaluates every law as its numpy definition (force_xv),
     a Sum as the sum of its parts' rows."""
-    from groundres.timedomain import LAWS
+    from groundres.timedomain.kernel import LAWS
     from groundres.timedomain.kernel import pack
 
     rows = damper_element(law, [1.0])
@@ -93,7 +92,7 @@ def test_element_laws_match_numpy_law(law):
 def test_constant_kernel_equals_general_kernel():
     """Same packed multiblade model through both kernels (the ramp of rate 0 selects
     the general one): identical derivatives."""
-    from groundres.model import speed_matrices
+    from groundres.model.multiblade import speed_matrices
 
     omega = 2.0
     m, c0, c1, k0, k1, k2, k3 = speed_matrices(MODEL)
@@ -108,6 +107,19 @@ def test_constant_kernel_equals_general_kernel():
         y = rng.normal(size=6)
         np.testing.assert_allclose(f("mbc", 0.3, y, fast), f("mbc", 0.3, y, general),
                                    rtol=1e-13, atol=1e-14)
+
+
+def blade_state(model, omega, q):
+    """The paper's multiblade state (q, q') at tau = 0 as the blade state (x~, xi, x~', xi')
+    (Eqs. 3-4 with the kappa scaling; the oracle's own conversion)."""
+    n, kappa = model.n_blades, model.kappa
+    eta, phi, deta, dphi = q[1] / kappa, q[2] / kappa, q[4] / kappa, q[5] / kappa
+    psi = np.zeros(1)
+    xi = blade_lag_angles([eta], [phi], psi, n)[0]
+    # d/dtau of (2/n)(eta sin psi + phi cos psi): the rates plus the rotation w dpsi
+    dxi = (blade_lag_angles([deta], [dphi], psi, n)[0]
+           + omega * blade_lag_angles([eta], [phi], psi + np.pi / 2, n)[0])
+    return np.concatenate([[q[0]], xi, [q[3]], dxi])
 
 
 def _random_blade_state(rng, delta, n):

@@ -55,7 +55,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from groundres.timedomain import EXACT, LINEAR, SECOND_ORDER, kernel_for, pack
+from groundres.timedomain.kernel import EXACT, LINEAR, SECOND_ORDER
+from groundres.timedomain.kernel import kernel_for, pack
 
 KINDS = {"exact": EXACT, "linear": LINEAR, "second_order": SECOND_ORDER}
 _ORDER = {"linear": 1, "second_order": 2}

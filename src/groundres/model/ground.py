@@ -188,14 +188,13 @@ class GroundModel:
 
     def _check_effective_mass(self) -> None:
         """The coupled mass matrix must stay positive definite at every azimuth."""
-        psi = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
-        for p in psi:
-            mass = self.periodic_mass(p)
-            if np.min(np.linalg.eigvalsh(0.5 * (mass + mass.T))) <= 0:
-                raise ModelError(
-                    "the coupled mass matrix is not positive definite: the blades' first "
-                    "moments are too large for the fuselage mass (eps = n S^2/(2 I M) must "
-                    "stay below 1, and below 1/2 for a two-bladed rotor)")
+        mass, _, _ = self.periodic_matrices(1.0, np.linspace(0.0, 2.0 * np.pi, 16,
+                                                              endpoint=False))
+        if np.min(np.linalg.eigvalsh(0.5 * (mass + mass.transpose(0, 2, 1)))) <= 0:
+            raise ModelError(
+                "the coupled mass matrix is not positive definite: the blades' first "
+                "moments are too large for the fuselage mass (eps = n S^2/(2 I M) must "
+                "stay below 1, and below 1/2 for a two-bladed rotor)")
 
     # -- sizes and labels ------------------------------------------------------------
     @property

@@ -70,6 +70,10 @@ class LimitCycle:
         For a periodic cycle, the complex amplitudes of the multiblade coordinates
         (:attr:`~groundres.model.ground.GroundModel.coordinate_names`): ``q(t) =
         Re(mode e^{i frequency t})`` to first harmonic; None otherwise.
+    state : ndarray or None
+        Harmonic balance: the individual-blade state ``(q, zeta, q', zeta')`` on the cycle
+        at t = 0 (blade 1 at azimuth 0), a start of
+        :func:`~groundres.timedomain.simulate.simulate` on the cycle itself; None otherwise.
     details : dict
         The method's own numbers (the polynomial method's ``c_total`` and
         ``growth_slope``, equivalent linearisation's coefficients, ...).
@@ -84,6 +88,7 @@ class LimitCycle:
     method: str
     quasi_periodic: bool = False
     mode: np.ndarray | None = field(default=None, repr=False)
+    state: np.ndarray | None = field(default=None, repr=False)
     details: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -328,6 +333,7 @@ def from_harmonic(c, speed: float) -> LimitCycle:
         hub_amplitudes=tuple(float(v) for v in c.hub_amplitudes),
         lag_amplitudes=np.asarray(c.lag_amplitudes, dtype=float), stable=bool(c.stable),
         method="hb", quasi_periodic=bool(c.quasi_periodic),
+        state=np.asarray(c.time_history([0.0])[0], dtype=float),
         details={"harmonics": list(c.harmonics), "harmonics_converged": c.harmonics_converged,
                  "harmonic_change": _float(c.harmonic_change),
                  "max_multiplier": _float(c.max_multiplier), "route": c.route,

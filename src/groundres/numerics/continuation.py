@@ -105,6 +105,23 @@ def _tangent(jac_u: np.ndarray) -> tuple[np.ndarray, float]:
     return vt[-1], ratio
 
 
+def _next_tangent(jac_u: np.ndarray, previous: np.ndarray) -> np.ndarray:
+    """Unit null vector of ``J`` (n, n+1) near ``previous``: the bordered system
+    ``[J; previous] t = [0; 1]`` (one LU, an order cheaper than the SVD of
+    :func:`_tangent`, which it falls back to where the bordered matrix is singular)."""
+    n = jac_u.shape[0]
+    rhs = np.zeros(n + 1)
+    rhs[-1] = 1.0
+    try:
+        with np.errstate(all="ignore"):
+            t = np.linalg.solve(np.vstack([jac_u, previous]), rhs)
+    except np.linalg.LinAlgError:
+        t = None
+    if t is None or not np.all(np.isfinite(t)):
+        return _tangent(jac_u)[0]
+    return t / np.linalg.norm(t)
+
+
 def newton_corrector(residual, jacobian, u, *, tangent=None, anchor=None, tol=1e-10,
                      max_iter=12):
     """Newton onto the curve; returns ``(u, converged, iterations)``.
@@ -295,8 +312,7 @@ class _Trace:
             u_c, ok, iters = newton_corrector(self.residual, self.jac, u_p, tangent=t,
                                               anchor=u_p, tol=self.tol)
             if ok and np.linalg.norm(u_c - u_p) <= ds:
-                t_new, _ = _tangent(self.jac(u_c))
-                t_new = _orient(t_new, reference=t)
+                t_new = _orient(_next_tangent(self.jac(u_c), t), reference=t)
                 if t_new @ t >= self._MIN_COS:
                     factor = 1.5 if iters <= 2 else (1.0 if iters <= 4 else 0.6)
                     self.ds = min(ds * factor, self.ds_max)

@@ -38,11 +38,12 @@ def _branch_lines(ax, branch, x, y, color, label):
         label = None
 
 
-def branches_plot(diagram, ax=None, *, color="k", label=None):
-    """X~ against omega~ for every branch of a :class:`~groundres.nonlinear.polynomial_branches.BranchDiagram`."""
+def branches_plot(result, ax=None, *, color="k", label=None):
+    """X~ against omega~ for every branch of a :class:`~groundres.nonlinear.branches.Branches`
+    of a scaled model (the paper's groups)."""
     ax = _axes(ax)
-    for b in diagram.branches:
-        _branch_lines(ax, b, b.omega, b.amplitude, color, label)
+    for b in result.branches:
+        _branch_lines(ax, b, b.speed, b.amplitude, color, label)
         label = None
     ax.set_xlabel(_XLABEL)
     ax.set_ylabel(_YLABEL)
@@ -51,16 +52,17 @@ def branches_plot(diagram, ax=None, *, color="k", label=None):
     return ax
 
 
-def hysteresis_plot(hyst, ax=None, *, color="k"):
-    """Branches with the jumps A -> B (down) and C -> D (up) of Fig. 10."""
-    ax = branches_plot(hyst.diagram, ax, color=color)
+def hysteresis_plot(result, ax=None, *, color="k"):
+    """Branches with the jumps A -> B (down) and C -> D (up) of Fig. 10 (``result``: a
+    :class:`~groundres.nonlinear.branches.Branches` with its jumps)."""
+    ax = branches_plot(result, ax, color=color)
     marks = []
-    if hyst.jump_down is not None:
-        j = hyst.jump_down
-        marks += [("A", j.omega, j.from_amplitude), ("B", j.omega, j.to_amplitude)]
-    if hyst.jump_up is not None:
-        j = hyst.jump_up
-        marks += [("C", j.omega, j.from_amplitude), ("D", j.omega, j.to_amplitude)]
+    if result.jump_down is not None:
+        j = result.jump_down
+        marks += [("A", j.speed, j.from_amplitude), ("B", j.speed, j.to_amplitude)]
+    if result.jump_up is not None:
+        j = result.jump_up
+        marks += [("C", j.speed, j.from_amplitude), ("D", j.speed, j.to_amplitude)]
     for (name, w, x), (name2, w2, x2) in zip(marks[::2], marks[1::2]):
         ax.annotate("", xy=(w2, x2), xytext=(w, x),
                     arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.2))
@@ -76,7 +78,7 @@ def solution_curve_plot(branch, ax=None):
     """A branch in the (a~, X~) plane (Fig. 11), split into top/middle/bottom at its folds."""
     ax = _axes(ax)
     cuts = sorted(f.index for f in branch.folds)
-    edges = [0] + cuts + [branch.omega.size - 1]
+    edges = [0] + cuts + [branch.speed.size - 1]
     parts = list(zip(edges[:-1], edges[1:]))
     names = [f"part {k + 1}" for k in range(len(parts))]
     if len(parts) == 3:         # between the folds: middle; the higher outer part: top
@@ -151,13 +153,17 @@ def _fig5():
     return fig
 
 
-def _fig9(omega_range=(0.5, 3.0)):
-    from ..nonlinear.polynomial_branches import branch_diagram
+def _branches(model, lo, hi, ds_max, jumps=False):
+    from ..nonlinear.branches import branches
 
+    return branches(model, lo, hi, method="polynomial", ds_max=ds_max, jumps=jumps)
+
+
+def _fig9(omega_range=(0.5, 3.0)):
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
     for nb, col in _NB_COLOURS.items():
-        d = branch_diagram(model.with_(nb=nb), omega_range, ds_max=0.02)
+        d = _branches(model.with_(nb=nb), *omega_range, ds_max=0.02)
         branches_plot(d, ax, color=col, label=rf"$\tilde n_b$ = {nb:g}")
     ax.set_xlim(*omega_range)
     ax.set_ylim(bottom=0)
@@ -167,14 +173,9 @@ def _fig9(omega_range=(0.5, 3.0)):
 
 
 def _fig10():
-    from ..nonlinear.polynomial_branches import branch_diagram
-    from ..nonlinear.jumps import hysteresis
-
     model = _model()
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    hy = hysteresis(model, (0.5, 2.4),
-                    diagram=branch_diagram(model, (0.5, 2.4), ds_max=0.01))
-    hysteresis_plot(hy, ax)
+    hysteresis_plot(_branches(model, 0.5, 2.4, ds_max=0.01, jumps=True), ax)
     ax.set_xlim(0.8, 2.1)
     ax.set_title(rf"Fig. 10  Hysteresis, $\tilde n_b$ = {model.nb:g} (B on the zero "
                  "solution: A lies beyond $\\tilde\\omega_2$)", fontsize=9)
@@ -182,11 +183,9 @@ def _fig10():
 
 
 def _fig11():
-    from ..nonlinear.polynomial_branches import branch_diagram
-
     model = _model()
-    d = branch_diagram(model, (0.5, 2.4), ds_max=0.01)
-    left = min(d.branches, key=lambda b: b.omega_span[0])
+    d = _branches(model, 0.5, 2.4, ds_max=0.01)
+    left = min(d.branches, key=lambda b: b.speed_span[0])
     fig, (ax, axz) = plt.subplots(1, 2, figsize=(10, 4.4))
     solution_curve_plot(left, ax)
     ax.set_title(rf"Fig. 11  $f_1 = f_2 = 0$ in the ($\tilde a$, $\tilde X$) plane, "
@@ -201,23 +200,21 @@ def _fig11():
 
 
 def _fig12():
-    from ..nonlinear.polynomial_branches import branch_diagram
-
     model = _model()
     fig, ax = plt.subplots(figsize=(7.2, 4.8))
     starts = {}
     for nb, col in ((0.04, "k"), (0.037, "tab:orange")):
-        d = branch_diagram(model.with_(nb=nb), (0.5, 8.0), ds_max=0.02)
+        d = _branches(model.with_(nb=nb), 0.5, 8.0, ds_max=0.02)
         branches_plot(d, ax, color=col, label=rf"$\tilde n_b$ = {nb:g}")
         # the right branch: the one reaching the end of the range; its first fold
-        right = [f for b in d.branches if b.omega_span[1] >= 8.0 - 1e-9
-                 and b.omega_span[0] > 1.5 for f in b.folds]
-        starts[nb] = min(right, key=lambda f: f.omega) if right else None
+        right = [f for b in d.branches if b.speed_span[1] >= 8.0 - 1e-9
+                 and b.speed_span[0] > 1.5 for f in b.folds]
+        starts[nb] = min(right, key=lambda f: f.speed) if right else None
     for name, nb in (("A", 0.04), ("B", 0.037)):
         f = starts[nb]
         if f is not None:
-            ax.plot(f.omega, f.amplitude, "o", color="tab:red")
-            ax.annotate(name, (f.omega, f.amplitude), xytext=(-12, 6),
+            ax.plot(f.speed, f.amplitude, "o", color="tab:red")
+            ax.annotate(name, (f.speed, f.amplitude), xytext=(-12, 6),
                         textcoords="offset points", color="tab:red", fontweight="bold")
     ax.set_xlim(0.5, 8.0)
     ax.set_ylim(bottom=0)

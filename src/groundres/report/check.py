@@ -16,27 +16,30 @@ from .common import Context, NotApplicable, nothing, table
 
 __all__ = ["check_section"]
 
+#: speeds of the search for coexisting states when the limit-cycle section did not run
+_COARSE = 6
+
 _APPROXIMATION = {"polynomial": "the describing function (the paper's polynomial)",
                   "el": "equivalent linearisation", "hb": "harmonic balance"}
 
 
 def _speeds(ctx: Context, method: str):
-    """Speeds with a stable cycle of the approximation (at most ``check_speeds``), else a few
-    over the range."""
+    """Up to ``check_speeds`` speeds spread over those with a stable cycle (the limit-cycle
+    section's, else ``method``'s on a coarse grid), else a few over the range."""
     from ..nonlinear.limit_cycles import limit_cycles
-    from ..nonlinear.speed_choice import stable_cycle_speeds
 
-    if method == "polynomial":
-        found = limit_cycles(ctx.model, ctx.grid(400))
+    found, diagram = ctx.cache.get("cycles"), ctx.cache.get("branches")
+    if found is None and diagram is None:
+        grid = ctx.grid(400 if method == "polynomial" else _COARSE)
+        found = ctx.cache["cycles"] = limit_cycles(ctx.model, grid, method=method)
+    if found is not None:
         stable = np.unique([c.speed for c in found.cycles if c.stable])
-        if stable.size:
-            targets = np.linspace(stable.min(), stable.max(), ctx.check_speeds)
-            return np.unique(stable[np.abs(stable[None, :] - targets[:, None]).argmin(axis=1)])
     else:
-        picked = stable_cycle_speeds(ctx.model, *ctx.speed_range, ctx.check_speeds)
-        if len(picked):
-            return np.asarray(picked, dtype=float)
-    return ctx.grid(min(ctx.check_speeds, 3))
+        stable = np.unique(np.concatenate([b.speed[b.stable] for b in diagram.branches]))
+    if not stable.size:
+        return ctx.grid(min(ctx.check_speeds, 3))
+    targets = np.linspace(stable.min(), stable.max(), ctx.check_speeds)
+    return np.unique(stable[np.abs(stable[None, :] - targets[:, None]).argmin(axis=1)])
 
 
 def check_section(ctx: Context):
@@ -47,7 +50,7 @@ def check_section(ctx: Context):
     if not g.elements:
         raise NotApplicable("This model has no nonlinear element: there is no approximate "
                             "limit cycle to check (the linear section is exact).")
-    method = next(m for m in methods_for(g) if m != "hb")
+    method = methods_for(g)[0]          # the method of the limit-cycle section
     cmp = compare(g, _speeds(ctx, method), method=method)
     names = [c for c in ("x", "y") if c in g.fuselage.names] or list(g.fuselage.names[:1])
     rows = [_row(ctx, r, names) for r in cmp.rows]
@@ -58,14 +61,16 @@ def check_section(ctx: Context):
         [f"{c} error, %" for c in names] + ["exact answer from", "verdict"]
     errors = [abs(e) for r in cmp.rows for k, e in r.errors.items() if e is not None
               and k != "frequency"]
+    exact = ("the exact periodic orbit of the nonlinear equations (shooting, Floquet "
+             "stability) where the motion is periodic, and a time simulation of the exact "
+             "equations started on each stable cycle" if method != "hb" else
+             "a time simulation of the exact equations (another integrator, no harmonic "
+             "truncation) started on each stable cycle")
     out = [f"<p>Each cycle of {_APPROXIMATION[method]} at a few speeds against the exact "
-           "answer: the exact periodic orbit of the nonlinear equations (shooting, Floquet "
-           "stability) where the motion is periodic, and a time simulation of the exact "
-           "equations started on each stable cycle (a speed without one: from a small "
-           "disturbance). Errors are of the approximation relative to the exact amplitude "
-           "(half peak-to-peak).</p>", table(head, rows)]
+           f"answer: {exact} (a speed without one: from a small disturbance). Errors are "
+           "relative to the exact amplitude (half peak-to-peak).</p>", table(head, rows)]
     out += [f'<p class="warn">{r.message}</p>' for r in cmp.rows if not r.success]
-    thr, summary_thr = _threshold_part(ctx)
+    thr, summary_thr = _threshold_part(ctx, method)
     out.append(thr)
     return "".join(out), {"method": method, "n_compared": len(cmp.rows),
                           "max_error_percent": 100.0 * max(errors) if errors else None,
@@ -104,22 +109,25 @@ def _bistable(diagram, bands, grid) -> list:
     return out
 
 
-def _threshold_part(ctx, count: int = 2):
-    """The basin threshold at up to ``count`` speeds where rest and a stable cycle coexist."""
+def _threshold_part(ctx, method, count: int = 2):
+    """The basin threshold at up to ``count`` speeds where rest and a stable cycle coexist
+    (found on the limit-cycle section's results, or by ``method`` on a coarse grid when
+    that section did not run)."""
     from ..linear.bands import unstable_bands
     from ..nonlinear.limit_cycles import limit_cycles
     from ..timedomain.threshold import basin_threshold, coexisting_pair
 
     g = ctx.model
     bands = unstable_bands(g, *ctx.speed_range)
-    found = ctx.cache.get("cycles")
+    found, diagram = ctx.cache.get("cycles"), ctx.cache.get("branches")
+    if found is None and diagram is None:
+        found = ctx.cache["cycles"] = limit_cycles(g, ctx.grid(_COARSE), method=method)
     if found is not None:
         bistable = [float(w) for i, w in enumerate(found.speeds)
                     if not any(lo <= w <= hi for lo, hi in bands)
                     and coexisting_pair(found.at(i).cycles) is not None]
     else:
-        diagram = ctx.cache.get("branches")
-        bistable = [] if diagram is None else _bistable(diagram, bands, ctx.grid(60))
+        bistable = _bistable(diagram, bands, ctx.grid(60))
     head = "<h3>Basin threshold</h3>"
     if not bistable:
         return head + nothing("At no speed of the range does a stable rest state coexist with "

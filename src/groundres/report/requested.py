@@ -55,7 +55,7 @@ def spinup_section(ctx):
                   f"envelope jumps at, {unit}", "status"],
                  [[res.peak_amplitude, ctx.speed(res.peak_speed),
                    math.degrees(res.peak_lag) if si else res.peak_lag,
-                   res.final_state.replace("_", " "), res.final_amplitude, jumps,
+                   res.final_state.value.replace("_", " "), res.final_amplitude, jumps,
                    res.status.code]])]
     if not res.success:
         out.append(f'<p class="warn">{html.escape(res.message)}</p>')

@@ -195,7 +195,8 @@ def _cycle_row(g, w, cycle, shoot, opts) -> ComparisonRow:
     stable = orbit.stable if orbit is not None and orbit.success else cycle.stable
     sim, why = None, ""
     if stable:
-        start = cycle_state(g, cycle) if cycle.mode is not None else _amplitude_start(cycle)
+        start = (cycle_state(g, cycle) if cycle.mode is not None or cycle.state is not None
+                 else _amplitude_start(cycle))
         sim, why = _simulate(g, w, start, opts)
     if orbit is not None and orbit.success:
         ref, reference = orbit, "orbit"

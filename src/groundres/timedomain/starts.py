@@ -120,9 +120,13 @@ def _lco_state(g, speed, spec: str) -> np.ndarray:
 
 
 def cycle_state(model, cycle, scale: float = 1.0) -> np.ndarray:
-    """The individual-blade state at t = 0 of a limit cycle's mode ``Re(mode e^{i a t})``,
-    scaled (the cycle's speed: the blades' azimuth rate)."""
+    """The individual-blade state at t = 0 of a limit cycle, scaled: its own state where the
+    method gives one (harmonic balance), else its mode ``Re(mode e^{i a t})`` (the cycle's
+    speed: the blades' azimuth rate)."""
     g = as_model(model)
+    state = getattr(cycle, "state", None)
+    if state is not None:
+        return scale * np.asarray(state, dtype=float)
     if cycle.mode is None:
         raise ModelError(f"the {'quasi-periodic ' if cycle.quasi_periodic else ''}limit cycle "
                          f"at speed {cycle.speed:g} has no periodic mode to start from; give "

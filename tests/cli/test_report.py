@@ -2,7 +2,7 @@
 
 Oracles: the forms the other commands accept (``R`` and ``LO:HI[:N]``, the parser of
 ``groundres lco --rpm``), the documented count range of ``--speeds`` ([50, 20000]) and
-independent conversions (``Helicopter.omega_tilde`` of ``rpm_to_rad_s``). The report
+independent conversions (``rpm * pi / 30`` by hand; ``omega~ p0`` for ``--omega``). The report
 itself is not rendered: ``write_report`` is replaced by a recorder, so each case checks
 what the command would compute with (``n_speeds``, the example's ranges). Bad input:
 exit 2, one line, nothing computed.
@@ -12,8 +12,7 @@ import pytest
 
 import groundres.report.page as page
 from groundres.cli import main
-from groundres.model.examples import example
-from groundres.model.units import rpm_to_rad_s
+from groundres import example
 
 
 @pytest.fixture
@@ -21,11 +20,13 @@ def recorded(monkeypatch, tmp_path):
     calls = []
 
     class Fake:
+        success, message = True, "success"
+
         def labels(self):
             return {"model": "ok"}
 
-    def record(example, out, **options):
-        calls.append((example, options))
+    def record(model, out, **options):
+        calls.append((model, options))
         return Fake()
     monkeypatch.setattr(page, "write_report", record)
     return calls, str(tmp_path / "r.html")
@@ -35,12 +36,13 @@ def test_lo_hi_n_sets_the_range_and_the_grid(recorded):
     calls, out = recorded
     assert main(["report", "--example", "hammond1974_x", "--rpm", "150:300:120",
                  "--out", out]) == 0
-    (example, options), = calls
-    heli = example("hammond1974_x").parameters
-    assert options["n_speeds"] == 120
-    assert example.rpm_range == (150.0, 300.0)
-    assert example.omega_range == pytest.approx(
-        tuple(float(heli.omega_tilde(rpm_to_rad_s(r))) for r in (150.0, 300.0)), rel=1e-12)
+    (model, options), = calls
+    assert model.name == "hammond1974_x" and options["n_speeds"] == 120
+    assert options["speed_range"] == pytest.approx((150.0 * 3.141592653589793 / 30,
+                                                    300.0 * 3.141592653589793 / 30), rel=1e-12)
+    assert main(["report", "--example", "hammond1974_x", "--omega", "2:3", "--out", out]) == 0
+    p0 = example("hammond1974_x").scales.speed
+    assert calls[1][1]["speed_range"] == pytest.approx((2 * p0, 3 * p0), rel=1e-12)
 
 
 def test_lo_hi_keeps_speeds_and_its_default(recorded):
@@ -49,7 +51,7 @@ def test_lo_hi_keeps_speeds_and_its_default(recorded):
     assert main(["report", "--example", "tongue1984", "--omega", "1:3", "--speeds", "80",
                  "--out", out]) == 0
     assert [c[1]["n_speeds"] for c in calls] == [600, 80]
-    assert calls[0][0].omega_range == (1.0, 3.0)
+    assert calls[0][1]["speed_range"] == (1.0, 3.0)
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -59,7 +59,7 @@ def run(args) -> int:
     if args.quick:
         options.update(check_speeds=3)
     from ..report.page import SECTIONS
-    from ._output import Progress
+    from ._output import Progress, exit_status
 
     with Progress("report", len(SECTIONS)) as bar:
         report = write_report(model, args.out, overwrite=args.overwrite,
@@ -69,7 +69,7 @@ def run(args) -> int:
     else:
         states = ", ".join(f"{k}: {v}" for k, v in report.labels().items())
         print(f"{args.out}: {states}")
-    return 0
+    return exit_status(report.success, report.message, "report")
 
 
 def _speed_option(args):

@@ -1,0 +1,227 @@
+"""Least-squares fit of damped exponentials shared by many channels, with the poles' covariance.
+
+A linear free decay with measurement noise is, in every channel c,
+
+    y_c(t) = b_c + sum_j e^(-sigma_j t) (a_cj cos w_j t + a'_cj sin w_j t) + e_c(t),
+
+the poles ``s_j = -sigma_j + i w_j`` shared by all channels, the amplitudes and the
+offset ``b_c`` (a sensor's zero: it must be fitted, not subtracted, since a decay has
+a mean of its own) per channel. The amplitudes enter linearly, so they are eliminated
+by linear least squares at each trial of the poles: the **variable projection** of
+Golub & Pereyra (SIAM J. Numer. Anal. 10, 1973), minimised by
+:func:`scipy.optimize.least_squares`. With Gaussian noise this is the maximum
+likelihood estimate, and its covariance is the inverse Gauss-Newton matrix of the
+projected problem (the marginal covariance of the poles, amplitudes integrated out).
+
+The noise need not be white: the covariance is the **sandwich** (Huber / White) form
+``(J^T J)^-1 M (J^T J)^-1`` with the middle ``M`` from the residuals' autocovariance
+to a lag chosen from the data, Bartlett-weighted (Newey & West, Econometrica 55, 1987);
+for white noise it reduces to ``s^2 (J^T J)^-1``. Each channel is weighted by the
+inverse of its own residual standard deviation (one refit).
+
+Generic: nothing about rotors; times in any unit, poles in rad per that unit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..status import Status
+
+__all__ = ["DecayFit", "fit_decay", "damped_basis", "modal_quantities"]
+
+
+def damped_basis(t: np.ndarray, sigma, omega, offset: bool = True) -> np.ndarray:
+    """Columns ``e^(-sigma_j t) cos w_j t``, then the sines, then a constant: (N, 2m [+1])."""
+    sigma = np.atleast_1d(np.asarray(sigma, dtype=float))
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    e = np.exp(-np.outer(t, sigma))
+    ph = np.outer(t, omega)
+    cols = [e * np.cos(ph), e * np.sin(ph)]
+    if offset:
+        cols.append(np.ones((t.size, 1)))
+    return np.hstack(cols)
+
+
+def _projected(p, t, y, offset):
+    phi = damped_basis(t, p[0::2], p[1::2], offset)
+    coef, *_ = np.linalg.lstsq(phi, y, rcond=None)
+    return y - phi @ coef, coef
+
+
+def modal_quantities(sigma: float, omega: float, cov: np.ndarray) -> dict:
+    """Value and standard error of the damped frequency, decay rate, natural frequency and
+    damping ratio of the pole ``-sigma + i omega`` whose (sigma, omega) covariance is
+    ``cov`` (2, 2) (delta method)."""
+    wn = math.hypot(sigma, omega)
+    grads = {"frequency": (0.0, 1.0), "decay_rate": (1.0, 0.0),
+             "natural_frequency": (sigma / wn, omega / wn),
+             "damping_ratio": (omega ** 2 / wn ** 3, -sigma * omega / wn ** 3)}
+    values = {"frequency": omega, "decay_rate": sigma, "natural_frequency": wn,
+              "damping_ratio": sigma / wn}
+    out = {}
+    for key, g in grads.items():
+        g = np.array(g)
+        out[key] = (values[key], float(math.sqrt(max(g @ cov @ g, 0.0))))
+    return out
+
+
+@dataclass(frozen=True)
+class DecayFit:
+    """Damped exponentials fitted to a multi-channel record (:func:`fit_decay`).
+
+    Attributes
+    ----------
+    poles : ndarray of complex, shape (m,)
+        ``-sigma_j + i w_j``, rad per time unit.
+    covariance : ndarray, shape (2m, 2m)
+        Of ``(sigma_1, w_1, sigma_2, w_2, ...)``.
+    amplitudes : ndarray of complex, shape (l, m)
+        ``a_cj - i a'_cj``: channel c's complex amplitude of mode j at the first sample
+        (in the channel's unit), so that ``y_c = Re(sum_j A_cj e^(s_j t))``.
+    offsets : ndarray, shape (l,)
+    noise_std : ndarray, shape (l,)
+        Residual standard deviation of each channel.
+    lag : int
+        Lags of the residual autocovariance used in the covariance (0: white).
+    start_poles : ndarray of complex
+    nfev : int
+    status : Status
+    """
+
+    poles: np.ndarray
+    covariance: np.ndarray = field(repr=False)
+    amplitudes: np.ndarray = field(repr=False)
+    offsets: np.ndarray = field(repr=False)
+    noise_std: np.ndarray = field(repr=False)
+    lag: int = 0
+    start_poles: np.ndarray = field(repr=False, default=None)
+    nfev: int = 0
+    status: Status = Status.CONVERGED
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
+
+    def pole_covariance(self, j: int) -> np.ndarray:
+        """(sigma_j, w_j) covariance, (2, 2)."""
+        return self.covariance[2 * j:2 * j + 2, 2 * j:2 * j + 2]
+
+    def quantities(self, j: int) -> dict:
+        """:func:`modal_quantities` of pole j."""
+        s = self.poles[j]
+        return modal_quantities(-s.real, s.imag, self.pole_covariance(j))
+
+
+def _lag_count(res: np.ndarray, cap: int) -> int:
+    """Lags of significant residual autocorrelation, doubled (0 for white residuals)."""
+    n, l = res.shape
+    r = res - res.mean(axis=0)
+    spec = np.fft.rfft(r, 2 * n, axis=0)
+    acf = np.fft.irfft(np.abs(spec) ** 2, axis=0)[:cap + 1]
+    rho = (acf / np.maximum(acf[0], 1e-300)).mean(axis=1)
+    limit = 3.0 / math.sqrt(n * l)
+    small = np.flatnonzero(np.abs(rho[1:]) < limit)
+    first = int(small[0]) if small.size else cap
+    return min(2 * first, cap)
+
+
+def _covariance(jac: np.ndarray, res: np.ndarray, dof_scale: float, lag: int) -> np.ndarray:
+    """Sandwich covariance with a Bartlett-weighted autocovariance to ``lag`` (module
+    docstring); ``jac`` (N l, p) in the row order of ``res`` (N, l) raveled."""
+    n, l = res.shape
+    p = jac.shape[1]
+    jr = jac.reshape(n, l, p)
+    bread = np.linalg.pinv(jac.T @ jac)
+    meat = np.zeros((p, p))
+    for c in range(l):
+        jc, ec = jr[:, c, :], res[:, c]
+        gam0 = float(ec @ ec) / n
+        meat += gam0 * (jc.T @ jc)
+        for k in range(1, lag + 1):
+            gk = float(ec[:-k] @ ec[k:]) / n
+            w = 1.0 - k / (lag + 1.0)
+            cross = jc[:-k].T @ jc[k:]
+            meat += w * gk * (cross + cross.T)
+    return dof_scale * bread @ meat @ bread
+
+
+def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None) -> DecayFit:
+    """Fit damped exponentials with the starting poles ``poles`` to the record ``y``.
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Sample times (uniform or not), any unit.
+    y : array_like, shape (N, l)
+        The channels.
+    poles : array_like of complex, shape (m,)
+        Starting poles, ``Im s > 0`` (from :func:`groundres.numerics.era.era_poles`).
+    offset : bool
+        Fit a constant per channel (default).
+    max_lag : int, optional
+        Largest lag of the residual autocovariance in the covariance (default N / 20);
+        0 assumes white noise.
+
+    Returns
+    -------
+    DecayFit
+        ``status`` CONVERGED, or MAX_ITERATIONS / FAILED (the poles then are the last
+        iterate; a pole that went to zero frequency or negative decay gives FAILED).
+    """
+    t = np.asarray(t, dtype=float)
+    t = t - t[0]
+    y = np.asarray(y, dtype=float)
+    y = y[:, None] if y.ndim == 1 else y
+    n, l = y.shape
+    s0 = np.atleast_1d(np.asarray(poles, dtype=complex))
+    p = np.ravel(np.column_stack([-s0.real, s0.imag]))
+    scale = 1.0 / np.maximum(np.std(y, axis=0), 1e-300)
+    nfev = 0
+    for _ in range(2):
+        yw = y * scale
+        sol = least_squares(lambda q: _projected(q, t, yw, offset)[0].ravel(), p,
+                            x_scale="jac", method="trf", max_nfev=200 * (p.size + 1))
+        nfev += sol.nfev
+        p = sol.x
+        res, _ = _projected(p, t, yw, offset)
+        scale = scale / np.maximum(res.std(axis=0), 1e-300)
+    yw = y * scale
+    res, coef = _projected(p, t, yw, offset)
+    jac = _central_jacobian(lambda q: _projected(q, t, yw, offset)[0].ravel(), p)
+    m = s0.size
+    n_lin = l * (2 * m + int(offset))
+    dof = n * l - p.size - n_lin
+    cap = max(int(n // 20), 1) if max_lag is None else int(max_lag)
+    lag = _lag_count(res, cap) if cap > 0 else 0
+    cov = _covariance(jac, res, n * l / max(dof, 1), lag)
+    sig, om = p[0::2], p[1::2]
+    amps = (coef[:m] - 1j * coef[m:2 * m]).T / scale[:, None]
+    offs = coef[2 * m] / scale if offset else np.zeros(l)
+    status = Status.CONVERGED if sol.status > 0 else Status.MAX_ITERATIONS
+    if np.any(om <= 0) or not np.all(np.isfinite(cov)):
+        status = Status.FAILED
+    return DecayFit(poles=-sig + 1j * om, covariance=cov, amplitudes=amps, offsets=offs,
+                    noise_std=res.std(axis=0) / scale, lag=int(lag), start_poles=s0,
+                    nfev=int(nfev), status=status)
+
+
+def _central_jacobian(fun, p: np.ndarray) -> np.ndarray:
+    """Central differences (the covariance needs a more accurate Jacobian than the
+    minimiser's forward differences)."""
+    cols = []
+    for k in range(p.size):
+        h = 1e-6 * max(abs(p[k]), 1e-3)
+        up, dn = p.copy(), p.copy()
+        up[k] += h
+        dn[k] -= h
+        cols.append((fun(up) - fun(dn)) / (2.0 * h))
+    return np.column_stack(cols)

@@ -154,7 +154,8 @@ def _covariance(jac: np.ndarray, res: np.ndarray, dof_scale: float, lag: int) ->
     return dof_scale * bread @ meat @ bread
 
 
-def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None) -> DecayFit:
+def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
+              refine: bool = True) -> DecayFit:
     """Fit damped exponentials with the starting poles ``poles`` to the record ``y``.
 
     Parameters
@@ -170,6 +171,9 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None) -
     max_lag : int, optional
         Largest lag of the residual autocovariance in the covariance (default N / 20);
         0 assumes white noise.
+    refine : bool
+        Minimise (default); False keeps the starting poles and gives their covariance
+        (amplitudes and weights are still fitted).
 
     Returns
     -------
@@ -185,13 +189,14 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None) -
     s0 = np.atleast_1d(np.asarray(poles, dtype=complex))
     p = np.ravel(np.column_stack([-s0.real, s0.imag]))
     scale = 1.0 / np.maximum(np.std(y, axis=0), 1e-300)
-    nfev = 0
+    nfev, converged = 0, True
     for _ in range(2):
         yw = y * scale
-        sol = least_squares(lambda q: _projected(q, t, yw, offset)[0].ravel(), p,
-                            x_scale="jac", method="trf", max_nfev=200 * (p.size + 1))
-        nfev += sol.nfev
-        p = sol.x
+        if refine:
+            sol = least_squares(lambda q: _projected(q, t, yw, offset)[0].ravel(), p,
+                                x_scale="jac", method="trf", max_nfev=200 * (p.size + 1))
+            nfev += sol.nfev
+            p, converged = sol.x, sol.status > 0
         res, _ = _projected(p, t, yw, offset)
         scale = scale / np.maximum(res.std(axis=0), 1e-300)
     yw = y * scale
@@ -206,7 +211,7 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None) -
     sig, om = p[0::2], p[1::2]
     amps = (coef[:m] - 1j * coef[m:2 * m]).T / scale[:, None]
     offs = coef[2 * m] / scale if offset else np.zeros(l)
-    status = Status.CONVERGED if sol.status > 0 else Status.MAX_ITERATIONS
+    status = Status.CONVERGED if converged else Status.MAX_ITERATIONS
     if np.any(om <= 0) or not np.all(np.isfinite(cov)):
         status = Status.FAILED
     return DecayFit(poles=-sig + 1j * om, covariance=cov, amplitudes=amps, offsets=offs,

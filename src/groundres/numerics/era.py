@@ -1,5 +1,8 @@
 """Poles of a multi-channel free decay by the eigensystem realization algorithm, at many orders.
 
+(Module text below: the response form; the default works on the correlations, see
+:func:`era_poles`.)
+
 A linear system released from a state ``x0`` and sampled every ``dt`` gives
 ``y_k = C A^k x0``: the free decay *is* an impulse response (the one of the initial
 state), so the eigensystem realization algorithm (ERA; Juang & Pappa, J. Guidance 8,
@@ -31,8 +34,8 @@ import numpy as np
 
 from ..status import Status
 
-__all__ = ["EraPoles", "era_poles", "StabilisationDiagram", "stabilisation_diagram",
-           "PoleCluster", "stable_clusters", "mac"]
+__all__ = ["EraPoles", "era_poles", "correlations", "StabilisationDiagram",
+           "stabilisation_diagram", "PoleCluster", "stable_clusters", "mac"]
 
 
 def mac(u: np.ndarray, v: np.ndarray) -> float:
@@ -90,7 +93,24 @@ def _hankel(y: np.ndarray, rows: int) -> np.ndarray:
     return np.vstack([y[i:i + cols].T for i in range(rows)])
 
 
-def era_poles(y, dt: float, orders, *, rows: int | None = None) -> EraPoles:
+def correlations(y: np.ndarray, max_lag: int) -> np.ndarray:
+    """``R[k] = sum_t y_(t+k) y_t^T / (N - k)``, k = 0 .. max_lag, shape (max_lag+1, l, l)."""
+    n, l = y.shape
+    f = np.fft.rfft(y, 2 * n, axis=0)
+    cross = np.fft.irfft(f[:, :, None] * f[:, None, :].conj(), 2 * n, axis=0)[:max_lag + 1]
+    return cross / (n - np.arange(max_lag + 1))[:, None, None]
+
+
+def _covariance_hankel(y: np.ndarray, rows: int) -> np.ndarray:
+    """Block Hankel matrix of the correlations from lag 1: white noise, correlated with
+    itself at lag 0 only, stays out of it (covariance-driven SSI, Peeters & De Roeck
+    1999, Eq. 12; NExT-ERA)."""
+    r = correlations(y, 2 * rows)
+    return np.vstack([np.hstack([r[i + j + 1] for j in range(rows)]) for i in range(rows)])
+
+
+def era_poles(y, dt: float, orders, *, rows: int | None = None,
+              data: str = "covariance") -> EraPoles:
     """ERA poles of the free decay ``y`` at each model order (module docstring).
 
     Parameters
@@ -106,6 +126,10 @@ def era_poles(y, dt: float, orders, *, rows: int | None = None) -> EraPoles:
     rows : int, optional
         Block rows of the Hankel matrix; default ``r l`` about 240 (at least the largest
         order plus l), at most N / 3.
+    data : {"covariance", "response"}
+        The Hankel matrix of the channels' correlations from lag 1 (default: white
+        measurement noise, which ERA on the samples takes for signal, stays out), or of
+        the samples themselves (Juang & Pappa's ERA of a free decay).
     """
     y = np.asarray(y, dtype=float)
     if y.ndim == 1:
@@ -116,10 +140,12 @@ def era_poles(y, dt: float, orders, *, rows: int | None = None) -> EraPoles:
     if rows is None:
         rows = max(math.ceil((top + l) / l), math.ceil(240 / l))
     rows = int(min(max(rows, 2), n // 3))
-    if rows * l < top + l or n - rows + 1 < top:
+    if rows * l < top + l or n - 2 * rows - 1 < top:
         raise ValueError(f"the record ({n} samples, {l} channels) is too short for model "
                          f"order {top}")
-    h = _hankel(y, rows)
+    if data not in ("covariance", "response"):
+        raise ValueError(f"data must be 'covariance' or 'response', got {data!r}")
+    h = _covariance_hankel(y, rows) if data == "covariance" else _hankel(y, rows)
     # the left singular vectors from the (r l x r l) Gram matrix: the same subspace,
     # much cheaper than the SVD of the wide Hankel matrix
     gram = h @ h.T

@@ -1,0 +1,201 @@
+"""The modes of one record: both methods, cross-checked, with what to beware of.
+
+:func:`identify` checks the record (:func:`~groundres.identify.checks.check_record`),
+takes its channels (blade lag angles as multiblade coordinates), finds the modes by the
+multi-channel route (:mod:`~groundres.identify.subspace`: ERA and its stabilisation
+diagram, then a least-squares fit whose covariance gives the intervals) and analyses each
+again by moving-block analysis of its best channel (:mod:`~groundres.identify.moving_block`).
+The two are cross-checked: they agree when their frequencies and damping ratios differ
+by less than 1.96 combined standard errors (independent errors assumed; both use the
+same data, so this is conservative).
+
+Warnings, not errors, where the answer is still usable: a mode with fewer than
+:data:`MIN_CYCLES` cycles in the record, a mode near the Nyquist frequency, energy near
+the Nyquist frequency (a mode above it would alias into the record), a poorly determined
+mode, the two methods disagreeing.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import ModelError
+from ..status import Status
+from .checks import check_record
+from .moving_block import moving_block_mode
+from .records import Record, read_record
+from .results import Z95, Estimate, IdentifiedMode, Identification
+from .subspace import channel_matrix, subspace_modes
+
+__all__ = ["identify", "record_speed", "MIN_CYCLES"]
+
+#: fewer damped cycles than this in the record: the damping is poorly determined
+MIN_CYCLES = 3.0
+
+
+def record_speed(rec: Record, speed: float | None = None) -> tuple:
+    """``(rad/s or None, source, warning or None)``: the mean of the record's rpm column,
+    else ``speed``; a warning when both are given and differ by more than 1 %."""
+    if rec.rpm is not None:
+        w = float(np.mean(rec.rpm)) * 2.0 * math.pi / 60.0
+        warn = None
+        if speed is not None and abs(speed - w) > 0.01 * w:
+            warn = (f"{rec.source}: the record's rpm column says {w:.5g} rad/s, the speed "
+                    f"given is {speed:.5g} rad/s: the record's is used")
+        return w, "rpm", warn
+    if speed is not None:
+        return float(speed), "given", None
+    return None, "none", None
+
+
+def _whirl(shape: dict, pole: complex, speed):
+    """Whirl of the cyclic lag pair and the frequency the blades see (the convention of
+    :mod:`groundres.linear.modes`: centre of mass at (-z_1s, z_1c))."""
+    if "lag 1c" not in shape or "lag 1s" not in shape:
+        return None, None
+    a, b = shape["lag 1c"], shape["lag 1s"]
+    f, g = abs(1j * a - b), abs(1j * a + b)
+    whirl = (f - g) / max(f + g, 1e-300)
+    if speed is None or abs(whirl) < 0.5:
+        return float(whirl), None
+    nu = math.copysign(pole.imag, whirl)
+    return float(whirl), float(abs(nu - speed))
+
+
+def _estimates(q: dict):
+    e = {k: Estimate(float(v), float(s)) for k, (v, s) in q.items()}
+    return e["frequency"], e["damping_ratio"], e["decay_rate"], e["natural_frequency"]
+
+
+def _cross_check(freq, zeta, mb) -> dict:
+    if mb is None or mb.frequency is None:
+        return {"consistent": None, "note": "moving block not applicable" if mb else
+                "moving block not run"}
+    out = {}
+    ok = True
+    for key, a, b in (("frequency_rad_s", freq, mb.frequency),
+                      ("damping_ratio", zeta, mb.damping_ratio)):
+        diff = b.value - a.value
+        tol = Z95 * math.hypot(a.std_error, b.std_error)
+        agree = bool(abs(diff) <= tol) if math.isfinite(tol) else None
+        out[f"{key}_difference"] = diff
+        out[f"{key}_tolerance"] = tol
+        ok = ok and bool(agree)
+    out["consistent"] = ok
+    return out
+
+
+def _mode(sub, j, speed, duration, nyquist, n_boot, seed, fit_note) -> IdentifiedMode:
+    fit = sub.fit
+    ch = sub.channels
+    freq, zeta, sigma, wn = _estimates(fit.quantities(j))
+    pole = fit.poles[j]
+    amps = fit.amplitudes[:, j]
+    snr = np.abs(amps) / np.maximum(fit.noise_std, 1e-300)
+    best = int(np.argmax(snr))
+    shape = {name: complex(a) for name, a in zip(ch.names, amps)}
+    whirl, rot = _whirl(shape, pole, speed)
+    cycles = pole.imag * duration / (2.0 * math.pi)
+    warnings = []
+    if cycles < MIN_CYCLES:
+        warnings.append(f"only {cycles:.2g} cycles of this mode in the record (fewer than "
+                        f"{MIN_CYCLES:g}): its damping is poorly determined")
+    if pole.imag > 0.8 * nyquist:
+        warnings.append(f"the mode is near the Nyquist frequency ({nyquist:.4g} rad/s)")
+    if zeta.std_error > 0.25 * abs(zeta.value) or freq.std_error > 0.02 * freq.value:
+        warnings.append("poorly determined: the interval is wide (weakly excited, or "
+                        "heavily damped)")
+    if fit_note:
+        warnings.append(fit_note)
+    others = [(p, fit.amplitudes[best, i]) for i, p in enumerate(fit.poles) if i != j]
+    t = ch.time[sub.start:]
+    mb = None
+    if n_boot is not None:
+        mb = moving_block_mode(t, ch.values[sub.start:, best], pole, amps[best], others,
+                               float(fit.noise_std[best]), ch.names[best], n_boot=n_boot,
+                               seed=None if seed is None else seed + j)
+    check = _cross_check(freq, zeta, mb)
+    if check.get("consistent") is False:
+        warnings.append("the moving-block and least-squares estimates differ by more than "
+                        "their combined 95 % interval")
+    count = sub.clusters[j].count
+    return IdentifiedMode(frequency=freq, damping_ratio=zeta, decay_rate=sigma,
+                          natural_frequency=wn, channel=ch.names[best], shape=shape,
+                          cycles=float(cycles), stable_orders=int(count), whirl=whirl,
+                          rotating_frequency=rot, moving_block=mb, cross_check=check,
+                          warnings=tuple(warnings))
+
+
+def _nyquist_energy(values, dt) -> float:
+    """Share of the channels' variance above 0.8 of the Nyquist frequency."""
+    y = (values - values.mean(axis=0)) / values.std(axis=0)
+    spec = np.sum(np.abs(np.fft.rfft(y, axis=0)) ** 2, axis=1)
+    spec[0] = 0.0
+    f = np.arange(spec.size) / (spec.size - 1)
+    return float(spec[f > 0.8].sum() / max(spec.sum(), 1e-300))
+
+
+def identify(record, *, speed: float | None = None, max_order: int = 40,
+             n_boot: int | None = 200, seed: int | None = 0,
+             start_s: float | None = None) -> Identification:
+    """The modes of a record, with 95 % intervals, by both methods (module docstring).
+
+    Parameters
+    ----------
+    record : Record or path
+        A :class:`~groundres.identify.records.Record` or a CSV / netCDF file.
+    speed : float, optional
+        Rotor speed, rad/s, when the record has no rpm column (needed for lag angles
+        without an azimuth column or pulse; tells rotor harmonics).
+    max_order : int
+        Largest model order of the stabilisation diagram (even).
+    n_boot : int or None
+        Bootstrap repeats of the moving-block analysis (None: no moving block).
+    seed : int or None
+        Of the bootstrap.
+    start_s : float, optional
+        Where the free decay starts (s, record time); default where the envelope peaks.
+
+    Returns
+    -------
+    Identification
+        ``status`` SUCCESS, or NOT_FOUND when no mode stabilised.
+    """
+    rec = read_record(record) if not isinstance(record, Record) else record
+    rec = check_record(rec)
+    w, source, warn = record_speed(rec, speed)
+    warnings = list(rec.warnings) + ([warn] if warn else [])
+    ch = channel_matrix(rec, w)
+    start = None
+    if start_s is not None:
+        start = int(np.searchsorted(rec.time, rec.time[0] + float(start_s)))
+        if start > rec.n_samples - 64:
+            raise ModelError(f"{rec.source}: start {start_s:g} s leaves fewer than 64 samples")
+    sub = subspace_modes(ch, speed=w, max_order=max_order, start=start)
+    dt = rec.dt
+    t0 = float(rec.time[sub.start] - rec.time[0])
+    duration = float(rec.time[-1] - rec.time[sub.start])
+    nyquist = math.pi / dt
+    if sub.start > 0 and start_s is None:
+        warnings.append(f"{rec.source}: the decay is taken to start at t = "
+                        f"{rec.time[sub.start]:.4g} s, where the response is largest")
+    share = _nyquist_energy(ch.values[sub.start:], dt)
+    if share > 0.05:
+        warnings.append(f"{rec.source}: {100 * share:.0f} % of the signal lies above 0.8 of "
+                        f"the Nyquist frequency ({nyquist / (2 * math.pi):.4g} Hz): a mode "
+                        f"above it would alias into the record (sample faster or low-pass "
+                        f"before sampling)")
+    for c in sub.harmonics:
+        warnings.append(f"an undamped pole at {c.pole.imag:.5g} rad/s, a multiple of the "
+                        f"rotor speed, is a rotor harmonic, not a mode: left out")
+    common = dict(source=rec.source, speed=w, speed_source=source, channels=ch.names,
+                  frame=ch.frame, azimuth_source=ch.azimuth_source, start_s=t0,
+                  duration_s=duration, sample_rate_hz=rec.sample_rate, diagram=sub.diagram)
+    if sub.fit is None:
+        return Identification(modes=(), status=Status.NOT_FOUND, message=sub.message,
+                              warnings=tuple(warnings), **common)
+    modes = tuple(_mode(sub, j, w, duration, nyquist, n_boot, seed, sub.message)
+                  for j in range(sub.fit.poles.size))
+    return Identification(modes=modes, fit=sub.fit, warnings=tuple(warnings), **common)

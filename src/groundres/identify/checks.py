@@ -1,0 +1,169 @@
+"""What is wrong with a record's data, said in one line that names the file and the column.
+
+:func:`check_record` refuses (:class:`~groundres.errors.ModelError`, the command line's
+exit status 2) what no answer can come from, and warns where the answer is still usable:
+
+============================================  =========================================
+defect                                        outcome
+============================================  =========================================
+NaN or inf in ``time_s``, the azimuth, rpm    error (line and time of the first)
+NaN or inf in a channel                       the channel is dropped with a warning (all
+                                              lag channels, for a lag angle) while
+                                              another remains; else error
+time not increasing                           error (the line)
+a gap (a step over 1.5 times the median)      error (where, how long)
+uneven steps (jitter over 0.1 %, no gap)      resampled to the median step by cubic
+                                              spline, with a warning
+fewer than 64 samples                         error
+a channel clipped (runs of samples at its     the record starts after the last clipped
+extreme value)                                sample, with a warning, if that keeps 60 %
+                                              of it; else error
+rotor speed <= 0 in ``rpm``                   error
+============================================  =========================================
+
+A record shorter than a few cycles of a mode, and a mode above the Nyquist frequency, are
+judged where the modes are known (:mod:`groundres.identify.analysis`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..errors import ModelError
+from .records import Record
+
+__all__ = ["check_record", "MIN_SAMPLES", "clipped_span"]
+
+#: fewest samples of a record
+MIN_SAMPLES = 64
+#: a step longer than this many median steps is a gap
+_GAP = 1.5
+#: relative spread of the steps above which the record is resampled
+_JITTER = 1e-3
+#: a clipped channel: at least this many runs of >= 3 samples at its extreme
+_CLIP_RUN = 3
+
+
+def _where(rec: Record, i: int) -> str:
+    lines = rec.metadata.get("_lines")
+    at = f"line {int(lines[i])}" if lines is not None and i < len(lines) else f"sample {i}"
+    t = rec.time[i] if np.isfinite(rec.time[i]) else None
+    return at + (f" (t = {t:g} s)" if t is not None else "")
+
+
+def _finite(rec: Record) -> Record:
+    for name, arr in (("time", rec.time), ("azimuth", rec.azimuth), ("rpm", rec.rpm)):
+        if arr is not None and not np.all(np.isfinite(arr)):
+            i = int(np.flatnonzero(~np.isfinite(arr))[0])
+            bad = int(np.count_nonzero(~np.isfinite(arr)))
+            raise ModelError(f"{rec.source}: column {rec.column(name)!r}: {bad} missing or "
+                             f"non-finite value(s), the first at {_where(rec, i)}")
+    bad = {k: v for k, v in rec.channels.items() if not np.all(np.isfinite(v))}
+    if not bad:
+        return rec
+    drop = set(bad)
+    if any(k.startswith("lag") for k in bad):
+        drop |= set(rec.lag_names)
+    left = [k for k in rec.channels if k not in drop]
+    first = next(iter(bad))
+    i = int(np.flatnonzero(~np.isfinite(bad[first]))[0])
+    what = (f"column {rec.column(first)!r}: {np.count_nonzero(~np.isfinite(bad[first]))} "
+            f"missing or non-finite value(s), the first at {_where(rec, i)}")
+    if not left:
+        raise ModelError(f"{rec.source}: {what}; no complete channel is left")
+    lags = " (and the other lag columns: the multiblade transform needs every blade)" \
+        if any(k.startswith("lag") for k in bad) else ""
+    return rec.without(drop).with_warning(f"{rec.source}: {what}: dropped{lags}")
+
+
+def _time_steps(rec: Record) -> Record:
+    t = rec.time
+    if t.size < MIN_SAMPLES:
+        raise ModelError(f"{rec.source}: {t.size} samples; a record needs at least "
+                         f"{MIN_SAMPLES}")
+    step = np.diff(t)
+    if np.any(step <= 0):
+        i = int(np.flatnonzero(step <= 0)[0]) + 1
+        raise ModelError(f"{rec.source}: column {rec.column('time')!r}: time does not "
+                         f"increase at {_where(rec, i)}")
+    med = float(np.median(step))
+    if np.any(step > _GAP * med):
+        i = int(np.flatnonzero(step > _GAP * med)[0])
+        raise ModelError(f"{rec.source}: column {rec.column('time')!r}: a gap of "
+                         f"{step[i]:.4g} s ({step[i] / med:.1f} sample steps) after "
+                         f"{_where(rec, i)}; give the record in pieces without gaps")
+    spread = float(np.max(np.abs(step - med)) / med)
+    if spread <= _JITTER:
+        return rec
+    from scipy.interpolate import CubicSpline
+
+    grid = t[0] + med * np.arange(int(np.floor((t[-1] - t[0]) / med + 1e-9)) + 1)
+    def resample(a):
+        return None if a is None else CubicSpline(t, a)(grid)
+    azimuth = None if rec.azimuth is None else np.interp(grid, t, np.unwrap(rec.azimuth))
+    meta = {k: v for k, v in rec.metadata.items() if k != "_lines"}
+    out = replace(rec, time=grid, channels={k: resample(v) for k, v in rec.channels.items()},
+                  azimuth=azimuth, rpm=None if rec.rpm is None else np.interp(grid, t, rec.rpm),
+                  pulse=None if rec.pulse is None else np.interp(grid, t, rec.pulse),
+                  metadata=meta)
+    return out.with_warning(f"{rec.source}: column {rec.column('time')!r}: uneven time steps "
+                            f"(up to {100 * spread:.2g} % off the median {med:.6g} s): "
+                            f"resampled to a uniform step by cubic spline")
+
+
+def clipped_span(x: np.ndarray) -> tuple:
+    """``(level, count, last)`` of samples stuck at the channel's extreme value in runs of
+    at least 3, or None when there are fewer than two such runs."""
+    x = np.asarray(x)
+    scale = float(np.ptp(x))
+    if not scale > 0:
+        return None
+    found = None
+    for level in (np.max(x), np.min(x)):
+        at = np.abs(x - level) <= 1e-9 * scale
+        edges = np.diff(np.concatenate([[0], at.astype(int), [0]]))
+        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        runs = [(s, e) for s, e in zip(starts, ends) if e - s >= _CLIP_RUN]
+        if len(runs) >= 2:
+            last = max(e for _, e in runs) - 1
+            count = int(sum(e - s for s, e in runs))
+            if found is None or last > found[2]:
+                found = (float(level), count, int(last))
+    return found
+
+
+def _clipping(rec: Record) -> Record:
+    worst, which = None, None
+    for k, v in rec.channels.items():
+        c = clipped_span(v)
+        if c is not None and (worst is None or c[2] > worst[2]):
+            worst, which = c, k
+    if worst is None:
+        return rec
+    level, count, last = worst
+    keep = rec.n_samples - (last + 1)
+    what = (f"{rec.source}: column {rec.column(which)!r}: clipped at {level:g} ({count} "
+            f"samples, the last at {_where(rec, last)})")
+    if keep < 0.6 * rec.n_samples or keep < MIN_SAMPLES:
+        raise ModelError(f"{what}; too much of the record is clipped to analyse it (the "
+                         f"decay would start after {100 * (1 - keep / rec.n_samples):.0f} % "
+                         f"of it)")
+    return rec.select(slice(last + 1, None)).with_warning(
+        f"{what}: the analysis starts after it")
+
+
+def check_record(rec: Record) -> Record:
+    """The record with its defects dealt with (module docstring), or ModelError."""
+    rec = _finite(rec)
+    rec = _time_steps(rec)
+    if rec.rpm is not None and np.any(rec.rpm <= 0):
+        i = int(np.flatnonzero(rec.rpm <= 0)[0])
+        raise ModelError(f"{rec.source}: column {rec.column('rpm')!r}: rotor speed "
+                         f"{rec.rpm[i]:g} at {_where(rec, i)}; it must be > 0")
+    rec = _clipping(rec)
+    if not rec.channels:
+        raise ModelError(f"{rec.source}: no signal to identify (give x_m, y_m, roll_deg, "
+                         f"pitch_deg, ax_m_s2, ay_m_s2 or lag1_deg .. lagN_deg)")
+    return rec

@@ -1,0 +1,272 @@
+"""Everything identification asks of the rest of groundres, one function per question.
+
+The identification of measured records (:mod:`groundres.identify`) knows the model only
+through these functions, so that a change of the model's API is a change here:
+
+(a) :func:`model_with` -- a model file (or example) with some of its keys set: the model
+    that model updating varies;
+(b) :func:`predicted_modes` -- the model's modes at some rotor speeds: frequency, damping
+    ratio, decay rate and name of each (:func:`groundres.linear.modes.modal_response`);
+(c) :func:`simulated_record` and :func:`record_from_simulation` -- a record made by
+    simulating the model from a start (:func:`groundres.timedomain.motion.simulate_ground`);
+(d) :func:`describing_function_poles` -- the poles of the model with its nonlinear gear
+    elements replaced by their describing-function damping at given amplitudes.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..errors import ModelError
+from .records import Record
+
+__all__ = ["model_with", "fit_keys", "key_value", "PredictedModes", "predicted_modes", "simulated_record",
+           "record_from_simulation", "describing_function_poles"]
+
+
+# -- (a) a model file with keys set ----------------------------------------------------
+
+def _example(model):
+    from ..io import load_model
+    from ..model.examples import Example, get_example
+
+    if isinstance(model, Example):
+        return model
+    text = str(model)
+    if text.lower().endswith(".toml"):
+        return load_model(text)
+    return get_example(text)
+
+
+def fit_keys(model) -> tuple:
+    """The numeric ``[helicopter]`` keys of a dimensional model file that model updating
+    can set (``lag_damper_N_m_s_per_rad``, ``gear_damping_N_s_per_m`` ...)."""
+    from ..toml_keys import HELICOPTER_KEYS, LIST_FIELDS
+
+    ex = _example(model)
+    if ex.helicopter is None:
+        raise ModelError(f"{ex.name}: model updating needs a dimensional model "
+                         f"(kind = 'helicopter')")
+    out = []
+    for key, (name, _) in HELICOPTER_KEYS.items():
+        value = getattr(ex.helicopter, name)
+        if name in LIST_FIELDS:
+            if value is not None:
+                out += [f"{key}[{k + 1}]" for k in range(len(value))]
+        elif isinstance(value, float) and name != "n_blades":
+            out.append(key)
+    return tuple(out)
+
+
+def model_with(model, values: dict | None = None):
+    """The :class:`~groundres.model.examples.Example` of a model file or example name with
+    the ``[helicopter]`` keys ``values`` set (``{"lag_damper_N_m_s_per_rad": 3000.0}``;
+    a per-blade list entry as ``"lag_dampers_N_m_s_per_rad[2]"``, 1-based).
+
+    ModelError names the key when it is unknown, not numeric, or its value is out of range.
+    """
+    from ..model.examples import Example
+    from ..toml_keys import HELICOPTER_KEYS, LIST_FIELDS
+
+    ex = _example(model)
+    if not values:
+        return ex
+    heli = ex.helicopter
+    if heli is None:
+        raise ModelError(f"{ex.name}: setting keys needs a dimensional model "
+                         f"(kind = 'helicopter')")
+    changes = {}
+    for key, value in values.items():
+        m = re.fullmatch(r"(\w+)\[(\d+)\]", key)
+        base = m.group(1) if m else key
+        if base not in HELICOPTER_KEYS or key not in fit_keys(ex):
+            raise ModelError(f"{ex.name}: key {key!r} is not a numeric [helicopter] key of "
+                             f"this model; allowed: {', '.join(fit_keys(ex))}")
+        name = HELICOPTER_KEYS[base][0]
+        if name in LIST_FIELDS:
+            entries = list(changes.get(name, getattr(heli, name)))
+            entries[int(m.group(2)) - 1] = float(value)
+            changes[name] = tuple(entries)
+        else:
+            changes[name] = float(value)
+    try:
+        new = replace(heli, **changes)
+        ground = new.to_ground(ex.name)
+    except ModelError as exc:
+        raise ModelError(f"{ex.name}: {', '.join(values)}: {exc}") from None
+    return Example(name=ex.name, model=new.to_rotorcraft() if new.is_paper_form else None,
+                   omega_range=ex.omega_range, source=ex.source, helicopter=new,
+                   rpm_range=ex.rpm_range, general=ground)
+
+
+def key_value(model, key: str) -> float:
+    """The value of ``[helicopter]`` key ``key`` (as :func:`model_with` reads it)."""
+    from ..toml_keys import HELICOPTER_KEYS
+
+    ex = _example(model)
+    m = re.fullmatch(r"(\w+)\[(\d+)\]", key)
+    base = m.group(1) if m else key
+    if ex.helicopter is None or base not in HELICOPTER_KEYS or key not in fit_keys(ex):
+        raise ModelError(f"{ex.name}: key {key!r} is not a numeric [helicopter] key of this "
+                         f"model")
+    value = getattr(ex.helicopter, HELICOPTER_KEYS[base][0])
+    return float(value[int(m.group(2)) - 1] if m else value)
+
+
+# -- (b) predicted modes ---------------------------------------------------------------
+
+@dataclass(frozen=True)
+class PredictedModes:
+    """The model's modes at rotor speeds (:func:`predicted_modes`).
+
+    Attributes
+    ----------
+    speeds : ndarray, shape (k,)
+        Rotor speeds in the model's unit (rad/s for SI), ascending.
+    names : tuple of str, length p
+        Mode names (``"regressive lag"``, ``"body x"`` ...).
+    poles : ndarray of complex, shape (k, p)
+        ``-sigma + i w_d`` with ``w_d > 0``, fixed frame.
+    """
+
+    speeds: np.ndarray
+    names: tuple
+    poles: np.ndarray = field(repr=False)
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """Damped frequency, rad/s, (k, p)."""
+        return self.poles.imag
+
+    @property
+    def decay_rate(self) -> np.ndarray:
+        return -self.poles.real
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        return -self.poles.real / np.abs(self.poles)
+
+    def at(self, speed: float) -> np.ndarray:
+        """Poles at ``speed`` (the nearest computed speed), (p,)."""
+        return self.poles[int(np.argmin(np.abs(self.speeds - speed)))]
+
+
+def predicted_modes(model, speeds) -> PredictedModes:
+    """Eigenvalues of the linear(ised) model at ``speeds`` (rad/s for SI), tracked and
+    named (:func:`groundres.linear.modes.modal_response`; identical blades, n >= 3)."""
+    from ..linear.modes import modal_response
+
+    ground = model.ground if hasattr(model, "ground") else model
+    speeds = np.unique(np.asarray(speeds, dtype=float))
+    res = modal_response(ground, speeds)
+    names = res.modes
+    poles = np.column_stack([res.mode_root(n) for n in names])
+    return PredictedModes(speeds=res.omega, names=tuple(names), poles=poles)
+
+
+# -- (c) a simulated record ------------------------------------------------------------
+
+def record_from_simulation(sim, *, duration=None, source: str = "simulation") -> Record:
+    """The record a test rig would give of a :class:`~groundres.timedomain.motion.
+    GroundSimulation`: fuselage coordinates named x, y, roll, pitch, the hub accelerations,
+    every blade's lag angle, blade 1's azimuth and the rotor speed (SI, no noise)."""
+    from scipy.interpolate import CubicSpline
+
+    from ..model.units import rad_s_to_rpm
+
+    g = sim.model
+    m, n = g.n_body, g.n_blades
+    t, states = np.asarray(sim.t), np.asarray(sim.states)
+    _, first = np.unique(t, return_index=True)          # chunk joins repeat a sample
+    t, states = t[first], states[first]
+    keep = t <= (t[-1] if duration is None else float(duration)) + 1e-12
+    acc = CubicSpline(t, states[:, m + n:2 * m + n]).derivative()(t) @ g.fuselage.hub.T
+    t, states, acc = t[keep], states[keep], acc[keep]
+    channels = {name: states[:, j] for j, name in enumerate(g.fuselage.names)
+                if name in ("x", "y", "roll", "pitch")}
+    channels["ax"], channels["ay"] = acc[:, 0], acc[:, 1]
+    for k in range(n):
+        channels[f"lag{k + 1}"] = states[:, m + k]
+    w = float(sim.speed)
+    meta = {"model": g.name, "rotor_speed_rad_s": f"{w:.12g}",
+            "rpm": f"{float(rad_s_to_rpm(w)):.12g}",
+            "init": ",".join(f"{k}={v:g}" for k, v in sim.init.items()),
+            "kinematics": sim.kinematics}
+    return Record(time=t - t[0], channels=channels, source=source, azimuth=w * (t - t[0]),
+                  rpm=np.full(t.size, float(rad_s_to_rpm(w))), metadata=meta)
+
+
+def simulated_record(model, speed: float, *, init, duration: float, sample_rate=None,
+                     noise_snr_db=None, seed=None, channels=None,
+                     kinematics: str = "linear") -> Record:
+    """A record of ``model`` released from ``init`` at rotor ``speed`` (rad/s for SI).
+
+    ``duration`` s long, resampled to ``sample_rate`` Hz (cubic spline; default the
+    simulation's own samples), keeping only ``channels`` (signal names, default all), with
+    white noise at ``noise_snr_db`` dB in each channel (:func:`~groundres.identify.records.
+    add_noise`).
+    """
+    from scipy.interpolate import CubicSpline
+
+    from ..timedomain.motion import simulate_ground
+    from .records import add_noise
+
+    ground = model.ground if hasattr(model, "ground") else model
+    sim = simulate_ground(ground, float(speed), init=init, kinematics=kinematics,
+                          t_end=float(duration), t_max=float(duration))
+    rec = record_from_simulation(sim, duration=duration)
+    if sample_rate is not None:
+        grid = np.arange(0.0, rec.time[-1] + 1e-12, 1.0 / float(sample_rate))
+        spl = {k: CubicSpline(rec.time, v)(grid) for k, v in rec.channels.items()}
+        rec = replace(rec, time=grid, channels=spl, azimuth=float(speed) * grid,
+                      rpm=np.full(grid.size, rec.rpm[0]))
+    if channels is not None:
+        rec = rec.without([k for k in rec.channels if k not in set(channels)])
+    if noise_snr_db is not None:
+        rec = add_noise(rec, noise_snr_db, seed=seed)
+    return rec
+
+
+# -- (d) describing-function poles -----------------------------------------------------
+
+def describing_function_poles(model, speed: float, coordinate: str, amplitudes,
+                              frequency: float) -> np.ndarray:
+    """Poles of the model whose gear elements see the motion ``X sin(w t)`` of fuselage
+    coordinate ``coordinate``, for each amplitude X in ``amplitudes`` (m or rad).
+
+    Each element on that coordinate is replaced by its describing-function damping
+    ``c_eq(w X)`` (:func:`groundres.nonlinear.describing.equivalent_damping`), the others
+    by their small-motion coefficients. Returns the poles (upper half plane) of the
+    resulting linear multiblade equations, shape (len(amplitudes), 2N / 2 ...) sorted by
+    frequency.
+    """
+    from ..linear.modes import state_matrix_of
+    from ..model.elements import linearised, targets
+    from ..nonlinear.describing import equivalent_damping
+
+    ground = model.ground if hasattr(model, "ground") else model
+    names = ground.fuselage.names
+    if coordinate not in names:
+        raise ModelError(f"coordinate must be one of {', '.join(names)}, got {coordinate!r}")
+    j = names.index(coordinate)
+    on = [t for t in targets(ground) if t.vector is not None and abs(t.vector[j]) > 0
+          and np.count_nonzero(t.vector) == 1]
+    if not on:
+        raise ModelError(f"{ground.name}: no nonlinear element on {coordinate!r}")
+    rest = replace(ground, elements=tuple(e for i, e in enumerate(ground.elements)
+                                          if i not in {t.element for t in on}))
+    base = linearised(rest)
+    mass, damp, stiff = base.multiblade_mck(float(speed))
+    out = []
+    for amp in np.atleast_1d(np.asarray(amplitudes, dtype=float)):
+        v = max(float(frequency) * amp, 1e-300)
+        extra = sum(float(equivalent_damping(t.law, np.array([v]))[0]) for t in on)
+        d = damp.copy()
+        d[j, j] += extra
+        s = np.linalg.eigvals(state_matrix_of(mass, d, stiff))
+        out.append(np.sort_complex(s[s.imag > 0]))
+    return np.array(out)
+

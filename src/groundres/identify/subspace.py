@@ -1,0 +1,178 @@
+"""The multi-channel route: every channel of a record, one set of poles.
+
+1. The channels: the fixed-frame signals as recorded, the blade lag angles turned into
+   multiblade coordinates (:mod:`groundres.identify.multiblade`); each scaled to unit
+   standard deviation so that no unit outweighs another.
+2. The release: the analysis starts where the record's overall envelope peaks (a record
+   that begins before the excitation stops would otherwise mix forced and free motion).
+3. ERA (:func:`groundres.numerics.era.era_poles`) at model orders 2 .. ``max_order`` on a
+   copy low-passed and decimated to about 20 samples per cycle of the fastest mode with
+   energy (shift invariance is ill-conditioned when poles crowd near z = 1), the
+   stabilisation diagram, and its clusters of stable poles: the modes. A cluster that
+   holds at least ``min_contribution`` of the response and is stable at three orders or
+   more is a mode; an undamped one at a multiple of the rotor speed is a rotor harmonic
+   (imbalance, not a mode) and is set aside.
+4. The least-squares fit (:func:`groundres.numerics.decay_fit.fit_decay`) of those poles
+   to every channel at the full rate, from the release: the estimates and their covariance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ModelError
+from ..numerics.decay_fit import fit_decay
+from ..numerics.era import era_poles, stabilisation_diagram, stable_clusters
+from .multiblade import rotor_azimuth, to_multiblade
+from .records import Record
+
+__all__ = ["Channels", "channel_matrix", "release_index", "subspace_modes", "SubspaceModes"]
+
+#: samples per cycle of the fastest energetic mode that ERA is given
+_SAMPLES_PER_CYCLE = 20
+
+
+@dataclass(frozen=True)
+class Channels:
+    """The channels of a record as analysed (:func:`channel_matrix`).
+
+    ``names`` (fixed-frame signals, then multiblade coordinates ``"lag 0"``, ``"lag 1c"``
+    ...), ``values`` (N, l) in SI units, ``frame``, the azimuth's source and the blade-1
+    azimuth (rad) when the record has lag angles.
+    """
+
+    time: np.ndarray = field(repr=False)
+    names: tuple
+    values: np.ndarray = field(repr=False)
+    frame: str
+    azimuth_source: str | None = None
+    azimuth: np.ndarray | None = field(default=None, repr=False)
+
+
+def channel_matrix(rec: Record, speed: float | None = None) -> Channels:
+    """The record's channels, lag angles as multiblade coordinates (module docstring)."""
+    names = list(rec.fixed_names)
+    cols = [rec.channels[k] for k in names]
+    frame, source, psi = "fixed", None, None
+    if rec.lag_names:
+        psi, source = rotor_azimuth(rec, speed)
+        mb_names, z = to_multiblade(rec, psi)
+        names += list(mb_names)
+        cols += list(z.T)
+        frame = "fixed+multiblade" if rec.fixed_names else "multiblade"
+    values = np.column_stack(cols)
+    moving = np.std(values, axis=0) > 0
+    if not np.any(moving):
+        raise ModelError(f"{rec.source}: every channel is constant; there is no decay to "
+                         f"identify")
+    return Channels(time=rec.time, names=tuple(n for n, k in zip(names, moving) if k),
+                    values=values[:, moving], frame=frame, azimuth_source=source,
+                    azimuth=psi)
+
+
+def release_index(values: np.ndarray, *, within: float = 0.3) -> int:
+    """Sample where the normalised envelope of all channels peaks, within the first
+    ``within`` of the record (0 for a record that starts at the release)."""
+    n = values.shape[0]
+    y = (values - np.median(values, axis=0)) / np.std(values, axis=0)
+    power = np.sum(y * y, axis=1)
+    width = max(n // 50, 1)
+    smooth = np.convolve(power, np.ones(width) / width, mode="same")
+    head = max(int(within * n), 1)
+    k = int(np.argmax(smooth[:head]))
+    return 0 if k <= width else k - width // 2
+
+
+def _decimation(values: np.ndarray, dt: float) -> int:
+    """Stride that leaves about 20 samples per cycle of the fastest energetic frequency
+    (99.9 % of the variance below it), 1 if the record is not oversampled."""
+    y = values - values.mean(axis=0)
+    spec = np.sum(np.abs(np.fft.rfft(y, axis=0)) ** 2, axis=1)
+    spec[0] = 0.0
+    cum = np.cumsum(spec) / max(spec.sum(), 1e-300)
+    f = np.fft.rfftfreq(values.shape[0], dt)
+    top = f[min(int(np.searchsorted(cum, 0.999)), f.size - 1)]
+    if not top > 0:
+        return 1
+    q = int(1.0 / (dt * top * _SAMPLES_PER_CYCLE))
+    return q if q >= 3 else 1
+
+
+@dataclass(frozen=True)
+class SubspaceModes:
+    """The poles of a record's channels (:func:`subspace_modes`).
+
+    ``clusters`` are the stabilisation diagram's modes kept, ``harmonics`` those set
+    aside as rotor harmonics, ``fit`` the least-squares fit (None if it failed, then
+    ``message`` says why), ``start`` the release sample, ``decimation`` ERA's stride.
+    """
+
+    channels: Channels
+    start: int
+    diagram: object = field(repr=False)
+    clusters: tuple = ()
+    harmonics: tuple = ()
+    fit: object = field(default=None, repr=False)
+    decimation: int = 1
+    message: str = ""
+
+
+def _is_harmonic(pole: complex, speed: float | None) -> bool:
+    if speed is None or not speed > 0:
+        return False
+    ratio = pole.imag / speed
+    k = round(ratio)
+    return k >= 1 and abs(ratio - k) < 3e-3 * k and abs(pole.real) < 1e-3 * abs(pole)
+
+
+def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int = 40,
+                   min_contribution: float = 0.005, start: int | None = None) -> SubspaceModes:
+    """Stabilisation diagram and least-squares fit of a record's channels (module
+    docstring). ``speed`` (rad/s) only serves to tell rotor harmonics."""
+    t = ch.time
+    start = release_index(ch.values) if start is None else int(start)
+    y = ch.values[start:]
+    tt = t[start:]
+    dt = float(np.median(np.diff(tt)))
+    scaled = (y - y.mean(axis=0)) / y.std(axis=0)
+    q = _decimation(scaled, dt)
+    if q > 1:
+        from scipy.signal import decimate
+
+        scaled = decimate(scaled, q, ftype="fir", axis=0, zero_phase=True)
+    orders = range(2, int(max_order) + 1, 2)
+    era = era_poles(scaled, dt * q, orders)
+    diagram = stabilisation_diagram(era, frequency=0.02, damping=0.2, min_mac=0.9)
+    nyquist = math.pi / (dt * q)
+    lowest = 2.0 * math.pi * 1.5 / max(tt[-1] - tt[0], 1e-300)
+    keep, harmonics = [], []
+    for c in stable_clusters(diagram):
+        zeta = -c.pole.real / abs(c.pole)
+        if c.contribution < min_contribution or not lowest < c.pole.imag < 0.9 * nyquist \
+                or not -0.3 < zeta < 0.9:
+            continue
+        (harmonics if _is_harmonic(c.pole, speed) else keep).append(c)
+    if not keep:
+        return SubspaceModes(channels=ch, start=start, diagram=diagram,
+                             harmonics=tuple(harmonics), decimation=q,
+                             message="no stable mode in the stabilisation diagram")
+    fit = fit_decay(tt, y, [c.pole for c in keep])
+    message = ""
+    if not fit.success or not _near(fit.poles, [c.pole for c in keep]):
+        message = (f"the least-squares fit did not converge near the ERA poles "
+                   f"({fit.status.message}); the intervals are those of the ERA poles")
+        fit = fit_decay(tt, y, [c.pole for c in keep], refine=False)
+    return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
+                         harmonics=tuple(harmonics), fit=fit, decimation=q, message=message)
+
+
+def _near(fitted, start) -> bool:
+    """Each fitted pole within 20 % of its start, and no two the same."""
+    fitted, start = np.asarray(fitted), np.asarray(start)
+    if np.any(np.abs(fitted - start) > 0.2 * np.abs(start)):
+        return False
+    gaps = np.abs(fitted[:, None] - fitted[None, :]) + np.eye(fitted.size) * 1e300
+    return bool(np.all(gaps > 1e-6 * np.abs(fitted)[:, None]))

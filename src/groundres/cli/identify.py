@@ -1,0 +1,237 @@
+"""``groundres identify``: the modes of measured records, and the model that fits them.
+
+Reads one or more records (CSV or netCDF, docs/identification.md), finds the modes of
+each by the multi-channel route (ERA and its stabilisation diagram, refined by least
+squares) and by moving-block analysis, cross-checked, and prints for each mode the
+damped frequency (rad/s and Hz), damping ratio and decay rate with 95 % intervals. With
+``--model`` the modes are matched to the model's predictions at the records' speeds
+(measured against predicted); with ``--fit`` the named model-file keys are fitted to
+them and, with ``--out``, the updated model file is written.
+
+Examples::
+
+    groundres identify --data run250.csv --json
+    groundres identify --data lags.csv --rpm 250 --plot modes.png
+    groundres identify --data r200.csv r250.csv r300.csv --model heli.toml --plot sweep.png
+    groundres identify --data run.csv --model heli.toml --fit lag_damper_N_m_s_per_rad \\
+        --out heli_fitted.toml --json
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import ModelError
+from ..validation import check_int, check_real
+from ._common import check_out_path, check_plot_path, emit_json, parse_float, save_figure
+
+__all__ = ["register", "run"]
+
+
+def register(sub) -> None:
+    p = sub.add_parser("identify", help="frequencies and damping of the modes of measured "
+                                        "records (moving block, ERA), model updating")
+    p.add_argument("--data", nargs="+", required=True, metavar="FILE",
+                   help="records, .csv or .nc (columns: time_s, x_m, y_m, roll_deg, "
+                        "pitch_deg, ax_m_s2, ay_m_s2, lag1_deg .. lagN_deg, azimuth_deg, "
+                        "rpm; docs/identification.md)")
+    speed = p.add_mutually_exclusive_group()
+    speed.add_argument("--rpm", metavar="R", help="rotor speed in rpm, for records without "
+                                                   "an rpm column")
+    speed.add_argument("--rad-s", dest="rad_s", metavar="W", help="rotor speed in rad/s")
+    speed.add_argument("--omega", metavar="W", help="nondimensional rotor speed omega~ = "
+                                                     "Omega/p0 (needs --model)")
+    p.add_argument("--model", metavar="FILE.toml", help="model file: match the modes to its "
+                                                          "predictions, and fit it (--fit)")
+    p.add_argument("--example", metavar="NAME", help="built-in model instead of --model")
+    p.add_argument("--fit", metavar="KEY1,KEY2", help="model-file keys to fit to the "
+                                                        "measured modes (needs --model)")
+    p.add_argument("--out", metavar="FILE.toml", help="write the fitted model file (with --fit)")
+    p.add_argument("--max-order", default="40", metavar="N",
+                   help="largest model order of the stabilisation diagram, even, in "
+                        "[4, 200] (default 40)")
+    p.add_argument("--bootstrap", default="200", metavar="B",
+                   help="bootstrap repeats of the moving-block analysis, in [0, 10000] "
+                        "(default 200; 0: no moving block)")
+    p.add_argument("--seed", default="0", metavar="S", help="bootstrap seed (default 0)")
+    p.add_argument("--start", metavar="S", help="where the free decay starts, s of record "
+                                                "time (default: where the response peaks)")
+    p.add_argument("--no-windows", action="store_true",
+                   help="do not cut a record whose rpm varies into constant-speed windows")
+    p.add_argument("--plot", metavar="FILE.png", help="stabilisation diagram and moving-block "
+                                                       "fits; with --model, measured against "
+                                                       "predicted damping")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=run)
+
+
+def _model(args):
+    if args.model is not None and args.example is not None:
+        raise ModelError("give --model or --example, not both")
+    if args.model is None and args.example is None:
+        return None
+    from ..identify.model_link import model_with
+
+    return model_with(args.model if args.model is not None else args.example)
+
+
+def _speed(args, example):
+    if args.rpm is not None:
+        return check_real("--rpm", parse_float("--rpm", args.rpm), 0.0, 1e6,
+                          low_open=True) * 2.0 * math.pi / 60.0
+    if args.rad_s is not None:
+        return check_real("--rad-s", parse_float("--rad-s", args.rad_s), 0.0, 1e6,
+                          low_open=True)
+    if args.omega is not None:
+        w = check_real("--omega", parse_float("--omega", args.omega), 0.0, 1e6, low_open=True)
+        if example is None or example.helicopter is None:
+            raise ModelError("--omega is nondimensional (Omega/p0): it needs a dimensional "
+                             "--model or --example for p0; or give --rpm or --rad-s")
+        return float(example.helicopter.omega_rad_s(w))
+    return None
+
+
+def _options(args):
+    order = check_int("--max-order", _int("--max-order", args.max_order), 4, 200)
+    if order % 2:
+        raise ModelError(f"--max-order must be even, got {order}")
+    boot = check_int("--bootstrap", _int("--bootstrap", args.bootstrap), 0, 10000)
+    seed = check_int("--seed", _int("--seed", args.seed), 0, 2 ** 32 - 1)
+    start = None if args.start is None else check_real(
+        "--start", parse_float("--start", args.start), 0.0, 1e7)
+    return dict(max_order=order, n_boot=boot if boot > 0 else None, seed=seed,
+                start_s=start)
+
+
+def _int(name, text):
+    try:
+        return int(text)
+    except (TypeError, ValueError):
+        raise ModelError(f"{name} must be an integer, got {text!r}") from None
+
+
+def _fit_keys(args, example):
+    if args.fit is None:
+        if args.out is not None:
+            raise ModelError("--out writes the fitted model: it needs --fit KEY1,KEY2")
+        return None
+    if example is None:
+        raise ModelError("--fit needs the model to fit: give --model FILE.toml")
+    from ..identify.model_link import fit_keys
+
+    keys = [k.strip() for k in args.fit.split(",") if k.strip()]
+    allowed = fit_keys(example)
+    for k in keys:
+        if k not in allowed:
+            raise ModelError(f"--fit key {k!r} is not a numeric [helicopter] key of "
+                             f"{example.name}; allowed: {', '.join(allowed)}")
+    if len(set(keys)) != len(keys):
+        raise ModelError(f"--fit names a key twice: {args.fit!r}")
+    return keys
+
+
+def _mode_rows(sweep) -> list:
+    rows = []
+    for ident, mode in sweep.modes():
+        rows.append({"source": ident.source, "rotor_speed_rad_s": ident.speed,
+                     "rpm": None if ident.speed is None else ident.speed * 30.0 / math.pi}
+                    | mode.to_dict())
+    return rows
+
+
+def run(args) -> int:
+    from ..identify.sweep import compare_sweep, identify_sweep
+
+    example = _model(args)
+    speed = _speed(args, example)
+    options = _options(args)
+    keys = _fit_keys(args, example)
+    check_plot_path(args.plot)
+    check_out_path("--out", args.out, (".toml",))
+    sweep = identify_sweep(args.data, speed=speed, windows=not args.no_windows, **options)
+    out = {"command": "identify", "modes": _mode_rows(sweep),
+           "records": [i.to_dict() for i in sweep.identifications]}
+    found = any(i.modes for i in sweep.identifications)
+    out["status"] = "success" if found else "not_found"
+    out["success"] = found
+    out["message"] = "success" if found else "no mode stabilised in any record"
+    out["warnings"] = [w for i in sweep.identifications for w in i.warnings] + [
+        f"{i.source}: {m.frequency.value:.5g} rad/s: {w}"
+        for i in sweep.identifications for m in i.modes for w in m.warnings]
+    comparison = fit = None
+    if example is not None and found:
+        out["warnings"] += _nyquist_warnings(sweep, example)
+        comparison = compare_sweep(sweep, example)
+        out["measured_vs_predicted"] = comparison.to_dict()
+    if keys:
+        from ..identify.updating import fit_model
+
+        fit = fit_model(sweep.identifications, example, keys)
+        out |= fit.to_dict()
+        if args.out is not None:
+            from ..io import save_model
+
+            save_model(fit.example, args.out)
+            out["out"] = args.out
+    if args.plot is not None:
+        _plot(args.plot, sweep, comparison)
+        out["plot"] = args.plot
+    if args.json:
+        emit_json(out)
+    else:
+        _print(out, sweep, fit)
+    return 0 if found and (fit is None or fit.success) else 3
+
+
+def _nyquist_warnings(sweep, example) -> list:
+    """The model's modes that a record's sampling cannot see."""
+    from ..identify.model_link import predicted_modes
+
+    out = []
+    for ident in sweep.identifications:
+        if ident.speed is None:
+            continue
+        nyq = math.pi * ident.sample_rate_hz
+        pm = predicted_modes(example, [ident.speed])
+        for name, pole in zip(pm.names, pm.poles[0]):
+            if pole.imag >= nyq:
+                out.append(f"{ident.source}: the predicted {name} mode ({pole.imag:.4g} "
+                           f"rad/s) is above the Nyquist frequency ({nyq:.4g} rad/s): it "
+                           f"cannot be identified and aliases into the record")
+    return out
+
+
+def _plot(path, sweep, comparison) -> None:
+    from ..plots.identify import identification_figure, sweep_figure
+
+    if comparison is not None and len(sweep.identifications) > 1:
+        fig = sweep_figure(comparison)
+    else:
+        fig = identification_figure(sweep.identifications[0], comparison)
+    save_figure(fig, path, dpi=110)
+
+
+def _print(out, sweep, fit) -> None:
+    for ident in sweep.identifications:
+        speed = "" if ident.speed is None else f" at {ident.speed * 30 / math.pi:.5g} rpm"
+        print(f"{ident.source}{speed}: {ident.frame} channels {', '.join(ident.channels)}")
+        print(f"  {'f rad/s':>9} {'95% interval':>21} {'zeta':>8} {'95% interval':>19} "
+              f"{'sigma 1/s':>9}  moving block (zeta)")
+        for m in ident.modes:
+            f, z, s = m.frequency, m.damping_ratio, m.decay_rate
+            mb = m.moving_block
+            mbt = ("-" if mb is None or mb.damping_ratio is None else
+                   f"{mb.damping_ratio.value:.4f} [{mb.damping_ratio.ci95[0]:.4f}, "
+                   f"{mb.damping_ratio.ci95[1]:.4f}]")
+            print(f"  {f.value:9.4f} [{f.ci95[0]:9.4f}, {f.ci95[1]:9.4f}] {z.value:8.4f} "
+                  f"[{z.ci95[0]:8.4f}, {z.ci95[1]:8.4f}] {s.value:9.4f}  {mbt}")
+    if fit is not None:
+        for k, v in out["fitted"].items():
+            print(f"fitted {k} = {v['value']:.6g} +- {v['std_error']:.3g} (from "
+                  f"{v['initial']:.6g})")
+        if len(fit.keys) > 1:
+            print("correlation " + np.array2string(fit.correlation, precision=3))
+    for w in out["warnings"]:
+        print(f"warning: {w}")

@@ -24,7 +24,7 @@ from ..errors import ConvergenceError, ModelError
 __all__ = ["main", "COMMANDS"]
 
 COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report",
-            "reliability", "spinup", "design")
+            "reliability", "spinup", "design", "identify")
 
 #: examples shown at the end of each command's --help (tests/cli check that they parse)
 EXAMPLES = {
@@ -57,6 +57,10 @@ EXAMPLES = {
     "design": ("groundres design --example hammond1974",
                "groundres design --model heli.toml --rpm 150:350 --json",
                "groundres design --example hammond1974 --only lag,margin --json"),
+    "identify": ("groundres identify --data run250.csv --json",
+                 "groundres identify --data lags.csv --rpm 250 --plot modes.png",
+                 "groundres identify --data r200.csv r250.csv --model heli.toml --fit "
+                 "lag_damper_N_m_s_per_rad --out heli_fitted.toml --json"),
     "spinup": ("groundres spinup --example tongue1984 --omega-from 0.8 --omega-to 2 --rate 1e-3 "
                "--json",
                "groundres spinup --example hammond1974_hydraulic --rpm-from 150 --rpm-to 330 "

@@ -79,6 +79,12 @@ def register(sub) -> None:
     p.add_argument("--plot", metavar="FILE.png",
                    help="write time history, phase plane and spectrum to FILE.png (the folder "
                         "must exist)")
+    p.add_argument("--save", metavar="FILE.csv|.nc",
+                   help="general route: write the motion as a record (x_m, y_m, ax_m_s2, "
+                        "ay_m_s2, lag1_deg .., azimuth_deg, rpm) that groundres identify reads")
+    p.add_argument("--noise", metavar="SNR_dB", help="with --save: white noise at this "
+                                                     "signal-to-noise ratio in each channel, "
+                                                     "dB in [-20, 200]")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
@@ -122,6 +128,7 @@ def _general(args, target) -> int:
                            t_end or 0.0, 1e7, low_open=True)
     rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
     check_plot_path(args.plot)
+    noise = _check_save(args)
     start = time.perf_counter()
     res = simulate_ground(target.ground, float(speeds[0]), init=args.init,
                           kinematics=_KINEMATICS[args.equations], t_end=t_end, t_max=t_max,
@@ -133,11 +140,29 @@ def _general(args, target) -> int:
 
         save_figure(ground_simulation_figure(res), args.plot, dpi=110)
         out["plot"] = args.plot
+    if args.save is not None:
+        from ..identify.records import write_simulation_record
+
+        write_simulation_record(args.save, res, noise_snr_db=noise, duration=t_end)
+        out["save"] = args.save
     if args.json:
         emit_json(out)
     else:
         _print_general(out)
     return 0 if res.success else 3
+
+
+def _check_save(args):
+    """``--noise`` in dB (None without it); ModelError for --noise without --save or a
+    --save path that is not a new .csv/.nc file in an existing folder."""
+    from ._common import check_out_path
+
+    check_out_path("--save", args.save, (".csv", ".nc"))
+    if args.noise is None:
+        return None
+    if args.save is None:
+        raise ModelError("--noise adds noise to the record written by --save FILE")
+    return check_real("--noise", parse_float("--noise", args.noise), -20.0, 200.0)
 
 
 def _print_general(out):
@@ -161,6 +186,9 @@ def run(args) -> int:
     if args.time is not None or args.time_max is not None:
         raise ModelError("--time and --time-max are for a dimensional speed (--rpm, --rad-s); "
                          "with --omega give --tau and --tau-max")
+    if args.save is not None or args.noise is not None:
+        raise ModelError("--save writes a record of the general route: give the speed as "
+                         "--rpm or --rad-s")
     if args.init is None:
         args.init = "x0=0.1"
     model = target.rotorcraft

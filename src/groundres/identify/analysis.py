@@ -196,6 +196,9 @@ def identify(record, *, speed: float | None = None, max_order: int = 40,
     if sub.fit is None:
         return Identification(modes=(), status=Status.NOT_FOUND, message=sub.message,
                               warnings=tuple(warnings), **common)
-    modes = tuple(_mode(sub, j, w, duration, nyquist, n_boot, seed, sub.message)
+    if sub.message:
+        warnings.append(f"{rec.source}: {sub.message}")
+    note = "" if sub.refined else "an ERA pole, not refined by least squares"
+    modes = tuple(_mode(sub, j, w, duration, nyquist, n_boot, seed, note)
                   for j in range(sub.fit.poles.size))
     return Identification(modes=modes, fit=sub.fit, warnings=tuple(warnings), **common)

@@ -118,6 +118,7 @@ class SubspaceModes:
     fit: object = field(default=None, repr=False)
     decimation: int = 1
     message: str = ""
+    refined: bool = True
 
 
 def _is_harmonic(pole: complex, speed: float | None) -> bool:
@@ -159,14 +160,42 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
         return SubspaceModes(channels=ch, start=start, diagram=diagram,
                              harmonics=tuple(harmonics), decimation=q,
                              message="no stable mode in the stabilisation diagram")
-    fit = fit_decay(tt, y, [c.pole for c in keep])
-    message = ""
-    if not fit.success or not _near(fit.poles, [c.pole for c in keep]):
-        message = (f"the least-squares fit did not converge near the ERA poles "
-                   f"({fit.status.message}); the intervals are those of the ERA poles")
-        fit = fit_decay(tt, y, [c.pole for c in keep], refine=False)
+    keep = _distinct(keep)
+    fit, message, refined = _refined(tt, y, keep)
+    keep = [c for c in keep if any(abs(c.pole - s0) < 1e-12 for s0 in fit.start_poles)]
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
-                         harmonics=tuple(harmonics), fit=fit, decimation=q, message=message)
+                         harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
+                         refined=refined)
+
+
+def _distinct(clusters) -> list:
+    """One cluster per mode: of two whose poles are within 5 % of each other (a mode whose
+    stable poles the frequency tolerance split), the one stable at more orders."""
+    out = []
+    for c in sorted(clusters, key=lambda c: -c.count):
+        if all(abs(c.pole - o.pole) > 0.05 * abs(c.pole) for o in out):
+            out.append(c)
+    return sorted(out, key=lambda c: c.pole.imag)
+
+
+def _refined(t, y, clusters):
+    """The least-squares fit from the clusters' poles; while a pole drifts away from its
+    start (or onto another), the weakest cluster is left out and the fit redone. If no
+    set converges, the ERA poles with their covariance at those poles."""
+    trial = list(clusters)
+    while trial:
+        fit = fit_decay(t, y, [c.pole for c in trial])
+        if fit.success and _near(fit.poles, [c.pole for c in trial]):
+            dropped = len(clusters) - len(trial)
+            note = "" if not dropped else (f"{dropped} weak pole(s) of the stabilisation "
+                                           f"diagram left out: the fit could not hold them")
+            return fit, note, True
+        if len(trial) == 1:
+            break
+        trial.remove(min(trial, key=lambda c: c.contribution))
+    fit = fit_decay(t, y, [c.pole for c in clusters], refine=False)
+    return fit, ("the least-squares fit did not converge near the ERA poles; the estimates "
+                  "and intervals are those of the ERA poles"), False
 
 
 def _near(fitted, start) -> bool:

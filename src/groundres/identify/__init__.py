@@ -14,13 +14,15 @@ from ..exports import lazy_exports
 
 _EXPORTS = {
     "records": ("Record", "read_record", "write_record", "add_noise",
-                "write_simulation_record"),
+                "write_simulation_record", "record_from_simulation", "simulated_record"),
     "checks": ("check_record",),
     "multiblade": ("rotor_azimuth", "to_multiblade"),
     "analysis": ("identify", "record_speed"),
     "results": ("Estimate", "IdentifiedMode", "Identification", "MovingBlockEstimate"),
-    "model_link": ("model_with", "predicted_modes", "PredictedModes", "simulated_record",
+    "model_link": ("model_with", "predicted_modes", "PredictedModes", "simulate_motion",
                    "describing_function_poles", "fit_keys"),
+    "sweep": ("identify_sweep", "Sweep", "compare_sweep", "SweepComparison", "rpm_windows"),
+    "updating": ("fit_model", "ModelFit"),
 }
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

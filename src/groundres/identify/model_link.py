@@ -7,8 +7,9 @@ through these functions, so that a change of the model's API is a change here:
     that model updating varies;
 (b) :func:`predicted_modes` -- the model's modes at some rotor speeds: frequency, damping
     ratio, decay rate and name of each (:func:`groundres.linear.modes.modal_response`);
-(c) :func:`simulated_record` and :func:`record_from_simulation` -- a record made by
-    simulating the model from a start (:func:`groundres.timedomain.motion.simulate_ground`);
+(c) :func:`simulate_motion` and :func:`simulation_signals` -- the model's motion from a
+    start (:func:`groundres.timedomain.motion.simulate_ground`) and what a rig would record
+    of it (:func:`groundres.identify.records.simulated_record` makes the record);
 (d) :func:`describing_function_poles` -- the poles of the model with its nonlinear gear
     elements replaced by their describing-function damping at given amplitudes.
 """
@@ -21,10 +22,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import ModelError
-from .records import Record
 
-__all__ = ["model_with", "fit_keys", "key_value", "PredictedModes", "predicted_modes", "simulated_record",
-           "record_from_simulation", "describing_function_poles"]
+__all__ = ["model_with", "fit_keys", "key_value", "PredictedModes", "predicted_modes",
+           "simulate_motion", "simulation_signals", "describing_function_poles"]
 
 
 # -- (a) a model file with keys set ----------------------------------------------------
@@ -169,10 +169,23 @@ def predicted_modes(model, speeds) -> PredictedModes:
 
 # -- (c) a simulated record ------------------------------------------------------------
 
-def record_from_simulation(sim, *, duration=None, source: str = "simulation") -> Record:
-    """The record a test rig would give of a :class:`~groundres.timedomain.motion.
-    GroundSimulation`: fuselage coordinates named x, y, roll, pitch, the hub accelerations,
-    every blade's lag angle, blade 1's azimuth and the rotor speed (SI, no noise)."""
+def simulate_motion(model, speed: float, *, init, duration: float,
+                    kinematics: str = "linear"):
+    """The motion of ``model`` released from ``init`` at rotor ``speed`` (rad/s for SI)
+    for at least ``duration`` s (:func:`groundres.timedomain.motion.simulate_ground`)."""
+    from ..timedomain.motion import simulate_ground
+
+    ground = model.ground if hasattr(model, "ground") else model
+    return simulate_ground(ground, float(speed), init=init, kinematics=kinematics,
+                           t_end=float(duration), t_max=float(duration))
+
+
+def simulation_signals(sim, *, duration=None) -> dict:
+    """What a test rig would record of a :class:`~groundres.timedomain.motion.
+    GroundSimulation`, as the fields of a :class:`~groundres.identify.records.Record`:
+    fuselage coordinates named x, y, roll, pitch, the hub accelerations ``ax``, ``ay``,
+    every blade's lag angle, blade 1's azimuth and the rotor speed (SI, no noise), up to
+    ``duration`` s."""
     from scipy.interpolate import CubicSpline
 
     from ..model.units import rad_s_to_rpm
@@ -191,43 +204,12 @@ def record_from_simulation(sim, *, duration=None, source: str = "simulation") ->
     for k in range(n):
         channels[f"lag{k + 1}"] = states[:, m + k]
     w = float(sim.speed)
-    meta = {"model": g.name, "rotor_speed_rad_s": f"{w:.12g}",
-            "rpm": f"{float(rad_s_to_rpm(w)):.12g}",
+    rpm = float(rad_s_to_rpm(w))
+    meta = {"model": g.name, "rotor_speed_rad_s": f"{w:.12g}", "rpm": f"{rpm:.12g}",
             "init": ",".join(f"{k}={v:g}" for k, v in sim.init.items()),
             "kinematics": sim.kinematics}
-    return Record(time=t - t[0], channels=channels, source=source, azimuth=w * (t - t[0]),
-                  rpm=np.full(t.size, float(rad_s_to_rpm(w))), metadata=meta)
-
-
-def simulated_record(model, speed: float, *, init, duration: float, sample_rate=None,
-                     noise_snr_db=None, seed=None, channels=None,
-                     kinematics: str = "linear") -> Record:
-    """A record of ``model`` released from ``init`` at rotor ``speed`` (rad/s for SI).
-
-    ``duration`` s long, resampled to ``sample_rate`` Hz (cubic spline; default the
-    simulation's own samples), keeping only ``channels`` (signal names, default all), with
-    white noise at ``noise_snr_db`` dB in each channel (:func:`~groundres.identify.records.
-    add_noise`).
-    """
-    from scipy.interpolate import CubicSpline
-
-    from ..timedomain.motion import simulate_ground
-    from .records import add_noise
-
-    ground = model.ground if hasattr(model, "ground") else model
-    sim = simulate_ground(ground, float(speed), init=init, kinematics=kinematics,
-                          t_end=float(duration), t_max=float(duration))
-    rec = record_from_simulation(sim, duration=duration)
-    if sample_rate is not None:
-        grid = np.arange(0.0, rec.time[-1] + 1e-12, 1.0 / float(sample_rate))
-        spl = {k: CubicSpline(rec.time, v)(grid) for k, v in rec.channels.items()}
-        rec = replace(rec, time=grid, channels=spl, azimuth=float(speed) * grid,
-                      rpm=np.full(grid.size, rec.rpm[0]))
-    if channels is not None:
-        rec = rec.without([k for k in rec.channels if k not in set(channels)])
-    if noise_snr_db is not None:
-        rec = add_noise(rec, noise_snr_db, seed=seed)
-    return rec
+    return {"time": t - t[0], "channels": channels, "azimuth": w * (t - t[0]),
+            "rpm": np.full(t.size, rpm), "metadata": meta}
 
 
 # -- (d) describing-function poles -----------------------------------------------------

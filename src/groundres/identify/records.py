@@ -28,7 +28,7 @@ from ..errors import ModelError
 from .columns import Column, column_name, parse_column
 
 __all__ = ["Record", "read_record", "write_record", "add_noise", "write_simulation_record",
-           "RECORD_SUFFIXES"]
+           "record_from_simulation", "simulated_record", "RECORD_SUFFIXES"]
 
 #: file name endings read and written
 RECORD_SUFFIXES = (".csv", ".nc")
@@ -354,9 +354,42 @@ def write_simulation_record(path, simulation, noise_snr_db=None, seed=None, *,
     simulation's own samples up to ``duration`` (s; default all), with white noise at
     ``noise_snr_db`` (dB, each channel) if given. Returns the path.
     """
-    from .model_link import record_from_simulation
-
     rec = record_from_simulation(simulation, duration=duration, source=str(path))
     if noise_snr_db is not None:
         rec = add_noise(rec, noise_snr_db, seed=seed)
     return write_record(rec, path)
+
+
+def record_from_simulation(simulation, *, duration=None, source: str = "simulation") -> Record:
+    """The record a rig would give of a simulation (no noise; :func:`groundres.identify.
+    model_link.simulation_signals`)."""
+    from .model_link import simulation_signals
+
+    return Record(source=source, **simulation_signals(simulation, duration=duration))
+
+
+def simulated_record(model, speed: float, *, init, duration: float, sample_rate=None,
+                     noise_snr_db=None, seed=None, channels=None,
+                     kinematics: str = "linear") -> Record:
+    """A record of ``model`` released from ``init`` at rotor ``speed`` (rad/s for SI).
+
+    ``duration`` s long, resampled to ``sample_rate`` Hz (cubic spline; default the
+    simulation's own samples), keeping only ``channels`` (signal names, default all), with
+    white noise at ``noise_snr_db`` dB in each channel (:func:`add_noise`).
+    """
+    from scipy.interpolate import CubicSpline
+
+    from .model_link import simulate_motion
+
+    sim = simulate_motion(model, speed, init=init, duration=duration, kinematics=kinematics)
+    rec = record_from_simulation(sim, duration=duration)
+    if sample_rate is not None:
+        grid = np.arange(0.0, rec.time[-1] + 1e-12, 1.0 / float(sample_rate))
+        spl = {k: CubicSpline(rec.time, v)(grid) for k, v in rec.channels.items()}
+        rec = replace(rec, time=grid, channels=spl, azimuth=float(speed) * grid,
+                      rpm=np.full(grid.size, rec.rpm[0]))
+    if channels is not None:
+        rec = rec.without([k for k in rec.channels if k not in set(channels)])
+    if noise_snr_db is not None:
+        rec = add_noise(rec, noise_snr_db, seed=seed)
+    return rec

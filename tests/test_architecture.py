@@ -17,7 +17,7 @@ ROOT = os.path.dirname(groundres.__file__)
 CORE = {"errors", "status", "validation", "version", "exports"}
 #: layer of each subpackage: imports go to strictly lower layers (or the core)
 LAYERS = {"numerics": 1, "model": 1, "linear": 2, "nonlinear": 3, "timedomain": 4,
-          "paper": 5, "studies": 5, "plots": 6, "report": 7, "cli": 8}
+          "paper": 5, "studies": 5, "identify": 5, "plots": 6, "report": 7, "cli": 8}
 
 
 def _imports():

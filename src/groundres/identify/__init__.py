@@ -23,6 +23,7 @@ _EXPORTS = {
                    "describing_function_poles", "fit_keys"),
     "sweep": ("identify_sweep", "Sweep", "compare_sweep", "SweepComparison", "rpm_windows"),
     "updating": ("fit_model", "ModelFit"),
+    "amplitude": ("amplitude_damping", "AmplitudeDamping"),
 }
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

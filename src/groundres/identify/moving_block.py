@@ -102,7 +102,7 @@ def moving_block_mode(t, y, pole: complex, amplitude: complex, others, noise_std
                f"{near.imag:.4g} rad/s is narrower than the mode itself") if near is not None \
             else "the mode is too broad for a band-pass filter"
         return _not_applicable(channel, band, why)
-    sos = butter(4, [band[0] / math.pi, band[1] / math.pi], btype="bandpass",
+    sos = butter(4, [band[0] / (2 * math.pi), band[1] / (2 * math.pi)], btype="bandpass",
                  fs=1.0 / dt, output="sos")
     settle = max(settling_time(sos, dt), wait)
     if settle > 0.4 * duration:

@@ -1,0 +1,144 @@
+"""Amplitude-dependent damping of a nonlinear record, against the describing function.
+
+A record of a machine with nonlinear dampers (the quadratic gear damper ``c_h x' |x'|``)
+decays at a rate that depends on its amplitude, and moving-block analysis, done over
+short windows along the record (:func:`groundres.numerics.moving_block.local_decay`),
+sees that rate change as the motion dies out. The describing function predicts it: at
+amplitude X of the damper's coordinate at frequency w, each element on that coordinate
+acts as its equivalent viscous damper ``c_eq(w X)`` (Tongue 1984, Eq. 24; for the
+quadratic law ``8 c_h w X / (3 pi)``), and the mode's damping is that of the linear
+model so obtained (:func:`groundres.identify.model_link.describing_function_poles`).
+:func:`amplitude_damping` gives both along the record.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.signal import butter, sosfiltfilt
+
+from ..errors import ModelError
+from ..numerics.moving_block import local_decay
+from .analysis import identify, record_speed
+from .checks import check_record
+from .model_link import describing_function_poles
+from .moving_block import settling_time
+from .records import Record, read_record
+
+__all__ = ["AmplitudeDamping", "amplitude_damping"]
+
+
+@dataclass(frozen=True)
+class AmplitudeDamping:
+    """Damping against amplitude along a record (:func:`amplitude_damping`).
+
+    Attributes
+    ----------
+    coordinate : str
+        The channel analysed (a fuselage coordinate carrying the nonlinear element).
+    speed : float
+        Rotor speed, rad/s.
+    pole : complex
+        The mode followed (its multi-channel estimate over the whole record).
+    time, amplitude : ndarray, shape (k,)
+        Window centres (s) and the mode's amplitude in ``coordinate`` there (m or rad).
+    frequency, damping_ratio : ndarray, shape (k,)
+        Measured, window by window (moving block).
+    predicted_damping_ratio, predicted_frequency : ndarray, shape (k,)
+        The describing function's at each amplitude.
+    """
+
+    coordinate: str
+    speed: float
+    pole: complex
+    time: np.ndarray = field(repr=False)
+    amplitude: np.ndarray = field(repr=False)
+    frequency: np.ndarray = field(repr=False)
+    damping_ratio: np.ndarray = field(repr=False)
+    predicted_damping_ratio: np.ndarray = field(repr=False)
+    predicted_frequency: np.ndarray = field(repr=False)
+
+    def to_dict(self) -> dict:
+        return {"coordinate": self.coordinate, "rotor_speed_rad_s": self.speed,
+                "mode_frequency_rad_s": self.pole.imag, "time_s": self.time.tolist(),
+                "amplitude": self.amplitude.tolist(), "frequency_rad_s": self.frequency.tolist(),
+                "damping_ratio": self.damping_ratio.tolist(),
+                "predicted_damping_ratio": self.predicted_damping_ratio.tolist(),
+                "predicted_frequency_rad_s": self.predicted_frequency.tolist()}
+
+
+def amplitude_damping(record, model, *, coordinate: str = "x", speed: float | None = None,
+                      frequency: float | None = None, cycles: float = 2.0,
+                      window_cycles: float = 4.0, floor: float = 20.0) -> AmplitudeDamping:
+    """Moving-block damping along the record against the describing function's.
+
+    Parameters
+    ----------
+    record : Record or path
+    model : Example, GroundModel, or a model file / example name
+        With a nonlinear element on ``coordinate``.
+    coordinate : str
+        Fuselage coordinate (a record channel) carrying the element.
+    speed : float, optional
+        Rotor speed, rad/s, if the record has no rpm column.
+    frequency : float, optional
+        Damped frequency of the mode to follow (rad/s); default the mode largest in
+        ``coordinate`` by the multi-channel route.
+    cycles, window_cycles : float
+        Block length and fit window of :func:`~groundres.numerics.moving_block.local_decay`.
+    floor : float
+        Windows whose amplitude is below ``floor`` times the channel's noise amplitude in
+        the band are left out.
+    """
+    from .model_link import model_with
+
+    if isinstance(model, str):
+        model = model_with(model)
+    rec = check_record(read_record(record) if not isinstance(record, Record) else record)
+    w, _, _ = record_speed(rec, speed)
+    if w is None:
+        raise ModelError(f"{rec.source}: the rotor speed is needed (an rpm column, or speed)")
+    if coordinate not in rec.channels:
+        raise ModelError(f"{rec.source}: no {coordinate!r} channel; it has "
+                         f"{', '.join(rec.channels)}")
+    ident = identify(rec, speed=w, n_boot=None)
+    j = list(ident.channels).index(coordinate)
+    if frequency is None:
+        amps = np.abs(ident.fit.amplitudes[j]) if ident.fit is not None else []
+        if not len(amps):
+            raise ModelError(f"{rec.source}: no mode identified in {coordinate!r}")
+        # the mode with the most of the channel's motion over the record, |A| / sigma
+        k = int(np.argmax(amps / np.maximum(np.abs(ident.fit.poles.real), 1e-12)))
+        pole = complex(ident.fit.poles[k])
+    else:
+        pole = min((complex(p) for p in ident.fit.poles), key=lambda p: abs(p.imag - frequency))
+    # a nonlinear decay is no sum of exponentials: the fit may spend several poles near
+    # the mode on it, which are the same mode, not neighbours to filter out
+    gaps = [abs(p.imag - pole.imag) for p in ident.fit.poles
+            if abs(p.imag - pole.imag) > 0.15 * pole.imag]
+    half = min([0.5 * pole.imag] + [0.5 * g for g in gaps])
+    dt = rec.dt
+    sos = butter(4, [(pole.imag - half) / (2 * math.pi), (pole.imag + half) / (2 * math.pi)],
+                 btype="bandpass", fs=1.0 / dt, output="sos")
+    k0 = int(math.ceil(settling_time(sos, dt) / dt))
+    start = int(np.searchsorted(rec.time, rec.time[0] + ident.start_s))
+    yf = sosfiltfilt(sos, rec.channels[coordinate][start:])[k0:]
+    loc = local_decay(yf, dt, pole.imag, cycles=cycles, window_cycles=window_cycles)
+    # white noise from the second difference (the decay itself, sampled many times a
+    # cycle, hardly moves it); the residual of the fit would count the nonlinear misfit
+    raw = rec.channels[coordinate][start:]
+    noise = float(np.std(np.diff(raw, 2)) / math.sqrt(6.0))
+    keep = loc.amplitude > floor * noise * math.sqrt(2.0 * half * dt / math.pi)
+    amp = loc.amplitude[keep]
+    freq = loc.frequency[keep]
+    zeta = loc.damping_ratio[keep]
+    pred = describing_function_poles(model, w, coordinate, amp, pole.imag)
+    near = np.array([row[int(np.argmin(np.abs(row - pole)))] if row.size else np.nan
+                     for row in pred])
+    return AmplitudeDamping(coordinate=coordinate, speed=w, pole=pole,
+                            time=loc.time[keep] + rec.time[start] + k0 * dt, amplitude=amp,
+                            frequency=freq, damping_ratio=zeta,
+                            predicted_damping_ratio=-near.real / np.abs(near),
+                            predicted_frequency=near.imag)

@@ -1,0 +1,122 @@
+"""Modes identified from records of the linear model against the model's eigenvalues.
+
+Oracle: the eigenvalues of the linear multiblade state matrix of Hammond's helicopter
+(linear gear), which are exactly the poles of the records made from it (conftest.py).
+Tolerance policy (issue 18): 15 s at 100 Hz with 20 dB noise in each channel, the
+regressive lag mode's damping ratio within 5 % (relative) and its frequency within 0.5 %;
+the 95 % intervals cover the truth in about 95 % of the records (here a cheap version, 8
+seeds, at least 6 covered; 200 seeds in benchmarks/identify_coverage.py); the rotating-
+frame record (blade lag angles only) gives the regressive lag mode of the fixed-frame
+(hub) record within their intervals; the moving-block estimate agrees with the
+least-squares one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from groundres.identify import identify
+from groundres.identify.results import Z95
+
+from .conftest import SPEED, linear_record, nearest
+
+RL = -0.32953 + 18.53924j         # the regressive lag mode at 250 rpm (checked below)
+
+
+def _mode(ident, pole):
+    return min(ident.modes, key=lambda m: abs(m.pole - pole))
+
+
+def test_the_oracle_pole_is_the_regressive_lag_mode(hammond_poles):
+    from groundres.identify.model_link import predicted_modes
+
+    pm = predicted_modes(_hammond(), [SPEED])
+    rl = pm.poles[0, pm.names.index("regressive lag")]
+    assert abs(nearest(hammond_poles, RL) - rl) < 1e-9
+    assert abs(rl - RL) < 1e-4
+
+
+def _hammond():
+    from .conftest import linear_example
+    return linear_example()
+
+
+@pytest.mark.parametrize("channels", [None, ("x", "y"), ("lag1", "lag2", "lag3", "lag4")])
+def test_regressive_lag_mode_within_tolerance(hammond, hammond_poles, channels):
+    rec = linear_record(hammond, SPEED, seed=3, channels=channels)
+    ident = identify(rec, n_boot=None)
+    truth = nearest(hammond_poles, RL)
+    m = _mode(ident, truth)
+    zeta = -truth.real / abs(truth)
+    assert abs(m.damping_ratio.value - zeta) / zeta < 0.05
+    assert abs(m.frequency.value - truth.imag) / truth.imag < 0.005
+    assert abs(m.decay_rate.value + truth.real) / -truth.real < 0.05
+    if channels is None or channels[0] == "lag1":
+        assert ident.frame in ("multiblade", "fixed+multiblade")
+        assert m.whirl > 0.9                          # with the rotor, in the fixed frame
+        assert abs(m.rotating_frequency - (SPEED - truth.imag)) < 0.01
+
+
+def test_every_excited_mode_of_the_full_record(hammond, hammond_poles):
+    """Fixed and rotating channels together: four of the five distinct poles (collective
+    and differential lag share one) found, each within 3 standard errors; the heavily
+    damped body and lag modes (zeta 0.25, gone in 2 s) hold no 0.5 % frequency."""
+    ident = identify(linear_record(hammond, SPEED, seed=5), n_boot=None)
+    distinct = [p for i, p in enumerate(hammond_poles)
+                if all(abs(p - q) > 1e-6 for q in hammond_poles[:i])]
+    found = 0
+    for p in distinct:
+        m = _mode(ident, p)
+        if abs(m.pole - p) < 0.05 * abs(p):
+            found += 1
+            zeta = -p.real / abs(p)
+            assert abs(m.damping_ratio.value - zeta) < 3 * m.damping_ratio.std_error, p
+            assert abs(m.frequency.value - p.imag) < 3 * m.frequency.std_error, p
+            assert abs(m.damping_ratio.value - zeta) / zeta < 0.1, p
+    assert found >= 4
+
+
+def test_rotating_frame_record_gives_the_hub_records_mode(hammond):
+    hub = identify(linear_record(hammond, SPEED, seed=7, channels=("x", "y")), n_boot=None)
+    lags = identify(linear_record(hammond, SPEED, seed=8,
+                                  channels=("lag1", "lag2", "lag3", "lag4")), n_boot=None)
+    a, b = _mode(hub, RL), _mode(lags, RL)
+    for key in ("frequency", "damping_ratio"):
+        ea, eb = getattr(a, key), getattr(b, key)
+        assert abs(ea.value - eb.value) < Z95 * np.hypot(ea.std_error, eb.std_error) * 1.5
+
+
+def test_intervals_cover_the_truth_cheap(hammond, hammond_poles):
+    truth = nearest(hammond_poles, RL)
+    zeta = -truth.real / abs(truth)
+    covered = []
+    for seed in range(8):
+        m = _mode(identify(linear_record(hammond, SPEED, seed=100 + seed, duration=10.0),
+                           n_boot=None), truth)
+        covered.append(m.damping_ratio.covers(zeta) and m.frequency.covers(truth.imag))
+    assert sum(covered) >= 6          # P(<= 5 of 8 | 95 %) = 0.6 %
+
+
+def test_moving_block_agrees_with_least_squares(hammond, hammond_poles):
+    truth = nearest(hammond_poles, RL)
+    ident = identify(linear_record(hammond, SPEED, seed=11, channels=("x", "y")),
+                     n_boot=60, seed=1)
+    m = _mode(ident, truth)
+    mb = m.moving_block
+    assert mb is not None and mb.success, mb
+    zeta = -truth.real / abs(truth)
+    assert abs(mb.damping_ratio.value - zeta) / zeta < 0.08
+    assert abs(mb.frequency.value - truth.imag) / truth.imag < 0.005
+    assert m.cross_check["consistent"] is True
+
+
+def test_a_record_without_a_decay_finds_no_mode():
+    from groundres.identify.records import Record
+
+    rng = np.random.default_rng(0)
+    t = np.arange(0.0, 10.0, 0.01)
+    rec = Record(time=t, channels={"x": rng.standard_normal(t.size)}, source="noise.csv")
+    ident = identify(rec, n_boot=None)
+    assert all(m.damping_ratio.std_error > 0.1 * abs(m.damping_ratio.value) or
+               abs(m.damping_ratio.value) > 0.2 for m in ident.modes) or not ident.modes

@@ -165,6 +165,11 @@ def run(args) -> int:
         out["warnings"] += _nyquist_warnings(sweep, example)
         comparison = compare_sweep(sweep, example)
         out["measured_vs_predicted"] = comparison.to_dict()
+        for row, (_, _, name, pole) in zip(out["modes"], comparison.matched):
+            row["label"] = name
+            row["predicted"] = None if pole is None else {
+                "frequency_rad_s": pole.imag, "decay_rate_per_s": -pole.real,
+                "damping_ratio": -pole.real / abs(pole)}
     if keys:
         from ..identify.updating import fit_model
 

@@ -1,0 +1,119 @@
+"""``groundres identify`` and ``groundres simulate --save`` at the command line.
+
+Oracles: the JSON Schema of the output (docs/schemas/identify.json, validated with
+jsonschema, or a structural check of the keys issue 18 names when jsonschema is
+absent); the eigenvalues of the model the record was made from (the whole loop
+simulate --save -> identify); the exit status and the one-line message naming the file
+and the column for bad data (exit 2).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from groundres.cli import main
+from groundres.identify.records import write_record
+
+from .conftest import SPEED, linear_example, linear_record, nearest, true_poles
+
+SCHEMA = Path(__file__).resolve().parents[2] / "docs" / "schemas" / "identify.json"
+RL = -0.32953 + 18.53924j
+
+
+def _validate(out: dict) -> None:
+    try:
+        import jsonschema
+    except ImportError:                                 # pragma: no cover
+        jsonschema = None
+    if jsonschema is not None:
+        jsonschema.validate(out, json.loads(SCHEMA.read_text()))
+    for m in out["modes"]:
+        for key in ("frequency_rad_s", "frequency_hz", "damping_ratio", "decay_rate_per_s"):
+            assert isinstance(m[key], float) and len(m[f"{key}_ci95"]) == 2
+        assert m["method"]
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err
+
+
+def test_identify_json_follows_the_schema_and_finds_the_mode(tmp_path, capsys):
+    rec = linear_record(linear_example(), SPEED, seed=21)
+    path = write_record(rec, tmp_path / "r.csv")
+    code, out, err = _run(capsys, "identify", "--data", path, "--bootstrap", "30", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    _validate(data)
+    m = min(data["modes"], key=lambda m: abs(m["frequency_rad_s"] - RL.imag))
+    zeta = -RL.real / abs(RL)
+    assert abs(m["damping_ratio"] - zeta) / zeta < 0.05
+    assert m["damping_ratio_ci95"][0] < m["damping_ratio"] < m["damping_ratio_ci95"][1]
+    assert abs(m["frequency_hz"] * 2 * np.pi - m["frequency_rad_s"]) < 1e-9
+    assert data["records"][0]["frame"] == "fixed+multiblade"
+
+
+def test_simulate_save_then_identify_with_model_and_fit(tmp_path, capsys):
+    """The whole loop: a record written by simulate --save (time integration, noise),
+    identified and fitted against the model file it came from."""
+    from groundres.io import load_model, save_model
+
+    model = save_model(linear_example(), tmp_path / "h.toml")
+    rec = tmp_path / "sim.nc"
+    code, _, err = _run(capsys, "simulate", "--model", str(model), "--rpm", "250", "--time",
+                        "12", "--init", "x=0.05,y=0.03,lag1=2", "--save", str(rec),
+                        "--noise", "20", "--json")
+    assert code == 0, err
+    out_model = tmp_path / "fitted.toml"
+    code, out, err = _run(capsys, "identify", "--data", str(rec), "--model", str(model),
+                          "--fit", "lag_damper_N_m_s_per_rad", "--out", str(out_model),
+                          "--bootstrap", "0", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    _validate(data)
+    fitted = data["fitted"]["lag_damper_N_m_s_per_rad"]
+    assert abs(fitted["value"] - 4067.5) / 4067.5 < 0.05
+    assert load_model(out_model).helicopter.lag_damper == pytest.approx(fitted["value"])
+    truth = nearest(true_poles(linear_example(), SPEED), RL)
+    m = min(data["modes"], key=lambda m: abs(m["frequency_rad_s"] - truth.imag))
+    assert m["label"] == "regressive lag"
+    assert abs(m["frequency_rad_s"] - truth.imag) / truth.imag < 0.005
+
+
+def test_bad_data_exits_2_with_one_line(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,x\n0,1\n0.01,2\n")
+    code, out, err = _run(capsys, "identify", "--data", str(bad))
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and "bad.csv" in err and "'x'" in err and "no unit" in err
+
+
+def test_lag_angles_without_azimuth_need_the_speed(tmp_path, capsys):
+    rec = linear_record(linear_example(), SPEED, seed=3,
+                        channels=("lag1", "lag2", "lag3", "lag4"))
+    from dataclasses import replace
+
+    path = write_record(replace(rec, azimuth=None, rpm=None), tmp_path / "lags.csv")
+    code, _, err = _run(capsys, "identify", "--data", path, "--bootstrap", "0")
+    assert code == 2 and "lags.csv" in err and "--rpm" in err
+    code, out, err = _run(capsys, "identify", "--data", path, "--rpm", "250", "--bootstrap",
+                          "0", "--json")
+    assert code == 0, err
+    m = min(json.loads(out)["modes"], key=lambda m: abs(m["frequency_rad_s"] - RL.imag))
+    assert abs(m["frequency_rad_s"] - RL.imag) / RL.imag < 0.005
+
+
+def test_a_model_mode_above_nyquist_is_warned(tmp_path, capsys):
+    rec = linear_record(linear_example(), SPEED, seed=4, rate=10.0, duration=20.0,
+                        channels=("x", "y"))
+    path = write_record(rec, tmp_path / "slow.csv")
+    code, out, err = _run(capsys, "identify", "--data", path, "--example", "hammond1974",
+                          "--bootstrap", "0", "--json")
+    data = json.loads(out)
+    assert any("above the Nyquist frequency" in w and "slow.csv" in w
+               for w in data["warnings"]), data["warnings"]

@@ -2,8 +2,8 @@
 
 Records come one per speed, or as one long run-up record whose ``rpm`` column says where
 the rotor dwelt: :func:`rpm_windows` cuts it into the stretches where the speed stays
-within +-1 % of its mean (at least :data:`MIN_WINDOW_S` long), each identified as its own
-record. :func:`compare_sweep` matches every measured mode to the model's predicted mode
+within +-1 % (trimmed to +-0.2 % at its ends; at least :data:`MIN_WINDOW_S` long), each
+identified as its own record. :func:`compare_sweep` matches every measured mode to the model's predicted mode
 nearest it at its speed (:func:`groundres.identify.updating.match_modes`) and gives the
 predicted curves over the speed range: the "measured against predicted" diagram.
 """
@@ -44,10 +44,18 @@ def rpm_windows(rec: Record, *, tolerance: float = 0.01, min_duration: float = M
             if hi - lo > 2.0 * tolerance * 0.5 * (hi + lo):
                 break
             j += 1
-        if rec.time[j - 1] - rec.time[i] >= min_duration:
-            part = rec.select(slice(i, j))
+        # the window's ends may still be on a ramp within the tolerance: trim them to
+        # where the speed is within a fifth of it of the window's median
+        a, b = i, j
+        mid = float(np.median(rpm[i:j]))
+        while a < b - 1 and abs(rpm[a] - mid) > 0.2 * tolerance * mid:
+            a += 1
+        while b - 1 > a and abs(rpm[b - 1] - mid) > 0.2 * tolerance * mid:
+            b -= 1
+        if rec.time[b - 1] - rec.time[a] >= min_duration:
+            part = rec.select(slice(a, b))
             out.append(Record(time=part.time, channels=part.channels,
-                              source=f"{rec.source}[{rec.time[i]:.4g}-{rec.time[j - 1]:.4g} s]",
+                              source=f"{rec.source}[{rec.time[a]:.4g}-{rec.time[b - 1]:.4g} s]",
                               columns=part.columns, azimuth=part.azimuth, rpm=part.rpm,
                               pulse=part.pulse, metadata=part.metadata,
                               warnings=part.warnings))

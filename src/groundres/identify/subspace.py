@@ -13,7 +13,9 @@
    more is a mode; an undamped one at a multiple of the rotor speed is a rotor harmonic
    (imbalance, not a mode) and is set aside.
 4. The least-squares fit (:func:`groundres.numerics.decay_fit.fit_decay`) of those poles
-   to every channel at the full rate, from the release: the estimates and their covariance.
+   to every channel at the full rate, from the release: the estimates and their covariance;
+   then the poles the diagram's criteria missed but the data need, one at a time, by the
+   Bayesian information criterion (:func:`_augment`).
 """
 
 from __future__ import annotations
@@ -24,8 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..numerics.decay_fit import fit_decay
-from ..numerics.era import era_poles, stabilisation_diagram, stable_clusters
+from ..numerics.decay_fit import damped_basis, fit_decay
+from ..numerics.era import PoleCluster, era_poles, stabilisation_diagram, stable_clusters
 from .multiblade import rotor_azimuth, to_multiblade
 from .records import Record
 
@@ -163,9 +165,82 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
     keep = _distinct(keep)
     fit, message, refined = _refined(tt, y, keep)
     keep = [c for c in keep if any(abs(c.pole - s0) < 1e-12 for s0 in fit.start_poles)]
+    if refined:
+        keep, fit = _augment(tt, y, keep, fit, _candidates(diagram, lowest, nyquist, speed))
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
                          harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
                          refined=refined)
+
+
+def _chi2(t, yw, poles) -> float:
+    """Residual sum of squares of the (noise-weighted) channels with the poles fixed."""
+    phi = damped_basis(t - t[0], -np.real(poles), np.imag(poles))
+    coef, *_ = np.linalg.lstsq(phi, yw, rcond=None)
+    r = yw - phi @ coef
+    return float(np.sum(r * r))
+
+
+def _candidates(diagram, lowest, nyquist, speed) -> list:
+    """Poles of the upper half of the orders that the stabilisation criteria missed,
+    grouped by ``|s|`` within 5 %: at least two orders, damping ratio in (0, 0.7)."""
+    upper = diagram.orders >= np.median(np.unique(diagram.orders))
+    s, w = diagram.poles[upper], diagram.contributions[upper]
+    zeta = -s.real / np.abs(s)
+    ok = (s.imag > lowest) & (s.imag < 0.9 * nyquist) & (zeta > 0) & (zeta < 0.7)
+    s, w = s[ok], w[ok]
+    order = np.argsort(np.abs(s))
+    groups, current = [], []
+    for i in order:
+        if current and abs(abs(s[i]) - np.median(np.abs(s[current]))) > 0.05 * abs(s[i]):
+            groups.append(current)
+            current = []
+        current.append(i)
+    if current:
+        groups.append(current)
+    out = []
+    for g in groups:
+        if len(g) < 2:
+            continue
+        pole = complex(np.median(s[g].real) + 1j * np.median(s[g].imag))
+        if not _is_harmonic(pole, speed):
+            out.append(PoleCluster(pole=pole, shape=np.zeros(0), count=len(g),
+                                   contribution=float(np.max(w[g])), members=s[g]))
+    return out
+
+
+def _augment(t, y, keep, fit, candidates, rounds: int = 3):
+    """Add the modes the stabilisation diagram missed that the data need.
+
+    A heavily damped mode (Hammond's body modes, zeta 0.25, gone within a second) often
+    fails the diagram's damping criterion under noise; left out, its first second is put
+    on its lightly damped neighbour, whose frequency moved by 3 standard errors in the
+    benchmark. So a candidate (:func:`_candidates`) joins the fit when it lowers the
+    noise-weighted residual sum of squares by more than its parameters cost under the
+    Bayesian information criterion, ``(2 + 2 l) ln(N l)`` (two pole values and two
+    amplitudes per channel, the noise variance known from the fit), and the refit holds.
+    """
+    weights = 1.0 / np.maximum(fit.noise_std, 1e-300)
+    yw = y * weights
+    penalty = (2 + 2 * y.shape[1]) * math.log(yw.size)
+    chi = _chi2(t, yw, fit.poles)
+    for _ in range(rounds):
+        free = [c for c in candidates
+                if all(abs(c.pole - k.pole) > 0.1 * abs(k.pole) for k in keep)]
+        if not free:
+            break
+        gains = [chi - _chi2(t, yw, np.append(fit.poles, c.pole)) for c in free]
+        best = free[int(np.argmax(gains))]
+        if max(gains) < penalty:
+            break
+        trial = sorted(keep + [best], key=lambda c: c.pole.imag)
+        new = fit_decay(t, y, [c.pole for c in trial])
+        if not (new.success and _near(new.poles, [c.pole for c in trial])):
+            break
+        new_chi = _chi2(t, yw, new.poles)
+        if chi - new_chi < penalty:
+            break
+        keep, fit, chi = trial, new, new_chi
+    return keep, fit
 
 
 def _distinct(clusters) -> list:

@@ -1,0 +1,89 @@
+"""Interval coverage of ``groundres identify`` over many noise seeds (docs/identification.md).
+
+Records of Hammond's helicopter (linear gear) at 250 rpm made from the linear model's
+state matrix (their poles are its eigenvalues exactly), 10 s at 100 Hz, 20 dB noise in
+every channel; for each seed the regressive lag mode (and the others found) is compared
+with the truth. Prints, per channel set: the largest and the RMS relative error of the
+damping ratio and frequency, and the share of records whose 95 % intervals cover the
+truth (binomial standard error sqrt(0.95 * 0.05 / n), 1.5 % for 200 records).
+
+    PYTHONPATH=src python benchmarks/identify_coverage.py [SEEDS] [--moving-block]
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+from groundres.identify import identify
+from groundres.identify.model_link import model_with
+from groundres.identify.records import Record, add_noise
+from groundres.linear.modes import state_matrix_of
+from groundres.model.multiblade import inverse_coleman
+
+SPEED = 250.0 * np.pi / 30.0
+SETS = {"hub and blades": None, "hub x, y": ("x", "y"),
+        "blade lag angles": ("lag1", "lag2", "lag3", "lag4")}
+
+
+def linear_record(example, speed, seed, duration=10.0, rate=100.0, snr_db=20.0,
+                  channels=None):
+    g = example.ground
+    m, n = g.n_body, g.n_blades
+    a = state_matrix_of(*g.multiblade_mck(speed))
+    lam, vec = np.linalg.eig(a)
+    y0 = np.zeros(a.shape[0])
+    names = g.coordinate_names
+    for k, v in {"x": 0.05, "y": 0.03, "lag 1c": 0.02, "lag 0": 0.01, "lag d": -0.01}.items():
+        y0[names.index(k)] = v
+    c = np.linalg.solve(vec, y0)
+    t = np.arange(0.0, duration, 1.0 / rate)
+    q = np.real((vec[None, :m + n, :] * (c * np.exp(np.outer(t, lam)))[:, None, :]).sum(2))
+    blades = np.einsum("tkc,tc->tk", inverse_coleman(n, speed * t).matrix, q[:, m:])
+    chans = {name: q[:, j] for j, name in enumerate(g.fuselage.names)}
+    chans |= {f"lag{k + 1}": blades[:, k] for k in range(n)}
+    if channels:
+        chans = {k: v for k, v in chans.items() if k in channels}
+    rec = Record(time=t, channels=chans, source=f"seed {seed}", azimuth=speed * t,
+                 rpm=np.full(t.size, speed * 30 / np.pi))
+    return add_noise(rec, snr_db, seed=seed), np.sort_complex(lam[lam.imag > 0])
+
+
+def main(seeds: int, moving_block: bool) -> None:
+    ex = model_with("hammond1974", {"hydraulic_coefficient_N_s2_per_m2": 0.0})
+    for name, chans in SETS.items():
+        start = time.perf_counter()
+        rows = []
+        for seed in range(seeds):
+            rec, poles = linear_record(ex, SPEED, 1000 + seed, channels=chans)
+            truth = poles[np.argmin(np.abs(poles - (-0.33 + 18.54j)))]
+            ident = identify(rec, n_boot=100 if moving_block else None, seed=seed)
+            m = min(ident.modes, key=lambda m: abs(m.pole - truth))
+            zeta = -truth.real / abs(truth)
+            row = [(m.damping_ratio.value - zeta) / zeta,
+                   (m.frequency.value - truth.imag) / truth.imag,
+                   m.damping_ratio.covers(zeta), m.frequency.covers(truth.imag)]
+            mb = m.moving_block
+            if moving_block and mb is not None and mb.damping_ratio is not None:
+                row += [(mb.damping_ratio.value - zeta) / zeta, mb.damping_ratio.covers(zeta),
+                        mb.frequency.covers(truth.imag), bool(m.cross_check["consistent"])]
+            rows.append(row)
+        r = np.array([x[:4] for x in rows], dtype=float)
+        print(f"{name:17s} n={seeds}: zeta err max {100 * np.abs(r[:, 0]).max():.2f} % "
+              f"rms {100 * np.sqrt(np.mean(r[:, 0] ** 2)):.2f} %; freq err max "
+              f"{100 * np.abs(r[:, 1]).max():.3f} % rms {100 * np.sqrt(np.mean(r[:, 1] ** 2)):.3f} %;"
+              f" coverage zeta {100 * r[:, 2].mean():.1f} % freq {100 * r[:, 3].mean():.1f} % "
+              f"({time.perf_counter() - start:.0f} s)")
+        mbr = np.array([x[4:] for x in rows if len(x) > 4], dtype=float)
+        if mbr.size:
+            print(f"{'':17s} moving block (n={len(mbr)}): zeta err rms "
+                  f"{100 * np.sqrt(np.mean(mbr[:, 0] ** 2)):.2f} %, coverage zeta "
+                  f"{100 * mbr[:, 1].mean():.1f} % freq {100 * mbr[:, 2].mean():.1f} %, "
+                  f"consistent with least squares {100 * mbr[:, 3].mean():.1f} %")
+
+
+if __name__ == "__main__":
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    main(int(args[0]) if args else 200, "--moving-block" in sys.argv)

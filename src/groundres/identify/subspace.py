@@ -14,8 +14,8 @@
    (imbalance, not a mode) and is set aside.
 4. The least-squares fit (:func:`groundres.numerics.decay_fit.fit_decay`) of those poles
    to every channel at the full rate, from the release: the estimates and their covariance;
-   then the poles the diagram's criteria missed but the data need, one at a time, by the
-   Bayesian information criterion (:func:`_augment`).
+   the poles the diagram's criteria missed but the data need join first, one at a time, by
+   the Bayesian information criterion (:func:`_augment`).
 """
 
 from __future__ import annotations
@@ -163,10 +163,9 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
                              harmonics=tuple(harmonics), decimation=q,
                              message="no stable mode in the stabilisation diagram")
     keep = _distinct(keep)
-    fit, message, refined = _refined(tt, y, keep)
+    keep, added = _augment(tt, y, keep, _candidates(diagram, lowest, nyquist, speed))
+    fit, message, refined = _refined(tt, y, keep, added)
     keep = [c for c in keep if any(abs(c.pole - s0) < 1e-12 for s0 in fit.start_poles)]
-    if refined:
-        keep, fit = _augment(tt, y, keep, fit, _candidates(diagram, lowest, nyquist, speed))
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
                          harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
                          refined=refined)
@@ -182,21 +181,22 @@ def _chi2(t, yw, poles) -> float:
 
 def _candidates(diagram, lowest, nyquist, speed) -> list:
     """Poles of the upper half of the orders that the stabilisation criteria missed,
-    grouped by ``|s|`` within 5 %: at least two orders, damping ratio in (0, 0.7)."""
+    grouped within 8 % of each other: at least two orders, damping ratio in (0, 0.7)."""
     upper = diagram.orders >= np.median(np.unique(diagram.orders))
     s, w = diagram.poles[upper], diagram.contributions[upper]
     zeta = -s.real / np.abs(s)
     ok = (s.imag > lowest) & (s.imag < 0.9 * nyquist) & (zeta > 0) & (zeta < 0.7)
     s, w = s[ok], w[ok]
-    order = np.argsort(np.abs(s))
-    groups, current = [], []
-    for i in order:
-        if current and abs(abs(s[i]) - np.median(np.abs(s[current]))) > 0.05 * abs(s[i]):
-            groups.append(current)
-            current = []
-        current.append(i)
-    if current:
-        groups.append(current)
+    # grouped by complex distance, not |s|: a heavily damped mode beside a lightly damped
+    # one of about the same |s| (Hammond's body y and regressive lag modes) is another mode
+    groups = []
+    for i in np.argsort(-w):
+        for g in groups:
+            if abs(s[i] - s[g[0]]) < 0.08 * abs(s[g[0]]):
+                g.append(i)
+                break
+        else:
+            groups.append([i])
     out = []
     for g in groups:
         if len(g) < 2:
@@ -208,39 +208,38 @@ def _candidates(diagram, lowest, nyquist, speed) -> list:
     return out
 
 
-def _augment(t, y, keep, fit, candidates, rounds: int = 3):
-    """Add the modes the stabilisation diagram missed that the data need.
+def _augment(t, y, keep, candidates, rounds: int = 3) -> tuple:
+    """The clusters with the modes the stabilisation diagram missed that the data need.
 
     A heavily damped mode (Hammond's body modes, zeta 0.25, gone within a second) often
     fails the diagram's damping criterion under noise; left out, its first second is put
     on its lightly damped neighbour, whose frequency moved by 3 standard errors in the
-    benchmark. So a candidate (:func:`_candidates`) joins the fit when it lowers the
-    noise-weighted residual sum of squares by more than its parameters cost under the
-    Bayesian information criterion, ``(2 + 2 l) ln(N l)`` (two pole values and two
-    amplitudes per channel, the noise variance known from the fit), and the refit holds.
+    benchmark. So a candidate (:func:`_candidates`) joins when it lowers the residual sum
+    of squares of the noise-weighted channels (poles held at their starts, amplitudes
+    fitted) by more than its parameters cost under the Bayesian information criterion,
+    ``(2 + 2 l) ln(N l)`` (two pole values and two amplitudes per channel, the noise
+    variance known). Returns the clusters and those added, in the order they joined.
     """
-    weights = 1.0 / np.maximum(fit.noise_std, 1e-300)
-    yw = y * weights
+    poles = [c.pole for c in keep]
+    added = []
+    first = fit_decay(t, y, poles, refine=False)
+    yw = y / np.maximum(first.noise_std, 1e-300)
     penalty = (2 + 2 * y.shape[1]) * math.log(yw.size)
-    chi = _chi2(t, yw, fit.poles)
+    keep = list(keep)
+    chi = _chi2(t, yw, poles)
     for _ in range(rounds):
         free = [c for c in candidates
                 if all(abs(c.pole - k.pole) > 0.1 * abs(k.pole) for k in keep)]
         if not free:
             break
-        gains = [chi - _chi2(t, yw, np.append(fit.poles, c.pole)) for c in free]
-        best = free[int(np.argmax(gains))]
+        gains = [chi - _chi2(t, yw, [k.pole for k in keep] + [c.pole]) for c in free]
         if max(gains) < penalty:
             break
-        trial = sorted(keep + [best], key=lambda c: c.pole.imag)
-        new = fit_decay(t, y, [c.pole for c in trial])
-        if not (new.success and _near(new.poles, [c.pole for c in trial])):
-            break
-        new_chi = _chi2(t, yw, new.poles)
-        if chi - new_chi < penalty:
-            break
-        keep, fit, chi = trial, new, new_chi
-    return keep, fit
+        best = free[int(np.argmax(gains))]
+        added.append(best)
+        keep = sorted(keep + [best], key=lambda c: c.pole.imag)
+        chi -= max(gains)
+    return keep, added
 
 
 def _distinct(clusters) -> list:
@@ -253,11 +252,13 @@ def _distinct(clusters) -> list:
     return sorted(out, key=lambda c: c.pole.imag)
 
 
-def _refined(t, y, clusters):
+def _refined(t, y, clusters, added=()):
     """The least-squares fit from the clusters' poles; while a pole drifts away from its
-    start (or onto another), the weakest cluster is left out and the fit redone. If no
-    set converges, the ERA poles with their covariance at those poles."""
+    start (or onto another), a cluster is left out and the fit redone: the last one
+    :func:`_augment` added, else the weakest. If no set converges, the ERA poles with
+    their covariance at those poles."""
     trial = list(clusters)
+    added = list(added)
     while trial:
         fit = fit_decay(t, y, [c.pole for c in trial])
         if fit.success and _near(fit.poles, [c.pole for c in trial]):
@@ -267,7 +268,8 @@ def _refined(t, y, clusters):
             return fit, note, True
         if len(trial) == 1:
             break
-        trial.remove(min(trial, key=lambda c: c.contribution))
+        extra = [c for c in added if c in trial]
+        trial.remove(extra[-1] if extra else min(trial, key=lambda c: c.contribution))
     fit = fit_decay(t, y, [c.pole for c in clusters], refine=False)
     return fit, ("the least-squares fit did not converge near the ERA poles; the estimates "
                   "and intervals are those of the ERA poles"), False

@@ -48,8 +48,15 @@ def damped_basis(t: np.ndarray, sigma, omega, offset: bool = True) -> np.ndarray
 
 
 def _projected(p, t, y, offset):
-    phi = damped_basis(t, p[0::2], p[1::2], offset)
-    coef, *_ = np.linalg.lstsq(phi, y, rcond=None)
+    with np.errstate(over="ignore", invalid="ignore"):
+        phi = damped_basis(t, p[0::2], p[1::2], offset)
+    if not np.all(np.isfinite(phi)):
+        # a trial step to a fast-growing exponential: a large residual turns it back
+        return np.full_like(y, 1e6 * (1.0 + float(np.max(np.abs(y))))), None
+    try:
+        coef, *_ = np.linalg.lstsq(phi, y, rcond=None)
+    except np.linalg.LinAlgError:
+        return np.full_like(y, 1e6 * (1.0 + float(np.max(np.abs(y))))), None
     return y - phi @ coef, coef
 
 
@@ -169,8 +176,8 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
     offset : bool
         Fit a constant per channel (default).
     max_lag : int, optional
-        Largest lag of the residual autocovariance in the covariance (default N / 20);
-        0 assumes white noise.
+        Largest lag of the residual autocovariance in the covariance (default N / 20, at
+        most 200); 0 assumes white noise.
     refine : bool
         Minimise (default); False keeps the starting poles and gives their covariance
         (amplitudes and weights are still fitted).
@@ -205,7 +212,7 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
     m = s0.size
     n_lin = l * (2 * m + int(offset))
     dof = n * l - p.size - n_lin
-    cap = max(int(n // 20), 1) if max_lag is None else int(max_lag)
+    cap = min(max(int(n // 20), 1), 200) if max_lag is None else int(max_lag)
     lag = _lag_count(res, cap) if cap > 0 else 0
     cov = _covariance(jac, res, n * l / max(dof, 1), lag)
     sig, om = p[0::2], p[1::2]

@@ -144,9 +144,9 @@ def sweep_figure(comparison):
 
 
 def amplitude_damping_plot(result, ax=None):
-    """Damping ratio against amplitude: the moving-block blocks of a nonlinear record
-    and the describing function's prediction (:class:`groundres.identify.amplitude.
-    AmplitudeDamping`)."""
+    """Damping ratio against amplitude: the moving-block windows of a nonlinear record
+    and the describing function's prediction (``result`` an ``AmplitudeDamping`` of
+    :mod:`groundres.identify.amplitude`)."""
     ax = _axes(ax)
     ax.plot(result.amplitude, result.damping_ratio, "o", ms=3, label="moving block")
     order = np.argsort(result.amplitude)

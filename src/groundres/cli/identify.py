@@ -74,7 +74,11 @@ def _model(args):
         return None
     from ..identify.model_link import model_with
 
-    return model_with(args.model if args.model is not None else args.example)
+    example = model_with(args.model if args.model is not None else args.example)
+    if example.helicopter is None:
+        raise ModelError(f"{args.model or args.example}: identify needs a dimensional model "
+                         f"(kind = 'helicopter'): records are in SI units, speeds in rad/s")
+    return example
 
 
 def _speed(args, example):

@@ -243,11 +243,13 @@ def _augment(t, y, keep, candidates, rounds: int = 3) -> tuple:
 
 
 def _distinct(clusters) -> list:
-    """One cluster per mode: of two whose poles are within 5 % of each other (a mode whose
-    stable poles the frequency tolerance split), the one stable at more orders."""
+    """One cluster per mode: of two whose poles are within 10 % of each other (a mode whose
+    stable poles the frequency tolerance split), the one stable at more orders. (Hammond's
+    body y mode came as -4.80+16.69j and -4.15+17.53j, 6 % apart; fitted together, one
+    ran off to +0.16+19.06j. Its regressive lag neighbour is 23 % away.)"""
     out = []
     for c in sorted(clusters, key=lambda c: -c.count):
-        if all(abs(c.pole - o.pole) > 0.05 * abs(c.pole) for o in out):
+        if all(abs(c.pole - o.pole) > 0.10 * abs(c.pole) for o in out):
             out.append(c)
     return sorted(out, key=lambda c: c.pole.imag)
 
@@ -255,8 +257,8 @@ def _distinct(clusters) -> list:
 def _refined(t, y, clusters, added=()):
     """The least-squares fit from the clusters' poles; while a pole drifts away from its
     start (or onto another), a cluster is left out and the fit redone: the last one
-    :func:`_augment` added, else the weakest. If no set converges, the ERA poles with
-    their covariance at those poles."""
+    :func:`_augment` added, else the one that drifted furthest (of two that merged, the
+    weaker). If no set converges, the ERA poles with their covariance at those poles."""
     trial = list(clusters)
     added = list(added)
     while trial:
@@ -269,10 +271,22 @@ def _refined(t, y, clusters, added=()):
         if len(trial) == 1:
             break
         extra = [c for c in added if c in trial]
-        trial.remove(extra[-1] if extra else min(trial, key=lambda c: c.contribution))
+        trial.remove(extra[-1] if extra else _culprit(fit.poles, trial))
     fit = fit_decay(t, y, [c.pole for c in clusters], refine=False)
     return fit, ("the least-squares fit did not converge near the ERA poles; the estimates "
                   "and intervals are those of the ERA poles"), False
+
+
+def _culprit(fitted, clusters):
+    """The cluster whose pole drifted furthest from its start, or of the two nearest
+    fitted poles the weaker."""
+    start = np.array([c.pole for c in clusters])
+    drift = np.abs(np.asarray(fitted) - start) / np.abs(start)
+    if np.max(drift) > 0.2 or len(clusters) < 2:
+        return clusters[int(np.argmax(drift))]
+    gaps = np.abs(fitted[:, None] - fitted[None, :]) + np.eye(len(clusters)) * 1e300
+    i, j = np.unravel_index(int(np.argmin(gaps)), gaps.shape)
+    return min(clusters[i], clusters[j], key=lambda c: c.contribution)
 
 
 def _near(fitted, start) -> bool:

@@ -24,7 +24,7 @@ from ..numerics.moving_block import local_decay
 from .analysis import identify, record_speed
 from .checks import check_record
 from .model_link import describing_function_poles
-from .moving_block import settling_time
+from .moving_block import neighbour_wait, settling_time
 from .records import Record, read_record
 
 __all__ = ["AmplitudeDamping", "amplitude_damping"]
@@ -114,17 +114,23 @@ def amplitude_damping(record, model, *, coordinate: str = "x", speed: float | No
         pole = complex(ident.fit.poles[k])
     else:
         pole = min((complex(p) for p in ident.fit.poles), key=lambda p: abs(p.imag - frequency))
-    # a nonlinear decay is no sum of exponentials: the fit may spend several poles near
-    # the mode on it, which are the same mode, not neighbours to filter out
-    gaps = [abs(p.imag - pole.imag) for p in ident.fit.poles
-            if abs(p.imag - pole.imag) > 0.15 * pole.imag]
-    half = min([0.5 * pole.imag] + [0.5 * g for g in gaps])
+    # neighbours as in groundres.identify.moving_block: those that decay faster are waited
+    # out, the others bound the band; a nonlinear decay is no sum of exponentials and the
+    # fit spends extra poles near the mode on it, which are the mode, not neighbours
+    x = rec.channels[coordinate]
+    amps = ident.fit.amplitudes[j]
+    k = int(np.argmin(np.abs(ident.fit.poles - pole)))
+    others = [(p, a) for p, a in zip(ident.fit.poles, amps)
+              if abs(p.imag - pole.imag) > 0.15 * pole.imag]
+    duration = float(rec.time[-1] - rec.time[0] - ident.start_s)
+    wait, persistent = neighbour_wait(pole, amps[k], others, duration)
+    half = min([0.5 * pole.imag] + [0.5 * abs(p.imag - pole.imag) for p in persistent])
     dt = rec.dt
     sos = butter(4, [(pole.imag - half) / (2 * math.pi), (pole.imag + half) / (2 * math.pi)],
                  btype="bandpass", fs=1.0 / dt, output="sos")
-    k0 = int(math.ceil(settling_time(sos, dt) / dt))
+    k0 = int(math.ceil(max(settling_time(sos, dt), wait) / dt))
     start = int(np.searchsorted(rec.time, rec.time[0] + ident.start_s))
-    yf = sosfiltfilt(sos, rec.channels[coordinate][start:])[k0:]
+    yf = sosfiltfilt(sos, x[start:])[k0:]
     loc = local_decay(yf, dt, pole.imag, cycles=cycles, window_cycles=window_cycles)
     # white noise from the second difference (the decay itself, sampled many times a
     # cycle, hardly moves it); the residual of the fit would count the nonlinear misfit

@@ -30,7 +30,7 @@ from ..numerics.moving_block import bootstrap_moving_block, decay_residual, movi
 from ..status import Status
 from .results import Estimate, MovingBlockEstimate
 
-__all__ = ["moving_block_mode", "settling_time"]
+__all__ = ["moving_block_mode", "settling_time", "neighbour_wait"]
 
 
 def settling_time(sos: np.ndarray, dt: float, level: float = 0.01) -> float:
@@ -53,7 +53,7 @@ def _not_applicable(channel, band, why) -> MovingBlockEstimate:
                                status=Status.NOT_APPLICABLE, message=why)
 
 
-def _start_after(pole, amplitude, others, duration):
+def neighbour_wait(pole, amplitude, others, duration):
     """When each faster-decaying neighbour has fallen to 1 % of the mode (s), and the
     neighbours that cannot be waited out within 40 % of the record."""
     wait, persistent = 0.0, []
@@ -92,7 +92,7 @@ def moving_block_mode(t, y, pole: complex, amplitude: complex, others, noise_std
     w, sigma = pole.imag, -pole.real
     nyq = math.pi / dt
     duration = float(t[-1] - t[0])
-    wait, persistent = _start_after(pole, amplitude, others, duration)
+    wait, persistent = neighbour_wait(pole, amplitude, others, duration)
     gaps = [abs(o.imag - w) for o in persistent]
     half = min([0.5 * w, 0.95 * (nyq - w)] + [0.5 * g for g in gaps])
     band = (w - half, w + half)

@@ -15,7 +15,8 @@
 4. The least-squares fit (:func:`groundres.numerics.decay_fit.fit_decay`) of those poles
    to every channel at the full rate, from the release: the estimates and their covariance;
    the poles the diagram's criteria missed but the data need join first, one at a time, by
-   the Bayesian information criterion (:func:`_augment`).
+   the Bayesian information criterion (:func:`_augment`), and the ones the data do not
+   need leave after (:func:`_significant`).
 """
 
 from __future__ import annotations
@@ -166,6 +167,8 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
     keep, added = _augment(tt, y, keep, _candidates(diagram, lowest, nyquist, speed))
     fit, message, refined = _refined(tt, y, keep, added)
     keep = [c for c in keep if any(abs(c.pole - s0) < 1e-12 for s0 in fit.start_poles)]
+    if refined:
+        keep, fit = _significant(tt, y, keep, fit)
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
                          harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
                          refined=refined)
@@ -290,9 +293,33 @@ def _culprit(fitted, clusters):
 
 
 def _near(fitted, start) -> bool:
-    """Each fitted pole within 20 % of its start, and no two the same."""
+    """Each fitted pole within 50 % of its start (a weak, heavily damped mode may move a
+    long way from the ERA pole and be right), none growing out of a decaying start, and
+    no two within 3 % of each other (two starts that merged)."""
     fitted, start = np.asarray(fitted), np.asarray(start)
-    if np.any(np.abs(fitted - start) > 0.2 * np.abs(start)):
+    if np.any(np.abs(fitted - start) > 0.5 * np.abs(start)):
+        return False
+    if np.any((fitted.real > 0) & (start.real < 0) & (-start.real > 0.02 * np.abs(start))):
         return False
     gaps = np.abs(fitted[:, None] - fitted[None, :]) + np.eye(fitted.size) * 1e300
-    return bool(np.all(gaps > 1e-6 * np.abs(fitted)[:, None]))
+    return bool(np.all(gaps > 0.03 * np.abs(fitted)[:, None]))
+
+
+def _significant(t, y, keep, fit):
+    """Backward elimination: while some mode lowers the noise-weighted residual sum of
+    squares by less than its parameters cost (the BIC penalty of :func:`_augment`), the
+    least significant is left out and the fit redone (noise poles the diagram kept)."""
+    penalty = (2 + 2 * y.shape[1]) * math.log(y.size)
+    while len(keep) > 1:
+        yw = y / np.maximum(fit.noise_std, 1e-300)
+        full = _chi2(t, yw, fit.poles)
+        loss = [_chi2(t, yw, np.delete(fit.poles, j)) - full for j in range(len(keep))]
+        j = int(np.argmin(loss))
+        if loss[j] >= penalty:
+            break
+        trial = keep[:j] + keep[j + 1:]
+        new = fit_decay(t, y, [c.pole for c in trial])
+        if not (new.success and _near(new.poles, [c.pole for c in trial])):
+            break
+        keep, fit = trial, new
+    return keep, fit

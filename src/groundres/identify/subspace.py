@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
+from ..status import Status
 from ..numerics.decay_fit import damped_basis, fit_decay
 from ..numerics.era import PoleCluster, era_poles, stabilisation_diagram, stable_clusters
 from .multiblade import rotor_azimuth, to_multiblade
@@ -122,6 +123,11 @@ class SubspaceModes:
     decimation: int = 1
     message: str = ""
     refined: bool = True
+    status: Status = Status.SUCCESS
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
 
 
 def _is_harmonic(pole: complex, speed: float | None) -> bool:
@@ -162,7 +168,8 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
     if not keep:
         return SubspaceModes(channels=ch, start=start, diagram=diagram,
                              harmonics=tuple(harmonics), decimation=q,
-                             message="no stable mode in the stabilisation diagram")
+                             message="no stable mode in the stabilisation diagram",
+                             status=Status.NOT_FOUND)
     keep = _distinct(keep)
     keep, added = _augment(tt, y, keep, _candidates(diagram, lowest, nyquist, speed))
     fit, message, refined = _refined(tt, y, keep, added)

@@ -8,6 +8,9 @@ damping ratio and frequency, and the share of records whose 95 % intervals cover
 truth (binomial standard error sqrt(0.95 * 0.05 / n), 1.5 % for 200 records).
 
     PYTHONPATH=src python benchmarks/identify_coverage.py [SEEDS] [--moving-block]
+
+``--moving-block`` runs the hub record only, with the moving-block analysis (100
+bootstrap repeats) and its coverage and agreement with the least-squares estimate.
 """
 
 from __future__ import annotations
@@ -53,7 +56,8 @@ def linear_record(example, speed, seed, duration=10.0, rate=100.0, snr_db=20.0,
 
 def main(seeds: int, moving_block: bool) -> None:
     ex = model_with("hammond1974", {"hydraulic_coefficient_N_s2_per_m2": 0.0})
-    for name, chans in SETS.items():
+    sets = {"hub x, y": SETS["hub x, y"]} if moving_block else SETS
+    for name, chans in sets.items():
         start = time.perf_counter()
         rows = []
         for seed in range(seeds):

@@ -8,7 +8,7 @@ import time
 import numpy as np
 
 from groundres import example
-from groundres.nonlinear import trace_branches
+from groundres.nonlinear.polynomial_branches import branch_diagram
 from groundres.timedomain import compare_df
 from groundres.nonlinear import polynomial_cycles
 from groundres.timedomain import periodic_orbit
@@ -77,9 +77,9 @@ def branch_table():
         wr = ", ".join(f"[{lo:.4f}, {hi:.4f}]" for lo, hi in wrong) or "nowhere"
         print(f"| {name} | {b.omega.size} | {b.omega.min():.4f}-{b.omega.max():.4f} | "
               f"{b.status} | {folds} | {wr} | {100 * es:.1f}% / {100 * eu:.1f}% | {dt:.0f} |")
-    diagram = trace_branches(MODEL, EX.omega_range)
+    diagram = branch_diagram(MODEL, EX.omega_range)
     print()
-    print("DF folds (groundres.nonlinear.trace_branches): "
+    print("DF folds (groundres.nonlinear.polynomial_branches.branch_diagram): "
           + ", ".join(f"{f.omega:.4f} (X~ {f.amplitude:.4f})" for f in diagram.folds))
 
 

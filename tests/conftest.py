@@ -4,12 +4,19 @@ Property tests (hypothesis) draw their examples deterministically by default, so
 run of the suite (and CI) passes or fails the same way every time; set
 ``HYPOTHESIS_PROFILE=explore`` to draw new examples on every run while developing (a
 failure it finds is then kept as an ``@example``).
+
+The BLAS runs on one thread for the whole session, as the command line does
+(:mod:`groundres.numerics.threads`): the suite's many small dense problems run several
+times faster so, and the more so on a shared machine.
 """
 
 import os
 
 from hypothesis import settings
+from threadpoolctl import threadpool_limits
 
 settings.register_profile("ci", derandomize=True, print_blob=True)
 settings.register_profile("explore", derandomize=False, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+threadpool_limits(limits=1, user_api="blas")

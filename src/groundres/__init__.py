@@ -53,6 +53,11 @@ _LAZY = {
     "studies.reliability": ("reliability", "ReliabilityResult"),
     "studies.uncertainty": ("read_uncertainty", "Uncertainty"),
     "report.page": ("write_report", "Report"),
+    # measured records: their modes, against the model, the model fitted to them
+    "identify.records": ("read_record",),
+    "identify.analysis": ("identify_modes",),
+    "identify.sweep": ("identify_sweep",),
+    "identify.updating": ("fit_model",),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _LAZY, eager=(
     "__version__", "GroundResError", "ModelError", "ConvergenceError", "Status",

@@ -26,7 +26,7 @@ from groundres.nonlinear.asymptotics import large_speed_asymptotics
 from groundres.nonlinear.curve import curve_value
 from groundres.model.ground import GroundModel
 from groundres.nonlinear.branches import branches
-from groundres.nonlinear.polynomial_branches import branch_diagram as trace_branches
+from groundres.nonlinear.polynomial_branches import branch_diagram
 from groundres.errors import ModelError
 from groundres.nonlinear.polynomial import frequency_polynomial, polynomial_cycles
 from groundres.model.paper_form import PaperForm
@@ -40,7 +40,7 @@ MODELS = {"nb0.2": TONGUE1984.with_(nb=0.2), "nb0.04": TONGUE1984,
 
 @pytest.fixture(scope="module")
 def diagrams():
-    return {k: trace_branches(m, (0.5, 8.0)) for k, m in MODELS.items()}
+    return {k: branch_diagram(m, (0.5, 8.0)) for k, m in MODELS.items()}
 
 
 def _crossings(model, diagram, w):
@@ -147,7 +147,7 @@ def test_asymptotics_against_enumeration(model):
 
 def test_bad_input():
     with pytest.raises(ModelError, match="omega_range"):
-        trace_branches(TONGUE1984, (2.0, 1.0))
+        branch_diagram(TONGUE1984, (2.0, 1.0))
     with pytest.raises(ModelError, match="nu0 must be in"):
         large_speed_asymptotics(TONGUE1984.with_(nu0=1.2))
 
@@ -163,7 +163,7 @@ from hypothesis import example, given, settings, strategies as st  # noqa: E402
 def test_no_branch_missed_property(eps, nu0, n0, nb, pb0):
     """Random models: crossings of the traced branches == enumerated count (hypothesis)."""
     model = PaperForm(epsilon=eps, nu0=nu0, n0=n0, nb=nb, pb0=pb0)
-    d = trace_branches(model, (0.3, 8.0))
+    d = branch_diagram(model, (0.3, 8.0))
     for w in np.linspace(0.31, 7.97, 41):
         n_enum = len(polynomial_cycles(model, w))
         n_cont = sum(int(np.sum((b.omega[:-1] - w) * (b.omega[1:] - w) < 0))

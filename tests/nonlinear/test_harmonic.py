@@ -9,7 +9,7 @@ Oracles and tolerance policy:
   count, measured 5e-5) and the same Floquet exponents (4e-3 relative, measured 2e-3: Hill
   at 7 harmonics; the torus' per revolution, Hill's per period);
 * an independent method, single shooting of the multiblade equations
-  (:func:`groundres.timedomain.ground_orbits.ground_periodic_orbits`: time integration,
+  (:func:`groundres.timedomain.orbits.periodic_orbits`: time integration,
   Floquet multipliers of the monodromy): frequency 1e-5 (measured 2e-6), amplitudes 3e-4
   (measured 1e-4 and 2.4e-4: the HB truncation at its 1e-3 amplitude tolerance), Hill's
   largest multiplier 1e-3 (measured 3e-4 and 4e-4 with 7 harmonics), the same stability,
@@ -18,7 +18,7 @@ Oracles and tolerance policy:
 * the HB residual of the shooting orbit (an exact periodic solution of the ODE, sampled)
   is its Fourier truncation: below 5e-6 of the linear forces at 31 harmonics, falling by
   more than 5 per doubling of the count (measured 8: the ``k^-3`` decay of ``v|v|``);
-* the simulation of the individual-blade equations (``simulate_ground``, compiled kernel,
+* the simulation of the individual-blade equations (``simulate``, compiled kernel,
   another integrator): started on the failed-damper torus it stays on it (0.5 % of each
   displacement's amplitude over 3 s at (9, 7) harmonics, error falling with the count;
   1 % with a 5 % heavier blade, whose imbalance force at the rotor frequency brings the
@@ -38,7 +38,6 @@ Oracles and tolerance policy:
 """
 
 import dataclasses
-import math
 
 import numpy as np
 import pytest
@@ -52,8 +51,21 @@ from groundres.model.units import rpm_to_rad_s
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
 from groundres.nonlinear.harmonic_branch import harmonic_branch
-from groundres.timedomain.ground_orbits import ground_periodic_orbits, multiblade_vector_field
-from groundres.timedomain.motion import simulate_ground
+from groundres.nonlinear.limit_cycles import limit_cycles
+from groundres.timedomain.field import OrbitField
+from groundres.timedomain.orbits import periodic_orbits
+from groundres.timedomain.simulate import simulate
+
+
+def ground_periodic_orbits(g, w):
+    """The exact multiblade periodic orbits shot from each equivalent-linearisation cycle."""
+    return periodic_orbits(g, w, seeds=limit_cycles(g, w, method="el").cycles,
+                           method="multiblade")
+
+
+def simulate_ground(g, w, *, init, multiblade=True, **options):
+    return simulate(g, w, init=init, method="multiblade" if multiblade else "blades",
+                    **options)
 
 W260 = float(rpm_to_rad_s(260.0))
 
@@ -79,15 +91,8 @@ def paper():
 
 
 def _init(g, y):
-    """simulate_ground's start (lag angles and rates in degrees) from a state vector."""
-    m, n = g.n_body, g.n_blades
-    out = {}
-    for j, name in enumerate(g.fuselage.names):
-        out[name], out[name + "_dot"] = y[j], y[m + n + j]
-    for k in range(n):
-        out[f"lag{k + 1}"] = math.degrees(y[m + k])
-        out[f"lag{k + 1}_dot"] = math.degrees(y[2 * m + n + k])
-    return out
+    """simulate's start from an individual-blade state vector (it takes one as it is)."""
+    return np.asarray(y, dtype=float)
 
 
 def test_multiblade_and_torus_formulations_give_one_cycle(hydraulic):
@@ -108,7 +113,7 @@ def test_multiblade_and_torus_formulations_give_one_cycle(hydraulic):
 
 def test_periodic_cycle_matches_shooting(hydraulic):
     g, el, hb = hydraulic
-    (orbit,) = ground_periodic_orbits(g, W260, cycles=el).orbits
+    (orbit,) = ground_periodic_orbits(g, W260).orbits
     (c,) = hb.cycles
     assert c.frequency == pytest.approx(orbit.frequency, rel=1e-5)
     for name in ("x", "y"):
@@ -120,8 +125,8 @@ def test_periodic_cycle_matches_shooting(hydraulic):
 
 def test_the_residual_of_the_shooting_orbit_is_its_truncation(hydraulic):
     g, el, hb = hydraulic
-    (orbit,) = ground_periodic_orbits(g, W260, cycles=el).orbits
-    fun, _, _ = multiblade_vector_field(g)
+    (orbit,) = ground_periodic_orbits(g, W260).orbits
+    fun = OrbitField(g, "multiblade").fun
     solver = HarmonicSolver(g)
     rel = []
     for h in (7, 15, 31):
@@ -206,7 +211,7 @@ def test_failed_damper_amplitudes_match_a_long_simulation(failed):
 def test_unstable_cycle_is_unstable_and_a_simulation_leaves_it(paper):
     g, el, hb = paper
     small, big = hb.cycles
-    shoot_small, shoot_big = ground_periodic_orbits(g, 5.0, cycles=el).orbits
+    shoot_small, shoot_big = ground_periodic_orbits(g, 5.0).orbits
     assert not small.stable and big.stable
     assert small.max_multiplier == pytest.approx(shoot_small.max_multiplier, abs=1e-3)
     assert big.max_multiplier == pytest.approx(shoot_big.max_multiplier, abs=1e-3)

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
 
-from groundres.nonlinear.polynomial_branches import trace_branches
+from groundres.nonlinear.polynomial_branches import branch_diagram
 from groundres.nonlinear.junction import branch_junction, junction_curve
 from groundres.nonlinear.polynomial import frequency_polynomial
 from groundres.model.paper_form import PaperForm
@@ -58,7 +58,7 @@ def test_newton_starts_agree_and_n0_is_irrelevant():
 
 
 def _spans(model, nb):
-    d = trace_branches(model.with_(nb=nb), (0.5, 6.0), ds_max=0.02)
+    d = branch_diagram(model.with_(nb=nb), (0.5, 6.0), ds_max=0.02)
     return [b.omega_span for b in d.branches]
 
 

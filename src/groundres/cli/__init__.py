@@ -20,11 +20,12 @@ import threading
 import warnings
 
 from ..errors import ConvergenceError, ModelError
+from ..numerics.threads import single_blas_thread
 
 __all__ = ["main", "COMMANDS"]
 
 COMMANDS = ("linear", "lco", "critical", "simulate", "orbit", "figures", "sweep", "report",
-            "reliability", "spinup", "design")
+            "reliability", "spinup", "design", "identify")
 
 #: examples shown at the end of each command's --help (tests/cli check that they parse)
 EXAMPLES = {
@@ -57,6 +58,10 @@ EXAMPLES = {
     "design": ("groundres design --example hammond1974",
                "groundres design --model heli.toml --rpm 150:350 --json",
                "groundres design --example hammond1974 --only lag,margin --json"),
+    "identify": ("groundres identify --data run250.csv --json",
+                 "groundres identify --data lags.csv --rpm 250 --plot modes.png",
+                 "groundres identify --data r200.csv r250.csv --model heli.toml --fit "
+                 "lag_damper_N_m_s_per_rad --out heli_fitted.toml --json"),
     "spinup": ("groundres spinup --example tongue1984 --omega-from 0.8 --omega-to 2 --rate 1e-3 "
                "--json",
                "groundres spinup --example hammond1974_hydraulic --rpm-from 150 --rpm-to 330 "
@@ -159,7 +164,9 @@ def _main(argv) -> int:
             # numpy's overflow/invalid-value warnings are several lines each; the
             # result (or the status-3 line) already says what went wrong
             warnings.simplefilter("ignore", RuntimeWarning)
-            return int(args.run(args) or 0)
+            # small dense problems solved many times: one BLAS thread is the fast setting
+            # (groundres.numerics.threads)
+            return int(single_blas_thread(args.run)(args) or 0)
     except (_UsageError, ModelError) as exc:
         text = str(exc) if isinstance(exc, _UsageError) else f"groundres: error: {exc}"
         print(text.replace("\n", " "), file=sys.stderr)

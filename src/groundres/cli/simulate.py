@@ -17,7 +17,10 @@ of the settled motion; ``amplitude_x_m``, ``amplitude_y_m``, ``hub_amplitude_*_m
 ``lag_amplitude_deg``, ``lag_amplitudes_deg``, ``harmonics`` (of the coordinate that moves
 most, model units; empty unless periodic), ``modulation``, ``growth_rate``
 (``growth_rate_per_s``), ``time`` (``time_s``), ``tau``, ``nfev``, ``elapsed_s``. A value
-that was not measured (a diverged motion's amplitudes) is null.
+that was not measured (a diverged motion's amplitudes) is null. ``--save`` writes the motion
+as a record that ``groundres identify`` reads (docs/identification.md). Exit status 3 (one
+line on stderr, the JSON printed all the same) when the simulation failed or did not
+settle.
 
 Examples::
 
@@ -33,7 +36,7 @@ from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..validation import check_real
 from ._model import add_model_options, int_option, model_from_args, parse_float
-from ._output import check_plot_path, emit_json, save_figure
+from ._output import check_plot_path, emit_json, exit_status, save_figure
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run", "simulation_json"]
@@ -71,6 +74,13 @@ def register(sub) -> None:
                    help="harmonics of the settled motion to report, in [1, 100] (default 5)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="write time histories, the hub orbit and the spectrum to FILE.png")
+    p.add_argument("--save", metavar="FILE.csv|.nc",
+                   help="write the motion as a record (x_m, y_m, ax_m_s2, ay_m_s2, lag1_deg "
+                        ".., azimuth_deg, rpm) that groundres identify reads (a model in SI "
+                        "units)")
+    p.add_argument("--noise", metavar="SNR_dB",
+                   help="with --save: white noise at this signal-to-noise ratio in each "
+                        "channel, dB in [-20, 200]")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
@@ -127,6 +137,7 @@ def run(args) -> int:
     rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
     harmonics = int_option("harmonics", args.harmonics, 1, 100)
     check_plot_path(args.plot)
+    noise = _check_save(args, model)
     start = time.perf_counter()
     res = simulate(model, float(speed), init=args.init, t_end=t_end, t_max=t_max,
                    kinematics=_KINEMATICS[args.equations], method=args.method, rtol=rtol,
@@ -140,11 +151,34 @@ def run(args) -> int:
 
         save_figure(simulation_figure(res, units), args.plot, dpi=110)
         out["plot"] = args.plot
+    if args.save is not None:
+        from ..identify.records import write_simulation_record
+
+        write_simulation_record(args.save, res, noise_snr_db=noise, duration=t_end)
+        out["save"] = args.save
     if args.json:
         emit_json(out)
     else:
         _print(out, units)
-    return 0 if res.success else 3
+    return exit_status(res.success, f"{res.status.code}: {res.message}", "simulate")
+
+
+def _check_save(args, model):
+    """``--noise`` in dB (None without it), after checking ``--save`` names a new .csv or
+    .nc file in an existing folder and the model is in SI units (a record is)."""
+    from ..io.files import check_output
+
+    if args.save is None:
+        if args.noise is not None:
+            raise ModelError("--noise adds noise to the record written by --save FILE")
+        return None
+    if model.units != "SI":
+        raise ModelError(f"--save writes a record in SI units: {model.name!r} is in the "
+                         f"paper's scaled units")
+    check_output("--save", args.save, (".csv", ".nc"))
+    if args.noise is None:
+        return None
+    return check_real("--noise", parse_float("--noise", args.noise), -20.0, 200.0)
 
 
 def _print(out, units: Units) -> None:

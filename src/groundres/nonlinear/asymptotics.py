@@ -40,7 +40,7 @@ from ..model.dampers import Quadratic
 from ..errors import ModelError
 from ..model.paper_form import PaperForm
 
-__all__ = ["LargeSpeedAsymptotics", "Asymptotics", "large_speed_asymptotics"]
+__all__ = ["LargeSpeedAsymptotics", "large_speed_asymptotics"]
 
 
 @dataclass(frozen=True)
@@ -72,7 +72,6 @@ class LargeSpeedAsymptotics:
 
 
 #: The former name of :class:`LargeSpeedAsymptotics`.
-Asymptotics = LargeSpeedAsymptotics
 
 
 def _balance(k, eps, nu0):

@@ -39,6 +39,14 @@ class Fold:
     index: int
     status: Status = Status.CONVERGED
 
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        return self.status.message
+
     def to_dict(self) -> dict:
         return {"speed": self.speed, "frequency": self.frequency,
                 "amplitude": self.amplitude, "index": self.index, "status": self.status.code}

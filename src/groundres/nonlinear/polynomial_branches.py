@@ -28,7 +28,7 @@ from ..model.paper_form import PaperForm
 from ..model.multiblade import characteristic_poly
 
 __all__ = ["curve_value", "curve_damping", "curve_scale", "Branch", "BranchFold",
-           "BranchDiagram", "branch_diagram", "trace_branches", "amplitude_on_curve"]
+           "BranchDiagram", "branch_diagram", "amplitude_on_curve"]
 
 
 @dataclass(frozen=True)
@@ -77,7 +77,7 @@ class Branch:
 
 @dataclass(frozen=True)
 class BranchDiagram:
-    """Every branch over ``omega_range`` (the result of :func:`trace_branches`).
+    """Every branch over ``omega_range`` (the result of :func:`branch_diagram`).
 
     ``status`` is ``FAILED`` when a continuation stopped early (``message`` names
     the seeds), else ``SUCCESS`` (``message`` empty).
@@ -303,4 +303,3 @@ def _stability(model, a, w, x):
 
 
 #: The former name of :func:`branch_diagram`.
-trace_branches = branch_diagram

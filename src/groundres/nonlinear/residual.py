@@ -31,8 +31,7 @@ from ..status import Status
 from ..model.paper_form import PaperForm
 from ..model.multiblade import affine_characteristic
 
-__all__ = ["lco_residual", "lco_jacobian", "residual_scale", "newton_lco", "NewtonLco",
-           "NewtonResult"]
+__all__ = ["lco_residual", "lco_jacobian", "residual_scale", "newton_lco", "NewtonLco"]
 
 
 def _parts(model: PaperForm, omega: float, amplitude: float, frequency: float):
@@ -130,7 +129,6 @@ class NewtonLco:
 
 
 #: The former name of :class:`NewtonLco`.
-NewtonResult = NewtonLco
 
 
 def newton_lco(model: PaperForm, omega: float, X0: float, a0: float, *,

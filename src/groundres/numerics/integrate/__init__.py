@@ -27,7 +27,7 @@ from ..jit import cached, compile_elsewhere
 from . import dop853 as _k
 from .dop853 import RHS_SIGNATURE, RHS_TYPE
 
-__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "DenseSolution", "BatchResult", "solve",
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "BatchResult", "solve",
            "solve_batch", "compile_alongside", "output_grid", "storable_end", "MAX_SAMPLES"]
 
 #: Most output times one run may store: 50 million (2 GB for five states); beyond it
@@ -72,11 +72,6 @@ class OdeResult(Outcome):
                 "nfev": self.nfev, "nsteps": self.nsteps, "nrejected": self.nrejected}
 
 
-#: The former name (groundres 0.1's top-level ``DenseSolution``, the per-step interpolant of
-#: a run). The integrator now evaluates its continuous extension at ``t_eval`` while it
-#: runs, so the states at any requested times are in an :class:`OdeResult`; the name is
-#: kept so that imports of it keep working.
-DenseSolution = OdeResult
 
 
 def compile_alongside(target: str, py_funcs) -> None:

@@ -44,7 +44,7 @@ def test_least_damping_and_margin_for_hammond1974(capsys, tmp_path):
     assert scale == pytest.approx(0.689776959, abs=1e-9)
     margin = d["stability_margin"]
     assert margin["damping_ratio"] == pytest.approx(0.0177308, abs=1e-7)
-    assert margin["speed_rad_s"] == pytest.approx(26.379, abs=1e-3)
+    assert margin["rad_s"] == pytest.approx(26.379, abs=1e-3)
     assert margin["mode"] == "regressive lag"
     for factor, unstable in ((0.999, True), (1.001, False)):
         c = ",".join([repr(lag * factor)] * 4)

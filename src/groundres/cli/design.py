@@ -34,7 +34,7 @@ from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..linear.design import PARTS
 from ._model import add_model_options, model_from_args
-from ._output import emit_json
+from ._output import emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run"]
@@ -142,7 +142,7 @@ def run(args) -> int:
         emit_json(out)
     else:
         _summary(out, speeds, si, lo, hi)
-    return 0
+    return exit_status(result.success, result.message, "design")
 
 
 def _summary(out, speeds, si, lo, hi):

@@ -28,7 +28,7 @@ import time
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ._model import add_model_options, model_from_args
-from ._output import emit_json
+from ._output import emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run"]
@@ -98,7 +98,9 @@ def run(args) -> int:
         emit_json(out)
     else:
         _summary(out, units)
-    return 3 if res.orbits and not res.converged else 0
+    failed = bool(res.orbits) and not res.converged
+    return exit_status(not failed, "; ".join(res.messages) or "a shooting did not converge",
+                       "orbit")
 
 
 def _fmt(value, spec):

@@ -38,7 +38,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ._model import int_option, parse_float
-from ._output import check_out_path, emit_json
+from ._output import check_out_path, emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run"]
@@ -183,7 +183,7 @@ def run(args) -> int:
         emit_json(_json(result, model, units))
     else:
         _summary(result, model, units)
-    return 0 if result.success else 3
+    return exit_status(result.success, result.message, "reliability")
 
 
 def _json(result, model, units) -> dict:

@@ -43,7 +43,7 @@ from ..io.units import Units, model_summary
 from ..model.units import rpm_to_rad_s
 from ..validation import check_real, check_speeds
 from ._model import add_model_options, model_from_args, parse_float
-from ._output import check_plot_path, emit_json, save_figure
+from ._output import check_plot_path, emit_json, exit_status, save_figure
 
 __all__ = ["register", "run", "read_profile"]
 
@@ -95,18 +95,23 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
+#: the largest --profile read (a row of a profile is ~20 bytes: a million rows)
+_PROFILE_BYTES = 16 * 2 ** 20
+
+
 def read_profile(path: str, dimensional: bool):
     """``(times, speeds)`` from a two-column CSV (rpm -> rad/s when ``dimensional``)."""
     from ..model.units import rpm_to_rad_s
 
+    from ..io.files import read_regular_file
+
+    data = read_regular_file(path, what="speed profile", max_bytes=_PROFILE_BYTES)
     try:
-        with open(path, encoding="utf-8") as fh:
-            lines = [(n, ln.strip()) for n, ln in enumerate(fh, 1)
-                     if ln.strip() and not ln.startswith("#")]
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise ModelError(f"--profile {path!r}: not a text file (CSV is UTF-8)") from None
-    except OSError as exc:
-        raise ModelError(f"--profile: cannot read {path!r}: {exc.strerror}") from None
+    lines = [(n, ln.strip()) for n, ln in enumerate(text.splitlines(), 1)
+             if ln.strip() and not ln.startswith("#")]
     unit = ("time_s", "rpm") if dimensional else ("tau", "omega")
     form = ",".join(unit)
     rows, numbers = [], []
@@ -239,7 +244,7 @@ def run(args) -> int:
         emit_json(out)
     else:
         _print(out, units)
-    return 0 if res.success else 3
+    return exit_status(res.success, f"{res.status.code}: {res.message}", "spinup")
 
 
 def _per_time(units: Units, rate):
@@ -328,7 +333,8 @@ def _study(args, model, units, ramp, rtol) -> int:
         emit_json(out)
     else:
         _print_study(out, si)
-    return 0 if ok else 3
+    return exit_status(ok, "a run of the study did not succeed (its status and message are "
+                           "in the output)", "spinup")
 
 
 def _print_study(out, si):

@@ -18,6 +18,7 @@ with the data (NaN, gaps, clipping, ...).
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
 from dataclasses import dataclass, field, replace
@@ -122,14 +123,32 @@ class Record:
                                        if k not in drop})
 
 
+#: the largest record read (a 60 s record of 20 channels at 10 kHz is ~200 MB of CSV)
+MAX_RECORD_BYTES = 512 * 2 ** 20
+
+
 def _check_path(path) -> str:
+    import stat
+
+    from ..io.files import kind_of
+
     path = str(path)
     if not path.lower().endswith(RECORD_SUFFIXES):
         raise ModelError(f"{path}: a record must be a .csv or .nc file")
-    if os.path.isdir(path):
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise ModelError(f"{path}: record file not found") from None
+    except OSError as exc:
+        raise ModelError(f"{path}: cannot read the record: {exc.strerror}") from None
+    if stat.S_ISDIR(info.st_mode):
         raise ModelError(f"{path}: is a folder, not a record file")
-    if not os.path.exists(path):
-        raise ModelError(f"{path}: record file not found")
+    if not stat.S_ISREG(info.st_mode):
+        raise ModelError(f"{path}: is {kind_of(info.st_mode)}, not a record file (only "
+                         f"regular files are read)")
+    if info.st_size > MAX_RECORD_BYTES:
+        raise ModelError(f"{path}: the record is {info.st_size} bytes, more than the "
+                         f"{MAX_RECORD_BYTES} read")
     return path
 
 
@@ -144,13 +163,14 @@ def read_record(path) -> Record:
 
 def _read_csv(path: str) -> Record:
     meta, lines = {}, []
+    from ..io.files import read_regular_file
+
+    data = read_regular_file(path, what="record file", max_bytes=MAX_RECORD_BYTES)
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(enumerate(csv.reader(fh), start=1))
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise ModelError(f"{path}: not a text (UTF-8) CSV file") from None
-    except OSError as exc:
-        raise ModelError(f"{path}: cannot read: {exc.strerror}") from None
+    rows = list(enumerate(csv.reader(io.StringIO(text, newline="")), start=1))
     header = None
     for number, row in rows:
         if not row or not "".join(row).strip():

@@ -59,3 +59,45 @@ def test_readme_docs_command_is_the_one_ci_runs():
     readme = (ROOT / "README.md").read_text()
     command = re.search(r"python -m sphinx [^\n`]*", ci).group(0).strip()
     assert command in readme
+
+
+def _toml_blocks(name: str) -> list[str]:
+    return re.findall(r"```toml\n(.*?)```", (ROOT / "docs" / name).read_text(), re.S)
+
+
+def test_the_model_files_of_the_user_guide_load(tmp_path):
+    """Oracle: the reader. docs/index.md's dimensional file loads as written; so do its
+    roll and pitch tables, its modal fuselage (replacing the fuselage keys, as the text
+    says), an ``[[element]]`` table as the text writes it, and its ``[uncertainty]`` and
+    ``[report]`` tables appended."""
+    from groundres.io.reader import load_model
+    from groundres.report.options import read_report_options
+    from groundres.studies.uncertainty import read_uncertainty
+
+    full, roll, modal, uncertainty, report = _toml_blocks("index.md")
+    fuselage = ("fuselage_mass_kg", "gear_stiffness_N_per_m", "gear_damping_N_s_per_m",
+                "hydraulic_coefficient_N_s2_per_m2")
+    without = "\n".join(ln for ln in full.splitlines() if not ln.startswith(fuselage))
+    head, speeds = without.split("[speeds]")
+    element = ('[[element]]\nat = "lag"\nlaw = {law = "relief_valve", c1 = 4000.0, '
+               'v_relief = 0.05, c2 = 400.0}\n')
+    before, after = full.split("[speeds]")
+    files = {"full": full,
+             "roll": before + roll + "\n[speeds]" + after,
+             "modal": head + modal + "\n[speeds]" + speeds,
+             "element": full + "\n" + element,
+             "tables": full + "\n" + uncertainty + "\n" + report}
+    for key, text in files.items():
+        path = tmp_path / f"{key}.toml"
+        path.write_text(text)
+        g = load_model(path)
+        assert g.name == "my-helicopter", key
+    g = load_model(tmp_path / "modal.toml")
+    assert g.fuselage.names == ("mode1",) or len(g.fuselage.names) == 1
+    assert g.elements == ()                   # an absent key is an absent element
+    assert [n for n in load_model(tmp_path / "roll.toml").fuselage.names] == ["x", "roll",
+                                                                              "pitch"]
+    assert len(load_model(tmp_path / "element.toml").elements) == 2
+    path = tmp_path / "tables.toml"
+    assert len(read_uncertainty(path, load_model(path)).parameters) >= 2
+    assert set(read_report_options(path, load_model(path))) == {"spinup", "reliability"}

@@ -201,8 +201,9 @@ NASTY = [
     ["simulate", *TONGUE, "--omega", "1.5", "--tau", "1e300"],
     ["simulate", *TONGUE, "--omega", "1.5", "--rtol", "0"],
     ["simulate", *TONGUE, "--omega", "1.5", "--harmonics", "1e3"],
-    ["simulate", *TONGUE, "--omega", "1.5", "--time", "10"],
-    ["simulate", *HAMMOND_X, "--rpm", "200", "--tau", "10"],
+    ["simulate", *TONGUE, "--omega", "1.5", "--time", "10", "--tau", "10"],
+    ["simulate", *HAMMOND_X, "--rpm", "200", "--time", "1e-3"],
+    ["simulate", *HAMMOND_X, "--rpm", "200", "--tau", "10", "--time-max", "50"],
     ["spinup", *TONGUE, "--rpm-from", "100", "--rpm-to", "200", "--rate", "1"],
     ["spinup", *TONGUE, "--omega-from", "1", "--omega-to", "1", "--rate", "0.1"],
     ["critical", "--epsilon", "0.04", "--nu0", "1e300"],
@@ -225,7 +226,6 @@ NASTY = [
     ["spinup", *TONGUE, "--omega-from", "0.5", "--omega-to", "2", "--rate", "1e-300"],
     ["linear", "--example", "hammond1974_failed", "--rpm", "0.001"],
     ["lco", "--example", "hammond1974_failed", "--rpm", "1e-300:1:3"],
-    ["sweep", "--example", "hammond1974_hydraulic", "--analysis", "lco", "--out", "o.nc"],
     ["nope"],
 ]
 

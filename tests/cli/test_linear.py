@@ -37,8 +37,8 @@ def test_console_script_prints_one_json_object():
     ref = unstable_bands(MODEL, 0.2, 6.0)
     assert len(data["unstable_bands"]) == len(ref) == 1
     assert np.allclose(data["unstable_bands"][0], ref[0].as_list(), rtol=0, atol=1e-12)
-    assert data["route"] == "multiblade"
-    assert len(data["eigen"]["omega"]) == 200 and len(data["growth_rate"]) == 200
+    assert data["method"] == "multiblade"
+    assert len(data["eigen"]["speeds"]) == 200 and len(data["growth_rate"]) == 200
 
 
 def test_single_speed(capsys):
@@ -51,13 +51,13 @@ def test_single_speed(capsys):
 def test_dissimilar_and_two_bladed_use_floquet(capsys):
     data = _json(capsys, ARGS + ["--omega", "0.5:3:30", "--blade-damping", "0,0.04,0.04,0.04",
                                  "--json"])
-    assert data["route"] == "floquet"
+    assert data["method"] == "floquet"
     model = MODEL.with_(blade_damping=(0.0, 0.04, 0.04, 0.04))
     ref = unstable_bands(model, 0.5, 3.0, method="floquet", n_grid=30)
     assert np.allclose(np.array(data["unstable_bands"]),
                        np.array([b.as_list() for b in ref]), atol=1e-12)
     data = _json(capsys, ARGS + ["--omega", "0.5:3:20", "--n-blades", "2", "--json"])
-    assert data["route"] == "floquet" and data["model"]["n_blades"] == 2
+    assert data["method"] == "floquet" and data["model"]["n_blades"] == 2
 
 
 def test_example_with_helicopter_reports_rpm(capsys):
@@ -87,16 +87,16 @@ def test_human_summary_and_plot(capsys, tmp_path):
     (["--epsilon", "1.5"], "epsilon must be in (0, 1), got 1.5"),
     (["--nb", "-0.1"], "nb must be in [0, inf), got -0.1"),
     (["--n0", "-1"], "n0 must be in [0, inf), got -1"),
-    (["--n-blades", "1"], "n_blades must be an integer >= 2, got 1"),
+    (["--n-blades", "1"], "--n-blades must be an integer in [2, 100], got 1"),
     (["--epsilon", "nan"], "epsilon must be a finite number"),
     (["--omega", "6:0.2"], "omega range must have lo < hi"),
     (["--omega", "2:2"], "omega range must have lo < hi"),
     (["--omega", "abc"], "omega must be a real number"),
     (["--omega", "-1"], "omega must be in (0, inf)"),
     (["--omega", "1:2:x"], "omega count must be an integer"),
-    (["--blade-damping", "0.1,abc,0.1,0.1"], "blade_damping[1] must be a real number"),
+    (["--blade-damping", "0.1,abc,0.1,0.1"], "--blade-damping[2] must be a real number"),
     (["--blade-damping", "0.1,0.1,0.1", "--n-blades", "4"], "one entry per blade"),
-    (["--blade-damping", "0.1,-0.2,0.1,0.1"], "blade_damping[1] must be in [0, inf)"),
+    (["--blade-damping", "0.1,-0.2,0.1,0.1"], "blade_damping of blade 2 must be in [0, inf)"),
     (["--n-blades", "2", "--epsilon", "0.6"], "epsilon must be in (0, 0.5) for a two-bladed"),
     (["--plot", "/nonexistent/dir/x.png"], "--plot folder must exist"),
     (["--bogus"], "unrecognized arguments"),
@@ -179,7 +179,7 @@ def test_critical_branch_and_shapes_of_hammond1974(capsys):
     e = d["eigen"]
     ground = example("hammond1974")
     branch, modes = e["critical_branch"], e["modes"]
-    for k, w in enumerate(d["speeds"]):
+    for k, w in enumerate(d["speeds_rad_s"]):
         s = np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(w)))
         assert e["critical_real"][k] == pytest.approx(s.real.max(), abs=1e-10)
         assert modes[branch[k]] == e["critical_mode"][k]

@@ -56,7 +56,7 @@ def test_model_file_gives_the_same_answer_as_the_example(capsys):
     """--model FILE.toml and --example NAME name the same helicopter (shipped file)."""
     import json
 
-    from groundres.io import shipped_model_path
+    from groundres.io.reader import shipped_model_path
 
     path = str(shipped_model_path("hammond1974_x"))
     results = []
@@ -108,7 +108,7 @@ def test_every_option_has_help_naming_its_default():
 
 
 def test_example_help_lists_every_shipped_example(capsys):
-    from groundres.model.examples import EXAMPLES
+    from groundres.io.reader import EXAMPLES
 
     for command in ("linear", "sweep"):
         with pytest.raises(SystemExit):

@@ -49,7 +49,17 @@ def hammond():
 
 @pytest.fixture(scope="module")
 def hammond_orbits(hammond):
-    return periodic_orbits(hammond, W260)
+    """Shot from the equivalent-linearisation cycle (the default seeds are harmonic
+    balance's, the model's own method: tests/nonlinear/test_harmonic.py)."""
+    return periodic_orbits(hammond, W260, cycles=limit_cycles(hammond, W260, method="el"))
+
+
+def test_the_default_seeds_are_the_harmonic_balance_cycles(hammond, hammond_orbits):
+    (orbit,) = periodic_orbits(hammond, W260).orbits
+    assert orbit.seed.method == "hb" and orbit.success and orbit.iterations <= 3
+    (ref,) = hammond_orbits.orbits
+    assert orbit.amplitudes["y"] == pytest.approx(ref.amplitudes["y"], rel=1e-8)
+    assert abs(orbit.approximation_error) < 1e-3
 
 
 @pytest.fixture(scope="module")
@@ -168,14 +178,14 @@ def _cli(capsys, *argv):
     return status, (json.loads(out) if "--json" in argv and status in (0, 3) else out), err
 
 
-def test_cli_reports_the_library_orbit(capsys, hammond_orbits):
+def test_cli_reports_the_library_orbit(capsys, hammond):
     status, out, _ = _cli(capsys, "--example", "hammond1974_hydraulic", "--rpm", "260",
                           "--json")
     assert status == 0 and out["model"]["name"] == "hammond1974_hydraulic"
     assert list(out)[:4] == ["command", "model", "method", "units"]
     assert out["speeds_rpm"] == [pytest.approx(260.0)] and out["counts"] == [1]
     (row,) = out["solutions"]
-    orbit = hammond_orbits[0]
+    orbit = periodic_orbits(hammond, W260)[0]
     assert row["success"] and row["stable"] and row["max_multiplier"] < 1
     assert row["amplitude_x_m"] == pytest.approx(orbit.amplitudes["x"], rel=1e-9)
     assert row["hub_amplitude_y_m"] == pytest.approx(orbit.hub_amplitudes[1], rel=1e-9)
@@ -184,7 +194,7 @@ def test_cli_reports_the_library_orbit(capsys, hammond_orbits):
     assert row["lag_amplitude_deg"] == pytest.approx(math.degrees(orbit.lag_amplitude),
                                                      rel=1e-9)
     seed = row["seed"]
-    assert seed["stable"] and seed["method"] == "el"
+    assert seed["stable"] and seed["method"] == "hb"
     assert seed["amplitude_y_m"] == pytest.approx(orbit.seed.amplitudes["y"], rel=1e-6)
     assert row["approximation_error"] == pytest.approx(
         (seed["amplitude_y_m"] - row["amplitude_y_m"]) / row["amplitude_y_m"], rel=1e-6)
@@ -192,12 +202,32 @@ def test_cli_reports_the_library_orbit(capsys, hammond_orbits):
     assert status == 0 and "stable" in text and "%" in text
 
 
-@pytest.mark.parametrize("name, match", [("hammond1974_failed", "dissimilar"),
-                                         ("hammond1974_lagdampers", "acts on a blade")])
-def test_cli_models_without_periodic_orbits_exit_2(capsys, name, match):
-    status, out, err = _cli(capsys, "--example", name, "--rpm", "260", "--json")
+def test_cli_answers_a_torus_model_by_harmonic_balance(capsys):
+    """Nonlinear lag dampers: no periodic orbit, the steady state is a torus. Oracle: a
+    simulation of the individual-blade equations (another method: no truncation) settles
+    on it, amplitudes to 0.5 %."""
+    status, out, err = _cli(capsys, "--example", "hammond1974_lagdampers", "--rpm", "260",
+                            "--json")
+    assert status == 0 and out["method"] == "hb" and out["counts"] == [1], err
+    (row,) = out["solutions"]
+    assert row["quasi_periodic"] and row["stable"] and row["period"] is None
+    sim = simulate(example("hammond1974_lagdampers"), W260, method="blades")
+    assert sim.status in (Status.PERIODIC, Status.QUASI_PERIODIC)
+    for name in ("x", "y"):
+        assert sim.amplitudes[name] == pytest.approx(row[f"amplitude_{name}_m"], rel=5e-3)
+    assert math.degrees(sim.lag_amplitude) == pytest.approx(row["lag_amplitude_deg"],
+                                                            rel=5e-3)
+
+
+def test_cli_refuses_a_model_without_a_nonlinear_element(capsys, tmp_path):
+    from groundres.io.reader import shipped_model_path
+
+    text = open(shipped_model_path("hammond1974_x")).read()
+    path = tmp_path / "linear.toml"
+    path.write_text(text.replace("hydraulic_coefficient_N_s2_per_m2 = 1.0e5", ""))
+    status, out, err = _cli(capsys, "--model", str(path), "--rpm", "260", "--json")
     assert status == 2 and out == "" and err.count("\n") == 1
-    assert match in err and "simulate" in err
+    assert "nonlinear element" in err, err
 
 
 def test_cli_exits_3_when_no_predicted_orbit_converges(capsys, monkeypatch):
@@ -205,8 +235,8 @@ def test_cli_exits_3_when_no_predicted_orbit_converges(capsys, monkeypatch):
 
     real = orbits.solve_orbit
 
-    def one_iteration(*args, **kwargs):          # Newton stopped early: a failed shooting
-        res = real(*args, **(kwargs | {"max_iter": 1}))
+    def one_iteration(flow, y0, *args, **kwargs):   # Newton stopped early, far away
+        res = real(flow, 1.3 * y0, *args, **(kwargs | {"max_iter": 1}))
         assert not res.success
         return res
 

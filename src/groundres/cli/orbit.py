@@ -4,8 +4,11 @@ At each speed every limit cycle of the model (``groundres lco``'s, any method) s
 shooting solve of the exact multiblade equations
 (:func:`groundres.timedomain.orbits.periodic_orbits`: the paper's Eqs. 21-23 for a model of
 its form); the orbit's Floquet multipliers give its true stability. Models whose steady
-state is a torus (dissimilar blades, nonlinear lag dampers) have no periodic orbit: exit 2,
-pointing to ``simulate``.
+state is a torus (dissimilar or failed blades, nonlinear lag dampers) have no periodic
+orbit: their exact steady states are harmonic balance's tori of the individual-blade
+equations (:func:`groundres.nonlinear.harmonic.harmonic_cycles`, the harmonic count raised
+until the amplitudes change by less than 1e-3; stability from the torus's multipliers),
+``method`` ``"hb"`` and each row ``quasi_periodic``.
 
 With ``--json`` one object: ``command``, ``model``, ``method``, ``units``, ``speeds`` (the
 unit typed; ``speeds_omega``, ``speeds_rpm``, ``speeds_rad_s``), ``counts`` (converged
@@ -36,7 +39,7 @@ __all__ = ["register", "run"]
 _MAX_SPEEDS = 50
 #: speeds of the model's range by default: the paper's polynomial seeds cost nothing,
 #: equivalent linearisation seconds a speed
-_DEFAULT_SPEEDS = {"paper": 12, "multiblade": 8}
+_DEFAULT_SPEEDS = {"paper": 12, "multiblade": 8, "hb": 8}
 _MEASURED = ("frequency", "period", "amplitude", "hub_amplitude", "lag_amplitude", "harmonics",
              "stable", "max_multiplier", "multipliers_abs")
 
@@ -62,7 +65,8 @@ def _row(units: Units, orbit) -> dict:
     row |= {"harmonics": d["harmonics"], "stable": orbit.stable,
             "max_multiplier": d["max_multiplier"], "multipliers_abs": d["multipliers_abs"],
             "status": orbit.status.code, "success": orbit.success, "message": orbit.message,
-            "residual_norm": orbit.residual_norm, "iterations": orbit.iterations}
+            "residual_norm": orbit.residual_norm, "iterations": orbit.iterations,
+            "quasi_periodic": False}
     if not orbit.success:                     # the last Newton iterate is not an orbit
         row = {k: (None if k.startswith(_MEASURED) else v) for k, v in row.items()}
     seed = orbit.seed
@@ -79,14 +83,21 @@ def run(args) -> int:
     from ..timedomain.orbits import choose_method, periodic_orbits
 
     model = model_from_args(args)
-    check_form(model)
-    method = choose_method(model, "auto")
+    try:
+        check_form(model)
+        method = choose_method(model, "auto")
+    except ModelError:
+        if not model.elements:
+            raise
+        method = "hb"                    # no periodic orbit: the torus
     units = Units(model, typed_unit(args, model))
     speeds = speeds_from_args(args, model, default_count=_DEFAULT_SPEEDS[method])
     if speeds.size > _MAX_SPEEDS:
         raise ModelError(f"--{units.typed.replace('_', '-')} must give 1 to {_MAX_SPEEDS} "
                          f"speeds for orbit (shooting is per cycle), got {speeds.size} speeds")
     start = time.perf_counter()
+    if method == "hb":
+        return _tori(args, model, units, speeds, start)
     res = periodic_orbits(model, speeds, method=method)
     out = {"command": "orbit", "model": model_summary(model), "method": res.method,
            "units": units.block()}
@@ -101,6 +112,42 @@ def run(args) -> int:
     failed = bool(res.orbits) and not res.converged
     return exit_status(not failed, "; ".join(res.messages) or "a shooting did not converge",
                        "orbit")
+
+
+def _torus_row(units: Units, c) -> dict:
+    row = units.speed_keys(c.speed) | units.frequency_keys(c.frequency)
+    row["period"] = None
+    if units.si:
+        row["period_s"] = None
+    row |= units.amplitude_keys(c.amplitudes, c.hub_amplitudes)
+    row |= units.lag_keys(c.lag_amplitudes)
+    d = c.details
+    row |= {"harmonics": None, "stable": c.stable, "max_multiplier": d["max_multiplier"],
+            "multipliers_abs": None, "status": d["status"], "success": True,
+            "message": "converged", "residual_norm": d["residual"], "iterations": None,
+            "quasi_periodic": c.quasi_periodic, "harmonic_count": d["harmonics"],
+            "harmonics_converged": d["harmonics_converged"], "seed": None,
+            "approximation_error": None}
+    return row
+
+
+def _tori(args, model, units: Units, speeds, start) -> int:
+    """The steady states of a model without periodic orbits: harmonic balance's tori."""
+    from ..nonlinear.limit_cycles import limit_cycles
+
+    res = limit_cycles(model, speeds, method="hb")
+    counts = [sum(1 for c in res.cycles if c.speed == float(w)) for w in res.speeds]
+    out = {"command": "orbit", "model": model_summary(model), "method": "hb",
+           "units": units.block()}
+    out |= units.speed_keys(speeds, key="speeds")
+    out |= {"counts": counts, "solutions": [_torus_row(units, c) for c in res.cycles],
+            "messages": list(res.messages), "status": res.status.code,
+            "success": res.success, "elapsed_s": time.perf_counter() - start}
+    if args.json:
+        emit_json(out)
+    else:
+        _summary(out, units)
+    return exit_status(res.success, "; ".join(res.messages) or res.message, "orbit")
 
 
 def _fmt(value, spec):

@@ -30,6 +30,7 @@ Examples::
 
 from __future__ import annotations
 
+import math
 import time
 
 from ..errors import ModelError
@@ -85,8 +86,12 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def _times(args, model):
-    """``(t_end, t_max)`` in the model's time unit from --time/--time-max or --tau/--tau-max."""
+def _times(args, model, speed):
+    """``(t_end, t_max)`` in the model's time unit from --time/--time-max or --tau/--tau-max
+    (the least run: :func:`~groundres.timedomain.simulate.shortest_time`, in the option's
+    unit)."""
+    from ..timedomain.simulate import shortest_time
+
     tau = args.tau is not None or args.tau_max is not None
     if tau and (args.time is not None or args.time_max is not None):
         raise ModelError("give --time/--time-max (model units) or --tau/--tau-max (p0 t), "
@@ -94,11 +99,18 @@ def _times(args, model):
     names = ("--tau", "--tau-max") if tau else ("--time", "--time-max")
     values = (args.tau, args.tau_max) if tau else (args.time, args.time_max)
     scale = model.reference_frequency if tau else 1.0
+    least = _round_up(shortest_time(model, speed) * scale)
     t_end = None if values[0] is None else check_real(
-        names[0], parse_float(names[0], values[0]), 0.0, 1e7, low_open=True)
+        names[0], parse_float(names[0], values[0]), least, 1e7 * scale)
     t_max = None if values[1] is None else check_real(
-        names[1], parse_float(names[1], values[1]), t_end or 0.0, 1e8, low_open=True)
+        names[1], parse_float(names[1], values[1]), t_end or least, 1e8 * scale)
     return tuple(None if v is None else v / scale for v in (t_end, t_max))
+
+
+def _round_up(x: float) -> float:
+    """``x`` rounded up to 3 significant digits (a bound the message can state exactly)."""
+    step = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return math.ceil(x / step * (1 - 1e-12)) * step
 
 
 def simulation_json(res, units: Units) -> dict:
@@ -133,7 +145,7 @@ def run(args) -> int:
     model = model_from_args(args)
     units = Units(model, typed_unit(args, model))
     (speed,) = speeds_from_args(args, model, single=True)
-    t_end, t_max = _times(args, model)
+    t_end, t_max = _times(args, model, float(speed))
     rtol = check_real("--rtol", parse_float("--rtol", args.rtol), 1e-14, 1e-3)
     harmonics = int_option("harmonics", args.harmonics, 1, 100)
     check_plot_path(args.plot)

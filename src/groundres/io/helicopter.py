@@ -146,7 +146,7 @@ class Helicopter:
                 raise ModelError(f"lag_dampers_quadratic must have {self.n_blades} entries "
                                  f"(one per blade), got {len(values)}")
             set_(self, "lag_dampers_quadratic", tuple(
-                check_real(f"lag_dampers_quadratic[{k}]", v, 0.0) for k, v in enumerate(values)))
+                check_real(f"lag_dampers_quadratic of blade {k + 1}", v, 0.0) for k, v in enumerate(values)))
         set_(self, "elements", tuple(self.elements))
         set_(self, "n_blades", check_blades("n_blades", self.n_blades))
         for name in ("fuselage_mass_y", "gear_stiffness_y"):
@@ -179,13 +179,13 @@ class Helicopter:
             for j, mode in enumerate(self.modes):
                 vals = tuple(mode)
                 if len(vals) != 5:
-                    raise ModelError(f"modes[{j}] must be (mass, stiffness, damping, hub_x, "
+                    raise ModelError(f"mode {j + 1} must be (mass, stiffness, damping, hub_x, "
                                      f"hub_y), got {mode!r}")
-                rows.append((check_real(f"modes[{j}] mass", vals[0], 0.0, low_open=True),
-                             check_real(f"modes[{j}] stiffness", vals[1], 0.0),
-                             check_real(f"modes[{j}] damping", vals[2], 0.0),
-                             check_real(f"modes[{j}] hub_x", vals[3]),
-                             check_real(f"modes[{j}] hub_y", vals[4])))
+                rows.append((check_real(f"mode {j + 1} mass", vals[0], 0.0, low_open=True),
+                             check_real(f"mode {j + 1} stiffness", vals[1], 0.0),
+                             check_real(f"mode {j + 1} damping", vals[2], 0.0),
+                             check_real(f"mode {j + 1} hub_x", vals[3]),
+                             check_real(f"mode {j + 1} hub_y", vals[4])))
             if not rows:
                 raise ModelError("modes must list at least one fuselage mode")
             set_(self, "modes", tuple(rows))
@@ -202,7 +202,7 @@ class Helicopter:
                 raise ModelError(f"lag_dampers must have {self.n_blades} entries (one per "
                                  f"blade), got {len(values)}")
             set_(self, "lag_dampers", tuple(
-                check_real(f"lag_dampers[{k}]", v, 0.0) for k, v in enumerate(values)))
+                check_real(f"lag_dampers of blade {k + 1}", v, 0.0) for k, v in enumerate(values)))
         eps = self.epsilon
         if not eps < 1.0:
             raise ModelError(

@@ -94,7 +94,7 @@ class PaperForm:
                     f"blade_damping must have one entry per blade (n_blades = "
                     f"{self.n_blades}), got {len(values)} entries")
             set_(self, "blade_damping", tuple(
-                check_real(f"blade_damping[{k}]", v, 0.0) for k, v in enumerate(values)))
+                check_real(f"blade_damping of blade {k + 1}", v, 0.0) for k, v in enumerate(values)))
         if self.kappa is not None:
             set_(self, "kappa", check_real("kappa", self.kappa, 0.0, low_open=True))
         if not isinstance(self.damper, DamperLaw):

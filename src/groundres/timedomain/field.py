@@ -27,7 +27,7 @@ from ..model.elements import targets
 from ..model.ground import GroundModel, as_model
 from ..model.multiblade import speed_matrices
 from ..numerics.shooting import variational_flow
-from .forms import paper_coordinates
+from .forms import Form, paper_coordinates
 
 __all__ = ["OrbitField", "check_form"]
 
@@ -155,9 +155,17 @@ class OrbitField:
                                self.clock * (u[..., k:] @ self.basis.T)], axis=-1)
 
     def seed(self, cycle):
-        """Field state and period of a limit cycle's mode at t = 0, and the phase index."""
-        mode = np.linalg.pinv(self.basis) @ np.asarray(cycle.mode, dtype=complex)
+        """Field state and period of a limit cycle at t = 0, and the phase index: its own
+        state where it has one (harmonic balance), else its mode."""
         a = cycle.frequency / self.clock
+        state = getattr(cycle, "state", None)
+        if state is not None:
+            form = Form("multiblade", self.model, np.zeros(0), clock=self.clock,
+                        basis=self.basis)
+            y0 = form.start(np.asarray(state, dtype=float), cycle.speed)
+            if y0 is not None:
+                return y0, 2.0 * math.pi / a, self.phase_index(y0, cycle.speed / self.clock)
+        mode = np.linalg.pinv(self.basis) @ np.asarray(cycle.mode, dtype=complex)
         m = self.model.n_body if self.method != "paper" else 1
         j = int(np.argmax(np.abs(mode[:m])))
         mode = mode * np.exp(-1j * np.angle(mode[j]))

@@ -354,7 +354,8 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
             from ..nonlinear.limit_cycles import limit_cycles
 
             cycles = limit_cycles(g, speeds)
-        seeds, messages = [c for c in cycles.cycles if c.mode is not None], cycles.messages
+        seeds = [c for c in cycles.cycles if c.mode is not None or c.state is not None]
+        messages = cycles.messages
         pairs = [(c.speed, c) for c in seeds]
     elif speeds.size != 1:
         raise ModelError("seeds are for one speed; give one speed with them")

@@ -38,11 +38,13 @@ from .starts import default_init, initial_state
 from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
                      verdict)
 
-__all__ = ["Simulation", "simulate", "OUTCOMES"]
+__all__ = ["shortest_time", "Simulation", "simulate", "OUTCOMES"]
 
 #: the steady-state classes of a simulation (its ``status``)
 OUTCOMES = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DECAYED, Status.DIVERGED,
             Status.NOT_SETTLED, Status.FAILED)
+#: the shortest run: this many output samples (half a period of the fastest motion)
+_MIN_SAMPLES = 16
 _PROBE = 10          # periods of the slowest fuselage mode between runaway checks
 
 
@@ -256,6 +258,15 @@ def _final_window(run: _Run, m: int, o: dict):
     return (start, start + 1 + tt.size), periods
 
 
+def shortest_time(model, speed: float, samples_per_period: int = 32) -> float:
+    """The least ``t_end`` :func:`simulate` takes at ``speed`` (model time): 16 output
+    samples, half a period of the fastest motion (the fastest fuselage mode plus the
+    rotor speed)."""
+    g = as_model(model)
+    high = float(np.max(_fuselage_frequencies(g)))
+    return _MIN_SAMPLES * 2.0 * math.pi / (samples_per_period * (high + float(speed)))
+
+
 def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = None,
              t_max: float | None = None, kinematics: str = "linear", method: str = "auto",
              rtol: float = 1e-9, atol: float = 1e-12, settle_tol: float = 1e-4,
@@ -305,11 +316,11 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
         raise ModelError("the fuselage needs a stiffness in every coordinate to simulate "
                          "(a zero-frequency mode cannot settle)")
     period = 2.0 * math.pi / low
-    t_end = 300.0 * period if t_end is None else check_real("t_end", t_end, 0.0, 1e7,
-                                                            low_open=True)
-    t_max = 4.0 * t_end if t_max is None else check_real("t_max", t_max, t_end, 1e8)
     spp = check_int("samples_per_period", samples_per_period, 8, 4096)
     dt = 2.0 * math.pi / (spp * (high + w))
+    t_end = 300.0 * period if t_end is None else check_real(
+        "t_end", t_end, _MIN_SAMPLES * dt, 1e7)
+    t_max = 4.0 * t_end if t_max is None else check_real("t_max", t_max, t_end, 1e8)
     output_grid(0.0, t_end, dt, what=f"t_end = {t_end:g} at speed {w:g}",
                 hint="shorten t_end, or lower the speed")
     o = {"t_end": t_end, "t_max": max(storable_end(t_max, dt), t_end), "dt": dt,

@@ -105,7 +105,10 @@ def read_profile(path: str, dimensional: bool):
 
     from ..io.files import read_regular_file
 
-    data = read_regular_file(path, what="speed profile", max_bytes=_PROFILE_BYTES)
+    try:
+        data = read_regular_file(path, what="speed profile", max_bytes=_PROFILE_BYTES)
+    except ModelError as exc:
+        raise ModelError(f"--profile {exc}") from None
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:

@@ -22,10 +22,11 @@ import xarray as xr
 
 from groundres.cli import main
 
-#: ~4 s of work on one core, 480 chunks of one point each (measured: ~8 ms a chunk)
+#: ~4 s of work on one core, 1920 chunks of one point each (measured: ~2 ms a chunk; at
+#: 480 chunks the run could end before its third interrupt)
 ARGS = ["sweep", "--example", "tongue1984", "--analysis", "lco", "--grid", "nb=0.02:0.2:12",
-        "--omega", "0.5:4:40", "--chunk-size", "1", "--quiet"]
-N_CHUNKS = 480
+        "--omega", "0.5:4:160", "--chunk-size", "1", "--quiet"]
+N_CHUNKS = 1920
 
 
 def _command(out, *extra):

@@ -15,30 +15,12 @@ __all__ = [
     "exit_status",
     "Progress",
     "check_plot_path",
-    "check_out_path",
+    "check_store_path",
     "check_out_folder",
     "save_figure",
     "jsonable",
     "emit_json",
 ]
-
-
-def check_out_path(option: str, path, suffixes: tuple) -> None:
-    """ModelError unless ``path`` is None or a new or plain file ending in one of
-    ``suffixes``, in a folder that exists: checked before any computing."""
-    if path is None:
-        return
-    kinds = ("an " if suffixes[0][1:2] in "aeiouh" else "a ") + suffixes[0]
-    if not str(path).strip() or not str(path).lower().endswith(suffixes):
-        raise ModelError(f"{option} must name {kinds} file, got {path!r}")
-    if os.path.isdir(path):
-        raise ModelError(f"{option} must name {kinds} file, got the folder {path!r}")
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"
-        raise ModelError(f"{option} folder must exist, got {folder!r} (it {what})")
-    if not os.access(folder, os.W_OK):
-        raise ModelError(f"{option} folder must be writable, got {folder!r}")
 
 
 def check_out_folder(option: str, path) -> None:
@@ -55,9 +37,26 @@ def check_out_folder(option: str, path) -> None:
         raise ModelError(f"{option} folder must be writable, got {probe!r}")
 
 
+def _is_png(path) -> bool:
+    with open(path, "rb") as fh:
+        return fh.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
 def check_plot_path(path) -> None:
-    """ModelError unless ``path`` is None or a ``.png`` file in an existing folder."""
-    check_out_path("--plot", path, (".png",))
+    """ModelError unless ``path`` is None or may be written as a ``.png`` figure
+    (:func:`groundres.io.files.check_output`: a PNG is replaced, nothing else is)."""
+    from ..io.files import check_output
+
+    check_output("--plot", path, (".png",), own=_is_png)
+
+
+def check_store_path(path) -> None:
+    """ModelError unless ``path`` is None or may hold a netCDF store: never a device, a FIFO
+    or a folder; an existing regular file is judged by the store itself (resumed when it is
+    this run's, refused otherwise unless ``--overwrite``)."""
+    from ..io.files import check_output
+
+    check_output("--out", path, (".nc",), own=lambda _: True)
 
 
 def save_figure(fig, path: str, dpi: int = 120) -> None:

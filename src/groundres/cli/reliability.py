@@ -38,7 +38,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ._model import int_option, parse_float
-from ._output import check_out_path, emit_json, exit_status
+from ._output import check_store_path, emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run"]
@@ -148,7 +148,7 @@ def run(args) -> int:
     from ..studies.reliability import reliability
     from ..studies.uncertainty import read_uncertainty
 
-    check_out_path("--out", args.out, (".nc",))
+    check_store_path(args.out)
     model = load_model(args.model)
     uncertainty = read_uncertainty(args.model, model)
     limit_cycle = _limit_cycle(args, model)

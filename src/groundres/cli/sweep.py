@@ -33,7 +33,7 @@ from ..io.units import Units, model_summary
 from ..status import Status
 from ..validation import check_int
 from ._model import add_source_options, int_option, parse_float, source_model
-from ._output import check_out_path, emit_json
+from ._output import check_store_path, emit_json
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
 
 __all__ = ["register", "run", "parse_grid", "quiet_on_signals"]
@@ -138,7 +138,7 @@ def run(args) -> int:
     from ..studies.run import run_sweep
     from ..studies.spec import make_spec
 
-    check_out_path("--out", args.out, (".nc",))
+    check_store_path(args.out)
     model = source_model(args)
     analysis = get_analysis(args.analysis)
     units = Units(model, typed_unit(args, model))

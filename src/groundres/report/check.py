@@ -42,6 +42,26 @@ def _speeds(ctx: Context, method: str):
     return np.unique(stable[np.abs(stable[None, :] - targets[:, None]).argmin(axis=1)])
 
 
+def _known_cycles(ctx: Context, speeds):
+    """The limit-cycle section's harmonic-balance branch points at ``speeds`` (branch
+    points themselves, so nothing is solved again), or None."""
+    from ..nonlinear.limit_cycles import LimitCycles, from_harmonic
+
+    diagram = ctx.cache.get("branches")
+    if diagram is None or diagram.method != "hb":
+        return None
+    wanted = set(float(w) for w in speeds)
+    cycles = [from_harmonic(c, float(c.speed)) for hb in diagram.raw for c in hb.cycles
+              if float(c.speed) in wanted]
+    unique = []
+    for c in sorted(cycles, key=lambda c: (c.speed, c.amplitude)):
+        if not any(u.speed == c.speed and abs(u.amplitude - c.amplitude)
+                   <= 1e-6 * max(u.amplitude, 1e-300) for u in unique):
+            unique.append(c)
+    return LimitCycles(model=ctx.model, speeds=np.asarray(sorted(wanted)),
+                       cycles=tuple(unique), method="hb")
+
+
 def check_section(ctx: Context):
     from ..nonlinear.limit_cycles import methods_for
     from ..timedomain.compare import compare
@@ -51,7 +71,8 @@ def check_section(ctx: Context):
         raise NotApplicable("This model has no nonlinear element: there is no approximate "
                             "limit cycle to check (the linear section is exact).")
     method = methods_for(g)[0]          # the method of the limit-cycle section
-    cmp = compare(g, _speeds(ctx, method), method=method)
+    speeds = _speeds(ctx, method)
+    cmp = compare(g, speeds, method=method, cycles=_known_cycles(ctx, speeds))
     names = [c for c in ("x", "y") if c in g.fuselage.names] or list(g.fuselage.names[:1])
     rows = [_row(ctx, r, names) for r in cmp.rows]
     length = ctx.length_label
@@ -109,7 +130,7 @@ def _bistable(diagram, bands, grid) -> list:
     return out
 
 
-def _threshold_part(ctx, method, count: int = 2):
+def _threshold_part(ctx, method, count: int | None = None):
     """The basin threshold at up to ``count`` speeds where rest and a stable cycle coexist
     (found on the limit-cycle section's results, or by ``method`` on a coarse grid when
     that section did not run)."""
@@ -135,6 +156,8 @@ def _threshold_part(ctx, method, count: int = 2):
                               "size separates rest from a cycle: outside the unstable bands "
                               "every motion comes to rest, inside them every motion ends on "
                               "the cycle."), []
+    if count is None:               # a torus's bisection simulates the blades: one speed
+        count = 2 if g.is_autonomous else 1
     pick = [bistable[i] for i in np.unique(np.linspace(0, len(bistable) - 1, count)
                                            .round().astype(int))]
     if g.is_autonomous:

@@ -134,7 +134,7 @@ class Comparison:
 
 
 def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
-            kinematics: str = "linear", **simulate_options) -> Comparison:
+            kinematics: str = "linear", cycles=None, **simulate_options) -> Comparison:
     """The approximation's limit cycles against the exact answers (module docstring).
 
     Parameters
@@ -152,6 +152,9 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
         Start of the simulation where the approximation has no stable cycle.
     kinematics : str
         Blade kinematics of the simulations (no orbits but for ``"linear"``).
+    cycles : LimitCycles, optional
+        The approximation's cycles at these speeds, computed already (``method`` is then
+        theirs).
     **simulate_options
         Passed to :func:`~groundres.timedomain.simulate.simulate` (``t_end``, ``rtol`` ...).
     """
@@ -161,9 +164,12 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
 
     g = as_model(model)
     speeds = model_speeds(g, speed, rpm)
-    if method == "auto":
-        method = next(m for m in methods_for(g) if m != "hb")
-    found = limit_cycles(g, speeds, method=method)
+    if cycles is not None:
+        found = cycles
+    else:
+        if method == "auto":
+            method = next(m for m in methods_for(g) if m != "hb")
+        found = limit_cycles(g, speeds, method=method)
     shoot = kinematics == "linear" and g.is_autonomous
     opts = dict(simulate_options, kinematics=kinematics)
     rows = []

@@ -42,7 +42,7 @@ def test_margin_refined_to_the_true_minimum():
     assert 0 < k < fine.size - 1                   # an interior minimum
     assert m.damping_ratio == pytest.approx(ratios[k], abs=1e-9)
     assert m.speed == pytest.approx(fine[k], abs=1e-4)
-    assert m.mode == "regressive lag" and m.route == "multiblade"
+    assert m.mode == "regressive lag" and m.method == "multiblade"
 
 
 @pytest.mark.parametrize("n_blades, w", [(3, 20.0), (4, 7.0), (4, 30.0)])
@@ -61,7 +61,7 @@ def test_floquet_margin():
     mb = stability_margin(G, grid)
     floq = stability_margin(G.with_rotor(G.rotor.with_blade(0, lag_damper=4067.5 * 0.999999)),
                             grid)
-    assert floq.route == "floquet"
+    assert floq.method == "floquet"
     assert floq.damping_ratio == pytest.approx(mb.damping_ratio, abs=1e-6)
     failed = G.with_rotor(G.rotor.with_blade(0, lag_damper=0.0))
     band = unstable_bands(failed, 20.0, 32.5)

@@ -114,7 +114,7 @@ def _failed(study, speeds):
 
 def _margin(m, speeds):
     return {"damping_ratio": m.damping_ratio, "mode": m.mode, "growth_rate": m.growth_rate,
-            "method": m.route} | speeds("speed", m.speed)
+            "method": m.method} | speeds("speed", m.speed)
 
 
 def run(args) -> int:

@@ -76,5 +76,6 @@ def run(args) -> int:
         if not args.json:
             print(path)
     if args.json:
-        emit_json({"figures": written})
+        emit_json({"command": "figures", "out": args.out, "dpi": dpi, "figures": written,
+                   "status": "success", "success": True})
     return 0

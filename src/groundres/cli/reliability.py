@@ -190,6 +190,7 @@ def _json(result, model, units) -> dict:
     out = {"command": "reliability", "model": model_summary(model), "method": result.method,
            "units": units.block()} | units.speed_keys(result.speeds, key="speeds")
     out |= {k: v for k, v in result.to_dict().items() if k not in ("speeds", "units", "name")}
+    out["elapsed_s"] = result.elapsed
     lc = out["limit_cycle"]
     if lc is not None:
         lc.pop("speed")

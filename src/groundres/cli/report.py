@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
+from ..io.units import model_summary
 from ..validation import check_int
 from ._model import add_source_options, source_model
 from ._output import emit_json
@@ -65,7 +66,8 @@ def run(args) -> int:
         report = write_report(model, args.out, overwrite=args.overwrite,
                               progress=lambda key: bar.step(key), **options)
     if args.json:
-        emit_json(report.to_dict() | {"out": args.out})
+        emit_json({"command": "report", "model": model_summary(model), "out": args.out}
+                  | report.to_dict())
     else:
         states = ", ".join(f"{k}: {v}" for k, v in report.labels().items())
         print(f"{args.out}: {states}")

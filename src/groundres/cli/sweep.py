@@ -169,7 +169,8 @@ def run(args) -> int:
         if speeds is not None:
             out |= units.speed_keys(speeds, key="speeds")
         emit_json(out | {"dims": list(result.dataset["status"].dims),
-                         "shape": list(spec.shape)} | result.to_dict())
+                         "shape": list(spec.shape)} | result.to_dict()
+                  | {"elapsed_s": result.elapsed})
     else:
         missing = result.counts.get("interrupted", 0)
         print(f"{args.out}: {spec.n_points} points, {result.computed_chunks} chunks "

@@ -263,7 +263,7 @@ class StabilityMargin:
     """The least damping ratio of any oscillatory mode over the speeds.
 
     ``damping_ratio`` ``-Re s / |s|`` of ``mode`` at ``speed``; negative: unstable.
-    ``route`` is ``"multiblade"`` (eigenvalues of the multiblade equations) or
+    ``method`` is ``"multiblade"`` (eigenvalues of the multiblade equations) or
     ``"floquet"`` (characteristic exponents of the individual-blade equations, the
     frequency of each taken from its dominant fixed-frame harmonic,
     :func:`groundres.linear.floquet_modes.fixed_frame_exponents`; ``mode`` is then
@@ -274,7 +274,7 @@ class StabilityMargin:
     speed: float
     mode: str
     growth_rate: float
-    route: str = "multiblade"
+    method: str = "multiblade"
 
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
@@ -332,7 +332,7 @@ def _floquet_margin(ground, grid) -> StabilityMargin:
     lam = fixed_frame_exponents(ground, speed)
     k = _least_ratio(lam)[1]
     return StabilityMargin(damping_ratio=best, speed=speed, mode=f"floquet {k + 1}",
-                           growth_rate=float(lam[k].real), route="floquet")
+                           growth_rate=float(lam[k].real), method="floquet")
 
 
 #: the parts of :func:`design`, in the order printed

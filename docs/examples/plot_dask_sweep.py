@@ -4,7 +4,7 @@ A parameter sweep on a local Dask cluster
 
 Every limit cycle (analysis ``"lco"``: the paper's polynomial enumeration on this
 model) of the ``tongue1984`` model at 60 rotor speeds for three blade dampings,
-computed in chunks on a local Dask cluster with :func:`groundres.studies.run.sweep`. The result is an
+computed in chunks on a local Dask cluster with :func:`groundres.sweep`. The result is an
 ``xarray.Dataset`` labelled by the swept parameter, the speed and the solution
 number. The workers here are threads of this process (``processes=False``),
 which start at once; for real work use processes or an existing scheduler (see
@@ -17,11 +17,10 @@ import numpy as np
 
 import groundres as gr
 from groundres.studies.cluster import dask_client
-from groundres.studies.run import sweep
 
 with dask_client(workers=2, processes=False) as client:
-    res = sweep(gr.example("tongue1984"), "lco", speeds=np.linspace(0.5, 8.0, 60),
-                grid={"nb": [0.036, 0.037, 0.04]}, client=client)
+    res = gr.sweep(gr.example("tongue1984"), "lco", speeds=np.linspace(0.5, 8.0, 60),
+                   grid={"nb": [0.036, 0.037, 0.04]}, client=client)
 
 print(f"{res.n_chunks} chunks of {res.chunk_size} points in {res.elapsed:.2f} s, "
       f"points by status: {res.counts}, complete: {res.success}")

@@ -10,14 +10,15 @@ multiblade equations are periodic. Identical blades give the same bands for
 every blade, so only blade 1 is computed.
 """
 
-from groundres import example, rad_s_to_rpm
+import groundres as gr
 from groundres.linear.design import failed_damper_study
+from groundres.model.units import rad_s_to_rpm
 
-ex = example("hammond1974")
-study = failed_damper_study(ex.ground, *ex.speed_range)
+model = gr.example("hammond1974")          # speeds in rad/s (an SI model)
+study = failed_damper_study(model, *model.speed_range)
 
-print(f"rotor speeds {rad_s_to_rpm(ex.speed_range[0]):.0f}-"
-      f"{rad_s_to_rpm(ex.speed_range[1]):.0f} rpm")
+print(f"rotor speeds {rad_s_to_rpm(model.speed_range[0]):.0f}-"
+      f"{rad_s_to_rpm(model.speed_range[1]):.0f} rpm")
 print(f"{'blade':>5}  {'damper':>6}  {'unstable bands, rpm':<24}  {'peak growth, 1/s':>16}")
 for case in study.cases:
     bands = ", ".join(f"{rad_s_to_rpm(b.low):.0f}-{rad_s_to_rpm(b.high):.0f}"

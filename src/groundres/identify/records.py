@@ -367,7 +367,7 @@ def add_noise(rec: Record, snr_db: float, *, seed=None) -> Record:
 
 def write_simulation_record(path, simulation, noise_snr_db=None, seed=None, *,
                             duration=None) -> str:
-    """Write a :class:`~groundres.timedomain.motion.GroundSimulation` as a record.
+    """Write a :class:`~groundres.timedomain.simulate.Simulation` as a record.
 
     The fuselage coordinates named x, y, roll, pitch, the hub accelerations ``ax``,
     ``ay``, every blade's lag angle, blade 1's azimuth and the rotor speed, at the
@@ -381,8 +381,10 @@ def write_simulation_record(path, simulation, noise_snr_db=None, seed=None, *,
 
 
 def record_from_simulation(simulation, *, duration=None, source: str = "simulation") -> Record:
-    """The record a rig would give of a simulation (no noise; :func:`groundres.identify.
-    model_link.simulation_signals`)."""
+    """The record a rig would give of a simulation (no noise).
+
+    Its signals are those of :func:`groundres.identify.model_link.simulation_signals`.
+    """
     from .model_link import simulation_signals
 
     return Record(source=source, **simulation_signals(simulation, duration=duration))

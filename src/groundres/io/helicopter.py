@@ -11,11 +11,11 @@ Tongue (1984) writes the equations of motion with a factor 2 in front of the
 dimensional damping constants (``I xi'' + 2 C_b xi' ...``) and defines
 ``n_b = C_b / I``, ``n_0 = C_0 / M``. This package takes dimensional dampers in
 the ordinary convention used by Hammond (1974) and most data sheets: the damper
-moment is ``C_b * xi_dot`` and the landing-gear force is ``C_0 * x_dot``. Hence
+moment is ``C_b * xi_dot`` and the landing-gear force is ``C_0 * x_dot``. Hence::
 
     n_b = C_b / (2 I),   n_0 = C_0 / (2 M),   nb~ = n_b / p_0,   n0~ = n_0 / p_0.
 
-The other groups follow the paper's nomenclature:
+The other groups follow the paper's nomenclature::
 
     M      = m_0 + n m_b                       total mass, kg
     p_0^2  = K_0 / M                           fuselage frequency, rad/s

@@ -4,7 +4,7 @@ For n >= 3 identical blades the multiblade equations are constant-coefficient
 (:meth:`groundres.model.GroundModel.multiblade_matrices`); their 2N eigenvalues
 at each speed are those of the first-order state matrix. Each eigenvalue keeps
 its mode from speed to speed by **eigenvector continuity**: the assignment that
-maximises the modal assurance criterion
+maximises the modal assurance criterion::
 
     MAC(u, v) = |u^H v|^2 / (|u|^2 |v|^2)
 

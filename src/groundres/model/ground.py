@@ -17,7 +17,7 @@ Every linear analysis of the package works on its two assembled forms:
 
 The equations (derived by Lagrange's equations, ``tests/timedomain/test_kernel_derivation.py``
 and ``tests/model/test_ground.py``): with the hub displacement ``(x_h, y_h) = T q``,
-blade azimuths ``psi_k = W t + 2 pi k / n`` and ``s_k, c_k = sin psi_k, cos psi_k``,
+blade azimuths ``psi_k = W t + 2 pi k / n`` and ``s_k, c_k = sin psi_k, cos psi_k``::
 
     M q'' + C q' + K q = T^T sum_k S_k [ (zeta_k'' - W^2 zeta_k) (s_k, -c_k)
                                         + 2 W zeta_k' (c_k, s_k) ]

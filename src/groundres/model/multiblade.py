@@ -1,6 +1,6 @@
 """Multiblade (Coleman) equations of the rotorcraft, Eqs. (7)-(9) and (21)-(23).
 
-In the scaled coordinates ``q = (x~, eta~, phi~)`` the linear equations are
+In the scaled coordinates ``q = (x~, eta~, phi~)`` the linear equations are::
 
     x''   + c x'  + x                                   - eta'' = 0      (7), (27)
     eta'' + 2 nb eta' + ws2 eta - 2 w (phi' + nb phi)  - eps x'' = 0     (8)
@@ -12,7 +12,7 @@ describing function (Eq. 27). Note the coupling in (8), (9) is
 ``2 w (nb + s)`` in the Laplace variable; Eq. (11) as printed, ``2 w (2 nb + i a)``,
 does not follow from Eq. (8).
 
-Written as ``M q'' + C q' + K q = 0`` the characteristic function is
+Written as ``M q'' + C q' + K q = 0`` the characteristic function is::
 
     Delta(s, c) = det(s^2 M + s C + K)
                 = (s^2 + c s + 1) (D^2 + G^2) - eps s^4 D,

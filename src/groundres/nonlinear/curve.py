@@ -2,7 +2,7 @@
 
 Writing ``D = s^2 + 2 nb s + ws2`` and ``G = 2 w (s + nb)`` at ``s = i a``
 (:mod:`groundres.model.multiblade`), ``Q = D^2 + G^2`` and eliminating the fuselage
-damping ``c`` from ``Delta = (s^2 + c s + 1) Q - eps s^4 D = 0`` gives
+damping ``c`` from ``Delta = (s^2 + c s + 1) Q - eps s^4 D = 0`` gives::
 
     H(a, w) = (1 - a^2) |Q|^2 - eps a^4 Re(D conj Q) = 0     (= -h of lco, exactly)
     c(a, w) = eps a^3 Im(D / Q),     X~ = 3 pi (c - 2 n0~) / (8 a~)   (Eq. 24)

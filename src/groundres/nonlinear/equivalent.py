@@ -29,16 +29,16 @@ azimuth ``phi = W t``: a function on the torus ``(theta, phi) = (a t, W t)``.
 **The approximation** (statistical linearisation on the torus): ``k_e``, ``c_e``
 minimise the mean square of ``F(x, v) - k_e x - c_e v`` over the torus (uniform
 in both angles, i.e. the long-time average of a quasi-periodic motion). Since
-``<x v> = 0`` there,
+``<x v> = 0`` there::
 
     k_e = <F x> / <x^2>,      c_e = <F v> / <v^2>,
 
-and for a velocity law, writing ``v = Re[Q(phi) e^{i theta}]``,
+and for a velocity law, writing ``v = Re[Q(phi) e^{i theta}]``::
 
     c_e = sum_phi |Q|^2 c_DF(|Q|) / sum_phi |Q|^2
 
-with the one-input describing function ``c_DF`` of
-:mod:`groundres.nonlinear.describing` (closed forms, e.g. ``8 V / (3 pi)`` for
+with the one-input describing function ``c_DF`` of the law itself
+(``law.equivalent_damping``, :mod:`groundres.model.dampers`; closed forms, e.g. ``8 V / (3 pi)`` for
 the quadratic damper, Eq. 24). This is exact in the energy the element
 dissipates over the torus; it is the ordinary describing function when the
 element sees one frequency (every fuselage element, and the paper's model

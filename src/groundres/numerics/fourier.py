@@ -222,7 +222,7 @@ class TorusBasis:
 
         Parameters
         ----------
-        g : array_like, shape (..., *grid)
+        g : array_like, shape ``(..., *grid)``
             Grid functions (a batch).
         rows, cols : array_like of int, optional
             Harmonic subsets (indices into ``harmonics``) of the rows and columns.
@@ -336,7 +336,7 @@ class TorusBasis:
 def grid_interpolate(values, theta, *, rtol: float = 1e-13) -> np.ndarray:
     """Trigonometric interpolation of grid samples at arbitrary angles.
 
-    ``values`` (..., *grid) are samples of smooth periodic functions on a uniform grid of
+    ``values`` ``(..., *grid)`` are samples of smooth periodic functions on a uniform grid of
     ``d = theta.shape[1]`` angles; the discrete Fourier modes above ``rtol`` of the largest
     are summed at the points ``theta`` (P, d): exact for trigonometric polynomials the grid
     resolves (periodic coefficient matrices). Returns (..., P).

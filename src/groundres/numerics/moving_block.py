@@ -2,7 +2,7 @@
 
 Hammond & Doggett (NASA SP-415, 1975, pp. 59-76): the Fourier transform of a block of
 length T of the decay ``y = A e^(-sigma t) cos(w t + phi)``, taken at the modal
-frequency and moved along the record by its start ``tau``, has
+frequency and moved along the record by its start ``tau``, has::
 
     ln |F(tau, w)| = ln(A/2) - sigma tau + ln((1 - e^(-sigma T)) / sigma)
                      + (1/2) ln(1 + small terms oscillating at 2 w tau),     (HD Eq. 7)

@@ -4,7 +4,7 @@ State ``y = (q, zeta, q', zeta')``: ``q`` the m "body" coordinates with constant
 mass matrix (fuselage degrees of freedom, and, for a multiblade model, the
 multiblade lag coordinates too), ``zeta`` the lag angles of the individual
 blades (rad; none for a multiblade model). The equations (derived with
-Lagrange's equations in ``tests/timedomain/test_kernel_derivation.py``) are
+Lagrange's equations in ``tests/timedomain/test_kernel_derivation.py``) are::
 
     M q'' + C(W) q' + K(W, W') q + sum_e b_e F_e(b_e . q') = T^T f_rotor + f sin(w t)
     I_k zeta_k'' + C_k zeta_k' + K_k zeta_k + e_k S_k W^2 sin(zeta_k) + F_k(zeta_k')
@@ -14,7 +14,7 @@ with the rotor speed ``W(t)``, the azimuth ``psi_k = int W dt + psi0_k``, the hu
 in-plane displacement ``(x_h, y_h) = T q``, ``C = C0 + W C1`` and ``K = K0 + W K1 +
 W^2 K2 + W' K3`` (the multiblade transform gives these polynomial speed
 dependences), ``sigma_k = sin(psi_k + zeta_k)``, ``gamma_k = cos(psi_k + zeta_k)`` and
-the rotor's force on the hub
+the rotor's force on the hub::
 
     f_x = sum_k S_k [(W' + zeta_k'') sigma_k + (W + zeta_k')^2 gamma_k]
           + m_k e_k (W' sin psi_k + W^2 cos psi_k)

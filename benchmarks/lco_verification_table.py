@@ -1,7 +1,8 @@
 """Verification numbers of docs/describing_function.md (regenerate: run this script).
 
 Prints, for the describing functions and the limit-cycle enumeration:
-numeric vs closed-form c_eq (worst relative error over a grid of parameters),
+numeric vs closed-form c_eq (the quadrature of the base class ``DamperLaw`` against each
+law's own ``equivalent_damping``; worst relative error over a grid of parameters),
 frequencies vs a 40-digit mpmath solve, residuals f1, f2 of every cycle,
 Newton-from-a-grid solutions not in the enumeration, the quasi-linear growth
 slope vs a finite difference of state-matrix eigenvalues, and the tongue1984
@@ -15,11 +16,10 @@ from __future__ import annotations
 import mpmath as mp
 import numpy as np
 
-from groundres import PaperForm, example, state_matrix
-from groundres.model import Coulomb, Linear, PowerLaw, Quadratic, ReliefValve
-from groundres.nonlinear import equivalent_damping, numeric_equivalent_damping
-from groundres.nonlinear import (lco_residual, polynomial_response, polynomial_cycles, newton_lco,
-                           residual_scale)
+from groundres import Coulomb, DamperLaw, Linear, PaperForm, PowerLaw, Quadratic, ReliefValve, example
+from groundres.model.multiblade import state_matrix
+from groundres.nonlinear.polynomial import polynomial_cycles, polynomial_response
+from groundres.nonlinear.residual import lco_residual, newton_lco, residual_scale
 
 SETS = [dict(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04),
         dict(epsilon=0.1, nu0=0.2, n0=0.02, nb=0.1),
@@ -35,7 +35,8 @@ def describing_errors():
             + [ReliefValve(c1, vr, c2) for c1, vr, c2 in ((1, 0.5, 0.1), (0.2, 3, 2.0))])
     rows = {}
     for law in laws:
-        err = np.max(np.abs(numeric_equivalent_damping(law, v) / equivalent_damping(law, v) - 1))
+        numeric = DamperLaw.equivalent_damping(law, v)      # the quadrature at its kinks
+        err = np.max(np.abs(numeric / law.equivalent_damping(v) - 1))
         rows[type(law).__name__] = max(rows.get(type(law).__name__, 0.0), float(err))
     return rows
 
@@ -108,7 +109,7 @@ def slope_check():
         for w, a, x, slope in zip(r.omega, r.frequency, r.amplitude, r.growth_slope):
             def crit(xx):
                 lam = np.linalg.eigvals(state_matrix(
-                    model, w, 2 * model.n0 + float(equivalent_damping(model.damper, a * xx))))
+                    model, w, 2 * model.n0 + float(model.damper.equivalent_damping(a * xx))))
                 return lam[np.argmin(np.abs(lam - 1j * a))].real
             dx = 1e-5 * x
             fd = (crit(x + dx) - crit(x - dx)) / (2 * dx)

@@ -1,14 +1,14 @@
 """Benchmark: the whole Fig. 12 diagram, every limit cycle at every speed.
 
-Ours: :func:`groundres.lco.polynomial_response` (the degree-5 polynomial in a^2,
-stacked companion matrices, polished roots, quasi-linear stability) for
-nb~ in {0.2, 0.1, 0.04, 0.037, 0.036} on 2,000 speeds in [0.5, 8].
+Ours: :func:`groundres.nonlinear.polynomial.polynomial_response` (the paper's fast path:
+the degree-5 polynomial in a^2, stacked companion matrices, polished roots, quasi-linear
+stability) for nb~ in {0.2, 0.1, 0.04, 0.037, 0.036} on 2,000 speeds in [0.5, 8].
 
 Baseline, in the same process: what a user would write from the paper, scipy
 ``fsolve`` on f1 = f2 = 0 from a grid of starts at each speed, converged
 roots deduplicated. Its residual is a lean closed form of the determinant of
 Eqs. (22), (23), (27) (about 2 us a call, checked against
-``groundres.lco.lco_residual``), so the baseline is not slowed by our API. The baseline is run on
+``groundres.nonlinear.residual.lco_residual``), so the baseline is not slowed by our API. The baseline is run on
 every ``--stride``-th speed and its time scaled to all speeds (its cost per
 speed is uniform); ``--stride 1`` runs it in full. It is then checked against
 the enumeration on the same speeds: how many cycles it missed.
@@ -25,7 +25,8 @@ import numpy as np
 from scipy.optimize import fsolve
 
 from groundres import example
-from groundres.nonlinear import lco_residual, polynomial_response, residual_scale
+from groundres.nonlinear.polynomial import polynomial_response
+from groundres.nonlinear.residual import lco_residual, residual_scale
 
 NB = (0.2, 0.1, 0.04, 0.037, 0.036)
 

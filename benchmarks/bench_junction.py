@@ -1,10 +1,11 @@
 """Benchmark: the critical (junction) blade damping, direct vs a scanning baseline.
 
 Run: ``python benchmarks/bench_junction.py``. Prints the time of
-:func:`groundres.junction.branch_junction` (target: under 50 ms) and of the
+:func:`groundres.nonlinear.junction.branch_junction` on the paper's groups (what
+:func:`groundres.junction` runs for a model of the paper's form; target: under 50 ms) and of the
 baseline a user would write without it: bisection on nb~ where each step
 asks "is there a zero-only gap between the branches?" by enumerating the
-limit cycles (``lco.polynomial_cycles``) on a grid of speeds; both in this
+limit cycles (``groundres.nonlinear.polynomial.polynomial_cycles``) on a grid of speeds; both in this
 process, with the ratio.
 """
 
@@ -14,9 +15,9 @@ import time
 
 import numpy as np
 
-from groundres.nonlinear import branch_junction
-from groundres.nonlinear import polynomial_cycles
-from groundres.paper import TONGUE1984
+from groundres.nonlinear.junction import branch_junction
+from groundres.nonlinear.polynomial import polynomial_cycles
+from groundres.paper.parameters import TONGUE1984
 
 
 def _joined(model, speeds):

@@ -1,4 +1,4 @@
-"""Benchmark: compiled DOP853 (groundres.integrate) vs scipy solve_ivp(DOP853, Python rhs).
+"""Benchmark: compiled DOP853 (groundres.timedomain.kernel.integrate) vs scipy solve_ivp(DOP853, Python rhs).
 
 Same problem, same tolerances, same process: the multiblade Eqs. (21)-(23) with the
 exact x'|x'| damper (epsilon 0.2, nu0 0.3, n0 0.02, nb 0.04, omega 2, start x~ = 0.1,
@@ -28,13 +28,13 @@ Y0 = [0.1, 0.0, 0.0, 0.0, 0.0, 0.0]
 
 
 def problem():
-    from groundres.model import PaperForm
+    from groundres import PaperForm
 
     return PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04), 2.0
 
 
 def scipy_rhs_numpy(model, omega):
-    from groundres.model import mck
+    from groundres.model.multiblade import mck
 
     m, c, k = mck(model, omega)
     minv = np.linalg.inv(m)
@@ -73,7 +73,8 @@ def best_of(fn, repeat):
 def bench_single():
     from scipy.integrate import solve_ivp
 
-    from groundres.timedomain import integrate as solve, mbc_params
+    from groundres.timedomain.equations import mbc_params
+    from groundres.timedomain.kernel import integrate as solve
 
     model, omega = problem()
     p = mbc_params(model, omega)
@@ -98,7 +99,8 @@ def bench_single():
 def bench_batch(m=1000):
     import numba
 
-    from groundres.timedomain import integrate_batch, mbc_params
+    from groundres.timedomain.equations import mbc_params
+    from groundres.timedomain.kernel import integrate_batch
 
     model, _ = problem()
     omegas = np.linspace(0.5, 6.0, m)

@@ -4,7 +4,7 @@
 In one process, warm (the compiled kernel loaded first, the equivalent-linearisation
 seeds computed first and timed apart), best of ``--repeat`` runs each:
 
-* the simulation a user runs today, :func:`groundres.timedomain.motion.simulate_ground` at
+* the simulation a user runs today, :func:`groundres.simulate` at
   its defaults (the CLI's ``simulate``; the multiblade kernel where it applies), and the
   long accurate one of ``benchmarks/hb_vs_simulation.py`` (600 s, individual blades,
   rtol 1e-10);
@@ -36,12 +36,12 @@ import argparse  # noqa: E402
 import math  # noqa: E402
 import time  # noqa: E402
 
-from groundres.model.examples import get_example  # noqa: E402
+from groundres.io.reader import example  # noqa: E402
 from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s  # noqa: E402
 from groundres.nonlinear.equivalent import equivalent_cycles  # noqa: E402
 from groundres.nonlinear.harmonic import START, HarmonicSolver, harmonic_cycle  # noqa: E402
 from groundres.nonlinear.harmonic_branch import harmonic_branch  # noqa: E402
-from groundres.timedomain.motion import simulate_ground  # noqa: E402
+from groundres.timedomain.simulate import simulate  # noqa: E402
 
 
 def best(fun, repeat):
@@ -54,7 +54,7 @@ def best(fun, repeat):
 
 
 def case(name, rpm, repeat):
-    g = get_example(name).ground
+    g = example(name)
     w = float(rpm_to_rad_s(rpm))
     t_el, el = best(lambda: equivalent_cycles(g, w), 1)
     seed = el[0]
@@ -62,9 +62,9 @@ def case(name, rpm, repeat):
     route = solver.route
     harmonic_cycle(g, w, seed, tol=None, solver=solver)           # build the equations once
     rows = {}
-    rows["simulate_ground, defaults"] = best(lambda: simulate_ground(g, w), repeat)
-    rows["simulate_ground, 600 s individual blades"] = best(
-        lambda: simulate_ground(g, w, multiblade=False, t_end=600.0, rtol=1e-10, atol=1e-13),
+    rows["simulate, defaults"] = best(lambda: simulate(g, w), repeat)
+    rows["simulate, 600 s individual blades"] = best(
+        lambda: simulate(g, w, method="blades", t_end=600.0, rtol=1e-10, atol=1e-13),
         1)
     rows[f"HB one solve {START[route]} + stability"] = best(
         lambda: harmonic_cycle(g, w, seed, tol=None, solver=solver), repeat)
@@ -76,10 +76,10 @@ def case(name, rpm, repeat):
     w2 = float(rpm_to_rad_s(rpm + 1.0))
     rows["HB sweep step (+1 rpm, seeded) + stability"] = best(
         lambda: harmonic_cycle(g, w2, first, tol=None, solver=solver), repeat)
-    ref = rows["simulate_ground, defaults"][0]
+    ref = rows["simulate, defaults"][0]
     print(f"\n{name} at {rpm:g} rpm ({route}); equivalent-linearisation seeds {t_el:.2f} s "
           f"(not in the HB times)")
-    print("| run | time (s) | simulate_ground defaults / this | x (m) | y (m) | lag (deg) |")
+    print("| run | time (s) | simulate defaults / this | x (m) | y (m) | lag (deg) |")
     print("|---|---|---|---|---|---|")
     for label, (t, res) in rows.items():
         amp = res.amplitudes if hasattr(res, "amplitudes") else res.body_amplitudes
@@ -90,7 +90,7 @@ def case(name, rpm, repeat):
 
 
 def branch(repeat):
-    g = get_example("hammond1974_failed").ground
+    g = example("hammond1974_failed")
     w = float(rpm_to_rad_s(260.0))
     start = harmonic_cycle(g, w, equivalent_cycles(g, w)[0], tol=None)
     lo, hi = (float(rpm_to_rad_s(r)) for r in (200.0, 330.0))
@@ -109,9 +109,9 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--no-branch", action="store_true")
     args = ap.parse_args(argv)
-    simulate_ground(get_example("hammond1974_failed").ground, 27.0, t_end=1.0,
-                    multiblade=False)                             # compile both kernels
-    simulate_ground(get_example("hammond1974_hydraulic").ground, 27.0, t_end=1.0)
+    simulate(example("hammond1974_failed"), 27.0, t_end=1.0,
+             method="blades")                                     # compile both kernels
+    simulate(example("hammond1974_hydraulic"), 27.0, t_end=1.0)
     case("hammond1974_hydraulic", 260.0, args.repeat)
     case("hammond1974_failed", 260.0, args.repeat)
     if not args.no_branch:

@@ -4,8 +4,8 @@ For each example and speed: the harmonic-balance steady state
 (:func:`groundres.nonlinear.harmonic.harmonic_cycles`, harmonic count raised until the
 amplitudes settle to 1e-3), the equivalent linearisation it is seeded from
 (:func:`groundres.nonlinear.equivalent.equivalent_cycles`), and a long simulation of the
-individual-blade equations (:func:`groundres.timedomain.motion.simulate_ground` with
-``multiblade=False``, ``rtol=1e-10``, started from the default 0.05 m: independent of both),
+individual-blade equations (:func:`groundres.simulate` with
+``method="blades"``, ``rtol=1e-10``, started from the default 0.05 m: independent of both),
 whose amplitudes are the half peak-to-peak over its final window (a quarter of the run).
 Printed: the amplitude of every fuselage coordinate and the largest blade lag amplitude,
 the errors ``(HB - sim) / sim`` and ``(EL - sim) / sim`` in per cent, the harmonic count and
@@ -32,11 +32,11 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from groundres.model.examples import get_example  # noqa: E402
+from groundres.io.reader import example  # noqa: E402
 from groundres.model.units import rpm_to_rad_s  # noqa: E402
 from groundres.nonlinear.equivalent import equivalent_cycles  # noqa: E402
 from groundres.nonlinear.harmonic import harmonic_cycles  # noqa: E402
-from groundres.timedomain.motion import simulate_ground  # noqa: E402
+from groundres.timedomain.simulate import simulate  # noqa: E402
 
 SPEEDS = {"hammond1974_hydraulic": (220.0, 240.0, 260.0, 280.0, 300.0),
           "hammond1974_failed": (240.0, 260.0, 280.0),
@@ -48,7 +48,7 @@ def _values(names, body, lag):
 
 
 def _row(name, rpm, t_end):
-    g = get_example(name).ground
+    g = example(name)
     w = float(rpm_to_rad_s(rpm))
     t0 = time.perf_counter()
     el = equivalent_cycles(g, w)
@@ -57,7 +57,7 @@ def _row(name, rpm, t_end):
     hb = harmonic_cycles(g, w, cycles=el)
     t_hb = time.perf_counter() - t0
     t0 = time.perf_counter()
-    sim = simulate_ground(g, w, multiblade=False, t_end=t_end, rtol=1e-10, atol=1e-13)
+    sim = simulate(g, w, method="blades", t_end=t_end, rtol=1e-10, atol=1e-13)
     t_sim = time.perf_counter() - t0
     names = list(g.fuselage.names)
     ref = np.array(_values(names, sim.amplitudes, sim.lag_amplitudes))
@@ -117,8 +117,8 @@ def main(argv=None):
                     help="simulated time before the final window, s (default 600)")
     ap.add_argument("--examples", default=",".join(SPEEDS))
     args = ap.parse_args(argv)
-    simulate_ground(get_example("hammond1974_failed").ground, 27.0, t_end=1.0,
-                    multiblade=False)                          # compile the kernel
+    simulate(example("hammond1974_failed"), 27.0, t_end=1.0,
+             method="blades")                                  # compile the kernel
     rows = []
     for name in args.examples.split(","):
         for rpm in SPEEDS[name]:

@@ -6,7 +6,7 @@ and the output itself at ``--omega`` and at ``--rpm`` for the same SI model, who
 paths must be identical (the unit typed changes numbers and the ``units`` block, never
 the keys or the method). Commands that write files (sweep, reliability, report, figures)
 write them under pytest's tmp_path. Where the output contradicts the documentation the
-schema follows the documentation and the case is a strict xfail naming the mismatch.
+schema follows the documentation.
 """
 
 import json
@@ -158,13 +158,9 @@ def test_same_keys_at_omega_and_rpm_and_both_valid(capsys, tmp_path, command):
      "200", "--rpm-to", "210", "--rates", "10,20"],
     ["sweep", "--example", "tongue1984", "--analysis", "lco", "--omega", "1:4:4", "--grid",
      "nb=0.02,0.04", "--quiet", "--out", "{tmp}/lco.nc"],
-    # no speed dimension: no speeds keys. Known mismatch: docs/studies.md says every
-    # analysis's method is chosen from the model and recorded; junction (and simulation)
-    # print "method": null (the file's attribute is "")
-    pytest.param(["sweep", "--example", "tongue1984", "--analysis", "junction", "--grid",
-                  "nu0=0.3,0.35", "--quiet", "--out", "{tmp}/junction.nc"],
-                 marks=pytest.mark.xfail(strict=True, raises=jsonschema.ValidationError,
-                                         reason="sweep --analysis junction: method null")),
+    # no speed dimension: no speeds keys; the method recorded (docs/studies.md)
+    ["sweep", "--example", "tongue1984", "--analysis", "junction", "--grid",
+     "nu0=0.3,0.35", "--quiet", "--out", "{tmp}/junction.nc"],
     # the limit-cycle question: limit_cycle; no Sobol' indices: sobol null
     ["reliability", "--model", "{paper}", "--samples", "4", "--sobol", "0", "--omega", "3:4:2",
      "--disturbance", "10", "--bound", "0.1"],

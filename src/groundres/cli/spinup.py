@@ -22,7 +22,9 @@ onset from rest, a decay after the band; no jumps), ``linear_change_details``, `
 ``nfev``, ``elapsed_s``.
 
 ``--rates R1,R2,...`` (peak against rate) and ``--peak-bound B`` (the rate at which the
-peak meets B) replace ``--rate`` with a passage study (JSON ``passage``, ``rate_bound``).
+peak meets B) replace ``--rate`` with a passage study (JSON ``command``, ``model``,
+``units``, ``passage``, ``rate_bound``, ``status``, ``success``, ``message``,
+``elapsed_s``; every speed in the unit typed, with its ``_omega`` and SI twins).
 
 Examples::
 
@@ -318,9 +320,11 @@ def _study(args, model, units, ramp, rtol) -> int:
     if rates is not None:
         study = passage_study(model, *ramp, rates, **opts)
         d = study.to_dict()
-        d |= {"rates": [_per_time(units, r) for r in study.rates],
-              "peak_at": [float(units.speed(w)) if math.isfinite(w) else None
-                          for w in study.peak_speed]}
+        del d["peak_speed"]                         # model units: peak_at in the unit typed
+        d |= units.speed_keys(study.speed_from, key="speed_from")
+        d |= units.speed_keys(study.speed_to, key="speed_to")
+        d |= {"rates": [_per_time(units, r) for r in study.rates]}
+        d |= units.speed_keys(study.peak_speed, key="peak_at")
         if si:
             d |= {"rates_rad_s2": study.rates.tolist(), "peak_amplitude_m": d["peak_amplitude"]}
         out["passage"], ok = d, study.success
@@ -331,6 +335,10 @@ def _study(args, model, units, ramp, rtol) -> int:
         if si:
             d |= {"rate_rad_s2": rb.rate, "bracket_rad_s2": list(rb.bracket), "bound_m": bound}
         out["rate_bound"], ok = d, ok and rb.success
+    parts = [out[k] for k in ("passage", "rate_bound") if k in out]
+    failed = [p for p in parts if not p["success"]]
+    out |= {"status": failed[0]["status"] if failed else "success", "success": ok,
+            "message": failed[0]["message"] if failed else ""}
     out["elapsed_s"] = time.perf_counter() - start
     if args.json:
         emit_json(out)
@@ -347,7 +355,8 @@ def _print_study(out, si):
         print(f"{'rate, ' + per:>16} {'peak':>12} {'at':>10}  final")
         for r, a, w, f in zip(ps["rates"], ps["peak_amplitude"], ps["peak_at"],
                               ps["final_state"]):
-            print(f"{r:16.6g} {a:12.6g} {w:10.6g}  {f}")
+            a, w = ("-" if v is None else f"{v:.6g}" for v in (a, w))
+            print(f"{r:16.6g} {a:>12} {w:>10}  {f}")
     if "rate_bound" in out:
         rb = out["rate_bound"]
         if rb["success"]:

@@ -42,6 +42,7 @@ from ..linear.modes import MODE_VOCABULARY, modal_response
 from ..model.multiblade import inverse_coleman
 from ..nonlinear.junction import branch_junction
 from ..nonlinear.limit_cycles import limit_cycles, methods_for
+from ..timedomain.forms import multiblade_applies
 
 __all__ = ["Variable", "Analysis", "ANALYSES", "get_analysis", "UNITS"]
 
@@ -273,7 +274,8 @@ ANALYSES = {
         Variable("omega_junction", _F8, np.nan, "1", "rotor speed omega~ at the junction"),
         Variable("frequency_junction", _F8, np.nan, "1", "frequency a~ at the junction"),
         Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
-    ), junction_point, requires=junction_check, uses_speed=False, cost=5e-3),
+    ), junction_point, requires=junction_check, uses_speed=False, cost=5e-3,
+        method=lambda model: "polynomial"),
     "simulation": Analysis("simulation", (
         Variable("amplitude", _F8, np.nan, "length",
                  "settled amplitude of the first fuselage coordinate (half peak-to-peak)"),
@@ -287,7 +289,8 @@ ANALYSES = {
                                          "default disturbance"),
         Variable("cycle_amplitude", _F8, np.nan, "length", "amplitude of the start cycle"),
         Variable("cycle_frequency", _F8, np.nan, "speed", "frequency of the start cycle"),
-    ), simulation_point, cost=0.1),
+    ), simulation_point, cost=0.1,
+        method=lambda model: "multiblade" if multiblade_applies(model) else "blades"),
 }
 
 

@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["png_base64", "branches_figure", "junction_figure"]
+__all__ = ["png_base64", "branches_figure", "junction_figure", "check_figure"]
 
 
 def png_base64(fig, dpi: int = 110) -> str:
@@ -85,5 +85,48 @@ def junction_figure(curve, model_epsilon, junction=None, units=None):
     ax.set_ylabel(r"junction blade damping $\tilde n_{b,\mathrm{crit}}$")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def check_figure(comparison, diagram, units):
+    """The approximate cycles against the exact answers (a
+    :class:`~groundres.timedomain.compare.Comparison`): the branches of ``diagram`` (a
+    :class:`~groundres.nonlinear.branches.Branches`, or None) as lines, each compared cycle a
+    dot, the exact periodic orbit a circle, the settled simulation a cross; amplitude of the
+    first fuselage coordinate."""
+    g = comparison.model
+    name = g.fuselage.names[0]
+    fig, ax = plt.subplots(figsize=(7.0, 4.4))
+    if diagram is not None:
+        for b in diagram.branches:
+            x = np.asarray(units.speed(b.speed), dtype=float)
+            for i, j in _runs(b.stable):
+                sl = slice(i, min(j + 1, b.speed.size))
+                ax.plot(x[sl], b.amplitude[sl], "-" if b.stable[i] else "--", lw=1.0,
+                        color="0.55" if b.stable[i] else "0.75")
+    pts = {"cycle": [], "orbit": [], "simulation": []}
+    for r in comparison.rows:
+        w = float(units.speed(r.speed))
+        for key in pts:
+            obj = getattr(r, key)
+            amp = getattr(obj, "amplitudes", {}).get(name) if obj is not None else None
+            if amp is not None and np.isfinite(amp):
+                pts[key].append((w, amp))
+    label = {"polynomial": "describing-function cycle", "el": "equivalent-linearisation "
+             "cycle", "hb": "harmonic-balance cycle"}.get(comparison.method, "cycle")
+    style = {"cycle": dict(marker=".", ms=9, color="k", label=label),
+             "orbit": dict(marker="o", ms=9, mfc="none", color="tab:blue",
+                           label="exact periodic orbit (shooting)"),
+             "simulation": dict(marker="x", ms=8, color="tab:red",
+                                label="simulation of the exact equations, settled")}
+    for key, xy in pts.items():
+        if xy:
+            ax.plot(*np.array(xy).T, ls="none", **style[key])
+    ax.set_xlabel(f"rotor speed, {units.speed_unit}")
+    ax.set_ylabel(f"{name} amplitude, " + ("m" if units.si else "x~ (scaled)"))
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     return fig

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .common import Context, NotApplicable, nothing, table
+from .common import Context, NotApplicable, figure, nothing, table
 
 __all__ = ["check_section"]
 
@@ -91,6 +91,13 @@ def check_section(ctx: Context):
            f"answer: {exact} (a speed without one: from a small disturbance). Errors are "
            "relative to the exact amplitude (half peak-to-peak).</p>", table(head, rows)]
     out += [f'<p class="warn">{r.message}</p>' for r in cmp.rows if not r.success]
+    if cmp.rows:
+        from ..plots.report_figs import check_figure
+
+        out.append(figure(ctx, lambda: check_figure(cmp, ctx.cache.get("branches"), ctx.units),
+                          f"Cycles of {_APPROXIMATION[method]} (dots; lines: the branches) "
+                          "against the exact answers: periodic orbits (circles) and settled "
+                          "simulations (crosses)."))
     thr, summary_thr = _threshold_part(ctx, method)
     out.append(thr)
     return "".join(out), {"method": method, "n_compared": len(cmp.rows),

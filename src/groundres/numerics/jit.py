@@ -19,11 +19,13 @@ itself: the result is the same, only slower.
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
 import os
 import subprocess
 import sys
 
-__all__ = ["cached", "compile_elsewhere", "BackgroundCompile"]
+__all__ = ["cached", "compile_elsewhere", "BackgroundCompile", "source_fingerprint"]
 
 _RUN = ("import importlib, sys; m, f = sys.argv[1].split(':'); "
         "getattr(importlib.import_module(m), f)()")
@@ -43,6 +45,22 @@ def cached(py_func) -> bool:
         return bool(FunctionCache(py_func)._cache_file._load_index())
     except Exception:                   # noqa: BLE001 - an internal API: fall back safely
         return True
+
+
+def source_fingerprint(*modules: str) -> int:
+    """A 62-bit hash of the source files of the named modules (not imported).
+
+    numba's disk cache checks only the stamp of the file that defines a cached
+    function, not of the files whose functions were compiled into it; a cached
+    function that inlines code from other modules puts this number among its
+    closure's values (part of numba's cache key) so that its entries follow
+    those files too.
+    """
+    digest = hashlib.sha256()
+    for name in modules:
+        with open(importlib.util.find_spec(name).origin, "rb") as src:
+            digest.update(src.read())
+    return int.from_bytes(digest.digest()[:8], "little") >> 2
 
 
 class BackgroundCompile:

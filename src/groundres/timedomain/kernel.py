@@ -43,8 +43,9 @@ import math
 import numpy as np
 from numba import njit
 
-from ..numerics.integrate import RHS_SIGNATURE, compile_alongside
-from ..numerics.interrupt import shielded
+from ..numerics.integrate import FusedRhs
+from ..numerics.integrate.dop853 import steps_inline
+from ..numerics.jit import source_fingerprint
 
 __all__ = ["kernel_for", "compile_general", "compile_constant", "integrate", "integrate_batch",
            "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force",
@@ -61,14 +62,15 @@ _HEAD = 16
 _BLADE_WIDTH = 8
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def law_force(law, a, b, c, x, v):
     """Force of element law ``law`` at displacement ``x`` and velocity ``v`` (scalars).
 
     0 linear ``a v``; 1 quadratic ``a v|v|``; 2 linear + quadratic ``a v + b v|v|``;
     3 power ``a |v|^b sign v``; 4 Coulomb ``a sign v``; 5 smoothed friction
     ``a tanh(v / b)``; 6 relief valve ``a v`` up to ``|v| = b``, slope ``c`` beyond.
-    The elastomer (7) is :func:`elastomer_force`.
+    The elastomer (7) is :func:`elastomer_force`. Inlined into the kernels, where
+    ``law`` is a compile-time constant and the other laws' branches go.
     """
     if law == 0:
         return a * v
@@ -113,10 +115,9 @@ def elastomer_force(p, tab, n_tab, w_ref, x, v):
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _speed(t, p, o):
-    """Rotor speed W, its rate W' and the azimuth psi = int W dt at time t."""
+    """Rotor speed W, its rate W' and the azimuth psi = int W dt at time t (a ramp or a
+    table; a constant speed is the kernels' own branch)."""
     mode = int(p[4])
-    if mode == 0:
-        return p[o], 0.0, p[o] * t
     if mode == 1:                       # ramp: W0 from t_a to t_b at rate r, constant outside
         w0, rate, ta, tb = p[o], p[o + 1], p[o + 2], p[o + 3]
         if t <= ta:
@@ -139,17 +140,27 @@ def _speed(t, p, o):
     return p[ww + j] + rate * dt, rate, p[pp + j] + p[ww + j] * dt + 0.5 * rate * dt * dt
 
 
-def _rhs_constant(t, y, p, dydt):
+@njit(nogil=True, error_model="numpy", inline="always")
+def _element_force(shape, e, p, row, xb, vb):
+    """Force of element ``e`` (its law from the shape, its numbers from row ``row`` of p)."""
+    law = shape[_S_ELEMENTS + 2 * e + 1]
+    if law == 7:
+        return elastomer_force(p, int(p[row + 9]), int(p[row + 10]), p[row + 3], xb, vb)
+    return law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
+
+
+@njit(nogil=True, error_model="numpy", inline="always")
+def _rhs_constant(shape, t, y, p, dydt):
     """No blades, constant speed: ``q'' = -M^-1 (C q' + K q + sum_e b_e F_e - f sin(w t))``.
 
     ``p[p[11]:]`` holds ``M^-1 C``, ``M^-1 K``, ``M^-1 f`` (rows) and, per element,
     ``M^-1 b`` (built by :func:`pack`). Elements are velocity laws (no elastomer: an
     elastomer acts on a blade's lag angle, which needs the general kernel).
     """
-    m, n_el, oe, oa, ofo = int(p[0]), int(p[3]), int(p[7]), int(p[11]), int(p[9])
+    m, n_el = shape[_S_M], shape[_S_N_ELEMENTS]
+    oe, oa, ofo = int(p[7]), int(p[11]), int(p[9])
     mm = m * m
-    fw = p[ofo]
-    sf = math.sin(fw * t) if fw != 0.0 else 1.0
+    sf = math.sin(p[ofo] * t) if shape[_S_FORCED] else 1.0
     for i in range(m):
         acc = p[oa + 2 * mm + i] * sf
         for j in range(m):
@@ -158,30 +169,35 @@ def _rhs_constant(t, y, p, dydt):
         dydt[i] = y[m + i]
     for e in range(n_el):
         row = oe + ELEMENT_WIDTH * e
-        idx, law = int(p[row + 1]), int(p[row + 2])
+        idx = int(p[row + 1])
         xb, vb = 0.0, 0.0
         for j in range(m):
             xb += p[idx + j] * y[j]
             vb += p[idx + j] * y[m + j]
-        force = law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
+        force = _element_force(shape, e, p, row, xb, vb)
         ob = int(p[row + 11])
         for i in range(m):
             dydt[m + i] -= p[ob + i] * force
 
 
-def _rhs_general(t, y, p, dydt):
+@njit(nogil=True, error_model="numpy", inline="always")
+def _rhs_general(shape, t, y, p, dydt):
     """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring)."""
-    m, nbl, kin, n_el = int(p[0]), int(p[1]), int(p[2]), int(p[3])
+    m, nbl, kin, n_el = shape[_S_M], shape[_S_BLADES], shape[_S_KINEMATICS], \
+        shape[_S_N_ELEMENTS]
     ob, obl, oe, osp, ofo, osc = int(p[5]), int(p[6]), int(p[7]), int(p[8]), int(p[9]), \
         int(p[10])
     mm = m * m
     nq = m + nbl
-    w, wd, psi = _speed(t, p, osp)
+    if shape[_S_SPEED] == 0:
+        w, wd, psi = p[osp], 0.0, p[osp] * t
+    else:
+        w, wd, psi = _speed(t, p, osp)
     # r_b = -C q' - K q + f sin(w_f t): in the scratch vector at osc + mm
-    fw = p[ofo]
-    sf = math.sin(fw * t) if fw != 0.0 else 0.0
+    forced = shape[_S_FORCED]
+    sf = math.sin(p[ofo] * t) if forced else 0.0
     for i in range(m):
-        acc = p[ofo + 1 + i] * sf if fw != 0.0 else p[ofo + 1 + i]
+        acc = p[ofo + 1 + i] * sf if forced else p[ofo + 1 + i]
         for j in range(m):
             ij = i * m + j
             c_ij = p[ob + mm + ij] + w * p[ob + 2 * mm + ij]
@@ -231,21 +247,20 @@ def _rhs_general(t, y, p, dydt):
     # nonlinear elements: on a body coordinate b . q (force -b F) or on one blade
     for e in range(n_el):
         row = oe + ELEMENT_WIDTH * e
-        kind, idx, law = int(p[row]), int(p[row + 1]), int(p[row + 2])
+        on_blade, idx = shape[_S_ELEMENTS + 2 * e] == 1, int(p[row + 1])
         xb, vb = 0.0, 0.0
-        if kind == 0:
+        if on_blade:
+            xb, vb = y[m + idx], y[nq + m + idx]
+        else:
             for j in range(m):
                 xb += p[idx + j] * y[j]
                 vb += p[idx + j] * y[nq + j]
+        force = _element_force(shape, e, p, row, xb, vb)
+        if on_blade:
+            dydt[nq + m + idx] -= force
         else:
-            xb, vb = y[m + idx], y[nq + m + idx]
-        force = elastomer_force(p, int(p[row + 9]), int(p[row + 10]), p[row + 3], xb, vb) \
-            if law == 7 else law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
-        if kind == 0:
             for j in range(m):
                 p[osc + mm + j] -= p[idx + j] * force
-        else:
-            dydt[nq + m + idx] -= force
     # T^T (rotor force + sum_k S_k r_k / I_k w_k) into the right-hand side; A = M - T^T W T
     gx, gy = fx, fy
     for k in range(nbl):
@@ -309,44 +324,95 @@ def _rhs_general(t, y, p, dydt):
         dydt[m + k] = y[nq + m + k]
 
 
-_compiled = {}
-_PYTHON = {"constant": _rhs_constant, "general": _rhs_general}
+# -- one kernel per shape -------------------------------------------------------------
+
+#: the source files compiled into every fused kernel besides this one (numba checks only
+#: this file's stamp: the fingerprint in each shape keys its cache entries to them too)
+_FINGERPRINT = source_fingerprint("groundres.numerics.integrate.dop853",
+                                  "groundres.numerics.integrate.stages",
+                                  "groundres.numerics.tableau")
+_S_FP, _S_FAMILY, _S_M, _S_BLADES, _S_KINEMATICS, _S_SPEED, _S_FORCED, _S_N_ELEMENTS, \
+    _S_ELEMENTS = range(9)
+_CONSTANT, _GENERAL = 0, 1
 
 
-def kernel_for(p):
-    """The compiled right-hand side for the packed model ``p`` (compiled on first use).
+def shape_of(p) -> tuple:
+    """The static shape of the packed model ``p``: what its kernel is compiled for.
 
-    Models without individual blades at a constant speed whose elements are
-    velocity laws (the multiblade equations, Eqs. 21-23; the forced oscillator
-    of Eq. 25) use the constant-matrix kernel; every other model the general one.
-    Both have the signature :data:`groundres.numerics.integrate.RHS_SIGNATURE`.
-    On a cold cache the kernel compiles in a second process while this one
-    compiles the integrator (:func:`groundres.numerics.integrate.compile_alongside`).
+    ``(fingerprint, family, m, blades, kinematics, speed mode, forced, n_elements,
+    then per element: on a blade (0/1), law code)``; family 0 the constant-matrix
+    kernel, 1 the general one. Every number of the model stays in ``p``.
     """
-    name = "constant" if p[11] != 0.0 else "general"
-    if name not in _compiled:
-        compile_alongside(f"{__name__}:compile_{name}", [_PYTHON[name]])
-    return _compile(name)
+    p = np.asarray(p, dtype=float)
+    m, nbl, kin, n_el, mode = (int(v) for v in p[:5])
+    oe, ofo = int(p[7]), int(p[9])
+    rows = p[oe:oe + ELEMENT_WIDTH * n_el].reshape(n_el, ELEMENT_WIDTH)
+    elements = tuple(int(v) for r in rows for v in (r[0], r[2]))
+    family = _CONSTANT if p[11] != 0.0 else _GENERAL
+    return (_FINGERPRINT, family, m, nbl, kin, mode, int(p[ofo] != 0.0), n_el) + elements
 
 
-def _compile(name):
-    kernel = _compiled.get(name)
+def _constant_steps(shape):
+    def steps(t, t1, y, f, p, rtol, atol, h, max_step, max_steps, t_eval, ie, ys, stop,
+              nodes, stats):
+        return steps_inline(_rhs_constant, shape, t, t1, y, f, p, rtol, atol, h, max_step,
+                            max_steps, t_eval, ie, ys, stop, nodes, stats)
+    return steps
+
+
+def _general_steps(shape):
+    def steps(t, t1, y, f, p, rtol, atol, h, max_step, max_steps, t_eval, ie, ys, stop,
+              nodes, stats):
+        return steps_inline(_rhs_general, shape, t, t1, y, f, p, rtol, atol, h, max_step,
+                            max_steps, t_eval, ie, ys, stop, nodes, stats)
+    return steps
+
+
+def _constant_rhs(shape):
+    def rhs(t, y, p, dydt):
+        _rhs_constant(shape, t, y, p, dydt)
+    return rhs
+
+
+def _general_rhs(shape):
+    def rhs(t, y, p, dydt):
+        _rhs_general(shape, t, y, p, dydt)
+    return rhs
+
+
+_FACTORIES = {_CONSTANT: (_constant_steps, _constant_rhs),
+              _GENERAL: (_general_steps, _general_rhs)}
+_kernels = {}
+
+
+def kernel_for(p) -> FusedRhs:
+    """The compiled right-hand side of the packed model ``p``, specialised on its shape.
+
+    One code path for every model: :func:`_rhs_constant` (models without individual
+    blades at a constant speed whose elements are velocity laws: the multiblade
+    equations, Eqs. 21-23; the forced oscillator of Eq. 25) or :func:`_rhs_general`,
+    compiled for the model's :func:`shape_of` (sizes, kinematics, speed mode, element
+    laws: loops of known length, no branches on tables), the numbers read from ``p``.
+    The result runs the DOP853 step loop with the right-hand side inlined
+    (:class:`groundres.numerics.integrate.FusedRhs`) and is callable as
+    ``kernel(t, y, p, dydt)``. Each shape compiles once (seconds), then loads from
+    numba's disk cache.
+    """
+    shape = shape_of(p)
+    kernel = _kernels.get(shape)
     if kernel is None:
-        with shielded():                # numba calls back into Python: no interrupt inside
-            kernel = njit(RHS_SIGNATURE, cache=True, nogil=True,
-                          error_model="numpy")(_PYTHON[name])
-        _compiled[name] = kernel
+        make_steps, make_rhs = _FACTORIES[shape[_S_FAMILY]]
+        kernel = _kernels[shape] = FusedRhs(make_steps(shape), make_rhs(shape))
     return kernel
 
 
 def compile_general():
-    """Compile (or load from numba's disk cache) the general kernel."""
-    _compile("general")
+    """Compile (or load from numba's disk cache) the general kernel of the paper model's
+    individual-blade equations (a warm-up; every shape compiles on first use)."""
 
 
 def compile_constant():
-    """Compile (or load from numba's disk cache) the constant-matrix kernel."""
-    _compile("constant")
+    """Compile (or load from numba's disk cache) the paper model's constant-matrix kernel."""
 
 
 def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=None,

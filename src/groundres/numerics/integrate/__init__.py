@@ -22,13 +22,16 @@ import numpy as np
 
 from ...errors import ModelError
 from ...status import Outcome, RowsOutcome, Status
-from ..interrupt import STOP
+from numba import njit
+
+from ..interrupt import STOP, shielded
 from ..jit import cached, compile_elsewhere
 from . import dop853 as _k
-from .dop853 import RHS_SIGNATURE, RHS_TYPE
+from .dop853 import FUSED_STEPS_SIGNATURE, RHS_SIGNATURE, RHS_TYPE
 
-__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "DenseSolution", "BatchResult", "solve",
-           "solve_batch", "compile_alongside", "output_grid", "storable_end", "MAX_SAMPLES"]
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "FUSED_STEPS_SIGNATURE", "FusedRhs", "OdeResult",
+           "DenseSolution", "BatchResult", "solve", "solve_batch", "compile_alongside",
+           "output_grid", "storable_end", "MAX_SAMPLES"]
 
 #: Most output times one run may store: 50 million (2 GB for five states); beyond it
 #: a simulation takes hours and its result more memory than a workstation has.
@@ -79,6 +82,49 @@ class OdeResult(Outcome):
 DenseSolution = OdeResult
 
 
+class FusedRhs:
+    """A right-hand side with its own compiled step loop (the right-hand side inlined).
+
+    A right-hand side passed as a function value (:data:`RHS_SIGNATURE`) is an
+    indirect call the compiler cannot see into; fused, it is compiled into the
+    step loop. ``steps`` is a plain function of the arguments of
+    :data:`FUSED_STEPS_SIGNATURE` that returns
+    ``groundres.numerics.integrate.dop853.steps_inline(rhs, aux, *its arguments)``
+    (``rhs(aux, t, y, p, dydt)`` a numba function, ``aux`` a compile-time constant
+    of the caller's choosing); ``rhs`` the same right-hand side as a plain
+    function ``rhs(t, y, p, dydt)``, for calls from Python. Each is compiled on
+    first use (with numba's disk cache: define them where numba can cache them,
+    as closures over plain values, e.g. ints and tuples); the object is callable
+    as ``fused(t, y, p, dydt)``.
+    """
+
+    def __init__(self, steps, rhs):
+        self._py = {"steps": (steps, FUSED_STEPS_SIGNATURE), "rhs": (rhs, RHS_SIGNATURE)}
+        self._compiled = {}
+
+    def _get(self, name):
+        fn = self._compiled.get(name)
+        if fn is None:
+            py, sig = self._py[name]
+            with shielded():            # numba calls back into Python: no interrupt inside
+                fn = njit(sig, cache=True, nogil=True, error_model="numpy")(py)
+            self._compiled[name] = fn
+        return fn
+
+    @property
+    def steps(self):
+        """The compiled step loop (compiled, or loaded from the disk cache, on first use)."""
+        return self._get("steps")
+
+    @property
+    def rhs(self):
+        """The compiled right-hand side alone, with :data:`RHS_SIGNATURE`."""
+        return self._get("rhs")
+
+    def __call__(self, t, y, p, dydt) -> None:
+        self.rhs(t, y, p, dydt)
+
+
 def compile_alongside(target: str, py_funcs) -> None:
     """Compile the step loop, and meanwhile the caller's right-hand side in a second process.
 
@@ -119,10 +165,12 @@ def storable_end(t_cap: float, dt: float) -> float:
 
 
 def _check_rhs(rhs) -> None:
+    if isinstance(rhs, FusedRhs):
+        return
     sigs = getattr(rhs, "signatures", None)
     if not sigs or not any(tuple(s) == tuple(RHS_SIGNATURE.args) for s in sigs):
         raise ModelError("rhs must be a numba function compiled with "
-                         "groundres.numerics.integrate.RHS_SIGNATURE")
+                         "groundres.numerics.integrate.RHS_SIGNATURE or a FusedRhs")
 
 
 def _options(n, t_span, rtol, atol, first_step, max_step, max_steps, t_eval):
@@ -164,8 +212,11 @@ def _run(rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, stop):
     while ie < te.size and te[ie] <= t0:
         ys[ie] = y
         ie += 1
-    code, t, _, ie = _k.steps_kernel()(rhs, t0, t1, y, f, p, rtol, atol, h0, hmax, nmax, te,
-                                       ie, ys, stop, _k.NODES, stats)
+    args = (t0, t1, y, f, p, rtol, atol, h0, hmax, nmax, te, ie, ys, stop, _k.NODES, stats)
+    if isinstance(rhs, FusedRhs):
+        code, t, _, ie = rhs.steps(*args)
+    else:
+        code, t, _, ie = _k.steps_kernel()(rhs, *args)
     return _STATUS[code], t, y, ys, ie, stats
 
 
@@ -175,8 +226,9 @@ def solve(rhs, y0, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None, first_
 
     Parameters
     ----------
-    rhs : numba function
-        Compiled with :data:`RHS_SIGNATURE`: ``rhs(t, y, p, dydt)``.
+    rhs : numba function or FusedRhs
+        Compiled with :data:`RHS_SIGNATURE`: ``rhs(t, y, p, dydt)``; or a
+        :class:`FusedRhs` (the right-hand side compiled into its own step loop).
     y0 : array_like, shape (n,)
         Initial state.
     t_span : (float, float)
@@ -288,6 +340,8 @@ def solve_batch(rhs, y0s, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None,
         n, t_span, rtol, atol, first_step, max_step, max_steps,
         np.empty(0) if t_eval is None else t_eval)
     flag = STOP if stop is None else stop
+    if isinstance(rhs, FusedRhs):
+        _ = rhs.steps                   # compiled here, not in the threads
 
     def one(i):
         return _run(rhs, y0s[i].copy(), ps[i], t0, t1, rtol, atol, h0, hmax, nmax, te, flag)

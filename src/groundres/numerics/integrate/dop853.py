@@ -55,7 +55,7 @@ _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _EXPONENT = -1.0 / 8.0                       # error estimator of order 7 (Hairer II.10)
 
 
-def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
+def _steps(rhs, aux, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
            stop, nodes, stats):
     """Adaptive DOP853 steps from ``(t, y)`` forward to ``t1``; output at ``t_eval``.
 
@@ -72,7 +72,7 @@ def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, 
     K = np.empty((n, 16))
     y_new, tmp, kk, coef = np.empty(n), np.empty(n), np.empty(n), np.empty((7, n))
     if stats[0] == 0:                       # first call: f = rhs(t0, y0)
-        rhs(t, y, p, f)
+        rhs(aux, t, y, p, f)
         stats[0] = 1
     if h_abs <= 0.0:                        # starting step, Sec. II.4, order 8
         d0, d1 = 0.0, 0.0
@@ -84,7 +84,7 @@ def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, 
         h_abs = 0.01 * math.sqrt(d0 / d1) if d0 >= 1e-10 * n and d1 >= 1e-10 * n else 1e-6
         for i in range(n):
             tmp[i] = y[i] + h_abs * f[i]
-        rhs(t + h_abs, tmp, p, kk)
+        rhs(aux, t + h_abs, tmp, p, kk)
         stats[0] += 1
         d2 = 0.0
         for i in range(n):
@@ -115,7 +115,7 @@ def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, 
             for s in range(ns + 1):         # s = 12 is the solution (c = 1): the FSAL stage
                 if s > 0:
                     stage_sum(s, K, y, h, tmp)
-                    rhs(t + nodes[s] * h, tmp, p, kk)
+                    rhs(aux, t + nodes[s] * h, tmp, p, kk)
                 for i in range(n):
                     K[i, s] = f[i] if s == 0 else kk[i]
             stats[0] += ns
@@ -145,7 +145,7 @@ def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, 
         if ie < ne and t_eval[ie] <= t_new:
             for s in range(ns + 1, 16):           # the three extra stages of the extension
                 stage_sum(s, K, y, h, tmp)
-                rhs(t + nodes[s] * h, tmp, p, kk)
+                rhs(aux, t + nodes[s] * h, tmp, p, kk)
                 for i in range(n):
                     K[i, s] = kk[i]
             stats[0] += 3
@@ -179,9 +179,25 @@ def _steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, 
 
 _F8, _I8 = types.float64, types.int64
 _V, _M, _IV = types.float64[::1], types.float64[:, ::1], types.int64[::1]
-_STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
-    RHS_TYPE, _F8, _F8, _V, _V, _V, _F8, _V, _F8, _F8, _I8, _V, _I8, _M, _IV, _V, _IV)
+#: the step loop fused with one right-hand side (:data:`steps_inline` called with it)
+FUSED_STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
+    _F8, _F8, _V, _V, _V, _F8, _V, _F8, _F8, _I8, _V, _I8, _M, _IV, _V, _IV)
+_STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(RHS_TYPE, *FUSED_STEPS_SIGNATURE.args)
 _compiled = {}
+
+#: :func:`_steps` inlined into its caller (numba IR), for step loops fused with one rhs
+steps_inline = njit(inline="always", nogil=True, error_model="numpy")(_steps)
+
+
+@njit(inline="always", nogil=True, error_model="numpy")
+def _call(rhs, t, y, p, dydt):
+    rhs(t, y, p, dydt)
+
+
+def _steps_any(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
+               stop, nodes, stats):
+    return steps_inline(_call, rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps,
+                        t_eval, ie, ys, stop, nodes, stats)
 
 
 def steps_compiled() -> bool:
@@ -191,7 +207,7 @@ def steps_compiled() -> bool:
 
 def steps_function():
     """The plain Python step loop (what :func:`steps_kernel` compiles)."""
-    return _steps
+    return _steps_any
 
 
 def steps_kernel():
@@ -199,6 +215,6 @@ def steps_kernel():
     kernel = _compiled.get("steps")
     if kernel is None:
         with shielded():                # numba calls back into Python: no interrupt inside
-            kernel = njit(_STEPS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(_steps)
+            kernel = njit(_STEPS_SIGNATURE, cache=True, nogil=True, error_model="numpy")(_steps_any)
         _compiled["steps"] = kernel
     return kernel

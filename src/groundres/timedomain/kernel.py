@@ -141,9 +141,10 @@ def _speed(t, p, o):
 
 
 @njit(nogil=True, error_model="numpy", inline="always")
-def _element_force(shape, e, p, row, xb, vb):
-    """Force of element ``e`` (its law from the shape, its numbers from row ``row`` of p)."""
-    law = shape[_S_ELEMENTS + 2 * e + 1]
+def _element_force(shape, e, p, xb, vb):
+    """Force of element ``e``: its law from the shape, its numbers from its row of p."""
+    law = shape[_S_ELEMENTS + _S_ELEMENT_WIDTH * e + 1]
+    row = shape[_S_ELEMENT_ROWS] + ELEMENT_WIDTH * e
     if law == 7:
         return elastomer_force(p, int(p[row + 9]), int(p[row + 10]), p[row + 3], xb, vb)
     return law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
@@ -158,7 +159,7 @@ def _rhs_constant(shape, t, y, p, dydt):
     elastomer acts on a blade's lag angle, which needs the general kernel).
     """
     m, n_el = shape[_S_M], shape[_S_N_ELEMENTS]
-    oe, oa, ofo = int(p[7]), int(p[11]), int(p[9])
+    oa, ofo = shape[_S_FAST], shape[_S_FORCE]
     mm = m * m
     sf = math.sin(p[ofo] * t) if shape[_S_FORCED] else 1.0
     for i in range(m):
@@ -168,14 +169,14 @@ def _rhs_constant(shape, t, y, p, dydt):
         dydt[m + i] = acc
         dydt[i] = y[m + i]
     for e in range(n_el):
-        row = oe + ELEMENT_WIDTH * e
-        idx = int(p[row + 1])
+        el = _S_ELEMENTS + _S_ELEMENT_WIDTH * e
+        idx = shape[el + 2]
         xb, vb = 0.0, 0.0
         for j in range(m):
             xb += p[idx + j] * y[j]
             vb += p[idx + j] * y[m + j]
-        force = _element_force(shape, e, p, row, xb, vb)
-        ob = int(p[row + 11])
+        force = _element_force(shape, e, p, xb, vb)
+        ob = shape[el + 3]
         for i in range(m):
             dydt[m + i] -= p[ob + i] * force
 
@@ -185,8 +186,8 @@ def _rhs_general(shape, t, y, p, dydt):
     """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring)."""
     m, nbl, kin, n_el = shape[_S_M], shape[_S_BLADES], shape[_S_KINEMATICS], \
         shape[_S_N_ELEMENTS]
-    ob, obl, oe, osp, ofo, osc = int(p[5]), int(p[6]), int(p[7]), int(p[8]), int(p[9]), \
-        int(p[10])
+    ob, obl, ofo, osc = shape[_S_BODY], shape[_S_BLADE], shape[_S_FORCE], shape[_S_SCRATCH]
+    osp = int(p[8])
     mm = m * m
     nq = m + nbl
     if shape[_S_SPEED] == 0:
@@ -246,8 +247,8 @@ def _rhs_general(shape, t, y, p, dydt):
         dydt[nq + m + k] = rk
     # nonlinear elements: on a body coordinate b . q (force -b F) or on one blade
     for e in range(n_el):
-        row = oe + ELEMENT_WIDTH * e
-        on_blade, idx = shape[_S_ELEMENTS + 2 * e] == 1, int(p[row + 1])
+        el = _S_ELEMENTS + _S_ELEMENT_WIDTH * e
+        on_blade, idx = shape[el] == 1, shape[el + 2]
         xb, vb = 0.0, 0.0
         if on_blade:
             xb, vb = y[m + idx], y[nq + m + idx]
@@ -255,7 +256,7 @@ def _rhs_general(shape, t, y, p, dydt):
             for j in range(m):
                 xb += p[idx + j] * y[j]
                 vb += p[idx + j] * y[nq + j]
-        force = _element_force(shape, e, p, row, xb, vb)
+        force = _element_force(shape, e, p, xb, vb)
         if on_blade:
             dydt[nq + m + idx] -= force
         else:
@@ -332,24 +333,30 @@ _FINGERPRINT = source_fingerprint("groundres.numerics.integrate.dop853",
                                   "groundres.numerics.integrate.stages",
                                   "groundres.numerics.tableau")
 _S_FP, _S_FAMILY, _S_M, _S_BLADES, _S_KINEMATICS, _S_SPEED, _S_FORCED, _S_N_ELEMENTS, \
-    _S_ELEMENTS = range(9)
+    _S_BODY, _S_BLADE, _S_ELEMENT_ROWS, _S_FORCE, _S_SCRATCH, _S_FAST, _S_ELEMENTS = range(15)
+_S_ELEMENT_WIDTH = 4
 _CONSTANT, _GENERAL = 0, 1
 
 
 def shape_of(p) -> tuple:
     """The static shape of the packed model ``p``: what its kernel is compiled for.
 
-    ``(fingerprint, family, m, blades, kinematics, speed mode, forced, n_elements,
-    then per element: on a blade (0/1), law code)``; family 0 the constant-matrix
-    kernel, 1 the general one. Every number of the model stays in ``p``.
+    Ints: a fingerprint of the compiled sources, the family (0 the constant-matrix
+    kernel, 1 the general one), m, blades, kinematics, speed mode, forced (0/1),
+    the number of elements, the offsets in ``p`` of the body matrices, blades,
+    element rows, force, scratch and constant-matrix blocks (functions of the
+    sizes, :func:`pack`), then per element: on a blade (0/1), law code, target
+    (vector offset or blade), offset of ``M^-1 b``. Every number of the model
+    (and the tables and speed profile, of any length) stays in ``p``.
     """
     p = np.asarray(p, dtype=float)
     m, nbl, kin, n_el, mode = (int(v) for v in p[:5])
-    oe, ofo = int(p[7]), int(p[9])
-    rows = p[oe:oe + ELEMENT_WIDTH * n_el].reshape(n_el, ELEMENT_WIDTH)
-    elements = tuple(int(v) for r in rows for v in (r[0], r[2]))
-    family = _CONSTANT if p[11] != 0.0 else _GENERAL
-    return (_FINGERPRINT, family, m, nbl, kin, mode, int(p[ofo] != 0.0), n_el) + elements
+    o_body, o_blade, o_elem, _, o_force, o_scratch, o_fast = (int(v) for v in p[5:12])
+    rows = p[o_elem:o_elem + ELEMENT_WIDTH * n_el].reshape(n_el, ELEMENT_WIDTH)
+    elements = tuple(int(v) for r in rows for v in (r[0], r[2], r[1], r[11]))
+    family = _CONSTANT if o_fast != 0 else _GENERAL
+    return (_FINGERPRINT, family, m, nbl, kin, mode, int(p[o_force] != 0.0), n_el, o_body,
+            o_blade, o_elem, o_force, o_scratch, o_fast) + elements
 
 
 def _constant_steps(shape):
@@ -456,30 +463,18 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
                                                              np.asarray(forcing[1], float))
     head = np.zeros(_HEAD)
     head[:5] = (m, bl.shape[0], kinematics, len(elements), speed[0])
+    # sizes known from the shape first (their offsets are compile-time constants of the
+    # kernel, :func:`shape_of`), then the tables and the speed block (any length)
     o_body = _HEAD
     o_blade = o_body + body.size
     o_elem = o_blade + blade_block.size
-    extra, rows = [], []
-    o_extra = o_elem + ELEMENT_WIDTH * len(elements)
-    for target, law, params, table in elements:
-        row = np.zeros(ELEMENT_WIDTH)
-        row[2] = LAWS[law]
-        row[3:3 + len(params)] = params
-        if isinstance(target, tuple):
-            row[0], row[1] = 1, target[1]
-        else:
-            row[1] = o_extra + sum(x.size for x in extra)
-            extra.append(np.asarray(target, dtype=float).ravel())
-        if table is not None:
-            tab = np.asarray(table, dtype=float)
-            row[9] = o_extra + sum(x.size for x in extra)
-            row[10] = tab.shape[1]
-            extra.append(tab.ravel())
-        rows.append(row)
-    o_speed = o_extra + sum(x.size for x in extra)
-    o_force = o_speed + speed_block.size
+    rows = [np.zeros(ELEMENT_WIDTH) for _ in elements]
+    vectors = [np.asarray(target, dtype=float).ravel() for target, _, _, _ in elements
+               if not isinstance(target, tuple)]
+    o_vec = o_elem + ELEMENT_WIDTH * len(elements)
+    o_force = o_vec + m * len(vectors)
     o_scratch = o_force + 1 + m
-    head[5:11] = (o_body, o_blade, o_elem, o_speed, o_force, o_scratch)
+    o_end = o_scratch + m * m + 2 * m
     fast = []
     velocity_laws = all(law != "elastomer" for _, law, _, _ in elements)
     if bl.shape[0] == 0 and speed[0] == 0 and velocity_laws:   # M^-1 C, M^-1 K, M^-1 f
@@ -487,14 +482,30 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
         minv = np.linalg.inv(mats[0])
         cw = mats[1] + w * mats[2]
         kw = mats[3] + w * mats[4] + w * w * mats[5]
-        o_fast = o_scratch + m * m + 2 * m
-        head[11] = o_fast
+        head[11] = o_end
         fast = [minv @ cw, minv @ kw, minv @ fvec]
         for r, (target, _, _, _) in zip(rows, elements):
-            r[11] = o_fast + sum(np.asarray(x).size for x in fast)
+            r[11] = o_end + sum(np.asarray(x).size for x in fast)
             fast.append(minv @ np.asarray(target, dtype=float).ravel())
-    parts = [head, body, blade_block] + rows + extra + [speed_block, [fw], fvec,
-                                                         np.zeros(m * m + 2 * m)] + fast
+        o_end += sum(x.size for x in fast)
+    tables, n_vec = [], 0
+    for row, (target, law, params, table) in zip(rows, elements):
+        row[2] = LAWS[law]
+        row[3:3 + len(params)] = params
+        if isinstance(target, tuple):
+            row[0], row[1] = 1, target[1]
+        else:
+            row[1] = o_vec + m * n_vec
+            n_vec += 1
+        if table is not None:
+            tab = np.asarray(table, dtype=float)
+            row[9] = o_end + sum(x.size for x in tables)
+            row[10] = tab.shape[1]
+            tables.append(tab.ravel())
+    o_speed = o_end + sum(x.size for x in tables)
+    head[5:11] = (o_body, o_blade, o_elem, o_speed, o_force, o_scratch)
+    parts = [head, body, blade_block] + rows + vectors + [[fw], fvec, np.zeros(m * m + 2 * m)] \
+        + fast + tables + [speed_block]
     return np.concatenate([np.asarray(x, dtype=float).ravel() for x in parts])
 
 

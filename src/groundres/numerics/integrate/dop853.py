@@ -33,7 +33,7 @@ from numba import njit, types
 
 from .. import tableau as _tab
 from ..interrupt import shielded
-from .stages import stage_sum
+from .stages import dense_terms, error_terms, stage_sum
 
 #: ``rhs(t, y, p, dydt)``: writes ``dy/dt`` at ``(t, y)`` with parameters ``p``.
 RHS_SIGNATURE = types.void(types.float64, types.float64[::1], types.float64[::1],
@@ -43,10 +43,6 @@ RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
 N_STAGES = _tab.N_STAGES                    # 12
 #: the nodes c of the tableau (16 entries: the 12 stages, the FSAL one, 3 dense ones)
 NODES = np.ascontiguousarray(_tab.C, dtype=np.float64)
-# the error weights and the dense-output rows (read as constants by the compiled loop)
-_E5 = np.ascontiguousarray(np.r_[_tab.E5[:N_STAGES]], dtype=np.float64)
-_E3 = np.ascontiguousarray(np.r_[_tab.E3[:N_STAGES]], dtype=np.float64)
-_D = np.ascontiguousarray(_tab.D, dtype=np.float64)
 
 #: status codes returned by the kernel (the front end maps them to ``Status``)
 DONE, UNDERFLOW, MAX_STEPS, NONFINITE, INTERRUPTED = 0, -1, -2, -3, -4
@@ -55,45 +51,108 @@ _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _EXPONENT = -1.0 / 8.0                       # error estimator of order 7 (Hairer II.10)
 
 
+@njit(cache=True, nogil=True, error_model="numpy")
+def _first_guess(y, f, atol, rtol, probe):
+    """Hairer's first guess h0 of the starting step (Sec. II.4); ``probe = y + h0 f``."""
+    n = y.size
+    d0, d1 = 0.0, 0.0
+    for i in range(n):
+        sc = atol[i] + abs(y[i]) * rtol
+        d0 += (y[i] / sc) ** 2
+        d1 += (f[i] / sc) ** 2
+    # d0, d1 >= 1e-5 in the RMS norm, then h0 = 0.01 d0 / d1
+    h0 = 0.01 * math.sqrt(d0 / d1) if d0 >= 1e-10 * n and d1 >= 1e-10 * n else 1e-6
+    for i in range(n):
+        probe[i] = y[i] + h0 * f[i]
+    return h0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _starting_step(y, f, f_probe, atol, rtol, h0):
+    """The starting step of order 8 from the probe's derivative (Sec. II.4)."""
+    n = y.size
+    d1, d2 = 0.0, 0.0
+    for i in range(n):
+        sc = atol[i] + abs(y[i]) * rtol
+        d1 += (f[i] / sc) ** 2
+        d2 += ((f_probe[i] - f[i]) / sc) ** 2
+    d2 = math.sqrt(d2 / n) / h0
+    d1 = math.sqrt(d1 / n)
+    h1 = max(1e-6, h0 * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else \
+        (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    return min(100.0 * h0, h1)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _error_norm(K, y, y_new, solution, atol, rtol, h):
+    """Hairer's combined 5th/3rd-order error norm of a step; copies ``solution`` to ``y_new``."""
+    n = y.size
+    e5, e3 = 0.0, 0.0
+    for i in range(n):
+        y_new[i] = solution[i]
+        a5, a3 = error_terms(K, i)
+        sc = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
+        e5 += (a5 / sc) ** 2
+        e3 += (a3 / sc) ** 2
+    return 0.0 if e5 == 0.0 and e3 == 0.0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _output(K, y, y_new, t, t_new, h, t_eval, ie, ys, coef):
+    """``ys[ie], ...`` at the output times up to ``t_new = t + h`` from the 7th-degree
+    extension (stages 13-15 in K); returns the next ``ie``."""
+    n, ns = y.size, N_STAGES
+    for i in range(n):                    # the 7 rows of the extension
+        dy = y_new[i] - y[i]
+        coef[0, i] = dy
+        coef[1, i] = h * K[0, i] - dy
+        coef[2, i] = 2.0 * dy - h * (K[ns, i] + K[0, i])
+        d0, d1, d2, d3 = dense_terms(K, i)
+        coef[3, i], coef[4, i], coef[5, i], coef[6, i] = h * d0, h * d1, h * d2, h * d3
+    while ie < t_eval.size and t_eval[ie] <= t_new:
+        x = (t_eval[ie] - t) / h
+        u = 1.0 - x
+        for i in range(n):   # y + x (F0 + (1-x)(F1 + x (F2 + (1-x)(F3 + ... x F6))))
+            v = coef[0, i] + u * (coef[1, i] + x * (coef[2, i] + u * (
+                coef[3, i] + x * (coef[4, i] + u * (coef[5, i] + x * coef[6, i])))))
+            ys[ie, i] = y[i] + x * v
+        ie += 1
+    return ie
+
+
 def _steps(rhs, aux, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
            stop, nodes, stats):
     """Adaptive DOP853 steps from ``(t, y)`` forward to ``t1``; output at ``t_eval``.
 
-    ``y`` and ``f = rhs(t, y)`` are updated in place (``f`` is computed first
-    when ``stats[0]`` is 0); ``h_abs <= 0`` asks for Hairer's starting step.
-    ``ys[ie]`` is filled at each ``t_eval[ie]`` from the continuous extension.
-    ``stats`` = [rhs calls, accepted steps, rejected steps]. Returns ``(status,
-    t, h_abs, ie)``: ``DONE`` at ``t1`` or a failure code; ``INTERRUPTED`` as
-    soon as ``stop[0]`` is non-zero.
+    ``rhs(aux, t, y, p, dydt)`` is the right-hand side. ``y`` and ``f = rhs(t, y)``
+    are updated in place (``f`` is computed first when ``stats[0]`` is 0);
+    ``h_abs <= 0`` asks for Hairer's starting step. ``ys[ie]`` is filled at each
+    ``t_eval[ie]`` from the continuous extension. ``stats`` = [rhs calls, accepted
+    steps, rejected steps]. Returns ``(status, t, h_abs, ie)``: ``DONE`` at ``t1``
+    or a failure code; ``INTERRUPTED`` as soon as ``stop[0]`` is non-zero.
+
+    ``rhs`` is called at two places only (the start, the stages): a caller that
+    compiles it into this loop compiles two copies of it.
     """
     n = y.size
     ns = N_STAGES
-    e5w, e3w, dw = _E5, _E3, _D
-    K = np.empty((n, 16))
+    K = np.empty((16, n))
     y_new, tmp, kk, coef = np.empty(n), np.empty(n), np.empty(n), np.empty((7, n))
-    if stats[0] == 0:                       # first call: f = rhs(t0, y0)
-        rhs(aux, t, y, p, f)
-        stats[0] = 1
-    if h_abs <= 0.0:                        # starting step, Sec. II.4, order 8
-        d0, d1 = 0.0, 0.0
-        for i in range(n):
-            sc = atol[i] + abs(y[i]) * rtol
-            d0 += (y[i] / sc) ** 2
-            d1 += (f[i] / sc) ** 2
-        # d0, d1 >= 1e-5 in the RMS norm, then h0 = 0.01 d0 / d1
-        h_abs = 0.01 * math.sqrt(d0 / d1) if d0 >= 1e-10 * n and d1 >= 1e-10 * n else 1e-6
-        for i in range(n):
-            tmp[i] = y[i] + h_abs * f[i]
-        rhs(aux, t + h_abs, tmp, p, kk)
+    probe = h_abs <= 0.0
+    for k in range(2):                  # f = rhs(t0, y0) unless given, then Hairer's probe
+        if k == 0:
+            if stats[0] != 0:
+                continue
+            t_k, y_k, out = t, y, f
+        else:
+            if not probe:
+                break
+            h_abs = _first_guess(y, f, atol, rtol, tmp)
+            t_k, y_k, out = t + h_abs, tmp, kk
+        rhs(aux, t_k, y_k, p, out)
         stats[0] += 1
-        d2 = 0.0
-        for i in range(n):
-            d2 += ((kk[i] - f[i]) / (atol[i] + abs(y[i]) * rtol)) ** 2
-        d2 = math.sqrt(d2 / n) / h_abs
-        d1 = math.sqrt(d1 / n)
-        h1 = max(1e-6, h_abs * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else \
-            (0.01 / max(d1, d2)) ** (1.0 / 8.0)
-        h_abs = min(100.0 * h_abs, h1)
+    if probe:
+        h_abs = _starting_step(y, f, kk, atol, rtol, h_abs)
     ne = t_eval.size
     status = DONE
     while t < t1:
@@ -112,24 +171,22 @@ def _steps(rhs, aux, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_e
                 break
             t_new = min(t + h_abs, t1)
             h = t_new - t
-            for s in range(ns + 1):         # s = 12 is the solution (c = 1): the FSAL stage
-                if s > 0:
-                    stage_sum(s, K, y, h, tmp)
-                    rhs(aux, t + nodes[s] * h, tmp, p, kk)
-                for i in range(n):
-                    K[i, s] = f[i] if s == 0 else kk[i]
-            stats[0] += ns
-            e5, e3 = 0.0, 0.0               # Hairer's combined 5th/3rd-order error norm
+            dense = ie < ne and t_eval[ie] <= t_new
             for i in range(n):
-                y_new[i] = tmp[i]
-                a5, a3 = 0.0, 0.0
-                for j in range(ns):
-                    a5 += e5w[j] * K[i, j]
-                    a3 += e3w[j] * K[i, j]
-                sc = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
-                e5 += (a5 / sc) ** 2
-                e3 += (a3 / sc) ** 2
-            err = 0.0 if e5 == 0.0 and e3 == 0.0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+                K[0, i] = f[i]
+            err = 0.0
+            # stages 1-12 (12: the solution, c = 1, the FSAL stage); if the step is
+            # accepted and an output time falls in it, stages 13-15 of the extension
+            for s in range(1, 16):
+                if s == ns + 1:
+                    err = _error_norm(K, y, y_new, tmp, atol, rtol, h)
+                    if not (err < 1.0 and dense):
+                        break
+                stage_sum(s, K, y, h, tmp)
+                rhs(aux, t + nodes[s] * h, tmp, p, kk)
+                for i in range(n):
+                    K[s, i] = kk[i]
+            stats[0] += ns
             nonfinite = not math.isfinite(err)
             if err < 1.0:
                 factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR,
@@ -142,37 +199,13 @@ def _steps(rhs, aux, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_e
             stats[2] += 1
         if status != DONE:
             break
-        if ie < ne and t_eval[ie] <= t_new:
-            for s in range(ns + 1, 16):           # the three extra stages of the extension
-                stage_sum(s, K, y, h, tmp)
-                rhs(aux, t + nodes[s] * h, tmp, p, kk)
-                for i in range(n):
-                    K[i, s] = kk[i]
+        if dense:
             stats[0] += 3
-            for i in range(n):                    # the 7 rows of the extension
-                dy = y_new[i] - y[i]
-                coef[0, i] = dy
-                coef[1, i] = h * K[i, 0] - dy
-                coef[2, i] = 2.0 * dy - h * (K[i, ns] + K[i, 0])
-                d0, d1, d2, d3 = 0.0, 0.0, 0.0, 0.0
-                for j in range(16):
-                    d0 += dw[0, j] * K[i, j]
-                    d1 += dw[1, j] * K[i, j]
-                    d2 += dw[2, j] * K[i, j]
-                    d3 += dw[3, j] * K[i, j]
-                coef[3, i], coef[4, i], coef[5, i], coef[6, i] = h * d0, h * d1, h * d2, h * d3
-            while ie < ne and t_eval[ie] <= t_new:
-                x = (t_eval[ie] - t) / h
-                u = 1.0 - x
-                for i in range(n):   # y + x (F0 + (1-x)(F1 + x (F2 + (1-x)(F3 + ... x F6))))
-                    v = coef[0, i] + u * (coef[1, i] + x * (coef[2, i] + u * (
-                        coef[3, i] + x * (coef[4, i] + u * (coef[5, i] + x * coef[6, i])))))
-                    ys[ie, i] = y[i] + x * v
-                ie += 1
+            ie = _output(K, y, y_new, t, t_new, h, t_eval, ie, ys, coef)
         t, h_abs = t_new, h_next
         for i in range(n):
             y[i] = y_new[i]
-            f[i] = K[i, ns]
+            f[i] = K[ns, i]
         stats[1] += 1
     return status, t, h_abs, ie
 
@@ -185,11 +218,14 @@ FUSED_STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
 _STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(RHS_TYPE, *FUSED_STEPS_SIGNATURE.args)
 _compiled = {}
 
-#: :func:`_steps` inlined into its caller (numba IR), for step loops fused with one rhs
+#: :func:`_steps` compiled for the right-hand side its caller passes (a numba function
+#: ``rhs(aux, t, y, p, dydt)``) and the type of ``aux``, a constant of the caller's (a
+#: tuple of ints arrives as literals: the right-hand side is compiled for those values).
+#: Not cached on its own: its specialisations are compiled into the callers' caches.
 steps_inline = njit(inline="always", nogil=True, error_model="numpy")(_steps)
 
 
-@njit(inline="always", nogil=True, error_model="numpy")
+@njit(nogil=True, error_model="numpy", inline="always")
 def _call(rhs, t, y, p, dydt):
     rhs(t, y, p, dydt)
 

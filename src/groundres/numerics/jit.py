@@ -25,7 +25,8 @@ import os
 import subprocess
 import sys
 
-__all__ = ["cached", "compile_elsewhere", "BackgroundCompile", "source_fingerprint"]
+__all__ = ["cached", "compile_elsewhere", "BackgroundCompile", "source_fingerprint",
+           "compile_keyed"]
 
 _RUN = ("import importlib, sys; m, f = sys.argv[1].split(':'); "
         "getattr(importlib.import_module(m), f)()")
@@ -47,20 +48,48 @@ def cached(py_func) -> bool:
         return True
 
 
-def source_fingerprint(*modules: str) -> int:
-    """A 62-bit hash of the source files of the named modules (not imported).
-
-    numba's disk cache checks only the stamp of the file that defines a cached
-    function, not of the files whose functions were compiled into it; a cached
-    function that inlines code from other modules puts this number among its
-    closure's values (part of numba's cache key) so that its entries follow
-    those files too.
-    """
+def source_fingerprint(*modules: str) -> str:
+    """A hash of the source files of the named modules (found, not imported)."""
     digest = hashlib.sha256()
     for name in modules:
         with open(importlib.util.find_spec(name).origin, "rb") as src:
             digest.update(src.read())
-    return int.from_bytes(digest.digest()[:8], "little") >> 2
+    return digest.hexdigest()[:16]
+
+
+def compile_keyed(py_func, signature, key: str, **options):
+    """``njit(signature, cache=True, **options)(py_func)``, its disk-cache entry named by ``key``.
+
+    For closures over numba functions (a step loop with its right-hand side compiled
+    in): numba names a closure's cache entry by its values, pickled, and a compiled
+    function pickles with a random identity, so a second process would never find the
+    entry. ``key`` (a string) must name everything the closure compiles that its own
+    source file does not (numba checks that file's stamp): the values, and the
+    sources of the modules whose functions it compiles in (:func:`source_fingerprint`).
+    If numba's cache cannot be keyed so (its internals changed), the function is
+    compiled without the disk cache: the same result, compiled in every process.
+    """
+    from numba import njit
+
+    dispatcher = njit(**options)(py_func)
+    try:
+        dispatcher._cache = _keyed_cache(py_func, key)
+    except Exception:                   # noqa: BLE001 - an internal API: fall back safely
+        pass
+    dispatcher.compile(signature)
+    dispatcher.disable_compile()
+    return dispatcher
+
+
+def _keyed_cache(py_func, key):
+    from numba.core.caching import FunctionCache
+
+    class KeyedCache(FunctionCache):
+        def _index_key(self, sig, codegen):
+            code = hashlib.sha256(self._py_func.__code__.co_code).hexdigest()
+            return (sig, codegen.magic_tuple(), (code, hashlib.sha256(key.encode()).hexdigest()))
+
+    return KeyedCache(py_func)
 
 
 class BackgroundCompile:

@@ -43,9 +43,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..numerics.integrate import FusedRhs
-from ..numerics.integrate.dop853 import steps_inline
-from ..numerics.jit import source_fingerprint
+from ..numerics.integrate import FusedRhs, fused
 
 __all__ = ["kernel_for", "compile_general", "compile_constant", "integrate", "integrate_batch",
            "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force",
@@ -150,7 +148,7 @@ def _element_force(shape, e, p, xb, vb):
     return law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
 
 
-@njit(nogil=True, error_model="numpy", inline="always")
+@njit(nogil=True, error_model="numpy")
 def _rhs_constant(shape, t, y, p, dydt):
     """No blades, constant speed: ``q'' = -M^-1 (C q' + K q + sum_e b_e F_e - f sin(w t))``.
 
@@ -181,7 +179,7 @@ def _rhs_constant(shape, t, y, p, dydt):
             dydt[m + i] -= p[ob + i] * force
 
 
-@njit(nogil=True, error_model="numpy", inline="always")
+@njit(nogil=True, error_model="numpy")
 def _rhs_general(shape, t, y, p, dydt):
     """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring)."""
     m, nbl, kin, n_el = shape[_S_M], shape[_S_BLADES], shape[_S_KINEMATICS], \
@@ -327,13 +325,8 @@ def _rhs_general(shape, t, y, p, dydt):
 
 # -- one kernel per shape -------------------------------------------------------------
 
-#: the source files compiled into every fused kernel besides this one (numba checks only
-#: this file's stamp: the fingerprint in each shape keys its cache entries to them too)
-_FINGERPRINT = source_fingerprint("groundres.numerics.integrate.dop853",
-                                  "groundres.numerics.integrate.stages",
-                                  "groundres.numerics.tableau")
-_S_FP, _S_FAMILY, _S_M, _S_BLADES, _S_KINEMATICS, _S_SPEED, _S_FORCED, _S_N_ELEMENTS, \
-    _S_BODY, _S_BLADE, _S_ELEMENT_ROWS, _S_FORCE, _S_SCRATCH, _S_FAST, _S_ELEMENTS = range(15)
+_S_FAMILY, _S_M, _S_BLADES, _S_KINEMATICS, _S_SPEED, _S_FORCED, _S_N_ELEMENTS, _S_BODY, \
+    _S_BLADE, _S_ELEMENT_ROWS, _S_FORCE, _S_SCRATCH, _S_FAST, _S_ELEMENTS = range(14)
 _S_ELEMENT_WIDTH = 4
 _CONSTANT, _GENERAL = 0, 1
 
@@ -341,13 +334,13 @@ _CONSTANT, _GENERAL = 0, 1
 def shape_of(p) -> tuple:
     """The static shape of the packed model ``p``: what its kernel is compiled for.
 
-    Ints: a fingerprint of the compiled sources, the family (0 the constant-matrix
-    kernel, 1 the general one), m, blades, kinematics, speed mode, forced (0/1),
-    the number of elements, the offsets in ``p`` of the body matrices, blades,
-    element rows, force, scratch and constant-matrix blocks (functions of the
-    sizes, :func:`pack`), then per element: on a blade (0/1), law code, target
-    (vector offset or blade), offset of ``M^-1 b``. Every number of the model
-    (and the tables and speed profile, of any length) stays in ``p``.
+    Ints: the family (0 the constant-matrix kernel, 1 the general one), m, blades,
+    kinematics, speed mode, forced (0/1), the number of elements, the offsets in
+    ``p`` of the body matrices, blades, element rows, force, scratch and
+    constant-matrix blocks (functions of the sizes, :func:`pack`), then per
+    element: on a blade (0/1), law code, target (vector offset or blade), offset
+    of ``M^-1 b``. Every number of the model (and the tables and speed profile, of
+    any length) stays in ``p``.
     """
     p = np.asarray(p, dtype=float)
     m, nbl, kin, n_el, mode = (int(v) for v in p[:5])
@@ -355,41 +348,8 @@ def shape_of(p) -> tuple:
     rows = p[o_elem:o_elem + ELEMENT_WIDTH * n_el].reshape(n_el, ELEMENT_WIDTH)
     elements = tuple(int(v) for r in rows for v in (r[0], r[2], r[1], r[11]))
     family = _CONSTANT if o_fast != 0 else _GENERAL
-    return (_FINGERPRINT, family, m, nbl, kin, mode, int(p[o_force] != 0.0), n_el, o_body,
-            o_blade, o_elem, o_force, o_scratch, o_fast) + elements
-
-
-def _constant_steps(shape):
-    def steps(t, t1, y, f, p, rtol, atol, h, max_step, max_steps, t_eval, ie, ys, stop,
-              nodes, stats):
-        return steps_inline(_rhs_constant, shape, t, t1, y, f, p, rtol, atol, h, max_step,
-                            max_steps, t_eval, ie, ys, stop, nodes, stats)
-    return steps
-
-
-def _general_steps(shape):
-    def steps(t, t1, y, f, p, rtol, atol, h, max_step, max_steps, t_eval, ie, ys, stop,
-              nodes, stats):
-        return steps_inline(_rhs_general, shape, t, t1, y, f, p, rtol, atol, h, max_step,
-                            max_steps, t_eval, ie, ys, stop, nodes, stats)
-    return steps
-
-
-def _constant_rhs(shape):
-    def rhs(t, y, p, dydt):
-        _rhs_constant(shape, t, y, p, dydt)
-    return rhs
-
-
-def _general_rhs(shape):
-    def rhs(t, y, p, dydt):
-        _rhs_general(shape, t, y, p, dydt)
-    return rhs
-
-
-_FACTORIES = {_CONSTANT: (_constant_steps, _constant_rhs),
-              _GENERAL: (_general_steps, _general_rhs)}
-_kernels = {}
+    return (family, m, nbl, kin, mode, int(p[o_force] != 0.0), n_el, o_body, o_blade, o_elem,
+            o_force, o_scratch, o_fast) + elements
 
 
 def kernel_for(p) -> FusedRhs:
@@ -399,18 +359,14 @@ def kernel_for(p) -> FusedRhs:
     blades at a constant speed whose elements are velocity laws: the multiblade
     equations, Eqs. 21-23; the forced oscillator of Eq. 25) or :func:`_rhs_general`,
     compiled for the model's :func:`shape_of` (sizes, kinematics, speed mode, element
-    laws: loops of known length, no branches on tables), the numbers read from ``p``.
-    The result runs the DOP853 step loop with the right-hand side inlined
-    (:class:`groundres.numerics.integrate.FusedRhs`) and is callable as
+    laws, offsets: loops of known length, no branches on tables), the numbers read
+    from ``p``. The result (:func:`groundres.numerics.integrate.fused`) runs the
+    DOP853 step loop with the right-hand side compiled in and is callable as
     ``kernel(t, y, p, dydt)``. Each shape compiles once (seconds), then loads from
     numba's disk cache.
     """
     shape = shape_of(p)
-    kernel = _kernels.get(shape)
-    if kernel is None:
-        make_steps, make_rhs = _FACTORIES[shape[_S_FAMILY]]
-        kernel = _kernels[shape] = FusedRhs(make_steps(shape), make_rhs(shape))
-    return kernel
+    return fused(_rhs_constant if shape[_S_FAMILY] == _CONSTANT else _rhs_general, shape)
 
 
 def compile_general():

@@ -22,16 +22,18 @@ import numpy as np
 
 from ...errors import ModelError
 from ...status import Outcome, RowsOutcome, Status
+from functools import lru_cache
+
 from numba import njit
 
 from ..interrupt import STOP, shielded
-from ..jit import cached, compile_elsewhere
+from ..jit import compile_keyed, source_fingerprint
 from . import dop853 as _k
 from .dop853 import FUSED_STEPS_SIGNATURE, RHS_SIGNATURE, RHS_TYPE
 
-__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "FUSED_STEPS_SIGNATURE", "FusedRhs", "OdeResult",
-           "DenseSolution", "BatchResult", "solve", "solve_batch", "compile_alongside",
-           "output_grid", "storable_end", "MAX_SAMPLES"]
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "FUSED_STEPS_SIGNATURE", "FusedRhs", "fused",
+           "OdeResult", "DenseSolution", "BatchResult", "solve", "solve_batch", "output_grid",
+           "storable_end", "MAX_SAMPLES"]
 
 #: Most output times one run may store: 50 million (2 GB for five states); beyond it
 #: a simulation takes hours and its result more memory than a workstation has.
@@ -83,31 +85,35 @@ DenseSolution = OdeResult
 
 
 class FusedRhs:
-    """A right-hand side with its own compiled step loop (the right-hand side inlined).
+    """A right-hand side compiled into its own step loop.
 
-    A right-hand side passed as a function value (:data:`RHS_SIGNATURE`) is an
-    indirect call the compiler cannot see into; fused, it is compiled into the
-    step loop. ``steps`` is a plain function of the arguments of
-    :data:`FUSED_STEPS_SIGNATURE` that returns
-    ``groundres.numerics.integrate.dop853.steps_inline(rhs, aux, *its arguments)``
-    (``rhs(aux, t, y, p, dydt)`` a numba function, ``aux`` a compile-time constant
-    of the caller's choosing); ``rhs`` the same right-hand side as a plain
-    function ``rhs(t, y, p, dydt)``, for calls from Python. Each is compiled on
-    first use (with numba's disk cache: define them where numba can cache them,
-    as closures over plain values, e.g. ints and tuples); the object is callable
-    as ``fused(t, y, p, dydt)``.
+    ``rhs(aux, t, y, p, dydt)`` is a numba function (``njit`` without a signature:
+    it is compiled for ``aux``); ``aux`` a constant handed to it, typed at compile
+    time: a tuple of ints arrives as literals, so ``rhs`` is specialised on those
+    values (sizes, codes) while the numbers stay in ``p``. :attr:`steps` is the
+    DOP853 step loop with ``rhs`` compiled in
+    (:func:`~groundres.numerics.integrate.dop853.steps_with`), :attr:`rhs` the
+    right-hand side alone with :data:`RHS_SIGNATURE`, each compiled on first use
+    and cached on disk under a key naming ``rhs`` (module, name, source), ``aux``
+    and the integrator's generated sources. Callable as ``fused(t, y, p, dydt)``.
+    Make them with :func:`fused` (one object, one compilation, per ``(rhs, aux)``).
     """
 
-    def __init__(self, steps, rhs):
-        self._py = {"steps": (steps, FUSED_STEPS_SIGNATURE), "rhs": (rhs, RHS_SIGNATURE)}
+    def __init__(self, rhs, aux):
+        self.function, self.aux = rhs, aux
+        self._key = _cache_key(rhs, aux)
         self._compiled = {}
 
     def _get(self, name):
         fn = self._compiled.get(name)
         if fn is None:
-            py, sig = self._py[name]
+            make, sig = {"steps": (_k.steps_with, FUSED_STEPS_SIGNATURE),
+                         "rhs": (_k.alone, RHS_SIGNATURE)}[name]
+            py = make(self.function, self.aux)
+            opts = dict(nogil=True, error_model="numpy")
             with shielded():            # numba calls back into Python: no interrupt inside
-                fn = njit(sig, cache=True, nogil=True, error_model="numpy")(py)
+                fn = (njit(sig, **opts)(py) if self._key is None else
+                      compile_keyed(py, sig, f"{name}|{self._key}", **opts))
             self._compiled[name] = fn
         return fn
 
@@ -125,21 +131,44 @@ class FusedRhs:
         self.rhs(t, y, p, dydt)
 
 
-def compile_alongside(target: str, py_funcs) -> None:
-    """Compile the step loop, and meanwhile the caller's right-hand side in a second process.
+_FUSED: dict = {}
 
-    Call before the right-hand side's first compilation. ``target``
-    (``"module:function"``) compiles it into numba's disk cache; ``py_funcs``
-    are the plain functions it compiles. Does nothing when the step loop is
-    already compiled or cached; the second process starts only if one of
-    ``py_funcs`` is not cached (:func:`groundres.numerics.jit.compile_elsewhere`).
-    The caller then compiles as usual, loading from the cache what the second
-    process wrote.
-    """
-    if _k.steps_compiled() or cached(_k.steps_function()):
-        return
-    with compile_elsewhere(target, py_funcs=py_funcs):
-        _k.steps_kernel()
+
+def fused(rhs, aux) -> FusedRhs:
+    """The :class:`FusedRhs` of ``rhs(aux, t, y, p, dydt)`` (made once per ``(rhs, aux)``)."""
+    key = (rhs, aux)
+    if key not in _FUSED:
+        _FUSED[key] = FusedRhs(rhs, aux)
+    return _FUSED[key]
+
+
+@lru_cache(maxsize=None)
+def _fingerprint(*modules) -> str:
+    return source_fingerprint(*modules)
+
+
+def _describe(obj):
+    """A name for ``obj`` that is the same in every process, or None."""
+    py = getattr(obj, "py_func", None)
+    if py is not None:
+        if py.__closure__ is not None:  # its values would have to be named too
+            return None
+        return f"{py.__module__}.{py.__qualname__}@{_fingerprint(py.__module__)}"
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return repr(obj)
+    if isinstance(obj, tuple):
+        parts = [_describe(x) for x in obj]
+        return None if None in parts else "(" + ",".join(parts) + ")"
+    return None
+
+
+def _cache_key(rhs, aux):
+    """The disk-cache key of a fused loop: rhs, aux, and the sources compiled in beside
+    dop853.py (whose own stamp numba checks)."""
+    parts = (_describe(rhs), _describe(aux))
+    if None in parts:
+        return None
+    return "|".join(parts + (_fingerprint(__name__ + ".stages", "groundres.numerics.tableau"),))
 
 
 def output_grid(t0: float, t1: float, dt: float, *, what: str = "the run",
@@ -162,6 +191,11 @@ def output_grid(t0: float, t1: float, dt: float, *, what: str = "the run",
 def storable_end(t_cap: float, dt: float) -> float:
     """``t_cap``, or less: the latest end whose output (step ``dt`` from 0) can be stored."""
     return min(float(t_cap), MAX_SAMPLES * float(dt))
+
+
+def _stepper(rhs) -> FusedRhs:
+    """The fused form of a right-hand side :func:`solve` takes."""
+    return rhs if isinstance(rhs, FusedRhs) else fused(_k.call_plain, rhs)
 
 
 def _check_rhs(rhs) -> None:
@@ -212,11 +246,8 @@ def _run(rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, stop):
     while ie < te.size and te[ie] <= t0:
         ys[ie] = y
         ie += 1
-    args = (t0, t1, y, f, p, rtol, atol, h0, hmax, nmax, te, ie, ys, stop, _k.NODES, stats)
-    if isinstance(rhs, FusedRhs):
-        code, t, _, ie = rhs.steps(*args)
-    else:
-        code, t, _, ie = _k.steps_kernel()(rhs, *args)
+    code, t, _, ie = _stepper(rhs).steps(t0, t1, y, f, p, rtol, atol, h0, hmax, nmax, te, ie,
+                                         ys, stop, _k.NODES, stats)
     return _STATUS[code], t, y, ys, ie, stats
 
 
@@ -340,8 +371,7 @@ def solve_batch(rhs, y0s, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None,
         n, t_span, rtol, atol, first_step, max_step, max_steps,
         np.empty(0) if t_eval is None else t_eval)
     flag = STOP if stop is None else stop
-    if isinstance(rhs, FusedRhs):
-        _ = rhs.steps                   # compiled here, not in the threads
+    _ = _stepper(rhs).steps             # compiled here, not in the threads
 
     def one(i):
         return _run(rhs, y0s[i].copy(), ps[i], t0, t1, rtol, atol, h0, hmax, nmax, te, flag)

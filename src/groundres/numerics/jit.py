@@ -26,10 +26,10 @@ import subprocess
 import sys
 
 __all__ = ["cached", "compile_elsewhere", "BackgroundCompile", "source_fingerprint",
-           "compile_keyed"]
+           "compile_keyed", "keyed_cached"]
 
 _RUN = ("import importlib, sys; m, f = sys.argv[1].split(':'); "
-        "getattr(importlib.import_module(m), f)()")
+        "getattr(importlib.import_module(m), f)(*sys.argv[2:])")
 
 
 def cached(py_func) -> bool:
@@ -81,15 +81,29 @@ def compile_keyed(py_func, signature, key: str, **options):
     return dispatcher
 
 
+def keyed_cached(py_func, key: str) -> bool:
+    """True when numba's disk cache holds the entry ``key`` of :func:`compile_keyed` for
+    ``py_func`` (True too if the cache cannot be inspected, as :func:`cached`)."""
+    try:
+        cache = _keyed_cache(py_func, key)
+        return any(k[2] == cache.names for k in cache._cache_file._load_index())
+    except Exception:                   # noqa: BLE001 - an internal API: fall back safely
+        return True
+
+
 def _keyed_cache(py_func, key):
     from numba.core.caching import FunctionCache
 
+    names = (hashlib.sha256(py_func.__code__.co_code).hexdigest(),
+             hashlib.sha256(key.encode()).hexdigest())
+
     class KeyedCache(FunctionCache):
         def _index_key(self, sig, codegen):
-            code = hashlib.sha256(self._py_func.__code__.co_code).hexdigest()
-            return (sig, codegen.magic_tuple(), (code, hashlib.sha256(key.encode()).hexdigest()))
+            return (sig, codegen.magic_tuple(), names)
 
-    return KeyedCache(py_func)
+    cache = KeyedCache(py_func)
+    cache.names = names
+    return cache
 
 
 class BackgroundCompile:
@@ -101,11 +115,11 @@ class BackgroundCompile:
     process finished with exit status 0, :attr:`running` whether it is still going.
     """
 
-    def __init__(self, target: str, timeout: float = 300.0):
+    def __init__(self, target: str, timeout: float = 300.0, args=()):
         self.target = target
         self.timeout = float(timeout)
         self.ok = False
-        self._proc = subprocess.Popen([sys.executable, "-c", _RUN, target],
+        self._proc = subprocess.Popen([sys.executable, "-c", _RUN, target, *args],
                                       stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                       stderr=subprocess.DEVNULL)
 
@@ -148,18 +162,22 @@ class _Nothing:
         return None
 
 
-def compile_elsewhere(target: str, *, py_funcs=()):
-    """Compile ``target`` (``"module:function"``) in a second process, if it helps.
+def compile_elsewhere(target: str, *, py_funcs=(), args=(), needed=None):
+    """Compile ``target`` (``"module:function"``, called with the strings ``args``) in a
+    second process, if it helps.
 
     Returns a context manager (:class:`BackgroundCompile`, or one that does
-    nothing): started only when this machine has two or more cores and any of
-    ``py_funcs`` (the plain functions the target compiles) is missing from
-    numba's disk cache. ``GROUNDRES_NO_BACKGROUND_COMPILE=1`` turns it off.
+    nothing): started only when this machine has two or more cores and the work
+    is ``needed`` (default: any of ``py_funcs``, the plain functions the target
+    compiles, is missing from numba's disk cache).
+    ``GROUNDRES_NO_BACKGROUND_COMPILE=1`` turns it off.
     """
+    if needed is None:
+        needed = not all(cached(f) for f in py_funcs)
     if (os.environ.get("GROUNDRES_NO_BACKGROUND_COMPILE") == "1" or (os.cpu_count() or 1) < 2
-            or all(cached(f) for f in py_funcs)):
+            or not needed):
         return _Nothing()
     try:
-        return BackgroundCompile(target)
+        return BackgroundCompile(target, args=args)
     except OSError:                     # no process could be started: compile here
         return _Nothing()

@@ -22,18 +22,13 @@ import numpy as np
 
 from ...errors import ModelError
 from ...status import Outcome, RowsOutcome, Status
-from functools import lru_cache
-
-from numba import njit
-
-from ..interrupt import STOP, shielded
-from ..jit import compile_keyed, source_fingerprint
+from ..interrupt import STOP
 from . import dop853 as _k
-from .dop853 import FUSED_STEPS_SIGNATURE, RHS_SIGNATURE, RHS_TYPE
+from .dop853 import RHS_SIGNATURE, RHS_TYPE
+from .fused import FusedRhs, fused
 
-__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "FUSED_STEPS_SIGNATURE", "FusedRhs", "fused",
-           "OdeResult", "DenseSolution", "BatchResult", "solve", "solve_batch", "output_grid",
-           "storable_end", "MAX_SAMPLES"]
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "FusedRhs", "fused", "OdeResult", "DenseSolution",
+           "BatchResult", "solve", "solve_batch", "output_grid", "storable_end", "MAX_SAMPLES"]
 
 #: Most output times one run may store: 50 million (2 GB for five states); beyond it
 #: a simulation takes hours and its result more memory than a workstation has.
@@ -84,93 +79,6 @@ class OdeResult(Outcome):
 DenseSolution = OdeResult
 
 
-class FusedRhs:
-    """A right-hand side compiled into its own step loop.
-
-    ``rhs(aux, t, y, p, dydt)`` is a numba function (``njit`` without a signature:
-    it is compiled for ``aux``); ``aux`` a constant handed to it, typed at compile
-    time: a tuple of ints arrives as literals, so ``rhs`` is specialised on those
-    values (sizes, codes) while the numbers stay in ``p``. :attr:`steps` is the
-    DOP853 step loop with ``rhs`` compiled in
-    (:func:`~groundres.numerics.integrate.dop853.steps_with`), :attr:`rhs` the
-    right-hand side alone with :data:`RHS_SIGNATURE`, each compiled on first use
-    and cached on disk under a key naming ``rhs`` (module, name, source), ``aux``
-    and the integrator's generated sources. Callable as ``fused(t, y, p, dydt)``.
-    Make them with :func:`fused` (one object, one compilation, per ``(rhs, aux)``).
-    """
-
-    def __init__(self, rhs, aux):
-        self.function, self.aux = rhs, aux
-        self._key = _cache_key(rhs, aux)
-        self._compiled = {}
-
-    def _get(self, name):
-        fn = self._compiled.get(name)
-        if fn is None:
-            make, sig = {"steps": (_k.steps_with, FUSED_STEPS_SIGNATURE),
-                         "rhs": (_k.alone, RHS_SIGNATURE)}[name]
-            py = make(self.function, self.aux)
-            opts = dict(nogil=True, error_model="numpy")
-            with shielded():            # numba calls back into Python: no interrupt inside
-                fn = (njit(sig, **opts)(py) if self._key is None else
-                      compile_keyed(py, sig, f"{name}|{self._key}", **opts))
-            self._compiled[name] = fn
-        return fn
-
-    @property
-    def steps(self):
-        """The compiled step loop (compiled, or loaded from the disk cache, on first use)."""
-        return self._get("steps")
-
-    @property
-    def rhs(self):
-        """The compiled right-hand side alone, with :data:`RHS_SIGNATURE`."""
-        return self._get("rhs")
-
-    def __call__(self, t, y, p, dydt) -> None:
-        self.rhs(t, y, p, dydt)
-
-
-_FUSED: dict = {}
-
-
-def fused(rhs, aux) -> FusedRhs:
-    """The :class:`FusedRhs` of ``rhs(aux, t, y, p, dydt)`` (made once per ``(rhs, aux)``)."""
-    key = (rhs, aux)
-    if key not in _FUSED:
-        _FUSED[key] = FusedRhs(rhs, aux)
-    return _FUSED[key]
-
-
-@lru_cache(maxsize=None)
-def _fingerprint(*modules) -> str:
-    return source_fingerprint(*modules)
-
-
-def _describe(obj):
-    """A name for ``obj`` that is the same in every process, or None."""
-    py = getattr(obj, "py_func", None)
-    if py is not None:
-        if py.__closure__ is not None:  # its values would have to be named too
-            return None
-        return f"{py.__module__}.{py.__qualname__}@{_fingerprint(py.__module__)}"
-    if obj is None or isinstance(obj, (bool, int, float, str)):
-        return repr(obj)
-    if isinstance(obj, tuple):
-        parts = [_describe(x) for x in obj]
-        return None if None in parts else "(" + ",".join(parts) + ")"
-    return None
-
-
-def _cache_key(rhs, aux):
-    """The disk-cache key of a fused loop: rhs, aux, and the sources compiled in beside
-    dop853.py (whose own stamp numba checks)."""
-    parts = (_describe(rhs), _describe(aux))
-    if None in parts:
-        return None
-    return "|".join(parts + (_fingerprint(__name__ + ".stages", "groundres.numerics.tableau"),))
-
-
 def output_grid(t0: float, t1: float, dt: float, *, what: str = "the run",
                 hint: str = "shorten it") -> np.ndarray:
     """Output times ``t0 + dt, t0 + 2 dt, ...`` up to ``t1``: at least one, at most MAX_SAMPLES.
@@ -193,9 +101,11 @@ def storable_end(t_cap: float, dt: float) -> float:
     return min(float(t_cap), MAX_SAMPLES * float(dt))
 
 
-def _stepper(rhs) -> FusedRhs:
-    """The fused form of a right-hand side :func:`solve` takes."""
-    return rhs if isinstance(rhs, FusedRhs) else fused(_k.call_plain, rhs)
+def _prepared(rhs) -> FusedRhs:
+    """The right-hand side :func:`solve` takes, fused and compiled (or loaded)."""
+    f = rhs if isinstance(rhs, FusedRhs) else fused(_k.call_plain, rhs)
+    f.prepare()
+    return f
 
 
 def _check_rhs(rhs) -> None:
@@ -246,8 +156,8 @@ def _run(rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, stop):
     while ie < te.size and te[ie] <= t0:
         ys[ie] = y
         ie += 1
-    code, t, _, ie = _stepper(rhs).steps(t0, t1, y, f, p, rtol, atol, h0, hmax, nmax, te, ie,
-                                         ys, stop, _k.NODES, stats)
+    code, t, _, ie = _k.drive_kernel()(rhs.rhs, rhs.stages, t0, t1, y, f, p, rtol, atol, h0,
+                                       hmax, nmax, te, ie, ys, stop, _k.NODES, stats)
     return _STATUS[code], t, y, ys, ie, stats
 
 
@@ -292,7 +202,8 @@ def solve(rhs, y0, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None, first_
     t0, t1, rtol, atol, h0, hmax, nmax, te = _options(
         y0.size, t_span, rtol, atol, first_step, max_step, max_steps, t_eval)
     status, t, y, ys, filled, stats = _run(
-        rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, STOP if stop is None else stop)
+        _prepared(rhs), y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te,
+        STOP if stop is None else stop)
     if status is Status.INTERRUPTED:
         raise KeyboardInterrupt
     if te.size:
@@ -371,7 +282,7 @@ def solve_batch(rhs, y0s, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None,
         n, t_span, rtol, atol, first_step, max_step, max_steps,
         np.empty(0) if t_eval is None else t_eval)
     flag = STOP if stop is None else stop
-    _ = _stepper(rhs).steps             # compiled here, not in the threads
+    rhs = _prepared(rhs)                # compiled here, not in the threads
 
     def one(i):
         return _run(rhs, y0s[i].copy(), ps[i], t0, t1, rtol, atol, h0, hmax, nmax, te, flag)

@@ -32,6 +32,7 @@ import numpy as np
 from numba import njit, types
 
 from .. import tableau as _tab
+from ..interrupt import shielded
 from .stages import dense_terms, error_terms, stage_sum
 
 #: ``rhs(t, y, p, dydt)``: writes ``dy/dt`` at ``(t, y)`` with parameters ``p``.
@@ -50,127 +51,137 @@ _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _EXPONENT = -1.0 / 8.0                       # error estimator of order 7 (Hairer II.10)
 
 
-def steps_with(rhs, aux):
-    """The DOP853 step loop with the right-hand side ``rhs(aux, t, y, p, dydt)`` compiled in.
+def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
+           stop, nodes, stats):
+    """Adaptive DOP853 steps from ``(t, y)`` forward to ``t1``; output at ``t_eval``.
 
-    A plain function (compile it with :data:`FUSED_STEPS_SIGNATURE`)
-    ``steps(t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
-    stop, nodes, stats)``: adaptive steps from ``(t, y)`` forward to ``t1``, output
-    at ``t_eval``. ``y`` and ``f = rhs(t, y)`` are updated in place (``f`` is
-    computed first when ``stats[0]`` is 0); ``h_abs <= 0`` asks for Hairer's
-    starting step. ``ys[ie]`` is filled at each ``t_eval[ie]`` from the continuous
-    extension. ``stats`` = [rhs calls, accepted steps, rejected steps]. Returns
-    ``(status, t, h_abs, ie)``: ``DONE`` at ``t1`` or a failure code;
-    ``INTERRUPTED`` as soon as ``stop[0]`` is non-zero.
+    ``rhs(t, y, p, dydt)`` evaluates the right-hand side (twice at most, at the
+    start); ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)`` the stages
+    ``s_from .. s_to - 1`` of a step (:func:`stages_with`). ``y`` and
+    ``f = rhs(t, y)`` are updated in place (``f`` is computed first when
+    ``stats[0]`` is 0); ``h_abs <= 0`` asks for Hairer's starting step.
+    ``ys[ie]`` is filled at each ``t_eval[ie]`` from the continuous extension.
+    ``stats`` = [rhs calls, accepted steps, rejected steps]. Returns ``(status,
+    t, h_abs, ie)``: ``DONE`` at ``t1`` or a failure code; ``INTERRUPTED`` as
+    soon as ``stop[0]`` is non-zero.
 
-    ``rhs`` and ``aux`` are the closure's values, constants of the compiled loop.
     One function, longer than the house rule: its helpers written out in it
     compile faster than as functions of their own.
     """
-    def steps(t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys, stop,
-              nodes, stats):
+    n = y.size
+    ns = N_STAGES
+    K = np.empty((16, n))
+    y_new, tmp, kk, coef = np.empty(n), np.empty(n), np.empty(n), np.empty((7, n))
+    if stats[0] == 0:                       # first call: f = rhs(t0, y0)
+        rhs(t, y, p, f)
+        stats[0] = 1
+    if h_abs <= 0.0:                        # starting step, Sec. II.4, order 8
+        d0, d1 = 0.0, 0.0
+        for i in range(n):
+            sc = atol[i] + abs(y[i]) * rtol
+            d0 += (y[i] / sc) ** 2
+            d1 += (f[i] / sc) ** 2
+        # d0, d1 >= 1e-5 in the RMS norm, then h0 = 0.01 d0 / d1
+        h_abs = 0.01 * math.sqrt(d0 / d1) if d0 >= 1e-10 * n and d1 >= 1e-10 * n else 1e-6
+        for i in range(n):
+            tmp[i] = y[i] + h_abs * f[i]
+        rhs(t + h_abs, tmp, p, kk)
+        stats[0] += 1
+        d2 = 0.0
+        for i in range(n):
+            d2 += ((kk[i] - f[i]) / (atol[i] + abs(y[i]) * rtol)) ** 2
+        d2 = math.sqrt(d2 / n) / h_abs
+        d1 = math.sqrt(d1 / n)
+        h1 = max(1e-6, h_abs * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else \
+            (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+        h_abs = min(100.0 * h_abs, h1)
+    ne = t_eval.size
+    status = DONE
+    while t < t1:
+        if stop[0] != 0:
+            status = INTERRUPTED
+            break
+        if stats[1] >= max_steps:
+            status = MAX_STEPS
+            break
+        h_abs = min(h_abs, max_step)
+        min_step = 10.0 * 2.220446049250313e-16 * max(abs(t), 1e-300)
+        rejected, nonfinite = False, False
+        while True:                         # one step, retried until accepted
+            if h_abs < min_step:
+                status = NONFINITE if nonfinite else UNDERFLOW
+                break
+            t_new = min(t + h_abs, t1)
+            h = t_new - t
+            for i in range(n):
+                K[0, i] = f[i]
+            stages(t, h, 1, ns + 1, y, p, K, tmp, kk)   # 12: the solution (c = 1), FSAL
+            stats[0] += ns
+            e5, e3 = 0.0, 0.0               # Hairer's combined 5th/3rd-order error norm
+            for i in range(n):
+                y_new[i] = tmp[i]
+                a5, a3 = error_terms(K, i)
+                sc = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
+                e5 += (a5 / sc) ** 2
+                e3 += (a3 / sc) ** 2
+            err = 0.0 if e5 == 0.0 and e3 == 0.0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            nonfinite = not math.isfinite(err)
+            if err < 1.0:
+                factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR,
+                                                            _SAFETY * err ** _EXPONENT)
+                h_next = h * (min(1.0, factor) if rejected else factor)
+                break
+            h_abs = h * (_MIN_FACTOR if nonfinite else max(_MIN_FACTOR,
+                                                          _SAFETY * err ** _EXPONENT))
+            rejected = True
+            stats[2] += 1
+        if status != DONE:
+            break
+        if ie < ne and t_eval[ie] <= t_new:
+            stages(t, h, ns + 1, 16, y, p, K, tmp, kk)  # the three extra stages
+            stats[0] += 3
+            for i in range(n):                    # the 7 rows of the extension
+                dy = y_new[i] - y[i]
+                coef[0, i] = dy
+                coef[1, i] = h * K[0, i] - dy
+                coef[2, i] = 2.0 * dy - h * (K[ns, i] + K[0, i])
+                d0, d1, d2, d3 = dense_terms(K, i)
+                coef[3, i], coef[4, i], coef[5, i], coef[6, i] = h * d0, h * d1, h * d2, h * d3
+            while ie < ne and t_eval[ie] <= t_new:
+                x = (t_eval[ie] - t) / h
+                u = 1.0 - x
+                for i in range(n):   # y + x (F0 + (1-x)(F1 + x (F2 + (1-x)(F3 + ... x F6))))
+                    v = coef[0, i] + u * (coef[1, i] + x * (coef[2, i] + u * (
+                        coef[3, i] + x * (coef[4, i] + u * (coef[5, i] + x * coef[6, i])))))
+                    ys[ie, i] = y[i] + x * v
+                ie += 1
+        t, h_abs = t_new, h_next
+        for i in range(n):
+            y[i] = y_new[i]
+            f[i] = K[ns, i]
+        stats[1] += 1
+    return status, t, h_abs, ie
+
+
+def stages_with(rhs, aux):
+    """The stage loop of :func:`_drive` with the right-hand side ``rhs(aux, t, y, p, dydt)``
+    compiled in (a plain function; compile it with :data:`STAGES_SIGNATURE`).
+
+    ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)``: for each stage ``s`` of
+    ``s_from .. s_to - 1``, ``K[s] = rhs(t + c_s h, y + h sum_j a_sj K[j])`` (the
+    argument left in ``tmp``). ``rhs`` and ``aux`` are the closure's values,
+    constants of the compiled loop: no call through a function value per stage.
+    """
+    nodes = NODES
+
+    def stages(t, h, s_from, s_to, y, p, K, tmp, kk):
         n = y.size
-        ns = N_STAGES
-        K = np.empty((16, n))
-        y_new, tmp, kk, coef = np.empty(n), np.empty(n), np.empty(n), np.empty((7, n))
-        if stats[0] == 0:                       # first call: f = rhs(t0, y0)
-            rhs(aux, t, y, p, f)
-            stats[0] = 1
-        if h_abs <= 0.0:                        # starting step, Sec. II.4, order 8
-            d0, d1 = 0.0, 0.0
+        for s in range(s_from, s_to):
+            stage_sum(s, K, y, h, tmp)
+            rhs(aux, t + nodes[s] * h, tmp, p, kk)
             for i in range(n):
-                sc = atol[i] + abs(y[i]) * rtol
-                d0 += (y[i] / sc) ** 2
-                d1 += (f[i] / sc) ** 2
-            # d0, d1 >= 1e-5 in the RMS norm, then h0 = 0.01 d0 / d1
-            h_abs = 0.01 * math.sqrt(d0 / d1) if d0 >= 1e-10 * n and d1 >= 1e-10 * n else 1e-6
-            for i in range(n):
-                tmp[i] = y[i] + h_abs * f[i]
-            rhs(aux, t + h_abs, tmp, p, kk)
-            stats[0] += 1
-            d2 = 0.0
-            for i in range(n):
-                d2 += ((kk[i] - f[i]) / (atol[i] + abs(y[i]) * rtol)) ** 2
-            d2 = math.sqrt(d2 / n) / h_abs
-            d1 = math.sqrt(d1 / n)
-            h1 = max(1e-6, h_abs * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else \
-                (0.01 / max(d1, d2)) ** (1.0 / 8.0)
-            h_abs = min(100.0 * h_abs, h1)
-        ne = t_eval.size
-        status = DONE
-        while t < t1:
-            if stop[0] != 0:
-                status = INTERRUPTED
-                break
-            if stats[1] >= max_steps:
-                status = MAX_STEPS
-                break
-            h_abs = min(h_abs, max_step)
-            min_step = 10.0 * 2.220446049250313e-16 * max(abs(t), 1e-300)
-            rejected, nonfinite = False, False
-            while True:                         # one step, retried until accepted
-                if h_abs < min_step:
-                    status = NONFINITE if nonfinite else UNDERFLOW
-                    break
-                t_new = min(t + h_abs, t1)
-                h = t_new - t
-                for i in range(n):
-                    K[0, i] = f[i]
-                for s in range(1, ns + 1):      # s = 12 is the solution (c = 1): the FSAL stage
-                    stage_sum(s, K, y, h, tmp)
-                    rhs(aux, t + nodes[s] * h, tmp, p, kk)
-                    for i in range(n):
-                        K[s, i] = kk[i]
-                stats[0] += ns
-                e5, e3 = 0.0, 0.0               # Hairer's combined 5th/3rd-order error norm
-                for i in range(n):
-                    y_new[i] = tmp[i]
-                    a5, a3 = error_terms(K, i)
-                    sc = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
-                    e5 += (a5 / sc) ** 2
-                    e3 += (a3 / sc) ** 2
-                err = 0.0 if e5 == 0.0 and e3 == 0.0 else h * e5 / math.sqrt((e5 + 0.01 * e3) * n)
-                nonfinite = not math.isfinite(err)
-                if err < 1.0:
-                    factor = _MAX_FACTOR if err == 0.0 else min(_MAX_FACTOR,
-                                                                _SAFETY * err ** _EXPONENT)
-                    h_next = h * (min(1.0, factor) if rejected else factor)
-                    break
-                h_abs = h * (_MIN_FACTOR if nonfinite else max(_MIN_FACTOR,
-                                                              _SAFETY * err ** _EXPONENT))
-                rejected = True
-                stats[2] += 1
-            if status != DONE:
-                break
-            if ie < ne and t_eval[ie] <= t_new:
-                for s in range(ns + 1, 16):           # the three extra stages of the extension
-                    stage_sum(s, K, y, h, tmp)
-                    rhs(aux, t + nodes[s] * h, tmp, p, kk)
-                    for i in range(n):
-                        K[s, i] = kk[i]
-                stats[0] += 3
-                for i in range(n):                    # the 7 rows of the extension
-                    dy = y_new[i] - y[i]
-                    coef[0, i] = dy
-                    coef[1, i] = h * K[0, i] - dy
-                    coef[2, i] = 2.0 * dy - h * (K[ns, i] + K[0, i])
-                    d0, d1, d2, d3 = dense_terms(K, i)
-                    coef[3, i], coef[4, i], coef[5, i], coef[6, i] = h * d0, h * d1, h * d2, h * d3
-                while ie < ne and t_eval[ie] <= t_new:
-                    x = (t_eval[ie] - t) / h
-                    u = 1.0 - x
-                    for i in range(n):   # y + x (F0 + (1-x)(F1 + x (F2 + (1-x)(F3 + ... x F6))))
-                        v = coef[0, i] + u * (coef[1, i] + x * (coef[2, i] + u * (
-                            coef[3, i] + x * (coef[4, i] + u * (coef[5, i] + x * coef[6, i])))))
-                        ys[ie, i] = y[i] + x * v
-                    ie += 1
-            t, h_abs = t_new, h_next
-            for i in range(n):
-                y[i] = y_new[i]
-                f[i] = K[ns, i]
-            stats[1] += 1
-        return status, t, h_abs, ie
-    return steps
+                K[s, i] = kk[i]
+    return stages
 
 
 def alone(rhs, aux):
@@ -188,6 +199,35 @@ def call_plain(rhs, t, y, p, dydt):
 
 _F8, _I8 = types.float64, types.int64
 _V, _M, _IV = types.float64[::1], types.float64[:, ::1], types.int64[::1]
-#: the step loop of :func:`steps_with`
-FUSED_STEPS_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
-    _F8, _F8, _V, _V, _V, _F8, _V, _F8, _F8, _I8, _V, _I8, _M, _IV, _V, _IV)
+#: ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)`` of :func:`stages_with`
+STAGES_SIGNATURE = types.void(_F8, _F8, _I8, _I8, _V, _V, _M, _V, _V)
+STAGES_TYPE = types.FunctionType(STAGES_SIGNATURE)
+_DRIVE_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
+    RHS_TYPE, STAGES_TYPE, _F8, _F8, _V, _V, _V, _F8, _V, _F8, _F8, _I8, _V, _I8, _M, _IV, _V,
+    _IV)
+_compiled = {}
+
+
+def drive_function():
+    """The plain Python step loop (what :func:`drive_kernel` compiles)."""
+    return _drive
+
+
+def drive_compiled() -> bool:
+    """True once :func:`drive_kernel` has compiled or loaded the step loop in this process."""
+    return "drive" in _compiled
+
+
+def drive_kernel():
+    """The compiled :func:`_drive` (compiled, or loaded from the disk cache, on first use).
+
+    One for every right-hand side: the per-stage work is the ``stages`` function
+    handed to it (one call per step through a function value, not one per stage).
+    """
+    kernel = _compiled.get("drive")
+    if kernel is None:
+        with shielded():                # numba calls back into Python: no interrupt inside
+            kernel = njit(_DRIVE_SIGNATURE, cache=True, nogil=True,
+                          error_model="numpy")(_drive)
+        _compiled["drive"] = kernel
+    return kernel

@@ -1,0 +1,183 @@
+"""A right-hand side compiled into the integrator's stage loop, cached on disk by name.
+
+The DOP853 step loop (:func:`~groundres.numerics.integrate.dop853.drive_kernel`) is
+compiled once for every right-hand side; per step it calls a ``stages`` function
+through a function value, and that function evaluates the right-hand side at
+the 12 (or 15) stages with the right-hand side compiled in: a call the compiler
+sees into, not one through a function value per stage (which costs about as
+much as a small right-hand side itself). :class:`FusedRhs` holds that
+``stages`` function and the right-hand side alone, for one ``rhs(aux, t, y, p,
+dydt)`` and one constant ``aux``.
+
+``aux`` is typed at compile time: a tuple of ints arrives as literals, so the
+right-hand side is compiled for those values (sizes, codes: loops of known
+length, branches decided) while the numbers stay in ``p``. Both functions are
+closures over ``(rhs, aux)``; their disk-cache entries are named by a key that
+is the same in every process (:func:`groundres.numerics.jit.compile_keyed`):
+``rhs`` by module, name and source, ``aux`` by value, and the integrator's
+stage sums by source. On a cold cache they compile in a second process while
+this one compiles the step loop (:func:`groundres.numerics.jit.compile_elsewhere`).
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib
+from functools import lru_cache
+
+from numba import njit
+
+from ..interrupt import shielded
+from ..jit import cached, compile_elsewhere, compile_keyed, keyed_cached, source_fingerprint
+from . import dop853 as _k
+
+__all__ = ["FusedRhs", "fused", "compile_fused"]
+
+_MAKERS = {"stages": (_k.stages_with, _k.STAGES_SIGNATURE),
+           "rhs": (_k.alone, _k.RHS_SIGNATURE)}
+_OPTIONS = dict(nogil=True, error_model="numpy")
+
+
+class FusedRhs:
+    """The right-hand side ``rhs(aux, t, y, p, dydt)`` compiled into the stage loop.
+
+    ``rhs`` is a numba function (``njit`` without a signature: it is compiled for
+    the type of ``aux``). :attr:`stages` is the stage loop with ``rhs`` compiled in
+    (:data:`~groundres.numerics.integrate.dop853.STAGES_SIGNATURE`), :attr:`rhs`
+    the right-hand side alone (:data:`~groundres.numerics.integrate.RHS_SIGNATURE`),
+    each compiled on first use, or loaded from the disk cache. Callable as
+    ``fused(t, y, p, dydt)``. Make them with :func:`fused`.
+    """
+
+    def __init__(self, rhs, aux):
+        self.function, self.aux = rhs, aux
+        self.key = _cache_key(rhs, aux)
+        self._compiled = {}
+
+    def _py(self, name):
+        return _MAKERS[name][0](self.function, self.aux)
+
+    def _get(self, name):
+        fn = self._compiled.get(name)
+        if fn is None:
+            sig = _MAKERS[name][1]
+            with shielded():            # numba calls back into Python: no interrupt inside
+                fn = (njit(sig, **_OPTIONS)(self._py(name)) if self.key is None else
+                      compile_keyed(self._py(name), sig, f"{name}|{self.key}", **_OPTIONS))
+            self._compiled[name] = fn
+        return fn
+
+    @property
+    def stages(self):
+        """The compiled stage loop."""
+        return self._get("stages")
+
+    @property
+    def rhs(self):
+        """The compiled right-hand side alone."""
+        return self._get("rhs")
+
+    def cached(self) -> bool:
+        """True when numba's disk cache holds both functions (or they cannot be cached)."""
+        return self.key is None or all(keyed_cached(self._py(name), f"{name}|{self.key}")
+                                       for name in _MAKERS)
+
+    def prepare(self) -> None:
+        """Compile, or load, the step loop and both functions.
+
+        On a cold cache the two functions compile in a second process while this one
+        compiles the step loop; then this one loads them from the cache.
+        """
+        if len(self._compiled) == len(_MAKERS):
+            return
+        if not (_k.drive_compiled() or cached(_k.drive_function())):
+            specs = _specs(self.function, self.aux)
+            needed = specs is not None and not self.cached()
+            with compile_elsewhere(f"{__name__}:compile_fused", args=specs or (),
+                                   needed=needed):
+                _k.drive_kernel()
+        _ = self.stages, self.rhs
+
+    def __call__(self, t, y, p, dydt) -> None:
+        self.rhs(t, y, p, dydt)
+
+
+_FUSED: dict = {}
+
+
+def fused(rhs, aux) -> FusedRhs:
+    """The :class:`FusedRhs` of ``rhs(aux, t, y, p, dydt)`` (one per ``(rhs, aux)``)."""
+    key = (rhs, aux)
+    if key not in _FUSED:
+        _FUSED[key] = FusedRhs(rhs, aux)
+    return _FUSED[key]
+
+
+def compile_fused(rhs_spec: str, aux_spec: str) -> None:
+    """Compile both functions of a :class:`FusedRhs` into the disk cache (what the second
+    process of :meth:`FusedRhs.prepare` runs)."""
+    f = fused(_resolve(rhs_spec), _resolve(aux_spec))
+    _ = f.rhs, f.stages
+
+
+@lru_cache(maxsize=None)
+def _fingerprint(*modules) -> str:
+    return source_fingerprint(*modules)
+
+
+def _function_name(obj):
+    py = getattr(obj, "py_func", None)
+    if py is None or py.__closure__ is not None or "<locals>" in py.__qualname__:
+        return None                     # not found again by name in another process
+    return py.__module__, py.__qualname__
+
+
+def _describe(obj):
+    """A name for ``obj`` that is the same in every process, or None."""
+    name = _function_name(obj)
+    if name is not None:
+        return f"{name[0]}.{name[1]}@{_fingerprint(name[0])}"
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        return repr(obj)
+    if isinstance(obj, tuple):
+        parts = [_describe(x) for x in obj]
+        return None if None in parts else "(" + ",".join(parts) + ")"
+    return None
+
+
+def _cache_key(rhs, aux):
+    """rhs, aux, and the sources compiled in beside dop853.py (numba checks its stamp)."""
+    parts = (_describe(rhs), _describe(aux))
+    if None in parts:
+        return None
+    stages = __name__.rsplit(".", 1)[0] + ".stages"
+    return "|".join(parts + (_fingerprint(stages, "groundres.numerics.tableau"),))
+
+
+def _spec(obj):
+    """``obj`` as a string another process can rebuild (:func:`_resolve`), or None."""
+    name = _function_name(obj)
+    if name is not None:
+        return f"function:{name[0]}:{name[1]}"
+    try:
+        if ast.literal_eval(repr(obj)) == obj:
+            return f"literal:{obj!r}"
+    except (ValueError, SyntaxError):
+        pass
+    return None
+
+
+def _specs(rhs, aux):
+    specs = (_spec(rhs), _spec(aux))
+    return None if None in specs else specs
+
+
+def _resolve(spec: str):
+    kind, _, rest = spec.partition(":")
+    if kind == "literal":
+        return ast.literal_eval(rest)
+    module, _, qualname = rest.partition(":")
+    obj = importlib.import_module(module)
+    for part in qualname.split("."):
+        obj = getattr(obj, part)
+    return obj

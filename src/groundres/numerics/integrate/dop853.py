@@ -19,8 +19,12 @@ threads, and checks a stop flag at every step so that an interrupted run
 returns at once with a status.
 
 Speed: the stage sums, error and extension sums are unrolled with literal
-coefficients (:mod:`.stages`); the stage array ``K`` has a stage a row; a view
-such as ``K[s]`` is never made in the loop (each costs two atomic operations).
+coefficients (:mod:`.stages`). The stage array ``K`` is (n, 16), stage last: a
+right-hand side writes its components one by one, and a stage-first array makes
+the copy into ``K[s]`` a vector load of those fresh scalar stores, which the
+processor cannot forward (measured: a fifth of the stage loop's time on one
+store). A view such as ``K[:, s]`` is never made in the loop (each costs two
+atomic operations).
 
 Integration runs forward in time (``t1 > t0``); the starting-step estimate is
 Hairer's with the ``y0 + h0 f0`` probe.
@@ -70,7 +74,7 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
     """
     n = y.size
     ns = N_STAGES
-    K = np.empty((16, n))
+    K = np.empty((n, 16))
     y_new, tmp, kk, coef = np.empty(n), np.empty(n), np.empty(n), np.empty((7, n))
     if stats[0] == 0:                       # first call: f = rhs(t0, y0)
         rhs(t, y, p, f)
@@ -114,7 +118,7 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
             t_new = min(t + h_abs, t1)
             h = t_new - t
             for i in range(n):
-                K[0, i] = f[i]
+                K[i, 0] = f[i]
             stages(t, h, 1, ns + 1, y, p, K, tmp, kk)   # 12: the solution (c = 1), FSAL
             stats[0] += ns
             e5, e3 = 0.0, 0.0               # Hairer's combined 5th/3rd-order error norm
@@ -143,8 +147,8 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
             for i in range(n):                    # the 7 rows of the extension
                 dy = y_new[i] - y[i]
                 coef[0, i] = dy
-                coef[1, i] = h * K[0, i] - dy
-                coef[2, i] = 2.0 * dy - h * (K[ns, i] + K[0, i])
+                coef[1, i] = h * K[i, 0] - dy
+                coef[2, i] = 2.0 * dy - h * (K[i, ns] + K[i, 0])
                 d0, d1, d2, d3 = dense_terms(K, i)
                 coef[3, i], coef[4, i], coef[5, i], coef[6, i] = h * d0, h * d1, h * d2, h * d3
             while ie < ne and t_eval[ie] <= t_new:
@@ -158,7 +162,7 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
         t, h_abs = t_new, h_next
         for i in range(n):
             y[i] = y_new[i]
-            f[i] = K[ns, i]
+            f[i] = K[i, ns]
         stats[1] += 1
     return status, t, h_abs, ie
 
@@ -168,7 +172,7 @@ def stages_with(rhs, aux):
     compiled in (a plain function; compile it with :data:`STAGES_SIGNATURE`).
 
     ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)``: for each stage ``s`` of
-    ``s_from .. s_to - 1``, ``K[s] = rhs(t + c_s h, y + h sum_j a_sj K[j])`` (the
+    ``s_from .. s_to - 1``, ``K[:, s] = rhs(t + c_s h, y + h sum_j a_sj K[:, j])`` (the
     argument left in ``tmp``). ``rhs`` and ``aux`` are the closure's values,
     constants of the compiled loop: no call through a function value per stage.
     """
@@ -180,7 +184,7 @@ def stages_with(rhs, aux):
             stage_sum(s, K, y, h, tmp)
             rhs(aux, t + nodes[s] * h, tmp, p, kk)
             for i in range(n):
-                K[s, i] = kk[i]
+                K[i, s] = kk[i]
     return stages
 
 

@@ -41,11 +41,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 from ..numerics.integrate import FusedRhs, fused
 
-__all__ = ["kernel_for", "compile_general", "compile_constant", "integrate", "integrate_batch",
+__all__ = ["kernel_for", "shape_of", "integrate", "integrate_batch",
            "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force",
            "elastomer_force"]
 
@@ -173,7 +173,8 @@ def _rhs_constant(shape, t, y, p, dydt):
         for j in range(m):
             xb += p[idx + j] * y[j]
             vb += p[idx + j] * y[m + j]
-        force = _element_force(shape, e, p, xb, vb)
+        row = shape[_S_ELEMENT_ROWS] + ELEMENT_WIDTH * e
+        force = law_force(shape[el + 1], p[row + 3], p[row + 4], p[row + 5], xb, vb)
         ob = shape[el + 3]
         for i in range(m):
             dydt[m + i] -= p[ob + i] * force
@@ -329,6 +330,10 @@ _S_FAMILY, _S_M, _S_BLADES, _S_KINEMATICS, _S_SPEED, _S_FORCED, _S_N_ELEMENTS, _
     _S_BLADE, _S_ELEMENT_ROWS, _S_FORCE, _S_SCRATCH, _S_FAST, _S_ELEMENTS = range(14)
 _S_ELEMENT_WIDTH = 4
 _CONSTANT, _GENERAL = 0, 1
+_F8, _I8, _V = types.float64, types.int64, types.float64[::1]
+#: the kernels' helpers with their own disk cache (compiled first on a cold cache)
+_HELPERS = ((elastomer_force, types.float64(_V, _I8, _I8, _F8, _F8, _F8)),
+            (_speed, types.UniTuple(_F8, 3)(_F8, _V, _I8)))
 
 
 def shape_of(p) -> tuple:
@@ -366,16 +371,9 @@ def kernel_for(p) -> FusedRhs:
     numba's disk cache.
     """
     shape = shape_of(p)
-    return fused(_rhs_constant if shape[_S_FAMILY] == _CONSTANT else _rhs_general, shape)
-
-
-def compile_general():
-    """Compile (or load from numba's disk cache) the general kernel of the paper model's
-    individual-blade equations (a warm-up; every shape compiles on first use)."""
-
-
-def compile_constant():
-    """Compile (or load from numba's disk cache) the paper model's constant-matrix kernel."""
+    if shape[_S_FAMILY] == _CONSTANT:
+        return fused(_rhs_constant, shape)
+    return fused(_rhs_general, shape, _HELPERS)
 
 
 def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=None,
@@ -484,8 +482,30 @@ def integrate(p, y0, t_span, **options):
 
 
 def integrate_batch(ps, y0s, t_span, **options):
-    """:func:`groundres.numerics.integrate.solve_batch` of packed models of one layout."""
+    """:func:`groundres.numerics.integrate.solve_batch` of packed models (one row each).
+
+    Rows of different shapes (another law, a forcing switched on) run as one batch
+    per shape; the result is in the rows' order.
+    """
+    from dataclasses import replace
+
     from ..numerics.integrate import solve_batch
 
     ps = np.atleast_2d(np.asarray(ps, dtype=float))
-    return solve_batch(kernel_for(ps[0]), y0s, t_span, ps, **options)
+    shapes = [shape_of(row) for row in ps]
+    if len(set(shapes)) == 1:
+        return solve_batch(kernel_for(ps[0]), y0s, t_span, ps, **options)
+    y0s = np.broadcast_to(np.atleast_2d(np.asarray(y0s, dtype=float)),
+                          (ps.shape[0], np.shape(np.atleast_2d(y0s))[1]))
+    groups = {}
+    for i, shape in enumerate(shapes):
+        groups.setdefault(shape, []).append(i)
+    parts = [(rows, solve_batch(kernel_for(ps[rows[0]]), y0s[rows], t_span, ps[rows],
+                                **options)) for rows in groups.values()]
+    order = np.argsort(np.concatenate([rows for rows, _ in parts]))
+    first = parts[0][1]
+    statuses = sum((r.statuses for _, r in parts), ())
+    return replace(first, y=np.concatenate([r.y for _, r in parts])[order],
+                   y_final=np.concatenate([r.y_final for _, r in parts])[order],
+                   statuses=tuple(statuses[i] for i in order),
+                   nfev=np.concatenate([r.nfev for _, r in parts])[order])

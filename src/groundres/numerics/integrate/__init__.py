@@ -25,7 +25,7 @@ from ...status import Outcome, RowsOutcome, Status
 from ..interrupt import STOP
 from . import dop853 as _k
 from .dop853 import RHS_SIGNATURE, RHS_TYPE
-from .fused import FusedRhs, fused
+from .fused_rhs import FusedRhs, fused
 
 __all__ = ["RHS_SIGNATURE", "RHS_TYPE", "FusedRhs", "fused", "OdeResult", "DenseSolution",
            "BatchResult", "solve", "solve_batch", "output_grid", "storable_end", "MAX_SAMPLES"]

@@ -203,6 +203,8 @@ def call_plain(rhs, t, y, p, dydt):
 
 _F8, _I8 = types.float64, types.int64
 _V, _M, _IV = types.float64[::1], types.float64[:, ::1], types.int64[::1]
+#: ``stage_sum(s, K, y, h, out)`` (:mod:`.stages`)
+STAGE_SUM_SIGNATURE = types.void(_I8, _M, _V, _F8, _V)
 #: ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)`` of :func:`stages_with`
 STAGES_SIGNATURE = types.void(_F8, _F8, _I8, _I8, _V, _V, _M, _V, _V)
 STAGES_TYPE = types.FunctionType(STAGES_SIGNATURE)

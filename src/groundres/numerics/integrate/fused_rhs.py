@@ -47,10 +47,14 @@ class FusedRhs:
     the right-hand side alone (:data:`~groundres.numerics.integrate.RHS_SIGNATURE`),
     each compiled on first use, or loaded from the disk cache. Callable as
     ``fused(t, y, p, dydt)``. Make them with :func:`fused`.
+
+    ``helpers``: ``(function, signature)`` pairs of numba functions with their own
+    disk cache that ``rhs`` calls; on a cold cache :meth:`prepare` compiles them
+    first, here, so that the second process compiling ``rhs`` finds them cached.
     """
 
-    def __init__(self, rhs, aux):
-        self.function, self.aux = rhs, aux
+    def __init__(self, rhs, aux, helpers=()):
+        self.function, self.aux, self.helpers = rhs, aux, tuple(helpers)
         self.key = _cache_key(rhs, aux)
         self._compiled = {}
 
@@ -95,6 +99,11 @@ class FusedRhs:
             needed = specs is not None and not self.cached()
             with compile_elsewhere(f"{__name__}:compile_fused", args=specs or (),
                                    needed=needed):
+                # what the second process needs early first (it loads them from the
+                # cache), then the step loop, which only this process needs
+                with shielded():
+                    for function, sig in self.helpers + ((_k.stage_sum, _k.STAGE_SUM_SIGNATURE),):
+                        function.compile(sig)
                 _k.drive_kernel()
         _ = self.stages, self.rhs
 
@@ -105,11 +114,11 @@ class FusedRhs:
 _FUSED: dict = {}
 
 
-def fused(rhs, aux) -> FusedRhs:
+def fused(rhs, aux, helpers=()) -> FusedRhs:
     """The :class:`FusedRhs` of ``rhs(aux, t, y, p, dydt)`` (one per ``(rhs, aux)``)."""
     key = (rhs, aux)
     if key not in _FUSED:
-        _FUSED[key] = FusedRhs(rhs, aux)
+        _FUSED[key] = FusedRhs(rhs, aux, helpers)
     return _FUSED[key]
 
 

@@ -1,4 +1,4 @@
-"""The one compiled right-hand side of every rotorcraft model, driven by arrays.
+"""The one compiled right-hand side of every rotorcraft model, specialised on its shape.
 
 State ``y = (q, zeta, q', zeta')``: ``q`` the m "body" coordinates with constant
 mass matrix (fuselage degrees of freedom, and, for a multiblade model, the
@@ -30,10 +30,15 @@ with ``w_k = (sigma_k, -gamma_k)``, leaving the m x m system
 elimination at each call.
 
 Nonlinear elements ``F_e`` act on a body coordinate ``b_e . q`` or on one
-blade's lag angle; their laws (:data:`LAWS`) are evaluated from a table of
-rows, so one compiled function serves every model (cached on disk once); models
-without blades at constant speed use a second, constant-matrix kernel
-(:func:`kernel_for`).
+blade's lag angle, with the laws of :data:`LAWS`. Models without individual
+blades at a constant speed whose elements are velocity laws (the multiblade
+equations, Eqs. 21-23; the forced oscillator of Eq. 25) use :func:`_rhs_constant`,
+every other model :func:`_rhs_general`: one code path, compiled for the model's
+shape (:func:`shape_of`: sizes, kinematics, speed mode, forcing, each element's
+target and law, the offsets of the blocks of ``p``) so that loops have known
+lengths and no branch reads a table, while every number comes from the packed
+parameter vector ``p`` (:func:`pack`). :func:`kernel_for` gives it fused into the
+DOP853 stage loop; :func:`integrate` and :func:`integrate_batch` run it.
 """
 
 from __future__ import annotations
@@ -43,11 +48,10 @@ import math
 import numpy as np
 from numba import njit, types
 
-from ..numerics.integrate import FusedRhs, fused
+from ..numerics.integrate.fused_rhs import FusedRhs, fused
 
-__all__ = ["kernel_for", "shape_of", "integrate", "integrate_batch",
-           "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force",
-           "elastomer_force"]
+__all__ = ["kernel_for", "shape_of", "integrate", "integrate_batch", "LINEAR", "EXACT",
+           "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force", "elastomer_force"]
 
 LINEAR, EXACT, SECOND_ORDER = 0, 1, 2
 #: law name -> code; parameters in element columns 3.. (see :func:`law_force`)
@@ -56,8 +60,10 @@ LAWS = {"linear": 0, "quadratic": 1, "linear_quadratic": 2, "power": 3, "coulomb
 #: element row: target kind (0 body vector, 1 blade), target index / vector offset,
 #: law, 6 law parameters, table offset, table length, offset of M^-1 b (fast path)
 ELEMENT_WIDTH = 12
-_HEAD = 16
-_BLADE_WIDTH = 8
+#: header of p: sizes, kinematics, element count, speed mode, block offsets
+HEAD_SIZE = 16
+#: per blade: I, S, e S, m e, K_lag, C_lag, psi0 and a spare
+BLADE_WIDTH = 8
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -152,9 +158,10 @@ def _element_force(shape, e, p, xb, vb):
 def _rhs_constant(shape, t, y, p, dydt):
     """No blades, constant speed: ``q'' = -M^-1 (C q' + K q + sum_e b_e F_e - f sin(w t))``.
 
-    ``p[p[11]:]`` holds ``M^-1 C``, ``M^-1 K``, ``M^-1 f`` (rows) and, per element,
-    ``M^-1 b`` (built by :func:`pack`). Elements are velocity laws (no elastomer: an
-    elastomer acts on a blade's lag angle, which needs the general kernel).
+    ``p`` holds ``M^-1 C``, ``M^-1 K``, ``M^-1 f`` (rows) and, per element, ``M^-1 b``
+    (:func:`pack`) at the offsets in ``shape``
+    (:func:`shape_of`). Elements are velocity laws (no elastomer: an elastomer acts
+    on a blade's lag angle, which needs the general kernel).
     """
     m, n_el = shape[_S_M], shape[_S_N_ELEMENTS]
     oa, ofo = shape[_S_FAST], shape[_S_FORCE]
@@ -182,7 +189,8 @@ def _rhs_constant(shape, t, y, p, dydt):
 
 @njit(nogil=True, error_model="numpy")
 def _rhs_general(shape, t, y, p, dydt):
-    """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring)."""
+    """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring), compiled for
+    its ``shape`` (:func:`shape_of`)."""
     m, nbl, kin, n_el = shape[_S_M], shape[_S_BLADES], shape[_S_KINEMATICS], \
         shape[_S_N_ELEMENTS]
     ob, obl, ofo, osc = shape[_S_BODY], shape[_S_BLADE], shape[_S_FORCE], shape[_S_SCRATCH]
@@ -209,7 +217,7 @@ def _rhs_general(shape, t, y, p, dydt):
     fx, fy = 0.0, 0.0                       # rotor force on the hub (acceleration-free part)
     wxx, wxy, wyy = 0.0, 0.0, 0.0           # sum_k S_k^2 / I_k w_k w_k^T
     for k in range(nbl):
-        base = obl + _BLADE_WIDTH * k
+        base = obl + BLADE_WIDTH * k
         inertia, s1, es, me = p[base], p[base + 1], p[base + 2], p[base + 3]
         z, zd = y[m + k], y[nq + m + k]
         ps = psi + p[base + 6]
@@ -264,7 +272,7 @@ def _rhs_general(shape, t, y, p, dydt):
     # T^T (rotor force + sum_k S_k r_k / I_k w_k) into the right-hand side; A = M - T^T W T
     gx, gy = fx, fy
     for k in range(nbl):
-        base = obl + _BLADE_WIDTH * k
+        base = obl + BLADE_WIDTH * k
         sg = dydt[m + k]
         ps = psi + p[base + 6]
         cg = (math.cos(ps + y[m + k]) if kin == EXACT else
@@ -315,7 +323,7 @@ def _rhs_general(shape, t, y, p, dydt):
         xh += p[ot + j] * dydt[nq + j]
         yh += p[ot + m + j] * dydt[nq + j]
     for k in range(nbl):
-        base = obl + _BLADE_WIDTH * k
+        base = obl + BLADE_WIDTH * k
         sg = dydt[m + k]
         ps = psi + p[base + 6]
         cg = (math.cos(ps + y[m + k]) if kin == EXACT else
@@ -324,14 +332,12 @@ def _rhs_general(shape, t, y, p, dydt):
         dydt[m + k] = y[nq + m + k]
 
 
-# -- one kernel per shape -------------------------------------------------------------
-
 _S_FAMILY, _S_M, _S_BLADES, _S_KINEMATICS, _S_SPEED, _S_FORCED, _S_N_ELEMENTS, _S_BODY, \
     _S_BLADE, _S_ELEMENT_ROWS, _S_FORCE, _S_SCRATCH, _S_FAST, _S_ELEMENTS = range(14)
 _S_ELEMENT_WIDTH = 4
 _CONSTANT, _GENERAL = 0, 1
 _F8, _I8, _V = types.float64, types.int64, types.float64[::1]
-#: the kernels' helpers with their own disk cache (compiled first on a cold cache)
+#: the general kernel's helpers with their own disk cache (compiled first on a cold cache)
 _HELPERS = ((elastomer_force, types.float64(_V, _I8, _I8, _F8, _F8, _F8)),
             (_speed, types.UniTuple(_F8, 3)(_F8, _V, _I8)))
 
@@ -357,18 +363,21 @@ def shape_of(p) -> tuple:
             o_force, o_scratch, o_fast) + elements
 
 
+
+
 def kernel_for(p) -> FusedRhs:
     """The compiled right-hand side of the packed model ``p``, specialised on its shape.
 
-    One code path for every model: :func:`_rhs_constant` (models without individual
-    blades at a constant speed whose elements are velocity laws: the multiblade
-    equations, Eqs. 21-23; the forced oscillator of Eq. 25) or :func:`_rhs_general`,
-    compiled for the model's :func:`shape_of` (sizes, kinematics, speed mode, element
-    laws, offsets: loops of known length, no branches on tables), the numbers read
-    from ``p``. The result (:func:`groundres.numerics.integrate.fused`) runs the
-    DOP853 step loop with the right-hand side compiled in and is callable as
-    ``kernel(t, y, p, dydt)``. Each shape compiles once (seconds), then loads from
-    numba's disk cache.
+    One code path for every model: :func:`_rhs_constant`
+    (models without individual blades at a constant speed whose elements are
+    velocity laws: the multiblade equations, Eqs. 21-23; the forced oscillator of
+    Eq. 25) or :func:`_rhs_general`, compiled for the
+    model's :func:`shape_of` (sizes, kinematics, speed
+    mode, element laws, offsets: loops of known length, no branches on tables),
+    the numbers read from ``p``. The result (:func:`groundres.numerics.integrate.fused`)
+    has the right-hand side compiled into the DOP853 stage loop and is callable as
+    ``kernel(t, y, p, dydt)``. Each shape compiles once (about a second), then loads
+    from numba's disk cache.
     """
     shape = shape_of(p)
     if shape[_S_FAMILY] == _CONSTANT:
@@ -378,7 +387,8 @@ def kernel_for(p) -> FusedRhs:
 
 def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=None,
          kinematics=LINEAR, elements=(), speed=(0, (0.0,)), forcing=None) -> np.ndarray:
-    """The flat parameter vector of :func:`rhs` (the only place that knows the layout).
+    """The flat parameter vector ``p`` of a model (the layout; the compiled right-hand sides
+    read it at the offsets :func:`shape_of` takes from its header).
 
     Parameters
     ----------
@@ -409,17 +419,17 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
     hub = np.zeros((2, m)) if hub is None else np.asarray(hub, dtype=float).reshape(2, m)
     bl = np.zeros((0, 7)) if blades is None else np.atleast_2d(np.asarray(blades, float))
     body = np.concatenate([x.ravel() for x in mats] + [hub.ravel()])
-    blade_block = np.zeros(_BLADE_WIDTH * bl.shape[0])
+    blade_block = np.zeros(BLADE_WIDTH * bl.shape[0])
     for k, row in enumerate(bl):
-        blade_block[_BLADE_WIDTH * k:_BLADE_WIDTH * k + 7] = row
+        blade_block[BLADE_WIDTH * k:BLADE_WIDTH * k + 7] = row
     speed_block = _speed_block(*speed)
     fw, fvec = (0.0, np.zeros(m)) if forcing is None else (float(forcing[0]),
                                                              np.asarray(forcing[1], float))
-    head = np.zeros(_HEAD)
+    head = np.zeros(HEAD_SIZE)
     head[:5] = (m, bl.shape[0], kinematics, len(elements), speed[0])
     # sizes known from the shape first (their offsets are compile-time constants of the
     # kernel, :func:`shape_of`), then the tables and the speed block (any length)
-    o_body = _HEAD
+    o_body = HEAD_SIZE
     o_blade = o_body + body.size
     o_elem = o_blade + blade_block.size
     rows = [np.zeros(ELEMENT_WIDTH) for _ in elements]

@@ -23,12 +23,12 @@ import numpy as np
 from ...errors import ModelError
 from ...status import Outcome, RowsOutcome, Status
 from ..interrupt import STOP
+from ..jit import cached, compile_elsewhere
 from . import dop853 as _k
 from .dop853 import RHS_SIGNATURE, RHS_TYPE
-from .fused_rhs import FusedRhs, fused
 
-__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "FusedRhs", "fused", "OdeResult", "DenseSolution",
-           "BatchResult", "solve", "solve_batch", "output_grid", "storable_end", "MAX_SAMPLES"]
+__all__ = ["RHS_SIGNATURE", "RHS_TYPE", "OdeResult", "DenseSolution", "BatchResult", "solve",
+           "solve_batch", "compile_alongside", "output_grid", "storable_end", "MAX_SAMPLES"]
 
 #: Most output times one run may store: 50 million (2 GB for five states); beyond it
 #: a simulation takes hours and its result more memory than a workstation has.
@@ -79,6 +79,23 @@ class OdeResult(Outcome):
 DenseSolution = OdeResult
 
 
+def compile_alongside(target: str, py_funcs) -> None:
+    """Compile the step loop, and meanwhile the caller's right-hand side in a second process.
+
+    Call before the right-hand side's first compilation. ``target``
+    (``"module:function"``) compiles it into numba's disk cache; ``py_funcs``
+    are the plain functions it compiles. Does nothing when the step loop is
+    already compiled or cached; the second process starts only if one of
+    ``py_funcs`` is not cached (:func:`groundres.numerics.jit.compile_elsewhere`).
+    The caller then compiles as usual, loading from the cache what the second
+    process wrote.
+    """
+    if _k.steps_compiled() or cached(_k.steps_function()):
+        return
+    with compile_elsewhere(target, py_funcs=py_funcs):
+        _k.steps_kernel()
+
+
 def output_grid(t0: float, t1: float, dt: float, *, what: str = "the run",
                 hint: str = "shorten it") -> np.ndarray:
     """Output times ``t0 + dt, t0 + 2 dt, ...`` up to ``t1``: at least one, at most MAX_SAMPLES.
@@ -101,20 +118,11 @@ def storable_end(t_cap: float, dt: float) -> float:
     return min(float(t_cap), MAX_SAMPLES * float(dt))
 
 
-def _prepared(rhs) -> FusedRhs:
-    """The right-hand side :func:`solve` takes, fused and compiled (or loaded)."""
-    f = rhs if isinstance(rhs, FusedRhs) else fused(_k.call_plain, rhs)
-    f.prepare()
-    return f
-
-
 def _check_rhs(rhs) -> None:
-    if isinstance(rhs, FusedRhs):
-        return
     sigs = getattr(rhs, "signatures", None)
     if not sigs or not any(tuple(s) == tuple(RHS_SIGNATURE.args) for s in sigs):
         raise ModelError("rhs must be a numba function compiled with "
-                         "groundres.numerics.integrate.RHS_SIGNATURE or a FusedRhs")
+                         "groundres.numerics.integrate.RHS_SIGNATURE")
 
 
 def _options(n, t_span, rtol, atol, first_step, max_step, max_steps, t_eval):
@@ -156,8 +164,8 @@ def _run(rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, stop):
     while ie < te.size and te[ie] <= t0:
         ys[ie] = y
         ie += 1
-    code, t, _, ie = _k.drive_kernel()(rhs.rhs, rhs.stages, t0, t1, y, f, p, rtol, atol, h0,
-                                       hmax, nmax, te, ie, ys, stop, _k.NODES, stats)
+    code, t, _, ie = _k.steps_kernel()(rhs, t0, t1, y, f, p, rtol, atol, h0, hmax, nmax, te,
+                                       ie, ys, stop, _k.NODES, stats)
     return _STATUS[code], t, y, ys, ie, stats
 
 
@@ -167,9 +175,8 @@ def solve(rhs, y0, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None, first_
 
     Parameters
     ----------
-    rhs : numba function or FusedRhs
-        Compiled with :data:`RHS_SIGNATURE`: ``rhs(t, y, p, dydt)``; or a
-        :class:`FusedRhs` (the right-hand side compiled into its own step loop).
+    rhs : numba function
+        Compiled with :data:`RHS_SIGNATURE`: ``rhs(t, y, p, dydt)``.
     y0 : array_like, shape (n,)
         Initial state.
     t_span : (float, float)
@@ -202,8 +209,7 @@ def solve(rhs, y0, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None, first_
     t0, t1, rtol, atol, h0, hmax, nmax, te = _options(
         y0.size, t_span, rtol, atol, first_step, max_step, max_steps, t_eval)
     status, t, y, ys, filled, stats = _run(
-        _prepared(rhs), y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te,
-        STOP if stop is None else stop)
+        rhs, y0, p, t0, t1, rtol, atol, h0, hmax, nmax, te, STOP if stop is None else stop)
     if status is Status.INTERRUPTED:
         raise KeyboardInterrupt
     if te.size:
@@ -282,7 +288,6 @@ def solve_batch(rhs, y0s, t_span, params, *, rtol=1e-9, atol=1e-12, t_eval=None,
         n, t_span, rtol, atol, first_step, max_step, max_steps,
         np.empty(0) if t_eval is None else t_eval)
     flag = STOP if stop is None else stop
-    rhs = _prepared(rhs)                # compiled here, not in the threads
 
     def one(i):
         return _run(rhs, y0s[i].copy(), ps[i], t0, t1, rtol, atol, h0, hmax, nmax, te, flag)

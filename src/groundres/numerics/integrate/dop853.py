@@ -60,8 +60,9 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
     """Adaptive DOP853 steps from ``(t, y)`` forward to ``t1``; output at ``t_eval``.
 
     ``rhs(t, y, p, dydt)`` evaluates the right-hand side (twice at most, at the
-    start); ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)`` the stages
-    ``s_from .. s_to - 1`` of a step (:func:`stages_with`). ``y`` and
+    start); ``stages(rhs, t, h, s_from, s_to, y, p, K, tmp, kk)`` the stages
+    ``s_from .. s_to - 1`` of a step (:func:`stages_with`, or :func:`_stages_any`,
+    which calls ``rhs``). ``y`` and
     ``f = rhs(t, y)`` are updated in place (``f`` is computed first when
     ``stats[0]`` is 0); ``h_abs <= 0`` asks for Hairer's starting step.
     ``ys[ie]`` is filled at each ``t_eval[ie]`` from the continuous extension.
@@ -119,7 +120,7 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
             h = t_new - t
             for i in range(n):
                 K[i, 0] = f[i]
-            stages(t, h, 1, ns + 1, y, p, K, tmp, kk)   # 12: the solution (c = 1), FSAL
+            stages(rhs, t, h, 1, ns + 1, y, p, K, tmp, kk)  # 12: the solution (c = 1), FSAL
             stats[0] += ns
             e5, e3 = 0.0, 0.0               # Hairer's combined 5th/3rd-order error norm
             for i in range(n):
@@ -142,7 +143,7 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
         if status != DONE:
             break
         if ie < ne and t_eval[ie] <= t_new:
-            stages(t, h, ns + 1, 16, y, p, K, tmp, kk)  # the three extra stages
+            stages(rhs, t, h, ns + 1, 16, y, p, K, tmp, kk)  # the three extra stages
             stats[0] += 3
             for i in range(n):                    # the 7 rows of the extension
                 dy = y_new[i] - y[i]
@@ -171,14 +172,15 @@ def stages_with(rhs, aux):
     """The stage loop of :func:`_drive` with the right-hand side ``rhs(aux, t, y, p, dydt)``
     compiled in (a plain function; compile it with :data:`STAGES_SIGNATURE`).
 
-    ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)``: for each stage ``s`` of
+    ``stages(plain, t, h, s_from, s_to, y, p, K, tmp, kk)``: for each stage ``s`` of
     ``s_from .. s_to - 1``, ``K[:, s] = rhs(t + c_s h, y + h sum_j a_sj K[:, j])`` (the
     argument left in ``tmp``). ``rhs`` and ``aux`` are the closure's values,
-    constants of the compiled loop: no call through a function value per stage.
+    constants of the compiled loop: no call through a function value per stage
+    (``plain``, the same right-hand side as a function value, is not called).
     """
     nodes = NODES
 
-    def stages(t, h, s_from, s_to, y, p, K, tmp, kk):
+    def stages(plain, t, h, s_from, s_to, y, p, K, tmp, kk):
         n = y.size
         for s in range(s_from, s_to):
             stage_sum(s, K, y, h, tmp)
@@ -188,6 +190,17 @@ def stages_with(rhs, aux):
     return stages
 
 
+def _stages_any(rhs, t, h, s_from, s_to, y, p, K, tmp, kk):
+    """The stage loop for a right-hand side given as a function value (one call through
+    it per stage: compiled once for every such right-hand side)."""
+    n = y.size
+    for s in range(s_from, s_to):
+        stage_sum(s, K, y, h, tmp)
+        rhs(t + NODES[s] * h, tmp, p, kk)
+        for i in range(n):
+            K[i, s] = kk[i]
+
+
 def alone(rhs, aux):
     """``rhs(aux, t, y, p, dydt)`` as a plain ``rhs(t, y, p, dydt)`` (:data:`RHS_SIGNATURE`)."""
     def rhs_alone(t, y, p, dydt):
@@ -195,23 +208,26 @@ def alone(rhs, aux):
     return rhs_alone
 
 
-@njit(nogil=True, error_model="numpy", inline="always")
-def call_plain(rhs, t, y, p, dydt):
-    """The ``rhs(aux, ...)`` form of a right-hand side ``rhs(t, y, p, dydt)`` (``aux`` = rhs)."""
-    rhs(t, y, p, dydt)
-
-
 _F8, _I8 = types.float64, types.int64
 _V, _M, _IV = types.float64[::1], types.float64[:, ::1], types.int64[::1]
 #: ``stage_sum(s, K, y, h, out)`` (:mod:`.stages`)
 STAGE_SUM_SIGNATURE = types.void(_I8, _M, _V, _F8, _V)
-#: ``stages(t, h, s_from, s_to, y, p, K, tmp, kk)`` of :func:`stages_with`
-STAGES_SIGNATURE = types.void(_F8, _F8, _I8, _I8, _V, _V, _M, _V, _V)
+#: ``stages(rhs, t, h, s_from, s_to, y, p, K, tmp, kk)`` of :func:`stages_with`
+STAGES_SIGNATURE = types.void(RHS_TYPE, _F8, _F8, _I8, _I8, _V, _V, _M, _V, _V)
 STAGES_TYPE = types.FunctionType(STAGES_SIGNATURE)
 _DRIVE_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
     RHS_TYPE, STAGES_TYPE, _F8, _F8, _V, _V, _V, _F8, _V, _F8, _F8, _I8, _V, _I8, _M, _IV, _V,
     _IV)
 _compiled = {}
+
+
+def _kernel(name, py_func, signature):
+    kernel = _compiled.get(name)
+    if kernel is None:
+        with shielded():                # numba calls back into Python: no interrupt inside
+            kernel = njit(signature, cache=True, nogil=True, error_model="numpy")(py_func)
+        _compiled[name] = kernel
+    return kernel
 
 
 def drive_function():
@@ -230,10 +246,36 @@ def drive_kernel():
     One for every right-hand side: the per-stage work is the ``stages`` function
     handed to it (one call per step through a function value, not one per stage).
     """
-    kernel = _compiled.get("drive")
-    if kernel is None:
-        with shielded():                # numba calls back into Python: no interrupt inside
-            kernel = njit(_DRIVE_SIGNATURE, cache=True, nogil=True,
-                          error_model="numpy")(_drive)
-        _compiled["drive"] = kernel
-    return kernel
+    return _kernel("drive", _drive, _DRIVE_SIGNATURE)
+
+
+def _run_steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_eval, ie, ys,
+               stop, nodes, stats):
+    """:func:`_drive` for ``rhs``: a right-hand side fused into its stage loop (an object
+    with ``prepare``, ``rhs`` and ``stages``: ``numerics.integrate.fused_rhs.FusedRhs``)
+    or a numba function with :data:`RHS_SIGNATURE` (the shared stage loop calls it)."""
+    if hasattr(rhs, "stages"):
+        rhs.prepare()
+        plain, stages = rhs.rhs, rhs.stages
+    else:
+        plain, stages = rhs, _kernel("stages_any", _stages_any, STAGES_SIGNATURE)
+    return drive_kernel()(plain, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step,
+                          max_steps, t_eval, ie, ys, stop, nodes, stats)
+
+
+def steps_function():
+    """The plain Python step loop (what :func:`steps_kernel` compiles)."""
+    return _drive
+
+
+def steps_compiled() -> bool:
+    """True once :func:`steps_kernel` has compiled or loaded the step loop in this process."""
+    return drive_compiled()
+
+
+def steps_kernel():
+    """The step loop (compiled, or loaded from the disk cache, on first use), as the front
+    end calls it: ``steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps,
+    t_eval, ie, ys, stop, nodes, stats) -> (status, t, h_abs, ie)``."""
+    drive_kernel()
+    return _run_steps

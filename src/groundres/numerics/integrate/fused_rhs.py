@@ -23,18 +23,20 @@ from __future__ import annotations
 
 import ast
 import importlib
+import threading
 from functools import lru_cache
 
 from numba import njit
 
 from ..interrupt import shielded
 from ..jit import cached, compile_elsewhere, compile_keyed, keyed_cached, source_fingerprint
-from . import dop853 as _k
+from .dop853 import (RHS_SIGNATURE, STAGE_SUM_SIGNATURE, STAGES_SIGNATURE, alone,
+                     drive_compiled, drive_function, drive_kernel, stages_with)
+from .stages import stage_sum
 
 __all__ = ["FusedRhs", "fused", "compile_fused"]
 
-_MAKERS = {"stages": (_k.stages_with, _k.STAGES_SIGNATURE),
-           "rhs": (_k.alone, _k.RHS_SIGNATURE)}
+_MAKERS = {"stages": (stages_with, STAGES_SIGNATURE), "rhs": (alone, RHS_SIGNATURE)}
 _OPTIONS = dict(nogil=True, error_model="numpy")
 
 
@@ -58,10 +60,20 @@ class FusedRhs:
         self.key = _cache_key(rhs, aux)
         self._compiled = {}
 
+    #: what :func:`groundres.numerics.integrate.solve` checks: callable with this signature
+    signatures = (RHS_SIGNATURE.args,)
+
     def _py(self, name):
         return _MAKERS[name][0](self.function, self.aux)
 
     def _get(self, name):
+        fn = self._compiled.get(name)
+        if fn is not None:
+            return fn
+        with _LOCK:
+            return self._compile(name)
+
+    def _compile(self, name):
         fn = self._compiled.get(name)
         if fn is None:
             sig = _MAKERS[name][1]
@@ -94,7 +106,13 @@ class FusedRhs:
         """
         if len(self._compiled) == len(_MAKERS):
             return
-        if not (_k.drive_compiled() or cached(_k.drive_function())):
+        with _LOCK:                     # solve_batch's threads: one compiles, the others wait
+            self._prepare()
+
+    def _prepare(self) -> None:
+        if len(self._compiled) == len(_MAKERS):
+            return
+        if not (drive_compiled() or cached(drive_function())):
             specs = _specs(self.function, self.aux)
             needed = specs is not None and not self.cached()
             with compile_elsewhere(f"{__name__}:compile_fused", args=specs or (),
@@ -102,9 +120,9 @@ class FusedRhs:
                 # what the second process needs early first (it loads them from the
                 # cache), then the step loop, which only this process needs
                 with shielded():
-                    for function, sig in self.helpers + ((_k.stage_sum, _k.STAGE_SUM_SIGNATURE),):
+                    for function, sig in self.helpers + ((stage_sum, STAGE_SUM_SIGNATURE),):
                         function.compile(sig)
-                _k.drive_kernel()
+                drive_kernel()
         _ = self.stages, self.rhs
 
     def __call__(self, t, y, p, dydt) -> None:
@@ -112,14 +130,16 @@ class FusedRhs:
 
 
 _FUSED: dict = {}
+_LOCK = threading.RLock()
 
 
 def fused(rhs, aux, helpers=()) -> FusedRhs:
     """The :class:`FusedRhs` of ``rhs(aux, t, y, p, dydt)`` (one per ``(rhs, aux)``)."""
     key = (rhs, aux)
-    if key not in _FUSED:
-        _FUSED[key] = FusedRhs(rhs, aux, helpers)
-    return _FUSED[key]
+    with _LOCK:
+        if key not in _FUSED:
+            _FUSED[key] = FusedRhs(rhs, aux, helpers)
+        return _FUSED[key]
 
 
 def compile_fused(rhs_spec: str, aux_spec: str) -> None:

@@ -7,7 +7,15 @@ which grows into the limit cycle), 3,000 time units, rtol 1e-9, atol 1e-12.
 Prints the times, the ratio, the first-call time (compile, or load from numba's
 on-disk cache) separately, and a batch of 1,000 runs over all cores.
 
-    python benchmarks/bench_integrate.py            # ratio and batch
+Then the cost of one right-hand-side call (ns) of the general individual-blade kernel,
+on ``hammond1974_failed`` (260 rpm: 2 fuselage coordinates, 4 blades, blade 1's damper
+failed, two quadratic gear dampers) and on the paper model (``tongue1984``, omega~ 2)
+through the individual-blade route (Eq. A1, 4 blades), against the paper model's
+constant-matrix kernel (Eqs. 21-23), each compiled for its model's shape: "alone" is a
+compiled loop of calls at one state, "in a run" the run's time over its calls (the step
+loop's own work included).
+
+    python benchmarks/bench_integrate.py            # ratio, batch, cost per call
     python benchmarks/bench_integrate.py --compile  # also cold compile / cache load
                                                     # times in fresh processes
 """
@@ -112,6 +120,65 @@ def bench_batch(m=1000):
           f"mean nfev {res.nfev.mean():.0f}; {dt / m * 1e3:.2f} ms per run")
 
 
+def _call_loop(kernel):
+    """A compiled loop of ``n`` calls of ``kernel``'s right-hand side (compiled in, as in
+    the integrator's stage loop), the time nudged so that no call is hoisted."""
+    from numba import njit
+
+    rhs, aux = kernel.function, kernel.aux
+
+    def loop(t, y, p, out, n):
+        acc = 0.0
+        for i in range(n):
+            rhs(aux, t + 1e-12 * i, y, p, out)
+            acc += out[-1]
+        return acc
+    return njit(nogil=True, error_model="numpy")(loop)
+
+
+def per_call_cost(p, y0, t_run, calls=1_000_000, repeat=5):
+    """``(ns per call alone, ns per call in a run, calls in the run)`` of the kernel of ``p``."""
+    from groundres.timedomain import integrate, kernel_for
+
+    kernel = kernel_for(p)
+    run = integrate(p, y0, (0.0, t_run), rtol=RTOL, atol=ATOL)      # compiles, warms
+    y = np.ascontiguousarray(run.y_final)                            # a state on the motion
+    loop = _call_loop(kernel)
+    out = np.empty(y.size)
+    loop(0.0, y, p.copy(), out, 10)
+    alone, _ = best_of(lambda: loop(1.0, y, p.copy(), out, calls), repeat)
+    in_run, r = best_of(lambda: integrate(p, y0, (0.0, t_run), rtol=RTOL, atol=ATOL), repeat)
+    return alone / calls * 1e9, in_run / r.nfev * 1e9, r.nfev
+
+
+def bench_per_call():
+    from groundres.model.examples import get_example
+    from groundres.model.units import rpm_to_rad_s
+    from groundres.timedomain import blades_params, mbc_params
+    from groundres.timedomain.equations import ground_params
+
+    model, omega = problem()
+    paper = get_example("tongue1984").model
+    failed = get_example("hammond1974_failed").ground
+    yb = np.zeros(2 * (1 + paper.n_blades))
+    yb[0] = 0.1
+    yg = np.zeros(2 * (failed.n_body + failed.rotor.n_blades))
+    yg[0] = yg[1] = 0.01
+    cases = [("paper, constant-matrix kernel (Eqs. 21-23)", mbc_params(model, omega),
+              np.array(Y0), 300.0),
+             ("paper, individual blades (Eq. A1, 4 blades)",
+              blades_params(paper, omega, "exact"), yb, 300.0),
+             ("hammond1974_failed, individual blades (260 rpm)",
+              ground_params(failed, float(rpm_to_rad_s(260.0))), yg, 30.0)]
+    base = None
+    print("cost per right-hand-side call (each kernel compiled for its model's shape):")
+    for label, p, y0, t_run in cases:
+        alone, in_run, nfev = per_call_cost(p, y0, t_run)
+        base = base or (alone, in_run)
+        print(f"  {label:50s} alone {alone:7.1f} ns ({alone / base[0]:5.1f}x)   in a run "
+              f"{in_run:7.1f} ns ({in_run / base[1]:5.1f}x, {nfev} calls)")
+
+
 def bench_compile():
     """Cold and warm CLI start: benchmarks/bench_cold_start.py."""
     here = os.path.dirname(os.path.abspath(__file__))
@@ -133,6 +200,7 @@ def main():
         bench_compile()
     bench_single()
     bench_batch(args.batch)
+    bench_per_call()
 
 
 if __name__ == "__main__":

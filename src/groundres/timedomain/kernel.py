@@ -221,37 +221,43 @@ def _rhs_general(shape, t, y, p, dydt):
         inertia, s1, es, me = p[base], p[base + 1], p[base + 2], p[base + 3]
         z, zd = y[m + k], y[nq + m + k]
         ps = psi + p[base + 6]
-        sp, cp = math.sin(ps), math.cos(ps)
         if kin == EXACT:
             sg, cg = math.sin(ps + z), math.cos(ps + z)
             rk = -p[base + 5] * zd - p[base + 4] * z - es * w * w * math.sin(z) \
                 - (inertia + es * math.cos(z)) * wd
             fx += s1 * (wd * sg + (w + zd) ** 2 * cg)
             fy += s1 * (-wd * cg + (w + zd) ** 2 * sg)
-        elif kin == SECOND_ORDER:
-            sg, cg = sp + z * cp, cp - z * sp
-            rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z \
-                - (inertia + es * (1.0 - 0.5 * z * z)) * wd
-            quad = w * w + 2.0 * w * zd + zd * zd
-            fx += s1 * (wd * (sg - 0.5 * z * z * sp) + quad * cp
-                        - (w * w * z + 2.0 * w * zd * z) * sp - 0.5 * w * w * z * z * cp)
-            fy += s1 * (-wd * (cg - 0.5 * z * z * cp) + quad * sp
-                        + (w * w * z + 2.0 * w * zd * z) * cp - 0.5 * w * w * z * z * sp)
+            if me != 0.0:                   # sin and cos are the cost: none for m e = 0
+                sp, cp = math.sin(ps), math.cos(ps)
+                fx += me * (wd * sp + w * w * cp)
+                fy += me * (-wd * cp + w * w * sp)
         else:
-            sg, cg = sp, cp
-            rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z - (inertia + es) * wd
-            fx += s1 * (wd * sp + w * w * cp + wd * z * cp + 2.0 * w * zd * cp
-                        - w * w * z * sp)
-            fy += s1 * (-wd * cp + w * w * sp + wd * z * sp + 2.0 * w * zd * sp
-                        + w * w * z * cp)
-        fx += me * (wd * sp + w * w * cp)
-        fy += me * (-wd * cp + w * w * sp)
+            sp, cp = math.sin(ps), math.cos(ps)
+            if kin == SECOND_ORDER:
+                sg, cg = sp + z * cp, cp - z * sp
+                rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z \
+                    - (inertia + es * (1.0 - 0.5 * z * z)) * wd
+                quad = w * w + 2.0 * w * zd + zd * zd
+                fx += s1 * (wd * (sg - 0.5 * z * z * sp) + quad * cp
+                            - (w * w * z + 2.0 * w * zd * z) * sp - 0.5 * w * w * z * z * cp)
+                fy += s1 * (-wd * (cg - 0.5 * z * z * cp) + quad * sp
+                            + (w * w * z + 2.0 * w * zd * z) * cp - 0.5 * w * w * z * z * sp)
+            else:
+                sg, cg = sp, cp
+                rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z - (inertia + es) * wd
+                fx += s1 * (wd * sp + w * w * cp + wd * z * cp + 2.0 * w * zd * cp
+                            - w * w * z * sp)
+                fy += s1 * (-wd * cp + w * w * sp + wd * z * sp + 2.0 * w * zd * sp
+                            + w * w * z * cp)
+            fx += me * (wd * sp + w * w * cp)
+            fy += me * (-wd * cp + w * w * sp)
         g = s1 * s1 / inertia
         wxx += g * sg * sg
         wxy -= g * sg * cg
         wyy += g * cg * cg
         dydt[m + k] = sg
         dydt[nq + m + k] = rk
+        p[osc + mm + 2 * m + k] = cg        # kept: the sines and cosines are the cost
     # nonlinear elements: on a body coordinate b . q (force -b F) or on one blade
     for e in range(n_el):
         el = _S_ELEMENTS + _S_ELEMENT_WIDTH * e
@@ -273,10 +279,7 @@ def _rhs_general(shape, t, y, p, dydt):
     gx, gy = fx, fy
     for k in range(nbl):
         base = obl + BLADE_WIDTH * k
-        sg = dydt[m + k]
-        ps = psi + p[base + 6]
-        cg = (math.cos(ps + y[m + k]) if kin == EXACT else
-              (math.cos(ps) - y[m + k] * math.sin(ps) if kin == SECOND_ORDER else math.cos(ps)))
+        sg, cg = dydt[m + k], p[osc + mm + 2 * m + k]
         fac = p[base + 1] * dydt[nq + m + k] / p[base]
         gx += fac * sg
         gy -= fac * cg
@@ -324,10 +327,7 @@ def _rhs_general(shape, t, y, p, dydt):
         yh += p[ot + m + j] * dydt[nq + j]
     for k in range(nbl):
         base = obl + BLADE_WIDTH * k
-        sg = dydt[m + k]
-        ps = psi + p[base + 6]
-        cg = (math.cos(ps + y[m + k]) if kin == EXACT else
-              (math.cos(ps) - y[m + k] * math.sin(ps) if kin == SECOND_ORDER else math.cos(ps)))
+        sg, cg = dydt[m + k], p[osc + mm + 2 * m + k]
         dydt[nq + m + k] = (dydt[nq + m + k] + p[base + 1] * (sg * xh - cg * yh)) / p[base]
         dydt[m + k] = y[nq + m + k]
 
@@ -438,7 +438,8 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
     o_vec = o_elem + ELEMENT_WIDTH * len(elements)
     o_force = o_vec + m * len(vectors)
     o_scratch = o_force + 1 + m
-    o_end = o_scratch + m * m + 2 * m
+    n_scratch = m * m + 2 * m + bl.shape[0]     # A, its right-hand side, spare, cos per blade
+    o_end = o_scratch + n_scratch
     fast = []
     velocity_laws = all(law != "elastomer" for _, law, _, _ in elements)
     if bl.shape[0] == 0 and speed[0] == 0 and velocity_laws:   # M^-1 C, M^-1 K, M^-1 f
@@ -468,7 +469,7 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
             tables.append(tab.ravel())
     o_speed = o_end + sum(x.size for x in tables)
     head[5:11] = (o_body, o_blade, o_elem, o_speed, o_force, o_scratch)
-    parts = [head, body, blade_block] + rows + vectors + [[fw], fvec, np.zeros(m * m + 2 * m)] \
+    parts = [head, body, blade_block] + rows + vectors + [[fw], fvec, np.zeros(n_scratch)] \
         + fast + tables + [speed_block]
     return np.concatenate([np.asarray(x, dtype=float).ravel() for x in parts])
 

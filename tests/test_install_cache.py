@@ -5,7 +5,8 @@ Running as root (CI) cannot make a folder unwritable, so the test makes numba's
 in-tree cache locator fail exactly as it does for an unwritable folder (its
 ``ensure_cache_path`` raises OSError), in a fresh process with an empty user cache
 (``XDG_CACHE_HOME``), and checks that the command works and that the compiled
-kernel landed in the user cache.
+kernel (the stage loop with the model's right-hand side compiled in) landed in the user
+cache.
 """
 
 import os
@@ -34,4 +35,5 @@ def test_read_only_install_caches_in_the_user_cache(tmp_path):
     assert done.returncode == 3, done.stderr
     assert '"status": "not_settled"' in done.stdout
     cached = [f for _, _, files in os.walk(tmp_path) for f in files if f.endswith(".nbi")]
-    assert any("_rhs_constant" in f for f in cached), cached
+    # the model's right-hand side is compiled into the integrator's stage loop
+    assert any("stages_with" in f for f in cached), cached

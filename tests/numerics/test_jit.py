@@ -49,6 +49,7 @@ def _run(tmp_path, env_extra=None):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"),
                PYTHONPATH=str(tmp_path) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     env.pop("GROUNDRES_NO_BACKGROUND_COMPILE", None)
+    env["GROUNDRES_BACKGROUND_COMPILE"] = "1"           # whatever the machine's load
     env.update(env_extra or {})
     done = subprocess.run([sys.executable, "-c", CHECK, str(tmp_path)], env=env,
                           capture_output=True, text=True, timeout=120)

@@ -1,20 +1,24 @@
-"""Compiling numba functions on a cold cache: two at once, in two processes.
+"""Compiling numba functions: two at once on a cold cache, and disk-cache entries by name.
 
 Generic (nothing here knows about rotors). numba compiles one function at a
 time per process (a global compiler lock), and a cold start of a simulation
-compiles two independent functions: the integrator's step loop and the
-caller's right-hand side, each for seconds. On a machine with two or more
-cores :func:`compile_elsewhere` compiles one of them in a second Python process
+compiles independent functions: the integrator's step loop and the caller's
+right-hand side, each for seconds. On a machine with a core to spare
+:func:`compile_elsewhere` compiles one of them in a second Python process
 while this one compiles the other; the second process writes numba's disk
 cache, from which this process then loads the function (a fraction of a
 second). With a warm cache nothing is started.
 
 The second process is a plain ``python -c`` that imports a module and calls
-one function of it (``"package.module:function"``); it inherits the
-environment (so ``NUMBA_CACHE_DIR`` and the cache location numba picks are the
-same), prints nothing, and is killed if this process is interrupted or fails
-before it finishes. If it fails, the caller simply compiles the function
-itself: the result is the same, only slower.
+one function of it (``"package.module:function"``, with string arguments); it
+inherits the environment (so ``NUMBA_CACHE_DIR`` and the cache location numba
+picks are the same), prints nothing, and is killed if this process is
+interrupted or fails before it finishes. If it fails, the caller simply
+compiles the function itself: the result is the same, only slower.
+
+:func:`compile_keyed` caches closures over compiled functions (which numba's
+own cache key cannot name across processes) under a key the caller gives;
+:func:`source_fingerprint` names modules by their source.
 """
 
 from __future__ import annotations
@@ -25,8 +29,8 @@ import os
 import subprocess
 import sys
 
-__all__ = ["cached", "compile_elsewhere", "BackgroundCompile", "source_fingerprint",
-           "compile_keyed", "keyed_cached"]
+__all__ = ["cached", "compile_elsewhere", "core_free", "BackgroundCompile",
+           "source_fingerprint", "compile_keyed", "keyed_cached"]
 
 _RUN = ("import importlib, sys; m, f = sys.argv[1].split(':'); "
         "getattr(importlib.import_module(m), f)(*sys.argv[2:])")
@@ -167,17 +171,34 @@ def compile_elsewhere(target: str, *, py_funcs=(), args=(), needed=None):
     second process, if it helps.
 
     Returns a context manager (:class:`BackgroundCompile`, or one that does
-    nothing): started only when this machine has two or more cores and the work
-    is ``needed`` (default: any of ``py_funcs``, the plain functions the target
-    compiles, is missing from numba's disk cache).
-    ``GROUNDRES_NO_BACKGROUND_COMPILE=1`` turns it off.
+    nothing): started only when the work is ``needed`` (default: any of
+    ``py_funcs``, the plain functions the target compiles, is missing from
+    numba's disk cache) and a core is free for it (:func:`core_free`).
+    ``GROUNDRES_NO_BACKGROUND_COMPILE=1`` turns it off,
+    ``GROUNDRES_BACKGROUND_COMPILE=1`` on whatever the load.
     """
     if needed is None:
         needed = not all(cached(f) for f in py_funcs)
-    if (os.environ.get("GROUNDRES_NO_BACKGROUND_COMPILE") == "1" or (os.cpu_count() or 1) < 2
-            or not needed):
+    forced = os.environ.get("GROUNDRES_BACKGROUND_COMPILE") == "1"
+    if (os.environ.get("GROUNDRES_NO_BACKGROUND_COMPILE") == "1" or not needed
+            or not (forced or core_free())):
         return _Nothing()
     try:
         return BackgroundCompile(target, args=args)
     except OSError:                     # no process could be started: compile here
         return _Nothing()
+
+
+def core_free() -> bool:
+    """True when a second process would have a core of its own: two or more cores and a
+    one-minute load average below ``cores - 1.5``. On a busy machine the second process
+    only takes time from this one, and its own start (Python, numpy, numba: about a
+    second) is lost (measured on 2 cores at load 2.6: a cold ``simulate`` 7.3 s with it,
+    5.6 s without). True if the load cannot be read."""
+    cores = os.cpu_count() or 1
+    if cores < 2:
+        return False
+    try:
+        return os.getloadavg()[0] < cores - 1.5
+    except (OSError, AttributeError):
+        return True

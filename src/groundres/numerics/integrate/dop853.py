@@ -45,8 +45,9 @@ RHS_SIGNATURE = types.void(types.float64, types.float64[::1], types.float64[::1]
 RHS_TYPE = types.FunctionType(RHS_SIGNATURE)
 
 N_STAGES = _tab.N_STAGES                    # 12
-#: the nodes c of the tableau (16 entries: the 12 stages, the FSAL one, 3 dense ones)
-NODES = np.ascontiguousarray(_tab.C, dtype=np.float64)
+#: the nodes c of the tableau (16 entries: the 12 stages, the FSAL one, 3 dense ones),
+#: and 1 for Hairer's probe of the starting step (the stage loop's "stage" 16)
+NODES = np.ascontiguousarray(np.r_[_tab.C, 1.0], dtype=np.float64)
 
 #: status codes returned by the kernel (the front end maps them to ``Status``)
 DONE, UNDERFLOW, MAX_STEPS, NONFINITE, INTERRUPTED = 0, -1, -2, -3, -4
@@ -59,12 +60,14 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
            stop, nodes, stats):
     """Adaptive DOP853 steps from ``(t, y)`` forward to ``t1``; output at ``t_eval``.
 
-    ``rhs(t, y, p, dydt)`` evaluates the right-hand side (twice at most, at the
-    start); ``stages(rhs, t, h, s_from, s_to, y, p, K, tmp, kk)`` the stages
-    ``s_from .. s_to - 1`` of a step (:func:`stages_with`, or :func:`_stages_any`,
-    which calls ``rhs``). ``y`` and
-    ``f = rhs(t, y)`` are updated in place (``f`` is computed first when
-    ``stats[0]`` is 0); ``h_abs <= 0`` asks for Hairer's starting step.
+    ``stages(rhs, t, h, s_from, s_to, y, p, K, tmp, kk)`` evaluates the right-hand
+    side at the stages ``s_from .. s_to - 1`` of a step (:func:`stages_with`, or
+    :func:`_stages_any`, which calls ``rhs``); every evaluation goes through it,
+    those at the start too: stage 0 (``f`` at ``(t, y)``, ``tmp = y``) and 16
+    (Hairer's probe at ``t + h``, ``tmp`` the probe state), for which the stage sums
+    leave ``tmp`` as it is. ``y`` and ``f = rhs(t, y)`` are updated in place (``f``
+    is computed first when ``stats[0]`` is 0); ``h_abs <= 0`` asks for Hairer's
+    starting step.
     ``ys[ie]`` is filled at each ``t_eval[ie]`` from the continuous extension.
     ``stats`` = [rhs calls, accepted steps, rejected steps]. Returns ``(status,
     t, h_abs, ie)``: ``DONE`` at ``t1`` or a failure code; ``INTERRUPTED`` as
@@ -75,10 +78,14 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
     """
     n = y.size
     ns = N_STAGES
-    K = np.empty((n, 16))
+    K = np.empty((n, 17))                   # the 16 stages, then the probe
     y_new, tmp, kk, coef = np.empty(n), np.empty(n), np.empty(n), np.empty((7, n))
-    if stats[0] == 0:                       # first call: f = rhs(t0, y0)
-        rhs(t, y, p, f)
+    if stats[0] == 0:                       # first call: f = rhs(t0, y0), stage 0
+        for i in range(n):
+            tmp[i] = y[i]
+        stages(rhs, t, 0.0, 0, 1, y, p, K, tmp, kk)
+        for i in range(n):
+            f[i] = K[i, 0]
         stats[0] = 1
     if h_abs <= 0.0:                        # starting step, Sec. II.4, order 8
         d0, d1 = 0.0, 0.0
@@ -90,11 +97,11 @@ def _drive(rhs, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, 
         h_abs = 0.01 * math.sqrt(d0 / d1) if d0 >= 1e-10 * n and d1 >= 1e-10 * n else 1e-6
         for i in range(n):
             tmp[i] = y[i] + h_abs * f[i]
-        rhs(t + h_abs, tmp, p, kk)
+        stages(rhs, t, h_abs, 16, 17, y, p, K, tmp, kk)    # rhs(t + h0, y + h0 f)
         stats[0] += 1
         d2 = 0.0
         for i in range(n):
-            d2 += ((kk[i] - f[i]) / (atol[i] + abs(y[i]) * rtol)) ** 2
+            d2 += ((K[i, 16] - f[i]) / (atol[i] + abs(y[i]) * rtol)) ** 2
         d2 = math.sqrt(d2 / n) / h_abs
         d1 = math.sqrt(d1 / n)
         h1 = max(1e-6, h_abs * 1e-3) if (d1 <= 1e-15 and d2 <= 1e-15) else \
@@ -201,6 +208,10 @@ def _stages_any(rhs, t, h, s_from, s_to, y, p, K, tmp, kk):
             K[i, s] = kk[i]
 
 
+def _no_rhs(t, y, p, dydt):
+    """The function value a fused stage loop is handed and does not call."""
+
+
 def alone(rhs, aux):
     """``rhs(aux, t, y, p, dydt)`` as a plain ``rhs(t, y, p, dydt)`` (:data:`RHS_SIGNATURE`)."""
     def rhs_alone(t, y, p, dydt):
@@ -254,9 +265,9 @@ def _run_steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps, t_ev
     """:func:`_drive` for ``rhs``: a right-hand side fused into its stage loop (an object
     with ``prepare``, ``rhs`` and ``stages``: ``numerics.integrate.fused_rhs.FusedRhs``)
     or a numba function with :data:`RHS_SIGNATURE` (the shared stage loop calls it)."""
-    if hasattr(rhs, "stages"):
+    if hasattr(rhs, "prepare"):        # not "stages": a property that compiles
         rhs.prepare()
-        plain, stages = rhs.rhs, rhs.stages
+        plain, stages = _kernel("no_rhs", _no_rhs, RHS_SIGNATURE), rhs.stages
     else:
         plain, stages = rhs, _kernel("stages_any", _stages_any, STAGES_SIGNATURE)
     return drive_kernel()(plain, stages, t, t1, y, f, p, rtol, atol, h_abs, max_step,
@@ -274,8 +285,9 @@ def steps_compiled() -> bool:
 
 
 def steps_kernel():
-    """The step loop (compiled, or loaded from the disk cache, on first use), as the front
-    end calls it: ``steps(rhs, t, t1, y, f, p, rtol, atol, h_abs, max_step, max_steps,
-    t_eval, ie, ys, stop, nodes, stats) -> (status, t, h_abs, ie)``."""
-    drive_kernel()
+    """The step loop as the front end calls it: ``steps(rhs, t, t1, y, f, p, rtol, atol,
+    h_abs, max_step, max_steps, t_eval, ie, ys, stop, nodes, stats) -> (status, t, h_abs,
+    ie)``. Compiled, or loaded from the disk cache, on the first run: a fused right-hand
+    side's ``prepare`` compiles the step loop while a second process compiles its own
+    functions (:mod:`.fused_rhs`)."""
     return _run_steps

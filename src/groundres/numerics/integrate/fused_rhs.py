@@ -6,8 +6,8 @@ through a function value, and that function evaluates the right-hand side at
 the 12 (or 15) stages with the right-hand side compiled in: a call the compiler
 sees into, not one through a function value per stage (which costs about as
 much as a small right-hand side itself). :class:`FusedRhs` holds that
-``stages`` function and the right-hand side alone, for one ``rhs(aux, t, y, p,
-dydt)`` and one constant ``aux``.
+``stages`` function, for one ``rhs(aux, t, y, p, dydt)`` and one constant
+``aux``, and the right-hand side alone for calls from Python.
 
 ``aux`` is typed at compile time: a tuple of ints arrives as literals, so the
 right-hand side is compiled for those values (sizes, codes: loops of known
@@ -15,8 +15,9 @@ length, branches decided) while the numbers stay in ``p``. Both functions are
 closures over ``(rhs, aux)``; their disk-cache entries are named by a key that
 is the same in every process (:func:`groundres.numerics.jit.compile_keyed`):
 ``rhs`` by module, name and source, ``aux`` by value, and the integrator's
-stage sums by source. On a cold cache they compile in a second process while
-this one compiles the step loop (:func:`groundres.numerics.jit.compile_elsewhere`).
+stage sums by source. On a cold cache the stage loop compiles in a second
+process while this one compiles the step loop, when a core is free for it
+(:func:`groundres.numerics.jit.compile_elsewhere`).
 """
 
 from __future__ import annotations
@@ -45,10 +46,12 @@ class FusedRhs:
 
     ``rhs`` is a numba function (``njit`` without a signature: it is compiled for
     the type of ``aux``). :attr:`stages` is the stage loop with ``rhs`` compiled in
-    (:data:`~groundres.numerics.integrate.dop853.STAGES_SIGNATURE`), :attr:`rhs`
-    the right-hand side alone (:data:`~groundres.numerics.integrate.RHS_SIGNATURE`),
-    each compiled on first use, or loaded from the disk cache. Callable as
-    ``fused(t, y, p, dydt)``. Make them with :func:`fused`.
+    (:data:`~groundres.numerics.integrate.dop853.STAGES_SIGNATURE`: all a run
+    needs), :attr:`rhs` the right-hand side alone
+    (:data:`~groundres.numerics.integrate.RHS_SIGNATURE`), each compiled on first
+    use, or loaded from the disk cache. Callable as ``fused(t, y, p, dydt)`` (the
+    latter). :func:`groundres.numerics.integrate.solve` takes it as its ``rhs``.
+    Make them with :func:`fused`.
 
     ``helpers``: ``(function, signature)`` pairs of numba functions with their own
     disk cache that ``rhs`` calls; on a cold cache :meth:`prepare` compiles them
@@ -94,23 +97,22 @@ class FusedRhs:
         return self._get("rhs")
 
     def cached(self) -> bool:
-        """True when numba's disk cache holds both functions (or they cannot be cached)."""
-        return self.key is None or all(keyed_cached(self._py(name), f"{name}|{self.key}")
-                                       for name in _MAKERS)
+        """True when numba's disk cache holds the stage loop (or it cannot be cached)."""
+        return self.key is None or keyed_cached(self._py("stages"), f"stages|{self.key}")
 
     def prepare(self) -> None:
-        """Compile, or load, the step loop and both functions.
+        """Compile, or load, the step loop and the stage loop (what a run needs).
 
-        On a cold cache the two functions compile in a second process while this one
-        compiles the step loop; then this one loads them from the cache.
+        On a cold cache the stage loop compiles in a second process while this one
+        compiles the step loop; then this one loads it from the cache.
         """
-        if len(self._compiled) == len(_MAKERS):
+        if "stages" in self._compiled:
             return
         with _LOCK:                     # solve_batch's threads: one compiles, the others wait
             self._prepare()
 
     def _prepare(self) -> None:
-        if len(self._compiled) == len(_MAKERS):
+        if "stages" in self._compiled:
             return
         if not (drive_compiled() or cached(drive_function())):
             specs = _specs(self.function, self.aux)
@@ -123,7 +125,7 @@ class FusedRhs:
                     for function, sig in self.helpers + ((stage_sum, STAGE_SUM_SIGNATURE),):
                         function.compile(sig)
                 drive_kernel()
-        _ = self.stages, self.rhs
+        _ = self.stages
 
     def __call__(self, t, y, p, dydt) -> None:
         self.rhs(t, y, p, dydt)
@@ -143,15 +145,17 @@ def fused(rhs, aux, helpers=()) -> FusedRhs:
 
 
 def compile_fused(rhs_spec: str, aux_spec: str) -> None:
-    """Compile both functions of a :class:`FusedRhs` into the disk cache (what the second
+    """Compile the stage loop of a :class:`FusedRhs` into the disk cache (what the second
     process of :meth:`FusedRhs.prepare` runs)."""
-    f = fused(_resolve(rhs_spec), _resolve(aux_spec))
-    _ = f.rhs, f.stages
+    _ = fused(_resolve(rhs_spec), _resolve(aux_spec)).stages
 
 
 @lru_cache(maxsize=None)
-def _fingerprint(*modules) -> str:
-    return source_fingerprint(*modules)
+def _fingerprint(*modules):
+    try:
+        return source_fingerprint(*modules)
+    except (ImportError, AttributeError, TypeError, ValueError, OSError):
+        return None                     # no source file to name it by
 
 
 def _function_name(obj):
@@ -165,7 +169,8 @@ def _describe(obj):
     """A name for ``obj`` that is the same in every process, or None."""
     name = _function_name(obj)
     if name is not None:
-        return f"{name[0]}.{name[1]}@{_fingerprint(name[0])}"
+        source = _fingerprint(name[0])
+        return None if source is None else f"{name[0]}.{name[1]}@{source}"
     if obj is None or isinstance(obj, (bool, int, float, str)):
         return repr(obj)
     if isinstance(obj, tuple):

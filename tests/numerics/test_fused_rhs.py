@@ -8,7 +8,10 @@ Oracles:
   give two compiled functions with different results, each the plain twin's;
 - numba's own cache statistics: a second process loads the fused stage loop from the
   disk cache under its key (``cache_hits``, no ``cache_misses``), and a cold first
-  process compiles it in a second one (``compile_fused``) and then loads it.
+  process compiles it in a second one (``compile_fused``) and then loads it;
+- the closed form ``y(1) = exp(p aux)`` of ``y' = p aux y``: two stage loops compiled in
+  two processes (at the same point of each, so numba would give them one symbol) and
+  loaded into a third each run their own right-hand side.
 """
 
 import json
@@ -124,3 +127,37 @@ def test_cold_cache_compiles_it_in_a_second_process(tmp_path):
     # the step loop is cold too: a second process compiles the stage loop meanwhile
     out = _run(tmp_path, GROUNDRES_BACKGROUND_COMPILE="1")
     assert out["hits"] == 1 and out["misses"] == 0
+
+
+RUNS = textwrap.dedent('''
+    import json, sys
+    import numpy as np
+    from groundres.numerics.integrate.fused_rhs import fused
+    from groundres.numerics.integrate import solve
+    import fusedmod
+    kernels = [fused(fusedmod.grow, (int(a),)) for a in sys.argv[1:]]
+    for k in kernels:                   # all loaded before any runs
+        k.prepare()
+    print(json.dumps([solve(k, [1.0, 1.0], (0.0, 1.0), np.array([0.5])).y_final[0]
+                      for k in kernels]))
+''')
+
+
+def test_stage_loops_compiled_in_two_processes_each_run_their_own(tmp_path):
+    (tmp_path / "fusedmod.py").write_text(MODULE)
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"),
+               GROUNDRES_NO_BACKGROUND_COMPILE="1",
+               PYTHONPATH=str(tmp_path) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+
+    def run(*auxes):
+        done = subprocess.run([sys.executable, "-c", RUNS, *auxes], env=env,
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        return json.loads(done.stdout)
+
+    run("3")                            # the step loop and stage sums in the cache
+    run("1")
+    run("2")                            # each compiles one stage loop, at the same point
+    for order in (("1", "2"), ("2", "1")):
+        got = run(*order)
+        np.testing.assert_allclose(got, [np.exp(0.5 * int(a)) for a in order], rtol=1e-8)

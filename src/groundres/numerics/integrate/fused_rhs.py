@@ -23,6 +23,7 @@ process while this one compiles the step loop, when a core is free for it
 from __future__ import annotations
 
 import ast
+import hashlib
 import importlib
 import threading
 from functools import lru_cache
@@ -67,7 +68,16 @@ class FusedRhs:
     signatures = (RHS_SIGNATURE.args,)
 
     def _py(self, name):
-        return _MAKERS[name][0](self.function, self.aux)
+        fn = _MAKERS[name][0](self.function, self.aux)
+        if self.key is not None:
+            # A name of its own: numba names a compiled closure by its qualified name and
+            # a counter of the process that compiled it, so closures loaded from the cache
+            # can share a symbol, and the address looked up by name is then another's
+            # (measured: a second kernel's stage loop ran for the first)
+            tag = hashlib.sha256(f"{name}|{self.key}".encode()).hexdigest()[:16]
+            fn.__name__ = f"{fn.__name__}_{tag}"
+            fn.__qualname__ = f"{fn.__qualname__}_{tag}"
+        return fn
 
     def _get(self, name):
         fn = self._compiled.get(name)

@@ -12,10 +12,11 @@ Three numbers against baselines measured in the same run (issue 11, part 4):
 3. single run: the compiled kernel against scipy ``solve_ivp`` DOP853 with a Python
    right-hand side (``benchmarks/bench_integrate.py``'s problem).
 
-On a cold cache the right-hand side compiles in a second process while the
-integrator compiles in this one (``groundres.numerics.jit``); the "one process"
-line is the same cold start with that switched off
-(``GROUNDRES_NO_BACKGROUND_COMPILE=1``).
+On a cold cache the model's stage loop (its right-hand side compiled in) compiles
+in a second process while the integrator's step loop compiles in this one, when a
+core is free for it (``groundres.numerics.jit.core_free``: the load average is
+printed); the "second process" line forces it (``GROUNDRES_BACKGROUND_COMPILE=1``),
+the "one process" line switches it off (``GROUNDRES_NO_BACKGROUND_COMPILE=1``).
 
 Baseline for 1 and 2: ``python -c "import numpy, scipy.integrate, numba"`` in a new
 process (what any numba program pays before its own work).
@@ -57,19 +58,25 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as empty:
         base = min(_run([py, "-c", "import numpy, scipy.integrate, numba"], empty)
                    for _ in range(3))
-    print(f"baseline: python -c 'import numpy, scipy.integrate, numba'  {base:6.2f} s")
+    print(f"baseline: python -c 'import numpy, scipy.integrate, numba'  {base:6.2f} s   "
+          f"(load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores)")
     for label, args in COMMANDS.items():
         with tempfile.TemporaryDirectory() as cache:
             cold = _run([py, "-m", "groundres", *args], cache)
             warm = min(_run([py, "-m", "groundres", *args], cache) for _ in range(3))
+        with tempfile.TemporaryDirectory() as cache:
+            forced = _run([py, "-m", "groundres", *args], cache,
+                          GROUNDRES_BACKGROUND_COMPILE="1")
         with tempfile.TemporaryDirectory() as cache:
             serial = _run([py, "-m", "groundres", *args], cache,
                           GROUNDRES_NO_BACKGROUND_COMPILE="1")
         print(f"{label}:")
         print(f"  cold (empty cache)  {cold:6.2f} s   {cold / base:5.1f}x baseline   "
               f"(target 5 s)")
+        print(f"  cold, second process {forced:5.2f} s   {forced / cold:5.2f}x the cold start "
+              f"above (the stage loop compiled beside the step loop)")
         print(f"  cold, one process   {serial:6.2f} s   {serial / cold:5.2f}x the cold start "
-              f"above (kernel and integrator compiled one after the other)")
+              f"above (stage loop and step loop compiled one after the other)")
         print(f"  warm                {warm:6.2f} s   {warm / base:5.1f}x baseline   "
               f"(target 1 s; the simulation itself included)")
     if single:

@@ -7,30 +7,34 @@ formulas, and a 7th-degree continuous extension from 3 extra stages, used to
 fill the output times; the starting step of Sec. II.4. The tableau is data
 (:mod:`groundres.numerics.tableau`, unrolled into :mod:`.stages`).
 
-The kernel knows nothing of the equations it integrates: :func:`steps_with`
-makes the step loop for a right-hand side ``rhs(aux, t, y, p, dydt)`` (a numba
-function, with ``aux`` a constant of the caller's: a tuple of ints arrives as
-literals, so ``rhs`` is compiled for those values) and its flat parameter
-vector ``p``. The right-hand side is compiled into the loop, not called through
-a function value (a call the compiler cannot see into: the indirect call, its
-arguments and the lost optimisations cost about as much as a small right-hand
-side itself). The loop releases the GIL (``nogil``) so that runs proceed in
-threads, and checks a stop flag at every step so that an interrupted run
-returns at once with a status.
+The kernel knows nothing of the equations it integrates. The step loop
+(:func:`_drive`, compiled once) hands every evaluation of the right-hand side to
+a stage loop ``stages(rhs, t, h, s_from, s_to, ...)`` given by the caller, one
+call a step through a function value: :func:`stages_with` makes one with the
+caller's right-hand side ``rhs(aux, t, y, p, dydt)`` compiled in (``aux`` a
+constant of the caller's: a tuple of ints arrives as literals, so ``rhs`` is
+compiled for those values; :mod:`.fused_rhs` compiles and caches them), and
+:func:`_stages_any` calls a right-hand side ``rhs(t, y, p, dydt)`` given as a
+function value (:data:`RHS_SIGNATURE`), one call per stage, which the compiler
+cannot see into (the indirect call, its arguments and the lost optimisations
+cost about as much as a small right-hand side itself). The loop releases the
+GIL (``nogil``) so that runs proceed in threads, and checks a stop flag at
+every step so that an interrupted run returns at once with a status.
 
 Speed: the stage sums, error and extension sums are unrolled with literal
-coefficients (:mod:`.stages`). The stage array ``K`` is (n, 16), stage last: a
-right-hand side writes its components one by one, and a stage-first array makes
-the copy into ``K[s]`` a vector load of those fresh scalar stores, which the
-processor cannot forward (measured: a fifth of the stage loop's time on one
-store). A view such as ``K[:, s]`` is never made in the loop (each costs two
-atomic operations).
+coefficients (:mod:`.stages`). The stage array ``K`` is (n, 17), stage last
+(the 16 stages, then the probe of the starting step): a right-hand side writes
+its components one by one, and a stage-first array makes the copy into ``K[s]``
+a vector load of those fresh scalar stores, which the processor cannot forward
+(measured: a fifth of the stage loop's time on one store). A view such as
+``K[:, s]`` is never made in the loop (each costs two atomic operations).
 
 Integration runs forward in time (``t1 > t0``); the starting-step estimate is
 Hairer's with the ``y0 + h0 f0`` probe.
 """
 
 import math
+import threading
 
 import numpy as np
 from numba import njit, types
@@ -230,14 +234,17 @@ _DRIVE_SIGNATURE = types.Tuple((_I8, _F8, _F8, _I8))(
     RHS_TYPE, STAGES_TYPE, _F8, _F8, _V, _V, _V, _F8, _V, _F8, _F8, _I8, _V, _I8, _M, _IV, _V,
     _IV)
 _compiled = {}
+_lock = threading.Lock()
 
 
 def _kernel(name, py_func, signature):
     kernel = _compiled.get(name)
     if kernel is None:
-        with shielded():                # numba calls back into Python: no interrupt inside
-            kernel = njit(signature, cache=True, nogil=True, error_model="numpy")(py_func)
-        _compiled[name] = kernel
+        with _lock, shielded():         # solve_batch's threads; no interrupt inside numba
+            kernel = _compiled.get(name)
+            if kernel is None:
+                kernel = njit(signature, cache=True, nogil=True, error_model="numpy")(py_func)
+                _compiled[name] = kernel
     return kernel
 
 

@@ -40,6 +40,10 @@ __all__ = ["FusedRhs", "fused", "compile_fused"]
 
 _MAKERS = {"stages": (stages_with, STAGES_SIGNATURE), "rhs": (alone, RHS_SIGNATURE)}
 _OPTIONS = dict(nogil=True, error_model="numpy")
+#: the stage loop allocates nothing: without numba's reference counting it takes and
+#: gives back no reference to its five arrays at each call, once a step (their
+#: owner, the step loop, holds them; measured 4-7 % of the paper run)
+_EXTRA = {"stages": dict(_nrt=False), "rhs": {}}
 
 
 class FusedRhs:
@@ -89,12 +93,21 @@ class FusedRhs:
     def _compile(self, name):
         fn = self._compiled.get(name)
         if fn is None:
-            sig = _MAKERS[name][1]
             with shielded():            # numba calls back into Python: no interrupt inside
-                fn = (njit(sig, **_OPTIONS)(self._py(name)) if self.key is None else
-                      compile_keyed(self._py(name), sig, f"{name}|{self.key}", **_OPTIONS))
+                try:
+                    fn = self._build(name, dict(_OPTIONS, **_EXTRA[name]))
+                except Exception:       # noqa: BLE001 - _nrt is numba's internal option:
+                    if not _EXTRA[name]:    # without it, the same function, a bit slower
+                        raise
+                    fn = self._build(name, _OPTIONS)
             self._compiled[name] = fn
         return fn
+
+    def _build(self, name, opts):
+        sig = _MAKERS[name][1]
+        if self.key is None:
+            return njit(sig, **opts)(self._py(name))
+        return compile_keyed(self._py(name), sig, f"{name}|{self.key}", **opts)
 
     @property
     def stages(self):

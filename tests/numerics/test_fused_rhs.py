@@ -11,7 +11,8 @@ Oracles:
   process compiles it in a second one (``compile_fused``) and then loads it;
 - the closed form ``y(1) = exp(p aux)`` of ``y' = p aux y``: two stage loops compiled in
   two processes (at the same point of each, so numba would give them one symbol) and
-  loaded into a third each run their own right-hand side.
+  loaded into a third each run their own right-hand side; an edited right-hand side
+  (``y' = -p aux y``) compiles anew and its cache index keeps one entry.
 """
 
 import json
@@ -161,3 +162,32 @@ def test_stage_loops_compiled_in_two_processes_each_run_their_own(tmp_path):
     for order in (("1", "2"), ("2", "1")):
         got = run(*order)
         np.testing.assert_allclose(got, [np.exp(0.5 * int(a)) for a in order], rtol=1e-8)
+
+
+def test_an_edited_right_hand_side_compiles_anew_and_replaces_its_entry(tmp_path):
+    """The right-hand side's module is part of the key (numba checks only the stamp of
+    the closure's own file, dop853.py): an edit compiles anew, with the new equations,
+    and the one index of that stage loop keeps one entry."""
+    first = _run(tmp_path, GROUNDRES_NO_BACKGROUND_COMPILE="1")
+    (tmp_path / "fusedmod.py").write_text(MODULE.replace("p[0] * y[i] * aux[0]",
+                                                         "-p[0] * y[i] * aux[0]"))
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"),
+               GROUNDRES_NO_BACKGROUND_COMPILE="1",
+               PYTHONPATH=str(tmp_path) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    done = subprocess.run([sys.executable, "-c", CHECK, str(tmp_path)], env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    edited = json.loads(done.stdout)
+    assert first["misses"] == 1 and edited["misses"] == 1 and edited["hits"] == 0
+    np.testing.assert_allclose(edited["y"], np.exp(-1.0), rtol=1e-8)
+    indexes = [f for _, _, files in os.walk(tmp_path / "cache") for f in files
+               if "stages_with" in f and f.endswith(".nbi")]
+    assert len(indexes) == 1, indexes
+    import pickle                       # numba's index: its version, then (stamp, entries)
+
+    path = next(os.path.join(d, f) for d, _, files in os.walk(tmp_path / "cache")
+                for f in files if f == indexes[0])
+    with open(path, "rb") as f:
+        pickle.load(f)
+        _, entries = pickle.loads(f.read())
+    assert len(entries) == 1

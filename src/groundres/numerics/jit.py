@@ -70,8 +70,10 @@ def compile_keyed(py_func, signature, key: str, **options):
     entry. ``key`` (a string) must name everything the closure compiles that its own
     source file does not (numba checks that file's stamp): the values, and the
     sources of the modules whose functions it compiles in (:func:`source_fingerprint`).
-    If numba's cache cannot be keyed so (its internals changed), the function is
-    compiled without the disk cache: the same result, compiled in every process.
+    The cache index holds one entry per function (``py_func``'s qualified name): an
+    entry under another key is dropped when this one is saved. If numba's cache
+    cannot be keyed so (its internals changed), the function is compiled without the
+    disk cache: the same result, compiled in every process.
     """
     from numba import njit
 
@@ -104,6 +106,19 @@ def _keyed_cache(py_func, key):
     class KeyedCache(FunctionCache):
         def _index_key(self, sig, codegen):
             return (sig, codegen.magic_tuple(), names)
+
+        def _save_overload(self, sig, data):
+            # one entry per function: those from other sources (an edited module) go,
+            # and their data files are reused, instead of piling up with every edit
+            try:
+                index = self._cache_file._load_index()
+                stale = [k for k in index if k[2] != names]
+                if stale:
+                    self._cache_file._save_index({k: v for k, v in index.items()
+                                                  if k not in stale})
+            except Exception:           # noqa: BLE001 - internal API: keep them instead
+                pass
+            super()._save_overload(sig, data)
 
     cache = KeyedCache(py_func)
     cache.names = names

@@ -66,6 +66,7 @@ class FusedRhs:
     def __init__(self, rhs, aux, helpers=()):
         self.function, self.aux, self.helpers = rhs, aux, tuple(helpers)
         self.key = _cache_key(rhs, aux)
+        self._name = _describe((rhs, aux), sources=False)
         self._compiled = {}
 
     #: what :func:`groundres.numerics.integrate.solve` checks: callable with this signature
@@ -77,8 +78,10 @@ class FusedRhs:
             # A name of its own: numba names a compiled closure by its qualified name and
             # a counter of the process that compiled it, so closures loaded from the cache
             # can share a symbol, and the address looked up by name is then another's
-            # (measured: a second kernel's stage loop ran for the first)
-            tag = hashlib.sha256(f"{name}|{self.key}".encode()).hexdigest()[:16]
+            # (measured: a second kernel's stage loop ran for the first). The name leaves
+            # the sources out: one cache index per (rhs, aux), whose entry an edited
+            # source replaces (jit.compile_keyed)
+            tag = hashlib.sha256(f"{name}|{self._name}".encode()).hexdigest()[:16]
             fn.__name__ = f"{fn.__name__}_{tag}"
             fn.__qualname__ = f"{fn.__qualname__}_{tag}"
         return fn
@@ -188,16 +191,17 @@ def _function_name(obj):
     return py.__module__, py.__qualname__
 
 
-def _describe(obj):
-    """A name for ``obj`` that is the same in every process, or None."""
+def _describe(obj, sources=True):
+    """A name for ``obj`` that is the same in every process (with the source of the
+    functions in it), or None."""
     name = _function_name(obj)
     if name is not None:
-        source = _fingerprint(name[0])
+        source = _fingerprint(name[0]) if sources else ""
         return None if source is None else f"{name[0]}.{name[1]}@{source}"
     if obj is None or isinstance(obj, (bool, int, float, str)):
         return repr(obj)
     if isinstance(obj, tuple):
-        parts = [_describe(x) for x in obj]
+        parts = [_describe(x, sources) for x in obj]
         return None if None in parts else "(" + ",".join(parts) + ")"
     return None
 

@@ -23,6 +23,7 @@ own cache key cannot name across processes) under a key the caller gives;
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib.util
 import os
@@ -30,7 +31,7 @@ import subprocess
 import sys
 
 __all__ = ["cached", "compile_elsewhere", "core_free", "BackgroundCompile",
-           "source_fingerprint", "compile_keyed", "keyed_cached"]
+           "source_fingerprint", "compile_keyed", "keyed_cached", "scalar_loops"]
 
 _RUN = ("import importlib, sys; m, f = sys.argv[1].split(':'); "
         "getattr(importlib.import_module(m), f)(*sys.argv[2:])")
@@ -50,6 +51,27 @@ def cached(py_func) -> bool:
         return bool(FunctionCache(py_func)._cache_file._load_index())
     except Exception:                   # noqa: BLE001 - an internal API: fall back safely
         return True
+
+
+@contextlib.contextmanager
+def scalar_loops():
+    """numba compiles without LLVM's loop vectoriser inside the block.
+
+    For kernels whose loops run over a few components (a state of 6 to 20): the
+    vector versions of each loop, with their runtime checks, are compile time spent
+    on code that does not run faster (measured: the integrator's loops and the paper
+    model's stage loop 0.4 s less to compile, the same run time). numba reads the
+    setting each time it builds its optimiser, so the block changes only what is
+    compiled in it; the setting is restored after.
+    """
+    from numba.core import config
+
+    before = config.LOOP_VECTORIZE
+    config.LOOP_VECTORIZE = 0
+    try:
+        yield
+    finally:
+        config.LOOP_VECTORIZE = before
 
 
 def source_fingerprint(*modules: str) -> str:

@@ -41,6 +41,7 @@ from numba import njit, types
 
 from .. import tableau as _tab
 from ..interrupt import shielded
+from ..jit import scalar_loops
 from .stages import dense_terms, error_terms, stage_sum
 
 #: ``rhs(t, y, p, dydt)``: writes ``dy/dt`` at ``(t, y)`` with parameters ``p``.
@@ -240,7 +241,7 @@ _lock = threading.Lock()
 def _kernel(name, py_func, signature):
     kernel = _compiled.get(name)
     if kernel is None:
-        with _lock, shielded():         # solve_batch's threads; no interrupt inside numba
+        with _lock, shielded(), scalar_loops():     # solve_batch's threads; no interrupt
             kernel = _compiled.get(name)
             if kernel is None:
                 kernel = njit(signature, cache=True, nogil=True, error_model="numpy")(py_func)

@@ -31,7 +31,8 @@ from functools import lru_cache
 from numba import njit
 
 from ..interrupt import shielded
-from ..jit import cached, compile_elsewhere, compile_keyed, keyed_cached, source_fingerprint
+from ..jit import (cached, compile_elsewhere, compile_keyed, keyed_cached, scalar_loops,
+                   source_fingerprint)
 from .dop853 import (RHS_SIGNATURE, STAGE_SUM_SIGNATURE, STAGES_SIGNATURE, alone,
                      drive_compiled, drive_function, drive_kernel, stages_with)
 from .stages import stage_sum
@@ -96,7 +97,7 @@ class FusedRhs:
     def _compile(self, name):
         fn = self._compiled.get(name)
         if fn is None:
-            with shielded():            # numba calls back into Python: no interrupt inside
+            with shielded(), scalar_loops():    # no interrupt inside numba's callbacks
                 try:
                     fn = self._build(name, dict(_OPTIONS, **_EXTRA[name]))
                 except Exception:       # noqa: BLE001 - _nrt is numba's internal option:
@@ -147,7 +148,7 @@ class FusedRhs:
                                    needed=needed):
                 # what the second process needs early first (it loads them from the
                 # cache), then the step loop, which only this process needs
-                with shielded():
+                with shielded(), scalar_loops():
                     for function, sig in self.helpers + ((stage_sum, STAGE_SUM_SIGNATURE),):
                         function.compile(sig)
                 drive_kernel()

@@ -60,10 +60,8 @@ LAWS = {"linear": 0, "quadratic": 1, "linear_quadratic": 2, "power": 3, "coulomb
 #: element row: target kind (0 body vector, 1 blade), target index / vector offset,
 #: law, 6 law parameters, table offset, table length, offset of M^-1 b (fast path)
 ELEMENT_WIDTH = 12
-#: header of p: sizes, kinematics, element count, speed mode, block offsets
-HEAD_SIZE = 16
-#: per blade: I, S, e S, m e, K_lag, C_lag, psi0 and a spare
-BLADE_WIDTH = 8
+_HEAD = 16
+_BLADE_WIDTH = 8
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -159,9 +157,9 @@ def _rhs_constant(shape, t, y, p, dydt):
     """No blades, constant speed: ``q'' = -M^-1 (C q' + K q + sum_e b_e F_e - f sin(w t))``.
 
     ``p`` holds ``M^-1 C``, ``M^-1 K``, ``M^-1 f`` (rows) and, per element, ``M^-1 b``
-    (:func:`pack`) at the offsets in ``shape``
-    (:func:`shape_of`). Elements are velocity laws (no elastomer: an elastomer acts
-    on a blade's lag angle, which needs the general kernel).
+    (:func:`pack`) at the offsets in ``shape`` (:func:`shape_of`). Elements are
+    velocity laws (no elastomer: an elastomer acts on a blade's lag angle, which
+    needs the general kernel).
     """
     m, n_el = shape[_S_M], shape[_S_N_ELEMENTS]
     oa, ofo = shape[_S_FAST], shape[_S_FORCE]
@@ -217,7 +215,7 @@ def _rhs_general(shape, t, y, p, dydt):
     fx, fy = 0.0, 0.0                       # rotor force on the hub (acceleration-free part)
     wxx, wxy, wyy = 0.0, 0.0, 0.0           # sum_k S_k^2 / I_k w_k w_k^T
     for k in range(nbl):
-        base = obl + BLADE_WIDTH * k
+        base = obl + _BLADE_WIDTH * k
         inertia, s1, es, me = p[base], p[base + 1], p[base + 2], p[base + 3]
         z, zd = y[m + k], y[nq + m + k]
         ps = psi + p[base + 6]
@@ -278,7 +276,7 @@ def _rhs_general(shape, t, y, p, dydt):
     # T^T (rotor force + sum_k S_k r_k / I_k w_k) into the right-hand side; A = M - T^T W T
     gx, gy = fx, fy
     for k in range(nbl):
-        base = obl + BLADE_WIDTH * k
+        base = obl + _BLADE_WIDTH * k
         sg, cg = dydt[m + k], p[osc + mm + 2 * m + k]
         fac = p[base + 1] * dydt[nq + m + k] / p[base]
         gx += fac * sg
@@ -326,7 +324,7 @@ def _rhs_general(shape, t, y, p, dydt):
         xh += p[ot + j] * dydt[nq + j]
         yh += p[ot + m + j] * dydt[nq + j]
     for k in range(nbl):
-        base = obl + BLADE_WIDTH * k
+        base = obl + _BLADE_WIDTH * k
         sg, cg = dydt[m + k], p[osc + mm + 2 * m + k]
         dydt[nq + m + k] = (dydt[nq + m + k] + p[base + 1] * (sg * xh - cg * yh)) / p[base]
         dydt[m + k] = y[nq + m + k]
@@ -363,21 +361,19 @@ def shape_of(p) -> tuple:
             o_force, o_scratch, o_fast) + elements
 
 
-
-
 def kernel_for(p) -> FusedRhs:
     """The compiled right-hand side of the packed model ``p``, specialised on its shape.
 
-    One code path for every model: :func:`_rhs_constant`
-    (models without individual blades at a constant speed whose elements are
-    velocity laws: the multiblade equations, Eqs. 21-23; the forced oscillator of
-    Eq. 25) or :func:`_rhs_general`, compiled for the
-    model's :func:`shape_of` (sizes, kinematics, speed
-    mode, element laws, offsets: loops of known length, no branches on tables),
-    the numbers read from ``p``. The result (:func:`groundres.numerics.integrate.fused`)
-    has the right-hand side compiled into the DOP853 stage loop and is callable as
-    ``kernel(t, y, p, dydt)``. Each shape compiles once (about a second), then loads
-    from numba's disk cache.
+    One code path for every model: :func:`_rhs_constant` (models without individual
+    blades at a constant speed whose elements are velocity laws: the multiblade
+    equations, Eqs. 21-23; the forced oscillator of Eq. 25) or :func:`_rhs_general`,
+    compiled for the model's :func:`shape_of` (sizes, kinematics, speed mode,
+    element laws, offsets: loops of known length, no branches on tables), the
+    numbers read from ``p``. The result
+    (:func:`groundres.numerics.integrate.fused_rhs.fused`) has the right-hand side
+    compiled into the DOP853 stage loop, and is callable as ``kernel(t, y, p,
+    dydt)``. Each shape compiles once (about a second), then loads from numba's disk
+    cache.
     """
     shape = shape_of(p)
     if shape[_S_FAMILY] == _CONSTANT:
@@ -419,17 +415,17 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
     hub = np.zeros((2, m)) if hub is None else np.asarray(hub, dtype=float).reshape(2, m)
     bl = np.zeros((0, 7)) if blades is None else np.atleast_2d(np.asarray(blades, float))
     body = np.concatenate([x.ravel() for x in mats] + [hub.ravel()])
-    blade_block = np.zeros(BLADE_WIDTH * bl.shape[0])
+    blade_block = np.zeros(_BLADE_WIDTH * bl.shape[0])
     for k, row in enumerate(bl):
-        blade_block[BLADE_WIDTH * k:BLADE_WIDTH * k + 7] = row
+        blade_block[_BLADE_WIDTH * k:_BLADE_WIDTH * k + 7] = row
     speed_block = _speed_block(*speed)
     fw, fvec = (0.0, np.zeros(m)) if forcing is None else (float(forcing[0]),
                                                              np.asarray(forcing[1], float))
-    head = np.zeros(HEAD_SIZE)
+    head = np.zeros(_HEAD)
     head[:5] = (m, bl.shape[0], kinematics, len(elements), speed[0])
-    # sizes known from the shape first (their offsets are compile-time constants of the
-    # kernel, :func:`shape_of`), then the tables and the speed block (any length)
-    o_body = HEAD_SIZE
+    # the blocks whose sizes the shape fixes first (their offsets are compile-time
+    # constants of the kernel, shape_of), then the tables and the speed block (any length)
+    o_body = _HEAD
     o_blade = o_body + body.size
     o_elem = o_blade + blade_block.size
     rows = [np.zeros(ELEMENT_WIDTH) for _ in elements]

@@ -9,9 +9,9 @@ on-disk cache) separately, and a batch of 1,000 runs over all cores.
 
 Then the cost of one right-hand-side call (ns) of the general individual-blade kernel,
 on ``hammond1974_failed`` (260 rpm: 2 fuselage coordinates, 4 blades, blade 1's damper
-failed, two quadratic gear dampers) and on the paper model (``tongue1984``, omega~ 2)
-through the individual-blade route (Eq. A1, 4 blades), against the paper model's
-constant-matrix kernel (Eqs. 21-23), each compiled for its model's shape: "alone" is a
+failed, two quadratic gear dampers) and on the paper model above (with tongue1984's
+kappa 0.46) through the individual-blade route (Eq. A1, 4 blades), against the paper
+model's constant-matrix kernel (Eqs. 21-23), each compiled for its model's shape: "alone" is a
 compiled loop of calls at one state, "in a run" the run's time over its calls (the step
 loop's own work included).
 
@@ -158,7 +158,7 @@ def bench_per_call():
     from groundres.timedomain.equations import ground_params
 
     model, omega = problem()
-    paper = get_example("tongue1984").model
+    paper = model.with_(kappa=get_example("tongue1984").model.kappa)    # blades need kappa
     failed = get_example("hammond1974_failed").ground
     yb = np.zeros(2 * (1 + paper.n_blades))
     yb[0] = 0.1

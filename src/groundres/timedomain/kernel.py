@@ -1,4 +1,4 @@
-"""The one compiled right-hand side of every rotorcraft model, driven by arrays.
+"""The one compiled right-hand side of every rotorcraft model, specialised on its shape.
 
 State ``y = (q, zeta, q', zeta')``: ``q`` the m "body" coordinates with constant
 mass matrix (fuselage degrees of freedom, and, for a multiblade model, the
@@ -30,10 +30,15 @@ with ``w_k = (sigma_k, -gamma_k)``, leaving the m x m system
 elimination at each call.
 
 Nonlinear elements ``F_e`` act on a body coordinate ``b_e . q`` or on one
-blade's lag angle; their laws (:data:`LAWS`) are evaluated from a table of
-rows, so one compiled function serves every model (cached on disk once); models
-without blades at constant speed use a second, constant-matrix kernel
-(:func:`kernel_for`).
+blade's lag angle, with the laws of :data:`LAWS`. Models without individual
+blades at a constant speed whose elements are velocity laws (the multiblade
+equations, Eqs. 21-23; the forced oscillator of Eq. 25) use :func:`_rhs_constant`,
+every other model :func:`_rhs_general`: one code path, compiled for the model's
+shape (:func:`shape_of`: sizes, kinematics, speed mode, forcing, each element's
+target and law, the offsets of the blocks of ``p``) so that loops have known
+lengths and no branch reads a table, while every number comes from the packed
+parameter vector ``p`` (:func:`pack`). :func:`kernel_for` gives it fused into the
+DOP853 stage loop; :func:`integrate` and :func:`integrate_batch` run it.
 """
 
 from __future__ import annotations
@@ -41,14 +46,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
-from ..numerics.integrate import RHS_SIGNATURE, compile_alongside
-from ..numerics.interrupt import shielded
+from ..numerics.integrate.fused_rhs import FusedRhs, fused
 
-__all__ = ["kernel_for", "compile_general", "compile_constant", "integrate", "integrate_batch",
-           "LINEAR", "EXACT", "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force",
-           "elastomer_force"]
+__all__ = ["kernel_for", "shape_of", "integrate", "integrate_batch", "LINEAR", "EXACT",
+           "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force", "elastomer_force"]
 
 LINEAR, EXACT, SECOND_ORDER = 0, 1, 2
 #: law name -> code; parameters in element columns 3.. (see :func:`law_force`)
@@ -61,14 +64,15 @@ _HEAD = 16
 _BLADE_WIDTH = 8
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def law_force(law, a, b, c, x, v):
     """Force of element law ``law`` at displacement ``x`` and velocity ``v`` (scalars).
 
     0 linear ``a v``; 1 quadratic ``a v|v|``; 2 linear + quadratic ``a v + b v|v|``;
     3 power ``a |v|^b sign v``; 4 Coulomb ``a sign v``; 5 smoothed friction
     ``a tanh(v / b)``; 6 relief valve ``a v`` up to ``|v| = b``, slope ``c`` beyond.
-    The elastomer (7) is :func:`elastomer_force`.
+    The elastomer (7) is :func:`elastomer_force`. Inlined into the kernels, where
+    ``law`` is a compile-time constant and the other laws' branches go.
     """
     if law == 0:
         return a * v
@@ -113,10 +117,9 @@ def elastomer_force(p, tab, n_tab, w_ref, x, v):
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _speed(t, p, o):
-    """Rotor speed W, its rate W' and the azimuth psi = int W dt at time t."""
+    """Rotor speed W, its rate W' and the azimuth psi = int W dt at time t (a ramp or a
+    table; a constant speed is the kernels' own branch)."""
     mode = int(p[4])
-    if mode == 0:
-        return p[o], 0.0, p[o] * t
     if mode == 1:                       # ramp: W0 from t_a to t_b at rate r, constant outside
         w0, rate, ta, tb = p[o], p[o + 1], p[o + 2], p[o + 3]
         if t <= ta:
@@ -139,17 +142,29 @@ def _speed(t, p, o):
     return p[ww + j] + rate * dt, rate, p[pp + j] + p[ww + j] * dt + 0.5 * rate * dt * dt
 
 
-def _rhs_constant(t, y, p, dydt):
+@njit(nogil=True, error_model="numpy", inline="always")
+def _element_force(shape, e, p, xb, vb):
+    """Force of element ``e``: its law from the shape, its numbers from its row of p."""
+    law = shape[_S_ELEMENTS + _S_ELEMENT_WIDTH * e + 1]
+    row = shape[_S_ELEMENT_ROWS] + ELEMENT_WIDTH * e
+    if law == 7:
+        return elastomer_force(p, int(p[row + 9]), int(p[row + 10]), p[row + 3], xb, vb)
+    return law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
+
+
+@njit(nogil=True, error_model="numpy")
+def _rhs_constant(shape, t, y, p, dydt):
     """No blades, constant speed: ``q'' = -M^-1 (C q' + K q + sum_e b_e F_e - f sin(w t))``.
 
-    ``p[p[11]:]`` holds ``M^-1 C``, ``M^-1 K``, ``M^-1 f`` (rows) and, per element,
-    ``M^-1 b`` (built by :func:`pack`). Elements are velocity laws (no elastomer: an
-    elastomer acts on a blade's lag angle, which needs the general kernel).
+    ``p`` holds ``M^-1 C``, ``M^-1 K``, ``M^-1 f`` (rows) and, per element, ``M^-1 b``
+    (:func:`pack`) at the offsets in ``shape`` (:func:`shape_of`). Elements are
+    velocity laws (no elastomer: an elastomer acts on a blade's lag angle, which
+    needs the general kernel).
     """
-    m, n_el, oe, oa, ofo = int(p[0]), int(p[3]), int(p[7]), int(p[11]), int(p[9])
+    m, n_el = shape[_S_M], shape[_S_N_ELEMENTS]
+    oa, ofo = shape[_S_FAST], shape[_S_FORCE]
     mm = m * m
-    fw = p[ofo]
-    sf = math.sin(fw * t) if fw != 0.0 else 1.0
+    sf = math.sin(p[ofo] * t) if shape[_S_FORCED] else 1.0
     for i in range(m):
         acc = p[oa + 2 * mm + i] * sf
         for j in range(m):
@@ -157,31 +172,38 @@ def _rhs_constant(t, y, p, dydt):
         dydt[m + i] = acc
         dydt[i] = y[m + i]
     for e in range(n_el):
-        row = oe + ELEMENT_WIDTH * e
-        idx, law = int(p[row + 1]), int(p[row + 2])
+        el = _S_ELEMENTS + _S_ELEMENT_WIDTH * e
+        idx = shape[el + 2]
         xb, vb = 0.0, 0.0
         for j in range(m):
             xb += p[idx + j] * y[j]
             vb += p[idx + j] * y[m + j]
-        force = law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
-        ob = int(p[row + 11])
+        row = shape[_S_ELEMENT_ROWS] + ELEMENT_WIDTH * e
+        force = law_force(shape[el + 1], p[row + 3], p[row + 4], p[row + 5], xb, vb)
+        ob = shape[el + 3]
         for i in range(m):
             dydt[m + i] -= p[ob + i] * force
 
 
-def _rhs_general(t, y, p, dydt):
-    """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring)."""
-    m, nbl, kin, n_el = int(p[0]), int(p[1]), int(p[2]), int(p[3])
-    ob, obl, oe, osp, ofo, osc = int(p[5]), int(p[6]), int(p[7]), int(p[8]), int(p[9]), \
-        int(p[10])
+@njit(nogil=True, error_model="numpy")
+def _rhs_general(shape, t, y, p, dydt):
+    """``dydt = f(t, y; p)`` of any model packed in ``p`` (module docstring), compiled for
+    its ``shape`` (:func:`shape_of`)."""
+    m, nbl, kin, n_el = shape[_S_M], shape[_S_BLADES], shape[_S_KINEMATICS], \
+        shape[_S_N_ELEMENTS]
+    ob, obl, ofo, osc = shape[_S_BODY], shape[_S_BLADE], shape[_S_FORCE], shape[_S_SCRATCH]
+    osp = int(p[8])
     mm = m * m
     nq = m + nbl
-    w, wd, psi = _speed(t, p, osp)
+    if shape[_S_SPEED] == 0:
+        w, wd, psi = p[osp], 0.0, p[osp] * t
+    else:
+        w, wd, psi = _speed(t, p, osp)
     # r_b = -C q' - K q + f sin(w_f t): in the scratch vector at osc + mm
-    fw = p[ofo]
-    sf = math.sin(fw * t) if fw != 0.0 else 0.0
+    forced = shape[_S_FORCED]
+    sf = math.sin(p[ofo] * t) if forced else 0.0
     for i in range(m):
-        acc = p[ofo + 1 + i] * sf if fw != 0.0 else p[ofo + 1 + i]
+        acc = p[ofo + 1 + i] * sf if forced else p[ofo + 1 + i]
         for j in range(m):
             ij = i * m + j
             c_ij = p[ob + mm + ij] + w * p[ob + 2 * mm + ij]
@@ -197,63 +219,65 @@ def _rhs_general(t, y, p, dydt):
         inertia, s1, es, me = p[base], p[base + 1], p[base + 2], p[base + 3]
         z, zd = y[m + k], y[nq + m + k]
         ps = psi + p[base + 6]
-        sp, cp = math.sin(ps), math.cos(ps)
         if kin == EXACT:
             sg, cg = math.sin(ps + z), math.cos(ps + z)
             rk = -p[base + 5] * zd - p[base + 4] * z - es * w * w * math.sin(z) \
                 - (inertia + es * math.cos(z)) * wd
             fx += s1 * (wd * sg + (w + zd) ** 2 * cg)
             fy += s1 * (-wd * cg + (w + zd) ** 2 * sg)
-        elif kin == SECOND_ORDER:
-            sg, cg = sp + z * cp, cp - z * sp
-            rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z \
-                - (inertia + es * (1.0 - 0.5 * z * z)) * wd
-            quad = w * w + 2.0 * w * zd + zd * zd
-            fx += s1 * (wd * (sg - 0.5 * z * z * sp) + quad * cp
-                        - (w * w * z + 2.0 * w * zd * z) * sp - 0.5 * w * w * z * z * cp)
-            fy += s1 * (-wd * (cg - 0.5 * z * z * cp) + quad * sp
-                        + (w * w * z + 2.0 * w * zd * z) * cp - 0.5 * w * w * z * z * sp)
+            if me != 0.0:                   # sin and cos are the cost: none for m e = 0
+                sp, cp = math.sin(ps), math.cos(ps)
+                fx += me * (wd * sp + w * w * cp)
+                fy += me * (-wd * cp + w * w * sp)
         else:
-            sg, cg = sp, cp
-            rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z - (inertia + es) * wd
-            fx += s1 * (wd * sp + w * w * cp + wd * z * cp + 2.0 * w * zd * cp
-                        - w * w * z * sp)
-            fy += s1 * (-wd * cp + w * w * sp + wd * z * sp + 2.0 * w * zd * sp
-                        + w * w * z * cp)
-        fx += me * (wd * sp + w * w * cp)
-        fy += me * (-wd * cp + w * w * sp)
+            sp, cp = math.sin(ps), math.cos(ps)
+            if kin == SECOND_ORDER:
+                sg, cg = sp + z * cp, cp - z * sp
+                rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z \
+                    - (inertia + es * (1.0 - 0.5 * z * z)) * wd
+                quad = w * w + 2.0 * w * zd + zd * zd
+                fx += s1 * (wd * (sg - 0.5 * z * z * sp) + quad * cp
+                            - (w * w * z + 2.0 * w * zd * z) * sp - 0.5 * w * w * z * z * cp)
+                fy += s1 * (-wd * (cg - 0.5 * z * z * cp) + quad * sp
+                            + (w * w * z + 2.0 * w * zd * z) * cp - 0.5 * w * w * z * z * sp)
+            else:
+                sg, cg = sp, cp
+                rk = -p[base + 5] * zd - (p[base + 4] + es * w * w) * z - (inertia + es) * wd
+                fx += s1 * (wd * sp + w * w * cp + wd * z * cp + 2.0 * w * zd * cp
+                            - w * w * z * sp)
+                fy += s1 * (-wd * cp + w * w * sp + wd * z * sp + 2.0 * w * zd * sp
+                            + w * w * z * cp)
+            fx += me * (wd * sp + w * w * cp)
+            fy += me * (-wd * cp + w * w * sp)
         g = s1 * s1 / inertia
         wxx += g * sg * sg
         wxy -= g * sg * cg
         wyy += g * cg * cg
         dydt[m + k] = sg
         dydt[nq + m + k] = rk
+        p[osc + mm + 2 * m + k] = cg        # kept: the sines and cosines are the cost
     # nonlinear elements: on a body coordinate b . q (force -b F) or on one blade
     for e in range(n_el):
-        row = oe + ELEMENT_WIDTH * e
-        kind, idx, law = int(p[row]), int(p[row + 1]), int(p[row + 2])
+        el = _S_ELEMENTS + _S_ELEMENT_WIDTH * e
+        on_blade, idx = shape[el] == 1, shape[el + 2]
         xb, vb = 0.0, 0.0
-        if kind == 0:
+        if on_blade:
+            xb, vb = y[m + idx], y[nq + m + idx]
+        else:
             for j in range(m):
                 xb += p[idx + j] * y[j]
                 vb += p[idx + j] * y[nq + j]
+        force = _element_force(shape, e, p, xb, vb)
+        if on_blade:
+            dydt[nq + m + idx] -= force
         else:
-            xb, vb = y[m + idx], y[nq + m + idx]
-        force = elastomer_force(p, int(p[row + 9]), int(p[row + 10]), p[row + 3], xb, vb) \
-            if law == 7 else law_force(law, p[row + 3], p[row + 4], p[row + 5], xb, vb)
-        if kind == 0:
             for j in range(m):
                 p[osc + mm + j] -= p[idx + j] * force
-        else:
-            dydt[nq + m + idx] -= force
     # T^T (rotor force + sum_k S_k r_k / I_k w_k) into the right-hand side; A = M - T^T W T
     gx, gy = fx, fy
     for k in range(nbl):
         base = obl + _BLADE_WIDTH * k
-        sg = dydt[m + k]
-        ps = psi + p[base + 6]
-        cg = (math.cos(ps + y[m + k]) if kin == EXACT else
-              (math.cos(ps) - y[m + k] * math.sin(ps) if kin == SECOND_ORDER else math.cos(ps)))
+        sg, cg = dydt[m + k], p[osc + mm + 2 * m + k]
         fac = p[base + 1] * dydt[nq + m + k] / p[base]
         gx += fac * sg
         gy -= fac * cg
@@ -301,57 +325,66 @@ def _rhs_general(t, y, p, dydt):
         yh += p[ot + m + j] * dydt[nq + j]
     for k in range(nbl):
         base = obl + _BLADE_WIDTH * k
-        sg = dydt[m + k]
-        ps = psi + p[base + 6]
-        cg = (math.cos(ps + y[m + k]) if kin == EXACT else
-              (math.cos(ps) - y[m + k] * math.sin(ps) if kin == SECOND_ORDER else math.cos(ps)))
+        sg, cg = dydt[m + k], p[osc + mm + 2 * m + k]
         dydt[nq + m + k] = (dydt[nq + m + k] + p[base + 1] * (sg * xh - cg * yh)) / p[base]
         dydt[m + k] = y[nq + m + k]
 
 
-_compiled = {}
-_PYTHON = {"constant": _rhs_constant, "general": _rhs_general}
+_S_FAMILY, _S_M, _S_BLADES, _S_KINEMATICS, _S_SPEED, _S_FORCED, _S_N_ELEMENTS, _S_BODY, \
+    _S_BLADE, _S_ELEMENT_ROWS, _S_FORCE, _S_SCRATCH, _S_FAST, _S_ELEMENTS = range(14)
+_S_ELEMENT_WIDTH = 4
+_CONSTANT, _GENERAL = 0, 1
+_F8, _I8, _V = types.float64, types.int64, types.float64[::1]
+#: the general kernel's helpers with their own disk cache (compiled first on a cold cache)
+_HELPERS = ((elastomer_force, types.float64(_V, _I8, _I8, _F8, _F8, _F8)),
+            (_speed, types.UniTuple(_F8, 3)(_F8, _V, _I8)))
 
 
-def kernel_for(p):
-    """The compiled right-hand side for the packed model ``p`` (compiled on first use).
+def shape_of(p) -> tuple:
+    """The static shape of the packed model ``p``: what its kernel is compiled for.
 
-    Models without individual blades at a constant speed whose elements are
-    velocity laws (the multiblade equations, Eqs. 21-23; the forced oscillator
-    of Eq. 25) use the constant-matrix kernel; every other model the general one.
-    Both have the signature :data:`groundres.numerics.integrate.RHS_SIGNATURE`.
-    On a cold cache the kernel compiles in a second process while this one
-    compiles the integrator (:func:`groundres.numerics.integrate.compile_alongside`).
+    Ints: the family (0 the constant-matrix kernel, 1 the general one), m, blades,
+    kinematics, speed mode, forced (0/1), the number of elements, the offsets in
+    ``p`` of the body matrices, blades, element rows, force, scratch and
+    constant-matrix blocks (functions of the sizes, :func:`pack`), then per
+    element: on a blade (0/1), law code, target (vector offset or blade), offset
+    of ``M^-1 b``. Every number of the model (and the tables and speed profile, of
+    any length) stays in ``p``.
     """
-    name = "constant" if p[11] != 0.0 else "general"
-    if name not in _compiled:
-        compile_alongside(f"{__name__}:compile_{name}", [_PYTHON[name]])
-    return _compile(name)
+    p = np.asarray(p, dtype=float)
+    m, nbl, kin, n_el, mode = (int(v) for v in p[:5])
+    o_body, o_blade, o_elem, _, o_force, o_scratch, o_fast = (int(v) for v in p[5:12])
+    rows = p[o_elem:o_elem + ELEMENT_WIDTH * n_el].reshape(n_el, ELEMENT_WIDTH)
+    elements = tuple(int(v) for r in rows for v in (r[0], r[2], r[1], r[11]))
+    family = _CONSTANT if o_fast != 0 else _GENERAL
+    return (family, m, nbl, kin, mode, int(p[o_force] != 0.0), n_el, o_body, o_blade, o_elem,
+            o_force, o_scratch, o_fast) + elements
 
 
-def _compile(name):
-    kernel = _compiled.get(name)
-    if kernel is None:
-        with shielded():                # numba calls back into Python: no interrupt inside
-            kernel = njit(RHS_SIGNATURE, cache=True, nogil=True,
-                          error_model="numpy")(_PYTHON[name])
-        _compiled[name] = kernel
-    return kernel
+def kernel_for(p) -> FusedRhs:
+    """The compiled right-hand side of the packed model ``p``, specialised on its shape.
 
-
-def compile_general():
-    """Compile (or load from numba's disk cache) the general kernel."""
-    _compile("general")
-
-
-def compile_constant():
-    """Compile (or load from numba's disk cache) the constant-matrix kernel."""
-    _compile("constant")
+    One code path for every model: :func:`_rhs_constant` (models without individual
+    blades at a constant speed whose elements are velocity laws: the multiblade
+    equations, Eqs. 21-23; the forced oscillator of Eq. 25) or :func:`_rhs_general`,
+    compiled for the model's :func:`shape_of` (sizes, kinematics, speed mode,
+    element laws, offsets: loops of known length, no branches on tables), the
+    numbers read from ``p``. The result
+    (:func:`groundres.numerics.integrate.fused_rhs.fused`) has the right-hand side
+    compiled into the DOP853 stage loop, and is callable as ``kernel(t, y, p,
+    dydt)``. Each shape compiles once (about a second), then loads from numba's disk
+    cache.
+    """
+    shape = shape_of(p)
+    if shape[_S_FAMILY] == _CONSTANT:
+        return fused(_rhs_constant, shape)
+    return fused(_rhs_general, shape, _HELPERS)
 
 
 def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=None,
          kinematics=LINEAR, elements=(), speed=(0, (0.0,)), forcing=None) -> np.ndarray:
-    """The flat parameter vector of :func:`rhs` (the only place that knows the layout).
+    """The flat parameter vector ``p`` of a model (the layout; the compiled right-hand sides
+    read it at the offsets :func:`shape_of` takes from its header).
 
     Parameters
     ----------
@@ -390,30 +423,19 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
                                                              np.asarray(forcing[1], float))
     head = np.zeros(_HEAD)
     head[:5] = (m, bl.shape[0], kinematics, len(elements), speed[0])
+    # the blocks whose sizes the shape fixes first (their offsets are compile-time
+    # constants of the kernel, shape_of), then the tables and the speed block (any length)
     o_body = _HEAD
     o_blade = o_body + body.size
     o_elem = o_blade + blade_block.size
-    extra, rows = [], []
-    o_extra = o_elem + ELEMENT_WIDTH * len(elements)
-    for target, law, params, table in elements:
-        row = np.zeros(ELEMENT_WIDTH)
-        row[2] = LAWS[law]
-        row[3:3 + len(params)] = params
-        if isinstance(target, tuple):
-            row[0], row[1] = 1, target[1]
-        else:
-            row[1] = o_extra + sum(x.size for x in extra)
-            extra.append(np.asarray(target, dtype=float).ravel())
-        if table is not None:
-            tab = np.asarray(table, dtype=float)
-            row[9] = o_extra + sum(x.size for x in extra)
-            row[10] = tab.shape[1]
-            extra.append(tab.ravel())
-        rows.append(row)
-    o_speed = o_extra + sum(x.size for x in extra)
-    o_force = o_speed + speed_block.size
+    rows = [np.zeros(ELEMENT_WIDTH) for _ in elements]
+    vectors = [np.asarray(target, dtype=float).ravel() for target, _, _, _ in elements
+               if not isinstance(target, tuple)]
+    o_vec = o_elem + ELEMENT_WIDTH * len(elements)
+    o_force = o_vec + m * len(vectors)
     o_scratch = o_force + 1 + m
-    head[5:11] = (o_body, o_blade, o_elem, o_speed, o_force, o_scratch)
+    n_scratch = m * m + 2 * m + bl.shape[0]     # A, its right-hand side, spare, cos per blade
+    o_end = o_scratch + n_scratch
     fast = []
     velocity_laws = all(law != "elastomer" for _, law, _, _ in elements)
     if bl.shape[0] == 0 and speed[0] == 0 and velocity_laws:   # M^-1 C, M^-1 K, M^-1 f
@@ -421,14 +443,30 @@ def pack(*, mass, c0, k0, c1=None, k1=None, k2=None, k3=None, hub=None, blades=N
         minv = np.linalg.inv(mats[0])
         cw = mats[1] + w * mats[2]
         kw = mats[3] + w * mats[4] + w * w * mats[5]
-        o_fast = o_scratch + m * m + 2 * m
-        head[11] = o_fast
+        head[11] = o_end
         fast = [minv @ cw, minv @ kw, minv @ fvec]
         for r, (target, _, _, _) in zip(rows, elements):
-            r[11] = o_fast + sum(np.asarray(x).size for x in fast)
+            r[11] = o_end + sum(np.asarray(x).size for x in fast)
             fast.append(minv @ np.asarray(target, dtype=float).ravel())
-    parts = [head, body, blade_block] + rows + extra + [speed_block, [fw], fvec,
-                                                         np.zeros(m * m + 2 * m)] + fast
+        o_end += sum(x.size for x in fast)
+    tables, n_vec = [], 0
+    for row, (target, law, params, table) in zip(rows, elements):
+        row[2] = LAWS[law]
+        row[3:3 + len(params)] = params
+        if isinstance(target, tuple):
+            row[0], row[1] = 1, target[1]
+        else:
+            row[1] = o_vec + m * n_vec
+            n_vec += 1
+        if table is not None:
+            tab = np.asarray(table, dtype=float)
+            row[9] = o_end + sum(x.size for x in tables)
+            row[10] = tab.shape[1]
+            tables.append(tab.ravel())
+    o_speed = o_end + sum(x.size for x in tables)
+    head[5:11] = (o_body, o_blade, o_elem, o_speed, o_force, o_scratch)
+    parts = [head, body, blade_block] + rows + vectors + [[fw], fvec, np.zeros(n_scratch)] \
+        + fast + tables + [speed_block]
     return np.concatenate([np.asarray(x, dtype=float).ravel() for x in parts])
 
 
@@ -451,8 +489,30 @@ def integrate(p, y0, t_span, **options):
 
 
 def integrate_batch(ps, y0s, t_span, **options):
-    """:func:`groundres.numerics.integrate.solve_batch` of packed models of one layout."""
+    """:func:`groundres.numerics.integrate.solve_batch` of packed models (one row each).
+
+    Rows of different shapes (another law, a forcing switched on) run as one batch
+    per shape; the result is in the rows' order.
+    """
+    from dataclasses import replace
+
     from ..numerics.integrate import solve_batch
 
     ps = np.atleast_2d(np.asarray(ps, dtype=float))
-    return solve_batch(kernel_for(ps[0]), y0s, t_span, ps, **options)
+    shapes = [shape_of(row) for row in ps]
+    if len(set(shapes)) == 1:
+        return solve_batch(kernel_for(ps[0]), y0s, t_span, ps, **options)
+    y0s = np.broadcast_to(np.atleast_2d(np.asarray(y0s, dtype=float)),
+                          (ps.shape[0], np.shape(np.atleast_2d(y0s))[1]))
+    groups = {}
+    for i, shape in enumerate(shapes):
+        groups.setdefault(shape, []).append(i)
+    parts = [(rows, solve_batch(kernel_for(ps[rows[0]]), y0s[rows], t_span, ps[rows],
+                                **options)) for rows in groups.values()]
+    order = np.argsort(np.concatenate([rows for rows, _ in parts]))
+    first = parts[0][1]
+    statuses = sum((r.statuses for _, r in parts), ())
+    return replace(first, y=np.concatenate([r.y for _, r in parts])[order],
+                   y_final=np.concatenate([r.y_final for _, r in parts])[order],
+                   statuses=tuple(statuses[i] for i in order),
+                   nfev=np.concatenate([r.nfev for _, r in parts])[order])

@@ -140,7 +140,7 @@ def _call_loop(kernel):
 
 def per_call_cost(p, y0, t_run, calls=1_000_000, repeat=5):
     """``(ns per call alone, ns per call in a run, calls in the run)`` of the kernel of ``p``."""
-    from groundres.timedomain import integrate, kernel_for
+    from groundres.timedomain.kernel import integrate, kernel_for
 
     kernel = kernel_for(p)
     run = integrate(p, y0, (0.0, t_run), rtol=RTOL, atol=ATOL)      # compiles, warms
@@ -154,14 +154,13 @@ def per_call_cost(p, y0, t_run, calls=1_000_000, repeat=5):
 
 
 def bench_per_call():
-    from groundres.model.examples import get_example
+    from groundres import example
     from groundres.model.units import rpm_to_rad_s
-    from groundres.timedomain import blades_params, mbc_params
-    from groundres.timedomain.equations import ground_params
+    from groundres.timedomain.equations import blades_params, ground_params, mbc_params
 
     model, omega = problem()
-    paper = model.with_(kappa=get_example("tongue1984").model.kappa)    # blades need kappa
-    failed = get_example("hammond1974_failed").ground
+    paper = model.with_(kappa=example("tongue1984").paper.kappa)    # blades need kappa
+    failed = example("hammond1974_failed")
     yb = np.zeros(2 * (1 + paper.n_blades))
     yb[0] = 0.1
     yg = np.zeros(2 * (failed.n_body + failed.rotor.n_blades))

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from groundres.numerics import RHS_SIGNATURE, solve, solve_batch
+from groundres.numerics.integrate import RHS_SIGNATURE, solve, solve_batch
 from groundres.numerics.integrate.fused_rhs import FusedRhs, fused
 
 

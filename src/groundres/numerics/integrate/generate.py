@@ -30,15 +30,27 @@ def kernel_source() -> str:
              "def stage_sum(s, K, y, h, out):",
              '    """``out = y + h sum_j a_sj K[:, j]``; row 12 is the solution weights b.',
              "",
-             "    One loop with the stage test inside: numba compiles a loop in about",
-             "    as long as a dozen terms, so one loop, not fifteen, keeps the first",
-             '    run of a fresh install short."""',
-             "    for i in range(y.size):"]
+             "    The stage test outside the loops: one loop per stage, whose body the",
+             '    compiler can schedule (a test per component costs a branch each)."""',
+             "    n = y.size"]
     for k, (s, row) in enumerate(sorted(rows)):
         terms = _terms(row, " " * 32)
-        lines += [f"        {'if' if k == 0 else 'elif'} s == {s}:",
+        lines += [f"    {'if' if k == 0 else 'elif'} s == {s}:",
+                  "        for i in range(n):",
                   f"            out[i] = y[i] + h * ({terms})"]
-    lines.append("")
+    lines += ["", "", '@njit(cache=True, nogil=True, error_model="numpy", inline="always")',
+              "def error_terms(K, i):",
+              '    """The embedded 5th- and 3rd-order error sums of component i (zero weights',
+              '    skipped: the same sums as the loop over the weights, bit for bit)."""']
+    for name, row in (("e5", _tab.E5[:ns]), ("e3", _tab.E3[:ns])):
+        lines.append(f"    {name} = ({_terms(row, ' ' * 10)})")
+    lines += ["    return e5, e3", "", "",
+              '@njit(cache=True, nogil=True, error_model="numpy", inline="always")',
+              "def dense_terms(K, i):",
+              '    """The four sums ``sum_j D[r, j] K[i, j]`` of the continuous extension."""']
+    for r in range(4):
+        lines.append(f"    d{r} = ({_terms(_tab.D[r], ' ' * 10)})")
+    lines += ["    return d0, d1, d2, d3", ""]
     return "\n".join(lines)
 
 

@@ -1,4 +1,4 @@
-"""How a model is written as a TOML model file that :func:`groundres.io.load_model` reads back."""
+"""How a model is written as a TOML model file that :func:`groundres.load_model` reads back."""
 
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 
 The tables of :mod:`groundres.io`'s file format (documented there and in docs/index.md),
 each key mapped to the field it sets and whether it is required; shared by the reader
-(:func:`groundres.io.load_model`), the writer (:func:`groundres.toml_writer.dumps_model`)
+(:func:`groundres.load_model`), the writer (:func:`groundres.io.writer.dumps_model`)
 and the ``[uncertainty]`` table (:mod:`groundres.studies.uncertainty`).
 """
 

@@ -29,7 +29,7 @@ def _table(name: str, items: dict) -> list[str]:
 
 
 def dumps_model(model) -> str:
-    """TOML text of a GroundModel that :func:`~groundres.io.load_model` reads back to the same
+    """TOML text of a GroundModel that :func:`~groundres.load_model` reads back to the same
     model (one built from a description: a helicopter file's or the paper's groups)."""
     desc = model.parameters
     if not isinstance(desc, (Helicopter, PaperForm)):

@@ -72,7 +72,7 @@ class GroundModel:
     The one model of every analysis. Build it from its parts, from the paper's
     nondimensional groups (:meth:`from_paper`), from SI data
     (:class:`groundres.io.Helicopter`), from a model file
-    (:func:`groundres.io.load_model`) or take a built-in one
+    (:func:`groundres.load_model`) or take a built-in one
     (:func:`groundres.io.example`).
 
     Attributes

@@ -1,7 +1,7 @@
 """What the model file's ``[report]`` table asks of the report, read and validated.
 
 A model file may ask for more in a ``[report]`` table (read here from the raw
-file; :func:`groundres.io.load_model` accepts and ignores it)::
+file; :func:`groundres.load_model` accepts and ignores it)::
 
     [report]
     spinup = {rpm_from = 150.0, rpm_to = 350.0, rate_rpm_s = 2.0}

@@ -195,7 +195,7 @@ def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None 
     Parameters
     ----------
     model : GroundModel
-        The model (:func:`groundres.io.load_model`); the uncertain parameters are its
+        The model (:func:`groundres.load_model`); the uncertain parameters are its
         ``parameters``.
     uncertainty : Uncertainty
         :func:`groundres.studies.uncertainty.read_uncertainty`.

@@ -1,7 +1,7 @@
 """Uncertain model parameters: the ``[uncertainty]`` table of a model file, and sampled models.
 
 A TOML model file (:mod:`groundres.io`) may carry a table that
-:func:`groundres.io.load_model` ignores and :func:`read_uncertainty` reads::
+:func:`groundres.load_model` ignores and :func:`read_uncertainty` reads::
 
     [uncertainty]
     samples = 1024            # optional: default sample count of a study
@@ -149,7 +149,7 @@ def read_uncertainty(path, model=None) -> Uncertainty:
     path : str or os.PathLike
         The TOML model file.
     model : GroundModel, optional
-        The file's model as :func:`groundres.io.load_model` reads it (read here if
+        The file's model as :func:`groundres.load_model` reads it (read here if
         not given).
 
     Raises

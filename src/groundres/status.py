@@ -103,7 +103,8 @@ class RowsOutcome:
     ``Status`` in the tuple ``statuses``.
 
     The overall ``status`` is :attr:`all_succeeded` (``SUCCESS`` unless the class says
-    otherwise) when every run succeeded, else ``FAILED``; ``message`` names each failed
+    otherwise) when every run succeeded, ``NOT_APPLICABLE`` when the question applies to no
+    run, else ``FAILED``; ``message`` names each failed
     run by :meth:`row_label` with its message (``messages[i]`` when the class has
     per-run messages, else the status's); ``row_success`` is the per-run success.
     """
@@ -119,8 +120,11 @@ class RowsOutcome:
 
     @property
     def status(self) -> Status:
-        return (self.all_succeeded if all(s.success for s in self.statuses)
-                else Status.FAILED)
+        if all(s.success for s in self.statuses):
+            return self.all_succeeded
+        if all(s is Status.NOT_APPLICABLE for s in self.statuses):
+            return Status.NOT_APPLICABLE        # the question has no answer at any run
+        return Status.FAILED
 
     @property
     def success(self) -> bool:

@@ -101,6 +101,7 @@ def test_failures_recorded_and_bad_direction_named():
     res = basin_threshold(TONGUE, [TONGUE.speed_range[0]], direction={"x": 1.0})
     assert not res.success and not res.row_success[0]
     assert res.statuses[0] is Status.NOT_APPLICABLE and "no unstable cycle" in res.messages[0]
+    assert res.status is Status.NOT_APPLICABLE      # no run it applies to: not a failure
     assert np.isnan(res.threshold[0])
     with pytest.raises(ModelError, match="direction must be"):
         basin_threshold(TONGUE, [HI], direction="phi9")

@@ -150,12 +150,14 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
         return done(0.0, w0, Status.CONVERGED, "stable at every speed without this damping")
     scale = current if current > 0 else 1.0
     stable, top = None, scale
-    while top <= upper * scale:
+    while True:                     # doubling, the last trial at the bound itself
         g, w = peak(top)
         if g <= 0:
             stable = top
             break
-        top *= 2.0
+        if top >= upper * scale:
+            break
+        top = min(2.0 * top, upper * scale)
     if stable is None:
         return done(math.nan, w, Status.NOT_FOUND,
                     f"no {parameter} damping up to {upper:g} times the model's stabilises "

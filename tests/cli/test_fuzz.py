@@ -227,6 +227,15 @@ NASTY = [
     ["linear", "--example", "hammond1974_failed", "--rpm", "0.001"],
     ["lco", "--example", "hammond1974_failed", "--rpm", "1e-300:1:3"],
     ["nope"],
+    # scheduler addresses that are not one (an unparsable port was a ValueError traceback)
+    *[["sweep", *TONGUE, "--analysis", "linear", "--out", "o.nc", "--scheduler", address]
+      for address in ("tcp://host:notaport", "tcp://host:99999", "tcp://host:0",
+                      "tcp://:8786", "udp://host:8786", "tcp://host:8786/path", "host:8786")],
+    # a folder that refuses new files although root passes its permission check: refused
+    # before computing (report failed after 12 s of work)
+    ["report", *TONGUE, "--out", "/proc/report.html"],
+    ["figures", "--out", "/proc/figures"],
+    ["simulate", *TONGUE, "--omega", "1.5", "--plot", "/proc/motion.png"],
 ]
 
 

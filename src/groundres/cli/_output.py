@@ -33,8 +33,9 @@ def check_out_folder(option: str, path) -> None:
     if not os.path.isdir(probe):
         raise ModelError(f"{option} must be a folder or a new path, got {path!r} "
                          f"({probe!r} is a file)")
-    if not os.access(probe, os.W_OK):
-        raise ModelError(f"{option} folder must be writable, got {probe!r}")
+    from ..io.files import probe_folder
+
+    probe_folder(option, probe)
 
 
 def _is_png(path) -> bool:

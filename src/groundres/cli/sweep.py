@@ -154,6 +154,9 @@ def run(args) -> int:
     workers = int_option("workers", args.workers, 1)
     if args.scheduler and workers is not None:
         raise ModelError("--workers applies to a local cluster, not to --scheduler")
+    if args.scheduler is not None:
+        from ..studies.cluster import check_scheduler
+        check_scheduler(args.scheduler, "--scheduler")
     options = dict(chunk_size=chunk_size, progress=not args.quiet, overwrite=args.overwrite)
     if args.dask or args.scheduler or workers is not None:
         from ..studies.cluster import dask_client

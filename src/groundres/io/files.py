@@ -145,5 +145,19 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
     if not os.path.isdir(folder):
         what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"
         raise ModelError(f"{option} folder must exist, got {folder!r} (it {what})")
+    probe_folder(option, folder)
+
+
+def probe_folder(option: str, folder) -> None:
+    """ModelError unless a file can be created in ``folder`` (tried: a permission check
+    passes for root on a folder that refuses files, such as /proc)."""
+    import tempfile
+
     if not os.access(folder, os.W_OK):
         raise ModelError(f"{option} folder must be writable, got {folder!r}")
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".groundres-probe-"):
+            pass
+    except OSError as exc:
+        raise ModelError(f"{option} folder {folder!r} does not take new files: "
+                         f"{exc.strerror}") from None

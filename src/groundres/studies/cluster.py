@@ -19,7 +19,30 @@ import uuid
 
 from ..errors import ModelError
 
-__all__ = ["dask_client", "tasks"]
+__all__ = ["dask_client", "check_scheduler", "tasks"]
+
+
+#: the address schemes a Dask scheduler listens on
+SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def check_scheduler(address, name: str = "scheduler") -> str:
+    """``address`` if it is a scheduler address ``SCHEME://HOST:PORT`` (port 1-65535), else
+    ModelError naming ``name``, the value and the form (before anything is computed)."""
+    from urllib.parse import urlsplit
+
+    form = f"an address like tcp://HOST:PORT (scheme one of {', '.join(SCHEMES)}, port 1-65535)"
+    if not isinstance(address, str) or "://" not in address:
+        raise ModelError(f"{name} must be {form}, got {address!r}")
+    parts = urlsplit(address)
+    try:
+        port = parts.port
+    except ValueError:
+        port = None
+    if parts.scheme not in SCHEMES or not parts.hostname or port is None or not 1 <= port \
+            or parts.path not in ("", "/") or parts.query or parts.fragment:
+        raise ModelError(f"{name} must be {form}, got {address!r}")
+    return address
 
 
 @contextlib.contextmanager
@@ -40,12 +63,10 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
-        if not isinstance(scheduler, str) or "://" not in scheduler:
-            raise ModelError(f"scheduler must be an address like tcp://HOST:PORT, "
-                             f"got {scheduler!r}")
+        check_scheduler(scheduler)
         try:
             client = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:
             raise ModelError(f"scheduler {scheduler!r} cannot be reached: {exc}") from None
         with contextlib.closing(client):
             yield client

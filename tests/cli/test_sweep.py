@@ -7,7 +7,9 @@ same keys); bad input must exit with status 2 and print exactly one line on stde
 naming the option or parameter, and nothing on stdout.
 """
 
+import io
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -112,13 +114,26 @@ def test_missing_model_source_is_a_usage_error(capsys):
     assert "one of the arguments --example --model is required" in capsys.readouterr().err
 
 
-def test_progress_bar_goes_to_stderr_only(tmp_path, capsys):
-    out = tmp_path / "p.nc"
-    assert main(["sweep", "--example", "tongue1984", "--analysis", "linear", "--omega",
-                 "0.5:8:20", "--out", str(out), "--json"]) == 0
+def test_progress_bar_on_a_terminal_only_and_cleared(tmp_path, capsys, monkeypatch):
+    argv = ["sweep", "--example", "tongue1984", "--analysis", "linear", "--omega",
+            "0.5:8:20", "--json"]
+    assert main(argv + ["--out", str(tmp_path / "p.nc")]) == 0
     captured = capsys.readouterr()
     json.loads(captured.out)                       # stdout: the JSON summary only
-    assert "linear sweep" in captured.err and "20/20" in captured.err
+    assert captured.err == ""                      # not a terminal: no bar
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    term = Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    assert main(argv + ["--out", str(tmp_path / "q.nc")]) == 0
+    json.loads(capsys.readouterr().out)
+    text = term.getvalue()
+    assert "linear sweep" in text and "/20" in text
+    assert "\n" not in text.strip("\n")           # one line, redrawn in place ...
+    assert text.rstrip("\n").endswith("\r")        # ... and cleared at the end
 
 
 def test_points_that_did_not_succeed_exit_3_and_are_stored(tmp_path, capsys):

@@ -79,10 +79,55 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
         # worker processes log at CRITICAL only: a task's failure reaches the caller as its
         # exception; at ERROR, a worker whose scheduler went away on Ctrl-C printed
         # heartbeat tracebacks after the command's one line
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes,
-                               dashboard_address=None, silence_logs=logging.CRITICAL)
-        with contextlib.closing(cluster), contextlib.closing(Client(cluster)) as client:
+        # the dashboard on a free port (":0"): the default 8787 of another cluster on this
+        # machine made it warn on stderr
+        try:
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes,
+                                   dashboard_address=":0", silence_logs=logging.CRITICAL)
+        except BaseException:
+            _forget_unstarted()
+            raise
+        client = None
+        try:
+            client = Client(cluster)
             yield client
+        except BaseException:               # Ctrl-C, SIGTERM, an error: end at once
+            _stop_now(cluster, client)
+            raise
+        client.close()
+        cluster.close()
+
+
+def _stop_now(cluster, client) -> None:
+    """End a local cluster without waiting for its busy workers: their processes are
+    terminated (a worker in a compiled task answers a polite close only after the task,
+    seconds), then the client and cluster are closed with short timeouts."""
+    for nanny in list(getattr(cluster, "workers", {}).values()):
+        proc = getattr(getattr(nanny, "process", None), "process", None)
+        try:
+            if proc is not None:
+                proc.terminate()
+        except Exception:  # noqa: BLE001 - already gone
+            pass
+    for part in (client, cluster):
+        try:
+            if part is not None:
+                part.close(timeout=1)
+        except Exception:  # noqa: BLE001 - closing after an interruption: best effort
+            pass
+    _forget_unstarted()
+
+
+def _forget_unstarted() -> None:
+    """Drop the clusters whose start was interrupted (Ctrl-C during ``LocalCluster``) from
+    distributed's exit hook, which would close them at exit and print an AssertionError
+    traceback after the command's one line (their worker processes end with this one)."""
+    try:
+        from distributed.deploy.spec import SpecCluster
+
+        SpecCluster._instances.clear()
+    except (ImportError, AttributeError):      # another distributed: nothing to drop
+        pass
 
 
 def tasks(client, todo, function, payload, args, failed=None, kwargs=None):

@@ -126,7 +126,7 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
     client : distributed.Client, optional
         Run the chunks on this Dask cluster (one task per chunk).
     progress : bool
-        Show a tqdm progress bar on stderr.
+        Show a tqdm progress bar on stderr when it is a terminal (cleared at the end).
     on_chunk : callable, optional
         ``on_chunk(chunk, n_done, n_chunks)`` after each chunk is stored.
     overwrite : bool
@@ -202,8 +202,10 @@ def _progress(spec, chunk_size, done, enabled):
     from tqdm import tqdm
 
     initial = sum(np.subtract(*chunk_bounds(spec, c, chunk_size)[::-1]) for c in done)
+    # only on a terminal, and cleared when done or interrupted (no line left behind)
+    on = enabled and hasattr(sys.stderr, "isatty") and sys.stderr.isatty()
     return tqdm(total=spec.n_points, initial=int(initial), file=sys.stderr, unit="pt",
-                desc=f"{spec.analysis} sweep", disable=not enabled, smoothing=0.1)
+                desc=f"{spec.analysis} sweep", disable=not on, leave=False, smoothing=0.1)
 
 
 def load_sweep(out):

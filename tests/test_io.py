@@ -208,7 +208,7 @@ law = {law = "relief_valve", c1 = 4000.0, v_relief = 0.05, c2 = 400.0}
 
 @pytest.mark.parametrize("edit, needle", [
     (('blade = 3', 'blade = 0'), "blade number >= 1"),
-    (('blade = 3', 'blade = 9'), "blade must be in 0..3"),
+    (("blade = 3", "blade = 9"), "blade 9 (index 8) does not exist on a 4-bladed rotor"),
     (('at = "lag"', 'at = "z"'), "only for at = 'lag'"),
     (('c2 = 400.0', 'c3 = 400.0'), "no parameter 'c3'"),
 ])

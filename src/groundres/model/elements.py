@@ -129,8 +129,9 @@ def targets(model) -> tuple:
             for k in blades:
                 if k >= n:
                     raise _element_error(i, f"element {i + 1} ({e.label})",
-                                         f"blade must be in 0..{n - 1} for a {n}-bladed "
-                                         f"rotor, got {k}")
+                                         f"blade {k + 1} (index {k}) does not exist on a "
+                                         f"{n}-bladed rotor: blades 1..{n} in a model file, "
+                                         f"indices 0..{n - 1} in Element(blade=...)")
                 out.append(Target(law=e.law, element=i, blade=k))
             continue
         if e.at in ("hub x", "hub y"):

@@ -381,3 +381,38 @@ def test_a_damaged_stored_chunk_is_recomputed_and_counted(hammond, tmp_path):
     assert res.recomputed_chunks == 1 and "1 stored chunk recomputed" in res.store_message
     assert (res.skipped_chunks, res.computed_chunks) == (3, 1)
     assert np.array_equal(res.growth, partial.growth)
+
+
+def test_seeded_sample_cycles_equal_the_full_search():
+    """The limit-cycle risk's harmonic-balance shortcut (each sample seeded by the cycles of
+    the nearest sample solved before it, the first by the model at the medians) against the
+    full search (equivalent-linearisation seeds) of each sample on its own: the same cycles,
+    amplitudes to 1e-6, the same stability, at samples spread over the distributions (5 %
+    to 95 % quantiles), on hammond1974_hydraulic at two speeds in its band."""
+    from groundres.nonlinear.branches import BRANCH_HARMONICS
+    from groundres.nonlinear.harmonic import harmonic_cycles
+    from groundres.studies.cycle_risk import NEUTRAL, sample_cycles
+
+    model = load_model(shipped_model_path("hammond1974_hydraulic"))
+    u = Uncertainty(parameters={LAG: LogNormal.from_mean_cv(4067.5, 0.3),
+                                "gear_damping_N_s_per_m": Normal(51078.7, 8000.0)},
+                    fields={LAG: "lag_damper", "gear_damping_N_s_per_m": "gear_damping"})
+    models = SampledModels(model, u)
+    cache, h = {}, BRANCH_HARMONICS["multiblade"]
+    for w in (float(rpm_to_rad_s(240.0)), float(rpm_to_rad_s(290.0))):
+        for q1, q2 in ((0.05, 0.95), (0.5, 0.5), (0.95, 0.05), (0.3, 0.7)):
+            row = {LAG: u.parameters[LAG].ppf(q1),
+                   "gear_damping_N_s_per_m": u.parameters["gear_damping_N_s_per_m"].ppf(q2)}
+            ground = models.model(row, linear=False)
+            unstable = growth_rate(models.model(row), w) > NEUTRAL * w
+            fast = sample_cycles(models, ground, row, (), w, unstable, "hb", cache)
+            full = harmonic_cycles(ground, w, harmonics=h, tol=None).cycles
+            assert len(fast) == len(full) >= 1, (w, row)
+            for a, b in zip(sorted(fast, key=lambda c: c.amplitude),
+                            sorted(full, key=lambda c: max(c.body_amplitudes.values()))):
+                assert a.stable == b.stable
+                for name in ("x", "y"):
+                    assert a.amplitudes[name] == pytest.approx(b.body_amplitudes[name],
+                                                               rel=1e-6)
+    # the shortcut was taken: seeded solves were kept for later samples
+    assert all(len(v[1]) > 1 for v in cache.values())

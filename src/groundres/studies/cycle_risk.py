@@ -26,7 +26,10 @@ from ..validation import check_real
 from .netcdf import FLAGS, NOT_COMPUTED, estimate_variables, interval_names, variable
 from .uncertainty import SampledModels
 
-__all__ = ["LimitCycleBound", "LimitCycleRisk", "coordinate_unit"]
+__all__ = ["LimitCycleBound", "LimitCycleRisk", "coordinate_unit", "NEUTRAL", "sample_cycles"]
+
+#: a growth rate above ``NEUTRAL * W`` is unstable (round-off of a neutral mode is below)
+NEUTRAL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -44,8 +47,9 @@ class LimitCycleBound:
         A fuselage coordinate name (``"x"``, ``"y"``, ``"roll"``, ``"mode 1"``, ...).
     method : str
         Of :func:`~groundres.nonlinear.limit_cycles.limit_cycles`: ``"auto"`` (the
-        paper's polynomial where the model has the paper's form, else equivalent
-        linearisation; resolved by :func:`check_limit_cycle`), ``"polynomial"``, ``"el"``.
+        paper's polynomial where the model has the paper's form, else harmonic balance;
+        resolved by :func:`check_limit_cycle`), ``"polynomial"``, ``"hb"``
+        (:func:`sample_cycles`), ``"el"``.
     """
 
     disturbance: float
@@ -142,14 +146,14 @@ class LimitCycleRisk:
         return out
 
 
-def limit_cycle_outcomes(models, row, failed, speeds, unstable, question):
+def limit_cycle_outcomes(models, row, failed, speeds, unstable, question, cache=None):
     """One sample's :func:`_ends_above` at each speed: ``(exceed (k,) int8, message)``.
 
     ``row`` holds the sample's parameter values, ``failed`` its failed dampers and
-    ``unstable`` (k,) whether its state at rest is linearly unstable at each speed.
+    ``unstable`` (k,) whether its state at rest is linearly unstable at each speed;
+    ``cache`` (a dict kept over the samples of a run) holds the reference cycles of
+    :func:`sample_cycles`.
     """
-    from ..nonlinear.limit_cycles import limit_cycles
-
     exceed, message = np.full(len(speeds), -1, dtype="int8"), ""
     try:
         model = models.model(row, failed, linear=False)
@@ -158,7 +162,9 @@ def limit_cycle_outcomes(models, row, failed, speeds, unstable, question):
     for j, w in enumerate(speeds):
         check_stop()
         try:
-            cycles = limit_cycles(model, float(w), method=question.method).cycles
+            cycles = sample_cycles(models, model, row, tuple(failed), float(w),
+                                   bool(unstable[j]), question.method,
+                                   {} if cache is None else cache)
             outcome = _ends_above(cycles, unstable[j], question.disturbance,
                                   question.bound, question.coordinate)
             if outcome is None:
@@ -168,6 +174,50 @@ def limit_cycle_outcomes(models, row, failed, speeds, unstable, question):
         except (ModelError, ArithmeticError, np.linalg.LinAlgError) as exc:
             message = message or f"speed {w:g}: {type(exc).__name__}: {exc}"[:500]
     return exceed, message
+
+
+def sample_cycles(models, model, row: dict, failed: tuple, speed: float, unstable: bool,
+                  method: str, cache: dict) -> tuple:
+    """The limit cycles of one sample's ``model`` (parameter values ``row``) at ``speed``,
+    as LimitCycle objects.
+
+    With harmonic balance a sample is a small change of the samples solved before it: the
+    model at the medians (with the same failed dampers), whose cycles at this speed the full
+    search finds once per run (equivalent-linearisation seeds, the branch truncation), and
+    every sample solved since. The cycles of the nearest of them (parameters relative to
+    the medians) seed one solve each, 10 to 50 times cheaper than the search. The search
+    runs for the sample itself when the shortcut could miss a cycle: the reference has no
+    cycle here, its state at rest is not as stable as the sample's, a seed fails, or two
+    seeds land on one cycle. Other methods: :func:`~groundres.nonlinear.limit_cycles.
+    limit_cycles` itself.
+    """
+    from ..nonlinear.limit_cycles import from_harmonic, limit_cycles
+
+    if method != "hb":
+        return limit_cycles(model, speed, method=method).cycles
+    from ..linear.bands import growth_rate
+    from ..nonlinear.branches import BRANCH_HARMONICS
+    from ..nonlinear.harmonic import harmonic_cycles
+    from ..nonlinear.harmonic_model import harmonic_route
+
+    h = BRANCH_HARMONICS[harmonic_route(model)]
+    medians = {k: d.ppf(0.5) for k, d in models.uncertainty.parameters.items()}
+    key = ("limit-cycle reference", failed, speed)
+    if key not in cache:
+        ref = models.model(medians, failed, linear=False)
+        rest = growth_rate(models.model(medians, failed), speed) > NEUTRAL * speed
+        found = harmonic_cycles(ref, speed, harmonics=h, tol=None)
+        cache[key] = (rest, [(np.ones(len(medians)), found.cycles if found.success else ())])
+    rest, solved = cache[key]
+    z = np.array([row[k] / medians[k] if medians[k] else row[k] for k in medians], dtype=float)
+    seeds = min(solved, key=lambda e: float(np.sum((e[0] - z) ** 2)))[1]
+    if solved[0][1] and rest == unstable:
+        res = harmonic_cycles(model, speed, harmonics=h, tol=None, seeds=seeds)
+        if not res.failed and len(res.cycles) == len(seeds):
+            solved.append((z, res.cycles))
+            return tuple(from_harmonic(c, speed) for c in res.cycles)
+    found = harmonic_cycles(model, speed, harmonics=h, tol=None)
+    return tuple(from_harmonic(c, speed) for c in found.cycles)
 
 
 def check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> LimitCycleBound:

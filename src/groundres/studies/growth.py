@@ -30,15 +30,13 @@ from scipy.sparse.csgraph import connected_components
 
 from ..errors import ModelError
 from ..status import Status
-from .cycle_risk import LimitCycleBound, limit_cycle_outcomes
+from .cycle_risk import NEUTRAL, LimitCycleBound, limit_cycle_outcomes
 from .netcdf import NOT_COMPUTED
 from .spec import fingerprint, model_inputs
 from .uncertainty import SampledModels
 
-__all__ = ["growth_rates", "compute_chunk", "NEUTRAL", "SampleRun"]
+__all__ = ["growth_rates", "compute_chunk", "SampleRun"]
 
-#: a growth rate above ``NEUTRAL * W`` is unstable (round-off of a neutral mode is below)
-NEUTRAL = 1e-9
 
 
 def _blocks(mats) -> list[np.ndarray]:
@@ -151,7 +149,7 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
         unstable = growth > NEUTRAL * np.asarray(speeds, dtype=float)[None, :]
         rows = [limit_cycle_outcomes(models, {k: float(v[i]) for k, v in values.items()},
                                      tuple(np.flatnonzero(failed[i])), speeds, unstable[i],
-                                     limit_cycle) if ok[i]
+                                     limit_cycle, cache) if ok[i]
                 else (np.full(len(speeds), -1, dtype="int8"), "") for i in range(s)]
         out["exceed"] = np.array([r[0] for r in rows], dtype="int8").reshape(s, len(speeds))
         out["lc_message"] = np.asarray([r[1] for r in rows], dtype=str)

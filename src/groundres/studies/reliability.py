@@ -49,8 +49,9 @@ from ..status import Status
 from ..validation import check_int, check_real, check_speeds
 from ..version import __version__
 from .chunks import open_store, run_chunks
-from .cycle_risk import LimitCycleBound, LimitCycleRisk, check_limit_cycle, limit_cycle_summary
-from .growth import NEUTRAL, SampleRun, compute_chunk, growth_rates
+from .cycle_risk import (NEUTRAL, LimitCycleBound, LimitCycleRisk, check_limit_cycle,
+                         limit_cycle_summary)
+from .growth import SampleRun, compute_chunk, growth_rates
 from .netcdf import reliability_dataset, statuses, write_netcdf
 from .store import recomputed_message
 from .uncertainty import SampledModels, Uncertainty

@@ -83,10 +83,12 @@ def floquet_eigen(s: dict, u):
     # the K_i of every step at once, then the product along the period
     eye = np.eye(2 * size)
     kk = np.empty((st, n_steps, 2 * size, 2 * size))
+    flat = kk.reshape(st, -1)           # the stage sums as one matrix product each
     for i in range(st):
-        y = eye + h * np.tensordot(a_rk[i, :i], kk[:i], axes=1) if i else eye
-        kk[i] = amat[:, i] @ y
-    steps = eye + h * np.tensordot(b_rk, kk, axes=1)
+        y = eye + h * (a_rk[i, :i] @ flat[:i]).reshape(n_steps, 2 * size, 2 * size) \
+            if i else eye
+        np.matmul(amat[:, i], y, out=kk[i])
+    steps = eye + h * (b_rk @ flat).reshape(n_steps, 2 * size, 2 * size)
     phi = eye
     history = np.empty((n_steps, 2 * size, 2 * size))
     for j in range(n_steps):

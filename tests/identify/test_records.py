@@ -146,6 +146,24 @@ def test_a_short_record_is_refused(tmp_path):
                                         list(zip(t, y)))))
 
 
+def test_a_spike_drops_its_channel_like_a_missing_value(tmp_path):
+    """A corrupt sample (1e308, a logger's stand-in for a missing value) is not a
+    measurement: it was read as clipping of everything else at the minimum. Oracle: the
+    rule for non-finite values (the channel dropped with a warning naming line and
+    value, the other channel kept)."""
+    t, y = _rows(n=400)
+    x = y.copy()
+    x[11] = 1e308
+    rec = check_record(read_record(_write(tmp_path / "p.csv", ["time_s", "x_m", "y_m"],
+                                          list(zip(t, x, y)))))
+    assert list(rec.channels) == ["y"]
+    assert "'x_m': 1 value(s) over 1000 times" in rec.warnings[-1]
+    assert "1e+308" in rec.warnings[-1] and "line 13" in rec.warnings[-1]
+    # an ordinary decay (its first peak 50 times its tail) is no spike
+    assert list(check_record(read_record(_write(tmp_path / "q.csv", ["time_s", "x_m"],
+                                                list(zip(t, y))))).channels) == ["x"]
+
+
 def test_clipping_at_the_start_is_cut_with_a_warning(tmp_path):
     t, y = _rows(n=1000)
     clipped = np.clip(y, -0.6, 0.6)

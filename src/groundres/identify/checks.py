@@ -7,9 +7,9 @@ exit status 2) what no answer can come from, and warns where the answer is still
 defect                                        outcome
 ============================================  =========================================
 NaN or inf in ``time_s``, the azimuth, rpm    error (line and time of the first)
-NaN or inf in a channel                       the channel is dropped with a warning (all
-                                              lag channels, for a lag angle) while
-                                              another remains; else error
+NaN or inf in a channel, or a spike (a value  the channel is dropped with a warning (all
+over 1000 times its 99th-percentile           lag channels, for a lag angle) while
+distance from the median)                     another remains; else error
 time not increasing                           error (the line)
 a gap (a step over 1.5 times the median)      error (where, how long)
 uneven steps (jitter over 0.1 %, no gap)      resampled to the median step by cubic
@@ -53,6 +53,23 @@ def _where(rec: Record, i: int) -> str:
     return at + (f" (t = {t:g} s)" if t is not None else "")
 
 
+#: a sample this many times the channel's 99th-percentile distance from its median is
+#: not a measurement (a corrupt value, 1e308 for a missing one)
+_SPIKE = 1e3
+
+
+def _unusable(x: np.ndarray) -> np.ndarray:
+    """Non-finite samples and spikes (:data:`_SPIKE`) of one channel, a bool array."""
+    bad = ~np.isfinite(x)
+    good = x[~bad]
+    if good.size:
+        dev = np.abs(good - np.median(good))
+        level = float(np.percentile(dev, 99))
+        if level > 0:
+            bad[~bad] = dev > _SPIKE * level
+    return bad
+
+
 def _finite(rec: Record) -> Record:
     for name, arr in (("time", rec.time), ("azimuth", rec.azimuth), ("rpm", rec.rpm)):
         if arr is not None and not np.all(np.isfinite(arr)):
@@ -60,7 +77,8 @@ def _finite(rec: Record) -> Record:
             bad = int(np.count_nonzero(~np.isfinite(arr)))
             raise ModelError(f"{rec.source}: column {rec.column(name)!r}: {bad} missing or "
                              f"non-finite value(s), the first at {_where(rec, i)}")
-    bad = {k: v for k, v in rec.channels.items() if not np.all(np.isfinite(v))}
+    bad = {k: _unusable(v) for k, v in rec.channels.items()}
+    bad = {k: v for k, v in bad.items() if v.any()}
     if not bad:
         return rec
     drop = set(bad)
@@ -68,9 +86,12 @@ def _finite(rec: Record) -> Record:
         drop |= set(rec.lag_names)
     left = [k for k in rec.channels if k not in drop]
     first = next(iter(bad))
-    i = int(np.flatnonzero(~np.isfinite(bad[first]))[0])
-    what = (f"column {rec.column(first)!r}: {np.count_nonzero(~np.isfinite(bad[first]))} "
-            f"missing or non-finite value(s), the first at {_where(rec, i)}")
+    i = int(np.flatnonzero(bad[first])[0])
+    kind = ("missing or non-finite value(s)" if not np.isfinite(rec.channels[first][i]) else
+            f"value(s) over {_SPIKE:g} times the channel's 99th-percentile amplitude (a "
+            f"corrupt sample: {rec.channels[first][i]:.3g})")
+    what = (f"column {rec.column(first)!r}: {np.count_nonzero(bad[first])} {kind}, the "
+            f"first at {_where(rec, i)}")
     if not left:
         raise ModelError(f"{rec.source}: {what}; no complete channel is left")
     lags = " (and the other lag columns: the multiblade transform needs every blade)" \

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model.ground import as_model
+from ..model.ground import as_model, model_range
 from ..numerics.intervals import bands_of
 from ..status import Status
 from ..validation import check_real
@@ -126,7 +126,7 @@ def growth_rate(model, speed: float, *, method: str = "auto") -> float:
     return max_real_part(g.paper, w / g.scales.speed) * g.scales.speed
 
 
-def unstable_bands(model, lo: float | None = None, hi: float | None = None, *,
+def unstable_bands(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
                    method: str = "auto", n_grid: int | None = None, xtol: float | None = None,
                    noise: float | None = None) -> UnstableBands:
     """The unstable rotor-speed bands of ``model`` on ``[lo, hi]`` (module docstring).
@@ -137,6 +137,8 @@ def unstable_bands(model, lo: float | None = None, hi: float | None = None, *,
         Any model (its nonlinear elements enter by their small-motion damping).
     lo, hi : float, optional
         Speed range in the model's unit; default ``model.speed_range``.
+    rpm : (float, float), optional
+        Instead of ``lo, hi``, the range in rpm (a model in SI units).
     method : {"auto", "multiblade", "floquet", "polynomial"}
     n_grid : int, optional
         Grid speeds that bracket the edges (400 multiblade or polynomial, 60 Floquet).
@@ -152,14 +154,7 @@ def unstable_bands(model, lo: float | None = None, hi: float | None = None, *,
         Ascending; empty when the model is stable on the whole range.
     """
     g = as_model(model)
-    if lo is None and hi is None:
-        if g.speed_range is None:
-            raise ModelError(f"give lo and hi: {g.name!r} has no speed_range")
-        lo, hi = g.speed_range
-    lo = check_real("lo", lo, 0.0, low_open=True)
-    hi = check_real("hi", hi, 0.0, low_open=True)
-    if not hi > lo:
-        raise ModelError(f"the speed range must have lo < hi, got [{lo:g}, {hi:g}]")
+    lo, hi = model_range(g, lo, hi, rpm)
     method = method_for(g, method)
     if method == "floquet":
         from .floquet import floquet_max_real

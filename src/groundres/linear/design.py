@@ -28,7 +28,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import ModelError
 from ..model.components import Fuselage
-from ..model.ground import GroundModel, as_model
+from ..model.ground import GroundModel, as_model, model_range
 from ..model.paper_form import PaperForm
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
@@ -380,7 +380,7 @@ class Design:
             for p in PARTS}
 
 
-def design(model, lo: float | None = None, hi: float | None = None, *, parts=PARTS,
+def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None, parts=PARTS,
            n_speeds: int = 200) -> Design:
     """The design answers for ``model`` on ``[lo, hi]`` (default ``model.speed_range``).
 
@@ -389,6 +389,8 @@ def design(model, lo: float | None = None, hi: float | None = None, *, parts=PAR
     model : GroundModel
     lo, hi : float, optional
         Speed range in the model's unit.
+    rpm : (float, float), optional
+        Instead of ``lo, hi``, the range in rpm (a model in SI units).
     parts : sequence of {"lag", "gear", "failed", "margin"}
         ``lag``: the least lag damper on every blade with no unstable speed
         (:func:`stabilising_damping`); ``gear``: the least factor on the gear damping;
@@ -398,12 +400,7 @@ def design(model, lo: float | None = None, hi: float | None = None, *, parts=PAR
         speeds).
     """
     g = as_model(model)
-    if lo is None and hi is None:
-        if g.speed_range is None:
-            raise ModelError(f"give lo and hi: {g.name!r} has no speed_range")
-        lo, hi = g.speed_range
-    lo = check_real("lo", lo, 0.0, low_open=True)
-    hi = check_real("hi", hi, lo, low_open=True)
+    lo, hi = model_range(g, lo, hi, rpm)
     parts = tuple(parts)
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:

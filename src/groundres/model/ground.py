@@ -46,7 +46,8 @@ from .dampers import Quadratic
 from .elements import Element, linearised, targets
 from .paper_form import PaperForm, Scales
 
-__all__ = ["GroundModel", "as_model", "multiblade_coordinates", "paper_form", "model_speeds"]
+__all__ = ["GroundModel", "as_model", "multiblade_coordinates", "paper_form", "model_speeds",
+           "model_range"]
 
 
 def multiblade_coordinates(n_blades: int) -> tuple:
@@ -491,3 +492,36 @@ def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed
                              f"paper's scaled units: give {name} as omega~")
         return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm)), dtype=float)
     return check_speeds(name, speed)
+
+
+def model_range(model: GroundModel, lo=None, hi=None, rpm=None) -> tuple:
+    """``(lo, hi)``, a speed range in the model's unit: ``lo`` and ``hi`` in that unit,
+    or ``rpm = (low, high)`` for a model in SI units, or neither (``model.speed_range``).
+    ModelError names what is wrong (both given, rpm on a scaled model, no range, an
+    empty or reversed one)."""
+    from ..validation import check_real
+    from .units import rpm_to_rad_s
+
+    if rpm is not None:
+        if lo is not None or hi is not None:
+            raise ModelError("give lo and hi (in the model's unit) or rpm = (low, high), not "
+                             "both")
+        if model.units != "SI":
+            raise ModelError(f"rpm needs a model in SI units; {model.name!r} is in the "
+                             f"paper's scaled units: give lo and hi as omega~")
+        try:
+            low, high = (float(v) for v in rpm)
+        except (TypeError, ValueError):
+            raise ModelError(f"rpm must be a pair (low, high) of speeds in rpm, got "
+                             f"{rpm!r}") from None
+        lo, hi = (float(rpm_to_rad_s(check_real("rpm", v, 0.0, low_open=True)))
+                  for v in (low, high))
+    elif lo is None and hi is None:
+        if model.speed_range is None:
+            raise ModelError(f"give lo and hi: {model.name!r} has no speed_range")
+        lo, hi = model.speed_range
+    lo = check_real("lo", lo, 0.0, low_open=True)
+    hi = check_real("hi", hi, 0.0, low_open=True)
+    if not hi > lo:
+        raise ModelError(f"the speed range must have lo < hi, got [{lo:g}, {hi:g}]")
+    return lo, hi

@@ -18,9 +18,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, as_model
+from ..model.ground import GroundModel, as_model, model_range
 from ..status import Status
-from ..validation import check_real
 from .limit_cycles import methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
@@ -164,7 +163,8 @@ class Branches:
                 "success": self.success, "message": self.message}
 
 
-def branches(model, lo: float | None = None, hi: float | None = None, *, method: str = "auto",
+def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
+             method: str = "auto",
              jumps: bool = True, **options) -> Branches:
     """Every limit-cycle branch of ``model`` on ``[lo, hi]``, through its folds, and the jumps.
 
@@ -174,6 +174,8 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, method:
         With one or more nonlinear elements.
     lo, hi : float, optional
         Speed range in the model's unit (default: ``model.speed_range``).
+    rpm : (float, float), optional
+        Instead of ``lo, hi``, the range in rpm (a model in SI units).
     method : {"auto", "polynomial", "hb", "el"}
         As :func:`~groundres.nonlinear.limit_cycles.limit_cycles`.
     jumps : bool
@@ -183,7 +185,7 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, method:
         Passed to the method's continuation (``n_seeds``, ...).
     """
     g = as_model(model)
-    lo, hi = _range(g, lo, hi)
+    lo, hi = model_range(g, lo, hi, rpm)
     if not g.elements:
         raise ModelError(f"{g.name!r} has no nonlinear element: it has no limit-cycle branch")
     available = methods_for(g)
@@ -200,16 +202,6 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, method:
                        branches=out.branches, jumps=find_jumps(out), status=out.status,
                        message=out.message, raw=out.raw)
     return out
-
-
-def _range(g, lo, hi):
-    if lo is None and hi is None:
-        if g.speed_range is None:
-            raise ModelError(f"give lo and hi: {g.name!r} has no speed_range")
-        lo, hi = g.speed_range
-    lo = check_real("lo", lo, 0.0, low_open=True)
-    hi = check_real("hi", hi, lo, low_open=True)
-    return lo, hi
 
 
 def _polynomial(g: GroundModel, lo, hi, **options) -> Branches:

@@ -127,6 +127,6 @@ def check_figure(comparison, diagram, units):
     ax.set_ylabel(f"{name} amplitude, " + ("m" if units.si else "x~ (scaled)"))
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="best")          # the points sit anywhere on the branch
     fig.tight_layout()
     return fig

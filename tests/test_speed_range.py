@@ -1,4 +1,5 @@
-"""A speed range in rpm wherever the model is SI (issue 16: ``rpm=`` in place of the speed).
+"""Speeds and ranges at the API's edge: rpm wherever the model is SI (issue 16: ``rpm=`` in
+place of the speed), and values of the wrong type refused by name.
 
 Oracle: the same range typed in rad/s by hand (rpm * 2 pi / 60), which must give the same
 bands, branches and design answers; and the refusals named in one sentence.
@@ -41,3 +42,25 @@ def test_rpm_range_equals_the_range_in_rad_s():
 def test_bad_rpm_ranges_are_refused_in_one_sentence(call, match):
     with pytest.raises(ModelError, match=match):
         call()
+
+
+@pytest.mark.parametrize("value", ["abc", [1.0, "x"], {}, [True, 2.0]])
+def test_a_speed_that_is_not_a_number_is_refused_by_name(value):
+    """Speeds of the wrong type reached float() (ValueError / TypeError tracebacks)."""
+    import groundres as gr
+
+    for call in (lambda: gr.limit_cycles(example("tongue1984"), value),
+                 lambda: gr.simulate(HYD, rpm=value)):
+        with pytest.raises(ModelError, match="must be a speed or a sequence of speeds"):
+            call()
+
+
+@pytest.mark.parametrize("method", [3, None, ["hb"]])
+def test_a_method_that_is_not_a_name_is_refused(method):
+    import groundres as gr
+
+    for call in (lambda: gr.limit_cycles(HYD, rpm=260, method=method),
+                 lambda: gr.unstable_bands(HYD, method=method),
+                 lambda: gr.branches(HYD, method=method)):
+        with pytest.raises(ModelError, match="method must be a name"):
+            call()

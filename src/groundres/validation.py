@@ -14,7 +14,8 @@ import numpy as np
 
 from .errors import ModelError
 
-__all__ = ["check_real", "check_int", "check_speeds", "check_blades", "LARGE", "MAX_BLADES"]
+__all__ = ["check_real", "check_int", "check_speeds", "check_blades", "check_text", "LARGE",
+           "MAX_BLADES"]
 
 #: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
 #: squares and products of the model's coefficients overflow double precision
@@ -62,6 +63,13 @@ def _end(x: float) -> str:
     return f"{x:g}"
 
 
+def check_text(name: str, value) -> str:
+    """``value`` if it is a string, else ModelError naming ``name`` (a method, a name)."""
+    if not isinstance(value, str):
+        raise ModelError(f"{name} must be a name (a string), got {_fmt(value)[:80]}")
+    return value
+
+
 def check_int(name: str, value, low: int, high: int | None = None) -> int:
     """Return ``value`` as an int after checking it is an integer in ``[low, high]``."""
     allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"
@@ -86,7 +94,15 @@ def check_speeds(name: str, omega) -> np.ndarray:
 
     A scalar is accepted and returned as a length-1 array.
     """
-    arr = np.atleast_1d(np.asarray(omega, dtype=float))
+    raw = np.atleast_1d(np.asarray(omega, dtype=object))
+    if any(isinstance(v, (bool, np.bool_, str, bytes)) or v is None for v in raw.ravel()):
+        raise ModelError(f"{name} must be a speed or a sequence of speeds (numbers), got "
+                         f"{_fmt(omega)}")
+    try:
+        arr = np.atleast_1d(np.asarray(omega, dtype=float))
+    except (TypeError, ValueError):
+        raise ModelError(f"{name} must be a speed or a sequence of speeds (numbers), got "
+                         f"{_fmt(omega)}") from None
     if arr.ndim != 1 or arr.size == 0:
         raise ModelError(f"{name} must be a non-empty 1-D set of speeds, got shape {arr.shape}")
     bad = ~np.isfinite(arr) | (arr <= 0) | (arr > LARGE)

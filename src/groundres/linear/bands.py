@@ -21,7 +21,7 @@ from ..errors import ModelError
 from ..model.ground import as_model, model_range
 from ..numerics.intervals import bands_of
 from ..status import Status
-from ..validation import check_real
+from ..validation import check_real, check_text
 
 __all__ = ["UnstableBands", "unstable_bands", "growth_rate", "linear_response", "METHODS",
            "method_for"]
@@ -86,6 +86,7 @@ class UnstableBands:
 def method_for(model, method: str = "auto") -> str:
     """The linear method ``method`` resolves to for ``model`` (ModelError if it cannot apply)."""
     g = as_model(model)
+    check_text("method", method)
     if method == "auto":
         return "multiblade" if g.has_multiblade_form else "floquet"
     if method not in METHODS:

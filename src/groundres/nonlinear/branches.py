@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
 from ..status import Status
+from ..validation import check_text
 from .limit_cycles import methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
@@ -189,6 +190,7 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=Non
     if not g.elements:
         raise ModelError(f"{g.name!r} has no nonlinear element: it has no limit-cycle branch")
     available = methods_for(g)
+    check_text("method", method)
     method = available[0] if method == "auto" else method
     if method not in available:
         raise ModelError(f"method must be 'auto' or one of {', '.join(available)} for "

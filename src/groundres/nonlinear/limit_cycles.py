@@ -37,6 +37,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..status import Status
+from ..validation import check_text
 
 __all__ = ["LimitCycle", "LimitCycles", "limit_cycles", "METHODS", "methods_for",
            "polynomial_mode", "from_harmonic"]
@@ -216,6 +217,7 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
                          f"(add a nonlinear damper, e.g. hydraulic_coefficient_N_s2_per_m2 or "
                          f"an [[element]] table)")
     available = methods_for(g)
+    check_text("method", method)
     if method == "auto":
         method = available[0]
     if method not in METHODS:

@@ -39,7 +39,11 @@ def initial_state(model, speed: float, init) -> tuple[np.ndarray, dict]:
     elif isinstance(init, (str, dict)):
         y = _named_state(g, _items(init))
     else:
-        y = np.asarray(init, dtype=float).ravel()
+        try:
+            y = np.asarray(init, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise ModelError(f"init must be NAME=VALUE,..., a dict, lco:upper|lower[:scale] or "
+                             f"a state of numbers, got {init!r}"[:300]) from None
         if y.size != 2 * (m + n) or not np.all(np.isfinite(y)):
             raise ModelError(f"init state must have {2 * (m + n)} finite entries (q, zeta, "
                              f"q', zeta'), got {y.size}")

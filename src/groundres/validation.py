@@ -94,8 +94,9 @@ def check_speeds(name: str, omega) -> np.ndarray:
 
     A scalar is accepted and returned as a length-1 array.
     """
-    raw = np.atleast_1d(np.asarray(omega, dtype=object))
-    if any(isinstance(v, (bool, np.bool_, str, bytes)) or v is None for v in raw.ravel()):
+    numeric = isinstance(omega, np.ndarray) and omega.dtype.kind in "iuf"   # the fast case
+    raw = () if numeric else np.atleast_1d(np.asarray(omega, dtype=object)).ravel()
+    if any(isinstance(v, (bool, np.bool_, str, bytes)) or v is None for v in raw):
         raise ModelError(f"{name} must be a speed or a sequence of speeds (numbers), got "
                          f"{_fmt(omega)}")
     try:

@@ -136,21 +136,37 @@ def fundamental_samples(model, omega: float, n_samples: int, *, h_lambda: float 
 
 def _propagate(ground, w: float, t_end: float, n_steps: int, record=None) -> np.ndarray:
     """Fundamental matrix at ``t_end`` by ``n_steps`` fixed RK8 steps (DOP853 tableau);
-    ``record = (every, list)`` appends the matrix before every ``every``-th step."""
+    ``record = (every, list)`` appends the matrix before every ``every``-th step.
+
+    The system is linear, so each stage is a matrix times the step's start,
+    ``k_i = K_i phi`` with ``K_i = A_i (I + h sum_l a_il K_l)``, and a step is the matrix
+    ``I + h sum_i b_i K_i``: the stage matrices of a block of steps are formed at once
+    (one matrix product per stage), then multiplied along the period.
+    """
     h = t_end / n_steps
     d = 2 * (ground.n_body + ground.n_blades)
-    stages = (np.arange(n_steps)[:, None] + _RK_C[None, :]) * h
-    amat = state_matrix_periodic(ground, w, stages.ravel()).reshape(n_steps, _RK_C.size, d, d)
-    phi = np.eye(d)
-    k = np.empty((_RK_C.size, d, d))
-    for j in range(n_steps):
-        if record is not None and j % record[0] == 0:
-            record[1].append(phi)
-        for i in range(_RK_C.size):
-            y = phi + h * np.tensordot(_RK_A[i, :i], k[:i], axes=1) if i else phi
-            k[i] = amat[j, i] @ y
-        phi = phi + h * np.tensordot(_RK_B, k, axes=1)
+    st = _RK_C.size
+    eye = np.eye(d)
+    phi = eye
+    for first in range(0, n_steps, _BLOCK):
+        m = min(_BLOCK, n_steps - first)
+        stages = (first + np.arange(m)[:, None] + _RK_C[None, :]) * h
+        amat = state_matrix_periodic(ground, w, stages.ravel()).reshape(m, st, d, d)
+        kk = np.empty((st, m, d, d))
+        flat = kk.reshape(st, -1)
+        for i in range(st):
+            y = eye + h * (_RK_A[i, :i] @ flat[:i]).reshape(m, d, d) if i else eye
+            np.matmul(amat[:, i], y, out=kk[i])
+        steps = eye + h * (_RK_B @ flat).reshape(m, d, d)
+        for j in range(m):
+            if record is not None and (first + j) % record[0] == 0:
+                record[1].append(phi)
+            phi = steps[j] @ phi
     return phi
+
+
+#: steps whose stage matrices are formed at once (bounds the memory: 12 stages of (2N)^2)
+_BLOCK = 2048
 
 
 def trace_integral(model, omega: float, n_points: int = 4096) -> float:

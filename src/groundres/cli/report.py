@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from ..errors import ModelError
@@ -62,12 +64,13 @@ def run(args) -> int:
     from ..report.page import SECTIONS
     from ._output import Progress, exit_status
 
+    start = time.perf_counter()
     with Progress("report", len(SECTIONS)) as bar:
         report = write_report(model, args.out, overwrite=args.overwrite,
                               progress=lambda key: bar.step(key), **options)
     if args.json:
         emit_json({"command": "report", "model": model_summary(model), "out": args.out}
-                  | report.to_dict())
+                  | report.to_dict() | {"elapsed_s": time.perf_counter() - start})
     else:
         states = ", ".join(f"{k}: {v}" for k, v in report.labels().items())
         print(f"{args.out}: {states}")

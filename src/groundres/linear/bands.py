@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import as_model, model_range
 from ..numerics.intervals import bands_of
-from ..status import Status
+from ..status import Outcome, Status
 from ..validation import check_real, check_text
 
 __all__ = ["UnstableBands", "unstable_bands", "growth_rate", "linear_response", "METHODS",
@@ -31,7 +31,7 @@ METHODS = ("multiblade", "floquet", "polynomial")
 
 
 @dataclass(frozen=True)
-class UnstableBands:
+class UnstableBands(Outcome):
     """The unstable rotor-speed bands of a model over ``speed_range``.
 
     ``bands`` is a sequence of :class:`~groundres.numerics.intervals.Band`, each the pair
@@ -45,14 +45,6 @@ class UnstableBands:
     bands: tuple
     method: str = "multiblade"
     status: Status = Status.SUCCESS
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     def __iter__(self):
         return iter(self.bands)

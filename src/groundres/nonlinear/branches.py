@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
-from ..status import Status
+from ..status import Outcome, Status
 from ..validation import check_text
 from .limit_cycles import methods_for
 
@@ -27,7 +27,7 @@ __all__ = ["Fold", "Branch", "Branches", "branches"]
 
 
 @dataclass(frozen=True)
-class Fold:
+class Fold(Outcome):
     """A turning point in speed of a branch; ``index`` is its row in the branch.
 
     ``status``: ``CONVERGED`` when the fold was located, else ``FAILED``.
@@ -38,14 +38,6 @@ class Fold:
     amplitude: float
     index: int
     status: Status = Status.CONVERGED
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     def to_dict(self) -> dict:
         return {"speed": self.speed, "frequency": self.frequency,

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..status import Status
+from ..status import Outcome, Status
 
 __all__ = ["DecayFit", "fit_decay", "damped_basis", "modal_quantities"]
 
@@ -78,7 +78,7 @@ def modal_quantities(sigma: float, omega: float, cov: np.ndarray) -> dict:
 
 
 @dataclass(frozen=True)
-class DecayFit:
+class DecayFit(Outcome):
     """Damped exponentials fitted to a multi-channel record (:func:`fit_decay`).
 
     Attributes
@@ -109,14 +109,6 @@ class DecayFit:
     start_poles: np.ndarray = field(repr=False, default=None)
     nfev: int = 0
     status: Status = Status.CONVERGED
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     def pole_covariance(self, j: int) -> np.ndarray:
         """(sigma_j, w_j) covariance, (2, 2)."""

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..status import Status
+from ..status import Outcome, Status
 
 __all__ = ["EraPoles", "era_poles", "correlations", "StabilisationDiagram",
            "stabilisation_diagram", "PoleCluster", "stable_clusters", "mac"]
@@ -45,7 +45,7 @@ def mac(u: np.ndarray, v: np.ndarray) -> float:
 
 
 @dataclass(frozen=True)
-class EraPoles:
+class EraPoles(Outcome):
     """Poles of a free decay at each model order (:func:`era_poles`).
 
     Attributes
@@ -77,14 +77,6 @@ class EraPoles:
     contributions: tuple = field(repr=False)
     singular_values: np.ndarray = field(repr=False)
     status: Status = Status.SUCCESS
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
 
 def _hankel(y: np.ndarray, rows: int) -> np.ndarray:

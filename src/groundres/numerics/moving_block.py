@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ..status import Status
+from ..status import Outcome, Status
 
 __all__ = ["MovingBlock", "moving_block", "bootstrap_moving_block", "decay_residual",
            "LocalDecay", "local_decay", "block_spectrum"]
@@ -67,7 +67,7 @@ def _peak(y, dt, omega, m, width=0.15):
 
 
 @dataclass(frozen=True)
-class MovingBlock:
+class MovingBlock(Outcome):
     """One mode by moving-block analysis (:func:`moving_block`).
 
     Attributes
@@ -96,14 +96,6 @@ class MovingBlock:
     log_magnitude: np.ndarray = field(repr=False)
     intercept: float = 0.0
     status: Status = Status.SUCCESS
-
-    @property
-    def success(self) -> bool:
-        return self.status.success
-
-    @property
-    def message(self) -> str:
-        return self.status.message
 
     @property
     def damping_ratio(self) -> float:

@@ -15,7 +15,7 @@ import enum
 
 import numpy as np
 
-__all__ = ["Status", "Outcome", "RowsOutcome"]
+__all__ = ["Items", "Status", "Outcome", "RowsOutcome"]
 
 
 class Status(enum.Enum):
@@ -78,6 +78,25 @@ class Status(enum.Enum):
 
     def __str__(self) -> str:
         return self.code
+
+
+class Items:
+    """Mixin for a result that is a sequence of its parts (cycles, orbits, branches, bands):
+    ``len``, iteration and indexing go to the tuple named by the class attribute ``items``."""
+
+    __slots__ = ()
+
+    #: the name of the field holding the parts
+    items = ""
+
+    def __len__(self):
+        return len(getattr(self, self.items))
+
+    def __iter__(self):
+        return iter(getattr(self, self.items))
+
+    def __getitem__(self, k):
+        return getattr(self, self.items)[k]
 
 
 class Outcome:

@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import as_model, model_range
 from ..numerics.intervals import bands_of
-from ..status import Outcome, Status
+from ..status import Items, Outcome, Status
 from ..validation import check_real, check_text
 
 __all__ = ["UnstableBands", "unstable_bands", "growth_rate", "linear_response", "METHODS",
@@ -31,7 +31,7 @@ METHODS = ("multiblade", "floquet", "polynomial")
 
 
 @dataclass(frozen=True)
-class UnstableBands(Outcome):
+class UnstableBands(Items, Outcome):
     """The unstable rotor-speed bands of a model over ``speed_range``.
 
     ``bands`` is a sequence of :class:`~groundres.numerics.intervals.Band`, each the pair
@@ -40,20 +40,14 @@ class UnstableBands(Outcome):
     ``method`` is ``"multiblade"``, ``"floquet"`` or ``"polynomial"``.
     """
 
+    items = "bands"                # the parts (status.Items)
+
     model: object
     speed_range: tuple
     bands: tuple
     method: str = "multiblade"
     status: Status = Status.SUCCESS
 
-    def __iter__(self):
-        return iter(self.bands)
-
-    def __len__(self):
-        return len(self.bands)
-
-    def __getitem__(self, k):
-        return self.bands[k]
 
     def __eq__(self, other):
         if isinstance(other, (list, tuple)):        # reads like the list of its bands

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
-from ..status import Outcome, Status
+from ..status import Items, Outcome, Status
 from ..validation import check_text
 from .limit_cycles import methods_for
 
@@ -98,7 +98,7 @@ class Branch:
 
 
 @dataclass(frozen=True)
-class Branches:
+class Branches(Items):
     """Every limit-cycle branch over ``speed_range`` and the jumps between them.
 
     ``jumps`` (:class:`~groundres.nonlinear.jumps.Jump`) lists every jump of the
@@ -106,6 +106,8 @@ class Branches:
     band edge; ``jump_down`` and ``jump_up`` are Fig. 10's A -> B and C -> D.
     ``status`` is ``FAILED`` when a continuation stopped early (``message`` says where).
     """
+
+    items = "branches"                # the parts (status.Items)
 
     model: GroundModel = field(repr=False)
     speed_range: tuple
@@ -116,14 +118,6 @@ class Branches:
     message: str = ""
     raw: object = field(default=None, repr=False, compare=False)
 
-    def __len__(self):
-        return len(self.branches)
-
-    def __iter__(self):
-        return iter(self.branches)
-
-    def __getitem__(self, k):
-        return self.branches[k]
 
     @property
     def success(self) -> bool:

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..model.ground import GroundModel
 from ..model.units import rad_s_to_rpm
-from ..status import Outcome, Status
+from ..status import Items, Outcome, Status
 
 __all__ = ["EquivalentCycle", "EquivalentCycles", "EquivalentResponse"]
 
@@ -85,26 +85,20 @@ class EquivalentCycle(Outcome):
 
 
 @dataclass(frozen=True)
-class EquivalentCycles:
+class EquivalentCycles(Items):
     """Every equivalent-linearisation limit cycle at one speed, ascending in scale.
 
     ``success``: every cycle's status is a success (True when there is none);
     ``status`` ``SUCCESS`` or ``FAILED``; ``message`` joins ``messages``.
     """
 
+    items = "cycles"                # the parts (status.Items)
+
     model: GroundModel = field(repr=False)
     speed: float
     cycles: tuple
     messages: tuple = ()
 
-    def __len__(self):
-        return len(self.cycles)
-
-    def __iter__(self):
-        return iter(self.cycles)
-
-    def __getitem__(self, k):
-        return self.cycles[k]
 
     @property
     def success(self) -> bool:

@@ -19,7 +19,7 @@ from ..model.ground import GroundModel
 from ..model.multiblade import inverse_coleman
 from ..model.units import rad_s_to_rpm
 from ..numerics.fourier import TorusBasis
-from ..status import Status
+from ..status import Items, Status
 from .harmonic_model import MULTIBLADE
 
 __all__ = ["HarmonicCycle", "HarmonicCycles", "cycle_amplitudes"]
@@ -185,7 +185,7 @@ class HarmonicCycle:
 
 
 @dataclass(frozen=True)
-class HarmonicCycles:
+class HarmonicCycles(Items):
     """Every distinct harmonic-balance steady state found at one speed, ascending in
     amplitude, and the seeds that failed (``failed``: their cycles with the status).
 
@@ -193,20 +193,14 @@ class HarmonicCycles:
     some did, ``NOT_FOUND`` when seeds were given and none converged.
     """
 
+    items = "cycles"                # the parts (status.Items)
+
     model: GroundModel = field(repr=False)
     speed: float
     cycles: tuple
     failed: tuple = ()
     messages: tuple = ()
 
-    def __len__(self):
-        return len(self.cycles)
-
-    def __iter__(self):
-        return iter(self.cycles)
-
-    def __getitem__(self, k):
-        return self.cycles[k]
 
     @property
     def status(self) -> Status:

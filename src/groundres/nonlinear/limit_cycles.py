@@ -36,7 +36,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
-from ..status import Status
+from ..status import Items, Status
 from ..validation import check_text
 
 __all__ = ["LimitCycle", "LimitCycles", "limit_cycles", "METHODS", "methods_for",
@@ -114,7 +114,7 @@ class LimitCycle:
 
 
 @dataclass(frozen=True)
-class LimitCycles:
+class LimitCycles(Items):
     """Every limit cycle found at one or more rotor speeds, by speed then amplitude.
 
     ``cycles`` holds them all (each with its ``speed``); :meth:`at` gives those at one
@@ -124,6 +124,8 @@ class LimitCycles:
     ``FAILED`` where a solve failed; ``messages`` say where.
     """
 
+    items = "cycles"                # the parts (status.Items)
+
     model: GroundModel = field(repr=False)
     speeds: np.ndarray
     cycles: tuple
@@ -131,14 +133,6 @@ class LimitCycles:
     messages: tuple = ()
     status: Status = Status.SUCCESS
 
-    def __len__(self):
-        return len(self.cycles)
-
-    def __iter__(self):
-        return iter(self.cycles)
-
-    def __getitem__(self, k):
-        return self.cycles[k]
 
     @property
     def speed(self) -> float:

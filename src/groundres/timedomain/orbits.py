@@ -51,7 +51,7 @@ from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..model.multiblade import inverse_coleman
 from ..numerics.shooting import floquet_split, solve_orbit
-from ..status import Status
+from ..status import Items, Status
 from .field import OrbitField, check_form
 from .forms import lags_known, paper_applies
 
@@ -138,11 +138,13 @@ class PeriodicOrbit:
 
 
 @dataclass(frozen=True)
-class PeriodicOrbits:
+class PeriodicOrbits(Items):
     """Every distinct periodic orbit found at the speeds (converged by amplitude, then the
     failed seeds). ``status``: ``SUCCESS`` when every seed converged (also when there was
     none), ``NOT_FOUND`` when none did, ``FAILED`` otherwise; ``messages`` those of the
     limit cycles that seeded them."""
+
+    items = "orbits"                # the parts (status.Items)
 
     model: GroundModel = field(repr=False)
     speeds: np.ndarray
@@ -150,14 +152,6 @@ class PeriodicOrbits:
     method: str
     messages: tuple = ()
 
-    def __len__(self):
-        return len(self.orbits)
-
-    def __iter__(self):
-        return iter(self.orbits)
-
-    def __getitem__(self, k):
-        return self.orbits[k]
 
     @property
     def converged(self) -> tuple:

@@ -201,7 +201,7 @@ def sample_cycles(models, model, row: dict, failed: tuple, speed: float, unstabl
     from ..nonlinear.harmonic_model import harmonic_route
 
     h = BRANCH_HARMONICS[harmonic_route(model)]
-    medians = {k: d.ppf(0.5) for k, d in models.uncertainty.parameters.items()}
+    medians = models.uncertainty.medians
     key = ("limit-cycle reference", failed, speed)
     if key not in cache:
         ref = models.model(medians, failed, linear=False)
@@ -229,7 +229,7 @@ def check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> Limit
     names = list(models.base.fuselage.names)
     if question.coordinate not in names:
         raise ModelError(f"coordinate must be one of {names}, got {question.coordinate!r}")
-    medians = {k: d.ppf(0.5) for k, d in models.uncertainty.parameters.items()}
+    medians = models.uncertainty.medians
     model = models.model(medians, linear=False)
     if not model.elements:
         raise ModelError("the limit-cycle risk needs a model with nonlinear elements; this "

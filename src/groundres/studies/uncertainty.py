@@ -118,6 +118,11 @@ class Uncertainty:
     source: str = ""
 
     @property
+    def medians(self) -> dict:
+        """Each uncertain parameter's median (file key -> value)."""
+        return {k: d.ppf(0.5) for k, d in self.parameters.items()}
+
+    @property
     def failure_names(self) -> tuple:
         """Sample names of the failure indicators (empty without failures)."""
         if self.failure_probability <= 0.0:
@@ -182,9 +187,8 @@ def read_uncertainty(path, model=None) -> Uncertainty:
                       n_blades=model.n_blades, samples=samples, method=method, seed=seed,
                       source=str(path))
     models = SampledModels(model, out)
-    medians = {k: d.ppf(0.5) for k, d in parameters.items()}
     try:
-        models.model(medians)
+        models.model(out.medians)
     except ModelError as exc:
         raise _error(path, ".parameters", f"the model at the medians is invalid: {exc}") \
             from None

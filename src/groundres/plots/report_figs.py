@@ -35,18 +35,25 @@ def _runs(mask):
     return zip(starts, stops)
 
 
+def _draw_branches(ax, diagram, units, colours, widths):
+    """Each branch's amplitude against speed: stable runs solid, unstable dashed, in
+    ``colours`` and ``widths`` (stable, unstable)."""
+    for b in diagram.branches:
+        x = np.asarray(units.speed(b.speed), dtype=float)
+        for i, j in _runs(b.stable):
+            sl = slice(i, min(j + 1, b.speed.size))
+            k = 0 if b.stable[i] else 1
+            ax.plot(x[sl], b.amplitude[sl], "-" if k == 0 else "--", color=colours[k],
+                    lw=widths[k])
+
+
 def branches_figure(diagram, bands, units):
     """Every branch's amplitude against rotor speed: stable solid, unstable dashed (Figs. 9-12),
     the jumps as arrows, shaded where rest is unstable (a :class:`~groundres.nonlinear.branches.Branches`)."""
     fig, ax = plt.subplots(figsize=(7.0, 4.6))
     for lo, hi in bands:
         ax.axvspan(float(units.speed(lo)), float(units.speed(hi)), color="tab:red", alpha=0.08)
-    for b in diagram.branches:
-        x = np.asarray(units.speed(b.speed), dtype=float)
-        for i, j in _runs(b.stable):
-            sl = slice(i, min(j + 1, b.speed.size))
-            ax.plot(x[sl], b.amplitude[sl], "-" if b.stable[i] else "--",
-                    color="k" if b.stable[i] else "tab:gray", lw=1.6 if b.stable[i] else 1.2)
+    _draw_branches(ax, diagram, units, ("k", "tab:gray"), (1.6, 1.2))
     ax.plot([], [], "k-", label="stable limit cycle")
     ax.plot([], [], "--", color="tab:gray", label="unstable limit cycle")
     ax.plot([], [], "s", color="tab:red", alpha=0.2, label="rest unstable")
@@ -99,12 +106,7 @@ def check_figure(comparison, diagram, units):
     name = g.fuselage.names[0]
     fig, ax = plt.subplots(figsize=(7.0, 4.4))
     if diagram is not None:
-        for b in diagram.branches:
-            x = np.asarray(units.speed(b.speed), dtype=float)
-            for i, j in _runs(b.stable):
-                sl = slice(i, min(j + 1, b.speed.size))
-                ax.plot(x[sl], b.amplitude[sl], "-" if b.stable[i] else "--", lw=1.0,
-                        color="0.55" if b.stable[i] else "0.75")
+        _draw_branches(ax, diagram, units, ("0.55", "0.75"), (1.0, 1.0))
     pts = {"cycle": [], "orbit": [], "simulation": []}
     for r in comparison.rows:
         w = float(units.speed(r.speed))

@@ -89,3 +89,26 @@ def test_fd_jacobian_is_second_order():
     exact = np.array([[np.cos(0.7) * 1.3, np.sin(0.7)], [0.0, np.exp(1.3)]])
     errs = [np.max(np.abs(fd_jacobian(fun, h)([0.7, 1.3]) - exact)) for h in (1e-2, 1e-3)]
     assert 50 < errs[0] / errs[1] < 200
+
+
+def test_fd_jacobian_forward_is_first_order_with_n_plus_one_calls():
+    """Forward differences against the analytic Jacobian: the error falls by ~10 when h
+    falls by 10, and one Jacobian costs n + 1 evaluations (central: 2 n)."""
+    calls = []
+
+    def fun(x):
+        calls.append(1)
+        return np.array([np.sin(x[0]) * x[1], np.exp(x[1]), x[0] * x[2] ** 2])
+
+    x0 = [0.7, 1.3, -0.4]
+    exact = np.array([[np.cos(0.7) * 1.3, np.sin(0.7), 0.0], [0.0, np.exp(1.3), 0.0],
+                      [0.16, 0.0, 2 * 0.7 * -0.4]])
+    errs = [np.max(np.abs(fd_jacobian(fun, h, central=False)(x0) - exact))
+            for h in (1e-3, 1e-4)]
+    assert 5 < errs[0] / errs[1] < 20
+    calls.clear()
+    fd_jacobian(fun, central=False)(x0)
+    assert len(calls) == 4
+    calls.clear()
+    fd_jacobian(fun)(x0)
+    assert len(calls) == 6

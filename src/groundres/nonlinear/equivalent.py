@@ -238,8 +238,10 @@ def _inner(em, track, u, s, w):
         f_new = fun(x_new)
         if np.max(np.abs(f_new)) <= tol * (1.0 + np.max(np.abs(x_new))):
             return x_new, True
-        if np.max(np.abs(f_new)) > 0.8 * np.max(np.abs(f)):
-            break                   # not contracting: Newton
+        if np.max(np.abs(f_new)) > 0.25 * np.max(np.abs(f)):
+            if np.max(np.abs(f_new)) < np.max(np.abs(f)):
+                x, f = x_new, f_new
+            break                   # contracting slowly or not at all: Newton
         x, f = x_new, f_new
     # chord Newton: the Jacobian of an earlier scan point (one evaluation per step), then
     # a fresh one at this point, then full Newton
@@ -251,7 +253,10 @@ def _inner(em, track, u, s, w):
             res = newton(fun, x, lambda _: chord, xtol=1e-8, maxiter=8)
             if res.success:
                 return res.x, True
-    res = newton(fun, x, None, xtol=1e-10, maxiter=20)
+    # forward differences: n + 1 evaluations a Jacobian instead of 2 n (each one a Floquet
+    # solve in that form); their O(h) error only slows the last digits of a bracket
+    res = newton(fun, x, fd_jacobian(fun, 1e-7, central=False), xtol=1e-10,
+                 ftol=tol * (1.0 + np.max(np.abs(x))), maxiter=6)
     return (res.x, True) if res.success else (u, False)
 
 

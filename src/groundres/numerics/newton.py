@@ -59,18 +59,23 @@ class NewtonResult:
                 "iterations": self.iterations, "residual": self.residual}
 
 
-def fd_jacobian(fun, h: float = 1e-6):
-    """Central-difference Jacobian of ``fun`` (error O(h^2)); steps ``h (1 + |x_j|)``."""
+def fd_jacobian(fun, h: float = 1e-6, central: bool = True):
+    """Finite-difference Jacobian of ``fun``, steps ``h (1 + |x_j|)``: central (error
+    O(h^2), 2 n evaluations) or forward (error O(h), n + 1 evaluations)."""
     def jac(x):
         x = np.asarray(x, dtype=float)
+        f0 = None if central else np.asarray(fun(x), dtype=float)
         cols = []
         for j in range(x.size):
             step = h * (1.0 + abs(x[j]))
             up, dn = x.copy(), x.copy()
             up[j] += step
             dn[j] -= step
-            cols.append((np.asarray(fun(up), dtype=float) - np.asarray(fun(dn), dtype=float))
-                        / (2.0 * step))
+            if central:
+                cols.append((np.asarray(fun(up), dtype=float) -
+                             np.asarray(fun(dn), dtype=float)) / (2.0 * step))
+            else:
+                cols.append((np.asarray(fun(up), dtype=float) - f0) / step)
         return np.column_stack(cols)
     return jac
 

@@ -416,3 +416,32 @@ def test_seeded_sample_cycles_equal_the_full_search():
                                                                rel=1e-6)
     # the shortcut was taken: seeded solves were kept for later samples
     assert all(len(v[1]) > 1 for v in cache.values())
+
+
+def test_rotated_failure_patterns_share_their_dynamics(hammond):
+    """Oracle (a symmetry of the physics, checked here on the Floquet exponents and the
+    limit cycles): renumbering identical blades is a shift of the rotor azimuth, so a
+    failure pattern and its rotations have the same growth rate and the same fuselage
+    limit cycles; canonical_failures maps every rotation to one pattern."""
+    from groundres.nonlinear.limit_cycles import limit_cycles
+
+    models = SampledModels(hammond, Uncertainty(parameters={}, fields={}, n_blades=4))
+    assert models.canonical_failures((2,)) == (0,)
+    assert models.canonical_failures((0, 3)) == (0, 1)
+    assert models.canonical_failures((3, 1)) == (0, 2)
+    assert models.canonical_failures((1, 2, 3)) == (0, 1, 2)
+    assert models.canonical_failures(()) == ()
+    w = float(rpm_to_rad_s(260.0))
+    rates = [floquet_max_real(models.model({}, f), w) for f in ((0,), (1,), (2,), (3,))]
+    assert np.ptp(rates) < 1e-9 * abs(rates[0])
+    hyd = SampledModels(load_model(shipped_model_path("hammond1974_hydraulic")),
+                        Uncertainty(parameters={}, fields={}, n_blades=4))
+    amps = [sorted(c.amplitudes["x"] for c in
+                   limit_cycles(hyd.model({}, f, linear=False), w).cycles)
+            for f in ((1,), (3,))]
+    assert len(amps[0]) == len(amps[1]) >= 1
+    assert np.allclose(amps[0], amps[1], rtol=1e-6)
+    # blades that differ before the failures: no rotation is equivalent
+    odd = SampledModels(hammond.with_rotor(hammond.rotor.with_blade(1, lag_damper=3000.0)),
+                        Uncertainty(parameters={}, fields={}, n_blades=4))
+    assert odd.canonical_failures((2,)) == (2,)

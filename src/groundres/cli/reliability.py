@@ -76,10 +76,11 @@ def register(sub) -> None:
                    "> 0, in the unit of --disturbance")
     g.add_argument("--coordinate", metavar="NAME", help="fuselage coordinate of --disturbance "
                    "and --bound (default x)")
-    g.add_argument("--cycle-method", default="auto", choices=("auto", "polynomial", "el"),
+    g.add_argument("--cycle-method", default="auto", choices=("auto", "polynomial", "hb", "el"),
                    help="how each sample's limit cycles are found: auto (default: the "
                         "paper's polynomial where the model has the paper's form, else "
-                        "equivalent linearisation), polynomial, el")
+                        "harmonic balance), polynomial, hb (harmonic balance), el "
+                        "(equivalent linearisation)")
     p.add_argument("--chunk-size", metavar="N", help="samples per chunk, an integer >= 1 "
                                                      "(default 1024; with --disturbance, "
                                                      "32 / speeds)")

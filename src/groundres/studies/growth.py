@@ -147,9 +147,10 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
     out = {"growth": growth, "status": status, "message": np.asarray(messages, dtype=str)}
     if limit_cycle is not None:
         unstable = growth > NEUTRAL * np.asarray(speeds, dtype=float)[None, :]
+        # a rotation of a failure pattern has the same limit cycles: one reference each
         rows = [limit_cycle_outcomes(models, {k: float(v[i]) for k, v in values.items()},
-                                     tuple(np.flatnonzero(failed[i])), speeds, unstable[i],
-                                     limit_cycle, cache) if ok[i]
+                                     models.canonical_failures(np.flatnonzero(failed[i])),
+                                     speeds, unstable[i], limit_cycle, cache) if ok[i]
                 else (np.full(len(speeds), -1, dtype="int8"), "") for i in range(s)]
         out["exceed"] = np.array([r[0] for r in rows], dtype="int8").reshape(s, len(speeds))
         out["lc_message"] = np.asarray([r[1] for r in rows], dtype=str)

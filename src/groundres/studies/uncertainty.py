@@ -48,6 +48,7 @@ validated one by one.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -119,7 +120,13 @@ class Uncertainty:
 
     @property
     def medians(self) -> dict:
-        """Each uncertain parameter's median (file key -> value)."""
+        """Each uncertain parameter's median (file key -> value); a new dict each call."""
+        return dict(self._medians)
+
+    @functools.cached_property
+    def _medians(self) -> dict:
+        # computed once: a distribution's ppf costs ~1 ms, and the limit-cycle risk asks
+        # for the medians once per sample
         return {k: d.ppf(0.5) for k, d in self.parameters.items()}
 
     @property
@@ -301,6 +308,23 @@ class SampledModels:
         for k in failed:
             rotor = rotor.with_blade(int(k), lag_damper=0.0)
         return ground.with_rotor(rotor) if len(failed) else ground
+
+    def canonical_failures(self, failed) -> tuple:
+        """A failure pattern with the same dynamics as ``failed`` (0-based blades),
+        the same for every pattern that is a rotation of another.
+
+        Renumbering identical blades by k places (blade j + k becomes blade j) is a shift
+        of the azimuth by 2 pi k / n, i.e. of time: the fuselage motions, the growth rates
+        and the limit cycles are those of the rotated pattern. Of every rotation this is
+        the smallest; ``failed`` itself where the blades differ before the failures, or an
+        element sits on one blade only.
+        """
+        failed = tuple(sorted(int(k) for k in failed))
+        n = self.base.n_blades
+        if not failed or not self.base.is_identical or \
+                any(e.blade is not None for e in self.base.elements):
+            return failed
+        return min(tuple(sorted((k - j) % n for k in failed)) for j in failed)
 
     def multiblade(self, values: dict, interpolate: bool = True):
         """``M, C0, C1, K0, K1, K2`` of every sample's intact rotor, each (s, N, N).

@@ -445,3 +445,15 @@ def test_rotated_failure_patterns_share_their_dynamics(hammond):
     odd = SampledModels(hammond.with_rotor(hammond.rotor.with_blade(1, lag_damper=3000.0)),
                         Uncertainty(parameters={}, fields={}, n_blades=4))
     assert odd.canonical_failures((2,)) == (2,)
+
+
+def test_rpm_form_is_the_same_study(hammond):
+    """speeds by rpm = the same speeds in rad/s (pi/30): the same samples, the same
+    probabilities; rpm on a scaled model, or both forms, refused by name."""
+    u = Uncertainty(parameters={LAG: LogNormal(3000.0, 0.3)}, fields={LAG: "lag_damper"})
+    a = rel.reliability(hammond, u, rpm_to_rad_s(np.array([200.0, 250.0])), samples=64,
+                        seed=1, sobol_samples=0)
+    b = rel.reliability(hammond, u, rpm=[200.0, 250.0], samples=64, seed=1, sobol_samples=0)
+    assert np.array_equal(a.speeds, b.speeds) and np.array_equal(a.growth, b.growth)
+    with pytest.raises(ModelError, match="not both"):
+        rel.reliability(hammond, u, [20.0], rpm=[200.0], samples=4, sobol_samples=0)

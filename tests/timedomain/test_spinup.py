@@ -178,6 +178,24 @@ def test_fast_ramp_peak_is_the_initial_disturbance_dimensional():
     assert r.peak_time < r.t_ramp + 0.1 and r.final_state is FinalState.REST
 
 
+def test_rpm_form_is_the_same_ramp():
+    """rpm = (first, last) with the rate in rpm/s is the ramp in rad/s (pi/30 each);
+    a scaled model, speeds given twice and a bad pair are refused by name."""
+    g = example("hammond1974_hydraulic")
+    w0, w1, rate = (float(rpm_to_rad_s(v)) for v in (100.0, 350.0, 1e4))
+    a = spinup(g, w0, w1, rate, init="x=0.05,y=0.05")
+    b = spinup(g, rpm=(100.0, 350.0), rate=1e4, init="x=0.05,y=0.05")
+    assert b.peak_amplitude == a.peak_amplitude and b.peak_speed == a.peak_speed
+    with pytest.raises(ModelError, match="not both"):
+        spinup(g, w0, rpm=(100.0, 350.0), rate=1e4)
+    with pytest.raises(ModelError, match="pair"):
+        spinup(g, rpm=100.0, rate=1e4)
+    with pytest.raises(ModelError, match="rpm"):
+        spinup(g, rpm=(100.0, -5.0), rate=1e4)
+    with pytest.raises(ModelError, match="scaled"):
+        spinup(TONGUE, rpm=(100.0, 200.0), rate=1.0)
+
+
 def test_paper_equations_equal_the_individual_blades():
     a = spinup(TONGUE, 0.8, 2.0, 2e-3, init="x0=0.1")
     b = spinup(TONGUE, 0.8, 2.0, 2e-3, init="x=0.1", method="blades")

@@ -494,28 +494,41 @@ def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed
     return check_speeds(name, speed)
 
 
+def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
+             ends=("low", "high")) -> tuple:
+    """Two speeds in rad/s from ``rpm`` = a pair in rpm, given instead of the two
+    parameters ``names`` (``given``, which must be None). ModelError names what is wrong
+    (both given, a model in scaled units, not a pair, a speed not in (0, 1e5])."""
+    from ..validation import check_real
+    from .units import rpm_to_rad_s
+
+    a, b = names
+    if any(v is not None for v in given):
+        raise ModelError(f"give {a} and {b} (in the model's unit) or rpm = ({ends[0]}, "
+                         f"{ends[1]}), not both")
+    if model.units != "SI":
+        raise ModelError(f"rpm needs a model in SI units; {model.name!r} is in the "
+                         f"paper's scaled units: give {a} and {b} as omega~")
+    try:
+        pair = tuple(float(v) for v in rpm)
+        if len(pair) != 2:
+            raise ValueError
+    except (TypeError, ValueError):
+        raise ModelError(f"rpm must be a pair ({ends[0]}, {ends[1]}) of speeds in rpm, got "
+                         f"{rpm!r}") from None
+    return tuple(float(rpm_to_rad_s(check_real("rpm", v, 0.0, 1e5, low_open=True)))
+                 for v in pair)
+
+
 def model_range(model: GroundModel, lo=None, hi=None, rpm=None) -> tuple:
     """``(lo, hi)``, a speed range in the model's unit: ``lo`` and ``hi`` in that unit,
     or ``rpm = (low, high)`` for a model in SI units, or neither (``model.speed_range``).
     ModelError names what is wrong (both given, rpm on a scaled model, no range, an
     empty or reversed one)."""
     from ..validation import check_real
-    from .units import rpm_to_rad_s
 
     if rpm is not None:
-        if lo is not None or hi is not None:
-            raise ModelError("give lo and hi (in the model's unit) or rpm = (low, high), not "
-                             "both")
-        if model.units != "SI":
-            raise ModelError(f"rpm needs a model in SI units; {model.name!r} is in the "
-                             f"paper's scaled units: give lo and hi as omega~")
-        try:
-            low, high = (float(v) for v in rpm)
-        except (TypeError, ValueError):
-            raise ModelError(f"rpm must be a pair (low, high) of speeds in rpm, got "
-                             f"{rpm!r}") from None
-        lo, hi = (float(rpm_to_rad_s(check_real("rpm", v, 0.0, low_open=True)))
-                  for v in (low, high))
+        lo, hi = rpm_pair(model, rpm, (lo, hi), ("lo", "hi"), ("low", "high"))
     elif lo is None and hi is None:
         if model.speed_range is None:
             raise ModelError(f"give lo and hi: {model.name!r} has no speed_range")

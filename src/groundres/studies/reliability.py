@@ -46,7 +46,8 @@ from ..numerics.probability import convergence, probability
 from ..numerics.sampling import sample
 from ..numerics.sobol import sobol_indices
 from ..status import Status
-from ..validation import check_int, check_real, check_speeds
+from ..model.ground import as_model, model_speeds
+from ..validation import check_int, check_real
 from ..version import __version__
 from .chunks import open_store, run_chunks
 from .cycle_risk import (NEUTRAL, LimitCycleBound, LimitCycleRisk, check_limit_cycle,
@@ -185,7 +186,8 @@ class ReliabilityResult:
 
 # -- the run --------------------------------------------------------------------------------
 
-def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None = None,
+def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
+                samples: int | None = None,
                 method: str | None = None, seed=None, confidence: float = 0.95,
                 interval: str = "wilson", sobol_samples: int = 256, out=None, client=None,
                 chunk_size: int | None = None, threads: int | None = None,
@@ -203,6 +205,8 @@ def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None 
     speeds : array_like
         Rotor speeds in the model's unit (rad/s for a helicopter, omega~ for the paper's
         scaled model).
+    rpm : array_like, optional
+        Instead of ``speeds``, for a model in SI units.
     samples, method, seed
         Default: the uncertainty's (1024 samples, ``"qmc"``); ``seed`` None draws
         fresh entropy, not allowed with ``out`` (a resumed run must draw the same
@@ -224,9 +228,9 @@ def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None 
         Discard stored chunks of an earlier run with other inputs.
     limit_cycle : LimitCycleBound, optional
         Also the probability that this disturbance ends on a limit cycle above this
-        bound (:class:`~groundres.studies.cycle_risk.LimitCycleRisk`; about 0.4 s per
-        sample and speed by equivalent linearisation, milliseconds by the paper's
-        polynomial).
+        bound (:class:`~groundres.studies.cycle_risk.LimitCycleRisk`; per sample and
+        speed about 20 ms by harmonic balance, 0.5 s by equivalent linearisation,
+        milliseconds by the paper's polynomial).
     """
     t0 = time.perf_counter()
     n = check_int("samples", samples or uncertainty.samples or 1024, 1)
@@ -234,7 +238,7 @@ def reliability(model, uncertainty: Uncertainty, speeds, *, samples: int | None 
     seed = uncertainty.seed if seed is None else seed
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
     sobol_samples = _check_sobol(sobol_samples)
-    speeds = np.sort(check_speeds("speeds", speeds))
+    speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds"))
     if n * speeds.size > MAX_VALUES or sobol_samples > MAX_VALUES // 64:
         raise ModelError(f"samples x speeds = {n} x {speeds.size} must be at most {MAX_VALUES} "
                          f"and sobol_samples at most {MAX_VALUES // 64}, got {sobol_samples} "
@@ -345,8 +349,8 @@ def _sobol(models: SampledModels, speeds, opts):
 
 # Here, not in cycle_risk: it runs reliability(), whose chunks ask cycle_risk for each
 # sample's outcome (cycle_risk importing this module would close an import loop).
-def limit_cycle_risk(model, uncertainty: Uncertainty, speeds, *, disturbance: float,
-                     bound: float, coordinate: str = "x", cycle_method: str = "auto",
+def limit_cycle_risk(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
+                     disturbance: float, bound: float, coordinate: str = "x", cycle_method: str = "auto",
                      samples: int = 16, method: str | None = None,
                      seed=None, confidence: float = 0.95, interval: str = "wilson",
                      **run) -> LimitCycleRisk:
@@ -355,8 +359,8 @@ def limit_cycle_risk(model, uncertainty: Uncertainty, speeds, *, disturbance: fl
     :func:`reliability` with ``limit_cycle=LimitCycleBound(disturbance, bound,
     coordinate, cycle_method)`` (``run``: its ``out``, ``client``, ``chunk_size``, ...)
     and without Sobol' indices: for each sample and speed, the zero state's linear
-    stability and every limit cycle (the paper's polynomial, milliseconds, or
-    equivalent linearisation, about 0.4 s each: a few samples, default 16), by the rule
+    stability and every limit cycle (the paper's polynomial, milliseconds; harmonic
+    balance, about 20 ms; equivalent linearisation, about 0.5 s; default 16 samples), by the rule
     of :func:`groundres.studies.cycle_risk._ends_above`. A one-mode estimate of the
     cycles, not a time simulation.
 
@@ -367,9 +371,12 @@ def limit_cycle_risk(model, uncertainty: Uncertainty, speeds, *, disturbance: fl
         units for a nondimensional model), > 0.
     coordinate : str
         A fuselage coordinate name (``"x"``, ``"y"``, ...).
+    speeds, rpm
+        As :func:`reliability`.
     """
     question = LimitCycleBound(disturbance, bound, coordinate, cycle_method)
-    res = reliability(model, uncertainty, speeds, samples=check_int("samples", samples, 1),
+    res = reliability(model, uncertainty, speeds, rpm=rpm,
+                      samples=check_int("samples", samples, 1),
                       method=method, seed=seed, confidence=confidence, interval=interval,
                       sobol_samples=0, limit_cycle=question, **run)
     return res.limit_cycle

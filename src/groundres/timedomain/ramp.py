@@ -38,7 +38,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import ModelError
-from ..model.ground import GroundModel, as_model
+from ..model.ground import GroundModel, as_model, rpm_pair
+from ..model.units import rpm_to_rad_s
 from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles
 from ..status import Status
@@ -183,7 +184,7 @@ def _linear_rate(model, w):
 
 # -- the spin-up --------------------------------------------------------------------------
 def spinup(model, speed_from: float | None = None, speed_to: float | None = None,
-           rate: float | None = None, *, profile=None, init=None, kinematics: str = "linear",
+           rate: float | None = None, *, rpm=None, profile=None, init=None, kinematics: str = "linear",
            method: str = "auto", rtol: float = 1e-8, atol: float = 1e-11,
            samples_per_period: int = 32, hold: float | None = None,
            hold_max: float | None = None, floor: float = 1e-3, settle_tol: float = 1e-3,
@@ -198,6 +199,9 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         A linear ramp from ``speed_from`` to ``speed_to`` (a run-down if lower) at
         ``|rate|``, in the model's units (rad/s and rad/s per s, or omega~ and omega~ per
         unit tau).
+    rpm : (float, float), optional
+        Instead of ``speed_from`` and ``speed_to``, for a model in SI units: the ramp's
+        first and last speed in rpm, and then ``rate`` in rpm per second.
     profile : (times, speeds), optional
         A piecewise-linear table instead (times from 0, increasing; speeds > 0).
     init : str, dict or array_like, optional
@@ -222,6 +226,11 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         equivalent linearisation, so opt-in: ``groundres spinup`` asks for it).
     """
     g = as_model(model)
+    if rpm is not None:        # the pair in rpm, the rate in rpm/s
+        speed_from, speed_to = rpm_pair(g, rpm, (speed_from, speed_to),
+                                        ("speed_from", "speed_to"), ("first", "last"))
+        if rate is not None:
+            rate = float(rpm_to_rad_s(check_real("rate", rate, 0.0, 1e6, low_open=True)))
     spd, t_ramp, w0, w1 = ramp_profile(speed_from, speed_to, rate, profile)
     if method == "auto":
         method = "multiblade" if paper_applies(g, kinematics) and g.units == "scaled" \

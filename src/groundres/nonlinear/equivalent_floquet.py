@@ -36,9 +36,14 @@ def floquet_setup(base, rest_model, groups, omega) -> dict:
     times = (np.arange(n_steps)[:, None] + rk[2][None, :]) * h
     mass, damp, stiff = base.periodic_matrices(omega, omega * times.ravel())
     size = mass.shape[1]
-    return dict(n_steps=n_steps, h=h, period=period, minv=np.linalg.inv(mass),
-                damp=damp, stiff=stiff, units=unit_list(groups, base.n_body, size),
-                size=size, rk=rk)
+    minv = np.linalg.inv(mass)
+    # the state matrices at every stage time with the coefficients at zero, and what one
+    # unit of each coefficient adds (the coefficients enter linearly)
+    # the state matrix is [[0, I], [-M^-1 K, -M^-1 C]]: only its lower rows are kept
+    lower = np.concatenate([-minv @ stiff, -minv @ damp], axis=2)
+    units = [(kind, -minv @ unit) for kind, unit in unit_list(groups, base.n_body, size)]
+    return dict(n_steps=n_steps, h=h, period=period, lower=lower, units=units, size=size,
+                rk=rk)
 
 
 def unit_list(groups, n_body, size):
@@ -65,19 +70,13 @@ def floquet_eigen(s: dict, u):
     vectors, history None. Call under ``np.errstate(all="ignore")``.
     """
     size, n_steps, h = s["size"], s["n_steps"], s["h"]
-    damp, stiff = s["damp"].copy(), s["stiff"].copy()
+    lower = s["lower"].copy()
     for val, (kind, unit) in zip(np.asarray(u, float), s["units"]):
-        if kind == "c":
-            damp += val * unit
-        else:
-            stiff += val * unit
+        block = lower[:, :, size:] if kind == "c" else lower[:, :, :size]
+        block += val * unit
     a_rk, b_rk, c_rk = s["rk"]
     st = c_rk.size
-    amat = np.zeros((n_steps * st, 2 * size, 2 * size))
-    amat[:, :size, size:] = np.eye(size)
-    amat[:, size:, :size] = -s["minv"] @ stiff
-    amat[:, size:, size:] = -s["minv"] @ damp
-    amat = amat.reshape(n_steps, st, 2 * size, 2 * size)
+    lower = lower.reshape(n_steps, st, size, 2 * size)
     # a linear system's Runge-Kutta step is a matrix: k_i = K_i phi with
     # K_i = A_i (I + h sum_l a_il K_l), phi_{j+1} = (I + h sum_i b_i K_i) phi_j;
     # the K_i of every step at once, then the product along the period
@@ -87,7 +86,11 @@ def floquet_eigen(s: dict, u):
     for i in range(st):
         y = eye + h * (a_rk[i, :i] @ flat[:i]).reshape(n_steps, 2 * size, 2 * size) \
             if i else eye
-        np.matmul(amat[:, i], y, out=kk[i])
+        if i:
+            kk[i, :, :size] = y[:, size:]
+        else:
+            kk[i, :, :size] = eye[size:]
+        np.matmul(lower[:, i], y, out=kk[i, :, size:])
     steps = eye + h * (b_rk @ flat).reshape(n_steps, 2 * size, 2 * size)
     phi = eye
     history = np.empty((n_steps, 2 * size, 2 * size))

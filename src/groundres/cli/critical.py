@@ -5,7 +5,7 @@ Solves the singular point of the limit-cycle curve directly
 accepted but does not change nb~_crit (Fig. 13 of Tongue 1984); it only sets
 the amplitude reported at the junction. ``--nb`` is ignored. With ``--json``
 one object is printed: ``{"nb_critical", "omega", "frequency", "amplitude",
-"epsilon", "nu0", "n0", "success", "message"}``. Exit status 3 if Newton
+"epsilon", "nu0", "n0", "status", "success", "message", "elapsed_s"}``. Exit status 3 if Newton
 fails (the JSON is still printed, with ``success: false``).
 
 ``--exact`` adds the junction of the exact periodic orbits of Eqs. (21)-(23)
@@ -18,6 +18,8 @@ depends slightly on n0~. The JSON gains ``exact_nb_critical``, ``exact_omega``,
 """
 
 from __future__ import annotations
+
+import time
 
 from ..errors import ModelError
 from ._model import add_model_options, model_from_args
@@ -71,6 +73,7 @@ def _exact_line(ex) -> str:
 def run(args) -> int:
     from ..nonlinear.junction import branch_junction
 
+    start = time.perf_counter()
     _fill_n0(args)
     full = model_from_args(args)
     model = full.paper
@@ -84,7 +87,7 @@ def run(args) -> int:
     jn = branch_junction(model)
     out = {"command": "critical", "model": full.name, "nb_critical": jn.nb, "omega": jn.omega, "frequency": jn.frequency,
            "amplitude": jn.amplitude, "epsilon": jn.epsilon, "nu0": jn.nu0, "n0": jn.n0,
-           "success": jn.success, "message": jn.message}
+           "status": jn.status.code, "success": jn.success, "message": jn.message}
     ok = jn.success
     ex = None
     if args.exact:
@@ -93,6 +96,7 @@ def run(args) -> int:
         ex = exact_junction(model, seed=jn)
         out.update(_exact_keys(ex))
         ok = ok and ex.success
+    out["elapsed_s"] = time.perf_counter() - start
     if args.json:
         emit_json(out)
     else:

@@ -20,13 +20,15 @@ model's own range, N = 200 speeds for the margin's grid):
   eigenvalues for identical blades, Floquet exponents otherwise).
 
 With ``--json`` one object with the keys ``lag_damping``, ``gear_damping``,
-``failed_dampers`` and ``stability_margin`` (those asked for by ``--only``); speeds
-in rpm and rad/s for a dimensional model, omega~ otherwise.
+``failed_dampers`` and ``stability_margin`` (those asked for by ``--only``), ``status``,
+``success`` and ``elapsed_s``; speeds in rpm and rad/s for a dimensional model, omega~
+otherwise.
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -120,6 +122,7 @@ def _margin(m, speeds):
 def run(args) -> int:
     from ..linear.design import design
 
+    start = time.perf_counter()
     parts = _parts(args.only)
     model = model_from_args(args)
     units = Units(model, typed_unit(args, model))
@@ -137,7 +140,8 @@ def run(args) -> int:
             "gear_damping": _gear(result.gear, speeds, si) if result.gear else None,
             "failed_dampers": _failed(result.failed, speeds) if result.failed else None,
             "stability_margin": _margin(result.margin, speeds) if result.margin else None,
-            "status": result.status.code, "success": result.success}
+            "status": result.status.code, "success": result.success,
+            "elapsed_s": time.perf_counter() - start}
     if args.json:
         emit_json(out)
     else:

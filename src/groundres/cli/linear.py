@@ -19,10 +19,13 @@ least-damped tracked branch at each speed, ``critical_branch``, its index in
 ``modes``, and ``shape``/``critical_shape``, what each branch's eigenvector is at
 that speed by its energy share; the text output says where the least-damped
 branch changes). For a single speed ``unstable_bands`` is ``[[w, w]]`` if that
-speed is unstable, else ``[]``.
+speed is unstable, else ``[]``. ``status``, ``success`` and ``elapsed_s`` (seconds) as
+every command.
 """
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 
@@ -79,6 +82,7 @@ def _eigen_dict(response, units):
 
 
 def run(args) -> int:
+    start = time.perf_counter()
     model = model_from_args(args)
     units = Units(model, typed_unit(args, model))
     speeds = np.sort(speeds_from_args(args, model))
@@ -100,10 +104,11 @@ def run(args) -> int:
         out["unstable_bands_rad_s"] = pairs
         out["unstable_bands_rpm"] = [rad_s_to_rpm(p).tolist() for p in pairs]
     out.update(bands=details, growth_rate=growth.tolist(), unstable=(growth > 0).tolist(),
-               eigen=_eigen_dict(response, units))
+               eigen=_eigen_dict(response, units), status="success", success=True)
     if args.plot:
         _plot(response, args.plot, use_floquet, units)
         out["plot"] = args.plot
+    out["elapsed_s"] = time.perf_counter() - start
     if args.json:
         emit_json(out)
     else:

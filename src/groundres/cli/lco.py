@@ -62,7 +62,7 @@ def solution_row(units: Units, cycle) -> dict:
 
 
 def run(args) -> int:
-    from ..nonlinear.limit_cycles import limit_cycles, methods_for
+    from ..nonlinear.limit_cycles import methods_for
 
     model = model_from_args(args)
     if not model.elements:

@@ -15,8 +15,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from ..errors import ModelError
 from ..model.ground import as_model, model_range
 from ..numerics.intervals import bands_of

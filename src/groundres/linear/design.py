@@ -24,12 +24,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from ..errors import ModelError
 from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
-from ..model.paper_form import PaperForm
 from ..status import Status
 from ..validation import check_int, check_real, check_speeds
 
@@ -63,6 +61,8 @@ def peak_growth(model, lo: float, hi: float, *, n_grid: int | None = None):
     vals = np.array([g(float(w)) for w in grid])
     k = int(np.argmax(vals))
     a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    from scipy.optimize import minimize_scalar    # here: scipy.optimize costs 0.3 s to load
+
     res = minimize_scalar(lambda w: -g(w), bounds=(a, b), method="bounded",
                           options={"xatol": 1e-9 * max(abs(hi), 1.0)})
     if -res.fun > vals[k]:
@@ -165,6 +165,8 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     low = stable / 2.0 if stable > scale else 0.0
     while low > 0 and peak(low)[0] <= 0:
         stable, low = low, low / 2.0
+    from scipy.optimize import brentq
+
     root = brentq(lambda c: peak(c)[0], low, stable, xtol=xtol * stable, rtol=1e-12)
     return done(float(root), peak(root)[1], Status.CONVERGED,
                 "least damping with no unstable speed on the range (peak growth = 0)")
@@ -295,6 +297,8 @@ def _refine(f, grid, i, ratio):
     a, b = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
     if not b > a:
         return ratio, float(grid[i])
+    from scipy.optimize import minimize_scalar
+
     res = minimize_scalar(f, bounds=(float(a), float(b)), method="bounded",
                           options={"xatol": 1e-10 * float(grid[-1])})
     return (float(res.fun), float(res.x)) if res.fun < ratio else (ratio, float(grid[i]))

@@ -21,14 +21,11 @@ plus the decoupled collective and differential lag roots (``tests/linear``).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
 from ..numerics import tableau as _tableau
-from ..numerics.intervals import bands_of
 from ..validation import check_int, check_real, check_speeds
 from .modes import LinearResponse
 

@@ -27,7 +27,6 @@ from test data) use the base class's quadrature; :class:`Sum` adds its parts.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 

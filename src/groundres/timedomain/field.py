@@ -88,7 +88,7 @@ class OrbitField:
                 vectors[i, :g.n_body] = t.vector
             laws = [t.law for t in tg]
             self.clock, self.basis = 1.0, np.eye(mass.shape[0])
-        self.size = size = mass.shape[0]
+        self.size = mass.shape[0]
         minv = np.linalg.inv(mass)
         self._mats = (minv, c0, c1, k0, k1, k2)
         self.b, self.g = vectors, -(minv @ vectors.T)

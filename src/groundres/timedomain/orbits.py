@@ -294,7 +294,6 @@ def make_orbit(fld: OrbitField, w, y0, period, monodromy, status, message, seed=
 
 def _shoot(fld, speed, cycle, tol) -> PeriodicOrbit:
     y0, period, k = fld.seed(cycle)
-    w = speed / fld.clock
     too_large = (fld.method == "paper" and float(np.max(np.abs(y0[:fld.size])))
                  > MAX_SEED_AMPLITUDE)
     if not too_large:

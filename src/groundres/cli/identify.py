@@ -171,6 +171,13 @@ def run(args) -> int:
     if example is not None and found:
         out["warnings"] += _nyquist_warnings(sweep, example)
         comparison = compare_sweep(sweep, example)
+        if comparison.predicted.floquet:
+            out["warnings"].append(
+                f"{getattr(example, 'name', 'the model')}: its blades differ, so its modes "
+                f"are Floquet modes, each seen at its frequency and at sidebands a multiple "
+                f"of the rotor speed away (matched as such); the identification fits "
+                f"constant-coefficient modes, biased by up to a few per cent here and "
+                f"beyond their intervals (docs/identification.md)")
         out["measured_vs_predicted"] = comparison.to_dict()
         for row, (_, _, name, pole) in zip(out["modes"], comparison.matched):
             row["label"] = name

@@ -137,12 +137,18 @@ class PredictedModes:
     names : tuple of str, length p
         Mode names (``"regressive lag"``, ``"body x"`` ...).
     poles : ndarray of complex, shape (k, p)
-        ``-sigma + i w_d`` with ``w_d > 0``, fixed frame.
+        ``-sigma + i w_d`` with ``w_d > 0``, fixed frame (NaN where a Floquet mode is
+        not oscillatory at that speed).
+    floquet : bool
+        Floquet modes (a rotor with dissimilar or two blades): each is seen at its
+        frequency plus any multiple of the rotor speed, with the same decay rate
+        (:meth:`candidates`).
     """
 
     speeds: np.ndarray
     names: tuple
     poles: np.ndarray = field(repr=False)
+    floquet: bool = False
 
     @property
     def frequency(self) -> np.ndarray:
@@ -161,18 +167,101 @@ class PredictedModes:
         """Poles at ``speed`` (the nearest computed speed), (p,)."""
         return self.poles[int(np.argmin(np.abs(self.speeds - speed)))]
 
+    def candidates(self, speed: float, sidebands: int = 2) -> tuple:
+        """``(poles, columns)``: what a record at ``speed`` can show of each mode, and the
+        mode (index into ``names``) of each. Multiblade modes: their poles. Floquet
+        modes: also the sidebands ``-sigma + i |w + j W|``, ``0 < |j| <= sidebands``
+        (the periodic factor of a Floquet mode carries every harmonic of the rotor
+        speed W; a fixed-frame signal shows the mode at each with the same decay)."""
+        k = int(np.argmin(np.abs(self.speeds - speed)))
+        p = self.poles[k]
+        cols = np.arange(p.size)
+        if not self.floquet:
+            return p, cols
+        j = np.arange(-sidebands, sidebands + 1)[:, None]
+        ext = p.real[None, :] + 1j * np.abs(p.imag[None, :] + j * self.speeds[k])
+        keep = np.abs(ext.imag) > 0
+        return ext[keep], np.broadcast_to(cols, ext.shape)[keep]
+
 
 def predicted_modes(model, speeds) -> PredictedModes:
-    """Eigenvalues of the linear(ised) model at ``speeds`` (rad/s for SI), tracked and
-    named (:func:`groundres.linear.bands.linear_response`; identical blades, n >= 3)."""
+    """The linear(ised) model's modes at ``speeds`` (rad/s for SI) as a record shows them
+    in the fixed frame: identical blades (n >= 3), the multiblade eigenvalues, tracked and
+    named (:func:`groundres.linear.bands.linear_response`); otherwise (a failed damper,
+    dissimilar or two blades) the Floquet modes of :func:`_floquet_poles`."""
     from ..linear.bands import linear_response
 
     ground = _model(model)
     speeds = np.unique(np.asarray(speeds, dtype=float))
+    if not ground.has_multiblade_form:
+        table = _tracked([_floquet_poles(ground, float(w)) for w in speeds])
+        names = tuple(f"Floquet mode {j + 1}" for j in range(table.shape[1]))
+        return PredictedModes(speeds=speeds, names=names, poles=table, floquet=True)
     res = linear_response(ground, speeds, method="multiblade")
     names = res.modes
     poles = np.column_stack([res.mode_root(n) for n in names])
     return PredictedModes(speeds=res.speeds, names=tuple(names), poles=poles)
+
+
+def _tracked(rows) -> np.ndarray:
+    """The poles of consecutive speeds as columns that follow each mode (the assignment of
+    least total relative pole distance from one speed to the next; NaN where a mode is
+    not oscillatory), numbered by frequency at the first speed."""
+    from scipy.optimize import linear_sum_assignment
+
+    width = max((len(r) for r in rows), default=0)
+    table = np.full((len(rows), width), np.nan + 1j * np.nan)
+    last = np.full(width, np.nan + 1j * np.nan)
+    for k, r in enumerate(rows):
+        if k == 0 or not np.isfinite(last).any():
+            table[k, :len(r)] = r
+        else:
+            cost = np.abs(r[:, None] - last[None, :]) / np.abs(r)[:, None]
+            cost[~np.isfinite(cost)] = 1e6          # a column without a mode yet
+            i, j = linear_sum_assignment(cost)
+            table[k, j] = r[i]
+        last = np.where(np.isfinite(table[k]), table[k], last)
+    return table
+
+
+def _floquet_poles(ground, speed: float, n_samples: int = 64) -> np.ndarray:
+    """The fixed-frame poles ``-sigma + i w`` (w > 0, ascending) of the oscillatory Floquet
+    modes of the individual-blade equations at ``speed``.
+
+    A Floquet mode is ``e^{lambda t} p(t)`` with ``p`` periodic in the rotor period, so its
+    exponent's imaginary part is defined only up to multiples of the rotor speed W. A
+    record sees the mode at the frequency where its signals carry it: ``Im lambda + j W``
+    for the harmonic ``j`` of ``p`` in which the fuselage moves most (the multiblade lag
+    coordinates where the fuselage does not move). For identical blades these are the
+    multiblade eigenvalues (``tests/identify``).
+    """
+    from ..linear.floquet import fundamental_samples
+    from ..model.multiblade import inverse_coleman
+
+    tau, phi = fundamental_samples(ground, speed, n_samples)
+    period = 2.0 * np.pi / speed
+    mu, vec = np.linalg.eig(phi[-1])
+    keep = mu.imag > 1e-12 * np.abs(mu)                 # one of each oscillatory pair
+    mu, vec = mu[keep], vec[:, keep]
+    lam = np.log(mu) / period
+    m, n = ground.n_body, ground.n_blades
+    p = (phi[:-1] @ vec) * np.exp(-np.outer(tau, lam))[:, None, :]       # (t, state, mode)
+    harmonic = np.fft.fftfreq(n_samples, 1.0 / n_samples)
+
+    def dominant(q):                    # per mode: the harmonic of p where q moves most
+        energy = np.sum(np.abs(np.fft.fft(q, axis=0)) ** 2, axis=1)    # (harmonic, mode)
+        return harmonic[np.argmax(energy, axis=0)]
+
+    body = p[:, :m]
+    shift = dominant(body)
+    if n >= 3:
+        rests = np.max(np.abs(body), axis=(0, 1)) < 1e-6 * np.max(np.abs(p), axis=(0, 1))
+        lags = np.linalg.solve(inverse_coleman(n, speed * tau).matrix, p[:, m:m + n])
+        shift = np.where(rests, dominant(lags), shift)
+    frequency = np.abs(lam.imag + shift * speed)
+    order = np.argsort(frequency)
+    poles = (lam.real + 1j * frequency)[order]
+    return poles[frequency[order] > 0]
 
 
 # -- (c) a simulated record ------------------------------------------------------------

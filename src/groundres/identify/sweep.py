@@ -155,11 +155,11 @@ def compare_sweep(sweep: Sweep, model, *, count: int = 200) -> SweepComparison:
         if ident.speed is None:
             matched += [(ident, m, None, None) for m in ident.modes]
             continue
-        pred = pm.at(ident.speed)
+        pred, cols = pm.candidates(ident.speed)
         pairs = dict(match_modes([m.pole for m in ident.modes], pred))
         for i, m in enumerate(ident.modes):
             j = pairs.get(i)
-            matched.append((ident, m, None if j is None else pm.names[j],
+            matched.append((ident, m, None if j is None else pm.names[cols[j]],
                             None if j is None else complex(pred[j])))
     name = getattr(model, "name", str(model))
     return SweepComparison(sweep=sweep, speeds=grid, predicted=pm, matched=tuple(matched),

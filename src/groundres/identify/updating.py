@@ -56,6 +56,7 @@ def match_modes(poles, predicted) -> list:
     if poles.size == 0 or predicted.size == 0:
         return []
     cost = np.abs(poles[:, None] - predicted[None, :]) / np.abs(poles)[:, None]
+    cost[~np.isfinite(cost)] = 1e300        # a mode the model lacks at this speed (NaN)
     rows, cols = linear_sum_assignment(cost)
     return [(int(i), int(j)) for i, j in zip(rows, cols) if cost[i, j] <= _MATCH]
 
@@ -155,12 +156,12 @@ def fit_model(identifications, model, keys, *, max_nfev: int = 200) -> ModelFit:
         rows = []
         for w in speeds:
             idx = [i for i, d in enumerate(data) if d[0] == w]
-            pred = pm.at(w)
+            pred, cols = pm.candidates(w)
             for i, j in match_modes(poles[idx], pred):
                 k = idx[i]
                 out[2 * k] = (pred[j].imag - poles[k].imag) / se[k, 0]
                 out[2 * k + 1] = (-pred[j].real + poles[k].real) / se[k, 1]
-                rows.append({"rotor_speed_rad_s": w, "label": pm.names[j],
+                rows.append({"rotor_speed_rad_s": w, "label": pm.names[cols[j]],
                              "source": data[k][4],
                              "measured": {"frequency_rad_s": poles[k].imag,
                                           "decay_rate_per_s": -poles[k].real},

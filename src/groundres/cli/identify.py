@@ -189,6 +189,8 @@ def run(args) -> int:
 
         fit = fit_model(sweep.identifications, example, keys)
         out |= fit.to_dict()
+        if fit.success and fit.message:
+            out["warnings"].append(fit.message)
         if args.out is not None:
             from ..io.writer import save_model
 

@@ -190,6 +190,12 @@ def fit_model(identifications, model, keys, *, max_nfev: int = 200) -> ModelFit:
     corr = cov_log / np.outer(se_log, se_log) if np.all(se_log > 0) else cov_log * np.nan
     status = Status.CONVERGED if sol.status > 0 else Status.MAX_ITERATIONS
     message = ""
+    loose = [(k, v, s) for k, v, s in zip(keys, values, values * se_log) if not s < v]
+    if loose:                   # converged, but the records do not pin the value down
+        k, v, s = loose[0]
+        message = (f"{k} is not determined by these records: {v:.4g} +- {s:.3g} (a standard "
+                   f"error as large as the value; the records may not follow the model, "
+                   f"e.g. a growing or nonlinear motion)")
     if 2 * len(rows) <= len(keys):
         status, message = Status.FAILED, (f"{len(rows)} matched mode(s) give {2 * len(rows)} "
                                           f"residuals for {len(keys)} keys: not determined")

@@ -52,7 +52,8 @@ reference damping) and ``s = log r``, the scale of the mode (``r`` the RMS
 displacement of the element group that moves most in it, so that one element
 needs no inner iteration); equations ``c_e - c_eq,e(r p) = 0`` per
 element group and ``Re lambda = 0``. At one speed every solution is found by a
-scan in ``r`` (log grid) on every oscillatory mode, the element coefficients
+scan in ``r`` (log grid; an SI model up to 1 m RMS of fuselage motion or 1 rad of lag,
+:func:`_scan_bounds`) on every oscillatory mode, the element coefficients
 solved self-consistently (Newton) at each ``r`` and the mode followed by its
 shape; each sign change of ``Re lambda`` is refined by Newton on the whole
 system. Branches are continued in speed by pseudo-arclength through folds in
@@ -112,9 +113,14 @@ def _start_modes(em: EquivalentModel, omega):
 
 
 def _scan_bounds(em: EquivalentModel, omega):
-    """``log r`` range of the scan: mode scales from negligible to saturating elements."""
-    high = 1e3 if em.model.units == "scaled" else 10.0      # SI: 10 m or 10 rad
-    return math.log(1e-8), math.log(high)
+    """``log r`` range of the scan's grid, and where the scan stops on it: mode scales from
+    negligible to saturating elements. SI: the grid spans 1e-8 to 10 m (rad), the scan
+    stops at 1 m RMS of fuselage motion or 1 rad RMS of lag (57 deg; the blade stops are
+    at 10-15 deg, and the linear blade kinematics of the equations end well before), where
+    each point costs most (the mode near overdamped, its tracking halving its steps)."""
+    if em.model.units == "scaled":
+        return math.log(1e-8), math.log(1e3), math.log(1e3)
+    return math.log(1e-8), math.log(10.0), 0.0
 
 
 @single_blas_thread
@@ -136,8 +142,9 @@ def equivalent_cycles(model, speed: float, *, n_scan: int = 120) -> EquivalentCy
 
 
 def _cycles_at(em, w, n_scan):
-    lo, hi = _scan_bounds(em, w)
+    lo, hi, stop = _scan_bounds(em, w)
     grid = np.linspace(lo, hi, n_scan)
+    grid = grid[grid <= stop + 1e-12]
     u0, seeds = _start_modes(em, w)
     found, messages = [], []
     for lam0, vec0 in seeds:

@@ -61,3 +61,18 @@ def test_the_fitted_model_file_reads_back(idents, tmp_path):
     fit = fit_model(idents, linear_example(), [KEY])
     path = save_model(fit.model, tmp_path / "fitted.toml")
     assert key_value(load_model(path), KEY) == pytest.approx(fit.values[0], rel=1e-12)
+
+
+def test_a_key_the_records_cannot_fix_is_reported(idents):
+    """Oracle (a property of the physics): a lag spring of 1 N m/rad is ~2e-5 of the lag
+    stiffness the centrifugal field gives the blade at these speeds (e S W^2, 4e4-7e4
+    N m/rad at 200-260 rpm), so the records' modes cannot fix it: it comes back with a standard error
+    as large as its value, and the fit says so instead of reporting a number."""
+    from groundres.identify.model_link import model_with
+
+    model = model_with(linear_example(), {"lag_spring_N_m_per_rad": 1.0})
+    fit = fit_model(idents, model, ["lag_spring_N_m_per_rad"])
+    assert not fit.std_errors[0] < fit.values[0]
+    assert "not determined" in fit.message
+    # a key the records do fix carries no such message
+    assert "not determined" not in fit_model(idents, linear_example(), [KEY]).message

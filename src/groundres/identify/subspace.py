@@ -176,6 +176,7 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
     keep = [c for c in keep if any(abs(c.pole - s0) < 1e-12 for s0 in fit.start_poles)]
     if refined:
         keep, fit = _significant(tt, y, keep, fit)
+        keep, fit = _split(tt, y, keep, fit, lowest, nyquist)
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
                          harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
                          refined=refined)
@@ -187,6 +188,24 @@ def _chi2(t, yw, poles) -> float:
     coef, *_ = np.linalg.lstsq(phi, yw, rcond=None)
     r = yw - phi @ coef
     return float(np.sum(r * r))
+
+
+def _penalty(n: int, l: int, alpha: float = 0.01) -> float:
+    """The residual sum of squares (noise-weighted) that one more complex pole must remove:
+    the likelihood-ratio test of its ``2 + 2 l`` parameters (two pole values and two
+    amplitudes per channel, the noise variance known), chi^2 with ``2 + 2 l`` degrees of
+    freedom, at level ``alpha`` divided by the ``N / 2`` frequency cells where a noise pole
+    could sit (the look-elsewhere correction: the pole's place is not defined without it).
+
+    The Bayesian information criterion, ``(2 + 2 l) ln(N l)``, charged each parameter as if
+    every sample told about it; a heavily damped mode is gone within a second: on records
+    of blade lag angles only (4 channels, 1000 samples) Hammond's second body mode lowered
+    the sum by 52-60 against the criterion's 83, and the fit merged the two body modes into
+    one pole that is neither. Noise poles lowered it by up to 29; this threshold is 40.
+    """
+    from scipy.stats import chi2
+
+    return float(chi2.isf(alpha / max(n / 2.0, 1.0), 2 + 2 * l))
 
 
 def _candidates(diagram, lowest, nyquist, speed) -> list:
@@ -330,3 +349,57 @@ def _significant(t, y, keep, fit):
             break
         keep, fit = trial, new
     return keep, fit
+
+
+#: relative frequency offset of the two starts a pole is split into (:func:`_split`)
+_SPLIT = 0.15
+
+
+def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
+    """Each damped pole tried as two (starts at ``1 -+ 0.15`` times its frequency), the
+    fit refined; the best split joins when it removes more than :func:`_penalty`.
+
+    Two heavily damped modes closer than their bandwidths make one pole in ERA and in the
+    diagram, and no candidate of :func:`_augment` lies near either: in records of
+    Hammond's blade lag angles only, the body modes -4.44+17.35j and -3.09+11.78j came out
+    as one pole near -3.2+16.7j, which is neither, and the regressive lag mode's damping
+    0.84 standard errors high on average. Poles with a damping ratio under 0.05 are not
+    tried: two such modes beat for many cycles, and ERA tells them apart.
+    """
+    penalty = _penalty(*y.shape)
+    for _ in range(rounds):
+        yw = y / np.maximum(fit.noise_std, 1e-300)
+        base = _chi2(t, yw, fit.poles)
+        best = None
+        for j, s in enumerate(fit.poles):
+            if -s.real < 0.05 * abs(s):
+                continue
+            pair = [complex(s.real, s.imag * (1 - _SPLIT)), complex(s.real, s.imag * (1 + _SPLIT))]
+            start = sorted(list(np.delete(fit.poles, j)) + pair, key=lambda p: p.imag)
+            new = fit_decay(t, y, start)
+            if not (new.success and _admissible(new.poles, lowest, nyquist)):
+                continue
+            gain = base - _chi2(t, yw, new.poles)
+            if gain > penalty and (best is None or gain > best[0]):
+                best = (gain, j, pair, new)
+        if best is None:
+            break
+        _, j, pair, fit = best
+        c = keep[j]
+        halves = [PoleCluster(pole=p, shape=c.shape, count=c.count,
+                              contribution=c.contribution / 2, members=c.members) for p in pair]
+        keep = sorted(keep[:j] + keep[j + 1:] + halves, key=lambda c: c.pole.imag)
+    return keep, fit
+
+
+def _admissible(poles, lowest, nyquist) -> bool:
+    """Every pole decaying, inside the band the diagram keeps (damping ratio under 0.9),
+    and no two within 3 % of each other."""
+    poles = np.asarray(poles)
+    zeta = -poles.real / np.abs(poles)
+    if np.any(zeta <= 0) or np.any(zeta >= 0.9):
+        return False
+    if np.any(poles.imag <= lowest) or np.any(poles.imag >= 0.9 * nyquist):
+        return False
+    gaps = np.abs(poles[:, None] - poles[None, :]) + np.eye(poles.size) * 1e300
+    return bool(np.all(gaps > 0.03 * np.abs(poles)[:, None]))

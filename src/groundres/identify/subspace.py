@@ -375,8 +375,7 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
             if -s.real < 0.05 * abs(s):
                 continue
             pair = [complex(s.real, s.imag * (1 - _SPLIT)), complex(s.real, s.imag * (1 + _SPLIT))]
-            start = sorted(list(np.delete(fit.poles, j)) + pair, key=lambda p: p.imag)
-            new = fit_decay(t, y, start)
+            new = fit_decay(t, y, list(np.delete(fit.poles, j)) + pair)
             if not (new.success and _admissible(new.poles, lowest, nyquist)):
                 continue
             gain = base - _chi2(t, yw, new.poles)
@@ -388,7 +387,7 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
         c = keep[j]
         halves = [PoleCluster(pole=p, shape=c.shape, count=c.count,
                               contribution=c.contribution / 2, members=c.members) for p in pair]
-        keep = sorted(keep[:j] + keep[j + 1:] + halves, key=lambda c: c.pole.imag)
+        keep = keep[:j] + keep[j + 1:] + halves        # the order of the fit's poles
     return keep, fit
 
 

@@ -60,6 +60,27 @@ def _projected(p, t, y, offset):
     return y - phi @ coef, coef
 
 
+def _projected_jacobian(p, t, y, offset):
+    """Jacobian of the projected residual, Kaufman's form (BIT 15, 1975) of Golub &
+    Pereyra's: ``-P (dPhi/dp_k) c`` with ``P`` the projection off the basis (the term in
+    the derivative of the pseudo-inverse dropped, which vanishes at a zero residual)."""
+    m = p.size // 2
+    with np.errstate(over="ignore", invalid="ignore"):
+        phi = damped_basis(t, p[0::2], p[1::2], offset)
+    if not np.all(np.isfinite(phi)):
+        return np.zeros((y.size, p.size))
+    q, _ = np.linalg.qr(phi)
+    coef, *_ = np.linalg.lstsq(phi, y, rcond=None)
+    cos, sin = phi[:, :m], phi[:, m:2 * m]
+    cols = []
+    for j in range(m):
+        a, b = coef[j][None, :], coef[m + j][None, :]
+        c, s_ = cos[:, j:j + 1], sin[:, j:j + 1]
+        for d in (-t[:, None] * (c * a + s_ * b), t[:, None] * (c * b - s_ * a)):
+            cols.append(-(d - q @ (q.T @ d)).ravel())
+    return np.column_stack(cols)
+
+
 def modal_quantities(sigma: float, omega: float, cov: np.ndarray) -> dict:
     """Value and standard error of the damped frequency, decay rate, natural frequency and
     damping ratio of the pole ``-sigma + i omega`` whose (sigma, omega) covariance is
@@ -193,6 +214,7 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
         yw = y * scale
         if refine:
             sol = least_squares(lambda q: _projected(q, t, yw, offset)[0].ravel(), p,
+                                jac=lambda q: _projected_jacobian(q, t, yw, offset),
                                 x_scale="jac", method="trf", max_nfev=200 * (p.size + 1))
             nfev += sol.nfev
             p, converged = sol.x, sol.status > 0

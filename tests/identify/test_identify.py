@@ -120,3 +120,26 @@ def test_a_record_without_a_decay_finds_no_mode():
     ident = identify_modes(rec, n_boot=None)
     assert all(m.damping_ratio.std_error > 0.1 * abs(m.damping_ratio.value) or
                abs(m.damping_ratio.value) > 0.2 for m in ident.modes) or not ident.modes
+
+
+@pytest.mark.parametrize("seed", [2, 6])
+def test_blade_record_keeps_the_two_body_modes_apart(hammond, hammond_poles, seed):
+    """Oracle: the state matrix's eigenvalues. Blade lag angles only, 10 s: the two heavily
+    damped body modes (-4.44+17.35j, -3.09+11.78j) are two reported poles, not one merged
+    pole between them (in these seeds the diagram and the BIC steps gave one near
+    -3.2+16.7j, and the regressive lag mode's damping interval missed the truth)."""
+    rec = linear_record(hammond, SPEED, seed=seed, duration=10.0,
+                        channels=("lag1", "lag2", "lag3", "lag4"))
+    ident = identify_modes(rec, n_boot=None)
+    poles = np.array([m.pole for m in ident.modes])
+    body = sorted(hammond_poles, key=lambda p: -p.real)[-2:]       # the two most damped
+    assert {round(p.imag, 2) for p in body} == {17.35, 11.78}
+    # each body eigenvalue is the nearest eigenvalue of some reported pole
+    claimed = {complex(nearest(hammond_poles, q)) for q in poles}
+    assert all(complex(p) in claimed for p in body), poles
+    truth = nearest(hammond_poles, RL)
+    m = _mode(ident, truth)
+    zeta = -truth.real / abs(truth)
+    assert abs(m.damping_ratio.value - zeta) / zeta < 0.05
+    assert abs(m.frequency.value - truth.imag) / truth.imag < 0.005
+    assert m.damping_ratio.covers(zeta) and m.frequency.covers(truth.imag)

@@ -334,21 +334,50 @@ def _near(fitted, start) -> bool:
 def _significant(t, y, keep, fit):
     """Backward elimination: while some mode lowers the noise-weighted residual sum of
     squares by less than its parameters cost (the BIC penalty of :func:`_augment`), the
-    least significant is left out and the fit redone (noise poles the diagram kept)."""
+    least significant is left out and the fit redone (noise poles the diagram kept).
+
+    The loss of a mode is first taken with the other poles held; a noise pole that a
+    neighbour compensates (two poles of large, opposite amplitudes at one frequency) loses
+    little only when the others move, so the poorly determined ones (:func:`_refit_drop`)
+    are then tried with the fit redone. (Hub records at 20 dB kept pairs such as
+    -0.57+15.04j and -0.03+14.79j, damping ratio standard errors 1.4 and 9.6 times their
+    values.)"""
     penalty = (2 + 2 * y.shape[1]) * math.log(y.size)
     while len(keep) > 1:
         yw = y / np.maximum(fit.noise_std, 1e-300)
         full = _chi2(t, yw, fit.poles)
         loss = [_chi2(t, yw, np.delete(fit.poles, j)) - full for j in range(len(keep))]
         j = int(np.argmin(loss))
-        if loss[j] >= penalty:
+        if loss[j] < penalty:
+            trial = keep[:j] + keep[j + 1:]
+            new = fit_decay(t, y, [c.pole for c in trial])
+            if new.success and _near(new.poles, [c.pole for c in trial]):
+                keep, fit = trial, new
+                continue
+        dropped = _refit_drop(t, y, yw, keep, fit, full, penalty)
+        if dropped is None:
             break
-        trial = keep[:j] + keep[j + 1:]
-        new = fit_decay(t, y, [c.pole for c in trial])
-        if not (new.success and _near(new.poles, [c.pole for c in trial])):
-            break
-        keep, fit = trial, new
+        keep, fit = dropped
     return keep, fit
+
+
+def _refit_drop(t, y, yw, keep, fit, full, penalty):
+    """The clusters and fit without the first poorly determined mode (damping ratio
+    standard error over a quarter of its value, the warning of
+    :mod:`~groundres.identify.analysis`), most poorly first, whose removal with the fit
+    redone from the other poles costs less than ``penalty``; None if there is none."""
+    rel = []
+    for j in range(len(keep)):
+        value, se = fit.quantities(j)["damping_ratio"]
+        rel.append(se / max(abs(value), 1e-300))
+    for j in np.argsort(rel)[::-1]:
+        if rel[j] <= 0.25:
+            break
+        start = np.delete(fit.poles, j)
+        new = fit_decay(t, y, start)
+        if new.success and _near(new.poles, start) and _chi2(t, yw, new.poles) - full < penalty:
+            return keep[:j] + keep[j + 1:], new
+    return None
 
 
 #: relative frequency offset of the two starts a pole is split into (:func:`_split`)

@@ -405,6 +405,9 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
                 continue
             pair = [complex(s.real, s.imag * (1 - _SPLIT)), complex(s.real, s.imag * (1 + _SPLIT))]
             new = fit_decay(t, y, list(np.delete(fit.poles, j)) + pair)
+            if not new.success and np.all(np.isfinite(new.poles)):
+                # a pole run through zero frequency to -w (the same decay as +w): refit there
+                new = fit_decay(t, y, new.poles.real + 1j * np.abs(new.poles.imag))
             if not (new.success and _admissible(new.poles, lowest, nyquist)):
                 continue
             gain = base - _chi2(t, yw, new.poles)

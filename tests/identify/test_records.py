@@ -219,3 +219,22 @@ def test_lag_columns_without_azimuth_or_speed_are_refused():
     del chans["lag3"]
     with pytest.raises(ModelError, match=r"lag3_deg is missing"):
         to_multiblade(Record(time=t, channels=chans, source="lags.csv"), psi)
+
+
+def test_a_single_clipped_run_at_the_start_is_cut_with_a_warning(tmp_path):
+    """Oracle: the construction. The decay's first samples (above 0.95 of its peak) set to
+    0.95, one run at the very start, no later sample at that level: the record starts
+    after it, with a warning naming the file and the column."""
+    t, y = _rows(n=1000)
+    clipped = np.minimum(y, 0.95)
+    run = int(np.flatnonzero(y < 0.95)[0])
+    assert run >= 3 and np.all(clipped[:run] == 0.95) and not np.any(clipped[run:] == 0.95)
+    rec = check_record(read_record(_write(tmp_path / "s1.csv", ["time_s", "x_m"],
+                                          list(zip(t, clipped)))))
+    w = rec.warnings[-1]
+    assert "s1.csv" in w and "'x_m'" in w and "clipped at 0.95" in w and "start" in w
+    assert rec.time[0] == pytest.approx(t[run])
+    # an unclipped decay is not flagged: its peak is one sample, not a run
+    clean = check_record(read_record(_write(tmp_path / "s2.csv", ["time_s", "x_m"],
+                                            list(zip(t, y)))))
+    assert not any("clipped" in w for w in clean.warnings)

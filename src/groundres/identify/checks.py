@@ -16,7 +16,7 @@ uneven steps (jitter over 0.1 %, no gap)      resampled to the median step by cu
                                               spline, with a warning
 fewer than 64 samples                         error
 a channel clipped (runs of samples at its     the record starts after the last clipped
-extreme value)                                sample, with a warning, if that keeps 60 %
+extreme value: two runs, or one at the start) sample, with a warning, if that keeps 60 %
                                               of it; else error
 rotor speed <= 0 in ``rpm``                   error
 ============================================  =========================================
@@ -136,7 +136,8 @@ def _time_steps(rec: Record) -> Record:
 
 def clipped_span(x: np.ndarray) -> tuple:
     """``(level, count, last)`` of samples stuck at the channel's extreme value in runs of
-    at least 3, or None when there are fewer than two such runs."""
+    at least 3, or None when there are fewer than two such runs and none at the first
+    sample (a record that starts clipped, its first peak cut, has one run only)."""
     x = np.asarray(x)
     scale = float(np.ptp(x))
     if not scale > 0:
@@ -147,7 +148,7 @@ def clipped_span(x: np.ndarray) -> tuple:
         edges = np.diff(np.concatenate([[0], at.astype(int), [0]]))
         starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
         runs = [(s, e) for s, e in zip(starts, ends) if e - s >= _CLIP_RUN]
-        if len(runs) >= 2:
+        if len(runs) >= 2 or (runs and runs[0][0] == 0):
             last = max(e for _, e in runs) - 1
             count = int(sum(e - s for s, e in runs))
             if found is None or last > found[2]:
@@ -167,6 +168,9 @@ def _clipping(rec: Record) -> Record:
     keep = rec.n_samples - (last + 1)
     what = (f"{rec.source}: column {rec.column(which)!r}: clipped at {level:g} ({count} "
             f"samples, the last at {_where(rec, last)})")
+    if count == last + 1:
+        what += (f"; one run, at the start of the record (its first peak cut, or the "
+                 f"channel held there before the release)")
     if keep < 0.6 * rec.n_samples or keep < MIN_SAMPLES:
         raise ModelError(f"{what}; too much of the record is clipped to analyse it (the "
                          f"decay would start after {100 * (1 - keep / rec.n_samples):.0f} % "

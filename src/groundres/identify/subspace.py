@@ -16,7 +16,9 @@
    to every channel at the full rate, from the release: the estimates and their covariance;
    the poles the diagram's criteria missed but the data need join first, one at a time, by
    the Bayesian information criterion (:func:`_augment`), and the ones the data do not
-   need leave after (:func:`_significant`).
+   need leave after (:func:`_significant`); then each damped pole is tried as two
+   (:func:`_split`: two heavily damped modes that ERA merged), kept by a likelihood-ratio
+   test (:func:`_penalty`).
 """
 
 from __future__ import annotations
@@ -197,11 +199,12 @@ def _penalty(n: int, l: int, alpha: float = 0.01) -> float:
     freedom, at level ``alpha`` divided by the ``N / 2`` frequency cells where a noise pole
     could sit (the look-elsewhere correction: the pole's place is not defined without it).
 
-    The Bayesian information criterion, ``(2 + 2 l) ln(N l)``, charged each parameter as if
+    The Bayesian information criterion, ``(2 + 2 l) ln(N l)``, charges each parameter as if
     every sample told about it; a heavily damped mode is gone within a second: on records
-    of blade lag angles only (4 channels, 1000 samples) Hammond's second body mode lowered
-    the sum by 52-60 against the criterion's 83, and the fit merged the two body modes into
-    one pole that is neither. Noise poles lowered it by up to 29; this threshold is 40.
+    of blade lag angles only (4 channels, 1000 samples) splitting the merged pole of
+    Hammond's two body modes lowered the sum by 52-65 against the criterion's 83, while
+    splits of a single mode lowered it by up to 37 in the seeds examined; this threshold
+    is 39.6.
     """
     from scipy.stats import chi2
 

@@ -377,7 +377,7 @@ def _refit_drop(t, y, yw, keep, fit, full, penalty):
         if rel[j] <= 0.25:
             break
         start = np.delete(fit.poles, j)
-        new = fit_decay(t, y, start)
+        new = _refit(t, y, start)
         if new.success and _near(new.poles, start) and _chi2(t, yw, new.poles) - full < penalty:
             return keep[:j] + keep[j + 1:], new
     return None
@@ -407,10 +407,7 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
             if -s.real < 0.05 * abs(s):
                 continue
             pair = [complex(s.real, s.imag * (1 - _SPLIT)), complex(s.real, s.imag * (1 + _SPLIT))]
-            new = fit_decay(t, y, list(np.delete(fit.poles, j)) + pair)
-            if not new.success and np.all(np.isfinite(new.poles)):
-                # a pole run through zero frequency to -w (the same decay as +w): refit there
-                new = fit_decay(t, y, new.poles.real + 1j * np.abs(new.poles.imag))
+            new = _refit(t, y, list(np.delete(fit.poles, j)) + pair)
             if not (new.success and _admissible(new.poles, lowest, nyquist)):
                 continue
             gain = base - _chi2(t, yw, new.poles)
@@ -424,6 +421,15 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
                               contribution=c.contribution / 2, members=c.members) for p in pair]
         keep = keep[:j] + keep[j + 1:] + halves        # the order of the fit's poles
     return keep, fit
+
+
+def _refit(t, y, start):
+    """The refined fit from ``start``; one whose pole ran through zero frequency to -w (the
+    same decay as +w, the fit failed there) is refitted from +w."""
+    new = fit_decay(t, y, start)
+    if not new.success and np.all(np.isfinite(new.poles)) and np.all(new.poles.imag != 0):
+        new = fit_decay(t, y, new.poles.real + 1j * np.abs(new.poles.imag))
+    return new
 
 
 def _admissible(poles, lowest, nyquist) -> bool:

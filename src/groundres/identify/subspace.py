@@ -16,7 +16,9 @@
    to every channel at the full rate, from the release: the estimates and their covariance;
    the poles the diagram's criteria missed but the data need join first, one at a time, by
    the Bayesian information criterion (:func:`_augment`), and the ones the data do not
-   need leave after (:func:`_significant`).
+   need leave after (:func:`_significant`); then each damped pole is tried as two
+   (:func:`_split`: two heavily damped modes that ERA merged), kept by a likelihood-ratio
+   test (:func:`_penalty`).
 """
 
 from __future__ import annotations
@@ -176,6 +178,7 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
     keep = [c for c in keep if any(abs(c.pole - s0) < 1e-12 for s0 in fit.start_poles)]
     if refined:
         keep, fit = _significant(tt, y, keep, fit)
+        keep, fit = _split(tt, y, keep, fit, lowest, nyquist)
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
                          harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
                          refined=refined)
@@ -187,6 +190,25 @@ def _chi2(t, yw, poles) -> float:
     coef, *_ = np.linalg.lstsq(phi, yw, rcond=None)
     r = yw - phi @ coef
     return float(np.sum(r * r))
+
+
+def _penalty(n: int, l: int, alpha: float = 0.01) -> float:
+    """The residual sum of squares (noise-weighted) that one more complex pole must remove:
+    the likelihood-ratio test of its ``2 + 2 l`` parameters (two pole values and two
+    amplitudes per channel, the noise variance known), chi^2 with ``2 + 2 l`` degrees of
+    freedom, at level ``alpha`` divided by the ``N / 2`` frequency cells where a noise pole
+    could sit (the look-elsewhere correction: the pole's place is not defined without it).
+
+    The Bayesian information criterion, ``(2 + 2 l) ln(N l)``, charges each parameter as if
+    every sample told about it; a heavily damped mode is gone within a second: on records
+    of blade lag angles only (4 channels, 1000 samples) splitting the merged pole of
+    Hammond's two body modes lowered the sum by 52-65 against the criterion's 83, while
+    splits of a single mode lowered it by up to 37 in the seeds examined; this threshold
+    is 39.6.
+    """
+    from scipy.stats import chi2
+
+    return float(chi2.isf(alpha / max(n / 2.0, 1.0), 2 + 2 * l))
 
 
 def _candidates(diagram, lowest, nyquist, speed) -> list:
@@ -315,18 +337,109 @@ def _near(fitted, start) -> bool:
 def _significant(t, y, keep, fit):
     """Backward elimination: while some mode lowers the noise-weighted residual sum of
     squares by less than its parameters cost (the BIC penalty of :func:`_augment`), the
-    least significant is left out and the fit redone (noise poles the diagram kept)."""
+    least significant is left out and the fit redone (noise poles the diagram kept).
+
+    The loss of a mode is first taken with the other poles held; a noise pole that a
+    neighbour compensates (two poles of large, opposite amplitudes at one frequency) loses
+    little only when the others move, so the poorly determined ones (:func:`_refit_drop`)
+    are then tried with the fit redone. (Hub records at 20 dB kept pairs such as
+    -0.57+15.04j and -0.03+14.79j, damping ratio standard errors 1.4 and 9.6 times their
+    values.)"""
     penalty = (2 + 2 * y.shape[1]) * math.log(y.size)
     while len(keep) > 1:
         yw = y / np.maximum(fit.noise_std, 1e-300)
         full = _chi2(t, yw, fit.poles)
         loss = [_chi2(t, yw, np.delete(fit.poles, j)) - full for j in range(len(keep))]
         j = int(np.argmin(loss))
-        if loss[j] >= penalty:
+        if loss[j] < penalty:
+            trial = keep[:j] + keep[j + 1:]
+            new = fit_decay(t, y, [c.pole for c in trial])
+            if new.success and _near(new.poles, [c.pole for c in trial]):
+                keep, fit = trial, new
+                continue
+        dropped = _refit_drop(t, y, yw, keep, fit, full, penalty)
+        if dropped is None:
             break
-        trial = keep[:j] + keep[j + 1:]
-        new = fit_decay(t, y, [c.pole for c in trial])
-        if not (new.success and _near(new.poles, [c.pole for c in trial])):
-            break
-        keep, fit = trial, new
+        keep, fit = dropped
     return keep, fit
+
+
+def _refit_drop(t, y, yw, keep, fit, full, penalty):
+    """The clusters and fit without the first poorly determined mode (damping ratio
+    standard error over a quarter of its value, the warning of
+    :mod:`~groundres.identify.analysis`), most poorly first, whose removal with the fit
+    redone from the other poles costs less than ``penalty``; None if there is none."""
+    rel = []
+    for j in range(len(keep)):
+        value, se = fit.quantities(j)["damping_ratio"]
+        rel.append(se / max(abs(value), 1e-300))
+    for j in np.argsort(rel)[::-1]:
+        if rel[j] <= 0.25:
+            break
+        start = np.delete(fit.poles, j)
+        new = _refit(t, y, start)
+        if new.success and _near(new.poles, start) and _chi2(t, yw, new.poles) - full < penalty:
+            return keep[:j] + keep[j + 1:], new
+    return None
+
+
+#: relative frequency offset of the two starts a pole is split into (:func:`_split`)
+_SPLIT = 0.15
+
+
+def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
+    """Each damped pole tried as two (starts at ``1 -+ 0.15`` times its frequency), the
+    fit refined; the best split joins when it removes more than :func:`_penalty`.
+
+    Two heavily damped modes closer than their bandwidths make one pole in ERA and in the
+    diagram, and no candidate of :func:`_augment` lies near either: in records of
+    Hammond's blade lag angles only, the body modes -4.44+17.35j and -3.09+11.78j came out
+    as one pole near -3.2+16.7j, which is neither, and the regressive lag mode's damping
+    0.84 standard errors high on average. Poles with a damping ratio under 0.05 are not
+    tried: two such modes beat for many cycles, and ERA tells them apart.
+    """
+    penalty = _penalty(*y.shape)
+    for _ in range(rounds):
+        yw = y / np.maximum(fit.noise_std, 1e-300)
+        base = _chi2(t, yw, fit.poles)
+        best = None
+        for j, s in enumerate(fit.poles):
+            if -s.real < 0.05 * abs(s):
+                continue
+            pair = [complex(s.real, s.imag * (1 - _SPLIT)), complex(s.real, s.imag * (1 + _SPLIT))]
+            new = _refit(t, y, list(np.delete(fit.poles, j)) + pair)
+            if not (new.success and _admissible(new.poles, lowest, nyquist)):
+                continue
+            gain = base - _chi2(t, yw, new.poles)
+            if gain > penalty and (best is None or gain > best[0]):
+                best = (gain, j, pair, new)
+        if best is None:
+            break
+        _, j, pair, fit = best
+        c = keep[j]
+        halves = [PoleCluster(pole=p, shape=c.shape, count=c.count,
+                              contribution=c.contribution / 2, members=c.members) for p in pair]
+        keep = keep[:j] + keep[j + 1:] + halves        # the order of the fit's poles
+    return keep, fit
+
+
+def _refit(t, y, start):
+    """The refined fit from ``start``; one whose pole ran through zero frequency to -w (the
+    same decay as +w, the fit failed there) is refitted from +w."""
+    new = fit_decay(t, y, start)
+    if not new.success and np.all(np.isfinite(new.poles)) and np.all(new.poles.imag != 0):
+        new = fit_decay(t, y, new.poles.real + 1j * np.abs(new.poles.imag))
+    return new
+
+
+def _admissible(poles, lowest, nyquist) -> bool:
+    """Every pole decaying, inside the band the diagram keeps (damping ratio under 0.9),
+    and no two within 3 % of each other."""
+    poles = np.asarray(poles)
+    zeta = -poles.real / np.abs(poles)
+    if np.any(zeta <= 0) or np.any(zeta >= 0.9):
+        return False
+    if np.any(poles.imag <= lowest) or np.any(poles.imag >= 0.9 * nyquist):
+        return False
+    gaps = np.abs(poles[:, None] - poles[None, :]) + np.eye(poles.size) * 1e300
+    return bool(np.all(gaps > 0.03 * np.abs(poles)[:, None]))

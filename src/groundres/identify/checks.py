@@ -16,8 +16,8 @@ uneven steps (jitter over 0.1 %, no gap)      resampled to the median step by cu
                                               spline, with a warning
 fewer than 64 samples                         error
 a channel clipped (runs of samples at its     the record starts after the last clipped
-extreme value: two runs, or one at the start) sample, with a warning, if that keeps 60 %
-                                              of it; else error
+extreme value: two runs, or one at the        sample, with a warning, if that keeps 60 %
+start)                                        of it; else error
 rotor speed <= 0 in ``rpm``                   error
 ============================================  =========================================
 

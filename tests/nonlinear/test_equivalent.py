@@ -79,3 +79,35 @@ def test_two_frequency_torus_average_is_the_long_time_average(law):
     f = law.force(v)
     c_time = float(np.mean(f * v) / np.mean(v * v))
     assert c == pytest.approx(c_time, rel=2e-3)
+
+
+@pytest.mark.parametrize("s", [0.002, 10.0])
+def test_cycles_do_not_depend_on_the_modal_normalisation(s):
+    """Oracle (a change of coordinates): the x-y machine with hydraulic gear dampers
+    written in modal coordinates ``x = s q`` (modal masses, stiffnesses and dampings times
+    s^2, the quadratic laws' coefficients times s^3, hub motion s per unit q) has the same
+    cycles, their amplitudes divided by s; at s = 0.002 they are 0.7 and 4.2 units of q,
+    beyond the 1 m / 1 rad where the scan of a physical coordinate stops."""
+    import dataclasses
+
+    from groundres.io.reader import example
+    from groundres.model.components import Fuselage
+    from groundres.model.elements import Element
+    from groundres.model.ground import as_model
+
+    g = as_model(example("hammond1974_hydraulic"), linear=False)
+    f = g.fuselage
+    modal = Fuselage.modal(masses=np.diag(f.mass) * s * s,
+                           stiffnesses=np.diag(f.stiffness) * s * s,
+                           dampings=np.diag(f.damping) * s * s, hub_x=f.hub[0] * s,
+                           hub_y=f.hub[1] * s, names=("mode 1", "mode 2"))
+    laws = tuple(Element(law=Quadratic(g=e.law.g * s ** 3),
+                         at={"x": "mode 1", "y": "mode 2"}[e.at]) for e in g.elements)
+    gm = dataclasses.replace(g, fuselage=modal, elements=laws, parameters=None)
+    w = 260.0 * np.pi / 30.0
+    phys, mod = equivalent_cycles(g, w), equivalent_cycles(gm, w)
+    assert len(phys) == len(mod) >= 1
+    for a, b in zip(phys, mod):
+        assert b.body_amplitudes["mode 1"] * s == pytest.approx(a.body_amplitudes["x"], rel=1e-6)
+        assert b.body_amplitudes["mode 2"] * s == pytest.approx(a.body_amplitudes["y"], rel=1e-6)
+        assert b.frequency == pytest.approx(a.frequency, rel=1e-8)

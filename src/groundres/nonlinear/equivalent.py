@@ -117,10 +117,14 @@ def _scan_bounds(em: EquivalentModel, omega):
     negligible to saturating elements. SI: the grid spans 1e-8 to 10 m (rad), the scan
     stops at 1 m RMS of fuselage motion or 1 rad RMS of lag (57 deg; the blade stops are
     at 10-15 deg, and the linear blade kinematics of the equations end well before), where
-    each point costs most (the mode near overdamped, its tracking halving its steps)."""
+    each point costs most (the mode near overdamped, its tracking halving its steps). A
+    group on a modal fuselage coordinate (whose unit is the modes' own normalisation) is
+    scanned to 10."""
     if em.model.units == "scaled":
         return math.log(1e-8), math.log(1e3), math.log(1e3)
-    return math.log(1e-8), math.log(10.0), 0.0
+    physical = set(em.model.fuselage.names) <= {"x", "y", "roll", "pitch"}
+    stop = 0.0 if all(g.vector is None or physical for g in em.groups) else math.log(10.0)
+    return math.log(1e-8), math.log(10.0), stop
 
 
 @single_blas_thread

@@ -487,11 +487,16 @@ def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed
         raise ModelError(f"give {name} (in the model's unit, {model.speed_unit}) or rpm, "
                          f"{'not both' if speed is not None else 'one of them'}")
     if rpm is not None:
-        if model.units != "SI":
-            raise ModelError(f"rpm needs a model in SI units; {model.name!r} is in the "
-                             f"paper's scaled units: give {name} as omega~")
+        _rpm_needs_si(model, name)
         return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm)), dtype=float)
     return check_speeds(name, speed)
+
+
+def _rpm_needs_si(model: GroundModel, instead: str) -> None:
+    """ModelError unless ``model`` is in SI units (rpm given ``instead`` of a speed)."""
+    if model.units != "SI":
+        raise ModelError(f"rpm needs a model in SI units; {model.name!r} is in the "
+                         f"paper's scaled units: give {instead} as omega~")
 
 
 def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
@@ -506,9 +511,7 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
     if any(v is not None for v in given):
         raise ModelError(f"give {a} and {b} (in the model's unit) or rpm = ({ends[0]}, "
                          f"{ends[1]}), not both")
-    if model.units != "SI":
-        raise ModelError(f"rpm needs a model in SI units; {model.name!r} is in the "
-                         f"paper's scaled units: give {a} and {b} as omega~")
+    _rpm_needs_si(model, f"{a} and {b}")
     try:
         pair = tuple(float(v) for v in rpm)
         if len(pair) != 2:

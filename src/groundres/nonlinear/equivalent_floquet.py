@@ -37,9 +37,9 @@ def floquet_setup(base, rest_model, groups, omega) -> dict:
     mass, damp, stiff = base.periodic_matrices(omega, omega * times.ravel())
     size = mass.shape[1]
     minv = np.linalg.inv(mass)
-    # the state matrices at every stage time with the coefficients at zero, and what one
-    # unit of each coefficient adds (the coefficients enter linearly)
-    # the state matrix is [[0, I], [-M^-1 K, -M^-1 C]]: only its lower rows are kept
+    # the state matrices [[0, I], [-M^-1 K, -M^-1 C]] at every stage time with the
+    # coefficients at zero, only their lower rows, and what one unit of each coefficient
+    # adds to them (the coefficients enter linearly)
     lower = np.concatenate([-minv @ stiff, -minv @ damp], axis=2)
     units = [(kind, -minv @ unit) for kind, unit in unit_list(groups, base.n_body, size)]
     return dict(n_steps=n_steps, h=h, period=period, lower=lower, units=units, size=size,
@@ -86,10 +86,7 @@ def floquet_eigen(s: dict, u):
     for i in range(st):
         y = eye + h * (a_rk[i, :i] @ flat[:i]).reshape(n_steps, 2 * size, 2 * size) \
             if i else eye
-        if i:
-            kk[i, :, :size] = y[:, size:]
-        else:
-            kk[i, :, :size] = eye[size:]
+        kk[i, :, :size] = y[..., size:, :]          # the upper rows [0, I] pick y's lower
         np.matmul(lower[:, i], y, out=kk[i, :, size:])
     steps = eye + h * (b_rk @ flat).reshape(n_steps, 2 * size, 2 * size)
     phi = eye

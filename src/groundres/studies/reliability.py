@@ -350,7 +350,8 @@ def _sobol(models: SampledModels, speeds, opts):
 # Here, not in cycle_risk: it runs reliability(), whose chunks ask cycle_risk for each
 # sample's outcome (cycle_risk importing this module would close an import loop).
 def limit_cycle_risk(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
-                     disturbance: float, bound: float, coordinate: str = "x", cycle_method: str = "auto",
+                     disturbance: float, bound: float, coordinate: str = "x",
+                     cycle_method: str = "auto",
                      samples: int = 16, method: str | None = None,
                      seed=None, confidence: float = 0.95, interval: str = "wilson",
                      **run) -> LimitCycleRisk:

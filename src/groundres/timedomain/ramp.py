@@ -184,7 +184,8 @@ def _linear_rate(model, w):
 
 # -- the spin-up --------------------------------------------------------------------------
 def spinup(model, speed_from: float | None = None, speed_to: float | None = None,
-           rate: float | None = None, *, rpm=None, profile=None, init=None, kinematics: str = "linear",
+           rate: float | None = None, *, rpm=None, profile=None, init=None,
+           kinematics: str = "linear",
            method: str = "auto", rtol: float = 1e-8, atol: float = 1e-11,
            samples_per_period: int = 32, hold: float | None = None,
            hold_max: float | None = None, floor: float = 1e-3, settle_tol: float = 1e-3,

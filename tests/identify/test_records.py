@@ -238,3 +238,12 @@ def test_a_single_clipped_run_at_the_start_is_cut_with_a_warning(tmp_path):
     clean = check_record(read_record(_write(tmp_path / "s2.csv", ["time_s", "x_m"],
                                             list(zip(t, y)))))
     assert not any("clipped" in w for w in clean.warnings)
+
+
+def test_a_field_over_the_csv_limit_is_refused_by_line(tmp_path):
+    """A 300,000-character field (csv's limit is 131,072) is a bad file, said in one line
+    naming the file and the line, not a csv.Error."""
+    path = tmp_path / "huge.csv"
+    path.write_text("time_s,x_m\n0," + "1" * 300_000 + "\n")
+    with pytest.raises(ModelError, match=r"huge\.csv: line 2: not a CSV record"):
+        read_record(path)

@@ -170,7 +170,11 @@ def _read_csv(path: str) -> Record:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise ModelError(f"{path}: not a text (UTF-8) CSV file") from None
-    rows = list(enumerate(csv.reader(io.StringIO(text, newline="")), start=1))
+    reader = csv.reader(io.StringIO(text, newline=""))
+    try:
+        rows = list(enumerate(reader, start=1))
+    except csv.Error as exc:       # a field over csv's limit (131072 characters), a NUL
+        raise ModelError(f"{path}: line {reader.line_num}: not a CSV record ({exc})") from None
     header = None
     for number, row in rows:
         if not row or not "".join(row).strip():

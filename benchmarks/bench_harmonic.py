@@ -13,6 +13,9 @@ seeds computed first and timed apart), best of ``--repeat`` runs each:
   (Hill / invariant curve), the same without stability, the default call (count raised
   until the amplitudes settle to 1e-3, then stability), and one step of a sweep (a
   neighbouring speed seeded by the last steady state, one count, with stability);
+* the whole question, :func:`groundres.limit_cycles` at the speed (what ``groundres lco``
+  computes: the equivalent-linearisation seed search, then the default harmonic balance of
+  every seed with its stability);
 
 for the periodic ``hammond1974_hydraulic`` and the quasi-periodic ``hammond1974_failed`` at
 260 rpm, with the ratios simulation / HB; then a branch of ``hammond1974_failed`` over
@@ -41,6 +44,7 @@ from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s  # noqa: E402
 from groundres.nonlinear.equivalent import equivalent_cycles  # noqa: E402
 from groundres.nonlinear.harmonic import START, HarmonicSolver, harmonic_cycle  # noqa: E402
 from groundres.nonlinear.harmonic_branch import harmonic_branch  # noqa: E402
+from groundres.nonlinear.limit_cycles import limit_cycles  # noqa: E402
 from groundres.timedomain.simulate import simulate  # noqa: E402
 
 
@@ -76,6 +80,8 @@ def case(name, rpm, repeat):
     w2 = float(rpm_to_rad_s(rpm + 1.0))
     rows["HB sweep step (+1 rpm, seeded) + stability"] = best(
         lambda: harmonic_cycle(g, w2, first, tol=None, solver=solver), repeat)
+    t_end, res = best(lambda: limit_cycles(g, w), repeat)
+    rows["limit_cycles, end to end (seeds, HB default, stability)"] = (t_end, res.cycles[0])
     ref = rows["simulate, defaults"][0]
     print(f"\n{name} at {rpm:g} rpm ({route}); equivalent-linearisation seeds {t_el:.2f} s "
           f"(not in the HB times)")

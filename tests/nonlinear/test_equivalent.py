@@ -111,3 +111,21 @@ def test_cycles_do_not_depend_on_the_modal_normalisation(s):
         assert b.body_amplitudes["mode 1"] * s == pytest.approx(a.body_amplitudes["x"], rel=1e-6)
         assert b.body_amplitudes["mode 2"] * s == pytest.approx(a.body_amplitudes["y"], rel=1e-6)
         assert b.frequency == pytest.approx(a.frequency, rel=1e-8)
+
+
+def test_a_fold_pair_closer_than_a_scan_step_is_found():
+    """Oracle (a scan three times finer): at 312.5 rpm the failed-damper machine has a
+    stable and an unstable cycle 0.38 apart in log scale, closer than the default grid
+    step (0.53); the scan finds both, the same to 1e-8 as a scan of 160 points."""
+    from groundres.io.reader import example
+    from groundres.nonlinear.equivalent_model import EquivalentModel
+
+    em = EquivalentModel(example("hammond1974_failed"))
+    w = 312.5 * np.pi / 30.0
+    fine, default = equivalent_cycles(em, w, n_scan=160), equivalent_cycles(em, w)
+    assert len(fine) == 2 and sorted(c.stable for c in fine) == [False, True]
+    assert math.log(fine[1].scale / fine[0].scale) < math.log(1e9) / 39
+    assert len(default) == 2
+    for a, b in zip(fine, default):
+        assert b.scale == pytest.approx(a.scale, rel=1e-8)
+        assert b.stable == a.stable

@@ -56,7 +56,8 @@ scan in ``r`` (log grid; an SI model up to 1 m RMS of fuselage motion or 1 rad o
 :func:`_scan_bounds`) on every oscillatory mode, the element coefficients
 solved self-consistently (Newton) at each ``r`` and the mode followed by its
 shape; each sign change of ``Re lambda`` is refined by Newton on the whole
-system. Branches are continued in speed by pseudo-arclength through folds in
+system, and an extremum of ``Re lambda`` short of zero is scanned again at a quarter of
+the step (a fold pair of cycles closer than one step lies beyond such an extremum). Branches are continued in speed by pseudo-arclength through folds in
 :mod:`groundres.nonlinear.equivalent_continuation`. Stability is Loeb's criterion as in
 :mod:`groundres.nonlinear.polynomial`: growing the amplitude at fixed mode shape
 must make the mode decay (``d Re lambda / d r < 0``), and every other root of
@@ -128,7 +129,7 @@ def _scan_bounds(em: EquivalentModel, omega):
 
 
 @single_blas_thread
-def equivalent_cycles(model, speed: float, *, n_scan: int = 120) -> EquivalentCycles:
+def equivalent_cycles(model, speed: float, *, n_scan: int = 40) -> EquivalentCycles:
     """Every limit cycle of the equivalent linearisation at rotor speed ``speed``.
 
     Parameters
@@ -155,23 +156,52 @@ def _cycles_at(em, w, n_scan):
         group = em.reference_group(w, lam0, vec0)
         if group is None:               # no element moves in this mode: nothing changes
             continue
-        track = ModeTrack(em, vec0, lam0, group)
-        for a, b in _scan(em, track, u0, grid, w):
-            if a[2] * b[2] < 0:
-                sol = _refine(em, a, b, w, group)
-                if sol is not None:
-                    found.append(sol)
+        for points in _scanned(em, ModeTrack(em, vec0, lam0, group), u0, grid, w):
+            _roots(em, points, w, group, found)
+            for a, b, c in zip(points, points[1:], points[2:]):
+                if (b[2] - a[2]) * (c[2] - b[2]) < 0 < a[2] * b[2] and b[2] * c[2] > 0 and \
+                        abs(b[2]) < 2.0 * max(abs(b[2] - a[2]), abs(c[2] - b[2])):
+                    # an extremum of Re lambda short of zero by less than twice its change
+                    # over a step: a fold pair closer than a grid step may lie beyond it
+                    # (the peak between samples exceeds the sampled one by about the change
+                    # over a step); scanned again at a quarter of the step
+                    track = ModeTrack(em, a[3], a[4], group)
+                    for fine in _scanned(em, track, a[1], np.linspace(a[0], c[0], 9), w):
+                        _roots(em, fine, w, group, found)
     cycles = _unique(found)
     cycles.sort(key=lambda c: c.scale)
     return EquivalentCycles(model=em.model, speed=w, cycles=tuple(cycles),
                             messages=tuple(messages))
 
 
-def _scan(em, track, u0, grid, w, min_mac: float = 0.9, max_halvings: int = 4):
+def _scanned(em, track, u0, grid, w):
+    """The scan points of :func:`_scan` as lists of consecutive points (a point the mode
+    could not be followed to starts a new list)."""
+    chains = []
+    for a, b in _scan(em, track, u0, grid, w):
+        if chains and chains[-1][-1] is a:
+            chains[-1].append(b)
+        else:
+            chains.append([a, b])
+    return chains
+
+
+def _roots(em, points, w, group, found):
+    """Refine every sign change of ``Re lambda`` between consecutive scan points."""
+    for a, b in zip(points, points[1:]):
+        if a[2] * b[2] < 0:
+            sol = _refine(em, a, b, w, group)
+            if sol is not None:
+                found.append(sol)
+
+
+def _scan(em, track, u0, grid, w, min_mac: float = 0.9, max_jump: float = 0.25,
+          max_halvings: int = 4):
     """Consecutive scan points ``(s, u, Re lambda, vector, lambda)`` along ``grid``.
 
     A step whose mode shape turns too much (MAC below ``min_mac``: modes close to
-    each other) is halved, so the track does not jump to a neighbouring mode; a
+    each other) or whose eigenvalue moves by more than ``max_jump`` of its modulus (two
+    modes of similar shape) is halved, so the track does not jump to a neighbouring mode; a
     mode whose eigenvalue does not move (untouched by the elements, possibly
     repeated, so that its shape is arbitrary) is not held back.
     """
@@ -187,9 +217,11 @@ def _scan(em, track, u0, grid, w, min_mac: float = 0.9, max_halvings: int = 4):
             u_new, ok = _inner(em, track, _predict(before, prev, u, s), s, w)
             if ok:
                 lam, vec, j = track.mode(w, u_new)
+                jump = abs(lam[j] - prev[4]) if prev is not None else 0.0
                 if prev is None or halvings >= max_halvings or \
-                        abs(lam[j] - prev[4]) <= 1e-6 * abs(prev[4]) or \
-                        mac(prev[3][:n], vec[:n, j]) >= min_mac:
+                        jump <= 1e-6 * abs(prev[4]) or \
+                        (mac(prev[3][:n], vec[:n, j]) >= min_mac and
+                         jump <= max_jump * abs(prev[4])):
                     point = (s, u_new.copy(), lam[j].real, vec[:, j].copy(), lam[j])
                     if abs(lam[j].imag) < 1e-3 * abs(lam[j]):
                         return              # overdamped: no oscillation, no cycle beyond
@@ -272,10 +304,28 @@ def _inner(em, track, u, s, w):
 
 
 def _refine(em, a, b, w, group):
-    """Newton on the whole system from the bracket ``a``-``b`` of the scan."""
-    sa, ua, ga, va, la = a
-    sb, ub, gb, vb, lb = b
-    t = ga / (ga - gb)
+    """Newton on the whole system from the bracket ``a``-``b`` of the scan: started where
+    ``Re lambda`` interpolates to zero, then (if it lands outside the bracket, on a
+    neighbouring root) from the bracket's middle and its quarters; a root outside is kept
+    only if no start finds one inside."""
+    lo, hi = sorted((a[0], b[0]))
+    outside = None
+    for t in (a[2] / (a[2] - b[2]), 0.5, 0.25, 0.75):
+        sol = _refined(em, a, b, w, group, t)
+        if sol is None:
+            continue
+        if lo - 0.01 * (hi - lo) <= sol[1] <= hi + 0.01 * (hi - lo):
+            return sol[0]
+        if outside is None and lo - 1.0 <= sol[1] <= hi + 1.0:
+            outside = sol[0]
+    return outside
+
+
+def _refined(em, a, b, w, group, t):
+    """One Newton solve from the point a fraction ``t`` along the bracket: the cycle and
+    its log scale, or None."""
+    sa, ua, _, va, la = a
+    sb, ub, _, vb, lb = b
     s0 = sa + t * (sb - sa)
     u0 = ua + t * (ub - ua)
     track = ModeTrack(em, va if t < 0.5 else vb, la if t < 0.5 else lb, group)
@@ -289,9 +339,7 @@ def _refine(em, a, b, w, group):
         if not (np.all(np.isfinite(res.x)) and np.max(np.abs(fun(res.x))) < 1e-10):
             return None
     u, s = res.x[:-1], res.x[-1]
-    if not (min(sa, sb) - 1.0 <= s <= max(sa, sb) + 1.0):
-        return None
-    return cycle_from_point(em, track, u, s, w, res.status)
+    return cycle_from_point(em, track, u, s, w, res.status), float(s)
 
 
 def _unique(found):
@@ -304,7 +352,7 @@ def _unique(found):
     return out
 
 
-def equivalent_response(model, speeds, *, n_scan: int = 120) -> EquivalentResponse:
+def equivalent_response(model, speeds, *, n_scan: int = 40) -> EquivalentResponse:
     """:func:`equivalent_cycles` at every speed of ``speeds``."""
     em = model if isinstance(model, EquivalentModel) else EquivalentModel(model)
     w = check_speeds("speeds", speeds)

@@ -108,14 +108,19 @@ class HarmonicSolver:
         return x * (2.0 * target / max(hi[j] - lo[j], 1e-300)), \
             self.omega(source.frequency, speed)
 
-    def _equivalent_terms(self, cycle):
-        """Each element group's equivalent stiffness and damping as (n, n) matrices on the
-        route's signals (added to ``P_0`` and ``P_1``: the equivalent linear model)."""
+    @property
+    def equivalent_model(self):
+        """The model's equivalent linearisation (the seeds' source), built once."""
         from .equivalent_model import EquivalentModel
 
         if self._equivalent is None:
             self._equivalent = EquivalentModel(self.model)
-        em = self._equivalent
+        return self._equivalent
+
+    def _equivalent_terms(self, cycle):
+        """Each element group's equivalent stiffness and damping as (n, n) matrices on the
+        route's signals (added to ``P_0`` and ``P_1``: the equivalent linear model)."""
+        em = self.equivalent_model
         n, m = len(self.names), self.model.n_body
         extra = [np.zeros((n, n)), np.zeros((n, n))]          # stiffness, damping
         for grp, (k, c) in zip(em.groups, em.split_unknowns(np.asarray(cycle.unknowns))):
@@ -268,23 +273,24 @@ def _same(a: HarmonicCycle, b: HarmonicCycle, rtol: float = 1e-4) -> bool:
 @single_blas_thread
 def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 1e-3,
                     seeds=None, route: str | None = None, stability: bool = True,
-                    cycles=None) -> HarmonicCycles:
+                    cycles=None, solver: HarmonicSolver | None = None) -> HarmonicCycles:
     """Every harmonic-balance steady state of ``model`` at rotor speed ``speed``.
 
     Each seed (default: every cycle of
     :func:`~groundres.nonlinear.equivalent.equivalent_cycles` at this speed, or the
     precomputed ``cycles``) gives one solve (:func:`harmonic_cycle`); duplicates are
     merged. Returns the distinct converged steady states by ascending amplitude and the
-    failed solves.
+    failed solves. A ``solver`` of this model (and route) carries its equations and its
+    equivalent model from one speed to the next.
     """
-    s = HarmonicSolver(model, route)
+    s = solver or HarmonicSolver(model, route)
     w = check_real("speed", speed, 0.0, 1e5, low_open=True)
     messages = ()
     if seeds is None:
         if cycles is None:
             from .equivalent import equivalent_cycles
 
-            cycles = equivalent_cycles(s.model, w)
+            cycles = equivalent_cycles(s.equivalent_model, w)
         seeds, messages = tuple(cycles), tuple(getattr(cycles, "messages", ()))
     found, failed = [], []
     for seed in seeds:

@@ -308,11 +308,12 @@ def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
 
 # -- harmonic balance ------------------------------------------------------------------------
 def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
-    from .harmonic import harmonic_cycles
+    from .harmonic import HarmonicSolver, harmonic_cycles
 
+    solver = HarmonicSolver(g, options.pop("route", None))
     cycles, messages, ok = [], [], True
     for w in speeds:
-        res = harmonic_cycles(g, float(w), **options)
+        res = harmonic_cycles(g, float(w), solver=solver, **options)
         cycles += [from_harmonic(c, float(w)) for c in res.cycles]
         messages += [f"at {float(w):.6g}: {c.message}" for c in res.failed] + \
             list(res.messages)

@@ -22,7 +22,7 @@ def test_every_public_name_resolves():
 
 
 def test_the_api_is_small_and_has_no_alias():
-    assert len(groundres.__all__) <= 64, len(groundres.__all__)
+    assert len(groundres.__all__) <= 60, len(groundres.__all__)
     objects = {}
     for name in groundres.__all__:
         obj = getattr(groundres, name)

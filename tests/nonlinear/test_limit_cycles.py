@@ -92,3 +92,18 @@ def test_a_linear_law_gives_no_isolated_cycle():
     res = limit_cycles(model, 2.0)
     assert res.status.code == "not_isolated" and not res.success and len(res) == 0
     assert "constant c_eq" in res.message
+
+
+def test_harmonic_balance_over_speeds_equals_one_call_a_speed():
+    """Oracle (independent calls): the harmonic balance of two speeds in one call, whose
+    solver keeps its equations from one speed to the next, gives the cycles of one call a
+    speed (fresh equations, fresh equivalent model) to 1e-12."""
+    g = example("hammond1974_hydraulic")
+    both = limit_cycles(g, rpm=[250.0, 280.0], method="hb")
+    apart = [c for r in (250.0, 280.0) for c in limit_cycles(g, rpm=r, method="hb").cycles]
+    assert len(both.cycles) == len(apart) == 2
+    for a, b in zip(both.cycles, apart):
+        assert a.speed == b.speed and a.stable == b.stable
+        assert a.frequency == pytest.approx(b.frequency, rel=1e-12)
+        for k in ("x", "y"):
+            assert a.amplitudes[k] == pytest.approx(b.amplitudes[k], rel=1e-12)

@@ -127,6 +127,10 @@ def _solve(model, speeds, method, options):
 
     if method == "polynomial" or speeds.size == 1:
         return limit_cycles(model, speeds, method=method, **options)
+    if method == "hb":                  # its equations built once for every speed
+        from ..nonlinear.harmonic import HarmonicSolver
+
+        options = options | {"solver": HarmonicSolver(model)}
     cycles, messages, ok = [], [], True
     with Progress("lco", speeds.size) as bar:
         for w in speeds:

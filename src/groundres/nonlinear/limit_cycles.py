@@ -198,7 +198,9 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
         ``"auto"``: the paper's polynomial enumeration where the model has the paper's
         form, else harmonic balance (module docstring).
     **options
-        Passed to the method (``n_scan`` for ``"el"``; ``harmonics``, ``tol`` for ``"hb"``).
+        Passed to the method (``n_scan`` for ``"el"``; ``harmonics``, ``tol``, ``route`` and
+        ``solver``, a :class:`~groundres.nonlinear.harmonic.HarmonicSolver` of this model
+        that keeps its equations from one call to the next, for ``"hb"``).
 
     Returns
     -------
@@ -310,7 +312,7 @@ def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
 def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
     from .harmonic import HarmonicSolver, harmonic_cycles
 
-    solver = HarmonicSolver(g, options.pop("route", None))
+    solver = options.pop("solver", None) or HarmonicSolver(g, options.pop("route", None))
     cycles, messages, ok = [], [], True
     for w in speeds:
         res = harmonic_cycles(g, float(w), solver=solver, **options)

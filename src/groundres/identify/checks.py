@@ -169,8 +169,8 @@ def _clipping(rec: Record) -> Record:
     what = (f"{rec.source}: column {rec.column(which)!r}: clipped at {level:g} ({count} "
             f"samples, the last at {_where(rec, last)})")
     if count == last + 1:
-        what += (f"; one run, at the start of the record (its first peak cut, or the "
-                 f"channel held there before the release)")
+        what += ("; one run, at the start of the record (its first peak cut, or the "
+                 "channel held there before the release)")
     if keep < 0.6 * rec.n_samples or keep < MIN_SAMPLES:
         raise ModelError(f"{what}; too much of the record is clipped to analyse it (the "
                          f"decay would start after {100 * (1 - keep / rec.n_samples):.0f} % "

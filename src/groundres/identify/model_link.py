@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["model_with", "helicopter_of", "fit_keys", "key_value", "PredictedModes", "predicted_modes",
+__all__ = ["assign_poles", "model_with", "helicopter_of", "fit_keys", "key_value", "PredictedModes", "predicted_modes",
            "simulate_motion", "simulation_signals", "describing_function_poles"]
 
 
@@ -203,12 +203,22 @@ def predicted_modes(model, speeds) -> PredictedModes:
     return PredictedModes(speeds=res.speeds, names=tuple(names), poles=poles)
 
 
+def assign_poles(poles, reference):
+    """``(rows, cols, cost)``: the one-to-one assignment of ``poles`` to ``reference`` of
+    least total relative distance ``|p - r| / |p|`` (a non-finite distance, a pole the
+    other side lacks, costs 1e300)."""
+    from scipy.optimize import linear_sum_assignment
+
+    cost = np.abs(poles[:, None] - reference[None, :]) / np.abs(poles)[:, None]
+    cost[~np.isfinite(cost)] = 1e300
+    rows, cols = linear_sum_assignment(cost)
+    return rows, cols, cost
+
+
 def _tracked(rows) -> np.ndarray:
     """The poles of consecutive speeds as columns that follow each mode (the assignment of
     least total relative pole distance from one speed to the next; NaN where a mode is
     not oscillatory), numbered by frequency at the first speed."""
-    from scipy.optimize import linear_sum_assignment
-
     width = max((len(r) for r in rows), default=0)
     table = np.full((len(rows), width), np.nan + 1j * np.nan)
     last = np.full(width, np.nan + 1j * np.nan)
@@ -216,9 +226,7 @@ def _tracked(rows) -> np.ndarray:
         if k == 0 or not np.isfinite(last).any():
             table[k, :len(r)] = r
         else:
-            cost = np.abs(r[:, None] - last[None, :]) / np.abs(r)[:, None]
-            cost[~np.isfinite(cost)] = 1e6          # a column without a mode yet
-            i, j = linear_sum_assignment(cost)
+            i, j, _ = assign_poles(r, last)
             table[k, j] = r[i]
         last = np.where(np.isfinite(table[k]), table[k], last)
     return table

@@ -23,12 +23,12 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import least_squares, linear_sum_assignment
+from scipy.optimize import least_squares
 
 from ..errors import ModelError
 from ..numerics.threads import single_blas_thread
 from ..status import Status
-from .model_link import key_value, model_with, predicted_modes
+from .model_link import assign_poles, key_value, model_with, predicted_modes
 
 __all__ = ["ModelFit", "fit_model", "measured_modes", "match_modes"]
 
@@ -55,9 +55,7 @@ def match_modes(poles, predicted) -> list:
     predicted = np.asarray(predicted, dtype=complex)
     if poles.size == 0 or predicted.size == 0:
         return []
-    cost = np.abs(poles[:, None] - predicted[None, :]) / np.abs(poles)[:, None]
-    cost[~np.isfinite(cost)] = 1e300        # a mode the model lacks at this speed (NaN)
-    rows, cols = linear_sum_assignment(cost)
+    rows, cols, cost = assign_poles(poles, predicted)
     return [(int(i), int(j)) for i, j in zip(rows, cols) if cost[i, j] <= _MATCH]
 
 

@@ -35,6 +35,11 @@ def test_every_command_module_exists(name):
     # alone reads "-1e-3" as an option and says "expected one argument")
     (["lco", "--epsilon", "0.04", "--nu0", "0.3", "--n0", "-1e-3", "--nb", "0.04",
       "--omega", "1"], "n0 must be in [0, inf), got -0.001"),
+    # a speed beyond the engines' range is named by the option typed, in its unit (it was
+    # "speed must be in (0, 100000], got 1.0472e+06", in rad/s, from inside the solver)
+    (["lco", "--example", "hammond1974_failed", "--rpm", "1e7"],
+     "--rpm must be at most 954930 (100000 rad/s"),
+    (["simulate", "--example", "tongue1984", "--omega", "1e9"], "--omega must be at most"),
 ])
 def test_bad_input_is_one_line_and_status_2(argv, fragment, capsys):
     assert main(argv) == 2

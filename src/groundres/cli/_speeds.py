@@ -13,11 +13,14 @@ from ..errors import ModelError
 from ..validation import check_int, check_real
 from ._model import parse_float
 
-__all__ = ["add_speed_options", "speeds_from_args", "parse_range", "typed_unit", "MAX_SPEEDS"]
+__all__ = ["add_speed_options", "speeds_from_args", "parse_range", "typed_unit", "MAX_SPEEDS",
+           "MAX_SPEED"]
 
 #: Most speeds of one range: a linear analysis of 20000 speeds takes seconds; a
 #: million takes minutes and resolves nothing more.
 MAX_SPEEDS = 20_000
+#: Highest rotor speed in the model's unit (rad/s, or omega~), as the engines check it
+MAX_SPEED = 1e5
 
 
 def add_speed_options(parser, *, help_extra: str = "", single: bool = False) -> None:
@@ -51,7 +54,7 @@ def speeds_from_args(args, model, *, default_count: int = 200, single: bool = Fa
                      max_count: int | None = None) -> np.ndarray:
     """Rotor speeds in the model's unit (ascending for a range); default: the model's
     ``speed_range`` at ``default_count`` speeds."""
-    from ..model.units import rpm_to_rad_s
+    from ..model.units import rad_s_to_rpm, rpm_to_rad_s
 
     unit = typed_unit(args, model)
     text = getattr(args, unit, None)
@@ -72,7 +75,17 @@ def speeds_from_args(args, model, *, default_count: int = 200, single: bool = Fa
                   np.asarray(rpm_to_rad_s(values)) if unit == "rpm" else values)
     if max_count is not None and values.size > max_count:
         raise ModelError(f"at most {max_count} speeds here, got {values.size}")
-    return np.asarray(values, dtype=float)
+    values = np.asarray(values, dtype=float)
+    if values.size and values.max() > MAX_SPEED:
+        name = "--" + unit.replace("_", "-")
+        limit = (float(model.to_omega(MAX_SPEED)) if unit == "omega" else
+                 float(rad_s_to_rpm(MAX_SPEED)) if unit == "rpm" else MAX_SPEED)
+        typed = float(model.to_omega(values.max())) if unit == "omega" else \
+            float(rad_s_to_rpm(values.max())) if unit == "rpm" else float(values.max())
+        own = "rad/s" if model.units == "SI" else "omega~"
+        raise ModelError(f"{name} must be at most {limit:.6g} ({MAX_SPEED:g} {own}, the "
+                         f"highest rotor speed analysed), got {typed:.6g}")
+    return values
 
 
 def parse_range(text: str, *, name: str = "--omega", default_count: int = 200) -> np.ndarray:

@@ -78,13 +78,11 @@ def speeds_from_args(args, model, *, default_count: int = 200, single: bool = Fa
     values = np.asarray(values, dtype=float)
     if values.size and values.max() > MAX_SPEED:
         name = "--" + unit.replace("_", "-")
-        limit = (float(model.to_omega(MAX_SPEED)) if unit == "omega" else
-                 float(rad_s_to_rpm(MAX_SPEED)) if unit == "rpm" else MAX_SPEED)
-        typed = float(model.to_omega(values.max())) if unit == "omega" else \
-            float(rad_s_to_rpm(values.max())) if unit == "rpm" else float(values.max())
+        typed = {"omega": model.to_omega, "rpm": rad_s_to_rpm}.get(unit, float)
         own = "rad/s" if model.units == "SI" else "omega~"
-        raise ModelError(f"{name} must be at most {limit:.6g} ({MAX_SPEED:g} {own}, the "
-                         f"highest rotor speed analysed), got {typed:.6g}")
+        raise ModelError(f"{name} must be at most {float(typed(MAX_SPEED)):.6g} ({MAX_SPEED:g} "
+                         f"{own}, the highest rotor speed analysed), got "
+                         f"{float(typed(values.max())):.6g}")
     return values
 
 

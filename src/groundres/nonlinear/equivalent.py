@@ -52,12 +52,13 @@ reference damping) and ``s = log r``, the scale of the mode (``r`` the RMS
 displacement of the element group that moves most in it, so that one element
 needs no inner iteration); equations ``c_e - c_eq,e(r p) = 0`` per
 element group and ``Re lambda = 0``. At one speed every solution is found by a
-scan in ``r`` (log grid; an SI model up to 1 m RMS of fuselage motion or 1 rad of lag,
-:func:`_scan_bounds`) on every oscillatory mode, the element coefficients
+scan in ``r`` (log grid of 40 points; an SI model up to 1 m RMS of fuselage motion or 1
+rad of lag, :func:`_scan_bounds`) on every oscillatory mode, the element coefficients
 solved self-consistently (Newton) at each ``r`` and the mode followed by its
 shape; each sign change of ``Re lambda`` is refined by Newton on the whole
 system, and an extremum of ``Re lambda`` short of zero is scanned again at a quarter of
-the step (a fold pair of cycles closer than one step lies beyond such an extremum). Branches are continued in speed by pseudo-arclength through folds in
+the step (a fold pair of cycles closer than one step lies beyond such an extremum).
+Branches are continued in speed by pseudo-arclength through folds in
 :mod:`groundres.nonlinear.equivalent_continuation`. Stability is Loeb's criterion as in
 :mod:`groundres.nonlinear.polynomial`: growing the amplitude at fixed mode shape
 must make the mode decay (``d Re lambda / d r < 0``), and every other root of

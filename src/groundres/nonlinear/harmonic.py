@@ -223,6 +223,15 @@ def _relative_change(old, new) -> float:
     return out
 
 
+def _solver(model, route, solver) -> HarmonicSolver:
+    if solver is None:
+        return HarmonicSolver(model, route)
+    if not isinstance(solver, HarmonicSolver) or solver.model is not as_model(model):
+        raise ModelError("solver must be a HarmonicSolver of this model (its equations are "
+                         "the model's)")
+    return solver
+
+
 def _start(solver, harmonics, seed):
     if harmonics is not None:
         return tuple(int(x) for x in np.atleast_1d(harmonics))
@@ -252,7 +261,7 @@ def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | No
     stability : bool
         Compute the multipliers (Hill / invariant curve).
     """
-    s = solver or HarmonicSolver(model, route)
+    s = _solver(model, route, solver)
     w = check_real("speed", speed, 0.0, 1e5, low_open=True)
     if tol is not None:
         tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
@@ -283,7 +292,7 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
     failed solves. A ``solver`` of this model (and route) carries its equations and its
     equivalent model from one speed to the next.
     """
-    s = solver or HarmonicSolver(model, route)
+    s = _solver(model, route, solver)
     w = check_real("speed", speed, 0.0, 1e5, low_open=True)
     messages = ()
     if seeds is None:

@@ -287,18 +287,10 @@ def _inner(em, track, u, s, w):
                 x, f = x_new, f_new
             break                   # contracting slowly or not at all: Newton
         x, f = x_new, f_new
-    # chord Newton: the Jacobian of an earlier scan point (one evaluation per step), then
-    # a fresh one at this point, then full Newton
-    if x.size > 1 and em.multiblade:     # (measured slower in the Floquet form)
-        for fresh in (False, True):
-            if fresh or track.chord is None or track.chord.shape != (x.size, x.size):
-                track.chord = fd_jacobian(fun)(x)
-            chord = track.chord
-            res = newton(fun, x, lambda _: chord, xtol=1e-8, maxiter=8)
-            if res.success:
-                return res.x, True
-    # forward differences: n + 1 evaluations a Jacobian instead of 2 n (each one a Floquet
-    # solve in that form); their O(h) error only slows the last digits of a bracket
+    # Newton with forward differences: n + 1 evaluations a Jacobian instead of 2 n (each one
+    # a Floquet solve in that form); their O(h) error only slows the last digits of a
+    # bracket (a chord Newton on an earlier point's Jacobian, tried first here before,
+    # failed on most points where the fixed point does: 0.35 -> 0.23 s a speed without it)
     res = newton(fun, x, fd_jacobian(fun, 1e-7, central=False), xtol=1e-10,
                  ftol=tol * (1.0 + np.max(np.abs(x))), maxiter=6)
     return (res.x, True) if res.success else (u, False)

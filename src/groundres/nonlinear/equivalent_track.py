@@ -40,7 +40,6 @@ class ModeTrack:
         self.ref = np.asarray(ref_vec, complex)
         self.lam = complex(ref_lam)
         self.group = group          # the element group whose amplitude is the scale r
-        self.chord = None           # a Jacobian of the inner solve, reused along the scan
 
     def phasors(self, omega, lam, vec, all_blades=False):
         return self.em.phasors(omega, lam, vec, all_blades=all_blades, ref=self.group)

@@ -217,7 +217,17 @@ class TorusBasis:
             parts.insert(0, spec[..., :1].real)
         return np.concatenate(parts, axis=-1)
 
-    def galerkin(self, g, rows=None, cols=None, *, mean: bool | None = None) -> np.ndarray:
+    def spectrum(self, g) -> np.ndarray:
+        """The grid functions' Fourier coefficients, flattened: ``(..., *grid) ->
+        (..., n_points)`` (what :meth:`galerkin` reads; one spectrum serves every harmonic
+        subset)."""
+        gv = np.asarray(g, dtype=float)
+        d = self.dimension
+        spec = sfft.fftn(gv, axes=tuple(range(-d, 0)), norm="forward")
+        return spec.reshape(gv.shape[:-d] + (self.n_points,))
+
+    def galerkin(self, g, rows=None, cols=None, *, mean: bool | None = None,
+                 spectrum=None) -> np.ndarray:
         """Matrix of ``X -> analysis(g * synthesis(X))`` (module docstring).
 
         Parameters
@@ -229,15 +239,15 @@ class TorusBasis:
         mean : bool, optional
             Include the mean in both (default: when the basis keeps it); the layout is
             that of :meth:`positions` with the same arguments.
+        spectrum : ndarray, optional
+            ``spectrum(g)``, computed once for several subsets (``g`` is then unused).
 
         Returns
         -------
         ndarray, shape (..., len(positions(rows)), len(positions(cols)))
         """
-        gv = np.asarray(g, dtype=float)
         d = self.dimension
-        spec = sfft.fftn(gv, axes=tuple(range(-d, 0)), norm="forward")
-        spec = spec.reshape(gv.shape[:-d] + (self.n_points,))
+        spec = self.spectrum(g) if spectrum is None else spectrum
         kr = self.harmonics if rows is None else self.harmonics[np.asarray(rows, int)]
         kc = self.harmonics if cols is None else self.harmonics[np.asarray(cols, int)]
         diff = self._flat((kr[:, None, :] - kc[None, :, :]).reshape(-1, d)).reshape(

@@ -66,7 +66,7 @@ def _components(pattern, signals) -> list:
 class _Group:
     """One block of the linear operator (harmonics it couples) and its condensation."""
 
-    def __init__(self, system, idx, mean):
+    def __init__(self, system, idx, mean, spectra):
         b, n = system.basis, system.n_signals
         self.harmonics = tuple(int(i) for i in idx)
         self.pos = b.positions(idx, mean=mean)
@@ -101,16 +101,20 @@ class _Group:
         others = [t for t in range(n) if t not in kept]
         self.blocks = [np.concatenate([others.index(t) * c + np.arange(c) for t in comp])
                        for comp in _components(_pattern(system), others)]
-        self.gal = [[self._galerkin(system, p, idx, mean)[np.ix_(order, order)] for p in row]
-                    for row in system.linear]
+        self.gal = [[self._galerkin(system, p, idx, mean, spectra)[np.ix_(order, order)]
+                     for p in row] for row in system.linear]
         self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
                       for g in system.forcing]
 
-    def _galerkin(self, system, p, idx, mean):
+    def _galerkin(self, system, p, idx, mean, spectra):
+        """The Galerkin matrix of the coefficient ``p`` on this block (``spectra``: the
+        coefficients' spectra by ``id``, shared by the blocks: one FFT each)."""
         c, n = self.pos.size, system.n_signals
         if p.ndim == 2:
             return np.kron(p, np.eye(c))
-        g = system.basis.galerkin(np.moveaxis(p, (-2, -1), (0, 1)), idx, idx, mean=mean)
+        if id(p) not in spectra:
+            spectra[id(p)] = system.basis.spectrum(np.moveaxis(p, (-2, -1), (0, 1)))
+        g = system.basis.galerkin(None, idx, idx, mean=mean, spectrum=spectra[id(p)])
         return g.transpose(0, 2, 1, 3).reshape(n * c, n * c)
 
     def _project(self, system, g):
@@ -213,7 +217,8 @@ class HarmonicEquations:
         items = [(np.array(v, dtype=int), key == zero) for key, v in keys.items()]
         if b.mean and zero not in keys:
             items.append((np.zeros(0, dtype=int), True))
-        self.groups = [_Group(system, idx, mean) for idx, mean in items]
+        spectra = {}
+        self.groups = [_Group(system, idx, mean, spectra) for idx, mean in items]
         self.n_kept = len(system.kept)
         self.size = self.n_kept * b.n_coefficients
         self._parts = b.derivative_parts()

@@ -247,3 +247,41 @@ def test_a_field_over_the_csv_limit_is_refused_by_line(tmp_path):
     path.write_text("time_s,x_m\n0," + "1" * 300_000 + "\n")
     with pytest.raises(ModelError, match=r"huge\.csv: line 2: not a CSV record"):
         read_record(path)
+
+
+@pytest.mark.parametrize("bom,sep", [("\ufeff", ","), ("", ";"), ("", "\t"), ("\ufeff", ";")])
+def test_a_spreadsheets_export_reads_as_the_plain_csv(tmp_path, bom, sep):
+    """Oracle (the same numbers written plainly): a UTF-8 byte-order mark (a spreadsheet's
+    "CSV UTF-8") and a semicolon or tab separator give the record of the comma file (they
+    were "no time_s column" and "unit 's;x_m' is not one of s")."""
+    t, y = _rows()
+    plain = read_record(_write(tmp_path / "plain.csv", ["time_s", "x_m"], zip(t, y),
+                               comments=["model = m"]))
+    path = tmp_path / "sheet.csv"
+    path.write_text(bom + "# model = m\n" + f"time_s{sep}x_m\n" +
+                    "".join(f"{float(a)!r}{sep}{float(b)!r}\n" for a, b in zip(t, y)),
+                    encoding="utf-8")
+    rec = read_record(str(path))
+    assert np.array_equal(rec.time, plain.time)
+    assert np.array_equal(rec.channels["x"], plain.channels["x"])
+    assert rec.metadata["model"] == "m"
+
+
+def test_a_decimal_comma_is_named(tmp_path):
+    path = tmp_path / "dec.csv"
+    path.write_text("time_s;x_m\n" + "".join(f"{k / 100:.2f};{0.1 * k:.3f}\n".replace(".", ",")
+                                             for k in range(100)))
+    with pytest.raises(ModelError, match=r"line 2: not a number: '0,00' \(a decimal comma"):
+        read_record(str(path))
+
+
+def test_a_constant_channel_is_dropped_and_a_record_without_motion_refused(tmp_path):
+    """A channel that does not move carries nothing to identify (ERA fitted round-off in
+    one and reported two modes, at 88 and 217 rad/s, in a record of constants)."""
+    t, y = _rows()
+    rec = check_record(read_record(_write(tmp_path / "c.csv", ["time_s", "x_m", "y_m"],
+                                          [(a, b, 0.002) for a, b in zip(t, y)])))
+    assert list(rec.channels) == ["x"] and "'y_m' constant: dropped" in rec.warnings[-1]
+    flat = _write(tmp_path / "flat.csv", ["time_s", "x_m", "y_m"], [(a, 1e-3, 0.0) for a in t])
+    with pytest.raises(ModelError, match=r"flat.csv: no channel moves"):
+        check_record(read_record(flat))

@@ -19,6 +19,8 @@ a channel clipped (runs of samples at its     the record starts after the last c
 extreme value: two runs, or one at the        sample, with a warning, if that keeps 60 %
 start)                                        of it; else error
 rotor speed <= 0 in ``rpm``                   error
+a constant channel (no motion)                dropped with a warning; error if every
+                                              channel is
 ============================================  =========================================
 
 A record shorter than a few cycles of a mode, and a mode above the Nyquist frequency, are
@@ -179,6 +181,25 @@ def _clipping(rec: Record) -> Record:
         f"{what}: the analysis starts after it")
 
 
+def _constant(rec: Record) -> Record:
+    """Drop a channel that does not move (every sample within 1e-12 of its size of the
+    first: nothing to identify, only round-off); error if none moves."""
+    still = [k for k, v in rec.channels.items()
+             if np.ptp(v) <= 1e-12 * max(float(np.max(np.abs(v))), 1e-300)]
+    if not still:
+        return rec
+    drop = set(still) | (set(rec.lag_names) if any(k.startswith("lag") for k in still)
+                         else set())
+    what = ", ".join(repr(rec.column(k)) for k in still)
+    if len(drop) == len(rec.channels):
+        raise ModelError(f"{rec.source}: no channel moves (constant: {what}); a record "
+                         f"needs the decay of a motion")
+    lags = " (and the other lag columns: the multiblade transform needs every blade)" \
+        if any(k.startswith("lag") for k in still) else ""
+    return rec.without(drop).with_warning(f"{rec.source}: column(s) {what} constant: "
+                                          f"dropped{lags}")
+
+
 def check_record(rec: Record) -> Record:
     """The record with its defects dealt with (module docstring), or ModelError."""
     rec = _finite(rec)
@@ -188,6 +209,7 @@ def check_record(rec: Record) -> Record:
         raise ModelError(f"{rec.source}: column {rec.column('rpm')!r}: rotor speed "
                          f"{rec.rpm[i]:g} at {_where(rec, i)}; it must be > 0")
     rec = _clipping(rec)
+    rec = _constant(rec)
     if not rec.channels:
         raise ModelError(f"{rec.source}: no signal to identify (give x_m, y_m, roll_deg, "
                          f"pitch_deg, ax_m_s2, ay_m_s2 or lag1_deg .. lagN_deg)")

@@ -161,16 +161,28 @@ def read_record(path) -> Record:
     return _read_csv(path)
 
 
+def _delimiter(text: str) -> str:
+    """The field separator: a comma, or the semicolon or tab of a header row that has no
+    comma (a spreadsheet's export in a locale whose decimal mark is the comma)."""
+    for line in text.splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            if "," in line:
+                return ","
+            return ";" if ";" in line else "\t" if "\t" in line else ","
+    return ","
+
+
 def _read_csv(path: str) -> Record:
     meta, lines = {}, []
     from ..io.files import read_regular_file
 
     data = read_regular_file(path, what="record file", max_bytes=MAX_RECORD_BYTES)
     try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")         # a spreadsheet's byte-order mark too
     except UnicodeDecodeError:
         raise ModelError(f"{path}: not a text (UTF-8) CSV file") from None
-    reader = csv.reader(io.StringIO(text, newline=""))
+    delimiter = _delimiter(text)
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter)
     try:
         rows = list(enumerate(reader, start=1))
     except csv.Error as exc:       # a field over csv's limit (131072 characters), a NUL
@@ -180,7 +192,7 @@ def _read_csv(path: str) -> Record:
         if not row or not "".join(row).strip():
             continue
         if row[0].lstrip().startswith("#"):
-            key, sep, value = ",".join(row).lstrip()[1:].partition("=")
+            key, sep, value = delimiter.join(row).lstrip()[1:].partition("=")
             if sep and header is None:
                 meta[key.strip()] = value.strip()
             continue
@@ -206,8 +218,10 @@ def _read_csv(path: str) -> Record:
             try:
                 data[i, j] = float(text)
             except ValueError:
+                comma = " (a decimal comma? write numbers with a point)" if \
+                    "," in text else ""
                 raise ModelError(f"{path}: column {cols[j].name!r}, line {number}: not a "
-                                 f"number: {text!r}") from None
+                                 f"number: {text!r}{comma}") from None
     return _assemble(path, cols, data, meta, [n for n, _ in lines])
 
 

@@ -168,6 +168,16 @@ def test_round_trip_helicopter(tmp_path):
     assert "gear_stiffness_N_per_m = 1240481.8" in dumps_model(ex)
 
 
+def test_a_byte_order_mark_reads_as_the_plain_file(tmp_path):
+    """An editor's UTF-8 byte-order mark before the TOML (it was "not valid TOML: Invalid
+    statement (at line 1, column 1)"): the same model as the shipped file."""
+    text = open(shipped_model_path("hammond1974_failed"), encoding="utf-8").read()
+    path = tmp_path / "bom.toml"
+    path.write_text("\ufeff" + text, encoding="utf-8")
+    back, ex = load_model(str(path)), example("hammond1974_failed")
+    assert back.parameters == ex.parameters and back.speed_range == ex.speed_range
+
+
 #: each variant's changes from hammond1974.toml, as its source states them
 VARIANTS = {
     "hammond1974_hydraulic": dict(gear_damping=5107.87, gear_damping_y=2553.93,

@@ -89,7 +89,7 @@ def read_toml(path, *, what: str = "model file") -> dict:
     :data:`MAX_DEPTH` deep (ModelError naming the file otherwise)."""
     data = read_regular_file(path, what=what)
     try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")         # an editor's byte-order mark too
     except UnicodeDecodeError as exc:
         raise ModelError(f"{path}: not a text file (TOML is UTF-8; byte {exc.start} is "
                          f"not)") from None

@@ -52,6 +52,17 @@ def test_bad_profile_names_file_line_and_form(capsys, tmp_path, text, line, word
         assert "time_s,rpm" in err
 
 
+def test_a_byte_order_mark_does_not_cost_the_first_row(tmp_path):
+    """A profile saved by a spreadsheet starts with a UTF-8 byte-order mark: its first row
+    is a row, not a header to skip (it was dropped: "needs at least 2 rows, got 1")."""
+    from groundres.cli.spinup import read_profile
+
+    csv = tmp_path / "p.csv"
+    csv.write_bytes("\ufeff0,200\n10,300\n".encode("utf-8"))
+    times, speeds = read_profile(str(csv), dimensional=False)
+    assert list(times) == [0.0, 10.0] and list(speeds) == [200.0, 300.0]
+
+
 def test_rates_and_peak_bound_equal_the_library(capsys):
     import json
 

@@ -112,7 +112,7 @@ def read_profile(path: str, dimensional: bool):
     except ModelError as exc:
         raise ModelError(f"--profile {exc}") from None
     try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")      # a spreadsheet's byte-order mark too
     except UnicodeDecodeError:
         raise ModelError(f"--profile {path!r}: not a text file (CSV is UTF-8)") from None
     lines = [(n, ln.strip()) for n, ln in enumerate(text.splitlines(), 1)

@@ -248,6 +248,17 @@ def test_a_file_without_the_table_or_a_bad_option_is_refused(tmp_path, capsys):
         assert word in capsys.readouterr().err
 
 
+def test_a_byte_order_mark_before_the_uncertainty_file(tmp_path):
+    """The [uncertainty] table is read with the model file's own checks (it was read again
+    by tomllib, and a byte-order mark the model reader skips ended in a TOMLDecodeError
+    traceback)."""
+    plain = read_uncertainty(_write(tmp_path))
+    path = tmp_path / "bom.toml"
+    path.write_text("\ufeff" + open(_write(tmp_path)).read(), encoding="utf-8")
+    u = read_uncertainty(str(path))
+    assert u.fields == plain.fields and u.samples == plain.samples
+
+
 def test_read_uncertainty_parses_the_documented_format(tmp_path):
     path = _write(tmp_path, extra="\n[uncertainty.lag_damper_failure]\nprobability = 0.01\n")
     u = read_uncertainty(path)

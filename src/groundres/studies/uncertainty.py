@@ -53,11 +53,6 @@ import itertools
 import math
 from dataclasses import dataclass, field
 
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib
-
 import numpy as np
 
 from ..errors import ModelError
@@ -169,9 +164,10 @@ def read_uncertainty(path, model=None) -> Uncertainty:
     ModelError
         One line naming the file, the key, the value and the allowed range.
     """
+    from ..io.files import read_toml
+
     model = load_model(path) if model is None else model
-    with open(path, "rb") as fh:            # load_model has read it: it exists and parses
-        table = tomllib.load(fh).get("uncertainty")
+    table = read_toml(path).get("uncertainty")      # the file's checks, as load_model's
     if not isinstance(table, dict):
         raise ModelError(f"{path}: [uncertainty]: table is missing (a reliability study "
                          f"needs [uncertainty.parameters] or [uncertainty.lag_damper_failure]"

@@ -182,8 +182,8 @@ def _clipping(rec: Record) -> Record:
 
 
 def _constant(rec: Record) -> Record:
-    """Drop a channel that does not move (every sample within 1e-12 of its size of the
-    first: nothing to identify, only round-off); error if none moves."""
+    """Drop a channel that does not move (its peak-to-peak at most 1e-12 of its largest
+    value: nothing to identify but round-off); error if none moves."""
     still = [k for k, v in rec.channels.items()
              if np.ptp(v) <= 1e-12 * max(float(np.max(np.abs(v))), 1e-300)]
     if not still:

@@ -37,7 +37,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
@@ -334,6 +333,8 @@ def _eig(ground, omega):
 
 def _track(prev_vals, prev_vecs, vals, vecs):
     """Permutation of the new roots onto the old ones (max MAC), and the smallest MAC."""
+    from scipy.optimize import linear_sum_assignment   # (scipy.optimize costs 0.2 s to load)
+
     mac = np.abs(prev_vecs.conj().T @ vecs) ** 2
     scale = np.abs(prev_vals)[:, None] + np.abs(vals)[None, :] + 1e-12
     cost = (1.0 - mac) + 0.5 * np.abs(prev_vals[:, None] - vals[None, :]) / scale

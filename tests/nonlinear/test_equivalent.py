@@ -129,3 +129,34 @@ def test_a_fold_pair_closer_than_a_scan_step_is_found():
     for a, b in zip(fine, default):
         assert b.scale == pytest.approx(a.scale, rel=1e-8)
         assert b.stable == a.stable
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_default_scan_finds_what_a_scan_three_times_finer_finds(seed):
+    """Oracle (a 120-point scan, the default before it was cut to 40): on a shipped machine
+    with its dampers, masses and stiffness scattered by a factor e^N(0, 0.5), the same
+    cycles at two speeds, their scale to 1e-8 and their stability. (Measured on 30 such
+    variants at 6 speeds against the 120-point code: the same 180 answers to 6e-12.)"""
+    import dataclasses
+
+    from groundres.io.reader import example
+    from groundres.nonlinear.equivalent_model import EquivalentModel
+
+    rng = np.random.default_rng(seed)
+    name = ("hammond1974_hydraulic", "hammond1974_lagdampers", "hammond1974_failed")[seed]
+    ex = example(name)
+    h = ex.parameters
+    fields = ("gear_damping", "gear_damping_y", "lag_damper", "hydraulic_coefficient",
+              "hydraulic_coefficient_y", "lag_damper_quadratic", "fuselage_mass")
+    changes = {f: float(getattr(h, f) * np.exp(rng.normal(0.0, 0.5))) for f in fields
+               if getattr(h, f)}
+    em = EquivalentModel(dataclasses.replace(h, **changes).build(name + "_variant"))
+    found = 0
+    for rpm in (240.0, 300.0):
+        w = rpm * np.pi / 30.0
+        fine, default = equivalent_cycles(em, w, n_scan=120), equivalent_cycles(em, w)
+        assert len(default) == len(fine)
+        found += len(fine)
+        for a, b in zip(fine, default):
+            assert b.scale == pytest.approx(a.scale, rel=1e-8) and b.stable == a.stable
+    assert found >= 2                   # a cycle at each speed: the comparison is not empty

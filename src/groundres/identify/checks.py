@@ -83,10 +83,6 @@ def _finite(rec: Record) -> Record:
     bad = {k: v for k, v in bad.items() if v.any()}
     if not bad:
         return rec
-    drop = set(bad)
-    if any(k.startswith("lag") for k in bad):
-        drop |= set(rec.lag_names)
-    left = [k for k in rec.channels if k not in drop]
     first = next(iter(bad))
     i = int(np.flatnonzero(bad[first])[0])
     kind = ("missing or non-finite value(s)" if not np.isfinite(rec.channels[first][i]) else
@@ -94,10 +90,19 @@ def _finite(rec: Record) -> Record:
             f"corrupt sample: {rec.channels[first][i]:.3g})")
     what = (f"column {rec.column(first)!r}: {np.count_nonzero(bad[first])} {kind}, the "
             f"first at {_where(rec, i)}")
-    if not left:
-        raise ModelError(f"{rec.source}: {what}; no complete channel is left")
+    return _dropped(rec, bad, what, f"{what}; no complete channel is left")
+
+
+def _dropped(rec: Record, bad, what: str, none_left: str) -> Record:
+    """The record without the channels ``bad`` (every lag channel with a lag one: the
+    multiblade transform needs every blade), with the warning ``what``; ModelError
+    ``none_left`` when no channel is left."""
+    lag = any(k.startswith("lag") for k in bad)
+    drop = set(bad) | (set(rec.lag_names) if lag else set())
+    if not [k for k in rec.channels if k not in drop]:
+        raise ModelError(f"{rec.source}: {none_left}")
     lags = " (and the other lag columns: the multiblade transform needs every blade)" \
-        if any(k.startswith("lag") for k in bad) else ""
+        if lag else ""
     return rec.without(drop).with_warning(f"{rec.source}: {what}: dropped{lags}")
 
 
@@ -188,16 +193,10 @@ def _constant(rec: Record) -> Record:
              if np.ptp(v) <= 1e-12 * max(float(np.max(np.abs(v))), 1e-300)]
     if not still:
         return rec
-    drop = set(still) | (set(rec.lag_names) if any(k.startswith("lag") for k in still)
-                         else set())
     what = ", ".join(repr(rec.column(k)) for k in still)
-    if len(drop) == len(rec.channels):
-        raise ModelError(f"{rec.source}: no channel moves (constant: {what}); a record "
-                         f"needs the decay of a motion")
-    lags = " (and the other lag columns: the multiblade transform needs every blade)" \
-        if any(k.startswith("lag") for k in still) else ""
-    return rec.without(drop).with_warning(f"{rec.source}: column(s) {what} constant: "
-                                          f"dropped{lags}")
+    return _dropped(rec, still, f"column(s) {what} constant",
+                    f"no channel moves (constant: {what}); a record needs the decay of a "
+                    f"motion")
 
 
 def check_record(rec: Record) -> Record:

@@ -268,6 +268,8 @@ def test_a_spreadsheets_export_reads_as_the_plain_csv(tmp_path, bom, sep):
 
 
 def test_a_decimal_comma_is_named(tmp_path):
+    """Bad input (issue 18, part 6): a record written with decimal commas is refused in one
+    line naming the file, the column, the line and the likely cause."""
     path = tmp_path / "dec.csv"
     path.write_text("time_s;x_m\n" + "".join(f"{k / 100:.2f};{0.1 * k:.3f}\n".replace(".", ",")
                                              for k in range(100)))

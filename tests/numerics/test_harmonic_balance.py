@@ -36,7 +36,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from groundres.errors import ModelError
-from groundres.numerics.fourier import TorusBasis, grid_interpolate
+from groundres.numerics.fourier import TorusBasis, fast_length, grid_interpolate
 from groundres.numerics.harmonic_balance import harmonic_balance
 from groundres.numerics.harmonic_equations import HarmonicEquations
 from groundres.numerics.harmonic_system import HarmonicSystem
@@ -69,8 +69,46 @@ def _amplitude(sol, signal=0):
 
 # -- the Fourier layer ------------------------------------------------------------------
 
-@pytest.mark.parametrize("basis", [TorusBasis.periodic(6), TorusBasis.periodic(7, odd=True),
-                                   TorusBasis.torus(3, 2), TorusBasis.torus(5, 3, odd=True)])
+BASES = [TorusBasis.periodic(6), TorusBasis.periodic(7, odd=True), TorusBasis.periodic(3, grid=9),
+         TorusBasis.torus(3, 2), TorusBasis.torus(5, 3, odd=True), TorusBasis.torus(3, 2, grid=(9, 7)),
+         TorusBasis.torus(2, 3, grid=(7, 8))]
+
+
+@pytest.mark.parametrize("basis", BASES)
+def test_synthesis_and_analysis_are_the_series_and_its_quadrature(basis):
+    """Oracle: the series summed term by term (cos, sin) at the grid points (and at a grid
+    twice as fine), and the trapezoidal quadrature of each coefficient's defining integral,
+    on odd and even grid lengths (the real FFT's half spectrum has a Nyquist point only on
+    even ones)."""
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal((2, basis.n_coefficients))
+    for grid in (basis.grid, tuple(2 * n for n in basis.grid)):
+        th = np.array(np.meshgrid(*[2 * np.pi * np.arange(n) / n for n in grid],
+                                  indexing="ij")).reshape(len(grid), -1).T
+        m, kk = int(basis.mean), basis.n_harmonics
+        ph = th @ basis.harmonics.T
+        direct = x[:, m:m + kk] @ np.cos(ph).T + x[:, m + kk:] @ np.sin(ph).T
+        if m:
+            direct = direct + x[:, :1]
+        assert np.allclose(basis.synthesis(x, grid=grid).reshape(2, -1), direct, atol=1e-13)
+    th = np.array(np.meshgrid(*basis.angles(), indexing="ij")).reshape(basis.dimension, -1).T
+    v = rng.standard_normal((2, basis.n_points))
+    ph = th @ basis.harmonics.T
+    quad = np.concatenate(([v.mean(axis=1, keepdims=True)] if basis.mean else [])
+                          + [2 * v @ np.cos(ph) / v.shape[1], 2 * v @ np.sin(ph) / v.shape[1]],
+                          axis=1)
+    assert np.allclose(basis.analysis(v.reshape((2,) + basis.grid)), quad, atol=1e-13)
+
+
+def test_fast_length_is_scipys():
+    """Oracle: ``scipy.fft.next_fast_len`` (the 11-smooth lengths), which the grid sizes
+    followed before the FFT moved to numpy's."""
+    from scipy.fft import next_fast_len
+
+    assert [fast_length(n) for n in range(1, 3000)] == [next_fast_len(n) for n in range(1, 3000)]
+
+
+@pytest.mark.parametrize("basis", BASES)
 def test_galerkin_matrix_is_the_aft_jacobian(basis):
     rng = np.random.default_rng(1)
     nc = basis.n_coefficients

@@ -35,17 +35,50 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import fft as sfft
 
 from ..errors import ModelError
 
-__all__ = ["TorusBasis", "grid_interpolate"]
+__all__ = ["TorusBasis", "grid_interpolate", "fast_length"]
+
+
+def fast_length(n: int) -> int:
+    """The smallest length ``>= n`` with no prime factor above 11 (what
+    ``scipy.fft.next_fast_len`` returns; numpy's FFT is used here, whose import costs nothing
+    beside numpy's, where scipy.fft's costs 0.26 s of every command's start)."""
+    n = max(int(n), 1)
+    while True:
+        m = n
+        for p in (2, 3, 5, 7, 11):
+            while m % p == 0:
+                m //= p
+        if m == 1:
+            return n
+        n += 1
+
+
+def _half_size(grid) -> int:
+    """Points of the real FFT's half spectrum of ``grid``."""
+    return int(np.prod(grid[:-1], dtype=int)) * (grid[-1] // 2 + 1)
+
+
+def _half_index(k, grid) -> tuple:
+    """Flat index in the real FFT's half spectrum of ``grid`` of the wave vectors ``k``
+    (M, d), where the last component (modulo its grid) is at most ``N/2``, else of ``-k``;
+    and whether it is ``k``'s own (else the conjugate's)."""
+    k = np.asarray(k, dtype=int).reshape(-1, len(grid))
+    g = np.array(grid)
+    p, q = k % g, (-k) % g
+    direct = p[:, -1] <= g[-1] // 2
+    src = np.where(direct[:, None], p, q)
+    shape = tuple(grid[:-1]) + (grid[-1] // 2 + 1,)
+    flat = np.ravel_multi_index(tuple(src.T), shape) if k.size else np.zeros(0, dtype=int)
+    return flat, direct
 
 
 def _default_points(h: int) -> int:
     """Grid points along an angle with harmonics up to ``h``: four per harmonic (the
     aliasing of a non-polynomial law falls on harmonics above the basis), at least 8."""
-    return int(sfft.next_fast_len(max(8, 4 * int(h) + 4)))
+    return fast_length(max(8, 4 * int(h) + 4))
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,7 +98,7 @@ class TorusBasis:
     harmonics: np.ndarray
     mean: bool
     grid: tuple
-    _pos: np.ndarray = field(init=False, repr=False)
+    _half: tuple = field(init=False, repr=False)
 
     def __post_init__(self):
         k = np.atleast_2d(np.asarray(self.harmonics, dtype=int))
@@ -91,7 +124,7 @@ class TorusBasis:
         set_(self, "harmonics", k)
         set_(self, "grid", grid)
         set_(self, "mean", bool(self.mean))
-        set_(self, "_pos", self._flat(k))
+        set_(self, "_half", _half_index(k, grid))
 
     # -- construction ---------------------------------------------------------------
     @classmethod
@@ -117,11 +150,6 @@ class TorusBasis:
         rows += [(i, j) for i in range(1, h1 + 1, 2 if odd else 1) for j in range(-h2, h2 + 1)]
         grid = grid or (_default_points(h1), _default_points(max(h2, 1)))
         return cls(np.array(rows, dtype=int), not odd, tuple(grid))
-
-    def _flat(self, k):
-        """Flat grid index of each wave vector (modulo the grid)."""
-        return np.ravel_multi_index(tuple((k % np.array(self.grid)).T), self.grid) \
-            if k.size else np.zeros(0, dtype=int)
 
     # -- sizes and layout ---------------------------------------------------------------
     @property
@@ -187,44 +215,54 @@ class TorusBasis:
 
     # -- synthesis and analysis (the AFT) ------------------------------------------------
     def synthesis(self, coefficients, grid=None) -> np.ndarray:
-        """Values on the grid (or on a finer ``grid``): ``(..., nc) -> (..., *grid)``."""
+        """Values on the grid (or on a finer ``grid``): ``(..., nc) -> (..., *grid)``.
+
+        By the real inverse FFT: the half spectrum (last angle's wave number in
+        ``0 .. N/2``) holds ``c_k / 2`` at ``k`` and its conjugate at ``-k``, whichever of
+        the two lies in it (both when ``k``'s last component is 0)."""
         x = np.asarray(coefficients, dtype=float)
         grid = self.grid if grid is None else tuple(int(g) for g in grid)
-        pos = self._pos if grid == self.grid else np.ravel_multi_index(
-            tuple((self.harmonics % np.array(grid)).T), grid)
-        neg = np.ravel_multi_index(tuple(((-self.harmonics) % np.array(grid)).T), grid) \
-            if self.n_harmonics else pos
+        k = self.harmonics
         m, kk = int(self.mean), self.n_harmonics
-        spec = np.zeros(x.shape[:-1] + (int(np.prod(grid)),), dtype=complex)
+        pos, direct = _half_index(k, grid)
+        neg, reverse = _half_index(-k, grid)
+        spec = np.zeros(x.shape[:-1] + (_half_size(grid),), dtype=complex)
         half = 0.5 * (x[..., m:m + kk] - 1j * x[..., m + kk:])
-        spec[..., pos] = half
-        spec[..., neg] += np.conj(half)
+        spec[..., pos[direct]] = half[..., direct]
+        spec[..., neg[reverse]] = np.conj(half[..., reverse])
         if m:
             spec[..., 0] += x[..., 0]
-        spec = spec.reshape(x.shape[:-1] + grid)
+        spec = spec.reshape(x.shape[:-1] + grid[:-1] + (grid[-1] // 2 + 1,))
         axes = tuple(range(-len(grid), 0))
-        return sfft.ifftn(spec, axes=axes, norm="forward").real
+        return np.fft.irfftn(spec, s=grid, axes=axes, norm="forward")
 
     def analysis(self, values) -> np.ndarray:
         """Coefficients of the projection of grid values: ``(..., *grid) -> (..., nc)``."""
         v = np.asarray(values, dtype=float)
         d = self.dimension
-        spec = sfft.fftn(v, axes=tuple(range(-d, 0)), norm="forward")
-        spec = spec.reshape(v.shape[:-d] + (self.n_points,))
-        z = spec[..., self._pos]
-        parts = [2.0 * z.real, -2.0 * z.imag]
+        spec = np.fft.rfftn(v, axes=tuple(range(-d, 0)), norm="forward")
+        spec = spec.reshape(v.shape[:-d] + (-1,))
+        pos, direct = self._half
+        sign = np.where(direct, 1.0, -1.0)
+        parts = [2.0 * spec.real[..., pos], -2.0 * sign * spec.imag[..., pos]]
         if self.mean:
             parts.insert(0, spec[..., :1].real)
         return np.concatenate(parts, axis=-1)
 
     def spectrum(self, g) -> np.ndarray:
-        """The grid functions' Fourier coefficients, flattened: ``(..., *grid) ->
-        (..., n_points)`` (what :meth:`galerkin` reads; one spectrum serves every harmonic
-        subset)."""
+        """The grid functions' Fourier coefficients, as :meth:`galerkin` reads them: the
+        half spectrum of the real FFT and its conjugate, flattened, ``(..., *grid) ->
+        (..., 2 n_half)`` (one spectrum serves every harmonic subset)."""
         gv = np.asarray(g, dtype=float)
         d = self.dimension
-        spec = sfft.fftn(gv, axes=tuple(range(-d, 0)), norm="forward")
-        return spec.reshape(gv.shape[:-d] + (self.n_points,))
+        spec = np.fft.rfftn(gv, axes=tuple(range(-d, 0)), norm="forward")
+        spec = spec.reshape(gv.shape[:-d] + (-1,))
+        return np.concatenate([spec, np.conj(spec)], axis=-1)
+
+    def _spectral(self, k) -> np.ndarray:
+        """Index into :meth:`spectrum` of the wave vectors ``k`` (M, d)."""
+        pos, direct = _half_index(k, self.grid)
+        return pos + np.where(direct, 0, _half_size(self.grid))
 
     def galerkin(self, g, rows=None, cols=None, *, mean: bool | None = None,
                  spectrum=None) -> np.ndarray:
@@ -250,9 +288,9 @@ class TorusBasis:
         spec = self.spectrum(g) if spectrum is None else spectrum
         kr = self.harmonics if rows is None else self.harmonics[np.asarray(rows, int)]
         kc = self.harmonics if cols is None else self.harmonics[np.asarray(cols, int)]
-        diff = self._flat((kr[:, None, :] - kc[None, :, :]).reshape(-1, d)).reshape(
+        diff = self._spectral((kr[:, None, :] - kc[None, :, :]).reshape(-1, d)).reshape(
             len(kr), len(kc))
-        summ = self._flat((kr[:, None, :] + kc[None, :, :]).reshape(-1, d)).reshape(
+        summ = self._spectral((kr[:, None, :] + kc[None, :, :]).reshape(-1, d)).reshape(
             len(kr), len(kc))
         gd, gs = spec[..., diff], spec[..., summ]
         top = np.concatenate([gd.real + gs.real, gd.imag - gs.imag], axis=-1)
@@ -260,7 +298,7 @@ class TorusBasis:
         out = np.concatenate([top, bottom], axis=-2)
         if not (self.mean if mean is None else mean and self.mean):
             return out
-        gr, gc = spec[..., self._flat(kr)], spec[..., self._flat(kc)]
+        gr, gc = spec[..., self._spectral(kr)], spec[..., self._spectral(kc)]
         col = np.concatenate([2.0 * gr.real, -2.0 * gr.imag], axis=-1)[..., :, None]
         row = np.concatenate([gc.real, -gc.imag], axis=-1)[..., None, :]
         corner = spec[..., :1].real[..., None]
@@ -355,13 +393,19 @@ def grid_interpolate(values, theta, *, rtol: float = 1e-13) -> np.ndarray:
     d = th.shape[1]
     v = np.asarray(values, dtype=float)
     grid = v.shape[-d:]
-    spec = sfft.fftn(v, axes=tuple(range(-d, 0)), norm="forward").reshape(
+    half = tuple(grid[:-1]) + (grid[-1] // 2 + 1,)
+    spec = np.fft.rfftn(v, axes=tuple(range(-d, 0)), norm="forward").reshape(
         v.shape[:-d] + (-1,))
     size = np.max(np.abs(spec), axis=tuple(range(spec.ndim - 1))) if spec.ndim > 1 \
         else np.abs(spec)
     keep = np.flatnonzero(size > rtol * max(float(np.max(size, initial=0.0)), 1e-300))
-    idx = np.array(np.unravel_index(keep, grid)).T                       # (M, d)
+    idx = np.array(np.unravel_index(keep, half)).T                       # (M, d)
     n = np.array(grid)
     k = np.where(idx > n // 2, idx - n, idx)                             # signed wave numbers
-    phase = np.exp(1j * (th @ k.T))                                      # (P, M)
+    k[:, -1] = idx[:, -1]
+    # the half spectrum's mode and its conjugate partner (not stored) sum to twice its real
+    # part, but for a last wave number 0 or N/2, whose partner is in the half itself
+    last = idx[:, -1]
+    weight = np.where((last == 0) | (2 * last == grid[-1]), 1.0, 2.0)
+    phase = weight * np.exp(1j * (th @ k.T))                             # (P, M)
     return (spec[..., keep] @ phase.T).real

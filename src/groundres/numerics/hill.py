@@ -34,11 +34,10 @@ from dataclasses import dataclass, field
 from math import comb
 
 import numpy as np
-from scipy import fft as sfft
 
 from ..errors import ModelError
 from ..status import Outcome, Status
-from .fourier import TorusBasis, grid_interpolate
+from .fourier import TorusBasis, fast_length, grid_interpolate
 
 __all__ = ["linearisation", "Multipliers", "hill_multipliers", "torus_multipliers"]
 
@@ -162,7 +161,7 @@ def hill_multipliers(solution, *, n_harmonics: int | None = None,
                          f"{b.dimension}: use torus_multipliers")
     h = int(n_harmonics or np.max(b.harmonics))
     w = float(solution.frequencies[0])
-    hb = TorusBasis.periodic(h, grid=int(sfft.next_fast_len(4 * h + 4)))
+    hb = TorusBasis.periodic(h, grid=fast_length(4 * h + 4))
     q = np.array(linearisation(solution, hb.angles()[0][:, None]))          # (J+1, N, n, n)
     order = q.shape[0] - 1
     ks = np.arange(-h, h + 1)
@@ -234,7 +233,7 @@ def _classes(hb, values, axis):
     ``values`` (grid along ``axis``) do not couple: even and odd harmonics apart when the
     functions have only even harmonics (they repeat every half-turn: the linearisation of
     an odd solution of odd laws), else one class."""
-    spec = sfft.fft(values, axis=axis, norm="forward")
+    spec = np.fft.fft(values, axis=axis, norm="forward")
     n = values.shape[axis]
     odd = float(np.max(np.abs(np.take(spec, np.arange(1, n, 2), axis=axis)))) \
         if n % 2 == 0 else np.inf
@@ -337,7 +336,7 @@ def torus_multipliers(solution, *, n_harmonics: int | None = None, n_phases: int
     free = solution.free[0]
     strobe = 1 - free
     h = int(n_harmonics or np.max(np.abs(b.harmonics[:, free])))
-    k_ph = 2 * ((int(n_phases or sfft.next_fast_len(4 * h + 4)) + 1) // 2)
+    k_ph = 2 * ((int(n_phases or fast_length(4 * h + 4)) + 1) // 2)
     phases = 2.0 * np.pi * np.arange(k_ph) / k_ph
     if not b.mean and np.all(b.harmonics[:, free] % 2 == 1):
         # an odd solution (odd laws): its linearisation repeats every half-turn of the
@@ -384,7 +383,7 @@ def _curve_tangent(solution, free, strobe, h, size):
     """Fourier coefficients in the free angle (|k| <= h) of ``d y / d theta_f`` on the curve
     ``theta_s = 0``, ``y = (u, u', ..)``: shape (size * (2h + 1),), state-major."""
     b = solution.basis
-    k_ph = int(sfft.next_fast_len(4 * h + 4))
+    k_ph = fast_length(4 * h + 4)
     th = np.zeros((k_ph, 2))
     th[:, free] = 2.0 * np.pi * np.arange(k_ph) / k_ph
     x = solution.coefficients
@@ -395,6 +394,6 @@ def _curve_tangent(solution, free, strobe, h, size):
     unit = np.zeros(2)
     unit[free] = 1.0
     y = np.concatenate([b.evaluate(b.differentiate(r, unit), th) for r in rows])  # (size, K)
-    z = sfft.fft(y, axis=1, norm="forward")
+    z = np.fft.fft(y, axis=1, norm="forward")
     ks = np.arange(-h, h + 1)
     return z[:, ks % k_ph].ravel()

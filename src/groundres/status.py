@@ -38,6 +38,8 @@ class Status(enum.Enum):
     OUT_OF_DOMAIN = ("the step could not keep the iterate in the admissible domain", False)
     STALLED = ("the steps stalled with a large residual", False)
     NOT_FOUND = ("no solution found from any start", False)
+    NONE_SUFFICES = ("no value in the searched range meets the requirement: an answer (the "
+                     "search covered the range), not a failure", True)
     # -- continuation ---------------------------------------------------------------------
     BOUNDS = ("the curve left the parameter bounds", True)
     CLOSED = ("the curve closed on itself (returned to the start point)", True)

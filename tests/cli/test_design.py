@@ -11,6 +11,10 @@ Oracles
   the gear scale through a model file whose gear dampers are scaled (``io``);
 * the failed-damper bands against ``linear`` on the shipped hammond1974_failed file
   (blade 1 failed) and on ``--lag-dampers`` at half of every damper (1e-9 rpm);
+* a search that covers its range and finds no damping enough is an answer, not a failure:
+  on the paper's model no lag damping up to 1000 times the model's stabilises every speed,
+  which ``groundres linear --nb`` at 1000 times nb~ confirms (an unstable band holding the
+  reported peak speed): exit 0, status ``none_suffices``, no least value;
 * the bad-input contract (exit 2, one line naming the option).
 """
 
@@ -57,6 +61,20 @@ def test_least_damping_and_margin_for_hammond1974(capsys, tmp_path):
                         .replace("25539.3", repr(25539.3 * scale * factor)))
         assert bool(_bands(capsys, ["--model", str(path), "--rpm", "200:300:50"])) \
             is unstable, factor
+
+
+def test_no_lag_damping_enough_is_an_answer(capsys):
+    d = _json(capsys, ["design", "--example", "tongue1984", "--only", "lag", "--json"])
+    lag = d["lag_damping"]
+    assert d["status"] == "success" and d["success"]
+    assert lag["status"] == "none_suffices" and lag["success"] and not lag["found"]
+    assert lag["least_scaled"] is None and lag["margin"] is None and lag["nb"] is None
+    bands = _json(capsys, ["linear", "--json", "--example", "tongue1984", "--nb",
+                           repr(0.04 * 1000)])["unstable_bands"]
+    assert any(lo <= lag["peak_speed"] <= hi for lo, hi in bands), bands
+    assert main(["design", "--example", "tongue1984", "--only", "lag"]) == 0
+    out, err = capsys.readouterr()
+    assert err == "" and "least lag damping: none suffices (no lag damping up to 1000" in out
 
 
 def test_failed_dampers_match_linear(capsys):

@@ -84,15 +84,18 @@ class _Speeds:
 
 def _lag(r, speeds, si):
     unit = "N_m_s_per_rad" if si else "scaled"
-    out = {f"least_{unit}": r.value, f"current_{unit}": r.current, "margin": r.margin,
-           "success": r.success, "message": r.message} | speeds("peak_speed", r.peak_speed)
+    out = {f"least_{unit}": r.value if r.found else None, f"current_{unit}": r.current,
+           "margin": r.margin if r.found else None, "found": r.found,
+           "status": r.status.code, "success": r.success,
+           "message": r.message} | speeds("peak_speed", r.peak_speed)
     out["nb"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     return out
 
 
 def _gear(r, speeds, si):
     key = "gear_damping_N_s_per_m" if si else "gear_damping_scaled"
-    out = {"least_scale": r.value, "margin": r.margin, key: list(r.gear_damping),
+    out = {"least_scale": r.value if r.found else None, "margin": r.margin if r.found
+           else None, key: list(r.gear_damping), "found": r.found, "status": r.status.code,
            "success": r.success, "message": r.message} | speeds("peak_speed", r.peak_speed)
     out["n0"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     return out
@@ -155,16 +158,16 @@ def _summary(out, speeds, si, lo, hi):
     unit = " N m s/rad" if si else " (scaled units)"
     if lag:
         value = lag[f"least_{'N_m_s_per_rad' if si else 'scaled'}"]
-        print(f"least lag damping (every blade): {value:.6g}{unit}" if lag["success"] else
-              f"least lag damping: none found ({lag['message']})")
-        if lag["success"]:
+        print(f"least lag damping (every blade): {value:.6g}{unit}" if lag["found"] else
+              f"least lag damping: none suffices ({lag['message']})")
+        if lag["found"]:
             print(f"  the model has {lag['margin']:.4g} times that")
     if gear:
         values = gear.get("gear_damping_N_s_per_m", gear.get("gear_damping_scaled"))
         dampers = ", ".join(f"{v:.6g}" for v in values)
         print(f"least gear damping: {gear['least_scale']:.6g} times the model's "
-              f"({dampers}{' N s/m' if si else ''})" if gear["success"] else
-              f"least gear damping: none found ({gear['message']})")
+              f"({dampers}{' N s/m' if si else ''})" if gear["found"] else
+              f"least gear damping: none suffices ({gear['message']})")
     failed = out.get("failed_dampers")
     if failed:
         _failed_summary(failed, speeds, si)

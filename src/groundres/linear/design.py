@@ -86,8 +86,8 @@ class StabilisingDamping:
     ``parameter`` is ``"lag"`` (``value``: every blade's lag damper, N m s/rad in
     SI) or ``"gear"`` (``value``: the factor on the fuselage damping matrix;
     ``gear_damping`` the resulting diagonal, N s/m). ``value`` is 0 when the model
-    is stable without it and NaN (``success`` False) when none up to ``upper``
-    times the model's value is enough. For a paper model ``nondimensional`` is the
+    is stable without it and NaN (``status`` NONE_SUFFICES: an answer, ``found`` False)
+    when none up to ``upper`` times the model's value is enough. For a paper model ``nondimensional`` is the
     same answer as nb~ (lag) or n0~ (gear). ``current`` is the model's own value.
     """
 
@@ -103,6 +103,11 @@ class StabilisingDamping:
     nondimensional: float = float("nan")
 
     @property
+    def found(self) -> bool:
+        """A least damping was found (``value`` finite)."""
+        return self.success and math.isfinite(self.value)
+
+    @property
     def margin(self) -> float:
         """``current / value``: above 1 the model has this much more than it needs."""
         return self.current / self.value if self.value > 0 else math.inf
@@ -112,6 +117,7 @@ class StabilisingDamping:
         out["status"] = self.status.code
         out["gear_damping"] = list(self.gear_damping)
         out["margin"] = self.margin
+        out["found"] = self.found
         return out
 
 
@@ -159,7 +165,7 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
             break
         top = min(2.0 * top, upper * scale)
     if stable is None:
-        return done(math.nan, w, Status.NOT_FOUND,
+        return done(math.nan, w, Status.NONE_SUFFICES,
                     f"no {parameter} damping up to {upper:g} times the model's stabilises "
                     f"every speed (peak growth {g:.3g} at {w:.6g})")
     low = stable / 2.0 if stable > scale else 0.0

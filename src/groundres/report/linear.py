@@ -42,7 +42,7 @@ def _damping_needed(ctx, lo, hi):
     lag = stabilising_damping(ctx.model, "lag", lo, hi)
     gear = stabilising_damping(ctx.model, "gear", lo, hi)
     items = []
-    if lag.success:
+    if lag.found:
         text = (f"blade damping nb~ &ge; {lag.nondimensional:.4g} (the model has "
                 f"{paper.nb:.4g})" if paper else
                 f"a lag damper on every blade of at least {lag.value:.4g} N m s/rad (each "
@@ -52,7 +52,7 @@ def _damping_needed(ctx, lo, hi):
     else:
         items.append(f"no lag damping stabilises every speed with the gear as it is "
                      f"({lag.message})")
-    if gear.success:
+    if gear.found:
         if paper:
             text = f"fuselage damping n0~ &ge; {gear.nondimensional:.4g} (the model has " \
                    f"{paper.n0:.4g})"

@@ -99,6 +99,7 @@ class TorusBasis:
     mean: bool
     grid: tuple
     _half: tuple = field(init=False, repr=False)
+    _indices: dict = field(init=False, repr=False)
 
     def __post_init__(self):
         k = np.atleast_2d(np.asarray(self.harmonics, dtype=int))
@@ -125,6 +126,7 @@ class TorusBasis:
         set_(self, "grid", grid)
         set_(self, "mean", bool(self.mean))
         set_(self, "_half", _half_index(k, grid))
+        set_(self, "_indices", {})
 
     # -- construction ---------------------------------------------------------------
     @classmethod
@@ -284,14 +286,16 @@ class TorusBasis:
         -------
         ndarray, shape (..., len(positions(rows)), len(positions(cols)))
         """
-        d = self.dimension
         spec = self.spectrum(g) if spectrum is None else spectrum
         kr = self.harmonics if rows is None else self.harmonics[np.asarray(rows, int)]
         kc = self.harmonics if cols is None else self.harmonics[np.asarray(cols, int)]
-        diff = self._spectral((kr[:, None, :] - kc[None, :, :]).reshape(-1, d)).reshape(
-            len(kr), len(kc))
-        summ = self._spectral((kr[:, None, :] + kc[None, :, :]).reshape(-1, d)).reshape(
-            len(kr), len(kc))
+        key = (kr.tobytes(), kc.tobytes())
+        if key not in self._indices:        # the same subsets at every Newton step
+            d = self.dimension
+            self._indices[key] = tuple(
+                self._spectral(k.reshape(-1, d)).reshape(len(kr), len(kc))
+                for k in (kr[:, None, :] - kc[None, :, :], kr[:, None, :] + kc[None, :, :]))
+        diff, summ = self._indices[key]
         gd, gs = spec[..., diff], spec[..., summ]
         top = np.concatenate([gd.real + gs.real, gd.imag - gs.imag], axis=-1)
         bottom = np.concatenate([-gd.imag - gs.imag, gd.real - gs.real], axis=-1)

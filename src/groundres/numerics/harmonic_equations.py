@@ -38,29 +38,21 @@ from .harmonic_system import HarmonicSystem
 __all__ = ["HarmonicEquations", "HarmonicSystem"]
 
 
-def _pattern(system) -> np.ndarray:
-    """Signal-level coupling of the linear part: ``[s, t]`` when some ``P_jm`` couples them."""
-    n = system.n_signals
-    out = np.eye(n, dtype=bool)
-    for row in system.linear:
-        for p in row:
-            out |= np.any(p.reshape(-1, n, n) != 0.0, axis=0)
-    return out | out.T
-
-
-def _components(pattern, signals) -> list:
-    """Connected components of ``pattern`` restricted to ``signals`` (sorted lists)."""
-    left, out = list(signals), []
-    while left:
-        comp, stack = set(), [left[0]]
-        while stack:
-            i = stack.pop()
-            if i not in comp:
-                comp.add(i)
-                stack += [j for j in left if pattern[i, j] and j not in comp]
-        out.append(sorted(comp))
-        left = [t for t in left if t not in comp]
-    return out
+def _blocks(pattern) -> list:
+    """Connected components of a symmetric boolean ``pattern`` (e, e) as index arrays, the
+    components of one size stacked (k, size): the reachability matrix closed by repeated
+    squaring (BLAS products, a few for these short chains)."""
+    if not pattern.size:
+        return []
+    r = pattern.astype(float)
+    while True:
+        nxt = ((r @ r) > 0).astype(float)
+        if np.array_equal(nxt, r):
+            break
+        r = nxt
+    labels = np.argmax(r > 0, axis=1)               # each index's smallest reachable one
+    comps = [np.flatnonzero(labels == lab) for lab in np.unique(labels)]
+    return [np.array([c for c in comps if c.size == z]) for z in sorted({c.size for c in comps})]
 
 
 class _Group:
@@ -96,13 +88,19 @@ class _Group:
         self.kcol = self.kcol[:, order]
         # the group's rows and columns ordered kept signals first: slices, not gathers
         self.n_keep, self.order = self.keep.size, order
-        # the eliminated signals the linear part couples (blades couple through the hub
-        # only): L_ll is block diagonal over these components, solved block by block
-        others = [t for t in range(n) if t not in kept]
-        self.blocks = [np.concatenate([others.index(t) * c + np.arange(c) for t in comp])
-                       for comp in _components(_pattern(system), others)]
         self.gal = [[self._galerkin(system, p, idx, mean, spectra)[np.ix_(order, order)]
                      for p in row] for row in system.linear]
+        # the eliminated coefficients the linear part couples, at any omega and p: L_ll is
+        # block diagonal over their components (each blade apart, as blades couple through
+        # the hub only; each of its harmonics apart where its own coefficients are
+        # constant), solved block by block, the blocks of one size stacked
+        k = self.n_keep
+        link = np.eye(n * c - k, dtype=bool)
+        for row in self.gal:
+            for g in row:
+                link |= g[k:, k:] != 0.0
+        link[np.arange(n * c - k), self.swap[k:] - k] = True   # d/dt pairs (a, b)
+        self.blocks = _blocks(link | link.T)
         self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
                       for g in system.forcing]
 
@@ -178,12 +176,13 @@ class _Group:
         lnn, lnl, lln, lll = lin[:k, :k], lin[:k, k:], lin[k:, :k], lin[k:, k:]
         rhs = np.column_stack([lln, force[k:]])
         sol, w = np.empty_like(rhs), np.empty_like(lnl)
-        # block by block, by numpy's solve (LAPACK gesv): scipy's lu_solve costs 0.3-0.5 ms
-        # on these small blocks where its BLAS threads contend (measured on 2 shared cores)
-        for b in self.blocks:
-            blk = lll[np.ix_(b, b)]
-            sol[b] = np.linalg.solve(blk, rhs[b])
-            w[:, b] = np.linalg.solve(blk.T, lnl[:, b].T).T
+        # block by block, the blocks of one size stacked: their inverses at once (LAPACK
+        # getri), then products; numpy's stacked solve costs ten times as much on these
+        # small blocks (0.3 ms for 92 blocks 2 x 2 with 47 right-hand sides, 30 us this way)
+        for b in self.blocks:                                   # (blocks, size)
+            inv = np.linalg.inv(lll[b[:, :, None], b[:, None, :]])
+            sol[b] = inv @ rhs[b]
+            w[:, b] = (lnl[:, b].transpose(1, 0, 2) @ inv).transpose(1, 0, 2)
         y, z = sol[:, :-1], sol[:, -1]
         s = lnn - lnl @ y
         ds, db = [], []

@@ -30,6 +30,10 @@ Oracles and tolerance policy:
   started 3 % inside the paper model's
   unstable cycle it decays, 3 % outside it reaches the stable one (which HB labels unstable
   and stable);
+* dense linear algebra: each harmonic group's condensation, which splits the eliminated
+  coefficients by the operator's sparsity (on the failed-damper torus each blade's
+  harmonics apart, blocks 2 x 2), is the Schur complement of the group's whole operator by
+  one dense solve, with its derivatives in the frequency and the speed (1e-12);
 * a closed form for the branch in a model parameter: every gear law quadratic and scaled by
   ``s``, the motion scales as ``1 / s`` exactly (``u -> u / s`` maps the equations onto
   themselves), so ``s x amplitude`` and the frequency stay constant (1e-8) along the branch;
@@ -191,6 +195,34 @@ def test_a_displacement_dependent_lag_law_and_a_simulation_agree(failed):
     ref = c.time_history(sim.t[keep])[:, :soft.n_body + soft.n_blades]
     got = sim.states[keep, :soft.n_body + soft.n_blades]
     assert np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)) < 5e-3
+
+
+def test_the_block_condensation_is_the_dense_schur_complement(failed):
+    g, _ = failed
+    eq = HarmonicSolver(g).equations((7, 5))
+    omega, speed = np.array([19.2, W260]), W260
+    for grp in eq.groups:
+        assert max(b.shape[1] for b in grp.blocks) == 2
+        lin, dl, dlp, force, dforce = grp.operator(omega, speed, (0,), True)
+        k = grp.n_keep
+        zero = np.zeros_like(force)
+        s_, ds, b_, db, _, _ = grp.condense(lin, dl + [dlp], force, [zero, dforce])
+        inv = np.linalg.inv(lin[k:, k:])
+        dense = lin[:k, :k] - lin[:k, k:] @ inv @ lin[k:, :k]
+        scale = np.abs(dense).max()
+        np.testing.assert_allclose(s_, dense, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(b_, force[:k] - lin[:k, k:] @ inv @ force[k:], rtol=0,
+                                   atol=1e-12 * max(np.abs(force).max(), 1e-300))
+        for d, d_s, d_b, df in zip(dl + [dlp], ds, db, [zero, dforce]):
+            # d(A - B C^-1 D) = dA - dB C^-1 D - B C^-1 dD + B C^-1 dC C^-1 D
+            ref = d[:k, :k] - d[:k, k:] @ inv @ lin[k:, :k] - lin[:k, k:] @ inv @ d[k:, :k] \
+                + lin[:k, k:] @ inv @ d[k:, k:] @ inv @ lin[k:, :k]
+            np.testing.assert_allclose(d_s, ref, rtol=0, atol=1e-12 * max(np.abs(ref).max(),
+                                                                            scale))
+            ref_b = df[:k] - d[:k, k:] @ inv @ force[k:] + lin[:k, k:] @ inv @ d[k:, k:] @ \
+                inv @ force[k:] - lin[:k, k:] @ inv @ df[k:]
+            np.testing.assert_allclose(d_b, ref_b, rtol=0, atol=1e-12 * max(
+                np.abs(ref_b).max(), np.abs(force).max(), 1e-300))
 
 
 def test_failed_damper_amplitudes_match_a_long_simulation(failed):

@@ -207,17 +207,44 @@ def sample_cycles(models, model, row: dict, failed: tuple, speed: float, unstabl
         ref = models.model(medians, failed, linear=False)
         rest = growth_rate(models.model(medians, failed), speed) > NEUTRAL * speed
         found = harmonic_cycles(ref, speed, harmonics=h, tol=None)
-        cache[key] = (rest, [(np.ones(len(medians)), found.cycles if found.success else ())])
+        cache[key] = (rest, _Solved(np.ones(len(medians)),
+                                    found.cycles if found.success else ()))
     rest, solved = cache[key]
     z = np.array([row[k] / medians[k] if medians[k] else row[k] for k in medians], dtype=float)
-    seeds = min(solved, key=lambda e: float(np.sum((e[0] - z) ** 2)))[1]
-    if solved[0][1] and rest == unstable:
+    seeds = solved.nearest(z)
+    if solved.cycles[0] and rest == unstable:
         res = harmonic_cycles(model, speed, harmonics=h, tol=None, seeds=seeds)
         if not res.failed and len(res.cycles) == len(seeds):
-            solved.append((z, res.cycles))
+            solved.add(z, res.cycles)
             return tuple(from_harmonic(c, speed) for c in res.cycles)
     found = harmonic_cycles(model, speed, harmonics=h, tol=None)
     return tuple(from_harmonic(c, speed) for c in found.cycles)
+
+
+class _Solved:
+    """The samples solved so far at one speed and failure pattern: their parameters
+    (relative to the medians) in an array that doubles when full, and their cycles; the
+    nearest is one vectorised distance (a sample's search was a Python loop over every
+    earlier sample: quadratic in the run)."""
+
+    def __init__(self, z, cycles):
+        self.points = np.empty((64, z.size))
+        self.points[0] = z
+        self.cycles = [cycles]
+
+    def __len__(self):
+        return len(self.cycles)
+
+    def nearest(self, z):
+        pts = self.points[:len(self.cycles)]
+        return self.cycles[int(np.argmin(np.sum((pts - z) ** 2, axis=1)))]
+
+    def add(self, z, cycles):
+        n = len(self.cycles)
+        if n == self.points.shape[0]:
+            self.points = np.concatenate([self.points, np.empty_like(self.points)])
+        self.points[n] = z
+        self.cycles.append(cycles)
 
 
 def check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> LimitCycleBound:

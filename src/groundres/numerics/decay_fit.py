@@ -69,8 +69,10 @@ def _projected_jacobian(p, t, y, offset):
         phi = damped_basis(t, p[0::2], p[1::2], offset)
     if not np.all(np.isfinite(phi)):
         return np.zeros((y.size, p.size))
-    q, _ = np.linalg.qr(phi)
-    coef, *_ = np.linalg.lstsq(phi, y, rcond=None)
+    q, r = np.linalg.qr(phi)
+    # the amplitudes from the same factorisation: the small triangular system R c = Q^T y
+    # (by least squares, for a basis of nearly dependent columns)
+    coef, *_ = np.linalg.lstsq(r, q.T @ y, rcond=None)
     cos, sin = phi[:, :m], phi[:, m:2 * m]
     cols = []
     for j in range(m):

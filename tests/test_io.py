@@ -178,6 +178,27 @@ def test_a_byte_order_mark_reads_as_the_plain_file(tmp_path):
     assert back.parameters == ex.parameters and back.speed_range == ex.speed_range
 
 
+def test_every_text_reader_names_the_first_byte_that_is_not_utf8(tmp_path, capsys):
+    """One reader of text for model files, records and speed profiles: a file with a byte
+    that is not UTF-8 (0xff, written at a known place) is refused naming that byte and the
+    format, at the command line as one line with exit 2."""
+    from groundres.cli import main
+
+    csv_path, toml_path = tmp_path / "r.csv", tmp_path / "m.toml"
+    csv_path.write_bytes(b"time_s,x_m\n0,\xff1\n")                 # byte 13
+    toml_path.write_bytes(b'name = "\xff"\n')                        # byte 8
+    for argv, message in (
+            (["identify", "--data", str(csv_path)], f"{csv_path}: not a text file (CSV is "
+                                                     "UTF-8; byte 13 is not)"),
+            (["lco", "--model", str(toml_path), "--rpm", "200"],
+             f"{toml_path}: not a text file (TOML is UTF-8; byte 8 is not)"),
+            (["spinup", "--example", "hammond1974", "--profile", str(csv_path)],
+             f"--profile {csv_path}: not a text file (CSV is UTF-8; byte 13 is not)")):
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].endswith(message), err
+
+
 #: each variant's changes from hammond1974.toml, as its source states them
 VARIANTS = {
     "hammond1974_hydraulic": dict(gear_damping=5107.87, gear_damping_y=2553.93,

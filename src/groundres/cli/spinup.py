@@ -105,16 +105,13 @@ def read_profile(path: str, dimensional: bool):
     """``(times, speeds)`` from a two-column CSV (rpm -> rad/s when ``dimensional``)."""
     from ..model.units import rpm_to_rad_s
 
-    from ..io.files import read_regular_file
+    from ..io.files import read_regular_text
 
     try:
-        data = read_regular_file(path, what="speed profile", max_bytes=_PROFILE_BYTES)
+        text = read_regular_text(path, what="speed profile", kind="CSV",
+                                 max_bytes=_PROFILE_BYTES)
     except ModelError as exc:
         raise ModelError(f"--profile {exc}") from None
-    try:
-        text = data.decode("utf-8-sig")      # a spreadsheet's byte-order mark too
-    except UnicodeDecodeError:
-        raise ModelError(f"--profile {path!r}: not a text file (CSV is UTF-8)") from None
     lines = [(n, ln.strip()) for n, ln in enumerate(text.splitlines(), 1)
              if ln.strip() and not ln.startswith("#")]
     unit = ("time_s", "rpm") if dimensional else ("tau", "omega")

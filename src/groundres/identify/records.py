@@ -174,13 +174,9 @@ def _delimiter(text: str) -> str:
 
 def _read_csv(path: str) -> Record:
     meta, lines = {}, []
-    from ..io.files import read_regular_file
+    from ..io.files import read_regular_text
 
-    data = read_regular_file(path, what="record file", max_bytes=MAX_RECORD_BYTES)
-    try:
-        text = data.decode("utf-8-sig")         # a spreadsheet's byte-order mark too
-    except UnicodeDecodeError:
-        raise ModelError(f"{path}: not a text (UTF-8) CSV file") from None
+    text = read_regular_text(path, what="record file", kind="CSV", max_bytes=MAX_RECORD_BYTES)
     delimiter = _delimiter(text)
     reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter)
     try:

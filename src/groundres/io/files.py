@@ -25,7 +25,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 
 from ..errors import ModelError
 
-__all__ = ["read_regular_file", "read_toml", "check_output", "MAX_MODEL_BYTES", "MAX_DEPTH",
+__all__ = ["read_regular_file", "read_regular_text", "read_toml", "check_output", "MAX_MODEL_BYTES", "MAX_DEPTH",
            "kind_of"]
 
 #: the largest model file read (a model with every optional table is a few kB)
@@ -76,6 +76,19 @@ def read_regular_file(path, *, what: str = "file", max_bytes: int = MAX_MODEL_BY
     return data
 
 
+def read_regular_text(path, *, what: str = "file", kind: str = "text",
+                      max_bytes: int = MAX_MODEL_BYTES) -> str:
+    """The UTF-8 text of the regular file ``path`` (:func:`read_regular_file`), a leading
+    byte-order mark skipped (an editor's or a spreadsheet's); ModelError naming the file and
+    the first byte that is not UTF-8 otherwise. ``kind``: the format, for the message."""
+    data = read_regular_file(path, what=what, max_bytes=max_bytes)
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ModelError(f"{os.fspath(path)}: not a text file ({kind} is UTF-8; byte "
+                         f"{exc.start} is not)") from None
+
+
 def _depth(value, level: int = 0) -> int:
     if isinstance(value, dict):
         return max((_depth(v, level + 1) for v in value.values()), default=level + 1)
@@ -87,12 +100,7 @@ def _depth(value, level: int = 0) -> int:
 def read_toml(path, *, what: str = "model file") -> dict:
     """The parsed TOML of a regular file of at most :data:`MAX_MODEL_BYTES`, nested at most
     :data:`MAX_DEPTH` deep (ModelError naming the file otherwise)."""
-    data = read_regular_file(path, what=what)
-    try:
-        text = data.decode("utf-8-sig")         # an editor's byte-order mark too
-    except UnicodeDecodeError as exc:
-        raise ModelError(f"{path}: not a text file (TOML is UTF-8; byte {exc.start} is "
-                         f"not)") from None
+    text = read_regular_text(path, what=what, kind="TOML")
     try:
         parsed = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

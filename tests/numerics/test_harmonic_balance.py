@@ -69,8 +69,9 @@ def _amplitude(sol, signal=0):
 
 # -- the Fourier layer ------------------------------------------------------------------
 
-BASES = [TorusBasis.periodic(6), TorusBasis.periodic(7, odd=True), TorusBasis.periodic(3, grid=9),
-         TorusBasis.torus(3, 2), TorusBasis.torus(5, 3, odd=True), TorusBasis.torus(3, 2, grid=(9, 7)),
+BASES = [TorusBasis.periodic(6), TorusBasis.periodic(7, odd=True),
+         TorusBasis.periodic(3, grid=9), TorusBasis.torus(3, 2),
+         TorusBasis.torus(5, 3, odd=True), TorusBasis.torus(3, 2, grid=(9, 7)),
          TorusBasis.torus(2, 3, grid=(7, 8))]
 
 
@@ -105,7 +106,8 @@ def test_fast_length_is_scipys():
     followed before the FFT moved to numpy's."""
     from scipy.fft import next_fast_len
 
-    assert [fast_length(n) for n in range(1, 3000)] == [next_fast_len(n) for n in range(1, 3000)]
+    lengths = range(1, 3000)
+    assert [fast_length(n) for n in lengths] == [next_fast_len(n) for n in lengths]
 
 
 @pytest.mark.parametrize("basis", BASES)

@@ -25,7 +25,8 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 
 from ..errors import ModelError
 
-__all__ = ["read_regular_file", "read_regular_text", "read_toml", "check_output", "MAX_MODEL_BYTES", "MAX_DEPTH",
+__all__ = ["read_regular_file", "read_regular_text", "read_toml", "check_output",
+           "MAX_MODEL_BYTES", "MAX_DEPTH",
            "kind_of"]
 
 #: the largest model file read (a model with every optional table is a few kB)

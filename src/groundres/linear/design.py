@@ -87,8 +87,9 @@ class StabilisingDamping:
     SI) or ``"gear"`` (``value``: the factor on the fuselage damping matrix;
     ``gear_damping`` the resulting diagonal, N s/m). ``value`` is 0 when the model
     is stable without it and NaN (``status`` NONE_SUFFICES: an answer, ``found`` False)
-    when none up to ``upper`` times the model's value is enough. For a paper model ``nondimensional`` is the
-    same answer as nb~ (lag) or n0~ (gear). ``current`` is the model's own value.
+    when none up to ``upper`` times the model's value is enough. For a paper model
+    ``nondimensional`` is the same answer as nb~ (lag) or n0~ (gear). ``current`` is the
+    model's own value.
     """
 
     parameter: str

@@ -52,7 +52,8 @@ def _blocks(pattern) -> list:
         r = nxt
     labels = np.argmax(r > 0, axis=1)               # each index's smallest reachable one
     comps = [np.flatnonzero(labels == lab) for lab in np.unique(labels)]
-    return [np.array([c for c in comps if c.size == z]) for z in sorted({c.size for c in comps})]
+    sizes = sorted({c.size for c in comps})
+    return [np.array([c for c in comps if c.size == z]) for z in sizes]
 
 
 class _Group:

@@ -7,10 +7,14 @@ with the truth. Prints, per channel set: the largest and the RMS relative error 
 damping ratio and frequency, and the share of records whose 95 % intervals cover the
 truth (binomial standard error sqrt(0.95 * 0.05 / n), 1.5 % for 200 records).
 
-    PYTHONPATH=src python benchmarks/identify_coverage.py [SEEDS] [--moving-block]
+    PYTHONPATH=src python benchmarks/identify_coverage.py [SEEDS] [--moving-block] [--all-modes]
 
 ``--moving-block`` runs the hub record only, with the moving-block analysis (100
 bootstrap repeats) and its coverage and agreement with the least-squares estimate.
+``--all-modes``: every true mode against the identified mode nearest to it, per channel
+set: how often its damping-ratio and frequency intervals both cover the truth, and the
+median relative damping error (a mode a channel set cannot see, such as the collective
+and differential lag modes in hub records, is matched to a neighbour: ignore its row).
 """
 
 from __future__ import annotations
@@ -88,6 +92,31 @@ def main(seeds: int, moving_block: bool) -> None:
                   f"consistent with least squares {100 * mbr[:, 3].mean():.1f} %")
 
 
+def all_modes(seeds: int) -> None:
+    ex = model_with("hammond1974", {"hydraulic_coefficient_N_s2_per_m2": 0.0})
+    for name, chans in SETS.items():
+        start, stats = time.perf_counter(), {}
+        for seed in range(seeds):
+            rec, poles = linear_record(ex, SPEED, 1000 + seed, channels=chans)
+            ident = identify_modes(rec, seed=seed)
+            for p in np.unique(np.round(poles, 9)):
+                if not ident.modes:
+                    continue
+                m = min(ident.modes, key=lambda m: abs(m.pole - p))
+                z = -p.real / abs(p)
+                row = stats.setdefault(round(p.imag, 2), [z, 0, 0, []])
+                row[1] += 1
+                row[2] += bool(m.damping_ratio.covers(z) and m.frequency.covers(p.imag))
+                row[3].append(abs(m.damping_ratio.value - z) / z)
+        print(f"{name} ({time.perf_counter() - start:.0f} s)")
+        for f, (z, n, ok, err) in sorted(stats.items()):
+            print(f"   mode {f:7.2f} rad/s, zeta {z:.3f}: intervals cover in {ok}/{n}; "
+                  f"median |dzeta| {100 * np.median(err):.1f} %")
+
+
 if __name__ == "__main__":
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(int(args[0]) if args else 200, "--moving-block" in sys.argv)
+    if "--all-modes" in sys.argv:
+        all_modes(int(args[0]) if args else 20)
+    else:
+        main(int(args[0]) if args else 200, "--moving-block" in sys.argv)

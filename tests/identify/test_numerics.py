@@ -6,7 +6,11 @@ rounding-level tolerances (1e-6 relative for ERA and the fit, 1e-4 for the movin
 whose line through ln |F| carries the small ripple of HD Eq. 7). With white noise, the
 fit's 95 % intervals cover the truth in 90-99 % of 200 single-mode records (binomial:
 the band holds 95 % coverage with probability > 0.99); the bootstrap's standard error of
-the moving-block decay rate is within 30 % of its scatter over 40 fresh records.
+the moving-block decay rate is within 30 % of its scatter over 40 fresh records. The
+likelihood-ratio interval: on a well-determined mode (a quadratic likelihood) it is the
+normal one (2 %); on a weak, heavily damped one its ends are where an independent fit
+with the damping ratio held (scipy's finite-difference trust region from the unheld
+optimum) raises the noise-weighted residual sum of squares by 1.96^2 (0.05).
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ import math
 import numpy as np
 import pytest
 
-from groundres.numerics.decay_fit import fit_decay
+from groundres.numerics.decay_fit import _projected, fit_decay, profile_interval
 from groundres.numerics.era import era_poles, stabilisation_diagram, stable_clusters
 from groundres.numerics.moving_block import (bootstrap_moving_block, decay_residual,
                                              moving_block)
@@ -71,6 +75,52 @@ def test_the_fits_intervals_cover_the_truth():
         v, se = q["damping_ratio"]
         hits += abs(v - zeta) < 1.96 * se
     assert 180 <= hits <= 198
+
+
+def test_the_likelihood_ratio_interval():
+    from scipy.optimize import least_squares
+
+    t = np.arange(0.0, 10.0, DT)
+    rng = np.random.default_rng(5)
+    # a well-determined mode: the interval is the normal one
+    s = POLES[0]
+    clean = np.real(np.exp(s * t))[:, None]
+    y = clean + 0.05 * np.std(clean) * rng.standard_normal(clean.shape)
+    fit = fit_decay(t, y, [s * (1 + 0.01j)], max_lag=0)
+    for quantity in ("damping_ratio", "frequency"):
+        v, se = fit.quantities(0)[quantity]
+        lo, hi = profile_interval(t, y, fit, 0, quantity)
+        assert lo == pytest.approx(v - 1.96 * se, abs=0.02 * 1.96 * se)
+        assert hi == pytest.approx(v + 1.96 * se, abs=0.02 * 1.96 * se)
+    # a weak, heavily damped mode beside two others, in two channels
+    amps = np.array([[1.0, 0.08, 0.5], [0.3j, 0.05j, 1.0]])
+    clean = _signal(t, amps)
+    y = clean + 0.1 * np.std(clean, axis=0) * rng.standard_normal(clean.shape)
+    fit = fit_decay(t, y, POLES * (1 + 0.01j), max_lag=0)
+    j = int(np.argmin(np.abs(fit.poles - POLES[1])))
+    v, se = fit.quantities(j)["damping_ratio"]
+    assert se > 0.05 * v                               # weak: the case the interval is for
+    lo, hi = profile_interval(t, y, fit, j, "damping_ratio")
+    assert lo < v < hi
+    yw = y / fit.noise_std
+    p_hat = np.ravel(np.column_stack([-fit.poles.real, fit.poles.imag]))
+
+    def rss(p):
+        return _projected(p, t, yw, True)[0].ravel()
+
+    best = 2.0 * least_squares(rss, p_hat).cost
+    for end in (lo, hi):
+        r = end / math.sqrt(1.0 - end * end)
+        keep = [i for i in range(p_hat.size) if i != 2 * j]
+
+        def held(x):
+            p = np.empty(p_hat.size)
+            p[keep] = x
+            p[2 * j] = r * p[2 * j + 1]
+            return rss(p)
+
+        rise = 2.0 * least_squares(held, p_hat[keep], diff_step=1e-7).cost - best
+        assert rise == pytest.approx(1.96 ** 2, abs=0.05), (end, rise)
 
 
 def test_moving_block_on_a_decaying_cosine():

@@ -9,6 +9,15 @@ The two are cross-checked: they agree when their frequencies and damping ratios 
 by less than 1.96 combined standard errors (independent errors assumed; both use the
 same data, so this is conservative).
 
+**Intervals.** The 95 % interval of a damping ratio and a frequency is value +- 1.96
+standard errors where the mode is well determined, and the likelihood-ratio interval
+(:func:`~groundres.numerics.decay_fit.profile_interval`, every other parameter refitted)
+where the damping ratio's standard error exceeds :data:`PROFILE_ABOVE` of it: there the
+likelihood is not quadratic over the interval (weak, heavily damped modes; on 20 records
+of blade lag angles only, Hammond's body modes' damping intervals covered the truth in 16
+and 15 by the normal form, 20 and 18 by the likelihood ratio). The standard errors stay
+the covariance's; the decay rate's interval stays normal.
+
 Warnings, not errors, where the answer is still usable: a mode with fewer than
 :data:`MIN_CYCLES` cycles in the record, a mode near the Nyquist frequency, energy near
 the Nyquist frequency (a mode above it would alias into the record), a poorly determined
@@ -18,10 +27,12 @@ mode, the two methods disagreeing.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from ..errors import ModelError
+from ..numerics.decay_fit import profile_interval
 from ..numerics.threads import single_blas_thread
 from ..status import Status
 from .checks import check_record
@@ -30,7 +41,7 @@ from .records import Record, read_record
 from .results import Z95, Estimate, IdentifiedMode, Identification
 from .subspace import channel_matrix, subspace_modes
 
-__all__ = ["identify_modes", "record_speed", "MIN_CYCLES"]
+__all__ = ["identify_modes", "record_speed", "MIN_CYCLES", "PROFILE_ABOVE"]
 
 #: fewer damped cycles than this in the record: the damping is poorly determined
 MIN_CYCLES = 3.0
@@ -88,10 +99,29 @@ def _cross_check(freq, zeta, mb) -> dict:
     return out
 
 
+#: relative standard error of the damping ratio above which a mode's damping-ratio and
+#: frequency intervals are the likelihood-ratio ones (module docstring)
+PROFILE_ABOVE = 0.025
+
+
+def _profiled(sub, j, est, quantity):
+    """``est`` with its likelihood-ratio interval when its mode is not well determined."""
+    fit = sub.fit
+    value, se = fit.quantities(j)["damping_ratio"]
+    if not se > PROFILE_ABOVE * abs(value):
+        return est
+    ch = sub.channels
+    iv = profile_interval(ch.time[sub.start:], ch.values[sub.start:], fit, j, quantity)
+    return est if iv is None else replace(est, interval=(float(iv[0]), float(iv[1])))
+
+
 def _mode(sub, j, speed, duration, nyquist, n_boot, seed, fit_note) -> IdentifiedMode:
     fit = sub.fit
     ch = sub.channels
     freq, zeta, sigma, wn = _estimates(fit.quantities(j))
+    if sub.refined:
+        freq = _profiled(sub, j, freq, "frequency")
+        zeta = _profiled(sub, j, zeta, "damping_ratio")
     pole = fit.poles[j]
     amps = fit.amplitudes[:, j]
     snr = np.abs(amps) / np.maximum(fit.noise_std, 1e-300)

@@ -24,17 +24,23 @@ Z95 = 1.959963984540054
 
 @dataclass(frozen=True)
 class Estimate:
-    """A value with its standard error; ``ci95`` is value +- 1.96 standard errors."""
+    """A value with its standard error; ``ci95`` is the likelihood-ratio ``interval`` where
+    one was computed (:func:`groundres.numerics.decay_fit.profile_interval`), else value
+    +- 1.96 standard errors."""
 
     value: float
     std_error: float
+    interval: tuple | None = None
 
     @property
     def ci95(self) -> tuple:
+        if self.interval is not None:
+            return tuple(self.interval)
         return (self.value - Z95 * self.std_error, self.value + Z95 * self.std_error)
 
     def scaled(self, factor: float) -> "Estimate":
-        return Estimate(self.value * factor, self.std_error * abs(factor))
+        iv = None if self.interval is None else tuple(sorted(v * factor for v in self.interval))
+        return Estimate(self.value * factor, self.std_error * abs(factor), iv)
 
     def covers(self, truth: float) -> bool:
         lo, hi = self.ci95

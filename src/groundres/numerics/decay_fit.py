@@ -19,6 +19,14 @@ to a lag chosen from the data, Bartlett-weighted (Newey & West, Econometrica 55,
 for white noise it reduces to ``s^2 (J^T J)^-1``. Each channel is weighted by the
 inverse of its own residual standard deviation (one refit).
 
+That covariance is the curvature of the likelihood at its peak; for a weakly excited,
+heavily damped mode the likelihood is far from quadratic over its interval, and the
+interval ``value +- 1.96 s.e.`` covered the truth in 15-16 of 20 records where it should
+in 19. :func:`profile_interval` gives the likelihood-ratio interval instead: the values of
+a pole's damping ratio (or damped frequency) whose best fit, every other parameter
+refitted, raises the noise-weighted residual sum of squares by less than
+``chi^2_1(0.95) = 1.96^2`` (white residuals; Venzon & Moolgavkar, Appl. Stat. 37, 1988).
+
 Generic: nothing about rotors; times in any unit, poles in rad per that unit.
 """
 
@@ -32,7 +40,11 @@ from scipy.optimize import least_squares
 
 from ..status import Outcome, Status
 
-__all__ = ["DecayFit", "fit_decay", "damped_basis", "modal_quantities"]
+#: two-sided 95 % normal quantile and its square (chi^2 with one degree of freedom)
+Z95 = 1.959963984540054
+Z95_SQUARED = Z95 * Z95
+
+__all__ = ["DecayFit", "fit_decay", "damped_basis", "modal_quantities", "profile_interval"]
 
 
 def damped_basis(t: np.ndarray, sigma, omega, offset: bool = True) -> np.ndarray:
@@ -253,3 +265,101 @@ def _central_jacobian(fun, p: np.ndarray) -> np.ndarray:
         dn[k] -= h
         cols.append((fun(up) - fun(dn)) / (2.0 * h))
     return np.column_stack(cols)
+
+
+def profile_interval(t, y, fit: DecayFit, j: int, quantity: str, *,
+                     max_evals: int = 10) -> tuple | None:
+    """95 % likelihood-ratio interval ``(low, high)`` of pole ``j``'s ``"damping_ratio"``
+    (``sigma / |s|``) or ``"frequency"`` (``Im s``) (module docstring).
+
+    ``t``, ``y`` as fitted (from the same first sample); the channels are weighted by
+    ``fit.noise_std``. Each bound is bracketed outwards from the normal one (steps of 1.96,
+    3.9, 7.8 ... standard errors) and refined by regula falsi, each trial a fit with the
+    quantity held. None when the residuals are correlated (``fit.lag > 0``: the sum of
+    squares is not the likelihood there; the sandwich interval stands) or a bound cannot be
+    bracketed within ``max_evals`` fits.
+    """
+    if fit.lag > 0 or quantity not in ("damping_ratio", "frequency"):
+        return None
+    t = np.asarray(t, dtype=float)
+    t = t - t[0]
+    y = np.asarray(y, dtype=float)
+    y = y[:, None] if y.ndim == 1 else y
+    yw = y / np.maximum(fit.noise_std, 1e-300)
+    p_hat = np.ravel(np.column_stack([-fit.poles.real, fit.poles.imag]))
+    free = [i for i in range(p_hat.size) if i != 2 * j + (quantity == "frequency")]
+
+    def full(v, x):
+        p = np.empty(p_hat.size)
+        p[free] = x
+        if quantity == "frequency":
+            p[2 * j + 1] = v
+        else:
+            p[2 * j] = v / math.sqrt(1.0 - v * v) * p[2 * j + 1]
+        return p
+
+    held = 2 * j + (quantity == "frequency")
+    omega_col = free.index(2 * j + 1) if quantity == "damping_ratio" else None
+
+    def jac(v, x):
+        full_jac = _projected_jacobian(full(v, x), t, yw, True)
+        out = full_jac[:, free]
+        if omega_col is not None:       # sigma_j = r omega_j moves with omega_j
+            out[:, omega_col] += v / math.sqrt(1.0 - v * v) * full_jac[:, held]
+        return out
+
+    def chi2(v, x0):
+        sol = least_squares(lambda x: _projected(full(v, x), t, yw, True)[0].ravel(), x0,
+                            jac=lambda x: jac(v, x), x_scale="jac", method="lm",
+                            max_nfev=100 * (x0.size + 1))
+        return 2.0 * sol.cost, sol.x
+
+    best = least_squares(lambda q: _projected(q, t, yw, True)[0].ravel(), p_hat,
+                         jac=lambda q: _projected_jacobian(q, t, yw, True), x_scale="jac",
+                         method="lm")
+    c0 = 2.0 * best.cost
+    value, se = fit.quantities(j)[quantity]
+    if not (math.isfinite(se) and se > 0):
+        return None
+    lo_lim, hi_lim = (1e-9, 0.999) if quantity == "damping_ratio" else (1e-9, math.inf)
+    limit = Z95_SQUARED
+    bounds = []
+    for sign in (-1.0, 1.0):
+        x0 = best.x[free]
+        inside, g_in = value, -limit
+        step, outside, g_out, evals = Z95 * se, None, None, 0
+        while evals < max_evals:
+            v = min(max(value + sign * step, lo_lim), hi_lim)
+            g, x = chi2(v, x0)
+            g -= c0 + limit
+            evals += 1
+            if not math.isfinite(g):
+                break
+            if g >= 0:
+                outside, g_out = v, g
+                break
+            inside, g_in, x0 = v, g, x
+            if v in (lo_lim, hi_lim):
+                break                       # the whole range to the limit is inside
+            step *= 2.0
+        if outside is None:
+            if inside in (lo_lim, hi_lim):
+                bounds.append(inside)
+                continue
+            return None
+        for _ in range(max(max_evals - evals, 0)):      # regula falsi (Illinois)
+            if abs(outside - inside) <= 0.02 * se:
+                break
+            v = outside - g_out * (outside - inside) / (g_out - g_in)
+            g, x = chi2(v, x0)
+            g -= c0 + limit
+            if not math.isfinite(g):
+                break
+            if g >= 0:
+                outside, g_out = v, g
+                g_in *= 0.5
+            else:
+                inside, g_in, x0 = v, g, x
+                g_out *= 0.5
+        bounds.append(0.5 * (inside + outside))
+    return min(bounds), max(bounds)

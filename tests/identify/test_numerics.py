@@ -121,6 +121,15 @@ def test_the_likelihood_ratio_interval():
 
         rise = 2.0 * least_squares(held, p_hat[keep], diff_step=1e-7).cost - best
         assert rise == pytest.approx(1.96 ** 2, abs=0.05), (end, rise)
+    # a growing mode: its damping ratio is negative, and so may its interval be
+    s = 0.15 + 11.8j
+    clean = np.real(0.02 * np.exp(s * t) + np.exp(POLES[0] * t))[:, None]
+    y = clean + 0.3 * np.std(clean) * rng.standard_normal(clean.shape)
+    fit = fit_decay(t[:600], y[:600], [s * (1 + 0.01j), POLES[0]], max_lag=0)
+    j = int(np.argmin(np.abs(fit.poles - s)))
+    v = fit.quantities(j)["damping_ratio"][0]
+    lo, hi = profile_interval(t[:600], y[:600], fit, j, "damping_ratio")
+    assert lo < min(v, 0.0) and v < hi
 
 
 def test_moving_block_on_a_decaying_cosine():

@@ -321,7 +321,8 @@ def profile_interval(t, y, fit: DecayFit, j: int, quantity: str, *,
     value, se = fit.quantities(j)[quantity]
     if not (math.isfinite(se) and se > 0):
         return None
-    lo_lim, hi_lim = (1e-9, 0.999) if quantity == "damping_ratio" else (1e-9, math.inf)
+    # a growing mode has a negative damping ratio; a frequency stays above zero
+    lo_lim, hi_lim = (-0.999, 0.999) if quantity == "damping_ratio" else (1e-9, math.inf)
     limit = Z95_SQUARED
     bounds = []
     for sign in (-1.0, 1.0):

@@ -287,18 +287,15 @@ def profile_interval(t, y, fit: DecayFit, j: int, quantity: str, *,
     y = y[:, None] if y.ndim == 1 else y
     yw = y / np.maximum(fit.noise_std, 1e-300)
     p_hat = np.ravel(np.column_stack([-fit.poles.real, fit.poles.imag]))
-    free = [i for i in range(p_hat.size) if i != 2 * j + (quantity == "frequency")]
+    held = 2 * j + (quantity == "frequency")          # sigma_j or omega_j
+    free = [i for i in range(p_hat.size) if i != held]
 
     def full(v, x):
         p = np.empty(p_hat.size)
         p[free] = x
-        if quantity == "frequency":
-            p[2 * j + 1] = v
-        else:
-            p[2 * j] = v / math.sqrt(1.0 - v * v) * p[2 * j + 1]
+        p[held] = v if quantity == "frequency" else v / math.sqrt(1.0 - v * v) * p[2 * j + 1]
         return p
 
-    held = 2 * j + (quantity == "frequency")
     omega_col = free.index(2 * j + 1) if quantity == "damping_ratio" else None
 
     def jac(v, x):

@@ -101,7 +101,7 @@ def _cross_check(freq, zeta, mb) -> dict:
 
 #: relative standard error of the damping ratio above which a mode's damping-ratio and
 #: frequency intervals are the likelihood-ratio ones (module docstring)
-PROFILE_ABOVE = 0.025
+PROFILE_ABOVE = 0.05
 
 
 def _profiled(sub, j, est, quantity):

@@ -346,7 +346,7 @@ def profile_interval(t, y, fit: DecayFit, j: int, quantity: str, *,
                 continue
             return None
         for _ in range(max(max_evals - evals, 0)):      # regula falsi (Illinois)
-            if abs(outside - inside) <= 0.02 * se:
+            if abs(outside - inside) <= 0.05 * se:
                 break
             v = outside - g_out * (outside - inside) / (g_out - g_in)
             g, x = chi2(v, x0)

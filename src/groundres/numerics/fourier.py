@@ -99,7 +99,7 @@ class TorusBasis:
     mean: bool
     grid: tuple
     _half: tuple = field(init=False, repr=False)
-    _indices: dict = field(init=False, repr=False)
+    _indices: dict = field(init=False, repr=False)     # index arrays, kept per use
 
     def __post_init__(self):
         k = np.atleast_2d(np.asarray(self.harmonics, dtype=int))
@@ -224,14 +224,17 @@ class TorusBasis:
         the two lies in it (both when ``k``'s last component is 0)."""
         x = np.asarray(coefficients, dtype=float)
         grid = self.grid if grid is None else tuple(int(g) for g in grid)
-        k = self.harmonics
         m, kk = int(self.mean), self.n_harmonics
-        pos, direct = _half_index(k, grid)
-        neg, reverse = _half_index(-k, grid)
+        key = ("synthesis", grid)
+        if key not in self._indices:        # every Newton step synthesises on one grid
+            pos, direct = _half_index(self.harmonics, grid)
+            neg, reverse = _half_index(-self.harmonics, grid)
+            self._indices[key] = (pos[direct], direct, neg[reverse], reverse)
+        pos, direct, neg, reverse = self._indices[key]
         spec = np.zeros(x.shape[:-1] + (_half_size(grid),), dtype=complex)
         half = 0.5 * (x[..., m:m + kk] - 1j * x[..., m + kk:])
-        spec[..., pos[direct]] = half[..., direct]
-        spec[..., neg[reverse]] = np.conj(half[..., reverse])
+        spec[..., pos] = half[..., direct]
+        spec[..., neg] = np.conj(half[..., reverse])
         if m:
             spec[..., 0] += x[..., 0]
         spec = spec.reshape(x.shape[:-1] + grid[:-1] + (grid[-1] // 2 + 1,))

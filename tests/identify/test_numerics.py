@@ -20,7 +20,7 @@ import math
 import numpy as np
 import pytest
 
-from groundres.numerics.decay_fit import _projected, fit_decay, profile_interval
+from groundres.numerics.decay_fit import _projected, fit_decay, profile_intervals
 from groundres.numerics.era import era_poles, stabilisation_diagram, stable_clusters
 from groundres.numerics.moving_block import (bootstrap_moving_block, decay_residual,
                                              moving_block)
@@ -89,7 +89,7 @@ def test_the_likelihood_ratio_interval():
     fit = fit_decay(t, y, [s * (1 + 0.01j)], max_lag=0)
     for quantity in ("damping_ratio", "frequency"):
         v, se = fit.quantities(0)[quantity]
-        lo, hi = profile_interval(t, y, fit, 0, quantity)
+        lo, hi = profile_intervals(t, y, fit, 0, (quantity,))[quantity]
         assert lo == pytest.approx(v - 1.96 * se, abs=0.02 * 1.96 * se)
         assert hi == pytest.approx(v + 1.96 * se, abs=0.02 * 1.96 * se)
     # a weak, heavily damped mode beside two others, in two channels
@@ -100,7 +100,7 @@ def test_the_likelihood_ratio_interval():
     j = int(np.argmin(np.abs(fit.poles - POLES[1])))
     v, se = fit.quantities(j)["damping_ratio"]
     assert se > 0.05 * v                               # weak: the case the interval is for
-    lo, hi = profile_interval(t, y, fit, j, "damping_ratio")
+    lo, hi = profile_intervals(t, y, fit, j)["damping_ratio"]
     assert lo < v < hi
     yw = y / fit.noise_std
     p_hat = np.ravel(np.column_stack([-fit.poles.real, fit.poles.imag]))
@@ -128,7 +128,7 @@ def test_the_likelihood_ratio_interval():
     fit = fit_decay(t[:600], y[:600], [s * (1 + 0.01j), POLES[0]], max_lag=0)
     j = int(np.argmin(np.abs(fit.poles - s)))
     v = fit.quantities(j)["damping_ratio"][0]
-    lo, hi = profile_interval(t[:600], y[:600], fit, j, "damping_ratio")
+    lo, hi = profile_intervals(t[:600], y[:600], fit, j)["damping_ratio"]
     assert lo < min(v, 0.0) and v < hi
 
 

@@ -11,7 +11,7 @@ same data, so this is conservative).
 
 **Intervals.** The 95 % interval of a damping ratio and a frequency is value +- 1.96
 standard errors where the mode is well determined, and the likelihood-ratio interval
-(:func:`~groundres.numerics.decay_fit.profile_interval`, every other parameter refitted)
+(:func:`~groundres.numerics.decay_fit.profile_intervals`, every other parameter refitted)
 where the damping ratio's standard error exceeds :data:`PROFILE_ABOVE` of it: there the
 likelihood is not quadratic over the interval (weak, heavily damped modes; on 20 records
 of blade lag angles only, Hammond's body modes' damping intervals covered the truth in 16
@@ -32,7 +32,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import ModelError
-from ..numerics.decay_fit import profile_interval
+from ..numerics.decay_fit import profile_intervals
 from ..numerics.threads import single_blas_thread
 from ..status import Status
 from .checks import check_record
@@ -104,24 +104,26 @@ def _cross_check(freq, zeta, mb) -> dict:
 PROFILE_ABOVE = 0.05
 
 
-def _profiled(sub, j, est, quantity):
-    """``est`` with its likelihood-ratio interval when its mode is not well determined."""
-    fit = sub.fit
-    value, se = fit.quantities(j)["damping_ratio"]
-    if not se > PROFILE_ABOVE * abs(value):
-        return est
+def _profiled(sub, j, freq, zeta):
+    """``(freq, zeta)`` with their likelihood-ratio intervals when the mode is not well
+    determined (module docstring)."""
+    if not (sub.refined and zeta.std_error > PROFILE_ABOVE * abs(zeta.value)):
+        return freq, zeta
     ch = sub.channels
-    iv = profile_interval(ch.time[sub.start:], ch.values[sub.start:], fit, j, quantity)
-    return est if iv is None else replace(est, interval=(float(iv[0]), float(iv[1])))
+    iv = profile_intervals(ch.time[sub.start:], ch.values[sub.start:], sub.fit, j)
+
+    def with_interval(est, quantity):
+        lo_hi = iv.get(quantity)
+        return est if lo_hi is None else replace(est, interval=tuple(map(float, lo_hi)))
+
+    return with_interval(freq, "frequency"), with_interval(zeta, "damping_ratio")
 
 
 def _mode(sub, j, speed, duration, nyquist, n_boot, seed, fit_note) -> IdentifiedMode:
     fit = sub.fit
     ch = sub.channels
     freq, zeta, sigma, wn = _estimates(fit.quantities(j))
-    if sub.refined:
-        freq = _profiled(sub, j, freq, "frequency")
-        zeta = _profiled(sub, j, zeta, "damping_ratio")
+    freq, zeta = _profiled(sub, j, freq, zeta)
     pole = fit.poles[j]
     amps = fit.amplitudes[:, j]
     snr = np.abs(amps) / np.maximum(fit.noise_std, 1e-300)

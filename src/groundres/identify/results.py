@@ -25,7 +25,7 @@ Z95 = 1.959963984540054
 @dataclass(frozen=True)
 class Estimate:
     """A value with its standard error; ``ci95`` is the likelihood-ratio ``interval`` where
-    one was computed (:func:`groundres.numerics.decay_fit.profile_interval`), else value
+    one was computed (:func:`groundres.numerics.decay_fit.profile_intervals`), else value
     +- 1.96 standard errors."""
 
     value: float

@@ -22,7 +22,7 @@ inverse of its own residual standard deviation (one refit).
 That covariance is the curvature of the likelihood at its peak; for a weakly excited,
 heavily damped mode the likelihood is far from quadratic over its interval, and the
 interval ``value +- 1.96 s.e.`` covered the truth in 15-16 of 20 records where it should
-in 19. :func:`profile_interval` gives the likelihood-ratio interval instead: the values of
+in 19. :func:`profile_intervals` gives the likelihood-ratio interval instead: the values of
 a pole's damping ratio (or damped frequency) whose best fit, every other parameter
 refitted, raises the noise-weighted residual sum of squares by less than
 ``chi^2_1(0.95) = 1.96^2`` (white residuals; Venzon & Moolgavkar, Appl. Stat. 37, 1988).
@@ -44,7 +44,7 @@ from ..status import Outcome, Status
 Z95 = 1.959963984540054
 Z95_SQUARED = Z95 * Z95
 
-__all__ = ["DecayFit", "fit_decay", "damped_basis", "modal_quantities", "profile_interval"]
+__all__ = ["DecayFit", "fit_decay", "damped_basis", "modal_quantities", "profile_intervals"]
 
 
 def damped_basis(t: np.ndarray, sigma, omega, offset: bool = True) -> np.ndarray:
@@ -267,36 +267,55 @@ def _central_jacobian(fun, p: np.ndarray) -> np.ndarray:
     return np.column_stack(cols)
 
 
-def profile_interval(t, y, fit: DecayFit, j: int, quantity: str, *,
-                     max_evals: int = 10) -> tuple | None:
-    """95 % likelihood-ratio interval ``(low, high)`` of pole ``j``'s ``"damping_ratio"``
-    (``sigma / |s|``) or ``"frequency"`` (``Im s``) (module docstring).
+def profile_intervals(t, y, fit: DecayFit, j: int,
+                      quantities=("damping_ratio", "frequency"), *,
+                      max_evals: int = 10) -> dict:
+    """95 % likelihood-ratio intervals ``{quantity: (low, high)}`` of pole ``j``'s
+    ``"damping_ratio"`` (``sigma / |s|``) and ``"frequency"`` (``Im s``) (module docstring).
 
     ``t``, ``y`` as fitted (from the same first sample); the channels are weighted by
     ``fit.noise_std``. Each bound is bracketed outwards from the normal one (steps of 1.96,
     3.9, 7.8 ... standard errors) and refined by regula falsi, each trial a fit with the
-    quantity held. None when the residuals are correlated (``fit.lag > 0``: the sum of
-    squares is not the likelihood there; the sandwich interval stands) or a bound cannot be
-    bracketed within ``max_evals`` fits.
+    quantity held. Empty when the residuals are correlated (``fit.lag > 0``: the sum of
+    squares is not the likelihood there; the sandwich interval stands); a quantity is left
+    out whose bound cannot be bracketed within ``max_evals`` fits.
     """
-    if fit.lag > 0 or quantity not in ("damping_ratio", "frequency"):
-        return None
+    bad = [q for q in quantities if q not in ("damping_ratio", "frequency")]
+    if bad:
+        raise ValueError(f"quantities must be 'damping_ratio' or 'frequency', got {bad}")
+    if fit.lag > 0:
+        return {}
     t = np.asarray(t, dtype=float)
     t = t - t[0]
     y = np.asarray(y, dtype=float)
     y = y[:, None] if y.ndim == 1 else y
     yw = y / np.maximum(fit.noise_std, 1e-300)
     p_hat = np.ravel(np.column_stack([-fit.poles.real, fit.poles.imag]))
+    best = least_squares(lambda q: _projected(q, t, yw, True)[0].ravel(), p_hat,
+                         jac=lambda q: _projected_jacobian(q, t, yw, True), x_scale="jac",
+                         method="lm")
+    out = {}
+    for quantity in quantities:
+        value, se = fit.quantities(j)[quantity]
+        if math.isfinite(se) and se > 0:
+            iv = _profile(t, yw, best.x, 2.0 * best.cost, j, quantity, value, se, max_evals)
+            if iv is not None:
+                out[quantity] = iv
+    return out
+
+
+def _profile(t, yw, p_best, c0, j, quantity, value, se, max_evals):
+    """One likelihood-ratio interval (:func:`profile_intervals`) about the unheld optimum
+    ``p_best`` of residual sum ``c0``, or None."""
     held = 2 * j + (quantity == "frequency")          # sigma_j or omega_j
-    free = [i for i in range(p_hat.size) if i != held]
+    free = [i for i in range(p_best.size) if i != held]
+    omega_col = free.index(2 * j + 1) if quantity == "damping_ratio" else None
 
     def full(v, x):
-        p = np.empty(p_hat.size)
+        p = np.empty(p_best.size)
         p[free] = x
         p[held] = v if quantity == "frequency" else v / math.sqrt(1.0 - v * v) * p[2 * j + 1]
         return p
-
-    omega_col = free.index(2 * j + 1) if quantity == "damping_ratio" else None
 
     def jac(v, x):
         full_jac = _projected_jacobian(full(v, x), t, yw, True)
@@ -311,19 +330,12 @@ def profile_interval(t, y, fit: DecayFit, j: int, quantity: str, *,
                             max_nfev=100 * (x0.size + 1))
         return 2.0 * sol.cost, sol.x
 
-    best = least_squares(lambda q: _projected(q, t, yw, True)[0].ravel(), p_hat,
-                         jac=lambda q: _projected_jacobian(q, t, yw, True), x_scale="jac",
-                         method="lm")
-    c0 = 2.0 * best.cost
-    value, se = fit.quantities(j)[quantity]
-    if not (math.isfinite(se) and se > 0):
-        return None
     # a growing mode has a negative damping ratio; a frequency stays above zero
     lo_lim, hi_lim = (-0.999, 0.999) if quantity == "damping_ratio" else (1e-9, math.inf)
     limit = Z95_SQUARED
     bounds = []
     for sign in (-1.0, 1.0):
-        x0 = best.x[free]
+        x0 = p_best[free]
         inside, g_in = value, -limit
         step, outside, g_out, evals = Z95 * se, None, None, 0
         while evals < max_evals:

@@ -23,8 +23,9 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["assign_poles", "model_with", "helicopter_of", "fit_keys", "key_value", "PredictedModes", "predicted_modes",
-           "simulate_motion", "simulation_signals", "describing_function_poles"]
+__all__ = ["assign_poles", "model_with", "helicopter_of", "fit_keys", "key_value",
+           "PredictedModes", "predicted_modes", "simulate_motion", "simulation_signals",
+           "describing_function_poles"]
 
 
 # -- (a) a model file with keys set ----------------------------------------------------

@@ -30,6 +30,12 @@ Oracles and tolerance policy:
   started 3 % inside the paper model's
   unstable cycle it decays, 3 % outside it reaches the stable one (which HB labels unstable
   and stable);
+* the unrestricted equations: where every blade law is odd and no imbalance forces the
+  hub, the torus equations are equivariant under the rotor's half-turn with the lag signs
+  changed, and Newton solves them on its invariant subspace; from the same start Newton on
+  every coefficient reaches the same torus (1e-9), whose other half is zero (1e-12), and
+  at a random point of the subspace the restricted residual and Jacobians are the full
+  ones' rows and columns (1e-12);
 * dense linear algebra: each harmonic group's condensation, which splits the eliminated
   coefficients by the operator's sparsity (on the failed-damper torus each blade's
   harmonics apart, blocks 2 x 2), is the Schur complement of the group's whole operator by
@@ -52,9 +58,12 @@ from groundres.io.reader import example
 from groundres.model.dampers import Elastomer, Quadratic
 from groundres.model.elements import Element
 from groundres.model.units import rpm_to_rad_s
+from groundres.numerics.harmonic_balance import harmonic_balance
+from groundres.numerics.harmonic_system import HalfTurn
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
 from groundres.nonlinear.harmonic_branch import harmonic_branch
+from groundres.nonlinear.harmonic_model import basis_for, ground_system, half_turn
 from groundres.nonlinear.limit_cycles import limit_cycles
 from groundres.timedomain.field import OrbitField
 from groundres.timedomain.orbits import periodic_orbits
@@ -223,6 +232,90 @@ def test_the_block_condensation_is_the_dense_schur_complement(failed):
                 inv @ force[k:] - lin[:k, k:] @ inv @ df[k:]
             np.testing.assert_allclose(d_b, ref_b, rtol=0, atol=1e-12 * max(
                 np.abs(ref_b).max(), np.abs(force).max(), 1e-300))
+
+
+def test_the_half_turn_solve_is_the_full_solve(failed):
+    """Newton on the half-turn's invariant subspace (fuselage: even k_2, blades: odd k_2)
+    against Newton on every coefficient from the same start: the same torus, and the
+    full solve's other half is zero (the physics' symmetry, not imposed there)."""
+    g, el = failed
+    s = HarmonicSolver(g)
+    h = (7, 5)
+    x0, om0 = s.seed(el[0], W260, h)
+    full, half = s.equations(h), s.equations(h, x0)
+    assert full.system.symmetry is None and half.system.symmetry is not None
+    assert half.size <= full.size // 2                # fuselage: even k_2 of -5..5
+    a = harmonic_balance(full.system, x0, om0, free=(0,), parameter=W260, equations=full)
+    b = harmonic_balance(half.system, x0, om0, free=(0,), parameter=W260, equations=half)
+    assert a.success and b.success
+    scale = np.abs(a.coefficients).max()
+    np.testing.assert_allclose(b.coefficients, a.coefficients, rtol=0, atol=1e-9 * scale)
+    assert b.frequencies == pytest.approx(a.frequencies, rel=1e-12)
+    outside = ~half.system.symmetry.mask(a.basis)
+    assert np.abs(a.coefficients[outside]).max() < 1e-12 * scale
+
+
+def test_the_half_turn_equations_are_the_full_ones_on_its_subspace(failed):
+    """At a random point of the subspace the restricted residual and Jacobians (the
+    Galerkin blocks built per harmonic class, the derivative as a column operation) are
+    the full equations' rows and columns, and the full residual has no other rows (the
+    equations are equivariant)."""
+    g, el = failed
+    s = HarmonicSolver(g)
+    h = (5, 3)
+    x0, om0 = s.seed(el[0], W260, h)
+    full, half = s.equations(h), s.equations(h, x0)
+    mask = half.system.symmetry.mask(full.system.basis)[list(full.system.kept)].ravel()
+    rng = np.random.default_rng(3)
+    x = np.where(mask, rng.normal(scale=np.abs(x0).max(), size=mask.size), 0.0)
+    om = np.array([om0[0] * 1.01, W260])
+    rf, jf, dwf, dpf = full.evaluate(x, om, W260)
+    rh, jh, dwh, dph = half.evaluate(x[mask], om, W260)
+    scale = np.abs(rf).max()
+    np.testing.assert_allclose(rh, rf[mask], rtol=0, atol=1e-12 * scale)
+    assert np.abs(rf[~mask]).max() < 1e-12 * scale
+    np.testing.assert_allclose(jh, jf[np.ix_(mask, mask)], rtol=0,
+                               atol=1e-12 * np.abs(jf).max())
+    np.testing.assert_allclose(dwh, dwf[:, mask], rtol=0, atol=1e-12 * np.abs(dwf).max())
+    np.testing.assert_allclose(dph, dpf[mask], rtol=0, atol=1e-12 * np.abs(dpf).max())
+
+
+def test_a_blade_imbalance_breaks_the_half_turn(failed):
+    """The heavier blade's hub force at the rotor frequency (odd k_2 on the fuselage) is
+    not equivariant: the coefficients' check refuses the symmetry, the linear part keeps it."""
+    g, _ = failed
+    blade = g.rotor.blades[1]
+    heavy = g.with_rotor(g.rotor.with_blade(1, first_moment=1.05 * blade.first_moment))
+    basis = basis_for(heavy, "torus", (5, 3))
+    system = ground_system(heavy, basis, "torus")
+    turn = HalfTurn(1, half_turn(g, "torus").signs)
+    assert half_turn(heavy, "torus") is None and half_turn(g, "multiblade") is None
+    assert turn.holds(system.linear, (), basis.grid)
+    assert not turn.holds(system.linear, system.forcing, basis.grid)
+    assert ground_system(heavy, basis, "torus", symmetric=True).symmetry is None
+
+
+def test_lag_dampers_alone_find_their_torus_and_a_simulation_stays_on_it():
+    """Nonlinear lag dampers and no gear law: the Newton unknowns are the blades', whose
+    (1, 0) harmonic the symmetry makes zero, so the phase is fixed on a (1, +-1) one (the
+    old choice, (1, 0), left the phase free and the steps stalled at 220 and 260 rpm). The
+    individual-blade simulation started on the torus stays on it (2e-3 over 3 s at (9, 7),
+    measured 1.6e-4) and simulate's defaults reach its amplitudes (1e-4, measured 2e-6)."""
+    g = example("hammond1974_lagdampers")
+    g = g.with_elements((Element(law=Quadratic(g=2e4), at="lag"),))
+    for rpm in (220.0, 260.0):
+        (c,) = harmonic_cycles(g, float(rpm_to_rad_s(rpm))).cycles
+        assert c.success and c.harmonics_converged and c.stable and c.quasi_periodic
+    sim = simulate_ground(g, W260, init=_init(g, c.time_history([0.0])[0]), t_end=3.0,
+                          multiblade=False, rtol=1e-10, atol=1e-13)
+    n = g.n_body + g.n_blades
+    keep = sim.t <= 3.0
+    ref = c.time_history(sim.t[keep])[:, :n]
+    got = sim.states[keep, :n]
+    assert np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)) < 2e-3
+    free = simulate(g, W260)
+    for name in ("x", "y"):
+        assert free.amplitudes[name] == pytest.approx(c.body_amplitudes[name], rel=1e-4)
 
 
 def test_failed_damper_amplitudes_match_a_long_simulation(failed):

@@ -39,7 +39,7 @@ from groundres.errors import ModelError
 from groundres.numerics.fourier import TorusBasis, fast_length, grid_interpolate
 from groundres.numerics.harmonic_balance import harmonic_balance
 from groundres.numerics.harmonic_equations import HarmonicEquations
-from groundres.numerics.harmonic_system import HarmonicSystem
+from groundres.numerics.harmonic_system import HalfTurn, HarmonicSystem
 from groundres.numerics.hill import hill_multipliers, torus_multipliers
 from groundres.numerics.shooting import floquet_split, solve_orbit, variational_flow
 
@@ -393,3 +393,36 @@ def test_equations_derivatives_are_those_of_the_residual():
     fdp = (eq.evaluate(xn, om + step[::-1], p + h, False)[0]
            - eq.evaluate(xn, om - step[::-1], p - h, False)[0]) / (2 * h)
     assert np.allclose(dp, fdp, atol=1e-6 * np.abs(fdp).max())
+
+
+def test_half_turn_mask_and_check_follow_the_parity_rule():
+    """``u_i(theta + pi e_1) = s_i u_i``: harmonic k of signal i is kept iff
+    ``s_i (-1)^(k_1) = 1`` (counted by hand on a (1, 2) torus); a coefficient ``cos theta_1``
+    between signals of opposite signs and ``cos 2 theta_1`` on the diagonal are equivariant,
+    ``cos theta_1`` on the diagonal is not, and a system declaring it is refused."""
+    basis = TorusBasis.torus(1, 2, grid=(5, 7))
+    turn = HalfTurn(1, (1, -1))
+    mask = turn.mask(basis)
+    k2 = np.concatenate([[0], basis.harmonics[:, 1], basis.harmonics[:, 1]])
+    assert mask[0].tolist() == (k2 % 2 == 0).tolist()
+    assert mask[1].tolist() == (k2 % 2 == 1).tolist()
+    th1, th2 = np.meshgrid(*basis.angles(), indexing="ij")
+    good = np.zeros(basis.grid + (2, 2))
+    good[..., 0, 1] = good[..., 1, 0] = np.cos(th2)
+    good[..., 0, 0] = 2.0 + np.cos(2 * th2) + np.sin(th1)
+    good[..., 1, 1] = 1.0
+    bad = good.copy()
+    bad[..., 1, 1] += 1e-6 * np.cos(th2)
+    assert turn.holds(((good,),), (), basis.grid)
+    assert not turn.holds(((bad,),), (), basis.grid)
+    assert not turn.holds(((np.ones((2, 2)),),), (), basis.grid)   # a constant coupling
+    assert not turn.holds(((good,),), (np.ones(2),), basis.grid)    # a constant force on 2
+    assert turn.contains(basis, np.where(mask, 1.0, 0.0))
+    assert not turn.contains(basis, np.where(mask, 1.0, 1e-6))
+    HarmonicSystem(basis, linear=(good,), symmetry=turn)
+    with pytest.raises(ModelError, match="not equivariant"):
+        HarmonicSystem(basis, linear=(bad,), symmetry=turn)
+    with pytest.raises(ModelError, match="HalfTurn"):
+        HarmonicSystem(basis, linear=(good,), symmetry=HalfTurn(1, (1, -1, 1)))
+    with pytest.raises(ModelError, match="signs"):
+        HalfTurn(1, (1, 0))

@@ -40,8 +40,8 @@ from ..numerics.harmonic_balance import harmonic_balance
 from ..numerics.harmonic_equations import HarmonicEquations
 from ..numerics.hill import hill_multipliers, torus_multipliers
 from ..validation import check_real
-from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, harmonic_route, \
-    signal_names
+from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, half_turn, \
+    harmonic_route, signal_names
 from .harmonic_results import HarmonicCycle, HarmonicCycles, cycle_amplitudes
 from ..numerics.threads import single_blas_thread
 
@@ -68,15 +68,29 @@ class HarmonicSolver:
                              "(add a gear or lag damper law)")
         self.route = harmonic_route(self.model, route)
         self.names = signal_names(self.model, self.route)
-        self._eqs = {}
+        self._eqs, self._bases = {}, {}
         self._equivalent = None
+        self._half_turn = half_turn(self.model, self.route)
 
-    def equations(self, harmonics) -> HarmonicEquations:
+    def equations(self, harmonics, coefficients=None) -> HarmonicEquations:
+        """The equations of ``harmonics``; on the half-turn's invariant subspace
+        (:func:`~groundres.nonlinear.harmonic_model.half_turn`) when the start
+        ``coefficients`` (every signal, this basis) lie in it."""
         h = tuple(int(x) for x in np.atleast_1d(harmonics))
-        if h not in self._eqs:
-            basis = basis_for(self.model, self.route, h)
-            self._eqs[h] = HarmonicEquations(ground_system(self.model, basis, self.route))
-        return self._eqs[h]
+        basis = self.basis(h)
+        sym = self._half_turn is not None and coefficients is not None and \
+            self._half_turn.contains(basis, coefficients)
+        if (h, sym) not in self._eqs:
+            self._eqs[h, sym] = HarmonicEquations(ground_system(self.model, basis,
+                                                                self.route, sym))
+        return self._eqs[h, sym]
+
+    def basis(self, harmonics):
+        """The route's basis of ``harmonics`` (kept: the equations of one count share it)."""
+        h = tuple(int(x) for x in np.atleast_1d(harmonics))
+        if h not in self._bases:
+            self._bases[h] = basis_for(self.model, self.route, h)
+        return self._bases[h]
 
     def omega(self, a, speed):
         return np.array([a, speed]) if self.route == TORUS else np.array([a])
@@ -85,7 +99,7 @@ class HarmonicSolver:
     def seed(self, source, speed, harmonics):
         """``(coefficients, frequencies)`` in the basis of ``harmonics`` from an
         equivalent-linearisation cycle or a HarmonicCycle (module docstring)."""
-        basis = self.equations(harmonics).system.basis
+        basis = self.basis(harmonics)
         if isinstance(source, HarmonicCycle):
             if tuple(source.coordinates) != tuple(self.names):
                 raise ModelError(f"a HarmonicCycle seed must have this route's coordinates "
@@ -136,7 +150,7 @@ class HarmonicSolver:
 
     # -- one solve, the raising, the result ------------------------------------------
     def solve(self, speed, harmonics, x0, omega0, tol=1e-8):
-        eq = self.equations(harmonics)
+        eq = self.equations(harmonics, x0)
         return harmonic_balance(eq.system, x0, omega0, free=(0,), parameter=speed, tol=tol,
                                 equations=eq)
 
@@ -150,7 +164,7 @@ class HarmonicSolver:
             nxt = _raised(self.route, h)
             if any(a > b for a, b in zip(nxt, LARGEST[self.route])):
                 break
-            x1 = sol.basis.transfer(sol.coefficients, self.equations(nxt).system.basis)
+            x1 = sol.basis.transfer(sol.coefficients, self.basis(nxt))
             new = self.solve(speed, nxt, x1, sol.frequencies)
             if not new.success:
                 break

@@ -107,28 +107,30 @@ class _Curve:
     def __init__(self, solver, start, lo, hi, model_at, value):
         self.solver, self.model_at = solver, model_at
         self.h = tuple(start.harmonics)
-        self.eq = solver.equations(self.h)
+        b = solver.basis(self.h)
+        full = start.basis.transfer(start.coefficients, b)
+        # a branch in a model parameter rebuilds the equations at each value: on every
+        # coefficient (the symmetry might not hold at every value)
+        self.eq = solver.equations(self.h, full if model_at is None else None)
         self.kept = list(self.eq.system.kept)
-        b = self.eq.system.basis
         nc = b.n_coefficients
-        x = start.basis.transfer(start.coefficients, b)[self.kept]
-        self.pos = self.eq.phase_position(x.ravel(), 0)
-        self.n_harmonics = b.n_harmonics          # the sine position minus this: the cosine
-        x = align_phase(b, x, 0, self.pos, nc)
+        x = full[self.kept]
+        self.pos = self.eq.phase_position(self.eq.pack(x), 0)
+        self.cos = self.eq.cosine_position(self.pos)
+        x = align_phase(b, x, 0, self.eq.full_position(self.pos), nc)
         self.xs = float(np.max(np.abs(x)))
         self.ws = abs(float(start.frequencies[0]))
         self.lo, self.span = lo, hi - lo
         self.speed = start.speed
         p0 = start.speed if model_at is None else value
-        self.u0 = np.concatenate([x.ravel() / self.xs, [start.frequencies[0] / self.ws,
+        self.u0 = np.concatenate([self.eq.pack(x) / self.xs, [start.frequencies[0] / self.ws,
                                                         (p0 - lo) / self.span]])
         self._eqs = {}
 
     def cosine(self, u) -> float:
         """The phase harmonic's cosine coefficient relative to the start's (1 at the start;
         0 on the equilibrium)."""
-        return float(u[self.pos - self.n_harmonics]) / float(self.u0[self.pos -
-                                                                      self.n_harmonics])
+        return float(u[self.cos]) / float(self.u0[self.cos])
 
     def parameter(self, u) -> float:
         return self.lo + self.span * float(u[-1])

@@ -17,6 +17,15 @@ for identical first moments and masses); without it every law of
 :mod:`groundres.model.dampers` being odd, the solution has the symmetry
 ``u(theta_1 + pi, theta_2) = -u(theta_1, theta_2)`` and only odd ``k_1`` are kept.
 
+**The half-turn of the rotor** (:func:`half_turn`): the blade terms of the linear
+kinematics are odd in ``(cos psi_k, sin psi_k)`` times a lag angle, so turning the rotor by
+half a revolution (``theta_2 + pi``) and changing every lag angle's sign leaves the equations
+as they were when every law on a blade is odd and no imbalance forces the hub (checked on
+the coefficients themselves, :class:`~groundres.numerics.harmonic_system.HalfTurn`). The
+steady states the seeds reach have that symmetry (the fuselage's harmonics have even ``k_2``,
+the blades' odd ``k_2``); a solve from a symmetric start is done on that half of the
+unknowns (:meth:`~groundres.nonlinear.harmonic.HarmonicSolver.equations`).
+
 **Multiblade route** (identical blades, n >= 3, velocity laws on fuselage coordinates only:
 the condition of the simulation's multiblade route): in the Coleman coordinates of
 :meth:`~groundres.model.ground.GroundModel.multiblade_matrices` the equations have constant
@@ -31,17 +40,19 @@ point (step ``1e-7 (1 + |x|)``).
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..errors import ModelError
 from ..model.elements import targets
 from ..model.ground import GroundModel, as_model
 from ..numerics.fourier import TorusBasis
-from ..numerics.harmonic_system import HarmonicSystem
+from ..numerics.harmonic_system import HalfTurn, HarmonicSystem
 
 __all__ = ["MULTIBLADE", "TORUS", "multiblade_form", "harmonic_route", "law_slopes",
            "has_imbalance",
-           "ground_system", "signal_names", "basis_for", "is_odd"]
+           "ground_system", "signal_names", "basis_for", "is_odd", "half_turn"]
 
 MULTIBLADE, TORUS = "multiblade", "torus"
 
@@ -173,10 +184,31 @@ def basis_for(model: GroundModel, route: str, harmonics) -> TorusBasis:
     return TorusBasis.torus(h1, h2, odd=odd)
 
 
-def ground_system(model, basis: TorusBasis, route: str) -> HarmonicSystem:
-    """The harmonic-balance system of ``model`` (module docstring), polynomial in the rotor
-    speed ``p = W``: one system serves every speed."""
+def half_turn(model, route: str) -> HalfTurn | None:
+    """The rotor's half-turn symmetry of the torus equations (module docstring) where every
+    law on a blade is odd and no imbalance forces the hub (the coefficients are checked
+    when the system is built); None on the multiblade route or otherwise."""
     g = as_model(model)
+    if route != TORUS or has_imbalance(g) or not all(is_odd(t.law) for t in targets(g)
+                                                      if t.on_blade):
+        return None
+    return HalfTurn(1, (1,) * g.n_body + (-1,) * g.n_blades)
+
+
+def ground_system(model, basis: TorusBasis, route: str,
+                  symmetric: bool = False) -> HarmonicSystem:
+    """The harmonic-balance system of ``model`` (module docstring), polynomial in the rotor
+    speed ``p = W``: one system serves every speed. ``symmetric``: declare the rotor's
+    half-turn (:func:`half_turn`) where the model has it."""
+    g = as_model(model)
+    system = _system(g, basis, route)
+    sym = half_turn(g, route) if symmetric else None
+    if sym is not None and sym.holds(system.linear, system.forcing, basis.grid):
+        return dataclasses.replace(system, symmetry=sym)
+    return system
+
+
+def _system(g, basis, route):
     fun, kept = _elements(g, route)
     if route == MULTIBLADE:
         mass, c0, c1, k0, k1, k2, _ = g.multiblade_matrices()

@@ -66,7 +66,8 @@ class HarmonicSolution(Outcome):
 
 def align_phase(basis, x, angle: int, pos_b: int, nc: int) -> np.ndarray:
     """Shift the series ``x`` (kept signals, (k, nc)) along ``angle`` so that the sine
-    coefficient at flat position ``pos_b`` (:meth:`HarmonicEquations.phase_position`)
+    coefficient at flat position ``pos_b`` of ``x`` (:meth:`HarmonicEquations.full_position`
+    of the :meth:`~HarmonicEquations.phase_position`)
     vanishes and its cosine partner is positive."""
     h = (pos_b % nc) - int(basis.mean) - basis.n_harmonics
     row = pos_b // nc
@@ -126,7 +127,7 @@ def harmonic_balance(system: HarmonicSystem, coefficients, frequencies, *, free=
                          rows])
         return np.concatenate([r, z[positions]]), jac
 
-    z0 = np.concatenate([x.ravel() / xs, omega[list(free)] / ws])
+    z0 = np.concatenate([eq.pack(x) / xs, omega[list(free)] / ws])
     res = newton(fun, z0, True, xtol=tol, maxiter=maxiter, line_search=True)
     omega[list(free)] = res.x[eq.size:] * ws
     return _solution(eq, res, res.x[:eq.size] * xs, omega, parameter, free, xs)
@@ -139,8 +140,8 @@ def _aligned_start(eq, coefficients, free, phase):
     x = np.asarray(coefficients, dtype=float)[list(eq.system.kept)]
     positions = []
     for j, i in enumerate(free):
-        pos = eq.phase_position(x.ravel(), i, None if phase is None else phase[j])
-        x = align_phase(b, x, i, pos, b.n_coefficients)
+        pos = eq.phase_position(eq.pack(x), i, None if phase is None else phase[j])
+        x = align_phase(b, x, i, eq.full_position(pos), b.n_coefficients)
         positions.append(pos)
     return x, positions
 

@@ -59,16 +59,21 @@ def _blocks(pattern) -> list:
 class _Group:
     """One block of the linear operator (harmonics it couples) and its condensation."""
 
-    def __init__(self, system, idx, mean, spectra):
+    def __init__(self, system, idx, mean, spectra, active, packed_index):
         b, n = system.basis, system.n_signals
         self.harmonics = tuple(int(i) for i in idx)
         self.pos = b.positions(idx, mean=mean)
         c = self.pos.size
         kept = system.kept
+        # the block's coefficients, signal-major (s c + j), those of the symmetry's
+        # invariant subspace only (``active``, (n, nc))
+        here = active[:, self.pos].ravel()
         self.keep = np.concatenate([s * c + np.arange(c) for s in kept]).astype(int)
-        self.elim = np.setdiff1d(np.arange(n * c), self.keep)
-        self.target = np.concatenate([r * b.n_coefficients + self.pos
-                                      for r in range(len(kept))]).astype(int)
+        self.keep = self.keep[here[self.keep]]
+        self.elim = np.setdiff1d(np.flatnonzero(here), self.keep)
+        full = np.concatenate([r * b.n_coefficients + self.pos for r in range(len(kept))])
+        self.target = packed_index[full[here[np.concatenate(
+            [s * c + np.arange(c) for s in kept])]]].astype(int)
         order = np.concatenate([self.keep, self.elim])
         # d/dt on a harmonic's (a, b) columns is (k . omega) R, R = [[0, 1], [-1, 0]]:
         # G D^j = (k . omega)^j G R^j, a column permutation and scaling (no matmul)
@@ -82,8 +87,8 @@ class _Group:
         partner = [where.get(int(q + kk) if a else int(q - kk), i) if q >= m else i
                    for i, (q, a) in enumerate(zip(self.pos, is_a))]
         swap = np.concatenate([s * c + np.array(partner, dtype=int) for s in range(n)])
-        inverse = np.empty(n * c, dtype=int)
-        inverse[order] = np.arange(n * c)
+        inverse = np.full(n * c, -1, dtype=int)
+        inverse[order] = np.arange(order.size)
         self.swap = inverse[swap[order]]
         self.sign = np.tile(np.where(self.pos < m, 0.0, np.where(is_a, -1.0, 1.0)), n)[order]
         self.kcol = self.kcol[:, order]
@@ -95,12 +100,12 @@ class _Group:
         # block diagonal over their components (each blade apart, as blades couple through
         # the hub only; each of its harmonics apart where its own coefficients are
         # constant), solved block by block, the blocks of one size stacked
-        k = self.n_keep
-        link = np.eye(n * c - k, dtype=bool)
+        k, e = self.n_keep, order.size - self.n_keep
+        link = np.eye(e, dtype=bool)
         for row in self.gal:
             for g in row:
                 link |= g[k:, k:] != 0.0
-        link[np.arange(n * c - k), self.swap[k:] - k] = True   # d/dt pairs (a, b)
+        link[np.arange(e), self.swap[k:] - k] = True           # d/dt pairs (a, b)
         self.blocks = _blocks(link | link.T)
         self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
                       for g in system.forcing]
@@ -195,12 +200,29 @@ class _Group:
         return s, ds, force[:k] - w @ force[k:], db, y, z
 
 
+def _times_derivative(gal, basis, subset, mean, omega):
+    """``G D`` for Galerkin matrices ``gal`` (..., r, c) whose columns are the harmonics
+    ``subset`` (None: all) laid out ``[c_0 (if mean), a's, b's]``: ``D`` couples each
+    ``(a_k, b_k)`` alone (``a_k' = kappa_k b_k``), so the product is a column permutation and
+    scaling, ``(G D)[:, a_k] = -kappa_k G[:, b_k]``, ``(G D)[:, b_k] = kappa_k G[:, a_k]``."""
+    ks = basis.harmonics if subset is None else basis.harmonics[subset]
+    kappa = ks @ np.asarray(omega, dtype=float)
+    m, kk = int(mean), ks.shape[0]
+    out = np.empty_like(gal)
+    if m:
+        out[..., 0] = 0.0
+    out[..., m:m + kk] = -kappa * gal[..., m + kk:]
+    out[..., m + kk:] = kappa * gal[..., m:m + kk]
+    return out
+
+
 class HarmonicEquations:
     """The projected, condensed equations of a :class:`HarmonicSystem` and their Jacobians.
 
-    Unknowns: the coefficients ``X_N`` of the kept signals (flattened, signal-major) and
-    the free frequencies; :meth:`evaluate` returns the residual and its derivatives in
-    ``X_N``, in every base frequency and in ``p``.
+    Unknowns: the coefficients ``X_N`` of the kept signals (flattened, signal-major; with
+    the system's symmetry, those of its invariant subspace only: :meth:`pack`,
+    :meth:`unpack`) and the free frequencies; :meth:`evaluate` returns the residual and its
+    derivatives in ``X_N``, in every base frequency and in ``p``.
     """
 
     def __init__(self, system: HarmonicSystem):
@@ -218,11 +240,61 @@ class HarmonicEquations:
         if b.mean and zero not in keys:
             items.append((np.zeros(0, dtype=int), True))
         spectra = {}
-        self.groups = [_Group(system, idx, mean, spectra) for idx, mean in items]
         self.n_kept = len(system.kept)
-        self.size = self.n_kept * b.n_coefficients
+        nc = b.n_coefficients
+        active = (system.symmetry.mask(b) if system.symmetry is not None else
+                  np.ones((system.n_signals, nc), dtype=bool))
+        flat = active[list(system.kept)].ravel()
+        # positions of X_N in the flat (kept, nc) layout; None: all of them
+        self.packed = None if flat.all() else np.flatnonzero(flat)
+        index = np.full(flat.size, -1, dtype=int)
+        index[flat] = np.arange(int(flat.sum()))
+        self._index = index
+        self.groups = [_Group(system, idx, mean, spectra, active, index)
+                       for idx, mean in items]
+        self.size = int(flat.sum())
+        # each kept signal's (class, start, stop) in X_N; a class is its harmonics (None:
+        # all) and whether it has the mean
+        self._classes, self._layout, start = [], [], 0
+        for s in system.kept:
+            pos = np.flatnonzero(active[s])
+            has_mean = bool(b.mean and pos.size and pos[0] == 0)
+            sub = pos[(pos >= int(b.mean)) & (pos < int(b.mean) + b.n_harmonics)] - int(b.mean)
+            cls = (None if sub.size == b.n_harmonics else sub, has_mean)
+            ids = [c for c, known in enumerate(self._classes) if known[1] == has_mean and (
+                (known[0] is None and cls[0] is None) or (known[0] is not None and
+                                                          cls[0] is not None and
+                                                          np.array_equal(known[0], sub)))]
+            if not ids:
+                self._classes.append(cls)
+                ids = [len(self._classes) - 1]
+            self._layout.append((ids[0], start, start + pos.size))
+            start += pos.size
         self._parts = b.derivative_parts()
         self._cache = None
+
+    def pack(self, x) -> np.ndarray:
+        """``X_N`` (flat) of the kept signals' coefficients ``x`` (kept, nc)."""
+        flat = np.asarray(x, dtype=float).ravel()
+        return flat.copy() if self.packed is None else flat[self.packed]
+
+    def unpack(self, xn) -> np.ndarray:
+        """The kept signals' coefficients (kept, nc) of ``X_N``."""
+        nc = self.system.basis.n_coefficients
+        if self.packed is None:
+            return np.asarray(xn, dtype=float).reshape(self.n_kept, nc)
+        full = np.zeros(self.n_kept * nc)
+        full[self.packed] = xn
+        return full.reshape(self.n_kept, nc)
+
+    def full_position(self, position: int) -> int:
+        """The flat (kept, nc) position of ``X_N``'s entry ``position``."""
+        return int(position) if self.packed is None else int(self.packed[position])
+
+    def cosine_position(self, position: int) -> int:
+        """Position in ``X_N`` of the cosine partner of the sine entry ``position``."""
+        full = self.full_position(position) - self.system.basis.n_harmonics
+        return full if self.packed is None else int(self._index[full])
 
     def condensed(self, omega, p, angles=None, parameter: bool = True):
         """``S``, ``dS`` (a row per angle of ``angles``, default every angle, then ``dS/dp``
@@ -301,7 +373,7 @@ class HarmonicEquations:
     def _nonlinear(self, xn, omega, jacobian):
         b = self.system.basis
         k, nc, d = self.n_kept, b.n_coefficients, omega.size
-        x = xn.reshape(k, nc)
+        x = self.unpack(xn)
         # u and its derivative along each angle in one synthesis: u' = sum_a omega_a u_a
         parts = self._parts
         stack = np.concatenate([x[None], np.einsum("anm,km->akn", parts, x)])
@@ -310,26 +382,40 @@ class HarmonicEquations:
         v = np.tensordot(omega, rates, axes=1)
         f, fu, fv = self.system.nonlinear(u, v)
         res = b.analysis(np.asarray(f).T.reshape((k,) + b.grid)).ravel()
+        packed = self.packed
         if not jacobian:
-            return res, None, None
+            return (res if packed is None else res[packed]), None, None
         jac = np.zeros((self.size, self.size))
-        dw = np.zeros((d, self.size))
+        dw = np.zeros((d, k * nc))
         pairs = [(i, j) for i in range(k) for j in range(k)]
+        lay = self._layout
         for which, deriv in ((0, fu), (1, fv)):
             if deriv is None:
                 continue
             live = [(i, j) for i, j in pairs if np.any(deriv[:, i, j])]
             if not live:
                 continue
-            grids = np.array([deriv[:, i, j].reshape(b.grid) for i, j in live])
-            gal = b.galerkin(grids)
-            if which:       # times D: G D = -(D applied to G's rows), D antisymmetric
-                gal = -b.differentiate(gal, omega)
-            for (i, j), g in zip(live, gal):
-                jac[i * nc:(i + 1) * nc, j * nc:(j + 1) * nc] += g
+            # each (row, column) signal pair on its own harmonics (the subspace's), the
+            # pairs of one (row class, column class) in one batch
+            spec = b.spectrum(np.array([deriv[:, i, j].reshape(b.grid) for i, j in live]))
+            batches = {}
+            for q, (i, j) in enumerate(live):
+                batches.setdefault((lay[i][0], lay[j][0]), []).append(q)
+            for (ci, cj), qs in batches.items():
+                (sub_i, mean_i), (sub_j, mean_j) = self._classes[ci], self._classes[cj]
+                gal = b.galerkin(None, sub_i, sub_j, spectrum=spec[qs])
+                if b.mean:          # the mean row and column where a class has it
+                    gal = gal[:, int(not mean_i):, int(not mean_j):]
+                if which:           # times D: a column permutation and scaling
+                    gal = _times_derivative(gal, b, sub_j, mean_j, omega)
+                for q, g in zip(qs, gal):
+                    i, j = live[q]
+                    jac[lay[i][1]:lay[i][2], lay[j][1]:lay[j][2]] += g
             if which:
                 pull = np.einsum("pij,apj->aip", deriv, rates).reshape((d, k) + b.grid)
                 dw = b.analysis(pull).reshape(d, -1)
+        if packed is not None:
+            res, dw = res[packed], dw[:, packed]
         return res, jac, dw
 
     def recover(self, xn, omega, p) -> np.ndarray:
@@ -337,16 +423,16 @@ class HarmonicEquations:
         b, sys_ = self.system.basis, self.system
         rec = self.condensed(omega, p, (), False)[4]
         full = np.zeros((sys_.n_signals, b.n_coefficients))
-        full[list(sys_.kept)] = xn.reshape(self.n_kept, -1)
+        full[list(sys_.kept)] = self.unpack(xn)
+        others = [s for s in range(sys_.n_signals) if s not in sys_.kept]
         for g, (y, z) in zip(self.groups, rec):
             if y is None:
                 continue
             c = g.pos.size
-            xk = xn[g.target]
-            xl = z - y @ xk
-            others = [s for s in range(sys_.n_signals) if s not in sys_.kept]
-            for r, s in enumerate(others):
-                full[s, g.pos] = xl[r * c:(r + 1) * c]
+            local = np.zeros(sys_.n_signals * c)
+            local[g.elim] = z - y @ xn[g.target]
+            for s in others:
+                full[s, g.pos] = local[s * c:(s + 1) * c]
         return full
 
     def linear_null_vector(self, omega, p, harmonic: int, extra=()):
@@ -371,7 +457,7 @@ class HarmonicEquations:
             block = np.kron(np.asarray(e, dtype=float), np.eye(c))[np.ix_(g.order, g.order)]
             lin = lin + g.turned(block, j) * kappa ** j
         _, sv, vt = np.linalg.svd(lin)
-        vec = np.empty(vt.shape[1])
+        vec = np.zeros(sys_.n_signals * c)
         vec[g.order] = vt[-1]
         full = np.zeros((sys_.n_signals, sys_.basis.n_coefficients))
         for s in range(sys_.n_signals):
@@ -380,7 +466,9 @@ class HarmonicEquations:
 
     def phase_position(self, xn, angle: int, phase=None) -> int:
         """Position in ``X_N`` of the sine coefficient fixed to zero along ``angle``:
-        harmonic ``e_angle`` of the kept signal ``phase`` (default: whose is largest)."""
+        harmonic ``e_angle`` of the kept signal ``phase`` (default: whose is largest); where
+        the symmetry leaves no kept signal that harmonic, the largest harmonic ``k`` with
+        ``k_angle = 1`` (a shift along the angle turns it as it turns ``e_angle``)."""
         b = self.system.basis
         unit = np.zeros(b.dimension, dtype=int)
         unit[angle] = 1
@@ -388,11 +476,16 @@ class HarmonicEquations:
         if not hits.size:
             raise ModelError(f"a free angle {angle} needs the harmonic {tuple(unit)} in the "
                              "basis (for its phase condition)")
-        h, m, kk, nc = int(hits[0]), int(b.mean), b.n_harmonics, b.n_coefficients
-        x = np.asarray(xn).reshape(self.n_kept, nc)
-        if phase is None:
-            amp = np.hypot(x[:, m + h], x[:, m + kk + h])
-            phase = int(np.argmax(amp))
-        else:
-            phase = list(self.system.kept).index(int(phase))
-        return phase * nc + m + kk + h
+        m, kk, nc = int(b.mean), b.n_harmonics, b.n_coefficients
+        x = self.unpack(xn)
+        rows = (np.arange(self.n_kept) if phase is None else
+                np.array([list(self.system.kept).index(int(phase))]))
+        h = int(hits[0])
+        if self._index[rows * nc + m + kk + h].max() < 0:      # none in the subspace
+            cand = np.flatnonzero(b.harmonics[:, angle] == 1)
+            amp = np.hypot(x[rows][:, m + cand], x[rows][:, m + kk + cand])
+            h = int(cand[np.unravel_index(np.argmax(amp), amp.shape)[1]])
+        amp = np.hypot(x[rows, m + h], x[rows, m + kk + h])
+        amp[self._index[rows * nc + m + kk + h] < 0] = -1.0
+        row = int(rows[int(np.argmax(amp))])
+        return int(self._index[row * nc + m + kk + h])

@@ -99,6 +99,31 @@ def test_synthesis_and_analysis_are_the_series_and_its_quadrature(basis):
                           + [2 * v @ np.cos(ph) / v.shape[1], 2 * v @ np.sin(ph) / v.shape[1]],
                           axis=1)
     assert np.allclose(basis.analysis(v.reshape((2,) + basis.grid)), quad, atol=1e-13)
+    # off the grid: the series at random angles (evaluate contracts one angle at a time)
+    th = rng.uniform(-7.0, 7.0, (11, basis.dimension))
+    ph = th @ basis.harmonics.T
+    direct = x[:, m:m + kk] @ np.cos(ph).T + x[:, m + kk:] @ np.sin(ph).T
+    if m:
+        direct = direct + x[:, :1]
+    assert np.allclose(basis.evaluate(x, th), direct, atol=1e-12)
+    assert np.allclose(basis.evaluate(x[0], th), direct[0], atol=1e-12)
+
+
+@pytest.mark.parametrize("grid", [(9, 8), (10, 7), (16,)])
+def test_grid_interpolation_is_exact_for_what_the_grid_resolves(grid):
+    """Oracle: a trigonometric polynomial in closed form, sampled on odd and even grids
+    (the last angle's Nyquist mode of an even grid is real: cos 4 theta on 8 points)."""
+    def fun(t):
+        if len(grid) == 1:
+            return 0.3 + np.cos(3 * t[..., 0]) - 0.7 * np.sin(5 * t[..., 0])
+        return 0.3 + np.cos(2 * t[..., 0] - 3 * t[..., 1]) + 0.5 * np.sin(t[..., 1]) \
+            + 0.2 * np.cos(grid[1] // 2 * t[..., 1] * (grid[1] % 2 == 0))
+    axes = np.meshgrid(*[2 * np.pi * np.arange(n) / n for n in grid], indexing="ij")
+    samples = fun(np.stack(axes, axis=-1))
+    th = np.random.default_rng(5).uniform(0.0, 2 * np.pi, (13, len(grid)))
+    assert np.allclose(grid_interpolate(samples, th), fun(th), atol=1e-12)
+    both = grid_interpolate(np.stack([samples, 2 * samples]), th)
+    assert np.allclose(both, [fun(th), 2 * fun(th)], atol=1e-12)
 
 
 def test_fast_length_is_scipys():

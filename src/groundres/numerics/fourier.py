@@ -315,9 +315,10 @@ class TorusBasis:
     def evaluate(self, coefficients, theta) -> np.ndarray:
         """Values at arbitrary angles ``theta`` (P, d): ``(..., nc) -> (..., P)``."""
         x = np.asarray(coefficients, dtype=float)
-        phase = np.atleast_2d(np.asarray(theta, dtype=float)) @ self.harmonics.T  # (P, K)
+        th = np.atleast_2d(np.asarray(theta, dtype=float))
         m, kk = int(self.mean), self.n_harmonics
-        out = x[..., m:m + kk] @ np.cos(phase).T + x[..., m + kk:] @ np.sin(phase).T
+        # a cos + b sin = Re((a - i b) e^{i k . theta})
+        out = _series_at(x[..., m:m + kk] - 1j * x[..., m + kk:], self.harmonics, th).real
         if m:
             out = out + x[..., :1]
         return out
@@ -388,6 +389,27 @@ class TorusBasis:
         return value
 
 
+def _series_at(c, k, theta) -> np.ndarray:
+    """``sum_m c_m exp(i k_m . theta)`` (..., P) for complex coefficients ``c`` (..., M) of
+    wave vectors ``k`` (M, d) at angles ``theta`` (P, d), separably: ``c`` on the (d)-grid
+    of each angle's distinct wave numbers, contracted with ``exp(i k_j theta_j)`` one angle
+    at a time (a product by the last angle's table, then sums against the others'), not
+    the (P, M) matrix of every ``exp(i k . theta)``."""
+    c = np.asarray(c)
+    p, d = theta.shape
+    tables, where = [], []
+    for j in range(d):
+        vals, inv = np.unique(k[:, j], return_inverse=True)
+        tables.append(np.exp(1j * theta[:, j:j + 1] * vals[None, :]))      # (P, U_j)
+        where.append(inv.ravel())
+    grid = np.zeros(c.shape[:-1] + tuple(t.shape[1] for t in tables), dtype=complex)
+    grid[(Ellipsis,) + tuple(where)] = c
+    out = grid @ tables[-1].T                                           # (..., U.., P)
+    for j in range(d - 2, -1, -1):
+        out = np.einsum("...up,pu->...p", out, tables[j])
+    return out
+
+
 def grid_interpolate(values, theta, *, rtol: float = 1e-13) -> np.ndarray:
     """Trigonometric interpolation of grid samples at arbitrary angles.
 
@@ -414,5 +436,4 @@ def grid_interpolate(values, theta, *, rtol: float = 1e-13) -> np.ndarray:
     # part, but for a last wave number 0 or N/2, whose partner is in the half itself
     last = idx[:, -1]
     weight = np.where((last == 0) | (2 * last == grid[-1]), 1.0, 2.0)
-    phase = weight * np.exp(1j * (th @ k.T))                             # (P, M)
-    return (spec[..., keep] @ phase.T).real
+    return _series_at(spec[..., keep] * weight, k, th).real

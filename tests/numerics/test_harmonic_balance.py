@@ -420,12 +420,14 @@ def test_equations_derivatives_are_those_of_the_residual():
     assert np.allclose(dp, fdp, atol=1e-6 * np.abs(fdp).max())
 
 
-def test_half_turn_mask_and_check_follow_the_parity_rule():
-    """``u_i(theta + pi e_1) = s_i u_i``: harmonic k of signal i is kept iff
+@pytest.mark.parametrize("grid", [(5, 7), (5, 8)])
+def test_half_turn_mask_and_check_follow_the_parity_rule(grid):
+    """On an odd grid (the spectrum's parity) and an even one (the samples shifted by half
+    the grid): ``u_i(theta + pi e_1) = s_i u_i``: harmonic k of signal i is kept iff
     ``s_i (-1)^(k_1) = 1`` (counted by hand on a (1, 2) torus); a coefficient ``cos theta_1``
     between signals of opposite signs and ``cos 2 theta_1`` on the diagonal are equivariant,
     ``cos theta_1`` on the diagonal is not, and a system declaring it is refused."""
-    basis = TorusBasis.torus(1, 2, grid=(5, 7))
+    basis = TorusBasis.torus(1, 2, grid=grid)
     turn = HalfTurn(1, (1, -1))
     mask = turn.mask(basis)
     k2 = np.concatenate([[0], basis.harmonics[:, 1], basis.harmonics[:, 1]])

@@ -78,6 +78,11 @@ class HalfTurn:
         if p.ndim == signs.ndim:                                # constant
             return float(np.max(np.abs(p[signs < 0]), initial=0.0)) <= rtol * scale
         n = grid[self.angle]
+        if n % 2 == 0:
+            # the half-turn is a shift by n / 2 points, which multiplies the discrete mode
+            # q by (-1)^q: the samples themselves, no transform
+            turned = np.roll(p, n // 2, axis=self.angle)
+            return float(np.max(np.abs(turned - signs * p), initial=0.0)) <= rtol * scale
         spec = np.fft.fft(p, axis=self.angle)
         spec = np.moveaxis(np.abs(spec), self.angle, 0) / n     # (n, ..., entry)
         q = np.arange(n)

@@ -179,6 +179,14 @@ class HarmonicSystem:
 
     def coupled_angles(self, rtol: float = 1e-13) -> tuple:
         """Angles along which some ``P_jm`` varies (they couple harmonics)."""
+        if rtol == 1e-13 and "_coupled" in self.__dict__:
+            return self.__dict__["_coupled"]
+        out = self._coupled_angles(rtol)
+        if rtol == 1e-13:
+            self.__dict__["_coupled"] = out         # the system is frozen: kept once
+        return out
+
+    def _coupled_angles(self, rtol):
         d = self.basis.dimension
         out = set()
         for row in self.linear:

@@ -49,12 +49,18 @@ def linearisation(solution, theta) -> list:
     th = np.atleast_2d(np.asarray(theta, dtype=float))
     n = sys_.n_signals
     out = []
+    # the coefficients vary along the coupled angles only: interpolated once per distinct
+    # value of those (a monodromy's phases share their times)
+    coupled = list(sys_.coupled_angles())
+    at, where = np.unique(th[:, coupled], axis=0, return_inverse=True)
+    full = np.zeros((at.shape[0], th.shape[1]))
+    full[:, coupled] = at
     for p in sys_.linear_at(solution.parameter):
         if p.ndim == 2:
             out.append(np.broadcast_to(p, (th.shape[0], n, n)).copy())
         else:
-            vals = grid_interpolate(np.moveaxis(p, (-2, -1), (0, 1)), th)     # (n, n, P)
-            out.append(np.moveaxis(vals, -1, 0))
+            vals = grid_interpolate(np.moveaxis(p, (-2, -1), (0, 1)), full)   # (n, n, U)
+            out.append(np.moveaxis(vals, -1, 0)[where.ravel()])
     if sys_.nonlinear is not None and sys_.nonlinear_signals:
         kept = list(sys_.nonlinear_signals)
         x = solution.coefficients[kept]

@@ -8,6 +8,7 @@ damping ratio and frequency, and the share of records whose 95 % intervals cover
 truth (binomial standard error sqrt(0.95 * 0.05 / n), 1.5 % for 200 records).
 
     PYTHONPATH=src python benchmarks/identify_coverage.py [SEEDS] [--moving-block] [--all-modes]
+        [--mode W] [--set hub|blades|all] [--first SEED]
 
 ``--moving-block`` runs the hub record only, with the moving-block analysis (100
 bootstrap repeats) and its coverage and agreement with the least-squares estimate.
@@ -15,6 +16,9 @@ bootstrap repeats) and its coverage and agreement with the least-squares estimat
 set: how often its damping-ratio and frequency intervals both cover the truth, and the
 median relative damping error (a mode a channel set cannot see, such as the collective
 and differential lag modes in hub records, is matched to a neighbour: ignore its row).
+``--mode W``: the true mode nearest W rad/s instead of the regressive lag mode (36.21:
+the progressive lag mode); ``--set``: one channel set; ``--first``: the first seed
+(default 1000).
 """
 
 from __future__ import annotations
@@ -58,15 +62,20 @@ def linear_record(example, speed, seed, duration=10.0, rate=100.0, snr_db=20.0,
     return add_noise(rec, snr_db, seed=seed), np.sort_complex(lam[lam.imag > 0])
 
 
-def main(seeds: int, moving_block: bool) -> None:
+def main(seeds: int, moving_block: bool, mode: float | None = None, only: str | None = None,
+         first: int = 1000) -> None:
     ex = model_with("hammond1974", {"hydraulic_coefficient_N_s2_per_m2": 0.0})
     sets = {"hub x, y": SETS["hub x, y"]} if moving_block else SETS
+    if only is not None:
+        sets = {k: v for k, v in SETS.items() if k.startswith({"hub": "hub x", "blades":
+                                                              "blade", "all": "hub and"}[only])}
+    target = -0.33 + 18.54j if mode is None else 1j * mode
     for name, chans in sets.items():
         start = time.perf_counter()
         rows = []
         for seed in range(seeds):
-            rec, poles = linear_record(ex, SPEED, 1000 + seed, channels=chans)
-            truth = poles[np.argmin(np.abs(poles - (-0.33 + 18.54j)))]
+            rec, poles = linear_record(ex, SPEED, first + seed, channels=chans)
+            truth = poles[np.argmin(np.abs(poles - target))]
             ident = identify_modes(rec, n_boot=100 if moving_block else None, seed=seed)
             m = min(ident.modes, key=lambda m: abs(m.pole - truth))
             zeta = -truth.real / abs(truth)
@@ -114,9 +123,19 @@ def all_modes(seeds: int) -> None:
                   f"median |dzeta| {100 * np.median(err):.1f} %")
 
 
+def _option(name, kind, default):
+    if name not in sys.argv:
+        return default
+    return kind(sys.argv[sys.argv.index(name) + 1])
+
+
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    valued = {"--mode", "--set", "--first"}
+    args = [a for i, a in enumerate(sys.argv[1:], 1)
+            if not a.startswith("--") and sys.argv[i - 1] not in valued]
     if "--all-modes" in sys.argv:
         all_modes(int(args[0]) if args else 20)
     else:
-        main(int(args[0]) if args else 200, "--moving-block" in sys.argv)
+        main(int(args[0]) if args else 200, "--moving-block" in sys.argv,
+             _option("--mode", float, None), _option("--set", str, None),
+             _option("--first", int, 1000))

@@ -121,10 +121,11 @@ def harmonic_balance(system: HarmonicSystem, coefficients, frequencies, *, free=
         omega[list(free)] = z[eq.size:] * ws
         r, jx, dw, _ = eq.evaluate(z[:eq.size] * xs, omega, parameter, angles=free,
                                    parameter=False)
-        rows = np.zeros((len(free), z.size))
-        rows[np.arange(len(free)), positions] = 1.0
-        jac = np.vstack([np.column_stack([jx * xs] + [dw[i] * w for i, w in zip(free, ws)]),
-                         rows])
+        jac = np.zeros((z.size, z.size))
+        np.multiply(jx, xs, out=jac[:eq.size, :eq.size])
+        for c, (i, w) in enumerate(zip(free, ws)):
+            jac[:eq.size, eq.size + c] = dw[i] * w
+        jac[eq.size + np.arange(len(free)), positions] = 1.0      # the phase conditions
         return np.concatenate([r, z[positions]]), jac
 
     z0 = np.concatenate([eq.pack(x) / xs, omega[list(free)] / ws])

@@ -270,7 +270,7 @@ class HarmonicEquations:
                 ids = [len(self._classes) - 1]
             self._layout.append((ids[0], start, start + pos.size))
             start += pos.size
-        self._parts = b.derivative_parts()
+        self._units = np.eye(b.dimension)            # d/d theta_a: differentiate at e_a
         self._cache = None
 
     def pack(self, x) -> np.ndarray:
@@ -375,8 +375,7 @@ class HarmonicEquations:
         k, nc, d = self.n_kept, b.n_coefficients, omega.size
         x = self.unpack(xn)
         # u and its derivative along each angle in one synthesis: u' = sum_a omega_a u_a
-        parts = self._parts
-        stack = np.concatenate([x[None], np.einsum("anm,km->akn", parts, x)])
+        stack = np.stack([x] + [b.differentiate(x, unit) for unit in self._units])
         vals = b.synthesis(stack).reshape(d + 1, k, -1).transpose(0, 2, 1)   # (1+d, P, k)
         u, rates = vals[0], vals[1:]
         v = np.tensordot(omega, rates, axes=1)

@@ -404,3 +404,26 @@ def test_bad_input_is_refused(hydraulic):
         harmonic_cycle(g, W260, hb[0], route="torus")
     with pytest.raises(ModelError, match="EquivalentCycle or a HarmonicCycle"):
         harmonic_cycle(g, W260, (1.0, 2.0))
+
+
+def test_no_stable_cycle_above_an_unstable_rest_is_said_and_a_simulation_diverges():
+    """Blade 1's damper failed and the others' only nonlinear law quadratic: at 260 rpm
+    the rest state is unstable and no cycle bounds the motion (the individual-blade
+    simulation diverges); lco says so in a note rather than an empty table alone. At 200
+    rpm a stable torus exists (simulate's defaults reach its amplitudes, 1e-3) and no note."""
+    g = example("hammond1974_lagdampers").with_parameters(
+        hydraulic_coefficient=0.0, lag_dampers=[0.0, 1500.0, 1500.0, 1500.0],
+        lag_dampers_quadratic=[0.0, 2e4, 2e4, 2e4])
+    res = limit_cycles(g, W260)
+    assert res.success and not res.cycles
+    (note,) = [m for m in res.messages if "rest state is unstable" in m]
+    assert note.startswith("at 27.2271 rad/s")
+    assert limit_cycles(g, W260, method="el").messages == (note,)
+    assert simulate(g, W260).status.code == "diverged"
+    w = float(rpm_to_rad_s(200.0))
+    low = limit_cycles(g, w)
+    (c,) = low.cycles
+    assert c.stable and not any("rest state" in m for m in low.messages)
+    sim = simulate(g, w)
+    for name in ("x", "y"):
+        assert sim.amplitudes[name] == pytest.approx(c.amplitudes[name], rel=1e-3)

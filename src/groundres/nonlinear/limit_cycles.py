@@ -281,8 +281,9 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
     cycles, messages, ok = [], [], True
     for w in speeds:
         res = equivalent_cycles(em, float(w), **options)
-        cycles += [_from_equivalent(g, c, float(w)) for c in res.cycles]
-        messages += list(res.messages)
+        found = [_from_equivalent(g, c, float(w)) for c in res.cycles]
+        cycles += found
+        messages += list(res.messages) + _unbounded(em, float(w), found)
         ok = ok and res.success
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="el",
                        messages=tuple(messages),
@@ -316,13 +317,32 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
     cycles, messages, ok = [], [], True
     for w in speeds:
         res = harmonic_cycles(g, float(w), solver=solver, **options)
-        cycles += [from_harmonic(c, float(w)) for c in res.cycles]
+        found = [from_harmonic(c, float(w)) for c in res.cycles]
+        cycles += found
         messages += [f"at {float(w):.6g}: {c.message}" for c in res.failed] + \
             list(res.messages)
+        if not res.failed:
+            messages += _unbounded(solver.equivalent_model, float(w), found)
         ok = ok and res.success
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="hb",
                        messages=tuple(messages),
                        status=Status.SUCCESS if ok else Status.FAILED)
+
+
+def _unbounded(em, speed: float, found) -> list:
+    """A note where the rest state is unstable and no stable cycle bounds the motion (the
+    rest state's exponents with every law at its small-amplitude limit)."""
+    if any(c.stable for c in found):
+        return []
+    lam, _ = em.eigen(speed, em.at_rest())
+    growth = float(np.max(np.real(lam)))
+    if not growth > 0.0:
+        return []
+    si = em.model.units == "SI"
+    return [f"at {speed:.6g} {'rad/s' if si else 'omega~'}: the rest state is unstable "
+            f"(growth rate {growth:.3g} {'1/s' if si else '1/tau'}) and no stable limit cycle "
+            f"was found: the motion grows (a simulation diverges, or settles beyond the "
+            f"amplitudes searched)"]
 
 
 def from_harmonic(c, speed: float) -> LimitCycle:

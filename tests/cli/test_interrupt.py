@@ -39,8 +39,16 @@ def _signal_after(delay, sig, status, word, timeout, env=None):
     assert "Traceback" not in err and "Exception" not in err, err
 
 
+@pytest.fixture(scope="module")
+def warm_cache():
+    """The same command, short, run first: on a clean clone the kernels are not compiled
+    yet, and a signal during a compile takes effect only after it (the next test), which on
+    two busy cores took more than this test's 20 s (CI, stop 25)."""
+    subprocess.run(LONG[:-1] + ["5"], capture_output=True, timeout=300)
+
+
 @pytest.mark.parametrize("sig,status,word", SIGNALS)
-def test_signal_during_a_long_simulation(sig, status, word):
+def test_signal_during_a_long_simulation(sig, status, word, warm_cache):
     _signal_after(3.0, sig, status, word, timeout=20)
 
 

@@ -255,20 +255,17 @@ class HarmonicEquations:
         self.size = int(flat.sum())
         # each kept signal's (class, start, stop) in X_N; a class is its harmonics (None:
         # all) and whether it has the mean
-        self._classes, self._layout, start = [], [], 0
+        self._classes, self._layout, start, known = [], [], 0, {}
         for s in system.kept:
             pos = np.flatnonzero(active[s])
             has_mean = bool(b.mean and pos.size and pos[0] == 0)
             sub = pos[(pos >= int(b.mean)) & (pos < int(b.mean) + b.n_harmonics)] - int(b.mean)
-            cls = (None if sub.size == b.n_harmonics else sub, has_mean)
-            ids = [c for c, known in enumerate(self._classes) if known[1] == has_mean and (
-                (known[0] is None and cls[0] is None) or (known[0] is not None and
-                                                          cls[0] is not None and
-                                                          np.array_equal(known[0], sub)))]
-            if not ids:
-                self._classes.append(cls)
-                ids = [len(self._classes) - 1]
-            self._layout.append((ids[0], start, start + pos.size))
+            whole = sub.size == b.n_harmonics
+            key = (None if whole else sub.tobytes(), has_mean)
+            if key not in known:
+                known[key] = len(self._classes)
+                self._classes.append((None if whole else sub, has_mean))
+            self._layout.append((known[key], start, start + pos.size))
             start += pos.size
         self._units = np.eye(b.dimension)            # d/d theta_a: differentiate at e_a
         self._cache = None
@@ -487,4 +484,8 @@ class HarmonicEquations:
         amp = np.hypot(x[rows, m + h], x[rows, m + kk + h])
         amp[self._index[rows * nc + m + kk + h] < 0] = -1.0
         row = int(rows[int(np.argmax(amp))])
-        return int(self._index[row * nc + m + kk + h])
+        out = int(self._index[row * nc + m + kk + h])
+        if out < 0:
+            raise ModelError(f"no harmonic with k_{angle} = 1 of the kept signals is in the "
+                             f"solution's subspace: no phase condition along angle {angle}")
+        return out

@@ -410,7 +410,8 @@ def test_no_stable_cycle_above_an_unstable_rest_is_said_and_a_simulation_diverge
     """Blade 1's damper failed and the others' only nonlinear law quadratic: at 260 rpm
     the rest state is unstable and no cycle bounds the motion (the individual-blade
     simulation diverges); lco says so in a note rather than an empty table alone. At 200
-    rpm a stable torus exists (simulate's defaults reach its amplitudes, 1e-3) and no note."""
+    rpm a stable torus exists (simulate's defaults reach its amplitudes, 1e-3) and no note.
+    A cycle beyond the equations' small lag angles is noted too."""
     g = example("hammond1974_lagdampers").with_parameters(
         hydraulic_coefficient=0.0, lag_dampers=[0.0, 1500.0, 1500.0, 1500.0],
         lag_dampers_quadratic=[0.0, 2e4, 2e4, 2e4])
@@ -427,3 +428,11 @@ def test_no_stable_cycle_above_an_unstable_rest_is_said_and_a_simulation_diverge
     sim = simulate(g, w)
     for name in ("x", "y"):
         assert sim.amplitudes[name] == pytest.approx(c.amplitudes[name], rel=1e-3)
+    # at 320 rpm the unstable cycle swings the undamped blade through 285 deg: a note names
+    # it as beyond the equations' small lag angles (none at 200 rpm, 2.4 deg)
+    high = limit_cycles(g, float(rpm_to_rad_s(320.0)))
+    big = max(high.cycles, key=lambda c: c.lag_amplitude)
+    assert not big.stable and np.degrees(big.lag_amplitude) > 200.0
+    (note,) = [m for m in high.messages if "small lag angles" in m]
+    assert f"{np.degrees(big.lag_amplitude):.3g} deg" in note
+    assert not any("small lag angles" in m for m in low.messages)

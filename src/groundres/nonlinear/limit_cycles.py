@@ -283,7 +283,8 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
         res = equivalent_cycles(em, float(w), **options)
         found = [_from_equivalent(g, c, float(w)) for c in res.cycles]
         cycles += found
-        messages += list(res.messages) + _unbounded(em, float(w), found)
+        messages += list(res.messages) + _unbounded(em, float(w), found) + \
+            _large_lag(g, float(w), found)
         ok = ok and res.success
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="el",
                        messages=tuple(messages),
@@ -323,6 +324,7 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
             list(res.messages)
         if not res.failed:
             messages += _unbounded(solver.equivalent_model, float(w), found)
+        messages += _large_lag(g, float(w), found)
         ok = ok and res.success
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="hb",
                        messages=tuple(messages),
@@ -343,6 +345,24 @@ def _unbounded(em, speed: float, found) -> list:
             f"(growth rate {growth:.3g} {'1/s' if si else '1/tau'}) and no stable limit cycle "
             f"was found: the motion grows (a simulation diverges, or settles beyond the "
             f"amplitudes searched)"]
+
+
+#: lag amplitude (rad) above which a cycle is noted as beyond the equations' small angles
+#: (linear blade kinematics: sin z for z is 4.5 % off at 30 deg)
+LARGE_LAG = math.radians(30.0)
+
+
+def _large_lag(g: GroundModel, speed: float, found) -> list:
+    """A note for the cycles whose largest lag amplitude exceeds :data:`LARGE_LAG`."""
+    big = [c.lag_amplitude for c in found if np.isfinite(c.lag_amplitude) and
+           c.lag_amplitude > LARGE_LAG]
+    if not big:
+        return []
+    unit = "rad/s" if g.units == "SI" else "omega~"
+    return [f"at {speed:.6g} {unit}: {len(big)} cycle(s) swing a blade by up to "
+            f"{math.degrees(max(big)):.3g} deg, beyond the small lag angles of the equations "
+            f"(linear blade kinematics, 4.5 % off at 30 deg; lag stops are not modelled): "
+            f"simulate with kinematics 'exact' (--kinematics blades) to check"]
 
 
 def from_harmonic(c, speed: float) -> LimitCycle:

@@ -57,11 +57,12 @@ from groundres.errors import ModelError
 from groundres.io.reader import example
 from groundres.model.dampers import Elastomer, Quadratic
 from groundres.model.elements import Element
-from groundres.model.units import rpm_to_rad_s
+from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s
 from groundres.numerics.harmonic_balance import harmonic_balance
 from groundres.numerics.harmonic_system import HalfTurn
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
+from groundres.nonlinear.branches import branches
 from groundres.nonlinear.harmonic_branch import harmonic_branch
 from groundres.nonlinear.harmonic_model import basis_for, ground_system, half_turn
 from groundres.nonlinear.limit_cycles import limit_cycles
@@ -436,3 +437,35 @@ def test_no_stable_cycle_above_an_unstable_rest_is_said_and_a_simulation_diverge
     (note,) = [m for m in high.messages if "small lag angles" in m]
     assert f"{np.degrees(big.lag_amplitude):.3g} deg" in note
     assert not any("small lag angles" in m for m in low.messages)
+
+
+def test_branches_born_at_the_band_edges_that_end_inside_it_are_found():
+    """The same model (blade 1's damper failed, quadratic lag dampers on the others): the
+    branch from each band edge ends at a fold inside the band (240 and 294 rpm) with no
+    stable state beyond it, so neither passes the band's centre, where the continuation
+    used to start only (and found nothing: "no stable limit cycle on the range"). The
+    branches hold the steady states solved directly at 200 and 320 rpm (2 %: the branch's
+    fixed (7, 5) harmonics against the converged count), and past each fold the motion
+    grows: a jump to infinity (the simulation between the folds diverges, previous test)."""
+    g = example("hammond1974_lagdampers").with_parameters(
+        hydraulic_coefficient=0.0, lag_dampers=[0.0, 1500.0, 1500.0, 1500.0],
+        lag_dampers_quadratic=[0.0, 2e4, 2e4, 2e4])
+    br = branches(g)
+    assert br.success
+    for rpm in (200.0, 320.0):
+        w = float(rpm_to_rad_s(rpm))
+        (direct,) = [c for c in limit_cycles(g, w).cycles if c.stable]
+        near = [float(np.interp(w, *_sorted(b.speed[b.stable], b.amplitudes["x"][b.stable])))
+                for b in br.branches if b.stable.any() and
+                b.speed[b.stable].min() <= w <= b.speed[b.stable].max()]
+        assert near and min(abs(x / direct.amplitudes["x"] - 1.0) for x in near) < 0.02
+    grows = sorted((float(rad_s_to_rpm(j.speed)), j.direction) for j in br.jumps
+                   if j.to_amplitude == np.inf)
+    assert len(grows) == 2
+    assert 235.0 < grows[0][0] < 245.0 and grows[0][1] == "increasing"
+    assert 290.0 < grows[1][0] < 300.0 and grows[1][1] == "decreasing"
+
+
+def _sorted(x, y):
+    order = np.argsort(x)
+    return x[order], y[order]

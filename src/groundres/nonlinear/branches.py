@@ -242,15 +242,25 @@ def _equivalent(g: GroundModel, lo, hi, **options) -> Branches:
 BRANCH_HARMONICS = {"multiblade": (11,), "torus": (7, 5)}
 
 
+#: where in an unstable band the continuation also starts when its centre has no cycle
+#: (fractions of the band from its low edge)
+BAND_SEEDS = (0.375, 0.625, 0.25, 0.75, 0.125, 0.875)
+
+
 def _seed_speeds(g, lo, hi, n_seeds):
-    """Where the continuation starts: the centre of each unstable band (a branch born at a
-    band edge passes there), else ``n_seeds`` speeds over the range (a subcritical branch
-    of a model stable at rest); ``n_seeds`` more over the range when asked."""
+    """Where the continuation starts: per unstable band its centre (a branch born at one
+    edge and ending at the other passes there), and, where the centre has no cycle, the
+    speeds :data:`BAND_SEEDS` inside it (a branch born at an edge that ends inside the
+    band, where no cycle bounds the motion, does not reach the centre); without a band
+    ``n_seeds`` speeds over the range (a subcritical branch of a model stable at rest).
+    A list of ``(first, fallbacks)``."""
     from ..linear.bands import unstable_bands
 
-    centres = [0.5 * (b.low + b.high) for b in unstable_bands(g, lo, hi)]
-    spread = np.linspace(lo, hi, n_seeds) if (n_seeds and not centres) else []
-    return np.unique(np.concatenate([centres, spread]))
+    bands = unstable_bands(g, lo, hi)
+    if bands:
+        return [(0.5 * (b.low + b.high), [b.low + f * (b.high - b.low) for f in BAND_SEEDS])
+                for b in bands]
+    return [(float(w), []) for w in (np.linspace(lo, hi, n_seeds) if n_seeds else [])]
 
 
 def _on(branch, cycle) -> bool:
@@ -274,15 +284,19 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
 
     h = BRANCH_HARMONICS[harmonic_route(g)]
     traced, out, bad = [], [], []
-    for w in _seed_speeds(g, lo, hi, n_seeds):
-        for start in harmonic_cycles(g, float(w), harmonics=h, tol=None).cycles:
-            if any(_on(b, start) for b in traced):
-                continue
-            hb = harmonic_branch(g, start, lo, hi, **options)
-            traced.append(hb)
-            out.append(_from_harmonic_branch(g, hb))
-            if not hb.success:
-                bad.append(hb.message)
+    for first, fallbacks in _seed_speeds(g, lo, hi, n_seeds):
+        for i, w in enumerate([first] + fallbacks):
+            found = harmonic_cycles(g, float(w), harmonics=h, tol=None).cycles
+            for start in found:
+                if any(_on(b, start) for b in traced):
+                    continue
+                hb = harmonic_branch(g, start, lo, hi, **options)
+                traced.append(hb)
+                out.append(_from_harmonic_branch(g, hb))
+                if not hb.success:
+                    bad.append(hb.message)
+            if i == 0 and found:
+                break                   # the centre has cycles: its branches pass there
     status = Status.FAILED if bad else Status.SUCCESS
     return Branches(model=g, speed_range=(lo, hi), method="hb", branches=tuple(out),
                     status=status, message="; ".join(bad), raw=tuple(traced))

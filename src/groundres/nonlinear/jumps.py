@@ -51,8 +51,13 @@ class Jump:
 
 def find_jumps(diagram) -> tuple:
     """Every jump of the response over a :class:`~groundres.nonlinear.branches.Branches`."""
-    jumps = [j for b in diagram.branches for f in b.folds
-             for j in [_fold_jump(diagram, b, f)] if j is not None]
+    jumps = []
+    for j in (j for b in diagram.branches for f in b.folds
+              for j in [_fold_jump(diagram, b, f)] if j is not None):
+        # a fold reached by two pieces of one branch (two seeds) is one jump
+        if not any(k.kind == j.kind and k.direction == j.direction and
+                   abs(k.speed - j.speed) <= 1e-6 * (1.0 + abs(j.speed)) for k in jumps):
+            jumps.append(j)
     return tuple(jumps + _edge_jumps(diagram))
 
 
@@ -87,17 +92,35 @@ def _fold_jump(diagram, branch, fold):
     m = branch.speed.size
     i_b, i_a = max(fold.index - 2, 0), min(fold.index + 2, m - 1)
     if branch.stable[i_b] == branch.stable[i_a]:
-        return None
+        # a continuation's points crowd at a fold, and the multipliers' verdict may flip a
+        # few points off it: the majority over up to 20 points on each side, the two next
+        # to the fold left out
+        before = np.arange(max(fold.index - 21, 0), max(fold.index - 1, 0))
+        after = np.arange(min(fold.index + 3, m), min(fold.index + 23, m))
+        if not before.size or not after.size:
+            return None
+        stable_before = bool(branch.stable[before].mean() > 0.5)
+        if stable_before == bool(branch.stable[after].mean() > 0.5):
+            return None
+        i_b, i_a = int(before[before.size // 2]), int(after[after.size // 2])
+        if branch.stable[i_b] != stable_before or branch.stable[i_a] == stable_before:
+            return None
     s, u = (i_b, i_a) if branch.stable[i_b] else (i_a, i_b)
     amp = branch.amplitude
     leaves = +1.0 if branch.speed[s] < fold.speed else -1.0      # the speed moving this way
     down = amp[s] > amp[u]
     w = fold.speed + leaves * 1e-7 * (1.0 + fold.speed)
     x_f = fold.amplitude
-    cands = [st for st in _stable_states(diagram, w) if (st[0] < x_f if down else st[0] > x_f)]
+    states = _stable_states(diagram, w)
+    cands = [st for st in states if (st[0] < x_f if down else st[0] > x_f)]
     if not cands:
-        return None
-    x_to, a_to = (max if down else min)(cands, key=lambda st: st[0])
+        if states:
+            return None
+        # no stable state at all beyond the fold (rest unstable, no other stable cycle):
+        # the motion grows from the fold on
+        x_to, a_to, down = math.inf, math.nan, False
+    else:
+        x_to, a_to = (max if down else min)(cands, key=lambda st: st[0])
     return Jump(kind="down" if down else "up",
                 direction="increasing" if leaves > 0 else "decreasing", speed=fold.speed,
                 from_frequency=fold.frequency, from_amplitude=x_f,

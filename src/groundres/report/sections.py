@@ -122,7 +122,9 @@ def _method_text(method: str, g) -> str:
         return ("harmonic balance of the exact equations (every element's law evaluated in "
                 f"time; the steady states {kind}), stability from Hill's method or the "
                 "torus's multipliers, branches continued in speed through their folds from "
-                "the steady states at the centre of each unstable band")
+                "the steady states at the centre of each unstable band (where the centre has "
+                "none, at speeds across the band: a branch born at an edge may end inside "
+                "it)")
     route = ("multiblade equations (constant coefficients)" if g.has_multiblade_form else
              "Floquet modes of the individual-blade equations (dissimilar blades)")
     return ("equivalent linearisation: each nonlinear element replaced by the stiffness and "

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import math
+
 import numpy as np
 
 from ..errors import ModelError
@@ -242,6 +244,10 @@ def _equivalent(g: GroundModel, lo, hi, **options) -> Branches:
 BRANCH_HARMONICS = {"multiblade": (11,), "torus": (7, 5)}
 
 
+#: lag amplitude (rad) at which a branch of a model in SI units ends (harmonic_branch's
+#: ``max_lag``; the paper's scaled model keeps its branches through radians, as the paper)
+MAX_LAG = math.pi / 2
+
 #: where in an unstable band the continuation also starts when its centre has no cycle
 #: (fractions of the band from its low edge)
 BAND_SEEDS = (0.375, 0.625, 0.25, 0.75, 0.125, 0.875)
@@ -283,14 +289,16 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     from .harmonic_model import harmonic_route
 
     h = BRANCH_HARMONICS[harmonic_route(g)]
+    limit = MAX_LAG if g.units == "SI" else math.inf
+    cut = {"max_lag": MAX_LAG} if g.units == "SI" else {}
     traced, out, bad = [], [], []
     for first, fallbacks in _seed_speeds(g, lo, hi, n_seeds):
         for i, w in enumerate([first] + fallbacks):
             found = harmonic_cycles(g, float(w), harmonics=h, tol=None).cycles
             for start in found:
-                if any(_on(b, start) for b in traced):
-                    continue
-                hb = harmonic_branch(g, start, lo, hi, **options)
+                if any(_on(b, start) for b in traced) or start.lag_amplitude > limit:
+                    continue            # traced, or outside the small-angle equations
+                hb = harmonic_branch(g, start, lo, hi, **(cut | options))
                 traced.append(hb)
                 out.append(_from_harmonic_branch(g, hb))
                 if not hb.success:

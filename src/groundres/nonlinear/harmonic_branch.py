@@ -216,7 +216,7 @@ def _trace(curve, direction, ds, ds_max, max_steps, segment: int = 25):
 def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_at=None,
                     value: float | None = None, direction: int | None = None,
                     ds: float = 0.01, ds_max: float = 0.02, max_steps: int = 400,
-                    stability: bool = True) -> HarmonicBranch:
+                    stability: bool = True, max_lag: float | None = None) -> HarmonicBranch:
     """Continue the steady state ``start`` in rotor speed (or in ``value``) over ``[lo, hi]``.
 
     Parameters
@@ -238,6 +238,11 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
         Steps per direction.
     stability : bool
         Multipliers at every point.
+    max_lag : float, optional
+        The branch ends where a blade's lag amplitude passes this (rad), on either side of
+        the start (kept whatever its own): beyond the equations' small-angle blade
+        kinematics and any lag damper's travel a steady state says where the model leaves
+        its range, not what the rotor does. Default: no end.
     """
     if not isinstance(start, HarmonicCycle) or not start.success:
         raise ModelError("start must be a converged HarmonicCycle (harmonic_cycles)")
@@ -256,13 +261,40 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
     points, folds, status, message = _runs(curve, runs, ds, ds_max, max_steps)
     name = "speed" if model_at is None else "value"
     cycles = tuple(_cycle(solver, curve, u, start, stability) for u in points)
+    cut = ""
+    if max_lag is not None:
+        max_lag = check_real("max_lag", max_lag, 0.0, low_open=True)
+        points, cycles, folds, cut = _within_lag(curve, points, cycles, folds, max_lag)
     fold_cycles = tuple((curve.parameter(u), _cycle(solver, curve, u, start, stability))
                         for u in folds)
+    if cut:
+        message = f"{message}; {cut}" if message else cut
     flips = tuple(i for i in range(len(cycles) - 1) if cycles[i].stable != cycles[i + 1].stable)
     return HarmonicBranch(model=solver.model, parameter=name,
                           values=np.array([curve.parameter(u) for u in points]), cycles=cycles,
                           folds=fold_cycles, stability_changes=flips, status=status,
                           message=message)
+
+
+def _within_lag(curve, points, cycles, folds, max_lag):
+    """The run of points around the start whose lag amplitudes stay within ``max_lag``,
+    the folds on it (those whose nearest point is in it), and a note where it was cut
+    ("" if not)."""
+    inside = [not (np.isfinite(c.lag_amplitude) and c.lag_amplitude > max_lag)
+              for c in cycles]
+    if all(inside):
+        return points, cycles, folds, ""
+    k0 = int(np.argmin([float(np.max(np.abs(u - curve.u0))) for u in points]))
+    lo = hi = k0
+    while lo > 0 and inside[lo - 1]:
+        lo -= 1
+    while hi < len(points) - 1 and inside[hi + 1]:
+        hi += 1
+    kept = [u for u in folds
+            if lo <= int(np.argmin([float(np.max(np.abs(p - u))) for p in points])) <= hi]
+    return points[lo:hi + 1], cycles[lo:hi + 1], kept, (
+        f"the branch ends where a blade's lag amplitude passes {math.degrees(max_lag):.3g} "
+        f"deg (outside the equations' small lag angles)")
 
 
 def _runs(curve, runs, ds, ds_max, max_steps):

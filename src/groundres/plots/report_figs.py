@@ -57,17 +57,21 @@ def branches_figure(diagram, bands, units):
     ax.plot([], [], "k-", label="stable limit cycle")
     ax.plot([], [], "--", color="tab:gray", label="unstable limit cycle")
     ax.plot([], [], "s", color="tab:red", alpha=0.2, label="rest unstable")
+    ax.set_ylim(bottom=0)
+    top = ax.get_ylim()[1]
     for jump in diagram.jumps:
-        if not np.isfinite(jump.to_amplitude):
-            continue
         colour = "tab:blue" if jump.direction == "increasing" else "tab:purple"
         w = float(units.speed(jump.speed))
-        ax.annotate("", xy=(w, jump.to_amplitude), xytext=(w, jump.from_amplitude),
+        grows = not np.isfinite(jump.to_amplitude)    # no stable state: to the top, marked
+        ax.annotate("", xy=(w, 0.97 * top if grows else jump.to_amplitude),
+                    xytext=(w, jump.from_amplitude),
                     arrowprops=dict(arrowstyle="->", color=colour, lw=1.5))
+        if grows:
+            ax.text(w, 0.9 * top, " grows", color=colour, fontsize=8, ha="left")
     ax.plot([], [], color="tab:blue", label="jump, speed increasing")
     ax.plot([], [], color="tab:purple", label="jump, speed decreasing")
     ax.set_xlim(*(float(units.speed(w)) for w in diagram.speed_range))
-    ax.set_ylim(bottom=0)
+    ax.set_ylim(0, top)
     ax.set_xlabel(f"rotor speed, {units.speed_unit}")
     name = diagram.model.fuselage.names[0]
     ax.set_ylabel(f"{name} amplitude, " + ("m" if units.si else "x~ (scaled)"))

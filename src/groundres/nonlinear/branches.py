@@ -13,9 +13,8 @@ Tongue 1984, Fig. 10) are found from them by one rule for every method.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 

@@ -57,7 +57,8 @@ class HalfTurn:
         return np.asarray(self.signs)[:, None] * layout[None, :] == 1
 
     def contains(self, basis: TorusBasis, coefficients, rtol: float = 1e-9) -> bool:
-        """``coefficients`` (n, nc) lie in the invariant subspace (to ``rtol`` of the largest)."""
+        """``coefficients`` (n, nc) lie in the invariant subspace (to ``rtol`` of their
+        largest)."""
         x = np.asarray(coefficients, dtype=float)
         out = ~self.mask(basis)
         scale = float(np.max(np.abs(x), initial=0.0))

@@ -103,6 +103,7 @@ class EquivalentModel:
         self.n_unknowns = sum(2 if g.stiffness else 1 for g in self.groups)
         self._omega = None
         self._floquet_cache = None
+        self._last_floquet = None
 
     # -- set up ---------------------------------------------------------------
     @staticmethod
@@ -248,10 +249,17 @@ class EquivalentModel:
                                       self.groups, omega)
                 self._floquet_cache = (omega, setup)
             setup = self._floquet_cache[1]
-            lam, vec, history = floquet_eigen(setup, u)
+            key = (omega, np.asarray(u, dtype=float).tobytes())
+            if self._last_floquet is not None and self._last_floquet[0] == key:
+                # the same coefficients again (a scan point's mode after its inner solve
+                # evaluated it): the same answer, one Floquet solve (0.5 ms) fewer
+                lam, vec, history = self._last_floquet[1]
+            else:
+                lam, vec, history = floquet_eigen(setup, u)
+                self._last_floquet = (key, (lam, vec, history))
         if history is not None:
             self._history = (omega, history, setup["period"], setup["n_steps"])
-        return lam, vec
+        return lam.copy(), vec.copy()
 
     # -- phasors of a mode ---------------------------------------------------------
     def _trig(self):

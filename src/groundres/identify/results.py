@@ -14,12 +14,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..numerics.decay_fit import Z95
 from ..status import Status
 
 __all__ = ["Estimate", "MovingBlockEstimate", "IdentifiedMode", "Identification", "Z95"]
-
-#: two-sided 95 % normal quantile
-Z95 = 1.959963984540054
 
 
 @dataclass(frozen=True)

@@ -288,8 +288,8 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     from .harmonic_model import harmonic_route
 
     h = BRANCH_HARMONICS[harmonic_route(g)]
-    limit = MAX_LAG if g.units == "SI" else math.inf
-    cut = {"max_lag": MAX_LAG} if g.units == "SI" else {}
+    options = {"max_lag": MAX_LAG if g.units == "SI" else None} | options
+    limit = math.inf if options["max_lag"] is None else options["max_lag"]
     traced, out, bad = [], [], []
     for first, fallbacks in _seed_speeds(g, lo, hi, n_seeds):
         for i, w in enumerate([first] + fallbacks):
@@ -297,7 +297,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
             for start in found:
                 if any(_on(b, start) for b in traced) or start.lag_amplitude > limit:
                     continue            # traced, or outside the small-angle equations
-                hb = harmonic_branch(g, start, lo, hi, **(cut | options))
+                hb = harmonic_branch(g, start, lo, hi, **options)
                 traced.append(hb)
                 out.append(_from_harmonic_branch(g, hb))
                 if not hb.success:

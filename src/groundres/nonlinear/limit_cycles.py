@@ -340,9 +340,9 @@ def _unbounded(em, speed: float, found) -> list:
     growth = float(np.max(np.real(lam)))
     if not growth > 0.0:
         return []
-    si = em.model.units == "SI"
-    return [f"at {speed:.6g} {'rad/s' if si else 'omega~'}: the rest state is unstable "
-            f"(growth rate {growth:.3g} {'1/s' if si else '1/tau'}) and no stable limit cycle "
+    g = em.model
+    return [f"at {speed:.6g} {g.speed_unit}: the rest state is unstable (growth rate "
+            f"{growth:.3g} {'1/s' if g.units == 'SI' else '1/tau'}) and no stable limit cycle "
             f"was found: the motion grows (a simulation diverges, or settles beyond the "
             f"amplitudes searched)"]
 
@@ -358,8 +358,7 @@ def _large_lag(g: GroundModel, speed: float, found) -> list:
            c.lag_amplitude > LARGE_LAG]
     if not big:
         return []
-    unit = "rad/s" if g.units == "SI" else "omega~"
-    return [f"at {speed:.6g} {unit}: {len(big)} cycle(s) swing a blade by up to "
+    return [f"at {speed:.6g} {g.speed_unit}: {len(big)} cycle(s) swing a blade by up to "
             f"{math.degrees(max(big)):.3g} deg, beyond the small lag angles of the equations "
             f"(linear blade kinematics, 4.5 % off at 30 deg; lag stops are not modelled): "
             f"simulate with kinematics 'exact' (--kinematics blades) to check"]

@@ -180,12 +180,10 @@ class HarmonicSystem:
 
     def coupled_angles(self, rtol: float = 1e-13) -> tuple:
         """Angles along which some ``P_jm`` varies (they couple harmonics)."""
-        if rtol == 1e-13 and "_coupled" in self.__dict__:
-            return self.__dict__["_coupled"]
-        out = self._coupled_angles(rtol)
-        if rtol == 1e-13:
-            self.__dict__["_coupled"] = out         # the system is frozen: kept once
-        return out
+        kept = self.__dict__.setdefault("_coupled", {})    # frozen: computed once per rtol
+        if rtol not in kept:
+            kept[rtol] = self._coupled_angles(rtol)
+        return kept[rtol]
 
     def _coupled_angles(self, rtol):
         d = self.basis.dimension

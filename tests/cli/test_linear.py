@@ -48,6 +48,36 @@ def test_single_speed(capsys):
     assert data["unstable_bands"] == [] and data["unstable"] == [False]
 
 
+def test_single_speed_neutral_root_is_not_unstable(capsys):
+    """At omega~ -> 0 the collective lag mode loses its centrifugal stiffness: a root at
+    s = 0 exactly (physics), which the eigensolver returns as +-1e-17. The single-speed
+    verdict uses the bands' neutral threshold, so round-off is not an instability (it was
+    reported as the band [1e-9, 1e-9])."""
+    data = _json(capsys, ["linear", "--example", "tongue1984", "--omega", "1e-9", "--json"])
+    assert abs(data["growth_rate"][0]) < 1e-15
+    assert data["unstable_bands"] == [] and data["unstable"] == [False]
+
+
+def test_too_stiff_model_names_the_rate_not_the_speed(capsys, tmp_path):
+    """A nearly massless blade under its damper decays at ~4e9 1/s: the Floquet analysis
+    cannot step through a revolution at any practical speed, and the message says so
+    (before: "speed too low ... analyse speeds above about 1.7e+06")."""
+    from pathlib import Path
+
+    from groundres.io.reader import shipped_model_path
+
+    text = Path(shipped_model_path("hammond1974_failed")).read_text()
+    for key in ("blade_mass_kg", "first_moment_kg_m", "lag_inertia_kg_m2"):
+        text = "\n".join(f"{key} = 1e-6" if line.startswith(key + " ") else line
+                         for line in text.splitlines())
+    path = tmp_path / "light.toml"
+    path.write_text(text)
+    assert main(["linear", "--model", str(path), "--rpm", "260"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1
+    assert "too stiff" in err and "fastest rate 4" in err and "above about" not in err
+
+
 def test_dissimilar_and_two_bladed_use_floquet(capsys):
     data = _json(capsys, ARGS + ["--omega", "0.5:3:30", "--blade-damping", "0,0.04,0.04,0.04",
                                  "--json"])

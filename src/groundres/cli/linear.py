@@ -89,8 +89,11 @@ def run(args) -> int:
     check_plot_path(args.plot)
     use_floquet = bool(args.floquet or not model.has_multiblade_form)
     response, growth, bands = _analyse(model, speeds, use_floquet)
+    from ..linear.bands import growing
+
+    unstable = growing(growth, "floquet" if use_floquet else "multiblade")
     if bands is None:                        # a single speed
-        pairs = [[float(speeds[0])] * 2] if growth[0] > 0 else []
+        pairs = [[float(speeds[0])] * 2] if unstable[0] else []
         details = []
     else:
         pairs, details = bands.as_lists(), [b.to_dict() for b in bands]
@@ -103,7 +106,7 @@ def run(args) -> int:
     if units.si:
         out["unstable_bands_rad_s"] = pairs
         out["unstable_bands_rpm"] = [rad_s_to_rpm(p).tolist() for p in pairs]
-    out.update(bands=details, growth_rate=growth.tolist(), unstable=(growth > 0).tolist(),
+    out.update(bands=details, growth_rate=growth.tolist(), unstable=unstable.tolist(),
                eigen=_eigen_dict(response, units), status="success", success=True)
     if args.plot:
         _plot(response, args.plot, use_floquet, units)

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..errors import ModelError
 from ..model.ground import as_model, model_range
 from ..numerics.intervals import bands_of
@@ -111,6 +113,17 @@ def growth_rate(model, speed: float, *, method: str = "auto") -> float:
     return max_real_part(g.paper, w / g.scales.speed) * g.scales.speed
 
 
+#: Growth rates below half of these count as neutral, per method (an undamped rotor has
+#: roots on the imaginary axis to round-off; the Floquet exponents carry the integration's)
+NOISE = {"floquet": 1e-11, "multiblade": 1e-12, "polynomial": 1e-12}
+
+
+def growing(growth, method: str) -> np.ndarray:
+    """Which growth rates count as unstable for ``method``: above ``NOISE[method] / 2``,
+    the threshold the bands use."""
+    return np.asarray(growth, dtype=float) > 0.5 * NOISE[method]
+
+
 def unstable_bands(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
                    method: str = "auto", n_grid: int | None = None, xtol: float | None = None,
                    noise: float | None = None) -> UnstableBands:
@@ -145,12 +158,12 @@ def unstable_bands(model, lo: float | None = None, hi: float | None = None, *, r
         from .floquet import floquet_max_real
 
         bands = bands_of(lambda w: floquet_max_real(g, w), lo, hi, n_grid=n_grid or 60,
-                         xtol=xtol or 1e-12 * hi, noise=noise or 1e-11)
+                         xtol=xtol or 1e-12 * hi, noise=noise or NOISE[method])
     elif method == "multiblade":
         from .modes import growth_rate as multiblade_growth
 
         bands = bands_of(lambda w: multiblade_growth(g, w), lo, hi, n_grid=n_grid or 400,
-                         xtol=xtol or 1e-12, noise=1e-12 if noise is None else noise)
+                         xtol=xtol or 1e-12, noise=NOISE[method] if noise is None else noise)
     else:
         from .eigen import paper_bands
 

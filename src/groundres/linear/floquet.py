@@ -87,10 +87,14 @@ def step_count(model, omega: float, h_lambda: float = 0.15) -> int:
     steps = period * max(radius, 1e-3) / h_lambda
     if not steps <= MAX_PERIOD_STEPS:
         lowest = 2.0 * np.pi * max(radius, 1e-3) / (h_lambda * MAX_PERIOD_STEPS)
-        raise ModelError(f"rotor speed {omega:.6g} (rad/s; omega~ if scaled) is too low for "
-                         f"the Floquet analysis: one rotor period would take {steps:.3g} integration "
-                         f"steps (limit {MAX_PERIOD_STEPS:g}); analyse speeds above about "
-                         f"{lowest:.3g}")
+        cause = (f"analyse speeds above about {lowest:.3g}" if lowest <= 100.0 * omega else
+                 "the model is too stiff for it at any practical speed: check its smallest "
+                 "inertias and largest dampers and springs (a damper on a nearly massless "
+                 "blade decays at such a rate)")
+        raise ModelError(f"rotor speed {omega:.6g} (rad/s; omega~ if scaled): one rotor period "
+                         f"would take {steps:.3g} integration steps of the Floquet analysis "
+                         f"(limit {MAX_PERIOD_STEPS:g}) for the model's fastest rate "
+                         f"{radius:.3g} 1/s; {cause}")
     return max(16, int(math.ceil(steps)))
 
 

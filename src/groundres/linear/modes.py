@@ -240,7 +240,10 @@ class LinearResponse:
 
     @property
     def unstable(self) -> np.ndarray:
-        return self.critical.real > 0
+        """Per speed: the critical root grows (beyond the bands' neutral threshold)."""
+        from .bands import growing
+
+        return growing(self.critical.real, "multiblade")
 
     def rotating_frequency(self, name: str) -> np.ndarray:
         """Frequency of mode ``name`` seen by the blades, ``|nu - W|``, shape (k,).

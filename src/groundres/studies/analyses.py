@@ -37,7 +37,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ModelError
-from ..linear.bands import growth_rate, method_for
+from ..linear.bands import growing, growth_rate, method_for
 from ..linear.modes import MODE_VOCABULARY, modal_response
 from ..model.multiblade import inverse_coleman
 from ..nonlinear.junction import branch_junction
@@ -111,13 +111,13 @@ def linear_point(model, speed: float) -> dict:
     (frequency, damping ratio and mode undefined: NaN, -1)."""
     if method_for(model) == "floquet":
         g = growth_rate(model, speed)
-        return {"growth_rate": g, "unstable": int(g > 0)}
+        return {"growth_rate": g, "unstable": int(growing(g, "floquet"))}
     resp = modal_response(model, [speed])
     root, label = complex(resp.critical[0]), resp.critical_label[0]
     mag = abs(root)
     return {"growth_rate": root.real, "frequency": abs(root.imag),
             "damping_ratio": -root.real / mag if mag > 0 else np.nan,
-            "unstable": int(root.real > 0),
+            "unstable": int(growing(root.real, "multiblade")),
             "critical_mode": MODE_VOCABULARY.index(label) if label in MODE_VOCABULARY else -1}
 
 

@@ -35,7 +35,7 @@ __all__ = ["DamperLaw", "check_velocity_amplitude"]
 def check_velocity_amplitude(v_amplitude) -> np.ndarray:
     """Velocity amplitudes as an array, each finite and > 0 (ModelError otherwise)."""
     v = np.asarray(v_amplitude, dtype=float)
-    if np.any(~np.isfinite(v)) or np.any(v <= 0):
+    if v.size and not (v.min() > 0 and v.max() < np.inf):        # NaN fails both
         bad = v[~np.isfinite(v) | (v <= 0)].ravel()[0]
         raise ModelError(f"velocity amplitude V must be finite and in (0, inf), got {bad:g}")
     return v

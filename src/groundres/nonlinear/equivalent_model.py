@@ -38,7 +38,6 @@ def equivalent_coefficients(law, p, q) -> tuple[float, float]:
     m equally spaced azimuths (m = 1: one frequency). Module docstring of
     :mod:`groundres.nonlinear.equivalent`.
     """
-    p = np.atleast_1d(np.asarray(p, dtype=complex))
     q = np.atleast_1d(np.asarray(q, dtype=complex))
     if law.velocity_only:
         v = np.abs(q)
@@ -49,6 +48,7 @@ def equivalent_coefficients(law, p, q) -> tuple[float, float]:
         keep = v > 1e-300
         c = float(np.sum(w[keep] * law.equivalent_damping(v[keep])) / total)
         return 0.0, c
+    p = np.atleast_1d(np.asarray(p, dtype=complex))
     theta = 2.0 * np.pi * np.arange(_N_THETA) / _N_THETA
     e = np.exp(1j * theta)
     x = (p[:, None] * e[None, :]).real

@@ -121,3 +121,23 @@ def test_bad_input_general_model(argv, needle, capsys):
                           ["simulate", "--example", "hammond1974_hydraulic", *argv])
     assert code == 2 and out == ""
     assert needle in err and err.count("\n") == 1
+
+
+def test_time_cap_alone_shortens_the_run(capsys):
+    """``--time-max T`` alone caps the run at T (the least time defaults to 300 periods of
+    the slowest fuselage mode, 155 s on hammond1974; before, a cap below that was refused
+    with the internal name ``t_max``). Oracle: the library call with ``t_end = t_max = T``
+    gives the same answer, and the run ends within the final measuring window (a quarter
+    of the time run, at least ``n_window`` periods) after the cap, far below 155 s."""
+    code, out, err = _run(capsys, ["simulate", "--example", "hammond1974_hydraulic", "--rpm",
+                                   "260", "--time-max", "20", "--json"])
+    assert code in (0, 3), err
+    data = json.loads(out)
+    assert 20.0 <= data["time"] <= 1.25 * 20.0 + 10 * 2 * math.pi / 18.0
+    from groundres import example
+
+    from groundres.model.units import rpm_to_rad_s
+
+    ref = simulate(example("hammond1974_hydraulic"), float(rpm_to_rad_s(260.0)), t_end=20.0,
+                   t_max=20.0, rtol=1e-9, atol=1e-9 * 1e-3)
+    assert data["amplitude"] == ref.amplitude and data["status"] == ref.status.code

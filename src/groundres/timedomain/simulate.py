@@ -285,7 +285,8 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
         (0.1 in scaled units) in x and y.
     t_end, t_max : float, optional
         Least simulated time and the cap while waiting for a steady state, in the model's
-        time unit (default 300 and 1200 periods of the slowest fuselage mode).
+        time unit (default 300 periods of the slowest fuselage mode, or ``t_max`` if
+        that is shorter, and four times ``t_end``).
     kinematics : {"linear", "exact", "second_order"}
         The blade kinematics (Eqs. 1-2, A1, A2).
     method : {"auto", "multiblade", "blades"}
@@ -318,8 +319,11 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     period = 2.0 * math.pi / low
     spp = check_int("samples_per_period", samples_per_period, 8, 4096)
     dt = 2.0 * math.pi / (spp * (high + w))
-    t_end = 300.0 * period if t_end is None else check_real(
-        "t_end", t_end, _MIN_SAMPLES * dt, 1e7)
+    if t_end is None:           # 300 periods of the slowest mode, within a cap given alone
+        t_end = 300.0 * period if t_max is None else min(300.0 * period, check_real(
+            "t_max", t_max, _MIN_SAMPLES * dt, 1e8))
+    else:
+        t_end = check_real("t_end", t_end, _MIN_SAMPLES * dt, 1e7)
     t_max = 4.0 * t_end if t_max is None else check_real("t_max", t_max, t_end, 1e8)
     output_grid(0.0, t_end, dt, what=f"t_end = {t_end:g} at speed {w:g}",
                 hint="shorten t_end, or lower the speed")

@@ -385,6 +385,11 @@ def _refit_drop(t, y, yw, keep, fit, full, penalty):
 
 #: relative frequency offset of the two starts a pole is split into (:func:`_split`)
 _SPLIT = 0.15
+#: residual evaluations a split's refit may take, per fitted parameter: the splits that
+#: converge in records of Hammond's blade lag angles take at most 154 in all (20 seeds,
+#: 7 poles, 15 parameters); one that wanders took 3,000 (43 s) and failed anyway, in a
+#: record of dissimilar blades whose Floquet sidebands ERA had found
+_SPLIT_NFEV = 40
 
 
 def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
@@ -407,7 +412,8 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
             if -s.real < 0.05 * abs(s):
                 continue
             pair = [complex(s.real, s.imag * (1 - _SPLIT)), complex(s.real, s.imag * (1 + _SPLIT))]
-            new = _refit(t, y, list(np.delete(fit.poles, j)) + pair)
+            start = list(np.delete(fit.poles, j)) + pair
+            new = _refit(t, y, start, max_nfev=_SPLIT_NFEV * (2 * len(start) + 1))
             if not (new.success and _admissible(new.poles, lowest, nyquist)):
                 continue
             gain = base - _chi2(t, yw, new.poles)
@@ -423,12 +429,12 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
     return keep, fit
 
 
-def _refit(t, y, start):
+def _refit(t, y, start, max_nfev=None):
     """The refined fit from ``start``; one whose pole ran through zero frequency to -w (the
     same decay as +w, the fit failed there) is refitted from +w."""
-    new = fit_decay(t, y, start)
+    new = fit_decay(t, y, start, max_nfev=max_nfev)
     if not new.success and np.all(np.isfinite(new.poles)) and np.all(new.poles.imag != 0):
-        new = fit_decay(t, y, new.poles.real + 1j * np.abs(new.poles.imag))
+        new = fit_decay(t, y, new.poles.real + 1j * np.abs(new.poles.imag), max_nfev=max_nfev)
     return new
 
 

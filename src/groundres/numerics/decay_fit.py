@@ -189,7 +189,7 @@ def _covariance(jac: np.ndarray, res: np.ndarray, dof_scale: float, lag: int) ->
 
 
 def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
-              refine: bool = True) -> DecayFit:
+              refine: bool = True, max_nfev: int | None = None) -> DecayFit:
     """Fit damped exponentials with the starting poles ``poles`` to the record ``y``.
 
     Parameters
@@ -208,6 +208,9 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
     refine : bool
         Minimise (default); False keeps the starting poles and gives their covariance
         (amplitudes and weights are still fitted).
+    max_nfev : int, optional
+        Residual evaluations of each of the two minimisations (default 200 per
+        parameter); a fit not converged by then has status MAX_ITERATIONS.
 
     Returns
     -------
@@ -229,7 +232,8 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
         if refine:
             sol = least_squares(lambda q: _projected(q, t, yw, offset)[0].ravel(), p,
                                 jac=lambda q: _projected_jacobian(q, t, yw, offset),
-                                x_scale="jac", method="trf", max_nfev=200 * (p.size + 1))
+                                x_scale="jac", method="trf",
+                                max_nfev=max_nfev or 200 * (p.size + 1))
             nfev += sol.nfev
             p, converged = sol.x, sol.status > 0
         res, _ = _projected(p, t, yw, offset)

@@ -85,6 +85,28 @@ def test_simulate_save_then_identify_with_model_and_fit(tmp_path, capsys):
     assert abs(m["frequency_rad_s"] - truth.imag) / truth.imag < 0.005
 
 
+def test_simulate_save_writes_one_sample_rate(tmp_path, capsys):
+    """A rig samples at one rate, and so does ``simulate --save``: a run that hits its time
+    cap ends its last integration off the output grid (before, the record's last step was
+    0.69 of the others and identify warned that it resampled the record by spline).
+    Oracle: the steps of the CSV (printed to 10 digits) and identify's reading of it."""
+    import csv
+
+    rec = tmp_path / "cap.csv"
+    code, _, err = _run(capsys, "simulate", "--example", "hammond1974_hydraulic", "--rpm",
+                        "200", "--time", "7.3", "--time-max", "7.3", "--save", str(rec))
+    assert code in (0, 3), err
+    rows = [r for r in csv.reader(line for line in rec.read_text().splitlines()
+                                  if not line.startswith("#"))]
+    t = np.array([float(r[0]) for r in rows[1:]])
+    steps = np.diff(t)
+    assert np.max(np.abs(steps - np.median(steps))) < 1e-6 * np.median(steps)
+    assert t[-1] <= 7.3 + 1e-9
+    from groundres.identify.records import read_record
+
+    assert not any("uneven" in w for w in read_record(rec).warnings)
+
+
 def test_bad_data_exits_2_with_one_line(tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     bad.write_text("time_s,x\n0,1\n0.01,2\n")

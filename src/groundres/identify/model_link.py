@@ -16,6 +16,8 @@ through these functions, so that a change of the model's API is a change here:
 
 from __future__ import annotations
 
+import math
+
 import re
 from dataclasses import dataclass, field, replace
 
@@ -300,9 +302,16 @@ def simulation_signals(sim, *, duration=None) -> dict:
     t, states = np.asarray(sim.t), np.asarray(sim.states)
     _, first = np.unique(t, return_index=True)          # chunk joins repeat a sample
     t, states = t[first], states[first]
-    keep = t <= (t[-1] if duration is None else float(duration)) + 1e-12
-    acc = CubicSpline(t, states[:, m + n:2 * m + n]).derivative()(t) @ g.fuselage.hub.T
-    t, states, acc = t[keep], states[keep], acc[keep]
+    spline = CubicSpline(t, states)
+    # a rig samples at one rate: the simulation's own step (the median; chunk ends and the
+    # final window's grid lie off it), the states at the grid's nodes are the samples
+    # themselves (the spline passes through them)
+    end = t[-1] if duration is None else min(float(duration), t[-1])
+    dt = float(np.median(np.diff(t)))
+    grid = t[0] + dt * np.arange(int(math.floor((end - t[0]) / dt + 1e-9)) + 1)
+    states = spline(grid)
+    acc = spline.derivative()(grid)[:, m + n:2 * m + n] @ g.fuselage.hub.T
+    t = grid
     channels = {name: states[:, j] for j, name in enumerate(g.fuselage.names)
                 if name in ("x", "y", "roll", "pitch")}
     channels["ax"], channels["ay"] = acc[:, 0], acc[:, 1]

@@ -112,3 +112,25 @@ def test_fd_jacobian_forward_is_first_order_with_n_plus_one_calls():
     calls.clear()
     fd_jacobian(fun)(x0)
     assert len(calls) == 6
+    # given F(x0), forward differences take n evaluations and give the same matrix
+    f0 = fun(x0)
+    calls.clear()
+    given = fd_jacobian(fun, 1e-4, central=False)(x0, f0)
+    assert len(calls) == 3
+    assert np.array_equal(given, fd_jacobian(fun, 1e-4, central=False)(x0))
+
+
+def test_newton_passes_its_residual_to_forward_differences():
+    """Newton holds F(x) when it needs J(x): with forward differences a step costs n + 1
+    evaluations (the Jacobian's n, the new point's one), not n + 2. The root of
+    x^3 = 2, x e^y = 1 is checked against its closed form (2^(1/3), -log 2^(1/3))."""
+    calls = []
+
+    def fun(x):
+        calls.append(1)
+        return np.array([x[0] ** 3 - 2.0, x[0] * np.exp(x[1]) - 1.0])
+
+    res = newton(fun, [1.0, 0.0], fd_jacobian(fun, 1e-8, central=False), xtol=1e-12)
+    assert res.success
+    assert np.allclose(res.x, [2 ** (1 / 3), -np.log(2 ** (1 / 3))], atol=1e-10)
+    assert len(calls) == 1 + res.iterations * 3

@@ -61,10 +61,13 @@ class NewtonResult:
 
 def fd_jacobian(fun, h: float = 1e-6, central: bool = True):
     """Finite-difference Jacobian of ``fun``, steps ``h (1 + |x_j|)``: central (error
-    O(h^2), 2 n evaluations) or forward (error O(h), n + 1 evaluations)."""
-    def jac(x):
+    O(h^2), 2 n evaluations) or forward (error O(h), n evaluations given ``F(x)``, n + 1
+    without). The callable is ``jac(x, f0=None)``; :func:`newton` passes the residual it
+    holds."""
+    def jac(x, f0=None):
         x = np.asarray(x, dtype=float)
-        f0 = None if central else np.asarray(fun(x), dtype=float)
+        if not central and f0 is None:
+            f0 = np.asarray(fun(x), dtype=float)
         cols = []
         for j in range(x.size):
             step = h * (1.0 + abs(x[j]))
@@ -77,6 +80,7 @@ def fd_jacobian(fun, h: float = 1e-6, central: bool = True):
             else:
                 cols.append((np.asarray(fun(up), dtype=float) - f0) / step)
         return np.column_stack(cols)
+    jac.takes_residual = True
     return jac
 
 
@@ -122,13 +126,14 @@ def newton(fun, x0, jac=None, *, xtol: float = 1e-12, ftol: float = 0.0, maxiter
     """
     x = np.array(x0, dtype=float)
     jac_fn = fd_jacobian(fun) if jac is None else jac
+    given = getattr(jac_fn, "takes_residual", False)        # F(x) is known: pass it on
     f, j = _evaluate(fun, jac, x)
     for it in range(1, maxiter + 1):
         if not np.all(np.isfinite(f)):
             return _result(x, Status.NONFINITE, it - 1, np.nan)
         if ftol > 0 and _norm(f) <= ftol:
             return _result(x, Status.CONVERGED, it - 1, _norm(f))
-        jm = j if jac is True else jac_fn(x)
+        jm = j if jac is True else (jac_fn(x, f) if given else jac_fn(x))
         step = _solve(jm, f)
         if step is None:
             return _result(x, Status.SINGULAR, it, _norm(f))

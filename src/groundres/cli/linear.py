@@ -89,7 +89,7 @@ def run(args) -> int:
     check_plot_path(args.plot)
     use_floquet = bool(args.floquet or not model.has_multiblade_form)
     response, growth, bands = _analyse(model, speeds, use_floquet)
-    from ..linear.bands import growing
+    from ..linear.modes import growing
 
     unstable = growing(growth, "floquet" if use_floquet else "multiblade")
     if bands is None:                        # a single speed

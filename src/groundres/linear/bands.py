@@ -15,10 +15,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from ..errors import ModelError
 from ..model.ground import as_model, model_range
+from .modes import NOISE
 from ..numerics.intervals import bands_of
 from ..status import Items, Outcome, Status
 from ..validation import check_real, check_text
@@ -111,17 +110,6 @@ def growth_rate(model, speed: float, *, method: str = "auto") -> float:
     from .eigen import max_real_part
 
     return max_real_part(g.paper, w / g.scales.speed) * g.scales.speed
-
-
-#: Growth rates below half of these count as neutral, per method (an undamped rotor has
-#: roots on the imaginary axis to round-off; the Floquet exponents carry the integration's)
-NOISE = {"floquet": 1e-11, "multiblade": 1e-12, "polynomial": 1e-12}
-
-
-def growing(growth, method: str) -> np.ndarray:
-    """Which growth rates count as unstable for ``method``: above ``NOISE[method] / 2``,
-    the threshold the bands use."""
-    return np.asarray(growth, dtype=float) > 0.5 * NOISE[method]
 
 
 def unstable_bands(model, lo: float | None = None, hi: float | None = None, *, rpm=None,

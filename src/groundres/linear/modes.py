@@ -43,7 +43,7 @@ from ..model.ground import GroundModel, as_model
 from ..validation import check_speeds
 
 __all__ = ["LinearResponse", "modal_response", "state_matrix_of", "growth_rate",
-           "mode_names_of", "MODE_VOCABULARY"]
+           "mode_names_of", "MODE_VOCABULARY", "NOISE", "growing"]
 
 #: Mode names by index, as a linear sweep stores them (netCDF ``critical_mode``).
 MODE_VOCABULARY = ("body", "regressive lag", "progressive lag", "collective lag",
@@ -127,6 +127,17 @@ def mode_names_of(ground: GroundModel) -> tuple:
         lags.append("differential lag")
     return body + tuple(lags)
 
+
+
+#: Growth rates below half of these count as neutral, per method (an undamped rotor has
+#: roots on the imaginary axis to round-off; the Floquet exponents carry the integration's)
+NOISE = {"floquet": 1e-11, "multiblade": 1e-12, "polynomial": 1e-12}
+
+
+def growing(growth, method: str) -> np.ndarray:
+    """Which growth rates count as unstable for ``method``: above ``NOISE[method] / 2``,
+    the threshold the bands use."""
+    return np.asarray(growth, dtype=float) > 0.5 * NOISE[method]
 
 @dataclass(frozen=True, eq=False)
 class LinearResponse:
@@ -241,8 +252,6 @@ class LinearResponse:
     @property
     def unstable(self) -> np.ndarray:
         """Per speed: the critical root grows (beyond the bands' neutral threshold)."""
-        from .bands import growing
-
         return growing(self.critical.real, "multiblade")
 
     def rotating_frequency(self, name: str) -> np.ndarray:

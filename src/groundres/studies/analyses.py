@@ -37,8 +37,8 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ModelError
-from ..linear.bands import growing, growth_rate, method_for
-from ..linear.modes import MODE_VOCABULARY, modal_response
+from ..linear.bands import growth_rate, method_for
+from ..linear.modes import MODE_VOCABULARY, growing, modal_response
 from ..model.multiblade import inverse_coleman
 from ..nonlinear.junction import branch_junction
 from ..nonlinear.limit_cycles import limit_cycles, methods_for

@@ -235,4 +235,58 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
     note = "" if sub.refined else "an ERA pole, not refined by least squares"
     modes = tuple(_mode(sub, j, w, duration, nyquist, n_boot, seed, note)
                   for j in range(sub.fit.poles.size))
+    warnings += sidebands(modes, w, rec.source)
     return Identification(modes=modes, fit=sub.fit, warnings=tuple(warnings), **common)
+
+
+#: a mode lies at ``+-f + W`` of another when within this share of the rotor speed W, with
+#: decay rates within :data:`SIDEBAND_DECAY` (ratio) of each other
+SIDEBAND_FREQUENCY = 0.0025
+SIDEBAND_DECAY = 1.3
+
+
+def sidebands(modes, speed, source) -> list:
+    """Notes on the modes that lie one rotor speed from another (``f_j = +-f_i + W``) with
+    about the same decay rate: where the blades differ, one Floquet mode of the periodic
+    system shows in the fixed frame at ``f + k W`` for every k, each with the exponent's
+    decay rate, and the fit finds its strongest images as separate poles.
+
+    Measured on a record of Hammond's x-y helicopter with blade 1's damper failed (180 rpm,
+    15 s, 20 dB): the regressive lag exponent (decay 0.160 1/s, monodromy) came out as three
+    poles at 5.38, 13.44 = -5.38 + W - 0.03 and 24.23 = 5.38 + W rad/s with decay rates
+    0.170, 0.144 and 0.182 1/s. Only k = 1 is tried: the regressive and progressive lag
+    modes of identical blades lie at ``W -+ nu`` (their sum is 2 W) and decay differently.
+    """
+    if speed is None or len(modes) < 2:
+        return []
+    w = float(speed)
+    f = [m.frequency.value for m in modes]
+    d = [m.decay_rate.value for m in modes]
+    images = {}
+    for i in range(len(modes)):
+        for j in range(len(modes)):
+            if i == j or not (d[i] > 0 and d[j] > 0 and
+                              max(d[i], d[j]) <= SIDEBAND_DECAY * min(d[i], d[j])):
+                continue
+            for sign in (1, -1):
+                if abs(f[j] - (sign * f[i] + w)) <= SIDEBAND_FREQUENCY * w and f[i] < f[j]:
+                    images.setdefault(i, []).append((j, sign))
+    notes = []
+    seen = set()
+    for i in sorted(images, key=lambda k: f[k]):
+        if i in seen:
+            continue
+        members = [(j, sg) for j, sg in images[i] if j not in seen]
+        if not members:
+            continue
+        seen |= {i} | {j for j, _ in members}
+        where = " and ".join(f"{f[j]:.5g}" for j, _ in members)
+        how = " and ".join(f"{'' if sg > 0 else '-'}{f[i]:.5g} + W" for _, sg in members)
+        rates = [d[i]] + [d[j] for j, _ in members]
+        notes.append(f"{source}: the modes at {where} rad/s lie at {how} (W = {w:.5g} rad/s, "
+                     f"the rotor speed, within {100 * SIDEBAND_FREQUENCY:g} % of W) with decay "
+                     f"rates {min(rates):.3g}-{max(rates):.3g} 1/s: where the blades differ "
+                     f"(a failed or mistuned damper) they and the mode at {f[i]:.5g} rad/s are "
+                     f"one Floquet mode of the periodic system seen at several frequencies, "
+                     f"their decay rates estimates of one exponent")
+    return notes

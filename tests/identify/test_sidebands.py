@@ -1,0 +1,52 @@
+"""Floquet sidebands in the records of a rotor with dissimilar blades.
+
+With blade 1's lag damper failed the equations have periodic coefficients, and one Floquet
+mode ``e^{s t} p(t)`` shows in the fixed frame at ``Im s + k W`` for every k, with one decay
+rate. Oracle: the monodromy matrix of the individual-blade equations
+(:func:`groundres.linear.floquet.monodromy`; an independent route from the record's time
+integration and its identification): the exponent ``log(mu) / T`` of the least damped mode
+gives the decay rate, and its frequency modulo W those of the images. A record of identical
+blades (constant coefficients in multiblade coordinates) has no such images, and no note.
+"""
+
+import math
+
+import numpy as np
+
+from groundres.identify.analysis import identify_modes
+from groundres.identify.model_link import model_with
+from groundres.identify.records import simulated_record
+from groundres.linear.floquet import monodromy
+
+from .conftest import SPEED, linear_example, linear_record
+
+FAILED = {"hydraulic_coefficient_N_s2_per_m2": 0.0, "hydraulic_coefficient_y_N_s2_per_m2": 0.0}
+
+
+def test_failed_damper_images_are_noted_and_share_the_exponent():
+    model = model_with("hammond1974_failed", FAILED)
+    w = 180.0 * math.pi / 30.0
+    mu = np.linalg.eigvals(monodromy(model, w))
+    top = mu[np.argmax(np.abs(mu))]
+    decay = -math.log(abs(top)) / (2.0 * math.pi / w)
+    phase = (np.angle(top) / (2.0 * math.pi / w)) % w          # Im s modulo W
+    rec = simulated_record(model, w, init={"x": 0.05, "y": 0.03, "lag1": 2.0}, duration=15.0,
+                           noise_snr_db=20, seed=1)
+    res = identify_modes(rec, n_boot=None)
+    notes = [x for x in res.warnings if "Floquet mode" in x]
+    assert len(notes) == 1
+    images = [m for m in res.modes if abs(m.decay_rate.value - decay) < 0.1 * decay]
+    assert len(images) == 3
+    for m in images:                # each at +-Im s + k W, each with the exponent's decay
+        f = m.frequency.value
+        offset = min(abs(((sign * f - phase + 0.5 * w) % w) - 0.5 * w) for sign in (1, -1))
+        assert offset < 0.003 * w
+        assert abs(m.decay_rate.value - decay) < 0.06 * decay
+        assert f"{f:.5g}" in notes[0]
+
+
+def test_identical_blades_have_no_images():
+    rec = linear_record(linear_example(), SPEED, seed=4)
+    res = identify_modes(rec, n_boot=None)
+    assert len(res.modes) >= 4
+    assert not [x for x in res.warnings if "Floquet mode" in x]

@@ -11,7 +11,10 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 import groundres
+from groundres.errors import ModelError
 
 ROOT = os.path.dirname(groundres.__file__)
 
@@ -179,3 +182,31 @@ def test_a_result_instance_has_the_declared_types():
         assert isinstance(res.status, Status)
         assert type(res.success) is bool and isinstance(res.message, str)
         assert res.success is res.status.success
+
+
+_EDGE = [
+    # an option no method takes: named, with the method's own (it was a TypeError from an
+    # inner function, or ignored by basin_threshold)
+    (lambda g: g.limit_cycles(g.example("hammond1974_failed"), 27.0, foo=1), "foo"),
+    (lambda g: g.limit_cycles(g.example("tongue1984"), 2.0, n_scan=10), "n_scan"),
+    (lambda g: g.branches(g.example("hammond1974_failed"), 20.0, 30.0, foo=1), "foo"),
+    (lambda g: g.compare(g.example("hammond1974_failed"), 27.0, foo=1), "foo"),
+    (lambda g: g.basin_threshold(g.example("tongue1984"), 2.0, foo=1), "foo"),
+    (lambda g: g.basin_threshold(g.example("tongue1984"), 2.0, rtol=1e-8), "rtol"),
+    # a harmonic count that is no integer (a ValueError from int())
+    (lambda g: g.limit_cycles(g.example("hammond1974_failed"), 27.0, harmonics="a"),
+     "harmonics"),
+    (lambda g: g.limit_cycles(g.example("hammond1974_failed"), 27.0, harmonics=7.5),
+     "harmonics"),
+    # a parameter the model's description does not have (a TypeError from its __init__)
+    (lambda g: g.example("hammond1974").with_parameters(lag_dampr=1.0), "lag_dampr"),
+    (lambda g: g.example("tongue1984").with_parameters(nb_=0.1), "nb_"),
+]
+
+
+@pytest.mark.parametrize("call, name", _EDGE)
+def test_bad_api_input_is_one_model_error_naming_it(call, name):
+    """The contract at the API's edge: bad input raises ModelError naming the parameter
+    before anything is computed."""
+    with pytest.raises(ModelError, match=name):
+        call(groundres)

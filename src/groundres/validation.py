@@ -14,8 +14,8 @@ import numpy as np
 
 from .errors import ModelError
 
-__all__ = ["check_real", "check_int", "check_speeds", "check_blades", "check_text", "LARGE",
-           "MAX_BLADES"]
+__all__ = ["check_real", "check_int", "check_speeds", "check_blades", "check_text",
+           "check_options", "LARGE", "MAX_BLADES"]
 
 #: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
 #: squares and products of the model's coefficients overflow double precision
@@ -110,3 +110,19 @@ def check_speeds(name: str, omega) -> np.ndarray:
     if bad.any():
         raise ModelError(f"{name} must be finite and in (0, {LARGE:g}], got {arr[bad][0]:g}")
     return arr
+
+
+def check_options(options: dict, target, what: str, skip=(), extra=()) -> None:
+    """The keyword ``options`` passed on to ``target`` must be among its keyword parameters
+    (those in ``skip`` excepted; ``extra``: names the caller takes itself): a ModelError
+    naming the unknown ones and the allowed, before anything runs (a typo is not ignored
+    and no TypeError comes from inside)."""
+    import inspect
+
+    kinds = (inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+    names = list(extra) + [p.name for p in inspect.signature(target).parameters.values()
+                           if p.kind in kinds and p.name not in skip]
+    unknown = sorted(set(options) - set(names))
+    if unknown:
+        raise ModelError(f"{', '.join(unknown)}: not an option of {what} (its options: "
+                         f"{', '.join(names) or 'none'})")

@@ -176,6 +176,13 @@ class GroundModel:
             raise ModelError(f"model {self.name!r} was not built from a description "
                              f"(PaperForm or Helicopter): change its parts instead "
                              f"(with_rotor, with_fuselage, with_elements)")
+        from dataclasses import fields
+
+        known = [f.name for f in fields(p)]
+        unknown = sorted(set(changes) - set(known))
+        if unknown:
+            raise ModelError(f"{', '.join(unknown)}: not a parameter of {self.name!r} "
+                             f"({type(p).__name__}); its parameters: {', '.join(known)}")
         meta = {"name": self.name, "source": self.source, "speed_range": self.speed_range}
         if isinstance(p, PaperForm):
             return GroundModel.from_paper(p.with_(**changes), **meta)

@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
 from ..status import Items, Outcome, Status
-from ..validation import check_text
+from ..validation import check_options, check_text
 from .limit_cycles import methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
@@ -199,6 +199,8 @@ def _polynomial(g: GroundModel, lo, hi, **options) -> Branches:
     from .polynomial_branches import branch_diagram
 
     paper, sc = g.paper, g.scales
+    check_options(options, branch_diagram, "branches (polynomial)",
+                  skip=("model", "omega_range"))
     d = branch_diagram(paper, (lo / sc.speed, hi / sc.speed), **options)
     name = g.fuselage.names[0]
     out = []
@@ -224,6 +226,7 @@ def _polynomial(g: GroundModel, lo, hi, **options) -> Branches:
 def _equivalent(g: GroundModel, lo, hi, **options) -> Branches:
     from .equivalent_continuation import equivalent_branches
 
+    check_options(options, equivalent_branches, "branches (el)", skip=("model", "lo", "hi"))
     d = equivalent_branches(g, lo, hi, **options)
     out = []
     for b in d.branches:
@@ -287,6 +290,8 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     from .harmonic_branch import harmonic_branch
     from .harmonic_model import harmonic_route
 
+    check_options(options, harmonic_branch, "branches (hb)",
+                  skip=("model", "start", "lo", "hi"), extra=("n_seeds",))
     h = BRANCH_HARMONICS[harmonic_route(g)]
     options = {"max_lag": MAX_LAG if g.units == "SI" else None} | options
     limit = math.inf if options["max_lag"] is None else options["max_lag"]

@@ -53,6 +53,21 @@ START = {MULTIBLADE: (7,), TORUS: (5, 3)}
 LARGEST = {MULTIBLADE: (41,), TORUS: (15, 13)}
 
 
+def harmonic_counts(harmonics) -> tuple:
+    """``harmonics`` (an int, or a pair for a torus) as a tuple of ints (ModelError
+    otherwise)."""
+    try:
+        values = np.atleast_1d(np.asarray(harmonics))
+        h = tuple(int(x) for x in values)
+    except (TypeError, ValueError):
+        h = None
+    if h is None or values.ndim != 1 or not 1 <= len(h) <= 2 or \
+            any(float(x) != v for x, v in zip(values, h)):
+        raise ModelError(f"harmonics must be an integer count, or a pair (h1, h2) for a "
+                         f"torus, got {harmonics!r}")
+    return h
+
+
 def _raised(route, h):
     return (h[0] + 4,) if route == MULTIBLADE else (h[0] + 2, h[1] + 2)
 
@@ -76,7 +91,7 @@ class HarmonicSolver:
         """The equations of ``harmonics``; on the half-turn's invariant subspace
         (:func:`~groundres.nonlinear.harmonic_model.half_turn`) when the start
         ``coefficients`` (every signal, this basis) lie in it."""
-        h = tuple(int(x) for x in np.atleast_1d(harmonics))
+        h = harmonic_counts(harmonics)
         basis = self.basis(h)
         sym = self._half_turn is not None and coefficients is not None and \
             self._half_turn.contains(basis, coefficients)
@@ -87,7 +102,7 @@ class HarmonicSolver:
 
     def basis(self, harmonics):
         """The route's basis of ``harmonics`` (kept: the equations of one count share it)."""
-        h = tuple(int(x) for x in np.atleast_1d(harmonics))
+        h = harmonic_counts(harmonics)
         if h not in self._bases:
             self._bases[h] = basis_for(self.model, self.route, h)
         return self._bases[h]
@@ -156,7 +171,7 @@ class HarmonicSolver:
 
     def converge(self, speed, start, x0, omega0, tol):
         """Solve at ``start`` and raise the count until the amplitudes settle."""
-        h = tuple(int(x) for x in np.atleast_1d(start))
+        h = harmonic_counts(start)
         sol = self.solve(speed, h, x0, omega0)
         history = [(h, cycle_amplitudes(self.model, self.route, sol))] if sol.success else []
         change = math.nan
@@ -248,7 +263,7 @@ def _solver(model, route, solver) -> HarmonicSolver:
 
 def _start(solver, harmonics, seed):
     if harmonics is not None:
-        return tuple(int(x) for x in np.atleast_1d(harmonics))
+        return harmonic_counts(harmonics)
     if isinstance(seed, HarmonicCycle) and seed.route == solver.route:
         return tuple(seed.harmonics)
     return START[solver.route]

@@ -37,7 +37,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..status import Items, Status
-from ..validation import check_text
+from ..validation import check_options, check_text
 
 __all__ = ["LimitCycle", "LimitCycles", "limit_cycles", "METHODS", "methods_for",
            "polynomial_mode", "from_harmonic"]
@@ -223,6 +223,7 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
                          f"method needs the paper's form (fuselage in x only, identical "
                          f"blades, one gear damper in x); use one of {', '.join(available)}")
     if method == "polynomial":
+        check_options(options, lambda: None, "limit_cycles (polynomial)")
         return _polynomial(g, speeds)
     if method == "hb":
         return _harmonic(g, speeds, **options)
@@ -277,6 +278,7 @@ def _polynomial(g: GroundModel, speeds) -> LimitCycles:
 def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
     from .equivalent import EquivalentModel, equivalent_cycles
 
+    check_options(options, equivalent_cycles, "limit_cycles (el)", skip=("model", "speed"))
     em = EquivalentModel(g)
     cycles, messages, ok = [], [], True
     for w in speeds:
@@ -314,6 +316,7 @@ def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
 def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
     from .harmonic import HarmonicSolver, harmonic_cycles
 
+    check_options(options, harmonic_cycles, "limit_cycles (hb)", skip=("model", "speed"))
     solver = options.pop("solver", None) or HarmonicSolver(g, options.pop("route", None))
     cycles, messages, ok = [], [], True
     for w in speeds:

@@ -161,9 +161,13 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     from ..nonlinear.limit_cycles import limit_cycles
 
     from ..nonlinear.limit_cycles import methods_for
+    from ..validation import check_options
+    from .simulate import simulate
 
     g = as_model(model)
     speeds = model_speeds(g, speed, rpm)
+    check_options(simulate_options, simulate, "compare (passed to simulate)",
+                  skip=("model", "speed", "rpm", "init", "kinematics", "method"))
     if cycles is not None:
         found = cycles
     else:

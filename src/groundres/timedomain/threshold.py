@@ -54,7 +54,7 @@ from ..model.units import rad_s_to_rpm
 from ..numerics.intervals import bisect_outcome
 from ..numerics.spectra import envelope
 from ..status import RowsOutcome, Status
-from ..validation import check_int, check_real
+from ..validation import check_int, check_options, check_real
 from .forms import Form, paper_applies, paper_coordinates
 from .steady import dominant_coordinate
 
@@ -335,6 +335,13 @@ def basin_threshold(model, speed=None, *, rpm=None, direction="cycle", low=None,
     g = as_model(model)
     speeds = model_speeds(g, speed, rpm)
     method = _method(g, method)
+    from .simulate import simulate
+
+    check_options(simulate_options, simulate, "basin_threshold (passed to simulate)",
+                  skip=("model", "speed", "rpm", "init", "t_end", "method"))
+    if method == "batch" and simulate_options:
+        raise ModelError(f"{', '.join(sorted(simulate_options))}: simulate options apply to "
+                         f"method 'simulate'; the batch kernel ('batch') takes t_end only")
     max_iter = check_int("max_iter", max_iter, 1, 200)
     rel_tol = check_real("rel_tol", (1e-3 if method == "batch" else 0.02) if rel_tol is None
                          else rel_tol, 0.0, 1.0, low_open=True)

@@ -254,13 +254,26 @@ class TorusBasis:
             parts.insert(0, spec[..., :1].real)
         return np.concatenate(parts, axis=-1)
 
-    def spectrum(self, g) -> np.ndarray:
+    def spectrum(self, g, constant=()) -> np.ndarray:
         """The grid functions' Fourier coefficients, as :meth:`galerkin` reads them: the
         half spectrum of the real FFT and its conjugate, flattened, ``(..., *grid) ->
-        (..., 2 n_half)`` (one spectrum serves every harmonic subset)."""
+        (..., 2 n_half)`` (one spectrum serves every harmonic subset).
+
+        ``constant``: angles along which the functions do not vary; their spectrum is
+        computed from the slice at angle 0 and is zero off the wave number 0 there."""
         gv = np.asarray(g, dtype=float)
         d = self.dimension
-        spec = np.fft.rfftn(gv, axes=tuple(range(-d, 0)), norm="forward")
+        axes = tuple(range(-d, 0))
+        if constant:
+            cut = [slice(None)] * gv.ndim
+            for j in constant:
+                cut[gv.ndim - d + j] = slice(0, 1)
+            small = np.fft.rfftn(gv[tuple(cut)], axes=axes, norm="forward")
+            spec = np.zeros(gv.shape[:-d] + self.grid[:-1] + (self.grid[-1] // 2 + 1,),
+                            dtype=complex)
+            spec[tuple(slice(0, n) for n in small.shape)] = small
+        else:
+            spec = np.fft.rfftn(gv, axes=axes, norm="forward")
         spec = spec.reshape(gv.shape[:-d] + (-1,))
         return np.concatenate([spec, np.conj(spec)], axis=-1)
 

@@ -94,8 +94,8 @@ class _Group:
         self.kcol = self.kcol[:, order]
         # the group's rows and columns ordered kept signals first: slices, not gathers
         self.n_keep, self.order = self.keep.size, order
-        self.gal = [[self._galerkin(system, p, idx, mean, spectra)[np.ix_(order, order)]
-                     for p in row] for row in system.linear]
+        self.gal = [[self._galerkin(system, p, idx, mean, spectra, order) for p in row]
+                    for row in system.linear]
         # the eliminated coefficients the linear part couples, at any omega and p: L_ll is
         # block diagonal over their components (each blade apart, as blades couple through
         # the hub only; each of its harmonics apart where its own coefficients are
@@ -110,16 +110,37 @@ class _Group:
         self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
                       for g in system.forcing]
 
-    def _galerkin(self, system, p, idx, mean, spectra):
-        """The Galerkin matrix of the coefficient ``p`` on this block (``spectra``: the
-        coefficients' spectra by ``id``, shared by the blocks: one FFT each)."""
+    def _galerkin(self, system, p, idx, mean, spectra, order):
+        """The Galerkin matrix of the coefficient ``p`` on this block, its rows and columns
+        in ``order`` (``spectra``: the coefficients' spectra by ``id`` and the blocks'
+        matrices, shared by the blocks; read only).
+
+        ``p`` varies along the coupled angles only, so its spectrum is zero wherever a
+        wave vector has a component along another angle (computed so, from one slice). A
+        block's matrix reads the spectrum at ``k_r -+ k_c``: it depends on the harmonics'
+        coupled components and on the signs of their common free component (``k_r + k_c``
+        has a free part unless the signs are opposite), so the blocks that agree in both
+        share one matrix (on the torus every block of a nonzero free harmonic)."""
         c, n = self.pos.size, system.n_signals
         if p.ndim == 2:
-            return np.kron(p, np.eye(c))
+            return np.kron(p, np.eye(c))[np.ix_(order, order)]
+        b = system.basis
+        coupled = list(system.coupled_angles())
+        free = [j for j in range(b.dimension) if j not in coupled]
         if id(p) not in spectra:
-            spectra[id(p)] = system.basis.spectrum(np.moveaxis(p, (-2, -1), (0, 1)))
-        g = system.basis.galerkin(None, idx, idx, mean=mean, spectrum=spectra[id(p)])
-        return g.transpose(0, 2, 1, 3).reshape(n * c, n * c)
+            spectra[id(p)] = b.spectrum(np.moveaxis(p, (-2, -1), (0, 1)), constant=free)
+        k = b.harmonics[np.asarray(idx, dtype=int)]
+        u = k[:, free]
+        lead = u[np.argmax(np.any(u != 0, axis=1))] if u.size else u
+        signs = tuple(int(np.sign(row @ lead)) for row in u)
+        key = ("galerkin", id(p), bool(mean), k[:, coupled].tobytes(), signs)
+        if key not in spectra:
+            g = b.galerkin(None, idx, idx, mean=mean, spectrum=spectra[id(p)])
+            spectra[key] = g.transpose(0, 2, 1, 3).reshape(n * c, n * c)
+        ordered = key + (order.tobytes(),)
+        if ordered not in spectra:
+            spectra[ordered] = spectra[key][np.ix_(order, order)]
+        return spectra[ordered]
 
     def _project(self, system, g):
         b = system.basis

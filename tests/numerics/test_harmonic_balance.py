@@ -155,6 +155,29 @@ def test_galerkin_matrix_is_the_aft_jacobian(basis):
                        atol=1e-12)
 
 
+def test_galerkin_of_a_function_of_one_angle_is_shared_and_from_a_slice():
+    """A grid function that varies along the rotor angle only: its spectrum from one slice
+    (``constant=(0,)``) is the full FFT's, and its Galerkin matrix (the AFT Jacobian,
+    ``analysis(g * synthesis(X))``, the oracle) is the same on every block of harmonics
+    whose first component is a given nonzero k1 (what HarmonicEquations shares)."""
+    basis = TorusBasis.torus(5, 3, odd=True)
+    rng = np.random.default_rng(7)
+    g = np.broadcast_to(rng.standard_normal(basis.grid[1]), basis.grid).copy()
+    assert np.allclose(basis.spectrum(g, constant=(0,)), basis.spectrum(g), atol=1e-14)
+    nc = basis.n_coefficients
+    synth = basis.synthesis(np.eye(nc)).reshape(nc, -1).T
+    anal = np.stack([basis.analysis(e.reshape(basis.grid)) for e in np.eye(basis.n_points)],
+                    axis=1)
+    full = anal @ np.diag(g.ravel()) @ synth
+    spec = basis.spectrum(g, constant=(0,))
+    blocks = [np.flatnonzero(basis.harmonics[:, 0] == k1) for k1 in (1, 3, 5)]
+    mats = [basis.galerkin(None, b, b, spectrum=spec) for b in blocks]
+    for b, mat in zip(blocks, mats):
+        pos = basis.positions(b)
+        assert np.allclose(mat, full[np.ix_(pos, pos)], atol=1e-13)
+        assert np.allclose(mat, mats[0], atol=1e-13)
+
+
 def test_a_basis_that_cannot_resolve_its_harmonics_is_refused():
     with pytest.raises(ModelError, match="grid\\[0\\] must be at least 11"):
         TorusBasis(np.arange(1, 6)[:, None], True, (8,))

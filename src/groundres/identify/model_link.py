@@ -17,7 +17,6 @@ through these functions, so that a change of the model's API is a change here:
 from __future__ import annotations
 
 import math
-
 import re
 from dataclasses import dataclass, field, replace
 

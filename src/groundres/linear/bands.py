@@ -17,10 +17,10 @@ from dataclasses import dataclass
 
 from ..errors import ModelError
 from ..model.ground import as_model, model_range
-from .modes import NOISE
 from ..numerics.intervals import bands_of
 from ..status import Items, Outcome, Status
 from ..validation import check_real, check_text
+from .modes import NOISE
 
 __all__ = ["UnstableBands", "unstable_bands", "growth_rate", "linear_response", "METHODS",
            "method_for"]

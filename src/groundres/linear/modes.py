@@ -128,7 +128,6 @@ def mode_names_of(ground: GroundModel) -> tuple:
     return body + tuple(lags)
 
 
-
 #: Growth rates below half of these count as neutral, per method (an undamped rotor has
 #: roots on the imaginary axis to round-off; the Floquet exponents carry the integration's)
 NOISE = {"floquet": 1e-11, "multiblade": 1e-12, "polynomial": 1e-12}
@@ -138,6 +137,7 @@ def growing(growth, method: str) -> np.ndarray:
     """Which growth rates count as unstable for ``method``: above ``NOISE[method] / 2``,
     the threshold the bands use."""
     return np.asarray(growth, dtype=float) > 0.5 * NOISE[method]
+
 
 @dataclass(frozen=True, eq=False)
 class LinearResponse:

@@ -223,7 +223,9 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
                          f"method needs the paper's form (fuselage in x only, identical "
                          f"blades, one gear damper in x); use one of {', '.join(available)}")
     if method == "polynomial":
-        check_options(options, lambda: None, "limit_cycles (polynomial)")
+        if options:
+            raise ModelError(f"{', '.join(sorted(options))}: method 'polynomial' takes no "
+                             f"option")
         return _polynomial(g, speeds)
     if method == "hb":
         return _harmonic(g, speeds, **options)

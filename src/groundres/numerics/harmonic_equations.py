@@ -131,8 +131,10 @@ class _Group:
             spectra[id(p)] = b.spectrum(np.moveaxis(p, (-2, -1), (0, 1)), constant=free)
         k = b.harmonics[np.asarray(idx, dtype=int)]
         u = k[:, free]
-        lead = u[np.argmax(np.any(u != 0, axis=1))] if u.size else u
-        signs = tuple(int(np.sign(row @ lead)) for row in u)
+        signs = ()
+        if u.size:                  # each harmonic's free part is +-lead (or zero)
+            lead = u[np.argmax(np.any(u != 0, axis=1))]
+            signs = tuple(int(np.sign(row @ lead)) for row in u)
         key = ("galerkin", id(p), bool(mean), k[:, coupled].tobytes(), signs)
         if key not in spectra:
             g = b.galerkin(None, idx, idx, mean=mean, spectrum=spectra[id(p)])

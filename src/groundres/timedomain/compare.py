@@ -158,9 +158,7 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     **simulate_options
         Passed to :func:`~groundres.timedomain.simulate.simulate` (``t_end``, ``rtol`` ...).
     """
-    from ..nonlinear.limit_cycles import limit_cycles
-
-    from ..nonlinear.limit_cycles import methods_for
+    from ..nonlinear.limit_cycles import limit_cycles, methods_for
     from ..validation import check_options
     from .simulate import simulate
 

@@ -53,13 +53,13 @@ def linearisation(solution, theta) -> list:
     # value of those (a monodromy's phases share their times)
     coupled = list(sys_.coupled_angles())
     at, where = np.unique(th[:, coupled], axis=0, return_inverse=True)
-    full = np.zeros((at.shape[0], th.shape[1]))
-    full[:, coupled] = at
+    # and along the coupled angles only: the grid's slice at 0 of every other angle
+    cut = tuple(slice(None) if j in coupled else 0 for j in range(b.dimension))
     for p in sys_.linear_at(solution.parameter):
         if p.ndim == 2:
             out.append(np.broadcast_to(p, (th.shape[0], n, n)).copy())
         else:
-            vals = grid_interpolate(np.moveaxis(p, (-2, -1), (0, 1)), full)   # (n, n, U)
+            vals = grid_interpolate(np.moveaxis(p[cut], (-2, -1), (0, 1)), at)  # (n, n, U)
             out.append(np.moveaxis(vals, -1, 0)[where.ravel()])
     if sys_.nonlinear is not None and sys_.nonlinear_signals:
         kept = list(sys_.nonlinear_signals)
@@ -276,17 +276,12 @@ def _polyeig(coef):
     return np.linalg.eig(comp)
 
 
-def _state_matrices(q, inverse=None):
-    """First-order ``A`` (P, Jn, Jn) of ``sum_j Q_j u^(j) = 0``, ``y = (u, .., u^(J-1))``;
+def _lower_rows(q, inverse=None):
+    """The last block row ``-Q_J^-1 [Q_0 .. Q_{J-1}]`` (P, n, J n) of the first-order form
+    of ``sum_j Q_j u^(j) = 0``, ``y = (u, .., u^(J-1))`` (the rows above it shift ``y``);
     ``inverse``: ``Q_J^-1`` when known (broadcast against the points)."""
-    order = len(q) - 1
-    p, n = q[0].shape[0], q[0].shape[1]
     lower = np.concatenate(q[:-1], axis=2)
-    rhs = -(inverse @ lower if inverse is not None else np.linalg.solve(q[-1], lower))
-    a = np.zeros((p, order * n, order * n))
-    a[:, :-n, n:] = np.eye((order - 1) * n)
-    a[:, -n:, :] = rhs
-    return a
+    return -(inverse @ lower if inverse is not None else np.linalg.solve(q[-1], lower))
 
 
 def _monodromies(solution, free, strobe, phases, steps):
@@ -305,15 +300,22 @@ def _monodromies(solution, free, strobe, phases, steps):
         # angle: one inverse per time, shared by every phase
         top = q[-1].reshape(phases.size, t.size, *q[-1].shape[1:])[0]
         inverse = np.tile(np.linalg.inv(top), (phases.size, 1, 1))
-    a = _state_matrices(q, inverse)
-    a = a.reshape(phases.size, t.size, *a.shape[1:])
-    phi = np.broadcast_to(np.eye(a.shape[-1]), a.shape[:1] + a.shape[2:]).copy()
+    rows = _lower_rows(q, inverse)
+    rows = rows.reshape(phases.size, t.size, *rows.shape[1:])              # (K, T, n, J n)
+    n, size = rows.shape[2], rows.shape[3]
+
+    def rate(r, y):
+        """``A y`` of the first-order form: the shifted rows, then ``r y`` (half the
+        products of the full (J n)^2 matrix, which is mostly zeros and an identity)."""
+        return np.concatenate([y[:, n:], r @ y], axis=1)
+
+    phi = np.broadcast_to(np.eye(size), (phases.size, size, size)).copy()
     for s in range(steps):
-        a0, a1, a2 = a[:, 2 * s], a[:, 2 * s + 1], a[:, 2 * s + 2]
-        k1 = a0 @ phi
-        k2 = a1 @ (phi + 0.5 * h * k1)
-        k3 = a1 @ (phi + 0.5 * h * k2)
-        k4 = a2 @ (phi + h * k3)
+        r0, r1, r2 = rows[:, 2 * s], rows[:, 2 * s + 1], rows[:, 2 * s + 2]
+        k1 = rate(r0, phi)
+        k2 = rate(r1, phi + 0.5 * h * k1)
+        k3 = rate(r1, phi + 0.5 * h * k2)
+        k4 = rate(r2, phi + h * k3)
         phi = phi + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     return phi, period
 

@@ -134,3 +134,25 @@ def test_newton_passes_its_residual_to_forward_differences():
     assert res.success
     assert np.allclose(res.x, [2 ** (1 / 3), -np.log(2 ** (1 / 3))], atol=1e-10)
     assert len(calls) == 1 + res.iterations * 3
+
+
+def test_broyden_updates_reach_the_same_root_with_fewer_evaluations():
+    """Broyden's rank-one updates after one forward-difference Jacobian: the root of the
+    closed-form system above to 1e-10, in fewer evaluations than a new Jacobian at every
+    step (superlinear against quadratic convergence, one evaluation a step against n + 1)."""
+    counts = {}
+    for mode in (False, True):
+        calls = []
+
+        def fun(x):
+            calls.append(1)
+            return np.array([x[0] ** 3 - 2.0, x[0] * np.exp(x[1]) - 1.0,
+                             x[2] + 0.1 * x[0] ** 2])
+
+        res = newton(fun, [1.1, -0.1, 0.0], fd_jacobian(fun, 1e-8, central=False),
+                     xtol=1e-13, ftol=1e-12, broyden=mode)
+        assert res.success
+        c = 2 ** (1 / 3)
+        assert np.allclose(res.x, [c, -np.log(c), -0.1 * c * c], atol=1e-10)
+        counts[mode] = len(calls)
+    assert counts[True] < counts[False]

@@ -292,7 +292,7 @@ def _inner(em, track, u, s, w):
     # bracket (a chord Newton on an earlier point's Jacobian, tried first here before,
     # failed on most points where the fixed point does: 0.35 -> 0.23 s a speed without it)
     res = newton(fun, x, fd_jacobian(fun, 1e-7, central=False), xtol=1e-10,
-                 ftol=tol * (1.0 + np.max(np.abs(x))), maxiter=6)
+                 ftol=tol * (1.0 + np.max(np.abs(x))), maxiter=6, broyden=True)
     return (res.x, True) if res.success else (u, False)
 
 

@@ -104,7 +104,7 @@ def _evaluate(fun, jac, x):
 
 def newton(fun, x0, jac=None, *, xtol: float = 1e-12, ftol: float = 0.0, maxiter: int = 50,
            admissible=None, max_relative_step: float | None = None, step_floor: float = 1e-3,
-           line_search: bool = False) -> NewtonResult:
+           line_search: bool = False, broyden: bool = False) -> NewtonResult:
     """Solve ``fun(x) = 0`` by Newton's method (module docstring).
 
     Parameters
@@ -123,17 +123,23 @@ def newton(fun, x0, jac=None, *, xtol: float = 1e-12, ftol: float = 0.0, maxiter
         Largest move per component relative to ``max(|x_i|, step_floor)``.
     line_search : bool
         Halve the step until the residual decreases.
+    broyden : bool
+        After the first Jacobian, Broyden's rank-one updates from each step's change of the
+        residual instead of a new Jacobian (one evaluation a step; a step that does not
+        reduce the residual gets a new Jacobian).
     """
     x = np.array(x0, dtype=float)
     jac_fn = fd_jacobian(fun) if jac is None else jac
     given = getattr(jac_fn, "takes_residual", False)        # F(x) is known: pass it on
     f, j = _evaluate(fun, jac, x)
+    jm = None
     for it in range(1, maxiter + 1):
         if not np.all(np.isfinite(f)):
             return _result(x, Status.NONFINITE, it - 1, np.nan)
         if ftol > 0 and _norm(f) <= ftol:
             return _result(x, Status.CONVERGED, it - 1, _norm(f))
-        jm = j if jac is True else (jac_fn(x, f) if given else jac_fn(x))
+        if not (broyden and jm is not None):
+            jm = j if jac is True else (jac_fn(x, f) if given else jac_fn(x))
         step = _solve(jm, f)
         if step is None:
             return _result(x, Status.SINGULAR, it, _norm(f))
@@ -160,6 +166,11 @@ def newton(fun, x0, jac=None, *, xtol: float = 1e-12, ftol: float = 0.0, maxiter
             else:
                 return _result(x, Status.STALLED, it, _norm(f),
                                "the Newton step did not reduce the residual")
+        if broyden:
+            if np.all(np.isfinite(f_new)) and _norm(f_new) < _norm(f):
+                jm = jm + np.outer(f_new - f - jm @ step, step) / float(step @ step)
+            else:
+                jm = None               # no progress: a fresh Jacobian at the next step
         x, f, j = x_new, f_new, j_new
         small = np.max(np.abs(step)) <= xtol * (1.0 + np.max(np.abs(x)))
         if np.all(np.isfinite(f)) and (small or (ftol > 0 and _norm(f) <= ftol)):

@@ -190,10 +190,14 @@ class HarmonicSolver:
         return sol, h, change, history
 
     def cycle(self, speed, solution, harmonics, change, history, tol, stability=True,
-              seed=None) -> HarmonicCycle:
-        body, hub, lag, quasi = history[-1][1] if history and \
-            tuple(history[-1][0]) == tuple(harmonics) else \
-            cycle_amplitudes(self.model, self.route, solution)
+              seed=None, amplitudes=None) -> HarmonicCycle:
+        """The HarmonicCycle of ``solution``; its amplitudes from the last ``history`` entry
+        of these ``harmonics``, or ``amplitudes`` (:func:`cycle_amplitudes`), when known."""
+        if amplitudes is None:
+            amplitudes = history[-1][1] if history and \
+                tuple(history[-1][0]) == tuple(harmonics) else \
+                cycle_amplitudes(self.model, self.route, solution)
+        body, hub, lag, quasi = amplitudes
         stable, top, period, mult = False, math.nan, math.nan, np.zeros(0, complex)
         if stability and solution.success:
             # Hill with up to 7 harmonics: multipliers within 5e-4 of shooting's on the

@@ -5,8 +5,9 @@ A branch is the curve ``R(X_N, a; lambda) = 0`` (the condensed harmonic-balance 
 :mod:`groundres.numerics.harmonic_balance` and the phase condition, the unknown frequency a)
 traced by :func:`groundres.numerics.continuation.pseudo_arclength` (Keller's method: the
 continuation knows nothing of harmonic balance, this module is the glue). The unknowns are
-scaled to O(1) on the branch: the coefficients by the start's largest, a by its start value,
-``lambda`` by the length of ``[lo, hi]``.
+scaled to O(1) on the branch: the coefficients by the start's largest (raised to the largest
+of the branch so far where that grows past twice the scale, between segments of the trace), a
+by its start value, ``lambda`` by the length of ``[lo, hi]``.
 
 * ``lambda`` the rotor speed W: the equations are polynomial in W and their derivative in
   it is exact (:meth:`~groundres.numerics.harmonic_balance.HarmonicEquations.evaluate`);
@@ -36,7 +37,7 @@ from ..status import Status
 from ..validation import check_int, check_real
 from .harmonic import HarmonicSolver
 from .harmonic_model import basis_for, ground_system
-from .harmonic_results import HarmonicCycle
+from .harmonic_results import HarmonicCycle, cycle_amplitudes
 from ..numerics.threads import single_blas_thread
 
 __all__ = ["HarmonicBranch", "harmonic_branch"]
@@ -127,6 +128,27 @@ class _Curve:
                                                         (p0 - lo) / self.span]])
         self._eqs = {}
 
+    def physical(self, u) -> np.ndarray:
+        """``u`` with its coefficients unscaled (comparable whatever the scale since)."""
+        return np.concatenate([u[:-2] * self.xs, u[-2:]])
+
+    def scaled(self, v) -> np.ndarray:
+        """A :meth:`physical` point in the present scale."""
+        return np.concatenate([v[:-2] / self.xs, v[-2:]])
+
+    def grow(self, u, factor: float = 2.0) -> float:
+        """Rescale the coefficients where point ``u`` has grown past ``factor`` times the
+        scale (the arclength would otherwise be spent on the coefficients alone, in steps
+        ever smaller relative to them): the new scale is its largest coefficient, returned
+        as the ratio to the old one (1: unchanged). The scale only grows, so the steps do
+        not shrink towards a Hopf point."""
+        top = float(np.max(np.abs(u[:-2])))
+        if not top > factor:
+            return 1.0
+        self.xs *= top
+        self.u0 = np.concatenate([self.u0[:-2] / top, self.u0[-2:]])
+        return top
+
     def cosine(self, u) -> float:
         """The phase harmonic's cosine coefficient relative to the start's (1 at the start;
         0 on the equilibrium)."""
@@ -184,15 +206,19 @@ class _Curve:
                                 residual=float(np.max(np.abs(r))))
 
 
-def _trace(curve, direction, ds, ds_max, max_steps, segment: int = 25):
+def _trace(curve, direction, ds, ds_max, max_steps, beyond=None, segment: int = 25):
     """Points and folds towards ``direction``, in segments of ``segment`` steps so that the
     branch stops where it reaches the equilibrium (the phase harmonic's cosine coefficient,
     positive along the branch, reaches zero: a Hopf point) instead of running on along the
-    mirror image or the trivial solution. Returns ``(points, folds, status)``."""
-    points, folds, status = [curve.u0], [], Status.STEP_BUDGET
+    mirror image or the trivial solution, and where a segment ends ``beyond`` (a blade
+    past the lag the caller keeps: the rest would be cut). Between segments the coefficients' scale grows
+    with the branch (:meth:`_Curve.grow`). Returns ``(points, folds, status)``, the points
+    and folds unscaled (:meth:`_Curve.physical`)."""
+    points, folds, status = [curve.physical(curve.u0)], [], Status.STEP_BUDGET
     orient, step = float(direction), ds
     while len(points) - 1 < max_steps:
-        res = pseudo_arclength(curve.residual, points[-1], jacobian=curve.jacobian,
+        res = pseudo_arclength(curve.residual, curve.scaled(points[-1]),
+                               jacobian=curve.jacobian,
                                direction=orient, ds=step, ds_min=1e-6 * ds_max,
                                ds_max=ds_max, max_steps=min(segment, max_steps + 1 -
                                                             len(points)),
@@ -200,15 +226,22 @@ def _trace(curve, direction, ds, ds_max, max_steps, segment: int = 25):
         new = list(res.points[1:])
         small = [i for i, u in enumerate(new) if curve.cosine(u) <= 1e-6]
         keep = small[0] if small else len(new)
-        folds += [f.point for f in res.folds if f.success and f.index < keep and
-                  curve.cosine(f.point) > 1e-6]
-        points += new[:keep]
+        folds += [curve.physical(f.point) for f in res.folds if f.success and f.index < keep
+                  and curve.cosine(f.point) > 1e-6]
+        points += [curve.physical(u) for u in new[:keep]]
         if small:
             return points, folds, Status.SMALL_AMPLITUDE
         if res.status is not Status.STEP_BUDGET or len(new) < 2:
             return points, folds, res.status if new or not res.success else Status.STALLED
-        orient = res.tangents[-1]
-        step = min(ds_max, float(np.linalg.norm(new[-1] - new[-2])))
+        if beyond is not None and beyond(points[-1]):
+            return points, folds, Status.BOUNDS
+        orient = np.array(res.tangents[-1], dtype=float)
+        factor = curve.grow(new[-1])
+        if factor != 1.0:           # the tangent and the last step in the new scale
+            orient[:-2] /= factor
+            orient /= np.linalg.norm(orient)
+        step = min(ds_max, float(np.linalg.norm(curve.scaled(points[-1]) -
+                                                curve.scaled(points[-2]))))
     return points, folds, status
 
 
@@ -255,18 +288,29 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
     if not lo <= p0 <= hi:
         raise ModelError(f"the start ({p0:g}) must lie in [{lo:g}, {hi:g}]")
     max_steps = check_int("max_steps", max_steps, 1, 100000)
+    if max_lag is not None:
+        max_lag = check_real("max_lag", max_lag, 0.0, low_open=True)
     solver = HarmonicSolver(model, start.route)
     curve = _Curve(solver, start, lo, hi, model_at, value)
     runs = [direction] if direction in (1, -1) else [-1, 1]
-    points, folds, status, message = _runs(curve, runs, ds, ds_max, max_steps)
+    beyond = None if max_lag is None else \
+        (lambda v: float(np.max(_amplitudes(solver, curve, curve.scaled(v))[1][2],
+                                initial=-np.inf)) > max_lag)
+    points, folds, status, message = _runs(curve, runs, ds, ds_max, max_steps, beyond)
+    points = [curve.scaled(v) for v in points]          # all in the final scale
+    folds = [curve.scaled(v) for v in folds]
     name = "speed" if model_at is None else "value"
-    cycles = tuple(_cycle(solver, curve, u, start, stability) for u in points)
+    # amplitudes first: the points past max_lag are cut before their stability is computed
+    known = [_amplitudes(solver, curve, u) for u in points]
     cut = ""
     if max_lag is not None:
-        max_lag = check_real("max_lag", max_lag, 0.0, low_open=True)
-        points, cycles, folds, cut = _within_lag(curve, points, cycles, folds, max_lag)
-    fold_cycles = tuple((curve.parameter(u), _cycle(solver, curve, u, start, stability))
-                        for u in folds)
+        lags = [float(np.max(a[2], initial=-np.inf)) for _, a in known]
+        keep, folds, cut = _within_lag(curve, points, lags, folds, max_lag)
+        points, known = points[keep], known[keep]
+    cycles = tuple(_cycle(solver, curve, u, sol, amps, start, stability)
+                   for u, (sol, amps) in zip(points, known))
+    fold_cycles = tuple((curve.parameter(u), _cycle(solver, curve, u, *_amplitudes(
+        solver, curve, u), start, stability)) for u in folds)
     if cut:
         message = f"{message}; {cut}" if message else cut
     flips = tuple(i for i in range(len(cycles) - 1) if cycles[i].stable != cycles[i + 1].stable)
@@ -276,14 +320,13 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
                           message=message)
 
 
-def _within_lag(curve, points, cycles, folds, max_lag):
-    """The run of points around the start whose lag amplitudes stay within ``max_lag``,
-    the folds on it (those whose nearest point is in it), and a note where it was cut
-    ("" if not)."""
-    inside = [not (np.isfinite(c.lag_amplitude) and c.lag_amplitude > max_lag)
-              for c in cycles]
+def _within_lag(curve, points, lags, folds, max_lag):
+    """The run of points around the start whose lag amplitudes ``lags`` stay within
+    ``max_lag``: ``(slice of the points, the folds on it (those whose nearest point is in
+    it), a note where it was cut ("" if not))``."""
+    inside = [not (np.isfinite(v) and v > max_lag) for v in lags]
     if all(inside):
-        return points, cycles, folds, ""
+        return slice(None), folds, ""
     k0 = int(np.argmin([float(np.max(np.abs(u - curve.u0))) for u in points]))
     lo = hi = k0
     while lo > 0 and inside[lo - 1]:
@@ -292,19 +335,19 @@ def _within_lag(curve, points, cycles, folds, max_lag):
         hi += 1
     kept = [u for u in folds
             if lo <= int(np.argmin([float(np.max(np.abs(p - u))) for p in points])) <= hi]
-    return points[lo:hi + 1], cycles[lo:hi + 1], kept, (
+    return slice(lo, hi + 1), kept, (
         f"the branch ends where a blade's lag amplitude passes {math.degrees(max_lag):.3g} "
         f"deg (outside the equations' small lag angles)")
 
 
-def _runs(curve, runs, ds, ds_max, max_steps):
+def _runs(curve, runs, ds, ds_max, max_steps, beyond=None):
     """Trace each direction and join them in parameter order: ``(points, folds, status,
-    message)``; the status is the first failure's, else the first end that is not a bound
+    message)``, the points and folds unscaled; the status is the first failure's, else the first end that is not a bound
     (a Hopf point, the step budget)."""
     points, folds, statuses, messages = [], [], [], []
     for d in runs:
-        pts, found, st = _trace(curve, float(d), ds, ds_max, max_steps)
-        end = curve.parameter(pts[-1])
+        pts, found, st = _trace(curve, float(d), ds, ds_max, max_steps, beyond)
+        end = curve.parameter(curve.scaled(pts[-1]))
         pts = pts[::-1] if d == -1 and len(runs) == 2 else pts
         points = pts if not points else points + pts[1:]
         folds += found
@@ -321,9 +364,16 @@ def _runs(curve, runs, ds, ds_max, max_steps):
     return points, folds, status, "; ".join(messages) or status.message
 
 
-def _cycle(solver, curve, u, start, stability) -> HarmonicCycle:
+def _amplitudes(solver, curve, u):
+    """``(solution, amplitudes)`` of point ``u`` (as
+    :func:`~groundres.nonlinear.harmonic_results.cycle_amplitudes` gives them)."""
     sol = curve.solution(u)
-    return solver.cycle(sol.parameter, sol, curve.h, math.nan, (), None, stability,
-                        seed=start) if curve.model_at is None else \
-        HarmonicSolver(curve.model_at(curve.parameter(u)), solver.route).cycle(
-            sol.parameter, sol, curve.h, math.nan, (), None, stability, seed=start)
+    model = solver.model if curve.model_at is None else curve.model_at(curve.parameter(u))
+    return sol, cycle_amplitudes(model, solver.route, sol)
+
+
+def _cycle(solver, curve, u, sol, amps, start, stability) -> HarmonicCycle:
+    here = solver if curve.model_at is None else \
+        HarmonicSolver(curve.model_at(curve.parameter(u)), solver.route)
+    return here.cycle(sol.parameter, sol, curve.h, math.nan, (), None, stability, seed=start,
+                      amplitudes=amps)

@@ -469,3 +469,23 @@ def test_branches_born_at_the_band_edges_that_end_inside_it_are_found():
 def _sorted(x, y):
     order = np.argsort(x)
     return x[order], y[order]
+
+
+def test_torus_multipliers_are_continuous_along_a_branch(failed):
+    """A multiplier moves continuously with the rotor speed (the physics: the torus and its
+    linearisation do). At 309.4, 309.93 and 310.42 rpm on the failed damper's stable branch
+    the (7, 5) truncation's curve eigenproblem gave 0.9944, then a spurious 1.0035 (an
+    unstable label on a stable branch, drawn in the report), then 0.9951; the largest
+    multiplier must lie between its neighbours', and the three must be stable."""
+    g, _ = failed
+    solver = HarmonicSolver(g)
+    tops = []
+    for rpm in (309.4, 309.93, 310.42):
+        w = float(rpm_to_rad_s(rpm))
+        seed = max(equivalent_cycles(g, w), key=lambda c: c.scale)      # the stable one
+        c = harmonic_cycle(g, w, seed, harmonics=(7, 5), tol=None, solver=solver)
+        assert c.success
+        tops.append((c.max_multiplier, c.stable))
+    (a, sa), (b, sb), (c, sc) = tops
+    assert sa and sb and sc
+    assert min(a, c) - 1e-3 <= b <= max(a, c) + 1e-3

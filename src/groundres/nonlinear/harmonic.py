@@ -200,12 +200,7 @@ class HarmonicSolver:
         body, hub, lag, quasi = amplitudes
         stable, top, period, mult = False, math.nan, math.nan, np.zeros(0, complex)
         if stability and solution.success:
-            # Hill with up to 7 harmonics: multipliers within 5e-4 of shooting's on the
-            # shipped examples (tests/nonlinear/test_harmonic.py), eigenproblems of size
-            # 2 n 8 at most
-            res = (hill_multipliers(solution, n_harmonics=min(harmonics[0], 7))
-                   if self.route == MULTIBLADE else
-                   torus_multipliers(solution, n_harmonics=min(harmonics[0], 7)))
+            res = _multipliers(self.route, solution, harmonics)
             stable, top, period, mult = res.stable, res.max_modulus, res.period, \
                 res.multipliers
         converged = bool(tol is not None and math.isfinite(change) and change < tol)
@@ -237,6 +232,31 @@ class HarmonicSolver:
         energy = (x[:, m + first] ** 2 + x[:, m + kk + first] ** 2).sum(axis=0)
         j = int(b.harmonics[first[int(np.argmax(energy))], 1])
         return abs(a + j * float(solution.frequencies[1]))
+
+
+def _multipliers(route, solution, harmonics):
+    """The multipliers of ``solution`` with up to 7 harmonics: Hill's (periodic; within 5e-4
+    of shooting's on the shipped examples, tests/nonlinear/test_harmonic.py, eigenproblems
+    of size 2 n 8 at most) or the invariant curve's (torus).
+
+    An unstable torus is checked with two harmonics fewer, and the truncation whose trivial
+    multiplier lies nearer the unit circle (the eigenproblem's own error: it is 1 exactly)
+    is kept. A truncated curve eigenproblem can put a spurious pair among the central
+    eigenvalues: on hammond1974_failed's branch at 309.93 rpm, H = 7 gave 1.0035 and 1.0029
+    (trivial 1.00071) between neighbours of 0.9944 and 0.9951, H = 5 gave 0.9955 (trivial
+    0.99996)."""
+    n = min(int(harmonics[0]), 7)
+    if route == MULTIBLADE:
+        return hill_multipliers(solution, n_harmonics=n)
+    res = torus_multipliers(solution, n_harmonics=n)
+    if res.stable or n < 3:
+        return res
+    alt = torus_multipliers(solution, n_harmonics=n - 2)
+
+    def error(r):
+        return abs(abs(r.trivial) - 1.0) if np.isfinite(r.trivial) else math.inf
+
+    return alt if error(alt) < error(res) else res
 
 
 def _change_above(change, tol) -> bool:

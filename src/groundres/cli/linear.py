@@ -82,6 +82,8 @@ def _eigen_dict(response, units):
 
 
 def run(args) -> int:
+    from ..linear.modes import growing
+
     start = time.perf_counter()
     model = model_from_args(args)
     units = Units(model, typed_unit(args, model))
@@ -89,8 +91,6 @@ def run(args) -> int:
     check_plot_path(args.plot)
     use_floquet = bool(args.floquet or not model.has_multiblade_form)
     response, growth, bands = _analyse(model, speeds, use_floquet)
-    from ..linear.modes import growing
-
     unstable = growing(growth, "floquet" if use_floquet else "multiblade")
     if bands is None:                        # a single speed
         pairs = [[float(speeds[0])] * 2] if unstable[0] else []

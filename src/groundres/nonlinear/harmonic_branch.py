@@ -211,9 +211,9 @@ def _trace(curve, direction, ds, ds_max, max_steps, beyond=None, segment: int = 
     branch stops where it reaches the equilibrium (the phase harmonic's cosine coefficient,
     positive along the branch, reaches zero: a Hopf point) instead of running on along the
     mirror image or the trivial solution, and where a segment ends ``beyond`` (a blade
-    past the lag the caller keeps: the rest would be cut). Between segments the coefficients' scale grows
-    with the branch (:meth:`_Curve.grow`). Returns ``(points, folds, status)``, the points
-    and folds unscaled (:meth:`_Curve.physical`)."""
+    past the lag the caller keeps: the rest would be cut). Between segments the
+    coefficients' scale grows with the branch (:meth:`_Curve.grow`). Returns ``(points,
+    folds, status)``, the points and folds unscaled (:meth:`_Curve.physical`)."""
     points, folds, status = [curve.physical(curve.u0)], [], Status.STEP_BUDGET
     orient, step = float(direction), ds
     while len(points) - 1 < max_steps:
@@ -342,8 +342,8 @@ def _within_lag(curve, points, lags, folds, max_lag):
 
 def _runs(curve, runs, ds, ds_max, max_steps, beyond=None):
     """Trace each direction and join them in parameter order: ``(points, folds, status,
-    message)``, the points and folds unscaled; the status is the first failure's, else the first end that is not a bound
-    (a Hopf point, the step budget)."""
+    message)``, the points and folds unscaled; the status is the first failure's, else the
+    first end that is not a bound (a Hopf point, the step budget)."""
     points, folds, statuses, messages = [], [], [], []
     for d in runs:
         pts, found, st = _trace(curve, float(d), ds, ds_max, max_steps, beyond)

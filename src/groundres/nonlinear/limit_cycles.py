@@ -223,9 +223,7 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
                          f"method needs the paper's form (fuselage in x only, identical "
                          f"blades, one gear damper in x); use one of {', '.join(available)}")
     if method == "polynomial":
-        if options:
-            raise ModelError(f"{', '.join(sorted(options))}: method 'polynomial' takes no "
-                             f"option")
+        check_options(options, _polynomial, "limit_cycles (polynomial)", skip=("g", "speeds"))
         return _polynomial(g, speeds)
     if method == "hb":
         return _harmonic(g, speeds, **options)

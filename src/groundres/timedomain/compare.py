@@ -39,6 +39,7 @@ from ..errors import GroundResError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..model.units import rad_s_to_rpm
 from ..status import Status
+from ..validation import check_options
 
 __all__ = ["Comparison", "ComparisonRow", "compare"]
 
@@ -159,7 +160,6 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
         Passed to :func:`~groundres.timedomain.simulate.simulate` (``t_end``, ``rtol`` ...).
     """
     from ..nonlinear.limit_cycles import limit_cycles, methods_for
-    from ..validation import check_options
     from .simulate import simulate
 
     g = as_model(model)

@@ -272,7 +272,7 @@ def _inner(em, track, u, s, w):
 
     x = np.asarray(u, float)
     f = fun(x)
-    tol = 1e-6                      # the scan brackets only; _refine polishes the roots
+    tol = 1e-4                      # the scan brackets only; _refine polishes the roots
     if np.max(np.abs(f)) <= tol * (1.0 + np.max(np.abs(x))):
         return x, True
     for _ in range(12):             # fixed point: one step when the scale element is alone

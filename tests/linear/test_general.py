@@ -153,6 +153,36 @@ def test_mode_labels_are_continuous_along_speed():
     assert crit[inside][0] == "regressive lag"
 
 
+@pytest.mark.parametrize("rpm", [150.0, 200.0, 250.0])
+def test_one_speed_names_every_mode_once(rpm):
+    """At one speed every oscillatory mode gets its own name (at 150 rpm the body x mode has
+    55 % of its energy in the cyclic lag and was named regressive lag too, and the body
+    modes were lost from the JSON table). Oracles: the fuselage energy share of each root,
+    computed here from the test's own eigen-decomposition of the multiblade state matrix
+    (the root named body x has the largest x share, the one named body y the largest y
+    share), and the name the same root carries when tracked from 50 to 400 rpm."""
+    w = rpm * np.pi / 30.0
+    one = modal_response(HAMMOND, [w])
+    osc = [j for j in range(one.eigenvalues.shape[1]) if one.eigenvalues[0, j].imag > 0]
+    assert len({one.labels[j] for j in osc}) == len(osc) == 6
+    vals, vecs = np.linalg.eig(_state(HAMMOND, w))
+    n = vecs.shape[0] // 2
+    inertia = np.diag(HAMMOND.multiblade_matrices()[0])
+    up = vals.imag > 0
+    energy = inertia[:, None] * np.abs(vecs[:n, up]) ** 2
+    share = energy / energy.sum(axis=0)
+    for k, coord in enumerate(("x", "y")):
+        root = vals[up][np.argmax(share[k])]
+        named = one.mode_root(f"body {coord}")[0]
+        assert abs(named - root) < 1e-9 * abs(root), (coord, named, root)
+    tracked = modal_response(HAMMOND, np.linspace(50.0, 400.0, 141) * np.pi / 30.0)
+    i = int(np.argmin(np.abs(tracked.speeds - w)))
+    assert abs(tracked.speeds[i] - w) < 1e-12 * w
+    crit = tracked.critical_column[i]
+    assert one.critical_label[0] == tracked.labels[crit] == "regressive lag"
+    assert abs(one.mode_root("regressive lag")[0] - tracked.critical[i]) < 1e-9 * w
+
+
 def test_deutsch_light_damping_limits():
     """exact / Deutsch -> 1 as eps and the dampings shrink, for one and two directions."""
     errs = {1: [], 2: []}

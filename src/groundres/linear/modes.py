@@ -81,33 +81,82 @@ def _whirl(vec, m: int):
     return abs(1j * a - b), abs(1j * a + b)
 
 
-def _label(vec, value, names, m, omega, single_body, inertia):
-    """``(name, clarity)`` of one eigenvector (displacement part ``vec``) at ``omega``.
-
-    The groups are weighed by kinetic energy, ``inertia_j |vec_j|^2`` (``inertia``
-    the diagonal of the mass matrix), so that the units of the coordinates (metres,
-    radians) do not decide.
-    """
+def _groups(vec, names, m, inertia) -> dict:
+    """Share of the kinetic energy, ``inertia_j |vec_j|^2`` (``inertia`` the diagonal of
+    the mass matrix, so that the units of the coordinates, metres or radians, do not
+    decide), of each coordinate group of one eigenvector: a fuselage coordinate, or a
+    multiblade lag coordinate with its cosine and sine parts together."""
     weight = inertia * np.abs(vec) ** 2
     groups = {}
     for j, name in enumerate(names):
         key = name if j < m else name.rstrip("cs") if name[-1] in "cs" else name
         groups[key] = groups.get(key, 0.0) + weight[j]
-    key = max(groups, key=groups.get)
-    purity = groups[key] / max(sum(groups.values()), 1e-300)
+    total = max(sum(groups.values()), 1e-300)
+    return {key: w / total for key, w in groups.items()}
+
+
+def _group_name(key, vec, value, names, m, omega, single_body):
+    """``(name, circularity)`` of the mode a group ``key`` dominates; a cyclic lag pair is
+    regressive or progressive by its whirl (circularity 1 for the others)."""
     if key in names[:m]:
-        return ("body" if single_body else f"body {key}"), purity
+        return ("body" if single_body else f"body {key}"), 1.0
     if key == "lag 0":
-        return "collective lag", purity
+        return "collective lag", 1.0
     if key == "lag d":
-        return "differential lag", purity
+        return "differential lag", 1.0
     f, g = _whirl(vec, m) if key == "lag 1" else _pair_whirl(vec, names, key)
     if value.imag < 0:                       # the conjugate root: the same motion
         f, g = g, f
     nu = abs(value.imag) * (1.0 if f >= g else -1.0)
     side = "regressive" if nu - omega < 0 else "progressive"
     circular = abs(f - g) / max(f + g, 1e-300)
-    return (f"{side} lag" if key == "lag 1" else f"{side} lag {key[4:]}"), purity * circular
+    return (f"{side} lag" if key == "lag 1" else f"{side} lag {key[4:]}"), circular
+
+
+def _label(vec, value, names, m, omega, single_body, inertia):
+    """``(name, clarity)`` of one eigenvector (displacement part ``vec``) at ``omega``: the
+    group with the largest energy share (:func:`_groups`), its share times its whirl's
+    circularity the clarity."""
+    groups = _groups(vec, names, m, inertia)
+    key = max(groups, key=groups.get)
+    name, circular = _group_name(key, vec, value, names, m, omega, single_body)
+    return name, groups[key] * circular
+
+
+def _distinct(labels, vals, vecs, names, m, omega, single_body, inertia):
+    """``labels`` with one name per oscillatory mode: where modes share their dominant
+    group (at 150 rpm on hammond1974 the body x mode has 55 % of its energy in the cyclic
+    lag and was named regressive lag beside the regressive lag mode itself, and the
+    body modes went unnamed), the names go to the modes by the largest total energy share
+    (an assignment: each mode takes its own dominant name where they differ); a conjugate
+    root keeps its partner's name, an overdamped root its own."""
+    from scipy.optimize import linear_sum_assignment
+
+    units = [j for j in range(vals.size) if vals[j].imag > 0]
+    taken = {labels[j] for j in range(vals.size) if vals[j].imag == 0}
+    share = []
+    for j in units:
+        row = {}
+        for key, w in _groups(vecs[:, j], names, m, inertia).items():
+            name = _group_name(key, vecs[:, j], vals[j], names, m, omega, single_body)[0]
+            row[name] = max(row.get(name, 0.0), w)
+        share.append(row)
+    pool = sorted({name for row in share for name in row} - taken)
+    if len({labels[j] for j in units}) == len(units) or len(pool) < len(units):
+        return labels
+    cost = -np.array([[row.get(name, 0.0) for name in pool] for row in share])
+    rows, cols = linear_sum_assignment(cost)
+    out = list(labels)
+    lower = [i for i in range(vals.size) if vals[i].imag < 0]
+    for r, c in zip(rows, cols):
+        j = units[r]
+        if out[j] == pool[c]:
+            continue
+        out[j] = pool[c]
+        if lower:                    # the conjugate: the root whose shape is conj(vec_j)
+            i = max(lower, key=lambda q: abs(np.vdot(vecs[:, q], np.conj(vecs[:, j]))))
+            out[i] = pool[c]
+    return tuple(out)
 
 
 def _pair_whirl(vec, names, key):
@@ -392,7 +441,8 @@ def modal_response(model, omegas, *, refine: float = 0.9) -> LinearResponse:
     named = [[_label(shapes[i][:, j], out[i, j], names, m, float(omega[i]), m == 1, inertia)
               for j in range(out.shape[1])] for i in range(omega.size)]
     best = int(np.argmax([min(c for _, c in row) for row in named]))
-    labels = tuple(name for name, _ in named[best])
+    labels = _distinct(tuple(name for name, _ in named[best]), out[best], shapes[best], names,
+                       m, float(omega[best]), m == 1, inertia)
     whirl = np.array([_whirl_signs(ground, out[i], shapes[i], labels)
                       for i in range(omega.size)])
     return LinearResponse(model=ground, speeds=omega, eigenvalues=out, labels=labels, mac=macs,

@@ -357,3 +357,26 @@ def test_plot_draws_the_branches_of_a_ground_model_in_rpm():
     assert np.allclose(lines["limit cycles stable"].get_xdata(), [150.0, 200.0, 250.0])
     assert np.allclose(lines["limit cycles unstable"].get_xdata(), [250.0])
     assert "envelope jumps" not in lines
+
+
+def test_plot_diagram_of_a_failed_damper_rotor_is_its_harmonic_balance_branch():
+    """The envelope's diagram on a model without the paper's form is its limit-cycle branch
+    (harmonic balance), not left out. Oracle: the single-speed harmonic-balance cycle at
+    260 rpm, with its own harmonic raising (the branch keeps its start's truncation: within
+    1 %), and the branch is stable there as the single-speed solve says."""
+    from types import SimpleNamespace
+
+    from groundres.nonlinear.limit_cycles import limit_cycles
+    from groundres.plots.spinup import _diagram
+
+    g = example("hammond1974_failed")
+    d = _diagram(SimpleNamespace(model=g, speeds=rpm_to_rad_s(np.array([250.0, 270.0]))),
+                 False)
+    assert d is not None and d.method == "hb"
+    (b,) = d.branches
+    w = float(rpm_to_rad_s(260.0))
+    (c,) = limit_cycles(g, w).cycles
+    for coord in ("x", "y"):
+        got = float(np.interp(w, b.speed, b.amplitudes[coord]))
+        assert abs(got / c.amplitudes[coord] - 1.0) < 0.01, (coord, got, c.amplitudes)
+    assert bool(b.stable[int(np.argmin(np.abs(b.speed - w)))]) == c.stable

@@ -91,8 +91,9 @@ def register(sub) -> None:
                                                                  "[1e-14, 1e-3] (default "
                                                                  "1e-8)")
     p.add_argument("--plot", metavar="FILE.png",
-                   help="write the envelope over the limit-cycle diagram and the history "
-                        "to this PNG")
+                   help="write the envelope over the limit-cycle diagram (the model's "
+                        "branches by lco's method: seconds on a model without the paper's "
+                        "form) and the history to this PNG")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 

@@ -54,25 +54,28 @@ def spinup_plot(result, ax=None, *, diagram=None, equivalent: bool = False, unit
         ax.plot([], [], color="C3", lw=0.6, ls=":", label="envelope jumps")
     si = result.model.units == "SI"
     ax.set_xlabel(label)
-    ax.set_ylabel("fuselage amplitude, m" if si else r"fuselage amplitude $\tilde X$")
+    ax.set_ylabel(f"{result.coordinate} amplitude, m" if si else
+                  rf"{result.coordinate} amplitude ($\tilde x$)")
     ax.set_ylim(bottom=0.0)
     ax.legend(loc="best", fontsize="small")
     return ax
 
 
 def _diagram(result, equivalent):
-    """The limit-cycle branches over the run's speeds (None where the model has no
-    nonlinear element, or they would cost seconds and were not asked for)."""
+    """The limit-cycle branches over the run's speeds by the model's own method (the
+    paper's polynomial, or harmonic balance: a few seconds on a failed-damper rotor), or
+    by equivalent linearisation with ``equivalent``; None where the model has no nonlinear
+    element or the branches cannot be computed."""
     from ..errors import ModelError
     from ..nonlinear.branches import branches
     from ..nonlinear.limit_cycles import methods_for
 
     lo, hi = float(np.min(result.speeds)), float(np.max(result.speeds))
-    if not result.model.elements or not (equivalent or
-                                         methods_for(result.model)[:1] == ("polynomial",)):
+    if not result.model.elements:
         return None
+    method = "el" if equivalent and "el" in methods_for(result.model) else "auto"
     try:
-        return branches(result.model, lo, hi)
+        return branches(result.model, lo, hi, method=method, jumps=False)
     except ModelError:
         return None
 

@@ -122,6 +122,10 @@ def test_si_grid_and_speed_coordinates():
     with pytest.raises(ModelError, match=r"grid parameter must be one of \[.*'lag_damper'.*"
                                          r"got 'nb'"):
         make_spec(ham, "linear", None, {"nb": [0.1]})       # a group of the paper: not here
+    failed = example("hammond1974_failed")          # lag_dampers set blade by blade
+    with pytest.raises(ModelError, match=r"'lag_damper' is set blade by blade on "
+                                         r"'hammond1974_failed' \(lag_dampers = \[0\.0, "):
+        make_spec(failed, "linear", None, {"lag_damper": [3000.0]})
     assert "damper.g" in sweep_parameters(EX) and "gear_stiffness" in sweep_parameters(ham)
 
 

@@ -231,6 +231,13 @@ def _check_grid(model: GroundModel, grid) -> tuple:
     seen, out = set(), []
     for name, values in items:
         if name not in allowed:
+            per_blade = PER_BLADE.get(name)
+            if per_blade and getattr(model.parameters, per_blade, None) is not None:
+                raise ModelError(f"grid parameter {name!r} is set blade by blade on "
+                                 f"{model.name!r} ({per_blade} = "
+                                 f"{list(getattr(model.parameters, per_blade))}), which one "
+                                 f"value would overwrite; the parameters a grid can change "
+                                 f"here: {list(allowed)}")
             raise ModelError(f"grid parameter must be one of {list(allowed)}, got {name!r}")
         if name in seen:
             raise ModelError(f"grid parameter {name!r} is given twice")

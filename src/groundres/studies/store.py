@@ -123,9 +123,11 @@ class ChunkStore:
             self.check_format(old)
             if old.get("fingerprint") != manifest["fingerprint"]:
                 raise ModelError(
-                    f"out {self.out!r} holds a different sweep (its inputs differ: fingerprint "
+                    f"out {self.out!r}: its chunk folder {self.dir!r} holds a different "
+                    f"sweep (its inputs differ: fingerprint "
                     f"{str(old.get('fingerprint', '?'))[:12]} vs "
-                    f"{manifest['fingerprint'][:12]}); choose another output or overwrite")
+                    f"{manifest['fingerprint'][:12]}); choose another output, remove that "
+                    f"folder, or overwrite")
             self._check_chunks()
             return old
         self.recomputed = {} if overwrite else self._all_chunks(

@@ -489,3 +489,28 @@ def test_torus_multipliers_are_continuous_along_a_branch(failed):
     (a, sa), (b, sb), (c, sc) = tops
     assert sa and sb and sc
     assert min(a, c) - 1e-3 <= b <= max(a, c) + 1e-3
+
+
+def test_torus_stability_changes_only_at_the_fold_past_large_lag():
+    """Blade 1 failed, quadratic lag dampers on the others: the stable torus branch folds
+    at 240.16 rpm and returns unstable (a saddle-node: one multiplier through +1, the
+    stability changes at the fold and nowhere else on the traced piece). Past the fold, at
+    54-57 deg of lag, the (7, 5) curve eigenproblem's central selection took two heavily
+    damped eigenpairs and left out the pair near 1 (trivial multiplier 0.42, 'stable'
+    between unstable neighbours, at 2 of 134 points from 236 rpm); the oracle: the fold as
+    the only change, at the largest speed of the traced piece."""
+    g = example("hammond1974_lagdampers").with_parameters(
+        lag_dampers=[0.0, 1500.0, 1500.0, 1500.0],
+        lag_dampers_quadratic=[0.0, 2e4, 2e4, 2e4], hydraulic_coefficient=0.0)
+    w0, w1 = (float(rpm_to_rad_s(r)) for r in (236.0, 240.5))
+    start = harmonic_cycles(g, w0, harmonics=(7, 5), tol=None).cycles[0]
+    assert start.stable
+    br = harmonic_branch(g, start, w0, w1, direction=1, max_lag=np.radians(90.0))
+    stable = np.array([c.stable for c in br.cycles])
+    fold = int(np.argmax(br.values))
+    assert rad_s_to_rpm(br.values[fold]) == pytest.approx(240.16, abs=0.01)
+    (change,) = np.flatnonzero(np.diff(stable.astype(int)))
+    assert abs(change - fold) <= 3
+    assert stable[:change + 1].all() and not stable[change + 1:].any()
+    lag = np.degrees([c.lag_amplitude for c in br.cycles])
+    assert lag[-1] > 60.0                      # the piece reaches past 57 deg

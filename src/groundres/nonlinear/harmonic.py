@@ -239,24 +239,34 @@ def _multipliers(route, solution, harmonics):
     of shooting's on the shipped examples, tests/nonlinear/test_harmonic.py, eigenproblems
     of size 2 n 8 at most) or the invariant curve's (torus).
 
-    An unstable torus is checked with two harmonics fewer, and the truncation whose trivial
-    multiplier lies nearer the unit circle (the eigenproblem's own error: it is 1 exactly)
-    is kept. A truncated curve eigenproblem can put a spurious pair among the central
+    An unstable torus, or one whose trivial multiplier lies off the unit circle by more than
+    :data:`_TRIVIAL_ERROR`, is checked with two harmonics fewer, and the truncation whose
+    trivial multiplier lies nearer the unit circle (the eigenproblem's own error: it is 1
+    exactly) is kept. A truncated curve eigenproblem can put a spurious pair among the central
     eigenvalues: on hammond1974_failed's branch at 309.93 rpm, H = 7 gave 1.0035 and 1.0029
     (trivial 1.00071) between neighbours of 0.9944 and 0.9951, H = 5 gave 0.9955 (trivial
     0.99996)."""
     n = min(int(harmonics[0]), 7)
     if route == MULTIBLADE:
         return hill_multipliers(solution, n_harmonics=n)
-    res = torus_multipliers(solution, n_harmonics=n)
-    if res.stable or n < 3:
-        return res
-    alt = torus_multipliers(solution, n_harmonics=n - 2)
 
     def error(r):
         return abs(abs(r.trivial) - 1.0) if np.isfinite(r.trivial) else math.inf
 
+    res = torus_multipliers(solution, n_harmonics=n)
+    if n < 3 or (res.stable and error(res) < _TRIVIAL_ERROR):
+        return res
+    alt = torus_multipliers(solution, n_harmonics=n - 2)
     return alt if error(alt) < error(res) else res
+
+
+#: a torus's trivial multiplier farther than this from the unit circle: the central
+#: selection missed it (an eigenproblem error is ~1e-3 at most on the shipped branches); on
+#: the return branch past the 240.16 rpm fold of a failed blade with quadratic lag dampers on
+#: the others (54 and 56 deg of lag) H = 7 took two heavily damped eigenpairs for central
+#: and left out the pair near 1, trivial 0.42 and a verdict 'stable' between 'unstable'
+#: neighbours; H = 5 keeps the pair (trivial 1.0008, unstable)
+_TRIVIAL_ERROR = 1e-2
 
 
 def _change_above(change, tol) -> bool:

@@ -115,6 +115,17 @@ def test_bad_data_exits_2_with_one_line(tmp_path, capsys):
     assert err.count("\n") == 1 and "bad.csv" in err and "'x'" in err and "no unit" in err
 
 
+def test_records_joined_by_a_comma_are_told_apart_by_spaces(tmp_path, capsys):
+    for name in ("a.csv", "b.csv"):
+        (tmp_path / name).write_text("time_s,x_m\n0,1\n0.01,2\n")
+    joined = f"{tmp_path / 'a.csv'},{tmp_path / 'b.csv'}"
+    code, out, err = _run(capsys, "identify", "--data", joined)
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "record file not found" in err and "separated by spaces, not commas" in err
+    code, _, err = _run(capsys, "identify", "--data", f"{tmp_path / 'a.csv'},nope.csv")
+    assert code == 2 and "not found" in err and "commas" not in err
+
+
 def test_lag_angles_without_azimuth_need_the_speed(tmp_path, capsys):
     rec = linear_record(linear_example(), SPEED, seed=3,
                         channels=("lag1", "lag2", "lag3", "lag4"))

@@ -138,7 +138,10 @@ def _check_path(path) -> str:
     try:
         info = os.stat(path)
     except FileNotFoundError:
-        raise ModelError(f"{path}: record file not found") from None
+        parts = path.split(",")
+        hint = "; several records are separated by spaces, not commas" if len(parts) > 1 \
+            and all(os.path.isfile(p.strip()) for p in parts if p.strip()) else ""
+        raise ModelError(f"{path}: record file not found{hint}") from None
     except OSError as exc:
         raise ModelError(f"{path}: cannot read the record: {exc.strerror}") from None
     if stat.S_ISDIR(info.st_mode):

@@ -137,6 +137,39 @@ def test_periodic_cycle_matches_shooting(hydraulic):
     assert c.stable == orbit.stable
 
 
+def test_hill_multipliers_of_the_blocks_the_orbit_leaves_at_rest(hydraulic, monkeypatch):
+    """The gear dampers' whirl leaves the collective and differential lag at rest, and no
+    law acts on them: their multipliers are exp(lambda T) of their roots at rest, which
+    Hill's method now takes from those constant blocks directly. Oracle: the roots of the
+    linear multiblade equations (groundres.linear, another module), each within 1e-9 of a
+    multiplier of the cycle (round-off: the blocks are exact)."""
+    from groundres.linear.modes import modal_response
+
+    g, _, hb = hydraulic
+    (c,) = hb.cycles
+    lin = modal_response(g, [W260])
+    for name in ("collective lag", "differential lag"):
+        mu = np.exp(lin.mode_root(name)[0] * c.stability_period)
+        assert np.min(np.abs(c.multipliers - mu)) < 1e-9 * abs(mu), name
+        assert np.min(np.abs(c.multipliers - np.conj(mu))) < 1e-9 * abs(mu), name
+    import groundres.numerics.hill as hill
+
+    calls, inner = [], hill._hill_eigen
+    monkeypatch.setattr(hill, "_hill_eigen",
+                        lambda hb_, q, w, h: calls.append(q.shape[-1]) or inner(hb_, q, w, h))
+    again = hill.hill_multipliers(_solution(g, c), n_harmonics=7)
+    assert calls == [4]                  # Hill's problem for the coupled block alone
+    assert np.sort(np.abs(again.multipliers)) == pytest.approx(
+        np.sort(np.abs(c.multipliers)), rel=1e-12)
+
+
+def _solution(g, cycle):
+    """The HarmonicSolution of ``cycle`` (solved again from its own coefficients)."""
+    solver = HarmonicSolver(g)
+    x0, om = solver.seed(cycle, cycle.speed, cycle.harmonics)
+    return solver.solve(cycle.speed, cycle.harmonics, x0, om)
+
+
 def test_the_residual_of_the_shooting_orbit_is_its_truncation(hydraulic):
     g, el, hb = hydraulic
     (orbit,) = ground_periodic_orbits(g, W260).orbits

@@ -178,9 +178,19 @@ def hill_multipliers(solution, *, n_harmonics: int | None = None,
     period = 2.0 * np.pi / w
     mus, spectrum, trivial = [], [], None
     for part in _components(q):          # signals the linearisation does not couple
-        vals, vecs = _hill_eigen(hb, q[:, :, part][:, :, :, part], w, h)
+        sub = q[:, :, part][:, :, :, part]
         n = part.size
         tangent = None if du is None or not np.any(du[part]) else du[part].ravel()
+        if tangent is None and np.all(sub == sub[:, :1]):
+            # constant along the orbit and not moved by it (a linear block the orbit leaves
+            # at rest, e.g. the collective and differential lag of a gear-damper whirl):
+            # its multipliers are exp(lambda T) of the roots of sum_j lambda^j Q_j, which
+            # Hill's problem holds once per harmonic shift
+            vals = _polyeig(list(sub[:, 0]))[0]
+            mus.append(np.exp(vals * period))
+            spectrum.append(mus[-1])
+            continue
+        vals, vecs = _hill_eigen(hb, sub, w, h)
         order_, triv = _select(vals, vecs, n, ks, order * n, tangent)
         mu = np.exp(vals[order_] * period)
         if triv is not None and trivial is None:

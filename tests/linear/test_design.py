@@ -63,8 +63,31 @@ def test_floquet_margin():
                             grid)
     assert floq.method == "floquet"
     assert floq.damping_ratio == pytest.approx(mb.damping_ratio, abs=1e-6)
+    assert floq.mode == mb.mode == "regressive lag"         # named as the multiblade mode
     failed = G.with_rotor(G.rotor.with_blade(0, lag_damper=0.0))
     band = unstable_bands(failed, 20.0, 32.5)
     m = stability_margin(failed, grid)
     assert m.damping_ratio < 0 and m.growth_rate > 0
     assert band[0].low < m.speed < band[0].high
+    assert m.mode == "regressive lag"          # the ground resonance (was "floquet 1")
+
+
+@pytest.mark.parametrize("rpm", [150.0, 200.0, 250.0])
+def test_floquet_modes_are_named_as_the_multiblade_modes(rpm):
+    """Identical blades: each Floquet mode (monodromy of the individual-blade equations,
+    its fixed-frame shape at its dominant harmonic) carries the name of the multiblade
+    root it equals (the eigen-decomposition of the multiblade state matrix, another
+    route); blade 1's damper 1e-6 smaller changes no name."""
+    from groundres.linear.floquet_modes import fixed_frame_modes
+    from groundres.linear.modes import modal_response
+
+    w = rpm * np.pi / 30.0
+    ref = modal_response(G, [w])
+    for model in (G, G.with_rotor(G.rotor.with_blade(0, lag_damper=4067.5 * 0.999999))):
+        lam, names = fixed_frame_modes(model, w)
+        for value, name in zip(ref.eigenvalues[0], ref.labels):
+            if name in ("collective lag", "differential lag"):
+                continue                # one repeated root: either name fits either vector
+            k = int(np.argmin(np.abs(lam - value)))
+            assert abs(lam[k] - value) < 1e-6 * abs(value)
+            assert names[k] == name, (rpm, value, names[k], name)

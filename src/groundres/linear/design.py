@@ -277,9 +277,9 @@ class StabilityMargin:
     ``method`` is ``"multiblade"`` (eigenvalues of the multiblade equations) or
     ``"floquet"`` (characteristic exponents of the individual-blade equations, the
     frequency of each taken from its dominant fixed-frame harmonic,
-    :func:`groundres.linear.floquet_modes.fixed_frame_exponents`; ``mode`` is then
-    ``"floquet k"``, k the exponent's index by decreasing real part).
-    """
+    :func:`groundres.linear.floquet_modes.fixed_frame_exponents`; ``mode`` is then named
+    from its fixed-frame shape as the multiblade modes are,
+    :func:`~groundres.linear.floquet_modes.fixed_frame_modes`)."""
 
     damping_ratio: float
     speed: float
@@ -336,15 +336,15 @@ def stability_margin(model, speeds) -> StabilityMargin:
 
 
 def _floquet_margin(ground, grid) -> StabilityMargin:
-    from .floquet_modes import fixed_frame_exponents
+    from .floquet_modes import fixed_frame_exponents, fixed_frame_modes
 
     values = [_least_ratio(fixed_frame_exponents(ground, float(w))) for w in grid]
     i = int(np.argmin([v[0] for v in values]))
     best, speed = _refine(lambda w: _least_ratio(fixed_frame_exponents(ground, w))[0],
                           grid, i, values[i][0])
-    lam = fixed_frame_exponents(ground, speed)
+    lam, names = fixed_frame_modes(ground, speed)
     k = _least_ratio(lam)[1]
-    return StabilityMargin(damping_ratio=best, speed=speed, mode=f"floquet {k + 1}",
+    return StabilityMargin(damping_ratio=best, speed=speed, mode=names[k],
                            growth_rate=float(lam[k].real), method="floquet")
 
 

@@ -24,7 +24,7 @@ import numpy as np
 from ..model.ground import GroundModel, as_model
 from .floquet import fundamental_samples
 
-__all__ = ["fixed_frame_exponents"]
+__all__ = ["fixed_frame_exponents", "fixed_frame_modes"]
 
 
 def _fixed_frame(ground: GroundModel, psi, q):
@@ -62,6 +62,20 @@ def fixed_frame_exponents(model, omega: float, *, h_lambda: float = 0.15) -> np.
     -------
     ndarray of complex, shape (2N,)
     """
+    return fixed_frame_modes(model, omega, h_lambda=h_lambda)[0]
+
+
+def fixed_frame_modes(model, omega: float, *, h_lambda: float = 0.15) -> tuple:
+    """:func:`fixed_frame_exponents` and the name of each mode, ``(lam, names)``.
+
+    A mode is named as the multiblade modes are (:func:`groundres.linear.modes.modal_response`:
+    the fixed-frame group with the largest kinetic-energy share, a cyclic lag pair
+    regressive or progressive by its whirl, one name per oscillatory mode), from its
+    fixed-frame signals' amplitudes at its dominant harmonic; for identical blades these
+    are the multiblade eigenvectors, and the names are the multiblade modes'.
+    """
+    from .modes import _distinct, _label
+
     ground = as_model(model, linear=True)
     w = float(omega)
     size = ground.n_body + ground.n_blades
@@ -77,6 +91,25 @@ def fixed_frame_exponents(model, omega: float, *, h_lambda: float = 0.15) -> np.
     signals, weights = _fixed_frame(ground, w * tau, periodic)
     spectrum = np.fft.fft(signals, axis=0) / n_samples                  # (k, S, 2N)
     energy = np.einsum("s,ksc->kc", weights, np.abs(spectrum) ** 2)
-    harmonic = np.fft.fftfreq(n_samples, d=1.0 / n_samples)[np.argmax(energy, axis=0)]
+    top = np.argmax(energy, axis=0)
+    harmonic = np.fft.fftfreq(n_samples, d=1.0 / n_samples)[top]
     lam = lam0 + 1j * harmonic * w
-    return lam[np.argsort(-lam.real, kind="stable")]
+    shapes = spectrum[top, :, np.arange(lam.size)].T                     # (S, 2N)
+    names = _signal_names(ground)
+    m = ground.n_body
+    labels = tuple(_label(shapes[:, j], lam[j], names, m, w, m == 1, weights)[0]
+                   for j in range(lam.size))
+    labels = _distinct(labels, lam, shapes, names, m, w, m == 1, weights)
+    order = np.argsort(-lam.real, kind="stable")
+    return lam[order], tuple(labels[j] for j in order)
+
+
+def _signal_names(ground: GroundModel) -> tuple:
+    """Names of :func:`_fixed_frame`'s signals, as the multiblade coordinates are named."""
+    n = ground.n_blades
+    names = list(ground.fuselage.names) + ["lag 0"]
+    for h in range(1, max(1, (n - 1) // 2) + 1):
+        names += [f"lag {h}c", f"lag {h}s"]
+    if n % 2 == 0:
+        names.append("lag d")
+    return tuple(names)

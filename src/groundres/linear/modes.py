@@ -129,11 +129,14 @@ def _distinct(labels, vals, vecs, names, m, omega, single_body, inertia):
     lag and was named regressive lag beside the regressive lag mode itself, and the
     body modes went unnamed), the names go to the modes by the largest total energy share
     (an assignment: each mode takes its own dominant name where they differ); a conjugate
-    root keeps its partner's name, an overdamped root its own."""
+    root (the one whose shape is the conjugate) takes its partner's name, an overdamped
+    root keeps its own."""
     from scipy.optimize import linear_sum_assignment
 
     units = [j for j in range(vals.size) if vals[j].imag > 0]
-    taken = {labels[j] for j in range(vals.size) if vals[j].imag == 0}
+    lower = [i for i in range(vals.size) if vals[i].imag < 0]
+    partner = {j: _conjugate(j, lower, vals, vecs) for j in units} if lower else {}
+    out = list(labels)
     share = []
     for j in units:
         row = {}
@@ -141,22 +144,24 @@ def _distinct(labels, vals, vecs, names, m, omega, single_body, inertia):
             name = _group_name(key, vecs[:, j], vals[j], names, m, omega, single_body)[0]
             row[name] = max(row.get(name, 0.0), w)
         share.append(row)
-    pool = sorted({name for row in share for name in row} - taken)
-    if len({labels[j] for j in units}) == len(units) or len(pool) < len(units):
-        return labels
-    cost = -np.array([[row.get(name, 0.0) for name in pool] for row in share])
-    rows, cols = linear_sum_assignment(cost)
-    out = list(labels)
-    lower = [i for i in range(vals.size) if vals[i].imag < 0]
-    for r, c in zip(rows, cols):
-        j = units[r]
-        if out[j] == pool[c]:
-            continue
-        out[j] = pool[c]
-        if lower:                    # the conjugate: the root whose shape is conj(vec_j)
-            i = max(lower, key=lambda q: abs(np.vdot(vecs[:, q], np.conj(vecs[:, j]))))
-            out[i] = pool[c]
+    pool = sorted({name for row in share for name in row} -
+                  {labels[j] for j in range(vals.size) if vals[j].imag == 0})
+    if len({labels[j] for j in units}) < len(units) <= len(pool):   # names repeat
+        rows, cols = linear_sum_assignment(
+            -np.array([[row.get(name, 0.0) for name in pool] for row in share]))
+        for r, c in zip(rows, cols):
+            out[units[r]] = pool[c]
+    for j, i in partner.items():
+        out[i] = out[j]
     return tuple(out)
+
+
+def _conjugate(j, lower, vals, vecs) -> int:
+    """The root among ``lower`` conjugate to root ``j``: the eigenvalue ``conj(vals[j])``
+    (to 1e-6), of those the one whose shape is nearest ``conj(vecs[:, j])`` (a repeated
+    root, the collective and differential lag, has two)."""
+    near = [q for q in lower if abs(vals[q] - np.conj(vals[j])) <= 1e-6 * abs(vals[j])]
+    return max(near or lower, key=lambda q: abs(np.vdot(vecs[:, q], np.conj(vecs[:, j]))))
 
 
 def _pair_whirl(vec, names, key):

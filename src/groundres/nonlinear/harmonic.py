@@ -234,6 +234,15 @@ class HarmonicSolver:
         return abs(a + j * float(solution.frequencies[1]))
 
 
+#: a torus's trivial multiplier farther than this from the unit circle: the central
+#: selection missed it (an eigenproblem error is ~1e-3 at most on the shipped branches); on
+#: the return branch past the 240.16 rpm fold of a failed blade with quadratic lag dampers on
+#: the others (54 and 56 deg of lag) H = 7 took two heavily damped eigenpairs for central
+#: and left out the pair near 1, trivial 0.42 and a verdict 'stable' between 'unstable'
+#: neighbours; H = 5 keeps the pair (trivial 1.0008, unstable)
+_TRIVIAL_ERROR = 1e-2
+
+
 def _multipliers(route, solution, harmonics):
     """The multipliers of ``solution`` with up to 7 harmonics: Hill's (periodic; within 5e-4
     of shooting's on the shipped examples, tests/nonlinear/test_harmonic.py, eigenproblems
@@ -258,15 +267,6 @@ def _multipliers(route, solution, harmonics):
         return res
     alt = torus_multipliers(solution, n_harmonics=n - 2)
     return alt if error(alt) < error(res) else res
-
-
-#: a torus's trivial multiplier farther than this from the unit circle: the central
-#: selection missed it (an eigenproblem error is ~1e-3 at most on the shipped branches); on
-#: the return branch past the 240.16 rpm fold of a failed blade with quadratic lag dampers on
-#: the others (54 and 56 deg of lag) H = 7 took two heavily damped eigenpairs for central
-#: and left out the pair near 1, trivial 0.42 and a verdict 'stable' between 'unstable'
-#: neighbours; H = 5 keeps the pair (trivial 1.0008, unstable)
-_TRIVIAL_ERROR = 1e-2
 
 
 def _change_above(change, tol) -> bool:

@@ -36,8 +36,9 @@ def _speed_axis(result, units=None):
 
 def spinup_plot(result, ax=None, *, diagram=None, equivalent: bool = False, units=None):
     """Envelope against speed over the fixed-speed limit cycles: ``diagram`` a
-    :class:`~groundres.nonlinear.branches.Branches`; when not given, computed over the
-    run's speeds where it is cheap (the paper's polynomial) or with ``equivalent``."""
+    :class:`~groundres.nonlinear.branches.Branches`; when not given, the model's branches
+    over the run's speeds by its own method, or by equivalent linearisation with
+    ``equivalent`` (:func:`_diagram`)."""
     ax = _axes(ax)
     conv, label = _speed_axis(result, units)
     diagram = _diagram(result, equivalent) if diagram is None else diagram

@@ -90,6 +90,17 @@ def test_dissimilar_and_two_bladed_use_floquet(capsys):
     assert data["method"] == "floquet" and data["model"]["n_blades"] == 2
 
 
+def test_floquet_summary_names_the_least_damped_mode(capsys):
+    """A failed damper's text summary names the least damped Floquet mode at the speed of
+    the largest growth: the regressive lag (the ground-resonance mode; the oracle is the
+    multiblade name the same root has on the nearly identical rotor, test_design), with the
+    exponent the JSON's growth rate gives there."""
+    assert main(["linear", "--example", "hammond1974_failed", "--rpm", "200:300:5"]) == 0
+    out = capsys.readouterr().out
+    line = [x for x in out.splitlines() if x.startswith("least damped at rpm 250:")]
+    assert len(line) == 1 and "regressive lag (Floquet exponent 0.32" in line[0], out
+
+
 def test_example_with_helicopter_reports_rpm(capsys):
     data = _json(capsys, ["linear", "--example", "hammond1974_x", "--omega", "1:2:20",
                           "--blade-damping", "0,0.1543450077,0.1543450077,0.1543450077",

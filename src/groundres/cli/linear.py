@@ -115,7 +115,7 @@ def run(args) -> int:
     if args.json:
         emit_json(out)
     else:
-        _summary(out, speeds, growth, units)
+        _summary(out, speeds, growth, units, model)
     return 0
 
 
@@ -152,7 +152,7 @@ def _model_line(m: dict) -> str:
             f"{m['units']} units")
 
 
-def _summary(out, speeds, growth, units):
+def _summary(out, speeds, growth, units, model):
     show = np.asarray(out["speeds"])
     unit = units.speed_unit
     print(f"groundres linear ({out['method']}): {len(speeds)} speeds, {unit} "
@@ -165,5 +165,13 @@ def _summary(out, speeds, growth, units):
     for pair in out["unstable_bands"]:
         print(f"unstable: {unit} {pair[0]:.10g} to {pair[1]:.10g}")
     _critical_branches(out["eigen"], show, unit)
+    if out["method"] == "floquet":
+        from ..linear.floquet_modes import fixed_frame_modes
+
+        lam, names = fixed_frame_modes(model, float(speeds[k]))
+        j = max(range(lam.size), key=lambda i: (lam[i].real, lam[i].imag))
+        print(f"least damped at {unit} {show[k]:.6g}: {names[j]} (Floquet exponent "
+              f"{lam[j].real:.6g} + {lam[j].imag:.6g}i at its dominant fixed-frame "
+              f"harmonic)")
     if out.get("plot"):
         print(f"plot: {out['plot']}")

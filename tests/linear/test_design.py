@@ -91,3 +91,26 @@ def test_floquet_modes_are_named_as_the_multiblade_modes(rpm):
             k = int(np.argmin(np.abs(lam - value)))
             assert abs(lam[k] - value) < 1e-6 * abs(value)
             assert names[k] == name, (rpm, value, names[k], name)
+
+
+def test_lag_margin_of_dissimilar_blades_is_the_weakest_blades():
+    """The least lag damping is a value for every blade; a rotor's margin against it is its
+    weakest blade's (a failed damper's rotor is unstable, and its margin was the mean's,
+    1.02). Oracles: the bands of the rotor itself (unstable with blade 1 failed), and the
+    rotor with every blade at the weakest blade's value (stable exactly when that margin
+    is at least 1)."""
+    from groundres.linear.design import stabilising_damping
+
+    lo, hi = 20.0, 34.0
+    failed = G.with_rotor(G.rotor.with_blade(0, lag_damper=0.0))
+    r = stabilising_damping(failed, "lag", lo, hi)
+    assert r.found and r.current == 0.0 and r.margin == 0.0 and r.weakest == 0
+    assert len(unstable_bands(failed, lo, hi)) == 1
+    for weak in (2900.0, 3100.0):
+        model = G.with_rotor(G.rotor.with_blade(1, lag_damper=weak))
+        r = stabilising_damping(model, "lag", lo, hi)
+        assert r.weakest == 1 and r.current == weak
+        uniform = G.with_rotor(G.rotor.with_all(lag_damper=weak))
+        assert (len(unstable_bands(uniform, lo, hi)) == 0) == (r.margin >= 1.0), weak
+    same = stabilising_damping(G, "lag", lo, hi)
+    assert same.weakest is None and same.current == 4067.5

@@ -89,6 +89,7 @@ def _lag(r, speeds, si):
            "status": r.status.code, "success": r.success,
            "message": r.message} | speeds("peak_speed", r.peak_speed)
     out["nb"] = r.nondimensional if math.isfinite(r.nondimensional) else None
+    out["weakest_blade"] = None if r.weakest is None else r.weakest + 1
     return out
 
 
@@ -161,7 +162,9 @@ def _summary(out, speeds, si, lo, hi):
         print(f"least lag damping (every blade): {value:.6g}{unit}" if lag["found"] else
               f"least lag damping: none suffices ({lag['message']})")
         if lag["found"]:
-            print(f"  the model has {lag['margin']:.4g} times that")
+            who = "the model" if lag.get("weakest_blade") is None else \
+                f"its weakest blade (blade {lag['weakest_blade']})"
+            print(f"  {who} has {lag['margin']:.4g} times that")
     if gear:
         values = gear.get("gear_damping_N_s_per_m", gear.get("gear_damping_scaled"))
         dampers = ", ".join(f"{v:.6g}" for v in values)

@@ -89,7 +89,10 @@ class StabilisingDamping:
     is stable without it and NaN (``status`` NONE_SUFFICES: an answer, ``found`` False)
     when none up to ``upper`` times the model's value is enough. For a paper model
     ``nondimensional`` is the same answer as nb~ (lag) or n0~ (gear). ``current`` is the
-    model's own value.
+    model's own value: for the lag, its weakest blade's damper (every blade at ``value`` is
+    stable; a rotor with a weaker blade is not shown to be, so that a failed damper gives
+    the margin 0, not the mean's), ``weakest`` that blade (0-based; None for identical
+    blades and for the gear).
     """
 
     parameter: str
@@ -102,6 +105,7 @@ class StabilisingDamping:
     message: str
     gear_damping: tuple = ()
     nondimensional: float = float("nan")
+    weakest: int | None = None
 
     @property
     def found(self) -> bool:
@@ -143,19 +147,22 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     lo = check_real("speed range low", lo, 0.0, low_open=True)
     hi = check_real("speed range high", hi, lo, low_open=True)
     ground = _ground(model)
-    current = (float(np.mean(ground.rotor.column("lag_damper"))) if parameter == "lag"
-               else 1.0)
+    blades = np.asarray(ground.rotor.column("lag_damper"), dtype=float)
+    current = float(blades.min()) if parameter == "lag" else 1.0
+    weakest = int(np.argmin(blades)) if parameter == "lag" and np.ptp(blades) > 0 else None
 
     def peak(value):
         return peak_growth(_with_damping(ground, parameter, value), lo, hi, n_grid=n_grid)
 
     def done(value, w, status, message):
-        return _result(model, ground, parameter, (lo, hi), value, current, w, status, message)
+        return _result(model, ground, parameter, (lo, hi), value, current, w, status, message,
+                       weakest)
 
     g0, w0 = peak(0.0)
     if g0 <= 0:
         return done(0.0, w0, Status.CONVERGED, "stable at every speed without this damping")
-    scale = current if current > 0 else 1.0
+    scale = float(np.mean(blades)) if parameter == "lag" else 1.0
+    scale = scale if scale > 0 else 1.0
     stable, top = None, scale
     while True:                     # doubling, the last trial at the bound itself
         g, w = peak(top)
@@ -179,7 +186,7 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
                 "least damping with no unstable speed on the range (peak growth = 0)")
 
 
-def _result(model, ground, parameter, rng, value, current, w, status, message):
+def _result(model, ground, parameter, rng, value, current, w, status, message, weakest=None):
     gear = tuple(np.diag(ground.fuselage.damping) * value) if parameter == "gear" and \
         math.isfinite(value) else ()
     nondim = math.nan
@@ -192,7 +199,8 @@ def _result(model, ground, parameter, rng, value, current, w, status, message):
     return StabilisingDamping(parameter=parameter, speed_range=tuple(rng), value=float(value),
                               current=float(current), peak_speed=float(w),
                               success=status.success, status=status, message=message,
-                              gear_damping=gear, nondimensional=float(nondim))
+                              gear_damping=gear, nondimensional=float(nondim),
+                              weakest=weakest)
 
 
 @dataclass(frozen=True)

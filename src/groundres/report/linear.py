@@ -45,8 +45,10 @@ def _damping_needed(ctx, lo, hi):
     if lag.found:
         text = (f"blade damping nb~ &ge; {lag.nondimensional:.4g} (the model has "
                 f"{paper.nb:.4g})" if paper else
-                f"a lag damper on every blade of at least {lag.value:.4g} N m s/rad (each "
-                f"has {lag.current:.4g}: margin {lag.margin:.3g})"
+                f"a lag damper on every blade of at least {lag.value:.4g} N m s/rad ("
+                + ("each has" if lag.weakest is None else
+                   f"the weakest, blade {lag.weakest + 1}, has")
+                + f" {lag.current:.4g}: margin {lag.margin:.3g})"
                 if ctx.si else f"lag damper &ge; {lag.value:.4g}")
         items.append(text + ", with the gear as it is")
     else:

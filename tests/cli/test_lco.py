@@ -70,9 +70,9 @@ def test_plot_and_text_output(capsys, tmp_path):
     assert status == 0 and "limit cycle(s)" in out and "stable" in out
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     # every speed has a row, one without a cycle too (the JSON's counts say which)
-    status, out, _ = _run(capsys, ARGS + ["--omega", "1:6:6", "--json"])
+    status, out, _ = _run(capsys, ARGS + ["--omega", "0.2:8:9", "--json"])
     counts = json.loads(out)["counts"]
-    status, out, _ = _run(capsys, ARGS + ["--omega", "1:6:6"])
+    status, out, _ = _run(capsys, ARGS + ["--omega", "0.2:8:9"])
     rows = out.splitlines()[2:]
     assert len(rows) == sum(max(c, 1) for c in counts)
     assert sum("no limit cycle" in r for r in rows) == counts.count(0) > 0

@@ -94,6 +94,17 @@ def test_failed_dampers_match_linear(capsys):
     assert d["worst_one_blade"]["blade"] == 1 and d["worst_one_blade"]["fraction"] == 0.0
 
 
+def test_method_is_the_route_of_the_model(capsys):
+    """The top-level method names the route the lag, gear and margin parts took: the
+    multiblade equations for identical blades, Floquet theory for a failed damper (the
+    margin's own method says the same)."""
+    for example, method in (("hammond1974", "multiblade"), ("hammond1974_failed", "floquet")):
+        d = _json(capsys, ["design", "--example", example, "--only", "margin", "--rpm",
+                           "240:260:5", "--json"])
+        assert list(d)[:4] == ["command", "model", "method", "units"]
+        assert d["method"] == d["stability_margin"]["method"] == method
+
+
 @pytest.mark.parametrize("extra, fragment", [
     (["--only", "lag,foo"], "--only must list parts from lag, gear, failed, margin"),
     (["--rpm", "100"], "design needs a speed range"),

@@ -138,7 +138,10 @@ def run(args) -> int:
     result = design(model, lo, hi, parts=parts, n_speeds=grid.size)
     si = units.si
     speeds = _Speeds(units)
-    out = {"command": "design", "model": model_summary(model), "units": units.block()}
+    out = {"command": "design", "model": model_summary(model),
+           # the route of the lag, gear and margin parts (the failed-damper study is Floquet)
+           "method": "multiblade" if model.has_multiblade_form else "floquet",
+           "units": units.block()}
     out |= speeds("speed_range", [lo, hi])
     out |= {"lag_damping": _lag(result.lag, speeds, si) if result.lag else None,
             "gear_damping": _gear(result.gear, speeds, si) if result.gear else None,

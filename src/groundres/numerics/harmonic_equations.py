@@ -122,8 +122,9 @@ class _Group:
         has a free part unless the signs are opposite), so the blocks that agree in both
         share one matrix (on the torus every block of a nonzero free harmonic)."""
         c, n = self.pos.size, system.n_signals
-        if p.ndim == 2:
-            return np.kron(p, np.eye(c))[np.ix_(order, order)]
+        if p.ndim == 2:             # kron(p, I_c) in ``order``, without forming the kron
+            sig, har = np.divmod(order, c)
+            return p[np.ix_(sig, sig)] * (har[:, None] == har[None, :])
         b = system.basis
         coupled = list(system.coupled_angles())
         free = [j for j in range(b.dimension) if j not in coupled]

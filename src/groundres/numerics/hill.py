@@ -123,18 +123,16 @@ def _select(vals, vecs, n_blocks, harmonics, count, tangent):
     order = np.argsort(cent, kind="stable")[:count]
     trivial = None
     if tangent is not None:
-        t = tangent.reshape(n_blocks, harmonics.size)
-        v = vecs[:, order].reshape(n_blocks, harmonics.size, -1)
-        best = np.zeros(order.size)
-        for s in range(-harmonics.size + 1, harmonics.size):    # shifted tangents
-            ts = np.roll(t, s, axis=1)
-            if s > 0:
-                ts[:, :s] = 0.0
-            elif s < 0:
-                ts[:, s:] = 0.0
-            num = np.abs(np.einsum("bk,bkj->j", ts.conj(), v))
-            den = np.linalg.norm(ts) * np.linalg.norm(v.reshape(-1, order.size), axis=0)
-            best = np.maximum(best, num / np.maximum(den, 1e-300))
+        kk = harmonics.size
+        t = tangent.reshape(n_blocks, kk)
+        v = vecs[:, order].reshape(n_blocks, kk, -1)
+        shifted = np.zeros((2 * kk - 1, n_blocks, kk), dtype=t.dtype)
+        for s in range(-kk + 1, kk):                # the tangent shifted by s harmonics
+            shifted[s + kk - 1, :, max(s, 0):kk + min(s, 0)] = t[:, max(-s, 0):kk - max(s, 0)]
+        num = np.abs(np.einsum("sbk,bkj->sj", shifted.conj(), v))
+        den = np.linalg.norm(shifted.reshape(2 * kk - 1, -1), axis=1)[:, None] * \
+            np.linalg.norm(v.reshape(-1, order.size), axis=0)[None, :]
+        best = np.max(num / np.maximum(den, 1e-300), axis=0)
         trivial = int(np.argmax(best))
     return order, trivial
 

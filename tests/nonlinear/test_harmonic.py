@@ -268,6 +268,32 @@ def test_the_block_condensation_is_the_dense_schur_complement(failed):
                 np.abs(ref_b).max(), np.abs(force).max(), 1e-300))
 
 
+def test_the_stacked_condensation_is_each_groups_dense_schur_complement(hydraulic):
+    """The multiblade (7,) equations condense their four groups of one structure as one
+    stack: the assembled S and b (and their derivatives in the frequency and the speed)
+    are, group by group, the dense Schur complement of that group's whole operator (one
+    dense solve per group, the oracle of the test above)."""
+    g, _, _ = hydraulic
+    eq = HarmonicSolver(g).equations((7,))
+    assert any(len(b) > 1 for b in eq._batches)
+    omega, speed = np.array([18.8]), W260
+    s, ds, bc, dbc, _ = eq.condensed(omega, speed, (0,), True)
+    for grp in eq.groups:
+        lin, dl, dlp, force, _ = grp.operator(omega, speed, (0,), True)
+        k, t = grp.n_keep, grp.target
+        inv = np.linalg.inv(lin[k:, k:])
+        dense = lin[:k, :k] - lin[:k, k:] @ inv @ lin[k:, :k]
+        scale = np.abs(dense).max()
+        np.testing.assert_allclose(s[np.ix_(t, t)], dense, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(bc[t], force[:k] - lin[:k, k:] @ inv @ force[k:],
+                                   rtol=0, atol=1e-12 * max(np.abs(force).max(), 1e-300))
+        d = dl[0]
+        ref = d[:k, :k] - d[:k, k:] @ inv @ lin[k:, :k] - lin[:k, k:] @ inv @ d[k:, :k] \
+            + lin[:k, k:] @ inv @ d[k:, k:] @ inv @ lin[k:, :k]
+        np.testing.assert_allclose(ds[0][np.ix_(t, t)], ref, rtol=0,
+                                   atol=1e-12 * max(np.abs(ref).max(), scale))
+
+
 def test_the_half_turn_solve_is_the_full_solve(failed):
     """Newton on the half-turn's invariant subspace (fuselage: even k_2, blades: odd k_2)
     against Newton on every coefficient from the same start: the same torus, and the

@@ -199,29 +199,49 @@ class _Group:
         return lin, dlin, dlin_p, force, dforce
 
     def condense(self, lin, dlins, force, dforces):
-        """Schur complement onto the kept signals with its derivatives (module docstring)."""
-        k = self.n_keep
-        if k == lin.shape[0]:
+        """Schur complement onto the kept signals with its derivatives (module docstring);
+        one group's :func:`_schur`."""
+        out = _schur(self.n_keep, self.blocks, lin[None], [d[None] for d in dlins],
+                     force[None], [f[None] for f in dforces])
+        if out[4] is None:
             return lin, list(dlins), force, list(dforces), None, None
-        lnn, lnl, lln, lll = lin[:k, :k], lin[:k, k:], lin[k:, :k], lin[k:, k:]
-        rhs = np.column_stack([lln, force[k:]])
-        sol, w = np.empty_like(rhs), np.empty_like(lnl)
-        # block by block, the blocks of one size stacked: their inverses at once (LAPACK
-        # getri), then products; numpy's stacked solve costs ten times as much on these
-        # small blocks (0.3 ms for 92 blocks 2 x 2 with 47 right-hand sides, 30 us this way)
-        for b in self.blocks:                                   # (blocks, size)
-            inv = np.linalg.inv(lll[b[:, :, None], b[:, None, :]])
-            sol[b] = inv @ rhs[b]
-            w[:, b] = (lnl[:, b].transpose(1, 0, 2) @ inv).transpose(1, 0, 2)
-        y, z = sol[:, :-1], sol[:, -1]
-        s = lnn - lnl @ y
-        ds, db = [], []
-        for dl, df in zip(dlins, dforces):
-            dnn, dnl, dln, dll = dl[:k, :k], dl[:k, k:], dl[k:, :k], dl[k:, k:]
-            wd = w @ dll
-            ds.append(dnn - dnl @ y - w @ dln + wd @ y)
-            db.append(df[:k] - dnl @ z + wd @ z - w @ df[k:])
-        return s, ds, force[:k] - w @ force[k:], db, y, z
+        s, ds, b, db, y, z = out
+        return s[0], [d[0] for d in ds], b[0], [d[0] for d in db], y[0], z[0]
+
+    def structure(self) -> tuple:
+        """What :func:`_schur` depends on besides the numbers: groups that agree in it are
+        condensed together."""
+        return (self.keep.size + self.elim.size, self.n_keep,
+                tuple((b.shape, b.tobytes()) for b in self.blocks))
+
+
+def _schur(k, blocks, lin, dlins, force, dforces):
+    """Schur complements of a stack of groups' operators (G, n, n) onto their first ``k``
+    coefficients, with the derivatives ``dlins``, ``dforces`` (lists of (G, n, n), (G, n)):
+    ``(S, dS, b, db, y, z)`` stacked the same way (y, z None when nothing is eliminated).
+    ``blocks``: the eliminated coefficients' components (:func:`_blocks`), the same for
+    every group of the stack."""
+    if k == lin.shape[-1]:
+        return lin, list(dlins), force, list(dforces), None, None
+    lnn, lnl, lln, lll = lin[:, :k, :k], lin[:, :k, k:], lin[:, k:, :k], lin[:, k:, k:]
+    rhs = np.concatenate([lln, force[:, k:, None]], axis=2)              # (G, e, k + 1)
+    sol, w = np.empty_like(rhs), np.empty_like(lnl)
+    # block by block, the blocks of one size stacked: their inverses at once (LAPACK
+    # getri), then products; numpy's stacked solve costs ten times as much on these
+    # small blocks (0.3 ms for 92 blocks 2 x 2 with 47 right-hand sides, 30 us this way)
+    for b in blocks:                                                     # (blocks, size)
+        inv = np.linalg.inv(lll[:, b[:, :, None], b[:, None, :]])         # (G, m, z, z)
+        sol[:, b] = inv @ rhs[:, b]
+        w[:, :, b] = np.swapaxes(np.swapaxes(lnl[:, :, b], 1, 2) @ inv, 1, 2)
+    y, z = sol[..., :-1], sol[..., -1:]
+    s = lnn - lnl @ y
+    ds, db = [], []
+    for dl, df in zip(dlins, dforces):
+        dnn, dnl, dln, dll = dl[:, :k, :k], dl[:, :k, k:], dl[:, k:, :k], dl[:, k:, k:]
+        wd = w @ dll
+        ds.append(dnn - dnl @ y - w @ dln + wd @ y)
+        db.append(df[:, :k] - (dnl @ z - wd @ z + w @ df[:, k:, None])[..., 0])
+    return s, ds, force[:, :k] - (w @ force[:, k:, None])[..., 0], db, y, z[..., 0]
 
 
 def _times_derivative(gal, basis, subset, mean, omega):
@@ -238,6 +258,14 @@ def _times_derivative(gal, basis, subset, mean, omega):
     out[..., m:m + kk] = -kappa * gal[..., m + kk:]
     out[..., m + kk:] = kappa * gal[..., m:m + kk]
     return out
+
+
+#: the largest group (coefficients of every signal) condensed in a stack with the groups of
+#: its structure: stacking saves the per-group calls where they cost most (one residual and
+#: Jacobian: multiblade (7,), groups of 12, 1.15 -> 0.91 ms; torus (5, 3), 44, 1.60 -> 1.46
+#: ms) and costs copies where the blocks are large (torus (9, 7), 92: 3.7 -> 4.9 ms;
+#: (13, 11), 140: 8.8 -> 15.5 ms)
+_STACK_MAX = 64
 
 
 class HarmonicEquations:
@@ -276,6 +304,11 @@ class HarmonicEquations:
         self._index = index
         self.groups = [_Group(system, idx, mean, spectra, active, index)
                        for idx, mean in items]
+        batches = {}                    # small groups of one structure: one stack
+        for i, g in enumerate(self.groups):
+            key = g.structure() if g.keep.size + g.elim.size <= _STACK_MAX else i
+            batches.setdefault(key, []).append(i)
+        self._batches = list(batches.values())
         self.size = int(flat.sum())
         # each kept signal's (class, start, stop) in X_N; a class is its harmonics (None:
         # all) and whether it has the mean
@@ -317,6 +350,21 @@ class HarmonicEquations:
         full = self.full_position(position) - self.system.basis.n_harmonics
         return full if self.packed is None else int(self._index[full])
 
+    def _operator(self, g, omega, p, angles, parameter):
+        """Group ``g``'s ``(L, dL rows, b, db rows)`` at ``omega``, ``p``: a row per angle of
+        ``angles``, then (``parameter``) the total derivative in p, the base frequencies of
+        ``parameter_angles`` moving with it."""
+        lin, dl, dlp, force, dforce = g.operator(omega, p, angles, parameter)
+        dforces = [np.zeros_like(force)] * len(angles)
+        if parameter:
+            extra = [g.operator(omega, p, (i,), False)[1][0]
+                     for i in self.system.parameter_angles if i not in angles]
+            dl = dl + [dlp + sum(dl[angles.index(i)] for i in
+                                 self.system.parameter_angles if i in angles)
+                       + sum(extra)]
+            dforces = dforces + [dforce]
+        return lin, dl, force, dforces
+
     def condensed(self, omega, p, angles=None, parameter: bool = True):
         """``S``, ``dS`` (a row per angle of ``angles``, default every angle, then ``dS/dp``
         with ``parameter``), ``b``, ``db`` (the same rows), and the recovery data."""
@@ -332,26 +380,29 @@ class HarmonicEquations:
         ds = np.zeros((rows, n, n))
         bc = np.zeros(n)
         dbc = np.zeros((rows, n))
-        recover = []
-        for g in self.groups:
-            lin, dl, dlp, force, dforce = g.operator(omega, p, angles, parameter)
-            zeros = np.zeros_like(force)
-            dforces = [zeros] * len(angles)
-            if parameter:
-                extra = [g.operator(omega, p, (i,), False)[1][0]
-                         for i in self.system.parameter_angles if i not in angles]
-                dl = dl + [dlp + sum(dl[angles.index(i)] for i in
-                                     self.system.parameter_angles if i in angles)
-                           + sum(extra)]
-                dforces = dforces + [dforce]
-            sg, dsg, bg, dbg, y, z = g.condense(lin, dl, force, dforces)
-            ix = np.ix_(g.target, g.target)
-            s[ix] = sg
-            for i in range(rows):
-                ds[i][ix] = dsg[i]
-                dbc[i, g.target] = dbg[i]
-            bc[g.target] = bg
-            recover.append((y, z))
+        recover = [None] * len(self.groups)
+        for batch in self._batches:
+            ops = [self._operator(self.groups[i], omega, p, angles, parameter)
+                   for i in batch]
+            g0 = self.groups[batch[0]]
+
+            def stack(arrays):          # a view for a group alone (no copy)
+                return arrays[0][None] if len(arrays) == 1 else np.stack(arrays)
+
+            sg, dsg, bg, dbg, y, z = _schur(
+                g0.n_keep, g0.blocks, stack([o[0] for o in ops]),
+                [stack([o[1][r] for o in ops]) for r in range(rows)],
+                stack([o[2] for o in ops]),
+                [stack([o[3][r] for o in ops]) for r in range(rows)])
+            for j, i in enumerate(batch):
+                g = self.groups[i]
+                ix = np.ix_(g.target, g.target)
+                s[ix] = sg[j]
+                for r in range(rows):
+                    ds[r][ix] = dsg[r][j]
+                    dbc[r, g.target] = dbg[r][j]
+                bc[g.target] = bg[j]
+                recover[i] = (None, None) if y is None else (y[j], z[j])
         out = (s, ds, bc, dbc, recover)
         self._cache = (key, out)
         return out

@@ -62,7 +62,8 @@ def fixed_frame_exponents(model, omega: float, *, h_lambda: float = 0.15) -> np.
     -------
     ndarray of complex, shape (2N,)
     """
-    return fixed_frame_modes(model, omega, h_lambda=h_lambda)[0]
+    lam = _dominant(model, omega, h_lambda)[2]
+    return lam[np.argsort(-lam.real, kind="stable")]
 
 
 def fixed_frame_modes(model, omega: float, *, h_lambda: float = 0.15) -> tuple:
@@ -76,6 +77,20 @@ def fixed_frame_modes(model, omega: float, *, h_lambda: float = 0.15) -> tuple:
     """
     from .modes import _distinct, _label
 
+    ground, w, lam, shapes, weights = _dominant(model, omega, h_lambda)
+    names = _signal_names(ground)
+    m = ground.n_body
+    labels = tuple(_label(shapes[:, j], lam[j], names, m, w, m == 1, weights)[0]
+                   for j in range(lam.size))
+    labels = _distinct(labels, lam, shapes, names, m, w, m == 1, weights)
+    order = np.argsort(-lam.real, kind="stable")
+    return lam[order], tuple(labels[j] for j in order)
+
+
+def _dominant(model, omega, h_lambda):
+    """``(ground, w, lam, shapes, weights)``: the exponents at their dominant fixed-frame
+    harmonic (unsorted), the fixed-frame signals' amplitudes there (S, 2N) and the signals'
+    kinetic weights."""
     ground = as_model(model, linear=True)
     w = float(omega)
     size = ground.n_body + ground.n_blades
@@ -94,14 +109,7 @@ def fixed_frame_modes(model, omega: float, *, h_lambda: float = 0.15) -> tuple:
     top = np.argmax(energy, axis=0)
     harmonic = np.fft.fftfreq(n_samples, d=1.0 / n_samples)[top]
     lam = lam0 + 1j * harmonic * w
-    shapes = spectrum[top, :, np.arange(lam.size)].T                     # (S, 2N)
-    names = _signal_names(ground)
-    m = ground.n_body
-    labels = tuple(_label(shapes[:, j], lam[j], names, m, w, m == 1, weights)[0]
-                   for j in range(lam.size))
-    labels = _distinct(labels, lam, shapes, names, m, w, m == 1, weights)
-    order = np.argsort(-lam.real, kind="stable")
-    return lam[order], tuple(labels[j] for j in order)
+    return ground, w, lam, spectrum[top, :, np.arange(lam.size)].T, weights
 
 
 def _signal_names(ground: GroundModel) -> tuple:

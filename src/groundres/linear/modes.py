@@ -131,28 +131,28 @@ def _distinct(labels, vals, vecs, names, m, omega, single_body, inertia):
     (an assignment: each mode takes its own dominant name where they differ); a conjugate
     root (the one whose shape is the conjugate) takes its partner's name, an overdamped
     root keeps its own."""
-    from scipy.optimize import linear_sum_assignment
-
     units = [j for j in range(vals.size) if vals[j].imag > 0]
     lower = [i for i in range(vals.size) if vals[i].imag < 0]
-    partner = {j: _conjugate(j, lower, vals, vecs) for j in units} if lower else {}
     out = list(labels)
-    share = []
-    for j in units:
-        row = {}
-        for key, w in _groups(vecs[:, j], names, m, inertia).items():
-            name = _group_name(key, vecs[:, j], vals[j], names, m, omega, single_body)[0]
-            row[name] = max(row.get(name, 0.0), w)
-        share.append(row)
-    pool = sorted({name for row in share for name in row} -
-                  {labels[j] for j in range(vals.size) if vals[j].imag == 0})
-    if len({labels[j] for j in units}) < len(units) <= len(pool):   # names repeat
-        rows, cols = linear_sum_assignment(
-            -np.array([[row.get(name, 0.0) for name in pool] for row in share]))
-        for r, c in zip(rows, cols):
-            out[units[r]] = pool[c]
-    for j, i in partner.items():
-        out[i] = out[j]
+    if len({labels[j] for j in units}) < len(units):                 # names repeat
+        share = []
+        for j in units:
+            row = {}
+            for key, w in _groups(vecs[:, j], names, m, inertia).items():
+                name = _group_name(key, vecs[:, j], vals[j], names, m, omega, single_body)[0]
+                row[name] = max(row.get(name, 0.0), w)
+            share.append(row)
+        pool = sorted({name for row in share for name in row} -
+                      {labels[j] for j in range(vals.size) if vals[j].imag == 0})
+        if len(units) <= len(pool):
+            from scipy.optimize import linear_sum_assignment
+
+            rows, cols = linear_sum_assignment(
+                -np.array([[row.get(name, 0.0) for name in pool] for row in share]))
+            for r, c in zip(rows, cols):
+                out[units[r]] = pool[c]
+    for j in units if lower else ():
+        out[_conjugate(j, lower, vals, vecs)] = out[j]
     return tuple(out)
 
 

@@ -59,6 +59,7 @@ from groundres.model.dampers import Elastomer, Quadratic
 from groundres.model.elements import Element
 from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s
 from groundres.numerics.harmonic_balance import harmonic_balance
+from groundres.numerics.harmonic_equations import _schur
 from groundres.numerics.harmonic_system import HalfTurn
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
@@ -249,7 +250,10 @@ def test_the_block_condensation_is_the_dense_schur_complement(failed):
         lin, dl, dlp, force, dforce = grp.operator(omega, speed, (0,), True)
         k = grp.n_keep
         zero = np.zeros_like(force)
-        s_, ds, b_, db, _, _ = grp.condense(lin, dl + [dlp], force, [zero, dforce])
+        out = _schur(k, grp.blocks, lin[None], [d[None] for d in dl + [dlp]], force[None],
+                     [zero[None], dforce[None]])                     # one group's stack
+        s_, b_ = out[0][0], out[2][0]
+        ds, db = [d[0] for d in out[1]], [d[0] for d in out[3]]
         inv = np.linalg.inv(lin[k:, k:])
         dense = lin[:k, :k] - lin[:k, k:] @ inv @ lin[k:, :k]
         scale = np.abs(dense).max()

@@ -198,16 +198,6 @@ class _Group:
                 dlin_p += dturned[j] * kappa ** j
         return lin, dlin, dlin_p, force, dforce
 
-    def condense(self, lin, dlins, force, dforces):
-        """Schur complement onto the kept signals with its derivatives (module docstring);
-        one group's :func:`_schur`."""
-        out = _schur(self.n_keep, self.blocks, lin[None], [d[None] for d in dlins],
-                     force[None], [f[None] for f in dforces])
-        if out[4] is None:
-            return lin, list(dlins), force, list(dforces), None, None
-        s, ds, b, db, y, z = out
-        return s[0], [d[0] for d in ds], b[0], [d[0] for d in db], y[0], z[0]
-
     def structure(self) -> tuple:
         """What :func:`_schur` depends on besides the numbers: groups that agree in it are
         condensed together."""
@@ -242,6 +232,11 @@ def _schur(k, blocks, lin, dlins, force, dforces):
         ds.append(dnn - dnl @ y - w @ dln + wd @ y)
         db.append(df[:, :k] - (dnl @ z - wd @ z + w @ df[:, k:, None])[..., 0])
     return s, ds, force[:, :k] - (w @ force[:, k:, None])[..., 0], db, y, z[..., 0]
+
+
+def _stacked(arrays) -> np.ndarray:
+    """``arrays`` along a new first axis; a view for one array alone (no copy)."""
+    return arrays[0][None] if len(arrays) == 1 else np.stack(arrays)
 
 
 def _times_derivative(gal, basis, subset, mean, omega):
@@ -385,15 +380,11 @@ class HarmonicEquations:
             ops = [self._operator(self.groups[i], omega, p, angles, parameter)
                    for i in batch]
             g0 = self.groups[batch[0]]
-
-            def stack(arrays):          # a view for a group alone (no copy)
-                return arrays[0][None] if len(arrays) == 1 else np.stack(arrays)
-
             sg, dsg, bg, dbg, y, z = _schur(
-                g0.n_keep, g0.blocks, stack([o[0] for o in ops]),
-                [stack([o[1][r] for o in ops]) for r in range(rows)],
-                stack([o[2] for o in ops]),
-                [stack([o[3][r] for o in ops]) for r in range(rows)])
+                g0.n_keep, g0.blocks, _stacked([o[0] for o in ops]),
+                [_stacked([o[1][r] for o in ops]) for r in range(rows)],
+                _stacked([o[2] for o in ops]),
+                [_stacked([o[3][r] for o in ops]) for r in range(rows)])
             for j, i in enumerate(batch):
                 g = self.groups[i]
                 ix = np.ix_(g.target, g.target)

@@ -143,3 +143,31 @@ def test_blade_record_keeps_the_two_body_modes_apart(hammond, hammond_poles, see
     assert abs(m.damping_ratio.value - zeta) / zeta < 0.05
     assert abs(m.frequency.value - truth.imag) / truth.imag < 0.005
     assert m.damping_ratio.covers(zeta) and m.frequency.covers(truth.imag)
+
+
+@pytest.mark.parametrize("rpm", [160.0, 200.0, 300.0])
+def test_a_growing_record_gives_the_growth(rpm):
+    """A weak lag damper (300 N m s/rad): the regressive lag mode grows (0.25-0.75 1/s at
+    160-300 rpm), the oracle the eigenvalue of the state matrix. The correlations of a
+    growing record fall with lag at the growth rate, so ERA of them had reported a decay
+    (+0.38 1/s for -0.53 at 200 rpm, +0.64 for -0.75 at 300), and the moving block, which
+    asked for a decay, was not applicable."""
+    from .conftest import linear_example, true_poles
+
+    weak = linear_example(lag_damper_N_m_s_per_rad=300.0)
+    speed = rpm * np.pi / 30.0
+    truth = max(true_poles(weak, speed), key=lambda s: s.real)
+    assert truth.real > 0.2                                  # it grows
+    ident = identify_modes(linear_record(weak, speed, duration=8.0, seed=4,
+                                         start={"x": 0.001, "lag 1c": 0.002}),
+                           n_boot=40, seed=1)
+    m = _mode(ident, truth)
+    error = abs(m.decay_rate.value + truth.real)
+    assert error < 0.02 * truth.real and error < 3.0 * m.decay_rate.std_error
+    assert m.damping_ratio.value < 0
+    assert abs(m.frequency.value - truth.imag) < 0.002 * truth.imag
+    mb = m.moving_block
+    assert mb is not None and mb.success, mb
+    assert abs(mb.decay_rate.value + truth.real) < 0.05 * truth.real
+    assert abs(mb.frequency.value - truth.imag) < 0.002 * truth.imag
+    assert m.cross_check["consistent"] is not None          # the two were compared

@@ -213,8 +213,9 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
     duration = float(rec.time[-1] - rec.time[sub.start])
     nyquist = math.pi / dt
     if sub.start > 0 and start_s is None:
-        warnings.append(f"{rec.source}: the decay is taken to start at t = "
-                        f"{rec.time[sub.start]:.4g} s, where the response is largest")
+        warnings.append(f"{rec.source}: the free response is taken to start at t = "
+                        f"{rec.time[sub.start]:.4g} s, where it is largest in the first 30 % "
+                        f"of the record")
     share = _nyquist_energy(ch.values[sub.start:], dt)
     if share > 0.05:
         warnings.append(f"{rec.source}: {100 * share:.0f} % of the signal lies above 0.8 of "

@@ -110,25 +110,37 @@ def moving_block_mode(t, y, pole: complex, amplitude: complex, others, noise_std
                                               f"{settle:.3g} s (filter transient, faster "
                                               f"neighbours), over 40 % of the record")
     k0 = int(math.ceil(settle / dt))
-    yf = sosfiltfilt(sos, y - np.mean(y))[k0:]
+    # a growing mode read backwards is a decay at the same frequency: the analysis runs on
+    # the reversed record from its end (the filter's transient there skipped as well) and
+    # the rate changes sign
+    sign = -1.0 if sigma < 0 else 1.0
+    k1 = int(math.ceil(settling_time(sos, dt) / dt)) if sign < 0 else 0
+
+    def window(x):
+        return x[k0:x.size - k1][::-1] if sign < 0 else x[k0:]
+
+    yf = window(sosfiltfilt(sos, y - np.mean(y)))
+    if yf.size < 8:
+        return _not_applicable(channel, band, "the filter's transients leave too little of "
+                                              "the record")
     est = moving_block(yf, dt, w)
     if not est.success or not math.isfinite(est.decay_rate):
         return _not_applicable(channel, band, "fewer than two blocks in the record")
     if not band[0] < est.frequency < band[1] or not est.decay_rate > 0:
-        return _not_applicable(channel, band, "no decaying mode stands out of the noise in "
-                                              "the band")
+        return _not_applicable(channel, band, f"no {'growing' if sign < 0 else 'decaying'} "
+                                              f"mode stands out of the noise in the band")
     se = (math.nan,) * 3
     if n_boot > 0:
         model = yf - decay_residual(yf, dt, est)
         n = y.size
 
         def noise(rng):
-            return sosfiltfilt(sos, rng.standard_normal(n) * noise_std)[k0:]
+            return window(sosfiltfilt(sos, rng.standard_normal(n) * noise_std))
 
         se, _ = bootstrap_moving_block(model, dt, est, noise, n_boot=n_boot, seed=seed)
     return MovingBlockEstimate(
         channel=channel, band=band, frequency=Estimate(est.frequency, se[0]),
-        damping_ratio=Estimate(est.damping_ratio, se[2]),
-        decay_rate=Estimate(est.decay_rate, se[1]), block_s=est.block * dt,
+        damping_ratio=Estimate(sign * est.damping_ratio, se[2]),
+        decay_rate=Estimate(sign * est.decay_rate, se[1]), block_s=est.block * dt,
         span_s=est.span * dt, start_s=float(t[0] + k0 * dt), n_boot=int(n_boot),
         trace=est)

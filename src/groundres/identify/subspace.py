@@ -5,8 +5,9 @@
    standard deviation so that no unit outweighs another.
 2. The release: the analysis starts where the record's overall envelope peaks (a record
    that begins before the excitation stops would otherwise mix forced and free motion).
-3. ERA (:func:`groundres.numerics.era.era_poles`) at model orders 2 .. ``max_order`` on a
-   copy low-passed and decimated to about 20 samples per cycle of the fastest mode with
+3. ERA (:func:`groundres.numerics.era.era_poles`, of the correlations; where the record
+   grows, its growing poles from ERA of the samples, :func:`_grows`) at model orders
+   2 .. ``max_order`` on a copy low-passed and decimated to about 20 samples per cycle of the fastest mode with
    energy (shift invariance is ill-conditioned when poles crowd near z = 1), the
    stabilisation diagram, and its clusters of stable poles: the modes. A cluster that
    holds at least ``min_contribution`` of the response and is stable at three orders or
@@ -156,12 +157,17 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
 
         scaled = decimate(scaled, q, ftype="fir", axis=0, zero_phase=True)
     orders = range(2, int(max_order) + 1, 2)
-    era = era_poles(scaled, dt * q, orders)
-    diagram = stabilisation_diagram(era, frequency=0.02, damping=0.2, min_mac=0.9)
+    diagram = _diagram(scaled, dt * q, orders, "covariance")
+    clusters = stable_clusters(diagram)
+    if _grows(scaled):
+        grown = [c for c in stable_clusters(_diagram(scaled, dt * q, orders, "response"))
+                 if c.pole.real > 0]
+        clusters = [c for c in clusters if not any(
+            abs(c.pole.imag - g.pole.imag) < 0.03 * g.pole.imag for g in grown)] + grown
     nyquist = math.pi / (dt * q)
     lowest = 2.0 * math.pi * 1.5 / max(tt[-1] - tt[0], 1e-300)
     keep, harmonics = [], []
-    for c in stable_clusters(diagram):
+    for c in clusters:
         zeta = -c.pole.real / abs(c.pole)
         if c.contribution < min_contribution or not lowest < c.pole.imag < 0.9 * nyquist \
                 or not -0.3 < zeta < 0.9:
@@ -182,6 +188,32 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
                          harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
                          refined=refined)
+
+
+def _diagram(y, dt, orders, data):
+    return stabilisation_diagram(era_poles(y, dt, orders, data=data), frequency=0.02,
+                                 damping=0.2, min_mac=0.9)
+
+
+def _grows(y: np.ndarray) -> bool:
+    """Whether the record grows: of its eighths, the last holds four times the power of the
+    weakest (a decay of the others before it grows, as well as growth from the start;
+    a decay to the noise or a stationary record stays near 1).
+
+    The correlations of a free response are summed over the record: where it decays the
+    early samples weigh most and ``R[k]`` falls as the response does, but where it grows the
+    late ones do, and ``R[k]`` falls with the lag at the growth rate: the covariance-driven
+    ERA reports growth as decay (on a record of Hammond's helicopter with a weak lag
+    damper at 250 rpm, regressive lag growing at 0.908 1/s, it gave a decay of 0.78 1/s).
+    ERA of the samples themselves has no such sum; its growing poles replace those of
+    the correlations at their frequencies (within 3 %), whose decaying poles are kept (of
+    the noisy start of a growing record the correlations give the decaying modes better:
+    at 160 rpm, the body modes of ERA of the samples were off by up to 5 decay rates)."""
+    n = y.shape[0] // 8
+    if n < 1:
+        return False
+    power = np.sum(y[:8 * n].reshape(8, n, -1) ** 2, axis=(1, 2))
+    return bool(power[-1] > 4.0 * power.min())
 
 
 def _chi2(t, yw, poles) -> float:

@@ -101,6 +101,16 @@ def _covariance_hankel(y: np.ndarray, rows: int) -> np.ndarray:
     return np.vstack([np.hstack([r[i + j + 1] for j in range(rows)]) for i in range(rows)])
 
 
+def _record_size(lam: np.ndarray, n: int) -> np.ndarray:
+    """``sqrt(sum_{k<n} |lam|^(2k))``: the RMS size over n samples of a mode of unit start
+    (its contribution to a response record; a growing mode starts small)."""
+    log_r2 = np.minimum(2.0 * np.log(np.maximum(np.abs(lam), 1e-300)), 700.0 / n)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        total = np.where(np.abs(log_r2) < 1e-12, float(n),
+                         np.expm1(n * log_r2) / np.expm1(log_r2))
+    return np.sqrt(total)
+
+
 def era_poles(y, dt: float, orders, *, rows: int | None = None,
               data: str = "covariance") -> EraPoles:
     """ERA poles of the free decay ``y`` at each model order (module docstring).
@@ -158,6 +168,8 @@ def era_poles(y, dt: float, orders, *, rows: int | None = None,
         keep = np.isfinite(s) & (s.imag > 1e-9 / dt)
         s, phi = s[keep], phi[:, keep]
         w = np.linalg.norm(phi, axis=0) * np.abs(z0[keep])
+        if data == "response":
+            w = w * _record_size(lam[keep], n)
         w = w / w.sum() if w.sum() > 0 else w
         idx = np.argsort(s.imag)
         poles.append(s[idx])

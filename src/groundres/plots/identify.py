@@ -51,10 +51,12 @@ def moving_block_plot(mode, ax=None):
         ax.text(0.5, 0.5, "moving block not applicable", ha="center", transform=ax.transAxes)
         return ax
     tr = mb.trace
-    ax.plot(mb.start_s + tr.tau, tr.log_magnitude, lw=0.8, color="C0", label="ln |F|")
+    # a growing mode was analysed on the reversed record: its blocks drawn where they are
+    at = (lambda tau: tr.tau[-1] - tau) if mb.decay_rate.value < 0 else (lambda tau: tau)
+    ax.plot(mb.start_s + at(tr.tau), tr.log_magnitude, lw=0.8, color="C0", label="ln |F|")
     fit = tr.tau[:tr.span]
-    ax.plot(mb.start_s + fit, tr.intercept - tr.decay_rate * fit, "--", color="C3",
-            label=f"slope -{tr.decay_rate:.4g} 1/s")
+    ax.plot(mb.start_s + at(fit), tr.intercept - tr.decay_rate * fit, "--", color="C3",
+            label=f"slope {-mb.decay_rate.value:+.4g} 1/s")
     ax.set_xlabel("block start, s")
     ax.set_ylabel("ln |F|")
     ax.set_title(f"moving block, {mb.channel}, {mode.frequency.value:.4g} rad/s", fontsize=9)

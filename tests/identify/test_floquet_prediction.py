@@ -25,11 +25,17 @@ from .conftest import linear_example, true_poles
 def test_floquet_route_gives_the_multiblade_eigenvalues(rpm):
     g = as_model(linear_example())
     w = rpm * np.pi / 30.0
-    floquet = _floquet_poles(g, w)
+    floquet, names = _floquet_poles(g, w)
     exact = true_poles(g, w)
     assert floquet.size == exact.size
     for p in exact:
         assert np.min(np.abs(floquet - p)) < 1e-9 * abs(p)
+    # and the names are the multiblade modes' (their eigenvectors, another computation)
+    mb = predicted_modes(g, [w])
+    assert not mb.floquet
+    for p, name in zip(floquet, names):       # (collective and differential lag coincide)
+        near = np.abs(mb.poles[0] - p) < 1e-9 * abs(p)
+        assert name in {n for n, k in zip(mb.names, near) if k}
 
 
 def test_failed_damper_record_shows_floquet_modes_and_sidebands():
@@ -64,3 +70,23 @@ def test_floquet_modes_are_followed_in_speed():
     pm = predicted_modes(g, np.linspace(200.0, 330.0, 66) * np.pi / 30.0)
     step = np.abs(np.diff(pm.poles, axis=0)) / np.abs(pm.poles[1:])
     assert np.nanmax(step) < 0.05
+
+
+def test_failed_rotor_modes_are_named():
+    """The failed rotor's predicted Floquet modes carry the multiblade names (they were
+    "Floquet mode 1" ...): inside the unstable band (210-307 rpm) the growing one is the
+    regressive lag mode, near the intact rotor's regressive lag root; the body modes are
+    near the intact rotor's body roots."""
+    h = as_model(linear_example())
+    g = h.with_rotor(h.rotor.with_blade(0, lag_damper=0.0))
+    speeds = np.linspace(230.0, 290.0, 7) * np.pi / 30.0
+    pm = predicted_modes(g, speeds)
+    intact = predicted_modes(h, speeds)
+    assert len(set(pm.names)) == len(pm.names)
+    assert not any(n.startswith("Floquet mode") for n in pm.names)
+    growing = pm.names[int(np.argmax(pm.poles[3].real))]
+    assert growing == "regressive lag" and pm.poles[3, pm.names.index(growing)].real > 0
+    for name in ("regressive lag", "body x", "body y"):
+        a = pm.poles[:, pm.names.index(name)]
+        b = intact.poles[:, intact.names.index(name)]
+        assert np.all(np.abs(a.imag - b.imag) < 0.1 * b.imag)

@@ -196,9 +196,10 @@ def predicted_modes(model, speeds) -> PredictedModes:
     ground = _model(model)
     speeds = np.unique(np.asarray(speeds, dtype=float))
     if not ground.has_multiblade_form:
-        table = _tracked([_floquet_poles(ground, float(w)) for w in speeds])
-        names = tuple(f"Floquet mode {j + 1}" for j in range(table.shape[1]))
-        return PredictedModes(speeds=speeds, names=names, poles=table, floquet=True)
+        rows = [_floquet_poles(ground, float(w)) for w in speeds]
+        table, labels = _tracked([r[0] for r in rows], [r[1] for r in rows])
+        return PredictedModes(speeds=speeds, names=_column_names(labels), poles=table,
+                              floquet=True)
     res = linear_response(ground, speeds, method="multiblade")
     names = res.modes
     poles = np.column_stack([res.mode_root(n) for n in names])
@@ -217,26 +218,46 @@ def assign_poles(poles, reference):
     return rows, cols, cost
 
 
-def _tracked(rows) -> np.ndarray:
+def _tracked(rows, labels) -> tuple:
     """The poles of consecutive speeds as columns that follow each mode (the assignment of
     least total relative pole distance from one speed to the next; NaN where a mode is
-    not oscillatory), numbered by frequency at the first speed."""
+    not oscillatory), numbered by frequency at the first speed, and each entry's name
+    (``labels``, per row, None where the table is NaN)."""
     width = max((len(r) for r in rows), default=0)
     table = np.full((len(rows), width), np.nan + 1j * np.nan)
+    names = np.full((len(rows), width), None, dtype=object)
     last = np.full(width, np.nan + 1j * np.nan)
-    for k, r in enumerate(rows):
+    for k, (r, lab) in enumerate(zip(rows, labels)):
         if k == 0 or not np.isfinite(last).any():
-            table[k, :len(r)] = r
+            i, j = np.arange(len(r)), np.arange(len(r))
         else:
             i, j, _ = assign_poles(r, last)
-            table[k, j] = r[i]
+        table[k, j] = r[i]
+        names[k, j] = [lab[q] for q in i]
         last = np.where(np.isfinite(table[k]), table[k], last)
-    return table
+    return table, names
 
 
-def _floquet_poles(ground, speed: float, n_samples: int = 64) -> np.ndarray:
-    """The fixed-frame poles ``-sigma + i w`` (w > 0, ascending) of the oscillatory Floquet
-    modes of the individual-blade equations at ``speed``.
+def _column_names(labels) -> tuple:
+    """One name per column of :func:`_tracked`: the one its entries carry at the most
+    speeds; a column whose names are all taken by columns that carry them more often is
+    ``"Floquet mode k"``."""
+    from collections import Counter
+
+    counts = [Counter(n for n in labels[:, j] if n is not None) for j in range(labels.shape[1])]
+    out, taken = [None] * len(counts), set()
+    for cnt, name, j in sorted(((c, n, j) for j, cc in enumerate(counts)
+                                for n, c in cc.items()), key=lambda x: (-x[0], x[2])):
+        if out[j] is None and name not in taken:
+            out[j] = name
+            taken.add(name)
+    return tuple(n if n is not None else f"Floquet mode {j + 1}" for j, n in enumerate(out))
+
+
+def _floquet_poles(ground, speed: float, n_samples: int = 64) -> tuple:
+    """``(poles, names)``: the fixed-frame poles ``-sigma + i w`` (w > 0, ascending) of the
+    oscillatory Floquet modes of the individual-blade equations at ``speed``, and their
+    names (:func:`_floquet_names`).
 
     A Floquet mode is ``e^{lambda t} p(t)`` with ``p`` periodic in the rotor period, so its
     exponent's imaginary part is defined only up to multiples of the rotor speed W. A
@@ -271,7 +292,43 @@ def _floquet_poles(ground, speed: float, n_samples: int = 64) -> np.ndarray:
     frequency = np.abs(lam.imag + shift * speed)
     order = np.argsort(frequency)
     poles = (lam.real + 1j * frequency)[order]
-    return poles[frequency[order] > 0]
+    poles = poles[frequency[order] > 0]
+    return poles, _floquet_names(ground, speed, poles)
+
+
+def _floquet_names(ground, speed, poles) -> list:
+    """The name of each Floquet pole: that of the same exponent (the same decay rate, the
+    frequency the same modulo the rotor speed, either sign) among
+    :func:`groundres.linear.floquet_modes.fixed_frame_modes`, which names each mode from
+    its fixed-frame shape at the harmonic of most kinetic energy as the multiblade modes
+    are named. (That harmonic, the fuselage's or the lag coordinates' as above, can differ:
+    the failed blade's own mode carries its energy at two; the poles keep the record's
+    rule, which follows the modes smoothly in speed.)"""
+    from scipy.optimize import linear_sum_assignment
+
+    from ..linear.floquet_modes import fixed_frame_modes
+
+    lam, labels = fixed_frame_modes(ground, speed)
+    ref, names = [], []
+    for s, name in zip(lam, labels):
+        if abs(s.imag) > 1e-9 * abs(s) and name not in names:
+            ref.append(s)
+            names.append(name)
+    if not ref:
+        return [f"Floquet mode {j + 1}" for j in range(len(poles))]
+    ref = np.array(ref)
+
+    def wrapped(x):                                 # distance of x to a multiple of W
+        return np.abs((x + 0.5 * speed) % speed - 0.5 * speed)
+
+    cost = np.abs(poles.real[:, None] - ref.real[None, :]) + np.minimum(
+        wrapped(poles.imag[:, None] - ref.imag[None, :]),
+        wrapped(poles.imag[:, None] + ref.imag[None, :]))
+    rows, cols = linear_sum_assignment(cost)
+    out = [f"Floquet mode {j + 1}" for j in range(len(poles))]
+    for r, c in zip(rows, cols):
+        out[r] = names[c]
+    return out
 
 
 # -- (c) a simulated record ------------------------------------------------------------

@@ -416,3 +416,26 @@ def test_slow_decay_under_modulation_is_not_called_steady():
     beat = 1.0 + 0.1 * np.sin(2 * np.pi * t / 7.3)  # sidebands: 10 % modulation
     assert significant_trend(t, beat * np.exp(-0.004 * t), 1e-4)
     assert not significant_trend(t, beat, 1e-4)
+
+
+@pytest.mark.parametrize("name, rpm, tol", [("hammond1974_hydraulic", 260.0, 1e-3),
+                                            ("hammond1974_lagdampers", 260.0, 1e-3),
+                                            ("hammond1974_failed", 310.0, 1e-2)])
+def test_lco_upper_starts_on_a_harmonic_balance_cycle(name, rpm, tol):
+    """``init="lco:upper"`` on a model without the paper's form starts on harmonic balance's
+    largest cycle, periodic or a torus (it was refused: those cycles carry a state, not a
+    mode). Oracle: the simulation, another computation, stays on it. At 310 rpm the failed
+    rotor's stable torus is one the default start at 0.05 m does not reach (that motion
+    decays); a torus's largest |y| in a finite window is within 1 % of the whole torus's."""
+    from groundres import limit_cycles
+
+    g = example(name)
+    w = rpm * np.pi / 30.0
+    top = max(limit_cycles(g, w).cycles, key=lambda c: max(c.amplitudes.values()))
+    assert top.stable
+    sim = simulate(g, w, init="lco:upper")
+    assert sim.status.name.lower() == ("periodic" if name.endswith("hydraulic") else
+                                       "quasi_periodic")
+    for k in ("x", "y"):
+        assert abs(sim.amplitudes[k] - top.amplitudes[k]) < tol * top.amplitudes[k]
+    assert abs(sim.lag_amplitude - top.lag_amplitude) < tol * top.lag_amplitude

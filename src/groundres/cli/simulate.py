@@ -62,7 +62,7 @@ def register(sub) -> None:
                    help="start: NAME=VALUE,... for fuselage coordinates (model units; x0 "
                         "names the first), lag1..lagN (deg) and NAME_dot rates (default "
                         "x=0.05,y=0.05 m, or 0.1 in scaled units); or a limit cycle "
-                        "lco:upper, lco:lower, lco:lower:1.1 (its shape, scaled)")
+                        "lco:upper, lco:lower, lco:lower:1.1 (its state, scaled)")
     p.add_argument("--equations", default="mbc", choices=tuple(_KINEMATICS),
                    help="blade kinematics: mbc = linear, the model's equations (default), "
                         "blades = exact (Eq. A1), blades2 = second order (Eq. A2)")

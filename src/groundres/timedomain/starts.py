@@ -4,8 +4,9 @@ The individual-blade state ``(q, zeta, q', zeta')`` at t = 0 (model units, lag a
 rad) of what a user gives: ``"NAME=VALUE,..."`` or a dict (fuselage coordinates in model
 units, ``lag1..lagN`` in degrees, ``NAME_dot`` rates; ``x0`` the first fuselage coordinate,
 the paper's syntax), a state array, or ``"lco:upper"``/``"lco:lower[:scale]"``: a limit
-cycle's mode ``Re(mode e^{i a t})`` at t = 0 (the multiblade coordinates turned into blade
-angles by the inverse Coleman transform, :class:`~groundres.timedomain.forms.Form`).
+cycle's state at t = 0 (harmonic balance's, periodic or on a torus), or its mode
+``Re(mode e^{i a t})`` (the multiblade coordinates turned into blade angles by the inverse
+Coleman transform, :class:`~groundres.timedomain.forms.Form`).
 """
 
 from __future__ import annotations
@@ -29,8 +30,8 @@ def initial_state(model, speed: float, init) -> tuple[np.ndarray, dict]:
     ``lag1..lagN`` in degrees, ``NAME_dot`` rates; ``x0`` names the first fuselage
     coordinate, the paper's syntax), a state array ``(q, zeta, q', zeta')``, or
     ``"lco:upper"``, ``"lco:lower"``, ``"lco:lower:1.1"``: the largest (smallest) limit
-    cycle of :func:`~groundres.nonlinear.limit_cycles.limit_cycles` at ``speed``, its mode
-    ``Re(mode e^{i a t})`` at t = 0, scaled.
+    cycle of :func:`~groundres.nonlinear.limit_cycles.limit_cycles` at ``speed``, its state
+    at t = 0 (:func:`cycle_state`), scaled.
     """
     g = as_model(model)
     m, n = g.n_body, g.n_blades
@@ -114,10 +115,11 @@ def _lco_state(g, speed, spec: str) -> np.ndarray:
         except ValueError:
             raise ModelError(f"init scale must be a number > 0, got {parts[2]!r}") from None
         check_real("init scale", scale, 0.0, 1e3, low_open=True)
-    found = [c for c in limit_cycles(g, speed).cycles if c.mode is not None]
+    found = [c for c in limit_cycles(g, speed).cycles
+             if c.mode is not None or getattr(c, "state", None) is not None]
     if not found:
-        raise ModelError(f"init {spec!r}: no limit cycle with a periodic mode at speed "
-                         f"{speed:g}; start from NAME=VALUE instead")
+        raise ModelError(f"init {spec!r}: no limit cycle at speed {speed:g}; start from "
+                         f"NAME=VALUE instead")
     size = [max(c.amplitudes.values()) for c in found]
     return cycle_state(g, found[int(np.argmax(size) if parts[1] == "upper" else
                                     np.argmin(size))], scale)

@@ -116,7 +116,8 @@ def test_no_public_name_is_shadowed_by_a_submodule():
 # -- one result convention (house style, habit 3) ---------------------------------------
 #: Results the audit found without a ``status``: each must now carry one.
 AUDITED = ("PolynomialCycles", "PolynomialResponse", "BranchDiagram", "LimitCycles", "Branches",
-           "JunctionCurve", "PaperFit", "BatchResult", "UnstableBands", "Design")
+           "JunctionCurve", "PaperFit", "BatchResult", "UnstableBands", "Design",
+           "LinearResponse")
 
 
 _TYPES = {"status": "Status", "success": "bool", "message": "str"}
@@ -182,6 +183,25 @@ def test_a_result_instance_has_the_declared_types():
         assert isinstance(res.status, Status)
         assert type(res.success) is bool and isinstance(res.message, str)
         assert res.success is res.status.success
+
+
+def test_the_answers_record_their_method_and_status():
+    """Issue 16 part 2: each question's result records the method used and a Status (the
+    design result had no ``method``, the linear response no ``status``), on the paper's
+    model and a failed-damper helicopter; the method is one of the routes the model has."""
+    from groundres import (Status, design, example, limit_cycles, linear_response, simulate,
+                           unstable_bands)
+
+    for name, speed, lo, hi in (("tongue1984", 1.3, 1.0, 1.6),
+                                ("hammond1974_failed", 27.0, 20.0, 30.0)):
+        g = example(name)
+        for res in (unstable_bands(g, lo, hi), linear_response(g, [lo, hi]),
+                    limit_cycles(g, speed), simulate(g, speed),
+                    design(g, lo, hi, parts=("lag",), n_speeds=20)):
+            assert isinstance(res.method, str) and res.method, type(res).__name__
+            assert isinstance(res.status, Status) and res.success is res.status.success
+        assert design(g, lo, hi, parts=("lag",), n_speeds=20).method == \
+            linear_response(g, [lo]).method
 
 
 _EDGE = [

@@ -380,3 +380,10 @@ def test_plot_diagram_of_a_failed_damper_rotor_is_its_harmonic_balance_branch():
         got = float(np.interp(w, b.speed, b.amplitudes[coord]))
         assert abs(got / c.amplitudes[coord] - 1.0) < 0.01, (coord, got, c.amplitudes)
     assert bool(b.stable[int(np.argmin(np.abs(b.speed - w)))]) == c.stable
+
+
+def test_a_ramp_without_its_rate_names_what_is_missing():
+    """A new user's ``spinup(model, lo, hi)`` (no rate, no profile) is told what a ramp
+    needs, not that ``rate`` must be in (0, 1e6] and is None."""
+    with pytest.raises(ModelError, match="rate is missing"):
+        spinup(TONGUE, 1.2, 1.6)

@@ -139,8 +139,7 @@ def run(args) -> int:
     si = units.si
     speeds = _Speeds(units)
     out = {"command": "design", "model": model_summary(model),
-           # the route of the lag, gear and margin parts (the failed-damper study is Floquet)
-           "method": "multiblade" if model.has_multiblade_form else "floquet",
+           "method": result.method,
            "units": units.block()}
     out |= speeds("speed_range", [lo, hi])
     out |= {"lag_damping": _lag(result.lag, speeds, si) if result.lag else None,

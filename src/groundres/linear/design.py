@@ -377,6 +377,12 @@ class Design:
     margin: StabilityMargin | None = None
 
     @property
+    def method(self) -> str:
+        """The route of the lag, gear and margin parts: ``"multiblade"`` (identical blades,
+        n >= 3) or ``"floquet"`` (the failed-damper study is Floquet on either)."""
+        return "multiblade" if self.model.has_multiblade_form else "floquet"
+
+    @property
     def status(self) -> Status:
         bad = [p for p in ("lag", "gear") if getattr(self, p) is not None
                and not getattr(self, p).success]

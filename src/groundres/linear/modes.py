@@ -40,6 +40,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
+from ..status import Status
 from ..validation import check_speeds
 
 __all__ = ["LinearResponse", "modal_response", "state_matrix_of", "growth_rate",
@@ -244,6 +245,23 @@ class LinearResponse:
     shapes: tuple = field(default=(), repr=False)
     multipliers: np.ndarray = field(default=None, repr=False)
     steps: np.ndarray = field(default=None, repr=False)
+
+    @property
+    def status(self) -> Status:
+        """SUCCESS, or FAILED where an eigenvalue is not finite (an eigensolver that could
+        not answer at some speed)."""
+        return Status.SUCCESS if np.all(np.isfinite(self.eigenvalues)) else Status.FAILED
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def message(self) -> str:
+        if self.success:
+            return self.status.message
+        bad = self.speeds[~np.all(np.isfinite(self.eigenvalues), axis=1)]
+        return f"eigenvalues not finite at {bad.size} speed(s), the first {bad[0]:g}"
 
     @property
     def frequency(self) -> np.ndarray:

@@ -32,6 +32,11 @@ def ramp_profile(speed_from, speed_to, rate, profile):
         if not np.all(speeds > 0):
             raise ModelError(f"profile speeds must be > 0, got min {speeds.min():g}")
         return (2, (times, speeds)), float(times[-1]), float(speeds[0]), float(speeds[-1])
+    for name, value in (("speed_from", speed_from), ("speed_to", speed_to), ("rate", rate)):
+        if value is None:
+            raise ModelError(f"a spin-up needs speed_from, speed_to and rate (the speed's "
+                             f"change per unit time: rad/s per s, rpm per s with rpm=, or "
+                             f"omega~ per unit tau), or a profile; {name} is missing")
     w0 = check_real("speed_from", speed_from, 0.0, 1e5, low_open=True)
     w1 = check_real("speed_to", speed_to, 0.0, 1e5, low_open=True)
     r = check_real("rate", rate, 0.0, 1e6, low_open=True)

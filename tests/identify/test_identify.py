@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from groundres.errors import ModelError
 from groundres.identify.analysis import identify_modes
 from groundres.identify.results import Z95
 
@@ -171,3 +172,28 @@ def test_a_growing_record_gives_the_growth(rpm):
     assert abs(mb.decay_rate.value + truth.real) < 0.05 * truth.real
     assert abs(mb.frequency.value - truth.imag) < 0.002 * truth.imag
     assert m.cross_check["consistent"] is not None          # the two were compared
+
+
+def test_lag_angles_of_some_blades_are_left_out_not_taken_for_a_smaller_rotor(
+        hammond, hammond_poles):
+    """Three of the four blades' lag angles were turned into the multiblade coordinates of a
+    three-bladed rotor: modes at the rotor-speed sidebands of the lag modes that the rotor
+    does not have. Given the blade count (the model's, or a ``# n_blades`` header line)
+    those columns are left out beside the fixed-frame ones, with a warning, and every mode
+    found is one of the state matrix's eigenvalues (the oracle); alone they are refused."""
+    from groundres.identify.records import Record
+
+    rec = linear_record(hammond, SPEED, seed=5, channels=("x", "y", "lag1", "lag2", "lag3"))
+    ident = identify_modes(rec, n_boot=None, n_blades=4)
+    assert ident.frame == "fixed" and any("lag4_deg is missing" in w for w in ident.warnings)
+    assert ident.modes
+    for m in ident.modes:
+        assert np.min(np.abs(hammond_poles - m.pole) / np.abs(hammond_poles)) < 0.05
+    meta = Record(time=rec.time, channels=rec.channels, source="r.csv", azimuth=rec.azimuth,
+                  rpm=rec.rpm, metadata={"n_blades": "4"})
+    assert identify_modes(meta, n_boot=None).frame == "fixed"
+    lags = linear_record(hammond, SPEED, seed=5, channels=("lag1", "lag2", "lag3"))
+    with pytest.raises(ModelError, match="lag4_deg is missing"):
+        identify_modes(lags, n_boot=None, n_blades=4)
+    gap = identify_modes(rec.without({"lag2"}), n_boot=None)       # lag1, lag3: a gap
+    assert gap.frame == "fixed" and any("lag2_deg is missing" in w for w in gap.warnings)

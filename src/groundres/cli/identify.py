@@ -157,6 +157,8 @@ def run(args) -> int:
     from ..io.files import check_output
 
     check_output("--out", args.out, (".toml",))
+    if example is not None:
+        options["n_blades"] = example.n_blades
     sweep = identify_sweep(args.data, speed=speed, windows=not args.no_windows, **options)
     out = {"command": "identify", "modes": _mode_rows(sweep),
            "records": [i.to_dict() for i in sweep.identifications]}

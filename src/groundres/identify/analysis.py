@@ -173,7 +173,7 @@ def _nyquist_energy(values, dt) -> float:
 @single_blas_thread
 def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
              n_boot: int | None = 200, seed: int | None = 0,
-             start_s: float | None = None) -> Identification:
+             start_s: float | None = None, n_blades: int | None = None) -> Identification:
     """The modes of a record, with 95 % intervals, by both methods (module docstring).
 
     Parameters
@@ -191,6 +191,9 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
         Of the bootstrap.
     start_s : float, optional
         Where the free decay starts (s, record time); default where the envelope peaks.
+    n_blades : int, optional
+        The rotor's blade count (the model's): the lag columns must be lag1 .. lagN of
+        these blades (without it, N is their count).
 
     Returns
     -------
@@ -198,7 +201,7 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
         ``status`` SUCCESS, or NOT_FOUND when no mode stabilised.
     """
     rec = read_record(record) if not isinstance(record, Record) else record
-    rec = check_record(rec)
+    rec = check_record(rec, n_blades)
     w, source, warn = record_speed(rec, speed)
     warnings = list(rec.warnings) + ([warn] if warn else [])
     ch = channel_matrix(rec, w)

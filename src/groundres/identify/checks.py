@@ -106,6 +106,47 @@ def _dropped(rec: Record, bad, what: str, none_left: str) -> Record:
     return rec.without(drop).with_warning(f"{rec.source}: {what}: dropped{lags}")
 
 
+def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
+    """The lag columns must be every blade's, lag1 .. lagN, N >= 3 (the multiblade
+    transform; N is ``n_blades``, else the record's ``# n_blades = N`` header line, else
+    their count). Those of some blades only turn no
+    multiblade coordinate out (three of four blades were taken for a three-bladed rotor:
+    spurious modes at the rotor speed's sidebands): beside fixed-frame channels they are
+    left out with a warning, alone ModelError."""
+    lags = rec.lag_names
+    if not lags:
+        return rec
+    if n_blades is None and "n_blades" in rec.metadata:          # a '# n_blades = N' line
+        try:
+            n_blades = int(rec.metadata["n_blades"])
+        except ValueError:
+            raise ModelError(f"{rec.source}: header line 'n_blades = "
+                             f"{rec.metadata['n_blades']}': not an integer") from None
+        if not 2 <= n_blades <= 64:
+            raise ModelError(f"{rec.source}: header line 'n_blades = {n_blades}': a rotor "
+                             f"has 2 to 64 blades")
+    n = len(lags) if n_blades is None else int(n_blades)
+    expected = tuple(f"lag{k + 1}" for k in range(n))
+    why = None
+    if lags != expected:
+        missing = sorted(set(expected) - set(lags), key=lambda k: int(k[3:]))
+        extra = sorted(set(lags) - set(expected), key=lambda k: int(k[3:]))
+        why = (f"lag columns {', '.join(f'{k}_deg' for k in lags)} for a rotor of {n} "
+               f"blades: " + (f"{missing[0]}_deg is missing" if missing else
+                              f"{extra[0]}_deg is beyond its blades") +
+               " (the multiblade transform needs every blade's lag angle, lag1 .. lagN)")
+    elif n < 3:
+        why = (f"{n} lag column(s): the multiblade transform needs every blade of a rotor "
+               f"of 3 or more (a two-bladed rotor has periodic coefficients in any frame)")
+    if why is None:
+        return rec
+    if len(rec.channels) == len(lags):
+        raise ModelError(f"{rec.source}: {why}; record every blade, or the fuselage "
+                         f"(x_m, y_m, ax_m_s2, ay_m_s2 ...)")
+    return rec.without(set(lags)).with_warning(
+        f"{rec.source}: {why}: the lag columns are left out, the fixed-frame ones analysed")
+
+
 def _time_steps(rec: Record) -> Record:
     t = rec.time
     if t.size < MIN_SAMPLES:
@@ -199,8 +240,11 @@ def _constant(rec: Record) -> Record:
                     f"motion")
 
 
-def check_record(rec: Record) -> Record:
-    """The record with its defects dealt with (module docstring), or ModelError."""
+def check_record(rec: Record, n_blades: int | None = None) -> Record:
+    """The record with its defects dealt with (module docstring), or ModelError.
+    ``n_blades``: the rotor's blade count where known (the model's), which the lag columns
+    must then match."""
+    rec = _rotor_columns(rec, n_blades)
     rec = _finite(rec)
     rec = _time_steps(rec)
     if rec.rpm is not None and np.any(rec.rpm <= 0):

@@ -375,7 +375,8 @@ def simulation_signals(sim, *, duration=None) -> dict:
         channels[f"lag{k + 1}"] = states[:, m + k]
     w = float(sim.speed)
     rpm = float(rad_s_to_rpm(w))
-    meta = {"model": g.name, "rotor_speed_rad_s": f"{w:.12g}", "rpm": f"{rpm:.12g}",
+    meta = {"model": g.name, "n_blades": str(n), "rotor_speed_rad_s": f"{w:.12g}",
+            "rpm": f"{rpm:.12g}",
             "init": ",".join(f"{k}={v:g}" for k, v in sim.init.items()),
             "kinematics": sim.kinematics}
     return {"time": t - t[0], "channels": channels, "azimuth": w * (t - t[0]),

@@ -94,7 +94,7 @@ def identify_sweep(records, *, speed=None, windows: bool = True, **options) -> S
     for r in records:
         rec = read_record(r) if not isinstance(r, Record) else r
         if windows and rec.rpm is not None:
-            rec = check_record(rec)
+            rec = check_record(rec, options.get("n_blades"))
             parts += rpm_windows(rec)
         else:
             parts.append(rec)

@@ -107,12 +107,12 @@ def _dropped(rec: Record, bad, what: str, none_left: str) -> Record:
 
 
 def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
-    """The lag columns must be every blade's, lag1 .. lagN, N >= 3 (the multiblade
-    transform; N is ``n_blades``, else the record's ``# n_blades = N`` header line, else
-    their count). Those of some blades only turn no
-    multiblade coordinate out (three of four blades were taken for a three-bladed rotor:
-    spurious modes at the rotor speed's sidebands): beside fixed-frame channels they are
-    left out with a warning, alone ModelError."""
+    """The lag columns must be every blade's, lag1 .. lagN with N >= 3, for the multiblade
+    transform (N is ``n_blades``, else the record's ``# n_blades = N`` header line, else
+    their count). Lag angles of some blades give no multiblade coordinates (three blades
+    of four were taken for a three-bladed rotor: spurious modes at the rotor speed's
+    sidebands): beside fixed-frame channels they are left out with a warning; alone,
+    ModelError."""
     lags = rec.lag_names
     if not lags:
         return rec

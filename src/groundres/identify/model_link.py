@@ -244,10 +244,11 @@ def _column_names(labels) -> tuple:
     ``"Floquet mode k"``."""
     from collections import Counter
 
-    counts = [Counter(n for n in labels[:, j] if n is not None) for j in range(labels.shape[1])]
+    counts = [Counter(n for n in labels[:, j] if n is not None)
+              for j in range(labels.shape[1])]
     out, taken = [None] * len(counts), set()
-    for cnt, name, j in sorted(((c, n, j) for j, cc in enumerate(counts)
-                                for n, c in cc.items()), key=lambda x: (-x[0], x[2])):
+    for _, name, j in sorted(((c, n, j) for j, cc in enumerate(counts)
+                              for n, c in cc.items()), key=lambda x: (-x[0], x[2])):
         if out[j] is None and name not in taken:
             out[j] = name
             taken.add(name)

@@ -7,8 +7,9 @@
    that begins before the excitation stops would otherwise mix forced and free motion).
 3. ERA (:func:`groundres.numerics.era.era_poles`, of the correlations; where the record
    grows, its growing poles from ERA of the samples, :func:`_grows`) at model orders
-   2 .. ``max_order`` on a copy low-passed and decimated to about 20 samples per cycle of the fastest mode with
-   energy (shift invariance is ill-conditioned when poles crowd near z = 1), the
+   2 .. ``max_order`` on a copy low-passed and decimated to about 20 samples per cycle of
+   the fastest mode with energy (shift invariance is ill-conditioned when poles crowd
+   near z = 1), the
    stabilisation diagram, and its clusters of stable poles: the modes. A cluster that
    holds at least ``min_contribution`` of the response and is stable at three orders or
    more is a mode; an undamped one at a multiple of the rotor speed is a rotor harmonic

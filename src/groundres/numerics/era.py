@@ -63,7 +63,9 @@ class EraPoles(Outcome):
         Per order, the observed shapes ``C psi``, shape (l, k) for k poles.
     contributions : tuple of ndarray
         Per order, each pole's share of the first block row's energy, ``|C psi_j| |z0_j|``
-        normalised to sum 1 (small for noise poles).
+        normalised to sum 1 (small for noise poles); of the samples (``"response"``), its
+        share of the record, weighed by its RMS size over the samples (a growing mode
+        starts small).
     singular_values : ndarray
         Of the Hankel matrix, descending.
     status : Status

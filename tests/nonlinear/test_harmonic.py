@@ -577,3 +577,41 @@ def test_torus_stability_changes_only_at_the_fold_past_large_lag():
     assert stable[:change + 1].all() and not stable[change + 1:].any()
     lag = np.degrees([c.lag_amplitude for c in br.cycles])
     assert lag[-1] > 60.0                      # the piece reaches past 57 deg
+
+
+@pytest.mark.parametrize("name, keys, harmonics", [
+    ("hammond1974_hydraulic", {"lag_damper_N_m_s_per_rad": 3500.0,
+                               "gear_damping_N_s_per_m": 4800.0}, (11,)),
+    ("hammond1974_failed", {"fuselage_mass_kg": 8200.0,
+                            "gear_stiffness_N_per_m": 1.2e6}, (7, 5))])
+def test_equations_rebound_to_another_sample_are_a_fresh_build(name, keys, harmonics):
+    """An uncertainty study's sample reuses the reference model's equation structure with
+    its own numbers (``HarmonicSolver(template=...)``). Oracle: the equations built from
+    scratch for the sample; residual and every Jacobian agree bit for bit, and the solved
+    cycle is the same."""
+    from groundres.identify.model_link import model_with
+    from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycles
+
+    base, other = example(name), model_with(name, keys)
+    template = HarmonicSolver(base)
+    w = float(rpm_to_rad_s(260.0))
+    harmonic_cycles(base, w, harmonics=harmonics, tol=None, solver=template)
+    fresh, shared = HarmonicSolver(other), HarmonicSolver(other, template=template)
+    for sym in (False, True):
+        coefficients = None
+        if sym:       # a start in the half-turn's invariant subspace selects its equations
+            coefficients = harmonic_cycles(base, w, harmonics=harmonics, tol=None,
+                                           solver=template).cycles[0].coefficients
+        a = fresh.equations(harmonics, coefficients)
+        b = shared.equations(harmonics, coefficients)
+        assert b.groups[0].order is template.equations(harmonics, coefficients).groups[0].order
+        rng = np.random.default_rng(1)
+        x = 1e-3 * rng.standard_normal(a.size)
+        om = np.array([17.0, w][:a.system.basis.dimension])
+        for u, v in zip(a.evaluate(x, om, w), b.evaluate(x, om, w)):
+            assert np.array_equal(u, v)
+    c1 = harmonic_cycles(other, w, harmonics=harmonics, tol=None, solver=fresh).cycles
+    c2 = harmonic_cycles(other, w, harmonics=harmonics, tol=None, solver=shared).cycles
+    assert len(c1) == len(c2) > 0
+    for p, q in zip(c1, c2):
+        assert np.array_equal(p.coefficients, q.coefficients) and p.stable == q.stable

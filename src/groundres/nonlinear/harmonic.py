@@ -76,7 +76,11 @@ class HarmonicSolver:
     """The harmonic-balance equations of one model on one route, kept per harmonic count
     (a sweep or a branch reuses them at every speed: they are polynomial in W)."""
 
-    def __init__(self, model, route: str | None = None):
+    def __init__(self, model, route: str | None = None, *,
+                 template: "HarmonicSolver | None" = None):
+        """``template``: the solver of a model of the same form with other parameter
+        values (a sample of an uncertainty study): its equations' structure is reused,
+        only their matrices are computed for this model (bit-identical results)."""
         self.model = as_model(model)
         if not self.model.elements:
             raise ModelError("the model has no nonlinear element: no isolated steady state "
@@ -84,6 +88,9 @@ class HarmonicSolver:
         self.route = harmonic_route(self.model, route)
         self.names = signal_names(self.model, self.route)
         self._eqs, self._bases = {}, {}
+        self._template = None
+        if template is not None and template.route == self.route:
+            self._template, self._bases = template, template._bases
         self._equivalent = None
         self._half_turn = half_turn(self.model, self.route)
 
@@ -96,8 +103,10 @@ class HarmonicSolver:
         sym = self._half_turn is not None and coefficients is not None and \
             self._half_turn.contains(basis, coefficients)
         if (h, sym) not in self._eqs:
-            self._eqs[h, sym] = HarmonicEquations(ground_system(self.model, basis,
-                                                                self.route, sym))
+            system = ground_system(self.model, basis, self.route, sym)
+            shared = self._template._eqs.get((h, sym)) if self._template else None
+            self._eqs[h, sym] = HarmonicEquations(system) if shared is None else \
+                shared.rebound(system)
         return self._eqs[h, sym]
 
     def basis(self, harmonics):

@@ -61,6 +61,7 @@ class _Group:
 
     def __init__(self, system, idx, mean, spectra, active, packed_index):
         b, n = system.basis, system.n_signals
+        self.idx, self.mean = idx, mean
         self.harmonics = tuple(int(i) for i in idx)
         self.pos = b.positions(idx, mean=mean)
         c = self.pos.size
@@ -100,15 +101,39 @@ class _Group:
         # block diagonal over their components (each blade apart, as blades couple through
         # the hub only; each of its harmonics apart where its own coefficients are
         # constant), solved block by block, the blocks of one size stacked
-        k, e = self.n_keep, order.size - self.n_keep
+        self.blocks = _blocks(self._link())
+        self.force = self._forces(system)
+
+    def _link(self):
+        """Which eliminated coefficients the linear part couples (at any omega and p)."""
+        k, e = self.n_keep, self.order.size - self.n_keep
         link = np.eye(e, dtype=bool)
         for row in self.gal:
             for g in row:
                 link |= g[k:, k:] != 0.0
         link[np.arange(e), self.swap[k:] - k] = True           # d/dt pairs (a, b)
-        self.blocks = _blocks(link | link.T)
-        self.force = [np.concatenate([self._project(system, g)[s] for s in range(n)])[order]
-                      for g in system.forcing]
+        return link | link.T
+
+    def _forces(self, system):
+        n = system.n_signals
+        return [np.concatenate([self._project(system, g)[s] for s in range(n)])[self.order]
+                for g in system.forcing]
+
+    def rebound(self, system, spectra):
+        """This group of ``system``, another system of the same structure (the same
+        basis, signals and coupling pattern; None where the pattern differs): only its
+        matrices are computed again."""
+        new = object.__new__(_Group)
+        new.__dict__.update(self.__dict__)
+        new._pcache = None
+        new.gal = [[new._galerkin(system, p, self.idx, self.mean, spectra, self.order)
+                    for p in row] for row in system.linear]
+        if len(new.gal) != len(self.gal) or any(
+                len(a) != len(b) for a, b in zip(new.gal, self.gal)) or \
+                not np.array_equal(new._link(), self._link()):
+            return None
+        new.force = new._forces(system)
+        return new
 
     def _galerkin(self, system, p, idx, mean, spectra, order):
         """The Galerkin matrix of the coefficient ``p`` on this block, its rows and columns
@@ -321,6 +346,32 @@ class HarmonicEquations:
             start += pos.size
         self._units = np.eye(b.dimension)            # d/d theta_a: differentiate at e_a
         self._cache = None
+
+    def rebound(self, system: HarmonicSystem) -> "HarmonicEquations":
+        """The equations of ``system``, which differs from this one's in its numbers only
+        (the model with other parameter values): the layout, groups and blocks are this
+        one's, the matrices computed anew (a fresh build where the structure differs).
+        Bit-identical to ``HarmonicEquations(system)``."""
+        old = self.system
+        same = (system.basis is old.basis and tuple(system.kept) == tuple(old.kept)
+                and system.n_signals == old.n_signals
+                and tuple(system.nonlinear_signals) == tuple(old.nonlinear_signals)
+                and system.symmetry == old.symmetry
+                and system.parameter_angles == old.parameter_angles
+                and len(system.forcing) == len(old.forcing)
+                and all(np.shape(p) == np.shape(q) for a, b in zip(system.linear, old.linear)
+                        for p, q in zip(a, b))
+                and [len(r) for r in system.linear] == [len(r) for r in old.linear])
+        if not same:
+            return HarmonicEquations(system)
+        spectra = {}
+        groups = [g.rebound(system, spectra) for g in self.groups]
+        if any(g is None for g in groups):
+            return HarmonicEquations(system)
+        new = object.__new__(HarmonicEquations)
+        new.__dict__.update(self.__dict__)
+        new.system, new.groups, new._cache = system, groups, None
+        return new
 
     def pack(self, x) -> np.ndarray:
         """``X_N`` (flat) of the kept signals' coefficients ``x`` (kept, nc)."""

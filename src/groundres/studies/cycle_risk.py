@@ -197,7 +197,7 @@ def sample_cycles(models, model, row: dict, failed: tuple, speed: float, unstabl
         return limit_cycles(model, speed, method=method).cycles
     from ..linear.bands import growth_rate
     from ..nonlinear.branches import BRANCH_HARMONICS
-    from ..nonlinear.harmonic import harmonic_cycles
+    from ..nonlinear.harmonic import HarmonicSolver, harmonic_cycles
     from ..nonlinear.harmonic_model import harmonic_route
 
     h = BRANCH_HARMONICS[harmonic_route(model)]
@@ -206,18 +206,22 @@ def sample_cycles(models, model, row: dict, failed: tuple, speed: float, unstabl
     if key not in cache:
         ref = models.model(medians, failed, linear=False)
         rest = growth_rate(models.model(medians, failed), speed) > NEUTRAL * speed
-        found = harmonic_cycles(ref, speed, harmonics=h, tol=None)
+        template = HarmonicSolver(ref)
+        found = harmonic_cycles(ref, speed, harmonics=h, tol=None, solver=template)
         cache[key] = (rest, _Solved(np.ones(len(medians)),
-                                    found.cycles if found.success else ()))
-    rest, solved = cache[key]
+                                    found.cycles if found.success else ()), template)
+    rest, solved, template = cache[key]
+    # the sample's equations: the reference's structure, the sample's numbers
+    solver = HarmonicSolver(model, template=template)
     z = np.array([row[k] / medians[k] if medians[k] else row[k] for k in medians], dtype=float)
     seeds = solved.nearest(z)
     if solved.cycles[0] and rest == unstable:
-        res = harmonic_cycles(model, speed, harmonics=h, tol=None, seeds=seeds)
+        res = harmonic_cycles(model, speed, harmonics=h, tol=None, seeds=seeds,
+                              solver=solver)
         if not res.failed and len(res.cycles) == len(seeds):
             solved.add(z, res.cycles)
             return tuple(from_harmonic(c, speed) for c in res.cycles)
-    found = harmonic_cycles(model, speed, harmonics=h, tol=None)
+    found = harmonic_cycles(model, speed, harmonics=h, tol=None, solver=solver)
     return tuple(from_harmonic(c, speed) for c in found.cycles)
 
 

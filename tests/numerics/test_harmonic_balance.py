@@ -476,3 +476,37 @@ def test_half_turn_mask_and_check_follow_the_parity_rule(grid):
         HarmonicSystem(basis, linear=(good,), symmetry=HalfTurn(1, (1, -1, 1)))
     with pytest.raises(ModelError, match="signs"):
         HalfTurn(1, (1, 0))
+
+
+def test_rebound_equations_fall_back_to_a_fresh_build_where_the_structure_differs():
+    """``HarmonicEquations.rebound`` reuses groups only for a system of the same structure:
+    a coefficient that varies along an angle where the template's is constant couples
+    other harmonics (other groups): a fresh build. Other numbers (a coupling of the kept
+    and eliminated signals removed, a scaling) keep the structure. Oracle: the equations
+    built from scratch; residuals and Jacobians agree exactly."""
+    b = TorusBasis.torus(3, 2)
+    th1, th2 = np.meshgrid(*b.angles(), indexing="ij")
+
+    def system(k):
+        return HarmonicSystem(b, linear=(k, np.array([[0.1, 0.0], [0.0, 0.2]]), np.eye(2)),
+                              nonlinear=lambda u, v: (u ** 3, 3 * u[..., None] ** 2
+                                                      * np.eye(1), None),
+                              nonlinear_signals=(0,))
+
+    const = np.broadcast_to(np.array([[1.0, 0.3], [0.3, 2.0]]), b.grid + (2, 2)).copy()
+    varying = const.copy()
+    varying[..., 0, 1] += 0.2 * np.cos(th2)
+    varying[..., 1, 0] += 0.2 * np.cos(th2)
+    diag = const.copy()
+    diag[..., 0, 1] = diag[..., 1, 0] = 0.0
+    template = HarmonicEquations(system(const))
+    for k in (varying, diag, 1.5 * const):
+        target = system(k)
+        rebound, fresh = template.rebound(target), HarmonicEquations(target)
+        shares = rebound.groups[0].order is template.groups[0].order
+        assert shares == (k is not varying)
+        x = 1e-2 * np.random.default_rng(3).standard_normal(fresh.size)
+        for u, v in zip(fresh.evaluate(x, [1.1, 1.7], 0.0),
+                        rebound.evaluate(x, [1.1, 1.7], 0.0)):
+            if u is not None:
+                assert np.array_equal(u, v)

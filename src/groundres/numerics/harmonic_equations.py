@@ -361,7 +361,9 @@ class HarmonicEquations:
                 and len(system.forcing) == len(old.forcing)
                 and all(np.shape(p) == np.shape(q) for a, b in zip(system.linear, old.linear)
                         for p, q in zip(a, b))
-                and [len(r) for r in system.linear] == [len(r) for r in old.linear])
+                and [len(r) for r in system.linear] == [len(r) for r in old.linear]
+                # the groups are the harmonics that the coefficients' angles couple
+                and system.coupled_angles() == old.coupled_angles())
         if not same:
             return HarmonicEquations(system)
         spectra = {}

@@ -34,6 +34,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import ModelError
+from .multiblade import blade_columns_problem
 from .records import Record
 
 __all__ = ["check_record", "MIN_SAMPLES", "clipped_span"]
@@ -125,19 +126,7 @@ def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
         if not 2 <= n_blades <= 64:
             raise ModelError(f"{rec.source}: header line 'n_blades = {n_blades}': a rotor "
                              f"has 2 to 64 blades")
-    n = len(lags) if n_blades is None else int(n_blades)
-    expected = tuple(f"lag{k + 1}" for k in range(n))
-    why = None
-    if lags != expected:
-        missing = sorted(set(expected) - set(lags), key=lambda k: int(k[3:]))
-        extra = sorted(set(lags) - set(expected), key=lambda k: int(k[3:]))
-        why = (f"lag columns {', '.join(f'{k}_deg' for k in lags)} for a rotor of {n} "
-               f"blades: " + (f"{missing[0]}_deg is missing" if missing else
-                              f"{extra[0]}_deg is beyond its blades") +
-               " (the multiblade transform needs every blade's lag angle, lag1 .. lagN)")
-    elif n < 3:
-        why = (f"{n} lag column(s): the multiblade transform needs every blade of a rotor "
-               f"of 3 or more (a two-bladed rotor has periodic coefficients in any frame)")
+    why = blade_columns_problem(lags, n_blades)
     if why is None:
         return rec
     if len(rec.channels) == len(lags):

@@ -28,7 +28,7 @@ import numpy as np
 from ..errors import ModelError
 from .records import Record
 
-__all__ = ["rotor_azimuth", "to_multiblade", "multiblade_names"]
+__all__ = ["rotor_azimuth", "to_multiblade", "multiblade_names", "blade_columns_problem"]
 
 
 def multiblade_names(n_blades: int) -> tuple:
@@ -88,6 +88,25 @@ def rotor_azimuth(rec: Record, speed: float | None = None) -> tuple:
                      f"azimuth_deg, once_per_rev or rpm column, or give the speed (--rpm R)")
 
 
+def blade_columns_problem(lags, n_blades: int | None = None) -> str | None:
+    """Why the lag columns ``lags`` (``("lag1", ...)``) give no multiblade coordinates of a
+    rotor of ``n_blades`` (default: as many as the columns), or None: they must be every
+    blade's, lag1 .. lagN, N >= 3."""
+    n = len(lags) if n_blades is None else int(n_blades)
+    expected = tuple(f"lag{k + 1}" for k in range(n))
+    if tuple(lags) != expected:
+        missing = sorted(set(expected) - set(lags), key=lambda k: int(k[3:]))
+        extra = sorted(set(lags) - set(expected), key=lambda k: int(k[3:]))
+        return (f"lag columns {', '.join(f'{k}_deg' for k in lags)} for a rotor of {n} "
+                f"blades: " + (f"{missing[0]}_deg is missing" if missing else
+                               f"{extra[0]}_deg is beyond its blades") +
+                " (the multiblade transform needs every blade's lag angle, lag1 .. lagN)")
+    if n < 3:
+        return (f"{n} lag column(s): the multiblade transform needs every blade of a rotor "
+                f"of 3 or more (a two-bladed rotor has periodic coefficients in any frame)")
+    return None
+
+
 def to_multiblade(rec: Record, psi: np.ndarray) -> tuple:
     """The multiblade lag coordinates of the record's blade lag angles (module docstring).
 
@@ -97,15 +116,9 @@ def to_multiblade(rec: Record, psi: np.ndarray) -> tuple:
 
     lags = rec.lag_names
     n = len(lags)
-    expected = tuple(f"lag{k + 1}" for k in range(n))
-    if lags != expected:
-        missing = sorted(set(expected) - set(lags), key=lambda k: int(k[3:]))
-        raise ModelError(f"{rec.source}: lag columns must be lag1 .. lagN, one per blade; "
-                         f"{missing[0]}_deg is missing")
-    if n < 3:
-        raise ModelError(f"{rec.source}: {n} lag column(s): the multiblade transform needs "
-                         f"n >= 3 blades (a two-bladed rotor has periodic coefficients in "
-                         f"any frame)")
+    why = blade_columns_problem(lags)
+    if why is not None:
+        raise ModelError(f"{rec.source}: {why}")
     zeta = np.column_stack([rec.channels[k] for k in lags])
     b = inverse_coleman(n, np.asarray(psi, dtype=float)).matrix      # (N, blade, coord)
     z = np.linalg.solve(b, zeta[..., None])[..., 0]

@@ -380,7 +380,9 @@ class Design:
     def method(self) -> str:
         """The route of the lag, gear and margin parts: ``"multiblade"`` (identical blades,
         n >= 3) or ``"floquet"`` (the failed-damper study is Floquet on either)."""
-        return "multiblade" if self.model.has_multiblade_form else "floquet"
+        from .bands import method_for
+
+        return method_for(self.model)
 
     @property
     def status(self) -> Status:

@@ -116,7 +116,7 @@ def _lco_state(g, speed, spec: str) -> np.ndarray:
             raise ModelError(f"init scale must be a number > 0, got {parts[2]!r}") from None
         check_real("init scale", scale, 0.0, 1e3, low_open=True)
     found = [c for c in limit_cycles(g, speed).cycles
-             if c.mode is not None or getattr(c, "state", None) is not None]
+             if c.mode is not None or c.state is not None]
     if not found:
         raise ModelError(f"init {spec!r}: no limit cycle at speed {speed:g}; start from "
                          f"NAME=VALUE instead")

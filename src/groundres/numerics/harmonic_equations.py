@@ -121,16 +121,15 @@ class _Group:
 
     def rebound(self, system, spectra):
         """This group of ``system``, another system of the same structure (the same
-        basis, signals and coupling pattern; None where the pattern differs): only its
-        matrices are computed again."""
+        basis, signals and coefficient shapes, :meth:`HarmonicEquations.rebound`): only its
+        matrices are computed again; None where the eliminated coefficients' coupling
+        pattern (the blocks) differs."""
         new = object.__new__(_Group)
         new.__dict__.update(self.__dict__)
         new._pcache = None
         new.gal = [[new._galerkin(system, p, self.idx, self.mean, spectra, self.order)
                     for p in row] for row in system.linear]
-        if len(new.gal) != len(self.gal) or any(
-                len(a) != len(b) for a, b in zip(new.gal, self.gal)) or \
-                not np.array_equal(new._link(), self._link()):
+        if not np.array_equal(new._link(), self._link()):
             return None
         new.force = new._forces(system)
         return new

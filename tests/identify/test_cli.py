@@ -150,3 +150,19 @@ def test_a_model_mode_above_nyquist_is_warned(tmp_path, capsys):
     data = json.loads(out)
     assert any("above the Nyquist frequency" in w and "slow.csv" in w
                for w in data["warnings"]), data["warnings"]
+
+
+def test_a_model_path_that_is_not_a_model_file_is_named_as_such(tmp_path):
+    """``identify --model`` reads its model as every other command does: a device or a
+    non-TOML file is refused as a model file (it was looked up as an example name, and
+    the message listed the examples)."""
+    import subprocess
+    import sys
+
+    rec = tmp_path / "r.csv"
+    rec.write_text("time_s,x_m\n" + "".join(f"{0.01 * i},{0.001 * (i % 5)}\n"
+                                            for i in range(200)))
+    for model, words in (("/dev/zero", "not a model file"), (str(rec), "not valid TOML")):
+        r = subprocess.run([sys.executable, "-m", "groundres", "identify", "--data", str(rec),
+                            "--model", model, "--json"], capture_output=True, text=True)
+        assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr

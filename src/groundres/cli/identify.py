@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_int, check_real
-from ._model import parse_float
+from ._model import parse_float, source_model
 from ._output import check_plot_path, emit_json, exit_status, save_figure
 
 __all__ = ["register", "run"]
@@ -69,13 +69,11 @@ def register(sub) -> None:
 
 
 def _model(args):
-    if args.model is not None and args.example is not None:
-        raise ModelError("give --model or --example, not both")
-    if args.model is None and args.example is None:
+    example = source_model(args)
+    if example is None:
         return None
-    from ..identify.model_link import helicopter_of, model_with
+    from ..identify.model_link import helicopter_of
 
-    example = model_with(args.model if args.model is not None else args.example)
     if helicopter_of(example) is None:
         raise ModelError(f"{args.model or args.example}: identify needs a dimensional model "
                          f"(kind = 'helicopter'): records are in SI units, speeds in rad/s")

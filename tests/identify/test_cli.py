@@ -166,3 +166,48 @@ def test_a_model_path_that_is_not_a_model_file_is_named_as_such(tmp_path):
         r = subprocess.run([sys.executable, "-m", "groundres", "identify", "--data", str(rec),
                             "--model", model, "--json"], capture_output=True, text=True)
         assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr
+
+
+def test_identify_with_a_nonlinear_model_sets_damping_against_amplitude(tmp_path, capsys):
+    """A record of Hammond's helicopter with its quadratic gear damper (and a weak linear
+    one, 5000 N s/m) at 150 rpm, released from x = 0.1 m, identified with that model: the
+    JSON carries the moving-block damping along the record against the amplitude of x, and
+    a warning that the motion is nonlinear. Oracle: the describing function of the
+    quadratic law (Tongue 1984, Eq. 24) put into the linear model at each amplitude, which
+    the time simulation behind the record knows nothing of; within 0.02 in damping ratio
+    above 5 mm, as in tests/identify/test_amplitude.py. The model with the linear gear
+    alone (no nonlinear element) adds neither."""
+    from groundres import save_model
+    from groundres.identify.model_link import model_with
+    from groundres.identify.records import simulated_record
+
+    nonlinear = model_with("hammond1974", {"gear_damping_N_s_per_m": 5000.0})
+    rec = simulated_record(nonlinear, 150.0 * np.pi / 30.0, init="x=0.1", duration=20.0,
+                           sample_rate=100.0, noise_snr_db=30.0, seed=2)
+    data_path = write_record(rec, tmp_path / "nl.csv")
+    model = save_model(nonlinear, tmp_path / "nl.toml")
+    plot = tmp_path / "nl.png"
+    code, out, err = _run(capsys, "identify", "--data", data_path, "--model", str(model),
+                          "--bootstrap", "0", "--plot", str(plot), "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    _validate(data)
+    assert data["method"] == "era+least_squares" and plot.stat().st_size > 0
+    (amp,) = data["records"][0]["amplitude_damping"]
+    assert amp["coordinate"] == "x"
+    a = np.array(amp["amplitude"])
+    measured = np.array(amp["damping_ratio"])
+    predicted = np.array(amp["predicted_damping_ratio"])
+    big = a > 5e-3
+    assert big.sum() >= 3
+    assert np.all(np.abs(measured[big] - predicted[big]) < 0.02)
+    assert predicted.max() > 5 * max(predicted.min(), 1e-4)   # the damping falls with amplitude
+    assert any("depend on its amplitude" in w and "x mode" in w for w in data["warnings"])
+    linear = save_model(model_with("hammond1974", {"hydraulic_coefficient_N_s2_per_m2": 0.0}),
+                        tmp_path / "lin.toml")
+    code, out, err = _run(capsys, "identify", "--data", data_path, "--model", str(linear),
+                          "--bootstrap", "0", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert "amplitude_damping" not in data["records"][0]
+    assert not any("depend on its amplitude" in w for w in data["warnings"])

@@ -5,8 +5,11 @@ each by the multi-channel route (ERA and its stabilisation diagram, refined by l
 squares) and by moving-block analysis, cross-checked, and prints for each mode the
 damped frequency (rad/s and Hz), damping ratio and decay rate with 95 % intervals. With
 ``--model`` the modes are matched to the model's predictions at the records' speeds
-(measured against predicted); with ``--fit`` the named model-file keys are fitted to
-them and, with ``--out``, the updated model file is written.
+(measured against predicted); where the model has a nonlinear gear damper on a fuselage
+coordinate the record holds, the damping along the record is set against the amplitude,
+with the describing function's prediction (``amplitude_damping`` of each record); with
+``--fit`` the named model-file keys are fitted to them and, with ``--out``, the updated
+model file is written.
 
 Examples::
 
@@ -145,6 +148,7 @@ def _mode_rows(sweep) -> list:
 
 
 def run(args) -> int:
+    from ..identify.results import METHOD
     from ..identify.sweep import compare_sweep, identify_sweep
 
     example = _model(args)
@@ -158,7 +162,7 @@ def run(args) -> int:
     if example is not None:
         options["n_blades"] = example.n_blades
     sweep = identify_sweep(args.data, speed=speed, windows=not args.no_windows, **options)
-    out = {"command": "identify", "modes": _mode_rows(sweep),
+    out = {"command": "identify", "method": METHOD, "modes": _mode_rows(sweep),
            "records": [i.to_dict() for i in sweep.identifications]}
     found = any(i.modes for i in sweep.identifications)
     out["status"] = "success" if found else "not_found"
@@ -168,8 +172,11 @@ def run(args) -> int:
         f"{i.source}: {m.frequency.value:.5g} rad/s: {w}"
         for i in sweep.identifications for m in i.modes for w in m.warnings]
     comparison = fit = None
+    amplitude = []
     if example is not None and found:
         out["warnings"] += _nyquist_warnings(sweep, example)
+        notes, amplitude = _amplitude(sweep, example, out["records"])
+        out["warnings"] += notes
         comparison = compare_sweep(sweep, example)
         if comparison.predicted.floquet:
             out["warnings"].append(
@@ -197,7 +204,7 @@ def run(args) -> int:
             save_model(fit.model, args.out)
             out["out"] = args.out
     if args.plot is not None:
-        _plot(args.plot, sweep, comparison)
+        _plot(args.plot, sweep, comparison, amplitude)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
@@ -227,13 +234,61 @@ def _nyquist_warnings(sweep, example) -> list:
     return out
 
 
-def _plot(path, sweep, comparison) -> None:
+#: the describing function's damping ratio changing by more than this share of its largest
+#: value over a record's amplitudes: a warning that the mode's damping depends on amplitude
+NONLINEAR_CHANGE = 0.2
+
+
+def _amplitude(sweep, example, rows):
+    """``(warnings, results)``: the damping against amplitude (identify.amplitude) of every
+    record with a speed and a channel carrying a nonlinear element of the model, added to
+    its JSON row as ``amplitude_damping``; a warning where the describing function's damping
+    changes along the record."""
+    from ..identify.amplitude import amplitude_damping, nonlinear_coordinates
+
+    notes, results = [], []
+    for ident, rec, row in zip(sweep.identifications, sweep.records, rows):
+        if ident.speed is None or ident.fit is None:
+            continue
+        for c in nonlinear_coordinates(example, ident.channels):
+            try:
+                res = amplitude_damping(rec, example, coordinate=c, speed=ident.speed,
+                                        identification=ident)
+            except ModelError as e:
+                notes.append(f"{ident.source}: no damping against the amplitude of {c}: {e}")
+                continue
+            if res.amplitude.size < 2:
+                notes.append(f"{ident.source}: the {c} mode at {res.pole.imag:.5g} rad/s is "
+                             f"above the noise in {res.amplitude.size} moving-block window(s): "
+                             f"no damping against amplitude")
+                continue
+            row.setdefault("amplitude_damping", []).append(res.to_dict())
+            results.append(res)
+            pred = res.predicted_damping_ratio
+            top = float(np.nanmax(np.abs(pred)))
+            if not np.nanmax(pred) - np.nanmin(pred) > NONLINEAR_CHANGE * top:
+                continue
+            hi, lo = int(np.argmax(res.amplitude)), int(np.argmin(res.amplitude))
+            unit = "m" if c in ("x", "y") else "rad"
+            notes.append(
+                f"{ident.source}: the model's nonlinear damper on {c} makes the damping of the "
+                f"{c} mode at {res.pole.imag:.5g} rad/s depend on its amplitude: the describing "
+                f"function gives a damping ratio of {pred[hi]:.3g} at {res.amplitude[hi]:.3g} "
+                f"{unit} and {pred[lo]:.3g} at {res.amplitude[lo]:.3g} {unit}, moving blocks "
+                f"along the record measure {res.damping_ratio[hi]:.3g} and "
+                f"{res.damping_ratio[lo]:.3g} (amplitude_damping of the record); the record's "
+                f"constant-coefficient modes near {res.pole.imag:.5g} rad/s only approximate "
+                f"such a motion")
+    return notes, results
+
+
+def _plot(path, sweep, comparison, amplitude=()) -> None:
     from ..plots.identify import identification_figure, sweep_figure
 
     if comparison is not None and len(sweep.identifications) > 1:
-        fig = sweep_figure(comparison)
+        fig = sweep_figure(comparison, amplitude)
     else:
-        fig = identification_figure(sweep.identifications[0], comparison)
+        fig = identification_figure(sweep.identifications[0], comparison, amplitude)
     save_figure(fig, path, dpi=110)
 
 
@@ -251,6 +306,15 @@ def _print(out, sweep, fit) -> None:
                    f"{mb.damping_ratio.ci95[1]:.4f}]")
             print(f"  {f.value:9.4f} [{f.ci95[0]:9.4f}, {f.ci95[1]:9.4f}] {z.value:8.4f} "
                   f"[{z.ci95[0]:8.4f}, {z.ci95[1]:8.4f}] {s.value:9.4f}  {mbt}")
+    for row in out["records"]:
+        for a in row.get("amplitude_damping", ()):
+            print(f"{row.get('source', '')}: damping against the amplitude of "
+                  f"{a['coordinate']} (mode at {a['mode_frequency_rad_s']:.5g} rad/s)")
+            unit = "m" if a["coordinate"] in ("x", "y") else "rad"
+            print(f"  {'amplitude ' + unit:>13} {'zeta':>8} {'predicted':>9}")
+            for amp, z, p in zip(a["amplitude"], a["damping_ratio"],
+                                 a["predicted_damping_ratio"]):
+                print(f"  {amp:13.4g} {z:8.4f} {p:9.4f}")
     if fit is not None:
         for k, v in out["fitted"].items():
             print(f"fitted {k} = {v['value']:.6g} +- {v['std_error']:.3g} (from "

@@ -27,7 +27,7 @@ from .model_link import describing_function_poles
 from .moving_block import neighbour_wait, settling_time
 from .records import Record, read_record
 
-__all__ = ["AmplitudeDamping", "amplitude_damping"]
+__all__ = ["AmplitudeDamping", "amplitude_damping", "nonlinear_coordinates"]
 
 
 @dataclass(frozen=True)
@@ -69,9 +69,32 @@ class AmplitudeDamping:
                 "predicted_frequency_rad_s": self.predicted_frequency.tolist()}
 
 
+def nonlinear_coordinates(model, channels=None) -> tuple:
+    """The fuselage coordinates of ``model`` that carry a nonlinear element of their own (a
+    gear damper on x, y, roll or pitch), among ``channels`` when given: those whose damping
+    :func:`amplitude_damping` follows. None where the blades differ (the describing
+    function's poles are those of the multiblade equations)."""
+    from ..model.elements import targets
+    from .model_link import _model
+
+    ground = _model(model)
+    if not ground.has_multiblade_form:
+        return ()
+    names = ground.fuselage.names
+    out = []
+    for t in targets(ground):
+        if t.vector is None or np.count_nonzero(t.vector) != 1:
+            continue
+        name = names[int(np.flatnonzero(t.vector)[0])]
+        if name not in out and (channels is None or name in channels):
+            out.append(name)
+    return tuple(out)
+
+
 def amplitude_damping(record, model, *, coordinate: str = "x", speed: float | None = None,
                       frequency: float | None = None, cycles: float = 2.0,
-                      window_cycles: float = 4.0, floor: float = 20.0) -> AmplitudeDamping:
+                      window_cycles: float = 4.0, floor: float = 20.0,
+                      identification=None) -> AmplitudeDamping:
     """Moving-block damping along the record against the describing function's.
 
     Parameters
@@ -91,6 +114,9 @@ def amplitude_damping(record, model, *, coordinate: str = "x", speed: float | No
     floor : float
         Windows whose amplitude is below ``floor`` times the channel's noise amplitude in
         the band are left out.
+    identification : Identification, optional
+        The record's :func:`~groundres.identify.analysis.identify_modes` (with moving block
+        or without), when already computed: the mode is taken from it.
     """
     from .model_link import model_with
 
@@ -103,7 +129,10 @@ def amplitude_damping(record, model, *, coordinate: str = "x", speed: float | No
     if coordinate not in rec.channels:
         raise ModelError(f"{rec.source}: no {coordinate!r} channel; it has "
                          f"{', '.join(rec.channels)}")
-    ident = identify_modes(rec, speed=w, n_boot=None)
+    ident = identification if identification is not None else \
+        identify_modes(rec, speed=w, n_boot=None)
+    if ident.fit is None or coordinate not in ident.channels:
+        raise ModelError(f"{rec.source}: no mode identified in {coordinate!r}")
     j = list(ident.channels).index(coordinate)
     if frequency is None:
         amps = np.abs(ident.fit.amplitudes[j]) if ident.fit is not None else []
@@ -126,7 +155,13 @@ def amplitude_damping(record, model, *, coordinate: str = "x", speed: float | No
     wait, persistent = neighbour_wait(pole, amps[k], others, duration)
     half = min([0.5 * pole.imag] + [0.5 * abs(p.imag - pole.imag) for p in persistent])
     dt = rec.dt
-    sos = butter(4, [(pole.imag - half) / (2 * math.pi), (pole.imag + half) / (2 * math.pi)],
+    top = 0.95 * math.pi / dt                   # the band's upper edge below Nyquist
+    if pole.imag >= top or pole.imag - half <= 0.0:
+        raise ModelError(f"{rec.source}: the {coordinate} mode at {pole.imag:.5g} rad/s lies "
+                         f"too near the Nyquist frequency ({math.pi / dt:.5g} rad/s) for a "
+                         f"band-pass filter around it")
+    sos = butter(4, [(pole.imag - half) / (2 * math.pi),
+                     min(pole.imag + half, top) / (2 * math.pi)],
                  btype="bandpass", fs=1.0 / dt, output="sos")
     k0 = int(math.ceil(max(settling_time(sos, dt), wait) / dt))
     start = int(np.searchsorted(rec.time, rec.time[0] + ident.start_s))

@@ -104,6 +104,10 @@ class MovingBlockEstimate:
                     self.frequency, self.damping_ratio, self.decay_rate)
 
 
+#: how the modes are found: ERA poles refined by the multi-channel least-squares fit
+METHOD = "era+least_squares"
+
+
 @dataclass(frozen=True)
 class IdentifiedMode:
     """One mode of a record (fixed frame; module docstring for the conventions).
@@ -138,7 +142,7 @@ class IdentifiedMode:
     damping_ratio: Estimate
     decay_rate: Estimate
     natural_frequency: Estimate
-    method: str = "era+least_squares"
+    method: str = METHOD
     channel: str = ""
     shape: dict = field(default_factory=dict, repr=False)
     cycles: float = math.nan

@@ -70,9 +70,11 @@ def rpm_windows(rec: Record, *, tolerance: float = 0.01, min_duration: float = M
 
 @dataclass(frozen=True)
 class Sweep:
-    """Identified records of a speed sweep (:func:`identify_sweep`), by speed."""
+    """Identified records of a speed sweep (:func:`identify_sweep`), by speed; ``records``
+    the records (rpm windows) themselves, in the same order."""
 
     identifications: tuple
+    records: tuple = field(default=(), repr=False)
 
     @property
     def speeds(self) -> np.ndarray:
@@ -99,8 +101,10 @@ def identify_sweep(records, *, speed=None, windows: bool = True, **options) -> S
         else:
             parts.append(rec)
     idents = [identify_modes(p, speed=speed, **options) for p in parts]
-    idents.sort(key=lambda i: np.inf if i.speed is None else i.speed)
-    return Sweep(identifications=tuple(idents))
+    order = sorted(range(len(idents)),
+                   key=lambda k: np.inf if idents[k].speed is None else idents[k].speed)
+    return Sweep(identifications=tuple(idents[k] for k in order),
+                 records=tuple(parts[k] for k in order))
 
 
 @dataclass(frozen=True)

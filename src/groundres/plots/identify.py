@@ -111,12 +111,13 @@ def _sweep(comparison, ax, which):
     return ax
 
 
-def identification_figure(ident, comparison=None):
+def identification_figure(ident, comparison=None, amplitude=()):
     """Stabilisation diagram and the moving-block fit of the least-damped mode (and, with
-    a comparison, the measured against predicted damping)."""
+    a comparison, the measured against predicted damping; with ``amplitude``, the
+    AmplitudeDamping results of a nonlinear model, the damping against amplitude)."""
     import matplotlib.pyplot as plt
 
-    panels = 3 if comparison is not None else 2
+    panels = 2 + (comparison is not None) + bool(amplitude)
     fig, axes = plt.subplots(1, panels, figsize=(5 * panels, 4))
     stabilisation_plot(ident, axes[0])
     with_mb = [m for m in ident.modes if m.moving_block is not None
@@ -124,37 +125,53 @@ def identification_figure(ident, comparison=None):
     if with_mb:
         moving_block_plot(min(with_mb, key=lambda m: m.damping_ratio.value), axes[1])
     else:
-        axes[1].text(0.5, 0.5, "no moving-block fit", ha="center",
-                     transform=axes[1].transAxes)
+        axes[1].text(0.5, 0.5, "no moving-block fit\n(not run, or not applicable)",
+                     ha="center", transform=axes[1].transAxes)
+        axes[1].set_axis_off()
     if comparison is not None:
         sweep_damping_plot(comparison, axes[2])
+    _amplitude_panel(amplitude, axes[-1])
     fig.suptitle(ident.source, fontsize=9)
     fig.tight_layout()
     return fig
 
 
-def sweep_figure(comparison):
-    """Measured against predicted over a speed sweep: damping ratio and frequency."""
+def sweep_figure(comparison, amplitude=()):
+    """Measured against predicted over a speed sweep: damping ratio and frequency (and
+    the damping against amplitude of ``amplitude``, as in :func:`identification_figure`)."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    panels = 2 + bool(amplitude)
+    fig, axes = plt.subplots(1, panels, figsize=(5.5 * panels, 4))
     sweep_damping_plot(comparison, axes[0])
     sweep_frequency_plot(comparison, axes[1])
+    _amplitude_panel(amplitude, axes[-1])
     fig.suptitle(f"{comparison.model_name}: measured against predicted", fontsize=10)
     fig.tight_layout()
     return fig
 
 
-def amplitude_damping_plot(result, ax=None):
+def _amplitude_panel(results, ax):
+    for i, res in enumerate(results):
+        tag = f", {res.speed * 30.0 / np.pi:.4g} rpm" if len(results) > 1 else ""
+        amplitude_damping_plot(res, ax, color=f"C{i % 10}" if tag else None, tag=tag)
+    if results:
+        ax.set_title("damping against amplitude", fontsize=9)
+
+
+def amplitude_damping_plot(result, ax=None, *, color=None, tag=""):
     """Damping ratio against amplitude: the moving-block windows of a nonlinear record
     and the describing function's prediction (``result`` an ``AmplitudeDamping`` of
-    :mod:`groundres.identify.amplitude`)."""
+    :mod:`groundres.identify.amplitude`; ``tag`` ends both labels)."""
     ax = _axes(ax)
-    ax.plot(result.amplitude, result.damping_ratio, "o", ms=3, label="moving block")
+    ax.plot(result.amplitude, result.damping_ratio, "o", ms=3, color=color,
+            label=f"moving block{tag}")
     order = np.argsort(result.amplitude)
-    ax.plot(result.amplitude[order], result.predicted_damping_ratio[order], "-", color="C3",
-            label="describing function")
-    ax.set_xlabel(f"amplitude of {result.coordinate}")
+    ax.plot(result.amplitude[order], result.predicted_damping_ratio[order], "-",
+            color="C3" if color is None else color,
+            label=f"describing function{tag}")
+    unit = "m" if result.coordinate in ("x", "y") else "rad"
+    ax.set_xlabel(f"amplitude of {result.coordinate} ({unit})")
     ax.set_ylabel("damping ratio")
     ax.legend(fontsize=7)
     return ax

@@ -77,6 +77,45 @@ def test_the_fits_intervals_cover_the_truth():
     assert 180 <= hits <= 198
 
 
+def _floquet_signal(t, s, w, amps):
+    """Channels of one exponent ``s`` seen at ``Im s``, ``W + Im s`` and ``W - Im s`` (a
+    periodic system's Floquet mode in the fixed frame): (N, l)."""
+    images = np.array([s, s + 1j * w, np.conj(s) + 1j * w])
+    return np.real(np.exp(np.outer(t, images)) @ amps.T)
+
+
+def test_tied_images_share_one_pole():
+    """Oracle: a signal built from one exponent and its images (``Im s + W`` and
+    ``W - Im s`` with its decay rate). Without noise the tied fit returns the exponent to
+    1e-8; with noise its 95 % intervals cover it in 90-99 % of 120 records, with a standard
+    error below the untied fit's for the same pole (three poles' data on two parameters).
+    Bad ties are refused."""
+    t = np.arange(0.0, 10.0, DT)
+    s, w = -0.3 + 5.0j, 12.0
+    amps = np.array([[1.0, 0.4 - 0.3j, 0.2j], [0.3, 0.5, -0.6 + 0.1j]])
+    clean = _floquet_signal(t, s, w, amps)
+    ties = [(1, 0, 1, w), (2, 0, -1, w)]
+    start = [s * (1 + 0.02j), s + 1j * w, np.conj(s) + 1j * w]
+    exact = fit_decay(t, clean, start, ties=ties, max_lag=0)
+    assert exact.success and abs(exact.poles[0] - s) < 1e-8 * abs(s)
+    assert abs(exact.poles[2] - (np.conj(s) + 1j * w)) < 1e-8 * abs(s)
+    rng = np.random.default_rng(3)
+    hits, ratio = 0, []
+    for _ in range(120):
+        y = clean + 0.3 * np.std(clean) * rng.standard_normal(clean.shape)
+        tied = fit_decay(t, y, start, ties=ties)
+        free = fit_decay(t, y, start)
+        v, se = tied.quantities(0)["decay_rate"]
+        hits += abs(v + s.real) < 1.96 * se
+        ratio.append(se / free.quantities(0)["decay_rate"][1])
+        assert tied.quantities(1)["decay_rate"] == (v, se)     # one decay rate, one error
+    assert 108 <= hits <= 119, hits
+    assert np.median(ratio) < 0.9
+    for bad in ([(0, 0, 1, w)], [(1, 0, 2, w)], [(1, 0, 1, w), (2, 1, 1, w)], [(5, 0, 1, w)]):
+        with pytest.raises(ValueError):
+            fit_decay(t, clean, start, ties=bad)
+
+
 def test_the_likelihood_ratio_interval():
     from scipy.optimize import least_squares
 

@@ -27,6 +27,12 @@ a pole's damping ratio (or damped frequency) whose best fit, every other paramet
 refitted, raises the noise-weighted residual sum of squares by less than
 ``chi^2_1(0.95) = 1.96^2`` (white residuals; Venzon & Moolgavkar, Appl. Stat. 37, 1988).
 
+**Tied poles.** ``ties`` holds poles to others: pole j with pole i's decay rate at the
+frequency ``sign w_i + shift`` (the images of one Floquet mode of a periodic system,
+``e^{s t} p(t)`` with p of period ``2 pi / W``, lie at ``+-w + k W`` with one decay rate).
+The free parameters are then those of the untied poles, ``P = T q + c`` maps them to every
+pole's, the Jacobian is ``J T`` and the covariance of every pole ``T C_q T^T``.
+
 Generic: nothing about rotors; times in any unit, poles in rad per that unit.
 """
 
@@ -130,6 +136,8 @@ class DecayFit(Outcome):
         Residual standard deviation of each channel.
     lag : int
         Lags of the residual autocovariance used in the covariance (0: white).
+    ties : tuple of (j, i, sign, shift)
+        The tied poles (:func:`fit_decay`); empty when every pole was free.
     start_poles : ndarray of complex
     nfev : int
     status : Status
@@ -141,6 +149,7 @@ class DecayFit(Outcome):
     offsets: np.ndarray = field(repr=False)
     noise_std: np.ndarray = field(repr=False)
     lag: int = 0
+    ties: tuple = ()
     start_poles: np.ndarray = field(repr=False, default=None)
     nfev: int = 0
     status: Status = Status.CONVERGED
@@ -188,8 +197,31 @@ def _covariance(jac: np.ndarray, res: np.ndarray, dof_scale: float, lag: int) ->
     return dof_scale * bread @ meat @ bread
 
 
+def _tie_map(m: int, ties) -> tuple:
+    """``(T, c, free)``: every pole's parameters ``(sigma_1, w_1, ...) = T q + c`` from those
+    ``q`` of the untied poles ``free`` (module docstring)."""
+    tied = {}
+    for j, i, sign, shift in ties:
+        j, i = int(j), int(i)
+        if not (0 <= i < m and 0 <= j < m) or i == j or j in tied or sign not in (1, -1):
+            raise ValueError(f"a tie must hold one pole j to another pole i with sign +-1, "
+                             f"got {(j, i, sign, shift)} for {m} poles")
+        tied[j] = (i, float(sign), float(shift))
+    if any(i in tied for i, _, _ in tied.values()):
+        raise ValueError("a pole is tied to a pole that is itself tied")
+    free = [k for k in range(m) if k not in tied]
+    col = {k: a for a, k in enumerate(free)}
+    t_map, c = np.zeros((2 * m, 2 * len(free))), np.zeros(2 * m)
+    for k in range(m):
+        i, sign, shift = tied.get(k, (k, 1.0, 0.0))
+        t_map[2 * k, 2 * col[i]] = 1.0
+        t_map[2 * k + 1, 2 * col[i] + 1] = sign
+        c[2 * k + 1] = shift
+    return t_map, c, free
+
+
 def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
-              refine: bool = True, max_nfev: int | None = None) -> DecayFit:
+              refine: bool = True, max_nfev: int | None = None, ties=()) -> DecayFit:
     """Fit damped exponentials with the starting poles ``poles`` to the record ``y``.
 
     Parameters
@@ -211,6 +243,9 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
     max_nfev : int, optional
         Residual evaluations of each of the two minimisations (default 200 per
         parameter); a fit not converged by then has status MAX_ITERATIONS.
+    ties : sequence of (j, i, sign, shift)
+        Pole j held at pole i's decay rate and at the frequency ``sign w_i + shift``
+        (module docstring); its start is pole i's so placed.
 
     Returns
     -------
@@ -224,29 +259,32 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
     y = y[:, None] if y.ndim == 1 else y
     n, l = y.shape
     s0 = np.atleast_1d(np.asarray(poles, dtype=complex))
-    p = np.ravel(np.column_stack([-s0.real, s0.imag]))
+    m = s0.size
+    t_map, c_map, free = _tie_map(m, ties)
+    q = np.ravel(np.column_stack([-s0.real[free], s0.imag[free]]))
     scale = 1.0 / np.maximum(np.std(y, axis=0), 1e-300)
     nfev, converged = 0, True
     for _ in range(2):
         yw = y * scale
         if refine:
-            sol = least_squares(lambda q: _projected(q, t, yw, offset)[0].ravel(), p,
-                                jac=lambda q: _projected_jacobian(q, t, yw, offset),
-                                x_scale="jac", method="trf",
-                                max_nfev=max_nfev or 200 * (p.size + 1))
+            sol = least_squares(
+                lambda v: _projected(t_map @ v + c_map, t, yw, offset)[0].ravel(), q,
+                jac=lambda v: _projected_jacobian(t_map @ v + c_map, t, yw, offset) @ t_map,
+                x_scale="jac", method="trf", max_nfev=max_nfev or 200 * (q.size + 1))
             nfev += sol.nfev
-            p, converged = sol.x, sol.status > 0
-        res, _ = _projected(p, t, yw, offset)
+            q, converged = sol.x, sol.status > 0
+        res, _ = _projected(t_map @ q + c_map, t, yw, offset)
         scale = scale / np.maximum(res.std(axis=0), 1e-300)
     yw = y * scale
+    p = t_map @ q + c_map
     res, coef = _projected(p, t, yw, offset)
-    jac = _central_jacobian(lambda q: _projected(q, t, yw, offset)[0].ravel(), p)
-    m = s0.size
+    jac = _central_jacobian(lambda v: _projected(t_map @ v + c_map, t, yw, offset)[0].ravel(),
+                            q)
     n_lin = l * (2 * m + int(offset))
-    dof = n * l - p.size - n_lin
+    dof = n * l - q.size - n_lin
     cap = min(max(int(n // 20), 1), 200) if max_lag is None else int(max_lag)
     lag = _lag_count(res, cap) if cap > 0 else 0
-    cov = _covariance(jac, res, n * l / max(dof, 1), lag)
+    cov = t_map @ _covariance(jac, res, n * l / max(dof, 1), lag) @ t_map.T
     sig, om = p[0::2], p[1::2]
     amps = (coef[:m] - 1j * coef[m:2 * m]).T / scale[:, None]
     offs = coef[2 * m] / scale if offset else np.zeros(l)
@@ -254,7 +292,9 @@ def fit_decay(t, y, poles, *, offset: bool = True, max_lag: int | None = None,
     if np.any(om <= 0) or not np.all(np.isfinite(cov)):
         status = Status.FAILED
     return DecayFit(poles=-sig + 1j * om, covariance=cov, amplitudes=amps, offsets=offs,
-                    noise_std=res.std(axis=0) / scale, lag=int(lag), start_poles=s0,
+                    noise_std=res.std(axis=0) / scale, lag=int(lag),
+                    ties=tuple((int(j), int(i), int(g), float(h)) for j, i, g, h in ties),
+                    start_poles=s0,
                     nfev=int(nfev), status=status)
 
 
@@ -281,13 +321,14 @@ def profile_intervals(t, y, fit: DecayFit, j: int,
     ``fit.noise_std``. Each bound is bracketed outwards from the normal one (steps of 1.96,
     3.9, 7.8 ... standard errors) and refined by regula falsi, each trial a fit with the
     quantity held. Empty when the residuals are correlated (``fit.lag > 0``: the sum of
-    squares is not the likelihood there; the sandwich interval stands); a quantity is left
-    out whose bound cannot be bracketed within ``max_evals`` fits.
+    squares is not the likelihood there; the sandwich interval stands) or where the fit
+    tied poles (``fit.ties``); a quantity is left out whose bound cannot be bracketed
+    within ``max_evals`` fits.
     """
     bad = [q for q in quantities if q not in ("damping_ratio", "frequency")]
     if bad:
         raise ValueError(f"quantities must be 'damping_ratio' or 'frequency', got {bad}")
-    if fit.lag > 0:
+    if fit.lag > 0 or fit.ties:
         return {}
     t = np.asarray(t, dtype=float)
     t = t - t[0]

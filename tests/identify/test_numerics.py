@@ -8,9 +8,10 @@ fit's 95 % intervals cover the truth in 90-99 % of 200 single-mode records (bino
 the band holds 95 % coverage with probability > 0.99); the bootstrap's standard error of
 the moving-block decay rate is within 30 % of its scatter over 40 fresh records. The
 likelihood-ratio interval: on a well-determined mode (a quadratic likelihood) it is the
-normal one (2 %); on a weak, heavily damped one its ends are where an independent fit
-with the damping ratio held (scipy's finite-difference trust region from the unheld
-optimum) raises the noise-weighted residual sum of squares by 1.96^2 (0.05).
+normal one of the likelihood's curvature (2 %); on a weak, heavily damped one its ends
+are where an independent fit with the damping ratio held (scipy's finite-difference trust
+region from the unheld optimum) raises the noise-weighted residual sum of squares by
+1.96^2 (0.05).
 """
 
 from __future__ import annotations
@@ -20,7 +21,8 @@ import math
 import numpy as np
 import pytest
 
-from groundres.numerics.decay_fit import _projected, fit_decay, profile_intervals
+from groundres.numerics.decay_fit import (_projected, fit_decay, modal_quantities,
+                                          profile_intervals)
 from groundres.numerics.era import era_poles, stabilisation_diagram, stable_clusters
 from groundres.numerics.moving_block import (bootstrap_moving_block, decay_residual,
                                              moving_block)
@@ -126,8 +128,21 @@ def test_the_likelihood_ratio_interval():
     clean = np.real(np.exp(s * t))[:, None]
     y = clean + 0.05 * np.std(clean) * rng.standard_normal(clean.shape)
     fit = fit_decay(t, y, [s * (1 + 0.01j)], max_lag=0)
+    # the likelihood's curvature at its peak, s^2 (J^T J)^-1 of the projected residual
+    # (the fit's own covariance is clustered by time, heteroscedasticity-robust: within
+    # 10 % of it here, white noise of one variance)
+    yw = y / fit.noise_std
+    p_hat = np.ravel(np.column_stack([-fit.poles.real, fit.poles.imag]))
+    jac = np.column_stack([(_projected(p_hat + h, t, yw, True)[0] -
+                            _projected(p_hat - h, t, yw, True)[0]).ravel() / (2e-7 * np.abs(
+                                p_hat).max()) for h in 1e-7 * np.abs(p_hat).max() * np.eye(2)])
+    dof = y.size - 2 - 3
+    curvature = np.linalg.inv(jac.T @ jac) * float(np.sum(
+        _projected(p_hat, t, yw, True)[0] ** 2)) / dof
+    normal = modal_quantities(-fit.poles[0].real, fit.poles[0].imag, curvature)
     for quantity in ("damping_ratio", "frequency"):
-        v, se = fit.quantities(0)[quantity]
+        v, se = normal[quantity]
+        assert fit.quantities(0)[quantity][1] == pytest.approx(se, rel=0.1)
         lo, hi = profile_intervals(t, y, fit, 0, (quantity,))[quantity]
         assert lo == pytest.approx(v - 1.96 * se, abs=0.02 * 1.96 * se)
         assert hi == pytest.approx(v + 1.96 * se, abs=0.02 * 1.96 * se)

@@ -6,7 +6,8 @@ rate. Oracle: the monodromy matrix of the individual-blade equations
 (:func:`groundres.linear.floquet.monodromy`; an independent route from the record's time
 integration and its identification): the exponent ``log(mu) / T`` of the least damped mode
 gives the decay rate, and its frequency modulo W those of the images. A record of identical
-blades (constant coefficients in multiblade coordinates) has no such images, and no note.
+blades (constant coefficients in multiblade coordinates) has no such images, and no note:
+its fit keeps the constant-coefficient form.
 """
 
 import math
@@ -23,7 +24,12 @@ from .conftest import SPEED, linear_example, linear_record
 FAILED = {"hydraulic_coefficient_N_s2_per_m2": 0.0, "hydraulic_coefficient_y_N_s2_per_m2": 0.0}
 
 
-def test_failed_damper_images_are_noted_and_share_the_exponent():
+def test_failed_damper_images_are_one_floquet_mode():
+    """The images 5.39, 13.46 and 24.24 rad/s of the regressive lag exponent are one mode of
+    the Floquet fit (their decay rate tied), reported at the strongest, the others in
+    ``images``; its decay rate is the monodromy's within 1 % and its 95 % interval covers
+    it (the constant-coefficient fit gave the images 0.151-0.164 1/s, their intervals
+    covering 0.1597 in 13 of 36 images over 12 records)."""
     model = model_with("hammond1974_failed", FAILED)
     w = 180.0 * math.pi / 30.0
     mu = np.linalg.eigvals(monodromy(model, w))
@@ -33,20 +39,20 @@ def test_failed_damper_images_are_noted_and_share_the_exponent():
     rec = simulated_record(model, w, init={"x": 0.05, "y": 0.03, "lag1": 2.0}, duration=15.0,
                            noise_snr_db=20, seed=1)
     res = identify_modes(rec, n_boot=None)
-    notes = [x for x in res.warnings if "Floquet mode" in x]
-    assert len(notes) == 1
-    images = [m for m in res.modes if abs(m.decay_rate.value - decay) < 0.1 * decay]
-    assert len(images) == 3
-    for m in images:                # each at +-Im s + k W, each with the exponent's decay
-        f = m.frequency.value
+    assert any("Floquet exponents" in x for x in res.warnings)
+    (m,) = [m for m in res.modes if abs(m.decay_rate.value - decay) < 0.1 * decay]
+    assert m.method == "era+floquet_least_squares" and len(m.images) >= 2
+    for f in (m.frequency.value,) + m.images:    # each at +-Im s + k W
         offset = min(abs(((sign * f - phase + 0.5 * w) % w) - 0.5 * w) for sign in (1, -1))
         assert offset < 0.003 * w
-        assert abs(m.decay_rate.value - decay) < 0.06 * decay
-        assert f"{f:.5g}" in notes[0]
+    assert abs(m.decay_rate.value - decay) < 0.01 * decay
+    lo, hi = m.decay_rate.ci95
+    assert lo < decay < hi
 
 
 def test_identical_blades_have_no_images():
     rec = linear_record(linear_example(), SPEED, seed=4)
     res = identify_modes(rec, n_boot=None)
     assert len(res.modes) >= 4
-    assert not [x for x in res.warnings if "Floquet mode" in x]
+    assert not [x for x in res.warnings if "Floquet" in x]
+    assert all(m.method == "era+least_squares" and not m.images for m in res.modes)

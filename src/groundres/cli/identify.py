@@ -178,13 +178,16 @@ def run(args) -> int:
         notes, amplitude = _amplitude(sweep, example, out["records"])
         out["warnings"] += notes
         comparison = compare_sweep(sweep, example)
-        if comparison.predicted.floquet:
+        constant = [i.source for i in sweep.identifications
+                    if i.modes and all(m.method == METHOD for m in i.modes)]
+        if comparison.predicted.floquet and constant:
             out["warnings"].append(
                 f"{getattr(example, 'name', 'the model')}: its blades differ, so its modes "
                 f"are Floquet modes, each seen at its frequency and at sidebands a multiple "
-                f"of the rotor speed away (matched as such); the identification fits "
-                f"constant-coefficient modes, biased by up to a few per cent here and "
-                f"beyond their intervals (docs/identification.md)")
+                f"of the rotor speed away (matched as such); in {', '.join(constant)} no "
+                f"images of one mode were found, and the identification fits "
+                f"constant-coefficient modes, biased by up to a few per cent and beyond "
+                f"their intervals where images go unfitted (docs/identification.md)")
         out["measured_vs_predicted"] = comparison.to_dict()
         for row, (_, _, name, pole) in zip(out["modes"], comparison.matched):
             row["label"] = name
@@ -304,8 +307,10 @@ def _print(out, sweep, fit) -> None:
             mbt = ("-" if mb is None or mb.damping_ratio is None else
                    f"{mb.damping_ratio.value:.4f} [{mb.damping_ratio.ci95[0]:.4f}, "
                    f"{mb.damping_ratio.ci95[1]:.4f}]")
+            images = "" if not m.images else \
+                f"  images at {', '.join(f'{x:.4g}' for x in sorted(m.images))}"
             print(f"  {f.value:9.4f} [{f.ci95[0]:9.4f}, {f.ci95[1]:9.4f}] {z.value:8.4f} "
-                  f"[{z.ci95[0]:8.4f}, {z.ci95[1]:8.4f}] {s.value:9.4f}  {mbt}")
+                  f"[{z.ci95[0]:8.4f}, {z.ci95[1]:8.4f}] {s.value:9.4f}  {mbt}{images}")
     for row in out["records"]:
         for a in row.get("amplitude_damping", ()):
             print(f"{row.get('source', '')}: damping against the amplitude of "

@@ -36,9 +36,10 @@ from ..numerics.decay_fit import profile_intervals
 from ..numerics.threads import single_blas_thread
 from ..status import Status
 from .checks import check_record
+from .floquet_fit import IMAGE_FREQUENCY, IMAGES, floquet_fit, has_images, image_pairs
 from .moving_block import moving_block_mode
 from .records import Record, read_record
-from .results import Z95, Estimate, IdentifiedMode, Identification
+from .results import FLOQUET_METHOD, METHOD, Z95, Estimate, IdentifiedMode, Identification
 from .subspace import channel_matrix, subspace_modes
 
 __all__ = ["identify_modes", "record_speed", "MIN_CYCLES", "PROFILE_ABOVE"]
@@ -119,7 +120,10 @@ def _profiled(sub, j, freq, zeta):
     return with_interval(freq, "frequency"), with_interval(zeta, "damping_ratio")
 
 
-def _mode(sub, j, speed, duration, nyquist, n_boot, seed, fit_note) -> IdentifiedMode:
+def _mode(sub, j, speed, duration, nyquist, n_boot, seed, fit_note, *, count=None,
+          images=(), method=METHOD) -> IdentifiedMode:
+    """The mode of pole ``j`` of ``sub.fit``; ``images``: the poles tied to it (a Floquet
+    fit), ``count`` its stable orders (default its cluster's)."""
     fit = sub.fit
     ch = sub.channels
     freq, zeta, sigma, wn = _estimates(fit.quantities(j))
@@ -153,10 +157,12 @@ def _mode(sub, j, speed, duration, nyquist, n_boot, seed, fit_note) -> Identifie
     if check.get("consistent") is False:
         warnings.append("the moving-block and least-squares estimates differ by more than "
                         "their combined 95 % interval")
-    count = sub.clusters[j].count
+    count = sub.clusters[j].count if count is None else count
     return IdentifiedMode(frequency=freq, damping_ratio=zeta, decay_rate=sigma,
                           natural_frequency=wn, channel=ch.names[best], shape=shape,
                           cycles=float(cycles), stable_orders=int(count), whirl=whirl,
+                          method=method,
+                          images=tuple(float(fit.poles[i].imag) for i in images),
                           rotating_frequency=rot, moving_block=mb, cross_check=check,
                           warnings=tuple(warnings))
 
@@ -237,29 +243,57 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
     if sub.message:
         warnings.append(f"{rec.source}: {sub.message}")
     note = "" if sub.refined else "an ERA pole, not refined by least squares"
-    modes = tuple(_mode(sub, j, w, duration, nyquist, n_boot, seed, note)
-                  for j in range(sub.fit.poles.size))
-    warnings += sidebands(modes, w, rec.source)
+    floquet = _floquet(sub, w, nyquist)
+    if floquet is None:
+        modes = tuple(_mode(sub, j, w, duration, nyquist, n_boot, seed, note)
+                      for j in range(sub.fit.poles.size))
+        warnings += sidebands(modes, w, rec.source)
+    else:
+        fsub = replace(sub, fit=floquet.fit)
+        modes = tuple(_mode(fsub, idx[0], w, duration, nyquist, n_boot, seed, note,
+                            count=_orders(sub, floquet.fit.poles[list(idx)], w),
+                            images=idx[1:], method=FLOQUET_METHOD)
+                      for idx in floquet.modes)
+        warnings.append(f"{rec.source}: the record's poles include images one rotor speed "
+                        f"apart (blades that differ: a periodic system): its modes are "
+                        f"fitted as Floquet exponents, each with its images |f + k W| "
+                        f"(|k| <= {IMAGES}, W = {w:.5g} rad/s) tied to one decay rate, "
+                        f"reported at its strongest image (images_rad_s: the others)")
+        sub = fsub
     return Identification(modes=modes, fit=sub.fit, warnings=tuple(warnings), **common)
 
 
-#: a mode lies at ``+-f + W`` of another when within this share of the rotor speed W, with
-#: decay rates within :data:`SIDEBAND_DECAY` (ratio) of each other
-SIDEBAND_FREQUENCY = 0.0025
-SIDEBAND_DECAY = 1.3
+def _floquet(sub, speed, nyquist):
+    """The Floquet form of ``sub``'s fit where its poles include images (None otherwise, or
+    where the constant form is the better; :mod:`~groundres.identify.floquet_fit`)."""
+    if speed is None or sub.fit is None or not sub.refined or \
+            not has_images(sub.fit.poles, speed):
+        return None
+    ch = sub.channels
+    t, y = ch.time[sub.start:], ch.values[sub.start:]
+    lowest = 2.0 * math.pi * 1.5 / max(float(t[-1] - t[0]), 1e-300)
+    return floquet_fit(t, y, sub.fit, speed, lowest, nyquist)
+
+
+def _orders(sub, poles, speed) -> int:
+    """Stable orders of an exponent: the most of the diagram's clusters at its images."""
+    counts = [c.count for c in sub.clusters
+              if np.min(np.abs(np.asarray(poles) - c.pole)) < 0.03 * abs(c.pole)]
+    return int(max(counts, default=0))
 
 
 def sidebands(modes, speed, source) -> list:
     """Notes on the modes that lie one rotor speed from another (``f_j = +-f_i + W``) with
-    about the same decay rate: where the blades differ, one Floquet mode of the periodic
-    system shows in the fixed frame at ``f + k W`` for every k, each with the exponent's
-    decay rate, and the fit finds its strongest images as separate poles.
+    about the same decay rate (:func:`~groundres.identify.floquet_fit.image_pairs`): where
+    the blades differ, one Floquet mode of the periodic system shows in the fixed frame at
+    ``f + k W`` for every k, each with the exponent's decay rate, and a constant-coefficient
+    fit finds its strongest images as separate poles (where the Floquet form of the fit is
+    not the better one: :mod:`~groundres.identify.floquet_fit`).
 
     Measured on a record of Hammond's x-y helicopter with blade 1's damper failed (180 rpm,
     15 s, 20 dB): the regressive lag exponent (decay 0.160 1/s, monodromy) came out as three
     poles at 5.38, 13.44 = -5.38 + W - 0.03 and 24.23 = 5.38 + W rad/s with decay rates
-    0.170, 0.144 and 0.182 1/s. Only k = 1 is tried: the regressive and progressive lag
-    modes of identical blades lie at ``W -+ nu`` (their sum is 2 W) and decay differently.
+    0.170, 0.144 and 0.182 1/s.
     """
     if speed is None or len(modes) < 2:
         return []
@@ -267,14 +301,8 @@ def sidebands(modes, speed, source) -> list:
     f = [m.frequency.value for m in modes]
     d = [m.decay_rate.value for m in modes]
     images = {}
-    for i in range(len(modes)):
-        for j in range(len(modes)):
-            if i == j or not (d[i] > 0 and d[j] > 0 and
-                              max(d[i], d[j]) <= SIDEBAND_DECAY * min(d[i], d[j])):
-                continue
-            for sign in (1, -1):
-                if abs(f[j] - (sign * f[i] + w)) <= SIDEBAND_FREQUENCY * w and f[i] < f[j]:
-                    images.setdefault(i, []).append((j, sign))
+    for i, j, sign in image_pairs(f, d, w):
+        images.setdefault(i, []).append((j, sign))
     notes = []
     seen = set()
     for i in sorted(images, key=lambda k: f[k]):
@@ -288,7 +316,7 @@ def sidebands(modes, speed, source) -> list:
         how = " and ".join(f"{'' if sg > 0 else '-'}{f[i]:.5g} + W" for _, sg in members)
         rates = [d[i]] + [d[j] for j, _ in members]
         notes.append(f"{source}: the modes at {where} rad/s lie at {how} (W = {w:.5g} rad/s, "
-                     f"the rotor speed, within {100 * SIDEBAND_FREQUENCY:g} % of W) with decay "
+                     f"the rotor speed, within {100 * IMAGE_FREQUENCY:g} % of W) with decay "
                      f"rates {min(rates):.3g}-{max(rates):.3g} 1/s: where the blades differ "
                      f"(a failed or mistuned damper) they and the mode at {f[i]:.5g} rad/s are "
                      f"one Floquet mode of the periodic system seen at several frequencies, "

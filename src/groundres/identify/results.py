@@ -104,8 +104,10 @@ class MovingBlockEstimate:
                     self.frequency, self.damping_ratio, self.decay_rate)
 
 
-#: how the modes are found: ERA poles refined by the multi-channel least-squares fit
+#: how the modes are found: ERA poles refined by the multi-channel least-squares fit; where
+#: the blades differ, that fit in Floquet form (:mod:`groundres.identify.floquet_fit`)
 METHOD = "era+least_squares"
+FLOQUET_METHOD = "era+floquet_least_squares"
 
 
 @dataclass(frozen=True)
@@ -117,7 +119,11 @@ class IdentifiedMode:
     frequency, damping_ratio, decay_rate, natural_frequency : Estimate
     method : str
         ``"era+least_squares"``: ERA poles (stabilisation diagram) refined by the
-        multi-channel least-squares fit, whose covariance gives the intervals.
+        multi-channel least-squares fit, whose covariance gives the intervals;
+        ``"era+floquet_least_squares"``: that fit with each Floquet exponent's images tied
+        (blades that differ), the mode reported at its strongest image.
+    images : tuple of float
+        The frequencies (rad/s) of the exponent's other images (a Floquet fit; else empty).
     channel : str
         Where the mode is largest against the noise.
     shape : dict
@@ -143,6 +149,7 @@ class IdentifiedMode:
     decay_rate: Estimate
     natural_frequency: Estimate
     method: str = METHOD
+    images: tuple = ()
     channel: str = ""
     shape: dict = field(default_factory=dict, repr=False)
     cycles: float = math.nan
@@ -162,7 +169,8 @@ class IdentifiedMode:
     def to_dict(self) -> dict:
         out = _modal_keys(self.frequency, self.damping_ratio, self.decay_rate)
         out |= _keys("natural_frequency_rad_s", self.natural_frequency)
-        out |= {"method": self.method, "channel": self.channel, "cycles": self.cycles,
+        out |= {"method": self.method, "images_rad_s": list(self.images),
+                "channel": self.channel, "cycles": self.cycles,
                 "stable_orders": self.stable_orders, "whirl": self.whirl,
                 "rotating_frequency_rad_s": self.rotating_frequency,
                 "shape": {k: {"abs": abs(v), "phase_deg": math.degrees(math.atan2(v.imag,

@@ -8,7 +8,7 @@ damping ratio and frequency, and the share of records whose 95 % intervals cover
 truth (binomial standard error sqrt(0.95 * 0.05 / n), 1.5 % for 200 records).
 
     PYTHONPATH=src python benchmarks/identify_coverage.py [SEEDS] [--moving-block] [--all-modes]
-        [--mode W] [--set hub|blades|all] [--first SEED]
+        [--mode W] [--set hub|blades|all] [--first SEED] [--failed RPM]
 
 ``--moving-block`` runs the hub record only, with the moving-block analysis (100
 bootstrap repeats) and its coverage and agreement with the least-squares estimate.
@@ -18,7 +18,10 @@ median relative damping error (a mode a channel set cannot see, such as the coll
 and differential lag modes in hub records, is matched to a neighbour: ignore its row).
 ``--mode W``: the true mode nearest W rad/s instead of the regressive lag mode (36.21:
 the progressive lag mode); ``--set``: one channel set; ``--first``: the first seed
-(default 1000).
+(default 1000). ``--failed RPM``: records of Hammond's helicopter with blade 1's damper
+failed (linear gear, 15 s, 20 dB, individual-blade simulation, seeds from 0) at RPM: the
+regressive lag exponent's decay rate (the monodromy's) against every mode within 30 % of
+it, its form (Floquet or constant-coefficient) and coverage.
 """
 
 from __future__ import annotations
@@ -123,6 +126,31 @@ def all_modes(seeds: int) -> None:
                   f"median |dzeta| {100 * np.median(err):.1f} %")
 
 
+def failed(seeds: int, rpm: float) -> None:
+    from groundres.identify.records import simulated_record
+    from groundres.linear.floquet import monodromy
+
+    model = model_with("hammond1974_failed", {"hydraulic_coefficient_N_s2_per_m2": 0.0,
+                                              "hydraulic_coefficient_y_N_s2_per_m2": 0.0})
+    w = rpm * np.pi / 30.0
+    mu = np.linalg.eigvals(monodromy(model, w))
+    top = mu[np.argmax(np.abs(mu))]
+    decay = -np.log(abs(top)) / (2.0 * np.pi / w)
+    z, floquet, start = [], 0, time.perf_counter()
+    for seed in range(seeds):
+        rec = simulated_record(model, w, init={"x": 0.05, "y": 0.03, "lag1": 2.0},
+                               duration=15.0, noise_snr_db=20, seed=seed)
+        for m in identify_modes(rec, n_boot=None).modes:
+            if abs(m.decay_rate.value - decay) < 0.3 * abs(decay):
+                z.append((m.decay_rate.value - decay) / m.decay_rate.std_error)
+                floquet += m.method == "era+floquet_least_squares"
+    z = np.array(z)
+    print(f"failed damper at {rpm:g} rpm, {seeds} records ({time.perf_counter() - start:.0f} s): "
+          f"monodromy decay {decay:.5f} 1/s; {z.size} modes within 30 % ({floquet} in Floquet "
+          f"form): z mean {z.mean():.2f} sd {z.std():.2f}, intervals cover in "
+          f"{int(np.sum(np.abs(z) < 1.96))} of {z.size}")
+
+
 def _option(name, kind, default):
     if name not in sys.argv:
         return default
@@ -130,10 +158,12 @@ def _option(name, kind, default):
 
 
 if __name__ == "__main__":
-    valued = {"--mode", "--set", "--first"}
+    valued = {"--mode", "--set", "--first", "--failed"}
     args = [a for i, a in enumerate(sys.argv[1:], 1)
             if not a.startswith("--") and sys.argv[i - 1] not in valued]
-    if "--all-modes" in sys.argv:
+    if "--failed" in sys.argv:
+        failed(int(args[0]) if args else 12, _option("--failed", float, 180.0))
+    elif "--all-modes" in sys.argv:
         all_modes(int(args[0]) if args else 20)
     else:
         main(int(args[0]) if args else 200, "--moving-block" in sys.argv,

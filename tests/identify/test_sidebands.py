@@ -56,3 +56,18 @@ def test_identical_blades_have_no_images():
     assert len(res.modes) >= 4
     assert not [x for x in res.warnings if "Floquet" in x]
     assert all(m.method == "era+least_squares" and not m.images for m in res.modes)
+
+
+def test_the_speed_of_a_record_without_rpm_is_its_azimuths():
+    """A record with blade 1's azimuth but no rpm column: the rotor speed is the azimuth's
+    mean slope (oracle: the simulation's 180 rpm), and the failed-damper record is fitted in
+    Floquet form as with the rpm column."""
+    from dataclasses import replace
+
+    model = model_with("hammond1974_failed", FAILED)
+    w = 180.0 * math.pi / 30.0
+    rec = simulated_record(model, w, init={"x": 0.05, "y": 0.03, "lag1": 2.0}, duration=15.0,
+                           noise_snr_db=20, seed=1)
+    res = identify_modes(replace(rec, rpm=None), n_boot=None)
+    assert res.speed_source == "azimuth" and abs(res.speed - w) < 1e-6 * w
+    assert any(m.method == "era+floquet_least_squares" for m in res.modes)

@@ -211,6 +211,11 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
     w, source, warn = record_speed(rec, speed)
     warnings = list(rec.warnings) + ([warn] if warn else [])
     ch = channel_matrix(rec, w)
+    if w is None and ch.azimuth is not None and ch.azimuth_source in ("azimuth",
+                                                                       "once_per_rev"):
+        # the mean speed of blade 1's azimuth (rotor harmonics, Floquet images)
+        w = float(np.polyfit(ch.time - ch.time[0], ch.azimuth, 1)[0])
+        source = ch.azimuth_source
     start = None
     if start_s is not None:
         start = int(np.searchsorted(rec.time, rec.time[0] + float(start_s)))

@@ -198,7 +198,8 @@ class Identification:
     speed : float or None
         Rotor speed, rad/s (from the record's rpm, else as given).
     speed_source : str
-        ``"rpm"`` (the record's column), ``"given"`` or ``"none"``.
+        ``"rpm"`` (the record's column), ``"given"``, ``"azimuth"`` or ``"once_per_rev"``
+        (the mean slope of blade 1's azimuth, from its column or the pulse), or ``"none"``.
     channels : tuple of str
         The channels analysed (fixed frame; multiblade lag coordinates from the blades).
     frame : str

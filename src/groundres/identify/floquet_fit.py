@@ -39,7 +39,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..numerics.decay_fit import damped_basis, fit_decay
+from ..numerics.decay_fit import fit_decay
+from .subspace import _chi2
 
 __all__ = ["FloquetFit", "floquet_fit", "has_images", "IMAGES"]
 
@@ -54,9 +55,9 @@ IMAGE_DECAY = 1.3
 
 def image_pairs(frequencies, decays, speed: float) -> list:
     """``(i, j, sign)``: pole j lies at ``sign f_i + W`` of pole i (``f_i < f_j``) with about
-    its decay (or growth) rate (module constants): the images of one Floquet mode a rotor speed apart.
-    Only k = 1 is tried: the regressive and progressive lag modes of identical blades lie at
-    ``W -+ nu`` (their sum is 2 W) and decay differently."""
+    its decay (or growth) rate (module constants): the images of one Floquet mode a rotor
+    speed apart. Only k = 1 is tried: the regressive and progressive lag modes of identical
+    blades lie at ``W -+ nu`` (their sum is 2 W) and decay differently."""
     f, d, w = list(frequencies), list(decays), float(speed)
     out = []
     for i in range(len(f)):
@@ -148,13 +149,6 @@ def _degenerate(poles, members, speed, lowest, top):
         if f.size > 1 and np.min(np.diff(f)) < 0.01 * speed:
             return g
     return None
-
-
-def _chi2(t, yw, poles) -> float:
-    phi = damped_basis(t - t[0], -np.real(poles), np.imag(poles))
-    coef, *_ = np.linalg.lstsq(phi, yw, rcond=None)
-    r = yw - phi @ coef
-    return float(np.sum(r * r))
 
 
 def _weights(fit):

@@ -24,10 +24,15 @@ images' amplitudes, linear and many (2 l an image), and at ``ln(N l)`` each the 
 criterion refused the Floquet form outright on the failed-damper records (one: 20 images
 in 4 exponents lowered the sum of squares by 700 for 184 parameters more, at 10 each).
 
-On the records above the regressive lag decay rate is within 1 % of the monodromy's, z
-(error / standard error) 0.27 on average with sd 0.98, its intervals covering it in 12 of
-12 (8 of 8 at 220 rpm, where it grows; with the covariance clustered by sample time,
-:mod:`groundres.numerics.decay_fit`). Test: tests/identify/test_sidebands.py.
+Images that add less than their amplitudes cost (Akaike) are then left out and the fit
+redone where that lowers the criterion (the far images of heavily damped exponents carry
+nothing; at 150 rpm their cost had kept the constant form in 2 of 3 records).
+
+On the records above the regressive lag decay rate is within 1.2 % of the monodromy's, z
+(error / standard error) 0.22 on average with sd 1.02, its intervals covering it in 11 of
+12 (8 of 8 at 220 rpm, where it grows; 14 of 15 at 150-330 rpm; with the covariance
+clustered by sample time, :mod:`groundres.numerics.decay_fit`). Test:
+tests/identify/test_sidebands.py; benchmark: ``benchmarks/identify_coverage.py --failed``.
 
 Each exponent is reported at its strongest image, with the others' frequencies.
 """
@@ -95,21 +100,24 @@ def _fold(frequency, speed):
 
 
 def _groups(poles, weights, speed):
-    """Exponents ``(decay, folded frequency)`` of the constant fit's poles, strongest first."""
+    """Exponents ``(decay, folded frequency, images left out)`` of the constant fit's
+    poles, strongest first."""
     out = []
     for j in np.argsort(-np.asarray(weights)):
         d, f = float(-poles[j].real), _fold(float(poles[j].imag), speed)
         if not any(abs(f - g[1]) < 0.01 * speed and abs(d - g[0]) < 0.3 * abs(g[0])
                    for g in out):
-            out.append((d, f))
+            out.append((d, f, frozenset()))
     return out
 
 
 def _layout(groups, speed, lowest, top, images):
-    """Start poles, ties and each exponent's pole indices: the images ``|f + k W|`` of each
-    exponent within ``(lowest, top)``, the first of them free (the others tied to it)."""
-    poles, ties, members = [], [], []
-    for d, f in groups:
+    """Start poles, ties, each exponent's pole indices and images ``(sign, shift)``: the
+    images ``|f + k W|`` of each exponent within ``(lowest, top)`` but those it leaves out
+    (the first, k = 0 where it is in the band, always kept: it is free, the others are tied
+    to it)."""
+    poles, ties, members, kept = [], [], [], []
+    for d, f, out in groups:
         # (sign, shift) of |f + k W|: k >= 0 gives f + k W, k < 0 gives -f + |k| W
         where = [(1, k * speed) for k in range(images + 1)] + \
                 [(-1, k * speed) for k in range(1, images + 1)]
@@ -117,7 +125,7 @@ def _layout(groups, speed, lowest, top, images):
         for g, h in where:      # in the band, and more than 1 % of W from the images
             x = g * f + h       # already taken (an exponent near W/2 or 0)
             if lowest < x < top and all(abs(x - (a * f + b)) > 0.01 * speed
-                                        for a, b in here):
+                                        for a, b in here) and (not here or (g, h) not in out):
                 here.append((g, h))
         if not here:
             continue
@@ -130,12 +138,36 @@ def _layout(groups, speed, lowest, top, images):
             if len(idx) > 1:        # frequency g f + h = (g g0) (g0 f + h0) + h - g g0 h0
                 ties.append((idx[-1], base, g * g0, h - g * g0 * h0))
         members.append(idx)
-    return poles, ties, members
+        kept.append(here)
+    return poles, ties, members, kept
 
 
 def _aic(t, yw, fit, members, l) -> float:
     n_poles = sum(len(m) for m in members)
     return _chi2(t, yw, fit.poles) + 2.0 * (2 * len(members) + 2 * l * n_poles)
+
+
+def _fewer_images(best, attempt, t, yw, l, speed, lowest, top, images):
+    """``best`` refitted without the tied images that add less than they cost under
+    Akaike's criterion (2 l amplitudes each: the far images of a heavily damped exponent
+    carry nothing), where that lowers the criterion; else ``best``."""
+    fit, members, groups = best
+    full = _chi2(t, yw, fit.poles)
+    _, _, _, kept = _layout(groups, speed, lowest, top, images)
+    new, changed = [], False
+    for grp, idx, here in zip(groups, members, kept):
+        out = set(grp[2])
+        for j, gh in zip(idx[1:], here[1:]):
+            if _chi2(t, yw, np.delete(fit.poles, j)) - full < 4.0 * l:
+                out.add(gh)
+                changed = True
+        new.append((grp[0], grp[1], frozenset(out)))
+    if not changed:
+        return best
+    trial = attempt(new)
+    if trial is None or not _aic(t, yw, trial[0], trial[1], l) < _aic(t, yw, fit, members, l):
+        return best
+    return trial
 
 
 def _degenerate(poles, members, speed, lowest, top):
@@ -174,7 +206,7 @@ def floquet_fit(t, y, constant, speed: float, lowest: float, nyquist: float, *,
         again where the fit took it, and leaves if it does so again), or None."""
         retried = set()
         while groups:
-            poles, ties, members = _layout(groups, w, lowest, top, images)
+            poles, ties, members, _ = _layout(groups, w, lowest, top, images)
             if not poles:
                 return None
             fit = fit_decay(t, y, poles, ties=ties)
@@ -182,7 +214,7 @@ def floquet_fit(t, y, constant, speed: float, lowest: float, nyquist: float, *,
             if bad is None:
                 return (fit, members, groups) if fit.success else None
             s = fit.poles[members[bad][0]]
-            moved = (float(-s.real), _fold(float(s.imag), w))
+            moved = (float(-s.real), _fold(float(s.imag), w), groups[bad][2])
             if bad in retried:          # twice: the exponent leaves
                 groups = groups[:bad] + groups[bad + 1:]
                 retried.clear()
@@ -206,6 +238,8 @@ def floquet_fit(t, y, constant, speed: float, lowest: float, nyquist: float, *,
         if trial is None:
             break
         best = trial
+    if best is not None:
+        best = _fewer_images(best, attempt, t, yw, l, w, lowest, top, images)
     if best is None:
         return None
     fit, members, _ = best

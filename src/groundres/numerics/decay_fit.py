@@ -19,11 +19,11 @@ residuals clustered by sample time: ``M`` from the scores ``s_t = sum_c J_tc e_t
 channels at one time (the noise of channels made from the same sensors is correlated, and
 its variance may vary: multiblade coordinates of blade lag angles with unequal noise) and
 their autocovariance to a lag chosen from the data, Bartlett-weighted (Newey & West,
-Econometrica 55, 1987). Each channel is weighted by the inverse
-of its own residual standard deviation (one refit). On records of a rotor with blade 1's
-damper failed (the noise of blade 1's large lag angle in every multiblade coordinate) the
-per-channel form left the regressive lag decay rate's error at 1.5 of its standard error
-(sd of z over 12 records, the exponents' true model), the clustered form at 0.98.
+Econometrica 55, 1987). Each channel is weighted by the inverse of its own residual
+standard deviation (one refit). On records of a rotor with blade 1's damper failed (the
+noise of blade 1's large lag angle in every multiblade coordinate) the per-channel form
+left the regressive lag decay rate's error at 1.5 of its standard error (sd of z over 12
+records, the exponents' true model), the clustered form at 0.98.
 
 That covariance is the curvature of the likelihood at its peak; for a weakly excited,
 heavily damped mode the likelihood is far from quadratic over its interval, and the

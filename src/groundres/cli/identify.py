@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ..errors import ModelError
+from ..model.units import coordinate_unit
 from ..validation import check_int, check_real
 from ._model import parse_float, source_model
 from ._output import check_plot_path, emit_json, exit_status, save_figure
@@ -272,7 +273,7 @@ def _amplitude(sweep, example, rows):
             if not np.nanmax(pred) - np.nanmin(pred) > NONLINEAR_CHANGE * top:
                 continue
             hi, lo = int(np.argmax(res.amplitude)), int(np.argmin(res.amplitude))
-            unit = "m" if c in ("x", "y") else "rad"
+            unit = coordinate_unit(c)
             notes.append(
                 f"{ident.source}: the model's nonlinear damper on {c} makes the damping of the "
                 f"{c} mode at {res.pole.imag:.5g} rad/s depend on its amplitude: the describing "
@@ -315,8 +316,8 @@ def _print(out, sweep, fit) -> None:
         for a in row.get("amplitude_damping", ()):
             print(f"{row.get('source', '')}: damping against the amplitude of "
                   f"{a['coordinate']} (mode at {a['mode_frequency_rad_s']:.5g} rad/s)")
-            unit = "m" if a["coordinate"] in ("x", "y") else "rad"
-            print(f"  {'amplitude ' + unit:>13} {'zeta':>8} {'predicted':>9}")
+            print(f"  {'amplitude ' + coordinate_unit(a['coordinate']):>13} {'zeta':>8} "
+                  f"{'predicted':>9}")
             for amp, z, p in zip(a["amplitude"], a["damping_ratio"],
                                  a["predicted_damping_ratio"]):
                 print(f"  {amp:13.4g} {z:8.4f} {p:9.4f}")

@@ -72,7 +72,7 @@ class AmplitudeDamping:
 def nonlinear_coordinates(model, channels=None) -> tuple:
     """The fuselage coordinates of ``model`` that carry a nonlinear element of their own (a
     gear damper on x, y, roll or pitch), among ``channels`` when given: those whose damping
-    :func:`amplitude_damping` follows. None where the blades differ (the describing
+    :func:`amplitude_damping` follows; none where the blades differ (the describing
     function's poles are those of the multiblade equations)."""
     from ..model.elements import targets
     from .model_link import _model

@@ -40,7 +40,7 @@ from .floquet_fit import IMAGE_FREQUENCY, IMAGES, floquet_fit, has_images, image
 from .moving_block import moving_block_mode
 from .records import Record, read_record
 from .results import FLOQUET_METHOD, METHOD, Z95, Estimate, IdentifiedMode, Identification
-from .subspace import channel_matrix, subspace_modes
+from .subspace import channel_matrix, lowest_frequency, subspace_modes
 
 __all__ = ["identify_modes", "record_speed", "MIN_CYCLES", "PROFILE_ABOVE"]
 
@@ -276,8 +276,7 @@ def _floquet(sub, speed, nyquist):
         return None
     ch = sub.channels
     t, y = ch.time[sub.start:], ch.values[sub.start:]
-    lowest = 2.0 * math.pi * 1.5 / max(float(t[-1] - t[0]), 1e-300)
-    return floquet_fit(t, y, sub.fit, speed, lowest, nyquist)
+    return floquet_fit(t, y, sub.fit, speed, lowest_frequency(t), nyquist)
 
 
 def _orders(sub, poles, speed) -> int:

@@ -37,7 +37,8 @@ from ..numerics.era import PoleCluster, era_poles, stabilisation_diagram, stable
 from .multiblade import rotor_azimuth, to_multiblade
 from .records import Record
 
-__all__ = ["Channels", "channel_matrix", "release_index", "subspace_modes", "SubspaceModes"]
+__all__ = ["Channels", "channel_matrix", "release_index", "subspace_modes", "SubspaceModes",
+           "lowest_frequency"]
 
 #: samples per cycle of the fastest energetic mode that ERA is given
 _SAMPLES_PER_CYCLE = 20
@@ -166,7 +167,7 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
         clusters = [c for c in clusters if not any(
             abs(c.pole.imag - g.pole.imag) < 0.03 * g.pole.imag for g in grown)] + grown
     nyquist = math.pi / (dt * q)
-    lowest = 2.0 * math.pi * 1.5 / max(tt[-1] - tt[0], 1e-300)
+    lowest = lowest_frequency(tt)
     keep, harmonics = [], []
     for c in clusters:
         zeta = -c.pole.real / abs(c.pole)
@@ -189,6 +190,12 @@ def subspace_modes(ch: Channels, *, speed: float | None = None, max_order: int =
     return SubspaceModes(channels=ch, start=start, diagram=diagram, clusters=tuple(keep),
                          harmonics=tuple(harmonics), fit=fit, decimation=q, message=message,
                          refined=refined)
+
+
+def lowest_frequency(t) -> float:
+    """The lowest frequency (rad per unit of ``t``) a mode may have in a record spanning
+    ``t``: one and a half cycles over it."""
+    return 2.0 * math.pi * 1.5 / max(float(t[-1] - t[0]), 1e-300)
 
 
 def _diagram(y, dt, orders, data):

@@ -15,7 +15,8 @@ import numpy as np
 from ..validation import check_int
 
 __all__ = ["blade_lag_angles", "peak_lag_angle", "rpm_to_rad_s", "rad_s_to_rpm",
-           "rad_s_to_hz", "amplitude_keys", "lag_damper_si", "blade_damping_nd"]
+           "rad_s_to_hz", "amplitude_keys", "coordinate_unit", "lag_damper_si",
+           "blade_damping_nd"]
 
 
 def blade_lag_angles(eta, phi, psi, n_blades: int):
@@ -98,6 +99,11 @@ def peak_lag_angle(eta, phi, n_blades: int):
     """
     h, f = np.asarray(eta), np.asarray(phi)
     return (np.abs(f - 1j * h) + np.abs(f + 1j * h)) / check_int("n_blades", n_blades, 3)
+
+
+def coordinate_unit(coordinate: str, si: bool = True) -> str:
+    """The unit of a fuselage coordinate's amplitude: m, rad, or "1" (scaled)."""
+    return ("rad" if coordinate in ("roll", "pitch") else "m") if si else "1"
 
 
 def amplitude_keys(amplitudes: dict, hub, si: bool = True) -> dict:

@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 
+from ..model.units import coordinate_unit
+
 __all__ = ["stabilisation_plot", "moving_block_plot", "sweep_damping_plot",
            "sweep_frequency_plot", "identification_figure", "sweep_figure",
            "amplitude_damping_plot"]
@@ -170,8 +172,7 @@ def amplitude_damping_plot(result, ax=None, *, color=None, tag=""):
     ax.plot(result.amplitude[order], result.predicted_damping_ratio[order], "-",
             color="C3" if color is None else color,
             label=f"describing function{tag}")
-    unit = "m" if result.coordinate in ("x", "y") else "rad"
-    ax.set_xlabel(f"amplitude of {result.coordinate} ({unit})")
+    ax.set_xlabel(f"amplitude of {result.coordinate} ({coordinate_unit(result.coordinate)})")
     ax.set_ylabel("damping ratio")
     ax.legend(fontsize=7)
     return ax

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
+from ..model.units import coordinate_unit
 from ..numerics.interrupt import check_stop
 from ..numerics.probability import convergence, probability
 from ..status import Status
@@ -26,7 +27,7 @@ from ..validation import check_real
 from .netcdf import FLAGS, NOT_COMPUTED, estimate_variables, interval_names, variable
 from .uncertainty import SampledModels
 
-__all__ = ["LimitCycleBound", "LimitCycleRisk", "coordinate_unit", "NEUTRAL", "sample_cycles"]
+__all__ = ["LimitCycleBound", "LimitCycleRisk", "NEUTRAL", "sample_cycles"]
 
 #: a growth rate above ``NEUTRAL * W`` is unstable (round-off of a neutral mode is below)
 NEUTRAL = 1e-9
@@ -64,11 +65,6 @@ class LimitCycleBound:
         if not isinstance(self.coordinate, str):
             raise ModelError(f"coordinate must be a fuselage coordinate name, got "
                              f"{self.coordinate!r}")
-
-
-def coordinate_unit(coordinate: str, si: bool) -> str:
-    """The unit of a fuselage coordinate's amplitude: m, rad, or "1" (scaled)."""
-    return ("rad" if coordinate in ("roll", "pitch") else "m") if si else "1"
 
 
 @dataclass(frozen=True, eq=False)

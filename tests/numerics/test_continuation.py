@@ -32,7 +32,8 @@ def test_circle_points_folds_and_closure():
     assert np.abs(np.hypot(*res.points.T) - 1.0).max() < 1e-9
     assert np.allclose(np.linalg.norm(res.tangents, axis=1), 1.0)
     assert len(res.folds) == 2
-    got = sorted((f.point[0], f.point[1]) for f in res.folds)
+    # by y: both folds have x = 0 to round-off, whose sign must not pick the order
+    got = sorted(((f.point[0], f.point[1]) for f in res.folds), key=lambda p: p[1])
     assert got[0] == pytest.approx((0.0, -1.0), abs=1e-8)
     assert got[1] == pytest.approx((0.0, 1.0), abs=1e-8)
     # tangent orthogonal to the gradient (2x, 2y) everywhere

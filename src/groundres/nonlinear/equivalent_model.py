@@ -104,6 +104,7 @@ class EquivalentModel:
         self._omega = None
         self._floquet_cache = None
         self._last_floquet = None
+        self._last_eigen = None
 
     # -- set up ---------------------------------------------------------------
     @staticmethod
@@ -227,8 +228,14 @@ class EquivalentModel:
         characteristic exponents ``log(mu)/T`` and monodromy eigenvectors.
         """
         if self.multiblade:
-            mass, c0, k0, dc, dk, minv = self._matrices(omega)
             u = np.asarray(u, float)
+            key = (omega, u.tobytes())
+            if self._last_eigen is not None and self._last_eigen[0] == key:
+                # the same coefficients again (a scan point's mode after its inner solve
+                # evaluated it): the same answer, one eigen-solve fewer
+                lam, vec = self._last_eigen[1]
+                return lam.copy(), vec.copy()
+            mass, c0, k0, dc, dk, minv = self._matrices(omega)
             c = c0 + (u @ dc.reshape(u.size, -1)).reshape(c0.shape)
             k = k0 + (u @ dk.reshape(u.size, -1)).reshape(k0.shape)
             n = mass.shape[0]
@@ -237,7 +244,8 @@ class EquivalentModel:
             a[n:, :n] = -minv @ k
             a[n:, n:] = -minv @ c
             lam, vec = np.linalg.eig(a)
-            return lam, vec
+            self._last_eigen = (key, (lam, vec))
+            return lam.copy(), vec.copy()
         return self._floquet_eigen(omega, u)
 
     def _floquet_eigen(self, omega, u):

@@ -47,16 +47,17 @@ class ModeTrack:
     def pick(self, lam, vec):
         if not np.all(np.isfinite(lam)):
             return 0                    # no eigen-solution here: keep the reference
-        best, score = 0, -1.0
         n = vec.shape[0] // (1 if not self.em.multiblade else 2)
-        for j in range(lam.size):
-            if self.em.multiblade and lam[j].imag <= 0:
-                continue
-            m = mac(self.ref[:n], vec[:n, j])
-            closeness = 1.0 / (1.0 + abs(lam[j] - self.lam) / (abs(self.lam) + 1e-12))
-            val = m + 0.05 * closeness
-            if val > score:
-                best, score = j, val
+        # every column's MAC against the reference at once (:func:`mac`, 0 where a vector
+        # is zero), plus a small preference for the nearest eigenvalue
+        ref, cols = self.ref[:n], vec[:n]
+        den = np.vdot(ref, ref).real * np.einsum("ij,ij->j", cols.conj(), cols).real
+        num = np.abs(ref.conj() @ cols) ** 2
+        m = np.divide(num, den, out=np.zeros(lam.size), where=den > 0)
+        val = m + 0.05 / (1.0 + np.abs(lam - self.lam) / (abs(self.lam) + 1e-12))
+        if self.em.multiblade:
+            val[lam.imag <= 0] = -np.inf
+        best = int(np.argmax(val))
         self.ref, self.lam = vec[:, best], lam[best]
         return best
 

@@ -78,6 +78,33 @@ def test_plot_and_text_output(capsys, tmp_path):
     assert sum("no limit cycle" in r for r in rows) == counts.count(0) > 0
 
 
+def _drawn(monkeypatch, capsys, argv):
+    """The figure ``lco --plot`` would save: its shaded spans and legend labels."""
+    import groundres.cli.lco as lco_cli
+
+    saved = []
+    monkeypatch.setattr(lco_cli, "save_figure", lambda fig, path: saved.append(fig))
+    status, _, _ = _run(capsys, argv + ["--plot", "unused.png"])
+    assert status == 0 and len(saved) == 1
+    fig = saved[0]
+    spans = {(round(p.get_x(), 9), round(p.get_x() + p.get_width(), 9))
+             for ax in fig.axes for p in ax.patches}
+    labels = [t.get_text() for leg in fig.legends for t in leg.get_texts()]
+    return spans, labels
+
+
+def test_plot_shades_the_linear_bands(monkeypatch, capsys):
+    # oracle: the shaded spans are the bands `groundres linear` prints for the same model
+    # and range; the legend's "linearly unstable" key appears only with a shaded span
+    status, out, _ = _run(capsys, ["linear"] + ARGS[1:] + ["--omega", "0.5:5", "--json"])
+    bands = {(round(b["low"], 9), round(b["high"], 9)) for b in json.loads(out)["bands"]}
+    assert status == 0 and len(bands) == 1
+    spans, labels = _drawn(monkeypatch, capsys, ARGS + ["--omega", "0.5:5:12"])
+    assert spans == bands and "rest linearly unstable" in labels
+    spans, labels = _drawn(monkeypatch, capsys, ARGS + ["--omega", "3.0"])
+    assert spans == set() and "rest linearly unstable" not in labels
+
+
 @pytest.mark.parametrize("extra,fragment", [
     (["--epsilon", "1.2", "--omega", "2"], "epsilon must be in (0, 1), got 1.2"),
     (["--nb", "-1", "--omega", "2"], "nb must be in [0, inf), got -1"),

@@ -92,13 +92,23 @@ def run(args) -> int:
     if args.plot:
         from ..plots.limit_cycles import limit_cycles_figure
 
-        save_figure(limit_cycles_figure(result, units), args.plot)
+        save_figure(limit_cycles_figure(result, units, bands=_bands(model, speeds)),
+                    args.plot)
         out["plot"] = args.plot
     if args.json:
         emit_json(out)
     else:
         _summary(out, units)
     return exit_status(result.success, result.message, "lco")
+
+
+def _bands(model, speeds) -> tuple:
+    """The linearly unstable bands over the plotted speeds (shaded), none for one speed."""
+    from ..linear.bands import unstable_bands
+
+    if speeds.size < 2:
+        return ()
+    return tuple(unstable_bands(model, float(speeds.min()), float(speeds.max())).bands)
 
 
 def _harmonic_options(args, model, method) -> dict:

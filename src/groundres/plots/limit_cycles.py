@@ -119,11 +119,12 @@ def limit_cycles_figure(result, units=None, bands=()):
     np.atleast_1d(axes)[-1].set_xlabel(f"rotor speed, {units.speed_unit}")
     handles = [Line2D([], [], color="C0", marker="o", label="stable cycle"),
                Line2D([], [], color="C1", ls="--", marker="o", mfc="white",
-                      label="unstable cycle"),
-               Patch(color="C3", alpha=0.12, label="rest linearly unstable")]
+                      label="unstable cycle")]
+    if len(bands):                      # the shading's key only where there is shading
+        handles.append(Patch(color="C3", alpha=0.12, label="rest linearly unstable"))
     fig.suptitle(f"limit cycles of {result.model.name} ({result.method})", fontsize="small",
                  y=0.995)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
-    fig.legend(handles=handles, loc="upper center", ncol=3, fontsize="small", frameon=False,
-               bbox_to_anchor=(0.5, 0.975))
+    fig.legend(handles=handles, loc="upper center", ncol=len(handles), fontsize="small",
+               frameon=False, bbox_to_anchor=(0.5, 0.975))
     return fig

@@ -234,3 +234,27 @@ def test_critical_branch_and_shapes_of_hammond1974(capsys):
     assert e["shape"][-1][j] == "body x"
     assert main(["linear", "--example", "hammond1974", "--rpm", "50:400:60"]) == 0
     assert "least-damped branch changes along speed" in capsys.readouterr().out
+
+
+def test_unit_typed_changes_the_numbers_of_bands_and_roots_alike(capsys):
+    # oracle: omega~ = Omega / p0 with p0 from the model (sqrt(K0 / M) of Hammond's data),
+    # applied by hand to the --rpm answer; the roots' rad/s twins do not move
+    model = example("hammond1974_failed")
+    p0 = model.reference_frequency
+    rpm = _json(capsys, ["linear", "--example", "hammond1974_failed", "--rpm", "200:300:6",
+                         "--json"])
+    lo, hi = (w / 60 * 2 * np.pi / p0 for w in (200.0, 300.0))
+    om = _json(capsys, ["linear", "--example", "hammond1974_failed", "--omega",
+                        f"{lo!r}:{hi!r}:6", "--json"])
+    assert om["units"]["frequency"].startswith("a~") and rpm["units"]["frequency"] == "rad/s"
+    (b_rpm,), (b_om,) = rpm["bands"], om["bands"]
+    for key, rel in (("low", 1e-9), ("high", 1e-9), ("peak_speed", 1e-6)):  # the peak: to
+        assert b_om[key] == pytest.approx(b_rpm[key] / 60 * 2 * np.pi / p0, rel=rel)  # 1e-7
+    assert b_om["peak_growth"] == pytest.approx(b_rpm["peak_growth"], rel=1e-9)
+    assert np.allclose(om["eigen"]["speeds"], np.asarray(rpm["eigen"]["speeds"]) / 60
+                       * 2 * np.pi / p0, rtol=1e-12)
+    multi = [_json(capsys, ["linear", "--example", "hammond1974", u, w, "--json"])["eigen"]
+             for u, w in (("--rpm", "250"), ("--omega", repr(250 / 60 * 2 * np.pi / p0)))]
+    assert np.allclose(multi[1]["frequency"], np.asarray(multi[0]["frequency_rad_s"]) / p0,
+                       rtol=1e-9)
+    assert np.allclose(multi[1]["frequency_rad_s"], multi[0]["frequency_rad_s"], rtol=1e-9)

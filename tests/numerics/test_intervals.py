@@ -25,7 +25,7 @@ from groundres.status import Status
 def test_generic_bracketing_finds_hidden_band_and_hidden_gap():
     band = bands_of(lambda w: 0.01 - abs(w - 2.0), 1.0, 3.0, n_grid=10)
     assert len(band) == 1 and abs(band[0].low - 1.99) < 1e-12 and abs(band[0].high - 2.01) < 1e-12
-    assert abs(band[0].peak_omega - 2.0) < 1e-7 and abs(band[0].peak_growth - 0.01) < 1e-7
+    assert abs(band[0].peak_speed - 2.0) < 1e-7 and abs(band[0].peak_growth - 0.01) < 1e-7
     gap = bands_of(lambda w: abs(w - 2.0) - 0.01, 1.0, 3.0, n_grid=10)
     assert [(b.open_low, b.open_high) for b in gap] == [(True, False), (False, True)]
     assert abs(gap[0].high - 1.99) < 1e-12 and abs(gap[1].low - 2.01) < 1e-12

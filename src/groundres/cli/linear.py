@@ -12,8 +12,9 @@ Floquet exponents of the individual-blade equations. With ``--json`` one object
 is printed (schema ``docs/schemas/linear.json``): ``unstable_bands`` (``[low,
 high]`` in the unit typed), ``unstable_bands_omega`` (omega~ = Omega/p0),
 ``unstable_bands_rpm`` and ``unstable_bands_rad_s`` for an SI model,
-``bands`` (model units, open-end flags, peak growth), ``growth_rate`` per speed and ``eigen``
-(per mode: growth, frequency in the model's unit, and Hz and rad/s for a
+``bands`` (edges and peak speed in the unit typed, open-end flags, peak growth in the
+units block's time), ``growth_rate`` per speed and ``eigen``
+(per mode: growth, frequency in the unit family typed, and Hz and rad/s for a
 dimensional model; on the multiblade route ``critical_mode``, the name of the
 least-damped tracked branch at each speed, ``critical_branch``, its index in
 ``modes``, and ``shape``/``critical_shape``, what each branch's eigenvector is at
@@ -70,15 +71,34 @@ def _analyse(model, speeds, use_floquet):
 
 
 def _eigen_dict(response, units):
+    """The roots in the units block's units: speeds and frequencies in the family typed
+    (their rad/s and Hz twins for an SI model), growth rates in the block's time."""
     from ..model.units import rad_s_to_hz
 
     data = response.to_dict()
     data.pop("model", None)
+    for key in ("speeds", "label_speed"):
+        if key in data:
+            data[key] = _num(units.speed(data[key]))
     if units.si and "frequency" in data:
         freq = np.asarray(data["frequency"], dtype=float)
         data["frequency_rad_s"] = freq.tolist()
         data["frequency_hz"] = rad_s_to_hz(freq).tolist()
+    for key in ("frequency", "critical_frequency"):
+        if key in data:
+            data[key] = _num(units.frequency(data[key]))
     return data
+
+
+def _num(x):
+    x = np.asarray(x, dtype=float)
+    return float(x) if x.ndim == 0 else x.tolist()
+
+
+def _band_dict(band, units) -> dict:
+    """One band's details: its edges and peak speed in the unit typed (growth as is)."""
+    return band.to_dict() | {k: float(units.speed(getattr(band, k)))
+                             for k in ("low", "high", "peak_speed")}
 
 
 def run(args) -> int:
@@ -96,7 +116,7 @@ def run(args) -> int:
         pairs = [[float(speeds[0])] * 2] if unstable[0] else []
         details = []
     else:
-        pairs, details = bands.as_lists(), [b.to_dict() for b in bands]
+        pairs, details = bands.as_lists(), [_band_dict(b, units) for b in bands]
     out = {"command": "linear", "model": model_summary(model),
            "method": "floquet" if use_floquet else "multiblade", "units": units.block()}
     out |= units.speed_keys(speeds, key="speeds")

@@ -58,7 +58,7 @@ def paper_bands(model: PaperForm, lo: float, hi: float, *, n_grid: int | None = 
     if scale == 1.0:
         return bands
     return [Band(b.low * scale, b.high * scale, b.open_low, b.open_high,
-                 b.peak_growth * scale, b.peak_omega * scale) for b in bands]
+                 b.peak_growth * scale, b.peak_speed * scale) for b in bands]
 
 
 @dataclass(frozen=True)

@@ -32,19 +32,19 @@ class Band(tuple):
 
     It compares, unpacks and indexes as the pair. ``open_low``/``open_high`` say the band
     was cut by the end of the searched range (the true edge lies beyond it).
-    ``peak_growth`` is the largest growth rate found inside, at ``peak_omega``.
+    ``peak_growth`` is the largest growth rate found inside, at ``peak_speed``.
     """
 
     def __new__(cls, low: float, high: float, open_low: bool = False, open_high: bool = False,
-                peak_growth: float = float("nan"), peak_omega: float = float("nan")):
+                peak_growth: float = float("nan"), peak_speed: float = float("nan")):
         self = super().__new__(cls, (float(low), float(high)))
         self.open_low, self.open_high = bool(open_low), bool(open_high)
-        self.peak_growth, self.peak_omega = float(peak_growth), float(peak_omega)
+        self.peak_growth, self.peak_speed = float(peak_growth), float(peak_speed)
         return self
 
     def __reduce__(self):
         return (Band, (self.low, self.high, self.open_low, self.open_high, self.peak_growth,
-                       self.peak_omega))
+                       self.peak_speed))
 
     low = property(lambda self: self[0])
     high = property(lambda self: self[1])
@@ -59,7 +59,7 @@ class Band(tuple):
     def to_dict(self) -> dict:
         return {"low": self.low, "high": self.high, "open_low": self.open_low,
                 "open_high": self.open_high, "peak_growth": self.peak_growth,
-                "peak_omega": self.peak_omega}
+                "peak_speed": self.peak_speed}
 
 
 def _check_range(lo, hi) -> tuple[float, float]:
@@ -106,7 +106,7 @@ def bands_of(growth, lo: float, hi: float, *, n_grid: int = 400, xtol: float = 1
         peak_w, peak_g = _peak(growth, grid, g, i + int(np.argmax(g[i:j + 1])), low, high)
         bands.append(Band(low=float(low), high=float(high), open_low=i == 0,
                           open_high=j == grid.size - 1, peak_growth=peak_g,
-                          peak_omega=peak_w))
+                          peak_speed=peak_w))
         i = j + 1
     return bands
 

@@ -28,7 +28,7 @@ def _band_rows(ctx, bands):
              "at, omega~"])
     rows = []
     for b in bands:
-        row = [_speed(ctx, b.low), _speed(ctx, b.high), b.peak_growth, _speed(ctx, b.peak_omega)]
+        row = [_speed(ctx, b.low), _speed(ctx, b.high), b.peak_growth, _speed(ctx, b.peak_speed)]
         if si:
             row.append(math.log(2.0) / b.peak_growth if b.peak_growth > 0 else math.nan)
         rows.append(row)

@@ -39,7 +39,9 @@ def check_form(model) -> GroundModel:
         raise ModelError(
             f"periodic orbits need n >= 3 identical blades (autonomous multiblade equations); "
             f"this rotor has {g.n_blades} {'identical' if g.is_identical else 'dissimilar'} "
-            f"blades: its steady state is quasi-periodic, use simulate")
+            f"blades: its steady state is quasi-periodic, a torus; its exact tori are "
+            f"limit_cycles(model, speed) by harmonic balance (what 'groundres orbit' prints), "
+            f"its motion is simulate(model, speed)")
     if not g.elements:
         raise ModelError("the model has no nonlinear element: no isolated periodic orbit "
                          "(add a gear damper law)")
@@ -48,7 +50,9 @@ def check_form(model) -> GroundModel:
             raise ModelError(
                 f"periodic orbits are supported with elements on fuselage coordinates only; "
                 f"element {t.element + 1} ({g.elements[t.element].label}) acts on a blade, "
-                f"which makes the steady state quasi-periodic: use simulate")
+                f"which makes the steady state quasi-periodic, a torus: its exact tori are "
+                f"limit_cycles(model, speed) by harmonic balance, its motion simulate(model, "
+                f"speed)")
     return g
 
 

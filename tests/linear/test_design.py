@@ -114,3 +114,26 @@ def test_lag_margin_of_dissimilar_blades_is_the_weakest_blades():
         assert (len(unstable_bands(uniform, lo, hi)) == 0) == (r.margin >= 1.0), weak
     same = stabilising_damping(G, "lag", lo, hi)
     assert same.weakest is None and same.current == 4067.5
+
+
+def test_least_gear_damping_where_more_destabilises_again():
+    """tongue1984's peak growth on omega~ 0.5-8 is not monotone in the gear damping: stable
+    from about 17.9 to 29.5 times the model's, unstable again up to about 524 (a band
+    growing from omega~ 8 down). The least value is the first window's; doubling the
+    trials from 1 had tried 16 and 32 and answered 524. Oracle: the paper model's own
+    bands (the characteristic polynomial's roots, an independent route) just below and
+    above the value, and at twice it."""
+    from groundres.linear.design import stabilising_damping
+
+    model = example("tongue1984")
+    r = stabilising_damping(model, "gear", 0.5, 8.0)
+    assert r.found and r.unstable_again and "not always safer" in r.message
+
+    def bands(factor):
+        paper = model.paper
+        return unstable_bands(model.from_paper(paper.with_(n0=paper.n0 * factor)),
+                              0.5, 8.0, method="polynomial")
+
+    assert len(bands(0.999 * r.value)) == 1 and len(bands(1.001 * r.value)) == 0
+    assert len(bands(2.0 * r.value)) == 1
+    assert r.nondimensional == pytest.approx(r.value * model.paper.n0, rel=1e-12)

@@ -86,7 +86,7 @@ def _lag(r, speeds, si):
     unit = "N_m_s_per_rad" if si else "scaled"
     out = {f"least_{unit}": r.value if r.found else None, f"current_{unit}": r.current,
            "margin": r.margin if r.found else None, "found": r.found,
-           "status": r.status.code, "success": r.success,
+           "unstable_again": r.unstable_again, "status": r.status.code, "success": r.success,
            "message": r.message} | speeds("peak_speed", r.peak_speed)
     out["nb"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     out["weakest_blade"] = None if r.weakest is None else r.weakest + 1
@@ -96,7 +96,8 @@ def _lag(r, speeds, si):
 def _gear(r, speeds, si):
     key = "gear_damping_N_s_per_m" if si else "gear_damping_scaled"
     out = {"least_scale": r.value if r.found else None, "margin": r.margin if r.found
-           else None, key: list(r.gear_damping), "found": r.found, "status": r.status.code,
+           else None, key: list(r.gear_damping), "found": r.found,
+           "unstable_again": r.unstable_again, "status": r.status.code,
            "success": r.success, "message": r.message} | speeds("peak_speed", r.peak_speed)
     out["n0"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     return out
@@ -155,6 +156,12 @@ def run(args) -> int:
     return exit_status(result.success, result.message, "design")
 
 
+def _again(part):
+    if part["unstable_again"]:
+        print("  more is not always safer: twice that is unstable again (the peak growth "
+              "is not monotone in the damping)")
+
+
 def _summary(out, speeds, si, lo, hi):
     print(f"groundres design: {out['model']['name']}, {speeds.text(lo)} to {speeds.text(hi)}")
     lag, gear = out.get("lag_damping"), out.get("gear_damping")
@@ -167,12 +174,14 @@ def _summary(out, speeds, si, lo, hi):
             who = "the model" if lag.get("weakest_blade") is None else \
                 f"its weakest blade (blade {lag['weakest_blade']})"
             print(f"  {who} has {lag['margin']:.4g} times that")
+        _again(lag)
     if gear:
         values = gear.get("gear_damping_N_s_per_m", gear.get("gear_damping_scaled"))
         dampers = ", ".join(f"{v:.6g}" for v in values)
         print(f"least gear damping: {gear['least_scale']:.6g} times the model's "
               f"({dampers}{' N s/m' if si else ''})" if gear["found"] else
               f"least gear damping: none suffices ({gear['message']})")
+        _again(gear)
     failed = out.get("failed_dampers")
     if failed:
         _failed_summary(failed, speeds, si)

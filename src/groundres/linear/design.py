@@ -5,9 +5,11 @@
   on a range. The peak growth ``G(c) = max over the range of the critical real
   part`` is found at each trial damping by a grid and a bounded search around its
   maximum; ``c*`` is the root of ``G(c) = 0``, bracketed from the model's own value
-  (doubling or halving) and solved by Brent's method. ``G`` is continuous in ``c``
-  but need not be monotone far from the answer (more lag damping can widen a band,
-  ``docs/linear.md``): the root found is the one next to the bracket.
+  (trials a factor sqrt 2 apart, up or down, and the bounded minimum of ``G`` where it
+  dips between trials) and solved by Brent's method. ``G`` is continuous in ``c`` but
+  need not be monotone (more lag damping can widen a band, ``docs/linear.md``; more gear
+  damping destabilises tongue1984 again above 29.5 times its own): the root found is the
+  one next to the bracket, and the result says when twice it is unstable again.
 * :func:`failed_damper_study`: each blade's lag damper in turn at 50, 25, 10 and 0 %
   (Floquet theory of the individual-blade equations), with the worst case named.
 * :func:`stability_margin`: the least damping ratio over the operating range, the
@@ -92,7 +94,8 @@ class StabilisingDamping:
     model's own value: for the lag, its weakest blade's damper (every blade at ``value`` is
     stable; a rotor with a weaker blade is not shown to be, so that a failed damper gives
     the margin 0, not the mean's), ``weakest`` that blade (0-based; None for identical
-    blades and for the gear).
+    blades and for the gear). ``unstable_again``: twice ``value`` is unstable (the peak
+    growth is not monotone in the damping; the message says where).
     """
 
     parameter: str
@@ -106,6 +109,7 @@ class StabilisingDamping:
     gear_damping: tuple = ()
     nondimensional: float = float("nan")
     weakest: int | None = None
+    unstable_again: bool = False
 
     @property
     def found(self) -> bool:
@@ -154,39 +158,70 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     def peak(value):
         return peak_growth(_with_damping(ground, parameter, value), lo, hi, n_grid=n_grid)
 
-    def done(value, w, status, message):
+    def done(value, w, status, message, unstable_again=False):
         return _result(model, ground, parameter, (lo, hi), value, current, w, status, message,
-                       weakest)
+                       weakest, unstable_again)
 
     g0, w0 = peak(0.0)
     if g0 <= 0:
         return done(0.0, w0, Status.CONVERGED, "stable at every speed without this damping")
     scale = float(np.mean(blades)) if parameter == "lag" else 1.0
     scale = scale if scale > 0 else 1.0
-    stable, top = None, scale
-    while True:                     # doubling, the last trial at the bound itself
-        g, w = peak(top)
-        if g <= 0:
-            stable = top
-            break
-        if top >= upper * scale:
-            break
-        top = min(2.0 * top, upper * scale)
+    stable, low, g, w = _ladder(lambda c: peak(c)[0], scale, upper * scale, peak)
     if stable is None:
         return done(math.nan, w, Status.NONE_SUFFICES,
                     f"no {parameter} damping up to {upper:g} times the model's stabilises "
                     f"every speed (peak growth {g:.3g} at {w:.6g})")
-    low = stable / 2.0 if stable > scale else 0.0
-    while low > 0 and peak(low)[0] <= 0:
-        stable, low = low, low / 2.0
+    if low is None:                 # stable at the model's value: down to the edge
+        low = stable / _RUNG
+        while low > 1e-6 * scale and peak(low)[0] <= 0:
+            stable, low = low, low / _RUNG
+        low = low if low > 1e-6 * scale else 0.0
     from scipy.optimize import brentq
 
     root = brentq(lambda c: peak(c)[0], low, stable, xtol=xtol * stable, rtol=1e-12)
-    return done(float(root), peak(root)[1], Status.CONVERGED,
-                "least damping with no unstable speed on the range (peak growth = 0)")
+    message = "least damping with no unstable speed on the range (peak growth = 0)"
+    again, w_again = peak(2.0 * root)
+    if again > 0:                   # G is not monotone: more damping can destabilise
+        message += (f"; more is not always safer: twice this value is unstable again "
+                    f"(peak growth {again:.3g} at {w_again:.6g})")
+    return done(float(root), peak(root)[1], Status.CONVERGED, message,
+                unstable_again=bool(again > 0))
 
 
-def _result(model, ground, parameter, rng, value, current, w, status, message, weakest=None):
+#: the ratio between trial dampings of the bracketing ladder
+_RUNG = math.sqrt(2.0)
+
+
+def _ladder(growth, start, top, peak):
+    """Trial dampings ``start * _RUNG^k`` up to ``top`` (the last at ``top`` itself) until
+    the peak growth is <= 0: ``(stable, unstable below it or None, G, W)``. Where the
+    growth has a local minimum among the rungs (``G`` fell and rises again), the bounded
+    minimum between its neighbours is tried too: a stable window narrower than the rungs
+    (tongue1984's gear damping is stable from 17.9 to 29.5 times the model's only, and
+    again from 524: doubling from 1 tried 16 and 32 and answered 524)."""
+    from scipy.optimize import minimize_scalar
+
+    rungs, c = [], start
+    while True:
+        g, w = peak(c)
+        if g <= 0:
+            return c, (rungs[-1][0] if rungs else None), g, w
+        rungs.append((c, g))
+        if len(rungs) >= 3 and rungs[-3][1] > rungs[-2][1] < rungs[-1][1]:
+            a, b = rungs[-3][0], rungs[-1][0]
+            res = minimize_scalar(growth, bounds=(a, b), method="bounded",
+                                  options={"xatol": 1e-3 * a})
+            if res.fun <= 0:
+                below = max((r for r in rungs if r[0] < res.x), key=lambda r: r[0])
+                return float(res.x), below[0], *peak(float(res.x))
+        if c >= top:
+            return None, None, g, w
+        c = min(_RUNG * c, top)
+
+
+def _result(model, ground, parameter, rng, value, current, w, status, message, weakest=None,
+            unstable_again=False):
     gear = tuple(np.diag(ground.fuselage.damping) * value) if parameter == "gear" and \
         math.isfinite(value) else ()
     nondim = math.nan
@@ -200,7 +235,7 @@ def _result(model, ground, parameter, rng, value, current, w, status, message, w
                               current=float(current), peak_speed=float(w),
                               success=status.success, status=status, message=message,
                               gear_damping=gear, nondimensional=float(nondim),
-                              weakest=weakest)
+                              weakest=weakest, unstable_again=unstable_again)
 
 
 @dataclass(frozen=True)

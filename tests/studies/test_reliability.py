@@ -468,3 +468,23 @@ def test_rpm_form_is_the_same_study(hammond):
     assert np.array_equal(a.speeds, b.speeds) and np.array_equal(a.growth, b.growth)
     with pytest.raises(ModelError, match="not both"):
         rel.reliability(hammond, u, [20.0], rpm=[200.0], samples=4, sobol_samples=0)
+
+
+def test_a_key_set_blade_by_blade_is_refused_not_dropped():
+    """hammond1974_failed gives its lag dampers blade by blade (lag_dampers), which the
+    scalar lag_damper would not change: a change or an uncertainty of it was accepted and
+    did nothing (the growth rates of 2277-6885 N m s/rad samples all 0.31-0.34 1/s).
+    Oracle: the rotor's own lag dampers - what a change must move - and the refusal."""
+    failed = load_model(shipped_model_path("hammond1974_failed"))
+    with pytest.raises(ModelError, match="lag_damper is set blade by blade"):
+        failed.with_parameters(lag_damper=20000.0)
+    moved = failed.with_parameters(lag_dampers=(0.0, 5000.0, 5000.0, 5000.0))
+    assert list(moved.rotor.column("lag_damper")) == [0.0, 5000.0, 5000.0, 5000.0]
+    uniform = load_model(shipped_model_path("hammond1974"))
+    assert set(uniform.with_parameters(lag_damper=20000.0).rotor.column("lag_damper")) == \
+        {20000.0}
+    unc = Uncertainty(parameters={"lag_damper_N_m_s_per_rad": LogNormal(4067.5, 1200.0)},
+                      fields={"lag_damper_N_m_s_per_rad": "lag_damper"}, n_blades=4)
+    SampledModels(uniform, unc)                      # a key this model can vary
+    with pytest.raises(ModelError, match="cannot be varied.*blade by blade"):
+        rel.reliability(failed, unc, rpm=[250.0], samples=8, sobol_samples=0)

@@ -46,7 +46,7 @@ from .dampers import Quadratic
 from .elements import Element, linearised, targets
 from .paper_form import PaperForm, Scales
 
-__all__ = ["GroundModel", "as_model", "multiblade_coordinates", "paper_form", "model_speeds",
+__all__ = ["GroundModel", "PER_BLADE", "as_model", "multiblade_coordinates", "paper_form", "model_speeds",
            "model_range"]
 
 
@@ -65,6 +65,10 @@ def multiblade_coordinates(n_blades: int) -> tuple:
         names.append("lag d")
     return tuple(names)
 
+
+#: a scalar description field that a per-blade field overrides when that one is set
+PER_BLADE = {"nb": "blade_damping", "lag_damper": "lag_dampers",
+             "lag_damper_quadratic": "lag_dampers_quadratic"}
 
 @dataclass(frozen=True, eq=False)
 class GroundModel:
@@ -183,6 +187,13 @@ class GroundModel:
         if unknown:
             raise ModelError(f"{', '.join(unknown)}: not a parameter of {self.name!r} "
                              f"({type(p).__name__}); its parameters: {', '.join(known)}")
+        for key in changes:
+            per_blade = PER_BLADE.get(key)
+            if per_blade and changes.get(per_blade, getattr(p, per_blade, None)) is not None:
+                raise ModelError(
+                    f"{key} is set blade by blade on {self.name!r} ({per_blade} = "
+                    f"{list(changes.get(per_blade, getattr(p, per_blade)))}), which "
+                    f"overrides it: change {per_blade} instead")
         meta = {"name": self.name, "source": self.source, "speed_range": self.speed_range}
         if isinstance(p, PaperForm):
             return GroundModel.from_paper(p.with_(**changes), **meta)

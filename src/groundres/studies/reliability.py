@@ -239,10 +239,13 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
     sobol_samples = _check_sobol(sobol_samples)
     speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds"))
-    if n * speeds.size > MAX_VALUES or sobol_samples > MAX_VALUES // 64:
-        raise ModelError(f"samples x speeds = {n} x {speeds.size} must be at most {MAX_VALUES} "
-                         f"and sobol_samples at most {MAX_VALUES // 64}, got {sobol_samples} "
-                         f"(8 bytes each): run fewer samples or speeds, or several studies")
+    if n * speeds.size > MAX_VALUES:
+        raise ModelError(f"samples x speeds must be at most {MAX_VALUES} (8 bytes each), got "
+                         f"{n} x {speeds.size} = {n * speeds.size}: run fewer samples or "
+                         f"speeds, or several studies")
+    if sobol_samples > MAX_VALUES // 64:
+        raise ModelError(f"sobol_samples must be at most {MAX_VALUES // 64}, got "
+                         f"{sobol_samples}")
     default = _CHUNK if limit_cycle is None else math.ceil(_CHUNK_LC / speeds.size)
     chunk_size = check_int("chunk_size", default if chunk_size is None else chunk_size, 1)
     if out is not None and seed is None:

@@ -28,21 +28,18 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.dampers import DamperLaw
-from ..model.ground import GroundModel, as_model
+from ..model.ground import PER_BLADE, GroundModel, as_model
 from ..status import Status
 from ..validation import check_speeds
 from .analyses import get_analysis
 
 __all__ = ["Layout", "SweepSpec", "make_spec", "sweep_parameters", "apply_values",
-           "model_inputs", "fingerprint", "compute_chunk", "warm_up", "MAX_POINTS", "PER_BLADE"]
+           "model_inputs", "fingerprint", "compute_chunk", "warm_up", "MAX_POINTS"]
 
 #: Most points of one sweep: 10^7 points of an ``lco`` sweep hold ~5 GB of results.
 MAX_POINTS = 10_000_000
 #: grid models make_spec keeps for the computation (each a few kB)
 _KEEP = 1024
-#: a scalar field that a per-blade field overrides when that one is set
-PER_BLADE = {"nb": "blade_damping", "lag_damper": "lag_dampers",
-              "lag_damper_quadratic": "lag_dampers_quadratic"}
 
 
 def _number(value) -> bool:

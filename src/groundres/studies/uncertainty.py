@@ -58,7 +58,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.keys import HELICOPTER_KEYS, MODEL_KEYS
 from ..io.reader import load_model
-from ..model.ground import as_model
+from ..model.ground import PER_BLADE, as_model
 from ..model.paper_form import PaperForm
 from ..numerics.distributions import Bernoulli, Distribution, distribution_from_dict
 from ..numerics.sampling import U_MAX, U_MIN
@@ -220,7 +220,7 @@ def _failure(path, table) -> float:
 
 
 def _parameters(path, model, table) -> tuple[dict, dict]:
-    from .spec import PER_BLADE, sweep_parameters
+    from .spec import sweep_parameters
 
     if not isinstance(table, dict):
         raise _error(path, ".parameters", f"must be a table, got {table!r}")
@@ -285,6 +285,22 @@ class SampledModels:
     base: object
     uncertainty: Uncertainty
     _corners: dict = field(default_factory=dict, init=False, repr=False)
+
+    def __post_init__(self):
+        """Each uncertain parameter must be one the model can vary (an uncertainty read
+        for another model may name a key this one sets blade by blade, or lacks)."""
+        from .spec import sweep_parameters
+
+        if not self.uncertainty.fields:
+            return
+        free = sweep_parameters(as_model(self.base))
+        for key, name in self.uncertainty.fields.items():
+            if name not in free:
+                why = (f"{self.base.name!r} sets it blade by blade ({PER_BLADE[name]}), "
+                       f"which overrides it" if name in PER_BLADE else
+                       f"{self.base.name!r} has no such parameter")
+                raise ModelError(f"uncertain parameter {key} ({name}) cannot be varied: "
+                                 f"{why}; the parameters it can vary: {', '.join(free)}")
 
     @property
     def units(self) -> str:

@@ -10,6 +10,7 @@ import math
 
 import pytest
 
+from groundres import example
 from groundres.cli import main
 
 TONGUE = ["spinup", "--example", "tongue1984", "--omega-from", "0.8", "--omega-to", "2.0"]
@@ -59,7 +60,7 @@ def test_a_byte_order_mark_does_not_cost_the_first_row(tmp_path):
 
     csv = tmp_path / "p.csv"
     csv.write_bytes("\ufeff0,200\n10,300\n".encode("utf-8"))
-    times, speeds = read_profile(str(csv), dimensional=False)
+    times, speeds = read_profile(str(csv), example("tongue1984"))
     assert list(times) == [0.0, 10.0] and list(speeds) == [200.0, 300.0]
 
 
@@ -104,3 +105,30 @@ def test_rates_of_a_dimensional_model_are_rpm_per_s(capsys):
 ])
 def test_bad_study_input(capsys, extra, words):
     _refused(capsys, TONGUE + extra, *words)
+
+
+def test_a_profile_is_read_in_the_units_its_header_names(tmp_path, capsys):
+    """A header's units are read, never assumed: rpm on a scaled model was taken for
+    omega~ (a spin-up at omega~ 150), and tau,omega on an SI model for seconds and rpm.
+    Oracle: W = p0 omega~ and t = tau / p0 (the nomenclature), rpm = 60 W / 2 pi."""
+    from groundres.cli.spinup import read_profile
+
+    model = example("hammond1974_hydraulic")
+    p0 = model.reference_frequency
+    files = {"tau,omega\n0,1.5\n200,2.2\n": ([0.0, 200.0 / p0], [1.5 * p0, 2.2 * p0]),
+             "time_s,rad_s\n0,20\n15,30\n": ([0.0, 15.0], [20.0, 30.0]),
+             "time_s,rpm\n0,150\n20,330\n": ([0.0, 20.0], [5 * math.pi, 11 * math.pi]),
+             "0,150\n20,330\n": ([0.0, 20.0], [5 * math.pi, 11 * math.pi])}
+    for k, (text, (t, w)) in enumerate(files.items()):
+        csv = tmp_path / f"p{k}.csv"
+        csv.write_text(text)
+        times, speeds = read_profile(str(csv), model)
+        assert times == pytest.approx(t, rel=1e-12) and speeds == pytest.approx(w, rel=1e-12)
+    csv = tmp_path / "si.csv"
+    csv.write_text("time_s,rpm\n0,150\n10,330\n")
+    code, out, err = _run(capsys, ["spinup", "--example", "tongue1984", "--profile", str(csv)])
+    assert code == 2 and out == "" and "the header must name the time (tau)" in err
+    csv.write_text("time,speed\n0,150\n10,330\n")
+    code, out, err = _run(capsys, ["spinup", "--example", "hammond1974", "--profile",
+                                   str(csv)])
+    assert code == 2 and "time_s or tau" in err and "rpm or rad_s or omega" in err

@@ -5,8 +5,10 @@ One route for every model (:func:`groundres.timedomain.ramp.spinup`): the paper'
 equations otherwise (they carry the drive torque's collective lag). The ramp is
 ``--rpm-from``/``--rpm-to`` with ``--rate`` in rpm/s (a model in SI units), or
 ``--omega-from``/``--omega-to`` with ``--rate`` in omega~ per unit tau (any model: ``W =
-p0 omega~``, ``t = tau / p0``); ``--profile FILE.csv`` (columns ``time_s,rpm``, or
-``tau,omega`` for a model in scaled units; a header line is skipped) replaces it.
+p0 omega~``, ``t = tau / p0``); ``--profile FILE.csv`` replaces it: two columns, time and
+speed, whose header names their units (``time_s`` or ``tau``; ``rpm``, ``rad_s`` or
+``omega``; the SI ones for a model in SI units only), ``time_s,rpm`` without a header
+(``tau,omega`` for a model in scaled units).
 
 With ``--json`` one object: ``command``, ``model``, ``method``, ``units``, ``speed_from``,
 ``speed_to`` (the unit typed; ``*_omega``, ``*_rpm``, ``*_rad_s``), ``rate``,
@@ -102,12 +104,18 @@ def register(sub) -> None:
 _PROFILE_BYTES = 16 * 2 ** 20
 
 
-def read_profile(path: str, dimensional: bool):
-    """``(times, speeds)`` from a two-column CSV (rpm -> rad/s when ``dimensional``)."""
-    from ..model.units import rpm_to_rad_s
+#: a profile's column names: time (seconds or tau = p0 t) and speed (rpm, rad/s or omega~)
+_TIME_COLUMNS, _SPEED_COLUMNS = ("time_s", "tau"), ("rpm", "rad_s", "omega")
 
+
+def read_profile(path: str, model):
+    """``(times, speeds)`` in the model's units from a two-column CSV: a header naming
+    the columns' units (``time_s`` or ``tau``; ``rpm``, ``rad_s`` or ``omega``, the SI
+    ones for a model in SI units only), or none for ``time_s,rpm`` (an SI model) or
+    ``tau,omega`` (a scaled one)."""
     from ..io.files import read_regular_text
 
+    si = model.units == "SI"
     try:
         text = read_regular_text(path, what="speed profile", kind="CSV",
                                  max_bytes=_PROFILE_BYTES)
@@ -115,8 +123,7 @@ def read_profile(path: str, dimensional: bool):
         raise ModelError(f"--profile {exc}") from None
     lines = [(n, ln.strip()) for n, ln in enumerate(text.splitlines(), 1)
              if ln.strip() and not ln.startswith("#")]
-    unit = ("time_s", "rpm") if dimensional else ("tau", "omega")
-    form = ",".join(unit)
+    unit = ("time_s", "rpm") if si else ("tau", "omega")
     rows, numbers = [], []
     for k, (n, line) in enumerate(lines):
         cells = [c.strip() for c in line.split(",")]
@@ -124,12 +131,13 @@ def read_profile(path: str, dimensional: bool):
             values = [float(c) for c in cells]
         except ValueError:
             if k == 0:
-                continue                     # the header
+                unit = _profile_header(path, n, cells, si)
+                continue
             raise ModelError(f"--profile {path!r} line {n}: expected two numbers "
-                             f"{form}, got {line!r}") from None
+                             f"{','.join(unit)}, got {line!r}") from None
         if len(values) != 2:
             raise ModelError(f"--profile {path!r} line {n}: expected two columns "
-                             f"{form}, got {len(values)}: {line!r}")
+                             f"{','.join(unit)}, got {len(values)}: {line!r}")
         rows.append(values)
         numbers.append(n)
     if len(rows) < 2:
@@ -140,10 +148,26 @@ def read_profile(path: str, dimensional: bool):
         check_real(f"--profile {path!r} line {numbers[k]} {unit[0]}", data[k, 0],
                    data[k - 1, 0], 1e7, low_open=True)
     check_speeds(f"--profile {path!r} {unit[1]}", data[:, 1])
+    p0 = model.reference_frequency if si else 1.0
+    per_model = {"rpm": float(rpm_to_rad_s(1.0)), "rad_s": 1.0, "omega": p0}[unit[1]]
+    top = 1e5 if si else 1e3                      # rad/s, or omega~
     check_real(f"--profile {path!r} largest {unit[1]}", float(data[:, 1].max()), 0.0,
-               1e5 if dimensional else 1e3)
-    speeds = rpm_to_rad_s(data[:, 1]) if dimensional else data[:, 1]
-    return data[:, 0], np.asarray(speeds)
+               top / per_model)
+    times = data[:, 0] / p0 if unit[0] == "tau" else data[:, 0]
+    return times, data[:, 1] * per_model
+
+
+def _profile_header(path, line, cells, si) -> tuple:
+    """The units a profile's header names (ModelError for a column no model of this kind
+    reads: rpm on a scaled model would be taken for omega~)."""
+    allowed = ((_TIME_COLUMNS, _SPEED_COLUMNS) if si else (("tau",), ("omega",)))
+    names = [c.lower() for c in cells]
+    if len(names) != 2 or names[0] not in allowed[0] or names[1] not in allowed[1]:
+        kind = "a model in SI units" if si else "a model in scaled units (no SI scale)"
+        raise ModelError(f"--profile {path!r} line {line}: the header must name the time "
+                         f"({' or '.join(allowed[0])}) and the speed "
+                         f"({' or '.join(allowed[1])}) for {kind}, got {','.join(cells)!r}")
+    return names[0], names[1]
 
 
 def _typed(args, model) -> str:
@@ -230,7 +254,7 @@ def run(args) -> int:
     check_plot_path(args.plot)
     if args.rates is not None or args.peak_bound is not None:
         return _study(args, model, units, ramp[:2], rtol)
-    profile = None if ramp is not None else read_profile(args.profile, model.units == "SI")
+    profile = None if ramp is not None else read_profile(args.profile, model)
     ramp = ramp or (None, None, None)
     start = time.perf_counter()
     res = spinup(model, *ramp, profile=profile, identify=True, **_options(args, rtol))

@@ -107,3 +107,23 @@ def test_harmonic_balance_over_speeds_equals_one_call_a_speed():
         assert a.frequency == pytest.approx(b.frequency, rel=1e-12)
         for k in ("x", "y"):
             assert a.amplitudes[k] == pytest.approx(b.amplitudes[k], rel=1e-12)
+
+
+def test_every_method_notes_a_lag_beyond_the_small_angles():
+    """tongue1984 at omega~ 1.5: the stable cycle swings the blades by about 42 deg
+    (describing function) or 41 deg (harmonic balance's exact orbit of the same
+    equations, an independent method), beyond the 30 deg of linear kinematics; both
+    routes say so (the polynomial one said nothing), and the note names an option that
+    simulate has."""
+    import math
+
+    model = example("tongue1984")
+    notes = {}
+    for method in ("polynomial", "hb"):
+        res = limit_cycles(model, 1.5, method=method)
+        lag = max(c.lag_amplitude for c in res.cycles)
+        assert math.degrees(lag) > 35.0
+        notes[method] = [m for m in res.messages if "swing a blade" in m]
+    assert len(notes["polynomial"]) == len(notes["hb"]) == 1
+    assert "--equations blades" in notes["polynomial"][0]
+    assert limit_cycles(model, 3.0, method="polynomial").messages == ()

@@ -270,8 +270,10 @@ def _polynomial(g: GroundModel, speeds) -> LimitCycles:
                      "amplitude_scaled": float(resp.amplitude[k]),
                      "c_total": float(resp.c_total[k]),
                      "growth_slope": float(resp.growth_slope[k])}))
+    notes = [m for w in speeds for m in _large_lag(
+        g, float(w), [c for c in cycles if c.speed == float(w)])]
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="polynomial",
-                       messages=resp.messages, status=resp.status)
+                       messages=tuple(resp.messages) + tuple(notes), status=resp.status)
 
 
 # -- equivalent linearisation --------------------------------------------------------------
@@ -364,7 +366,8 @@ def _large_lag(g: GroundModel, speed: float, found) -> list:
     return [f"at {speed:.6g} {g.speed_unit}: {len(big)} cycle(s) swing a blade by up to "
             f"{math.degrees(max(big)):.3g} deg, beyond the small lag angles of the equations "
             f"(linear blade kinematics, 4.5 % off at 30 deg; lag stops are not modelled): "
-            f"simulate with kinematics 'exact' (--kinematics blades) to check"]
+            f"simulate with kinematics 'exact' (groundres simulate --equations blades) to "
+            f"check"]
 
 
 def from_harmonic(c, speed: float) -> LimitCycle:

@@ -40,6 +40,19 @@ def test_every_command_module_exists(name):
     (["lco", "--example", "hammond1974_failed", "--rpm", "1e7"],
      "--rpm must be at most 954930 (100000 rad/s"),
     (["simulate", "--example", "tongue1984", "--omega", "1e9"], "--omega must be at most"),
+    # an empty or repeated list item was taken silently (a start from rest, the last of
+    # two values, a part or grid point computed twice, no fit at all)
+    (["simulate", "--example", "tongue1984", "--omega", "1.5", "--init", ""],
+     "init must name at least one NAME=VALUE"),
+    (["simulate", "--example", "hammond1974", "--rpm", "260", "--init", ","],
+     "init must name at least one NAME=VALUE"),
+    (["lco", "--example", "tongue1984", "--omega", "1.5", "--damper", "quadratic:g=1,g=3"],
+     "--damper g: given twice"),
+    (["design", "--example", "hammond1974", "--only", "lag,lag"], "--only names a part twice"),
+    (["sweep", "--example", "tongue1984", "--analysis", "linear", "--grid", "nb=0.02,0.02",
+      "--out", "unused.nc"], "--grid nb gives a value twice"),
+    (["identify", "--data", "unused.csv", "--example", "hammond1974", "--fit", ""],
+     "--fit must name at least one model-file key"),
 ])
 def test_bad_input_is_one_line_and_status_2(argv, fragment, capsys):
     assert main(argv) == 2

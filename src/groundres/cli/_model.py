@@ -116,6 +116,8 @@ def _parse_damper(text: str):
         key, sep, value = item.partition("=")
         if not sep:
             raise ModelError(f"--damper parameter must be key=value, got {item!r}")
+        if key.strip() in data:
+            raise ModelError(f"--damper {key.strip()}: given twice in {text!r}")
         data[key.strip()] = parse_float(f"--damper {key.strip()}", value)
     return damper_from_dict(data)
 

@@ -61,6 +61,8 @@ def _parts(text) -> tuple:
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise ModelError(f"--only must list parts from {', '.join(PARTS)}, got {text!r}")
+    if len(set(parts)) != len(parts):
+        raise ModelError(f"--only names a part twice: {text!r}")
     return parts
 
 

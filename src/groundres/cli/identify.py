@@ -130,6 +130,9 @@ def _fit_keys(args, example):
 
     keys = [k.strip() for k in args.fit.split(",") if k.strip()]
     allowed = fit_keys(example)
+    if not keys:
+        raise ModelError(f"--fit must name at least one model-file key, got {args.fit!r}; "
+                         f"allowed: {', '.join(allowed)}")
     for k in keys:
         if k not in allowed:
             raise ModelError(f"--fit key {k!r} is not a numeric [helicopter] key of "

@@ -66,6 +66,9 @@ def parse_grid(items) -> list:
         else:
             values = np.array([parse_float(f"--grid {name}", v)
                                for v in text.split(",") if v.strip()])
+            if np.unique(values).size != values.size:
+                raise ModelError(f"--grid {name} gives a value twice: {text!r} (each point "
+                                 f"would be computed twice)")
         grid.append((name, values))
     return grid
 

@@ -54,6 +54,9 @@ def initial_state(model, speed: float, init) -> tuple[np.ndarray, dict]:
 def _items(init) -> dict:
     if isinstance(init, dict):
         return dict(init)
+    if not init.strip(" ,"):
+        raise ModelError(f"init must name at least one NAME=VALUE (or lco:upper|lower"
+                         f"[:scale]), got {init!r}; leave it out for the default start")
     items = {}
     for part in filter(None, (p.strip() for p in init.split(","))):
         key, sep, value = part.partition("=")

@@ -137,3 +137,24 @@ def test_least_gear_damping_where_more_destabilises_again():
     assert len(bands(0.999 * r.value)) == 1 and len(bands(1.001 * r.value)) == 0
     assert len(bands(2.0 * r.value)) == 1
     assert r.nondimensional == pytest.approx(r.value * model.paper.n0, rel=1e-12)
+
+
+def test_the_least_damping_does_not_depend_on_the_models_own_value():
+    """The least lag damper is a property of the rest of the model: with every damper at
+    zero the search starts from the blade's own scale (2 I p0) and finds the value it finds
+    from Hammond's 4067.5 N m s/rad (it searched 1..1000 N m s/rad and said "none
+    suffices"). A model without gear damping has nothing for a gear factor to scale."""
+    from groundres.linear.design import stabilising_damping
+    from groundres.model.components import Fuselage
+    from groundres.status import Status
+
+    lo, hi = 20.0, 34.0
+    ref = stabilising_damping(G, "lag", lo, hi)
+    bare = G.with_rotor(G.rotor.with_all(lag_damper=0.0))
+    r = stabilising_damping(bare, "lag", lo, hi)
+    assert r.found and r.value == pytest.approx(ref.value, rel=1e-8) and r.margin == 0.0
+    f = G.fuselage
+    loose = G.with_fuselage(Fuselage(mass=f.mass, damping=0.0 * f.damping,
+                                     stiffness=f.stiffness, hub=f.hub, names=f.names))
+    r = stabilising_damping(loose, "gear", lo, hi)
+    assert r.status is Status.NOT_APPLICABLE and "no gear damping to scale" in r.message

@@ -142,8 +142,9 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     lo, hi : float
         Speed range (the model's units).
     upper : float
-        Search up to ``upper`` times the model's own value (or up to ``upper`` itself
-        for a damping that is zero in the model).
+        Search up to ``upper`` times the model's own value (or, for lag dampers that
+        are all zero, times ``2 I p0``, the blade's nb~ = 1). A model without gear
+        damping has nothing to scale: ``NOT_APPLICABLE``.
     """
     parameter = {"nb": "lag", "n0": "gear"}.get(parameter, parameter)
     if parameter not in ("lag", "gear"):
@@ -165,13 +166,21 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     g0, w0 = peak(0.0)
     if g0 <= 0:
         return done(0.0, w0, Status.CONVERGED, "stable at every speed without this damping")
+    if parameter == "gear" and not np.any(ground.fuselage.damping):
+        return done(math.nan, w0, Status.NOT_APPLICABLE,
+                    "the model has no gear damping to scale (its fuselage damping is zero): "
+                    "give the gear dampers a value first")
     scale = float(np.mean(blades)) if parameter == "lag" else 1.0
-    scale = scale if scale > 0 else 1.0
+    if not scale > 0:               # no lag damper: the blade's own scale, nb~ = 1
+        scale = 2.0 * float(np.mean(ground.rotor.column("inertia"))) * \
+            ground.reference_frequency
     stable, low, g, w = _ladder(lambda c: peak(c)[0], scale, upper * scale, peak)
     if stable is None:
         return done(math.nan, w, Status.NONE_SUFFICES,
-                    f"no {parameter} damping up to {upper:g} times the model's stabilises "
-                    f"every speed (peak growth {g:.3g} at {w:.6g})")
+                    f"no {parameter} damping up to "
+                    f"{_upper_text(parameter, upper, scale, blades, ground)}"
+                    f" stabilises every speed (peak growth {g:.3g} at {w:.6g} "
+                    f"{ground.speed_unit})")
     if low is None:                 # stable at the model's value: down to the edge
         low = stable / _RUNG
         while low > 1e-6 * scale and peak(low)[0] <= 0:
@@ -187,6 +196,14 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
                     f"(peak growth {again:.3g} at {w_again:.6g})")
     return done(float(root), peak(root)[1], Status.CONVERGED, message,
                 unstable_again=bool(again > 0))
+
+
+def _upper_text(parameter, upper, scale, blades, ground) -> str:
+    if parameter == "gear":
+        return f"{upper:g} times the model's"
+    unit = " N m s/rad" if ground.units == "SI" else " (scaled)"
+    whose = "the model's" if np.any(blades) else "2 I p0 (nb~ = 1)"
+    return f"{upper * scale:.6g}{unit} ({upper:g} times {whose})"
 
 
 #: the ratio between trial dampings of the bracketing ladder
@@ -422,7 +439,8 @@ class Design:
     @property
     def status(self) -> Status:
         bad = [p for p in ("lag", "gear") if getattr(self, p) is not None
-               and not getattr(self, p).success]
+               and not getattr(self, p).success
+               and getattr(self, p).status is not Status.NOT_APPLICABLE]
         return Status.FAILED if bad else Status.SUCCESS
 
     @property

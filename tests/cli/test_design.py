@@ -74,7 +74,8 @@ def test_no_lag_damping_enough_is_an_answer(capsys):
     assert any(lo <= lag["peak_speed"] <= hi for lo, hi in bands), bands
     assert main(["design", "--example", "tongue1984", "--only", "lag"]) == 0
     out, err = capsys.readouterr()
-    assert err == "" and "least lag damping: none suffices (no lag damping up to 1000" in out
+    assert err == "" and "least lag damping: none suffices (no lag damping up to 851.897 " \
+        "(scaled) (1000 times the model's) stabilises" in out
 
 
 def test_failed_dampers_match_linear(capsys):

@@ -366,8 +366,7 @@ def _study(args, model, units, ramp, rtol) -> int:
         emit_json(out)
     else:
         _print_study(out, si)
-    return exit_status(ok, "a run of the study did not succeed (its status and message are "
-                           "in the output)", "spinup")
+    return exit_status(ok, failed[0]["message"] if failed else "", "spinup")
 
 
 def _print_study(out, si):

@@ -286,7 +286,9 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     t_end, t_max : float, optional
         Least simulated time and the cap while waiting for a steady state, in the model's
         time unit (default 300 periods of the slowest fuselage mode, or ``t_max`` if
-        that is shorter, and four times ``t_end``).
+        that is shorter, and four times ``t_end``). The measurement window of a motion
+        found settled (whole periods, at least ``n_window`` and a quarter of the run) is
+        integrated after the verdict: the record runs on past ``t_max`` by that window.
     kinematics : {"linear", "exact", "second_order"}
         The blade kinematics (Eqs. 1-2, A1, A2).
     method : {"auto", "multiblade", "blades"}

@@ -89,8 +89,11 @@ def test_one_schema_for_omega_and_rpm(capsys):
     assert a["status"] == b["status"] == "decayed" and a["amplitude_x_m"] == 0.0
     assert b["rpm"] == pytest.approx(180.0, rel=1e-12)
     assert a["units"]["speed"] == "rpm" and b["units"]["speed"] == "omega~"
+    # a rate is per the units block's time (s for an SI model, whatever speed unit is
+    # typed; linear's growth rates likewise): it was per tau under --omega
+    assert a["units"]["time"] == b["units"]["time"] == "s"
     assert b["frequency"] is None and b["growth_rate"] == pytest.approx(
-        a["growth_rate"] * a["omega"] / a["rad_s"], rel=1e-6)
+        a["growth_rate"], rel=1e-6) and b["growth_rate"] == b["growth_rate_per_s"]
 
 
 @pytest.mark.parametrize("extra, word", [

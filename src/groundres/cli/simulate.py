@@ -15,8 +15,8 @@ With ``--json`` one object: ``command``, ``model``, ``method``, ``units``, the s
 (``frequency_rad_s``, ``frequency_hz``), ``amplitude``, ``amplitudes`` (half peak-to-peak
 of the settled motion; ``amplitude_x_m``, ``amplitude_y_m``, ``hub_amplitude_*_m``),
 ``lag_amplitude_deg``, ``lag_amplitudes_deg``, ``harmonics`` (of the coordinate that moves
-most, model units; empty unless periodic), ``modulation``, ``growth_rate``
-(``growth_rate_per_s``), ``time`` (``time_s``), ``tau``, ``nfev``, ``elapsed_s``. A value
+most, model units; empty unless periodic), ``modulation``, ``growth_rate`` (per the units
+block's time, as ``linear``'s; ``growth_rate_per_s``), ``time`` (``time_s``), ``tau``, ``nfev``, ``elapsed_s``. A value
 that was not measured (a diverged motion's amplitudes) is null. ``--save`` writes the motion
 as a record that ``groundres identify`` reads (docs/identification.md). Exit status 3 (one
 line on stderr, the JSON printed all the same) when the simulation failed or did not
@@ -125,7 +125,7 @@ def simulation_json(res, units: Units) -> dict:
     t = float(res.t[-1]) if res.t.size else 0.0
     out |= {"harmonics": [float(h) for h in res.harmonics],
             "modulation": _num(res.modulation),
-            "growth_rate": _num(float(units.frequency(res.growth_rate)))}
+            "growth_rate": _num(res.growth_rate)}       # per the block's time, as linear's
     if si:
         out["growth_rate_per_s"] = _num(res.growth_rate)
     out["time"] = t

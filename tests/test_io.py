@@ -21,7 +21,7 @@ from groundres.io.reader import load_model, shipped_model_path
 from groundres.paper.parameters import TONGUE1984
 
 
-def test_tongue1984_file_matches_paperset():
+def test_tongue1984_file_matches_the_paper_parameters():
     """If the inferred set (issue 3, part B) changes, data/tongue1984.toml must follow."""
     ex = load_model(shipped_model_path("tongue1984"))
     assert ex.paper == TONGUE1984, (

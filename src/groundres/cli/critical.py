@@ -4,8 +4,11 @@ Solves the singular point of the limit-cycle curve directly
 (:func:`groundres.nonlinear.junction.branch_junction`). The fuselage damping ``--n0`` is
 accepted but does not change nb~_crit (Fig. 13 of Tongue 1984); it only sets
 the amplitude reported at the junction. ``--nb`` is ignored. With ``--json``
-one object is printed: ``{"nb_critical", "omega", "frequency", "amplitude",
-"epsilon", "nu0", "n0", "status", "success", "message", "elapsed_s"}``. Exit status 3 if Newton
+one object is printed: ``{"command", "model" (the block every command prints),
+"method" ("polynomial"), "units", "nb_critical", "omega", "frequency" (a~), "amplitude"
+(x~), "epsilon", "nu0", "n0", "status", "success", "message", "elapsed_s"}``, and for a
+model in SI units ``rpm``, ``rad_s``, ``frequency_rad_s``, ``frequency_hz`` and
+``amplitude_x_m`` of the junction. Exit status 3 if Newton
 fails (the JSON is still printed, with ``success: false``).
 
 ``--exact`` adds the junction of the exact periodic orbits of Eqs. (21)-(23)
@@ -22,6 +25,7 @@ from __future__ import annotations
 import time
 
 from ..errors import ModelError
+from ..io.units import Units, model_summary
 from ._model import add_model_options, model_from_args
 from ._output import emit_json, exit_status
 
@@ -85,9 +89,19 @@ def run(args) -> int:
         model.require_isotropic("--exact")
         _check_exact(model)
     jn = branch_junction(model)
-    out = {"command": "critical", "model": full.name, "nb_critical": jn.nb, "omega": jn.omega, "frequency": jn.frequency,
-           "amplitude": jn.amplitude, "epsilon": jn.epsilon, "nu0": jn.nu0, "n0": jn.n0,
-           "status": jn.status.code, "success": jn.success, "message": jn.message}
+    units = Units(full, "omega")                 # the junction is a nondimensional answer
+    out = {"command": "critical", "model": model_summary(full), "method": "polynomial",
+           "units": units.block(), "nb_critical": jn.nb, "omega": jn.omega,
+           "frequency": jn.frequency, "amplitude": jn.amplitude}
+    if units.si:                                 # its speed, frequency and x in SI too
+        sc = full.scales
+        out |= {k: v for k, v in units.speed_keys(jn.omega * sc.speed).items()
+                if k in ("rpm", "rad_s")}
+        out |= {k: v for k, v in units.frequency_keys(jn.frequency * sc.speed).items()
+                if k != "frequency"}
+        out["amplitude_x_m"] = jn.amplitude / sc.length
+    out |= {"epsilon": jn.epsilon, "nu0": jn.nu0, "n0": jn.n0, "status": jn.status.code,
+            "success": jn.success, "message": jn.message}
     ok = jn.success
     ex = None
     if args.exact:

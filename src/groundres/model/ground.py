@@ -189,11 +189,14 @@ class GroundModel:
                              f"({type(p).__name__}); its parameters: {', '.join(known)}")
         for key in changes:
             per_blade = PER_BLADE.get(key)
-            if per_blade and changes.get(per_blade, getattr(p, per_blade, None)) is not None:
+            # the description's own per-blade values would silently win (given beside it
+            # in ``changes``, the per-blade values are the caller's choice)
+            if per_blade and per_blade not in changes and \
+                    getattr(p, per_blade, None) is not None:
                 raise ModelError(
                     f"{key} is set blade by blade on {self.name!r} ({per_blade} = "
-                    f"{list(changes.get(per_blade, getattr(p, per_blade)))}), which "
-                    f"overrides it: change {per_blade} instead")
+                    f"{list(getattr(p, per_blade))}), which overrides it: change "
+                    f"{per_blade} instead")
         meta = {"name": self.name, "source": self.source, "speed_range": self.speed_range}
         if isinstance(p, PaperForm):
             return GroundModel.from_paper(p.with_(**changes), **meta)

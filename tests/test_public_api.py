@@ -230,3 +230,28 @@ def test_bad_api_input_is_one_model_error_naming_it(call, name):
     before anything is computed."""
     with pytest.raises(ModelError, match=name):
         call(groundres)
+
+
+def test_every_speed_taking_function_takes_rpm_too():
+    """Issue 16 part 2: ``rpm=`` is accepted in place of the speed wherever the model is SI
+    (linear_response, sweep, identify_modes and identify_sweep had no rpm). Oracle:
+    rpm = 60 W / 2 pi, applied by hand; the signatures of every public function."""
+    import inspect
+
+    import numpy as np
+
+    speedy = ("speed", "speeds", "lo", "speed_from")
+    lacking = [n for n in groundres.__all__ if inspect.isfunction(getattr(groundres, n))
+               and any(p in inspect.signature(getattr(groundres, n)).parameters
+                       for p in speedy)
+               and "rpm" not in inspect.signature(getattr(groundres, n)).parameters]
+    assert lacking == []
+    model = groundres.example("hammond1974")
+    a = groundres.linear_response(model, rpm=[200.0, 250.0])
+    b = groundres.linear_response(model, np.array([200.0, 250.0]) * np.pi / 30.0)
+    assert np.allclose(a.speeds, b.speeds, rtol=1e-15) and \
+        np.allclose(a.growth_rate, b.growth_rate, rtol=1e-12)
+    with pytest.raises(ModelError, match="rpm needs a model in SI units"):
+        groundres.linear_response(groundres.example("tongue1984"), rpm=[200.0])
+    with pytest.raises(ModelError, match="not both"):
+        groundres.identify_modes("unused.csv", speed=27.0, rpm=260.0)

@@ -199,7 +199,7 @@ def test_bad_input():
     with pytest.raises(ModelError, match="identical blades"):
         linear_response(MODEL.with_(blade_damping=(0.0, 0.04, 0.04, 0.04)), [1.0],
                         method="multiblade")
-    with pytest.raises(ModelError, match="omega must be finite"):
+    with pytest.raises(ModelError, match="speeds must be finite"):
         linear_response(MODEL, [1.0, float("nan")])
     with pytest.raises(ModelError, match=r"nb\[1\] must be in"):
         stability_map(MODEL, [1.0], [0.1, -0.1])

@@ -176,10 +176,23 @@ def _nyquist_energy(values, dt) -> float:
     return float(spec[f > 0.8].sum() / max(spec.sum(), 1e-300))
 
 
+def _speed_arg(speed, rpm):
+    """The rotor speed in rad/s from ``speed`` (rad/s) or ``rpm``, None if neither."""
+    from ..model.units import rpm_to_rad_s
+    from ..validation import check_real
+
+    if speed is not None and rpm is not None:
+        raise ModelError("give speed (rad/s) or rpm, not both")
+    if rpm is not None:
+        return float(rpm_to_rad_s(check_real("rpm", rpm, 0.0, 1e6, low_open=True)))
+    return None if speed is None else check_real("speed", speed, 0.0, 1e5, low_open=True)
+
+
 @single_blas_thread
-def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
-             n_boot: int | None = 200, seed: int | None = 0,
-             start_s: float | None = None, n_blades: int | None = None) -> Identification:
+def identify_modes(record, *, speed: float | None = None, rpm: float | None = None,
+                   max_order: int = 40, n_boot: int | None = 200, seed: int | None = 0,
+                   start_s: float | None = None, n_blades: int | None = None
+                   ) -> Identification:
     """The modes of a record, with 95 % intervals, by both methods (module docstring).
 
     Parameters
@@ -189,6 +202,8 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
     speed : float, optional
         Rotor speed, rad/s, when the record has no rpm column (needed for lag angles
         without an azimuth column or pulse; tells rotor harmonics).
+    rpm : float, optional
+        The same in rpm (give one of the two).
     max_order : int
         Largest model order of the stabilisation diagram (even).
     n_boot : int or None
@@ -206,6 +221,7 @@ def identify_modes(record, *, speed: float | None = None, max_order: int = 40,
     Identification
         ``status`` SUCCESS, or NOT_FOUND when no mode stabilised.
     """
+    speed = _speed_arg(speed, rpm)
     rec = read_record(record) if not isinstance(record, Record) else record
     rec = check_record(rec, n_blades)
     w, source, warn = record_speed(rec, speed)

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..numerics.threads import single_blas_thread
-from .analysis import identify_modes
+from .analysis import _speed_arg, identify_modes
 from .checks import check_record
 from .model_link import predicted_modes
 from .records import Record, read_record
@@ -86,12 +86,15 @@ class Sweep:
 
 
 @single_blas_thread
-def identify_sweep(records, *, speed=None, windows: bool = True, **options) -> Sweep:
+def identify_sweep(records, *, speed=None, rpm=None, windows: bool = True,
+                   **options) -> Sweep:
     """Identify each record (cut into rpm windows when ``windows``), sorted by speed.
 
-    ``records``: paths or :class:`Record`s; ``options`` go to
+    ``records``: paths or :class:`Record`s; ``speed`` (rad/s) or ``rpm`` for records
+    without an rpm column; ``options`` go to
     :func:`groundres.identify.analysis.identify_modes`.
     """
+    speed = _speed_arg(speed, rpm)
     parts = []
     for r in records:
         rec = read_record(r) if not isinstance(r, Record) else r

@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import ModelError
-from ..model.ground import as_model, model_range
+from ..model.ground import as_model, model_range, model_speeds
 from ..numerics.intervals import bands_of
 from ..status import Items, Outcome, Status
 from ..validation import check_real, check_text
@@ -160,16 +160,18 @@ def unstable_bands(model, lo: float | None = None, hi: float | None = None, *, r
     return UnstableBands(model=g, speed_range=(lo, hi), bands=tuple(bands), method=method)
 
 
-def linear_response(model, speeds, *, method: str = "auto"):
+def linear_response(model, speeds=None, *, rpm=None, method: str = "auto"):
     """The linear roots of ``model`` against rotor speed (a Coleman diagram), any model.
 
     ``"multiblade"`` (identical blades, n >= 3): the eigenvalues of the multiblade
     equations, each mode tracked by its shape (:func:`groundres.linear.modes.modal_response`);
     ``"floquet"``: the characteristic exponents of the individual-blade equations
     (:func:`groundres.linear.floquet.floquet_response`). ``speeds`` ascending, in the
-    model's unit. Returns a :class:`~groundres.linear.modes.LinearResponse`.
+    model's unit (or ``rpm`` for an SI model). Returns a
+    :class:`~groundres.linear.modes.LinearResponse`.
     """
     g = as_model(model)
+    speeds = model_speeds(g, speeds, rpm, name="speeds")
     method = method_for(g, method)
     if method == "floquet":
         from .floquet import floquet_response

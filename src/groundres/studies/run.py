@@ -21,6 +21,7 @@ import numpy as np
 
 from ..version import __version__
 from ..errors import ModelError
+from ..model.ground import as_model, model_speeds
 from ..status import Status
 from ..validation import check_int
 from .netcdf import NOT_COMPUTED, statuses, sweep_dataset, write_netcdf
@@ -86,7 +87,8 @@ class SweepResult:
             "status": self.status.code}
 
 
-def sweep(model, analysis: str, speeds=None, grid=None, out=None, **options) -> SweepResult:
+def sweep(model, analysis: str, speeds=None, grid=None, out=None, *, rpm=None,
+          **options) -> SweepResult:
     """A parameter sweep of ``model``: ``analysis`` at every point of ``grid`` x ``speeds``.
 
     Parameters
@@ -99,6 +101,7 @@ def sweep(model, analysis: str, speeds=None, grid=None, out=None, **options) -> 
         (:mod:`groundres.studies.analyses`).
     speeds : array_like, optional
         Rotor speeds in the model's unit (rad/s, or omega~); default 200 over its range.
+        ``rpm`` in its place for an SI model.
     grid : dict, optional
         ``{parameter: values}``, outermost first.
     out : str or os.PathLike, optional
@@ -107,6 +110,8 @@ def sweep(model, analysis: str, speeds=None, grid=None, out=None, **options) -> 
         :func:`run_sweep`'s ``chunk_size``, ``client``, ``progress``, ``on_chunk``,
         ``overwrite``.
     """
+    if rpm is not None:
+        speeds = model_speeds(as_model(model), speeds, rpm, name="speeds")
     return run_sweep(make_spec(model, analysis, speeds, grid), out, **options)
 
 

@@ -255,3 +255,16 @@ def test_every_speed_taking_function_takes_rpm_too():
         groundres.linear_response(groundres.example("tongue1984"), rpm=[200.0])
     with pytest.raises(ModelError, match="not both"):
         groundres.identify_modes("unused.csv", speed=27.0, rpm=260.0)
+
+
+def test_a_status_equals_the_word_the_docs_and_the_json_show():
+    """README and the docs state outcomes as words (``periodic``, ``decayed``); a user
+    compares ``sim.status == "periodic"``, which was False (a Status is an enum). Oracle:
+    the code written in the JSON for the same run; equal objects hash alike."""
+    from groundres import Status
+
+    sim = groundres.simulate(groundres.example("tongue1984"), 1.3, t_end=400.0)
+    assert sim.status == sim.to_dict()["status"] == str(sim.status)
+    assert sim.status != ("decayed" if sim.status == "periodic" else "periodic")
+    assert {Status.PERIODIC: 1}.get("periodic") == 1 and "decayed" in {Status.DECAYED}
+    assert Status.PERIODIC != Status.DECAYED and Status.SUCCESS != 1

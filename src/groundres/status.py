@@ -6,7 +6,7 @@ success: a result object has ``status`` (a :class:`Status`), ``success``
 and ``message`` (usually ``status.message``, sometimes more specific). A sweep,
 the report and the command line read every status the same way: by
 ``Status.success`` and by the member's ``code`` (its name in lower case, as in
-JSON output and netCDF attributes).
+JSON output and netCDF attributes); a member compares equal to its code.
 """
 
 from __future__ import annotations
@@ -80,6 +80,18 @@ class Status(enum.Enum):
 
     def __str__(self) -> str:
         return self.code
+
+    # a status equals its code, the word the JSON, netCDF and the docs show
+    # (``sim.status == "periodic"``); hashed by it, so that the two agree in sets and dicts
+    def __eq__(self, other):
+        if isinstance(other, Status):
+            return self is other
+        if isinstance(other, str):
+            return other == self.code
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self.name.lower())
 
 
 class Items:

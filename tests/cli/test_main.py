@@ -53,6 +53,12 @@ def test_every_command_module_exists(name):
       "--out", "unused.nc"], "--grid nb gives a value twice"),
     (["identify", "--data", "unused.csv", "--example", "hammond1974", "--fit", ""],
      "--fit must name at least one model-file key"),
+    # the option typed, not the model's field (it said blade_damping)
+    (["lco", "--example", "tongue1984", "--n-blades", "3", "--blade-damping",
+      "0.04,0.04,0.04,0.04", "--omega", "1.5"],
+     "--blade-damping must have 3 values (one per blade, --n-blades), got 4"),
+    (["simulate", "--example", "hammond1974", "--rpm", "260", "--save", "x.txt"],
+     "--save must name a .csv or .nc file"),
 ])
 def test_bad_input_is_one_line_and_status_2(argv, fragment, capsys):
     assert main(argv) == 2

@@ -165,7 +165,7 @@ def test_report_command(tmp_path, capsys):
     assert "model: ok" in capsys.readouterr().out
     assert "Ground resonance report: hammond1974" in out.read_text()
     assert main(["report", "--example", "tongue1984", "--out", str(tmp_path / "r.txt")]) == 2
-    assert "--out must name an .html file" in capsys.readouterr().err
+    assert "--out must name an .html or .htm file" in capsys.readouterr().err
     assert main(["report", "--example", "nope", "--out", str(out)]) == 2
     assert "example must be one of" in capsys.readouterr().err
     assert not os.path.exists(tmp_path / "r.txt")

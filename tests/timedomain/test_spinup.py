@@ -387,3 +387,21 @@ def test_a_ramp_without_its_rate_names_what_is_missing():
     needs, not that ``rate`` must be in (0, 1e6] and is None."""
     with pytest.raises(ModelError, match="rate is missing"):
         spinup(TONGUE, 1.2, 1.6)
+
+
+def test_a_spin_up_that_swings_the_blades_far_says_so():
+    """A ramp of 1e6 rpm/s on the hydraulic rotor makes the drive torque lag the blades by
+    about 91 deg (the collective lag of the start) with exit 0 and no word of it; beyond 30
+    deg the linear kinematics are off by over 4.5 %, and the result's message says so. The
+    peak lag itself is the oracle: the largest |zeta| of the returned states."""
+    import math
+
+    from groundres import example, spinup
+    from groundres.model.units import rpm_to_rad_s
+
+    model = example("hammond1974_hydraulic")
+    res = spinup(model, rpm=(150.0, 330.0), rate=float(rpm_to_rad_s(1e6)))
+    lags = res.states[:, model.n_body:model.n_body + model.n_blades]
+    assert res.peak_lag == pytest.approx(float(np.max(np.abs(lags))), rel=1e-12)
+    assert math.degrees(res.peak_lag) > 30.0
+    assert "beyond the small angles" in res.message and "--equations blades" in res.message

@@ -160,10 +160,7 @@ def model_from_args(args) -> GroundModel:
                          f"nondimensional groups, and {base.name!r} has no paper form (its "
                          f"fuselage moves in more than x, or it has other nonlinear "
                          f"elements); change its model file instead (or --lag-dampers)")
-    if "blade_damping" in given and "n_blades" not in given and len(given["blade_damping"]) \
-            != paper.n_blades:
-        raise ModelError(f"--blade-damping must have {paper.n_blades} values (one per "
-                         f"blade), got {len(given['blade_damping'])}")
+    _check_blade_count(given, paper.n_blades)
     changed = paper.with_(**given)
     if base.units == "SI" and set(given) <= set(_DAMPING) and base.parameters is not None:
         return _si_damping(base, changed)
@@ -172,12 +169,25 @@ def model_from_args(args) -> GroundModel:
                                   speed_range=lo_hi)
 
 
+def _check_blade_count(given, n_model) -> None:
+    """``--blade-damping`` has one value per blade: of ``--n-blades`` where given, else of
+    the model (``n_model``; None: any count)."""
+    if "blade_damping" not in given:
+        return
+    n = given.get("n_blades", n_model)
+    if n is not None and len(given["blade_damping"]) != n:
+        where = "--n-blades" if "n_blades" in given else "the model"
+        raise ModelError(f"--blade-damping must have {n} values (one per blade, {where}), "
+                         f"got {len(given['blade_damping'])}")
+
+
 def _paper_model(args, given) -> GroundModel:
     if not getattr(args, "_nb_required", True):
         given.setdefault("nb", 0.0)
     missing = [k for k in ("epsilon", "nu0", "n0", "nb") if k not in given]
     if missing:
         raise ModelError(f"--{missing[0]} is required (or give --example NAME or --model FILE)")
+    _check_blade_count(given, None)
     if "blade_damping" in given and "n_blades" not in given:
         given["n_blades"] = len(given["blade_damping"])
     return GroundModel.from_paper(PaperForm(**given), name="paper model",

@@ -134,7 +134,7 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
     if path is None:
         return
     text = os.fspath(path)
-    kind = ("an " if suffixes[0][1:2] in "aeiouh" else "a ") + suffixes[0]
+    kind = ("an " if suffixes[0][1:2] in "aeiouh" else "a ") + " or ".join(suffixes)
     if not text.strip() or not text.lower().endswith(tuple(suffixes)):
         raise ModelError(f"{option} must name {kind} file, got {text!r}")
     try:

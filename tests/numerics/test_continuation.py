@@ -119,3 +119,16 @@ def test_singular_start_and_folds_inside_bounds():
     narrow = pseudo_arclength(cubic, [-3.0, -18.0], ds=0.5, ds_max=2.0, bounds=(-20.0, 1.9))
     assert narrow.status.code == "bounds" and narrow.points[-1, 1] == pytest.approx(1.9)
     assert narrow.folds == ()          # the fold at lambda = 2 lies beyond the bound
+
+
+def test_a_start_on_the_bound_is_not_doubled():
+    """A trace started on a bound that steps out at once lands where it started: that point
+    appeared twice (tongue1984's branch from omega~ 1.2 began [1.2, 1.2, 1.221, ...]).
+    Oracle: the cubic's points are distinct and on the curve, the start kept once."""
+    for direction in (+1.0, -1.0):
+        res = pseudo_arclength(cubic, [-3.0, -18.0], ds=0.1, bounds=(-18.0, 20.0),
+                               direction=direction)
+        pts = res.points
+        assert np.all(np.any(np.diff(pts, axis=0) != 0.0, axis=1))
+        assert np.abs(pts[:, 0] ** 3 - 3 * pts[:, 0] - pts[:, 1]).max() < 1e-9
+        assert np.sum(np.all(pts == [-3.0, -18.0], axis=1)) == 1

@@ -289,7 +289,8 @@ class _Trace:
                 folds.append(self._fold(points[-1], u_new, t_old, t_new, len(points) - 1))
             if self._outside(u_new):
                 landed = self._land(points[-1], u_new)
-                if landed is not None:
+                # a start on the bound itself lands where it is: no second copy of it
+                if landed is not None and not np.array_equal(landed, points[-1]):
                     points.append(landed)
                     tangents.append(t_new)
                 status = Status.BOUNDS

@@ -56,3 +56,21 @@ def test_too_many_speeds_is_bad_input(capsys):
     status, out, err = _orbit(capsys, "--omega", "1:3:60")
     assert status == 2 and out == "" and err.count("\n") == 1
     assert "1 to 50 speeds" in err
+
+
+def test_a_linear_damper_is_refused_as_lco_refuses_it(capsys):
+    """A linear damper has no isolated limit cycle: lco says so with exit 3 and status
+    not_isolated; orbit, which shoots from those cycles, said exit 0 and success. Oracle:
+    lco's own verdict on the same model."""
+    import json
+
+    from groundres.cli import main
+
+    argv = ["--example", "tongue1984", "--omega", "1.5", "--damper", "linear:c=0.1", "--json"]
+    codes, data = [], []
+    for cmd in ("lco", "orbit"):
+        codes.append(main([cmd] + argv))
+        data.append(json.loads(capsys.readouterr().out))
+    assert codes == [3, 3]
+    assert data[0]["status"] == data[1]["status"] == "not_isolated"
+    assert data[1]["success"] is False

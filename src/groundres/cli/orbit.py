@@ -109,7 +109,9 @@ def run(args) -> int:
         emit_json(out)
     else:
         _summary(out, units)
-    failed = bool(res.orbits) and not res.converged
+    # the seeding limit cycles failed (a linear damper: lco exits 3 too), or no shooting
+    # converged
+    failed = not res.seed_status.success or (bool(res.orbits) and not res.converged)
     return exit_status(not failed, "; ".join(res.messages) or "a shooting did not converge",
                        "orbit")
 

@@ -140,9 +140,11 @@ class PeriodicOrbit:
 @dataclass(frozen=True)
 class PeriodicOrbits(Items):
     """Every distinct periodic orbit found at the speeds (converged by amplitude, then the
-    failed seeds). ``status``: ``SUCCESS`` when every seed converged (also when there was
-    none), ``NOT_FOUND`` when none did, ``FAILED`` otherwise; ``messages`` those of the
-    limit cycles that seeded them."""
+    failed seeds). ``status``: the seeding limit cycles' own where they failed
+    (``seed_status``: ``NOT_ISOLATED`` for a linear damper, as ``limit_cycles`` says), else
+    ``SUCCESS`` when every seed converged (also when there was none), ``NOT_FOUND`` when
+    none did, ``FAILED`` otherwise; ``messages`` those of the limit cycles that seeded
+    them."""
 
     items = "orbits"                # the parts (status.Items)
 
@@ -151,7 +153,7 @@ class PeriodicOrbits(Items):
     orbits: tuple
     method: str
     messages: tuple = ()
-
+    seed_status: Status = Status.SUCCESS
 
     @property
     def converged(self) -> tuple:
@@ -167,10 +169,12 @@ class PeriodicOrbits(Items):
         w = float(self.speeds[i])
         return PeriodicOrbits(self.model, self.speeds[i:i + 1],
                               tuple(o for o in self.orbits if o.speed == w), self.method,
-                              self.messages)
+                              self.messages, self.seed_status)
 
     @property
     def status(self) -> Status:
+        if not self.seed_status.success:
+            return self.seed_status
         if all(o.success for o in self.orbits):
             return Status.SUCCESS
         return Status.FAILED if self.converged else Status.NOT_FOUND
@@ -182,6 +186,8 @@ class PeriodicOrbits(Items):
     @property
     def message(self) -> str:
         failed = [o.message for o in self.orbits if not o.success]
+        if not self.seed_status.success:
+            failed = list(self.messages or (self.seed_status.message,)) + failed
         return "; ".join(failed) if failed else self.status.message
 
     def to_dict(self) -> dict:
@@ -341,14 +347,14 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
     g = check_form(model)
     speeds = model_speeds(g, speed, rpm)
     fld = OrbitField(g, choose_method(g, method))
-    messages = ()
+    messages, seed_status = (), Status.SUCCESS
     if seeds is None:
         if cycles is None:
             from ..nonlinear.limit_cycles import limit_cycles
 
             cycles = limit_cycles(g, speeds)
         seeds = [c for c in cycles.cycles if c.mode is not None or c.state is not None]
-        messages = cycles.messages
+        messages, seed_status = cycles.messages, cycles.status
         pairs = [(c.speed, c) for c in seeds]
     elif speeds.size != 1:
         raise ModelError("seeds are for one speed; give one speed with them")
@@ -370,4 +376,5 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
                 here.append(orbit)
         found += sorted(here, key=lambda o: max(o.amplitudes.values()))
     return PeriodicOrbits(model=g, speeds=speeds, orbits=tuple(found + failed),
-                          method=fld.method, messages=tuple(messages))
+                          method=fld.method, messages=tuple(messages),
+                          seed_status=seed_status)

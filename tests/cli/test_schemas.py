@@ -170,3 +170,19 @@ def test_same_keys_at_omega_and_rpm_and_both_valid(capsys, tmp_path, command):
 ])
 def test_scaled_and_general_models_are_valid(capsys, tmp_path, argv):
     _validate(argv[0], _run(capsys, _argv(argv, tmp_path)))
+
+
+@pytest.mark.parametrize("argv", [
+    ["linear", "--example", "hammond1974", "--rpm", "200:300:5"],
+    ["simulate", "--example", "hammond1974_x", "--rpm", "180"],
+    ["critical", "--example", "hammond1974_x"],
+])
+def test_a_key_no_schema_describes_is_refused(capsys, argv):
+    """Every command's top level is closed (unevaluatedProperties false): a key the
+    documentation does not describe, such as a misspelled or a renamed one, fails the
+    schema, so that the real-output tests catch drift (they validated any extra key)."""
+    data = _run(capsys, argv)
+    _validate(argv[0], data)
+    data["amplitude_x_mm"] = 1.0
+    with pytest.raises(jsonschema.ValidationError, match="amplitude_x_mm"):
+        _validate(argv[0], data)

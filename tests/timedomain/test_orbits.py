@@ -248,3 +248,23 @@ def test_huge_df_cycle_is_not_shot_and_says_why():
     assert small.success and small.amplitude < 1.0
     assert not huge.success and "not shot" in huge.message
     assert f"{MAX_SEED_AMPLITUDE:g}" in huge.message
+
+
+def test_a_law_that_jumps_is_refused_not_shot_for_minutes():
+    """Dry friction jumps by 2 f at zero velocity: the orbit's variational equations do not
+    exist there and DOP853 crawled through every crossing (orbit ran over 400 s with
+    f = 0.01). Oracle: the law's own jump, F(0+) - F(0-); a continuous law (the sum of a
+    linear and a quadratic one) is still shot."""
+    from groundres.model.dampers import Coulomb, Linear, Quadratic, Sum
+    from groundres.timedomain.orbits import periodic_orbits
+
+    law = Coulomb(f=0.01)
+    assert float(law.force(1e-12) - law.force(-1e-12)) == pytest.approx(0.02) and \
+        not law.continuous and not Sum((law, Linear(c=0.1))).continuous
+    model = example("tongue1984").with_parameters(damper=law)
+    with pytest.raises(ModelError, match="jumps at zero velocity"):
+        periodic_orbits(model, 5.0)
+    smooth = example("tongue1984").with_parameters(
+        damper=Sum((Linear(c=0.01), Quadratic(g=1.0))))
+    assert smooth.elements[0].law.continuous
+    assert periodic_orbits(smooth, 3.5).success

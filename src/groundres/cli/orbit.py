@@ -83,6 +83,9 @@ def run(args) -> int:
     from ..timedomain.orbits import choose_method, periodic_orbits
 
     model = model_from_args(args)
+    jumps = [e for e in model.elements if not e.law.continuous]
+    if jumps:                            # no shooting, and no torus either: say why
+        check_form(model)
     try:
         check_form(model)
         method = choose_method(model, "auto")

@@ -75,6 +75,12 @@ class DamperLaw:
         raise NotImplementedError
 
     @property
+    def continuous(self) -> bool:
+        """``F`` is continuous in the velocity (False: it jumps at v = 0, dry friction;
+        shooting's variational equations do not exist there)."""
+        return True
+
+    @property
     def kinks(self) -> tuple:
         """Velocities > 0 where ``F`` is not smooth (the quadrature splits there)."""
         return ()

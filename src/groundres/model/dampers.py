@@ -184,6 +184,10 @@ class Coulomb(DamperLaw):
     def force(self, v):
         return self.f * np.sign(np.asarray(v, dtype=float))
 
+    @property
+    def continuous(self) -> bool:
+        return False                    # the jump of 2 f at v = 0
+
     def kernel_terms(self):
         return [("coulomb", (self.f,), None)]
 
@@ -452,6 +456,10 @@ class Sum(DamperLaw):
 
     def slope(self, v):
         return sum(p.slope(v) for p in self.parts)
+
+    @property
+    def continuous(self) -> bool:
+        return all(p.continuous for p in self.parts)
 
     @property
     def kinks(self):

@@ -45,6 +45,13 @@ def check_form(model) -> GroundModel:
     if not g.elements:
         raise ModelError("the model has no nonlinear element: no isolated periodic orbit "
                          "(add a gear damper law)")
+    for e in g.elements:
+        if not e.law.continuous:
+            raise ModelError(
+                f"periodic orbits by shooting need continuous damper laws; element "
+                f"{e.label} ({type(e.law).__name__.lower()}) jumps at zero velocity, where "
+                f"the orbit's variational equations do not exist: its limit cycles are "
+                f"limit_cycles(model, speed), its motion simulate(model, speed)")
     for t in targets(g):
         if t.on_blade:
             raise ModelError(

@@ -60,3 +60,25 @@ def test_bad_input_exit_2(capsys, argv, fragment):
     rc, out, err = _run(capsys, "critical", *argv, "--json")
     assert rc == 2 and out == ""
     assert fragment in err and err.count("\n") == 1
+
+
+def test_the_junction_is_refused_where_its_branches_do_not_exist(capsys):
+    """A two-bladed rotor has periodic coefficients (no multiblade curve; it returned the
+    four-bladed junction), and a linear damper has no isolated limit cycles, so no
+    branches to join (it said "junction found" with a false inequality). Oracle: lco's
+    own verdict on the same model (not_isolated, exit 3), and the linear analysis's
+    route for two blades (Floquet, not multiblade)."""
+    import json
+
+    assert main(["critical", "--example", "tongue1984", "--n-blades", "2"]) == 2
+    assert "n >= 3 identical blades" in capsys.readouterr().err
+    assert main(["linear", "--example", "tongue1984", "--n-blades", "2", "--omega", "1.5",
+                 "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["method"] == "floquet"
+    lin = ["--example", "tongue1984", "--damper", "linear:c=0.1", "--json"]
+    codes, data = [], []
+    for argv in (["critical"] + lin, ["lco", "--omega", "1.5"] + lin):
+        codes.append(main(argv))
+        data.append(json.loads(capsys.readouterr().out))
+    assert codes == [3, 3] and data[0]["status"] == data[1]["status"] == "not_isolated"
+    assert data[0]["nb_critical"] is None

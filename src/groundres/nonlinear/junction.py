@@ -140,6 +140,18 @@ def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
         point of H with a~, omega~ > 0.
     """
     model.require_isotropic("the branch junction")
+    if model.n_blades < 3:
+        raise ModelError(f"the branch junction is a question of the paper's multiblade "
+                         f"equations (n >= 3 identical blades); a rotor of "
+                         f"{model.n_blades} blades has periodic coefficients, and no such "
+                         f"curve")
+    if model.damper.constant_damping is not None:
+        return BranchJunction(
+            nb=np.nan, omega=np.nan, frequency=np.nan, amplitude=np.nan, c_total=np.nan,
+            epsilon=model.epsilon, nu0=model.nu0, n0=model.n0, success=False,
+            status=Status.NOT_ISOLATED, iterations=0, residual=np.nan,
+            message=f"{Status.NOT_ISOLATED.message}: a {type(model.damper).__name__.lower()} "
+                    f"damper has no limit-cycle branches to join")
     fun, jac = junction_system(model.epsilon, model.nu0, model.pb0)
     starts = [tuple(seed)] if seed is not None else _seeds(model)
     total = 0

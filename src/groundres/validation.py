@@ -70,6 +70,18 @@ def check_text(name: str, value) -> str:
     return value
 
 
+def split_items(name: str, text: str) -> list:
+    """The comma-separated items of ``text``, stripped; ModelError naming ``name`` for an
+    empty item (``a,,b``, a trailing comma), which a list would otherwise drop silently."""
+    items = [p.strip() for p in str(text).split(",")]
+    if not any(items):
+        raise ModelError(f"{name} must list at least one item, got {text!r}")
+    if not all(items):
+        raise ModelError(f"{name} has an empty item (two commas, or one at an end): "
+                         f"{text!r}")
+    return items
+
+
 def check_int(name: str, value, low: int, high: int | None = None) -> int:
     """Return ``value`` as an int after checking it is an integer in ``[low, high]``."""
     allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"

@@ -59,6 +59,13 @@ def test_every_command_module_exists(name):
      "--blade-damping must have 3 values (one per blade, --n-blades), got 4"),
     (["simulate", "--example", "hammond1974", "--rpm", "260", "--save", "x.txt"],
      "--save must name a .csv or .nc file"),
+    # an empty item of a list was dropped: five lag dampers read as four, a grid point lost
+    (["lco", "--example", "hammond1974", "--rpm", "260", "--lag-dampers",
+      "4000,,4000,4000,4000"], "--lag-dampers has an empty item"),
+    (["sweep", "--example", "tongue1984", "--analysis", "linear", "--grid", "nb=0.02,",
+      "--out", "unused.nc"], "--grid nb has an empty item"),
+    (["spinup", "--example", "tongue1984", "--omega-from", "1", "--omega-to", "2",
+      "--rates", "1e-2,,1e-1"], "--rates has an empty item"),
 ])
 def test_bad_input_is_one_line_and_status_2(argv, fragment, capsys):
     assert main(argv) == 2

@@ -16,7 +16,7 @@ from ..model.dampers import damper_from_dict
 from ..model.ground import GroundModel
 from ..model.paper_form import PaperForm
 from ..model.units import lag_damper_si
-from ..validation import MAX_BLADES, check_int, check_real
+from ..validation import MAX_BLADES, check_int, check_real, split_items
 
 __all__ = ["add_model_options", "add_source_options", "model_from_args", "source_model",
            "example_names", "parse_float", "int_option"]
@@ -112,7 +112,7 @@ def source_model(args) -> GroundModel | None:
 def _parse_damper(text: str):
     law, _, rest = text.partition(":")
     data = {"law": law.strip().lower()}
-    for item in filter(None, (p.strip() for p in rest.split(","))):
+    for item in (split_items("--damper parameters", rest) if rest.strip() else ()):
         key, sep, value = item.partition("=")
         if not sep:
             raise ModelError(f"--damper parameter must be key=value, got {item!r}")
@@ -132,7 +132,7 @@ def _given(args) -> dict:
     if getattr(args, "n_blades", None) is not None:
         out["n_blades"] = int_option("n-blades", args.n_blades, 2, MAX_BLADES)
     if getattr(args, "blade_damping", None) is not None:
-        parts = [p for p in args.blade_damping.split(",") if p.strip()]
+        parts = split_items("--blade-damping", args.blade_damping)
         out["blade_damping"] = tuple(parse_float(f"--blade-damping[{k + 1}]", p)
                                      for k, p in enumerate(parts))
     if getattr(args, "damper", None) is not None:
@@ -212,7 +212,7 @@ def _with_lag_dampers(base, text) -> GroundModel:
         raise ModelError("--lag-dampers needs a dimensional model (--example or --model of "
                          "a helicopter in SI units); for a nondimensional one use "
                          "--blade-damping")
-    parts = [p for p in text.split(",") if p.strip()]
+    parts = split_items("--lag-dampers", text)
     if len(parts) != base.n_blades:
         raise ModelError(f"--lag-dampers must have {base.n_blades} values (one per blade, "
                          f"N m s/rad), got {len(parts)} in {text!r}")

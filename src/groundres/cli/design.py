@@ -35,6 +35,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..linear.design import PARTS
+from ..validation import split_items
 from ._model import add_model_options, model_from_args
 from ._output import emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -57,7 +58,7 @@ def register(sub) -> None:
 def _parts(text) -> tuple:
     if text is None:
         return PARTS
-    parts = tuple(p.strip() for p in text.split(",") if p.strip())
+    parts = tuple(split_items("--only", text))
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise ModelError(f"--only must list parts from {', '.join(PARTS)}, got {text!r}")

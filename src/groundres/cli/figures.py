@@ -6,6 +6,7 @@ import importlib
 import os
 
 from ..errors import ModelError
+from ..validation import split_items
 from ._output import check_out_folder, emit_json
 
 __all__ = ["register", "run", "paper_figures"]
@@ -50,7 +51,7 @@ def run(args) -> int:
     builders = paper_figures()
     names = list(builders)
     if args.only is not None:          # "--only ''" names nothing: refused, not "all"
-        names = [n.strip() for n in args.only.split(",") if n.strip()]
+        names = split_items("--only", args.only) if args.only.strip() else []
         if not names:
             raise ModelError(f"--only must name figures among {sorted(builders)}, "
                              f"got {args.only!r}")

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.units import coordinate_unit
-from ..validation import check_int, check_real
+from ..validation import check_int, check_real, split_items
 from ._model import parse_float, source_model
 from ._output import check_plot_path, emit_json, exit_status, save_figure
 
@@ -128,7 +128,7 @@ def _fit_keys(args, example):
         raise ModelError("--fit needs the model to fit: give --model FILE.toml")
     from ..identify.model_link import fit_keys
 
-    keys = [k.strip() for k in args.fit.split(",") if k.strip()]
+    keys = split_items("--fit", args.fit) if args.fit.strip() else []
     allowed = fit_keys(example)
     if not keys:
         raise ModelError(f"--fit must name at least one model-file key, got {args.fit!r}; "

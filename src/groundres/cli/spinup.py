@@ -45,7 +45,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..model.units import rpm_to_rad_s
-from ..validation import check_real, check_speeds
+from ..validation import check_real, check_speeds, split_items
 from ._model import add_model_options, model_from_args, parse_float
 from ._output import check_plot_path, emit_json, exit_status, save_figure
 
@@ -224,7 +224,8 @@ def _rates(args, unit: str, model):
     """``(rates or None, bracket)`` of a passage study, in model units."""
     rates = None
     if args.rates is not None:
-        rates = [_rate("--rates", v.strip()) for v in args.rates.split(",") if v.strip()]
+        rates = [_rate("--rates", v) for v in split_items("--rates", args.rates)] \
+            if args.rates.strip() else []
         if not rates:
             raise ModelError(f"--rates must be a list R1,R2,... of rates > 0, got "
                              f"{args.rates!r}")

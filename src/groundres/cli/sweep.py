@@ -31,7 +31,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..status import Status
-from ..validation import check_int
+from ..validation import check_int, split_items
 from ._model import add_source_options, int_option, parse_float, source_model
 from ._output import check_store_path, emit_json
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -65,7 +65,7 @@ def parse_grid(items) -> list:
             values = np.linspace(lo, hi, check_int(f"--grid {name} count", count, 2, 100_000))
         else:
             values = np.array([parse_float(f"--grid {name}", v)
-                               for v in text.split(",") if v.strip()])
+                               for v in split_items(f"--grid {name}", text)])
             if np.unique(values).size != values.size:
                 raise ModelError(f"--grid {name} gives a value twice: {text!r} (each point "
                                  f"would be computed twice)")

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
-from ..validation import check_real
+from ..validation import check_real, split_items
 from .forms import Form
 
 __all__ = ["initial_state", "cycle_state", "default_init"]
@@ -58,7 +58,7 @@ def _items(init) -> dict:
         raise ModelError(f"init must name at least one NAME=VALUE (or lco:upper|lower"
                          f"[:scale]), got {init!r}; leave it out for the default start")
     items = {}
-    for part in filter(None, (p.strip() for p in init.split(","))):
+    for part in split_items("init", init):
         key, sep, value = part.partition("=")
         key = key.strip()
         if not sep:

@@ -44,6 +44,10 @@ def test_console_script_prints_one_json_object():
 def test_single_speed(capsys):
     data = _json(capsys, ARGS + ["--omega", "1.5", "--json"])
     assert data["unstable_bands"] == [[1.5, 1.5]] and data["unstable"] == [True]
+    # its band's details agree with it (they were empty): the speed, its own growth
+    (band,) = data["bands"]
+    assert (band["low"], band["high"], band["peak_speed"]) == (1.5, 1.5, 1.5)
+    assert band["peak_growth"] == data["growth_rate"][0] > 0
     data = _json(capsys, ARGS + ["--omega", "4", "--json"])
     assert data["unstable_bands"] == [] and data["unstable"] == [False]
 

@@ -478,6 +478,10 @@ def test_a_key_set_blade_by_blade_is_refused_not_dropped():
     failed = load_model(shipped_model_path("hammond1974_failed"))
     with pytest.raises(ModelError, match="lag_damper is set blade by blade"):
         failed.with_parameters(lag_damper=20000.0)
+    with pytest.raises(ModelError, match="lag_damper and lag_dampers both given"):
+        failed.with_parameters(lag_damper=1000.0, lag_dampers=(1.0, 2.0, 3.0, 4.0))
+    cleared = failed.with_parameters(lag_damper=1000.0, lag_dampers=None)
+    assert list(cleared.rotor.column("lag_damper")) == [1000.0] * 4
     moved = failed.with_parameters(lag_dampers=(0.0, 5000.0, 5000.0, 5000.0))
     assert list(moved.rotor.column("lag_damper")) == [0.0, 5000.0, 5000.0, 5000.0]
     uniform = load_model(shipped_model_path("hammond1974"))

@@ -201,9 +201,11 @@ def _si_damping(base, paper) -> GroundModel:
     p0, inertia = heli.p0, heli.lag_inertia
     per_blade = None if paper.blade_damping is None else tuple(
         lag_damper_si(nb, inertia, p0) for nb in paper.blade_damping)
-    return base.with_parameters(gear_damping=2.0 * paper.n0 * heli.total_mass * p0,
-                                lag_damper=lag_damper_si(paper.nb, inertia, p0),
-                                lag_dampers=per_blade)
+    changes = {"gear_damping": 2.0 * paper.n0 * heli.total_mass * p0,
+               "lag_dampers": per_blade}
+    if per_blade is None:                # one value for every blade
+        changes["lag_damper"] = lag_damper_si(paper.nb, inertia, p0)
+    return base.with_parameters(**changes)
 
 
 def _with_lag_dampers(base, text) -> GroundModel:

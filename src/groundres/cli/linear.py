@@ -112,9 +112,11 @@ def run(args) -> int:
     use_floquet = bool(args.floquet or not model.has_multiblade_form)
     response, growth, bands = _analyse(model, speeds, use_floquet)
     unstable = growing(growth, "floquet" if use_floquet else "multiblade")
-    if bands is None:                        # a single speed
+    if bands is None:                        # a single speed: its band is itself
         pairs = [[float(speeds[0])] * 2] if unstable[0] else []
-        details = []
+        w = float(units.speed(speeds[0]))
+        details = [{"low": w, "high": w, "open_low": True, "open_high": True,
+                    "peak_growth": float(growth[0]), "peak_speed": w}] if unstable[0] else []
     else:
         pairs, details = bands.as_lists(), [_band_dict(b, units) for b in bands]
     out = {"command": "linear", "model": model_summary(model),

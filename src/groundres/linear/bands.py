@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..errors import ModelError
 from ..model.ground import as_model, model_range, model_speeds
 from ..numerics.intervals import bands_of
@@ -171,7 +173,12 @@ def linear_response(model, speeds=None, *, rpm=None, method: str = "auto"):
     :class:`~groundres.linear.modes.LinearResponse`.
     """
     g = as_model(model)
+    given = speeds if rpm is None else rpm
     speeds = model_speeds(g, speeds, rpm, name="speeds")
+    if np.any(np.diff(speeds) <= 0):
+        raise ModelError(f"{'speeds' if rpm is None else 'rpm'} must be strictly ascending "
+                         f"(the modes are followed from one speed to the next), got "
+                         f"{np.asarray(given, dtype=float).tolist()}"[:300])
     method = method_for(g, method)
     if method == "floquet":
         from .floquet import floquet_response

@@ -189,10 +189,13 @@ class GroundModel:
                              f"({type(p).__name__}); its parameters: {', '.join(known)}")
         for key in changes:
             per_blade = PER_BLADE.get(key)
-            # the description's own per-blade values would silently win (given beside it
-            # in ``changes``, the per-blade values are the caller's choice)
-            if per_blade and per_blade not in changes and \
-                    getattr(p, per_blade, None) is not None:
+            if not per_blade:
+                continue
+            # per-blade values, the description's or given beside it, would silently win
+            if changes.get(per_blade) is not None:
+                raise ModelError(f"{key} and {per_blade} both given: {per_blade} sets every "
+                                 f"blade and would override {key}; give one of them")
+            if per_blade not in changes and getattr(p, per_blade, None) is not None:
                 raise ModelError(
                     f"{key} is set blade by blade on {self.name!r} ({per_blade} = "
                     f"{list(getattr(p, per_blade))}), which overrides it: change "

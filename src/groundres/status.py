@@ -91,7 +91,12 @@ class Status(enum.Enum):
         return NotImplemented
 
     def __hash__(self) -> int:
-        return hash(self.name.lower())
+        return self._hash               # hash(code), kept on the member (below the class)
+
+
+for _member in Status:
+    _member._hash = hash(_member.name.lower())
+del _member
 
 
 class Items:

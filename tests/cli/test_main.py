@@ -66,6 +66,10 @@ def test_every_command_module_exists(name):
       "--out", "unused.nc"], "--grid nb has an empty item"),
     (["spinup", "--example", "tongue1984", "--omega-from", "1", "--omega-to", "2",
       "--rates", "1e-2,,1e-1"], "--rates has an empty item"),
+    # the rest state at a constant speed never moves: it was reported "decayed" (exit 0)
+    # inside the unstable band
+    (["simulate", "--example", "tongue1984", "--omega", "1.5", "--init", "x=0"],
+     "is the rest state, an equilibrium"),
 ])
 def test_bad_input_is_one_line_and_status_2(argv, fragment, capsys):
     assert main(argv) == 2

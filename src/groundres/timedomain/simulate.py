@@ -312,6 +312,10 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
         raise ModelError(f"simulate takes one rotor speed, got {speeds.size}")
     w = float(check_real("speed", speeds[0], 0.0, 1e5, low_open=True))
     y0, parsed = initial_state(g, w, default_init(g, 0.05) if init is None else init)
+    if not np.any(y0):
+        raise ModelError(f"init {init!r} is the rest state, an equilibrium at a constant "
+                         f"speed: nothing would move, stable or not (give a disturbance, "
+                         f"e.g. x=0.01)")
     form = form_for(g, w, kinematics=kinematics, method=method, start=y0)
     freqs = _fuselage_frequencies(g)
     low, high = float(np.min(freqs)), float(np.max(freqs))

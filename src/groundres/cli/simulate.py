@@ -16,8 +16,8 @@ With ``--json`` one object: ``command``, ``model``, ``method``, ``units``, the s
 of the settled motion; ``amplitude_x_m``, ``amplitude_y_m``, ``hub_amplitude_*_m``),
 ``lag_amplitude_deg``, ``lag_amplitudes_deg``, ``harmonics`` (of the coordinate that moves
 most, model units; empty unless periodic), ``modulation``, ``growth_rate`` (per the units
-block's time, as ``linear``'s; ``growth_rate_per_s``), ``time`` (``time_s``), ``tau``, ``nfev``, ``elapsed_s``. A value
-that was not measured (a diverged motion's amplitudes) is null. ``--save`` writes the motion
+block's time, as ``linear``'s; ``growth_rate_per_s``), ``time`` (``time_s``), ``tau``,
+``nfev``, ``elapsed_s``. A value that was not measured (a diverged motion's amplitudes) is null. ``--save`` writes the motion
 as a record that ``groundres identify`` reads (docs/identification.md). Exit status 3 (one
 line on stderr, the JSON printed all the same) when the simulation failed or did not
 settle.

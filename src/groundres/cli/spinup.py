@@ -122,7 +122,7 @@ def read_profile(path: str, model):
     except ModelError as exc:
         raise ModelError(f"--profile {exc}") from None
     lines = [(n, ln.strip()) for n, ln in enumerate(text.splitlines(), 1)
-             if ln.strip() and not ln.startswith("#")]
+             if ln.strip() and not ln.strip().startswith("#")]
     unit = ("time_s", "rpm") if si else ("tau", "omega")
     rows, numbers = [], []
     for k, (n, line) in enumerate(lines):

@@ -46,8 +46,8 @@ from .dampers import Quadratic
 from .elements import Element, linearised, targets
 from .paper_form import PaperForm, Scales
 
-__all__ = ["GroundModel", "PER_BLADE", "as_model", "multiblade_coordinates", "paper_form", "model_speeds",
-           "model_range"]
+__all__ = ["GroundModel", "PER_BLADE", "as_model", "multiblade_coordinates", "paper_form",
+           "model_speeds", "model_range"]
 
 
 def multiblade_coordinates(n_blades: int) -> tuple:

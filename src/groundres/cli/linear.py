@@ -32,7 +32,8 @@ import numpy as np
 
 from ..model.units import rad_s_to_rpm
 
-from ..io.units import Units, model_summary
+from ..io.units import Units, json_number, model_summary
+from ..numerics.intervals import Band
 from ._model import add_model_options, model_from_args
 from ._output import check_plot_path, emit_json, save_figure
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -79,20 +80,15 @@ def _eigen_dict(response, units):
     data.pop("model", None)
     for key in ("speeds", "label_speed"):
         if key in data:
-            data[key] = _num(units.speed(data[key]))
+            data[key] = json_number(units.speed(data[key]))
     if units.si and "frequency" in data:
         freq = np.asarray(data["frequency"], dtype=float)
         data["frequency_rad_s"] = freq.tolist()
         data["frequency_hz"] = rad_s_to_hz(freq).tolist()
     for key in ("frequency", "critical_frequency"):
         if key in data:
-            data[key] = _num(units.frequency(data[key]))
+            data[key] = json_number(units.frequency(data[key]))
     return data
-
-
-def _num(x):
-    x = np.asarray(x, dtype=float)
-    return float(x) if x.ndim == 0 else x.tolist()
 
 
 def _band_dict(band, units) -> dict:
@@ -114,9 +110,9 @@ def run(args) -> int:
     unstable = growing(growth, "floquet" if use_floquet else "multiblade")
     if bands is None:                        # a single speed: its band is itself
         pairs = [[float(speeds[0])] * 2] if unstable[0] else []
-        w = float(units.speed(speeds[0]))
-        details = [{"low": w, "high": w, "open_low": True, "open_high": True,
-                    "peak_growth": float(growth[0]), "peak_speed": w}] if unstable[0] else []
+        w = float(speeds[0])
+        details = [_band_dict(Band(w, w, True, True, float(growth[0]), w), units)] \
+            if unstable[0] else []
     else:
         pairs, details = bands.as_lists(), [_band_dict(b, units) for b in bands]
     out = {"command": "linear", "model": model_summary(model),

@@ -83,14 +83,12 @@ def run(args) -> int:
     from ..timedomain.orbits import choose_method, periodic_orbits
 
     model = model_from_args(args)
-    jumps = [e for e in model.elements if not e.law.continuous]
-    if jumps:                            # no shooting, and no torus either: say why
-        check_form(model)
     try:
         check_form(model)
         method = choose_method(model, "auto")
     except ModelError:
-        if not model.elements:
+        # no element, or a law that jumps at v = 0 (no shooting, and no torus either)
+        if not model.elements or not all(e.law.continuous for e in model.elements):
             raise
         method = "hb"                    # no periodic orbit: the torus
     units = Units(model, typed_unit(args, model))

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..model.units import rad_s_to_hz, rad_s_to_rpm
 
-__all__ = ["Units", "model_summary"]
+__all__ = ["Units", "model_summary", "json_number"]
 
 _SPEED = {"rpm": "rpm", "rad_s": "rad/s", "omega": "omega~"}
 
@@ -73,17 +73,17 @@ class Units:
     # -- keys ------------------------------------------------------------------------
     def speed_keys(self, w, key: str = "speed") -> dict:
         """``{key: typed value, "omega": ..., ["rpm", "rad_s"]}`` of one speed or an array."""
-        out = {key: _num(self.speed(w)), f"{_prefix(key)}omega": _num(self.model.to_omega(w))}
+        out = {key: json_number(self.speed(w)), f"{_prefix(key)}omega": json_number(self.model.to_omega(w))}
         if self.si:
-            out[f"{_prefix(key)}rpm"] = _num(rad_s_to_rpm(w))
-            out[f"{_prefix(key)}rad_s"] = _num(w)
+            out[f"{_prefix(key)}rpm"] = json_number(rad_s_to_rpm(w))
+            out[f"{_prefix(key)}rad_s"] = json_number(w)
         return out
 
     def frequency_keys(self, f, key: str = "frequency") -> dict:
-        out = {key: _num(self.frequency(f))}
+        out = {key: json_number(self.frequency(f))}
         if self.si:
-            out[f"{key}_rad_s"] = _num(f)
-            out[f"{key}_hz"] = _num(rad_s_to_hz(np.asarray(f, dtype=float)))
+            out[f"{key}_rad_s"] = json_number(f)
+            out[f"{key}_hz"] = json_number(rad_s_to_hz(np.asarray(f, dtype=float)))
         return out
 
     def amplitude_keys(self, amplitudes: dict, hub=None) -> dict:
@@ -91,19 +91,19 @@ class Units:
         units, and for an SI model ``amplitude_<c>_m`` (``_deg`` for roll and pitch),
         ``hub_amplitude_x_m``, ``hub_amplitude_y_m`` (and ``amplitude_x_m``,
         ``amplitude_y_m`` from the hub where the fuselage has no such coordinate)."""
-        out = {"amplitude": _num(next(iter(amplitudes.values()))) if amplitudes else None,
-               "amplitudes": {k: _num(v) for k, v in amplitudes.items()}}
+        out = {"amplitude": json_number(next(iter(amplitudes.values()))) if amplitudes else None,
+               "amplitudes": {k: json_number(v) for k, v in amplitudes.items()}}
         if not self.si:
             return out
         for name, a in amplitudes.items():
             if name in ("roll", "pitch"):
-                out[f"amplitude_{name}_deg"] = _num(np.degrees(a))
+                out[f"amplitude_{name}_deg"] = json_number(np.degrees(a))
             else:
-                out[f"amplitude_{name}_m"] = _num(a)
+                out[f"amplitude_{name}_m"] = json_number(a)
         hub = (math.nan, math.nan) if hub is None else hub
-        out["hub_amplitude_x_m"], out["hub_amplitude_y_m"] = _num(hub[0]), _num(hub[1])
-        out.setdefault("amplitude_x_m", _num(hub[0]))
-        out.setdefault("amplitude_y_m", _num(hub[1]))
+        out["hub_amplitude_x_m"], out["hub_amplitude_y_m"] = json_number(hub[0]), json_number(hub[1])
+        out.setdefault("amplitude_x_m", json_number(hub[0]))
+        out.setdefault("amplitude_y_m", json_number(hub[1]))
         return out
 
     def lag_keys(self, lag_amplitudes) -> dict:
@@ -111,8 +111,8 @@ class Units:
         where not known."""
         lag = np.degrees(np.asarray(lag_amplitudes, dtype=float))
         known = lag.size and np.all(np.isfinite(lag))
-        return {"lag_amplitude_deg": _num(np.max(lag)) if known else None,
-                "lag_amplitudes_deg": _num(lag)}
+        return {"lag_amplitude_deg": json_number(np.max(lag)) if known else None,
+                "lag_amplitudes_deg": json_number(lag)}
 
 
 def model_summary(model) -> dict:
@@ -121,7 +121,7 @@ def model_summary(model) -> dict:
     paper = model.paper
     params = model.parameters
     return {"name": model.name, "units": model.units, "source": model.source,
-            "speed_range": _num(model.speed_range) if model.speed_range else None,
+            "speed_range": json_number(model.speed_range) if model.speed_range else None,
             "n_blades": model.n_blades, "coordinates": list(model.fuselage.names),
             "paper": None if paper is None else paper.to_dict(),
             "parameters": None if params is None or params is paper else params.to_dict()}
@@ -132,11 +132,11 @@ def _prefix(key: str) -> str:
     return "" if key == "speed" else key + "_"
 
 
-def _num(v):
-    """Floats (None for NaN/inf) from a number or an array."""
+def json_number(v):
+    """Floats (None for NaN/inf) from a number or an array: a JSON value."""
     a = np.asarray(v, dtype=float)
     if a.ndim == 0:
         x = float(a)
         return x if math.isfinite(x) else None
     return [None if not math.isfinite(x) else float(x) for x in a.ravel().tolist()] \
-        if a.ndim == 1 else [_num(row) for row in a]
+        if a.ndim == 1 else [json_number(row) for row in a]

@@ -174,7 +174,7 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     if not scale > 0:               # no lag damper: the blade's own scale, nb~ = 1
         scale = 2.0 * float(np.mean(ground.rotor.column("inertia"))) * \
             ground.reference_frequency
-    stable, low, g, w = _ladder(lambda c: peak(c)[0], scale, upper * scale, peak)
+    stable, low, g, w = _ladder(peak, scale, upper * scale)
     if stable is None:
         return done(math.nan, w, Status.NONE_SUFFICES,
                     f"no {parameter} damping up to "
@@ -210,11 +210,12 @@ def _upper_text(parameter, upper, scale, blades, ground) -> str:
 _RUNG = math.sqrt(2.0)
 
 
-def _ladder(growth, start, top, peak):
+def _ladder(peak, start, top):
     """Trial dampings ``start * _RUNG^k`` up to ``top`` (the last at ``top`` itself) until
-    the peak growth is <= 0: ``(stable, unstable below it or None, G, W)``. Where the
-    growth has a local minimum among the rungs (``G`` fell and rises again), the bounded
-    minimum between its neighbours is tried too: a stable window narrower than the rungs
+    the peak growth of ``peak(c) = (G, W)`` is <= 0: ``(stable, unstable below it or None,
+    G, W)``. Where the growth has a local minimum among the rungs (``G`` fell and rises
+    again), the bounded minimum between its neighbours is tried too: a stable window
+    narrower than the rungs
     (tongue1984's gear damping is stable from 17.9 to 29.5 times the model's only, and
     again from 524: doubling from 1 tried 16 and 32 and answered 524)."""
     from scipy.optimize import minimize_scalar
@@ -227,7 +228,7 @@ def _ladder(growth, start, top, peak):
         rungs.append((c, g))
         if len(rungs) >= 3 and rungs[-3][1] > rungs[-2][1] < rungs[-1][1]:
             a, b = rungs[-3][0], rungs[-1][0]
-            res = minimize_scalar(growth, bounds=(a, b), method="bounded",
+            res = minimize_scalar(lambda x: peak(x)[0], bounds=(a, b), method="bounded",
                                   options={"xatol": 1e-3 * a})
             if res.fun <= 0:
                 below = max((r for r in rungs if r[0] < res.x), key=lambda r: r[0])

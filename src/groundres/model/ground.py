@@ -70,6 +70,7 @@ def multiblade_coordinates(n_blades: int) -> tuple:
 PER_BLADE = {"nb": "blade_damping", "lag_damper": "lag_dampers",
              "lag_damper_quadratic": "lag_dampers_quadratic"}
 
+
 @dataclass(frozen=True, eq=False)
 class GroundModel:
     """A rotorcraft on its landing gear (module docstring): fuselage + rotor (+ elements).

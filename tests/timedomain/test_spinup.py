@@ -404,4 +404,4 @@ def test_a_spin_up_that_swings_the_blades_far_says_so():
     lags = res.states[:, model.n_body:model.n_body + model.n_blades]
     assert res.peak_lag == pytest.approx(float(np.max(np.abs(lags))), rel=1e-12)
     assert math.degrees(res.peak_lag) > 30.0
-    assert "beyond the small angles" in res.message and "--equations blades" in res.message
+    assert "beyond the small lag angles" in res.message and "--equations blades" in res.message

@@ -355,6 +355,10 @@ def _unbounded(em, speed: float, found) -> list:
 #: lag amplitude (rad) above which a cycle is noted as beyond the equations' small angles
 #: (linear blade kinematics: sin z for z is 4.5 % off at 30 deg)
 LARGE_LAG = math.radians(30.0)
+#: what a lag beyond :data:`LARGE_LAG` means, for a note of a cycle or a run
+LARGE_LAG_NOTE = ("beyond the small lag angles of the equations (linear blade kinematics, "
+                  "4.5 % off at 30 deg; lag stops are not modelled): simulate with "
+                  "kinematics 'exact' (groundres simulate --equations blades) to check")
 
 
 def _large_lag(g: GroundModel, speed: float, found) -> list:
@@ -364,10 +368,7 @@ def _large_lag(g: GroundModel, speed: float, found) -> list:
     if not big:
         return []
     return [f"at {speed:.6g} {g.speed_unit}: {len(big)} cycle(s) swing a blade by up to "
-            f"{math.degrees(max(big)):.3g} deg, beyond the small lag angles of the equations "
-            f"(linear blade kinematics, 4.5 % off at 30 deg; lag stops are not modelled): "
-            f"simulate with kinematics 'exact' (groundres simulate --equations blades) to "
-            f"check"]
+            f"{math.degrees(max(big)):.3g} deg, {LARGE_LAG_NOTE}"]
 
 
 def from_harmonic(c, speed: float) -> LimitCycle:

@@ -314,16 +314,12 @@ def _result(info, run, final, amp, status, message) -> SpinUp:
     if lags.size and lags_known(g):
         peak_lag = float(np.max(np.abs(lags)))
         dynamic = float(np.max(np.abs(lags - lags.mean(axis=1, keepdims=True))))
-    from ..nonlinear.limit_cycles import LARGE_LAG
+    from ..nonlinear.limit_cycles import LARGE_LAG, LARGE_LAG_NOTE
 
     if peak_lag > LARGE_LAG:
-        message += (f"; the blades lag by up to {math.degrees(peak_lag):.3g} deg, beyond the "
-                    f"small angles of the equations (linear blade kinematics, 4.5 % off at "
-                    f"30 deg; lag stops are not modelled): kinematics 'exact' (--equations "
-                    f"blades) to check"
-                    if kinematics == "linear" else
-                    f"; the blades lag by up to {math.degrees(peak_lag):.3g} deg (lag stops "
-                    f"are not modelled)")
+        message += f"; the blades lag by up to {math.degrees(peak_lag):.3g} deg" + (
+            f", {LARGE_LAG_NOTE}" if kinematics == "linear" else " (lag stops are not "
+                                                                 "modelled)")
     growth = lambda ws: [_linear_rate(g, float(v)) for v in ws]     # noqa: E731
     found = envelope_jumps(env_t, env_w, env_a, window=jump_window, growth=growth)
     return SpinUp(model=g, speed=spd, init=init, method=method, kinematics=kinematics,

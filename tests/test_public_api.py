@@ -105,6 +105,18 @@ def test_import_does_not_load_the_heavy_engines():
     assert out == ""
 
 
+def test_the_command_line_parser_does_not_load_the_heavy_engines():
+    """Every command builds the whole parser (each command's module): what those modules
+    import at their top is paid by every ``groundres`` call, ``--help`` included.
+    scipy.optimize alone cost 0.5 s of a 1.0 s ``groundres --help`` (python -X importtime)."""
+    code = ("import sys; from groundres.cli import build_parser; build_parser(); "
+            "print(','.join(m for m in ('scipy.optimize', 'scipy.integrate', 'numba', "
+            "'xarray', 'dask', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, check=True).stdout.strip()
+    assert out == ""
+
+
 def test_no_public_name_is_shadowed_by_a_submodule():
     """A re-exported function must not share its name with a submodule (import order bug)."""
     import pkgutil

@@ -18,7 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from ..validation import check_int, check_real
 from ..errors import ModelError
@@ -80,6 +79,10 @@ def bands_of(growth, lo: float, hi: float, *, n_grid: int = 400, xtol: float = 1
     grid is polished by a bounded search so a band narrower than the grid
     spacing is not missed. Grid values below ``noise / 2`` count as stable.
     """
+    # scipy.optimize is imported here, not with the module: it costs 0.5 s, and every CLI
+    # command imports this module to build its parser
+    from scipy.optimize import brentq
+
     lo, hi = _check_range(lo, hi)
     n_grid = check_int("n_grid", n_grid, 3)
     grid = np.linspace(lo, hi, n_grid)
@@ -113,6 +116,8 @@ def bands_of(growth, lo: float, hi: float, *, n_grid: int = 400, xtol: float = 1
 
 def _peak(growth, grid, g, k, low, high):
     """Polish the grid maximum ``g[k]`` inside ``[low, high]`` by a bounded search."""
+    from scipy.optimize import minimize_scalar
+
     a, b = max(grid[max(k - 1, 0)], low), min(grid[min(k + 1, grid.size - 1)], high)
     if not b > a:
         return float(grid[k]), float(g[k])
@@ -130,6 +135,8 @@ def _add_hidden_peaks(growth, grid, g, noise):
     a narrow stable gap between two bands; each is polished by a bounded search
     and inserted if it crosses the threshold ``noise / 2``.
     """
+    from scipy.optimize import minimize_scalar
+
     extra = []
     thresh = 0.5 * noise
     for k in range(1, grid.size - 1):

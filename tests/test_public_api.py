@@ -96,25 +96,25 @@ def test_no_module_binds_two_public_names_to_one_object():
     assert bad == []
 
 
+def _loaded_after(statement, modules) -> str:
+    """Which of ``modules`` a fresh interpreter has loaded after ``statement``."""
+    code = (f"import sys; {statement}; "
+            f"print(','.join(m for m in {tuple(modules)!r} if m in sys.modules))")
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120, check=True).stdout.strip()
+
+
 def test_import_does_not_load_the_heavy_engines():
-    code = ("import sys, groundres; "
-            "print(','.join(m for m in ('numba', 'xarray', 'dask', 'matplotlib') "
-            "if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=120, check=True).stdout.strip()
-    assert out == ""
+    assert _loaded_after("import groundres", ("numba", "xarray", "dask", "matplotlib")) == ""
 
 
 def test_the_command_line_parser_does_not_load_the_heavy_engines():
     """Every command builds the whole parser (each command's module): what those modules
     import at their top is paid by every ``groundres`` call, ``--help`` included.
     scipy.optimize alone cost 0.5 s of a 1.0 s ``groundres --help`` (python -X importtime)."""
-    code = ("import sys; from groundres.cli import build_parser; build_parser(); "
-            "print(','.join(m for m in ('scipy.optimize', 'scipy.integrate', 'numba', "
-            "'xarray', 'dask', 'matplotlib') if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=120, check=True).stdout.strip()
-    assert out == ""
+    assert _loaded_after("from groundres.cli import build_parser; build_parser()",
+                         ("scipy.optimize", "scipy.integrate", "numba", "xarray", "dask",
+                          "matplotlib")) == ""
 
 
 def test_no_public_name_is_shadowed_by_a_submodule():

@@ -2,7 +2,8 @@
 
 Oracles: the source tree itself (every module of ``src/groundres`` has a row in
 ``docs/architecture.md`` under its subpackage's heading, and no row names a module that
-does not exist), and ``.ci/run`` (README's documentation build command is the one CI runs).
+does not exist; every function of the table of the paper's equations is defined in a
+module of its row), and ``.ci/run`` (README's documentation build command is the one CI runs).
 """
 
 from __future__ import annotations
@@ -52,6 +53,26 @@ def test_architecture_lists_every_module_and_no_other():
         name = f"{pkg}/" if pkg else "top level"
         assert mods - documented[pkg] == set(), f"{name}: modules missing from the table"
         assert documented[pkg] - mods == set(), f"{name}: rows for modules that do not exist"
+
+
+def test_the_paper_equation_table_names_what_its_modules_define():
+    """Each row of "Where each equation of the paper lives": its modules exist, and each
+    function (or ``Class.method``) it names is defined in one of them."""
+    text = (ROOT / "docs" / "architecture.md").read_text()
+    table = text[text.index("## Where each equation of the paper lives"):]
+    rows = [line for line in table.splitlines()[1:] if line.startswith("| ")][2:]
+    assert rows, "the table has no rows"
+    bad = []
+    for line in rows:
+        where, names = line.strip("|").split("|")[1:3]
+        paths = [SRC / m for m in re.findall(r"`([\w/]+\.py)`", where)]
+        bad += [f"{p.relative_to(SRC)} does not exist" for p in paths if not p.exists()]
+        source = "".join(p.read_text() for p in paths if p.exists())
+        for name in re.findall(r"`(\w+(?:\.\w+)?)`", names):
+            last = name.split(".")[-1]
+            if not re.search(rf"^\s*(def|class) {last}\b|^{last}\s*[:=]", source, re.M):
+                bad.append(f"{name} is not defined in {where.strip()}")
+    assert bad == []
 
 
 def test_readme_docs_command_is_the_one_ci_runs():

@@ -59,7 +59,7 @@ from groundres.model.dampers import Elastomer, Quadratic
 from groundres.model.elements import Element
 from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s
 from groundres.numerics.harmonic_balance import harmonic_balance
-from groundres.numerics.harmonic_equations import _schur
+from groundres.numerics.harmonic_equations import _schur, _Stack
 from groundres.numerics.harmonic_system import HalfTurn
 from groundres.nonlinear.equivalent import equivalent_cycles
 from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
@@ -241,13 +241,19 @@ def test_a_displacement_dependent_lag_law_and_a_simulation_agree(failed):
     assert np.max(np.abs(got - ref).max(axis=0) / np.abs(ref).max(axis=0)) < 5e-3
 
 
+def _group_operator(grp, omega, speed, angles, parameter):
+    """One group's operator alone (a stack of one)."""
+    lin, dl, dlp, force, dforce = _Stack([grp], [0]).operator(omega, speed, angles, parameter)
+    return lin[0], [d[0] for d in dl], dlp[0], force[0], dforce[0]
+
+
 def test_the_block_condensation_is_the_dense_schur_complement(failed):
     g, _ = failed
     eq = HarmonicSolver(g).equations((7, 5))
     omega, speed = np.array([19.2, W260]), W260
     for grp in eq.groups:
         assert max(b.shape[1] for b in grp.blocks) == 2
-        lin, dl, dlp, force, dforce = grp.operator(omega, speed, (0,), True)
+        lin, dl, dlp, force, dforce = _group_operator(grp, omega, speed, (0,), True)
         k = grp.n_keep
         zero = np.zeros_like(force)
         out = _schur(k, grp.blocks, lin[None], [d[None] for d in dl + [dlp]], force[None],
@@ -279,11 +285,11 @@ def test_the_stacked_condensation_is_each_groups_dense_schur_complement(hydrauli
     dense solve per group, the oracle of the test above)."""
     g, _, _ = hydraulic
     eq = HarmonicSolver(g).equations((7,))
-    assert any(len(b) > 1 for b in eq._batches)
+    assert any(len(st.indices) > 1 for st in eq._stacks)
     omega, speed = np.array([18.8]), W260
     s, ds, bc, dbc, _ = eq.condensed(omega, speed, (0,), True)
     for grp in eq.groups:
-        lin, dl, dlp, force, _ = grp.operator(omega, speed, (0,), True)
+        lin, dl, dlp, force, _ = _group_operator(grp, omega, speed, (0,), True)
         k, t = grp.n_keep, grp.target
         inv = np.linalg.inv(lin[k:, k:])
         dense = lin[:k, :k] - lin[:k, k:] @ inv @ lin[k:, :k]

@@ -205,10 +205,45 @@ class _Group:
         self._pcache = (p, out)
         return out
 
+    def structure(self) -> tuple:
+        """What :func:`_schur` depends on besides the numbers: groups that agree in it are
+        condensed together."""
+        return (self.keep.size + self.elim.size, self.n_keep,
+                tuple((b.shape, b.tobytes()) for b in self.blocks))
+
+
+class _Stack:
+    """Groups of one structure (:meth:`_Group.structure`), their operators computed at once,
+    stacked along a first axis (one call per stack, not per group: the groups are small)."""
+
+    def __init__(self, groups, indices):
+        self.indices = tuple(indices)
+        self.groups = [groups[i] for i in self.indices]
+        first = self.groups[0]
+        self.n_keep, self.blocks = first.n_keep, first.blocks
+        self.kcol = _stacked([g.kcol for g in self.groups])                # (G, d, size)
+        self.target = _stacked([g.target for g in self.groups])            # (G, k)
+        self._pcache = None
+
+    def _at_parameter(self, p):
+        """The groups' ``P_j(p) R^j``, ``P_j'(p) R^j`` per j, ``b(p)``, ``b'(p)``, stacked
+        (kept for the last p: a solve at one speed changes only omega)."""
+        if self._pcache is not None and self._pcache[0] == p:
+            return self._pcache[1]
+        parts = [g._at_parameter(p) for g in self.groups]
+        turned = [_stacked([q[0][j] for q in parts]) for j in range(len(parts[0][0]))]
+        dturned = [None if parts[0][1][j] is None else _stacked([q[1][j] for q in parts])
+                   for j in range(len(parts[0][1]))]
+        out = (turned, dturned, _stacked([q[2] for q in parts]),
+               _stacked([q[3] for q in parts]))
+        self._pcache = (p, out)
+        return out
+
     def operator(self, omega, p, angles, parameter=True):
         """``L``, ``dL/d omega_i`` (i in ``angles``), ``dL/dp`` at fixed omega (None without
-        ``parameter``), ``b``, ``db/dp``; the coefficients are polynomial in p."""
-        kappa = np.asarray(omega, dtype=float) @ self.kcol                    # (size,)
+        ``parameter``), ``b``, ``db/dp``, each (G, ...); the coefficients are polynomial in
+        p, and ``d/dt`` is ``kappa R`` on a harmonic's columns (:class:`_Group`)."""
+        kappa = np.einsum("d,gdc->gc", np.asarray(omega, dtype=float), self.kcol)[:, None]
         turned, dturned, force, dforce = self._at_parameter(p)
         lin = turned[0].copy()
         dlin = [np.zeros_like(lin) for _ in angles]
@@ -217,16 +252,10 @@ class _Group:
         for j in range(1, len(turned)):
             lin += turned[j] * kappa ** j
             for a, i in enumerate(angles):
-                dlin[a] += turned[j] * (j * kappa ** (j - 1) * self.kcol[i])
+                dlin[a] += turned[j] * (j * kappa ** (j - 1) * self.kcol[:, i][:, None])
             if parameter and dturned[j] is not None:
                 dlin_p += dturned[j] * kappa ** j
         return lin, dlin, dlin_p, force, dforce
-
-    def structure(self) -> tuple:
-        """What :func:`_schur` depends on besides the numbers: groups that agree in it are
-        condensed together."""
-        return (self.keep.size + self.elim.size, self.n_keep,
-                tuple((b.shape, b.tobytes()) for b in self.blocks))
 
 
 def _schur(k, blocks, lin, dlins, force, dforces):
@@ -327,7 +356,7 @@ class HarmonicEquations:
         for i, g in enumerate(self.groups):
             key = g.structure() if g.keep.size + g.elim.size <= _STACK_MAX else i
             batches.setdefault(key, []).append(i)
-        self._batches = list(batches.values())
+        self._stacks = [_Stack(self.groups, batch) for batch in batches.values()]
         self.size = int(flat.sum())
         # each kept signal's (class, start, stop) in X_N; a class is its harmonics (None:
         # all) and whether it has the mean
@@ -372,6 +401,7 @@ class HarmonicEquations:
         new = object.__new__(HarmonicEquations)
         new.__dict__.update(self.__dict__)
         new.system, new.groups, new._cache = system, groups, None
+        new._stacks = [_Stack(groups, st.indices) for st in self._stacks]
         return new
 
     def pack(self, x) -> np.ndarray:
@@ -397,14 +427,14 @@ class HarmonicEquations:
         full = self.full_position(position) - self.system.basis.n_harmonics
         return full if self.packed is None else int(self._index[full])
 
-    def _operator(self, g, omega, p, angles, parameter):
-        """Group ``g``'s ``(L, dL rows, b, db rows)`` at ``omega``, ``p``: a row per angle of
-        ``angles``, then (``parameter``) the total derivative in p, the base frequencies of
-        ``parameter_angles`` moving with it."""
-        lin, dl, dlp, force, dforce = g.operator(omega, p, angles, parameter)
+    def _operator(self, st, omega, p, angles, parameter):
+        """Stack ``st``'s ``(L, dL rows, b, db rows)`` at ``omega``, ``p``: a row per angle
+        of ``angles``, then (``parameter``) the total derivative in p, the base frequencies
+        of ``parameter_angles`` moving with it."""
+        lin, dl, dlp, force, dforce = st.operator(omega, p, angles, parameter)
         dforces = [np.zeros_like(force)] * len(angles)
         if parameter:
-            extra = [g.operator(omega, p, (i,), False)[1][0]
+            extra = [st.operator(omega, p, (i,), False)[1][0]
                      for i in self.system.parameter_angles if i not in angles]
             dl = dl + [dlp + sum(dl[angles.index(i)] for i in
                                  self.system.parameter_angles if i in angles)
@@ -428,23 +458,16 @@ class HarmonicEquations:
         bc = np.zeros(n)
         dbc = np.zeros((rows, n))
         recover = [None] * len(self.groups)
-        for batch in self._batches:
-            ops = [self._operator(self.groups[i], omega, p, angles, parameter)
-                   for i in batch]
-            g0 = self.groups[batch[0]]
-            sg, dsg, bg, dbg, y, z = _schur(
-                g0.n_keep, g0.blocks, _stacked([o[0] for o in ops]),
-                [_stacked([o[1][r] for o in ops]) for r in range(rows)],
-                _stacked([o[2] for o in ops]),
-                [_stacked([o[3][r] for o in ops]) for r in range(rows)])
-            for j, i in enumerate(batch):
-                g = self.groups[i]
-                ix = np.ix_(g.target, g.target)
-                s[ix] = sg[j]
-                for r in range(rows):
-                    ds[r][ix] = dsg[r][j]
-                    dbc[r, g.target] = dbg[r][j]
-                bc[g.target] = bg[j]
+        for st in self._stacks:
+            lin, dl, force, dforces = self._operator(st, omega, p, angles, parameter)
+            sg, dsg, bg, dbg, y, z = _schur(st.n_keep, st.blocks, lin, dl, force, dforces)
+            rows_, cols_ = st.target[:, :, None], st.target[:, None, :]
+            s[rows_, cols_] = sg
+            for r in range(rows):
+                ds[r][rows_, cols_] = dsg[r]
+                dbc[r][st.target] = dbg[r]
+            bc[st.target] = bg
+            for j, i in enumerate(st.indices):
                 recover[i] = (None, None) if y is None else (y[j], z[j])
         out = (s, ds, bc, dbc, recover)
         self._cache = (key, out)
@@ -564,7 +587,7 @@ class HarmonicEquations:
         else:
             raise ModelError(f"harmonic must index the basis, got {harmonic!r}")
         omega = np.asarray(omega, float)
-        lin = g.operator(omega, p, (), False)[0]
+        lin = _Stack([g], [0]).operator(omega, p, (), False)[0][0]
         c = g.pos.size
         kappa = omega @ g.kcol
         for j, e in enumerate(extra):

@@ -232,3 +232,24 @@ def test_init_is_used():
     res = compare(example("hammond1974_hydraulic"), rpm=340.0, init="x=0.01")
     assert res.rows[0].simulation.init == {"x": 0.01}
     assert res.rows[0].simulation.status is Status.DECAYED
+
+
+def test_a_failed_damper_torus_is_simulated_from_its_floquet_mode():
+    """hammond1974_failed at 32.5 rad/s (310 rpm), near the fold of the stable torus: the
+    equivalent-linearisation cycle's simulation starts from its Floquet mode (fuselage and
+    blades), not from its fuselage amplitudes alone, from which the motion decayed and the
+    row said "the simulation decayed to rest" beside a stable torus. Oracle: harmonic
+    balance's torus at that speed (an independent method); the simulation's amplitudes,
+    half peak-to-peak over its last window of a modulated motion, within 1 % of it
+    (measured 0.03-0.1 %)."""
+    g = example("hammond1974_failed")
+    res = compare(g, 32.5)
+    assert res.method == "el"
+    row = next(r for r in res.rows if r.cycle is not None and r.cycle.stable)
+    assert row.simulation.status is Status.QUASI_PERIODIC, row.verdict
+    assert row.reference == "simulation"
+    exact = max(limit_cycles(g, 32.5, method="hb").cycles,
+                key=lambda c: c.amplitudes["y"])
+    assert exact.stable
+    for c in ("x", "y"):
+        assert row.simulation.amplitudes[c] == pytest.approx(exact.amplitudes[c], rel=1e-2)

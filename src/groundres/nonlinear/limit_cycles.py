@@ -72,9 +72,10 @@ class LimitCycle:
         (:attr:`~groundres.model.ground.GroundModel.coordinate_names`): ``q(t) =
         Re(mode e^{i frequency t})`` to first harmonic; None otherwise.
     state : ndarray or None
-        Harmonic balance: the individual-blade state ``(q, zeta, q', zeta')`` on the cycle
-        at t = 0 (blade 1 at azimuth 0), a start of
-        :func:`~groundres.timedomain.simulate.simulate` on the cycle itself; None otherwise.
+        The individual-blade state ``(q, zeta, q', zeta')`` at t = 0 (blade 1 at azimuth 0),
+        a start of :func:`~groundres.timedomain.simulate.simulate`: harmonic balance's on
+        the cycle itself; equivalent linearisation's, for blades that differ, its Floquet
+        mode's (on or just outside the approximate cycle); None otherwise.
     details : dict
         The method's own numbers (the polynomial method's ``c_total`` and
         ``growth_slope``, equivalent linearisation's coefficients, ...).
@@ -296,18 +297,30 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
 
 
 def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
-    mode = None
-    if g.has_multiblade_form and c.vector is not None:
+    """The LimitCycle of an equivalent-linearisation cycle. Its mode vector, scaled so that
+    its largest fuselage coordinate has the cycle's amplitude (and zero phase), is the
+    first-harmonic ``mode`` in multiblade coordinates; in the Floquet form (blades that
+    differ) it is the monodromy's eigenvector, the individual-blade state at t = 0: its real
+    part is the cycle's ``state`` (on or just outside the cycle, the periodic factor peaking
+    elsewhere in the revolution), a start with the blades' motion, not the fuselage's alone."""
+    mode = state = None
+    if c.vector is not None:
         m, size = g.n_body, g.n_body + g.n_blades
-        vec = np.asarray(c.vector, dtype=complex)[:size]
+        multiblade = g.has_multiblade_form
+        vec = np.asarray(c.vector, dtype=complex)[:size] if multiblade else \
+            np.asarray(c.vector, dtype=complex)
         j = int(np.argmax(np.abs(vec[:m])))
         amp = c.body_amplitudes[g.fuselage.names[j]]
-        mode = vec * (amp / abs(vec[j])) * np.exp(-1j * np.angle(vec[j]))
+        scaled = vec * (amp / abs(vec[j])) * np.exp(-1j * np.angle(vec[j]))
+        if multiblade:
+            mode = scaled
+        elif vec.size == 2 * size:
+            state = scaled.real
     return LimitCycle(
         speed=speed, frequency=float(c.frequency), amplitudes=dict(c.body_amplitudes),
         hub_amplitudes=tuple(float(v) for v in c.hub_amplitudes),
         lag_amplitudes=np.asarray(c.lag_amplitudes, dtype=float), stable=bool(c.stable),
-        method="el", quasi_periodic=not g.is_autonomous, mode=mode,
+        method="el", quasi_periodic=not g.is_autonomous, mode=mode, state=state,
         details={"growth_slope": float(c.growth_slope), "others_stable": bool(c.others_stable),
                  "scale": float(c.scale), "status": c.status.code,
                  "coefficients": [{"element": lab, "stiffness": k, "damping": d}

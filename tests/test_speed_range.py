@@ -64,3 +64,29 @@ def test_a_method_that_is_not_a_name_is_refused(method):
                  lambda: gr.branches(HYD, method=method)):
         with pytest.raises(ModelError, match="method must be a name"):
             call()
+
+
+TONGUE = example("tongue1984")
+
+
+@pytest.mark.parametrize("call, limit", [
+    (lambda gr: gr.limit_cycles(TONGUE, 1e6), "100000"),
+    (lambda gr: gr.unstable_bands(TONGUE, 0.5, 1e7), "100000"),
+    (lambda gr: gr.periodic_orbits(TONGUE, 1e6), "100000"),
+    (lambda gr: gr.compare(TONGUE, 1e6), "100000"),
+    (lambda gr: gr.basin_threshold(TONGUE, 1e6), "100000"),
+    (lambda gr: gr.branches(TONGUE, 0.5, 2e5), "100000"),
+    (lambda gr: gr.linear_response(TONGUE, [1.0, 2e5]), "100000"),
+    (lambda gr: gr.simulate(HYD, 2e5), "100000"),
+    (lambda gr: gr.limit_cycles(HYD, rpm=1e6), "954930"),
+    (lambda gr: gr.unstable_bands(HYD, rpm=(100, 2e6)), "954930"),
+])
+def test_one_speed_limit_for_every_function_and_model(call, limit):
+    """One limit, 1e5 rad/s or omega~ (954,930 rpm), as the CHANGELOG states, for every
+    function and both kinds of model: the paper's model answered 1e6 (limit_cycles: a lag of
+    1,400 deg; basin_threshold ran 52 s to FAILED) while the SI models were refused at 1e5,
+    and the refusals quoted a limit of 1e12 that was not the one applied."""
+    import groundres as gr
+
+    with pytest.raises(ModelError, match=rf"\(0, {limit}\]"):
+        call(gr)

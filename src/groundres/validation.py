@@ -22,6 +22,11 @@ __all__ = ["check_real", "check_int", "check_speeds", "check_blades", "check_tex
 #: (1e300 ** 2) or swamp the other terms of the equations; no helicopter quantity
 #: in SI units (a gear stiffness ~1e6 N/m, a fuselage mass ~1e4 kg) comes near it.
 LARGE = 1e12
+
+#: the largest rotor speed taken anywhere, rad/s or omega~ (an SI model's in rpm: 954,930):
+#: no rotor comes near it (a helicopter's is ~30 rad/s, the paper's omega~ ~1-8), and far
+#: beyond it the blade equations' terms in Omega^2 swamp the rest
+MAX_SPEED = 1e5
 #: Most blades of any rotor groundres builds (real rotors have 2 to 8); the
 #: individual-blade equations grow as the square of the count.
 MAX_BLADES = 100
@@ -101,8 +106,8 @@ def check_blades(name: str, value) -> int:
     return check_int(name, value, 2, MAX_BLADES)
 
 
-def check_speeds(name: str, omega) -> np.ndarray:
-    """Return a 1-D float array of rotor speeds, each finite and > 0.
+def check_speeds(name: str, omega, top: float = MAX_SPEED) -> np.ndarray:
+    """Return a 1-D float array of rotor speeds, each finite and in ``(0, top]``.
 
     A scalar is accepted and returned as a length-1 array.
     """
@@ -118,9 +123,9 @@ def check_speeds(name: str, omega) -> np.ndarray:
                          f"{_fmt(omega)}") from None
     if arr.ndim != 1 or arr.size == 0:
         raise ModelError(f"{name} must be a non-empty 1-D set of speeds, got shape {arr.shape}")
-    bad = ~np.isfinite(arr) | (arr <= 0) | (arr > LARGE)
+    bad = ~np.isfinite(arr) | (arr <= 0) | (arr > top)
     if bad.any():
-        raise ModelError(f"{name} must be finite and in (0, {LARGE:g}], got {arr[bad][0]:g}")
+        raise ModelError(f"{name} must be finite and in (0, {top:g}], got {arr[bad][0]:g}")
     return arr
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_int, check_real
+from ..validation import MAX_SPEED, check_int, check_real
 from ._model import parse_float
 
 __all__ = ["add_speed_options", "speeds_from_args", "parse_range", "typed_unit", "MAX_SPEEDS",
@@ -19,8 +19,6 @@ __all__ = ["add_speed_options", "speeds_from_args", "parse_range", "typed_unit",
 #: Most speeds of one range: a linear analysis of 20000 speeds takes seconds; a
 #: million takes minutes and resolves nothing more.
 MAX_SPEEDS = 20_000
-#: Highest rotor speed in the model's unit (rad/s, or omega~), as the engines check it
-MAX_SPEED = 1e5
 
 
 def add_speed_options(parser, *, help_extra: str = "", single: bool = False) -> None:

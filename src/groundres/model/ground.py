@@ -505,15 +505,17 @@ def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed
     the parameter otherwise (``rpm`` on a model in the paper's scaled units, both,
     neither, a speed that is not finite and > 0).
     """
-    from ..validation import check_speeds
-    from .units import rpm_to_rad_s
+    from ..validation import MAX_SPEED, check_speeds
+    from .units import rad_s_to_rpm, rpm_to_rad_s
 
     if (speed is None) == (rpm is None):
         raise ModelError(f"give {name} (in the model's unit, {model.speed_unit}) or rpm, "
                          f"{'not both' if speed is not None else 'one of them'}")
     if rpm is not None:
         _rpm_needs_si(model, name)
-        return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm)), dtype=float)
+        return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm,
+                                                    round(float(rad_s_to_rpm(MAX_SPEED))))),
+                          dtype=float)
     return check_speeds(name, speed)
 
 
@@ -528,9 +530,10 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
              ends=("low", "high")) -> tuple:
     """Two speeds in rad/s from ``rpm`` = a pair in rpm, given instead of the two
     parameters ``names`` (``given``, which must be None). ModelError names what is wrong
-    (both given, a model in scaled units, not a pair, a speed not in (0, 1e5])."""
-    from ..validation import check_real
-    from .units import rpm_to_rad_s
+    (both given, a model in scaled units, not a pair, a speed not in (0, 954930] rpm:
+    1e5 rad/s)."""
+    from ..validation import MAX_SPEED, check_real
+    from .units import rad_s_to_rpm, rpm_to_rad_s
 
     a, b = names
     if any(v is not None for v in given):
@@ -544,7 +547,8 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
     except (TypeError, ValueError):
         raise ModelError(f"rpm must be a pair ({ends[0]}, {ends[1]}) of speeds in rpm, got "
                          f"{rpm!r}") from None
-    return tuple(float(rpm_to_rad_s(check_real("rpm", v, 0.0, 1e5, low_open=True)))
+    top = round(float(rad_s_to_rpm(MAX_SPEED)))
+    return tuple(float(rpm_to_rad_s(check_real("rpm", v, 0.0, top, low_open=True)))
                  for v in pair)
 
 
@@ -553,7 +557,7 @@ def model_range(model: GroundModel, lo=None, hi=None, rpm=None) -> tuple:
     or ``rpm = (low, high)`` for a model in SI units, or neither (``model.speed_range``).
     ModelError names what is wrong (both given, rpm on a scaled model, no range, an
     empty or reversed one)."""
-    from ..validation import check_real
+    from ..validation import MAX_SPEED, check_real
 
     if rpm is not None:
         lo, hi = rpm_pair(model, rpm, (lo, hi), ("lo", "hi"), ("low", "high"))
@@ -561,8 +565,8 @@ def model_range(model: GroundModel, lo=None, hi=None, rpm=None) -> tuple:
         if model.speed_range is None:
             raise ModelError(f"give lo and hi: {model.name!r} has no speed_range")
         lo, hi = model.speed_range
-    lo = check_real("lo", lo, 0.0, low_open=True)
-    hi = check_real("hi", hi, 0.0, low_open=True)
+    lo = check_real("lo", lo, 0.0, MAX_SPEED, low_open=True)
+    hi = check_real("hi", hi, 0.0, MAX_SPEED, low_open=True)
     if not hi > lo:
         raise ModelError(f"the speed range must have lo < hi, got [{lo:g}, {hi:g}]")
     return lo, hi

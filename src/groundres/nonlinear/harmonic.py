@@ -39,7 +39,7 @@ from ..model.ground import as_model
 from ..numerics.harmonic_balance import harmonic_balance
 from ..numerics.harmonic_equations import HarmonicEquations
 from ..numerics.hill import hill_multipliers, torus_multipliers
-from ..validation import check_real
+from ..validation import MAX_SPEED, check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, half_turn, \
     harmonic_route, signal_names
 from .harmonic_results import HarmonicCycle, HarmonicCycles, cycle_amplitudes
@@ -334,7 +334,7 @@ def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | No
         Compute the multipliers (Hill / invariant curve).
     """
     s = _solver(model, route, solver)
-    w = check_real("speed", speed, 0.0, 1e5, low_open=True)
+    w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
     if tol is not None:
         tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
     h = _start(s, harmonics, seed)
@@ -365,7 +365,7 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
     equivalent model from one speed to the next.
     """
     s = _solver(model, route, solver)
-    w = check_real("speed", speed, 0.0, 1e5, low_open=True)
+    w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
     messages = ()
     if seeds is None:
         if cycles is None:

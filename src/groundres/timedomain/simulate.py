@@ -31,7 +31,7 @@ from ..model.ground import GroundModel, as_model, model_speeds
 from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles
 from ..status import Status
-from ..validation import check_int, check_real
+from ..validation import MAX_SPEED, check_int, check_real
 from .forms import form_for, lags_known
 from .kernel import integrate
 from .starts import default_init, initial_state
@@ -310,7 +310,7 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     speeds = model_speeds(g, speed, rpm)
     if speeds.size != 1:
         raise ModelError(f"simulate takes one rotor speed, got {speeds.size}")
-    w = float(check_real("speed", speeds[0], 0.0, 1e5, low_open=True))
+    w = float(check_real("speed", speeds[0], 0.0, MAX_SPEED, low_open=True))
     y0, parsed = initial_state(g, w, default_init(g, 0.05) if init is None else init)
     if not np.any(y0):
         raise ModelError(f"init {init!r} is the rest state, an equilibrium at a constant "

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_real
+from ..validation import MAX_SPEED, check_real
 
 __all__ = ["ramp_profile", "speed_history"]
 
@@ -37,8 +37,8 @@ def ramp_profile(speed_from, speed_to, rate, profile):
             raise ModelError(f"a spin-up needs speed_from, speed_to and rate (the speed's "
                              f"change per unit time: rad/s per s, rpm per s with rpm=, or "
                              f"omega~ per unit tau), or a profile; {name} is missing")
-    w0 = check_real("speed_from", speed_from, 0.0, 1e5, low_open=True)
-    w1 = check_real("speed_to", speed_to, 0.0, 1e5, low_open=True)
+    w0 = check_real("speed_from", speed_from, 0.0, MAX_SPEED, low_open=True)
+    w1 = check_real("speed_to", speed_to, 0.0, MAX_SPEED, low_open=True)
     r = check_real("rate", rate, 0.0, 1e6, low_open=True)
     if w0 == w1:
         raise ModelError(f"speed_to must differ from speed_from, got {w1:g} for both")

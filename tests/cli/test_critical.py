@@ -4,14 +4,19 @@ Oracles: the JSON equals the library's :func:`branch_junction` (same
 solver, checks the wiring and the key names of issue 3); the junction speed
 and frequency make lco's polynomial singular (independent construction, see
 test_junction); n0 changes nothing but the amplitude (the paper's Fig. 13
-claim); bad input gives exit status 2 and one line on stderr, nothing on stdout.
+claim); bad input gives exit status 2 and one line on stderr, nothing on stdout; the
+``--exact`` output against docs/schemas/critical.json (written from the documentation).
 """
 
 import json
+import pathlib
 
+import jsonschema
 import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
+
+from referencing import Registry, Resource
 
 from groundres.cli import main
 from groundres.nonlinear.junction import branch_junction
@@ -82,3 +87,27 @@ def test_the_junction_is_refused_where_its_branches_do_not_exist(capsys):
         data.append(json.loads(capsys.readouterr().out))
     assert codes == [3, 3] and data[0]["status"] == data[1]["status"] == "not_isolated"
     assert data[0]["nb_critical"] is None
+
+
+def test_exact_names_the_method_of_its_keys_and_fits_the_schema(capsys):
+    """``--exact`` said only ``method: polynomial`` (true of nb_critical, which the
+    polynomial curve still gives) and nothing of the exact_* keys' route, and its output
+    failed the schema (exact_* undescribed). Oracle: the schema file, and the library's
+    exact_junction seeded as the command seeds it."""
+    from groundres.io.reader import example
+    from groundres.timedomain.orbit_junction import exact_junction
+
+    rc, out, _ = _run(capsys, "critical", "--example", "tongue1984", "--exact", "--json")
+    data = json.loads(out)
+    assert rc == 0 and data["method"] == "polynomial" and data["exact_method"] == "shooting"
+    paper = example("tongue1984").paper
+    ref = exact_junction(paper, seed=branch_junction(paper))
+    assert data["exact_nb_critical"] == pytest.approx(ref.nb, rel=1e-12)
+    schemas = pathlib.Path(__file__).parents[2] / "docs" / "schemas"
+    docs = [json.loads(p.read_text()) for p in schemas.glob("*.json")]
+    registry = Registry().with_resources([(d["$id"], Resource.from_contents(d)) for d in docs])
+    schema = json.loads((schemas / "critical.json").read_text())
+    jsonschema.Draft202012Validator(schema, registry=registry).validate(data)
+    del data["exact_method"]                  # the old output: exact keys with no route
+    with pytest.raises(jsonschema.ValidationError, match="exact_method"):
+        jsonschema.Draft202012Validator(schema, registry=registry).validate(data)

@@ -5,18 +5,19 @@ Solves the singular point of the limit-cycle curve directly
 accepted but does not change nb~_crit (Fig. 13 of Tongue 1984); it only sets
 the amplitude reported at the junction. ``--nb`` is ignored. With ``--json``
 one object is printed: ``{"command", "model" (the block every command prints),
-"method" ("polynomial"), "units", "nb_critical", "omega", "frequency" (a~), "amplitude"
-(x~), "epsilon", "nu0", "n0", "status", "success", "message", "elapsed_s"}``, and for a
-model in SI units ``rpm``, ``rad_s``, ``frequency_rad_s``, ``frequency_hz`` and
-``amplitude_x_m`` of the junction. Exit status 3 if Newton
-fails (the JSON is still printed, with ``success: false``).
+"method" ("polynomial": the route of these keys, also with ``--exact``), "units",
+"nb_critical", "omega", "frequency" (a~), "amplitude" (x~), "epsilon", "nu0", "n0",
+"status", "success", "message", "elapsed_s"}``, and for a model in SI units ``rpm``,
+``rad_s``, ``frequency_rad_s``, ``frequency_hz`` and ``amplitude_x_m`` of the junction.
+Exit status 3 if Newton fails (the JSON is still printed, with ``success: false``).
 
 ``--exact`` adds the junction of the exact periodic orbits of Eqs. (21)-(23)
 (:func:`groundres.timedomain.exact_junction`: a singular point of the shooting
 equations, seeded from the describing-function junction; a few seconds). It
-depends slightly on n0~. The JSON gains ``exact_nb_critical``, ``exact_omega``,
-``exact_frequency``, ``exact_period``, ``exact_amplitude`` (first harmonic X~),
-``exact_max_abs_x``, ``exact_unit_multiplier_gap``, ``exact_success``,
+depends slightly on n0~. The JSON gains ``exact_method`` ("shooting", the route of the
+``exact_*`` keys, as ``method`` is that of ``nb_critical``), ``exact_nb_critical``,
+``exact_omega``, ``exact_frequency``, ``exact_period``, ``exact_amplitude`` (first
+harmonic X~), ``exact_max_abs_x``, ``exact_unit_multiplier_gap``, ``exact_success``,
 ``exact_message``; exit status 3 if either solver fails.
 """
 
@@ -58,8 +59,12 @@ def _check_exact(model) -> None:
                          f"{model.damper.to_dict().get('law')!r}")
 
 
+#: the route of the exact_* keys (``method`` names that of nb_critical, omega, ...)
+EXACT_METHOD = "shooting"
+
+
 def _exact_keys(ex) -> dict:
-    return {"exact_nb_critical": ex.nb, "exact_omega": ex.omega,
+    return {"exact_method": EXACT_METHOD, "exact_nb_critical": ex.nb, "exact_omega": ex.omega,
             "exact_frequency": ex.frequency, "exact_period": ex.period,
             "exact_amplitude": ex.amplitude, "exact_max_abs_x": ex.max_abs_x,
             "exact_unit_multiplier_gap": ex.unit_multiplier_gap,

@@ -140,3 +140,20 @@ def test_other_damper_law_and_lag_angle(capsys):
         w, x, a = s["omega"], s["amplitude"], s["frequency"]
         assert math.hypot(*lco_residual(model, w, x, a)) <= 1e-10 * residual_scale(model, w, x, a)
         assert s["lag_amplitude_deg"] > 0
+
+
+def test_relief_valve_with_equal_slopes_is_the_linear_law(capsys):
+    """c1 = c2: F = c1 v at every velocity, a linear damper, whose cycles are not isolated.
+    It exited 0 with "no limit cycle". Oracle: the linear law's own verdict on the same
+    model and speed (exit 3, not_isolated, the same messages), and a relief valve whose
+    slopes differ still answering (exit 0)."""
+    base = ["lco", "--example", "tongue1984", "--omega", "1.5", "--json", "--damper"]
+    runs = {}
+    for law in ("linear:c=0.1", "reliefvalve:c1=0.1,v_relief=1,c2=0.1",
+                "reliefvalve:c1=0.1,v_relief=1,c2=0.05"):
+        status, out, _ = _run(capsys, base + [law])
+        runs[law] = status, json.loads(out)
+    lin, equal, unequal = runs.values()
+    assert lin[0] == equal[0] == 3 and unequal[0] == 0
+    assert lin[1]["status"] == equal[1]["status"] == "not_isolated"
+    assert equal[1]["messages"] == lin[1]["messages"] and unequal[1]["status"] != "not_isolated"

@@ -324,6 +324,11 @@ class ReliefValve(DamperLaw):
     def kinks(self):
         return (self.v_relief,)
 
+    @property
+    def constant_damping(self):
+        # equal slopes: F = c1 v at every velocity, the linear law (no isolated cycles)
+        return self.c1 if self.c1 == self.c2 else None
+
     def equivalent_damping(self, v_amplitude):
         v = check_velocity_amplitude(v_amplitude)
         r = np.minimum(self.v_relief / v, 1.0)
@@ -336,12 +341,12 @@ class ReliefValve(DamperLaw):
 
     def velocity_amplitudes(self, c_eq, **_):
         """Invert ``c2 + (c1 - c2) shape(v_r / V)`` on the open-valve part V > v_r."""
+        if self.constant_damping is not None:
+            return super().velocity_amplitudes(c_eq)
         if c_eq == self.c1:
             raise ModelError(f"c_eq of a closed relief valve (V <= {self.v_relief:g}) is the "
                              f"constant {self.c1:g}: every velocity amplitude V solves "
                              f"c_eq(V) = {c_eq:g} (amplitude undetermined)")
-        if self.c1 == self.c2:
-            return np.empty(0)
         y = (c_eq - self.c2) / (self.c1 - self.c2)
         if not 0.0 < y < 1.0:
             return np.empty(0)

@@ -105,6 +105,19 @@ def test_plot_shades_the_linear_bands(monkeypatch, capsys):
     assert spans == set() and "rest linearly unstable" not in labels
 
 
+def _overriding(base, extra):
+    """``base + extra`` without the options of ``base`` that ``extra`` gives again (an
+    option given twice is refused)."""
+    again = {a for a in extra if a.startswith("--")}
+    out, k = [], 0
+    while k < len(base):
+        takes = k + 1 < len(base) and not base[k + 1].startswith("--")
+        if base[k] not in again:
+            out += base[k:k + 1 + takes]
+        k += 1 + takes
+    return out + extra
+
+
 @pytest.mark.parametrize("extra,fragment", [
     (["--epsilon", "1.2", "--omega", "2"], "epsilon must be in (0, 1), got 1.2"),
     (["--nb", "-1", "--omega", "2"], "nb must be in [0, inf), got -1"),
@@ -115,7 +128,7 @@ def test_plot_shades_the_linear_bands(monkeypatch, capsys):
     (["--omega", "2", "--damper", "coulomb:f=-1"], "f must be in (0, inf)"),
 ])
 def test_bad_input_exit_2_one_line(capsys, extra, fragment):
-    status, out, err = _run(capsys, ARGS + extra)
+    status, out, err = _run(capsys, _overriding(ARGS, extra))
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and fragment in err
 

@@ -142,6 +142,48 @@ def test_every_option_has_help_naming_its_default():
                 assert "default" in action.help and str(action.default) in action.help, where
 
 
+def _one_value(action) -> list:
+    if action.nargs == 0:
+        return []
+    return [str(next(iter(action.choices)))] if action.choices else ["1"]
+
+
+def test_every_option_given_twice_is_refused_unless_it_accumulates(capsys):
+    """argparse kept the last of a repeated option silently (``--damper cubic:...
+    --damper linear:...`` ran the linear law). Oracle: the bad-input contract of this
+    module (exit 2, one line naming the option, nothing on stdout), for every option of
+    every command walked from the parser itself; and ``action="append"`` (sweep's --grid)
+    still collecting each occurrence."""
+    import argparse
+
+    from groundres.cli import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    checked = 0
+    for name, command in sub.choices.items():
+        for action in command._actions:
+            if not action.option_strings or action.nargs == argparse.SUPPRESS or isinstance(
+                    action, (argparse._HelpAction, argparse._AppendAction)):
+                continue
+            opt = action.option_strings[-1]
+            once = [opt] + _one_value(action)
+            assert main([name] + once + once) == 2, (name, opt)
+            out, err = capsys.readouterr()
+            assert out == "" and err.count("\n") == 1, (name, opt, err)
+            assert f"{opt}: given more than once" in err, (name, opt, err)
+            checked += 1
+    assert checked > 100
+    assert main(["lco", "--example", "tongue1984", "--omega", "1.5", "--damper",
+                 "quadratic:g=1", "--damper", "linear:c=0.1"]) == 2
+    assert ("argument --damper: given more than once (--damper 'quadratic:g=1', then "
+            "--damper 'linear:c=0.1'); give it once") in capsys.readouterr().err
+    args = parser.parse_args(["sweep", "--example", "tongue1984", "--analysis", "linear",
+                              "--grid", "nb=0.02,0.04", "--grid", "n0=0.01,0.02",
+                              "--out", "r.nc"])
+    assert args.grid == ["nb=0.02,0.04", "n0=0.01,0.02"]
+
+
 def test_example_help_lists_every_shipped_example(capsys):
     from groundres.io.reader import EXAMPLES
 

@@ -104,13 +104,53 @@ def _numerical_errors() -> tuple:
 _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
+class _Once:
+    """An option's action that refuses a second occurrence: argparse keeps the last one
+    silently (``--damper cubic:... --damper linear:...`` ran the linear law). Options meant
+    to accumulate (``action="append"``, ``"count"``) do not take it."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        given = getattr(parser, "_given", None)
+        if option_string is not None and given is not None:
+            shown = _shown(option_string, values)
+            if self in given:
+                both = f" ({given[self]}, then {shown})" if values not in (None, []) else ""
+                raise argparse.ArgumentError(self, f"given more than once{both}; give it once")
+            given[self] = shown
+        super().__call__(parser, namespace, values, option_string)
+
+
+def _shown(option_string, values) -> str:
+    if values is None or values == []:
+        return option_string
+    items = values if isinstance(values, list) else [values]
+    return " ".join([option_string] + [repr(v) for v in items])
+
+
+#: the actions that store one value (or flag): every option of every command takes them
+#: unless it names another action
+_ONCE_ACTIONS = {name: type(f"_{cls.__name__.lstrip('_')}Once", (_Once, cls), {})
+                 for name, cls in (("store", argparse._StoreAction),
+                                   ("store_const", argparse._StoreConstAction),
+                                   ("store_true", argparse._StoreTrueAction),
+                                   ("store_false", argparse._StoreFalseAction))}
+
+
 class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are one line and exit status 2, and which reads
-    ``-1e-3`` as a (negative) number, not as an option."""
+    """An ArgumentParser whose errors are one line and exit status 2, which reads
+    ``-1e-3`` as a (negative) number, not as an option, and which refuses an option given
+    twice unless it accumulates (:class:`_Once`)."""
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = _NEGATIVE_NUMBER
+        for name, cls in _ONCE_ACTIONS.items():
+            self.register("action", name, cls)
+        self.register("action", None, _ONCE_ACTIONS["store"])
+
+    def parse_known_args(self, args=None, namespace=None):
+        self._given = {}            # action -> how it was first given, for this parse
+        return super().parse_known_args(args, namespace)
 
     def error(self, message):  # noqa: D401 - argparse API
         raise _UsageError(f"{self.prog}: error: {message}")

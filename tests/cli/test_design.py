@@ -115,3 +115,19 @@ def test_bad_input(capsys, extra, fragment):
     assert main(["design", "--example", "hammond1974"] + extra) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and fragment in err, err
+
+
+def test_none_suffices_states_the_peak_speed_in_the_unit_typed(capsys):
+    """With --rpm the text said "peak growth ... at 34.5575 rad/s" (the model's unit).
+    Oracle: the JSON's own peak_speed_rpm and peak_speed_rad_s of the same run (io.units'
+    conversion), one line per unit typed."""
+    argv = ["design", "--example", "hammond1974", "--only", "gear", "--lag-dampers",
+            "0,0,0,0"]
+    gear = _json(capsys, argv + ["--rpm", "200:330", "--json"])["gear_damping"]
+    assert gear["status"] == "none_suffices"
+    for unit, typed, key in (("rpm", "200:330", "peak_speed_rpm"),
+                             ("rad/s", "20.944:34.5575", "peak_speed_rad_s")):
+        assert main(argv + [f"--{unit.replace('/', '-')}", typed]) == 0
+        line = next(t for t in capsys.readouterr().out.splitlines() if "none suffices" in t)
+        assert line.endswith(f"at {gear[key]:.6g} {unit}))"), line
+        assert ("rad/s" in line) is (unit == "rad/s"), line

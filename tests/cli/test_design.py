@@ -131,3 +131,21 @@ def test_none_suffices_states_the_peak_speed_in_the_unit_typed(capsys):
         line = next(t for t in capsys.readouterr().out.splitlines() if "none suffices" in t)
         assert line.endswith(f"at {gear[key]:.6g} {unit}))"), line
         assert ("rad/s" in line) is (unit == "rad/s"), line
+
+
+def test_a_zero_lag_damper_has_no_degraded_rows(capsys):
+    """Blades whose damper is zero had rows "at 50 %/25 %/10 %" (every fraction of zero is
+    the model itself). Oracle: the shipped hammond1974_failed file (blade 1 failed) through
+    ``groundres linear``: the rotor as it is, which any row of the zero blade would repeat;
+    the other blades' rows are still there."""
+    argv = ["design", "--only", "failed", "--rpm", "200:330", "--json"]
+    none = _json(capsys, argv + ["--example", "hammond1974", "--lag-dampers", "0,0,0,0"])
+    failed = none["failed_dampers"]
+    assert failed["undamped_blades"] == [1, 2, 3, 4]
+    assert failed["one_blade"] == failed["all_blades"] == [] and failed["worst"] is None
+    one = _json(capsys, argv + ["--example", "hammond1974_failed"])["failed_dampers"]
+    assert one["undamped_blades"] == [1] and {c["blade"] for c in one["one_blade"]} == {2, 3, 4}
+    assert _bands(capsys, ["--example", "hammond1974_failed", "--rpm", "200:330"])
+    assert main(argv[:-1] + ["--example", "hammond1974", "--lag-dampers", "0,0,0,0"]) == 0
+    out = capsys.readouterr().out
+    assert "%" not in out and "no lag damper to degrade on blade(s) 1, 2, 3, 4" in out

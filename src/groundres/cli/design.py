@@ -15,7 +15,8 @@ model's own range, N = 200 speeds for the margin's grid):
   it gives, N s/m;
 * ``failed``: each blade's lag damper failed in turn (its damper at 50, 25, 10 and
   0 %, the others intact; one blade when the blades are identical) and every
-  blade's damper degraded together, with the worst case named;
+  blade's damper degraded together, with the worst case named; a blade whose damper is
+  already zero has nothing to degrade: no rows, one line (``undamped_blades``);
 * ``margin``: the least damping ratio of any mode and where (multiblade
   eigenvalues for identical blades, Floquet exponents otherwise).
 
@@ -121,10 +122,11 @@ def _failed(study, speeds):
                 "peak_growth": peak if math.isfinite(peak) else None} | speeds.bands(c["bands"])
 
     def worst(cases):
-        c = max(cases, key=lambda c: (c["peak_growth"], c["width"]))
-        return case(c) if math.isfinite(c["peak_growth"]) else None
+        c = max(cases, key=lambda c: (c["peak_growth"], c["width"]), default=None)
+        return case(c) if c is not None and math.isfinite(c["peak_growth"]) else None
 
     return {"symmetric": study.symmetric, "fractions": list(study.fractions),
+            "undamped_blades": list(study.undamped),
             "one_blade": [case(c) for c in study.cases],
             "all_blades": [case(c) for c in study.all_cases],
             "worst": worst(study.cases + study.all_cases), "worst_one_blade": worst(study.cases)}
@@ -215,6 +217,11 @@ def _failed_summary(failed, speeds, si):
                "any one blade" if failed["symmetric"] else f"blade {c['blade']}")
         spans = "; ".join(f"{a:.6g}-{b:.6g}" for a, b in c[key]) or "stable"
         print(f"  {who} at {100 * c['fraction']:.0f} %: {spans}")
+    if failed["undamped_blades"]:
+        blades = ", ".join(str(b) for b in failed["undamped_blades"])
+        print(f"  no lag damper to degrade on blade(s) {blades} (zero already)")
+    if not failed["one_blade"] + failed["all_blades"]:
+        return
     for label, worst in (("worst", failed["worst"]),
                          ("worst with one blade", failed["worst_one_blade"])):
         if worst is None:

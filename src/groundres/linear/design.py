@@ -266,7 +266,10 @@ class FailedDamperStudy:
     either kind with the largest peak growth (NaN-free: a stable case has peak growth
     ``-inf``). ``symmetric`` says the blades are identical, so that every blade gives
     the same bands (a cyclic relabelling is a shift of time) and only blade 1 was
-    computed.
+    computed. ``undamped`` lists the blades (1-based) whose lag damper is already zero:
+    they have nothing to degrade (every fraction of zero is the model as it is), so they
+    have no cases, nor has the every-blade study when no blade has a damper; ``worst`` is
+    then None when no case is left.
     """
 
     model: GroundModel
@@ -275,10 +278,12 @@ class FailedDamperStudy:
     cases: tuple = field(repr=False)
     symmetric: bool
     all_cases: tuple = field(default=(), repr=False)
+    undamped: tuple = ()
 
     @property
-    def worst(self) -> dict:
-        return max(self.cases + self.all_cases, key=lambda c: (c["peak_growth"], c["width"]))
+    def worst(self) -> dict | None:
+        return max(self.cases + self.all_cases, key=lambda c: (c["peak_growth"], c["width"]),
+                   default=None)
 
     @staticmethod
     def _case(c) -> dict:
@@ -286,11 +291,12 @@ class FailedDamperStudy:
                 "peak_growth": c["peak_growth"], "width": c["width"]}
 
     def to_dict(self) -> dict:
-        worst = self._case(self.worst)
-        worst.pop("width")
+        worst = None if self.worst is None else self._case(self.worst)
+        if worst is not None:
+            worst.pop("width")
         out = {"speed_range": list(self.speed_range), "fractions": list(self.fractions),
                "symmetric": self.symmetric, "cases": [self._case(c) for c in self.cases],
-               "worst": worst}
+               "worst": worst, "undamped": list(self.undamped)}
         if self.all_cases:
             out["all_blades"] = [self._case(c) for c in self.all_cases]
         return out
@@ -311,23 +317,28 @@ def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
     ground = _ground(model)
     fr = tuple(check_real(f"fractions[{k}]", f, 0.0, 1.0) for k, f in enumerate(fractions))
     symmetric = ground.is_identical
+    dampers = [b.lag_damper for b in ground.rotor.blades]
+    undamped = tuple(k + 1 for k, c in enumerate(dampers) if c == 0)
     blades = [0] if symmetric else list(range(ground.n_blades))
     cases = []
     for k in blades:
-        nominal = ground.rotor.blades[k].lag_damper
+        nominal = dampers[k]
+        if nominal == 0:            # nothing to degrade: every fraction is the model itself
+            continue
         for f in fr:
             trial = ground.with_rotor(ground.rotor.with_blade(k, lag_damper=f * nominal))
             cases.append(_case(k + 1, f, unstable_bands(trial, lo, hi, method="floquet",
                                                         n_grid=n_grid, xtol=1e-12 * hi)))
     together = []
-    for f in fr if all_blades else ():
+    for f in fr if all_blades and any(dampers) else ():
         rotor = ground.rotor
         for k in range(ground.n_blades):
             rotor = rotor.with_blade(k, lag_damper=f * ground.rotor.blades[k].lag_damper)
         # identical blades stay identical: the multiblade route (its own defaults)
         together.append(_case("all", f, unstable_bands(ground.with_rotor(rotor), lo, hi)))
     return FailedDamperStudy(model=ground, speed_range=(float(lo), float(hi)), fractions=fr,
-                             cases=tuple(cases), symmetric=symmetric, all_cases=tuple(together))
+                             cases=tuple(cases), symmetric=symmetric, all_cases=tuple(together),
+                             undamped=undamped)
 
 
 @dataclass(frozen=True)

@@ -97,7 +97,8 @@ def _failed_dampers(ctx, lo, hi, nominal_bands):
                      c["peak_growth"] if math.isfinite(c["peak_growth"]) else math.nan,
                      sum(_speed(ctx, b.high) - _speed(ctx, b.low) for b in c["bands"])])
     worst = study.worst
-    verdict = ("stable in every case" if not math.isfinite(worst["peak_growth"]) else
+    verdict = ("no lag damper to degrade (every one is zero)" if worst is None else
+               "stable in every case" if not math.isfinite(worst["peak_growth"]) else
                f"worst: {'any one blade' if study.symmetric else 'blade ' + str(worst['blade'])}"
                f" at {100 * worst['fraction']:.0f} % (peak growth {worst['peak_growth']:.4g})")
     note = (" The blades are identical, so degrading any one of them gives the same bands "

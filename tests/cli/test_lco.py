@@ -105,6 +105,19 @@ def test_plot_shades_the_linear_bands(monkeypatch, capsys):
     assert spans == set() and "rest linearly unstable" not in labels
 
 
+def _overriding(base, extra):
+    """``base + extra`` without the options of ``base`` that ``extra`` gives again (an
+    option given twice is refused)."""
+    again = {a for a in extra if a.startswith("--")}
+    out, k = [], 0
+    while k < len(base):
+        takes = k + 1 < len(base) and not base[k + 1].startswith("--")
+        if base[k] not in again:
+            out += base[k:k + 1 + takes]
+        k += 1 + takes
+    return out + extra
+
+
 @pytest.mark.parametrize("extra,fragment", [
     (["--epsilon", "1.2", "--omega", "2"], "epsilon must be in (0, 1), got 1.2"),
     (["--nb", "-1", "--omega", "2"], "nb must be in [0, inf), got -1"),
@@ -115,7 +128,7 @@ def test_plot_shades_the_linear_bands(monkeypatch, capsys):
     (["--omega", "2", "--damper", "coulomb:f=-1"], "f must be in (0, inf)"),
 ])
 def test_bad_input_exit_2_one_line(capsys, extra, fragment):
-    status, out, err = _run(capsys, ARGS + extra)
+    status, out, err = _run(capsys, _overriding(ARGS, extra))
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and fragment in err
 
@@ -140,3 +153,20 @@ def test_other_damper_law_and_lag_angle(capsys):
         w, x, a = s["omega"], s["amplitude"], s["frequency"]
         assert math.hypot(*lco_residual(model, w, x, a)) <= 1e-10 * residual_scale(model, w, x, a)
         assert s["lag_amplitude_deg"] > 0
+
+
+def test_relief_valve_with_equal_slopes_is_the_linear_law(capsys):
+    """c1 = c2: F = c1 v at every velocity, a linear damper, whose cycles are not isolated.
+    It exited 0 with "no limit cycle". Oracle: the linear law's own verdict on the same
+    model and speed (exit 3, not_isolated, the same messages), and a relief valve whose
+    slopes differ still answering (exit 0)."""
+    base = ["lco", "--example", "tongue1984", "--omega", "1.5", "--json", "--damper"]
+    runs = {}
+    for law in ("linear:c=0.1", "reliefvalve:c1=0.1,v_relief=1,c2=0.1",
+                "reliefvalve:c1=0.1,v_relief=1,c2=0.05"):
+        status, out, _ = _run(capsys, base + [law])
+        runs[law] = status, json.loads(out)
+    lin, equal, unequal = runs.values()
+    assert lin[0] == equal[0] == 3 and unequal[0] == 0
+    assert lin[1]["status"] == equal[1]["status"] == "not_isolated"
+    assert equal[1]["messages"] == lin[1]["messages"] and unequal[1]["status"] != "not_isolated"

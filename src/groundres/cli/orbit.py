@@ -100,16 +100,8 @@ def run(args) -> int:
     if method == "hb":
         return _tori(args, model, units, speeds, start)
     res = periodic_orbits(model, speeds, method=method)
-    out = {"command": "orbit", "model": model_summary(model), "method": res.method,
-           "units": units.block()}
-    out |= units.speed_keys(speeds, key="speeds")
-    out |= {"counts": res.counts.tolist(), "solutions": [_row(units, o) for o in res],
-            "messages": list(res.messages), "status": res.status.code,
-            "success": res.success, "elapsed_s": time.perf_counter() - start}
-    if args.json:
-        emit_json(out)
-    else:
-        _summary(out, units)
+    _emit(args, model, units, speeds, res, res.method, res.counts.tolist(),
+          [_row(units, o) for o in res], start)
     # the seeding limit cycles failed (a linear damper: lco exits 3 too), or no shooting
     # converged
     failed = not res.seed_status.success or (bool(res.orbits) and not res.converged)
@@ -140,17 +132,24 @@ def _tori(args, model, units: Units, speeds, start) -> int:
 
     res = limit_cycles(model, speeds, method="hb")
     counts = [sum(1 for c in res.cycles if c.speed == float(w)) for w in res.speeds]
-    out = {"command": "orbit", "model": model_summary(model), "method": "hb",
+    _emit(args, model, units, speeds, res, "hb", counts,
+          [_torus_row(units, c) for c in res.cycles], start)
+    return exit_status(res.success, "; ".join(res.messages) or res.message, "orbit")
+
+
+def _emit(args, model, units: Units, speeds, res, method: str, counts, solutions,
+          start) -> None:
+    """Print the JSON object (``--json``) or the table of the orbits or tori ``solutions``."""
+    out = {"command": "orbit", "model": model_summary(model), "method": method,
            "units": units.block()}
     out |= units.speed_keys(speeds, key="speeds")
-    out |= {"counts": counts, "solutions": [_torus_row(units, c) for c in res.cycles],
+    out |= {"counts": counts, "solutions": solutions,
             "messages": list(res.messages), "status": res.status.code,
             "success": res.success, "elapsed_s": time.perf_counter() - start}
     if args.json:
         emit_json(out)
     else:
         _summary(out, units)
-    return exit_status(res.success, "; ".join(res.messages) or res.message, "orbit")
 
 
 def _fmt(value, spec):

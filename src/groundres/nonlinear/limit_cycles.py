@@ -39,15 +39,35 @@ from ..model.ground import GroundModel, as_model, model_speeds
 from ..status import Items, Status
 from ..validation import check_options, check_text
 
-__all__ = ["LimitCycle", "LimitCycles", "limit_cycles", "METHODS", "methods_for",
-           "polynomial_mode", "from_harmonic"]
+__all__ = ["SteadyAmplitudes", "LimitCycle", "LimitCycles", "limit_cycles", "METHODS",
+           "methods_for", "polynomial_mode", "from_harmonic"]
 
 #: the methods, in the order ``"auto"`` prefers them
 METHODS = ("polynomial", "hb", "el")
 
 
+class SteadyAmplitudes:
+    """Mixin for a steady motion (a limit cycle, a periodic orbit, a simulation's settled
+    state) whose dataclass declares ``amplitudes`` (fuselage coordinate -> amplitude) and
+    ``lag_amplitudes`` (per blade, rad): the two amplitudes every report quotes."""
+
+    __slots__ = ()
+
+    @property
+    def amplitude(self) -> float:
+        """The amplitude of the first fuselage coordinate (x): the paper's X~ in scaled
+        units, metres for a helicopter."""
+        return float(next(iter(self.amplitudes.values())))
+
+    @property
+    def lag_amplitude(self) -> float:
+        """The largest blade lag amplitude, rad (NaN when unknown)."""
+        lag = np.asarray(self.lag_amplitudes, dtype=float)
+        return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
+
+
 @dataclass(frozen=True)
-class LimitCycle:
+class LimitCycle(SteadyAmplitudes):
     """One limit cycle (a periodic or quasi-periodic steady state) at one rotor speed.
 
     Attributes
@@ -91,18 +111,6 @@ class LimitCycle:
     mode: np.ndarray | None = field(default=None, repr=False)
     state: np.ndarray | None = field(default=None, repr=False)
     details: dict = field(default_factory=dict, repr=False)
-
-    @property
-    def lag_amplitude(self) -> float:
-        """The largest blade lag amplitude, rad (NaN when unknown)."""
-        lag = np.asarray(self.lag_amplitudes, dtype=float)
-        return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
-
-    @property
-    def amplitude(self) -> float:
-        """The amplitude of the first fuselage coordinate (x): the paper's X~ in scaled
-        units, metres for a helicopter."""
-        return float(next(iter(self.amplitudes.values())))
 
     def to_dict(self) -> dict:
         return {"speed": self.speed, "frequency": self.frequency,

@@ -50,6 +50,7 @@ from scipy.integrate import solve_ivp
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..model.multiblade import inverse_coleman
+from ..nonlinear.limit_cycles import SteadyAmplitudes
 from ..numerics.shooting import floquet_split, solve_orbit
 from ..status import Items, Status
 from .field import OrbitField, check_form
@@ -70,7 +71,7 @@ _HARMONICS = 5
 
 
 @dataclass(frozen=True)
-class PeriodicOrbit:
+class PeriodicOrbit(SteadyAmplitudes):
     """One periodic orbit at one rotor speed, in the model's units (module docstring).
 
     ``amplitudes`` (fuselage coordinate -> half peak-to-peak), ``hub_amplitudes``,
@@ -106,16 +107,6 @@ class PeriodicOrbit:
     @property
     def success(self) -> bool:
         return self.status.success
-
-    @property
-    def amplitude(self) -> float:
-        """The amplitude of the first fuselage coordinate."""
-        return float(next(iter(self.amplitudes.values())))
-
-    @property
-    def lag_amplitude(self) -> float:
-        lag = np.asarray(self.lag_amplitudes, dtype=float)
-        return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
 
     @property
     def max_multiplier(self) -> float:

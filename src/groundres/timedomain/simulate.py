@@ -28,6 +28,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
+from ..nonlinear.limit_cycles import SteadyAmplitudes
 from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles
 from ..status import Status
@@ -49,7 +50,7 @@ _PROBE = 10          # periods of the slowest fuselage mode between runaway chec
 
 
 @dataclass(frozen=True)
-class Simulation:
+class Simulation(SteadyAmplitudes):
     """One simulation and its steady state (module docstring), in the model's units.
 
     Attributes
@@ -112,17 +113,6 @@ class Simulation:
     @property
     def success(self) -> bool:
         return self.status.success
-
-    @property
-    def amplitude(self) -> float:
-        """The amplitude of the first fuselage coordinate."""
-        return float(next(iter(self.amplitudes.values())))
-
-    @property
-    def lag_amplitude(self) -> float:
-        """The largest blade lag amplitude, rad (NaN when not measured)."""
-        lag = np.asarray(self.lag_amplitudes, dtype=float)
-        return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
 
     def to_dict(self) -> dict:
         """Scalars in the model's units (NaN as None)."""

@@ -342,19 +342,18 @@ class EquivalentModel:
 
     def coefficients_at(self, r, ph):
         """Equivalent coefficients (scaled unknowns) of every group at mode scale ``r``."""
-        out = []
-        for grp, (p, q) in zip(self.groups, ph):
-            k, c = equivalent_coefficients(grp.law, r * p, r * q)
-            out.append(c / grp.c_ref)
-            if grp.stiffness:
-                out.append(k / grp.k_ref)
-        return np.array(out)
+        return self._scaled(equivalent_coefficients(grp.law, r * p, r * q)
+                            for grp, (p, q) in zip(self.groups, ph))
 
     def at_rest(self) -> np.ndarray:
         """The scaled coefficients of vanishing motion (small-amplitude limits)."""
+        return self._scaled(rest_coefficients(grp.law) for grp in self.groups)
+
+    def _scaled(self, coefficients) -> np.ndarray:
+        """The unknowns ``c / c_ref`` (and ``k / k_ref`` where a group has stiffness) from
+        each group's ``(k, c)``."""
         out = []
-        for grp in self.groups:
-            k, c = rest_coefficients(grp.law)
+        for grp, (k, c) in zip(self.groups, coefficients):
             out.append(c / grp.c_ref)
             if grp.stiffness:
                 out.append(k / grp.k_ref)

@@ -34,7 +34,7 @@ import math
 import time
 
 from ..errors import ModelError
-from ..io.units import Units, model_summary
+from ..io.units import Units, json_number, model_summary
 from ..validation import check_real
 from ._model import add_model_options, int_option, model_from_args, parse_float
 from ._output import check_plot_path, emit_json, exit_status, save_figure
@@ -124,19 +124,15 @@ def simulation_json(res, units: Units) -> dict:
     out |= units.lag_keys(res.lag_amplitudes)
     t = float(res.t[-1]) if res.t.size else 0.0
     out |= {"harmonics": [float(h) for h in res.harmonics],
-            "modulation": _num(res.modulation),
-            "growth_rate": _num(res.growth_rate)}       # per the block's time, as linear's
+            "modulation": json_number(res.modulation),
+            "growth_rate": json_number(res.growth_rate)}       # per the block's time, as linear's
     if si:
-        out["growth_rate_per_s"] = _num(res.growth_rate)
+        out["growth_rate_per_s"] = json_number(res.growth_rate)
     out["time"] = t
     if si:
         out["time_s"] = t
     out |= {"tau": t * res.model.reference_frequency, "nfev": res.nfev}
     return out
-
-
-def _num(v):
-    return None if v is None or v != v or v in (float("inf"), float("-inf")) else float(v)
 
 
 def run(args) -> int:

@@ -12,11 +12,13 @@ the stable cycle on the side the speed comes from only.
 """
 
 import numpy as np
+import pytest
 
 from groundres import example
 from groundres.linear.modes import modal_response
 from groundres.model.ground import GroundModel
 from groundres.nonlinear.branches import branches
+from groundres.nonlinear.limit_cycles import limit_cycles
 from groundres.nonlinear.polynomial import polynomial_response, polynomial_cycles
 
 
@@ -84,3 +86,25 @@ def test_band_edge_jumps_of_a_weakly_damped_hammond_match_the_walk():
     model = ex.paper.with_(nb=0.01, n0=0.02)
     jumps = _check(model, tuple(ex.to_omega(ex.speed_range)))
     assert any(j.from_amplitude == 0.0 for j in jumps)
+
+
+def test_a_subcritical_edge_of_a_torus_branch_is_a_jump_up_whatever_the_range():
+    """hammond1974_failed: the stable torus grows out of rest at the band's lower edge
+    (22.03 rad/s), folds at 32.82 and returns unstable to the upper edge (32.157), where the
+    response at rest jumps up with decreasing speed. Over 200-320 rpm the continuation ran
+    on to 1e-6 m at that edge, where the tiny tori's multipliers tend to 1 and came out
+    'stable': the edge was taken for supercritical and the jump was lost (the default range,
+    whose continuation stopped at 5.6e-5 m, had it). Oracles: the linear band edge
+    (unstable_bands), and the branch's side of it (the unstable cycles lie where rest is
+    stable, above the edge)."""
+    from groundres import branches, example, unstable_bands
+
+    g = example("hammond1974_failed")
+    res = branches(g, rpm=(200, 320))
+    edge = unstable_bands(g, rpm=(200, 320)).bands[0][1]
+    ups = [j for j in res.jumps if j.kind == "up"]
+    assert len(ups) == 1 and ups[0].direction == "decreasing"
+    assert ups[0].speed == pytest.approx(edge, rel=1e-9) and ups[0].from_amplitude == 0.0
+    assert res.jump_up is ups[0]
+    stable = [c for c in limit_cycles(g, edge - 1e-3).cycles if c.stable]
+    assert ups[0].to_amplitude == pytest.approx(stable[0].amplitude, rel=2e-2)

@@ -104,7 +104,8 @@ class Branches(Items):
 
     ``jumps`` (:class:`~groundres.nonlinear.jumps.Jump`) lists every jump of the
     response: off a fold where stability changes, and up from rest at a subcritical
-    band edge; ``jump_down`` and ``jump_up`` are Fig. 10's A -> B and C -> D.
+    band edge; ``jump_down`` and ``jump_up`` are Fig. 10's A -> B and C -> D (``jump_up``
+    from rest where the band's upper edge is subcritical).
     ``status`` is ``FAILED`` when a continuation stopped early (``message`` says where).
     """
 
@@ -138,9 +139,9 @@ class Branches(Items):
 
     @property
     def jump_up(self):
-        """The smallest-amplitude jump up off a fold met with decreasing speed (C -> D)."""
-        up = [j for j in self.jumps if j.kind == "up" and j.direction == "decreasing"
-              and j.from_amplitude > 0]
+        """The smallest-amplitude jump up met with decreasing speed: off a fold (Fig. 10,
+        C -> D), or from rest at a subcritical band edge (``from_amplitude`` 0)."""
+        up = [j for j in self.jumps if j.kind == "up" and j.direction == "decreasing"]
         return min(up, key=lambda j: j.from_amplitude) if up else None
 
     def to_dict(self) -> dict:

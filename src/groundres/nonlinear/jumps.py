@@ -127,17 +127,26 @@ def _fold_jump(diagram, branch, fold):
                 to_frequency=float(a_to), to_amplitude=float(x_to))
 
 
-def _supercritical(diagram, edge) -> bool:
-    """A stable branch grows out of rest at this band edge (one of its ``edges``: exact for
-    the paper's curve, where a continuation stopped at the Hopf point otherwise)."""
+def _supercritical(diagram, edge, into) -> bool:
+    """A branch grows out of rest at this band edge (one of its ``edges``: exact for the
+    paper's curve, where a continuation stopped at the Hopf point otherwise) into the band
+    (``into``: +1 the band lies above the edge, -1 below).
+
+    The side decides, not the cycles' multipliers: at a Hopf point the small cycles exist
+    where rest is unstable (supercritical: they are stable) or where it is stable
+    (subcritical: unstable), and their multipliers tend to 1 there, so a verdict on the
+    smallest ones is the eigenproblem's round-off (hammond1974_failed's torus continued to
+    1e-6 m at the 32.157 rad/s edge: 'stable', and the jump up from rest was lost)."""
     lo, hi = diagram.speed_range
     tol = (1e-6 * (1.0 + abs(edge)) if diagram.method == "polynomial" else
            2e-3 * (hi - lo))
     for b in diagram.branches:
         for e in b.edges:
             if abs(e - edge) <= tol and b.speed.size > 1:
-                first = abs(b.speed[0] - e) <= abs(b.speed[-1] - e)
-                if b.stable[1 if first else -2]:
+                near = b.speed if abs(b.speed[0] - e) <= abs(b.speed[-1] - e) else \
+                    b.speed[::-1]
+                off = near[np.abs(near - edge) > 1e-9 * (1.0 + abs(edge))]
+                if off.size and (off[0] - edge) * into > 0:
                     return True
     return False
 
@@ -149,7 +158,7 @@ def _edge_jumps(diagram) -> list:
     for band in unstable_bands(diagram.model, lo, hi):
         for edge, into, is_open in ((band.low, +1.0, band.open_low),
                                     (band.high, -1.0, band.open_high)):
-            if is_open or _supercritical(diagram, edge):
+            if is_open or _supercritical(diagram, edge, into):
                 continue
             w = edge + into * 1e-7 * (1.0 + edge)
             stable = sorted(st for st in _stable_states(diagram, w) if st[0] > 0)

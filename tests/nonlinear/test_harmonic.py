@@ -621,3 +621,30 @@ def test_equations_rebound_to_another_sample_are_a_fresh_build(name, keys, harmo
     assert len(c1) == len(c2) > 0
     for p, q in zip(c1, c2):
         assert np.array_equal(p.coefficients, q.coefficients) and p.stable == q.stable
+
+
+def test_both_cycles_of_a_fold_pair_past_the_approximations_fold_are_found():
+    """hammond1974_failed at 32.8 rad/s: equivalent linearisation's fold pair ends at about
+    32.76, the exact one at 32.82 (its branch's fold); limit_cycles found no cycle at
+    32.76-32.815 (a new-user review, against branches). Now the approximation's near miss
+    there seeds one solve and the fold's continuation gives the other. Oracles: the stable
+    one is where a simulation started on it stays (quasi-periodic, 1 %); the unstable one
+    lies below it and above rest, and the pair is the default range's branch at 32.8 (its
+    two crossings there, at the branch's first harmonic count: 2 %)."""
+    g = example("hammond1974_failed")
+    w = 32.8
+    assert equivalent_cycles(g, w).cycles == () and equivalent_cycles(g, w).near_misses
+    res = limit_cycles(g, w)
+    assert res.success and len(res.cycles) == 2
+    low, high = sorted(res.cycles, key=lambda c: c.amplitudes["x"])
+    assert not low.stable and high.stable
+    sim = simulate(g, w, init=high.state, t_end=300.0)
+    assert sim.status == "quasi_periodic"
+    for c in ("x", "y"):
+        assert sim.amplitudes[c] == pytest.approx(high.amplitudes[c], rel=1e-2)
+    br = branches(g).branches[0]
+    v, x = br.speed, br.amplitude
+    cross = [x[i] + (w - v[i]) / (v[i + 1] - v[i]) * (x[i + 1] - x[i])
+             for i in range(v.size - 1) if (v[i] - w) * (v[i + 1] - w) < 0]
+    assert len(cross) == 2
+    assert sorted(cross) == pytest.approx([low.amplitude, high.amplitude], rel=2e-2)

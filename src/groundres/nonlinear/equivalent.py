@@ -79,6 +79,7 @@ import math
 import numpy as np
 
 from ..numerics.newton import fd_jacobian, newton
+from ..status import Status
 from ..validation import check_real, check_speeds
 from .equivalent_model import EquivalentModel, equivalent_coefficients
 from ..numerics.threads import single_blas_thread
@@ -152,7 +153,7 @@ def _cycles_at(em, w, n_scan):
     grid = np.linspace(lo, hi, n_scan)
     grid = grid[grid <= stop + 1e-12]
     u0, seeds = _start_modes(em, w)
-    found, messages = [], []
+    found, messages, near = [], [], []
     for lam0, vec0 in seeds:
         group = em.reference_group(w, lam0, vec0)
         if group is None:               # no element moves in this mode: nothing changes
@@ -167,12 +168,18 @@ def _cycles_at(em, w, n_scan):
                     # (the peak between samples exceeds the sampled one by about the change
                     # over a step); scanned again at a quarter of the step
                     track = ModeTrack(em, a[3], a[4], group)
+                    before, fine_points = len(found), []
                     for fine in _scanned(em, track, a[1], np.linspace(a[0], c[0], 9), w):
                         _roots(em, fine, w, group, found)
+                        fine_points += fine
+                    if len(found) == before and fine_points:      # a near miss
+                        p = min(fine_points, key=lambda q: abs(q[2]))
+                        near.append(cycle_from_point(em, ModeTrack(em, p[3], p[4], group),
+                                                     p[1], p[0], w, Status.FAILED))
     cycles = _unique(found)
     cycles.sort(key=lambda c: c.scale)
     return EquivalentCycles(model=em.model, speed=w, cycles=tuple(cycles),
-                            messages=tuple(messages))
+                            messages=tuple(messages), near_misses=tuple(near))
 
 
 def _scanned(em, track, u0, grid, w):

@@ -90,6 +90,10 @@ class EquivalentCycles(Items):
 
     ``success``: every cycle's status is a success (True when there is none);
     ``status`` ``SUCCESS`` or ``FAILED``; ``message`` joins ``messages``.
+    ``near_misses``: not cycles, the modes whose growth rate peaked just short of zero
+    along the amplitude scan with no root however finely scanned (a fold of the
+    approximation just beyond this speed; the exact fold may lie past it), each as the
+    EquivalentCycle of that point (status ``FAILED``): starts for an exact method.
     """
 
     items = "cycles"                # the parts (status.Items)
@@ -98,6 +102,7 @@ class EquivalentCycles(Items):
     speed: float
     cycles: tuple
     messages: tuple = ()
+    near_misses: tuple = field(default=(), repr=False)
 
 
     @property

@@ -398,8 +398,8 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
     pair of that fold may reach this speed: the near miss seeds one solve, and the steady
     state it reaches is continued through its fold back to this speed for the other
     (:func:`_fold_partner`). Returns the distinct converged steady states by ascending
-    amplitude and the failed solves. A ``solver`` of this model (and route) carries its equations and its
-    equivalent model from one speed to the next.
+    amplitude and the failed solves. A ``solver`` of this model (and route) carries its
+    equations and its equivalent model from one speed to the next.
     """
     s = _solver(model, route, solver)
     w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)

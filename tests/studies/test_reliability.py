@@ -492,3 +492,30 @@ def test_a_key_set_blade_by_blade_is_refused_not_dropped():
     SampledModels(uniform, unc)                      # a key this model can vary
     with pytest.raises(ModelError, match="cannot be varied.*blade by blade"):
         rel.reliability(failed, unc, rpm=[250.0], samples=8, sobol_samples=0)
+
+
+def test_an_uncertainty_of_the_other_model_kind_is_refused_for_what_it_is():
+    """An uncertainty read from an SI helicopter file applied to the nondimensional
+    tongue1984 (or one of the paper's groups applied to an SI model) was refused as
+    "'tongue1984' sets it blade by blade (lag_dampers)", which tongue1984 does not: it
+    has no lag_damper at all. Oracle: the models' own descriptions - tongue1984 is a
+    PaperForm with no per-blade values, hammond1974 a Helicopter - and the keys each
+    model's file kind accepts."""
+    tongue = load_model(shipped_model_path("tongue1984"))
+    assert tongue.paper is not None and tongue.parameters.blade_damping is None
+    si = Uncertainty(parameters={LAG: LogNormal(4067.5, 1200.0)},
+                     fields={LAG: "lag_damper"}, n_blades=4)
+    with pytest.raises(ModelError) as err:
+        rel.reliability(tongue, si, [1.3], samples=8, sobol_samples=0)
+    text = str(err.value)
+    assert "blade by blade" not in text
+    assert (f"{LAG} is a key of an SI (helicopter) model file, but 'tongue1984' is a "
+            f"nondimensional (the paper's groups) model; the keys it accepts: "
+            f"epsilon, nu0, n0, nb, pb0, kappa") in text
+    groups = Uncertainty(parameters={"nb": Uniform(0.02, 0.06)}, fields={"nb": "nb"})
+    hammond = load_model(shipped_model_path("hammond1974"))
+    with pytest.raises(ModelError, match=r"nb is a key of a nondimensional \(the paper's "
+                                         r"groups\) model file, but 'hammond1974' is an SI "
+                                         r"\(helicopter\) model; the keys it accepts: "
+                                         r"blade_mass_kg, .*lag_damper_N_m_s_per_rad"):
+        rel.reliability(hammond, groups, rpm=[250.0], samples=8, sobol_samples=0)

@@ -227,11 +227,7 @@ def _parameters(path, model, table) -> tuple[dict, dict]:
     if table and model.parameters is None:
         raise _error(path, ".parameters", "the model has no parameters to sample (built "
                                           "from its parts)")
-    if isinstance(model.parameters, PaperForm):
-        keys, ranges = {k: k for k in MODEL_KEYS if k in _MODEL_RANGES}, _MODEL_RANGES
-    else:
-        keys = {k: f for k, (f, _) in HELICOPTER_KEYS.items() if f in _HELI_RANGES}
-        ranges = _HELI_RANGES
+    keys, ranges = _file_keys(model.parameters)
     free = sweep_parameters(model) if table else ()
     parameters, fields = {}, {}
     for key, spec in table.items():
@@ -246,6 +242,37 @@ def _parameters(path, model, table) -> tuple[dict, dict]:
         _check_support(path, where, dist, ranges[keys[key]])
         parameters[key], fields[key] = dist, keys[key]
     return parameters, fields
+
+
+def _file_keys(description) -> tuple[dict, dict]:
+    """The uncertain file keys of a model described by ``description`` (file key ->
+    field) and the allowed ranges by field: a nondimensional model's groups, or a
+    helicopter's [helicopter] keys with units."""
+    if isinstance(description, PaperForm):
+        return {k: k for k in MODEL_KEYS if k in _MODEL_RANGES}, _MODEL_RANGES
+    return ({k: f for k, (f, _) in HELICOPTER_KEYS.items() if f in _HELI_RANGES},
+            _HELI_RANGES)
+
+
+def _not_varied(model, key: str, name: str, free) -> str:
+    """Why the uncertain file key ``key`` (setting field ``name``) cannot vary ``model``."""
+    desc = model.parameters
+    keys, _ = _file_keys(desc)
+    accepted = ", ".join(k for k, f in keys.items() if f in free) or "none"
+    per_blade = PER_BLADE.get(name)
+    if per_blade and getattr(desc, per_blade, None) is not None:
+        return (f"uncertain parameter {key} ({name}) cannot be varied: {model.name!r} sets "
+                f"it blade by blade ({per_blade}), which overrides it; the keys it can "
+                f"vary: {accepted}")
+    if key not in keys:
+        # an uncertainty read from a file of the other kind (SI helicopter or groups)
+        theirs, ours = (("a nondimensional (the paper's groups)", "an SI (helicopter)")
+                        if isinstance(desc, PaperForm) else
+                        ("an SI (helicopter)", "a nondimensional (the paper's groups)"))
+        return (f"uncertain parameter {key} is a key of {ours} model file, but "
+                f"{model.name!r} is {theirs} model; the keys it accepts: {accepted}")
+    return (f"uncertain parameter {key} ({name}) cannot be varied: {model.name!r} has no "
+            f"such part to vary; the keys it can vary: {accepted}")
 
 
 def _distribution(path, where, spec) -> Distribution:
@@ -293,14 +320,11 @@ class SampledModels:
 
         if not self.uncertainty.fields:
             return
-        free = sweep_parameters(as_model(self.base))
+        base = as_model(self.base)
+        free = sweep_parameters(base)
         for key, name in self.uncertainty.fields.items():
             if name not in free:
-                why = (f"{self.base.name!r} sets it blade by blade ({PER_BLADE[name]}), "
-                       f"which overrides it" if name in PER_BLADE else
-                       f"{self.base.name!r} has no such parameter")
-                raise ModelError(f"uncertain parameter {key} ({name}) cannot be varied: "
-                                 f"{why}; the parameters it can vary: {', '.join(free)}")
+                raise ModelError(_not_varied(base, key, name, free))
 
     @property
     def units(self) -> str:

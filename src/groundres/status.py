@@ -12,10 +12,11 @@ JSON output and netCDF attributes); a member compares equal to its code.
 from __future__ import annotations
 
 import enum
+import math
 
 import numpy as np
 
-__all__ = ["Items", "Status", "Outcome", "RowsOutcome"]
+__all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number"]
 
 
 class Status(enum.Enum):
@@ -180,3 +181,16 @@ class RowsOutcome:
         """Per run, ``statuses[i].success`` (a bool array)."""
         return np.array([s.success for s in self.statuses], dtype=bool)
 
+
+def json_number(v):
+    """Floats (None for NaN/inf) from a number or an array: a JSON value.
+
+    The one rule for a non-finite number in a result's ``to_dict()`` and in the command
+    line's JSON (re-exported by :mod:`groundres.io.units`): strict JSON has no NaN or
+    Infinity, so an unmeasured or unbounded value is null."""
+    a = np.asarray(v, dtype=float)
+    if a.ndim == 0:
+        x = float(a)
+        return x if math.isfinite(x) else None
+    return [None if not math.isfinite(x) else float(x) for x in a.ravel().tolist()] \
+        if a.ndim == 1 else [json_number(row) for row in a]

@@ -7,10 +7,15 @@ Oracles
 * the Floquet exponents with their dominant fixed-frame harmonic against the
   multiblade eigenvalues of identical rotors (n = 3 and 4, where the periodic part
   in multiblade coordinates is one harmonic): every exponent to 1e-9 relative;
+* every ``to_dict()`` of the design results is strict JSON (``json.dumps(...,
+  allow_nan=False)``), a value that is not finite None, as CHANGELOG 0.2 states for
+  "none suffices" (the least value, margin and nb~ null);
 * the Floquet margin of a nearly identical rotor (blade 1's damper 1e-6 smaller, so
   that the Floquet route is taken) against the multiblade margin (1e-6),
   and a failed damper (unstable band, independent bands) giving a negative one.
 """
+
+import json
 
 import numpy as np
 import pytest
@@ -158,3 +163,26 @@ def test_the_least_damping_does_not_depend_on_the_models_own_value():
                                      stiffness=f.stiffness, hub=f.hub, names=f.names))
     r = stabilising_damping(loose, "gear", lo, hi)
     assert r.status is Status.NOT_APPLICABLE and "no gear damping to scale" in r.message
+
+
+def test_design_dicts_are_strict_json():
+    """tongue1984's lag damping alone stabilises no speed range (none suffices): its dict
+    had value and nondimensional NaN and margin Infinity, which strict JSON refuses; an SI
+    model's nondimensional (no paper form) was NaN and a stable failed-damper case's peak
+    growth -Infinity. Oracle: json.dumps(allow_nan=False) and the CHANGELOG's nulls."""
+    from groundres.linear.design import design
+
+    d = design(example("tongue1984"), parts=["lag"]).to_dict()
+    json.dumps(d, allow_nan=False)
+    lag = d["lag"]
+    assert lag["status"] == "none_suffices" and lag["found"] is False
+    assert lag["value"] is None and lag["nondimensional"] is None and lag["margin"] is None
+    assert lag["current"] > 0 and lag["peak_speed"] > 0
+    r = design(G, parts=["lag", "failed", "margin"])
+    d = r.to_dict()
+    json.dumps(d, allow_nan=False)
+    assert d["lag"]["nondimensional"] is None and d["lag"]["value"] == r.lag.value > 0
+    stable = [c for c in r.failed.cases if c["peak_growth"] == -np.inf]
+    assert stable                                   # a case the test is about
+    assert None in [c["peak_growth"] for c in d["failed"]["cases"]]
+    assert d["margin"]["damping_ratio"] == r.margin.damping_ratio

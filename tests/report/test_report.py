@@ -12,9 +12,11 @@ angle against sampling ``blade_lag_angles`` over time (rel. 1e-3, sampling error
 metres against ``x = x~ / gamma`` and the speeds against ``p0 omega~``; (iii) the page opened in
 headless Debian chromium: every embedded figure decodes (naturalWidth > 0),
 every section is present, and a screenshot is not blank. Skipped, with the
-reason, only if chromium is absent (``.ci/run`` installs it).
+reason, only if chromium is absent (``.ci/run`` installs it); (iv) ``Report.to_dict()`` is
+strict JSON (``json.dumps(..., allow_nan=False)``).
 """
 
+import json
 import os
 import shutil
 import subprocess
@@ -49,6 +51,16 @@ def test_every_section_ran(tongue, hammond):
     for rep in (tongue[1], hammond):
         assert rep.sections == {key: Status.SUCCESS for key, *_ in SECTIONS}, rep.messages
         assert rep.status is Status.SUCCESS and rep.success and rep.message == "success"
+
+
+def test_the_report_dict_is_strict_json(tongue, hammond):
+    """tongue1984's summary held nb_needed NaN and the least lag damping's value and
+    nondimensional NaN, margin Infinity (none suffices): not JSON. They are null."""
+    for rep in (tongue[1], hammond):
+        json.dumps(rep.to_dict(), allow_nan=False)
+    linear = tongue[1].to_dict()["summary"]["linear"]
+    assert linear["lag_needed"]["status"] == "none_suffices"
+    assert linear["nb_needed"] is None and linear["lag_needed"]["margin"] is None
 
 
 def test_junction_in_the_paper_interval(tongue):

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.units import rad_s_to_hz, rad_s_to_rpm
+from ..status import json_number
 
 __all__ = ["Units", "model_summary", "json_number"]
 
@@ -131,12 +132,3 @@ def _prefix(key: str) -> str:
     """``speed`` -> ``""`` (keys ``omega``, ``rpm``, ``rad_s``), ``peak_speed`` -> ``peak_speed_``."""
     return "" if key == "speed" else key + "_"
 
-
-def json_number(v):
-    """Floats (None for NaN/inf) from a number or an array: a JSON value."""
-    a = np.asarray(v, dtype=float)
-    if a.ndim == 0:
-        x = float(a)
-        return x if math.isfinite(x) else None
-    return [None if not math.isfinite(x) else float(x) for x in a.ravel().tolist()] \
-        if a.ndim == 1 else [json_number(row) for row in a]

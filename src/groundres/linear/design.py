@@ -30,7 +30,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
-from ..status import Status
+from ..status import Status, json_number
 from ..validation import check_int, check_real, check_speeds
 
 __all__ = ["Design", "design", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
@@ -122,11 +122,16 @@ class StabilisingDamping:
         return self.current / self.value if self.value > 0 else math.inf
 
     def to_dict(self) -> dict:
+        """Strict JSON: a value that is not finite (none suffices: ``value``,
+        ``nondimensional``, ``margin``; ``nondimensional`` of a model without the paper's
+        form; the margin of a model stable without damping) is None."""
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}
         out["status"] = self.status.code
-        out["gear_damping"] = list(self.gear_damping)
         out["margin"] = self.margin
         out["found"] = self.found
+        for k in ("speed_range", "value", "current", "peak_speed", "gear_damping",
+                  "nondimensional", "margin"):
+            out[k] = json_number(out[k])
         return out
 
 
@@ -282,13 +287,15 @@ class FailedDamperStudy:
 
     @staticmethod
     def _case(c) -> dict:
-        return {"blade": c["blade"], "fraction": c["fraction"], "bands": c["bands"].as_lists(),
-                "peak_growth": c["peak_growth"], "width": c["width"]}
+        # a stable case's peak growth -inf is None (strict JSON)
+        return {"blade": c["blade"], "fraction": c["fraction"],
+                "bands": c["bands"].as_lists(),
+                "peak_growth": json_number(c["peak_growth"]), "width": json_number(c["width"])}
 
     def to_dict(self) -> dict:
         worst = self._case(self.worst)
         worst.pop("width")
-        out = {"speed_range": list(self.speed_range), "fractions": list(self.fractions),
+        out = {"speed_range": json_number(self.speed_range), "fractions": list(self.fractions),
                "symmetric": self.symmetric, "cases": [self._case(c) for c in self.cases],
                "worst": worst}
         if self.all_cases:
@@ -349,7 +356,11 @@ class StabilityMargin:
     method: str = "multiblade"
 
     def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        """Strict JSON (no oscillatory mode: ``damping_ratio`` None)."""
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        for k in ("damping_ratio", "speed", "growth_rate"):
+            out[k] = json_number(out[k])
+        return out
 
 
 def _least_ratio(roots) -> tuple:
@@ -455,7 +466,7 @@ class Design:
         return "; ".join(bad) if bad else self.status.message
 
     def to_dict(self) -> dict:
-        return {"speed_range": list(self.speed_range), "status": self.status.code,
+        return {"speed_range": json_number(self.speed_range), "status": self.status.code,
                 "success": self.success, "message": self.message} | {
             p: (None if getattr(self, p) is None else getattr(self, p).to_dict())
             for p in PARTS}

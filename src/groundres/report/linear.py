@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from ..status import json_number
 from .common import Context, figure, table
 
 __all__ = ["linear_section"]
@@ -71,8 +72,8 @@ def _damping_needed(ctx, lo, hi):
             "value solved by Brent's method on the peak growth rate):</p><ul>"
             + "".join(f"<li>{t}.</li>" for t in items) + "</ul>")
     return html, {"lag_needed": lag.to_dict(), "gear_needed": gear.to_dict(),
-                  "nb_needed": lag.nondimensional if paper else None,
-                  "n0_needed": gear.nondimensional if paper else None}
+                  "nb_needed": json_number(lag.nondimensional) if paper else None,
+                  "n0_needed": json_number(gear.nondimensional) if paper else None}
 
 
 def _failed_dampers(ctx, lo, hi, nominal_bands):

@@ -119,6 +119,30 @@ def test_lag_margin_of_dissimilar_blades_is_the_weakest_blades():
         assert (len(unstable_bands(uniform, lo, hi)) == 0) == (r.margin >= 1.0), weak
     same = stabilising_damping(G, "lag", lo, hi)
     assert same.weakest is None and same.current == 4067.5
+    assert same.to_dict()["weakest_blade"] is None
+
+
+def test_the_design_dict_numbers_blades_from_one():
+    """hammond1974_failed's weakest blade is blade 1 (its lag_dampers [0, 4067.5, ...]):
+    Design.to_dict() said weakest 0 beside the failed cases' "blade": 1 and the CLI's
+    weakest_blade 1 (CHANGELOG: weakest_blade, 1-based). Oracle: the model's own
+    lag_dampers and the CLI's JSON."""
+    import io
+    from contextlib import redirect_stdout
+
+    from groundres.cli import main
+    from groundres.linear.design import design
+
+    model = example("hammond1974_failed")
+    weak = int(np.argmin(model.rotor.column("lag_damper"))) + 1
+    d = design(model, parts=["lag", "failed"]).to_dict()
+    assert "weakest" not in d["lag"]
+    assert d["lag"]["weakest_blade"] == weak == 1
+    assert min(c["blade"] for c in d["failed"]["cases"]) == 1
+    out = io.StringIO()
+    with redirect_stdout(out):
+        main(["design", "--example", "hammond1974_failed", "--only", "lag", "--json"])
+    assert json.loads(out.getvalue())["lag_damping"]["weakest_blade"] == weak
 
 
 def test_least_gear_damping_where_more_destabilises_again():

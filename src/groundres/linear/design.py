@@ -124,9 +124,13 @@ class StabilisingDamping:
     def to_dict(self) -> dict:
         """Strict JSON: a value that is not finite (none suffices: ``value``,
         ``nondimensional``, ``margin``; ``nondimensional`` of a model without the paper's
-        form; the margin of a model stable without damping) is None."""
+        form; the margin of a model stable without damping) is None. The weakest blade is
+        ``weakest_blade``, 1-based as the failed-damper cases' ``blade`` and the CLI's
+        JSON (``weakest`` is 0-based, as ``Rotor.with_blade``)."""
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}
         out["status"] = self.status.code
+        weakest = out.pop("weakest")
+        out["weakest_blade"] = None if weakest is None else weakest + 1
         out["margin"] = self.margin
         out["found"] = self.found
         for k in ("speed_range", "value", "current", "peak_speed", "gear_damping",

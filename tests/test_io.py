@@ -4,7 +4,8 @@ Oracles: the shipped ``tongue1984.toml`` against ``groundres.paper.parameters.TO
 read at test time (fails if the inferred set drifts from the file); the
 shipped ``hammond1974.toml`` against the values printed in issue 5 (Hammond
 1974, SI) typed here; the nonlinear variants against the base file and the changes
-their sources state; error messages
+their sources state; each SI example's ``source`` and its entry in ``example``'s docstring
+against the model's own nonlinear elements (every quadratic gear damper is stated); error messages
 must name the file, the key and the reason (exact fragments); a hypothesis
 round trip ``load(dump(model)) == model`` (exact: floats are written with repr).
 """
@@ -17,7 +18,7 @@ from hypothesis import given, settings, strategies as st
 from groundres import ModelError, PaperForm
 from groundres import GroundModel, example
 from groundres.io.writer import dumps_model, save_model
-from groundres.io.reader import load_model, shipped_model_path
+from groundres.io.reader import EXAMPLES, load_model, shipped_model_path
 from groundres.paper.parameters import TONGUE1984
 
 
@@ -322,3 +323,37 @@ def test_every_accepted_key_is_documented():
     assert not missing, f"keys accepted by io.py but not in docs/index.md: {missing}"
     for key in keys:  # and in the reader's docstring
         assert key in reader.__doc__, key
+
+
+def _docstring_entries(doc: str) -> dict:
+    """``example``'s docstring: each example name -> the text of the entry naming it."""
+    entries, names = {}, []
+    for line in doc.splitlines():
+        if line.startswith("    ``"):
+            names = [n.strip("`, ") for n in line.split(",")]
+        elif line.startswith("        ") and names:
+            for n in names:
+                entries[n] = entries.get(n, "") + " " + line.strip()
+    return entries
+
+
+@pytest.mark.parametrize("name", [n for n in EXAMPLES if n != "tongue1984"])
+def test_each_example_states_its_gear_dampers(name):
+    """hammond1974's source and docstring said "linear gear" (and the docstring that
+    hammond1974_x adds a hydraulic damper) while the model carries a quadratic hydraulic
+    gear damper in x; hammond1974_lagdampers' source left its damper out. Oracle: the
+    model's own elements: every quadratic gear damper's coefficient (as 1e5) is in the
+    source, and the docstring's entry for the example says hydraulic."""
+    from groundres.model.dampers import Quadratic
+
+    model = example(name)
+    gear = [e for e in model.elements if e.at in ("x", "y") and isinstance(e.law, Quadratic)]
+    assert gear, name
+    for e in gear:
+        mantissa, exponent = f"{e.law.g:.0e}".split("e")
+        assert f"{mantissa}e{int(exponent)}" in model.source, (name, e)
+    assert "hydraulic" in model.source and "N s^2/m^2" in model.source
+    entry = _docstring_entries(example.__doc__)[name]
+    assert "hydraulic" in entry, (name, entry)
+    if name == "hammond1974":
+        assert "1e5 N s^2/m^2 added in x" in entry

@@ -364,12 +364,17 @@ def example(name: str) -> GroundModel:
         paper's statements (:mod:`groundres.paper`); omega~ 0.5-8.
     ``hammond1974``
         The four-bladed helicopter of Hammond, J. AHS 19 (1974), in SI units: the hub
-        moves in x and y on linear gear springs and dampers; 50-400 rpm.
+        moves in x and y on his linear gear springs and dampers, with a quadratic
+        hydraulic gear damper c_h = 1e5 N s^2/m^2 added in x (this package's choice,
+        Hammond has none); 50-400 rpm.
     ``hammond1974_x``
-        The same with the fuselage in x only (the paper's form), a hydraulic gear damper
-        c_h = 1e5 N s^2/m^2 added (this package's choice).
+        The same with the fuselage in x only (the paper's form), with the same hydraulic
+        gear damper in x; 50-400 rpm.
     ``hammond1974_hydraulic``, ``hammond1974_lagdampers``, ``hammond1974_failed``
-        The x-y helicopter with quadratic gear dampers in x and y; with quadratic lag
-        dampers; with blade 1's lag damper failed (and the gear dampers); 100-350 rpm.
+        The x-y helicopter with hydraulic gear dampers in x and y (quadratic, 2e5 and
+        1e5 N s^2/m^2, on linear parts cut to 10 %); with quadratic lag dampers (and
+        hammond1974's hydraulic gear damper in x); with blade 1's lag damper failed
+        (and hammond1974_hydraulic's hydraulic gear dampers, on the full linear ones);
+        100-350 rpm.
     """
     return load_model(shipped_model_path(name))

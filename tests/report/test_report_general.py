@@ -13,7 +13,9 @@ at the band centre and 0 far outside; (iii) the basin threshold on a constructed
 model (relief-valve lag dampers, ``tests/timedomain/test_threshold.py``) lies between the
 unstable and the stable cycle's lag amplitude (equivalent linearisation, independent of
 the simulations that bisect the threshold); (iv) a bad ``[report]`` table or an
-unwritable ``--out`` fails before any computation and leaves no file.
+unwritable ``--out`` fails before any computation and leaves no file; (v) a refusal to
+replace a file that is not a report names the caller's own words: ``out`` and
+``overwrite=True`` for the function, ``--out`` and ``--overwrite`` for the command.
 """
 
 import math
@@ -150,3 +152,36 @@ def test_bad_report_table_and_out_fail_before_computing(tmp_path, monkeypatch):
     assert not out.parent.exists()
     assert main(["report", "--example", "hammond1974_hydraulic", "--out", str(out)]) == 2
     assert not [p for p in os.listdir(tmp_path) if ".tmp-" in p]
+
+
+def test_a_foreign_file_is_refused_in_the_callers_words(tmp_path, monkeypatch, capsys):
+    """write_report on an existing file that is not a report said "--out ... give
+    --overwrite": the command line's options, which a Python caller has not got. Checked
+    before computing and again before replacing (a file that appeared meanwhile: here
+    written by a stand-in for the computation)."""
+    foreign = tmp_path / "mine.html"
+    foreign.write_text("mine")
+    model = example("tongue1984")
+    with pytest.raises(ModelError) as err:
+        write_report(model, foreign, sections=["model"])
+    assert str(err.value) == (f"out {str(foreign)!r} exists and is not an output of this "
+                              f"function; give overwrite=True to replace it")
+    assert foreign.read_text() == "mine"
+    assert main(["report", "--example", "tongue1984", "--out", str(foreign)]) == 2
+    assert (f"--out {str(foreign)!r} exists and is not an output of this command; give "
+            f"--overwrite to replace it") in capsys.readouterr().err
+    late = tmp_path / "late.html"
+
+    def appears(*a, **k):                   # the computation; a foreign file appears
+        late.write_text("mine")
+        return build(*a, **k)
+    build = page.build_report
+    monkeypatch.setattr(page, "build_report", appears)
+    with pytest.raises(ModelError, match=r"^out .* give overwrite=True to replace it$"):
+        write_report(model, late, sections=["model"])
+    late.unlink()
+    assert main(["report", "--example", "tongue1984", "--out", str(late), "--no-figures"]) \
+        == 2
+    err = capsys.readouterr().err
+    assert f"--out {str(late)!r} exists" in err and "give --overwrite to replace it" in err
+    assert late.read_text() == "mine"

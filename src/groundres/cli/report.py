@@ -67,6 +67,7 @@ def run(args) -> int:
     start = time.perf_counter()
     with Progress("report", len(SECTIONS)) as bar:
         report = write_report(model, args.out, overwrite=args.overwrite,
+                              names=("--out", "--overwrite"),
                               progress=lambda key: bar.step(key), **options)
     if args.json:
         emit_json({"command": "report", "model": model_summary(model), "out": args.out}

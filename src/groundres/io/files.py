@@ -116,13 +116,14 @@ def read_toml(path, *, what: str = "model file") -> dict:
 
 
 def check_output(option: str, path, suffixes: tuple, *, own=None,
-                 overwrite: bool = False) -> None:
+                 overwrite: bool = False, overwrite_option: str = "--overwrite") -> None:
     """ModelError unless ``path`` may be written (module docstring), checked before computing.
 
     Parameters
     ----------
     option : str
-        The option that named the file (``--out``), for the message.
+        The option that named the file (``--out``), for the message; a Python
+        function gives its parameter's name (``out``).
     suffixes : tuple of str
         The endings allowed (``(".html", ".htm")``).
     own : callable, optional
@@ -130,6 +131,9 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
         report it wrote, a netCDF file of a sweep), which it may replace.
     overwrite : bool
         The user allows replacing an existing regular file of any kind.
+    overwrite_option : str
+        How the message names that permission: ``--overwrite`` on the command line,
+        ``overwrite=True`` for a Python function.
     """
     if path is None:
         return
@@ -148,8 +152,9 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
             raise ModelError(f"{option} {text!r} is {kind_of(info.st_mode)}: groundres never "
                              f"replaces anything but a regular file")
         if not overwrite and not (own is not None and own(text)):
-            raise ModelError(f"{option} {text!r} exists and is not an output of this command; "
-                             f"give --overwrite to replace it")
+            who = "this command" if option.startswith("-") else "this function"
+            raise ModelError(f"{option} {text!r} exists and is not an output of {who}; "
+                             f"give {overwrite_option} to replace it")
     folder = os.path.dirname(os.path.abspath(text))
     if not os.path.isdir(folder):
         what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"

@@ -202,20 +202,25 @@ def is_report(path) -> bool:
     return GENERATOR.encode() in head
 
 
-def write_report(model, out, *, overwrite: bool = False, **options) -> Report:
+def write_report(model, out, *, overwrite: bool = False, names=("out", "overwrite=True"),
+                 **options) -> Report:
     """Build the report and write it to ``out`` (UTF-8); returns the :class:`Report`.
 
     ``out`` is checked before anything is computed and again before it is replaced
     (:func:`groundres.io.files.check_output`: a report groundres wrote is replaced, any
     other existing file only with ``overwrite``, never anything but a regular file); the
     page goes through a temporary file, so an interrupted run leaves no partial page.
+    ``names`` is how a refusal names ``out`` and ``overwrite`` (the command line passes
+    ``("--out", "--overwrite")``).
     """
     from ..io.files import check_output
 
     out = os.fspath(out)
-    check_output("--out", out, (".html", ".htm"), own=is_report, overwrite=overwrite)
+    option, switch = names
+    check = dict(own=is_report, overwrite=overwrite, overwrite_option=switch)
+    check_output(option, out, (".html", ".htm"), **check)
     report = build_report(model, **options)
-    check_output("--out", out, (".html", ".htm"), own=is_report, overwrite=overwrite)
+    check_output(option, out, (".html", ".htm"), **check)
     tmp = f"{out}.tmp-{os.getpid()}"
     try:
         with open(tmp, "w", encoding="utf-8") as fh:

@@ -5,7 +5,8 @@ Oracle: the lag damper the records were made with (3000 N m s/rad, the model fil
 within 5 % of the hidden one (issue 18) and within 3 of its standard errors. A second fit
 of two keys (lag damper and gear damping in x) gives the correlation matrix of the pair,
 symmetric with a unit diagonal. The written model file is read back by
-:func:`groundres.io.load_model` with the fitted value.
+:func:`groundres.io.load_model` with the fitted value. A nondimensional model (the
+paper's groups: no [helicopter] keys) is refused for what it is.
 """
 
 from __future__ import annotations
@@ -76,3 +77,21 @@ def test_a_key_the_records_cannot_fix_is_reported(idents):
     assert "not determined" in fit.message
     # a key the records do fix carries no such message
     assert "not determined" not in fit_model(idents, linear_example(), [KEY]).message
+
+
+def test_a_nondimensional_model_is_refused_for_what_it_is(idents):
+    """fit_model on tongue1984 said "key 'nb' is not a numeric [helicopter] key of this
+    model", as if another key would do; and its docstring named Example, removed in 0.2.
+    Oracle: tongue1984's description is the paper's groups (PaperForm), which has no
+    [helicopter] key at all; CHANGELOG 0.2 (Example -> GroundModel)."""
+    from groundres import example
+    from groundres.errors import ModelError
+    from groundres.model.paper_form import PaperForm
+
+    assert isinstance(example("tongue1984").parameters, PaperForm)
+    with pytest.raises(ModelError) as err:
+        fit_model(idents, "tongue1984", ["nb"])
+    assert str(err.value) == ("'tongue1984' is a nondimensional model (the paper's groups), "
+                              "which cannot be fitted to a record: only a helicopter in SI "
+                              "units (kind = 'helicopter') has keys to fit")
+    assert "Example" not in fit_model.__doc__ and "GroundModel or str" in fit_model.__doc__

@@ -26,9 +26,10 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..errors import ModelError
+from ..model.paper_form import PaperForm
 from ..numerics.threads import single_blas_thread
 from ..status import Status
-from .model_link import assign_poles, key_value, model_with, predicted_modes
+from .model_link import assign_poles, helicopter_of, key_value, model_with, predicted_modes
 
 __all__ = ["ModelFit", "fit_model", "measured_modes", "match_modes"]
 
@@ -125,8 +126,10 @@ def fit_model(identifications, model, keys, *, max_nfev: int = 200) -> ModelFit:
     ----------
     identifications : sequence of Identification
         Each with its rotor speed.
-    model : str or Example
-        A GroundModel, a model file (``.toml``) or an example name.
+    model : GroundModel or str
+        A GroundModel, a model file (``.toml``) or an example name; a helicopter in SI
+        units (``kind = "helicopter"``): a nondimensional model has no ``[helicopter]``
+        keys to fit.
     keys : sequence of str
         Numeric ``[helicopter]`` keys (:func:`groundres.identify.model_link.fit_keys`),
         each positive in the model.
@@ -134,6 +137,12 @@ def fit_model(identifications, model, keys, *, max_nfev: int = 200) -> ModelFit:
     keys = tuple(keys)
     if not keys:
         raise ModelError("--fit needs at least one key")
+    if helicopter_of(model) is None:
+        g = model_with(model)
+        what = ("is a nondimensional model (the paper's groups)"
+                if isinstance(g.parameters, PaperForm) else "has no helicopter description")
+        raise ModelError(f"{g.name!r} {what}, which cannot be fitted to a record: only a "
+                         f"helicopter in SI units (kind = 'helicopter') has keys to fit")
     data = measured_modes(identifications)
     if not data:
         raise ModelError("model updating needs identified modes with a rotor speed (give "

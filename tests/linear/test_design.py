@@ -210,3 +210,18 @@ def test_design_dicts_are_strict_json():
     assert stable                                   # a case the test is about
     assert None in [c["peak_growth"] for c in d["failed"]["cases"]]
     assert d["margin"]["damping_ratio"] == r.margin.damping_ratio
+
+
+def test_one_part_may_be_named_by_its_string():
+    """design(model, parts="lag") split the string into letters and refused 'l', 'a', 'g'.
+    Oracle: the same part asked for as a one-item list; a bad name is still refused."""
+    from groundres.errors import ModelError
+    from groundres.linear.design import design
+
+    one = design(G, parts="margin")
+    listed = design(G, parts=["margin"])
+    assert one.to_dict() == listed.to_dict()
+    assert one.lag is one.gear is one.failed is None and one.margin is not None
+    with pytest.raises(ModelError, match=r"parts must be from lag, gear, failed, margin, "
+                                         r"got \['lags'\]"):
+        design(G, parts="lags")

@@ -487,7 +487,8 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
         Speed range in the model's unit.
     rpm : (float, float), optional
         Instead of ``lo, hi``, the range in rpm (a model in SI units).
-    parts : sequence of {"lag", "gear", "failed", "margin"}
+    parts : str or sequence of {"lag", "gear", "failed", "margin"}
+        One part's name, or several.
         ``lag``: the least lag damper on every blade with no unstable speed
         (:func:`stabilising_damping`); ``gear``: the least factor on the gear damping;
         ``failed``: each blade's lag damper degraded to 50, 25, 10 and 0 % in turn and
@@ -497,7 +498,7 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
     """
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
-    parts = tuple(parts)
+    parts = (parts,) if isinstance(parts, str) else tuple(parts)   # "lag" is one part
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")

@@ -7,7 +7,7 @@ rate. Oracle: the monodromy matrix of the individual-blade equations
 integration and its identification): the exponent ``log(mu) / T`` of the least damped mode
 gives the decay rate, and its frequency modulo W those of the images. A record of identical
 blades (constant coefficients in multiblade coordinates) has no such images, and no note:
-its fit keeps the constant-coefficient form.
+its fit keeps the constant-coefficient form. The record's ``method`` is its modes'.
 """
 
 import math
@@ -40,6 +40,9 @@ def test_failed_damper_images_are_one_floquet_mode():
                            noise_snr_db=20, seed=1)
     res = identify_modes(rec, n_boot=None)
     assert any("Floquet exponents" in x for x in res.warnings)
+    # the record's method is the one its modes were fitted by (Identification had none)
+    assert res.method == res.to_dict()["method"] == "era+floquet_least_squares"
+    assert {m.method for m in res.modes} == {res.method}
     (m,) = [m for m in res.modes if abs(m.decay_rate.value - decay) < 0.1 * decay]
     assert m.method == "era+floquet_least_squares" and len(m.images) >= 2
     for f in (m.frequency.value,) + m.images:    # each at +-Im s + k W
@@ -56,6 +59,7 @@ def test_identical_blades_have_no_images():
     assert len(res.modes) >= 4
     assert not [x for x in res.warnings if "Floquet" in x]
     assert all(m.method == "era+least_squares" and not m.images for m in res.modes)
+    assert res.method == res.to_dict()["method"] == "era+least_squares"
 
 
 def test_the_speed_of_a_record_without_rpm_is_its_azimuths():

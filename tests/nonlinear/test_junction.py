@@ -94,3 +94,24 @@ def test_fig13_curve_linear_and_n0_free():
 def test_failure_is_reported():
     jn = branch_junction(TONGUE1984, seed=(0.01, 0.01, 0.0), max_iter=3)
     assert not jn.success and "did not converge" in jn.message
+
+
+def test_the_junction_records_its_method():
+    """CHANGELOG 0.2: every question records its method in its result; BranchJunction had
+    none. junction() answers by the paper's polynomial route (the singular point of the
+    describing function's curve, branch_junction), as `critical --json` says ("method":
+    "polynomial"). Oracle: that route's own answer and the command's JSON."""
+    import io
+    import json
+    from contextlib import redirect_stdout
+
+    from groundres import example, junction
+    from groundres.cli import main
+
+    jn = junction(example("tongue1984"))
+    assert jn.method == "polynomial" and jn.to_dict()["method"] == "polynomial"
+    assert jn.nb == branch_junction(TONGUE1984).nb
+    out = io.StringIO()
+    with redirect_stdout(out):
+        main(["critical", "--example", "tongue1984", "--json"])
+    assert json.loads(out.getvalue())["method"] == jn.method

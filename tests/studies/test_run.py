@@ -412,3 +412,18 @@ def test_general_model_sweeps_harmonic_balance_against_simulation(tmp_path):
         assert stable.sum() == 1
         for c in ("hub_amplitude_x", "hub_amplitude_y"):
             np.testing.assert_allclose(el[c].values[i][stable][0], sim[c].values[i], rtol=0.005)
+
+
+def test_a_sweep_records_its_method():
+    """CHANGELOG 0.2: every question records its method in its result; SweepResult had
+    none (only its dataset's attrs). Oracle: the method of the function each point runs
+    (linear_response's on the model: multiblade; the junction's: polynomial) and the
+    dataset's attribute."""
+    from groundres.linear.bands import linear_response
+    from groundres.nonlinear.junction import junction
+
+    res = sweep(EX, "linear", OMEGA[:5], {"nb": [0.02, 0.04]})
+    assert res.method == linear_response(EX, OMEGA[:5]).method == "multiblade"
+    assert res.to_dict()["method"] == res.dataset.attrs["method"] == res.method
+    res = sweep(EX, "junction", grid={"n0": [0.0, 0.03]})
+    assert res.method == res.to_dict()["method"] == junction(EX).method == "polynomial"

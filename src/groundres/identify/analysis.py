@@ -281,7 +281,8 @@ def identify_modes(record, *, speed: float | None = None, rpm: float | None = No
                         f"(|k| <= {IMAGES}, W = {w:.5g} rad/s) tied to one decay rate, "
                         f"reported at its strongest image (images_rad_s: the others)")
         sub = fsub
-    return Identification(modes=modes, fit=sub.fit, warnings=tuple(warnings), **common)
+    return Identification(modes=modes, fit=sub.fit, warnings=tuple(warnings),
+                          method=METHOD if floquet is None else FLOQUET_METHOD, **common)
 
 
 def _floquet(sub, speed, nyquist):

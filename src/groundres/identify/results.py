@@ -212,6 +212,10 @@ class Identification:
         By frequency.
     diagram : StabilisationDiagram
     fit : DecayFit or None
+    method : str
+        How the record's modes were fitted: ``"era+least_squares"``, or
+        ``"era+floquet_least_squares"`` where its poles include images one rotor speed
+        apart (every mode's ``method`` is then the same).
     status : Status
     message : str
     warnings : tuple of str
@@ -229,6 +233,7 @@ class Identification:
     modes: tuple
     diagram: object = field(repr=False, default=None)
     fit: object = field(repr=False, default=None)
+    method: str = METHOD
     status: Status = Status.SUCCESS
     message: str = ""
     warnings: tuple = ()
@@ -239,7 +244,8 @@ class Identification:
 
     def to_dict(self) -> dict:
         speed = self.speed
-        out = {"source": self.source, "status": self.status.code, "success": self.success,
+        out = {"source": self.source, "method": self.method,
+               "status": self.status.code, "success": self.success,
                "message": self.message or self.status.message,
                "rotor_speed_rad_s": speed,
                "rpm": None if speed is None else speed * 60.0 / (2.0 * math.pi),

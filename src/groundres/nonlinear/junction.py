@@ -49,6 +49,10 @@ class BranchJunction:
         where no limit cycle exists, so the branches do not visibly touch).
     residual : float
         ``max |(H, H_a, H_w)| / scale`` at the solution.
+    method : str
+        ``"polynomial"``: the singular point of the describing function's curve, the
+        paper's polynomial route (the exact orbits' junction is
+        :func:`groundres.timedomain.orbit_junction.exact_junction`).
     """
 
     nb: float
@@ -64,6 +68,7 @@ class BranchJunction:
     message: str
     iterations: int
     residual: float
+    method: str = "polynomial"
 
     def to_dict(self) -> dict:
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}

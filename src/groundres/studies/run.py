@@ -63,6 +63,13 @@ class SweepResult:
     message: str = ""
 
     @property
+    def method(self) -> str | None:
+        """The analysis's method, chosen from the model (the dataset's ``method``
+        attribute: ``multiblade``, ``floquet``, ``polynomial``, ``blades`` ...; None for
+        an analysis without one)."""
+        return self.dataset.attrs.get("method") or None
+
+    @property
     def counts(self) -> dict:
         return dict(sorted(collections.Counter(
             s.code for s in self.dataset["status"].values.ravel()).items()))
@@ -82,6 +89,7 @@ class SweepResult:
 
     def to_dict(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "dataset"} | {
+            "method": self.method,
             "success": self.success, "n_points": int(self.dataset["status"].size),
             "counts": self.counts, "failed_points": self.failed_points,
             "status": self.status.code}

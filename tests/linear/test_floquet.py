@@ -21,6 +21,10 @@ Oracles and tolerances
   roots of the characteristic polynomial (Eqs. 7-9) to 1e-10 relative, on any
   grid (issue 10 part 4; before the edges were refined to 1e-12 they moved by
   ~5e-10 with the grid).
+* the Floquet route's mode names against the multiblade modes' (another route: the
+  eigenvectors of the multiblade equations) on a nearly identical rotor, root by root;
+  hammond1974_failed's least damped exponent is the regressive lag, as ``design`` names
+  it (CHANGELOG 0.2, "Floquet modes have names");
 * measured physics (numbers in docs/linear.md): one failed lag damper makes
   Hammond's (1974) helicopter unstable where it was stable, and widens the
   band of a light-damping rotor; a two-bladed rotor has a different answer.
@@ -207,3 +211,36 @@ def test_bad_input():
     assert np.allclose(np.exp(resp.eigenvalues * 2 * np.pi / resp.speeds[:, None]),
                        resp.multipliers)
     assert len(resp.to_dataframe()) == 2 * 10
+
+
+def test_floquet_response_names_its_modes():
+    """linear_response on the Floquet route labelled its columns "exponent 1" ... while
+    the mode names exist (fixed_frame_modes, used by design's margin). Each column is now
+    named at label_speed (the largest growth) as the multiblade modes are named."""
+    from groundres import design, linear_response
+
+    g = example("hammond1974")
+    near = g.with_rotor(g.rotor.with_blade(0, lag_damper=4067.5 * 0.999999))
+    speeds = np.linspace(20.0, 32.0, 5)
+    fl = linear_response(near, speeds)
+    mb = linear_response(g, speeds)
+    assert fl.method == "floquet" and mb.method == "multiblade"
+    k = int(np.flatnonzero(speeds == fl.label_speed)[0])
+    assert fl.label_speed == speeds[np.argmax(fl.eigenvalues.real.max(axis=1))]
+    w = speeds[k]
+    for value, name in zip(fl.eigenvalues[k], fl.labels):
+        if name in ("collective lag", "differential lag"):
+            continue                    # one repeated root: either name fits either vector
+        # the same root: equal real part, the frequency equal modulo w, either sign
+        gap = np.abs(mb.eigenvalues[k].real - value.real) + np.minimum(
+            np.abs((mb.eigenvalues[k].imag - value.imag + w / 2) % w - w / 2),
+            np.abs((mb.eigenvalues[k].imag + value.imag + w / 2) % w - w / 2))
+        j = int(np.argmin(gap))
+        assert gap[j] < 1e-6 * abs(value), (value, name)
+        assert name == mb.labels[j], (value, name, mb.labels[j])
+    failed = example("hammond1974_failed")
+    r = linear_response(failed, np.linspace(20.0, 32.0, 7))
+    assert r.method == "floquet" and not [n for n in r.labels if n.startswith("exponent")]
+    k = int(np.flatnonzero(r.speeds == r.label_speed)[0])
+    top = r.labels[int(np.argmax(r.eigenvalues[k].real))]
+    assert top == "regressive lag" == design(failed, 20.0, 32.0, parts="margin").margin.mode

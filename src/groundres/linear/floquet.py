@@ -206,9 +206,33 @@ def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> LinearResponse
     mus, steps = zip(*(_multipliers(ground, float(w), h_lambda) for w in omega))
     mus = np.array(mus)
     exponents = np.log(mus.astype(complex)) / (2.0 * np.pi / omega)[:, None]
+    k = int(np.argmax(exponents.real.max(axis=1)))
     return LinearResponse(model=ground, speeds=omega, eigenvalues=exponents, method="floquet",
-                          labels=tuple(f"exponent {j + 1}" for j in range(mus.shape[1])),
-                          multipliers=mus, steps=np.array(steps))
+                          labels=_names(ground, float(omega[k]), exponents[k], h_lambda),
+                          label_speed=float(omega[k]), multipliers=mus, steps=np.array(steps))
+
+
+def _names(ground, w: float, exponents, h_lambda) -> tuple:
+    """The name of each exponent at speed ``w``: that of the same exponent (equal real
+    part, the imaginary part equal modulo ``w``) among
+    :func:`groundres.linear.floquet_modes.fixed_frame_modes`, which names a mode from its
+    fixed-frame shape at its dominant harmonic as the multiblade modes are named."""
+    from scipy.optimize import linear_sum_assignment
+
+    from .floquet_modes import fixed_frame_modes
+
+    lam, names = fixed_frame_modes(ground, w, h_lambda=h_lambda)
+
+    def wrapped(x):                                 # distance of x to a multiple of w
+        return np.abs((x + 0.5 * w) % w - 0.5 * w)
+
+    cost = (np.abs(exponents.real[:, None] - lam.real[None, :])
+            + wrapped(exponents.imag[:, None] - lam.imag[None, :]))
+    rows, cols = linear_sum_assignment(cost)
+    out = [f"exponent {j + 1}" for j in range(exponents.size)]
+    for r, c in zip(rows, cols):
+        out[r] = names[c]
+    return tuple(out)
 
 
 def floquet_max_real(model, omega: float, *, h_lambda: float = 0.15) -> float:

@@ -212,13 +212,18 @@ class LinearResponse:
     method : str
         ``"multiblade"`` or ``"floquet"``.
     labels : tuple of str, length 2N
-        The mode of each column (both roots of a complex pair share it); Floquet:
-        ``"exponent 1"``, ...
+        The mode of each column (both roots of a complex pair share it); Floquet: the
+        name at ``label_speed`` of the column's exponent there, from its fixed-frame
+        shape at its dominant harmonic
+        (:func:`~groundres.linear.floquet_modes.fixed_frame_modes`, the multiblade rule);
+        the columns go by multiplier modulus at each speed, not tracked, so a name is the
+        column's at that speed.
     mac : ndarray, shape (k - 1,)
         Smallest MAC of the tracking step from each speed to the next (1: the
         shapes are continuous); empty for Floquet.
     label_speed : float
-        The speed whose mode shapes gave the names (module docstring).
+        The speed whose mode shapes gave the names (module docstring); Floquet: the
+        speed of the largest growth.
     shapes : tuple of tuple of str, shape (k, 2N)
         What each root's eigenvector is at each speed by itself (its dominant group by
         kinetic-energy share, the naming rule at that speed alone).

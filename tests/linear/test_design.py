@@ -7,10 +7,15 @@ Oracles
 * the Floquet exponents with their dominant fixed-frame harmonic against the
   multiblade eigenvalues of identical rotors (n = 3 and 4, where the periodic part
   in multiblade coordinates is one harmonic): every exponent to 1e-9 relative;
+* every ``to_dict()`` of the design results is strict JSON (``json.dumps(...,
+  allow_nan=False)``), a value that is not finite None, as CHANGELOG 0.2 states for
+  "none suffices" (the least value, margin and nb~ null);
 * the Floquet margin of a nearly identical rotor (blade 1's damper 1e-6 smaller, so
   that the Floquet route is taken) against the multiblade margin (1e-6),
   and a failed damper (unstable band, independent bands) giving a negative one.
 """
+
+import json
 
 import numpy as np
 import pytest
@@ -114,6 +119,30 @@ def test_lag_margin_of_dissimilar_blades_is_the_weakest_blades():
         assert (len(unstable_bands(uniform, lo, hi)) == 0) == (r.margin >= 1.0), weak
     same = stabilising_damping(G, "lag", lo, hi)
     assert same.weakest is None and same.current == 4067.5
+    assert same.to_dict()["weakest_blade"] is None
+
+
+def test_the_design_dict_numbers_blades_from_one():
+    """hammond1974_failed's weakest blade is blade 1 (its lag_dampers [0, 4067.5, ...]):
+    Design.to_dict() said weakest 0 beside the failed cases' "blade": 1 and the CLI's
+    weakest_blade 1 (CHANGELOG: weakest_blade, 1-based). Oracle: the model's own
+    lag_dampers and the CLI's JSON."""
+    import io
+    from contextlib import redirect_stdout
+
+    from groundres.cli import main
+    from groundres.linear.design import design
+
+    model = example("hammond1974_failed")
+    weak = int(np.argmin(model.rotor.column("lag_damper"))) + 1
+    d = design(model, parts=["lag", "failed"]).to_dict()
+    assert "weakest" not in d["lag"]
+    assert d["lag"]["weakest_blade"] == weak == 1
+    assert min(c["blade"] for c in d["failed"]["cases"]) == 1
+    out = io.StringIO()
+    with redirect_stdout(out):
+        main(["design", "--example", "hammond1974_failed", "--only", "lag", "--json"])
+    assert json.loads(out.getvalue())["lag_damping"]["weakest_blade"] == weak
 
 
 def test_least_gear_damping_where_more_destabilises_again():
@@ -158,3 +187,41 @@ def test_the_least_damping_does_not_depend_on_the_models_own_value():
                                      stiffness=f.stiffness, hub=f.hub, names=f.names))
     r = stabilising_damping(loose, "gear", lo, hi)
     assert r.status is Status.NOT_APPLICABLE and "no gear damping to scale" in r.message
+
+
+def test_design_dicts_are_strict_json():
+    """tongue1984's lag damping alone stabilises no speed range (none suffices): its dict
+    had value and nondimensional NaN and margin Infinity, which strict JSON refuses; an SI
+    model's nondimensional (no paper form) was NaN and a stable failed-damper case's peak
+    growth -Infinity. Oracle: json.dumps(allow_nan=False) and the CHANGELOG's nulls."""
+    from groundres.linear.design import design
+
+    d = design(example("tongue1984"), parts=["lag"]).to_dict()
+    json.dumps(d, allow_nan=False)
+    lag = d["lag"]
+    assert lag["status"] == "none_suffices" and lag["found"] is False
+    assert lag["value"] is None and lag["nondimensional"] is None and lag["margin"] is None
+    assert lag["current"] > 0 and lag["peak_speed"] > 0
+    r = design(G, parts=["lag", "failed", "margin"])
+    d = r.to_dict()
+    json.dumps(d, allow_nan=False)
+    assert d["lag"]["nondimensional"] is None and d["lag"]["value"] == r.lag.value > 0
+    stable = [c for c in r.failed.cases if c["peak_growth"] == -np.inf]
+    assert stable                                   # a case the test is about
+    assert None in [c["peak_growth"] for c in d["failed"]["cases"]]
+    assert d["margin"]["damping_ratio"] == r.margin.damping_ratio
+
+
+def test_one_part_may_be_named_by_its_string():
+    """design(model, parts="lag") split the string into letters and refused 'l', 'a', 'g'.
+    Oracle: the same part asked for as a one-item list; a bad name is still refused."""
+    from groundres.errors import ModelError
+    from groundres.linear.design import design
+
+    one = design(G, parts="margin")
+    listed = design(G, parts=["margin"])
+    assert one.to_dict() == listed.to_dict()
+    assert one.lag is one.gear is one.failed is None and one.margin is not None
+    with pytest.raises(ModelError, match=r"parts must be from lag, gear, failed, margin, "
+                                         r"got \['lags'\]"):
+        design(G, parts="lags")

@@ -32,7 +32,8 @@ import numpy as np
 
 from ..model.units import rad_s_to_rpm
 
-from ..io.units import Units, json_number, model_summary
+from ..io.units import Units, model_summary
+from ..status import json_number
 from ..numerics.intervals import Band
 from ._model import add_model_options, model_from_args
 from ._output import check_plot_path, emit_json, save_figure

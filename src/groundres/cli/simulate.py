@@ -34,7 +34,8 @@ import math
 import time
 
 from ..errors import ModelError
-from ..io.units import Units, json_number, model_summary
+from ..io.units import Units, model_summary
+from ..status import json_number
 from ..validation import check_real
 from ._model import add_model_options, int_option, model_from_args, parse_float
 from ._output import check_plot_path, emit_json, exit_status, save_figure

@@ -30,7 +30,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
-from ..status import Status
+from ..status import Status, json_number
 from ..validation import check_int, check_real, check_speeds
 
 __all__ = ["Design", "design", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
@@ -122,11 +122,20 @@ class StabilisingDamping:
         return self.current / self.value if self.value > 0 else math.inf
 
     def to_dict(self) -> dict:
+        """Strict JSON: a value that is not finite (none suffices: ``value``,
+        ``nondimensional``, ``margin``; ``nondimensional`` of a model without the paper's
+        form; the margin of a model stable without damping) is None. The weakest blade is
+        ``weakest_blade``, 1-based as the failed-damper cases' ``blade`` and the CLI's
+        JSON (``weakest`` is 0-based, as ``Rotor.with_blade``)."""
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}
         out["status"] = self.status.code
-        out["gear_damping"] = list(self.gear_damping)
+        weakest = out.pop("weakest")
+        out["weakest_blade"] = None if weakest is None else weakest + 1
         out["margin"] = self.margin
         out["found"] = self.found
+        for k in ("speed_range", "value", "current", "peak_speed", "gear_damping",
+                  "nondimensional", "margin"):
+            out[k] = json_number(out[k])
         return out
 
 
@@ -287,14 +296,16 @@ class FailedDamperStudy:
 
     @staticmethod
     def _case(c) -> dict:
-        return {"blade": c["blade"], "fraction": c["fraction"], "bands": c["bands"].as_lists(),
-                "peak_growth": c["peak_growth"], "width": c["width"]}
+        # a stable case's peak growth -inf is None (strict JSON)
+        return {"blade": c["blade"], "fraction": c["fraction"],
+                "bands": c["bands"].as_lists(),
+                "peak_growth": json_number(c["peak_growth"]), "width": json_number(c["width"])}
 
     def to_dict(self) -> dict:
         worst = None if self.worst is None else self._case(self.worst)
         if worst is not None:
             worst.pop("width")
-        out = {"speed_range": list(self.speed_range), "fractions": list(self.fractions),
+        out = {"speed_range": json_number(self.speed_range), "fractions": list(self.fractions),
                "symmetric": self.symmetric, "cases": [self._case(c) for c in self.cases],
                "worst": worst, "undamped": list(self.undamped)}
         if self.all_cases:
@@ -360,7 +371,11 @@ class StabilityMargin:
     method: str = "multiblade"
 
     def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        """Strict JSON (no oscillatory mode: ``damping_ratio`` None)."""
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        for k in ("damping_ratio", "speed", "growth_rate"):
+            out[k] = json_number(out[k])
+        return out
 
 
 def _least_ratio(roots) -> tuple:
@@ -466,7 +481,7 @@ class Design:
         return "; ".join(bad) if bad else self.status.message
 
     def to_dict(self) -> dict:
-        return {"speed_range": list(self.speed_range), "status": self.status.code,
+        return {"speed_range": json_number(self.speed_range), "status": self.status.code,
                 "success": self.success, "message": self.message} | {
             p: (None if getattr(self, p) is None else getattr(self, p).to_dict())
             for p in PARTS}
@@ -483,7 +498,8 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
         Speed range in the model's unit.
     rpm : (float, float), optional
         Instead of ``lo, hi``, the range in rpm (a model in SI units).
-    parts : sequence of {"lag", "gear", "failed", "margin"}
+    parts : str or sequence of {"lag", "gear", "failed", "margin"}
+        One part's name, or several.
         ``lag``: the least lag damper on every blade with no unstable speed
         (:func:`stabilising_damping`); ``gear``: the least factor on the gear damping;
         ``failed``: each blade's lag damper degraded to 50, 25, 10 and 0 % in turn and
@@ -493,7 +509,7 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
     """
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
-    parts = tuple(parts)
+    parts = (parts,) if isinstance(parts, str) else tuple(parts)   # "lag" is one part
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")

@@ -1,7 +1,7 @@
 """Accuracy table: harmonic balance against long simulations of the individual-blade equations.
 
 For each example and speed: the harmonic-balance steady state
-(:func:`groundres.nonlinear.harmonic.harmonic_cycles`, harmonic count raised until the
+(:func:`groundres.nonlinear.harmonic_cycles.harmonic_cycles`, harmonic count raised until the
 amplitudes settle to 1e-3), the equivalent linearisation it is seeded from
 (:func:`groundres.nonlinear.equivalent.equivalent_cycles`), and a long simulation of the
 individual-blade equations (:func:`groundres.simulate` with
@@ -35,7 +35,7 @@ import numpy as np  # noqa: E402
 from groundres.io.reader import example  # noqa: E402
 from groundres.model.units import rpm_to_rad_s  # noqa: E402
 from groundres.nonlinear.equivalent import equivalent_cycles  # noqa: E402
-from groundres.nonlinear.harmonic import harmonic_cycles  # noqa: E402
+from groundres.nonlinear.harmonic_cycles import harmonic_cycles  # noqa: E402
 from groundres.timedomain.simulate import simulate  # noqa: E402
 
 SPEEDS = {"hammond1974_hydraulic": (220.0, 240.0, 260.0, 280.0, 300.0),

@@ -214,7 +214,7 @@ def test_floquet_plot_speed_axis_is_rpm_like_the_text():
     rpm = rad/s * 30 / pi by hand), omega~ for a scaled one."""
     import matplotlib
     matplotlib.use("Agg")
-    from groundres.linear.floquet import floquet_response
+    from groundres.linear.floquet_modes import floquet_response
     from groundres.plots.linear import floquet_plot
     failed = example("hammond1974_failed")
     resp = floquet_response(failed, [25.0, 30.0])

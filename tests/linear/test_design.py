@@ -138,7 +138,10 @@ def test_the_design_dict_numbers_blades_from_one():
     d = design(model, parts=["lag", "failed"]).to_dict()
     assert "weakest" not in d["lag"]
     assert d["lag"]["weakest_blade"] == weak == 1
-    assert min(c["blade"] for c in d["failed"]["cases"]) == 1
+    # the failed-damper study numbers blades from 1 too: blade 1's damper is zero, so it
+    # is listed as undamped and has no degraded rows; the cases start at blade 2
+    assert d["failed"]["undamped"] == [weak]
+    assert sorted({c["blade"] for c in d["failed"]["cases"]}) == [2, 3, 4]
     out = io.StringIO()
     with redirect_stdout(out):
         main(["design", "--example", "hammond1974_failed", "--only", "lag", "--json"])

@@ -39,7 +39,8 @@ from scipy.optimize import linear_sum_assignment
 from groundres import ModelError, PaperForm
 from groundres import example
 from groundres.linear.design import failed_damper_study
-from groundres.linear.floquet import floquet_response, monodromy, state_matrix_periodic, trace_integral
+from groundres.linear.floquet import monodromy, state_matrix_periodic, trace_integral
+from groundres.linear.floquet_modes import floquet_response
 from groundres.linear.eigen import eigenvalues
 from groundres.linear.bands import unstable_bands
 

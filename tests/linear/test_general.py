@@ -32,7 +32,8 @@ from scipy.integrate import solve_ivp
 from groundres import PaperForm
 from groundres import example
 from groundres.linear.deutsch import deutsch_product, resonance_speed
-from groundres.linear.floquet import floquet_response, monodromy, trace_integral
+from groundres.linear.floquet import monodromy, trace_integral
+from groundres.linear.floquet_modes import floquet_response
 from groundres.linear.bands import unstable_bands
 from groundres.linear.design import (failed_damper_study, stabilising_damping,
                                      stability_margin)

@@ -62,7 +62,8 @@ from groundres.numerics.harmonic_balance import harmonic_balance
 from groundres.numerics.harmonic_equations import _schur, _Stack
 from groundres.numerics.harmonic_system import HalfTurn
 from groundres.nonlinear.equivalent import equivalent_cycles
-from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle, harmonic_cycles
+from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycle
+from groundres.nonlinear.harmonic_cycles import harmonic_cycles
 from groundres.nonlinear.branches import branches
 from groundres.nonlinear.harmonic_branch import harmonic_branch
 from groundres.nonlinear.harmonic_model import basis_for, ground_system, half_turn
@@ -596,7 +597,8 @@ def test_equations_rebound_to_another_sample_are_a_fresh_build(name, keys, harmo
     scratch for the sample; residual and every Jacobian agree bit for bit, and the solved
     cycle is the same."""
     from groundres.identify.model_link import model_with
-    from groundres.nonlinear.harmonic import HarmonicSolver, harmonic_cycles
+    from groundres.nonlinear.harmonic import HarmonicSolver
+    from groundres.nonlinear.harmonic_cycles import harmonic_cycles
 
     base, other = example(name), model_with(name, keys)
     template = HarmonicSolver(base)

@@ -401,7 +401,7 @@ def test_seeded_sample_cycles_equal_the_full_search():
     amplitudes to 1e-6, the same stability, at samples spread over the distributions (5 %
     to 95 % quantiles), on hammond1974_hydraulic at two speeds in its band."""
     from groundres.nonlinear.branches import BRANCH_HARMONICS
-    from groundres.nonlinear.harmonic import harmonic_cycles
+    from groundres.nonlinear.harmonic_cycles import harmonic_cycles
     from groundres.studies.cycle_risk import NEUTRAL, sample_cycles
 
     model = load_model(shipped_model_path("hammond1974_hydraulic"))

@@ -55,7 +55,7 @@ def register(sub) -> None:
 
 def _analyse(model, speeds, use_floquet):
     from ..linear.bands import unstable_bands
-    from ..linear.floquet import floquet_response
+    from ..linear.floquet_modes import floquet_response
     from ..linear.modes import modal_response
 
     lo, hi = float(speeds[0]), float(speeds[-1])

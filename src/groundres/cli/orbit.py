@@ -6,7 +6,7 @@ shooting solve of the exact multiblade equations
 its form); the orbit's Floquet multipliers give its true stability. Models whose steady
 state is a torus (dissimilar or failed blades, nonlinear lag dampers) have no periodic
 orbit: their exact steady states are harmonic balance's tori of the individual-blade
-equations (:func:`groundres.nonlinear.harmonic.harmonic_cycles`, the harmonic count raised
+equations (:func:`groundres.nonlinear.harmonic_cycles.harmonic_cycles`, the harmonic count raised
 until the amplitudes change by less than 1e-3; stability from the torus's multipliers),
 ``method`` ``"hb"`` and each row ``quasi_periodic``.
 

@@ -168,7 +168,7 @@ def linear_response(model, speeds=None, *, rpm=None, method: str = "auto"):
     ``"multiblade"`` (identical blades, n >= 3): the eigenvalues of the multiblade
     equations, each mode tracked by its shape (:func:`groundres.linear.modes.modal_response`);
     ``"floquet"``: the characteristic exponents of the individual-blade equations
-    (:func:`groundres.linear.floquet.floquet_response`). ``speeds`` ascending, in the
+    (:func:`groundres.linear.floquet_modes.floquet_response`). ``speeds`` ascending, in the
     model's unit (or ``rpm`` for an SI model). Returns a
     :class:`~groundres.linear.modes.LinearResponse`.
     """
@@ -181,7 +181,7 @@ def linear_response(model, speeds=None, *, rpm=None, method: str = "auto"):
                          f"{np.asarray(given, dtype=float).tolist()}"[:300])
     method = method_for(g, method)
     if method == "floquet":
-        from .floquet import floquet_response
+        from .floquet_modes import floquet_response
 
         return floquet_response(g, speeds)
     from .modes import modal_response

@@ -27,15 +27,14 @@ from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
 from ..numerics import tableau as _tableau
 from ..validation import check_int, check_real, check_speeds
-from .modes import LinearResponse
 
 __all__ = [
     "state_matrix_periodic",
     "monodromy",
     "fundamental_samples",
     "step_count",
-    "floquet_response",
     "floquet_max_real",
+    "multipliers",
     "trace_integral",
 ]
 
@@ -181,61 +180,14 @@ def trace_integral(model, omega: float, n_points: int = 4096) -> float:
     return float(tr.mean() * 2.0 * np.pi / w)
 
 
-def _multipliers(model, w, h_lambda):
+def multipliers(model, w, h_lambda):
+    """The monodromy's eigenvalues at speed ``w``, by decreasing modulus, and its step count."""
     steps = step_count(model, w, h_lambda)
     mu = np.linalg.eigvals(monodromy(model, w, steps=steps))
     return mu[np.argsort(-np.abs(mu))], steps
 
 
-def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> LinearResponse:
-    """Floquet multipliers of the individual-blade equations against speed.
-
-    Parameters
-    ----------
-    model : GroundModel or PaperForm
-        Any n >= 2; dissimilar blades allowed.
-    omegas : array_like, shape (m,) or scalar
-        Rotor speeds > 0.
-    h_lambda : float
-        Step-size control (see :func:`monodromy`); 0.15 gives multipliers to
-        about 1e-12 relative.
-    """
-    ground = _ground(model)
-    omega = check_speeds("omega", omegas)
-    h_lambda = check_real("h_lambda", h_lambda, 0.0, 1.0, low_open=True)
-    mus, steps = zip(*(_multipliers(ground, float(w), h_lambda) for w in omega))
-    mus = np.array(mus)
-    exponents = np.log(mus.astype(complex)) / (2.0 * np.pi / omega)[:, None]
-    k = int(np.argmax(exponents.real.max(axis=1)))
-    return LinearResponse(model=ground, speeds=omega, eigenvalues=exponents, method="floquet",
-                          labels=_names(ground, float(omega[k]), exponents[k], h_lambda),
-                          label_speed=float(omega[k]), multipliers=mus, steps=np.array(steps))
-
-
-def _names(ground, w: float, exponents, h_lambda) -> tuple:
-    """The name of each exponent at speed ``w``: that of the same exponent (equal real
-    part, the imaginary part equal modulo ``w``) among
-    :func:`groundres.linear.floquet_modes.fixed_frame_modes`, which names a mode from its
-    fixed-frame shape at its dominant harmonic as the multiblade modes are named."""
-    from scipy.optimize import linear_sum_assignment
-
-    from .floquet_modes import fixed_frame_modes
-
-    lam, names = fixed_frame_modes(ground, w, h_lambda=h_lambda)
-
-    def wrapped(x):                                 # distance of x to a multiple of w
-        return np.abs((x + 0.5 * w) % w - 0.5 * w)
-
-    cost = (np.abs(exponents.real[:, None] - lam.real[None, :])
-            + wrapped(exponents.imag[:, None] - lam.imag[None, :]))
-    rows, cols = linear_sum_assignment(cost)
-    out = [f"exponent {j + 1}" for j in range(exponents.size)]
-    for r, c in zip(rows, cols):
-        out[r] = names[c]
-    return tuple(out)
-
-
 def floquet_max_real(model, omega: float, *, h_lambda: float = 0.15) -> float:
     """Largest characteristic-exponent real part at one speed."""
-    mu, _ = _multipliers(_ground(model), float(omega), h_lambda)
+    mu, _ = multipliers(_ground(model), float(omega), h_lambda)
     return float(np.log(np.abs(mu[0])) * omega / (2.0 * np.pi))

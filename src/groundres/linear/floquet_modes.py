@@ -22,9 +22,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.ground import GroundModel, as_model
-from .floquet import fundamental_samples
+from ..validation import check_real, check_speeds
+from .floquet import fundamental_samples, multipliers
+from .modes import LinearResponse
 
-__all__ = ["fixed_frame_exponents", "fixed_frame_modes"]
+__all__ = ["fixed_frame_exponents", "fixed_frame_modes", "floquet_response"]
 
 
 def _fixed_frame(ground: GroundModel, psi, q):
@@ -121,3 +123,49 @@ def _signal_names(ground: GroundModel) -> tuple:
     if n % 2 == 0:
         names.append("lag d")
     return tuple(names)
+
+
+def floquet_response(model, omegas, *, h_lambda: float = 0.15) -> LinearResponse:
+    """Floquet multipliers of the individual-blade equations against speed.
+
+    Parameters
+    ----------
+    model : GroundModel or PaperForm
+        Any n >= 2; dissimilar blades allowed.
+    omegas : array_like, shape (m,) or scalar
+        Rotor speeds > 0.
+    h_lambda : float
+        Step-size control (see :func:`~groundres.linear.floquet.monodromy`); 0.15 gives multipliers to
+        about 1e-12 relative.
+    """
+    ground = as_model(model, linear=True)
+    omega = check_speeds("omega", omegas)
+    h_lambda = check_real("h_lambda", h_lambda, 0.0, 1.0, low_open=True)
+    mus, steps = zip(*(multipliers(ground, float(w), h_lambda) for w in omega))
+    mus = np.array(mus)
+    exponents = np.log(mus.astype(complex)) / (2.0 * np.pi / omega)[:, None]
+    k = int(np.argmax(exponents.real.max(axis=1)))
+    return LinearResponse(model=ground, speeds=omega, eigenvalues=exponents, method="floquet",
+                          labels=_names(ground, float(omega[k]), exponents[k], h_lambda),
+                          label_speed=float(omega[k]), multipliers=mus, steps=np.array(steps))
+
+
+def _names(ground, w: float, exponents, h_lambda) -> tuple:
+    """The name of each exponent at speed ``w``: that of the same exponent (equal real
+    part, the imaginary part equal modulo ``w``) among
+    :func:`groundres.linear.floquet_modes.fixed_frame_modes`, which names a mode from its
+    fixed-frame shape at its dominant harmonic as the multiblade modes are named."""
+    from scipy.optimize import linear_sum_assignment
+
+    lam, names = fixed_frame_modes(ground, w, h_lambda=h_lambda)
+
+    def wrapped(x):                                 # distance of x to a multiple of w
+        return np.abs((x + 0.5 * w) % w - 0.5 * w)
+
+    cost = (np.abs(exponents.real[:, None] - lam.real[None, :])
+            + wrapped(exponents.imag[:, None] - lam.imag[None, :]))
+    rows, cols = linear_sum_assignment(cost)
+    out = [f"exponent {j + 1}" for j in range(exponents.size)]
+    for r, c in zip(rows, cols):
+        out[r] = names[c]
+    return tuple(out)

@@ -287,7 +287,7 @@ def _on(branch, cycle) -> bool:
 
 
 def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branches:
-    from .harmonic import harmonic_cycles
+    from .harmonic_cycles import harmonic_cycles
     from .harmonic_branch import harmonic_branch
     from .harmonic_model import harmonic_route
 

@@ -1,7 +1,7 @@
 """What does a harmonic-balance steady state of a GroundModel look like: its amplitudes
 over the whole torus, its time history, every one found at a speed?
 
-The results of :func:`~groundres.nonlinear.harmonic.harmonic_cycles`. Amplitudes are half
+The results of :func:`~groundres.nonlinear.harmonic_cycles.harmonic_cycles`. Amplitudes are half
 the peak-to-peak of each coordinate over the whole steady state (the extremes of the
 Fourier series over the torus, :meth:`~groundres.numerics.fourier.TorusBasis.extremes`): what
 :func:`~groundres.timedomain.simulate.simulate` measures over its final window, which

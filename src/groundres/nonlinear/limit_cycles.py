@@ -337,7 +337,8 @@ def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
 
 # -- harmonic balance ------------------------------------------------------------------------
 def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
-    from .harmonic import HarmonicSolver, harmonic_cycles
+    from .harmonic import HarmonicSolver
+    from .harmonic_cycles import harmonic_cycles
 
     check_options(options, harmonic_cycles, "limit_cycles (hb)", skip=("model", "speed"))
     solver = options.pop("solver", None) or HarmonicSolver(g, options.pop("route", None))

@@ -193,7 +193,8 @@ def sample_cycles(models, model, row: dict, failed: tuple, speed: float, unstabl
         return limit_cycles(model, speed, method=method).cycles
     from ..linear.bands import growth_rate
     from ..nonlinear.branches import BRANCH_HARMONICS
-    from ..nonlinear.harmonic import HarmonicSolver, harmonic_cycles
+    from ..nonlinear.harmonic import HarmonicSolver
+    from ..nonlinear.harmonic_cycles import harmonic_cycles
     from ..nonlinear.harmonic_model import harmonic_route
 
     h = BRANCH_HARMONICS[harmonic_route(model)]

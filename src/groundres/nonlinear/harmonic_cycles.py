@@ -1,0 +1,121 @@
+"""What are every harmonic-balance steady state of a GroundModel at one rotor speed?
+
+Seeded by equivalent linearisation (:func:`~groundres.nonlinear.equivalent.equivalent_cycles`),
+one solve per seed (:func:`~groundres.nonlinear.harmonic.harmonic_cycle`); where the
+approximation has a near miss (its fold just beyond the speed, the exact fold possibly past
+it), the pair of the exact fold: one steady state from the near miss, the other by
+continuing it through its fold (:func:`~groundres.nonlinear.harmonic_branch.harmonic_branch`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..numerics.threads import single_blas_thread
+from ..validation import MAX_SPEED, check_real
+from .harmonic import START, HarmonicSolver, harmonic_counts, harmonic_cycle, solver_for
+from .harmonic_branch import harmonic_branch
+from .harmonic_results import HarmonicCycle, HarmonicCycles
+
+__all__ = ["harmonic_cycles"]
+
+
+#: how far (relative speed) a steady state is continued for its fold's partner: an
+#: approximation's fold lies within this of the exact one where it matters (equivalent
+#: linearisation's on hammond1974_failed: 32.76 against 32.82 rad/s, 0.2 %)
+_PARTNER_WINDOW = 5e-3
+
+
+def _fold_partner(solver, cycle, harmonics):
+    """The other steady state of a fold pair at ``cycle``'s speed: ``cycle`` continued at
+    the first harmonic count (no stability: a few tens of steps) through a fold within
+    :data:`_PARTNER_WINDOW` of its speed and back to it; the branch point nearest that
+    speed on the return, as a seed, or None where the continuation does not return."""
+    from .harmonic_branch import harmonic_branch
+
+    w = cycle.speed
+    h = harmonic_counts(harmonics) if harmonics is not None else START[solver.route]
+    first = harmonic_cycle(solver.model, w, cycle, harmonics=h, tol=None, stability=False,
+                           solver=solver)
+    if not first.success:
+        return None
+    branch = harmonic_branch(solver.model, first, w * (1.0 - _PARTNER_WINDOW),
+                             w * (1.0 + _PARTNER_WINDOW), stability=False, ds_max=0.05,
+                             max_steps=60)
+    v = branch.values
+    if not branch.folds or v.size < 3:
+        return None
+    big = max(max(first.body_amplitudes.values()), 1e-300)
+    far = [i for i in range(v.size) if abs(max(branch.cycles[i].body_amplitudes.values()) -
+                                          big) > 0.05 * big]
+    if not far:
+        return None
+    return branch.cycles[min(far, key=lambda i: abs(v[i] - w))]
+
+
+def _same(a: HarmonicCycle, b: HarmonicCycle, rtol: float = 1e-4) -> bool:
+    if abs(a.frequency - b.frequency) > rtol * max(a.frequency, 1e-300):
+        return False
+    big = max(max(a.body_amplitudes.values()), 1e-300)
+    return all(abs(a.body_amplitudes[c] - b.body_amplitudes[c]) <= rtol * big
+               for c in a.body_amplitudes)
+
+
+@single_blas_thread
+def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 1e-3,
+                    seeds=None, route: str | None = None, stability: bool = True,
+                    cycles=None, solver: HarmonicSolver | None = None) -> HarmonicCycles:
+    """Every harmonic-balance steady state of ``model`` at rotor speed ``speed``.
+
+    Each seed (default: every cycle of
+    :func:`~groundres.nonlinear.equivalent.equivalent_cycles` at this speed, or the
+    precomputed ``cycles``) gives one solve (:func:`harmonic_cycle`); duplicates are
+    merged. Where the approximation has a near miss instead (its fold just beyond this
+    speed: :class:`~groundres.nonlinear.equivalent_results.EquivalentCycles`), the exact
+    pair of that fold may reach this speed: the near miss seeds one solve, and the steady
+    state it reaches is continued through its fold back to this speed for the other
+    (:func:`_fold_partner`). Returns the distinct converged steady states by ascending
+    amplitude and the failed solves. A ``solver`` of this model (and route) carries its
+    equations and its equivalent model from one speed to the next.
+    """
+    s = solver_for(model, route, solver)
+    w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
+    messages, near = (), ()
+    if seeds is None:
+        if cycles is None:
+            from .equivalent import equivalent_cycles
+
+            cycles = equivalent_cycles(s.equivalent_model, w)
+        seeds, messages = tuple(cycles), tuple(getattr(cycles, "messages", ()))
+        near = tuple(getattr(cycles, "near_misses", ()))
+    found, failed = [], []
+
+    def solve(seed):
+        return harmonic_cycle(s.model, w, seed, harmonics=harmonics, tol=tol,
+                              stability=stability, solver=s)
+
+    def new(c) -> bool:
+        return c.success and not any(_same(c, d) for d in found)
+
+    for seed in seeds:
+        c = solve(seed)
+        if not c.success:
+            failed.append(c)
+        elif new(c):
+            found.append(c)
+    for seed in near:
+        # no cycle of the approximation, its fold just beyond this speed: the exact fold
+        # may lie past it, a pair of steady states here (a failure says nothing: these
+        # are not cycles); the seed reaches one, the fold's continuation the other
+        c = solve(seed)
+        if new(c):
+            found.append(c)
+            partner = _fold_partner(s, c, harmonics)
+            if partner is not None:
+                c = solve(partner)
+                if new(c):
+                    found.append(c)
+    found.sort(key=lambda c: max(c.body_amplitudes.values()))
+    return HarmonicCycles(model=s.model, speed=w, cycles=tuple(found), failed=tuple(failed),
+                          messages=messages)
+

@@ -241,3 +241,27 @@ def test_jump_up_at_a_subcritical_band_edge(tmp_path):
     assert stable and min(stable) > 0.1
     assert ups[0]["to_amplitude"] * ex.parameters.gamma == pytest.approx(min(stable), rel=0.05)
     assert "Lag angles beyond about 30 deg" in rep.html
+
+
+def test_the_glance_line_states_the_fuselage_error_over_cycles_and_speeds():
+    """The summary said "amplitude error up to 12.3 % at the 11 speeds checked" on
+    tongue1984: 11 was the count of cycles (at 6 speeds), and 12.3 % the blade lag's error
+    (the x errors of its own table reach 5.4 %). Oracle: the report's own table, its
+    "x error, %" column and its speed column, read back from the page."""
+    import re
+
+    rep = build_report(example("tongue1984"), figures=False, sections=["lco", "check"],
+                       check_speeds=3)
+    chk = rep.summary["check"]
+    page = rep.html[rep.html.index("Each cycle of"):]
+    table = page[:page.index("</table>")]
+    head = re.findall(r"<th>(.*?)</th>", table)
+    rows = [re.findall(r"<td[^>]*>(.*?)</td>", r) for r in re.findall(r"<tr>(.*?)</tr>", table)]
+    rows = [r for r in rows if r]
+    col = head.index("x error, %")
+    x_err = [abs(float(r[col])) for r in rows if r[col] not in ("", "-", "n/a")]
+    assert chk["max_error_percent"] == pytest.approx(max(x_err), abs=0.06)
+    assert chk["n_compared"] == len(rows) and chk["n_speeds"] == len({r[0] for r in rows})
+    assert chk["max_lag_error_percent"] > chk["max_error_percent"]
+    assert (f"fuselage amplitude error up to {chk['max_error_percent']:.1f} %"
+            in rep.html)

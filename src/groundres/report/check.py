@@ -80,8 +80,11 @@ def check_section(ctx: Context):
         [f"{c} exact, {length}" for c in names] + \
         ["largest lag approximate, deg", "largest lag exact, deg"] + \
         [f"{c} error, %" for c in names] + ["exact answer from", "verdict"]
+    # the fuselage amplitudes' errors apart from the blade lag's (a lag error is not an
+    # amplitude error of the machine, and is the larger one on tongue1984: 12.3 % against 5.4 %)
     errors = [abs(e) for r in cmp.rows for k, e in r.errors.items() if e is not None
-              and k != "frequency"]
+              and k not in ("frequency", "lag")]
+    lag_errors = [abs(r.errors["lag"]) for r in cmp.rows if r.errors.get("lag") is not None]
     exact = ("the exact periodic orbit of the nonlinear equations (shooting, Floquet "
              "stability) where the motion is periodic, and a time simulation of the exact "
              "equations started on each stable cycle" if method != "hb" else
@@ -101,7 +104,10 @@ def check_section(ctx: Context):
     thr, summary_thr = _threshold_part(ctx, method)
     out.append(thr)
     return "".join(out), {"method": method, "n_compared": len(cmp.rows),
+                          "n_speeds": len({r.speed for r in cmp.rows}),
                           "max_error_percent": 100.0 * max(errors) if errors else None,
+                          "max_lag_error_percent": 100.0 * max(lag_errors) if lag_errors
+                          else None,
                           "verdicts": [r.verdict for r in cmp.rows],
                           "thresholds": summary_thr}
 

@@ -150,9 +150,11 @@ def glance(summary: dict, labels: dict, ctx: Context) -> str:
         items.append(f"Branches join at blade damping nb~ = {jun['nb_critical']:.5g}.")
     chk = summary.get("check") or {}
     if chk.get("max_error_percent") is not None:
-        items.append(f"Approximation against the exact answer: amplitude error up to "
-                     f"{chk['max_error_percent']:.1f} % at the {chk['n_compared']} speeds "
-                     f"checked.")
+        lag = chk.get("max_lag_error_percent")
+        items.append(f"Approximation against the exact answer: fuselage amplitude error up "
+                     f"to {chk['max_error_percent']:.1f} %"
+                     + (f" (largest blade lag: {lag:.1f} %)" if lag is not None else "")
+                     + f", {chk['n_compared']} cycles at {chk['n_speeds']} speeds checked.")
     items += [f"Section {k}: {v}." for k, v in labels.items() if v != "ok"]
     return "<ul class=\"glance\">" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + \
         "</ul>"

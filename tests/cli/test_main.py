@@ -35,6 +35,11 @@ def test_every_command_module_exists(name):
     # alone reads "-1e-3" as an option and says "expected one argument")
     (["lco", "--epsilon", "0.04", "--nu0", "0.3", "--n0", "-1e-3", "--nb", "0.04",
       "--omega", "1"], "n0 must be in [0, inf), got -0.001"),
+    # and so does a list or a range that starts with one ("expected one argument")
+    (["linear", "--example", "hammond1974", "--rpm", "260", "--lag-dampers", "-1,2,3,4"],
+     "--lag-dampers[1] (N m s/rad) must be in [0, inf), got -1"),
+    (["linear", "--example", "hammond1974", "--rpm", "-200:300"],
+     "--rpm lower end must be in (0, inf), got -200"),
     # a speed beyond the engines' range is named by the option typed, in its unit (it was
     # "speed must be in (0, 100000], got 1.0472e+06", in rad/s, from inside the solver)
     (["lco", "--example", "hammond1974_failed", "--rpm", "1e7"],

@@ -144,3 +144,21 @@ def test_time_cap_alone_shortens_the_run(capsys):
     ref = simulate(example("hammond1974_hydraulic"), float(rpm_to_rad_s(260.0)), t_end=20.0,
                    t_max=20.0, rtol=1e-9, atol=1e-9 * 1e-3)
     assert data["amplitude"] == ref.amplitude and data["status"] == ref.status.code
+
+
+def test_the_text_states_the_frequency_in_its_unit(capsys):
+    """The text said "frequency 19.2246 (19.2246 rad/s)" under --rpm and gave no unit at
+    all under --omega; it states the unit of the JSON's frequency (its units block), and
+    rad/s beside a~ for an SI model. Oracle: the JSON of the same run."""
+    import json
+
+    for unit, value, label in (("--rpm", "260", "rad/s"), ("--omega", "2.2", "a~")):
+        argv = ["simulate", "--example", "hammond1974_hydraulic", unit, value]
+        assert main(argv + ["--json"]) == 0
+        data = json.loads(capsys.readouterr().out)
+        assert main(argv) == 0
+        line = next(t for t in capsys.readouterr().out.splitlines()
+                    if t.startswith("frequency"))
+        assert data["units"]["frequency"].startswith(label)
+        assert line.split()[1:3] == [f"{data['frequency']:.6g}", label]
+        assert ("rad/s)" in line) == (label == "a~")

@@ -99,9 +99,11 @@ def _numerical_errors() -> tuple:
 
 
 #: argparse takes only ``-5`` and ``-.5`` for negative numbers, so ``--rate -1e-3`` or
-#: ``--n0 -1e-3`` died as "expected one argument"; with the exponent forms too the value
+#: ``--n0 -1e-3`` died as "expected one argument"; with the exponent forms, and lists and
+#: ranges that start with one (``--lag-dampers -1,2,3,4``, ``--rpm -200:300``), the value
 #: reaches the range check, which names the parameter and the allowed range.
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?"
+                              r"([,:][-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)*$")
 
 
 class _Once:

@@ -174,23 +174,26 @@ def _model_line(m: dict) -> str:
 def _summary(out, speeds, growth, units, model):
     show = np.asarray(out["speeds"])
     unit = units.speed_unit
-    print(f"groundres linear ({out['method']}): {len(speeds)} speeds, {unit} "
-          f"{show[0]:.6g}..{show[-1]:.6g}")
+    print(f"groundres linear ({out['method']}): " + (
+        f"{len(speeds)} speeds, {unit} {show[0]:.6g}..{show[-1]:.6g}" if len(speeds) > 1
+        else f"1 speed, {unit} {show[0]:.6g}"))
     print(f"model: {_model_line(out['model'])}")
     k = int(np.argmax(growth))
     print(f"largest growth rate {growth[k]:.6g} at {unit} {show[k]:.6g}")
     if not out["unstable_bands"]:
         print("no unstable speed")
     for pair in out["unstable_bands"]:
-        print(f"unstable: {unit} {pair[0]:.10g} to {pair[1]:.10g}")
+        print(f"unstable: {unit} {pair[0]:.10g} to {pair[1]:.10g}" if pair[1] > pair[0] else
+              f"unstable at {unit} {pair[0]:.10g}")
     _critical_branches(out["eigen"], show, unit)
     if out["method"] == "floquet":
         from ..linear.floquet_modes import fixed_frame_modes
 
         lam, names = fixed_frame_modes(model, float(speeds[k]))
         j = max(range(lam.size), key=lambda i: (lam[i].real, lam[i].imag))
+        rate, freq = ("1/s", "rad/s") if units.si else ("/tau", "a~")  # the model's units
         print(f"least damped at {unit} {show[k]:.6g}: {names[j]} (Floquet exponent "
-              f"{lam[j].real:.6g} + {lam[j].imag:.6g}i at its dominant fixed-frame "
-              f"harmonic)")
+              f"{lam[j].real:.6g} {rate} + {lam[j].imag:.6g}i {freq}, at its dominant "
+              f"fixed-frame harmonic)")
     if out.get("plot"):
         print(f"plot: {out['plot']}")

@@ -198,8 +198,9 @@ def _print(out, units: Units) -> None:
     for name, value in out["amplitudes"].items():
         print(f"amplitude   {name} {_fmt(value)} {length}  (half peak-to-peak)")
     print(f"lag         {_fmt(out['lag_amplitude_deg'])} deg")
-    print(f"frequency   {_fmt(out['frequency'])}"
-          + (f" ({_fmt(out['frequency_rad_s'])} rad/s)" if units.si else ""))
+    print(f"frequency   {_fmt(out['frequency'])} {units.frequency_unit}"
+          + (f" ({_fmt(out['frequency_rad_s'])} rad/s)"
+             if units.si and units.frequency_unit != "rad/s" else ""))
     if out["harmonics"]:
         print("harmonics   " + " ".join(f"{h:.4g}" for h in out["harmonics"]))
     print(f"modulation  {_fmt(out['modulation'])}   growth rate {_fmt(out['growth_rate'])}   "

@@ -91,8 +91,9 @@ def register(sub) -> None:
                         "without units (gear_stiffness, lag_damper, ...); a wrong name lists "
                         "them")
     p.add_argument("--out", required=True, metavar="FILE.nc",
-                   help="netCDF output; its chunks are kept in FILE.nc.parts until the sweep "
-                        "is complete, so the same command resumes an interrupted sweep")
+                   help="netCDF output; its chunks are stored in FILE.nc.parts as they finish "
+                        "(kept afterwards), so the same command resumes an interrupted sweep "
+                        "and a rerun of a finished one computes nothing")
     p.add_argument("--chunk-size", metavar="N", help="points per chunk, an integer >= 1 "
                                                      "(default: automatic)")
     p.add_argument("--dask", action="store_true", help="run on a local Dask cluster")

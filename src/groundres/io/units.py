@@ -46,6 +46,11 @@ class Units:
     def speed_unit(self) -> str:
         return _SPEED[self.typed]
 
+    @property
+    def frequency_unit(self) -> str:
+        """The unit of :meth:`frequency`'s numbers."""
+        return "a~" if self.typed == "omega" or not self.si else "rad/s"
+
     def block(self) -> dict:
         """The ``units`` block of a JSON output."""
         nondim = self.typed == "omega"

@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
 from ..numerics import tableau as _tableau
-from ..validation import check_int, check_real, check_speeds
+from ..validation import check_int, check_real
 
 __all__ = [
     "state_matrix_periodic",

@@ -9,8 +9,6 @@ continuing it through its fold (:func:`~groundres.nonlinear.harmonic_branch.harm
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..numerics.threads import single_blas_thread
 from ..validation import MAX_SPEED, check_real
 from .harmonic import START, HarmonicSolver, harmonic_counts, harmonic_cycle, solver_for
@@ -31,8 +29,6 @@ def _fold_partner(solver, cycle, harmonics):
     the first harmonic count (no stability: a few tens of steps) through a fold within
     :data:`_PARTNER_WINDOW` of its speed and back to it; the branch point nearest that
     speed on the return, as a seed, or None where the continuation does not return."""
-    from .harmonic_branch import harmonic_branch
-
     w = cycle.speed
     h = harmonic_counts(harmonics) if harmonics is not None else START[solver.route]
     first = harmonic_cycle(solver.model, w, cycle, harmonics=h, tol=None, stability=False,

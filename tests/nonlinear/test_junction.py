@@ -115,3 +115,19 @@ def test_the_junction_records_its_method():
     with redirect_stdout(out):
         main(["critical", "--example", "tongue1984", "--json"])
     assert json.loads(out.getvalue())["method"] == jn.method
+
+
+def test_the_junction_dict_is_strict_json_where_no_cycle_meets_it():
+    """With c <= 2 n0~ the curves cross where no limit cycle exists: the amplitude is NaN
+    (documented), and to_dict() wrote NaN, which strict JSON refuses; it is None there, as
+    in every other result's dict."""
+    import json
+    import math
+
+    from groundres.model.paper_form import PaperForm
+    from groundres.nonlinear.junction import branch_junction
+
+    j = branch_junction(PaperForm(epsilon=0.2, nu0=0.3, n0=0.7, nb=0.04))
+    assert j.success and j.c_total <= 2 * 0.7 and math.isnan(j.amplitude)
+    d = json.loads(json.dumps(j.to_dict(), allow_nan=False))
+    assert d["amplitude"] is None and d["nb"] == j.nb

@@ -25,7 +25,7 @@ from ..validation import check_real
 from .curve import amplitude_on_curve, curve_damping, curve_scale, curve_value
 from ..errors import ModelError
 from ..numerics.newton import newton
-from ..status import Status
+from ..status import Status, json_number
 from ..model.paper_form import PaperForm
 
 __all__ = ["BranchJunction", "JunctionCurve", "junction", "branch_junction", "junction_curve",
@@ -71,9 +71,10 @@ class BranchJunction:
     method: str = "polynomial"
 
     def to_dict(self) -> dict:
+        """Strict JSON: a number that is not finite (no junction, no amplitude) is None."""
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}
         out["status"] = self.status.code
-        return out
+        return {k: json_number(v) if isinstance(v, float) else v for k, v in out.items()}
 
 
 def junction_system(eps, nu0, pb0):

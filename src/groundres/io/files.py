@@ -173,5 +173,5 @@ def probe_folder(option: str, folder) -> None:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".groundres-probe-"):
             pass
     except OSError as exc:
-        raise ModelError(f"{option} folder {folder!r} does not take new files: "
-                         f"{exc.strerror}") from None
+        raise ModelError(f"{option} folder {folder!r} does not take new files (creating "
+                         f"one there failed: {exc.strerror})") from None

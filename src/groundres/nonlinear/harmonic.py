@@ -42,11 +42,10 @@ from ..numerics.hill import hill_multipliers, torus_multipliers
 from ..validation import MAX_SPEED, check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, half_turn, \
     harmonic_route, signal_names
-from .harmonic_results import HarmonicCycle, HarmonicCycles, cycle_amplitudes
+from .harmonic_results import HarmonicCycle, cycle_amplitudes
 from ..numerics.threads import single_blas_thread
 
-__all__ = ["START", "LARGEST", "HarmonicSolver", "harmonic_cycle", "solver_for",
-           "HarmonicCycle", "HarmonicCycles"]
+__all__ = ["START", "LARGEST", "HarmonicSolver", "harmonic_cycle", "solver_for"]
 
 #: first harmonic count of each route, and the largest one the raising goes to
 START = {MULTIBLADE: (7,), TORUS: (5, 3)}

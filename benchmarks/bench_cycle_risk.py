@@ -33,7 +33,7 @@ import numpy as np  # noqa: E402
 
 from groundres import Status  # noqa: E402
 from groundres.io.reader import example  # noqa: E402
-from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform  # noqa: E402
+from groundres.numerics.distributions import LogNormal, Normal, TruncatedNormal, Uniform  # noqa: E402
 from groundres.studies.reliability import limit_cycle_risk  # noqa: E402
 from groundres.studies.uncertainty import Uncertainty  # noqa: E402
 

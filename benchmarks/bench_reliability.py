@@ -31,7 +31,7 @@ from groundres.io.reader import load_model, shipped_model_path
 from groundres.linear.modes import state_matrix_of
 from groundres.model.ground import as_model
 from groundres.model.units import rad_s_to_rpm
-from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
+from groundres.numerics.distributions import LogNormal, Normal, TruncatedNormal, Uniform
 from groundres.studies.reliability import reliability
 from groundres.studies.uncertainty import Uncertainty
 

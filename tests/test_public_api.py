@@ -7,6 +7,7 @@ that only re-exports), checked on the objects and on the source (``ast``).
 """
 
 import ast
+import importlib
 import os
 import subprocess
 import sys
@@ -280,3 +281,25 @@ def test_a_status_equals_the_word_the_docs_and_the_json_show():
     assert sim.status != ("decayed" if sim.status == "periodic" else "periodic")
     assert {Status.PERIODIC: 1}.get("periodic") == 1 and "decayed" in {Status.DECAYED}
     assert Status.PERIODIC != Status.DECAYED and Status.SUCCESS != 1
+
+
+def test_a_module_lists_only_its_own_classes_and_functions():
+    """Issue 16 part 4, one documented path per name: a module's ``__all__`` lists the
+    classes and functions it defines, not ones it imports (24 names were listed twice,
+    e.g. numerics.probability re-listed the distributions, samplers and Sobol' indices,
+    and nonlinear.equivalent the equivalent model and its results). Packages' ``__init__``
+    (the public API) are exempt."""
+    import inspect
+    import pkgutil
+
+    twice = []
+    for info in pkgutil.walk_packages(groundres.__path__, "groundres."):
+        if info.ispkg or info.name.endswith("__main__"):
+            continue
+        module = importlib.import_module(info.name)
+        for name in getattr(module, "__all__", ()):
+            obj = getattr(module, name, None)
+            if (inspect.isclass(obj) or inspect.isfunction(obj)) and \
+                    obj.__module__ != info.name:
+                twice.append(f"{info.name}.{name} is {obj.__module__}.{name}")
+    assert twice == []

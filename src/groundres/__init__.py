@@ -23,8 +23,9 @@ The model, damper laws and errors load at once; the analyses load on first use (
 from .errors import ConvergenceError, GroundResError, ModelError
 from .exports import lazy_exports
 from .model.components import Blade, Fuselage, Rotor
-from .model.dampers import (Coulomb, DamperLaw, Elastomer, Linear, LinearQuadratic, PowerLaw,
-                            Quadratic, ReliefValve, SmoothFriction, Sum)
+from .model.damper_law import DamperLaw
+from .model.dampers import (Coulomb, Elastomer, Linear, LinearQuadratic, PowerLaw, Quadratic,
+                            ReliefValve, SmoothFriction, Sum)
 from .model.elements import Element
 from .model.ground import GroundModel
 from .model.paper_form import PaperForm

@@ -16,7 +16,8 @@ from scipy.integrate import quad
 from groundres.io.reader import load_model, shipped_model_path
 from groundres.model.dampers import Elastomer, Quadratic, ReliefValve
 from groundres.nonlinear.polynomial import polynomial_cycles
-from groundres.nonlinear.equivalent import equivalent_coefficients, equivalent_cycles
+from groundres.nonlinear.equivalent import equivalent_cycles
+from groundres.nonlinear.equivalent_model import equivalent_coefficients
 
 
 @pytest.fixture(scope="module")

@@ -35,11 +35,14 @@ import pytest
 from scipy import stats
 
 from groundres.errors import ModelError
-from groundres.numerics.probability import (
-    Bernoulli, Distribution, LogNormal, Normal, TruncatedNormal, Uniform, Convergence,
-    ProbabilityEstimate, RQMCEstimate, Sample, SobolIndices, convergence,
-    distribution_from_dict, probability, probability_rqmc, sample, sobol_indices,
+from groundres.numerics.distributions import (
+    Bernoulli, Distribution, LogNormal, Normal, TruncatedNormal, Uniform, distribution_from_dict,
 )
+from groundres.numerics.probability import (
+    Convergence, ProbabilityEstimate, RQMCEstimate, convergence, probability, probability_rqmc,
+)
+from groundres.numerics.sampling import Sample, sample
+from groundres.numerics.sobol import SobolIndices, sobol_indices
 from groundres.status import Status
 
 

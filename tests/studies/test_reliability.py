@@ -48,7 +48,7 @@ from groundres.linear.bands import growth_rate
 from groundres.linear.floquet import floquet_max_real
 from groundres.model.ground import as_model
 from groundres.model.units import rpm_to_rad_s
-from groundres.numerics.probability import LogNormal, Normal, TruncatedNormal, Uniform
+from groundres.numerics.distributions import LogNormal, Normal, TruncatedNormal, Uniform
 from groundres.studies import growth, reliability as rel
 from groundres.studies.cycle_risk import _ends_above
 from groundres.studies.uncertainty import SampledModels, Uncertainty, read_uncertainty

@@ -36,7 +36,7 @@ from ..errors import ModelError
 from ..validation import check_real
 from .damper_law import DamperLaw, check_velocity_amplitude
 
-__all__ = ["DamperLaw", "Linear", "Quadratic", "LinearQuadratic", "Coulomb", "SmoothFriction",
+__all__ = ["Linear", "Quadratic", "LinearQuadratic", "Coulomb", "SmoothFriction",
            "PowerLaw", "ReliefValve", "Elastomer", "Sum", "damper_from_dict"]
 
 _QUAD = 8.0 / (3.0 * np.pi)          # c_eq of v|v| per unit V (Eq. 24)

@@ -24,7 +24,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import ModelError
-from .dampers import DamperLaw, damper_from_dict
+from .damper_law import DamperLaw
+from .dampers import damper_from_dict
 
 __all__ = ["Element", "Target", "element_from_dict", "targets", "linearised"]
 

@@ -14,7 +14,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..validation import check_blades, check_real
-from .dampers import DamperLaw, Quadratic
+from .damper_law import DamperLaw
+from .dampers import Quadratic
 
 __all__ = ["PaperForm", "Scales"]
 

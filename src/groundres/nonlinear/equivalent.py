@@ -81,14 +81,12 @@ import numpy as np
 from ..numerics.newton import fd_jacobian, newton
 from ..status import Status
 from ..validation import check_real, check_speeds
-from .equivalent_model import EquivalentModel, equivalent_coefficients
+from .equivalent_model import EquivalentModel
 from ..numerics.threads import single_blas_thread
-from .equivalent_results import EquivalentCycle, EquivalentCycles, EquivalentResponse
+from .equivalent_results import EquivalentCycles, EquivalentResponse
 from .equivalent_track import ModeTrack, cycle_from_point, mac
 
-__all__ = ["equivalent_coefficients", "EquivalentModel", "EquivalentCycle",
-           "EquivalentCycles", "EquivalentResponse", "equivalent_cycles",
-           "equivalent_response"]
+__all__ = ["equivalent_cycles", "equivalent_response"]
 
 
 # -- all cycles at one speed ----------------------------------------------------------------

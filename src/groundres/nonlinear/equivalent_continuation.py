@@ -36,7 +36,9 @@ from ..numerics.continuation import pseudo_arclength
 from ..numerics.newton import fd_jacobian, newton
 from ..status import Outcome, Status
 from ..validation import check_real
-from .equivalent import EquivalentModel, EquivalentResponse, equivalent_response
+from .equivalent import equivalent_response
+from .equivalent_model import EquivalentModel
+from .equivalent_results import EquivalentResponse
 from .equivalent_track import ModeTrack, cycle_from_point
 from ..numerics.threads import single_blas_thread
 

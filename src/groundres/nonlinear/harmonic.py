@@ -13,7 +13,7 @@ rotor speed W, solved by harmonic balance with the alternating frequency-time me
 (:func:`~groundres.nonlinear.equivalent.equivalent_cycles`) seeds one solve: its equivalent
 linear model (the elements replaced by their equivalent coefficients) is neutral at its
 frequency a, so its harmonic-balance operator at a has a null vector (the neutral mode with
-all its azimuthal harmonics, :meth:`~groundres.numerics.harmonic_balance.HarmonicEquations.
+all its azimuthal harmonics, :meth:`~groundres.numerics.harmonic_equations.HarmonicEquations.
 linear_null_vector`), scaled to the cycle's fuselage amplitude. A previous
 :class:`~groundres.nonlinear.harmonic_results.HarmonicCycle` (another speed, another
 truncation) seeds by its coefficients.

@@ -10,7 +10,7 @@ of the branch so far where that grows past twice the scale, between segments of 
 by its start value, ``lambda`` by the length of ``[lo, hi]``.
 
 * ``lambda`` the rotor speed W: the equations are polynomial in W and their derivative in
-  it is exact (:meth:`~groundres.numerics.harmonic_balance.HarmonicEquations.evaluate`);
+  it is exact (:meth:`~groundres.numerics.harmonic_equations.HarmonicEquations.evaluate`);
 * ``lambda`` any scalar through ``model_at(value) -> GroundModel`` at a fixed speed: the
   equations are rebuilt at each value and their derivative in it is a forward difference
   of the residual (step ``1e-7`` of the range: only the corrector's convergence rate

@@ -287,7 +287,8 @@ def _polynomial(g: GroundModel, speeds) -> LimitCycles:
 
 # -- equivalent linearisation --------------------------------------------------------------
 def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
-    from .equivalent import EquivalentModel, equivalent_cycles
+    from .equivalent import equivalent_cycles
+    from .equivalent_model import EquivalentModel
 
     check_options(options, equivalent_cycles, "limit_cycles (el)", skip=("model", "speed"))
     em = EquivalentModel(g)

@@ -16,8 +16,7 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from ..validation import check_real
-from .curve import (_params, amplitude_on_curve, curve_damping, curve_residual,
-                           curve_scale, curve_value)
+from .curve import _params, amplitude_on_curve, curve_damping, curve_residual
 from ..numerics.continuation import pseudo_arclength
 from ..numerics.newton import newton
 from ..errors import ModelError
@@ -27,8 +26,7 @@ from ..linear.eigen import paper_bands
 from ..model.paper_form import PaperForm
 from ..model.multiblade import characteristic_poly
 
-__all__ = ["curve_value", "curve_damping", "curve_scale", "Branch", "BranchFold",
-           "BranchDiagram", "branch_diagram", "amplitude_on_curve"]
+__all__ = ["Branch", "BranchFold", "BranchDiagram", "branch_diagram"]
 
 
 @dataclass(frozen=True)

@@ -25,8 +25,7 @@ from .harmonic_equations import HarmonicEquations
 from .harmonic_system import HarmonicSystem
 from .newton import newton
 
-__all__ = ["HarmonicSolution", "harmonic_balance", "align_phase", "HarmonicSystem",
-           "HarmonicEquations"]
+__all__ = ["HarmonicSolution", "harmonic_balance", "align_phase"]
 
 
 @dataclass(frozen=True)

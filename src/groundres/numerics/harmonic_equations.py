@@ -35,7 +35,7 @@ import numpy as np
 from ..errors import ModelError
 from .harmonic_system import HarmonicSystem
 
-__all__ = ["HarmonicEquations", "HarmonicSystem"]
+__all__ = ["HarmonicEquations"]
 
 
 def _blocks(pattern) -> list:

@@ -25,20 +25,11 @@ from scipy import stats
 
 from ..errors import ModelError
 from ..validation import check_int, check_real
-from .distributions import (ALIASES, DISTRIBUTIONS, Bernoulli, Distribution, LogNormal, Normal,
-                            TruncatedNormal, Uniform, check_distributions,
-                            distribution_from_dict)
-from .sampling import Sample, is_power_of_two, readonly, sample, warn_power_of_two
-from .sobol import SobolIndices, sobol_indices
+from .distributions import ALIASES, DISTRIBUTIONS, check_distributions
+from .sampling import is_power_of_two, readonly, sample, warn_power_of_two
 
-__all__ = [
-    "Distribution", "Normal", "Uniform", "LogNormal", "TruncatedNormal", "Bernoulli",
-    "DISTRIBUTIONS", "ALIASES", "distribution_from_dict",
-    "Sample", "sample",
-    "ProbabilityEstimate", "probability", "RQMCEstimate", "probability_rqmc",
-    "Convergence", "convergence",
-    "SobolIndices", "sobol_indices",
-]
+__all__ = ["DISTRIBUTIONS", "ALIASES", "ProbabilityEstimate", "probability",
+           "RQMCEstimate", "probability_rqmc", "Convergence", "convergence"]
 
 _INTERVALS = ("wilson", "clopper-pearson")
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ModelError
-from ..model.dampers import DamperLaw
+from ..model.damper_law import DamperLaw
 from ..model.ground import PER_BLADE, GroundModel, as_model
 from ..status import Status
 from ..validation import check_speeds

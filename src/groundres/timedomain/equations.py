@@ -30,7 +30,7 @@ import math
 import numpy as np
 
 from ..errors import ModelError
-from ..model.dampers import DamperLaw
+from ..model.damper_law import DamperLaw
 from ..model.multiblade import speed_matrices
 from ..model.paper_form import PaperForm
 from .kernel import EXACT, LINEAR, SECOND_ORDER, pack

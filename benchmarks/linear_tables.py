@@ -6,7 +6,8 @@ import numpy as np
 import groundres as gr
 from groundres import PaperForm, unstable_bands
 from groundres.linear.eigen import eigenvalues
-from groundres.linear.floquet import floquet_response, monodromy, trace_integral
+from groundres.linear.floquet import monodromy, trace_integral
+from groundres.linear.floquet_modes import floquet_response
 from groundres.linear.neutral import required_blade_damping
 from groundres.linear.deutsch import deutsch_comparison, resonance_speed, deutsch_nb, deutsch_band
 from groundres.linear.design import failed_damper_study

@@ -519,3 +519,28 @@ def test_an_uncertainty_of_the_other_model_kind_is_refused_for_what_it_is():
                                          r"\(helicopter\) model; the keys it accepts: "
                                          r"blade_mass_kg, .*lag_damper_N_m_s_per_rad"):
         rel.reliability(hammond, groups, rpm=[250.0], samples=8, sobol_samples=0)
+
+
+def test_the_limit_cycle_method_applies_to_samples_with_a_failed_damper():
+    """hammond1974_x has the paper's form, so 'auto' took the polynomial route; a sample
+    with a failed lag damper has dissimilar blades and no paper form, and each such
+    evaluation failed ("method 'polynomial' does not apply", exit 3, the probability over
+    the other samples: found by a new-user review with a model file of their own). Oracle:
+    the methods that apply to the intact model and to one with a failed damper."""
+    from groundres.nonlinear.limit_cycles import methods_for
+    from groundres.studies.cycle_risk import LimitCycleBound, check_limit_cycle
+
+    model = load_model(shipped_model_path("hammond1974_x"))
+    u = Uncertainty(parameters={LAG: LogNormal.from_mean_cv(4067.5, 0.1)},
+                    fields={LAG: "lag_damper"}, failure_probability=0.01,
+                    n_blades=model.n_blades)
+    models = SampledModels(model, u)
+    question = check_limit_cycle(models, LimitCycleBound(disturbance=0.01, bound=0.005,
+                                                         coordinate="x"))
+    failed = models.model(u.medians, failed=(0,), linear=False)
+    assert "polynomial" in methods_for(model) and "polynomial" not in methods_for(failed)
+    assert question.method == methods_for(failed)[0] == "hb"
+    intact = SampledModels(model, Uncertainty(parameters={LAG: LogNormal.from_mean_cv(
+        4067.5, 0.1)}, fields={LAG: "lag_damper"}))
+    assert check_limit_cycle(intact, LimitCycleBound(disturbance=0.01, bound=0.005,
+                                                     coordinate="x")).method == "polynomial"

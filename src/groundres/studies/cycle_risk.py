@@ -264,6 +264,12 @@ def check_limit_cycle(models: SampledModels, question: LimitCycleBound) -> Limit
                          "one is linear (its probability of a large response is that of "
                          "instability)")
     available = methods_for(model)
+    if models.uncertainty.failure_probability > 0.0:
+        # a sample with a failed lag damper has dissimilar blades, so no paper form: the
+        # run's one method must apply to it too (auto took the polynomial route from the
+        # intact medians, and every sample with a failure was a failed evaluation)
+        failed = models.model(medians, failed=(0,), linear=False)
+        available = [m for m in available if m in methods_for(failed)]
     method = available[0] if question.method == "auto" else question.method
     if method not in available:
         raise ModelError(f"method {method!r} does not apply to {model.name!r}; use one of "

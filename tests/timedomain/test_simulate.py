@@ -439,3 +439,18 @@ def test_lco_upper_starts_on_a_harmonic_balance_cycle(name, rpm, tol):
     for k in ("x", "y"):
         assert abs(sim.amplitudes[k] - top.amplitudes[k]) < tol * top.amplitudes[k]
     assert abs(sim.lag_amplitude - top.lag_amplitude) < tol * top.lag_amplitude
+
+
+def test_a_start_beyond_one_radian_is_no_divergence():
+    """The divergence ceiling is 1 model unit (1 m, 1 rad): a start with blade 1 at 120 deg
+    (2.09 rad) was "diverged: a displacement beyond 1" at the first probe, although the
+    motion shrinks onto the failed-damper torus (a new-user review met it with a start on a
+    cycle of 200 deg). The ceiling is now at least ten times the start. Oracle: harmonic
+    balance's torus at that speed, which the motion settles on (its largest lag, 1 %)."""
+    from groundres import example, limit_cycles
+
+    g = example("hammond1974_failed")
+    sim = simulate(g, rpm=260.0, init="x=0.01,lag1=120")
+    assert sim.status == "quasi_periodic", sim.message
+    torus = max(limit_cycles(g, rpm=260.0).cycles, key=lambda c: c.amplitudes["y"])
+    assert sim.lag_amplitude == pytest.approx(torus.lag_amplitude, rel=1e-2)

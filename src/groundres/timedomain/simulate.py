@@ -294,7 +294,9 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
         rotor speed) and per period in the final window; harmonics reported.
     floor, ceiling : float
         Decay below ``floor`` times the run's peak; divergence beyond ``ceiling`` in any
-        displacement (default 1 model unit: 1 m, 1 rad; 1e6 in scaled units).
+        displacement (default 1 model unit: 1 m, 1 rad; 1e6 in scaled units; or ten times
+        the start's largest displacement where that is more: a start beyond the ceiling
+        is no divergence).
     """
     g = as_model(model)
     speeds = model_speeds(g, speed, rpm)
@@ -327,8 +329,9 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
          "probe": _PROBE * period, "rtol": rtol, "atol": atol,
          "settle_tol": check_real("settle_tol", settle_tol, 0.0, low_open=True),
          "n_window": check_int("n_window", n_window, 2, 10000), "floor": floor,
-         "ceiling": (1e6 if g.units == "scaled" else 1.0) if ceiling is None else
-         check_real("ceiling", ceiling, 0.0, low_open=True),
+         "ceiling": max(1e6 if g.units == "scaled" else 1.0,
+                        10.0 * float(np.max(np.abs(y0[:y0.size // 2])))) if ceiling is None
+         else check_real("ceiling", ceiling, 0.0, low_open=True),
          "samples_per_period": spp}
     n_harmonics = check_int("n_harmonics", n_harmonics, 1, 100)
     run = _Run(form, form.start(y0, w), y0, w, o)

@@ -170,3 +170,47 @@ def test_relief_valve_with_equal_slopes_is_the_linear_law(capsys):
     assert lin[0] == equal[0] == 3 and unequal[0] == 0
     assert lin[1]["status"] == equal[1]["status"] == "not_isolated"
     assert equal[1]["messages"] == lin[1]["messages"] and unequal[1]["status"] != "not_isolated"
+
+
+def test_a_roll_amplitude_is_printed_in_degrees_as_its_json_key(tmp_path, capsys):
+    """A fuselage with roll: the text printed "x 0.032, y 0.15, roll 0.127" under the
+    heading "amplitude (m)", the roll in radians (its JSON key is amplitude_roll_deg; a
+    new-user review with a model file of their own). Each amplitude now carries its unit.
+    Oracle: the JSON of the same run."""
+    import json
+
+    from groundres.cli import main
+
+    path = tmp_path / "roll.toml"
+    path.write_text("""[groundres]
+kind = "helicopter"
+name = "roll5"
+[helicopter]
+n_blades = 5
+blade_mass_kg = 110.0
+first_moment_kg_m = 400.0
+lag_inertia_kg_m2 = 2000.0
+hinge_offset_m = 0.4
+fuselage_mass_kg = 9000.0
+gear_stiffness_N_per_m = 1.5e6
+gear_damping_N_s_per_m = 40000.0
+fuselage_mass_y_kg = 4000.0
+gear_stiffness_y_N_per_m = 1.2e6
+gear_damping_y_N_s_per_m = 20000.0
+hub_height_m = 1.8
+lag_damper_N_m_s_per_rad = 1500.0
+lag_damper_quadratic_N_m_s2_per_rad2 = 2.0e4
+[helicopter.roll]
+inertia_kg_m2 = 9000.0
+stiffness_N_m_per_rad = 3.0e6
+damping_N_m_s_per_rad = 2.0e4
+[speeds]
+rpm = [100.0, 350.0]
+""")
+    argv = ["lco", "--model", str(path), "--rpm", "220"]
+    assert main(argv + ["--json"]) == 0
+    cycle = json.loads(capsys.readouterr().out)["solutions"][0]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert f"roll {cycle['amplitude_roll_deg']:.6g} deg" in text
+    assert f"x {cycle['amplitude_x_m']:.6g} m" in text and "amplitude (m)" not in text

@@ -156,17 +156,16 @@ def _solve(model, speeds, method, options):
 def _summary(out, units: Units) -> None:
     print(f"groundres lco: {out['model']['name']} ({out['method']}); "
           f"{len(out['speeds'])} speed(s), {len(out['solutions'])} limit cycle(s)")
-    length = "m" if units.si else "x~"
-    print(f"{units.speed_unit:>12} {'frequency':>12} {'amplitude (' + length + ')':>30} "
-          f"{'lag (deg)':>10}  stability")
+    print(f"{units.speed_unit:>12} {'frequency (' + units.frequency_unit + ')':>16} "
+          f"{'amplitude':>36} {'lag (deg)':>10}  stability")
     rows = iter(out["solutions"])
     for speed, count in zip(out["speeds"], out["counts"]):
         if not count:
-            print(f"{speed:12.6g} {'-':>12} {'no limit cycle':>30}")
+            print(f"{speed:12.6g} {'-':>16} {'no limit cycle':>36}")
         for s in (next(rows) for _ in range(count)):
-            amps = ", ".join(f"{k} {v:.5g}" for k, v in s["amplitudes"].items())
+            amps = ", ".join(units.amplitude_text(k, v) for k, v in s["amplitudes"].items())
             lag = "-" if s["lag_amplitude_deg"] is None else f"{s['lag_amplitude_deg']:.4g}"
-            print(f"{s['speed']:12.6g} {s['frequency']:12.8g} {amps:>30} {lag:>10}  "
+            print(f"{s['speed']:12.6g} {s['frequency']:16.8g} {amps:>36} {lag:>10}  "
                   f"{'stable' if s['stable'] else 'unstable'}"
                   f"{' (quasi-periodic)' if s['quasi_periodic'] else ''}")
     for msg in out["messages"]:

@@ -194,9 +194,8 @@ def _print(out, units: Units) -> None:
     print(f"groundres simulate: {out['model']['name']} at {out['speed']:.6g} "
           f"{units.speed_unit} ({out['method']}, {out['kinematics']} kinematics)")
     print(f"status      {out['status']}: {out['message']}")
-    length = "m" if units.si else "x~"
     for name, value in out["amplitudes"].items():
-        print(f"amplitude   {name} {_fmt(value)} {length}  (half peak-to-peak)")
+        print(f"amplitude   {units.amplitude_text(name, value)}  (half peak-to-peak)")
     print(f"lag         {_fmt(out['lag_amplitude_deg'])} deg")
     print(f"frequency   {_fmt(out['frequency'])} {units.frequency_unit}"
           + (f" ({_fmt(out['frequency_rad_s'])} rad/s)"

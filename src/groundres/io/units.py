@@ -112,6 +112,17 @@ class Units:
         out.setdefault("amplitude_y_m", json_number(hub[1]))
         return out
 
+    def amplitude_text(self, name: str, value) -> str:
+        """One fuselage amplitude (model units) for the text output, with its unit: roll
+        and pitch in deg (as their JSON keys), the other coordinates in m; x~ scaled."""
+        if value is None or not math.isfinite(value):
+            return f"{name} -"
+        if not self.si:
+            return f"{name} {value:.6g} x~"
+        if name in ("roll", "pitch"):
+            return f"{name} {math.degrees(value):.6g} deg"
+        return f"{name} {value:.6g} m"
+
     def lag_keys(self, lag_amplitudes) -> dict:
         """``lag_amplitude_deg`` (largest blade) and ``lag_amplitudes_deg`` (each), null
         where not known."""

@@ -357,3 +357,22 @@ def test_each_example_states_its_gear_dampers(name):
     assert "hydraulic" in entry, (name, entry)
     if name == "hammond1974":
         assert "1e5 N s^2/m^2 added in x" in entry
+
+
+def test_a_per_blade_lag_damper_list_needs_no_single_value(tmp_path):
+    """With lag_dampers_N_m_s_per_rad the blades have the list's values, yet the single
+    lag_damper_N_m_s_per_rad was required ("required key is missing") and then not used (a
+    new-user review: 99999 beside the list changed nothing). Oracle: the shipped
+    hammond1974_failed, the same list beside a single value: the same rotor and bands."""
+    from groundres import unstable_bands
+    from groundres.io.reader import load_model, shipped_model_path
+
+    text = open(shipped_model_path("hammond1974_failed")).read()
+    assert "lag_damper_N_m_s_per_rad = 4067.5\n" in text
+    path = tmp_path / "list_only.toml"
+    path.write_text(text.replace("lag_damper_N_m_s_per_rad = 4067.5\n", ""))
+    alone, shipped = load_model(path), load_model(shipped_model_path("hammond1974_failed"))
+    assert alone.rotor.column("lag_damper").tolist() == \
+        shipped.rotor.column("lag_damper").tolist() == [0.0, 4067.5, 4067.5, 4067.5]
+    a, b = unstable_bands(alone, rpm=(200, 330)), unstable_bands(shipped, rpm=(200, 330))
+    assert [(x.low, x.high) for x in a.bands] == [(x.low, x.high) for x in b.bands]

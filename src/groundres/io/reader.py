@@ -252,9 +252,13 @@ def _helicopter(f: _File, data: dict) -> GroundModel:
         table["fuselage_mass_kg"], table["gear_stiffness_N_per_m"] = first[0], first[1]
         table["gear_damping_N_s_per_m"] = first[2]
     # the sub-tables are listed with the keys so that a misspelt one is told where to look
+    required = [k for k, (_, r) in HELICOPTER_KEYS.items() if r]
+    if "lag_dampers_N_m_s_per_rad" in table:
+        # the blades have the per-blade list: the single value is only a nominal one then,
+        # not required (a file had to carry one that nothing used)
+        required.remove("lag_damper_N_m_s_per_rad")
     f.keys(table, "helicopter", list(HELICOPTER_KEYS) + [
-        "[helicopter.roll]", "[helicopter.pitch]", "[[helicopter.mode]]"],
-        [k for k, (_, r) in HELICOPTER_KEYS.items() if r])
+        "[helicopter.roll]", "[helicopter.pitch]", "[[helicopter.mode]]"], required)
     if "modes" not in extra:
         _check_dependent_keys(f, table, extra)
     kwargs = dict(extra)
@@ -268,6 +272,8 @@ def _helicopter(f: _File, data: dict) -> GroundModel:
             kwargs[field] = value
         else:
             kwargs[field] = _number(f, f"[helicopter] {key}", value)
+    if "lag_damper" not in kwargs and kwargs.get("lag_dampers"):
+        kwargs["lag_damper"] = sum(kwargs["lag_dampers"]) / len(kwargs["lag_dampers"])
     kwargs["elements"] = _elements(f, data.get("element", []))
     heli = _build(f, "[helicopter]", Helicopter, kwargs,
                   _field_keys(len(extra.get("modes", ()))))

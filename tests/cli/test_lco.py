@@ -16,6 +16,7 @@ from groundres import PaperForm
 from groundres.cli import main
 from groundres import example
 from groundres.nonlinear.residual import lco_residual, residual_scale
+from .conftest import overriding
 
 ARGS = ["lco", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
 
@@ -105,19 +106,6 @@ def test_plot_shades_the_linear_bands(monkeypatch, capsys):
     assert spans == set() and "rest linearly unstable" not in labels
 
 
-def _overriding(base, extra):
-    """``base + extra`` without the options of ``base`` that ``extra`` gives again (an
-    option given twice is refused)."""
-    again = {a for a in extra if a.startswith("--")}
-    out, k = [], 0
-    while k < len(base):
-        takes = k + 1 < len(base) and not base[k + 1].startswith("--")
-        if base[k] not in again:
-            out += base[k:k + 1 + takes]
-        k += 1 + takes
-    return out + extra
-
-
 @pytest.mark.parametrize("extra,fragment", [
     (["--epsilon", "1.2", "--omega", "2"], "epsilon must be in (0, 1), got 1.2"),
     (["--nb", "-1", "--omega", "2"], "nb must be in [0, inf), got -1"),
@@ -128,7 +116,7 @@ def _overriding(base, extra):
     (["--omega", "2", "--damper", "coulomb:f=-1"], "f must be in (0, inf)"),
 ])
 def test_bad_input_exit_2_one_line(capsys, extra, fragment):
-    status, out, err = _run(capsys, _overriding(ARGS, extra))
+    status, out, err = _run(capsys, overriding(ARGS, extra))
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and fragment in err
 

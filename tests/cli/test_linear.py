@@ -17,6 +17,7 @@ from groundres import PaperForm, example
 from groundres.cli import main
 from groundres.linear.bands import unstable_bands
 from groundres.model.units import rad_s_to_rpm
+from .conftest import overriding
 
 ARGS = ["linear", "--epsilon", "0.2", "--nu0", "0.3", "--n0", "0.02", "--nb", "0.04"]
 MODEL = PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.04)
@@ -128,19 +129,6 @@ def test_human_summary_and_plot(capsys, tmp_path):
     assert "no unstable speed" in capsys.readouterr().out
 
 
-def _overriding(base, extra):
-    """``base + extra`` without the options of ``base`` that ``extra`` gives again (an
-    option given twice is refused)."""
-    again = {a for a in extra if a.startswith("--")}
-    out, k = [], 0
-    while k < len(base):
-        takes = k + 1 < len(base) and not base[k + 1].startswith("--")
-        if base[k] not in again:
-            out += base[k:k + 1 + takes]
-        k += 1 + takes
-    return out + extra
-
-
 @pytest.mark.parametrize("extra,fragment", [
     (["--epsilon", "1.5"], "epsilon must be in (0, 1), got 1.5"),
     (["--nb", "-0.1"], "nb must be in [0, inf), got -0.1"),
@@ -161,7 +149,7 @@ def _overriding(base, extra):
     (["--bogus"], "unrecognized arguments"),
 ])
 def test_bad_input_exit_2_one_line(capsys, extra, fragment):
-    argv = _overriding(ARGS + ["--omega", "0.5:3:10", "--json"], extra)
+    argv = overriding(ARGS + ["--omega", "0.5:3:10", "--json"], extra)
     assert main(argv) == 2
     out, err = capsys.readouterr()
     assert out == ""

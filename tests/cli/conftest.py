@@ -1,0 +1,14 @@
+"""Helpers shared by the command-line tests."""
+
+
+def overriding(base, extra):
+    """``base + extra`` without the options of ``base`` that ``extra`` gives again (an
+    option given twice is refused)."""
+    again = {a for a in extra if a.startswith("--")}
+    out, k = [], 0
+    while k < len(base):
+        takes = k + 1 < len(base) and not base[k + 1].startswith("--")
+        if base[k] not in again:
+            out += base[k:k + 1 + takes]
+        k += 1 + takes
+    return out + extra

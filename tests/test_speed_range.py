@@ -80,6 +80,7 @@ TONGUE = example("tongue1984")
     (lambda gr: gr.simulate(HYD, 2e5), "100000"),
     (lambda gr: gr.limit_cycles(HYD, rpm=1e6), "954930"),
     (lambda gr: gr.unstable_bands(HYD, rpm=(100, 2e6)), "954930"),
+    (lambda gr: gr.identify_modes("unused.csv", rpm=2e6), "954930"),
 ])
 def test_one_speed_limit_for_every_function_and_model(call, limit):
     """One limit, 1e5 rad/s or omega~ (954,930 rpm), as the CHANGELOG states, for every

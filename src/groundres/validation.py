@@ -27,6 +27,8 @@ LARGE = 1e12
 #: no rotor comes near it (a helicopter's is ~30 rad/s, the paper's omega~ ~1-8), and far
 #: beyond it the blade equations' terms in Omega^2 swamp the rest
 MAX_SPEED = 1e5
+#: the same in rpm (an SI model's speeds typed as rpm): 954,930
+MAX_RPM = round(MAX_SPEED * 30.0 / math.pi)
 #: Most blades of any rotor groundres builds (real rotors have 2 to 8); the
 #: individual-blade equations grow as the square of the count.
 MAX_BLADES = 100

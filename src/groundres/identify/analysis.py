@@ -179,12 +179,12 @@ def _nyquist_energy(values, dt) -> float:
 def _speed_arg(speed, rpm):
     """The rotor speed in rad/s from ``speed`` (rad/s) or ``rpm``, None if neither."""
     from ..model.units import rpm_to_rad_s
-    from ..validation import MAX_SPEED, check_real
+    from ..validation import MAX_RPM, MAX_SPEED, check_real
 
     if speed is not None and rpm is not None:
         raise ModelError("give speed (rad/s) or rpm, not both")
     if rpm is not None:
-        return float(rpm_to_rad_s(check_real("rpm", rpm, 0.0, 1e6, low_open=True)))
+        return float(rpm_to_rad_s(check_real("rpm", rpm, 0.0, MAX_RPM, low_open=True)))
     return None if speed is None else check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
 
 

@@ -505,17 +505,15 @@ def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed
     the parameter otherwise (``rpm`` on a model in the paper's scaled units, both,
     neither, a speed that is not finite and > 0).
     """
-    from ..validation import MAX_SPEED, check_speeds
-    from .units import rad_s_to_rpm, rpm_to_rad_s
+    from ..validation import MAX_RPM, check_speeds
+    from .units import rpm_to_rad_s
 
     if (speed is None) == (rpm is None):
         raise ModelError(f"give {name} (in the model's unit, {model.speed_unit}) or rpm, "
                          f"{'not both' if speed is not None else 'one of them'}")
     if rpm is not None:
         _rpm_needs_si(model, name)
-        return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm,
-                                                    round(float(rad_s_to_rpm(MAX_SPEED))))),
-                          dtype=float)
+        return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm, MAX_RPM)), dtype=float)
     return check_speeds(name, speed)
 
 
@@ -532,8 +530,8 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
     parameters ``names`` (``given``, which must be None). ModelError names what is wrong
     (both given, a model in scaled units, not a pair, a speed not in (0, 954930] rpm:
     1e5 rad/s)."""
-    from ..validation import MAX_SPEED, check_real
-    from .units import rad_s_to_rpm, rpm_to_rad_s
+    from ..validation import MAX_RPM, check_real
+    from .units import rpm_to_rad_s
 
     a, b = names
     if any(v is not None for v in given):
@@ -547,8 +545,7 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
     except (TypeError, ValueError):
         raise ModelError(f"rpm must be a pair ({ends[0]}, {ends[1]}) of speeds in rpm, got "
                          f"{rpm!r}") from None
-    top = round(float(rad_s_to_rpm(MAX_SPEED)))
-    return tuple(float(rpm_to_rad_s(check_real("rpm", v, 0.0, top, low_open=True)))
+    return tuple(float(rpm_to_rad_s(check_real("rpm", v, 0.0, MAX_RPM, low_open=True)))
                  for v in pair)
 
 

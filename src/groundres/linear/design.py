@@ -302,8 +302,9 @@ class FailedDamperStudy:
                 "peak_growth": json_number(c["peak_growth"]), "width": json_number(c["width"])}
 
     def to_dict(self) -> dict:
-        worst = None if self.worst is None else self._case(self.worst)
+        worst = self.worst
         if worst is not None:
+            worst = self._case(worst)
             worst.pop("width")
         out = {"speed_range": json_number(self.speed_range), "fractions": list(self.fractions),
                "symmetric": self.symmetric, "cases": [self._case(c) for c in self.cases],

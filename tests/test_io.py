@@ -90,6 +90,11 @@ omega = [0.5, 8.0]
     (("nb = 0.04", "nb = 0.04\nblade_damping = [0.1, 0.1, 0.1]\nn_blades = 4"),
      "blade_damping must have one entry per blade"),
     (("epsilon = 0.2", "epsilon = = 0.2"), "not valid TOML"),
+    # tomllib names a repeated key's line by number only: the line is quoted
+    (("nb = 0.04", "nb = 0.04\nnb = 0.05"), "Cannot overwrite a value (at line 9, "
+     "column 10): 'nb = 0.05'"),
+    (("nb = 0.04", "nb = 0.04\nblade_damping = [0.1, \"x\", 0.1, 0.1]"),
+     "[model] blade_damping (blade 2): must be a number, got 'x'"),
 ])
 def test_nondimensional_errors_name_file_key_reason(tmp_path, edit, fragment):
     path = _write(tmp_path, GOOD_ND.replace(*edit, 1))
@@ -119,6 +124,9 @@ def test_helicopter_errors(tmp_path):
         (("hinge_offset_m = 0.3048\n", ""), "[helicopter] hinge_offset_m: required key"),
         (("lag_spring_N_m_per_rad = 0.0", "lag_dampers_N_m_s_per_rad = [1.0, 2.0]"),
          "lag_dampers must have 4 entries"),
+        (("lag_spring_N_m_per_rad = 0.0",
+          "lag_dampers_N_m_s_per_rad = [1.0, 2.0, true, 4.0]"),
+         "[helicopter] lag_dampers_N_m_s_per_rad (blade 3): must be a number, got True"),
     ]
     for k, (edit, fragment) in enumerate(cases):
         path = _write(tmp_path, text.replace(*edit, 1), f"h{k}.toml")

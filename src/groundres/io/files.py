@@ -16,6 +16,7 @@ says ``--overwrite``; the folder must exist and be writable.
 from __future__ import annotations
 
 import os
+import re
 import stat
 
 try:
@@ -98,6 +99,17 @@ def _depth(value, level: int = 0) -> int:
     return level
 
 
+def _quoted_line(text: str, exc) -> str:
+    """``: 'line text'`` of the line a TOML error names (tomllib gives its number only; a
+    repeated key's message does not say which key), or nothing."""
+    found = re.search(r"at line (\d+)", str(exc))
+    lines = text.splitlines()
+    if found is None or not 1 <= int(found.group(1)) <= len(lines):
+        return ""
+    line = lines[int(found.group(1)) - 1].strip()
+    return f": {line[:120]!r}" if line else ""
+
+
 def read_toml(path, *, what: str = "model file") -> dict:
     """The parsed TOML of a regular file of at most :data:`MAX_MODEL_BYTES`, nested at most
     :data:`MAX_DEPTH` deep (ModelError naming the file otherwise)."""
@@ -105,7 +117,7 @@ def read_toml(path, *, what: str = "model file") -> dict:
     try:
         parsed = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"{path}: not valid TOML: {exc}") from None
+        raise ModelError(f"{path}: not valid TOML: {exc}{_quoted_line(text, exc)}") from None
     except RecursionError:
         raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
                          f"levels)") from None

@@ -267,7 +267,8 @@ def _helicopter(f: _File, data: dict) -> GroundModel:
         if field in LIST_FIELDS:
             if not isinstance(value, list):
                 raise f.error(f"[helicopter] {key}", f"must be a list of numbers, got {value!r}")
-            kwargs[field] = tuple(_number(f, f"[helicopter] {key}", v) for v in value)
+            kwargs[field] = tuple(_number(f, f"[helicopter] {key} (blade {i})", v)
+                                  for i, v in enumerate(value, 1))
         elif field == "n_blades":
             kwargs[field] = value
         else:
@@ -297,7 +298,8 @@ def _nondimensional(f: _File, data: dict) -> GroundModel:
         if key == "blade_damping":
             if not isinstance(value, list):
                 raise f.error(f"[model] {key}", f"must be a list of numbers, got {value!r}")
-            kwargs[key] = tuple(_number(f, f"[model] {key}", v) for v in value)
+            kwargs[key] = tuple(_number(f, f"[model] {key} (blade {i})", v)
+                                for i, v in enumerate(value, 1))
         else:
             kwargs[key] = value
     if "blade_damping" in kwargs and "n_blades" not in kwargs:

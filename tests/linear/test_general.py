@@ -224,3 +224,25 @@ def test_failed_damper_study_and_margin():
     assert widths == sorted(widths)               # less damper, wider band
     margin = stability_margin(HAMMOND, np.linspace(lo, hi, 200))
     assert 0 < margin.damping_ratio < 0.05 and margin.mode == "regressive lag"
+
+
+@pytest.mark.parametrize("name,wide,unit", [
+    ("tongue1984", (0.5, 500.0), "speed"),
+    ("hammond1974_hydraulic", (100.0, 50000.0), "rpm"),
+    ("hammond1974_failed", (100.0, 50000.0), "rpm"),
+])
+def test_a_wide_speed_range_keeps_every_band(name, wide, unit):
+    """Oracle: the bands on the model's own range, where 400 (60 Floquet) equal steps are
+    0.6-4 % of the speed. Over a range of two to three decades the same steps are wider
+    than tongue1984's band (0.98-1.64 omega~ was lost between two grid speeds of 0.5-500)
+    and than hydraulic's stable gap at 175-180 rpm (the two bands came out as one): the
+    grid is refined geometrically where its steps exceed 5 % of the speed, and the bands
+    (whose edges are Brent roots) are the same."""
+    model = example(name)
+    own = unstable_bands(model)
+    kw = {"rpm": wide} if unit == "rpm" else {"lo": wide[0], "hi": wide[1]}
+    far = unstable_bands(model, **kw)
+    assert len(own) >= 1 and len(far) == len(own)
+    for a, b in zip(own, far):
+        assert b.low == pytest.approx(a.low, rel=1e-9)
+        assert b.high == pytest.approx(a.high, rel=1e-9)

@@ -30,6 +30,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
+from ..numerics.intervals import band_grid
 from ..status import Status, json_number
 from ..validation import check_int, check_real, check_speeds
 
@@ -59,7 +60,7 @@ def peak_growth(model, lo: float, hi: float, *, n_grid: int | None = None):
     ground = _ground(model)
     g = _growth_function(ground)
     n = n_grid or (120 if ground.has_multiblade_form else 40)
-    grid = np.linspace(lo, hi, check_int("n_grid", n, 3))
+    grid = band_grid(lo, hi, check_int("n_grid", n, 3))    # the bands' grid: no band missed
     vals = np.array([g(float(w)) for w in grid])
     k = int(np.argmax(vals))
     a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]

@@ -23,7 +23,7 @@ from ..validation import check_int, check_real
 from ..errors import ModelError
 from ..status import RowsOutcome, Status
 
-__all__ = ["Band", "bands_of", "OutcomeBisection", "bisect_outcome"]
+__all__ = ["Band", "band_grid", "bands_of", "OutcomeBisection", "bisect_outcome"]
 
 
 class Band(tuple):
@@ -69,12 +69,34 @@ def _check_range(lo, hi) -> tuple[float, float]:
     return lo, hi
 
 
+#: the largest step of :func:`bands_of`'s grid relative to the speed, and the most
+#: speeds the geometric part of the grid adds (a range of many decades)
+MAX_RELATIVE_STEP, MAX_ADDED = 0.05, 2000
+
+
+def band_grid(lo: float, hi: float, n_grid: int) -> np.ndarray:
+    """``n_grid`` equal steps on ``[lo, hi]``, and where such a step is more than
+    :data:`MAX_RELATIVE_STEP` of the speed (a range of more than a decade or so), speeds in
+    geometric progression at that ratio: the grid resolves an interval of a given relative
+    width wherever it lies (an unstable band of 0.98-1.64 on 0.5-500 lay between two of 400
+    equal steps). A range whose equal steps are fine enough keeps exactly them."""
+    grid = np.linspace(lo, hi, n_grid)
+    step = (hi - lo) / (n_grid - 1)
+    top = min(hi, step / MAX_RELATIVE_STEP)         # below it the equal steps are too wide
+    if top <= lo:
+        return grid
+    count = min(int(np.ceil(np.log(top / lo) / np.log1p(MAX_RELATIVE_STEP))) + 1, MAX_ADDED)
+    extra = np.geomspace(lo, top, count)[1:-1]
+    return np.union1d(grid, extra[extra < top])
+
+
 def bands_of(growth, lo: float, hi: float, *, n_grid: int = 400, xtol: float = 1e-12,
              noise: float = 0.0) -> list[Band]:
     """Unstable intervals of a scalar growth function on ``[lo, hi]`` (generic).
 
     ``growth(omega)`` is the largest real part (Floquet or eigenvalue). The grid
-    of ``n_grid`` speeds only brackets: every sign change is refined by
+    (:func:`band_grid`: ``n_grid`` equal steps, refined geometrically where they are too
+    wide for the speed) only brackets: every sign change is refined by
     :func:`scipy.optimize.brentq` to ``xtol``; a negative local maximum on the
     grid is polished by a bounded search so a band narrower than the grid
     spacing is not missed. Grid values below ``noise / 2`` count as stable.
@@ -85,7 +107,9 @@ def bands_of(growth, lo: float, hi: float, *, n_grid: int = 400, xtol: float = 1
 
     lo, hi = _check_range(lo, hi)
     n_grid = check_int("n_grid", n_grid, 3)
-    grid = np.linspace(lo, hi, n_grid)
+    xtol = check_real("xtol", xtol, 0.0, low_open=True)
+    noise = check_real("noise", noise, 0.0)
+    grid = band_grid(lo, hi, n_grid)
     g = np.array([growth(float(w)) for w in grid])
     grid, g = _add_hidden_peaks(growth, grid, g, noise)
     # roots of g - noise/2, the same threshold classifying the grid, so every bracket

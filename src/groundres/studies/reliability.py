@@ -9,7 +9,7 @@ linear stability at every rotor speed and returns a :class:`ReliabilityResult`:
   confidence interval (Wilson or Clopper-Pearson; for QMC points the interval
   is that of independent points, usually conservative:
   :func:`~groundres.numerics.probability.probability`), and of instability
-  anywhere on the range;
+  "anywhere": at one or more of the speeds (not between them);
 * the convergence of the "anywhere" estimate with the sample count;
 * the convergence of every estimate with the sample count (the first N samples
   drawn, N = 16, 32, ... a power of two, and n): of "anywhere" and per speed;
@@ -90,7 +90,8 @@ class ReliabilityResult:
         Probability of instability at each speed and its confidence interval,
         over the valid samples.
     anywhere : ProbabilityEstimate
-        Probability of instability at some speed of the range.
+        Probability of instability at one or more of ``speeds`` (a sample unstable
+        only between two of them is not counted: the grid must resolve the bands).
     convergence : Convergence
         Of ``anywhere`` against the sample count.
     convergence_per_speed : Convergence

@@ -94,6 +94,41 @@ def test_a_linear_law_gives_no_isolated_cycle():
     assert "constant c_eq" in res.message
 
 
+def test_a_linear_law_is_not_isolated_by_every_method():
+    """A linear law makes the model linear whatever the method (the LimitCycles docstring):
+    harmonic balance and equivalent linearisation said 'success, the motion grows' where the
+    polynomial said not_isolated, branches said success with no branch, and compare said
+    'the approximation has rest' at a linearly unstable speed."""
+    from groundres import branches, compare
+
+    model = GroundModel.from_paper(TONGUE.paper.with_(damper=Linear(c=0.1)))
+    first = limit_cycles(model, 1.3, method="polynomial")
+    for method in ("hb", "el"):
+        res = limit_cycles(model, 1.3, method=method)
+        assert res.status.code == "not_isolated" and len(res) == 0
+        assert res.messages == first.messages
+    b = branches(model, 1.0, 2.0)
+    assert b.status.code == "not_isolated" and not b.branches and "constant c_eq" in b.message
+    with pytest.raises(ModelError, match="constant c_eq"):
+        compare(model, 1.3)
+
+
+def test_an_equivalent_cycle_at_the_round_off_floor_is_converged():
+    """At 250 rpm the hydraulic rotor's equivalent-linearisation cycle stopped on the step
+    tolerance with its equations met to 1e-10: 'stalled', and limit_cycles FAILED with no
+    message. Oracle: harmonic balance's cycle (exact to truncation), within 1 % (the
+    approximation is 0.1-0.8 % off on this rotor, docs/nonlinear_elements.md)."""
+    model = example("hammond1974_hydraulic")
+    el = limit_cycles(model, rpm=[250, 310], method="el")
+    hb = limit_cycles(model, rpm=[250, 310], method="hb")
+    assert el.success and el.status.code == "success", el.message
+    assert len(el) == len(hb) == 2
+    for a, b in zip(el.cycles, hb.cycles):
+        assert a.details["status"] == "converged"
+        for name in ("x", "y"):
+            assert a.amplitudes[name] == pytest.approx(b.amplitudes[name], rel=1e-2)
+
+
 def test_harmonic_balance_over_speeds_equals_one_call_a_speed():
     """Oracle (independent calls): the harmonic balance of two speeds in one call, whose
     solver keeps its equations from one speed to the next, gives the cycles of one call a

@@ -22,7 +22,7 @@ from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
 from ..status import Items, Outcome, Status
 from ..validation import check_options, check_text
-from .limit_cycles import methods_for
+from .limit_cycles import linear_note, methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
 
@@ -183,6 +183,10 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=Non
     if method not in available:
         raise ModelError(f"method must be 'auto' or one of {', '.join(available)} for "
                          f"{g.name!r}, got {method!r}")
+    linear = linear_note(g)
+    if linear is not None:          # a linear law: no isolated cycle, no branch (any method)
+        return Branches(model=g, speed_range=(lo, hi), method=method, branches=(),
+                        status=Status.NOT_ISOLATED, message=linear)
     build = {"polynomial": _polynomial, "hb": _harmonic, "el": _equivalent}[method]
     out = build(g, lo, hi, **options)
     if jumps:

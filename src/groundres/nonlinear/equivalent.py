@@ -333,11 +333,17 @@ def _refined(em, a, b, w, group, t):
 
     res = newton(fun, np.concatenate([u0, [s0]]), None, xtol=1e-13, maxiter=40,
                  line_search=True)
+    status = res.status
     if not res.success:             # round-off floor below the step tolerance: accept
         if not (np.all(np.isfinite(res.x)) and np.max(np.abs(fun(res.x))) < 1e-10):
             return None
+        # the equations hold to 1e-10: converged on the residual (the step tolerance,
+        # 1e-13, is below what round-off lets the steps reach); 'stalled' here made
+        # limit_cycles FAILED with no message beside a cycle within 0.2 % of harmonic
+        # balance (hammond1974_hydraulic at 250 and 310 rpm)
+        status = Status.CONVERGED
     u, s = res.x[:-1], res.x[-1]
-    return cycle_from_point(em, track, u, s, w, res.status), float(s)
+    return cycle_from_point(em, track, u, s, w, status), float(s)
 
 
 def _unique(found):

@@ -234,9 +234,30 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
     if method == "polynomial":
         check_options(options, _polynomial, "limit_cycles (polynomial)", skip=("g", "speeds"))
         return _polynomial(g, speeds)
+    linear = linear_note(g)
+    if linear is not None:          # every method: no isolated cycle to find
+        from .equivalent import equivalent_cycles
+        from .harmonic_cycles import harmonic_cycles
+
+        check_options(options, harmonic_cycles if method == "hb" else equivalent_cycles,
+                      f"limit_cycles ({method})", skip=("model", "speed"))
+        return LimitCycles(model=g, speeds=speeds, cycles=(), method=method,
+                           messages=(linear,), status=Status.NOT_ISOLATED)
     if method == "hb":
         return _harmonic(g, speeds, **options)
     return _equivalent(g, speeds, **options)
+
+
+def linear_note(model) -> str | None:
+    """Why ``model``'s limit cycles are not isolated, where every nonlinear element's law has
+    an equivalent damping that does not depend on the amplitude (a linear law: the model is
+    linear, its neutral modes of any size), else None."""
+    laws = [e.law for e in as_model(model).elements]
+    if not laws or any(law.constant_damping is None for law in laws):
+        return None
+    what = "a damper with constant c_eq makes" if len(laws) == 1 else \
+        "dampers with constant c_eq make"
+    return f"{what} the system linear: no isolated limit cycles (neutral modes only)"
 
 
 # -- the paper's polynomial ---------------------------------------------------------------
@@ -299,6 +320,10 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
         cycles += found
         messages += list(res.messages) + _unbounded(em, float(w), found) + \
             _large_lag(g, float(w), found)
+        bad = [c.status.code for c in res.cycles if not c.status.success]
+        if bad:                     # FAILED says where
+            messages.append(f"at {float(w):.6g} {g.speed_unit}: {len(bad)} cycle(s) did not "
+                            f"converge ({', '.join(bad)})")
         ok = ok and res.success
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="el",
                        messages=tuple(messages),

@@ -63,13 +63,16 @@ def _known_cycles(ctx: Context, speeds):
 
 
 def check_section(ctx: Context):
-    from ..nonlinear.limit_cycles import methods_for
+    from ..nonlinear.limit_cycles import linear_note, methods_for
     from ..timedomain.compare import compare
 
     g = ctx.model
     if not g.elements:
         raise NotApplicable("This model has no nonlinear element: there is no approximate "
                             "limit cycle to check (the linear section is exact).")
+    linear = linear_note(g)
+    if linear is not None:
+        raise NotApplicable(f"No limit cycle to check: {linear}.")
     method = methods_for(g)[0]          # the method of the limit-cycle section
     speeds = _speeds(ctx, method)
     cmp = compare(g, speeds, method=method, cycles=_known_cycles(ctx, speeds))

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import GroundResError
+from ..errors import GroundResError, ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..model.units import rad_s_to_rpm
 from ..status import Status
@@ -172,6 +172,9 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
         if method == "auto":
             method = next(m for m in methods_for(g) if m != "hb")
         found = limit_cycles(g, speeds, method=method)
+    if found.status is Status.NOT_ISOLATED:     # a linear law: nothing to compare
+        raise ModelError(f"compare: {found.message}; the simulation of a linear model "
+                         f"decays or grows (groundres.unstable_bands says where)")
     shoot = kinematics == "linear" and g.is_autonomous
     opts = dict(simulate_options, kinematics=kinematics)
     rows = []

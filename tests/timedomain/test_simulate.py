@@ -454,3 +454,20 @@ def test_a_start_beyond_one_radian_is_no_divergence():
     assert sim.status == "quasi_periodic", sim.message
     torus = max(limit_cycles(g, rpm=260.0).cycles, key=lambda c: c.amplitudes["y"])
     assert sim.lag_amplitude == pytest.approx(torus.lag_amplitude, rel=1e-2)
+
+
+def test_a_slowly_drifting_torus_is_measured_over_the_whole_torus():
+    """hammond1974_failed at 260 rpm: the self-excited frequency is 0.70599 of the rotor's,
+    12/17 + 1.1e-4, so the once-per-revolution samples fill the torus only over ~500
+    revolutions (120 s). The final window of a quarter of the run (48 s) read x 0.72 % low.
+    Oracles: harmonic balance's torus (the maximum over the whole torus; within 0.07 % of
+    a 1200 s DOP853 run of separately derived equations, an independent review) and that
+    the window now spans at least the 500 revolutions."""
+    model = example("hammond1974_failed")
+    sim = simulate(model, rpm=260)
+    hb = limit_cycles(model, rpm=260, method="hb").cycles[0]
+    assert sim.status is Status.QUASI_PERIODIC
+    for name in ("x", "y"):
+        assert sim.amplitudes[name] == pytest.approx(hb.amplitudes[name], rel=1e-3)
+    span = sim.t[sim.window[1] - 1] - sim.t[sim.window[0]]
+    assert span * rpm_to_rad_s(260) / (2 * math.pi) > 500

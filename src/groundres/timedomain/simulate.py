@@ -11,7 +11,8 @@ continues in chunks of ``t_end / 2`` until the verdict
 (:func:`~groundres.timedomain.steady.verdict` on the fuselage coordinate that moves most)
 or ``t_max``. A settled motion is measured over a final window of a whole number of
 periods, at least ``n_window`` and a quarter of the run (the envelope of a modulated
-motion): half peak-to-peak amplitudes, frequency, harmonics, modulation
+motion), on a torus long enough to cover it (:func:`torus_revolutions`): half
+peak-to-peak amplitudes, frequency, harmonics, modulation
 (:func:`~groundres.timedomain.steady.measures`).
 
 Everything is in the model's units: SI (s, m, rad, rad/s) for a helicopter, the paper's
@@ -39,7 +40,7 @@ from .starts import default_init, initial_state
 from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
                      verdict)
 
-__all__ = ["shortest_time", "Simulation", "simulate", "OUTCOMES"]
+__all__ = ["shortest_time", "Simulation", "simulate", "OUTCOMES", "torus_revolutions"]
 
 #: the steady-state classes of a simulation (its ``status``)
 OUTCOMES = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DECAYED, Status.DIVERGED,
@@ -222,8 +223,10 @@ def _growing(t, s, m) -> bool:
     return bool(a.size >= 3 and a[-1] > a[0])
 
 
-def _final_window(run: _Run, m: int, o: dict):
-    """Whole periods of the settled motion on an exact grid; ``(window, periods)`` or None."""
+def _final_window(run: _Run, m: int, o: dict, torus: bool = False):
+    """Whole periods of the settled motion on an exact grid; ``(window, periods)`` or None.
+    ``torus``: the motion lives on the torus of its frequency and the rotor's (a model that
+    is not autonomous): the window covers it (:func:`torus_revolutions`), within ``t_max``."""
     t, s = run.history()
     recent = t >= 0.5 * t[-1]
     j = dominant_coordinate(t, s, m)
@@ -233,6 +236,11 @@ def _final_window(run: _Run, m: int, o: dict):
         return None
     period = float(np.mean(cyc.period[-k:]))
     periods = max(o["n_window"], int(math.ceil(0.25 * t[-1] / period)))
+    if torus:                       # the torus (a, W): long enough to cover it
+        revolutions = torus_revolutions(2.0 * math.pi / (period * run.w),
+                                        int(periods * period * run.w / (2.0 * math.pi)))
+        span = min(revolutions * 2.0 * math.pi / run.w, o["t_max"])
+        periods = max(periods, int(math.ceil(span / period)))
     per = max(4 * o["samples_per_period"], int(math.ceil(period / o["dt"])))
     start = t.size - 1
     grid = t[-1] + period * np.arange(1, periods * per + 1) / per
@@ -246,6 +254,29 @@ def _final_window(run: _Run, m: int, o: dict):
     run.ts.append(tt)
     run.ys.append(run.form.blades(res.y.T, run.w * tt, np.full(tt.size, run.w)))
     return (start, start + 1 + tt.size), periods
+
+
+#: the widest gap (turns of the self-excited angle) a torus's final window leaves between
+#: its once-per-revolution samples: the maximum over the window is then within about
+#: (pi gap)^2 / 2 = 3e-5 of the torus's for its first harmonic
+TORUS_GAP = 1.0 / 400.0
+
+
+def torus_revolutions(ratio: float, least: int, most: int = 1 << 20) -> int:
+    """Revolutions (at least ``least``) whose once-per-revolution samples of an angle turning
+    ``ratio`` turns a revolution leave no gap wider than :data:`TORUS_GAP` turns (at most
+    ``most``). Near a low-order resonance (hammond1974_failed at 260 rpm: 0.70599, 12/17 +
+    1.1e-4) the samples fill the circle only slowly: 17 points that drift by 0.0019 turns
+    every 17 revolutions, over 500 revolutions (a quarter of the run's 48 s read x 0.7 %
+    low against the torus, a 600 s window)."""
+    frac = ratio % 1.0
+    k = max(int(least), 1)
+    while k < most:
+        x = np.sort((np.arange(k) * frac) % 1.0)
+        if x.size > 1 and max(float(np.max(np.diff(x))), 1.0 - x[-1] + x[0]) <= TORUS_GAP:
+            return k
+        k *= 2
+    return most
 
 
 def shortest_time(model, speed: float, samples_per_period: int = 32) -> float:
@@ -277,7 +308,8 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
         Least simulated time and the cap while waiting for a steady state, in the model's
         time unit (default 300 periods of the slowest fuselage mode, or ``t_max`` if
         that is shorter, and four times ``t_end``). The measurement window of a motion
-        found settled (whole periods, at least ``n_window`` and a quarter of the run) is
+        found settled (whole periods, at least ``n_window`` and a quarter of the run, on a
+        torus long enough to cover it within ``t_max``) is
         integrated after the verdict: the record runs on past ``t_max`` by that window.
     kinematics : {"linear", "exact", "second_order"}
         The blade kinematics (Eqs. 1-2, A1, A2).
@@ -347,7 +379,8 @@ def _result(g, w, form, kinematics, parsed, run, status, message, o, n_harmonics
     rate = growth(t[ok], s[ok, j])              # the transient, before the final window
     window, periods = (), 0
     if status in (Status.PERIODIC, Status.QUASI_PERIODIC, Status.NOT_SETTLED):
-        final = _final_window(run, m, o)
+        final = _final_window(run, m, o, torus=not (kinematics == "linear" and
+                                                     g.is_autonomous))
         if final is not None:
             window, periods = final
             t, s = run.history()

@@ -34,7 +34,7 @@ from groundres import example
 from groundres.linear.deutsch import deutsch_product, resonance_speed
 from groundres.linear.floquet import monodromy, trace_integral
 from groundres.linear.floquet_modes import floquet_response
-from groundres.linear.bands import unstable_bands
+from groundres.linear.bands import linear_response, unstable_bands
 from groundres.linear.design import (failed_damper_study, stabilising_damping,
                                      stability_margin)
 from groundres.linear.modes import modal_response
@@ -246,3 +246,20 @@ def test_a_wide_speed_range_keeps_every_band(name, wide, unit):
     for a, b in zip(own, far):
         assert b.low == pytest.approx(a.low, rel=1e-9)
         assert b.high == pytest.approx(a.high, rel=1e-9)
+
+
+def test_linear_response_dict_has_one_set_of_keys_for_both_methods():
+    """One result type per question (issue 16): the multiblade and Floquet routes of
+    linear_response gave dicts with different keys (14 against 6) and neither had
+    status, success or message. Oracle for the numbers: the two routes agree on identical
+    blades (the critical root to 1e-9)."""
+    import json
+
+    model = example("hammond1974")
+    a = linear_response(model, rpm=[200, 260], method="multiblade").to_dict()
+    b = linear_response(model, rpm=[200, 260], method="floquet").to_dict()
+    assert sorted(a) == sorted(b)
+    assert {"status", "success", "message"} <= set(a) and a["status"] == b["status"] == "success"
+    assert np.allclose(a["critical_real"], b["critical_real"], rtol=1e-9, atol=1e-12)
+    json.dumps(a, allow_nan=False)
+    json.dumps(b, allow_nan=False)

@@ -253,3 +253,18 @@ def test_a_failed_damper_torus_is_simulated_from_its_floquet_mode():
     assert exact.stable
     for c in ("x", "y"):
         assert row.simulation.amplitudes[c] == pytest.approx(exact.amplitudes[c], rel=1e-2)
+
+
+def test_results_state_status_and_method_in_their_dicts(table):
+    """Every result's dict carries status, success and message, and the method (issue 16,
+    one status model): Comparison.to_dict had no status, Design.to_dict no method, and
+    Branches.message was '' on success by two methods and 'success' by the third."""
+    from groundres import branches, design
+
+    d = table.to_dict()
+    assert d["status"] == table.status.code and d["success"] == table.success
+    des = design(TONGUE, 0.5, 8.0, parts=("margin",)).to_dict()
+    assert des["method"] == "multiblade"
+    messages = {m: branches(TONGUE, 1.0, 2.0, method=m, jumps=False).message
+                for m in ("polynomial", "hb", "el")}
+    assert len(set(messages.values())) == 1, messages

@@ -306,7 +306,6 @@ class FailedDamperStudy:
         worst = self.worst
         if worst is not None:
             worst = self._case(worst)
-            worst.pop("width")
         out = {"speed_range": json_number(self.speed_range), "fractions": list(self.fractions),
                "symmetric": self.symmetric, "cases": [self._case(c) for c in self.cases],
                "worst": worst, "undamped": list(self.undamped)}
@@ -483,8 +482,9 @@ class Design:
         return "; ".join(bad) if bad else self.status.message
 
     def to_dict(self) -> dict:
-        return {"speed_range": json_number(self.speed_range), "status": self.status.code,
-                "success": self.success, "message": self.message} | {
+        return {"speed_range": json_number(self.speed_range), "method": self.method,
+                "status": self.status.code, "success": self.success,
+                "message": self.message} | {
             p: (None if getattr(self, p) is None else getattr(self, p).to_dict())
             for p in PARTS}
 

@@ -40,7 +40,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
-from ..status import Status
+from ..status import Status, json_number
 from ..validation import check_speeds
 
 __all__ = ["LinearResponse", "modal_response", "state_matrix_of", "growth_rate",
@@ -364,27 +364,38 @@ class LinearResponse:
                              "index": np.tile(np.arange(k), self.speeds.size)})
 
     def to_dict(self) -> dict:
+        """The same keys for both methods (``multipliers_abs`` and ``steps`` None for the
+        multiblade one; ``mac_min`` and the shapes empty where the route has none)."""
         crit = self.critical
-        if self.method == "floquet":
-            return {"method": self.method, "speeds": self.speeds.tolist(),
-                    "multipliers_abs": np.abs(self.multipliers).tolist(),
-                    "exponents_real": self.growth_rate.tolist(),
-                    "critical_real": crit.real.tolist(), "steps": self.steps.tolist()}
-        roots = np.column_stack([self.mode_root(name) for name in self.modes])
+        roots = np.column_stack([self.mode_root(name) for name in self.modes]) \
+            if self.modes else np.zeros((self.speeds.size, 0), complex)
         mag = np.abs(roots)
         with np.errstate(invalid="ignore", divide="ignore"):
             ratio = np.where(mag > 0, -roots.real / mag, np.nan)
+        floquet = self.method == "floquet"
         return {"method": self.method, "speeds": self.speeds.tolist(),
                 "modes": list(self.modes),
-                "real": roots.real.tolist(), "frequency": np.abs(roots.imag).tolist(),
-                "damping_ratio": ratio.tolist(), "critical_real": crit.real.tolist(),
-                "critical_frequency": np.abs(crit.imag).tolist(),
-                "critical_mode": self.critical_label, "critical_branch": self.critical_branch,
-                "mac_min": self.mac.tolist(), "label_speed": self.label_speed,
+                "real": _listed(roots.real), "frequency": _listed(np.abs(roots.imag)),
+                "damping_ratio": _listed(ratio), "critical_real": _listed(crit.real),
+                "critical_frequency": _listed(np.abs(crit.imag)),
+                "critical_mode": self.critical_label if self.labels else [],
+                "critical_branch": self.critical_branch if self.labels else [],
+                "mac_min": [] if self.mac is None else _listed(self.mac),
+                "label_speed": json_number(self.label_speed),
                 "shape": [[row[self.labels.index(name)] for name in self.modes]
                           for row in self.shapes] if self.shapes else [],
                 "critical_shape": [row[j] for row, j in zip(self.shapes, self.critical_column)]
-                if self.shapes else []}
+                if self.shapes else [],
+                "multipliers_abs": _listed(np.abs(self.multipliers))
+                if floquet and self.multipliers is not None else None,
+                "steps": self.steps.tolist() if floquet and self.steps is not None else None,
+                "status": self.status.code, "success": self.success, "message": self.message}
+
+
+def _listed(a):
+    """Nested lists of ``a`` with None for a value that is not finite (strict JSON)."""
+    arr = np.asarray(a, dtype=float)
+    return np.where(np.isfinite(arr), arr, None).tolist()
 
 
 def _blocks(ground):

@@ -120,6 +120,12 @@ class Branches(Items):
     message: str = ""
     raw: object = field(default=None, repr=False, compare=False)
 
+    def __post_init__(self):
+        # one convention for every method: the status's own message where nothing more is
+        # said (the polynomial and harmonic-balance routes gave '', equivalent
+        # linearisation 'success')
+        if not self.message:
+            object.__setattr__(self, "message", self.status.message)
 
     @property
     def success(self) -> bool:

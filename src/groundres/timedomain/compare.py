@@ -125,8 +125,8 @@ class Comparison:
 
     def to_dict(self) -> dict:
         return {"model": self.model.name, "method": self.method, "speeds": self.speeds.tolist(),
-                "success": self.success, "message": self.message,
-                "rows": [r.to_dict() for r in self.rows]}
+                "status": self.status.code, "success": self.success,
+                "message": self.message, "rows": [r.to_dict() for r in self.rows]}
 
     def table_rows(self) -> list[dict]:
         """One flat dict per row for a table: model units (SI: m, deg, rad/s), errors in

@@ -127,7 +127,7 @@ def _hammond_file(tmp_path, linear=False):
 def test_text_output_nc_units_and_the_kept_chunk_folder(tmp_path, capsys):
     path, out = _hammond_file(tmp_path), tmp_path / "h.nc"
     argv = ["reliability", "--model", path, "--samples", "64", "--rpm", "200:300:3",
-            "--sobol", "8", "--out", str(out)]
+            "--sobol", "16", "--out", str(out)]
     assert main(argv) == 0
     text = capsys.readouterr().out.splitlines()
     head = text.index(next(t for t in text if t.startswith("convergence with the sample")))
@@ -157,8 +157,11 @@ def test_text_output_nc_units_and_the_kept_chunk_folder(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("extra, words", [
-    (["--sobol", "1"], ["--sobol", "0", ">= 2", "'1'"]),
-    (["--sobol", "-4"], ["--sobol", "'-4'"]),
+    (["--sobol", "1"], ["--sobol", "0", ">= 16", "got 1"]),
+    # a base count of 2 or 3 gave first-order indices of 1.95-2.25 with narrow intervals
+    (["--sobol", "3"], ["--sobol", ">= 16", "mean nothing", "got 3"]),
+    (["--sobol", "-4"], ["--sobol", "got -4"]),
+    (["--sobol", "x"], ["--sobol", "got 'x'"]),
     (["--disturbance", "0.01"], ["--disturbance", "--bound"]),
     (["--coordinate", "y"], ["--coordinate", "--disturbance"]),
     (["--disturbance", "0.01", "--bound", "0.05", "--coordinate", "roll"],

@@ -112,7 +112,7 @@ CASES = {
     "sweep": (["sweep", "--example", "hammond1974_x", "--analysis", "linear", "--grid",
                "lag_damper=3000,4000", "--quiet", "--out", "{tmp}/sweep.nc"],
               "1.0:2.0:5", "116.0:232.0:5"),
-    "reliability": (["reliability", "--model", "{heli}", "--samples", "16", "--sobol", "4",
+    "reliability": (["reliability", "--model", "{heli}", "--samples", "16", "--sobol", "16",
                      "--out", "{tmp}/reliability.nc"], "1.0:3.0:5", "116.0:348.0:5"),
 }
 

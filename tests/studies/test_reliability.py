@@ -544,3 +544,21 @@ def test_the_limit_cycle_method_applies_to_samples_with_a_failed_damper():
         4067.5, 0.1)}, fields={LAG: "lag_damper"}))
     assert check_limit_cycle(intact, LimitCycleBound(disturbance=0.01, bound=0.005,
                                                      coordinate="x")).method == "polynomial"
+
+
+def test_failures_alone_on_a_failed_rotor_evaluate_every_sample(tmp_path):
+    """Only the lag-damper failures uncertain, on a rotor whose blades differ already
+    (hammond1974_failed: blade 1 failed, unstable from 210 to 307 rpm): the validity mask
+    had one entry (its size came from the continuous parameters, of which there are none),
+    so only sample 0 was evaluated, the other 63 kept a NaN growth, were marked success and
+    counted as stable: P(unstable at 250 rpm) = 1/64. Oracle: every sample has blade 1
+    failed, and the nominal model grows at 250 rpm (floquet_max_real > 0), so P = 1."""
+    path = tmp_path / "f.toml"
+    path.write_text(open(shipped_model_path("hammond1974_failed")).read() +
+                    "\n[uncertainty]\n[uncertainty.lag_damper_failure]\nprobability = 0.1\n")
+    model = load_model(str(path))
+    assert floquet_max_real(as_model(model), W250) > 0
+    res = rel.reliability(model, read_uncertainty(str(path), model), [W250], samples=64,
+                          sobol_samples=0, seed=0)
+    assert res.success and np.all(np.isfinite(res.growth))
+    assert res.probability[0] == 1.0 and res.anywhere.estimate == 1.0

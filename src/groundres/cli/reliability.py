@@ -66,7 +66,7 @@ def register(sub) -> None:
     p.add_argument("--interval", choices=("wilson", "clopper-pearson"), default="wilson",
                    help="binomial confidence interval of the probabilities (default wilson)")
     p.add_argument("--sobol", metavar="N", default="256",
-                   help="base sample count of the Sobol' indices: 0 (none) or an integer >= 2, "
+                   help="base sample count of the Sobol' indices: 0 (none) or an integer >= 16, "
                         "a power of two preferred (default 256)")
     g = p.add_argument_group("limit cycles above a bound (a model with nonlinear elements)")
     g.add_argument("--disturbance", metavar="D", help="amplitude of the initial disturbance "
@@ -98,14 +98,13 @@ def register(sub) -> None:
 
 
 def _sobol(text) -> int:
+    from ..studies.reliability import check_sobol_samples
+
     try:
         value = int(text)
     except ValueError:
-        value = None
-    if value is None or value < 0 or value == 1:
-        raise ModelError(f"--sobol must be 0 (no Sobol' indices) or an integer >= 2 (a power "
-                         f"of two preferred), got {text!r}")
-    return value
+        value = text
+    return check_sobol_samples(value, "--sobol")
 
 
 def _limit_cycle(args, model):

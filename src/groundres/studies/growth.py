@@ -129,7 +129,7 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
     cache = {} if cache is None else cache
     s = failed.shape[0]
     growth = np.full((s, len(speeds)), np.nan)
-    ok, messages = models.valid(values)
+    ok, messages = models.valid(values, s)
     intact = ok & ~failed.any(axis=1)
     multiblade = models.base.has_multiblade_form   # intact: identical blades
     if intact.any() and multiblade:
@@ -143,6 +143,9 @@ def compute_chunk(models: SampledModels, values: dict, failed: np.ndarray, speed
                                         cache)
         except ModelError as exc:
             ok[i], messages[i] = False, f"ModelError: {exc}"[:500]
+    missing = ok & ~np.all(np.isfinite(growth), axis=1)
+    for i in np.flatnonzero(missing):   # never counted as stable: a failed sample
+        ok[i], messages[i] = False, "the growth rate was not evaluated (not finite)"
     status = np.where(ok, Status.SUCCESS.code, Status.FAILED.code)
     out = {"growth": growth, "status": status, "message": np.asarray(messages, dtype=str)}
     if limit_cycle is not None:

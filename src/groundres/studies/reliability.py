@@ -57,7 +57,7 @@ from .netcdf import reliability_dataset, statuses, write_netcdf
 from .store import recomputed_message
 from .uncertainty import SampledModels, Uncertainty
 
-__all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk"]
+__all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk", "check_sobol_samples", "MIN_SOBOL"]
 
 #: default samples per chunk: the linear study; the limit-cycle study (sample-speeds)
 _CHUNK, _CHUNK_LC = 1024, 32
@@ -215,7 +215,7 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
     confidence, interval
         Of the binomial intervals.
     sobol_samples : int
-        Base sample count N of the Sobol' indices: 0 (none) or >= 2.
+        Base sample count N of the Sobol' indices: 0 (none) or >= 16 (:data:`MIN_SOBOL`).
     out : str, optional
         netCDF output; the chunks are kept in ``OUT.parts/`` (resumable; they stay
         after the run, so the same call again computes nothing).
@@ -238,7 +238,7 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
     method = method or uncertainty.method
     seed = uncertainty.seed if seed is None else seed
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
-    sobol_samples = _check_sobol(sobol_samples)
+    sobol_samples = check_sobol_samples(sobol_samples)
     speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds"))
     if n * speeds.size > MAX_VALUES:
         raise ModelError(f"samples x speeds must be at most {MAX_VALUES} (8 bytes each), got "
@@ -287,10 +287,20 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
     return result
 
 
-def _check_sobol(n) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0 or n == 1:
-        raise ModelError(f"sobol_samples must be 0 (no Sobol' indices) or an integer >= 2 "
-                         f"(a power of two preferred), got {n!r}")
+#: the least base count of the Sobol' indices: below it the estimates and their bootstrap
+#: intervals mean nothing (hammond1974 with three parameters: N = 2 gave a first-order index
+#: of 2.25 +- 0.15, N = 3 first 1.95 above total 1.79; N = 16 gives 1.10 +- 0.71, N = 1024
+#: 0.996 +- 0.087)
+MIN_SOBOL = 16
+
+
+def check_sobol_samples(n, name: str = "sobol_samples") -> int:
+    """``n`` as a base count of the Sobol' indices: 0 (none) or an integer >= MIN_SOBOL."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0 or \
+            0 < n < MIN_SOBOL:
+        raise ModelError(f"{name} must be 0 (no Sobol' indices) or an integer >= {MIN_SOBOL} "
+                         f"(a power of two preferred; fewer samples give indices and "
+                         f"intervals that mean nothing), got {n!r}")
     return int(n)
 
 

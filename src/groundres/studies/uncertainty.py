@@ -418,15 +418,18 @@ class SampledModels:
         self._corners[keys] = out
         return out
 
-    def valid(self, values: dict) -> tuple[np.ndarray, list]:
+    def valid(self, values: dict, count: int | None = None) -> tuple[np.ndarray, list]:
         """``(ok (s,), messages)``: whether each sample's parameters make a valid model.
 
         The model's description (:class:`~groundres.io.helicopter.Helicopter` or
         :class:`~groundres.model.paper_form.PaperForm`) is rebuilt per sample: its checks
-        (e.g. epsilon < 1) are what interpolation skips; tens of microseconds.
+        (e.g. epsilon < 1) are what interpolation skips; tens of microseconds. ``count``:
+        the number of samples, which ``values`` cannot tell when no continuous parameter is
+        uncertain (only the lag-damper failures).
         """
         keys = tuple(self.uncertainty.parameters)
-        s = int(np.size(next(iter(values.values())))) if values else 1
+        s = int(count) if count is not None else \
+            int(np.size(next(iter(values.values())))) if values else 1
         ok = np.ones(s, dtype=bool)
         messages = [""] * s
         for i in range(s if keys else 0):

@@ -562,3 +562,25 @@ def test_failures_alone_on_a_failed_rotor_evaluate_every_sample(tmp_path):
                           sobol_samples=0, seed=0)
     assert res.success and np.all(np.isfinite(res.growth))
     assert res.probability[0] == 1.0 and res.anywhere.estimate == 1.0
+
+
+def test_a_sample_that_is_no_model_is_failed_not_the_run(tmp_path):
+    """A lag inertia drawn below S^2 / m (no real mass distribution) stopped the whole run
+    with 'blade first_moment^2 must be <= mass * inertia' (exit 2), naming no sample: the
+    interpolation's corners and the per-sample check skipped the blades' own check.
+    docs/reliability.md: such samples are counted as failed and the rest answered. Oracle:
+    the samples whose inertia is below S^2 / m are exactly the failed ones."""
+    text = open(shipped_model_path("hammond1974")).read()
+    path = tmp_path / "i.toml"
+    path.write_text(text + '\n[uncertainty]\n[uncertainty.parameters]\n'
+                    'lag_inertia_kg_m2 = {distribution = "uniform", low = 50, high = 2000}\n')
+    model = load_model(str(path))
+    res = rel.reliability(model, read_uncertainty(str(path), model), [W250], samples=64,
+                          sobol_samples=0, seed=0)
+    blade = as_model(model).rotor.blades[0]
+    limit = blade.first_moment ** 2 / blade.mass
+    bad = res.inputs["lag_inertia_kg_m2"] < limit
+    assert bad.any() and not bad.all()
+    failed = np.array([s is not Status.SUCCESS for s in res.sample_status])
+    assert np.array_equal(failed, bad)
+    assert res.status is Status.FAILED and "first_moment" in res.message

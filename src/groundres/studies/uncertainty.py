@@ -399,31 +399,39 @@ class SampledModels:
         lo = np.array([d.ppf(0.25) for d in dists])
         hi = np.array([d.ppf(0.75) for d in dists])
         table = None
-        if len(keys) <= 10 and np.all(hi > lo):
-            table = np.array([self._matrices(dict(zip(keys, np.where(c, hi, lo))))
-                              for c in itertools.product((0, 1), repeat=len(keys))])
-            probes = [np.array([d.ppf(u) for d in dists]) for u in (0.1, 0.9)]
-            probes[1][::2] = [d.ppf(0.05) for d in dists[::2]]    # a point off the diagonal
-            for p in probes:
-                direct = np.array(self._matrices(dict(zip(keys, p))))
-                t = (p - lo) / (hi - lo)
-                w = np.array([np.prod(np.where(c, t, 1.0 - t))
-                              for c in itertools.product((0, 1), repeat=len(keys))])
-                approx = np.tensordot(w, table, axes=1)
-                scale = np.abs(direct).max(axis=(1, 2), keepdims=True) + 1e-300
-                if not np.all(np.abs(approx - direct) <= 1e-9 * scale):
-                    table = None
-                    break
+        try:
+            if len(keys) <= 10 and np.all(hi > lo):
+                table = self._corner_table(keys, dists, lo, hi)
+        except ModelError:              # a corner or probe is no model (S^2 > m I): per sample
+            table = None
         out = None if table is None else (lo, hi, table)
         self._corners[keys] = out
         return out
+
+    def _corner_table(self, keys, dists, lo, hi):
+        """The corner matrices, or None where interpolating them is not exact."""
+        table = np.array([self._matrices(dict(zip(keys, np.where(c, hi, lo))))
+                          for c in itertools.product((0, 1), repeat=len(keys))])
+        probes = [np.array([d.ppf(u) for d in dists]) for u in (0.1, 0.9)]
+        probes[1][::2] = [d.ppf(0.05) for d in dists[::2]]    # a point off the diagonal
+        for p in probes:
+            direct = np.array(self._matrices(dict(zip(keys, p))))
+            t = (p - lo) / (hi - lo)
+            w = np.array([np.prod(np.where(c, t, 1.0 - t))
+                          for c in itertools.product((0, 1), repeat=len(keys))])
+            approx = np.tensordot(w, table, axes=1)
+            scale = np.abs(direct).max(axis=(1, 2), keepdims=True) + 1e-300
+            if not np.all(np.abs(approx - direct) <= 1e-9 * scale):
+                return None
+        return table
 
     def valid(self, values: dict, count: int | None = None) -> tuple[np.ndarray, list]:
         """``(ok (s,), messages)``: whether each sample's parameters make a valid model.
 
         The model's description (:class:`~groundres.io.helicopter.Helicopter` or
         :class:`~groundres.model.paper_form.PaperForm`) is rebuilt per sample: its checks
-        (e.g. epsilon < 1) are what interpolation skips; tens of microseconds. ``count``:
+        (e.g. epsilon < 1) are what interpolation skips, and a helicopter's blades (S^2 <= m
+        I); about 0.1 ms a sample. ``count``:
         the number of samples, which ``values`` cannot tell when no continuous parameter is
         uncertain (only the lag-damper failures).
         """
@@ -434,8 +442,11 @@ class SampledModels:
         messages = [""] * s
         for i in range(s if keys else 0):
             try:
-                dataclasses.replace(self.base.parameters, **self._changes(
+                p = dataclasses.replace(self.base.parameters, **self._changes(
                     {k: values[k][i] for k in keys}))
+                if hasattr(p, "rotor"):   # a Helicopter: its parts' checks (S^2 <= m I)
+                    p.rotor()
+                    p.fuselage()
             except ModelError as exc:
                 ok[i], messages[i] = False, f"ModelError: {exc}"
         return ok, messages

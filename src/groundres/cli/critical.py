@@ -23,6 +23,7 @@ harmonic X~), ``exact_max_abs_x``, ``exact_unit_multiplier_gap``, ``exact_succes
 
 from __future__ import annotations
 
+import math
 import time
 
 from ..errors import ModelError
@@ -120,9 +121,11 @@ def run(args) -> int:
         emit_json(out)
     else:
         if jn.success:
+            amp = f"X~ = {jn.amplitude:.6g}" if math.isfinite(jn.amplitude) else \
+                "no limit cycle there"
             print(f"nb_critical = {jn.nb:.10g} at omega~ = {jn.omega:.8g}, "
-                  f"frequency a~ = {jn.frequency:.8g} (X~ = {jn.amplitude:.6g} for n0~ = "
-                  f"{jn.n0:g}); {jn.message}")
+                  f"frequency a~ = {jn.frequency:.8g} ({amp} for n0~ = {jn.n0:g}); "
+                  f"{jn.message}")
         else:
             print(f"no junction found: {jn.message}")
         if ex is not None:

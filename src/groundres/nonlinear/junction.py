@@ -199,8 +199,8 @@ def _junction(model, z, fun, iterations):
     x = float(amplitude_on_curve(m, a, w))
     c = float(curve_damping(a, w, nb, model.epsilon, model.nu0, model.pb0))
     msg = "junction found" if np.isfinite(x) else (
-        f"junction found, but c = {c:.4g} <= 2 n0 = {2 * model.n0:.4g} there: "
-        "the crossing lies outside the limit-cycle region for this n0")
+        f"junction found (nb~ does not depend on n0~), but no limit cycle reaches it for "
+        f"this n0~: c = {c:.4g} <= 2 n0~ = {2 * model.n0:.4g} there")
     return BranchJunction(nb=nb, omega=w, frequency=a, amplitude=x, c_total=c,
                     epsilon=model.epsilon, nu0=model.nu0, n0=model.n0, success=True,
                     status=Status.CONVERGED, message=msg, iterations=iterations,

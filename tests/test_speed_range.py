@@ -78,12 +78,12 @@ TONGUE = example("tongue1984")
     (lambda gr: gr.branches(TONGUE, 0.5, 2e5), "100000"),
     (lambda gr: gr.linear_response(TONGUE, [1.0, 2e5]), "100000"),
     (lambda gr: gr.simulate(HYD, 2e5), "100000"),
-    (lambda gr: gr.limit_cycles(HYD, rpm=1e6), "954930"),
-    (lambda gr: gr.unstable_bands(HYD, rpm=(100, 2e6)), "954930"),
-    (lambda gr: gr.identify_modes("unused.csv", rpm=2e6), "954930"),
+    (lambda gr: gr.limit_cycles(HYD, rpm=1e6), "954929"),
+    (lambda gr: gr.unstable_bands(HYD, rpm=(100, 2e6)), "954929"),
+    (lambda gr: gr.identify_modes("unused.csv", rpm=2e6), "954929"),
 ])
 def test_one_speed_limit_for_every_function_and_model(call, limit):
-    """One limit, 1e5 rad/s or omega~ (954,930 rpm), as the CHANGELOG states, for every
+    """One limit, 1e5 rad/s or omega~ (954,929 rpm), as the CHANGELOG states, for every
     function and both kinds of model: the paper's model answered 1e6 (limit_cycles: a lag of
     1,400 deg; basin_threshold ran 52 s to FAILED) while the SI models were refused at 1e5,
     and the refusals quoted a limit of 1e12 that was not the one applied."""

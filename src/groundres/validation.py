@@ -23,12 +23,13 @@ __all__ = ["check_real", "check_int", "check_speeds", "check_blades", "check_tex
 #: in SI units (a gear stiffness ~1e6 N/m, a fuselage mass ~1e4 kg) comes near it.
 LARGE = 1e12
 
-#: the largest rotor speed taken anywhere, rad/s or omega~ (an SI model's in rpm: 954,930):
+#: the largest rotor speed taken anywhere, rad/s or omega~ (an SI model's in rpm: 954,929):
 #: no rotor comes near it (a helicopter's is ~30 rad/s, the paper's omega~ ~1-8), and far
 #: beyond it the blade equations' terms in Omega^2 swamp the rest
 MAX_SPEED = 1e5
-#: the same in rpm (an SI model's speeds typed as rpm): 954,930
-MAX_RPM = round(MAX_SPEED * 30.0 / math.pi)
+#: the same in rpm (an SI model's speeds typed as rpm), rounded down so that it is itself a
+#: speed taken: 954,929 (954,929.66 is MAX_SPEED; "at most 954930" refused 954930)
+MAX_RPM = math.floor(MAX_SPEED * 30.0 / math.pi)
 #: Most blades of any rotor groundres builds (real rotors have 2 to 8); the
 #: individual-blade equations grow as the square of the count.
 MAX_BLADES = 100

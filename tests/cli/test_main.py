@@ -43,7 +43,7 @@ def test_every_command_module_exists(name):
     # a speed beyond the engines' range is named by the option typed, in its unit (it was
     # "speed must be in (0, 100000], got 1.0472e+06", in rad/s, from inside the solver)
     (["lco", "--example", "hammond1974_failed", "--rpm", "1e7"],
-     "--rpm must be at most 954930 (100000 rad/s"),
+     "--rpm must be at most 954929 (100000 rad/s"),
     (["simulate", "--example", "tongue1984", "--omega", "1e9"], "--omega must be at most"),
     # an empty or repeated list item was taken silently (a start from rest, the last of
     # two values, a part or grid point computed twice, no fit at all)

@@ -7,6 +7,8 @@ the paper's scaled units), so that the unit never picks the method.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..errors import ModelError
@@ -78,10 +80,19 @@ def speeds_from_args(args, model, *, default_count: int = 200, single: bool = Fa
         name = "--" + unit.replace("_", "-")
         typed = {"omega": model.to_omega, "rpm": rad_s_to_rpm}.get(unit, float)
         own = "rad/s" if model.units == "SI" else "omega~"
-        raise ModelError(f"{name} must be at most {float(typed(MAX_SPEED)):.6g} ({MAX_SPEED:g} "
+        raise ModelError(f"{name} must be at most {_down(float(typed(MAX_SPEED)))} ({MAX_SPEED:g} "
                          f"{own}, the highest rotor speed analysed), got "
                          f"{float(typed(values.max())):.6g}")
     return values
+
+
+def _down(x: float, digits: int = 6) -> str:
+    """``x`` rounded down to ``digits`` significant digits: a limit shown so that the value
+    shown is itself taken (954929.66 rpm is shown 954929, not 954930)."""
+    if not (math.isfinite(x) and x > 0):
+        return f"{x:g}"
+    step = 10.0 ** (math.floor(math.log10(x)) - digits + 1)
+    return f"{math.floor(x / step) * step:.{digits}g}"
 
 
 def parse_range(text: str, *, name: str = "--omega", default_count: int = 200) -> np.ndarray:

@@ -528,7 +528,7 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
              ends=("low", "high")) -> tuple:
     """Two speeds in rad/s from ``rpm`` = a pair in rpm, given instead of the two
     parameters ``names`` (``given``, which must be None). ModelError names what is wrong
-    (both given, a model in scaled units, not a pair, a speed not in (0, 954930] rpm:
+    (both given, a model in scaled units, not a pair, a speed not in (0, 954929] rpm:
     1e5 rad/s)."""
     from ..validation import MAX_RPM, check_real
     from .units import rpm_to_rad_s

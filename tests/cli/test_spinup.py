@@ -132,3 +132,23 @@ def test_a_profile_is_read_in_the_units_its_header_names(tmp_path, capsys):
     code, out, err = _run(capsys, ["spinup", "--example", "hammond1974", "--profile",
                                    str(csv)])
     assert code == 2 and "time_s or tau" in err and "rpm or rad_s or omega" in err
+
+
+def test_the_units_block_names_the_rate_unit(capsys):
+    """The JSON's rate is in rpm/s with --rpm-from and in omega~ per tau with --omega-from
+    (a review: nothing said which). Oracle: the same ramp typed both ways, 5 rpm/s on
+    hammond1974_hydraulic, is 5 (pi/30) / p0^2 omega~ per tau."""
+    import json
+
+    heli = ["spinup", "--example", "hammond1974_hydraulic", "--json"]
+    code, out, _ = _run(capsys, heli + ["--rpm-from", "150", "--rpm-to", "330", "--rate", "5"])
+    a = json.loads(out)
+    p0 = example("hammond1974_hydraulic").reference_frequency
+    per_tau = 5.0 * math.pi / 30.0 / p0 ** 2
+    lo, hi = (r * math.pi / 30.0 / p0 for r in (150.0, 330.0))
+    code, out, _ = _run(capsys, heli + ["--omega-from", repr(lo), "--omega-to", repr(hi),
+                                        "--rate", repr(per_tau)])
+    b = json.loads(out)
+    assert a["units"]["rate"] == "rpm/s" and b["units"]["rate"] == "omega~ per tau"
+    assert a["rate"] == pytest.approx(5.0) and b["rate"] == pytest.approx(per_tau)
+    assert b["peak_amplitude_m"] == pytest.approx(a["peak_amplitude_m"], rel=1e-6)

@@ -260,7 +260,7 @@ def run(args) -> int:
     start = time.perf_counter()
     res = spinup(model, *ramp, profile=profile, identify=True, **_options(args, rtol))
     out = {"command": "spinup", "model": model_summary(model), "method": res.method,
-           "units": units.block()}
+           "units": _block(units)}
     out |= spinup_json(res, units, ramp[2])
     out["elapsed_s"] = time.perf_counter() - start
     if args.plot:
@@ -273,6 +273,13 @@ def run(args) -> int:
     else:
         _print(out, units)
     return exit_status(res.success, f"{res.status.code}: {res.message}", "spinup")
+
+
+def _block(units: Units) -> dict:
+    """The units block with the unit of ``rate`` (and ``rates``), which follows the speed
+    option typed: rpm/s, omega~ per tau, rad/s^2."""
+    rate = {"rpm": "rpm/s", "omega": "omega~ per tau"}.get(units.typed, "rad/s^2")
+    return units.block() | {"rate": rate}
 
 
 def _per_time(units: Units, rate):
@@ -339,7 +346,7 @@ def _study(args, model, units, ramp, rtol) -> int:
         low_open=True)
     opts = _options(args, rtol)
     start = time.perf_counter()
-    out, ok = {"command": "spinup", "model": model_summary(model), "units": units.block()}, True
+    out, ok = {"command": "spinup", "model": model_summary(model), "units": _block(units)}, True
     if rates is not None:
         study = passage_study(model, *ramp, rates, **opts)
         d = study.to_dict()

@@ -213,3 +213,23 @@ def test_subcritical_band_edges_are_jumps_up_from_rest(tmp_path):
         assert j.to_amplitude == pytest.approx(stable[0], rel=0.02)
     paper = branches(GroundModel.from_paper(TONGUE1984), 0.5, 8.0)
     assert not [j for j in paper.jumps if j.from_amplitude == 0.0]
+
+
+def test_harmonic_branches_include_a_pair_born_where_rest_is_stable():
+    """tongue1984 by harmonic balance over 0.5-8: its unstable band (0.98-1.64) took every
+    seed of the continuation, and the branch pair born at the fold near omega~ 3.2, where
+    rest is stable, was missing (it was there over 2-8, a range without a band). Oracles:
+    the polynomial method's two branches over the same range, and harmonic balance's own
+    two cycles at omega~ 4 (limit_cycles), which must lie on the traced branch."""
+    from groundres import example, limit_cycles
+
+    t = example("tongue1984")
+    hb = branches(t, 0.5, 8.0, method="hb", jumps=False)
+    poly = branches(t, 0.5, 8.0, method="polynomial", jumps=False)
+    assert len(hb.branches) == len(poly.branches) == 2
+    right = max(hb.branches, key=lambda b: b.speed.max())
+    assert right.speed.min() < 4.0 < right.speed.max()
+    for c in limit_cycles(t, 4.0, method="hb").cycles:
+        k = np.argsort(np.abs(right.speed - 4.0))
+        near = right.amplitude[k[:6]]
+        assert np.min(np.abs(near - c.amplitudes["x"])) < 0.02 * c.amplitudes["x"]

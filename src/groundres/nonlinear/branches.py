@@ -270,16 +270,15 @@ def _seed_speeds(g, lo, hi, n_seeds):
     """Where the continuation starts: per unstable band its centre (a branch born at one
     edge and ending at the other passes there), and, where the centre has no cycle, the
     speeds :data:`BAND_SEEDS` inside it (a branch born at an edge that ends inside the
-    band, where no cycle bounds the motion, does not reach the centre); without a band
-    ``n_seeds`` speeds over the range (a subcritical branch of a model stable at rest).
-    A list of ``(first, fallbacks)``."""
+    band, where no cycle bounds the motion, does not reach the centre); and ``n_seeds``
+    speeds over the range, with or without a band (a branch pair born at a
+    fold where rest is stable: tongue1984's from omega~ 3.2 to 8 was missed over 0.5-8,
+    whose band 0.98-1.64 took every seed). A list of ``(first, fallbacks)``."""
     from ..linear.bands import unstable_bands
 
-    bands = unstable_bands(g, lo, hi)
-    if bands:
-        return [(0.5 * (b.low + b.high), [b.low + f * (b.high - b.low) for f in BAND_SEEDS])
-                for b in bands]
-    return [(float(w), []) for w in (np.linspace(lo, hi, n_seeds) if n_seeds else [])]
+    seeds = [(0.5 * (b.low + b.high), [b.low + f * (b.high - b.low) for f in BAND_SEEDS])
+             for b in unstable_bands(g, lo, hi)]
+    return seeds + [(float(w), []) for w in (np.linspace(lo, hi, n_seeds) if n_seeds else [])]
 
 
 def _on(branch, cycle) -> bool:

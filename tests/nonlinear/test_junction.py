@@ -54,7 +54,7 @@ def test_newton_starts_agree_and_n0_is_irrelevant():
     assert again.nb == pytest.approx(base.nb, rel=1e-12)
     assert again.omega == pytest.approx(base.omega, rel=1e-12)
     assert base.amplitude > 0 and np.isnan(again.amplitude)   # n0 only moves X
-    assert "outside the limit-cycle region" in again.message
+    assert "no limit cycle reaches it" in again.message
 
 
 def _spans(model, nb):

@@ -18,7 +18,7 @@ Oracles:
 import numpy as np
 import pytest
 
-from groundres import GroundModel, ModelError, example, limit_cycles
+from groundres import GroundModel, ModelError, example, limit_cycles, unstable_bands
 from groundres.model.dampers import Linear
 from groundres.nonlinear.limit_cycles import methods_for, polynomial_mode
 
@@ -162,3 +162,27 @@ def test_every_method_notes_a_lag_beyond_the_small_angles():
     assert len(notes["polynomial"]) == len(notes["hb"]) == 1
     assert "--equations blades" in notes["polynomial"][0]
     assert limit_cycles(model, 3.0, method="polynomial").messages == ()
+
+
+@pytest.mark.parametrize("above", [5e-4, 3e-3])
+def test_the_small_cycle_just_inside_a_supercritical_band_edge_is_found(above):
+    """Just above hammond1974_hydraulic's Hopf point (13.054 rad/s) the stable cycle is
+    sub-micrometre. The scan took the coefficients at rest's while their change was below
+    its tolerance, Re lambda stayed at the rest growth over the whole scan, and the cycle
+    was missed with 'the motion grows (a simulation diverges ...)'. Oracle: the gear
+    dampers' v|v| adds damping in proportion to the amplitude (c_eq = c + 8 g V / (3 pi)),
+    and the growth rate grows in proportion to the distance from the edge, so the
+    amplitude is linear in the speed there: the line through the cycles found 4e-3 and
+    6e-3 above the edge (found before too), which passes through zero at the edge."""
+    model = example("hammond1974_hydraulic")
+    edge = unstable_bands(model).bands[0].low
+    ref = [limit_cycles(model, edge + d, method="hb").cycles for d in (4e-3, 6e-3)]
+    assert all(len(r) == 1 for r in ref)
+    a, b = ref[0][0].amplitudes["y"], ref[1][0].amplitudes["y"]
+    slope = (b - a) / 2e-3
+    assert a - slope * 4e-3 == pytest.approx(0.0, abs=0.02 * a)      # the line's zero
+    for method in ("hb", "el"):
+        res = limit_cycles(model, edge + above, method=method)
+        assert res.success and len(res.cycles) == 1 and res.cycles[0].stable, res.message
+        y = res.cycles[0].amplitudes["y"]
+        assert y == pytest.approx(a + slope * (above - 4e-3), rel=0.05)

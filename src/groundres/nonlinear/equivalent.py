@@ -279,7 +279,11 @@ def _inner(em, track, u, s, w):
     f = fun(x)
     tol = 1e-4                      # the scan brackets only; _refine polishes the roots
     if np.max(np.abs(f)) <= tol * (1.0 + np.max(np.abs(x))):
-        return x, True
+        # the fixed-point step, untested (exact for one element): a change below the
+        # tolerance still moves Re lambda by more than the growth rate near a band edge
+        # (hammond1974_hydraulic 3e-3 rad/s above its Hopf point: the coefficients stayed
+        # at rest's, Re lambda at 3.1e-4 1/s over the whole scan, the 0.6 um cycle missed)
+        return x - f, True
     for _ in range(12):             # fixed point: one step when the scale element is alone
         if not np.all(np.isfinite(f)):
             break

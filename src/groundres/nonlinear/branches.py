@@ -266,7 +266,7 @@ MAX_LAG = math.pi / 2
 BAND_SEEDS = (0.375, 0.625, 0.25, 0.75, 0.125, 0.875)
 
 
-def _seed_speeds(g, lo, hi, n_seeds):
+def _seed_speeds(g, lo, hi, n_seeds, bands):
     """Where the continuation starts: per unstable band its centre (a branch born at one
     edge and ending at the other passes there), and, where the centre has no cycle, the
     speeds :data:`BAND_SEEDS` inside it (a branch born at an edge that ends inside the
@@ -274,10 +274,8 @@ def _seed_speeds(g, lo, hi, n_seeds):
     speeds over the range, with or without a band (a branch pair born at a
     fold where rest is stable: tongue1984's from omega~ 3.2 to 8 was missed over 0.5-8,
     whose band 0.98-1.64 took every seed). A list of ``(first, fallbacks)``."""
-    from ..linear.bands import unstable_bands
-
     seeds = [(0.5 * (b.low + b.high), [b.low + f * (b.high - b.low) for f in BAND_SEEDS])
-             for b in unstable_bands(g, lo, hi)]
+             for b in bands]
     return seeds + [(float(w), []) for w in (np.linspace(lo, hi, n_seeds) if n_seeds else [])]
 
 
@@ -305,8 +303,11 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     h = BRANCH_HARMONICS[harmonic_route(g)]
     options = {"max_lag": MAX_LAG if g.units == "SI" else None} | options
     limit = math.inf if options["max_lag"] is None else options["max_lag"]
+    from ..linear.bands import unstable_bands
+
+    bands = unstable_bands(g, lo, hi)
     traced, out, bad = [], [], []
-    for first, fallbacks in _seed_speeds(g, lo, hi, n_seeds):
+    for first, fallbacks in _seed_speeds(g, lo, hi, n_seeds, bands):
         for i, w in enumerate([first] + fallbacks):
             found = harmonic_cycles(g, float(w), harmonics=h, tol=None).cycles
             for start in found:
@@ -314,7 +315,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
                     continue            # traced, or outside the small-angle equations
                 hb = harmonic_branch(g, start, lo, hi, **options)
                 traced.append(hb)
-                out.append(_from_harmonic_branch(g, hb))
+                out.append(_from_harmonic_branch(g, hb, bands))
                 if not hb.success:
                     bad.append(hb.message)
             if i == 0 and found:
@@ -324,7 +325,13 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
                     status=status, message="; ".join(bad), raw=tuple(traced))
 
 
-def _from_harmonic_branch(g, hb) -> Branch:
+#: how near (relative speed) a branch end that shrank onto rest must lie to a band edge to
+#: be that edge: the continuation stops at a small amplitude short of the Hopf point
+#: (hammond1974_hydraulic: 18.2906 against the edge 18.3211 rad/s, 0.17 %)
+EDGE_SNAP = 0.01
+
+
+def _from_harmonic_branch(g, hb, bands=()) -> Branch:
     names = g.fuselage.names
     cyc = hb.cycles
     speed = np.asarray(hb.values, dtype=float)
@@ -336,8 +343,16 @@ def _from_harmonic_branch(g, hb) -> Branch:
         folds.append(Fold(speed=float(value), frequency=float(c.frequency),
                           amplitude=float(c.body_amplitudes[names[0]]), index=k))
     size = np.array([max(c.body_amplitudes.values()) for c in cyc])
-    # an end where the branch shrank onto rest: a Hopf point (the continuation stops there)
-    edges = tuple(float(speed[k]) for k in (0, -1) if size[k] < 0.05 * size.max())
+    # an end where the branch shrank onto rest: a Hopf point, the band edge it nears (the
+    # linear neutral point, exact; the continuation stops at a small amplitude short of it)
+    neutral = [e for b in bands for e in (b.low, b.high)]
+
+    def edge(w):
+        near = min(neutral, key=lambda e: abs(e - w), default=None)
+        return float(near) if near is not None and abs(near - w) <= EDGE_SNAP * abs(w) \
+            else float(w)
+
+    edges = tuple(edge(speed[k]) for k in (0, -1) if size[k] < 0.05 * size.max())
     return Branch(speed=speed, frequency=np.array([c.frequency for c in cyc]), amplitudes=amps,
                   lag_amplitude=np.array([c.lag_amplitude for c in cyc]),
                   stable=np.array([c.stable for c in cyc]), folds=tuple(folds), edges=edges,

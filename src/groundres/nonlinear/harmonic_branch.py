@@ -353,8 +353,8 @@ def _runs(curve, runs, ds, ds_max, max_steps, beyond=None):
         folds += found
         where = "hi" if d > 0 else "lo"
         if st is Status.SMALL_AMPLITUDE:
-            messages.append(f"towards {where}: the branch reached the equilibrium (a Hopf "
-                            f"point) at {end:.6g}")
+            messages.append(f"towards {where}: the branch shrank onto the equilibrium (a "
+                            f"Hopf point) past {end:.6g}")
         elif not st.success:
             messages.append(f"towards {where}: {st.message}")
         statuses.append(st)

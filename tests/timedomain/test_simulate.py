@@ -454,3 +454,12 @@ def test_a_start_beyond_one_radian_is_no_divergence():
     assert sim.status == "quasi_periodic", sim.message
     torus = max(limit_cycles(g, rpm=260.0).cycles, key=lambda c: c.amplitudes["y"])
     assert sim.lag_amplitude == pytest.approx(torus.lag_amplitude, rel=1e-2)
+
+
+@pytest.mark.parametrize("floor", [0.0, 1.0, 2.0, -1.0, math.nan])
+def test_floor_outside_zero_one_is_refused(floor):
+    """floor is the fraction of the run's peak below which the motion has decayed: at 2
+    every motion ends below it, and simulate(tongue1984, 1.3) said "decayed" inside the
+    unstable band (a review). Oracle: the docstring's meaning, a fraction in (0, 1)."""
+    with pytest.raises(ModelError, match=r"floor must be .*\(0, 1\)"):
+        simulate(MODEL, 1.3, floor=floor)

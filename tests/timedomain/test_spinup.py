@@ -405,3 +405,12 @@ def test_a_spin_up_that_swings_the_blades_far_says_so():
     assert res.peak_lag == pytest.approx(float(np.max(np.abs(lags))), rel=1e-12)
     assert math.degrees(res.peak_lag) > 30.0
     assert "beyond the small lag angles" in res.message and "--equations blades" in res.message
+
+
+@pytest.mark.parametrize("floor", [0.0, 1.0, -1.0, math.nan])
+def test_floor_outside_zero_one_is_refused(floor):
+    """floor is the fraction of the peak below which the run ends at rest (as simulate's):
+    floor=-1 was accepted (no run could end at rest). Oracle: the docstring, (0, 1)."""
+    with pytest.raises(ModelError, match=r"floor must be .*\(0, 1\)"):
+        spinup(TONGUE, 0.8, 2.0, 1e-2, floor=floor)
+

@@ -328,7 +328,8 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     o = {"t_end": t_end, "t_max": max(storable_end(t_max, dt), t_end), "dt": dt,
          "probe": _PROBE * period, "rtol": rtol, "atol": atol,
          "settle_tol": check_real("settle_tol", settle_tol, 0.0, low_open=True),
-         "n_window": check_int("n_window", n_window, 2, 10000), "floor": floor,
+         "n_window": check_int("n_window", n_window, 2, 10000),
+         "floor": check_real("floor", floor, 0.0, 1.0, low_open=True, high_open=True),
          "ceiling": max(1e6 if g.units == "scaled" else 1.0,
                         10.0 * float(np.max(np.abs(y0[:y0.size // 2])))) if ceiling is None
          else check_real("ceiling", ceiling, 0.0, low_open=True),

@@ -414,3 +414,10 @@ def test_floor_outside_zero_one_is_refused(floor):
     with pytest.raises(ModelError, match=r"floor must be .*\(0, 1\)"):
         spinup(TONGUE, 0.8, 2.0, 1e-2, floor=floor)
 
+
+def test_a_ramp_and_a_profile_are_not_both_taken():
+    """A ramp (speed_from, speed_to, rate) and a profile both given: the profile was used
+    and the ramp silently dropped (a review). Oracle: the docstring, "a profile instead"."""
+    for ramp in ((0.8, 2.0, 1e-2), (0.8, None, None), (None, None, 1e-2)):
+        with pytest.raises(ModelError, match="a ramp .* or a profile, not both"):
+            spinup(TONGUE, *ramp, profile=([0, 10], [1.0, 1.2]))

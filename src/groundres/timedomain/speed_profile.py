@@ -20,6 +20,8 @@ __all__ = ["ramp_profile", "speed_history"]
 def ramp_profile(speed_from, speed_to, rate, profile):
     """``(kernel speed tuple, ramp end time, first speed, last speed)``."""
     if profile is not None:
+        if any(v is not None for v in (speed_from, speed_to, rate)):
+            raise ModelError("give a ramp (speed_from, speed_to, rate) or a profile, not both")
         times, speeds = (np.asarray(v, dtype=float).ravel() for v in profile)
         if times.size < 2 or times.size != speeds.size:
             raise ModelError(f"profile needs >= 2 (time, speed) pairs of equal length, got "

@@ -31,6 +31,7 @@ from scipy.integrate import solve_ivp
 
 from groundres import PaperForm
 from groundres import example
+from groundres.errors import ModelError
 from groundres.linear.deutsch import deutsch_product, resonance_speed
 from groundres.linear.floquet import monodromy, trace_integral
 from groundres.linear.floquet_modes import floquet_response
@@ -224,3 +225,23 @@ def test_failed_damper_study_and_margin():
     assert widths == sorted(widths)               # less damper, wider band
     margin = stability_margin(HAMMOND, np.linspace(lo, hi, 200))
     assert 0 < margin.damping_ratio < 0.05 and margin.mode == "regressive lag"
+
+
+@pytest.mark.parametrize("method", ["polynomial", "multiblade", "floquet"])
+@pytest.mark.parametrize("option, value, match", [
+    ("noise", -1.0, r"noise must be in \[0, inf\)"),
+    ("xtol", -1.0, r"xtol must be in \(0, inf\)"),
+    ("xtol", 0.0, r"xtol must be in \(0, inf\)"),
+    ("xtol", float("nan"), "xtol must be a finite number"),
+    ("n_grid", 0, r"n_grid must be an integer >= 3, got 0"),
+    ("n_grid", 1, r"n_grid must be an integer >= 3, got 1"),
+])
+def test_bad_grid_and_tolerances_are_refused_by_name(method, option, value, match):
+    """A review: noise=-1 marked the whole range of tongue1984 unstable (every growth rate
+    is above -1/2), xtol=-1 and nan reached scipy's ValueError and numpy's LinAlgError,
+    and n_grid=0 (like xtol=0, noise=0 for Floquet) fell back to the default while n_grid=1
+    was refused. Oracle: the docstring's meanings (a tolerance > 0, a threshold >= 0, a
+    grid of >= 3 speeds), one check for every method, before any eigenvalue is computed."""
+    tongue = example("tongue1984")
+    with pytest.raises(ModelError, match=match):
+        unstable_bands(tongue, 1.0, 2.0, method=method, **{option: value})

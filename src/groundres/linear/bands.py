@@ -21,7 +21,7 @@ from ..errors import ModelError
 from ..model.ground import as_model, model_range, model_speeds
 from ..numerics.intervals import bands_of
 from ..status import Items, Outcome, Status
-from ..validation import check_real, check_text
+from ..validation import check_int, check_real, check_text
 from .modes import NOISE
 
 __all__ = ["UnstableBands", "unstable_bands", "growth_rate", "linear_response", "METHODS",
@@ -144,11 +144,14 @@ def unstable_bands(model, lo: float | None = None, hi: float | None = None, *, r
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
     method = method_for(g, method)
+    n_grid = None if n_grid is None else check_int("n_grid", n_grid, 3)
+    xtol = None if xtol is None else check_real("xtol", xtol, 0.0, low_open=True)
+    noise = None if noise is None else check_real("noise", noise, 0.0)
     if method == "floquet":
         from .floquet import floquet_max_real
 
         bands = bands_of(lambda w: floquet_max_real(g, w), lo, hi, n_grid=n_grid or 60,
-                         xtol=xtol or 1e-12 * hi, noise=noise or NOISE[method])
+                         xtol=xtol or 1e-12 * hi, noise=NOISE[method] if noise is None else noise)
     elif method == "multiblade":
         from .modes import growth_rate as multiblade_growth
 

@@ -161,3 +161,21 @@ def test_the_default_scan_finds_what_a_scan_three_times_finer_finds(seed):
         for a, b in zip(fine, default):
             assert b.scale == pytest.approx(a.scale, rel=1e-8) and b.stable == a.stable
     assert found >= 2                   # a cycle at each speed: the comparison is not empty
+
+
+@pytest.mark.parametrize("n_scan", [0, -5, 3, 9, 2.5, "40"])
+def test_a_scan_too_coarse_to_find_a_cycle_is_refused(n_scan):
+    """n_scan points of a log grid over 9-11 decades of amplitude: n_scan=0 gave
+    hammond1974_hydraulic at 27 rad/s no cycle and the note "the motion grows" (its cycle
+    at x = 1.5 mm is found from 4 points up), n_scan=-5 a numpy ValueError (a review).
+    Oracle: the grid's span, at least a point a decade (MIN_SCAN = 10), for limit_cycles
+    and the branches' seeds alike."""
+    from groundres import branches, example, limit_cycles
+    from groundres.errors import ModelError
+
+    g = example("hammond1974_hydraulic")
+    with pytest.raises(ModelError, match="n_scan must be an integer in"):
+        limit_cycles(g, 27.0, method="el", n_scan=n_scan)
+    with pytest.raises(ModelError, match="n_scan must be an integer in"):
+        branches(g, 20.0, 30.0, method="el", n_scan=n_scan)
+    assert len(limit_cycles(g, 27.0, method="el", n_scan=10).cycles) == 1

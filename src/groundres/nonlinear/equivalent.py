@@ -80,7 +80,7 @@ import numpy as np
 
 from ..numerics.newton import fd_jacobian, newton
 from ..status import Status
-from ..validation import check_real, check_speeds
+from ..validation import check_int, check_real, check_speeds
 from .equivalent_model import EquivalentModel
 from ..numerics.threads import single_blas_thread
 from .equivalent_results import EquivalentCycles, EquivalentResponse
@@ -128,6 +128,12 @@ def _scan_bounds(em: EquivalentModel, omega):
     return math.log(1e-8), math.log(10.0), stop
 
 
+#: fewest and most points of the amplitude scan: its log grid spans 9 to 11 decades of r
+#: (:func:`_scan_bounds`), so fewer than 10 points step by more than a decade, past the
+#: cycles (hammond1974_hydraulic at 27 rad/s: none found below 4 points, "the motion grows")
+MIN_SCAN, MAX_SCAN = 10, 100_000
+
+
 @single_blas_thread
 def equivalent_cycles(model, speed: float, *, n_scan: int = 40) -> EquivalentCycles:
     """Every limit cycle of the equivalent linearisation at rotor speed ``speed``.
@@ -139,11 +145,12 @@ def equivalent_cycles(model, speed: float, *, n_scan: int = 40) -> EquivalentCyc
     speed : float
         Rotor speed (rad/s for an SI model; omega~ for a scaled one).
     n_scan : int
-        Points of the log-scale scan of the mode amplitude (module docstring).
+        Points of the log-scale scan of the mode amplitude (module docstring), at least
+        :data:`MIN_SCAN`.
     """
     em = model if isinstance(model, EquivalentModel) else EquivalentModel(model)
     w = check_real("speed", speed, 0.0, low_open=True)
-    return _cycles_at(em, w, n_scan)
+    return _cycles_at(em, w, check_int("n_scan", n_scan, MIN_SCAN, MAX_SCAN))
 
 
 def _cycles_at(em, w, n_scan):
@@ -354,5 +361,6 @@ def equivalent_response(model, speeds, *, n_scan: int = 40) -> EquivalentRespons
     """:func:`equivalent_cycles` at every speed of ``speeds``."""
     em = model if isinstance(model, EquivalentModel) else EquivalentModel(model)
     w = check_speeds("speeds", speeds)
+    n_scan = check_int("n_scan", n_scan, MIN_SCAN, MAX_SCAN)
     return EquivalentResponse(model=em.model, speeds=w,
                               at_speed=tuple(_cycles_at(em, float(x), n_scan) for x in w))

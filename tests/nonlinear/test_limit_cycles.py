@@ -127,3 +127,15 @@ def test_every_method_notes_a_lag_beyond_the_small_angles():
     assert len(notes["polynomial"]) == len(notes["hb"]) == 1
     assert "--equations blades" in notes["polynomial"][0]
     assert limit_cycles(model, 3.0, method="polynomial").messages == ()
+
+
+@pytest.mark.parametrize("index", [27.2, 2, -1, True, "0"])
+def test_at_takes_the_index_of_a_speed(index):
+    """LimitCycles.at(27.2) (a speed, as the class docstring read "those at one speed")
+    was numpy's IndexError, and at(-1) the last speed's cycles with no speed (speeds[-1:0]
+    is empty). Oracle: at's meaning, speeds[i] for an index 0..N-1."""
+    res = limit_cycles(TONGUE, [1.3, 1.5])
+    assert res.at(1).speeds.tolist() == [1.5] and res.at(np.int64(0)).speed == 1.3
+    with pytest.raises(ModelError, match=r"at takes the index of a speed in \.speeds, 0\.\.1, "
+                                         r"got " + repr(index)[:3]):
+        res.at(index)

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from numbers import Integral
 
 import numpy as np
 
@@ -127,7 +128,7 @@ class LimitCycles(Items):
     """Every limit cycle found at one or more rotor speeds, by speed then amplitude.
 
     ``cycles`` holds them all (each with its ``speed``); :meth:`at` gives those at one
-    speed, ``counts`` how many there are at each. ``status`` is ``SUCCESS`` (also when
+    speed, by its index in ``speeds``; ``counts`` how many there are at each. ``status`` is ``SUCCESS`` (also when
     there is no cycle: an answer), ``NOT_ISOLATED`` where the cycles cannot be
     isolated (a law whose equivalent damping is constant makes the model linear) and
     ``FAILED`` where a solve failed; ``messages`` say where.
@@ -168,7 +169,11 @@ class LimitCycles(Items):
         return out
 
     def at(self, i: int) -> "LimitCycles":
-        """The cycles at ``speeds[i]``."""
+        """The cycles at ``speeds[i]``, ``i`` the index of a speed (0 .. N-1)."""
+        n = self.speeds.size
+        if isinstance(i, bool) or not isinstance(i, Integral) or not 0 <= i < n:
+            raise ModelError(f"at takes the index of a speed in .speeds, 0..{n - 1}, got "
+                             f"{i!r}"[:200])
         w = float(self.speeds[i])
         return LimitCycles(model=self.model, speeds=self.speeds[i:i + 1],
                            cycles=tuple(c for c in self.cycles if c.speed == w),

@@ -253,3 +253,21 @@ def test_a_failed_damper_torus_is_simulated_from_its_floquet_mode():
     assert exact.stable
     for c in ("x", "y"):
         assert row.simulation.amplitudes[c] == pytest.approx(exact.amplitudes[c], rel=1e-2)
+
+
+def test_cycles_of_another_speed_or_model_are_refused():
+    """compare(tongue1984, 1.3, cycles=limit_cycles(tongue1984, 1.5)) compared the 1.5
+    cycle with the orbit at 1.3, and hammond1974_hydraulic's cycles were "compared" on
+    tongue1984 with success (a review). Oracle: the cycles' own model and speeds (1e-9
+    relative, as periodic_orbits)."""
+    from groundres.errors import ModelError
+
+    with pytest.raises(ModelError, match=r"cycles are at 1.5 omega~, not at the speeds asked "
+                                         r"\(1.3 omega~\)"):
+        compare(TONGUE, 1.3, cycles=limit_cycles(TONGUE, 1.5))
+    hydraulic = example("hammond1974_hydraulic")
+    with pytest.raises(ModelError, match="cycles are of another model, "
+                                         "'hammond1974_hydraulic' \\(not 'tongue1984'"):
+        compare(TONGUE, 1.3, cycles=limit_cycles(hydraulic, 27.0))
+    with pytest.raises(ModelError, match="cycles must be a LimitCycles"):
+        compare(TONGUE, 1.3, cycles=[])

@@ -268,3 +268,40 @@ def test_a_law_that_jumps_is_refused_not_shot_for_minutes():
         damper=Sum((Linear(c=0.01), Quadratic(g=1.0))))
     assert smooth.elements[0].law.continuous
     assert periodic_orbits(smooth, 3.5).success
+
+
+def test_tol_seeds_and_cycles_of_the_wrong_kind_are_refused():
+    """A review: tol=-1 was accepted (limit_cycles refuses it: a residual tolerance in
+    (0, 1]); seeds="bogus" and cycles=5 were AttributeErrors from inside (field.py,
+    orbits.py). Oracle: the docstring's types, named in the message."""
+    tongue = example("tongue1984")
+    for tol in (-1.0, 0.0, 2.0):
+        with pytest.raises(ModelError, match=r"tol must be in \(0, 1\]"):
+            periodic_orbits(tongue, 1.3, tol=tol)
+    for seeds in ("bogus", 5, [1.0], [(np.zeros(12),)]):
+        with pytest.raises(ModelError, match=r"seeds must be limit cycles .* \(y0, period\) "
+                                             r"pairs"):
+            periodic_orbits(tongue, 1.3, seeds=seeds)
+    with pytest.raises(ModelError, match="cycles must be a LimitCycles .*, got int 5"):
+        periodic_orbits(tongue, 1.3, cycles=5)
+
+
+def test_cycles_of_another_speed_or_model_are_refused():
+    """cycles=limit_cycles(tongue1984, 1.5) at 1.3 gave no orbit, the 1.5 cycles dropped
+    silently (a review), and those of another model would be shot as this one's. Oracle:
+    the cycles' own model and speeds (1e-9 relative); an equal model loaded again and a
+    speed off by 1e-12 relative are the same, and shoot the orbit of the cycles computed
+    inside."""
+    tongue = example("tongue1984")
+    with pytest.raises(ModelError, match=r"cycles are at 1.5 omega~, not at the speeds asked "
+                                         r"\(1.3 omega~\)"):
+        periodic_orbits(tongue, 1.3, cycles=limit_cycles(tongue, 1.5))
+    with pytest.raises(ModelError, match="cycles are at 1.3, 1.5 omega~"):
+        periodic_orbits(tongue, 1.3, cycles=limit_cycles(tongue, [1.3, 1.5]))
+    with pytest.raises(ModelError, match="cycles are of another model, 'paper model'"):
+        periodic_orbits(tongue, 1.3, cycles=limit_cycles(MODEL, 1.3))
+    inside = periodic_orbits(tongue, 1.3)
+    given = periodic_orbits(tongue, 1.3, cycles=limit_cycles(example("tongue1984"),
+                                                             1.3 * (1 + 1e-12)))
+    assert len(given) == len(inside) == 1
+    assert given.orbits[0].period == pytest.approx(inside.orbits[0].period, rel=1e-9)

@@ -41,7 +41,7 @@ from ..status import Items, Status
 from ..validation import check_options, check_text
 
 __all__ = ["SteadyAmplitudes", "LimitCycle", "LimitCycles", "limit_cycles", "METHODS",
-           "methods_for", "polynomial_mode", "from_harmonic"]
+           "methods_for", "polynomial_mode", "from_harmonic", "given_cycles"]
 
 #: the methods, in the order ``"auto"`` prefers them
 METHODS = ("polynomial", "hb", "el")
@@ -183,6 +183,26 @@ class LimitCycles(Items):
         return {"model": self.model.name, "method": self.method, "speeds": self.speeds.tolist(),
                 "counts": self.counts.tolist(), "cycles": [c.to_dict() for c in self.cycles],
                 "status": self.status.code, "success": self.success, "messages": list(self.messages)}
+
+
+def given_cycles(cycles, model: GroundModel, speeds) -> LimitCycles:
+    """``cycles``, a caller's precomputed :class:`LimitCycles` (the ``cycles=`` of compare and
+    periodic_orbits), checked to be of ``model`` (the same object, or one of the same
+    parameters) at ``speeds`` (each to 1e-9 relative): ModelError otherwise, as cycles of
+    another model or speed would be answered as this one's."""
+    if not isinstance(cycles, LimitCycles):
+        raise ModelError(f"cycles must be a LimitCycles (the result of limit_cycles), got "
+                         f"{type(cycles).__name__} {cycles!r}"[:200])
+    if cycles.model is not model and cycles.model.to_dict() != model.to_dict():
+        raise ModelError(f"cycles are of another model, {cycles.model.name!r} (not "
+                         f"{model.name!r}, or with other parameters): compute them with "
+                         f"limit_cycles on this model")
+    w = np.asarray(speeds, dtype=float)
+    if cycles.speeds.shape != w.shape or not np.allclose(cycles.speeds, w, rtol=1e-9, atol=0):
+        have, want = (", ".join(f"{x:.6g}" for x in v[:5]) for v in (cycles.speeds, w))
+        raise ModelError(f"cycles are at {have} {model.speed_unit}, not at the speeds asked "
+                         f"({want} {model.speed_unit}): compute them at these speeds")
+    return cycles
 
 
 def methods_for(model) -> tuple:

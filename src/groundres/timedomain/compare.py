@@ -159,7 +159,7 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     **simulate_options
         Passed to :func:`~groundres.timedomain.simulate.simulate` (``t_end``, ``rtol`` ...).
     """
-    from ..nonlinear.limit_cycles import limit_cycles, methods_for
+    from ..nonlinear.limit_cycles import given_cycles, limit_cycles, methods_for
     from .simulate import simulate
 
     g = as_model(model)
@@ -167,7 +167,7 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     check_options(simulate_options, simulate, "compare (passed to simulate)",
                   skip=("model", "speed", "rpm", "init", "kinematics", "method"))
     if cycles is not None:
-        found = cycles
+        found = given_cycles(cycles, g, speeds)
     else:
         if method == "auto":
             method = next(m for m in methods_for(g) if m != "hb")

@@ -42,6 +42,7 @@ function's X~ is the first).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,9 +51,10 @@ from scipy.integrate import solve_ivp
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..model.multiblade import inverse_coleman
-from ..nonlinear.limit_cycles import SteadyAmplitudes
+from ..nonlinear.limit_cycles import LimitCycle, SteadyAmplitudes, given_cycles
 from ..numerics.shooting import floquet_split, solve_orbit
 from ..status import Items, Status
+from ..validation import check_real
 from .field import OrbitField, check_form
 from .forms import lags_known, paper_applies
 
@@ -315,6 +317,23 @@ def _same(a: PeriodicOrbit, b: PeriodicOrbit, rtol: float = 1e-5) -> bool:
     return all(abs(a.amplitudes[c] - b.amplitudes[c]) <= rtol * big for c in a.amplitudes)
 
 
+def _checked_seeds(seeds) -> list:
+    """``seeds`` as a list, each a limit cycle with a mode or state to start from or a
+    ``(y0, period)`` pair: ModelError naming what a seed is otherwise."""
+    what = "seeds must be limit cycles (from limit_cycles) or (y0, period) pairs"
+    if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Iterable):
+        raise ModelError(f"{what}, got {seeds!r}"[:200])
+    out = list(seeds)
+    for s in out:
+        if isinstance(s, LimitCycle):
+            if s.mode is None and s.state is None:
+                raise ModelError(f"seeds: the limit cycle at {s.speed:.6g} has neither a mode "
+                                 f"nor a state to start the shooting from")
+        elif not (isinstance(s, tuple) and len(s) == 2):
+            raise ModelError(f"{what}, got {type(s).__name__} {s!r} among them"[:200])
+    return out
+
+
 def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "auto",
                     tol: float = 1e-9, cycles=None) -> PeriodicOrbits:
     """Exact periodic orbits of ``model`` at rotor speed(s) ``speed`` (module docstring).
@@ -329,14 +348,16 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
         Limit cycles, or ``(y0, period)`` pairs (model multiblade states, model time; one
         speed only); default every cycle of
         :func:`~groundres.nonlinear.limit_cycles.limit_cycles` at each speed (or of
-        ``cycles``, a precomputed :class:`~groundres.nonlinear.limit_cycles.LimitCycles`).
+        ``cycles``, a precomputed :class:`~groundres.nonlinear.limit_cycles.LimitCycles`
+        of this model at these speeds).
     method : {"auto", "paper", "multiblade"}
         The coordinates shot in (module docstring); ``"auto"``: the paper's where it applies.
     tol : float
-        Newton's residual tolerance.
+        Newton's residual tolerance, in (0, 1].
     """
     g = check_form(model)
     speeds = model_speeds(g, speed, rpm)
+    tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
     fld = OrbitField(g, choose_method(g, method))
     messages, seed_status = (), Status.SUCCESS
     if seeds is None:
@@ -344,13 +365,15 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
             from ..nonlinear.limit_cycles import limit_cycles
 
             cycles = limit_cycles(g, speeds)
-        seeds = [c for c in cycles.cycles if c.mode is not None or c.state is not None]
+        cycles = given_cycles(cycles, g, speeds)
         messages, seed_status = cycles.messages, cycles.status
-        pairs = [(c.speed, c) for c in seeds]
+        # each cycle at the speed asked (its own agrees to 1e-9)
+        pairs = [(float(w), c) for i, w in enumerate(speeds) for c in cycles.at(i).cycles
+                 if c.mode is not None or c.state is not None]
     elif speeds.size != 1:
         raise ModelError("seeds are for one speed; give one speed with them")
     else:
-        pairs = [(float(speeds[0]), s) for s in seeds]
+        pairs = [(float(speeds[0]), s) for s in _checked_seeds(seeds)]
     found, failed = [], []
     for w in speeds:
         here = []

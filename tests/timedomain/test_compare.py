@@ -271,3 +271,14 @@ def test_cycles_of_another_speed_or_model_are_refused():
         compare(TONGUE, 1.3, cycles=limit_cycles(hydraulic, 27.0))
     with pytest.raises(ModelError, match="cycles must be a LimitCycles"):
         compare(TONGUE, 1.3, cycles=[])
+
+
+def test_bad_kinematics_is_refused_before_anything_runs():
+    """kinematics="bogus" gave a Comparison with status failed, the message buried in a row
+    (a review). Oracle: the house rule, bad input is a ModelError naming it, up front."""
+    from groundres.errors import ModelError
+
+    for bad in ("bogus", ["linear"]):
+        with pytest.raises(ModelError, match="kinematics must be one of linear, exact, "
+                                             "second_order, got "):
+            compare(TONGUE, 1.3, kinematics=bad)

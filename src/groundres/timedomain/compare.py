@@ -160,12 +160,14 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
         Passed to :func:`~groundres.timedomain.simulate.simulate` (``t_end``, ``rtol`` ...).
     """
     from ..nonlinear.limit_cycles import given_cycles, limit_cycles, methods_for
+    from .forms import check_kinematics
     from .simulate import simulate
 
     g = as_model(model)
     speeds = model_speeds(g, speed, rpm)
     check_options(simulate_options, simulate, "compare (passed to simulate)",
                   skip=("model", "speed", "rpm", "init", "kinematics", "method"))
+    check_kinematics(kinematics)
     if cycles is not None:
         found = given_cycles(cycles, g, speeds)
     else:

@@ -41,7 +41,7 @@ from ..model.multiblade import inverse_coleman
 from .equations import KINEMATICS, ground_multiblade_params, ground_params, mbc_params
 
 __all__ = ["Form", "form_for", "multiblade_applies", "paper_applies", "paper_coordinates",
-           "lags_known", "METHODS"]
+           "lags_known", "check_kinematics", "METHODS"]
 
 #: the methods of a time integration (``"paper"`` is the fast path of ``"multiblade"``)
 METHODS = ("multiblade", "blades")
@@ -154,6 +154,14 @@ def _solve(basis, x):
     return u, float(np.max(np.abs(basis @ u - x))) if x.size else 0.0
 
 
+def check_kinematics(kinematics) -> str:
+    """``kinematics`` if it names blade kinematics (:data:`KINEMATICS`), else ModelError."""
+    if not isinstance(kinematics, str) or kinematics not in KINEMATICS:
+        raise ModelError(f"kinematics must be one of {', '.join(KINEMATICS)}, got "
+                         f"{kinematics!r}"[:200])
+    return kinematics
+
+
 def form_for(model: GroundModel, speed: float, *, kinematics: str = "linear",
              method: str = "auto", start=None, profile=None) -> Form:
     """The form that integrates ``model`` at ``speed`` (module docstring).
@@ -163,9 +171,7 @@ def form_for(model: GroundModel, speed: float, *, kinematics: str = "linear",
     they do not apply) or ``"blades"``; ``start`` an individual-blade state at t = 0;
     ``profile`` a kernel speed profile in model time (spin-up), ``speed`` its first speed.
     """
-    if kinematics not in KINEMATICS:
-        raise ModelError(f"kinematics must be one of {', '.join(KINEMATICS)}, got "
-                         f"{kinematics!r}")
+    check_kinematics(kinematics)
     if method not in ("auto", *METHODS):
         raise ModelError(f"method must be 'auto' or one of {', '.join(METHODS)}, got "
                          f"{method!r}")

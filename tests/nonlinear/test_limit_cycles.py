@@ -139,3 +139,14 @@ def test_at_takes_the_index_of_a_speed(index):
     with pytest.raises(ModelError, match=r"at takes the index of a speed in \.speeds, 0\.\.1, "
                                          r"got " + repr(index)[:3]):
         res.at(index)
+
+
+@pytest.mark.parametrize("name, method", [("tongue1984", "polynomial"),
+                                          ("hammond1974_failed", "hb"),
+                                          ("hammond1974_failed", "el")])
+def test_a_misspelt_speed_is_named_as_an_unknown_option(name, method):
+    """limit_cycles(t, spead=1.3) said "give speed ... or rpm, one of them", not that spead
+    is no option (a review): the options are checked before the speed. Oracle: the
+    method's own keyword parameters."""
+    with pytest.raises(ModelError, match=f"spead: not an option of limit_cycles \\({method}\\)"):
+        limit_cycles(example(name), spead=1.3, method=method)

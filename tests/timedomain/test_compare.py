@@ -282,3 +282,12 @@ def test_bad_kinematics_is_refused_before_anything_runs():
         with pytest.raises(ModelError, match="kinematics must be one of linear, exact, "
                                              "second_order, got "):
             compare(TONGUE, 1.3, kinematics=bad)
+
+
+def test_a_misspelt_speed_is_named_as_an_unknown_option():
+    """compare(t, spead=1.3) said "give speed ... or rpm, one of them" (a review): the
+    options are checked before the speed. Oracle: simulate's keyword parameters."""
+    from groundres.errors import ModelError
+
+    with pytest.raises(ModelError, match="spead: not an option of compare"):
+        compare(TONGUE, spead=1.3)

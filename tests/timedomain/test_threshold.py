@@ -227,3 +227,10 @@ def test_threshold_near_a_band_edge_where_rest_is_barely_stable():
     (row,) = res.rows
     assert 0.6 * lag_u < row.threshold < 1.2 * lag_u < 0.1 * lag_s
     assert any(st["outcome"] == "rest" and st["status"] == "not_settled" for st in row.starts)
+
+
+def test_a_misspelt_speed_is_named_as_an_unknown_option():
+    """basin_threshold(t, spead=1.75) said "give speed ... or rpm, one of them" (a review):
+    the options are checked before the speed. Oracle: simulate's keyword parameters."""
+    with pytest.raises(ModelError, match="spead: not an option of basin_threshold"):
+        basin_threshold(example("tongue1984"), spead=1.75)

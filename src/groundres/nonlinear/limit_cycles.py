@@ -241,7 +241,6 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
     LimitCycles
     """
     g = as_model(model)
-    speeds = model_speeds(g, speed, rpm)
     if not g.elements:
         raise ModelError(f"{g.name!r} has no nonlinear element: it has no limit cycle to find "
                          f"(add a nonlinear damper, e.g. hydraulic_coefficient_N_s2_per_m2 or "
@@ -256,12 +255,28 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
         raise ModelError(f"method {method!r} does not apply to {g.name!r}: the polynomial "
                          f"method needs the paper's form (fuselage in x only, identical "
                          f"blades, one gear damper in x); use one of {', '.join(available)}")
+    _check_method_options(method, options)       # a misspelt speed= too, before the speed
+    speeds = model_speeds(g, speed, rpm)
     if method == "polynomial":
-        check_options(options, _polynomial, "limit_cycles (polynomial)", skip=("g", "speeds"))
         return _polynomial(g, speeds)
     if method == "hb":
         return _harmonic(g, speeds, **options)
     return _equivalent(g, speeds, **options)
+
+
+def _check_method_options(method: str, options: dict) -> None:
+    """The ``**options`` of :func:`limit_cycles` must be the method's (a ModelError naming
+    the unknown ones and the method's own)."""
+    if method == "polynomial":
+        check_options(options, _polynomial, "limit_cycles (polynomial)", skip=("g", "speeds"))
+    elif method == "hb":
+        from .harmonic_cycles import harmonic_cycles
+
+        check_options(options, harmonic_cycles, "limit_cycles (hb)", skip=("model", "speed"))
+    else:
+        from .equivalent import equivalent_cycles
+
+        check_options(options, equivalent_cycles, "limit_cycles (el)", skip=("model", "speed"))
 
 
 # -- the paper's polynomial ---------------------------------------------------------------
@@ -315,7 +330,6 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
     from .equivalent import equivalent_cycles
     from .equivalent_model import EquivalentModel
 
-    check_options(options, equivalent_cycles, "limit_cycles (el)", skip=("model", "speed"))
     em = EquivalentModel(g)
     cycles, messages, ok = [], [], True
     for w in speeds:
@@ -366,7 +380,6 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
     from .harmonic import HarmonicSolver
     from .harmonic_cycles import harmonic_cycles
 
-    check_options(options, harmonic_cycles, "limit_cycles (hb)", skip=("model", "speed"))
     solver = options.pop("solver", None) or HarmonicSolver(g, options.pop("route", None))
     cycles, messages, ok = [], [], True
     for w in speeds:

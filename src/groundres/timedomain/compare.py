@@ -164,9 +164,9 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     from .simulate import simulate
 
     g = as_model(model)
-    speeds = model_speeds(g, speed, rpm)
     check_options(simulate_options, simulate, "compare (passed to simulate)",
                   skip=("model", "speed", "rpm", "init", "kinematics", "method"))
+    speeds = model_speeds(g, speed, rpm)
     check_kinematics(kinematics)
     if cycles is not None:
         found = given_cycles(cycles, g, speeds)

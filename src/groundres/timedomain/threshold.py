@@ -332,13 +332,13 @@ def basin_threshold(model, speed=None, *, rpm=None, direction="cycle", low=None,
     """
     from .starts import cycle_state, initial_state
 
-    g = as_model(model)
-    speeds = model_speeds(g, speed, rpm)
-    method = _method(g, method)
     from .simulate import simulate
 
+    g = as_model(model)
     check_options(simulate_options, simulate, "basin_threshold (passed to simulate)",
                   skip=("model", "speed", "rpm", "init", "t_end", "method"))
+    speeds = model_speeds(g, speed, rpm)
+    method = _method(g, method)
     if method == "batch" and simulate_options:
         raise ModelError(f"{', '.join(sorted(simulate_options))}: simulate options apply to "
                          f"method 'simulate'; the batch kernel ('batch') takes t_end only")

@@ -229,6 +229,21 @@ def test_threshold_near_a_band_edge_where_rest_is_barely_stable():
     assert any(st["outcome"] == "rest" and st["status"] == "not_settled" for st in row.starts)
 
 
+def test_a_bracket_and_t_end_are_checked_by_name():
+    """A review: low=-1.0 alone was accepted and ignored (the bracket is used only with
+    both ends), and t_end=-1 was refused as the internal "t_span". Oracle: the docstring
+    (sizes > 0 bracketing the threshold; a simulated time > 0), in the caller's names."""
+    tongue = example("tongue1984")
+    with pytest.raises(ModelError, match=r"low must be in \(0, inf\), got -1"):
+        basin_threshold(tongue, 1.75, low=-1.0)
+    with pytest.raises(ModelError, match="give low and high together"):
+        basin_threshold(tongue, 1.75, low=0.5)
+    with pytest.raises(ModelError, match="give low and high together"):
+        basin_threshold(tongue, 1.75, high=2.0)
+    with pytest.raises(ModelError, match=r"t_end must be in \(0, 1e\+07\], got -1"):
+        basin_threshold(tongue, 1.75, t_end=-1)
+
+
 def test_a_misspelt_speed_is_named_as_an_unknown_option():
     """basin_threshold(t, spead=1.75) said "give speed ... or rpm, one of them" (a review):
     the options are checked before the speed. Oracle: simulate's keyword parameters."""

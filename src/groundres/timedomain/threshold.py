@@ -318,7 +318,8 @@ def basin_threshold(model, speed=None, *, rpm=None, direction="cycle", low=None,
     direction : "cycle" or dict
         The start's shape (module docstring).
     low, high : float, optional
-        Sizes bracketing the threshold (default: from the unstable cycle, widened).
+        Sizes bracketing the threshold, > 0, both or neither (default: from the unstable
+        cycle, widened).
     rel_tol : float, optional
         Relative bracket width to stop at (default 1e-3 ``"batch"``, 0.02 ``"simulate"``).
     max_iter : int
@@ -346,10 +347,14 @@ def basin_threshold(model, speed=None, *, rpm=None, direction="cycle", low=None,
     rel_tol = check_real("rel_tol", (1e-3 if method == "batch" else 0.02) if rel_tol is None
                          else rel_tol, 0.0, 1.0, low_open=True)
     direction = _check_direction(direction)
+    low = None if low is None else check_real("low", low, 0.0, low_open=True)
+    high = None if high is None else check_real("high", high, low or 0.0, low_open=True)
     given = low is not None and high is not None
-    if given:
-        low = check_real("low", low, 0.0, low_open=True)
-        high = check_real("high", high, low, low_open=True)
+    if (low is None) != (high is None):
+        raise ModelError(f"give low and high together (sizes bracketing the threshold), or "
+                         f"neither; got only {'low' if high is None else 'high'}")
+    if t_end is not None:
+        t_end = check_real("t_end", t_end, 0.0, 1e7, low_open=True)
     pairs = [None] * speeds.size
     if direction == "cycle" or not given or method == "batch":
         from ..nonlinear.limit_cycles import limit_cycles

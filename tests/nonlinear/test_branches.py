@@ -213,3 +213,21 @@ def test_subcritical_band_edges_are_jumps_up_from_rest(tmp_path):
         assert j.to_amplitude == pytest.approx(stable[0], rel=0.02)
     paper = branches(GroundModel.from_paper(TONGUE1984), 0.5, 8.0)
     assert not [j for j in paper.jumps if j.from_amplitude == 0.0]
+
+
+@pytest.mark.parametrize("method", ["polynomial", "hb", "el"])
+@pytest.mark.parametrize("options, match", [
+    ({"jumps": "no"}, "jumps must be True or False, got 'no'"),
+    ({"n_seeds": -1}, "n_seeds must be an integer >= 2, got -1"),
+    ({"n_seeds": 0}, "n_seeds must be an integer >= 2, got 0"),
+    ({"n_seeds": 2.5}, "n_seeds must be an integer >= 2, got 2.5"),
+    ({"ds_max": -1}, r"ds_max must be in \(0, inf\), got -1"),
+])
+def test_bad_options_are_one_check_for_every_method(method, options, match):
+    """A review: jumps="no" (a truthy string) was taken as True; n_seeds=-1 was accepted by
+    harmonic balance (no seed is taken inside a band) while the polynomial route refused
+    n_seeds=0; ds_max=-1 ran to a long FAILED message. Oracle: the docstring's types
+    and ranges, the same for every method, before anything is traced."""
+    g = GroundModel.from_paper(TONGUE1984)
+    with pytest.raises(ModelError, match=match):
+        branches(g, 1.0, 2.0, method=method, **options)

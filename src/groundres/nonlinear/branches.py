@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
 from ..status import Items, Outcome, Status
-from ..validation import check_options, check_text
+from ..validation import check_int, check_options, check_real, check_text
 from .limit_cycles import methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
@@ -171,10 +171,14 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=Non
         Also find the jumps (:func:`groundres.nonlinear.jumps.find_jumps`; they cost a
         limit-cycle solve at each fold).
     **options
-        Passed to the method's continuation (``n_seeds``, ...).
+        Passed to the method's continuation (``n_seeds``, an integer >= 2; the arclength
+        steps ``ds``, ``ds_max`` > 0; ...).
     """
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
+    if not isinstance(jumps, (bool, np.bool_)):
+        raise ModelError(f"jumps must be True or False, got {jumps!r}"[:200])
+    options = _checked_steps(options)
     if not g.elements:
         raise ModelError(f"{g.name!r} has no nonlinear element: it has no limit-cycle branch")
     available = methods_for(g)
@@ -191,6 +195,19 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=Non
         out = Branches(model=g, speed_range=out.speed_range, method=out.method,
                        branches=out.branches, jumps=find_jumps(out), status=out.status,
                        message=out.message, raw=out.raw)
+    return out
+
+
+def _checked_steps(options: dict) -> dict:
+    """The options every method's continuation takes, checked once whatever the method:
+    ``n_seeds`` an integer >= 2 (seeding speeds over the range), the arclength steps ``ds``
+    and ``ds_max`` > 0 (a step <= 0 ran the continuation to a long FAILED message)."""
+    out = dict(options)
+    if "n_seeds" in out:
+        out["n_seeds"] = check_int("n_seeds", out["n_seeds"], 2)
+    for name in ("ds", "ds_max"):
+        if out.get(name) is not None:
+            out[name] = check_real(name, out[name], 0.0, low_open=True)
     return out
 
 

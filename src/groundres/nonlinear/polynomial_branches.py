@@ -15,11 +15,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.polynomial import polynomial as P
 
-from ..validation import check_real
+from ..validation import check_int, check_real
 from .curve import _params, amplitude_on_curve, curve_damping, curve_residual
 from ..numerics.continuation import pseudo_arclength
 from ..numerics.newton import newton
-from ..errors import ModelError
 from ..status import Status
 from .polynomial import polynomial_cycles, polynomial_response
 from ..linear.eigen import paper_bands
@@ -135,8 +134,7 @@ def branch_diagram(model: PaperForm, omega_range, *, n_seeds: int = 24,
     """
     lo = check_real("omega_range[0]", omega_range[0], 0.0, low_open=True)
     hi = check_real("omega_range[1]", omega_range[1], lo, low_open=True)
-    if n_seeds < 2:
-        raise ModelError(f"n_seeds must be an integer >= 2, got {n_seeds}")
+    n_seeds = check_int("n_seeds", n_seeds, 2)
     if ds_max is None:
         ds_max = min(0.05, max(2.0 * min(model.nb, model.epsilon), 0.002))
     residual, jac = curve_residual(model)

@@ -131,3 +131,16 @@ def test_the_junction_dict_is_strict_json_where_no_cycle_meets_it():
     assert j.success and j.c_total <= 2 * 0.7 and math.isnan(j.amplitude)
     d = json.loads(json.dumps(j.to_dict(), allow_nan=False))
     assert d["amplitude"] is None and d["nb"] == j.nb
+
+
+def test_an_unknown_option_is_named_with_the_options():
+    """gr.junction(t, bogus=1) was a TypeError naming the internal branch_junction() (a
+    review). Oracle: branch_junction's keyword parameters, listed as the other **options
+    functions list theirs; a known option still reaches it."""
+    from groundres import ModelError, example, junction
+
+    t = example("tongue1984")
+    with pytest.raises(ModelError, match=r"bogus: not an option of junction \(its options: "
+                                         r"seed, tol, max_iter\)"):
+        junction(t, bogus=1)
+    assert junction(t, max_iter=60).nb == branch_junction(t.paper).nb

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..validation import check_real
+from ..validation import check_options, check_real
 from .curve import amplitude_on_curve, curve_damping, curve_scale, curve_value
 from ..errors import ModelError
 from ..numerics.newton import newton
@@ -301,6 +301,7 @@ def junction(model, **options) -> BranchJunction:
     from ..model.ground import as_model
 
     g = as_model(model)
+    check_options(options, branch_junction, "junction", skip=("model",))
     paper = g.paper
     if paper is None:
         raise ModelError(f"the branch junction is a question of the paper's form (a fuselage "

@@ -228,3 +228,13 @@ def test_one_part_may_be_named_by_its_string():
     with pytest.raises(ModelError, match=r"parts must be from lag, gear, failed, margin, "
                                          r"got \['lags'\]"):
         design(G, parts="lags")
+
+
+def test_a_part_named_twice_is_refused():
+    """design(t, 0.5, 8, parts=["margin", "margin"]) was accepted while the command line
+    refuses a repeated --only part (a review). Oracle: the CLI's rule, the same for the API."""
+    from groundres.errors import ModelError
+    from groundres.linear.design import design
+
+    with pytest.raises(ModelError, match=r"parts names a part twice: \['margin', 'margin'\]"):
+        design(example("tongue1984"), 0.5, 8.0, parts=["margin", "margin"])

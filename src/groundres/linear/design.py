@@ -514,6 +514,8 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")
+    if len(set(parts)) != len(parts):
+        raise ModelError(f"parts names a part twice: {list(parts)!r}")
     grid = np.linspace(lo, hi, check_int("n_speeds", n_speeds, 2))
     return Design(model=g, speed_range=(lo, hi),
                   lag=stabilising_damping(g, "lag", lo, hi) if "lag" in parts else None,

@@ -544,3 +544,37 @@ def test_the_limit_cycle_method_applies_to_samples_with_a_failed_damper():
         4067.5, 0.1)}, fields={LAG: "lag_damper"}))
     assert check_limit_cycle(intact, LimitCycleBound(disturbance=0.01, bound=0.005,
                                                      coordinate="x")).method == "polynomial"
+
+
+_TONGUE_UNCERTAINTY = """
+[uncertainty]
+samples = 64
+seed = 1
+[uncertainty.parameters]
+nb = {distribution = "uniform", low = 0.02, high = 0.08}
+n0 = {distribution = "uniform", low = 0.01, high = 0.04}
+"""
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"samples": 0}, "samples must be an integer >= 1, got 0"),
+    ({"samples": -3}, "samples must be an integer >= 1, got -3"),
+    ({"seed": -1}, "seed must be an integer >= 0, got -1"),
+    ({"seed": "a"}, "seed must be an integer >= 0, got 'a'"),
+    ({"threads": 0}, "threads must be an integer >= 1, got 0"),
+    ({"uncertainty": {}}, r"uncertainty must be an Uncertainty \(from read_uncertainty\), "
+                          r"got dict"),
+    ({"limit_cycle": "bogus"}, "limit_cycle must be a LimitCycleBound .*, got str 'bogus'"),
+])
+def test_bad_options_are_refused_by_name(tmp_path, options, match):
+    """A review, on tongue1984 with an [uncertainty] table: samples=0 ran the file's 64 (a
+    '0 or default'), seed=-1 and seed="a" were numpy's errors, threads=0 was accepted, and
+    an uncertainty that is a dict or a limit_cycle that is a string AttributeErrors.
+    Oracle: the docstring's types and the file's own ranges (samples >= 1, seed >= 0)."""
+    path = tmp_path / "t_unc.toml"
+    with open(shipped_model_path("tongue1984"), encoding="utf-8") as f:
+        path.write_text(f.read() + _TONGUE_UNCERTAINTY)
+    model, u = load_model(path), read_uncertainty(path)
+    args = {"uncertainty": u} | options
+    with pytest.raises(ModelError, match=match):
+        rel.reliability(model, args.pop("uncertainty"), [1.3, 1.5], **args)

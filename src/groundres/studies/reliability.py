@@ -233,9 +233,17 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
         milliseconds by the paper's polynomial).
     """
     t0 = time.perf_counter()
-    n = check_int("samples", samples or uncertainty.samples or 1024, 1)
-    method = method or uncertainty.method
-    seed = uncertainty.seed if seed is None else seed
+    if not isinstance(uncertainty, Uncertainty):
+        raise ModelError(f"uncertainty must be an Uncertainty (from read_uncertainty), got "
+                         f"{type(uncertainty).__name__}")
+    if limit_cycle is not None and not isinstance(limit_cycle, LimitCycleBound):
+        raise ModelError(f"limit_cycle must be a LimitCycleBound (disturbance, bound, "
+                         f"coordinate, method), got {type(limit_cycle).__name__} "
+                         f"{limit_cycle!r}"[:200])
+    n = check_int("samples", (uncertainty.samples or 1024) if samples is None else samples, 1)
+    method = uncertainty.method if method is None else method
+    seed = uncertainty.seed if seed is None else check_int("seed", seed, 0)
+    threads = None if threads is None else check_int("threads", threads, 1)
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
     sobol_samples = _check_sobol(sobol_samples)
     speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds"))

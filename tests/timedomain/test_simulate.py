@@ -463,3 +463,14 @@ def test_floor_outside_zero_one_is_refused(floor):
     unstable band (a review). Oracle: the docstring's meaning, a fraction in (0, 1)."""
     with pytest.raises(ModelError, match=r"floor must be .*\(0, 1\)"):
         simulate(MODEL, 1.3, floor=floor)
+
+
+def test_no_cycle_to_start_on_names_the_speed_with_its_unit():
+    """simulate(hammond1974_failed, rpm=313.5, init="lco:upper") said "no limit cycle at
+    speed 32.8296", a number in no unit the user typed (a review). Oracle: the model's
+    speed unit, and for an SI model the rpm (313.5 rpm = 32.8296 rad/s, pi/30)."""
+    with pytest.raises(ModelError, match=r"no limit cycle at speed 32\.8296 rad/s "
+                                         r"\(313\.5 rpm\)"):
+        simulate(example("hammond1974_failed"), rpm=313.5, init="lco:upper")
+    with pytest.raises(ModelError, match="no limit cycle at speed 2.4 omega~;"):
+        simulate(example("tongue1984"), 2.4, init="lco:upper")

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model
+from ..model.units import rad_s_to_rpm
 from ..validation import check_real, split_items
 from .forms import Form
 
@@ -120,8 +121,10 @@ def _lco_state(g, speed, spec: str) -> np.ndarray:
         check_real("init scale", scale, 0.0, 1e3, low_open=True)
     found = [c for c in limit_cycles(g, speed).cycles
              if c.mode is not None or c.state is not None]
-    if not found:
-        raise ModelError(f"init {spec!r}: no limit cycle at speed {speed:g}; start from "
+    if not found:               # the speed as typed too: an SI model's may be given in rpm
+        at = f"{speed:.6g} {g.speed_unit}" + (f" ({float(rad_s_to_rpm(speed)):.6g} rpm)"
+                                              if g.units == "SI" else "")
+        raise ModelError(f"init {spec!r}: no limit cycle at speed {at}; start from "
                          f"NAME=VALUE instead")
     size = [max(c.amplitudes.values()) for c in found]
     return cycle_state(g, found[int(np.argmax(size) if parts[1] == "upper" else

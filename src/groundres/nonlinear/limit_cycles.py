@@ -128,10 +128,10 @@ class LimitCycles(Items):
     """Every limit cycle found at one or more rotor speeds, by speed then amplitude.
 
     ``cycles`` holds them all (each with its ``speed``); :meth:`at` gives those at one
-    speed, by its index in ``speeds``; ``counts`` how many there are at each. ``status`` is ``SUCCESS`` (also when
-    there is no cycle: an answer), ``NOT_ISOLATED`` where the cycles cannot be
-    isolated (a law whose equivalent damping is constant makes the model linear) and
-    ``FAILED`` where a solve failed; ``messages`` say where.
+    speed, by its index in ``speeds``; ``counts`` how many there are at each. ``status``
+    is ``SUCCESS`` (also when there is no cycle: an answer), ``NOT_ISOLATED`` where the
+    cycles cannot be isolated (a law whose equivalent damping is constant makes the model
+    linear) and ``FAILED`` where a solve failed; ``messages`` say where.
     """
 
     items = "cycles"                # the parts (status.Items)

@@ -186,3 +186,26 @@ def test_the_small_cycle_just_inside_a_supercritical_band_edge_is_found(above):
         assert res.success and len(res.cycles) == 1 and res.cycles[0].stable, res.message
         y = res.cycles[0].amplitudes["y"]
         assert y == pytest.approx(a + slope * (above - 4e-3), rel=0.05)
+
+
+@pytest.mark.parametrize("index", [27.2, 2, -1, True, "0"])
+def test_at_takes_the_index_of_a_speed(index):
+    """LimitCycles.at(27.2) (a speed, as the class docstring read "those at one speed")
+    was numpy's IndexError, and at(-1) the last speed's cycles with no speed (speeds[-1:0]
+    is empty). Oracle: at's meaning, speeds[i] for an index 0..N-1."""
+    res = limit_cycles(TONGUE, [1.3, 1.5])
+    assert res.at(1).speeds.tolist() == [1.5] and res.at(np.int64(0)).speed == 1.3
+    with pytest.raises(ModelError, match=r"at takes the index of a speed in \.speeds, 0\.\.1, "
+                                         r"got " + repr(index)[:3]):
+        res.at(index)
+
+
+@pytest.mark.parametrize("name, method", [("tongue1984", "polynomial"),
+                                          ("hammond1974_failed", "hb"),
+                                          ("hammond1974_failed", "el")])
+def test_a_misspelt_speed_is_named_as_an_unknown_option(name, method):
+    """limit_cycles(t, spead=1.3) said "give speed ... or rpm, one of them", not that spead
+    is no option (a review): the options are checked before the speed. Oracle: the
+    method's own keyword parameters."""
+    with pytest.raises(ModelError, match=f"spead: not an option of limit_cycles \\({method}\\)"):
+        limit_cycles(example(name), spead=1.3, method=method)

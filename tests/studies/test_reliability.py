@@ -584,3 +584,37 @@ def test_a_sample_that_is_no_model_is_failed_not_the_run(tmp_path):
     failed = np.array([s is not Status.SUCCESS for s in res.sample_status])
     assert np.array_equal(failed, bad)
     assert res.status is Status.FAILED and "first_moment" in res.message
+
+
+_TONGUE_UNCERTAINTY = """
+[uncertainty]
+samples = 64
+seed = 1
+[uncertainty.parameters]
+nb = {distribution = "uniform", low = 0.02, high = 0.08}
+n0 = {distribution = "uniform", low = 0.01, high = 0.04}
+"""
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"samples": 0}, "samples must be an integer >= 1, got 0"),
+    ({"samples": -3}, "samples must be an integer >= 1, got -3"),
+    ({"seed": -1}, "seed must be an integer >= 0, got -1"),
+    ({"seed": "a"}, "seed must be an integer >= 0, got 'a'"),
+    ({"threads": 0}, "threads must be an integer >= 1, got 0"),
+    ({"uncertainty": {}}, r"uncertainty must be an Uncertainty \(from read_uncertainty\), "
+                          r"got dict"),
+    ({"limit_cycle": "bogus"}, "limit_cycle must be a LimitCycleBound .*, got str 'bogus'"),
+])
+def test_bad_options_are_refused_by_name(tmp_path, options, match):
+    """A review, on tongue1984 with an [uncertainty] table: samples=0 ran the file's 64 (a
+    '0 or default'), seed=-1 and seed="a" were numpy's errors, threads=0 was accepted, and
+    an uncertainty that is a dict or a limit_cycle that is a string AttributeErrors.
+    Oracle: the docstring's types and the file's own ranges (samples >= 1, seed >= 0)."""
+    path = tmp_path / "t_unc.toml"
+    with open(shipped_model_path("tongue1984"), encoding="utf-8") as f:
+        path.write_text(f.read() + _TONGUE_UNCERTAINTY)
+    model, u = load_model(path), read_uncertainty(path)
+    args = {"uncertainty": u} | options
+    with pytest.raises(ModelError, match=match):
+        rel.reliability(model, args.pop("uncertainty"), [1.3, 1.5], **args)

@@ -268,3 +268,41 @@ def test_results_state_status_and_method_in_their_dicts(table):
     messages = {m: branches(TONGUE, 1.0, 2.0, method=m, jumps=False).message
                 for m in ("polynomial", "hb", "el")}
     assert len(set(messages.values())) == 1, messages
+
+
+def test_cycles_of_another_speed_or_model_are_refused():
+    """compare(tongue1984, 1.3, cycles=limit_cycles(tongue1984, 1.5)) compared the 1.5
+    cycle with the orbit at 1.3, and hammond1974_hydraulic's cycles were "compared" on
+    tongue1984 with success (a review). Oracle: the cycles' own model and speeds (1e-9
+    relative, as periodic_orbits)."""
+    from groundres.errors import ModelError
+
+    with pytest.raises(ModelError, match=r"cycles are at 1.5 omega~, not at the speeds asked "
+                                         r"\(1.3 omega~\)"):
+        compare(TONGUE, 1.3, cycles=limit_cycles(TONGUE, 1.5))
+    hydraulic = example("hammond1974_hydraulic")
+    with pytest.raises(ModelError, match="cycles are of another model, "
+                                         "'hammond1974_hydraulic' \\(not 'tongue1984'"):
+        compare(TONGUE, 1.3, cycles=limit_cycles(hydraulic, 27.0))
+    with pytest.raises(ModelError, match="cycles must be a LimitCycles"):
+        compare(TONGUE, 1.3, cycles=[])
+
+
+def test_bad_kinematics_is_refused_before_anything_runs():
+    """kinematics="bogus" gave a Comparison with status failed, the message buried in a row
+    (a review). Oracle: the house rule, bad input is a ModelError naming it, up front."""
+    from groundres.errors import ModelError
+
+    for bad in ("bogus", ["linear"]):
+        with pytest.raises(ModelError, match="kinematics must be one of linear, exact, "
+                                             "second_order, got "):
+            compare(TONGUE, 1.3, kinematics=bad)
+
+
+def test_a_misspelt_speed_is_named_as_an_unknown_option():
+    """compare(t, spead=1.3) said "give speed ... or rpm, one of them" (a review): the
+    options are checked before the speed. Oracle: simulate's keyword parameters."""
+    from groundres.errors import ModelError
+
+    with pytest.raises(ModelError, match="spead: not an option of compare"):
+        compare(TONGUE, spead=1.3)

@@ -405,3 +405,19 @@ def test_a_spin_up_that_swings_the_blades_far_says_so():
     assert res.peak_lag == pytest.approx(float(np.max(np.abs(lags))), rel=1e-12)
     assert math.degrees(res.peak_lag) > 30.0
     assert "beyond the small lag angles" in res.message and "--equations blades" in res.message
+
+
+@pytest.mark.parametrize("floor", [0.0, 1.0, -1.0, math.nan])
+def test_floor_outside_zero_one_is_refused(floor):
+    """floor is the fraction of the peak below which the run ends at rest (as simulate's):
+    floor=-1 was accepted (no run could end at rest). Oracle: the docstring, (0, 1)."""
+    with pytest.raises(ModelError, match=r"floor must be .*\(0, 1\)"):
+        spinup(TONGUE, 0.8, 2.0, 1e-2, floor=floor)
+
+
+def test_a_ramp_and_a_profile_are_not_both_taken():
+    """A ramp (speed_from, speed_to, rate) and a profile both given: the profile was used
+    and the ramp silently dropped (a review). Oracle: the docstring, "a profile instead"."""
+    for ramp in ((0.8, 2.0, 1e-2), (0.8, None, None), (None, None, 1e-2)):
+        with pytest.raises(ModelError, match="a ramp .* or a profile, not both"):
+            spinup(TONGUE, *ramp, profile=([0, 10], [1.0, 1.2]))

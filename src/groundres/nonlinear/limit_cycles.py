@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from numbers import Integral
 
 import numpy as np
 
@@ -40,7 +41,7 @@ from ..status import Items, Status
 from ..validation import check_options, check_text
 
 __all__ = ["SteadyAmplitudes", "LimitCycle", "LimitCycles", "limit_cycles", "METHODS",
-           "methods_for", "polynomial_mode", "from_harmonic"]
+           "methods_for", "polynomial_mode", "from_harmonic", "given_cycles"]
 
 #: the methods, in the order ``"auto"`` prefers them
 METHODS = ("polynomial", "hb", "el")
@@ -127,10 +128,10 @@ class LimitCycles(Items):
     """Every limit cycle found at one or more rotor speeds, by speed then amplitude.
 
     ``cycles`` holds them all (each with its ``speed``); :meth:`at` gives those at one
-    speed, ``counts`` how many there are at each. ``status`` is ``SUCCESS`` (also when
-    there is no cycle: an answer), ``NOT_ISOLATED`` where the cycles cannot be
-    isolated (a law whose equivalent damping is constant makes the model linear) and
-    ``FAILED`` where a solve failed; ``messages`` say where.
+    speed, by its index in ``speeds``; ``counts`` how many there are at each. ``status``
+    is ``SUCCESS`` (also when there is no cycle: an answer), ``NOT_ISOLATED`` where the
+    cycles cannot be isolated (a law whose equivalent damping is constant makes the model
+    linear) and ``FAILED`` where a solve failed; ``messages`` say where.
     """
 
     items = "cycles"                # the parts (status.Items)
@@ -168,7 +169,11 @@ class LimitCycles(Items):
         return out
 
     def at(self, i: int) -> "LimitCycles":
-        """The cycles at ``speeds[i]``."""
+        """The cycles at ``speeds[i]``, ``i`` the index of a speed (0 .. N-1)."""
+        n = self.speeds.size
+        if isinstance(i, bool) or not isinstance(i, Integral) or not 0 <= i < n:
+            raise ModelError(f"at takes the index of a speed in .speeds, 0..{n - 1}, got "
+                             f"{i!r}"[:200])
         w = float(self.speeds[i])
         return LimitCycles(model=self.model, speeds=self.speeds[i:i + 1],
                            cycles=tuple(c for c in self.cycles if c.speed == w),
@@ -178,6 +183,26 @@ class LimitCycles(Items):
         return {"model": self.model.name, "method": self.method, "speeds": self.speeds.tolist(),
                 "counts": self.counts.tolist(), "cycles": [c.to_dict() for c in self.cycles],
                 "status": self.status.code, "success": self.success, "messages": list(self.messages)}
+
+
+def given_cycles(cycles, model: GroundModel, speeds) -> LimitCycles:
+    """``cycles``, a caller's precomputed :class:`LimitCycles` (the ``cycles=`` of compare and
+    periodic_orbits), checked to be of ``model`` (the same object, or one of the same
+    parameters) at ``speeds`` (each to 1e-9 relative): ModelError otherwise, as cycles of
+    another model or speed would be answered as this one's."""
+    if not isinstance(cycles, LimitCycles):
+        raise ModelError(f"cycles must be a LimitCycles (the result of limit_cycles), got "
+                         f"{type(cycles).__name__} {cycles!r}"[:200])
+    if cycles.model is not model and cycles.model.to_dict() != model.to_dict():
+        raise ModelError(f"cycles are of another model, {cycles.model.name!r} (not "
+                         f"{model.name!r}, or with other parameters): compute them with "
+                         f"limit_cycles on this model")
+    w = np.asarray(speeds, dtype=float)
+    if cycles.speeds.shape != w.shape or not np.allclose(cycles.speeds, w, rtol=1e-9, atol=0):
+        have, want = (", ".join(f"{x:.6g}" for x in v[:5]) for v in (cycles.speeds, w))
+        raise ModelError(f"cycles are at {have} {model.speed_unit}, not at the speeds asked "
+                         f"({want} {model.speed_unit}): compute them at these speeds")
+    return cycles
 
 
 def methods_for(model) -> tuple:
@@ -216,7 +241,6 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
     LimitCycles
     """
     g = as_model(model)
-    speeds = model_speeds(g, speed, rpm)
     if not g.elements:
         raise ModelError(f"{g.name!r} has no nonlinear element: it has no limit cycle to find "
                          f"(add a nonlinear damper, e.g. hydraulic_coefficient_N_s2_per_m2 or "
@@ -231,16 +255,12 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
         raise ModelError(f"method {method!r} does not apply to {g.name!r}: the polynomial "
                          f"method needs the paper's form (fuselage in x only, identical "
                          f"blades, one gear damper in x); use one of {', '.join(available)}")
+    _check_method_options(method, options)       # a misspelt speed= too, before the speed
+    speeds = model_speeds(g, speed, rpm)
     if method == "polynomial":
-        check_options(options, _polynomial, "limit_cycles (polynomial)", skip=("g", "speeds"))
         return _polynomial(g, speeds)
     linear = linear_note(g)
     if linear is not None:          # every method: no isolated cycle to find
-        from .equivalent import equivalent_cycles
-        from .harmonic_cycles import harmonic_cycles
-
-        check_options(options, harmonic_cycles if method == "hb" else equivalent_cycles,
-                      f"limit_cycles ({method})", skip=("model", "speed"))
         return LimitCycles(model=g, speeds=speeds, cycles=(), method=method,
                            messages=(linear,), status=Status.NOT_ISOLATED)
     if method == "hb":
@@ -258,6 +278,21 @@ def linear_note(model) -> str | None:
     what = "a damper with constant c_eq makes" if len(laws) == 1 else \
         "dampers with constant c_eq make"
     return f"{what} the system linear: no isolated limit cycles (neutral modes only)"
+
+
+def _check_method_options(method: str, options: dict) -> None:
+    """The ``**options`` of :func:`limit_cycles` must be the method's (a ModelError naming
+    the unknown ones and the method's own)."""
+    if method == "polynomial":
+        check_options(options, _polynomial, "limit_cycles (polynomial)", skip=("g", "speeds"))
+    elif method == "hb":
+        from .harmonic_cycles import harmonic_cycles
+
+        check_options(options, harmonic_cycles, "limit_cycles (hb)", skip=("model", "speed"))
+    else:
+        from .equivalent import equivalent_cycles
+
+        check_options(options, equivalent_cycles, "limit_cycles (el)", skip=("model", "speed"))
 
 
 # -- the paper's polynomial ---------------------------------------------------------------
@@ -311,7 +346,6 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
     from .equivalent import equivalent_cycles
     from .equivalent_model import EquivalentModel
 
-    check_options(options, equivalent_cycles, "limit_cycles (el)", skip=("model", "speed"))
     em = EquivalentModel(g)
     cycles, messages, ok = [], [], True
     for w in speeds:
@@ -366,7 +400,6 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
     from .harmonic import HarmonicSolver
     from .harmonic_cycles import harmonic_cycles
 
-    check_options(options, harmonic_cycles, "limit_cycles (hb)", skip=("model", "speed"))
     solver = options.pop("solver", None) or HarmonicSolver(g, options.pop("route", None))
     cycles, messages, ok = [], [], True
     for w in speeds:

@@ -264,3 +264,19 @@ def test_unit_typed_changes_the_numbers_of_bands_and_roots_alike(capsys):
     assert np.allclose(multi[1]["frequency"], np.asarray(multi[0]["frequency_rad_s"]) / p0,
                        rtol=1e-9)
     assert np.allclose(multi[1]["frequency_rad_s"], multi[0]["frequency_rad_s"], rtol=1e-9)
+
+
+@pytest.mark.parametrize("extra", [["--n-blades", "3"], ["--epsilon", "0.5"],
+                                   ["--damper", "linear:c=1"], ["--nu0", "0.3"]])
+def test_a_paper_group_on_an_si_model_is_refused_not_turned_scaled(capsys, extra):
+    """On hammond1974_x (SI, with a paper form) these turned the model into the paper's
+    scaled one: --rpm was then refused as if the shipped example were scaled, and a
+    '3-bladed' Hammond kept the 4-blade epsilon = n S^2 / (2 I M) (wrong physics). The
+    dampings (--nb) stay allowed and keep SI units."""
+    argv = ["linear", "--example", "hammond1974_x", "--rpm", "150:250:3"]
+    assert main(argv + extra) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "a model in SI units" in err and extra[0] in err
+    assert main(argv + ["--nb", "0.1", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["model"]["units"] == "SI"

@@ -161,8 +161,19 @@ def model_from_args(args) -> GroundModel:
                          f"fuselage moves in more than x, or it has other nonlinear "
                          f"elements); change its model file instead (or --lag-dampers)")
     _check_blade_count(given, paper.n_blades)
+    other = sorted(set(given) - set(_DAMPING))
+    if base.units == "SI" and other:
+        # the SI model would silently become the paper's scaled one, its groups kept
+        # where they follow from the changed one (a 3-bladed hammond1974_x kept the
+        # 4-blade epsilon = n S^2 / (2 I M)), and --rpm then refused "a scaled model"
+        raise ModelError(f"--{other[0].replace('_', '-')} changes the paper's form of "
+                         f"{base.name!r}, a model in SI units, which would become the "
+                         f"paper's scaled model; on an SI model only the "
+                         f"dampings change from the command line (--nb, --n0, "
+                         f"--blade-damping, --lag-dampers): change its model file for the "
+                         f"rest")
     changed = paper.with_(**given)
-    if base.units == "SI" and set(given) <= set(_DAMPING) and base.parameters is not None:
+    if base.units == "SI" and base.parameters is not None:
         return _si_damping(base, changed)
     lo_hi = None if base.speed_range is None else tuple(base.to_omega(base.speed_range))
     return GroundModel.from_paper(changed, name=base.name, source=base.source,

@@ -238,3 +238,23 @@ def test_a_part_named_twice_is_refused():
 
     with pytest.raises(ModelError, match=r"parts names a part twice: \['margin', 'margin'\]"):
         design(example("tongue1984"), 0.5, 8.0, parts=["margin", "margin"])
+
+
+def test_design_takes_a_method_and_both_routes_agree_on_identical_blades():
+    """design(method=) is overridable and recorded, as every question's function (issue
+    16: design had no method=). Oracle: on identical blades the Floquet exponents are the
+    multiblade roots, so both routes give the same least dampings and margin (to 1e-8)."""
+    from groundres import ModelError, design, example
+
+    model = example("hammond1974")
+    a = design(model, rpm=(150, 350), method="multiblade", parts=("lag", "gear", "margin"))
+    b = design(model, rpm=(150, 350), method="floquet", parts=("lag", "gear", "margin"))
+    assert (a.method, b.method) == ("multiblade", "floquet")
+    assert b.to_dict()["method"] == "floquet"
+    assert b.lag.value == pytest.approx(a.lag.value, rel=1e-8)
+    assert b.gear.value == pytest.approx(a.gear.value, rel=1e-8)
+    assert b.margin.damping_ratio == pytest.approx(a.margin.damping_ratio, rel=1e-8)
+    with pytest.raises(ModelError, match="identical blades"):
+        design(example("hammond1974_failed"), method="multiblade")
+    with pytest.raises(ModelError, match="method must be"):
+        design(model, method="polynomial")

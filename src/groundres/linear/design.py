@@ -32,9 +32,9 @@ from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
 from ..numerics.intervals import band_grid
 from ..status import Status, json_number
-from ..validation import check_int, check_real, check_speeds
+from ..validation import check_int, check_real, check_speeds, check_text
 
-__all__ = ["Design", "design", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
+__all__ = ["Design", "design", "design_method", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
            "failed_damper_study", "StabilityMargin", "stability_margin", "peak_growth",
            "DEGRADATION"]
 
@@ -46,20 +46,39 @@ def _ground(model) -> GroundModel:
     return as_model(model, linear=True)
 
 
-def _growth_function(ground):
+#: the linear methods of the design answers (the paper's polynomial has no mode shapes for
+#: the margin and no per-blade dampers: its roots are the multiblade ones)
+METHODS = ("multiblade", "floquet")
+
+
+def design_method(model, method: str = "auto") -> str:
+    """The linear method ``method`` resolves to for ``model``: ``"multiblade"`` (identical
+    blades, n >= 3) or ``"floquet"`` (ModelError for one that does not apply)."""
+    from .bands import method_for
+
+    check_text("method", method)
+    if method not in ("auto",) + METHODS:
+        raise ModelError(f"method must be 'auto' or one of {', '.join(METHODS)}, got "
+                         f"{method!r}")
+    return method_for(model, method)
+
+
+def _growth_function(ground, method: str = "auto"):
     """``g(W)``: multiblade critical real part, or the largest Floquet exponent."""
-    if ground.has_multiblade_form:
+    if design_method(ground, method) == "multiblade":
         from .modes import growth_rate
         return lambda w: growth_rate(ground, w)
     from .floquet import floquet_max_real
     return lambda w: floquet_max_real(ground, w)
 
 
-def peak_growth(model, lo: float, hi: float, *, n_grid: int | None = None):
-    """``(G, W)``: the largest critical real part on ``[lo, hi]`` and where it is."""
+def peak_growth(model, lo: float, hi: float, *, n_grid: int | None = None,
+                method: str = "auto"):
+    """``(G, W)``: the largest critical real part on ``[lo, hi]`` and where it is
+    (``method``: :func:`design_method`)."""
     ground = _ground(model)
-    g = _growth_function(ground)
-    n = n_grid or (120 if ground.has_multiblade_form else 40)
+    g = _growth_function(ground, method)
+    n = n_grid or (120 if design_method(ground, method) == "multiblade" else 40)
     grid = band_grid(lo, hi, check_int("n_grid", n, 3))    # the bands' grid: no band missed
     vals = np.array([g(float(w)) for w in grid])
     k = int(np.argmax(vals))
@@ -141,7 +160,8 @@ class StabilisingDamping:
 
 
 def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: float = 1e3,
-                        xtol: float = 1e-9, n_grid: int | None = None) -> StabilisingDamping:
+                        xtol: float = 1e-9, n_grid: int | None = None,
+                        method: str = "auto") -> StabilisingDamping:
     """Least lag (``"lag"``) or gear (``"gear"``) damping stable on ``[lo, hi]`` (module doc).
 
     Parameters
@@ -167,7 +187,8 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     weakest = int(np.argmin(blades)) if parameter == "lag" and np.ptp(blades) > 0 else None
 
     def peak(value):
-        return peak_growth(_with_damping(ground, parameter, value), lo, hi, n_grid=n_grid)
+        return peak_growth(_with_damping(ground, parameter, value), lo, hi, n_grid=n_grid,
+                           method=method)
 
     def done(value, w, status, message, unstable_again=False):
         return _result(model, ground, parameter, (lo, hi), value, current, w, status, message,
@@ -399,13 +420,14 @@ def _refine(f, grid, i, ratio):
     return (float(res.fun), float(res.x)) if res.fun < ratio else (ratio, float(grid[i]))
 
 
-def stability_margin(model, speeds) -> StabilityMargin:
+def stability_margin(model, speeds, *, method: str = "auto") -> StabilityMargin:
     """Least damping ratio over the range of ``speeds`` (the grid minimum refined by a
     bounded scalar minimiser between its neighbours). Identical blades, n >= 3: the
-    multiblade eigenvalues; otherwise the Floquet exponents (:class:`StabilityMargin`)."""
+    multiblade eigenvalues; otherwise the Floquet exponents (:class:`StabilityMargin`;
+    ``method``: :func:`design_method`)."""
     ground = _ground(model)
     grid = check_speeds("speeds", speeds)
-    if not ground.has_multiblade_form:
+    if design_method(ground, method) == "floquet":
         return _floquet_margin(ground, grid)
     from .modes import modal_response, state_matrix_of
 
@@ -455,14 +477,14 @@ class Design:
     gear: StabilisingDamping | None = None
     failed: FailedDamperStudy | None = None
     margin: StabilityMargin | None = None
+    chosen: str | None = field(default=None, repr=False)   # the method design was given
 
     @property
     def method(self) -> str:
         """The route of the lag, gear and margin parts: ``"multiblade"`` (identical blades,
-        n >= 3) or ``"floquet"`` (the failed-damper study is Floquet on either)."""
-        from .bands import method_for
-
-        return method_for(self.model)
+        n >= 3) or ``"floquet"`` (the failed-damper study is Floquet on either); the one
+        :func:`design` was given, else the model's own."""
+        return self.chosen or design_method(self.model)
 
     @property
     def status(self) -> Status:
@@ -490,7 +512,7 @@ class Design:
 
 
 def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None, parts=PARTS,
-           n_speeds: int = 200) -> Design:
+           n_speeds: int = 200, method: str = "auto") -> Design:
     """The design answers for ``model`` on ``[lo, hi]`` (default ``model.speed_range``).
 
     Parameters
@@ -508,9 +530,13 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
         every blade's together (:func:`failed_damper_study`); ``margin``: the least
         damping ratio of any mode and where (:func:`stability_margin`, on ``n_speeds``
         speeds).
+    method : {"auto", "multiblade", "floquet"}
+        The linear method of the lag, gear and margin parts (:func:`design_method`; the
+        failed-damper study is Floquet's, its blades differ); recorded as ``method``.
     """
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
+    method = design_method(g, method)
     parts = (parts,) if isinstance(parts, str) else tuple(parts)   # "lag" is one part
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
@@ -519,8 +545,11 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
         raise ModelError(f"parts names a part twice: {list(parts)!r}")
     grid = np.linspace(lo, hi, check_int("n_speeds", n_speeds, 2))
     return Design(model=g, speed_range=(lo, hi),
-                  lag=stabilising_damping(g, "lag", lo, hi) if "lag" in parts else None,
-                  gear=stabilising_damping(g, "gear", lo, hi) if "gear" in parts else None,
+                  lag=stabilising_damping(g, "lag", lo, hi, method=method)
+                  if "lag" in parts else None,
+                  gear=stabilising_damping(g, "gear", lo, hi, method=method)
+                  if "gear" in parts else None,
                   failed=(failed_damper_study(g, lo, hi, all_blades=True)
                           if "failed" in parts else None),
-                  margin=stability_margin(g, grid) if "margin" in parts else None)
+                  margin=stability_margin(g, grid, method=method) if "margin" in parts
+                  else None, chosen=method)

@@ -562,6 +562,8 @@ def test_failures_alone_on_a_failed_rotor_evaluate_every_sample(tmp_path):
                           sobol_samples=0, seed=0)
     assert res.success and np.all(np.isfinite(res.growth))
     assert res.probability[0] == 1.0 and res.anywhere.estimate == 1.0
+    # the stability route is recorded (method is the sampling's): Floquet, blades differ
+    assert res.stability_method == "floquet" and res.to_dict()["stability_method"] == "floquet"
 
 
 def test_a_sample_that_is_no_model_is_failed_not_the_run(tmp_path):

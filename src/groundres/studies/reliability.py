@@ -100,6 +100,10 @@ class ReliabilityResult:
         Of the peak growth rate (intact rotor, continuous parameters).
     limit_cycle : LimitCycleRisk or None
         The limit-cycle question's answer when it was asked.
+    stability_method : str
+        The linear method of the samples' stability: ``"multiblade"`` (identical blades),
+        ``"floquet"``, or ``"multiblade, floquet where a damper failed"`` (``method`` is the
+        sampling's).
     status : Status
         ``SUCCESS``; ``FAILED`` when some samples (or limit-cycle evaluations)
         could not be evaluated (then the probabilities are over the others; see
@@ -136,6 +140,7 @@ class ReliabilityResult:
     recomputed_chunks: int = 0
     store_message: str = ""
     fingerprint: str = ""
+    stability_method: str = "multiblade"
 
     @property
     def success(self) -> bool:
@@ -162,7 +167,8 @@ class ReliabilityResult:
                 "convergence_per_speed": self.convergence_per_speed.to_dict(),
                 "samples": self.n,
                 "failed_samples": int((self.sample_status == Status.FAILED).sum()),
-                "method": self.method, "seed": self.seed, "sobol": sobol,
+                "method": self.method, "stability_method": self.stability_method,
+                "seed": self.seed, "sobol": sobol,
                 "sobol_status": None if self.sobol is None else self.sobol.status.code,
                 "sobol_message": None if self.sobol is None else self.sobol.message,
                 "limit_cycle": None if self.limit_cycle is None else self.limit_cycle.to_dict(),
@@ -336,7 +342,11 @@ def _summarise(model, uncertainty, models, speeds, points, arrays, opts):
                f"the probabilities are over the {int(valid.sum())} others")
     if risk is not None and not risk.success:
         status_, msg = Status.FAILED, (msg + "; " if n_bad else "") + risk.message
+    intact = "multiblade" if models.base.has_multiblade_form else "floquet"
+    failures = uncertainty.failure_probability
     return ReliabilityResult(
+        stability_method=intact if intact == "floquet" or not failures else
+        "multiblade, floquet where a damper failed",
         name=model.name, uncertainty=uncertainty, speeds=speeds, units=models.units,
         n=opts["n"], method=opts["method"], seed=opts["seed"], confidence=opts["confidence"],
         interval=opts["interval"], inputs={k: np.asarray(v) for k, v in points.items()},

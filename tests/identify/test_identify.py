@@ -20,7 +20,7 @@ from groundres.errors import ModelError
 from groundres.identify.analysis import identify_modes
 from groundres.identify.results import Z95
 
-from .conftest import SPEED, linear_record, nearest
+from .conftest import SPEED, linear_record, nearest, true_poles
 
 RL = -0.32953 + 18.53924j         # the regressive lag mode at 250 rpm (checked below)
 
@@ -197,3 +197,20 @@ def test_lag_angles_of_some_blades_are_left_out_not_taken_for_a_smaller_rotor(
         identify_modes(lags, n_boot=None, n_blades=4)
     gap = identify_modes(rec.without({"lag2"}), n_boot=None)       # lag1, lag3: a gap
     assert gap.frame == "fixed" and any("lag2_deg is missing" in w for w in gap.warnings)
+
+
+def test_a_noise_free_xy_record_gives_the_model_s_modes_and_no_others(hammond):
+    """A noise-free record (snr None) of x and y at 200 rpm: the information criteria
+    weighed the channels by their residual, round-off, and every pole the fit could hold
+    was 'needed': the split test added two modes at 50.7 and 78.2 rad/s of 1e-11 m that the
+    model does not have, with damping standard errors of 1e-20 (a review). Oracle: the
+    model's eigenvalues, exactly the record's poles (conftest.py): every mode found is one
+    of them to 1e-6, and there are no more modes than distinct poles that move x, y."""
+    speed = 200.0 * np.pi / 30.0
+    truth = [p for p in true_poles(hammond, speed) if p.imag > 6.0]   # the x, y-coupled
+    ident = identify_modes(linear_record(hammond, speed, snr_db=None, duration=30.0,
+                                         channels=("x", "y")), n_boot=None)
+    poles = [m.pole for m in ident.modes]
+    assert len(poles) == len(truth) == 4
+    for p in poles:
+        assert min(abs(p - q) for q in truth) < 1e-6 * abs(p)

@@ -280,6 +280,20 @@ def _candidates(diagram, lowest, nyquist, speed) -> list:
     return out
 
 
+#: the finest resolution of a record, relative to each channel's standard deviation: the
+#: information criteria weigh the channels by their residual noise, at least this (a 20-bit
+#: converter; a simulated record at rtol 1e-9 is noise-free to round-off, and with its
+#: residual as the noise every pole the fit could hold was "needed": hammond1974's linear
+#: x, y record at 200 rpm gained two modes at 50.7 and 78.2 rad/s that it does not have)
+RESOLUTION = 1e-6
+
+
+def _noise(y, noise_std) -> np.ndarray:
+    """Each channel's noise for the information criteria: the fit's residual, at least
+    :data:`RESOLUTION` of the channel's standard deviation."""
+    return np.maximum(noise_std, RESOLUTION * np.std(y, axis=0) + 1e-300)
+
+
 def _augment(t, y, keep, candidates, rounds: int = 3) -> tuple:
     """The clusters with the modes the stabilisation diagram missed that the data need.
 
@@ -295,7 +309,7 @@ def _augment(t, y, keep, candidates, rounds: int = 3) -> tuple:
     poles = [c.pole for c in keep]
     added = []
     first = fit_decay(t, y, poles, refine=False)
-    yw = y / np.maximum(first.noise_std, 1e-300)
+    yw = y / _noise(y, first.noise_std)
     penalty = (2 + 2 * y.shape[1]) * math.log(yw.size)
     keep = list(keep)
     chi = _chi2(t, yw, poles)
@@ -387,7 +401,7 @@ def _significant(t, y, keep, fit):
     values.)"""
     penalty = (2 + 2 * y.shape[1]) * math.log(y.size)
     while len(keep) > 1:
-        yw = y / np.maximum(fit.noise_std, 1e-300)
+        yw = y / _noise(y, fit.noise_std)
         full = _chi2(t, yw, fit.poles)
         loss = [_chi2(t, yw, np.delete(fit.poles, j)) - full for j in range(len(keep))]
         j = int(np.argmin(loss))
@@ -445,7 +459,7 @@ def _split(t, y, keep, fit, lowest, nyquist, rounds: int = 2):
     """
     penalty = _penalty(*y.shape)
     for _ in range(rounds):
-        yw = y / np.maximum(fit.noise_std, 1e-300)
+        yw = y / _noise(y, fit.noise_std)
         base = _chi2(t, yw, fit.poles)
         best = None
         for j, s in enumerate(fit.poles):

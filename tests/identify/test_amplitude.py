@@ -50,3 +50,26 @@ def test_the_decay_stops_near_the_describing_function_limit_cycle(result):
     zero = np.interp(0.0, result.predicted_damping_ratio[::-1], result.amplitude[::-1])
     final = float(np.median(result.amplitude[-5:]))
     assert abs(final - zero) / zero < 0.15, (final, zero)
+
+
+def test_a_mode_that_dies_out_is_not_given_its_neighbours_damping():
+    """hammond1974 at 200 rpm (linear gear damper plus the quadratic one on x): the body x
+    mode (zeta 0.26 at rest, 0.35 identified) dies out within a second or two, and the
+    windows after it read the band's leak at 10.1 rad/s, tabulated as its damping: 0.06 to
+    0.11 (a review). Oracle: the quadratic part only adds damping, so the x mode's
+    damping ratio is at least its value at rest (the model linearised there, 0.262) at
+    every amplitude; every window kept measures a frequency near the mode's. (None is
+    kept here: the mode holds no window of its own; the lightly damped x mode of the
+    fixture keeps its windows, test_moving_block_sees_the_describing_functions_damping.)"""
+    from groundres.linear.modes import modal_response
+
+    model = model_with("hammond1974")
+    speed = 200.0 * np.pi / 30.0
+    rec = simulated_record(model, speed, init="x=0.05,y=0.05", duration=30.0,
+                           sample_rate=200.0, noise_snr_db=None, seed=0)
+    res = amplitude_damping(rec, model, coordinate="x")
+    rest = modal_response(model, [speed])
+    zeta = rest.damping_ratio[0][np.argmin(np.abs(rest.frequency[0] - res.pole.imag))]
+    assert zeta > 0.25
+    assert np.all(res.damping_ratio >= zeta - 0.02), res.damping_ratio
+    assert np.all(np.abs(res.frequency - res.pole.imag) < 0.1 * res.pole.imag)

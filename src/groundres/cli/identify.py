@@ -265,9 +265,11 @@ def _amplitude(sweep, example, rows):
                 notes.append(f"{ident.source}: no damping against the amplitude of {c}: {e}")
                 continue
             if res.amplitude.size < 2:
-                notes.append(f"{ident.source}: the {c} mode at {res.pole.imag:.5g} rad/s is "
-                             f"above the noise in {res.amplitude.size} moving-block window(s): "
-                             f"no damping against amplitude")
+                notes.append(f"{ident.source}: the {c} mode at {res.pole.imag:.5g} rad/s "
+                             f"holds its band above the noise in {res.amplitude.size} "
+                             f"moving-block window(s) (a heavily damped mode dies out first, "
+                             f"and its neighbours leak through): no damping against "
+                             f"amplitude")
                 continue
             row.setdefault("amplitude_damping", []).append(res.to_dict())
             results.append(res)

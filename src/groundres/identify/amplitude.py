@@ -172,6 +172,11 @@ def amplitude_damping(record, model, *, coordinate: str = "x", speed: float | No
     raw = rec.channels[coordinate][start:]
     noise = float(np.std(np.diff(raw, 2)) / math.sqrt(6.0))
     keep = loc.amplitude > floor * noise * math.sqrt(2.0 * half * dt / math.pi)
+    # a window whose frequency is far from the mode's (more than half the band's half
+    # width) measures another mode leaking through the filter, not this one: once
+    # hammond1974's heavily damped body x mode (zeta 0.35, 11.96 rad/s) had died out the
+    # windows read 10.1 rad/s and zeta 0.06-0.11, tabulated as its damping
+    keep &= np.abs(loc.frequency - pole.imag) <= 0.5 * half
     amp = loc.amplitude[keep]
     freq = loc.frequency[keep]
     zeta = loc.damping_ratio[keep]

@@ -71,6 +71,15 @@ def test_every_command_module_exists(name):
       "--out", "unused.nc"], "--grid nb has an empty item"),
     (["spinup", "--example", "tongue1984", "--omega-from", "1", "--omega-to", "2",
       "--rates", "1e-2,,1e-1"], "--rates has an empty item"),
+    # Python's float('1_0') and int('1_0') are 10: an underscore was read as a digit
+    # separator, so --omega 1_0 analysed omega~ 10 (oracle: no groundres number has one)
+    (["linear", "--example", "tongue1984", "--omega", "1_0"],
+     "--omega must be a real number, got '1_0'"),
+    (["linear", "--example", "tongue1984", "--n-blades", "1_0", "--omega", "1"],
+     "--n-blades must be an integer in [2, 100], got '1_0'"),
+    # a NaN damper names its blade as a negative one does (it said --lag-dampers alone)
+    (["linear", "--example", "hammond1974", "--rpm", "260", "--lag-dampers", "0,nan,1,1"],
+     "--lag-dampers[2] must be a finite number, got 'nan'"),
     # the rest state at a constant speed never moves: it was reported "decayed" (exit 0)
     # inside the unstable band
     (["simulate", "--example", "tongue1984", "--omega", "1.5", "--init", "x=0"],

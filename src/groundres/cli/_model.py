@@ -75,9 +75,10 @@ def add_source_options(parser) -> None:
 
 
 def parse_float(name: str, text: str) -> float:
-    """A float from the command line, or ModelError naming the option."""
+    """A float from the command line, or ModelError naming the option (Python's ``1_0``,
+    an underscore between digits, is not a number here: it read as 10)."""
     try:
-        value = float(text)
+        value = float(_no_underscore(text))
     except (TypeError, ValueError):
         raise ModelError(f"{name} must be a real number, got {text!r}") from None
     if not math.isfinite(value):
@@ -85,12 +86,19 @@ def parse_float(name: str, text: str) -> float:
     return value
 
 
+def _no_underscore(text):
+    """``text``, or ValueError for an underscore (``float('1_0')`` and ``int('1_0')`` are 10)."""
+    if isinstance(text, str) and "_" in text:
+        raise ValueError(text)
+    return text
+
+
 def int_option(name: str, text, low: int, high: int | None = None):
     """An integer option ``--name`` (None when not given), ModelError outside the range."""
     if text is None:
         return None
     try:
-        value = int(text)
+        value = int(_no_underscore(text))
     except (TypeError, ValueError):
         allowed = f">= {low}" if high is None else f"in [{low}, {high}]"
         raise ModelError(f"--{name} must be an integer {allowed}, got {text!r}") from None
@@ -219,7 +227,7 @@ def _with_lag_dampers(base, text) -> GroundModel:
         raise ModelError(f"--lag-dampers must have {base.n_blades} values (one per blade, "
                          f"N m s/rad), got {len(parts)} in {text!r}")
     values = tuple(check_real(f"--lag-dampers[{k + 1}] (N m s/rad)",
-                              parse_float("--lag-dampers", p), 0.0)
+                              parse_float(f"--lag-dampers[{k + 1}]", p), 0.0)
                    for k, p in enumerate(parts))
     if base.parameters is not None and hasattr(base.parameters, "lag_dampers"):
         return base.with_parameters(lag_dampers=values)

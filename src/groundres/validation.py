@@ -60,8 +60,10 @@ def check_real(name: str, value, low: float = -math.inf, high: float = math.inf,
     if too_low or too_high:
         raise ModelError(f"{name} must be in {interval}, got {v:g}")
     if (math.isinf(low) and v < -LARGE) or (math.isinf(high) and v > LARGE):
-        raise ModelError(f"{name} must be in {interval} and at most {LARGE:g} in magnitude, "
-                         f"got {v:g}")
+        bounded = (("[" + _end(-LARGE) if math.isinf(low) else interval.split(",")[0])
+                   + ", " + (_end(LARGE) + "]" if math.isinf(high) else
+                             interval.split(", ")[1]))
+        raise ModelError(f"{name} must be in {bounded}, got {v:g}")
     return v
 
 

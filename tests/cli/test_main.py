@@ -77,6 +77,10 @@ def test_every_command_module_exists(name):
      "--omega must be a real number, got '1_0'"),
     (["linear", "--example", "tongue1984", "--n-blades", "1_0", "--omega", "1"],
      "--n-blades must be an integer in [2, 100], got '1_0'"),
+    # the range of an unbounded end is LARGE (1e12), and says so as a range: it read
+    # "(0, inf) and at most 1e+12 in magnitude"
+    (["linear", "--example", "tongue1984", "--omega", "1e300"],
+     "--omega must be in (0, 1e+12], got 1e+300"),
     # a NaN damper names its blade as a negative one does (it said --lag-dampers alone)
     (["linear", "--example", "hammond1974", "--rpm", "260", "--lag-dampers", "0,nan,1,1"],
      "--lag-dampers[2] must be a finite number, got 'nan'"),

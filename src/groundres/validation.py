@@ -92,6 +92,14 @@ def split_items(name: str, text: str) -> list:
     return items
 
 
+def check_distinct(name: str, items, text, what: str = "gives a value") -> None:
+    """ModelError naming ``name`` when ``items``, the parsed items of the list ``text``
+    (names, or numbers compared as numbers: 1e-3 and 0.001 are one), repeat one, which
+    would be computed or written twice: ``{name} {what} twice: {text!r}``."""
+    if len(set(items)) != len(items):
+        raise ModelError(f"{name} {what} twice: {text!r}")
+
+
 def check_int(name: str, value, low: int, high: int | None = None) -> int:
     """Return ``value`` as an int after checking it is an integer in ``[low, high]``."""
     allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"

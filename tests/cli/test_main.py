@@ -56,6 +56,11 @@ def test_every_command_module_exists(name):
     (["design", "--example", "hammond1974", "--only", "lag,lag"], "--only names a part twice"),
     (["sweep", "--example", "tongue1984", "--analysis", "linear", "--grid", "nb=0.02,0.02",
       "--out", "unused.nc"], "--grid nb gives a value twice"),
+    # figures has no test file of its own: a figure named twice was written twice
+    (["figures", "--out", "unused_figs", "--only", "fig4,fig4"],
+     "--only names a figure twice: 'fig4,fig4'"),
+    (["identify", "--data", "unused.csv", "--example", "hammond1974", "--fit",
+      "gear_damping_N_s_per_m,gear_damping_N_s_per_m"], "--fit names a key twice"),
     (["identify", "--data", "unused.csv", "--example", "hammond1974", "--fit", ""],
      "--fit must name at least one model-file key"),
     # the option typed, not the model's field (it said blade_damping)

@@ -102,6 +102,9 @@ def test_rates_of_a_dimensional_model_are_rpm_per_s(capsys):
     (["--rates", "1e-2,-1"], ("--rates", "(0, 1e+06]")),
     (["--peak-bound", "-1"], ("--peak-bound",)),
     (["--peak-bound", "0.1", "--rates", "1e-2"], ("--peak-bound", "LOW,HIGH")),
+    # a rate given twice (also as another spelling of the number) computed the same ramp
+    # twice, where sweep --grid, design --only and identify --fit refuse a repeat
+    (["--rates", "1e-3,0.001"], ("--rates gives a rate twice: '1e-3,0.001'",)),
 ])
 def test_bad_study_input(capsys, extra, words):
     _refused(capsys, TONGUE + extra, *words)

@@ -36,7 +36,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..linear.design import PARTS
-from ..validation import split_items
+from ..validation import check_distinct, split_items
 from ._model import add_model_options, model_from_args
 from ._output import emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -63,8 +63,7 @@ def _parts(text) -> tuple:
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise ModelError(f"--only must list parts from {', '.join(PARTS)}, got {text!r}")
-    if len(set(parts)) != len(parts):
-        raise ModelError(f"--only names a part twice: {text!r}")
+    check_distinct("--only", parts, text, "names a part")
     return parts
 
 

@@ -6,7 +6,7 @@ import importlib
 import os
 
 from ..errors import ModelError
-from ..validation import split_items
+from ..validation import check_distinct, split_items
 from ._output import check_out_folder, emit_json
 
 __all__ = ["register", "run", "paper_figures"]
@@ -59,6 +59,7 @@ def run(args) -> int:
         if unknown:
             raise ModelError(f"--only must name figures among {sorted(builders)}, "
                              f"got {unknown[0]!r}")
+        check_distinct("--only", names, args.only, "names a figure")
     try:
         dpi = int(args.dpi)
     except ValueError:

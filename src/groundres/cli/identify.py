@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.units import coordinate_unit
-from ..validation import check_int, check_real, split_items
+from ..validation import check_distinct, check_int, check_real, split_items
 from ._model import parse_float, source_model
 from ._output import check_plot_path, emit_json, exit_status, save_figure
 
@@ -137,8 +137,7 @@ def _fit_keys(args, example):
         if k not in allowed:
             raise ModelError(f"--fit key {k!r} is not a numeric [helicopter] key of "
                              f"{example.name}; allowed: {', '.join(allowed)}")
-    if len(set(keys)) != len(keys):
-        raise ModelError(f"--fit names a key twice: {args.fit!r}")
+    check_distinct("--fit", keys, args.fit, "names a key")
     return keys
 
 

@@ -45,7 +45,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..model.units import rpm_to_rad_s
-from ..validation import check_real, check_speeds, split_items
+from ..validation import check_distinct, check_real, check_speeds, split_items
 from ._model import add_model_options, model_from_args, parse_float
 from ._output import check_plot_path, emit_json, exit_status, save_figure
 
@@ -229,6 +229,7 @@ def _rates(args, unit: str, model):
         if not rates:
             raise ModelError(f"--rates must be a list R1,R2,... of rates > 0, got "
                              f"{args.rates!r}")
+        check_distinct("--rates", rates, args.rates, "gives a rate")
     bracket = (min(rates), max(rates)) if rates else \
         ((0.1, 1000.0) if unit == "rpm" else (1e-4, 1.0))
     if args.peak_bound is not None and not bracket[1] > bracket[0]:

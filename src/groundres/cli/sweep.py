@@ -31,7 +31,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..status import Status
-from ..validation import check_int, split_items
+from ..validation import check_distinct, check_int, split_items
 from ._model import add_source_options, int_option, parse_float, source_model
 from ._output import check_store_path, emit_json
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -66,9 +66,7 @@ def parse_grid(items) -> list:
         else:
             values = np.array([parse_float(f"--grid {name}", v)
                                for v in split_items(f"--grid {name}", text)])
-            if np.unique(values).size != values.size:
-                raise ModelError(f"--grid {name} gives a value twice: {text!r} (each point "
-                                 f"would be computed twice)")
+            check_distinct(f"--grid {name}", values.tolist(), text)
         grid.append((name, values))
     return grid
 

@@ -164,6 +164,9 @@ def test_text_output_nc_units_and_the_kept_chunk_folder(tmp_path, capsys):
     (["--sobol", "x"], ["--sobol", "got 'x'"]),
     (["--disturbance", "0.01"], ["--disturbance", "--bound"]),
     (["--coordinate", "y"], ["--coordinate", "--disturbance"]),
+    # the limit-cycle method applies to the --disturbance question only: it was ignored
+    (["--cycle-method", "hb"], ["--cycle-method needs --disturbance and --bound",
+                                "'hb' alone"]),
     (["--disturbance", "0.01", "--bound", "0.05", "--coordinate", "roll"],
      ["--coordinate", "['x', 'y']", "'roll'"]),
     (["--disturbance", "-1", "--bound", "0.05"], ["--disturbance", "> 0", "m", "-1"]),

@@ -76,7 +76,7 @@ def register(sub) -> None:
                    "> 0, in the unit of --disturbance")
     g.add_argument("--coordinate", metavar="NAME", help="fuselage coordinate of --disturbance "
                    "and --bound (default x)")
-    g.add_argument("--cycle-method", default="auto", choices=("auto", "polynomial", "hb", "el"),
+    g.add_argument("--cycle-method", choices=("auto", "polynomial", "hb", "el"),
                    help="how each sample's limit cycles are found: auto (default: the "
                         "paper's polynomial where the model has the paper's form, else "
                         "harmonic balance), polynomial, hb (harmonic balance), el "
@@ -113,9 +113,11 @@ def _limit_cycle(args, model):
 
     given = [o for o in ("disturbance", "bound") if getattr(args, o) is not None]
     if not given:
-        if args.coordinate is not None:
-            raise ModelError(f"--coordinate needs --disturbance and --bound, got "
-                             f"--coordinate {args.coordinate!r} alone")
+        for option, value in (("coordinate", args.coordinate),
+                              ("cycle-method", args.cycle_method)):
+            if value is not None:
+                raise ModelError(f"--{option} needs --disturbance and --bound, got "
+                                 f"--{option} {value!r} alone")
         return None
     if len(given) == 1:
         other = "bound" if given[0] == "disturbance" else "disturbance"
@@ -132,7 +134,8 @@ def _limit_cycle(args, model):
         if not value > 0.0:
             raise ModelError(f"--{option} must be > 0 ({unit}), got {value:g}")
         values.append(math.radians(value) if unit == "deg" else value)
-    return LimitCycleBound(*values, coordinate=coordinate, method=args.cycle_method)
+    return LimitCycleBound(*values, coordinate=coordinate,
+                           method=args.cycle_method or "auto")
 
 
 def _unit(model, coordinate) -> str:

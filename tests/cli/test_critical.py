@@ -60,6 +60,9 @@ def test_example_and_text_output(capsys):
     (["--epsilon", "x", "--nu0", "0.3"], "epsilon must be a real number"),
     (["--epsilon", "0.2", "--nu0", "0.3", "--blade-damping", "0.1,0.1,0.2,0.1"],
      "identical blades"),
+    # the junction's nb~ is the answer: a given --nb was ignored without a word
+    (["--epsilon", "0.2", "--nu0", "0.3", "--nb", "5"],
+     "--nb: critical solves for the blade damping nb~"),
 ])
 def test_bad_input_exit_2(capsys, argv, fragment):
     rc, out, err = _run(capsys, "critical", *argv, "--json")

@@ -3,11 +3,12 @@
 Solves the singular point of the limit-cycle curve directly
 (:func:`groundres.nonlinear.junction.branch_junction`). The fuselage damping ``--n0`` is
 accepted but does not change nb~_crit (Fig. 13 of Tongue 1984); it only sets
-the amplitude reported at the junction. ``--nb`` is ignored. With ``--json``
-one object is printed: ``{"command", "model" (the block every command prints),
-"method" ("polynomial": the route of these keys, also with ``--exact``), "units",
-"nb_critical", "omega", "frequency" (a~), "amplitude" (x~), "epsilon", "nu0", "n0",
-"status", "success", "message", "elapsed_s"}``, and for a model in SI units ``rpm``,
+the amplitude reported at the junction. ``--nb`` is refused: nb~ is what is solved
+for. With ``--json`` one object is printed: ``{"command", "model" (the block every
+command prints), "method" ("polynomial": the route of these keys, also with
+``--exact``), "units", "nb_critical", "omega", "frequency" (a~), "amplitude" (x~),
+"epsilon", "nu0", "n0", "status", "success", "message", "elapsed_s"}``, and for a model
+in SI units ``rpm``,
 ``rad_s``, ``frequency_rad_s``, ``frequency_hz`` and ``amplitude_x_m`` of the junction.
 Exit status 3 if Newton fails (the JSON is still printed, with ``success: false``).
 
@@ -84,6 +85,10 @@ def run(args) -> int:
     from ..nonlinear.junction import branch_junction
 
     start = time.perf_counter()
+    if args.nb is not None:
+        raise ModelError(f"--nb: critical solves for the blade damping nb~ at which the "
+                         f"branches join, so a given one would be ignored; drop --nb "
+                         f"{args.nb}")
     _fill_n0(args)
     full = model_from_args(args)
     model = full.paper

@@ -99,6 +99,9 @@ def test_the_unit_typed_changes_neither_the_file_nor_the_keys(tmp_path, capsys):
     (["--analysis", "lco", "--workers", "x"], "--workers must be an integer >= 1"),
     (["--analysis", "lco", "--scheduler", "nohost"], "scheduler must be an address like"),
     (["--analysis", "junction", "--omega", "1:2:3"], "does not depend on the rotor speed"),
+    # the junction solves for nb: a grid over it stored the same nb_critical twice
+    (["--analysis", "junction", "--grid", "nb=0.02,0.04"],
+     "--analysis junction solves for nb (the blade damping at the junction)"),
 ])
 def test_bad_input_exit_2_one_line(tmp_path, capsys, extra, fragment):
     argv = ["sweep", "--example", "tongue1984", "--out", str(tmp_path / "x.nc"), "--quiet"]

@@ -151,7 +151,13 @@ def run(args) -> int:
     elif args.omega or args.rpm or args.rad_s:
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "
                          f"drop --omega/--rpm/--rad-s (sweep it with --grid)")
-    spec = make_spec(model, args.analysis, speeds, parse_grid(args.grid))
+    grid = parse_grid(args.grid)
+    solved = [name for name, _ in grid if name in analysis.solves_for]
+    if solved:
+        raise ModelError(f"--analysis {args.analysis} solves for {solved[0]} (the blade "
+                         f"damping at the junction): a grid over it gives the same answer "
+                         f"at every value; drop --grid {solved[0]}")
+    spec = make_spec(model, args.analysis, speeds, grid)
     chunk_size = int_option("chunk-size", args.chunk_size, 1)
     workers = int_option("workers", args.workers, 1)
     if args.scheduler and workers is not None:

@@ -81,8 +81,10 @@ class Analysis:
     where the analysis does not apply, so that a sweep is refused before it starts;
     ``method(model)`` names the method used on ``model``. ``cost``: seconds per point
     on a 2-core machine, a number or one per method, to size the chunks without a
-    timing run. A spec names its analysis (a key of :data:`ANALYSES`), so that it
-    pickles to Dask workers.
+    timing run. ``solves_for``: the grid parameters the analysis solves for, whose
+    given value it ignores (the junction's blade damping), so that a grid over them is
+    refused. A spec names its analysis (a key of :data:`ANALYSES`), so that it pickles
+    to Dask workers.
     """
 
     name: str
@@ -92,6 +94,7 @@ class Analysis:
     requires: Callable | None = None
     method: Callable = lambda model: None
     uses_speed: bool = True
+    solves_for: tuple = ()
     n_solutions: int = 0
     cost: float | dict = 1e-3
 
@@ -275,7 +278,7 @@ ANALYSES = {
         Variable("frequency_junction", _F8, np.nan, "1", "frequency a~ at the junction"),
         Variable("amplitude_junction", _F8, np.nan, "1", "X~ at the junction (model's n0~)"),
     ), junction_point, requires=junction_check, uses_speed=False, cost=5e-3,
-        method=lambda model: "polynomial"),
+        solves_for=("nb", "lag_damper"), method=lambda model: "polynomial"),
     "simulation": Analysis("simulation", (
         Variable("amplitude", _F8, np.nan, "length",
                  "settled amplitude of the first fuselage coordinate (half peak-to-peak)"),

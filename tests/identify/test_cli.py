@@ -141,6 +141,24 @@ def test_lag_angles_without_azimuth_need_the_speed(tmp_path, capsys):
     assert abs(m["frequency_rad_s"] - RL.imag) / RL.imag < 0.005
 
 
+@pytest.mark.parametrize("speed, words", [
+    (["--rpm", "990000"], "--rpm must be in (0, 954929], got 990000"),
+    (["--rad-s", "2e5"], "--rad-s must be in (0, 100000], got 200000"),
+    (["--omega", "1e5", "--example", "hammond1974"], "--omega must be in (0, 8231.99]"),
+])
+def test_a_speed_beyond_the_limit_names_the_option_in_its_unit(capsys, speed, words):
+    """The package's speed limit (validation.MAX_SPEED = 1e5 rad/s, MAX_RPM 954929 rpm)
+    refused at the option, in the unit typed: --rpm 990000 passed the option's own
+    (0, 1e6] and failed later as "speed must be in (0, 100000], got 103673" (no option,
+    rad/s). Oracle: MAX_SPEED converted (hammond1974's p0 12.148 rad/s for omega~), and
+    the limit shown is itself taken (the run goes on to the missing file)."""
+    code, out, err = _run(capsys, "identify", "--data", "nope.csv", *speed)
+    assert code == 2 and out == "" and err.count("\n") == 1 and words in err, err
+    for limit in (["--rpm", "954929"], ["--rad-s", "1e5"]):
+        code, _, err = _run(capsys, "identify", "--data", "nope.csv", *limit)
+        assert code == 2 and "record file not found" in err, err
+
+
 def test_a_model_mode_above_nyquist_is_warned(tmp_path, capsys):
     rec = linear_record(linear_example(), SPEED, seed=4, rate=10.0, duration=20.0,
                         channels=("x", "y"))

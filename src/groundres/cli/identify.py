@@ -28,7 +28,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.units import coordinate_unit
-from ..validation import check_distinct, check_int, check_real, split_items
+from ..validation import (MAX_RPM, MAX_SPEED, check_distinct, check_int, check_real,
+                          split_items)
 from ._model import parse_float, source_model
 from ._output import check_plot_path, emit_json, exit_status, save_figure
 
@@ -43,11 +44,13 @@ def register(sub) -> None:
                         "pitch_deg, ax_m_s2, ay_m_s2, lag1_deg .. lagN_deg, azimuth_deg, "
                         "rpm; docs/identification.md)")
     speed = p.add_mutually_exclusive_group()
-    speed.add_argument("--rpm", metavar="R", help="rotor speed in rpm, for records without "
-                                                   "an rpm column")
-    speed.add_argument("--rad-s", dest="rad_s", metavar="W", help="rotor speed in rad/s")
-    speed.add_argument("--omega", metavar="W", help="nondimensional rotor speed omega~ = "
-                                                     "Omega/p0 (needs --model)")
+    speed.add_argument("--rpm", metavar="R", help=f"rotor speed in rpm, in (0, {MAX_RPM}], "
+                                                   f"for records without an rpm column")
+    speed.add_argument("--rad-s", dest="rad_s", metavar="W",
+                       help=f"rotor speed in rad/s, in (0, {MAX_SPEED:g}]")
+    speed.add_argument("--omega", metavar="W", help=f"nondimensional rotor speed omega~ = "
+                                                     f"Omega/p0 > 0, up to {MAX_SPEED:g} "
+                                                     f"rad/s (needs --model)")
     p.add_argument("--model", metavar="FILE.toml", help="model file: match the modes to its "
                                                           "predictions, and fit it (--fit)")
     p.add_argument("--example", metavar="NAME", help="built-in model instead of --model")
@@ -86,17 +89,18 @@ def _model(args):
 
 def _speed(args, example):
     if args.rpm is not None:
-        return check_real("--rpm", parse_float("--rpm", args.rpm), 0.0, 1e6,
+        return check_real("--rpm", parse_float("--rpm", args.rpm), 0.0, MAX_RPM,
                           low_open=True) * 2.0 * math.pi / 60.0
     if args.rad_s is not None:
-        return check_real("--rad-s", parse_float("--rad-s", args.rad_s), 0.0, 1e6,
+        return check_real("--rad-s", parse_float("--rad-s", args.rad_s), 0.0, MAX_SPEED,
                           low_open=True)
     if args.omega is not None:
-        w = check_real("--omega", parse_float("--omega", args.omega), 0.0, 1e6, low_open=True)
+        w = check_real("--omega", parse_float("--omega", args.omega), 0.0, low_open=True)
         if example is None:
             raise ModelError("--omega is nondimensional (Omega/p0): it needs a dimensional "
                              "--model or --example for p0; or give --rpm or --rad-s")
-        return float(example.from_omega(w))
+        top = float(example.to_omega(MAX_SPEED))        # the speed limit, as omega~
+        return float(example.from_omega(check_real("--omega", w, 0.0, top, low_open=True)))
     return None
 
 

@@ -181,6 +181,22 @@ def test_bad_options_exit_2_with_one_line(tmp_path, capsys, extra, words):
         assert word in err
 
 
+def test_another_run_on_the_same_out_names_the_study_and_the_option(tmp_path, capsys):
+    """A different run on a reliability --out is refused as "a different reliability
+    study" (it said "sweep") with the option that overrides it, --overwrite (it said
+    "or overwrite", the Python API's word). Oracle: the message."""
+    path, out = _hammond_file(tmp_path, linear=True), tmp_path / "r.nc"
+    argv = ["reliability", "--model", path, "--samples", "4", "--rpm", "200:300:3",
+            "--sobol", "0", "--out", str(out)]
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(argv + ["--seed", "7"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds a different reliability study" in err, err
+    assert "(--overwrite, overwrite=True)" in err, err
+    assert main(argv + ["--seed", "7", "--overwrite"]) == 0
+
+
 def test_roll_amplitudes_are_given_in_degrees_and_stored_in_radians(tmp_path, capsys):
     """Oracle: pi / 180 (math.radians) and the unit attribute of the stored amplitudes."""
     text = open(shipped_model_path("hammond1974")).read().replace("[speeds]", (

@@ -112,6 +112,20 @@ def test_bad_input_exit_2_one_line(tmp_path, capsys, extra, fragment):
     assert len(lines) == 1 and fragment in lines[0], captured.err
 
 
+def test_another_sweep_on_the_same_out_names_the_option(tmp_path, capsys):
+    """A different sweep on an existing --out is refused naming --overwrite, the option
+    that overrides it (it said "or overwrite", the Python API's word). Oracle: the
+    message."""
+    argv = ["sweep", "--example", "tongue1984", "--analysis", "linear", "--omega",
+            "1:2:3", "--out", str(tmp_path / "s.nc"), "--quiet"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(argv + ["--grid", "nb=0.02,0.04"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds a different sweep" in err, err
+    assert "(--overwrite, overwrite=True)" in err, err
+
+
 def test_missing_model_source_is_a_usage_error(capsys):
     assert main(["sweep", "--analysis", "lco", "--out", "x.nc"]) == 2
     assert "one of the arguments --example --model is required" in capsys.readouterr().err

@@ -19,7 +19,7 @@ import os
 from ..errors import ModelError
 from ..numerics.interrupt import check_stop
 from .netcdf import NOT_COMPUTED
-from .store import ChunkStore
+from .store import ChunkStore, study_name
 
 __all__ = ["open_store", "run_chunks"]
 
@@ -33,11 +33,11 @@ def open_store(out, manifest: dict, overwrite: bool):
         return None, manifest
     store = ChunkStore(out)
     if not overwrite and not store.check_format():
-        _check_existing_output(os.fspath(out), manifest["fingerprint"], store)
+        _check_existing_output(os.fspath(out), manifest, store)
     return store, store.open(manifest, overwrite=overwrite)
 
 
-def _check_existing_output(out, fingerprint, store) -> None:
+def _check_existing_output(out, manifest, store) -> None:
     """An existing netCDF output must hold this study.
 
     With its chunk folder gone the study cannot be resumed (the netCDF file is not
@@ -47,6 +47,7 @@ def _check_existing_output(out, fingerprint, store) -> None:
     """
     if not os.path.exists(out):
         return
+    what = study_name(manifest)
     import xarray as xr
     try:
         with xr.open_dataset(out) as old:
@@ -55,14 +56,15 @@ def _check_existing_output(out, fingerprint, store) -> None:
                           for v in ("status", "sample_status") if v in old)
     except (OSError, ValueError) as exc:
         raise ModelError(f"out {out!r} exists and is not a readable netCDF file ({exc}); "
-                         f"choose another output or overwrite") from None
-    if theirs != fingerprint:
-        raise ModelError(f"out {out!r} exists and holds a different sweep; choose another "
-                         f"output or overwrite")
+                         f"choose another output or overwrite (--overwrite, "
+                         f"overwrite=True)") from None
+    if theirs != manifest["fingerprint"]:
+        raise ModelError(f"out {out!r} exists and holds a different {what}; choose another "
+                         f"output or overwrite (--overwrite, overwrite=True)")
     if store.exists():
         return                  # this study's damaged store: recomputed by store.open
     state = "complete" if missing == 0 else f"{missing} points not computed"
-    raise ModelError(f"out {out!r} holds this sweep ({state}) but its chunk folder "
+    raise ModelError(f"out {out!r} holds this {what} ({state}) but its chunk folder "
                      f"{store.dir!r} is gone, so it cannot be resumed; recompute it with "
                      f"--overwrite (overwrite=True)")
 

@@ -55,7 +55,7 @@ import numpy as np
 from ..errors import ModelError
 from ..numerics.interrupt import shielded
 
-__all__ = ["ChunkStore", "atomic_write", "temporary_path", "recomputed_message"]
+__all__ = ["ChunkStore", "atomic_write", "temporary_path", "recomputed_message", "study_name"]
 
 _CHUNK = re.compile(r"^chunk_(\d{6,})\.npz$")
 _LINE = re.compile(r"^([0-9a-f]{64})  (\S+)$")
@@ -65,6 +65,12 @@ MANIFEST, CHECKSUMS = "manifest.json", "checksums.sha256"
 STATUS_FORMAT = "names"
 MISSING, ALTERED, UNRECORDED, OLDER = ("missing", "checksum mismatch", "no checksum",
                                        "no checksum (older store)")
+
+
+def study_name(manifest: dict) -> str:
+    """What a store with ``manifest`` holds, for messages: a sweep, or a reliability study
+    (its manifest's ``kind``)."""
+    return "reliability study" if manifest.get("kind") == "reliability" else "sweep"
 
 
 class ChunkStore:
@@ -124,10 +130,10 @@ class ChunkStore:
             if old.get("fingerprint") != manifest["fingerprint"]:
                 raise ModelError(
                     f"out {self.out!r}: its chunk folder {self.dir!r} holds a different "
-                    f"sweep (its inputs differ: fingerprint "
+                    f"{study_name(manifest)} (its inputs differ: fingerprint "
                     f"{str(old.get('fingerprint', '?'))[:12]} vs "
                     f"{manifest['fingerprint'][:12]}); choose another output, remove that "
-                    f"folder, or overwrite")
+                    f"folder, or overwrite (--overwrite, overwrite=True)")
             self._check_chunks()
             return old
         self.recomputed = {} if overwrite else self._all_chunks(

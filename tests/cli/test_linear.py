@@ -83,6 +83,27 @@ def test_too_stiff_model_names_the_rate_not_the_speed(capsys, tmp_path):
     assert "too stiff" in err and "fastest rate 4" in err and "above about" not in err
 
 
+def test_a_band_cut_by_the_range_says_it_goes_on(capsys):
+    """hammond1974_failed is unstable from 210.4 to 307.1 rpm (docs; the band of
+    150:350): over 200:300 the text said "unstable: rpm 210.37 to 300" as if 300 were
+    the edge. Oracle: the JSON's open_high/open_low of the same run, and the whole band
+    printed without a mark."""
+    for rpm, mark in (("200:300:3", "to 300 and beyond (the range ends inside the band)"),
+                      ("250:350:3", "rpm 250 or below to 307.07"),
+                      ("250:260:3", "(the whole range is inside the band)")):
+        data = _json(capsys, ["linear", "--example", "hammond1974_failed", "--rpm", rpm,
+                              "--json"])
+        band = data["bands"][0]
+        assert main(["linear", "--example", "hammond1974_failed", "--rpm", rpm]) == 0
+        out = capsys.readouterr().out
+        assert mark in out, out
+        assert ("or below" in out) == band["open_low"]
+        assert ("and beyond" in out) == band["open_high"]
+    assert main(["linear", "--example", "hammond1974_failed", "--rpm", "150:350:30"]) == 0
+    line = next(t for t in capsys.readouterr().out.splitlines() if t.startswith("unstable"))
+    assert line.startswith("unstable: rpm 210.37") and line.endswith("to 307.0754537"), line
+
+
 def test_dissimilar_and_two_bladed_use_floquet(capsys):
     data = _json(capsys, ARGS + ["--omega", "0.5:3:30", "--blade-damping", "0,0.04,0.04,0.04",
                                  "--json"])

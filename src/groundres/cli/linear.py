@@ -171,6 +171,19 @@ def _model_line(m: dict) -> str:
             f"{m['units']} units")
 
 
+def _band_line(pair, band, unit) -> str:
+    """One unstable band; an end the range cuts (``open_low``/``open_high``) is marked:
+    the band goes on past it."""
+    if not pair[1] > pair[0]:
+        return f"unstable at {unit} {pair[0]:.10g}"
+    low, high = band["open_low"], band["open_high"]
+    cut = ("the whole range is inside the band" if low and high else
+           "the range starts inside the band" if low else
+           "the range ends inside the band" if high else "")
+    return (f"unstable: {unit} {pair[0]:.10g}{' or below' if low else ''} to "
+            f"{pair[1]:.10g}{' and beyond' if high else ''}" + (f" ({cut})" if cut else ""))
+
+
 def _summary(out, speeds, growth, units, model):
     show = np.asarray(out["speeds"])
     unit = units.speed_unit
@@ -182,9 +195,8 @@ def _summary(out, speeds, growth, units, model):
     print(f"largest growth rate {growth[k]:.6g} at {unit} {show[k]:.6g}")
     if not out["unstable_bands"]:
         print("no unstable speed")
-    for pair in out["unstable_bands"]:
-        print(f"unstable: {unit} {pair[0]:.10g} to {pair[1]:.10g}" if pair[1] > pair[0] else
-              f"unstable at {unit} {pair[0]:.10g}")
+    for pair, band in zip(out["unstable_bands"], out["bands"]):
+        print(_band_line(pair, band, unit))
     _critical_branches(out["eigen"], show, unit)
     if out["method"] == "floquet":
         from ..linear.floquet_modes import fixed_frame_modes

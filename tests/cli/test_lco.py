@@ -27,6 +27,19 @@ def _run(capsys, argv):
     return status, out, err
 
 
+def test_notes_state_the_speed_in_the_unit_typed(capsys):
+    """The library's notes give the speed in the model's unit (rad/s); the text printed
+    them under a table in rpm ("note: at 18.8496 rad/s: ..." after --rpm 180). Oracle:
+    180 rpm = 18.8496 rad/s, the speed the JSON's message names."""
+    argv = ["lco", "--example", "hammond1974_x", "--rpm", "180", "--nb", "0.001"]
+    assert main(argv + ["--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert any(m.startswith("at 18.8496 rad/s: ") for m in data["messages"])
+    assert main(argv) == 0
+    notes = [t for t in capsys.readouterr().out.splitlines() if t.startswith("note:")]
+    assert notes and all(t.startswith("note: at 180 rpm: ") for t in notes), notes
+
+
 def test_single_speed_json(capsys):
     status, out, err = _run(capsys, ARGS + ["--omega", "3.0", "--json"])
     assert status == 0 and err == ""

@@ -1,6 +1,6 @@
 """Exception hierarchy of groundres (house style, habit 7)."""
 
-__all__ = ["GroundResError", "ModelError", "ConvergenceError"]
+__all__ = ["GroundResError", "ModelError", "ConvergenceError", "speed_error"]
 
 
 class GroundResError(Exception):
@@ -17,3 +17,13 @@ class ModelError(GroundResError, ValueError):
 
 class ConvergenceError(GroundResError, RuntimeError):
     """A solver failed where the caller asked it to raise instead of returning a status."""
+
+
+def speed_error(template: str, model, **speeds) -> ModelError:
+    """A ModelError whose message states rotor speeds of ``model``: ``template``'s fields
+    ``{unit}`` and ``{name:spec}`` for each of ``speeds`` (in the model's unit, rad/s or
+    omega~). It carries them (``template``, ``speeds``, ``model``) so that the command line
+    states them in the unit typed (rpm) where the library knows only the model's."""
+    error = ModelError(template.format(unit=model.speed_unit, **speeds))
+    error.template, error.speeds, error.model = template, speeds, model
+    return error

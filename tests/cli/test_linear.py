@@ -83,6 +83,26 @@ def test_too_stiff_model_names_the_rate_not_the_speed(capsys, tmp_path):
     assert "too stiff" in err and "fastest rate 4" in err and "above about" not in err
 
 
+def test_a_speed_below_the_floquet_range_is_called_so_in_the_unit_typed(capsys):
+    """hammond1974_failed (dissimilar: Floquet) at 1e-9 rpm was called "too stiff ... at any
+    practical speed" though it is analysed at 1 rpm; the speed is below the lowest the
+    Floquet steps reach, and the message says so in the unit typed (it gave rad/s after
+    --rpm). Oracle: the model runs at 1 rpm; the lowest speed is one number, 0.00787 rad/s
+    = 0.0752 rpm, in either unit."""
+    assert main(["linear", "--example", "hammond1974_failed", "--rpm", "1"]) == 0
+    capsys.readouterr()
+    for typed, words in ((["--rpm", "1e-9"], "rotor speed 1e-09 rpm is below the lowest the "
+                                               "Floquet analysis takes for this model, about "
+                                               "0.0752 rpm: "),
+                         (["--rad-s", "1e-3"], "rotor speed 0.001 rad/s is below the lowest "
+                                               "the Floquet analysis takes for this model, "
+                                               "about 0.00787 rad/s: ")):
+        assert main(["linear", "--example", "hammond1974_failed", *typed]) == 2
+        out, err = capsys.readouterr()
+        assert out == "" and err.count("\n") == 1 and words in err, err
+        assert "too stiff" not in err
+
+
 def test_a_band_cut_by_the_range_says_it_goes_on(capsys):
     """hammond1974_failed is unstable from 210.4 to 307.1 rpm (docs; the band of
     150:350): over 200:300 the text said "unstable: rpm 210.37 to 300" as if 300 were

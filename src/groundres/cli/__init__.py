@@ -192,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv) -> int:
-    parser = None
+    parser = args = None
     try:
         parser = build_parser()
         argv = sys.argv[1:] if argv is None else list(argv)
@@ -210,7 +210,11 @@ def _main(argv) -> int:
             # (groundres.numerics.threads)
             return int(single_blas_thread(args.run)(args) or 0)
     except (_UsageError, ModelError) as exc:
-        text = str(exc) if isinstance(exc, _UsageError) else f"groundres: error: {exc}"
+        if isinstance(exc, _UsageError):
+            text = str(exc)
+        else:
+            from ._speeds import restated       # the speeds of the message in the unit typed
+            text = f"groundres: error: {restated(exc, args)}"
         print(text.replace("\n", " "), file=sys.stderr)
         return 2
     except ConvergenceError as exc:

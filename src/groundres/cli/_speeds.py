@@ -16,7 +16,7 @@ from ..validation import MAX_SPEED, check_int, check_real
 from ._model import parse_float
 
 __all__ = ["add_speed_options", "speeds_from_args", "parse_range", "typed_unit", "MAX_SPEEDS",
-           "MAX_SPEED"]
+           "MAX_SPEED", "restated"]
 
 #: Most speeds of one range: a linear analysis of 20000 speeds takes seconds; a
 #: million takes minutes and resolves nothing more.
@@ -84,6 +84,23 @@ def speeds_from_args(args, model, *, default_count: int = 200, single: bool = Fa
                          f"{own}, the highest rotor speed analysed), got "
                          f"{float(typed(values.max())):.6g}")
     return values
+
+
+def restated(error, args) -> str:
+    """``error``'s message with the rotor speeds it carries
+    (:func:`groundres.errors.speed_error`, in its model's unit) in the unit the command
+    typed (or the model's own by default: rpm for an SI model); as it is otherwise."""
+    from ..io.units import Units
+
+    model = getattr(error, "model", None)
+    if model is None or args is None:
+        return str(error)
+    try:
+        units = Units(model, typed_unit(args, model))
+    except ModelError:
+        return str(error)
+    return error.template.format(unit=units.speed_unit, **{
+        name: float(units.speed(value)) for name, value in error.speeds.items()})
 
 
 def _down(x: float, digits: int = 6) -> str:

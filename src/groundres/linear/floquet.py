@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import speed_error
 from ..model.ground import GroundModel, as_model
 from ..numerics import tableau as _tableau
 from ..validation import check_int, check_real
@@ -86,14 +86,21 @@ def step_count(model, omega: float, h_lambda: float = 0.15) -> int:
     steps = period * max(radius, 1e-3) / h_lambda
     if not steps <= MAX_PERIOD_STEPS:
         lowest = 2.0 * np.pi * max(radius, 1e-3) / (h_lambda * MAX_PERIOD_STEPS)
-        cause = (f"analyse speeds above about {lowest:.3g}" if lowest <= 100.0 * omega else
-                 "the model is too stiff for it at any practical speed: check its smallest "
-                 "inertias and largest dampers and springs (a damper on a nearly massless "
-                 "blade decays at such a rate)")
-        raise ModelError(f"rotor speed {omega:.6g} (rad/s; omega~ if scaled): one rotor period "
-                         f"would take {steps:.3g} integration steps of the Floquet analysis "
-                         f"(limit {MAX_PERIOD_STEPS:g}) for the model's fastest rate "
-                         f"{radius:.3g} 1/s; {cause}")
+        rate = "1/s" if ground.units == "SI" else "1/tau"
+        cost = (f"one rotor period would take {steps:.3g} integration steps of the Floquet "
+                f"analysis (limit {MAX_PERIOD_STEPS:g}) for the model's fastest rate "
+                f"{radius:.3g} {rate}")
+        # a lowest speed far above the model's own scale p0 (omega~ ~1-8) is no speed to
+        # analyse at: the model is stiff, whatever the speed asked
+        if lowest > 100.0 * max(omega, ground.reference_frequency):
+            raise speed_error(
+                "rotor speed {speed:.6g} {unit}: " + cost + "; the model is too stiff for it "
+                "at any practical speed: check its smallest inertias and largest dampers and "
+                "springs (a damper on a nearly massless blade decays at such a rate)",
+                ground, speed=omega)
+        raise speed_error("rotor speed {speed:.6g} {unit} is below the lowest the Floquet "
+                          "analysis takes for this model, about {lowest:.3g} {unit}: " + cost,
+                          ground, speed=omega, lowest=lowest)
     return max(16, int(math.ceil(steps)))
 
 

@@ -60,8 +60,10 @@ def check_real(name: str, value, low: float = -math.inf, high: float = math.inf,
     if too_low or too_high:
         raise ModelError(f"{name} must be in {interval}, got {v:g}")
     if (math.isinf(low) and v < -LARGE) or (math.isinf(high) and v > LARGE):
-        raise ModelError(f"{name} must be in {interval} and at most {LARGE:g} in magnitude, "
-                         f"got {v:g}")
+        bounded = (("[" + _end(-LARGE) if math.isinf(low) else interval.split(",")[0])
+                   + ", " + (_end(LARGE) + "]" if math.isinf(high) else
+                             interval.split(", ")[1]))
+        raise ModelError(f"{name} must be in {bounded}, got {v:g}")
     return v
 
 
@@ -88,6 +90,14 @@ def split_items(name: str, text: str) -> list:
         raise ModelError(f"{name} has an empty item (two commas, or one at an end): "
                          f"{text!r}")
     return items
+
+
+def check_distinct(name: str, items, text, what: str = "gives a value") -> None:
+    """ModelError naming ``name`` when ``items``, the parsed items of the list ``text``
+    (names, or numbers compared as numbers: 1e-3 and 0.001 are one), repeat one, which
+    would be computed or written twice: ``{name} {what} twice: {text!r}``."""
+    if len(set(items)) != len(items):
+        raise ModelError(f"{name} {what} twice: {text!r}")
 
 
 def check_int(name: str, value, low: int, high: int | None = None) -> int:

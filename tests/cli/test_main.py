@@ -56,6 +56,11 @@ def test_every_command_module_exists(name):
     (["design", "--example", "hammond1974", "--only", "lag,lag"], "--only names a part twice"),
     (["sweep", "--example", "tongue1984", "--analysis", "linear", "--grid", "nb=0.02,0.02",
       "--out", "unused.nc"], "--grid nb gives a value twice"),
+    # figures has no test file of its own: a figure named twice was written twice
+    (["figures", "--out", "unused_figs", "--only", "fig4,fig4"],
+     "--only names a figure twice: 'fig4,fig4'"),
+    (["identify", "--data", "unused.csv", "--example", "hammond1974", "--fit",
+      "gear_damping_N_s_per_m,gear_damping_N_s_per_m"], "--fit names a key twice"),
     (["identify", "--data", "unused.csv", "--example", "hammond1974", "--fit", ""],
      "--fit must name at least one model-file key"),
     # the option typed, not the model's field (it said blade_damping)
@@ -71,6 +76,19 @@ def test_every_command_module_exists(name):
       "--out", "unused.nc"], "--grid nb has an empty item"),
     (["spinup", "--example", "tongue1984", "--omega-from", "1", "--omega-to", "2",
       "--rates", "1e-2,,1e-1"], "--rates has an empty item"),
+    # Python's float('1_0') and int('1_0') are 10: an underscore was read as a digit
+    # separator, so --omega 1_0 analysed omega~ 10 (oracle: no groundres number has one)
+    (["linear", "--example", "tongue1984", "--omega", "1_0"],
+     "--omega must be a real number, got '1_0'"),
+    (["linear", "--example", "tongue1984", "--n-blades", "1_0", "--omega", "1"],
+     "--n-blades must be an integer in [2, 100], got '1_0'"),
+    # the range of an unbounded end is LARGE (1e12), and says so as a range: it read
+    # "(0, inf) and at most 1e+12 in magnitude"
+    (["linear", "--example", "tongue1984", "--omega", "1e300"],
+     "--omega must be in (0, 1e+12], got 1e+300"),
+    # a NaN damper names its blade as a negative one does (it said --lag-dampers alone)
+    (["linear", "--example", "hammond1974", "--rpm", "260", "--lag-dampers", "0,nan,1,1"],
+     "--lag-dampers[2] must be a finite number, got 'nan'"),
     # the rest state at a constant speed never moves: it was reported "decayed" (exit 0)
     # inside the unstable band
     (["simulate", "--example", "tongue1984", "--omega", "1.5", "--init", "x=0"],

@@ -99,6 +99,9 @@ def test_the_unit_typed_changes_neither_the_file_nor_the_keys(tmp_path, capsys):
     (["--analysis", "lco", "--workers", "x"], "--workers must be an integer >= 1"),
     (["--analysis", "lco", "--scheduler", "nohost"], "scheduler must be an address like"),
     (["--analysis", "junction", "--omega", "1:2:3"], "does not depend on the rotor speed"),
+    # the junction solves for nb: a grid over it stored the same nb_critical twice
+    (["--analysis", "junction", "--grid", "nb=0.02,0.04"],
+     "--analysis junction solves for nb (the blade damping at the junction)"),
 ])
 def test_bad_input_exit_2_one_line(tmp_path, capsys, extra, fragment):
     argv = ["sweep", "--example", "tongue1984", "--out", str(tmp_path / "x.nc"), "--quiet"]
@@ -107,6 +110,20 @@ def test_bad_input_exit_2_one_line(tmp_path, capsys, extra, fragment):
     assert captured.out == ""
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1 and fragment in lines[0], captured.err
+
+
+def test_another_sweep_on_the_same_out_names_the_option(tmp_path, capsys):
+    """A different sweep on an existing --out is refused naming --overwrite, the option
+    that overrides it (it said "or overwrite", the Python API's word). Oracle: the
+    message."""
+    argv = ["sweep", "--example", "tongue1984", "--analysis", "linear", "--omega",
+            "1:2:3", "--out", str(tmp_path / "s.nc"), "--quiet"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(argv + ["--grid", "nb=0.02,0.04"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds a different sweep" in err, err
+    assert "(--overwrite, overwrite=True)" in err, err
 
 
 def test_missing_model_source_is_a_usage_error(capsys):

@@ -31,7 +31,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..status import Status
-from ..validation import check_int, split_items
+from ..validation import check_distinct, check_int, split_items
 from ._model import add_source_options, int_option, parse_float, source_model
 from ._output import check_store_path, emit_json
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -66,9 +66,7 @@ def parse_grid(items) -> list:
         else:
             values = np.array([parse_float(f"--grid {name}", v)
                                for v in split_items(f"--grid {name}", text)])
-            if np.unique(values).size != values.size:
-                raise ModelError(f"--grid {name} gives a value twice: {text!r} (each point "
-                                 f"would be computed twice)")
+            check_distinct(f"--grid {name}", values.tolist(), text)
         grid.append((name, values))
     return grid
 
@@ -153,7 +151,13 @@ def run(args) -> int:
     elif args.omega or args.rpm or args.rad_s:
         raise ModelError(f"--analysis {args.analysis} does not depend on the rotor speed; "
                          f"drop --omega/--rpm/--rad-s (sweep it with --grid)")
-    spec = make_spec(model, args.analysis, speeds, parse_grid(args.grid))
+    grid = parse_grid(args.grid)
+    solved = [name for name, _ in grid if name in analysis.solves_for]
+    if solved:
+        raise ModelError(f"--analysis {args.analysis} solves for {solved[0]} (the blade "
+                         f"damping at the junction): a grid over it gives the same answer "
+                         f"at every value; drop --grid {solved[0]}")
+    spec = make_spec(model, args.analysis, speeds, grid)
     chunk_size = int_option("chunk-size", args.chunk_size, 1)
     workers = int_option("workers", args.workers, 1)
     if args.scheduler and workers is not None:

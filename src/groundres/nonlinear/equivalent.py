@@ -269,6 +269,11 @@ def _predict(before, prev, u, s):
     return u2 + t * (u2 - u1)
 
 
+#: |Re lambda| / |lambda| below which a scan point is near a band edge (:func:`_inner`):
+#: a hundred times what a coefficient change within the scan's tolerance moves it by
+_EDGE = 1e-2
+
+
 def _inner(em, track, u, s, w):
     """Coefficients consistent with scale ``exp(s)`` on the tracked mode."""
     r = math.exp(s)
@@ -286,11 +291,14 @@ def _inner(em, track, u, s, w):
     f = fun(x)
     tol = 1e-4                      # the scan brackets only; _refine polishes the roots
     if np.max(np.abs(f)) <= tol * (1.0 + np.max(np.abs(x))):
-        # the fixed-point step, untested (exact for one element): a change below the
-        # tolerance still moves Re lambda by more than the growth rate near a band edge
-        # (hammond1974_hydraulic 3e-3 rad/s above its Hopf point: the coefficients stayed
-        # at rest's, Re lambda at 3.1e-4 1/s over the whole scan, the 0.6 um cycle missed)
-        return x - f, True
+        # near a band edge (Re lambda small against |lambda|) the fixed-point step, untested
+        # (exact for one element): a change below the tolerance still moves Re lambda by
+        # more than the growth rate there (hammond1974_hydraulic 3e-3 rad/s above its Hopf
+        # point: the coefficients stayed at rest's, Re lambda at 3.1e-4 1/s over the whole
+        # scan, the 0.6 um cycle missed); elsewhere such a change (~1e-4 |lambda|) cannot
+        # turn Re lambda's sign, and the point keeps the mode already solved for
+        near_edge = abs(track.lam.real) < _EDGE * abs(track.lam)
+        return (x - f if near_edge else x), True
     for _ in range(12):             # fixed point: one step when the scale element is alone
         if not np.all(np.isfinite(f)):
             break

@@ -620,3 +620,16 @@ def test_bad_options_are_refused_by_name(tmp_path, options, match):
     args = {"uncertainty": u} | options
     with pytest.raises(ModelError, match=match):
         rel.reliability(model, args.pop("uncertainty"), [1.3, 1.5], **args)
+
+
+def test_an_output_in_a_missing_folder_is_refused_not_created(tmp_path):
+    """reliability(out='/nonexistent/dir/r.nc') created the missing folders (at the
+    filesystem root in a review) without a word; the command line already refused them.
+    Oracle: the folder still does not exist afterwards."""
+    path = _write(tmp_path)
+    model = load_model(path)
+    out = tmp_path / "missing" / "deeper" / "r.nc"
+    with pytest.raises(ModelError, match="does not exist"):
+        rel.reliability(model, read_uncertainty(path, model), [W250], samples=16,
+                        sobol_samples=0, seed=0, out=out)
+    assert not (tmp_path / "missing").exists()

@@ -31,6 +31,10 @@ def open_store(out, manifest: dict, overwrite: bool):
     of another study, or one whose chunk folder is gone (unless ``overwrite``)."""
     if out is None:
         return None, manifest
+    folder = os.path.dirname(os.path.abspath(os.fspath(out)))
+    if not os.path.isdir(folder):   # a typo is no folder to create (at the root, even)
+        raise ModelError(f"out {os.fspath(out)!r}: its folder {folder!r} does not exist "
+                         f"(create it first)")
     store = ChunkStore(out)
     if not overwrite and not store.check_format():
         _check_existing_output(os.fspath(out), manifest, store)

@@ -209,3 +209,18 @@ def test_a_misspelt_speed_is_named_as_an_unknown_option(name, method):
     method's own keyword parameters."""
     with pytest.raises(ModelError, match=f"spead: not an option of limit_cycles \\({method}\\)"):
         limit_cycles(example(name), spead=1.3, method=method)
+
+
+def test_a_fold_pair_that_harmonic_balance_cannot_reach_is_explained():
+    """tongue1984 at omega~ 3.1 by harmonic balance: the describing function's fold pair
+    seeds two solves, both stall (the exact fold is past this speed) and the answer was
+    only 'the steps stalled with a large residual', twice. Oracle: the exact branch's fold
+    (branches by harmonic balance over 2-8) lies above 3.1, so no exact cycle is there; the
+    status stays FAILED (nothing proves it) and the message says why."""
+    from groundres import branches
+
+    res = limit_cycles(TONGUE, 3.1, method="hb")
+    assert res.status.code == "failed" and not res.cycles
+    assert "fold pair" in res.message and "exact fold may lie past this speed" in res.message
+    folds = branches(TONGUE, 2.0, 8.0, method="hb", jumps=False).folds
+    assert folds and min(f.speed for f in folds) > 3.1

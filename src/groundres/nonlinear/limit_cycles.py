@@ -41,7 +41,7 @@ from ..status import Items, Status
 from ..validation import check_options, check_text
 
 __all__ = ["SteadyAmplitudes", "LimitCycle", "LimitCycles", "limit_cycles", "METHODS",
-           "methods_for", "polynomial_mode", "from_harmonic", "given_cycles"]
+           "methods_for", "polynomial_mode", "from_harmonic", "given_cycles", "linear_note"]
 
 #: the methods, in the order ``"auto"`` prefers them
 METHODS = ("polynomial", "hb", "el")
@@ -406,7 +406,7 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
         res = harmonic_cycles(g, float(w), solver=solver, **options)
         found = [from_harmonic(c, float(w)) for c in res.cycles]
         cycles += found
-        messages += [f"at {float(w):.6g}: {c.message}" for c in res.failed] + \
+        messages += [f"at {float(w):.6g} {g.speed_unit}: {c.message}" for c in res.failed] + \
             list(res.messages)
         if not res.failed:
             messages += _unbounded(solver.equivalent_model, float(w), found)

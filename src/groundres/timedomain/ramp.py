@@ -13,7 +13,7 @@ model's units, in one of the forms of :mod:`groundres.timedomain.forms` (``metho
     the default there, as in the paper.
 ``"blades"``
     The individual-blade equations (any model, any kinematics): the default for every
-    other model. They also carry the collective lag the drive torque ``I W'`` bends the
+    other model. They also carry the collective lag the drive torque ``(I + S e) W'`` bends the
     blades to (quasi-static, no hub motion; 13 deg of hammond1974's 100->300 rpm in 10 s),
     which the multiblade kernel does not have: at a constant speed the two agree
     (:func:`~groundres.timedomain.simulate.simulate` integrates the multiblade ones), along

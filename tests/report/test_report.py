@@ -265,3 +265,43 @@ def test_the_glance_line_states_the_fuselage_error_over_cycles_and_speeds():
     assert chk["max_lag_error_percent"] > chk["max_error_percent"]
     assert (f"fuselage amplitude error up to {chk['max_error_percent']:.1f} %"
             in rep.html)
+
+
+def test_the_check_figure_draws_only_converged_orbits_and_says_decay():
+    """At omega~ 1.872 both shootings stall (the table says 'no exact orbit'), yet the check
+    figure drew two 'exact periodic orbit' circles at the stalled iterates, and a run that
+    decayed to rest as a cross labelled 'settled' (a review). Oracle: the comparison's own
+    statuses, read independently of the figure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from groundres import compare
+    from groundres.io.units import Units
+    from groundres.plots.report_figs import check_figure
+
+    t = example("tongue1984")
+    cmp = compare(t, [1.872], method="polynomial")
+    assert cmp.rows and not any(r.orbit is not None and r.orbit.success for r in cmp.rows)
+    decayed = [r for r in cmp.rows if r.simulation is not None
+               and r.simulation.status is Status.DECAYED]
+    assert decayed
+    fig = check_figure(cmp, None, Units(t, "omega"))
+    lines = {line.get_label(): line for line in fig.axes[0].get_lines()}
+    assert "exact periodic orbit (shooting)" not in lines
+    assert "simulation of the exact equations, settled" not in lines
+    assert len(lines["simulation of the exact equations, decayed to rest"].get_xdata()) == \
+        len(decayed)
+
+
+def test_the_summary_gives_the_largest_translation_of_an_xy_helicopter():
+    """The summary said 'Largest stable limit cycle: 12.6 mm (x)' for hammond1974_failed,
+    whose y swings 26.7 mm (a review). Oracle: harmonic balance at the summary's speed, the
+    largest of x and y (converged in the harmonic count; the branch's fixed (7, 5) is
+    within 0.5 % of it, docs/nonlinear_elements.md)."""
+    rep = build_report(example("hammond1974_failed"), figures=False, n_speeds=40,
+                       check_speeds=2, sections=("lco",))
+    top = rep.summary["lco"]["largest_stable"]
+    assert top["coordinate"] == "y"
+    cyc = limit_cycles(example("hammond1974_failed"), top["speed"]).cycles
+    best = max(max(c.amplitudes["x"], c.amplitudes["y"]) for c in cyc if c.stable)
+    assert top["amplitude"] == pytest.approx(best, rel=5e-3)

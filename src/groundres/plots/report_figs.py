@@ -35,48 +35,73 @@ def _runs(mask):
     return zip(starts, stops)
 
 
-def _draw_branches(ax, diagram, units, colours, widths):
-    """Each branch's amplitude against speed: stable runs solid, unstable dashed, in
-    ``colours`` and ``widths`` (stable, unstable)."""
+def _draw_branches(ax, diagram, units, colours, widths, coordinate=None):
+    """Each branch's amplitude of ``coordinate`` (default the first fuselage coordinate)
+    against speed: stable runs solid, unstable dashed, in ``colours`` and ``widths``
+    (stable, unstable)."""
     for b in diagram.branches:
         x = np.asarray(units.speed(b.speed), dtype=float)
+        amp = b.amplitude if coordinate is None else b.amplitudes[coordinate]
         for i, j in _runs(b.stable):
             sl = slice(i, min(j + 1, b.speed.size))
             k = 0 if b.stable[i] else 1
-            ax.plot(x[sl], b.amplitude[sl], "-" if k == 0 else "--", color=colours[k],
+            ax.plot(x[sl], amp[sl], "-" if k == 0 else "--", color=colours[k],
                     lw=widths[k])
+
+
+def _panels(model, height):
+    """One axis per translation of the fuselage (x and y where it has both: for Hammond's
+    helicopter y is 2-5 times x in the second band), else its first coordinate; a shared
+    speed axis."""
+    names = [n for n in model.fuselage.names if n in ("x", "y")] or \
+        list(model.fuselage.names[:1])
+    fig, axes = plt.subplots(len(names), 1, figsize=(9.0, height * (1.0 if len(names) == 1
+                                                                   else 1.55)),
+                             sharex=True, squeeze=False)
+    return fig, list(zip(names, axes[:, 0]))
+
+
+def _amplitude_label(name, units):
+    return f"{name} amplitude, " + ("m" if units.si else "x~ (scaled)")
 
 
 def branches_figure(diagram, bands, units):
     """Every branch's amplitude against rotor speed: stable solid, unstable dashed (Figs. 9-12),
-    the jumps as arrows, shaded where rest is unstable (a :class:`~groundres.nonlinear.branches.Branches`)."""
-    fig, ax = plt.subplots(figsize=(7.0, 4.6))
-    for lo, hi in bands:
-        ax.axvspan(float(units.speed(lo)), float(units.speed(hi)), color="tab:red", alpha=0.08)
-    _draw_branches(ax, diagram, units, ("k", "tab:gray"), (1.6, 1.2))
-    ax.plot([], [], "k-", label="stable limit cycle")
-    ax.plot([], [], "--", color="tab:gray", label="unstable limit cycle")
-    ax.plot([], [], "s", color="tab:red", alpha=0.2, label="rest unstable")
-    ax.set_ylim(bottom=0)
-    top = ax.get_ylim()[1]
-    for jump in diagram.jumps:
-        colour = "tab:blue" if jump.direction == "increasing" else "tab:purple"
-        w = float(units.speed(jump.speed))
-        grows = not np.isfinite(jump.to_amplitude)    # no stable state: to the top, marked
-        ax.annotate("", xy=(w, 0.97 * top if grows else jump.to_amplitude),
-                    xytext=(w, jump.from_amplitude),
-                    arrowprops=dict(arrowstyle="->", color=colour, lw=1.5))
-        if grows:
-            ax.text(w, 0.9 * top, " grows", color=colour, fontsize=8, ha="left")
-    ax.plot([], [], color="tab:blue", label="jump, speed increasing")
-    ax.plot([], [], color="tab:purple", label="jump, speed decreasing")
-    ax.set_xlim(*(float(units.speed(w)) for w in diagram.speed_range))
-    ax.set_ylim(0, top)
-    ax.set_xlabel(f"rotor speed, {units.speed_unit}")
-    name = diagram.model.fuselage.names[0]
-    ax.set_ylabel(f"{name} amplitude, " + ("m" if units.si else "x~ (scaled)"))
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    a panel per translation, the jumps as arrows (on the first coordinate's panel: their
+    amplitudes are its), shaded where rest is unstable (a
+    :class:`~groundres.nonlinear.branches.Branches`)."""
+    fig, panels = _panels(diagram.model, 4.6)
+    first = diagram.model.fuselage.names[0]
+    for name, ax in panels:
+        for lo, hi in bands:
+            ax.axvspan(float(units.speed(lo)), float(units.speed(hi)), color="tab:red",
+                       alpha=0.08)
+        _draw_branches(ax, diagram, units, ("k", "tab:gray"), (1.6, 1.2), name)
+        ax.set_ylim(bottom=0)
+        top = ax.get_ylim()[1]
+        if name == first:
+            for jump in diagram.jumps:
+                colour = "tab:blue" if jump.direction == "increasing" else "tab:purple"
+                w = float(units.speed(jump.speed))
+                grows = not np.isfinite(jump.to_amplitude)   # no stable state: to the top
+                ax.annotate("", xy=(w, 0.97 * top if grows else jump.to_amplitude),
+                            xytext=(w, jump.from_amplitude),
+                            arrowprops=dict(arrowstyle="->", color=colour, lw=1.5))
+                if grows:
+                    ax.text(w, 0.9 * top, " grows", color=colour, fontsize=8, ha="left")
+            if diagram.jumps:
+                ax.plot([], [], color="tab:blue", label="jump, speed increasing")
+                ax.plot([], [], color="tab:purple", label="jump, speed decreasing")
+            ax.plot([], [], "k-", label="stable limit cycle")
+            ax.plot([], [], "--", color="tab:gray", label="unstable limit cycle")
+            ax.plot([], [], "s", color="tab:red", alpha=0.2, label="rest unstable")
+            # the legend beside the axes: inside, it covered the peaks the summary quotes
+            ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        ax.set_xlim(*(float(units.speed(w)) for w in diagram.speed_range))
+        ax.set_ylim(0, top)
+        ax.set_ylabel(_amplitude_label(name, units))
+        ax.grid(alpha=0.3)
+    panels[-1][1].set_xlabel(f"rotor speed, {units.speed_unit}")
     fig.tight_layout()
     return fig
 
@@ -104,35 +129,45 @@ def check_figure(comparison, diagram, units):
     """The approximate cycles against the exact answers (a
     :class:`~groundres.timedomain.compare.Comparison`): the branches of ``diagram`` (a
     :class:`~groundres.nonlinear.branches.Branches`, or None) as lines, each compared cycle a
-    dot, the exact periodic orbit a circle, the settled simulation a cross; amplitude of the
-    first fuselage coordinate."""
+    dot, the exact periodic orbit a circle (only where the shooting converged), the
+    simulation that settled on a cycle a cross and one that decayed to rest a triangle on
+    the axis; a panel per translation."""
+    from ..status import Status
+
     g = comparison.model
-    name = g.fuselage.names[0]
-    fig, ax = plt.subplots(figsize=(7.0, 4.4))
-    if diagram is not None:
-        _draw_branches(ax, diagram, units, ("0.55", "0.75"), (1.0, 1.0))
-    pts = {"cycle": [], "orbit": [], "simulation": []}
-    for r in comparison.rows:
-        w = float(units.speed(r.speed))
-        for key in pts:
-            obj = getattr(r, key)
-            amp = getattr(obj, "amplitudes", {}).get(name) if obj is not None else None
-            if amp is not None and np.isfinite(amp):
-                pts[key].append((w, amp))
+    fig, panels = _panels(g, 4.4)
     label = {"polynomial": "describing-function cycle", "el": "equivalent-linearisation "
              "cycle", "hb": "harmonic-balance cycle"}.get(comparison.method, "cycle")
     style = {"cycle": dict(marker=".", ms=9, color="k", label=label),
              "orbit": dict(marker="o", ms=9, mfc="none", color="tab:blue",
                            label="exact periodic orbit (shooting)"),
              "simulation": dict(marker="x", ms=8, color="tab:red",
-                                label="simulation of the exact equations, settled")}
-    for key, xy in pts.items():
-        if xy:
-            ax.plot(*np.array(xy).T, ls="none", **style[key])
-    ax.set_xlabel(f"rotor speed, {units.speed_unit}")
-    ax.set_ylabel(f"{name} amplitude, " + ("m" if units.si else "x~ (scaled)"))
-    ax.set_ylim(bottom=0)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")          # the points sit anywhere on the branch
+                                label="simulation of the exact equations, settled"),
+             "decayed": dict(marker="v", ms=8, color="tab:red", mfc="none",
+                             label="simulation of the exact equations, decayed to rest")}
+    for name, ax in panels:
+        if diagram is not None:
+            _draw_branches(ax, diagram, units, ("0.55", "0.75"), (1.0, 1.0), name)
+        pts = {key: [] for key in style}
+        for r in comparison.rows:
+            w = float(units.speed(r.speed))
+            if r.cycle is not None:
+                pts["cycle"].append((w, r.cycle.amplitudes.get(name)))
+            if r.orbit is not None and r.orbit.success:     # a stalled iterate is no orbit
+                pts["orbit"].append((w, r.orbit.amplitudes.get(name)))
+            sim = r.simulation
+            if sim is not None and sim.status is Status.DECAYED:
+                pts["decayed"].append((w, 0.0))
+            elif sim is not None and sim.success:
+                pts["simulation"].append((w, sim.amplitudes.get(name)))
+        for key, xy in pts.items():
+            xy = [(w, a) for w, a in xy if a is not None and np.isfinite(a)]
+            if xy:
+                ax.plot(*np.array(xy).T, ls="none", clip_on=False, **style[key])
+        ax.set_ylabel(_amplitude_label(name, units))
+        ax.set_ylim(bottom=0)
+        ax.grid(alpha=0.3)
+    panels[0][1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    panels[-1][1].set_xlabel(f"rotor speed, {units.speed_unit}")
     fig.tight_layout()
     return fig

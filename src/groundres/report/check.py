@@ -88,6 +88,11 @@ def check_section(ctx: Context):
     errors = [abs(e) for r in cmp.rows for k, e in r.errors.items() if e is not None
               and k not in ("frequency", "lag")]
     lag_errors = [abs(r.errors["lag"]) for r in cmp.rows if r.errors.get("lag") is not None]
+    # a stable approximate cycle the exact equations do not have (no orbit, and the
+    # simulation started on it does not settle on a cycle): no error to measure, a
+    # disagreement to state (tongue1984 at omega~ 1.872, near the fold, decays to rest)
+    absent = sorted({r.speed for r in cmp.rows if r.cycle is not None and r.cycle.stable
+                     and r.reference is None})
     exact = ("the exact periodic orbit of the nonlinear equations (shooting, Floquet "
              "stability) where the motion is periodic, and a time simulation of the exact "
              "equations started on each stable cycle" if method != "hb" else
@@ -102,8 +107,9 @@ def check_section(ctx: Context):
 
         out.append(figure(ctx, lambda: check_figure(cmp, ctx.cache.get("branches"), ctx.units),
                           f"Cycles of {_APPROXIMATION[method]} (dots; lines: the branches) "
-                          "against the exact answers: periodic orbits (circles) and settled "
-                          "simulations (crosses)."))
+                          "against the exact answers: periodic orbits (circles, where the "
+                          "shooting converged), settled simulations (crosses) and simulations "
+                          "that decayed to rest (triangles); a panel per translation."))
     thr, summary_thr = _threshold_part(ctx, method)
     out.append(thr)
     return "".join(out), {"method": method, "n_compared": len(cmp.rows),
@@ -112,6 +118,7 @@ def check_section(ctx: Context):
                           "max_lag_error_percent": 100.0 * max(lag_errors) if lag_errors
                           else None,
                           "verdicts": [r.verdict for r in cmp.rows],
+                          "no_exact_cycle": absent,
                           "thresholds": summary_thr}
 
 

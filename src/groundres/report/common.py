@@ -155,6 +155,11 @@ def glance(summary: dict, labels: dict, ctx: Context) -> str:
                      f"to {chk['max_error_percent']:.1f} %"
                      + (f" (largest blade lag: {lag:.1f} %)" if lag is not None else "")
                      + f", {chk['n_compared']} cycles at {chk['n_speeds']} speeds checked.")
+    if chk.get("no_exact_cycle"):
+        where = ", ".join(f"{ctx.speed(w):.4g}" for w in chk["no_exact_cycle"])
+        items.append(f"The approximation's stable cycle at {where} {unit} has no counterpart in "
+                     f"the exact equations (started on it, they do not settle on a cycle): "
+                     f"it fails there, near its fold; see the check section.")
     items += [f"Section {k}: {v}." for k, v in labels.items() if v != "ok"]
     return "<ul class=\"glance\">" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + \
         "</ul>"

@@ -146,10 +146,13 @@ def _largest(ctx, cycles):
     stable = [c for c in cycles if c.stable]
     if not stable:
         return None
-    top = max(stable, key=lambda c: c.amplitude)
-    name = ctx.model.fuselage.names[0]
+    # over the translations (x and y: Hammond's y is 2-5 times its x in the second band)
+    names = [n for n in ctx.model.fuselage.names if n in ("x", "y")] or \
+        list(ctx.model.fuselage.names[:1])
+    amp, name, top = max(((c.amplitudes.get(n, math.nan), n, c) for c in stable
+                          for n in names), key=lambda t: t[0] if math.isfinite(t[0]) else -1)
     lag = top.lag_amplitude
-    return {"speed": top.speed, "amplitude": top.amplitude, "coordinate": name,
+    return {"speed": top.speed, "amplitude": amp, "coordinate": name,
             "lag_deg": math.degrees(lag) if math.isfinite(lag) else None}
 
 
@@ -168,8 +171,9 @@ def _branches_part(ctx, bands):
         out.append(f'<p class="warn">{html.escape(d.message)}</p>')
     jumps = [j.to_dict() for j in d.jumps]
     out.append(figure(ctx, lambda: _figure(ctx, "branches_figure", d, bands),
-                      "Limit-cycle amplitude against rotor speed: stable solid, unstable "
-                      "dashed; A-D the jumps of Fig. 10; shaded where rest is unstable."))
+                      "Limit-cycle amplitude against rotor speed (a panel per translation of "
+                      "the fuselage): stable solid, unstable dashed; the jumps as arrows, on "
+                      "the first panel; shaded where rest is unstable."))
     out.append(_folds_table(ctx, d.folds))
     out.append("<h3>Jumps</h3><p>Where a stable branch ends at a fold the response jumps to "
                "the nearest stable state at the same speed (a limit cycle or rest) as the "

@@ -305,3 +305,24 @@ def test_the_summary_gives_the_largest_translation_of_an_xy_helicopter():
     cyc = limit_cycles(example("hammond1974_failed"), top["speed"]).cycles
     best = max(max(c.amplitudes["x"], c.amplitudes["y"]) for c in cyc if c.stable)
     assert top["amplitude"] == pytest.approx(best, rel=5e-3)
+
+
+def test_the_linear_section_states_the_peak_speed_in_the_page_unit():
+    """The page is in rpm, and its 'none suffices' sentence said 'at 18.0806 rad/s' (the
+    library's message, in the model's unit; a review), and the gear dampers' unit 'N s/m or
+    N m s/rad' for two translations. Oracle: the result's own peak_speed converted
+    independently (rpm = rad/s * 30 / pi)."""
+    import math
+
+    from groundres.linear.design import stabilising_damping
+
+    model = example("hammond1974_hydraulic")
+    rep = build_report(model, figures=False, n_speeds=40, sections=("linear",))
+    lag = stabilising_damping(model, "lag", *model.speed_range)
+    assert lag.status.code == "none_suffices"
+    rpm = lag.peak_speed * 30.0 / math.pi
+    assert f"at {rpm:.4g} rpm" in rep.html and "rad/s)" not in rep.html.split("stabilises")[1][:80]
+    import re
+
+    assert "N s/m or N m s/rad" not in rep.html
+    assert re.search(r"x [0-9.e+]+ N s/m, y [0-9.e+]+ N s/m", rep.html)

@@ -84,14 +84,6 @@ class _Speeds:
     def text(self, value) -> str:
         return f"{float(self.units.speed(value)):.6g} {self.units.speed_unit}"
 
-    def restate(self, part) -> str:
-        """``part``'s message with its peak speed in the unit typed: linear.design states
-        it as ``at {peak_speed:.6g} {model's unit})`` (rad/s for an SI model, whatever
-        the user typed)."""
-        w = part.peak_speed
-        return part.message.replace(f"at {w:.6g} {self.units.model.speed_unit})",
-                                    f"at {self.text(w)})")
-
 
 def _lag(r, speeds, si):
     unit = "N_m_s_per_rad" if si else "scaled"
@@ -166,7 +158,7 @@ def run(args) -> int:
     else:
         for name, part in (("lag_damping", result.lag), ("gear_damping", result.gear)):
             if part:
-                out[name]["message"] = speeds.restate(part)
+                out[name]["message"] = part.stated(speeds.text)
         _summary(out, speeds, si, lo, hi)
     return exit_status(result.success, result.message, "design")
 

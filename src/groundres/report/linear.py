@@ -54,20 +54,22 @@ def _damping_needed(ctx, lo, hi):
         items.append(text + ", with the gear as it is")
     else:
         items.append(f"no lag damping stabilises every speed with the gear as it is "
-                     f"({lag.message})")
+                     f"({lag.stated(ctx.speed_text)})")
     if gear.found:
         if paper:
             text = f"fuselage damping n0~ &ge; {gear.nondimensional:.4g} (the model has " \
                    f"{paper.n0:.4g})"
         else:
             names = ctx.model.fuselage.names
-            parts = ", ".join(f"{n} {c:.4g}" for n, c in zip(names, gear.gear_damping))
-            text = f"the gear damping times {gear.value:.3g} ({parts}" + (
-                " N s/m or N m s/rad" if ctx.si else "") + ")"
+            unit = {"x": " N s/m", "y": " N s/m", "roll": " N m s/rad",
+                    "pitch": " N m s/rad"}
+            parts = ", ".join(f"{n} {c:.4g}{unit.get(n, '') if ctx.si else ''}"
+                              for n, c in zip(names, gear.gear_damping))
+            text = f"the gear damping times {gear.value:.3g} ({parts})"
         items.append(text + ", with the lag dampers as they are")
     else:
         items.append(f"no gear damping stabilises every speed with the lag dampers as they "
-                     f"are ({gear.message})")
+                     f"are ({gear.stated(ctx.speed_text)})")
     html = ("<p>Linear stability over the whole range needs (each damping alone; the least "
             "value solved by Brent's method on the peak growth rate):</p><ul>"
             + "".join(f"<li>{t}.</li>" for t in items) + "</ul>")

@@ -119,16 +119,20 @@ def floquet_plot(response, ax=None, *, rpm: bool = True):
     dimensional model (as the text output), unless ``rpm`` is False; else omega~."""
     ax = _axes(ax)
     x, xlabel = _speed_axis(response, rpm)
-    ax.plot(x, response.growth_rate, color="0.6", lw=0.8)
+    # the exponents as points: their columns are sorted at each speed, not followed along
+    # it, and lines through them drew zig-zags and closed 'diamonds' where two cross
+    ax.plot(x, response.growth_rate, ".", ms=1.5, color="0.6")
     ax.plot(x, response.critical.real, color="tab:red", lw=1.8, label="largest")
     ax.axhline(0.0, color="k", lw=0.8)
     ax.fill_between(x, 0, 1, where=response.unstable, color="tab:red",
                     alpha=0.12, transform=ax.get_xaxis_transform(), label="unstable")
     ax.set_xlabel(xlabel)
-    ax.set_ylabel(r"Floquet exponent $\log|\mu|/T$")
+    si = response.model.units == "SI"
+    ax.set_ylabel(r"Floquet exponent $\log|\mu|/T$, " + ("1/s" if si else "1/tau"))
     bd = response.model.rotor.column("lag_damper")
     ax.set_title(f"Individual blades, n = {response.model.n_blades}, lag dampers "
-                 f"{', '.join(f'{b:.4g}' for b in bd)}", fontsize=9)
+                 f"{', '.join(f'{b:.4g}' for b in bd)}" + (" N m s/rad" if si else
+                                                            " (scaled)"), fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return ax

@@ -262,9 +262,9 @@ def test_the_glance_line_states_the_fuselage_error_over_cycles_and_speeds():
     x_err = [abs(float(r[col])) for r in rows if r[col] not in ("", "-", "n/a")]
     assert chk["max_error_percent"] == pytest.approx(max(x_err), abs=0.06)
     assert chk["n_compared"] == len(rows) and chk["n_speeds"] == len({r[0] for r in rows})
-    assert chk["max_lag_error_percent"] > chk["max_error_percent"]
+    # the two stated apart (which is larger depends on the speeds checked)
     assert (f"fuselage amplitude error up to {chk['max_error_percent']:.1f} %"
-            in rep.html)
+            f" (largest blade lag: {chk['max_lag_error_percent']:.1f} %)" in rep.html)
 
 
 def test_the_check_figure_draws_only_converged_orbits_and_says_decay():
@@ -326,3 +326,31 @@ def test_the_linear_section_states_the_peak_speed_in_the_page_unit():
 
     assert "N s/m or N m s/rad" not in rep.html
     assert re.search(r"x [0-9.e+]+ N s/m, y [0-9.e+]+ N s/m", rep.html)
+
+
+def test_the_check_speeds_take_each_branch_peak_and_no_vanishing_cycle():
+    """hammond1974_hydraulic's check spent two of six speeds on cycles of 1e-9 to 1e-6 m at
+    its band edges and none on the first band's peak (1.87 mm at 150 rpm; a review).
+    Oracle: the limit-cycle section's own branches: each checked speed's cycle is at
+    least 5 % of the largest, and each branch's peak speed is among those checked."""
+    import re
+
+    from groundres.model.units import rad_s_to_rpm
+
+    rep = build_report(example("hammond1974_hydraulic"), figures=False, n_speeds=60,
+                       sections=["lco", "check"], check_speeds=5)
+    page = rep.html[rep.html.index("Each cycle of"):]
+    table = page[:page.index("</table>")]
+    rows = [re.findall(r"<td[^>]*>(.*?)</td>", r) for r in re.findall(r"<tr>(.*?)</tr>", table)]
+    checked = np.array([float(r[0]) for r in rows if r])
+    from groundres import branches
+
+    d = branches(example("hammond1974_hydraulic"))
+    sizes = [np.maximum(b.amplitudes["x"], b.amplitudes["y"]) for b in d.branches]
+    top = max(float(np.max(s)) for s in sizes)
+    for b, s in zip(d.branches, sizes):
+        peak = float(rad_s_to_rpm(b.speed[int(np.argmax(s))]))
+        assert np.min(np.abs(checked - peak)) < 0.1, (peak, checked)
+    for r in rows:                                 # x, y approximate, m
+        if r:
+            assert max(float(r[1]), float(r[2])) >= 0.05 * top * 0.99, r

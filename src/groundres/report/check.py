@@ -32,14 +32,31 @@ def _speeds(ctx: Context, method: str):
     if found is None and diagram is None:
         grid = ctx.grid(400 if method == "polynomial" else _COARSE)
         found = ctx.cache["cycles"] = limit_cycles(ctx.model, grid, method=method)
+    names = [n for n in ctx.model.fuselage.names if n in ("x", "y")] or \
+        list(ctx.model.fuselage.names[:1])
     if found is not None:
-        stable = np.unique([c.speed for c in found.cycles if c.stable])
+        pts = [(c.speed, max(c.amplitudes.get(n, 0.0) for n in names))
+               for c in found.cycles if c.stable]
     else:
-        stable = np.unique(np.concatenate([b.speed[b.stable] for b in diagram.branches]))
-    if not stable.size:
+        pts = [(w, max(b.amplitudes[n][k] for n in names)) for b in diagram.branches
+               for k, w in enumerate(b.speed) if b.stable[k]]
+    pts = [(float(w), float(a)) for w, a in pts if np.isfinite(a)]
+    if not pts:
         return ctx.grid(min(ctx.check_speeds, 3))
-    targets = np.linspace(stable.min(), stable.max(), ctx.check_speeds)
-    return np.unique(stable[np.abs(stable[None, :] - targets[:, None]).argmin(axis=1)])
+    # the cycles worth checking: not the vanishing ones at a band edge (1e-9 m at
+    # hydraulic's 310.1 rpm filled two of six checks), and the largest among them
+    top = max(a for _, a in pts)
+    big = np.array(sorted({w for w, a in pts if a >= 0.05 * top}))
+    peaks = [max(pts, key=lambda p: p[1])[0]]
+    if found is None:               # and each branch's own peak (hydraulic's first band)
+        for b in diagram.branches:
+            sizes = np.max([np.where(b.stable, b.amplitudes[n], -np.inf) for n in names],
+                           axis=0)
+            if np.isfinite(sizes).any() and np.max(sizes) >= 0.05 * top:
+                peaks.append(float(b.speed[int(np.argmax(sizes))]))
+    spread = max(ctx.check_speeds - len(peaks), 1)
+    targets = np.concatenate([np.linspace(big.min(), big.max(), spread), peaks])
+    return np.unique(big[np.abs(big[None, :] - targets[:, None]).argmin(axis=1)])
 
 
 def _known_cycles(ctx: Context, speeds):

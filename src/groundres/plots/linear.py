@@ -108,9 +108,11 @@ def growth_plot(response, ax=None, *, rpm: bool = True):
     ax.fill_between(x, 0, 1, where=response.unstable, color="tab:red", alpha=0.12,
                     transform=ax.get_xaxis_transform(), label="unstable band")
     ax.set_xlabel(xlabel)
-    ax.set_ylabel("growth rate Re s" + (", 1/s" if response.model.units == "SI" else ""))
+    ax.set_ylabel("growth rate Re s, " + ("1/s" if response.model.units == "SI" else "1/tau"))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    # below the axes: inside, it covered the critical mode's curve and its zero crossing
+    # (hammond1974_lagdampers' regressive lag at 199 rpm, the band's start)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=4)
     return ax
 
 

@@ -32,7 +32,7 @@ from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
 from ..numerics.intervals import band_grid
 from ..status import Status, json_number
-from ..validation import check_int, check_real, check_speeds, check_text
+from ..validation import check_distinct, check_int, check_real, check_speeds, check_text
 
 __all__ = ["Design", "design", "design_method", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
            "failed_damper_study", "StabilityMargin", "stability_margin", "peak_growth",
@@ -63,9 +63,10 @@ def design_method(model, method: str = "auto") -> str:
     return method_for(model, method)
 
 
-def _growth_function(ground, method: str = "auto"):
-    """``g(W)``: multiblade critical real part, or the largest Floquet exponent."""
-    if design_method(ground, method) == "multiblade":
+def _growth_function(ground, route: str):
+    """``g(W)``: multiblade critical real part, or the largest Floquet exponent (``route``
+    from :func:`design_method`)."""
+    if route == "multiblade":
         from .modes import growth_rate
         return lambda w: growth_rate(ground, w)
     from .floquet import floquet_max_real
@@ -77,8 +78,9 @@ def peak_growth(model, lo: float, hi: float, *, n_grid: int | None = None,
     """``(G, W)``: the largest critical real part on ``[lo, hi]`` and where it is
     (``method``: :func:`design_method`)."""
     ground = _ground(model)
-    g = _growth_function(ground, method)
-    n = n_grid or (120 if design_method(ground, method) == "multiblade" else 40)
+    route = design_method(ground, method)
+    g = _growth_function(ground, route)
+    n = n_grid or (120 if route == "multiblade" else 40)
     grid = band_grid(lo, hi, check_int("n_grid", n, 3))    # the bands' grid: no band missed
     vals = np.array([g(float(w)) for w in grid])
     k = int(np.argmax(vals))
@@ -553,8 +555,7 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")
-    if len(set(parts)) != len(parts):
-        raise ModelError(f"parts names a part twice: {list(parts)!r}")
+    check_distinct("parts", parts, list(parts), "names a part")
     grid = np.linspace(lo, hi, check_int("n_speeds", n_speeds, 2))
     return Design(model=g, speed_range=(lo, hi),
                   lag=stabilising_damping(g, "lag", lo, hi, method=method)

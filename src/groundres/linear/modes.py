@@ -375,27 +375,21 @@ class LinearResponse:
         floquet = self.method == "floquet"
         return {"method": self.method, "speeds": self.speeds.tolist(),
                 "modes": list(self.modes),
-                "real": _listed(roots.real), "frequency": _listed(np.abs(roots.imag)),
-                "damping_ratio": _listed(ratio), "critical_real": _listed(crit.real),
-                "critical_frequency": _listed(np.abs(crit.imag)),
+                "real": json_number(roots.real), "frequency": json_number(np.abs(roots.imag)),
+                "damping_ratio": json_number(ratio), "critical_real": json_number(crit.real),
+                "critical_frequency": json_number(np.abs(crit.imag)),
                 "critical_mode": self.critical_label if self.labels else [],
                 "critical_branch": self.critical_branch if self.labels else [],
-                "mac_min": [] if self.mac is None else _listed(self.mac),
+                "mac_min": [] if self.mac is None else json_number(self.mac),
                 "label_speed": json_number(self.label_speed),
                 "shape": [[row[self.labels.index(name)] for name in self.modes]
                           for row in self.shapes] if self.shapes else [],
                 "critical_shape": [row[j] for row, j in zip(self.shapes, self.critical_column)]
                 if self.shapes else [],
-                "multipliers_abs": _listed(np.abs(self.multipliers))
+                "multipliers_abs": json_number(np.abs(self.multipliers))
                 if floquet and self.multipliers is not None else None,
                 "steps": self.steps.tolist() if floquet and self.steps is not None else None,
                 "status": self.status.code, "success": self.success, "message": self.message}
-
-
-def _listed(a):
-    """Nested lists of ``a`` with None for a value that is not finite (strict JSON)."""
-    arr = np.asarray(a, dtype=float)
-    return np.where(np.isfinite(arr), arr, None).tolist()
 
 
 def _blocks(ground):

@@ -179,6 +179,12 @@ class Fuselage:
     def n_coordinates(self) -> int:
         return self.mass.shape[0]
 
+    @property
+    def translations(self) -> tuple:
+        """The coordinates whose amplitudes a summary, a table or a figure shows: x and y
+        where the fuselage has them (in that order), else its first coordinate."""
+        return tuple(c for c in ("x", "y") if c in self.names) or self.names[:1]
+
     @classmethod
     def physical(cls, *, mass_x: float, stiffness_x: float, damping_x: float = 0.0,
                  mass_y: float | None = None, stiffness_y: float | None = None,

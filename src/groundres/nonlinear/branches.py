@@ -311,6 +311,7 @@ def _on(branch, cycle) -> bool:
 
 
 def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branches:
+    from ..linear.bands import unstable_bands
     from .harmonic_cycles import harmonic_cycles
     from .harmonic_branch import harmonic_branch
     from .harmonic_model import harmonic_route
@@ -320,8 +321,6 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     h = BRANCH_HARMONICS[harmonic_route(g)]
     options = {"max_lag": MAX_LAG if g.units == "SI" else None} | options
     limit = math.inf if options["max_lag"] is None else options["max_lag"]
-    from ..linear.bands import unstable_bands
-
     bands = unstable_bands(g, lo, hi)
     traced, out, bad = [], [], []
     for first, fallbacks in _seed_speeds(g, lo, hi, n_seeds, bands):

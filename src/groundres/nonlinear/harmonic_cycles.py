@@ -112,8 +112,8 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
                 if new(c):
                     found.append(c)
     found.sort(key=lambda c: max(c.body_amplitudes.values()))
-    pair = [getattr(c, "stable", None) for c in seeds]
-    if failed and not found and len(seeds) == 2 and sorted(pair) == [False, True]:
+    pair = {getattr(c, "stable", None) for c in seeds}
+    if failed and not found and len(seeds) == 2 and pair == {False, True}:
         # the approximation's two cycles of one fold, neither reached: tongue1984 at omega~
         # 3.1 (its fold 3.06, the exact one 3.23)
         messages += (f"at {w:.6g} {s.model.speed_unit}: neither of the approximation's "
@@ -122,4 +122,3 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
                      f"method 'hb' follows the exact one)",)
     return HarmonicCycles(model=s.model, speed=w, cycles=tuple(found), failed=tuple(failed),
                           messages=messages)
-

@@ -86,8 +86,7 @@ def band_grid(lo: float, hi: float, n_grid: int) -> np.ndarray:
     if top <= lo:
         return grid
     count = min(int(np.ceil(np.log(top / lo) / np.log1p(MAX_RELATIVE_STEP))) + 1, MAX_ADDED)
-    extra = np.geomspace(lo, top, count)[1:-1]
-    return np.union1d(grid, extra[extra < top])
+    return np.union1d(grid, np.geomspace(lo, top, count)[1:-1])
 
 
 def bands_of(growth, lo: float, hi: float, *, n_grid: int = 400, xtol: float = 1e-12,

@@ -53,8 +53,7 @@ def _panels(model, height):
     """One axis per translation of the fuselage (x and y where it has both: for Hammond's
     helicopter y is 2-5 times x in the second band), else its first coordinate; a shared
     speed axis."""
-    names = [n for n in model.fuselage.names if n in ("x", "y")] or \
-        list(model.fuselage.names[:1])
+    names = model.fuselage.translations
     fig, axes = plt.subplots(len(names), 1, figsize=(9.0, height * (1.0 if len(names) == 1
                                                                    else 1.55)),
                              sharex=True, squeeze=False)

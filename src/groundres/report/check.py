@@ -32,8 +32,7 @@ def _speeds(ctx: Context, method: str):
     if found is None and diagram is None:
         grid = ctx.grid(400 if method == "polynomial" else _COARSE)
         found = ctx.cache["cycles"] = limit_cycles(ctx.model, grid, method=method)
-    names = [n for n in ctx.model.fuselage.names if n in ("x", "y")] or \
-        list(ctx.model.fuselage.names[:1])
+    names = ctx.model.fuselage.translations
     if found is not None:
         pts = [(c.speed, max(c.amplitudes.get(n, 0.0) for n in names))
                for c in found.cycles if c.stable]
@@ -93,7 +92,7 @@ def check_section(ctx: Context):
     method = methods_for(g)[0]          # the method of the limit-cycle section
     speeds = _speeds(ctx, method)
     cmp = compare(g, speeds, method=method, cycles=_known_cycles(ctx, speeds))
-    names = [c for c in ("x", "y") if c in g.fuselage.names] or list(g.fuselage.names[:1])
+    names = g.fuselage.translations
     rows = [_row(ctx, r, names) for r in cmp.rows]
     length = ctx.length_label
     head = [ctx.speed_label] + [f"{c} approximate, {length}" for c in names] + \

@@ -147,8 +147,7 @@ def _largest(ctx, cycles):
     if not stable:
         return None
     # over the translations (x and y: Hammond's y is 2-5 times its x in the second band)
-    names = [n for n in ctx.model.fuselage.names if n in ("x", "y")] or \
-        list(ctx.model.fuselage.names[:1])
+    names = ctx.model.fuselage.translations
     amp, name, top = max(((c.amplitudes.get(n, math.nan), n, c) for c in stable
                           for n in names), key=lambda t: t[0] if math.isfinite(t[0]) else -1)
     lag = top.lag_amplitude

@@ -291,7 +291,7 @@ def _label(g, w) -> str:
 def _table_row(g, r: ComparisonRow) -> dict:
     si = g.units == "SI"
     out = {"rpm": float(rad_s_to_rpm(r.speed))} if si else {"omega": r.speed}
-    names = [c for c in ("x", "y") if c in g.fuselage.names] or list(g.fuselage.names[:1])
+    names = list(g.fuselage.translations)
     ref = r.orbit if r.reference == "orbit" else r.simulation if r.reference else None
     length, lag_unit, f_unit = ("_m", "_deg", "_rad_s") if si else ("", "_rad", "")
     lag = math.degrees if si else float

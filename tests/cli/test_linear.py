@@ -140,11 +140,17 @@ def test_floquet_summary_names_the_least_damped_mode(capsys):
     """A failed damper's text summary names the least damped Floquet mode at the speed of
     the largest growth: the regressive lag (the ground-resonance mode; the oracle is the
     multiblade name the same root has on the nearly identical rotor, test_design), with the
-    exponent the JSON's growth rate gives there."""
+    exponent the JSON's band gives there (its refined peak, 254.58 rpm, between the grid's
+    250 and 275)."""
+    assert main(["linear", "--example", "hammond1974_failed", "--rpm", "200:300:5",
+                 "--json"]) == 0
+    (band,) = json.loads(capsys.readouterr().out)["bands"]
     assert main(["linear", "--example", "hammond1974_failed", "--rpm", "200:300:5"]) == 0
     out = capsys.readouterr().out
-    line = [x for x in out.splitlines() if x.startswith("least damped at rpm 250:")]
-    assert len(line) == 1 and "regressive lag (Floquet exponent 0.32" in line[0], out
+    line = [x for x in out.splitlines()
+            if x.startswith(f"least damped at rpm {band['peak_speed']:.6g}:")]
+    assert len(line) == 1 and "regressive lag (Floquet exponent " \
+        f"{band['peak_growth']:.6g} 1/s" in line[0], out
 
 
 def test_example_with_helicopter_reports_rpm(capsys):
@@ -321,3 +327,23 @@ def test_a_paper_group_on_an_si_model_is_refused_not_turned_scaled(capsys, extra
     assert main(argv + ["--nb", "0.1", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["model"]["units"] == "SI"
+
+
+def test_text_states_the_bands_refined_peak(capsys):
+    """The text's "largest growth rate" is the JSON bands' highest refined peak, not the
+    grid's largest (hammond1974_hydraulic over its range: the text said 0.987008 at
+    249.497 rpm beside the JSON's 0.987039 at 249.155). Oracle: unstable_bands' own
+    refined peak (a maximum of the growth rate over speed), which no grid point exceeds."""
+    g = example("hammond1974_hydraulic")
+    assert main(["linear", "--example", "hammond1974_hydraulic", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert main(["linear", "--example", "hammond1974_hydraulic"]) == 0
+    line = next(s for s in capsys.readouterr().out.splitlines() if s.startswith("largest"))
+    rate, rpm = float(line.split()[3]), float(line.split()[-1])
+    w = data["speeds_rad_s"]
+    lo, hi = w[0], w[-1]
+    peak = max(unstable_bands(g, lo, hi, method="multiblade", n_grid=400),
+               key=lambda b: b.peak_growth)
+    assert rate == pytest.approx(peak.peak_growth, rel=1e-5)
+    assert rpm == pytest.approx(float(rad_s_to_rpm(peak.peak_speed)), rel=1e-5)
+    assert peak.peak_growth >= max(data["growth_rate"])

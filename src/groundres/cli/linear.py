@@ -26,6 +26,7 @@ every command.
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -134,8 +135,20 @@ def run(args) -> int:
     if args.json:
         emit_json(out)
     else:
-        _summary(out, speeds, growth, units, model)
+        _summary(out, _largest(speeds, growth, bands), units, model)
     return 0
+
+
+def _largest(speeds, growth, bands):
+    """``(speed, growth)`` of the largest growth rate, in the model's units: the highest of
+    the bands' refined peaks (the JSON's ``bands``) where the range has a band, else the
+    grid's largest (the grid alone would state another speed and rate than the JSON's)."""
+    k = int(np.argmax(growth))
+    best = (float(speeds[k]), float(growth[k]))
+    for band in bands or ():
+        if math.isfinite(band.peak_growth) and band.peak_growth > best[1]:
+            best = (float(band.peak_speed), float(band.peak_growth))
+    return best
 
 
 def _plot(response, path, use_floquet, units):
@@ -184,15 +197,15 @@ def _band_line(pair, band, unit) -> str:
             f"{pair[1]:.10g}{' and beyond' if high else ''}" + (f" ({cut})" if cut else ""))
 
 
-def _summary(out, speeds, growth, units, model):
+def _summary(out, largest, units, model):
     show = np.asarray(out["speeds"])
     unit = units.speed_unit
     print(f"groundres linear ({out['method']}): " + (
-        f"{len(speeds)} speeds, {unit} {show[0]:.6g}..{show[-1]:.6g}" if len(speeds) > 1
+        f"{len(show)} speeds, {unit} {show[0]:.6g}..{show[-1]:.6g}" if len(show) > 1
         else f"1 speed, {unit} {show[0]:.6g}"))
     print(f"model: {_model_line(out['model'])}")
-    k = int(np.argmax(growth))
-    print(f"largest growth rate {growth[k]:.6g} at {unit} {show[k]:.6g}")
+    at = float(units.speed(largest[0]))
+    print(f"largest growth rate {largest[1]:.6g} at {unit} {at:.6g}")
     if not out["unstable_bands"]:
         print("no unstable speed")
     for pair, band in zip(out["unstable_bands"], out["bands"]):
@@ -201,10 +214,10 @@ def _summary(out, speeds, growth, units, model):
     if out["method"] == "floquet":
         from ..linear.floquet_modes import fixed_frame_modes
 
-        lam, names = fixed_frame_modes(model, float(speeds[k]))
+        lam, names = fixed_frame_modes(model, largest[0])
         j = max(range(lam.size), key=lambda i: (lam[i].real, lam[i].imag))
         rate, freq = ("1/s", "rad/s") if units.si else ("/tau", "a~")  # the model's units
-        print(f"least damped at {unit} {show[k]:.6g}: {names[j]} (Floquet exponent "
+        print(f"least damped at {unit} {at:.6g}: {names[j]} (Floquet exponent "
               f"{lam[j].real:.6g} {rate} + {lam[j].imag:.6g}i {freq}, at its dominant "
               f"fixed-frame harmonic)")
     if out.get("plot"):

@@ -384,3 +384,29 @@ def test_a_per_blade_lag_damper_list_needs_no_single_value(tmp_path):
         shipped.rotor.column("lag_damper").tolist() == [0.0, 4067.5, 4067.5, 4067.5]
     a, b = unstable_bands(alone, rpm=(200, 330)), unstable_bands(shipped, rpm=(200, 330))
     assert [(x.low, x.high) for x in a.bands] == [(x.low, x.high) for x in b.bands]
+
+
+def test_a_speed_message_states_its_speeds_in_any_unit_and_pickles():
+    """One mechanism states a message's speeds in the unit shown (errors, lco's notes,
+    design's "none suffices"). Oracles: rpm = 60 W / (2 pi), omega~ = W / p0 of the
+    model's description; a pickled message (Dask, a store) keeps its speeds."""
+    import math
+    import pickle
+
+    from groundres import example
+    from groundres.io.units import Units
+    from groundres.status import SpeedMessage, at_speed
+
+    g = example("hammond1974_hydraulic")
+    w = 27.0
+    msg = at_speed(g, w, SpeedMessage("peak {p:.6g} {unit} (a {{brace}})", g, p=2 * w))
+    assert msg == "at 27 rad/s: peak 54 rad/s (a {brace})"
+    assert Units(g, "rpm").restated(msg) == \
+        f"at {w * 30 / math.pi:.6g} rpm: peak {2 * w * 30 / math.pi:.6g} rpm (a {{brace}})"
+    p0 = g.parameters.p0 if hasattr(g.parameters, "p0") else g.reference_frequency
+    assert Units(g, "omega").restated(msg).startswith(f"at {w / p0:.6g} omega~: ")
+    back = pickle.loads(pickle.dumps(msg))
+    assert back == msg and Units(g, "rpm").restated(back) == Units(g, "rpm").restated(msg)
+    plain = at_speed(g, w, "a note with {braces}")
+    assert Units(g, "rpm").restated(plain) == f"at {w * 30 / math.pi:.6g} rpm: a note " \
+        "with {braces}"

@@ -20,10 +20,11 @@ class ConvergenceError(GroundResError, RuntimeError):
 
 
 def speed_error(template: str, model, **speeds) -> ModelError:
-    """A ModelError whose message states rotor speeds of ``model``: ``template``'s fields
-    ``{unit}`` and ``{name:spec}`` for each of ``speeds`` (in the model's unit, rad/s or
-    omega~). It carries them (``template``, ``speeds``, ``model``) so that the command line
-    states them in the unit typed (rpm) where the library knows only the model's."""
-    error = ModelError(template.format(unit=model.speed_unit, **speeds))
-    error.template, error.speeds, error.model = template, speeds, model
-    return error
+    """A ModelError whose message states rotor speeds of ``model``: a
+    :class:`~groundres.status.SpeedMessage` of ``template`` (fields ``{unit}`` and
+    ``{name:spec}`` for each of ``speeds``, in the model's unit, rad/s or omega~), so that
+    the command line states them in the unit typed (rpm) where the library knows only the
+    model's."""
+    from .status import SpeedMessage
+
+    return ModelError(SpeedMessage(template, model, **speeds))

@@ -16,7 +16,8 @@ import math
 
 import numpy as np
 
-__all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number"]
+__all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number", "SpeedMessage",
+           "at_speed"]
 
 
 class Status(enum.Enum):
@@ -194,3 +195,41 @@ def json_number(v):
         return x if math.isfinite(x) else None
     return [None if not math.isfinite(x) else float(x) for x in a.ravel().tolist()] \
         if a.ndim == 1 else [json_number(row) for row in a]
+
+
+class SpeedMessage(str):
+    """A message that states rotor speeds of one model.
+
+    As a str it reads in the model's unit (rad/s, or omega~); :meth:`restated` words the
+    same speeds in another unit (the command line's rpm, the report's page unit:
+    ``groundres.io.units.Units.restated``). ``template`` holds a field ``{name:spec}`` per
+    speed of ``speeds`` (model unit) and ``{unit}`` for the unit's name. The one mechanism
+    for errors (:func:`groundres.errors.speed_error`) and for results' messages alike.
+    """
+
+    def __new__(cls, template: str, model, **speeds):
+        self = super().__new__(cls, template.format(unit=model.speed_unit, **speeds))
+        self.template, self.speeds, self.model = template, dict(speeds), model
+        return self
+
+    def __reduce__(self):                  # pickled with what it states (Dask, a store)
+        return (_speed_message, (self.template, self.model, self.speeds))
+
+    def restated(self, convert, unit: str) -> str:
+        """The message with each speed ``convert(speed)`` in ``unit``."""
+        return self.template.format(unit=unit, **{k: convert(v) for k, v in
+                                                  self.speeds.items()})
+
+
+def _speed_message(template, model, speeds):
+    return SpeedMessage(template, model, **speeds)
+
+
+def at_speed(model, speed: float, message) -> SpeedMessage:
+    """The note ``"at W unit: message"`` of one speed (``message`` a str, or a
+    SpeedMessage of the same model whose speeds it keeps)."""
+    if isinstance(message, SpeedMessage) and "at" not in message.speeds:
+        return SpeedMessage("at {at:.6g} {unit}: " + message.template, model, at=speed,
+                            **message.speeds)
+    text = str(message).replace("{", "{{").replace("}", "}}")
+    return SpeedMessage("at {at:.6g} {unit}: " + text, model, at=float(speed))

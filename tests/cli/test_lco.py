@@ -30,11 +30,17 @@ def _run(capsys, argv):
 def test_notes_state_the_speed_in_the_unit_typed(capsys):
     """The library's notes give the speed in the model's unit (rad/s); the text printed
     them under a table in rpm ("note: at 18.8496 rad/s: ..." after --rpm 180). Oracle:
-    180 rpm = 18.8496 rad/s, the speed the JSON's message names."""
+    180 rpm = 18.8496 rad/s: the same run at --rad-s gives the same messages at that speed
+    in rad/s; the JSON's messages are in the unit typed too, as its speeds."""
     argv = ["lco", "--example", "hammond1974_x", "--rpm", "180", "--nb", "0.001"]
     assert main(argv + ["--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert any(m.startswith("at 18.8496 rad/s: ") for m in data["messages"])
+    assert main(["lco", "--example", "hammond1974_x", "--rad-s", repr(6 * math.pi),
+                 "--nb", "0.001", "--json"]) == 0
+    own = json.loads(capsys.readouterr().out)["messages"]
+    assert own and all(m.startswith("at 18.8496 rad/s: ") for m in own), own
+    assert [m.replace("at 180 rpm: ", "at 18.8496 rad/s: ", 1) for m in data["messages"]] \
+        == own
     assert main(argv) == 0
     notes = [t for t in capsys.readouterr().out.splitlines() if t.startswith("note:")]
     assert notes and all(t.startswith("note: at 180 rpm: ") for t in notes), notes

@@ -321,7 +321,7 @@ def test_the_linear_section_states_the_peak_speed_in_the_page_unit():
     lag = stabilising_damping(model, "lag", *model.speed_range)
     assert lag.status.code == "none_suffices"
     rpm = lag.peak_speed * 30.0 / math.pi
-    assert f"at {rpm:.4g} rpm" in rep.html and "rad/s)" not in rep.html.split("stabilises")[1][:80]
+    assert f"at {rpm:.6g} rpm" in rep.html and "rad/s)" not in rep.html.split("stabilises")[1][:80]
     import re
 
     assert "N s/m or N m s/rad" not in rep.html

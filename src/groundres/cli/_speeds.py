@@ -87,20 +87,20 @@ def speeds_from_args(args, model, *, default_count: int = 200, single: bool = Fa
 
 
 def restated(error, args) -> str:
-    """``error``'s message with the rotor speeds it carries
+    """``error``'s message with the rotor speeds it states
     (:func:`groundres.errors.speed_error`, in its model's unit) in the unit the command
     typed (or the model's own by default: rpm for an SI model); as it is otherwise."""
     from ..io.units import Units
+    from ..status import SpeedMessage
 
-    model = getattr(error, "model", None)
-    if model is None or args is None:
+    message = error.args[0] if len(error.args) == 1 else None
+    if not isinstance(message, SpeedMessage) or args is None:
         return str(error)
     try:
-        units = Units(model, typed_unit(args, model))
+        units = Units(message.model, typed_unit(args, message.model))
     except ModelError:
         return str(error)
-    return error.template.format(unit=units.speed_unit, **{
-        name: float(units.speed(value)) for name, value in error.speeds.items()})
+    return units.restated(message)
 
 
 def _down(x: float, digits: int = 6) -> str:

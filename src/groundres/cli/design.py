@@ -90,7 +90,7 @@ def _lag(r, speeds, si):
     out = {f"least_{unit}": r.value if r.found else None, f"current_{unit}": r.current,
            "margin": r.margin if r.found else None, "found": r.found,
            "unstable_again": r.unstable_again, "status": r.status.code, "success": r.success,
-           "message": r.message} | speeds("peak_speed", r.peak_speed)
+           "message": speeds.units.restated(r.message)} | speeds("peak_speed", r.peak_speed)
     out["nb"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     out["weakest_blade"] = None if r.weakest is None else r.weakest + 1
     return out
@@ -101,7 +101,8 @@ def _gear(r, speeds, si):
     out = {"least_scale": r.value if r.found else None, "margin": r.margin if r.found
            else None, key: list(r.gear_damping), "found": r.found,
            "unstable_again": r.unstable_again, "status": r.status.code,
-           "success": r.success, "message": r.message} | speeds("peak_speed", r.peak_speed)
+           "success": r.success, "message": speeds.units.restated(r.message)} | \
+        speeds("peak_speed", r.peak_speed)
     out["n0"] = r.nondimensional if math.isfinite(r.nondimensional) else None
     return out
 
@@ -156,9 +157,6 @@ def run(args) -> int:
     if args.json:
         emit_json(out)
     else:
-        for name, part in (("lag_damping", result.lag), ("gear_damping", result.gear)):
-            if part:
-                out[name]["message"] = part.stated(speeds.text)
         _summary(out, speeds, si, lo, hi)
     return exit_status(result.success, result.message, "design")
 

@@ -17,7 +17,6 @@ model), ``counts``, ``solutions`` and ``messages``. Each solution has ``speed``,
 
 from __future__ import annotations
 
-import re
 import time
 
 from ..errors import ModelError
@@ -88,8 +87,8 @@ def run(args) -> int:
     out |= units.speed_keys(speeds, key="speeds")
     out |= {"counts": result.counts.tolist(),
             "solutions": [solution_row(units, c) for c in result.cycles],
-            "messages": list(result.messages), "status": result.status.code,
-            "success": result.success, "elapsed_s": time.perf_counter() - start}
+            "messages": [units.restated(m) for m in result.messages],
+            "status": result.status.code, "success": result.success, "elapsed_s": time.perf_counter() - start}
     if args.plot:
         from ..plots.limit_cycles import limit_cycles_figure
 
@@ -154,18 +153,6 @@ def _solve(model, speeds, method, options):
                        messages=tuple(messages), status=Status.SUCCESS if ok else Status.FAILED)
 
 
-def _in_typed_unit(messages, omegas, units: Units) -> list:
-    """The library's notes, which begin ``at W rad/s:`` (or ``at W:``; W a speed of the
-    run in the model's unit, as ``.6g``), with that speed in the unit typed (the table's)."""
-    model = units.model
-    typed = {}
-    for w in model.from_omega(omegas):
-        typed[f"{float(w):.6g}"] = f"{float(units.speed(w)):.6g} {units.speed_unit}"
-    head = re.compile(rf"^at (\S+?)(?: {re.escape(model.speed_unit)})?:")
-    return [head.sub(lambda m: f"at {typed.get(m.group(1), m.group(0)[3:-1])}:", msg, count=1)
-            for msg in messages]
-
-
 def _summary(out, units: Units) -> None:
     print(f"groundres lco: {out['model']['name']} ({out['method']}); "
           f"{len(out['speeds'])} speed(s), {len(out['solutions'])} limit cycle(s)")
@@ -181,7 +168,7 @@ def _summary(out, units: Units) -> None:
             print(f"{s['speed']:12.6g} {s['frequency']:16.8g} {amps:>36} {lag:>10}  "
                   f"{'stable' if s['stable'] else 'unstable'}"
                   f"{' (quasi-periodic)' if s['quasi_periodic'] else ''}")
-    for msg in _in_typed_unit(out["messages"], out["speeds_omega"], units):
+    for msg in out["messages"]:
         print(f"note: {msg}")
     if out.get("plot"):
         print(f"plot: {out['plot']}")

@@ -71,6 +71,16 @@ class Units:
             return self.model.to_omega(w)
         return w
 
+    def restated(self, message) -> str:
+        """``message`` with the rotor speeds it states in the typed unit (a
+        :class:`~groundres.status.SpeedMessage`; any other message as it is)."""
+        from ..status import SpeedMessage
+
+        if not isinstance(message, SpeedMessage) or message.model.units != self.model.units:
+            return str(message)
+        own = Units(message.model, self.typed)
+        return message.restated(lambda w: float(own.speed(w)), own.speed_unit)
+
     def frequency(self, f):
         """A frequency (model unit) in the typed family: a~ for omega~, else rad/s."""
         f = np.asarray(f, dtype=float)

@@ -31,7 +31,7 @@ from ..errors import ModelError
 from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
 from ..numerics.intervals import band_grid
-from ..status import Status, json_number
+from ..status import SpeedMessage, Status, json_number
 from ..validation import check_distinct, check_int, check_real, check_speeds, check_text
 
 __all__ = ["Design", "design", "design_method", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
@@ -132,14 +132,6 @@ class StabilisingDamping:
     nondimensional: float = float("nan")
     weakest: int | None = None
     unstable_again: bool = False
-    template: str = field(default="", repr=False)
-
-    def stated(self, speed_text) -> str:
-        """The message with the peak speed as ``speed_text(peak_speed)`` words it (the
-        command line and the report: in the unit typed; ``message`` has the model's)."""
-        return self.template.format(speed=speed_text(self.peak_speed)) if self.template \
-            else self.message
-
     @property
     def found(self) -> bool:
         """A least damping was found (``value`` finite)."""
@@ -156,7 +148,8 @@ class StabilisingDamping:
         form; the margin of a model stable without damping) is None. The weakest blade is
         ``weakest_blade``, 1-based as the failed-damper cases' ``blade`` and the CLI's
         JSON (``weakest`` is 0-based, as ``Rotor.with_blade``)."""
-        out = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "template"}
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        out["message"] = str(self.message)
         out["status"] = self.status.code
         weakest = out.pop("weakest")
         out["weakest_blade"] = None if weakest is None else weakest + 1
@@ -199,12 +192,9 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
         return peak_growth(_with_damping(ground, parameter, value), lo, hi, n_grid=n_grid,
                            method=method)
 
-    def done(value, w, status, message, unstable_again=False, template=False):
-        # a template states the peak speed as {speed}: the message in the model's unit,
-        # StabilisingDamping.stated in the one a caller shows
-        text = message.format(speed=f"{w:.6g} {ground.speed_unit}") if template else message
-        return _result(model, ground, parameter, (lo, hi), value, current, w, status, text,
-                       weakest, unstable_again, message if template else "")
+    def done(value, w, status, message, unstable_again=False):
+        return _result(model, ground, parameter, (lo, hi), value, current, w, status, message,
+                       weakest, unstable_again)
 
     g0, w0 = peak(0.0)
     if g0 <= 0:
@@ -219,12 +209,11 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
             ground.reference_frequency
     stable, low, g, w = _ladder(peak, scale, upper * scale)
     if stable is None:
-        return done(math.nan, w, Status.NONE_SUFFICES,
-                    f"no {parameter} damping up to "
-                    f"{_upper_text(parameter, upper, scale, blades, ground)}"
-                    f" stabilises every speed (peak growth {g:.3g} "
-                    f"{'1/s' if ground.units == 'SI' else '1/tau'} at {{speed}})",
-                    template=True)
+        upto = _upper_text(parameter, upper, scale, blades, ground)
+        return done(math.nan, w, Status.NONE_SUFFICES, SpeedMessage(
+            f"no {parameter} damping up to {_braced(upto)} stabilises every speed (peak "
+            f"growth {g:.3g} {'1/s' if ground.units == 'SI' else '1/tau'} at "
+            "{speed:.6g} {unit})", ground, speed=w))
     if low is None:                 # stable at the model's value: down to the edge
         low = stable / _RUNG
         while low > 1e-6 * scale and peak(low)[0] <= 0:
@@ -236,10 +225,16 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     message = "least damping with no unstable speed on the range (peak growth = 0)"
     again, w_again = peak(2.0 * root)
     if again > 0:                   # G is not monotone: more damping can destabilise
-        message += (f"; more is not always safer: twice this value is unstable again "
-                    f"(peak growth {again:.3g} at {w_again:.6g} {ground.speed_unit})")
+        message = SpeedMessage(message + f"; more is not always safer: twice this value is "
+                               f"unstable again (peak growth {again:.3g} at "
+                               "{again:.6g} {unit})", ground, again=w_again)
     return done(float(root), peak(root)[1], Status.CONVERGED, message,
                 unstable_again=bool(again > 0))
+
+
+def _braced(text: str) -> str:
+    """``text`` as literal text of a str.format template."""
+    return text.replace("{", "{{").replace("}", "}}")
 
 
 def _upper_text(parameter, upper, scale, blades, ground) -> str:
@@ -283,7 +278,7 @@ def _ladder(peak, start, top):
 
 
 def _result(model, ground, parameter, rng, value, current, w, status, message, weakest=None,
-            unstable_again=False, template=""):
+            unstable_again=False):
     gear = tuple(np.diag(ground.fuselage.damping) * value) if parameter == "gear" and \
         math.isfinite(value) else ()
     nondim = math.nan
@@ -297,8 +292,7 @@ def _result(model, ground, parameter, rng, value, current, w, status, message, w
                               current=float(current), peak_speed=float(w),
                               success=status.success, status=status, message=message,
                               gear_damping=gear, nondimensional=float(nondim),
-                              weakest=weakest, unstable_again=unstable_again,
-                              template=template)
+                              weakest=weakest, unstable_again=unstable_again)
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ continuing it through its fold (:func:`~groundres.nonlinear.harmonic_branch.harm
 
 from __future__ import annotations
 
+from ..status import at_speed
 from ..numerics.threads import single_blas_thread
 from ..validation import MAX_SPEED, check_real
 from .harmonic import START, HarmonicSolver, harmonic_counts, harmonic_cycle, solver_for
@@ -116,9 +117,9 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
     if failed and not found and len(seeds) == 2 and pair == {False, True}:
         # the approximation's two cycles of one fold, neither reached: tongue1984 at omega~
         # 3.1 (its fold 3.06, the exact one 3.23)
-        messages += (f"at {w:.6g} {s.model.speed_unit}: neither of the approximation's "
-                     f"fold pair (its stable and unstable cycle here) converged: the exact "
-                     f"fold may lie past this speed, leaving no cycle here (branches with "
-                     f"method 'hb' follows the exact one)",)
+        messages += (at_speed(s.model, w, "neither of the approximation's fold pair (its "
+                              "stable and unstable cycle here) converged: the exact fold may "
+                              "lie past this speed, leaving no cycle here (branches with "
+                              "method 'hb' follows the exact one)"),)
     return HarmonicCycles(model=s.model, speed=w, cycles=tuple(found), failed=tuple(failed),
                           messages=messages)

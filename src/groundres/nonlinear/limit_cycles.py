@@ -37,7 +37,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
-from ..status import Items, Status
+from ..status import Items, Status, at_speed
 from ..validation import check_options, check_text
 
 __all__ = ["SteadyAmplitudes", "LimitCycle", "LimitCycles", "limit_cycles", "METHODS",
@@ -356,8 +356,8 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
             _large_lag(g, float(w), found)
         bad = [c.status.code for c in res.cycles if not c.status.success]
         if bad:                     # FAILED says where
-            messages.append(f"at {float(w):.6g} {g.speed_unit}: {len(bad)} cycle(s) did not "
-                            f"converge ({', '.join(bad)})")
+            messages.append(at_speed(g, float(w), f"{len(bad)} cycle(s) did not converge "
+                                             f"({', '.join(bad)})"))
         ok = ok and res.success
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="el",
                        messages=tuple(messages),
@@ -406,7 +406,7 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
         res = harmonic_cycles(g, float(w), solver=solver, **options)
         found = [from_harmonic(c, float(w)) for c in res.cycles]
         cycles += found
-        messages += [f"at {float(w):.6g} {g.speed_unit}: {c.message}" for c in res.failed] + \
+        messages += [at_speed(g, float(w), c.message) for c in res.failed] + \
             list(res.messages)
         if not res.failed:
             messages += _unbounded(solver.equivalent_model, float(w), found)
@@ -427,10 +427,10 @@ def _unbounded(em, speed: float, found) -> list:
     if not growth > 0.0:
         return []
     g = em.model
-    return [f"at {speed:.6g} {g.speed_unit}: the rest state is unstable (growth rate "
-            f"{growth:.3g} {'1/s' if g.units == 'SI' else '1/tau'}) and no stable limit cycle "
-            f"was found: the motion grows (a simulation diverges, or settles beyond the "
-            f"amplitudes searched)"]
+    return [at_speed(g, speed, f"the rest state is unstable (growth rate {growth:.3g} "
+                     f"{'1/s' if g.units == 'SI' else '1/tau'}) and no stable limit cycle "
+                     f"was found: the motion grows (a simulation diverges, or settles "
+                     f"beyond the amplitudes searched)")]
 
 
 #: lag amplitude (rad) above which a cycle is noted as beyond the equations' small angles
@@ -448,8 +448,8 @@ def _large_lag(g: GroundModel, speed: float, found) -> list:
            c.lag_amplitude > LARGE_LAG]
     if not big:
         return []
-    return [f"at {speed:.6g} {g.speed_unit}: {len(big)} cycle(s) swing a blade by up to "
-            f"{math.degrees(max(big)):.3g} deg, {LARGE_LAG_NOTE}"]
+    return [at_speed(g, speed, f"{len(big)} cycle(s) swing a blade by up to "
+                     f"{math.degrees(max(big)):.3g} deg, {LARGE_LAG_NOTE}")]
 
 
 def from_harmonic(c, speed: float) -> LimitCycle:

@@ -54,7 +54,7 @@ def _damping_needed(ctx, lo, hi):
         items.append(text + ", with the gear as it is")
     else:
         items.append(f"no lag damping stabilises every speed with the gear as it is "
-                     f"({lag.stated(ctx.speed_text)})")
+                     f"({ctx.units.restated(lag.message)})")
     if gear.found:
         if paper:
             text = f"fuselage damping n0~ &ge; {gear.nondimensional:.4g} (the model has " \
@@ -69,7 +69,7 @@ def _damping_needed(ctx, lo, hi):
         items.append(text + ", with the lag dampers as they are")
     else:
         items.append(f"no gear damping stabilises every speed with the lag dampers as they "
-                     f"are ({gear.stated(ctx.speed_text)})")
+                     f"are ({ctx.units.restated(gear.message)})")
     html = ("<p>Linear stability over the whole range needs (each damping alone; the least "
             "value solved by Brent's method on the peak growth rate):</p><ul>"
             + "".join(f"<li>{t}.</li>" for t in items) + "</ul>")

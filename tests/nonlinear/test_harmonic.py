@@ -142,9 +142,9 @@ def test_periodic_cycle_matches_shooting(hydraulic):
 def test_hill_multipliers_of_the_blocks_the_orbit_leaves_at_rest(hydraulic, monkeypatch):
     """The gear dampers' whirl leaves the collective and differential lag at rest, and no
     law acts on them: their multipliers are exp(lambda T) of their roots at rest, which
-    Hill's method now takes from those constant blocks directly. Oracle: the roots of the
-    linear multiblade equations (groundres.linear, another module), each within 1e-9 of a
-    multiplier of the cycle (round-off: the blocks are exact)."""
+    Hill's method now takes from those constant blocks directly, and the cycle's (the
+    monodromy's, RK8 steps) holds too. Oracle: the roots of the linear multiblade equations
+    (groundres.linear, another module), each within 1e-9 of a multiplier of both."""
     from groundres.linear.modes import modal_response
 
     g, _, hb = hydraulic
@@ -161,8 +161,11 @@ def test_hill_multipliers_of_the_blocks_the_orbit_leaves_at_rest(hydraulic, monk
                         lambda hb_, q, w, h: calls.append(q.shape[-1]) or inner(hb_, q, w, h))
     again = hill.hill_multipliers(_solution(g, c), n_harmonics=7)
     assert calls == [4]                  # Hill's problem for the coupled block alone
-    assert np.sort(np.abs(again.multipliers)) == pytest.approx(
-        np.sort(np.abs(c.multipliers)), rel=1e-12)
+    for name in ("collective lag", "differential lag"):
+        mu = np.exp(lin.mode_root(name)[0] * c.stability_period)
+        assert np.min(np.abs(again.multipliers - mu)) < 1e-9 * abs(mu), name
+    # the cycle's multipliers are the monodromy's now: Hill's within its 5e-4 of shooting's
+    assert again.max_modulus == pytest.approx(c.max_multiplier, abs=5e-4)
 
 
 def _solution(g, cycle):
@@ -650,3 +653,17 @@ def test_both_cycles_of_a_fold_pair_past_the_approximations_fold_are_found():
              for i in range(v.size - 1) if (v[i] - w) * (v[i + 1] - w) < 0]
     assert len(cross) == 2
     assert sorted(cross) == pytest.approx([low.amplitude, high.amplitude], rel=2e-2)
+
+
+@pytest.mark.parametrize("rpm", [200.0, 300.0])
+def test_periodic_multipliers_match_shootings_to_1e4(rpm):
+    """A periodic cycle's multipliers are the monodromy's of its variational equations
+    (RK8 steps over one period): within 1e-4 of single shooting's largest (an independent
+    method: the exact orbit of the ODE and its monodromy by the integrator), where Hill's
+    method with 7 harmonics was 2e-4 to 3e-4 off (0.920503 against 0.920710 at 300 rpm)."""
+    g = example("hammond1974_hydraulic")
+    w = float(rpm_to_rad_s(rpm))
+    (c,) = limit_cycles(g, w).cycles
+    (orbit,) = ground_periodic_orbits(g, w).orbits
+    assert c.details["max_multiplier"] == pytest.approx(orbit.max_multiplier, abs=1e-4)
+    assert c.stable == orbit.stable

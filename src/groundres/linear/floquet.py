@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import speed_error
 from ..model.ground import GroundModel, as_model
-from ..numerics import tableau as _tableau
+from ..numerics.linear_steps import STAGE_NODES, step_matrices
 from ..validation import check_int, check_real
 
 __all__ = [
@@ -37,9 +37,6 @@ __all__ = [
     "multipliers",
     "trace_integral",
 ]
-
-_RK_A, _RK_B, _RK_C = (_tableau.A[:_tableau.N_STAGES, :_tableau.N_STAGES],
-                       _tableau.B, _tableau.C[:_tableau.N_STAGES])
 
 
 def _ground(model) -> GroundModel:
@@ -142,29 +139,17 @@ def fundamental_samples(model, omega: float, n_samples: int, *, h_lambda: float 
 
 
 def _propagate(ground, w: float, t_end: float, n_steps: int, record=None) -> np.ndarray:
-    """Fundamental matrix at ``t_end`` by ``n_steps`` fixed RK8 steps (DOP853 tableau);
-    ``record = (every, list)`` appends the matrix before every ``every``-th step.
-
-    The system is linear, so each stage is a matrix times the step's start,
-    ``k_i = K_i phi`` with ``K_i = A_i (I + h sum_l a_il K_l)``, and a step is the matrix
-    ``I + h sum_i b_i K_i``: the stage matrices of a block of steps are formed at once
-    (one matrix product per stage), then multiplied along the period.
-    """
+    """Fundamental matrix at ``t_end`` by ``n_steps`` fixed RK8 steps
+    (:mod:`groundres.numerics.linear_steps`, the steps of a block formed at once);
+    ``record = (every, list)`` appends the matrix before every ``every``-th step."""
     h = t_end / n_steps
-    d = 2 * (ground.n_body + ground.n_blades)
-    st = _RK_C.size
-    eye = np.eye(d)
-    phi = eye
+    size = ground.n_body + ground.n_blades
+    phi = np.eye(2 * size)
     for first in range(0, n_steps, _BLOCK):
         m = min(_BLOCK, n_steps - first)
-        stages = (first + np.arange(m)[:, None] + _RK_C[None, :]) * h
-        amat = state_matrix_periodic(ground, w, stages.ravel()).reshape(m, st, d, d)
-        kk = np.empty((st, m, d, d))
-        flat = kk.reshape(st, -1)
-        for i in range(st):
-            y = eye + h * (_RK_A[i, :i] @ flat[:i]).reshape(m, d, d) if i else eye
-            np.matmul(amat[:, i], y, out=kk[i])
-        steps = eye + h * (_RK_B @ flat).reshape(m, d, d)
+        stages = (first + np.arange(m)[:, None] + STAGE_NODES[None, :]) * h
+        amat = state_matrix_periodic(ground, w, stages.ravel())
+        steps = step_matrices(amat[:, size:].reshape(m, STAGE_NODES.size, size, 2 * size), h)
         for j in range(m):
             if record is not None and (first + j) % record[0] == 0:
                 record[1].append(phi)

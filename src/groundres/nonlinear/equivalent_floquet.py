@@ -4,7 +4,7 @@ differ (or are two), and the periodic factor of a mode the elements see?
 The individual-blade equations of :class:`~groundres.nonlinear.equivalent_model.EquivalentModel`
 have periodic coefficients; a mode is ``e^{lambda t} p(t)`` with ``p`` periodic. The
 monodromy matrix is the product of the Runge-Kutta step matrices of the linear system
-over one revolution (the tableau of :mod:`groundres.numerics.tableau`), its eigenvalues
+over one revolution (:mod:`groundres.numerics.linear_steps`), its eigenvalues
 ``mu`` give the characteristic exponents ``log(mu)/T``, and the fundamental matrix at
 the steps gives the periodic factor (``e^{-lambda t} Phi(t) v``).
 """
@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from ..numerics.linear_steps import STAGE_NODES, fundamental, step_matrices
 
 __all__ = ["floquet_setup", "unit_list", "floquet_eigen", "floquet_phasors"]
 
@@ -26,14 +28,11 @@ def floquet_setup(base, rest_model, groups, omega) -> dict:
     (:class:`~groundres.nonlinear.equivalent_model.ElementGroup`).
     """
     from ..linear.floquet import step_count
-    from ..numerics import tableau
 
-    st = tableau.N_STAGES
-    rk = (tableau.A[:st, :st], tableau.B, tableau.C[:st])
     n_steps = max(48, step_count(rest_model, omega))
     period = 2.0 * np.pi / omega
     h = period / n_steps
-    times = (np.arange(n_steps)[:, None] + rk[2][None, :]) * h
+    times = (np.arange(n_steps)[:, None] + STAGE_NODES[None, :]) * h
     mass, damp, stiff = base.periodic_matrices(omega, omega * times.ravel())
     size = mass.shape[1]
     minv = np.linalg.inv(mass)
@@ -42,8 +41,7 @@ def floquet_setup(base, rest_model, groups, omega) -> dict:
     # adds to them (the coefficients enter linearly)
     lower = np.concatenate([-minv @ stiff, -minv @ damp], axis=2)
     units = [(kind, -minv @ unit) for kind, unit in unit_list(groups, base.n_body, size)]
-    return dict(n_steps=n_steps, h=h, period=period, lower=lower, units=units, size=size,
-                rk=rk)
+    return dict(n_steps=n_steps, h=h, period=period, lower=lower, units=units, size=size)
 
 
 def unit_list(groups, n_body, size):
@@ -74,26 +72,8 @@ def floquet_eigen(s: dict, u):
     for val, (kind, unit) in zip(np.asarray(u, float), s["units"]):
         block = lower[:, :, size:] if kind == "c" else lower[:, :, :size]
         block += val * unit
-    a_rk, b_rk, c_rk = s["rk"]
-    st = c_rk.size
-    lower = lower.reshape(n_steps, st, size, 2 * size)
-    # a linear system's Runge-Kutta step is a matrix: k_i = K_i phi with
-    # K_i = A_i (I + h sum_l a_il K_l), phi_{j+1} = (I + h sum_i b_i K_i) phi_j;
-    # the K_i of every step at once, then the product along the period
-    eye = np.eye(2 * size)
-    kk = np.empty((st, n_steps, 2 * size, 2 * size))
-    flat = kk.reshape(st, -1)           # the stage sums as one matrix product each
-    for i in range(st):
-        y = eye + h * (a_rk[i, :i] @ flat[:i]).reshape(n_steps, 2 * size, 2 * size) \
-            if i else eye
-        kk[i, :, :size] = y[..., size:, :]          # the upper rows [0, I] pick y's lower
-        np.matmul(lower[:, i], y, out=kk[i, :, size:])
-    steps = eye + h * (b_rk @ flat).reshape(n_steps, 2 * size, 2 * size)
-    phi = eye
-    history = np.empty((n_steps, 2 * size, 2 * size))
-    for j in range(n_steps):
-        history[j] = phi
-        phi = steps[j] @ phi
+    lower = lower.reshape(n_steps, STAGE_NODES.size, size, 2 * size)
+    phi, history = fundamental(step_matrices(lower, h), history=True)
     if not np.all(np.isfinite(phi)):        # coefficients too stiff for the steps:
         nan = np.full(2 * size, np.nan)      # no answer here (the caller backs off)
         return nan.astype(complex), np.full((2 * size, 2 * size), np.nan, complex), None

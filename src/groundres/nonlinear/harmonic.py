@@ -23,8 +23,8 @@ or by 2 in each angle on the torus) until every fuselage and blade amplitude cha
 than ``tol`` relative (default 1e-3), each solve seeded by the last; the count, the last
 change and the history are in the result.
 
-**Stability.** Periodic: Hill's method (Lazarus & Thomas 2010) with the central-eigenvector
-selection; quasi-periodic: the normal multipliers of the torus's invariant curve of the
+**Stability.** Periodic: the monodromy of the variational equations over one period
+(eighth-order Runge-Kutta steps); quasi-periodic: the normal multipliers of the torus's invariant curve of the
 once-per-revolution map (Jorba 2001), :mod:`groundres.numerics.hill`.
 """
 
@@ -38,7 +38,7 @@ from ..errors import ModelError
 from ..model.ground import as_model
 from ..numerics.harmonic_balance import harmonic_balance
 from ..numerics.harmonic_equations import HarmonicEquations
-from ..numerics.hill import hill_multipliers, torus_multipliers
+from ..numerics.hill import monodromy_multipliers, torus_multipliers
 from ..validation import MAX_SPEED, check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, half_turn, \
     harmonic_route, signal_names
@@ -252,9 +252,10 @@ _TRIVIAL_ERROR = 1e-2
 
 
 def _multipliers(route, solution, harmonics):
-    """The multipliers of ``solution`` with up to 7 harmonics: Hill's (periodic; within 5e-4
-    of shooting's on the shipped examples, tests/nonlinear/test_harmonic.py, eigenproblems
-    of size 2 n 8 at most) or the invariant curve's (torus).
+    """The multipliers of ``solution``: the monodromy's (periodic; within 1e-4 of shooting's
+    on the shipped examples, tests/nonlinear/test_harmonic.py; Hill's method with 7
+    harmonics was within 5e-4 and cost 2.5 times as much) or the invariant curve's with up to
+    7 harmonics (torus).
 
     An unstable torus, or one whose trivial multiplier lies off the unit circle by more than
     :data:`_TRIVIAL_ERROR`, is checked with two harmonics fewer, and the truncation whose
@@ -263,9 +264,9 @@ def _multipliers(route, solution, harmonics):
     eigenvalues: on hammond1974_failed's branch at 309.93 rpm, H = 7 gave 1.0035 and 1.0029
     (trivial 1.00071) between neighbours of 0.9944 and 0.9951, H = 5 gave 0.9955 (trivial
     0.99996)."""
-    n = min(int(harmonics[0]), 7)
     if route == MULTIBLADE:
-        return hill_multipliers(solution, n_harmonics=n)
+        return monodromy_multipliers(solution)
+    n = min(int(harmonics[0]), 7)
 
     def error(r):
         return abs(abs(r.trivial) - 1.0) if np.isfinite(r.trivial) else math.inf
@@ -331,7 +332,7 @@ def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | No
     route : {"multiblade", "torus"}, optional
         Default: multiblade where it holds (module docstring).
     stability : bool
-        Compute the multipliers (Hill / invariant curve).
+        Compute the multipliers (monodromy / invariant curve).
     """
     s = solver_for(model, route, solver)
     w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)

@@ -85,7 +85,7 @@ class HarmonicCycle:
         Every non-trivial multiplier inside the unit circle (``max_multiplier < 1``).
     max_multiplier : float
         The stability number: largest non-trivial Floquet multiplier modulus over
-        ``stability_period`` (Hill's method, periodic) or normal multiplier of the torus's
+        ``stability_period`` (the monodromy, periodic) or normal multiplier of the torus's
         invariant curve over one rotor revolution (quasi-periodic); nan if not computed.
     stability_period : float
     multipliers : ndarray of complex

@@ -16,7 +16,7 @@ chosen from the model (``method="auto"``) and recorded in the result:
     Harmonic balance of the exact equations (:mod:`groundres.nonlinear.harmonic`):
     periodic and quasi-periodic steady states, exact to the harmonic count (raised until
     the amplitudes settle), each seeded by an equivalent-linearisation cycle, with its
-    stability (Hill's method, or the torus's invariant-curve multipliers). The default for
+    stability (the monodromy's multipliers, or the torus's invariant curve's). The default for
     a model without the paper's form.
 
 Every method gives :class:`LimitCycle` objects with the same fields, in the model's

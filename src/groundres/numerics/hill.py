@@ -1,5 +1,6 @@
-"""Stability of harmonic-balance solutions: Hill's method (periodic) and the normal
-behaviour of the invariant curve of the stroboscopic map (quasi-periodic).
+"""Stability of harmonic-balance solutions: the monodromy of the variational equations or
+Hill's method (periodic) and the normal behaviour of the invariant curve of the
+stroboscopic map (quasi-periodic).
 
 Both work on the linearisation of Eq. (1) of :mod:`groundres.numerics.harmonic_balance`
 about the solution, ``sum_j Q_j(theta) du^(j) = 0`` with ``Q_j = P_j + df/du^(j)``
@@ -38,8 +39,10 @@ import numpy as np
 from ..errors import ModelError
 from ..status import Outcome, Status
 from .fourier import TorusBasis, fast_length, grid_interpolate
+from .linear_steps import STAGE_NODES, fundamental, step_matrices
 
-__all__ = ["linearisation", "Multipliers", "hill_multipliers", "torus_multipliers"]
+__all__ = ["linearisation", "Multipliers", "hill_multipliers", "monodromy_multipliers",
+           "torus_multipliers"]
 
 
 def linearisation(solution, theta) -> list:
@@ -196,6 +199,79 @@ def hill_multipliers(solution, *, n_harmonics: int | None = None,
         mus.append(mu)
         spectrum.append(np.exp(vals * period))
     return _result(np.concatenate(mus), trivial, period, np.concatenate(spectrum), margin)
+
+
+def monodromy_multipliers(solution, *, n_steps: int | None = None,
+                          margin: float = 1e-6) -> Multipliers:
+    """Floquet multipliers of a periodic harmonic-balance solution: the eigenvalues of the
+    monodromy matrix of its variational equations ``sum_j Q_j(w t) du^(j) = 0`` over one
+    period, by fixed eighth-order Runge-Kutta steps (:mod:`groundres.numerics.linear_steps`).
+
+    The same multipliers as Hill's method (:func:`hill_multipliers`) without its truncation
+    of the perturbation and its selection of the central eigenvalues: hammond1974_hydraulic
+    at 260 rpm, shooting's largest 0.828603, this one's 0.828625, Hill's (H = 7) 0.828307.
+    The trivial multiplier (of a free frequency) is the one whose eigenvector lies nearest
+    the orbit's tangent ``(u', u'', ..)`` at t = 0.
+
+    ``n_steps``: steps per period (default: 48, or more where ``h |lambda| <= 0.3`` needs
+    them for the largest eigenvalue of the first-order matrix at 8 points of the orbit).
+    """
+    b = solution.basis
+    if b.dimension != 1:
+        raise ModelError(f"monodromy_multipliers needs a periodic solution (d = 1), got d = "
+                         f"{b.dimension}: use torus_multipliers")
+    w = float(solution.frequencies[0])
+    period = 2.0 * np.pi / w
+    steps = int(n_steps or 48)
+    while True:
+        h = period / steps
+        t = (np.arange(steps)[:, None] + STAGE_NODES[None, :]) * h
+        rows = _rows(solution, (w * t).ravel())
+        if n_steps:
+            break
+        probe = _first_order(rows[::max(1, rows.shape[0] // 8)])
+        finite = bool(np.all(np.isfinite(probe)))
+        need = int(np.ceil(period * float(np.max(np.abs(np.linalg.eigvals(probe)))) / 0.3)) \
+            if finite else steps
+        if need <= steps:
+            break
+        steps = need
+    phi = fundamental(step_matrices(rows.reshape(steps, STAGE_NODES.size, *rows.shape[1:]),
+                                    h))
+    if not np.all(np.isfinite(phi)):
+        mu = np.full(phi.shape[0], np.nan, dtype=complex)
+        return _result(mu, None, period, mu, margin)
+    mu, vecs = np.linalg.eig(phi)
+    trivial = None
+    if solution.free:
+        x = solution.coefficients
+        order = phi.shape[0] // x.shape[0]
+        rates = [b.differentiate(x, [w])]
+        for _ in range(order - 1):
+            rates.append(b.differentiate(rates[-1], [w]))
+        tangent = np.concatenate([b.evaluate(r, np.zeros((1, 1)))[:, 0] for r in rates])
+        align = np.abs(vecs.conj().T @ tangent) / np.maximum(
+            np.linalg.norm(vecs, axis=0) * np.linalg.norm(tangent), 1e-300)
+        trivial = int(np.argmax(align))
+    return _result(mu, trivial, period, mu.copy(), margin)
+
+
+def _rows(solution, theta):
+    """The lower rows ``-Q_J^-1 [Q_0 .. Q_{J-1}]`` (P, n, J n) at the angles ``theta``
+    (one inverse where ``Q_J`` is constant along the orbit)."""
+    q = linearisation(solution, np.asarray(theta, dtype=float)[:, None])
+    top = q[-1]
+    inverse = np.linalg.inv(top[0])[None] if np.all(top == top[:1]) else None
+    return _lower_rows(q, inverse)
+
+
+def _first_order(rows):
+    """The first-order matrices (P, J n, J n) of lower rows ``rows`` (P, n, J n)."""
+    p, n, size = rows.shape
+    a = np.zeros((p, size, size))
+    a[:, :size - n, n:] = np.eye(size - n)
+    a[:, size - n:] = rows
+    return a
 
 
 def _components(q):

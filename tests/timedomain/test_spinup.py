@@ -421,3 +421,26 @@ def test_a_ramp_and_a_profile_are_not_both_taken():
     for ramp in ((0.8, 2.0, 1e-2), (0.8, None, None), (None, None, 1e-2)):
         with pytest.raises(ModelError, match="a ramp .* or a profile, not both"):
             spinup(TONGUE, *ramp, profile=([0, 10], [1.0, 1.2]))
+
+
+@pytest.mark.parametrize("profile", ["abc", 3.0, ([0.0, 1.0], ["a", "b"]), ([0, 1], [1, 2], [3, 4])])
+def test_a_profile_that_is_not_a_pair_of_number_tables_is_a_model_error(profile):
+    """spinup(t, profile="abc") ended in numpy's "could not convert string to float: 'a'"
+    (ValueError from inside speed_profile; a new user's review). Oracle: the docstring,
+    ``profile : (times, speeds)``, and the house rule that bad input is a ModelError
+    naming the parameter, raised before anything runs."""
+    with pytest.raises(ModelError, match=r"profile must be a pair \(times, speeds\)"):
+        spinup(TONGUE, profile=profile)
+
+
+@pytest.mark.parametrize("options, name", [
+    (dict(jump_window=-0.1), "jump_window"), (dict(jump_window=0.0), "jump_window"),
+    (dict(settle_tol=-1.0), "settle_tol"), (dict(settle_tol=0.0), "settle_tol"),
+    (dict(identify="yes"), "identify")])
+def test_jump_window_settle_tol_and_identify_are_checked(options, name):
+    """jump_window=-0.1 and identify="yes" were taken silently and settle_tol=-1 ran the
+    whole hold to not_settled (a new user's review). Oracle: the docstring (jump_window a
+    speed interval, settle_tol a tolerance both > 0, identify a bool) and simulate's rule
+    for its settle_tol, (0, inf)."""
+    with pytest.raises(ModelError, match=f"{name} must be"):
+        spinup(TONGUE, 1.2, 1.3, 1e-2, **options)

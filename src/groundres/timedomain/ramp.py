@@ -250,6 +250,11 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     hold = 20.0 * period if hold is None else check_real("hold", hold, 0.0, 1e8, low_open=True)
     hold_max = 2000.0 * period if hold_max is None else check_real("hold_max", hold_max, hold)
     floor = check_real("floor", floor, 0.0, 1.0, low_open=True, high_open=True)
+    settle_tol = check_real("settle_tol", settle_tol, 0.0, low_open=True)
+    if jump_window is not None:
+        jump_window = check_real("jump_window", jump_window, 0.0, low_open=True)
+    if not isinstance(identify, (bool, np.bool_)):
+        raise ModelError(f"identify must be True or False, got {identify!r}"[:200])
     ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, 1e300,
                                                      low_open=True)
     output_grid(0.0, t_ramp + hold, dt, what=f"a ramp of {t_ramp:g} time units (and "

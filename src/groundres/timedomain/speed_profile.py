@@ -22,7 +22,7 @@ def ramp_profile(speed_from, speed_to, rate, profile):
     if profile is not None:
         if any(v is not None for v in (speed_from, speed_to, rate)):
             raise ModelError("give a ramp (speed_from, speed_to, rate) or a profile, not both")
-        times, speeds = (np.asarray(v, dtype=float).ravel() for v in profile)
+        times, speeds = _table(profile)
         if times.size < 2 or times.size != speeds.size:
             raise ModelError(f"profile needs >= 2 (time, speed) pairs of equal length, got "
                              f"{times.size} times and {speeds.size} speeds")
@@ -47,6 +47,27 @@ def ramp_profile(speed_from, speed_to, rate, profile):
     signed = r if w1 > w0 else -r
     t_b = abs(w1 - w0) / r
     return (1, (w0, signed, 0.0, t_b)), t_b, w0, w1
+
+
+def _table(profile) -> tuple[np.ndarray, np.ndarray]:
+    """The ``(times, speeds)`` of a profile as two 1-D float arrays: ModelError for anything
+    else (a string, a single sequence, non-numbers), which numpy would turn into a bare
+    ValueError or TypeError."""
+    def bad():
+        return ModelError(f"profile must be a pair (times, speeds) of sequences of numbers, "
+                          f"got {profile!r}"[:200])
+    if isinstance(profile, (str, bytes)):
+        raise bad()
+    try:
+        pair = list(profile)
+    except TypeError:
+        raise bad() from None
+    if len(pair) != 2 or any(isinstance(v, (str, bytes)) for v in pair):
+        raise bad()
+    try:
+        return tuple(np.asarray(v, dtype=float).ravel() for v in pair)
+    except (TypeError, ValueError):
+        raise bad() from None
 
 
 def speed_history(t, speed) -> tuple[np.ndarray, np.ndarray]:

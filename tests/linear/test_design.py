@@ -258,3 +258,15 @@ def test_design_takes_a_method_and_both_routes_agree_on_identical_blades():
         design(example("hammond1974_failed"), method="multiblade")
     with pytest.raises(ModelError, match="method must be"):
         design(model, method="polynomial")
+
+
+@pytest.mark.parametrize("parts", [3, None, ["lag", 3]])
+def test_parts_that_are_not_part_names_are_a_model_error(parts):
+    """design(model, parts=3) raised "TypeError: 'int' object is not iterable" from inside
+    design (a new user's review). Oracle: the docstring, parts is "one part's name, or
+    several", and the house rule that bad input is a ModelError naming the parameter."""
+    from groundres.errors import ModelError
+    from groundres.linear.design import design
+
+    with pytest.raises(ModelError, match="parts must be"):
+        design(G, parts=parts)

@@ -551,8 +551,12 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
     method = design_method(g, method)
-    parts = (parts,) if isinstance(parts, str) else tuple(parts)   # "lag" is one part
-    bad = [p for p in parts if p not in PARTS]
+    try:
+        parts = (parts,) if isinstance(parts, str) else tuple(parts)   # "lag" is one part
+    except TypeError:           # not a sequence (a number, None): no part named
+        raise ModelError(f"parts must be one of {', '.join(PARTS)} or a sequence of them, "
+                         f"got {parts!r}"[:200]) from None
+    bad = [p for p in parts if not isinstance(p, str) or p not in PARTS]
     if bad or not parts:
         raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")
     check_distinct("parts", parts, list(parts), "names a part")

@@ -306,3 +306,19 @@ def test_a_misspelt_speed_is_named_as_an_unknown_option():
 
     with pytest.raises(ModelError, match="spead: not an option of compare"):
         compare(TONGUE, spead=1.3)
+
+
+@pytest.mark.parametrize("init", ["q=1", {"x": "a"}, [1.0, 2.0]])
+def test_a_bad_start_is_refused_before_anything_runs(init):
+    """compare(t, 2.0, init="q=1") returned a Comparison with status failed, the
+    ModelError of simulate buried in its row's message (a new user's review). Oracle:
+    simulate(t, 2.0, init=...) itself, which refuses the same start with a ModelError (the
+    house rule, bad input is a ModelError naming it, up front)."""
+    from groundres.errors import ModelError
+    from groundres.timedomain.simulate import simulate
+
+    with pytest.raises(ModelError) as direct:
+        simulate(TONGUE, 2.0, init=init)
+    with pytest.raises(ModelError) as compared:
+        compare(TONGUE, 2.0, init=init)
+    assert str(compared.value) == str(direct.value)

@@ -168,6 +168,11 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
                   skip=("model", "speed", "rpm", "init", "kinematics", "method"))
     speeds = model_speeds(g, speed, rpm)
     check_kinematics(kinematics)
+    if init is not None and not (isinstance(init, str) and init.strip().startswith("lco:")):
+        # a misspelt start is bad input (ModelError now), not a failed simulation at each
+        # speed; named coordinates and states do not depend on the speed ("lco:" ones do)
+        from .starts import initial_state
+        initial_state(g, float(speeds[0]), init)
     if cycles is not None:
         found = given_cycles(cycles, g, speeds)
     else:

@@ -224,3 +224,19 @@ def test_a_fold_pair_that_harmonic_balance_cannot_reach_is_explained():
     assert "fold pair" in res.message and "exact fold may lie past this speed" in res.message
     folds = branches(TONGUE, 2.0, 8.0, method="hb", jumps=False).folds
     assert folds and min(f.speed for f in folds) > 3.1
+
+
+def test_a_speed_given_twice_is_refused():
+    """limit_cycles(tongue1984, [3.3, 3.3]) counted [0, 4] and listed four cycles at each
+    index (a review): the answers are listed by speed value. Oracle: the same function at
+    [3.3, 3.4], two cycles at each, as its docstring's listing per speed means; a repeat is
+    now a ModelError naming it, for periodic_orbits and compare too."""
+    import groundres
+
+    t = groundres.example("tongue1984")
+    assert list(groundres.limit_cycles(t, [3.3, 3.4]).counts) == [2, 2]
+    for fun in (groundres.limit_cycles, groundres.periodic_orbits, groundres.compare):
+        with pytest.raises(ModelError, match="speed gives 3.3 twice"):
+            fun(t, [3.3, 3.3])
+    with pytest.raises(ModelError, match="rpm gives 250 twice"):
+        groundres.limit_cycles(groundres.example("hammond1974_hydraulic"), rpm=[250, 260, 250])

@@ -498,12 +498,14 @@ def as_model(model, *, linear: bool = False) -> GroundModel:
     return ground
 
 
-def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed"):
+def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed",
+                 distinct: bool = False):
     """Rotor speeds in the model's unit, from ``speed`` (that unit) or ``rpm`` (SI models).
 
     One of the two must be given; a scalar gives a length-1 array. ModelError names
     the parameter otherwise (``rpm`` on a model in the paper's scaled units, both,
-    neither, a speed that is not finite and > 0).
+    neither, a speed that is not finite and > 0; with ``distinct``, a speed given twice:
+    a result that lists its answers by speed would list that speed's twice).
     """
     from ..validation import MAX_RPM, check_speeds
     from .units import rpm_to_rad_s
@@ -513,8 +515,15 @@ def model_speeds(model: GroundModel, speed=None, rpm=None, *, name: str = "speed
                          f"{'not both' if speed is not None else 'one of them'}")
     if rpm is not None:
         _rpm_needs_si(model, name)
-        return np.asarray(rpm_to_rad_s(check_speeds("rpm", rpm, MAX_RPM)), dtype=float)
-    return check_speeds(name, speed)
+        given = check_speeds("rpm", rpm, MAX_RPM)
+        out = np.asarray(rpm_to_rad_s(given), dtype=float)
+    else:
+        given = out = check_speeds(name, speed)
+    if distinct and np.unique(out).size != out.size:
+        values, counts = np.unique(given, return_counts=True)
+        raise ModelError(f"{'rpm' if rpm is not None else name} gives {values[counts > 1][0]:g} "
+                         f"twice: give each speed once (the answers are listed by speed)")
+    return out
 
 
 def _rpm_needs_si(model: GroundModel, instead: str) -> None:

@@ -256,7 +256,7 @@ def limit_cycles(model, speed=None, *, rpm=None, method: str = "auto", **options
                          f"method needs the paper's form (fuselage in x only, identical "
                          f"blades, one gear damper in x); use one of {', '.join(available)}")
     _check_method_options(method, options)       # a misspelt speed= too, before the speed
-    speeds = model_speeds(g, speed, rpm)
+    speeds = model_speeds(g, speed, rpm, distinct=True)
     if method == "polynomial":
         return _polynomial(g, speeds)
     linear = linear_note(g)

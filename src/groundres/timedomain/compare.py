@@ -166,7 +166,7 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     g = as_model(model)
     check_options(simulate_options, simulate, "compare (passed to simulate)",
                   skip=("model", "speed", "rpm", "init", "kinematics", "method"))
-    speeds = model_speeds(g, speed, rpm)
+    speeds = model_speeds(g, speed, rpm, distinct=True)
     check_kinematics(kinematics)
     if init is not None and not (isinstance(init, str) and init.strip().startswith("lco:")):
         # a misspelt start is bad input (ModelError now), not a failed simulation at each

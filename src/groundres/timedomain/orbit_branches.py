@@ -265,7 +265,7 @@ def _assemble(g, orbits, folds, method, status, message, approximation) -> Orbit
     if approximation and orbits:
         from ..nonlinear.limit_cycles import limit_cycles
 
-        cycles = limit_cycles(g, speeds).cycles
+        cycles = limit_cycles(g, np.unique(speeds)).cycles      # a fold may repeat one
         near = [_nearest(cycles, o) for o in orbits]
     nan = np.nan
     arr = lambda f: np.array([f(o) for o in orbits])       # noqa: E731

@@ -356,7 +356,7 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
         Newton's residual tolerance, in (0, 1].
     """
     g = check_form(model)
-    speeds = model_speeds(g, speed, rpm)
+    speeds = model_speeds(g, speed, rpm, distinct=True)
     tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
     fld = OrbitField(g, choose_method(g, method))
     messages, seed_status = (), Status.SUCCESS

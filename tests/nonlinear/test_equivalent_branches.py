@@ -125,3 +125,26 @@ def test_result_exports(hammond):
     br = d["branches"][0]
     assert len(br["rpm"]) == len(br["amplitudes"]["x"]) == len(br["stable"])
     assert br["status"] == "small_amplitude"
+
+
+def test_a_seed_near_a_fold_is_on_the_branch_traced_through_it():
+    """A seed is on a traced branch when it lies near the branch's polyline in (speed,
+    log-scale), not only near its value interpolated at the seed's speed: near a fold the
+    scale turns within one step (hammond1974_failed 20-34 rad/s traced its one branch
+    twice, from a stable seed 0.03 rad/s short of the 32.754 fold, 0.022 off the
+    interpolated log-scale). Oracle: geometry; a fold w = w_f - k s^2 (s = log r - s_f)
+    sampled every 0.1 in s, the seed exactly on the curve between two samples."""
+    from types import SimpleNamespace
+
+    from groundres.nonlinear.equivalent_continuation import _on_branch
+
+    w_f, k, s_f = 32.754, 10.0, -4.7
+    s = s_f + np.arange(-1.0, 1.01, 0.1)
+    branch = SimpleNamespace(speed=w_f - k * (s - s_f) ** 2, scale=np.exp(s))
+    near = s_f + 0.05                                   # between the samples at the tip
+    seed = SimpleNamespace(speed=w_f - k * 0.05 ** 2, scale=math.exp(near))
+    assert _on_branch(seed, branch)
+    other = SimpleNamespace(speed=seed.speed, scale=math.exp(near + 0.1))
+    assert not _on_branch(other, branch)        # another cycle at that speed is not on it
+    far = SimpleNamespace(speed=seed.speed * 1.01, scale=seed.scale)
+    assert not _on_branch(far, branch)

@@ -299,13 +299,15 @@ def _worst(outcomes):
 
 
 def _on_branch(cycle, branch) -> bool:
-    """Does ``cycle`` lie on ``branch`` (same speed between two points, same log-scale)?"""
-    sp, ls = branch.speed, np.log(branch.scale)
-    target = math.log(cycle.scale)
-    for k in range(sp.size - 1):
-        a, b = sp[k], sp[k + 1]
-        if min(a, b) - 1e-12 <= cycle.speed <= max(a, b) + 1e-12:
-            t = 0.0 if b == a else (cycle.speed - a) / (b - a)
-            if abs(ls[k] + t * (ls[k + 1] - ls[k]) - target) < 0.02:
-                return True
-    return False
+    """Does ``cycle`` lie on ``branch``: within 0.2 % in speed and 0.02 in log-scale of its
+    polyline (the nearest point of a segment, not the value at the cycle's speed: near a
+    fold the scale turns within one step, and hammond1974_failed's stable seed 0.03 rad/s
+    short of its 32.754 rad/s fold was 0.022 off the interpolated value, so its branch was
+    traced a second time)?"""
+    x = (np.asarray(branch.speed) / cycle.speed - 1.0) / 2e-3
+    y = (np.log(branch.scale) - math.log(cycle.scale)) / 0.02
+    if x.size == 1:
+        return bool(math.hypot(x[0], y[0]) < 1.0)
+    dx, dy = np.diff(x), np.diff(y)
+    t = np.clip(-(x[:-1] * dx + y[:-1] * dy) / np.maximum(dx * dx + dy * dy, 1e-300), 0, 1)
+    return bool(np.min(np.hypot(x[:-1] + t * dx, y[:-1] + t * dy)) < 1.0)

@@ -191,7 +191,14 @@ def _locate_fold(residual, jacobian, ua, ub, ta, tb, p, tol):
 
     res = newton(augmented, u, True, xtol=max(tol, 1e-13), maxiter=30)
     u = res.x
-    return u, bool(res.success and np.all(np.isfinite(u))), float(np.max(np.abs(residual(u))))
+    ok = bool(res.success and np.all(np.isfinite(u)))
+    if not ok and np.all(np.isfinite(u)):
+        # the steps stopped short of xtol at the round-off floor of the singularity
+        # function's differenced second derivative, the equations holding to 1e-16 and
+        # 5e-14 (hammond1974_failed's equivalent fold at 32.754 rad/s: 'failed' there, and
+        # 'converged' to the same speed to 1e-13 from another seed): converged
+        ok = float(np.max(np.abs(augmented(u)[0]))) <= 10.0 * max(tol, 1e-13)
+    return u, ok, float(np.max(np.abs(residual(u))))
 
 
 def _land_on_bound(residual, jacobian, ua, ub, p, value, tol):

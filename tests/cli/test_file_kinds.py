@@ -5,10 +5,11 @@ one line on stderr naming the file, nothing on stdout, within seconds (a FIFO mu
 hang the open, a device must not be read to the end), and no file or node created,
 replaced or removed. Inputs: a FIFO, a character device (``/dev/zero``, ``/dev/null``), a
 folder, a file beyond the size read (model files: 1 MiB), a TOML array nested 100,000
-deep, a ``sum`` law nested 2,000 deep, law parameters of the wrong type (an elastomer
-table of strings, ``sum`` parts that are numbers or strings, a boolean coefficient), for
-``--model`` (every command reads it the same way), ``spinup --profile`` and ``identify
---data``. Outputs: a device node or a FIFO as ``--out``, ``--plot``, ``--save``.
+deep, a dotted table header and a dotted key 3,000 deep, a ``sum`` law nested 2,000 deep,
+law parameters of the wrong type (an elastomer table of strings, ``sum`` parts that are
+numbers or strings, a boolean coefficient), for ``--model`` (every command reads it the
+same way), ``spinup --profile`` and ``identify --data``. Outputs: a device node or a FIFO
+as ``--out``, ``--plot``, ``--save``.
 """
 
 from __future__ import annotations
@@ -69,6 +70,14 @@ def test_deep_nesting_and_wrong_types_in_laws(tmp_path):
     deep = tmp_path / "deep.toml"
     deep.write_text(HELI + "\nx = " + "[" * 100_000 + "]" * 100_000 + "\n")
     _refused(["linear", "--model", deep, "--rpm", "200"], tmp_path, deep)
+    # tomllib builds a dotted table header or key 3,000 deep without recursing: the depth
+    # check itself must not recurse (it raised RecursionError, a traceback, exit 1)
+    for name, text in {"header": "\n[" + ".".join(["a"] * 3000) + "]\n",
+                       "key": "\n" + ".".join(["b"] * 3000) + " = 1\n"}.items():
+        dotted = tmp_path / f"dotted_{name}.toml"
+        dotted.write_text(HELI + text)
+        assert "nested too deep" in _refused(["linear", "--model", dotted, "--rpm", "200"],
+                                             tmp_path, dotted)
     law = "{law = \"linear\", c = 1.0}"
     for _ in range(2000):
         law = "{law = \"sum\", parts = [" + law + "]}"

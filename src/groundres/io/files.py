@@ -91,12 +91,24 @@ def read_regular_text(path, *, what: str = "file", kind: str = "text",
                          f"{exc.start} is not)") from None
 
 
-def _depth(value, level: int = 0) -> int:
-    if isinstance(value, dict):
-        return max((_depth(v, level + 1) for v in value.values()), default=level + 1)
-    if isinstance(value, list):
-        return max((_depth(v, level + 1) for v in value), default=level + 1)
-    return level
+def _depth(value, limit: int) -> int:
+    """How deep ``value``'s dicts and lists nest, counted up to ``limit + 1`` (then it
+    stops): a loop, not a recursion, since tomllib builds dotted keys and table headers
+    (``[a.a.a...]``) thousands deep without recursing, which a recursion here could not
+    measure (RecursionError)."""
+    deepest, stack = 0, [(value, 0)]
+    while stack:
+        item, level = stack.pop()
+        if isinstance(item, (dict, list)):
+            level += 1
+            deepest = max(deepest, level)
+            if deepest > limit:
+                return deepest
+            stack.extend((v, level) for v in (item.values() if isinstance(item, dict)
+                                              else item))
+        else:
+            deepest = max(deepest, level)
+    return deepest
 
 
 def _quoted_line(text: str, exc) -> str:
@@ -121,7 +133,7 @@ def read_toml(path, *, what: str = "model file") -> dict:
     except RecursionError:
         raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
                          f"levels)") from None
-    if _depth(parsed) > MAX_DEPTH:
+    if _depth(parsed, MAX_DEPTH) > MAX_DEPTH:
         raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
                          f"levels)")
     return parsed

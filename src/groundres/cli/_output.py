@@ -61,14 +61,20 @@ def check_store_path(path) -> None:
 
 
 def save_figure(fig, path: str, dpi: int = 120) -> None:
-    """Write a matplotlib figure (non-interactive backend) and close it."""
+    """Write a matplotlib figure (non-interactive backend) and close it; through a temporary
+    file, so that an interrupted write leaves no partial PNG."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    from ..io.files import replacing
+
+    try:
+        with replacing(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
+    finally:
+        plt.close(fig)
 
 
 def jsonable(obj):

@@ -7,7 +7,7 @@ import os
 
 from ..errors import ModelError
 from ..validation import check_distinct, split_items
-from ._output import check_out_folder, emit_json
+from ._output import check_out_folder, emit_json, save_figure
 
 __all__ = ["register", "run", "paper_figures"]
 
@@ -46,7 +46,6 @@ def run(args) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     builders = paper_figures()
     names = list(builders)
@@ -72,8 +71,7 @@ def run(args) -> int:
     for name in names:
         fig = builders[name]()
         path = os.path.join(args.out, f"{name}.png")
-        fig.savefig(path, dpi=dpi, bbox_inches="tight")
-        plt.close(fig)
+        save_figure(fig, path, dpi=dpi)
         written[name] = path
         if not args.json:
             print(path)

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import ModelError
+from ..io.files import replacing
 from .columns import Column, column_name, parse_column
 
 __all__ = ["Record", "read_record", "write_record", "add_noise", "write_simulation_record",
@@ -355,11 +356,12 @@ def write_record(rec: Record, path) -> str:
             data[name] = ("time", col, {"units": unit})
         ds = xr.Dataset(data, coords={"time": ("time", table[:, 0], {"units": "s"})},
                         attrs={str(k): str(v) for k, v in meta.items()})
-        ds.to_netcdf(path)
+        with replacing(path) as tmp:
+            ds.to_netcdf(tmp)
         return path
     if not path.lower().endswith(".csv"):
         raise ModelError(f"{path}: a record must be written as .csv or .nc")
-    with open(path, "w", encoding="utf-8", newline="") as fh:
+    with replacing(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
         fh.write("# groundres record\n")
         for key, value in meta.items():
             fh.write(f"# {key} = {value}\n")

@@ -15,6 +15,7 @@ says ``--overwrite``; the folder must exist and be writable.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import stat
@@ -27,7 +28,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 from ..errors import ModelError
 
 __all__ = ["read_regular_file", "read_regular_text", "read_toml", "check_output",
-           "MAX_MODEL_BYTES", "MAX_DEPTH",
+           "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
            "kind_of"]
 
 #: the largest model file read (a model with every optional table is a few kB)
@@ -137,6 +138,23 @@ def read_toml(path, *, what: str = "model file") -> dict:
         raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
                          f"levels)")
     return parsed
+
+
+@contextlib.contextmanager
+def replacing(path):
+    """A temporary path next to ``path``, with its ending (a writer that goes by the suffix,
+    matplotlib's or xarray's, picks the same format), renamed onto ``path`` when the block
+    ends and removed if it raises: an interrupted or failed write (Ctrl-C, SIGTERM, a full
+    disk) leaves the old file or none, never part of a new one."""
+    path = os.fspath(path)
+    head, tail = os.path.split(path)
+    tmp = os.path.join(head, f".tmp-{os.getpid()}-{tail}")
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
 
 
 def check_output(option: str, path, suffixes: tuple, *, own=None,

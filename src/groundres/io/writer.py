@@ -71,7 +71,9 @@ def dumps_model(model) -> str:
 
 def save_model(model, path) -> str:
     """Write a GroundModel as a TOML model file (:func:`dumps_model`); returns the path."""
+    from .files import replacing
+
     text = dumps_model(model)
-    with open(path, "w", encoding="utf-8") as fh:
+    with replacing(path) as tmp, open(tmp, "w", encoding="utf-8") as fh:
         fh.write(text)
     return str(path)

@@ -61,3 +61,35 @@ def test_signal_while_the_kernels_compile(sig, status, word, tmp_path):
 
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
     _signal_after(1.8, sig, status, word, timeout=30, env=env)
+
+
+
+#: ``python -m`` of this module runs ``groundres linear`` with a ``run`` that raises
+#: KeyboardInterrupt inside code run by ``exec`` of a string, where a Ctrl-C during an
+#: import lands (dataclasses build their methods so)
+_IN_EXEC = """
+import sys
+from groundres.cli import linear, main
+def run(args):
+    exec("raise KeyboardInterrupt")
+_register = linear.register
+def register(sub):
+    _register(sub)
+    sub.choices["linear"].set_defaults(run=run)
+linear.register = register
+sys.exit(main(["linear", "--example", "tongue1984"]))
+"""
+
+
+def test_an_interrupt_inside_exec_still_ends_with_130(tmp_path):
+    """A SIGINT 0.3 s into ``python -m groundres lco --example hammond1974 --rpm 200`` (while
+    the harmonic-balance modules were imported) printed "groundres: interrupted", and then
+    the process died of SIGINT (status -2): CPython marks a KeyboardInterrupt that leaves
+    exec'd code as unhandled, and a ``python -m`` run then kills itself with SIGINT at exit,
+    whatever ``sys.exit`` was given (a script's ``sys.exit`` is kept). Run as ``python -m``
+    here for that reason."""
+    (tmp_path / "interrupt_in_exec.py").write_text(_IN_EXEC)
+    proc = subprocess.run([sys.executable, "-m", "interrupt_in_exec"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 130, (proc.returncode, proc.stderr)
+    assert proc.stderr == "groundres: interrupted\n", proc.stderr

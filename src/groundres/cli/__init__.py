@@ -224,6 +224,7 @@ def _main(argv) -> int:
         print("groundres: terminated", file=sys.stderr)
         return 143
     except KeyboardInterrupt:
+        _caught_keyboard_interrupt()
         print("groundres: interrupted", file=sys.stderr)
         return 130
     except _numerical_errors() as exc:
@@ -238,6 +239,16 @@ def _main(argv) -> int:
         print(f"groundres: error: could not access{where}: {exc.strerror or exc}"
               .replace("\n", " "), file=sys.stderr)
         return 2
+
+
+def _caught_keyboard_interrupt() -> None:
+    """Tell CPython the KeyboardInterrupt was handled. One that leaves code run by ``exec``
+    of a string, as dataclasses build their methods on import (a Ctrl-C in the first second
+    of a command lands there), is marked unhandled, and at the exit of ``python -m
+    groundres`` the interpreter then kills itself with SIGINT (status -2, not 130) though it
+    was caught here; an ``exec`` of a string that runs to its end clears the mark
+    (CPython's ``run_eval_code_obj``)."""
+    exec("pass")
 
 
 def _stdout_to_devnull() -> None:

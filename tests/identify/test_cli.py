@@ -126,6 +126,19 @@ def test_records_joined_by_a_comma_are_told_apart_by_spaces(tmp_path, capsys):
     assert code == 2 and "not found" in err and "commas" not in err
 
 
+def test_a_record_given_twice_is_refused(tmp_path, capsys, monkeypatch):
+    """The same file twice (or by two paths) was identified twice, its modes listed twice
+    and, with --fit, weighed twice, after a minute of computing; the command line refuses a
+    repeated item of a list (groundres.validation.check_distinct) before computing."""
+    rec = tmp_path / "r.csv"
+    rec.write_text("time_s,x_m\n0,1\n0.01,2\n")
+    monkeypatch.chdir(tmp_path)
+    for data in (["r.csv", "r.csv"], ["r.csv", str(rec)]):
+        code, out, err = _run(capsys, "identify", "--data", *data)
+        assert code == 2 and out == "" and err.count("\n") == 1, err
+        assert "--data names a record twice" in err and "r.csv" in err, err
+
+
 def test_lag_angles_without_azimuth_need_the_speed(tmp_path, capsys):
     rec = linear_record(linear_example(), SPEED, seed=3,
                         channels=("lag1", "lag2", "lag3", "lag4"))

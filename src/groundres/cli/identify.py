@@ -23,6 +23,7 @@ Examples::
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
@@ -162,6 +163,9 @@ def run(args) -> int:
     speed = _speed(args, example)
     options = _options(args)
     keys = _fit_keys(args, example)
+    # one record given twice would be identified twice and weigh twice in a --fit
+    check_distinct("--data", [os.path.realpath(p) for p in args.data], " ".join(args.data),
+                   "names a record")
     check_plot_path(args.plot)
     from ..io.files import check_output
 

@@ -63,6 +63,12 @@ def test_lo_hi_keeps_speeds_and_its_default(recorded):
     (["--speeds", "10"], "--speeds must be an integer in [50, 20000], got 10"),
     (["--speeds", "1e9"], "--speeds must be an integer in [50, 20000], got '1e9'"),
     (["--rpm", "150:300", "--omega", "1:2"], "give one of --rpm, --rad-s, --omega"),
+    # the option as typed, and the report's count range (they said "rpm range ..." and
+    # "rpm count must be an integer in [2, 20000], got 1": the other commands' range)
+    (["--rpm", "300:150"], "--rpm range must have lo < hi, got '300:150'"),
+    (["--omega", "2:abc"], "--omega must be a real number, got 'abc'"),
+    (["--rpm", "150:300:1"], "--rpm count N must be an integer in [50, 20000], got 1"),
+    (["--rpm", "150:300:x"], "--rpm count N must be an integer in [50, 20000], got 'x'"),
 ])
 def test_bad_speed_options_exit_2_with_one_line(recorded, capsys, argv, message):
     calls, out = recorded

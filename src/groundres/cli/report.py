@@ -91,7 +91,15 @@ def _speed_option(args):
         raise ModelError("give one of --rpm, --rad-s, --omega")
     name = "--" + given[0].replace("_", "-")
     text = getattr(args, given[0])
-    values = parse_range(text, default_count=2, name=name[2:])
+    parts = str(text).split(":")
+    if len(parts) == 3:         # the report's count range, not the other commands' [2, ...]
+        try:
+            count = int(parts[2])
+        except ValueError:
+            raise ModelError(f"{name} count N must be an integer in [{_SPEEDS[0]}, "
+                             f"{_SPEEDS[1]}], got {parts[2]!r}") from None
+        check_int(f"{name} count N", count, *_SPEEDS)
+    values = parse_range(text, default_count=2, name=name)
     if values.size == 1:
         raise ModelError(f"{name} must be a range LO:HI[:N] for the report (it covers a "
                          f"range of speeds), got the one speed {text!r}")

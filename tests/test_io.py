@@ -81,6 +81,8 @@ omega = [0.5, 8.0]
     (("nu0 = 0.3", 'nu0 = "x"'), "nu0 must be a real number"),
     (("[0.5, 8.0]", "[8.0, 0.5]"), "[speeds] omega: must satisfy 0 < low < high"),
     (("[0.5, 8.0]", "[0.5]"), "[speeds] omega: must be a list [low, high]"),
+    (("[0.5, 8.0]", "[0.5, 2e5]"), "[speeds] omega: must satisfy 0 < low < high <= 100000 "
+     "(the highest rotor speed analysed), got [0.5, 200000]"),
     (('"nondimensional"', '"blimp"'), "[groundres] kind: must be one of"),
     (("[speeds]", "[rotor]\nx = 1\n[speeds]"), "[rotor]: unknown table"),
     (('law = "quadratic"', 'law = "sticky"'), "[damper]: damper law must be"),
@@ -103,6 +105,25 @@ def test_nondimensional_errors_name_file_key_reason(tmp_path, edit, fragment):
     message = str(info.value)
     assert message.startswith(str(path) + ": ")
     assert fragment in message
+
+
+def test_a_speed_range_beyond_the_analysed_is_the_files_error(tmp_path, capsys):
+    """A model file's [speeds] rpm above 100000 rad/s was read, and every command then
+    refused it as "--rpm must be at most 954929", an option not typed (and report's
+    sections failed one by one, exit 3): the file and its key are named, exit 2."""
+    from groundres.cli import main
+    from groundres.io.reader import shipped_model_path
+
+    text = open(shipped_model_path("hammond1974")).read()
+    assert "rpm = [50.0, 400.0]" in text
+    path = _write(tmp_path, text.replace("rpm = [50.0, 400.0]", "rpm = [100, 1e10]"))
+    with pytest.raises(ModelError, match=r"\[speeds\] rpm: must satisfy 0 < low < high <= "
+                                         r"954929 \(the highest"):
+        load_model(path)
+    assert main(["linear", "--model", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "[speeds] rpm" in err and "--rpm" not in err and err.count("\n") == 1, err
+    load_model(_write(tmp_path, text.replace("rpm = [50.0, 400.0]", "rpm = [100, 954929]")))
 
 
 def test_good_nondimensional_file_and_damper_table(tmp_path):

@@ -87,7 +87,7 @@ from ..model.elements import element_from_dict
 from ..model.ground import GroundModel
 from ..model.paper_form import PaperForm
 from ..model.units import rpm_to_rad_s
-from ..validation import LARGE
+from ..validation import MAX_RPM, MAX_SPEED
 from .files import read_toml
 from .helicopter import Helicopter
 from .keys import (HELICOPTER_KEYS, LIST_FIELDS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE,
@@ -130,12 +130,16 @@ def _number(f: _File, where: str, value):
     return value
 
 
-def _range(f: _File, where: str, value) -> tuple[float, float]:
+def _range(f: _File, where: str, value, top: float) -> tuple[float, float]:
+    """A speed range ``[low, high]`` with ``0 < low < high <= top``, the highest rotor speed
+    analysed in the key's unit (a file's range above it was refused later as if the user
+    had typed ``--rpm``)."""
     if not (isinstance(value, list) and len(value) == 2):
         raise f.error(where, f"must be a list [low, high] of two numbers, got {value!r}")
     lo, hi = (float(_number(f, where, v)) for v in value)
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi <= LARGE):
-        raise f.error(where, f"must satisfy 0 < low < high <= {LARGE:g}, got [{lo:g}, {hi:g}]")
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi <= top):
+        raise f.error(where, f"must satisfy 0 < low < high <= {top:g} (the highest rotor speed "
+                             f"analysed), got [{lo:g}, {hi:g}]")
     return lo, hi
 
 
@@ -280,7 +284,7 @@ def _helicopter(f: _File, data: dict) -> GroundModel:
                   _field_keys(len(extra.get("modes", ()))))
     speeds = f.table(data, "speeds")
     f.keys(speeds, "speeds", {"rpm"}, ["rpm"])
-    rpm = _range(f, "[speeds] rpm", speeds["rpm"])
+    rpm = _range(f, "[speeds] rpm", speeds["rpm"], MAX_RPM)
     meta = data["groundres"]
     name = meta.get("name", os.path.basename(f.path))
     try:
@@ -315,7 +319,8 @@ def _nondimensional(f: _File, data: dict) -> GroundModel:
     meta = data["groundres"]
     return GroundModel.from_paper(paper, name=meta.get("name", os.path.basename(f.path)),
                                   source=meta.get("source", f.path),
-                                  speed_range=_range(f, "[speeds] omega", speeds["omega"]))
+                                  speed_range=_range(f, "[speeds] omega", speeds["omega"],
+                                                     MAX_SPEED))
 
 
 def load_model(path) -> GroundModel:

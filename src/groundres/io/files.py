@@ -15,6 +15,7 @@ says ``--overwrite``; the folder must exist and be writable.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import stat
@@ -27,7 +28,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 from ..errors import ModelError
 
 __all__ = ["read_regular_file", "read_regular_text", "read_toml", "check_output",
-           "MAX_MODEL_BYTES", "MAX_DEPTH",
+           "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
            "kind_of"]
 
 #: the largest model file read (a model with every optional table is a few kB)
@@ -91,12 +92,24 @@ def read_regular_text(path, *, what: str = "file", kind: str = "text",
                          f"{exc.start} is not)") from None
 
 
-def _depth(value, level: int = 0) -> int:
-    if isinstance(value, dict):
-        return max((_depth(v, level + 1) for v in value.values()), default=level + 1)
-    if isinstance(value, list):
-        return max((_depth(v, level + 1) for v in value), default=level + 1)
-    return level
+def _depth(value, limit: int) -> int:
+    """How deep ``value``'s dicts and lists nest, counted up to ``limit + 1`` (then it
+    stops): a loop, not a recursion, since tomllib builds dotted keys and table headers
+    (``[a.a.a...]``) thousands deep without recursing, which a recursion here could not
+    measure (RecursionError)."""
+    deepest, stack = 0, [(value, 0)]
+    while stack:
+        item, level = stack.pop()
+        if isinstance(item, (dict, list)):
+            level += 1
+            deepest = max(deepest, level)
+            if deepest > limit:
+                return deepest
+            stack.extend((v, level) for v in (item.values() if isinstance(item, dict)
+                                              else item))
+        else:
+            deepest = max(deepest, level)
+    return deepest
 
 
 def _quoted_line(text: str, exc) -> str:
@@ -121,10 +134,27 @@ def read_toml(path, *, what: str = "model file") -> dict:
     except RecursionError:
         raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
                          f"levels)") from None
-    if _depth(parsed) > MAX_DEPTH:
+    if _depth(parsed, MAX_DEPTH) > MAX_DEPTH:
         raise ModelError(f"{path}: arrays or tables nested too deep (at most {MAX_DEPTH} "
                          f"levels)")
     return parsed
+
+
+@contextlib.contextmanager
+def replacing(path):
+    """A temporary path next to ``path``, with its ending (a writer that goes by the suffix,
+    matplotlib's or xarray's, picks the same format), renamed onto ``path`` when the block
+    ends and removed if it raises: an interrupted or failed write (Ctrl-C, SIGTERM, a full
+    disk) leaves the old file or none, never part of a new one."""
+    path = os.fspath(path)
+    head, tail = os.path.split(path)
+    tmp = os.path.join(head, f".tmp-{os.getpid()}-{tail}")
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
 
 
 def check_output(option: str, path, suffixes: tuple, *, own=None,

@@ -240,3 +240,16 @@ def test_a_speed_given_twice_is_refused():
             fun(t, [3.3, 3.3])
     with pytest.raises(ModelError, match="rpm gives 250 twice"):
         groundres.limit_cycles(groundres.example("hammond1974_hydraulic"), rpm=[250, 260, 250])
+
+
+def test_round_off_growth_is_no_unstable_rest_state():
+    """At 1e-10 rpm lco noted "the rest state is unstable (growth rate 7.68e-22 1/s)"
+    beside linear's "stable" (a review). Oracle: the linear bands' verdict at that speed
+    (unstable_bands's neutral threshold), which the note now shares."""
+    import groundres
+
+    g = groundres.example("hammond1974_hydraulic")
+    assert not groundres.unstable_bands(g, rpm=(1e-10, 2e-10)).bands
+    res = groundres.limit_cycles(g, rpm=1e-10)
+    assert not res.cycles and not any("unstable" in str(m) for m in res.messages), \
+        res.messages

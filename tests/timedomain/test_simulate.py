@@ -491,3 +491,13 @@ def test_no_cycle_to_start_on_names_the_speed_with_its_unit():
         simulate(example("hammond1974_failed"), rpm=313.5, init="lco:upper")
     with pytest.raises(ModelError, match="no limit cycle at speed 2.4 omega~;"):
         simulate(example("tongue1984"), 2.4, init="lco:upper")
+
+
+def test_a_run_without_values_does_not_say_they_are_from_the_last_window():
+    """At 1e5 rad/s over the default time cap no window of whole cycles is found: every
+    amplitude is NaN, and the message said "values are from the last window" (a review).
+    Oracle: the result's own amplitudes, which the message must describe."""
+    res = simulate(example("hammond1974_hydraulic"), 1e5, t_end=0.1)
+    assert res.status.code == "not_settled"
+    assert not any(np.isfinite(list(res.amplitudes.values())))
+    assert "no values" in res.message and "from the last window" not in res.message

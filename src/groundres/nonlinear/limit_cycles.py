@@ -422,9 +422,13 @@ def _unbounded(em, speed: float, found) -> list:
     rest state's exponents with every law at its small-amplitude limit)."""
     if any(c.stable for c in found):
         return []
+    from ..linear.modes import growing
+
     lam, _ = em.eigen(speed, em.at_rest())
     growth = float(np.max(np.real(lam)))
-    if not growth > 0.0:
+    # round-off is no growth: the bands' neutral threshold (7.7e-22 1/s at 1e-10 rpm was
+    # "the rest state is unstable" beside linear's "stable")
+    if not growing([growth], "multiblade" if em.multiblade else "floquet")[0]:
         return []
     g = em.model
     return [at_speed(g, speed, f"the rest state is unstable (growth rate {growth:.3g} "

@@ -401,6 +401,11 @@ def _result(g, w, form, kinematics, parsed, run, status, message, o, n_harmonics
             status, harmonics = Status.QUASI_PERIODIC, np.zeros(0)
             message = (f"{Status.QUASI_PERIODIC.message} The cycle means settled, but this "
                        f"model's motion is a torus: modulation {mod:.2g}")
+    if status is Status.NOT_SETTLED and not any(np.isfinite(list(amps.values()))):
+        # no window of whole cycles to measure (1e5 rad/s over 0.4 s): no values at all
+        message = ("Amplitude or period still drifting at the time cap, and the run holds no "
+                   "window of whole cycles to measure: no values (a longer run, t_max, "
+                   "gives some)")
     return Simulation(model=g, speed=w, method=form.method, kinematics=kinematics,
                       init=parsed, t=t, states=s, amplitudes=amps, hub_amplitudes=hub,
                       lag_amplitudes=np.asarray(lag, dtype=float), frequency=float(freq),

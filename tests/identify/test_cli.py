@@ -56,6 +56,10 @@ def test_identify_json_follows_the_schema_and_finds_the_mode(tmp_path, capsys):
     assert m["damping_ratio_ci95"][0] < m["damping_ratio"] < m["damping_ratio_ci95"][1]
     assert abs(m["frequency_hz"] * 2 * np.pi - m["frequency_rad_s"]) < 1e-9
     assert data["records"][0]["frame"] == "fixed+multiblade"
+    # its units block says what its numbers are in (SI: the README's units block of every
+    # command; the record's rotor speed is in rad/s whatever option is typed)
+    assert data["units"]["frequency"] == "rad/s" and data["units"]["model"] == "SI"
+    assert data["elapsed_s"] > 0
 
 
 def test_simulate_save_then_identify_with_model_and_fit(tmp_path, capsys):

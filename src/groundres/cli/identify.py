@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 
 import numpy as np
 
@@ -156,6 +157,7 @@ def _mode_rows(sweep) -> list:
 
 
 def run(args) -> int:
+    began = time.perf_counter()
     from ..identify.results import METHOD
     from ..identify.sweep import compare_sweep, identify_sweep
 
@@ -173,8 +175,11 @@ def run(args) -> int:
     if example is not None:
         options["n_blades"] = example.n_blades
     sweep = identify_sweep(args.data, speed=speed, windows=not args.no_windows, **options)
-    out = {"command": "identify", "method": METHOD, "modes": _mode_rows(sweep),
-           "records": [i.to_dict() for i in sweep.identifications]}
+    # the records are in SI units, so are the numbers whatever speed option is typed
+    out = {"command": "identify", "method": METHOD,
+           "units": {"speed": "rad/s", "frequency": "rad/s", "length": "m", "angle": "deg",
+                     "time": "s", "model": "SI"},
+           "modes": _mode_rows(sweep), "records": [i.to_dict() for i in sweep.identifications]}
     found = any(i.modes for i in sweep.identifications)
     out["status"] = "success" if found else "not_found"
     out["success"] = found
@@ -220,6 +225,7 @@ def run(args) -> int:
     if args.plot is not None:
         _plot(args.plot, sweep, comparison, amplitude)
         out["plot"] = args.plot
+    out["elapsed_s"] = time.perf_counter() - began
     if args.json:
         emit_json(out)
     else:

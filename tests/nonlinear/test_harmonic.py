@@ -667,3 +667,26 @@ def test_periodic_multipliers_match_shootings_to_1e4(rpm):
     (orbit,) = ground_periodic_orbits(g, w).orbits
     assert c.details["max_multiplier"] == pytest.approx(orbit.max_multiplier, abs=1e-4)
     assert c.stable == orbit.stable
+
+
+def test_the_torus_just_inside_a_band_edge_is_found_from_a_larger_start():
+    """hammond1974_failed at 210.6 rpm, 0.2 rpm inside its band: equivalent linearisation
+    gives 0.55 mm in x where the torus has 0.85 mm, Newton stalled from it and limit_cycles
+    FAILED with no cycle, where a stable torus exists (an independent DOP853 simulation of
+    separately derived equations settles on x 0.8517 mm, y 1.946 mm; a review). The solve
+    is retried from larger starts. Oracle: the branch continued in speed from the torus at
+    210.8 rpm (reached from its seed directly), interpolated at 210.6: to 1e-4; and the
+    simulation's amplitudes to 0.5 %."""
+    g = example("hammond1974_failed")
+    w8, w6 = (float(rpm_to_rad_s(r)) for r in (210.8, 210.6))
+    (start,) = harmonic_cycles(g, w8, harmonics=(5, 3), tol=None).cycles
+    br = harmonic_branch(g, start, w6 - 0.002, w8, direction=-1, stability=False)
+    order = np.argsort(br.values)
+    x_branch = np.interp(w6, br.values[order],
+                         np.array([c.body_amplitudes["x"] for c in br.cycles])[order])
+    (c,) = harmonic_cycles(g, w6, harmonics=(5, 3), tol=None).cycles
+    assert c.body_amplitudes["x"] == pytest.approx(x_branch, rel=1e-4)
+    (cycle,) = limit_cycles(g, rpm=210.6).cycles
+    assert cycle.stable and cycle.quasi_periodic
+    assert cycle.amplitudes["x"] == pytest.approx(0.8517e-3, rel=5e-3)
+    assert cycle.amplitudes["y"] == pytest.approx(1.946e-3, rel=5e-3)

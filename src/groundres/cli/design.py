@@ -158,7 +158,9 @@ def run(args) -> int:
         emit_json(out)
     else:
         _summary(out, speeds, si, lo, hi)
-    return exit_status(result.success, result.message, "design")
+    bad = [f"{name}: {speeds.units.restated(part.message)}" for name, part in
+           (("lag", result.lag), ("gear", result.gear)) if part is not None and not part.success]
+    return exit_status(result.success, "; ".join(bad) or result.message, "design")
 
 
 def _again(part):

@@ -99,7 +99,7 @@ def run(args) -> int:
         emit_json(out)
     else:
         _summary(out, units)
-    return exit_status(result.success, result.message, "lco")
+    return exit_status(result.success, "; ".join(out["messages"]) or result.message, "lco")
 
 
 def _bands(model, speeds) -> tuple:

@@ -316,7 +316,8 @@ def _start(solver, harmonics, seed):
 @single_blas_thread
 def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | None = 1e-3,
                    route: str | None = None, stability: bool = True,
-                   solver: HarmonicSolver | None = None) -> HarmonicCycle:
+                   solver: HarmonicSolver | None = None,
+                   seed_scale: float = 1.0) -> HarmonicCycle:
     """One harmonic-balance steady state from one seed.
 
     Parameters
@@ -333,6 +334,9 @@ def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | No
         Default: multiblade where it holds (module docstring).
     stability : bool
         Compute the multipliers (monodromy / invariant curve).
+    seed_scale : float
+        The start is the seed's motion times this (:func:`~groundres.nonlinear.
+        harmonic_cycles.harmonic_cycles` retries a failed solve from larger starts).
     """
     s = solver_for(model, route, solver)
     w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
@@ -340,5 +344,6 @@ def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | No
         tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
     h = _start(s, harmonics, seed)
     x0, om0 = s.seed(seed, w, h)
+    x0 = x0 * check_real("seed_scale", seed_scale, 0.0, 1e6, low_open=True)
     sol, h, change, history = s.converge(w, h, x0, om0, tol)
     return s.cycle(w, sol, h, change, history, tol, stability, seed)

@@ -58,6 +58,13 @@ def _same(a: HarmonicCycle, b: HarmonicCycle, rtol: float = 1e-4) -> bool:
                for c in a.body_amplitudes)
 
 
+#: starts of a retried solve, times the approximation's cycle: near a band edge its
+#: amplitude is far below the exact one's, and Newton stalls from it (hammond1974_failed
+#: at 210.45 rpm: equivalent linearisation 0.227 mm in x, the torus 0.401 mm; from 1.5
+#: times the seed 40 iterations without convergence, from twice it 12 to converge)
+RETRY_SCALES = (2.0, 3.0, 1.5)
+
+
 @single_blas_thread
 def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 1e-3,
                     seeds=None, route: str | None = None, stability: bool = True,
@@ -87,15 +94,27 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
         near = tuple(getattr(cycles, "near_misses", ()))
     found, failed = [], []
 
-    def solve(seed):
+    def solve(seed, scale=1.0):
         return harmonic_cycle(s.model, w, seed, harmonics=harmonics, tol=tol,
-                              stability=stability, solver=s)
+                              stability=stability, solver=s, seed_scale=scale)
+
+    def retried(seed):
+        """The solve from ``seed``; where it fails from an approximation's cycle, again
+        from larger starts (:data:`RETRY_SCALES`), the first that converges."""
+        c = solve(seed)
+        if c.success or isinstance(seed, HarmonicCycle):
+            return c
+        for scale in RETRY_SCALES:
+            again = solve(seed, scale)
+            if again.success:
+                return again
+        return c
 
     def new(c) -> bool:
         return c.success and not any(_same(c, d) for d in found)
 
     for seed in seeds:
-        c = solve(seed)
+        c = retried(seed)
         if not c.success:
             failed.append(c)
         elif new(c):

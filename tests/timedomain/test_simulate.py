@@ -501,3 +501,35 @@ def test_a_run_without_values_does_not_say_they_are_from_the_last_window():
     assert res.status.code == "not_settled"
     assert not any(np.isfinite(list(res.amplitudes.values())))
     assert "no values" in res.message and "from the last window" not in res.message
+
+
+def test_a_slow_decay_under_a_strong_modulation_is_a_trend():
+    """A decay ten times slower than the cycle-by-cycle fit resolves under a 30 %
+    modulation of period 7 cycles is found on the means over whole modulation periods.
+    Oracle: the constructed sequence (decay -8e-4 per unit time, as hammond1974_failed's
+    approach at 210.8 rpm); the same modulation without decay has no trend."""
+    rng = np.random.default_rng(3)
+    t = np.arange(400) * 0.4
+    beat = 1.0 + 0.3 * np.sin(2 * np.pi * np.arange(400) / 7.0) + 0.01 * rng.standard_normal(400)
+    assert significant_trend(t, beat * np.exp(-8e-4 * t), 1e-4)
+    assert not significant_trend(t, beat, 1e-4)
+
+
+@pytest.mark.parametrize("speed, t_end, oracle", [
+    (float(rpm_to_rad_s(210.8)), None, {"x": 1.2756e-3}),
+    (22.06, 60.0, {"y": 2.242e-3})])
+def test_a_slow_approach_to_a_torus_is_not_called_steady(speed, t_end, oracle):
+    """hammond1974_failed just inside its band edge approaches its torus at -8.6e-4 1/s
+    under a modulation of 6 % of its cycle amplitude: simulate called it quasi_periodic
+    (success) at 210.8 rpm with x 1.385 mm, 8.6 % above the torus, and at 22.06 rad/s
+    (t_end 60) with y 3.111 mm (two reviews). Oracles: an independent DOP853 simulation of
+    separately derived equations over 8000 s (x 1.2756 mm at 210.8 rpm) and harmonic
+    balance (y 2.242 mm at 22.06 rad/s). A verdict of steady is within 2 % of them; a run
+    still approaching says not_settled."""
+    options = {} if t_end is None else {"t_end": t_end}
+    sim = simulate(example("hammond1974_failed"), speed, **options)
+    if sim.status.code == "quasi_periodic":
+        for name, value in oracle.items():
+            assert sim.amplitudes[name] == pytest.approx(value, rel=2e-2)
+    else:
+        assert sim.status.code == "not_settled"

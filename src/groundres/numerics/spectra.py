@@ -283,11 +283,45 @@ def significant_trend(t, amp, settle_tol) -> bool:
     while consecutive blocks still agree within their spread (hammond1974_failed at
     210 rpm: -0.0045 1/s, 24 standard errors over 200 cycles); a quasi-periodic
     motion has no trend (within 1 error).
+
+    Where the amplitudes repeat with a modulation period of P cycles (the first peak of
+    their autocorrelation, above 0.5), the test is made again on their means over whole
+    periods: the modulation, not noise, is most of the scatter about a line, and it hides a
+    slow approach to the torus (hammond1974_failed at 210.8 rpm: -8.6e-4 1/s, 2.9 errors
+    of the cycle-by-cycle fit, a torus 8 % too large declared steady).
     """
     t, amp = np.asarray(t, dtype=float), np.asarray(amp, dtype=float)
     ok = amp > 0
-    t = t[ok]
+    t, la = t[ok], np.log(amp[ok])
     if t.size < 8:
         return False
-    slope, _, se = log_linear_fit(t, amp[ok])
-    return bool(abs(slope) > 4.0 * se and abs(slope) * (t[-1] - t[0]) > 10.0 * settle_tol)
+
+    def trend(tt, aa):
+        slope, _, se = log_linear_fit(tt, np.exp(aa))
+        return bool(abs(slope) > 4.0 * se and abs(slope) * (tt[-1] - tt[0]) >
+                    10.0 * settle_tol)
+
+    if trend(t, la):
+        return True
+    period = _modulation_period(la)
+    if period is None:
+        return False
+    k = la.size // period
+    means = [(t[j * period:(j + 1) * period].mean(), la[j * period:(j + 1) * period].mean())
+             for j in range(k)]
+    return k >= 8 and trend(*(np.array(v) for v in zip(*means)))
+
+
+def _modulation_period(values) -> int | None:
+    """The period (samples) at which ``values`` repeat, detrended: the first local peak of
+    their autocorrelation above 0.5, at lag 2 to a quarter of their length; None without."""
+    x = np.asarray(values, dtype=float)
+    x = x - np.polyval(np.polyfit(np.arange(x.size), x, 1), np.arange(x.size))
+    var = float(np.dot(x, x))
+    if not var > 0:
+        return None
+    acf = np.array([np.dot(x[:-lag], x[lag:]) / var for lag in range(1, x.size // 4 + 1)])
+    for lag in range(2, acf.size):           # acf[lag - 1] is the autocorrelation at lag
+        if acf[lag - 1] > 0.5 and acf[lag - 1] >= acf[lag - 2] and acf[lag - 1] >= acf[lag]:
+            return lag
+    return None

@@ -316,12 +316,13 @@ def _modulation_period(values) -> int | None:
     """The period (samples) at which ``values`` repeat, detrended: the first local peak of
     their autocorrelation above 0.5, at lag 2 to a quarter of their length; None without."""
     x = np.asarray(values, dtype=float)
-    x = x - np.polyval(np.polyfit(np.arange(x.size), x, 1), np.arange(x.size))
+    k = np.arange(x.size)
+    x = x - np.polyval(np.polyfit(k, x, 1), k)
     var = float(np.dot(x, x))
     if not var > 0:
         return None
-    acf = np.array([np.dot(x[:-lag], x[lag:]) / var for lag in range(1, x.size // 4 + 1)])
-    for lag in range(2, acf.size):           # acf[lag - 1] is the autocorrelation at lag
-        if acf[lag - 1] > 0.5 and acf[lag - 1] >= acf[lag - 2] and acf[lag - 1] >= acf[lag]:
-            return lag
-    return None
+    spec = np.fft.rfft(x, n=2 * x.size)                 # the autocorrelation by one FFT
+    acf = np.fft.irfft(spec * spec.conj())[1:x.size // 4 + 1] / var   # lags 1 .. m / 4
+    peaks = np.flatnonzero((acf[1:-1] > 0.5) & (acf[1:-1] >= acf[:-2]) &
+                           (acf[1:-1] >= acf[2:]))
+    return int(peaks[0]) + 2 if peaks.size else None

@@ -690,3 +690,19 @@ def test_the_torus_just_inside_a_band_edge_is_found_from_a_larger_start():
     assert cycle.stable and cycle.quasi_periodic
     assert cycle.amplitudes["x"] == pytest.approx(0.8517e-3, rel=5e-3)
     assert cycle.amplitudes["y"] == pytest.approx(1.946e-3, rel=5e-3)
+
+
+def test_a_stiff_orbit_falls_back_to_hills_method(hydraulic, monkeypatch):
+    """The monodromy takes at most 4096 steps a period (its stage matrices' memory); an
+    orbit that needs more is answered by Hill's method, which has no step. Oracle: Hill's
+    own multipliers of that solution, called directly."""
+    import groundres.numerics.hill as hill
+
+    g, _, hb = hydraulic
+    (c,) = hb.cycles
+    sol = _solution(g, c)
+    monkeypatch.setattr(hill, "_FIRST_STEPS", 16)       # this orbit needs about 42
+    monkeypatch.setattr(hill, "_MAX_STEPS", 20)         # and is "stiff" now
+    res = hill.monodromy_multipliers(sol)
+    ref = hill.hill_multipliers(sol, n_harmonics=7)
+    assert np.array_equal(np.abs(res.multipliers), np.abs(ref.multipliers))

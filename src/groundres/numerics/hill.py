@@ -214,7 +214,8 @@ def monodromy_multipliers(solution, *, n_steps: int | None = None,
     the orbit's tangent ``(u', u'', ..)`` at t = 0.
 
     ``n_steps``: steps per period (default: 48, or more where ``h |lambda| <= 0.3`` needs
-    them for the largest eigenvalue of the first-order matrix at 8 points of the orbit).
+    them for the largest eigenvalue of the first-order matrix at 8 points of the orbit; a
+    stiff orbit needing more than 4096 is answered by :func:`hill_multipliers`).
     """
     b = solution.basis
     if b.dimension != 1:
@@ -222,7 +223,7 @@ def monodromy_multipliers(solution, *, n_steps: int | None = None,
                          f"{b.dimension}: use torus_multipliers")
     w = float(solution.frequencies[0])
     period = 2.0 * np.pi / w
-    steps = int(n_steps or 48)
+    steps = int(n_steps or _FIRST_STEPS)
     while True:
         h = period / steps
         t = (np.arange(steps)[:, None] + STAGE_NODES[None, :]) * h
@@ -235,6 +236,9 @@ def monodromy_multipliers(solution, *, n_steps: int | None = None,
             if finite else steps
         if need <= steps:
             break
+        if need > _MAX_STEPS:      # a stiff orbit: Hill's eigenproblem has no step size
+            return hill_multipliers(solution, n_harmonics=min(int(np.max(b.harmonics)), 7),
+                                    margin=margin)
         steps = need
     phi = fundamental(step_matrices(rows.reshape(steps, STAGE_NODES.size, *rows.shape[1:]),
                                     h))
@@ -254,6 +258,13 @@ def monodromy_multipliers(solution, *, n_steps: int | None = None,
             np.linalg.norm(vecs, axis=0) * np.linalg.norm(tangent), 1e-300)
         trivial = int(np.argmax(align))
     return _result(mu, trivial, period, mu.copy(), margin)
+
+
+#: the steps a period the monodromy starts with (more where the orbit's rates need them)
+_FIRST_STEPS = 48
+#: the most steps a period the monodromy takes (its stage matrices: 12 stages of (J n)^2 a
+#: step, 56 MB at 4096 steps of 12 states); beyond, Hill's method answers
+_MAX_STEPS = 4096
 
 
 def _rows(solution, theta):

@@ -19,6 +19,7 @@ import contextlib
 import os
 import re
 import stat
+import uuid
 
 try:
     import tomllib
@@ -28,7 +29,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 from ..errors import ModelError
 
 __all__ = ["read_regular_file", "read_regular_text", "read_toml", "check_output",
-           "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
+           "temporary_path", "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
            "kind_of"]
 
 #: the largest model file read (a model with every optional table is a few kB)
@@ -140,15 +141,21 @@ def read_toml(path, *, what: str = "model file") -> dict:
     return parsed
 
 
+def temporary_path(path) -> str:
+    """A fresh temporary name next to ``path``, with its ending (a writer that goes by the
+    suffix, matplotlib's or xarray's, picks the same format) and this process's id (a
+    study's store tells a killed process's leftovers from a running one's by it)."""
+    head, tail = os.path.split(os.fspath(path))
+    return os.path.join(head, f".tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}-{tail}")
+
+
 @contextlib.contextmanager
 def replacing(path):
-    """A temporary path next to ``path``, with its ending (a writer that goes by the suffix,
-    matplotlib's or xarray's, picks the same format), renamed onto ``path`` when the block
-    ends and removed if it raises: an interrupted or failed write (Ctrl-C, SIGTERM, a full
-    disk) leaves the old file or none, never part of a new one."""
+    """A :func:`temporary_path` of ``path``, renamed onto ``path`` when the block ends and
+    removed if it raises: an interrupted or failed write (Ctrl-C, SIGTERM, a full disk)
+    leaves the old file or none, never part of a new one."""
     path = os.fspath(path)
-    head, tail = os.path.split(path)
-    tmp = os.path.join(head, f".tmp-{os.getpid()}-{tail}")
+    tmp = temporary_path(path)
     try:
         yield tmp
         os.replace(tmp, path)

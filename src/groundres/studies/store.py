@@ -48,14 +48,14 @@ import json
 import os
 import re
 import shutil
-import uuid
 
 import numpy as np
 
 from ..errors import ModelError
+from ..io.files import replacing
 from ..numerics.interrupt import shielded
 
-__all__ = ["ChunkStore", "atomic_write", "temporary_path", "recomputed_message", "study_name"]
+__all__ = ["ChunkStore", "atomic_write", "recomputed_message", "study_name"]
 
 _CHUNK = re.compile(r"^chunk_(\d{6,})\.npz$")
 _LINE = re.compile(r"^([0-9a-f]{64})  (\S+)$")
@@ -285,29 +285,12 @@ def _render(sums: dict) -> bytes:
     return "".join(f"{digest}  {name}\n" for name, digest in sums.items()).encode("ascii")
 
 
-def temporary_path(path: str) -> str:
-    """A fresh temporary name next to ``path``, carrying this process's id.
-
-    The id lets :meth:`ChunkStore.remove_stale_temporaries` tell the leftovers
-    of a killed process from the files of a run still going.
-    """
-    head, tail = os.path.split(path)
-    return os.path.join(head, f".tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}-{tail}")
-
-
 def atomic_write(path: str, content: bytes) -> None:
     """Write ``content`` to ``path`` so that a kill leaves the old file or the new, whole."""
-    tmp = temporary_path(path)
-    try:
-        with open(tmp, "xb") as fh:
-            fh.write(content)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+    with replacing(path) as tmp, open(tmp, "xb") as fh:
+        fh.write(content)
+        fh.flush()
+        os.fsync(fh.fileno())
     fsync_folder(os.path.dirname(path))
 
 
@@ -317,15 +300,10 @@ def write_netcdf(dataset, path) -> str:
     returns the path. The temporary carries this process's id like the chunks' do, so
     a killed run's leftover is recognised as stale."""
     path = os.fspath(path)
-    tmp = temporary_path(path)
-    try:
+    with replacing(path) as tmp:
         dataset.to_netcdf(tmp, engine="netcdf4")
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     fsync_folder(os.path.dirname(path))
     return path
 

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 __all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number", "SpeedMessage",
-           "at_speed"]
+           "at_speed", "literal"]
 
 
 class Status(enum.Enum):
@@ -225,11 +225,15 @@ def _speed_message(template, model, speeds):
     return SpeedMessage(template, model, **speeds)
 
 
+def literal(text) -> str:
+    """``text`` as literal text of a :class:`SpeedMessage` template (its braces doubled)."""
+    return str(text).replace("{", "{{").replace("}", "}}")
+
+
 def at_speed(model, speed: float, message) -> SpeedMessage:
     """The note ``"at W unit: message"`` of one speed (``message`` a str, or a
     SpeedMessage of the same model whose speeds it keeps)."""
     if isinstance(message, SpeedMessage) and "at" not in message.speeds:
         return SpeedMessage("at {at:.6g} {unit}: " + message.template, model, at=speed,
                             **message.speeds)
-    text = str(message).replace("{", "{{").replace("}", "}}")
-    return SpeedMessage("at {at:.6g} {unit}: " + text, model, at=float(speed))
+    return SpeedMessage("at {at:.6g} {unit}: " + literal(message), model, at=float(speed))

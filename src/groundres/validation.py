@@ -14,7 +14,7 @@ import numpy as np
 
 from .errors import ModelError
 
-__all__ = ["check_real", "check_int", "check_speeds", "check_blades", "check_text",
+__all__ = ["check_real", "check_int", "check_bool", "check_speeds", "check_blades", "check_text",
            "check_options", "LARGE", "MAX_BLADES"]
 
 #: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
@@ -98,6 +98,14 @@ def check_distinct(name: str, items, text, what: str = "gives a value") -> None:
     would be computed or written twice: ``{name} {what} twice: {text!r}``."""
     if len(set(items)) != len(items):
         raise ModelError(f"{name} {what} twice: {text!r}")
+
+
+def check_bool(name: str, value) -> bool:
+    """Return ``value`` as a bool after checking it is True or False (a string such as
+    ``"yes"`` or a number is refused, not taken for its truth)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ModelError(f"{name} must be True or False, got {value!r}"[:200])
+    return bool(value)
 
 
 def check_int(name: str, value, low: int, high: int | None = None) -> int:

@@ -88,7 +88,8 @@ def run(args) -> int:
     out |= {"counts": result.counts.tolist(),
             "solutions": [solution_row(units, c) for c in result.cycles],
             "messages": [units.restated(m) for m in result.messages],
-            "status": result.status.code, "success": result.success, "elapsed_s": time.perf_counter() - start}
+            "status": result.status.code, "success": result.success,
+            "elapsed_s": time.perf_counter() - start}
     if args.plot:
         from ..plots.limit_cycles import limit_cycles_figure
 

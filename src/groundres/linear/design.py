@@ -31,12 +31,12 @@ from ..errors import ModelError
 from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
 from ..numerics.intervals import band_grid
-from ..status import SpeedMessage, Status, json_number
+from ..status import SpeedMessage, Status, json_number, literal
 from ..validation import check_distinct, check_int, check_real, check_speeds, check_text
 
-__all__ = ["Design", "design", "design_method", "PARTS", "StabilisingDamping", "stabilising_damping", "FailedDamperStudy",
-           "failed_damper_study", "StabilityMargin", "stability_margin", "peak_growth",
-           "DEGRADATION"]
+__all__ = ["Design", "design", "design_method", "PARTS", "StabilisingDamping",
+           "stabilising_damping", "FailedDamperStudy", "failed_damper_study",
+           "StabilityMargin", "stability_margin", "peak_growth", "DEGRADATION"]
 
 #: remaining fractions of one lag damper in the failed-damper study
 DEGRADATION = (0.5, 0.25, 0.1, 0.0)
@@ -132,6 +132,7 @@ class StabilisingDamping:
     nondimensional: float = float("nan")
     weakest: int | None = None
     unstable_again: bool = False
+
     @property
     def found(self) -> bool:
         """A least damping was found (``value`` finite)."""
@@ -211,7 +212,7 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     if stable is None:
         upto = _upper_text(parameter, upper, scale, blades, ground)
         return done(math.nan, w, Status.NONE_SUFFICES, SpeedMessage(
-            f"no {parameter} damping up to {_braced(upto)} stabilises every speed (peak "
+            f"no {parameter} damping up to {literal(upto)} stabilises every speed (peak "
             f"growth {g:.3g} {'1/s' if ground.units == 'SI' else '1/tau'} at "
             "{speed:.6g} {unit})", ground, speed=w))
     if low is None:                 # stable at the model's value: down to the edge
@@ -230,11 +231,6 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
                                "{again:.6g} {unit})", ground, again=w_again)
     return done(float(root), peak(root)[1], Status.CONVERGED, message,
                 unstable_again=bool(again > 0))
-
-
-def _braced(text: str) -> str:
-    """``text`` as literal text of a str.format template."""
-    return text.replace("{", "{{").replace("}", "}}")
 
 
 def _upper_text(parameter, upper, scale, blades, ground) -> str:

@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
 from ..status import Items, Outcome, Status
-from ..validation import check_int, check_options, check_real, check_text
+from ..validation import check_bool, check_int, check_options, check_real, check_text
 from .limit_cycles import linear_note, methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
@@ -182,8 +182,7 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=Non
     """
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
-    if not isinstance(jumps, (bool, np.bool_)):
-        raise ModelError(f"jumps must be True or False, got {jumps!r}"[:200])
+    jumps = check_bool("jumps", jumps)
     options = _checked_steps(options)
     if not g.elements:
         raise ModelError(f"{g.name!r} has no nonlinear element: it has no limit-cycle branch")
@@ -283,7 +282,7 @@ MAX_LAG = math.pi / 2
 BAND_SEEDS = (0.375, 0.625, 0.25, 0.75, 0.125, 0.875)
 
 
-def _seed_speeds(g, lo, hi, n_seeds, bands):
+def _seed_speeds(lo, hi, n_seeds, bands):
     """Where the continuation starts: per unstable band its centre (a branch born at one
     edge and ending at the other passes there), and, where the centre has no cycle, the
     speeds :data:`BAND_SEEDS` inside it (a branch born at an edge that ends inside the
@@ -323,7 +322,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     limit = math.inf if options["max_lag"] is None else options["max_lag"]
     bands = unstable_bands(g, lo, hi)
     traced, out, bad = [], [], []
-    for first, fallbacks in _seed_speeds(g, lo, hi, n_seeds, bands):
+    for first, fallbacks in _seed_speeds(lo, hi, n_seeds, bands):
         for i, w in enumerate([first] + fallbacks):
             found = harmonic_cycles(g, float(w), harmonics=h, tol=None).cycles
             for start in found:

@@ -24,8 +24,8 @@ than ``tol`` relative (default 1e-3), each solve seeded by the last; the count, 
 change and the history are in the result.
 
 **Stability.** Periodic: the monodromy of the variational equations over one period
-(eighth-order Runge-Kutta steps); quasi-periodic: the normal multipliers of the torus's invariant curve of the
-once-per-revolution map (Jorba 2001), :mod:`groundres.numerics.hill`.
+(eighth-order Runge-Kutta steps); quasi-periodic: the normal multipliers of the torus's
+invariant curve of the once-per-revolution map (Jorba 2001), :mod:`groundres.numerics.hill`.
 """
 
 from __future__ import annotations

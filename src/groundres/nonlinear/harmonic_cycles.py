@@ -9,8 +9,8 @@ continuing it through its fold (:func:`~groundres.nonlinear.harmonic_branch.harm
 
 from __future__ import annotations
 
-from ..status import at_speed
 from ..numerics.threads import single_blas_thread
+from ..status import at_speed
 from ..validation import MAX_SPEED, check_real
 from .harmonic import START, HarmonicSolver, harmonic_counts, harmonic_cycle, solver_for
 from .harmonic_branch import harmonic_branch

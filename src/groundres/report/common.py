@@ -67,10 +67,6 @@ class Context:
         """A speed (model unit) as shown: rpm for an SI model, omega~ otherwise."""
         return float(self.units.speed(w))
 
-    def speed_text(self, w) -> str:
-        """A speed (model unit) as shown, with its unit: ``"172.7 rpm"``."""
-        return f"{self.speed(w):.4g} {'rpm' if self.si else 'omega~'}"
-
     @property
     def speed_label(self) -> str:
         return "rotor speed, rpm" if self.si else "rotor speed, omega~"

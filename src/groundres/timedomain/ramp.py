@@ -43,7 +43,7 @@ from ..model.units import rpm_to_rad_s
 from ..numerics.integrate import output_grid, storable_end
 from ..numerics.spectra import cycles
 from ..status import Status
-from ..validation import check_int, check_real
+from ..validation import check_bool, check_int, check_real
 from .end_cycle import FinalCycle, final_cycle
 from .envelope import envelope_jumps
 from .final_state import FinalState, hold_final_speed
@@ -253,8 +253,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     settle_tol = check_real("settle_tol", settle_tol, 0.0, low_open=True)
     if jump_window is not None:
         jump_window = check_real("jump_window", jump_window, 0.0, low_open=True)
-    if not isinstance(identify, (bool, np.bool_)):
-        raise ModelError(f"identify must be True or False, got {identify!r}"[:200])
+    identify = check_bool("identify", identify)
     ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, 1e300,
                                                      low_open=True)
     output_grid(0.0, t_ramp + hold, dt, what=f"a ramp of {t_ramp:g} time units (and "

@@ -57,7 +57,8 @@ from .netcdf import reliability_dataset, statuses, write_netcdf
 from .store import recomputed_message
 from .uncertainty import SampledModels, Uncertainty
 
-__all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk", "check_sobol_samples", "MIN_SOBOL"]
+__all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk", "check_sobol_samples",
+           "MIN_SOBOL"]
 
 #: default samples per chunk: the linear study; the limit-cycle study (sample-speeds)
 _CHUNK, _CHUNK_LC = 1024, 32

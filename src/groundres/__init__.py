@@ -16,24 +16,27 @@ recording the method it used in its result::
 Speeds are in the model's own unit (rad/s for an SI model, omega~ for the paper's
 scaled units); ``rpm=`` is accepted in their place for an SI model. The public API is
 what this module exports (``__all__``); everything else is reached by its module path.
-The model, damper laws and errors load at once; the analyses load on first use (PEP
-562), so ``import groundres`` and the command line stay fast.
+The errors load at once; everything else, the model and its damper laws included, on
+first use (PEP 562), so ``import groundres`` and the command line stay fast, and the
+import loads no numpy: ``python -m groundres`` imports this package before its command
+line can catch a Ctrl-C, which then landed in numpy's import as a traceback.
 """
 
 from .errors import ConvergenceError, GroundResError, ModelError
 from .exports import lazy_exports
-from .model.components import Blade, Fuselage, Rotor
-from .model.damper_law import DamperLaw
-from .model.dampers import (Coulomb, Elastomer, Linear, LinearQuadratic, PowerLaw, Quadratic,
-                            ReliefValve, SmoothFriction, Sum)
-from .model.elements import Element
-from .model.ground import GroundModel
-from .model.paper_form import PaperForm
-from .status import Status
 from .version import __version__
 
 #: public name -> submodule that defines it (loaded on first access)
 _LAZY = {
+    # the model, its parts, damper laws and elements, the result status (numpy)
+    "model.ground": ("GroundModel",),
+    "model.components": ("Fuselage", "Rotor", "Blade"),
+    "model.elements": ("Element",),
+    "model.paper_form": ("PaperForm",),
+    "model.damper_law": ("DamperLaw",),
+    "model.dampers": ("Linear", "Quadratic", "LinearQuadratic", "Coulomb", "SmoothFriction",
+                      "PowerLaw", "ReliefValve", "Elastomer", "Sum"),
+    "status": ("Status",),
     # files and examples
     "io.reader": ("example", "load_model"),
     "io.writer": ("save_model",),
@@ -61,7 +64,4 @@ _LAZY = {
     "identify.updating": ("fit_model",),
 }
 __all__, __getattr__, __dir__ = lazy_exports(__name__, _LAZY, eager=(
-    "__version__", "GroundResError", "ModelError", "ConvergenceError", "Status",
-    "GroundModel", "Fuselage", "Rotor", "Blade", "Element", "PaperForm",
-    "DamperLaw", "Linear", "Quadratic", "LinearQuadratic", "Coulomb", "SmoothFriction",
-    "PowerLaw", "ReliefValve", "Elastomer", "Sum"))
+    "__version__", "GroundResError", "ModelError", "ConvergenceError"))

@@ -86,16 +86,30 @@ class _Terminated(KeyboardInterrupt):
     """SIGTERM, raised where Ctrl-C would be: the same clean unwinding, status 143."""
 
 
+#: the signals (SIGINT, SIGTERM) received during this command: C code may turn the
+#: exception a handler raises into another (numpy's import, interrupted while its
+#: extension imports ``datetime``, raises ImportError), which is still the signal's exit
+_received: list = []
+
+
 def _on_sigterm(signum, frame):
+    _received.append(signum)
     raise _Terminated
 
 
-#: Numerical failures a kernel may raise on input that passed validation (an
-#: overflow, a singular matrix): the solver could not answer, status 3.
-def _numerical_errors() -> tuple:
-    import numpy as np
+def _on_sigint(signum, frame):
+    _received.append(signum)
+    raise KeyboardInterrupt
 
-    return (ArithmeticError, np.linalg.LinAlgError)
+
+#: Numerical failures a kernel may raise on input that passed validation (an
+#: overflow, a singular matrix): the solver could not answer, status 3. numpy's error
+#: only where numpy is loaded: importing it here, where its import may just have failed
+#: (interrupted), raised again inside the except clause.
+def _numerical_errors() -> tuple:
+    linalg = getattr(sys.modules.get("numpy"), "linalg", None)
+    return (ArithmeticError,) + ((linalg.LinAlgError,) if hasattr(linalg, "LinAlgError")
+                                 else ())
 
 
 #: argparse takes only ``-5`` and ``-.5`` for negative numbers, so ``--rate -1e-3`` or
@@ -181,14 +195,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``groundres`` console script; returns the exit status."""
-    previous = None
+    previous = {}
+    del _received[:]
     if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+        previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_sigterm)
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:   # not ignored
+            previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_sigint)
     try:
         return _main(argv)
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _main(argv) -> int:
@@ -221,12 +238,9 @@ def _main(argv) -> int:
         print(f"groundres: solver failed: {exc}".replace("\n", " "), file=sys.stderr)
         return 3
     except _Terminated:
-        print("groundres: terminated", file=sys.stderr)
-        return 143
+        return _signalled(signal.SIGTERM)
     except KeyboardInterrupt:
-        _caught_keyboard_interrupt()
-        print("groundres: interrupted", file=sys.stderr)
-        return 130
+        return _signalled(signal.SIGINT)
     except _numerical_errors() as exc:
         print(f"groundres: solver failed: {type(exc).__name__}: {exc}".replace("\n", " "),
               file=sys.stderr)
@@ -239,6 +253,21 @@ def _main(argv) -> int:
         print(f"groundres: error: could not access{where}: {exc.strerror or exc}"
               .replace("\n", " "), file=sys.stderr)
         return 2
+    except Exception:
+        if not _received:
+            raise
+        return _signalled(_received[-1])     # a signal's exception that became another
+
+
+def _signalled(signum) -> int:
+    """One line and the exit status of a command ended by ``signum``: 143 for SIGTERM,
+    130 for SIGINT (Ctrl-C)."""
+    if signum == signal.SIGTERM:
+        print("groundres: terminated", file=sys.stderr)
+        return 143
+    _caught_keyboard_interrupt()
+    print("groundres: interrupted", file=sys.stderr)
+    return 130
 
 
 def _caught_keyboard_interrupt() -> None:

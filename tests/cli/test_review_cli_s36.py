@@ -1,0 +1,61 @@
+"""Command-line review (s36): defects found by a new user's runs, one test each.
+
+Oracle: the command-line contract of README.md and ``groundres --help`` ("exit
+status"): Ctrl-C ends any command with exit status 130 and the one line
+"groundres: interrupted" on stderr, never a traceback; bad input exits 2 with one line
+naming the option (or file and key), its value and the allowed range.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import groundres
+
+#: the source tree of the groundres under test (the one imported here)
+SRC = str(Path(groundres.__file__).resolve().parents[1])
+
+#: ``python -m groundres linear --example tongue1984`` (as runpy runs it: the package is
+#: imported first, then its ``__main__``), with a SIGINT delivered the moment numpy is
+#: first imported, deterministically in place of a Ctrl-C 0.1-0.35 s after the start.
+#: "converted": the KeyboardInterrupt becomes an ImportError, as numpy's C extension
+#: turns it when the signal lands while it imports ``datetime`` (PyCapsule_Import).
+_SIGINT_IN_NUMPY_IMPORT = """
+import runpy, signal, sys
+MODE = sys.argv[1]
+fired = []
+class Interrupt:
+    def find_spec(self, name, path=None, target=None):
+        if name == "numpy" and not fired:
+            fired.append(name)
+            if MODE == "plain":
+                signal.raise_signal(signal.SIGINT)
+            try:
+                signal.raise_signal(signal.SIGINT)
+            except KeyboardInterrupt:
+                raise ImportError('PyCapsule_Import could not import module "datetime"')
+        return None
+sys.meta_path.insert(0, Interrupt())
+sys.argv = ["groundres", "linear", "--example", "tongue1984"]
+runpy.run_module("groundres", run_name="__main__", alter_sys=True)
+"""
+
+
+@pytest.mark.parametrize("mode", ["plain", "converted"])
+def test_a_ctrl_c_while_numpy_imports_is_one_line_and_130(mode):
+    """``python -m groundres ...`` Ctrl-C'd 0.1-0.35 s after the start printed a traceback
+    from numpy's import (status -2 or 1): ``import groundres`` loaded numpy (the model
+    classes were imported eagerly) before the command line could catch anything; and
+    a SIGINT that numpy's import turned into an ImportError was no interrupt to it (the
+    except clause that named numpy's LinAlgError imported numpy again, a second
+    traceback)."""
+    env = dict(os.environ, PYTHONPATH=SRC)
+    proc = subprocess.run([sys.executable, "-c", _SIGINT_IN_NUMPY_IMPORT, mode],
+                          capture_output=True, text=True, timeout=60, env=env)
+    assert (proc.returncode, proc.stderr, proc.stdout) == \
+        (130, "groundres: interrupted\n", ""), proc.stderr[-2000:]

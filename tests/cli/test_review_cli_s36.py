@@ -59,3 +59,36 @@ def test_a_ctrl_c_while_numpy_imports_is_one_line_and_130(mode):
                           capture_output=True, text=True, timeout=60, env=env)
     assert (proc.returncode, proc.stderr, proc.stdout) == \
         (130, "groundres: interrupted\n", ""), proc.stderr[-2000:]
+
+
+_UNCERTAINTY = """
+[uncertainty]
+samples = 16
+method = "mc"
+
+[uncertainty.parameters]
+lag_damper_N_m_s_per_rad = {distribution = "uniform", low = 3000.0, high = 5000.0}
+"""
+
+
+def _one_line_error(capsys, argv) -> str:
+    from groundres.cli import main
+
+    code = main(argv)
+    out, err = capsys.readouterr()
+    assert (code, out, err.count("\n")) == (2, "", 1), (code, out, err)
+    assert "Traceback" not in err
+    return err
+
+
+def test_reliability_overwrite_without_out_is_refused(tmp_path, capsys):
+    """``reliability --model M --overwrite`` without ``--out`` ran the study and ignored
+    ``--overwrite`` (it discards the chunks stored for ``--out``; nothing is stored
+    without it): an option that does not apply, accepted silently."""
+    from groundres.io.reader import shipped_model_path
+
+    model = tmp_path / "m.toml"
+    model.write_text(Path(shipped_model_path("hammond1974")).read_text() + _UNCERTAINTY)
+    err = _one_line_error(capsys, ["reliability", "--model", str(model), "--overwrite",
+                                   "--sobol", "0", "--rpm", "200:300:2"])
+    assert "--overwrite" in err and "--out" in err, err

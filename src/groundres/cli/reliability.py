@@ -152,6 +152,9 @@ def run(args) -> int:
     from ..studies.uncertainty import read_uncertainty
 
     check_store_path(args.out)
+    if args.overwrite and args.out is None:
+        raise ModelError("--overwrite discards the chunks stored for --out FILE.nc: it needs "
+                         "--out (without it nothing is stored)")
     model = load_model(args.model)
     uncertainty = read_uncertainty(args.model, model)
     limit_cycle = _limit_cycle(args, model)

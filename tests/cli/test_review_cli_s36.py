@@ -92,3 +92,31 @@ def test_reliability_overwrite_without_out_is_refused(tmp_path, capsys):
     err = _one_line_error(capsys, ["reliability", "--model", str(model), "--overwrite",
                                    "--sobol", "0", "--rpm", "200:300:2"])
     assert "--overwrite" in err and "--out" in err, err
+
+
+#: ``python -m groundres linear --example tongue1984`` with a SIGINT delivered as the
+#: command line's package (groundres.cli) is first imported, after the package itself
+_SIGINT_IN_CLI_IMPORT = """
+import runpy, signal, sys
+fired = []
+class Interrupt:
+    def find_spec(self, name, path=None, target=None):
+        if name == "groundres.cli" and not fired:
+            fired.append(name)
+            signal.raise_signal(signal.SIGINT)
+        return None
+sys.meta_path.insert(0, Interrupt())
+sys.argv = ["groundres", "linear", "--example", "tongue1984"]
+runpy.run_module("groundres", run_name="__main__", alter_sys=True)
+"""
+
+
+def test_a_ctrl_c_while_the_command_line_loads_is_one_line_and_130():
+    """A SIGINT while ``groundres/__main__.py`` imported ``groundres.cli`` (before
+    ``main`` could catch it) printed a KeyboardInterrupt traceback and died of the signal
+    (status -2): about one Ctrl-C in twenty at 0.1-0.2 s on a loaded machine."""
+    env = dict(os.environ, PYTHONPATH=SRC)
+    proc = subprocess.run([sys.executable, "-c", _SIGINT_IN_CLI_IMPORT], capture_output=True,
+                          text=True, timeout=60, env=env)
+    assert (proc.returncode, proc.stderr, proc.stdout) == \
+        (130, "groundres: interrupted\n", ""), proc.stderr[-2000:]

@@ -120,3 +120,10 @@ def test_a_ctrl_c_while_the_command_line_loads_is_one_line_and_130():
                           text=True, timeout=60, env=env)
     assert (proc.returncode, proc.stderr, proc.stdout) == \
         (130, "groundres: interrupted\n", ""), proc.stderr[-2000:]
+
+
+def test_an_empty_model_path_is_shown_in_its_message(capsys):
+    """``linear --model ""`` said "groundres: error: : model file not found": the value
+    typed, empty, vanished from the one line; it is quoted now."""
+    err = _one_line_error(capsys, ["linear", "--model", ""])
+    assert err == "groundres: error: '': model file not found\n", err

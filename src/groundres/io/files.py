@@ -57,8 +57,8 @@ def read_regular_file(path, *, what: str = "file", max_bytes: int = MAX_MODEL_BY
     path = os.fspath(path)
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except FileNotFoundError:
-        raise ModelError(f"{path}: {what} not found") from None
+    except FileNotFoundError:           # an empty path, quoted, lest the message lose it
+        raise ModelError(f"{path or repr(path)}: {what} not found") from None
     except IsADirectoryError:
         raise ModelError(f"{path}: is a folder, not a {what}") from None
     except OSError as exc:

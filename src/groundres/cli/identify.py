@@ -59,6 +59,8 @@ def register(sub) -> None:
     p.add_argument("--fit", metavar="KEY1,KEY2", help="model-file keys to fit to the "
                                                         "measured modes (needs --model)")
     p.add_argument("--out", metavar="FILE.toml", help="write the fitted model file (with --fit)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="with --out: replace an existing file")
     p.add_argument("--max-order", default="40", metavar="N",
                    help="largest model order of the stabilisation diagram, even, in "
                         "[4, 200] (default 40)")
@@ -126,6 +128,8 @@ def _int(name, text):
 
 
 def _fit_keys(args, example):
+    if args.overwrite and args.out is None:
+        raise ModelError("--overwrite replaces the file of --out FILE.toml: it needs --out")
     if args.fit is None:
         if args.out is not None:
             raise ModelError("--out writes the fitted model: it needs --fit KEY1,KEY2")
@@ -171,7 +175,7 @@ def run(args) -> int:
     check_plot_path(args.plot)
     from ..io.files import check_output
 
-    check_output("--out", args.out, (".toml",))
+    check_output("--out", args.out, (".toml",), overwrite=args.overwrite)
     if example is not None:
         options["n_blades"] = example.n_blades
     sweep = identify_sweep(args.data, speed=speed, windows=not args.no_windows, **options)

@@ -83,6 +83,8 @@ def register(sub) -> None:
     p.add_argument("--noise", metavar="SNR_dB",
                    help="with --save: white noise at this signal-to-noise ratio in each "
                         "channel, dB in [-20, 200]")
+    p.add_argument("--overwrite", action="store_true",
+                   help="with --save: replace an existing file")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
 
@@ -174,17 +176,19 @@ def run(args) -> int:
 
 def _check_save(args, model):
     """``--noise`` in dB (None without it), after checking ``--save`` names a new .csv or
-    .nc file in an existing folder and the model is in SI units (a record is)."""
+    .nc file (or ``--overwrite``) in an existing folder and the model is in SI units (a record is)."""
     from ..io.files import check_output
 
     if args.save is None:
         if args.noise is not None:
             raise ModelError("--noise adds noise to the record written by --save FILE")
+        if args.overwrite:
+            raise ModelError("--overwrite replaces the file of --save FILE: it needs --save")
         return None
     if model.units != "SI":
         raise ModelError(f"--save writes a record in SI units: {model.name!r} is in the "
                          f"paper's scaled units")
-    check_output("--save", args.save, (".csv", ".nc"))
+    check_output("--save", args.save, (".csv", ".nc"), overwrite=args.overwrite)
     if args.noise is None:
         return None
     return check_real("--noise", parse_float("--noise", args.noise), -20.0, 200.0)

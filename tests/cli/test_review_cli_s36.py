@@ -127,3 +127,42 @@ def test_an_empty_model_path_is_shown_in_its_message(capsys):
     typed, empty, vanished from the one line; it is quoted now."""
     err = _one_line_error(capsys, ["linear", "--model", ""])
     assert err == "groundres: error: '': model file not found\n", err
+
+
+@pytest.mark.parametrize("command", ["simulate", "identify"])
+def test_an_existing_output_is_replaced_with_overwrite(command, tmp_path, capsys):
+    """``simulate --save rec.csv`` over an existing file (its own record of an earlier run
+    too) and ``identify --fit .. --out m.toml`` over an existing one said "exists and is
+    not an output of this command; give --overwrite to replace it", and neither command
+    had ``--overwrite`` ("unrecognized arguments"): the file could not be replaced. With
+    it the output check passes (identify then stops at its missing record, exit 2)."""
+    from groundres.cli import main
+
+    target = tmp_path / ("rec.csv" if command == "simulate" else "m.toml")
+    target.write_text("keep me\n")
+    option = "--save" if command == "simulate" else "--out"
+    argv = ["simulate", "--example", "hammond1974", "--rpm", "260", "--tau", "30",
+            "--save", str(target)] if command == "simulate" else \
+        ["identify", "--data", str(tmp_path / "missing.csv"), "--rpm", "260", "--example",
+         "hammond1974", "--fit", "lag_damper_N_m_s_per_rad", "--out", str(target)]
+    assert main(argv) == 2
+    assert "give --overwrite" in capsys.readouterr().err
+    code = main(argv + ["--overwrite"])
+    err = capsys.readouterr().err
+    assert option not in err and "unrecognized" not in err, err
+    if command == "simulate":
+        assert code in (0, 3) and target.read_text().startswith("# groundres record"), err
+    else:
+        assert code == 2 and "missing.csv" in err and target.read_text() == "keep me\n", err
+
+
+def test_a_plot_path_over_a_file_that_is_not_a_png_names_no_missing_option(tmp_path,
+                                                                          capsys):
+    """``linear --plot x.png`` over an existing file that is not a PNG said "give
+    --overwrite to replace it"; no command has ``--overwrite`` for ``--plot``."""
+    target = tmp_path / "x.png"
+    target.write_text("not a picture\n")
+    err = _one_line_error(capsys, ["linear", "--example", "hammond1974", "--rpm", "260",
+                                   "--plot", str(target)])
+    assert "--plot" in err and "x.png" in err and "--overwrite" not in err, err
+    assert "remove it or name another file" in err, err

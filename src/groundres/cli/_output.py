@@ -45,10 +45,11 @@ def _is_png(path) -> bool:
 
 def check_plot_path(path) -> None:
     """ModelError unless ``path`` is None or may be written as a ``.png`` figure
-    (:func:`groundres.io.files.check_output`: a PNG is replaced, nothing else is)."""
+    (:func:`groundres.io.files.check_output`: a PNG is replaced, nothing else is; no
+    command has an ``--overwrite`` for it)."""
     from ..io.files import check_output
 
-    check_output("--plot", path, (".png",), own=_is_png)
+    check_output("--plot", path, (".png",), own=_is_png, overwrite_option=None)
 
 
 def check_store_path(path) -> None:

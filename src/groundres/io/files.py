@@ -180,9 +180,10 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
         report it wrote, a netCDF file of a sweep), which it may replace.
     overwrite : bool
         The user allows replacing an existing regular file of any kind.
-    overwrite_option : str
+    overwrite_option : str or None
         How the message names that permission: ``--overwrite`` on the command line,
-        ``overwrite=True`` for a Python function.
+        ``overwrite=True`` for a Python function; None where there is none (an option
+        without ``--overwrite``: the message says to remove the file or name another).
     """
     if path is None:
         return
@@ -202,8 +203,9 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
                              f"replaces anything but a regular file")
         if not overwrite and not (own is not None and own(text)):
             who = "this command" if option.startswith("-") else "this function"
-            raise ModelError(f"{option} {text!r} exists and is not an output of {who}; "
-                             f"give {overwrite_option} to replace it")
+            how = f"give {overwrite_option} to replace it" if overwrite_option else \
+                "remove it or name another file"
+            raise ModelError(f"{option} {text!r} exists and is not an output of {who}; {how}")
     folder = os.path.dirname(os.path.abspath(text))
     if not os.path.isdir(folder):
         what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"

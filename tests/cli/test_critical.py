@@ -114,3 +114,17 @@ def test_exact_names_the_method_of_its_keys_and_fits_the_schema(capsys):
     del data["exact_method"]                  # the old output: exact keys with no route
     with pytest.raises(jsonschema.ValidationError, match="exact_method"):
         jsonschema.Draft202012Validator(schema, registry=registry).validate(data)
+
+
+def test_a_failed_exact_junction_makes_the_command_fail(capsys):
+    """Oracle: the docstring's contract (exit 3 when either solver fails, and the JSON's
+    ``success`` false): at n0~ = 5 no limit cycle reaches the junction (c = 1.185 <= 2 n0~),
+    so the exact one has no seed; ``success`` was true beside ``exact_success`` false and
+    exit 3."""
+    code, text, _ = _run(capsys, "critical", "--epsilon", "0.04", "--nu0", "0.25", "--n0",
+                         "5", "--exact", "--json")
+    out = json.loads(text)
+    assert code == 3
+    assert out["exact_success"] is False and out["success"] is False
+    assert out["status"] != "success" and "exact junction" in out["message"]
+    assert np.isfinite(out["nb_critical"])           # the polynomial junction still stands

@@ -424,6 +424,34 @@ def test_a_start_at_rest_is_reported_as_failed():
     assert not res.success
 
 
+def test_a_failed_solve_says_what_failed():
+    """The message of a failure is the failure's, not FAILED's generic "see the message"
+    (``lco --example hammond1974_failed --rpm 260 --harmonics 1`` said only that). Oracle:
+    what the solution itself shows: the start at rest ends with every coefficient zero (the
+    trivial solution, which the message names); two Newton iterations from van der Pol's
+    start leave a residual far above the tolerance (the message gives the same residual
+    and count as the result's fields)."""
+    b = TorusBasis.periodic(5, odd=True)
+    sys_ = HarmonicSystem(b, linear=([[1.0]], [[-0.1]], [[1.0]]), nonlinear=_vdp_law(0.1),
+                          nonlinear_signals=(0,))
+    x0 = np.zeros((1, b.n_coefficients))
+    x0[0, 0] = 1e-14
+    rest = harmonic_balance(sys_, x0, [1.0], free=(0,))
+    assert np.max(np.abs(rest.coefficients)) < 1e-8
+    assert "trivial solution" in rest.message and "see the message" not in rest.message
+    b = TorusBasis.periodic(7, odd=True)
+    sys_ = HarmonicSystem(b, linear=([[1.0]], [[-1.0]], [[1.0]]), nonlinear=_vdp_law(1.0),
+                          nonlinear_signals=(0,))
+    x0 = np.zeros((1, b.n_coefficients))
+    x0[0, int(b.mean)] = 0.5
+    short = harmonic_balance(sys_, x0, [1.3], free=(0,), maxiter=2)
+    assert not short.success and short.residual > 1e-6
+    assert f"{short.residual:.3g}" in short.message
+    assert f"after {short.iterations} iterations" in short.message
+    good = _vdp(1.0, 15)
+    assert good.success and good.message == good.status.message
+
+
 def test_equations_derivatives_are_those_of_the_residual():
     sol = _forced_vdp(0.5, 0.05, 0.7, math.sqrt(2.0), h1=5)
     eq = HarmonicEquations(sol.system)

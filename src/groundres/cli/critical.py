@@ -19,7 +19,8 @@ depends slightly on n0~. The JSON gains ``exact_method`` ("shooting", the route 
 ``exact_*`` keys, as ``method`` is that of ``nb_critical``), ``exact_nb_critical``,
 ``exact_omega``, ``exact_frequency``, ``exact_period``, ``exact_amplitude`` (first
 harmonic X~), ``exact_max_abs_x``, ``exact_unit_multiplier_gap``, ``exact_success``,
-``exact_message``; exit status 3 if either solver fails.
+``exact_message``; exit status 3 if either solver fails, and then ``status``,
+``success`` and ``message`` are the failed one's.
 """
 
 from __future__ import annotations
@@ -120,6 +121,9 @@ def run(args) -> int:
 
         ex = exact_junction(model, seed=jn)
         out.update(_exact_keys(ex))
+        if jn.success and not ex.success:       # the command's outcome, as its exit status
+            out |= {"status": ex.status.code, "success": False,
+                    "message": f"the exact junction: {ex.message}"}
         ok = ok and ex.success
     out["elapsed_s"] = time.perf_counter() - start
     if args.json:

@@ -47,6 +47,9 @@ class HarmonicSolution(Outcome):
     iterations : int
     residual : float
         ``max |R|`` over the projected equations, relative to the largest linear force.
+    message : str
+        What happened: the status's message, or for a failure what failed (Newton's
+        outcome with its residual, or the trivial solution).
     """
 
     system: HarmonicSystem = field(repr=False)
@@ -57,6 +60,11 @@ class HarmonicSolution(Outcome):
     status: Status
     iterations: int
     residual: float
+    message: str = ""
+
+    def __post_init__(self):
+        if not self.message:
+            object.__setattr__(self, "message", self.status.message)
 
     @property
     def basis(self) -> TorusBasis:
@@ -152,13 +160,19 @@ def _solution(eq, res, xn, omega, parameter, free, xs) -> HarmonicSolution:
     r, *_ = eq.evaluate(xn, omega, parameter, jacobian=False, angles=(), parameter=False)
     s = eq.condensed(omega, parameter, (), False)[0]
     scale = max(float(np.max(np.abs(s @ xn))), 1e-300)
-    status = res.status
+    status, residual = res.status, float(np.max(np.abs(r)) / scale)
+    message = ""
     if status in (Status.STALLED, Status.MAX_ITERATIONS) and np.all(np.isfinite(r)) and \
             float(np.max(np.abs(r))) <= 1e-11 * scale:
         status = Status.CONVERGED
     if status.success and float(np.max(np.abs(xn))) < 1e-8 * xs:
         status = Status.FAILED               # the trivial solution u = 0
+        message = ("Newton converged onto the trivial solution (every coefficient below "
+                   "1e-8 of the start's): no steady state from this start")
+    elif not status.success:
+        message = (f"Newton did not converge ({status.code}: {res.message}); relative "
+                   f"residual {residual:.3g} after {res.iterations} iterations")
     return HarmonicSolution(system=eq.system, coefficients=eq.recover(xn, omega, parameter),
                             frequencies=omega.copy(), parameter=float(parameter), free=free,
-                            status=status, iterations=res.iterations,
-                            residual=float(np.max(np.abs(r)) / scale))
+                            status=status, iterations=res.iterations, residual=residual,
+                            message=message)

@@ -91,3 +91,27 @@ def test_one_speed_limit_for_every_function_and_model(call, limit):
 
     with pytest.raises(ModelError, match=rf"\(0, {limit}\]"):
         call(gr)
+
+
+def test_an_rpm_typed_comes_back_as_typed(capsys):
+    """Oracle: the value typed. ``design --rpm 150:350`` stated its range and a band edge as
+    350.00000000000006 rpm (350 rpm to rad/s and back); every rpm of 0.1 to 10,000 in steps
+    of 0.1 now returns exactly, and no other value moves by more than 4 ulp."""
+    import numpy as np
+
+    from groundres.model.units import rad_s_to_rpm, rpm_to_rad_s
+
+    typed = np.arange(1, 100_001) / 10.0
+    assert np.array_equal(rad_s_to_rpm(rpm_to_rad_s(typed)), typed)
+    w = np.random.default_rng(0).uniform(0.1, 1000.0, 10_000)
+    plain = w * (60.0 / (2.0 * np.pi))
+    assert np.all(np.abs(rad_s_to_rpm(w) - plain) <= 4.0 * np.spacing(plain))
+    import json
+
+    from groundres.cli import main
+
+    assert main(["linear", "--example", "hammond1974_hydraulic", "--rpm", "150:350:5",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["speed_range_rpm"] == [150.0, 350.0]
+    assert out["speeds_rpm"] == [150.0, 200.0, 250.0, 300.0, 350.0]

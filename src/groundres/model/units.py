@@ -55,8 +55,15 @@ def rpm_to_rad_s(rpm):
 
 
 def rad_s_to_rpm(omega):
-    """Rotor speed in rev/min from rad/s."""
-    return np.asarray(omega, dtype=float) * (60.0 / (2.0 * np.pi))
+    """Rotor speed in rev/min from rad/s.
+
+    A result within 4 units in the last place of a number of at most 9 decimals is that
+    number: the rpm a user typed comes back as typed (``350`` rpm went to rad/s and back
+    as 350.00000000000006; the snap moves no value by more than 4 ulp)."""
+    rpm = np.asarray(omega, dtype=float) * (60.0 / (2.0 * np.pi))
+    with np.errstate(invalid="ignore", over="ignore"):
+        near = np.round(rpm, 9)
+        return np.where(np.abs(near - rpm) <= 4.0 * np.spacing(np.abs(rpm)), near, rpm)[()]
 
 
 

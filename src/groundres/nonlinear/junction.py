@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..validation import check_options, check_real
+from ..validation import check_int, check_options, check_real
 from .curve import amplitude_on_curve, curve_damping, curve_scale, curve_value
 from ..errors import ModelError
 from ..numerics.newton import newton
@@ -32,6 +32,12 @@ __all__ = ["BranchJunction", "JunctionCurve", "junction", "branch_junction", "ju
            "junction_system"]
 
 _CS = 1e-30
+
+#: the loosest Newton step tolerance taken (relative): a last step of 1e-4 leaves nb~
+#: within 3e-6 of the converged junction (tongue1984: 0.03650008 against 0.03649999);
+#: tol = 0.1 or more stopped on the first, damped, step (nb~ 0.0507, 39 % off) and
+#: called it converged
+MAX_TOL = 1e-4
 
 
 @dataclass(frozen=True)
@@ -137,7 +143,9 @@ def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
     seed : (a, omega, nb), optional
         Newton start; by default a short list of starts (see ``_seeds``).
     tol : float
-        Relative Newton step tolerance.
+        Relative Newton step tolerance, in (0, :data:`MAX_TOL`].
+    max_iter : int
+        Newton steps per start, >= 1.
 
     Returns
     -------
@@ -146,6 +154,9 @@ def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
         point of H with a~, omega~ > 0.
     """
     model.require_isotropic("the branch junction")
+    tol = check_real("tol", tol, 0.0, MAX_TOL, low_open=True)
+    max_iter = check_int("max_iter", max_iter, 1, 10000)
+    starts = [_checked_seed(seed)] if seed is not None else None
     if model.n_blades < 3:
         raise ModelError(f"the branch junction is a question of the paper's multiblade "
                          f"equations (n >= 3 identical blades); a rotor of "
@@ -159,7 +170,7 @@ def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
             message=f"{Status.NOT_ISOLATED.message}: a {type(model.damper).__name__.lower()} "
                     f"damper has no limit-cycle branches to join")
     fun, jac = junction_system(model.epsilon, model.nu0, model.pb0)
-    starts = [tuple(seed)] if seed is not None else _seeds(model)
+    starts = starts or _seeds(model)
     total = 0
     for start in starts:
         # damped: no component moves by more than 50 % of max(|z|, 1e-3) in one step
@@ -176,6 +187,21 @@ def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
                     success=False, status=Status.NOT_FOUND, iterations=total, residual=np.nan,
                     message=f"Newton on H = H_a = H_w = 0 did not converge to a saddle "
                             f"from {len(starts)} start(s){hint}")
+
+
+def _checked_seed(seed) -> tuple:
+    """``seed`` as a Newton start ``(a~, omega~, nb~)``: three finite numbers, a~ and
+    omega~ > 0 (the junction's); ModelError naming what it is otherwise."""
+    what = "seed must be a Newton start (a~, omega~, nb~), three numbers"
+    try:
+        values = tuple(seed) if not isinstance(seed, (str, bytes, dict)) else None
+    except TypeError:
+        values = None
+    if values is None or len(values) != 3:
+        raise ModelError(f"{what}, got {seed!r}"[:200])
+    return (check_real("seed a~", values[0], 0.0, low_open=True),
+            check_real("seed omega~", values[1], 0.0, low_open=True),
+            check_real("seed nb~", values[2]))
 
 
 def _damping_at(model, z) -> float:

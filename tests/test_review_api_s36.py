@@ -1,0 +1,37 @@
+"""Review of the public API, round s36: a new user's questions to each function of
+``groundres.__all__`` on the shipped examples, and their bad inputs.
+
+One test per defect found; each docstring names its oracle, an independent fact the
+answer is checked against.
+"""
+
+import math
+
+import pytest
+
+import groundres as gr
+from groundres import ModelError
+
+TONGUE = gr.example("tongue1984")
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"tol": 1e10}, "tol must be in"), ({"tol": 0.1}, "tol must be in"),
+    ({"tol": True}, "tol must be a real number"), ({"tol": 0}, "tol must be in"),
+    ({"tol": math.nan}, "tol must be a finite number"),
+    ({"max_iter": 2.5}, "max_iter must be an integer"), ({"max_iter": 0}, "max_iter must be"),
+    ({"seed": (1.7, 2.3)}, "seed must be a Newton start"),
+    ({"seed": "abc"}, "seed must be a Newton start"),
+    ({"seed": (math.nan, 2.3, 0.03)}, "seed a~ must be a finite number"),
+])
+def test_junction_refuses_a_loose_tolerance_and_a_malformed_start(options, match):
+    """junction(tongue1984, tol=1e10) (or tol=True, 0.1) stopped on Newton's first damped
+    step and answered nb~ = 0.0507 with success=True; tol=0 or NaN ran every start out and
+    answered NOT_FOUND; max_iter=2.5 and a seed of two numbers reached range() and tuple
+    unpacking (TypeError, ValueError). Oracle: the paper's junction, nb~_crit in (0.036,
+    0.037) (Tongue 1984, Fig. 13), which the loosest tolerance taken still gives."""
+    with pytest.raises(ModelError, match=match):
+        gr.junction(TONGUE, **options)
+    from groundres.nonlinear.junction import MAX_TOL
+
+    assert 0.036 < gr.junction(TONGUE, tol=MAX_TOL).nb < 0.037

@@ -35,3 +35,27 @@ def test_junction_refuses_a_loose_tolerance_and_a_malformed_start(options, match
     from groundres.nonlinear.junction import MAX_TOL
 
     assert 0.036 < gr.junction(TONGUE, tol=MAX_TOL).nb < 0.037
+
+
+def test_periodic_orbits_refuses_a_seed_pair_that_is_no_orbit_guess():
+    """periodic_orbits(tongue1984, 1.3, seeds=[(zeros(10), 6.4)]) answered a CONVERGED
+    orbit of amplitude 0 (the equilibrium; trivial multiplier 0.40, not 1) and counted it;
+    a NaN period hung, a zero period raised AttributeError, a NaN state scipy's ValueError,
+    a bool period was taken as 1, and another model's limit cycle reached numpy's
+    broadcasting error. Oracle: the orbit shot from the limit cycle itself, whose state
+    and period as a pair give the same orbit (amplitude 0.8313, trivial multiplier 1)."""
+    cycle_orbit = gr.periodic_orbits(TONGUE, 1.3).orbits[0]
+    y0, period = cycle_orbit.y0, cycle_orbit.period
+    again = gr.periodic_orbits(TONGUE, 1.3, seeds=[(y0, period)]).orbits[0]
+    assert again.success and again.amplitudes["x"] == pytest.approx(
+        cycle_orbit.amplitudes["x"], rel=1e-6)
+    other = gr.limit_cycles(gr.example("hammond1974_hydraulic"), 26.0).cycles
+    for seeds, match in [([(0.0 * y0, period)], "rest state"),
+                         ([(y0, math.nan)], "seed period must be a finite"),
+                         ([(y0, 0.0)], "seed period must be in"),
+                         ([(y0, True)], "seed period must be a real number"),
+                         ([(y0 + math.nan, period)], "each finite"),
+                         ([("abc", period)], "numbers"),
+                         (other, "of another model")]:
+        with pytest.raises(ModelError, match=match):
+            gr.periodic_orbits(TONGUE, 1.3, seeds=seeds)

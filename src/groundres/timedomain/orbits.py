@@ -253,13 +253,13 @@ def orbit_from_seed(model, speed: float, y0, period: float, *, method: str = "au
     """
     fld = orbit_field or OrbitField(as_model(model), choose_method(as_model(model), method))
     w = float(speed) / fld.clock
-    y0 = np.asarray(y0, dtype=float)
     if orbit_field is None:
-        if y0.shape != (2 * fld.basis.shape[0],):
-            raise ModelError(f"seed state must have {2 * fld.basis.shape[0]} entries (q, q' "
-                             f"in {', '.join(fld.model.coordinate_names)}), got shape "
-                             f"{y0.shape}")
-        y0, period = fld.from_model(y0), float(period) * fld.clock
+        y0 = _seed_state(fld, y0)
+        period = check_real("seed period", period, 0.0, low_open=True)
+        y0, period = fld.from_model(y0), period * fld.clock
+    y0 = np.asarray(y0, dtype=float)
+    if fld.method == "paper" and float(np.max(np.abs(y0[:fld.size]))) > MAX_SEED_AMPLITUDE:
+        return _not_shot(fld, speed, y0, period, seed)
     size = float(np.max(np.abs(y0)))
     k = fld.phase_index(y0, w) if phase_index is None else phase_index
     ftol = tol if fld.method == "paper" else tol * size / (1.0 + max(size, period))
@@ -291,23 +291,47 @@ def make_orbit(fld: OrbitField, w, y0, period, monodromy, status, message, seed=
         residual_norm=float(residual), iterations=int(iterations))
 
 
-def _shoot(fld, speed, cycle, tol) -> PeriodicOrbit:
-    y0, period, k = fld.seed(cycle)
-    too_large = (fld.method == "paper" and float(np.max(np.abs(y0[:fld.size])))
-                 > MAX_SEED_AMPLITUDE)
-    if not too_large:
-        return orbit_from_seed(fld.model, speed, y0, period, tol=tol, seed=cycle, orbit_field=fld,
-                               phase_index=k)
+def _seed_state(fld, y0) -> np.ndarray:
+    """A caller's seed state ``y0`` (the model's multiblade ``(q, q')``) as a float array:
+    ModelError unless it is ``2 * (coordinates)`` finite numbers, not all zero (the rest
+    state, the equilibrium, which Newton's shooting "converged" on as an orbit)."""
+    size = 2 * fld.basis.shape[0]
+    what = (f"seed state must have {size} entries (q, q' in "
+            f"{', '.join(fld.model.coordinate_names)})")
+    try:
+        arr = np.asarray(y0, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{what}, numbers, got {y0!r}"[:200]) from None
+    if arr.shape != (size,):
+        raise ModelError(f"{what}, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ModelError(f"{what}, each finite, got {arr[~np.isfinite(arr)][0]}")
+    if not np.any(arr):
+        raise ModelError("seed state is the rest state, the equilibrium: no orbit to shoot "
+                         "for (give a state on or near the cycle)")
+    return arr
+
+
+def _not_shot(fld, speed, y0, period, seed) -> PeriodicOrbit:
+    """The orbit not shot from the field state ``y0`` (period in field time) at the model
+    speed ``speed``: its size is beyond :data:`MAX_SEED_AMPLITUDE`."""
     nan = math.nan
     g = fld.model
     return PeriodicOrbit(
-        speed=float(speed), period=period / fld.clock, frequency=cycle.frequency,
+        speed=float(speed), period=period / fld.clock,
+        frequency=2.0 * math.pi * fld.clock / period,
         amplitudes={c: nan for c in g.fuselage.names}, hub_amplitudes=(nan, nan),
         lag_amplitudes=np.full(g.n_blades, nan), harmonics=np.full(_HARMONICS, nan),
         y0=fld.to_model(y0), multipliers=np.zeros(0, complex), trivial_multiplier=complex(nan),
-        stable=False, status=Status.NOT_APPLICABLE, method=fld.method, seed=cycle,
+        stable=False, status=Status.NOT_APPLICABLE, method=fld.method, seed=seed,
         message=(f"not shot: the seed's x~ = {np.max(np.abs(y0[:fld.size])):.3g} is beyond "
                  f"{MAX_SEED_AMPLITUDE:g}, outside the small-motion model"))
+
+
+def _shoot(fld, speed, cycle, tol) -> PeriodicOrbit:
+    y0, period, k = fld.seed(cycle)
+    return orbit_from_seed(fld.model, speed, y0, period, tol=tol, seed=cycle, orbit_field=fld,
+                           phase_index=k)
 
 
 def _same(a: PeriodicOrbit, b: PeriodicOrbit, rtol: float = 1e-5) -> bool:
@@ -317,9 +341,10 @@ def _same(a: PeriodicOrbit, b: PeriodicOrbit, rtol: float = 1e-5) -> bool:
     return all(abs(a.amplitudes[c] - b.amplitudes[c]) <= rtol * big for c in a.amplitudes)
 
 
-def _checked_seeds(seeds) -> list:
-    """``seeds`` as a list, each a limit cycle with a mode or state to start from or a
-    ``(y0, period)`` pair: ModelError naming what a seed is otherwise."""
+def _checked_seeds(seeds, g) -> list:
+    """``seeds`` as a list, each a limit cycle of model ``g`` (its coordinates and blades)
+    with a mode or state to start from or a ``(y0, period)`` pair: ModelError naming what a
+    seed is otherwise."""
     what = "seeds must be limit cycles (from limit_cycles) or (y0, period) pairs"
     if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Iterable):
         raise ModelError(f"{what}, got {seeds!r}"[:200])
@@ -329,6 +354,13 @@ def _checked_seeds(seeds) -> list:
             if s.mode is None and s.state is None:
                 raise ModelError(f"seeds: the limit cycle at {s.speed:.6g} has neither a mode "
                                  f"nor a state to start the shooting from")
+            if tuple(s.amplitudes) != tuple(g.fuselage.names) or \
+                    np.size(s.lag_amplitudes) != g.n_blades:
+                raise ModelError(f"seeds: the limit cycle at {s.speed:.6g} is of another "
+                                 f"model (fuselage in {', '.join(s.amplitudes)}, "
+                                 f"{np.size(s.lag_amplitudes)} blades; {g.name!r} has "
+                                 f"{', '.join(g.fuselage.names)} and {g.n_blades}): compute "
+                                 f"it with limit_cycles on this model")
         elif not (isinstance(s, tuple) and len(s) == 2):
             raise ModelError(f"{what}, got {type(s).__name__} {s!r} among them"[:200])
     return out
@@ -373,7 +405,7 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
     elif speeds.size != 1:
         raise ModelError("seeds are for one speed; give one speed with them")
     else:
-        pairs = [(float(speeds[0]), s) for s in _checked_seeds(seeds)]
+        pairs = [(float(speeds[0]), s) for s in _checked_seeds(seeds, g)]
     found, failed = [], []
     for w in speeds:
         here = []

@@ -59,3 +59,26 @@ def test_periodic_orbits_refuses_a_seed_pair_that_is_no_orbit_guess():
                          (other, "of another model")]:
         with pytest.raises(ModelError, match=match):
             gr.periodic_orbits(TONGUE, 1.3, seeds=seeds)
+
+
+HYDRAULIC = gr.example("hammond1974_hydraulic")
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"max_lag": -1.0}, "max_lag must be in"), ({"max_lag": 0.0}, "max_lag must be in"),
+    ({"direction": 5}, "direction must be 1"), ({"stability": "no"}, "stability must be True"),
+    ({"value": 5.0}, "not an option of branches"),
+])
+def test_branches_by_harmonic_balance_check_their_continuation_options(options, match):
+    """branches(hammond1974_hydraulic, rpm=(240, 280), max_lag=-1) answered no branch at all
+    with status SUCCESS (every seed's lag amplitude is above -1 rad, so every seed was
+    skipped); direction=5 traced both ways, stability="no" computed the multipliers, and
+    value=5 was ignored. Oracle: the same call without the option has one branch, stable
+    at 26.18 rad/s (250 rpm), where limit_cycles finds a stable cycle."""
+    w = 250.0 * math.pi / 30.0
+    assert any(c.stable for c in gr.limit_cycles(HYDRAULIC, w).cycles)
+    plain = gr.branches(HYDRAULIC, rpm=(240, 280), jumps=False)
+    assert len(plain.branches) == 1 and plain.branches[0].speed.min() < w
+    with pytest.raises(ModelError, match=match):
+        gr.branches(HYDRAULIC, rpm=(240, 280), jumps=False, **options)
+

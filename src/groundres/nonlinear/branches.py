@@ -315,10 +315,13 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     from .harmonic_branch import harmonic_branch
     from .harmonic_model import harmonic_route
 
+    # model_at and value continue in a model parameter, not in the speed range asked
     check_options(options, harmonic_branch, "branches (hb)",
-                  skip=("model", "start", "lo", "hi"), extra=("n_seeds",))
+                  skip=("model", "start", "lo", "hi", "model_at", "value"), extra=("n_seeds",))
     h = BRANCH_HARMONICS[harmonic_route(g)]
     options = {"max_lag": MAX_LAG if g.units == "SI" else None} | options
+    if options["max_lag"] is not None:      # it sorts the seeds too, before harmonic_branch
+        options["max_lag"] = check_real("max_lag", options["max_lag"], 0.0, low_open=True)
     limit = math.inf if options["max_lag"] is None else options["max_lag"]
     bands = unstable_bands(g, lo, hi)
     traced, out, bad = [], [], []

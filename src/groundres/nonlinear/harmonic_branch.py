@@ -34,7 +34,7 @@ from ..numerics.continuation import pseudo_arclength
 from ..numerics.harmonic_balance import HarmonicSolution, align_phase
 from ..numerics.harmonic_equations import HarmonicEquations
 from ..status import Status
-from ..validation import check_int, check_real
+from ..validation import check_bool, check_int, check_real
 from .harmonic import HarmonicSolver
 from .harmonic_model import basis_for, ground_system
 from .harmonic_results import HarmonicCycle, cycle_amplitudes
@@ -284,6 +284,14 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
         raise ModelError(f"hi must be greater than lo, got [{lo:g}, {hi:g}]")
     if model_at is not None and value is None:
         raise ModelError("value (the start's parameter value) is needed with model_at")
+    if model_at is None and value is not None:
+        raise ModelError(f"value (the start's parameter value) is only for model_at; a "
+                         f"continuation in speed starts at the start's, got value={value!r}")
+    if direction is not None and (isinstance(direction, (bool, np.bool_)) or
+                                  direction not in (1, -1)):
+        raise ModelError(f"direction must be 1 (towards hi), -1 (towards lo) or None (both), "
+                         f"got {direction!r}")
+    stability = check_bool("stability", stability)
     p0 = start.speed if model_at is None else check_real("value", value)
     if not lo <= p0 <= hi:
         raise ModelError(f"the start ({p0:g}) must lie in [{lo:g}, {hi:g}]")

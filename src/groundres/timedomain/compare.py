@@ -161,11 +161,13 @@ def compare(model, speed=None, *, rpm=None, method: str = "auto", init=None,
     """
     from ..nonlinear.limit_cycles import given_cycles, limit_cycles, methods_for
     from .forms import check_kinematics
-    from .simulate import simulate
+    from .simulate import check_settings, simulate
 
     g = as_model(model)
     check_options(simulate_options, simulate, "compare (passed to simulate)",
                   skip=("model", "speed", "rpm", "init", "kinematics", "method"))
+    # bad input, refused once (each simulation's own failure is its row's)
+    simulate_options = check_settings(simulate_options)
     speeds = model_speeds(g, speed, rpm, distinct=True)
     check_kinematics(kinematics)
     if init is not None and not (isinstance(init, str) and init.strip().startswith("lco:")):

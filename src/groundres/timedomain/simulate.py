@@ -40,7 +40,8 @@ from .starts import default_init, initial_state
 from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
                      verdict)
 
-__all__ = ["shortest_time", "Simulation", "simulate", "OUTCOMES", "torus_revolutions"]
+__all__ = ["shortest_time", "Simulation", "simulate", "check_settings", "OUTCOMES",
+           "torus_revolutions"]
 
 #: the steady-state classes of a simulation (its ``status``)
 OUTCOMES = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.DECAYED, Status.DIVERGED,
@@ -288,6 +289,31 @@ def shortest_time(model, speed: float, samples_per_period: int = 32) -> float:
     return _MIN_SAMPLES * 2.0 * math.pi / (samples_per_period * (high + float(speed)))
 
 
+#: simulate's settings that depend on neither the speed nor the start: name -> check
+_SETTINGS = {
+    "rtol": lambda v: check_real("rtol", v, 1e-15, 1.0, high_open=True),
+    "atol": lambda v: check_real("atol", v, 0.0),
+    "settle_tol": lambda v: check_real("settle_tol", v, 0.0, low_open=True),
+    "n_window": lambda v: check_int("n_window", v, 2, 10000),
+    "samples_per_period": lambda v: check_int("samples_per_period", v, 8, 4096),
+    "n_harmonics": lambda v: check_int("n_harmonics", v, 1, 100),
+    "floor": lambda v: check_real("floor", v, 0.0, 1.0, low_open=True, high_open=True),
+    "ceiling": lambda v: None if v is None else check_real("ceiling", v, 0.0, low_open=True),
+    # their lower ends depend on the speed (a few samples): checked again by simulate
+    "t_end": lambda v: None if v is None else check_real("t_end", v, 0.0, 1e7, low_open=True),
+    "t_max": lambda v: None if v is None else check_real("t_max", v, 0.0, 1e8, low_open=True),
+}
+
+
+def check_settings(options: dict) -> dict:
+    """``options`` (keyword options of :func:`simulate`) with each setting that depends on
+    neither the speed nor the start checked and converted (ModelError naming it), the others
+    as given: simulate's own checks, made once by a caller that runs a simulation per speed
+    (:func:`~groundres.timedomain.compare.compare`) before any runs, where a bad value
+    would otherwise fail every one."""
+    return {k: _SETTINGS[k](v) if k in _SETTINGS else v for k, v in options.items()}
+
+
 def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = None,
              t_max: float | None = None, kinematics: str = "linear", method: str = "auto",
              rtol: float = 1e-9, atol: float = 1e-12, settle_tol: float = 1e-4,
@@ -334,6 +360,9 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     speeds = model_speeds(g, speed, rpm)
     if speeds.size != 1:
         raise ModelError(f"simulate takes one rotor speed, got {speeds.size}")
+    c = check_settings({"rtol": rtol, "atol": atol, "settle_tol": settle_tol,
+                        "n_window": n_window, "samples_per_period": samples_per_period,
+                        "n_harmonics": n_harmonics, "floor": floor, "ceiling": ceiling})
     w = float(check_real("speed", speeds[0], 0.0, MAX_SPEED, low_open=True))
     y0, parsed = initial_state(g, w, default_init(g, 0.05) if init is None else init)
     if not np.any(y0):
@@ -347,7 +376,7 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
         raise ModelError("the fuselage needs a stiffness in every coordinate to simulate "
                          "(a zero-frequency mode cannot settle)")
     period = 2.0 * math.pi / low
-    spp = check_int("samples_per_period", samples_per_period, 8, 4096)
+    spp = c["samples_per_period"]
     dt = 2.0 * math.pi / (spp * (high + w))
     if t_end is None:           # 300 periods of the slowest mode, within a cap given alone
         t_end = 300.0 * period if t_max is None else min(300.0 * period, check_real(
@@ -358,15 +387,13 @@ def simulate(model, speed=None, *, rpm=None, init=None, t_end: float | None = No
     output_grid(0.0, t_end, dt, what=f"t_end = {t_end:g} at speed {w:g}",
                 hint="shorten t_end, or lower the speed")
     o = {"t_end": t_end, "t_max": max(storable_end(t_max, dt), t_end), "dt": dt,
-         "probe": _PROBE * period, "rtol": rtol, "atol": atol,
-         "settle_tol": check_real("settle_tol", settle_tol, 0.0, low_open=True),
-         "n_window": check_int("n_window", n_window, 2, 10000),
-         "floor": check_real("floor", floor, 0.0, 1.0, low_open=True, high_open=True),
+         "probe": _PROBE * period, "rtol": c["rtol"], "atol": c["atol"],
+         "settle_tol": c["settle_tol"], "n_window": c["n_window"], "floor": c["floor"],
          "ceiling": max(1e6 if g.units == "scaled" else 1.0,
                         10.0 * float(np.max(np.abs(y0[:y0.size // 2])))) if ceiling is None
-         else check_real("ceiling", ceiling, 0.0, low_open=True),
+         else c["ceiling"],
          "samples_per_period": spp}
-    n_harmonics = check_int("n_harmonics", n_harmonics, 1, 100)
+    n_harmonics = c["n_harmonics"]
     run = _Run(form, form.start(y0, w), y0, w, o)
     status, message = _integrate(run, g.n_body, o)
     return _result(g, w, form, kinematics, parsed, run, status, message, o, n_harmonics)

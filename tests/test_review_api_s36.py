@@ -99,3 +99,46 @@ def test_compare_refuses_a_bad_simulate_option_instead_of_failing_every_row(opti
     with pytest.raises(ModelError, match=match):
         gr.compare(TONGUE, 1.3, **option)
 
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], grid=5), "grid must be a dict"),
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], grid=["gear_damping"]),
+     "grid must be a dict"),
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], out=5), "out must be a file path"),
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], chunksize=4),
+     "chunksize: not an option of sweep"),
+])
+def test_sweep_refuses_inputs_that_reached_a_type_error(call, match):
+    """sweep(model, "linear", rpm=[200], grid=5) raised TypeError ('int' object is not
+    iterable) from spec.py, out=5 TypeError from os.fspath, a misspelt option TypeError
+    naming run_sweep, not sweep. Oracle: the documented types (grid a dict of parameter ->
+    values, out a path, options run_sweep's keywords), of which a well-typed call runs."""
+    assert gr.sweep(HYDRAULIC, "linear", rpm=[200.0], grid={"gear_damping": [5000.0]},
+                    chunk_size=1).success
+    with pytest.raises(ModelError, match=match):
+        call()
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0, 200.0]), "rpm gives 200 twice"),
+    (lambda: gr.sweep(TONGUE, "linear", [1.0, 1.0]), "speeds gives a value twice"),
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0],
+                      grid={"gear_damping": [5000.0, 5000.0]}), "gives a value twice"),
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], grid={"gear_damping": [True]}),
+     "must be a non-empty list of finite numbers"),
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], overwrite="yes"),
+     "overwrite must be True or False"),
+    (lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], progress="no"),
+     "progress must be True or False"),
+])
+def test_sweep_refuses_repeated_points_and_a_bool_for_a_number(call, match):
+    """sweep(model, "linear", rpm=[200, 200]) computed the speed twice and wrote a dataset
+    with a repeated speed coordinate; a grid value given twice was computed twice, a grid
+    value True swept the gear damping at 1 N s/m, progress="no" and overwrite="yes" were
+    taken for their truth. Oracle: limit_cycles and periodic_orbits, which refuse a speed
+    given twice ("give each speed once"), and validation.check_bool's rule for flags."""
+    with pytest.raises(ModelError, match="twice"):
+        gr.limit_cycles(HYDRAULIC, rpm=[200.0, 200.0])
+    with pytest.raises(ModelError, match=match):
+        call()
+

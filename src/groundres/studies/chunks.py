@@ -21,7 +21,16 @@ from ..numerics.interrupt import check_stop
 from .netcdf import NOT_COMPUTED
 from .store import ChunkStore, study_name
 
-__all__ = ["open_store", "run_chunks"]
+__all__ = ["output_path", "open_store", "run_chunks"]
+
+
+def output_path(out) -> str | None:
+    """A study's output ``out`` as a path (None stays None): ModelError for anything but a
+    str or os.PathLike (an int reached os.fspath's TypeError)."""
+    if out is not None and not isinstance(out, (str, os.PathLike)):
+        raise ModelError(f"out must be a file path (str or os.PathLike), got "
+                         f"{type(out).__name__} {out!r}"[:200])
+    return None if out is None else os.fspath(out)
 
 
 def open_store(out, manifest: dict, overwrite: bool):
@@ -29,6 +38,7 @@ def open_store(out, manifest: dict, overwrite: bool):
     (an existing store keeps its own: a resumed sweep its chunk size), ``(None,
     manifest)`` without ``out``. ModelError for a store of groundres < 0.2, an output
     of another study, or one whose chunk folder is gone (unless ``overwrite``)."""
+    out = output_path(out)
     if out is None:
         return None, manifest
     folder = os.path.dirname(os.path.abspath(os.fspath(out)))

@@ -23,10 +23,10 @@ from ..version import __version__
 from ..errors import ModelError
 from ..model.ground import as_model, model_speeds
 from ..status import Status
-from ..validation import check_int
+from ..validation import check_bool, check_int, check_options
 from .netcdf import NOT_COMPUTED, statuses, sweep_dataset, write_netcdf
 from .analyses import get_analysis
-from .chunks import open_store, run_chunks
+from .chunks import open_store, output_path, run_chunks
 from .spec import (Layout, SweepSpec, auto_chunk_size, chunk_bounds, compute_chunk,
                    empty_arrays, iter_chunks, make_spec, warm_up)
 from .store import ChunkStore, recomputed_message
@@ -118,8 +118,9 @@ def sweep(model, analysis: str, speeds=None, grid=None, out=None, *, rpm=None,
         :func:`run_sweep`'s ``chunk_size``, ``client``, ``progress``, ``on_chunk``,
         ``overwrite``.
     """
+    check_options(options, run_sweep, "sweep", skip=("spec", "out"))
     if rpm is not None:
-        speeds = model_speeds(as_model(model), speeds, rpm, name="speeds")
+        speeds = model_speeds(as_model(model), speeds, rpm, name="speeds", distinct=True)
     return run_sweep(make_spec(model, analysis, speeds, grid), out, **options)
 
 
@@ -147,7 +148,8 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
         sweep whose chunk folder is gone.
     """
     t0 = time.perf_counter()
-    out = None if out is None else os.fspath(out)
+    out = output_path(out)
+    progress, overwrite = check_bool("progress", progress), check_bool("overwrite", overwrite)
     size = auto_chunk_size(spec, _n_workers(client)) if chunk_size is None else chunk_size
     size = check_int("chunk_size", size, 1)
     store, manifest = open_store(out, _manifest(spec, size), overwrite)

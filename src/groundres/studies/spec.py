@@ -30,7 +30,7 @@ from ..errors import ModelError
 from ..model.damper_law import DamperLaw
 from ..model.ground import PER_BLADE, GroundModel, as_model
 from ..status import Status
-from ..validation import check_speeds
+from ..validation import check_distinct, check_speeds
 from .analyses import get_analysis
 
 __all__ = ["Layout", "SweepSpec", "make_spec", "sweep_parameters", "apply_values",
@@ -202,6 +202,7 @@ def make_spec(model, analysis: str, speeds=None, grid=None) -> SweepSpec:
                                  f"speed_range")
             speeds = np.linspace(*model.speed_range, 200)
         values = tuple(float(w) for w in check_speeds("speeds", speeds))
+        check_distinct("speeds", values, speeds)
     layout = Layout(analysis, grid, values, model.units, None)
     if layout.n_points > MAX_POINTS:
         raise ModelError(f"a sweep holds at most {MAX_POINTS} points, got {layout.n_points}; "
@@ -223,7 +224,14 @@ def make_spec(model, analysis: str, speeds=None, grid=None) -> SweepSpec:
 
 
 def _check_grid(model: GroundModel, grid) -> tuple:
-    items = list(grid.items()) if isinstance(grid, dict) else list(grid or ())
+    what = "grid must be a dict {parameter: values} or a sequence of (parameter, values) pairs"
+    try:
+        items = list(grid.items()) if isinstance(grid, dict) else \
+            None if isinstance(grid, (str, bytes)) else list(grid or ())
+    except TypeError:
+        items = None
+    if items is None or not all(isinstance(i, (tuple, list)) and len(i) == 2 for i in items):
+        raise ModelError(f"{what}, got {grid!r}"[:200])
     allowed = sweep_parameters(model) if items else ()
     seen, out = set(), []
     for name, values in items:
@@ -239,13 +247,16 @@ def _check_grid(model: GroundModel, grid) -> tuple:
         if name in seen:
             raise ModelError(f"grid parameter {name!r} is given twice")
         seen.add(name)
+        raw = np.atleast_1d(np.asarray(values, dtype=object)).ravel()
         try:
             arr = np.atleast_1d(np.asarray(values, dtype=float))
         except (TypeError, ValueError):
             arr = np.array([np.nan])
-        if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)):
+        if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)) or \
+                any(isinstance(v, (bool, np.bool_)) for v in raw):
             raise ModelError(f"grid {name} must be a non-empty list of finite numbers, "
                              f"got {values!r}")
+        check_distinct(f"grid {name}", arr.tolist(), values)
         if isinstance(getattr(model.parameters, name, None), int):
             if not np.all(arr == np.round(arr)):
                 raise ModelError(f"grid {name} must be integers, got {values!r}")

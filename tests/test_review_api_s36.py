@@ -142,3 +142,34 @@ def test_sweep_refuses_repeated_points_and_a_bool_for_a_number(call, match):
     with pytest.raises(ModelError, match=match):
         call()
 
+
+def _uncertain_hydraulic(tmp_path):
+    from groundres.io.reader import shipped_model_path
+
+    with open(shipped_model_path("hammond1974_hydraulic"), encoding="utf-8") as f:
+        text = f.read()
+    path = tmp_path / "hydraulic_uncertain.toml"
+    path.write_text(text + '\n[uncertainty]\nsamples = 32\nseed = 1\n'
+                    '[uncertainty.parameters]\ngear_damping_N_s_per_m = '
+                    '{distribution = "uniform", low = 4000.0, high = 6000.0}\n',
+                    encoding="utf-8")
+    model = gr.load_model(path)
+    return model, gr.read_uncertainty(path, model)
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"rpm": [200.0, 200.0]}, "rpm gives 200 twice"),
+    ({"rpm": [200.0], "overwrite": 1}, "overwrite must be True or False"),
+    ({"rpm": [200.0], "out": 5}, "out must be a file path"),
+])
+def test_reliability_refuses_a_repeated_speed_a_non_bool_flag_and_a_non_path(tmp_path,
+                                                                              options, match):
+    """reliability(model, u, rpm=[200, 200]) computed the speed twice (probability and
+    interval columns repeated); overwrite=1 was taken for True; out=5 raised TypeError from
+    os.fspath in chunks.py. Oracle: the same study at rpm=[200] answers one speed, and
+    limit_cycles refuses a speed given twice."""
+    model, u = _uncertain_hydraulic(tmp_path)
+    once = gr.reliability(model, u, rpm=[200.0], sobol_samples=0)
+    assert once.speeds.size == 1 and once.success
+    with pytest.raises(ModelError, match=match):
+        gr.reliability(model, u, sobol_samples=0, **options)

@@ -47,7 +47,7 @@ from ..numerics.sampling import sample
 from ..numerics.sobol import sobol_indices
 from ..status import Status
 from ..model.ground import as_model, model_speeds
-from ..validation import check_int, check_real
+from ..validation import check_bool, check_int, check_real
 from ..version import __version__
 from .chunks import open_store, run_chunks
 from .cycle_risk import (NEUTRAL, LimitCycleBound, LimitCycleRisk, check_limit_cycle,
@@ -254,7 +254,8 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
     threads = None if threads is None else check_int("threads", threads, 1)
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
     sobol_samples = check_sobol_samples(sobol_samples)
-    speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds"))
+    speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds", distinct=True))
+    overwrite = check_bool("overwrite", overwrite)
     if n * speeds.size > MAX_VALUES:
         raise ModelError(f"samples x speeds must be at most {MAX_VALUES} (8 bytes each), got "
                          f"{n} x {speeds.size} = {n * speeds.size}: run fewer samples or "

@@ -173,3 +173,23 @@ def test_reliability_refuses_a_repeated_speed_a_non_bool_flag_and_a_non_path(tmp
     assert once.speeds.size == 1 and once.success
     with pytest.raises(ModelError, match=match):
         gr.reliability(model, u, sobol_samples=0, **options)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: gr.unstable_bands(TONGUE, n_grid=10 ** 9), "n_grid must be at most 100000, got 1e"),
+    (lambda: gr.design(HYDRAULIC, parts="margin", n_speeds=10 ** 9),
+     "n_speeds must be at most 100000, got 1e"),
+    (lambda: gr.branches(TONGUE, n_seeds=10 ** 9), "n_seeds must be at most 1000, got 1e"),
+])
+def test_a_grid_or_seed_count_beyond_any_use_is_refused_not_run(call, match):
+    """unstable_bands(tongue1984, n_grid=10**9), design(..., n_speeds=10**9) and
+    branches(tongue1984, n_seeds=10**9) ran on (no answer in minutes; 8 GB for the grid
+    alone), where simulate's samples_per_period and n_window, and limit_cycles' n_scan, have
+    an upper end. Oracle: the band edges are root-found, so the largest grid taken gives
+    the default grid's band to 1e-9 (tongue1984: 0.98-1.64) on a grid ten times finer."""
+    coarse, fine = gr.unstable_bands(TONGUE), gr.unstable_bands(TONGUE, n_grid=4000)
+    assert [e for b in fine.bands for e in (b.low, b.high)] == pytest.approx(
+        [e for b in coarse.bands for e in (b.low, b.high)], rel=1e-9)
+    with pytest.raises(ModelError, match=match):
+        call()
+

@@ -14,8 +14,8 @@ import numpy as np
 
 from .errors import ModelError
 
-__all__ = ["check_real", "check_int", "check_bool", "check_speeds", "check_blades", "check_text",
-           "check_options", "LARGE", "MAX_BLADES"]
+__all__ = ["check_real", "check_int", "check_count", "check_bool", "check_speeds", "check_blades", "check_text",
+           "check_options", "LARGE", "MAX_BLADES", "MAX_GRID"]
 
 #: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
 #: squares and products of the model's coefficients overflow double precision
@@ -30,6 +30,10 @@ MAX_SPEED = 1e5
 #: the same in rpm (an SI model's speeds typed as rpm), rounded down so that it is itself a
 #: speed taken: 954,929 (954,929.66 is MAX_SPEED; "at most 954930" refused 954930)
 MAX_RPM = math.floor(MAX_SPEED * 30.0 / math.pi)
+#: Most points of a grid a question lays over a speed range (unstable_bands' n_grid,
+#: design's n_speeds): edges and margins are root-found or sampled well within 1e5 points
+#: (about 10 s by the multiblade eigenvalues), and a larger count only runs on (1e9 hung)
+MAX_GRID = 100_000
 #: Most blades of any rotor groundres builds (real rotors have 2 to 8); the
 #: individual-blade equations grow as the square of the count.
 MAX_BLADES = 100
@@ -119,6 +123,16 @@ def check_int(name: str, value, low: int, high: int | None = None) -> int:
     v = int(value)
     if v < low or (high is not None and v > high):
         raise ModelError(f"{name} must be {allowed}, got {v if abs(v) < 1e15 else f'{v:.3g}'}")
+    return v
+
+
+def check_count(name: str, value, low: int, high: int) -> int:
+    """:func:`check_int` with ``low`` (its message for a value below it or of another type),
+    and at most ``high``: a count of grid points or seeds beyond any use, refused by name
+    rather than run (``n_grid must be at most 100000, got 1e+09``)."""
+    v = check_int(name, value, low)
+    if v > high:
+        raise ModelError(f"{name} must be at most {high}, got {v:.3g}")
     return v
 
 

@@ -21,7 +21,7 @@ from ..errors import ModelError
 from ..model.ground import as_model, model_range, model_speeds
 from ..numerics.intervals import bands_of
 from ..status import Items, Outcome, Status
-from ..validation import check_int, check_real, check_text
+from ..validation import MAX_GRID, check_count, check_real, check_text
 from .modes import NOISE
 
 __all__ = ["UnstableBands", "unstable_bands", "growth_rate", "linear_response", "METHODS",
@@ -144,7 +144,7 @@ def unstable_bands(model, lo: float | None = None, hi: float | None = None, *, r
     g = as_model(model)
     lo, hi = model_range(g, lo, hi, rpm)
     method = method_for(g, method)
-    n_grid = None if n_grid is None else check_int("n_grid", n_grid, 3)
+    n_grid = None if n_grid is None else check_count("n_grid", n_grid, 3, MAX_GRID)
     xtol = None if xtol is None else check_real("xtol", xtol, 0.0, low_open=True)
     noise = None if noise is None else check_real("noise", noise, 0.0)
     if method == "floquet":

@@ -32,7 +32,8 @@ from ..model.components import Fuselage
 from ..model.ground import GroundModel, as_model, model_range
 from ..numerics.intervals import band_grid
 from ..status import SpeedMessage, Status, json_number, literal
-from ..validation import check_distinct, check_int, check_real, check_speeds, check_text
+from ..validation import (MAX_GRID, check_count, check_distinct, check_int, check_real,
+                          check_speeds, check_text)
 
 __all__ = ["Design", "design", "design_method", "PARTS", "StabilisingDamping",
            "stabilising_damping", "FailedDamperStudy", "failed_damper_study",
@@ -550,7 +551,7 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
     if bad or not parts:
         raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")
     check_distinct("parts", parts, list(parts), "names a part")
-    grid = np.linspace(lo, hi, check_int("n_speeds", n_speeds, 2))
+    grid = np.linspace(lo, hi, check_count("n_speeds", n_speeds, 2, MAX_GRID))
     return Design(model=g, speed_range=(lo, hi),
                   lag=stabilising_damping(g, "lag", lo, hi, method=method)
                   if "lag" in parts else None,

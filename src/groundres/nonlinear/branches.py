@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
 from ..status import Items, Outcome, Status
-from ..validation import check_bool, check_int, check_options, check_real, check_text
+from ..validation import check_bool, check_count, check_options, check_real, check_text
 from .limit_cycles import linear_note, methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
@@ -207,13 +207,19 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=Non
     return out
 
 
+#: most seeding speeds of a branch diagram: each is a limit-cycle solve (about 0.5 s by
+#: harmonic balance, so 1000 take minutes; the default is 3 to 12); n_seeds=1e9 hung
+MAX_SEEDS = 1000
+
+
 def _checked_steps(options: dict) -> dict:
     """The options every method's continuation takes, checked once whatever the method:
-    ``n_seeds`` an integer >= 2 (seeding speeds over the range), the arclength steps ``ds``
-    and ``ds_max`` > 0 (a step <= 0 ran the continuation to a long FAILED message)."""
+    ``n_seeds`` an integer in [2, :data:`MAX_SEEDS`] (seeding speeds over the range), the
+    arclength steps ``ds`` and ``ds_max`` > 0 (a step <= 0 ran the continuation to a long
+    FAILED message)."""
     out = dict(options)
     if "n_seeds" in out:
-        out["n_seeds"] = check_int("n_seeds", out["n_seeds"], 2)
+        out["n_seeds"] = check_count("n_seeds", out["n_seeds"], 2, MAX_SEEDS)
     for name in ("ds", "ds_max"):
         if out.get(name) is not None:
             out[name] = check_real(name, out[name], 0.0, low_open=True)

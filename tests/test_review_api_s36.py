@@ -7,6 +7,7 @@ answer is checked against.
 
 import math
 
+import numpy as np
 import pytest
 
 import groundres as gr
@@ -192,4 +193,16 @@ def test_a_grid_or_seed_count_beyond_any_use_is_refused_not_run(call, match):
         [e for b in coarse.bands for e in (b.low, b.high)], rel=1e-9)
     with pytest.raises(ModelError, match=match):
         call()
+
+
+@pytest.mark.parametrize("profile", [([0.0, True], [0.8, 1.0]), ([0.0, 100.0], [0.8, np.True_])])
+def test_spinup_refuses_a_bool_in_its_speed_profile(profile):
+    """spinup(tongue1984, profile=([0, True], [0.8, 1.0])) ran a ramp of one time unit
+    (True taken as 1) and answered SUCCESS. Oracle: validation's rule, which every other
+    number of the API follows (simulate's t_end=True, spinup's own rate=True are refused:
+    "must be a real number")."""
+    with pytest.raises(ModelError, match="must be a real number"):
+        gr.spinup(TONGUE, 0.8, 1.0, True)
+    with pytest.raises(ModelError, match="profile must be a pair"):
+        gr.spinup(TONGUE, profile=profile)
 

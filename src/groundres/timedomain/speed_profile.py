@@ -52,7 +52,7 @@ def ramp_profile(speed_from, speed_to, rate, profile):
 def _table(profile) -> tuple[np.ndarray, np.ndarray]:
     """The ``(times, speeds)`` of a profile as two 1-D float arrays: ModelError for anything
     else (a string, a single sequence, non-numbers), which numpy would turn into a bare
-    ValueError or TypeError."""
+    ValueError or TypeError, or a bool, which it would take for 0 or 1."""
     def bad():
         return ModelError(f"profile must be a pair (times, speeds) of sequences of numbers, "
                           f"got {profile!r}"[:200])
@@ -65,6 +65,9 @@ def _table(profile) -> tuple[np.ndarray, np.ndarray]:
     if len(pair) != 2 or any(isinstance(v, (str, bytes)) for v in pair):
         raise bad()
     try:
+        if any(isinstance(x, (bool, np.bool_)) for v in pair
+               for x in np.asarray(v, dtype=object).ravel()):
+            raise TypeError("a bool is no time or speed")      # True would be taken as 1
         return tuple(np.asarray(v, dtype=float).ravel() for v in pair)
     except (TypeError, ValueError):
         raise bad() from None

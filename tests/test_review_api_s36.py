@@ -206,3 +206,16 @@ def test_spinup_refuses_a_bool_in_its_speed_profile(profile):
     with pytest.raises(ModelError, match="profile must be a pair"):
         gr.spinup(TONGUE, profile=profile)
 
+
+@pytest.mark.parametrize("speed", [2.0, 4.0])
+def test_basin_threshold_names_direction_for_an_unknown_coordinate(speed):
+    """basin_threshold(tongue1984, 2.0, direction={"z": 1}) answered NOT_APPLICABLE (no
+    cycle pair at omega~ 2: the direction was never read) and at 4.0 refused it as "init:
+    unknown coordinate 'z'", a parameter the call does not have. Oracle: the model's
+    coordinates, x and lag1..lag4 (GroundModel.fuselage.names and its blades), which the
+    message lists, and the same direction in x, which is taken."""
+    assert TONGUE.fuselage.names == ("x",) and TONGUE.n_blades == 4
+    assert gr.basin_threshold(TONGUE, 2.0, direction={"x": 1.0}).rows[0].status \
+        is gr.Status.NOT_APPLICABLE
+    with pytest.raises(ModelError, match="^direction: unknown coordinate 'z'; allowed: x, lag1"):
+        gr.basin_threshold(TONGUE, speed, direction={"z": 1.0})

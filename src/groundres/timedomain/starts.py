@@ -24,7 +24,7 @@ from .forms import Form
 __all__ = ["initial_state", "cycle_state", "default_init"]
 
 
-def initial_state(model, speed: float, init) -> tuple[np.ndarray, dict]:
+def initial_state(model, speed: float, init, *, name: str = "init") -> tuple[np.ndarray, dict]:
     """The individual-blade state at t = 0 of ``init`` and its dict form (:class:`Simulation`).
 
     ``init``: ``"NAME=VALUE,..."`` or a dict (fuselage coordinates in model units,
@@ -32,14 +32,15 @@ def initial_state(model, speed: float, init) -> tuple[np.ndarray, dict]:
     coordinate, the paper's syntax), a state array ``(q, zeta, q', zeta')``, or
     ``"lco:upper"``, ``"lco:lower"``, ``"lco:lower:1.1"``: the largest (smallest) limit
     cycle of :func:`~groundres.nonlinear.limit_cycles.limit_cycles` at ``speed``, its state
-    at t = 0 (:func:`cycle_state`), scaled.
+    at t = 0 (:func:`cycle_state`), scaled. ``name``: the parameter an unknown coordinate's
+    ModelError names (basin_threshold's ``direction`` is a dict of this form).
     """
     g = as_model(model)
     m, n = g.n_body, g.n_blades
     if isinstance(init, str) and init.strip().startswith("lco:"):
         y = _lco_state(g, speed, init.strip())
     elif isinstance(init, (str, dict)):
-        y = _named_state(g, _items(init))
+        y = _named_state(g, _items(init), name)
     else:
         try:
             y = np.asarray(init, dtype=float).ravel()
@@ -78,7 +79,7 @@ def _names(g) -> list:
     return list(g.fuselage.names) + [f"lag{k + 1}" for k in range(g.n_blades)]
 
 
-def _named_state(g, items: dict) -> np.ndarray:
+def _named_state(g, items: dict, name: str = "init") -> np.ndarray:
     m, n = g.n_body, g.n_blades
     names = _names(g)
     y = np.zeros(2 * (m + n))
@@ -88,7 +89,7 @@ def _named_state(g, items: dict) -> np.ndarray:
         if base == "x0" and "x0" not in names:
             base = names[0]
         if base not in names:
-            raise ModelError(f"init: unknown coordinate {key!r}; allowed: {', '.join(names)} "
+            raise ModelError(f"{name}: unknown coordinate {key!r}; allowed: {', '.join(names)} "
                              f"(and NAME_dot for a rate)")
         v = check_real(f"init {key}", value, -1e6, 1e6)
         j = names.index(base)

@@ -347,6 +347,8 @@ def basin_threshold(model, speed=None, *, rpm=None, direction="cycle", low=None,
     rel_tol = check_real("rel_tol", (1e-3 if method == "batch" else 0.02) if rel_tol is None
                          else rel_tol, 0.0, 1.0, low_open=True)
     direction = _check_direction(direction)
+    if direction != "cycle":    # its coordinates, whether or not a speed has a cycle pair
+        initial_state(g, float(speeds[0]), direction, name="direction")
     low = None if low is None else check_real("low", low, 0.0, low_open=True)
     high = None if high is None else check_real("high", high, low or 0.0, low_open=True)
     given = low is not None and high is not None

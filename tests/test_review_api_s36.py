@@ -219,3 +219,18 @@ def test_basin_threshold_names_direction_for_an_unknown_coordinate(speed):
         is gr.Status.NOT_APPLICABLE
     with pytest.raises(ModelError, match="^direction: unknown coordinate 'z'; allowed: x, lag1"):
         gr.basin_threshold(TONGUE, speed, direction={"z": 1.0})
+
+
+@pytest.mark.parametrize("rpm", [(True, 300.0), ("100", "300")])
+def test_an_rpm_range_of_a_bool_or_strings_is_refused(rpm):
+    """unstable_bands(hammond1974_hydraulic, rpm=(True, 300)) answered for 1-300 rpm (True
+    taken as 1 rpm by float()), rpm=("100", "300") for 100-300 rpm, where lo=True and
+    lo="100" are refused. Oracle: the same range given as lo, hi in rad/s, whose check
+    refuses these values ("must be a real number")."""
+    with pytest.raises(ModelError, match="lo must be a real number"):
+        gr.unstable_bands(HYDRAULIC, rpm[0], 300.0 * math.pi / 30.0)
+    for call in (lambda: gr.unstable_bands(HYDRAULIC, rpm=rpm),
+                 lambda: gr.design(HYDRAULIC, rpm=rpm, parts="margin"),
+                 lambda: gr.spinup(HYDRAULIC, rate=30.0, rpm=rpm)):
+        with pytest.raises(ModelError, match="rpm must be a real number"):
+            call()

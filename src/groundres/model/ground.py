@@ -547,13 +547,13 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
         raise ModelError(f"give {a} and {b} (in the model's unit) or rpm = ({ends[0]}, "
                          f"{ends[1]}), not both")
     _rpm_needs_si(model, f"{a} and {b}")
-    try:
-        pair = tuple(float(v) for v in rpm)
-        if len(pair) != 2:
-            raise ValueError
-    except (TypeError, ValueError):
+    try:        # the values as given: float() took True for 1 rpm and "100" for 100
+        pair = tuple(rpm) if not isinstance(rpm, (str, bytes)) else ()
+    except TypeError:
+        pair = ()
+    if len(pair) != 2:
         raise ModelError(f"rpm must be a pair ({ends[0]}, {ends[1]}) of speeds in rpm, got "
-                         f"{rpm!r}") from None
+                         f"{rpm!r}")
     return tuple(float(rpm_to_rad_s(check_real("rpm", v, 0.0, MAX_RPM, low_open=True)))
                  for v in pair)
 

@@ -234,3 +234,37 @@ def test_an_rpm_range_of_a_bool_or_strings_is_refused(rpm):
                  lambda: gr.spinup(HYDRAULIC, rate=30.0, rpm=rpm)):
         with pytest.raises(ModelError, match="rpm must be a real number"):
             call()
+
+
+def _decay_record():
+    from groundres.identify.records import Record
+
+    t = np.arange(0.0, 15.0, 0.01)
+    x = 0.05 * np.exp(-0.3 * t) * np.cos(12.0 * t)
+    x += 1e-5 * np.random.default_rng(0).standard_normal(t.size)
+    return Record(time=t, channels={"x": x}, source="synthetic")
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"max_order": 0}, r"max_order must be an integer in \[2, 200\]"),
+    ({"max_order": 3}, "max_order must be even"),
+    ({"max_order": 10 ** 6}, "max_order must be an integer"),
+    ({"n_boot": 2.5}, "n_boot must be an integer"), ({"n_boot": -1}, "n_boot must be"),
+    ({"seed": -1}, "seed must be an integer"), ({"start_s": -1.0}, "start_s must be in"),
+    ({"n_blades": 3.5}, "n_blades must be an integer"),
+    ({"n_blades": True}, "n_blades must be an integer"),
+])
+def test_identify_modes_checks_its_numbers_at_the_edge(options, match):
+    """identify_modes(record, max_order=0) raised IndexError from the ERA, max_order=10**6
+    its ValueError, n_boot=2.5 numpy's TypeError; n_blades=3.5 and True were taken as 3 and
+    1 blades, max_order=3 (documented even), n_boot=-1, seed=-1 and start_s=-1 were taken.
+    Oracle: the command line's bounds for the same numbers (--max-order even in [4, 200],
+    --bootstrap in [0, 10000], --seed >= 0, --start >= 0), and the record's known mode,
+    12 rad/s at 2.5 % damping, which the defaults identify."""
+    rec = _decay_record()
+    mode = gr.identify_modes(rec, n_boot=None).modes[0]
+    assert mode.frequency.value == pytest.approx(12.0, rel=1e-4)
+    assert mode.damping_ratio.value == pytest.approx(0.3 / math.hypot(12.0, 0.3), rel=1e-3)
+    with pytest.raises(ModelError, match=match):
+        gr.identify_modes(rec, **({"n_boot": None} | options))
+

@@ -188,6 +188,27 @@ def _speed_arg(speed, rpm):
     return None if speed is None else check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
 
 
+#: most bootstrap repeats of the moving-block analysis (200 by default; each a fit) and
+#: the largest model order: the command line's bounds (--bootstrap, --max-order)
+MAX_BOOT, MAX_ORDER = 10_000, 200
+
+
+def _checked_options(max_order, n_boot, seed, start_s, n_blades) -> tuple:
+    """identify_modes' numbers checked at its edge (ModelError naming the one out of range):
+    max_order=0 reached an IndexError in the ERA, n_boot=2.5 numpy's TypeError, n_blades=3.5
+    or True was taken as 3 or 1 blades, n_boot=-1, seed=-1 and start_s=-1 were taken."""
+    from ..validation import check_int, check_real
+
+    max_order = check_int("max_order", max_order, 2, MAX_ORDER)
+    if max_order % 2:
+        raise ModelError(f"max_order must be even (model orders are pairs of poles), got "
+                         f"{max_order}")
+    return (max_order, None if n_boot is None else check_int("n_boot", n_boot, 0, MAX_BOOT),
+            None if seed is None else check_int("seed", seed, 0, 2 ** 32 - 1),
+            None if start_s is None else check_real("start_s", start_s, 0.0, 1e7),
+            None if n_blades is None else check_int("n_blades", n_blades, 2, 64))
+
+
 @single_blas_thread
 def identify_modes(record, *, speed: float | None = None, rpm: float | None = None,
                    max_order: int = 40, n_boot: int | None = 200, seed: int | None = 0,
@@ -205,13 +226,15 @@ def identify_modes(record, *, speed: float | None = None, rpm: float | None = No
     rpm : float, optional
         The same in rpm (give one of the two).
     max_order : int
-        Largest model order of the stabilisation diagram (even).
+        Largest model order of the stabilisation diagram (even, 2 to :data:`MAX_ORDER`).
     n_boot : int or None
-        Bootstrap repeats of the moving-block analysis (None: no moving block).
+        Bootstrap repeats of the moving-block analysis, 0 to :data:`MAX_BOOT` (0: its
+        estimate without intervals; None: no moving block).
     seed : int or None
-        Of the bootstrap.
+        Of the bootstrap, >= 0.
     start_s : float, optional
-        Where the free decay starts (s, record time); default where the envelope peaks.
+        Where the free decay starts (s after the record's first sample, >= 0); default
+        where the envelope peaks.
     n_blades : int, optional
         The rotor's blade count (the model's): the lag columns must be lag1 .. lagN of
         these blades (without it, N is their count).
@@ -222,6 +245,8 @@ def identify_modes(record, *, speed: float | None = None, rpm: float | None = No
         ``status`` SUCCESS, or NOT_FOUND when no mode stabilised.
     """
     speed = _speed_arg(speed, rpm)
+    max_order, n_boot, seed, start_s, n_blades = _checked_options(max_order, n_boot, seed,
+                                                                  start_s, n_blades)
     rec = read_record(record) if not isinstance(record, Record) else record
     rec = check_record(rec, n_blades)
     w, source, warn = record_speed(rec, speed)

@@ -199,8 +199,11 @@ def lowest_frequency(t) -> float:
 
 
 def _diagram(y, dt, orders, data):
-    return stabilisation_diagram(era_poles(y, dt, orders, data=data), frequency=0.02,
-                                 damping=0.2, min_mac=0.9)
+    try:
+        poles = era_poles(y, dt, orders, data=data)
+    except ValueError as exc:       # the record too short for the largest order asked
+        raise ModelError(f"{exc}: lower max_order") from None
+    return stabilisation_diagram(poles, frequency=0.02, damping=0.2, min_mac=0.9)
 
 
 def _grows(y: np.ndarray) -> bool:

@@ -268,3 +268,23 @@ def test_identify_modes_checks_its_numbers_at_the_edge(options, match):
     with pytest.raises(ModelError, match=match):
         gr.identify_modes(rec, **({"n_boot": None} | options))
 
+
+@pytest.mark.parametrize("args, options, match", [
+    (("gear_damping_N_s_per_m",), {}, "keys must be a sequence"),
+    ((["gear_damping_N_s_per_m"] * 2,), {}, "keys names a key twice"),
+    ((["gear_damping_N_s_per_m"],), {"max_nfev": 0}, "max_nfev must be an integer"),
+    ((["gear_damping_N_s_per_m"],), {"max_nfev": 2.5}, "max_nfev must be an integer"),
+    ((["gear_damping_N_s_per_m"],), {"identifications": [5]}, "must be a sequence of Ident"),
+])
+def test_fit_model_checks_its_keys_identifications_and_budget(args, options, match):
+    """fit_model(ids, "hammond1974", "gear_damping_N_s_per_m") read the key's letters as
+    keys ("key 'g' is not a numeric key"); a key given twice was fitted as two parameters;
+    max_nfev=0 reached scipy's ValueError, max_nfev=2.5 hung in least_squares; [5] for the
+    identifications raised AttributeError. Oracle: the same fit with the key in a list and
+    the default budget runs and reports exactly the one key, its value > 0."""
+    ident = gr.identify_modes(_decay_record(), speed=250.0 * math.pi / 30.0, n_boot=None)
+    ok = gr.fit_model([ident], "hammond1974", ["gear_damping_N_s_per_m"])
+    assert ok.keys == ("gear_damping_N_s_per_m",) and ok.values[0] > 0
+    options = {"identifications": [ident]} | options
+    with pytest.raises(ModelError, match=match):
+        gr.fit_model(options.pop("identifications"), "hammond1974", *args, **options)

@@ -132,11 +132,32 @@ def fit_model(identifications, model, keys, *, max_nfev: int = 200) -> ModelFit:
         keys to fit.
     keys : sequence of str
         Numeric ``[helicopter]`` keys (:func:`groundres.identify.model_link.fit_keys`),
-        each positive in the model.
+        each positive in the model, each once.
+    max_nfev : int
+        Residual evaluations of the least-squares fit at most, 1 to 100000.
     """
+    from ..validation import check_distinct, check_int
+    from .results import Identification
+
+    if isinstance(keys, (str, bytes)):          # not its letters, one key each
+        raise ModelError(f"keys must be a sequence of [helicopter] key names, got {keys!r}; "
+                         f"one key is [{keys!r}]")
     keys = tuple(keys)
     if not keys:
-        raise ModelError("--fit needs at least one key")
+        raise ModelError("keys must name at least one [helicopter] key to fit, got none")
+    check_distinct("keys", keys, list(keys), "names a key")
+    max_nfev = check_int("max_nfev", max_nfev, 1, 100_000)
+    given = identifications
+    try:        # a list (a generator is read once), each an Identification
+        identifications = list(given) \
+            if not isinstance(given, (str, bytes, Identification)) else None
+    except TypeError:
+        identifications = None
+    bad = [given] if identifications is None else \
+        [i for i in identifications if not isinstance(i, Identification)]
+    if bad:
+        raise ModelError(f"identifications must be a sequence of Identification (from "
+                         f"identify_modes), got {type(bad[0]).__name__} {bad[0]!r}"[:200])
     if helicopter_of(model) is None:
         g = model_with(model)
         what = ("is a nondimensional model (the paper's groups)"

@@ -288,3 +288,21 @@ def test_fit_model_checks_its_keys_identifications_and_budget(args, options, mat
     options = {"identifications": [ident]} | options
     with pytest.raises(ModelError, match=match):
         gr.fit_model(options.pop("identifications"), "hammond1974", *args, **options)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda rec: gr.identify_sweep(rec), "records must be a sequence"),
+    (lambda rec: gr.identify_sweep([rec], n_boots=10), "n_boots: not an option of identify_sw"),
+    (lambda rec: gr.identify_sweep([rec], windows=1), "windows must be True or False"),
+])
+def test_identify_sweep_refuses_one_record_a_misspelt_option_and_a_non_bool(call, match):
+    """identify_sweep(record) raised TypeError ('Record' object is not iterable), a misspelt
+    option TypeError naming identify_modes, and windows=1 was taken for True. Oracle: the
+    same record in a list is identified at its known mode (12 rad/s), as identify_modes
+    identifies it alone."""
+    rec = _decay_record()
+    sweep = gr.identify_sweep([rec], speed=26.0, n_boot=None)
+    assert sweep.identifications[0].modes[0].frequency.value == pytest.approx(
+        gr.identify_modes(rec, speed=26.0, n_boot=None).modes[0].frequency.value, rel=1e-12)
+    with pytest.raises(ModelError, match=match):
+        call(rec)

@@ -94,7 +94,16 @@ def identify_sweep(records, *, speed=None, rpm=None, windows: bool = True,
     without an rpm column; ``options`` go to
     :func:`groundres.identify.analysis.identify_modes`.
     """
+    from ..validation import check_bool, check_options
+
     speed = _speed_arg(speed, rpm)
+    windows = check_bool("windows", windows)
+    check_options(options, identify_modes, "identify_sweep (passed to identify_modes)",
+                  skip=("record", "speed", "rpm"))
+    if isinstance(records, (str, bytes, Record)) or not hasattr(records, "__iter__"):
+        raise ModelError(f"records must be a sequence of records (paths or Records), got "
+                         f"{type(records).__name__} {records!r}; one record is "
+                         f"[record]"[:200])
     parts = []
     for r in records:
         rec = read_record(r) if not isinstance(r, Record) else r

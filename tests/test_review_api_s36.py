@@ -306,3 +306,26 @@ def test_identify_sweep_refuses_one_record_a_misspelt_option_and_a_non_bool(call
         gr.identify_modes(rec, speed=26.0, n_boot=None).modes[0].frequency.value, rel=1e-12)
     with pytest.raises(ModelError, match=match):
         call(rec)
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda tmp: gr.load_model(5), "must be given by its path"),
+    (lambda tmp: gr.read_uncertainty(5), "must be given by its path"),
+    (lambda tmp: gr.save_model(HYDRAULIC, 5), "must be given by its path"),
+    (lambda tmp: gr.save_model(5, tmp / "m.toml"), "model must be a GroundModel"),
+    (lambda tmp: gr.save_model(HYDRAULIC, tmp), "is a folder, not a model file"),
+    (lambda tmp: gr.save_model(HYDRAULIC, tmp / "no" / "m.toml"), "does not exist"),
+])
+def test_model_files_refuse_a_non_path_a_non_model_and_a_folder(tmp_path, call, match):
+    """load_model(5) and read_uncertainty(5) raised TypeError from os.fspath, save_model(m,
+    5) the same; save_model(5, path) AttributeError; save_model(m, folder) IsADirectoryError
+    (renaming its temporary file onto the folder), a missing folder FileNotFoundError. Oracle:
+    load_model of a missing file or of a folder, which already names the path in a
+    ModelError; and the round trip, which gives the saved model back."""
+    back = gr.load_model(gr.save_model(HYDRAULIC, tmp_path / "back.toml"))
+    assert back.to_dict() == HYDRAULIC.to_dict()
+    with pytest.raises(ModelError, match="is a folder"):
+        gr.load_model(tmp_path)
+    with pytest.raises(ModelError, match=match):
+        call(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["back.toml"]

@@ -28,7 +28,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 
 from ..errors import ModelError
 
-__all__ = ["read_regular_file", "read_regular_text", "read_toml", "check_output",
+__all__ = ["file_path", "read_regular_file", "read_regular_text", "read_toml", "check_output",
            "temporary_path", "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
            "kind_of"]
 
@@ -48,13 +48,22 @@ def kind_of(mode: int) -> str:
     return "not a regular file"
 
 
+def file_path(path, what: str = "file") -> str:
+    """``path`` as a string: ModelError for anything but a str or os.PathLike (an int or
+    None reached os.fspath's TypeError)."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise ModelError(f"a {what} must be given by its path (str or os.PathLike), got "
+                         f"{type(path).__name__} {path!r}"[:200])
+    return os.fspath(path)
+
+
 def read_regular_file(path, *, what: str = "file", max_bytes: int = MAX_MODEL_BYTES) -> bytes:
     """The bytes of the regular file ``path``, at most ``max_bytes`` (ModelError otherwise).
 
     The file is opened without blocking (``O_NONBLOCK``: a FIFO with no writer would
     otherwise hang the open) and checked with ``fstat`` before anything is read.
     """
-    path = os.fspath(path)
+    path = file_path(path, what)
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except FileNotFoundError:

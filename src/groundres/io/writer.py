@@ -71,9 +71,21 @@ def dumps_model(model) -> str:
 
 def save_model(model, path) -> str:
     """Write a GroundModel as a TOML model file (:func:`dumps_model`); returns the path."""
-    from .files import replacing
+    import os
 
+    from ..model.ground import GroundModel
+    from .files import file_path, replacing
+
+    if not isinstance(model, GroundModel):
+        raise ModelError(f"model must be a GroundModel (load_model, example), got "
+                         f"{type(model).__name__} {model!r}"[:200])
+    text_path = file_path(path, "model file")
+    folder = os.path.dirname(os.path.abspath(text_path))
+    if os.path.isdir(text_path) or not os.path.isdir(folder):
+        raise ModelError(f"{text_path}: " + ("is a folder, not a model file" if
+                                             os.path.isdir(text_path) else
+                                             f"its folder {folder!r} does not exist"))
     text = dumps_model(model)
-    with replacing(path) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+    with replacing(text_path) as tmp, open(tmp, "w", encoding="utf-8") as fh:
         fh.write(text)
     return str(path)

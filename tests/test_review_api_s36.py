@@ -330,3 +330,29 @@ def test_model_files_refuse_a_non_path_a_non_model_and_a_folder(tmp_path, call, 
     with pytest.raises(ModelError, match=match):
         call(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["back.toml"]
+
+
+@pytest.mark.parametrize("options, match", [
+    ({"sections": ["lineer"]}, "sections must be a sequence of section keys"),
+    ({"sections": "linear"}, "sections must be a sequence of section keys"),
+    ({"n_speeds": 2.5}, r"n_speeds must be an integer in \[10, 20000\]"),
+    ({"check_speeds": -1}, "check_speeds must be an integer"),
+    ({"figures": 1}, "figures must be True or False"),
+    ({"speed_range": (3.0, 1.0)}, "lo < hi"), ({"speed_range": (math.nan, 1.0)}, "finite"),
+    ({"overwrite": 1}, "overwrite must be True or False"),
+])
+def test_write_report_checks_its_options_before_computing(tmp_path, options, match):
+    """write_report(tongue1984, out, sections=["lineer"]) wrote an empty report with status
+    SUCCESS; sections="linear" (a string) ran the sections whose keys are substrings of it;
+    n_speeds=2.5 and check_speeds=-1 were taken; speed_range=(3, 1) answered a FAILED
+    report; overwrite=1 was taken for True; out=5 raised TypeError from os.fspath.
+    Oracle: the command line's bounds for the grid (--speeds in [50, 20000]), SECTIONS' keys,
+    and the same report with its options spelt right, which has the linear section."""
+    ok = gr.write_report(TONGUE, tmp_path / "ok.html", sections=["linear"], n_speeds=100,
+                         figures=False)
+    assert ok.success and list(ok.sections) == ["linear"]
+    with pytest.raises(ModelError, match="must be given by its path"):
+        gr.write_report(TONGUE, 5)
+    with pytest.raises(ModelError, match=match):
+        gr.write_report(TONGUE, tmp_path / "r.html", **options)
+    assert not (tmp_path / "r.html").exists()

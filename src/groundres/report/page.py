@@ -127,9 +127,9 @@ def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: 
     model : GroundModel
         Any model (a PaperForm is accepted too).
     n_speeds : int
-        Speeds of the linear and limit-cycle grids.
+        Speeds of the linear and limit-cycle grids, 10 to 20000.
     check_speeds : int
-        Speeds at which the approximation is checked against the exact answer.
+        Speeds at which the approximation is checked against the exact answer, 1 to 100.
     figures : bool
         Embed the figures (False: tables only, faster).
     sections : sequence of str, optional
@@ -142,10 +142,24 @@ def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: 
     progress : callable, optional
         ``progress(key)`` before each section runs (the command line's progress line).
     """
+    from ..model.ground import model_range
+    from ..validation import check_bool, check_int
+
     model = as_model(model)
-    rng = model.speed_range if speed_range is None else tuple(speed_range)
+    rng = model.speed_range if speed_range is None else _pair(speed_range)
     if rng is None:
         raise ModelError(f"model {model.name!r} has no speed_range: give speed_range")
+    rng = model_range(model, *rng)      # finite, in (0, MAX_SPEED], lo < hi
+    n_speeds = check_int("n_speeds", n_speeds, 10, 20000)
+    check_speeds = check_int("check_speeds", check_speeds, 1, 100)
+    figures = check_bool("figures", figures)
+    if sections is not None:
+        keys = [s[0] for s in SECTIONS + OPTIONAL_SECTIONS]
+        given = [sections] if isinstance(sections, str) else list(sections)
+        unknown = [k for k in given if k not in keys]
+        if isinstance(sections, str) or unknown or not given:
+            raise ModelError(f"sections must be a sequence of section keys from "
+                             f"{', '.join(keys)}, got {sections!r}"[:300])
     options = read_report_options(model_file, model)
     ctx = Context(model=model, speed_range=tuple(float(w) for w in rng), n_speeds=n_speeds,
                   check_speeds=check_speeds, figures=figures, options=options,
@@ -202,6 +216,18 @@ def is_report(path) -> bool:
     return GENERATOR.encode() in head
 
 
+def _pair(speed_range) -> tuple:
+    """``speed_range`` as a pair ``(lo, hi)``: ModelError for anything else."""
+    try:
+        pair = tuple(speed_range) if not isinstance(speed_range, (str, bytes)) else ()
+    except TypeError:
+        pair = ()
+    if len(pair) != 2:
+        raise ModelError(f"speed_range must be a pair (lo, hi) in the model's unit, got "
+                         f"{speed_range!r}"[:200])
+    return pair
+
+
 def write_report(model, out, *, overwrite: bool = False, names=("out", "overwrite=True"),
                  **options) -> Report:
     """Build the report and write it to ``out`` (UTF-8); returns the :class:`Report`.
@@ -213,9 +239,11 @@ def write_report(model, out, *, overwrite: bool = False, names=("out", "overwrit
     ``names`` is how a refusal names ``out`` and ``overwrite`` (the command line passes
     ``("--out", "--overwrite")``).
     """
-    from ..io.files import check_output
+    from ..io.files import check_output, file_path
+    from ..validation import check_bool
 
-    out = os.fspath(out)
+    out = file_path(out, "report")
+    overwrite = check_bool("overwrite", overwrite)
     option, switch = names
     check = dict(own=is_report, overwrite=overwrite, overwrite_option=switch)
     check_output(option, out, (".html", ".htm"), **check)

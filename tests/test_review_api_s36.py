@@ -356,3 +356,16 @@ def test_write_report_checks_its_options_before_computing(tmp_path, options, mat
     with pytest.raises(ModelError, match=match):
         gr.write_report(TONGUE, tmp_path / "r.html", **options)
     assert not (tmp_path / "r.html").exists()
+
+
+def test_a_study_refuses_a_client_that_is_no_dask_client(tmp_path):
+    """reliability(model, u, rpm=[200], client=5) raised AttributeError ('int' object has
+    no attribute 'scatter') from cluster.py after sampling; sweep(..., client=5) the same
+    from scheduler_info. Oracle: the same studies with client=None run here and succeed."""
+    model, u = _uncertain_hydraulic(tmp_path)
+    assert gr.reliability(model, u, rpm=[200.0], sobol_samples=0, client=None).success
+    assert gr.sweep(HYDRAULIC, "linear", rpm=[200.0], client=None).success
+    for call in (lambda: gr.reliability(model, u, rpm=[200.0], sobol_samples=0, client=5),
+                 lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], client=5)):
+        with pytest.raises(ModelError, match="client must be a distributed.Client"):
+            call()

@@ -19,11 +19,21 @@ import uuid
 
 from ..errors import ModelError
 
-__all__ = ["dask_client", "check_scheduler", "tasks"]
+__all__ = ["dask_client", "check_scheduler", "check_client", "tasks"]
 
 
 #: the address schemes a Dask scheduler listens on
 SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def check_client(client):
+    """``client`` if it is None or a Dask client (what a study's chunks are submitted to):
+    ModelError for anything else, which reached an AttributeError (``client.scatter``)."""
+    if client is not None and not all(callable(getattr(client, a, None)) for a in
+                                      ("submit", "scatter", "scheduler_info")):
+        raise ModelError(f"client must be a distributed.Client (or None: run here), got "
+                         f"{type(client).__name__} {client!r}"[:200])
+    return client
 
 
 def check_scheduler(address, name: str = "scheduler") -> str:

@@ -50,6 +50,7 @@ from ..model.ground import as_model, model_speeds
 from ..validation import check_bool, check_int, check_real
 from ..version import __version__
 from .chunks import open_store, run_chunks
+from .cluster import check_client
 from .cycle_risk import (NEUTRAL, LimitCycleBound, LimitCycleRisk, check_limit_cycle,
                          limit_cycle_summary)
 from .growth import SampleRun, compute_chunk, growth_rates
@@ -256,6 +257,7 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
     sobol_samples = check_sobol_samples(sobol_samples)
     speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds", distinct=True))
     overwrite = check_bool("overwrite", overwrite)
+    client = check_client(client)
     if n * speeds.size > MAX_VALUES:
         raise ModelError(f"samples x speeds must be at most {MAX_VALUES} (8 bytes each), got "
                          f"{n} x {speeds.size} = {n * speeds.size}: run fewer samples or "

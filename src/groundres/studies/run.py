@@ -27,6 +27,7 @@ from ..validation import check_bool, check_int, check_options
 from .netcdf import NOT_COMPUTED, statuses, sweep_dataset, write_netcdf
 from .analyses import get_analysis
 from .chunks import open_store, output_path, run_chunks
+from .cluster import check_client
 from .spec import (Layout, SweepSpec, auto_chunk_size, chunk_bounds, compute_chunk,
                    empty_arrays, iter_chunks, make_spec, warm_up)
 from .store import ChunkStore, recomputed_message
@@ -148,7 +149,7 @@ def run_sweep(spec: SweepSpec, out=None, *, chunk_size: int | None = None, clien
         sweep whose chunk folder is gone.
     """
     t0 = time.perf_counter()
-    out = output_path(out)
+    out, client = output_path(out), check_client(client)
     progress, overwrite = check_bool("progress", progress), check_bool("overwrite", overwrite)
     size = auto_chunk_size(spec, _n_workers(client)) if chunk_size is None else chunk_size
     size = check_int("chunk_size", size, 1)

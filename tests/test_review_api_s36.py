@@ -369,3 +369,16 @@ def test_a_study_refuses_a_client_that_is_no_dask_client(tmp_path):
                  lambda: gr.sweep(HYDRAULIC, "linear", rpm=[200.0], client=5)):
         with pytest.raises(ModelError, match="client must be a distributed.Client"):
             call()
+
+
+@pytest.mark.parametrize("index", [5, -1, 1.0, True])
+def test_periodic_orbits_at_refuses_an_index_as_limit_cycles_at_does(index):
+    """periodic_orbits(tongue1984, [1.2, 1.3]).at(5) raised numpy's IndexError, at(-1) gave
+    the last speed's orbits and at(1.0) raised IndexError too, where LimitCycles.at refuses
+    each by name. Oracle: LimitCycles.at on the same speeds, and at(1), which gives the
+    orbits at 1.3."""
+    orbits, cycles = gr.periodic_orbits(TONGUE, [1.2, 1.3]), gr.limit_cycles(TONGUE, [1.2, 1.3])
+    assert [o.speed for o in orbits.at(1).orbits] == [1.3]
+    for result in (cycles, orbits):
+        with pytest.raises(ModelError, match="at takes the index of a speed"):
+            result.at(index)

@@ -41,7 +41,8 @@ from ..status import Items, Status, at_speed
 from ..validation import check_options, check_text
 
 __all__ = ["SteadyAmplitudes", "LimitCycle", "LimitCycles", "limit_cycles", "METHODS",
-           "methods_for", "polynomial_mode", "from_harmonic", "given_cycles", "linear_note"]
+           "methods_for", "polynomial_mode", "from_harmonic", "given_cycles", "linear_note",
+           "speed_index"]
 
 #: the methods, in the order ``"auto"`` prefers them
 METHODS = ("polynomial", "hb", "el")
@@ -123,6 +124,16 @@ class LimitCycle(SteadyAmplitudes):
                 "details": {k: v for k, v in self.details.items() if _plain(v)}}
 
 
+def speed_index(speeds, i) -> int:
+    """``i`` as the index of a speed of ``speeds`` (0 .. N-1), the argument of a result's
+    ``at``: ModelError otherwise (a bool, a float, one out of range)."""
+    n = np.size(speeds)
+    if isinstance(i, bool) or not isinstance(i, Integral) or not 0 <= i < n:
+        raise ModelError(f"at takes the index of a speed in .speeds, 0..{n - 1}, got "
+                         f"{i!r}"[:200])
+    return int(i)
+
+
 @dataclass(frozen=True)
 class LimitCycles(Items):
     """Every limit cycle found at one or more rotor speeds, by speed then amplitude.
@@ -170,10 +181,7 @@ class LimitCycles(Items):
 
     def at(self, i: int) -> "LimitCycles":
         """The cycles at ``speeds[i]``, ``i`` the index of a speed (0 .. N-1)."""
-        n = self.speeds.size
-        if isinstance(i, bool) or not isinstance(i, Integral) or not 0 <= i < n:
-            raise ModelError(f"at takes the index of a speed in .speeds, 0..{n - 1}, got "
-                             f"{i!r}"[:200])
+        i = speed_index(self.speeds, i)
         w = float(self.speeds[i])
         return LimitCycles(model=self.model, speeds=self.speeds[i:i + 1],
                            cycles=tuple(c for c in self.cycles if c.speed == w),

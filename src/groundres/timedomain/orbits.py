@@ -51,7 +51,7 @@ from scipy.integrate import solve_ivp
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_speeds
 from ..model.multiblade import inverse_coleman
-from ..nonlinear.limit_cycles import LimitCycle, SteadyAmplitudes, given_cycles
+from ..nonlinear.limit_cycles import LimitCycle, SteadyAmplitudes, given_cycles, speed_index
 from ..numerics.shooting import floquet_split, solve_orbit
 from ..status import Items, Status
 from ..validation import check_real
@@ -159,7 +159,8 @@ class PeriodicOrbits(Items):
                          for w in self.speeds], dtype=int)
 
     def at(self, i: int) -> "PeriodicOrbits":
-        w = float(self.speeds[i])
+        """The orbits at ``speeds[i]``, ``i`` the index of a speed (0 .. N-1)."""
+        w = float(self.speeds[speed_index(self.speeds, i)])
         return PeriodicOrbits(self.model, self.speeds[i:i + 1],
                               tuple(o for o in self.orbits if o.speed == w), self.method,
                               self.messages, self.seed_status)

@@ -382,3 +382,21 @@ def test_periodic_orbits_at_refuses_an_index_as_limit_cycles_at_does(index):
     for result in (cycles, orbits):
         with pytest.raises(ModelError, match="at takes the index of a speed"):
             result.at(index)
+
+
+def test_a_spinup_held_on_a_modulated_limit_cycle_is_not_called_rest():
+    """spinup(hammond1974_failed, rate=20, rpm=(240, 270)) ended final_state REST (status
+    NOT_SETTLED) with the motion at 0.0126 m in x: at the time cap one cycle's amplitude
+    was compared with another's, and the beat of the torus (dissimilar blades) read as a
+    decay (the last cycle under 0.9 of the middle one). Oracle: limit_cycles at 270 rpm,
+    a stable cycle of 0.0267 m in y (harmonic balance), and simulate at 270 rpm, which
+    settles on it; the spin-up's final amplitude is that cycle's."""
+    failed = gr.example("hammond1974_failed")
+    cycle = [c for c in gr.limit_cycles(failed, rpm=270.0).cycles if c.stable][0]
+    assert gr.simulate(failed, rpm=270.0).amplitudes["y"] == pytest.approx(
+        cycle.amplitudes["y"], rel=0.01)
+    run = gr.spinup(failed, rate=20.0, rpm=(240.0, 270.0))
+    assert run.final_amplitude == pytest.approx(cycle.amplitudes["y"], rel=0.02)
+    from groundres.timedomain.final_state import FinalState
+
+    assert run.final_state is FinalState.LIMIT_CYCLE

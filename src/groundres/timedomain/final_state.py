@@ -64,7 +64,13 @@ def hold_final_speed(run, j, peak, dt, hold, hold_max, floor, settle_tol, ceilin
         final, status = _verdict(th, xh, peak, floor, settle_tol, ceiling, sigma)
         if final is None and t1 >= t_ramp + hold_max:
             a = cycles(th, xh, level=0.0).amplitude
-            trend = a[-1] / a[a.size // 2] if a.size >= 2 and a[a.size // 2] > 0 else 1.0
+            # the last quarter's mean amplitude over the second quarter's: one cycle against
+            # another read a modulated motion's beat (a torus, dissimilar blades) as a decay
+            # (hammond1974_failed held at 270 rpm on its limit cycle: 0.93, "rest")
+            q = a.size // 4
+            base = a[q:2 * q].mean() if q else (a[a.size // 2] if a.size >= 2 else 0.0)
+            last = a[-q:].mean() if q else (a[-1] if a.size else 0.0)
+            trend = last / base if base > 0 else 1.0
             final = (FinalState.REST if trend < 0.9 else FinalState.GROWING if trend > 1.1
                      else FinalState.LIMIT_CYCLE)
             status = Status.NOT_SETTLED

@@ -706,3 +706,28 @@ def test_a_stiff_orbit_falls_back_to_hills_method(hydraulic, monkeypatch):
     res = hill.monodromy_multipliers(sol)
     ref = hill.hill_multipliers(sol, n_harmonics=7)
     assert np.array_equal(np.abs(res.multipliers), np.abs(ref.multipliers))
+
+
+def test_a_harmonic_count_is_checked_for_its_route():
+    """Oracle: the route's own bounds (START, LARGEST: the counts the raising stays within)
+    and the command line's N -> (N, N - 2) on a torus. Before: ``harmonics=10**6`` built a
+    basis until memory ran out, 0 and -3 were refused as ``n_harmonics``, True was taken as
+    1, (5, 3) on the multiblade route used 5 silently, and one count on the torus route was
+    an IndexError when the count was raised."""
+    from groundres import ModelError, example, limit_cycles
+    from groundres.nonlinear.harmonic import LARGEST, harmonic_counts
+    from groundres.nonlinear.harmonic_model import MULTIBLADE, TORUS
+
+    for bad, match in ((10 ** 6, "at most 41"), (0, "at least 1"), (-3, "at least 1"),
+                       (True, "integer count"), ((5, 3), "one count"), (2.5, "integer")):
+        with pytest.raises(ModelError, match=match):
+            harmonic_counts(bad, MULTIBLADE)
+    with pytest.raises(ModelError, match=r"at most \(15, 13\)"):
+        harmonic_counts((99, 3), TORUS)
+    assert harmonic_counts(7, TORUS) == (7, 5) and harmonic_counts(1, TORUS) == (1, 1)
+    assert harmonic_counts(LARGEST[TORUS], TORUS) == LARGEST[TORUS]
+    failed = example("hammond1974_failed")
+    res = limit_cycles(failed, 26.0, method="hb", harmonics=7, tol=None)
+    assert res.success and [c.details["harmonics"] for c in res.cycles] == [[7, 5]]
+    with pytest.raises(ModelError, match="harmonics"):
+        limit_cycles(example("hammond1974_hydraulic"), 26.0, method="hb", harmonics=10 ** 6)

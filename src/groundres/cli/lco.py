@@ -41,7 +41,8 @@ def register(sub) -> None:
                         "balance of the exact equations), el (equivalent linearisation)")
     p.add_argument("--harmonics", metavar="N",
                    help="harmonic balance: the harmonic count, an odd integer in [1, 41] (on "
-                        "a torus N in the self-excited angle and N - 2 in the azimuth); "
+                        "a torus in [1, 15]: N in the self-excited angle and N - 2 in the "
+                        "azimuth); "
                         "default: raised until the amplitudes change by less than 1e-3")
     p.add_argument("--plot", metavar="FILE.png",
                    help="write amplitude and frequency of every cycle against speed to this PNG")
@@ -121,12 +122,14 @@ def _harmonic_options(args, model, method) -> dict:
     if method != "hb":
         raise ModelError(f"--harmonics is for harmonic balance (--method hb); the method "
                          f"here is {method}")
-    n = int_option("harmonics", args.harmonics, 1, 41)
+    from ..nonlinear.harmonic import LARGEST
+
+    route = harmonic_route(model)
+    n = int_option("harmonics", args.harmonics, 1, LARGEST[route][0])
     if n % 2 == 0:
         raise ModelError(f"--harmonics must be odd (the laws are odd: even harmonics vanish), "
                          f"got {n}")
-    torus = harmonic_route(model) == TORUS
-    return {"harmonics": (n, max(n - 2, 1)) if torus else (n,), "tol": None}
+    return {"harmonics": (n, max(n - 2, 1)) if route == TORUS else (n,), "tol": None}
 
 
 def _solve(model, speeds, method, options):

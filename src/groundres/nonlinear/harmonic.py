@@ -52,18 +52,33 @@ START = {MULTIBLADE: (7,), TORUS: (5, 3)}
 LARGEST = {MULTIBLADE: (41,), TORUS: (15, 13)}
 
 
-def harmonic_counts(harmonics) -> tuple:
-    """``harmonics`` (an int, or a pair for a torus) as a tuple of ints (ModelError
-    otherwise)."""
+def harmonic_counts(harmonics, route: str | None = None) -> tuple:
+    """``harmonics`` (an int, or a pair for a torus) as a tuple of ints, each at least 1
+    (ModelError otherwise); with ``route``, of that route's length (one count on the
+    multiblade route; two on the torus, or one, ``h``, for ``(h, h - 2)``) and at most its
+    :data:`LARGEST` (``harmonics=10**6`` built a basis until memory ran out)."""
     try:
         values = np.atleast_1d(np.asarray(harmonics))
         h = tuple(int(x) for x in values)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         h = None
-    if h is None or values.ndim != 1 or not 1 <= len(h) <= 2 or \
+    if h is None or values.ndim != 1 or not 1 <= len(h) <= 2 or values.dtype == bool or \
             any(float(x) != v for x, v in zip(values, h)):
         raise ModelError(f"harmonics must be an integer count, or a pair (h1, h2) for a "
                          f"torus, got {harmonics!r}")
+    if min(h) < 1:
+        raise ModelError(f"harmonics must be at least 1, got {harmonics!r}")
+    if route is None:
+        return h
+    if route == TORUS and len(h) == 1:      # the second two fewer, as START (the CLI's N)
+        h = (h[0], max(h[0] - 2, 1))
+    top = LARGEST[route]
+    if route == MULTIBLADE and len(h) != 1:
+        raise ModelError(f"harmonics must be one count on the multiblade route (a periodic "
+                         f"steady state), got {harmonics!r}")
+    if any(v > t for v, t in zip(np.broadcast_to(h, (len(top),)), top)):
+        raise ModelError(f"harmonics must be at most {top if len(top) > 1 else top[0]} on "
+                         f"the {route} route, got {harmonics!r}")
     return h
 
 
@@ -307,7 +322,7 @@ def solver_for(model, route, solver) -> HarmonicSolver:
 
 def _start(solver, harmonics, seed):
     if harmonics is not None:
-        return harmonic_counts(harmonics)
+        return harmonic_counts(harmonics, solver.route)
     if isinstance(seed, HarmonicCycle) and seed.route == solver.route:
         return tuple(seed.harmonics)
     return START[solver.route]

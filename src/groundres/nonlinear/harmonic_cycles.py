@@ -84,6 +84,8 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
     """
     s = solver_for(model, route, solver)
     w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
+    if harmonics is not None:
+        harmonics = harmonic_counts(harmonics, s.route)
     messages, near = (), ()
     if seeds is None:
         if cycles is None:

@@ -251,3 +251,18 @@ def test_bad_options_are_one_check_for_every_method(method, options, match):
     g = GroundModel.from_paper(TONGUE1984)
     with pytest.raises(ModelError, match=match):
         branches(g, 1.0, 2.0, method=method, **options)
+
+
+def test_a_branch_traced_one_way_is_not_listed_twice():
+    """Oracle: the same range traced both ways (direction None), which finds one branch
+    over 25.13-29.32 rad/s on hammond1974_hydraulic 240-280 rpm. Upwards only, the seed at
+    the band centre and the one below it each traced it, and it was listed twice
+    (25.13-29.32 and 27.23-29.32)."""
+    from groundres import branches, example
+
+    g = example("hammond1974_hydraulic")
+    both = branches(g, rpm=(240, 280), method="hb")
+    up = branches(g, rpm=(240, 280), method="hb", direction=1)
+    assert len(both.branches) == 1 and len(up.branches) == 1
+    assert up.branches[0].speed.min() == pytest.approx(both.branches[0].speed.min(), rel=1e-9)
+    assert up.branches[0].speed.max() == pytest.approx(both.branches[0].speed.max(), rel=1e-9)

@@ -14,8 +14,8 @@ import numpy as np
 
 from .errors import ModelError
 
-__all__ = ["check_real", "check_int", "check_count", "check_bool", "check_speeds", "check_blades", "check_text",
-           "check_options", "LARGE", "MAX_BLADES", "MAX_GRID"]
+__all__ = ["check_real", "check_int", "check_count", "check_bool", "check_speeds",
+           "check_blades", "check_text", "check_options", "LARGE", "MAX_BLADES", "MAX_GRID"]
 
 #: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
 #: squares and products of the model's coefficients overflow double precision

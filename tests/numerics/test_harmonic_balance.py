@@ -414,14 +414,18 @@ def test_an_unstable_cycle_is_labelled_unstable():
     assert not res.stable and res.max_modulus > 1.5
 
 
-def test_a_start_at_rest_is_reported_as_failed():
+def _from_rest():
+    """Van der Pol (mu 0.1) solved from a start at rest (1e-14)."""
     b = TorusBasis.periodic(5, odd=True)
     sys_ = HarmonicSystem(b, linear=([[1.0]], [[-0.1]], [[1.0]]), nonlinear=_vdp_law(0.1),
                           nonlinear_signals=(0,))
     x0 = np.zeros((1, b.n_coefficients))
     x0[0, 0] = 1e-14
-    res = harmonic_balance(sys_, x0, [1.0], free=(0,))
-    assert not res.success
+    return harmonic_balance(sys_, x0, [1.0], free=(0,))
+
+
+def test_a_start_at_rest_is_reported_as_failed():
+    assert not _from_rest().success
 
 
 def test_a_failed_solve_says_what_failed():
@@ -431,12 +435,7 @@ def test_a_failed_solve_says_what_failed():
     trivial solution, which the message names); two Newton iterations from van der Pol's
     start leave a residual far above the tolerance (the message gives the same residual
     and count as the result's fields)."""
-    b = TorusBasis.periodic(5, odd=True)
-    sys_ = HarmonicSystem(b, linear=([[1.0]], [[-0.1]], [[1.0]]), nonlinear=_vdp_law(0.1),
-                          nonlinear_signals=(0,))
-    x0 = np.zeros((1, b.n_coefficients))
-    x0[0, 0] = 1e-14
-    rest = harmonic_balance(sys_, x0, [1.0], free=(0,))
+    rest = _from_rest()
     assert np.max(np.abs(rest.coefficients)) < 1e-8
     assert "trivial solution" in rest.message and "see the message" not in rest.message
     b = TorusBasis.periodic(7, odd=True)

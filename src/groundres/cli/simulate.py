@@ -176,7 +176,8 @@ def run(args) -> int:
 
 def _check_save(args, model):
     """``--noise`` in dB (None without it), after checking ``--save`` names a new .csv or
-    .nc file (or ``--overwrite``) in an existing folder and the model is in SI units (a record is)."""
+    .nc file (or ``--overwrite``) in an existing folder and the model is in SI units (a
+    record is)."""
     from ..io.files import check_output
 
     if args.save is None:

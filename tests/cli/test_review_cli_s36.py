@@ -127,6 +127,8 @@ def test_an_empty_model_path_is_shown_in_its_message(capsys):
     typed, empty, vanished from the one line; it is quoted now."""
     err = _one_line_error(capsys, ["linear", "--model", ""])
     assert err == "groundres: error: '': model file not found\n", err
+    err = _one_line_error(capsys, ["identify", "--data", ""])        # a record's path too
+    assert err == "groundres: error: '': a record must be a .csv or .nc file\n", err
 
 
 @pytest.mark.parametrize("command", ["simulate", "identify"])

@@ -135,7 +135,7 @@ def _check_path(path) -> str:
 
     path = str(path)
     if not path.lower().endswith(RECORD_SUFFIXES):
-        raise ModelError(f"{path}: a record must be a .csv or .nc file")
+        raise ModelError(f"{path or repr(path)}: a record must be a .csv or .nc file")
     try:
         info = os.stat(path)
     except FileNotFoundError:

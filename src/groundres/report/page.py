@@ -239,7 +239,7 @@ def write_report(model, out, *, overwrite: bool = False, names=("out", "overwrit
     ``names`` is how a refusal names ``out`` and ``overwrite`` (the command line passes
     ``("--out", "--overwrite")``).
     """
-    from ..io.files import check_output, file_path
+    from ..io.files import check_output, file_path, replacing
     from ..validation import check_bool
 
     out = file_path(out, "report")
@@ -249,12 +249,6 @@ def write_report(model, out, *, overwrite: bool = False, names=("out", "overwrit
     check_output(option, out, (".html", ".htm"), **check)
     report = build_report(model, **options)
     check_output(option, out, (".html", ".htm"), **check)
-    tmp = f"{out}.tmp-{os.getpid()}"
-    try:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(report.html)
-        os.replace(tmp, out)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with replacing(out) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(report.html)
     return report

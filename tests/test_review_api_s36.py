@@ -400,3 +400,20 @@ def test_a_spinup_held_on_a_modulated_limit_cycle_is_not_called_rest():
     from groundres.timedomain.final_state import FinalState
 
     assert run.final_state is FinalState.LIMIT_CYCLE
+
+
+def test_an_si_seed_far_beyond_the_small_motion_model_is_not_shot():
+    """Oracle: the approximation's own amplitude scan, which ends at 10 m (rad): an SI
+    seed 1e5 times hammond1974_hydraulic's orbit at 26 rad/s (1.4 km) ran for minutes;
+    it is now not shot, as a paper-form seed beyond MAX_SEED_AMPLITUDE already was, and a
+    seed 1 % off the orbit still converges onto it."""
+    from groundres.timedomain.orbits import MAX_SEED_SI
+
+    g = gr.example("hammond1974_hydraulic")
+    orbit = gr.periodic_orbits(g, 26.0).orbits[0]
+    far = gr.periodic_orbits(g, 26.0, seeds=[(orbit.y0 * 1e5, orbit.period)]).orbits
+    assert [o.status for o in far] == [gr.Status.NOT_APPLICABLE]
+    assert f"beyond {MAX_SEED_SI:g}" in far[0].message
+    near = gr.periodic_orbits(g, 26.0, seeds=[(orbit.y0 * 1.01, orbit.period)]).orbits
+    assert near[0].success
+    assert near[0].amplitudes["y"] == pytest.approx(orbit.amplitudes["y"], rel=1e-6)

@@ -59,7 +59,8 @@ from .field import OrbitField, check_form
 from .forms import lags_known, paper_applies
 
 __all__ = ["PeriodicOrbit", "PeriodicOrbits", "periodic_orbits", "orbit_from_seed",
-           "make_orbit", "choose_method", "STABILITY_MARGIN", "MAX_SEED_AMPLITUDE"]
+           "make_orbit", "choose_method", "STABILITY_MARGIN", "MAX_SEED_AMPLITUDE",
+           "MAX_SEED_SI"]
 
 #: A non-trivial multiplier counts as unstable when ``|mu| > 1 + STABILITY_MARGIN``
 #: (the multipliers are computed to about 1e-8 from an rtol 1e-11 monodromy).
@@ -67,6 +68,10 @@ STABILITY_MARGIN = 1e-7
 #: seeds larger than this (x~, the paper's scaled units) are not shot: far outside the
 #: small-motion model, and the stiff orbit would take the integrator minutes
 MAX_SEED_AMPLITUDE = 1e4
+#: the same for a model in SI units (m of fuselage motion, rad of lag, in the model's
+#: multiblade coordinates): the top of the approximation's amplitude scan; a seed 1e5 times
+#: hammond1974_hydraulic's orbit ran for minutes
+MAX_SEED_SI = 10.0
 _SAMPLES = 1024          # samples of one period for the amplitudes
 _AZIMUTHS = 128          # azimuth samples of the blades' torus
 _HARMONICS = 5
@@ -259,7 +264,7 @@ def orbit_from_seed(model, speed: float, y0, period: float, *, method: str = "au
         period = check_real("seed period", period, 0.0, low_open=True)
         y0, period = fld.from_model(y0), period * fld.clock
     y0 = np.asarray(y0, dtype=float)
-    if fld.method == "paper" and float(np.max(np.abs(y0[:fld.size]))) > MAX_SEED_AMPLITUDE:
+    if _seed_size(fld, y0) > _seed_limit(fld):
         return _not_shot(fld, speed, y0, period, seed)
     size = float(np.max(np.abs(y0)))
     k = fld.phase_index(y0, w) if phase_index is None else phase_index
@@ -313,9 +318,24 @@ def _seed_state(fld, y0) -> np.ndarray:
     return arr
 
 
+def _seed_size(fld, y0) -> float:
+    """The largest displacement of the field state ``y0``: x~ in the paper's form, else of
+    the model's multiblade coordinates."""
+    if fld.method == "paper":
+        return float(np.max(np.abs(y0[:fld.size])))
+    return float(np.max(np.abs(fld.to_model(y0)[:fld.basis.shape[0]])))
+
+
+def _seed_limit(fld) -> float:
+    if fld.method == "paper":
+        return MAX_SEED_AMPLITUDE
+    return MAX_SEED_SI if fld.model.units == "SI" else math.inf
+
+
 def _not_shot(fld, speed, y0, period, seed) -> PeriodicOrbit:
     """The orbit not shot from the field state ``y0`` (period in field time) at the model
-    speed ``speed``: its size is beyond :data:`MAX_SEED_AMPLITUDE`."""
+    speed ``speed``: its size is beyond :data:`MAX_SEED_AMPLITUDE` (:data:`MAX_SEED_SI`)."""
+    what = "x~" if fld.method == "paper" else "largest displacement (m or rad)"
     nan = math.nan
     g = fld.model
     return PeriodicOrbit(
@@ -325,8 +345,8 @@ def _not_shot(fld, speed, y0, period, seed) -> PeriodicOrbit:
         lag_amplitudes=np.full(g.n_blades, nan), harmonics=np.full(_HARMONICS, nan),
         y0=fld.to_model(y0), multipliers=np.zeros(0, complex), trivial_multiplier=complex(nan),
         stable=False, status=Status.NOT_APPLICABLE, method=fld.method, seed=seed,
-        message=(f"not shot: the seed's x~ = {np.max(np.abs(y0[:fld.size])):.3g} is beyond "
-                 f"{MAX_SEED_AMPLITUDE:g}, outside the small-motion model"))
+        message=(f"not shot: the seed's {what} = {_seed_size(fld, y0):.3g} is beyond "
+                 f"{_seed_limit(fld):g}, outside the small-motion model"))
 
 
 def _shoot(fld, speed, cycle, tol) -> PeriodicOrbit:

@@ -15,7 +15,8 @@ import numpy as np
 from .errors import ModelError
 
 __all__ = ["check_real", "check_int", "check_count", "check_bool", "check_speeds",
-           "check_blades", "check_text", "check_options", "LARGE", "MAX_BLADES", "MAX_GRID"]
+           "check_blades", "check_text", "check_options", "sequence_items", "LARGE",
+           "MAX_BLADES", "MAX_GRID"]
 
 #: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
 #: squares and products of the model's coefficients overflow double precision
@@ -102,6 +103,18 @@ def check_distinct(name: str, items, text, what: str = "gives a value") -> None:
     would be computed or written twice: ``{name} {what} twice: {text!r}``."""
     if len(set(items)) != len(items):
         raise ModelError(f"{name} {what} twice: {text!r}")
+
+
+def sequence_items(value) -> tuple:
+    """The items of ``value`` as given (not converted: ``float()`` would take True for 1 and
+    "100" for 100), or ``()`` when it is no sequence: a number, or a str or bytes (whose
+    letters are no items). The caller checks their count and kind."""
+    if isinstance(value, (str, bytes)):
+        return ()
+    try:
+        return tuple(value)
+    except TypeError:
+        return ()
 
 
 def check_bool(name: str, value) -> bool:

@@ -40,7 +40,7 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_int
+from ..validation import check_int, sequence_items
 from .components import Blade, Fuselage, Rotor, frozen_array
 from .dampers import Quadratic
 from .elements import Element, linearised, targets
@@ -547,10 +547,7 @@ def rpm_pair(model: GroundModel, rpm, given=(None, None), names=("lo", "hi"),
         raise ModelError(f"give {a} and {b} (in the model's unit) or rpm = ({ends[0]}, "
                          f"{ends[1]}), not both")
     _rpm_needs_si(model, f"{a} and {b}")
-    try:        # the values as given: float() took True for 1 rpm and "100" for 100
-        pair = tuple(rpm) if not isinstance(rpm, (str, bytes)) else ()
-    except TypeError:
-        pair = ()
+    pair = sequence_items(rpm)      # as given: float() took True for 1 rpm, "100" for 100
     if len(pair) != 2:
         raise ModelError(f"rpm must be a pair ({ends[0]}, {ends[1]}) of speeds in rpm, got "
                          f"{rpm!r}")

@@ -346,9 +346,9 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
                 break                   # the centre has cycles: its branches pass there
     # a branch traced one way only (``direction``) from a seed past another's start covers
     # it: hammond1974_hydraulic 240-280 rpm upwards gave 25.13-29.32 and 27.23-29.32 rad/s
+    # (of two that cover each other, the later is kept: the pair order is strict)
     keep = [k for k, hb in enumerate(traced) if not any(
-        j != k and len(other.cycles) >= len(hb.cycles) and (len(other.cycles), j) >
-        (len(hb.cycles), k) and all(_on(other, c) for c in hb.cycles)
+        (len(other.cycles), j) > (len(hb.cycles), k) and all(_on(other, c) for c in hb.cycles)
         for j, other in enumerate(traced))]
     traced, out = [traced[k] for k in keep], [out[k] for k in keep]
     status = Status.FAILED if bad else Status.SUCCESS

@@ -76,7 +76,7 @@ def harmonic_counts(harmonics, route: str | None = None) -> tuple:
     if route == MULTIBLADE and len(h) != 1:
         raise ModelError(f"harmonics must be one count on the multiblade route (a periodic "
                          f"steady state), got {harmonics!r}")
-    if any(v > t for v, t in zip(np.broadcast_to(h, (len(top),)), top)):
+    if any(v > t for v, t in zip(h, top)):         # h has the route's length here
         raise ModelError(f"harmonics must be at most {top if len(top) > 1 else top[0]} on "
                          f"the {route} route, got {harmonics!r}")
     return h

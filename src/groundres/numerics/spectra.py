@@ -292,24 +292,27 @@ def significant_trend(t, amp, settle_tol) -> bool:
     """
     t, amp = np.asarray(t, dtype=float), np.asarray(amp, dtype=float)
     ok = amp > 0
-    t, la = t[ok], np.log(amp[ok])
+    t, amp = t[ok], amp[ok]
     if t.size < 8:
         return False
 
     def trend(tt, aa):
-        slope, _, se = log_linear_fit(tt, np.exp(aa))
+        slope, _, se = log_linear_fit(tt, aa)
         return bool(abs(slope) > 4.0 * se and abs(slope) * (tt[-1] - tt[0]) >
                     10.0 * settle_tol)
 
-    if trend(t, la):
+    if trend(t, amp):
         return True
+    la = np.log(amp)
     period = _modulation_period(la)
     if period is None:
         return False
     k = la.size // period
-    means = [(t[j * period:(j + 1) * period].mean(), la[j * period:(j + 1) * period].mean())
-             for j in range(k)]
-    return k >= 8 and trend(*(np.array(v) for v in zip(*means)))
+    if k < 8:
+        return False
+    whole = slice(0, k * period)            # each period's mean time and geometric mean
+    tm = t[whole].reshape(k, period).mean(axis=1)
+    return trend(tm, np.exp(la[whole].reshape(k, period).mean(axis=1)))
 
 
 def _modulation_period(values) -> int | None:

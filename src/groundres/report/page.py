@@ -218,10 +218,9 @@ def is_report(path) -> bool:
 
 def _pair(speed_range) -> tuple:
     """``speed_range`` as a pair ``(lo, hi)``: ModelError for anything else."""
-    try:
-        pair = tuple(speed_range) if not isinstance(speed_range, (str, bytes)) else ()
-    except TypeError:
-        pair = ()
+    from ..validation import sequence_items
+
+    pair = sequence_items(speed_range)
     if len(pair) != 2:
         raise ModelError(f"speed_range must be a pair (lo, hi) in the model's unit, got "
                          f"{speed_range!r}"[:200])

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import MAX_SPEED, check_real
+from ..validation import MAX_SPEED, check_real, sequence_items
 
 __all__ = ["ramp_profile", "speed_history"]
 
@@ -56,12 +56,7 @@ def _table(profile) -> tuple[np.ndarray, np.ndarray]:
     def bad():
         return ModelError(f"profile must be a pair (times, speeds) of sequences of numbers, "
                           f"got {profile!r}"[:200])
-    if isinstance(profile, (str, bytes)):
-        raise bad()
-    try:
-        pair = list(profile)
-    except TypeError:
-        raise bad() from None
+    pair = sequence_items(profile)
     if len(pair) != 2 or any(isinstance(v, (str, bytes)) for v in pair):
         raise bad()
     try:

@@ -187,6 +187,38 @@ def test_a_basis_that_cannot_resolve_its_harmonics_is_refused():
 
 # -- periodic solutions --------------------------------------------------------------------
 
+def test_eliminated_blocks_are_the_connected_components_of_their_pattern():
+    """The condensation's blocks against a breadth-first search written here: every
+    component once, sorted, components of one size stacked, sizes increasing, each size's
+    components by their first index (the order the elimination's layout relies on)."""
+    from groundres.numerics.harmonic_equations import _blocks
+
+    rng = np.random.default_rng(7)
+    for _ in range(60):
+        e = int(rng.integers(1, 50))
+        pattern = rng.random((e, e)) < 0.08 * rng.random()
+        pattern = pattern | pattern.T | np.eye(e, dtype=bool)
+        seen, comps = set(), []
+        for start in range(e):
+            if start in seen:
+                continue
+            todo, comp = [start], {start}
+            while todo:
+                i = todo.pop()
+                for j in np.flatnonzero(pattern[i]):
+                    if int(j) not in comp:
+                        comp.add(int(j))
+                        todo.append(int(j))
+            seen |= comp
+            comps.append(sorted(comp))
+        want = [np.array([c for c in comps if len(c) == z])
+                for z in sorted({len(c) for c in comps})]
+        got = _blocks(pattern)
+        assert len(got) == len(want)
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g, w)
+
+
 def test_van_der_pol_matches_its_small_mu_series():
     mu = 0.1
     sol = _vdp(mu, 21)

@@ -31,6 +31,8 @@ the unknowns are the coefficients of ``N`` alone and the rest follow by
 from __future__ import annotations
 
 import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from ..errors import ModelError
 from .harmonic_system import HarmonicSystem
@@ -39,19 +41,16 @@ __all__ = ["HarmonicEquations"]
 
 
 def _blocks(pattern) -> list:
-    """Connected components of a symmetric boolean ``pattern`` (e, e) as index arrays, the
-    components of one size stacked (k, size): the reachability matrix closed by repeated
-    squaring (BLAS products, a few for these short chains)."""
+    """Connected components of a symmetric boolean ``pattern`` (e, e) as index arrays, each
+    sorted, ordered by their first index, the components of one size stacked (k, size)
+    (scipy's graph search: the closure by repeated squaring it replaced cost 0.86 of a 1.2 s
+    build of hammond1974_failed's five torus counts)."""
     if not pattern.size:
         return []
-    r = pattern.astype(float)
-    while True:
-        nxt = ((r @ r) > 0).astype(float)
-        if np.array_equal(nxt, r):
-            break
-        r = nxt
-    labels = np.argmax(r > 0, axis=1)               # each index's smallest reachable one
-    comps = [np.flatnonzero(labels == lab) for lab in np.unique(labels)]
+    _, labels = connected_components(csr_matrix(pattern), directed=False)
+    order = np.argsort(labels, kind="stable")              # each component's indices sorted
+    comps = np.split(order, np.cumsum(np.bincount(labels))[:-1])
+    comps.sort(key=lambda c: c[0])
     sizes = sorted({c.size for c in comps})
     return [np.array([c for c in comps if c.size == z]) for z in sizes]
 

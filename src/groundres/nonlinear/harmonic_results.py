@@ -48,14 +48,17 @@ def cycle_amplitudes(model: GroundModel, route: str, solution):
     """``(body dict, hub (x, y), lag (n,), quasi_periodic)`` of a harmonic-balance solution."""
     b, x = solution.basis, solution.coefficients
     m = model.n_body
-    body = _half(b, x[:m])
-    hub = _half(b, model.fuselage.hub @ x[:m])
+    # the fuselage, the hub (and on the torus the blades) in one search: each row's
+    # extremes are its own (TorusBasis.extremes), one call instead of three
+    rows = [x[:m], model.fuselage.hub @ x[:m]] + ([x[m:]] if route != MULTIBLADE else [])
+    half = _half(b, np.concatenate(rows))
+    body, hub = half[:m], half[m:m + 2]
     if route == MULTIBLADE:
         tb, blades = _blade_torus(model, b, x[m:])
         lag = _half(tb, blades)
         quasi = False
     else:
-        lag = _half(b, x[m:])
+        lag = half[m + 2:]
         off = np.flatnonzero(b.harmonics[:, 1] != 0)
         pos = np.concatenate([b.positions(off, mean=False)])
         energy = float(np.sum(x[:m] ** 2))

@@ -55,7 +55,11 @@ def linearisation(solution, theta) -> list:
     # the coefficients vary along the coupled angles only: interpolated once per distinct
     # value of those (a monodromy's phases share their times)
     coupled = list(sys_.coupled_angles())
-    at, where = np.unique(th[:, coupled], axis=0, return_inverse=True)
+    if len(coupled) == 1:           # one angle: a 1-D unique (the rows' one is 20x dearer)
+        at, where = np.unique(th[:, coupled[0]], return_inverse=True)
+        at = at[:, None]
+    else:
+        at, where = np.unique(th[:, coupled], axis=0, return_inverse=True)
     # and along the coupled angles only: the grid's slice at 0 of every other angle
     cut = tuple(slice(None) if j in coupled else 0 for j in range(b.dimension))
     for p in sys_.linear_at(solution.parameter):

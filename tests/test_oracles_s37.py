@@ -476,3 +476,35 @@ def test_orbit_tongue1984_against_own_shooting():
     assert good[0].period == pytest.approx(T, rel=1e-8)
     assert good[0].amplitudes["x"] == pytest.approx(amp, rel=1e-7)
     assert np.max(np.abs(good[0].multipliers)) == pytest.approx(mu, rel=1e-5)
+
+
+# -- 6. reliability ---------------------------------------------------------------------
+def test_reliability_uniform_lag_damper_hammond1974_against_exact_probability(tmp_path):
+    """``groundres reliability`` on hammond1974 with every lag damper uniform on
+    [2000, 4000] N m s/rad (no failures), 256 scrambled Sobol' samples, at 245, 253 and
+    260 rpm. Oracle: at each speed the sample is unstable exactly when its damper is
+    below the critical damper c*(W) where the largest real part of the Coleman-transformed
+    x-y blade equations crosses zero (Brent), so P = (c* - 2000) / 2000; in one dimension
+    the 256 scrambled Sobol' points put one point in each 1/256 of the range, so the
+    estimate is within 1/256 of P. "Anywhere" is the largest of them (the events nest).
+    (The checker's 4096-sample run on 240-265 rpm agreed to 2.1e-4 at every speed.)"""
+    text = (DATA / "hammond1974.toml").read_text() + (
+        "\n[uncertainty]\nsamples = 256\nmethod = \"qmc\"\nseed = 3\n\n"
+        "[uncertainty.parameters]\n"
+        "lag_damper_N_m_s_per_rad = {distribution = \"uniform\", low = 2000.0, high = 4000.0}\n")
+    path = tmp_path / "h.toml"
+    path.write_text(text)
+    from groundres.studies.uncertainty import read_uncertainty
+
+    model = gr.load_model(path)
+    rpm = np.array([245.0, 253.0, 260.0])
+    result = gr.reliability(model, read_uncertainty(path, model=model), rad_s(rpm),
+                            samples=256, sobol_samples=0)
+    h = helicopter("hammond1974")
+    c0 = h.Cz[0]
+    exact = []
+    for r in rpm:
+        c = brentq(lambda c: h.scaled(lag=c / c0).growth(rad_s(r)), 1000.0, 4067.5, xtol=1e-6)
+        exact.append((c - 2000.0) / 2000.0)
+    np.testing.assert_allclose(np.asarray(result.probability, float), exact, atol=1 / 256 + 1e-12)
+    assert abs(result.anywhere.estimate - max(exact)) <= 1 / 256 + 1e-12

@@ -321,6 +321,45 @@ def test_describing_function_junction_tongue1984_singular_point_of_own_determina
     assert 0.036 < nb < 0.037
 
 
+def _df_residual(p, nb):
+    """``F(a, w)``: minus the imaginary part of the fuselage damping c that makes s = i a a
+    root of det(s I - B(c)) (B: the Coleman-transformed blade equations, affine in c), so
+    F = 0 is the describing function's curve (X from c = 2 n0 + 8 a X / (3 pi))."""
+    def delta(a, w, c):
+        B = paper_rotor(p["epsilon"], p["nu0"], c / 2, nb).coleman(w)
+        return np.linalg.det(1j * a * np.eye(B.shape[0]) - B)
+
+    def F(a, w):
+        d0 = delta(a, w, 0.0)
+        d1 = delta(a, w, 1.0) - d0
+        return np.imag(d0 * np.conj(d1)) / abs(d1) ** 2, (-(d0 / d1)).real
+    return F
+
+
+def test_describing_function_gap_at_nb_004_against_own_determinant_and_paper():
+    """``groundres lco --example tongue1984`` (nb~ = 0.04, Fig. 12): no limit cycle between
+    the left branch's fold A (omega~ 1.87439) and the right branch's first fold (3.05453);
+    the triple-valued fold C at 1.63847. Oracle: the folds of the curve F(a, w) = 0 of
+    ``_df_residual`` (F = dF/da = 0, fsolve, central differences). The paper: "zero
+    amplitude is the only solution from about omega = 1.8 up to about 3.1" (the fitted set
+    puts the ends 4.1 % high and 1.5 % low: docs/limit_cycles.md section 6)."""
+    p = paper_set()
+    F = _df_residual(p, p["nb"])
+    h = 1e-6
+    mine = []
+    for guess in ((1.0989, 1.6385), (1.3732, 1.8744), (2.2629, 3.0545)):
+        a, w = fsolve(lambda u: [F(*u)[0], (F(u[0] + h, u[1])[0] - F(u[0] - h, u[1])[0]) / (2 * h)],
+                      guess, xtol=1e-10)
+        X = 3 * math.pi * (F(a, w)[1] - 2 * p["n0"]) / (8 * a)
+        mine.append((w, X))
+    folds = sorted(gr.branches(gr.example("tongue1984")).folds, key=lambda f: f.speed)
+    assert len(folds) == 3
+    for f, (w, X) in zip(folds, mine):
+        assert f.speed == pytest.approx(w, rel=1e-7)
+        assert f.amplitude == pytest.approx(X, rel=1e-6)
+    assert abs(mine[1][0] - 1.8) / 1.8 < 0.05 and abs(mine[2][0] - 3.1) / 3.1 < 0.05
+
+
 # -- 4./5./6. time domain ---------------------------------------------------------------
 def _paper_rhs(p, nb, W, dW=lambda t: 0.0):
     r = math.sqrt(2 * p["epsilon"])

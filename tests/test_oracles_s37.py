@@ -458,12 +458,17 @@ def _own_orbit(p, w, nb, u0):
         J[3:, :3], J[3:, 3:] = -Mi @ K, -Mi @ Cv
         return np.concatenate([f(t, y), (J @ P).ravel()])
 
+    memo = {}
+
     def shoot(u):
-        y = np.zeros(6)
-        y[free] = u[:5]
-        Y = solve_ivp(variational, (0, u[5]), np.concatenate([y, np.eye(6).ravel()]),
-                      method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
-        return y, Y[:6], Y[6:].reshape(6, 6)
+        key = np.asarray(u, float).tobytes()
+        if key not in memo:                 # fsolve asks for G and dG at the same points
+            y = np.zeros(6)
+            y[free] = u[:5]
+            Y = solve_ivp(variational, (0, u[5]), np.concatenate([y, np.eye(6).ravel()]),
+                          method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
+            memo[key] = (y, Y[:6], Y[6:].reshape(6, 6))
+        return memo[key]
 
     def G(u):
         y, yT, _ = shoot(u)

@@ -73,7 +73,9 @@ class SpinUp:
     env_t, env_speed, env_amplitude : ndarray (k,)
         The envelope over the profile: cycle peak times, speeds and amplitudes.
     peak_amplitude, peak_speed, peak_time : float
-        The largest cycle amplitude of the whole run and where it occurs.
+        The largest cycle amplitude of the whole run, the hold at the final speed
+        included (a final speed on a larger limit cycle than the passage met gives that
+        cycle: ``peak_time`` beyond ``t_ramp``), and where it occurs.
     peak_lag, peak_lag_dynamic : float
         Largest blade lag angle (rad; NaN where the model cannot tell); ``peak_lag`` all
         of it, ``peak_lag_dynamic`` the ground-resonance part, the lags less their mean

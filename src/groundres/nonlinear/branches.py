@@ -45,7 +45,9 @@ class Fold(Outcome):
                 "amplitude": self.amplitude, "index": self.index, "status": self.status.code}
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class Branch:
     """A connected run of limit cycles in arclength order, folds included.
 
@@ -98,7 +100,9 @@ class Branch:
                 "message": self.message}
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class Branches(Items):
     """Every limit-cycle branch over ``speed_range`` and the jumps between them.
 
@@ -216,12 +220,15 @@ def _checked_steps(options: dict) -> dict:
     """The options every method's continuation takes, checked once whatever the method:
     ``n_seeds`` an integer in [2, :data:`MAX_SEEDS`] (seeding speeds over the range), the
     arclength steps ``ds`` and ``ds_max`` > 0 (a step <= 0 ran the continuation to a long
-    FAILED message)."""
+    FAILED message); None for a step is the method's own default (harmonic balance's and
+    equivalent linearisation's took None on to a TypeError)."""
     out = dict(options)
     if "n_seeds" in out:
         out["n_seeds"] = check_count("n_seeds", out["n_seeds"], 2, MAX_SEEDS)
     for name in ("ds", "ds_max"):
-        if out.get(name) is not None:
+        if name in out and out[name] is None:
+            del out[name]
+        elif name in out:
             out[name] = check_real(name, out[name], 0.0, low_open=True)
     return out
 

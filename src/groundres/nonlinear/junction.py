@@ -233,7 +233,9 @@ def _junction(model, z, fun, iterations):
                     residual=float(np.max(np.abs(fun(z)))))
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class JunctionCurve:
     """nb~_crit against epsilon (Fig. 13), for several n0~, with a straight-line fit.
 

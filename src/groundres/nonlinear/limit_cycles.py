@@ -68,7 +68,9 @@ class SteadyAmplitudes:
         return float(np.max(lag)) if lag.size and np.all(np.isfinite(lag)) else math.nan
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class LimitCycle(SteadyAmplitudes):
     """One limit cycle (a periodic or quasi-periodic steady state) at one rotor speed.
 
@@ -134,7 +136,9 @@ def speed_index(speeds, i) -> int:
     return int(i)
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class LimitCycles(Items):
     """Every limit cycle found at one or more rotor speeds, by speed then amplitude.
 
@@ -183,14 +187,24 @@ class LimitCycles(Items):
         """The cycles at ``speeds[i]``, ``i`` the index of a speed (0 .. N-1)."""
         i = speed_index(self.speeds, i)
         w = float(self.speeds[i])
+        # the notes of this speed and those of none (at(1) of speeds 1.2, 2.0 said "at 1.2
+        # omega~: 1 cycle(s) swing a blade by up to 32.1 deg" of the cycles at 2.0)
+        notes = tuple(m for m in self.messages if _note_speed(m) in (None, w))
         return LimitCycles(model=self.model, speeds=self.speeds[i:i + 1],
                            cycles=tuple(c for c in self.cycles if c.speed == w),
-                           method=self.method, messages=self.messages, status=self.status)
+                           method=self.method, messages=notes, status=self.status)
 
     def to_dict(self) -> dict:
         return {"model": self.model.name, "method": self.method, "speeds": self.speeds.tolist(),
                 "counts": self.counts.tolist(), "cycles": [c.to_dict() for c in self.cycles],
                 "status": self.status.code, "success": self.success, "messages": list(self.messages)}
+
+
+def _note_speed(message) -> float | None:
+    """The speed a message is about (a :class:`~groundres.status.SpeedMessage` of
+    :func:`~groundres.status.at_speed`), or None for a message of no one speed."""
+    speed = getattr(message, "speeds", {}).get("at")
+    return None if speed is None else float(speed)
 
 
 def given_cycles(cycles, model: GroundModel, speeds) -> LimitCycles:
@@ -408,7 +422,11 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
     from .harmonic import HarmonicSolver
     from .harmonic_cycles import harmonic_cycles
 
-    solver = options.pop("solver", None) or HarmonicSolver(g, options.pop("route", None))
+    # None is the default, not every falsy value: solver=0 or [] was taken for it (harmonic
+    # cycles checks whatever else is given to be a solver of this model)
+    solver = options.pop("solver", None)
+    if solver is None:
+        solver = HarmonicSolver(g, options.pop("route", None))
     cycles, messages, ok = [], [], True
     for w in speeds:
         res = harmonic_cycles(g, float(w), solver=solver, **options)

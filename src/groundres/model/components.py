@@ -18,9 +18,21 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_int, check_real
+from ..validation import check_int, check_real, sequence_items
 
 __all__ = ["Blade", "Rotor", "Fuselage", "frozen_array"]
+
+
+def _matrix(name: str, value) -> np.ndarray:
+    """``value`` as a 2-D float array (a scalar as 1 x 1); ModelError naming the fuselage's
+    ``name`` for what is no array of numbers (a string raised numpy's ValueError)."""
+    try:
+        a = np.atleast_2d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError):
+        a = None
+    if a is None or a.ndim != 2 or isinstance(value, (str, bytes)):
+        raise ModelError(f"fuselage {name} must be a matrix of numbers, got {value!r}"[:200])
+    return a
 
 
 def frozen_array(a) -> np.ndarray:
@@ -86,7 +98,10 @@ class Rotor:
     blades: tuple
 
     def __post_init__(self):
-        blades = tuple(self.blades)
+        blades = sequence_items(self.blades)        # Rotor(5) raised TypeError
+        if not isinstance(self.blades, (tuple, list)):
+            raise ModelError(f"rotor blades must be a sequence of groundres Blade objects, "
+                             f"got {self.blades!r}"[:200])
         if len(blades) < 2:
             raise ModelError(f"rotor must have at least 2 blades, got {len(blades)}")
         if not all(isinstance(b, Blade) for b in blades):
@@ -149,17 +164,19 @@ class Fuselage:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        m = np.atleast_2d(np.asarray(self.mass, dtype=float)).shape[0]
+        m = _matrix("mass", self.mass).shape[0]
         for name in ("mass", "damping", "stiffness"):
-            a = np.atleast_2d(np.asarray(getattr(self, name), dtype=float))
+            a = _matrix(name, getattr(self, name))
             if a.shape != (m, m) or not np.all(np.isfinite(a)):
                 raise ModelError(f"fuselage {name} must be a finite ({m}, {m}) matrix, got "
                                  f"shape {a.shape}")
             if not np.allclose(a, a.T, rtol=1e-12, atol=0.0):
                 raise ModelError(f"fuselage {name} matrix must be symmetric")
             set_(self, name, frozen_array(a))
-        hub = np.asarray(self.hub, dtype=float).reshape(2, -1) if np.size(self.hub) else None
-        if hub is None or hub.shape != (2, m) or not np.all(np.isfinite(hub)):
+        hub = _matrix("hub participation", self.hub)
+        if hub.size == 2 * m:           # a flat (x row, y row) is taken in that order
+            hub = hub.reshape(2, m)
+        if hub.shape != (2, m) or not np.all(np.isfinite(hub)):
             raise ModelError(f"fuselage hub participation must be a finite (2, {m}) matrix")
         set_(self, "hub", frozen_array(hub))
         if np.min(np.linalg.eigvalsh(self.mass)) <= 0:
@@ -170,10 +187,15 @@ class Fuselage:
             if low < -1e-12 * scale:
                 raise ModelError(f"fuselage {name} matrix must be positive semi-definite, its "
                                  f"smallest eigenvalue is {low:g}")
-        names = tuple(self.names) if self.names else tuple(f"q{j + 1}" for j in range(m))
-        if len(names) != m:
-            raise ModelError(f"fuselage names must have {m} entries, got {len(names)}")
-        set_(self, "names", tuple(str(n) for n in names))
+        # None or () for q1 .. qm; the items as given otherwise (a number raised TypeError,
+        # an array numpy's ambiguous truth, 0 was taken for "no names")
+        given = () if self.names is None else self.names
+        names = sequence_items(given) or tuple(f"q{j + 1}" for j in range(m))
+        if not isinstance(given, (tuple, list)) or len(names) != m or \
+                not all(isinstance(n, str) and n for n in names) or len(set(names)) != m:
+            raise ModelError(f"fuselage names must be {m} distinct coordinate names "
+                             f"(strings), got {self.names!r}"[:200])
+        set_(self, "names", names)
 
     @property
     def n_coordinates(self) -> int:
@@ -225,7 +247,11 @@ class Fuselage:
         for label, spec, hx, hy in (("roll", roll, 0.0, -h), ("pitch", pitch, h, 0.0)):
             if spec is None:
                 continue
-            inertia, stiff, damp = (tuple(spec) + (0.0,))[:3]
+            items = sequence_items(spec)         # a number raised TypeError from tuple()
+            if len(items) not in (2, 3):
+                raise ModelError(f"{label} must be (inertia, stiffness[, damping]), got "
+                                 f"{spec!r}"[:200])
+            inertia, stiff, damp = (items + (0.0,))[:3]
             diag_m.append(pos(f"{label} inertia", inertia))
             diag_k.append(pos(f"{label} stiffness", stiff, False))
             diag_c.append(pos(f"{label} damping", damp, False))

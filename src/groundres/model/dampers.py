@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_real
+from ..validation import check_real, sequence_items
 from .damper_law import DamperLaw, check_velocity_amplitude
 
 __all__ = ["Linear", "Quadratic", "LinearQuadratic", "Coulomb", "SmoothFriction",
@@ -437,9 +437,10 @@ class Sum(DamperLaw):
     parts: tuple
 
     def __post_init__(self):
-        parts = tuple(self.parts)
+        parts = sequence_items(self.parts)     # Sum(5) raised TypeError from tuple()
         if not parts or not all(isinstance(p, DamperLaw) for p in parts):
-            raise ModelError("a Sum law needs one or more damper laws")
+            raise ModelError(f"parts of a Sum law must be a sequence of one or more damper "
+                             f"laws, got {self.parts!r}"[:200])
         object.__setattr__(self, "parts", parts)
 
     @property

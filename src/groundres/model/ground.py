@@ -50,6 +50,24 @@ __all__ = ["GroundModel", "PER_BLADE", "as_model", "multiblade_coordinates", "pa
            "model_speeds", "model_range"]
 
 
+def _speed_range(speed_range) -> tuple:
+    """``speed_range`` as ``(lo, hi)``, floats with 0 < lo < hi <= MAX_SPEED (the model's
+    unit): ModelError naming it otherwise (a number or () raised TypeError or ValueError
+    from unpacking)."""
+    from ..validation import MAX_SPEED, check_real
+
+    pair = sequence_items(speed_range)
+    if len(pair) != 2:
+        raise ModelError(f"speed_range must be a pair (low, high) with 0 < low < high, got "
+                         f"{speed_range!r}"[:200])
+    lo, hi = (check_real(f"speed_range {end}", v, 0.0, MAX_SPEED, low_open=True)
+              for end, v in zip(("low", "high"), pair))
+    if not lo < hi:
+        raise ModelError(f"speed_range must be (low, high) with 0 < low < high, got "
+                         f"{speed_range!r}"[:200])
+    return lo, hi
+
+
 def multiblade_coordinates(n_blades: int) -> tuple:
     """Names of the multiblade lag coordinates of n >= 3 blades, in assembly order.
 
@@ -113,13 +131,19 @@ class GroundModel:
             raise ModelError("GroundModel needs a Fuselage and a Rotor")
         if self.units not in ("SI", "scaled"):
             raise ModelError(f"units must be 'SI' or 'scaled', got {self.units!r}")
-        object.__setattr__(self, "elements", tuple(self.elements))
+        for key in ("name", "source"):      # with_name(None) named the model 'None'
+            if not isinstance(getattr(self, key), str):
+                raise ModelError(f"{key} must be a string, got {getattr(self, key)!r}"[:200])
+        # the items as given: tuple() took a number or a string letter by letter (a model
+        # with elements (1.0, 2.0) was built), float() took True and '2' for speeds
+        elements = sequence_items(self.elements)
+        if not isinstance(self.elements, (tuple, list)) or not all(
+                isinstance(e, Element) for e in elements):
+            raise ModelError(f"elements must be a sequence of groundres Elements, got "
+                             f"{self.elements!r}"[:200])
+        object.__setattr__(self, "elements", elements)
         if self.speed_range is not None:
-            lo, hi = (float(v) for v in self.speed_range)
-            if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-                raise ModelError(f"speed_range must be (low, high) with 0 < low < high, got "
-                                 f"{self.speed_range!r}")
-            object.__setattr__(self, "speed_range", (lo, hi))
+            object.__setattr__(self, "speed_range", _speed_range(self.speed_range))
         t = self.fuselage.hub
         object.__setattr__(self, "body_mass",
                            frozen_array(self.fuselage.mass + self.rotor.mass * (t.T @ t)))
@@ -207,7 +231,7 @@ class GroundModel:
         return replace(p, **changes).build(**meta)
 
     def with_name(self, name: str) -> "GroundModel":
-        return replace(self, name=str(name))
+        return replace(self, name=name)
 
     def with_speed_range(self, speed_range) -> "GroundModel":
         return replace(self, speed_range=speed_range)
@@ -260,7 +284,9 @@ class GroundModel:
 
     def with_elements(self, elements) -> "GroundModel":
         """A copy with other nonlinear elements (no longer described by :attr:`parameters`)."""
-        return replace(self, elements=tuple(elements), parameters=None)
+        if not isinstance(elements, (str, bytes)) and hasattr(elements, "__iter__"):
+            elements = tuple(elements)          # a generator too; the rest is checked
+        return replace(self, elements=elements, parameters=None)
 
     # -- speeds and the paper's form ----------------------------------------------------
     @property

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_blades, check_real
+from ..validation import check_blades, check_real, sequence_items
 from .damper_law import DamperLaw
 from .dampers import Quadratic
 
@@ -89,7 +89,11 @@ class PaperForm:
         set_(self, "pb0", check_real("pb0", self.pb0, 0.0))
         set_(self, "n_blades", check_blades("n_blades", self.n_blades))
         if self.blade_damping is not None:
-            values = tuple(self.blade_damping)
+            values = sequence_items(self.blade_damping)    # 0.05 raised TypeError from tuple()
+            if not values:
+                raise ModelError(f"blade_damping must be a sequence of one nb~ per blade "
+                                 f"(n_blades = {self.n_blades}), got "
+                                 f"{self.blade_damping!r}"[:200])
             if len(values) != self.n_blades:
                 raise ModelError(
                     f"blade_damping must have one entry per blade (n_blades = "

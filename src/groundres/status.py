@@ -13,8 +13,11 @@ from __future__ import annotations
 
 import enum
 import math
+from numbers import Integral
 
 import numpy as np
+
+from .errors import ModelError
 
 __all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number", "SpeedMessage",
            "at_speed", "literal"]
@@ -75,10 +78,12 @@ class Status(enum.Enum):
     @classmethod
     def from_code(cls, code: str) -> "Status":
         """The member whose :attr:`code` is ``code``."""
-        try:
-            return cls[str(code).upper()]
-        except KeyError:
-            raise ValueError(f"unknown status code {code!r}") from None
+        # a ModelError (a ValueError still) naming the codes: the rule of every bad input
+        member = cls.__members__.get(code.upper()) if isinstance(code, str) else None
+        if member is None:
+            raise ModelError(f"code must be a status code, one of "
+                             f"{', '.join(m.code for m in cls)}, got {code!r}"[:400])
+        return member
 
     def __str__(self) -> str:
         return self.code
@@ -101,6 +106,15 @@ for _member in Status:
 del _member
 
 
+class _ItemIndexError(ModelError, IndexError):
+    """An index beyond a result's parts: bad input, and the IndexError of a sequence."""
+
+
+class _ItemTypeError(ModelError, TypeError):
+    """An index of a result's parts that is no integer: bad input, and the TypeError of a
+    sequence."""
+
+
 class Items:
     """Mixin for a result that is a sequence of its parts (cycles, orbits, branches, bands):
     ``len``, iteration and indexing go to the tuple named by the class attribute ``items``."""
@@ -117,7 +131,20 @@ class Items:
         return iter(getattr(self, self.items))
 
     def __getitem__(self, k):
-        return getattr(self, self.items)[k]
+        parts = getattr(self, self.items)
+        n = len(parts)
+        if isinstance(k, slice):
+            return parts[k]
+        # an index out of range or of another kind is a ModelError saying what there is
+        # (lc[5] raised "tuple index out of range", lc['x'] a TypeError), and still the
+        # IndexError or TypeError a sequence raises, for the callers that catch those
+        what = f"{type(self).__name__} has {n} {self.items} (index 0..{n - 1} or -{n}..-1)" \
+            if n else f"{type(self).__name__} has no {self.items}"
+        if isinstance(k, bool) or not isinstance(k, Integral):
+            raise _ItemTypeError(f"{what}: index by an integer or a slice, got {k!r}"[:200])
+        if not -n <= k < n:
+            raise _ItemIndexError(f"{what}, got {k}")
+        return parts[k]
 
 
 class Outcome:

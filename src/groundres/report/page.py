@@ -153,6 +153,9 @@ def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: 
     n_speeds = check_int("n_speeds", n_speeds, 10, 20000)
     check_speeds = check_int("check_speeds", check_speeds, 1, 100)
     figures = check_bool("figures", figures)
+    if progress is not None and not callable(progress):     # 5 raised TypeError mid-report
+        raise ModelError(f"progress must be a function progress(key) or None, got "
+                         f"{progress!r}"[:200])
     if sections is not None:
         keys = [s[0] for s in SECTIONS + OPTIONAL_SECTIONS]
         given = [sections] if isinstance(sections, str) else list(sections)
@@ -160,6 +163,8 @@ def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: 
         if isinstance(sections, str) or unknown or not given:
             raise ModelError(f"sections must be a sequence of section keys from "
                              f"{', '.join(keys)}, got {sections!r}"[:300])
+        if len(set(given)) != len(given):
+            raise ModelError(f"sections names a section twice: {sections!r}"[:200])
     options = read_report_options(model_file, model)
     ctx = Context(model=model, speed_range=tuple(float(w) for w in rng), n_speeds=n_speeds,
                   check_speeds=check_speeds, figures=figures, options=options,
@@ -185,6 +190,11 @@ def build_report(model, *, n_speeds: int = 600, check_speeds: int = 6, figures: 
     overall, message = _overall(status, messages)
     return Report(html=page, title=title, sections=status, messages=messages,
                   summary=summary, status=overall, message=message)
+
+
+#: the keywords of :func:`build_report`, which :func:`write_report` passes on
+BUILD_OPTIONS = ("n_speeds", "check_speeds", "figures", "sections", "model_file",
+                 "speed_range", "progress")
 
 
 def _page(title, model, nav, body) -> str:
@@ -239,11 +249,21 @@ def write_report(model, out, *, overwrite: bool = False, names=("out", "overwrit
     ``("--out", "--overwrite")``).
     """
     from ..io.files import check_output, file_path, replacing
-    from ..validation import check_bool
+    from ..validation import check_bool, sequence_items
 
+    # build_report's keywords, by write_report's name (a misspelt one was a TypeError
+    # naming build_report, an internal function)
+    unknown = sorted(set(options) - set(BUILD_OPTIONS))
+    if unknown:
+        raise ModelError(f"{', '.join(unknown)}: not an option of write_report (its options: "
+                         f"overwrite, names, {', '.join(BUILD_OPTIONS)})")
     out = file_path(out, "report")
     overwrite = check_bool("overwrite", overwrite)
-    option, switch = names
+    pair = sequence_items(names)
+    if len(pair) != 2 or not all(isinstance(n, str) for n in pair):
+        raise ModelError(f"names must be a pair of names (for out and overwrite), got "
+                         f"{names!r}"[:200])
+    option, switch = pair
     check = dict(own=is_report, overwrite=overwrite, overwrite_option=switch)
     check_output(option, out, (".html", ".htm"), **check)
     report = build_report(model, **options)

@@ -30,7 +30,9 @@ from .records import Record, read_record
 __all__ = ["AmplitudeDamping", "amplitude_damping", "nonlinear_coordinates"]
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class AmplitudeDamping:
     """Damping against amplitude along a record (:func:`amplitude_damping`).
 

@@ -39,7 +39,6 @@ Each exponent is reported at its strongest image, with the others' frequencies.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -82,7 +81,9 @@ def has_images(poles, speed) -> bool:
     return speed is not None and bool(image_pairs(poles.imag, -poles.real, speed))
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class FloquetFit:
     """The Floquet form of a record's fit (:func:`floquet_fit`).
 

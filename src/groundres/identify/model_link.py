@@ -36,9 +36,14 @@ def _model(model):
     from ..io.reader import example, load_model
     from ..model.ground import GroundModel
 
+    import os
+
     if isinstance(model, GroundModel):
         return model
-    text = str(model)
+    if not isinstance(model, (str, os.PathLike)):     # 5 was looked up as example '5'
+        raise ModelError(f"model must be a GroundModel, a model file (.toml) or an example "
+                         f"name, got {type(model).__name__} {model!r}"[:200])
+    text = os.fspath(model)
     if text.lower().endswith(".toml"):
         return load_model(text)
     return example(text)
@@ -128,7 +133,9 @@ def key_value(model, key: str) -> float:
 
 # -- (b) predicted modes ---------------------------------------------------------------
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class PredictedModes:
     """The model's modes at rotor speeds (:func:`predicted_modes`).
 

@@ -72,6 +72,25 @@ class Record:
     metadata: dict = field(default_factory=dict)
     warnings: tuple = ()
 
+    def __post_init__(self):
+        # the shapes every analysis assumes, checked where the record is made (channels=5
+        # and time='abc' reached a TypeError inside identify_modes; a channel shorter
+        # than the time was read as a record of its own length)
+        if not isinstance(self.source, str):
+            raise ModelError(f"source must be a string, got {self.source!r}"[:200])
+        time = _samples("time", self.time, self.source)
+        if not isinstance(self.channels, dict):
+            raise ModelError(f"{self.source}: channels must be a dict signal -> values, got "
+                             f"{type(self.channels).__name__} {self.channels!r}"[:200])
+        channels = {}
+        for name, values in self.channels.items():
+            channels[name] = _samples(f"channel {name!r}", values, self.source)
+            if channels[name].size != time.size:
+                raise ModelError(f"{self.source}: channel {name!r} has "
+                                 f"{channels[name].size} samples, the time {time.size}")
+        object.__setattr__(self, "time", time)
+        object.__setattr__(self, "channels", channels)
+
     @property
     def n_samples(self) -> int:
         return int(self.time.size)
@@ -122,6 +141,19 @@ class Record:
         drop = set(signals)
         return replace(self, channels={k: v for k, v in self.channels.items()
                                        if k not in drop})
+
+
+def _samples(name: str, values, source: str) -> np.ndarray:
+    """``values`` as a 1-D float array (NaN kept: :func:`~groundres.identify.checks.check_record`
+    says where values are missing); ModelError naming ``name`` otherwise."""
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or arr.ndim != 1 or isinstance(values, (str, bytes)):
+        raise ModelError(f"{source}: {name} must be a 1-D sequence of numbers, got "
+                         f"{values!r}"[:200])
+    return arr
 
 
 #: the largest record read (a 60 s record of 20 channels at 10 kHz is ~200 MB of CSV)

@@ -58,7 +58,9 @@ def _modal_keys(frequency, damping_ratio, decay_rate) -> dict:
             | _keys("damping_ratio", damping_ratio) | _keys("decay_rate_per_s", decay_rate))
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class MovingBlockEstimate:
     """One mode by moving-block analysis of one band-passed channel.
 
@@ -110,7 +112,9 @@ METHOD = "era+least_squares"
 FLOQUET_METHOD = "era+floquet_least_squares"
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class IdentifiedMode:
     """One mode of a record (fixed frame; module docstring for the conventions).
 
@@ -188,7 +192,9 @@ class IdentifiedMode:
         return out
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class Identification:
     """The modes of one record (:func:`groundres.identify.analysis.identify_modes`).
 

@@ -68,7 +68,9 @@ def rpm_windows(rec: Record, *, tolerance: float = 0.01, min_duration: float = M
     return out
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class Sweep:
     """Identified records of a speed sweep (:func:`identify_sweep`), by speed; ``records``
     the records (rpm windows) themselves, in the same order."""
@@ -104,6 +106,10 @@ def identify_sweep(records, *, speed=None, rpm=None, windows: bool = True,
         raise ModelError(f"records must be a sequence of records (paths or Records), got "
                          f"{type(records).__name__} {records!r}; one record is "
                          f"[record]"[:200])
+    records = list(records)
+    if not records:             # answered an empty Sweep, as if a sweep had been identified
+        raise ModelError("records must name at least one record (a path or a Record), got "
+                         "none")
     parts = []
     for r in records:
         rec = read_record(r) if not isinstance(r, Record) else r
@@ -119,7 +125,9 @@ def identify_sweep(records, *, speed=None, rpm=None, windows: bool = True,
                  records=tuple(parts[k] for k in order))
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class SweepComparison:
     """Measured modes against the model's prediction (:func:`compare_sweep`).
 

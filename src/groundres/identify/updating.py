@@ -60,7 +60,9 @@ def match_modes(poles, predicted) -> list:
     return [(int(i), int(j)) for i, j in zip(rows, cols) if cost[i, j] <= _MATCH]
 
 
-@dataclass(frozen=True)
+# eq=False: its arrays compare elementwise, not to one bool (== raised numpy's
+# 'truth value of an array is ambiguous'); a result equals itself only, as a model does
+@dataclass(frozen=True, eq=False)
 class ModelFit:
     """Fitted model-file keys (:func:`fit_model`).
 
@@ -142,7 +144,13 @@ def fit_model(identifications, model, keys, *, max_nfev: int = 200) -> ModelFit:
     if isinstance(keys, (str, bytes)):          # not its letters, one key each
         raise ModelError(f"keys must be a sequence of [helicopter] key names, got {keys!r}; "
                          f"one key is [{keys!r}]")
-    keys = tuple(keys)
+    from ..validation import sequence_items
+
+    given_keys, keys = keys, sequence_items(keys)
+    if not keys and not isinstance(given_keys, (tuple, list)) or \
+            not all(isinstance(k, str) for k in keys):      # 5, [5]: TypeError from re
+        raise ModelError(f"keys must be a sequence of [helicopter] key names (strings), got "
+                         f"{given_keys!r}"[:200])
     if not keys:
         raise ModelError("keys must name at least one [helicopter] key to fit, got none")
     check_distinct("keys", keys, list(keys), "names a key")
@@ -167,7 +175,8 @@ def fit_model(identifications, model, keys, *, max_nfev: int = 200) -> ModelFit:
     data = measured_modes(identifications)
     if not data:
         raise ModelError("model updating needs identified modes with a rotor speed (give "
-                         "--rpm, or records with an rpm column)")
+                         "identify_modes speed or rpm, --rpm on the command line, or "
+                         "records with an rpm column)")
     speeds = np.array(sorted({d[0] for d in data}))
     v0 = np.array([key_value(model, k) for k in keys])
     bad = [k for k, v in zip(keys, v0) if not v > 0]

@@ -253,7 +253,7 @@ def _check_grid(model: GroundModel, grid) -> tuple:
         except (TypeError, ValueError):
             arr = np.array([np.nan])
         if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)) or \
-                any(isinstance(v, (bool, np.bool_)) for v in raw):
+                any(isinstance(v, (bool, np.bool_, str, bytes)) for v in raw):
             raise ModelError(f"grid {name} must be a non-empty list of finite numbers, "
                              f"got {values!r}")
         check_distinct(f"grid {name}", arr.tolist(), values)

@@ -58,7 +58,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.keys import HELICOPTER_KEYS, MODEL_KEYS
 from ..io.reader import load_model
-from ..model.ground import PER_BLADE, as_model
+from ..model.ground import PER_BLADE, GroundModel, as_model
 from ..model.paper_form import PaperForm
 from ..numerics.distributions import Bernoulli, Distribution, distribution_from_dict
 from ..numerics.sampling import U_MAX, U_MIN
@@ -167,6 +167,9 @@ def read_uncertainty(path, model=None) -> Uncertainty:
     from ..io.files import read_toml
 
     model = load_model(path) if model is None else model
+    if not isinstance(model, GroundModel):      # 5 raised AttributeError on .parameters
+        raise ModelError(f"model must be the file's GroundModel (as load_model reads it) or "
+                         f"None, got {type(model).__name__} {model!r}"[:200])
     table = read_toml(path).get("uncertainty")      # the file's checks, as load_model's
     if not isinstance(table, dict):
         raise ModelError(f"{path}: [uncertainty]: table is missing (a reliability study "

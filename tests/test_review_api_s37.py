@@ -307,3 +307,18 @@ def test_indexing_a_result_beyond_its_parts_says_what_it_has(index):
         lc[index]
     assert isinstance(err.value, IndexError if isinstance(index, int) and
                       not isinstance(index, bool) else TypeError)
+
+
+def test_branches_says_why_the_polynomial_method_does_not_apply():
+    """branches(hammond1974_hydraulic, method="polynomial") said "method must be 'auto' or
+    one of hb, el ..., got 'polynomial'", as if the method were misspelt, where
+    limit_cycles says it does not apply and why. Oracle: limit_cycles' refusal of the same
+    method on the same model, whose words branches now uses."""
+    with pytest.raises(ModelError, match="does not apply to 'hammond1974_hydraulic': the "
+                                         "polynomial method needs the paper's form"):
+        gr.limit_cycles(HYDRAULIC, 26.0, method="polynomial")
+    with pytest.raises(ModelError, match="does not apply to 'hammond1974_hydraulic': the "
+                                         "polynomial method needs the paper's form"):
+        gr.branches(HYDRAULIC, method="polynomial")
+    with pytest.raises(ModelError, match="method must be 'auto' or one of hb, el"):
+        gr.branches(HYDRAULIC, method="polynomal")

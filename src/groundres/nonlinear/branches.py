@@ -22,7 +22,7 @@ from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
 from ..status import Items, Outcome, Status
 from ..validation import check_bool, check_count, check_options, check_real, check_text
-from .limit_cycles import linear_note, methods_for
+from .limit_cycles import METHODS, linear_note, methods_for
 
 __all__ = ["Fold", "Branch", "Branches", "branches"]
 
@@ -193,6 +193,10 @@ def branches(model, lo: float | None = None, hi: float | None = None, *, rpm=Non
     available = methods_for(g)
     check_text("method", method)
     method = available[0] if method == "auto" else method
+    if method in METHODS and method not in available:     # limit_cycles' words for it
+        raise ModelError(f"method {method!r} does not apply to {g.name!r}: the polynomial "
+                         f"method needs the paper's form (fuselage in x only, identical "
+                         f"blades, one gear damper in x); use one of {', '.join(available)}")
     if method not in available:
         raise ModelError(f"method must be 'auto' or one of {', '.join(available)} for "
                          f"{g.name!r}, got {method!r}")

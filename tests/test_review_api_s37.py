@@ -322,3 +322,20 @@ def test_branches_says_why_the_polynomial_method_does_not_apply():
         gr.branches(HYDRAULIC, method="polynomial")
     with pytest.raises(ModelError, match="method must be 'auto' or one of hb, el"):
         gr.branches(HYDRAULIC, method="polynomal")
+
+
+def test_load_sweep_refuses_a_path_that_is_no_path_or_no_sweep(tmp_path):
+    """load_sweep(5) raised TypeError from os.fspath, load_sweep of an HTML page or of a
+    folder xarray's ValueError ("did not find a match in any of xarray's currently
+    installed IO backends"). Oracle: load_sweep of a missing file, which already says
+    "no sweep results found" in a ModelError, and the rule of every other path of the
+    API (load_model(5): "must be given by its path")."""
+    with pytest.raises(ModelError, match="no sweep results found"):
+        gr.load_sweep(tmp_path / "missing.nc")
+    page = tmp_path / "page.html"
+    page.write_text("<html></html>")
+    for path, match in [(5, "must be given by its path"),
+                        (page, "not a netCDF file of sweep results"),
+                        (tmp_path, "not a netCDF file of sweep results")]:
+        with pytest.raises(ModelError, match=match):
+            gr.load_sweep(path)

@@ -235,7 +235,9 @@ def load_sweep(out):
     """
     import xarray as xr
 
-    out = os.fspath(out)
+    from ..io.files import file_path
+
+    out = file_path(out, "sweep output")        # 5 raised TypeError from os.fspath
     store = ChunkStore(out)
     manifest = store.manifest()
     if manifest is not None:
@@ -244,7 +246,11 @@ def load_sweep(out):
                              {c: store.read(c) for c in store.done()}, manifest["attrs"])
     if not os.path.exists(out):
         raise ModelError(f"out {out!r}: no sweep results found")
-    ds = xr.load_dataset(out)
+    try:        # a file of another kind (or a folder) raised xarray's ValueError, OSError
+        ds = xr.load_dataset(out)
+    except (OSError, ValueError) as exc:
+        raise ModelError(f"out {out!r}: not a netCDF file of sweep results "
+                         f"({str(exc).splitlines()[0][:160]})") from None
     try:
         return ds.assign(status=ds["status"].copy(data=statuses(ds["status"].values)))
     except (KeyError, TypeError, ValueError) as exc:

@@ -339,3 +339,29 @@ def test_load_sweep_refuses_a_path_that_is_no_path_or_no_sweep(tmp_path):
                         (tmp_path, "not a netCDF file of sweep results")]:
         with pytest.raises(ModelError, match=match):
             gr.load_sweep(path)
+
+
+def test_the_limit_cycle_plots_name_a_quantity_or_result_they_cannot_draw():
+    """plots.limit_cycles.limit_cycles_plot(limit_cycles(tongue1984, ...), "y") raised
+    KeyError 'y' (tongue1984 moves in x only), a Branches given to it AttributeError
+    ('Branches' object has no attribute 'speeds'), and plots.lco.branches_plot of a
+    LimitCycles AttributeError too. Oracle: the model's coordinates (x) and the
+    documented quantities lag and frequency, each of which is drawn."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from groundres.plots.lco import branches_plot
+    from groundres.plots.limit_cycles import limit_cycles_plot
+
+    cycles = gr.limit_cycles(TONGUE, [1.2, 1.5])
+    for quantity in ("x", "lag", "frequency"):
+        assert limit_cycles_plot(cycles, quantity) is not None
+    plt.close("all")
+    with pytest.raises(ModelError, match="quantity must be one of x, lag, frequency, got 'y'"):
+        limit_cycles_plot(cycles, "y")
+    with pytest.raises(ModelError, match="result must be a LimitCycles"):
+        limit_cycles_plot(object())
+    with pytest.raises(ModelError, match="result must be a Branches"):
+        branches_plot(cycles)

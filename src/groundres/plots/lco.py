@@ -41,6 +41,12 @@ def _branch_lines(ax, branch, x, y, color, label):
 def branches_plot(result, ax=None, *, color="k", label=None):
     """X~ against omega~ for every branch of a :class:`~groundres.nonlinear.branches.Branches`
     of a scaled model (the paper's groups)."""
+    from ..errors import ModelError
+    from ..nonlinear.branches import Branches
+
+    if not isinstance(result, Branches):    # a LimitCycles raised AttributeError
+        raise ModelError(f"result must be a Branches (the result of branches), got "
+                         f"{type(result).__name__}")
     ax = _axes(ax)
     for b in result.branches:
         _branch_lines(ax, b, b.speed, b.amplitude, color, label)

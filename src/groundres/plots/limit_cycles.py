@@ -75,8 +75,19 @@ def limit_cycles_plot(result, quantity: str = "x", ax=None, *, units=None, bands
     """
     import matplotlib.pyplot as plt
 
+    from ..errors import ModelError
     from ..io.units import Units
+    from ..nonlinear.limit_cycles import LimitCycles
 
+    # what the plot can draw, by name (another result raised AttributeError, a quantity
+    # the model has not, "y" of tongue1984, a KeyError from the cycle's amplitudes)
+    if not isinstance(result, LimitCycles):
+        raise ModelError(f"result must be a LimitCycles (the result of limit_cycles), got "
+                         f"{type(result).__name__}")
+    allowed = tuple(result.model.fuselage.names) + ("lag", "frequency")
+    if quantity not in allowed:
+        raise ModelError(f"quantity must be one of {', '.join(allowed)}, got "
+                         f"{quantity!r}"[:200])
     units = Units(result.model) if units is None else units
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 3.2))

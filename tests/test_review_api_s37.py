@@ -365,3 +365,18 @@ def test_the_limit_cycle_plots_name_a_quantity_or_result_they_cannot_draw():
         limit_cycles_plot(object())
     with pytest.raises(ModelError, match="result must be a Branches"):
         branches_plot(cycles)
+
+
+@pytest.mark.parametrize("groups, match", [
+    ({}, "missing: epsilon, nu0, n0, nb"), ({"epsilon": 0.04}, "missing: nu0, n0, nb"),
+    ({"epsilon": 0.04, "nu0": 0.25, "n0": 0.025, "nb": 0.04, "eps": 0.1}, "eps: not a group"),
+])
+def test_from_paper_names_a_missing_or_misspelt_group(groups, match):
+    """GroundModel.from_paper() and from_paper(epsilon=0.04) raised PaperForm's TypeError
+    ("missing 4 required positional arguments"), a misspelt group its "unexpected keyword
+    argument". Oracle: the paper's four groups of Eqs. (7)-(9), with which the model is
+    built and has them (its paper form's nb is the one given)."""
+    full = {"epsilon": 0.04, "nu0": 0.25, "n0": 0.025, "nb": 0.04}
+    assert gr.GroundModel.from_paper(**full).paper.nb == 0.04
+    with pytest.raises(ModelError, match=match):
+        gr.GroundModel.from_paper(**groups)

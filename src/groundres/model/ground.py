@@ -166,13 +166,23 @@ class GroundModel:
         are then the paper's: ``eta~ = kappa (n/2) zeta_1s``, ``phi~ = kappa (n/2)
         zeta_1c``.
         """
-        if paper is None:
-            paper = PaperForm(**groups)
-        elif groups:
-            paper = paper.with_(**groups)
-        if not isinstance(paper, PaperForm):
+        if paper is not None and not isinstance(paper, PaperForm):
             raise ModelError(f"from_paper needs a PaperForm or the paper's groups, got "
-                             f"{paper!r}")
+                             f"{paper!r}"[:200])
+        from dataclasses import fields
+
+        # the groups by name (a misspelt or missing one raised PaperForm's TypeError)
+        known = [f.name for f in fields(PaperForm)]
+        unknown = sorted(set(groups) - set(known))
+        missing = [k for k in ("epsilon", "nu0", "n0", "nb") if k not in groups]
+        if unknown or (paper is None and missing):
+            raise ModelError("from_paper needs a PaperForm or the paper's groups epsilon, "
+                             "nu0, n0, nb (and optionally pb0, n_blades, blade_damping, "
+                             "kappa, damper); "
+                             + (f"{', '.join(unknown)}: not a group" if unknown else
+                                f"missing: {', '.join(missing)}"))
+        paper = PaperForm(**groups) if paper is None else \
+            paper.with_(**groups) if groups else paper
         kappa = 1.0 if paper.kappa is None else float(paper.kappa)
         n = paper.n_blades
         if n == 2 and not paper.epsilon < 0.5:

@@ -380,3 +380,17 @@ def test_from_paper_names_a_missing_or_misspelt_group(groups, match):
     assert gr.GroundModel.from_paper(**full).paper.nb == 0.04
     with pytest.raises(ModelError, match=match):
         gr.GroundModel.from_paper(**groups)
+
+
+@pytest.mark.parametrize("law", [gr.Quadratic(1.0), gr.Coulomb(1.0), gr.Linear(1.0)])
+def test_a_laws_equivalent_damping_refuses_text_and_bools(law):
+    """Quadratic(1.0).equivalent_damping('x') raised numpy's ValueError (could not convert
+    string to float), equivalent_damping(True) answered the damping at V = 1. Oracle: the
+    law's own check of a number out of range ("V must be finite and in (0, inf)"), and
+    the closed form at a number, c_eq = 8 g V / (3 pi) for the quadratic law."""
+    assert gr.Quadratic(1.0).equivalent_damping(2.0) == pytest.approx(16.0 / (3.0 * np.pi))
+    with pytest.raises(ModelError, match=r"V must be finite and in \(0, inf\)"):
+        law.equivalent_damping(-1.0)
+    for v in ("x", True):
+        with pytest.raises(ModelError, match="V must be a number or an array of numbers"):
+            law.equivalent_damping(v)

@@ -34,7 +34,14 @@ __all__ = ["DamperLaw", "check_velocity_amplitude"]
 
 def check_velocity_amplitude(v_amplitude) -> np.ndarray:
     """Velocity amplitudes as an array, each finite and > 0 (ModelError otherwise)."""
-    v = np.asarray(v_amplitude, dtype=float)
+    try:        # 'x' raised numpy's ValueError, None its TypeError, True was 1
+        v = None if isinstance(v_amplitude, (bool, np.bool_, str, bytes)) else \
+            np.asarray(v_amplitude, dtype=float)
+    except (TypeError, ValueError):
+        v = None
+    if v is None:
+        raise ModelError(f"velocity amplitude V must be a number or an array of numbers, "
+                         f"got {v_amplitude!r}"[:200])
     if v.size and not (v.min() > 0 and v.max() < np.inf):        # NaN fails both
         bad = v[~np.isfinite(v) | (v <= 0)].ravel()[0]
         raise ModelError(f"velocity amplitude V must be finite and in (0, inf), got {bad:g}")

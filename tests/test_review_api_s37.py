@@ -153,12 +153,14 @@ def test_a_sweep_grid_value_given_as_text_is_refused():
 
 
 @pytest.mark.parametrize("code", ["nope", 5, None])
-def test_an_unknown_status_code_is_a_model_error_listing_the_codes(code):
-    """Status.from_code("nope") raised a bare ValueError, and 5 was looked up as "5".
-    Oracle: the members' own codes (Status.PERIODIC.code == "periodic"), each of which
-    reads back to its member; a ModelError is still a ValueError."""
+def test_an_unknown_status_code_is_refused_listing_the_codes(code):
+    """Status.from_code("nope") said only "unknown status code", and 5 was looked up as
+    "5". Oracle: the members' own codes (Status.PERIODIC.code == "periodic"), each of
+    which reads back to its member. A ValueError (ModelError's base), not a ModelError:
+    groundres.errors imports status, which therefore cannot import errors
+    (test_architecture's no-cycle rule)."""
     assert all(gr.Status.from_code(s.code) is s for s in gr.Status)
-    with pytest.raises(ModelError, match="code must be a status code, one of success"):
+    with pytest.raises(ValueError, match="code must be a status code, one of success"):
         gr.Status.from_code(code)
 
 
@@ -296,17 +298,16 @@ def test_the_parts_of_a_model_refuse_what_is_no_part(call, match):
 
 @pytest.mark.parametrize("index", [5, -3, "x", True, 1.0])
 def test_indexing_a_result_beyond_its_parts_says_what_it_has(index):
-    """limit_cycles(tongue1984, [1.2, 1.3])[5] raised "tuple index out of range" (an
-    IndexError naming no result), ["x"] a TypeError and [True] gave the second cycle,
-    where at() refuses each by name (s36). Oracle: the result's own parts (two cycles,
-    lc[0] and lc[-1] the cycles at 1.2 and 1.3, a slice a tuple of them); the refusal is
-    a ModelError and still the IndexError or TypeError a sequence raises."""
+    """limit_cycles(tongue1984, [1.2, 1.3])[5] raised "tuple index out of range" (naming no
+    result), ["x"] "tuple indices must be integers" and [True] gave the second cycle.
+    Oracle: the result's own parts (two cycles, lc[0] and lc[-1] the cycles at 1.2 and
+    1.3, a slice a tuple of them). The IndexError or TypeError of a sequence, with the
+    count: status cannot import groundres.errors (errors imports status)."""
     lc = gr.limit_cycles(TONGUE, [1.2, 1.3])
     assert (lc[0].speed, lc[-1].speed) == (1.2, 1.3) and lc[0:2] == lc.cycles
-    with pytest.raises(ModelError, match="LimitCycles has 2 cycles") as err:
+    kind = IndexError if isinstance(index, int) and not isinstance(index, bool) else TypeError
+    with pytest.raises(kind, match=r"LimitCycles has 2 cycles \(index 0\.\.1 or -2\.\.-1\)"):
         lc[index]
-    assert isinstance(err.value, IndexError if isinstance(index, int) and
-                      not isinstance(index, bool) else TypeError)
 
 
 def test_branches_says_why_the_polynomial_method_does_not_apply():

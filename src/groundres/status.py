@@ -17,7 +17,6 @@ from numbers import Integral
 
 import numpy as np
 
-from .errors import ModelError
 
 __all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number", "SpeedMessage",
            "at_speed", "literal"]
@@ -78,10 +77,11 @@ class Status(enum.Enum):
     @classmethod
     def from_code(cls, code: str) -> "Status":
         """The member whose :attr:`code` is ``code``."""
-        # a ModelError (a ValueError still) naming the codes: the rule of every bad input
+        # a ValueError naming the codes (not ModelError: errors imports this module), and
+        # 5 is not looked up as "5"
         member = cls.__members__.get(code.upper()) if isinstance(code, str) else None
         if member is None:
-            raise ModelError(f"code must be a status code, one of "
+            raise ValueError(f"code must be a status code, one of "
                              f"{', '.join(m.code for m in cls)}, got {code!r}"[:400])
         return member
 
@@ -106,15 +106,6 @@ for _member in Status:
 del _member
 
 
-class _ItemIndexError(ModelError, IndexError):
-    """An index beyond a result's parts: bad input, and the IndexError of a sequence."""
-
-
-class _ItemTypeError(ModelError, TypeError):
-    """An index of a result's parts that is no integer: bad input, and the TypeError of a
-    sequence."""
-
-
 class Items:
     """Mixin for a result that is a sequence of its parts (cycles, orbits, branches, bands):
     ``len``, iteration and indexing go to the tuple named by the class attribute ``items``."""
@@ -135,15 +126,16 @@ class Items:
         n = len(parts)
         if isinstance(k, slice):
             return parts[k]
-        # an index out of range or of another kind is a ModelError saying what there is
-        # (lc[5] raised "tuple index out of range", lc['x'] a TypeError), and still the
-        # IndexError or TypeError a sequence raises, for the callers that catch those
+        # an index out of range or of another kind says what there is (lc[5] raised "tuple
+        # index out of range", lc[True] gave the second part). The IndexError and
+        # TypeError of a sequence, not ModelError: errors imports this module (speed_error),
+        # so this one cannot import errors (tests/test_architecture.py: no import cycle)
         what = f"{type(self).__name__} has {n} {self.items} (index 0..{n - 1} or -{n}..-1)" \
             if n else f"{type(self).__name__} has no {self.items}"
         if isinstance(k, bool) or not isinstance(k, Integral):
-            raise _ItemTypeError(f"{what}: index by an integer or a slice, got {k!r}"[:200])
+            raise TypeError(f"{what}: index by an integer or a slice, got {k!r}"[:200])
         if not -n <= k < n:
-            raise _ItemIndexError(f"{what}, got {k}")
+            raise IndexError(f"{what}, got {k}")
         return parts[k]
 
 

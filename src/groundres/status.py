@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import enum
 import math
+from numbers import Integral
 
 import numpy as np
+
 
 __all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number", "SpeedMessage",
            "at_speed", "literal"]
@@ -75,10 +77,13 @@ class Status(enum.Enum):
     @classmethod
     def from_code(cls, code: str) -> "Status":
         """The member whose :attr:`code` is ``code``."""
-        try:
-            return cls[str(code).upper()]
-        except KeyError:
-            raise ValueError(f"unknown status code {code!r}") from None
+        # a ValueError naming the codes (not ModelError: errors imports this module), and
+        # 5 is not looked up as "5"
+        member = cls.__members__.get(code.upper()) if isinstance(code, str) else None
+        if member is None:
+            raise ValueError(f"code must be a status code, one of "
+                             f"{', '.join(m.code for m in cls)}, got {code!r}"[:400])
+        return member
 
     def __str__(self) -> str:
         return self.code
@@ -117,7 +122,21 @@ class Items:
         return iter(getattr(self, self.items))
 
     def __getitem__(self, k):
-        return getattr(self, self.items)[k]
+        parts = getattr(self, self.items)
+        n = len(parts)
+        if isinstance(k, slice):
+            return parts[k]
+        # an index out of range or of another kind says what there is (lc[5] raised "tuple
+        # index out of range", lc[True] gave the second part). The IndexError and
+        # TypeError of a sequence, not ModelError: errors imports this module (speed_error),
+        # so this one cannot import errors (tests/test_architecture.py: no import cycle)
+        what = f"{type(self).__name__} has {n} {self.items} (index 0..{n - 1} or -{n}..-1)" \
+            if n else f"{type(self).__name__} has no {self.items}"
+        if isinstance(k, bool) or not isinstance(k, Integral):
+            raise TypeError(f"{what}: index by an integer or a slice, got {k!r}"[:200])
+        if not -n <= k < n:
+            raise IndexError(f"{what}, got {k}")
+        return parts[k]
 
 
 class Outcome:

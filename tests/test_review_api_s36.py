@@ -88,7 +88,7 @@ def test_branches_by_harmonic_balance_check_their_continuation_options(options, 
     ({"rtol": 5.0}, "rtol must be in"), ({"floor": 3.0}, "floor must be in"),
     ({"n_window": 1}, "n_window must be an integer"), ({"t_max": -1.0}, "t_max must be in"),
     ({"ceiling": -1.0}, "ceiling must be in"),
-    ({"atol": -1.0}, r"atol must be in \[0, inf\), got -1$"),
+    ({"atol": -1.0}, r"atol must be in \[0, 0.0001\], got -1$"),
 ])
 def test_compare_refuses_a_bad_simulate_option_instead_of_failing_every_row(option, match):
     """compare(tongue1984, 1.3, rtol=5) answered status FAILED, its one row "simulation

@@ -272,11 +272,12 @@ def test_a_law_that_jumps_is_refused_not_shot_for_minutes():
 
 def test_tol_seeds_and_cycles_of_the_wrong_kind_are_refused():
     """A review: tol=-1 was accepted (limit_cycles refuses it: a residual tolerance in
-    (0, 1]); seeds="bogus" and cycles=5 were AttributeErrors from inside (field.py,
+    (0, MAX_TOL], 1e-4 since s37, where tol=1 had answered a wrong orbit); seeds="bogus"
+    and cycles=5 were AttributeErrors from inside (field.py,
     orbits.py). Oracle: the docstring's types, named in the message."""
     tongue = example("tongue1984")
     for tol in (-1.0, 0.0, 2.0):
-        with pytest.raises(ModelError, match=r"tol must be in \(0, 1\]"):
+        with pytest.raises(ModelError, match=r"tol must be in \(0, 0.0001\]"):
             periodic_orbits(tongue, 1.3, tol=tol)
     for seeds in ("bogus", 5, [1.0], [(np.zeros(12),)]):
         with pytest.raises(ModelError, match=r"seeds must be limit cycles .* \(y0, period\) "

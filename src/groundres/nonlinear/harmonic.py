@@ -314,9 +314,13 @@ def solver_for(model, route, solver) -> HarmonicSolver:
     """``solver`` checked to be a HarmonicSolver of ``model``, or a new one on ``route``."""
     if solver is None:
         return HarmonicSolver(model, route)
-    if not isinstance(solver, HarmonicSolver) or solver.model is not as_model(model):
-        raise ModelError("solver must be a HarmonicSolver of this model (its equations are "
-                         "the model's)")
+    if not isinstance(solver, HarmonicSolver):
+        raise ModelError(f"solver must be a HarmonicSolver of this model (its equations are "
+                         f"the model's), got {type(solver).__name__} {solver!r}"[:200])
+    if solver.model is not as_model(model):
+        raise ModelError(f"solver must be a HarmonicSolver of this model (its equations are "
+                         f"the model's), got the solver of another model object "
+                         f"({solver.model.name!r}): build it from this one")
     return solver
 
 

@@ -47,7 +47,7 @@ __all__ = ["Comparison", "ComparisonRow", "compare"]
 _OSCILLATING = (Status.PERIODIC, Status.QUASI_PERIODIC, Status.NOT_SETTLED)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ComparisonRow:
     """One cycle of the approximation (or a speed without a stable one) and the exact answers.
 
@@ -89,7 +89,7 @@ class ComparisonRow:
                 "status": self.status.code, "success": self.success, "message": self.message}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Comparison:
     """:func:`compare` at every speed: rows by speed, then cycle amplitude."""
 

@@ -60,7 +60,7 @@ from .forms import lags_known, paper_applies
 
 __all__ = ["PeriodicOrbit", "PeriodicOrbits", "periodic_orbits", "orbit_from_seed",
            "make_orbit", "choose_method", "STABILITY_MARGIN", "MAX_SEED_AMPLITUDE",
-           "MAX_SEED_SI"]
+           "MAX_SEED_SI", "MAX_TOL"]
 
 #: A non-trivial multiplier counts as unstable when ``|mu| > 1 + STABILITY_MARGIN``
 #: (the multipliers are computed to about 1e-8 from an rtol 1e-11 monodromy).
@@ -72,12 +72,15 @@ MAX_SEED_AMPLITUDE = 1e4
 #: multiblade coordinates): the top of the approximation's amplitude scan; a seed 1e5 times
 #: hammond1974_hydraulic's orbit ran for minutes
 MAX_SEED_SI = 10.0
+#: the loosest residual tolerance of the shooting: tol 1.0 answered tongue1984's orbit at
+#: omega~ 1.3 CONVERGED with x~ 0.8383 (0.8313 at 1e-9) and a trivial multiplier 0.9963
+MAX_TOL = 1e-4
 _SAMPLES = 1024          # samples of one period for the amplitudes
 _AZIMUTHS = 128          # azimuth samples of the blades' torus
 _HARMONICS = 5
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PeriodicOrbit(SteadyAmplitudes):
     """One periodic orbit at one rotor speed, in the model's units (module docstring).
 
@@ -135,7 +138,7 @@ class PeriodicOrbit(SteadyAmplitudes):
                 "residual_norm": self.residual_norm, "iterations": self.iterations}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PeriodicOrbits(Items):
     """Every distinct periodic orbit found at the speeds (converged by amplitude, then the
     failed seeds). ``status``: the seeding limit cycles' own where they failed
@@ -370,6 +373,9 @@ def _checked_seeds(seeds, g) -> list:
     if isinstance(seeds, (str, bytes)) or not isinstance(seeds, Iterable):
         raise ModelError(f"{what}, got {seeds!r}"[:200])
     out = list(seeds)
+    if not out:
+        raise ModelError(f"{what}; got none (leave seeds out for the limit cycles at the "
+                         f"speed)")
     for s in out:
         if isinstance(s, LimitCycle):
             if s.mode is None and s.state is None:
@@ -406,11 +412,11 @@ def periodic_orbits(model, speed=None, *, rpm=None, seeds=None, method: str = "a
     method : {"auto", "paper", "multiblade"}
         The coordinates shot in (module docstring); ``"auto"``: the paper's where it applies.
     tol : float
-        Newton's residual tolerance, in (0, 1].
+        Newton's residual tolerance, in (0, :data:`MAX_TOL`].
     """
     g = check_form(model)
     speeds = model_speeds(g, speed, rpm, distinct=True)
-    tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
+    tol = check_real("tol", tol, 0.0, MAX_TOL, low_open=True)
     fld = OrbitField(g, choose_method(g, method))
     messages, seed_status = (), Status.SUCCESS
     if seeds is None:

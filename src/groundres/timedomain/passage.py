@@ -24,7 +24,7 @@ __all__ = ["PassageStudy", "passage_study", "RateBound", "rate_for_peak", "JumpP
            "JumpComparison", "jump_comparison"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PassageStudy(RowsOutcome):
     """Peak amplitude against ramp rate for one passage (:func:`passage_study`).
 

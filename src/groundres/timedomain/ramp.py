@@ -48,14 +48,14 @@ from .end_cycle import FinalCycle, final_cycle
 from .envelope import envelope_jumps
 from .final_state import FinalState, hold_final_speed
 from .forms import form_for, lags_known, paper_applies
-from .kernel import integrate
+from .kernel import check_tolerances, integrate
 from .speed_profile import ramp_profile, speed_history
 from .starts import default_init, initial_state
 
 __all__ = ["SpinUp", "spinup"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SpinUp:
     """A spin-up or run-down and what it did (module docstring), in the model's units.
 
@@ -229,6 +229,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         equivalent linearisation, so opt-in: ``groundres spinup`` asks for it).
     """
     g = as_model(model)
+    rtol, atol = check_tolerances(rtol, atol)
     if rpm is not None:        # the pair in rpm, the rate in rpm/s
         speed_from, speed_to = rpm_pair(g, rpm, (speed_from, speed_to),
                                         ("speed_from", "speed_to"), ("first", "last"))

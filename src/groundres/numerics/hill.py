@@ -24,8 +24,7 @@ the curve, the normal behaviour is the generalised eigenproblem
 ``Phi(theta) v(theta) = mu v(theta + rho)`` (Jorba, Nonlinearity 14, 2001, Sec. 2-3): for a
 reducible curve the eigenvalues lie on circles ``|mu| = const`` (``mu e^{-i m rho}``, one per
 harmonic of v); the radii are the multipliers (Lyapunov exponents ``log|mu| / T_s``). ``Phi`` is
-integrated at K phases by the classical Runge-Kutta method's step matrices
-(:mod:`groundres.numerics.linear_steps`, every step of every phase at once),
+integrated at K phases by the classical Runge-Kutta method (vectorised over the phases),
 ``v`` truncated to ``|k| <= H``; the most central eigenvectors are kept as above and the
 trivial one (along the curve's tangent, ``|mu| = 1``) set apart.
 """

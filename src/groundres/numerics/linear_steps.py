@@ -6,9 +6,8 @@ rows, ``-M^-1 [K, C]``), one explicit Runge-Kutta step is a matrix: each stage i
 ``k_i = K_i y`` with ``K_i = A(t + c_i h) (I + h sum_l a_il K_l)``, and the step is
 ``I + h sum_i b_i K_i``. The stage matrices of every step are formed at once (one matrix
 product per stage, and only the lower rows: the upper ones pick ``y``'s lower half), then
-multiplied along the steps (a batch of systems each apart). The tableau is DOP853's
-eighth-order one (:mod:`groundres.numerics.tableau`), or another explicit method's (the
-classical fourth-order :data:`RK4`). Generic: nothing here knows about rotors.
+multiplied along the steps. The tableau is DOP853's eighth-order one
+(:mod:`groundres.numerics.tableau`). Generic: nothing here knows about rotors.
 """
 
 from __future__ import annotations

@@ -39,7 +39,7 @@ import numpy as np
 from ..errors import ModelError
 from ..status import Outcome, Status
 from .fourier import TorusBasis, fast_length, grid_interpolate
-from .linear_steps import RK4, STAGE_NODES, fundamental, step_matrices
+from .linear_steps import STAGE_NODES, fundamental, step_matrices
 
 __all__ = ["linearisation", "Multipliers", "hill_multipliers", "monodromy_multipliers",
            "torus_multipliers"]
@@ -401,10 +401,21 @@ def _monodromies(solution, free, strobe, phases, steps):
         inverse = np.tile(np.linalg.inv(top), (phases.size, 1, 1))
     rows = _lower_rows(q, inverse)
     rows = rows.reshape(phases.size, t.size, *rows.shape[1:])              # (K, T, n, J n)
-    # each step's stages at its start, middle (twice) and end: RK4's step matrices
-    stages = np.stack([rows[:, :-1:2], rows[:, 1::2], rows[:, 1::2], rows[:, 2::2]], axis=2)
-    phi = fundamental(step_matrices(stages.reshape(-1, *stages.shape[2:]), h, RK4)
-                      .reshape(phases.size, steps, rows.shape[3], rows.shape[3]))
+    n, size = rows.shape[2], rows.shape[3]
+
+    def rate(r, y):
+        """``A y`` of the first-order form: the shifted rows, then ``r y`` (half the
+        products of the full (J n)^2 matrix, which is mostly zeros and an identity)."""
+        return np.concatenate([y[:, n:], r @ y], axis=1)
+
+    phi = np.broadcast_to(np.eye(size), (phases.size, size, size)).copy()
+    for s in range(steps):
+        r0, r1, r2 = rows[:, 2 * s], rows[:, 2 * s + 1], rows[:, 2 * s + 2]
+        k1 = rate(r0, phi)
+        k2 = rate(r1, phi + 0.5 * h * k1)
+        k3 = rate(r1, phi + 0.5 * h * k2)
+        k4 = rate(r2, phi + h * k3)
+        phi = phi + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     return phi, period
 
 

@@ -395,3 +395,24 @@ def test_a_laws_equivalent_damping_refuses_text_and_bools(law):
     for v in ("x", True):
         with pytest.raises(ModelError, match="V must be a number or an array of numbers"):
             law.equivalent_damping(v)
+
+
+def test_blade_counts_seeds_and_threads_beyond_any_use_are_refused(tmp_path):
+    """Left by the review, fixed by the lead: Rotor.identical took up to 10,000 blades and
+    Rotor(...) any number (the rest of the package, the CLI's --n-blades included, stops at
+    MAX_BLADES = 100); reliability took seed=1e300 and threads=1e300. Oracle: the bounds
+    the docstrings and validation.MAX_BLADES state; 100 blades is still a rotor."""
+    from groundres.model.components import Rotor
+    from groundres.validation import MAX_BLADES
+
+    blade = gr.example("hammond1974").rotor.blades[0]
+    assert Rotor.identical(MAX_BLADES, blade).n_blades == MAX_BLADES
+    with pytest.raises(ModelError, match=r"n_blades must be an integer in \[2, 100\], got 101"):
+        Rotor.identical(MAX_BLADES + 1, blade)
+    with pytest.raises(ModelError, match="rotor must have 2 to 100 blades, got 101"):
+        Rotor((blade,) * (MAX_BLADES + 1))
+    path = _uncertain_file(tmp_path)
+    model, unc = gr.load_model(path), gr.read_uncertainty(path)
+    for key, value in (("seed", 1e300), ("seed", -1), ("threads", 1e300), ("threads", 0)):
+        with pytest.raises(ModelError, match=rf"^{key} must be an integer in \["):
+            gr.reliability(model, unc, rpm=(200.0, 300.0), **{key: value})

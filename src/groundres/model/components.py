@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import check_int, check_real, sequence_items
+from ..validation import MAX_BLADES, check_blades, check_int, check_real, sequence_items
 
 __all__ = ["Blade", "Rotor", "Fuselage", "frozen_array"]
 
@@ -102,8 +102,8 @@ class Rotor:
         if not isinstance(self.blades, (tuple, list)):
             raise ModelError(f"rotor blades must be a sequence of groundres Blade objects, "
                              f"got {self.blades!r}"[:200])
-        if len(blades) < 2:
-            raise ModelError(f"rotor must have at least 2 blades, got {len(blades)}")
+        if not 2 <= len(blades) <= MAX_BLADES:
+            raise ModelError(f"rotor must have 2 to {MAX_BLADES} blades, got {len(blades)}")
         if not all(isinstance(b, Blade) for b in blades):
             raise ModelError("rotor blades must be groundres Blade objects")
         object.__setattr__(self, "blades", blades)
@@ -111,7 +111,7 @@ class Rotor:
     @classmethod
     def identical(cls, n_blades: int, blade: Blade) -> "Rotor":
         """``n_blades`` copies of ``blade``."""
-        return cls((blade,) * check_int("n_blades", n_blades, 2, 10_000))
+        return cls((blade,) * check_blades("n_blades", n_blades))
 
     @property
     def n_blades(self) -> int:

@@ -65,6 +65,8 @@ __all__ = ["ReliabilityResult", "reliability", "limit_cycle_risk", "check_sobol_
 _CHUNK, _CHUNK_LC = 1024, 32
 #: most growth rates (samples x speeds) of one study, allocated at once (0.8 GB)
 MAX_VALUES = 100_000_000
+#: most worker threads of one study (reliability(threads=1e300) was taken)
+MAX_THREADS = 1024
 
 
 @dataclass(frozen=True, eq=False)
@@ -251,8 +253,8 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
                          f"{limit_cycle!r}"[:200])
     n = check_int("samples", (uncertainty.samples or 1024) if samples is None else samples, 1)
     method = uncertainty.method if method is None else method
-    seed = uncertainty.seed if seed is None else check_int("seed", seed, 0)
-    threads = None if threads is None else check_int("threads", threads, 1)
+    seed = uncertainty.seed if seed is None else check_int("seed", seed, 0, 2**63 - 1)
+    threads = None if threads is None else check_int("threads", threads, 1, MAX_THREADS)
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
     sobol_samples = check_sobol_samples(sobol_samples)
     speeds = np.sort(model_speeds(as_model(model), speeds, rpm, name="speeds", distinct=True))

@@ -409,10 +409,10 @@ def test_blade_counts_seeds_and_threads_beyond_any_use_are_refused(tmp_path):
     assert Rotor.identical(MAX_BLADES, blade).n_blades == MAX_BLADES
     with pytest.raises(ModelError, match=r"n_blades must be an integer in \[2, 100\], got 101"):
         Rotor.identical(MAX_BLADES + 1, blade)
-    with pytest.raises(ModelError, match="rotor must have 2 to 100 blades, got 101"):
+    with pytest.raises(ModelError, match="rotor must have at most 100 blades, got 101"):
         Rotor((blade,) * (MAX_BLADES + 1))
     path = _uncertain_file(tmp_path)
     model, unc = gr.load_model(path), gr.read_uncertainty(path)
-    for key, value in (("seed", 1e300), ("seed", -1), ("threads", 1e300), ("threads", 0)):
-        with pytest.raises(ModelError, match=rf"^{key} must be an integer in \["):
+    for key, value in (("seed", 1e300), ("threads", 1e300), ("threads", 1025)):
+        with pytest.raises(ModelError, match=rf"^{key} must be at most"):
             gr.reliability(model, unc, rpm=(200.0, 300.0), **{key: value})

@@ -102,8 +102,10 @@ class Rotor:
         if not isinstance(self.blades, (tuple, list)):
             raise ModelError(f"rotor blades must be a sequence of groundres Blade objects, "
                              f"got {self.blades!r}"[:200])
-        if not 2 <= len(blades) <= MAX_BLADES:
-            raise ModelError(f"rotor must have 2 to {MAX_BLADES} blades, got {len(blades)}")
+        if len(blades) < 2:
+            raise ModelError(f"rotor must have at least 2 blades, got {len(blades)}")
+        if len(blades) > MAX_BLADES:
+            raise ModelError(f"rotor must have at most {MAX_BLADES} blades, got {len(blades)}")
         if not all(isinstance(b, Blade) for b in blades):
             raise ModelError("rotor blades must be groundres Blade objects")
         object.__setattr__(self, "blades", blades)

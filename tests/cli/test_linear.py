@@ -190,7 +190,7 @@ def test_human_summary_and_plot(capsys, tmp_path):
     (["--blade-damping", "0.1,abc,0.1,0.1"], "--blade-damping[2] must be a real number"),
     (["--blade-damping", "0.1,0.1,0.1", "--n-blades", "4"],
      "--blade-damping must have 4 values (one per blade"),
-    (["--blade-damping", "0.1,-0.2,0.1,0.1"], "blade_damping of blade 2 must be in [0, inf)"),
+    (["--blade-damping", "0.1,-0.2,0.1,0.1"], "--blade-damping of blade 2 must be in [0, inf)"),
     (["--n-blades", "2", "--epsilon", "0.6"], "epsilon must be in (0, 0.5) for a two-bladed"),
     (["--plot", "/nonexistent/dir/x.png"], "--plot folder must exist"),
     (["--bogus"], "unrecognized arguments"),

@@ -75,6 +75,7 @@ EXIT_STATUSES = """exit status:
        or a file that could not be read or written
   3    a solver could not answer (the result, when there is one, is still printed)
   130  interrupted (Ctrl-C)
+  141  the reader of the output left (groundres ... | head)
   143  terminated (SIGTERM)"""
 
 

@@ -127,7 +127,10 @@ def _parse_damper(text: str):
         if key.strip() in data:
             raise ModelError(f"--damper {key.strip()}: given twice in {text!r}")
         data[key.strip()] = parse_float(f"--damper {key.strip()}", value)
-    return damper_from_dict(data)
+    try:
+        return damper_from_dict(data)
+    except ModelError as exc:   # "p must be in (0, 10], got -1" named no option
+        raise ModelError(f"--damper {text!r}: {exc}") from None
 
 
 def _given(args) -> dict:
@@ -152,6 +155,24 @@ def model_from_args(args) -> GroundModel:
     """The GroundModel named by the options (module docstring)."""
     base = source_model(args)
     given = _given(args)
+    try:
+        return _built(args, base, given)
+    except ModelError as exc:
+        raise _named(exc, given) from None
+
+
+def _named(exc: ModelError, given: dict) -> ModelError:
+    """``exc`` with the paper's group it names as the option typed: the model's check says
+    "epsilon must be in (0, 1), got 1" (or "blade_damping of blade 2 ..."), the command line
+    "--epsilon must be ..."."""
+    text = str(exc)
+    for key in sorted(given, key=len, reverse=True):
+        if text.startswith(key + " "):
+            return ModelError("--" + key.replace("_", "-") + text[len(key):])
+    return exc
+
+
+def _built(args, base, given) -> GroundModel:
     if getattr(args, "lag_dampers", None) is not None:
         if given:
             raise ModelError(f"--lag-dampers (SI) cannot be combined with the nondimensional "

@@ -29,10 +29,14 @@ def add_speed_options(parser, *, help_extra: str = "", single: bool = False) -> 
                                        f"[2, {MAX_SPEEDS}] (default 200)")
     parser.add_argument("--omega", metavar="W",
                         help=f"rotor speed as omega~ = Omega/p0 > 0: {what}{help_extra}")
+    # help_extra (a cap, the default) holds in every unit: orbit's "at most 50 speeds" was
+    # on --omega only, and --rpm 150:350:51, "count in [2, 20000]" by its help, refused
     parser.add_argument("--rpm", metavar="R",
-                        help=f"rotor speed in rpm > 0 (a model in SI units): {what}")
+                        help=f"rotor speed in rpm > 0 (a model in SI units): {what}"
+                             f"{help_extra}")
     parser.add_argument("--rad-s", dest="rad_s", metavar="R",
-                        help=f"rotor speed in rad/s > 0 (a model in SI units): {what}")
+                        help=f"rotor speed in rad/s > 0 (a model in SI units): {what}"
+                             f"{help_extra}")
 
 
 def typed_unit(args, model) -> str:
@@ -51,9 +55,10 @@ def typed_unit(args, model) -> str:
 
 
 def speeds_from_args(args, model, *, default_count: int = 200, single: bool = False,
-                     max_count: int | None = None) -> np.ndarray:
+                     max_count: int | None = None, max_why: str = "") -> np.ndarray:
     """Rotor speeds in the model's unit (ascending for a range); default: the model's
-    ``speed_range`` at ``default_count`` speeds."""
+    ``speed_range`` at ``default_count`` speeds; at most ``max_count`` (``max_why``: for
+    what, in the message)."""
     from ..model.units import rad_s_to_rpm, rpm_to_rad_s
 
     unit = typed_unit(args, model)
@@ -74,7 +79,10 @@ def speeds_from_args(args, model, *, default_count: int = 200, single: bool = Fa
         values = (model.from_omega(values) if unit == "omega" else
                   np.asarray(rpm_to_rad_s(values)) if unit == "rpm" else values)
     if max_count is not None and values.size > max_count:
-        raise ModelError(f"at most {max_count} speeds here, got {values.size}")
+        # "at most 400 speeds here" named neither the option nor why
+        name = "--" + unit.replace("_", "-")
+        raise ModelError(f"{name} must give at most {max_count} speeds{max_why}, got "
+                         f"{values.size} speeds")
     values = np.asarray(values, dtype=float)
     if values.size and values.max() > MAX_SPEED:
         name = "--" + unit.replace("_", "-")

@@ -34,7 +34,8 @@ _SLOW_DEFAULT, _SLOW_MAX = 12, 400
 def register(sub) -> None:
     p = sub.add_parser("lco", help="every limit cycle and its stability")
     add_model_options(p)
-    add_speed_options(p, help_extra="; default: the model's range")
+    add_speed_options(p, help_extra=f"; default: the model's range; at most {_SLOW_MAX} "
+                                    f"speeds by hb or el")
     p.add_argument("--method", default="auto", choices=("auto", "polynomial", "hb", "el"),
                    help="auto (default: the paper's polynomial where the model has the "
                         "paper's form, else harmonic balance), polynomial, hb (harmonic "
@@ -78,7 +79,9 @@ def run(args) -> int:
                          f"{', '.join(available)}")
     slow = method != "polynomial"
     speeds = speeds_from_args(args, model, default_count=_SLOW_DEFAULT if slow else 200,
-                              max_count=_SLOW_MAX if slow else None)
+                              max_count=_SLOW_MAX if slow else None,
+                              max_why=f" for lco by {method} (seconds a speed; the "
+                                      f"polynomial of the paper's form takes more)")
     options = _harmonic_options(args, model, method)
     check_plot_path(args.plot)
     start = time.perf_counter()

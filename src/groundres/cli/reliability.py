@@ -98,13 +98,18 @@ def register(sub) -> None:
 
 
 def _sobol(text) -> int:
-    from ..studies.reliability import check_sobol_samples
+    from ..studies.reliability import MAX_VALUES, check_sobol_samples
 
     try:
         value = int(text)
     except ValueError:
         value = text
-    return check_sobol_samples(value, "--sobol")
+    value = check_sobol_samples(value, "--sobol")
+    # the study's own bound, checked here: it named "sobol_samples", after a --dask
+    # cluster had started
+    if value > MAX_VALUES // 64:
+        raise ModelError(f"--sobol must be at most {MAX_VALUES // 64}, got {value}")
+    return value
 
 
 def _limit_cycle(args, model):
@@ -151,7 +156,7 @@ def run(args) -> int:
     from ..studies.reliability import reliability
     from ..studies.uncertainty import read_uncertainty
 
-    check_store_path(args.out)
+    check_store_path(args.out, args.overwrite)
     if args.overwrite and args.out is None:
         raise ModelError("--overwrite discards the chunks stored for --out FILE.nc: it needs "
                          "--out (without it nothing is stored)")

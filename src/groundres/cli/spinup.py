@@ -44,7 +44,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..io.units import Units, model_summary
-from ..model.units import rpm_to_rad_s
+from ..model.units import rad_s_to_rpm, rpm_to_rad_s
 from ..validation import check_distinct, check_real, check_speeds, split_items
 from ._model import add_model_options, model_from_args, parse_float
 from ._output import check_plot_path, emit_json, exit_status, save_figure
@@ -287,8 +287,8 @@ def _per_time(units: Units, rate):
     """A rate of speed (model units per model time) in the typed unit: rpm/s, omega~/tau."""
     if rate is None:
         return None
-    if units.typed == "rpm":
-        return float(rate) * 30.0 / math.pi
+    if units.typed == "rpm":     # rpm/s as typed: 10 came back as 9.999999999999998
+        return float(rad_s_to_rpm(rate))
     p0 = units.model.reference_frequency
     return float(rate) / (p0 * p0) if units.typed == "omega" else float(rate)
 

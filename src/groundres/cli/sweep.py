@@ -140,7 +140,7 @@ def run(args) -> int:
     from ..studies.run import run_sweep
     from ..studies.spec import make_spec
 
-    check_store_path(args.out)
+    check_store_path(args.out, args.overwrite)
     model = source_model(args)
     analysis = get_analysis(args.analysis)
     units = Units(model, typed_unit(args, model))

@@ -11,13 +11,28 @@ from .keys import HELICOPTER_KEYS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE, ROT
 __all__ = ["dumps_model", "save_model"]
 
 
+#: TOML basic-string escapes (TOML 1.0, "Basic strings"): every other control character,
+#: U+0000-U+001F and U+007F, is written as \uXXXX (raw, it is invalid TOML: a model whose
+#: ``source`` was a multi-line string was written as a file that could not be read back)
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\t": "\\t", "\n": "\\n",
+            "\f": "\\f", "\r": "\\r"}
+
+
+def _toml_string(text: str) -> str:
+    return '"' + "".join(_ESCAPES.get(c, f"\\u{ord(c):04X}" if c < " " or c == "\x7f" else c)
+                         for c in text) + '"'
+
+
 def _toml_value(value) -> str:
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return _toml_string(value)
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):     # an inline table: a 'sum' law's parts
+        return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()
+                               if v is not None) + "}"
     if isinstance(value, int):
         return str(value)
     return repr(float(value))

@@ -1,0 +1,180 @@
+"""Command-line review (s37): defects found by a new user's runs, one test each.
+
+Oracles: the command-line contract of README.md and ``groundres --help`` ("exit
+status"): bad input exits 2 with ONE line naming the option typed (or the file and
+key), its value and the allowed range, before anything is computed; and, for the model
+file that ``identify --fit --out`` writes (through :func:`groundres.save_model`), the
+reader itself: the file must be valid TOML (``tomllib``) that ``load_model`` reads back
+to the same model.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from groundres.cli import main
+from groundres.io.reader import shipped_model_path
+
+
+def _one_line_error(capsys, argv) -> str:
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    assert (code, out, err.count("\n")) == (2, "", 1), (code, out[:200], err)
+    assert "Traceback" not in err
+    return err
+
+
+#: a helicopter file of the paper's form with an [[element]] whose law is a 'sum' (its
+#: parts a list of tables), and a multi-line source and a name holding a tab and a control
+#: character (TOML escapes)
+_SUM_ELEMENT = """
+[[element]]
+at = "x"
+law = {law = "sum", parts = [{law = "quadratic", g = 1.0}, {law = "linear", c = 2.0}]}
+"""
+
+
+@pytest.mark.parametrize("case", ["sum_law", "control_characters"])
+def test_a_written_model_file_reads_back(case, tmp_path):
+    """``identify --model M --fit KEY --out fitted.toml`` (``save_model``) on a model with
+    a 'sum' law element died with a TypeError traceback after the whole fit ("float()
+    argument must be ... not 'dict'": a law's parts were written as numbers); on one
+    whose source was a multi-line string (or whose name held a control character) it
+    wrote, with exit 0, a file that load_model refused ("not valid TOML: Illegal
+    character"). Oracle: tomllib parses the file, load_model gives the same model."""
+    import groundres as gr
+
+    text = Path(shipped_model_path("hammond1974_x")).read_text()
+    if case == "sum_law":
+        text += _SUM_ELEMENT
+    else:
+        text = text.replace('name = "hammond1974_x"', 'name = "tab\\there\\u0001"')
+        text = "\n".join('source = """two\nlines"""' if line.startswith("source = ")
+                         else line for line in text.splitlines())
+    source = tmp_path / "m.toml"
+    source.write_text(text)
+    model = gr.load_model(source)
+    written = Path(gr.save_model(model, tmp_path / "out.toml"))
+    tomllib.loads(written.read_text())
+    again = gr.load_model(written)
+    assert (again.name, again.source, again.parameters) == \
+        (model.name, model.source, model.parameters)
+
+
+def test_the_speed_cap_of_a_slow_lco_method_names_the_option(capsys):
+    """``lco --example hammond1974 --rpm 150:350:20000`` said "at most 400 speeds here, got
+    20000": neither the option nor why (harmonic balance costs seconds a speed)."""
+    err = _one_line_error(capsys, ["lco", "--example", "hammond1974", "--rpm",
+                                   "150:350:401"])
+    assert err.startswith("groundres: error: --rpm must give at most 400 speeds for lco by "
+                          "hb"), err
+    assert "got 401 speeds" in err, err
+
+
+@pytest.mark.parametrize("argv, start", [
+    (["--damper", "powerlaw:c=1,p=-1"], "--damper 'powerlaw:c=1,p=-1': p must be in (0, 10]"),
+    (["--damper", "linear:c=-1"], "--damper 'linear:c=-1': c must be in [0, inf)"),
+    (["--damper", "quadratik:g=1"], "--damper 'quadratik:g=1': damper law must be one of"),
+    (["--epsilon", "1"], "--epsilon must be in (0, 1), got 1"),
+    (["--kappa", "-1"], "--kappa must be in (0, inf), got -1"),
+    (["--pb0", "-1"], "--pb0 must be in [0, inf), got -1"),
+    (["--blade-damping", "0.1,-0.1,0.1,0.1"], "--blade-damping of blade 2 must be in [0, inf)"),
+])
+def test_a_model_option_out_of_range_is_named_as_typed(capsys, argv, start):
+    """``linear --example tongue1984 --damper powerlaw:c=1,p=-1`` said "p must be in (0,
+    10], got -1" and ``--epsilon 1`` "epsilon must be in (0, 1), got 1": the model's own
+    check, naming a parameter (p) the user never typed, not the option."""
+    err = _one_line_error(capsys, ["linear", "--example", "tongue1984", *argv])
+    assert err.startswith(f"groundres: error: {start}"), err
+
+
+def test_an_si_model_damping_out_of_range_is_named_as_typed(capsys):
+    """The same on a helicopter of the paper's form, whose --nb changes its SI damper."""
+    err = _one_line_error(capsys, ["linear", "--example", "hammond1974_x", "--nb", "-1"])
+    assert err == "groundres: error: --nb must be in [0, inf), got -1\n", err
+
+
+_UNCERTAINTY = """
+[uncertainty]
+samples = 4
+method = "mc"
+
+[uncertainty.parameters]
+lag_damper_N_m_s_per_rad = {distribution = "uniform", low = 3000.0, high = 5000.0}
+"""
+
+
+def test_the_sobol_bound_names_the_option(tmp_path, capsys):
+    """``reliability --model M --sobol 1000000000`` said "sobol_samples must be at most
+    1562500" (the Python parameter), and only inside the study (after a --dask cluster had
+    started)."""
+    model = tmp_path / "m.toml"
+    model.write_text(Path(shipped_model_path("hammond1974_x")).read_text() + _UNCERTAINTY)
+    err = _one_line_error(capsys, ["reliability", "--model", model, "--sobol", "1000000000",
+                                   "--rpm", "200:300:2"])
+    assert err == "groundres: error: --sobol must be at most 1562500, got 1000000000\n", err
+
+
+@pytest.mark.parametrize("command", ["sweep", "reliability"])
+def test_an_existing_out_that_is_no_netcdf_file_needs_overwrite(command, tmp_path, capsys):
+    """``sweep ... --out junk.nc`` (or ``reliability``) over an existing file that is not
+    netCDF said "exists and is not a readable netCDF file (did not find a match in any of
+    xarray's currently installed IO backends ... installing additional IO dependencies,
+    see: https://docs.xarray.dev/...)": a library's advice to install software, for a
+    file that is simply not the command's output. It is refused as any other file is:
+    give --overwrite to replace it; with --overwrite the command runs (and replaces it)."""
+    out = tmp_path / "junk.nc"
+    out.write_text("not a netCDF file\n")
+    model = tmp_path / "m.toml"
+    model.write_text(Path(shipped_model_path("hammond1974_x")).read_text() + _UNCERTAINTY)
+    argv = ["sweep", "--example", "tongue1984", "--analysis", "linear", "--grid",
+            "nb=0.02,0.04", "--omega", "1:2:2", "--quiet", "--out", out] \
+        if command == "sweep" else \
+        ["reliability", "--model", model, "--sobol", "0", "--rpm", "200:300:2", "--out", out]
+    err = _one_line_error(capsys, argv)
+    assert err == (f"groundres: error: --out '{out}' exists and is not an output of this "
+                   f"command; give --overwrite to replace it\n"), err
+    assert out.read_text() == "not a netCDF file\n"
+    assert main([str(a) for a in argv] + ["--overwrite"]) == 0, capsys.readouterr().err
+    assert out.read_bytes()[:3] in (b"CDF", b"\x89HD")
+
+
+def test_a_ramp_rate_in_rpm_comes_back_as_typed(capsys):
+    """``spinup --rpm-from 200 --rpm-to 201 --rate 10 --json`` printed ``"rate":
+    9.999999999999998`` (and ``--rates 10,20`` [9.999999999999998, 19.999999999999996])
+    beside speeds that come back as typed (``rad_s_to_rpm``'s snap, s36): the rate went
+    to rad/s^2 and back by 30/pi."""
+    import json
+
+    argv = ["spinup", "--example", "hammond1974_x", "--nb", "0.02", "--n0", "0.02",
+            "--rpm-from", "200", "--rpm-to", "201", "--rate", "10", "--rtol", "1e-3", "--json"]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["rate"], out["speed_from"], out["speed_to"]) == (10.0, 200.0, 201.0)
+
+
+def test_the_main_help_lists_every_exit_status():
+    """``groundres --help`` listed 0, 2, 3, 130 and 143, not 141 (the output pipe closed:
+    ``groundres ... | head``), which every command's help and the module's docstring
+    list, and which ``main`` returns."""
+    from groundres.cli import build_parser
+
+    epilog = build_parser().epilog
+    for status in ("0 ", "2 ", "3 ", "130 ", "141 ", "143 "):
+        assert f"\n  {status}" in epilog, (status, epilog)
+
+
+@pytest.mark.parametrize("command, cap", [("orbit", "at most 50 speeds"),
+                                          ("lco", "at most 400 speeds by hb or el")])
+def test_a_speed_cap_is_in_the_help_of_every_unit(command, cap):
+    """``orbit --help`` gave "at most 50 speeds" under --omega only; under --rpm and
+    --rad-s it said "count in [2, 20000]", and ``orbit --rpm 150:350:51`` was refused."""
+    from groundres.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command").choices[command]
+    helps = {a.dest: a.help for a in sub._actions}
+    for dest in ("omega", "rpm", "rad_s"):
+        assert cap in helps[dest], (dest, helps[dest])

@@ -178,3 +178,43 @@ def test_a_speed_cap_is_in_the_help_of_every_unit(command, cap):
     helps = {a.dest: a.help for a in sub._actions}
     for dest in ("omega", "rpm", "rad_s"):
         assert cap in helps[dest], (dest, helps[dest])
+
+
+def _interrupted_in_a_gc_callback(args):
+    """A command whose Ctrl-C lands while a garbage-collector callback runs (as
+    distributed's GCDiagnosis does under ``sweep --dask``), then works on for 5 s."""
+    import gc
+    import signal
+    import time
+
+    fired = []
+
+    def callback(phase, info):
+        if phase == "start" and not fired:
+            fired.append(phase)
+            signal.raise_signal(signal.SIGINT)      # its KeyboardInterrupt: "ignored"
+
+    gc.callbacks.append(callback)
+    try:
+        gc.collect()
+    finally:
+        gc.callbacks.remove(callback)
+    for _ in range(500):
+        time.sleep(0.01)
+    print("finished")
+    return 0
+
+
+def test_a_ctrl_c_that_a_callback_swallowed_still_interrupts(monkeypatch, capsys):
+    """``sweep --dask`` Ctrl-C'd 4-5 s in (near the end of the tongue1984 nb grid) ran on to
+    its end, wrote its output, printed "Exception ignored in: <bound method
+    GCDiagnosis._gc_callback ...> ... KeyboardInterrupt" and exited 0, in about one run in
+    four: the signal's exception was raised inside a gc callback, whose exceptions Python
+    only prints. Oracle: the Ctrl-C contract (one line, exit 130, the command stopped:
+    nothing more printed)."""
+    import groundres.cli.critical as critical
+
+    monkeypatch.setattr(critical, "run", _interrupted_in_a_gc_callback)
+    code = main(["critical", "--example", "tongue1984"])
+    out, err = capsys.readouterr()
+    assert (code, out, err) == (130, "", "groundres: interrupted\n")

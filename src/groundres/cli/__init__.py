@@ -197,16 +197,53 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``groundres`` console script; returns the exit status."""
     previous = {}
-    del _received[:]
+    del _received[:], _swallowed[:]
+    hook = sys.unraisablehook
     if threading.current_thread() is threading.main_thread():
         previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_sigterm)
         if signal.getsignal(signal.SIGINT) is signal.default_int_handler:   # not ignored
             previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_sigint)
+        sys.unraisablehook = _unraisable(hook)
     try:
-        return _main(argv)
+        status = _main(argv)
+        if _swallowed and status not in (130, 143):     # its exception lost on the way
+            return _signalled(_swallowed[0])
+        return status
     finally:
+        sys.unraisablehook = hook
+        for timer in _redeliveries:
+            timer.cancel()
+        del _redeliveries[:]
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+#: signals whose exception a callback swallowed (below), and the timers delivering them
+#: again
+_swallowed: list = []
+_redeliveries: list = []
+
+
+def _unraisable(previous):
+    """A ``sys.unraisablehook`` for the command's run. A signal handled while Python runs a
+    callback whose exceptions it only prints (a garbage-collector callback: distributed's
+    GCDiagnosis, busy while a ``sweep --dask`` cluster works) lost its KeyboardInterrupt:
+    the command ran on to its end, exit 0, a traceback on stderr. Such an exception is not
+    printed; its signal is delivered again from a timer thread, to land in the command's
+    own code (and the exit status is the signal's even when the command ends first)."""
+    def hook(unraisable):
+        exc_type = unraisable.exc_type
+        if exc_type is None or not issubclass(exc_type, KeyboardInterrupt):
+            return previous(unraisable)
+        import os
+
+        signum = signal.SIGTERM if issubclass(exc_type, _Terminated) else signal.SIGINT
+        _swallowed.append(signum)
+        timer = threading.Timer(0.05, os.kill, (os.getpid(), signum))
+        timer.daemon = True
+        _redeliveries.append(timer)
+        timer.start()
+    return hook
 
 
 def _main(argv) -> int:

@@ -218,3 +218,16 @@ def test_a_ctrl_c_that_a_callback_swallowed_still_interrupts(monkeypatch, capsys
     code = main(["critical", "--example", "tongue1984"])
     out, err = capsys.readouterr()
     assert (code, out, err) == (130, "", "groundres: interrupted\n")
+
+
+def test_a_record_too_short_for_the_model_order_names_the_option(tmp_path, capsys):
+    """``identify --data short.csv --max-order 200`` on a record of 100 samples said "...
+    too short for model order 200: lower max_order", the Python parameter's name."""
+    import math
+
+    record = tmp_path / "short.csv"
+    record.write_text("time_s,x_m\n" + "".join(
+        f"{0.01 * i!r},{math.exp(-0.01 * i) * math.sin(0.12 * i)!r}\n" for i in range(100)))
+    err = _one_line_error(capsys, ["identify", "--data", record, "--rpm", "250",
+                                   "--max-order", "200", "--bootstrap", "0"])
+    assert err.endswith("too short for model order 200: lower --max-order (given 200)\n"), err

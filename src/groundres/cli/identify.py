@@ -178,7 +178,14 @@ def run(args) -> int:
     check_output("--out", args.out, (".toml",), overwrite=args.overwrite)
     if example is not None:
         options["n_blades"] = example.n_blades
-    sweep = identify_sweep(args.data, speed=speed, windows=not args.no_windows, **options)
+    try:
+        sweep = identify_sweep(args.data, speed=speed, windows=not args.no_windows, **options)
+    except ModelError as exc:       # the analysis names its parameter: "lower max_order"
+        text = str(exc)
+        if not text.endswith(": lower max_order"):
+            raise
+        raise ModelError(f"{text[:-len('max_order')]}--max-order (given "
+                         f"{options['max_order']})") from None
     # the records are in SI units, so are the numbers whatever speed option is typed
     out = {"command": "identify", "method": METHOD,
            "units": {"speed": "rad/s", "frequency": "rad/s", "length": "m", "angle": "deg",

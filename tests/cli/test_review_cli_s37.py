@@ -231,3 +231,31 @@ def test_a_record_too_short_for_the_model_order_names_the_option(tmp_path, capsy
     err = _one_line_error(capsys, ["identify", "--data", record, "--rpm", "250",
                                    "--max-order", "200", "--bootstrap", "0"])
     assert err.endswith("too short for model order 200: lower --max-order (given 200)\n"), err
+
+
+_REPORT = """
+[report]
+spinup = {rpm_from = 150.0, rpm_to = 350.0, rate_rpm_s = 2.0}
+reliability = {samples = 2000}
+"""
+
+
+def test_a_fitted_model_file_keeps_its_uncertainty_and_report_tables(tmp_path):
+    """``identify --model heli.toml --fit KEY --out fitted.toml`` wrote the model alone:
+    the file's ``[uncertainty]`` and ``[report]`` tables were lost, and ``reliability
+    --model fitted.toml`` said "[uncertainty]: table is missing". Oracle: the reader, on
+    the file written the way identify writes it (``save_model`` with the tables identify
+    keeps): the same parsed tables, the same Uncertainty."""
+    import groundres as gr
+    from groundres.cli.identify import _kept_tables
+
+    source = tmp_path / "heli.toml"
+    source.write_text(Path(shipped_model_path("hammond1974_x")).read_text() + _UNCERTAINTY
+                      + _REPORT)
+    model = gr.load_model(source)
+    written = gr.save_model(model, tmp_path / "fitted.toml", tables=_kept_tables(source))
+    before, after = (tomllib.loads(Path(p).read_text()) for p in (source, written))
+    assert {k: after.get(k) for k in ("uncertainty", "report")} == \
+        {k: before[k] for k in ("uncertainty", "report")}
+    assert repr(gr.read_uncertainty(written, gr.load_model(written))) == \
+        repr(gr.read_uncertainty(source, model)).replace(str(source), str(written))

@@ -160,6 +160,22 @@ def _mode_rows(sweep) -> list:
     return rows
 
 
+#: the tables of a model file that describe no model, which the fitted file keeps (it lost
+#: them: ``reliability --model fitted.toml`` then said "[uncertainty]: table is missing")
+KEPT_TABLES = ("uncertainty", "report")
+
+
+def _kept_tables(path) -> dict:
+    """The ``[uncertainty]`` and ``[report]`` tables of the model file at ``path`` (none for
+    an example)."""
+    if path is None:
+        return {}
+    from ..io.files import read_toml
+
+    data = read_toml(path)
+    return {name: data[name] for name in KEPT_TABLES if isinstance(data.get(name), dict)}
+
+
 def run(args) -> int:
     began = time.perf_counter()
     from ..identify.results import METHOD
@@ -231,7 +247,7 @@ def run(args) -> int:
         if args.out is not None:
             from ..io.writer import save_model
 
-            save_model(fit.model, args.out)
+            save_model(fit.model, args.out, tables=_kept_tables(args.model))
             out["out"] = args.out
     if args.plot is not None:
         _plot(args.plot, sweep, comparison, amplitude)

@@ -43,6 +43,21 @@ def _table(name: str, items: dict) -> list[str]:
                             if v is not None] + [""]
 
 
+def _key(key: str) -> str:
+    """A TOML key: bare where it may be, else quoted."""
+    return key if key and all(c.isascii() and (c.isalnum() or c in "_-") for c in key) \
+        else _toml_string(key)
+
+
+def _nested(name: str, items: dict) -> list[str]:
+    """A table with its sub-tables (a dict value) below it, as TOML reads them back."""
+    lines = _table(name, {_key(k): v for k, v in items.items() if not isinstance(v, dict)})
+    for k, v in items.items():
+        if isinstance(v, dict):
+            lines += _nested(f"{name}.{_key(k)}", v)
+    return lines
+
+
 def dumps_model(model) -> str:
     """TOML text of a GroundModel that :func:`~groundres.load_model` reads back to the same
     model (one built from a description: a helicopter file's or the paper's groups)."""
@@ -84,8 +99,12 @@ def dumps_model(model) -> str:
     return "\n".join(lines + _table("speeds", {"rpm": rpm}))
 
 
-def save_model(model, path) -> str:
-    """Write a GroundModel as a TOML model file (:func:`dumps_model`); returns the path."""
+def save_model(model, path, *, tables: dict | None = None) -> str:
+    """Write a GroundModel as a TOML model file (:func:`dumps_model`); returns the path.
+
+    ``tables``: other top-level tables of a model file to write after the model's, as
+    parsed (``{"uncertainty": {...}, "report": {...}}``): a model fitted to records keeps
+    its file's ``[uncertainty]`` and ``[report]`` tables."""
     import os
 
     from ..model.ground import GroundModel
@@ -101,6 +120,11 @@ def save_model(model, path) -> str:
                                              os.path.isdir(text_path) else
                                              f"its folder {folder!r} does not exist"))
     text = dumps_model(model)
+    for name, items in (tables or {}).items():
+        if not isinstance(items, dict):
+            raise ModelError(f"tables[{name!r}] must be a table (dict), got "
+                             f"{type(items).__name__}")
+        text += "\n" + "\n".join(_nested(_key(name), items))
     with replacing(text_path) as tmp, open(tmp, "w", encoding="utf-8") as fh:
         fh.write(text)
     return str(path)

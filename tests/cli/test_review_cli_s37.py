@@ -259,3 +259,50 @@ def test_a_fitted_model_file_keeps_its_uncertainty_and_report_tables(tmp_path):
         {k: before[k] for k in ("uncertainty", "report")}
     assert repr(gr.read_uncertainty(written, gr.load_model(written))) == \
         repr(gr.read_uncertainty(source, model)).replace(str(source), str(written))
+
+
+def test_figures_interrupted_before_a_figure_leaves_no_folder(monkeypatch, tmp_path, capsys):
+    """``figures --out new/figs`` Ctrl-C'd while the first figure was computed left the
+    empty folder it had created (harness: SIGINT at 3 s and 8 s of ``--only fig12``).
+    Oracle: the Ctrl-C contract (no output left behind: the folder was the output)."""
+    import groundres.cli.figures as figures
+
+    def interrupted():
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(figures, "paper_figures", lambda: {"fig12": interrupted})
+    out = tmp_path / "new" / "figs"
+    assert main(["figures", "--out", str(out)]) == 130
+    assert capsys.readouterr().err == "groundres: interrupted\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+#: ``python -m groundres ...`` as __main__ runs it (``sys.exit(main())``), with a SIGINT
+#: delivered after ``main`` returned, while the interpreter still shuts down
+_SIGINT_AFTER_MAIN = """
+import signal, sys
+from groundres.cli import main
+sys.argv = ["groundres", "linear", "--example", "tongue1984", "--omega", "1.5"]
+status = main()
+signal.raise_signal(signal.SIGINT)
+sys.exit(status)
+"""
+
+
+def test_a_ctrl_c_after_the_command_while_python_shuts_down_is_one_line_and_130():
+    """``figures --out new/figs --only fig12`` Ctrl-C'd 3 s in, as its figure had just been
+    written, died of the signal (status -2, no line): main had restored Python's own
+    handler, and the interpreter was still shutting down (matplotlib's, Dask's exit
+    handlers). Oracle: the Ctrl-C contract (one line, status 130)."""
+    import os
+    import subprocess
+    import sys
+
+    import groundres
+
+    env = dict(os.environ, PYTHONPATH=str(Path(groundres.__file__).resolve().parents[1]))
+    proc = subprocess.run([sys.executable, "-c", _SIGINT_AFTER_MAIN], capture_output=True,
+                          text=True, timeout=120, env=env)
+    assert (proc.returncode, proc.stderr) == (130, "groundres: interrupted\n"), \
+        proc.stderr[-2000:]
+    assert proc.stdout.startswith("groundres linear"), proc.stdout

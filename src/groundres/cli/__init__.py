@@ -195,7 +195,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``groundres`` console script; returns the exit status."""
+    """Entry point of the ``groundres`` console script; returns the exit status.
+
+    With ``argv`` None (the process's entry point: the console script, ``python -m
+    groundres``) a Ctrl-C or SIGTERM after the command, while the interpreter shuts down,
+    ends the process at once with its one line and status (130, 143); with ``argv``
+    given, the caller's signal handlers are restored as they were."""
     previous = {}
     del _received[:], _swallowed[:]
     hook = sys.unraisablehook
@@ -215,7 +220,28 @@ def main(argv: list[str] | None = None) -> int:
             timer.cancel()
         del _redeliveries[:]
         for sig, handler in previous.items():
-            signal.signal(sig, handler)
+            # as the process's entry point (argv None: the console script, python -m), the
+            # command is done but the interpreter still has to shut down (matplotlib's,
+            # Dask's exit handlers): a Ctrl-C there died of the signal (status -2, no line)
+            signal.signal(sig, handler if argv is not None else _after_the_command)
+
+
+def _after_the_command(signum, frame):
+    """A signal after the command ended, while the interpreter shuts down: its one line and
+    status at once (the command's output is complete and flushed)."""
+    import os
+
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    _signalled(signum)
+    try:
+        sys.stderr.flush()
+    except (OSError, ValueError):
+        pass
+    os._exit(143 if signum == signal.SIGTERM else 130)
 
 
 #: signals whose exception a callback swallowed (below), and the timers delivering them

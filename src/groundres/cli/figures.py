@@ -66,16 +66,39 @@ def run(args) -> int:
     if not 30 <= dpi <= 600:
         raise ModelError(f"--dpi must be an integer in [30, 600], got {dpi}")
     check_out_folder("--out", args.out)
+    created = _missing_folders(args.out)
     os.makedirs(args.out, exist_ok=True)
     written = {}
-    for name in names:
-        fig = builders[name]()
-        path = os.path.join(args.out, f"{name}.png")
-        save_figure(fig, path, dpi=dpi)
-        written[name] = path
-        if not args.json:
-            print(path)
+    try:
+        for name in names:
+            fig = builders[name]()
+            path = os.path.join(args.out, f"{name}.png")
+            save_figure(fig, path, dpi=dpi)
+            written[name] = path
+            if not args.json:
+                print(path)
+    except BaseException:       # Ctrl-C before a figure was written left an empty folder
+        _remove_empty(created)
+        raise
     if args.json:
         emit_json({"command": "figures", "out": args.out, "dpi": dpi, "figures": written,
                    "status": "success", "success": True})
     return 0
+
+
+def _missing_folders(path) -> list:
+    """The folders ``os.makedirs(path)`` creates, deepest first."""
+    missing, probe = [], os.path.abspath(path)
+    while not os.path.exists(probe):
+        missing.append(probe)
+        probe = os.path.dirname(probe)
+    return missing
+
+
+def _remove_empty(folders) -> None:
+    """Remove ``folders`` (deepest first) while they are empty: the ones this run created."""
+    for folder in folders:
+        try:
+            os.rmdir(folder)
+        except OSError:         # not empty (a figure was written), or gone
+            return

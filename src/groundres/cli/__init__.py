@@ -75,6 +75,7 @@ EXIT_STATUSES = """exit status:
        or a file that could not be read or written
   3    a solver could not answer (the result, when there is one, is still printed)
   130  interrupted (Ctrl-C)
+  141  the reader of the output left (groundres ... | head)
   143  terminated (SIGTERM)"""
 
 
@@ -194,18 +195,81 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``groundres`` console script; returns the exit status."""
+    """Entry point of the ``groundres`` console script; returns the exit status.
+
+    With ``argv`` None (the process's entry point: the console script, ``python -m
+    groundres``) a Ctrl-C or SIGTERM after the command, while the interpreter shuts down,
+    ends the process at once with its one line and status (130, 143); with ``argv``
+    given, the caller's signal handlers are restored as they were."""
     previous = {}
-    del _received[:]
+    del _received[:], _swallowed[:]
+    hook = sys.unraisablehook
     if threading.current_thread() is threading.main_thread():
         previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_sigterm)
         if signal.getsignal(signal.SIGINT) is signal.default_int_handler:   # not ignored
             previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_sigint)
+        sys.unraisablehook = _unraisable(hook)
     try:
-        return _main(argv)
+        status = _main(argv)
+        if _swallowed and status not in (130, 143):     # its exception lost on the way
+            return _signalled(_swallowed[0])
+        return status
     finally:
+        sys.unraisablehook = hook
+        for timer in _redeliveries:
+            timer.cancel()
+        del _redeliveries[:]
         for sig, handler in previous.items():
-            signal.signal(sig, handler)
+            # as the process's entry point (argv None: the console script, python -m), the
+            # command is done but the interpreter still has to shut down (matplotlib's,
+            # Dask's exit handlers): a Ctrl-C there died of the signal (status -2, no line)
+            signal.signal(sig, handler if argv is not None else _after_the_command)
+
+
+def _after_the_command(signum, frame):
+    """A signal after the command ended, while the interpreter shuts down: its one line and
+    status at once (the command's output is complete and flushed)."""
+    import os
+
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    _signalled(signum)
+    try:
+        sys.stderr.flush()
+    except (OSError, ValueError):
+        pass
+    os._exit(143 if signum == signal.SIGTERM else 130)
+
+
+#: signals whose exception a callback swallowed (below), and the timers delivering them
+#: again
+_swallowed: list = []
+_redeliveries: list = []
+
+
+def _unraisable(previous):
+    """A ``sys.unraisablehook`` for the command's run. A signal handled while Python runs a
+    callback whose exceptions it only prints (a garbage-collector callback: distributed's
+    GCDiagnosis, busy while a ``sweep --dask`` cluster works) lost its KeyboardInterrupt:
+    the command ran on to its end, exit 0, a traceback on stderr. Such an exception is not
+    printed; its signal is delivered again from a timer thread, to land in the command's
+    own code (and the exit status is the signal's even when the command ends first)."""
+    def hook(unraisable):
+        exc_type = unraisable.exc_type
+        if exc_type is None or not issubclass(exc_type, KeyboardInterrupt):
+            return previous(unraisable)
+        import os
+
+        signum = signal.SIGTERM if issubclass(exc_type, _Terminated) else signal.SIGINT
+        _swallowed.append(signum)
+        timer = threading.Timer(0.05, os.kill, (os.getpid(), signum))
+        timer.daemon = True
+        _redeliveries.append(timer)
+        timer.start()
+    return hook
 
 
 def _main(argv) -> int:

@@ -11,13 +11,28 @@ from .keys import HELICOPTER_KEYS, MODE_KEYS, MODEL_KEYS, PHYSICAL_FUSELAGE, ROT
 __all__ = ["dumps_model", "save_model"]
 
 
+#: TOML basic-string escapes (TOML 1.0, "Basic strings"): every other control character,
+#: U+0000-U+001F and U+007F, is written as \uXXXX (raw, it is invalid TOML: a model whose
+#: ``source`` was a multi-line string was written as a file that could not be read back)
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\t": "\\t", "\n": "\\n",
+            "\f": "\\f", "\r": "\\r"}
+
+
+def _toml_string(text: str) -> str:
+    return '"' + "".join(_ESCAPES.get(c, f"\\u{ord(c):04X}" if c < " " or c == "\x7f" else c)
+                         for c in text) + '"'
+
+
 def _toml_value(value) -> str:
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return _toml_string(value)
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):     # an inline table: a 'sum' law's parts
+        return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()
+                               if v is not None) + "}"
     if isinstance(value, int):
         return str(value)
     return repr(float(value))
@@ -26,6 +41,21 @@ def _toml_value(value) -> str:
 def _table(name: str, items: dict) -> list[str]:
     return [f"[{name}]"] + [f"{k} = {_toml_value(v)}" for k, v in items.items()
                             if v is not None] + [""]
+
+
+def _key(key: str) -> str:
+    """A TOML key: bare where it may be, else quoted."""
+    return key if key and all(c.isascii() and (c.isalnum() or c in "_-") for c in key) \
+        else _toml_string(key)
+
+
+def _nested(name: str, items: dict) -> list[str]:
+    """A table with its sub-tables (a dict value) below it, as TOML reads them back."""
+    lines = _table(name, {_key(k): v for k, v in items.items() if not isinstance(v, dict)})
+    for k, v in items.items():
+        if isinstance(v, dict):
+            lines += _nested(f"{name}.{_key(k)}", v)
+    return lines
 
 
 def dumps_model(model) -> str:
@@ -69,8 +99,12 @@ def dumps_model(model) -> str:
     return "\n".join(lines + _table("speeds", {"rpm": rpm}))
 
 
-def save_model(model, path) -> str:
-    """Write a GroundModel as a TOML model file (:func:`dumps_model`); returns the path."""
+def save_model(model, path, *, tables: dict | None = None) -> str:
+    """Write a GroundModel as a TOML model file (:func:`dumps_model`); returns the path.
+
+    ``tables``: other top-level tables of a model file to write after the model's, as
+    parsed (``{"uncertainty": {...}, "report": {...}}``): a model fitted to records keeps
+    its file's ``[uncertainty]`` and ``[report]`` tables."""
     import os
 
     from ..model.ground import GroundModel
@@ -86,6 +120,11 @@ def save_model(model, path) -> str:
                                              os.path.isdir(text_path) else
                                              f"its folder {folder!r} does not exist"))
     text = dumps_model(model)
+    for name, items in (tables or {}).items():
+        if not isinstance(items, dict):
+            raise ModelError(f"tables[{name!r}] must be a table (dict), got "
+                             f"{type(items).__name__}")
+        text += "\n" + "\n".join(_nested(_key(name), items))
     with replacing(text_path) as tmp, open(tmp, "w", encoding="utf-8") as fh:
         fh.write(text)
     return str(path)

@@ -431,3 +431,27 @@ def test_a_speed_message_states_its_speeds_in_any_unit_and_pickles():
     plain = at_speed(g, w, "a note with {braces}")
     assert Units(g, "rpm").restated(plain) == f"at {w * 30 / math.pi:.6g} rpm: a note " \
         "with {braces}"
+
+
+@pytest.mark.parametrize("field, value, match", [
+    ("roll", 5, r"roll must be \(inertia, stiffness, damping\), got 5"),
+    ("lag_dampers", 5, r"lag_dampers must be a sequence of 4 numbers \(one per blade\), got 5"),
+    ("lag_dampers", "1,2,3,4", r"lag_dampers must be a sequence of 4 numbers"),
+    ("lag_dampers_quadratic", 5.0, r"lag_dampers_quadratic must be a sequence of 4 numbers"),
+    ("modes", 5, r"modes must list at least one fuselage mode"),
+    ("elements", 5, r"elements must be a sequence of element objects, got 5"),
+])
+def test_a_helicopter_field_that_is_no_sequence_is_named(field, value, match):
+    """The s37 API review: Helicopter(roll=5) or (lag_dampers=5) raised TypeError from
+    tuple(). Oracle: the fields' documented kinds (a triple; one number per blade; a list
+    of modes or elements), each refused by name with what was given."""
+    import dataclasses
+
+    from groundres import Helicopter
+
+    base = Helicopter.from_paper(PaperForm(epsilon=0.2, nu0=0.3, n0=0.02, nb=0.05, pb0=0.5,
+                                           kappa=5.0),
+                                 total_mass=8000.0, p0=12.0, lag_inertia=1000.0,
+                                 blade_mass=90.0)
+    with pytest.raises(ModelError, match=match):
+        dataclasses.replace(base, **{field: value})

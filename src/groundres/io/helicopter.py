@@ -42,9 +42,22 @@ import numpy as np
 from ..errors import ModelError
 from ..model.paper_form import PaperForm, Scales
 from ..model.units import blade_damping_nd, lag_damper_si
-from ..validation import check_blades, check_real
+from ..validation import check_blades, check_real, sequence_items
 
 __all__ = ["Helicopter"]
+
+
+def _per_blade(name: str, value, n_blades: int) -> tuple:
+    """``value``'s items, one per blade: ModelError naming ``name`` otherwise (a number or
+    a string raised TypeError from tuple())."""
+    items = sequence_items(value)
+    if isinstance(value, (str, bytes)) or (not items and not isinstance(value, (tuple, list))):
+        raise ModelError(f"{name} must be a sequence of {n_blades} numbers (one per blade), "
+                         f"got {value!r}"[:200])
+    if len(items) != n_blades:
+        raise ModelError(f"{name} must have {n_blades} entries (one per blade), got "
+                         f"{len(items)}")
+    return items
 
 
 @dataclass(frozen=True)
@@ -141,12 +154,13 @@ class Helicopter:
         set_(self, "lag_damper_quadratic",
              check_real("lag_damper_quadratic", self.lag_damper_quadratic, 0.0))
         if self.lag_dampers_quadratic is not None:
-            values = tuple(self.lag_dampers_quadratic)
-            if len(values) != check_blades("n_blades", self.n_blades):
-                raise ModelError(f"lag_dampers_quadratic must have {self.n_blades} entries "
-                                 f"(one per blade), got {len(values)}")
+            values = _per_blade("lag_dampers_quadratic", self.lag_dampers_quadratic,
+                                check_blades("n_blades", self.n_blades))
             set_(self, "lag_dampers_quadratic", tuple(
                 check_real(f"lag_dampers_quadratic of blade {k + 1}", v, 0.0) for k, v in enumerate(values)))
+        if not isinstance(self.elements, (tuple, list)):
+            raise ModelError(f"elements must be a sequence of element objects, got "
+                             f"{self.elements!r}"[:200])
         set_(self, "elements", tuple(self.elements))
         set_(self, "n_blades", check_blades("n_blades", self.n_blades))
         for name in ("fuselage_mass_y", "gear_stiffness_y"):
@@ -168,7 +182,7 @@ class Helicopter:
         for name in ("roll", "pitch"):
             spec = getattr(self, name)
             if spec is not None:
-                vals = tuple(spec)
+                vals = sequence_items(spec)
                 if len(vals) != 3:
                     raise ModelError(f"{name} must be (inertia, stiffness, damping), got {spec!r}")
                 set_(self, name, (check_real(f"{name} inertia", vals[0], 0.0, low_open=True),
@@ -176,8 +190,11 @@ class Helicopter:
                                   check_real(f"{name} damping", vals[2], 0.0)))
         if self.modes is not None:
             rows = []
+            if isinstance(self.modes, (str, bytes)) or not sequence_items(self.modes):
+                raise ModelError(f"modes must list at least one fuselage mode (mass, "
+                                 f"stiffness, damping, hub_x, hub_y), got {self.modes!r}"[:200])
             for j, mode in enumerate(self.modes):
-                vals = tuple(mode)
+                vals = sequence_items(mode)
                 if len(vals) != 5:
                     raise ModelError(f"mode {j + 1} must be (mass, stiffness, damping, hub_x, "
                                      f"hub_y), got {mode!r}")
@@ -197,10 +214,7 @@ class Helicopter:
                      "hydraulic_coefficient"):
             set_(self, name, check_real(name, getattr(self, name), 0.0))
         if self.lag_dampers is not None:
-            values = tuple(self.lag_dampers)
-            if len(values) != self.n_blades:
-                raise ModelError(f"lag_dampers must have {self.n_blades} entries (one per "
-                                 f"blade), got {len(values)}")
+            values = _per_blade("lag_dampers", self.lag_dampers, self.n_blades)
             set_(self, "lag_dampers", tuple(
                 check_real(f"lag_dampers of blade {k + 1}", v, 0.0) for k, v in enumerate(values)))
         eps = self.epsilon

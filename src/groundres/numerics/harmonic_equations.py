@@ -31,8 +31,6 @@ the unknowns are the coefficients of ``N`` alone and the rest follow by
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 from ..errors import ModelError
 from .harmonic_system import HarmonicSystem
@@ -42,15 +40,24 @@ __all__ = ["HarmonicEquations"]
 
 def _blocks(pattern) -> list:
     """Connected components of a symmetric boolean ``pattern`` (e, e) as index arrays, each
-    sorted, ordered by their first index, the components of one size stacked (k, size)
-    (scipy's graph search: the closure by repeated squaring it replaced cost 0.86 of a 1.2 s
-    build of hammond1974_failed's five torus counts)."""
+    sorted, ordered by their first index, the components of one size stacked (k, size).
+
+    Each index takes the smallest label among its neighbours until none changes (as many
+    O(e^2) passes as the longest chain, a few here): the closure by repeated squaring
+    before it cost 0.86 of a 1.2 s build of hammond1974_failed's five torus counts, and
+    scipy's graph search 0.23 s of import in every command that builds equations."""
     if not pattern.size:
         return []
-    _, labels = connected_components(csr_matrix(pattern), directed=False)
+    e = pattern.shape[0]
+    link = pattern | np.eye(e, dtype=bool)
+    labels = np.arange(e)
+    while True:
+        nxt = np.where(link, labels[None, :], e).min(axis=1)
+        if np.array_equal(nxt, labels):
+            break
+        labels = nxt
     order = np.argsort(labels, kind="stable")              # each component's indices sorted
-    comps = np.split(order, np.cumsum(np.bincount(labels))[:-1])
-    comps.sort(key=lambda c: c[0])
+    comps = np.split(order, np.cumsum(np.bincount(labels)[np.unique(labels)])[:-1])
     sizes = sorted({c.size for c in comps})
     return [np.array([c for c in comps if c.size == z]) for z in sizes]
 

@@ -96,14 +96,17 @@ def test_exact_names_the_method_of_its_keys_and_fits_the_schema(capsys):
     """``--exact`` said only ``method: polynomial`` (true of nb_critical, which the
     polynomial curve still gives) and nothing of the exact_* keys' route, and its output
     failed the schema (exact_* undescribed). Oracle: the schema file, and the library's
-    exact_junction seeded as the command seeds it."""
-    from groundres.io.reader import example
+    exact_junction seeded as the command seeds it. On the paper's groups at epsilon 0.04,
+    nu0 0.25, n0 0.05 (tests/timedomain/test_exact_junction.py's PAPER04): its exact
+    junction takes a third of tongue1984's 11 s, and the keys are the same."""
+    from groundres import PaperForm
     from groundres.timedomain.orbit_junction import exact_junction
 
-    rc, out, _ = _run(capsys, "critical", "--example", "tongue1984", "--exact", "--json")
+    rc, out, _ = _run(capsys, "critical", "--epsilon", "0.04", "--nu0", "0.25", "--n0", "0.05",
+                      "--exact", "--json")
     data = json.loads(out)
     assert rc == 0 and data["method"] == "polynomial" and data["exact_method"] == "shooting"
-    paper = example("tongue1984").paper
+    paper = PaperForm(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)
     ref = exact_junction(paper, seed=branch_junction(paper))
     assert data["exact_nb_critical"] == pytest.approx(ref.nb, rel=1e-12)
     schemas = pathlib.Path(__file__).parents[2] / "docs" / "schemas"

@@ -18,6 +18,7 @@ on exec, so the commands it starts see Ctrl-C as a user's terminal would deliver
 import os
 import signal
 
+import pytest
 from hypothesis import settings
 from threadpoolctl import threadpool_limits
 
@@ -29,3 +30,19 @@ threadpool_limits(limits=1, user_api="blas")
 
 if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+@pytest.fixture
+def hydraulic_uncertain_path(tmp_path):
+    """hammond1974_hydraulic's model file with an ``[uncertainty]`` table (32 samples, seed
+    1, its gear damping uniform on 4000-6000 N s/m), in ``tmp_path``."""
+    from groundres.io.reader import shipped_model_path
+
+    with open(shipped_model_path("hammond1974_hydraulic"), encoding="utf-8") as f:
+        text = f.read()
+    path = tmp_path / "hydraulic_uncertain.toml"
+    path.write_text(text + '\n[uncertainty]\nsamples = 32\nseed = 1\n'
+                    '[uncertainty.parameters]\ngear_damping_N_s_per_m = '
+                    '{distribution = "uniform", low = 4000.0, high = 6000.0}\n',
+                    encoding="utf-8")
+    return path

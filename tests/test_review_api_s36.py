@@ -145,16 +145,8 @@ def test_sweep_refuses_repeated_points_and_a_bool_for_a_number(call, match):
         call()
 
 
-def _uncertain_hydraulic(tmp_path):
-    from groundres.io.reader import shipped_model_path
-
-    with open(shipped_model_path("hammond1974_hydraulic"), encoding="utf-8") as f:
-        text = f.read()
-    path = tmp_path / "hydraulic_uncertain.toml"
-    path.write_text(text + '\n[uncertainty]\nsamples = 32\nseed = 1\n'
-                    '[uncertainty.parameters]\ngear_damping_N_s_per_m = '
-                    '{distribution = "uniform", low = 4000.0, high = 6000.0}\n',
-                    encoding="utf-8")
+def _uncertain_hydraulic(path):
+    """The model and uncertainty of conftest's ``hydraulic_uncertain_path``."""
     model = gr.load_model(path)
     return model, gr.read_uncertainty(path, model)
 
@@ -164,13 +156,13 @@ def _uncertain_hydraulic(tmp_path):
     ({"rpm": [200.0], "overwrite": 1}, "overwrite must be True or False"),
     ({"rpm": [200.0], "out": 5}, "out must be a file path"),
 ])
-def test_reliability_refuses_a_repeated_speed_a_non_bool_flag_and_a_non_path(tmp_path,
-                                                                              options, match):
+def test_reliability_refuses_a_repeated_speed_a_non_bool_flag_and_a_non_path(
+        hydraulic_uncertain_path, options, match):
     """reliability(model, u, rpm=[200, 200]) computed the speed twice (probability and
     interval columns repeated); overwrite=1 was taken for True; out=5 raised TypeError from
     os.fspath in chunks.py. Oracle: the same study at rpm=[200] answers one speed, and
     limit_cycles refuses a speed given twice."""
-    model, u = _uncertain_hydraulic(tmp_path)
+    model, u = _uncertain_hydraulic(hydraulic_uncertain_path)
     once = gr.reliability(model, u, rpm=[200.0], sobol_samples=0)
     assert once.speeds.size == 1 and once.success
     with pytest.raises(ModelError, match=match):
@@ -358,11 +350,11 @@ def test_write_report_checks_its_options_before_computing(tmp_path, options, mat
     assert not (tmp_path / "r.html").exists()
 
 
-def test_a_study_refuses_a_client_that_is_no_dask_client(tmp_path):
+def test_a_study_refuses_a_client_that_is_no_dask_client(hydraulic_uncertain_path):
     """reliability(model, u, rpm=[200], client=5) raised AttributeError ('int' object has
     no attribute 'scatter') from cluster.py after sampling; sweep(..., client=5) the same
     from scheduler_info. Oracle: the same studies with client=None run here and succeed."""
-    model, u = _uncertain_hydraulic(tmp_path)
+    model, u = _uncertain_hydraulic(hydraulic_uncertain_path)
     assert gr.reliability(model, u, rpm=[200.0], sobol_samples=0, client=None).success
     assert gr.sweep(HYDRAULIC, "linear", rpm=[200.0], client=None).success
     for call in (lambda: gr.reliability(model, u, rpm=[200.0], sobol_samples=0, client=5),

@@ -164,24 +164,11 @@ def test_an_unknown_status_code_is_refused_listing_the_codes(code):
         gr.Status.from_code(code)
 
 
-def _uncertain_file(tmp_path):
-    from groundres.io.reader import shipped_model_path
-
-    with open(shipped_model_path("hammond1974_hydraulic"), encoding="utf-8") as f:
-        text = f.read()
-    path = tmp_path / "hydraulic_uncertain.toml"
-    path.write_text(text + '\n[uncertainty]\nsamples = 32\nseed = 1\n'
-                    '[uncertainty.parameters]\ngear_damping_N_s_per_m = '
-                    '{distribution = "uniform", low = 4000.0, high = 6000.0}\n',
-                    encoding="utf-8")
-    return path
-
-
-def test_read_uncertainty_refuses_a_model_that_is_no_model(tmp_path):
+def test_read_uncertainty_refuses_a_model_that_is_no_model(hydraulic_uncertain_path):
     """read_uncertainty(path, 5) raised AttributeError ('int' object has no attribute
     'parameters'). Oracle: the same file read with its own model (or none), which gives
     the table's 32 samples."""
-    path = _uncertain_file(tmp_path)
+    path = hydraulic_uncertain_path
     assert gr.read_uncertainty(path).samples == 32
     assert gr.read_uncertainty(path, gr.load_model(path)).samples == 32
     with pytest.raises(ModelError, match="model must be the file's GroundModel"):
@@ -397,7 +384,7 @@ def test_a_laws_equivalent_damping_refuses_text_and_bools(law):
             law.equivalent_damping(v)
 
 
-def test_blade_counts_seeds_and_threads_beyond_any_use_are_refused(tmp_path):
+def test_blade_counts_seeds_and_threads_beyond_any_use_are_refused(hydraulic_uncertain_path):
     """Left by the review, fixed by the lead: Rotor.identical took up to 10,000 blades and
     Rotor(...) any number (the rest of the package, the CLI's --n-blades included, stops at
     MAX_BLADES = 100); reliability took seed=1e300 and threads=1e300. Oracle: the bounds
@@ -411,7 +398,7 @@ def test_blade_counts_seeds_and_threads_beyond_any_use_are_refused(tmp_path):
         Rotor.identical(MAX_BLADES + 1, blade)
     with pytest.raises(ModelError, match="rotor must have at most 100 blades, got 101"):
         Rotor((blade,) * (MAX_BLADES + 1))
-    path = _uncertain_file(tmp_path)
+    path = hydraulic_uncertain_path
     model, unc = gr.load_model(path), gr.read_uncertainty(path)
     for key, value in (("seed", 1e300), ("threads", 1e300), ("threads", 1025)):
         with pytest.raises(ModelError, match=rf"^{key} must be at most"):

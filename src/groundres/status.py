@@ -17,7 +17,6 @@ from numbers import Integral
 
 import numpy as np
 
-
 __all__ = ["Items", "Status", "Outcome", "RowsOutcome", "json_number", "SpeedMessage",
            "at_speed", "literal"]
 

@@ -12,3 +12,16 @@ def overriding(base, extra):
             out += base[k:k + 1 + takes]
         k += 1 + takes
     return out + extra
+
+
+def uncertainty_table(samples: int) -> str:
+    """An ``[uncertainty]`` table to append to an SI model file: its lag damper uniform on
+    3000-5000 N m s/rad, ``samples`` Monte Carlo samples."""
+    return f"""
+[uncertainty]
+samples = {samples}
+method = "mc"
+
+[uncertainty.parameters]
+lag_damper_N_m_s_per_rad = {{distribution = "uniform", low = 3000.0, high = 5000.0}}
+"""

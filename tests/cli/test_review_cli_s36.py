@@ -17,6 +17,8 @@ import pytest
 
 import groundres
 
+from .conftest import uncertainty_table
+
 #: the source tree of the groundres under test (the one imported here)
 SRC = str(Path(groundres.__file__).resolve().parents[1])
 
@@ -61,14 +63,7 @@ def test_a_ctrl_c_while_numpy_imports_is_one_line_and_130(mode):
         (130, "groundres: interrupted\n", ""), proc.stderr[-2000:]
 
 
-_UNCERTAINTY = """
-[uncertainty]
-samples = 16
-method = "mc"
-
-[uncertainty.parameters]
-lag_damper_N_m_s_per_rad = {distribution = "uniform", low = 3000.0, high = 5000.0}
-"""
+_UNCERTAINTY = uncertainty_table(16)
 
 
 def _one_line_error(capsys, argv) -> str:

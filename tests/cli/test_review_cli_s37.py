@@ -18,6 +18,8 @@ import pytest
 from groundres.cli import main
 from groundres.io.reader import shipped_model_path
 
+from .conftest import uncertainty_table
+
 
 def _one_line_error(capsys, argv) -> str:
     code = main([str(a) for a in argv])
@@ -97,14 +99,7 @@ def test_an_si_model_damping_out_of_range_is_named_as_typed(capsys):
     assert err == "groundres: error: --nb must be in [0, inf), got -1\n", err
 
 
-_UNCERTAINTY = """
-[uncertainty]
-samples = 4
-method = "mc"
-
-[uncertainty.parameters]
-lag_damper_N_m_s_per_rad = {distribution = "uniform", low = 3000.0, high = 5000.0}
-"""
+_UNCERTAINTY = uncertainty_table(4)
 
 
 def test_the_sobol_bound_names_the_option(tmp_path, capsys):

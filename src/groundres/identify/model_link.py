@@ -17,6 +17,7 @@ through these functions, so that a change of the model's API is a change here:
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import dataclass, field, replace
 
@@ -35,8 +36,6 @@ def _model(model):
     """A GroundModel from a GroundModel, a model file (``.toml``) or an example name."""
     from ..io.reader import example, load_model
     from ..model.ground import GroundModel
-
-    import os
 
     if isinstance(model, GroundModel):
         return model

@@ -50,8 +50,8 @@ __all__ = ["Helicopter"]
 def _per_blade(name: str, value, n_blades: int) -> tuple:
     """``value``'s items, one per blade: ModelError naming ``name`` otherwise (a number or
     a string raised TypeError from tuple())."""
-    items = sequence_items(value)
-    if isinstance(value, (str, bytes)) or (not items and not isinstance(value, (tuple, list))):
+    items = sequence_items(value)          # () for a number, a str or bytes
+    if not items and not isinstance(value, (tuple, list)):
         raise ModelError(f"{name} must be a sequence of {n_blades} numbers (one per blade), "
                          f"got {value!r}"[:200])
     if len(items) != n_blades:
@@ -190,7 +190,7 @@ class Helicopter:
                                   check_real(f"{name} damping", vals[2], 0.0)))
         if self.modes is not None:
             rows = []
-            if isinstance(self.modes, (str, bytes)) or not sequence_items(self.modes):
+            if not sequence_items(self.modes):         # () for a number or a string
                 raise ModelError(f"modes must list at least one fuselage mode (mass, "
                                  f"stiffness, damping, hub_x, hub_y), got {self.modes!r}"[:200])
             for j, mode in enumerate(self.modes):

@@ -53,7 +53,7 @@ from ..validation import check_real
 
 __all__ = ["kernel_for", "shape_of", "integrate", "integrate_batch", "LINEAR", "EXACT",
            "SECOND_ORDER", "LAWS", "ELEMENT_WIDTH", "pack", "law_force", "elastomer_force",
-           "MAX_RTOL", "MAX_ATOL", "check_tolerances"]
+           "MAX_RTOL", "MAX_ATOL", "check_rtol", "check_atol"]
 
 #: the loosest tolerances a simulation takes: looser ones are no simulation of the
 #: equations (tongue1984 at omega~ 1.3 with atol 2.5 answered a quasi-periodic motion of
@@ -61,11 +61,15 @@ __all__ = ["kernel_for", "shape_of", "integrate", "integrate_batch", "LINEAR", "
 MAX_RTOL, MAX_ATOL = 1e-2, 1e-4
 
 
-def check_tolerances(rtol, atol) -> tuple[float, float]:
-    """``(rtol, atol)`` checked: rtol in [1e-15, :data:`MAX_RTOL`], atol in
-    [0, :data:`MAX_ATOL`] (the state's units: m, rad or x~)."""
-    return (check_real("rtol", rtol, 1e-15, MAX_RTOL),
-            check_real("atol", atol, 0.0, MAX_ATOL))
+def check_rtol(rtol) -> float:
+    """A simulation's relative tolerance, in [1e-15, :data:`MAX_RTOL`]."""
+    return check_real("rtol", rtol, 1e-15, MAX_RTOL)
+
+
+def check_atol(atol) -> float:
+    """A simulation's absolute tolerance, in [0, :data:`MAX_ATOL`] (the state's units: m,
+    rad or x~)."""
+    return check_real("atol", atol, 0.0, MAX_ATOL)
 
 LINEAR, EXACT, SECOND_ORDER = 0, 1, 2
 #: law name -> code; parameters in element columns 3.. (see :func:`law_force`)

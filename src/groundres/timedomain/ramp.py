@@ -48,7 +48,7 @@ from .end_cycle import FinalCycle, final_cycle
 from .envelope import envelope_jumps
 from .final_state import FinalState, hold_final_speed
 from .forms import form_for, lags_known, paper_applies
-from .kernel import check_tolerances, integrate
+from .kernel import check_atol, check_rtol, integrate
 from .speed_profile import ramp_profile, speed_history
 from .starts import default_init, initial_state
 
@@ -229,7 +229,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
         equivalent linearisation, so opt-in: ``groundres spinup`` asks for it).
     """
     g = as_model(model)
-    rtol, atol = check_tolerances(rtol, atol)
+    rtol, atol = check_rtol(rtol), check_atol(atol)
     if rpm is not None:        # the pair in rpm, the rate in rpm/s
         speed_from, speed_to = rpm_pair(g, rpm, (speed_from, speed_to),
                                         ("speed_from", "speed_to"), ("first", "last"))

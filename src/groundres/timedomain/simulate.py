@@ -35,7 +35,7 @@ from ..numerics.spectra import cycles
 from ..status import Status
 from ..validation import MAX_SPEED, check_int, check_real
 from .forms import form_for, lags_known
-from .kernel import MAX_ATOL, MAX_RTOL, integrate
+from .kernel import check_atol, check_rtol, integrate
 from .starts import default_init, initial_state
 from .steady import (dominant_coordinate, growth, measures, modulation_noise, runaway,
                      verdict)
@@ -291,8 +291,8 @@ def shortest_time(model, speed: float, samples_per_period: int = 32) -> float:
 
 #: simulate's settings that depend on neither the speed nor the start: name -> check
 _SETTINGS = {
-    "rtol": lambda v: check_real("rtol", v, 1e-15, MAX_RTOL),
-    "atol": lambda v: check_real("atol", v, 0.0, MAX_ATOL),
+    "rtol": check_rtol,
+    "atol": check_atol,
     "settle_tol": lambda v: check_real("settle_tol", v, 0.0, low_open=True),
     "n_window": lambda v: check_int("n_window", v, 2, 10000),
     "samples_per_period": lambda v: check_int("samples_per_period", v, 8, 4096),

@@ -38,16 +38,17 @@ def equivalent_coefficients(law, p, q) -> tuple[float, float]:
     m equally spaced azimuths (m = 1: one frequency). Module docstring of
     :mod:`groundres.nonlinear.equivalent`.
     """
-    q = np.atleast_1d(np.asarray(q, dtype=complex))
+    q = np.asarray(q, dtype=complex).reshape(-1)
     if law.velocity_only:
         v = np.abs(q)
         w = v * v
         total = float(w.sum())
         if not total > 0:
             return rest_coefficients(law)
-        keep = v > 1e-300
-        c = float(np.sum(w[keep] * law.equivalent_damping(v[keep])) / total)
-        return 0.0, c
+        if not v.min() > 1e-300:
+            keep = v > 1e-300
+            v, w = v[keep], w[keep]
+        return 0.0, float(w @ law.equivalent_damping(v)) / total
     p = np.atleast_1d(np.asarray(p, dtype=complex))
     theta = 2.0 * np.pi * np.arange(_N_THETA) / _N_THETA
     e = np.exp(1j * theta)
@@ -190,21 +191,32 @@ class EquivalentModel:
         return base.with_fuselage(fus).with_rotor(rotor)
 
     def _matrices(self, omega):
-        """Multiblade M, C, K at ``omega`` and per unknown dC, dK (exact: affine)."""
+        """The multiblade state matrix at ``omega`` as ``A0 + sum_i u_i dA_i`` (exact: the
+        model is affine in the unknowns): ``A0`` (2n, 2n) and the ``dA_i`` flattened, one row
+        per unknown."""
         if self._omega == omega:
             return self._mats
         base = self.base
         mass, c_base, k_base = base.multiblade_mck(omega)
-        d_c, d_k = [], []
+        n = mass.shape[0]
+        minv = np.linalg.inv(mass)
+
+        def state(c, k, a):
+            a[n:, :n] = -minv @ k
+            a[n:, n:] = -minv @ c
+            return a
+
+        a0 = np.zeros((2 * n, 2 * n))
+        a0[:n, n:] = np.eye(n)
+        state(c_base, k_base, a0)
+        d_a = []
         for g in self.groups:
             for kind in (("c", "k") if g.stiffness else ("c",)):
                 if g.vector is not None:
-                    unit = np.outer(g.vector, g.vector)
-                    n = mass.shape[0]
+                    m = g.vector.size
                     pad = np.zeros((n, n))
-                    m = unit.shape[0]
-                    pad[:m, :m] = unit
-                    dc, dk = (pad, np.zeros((n, n))) if kind == "c" else (np.zeros((n, n)), pad)
+                    pad[:m, :m] = np.outer(g.vector, g.vector)
+                    dc, dk = (pad, 0.0 * pad) if kind == "c" else (0.0 * pad, pad)
                 else:
                     field_ = "lag_damper" if kind == "c" else "lag_spring"
                     b0 = base.rotor.blades[0]
@@ -213,11 +225,9 @@ class EquivalentModel:
                     _, c_up, k_up = up.multiblade_mck(omega)
                     dc, dk = c_up - c_base, k_up - k_base
                 ref = g.c_ref if kind == "c" else g.k_ref
-                d_c.append(ref * dc)
-                d_k.append(ref * dk)
+                d_a.append(state(ref * dc, ref * dk, np.zeros((2 * n, 2 * n))).ravel())
         self._omega = omega
-        self._mats = (mass, c_base, k_base, np.array(d_c), np.array(d_k),
-                      np.linalg.inv(mass))
+        self._mats = (a0, np.array(d_a))
         return self._mats
 
     # -- the mode -------------------------------------------------------------------
@@ -235,15 +245,8 @@ class EquivalentModel:
                 # evaluated it): the same answer, one eigen-solve fewer
                 lam, vec = self._last_eigen[1]
                 return lam.copy(), vec.copy()
-            mass, c0, k0, dc, dk, minv = self._matrices(omega)
-            c = c0 + (u @ dc.reshape(u.size, -1)).reshape(c0.shape)
-            k = k0 + (u @ dk.reshape(u.size, -1)).reshape(k0.shape)
-            n = mass.shape[0]
-            a = np.zeros((2 * n, 2 * n))
-            a[:n, n:] = np.eye(n)
-            a[n:, :n] = -minv @ k
-            a[n:, n:] = -minv @ c
-            lam, vec = np.linalg.eig(a)
+            a0, d_a = self._matrices(omega)
+            lam, vec = np.linalg.eig(a0 + (u @ d_a).reshape(a0.shape))
             self._last_eigen = (key, (lam, vec))
             return lam.copy(), vec.copy()
         return self._floquet_eigen(omega, u)
@@ -279,6 +282,33 @@ class EquivalentModel:
                                      inverse_coleman(self.base.n_blades, phi))
         return self._trig_cache
 
+    def _group_rows(self):
+        """Multiblade form: per group, the rows taking a mode's displacement vector (body,
+        multiblade lag) to the group's displacement phasors at its azimuth samples, and those
+        of their derivative in the azimuth; the groups' row slices."""
+        if getattr(self, "_rows_cache", None) is None:
+            g = self.base
+            mb, n = g.n_body, g.n_blades
+            disp, rate = self._trig()
+            rows, rates, slices = [], [], []
+            for grp in self.groups:
+                if grp.vector is not None:
+                    d = np.zeros((1, mb + n))
+                    d[0, :mb] = grp.vector
+                    r = np.zeros((1, mb + n))
+                else:
+                    k = grp.blades[0]
+                    d = np.zeros((_N_PHI, mb + n))
+                    d[:, mb:] = disp[k].T
+                    r = np.zeros((_N_PHI, mb + n))
+                    r[:, mb:] = rate[k].T
+                start = sum(x.shape[0] for x in rows)
+                slices.append(slice(start, start + d.shape[0]))
+                rows.append(d)
+                rates.append(r)
+            self._rows_cache = (np.vstack(rows), np.vstack(rates), tuple(slices))
+        return self._rows_cache
+
     def phasors(self, omega, lam, vec, *, all_blades: bool = True, ref: int | None = None):
         """Per group: displacement and velocity phasors ``(p, q)`` over the azimuth, and
         the mode's normalisation (:mod:`groundres.nonlinear.equivalent`), for eigenpair
@@ -287,44 +317,46 @@ class EquivalentModel:
         Returns ``(list of (p, q), body (m, k), blades (n, k))``: the body and blade
         displacement phasors at the azimuth samples, all scaled to unit RMS of the
         mass-weighted fuselage displacement, or with ``ref`` to unit RMS displacement
-        of element group ``ref``. Without ``all_blades`` (multiblade form) only the
-        blades the groups need are computed.
+        of element group ``ref``. Without ``all_blades`` (multiblade form, where a scan's
+        self-consistency needs the groups' phasors alone) the blades are None.
         """
         g = self.base
         mb, n = g.n_body, g.n_blades
-        a = float(lam.imag)
         weights = np.diag(g.body_mass)
         if self.multiblade:
             z = vec[:mb + n]
+            rows, rates, slices = self._group_rows()
+            p = rows @ z
+            q = 1j * float(lam.imag) * p + omega * (rates @ z)
+            out = [(p[sl], q[sl]) for sl in slices]
             body = z[:mb, None]
-            dbody = 1j * a * body
-            disp, rate = self._trig()
-            blades = range(n) if all_blades else sorted({grp.blades[0] for grp in self.groups
-                                                        if grp.vector is None})
-            zeta = np.zeros((n, _N_PHI), dtype=complex)
-            dzeta = np.zeros((n, _N_PHI), dtype=complex)
-            zl = z[mb:]
-            for k in blades:
-                zeta[k] = zl @ disp[k]
-                dzeta[k] = 1j * a * zeta[k] + omega * (zl @ rate[k])
-            norm = math.sqrt(float(np.sum(weights * np.abs(z[:mb]) ** 2) / weights.sum()))
+            zeta = None
+            if all_blades:
+                disp, rate = self._trig()
+                zl = z[mb:]
+                zeta = np.stack([zl @ disp[k] for k in range(n)])
+            if ref is None:
+                norm = math.sqrt(float(np.sum(weights * np.abs(z[:mb]) ** 2) / weights.sum()))
         else:
             _, history, period, n_steps = self._history
             body, dbody, zeta, dzeta, norm = floquet_phasors(history, period, n_steps, lam,
                                                              vec, mb, n, weights)
-        out = []
-        for grp in self.groups:
-            if grp.vector is not None:
-                out.append((grp.vector @ body, grp.vector @ dbody))
-            else:
-                k = grp.blades[0]
-                out.append((zeta[k], dzeta[k]))
+            out = []
+            for grp in self.groups:
+                if grp.vector is not None:
+                    out.append((grp.vector @ body, grp.vector @ dbody))
+                else:
+                    k = grp.blades[0]
+                    out.append((zeta[k], dzeta[k]))
         if ref is not None:
-            norm = math.sqrt(float(np.mean(np.abs(out[ref][0]) ** 2)))
+            p_ref = out[ref][0]
+            norm = math.sqrt(np.vdot(p_ref, p_ref).real / p_ref.size)
         if not norm > 0:
+            if zeta is None:
+                return self.phasors(omega, lam, vec, all_blades=True, ref=ref)
             norm = math.sqrt(float(np.mean(np.abs(zeta) ** 2))) or 1.0
-        out = [(p / norm, q / norm) for p, q in out]
-        return out, body / norm, zeta / norm
+        out = [(p_ / norm, q_ / norm) for p_, q_ in out]
+        return out, body / norm, (None if zeta is None else zeta / norm)
 
     def reference_group(self, omega, lam, vec) -> int | None:
         """The group that moves most in mode ``vec`` (energy ``k_ref <|p|^2>``), or None
@@ -342,8 +374,13 @@ class EquivalentModel:
 
     def coefficients_at(self, r, ph):
         """Equivalent coefficients (scaled unknowns) of every group at mode scale ``r``."""
-        return self._scaled(equivalent_coefficients(grp.law, r * p, r * q)
-                            for grp, (p, q) in zip(self.groups, ph))
+        out = []
+        for grp, (p, q) in zip(self.groups, ph):
+            k, c = equivalent_coefficients(grp.law, r * p, r * q)
+            out.append(c / grp.c_ref)
+            if grp.stiffness:
+                out.append(k / grp.k_ref)
+        return np.array(out)
 
     def at_rest(self) -> np.ndarray:
         """The scaled coefficients of vanishing motion (small-amplitude limits)."""

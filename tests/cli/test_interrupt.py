@@ -93,3 +93,41 @@ def test_an_interrupt_inside_exec_still_ends_with_130(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 130, (proc.returncode, proc.stderr)
     assert proc.stderr == "groundres: interrupted\n", proc.stderr
+
+
+def test_a_signal_in_the_interpreter_teardown_is_ignored():
+    """As the process's entry point (argv None) the command's last exit handler ignores
+    Ctrl-C and SIGTERM: Python restores a handled signal's default action while it frees its
+    modules, and a Ctrl-C there killed a finished ``sweep --dask`` (status -2, its output
+    already complete) instead of leaving it the command's own status. Property: after the
+    exit handlers, registered after the command's start (as Dask's and matplotlib's are),
+    both signals are ignored; with argv given (a caller's process) nothing is registered."""
+    code = (
+        "import atexit, signal, sys\n"
+        "from groundres.cli import main\n"
+        "sys.argv = ['groundres', '--version']\n"
+        "try:\n"
+        "    main()\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "atexit.register(lambda: print('later handler', signal.getsignal(signal.SIGINT) "
+        "is signal.SIG_IGN))\n"
+        "atexit._run_exitfuncs()\n"
+        "print('after', signal.getsignal(signal.SIGINT) is signal.SIG_IGN, "
+        "signal.getsignal(signal.SIGTERM) is signal.SIG_IGN)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[-2:] == ["later handler False", "after True True"]
+    caller = (
+        "import atexit, signal\n"
+        "from groundres.cli import main\n"
+        "try:\n"
+        "    main(['--version'])\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "atexit._run_exitfuncs()\n"
+        "print('after', signal.getsignal(signal.SIGINT) is signal.SIG_IGN)\n")
+    out = subprocess.run([sys.executable, "-c", caller], capture_output=True, text=True,
+                         timeout=60)
+    assert out.stdout.splitlines()[-1] == "after False", out.stderr

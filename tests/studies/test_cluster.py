@@ -119,3 +119,43 @@ def test_a_task_that_fails_as_a_whole_is_recorded(client, spec, serial, monkeypa
     ok = res.dataset.where(res.dataset["status"] == Status.SUCCESS)
     xr.testing.assert_identical(ok.drop_vars("message").drop_attrs(), serial.where(
         res.dataset["status"] == Status.SUCCESS).drop_vars("message"))
+
+
+def test_an_interrupt_while_the_local_cluster_closes_stops_it_at_once(monkeypatch):
+    """A Ctrl-C landing in the closes after a finished sweep left the cluster to
+    distributed's exit handler, which waited 10 s for it (the command stopped 10.6 s after
+    the Ctrl-C). Property: the interrupted close ends the cluster as an interrupted run does,
+    its worker processes terminated and the closes given a short timeout. Fakes stand in for
+    LocalCluster and Client (no cluster starts)."""
+    calls = []
+
+    class Proc:
+        def terminate(self):
+            calls.append("terminate")
+
+    class Nanny:
+        process = type("P", (), {"process": Proc()})()
+
+    class Cluster:
+        def __init__(self, **_):
+            self.workers = {0: Nanny(), 1: Nanny()}
+
+        def close(self, timeout=None):
+            calls.append(("cluster.close", timeout))
+            if timeout is None:
+                raise KeyboardInterrupt
+
+    class Client:
+        def __init__(self, cluster):
+            pass
+
+        def close(self, timeout=None):
+            calls.append(("client.close", timeout))
+
+    monkeypatch.setattr(distributed, "LocalCluster", Cluster)
+    monkeypatch.setattr(distributed, "Client", Client)
+    with pytest.raises(KeyboardInterrupt):
+        with dask_client(workers=2):
+            pass
+    assert calls == [("client.close", None), ("cluster.close", None), "terminate",
+                     "terminate", ("client.close", 1), ("cluster.close", 1)]

@@ -12,6 +12,7 @@ that closes stdout early (``groundres ... | head``) ends the command quietly wit
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
 import re
 import signal
@@ -205,6 +206,10 @@ def main(argv: list[str] | None = None) -> int:
     del _received[:], _swallowed[:]
     hook = sys.unraisablehook
     if threading.current_thread() is threading.main_thread():
+        if argv is None:
+            # the exit handlers run last-registered first: this one, registered before
+            # the command imports Dask or matplotlib, runs after theirs
+            atexit.register(_ignore_signals_in_teardown)
         previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_sigterm)
         if signal.getsignal(signal.SIGINT) is signal.default_int_handler:   # not ignored
             previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_sigint)
@@ -224,6 +229,16 @@ def main(argv: list[str] | None = None) -> int:
             # command is done but the interpreter still has to shut down (matplotlib's,
             # Dask's exit handlers): a Ctrl-C there died of the signal (status -2, no line)
             signal.signal(sig, handler if argv is not None else _after_the_command)
+
+
+def _ignore_signals_in_teardown() -> None:
+    """The last exit handler: Ctrl-C and SIGTERM ignored while the interpreter frees its
+    modules. Python restores the default action of a signal it handled there, so a Ctrl-C
+    in that last part of the shutdown (the command's output complete, its status set) killed
+    the process: status -2 instead of the command's own (``sweep --dask``, 2 of 2 tries
+    at the end of a 6 s sweep)."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_IGN)
 
 
 def _after_the_command(signum, frame):

@@ -101,11 +101,15 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
         try:
             client = Client(cluster)
             yield client
-        except BaseException:               # Ctrl-C, SIGTERM, an error: end at once
+            client.close()
+            cluster.close()
+        except BaseException:
+            # Ctrl-C, SIGTERM, an error: end at once; also a Ctrl-C during the closes
+            # above, which left the cluster to distributed's exit handler: it waited 10 s
+            # for the cluster's close, then the command ended (a sweep interrupted as it
+            # finished stopped in 10.6 s)
             _stop_now(cluster, client)
             raise
-        client.close()
-        cluster.close()
 
 
 def _stop_now(cluster, client) -> None:

@@ -52,22 +52,15 @@ def check_plot_path(path) -> None:
     check_output("--plot", path, (".png",), own=_is_png, overwrite_option=None)
 
 
-def _is_netcdf(path) -> bool:
-    """The file starts as a netCDF file does: classic (``CDF``) or netCDF-4 (HDF5)."""
-    with open(path, "rb") as fh:
-        head = fh.read(8)
-    return head[:3] == b"CDF" or head == b"\x89HDF\r\n\x1a\n"
-
-
 def check_store_path(path, overwrite: bool = False) -> None:
     """ModelError unless ``path`` is None or may hold a netCDF store: never a device, a FIFO
     or a folder; an existing netCDF file is judged by the store itself (resumed when it is
     this run's, refused otherwise unless ``--overwrite``), any other file is refused
     unless ``--overwrite`` (the store's own message was xarray's, which told the user to
     install IO backends for a file that is no netCDF at all)."""
-    from ..io.files import check_output
+    from ..io.files import check_output, is_netcdf
 
-    check_output("--out", path, (".nc",), own=_is_netcdf, overwrite=overwrite)
+    check_output("--out", path, (".nc",), own=is_netcdf, overwrite=overwrite)
 
 
 def save_figure(fig, path: str, dpi: int = 120) -> None:

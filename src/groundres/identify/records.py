@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import ModelError
-from ..io.files import replacing
+from ..io.files import is_netcdf, replacing
 from .columns import Column, column_name, parse_column
 
 __all__ = ["Record", "read_record", "write_record", "add_noise", "write_simulation_record",
@@ -301,6 +301,9 @@ def _assemble(path, cols: list, data: np.ndarray, meta: dict, line_numbers=None)
 def _read_netcdf(path: str) -> Record:
     import xarray as xr
 
+    if not is_netcdf(path):
+        raise ModelError(f"{path}: not a netCDF file (it does not start as one does); a "
+                         f"record is a CSV file or a netCDF file")
     try:
         ds = xr.open_dataset(path, decode_times=False)
     except Exception as exc:            # netCDF4/h5 raise many types for a bad file

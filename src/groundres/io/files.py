@@ -30,7 +30,7 @@ from ..errors import ModelError
 
 __all__ = ["file_path", "read_regular_file", "read_regular_text", "read_toml", "check_output",
            "temporary_path", "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
-           "kind_of"]
+           "kind_of", "is_netcdf"]
 
 #: the largest model file read (a model with every optional table is a few kB)
 MAX_MODEL_BYTES = 1 << 20
@@ -46,6 +46,18 @@ def kind_of(mode: int) -> str:
         if test(mode):
             return word
     return "not a regular file"
+
+
+def is_netcdf(path) -> bool:
+    """The file starts as a netCDF file does: classic (``CDF``) or netCDF-4 (HDF5). A file
+    that does not is judged here, before xarray, whose message for it is advice to install
+    IO backends."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(8)
+    except OSError:
+        return False
+    return head[:3] == b"CDF" or head == b"\x89HDF\r\n\x1a\n"
 
 
 def file_path(path, what: str = "file") -> str:

@@ -17,6 +17,7 @@ import contextlib
 import os
 
 from ..errors import ModelError
+from ..io.files import is_netcdf
 from ..numerics.interrupt import check_stop
 from .netcdf import NOT_COMPUTED
 from .store import ChunkStore, study_name
@@ -62,6 +63,9 @@ def _check_existing_output(out, manifest, store) -> None:
     if not os.path.exists(out):
         return
     what = study_name(manifest)
+    if not is_netcdf(out):
+        raise ModelError(f"out {out!r} exists and is not a netCDF file; choose another "
+                         f"output or overwrite (--overwrite, overwrite=True)")
     import xarray as xr
     try:
         with xr.open_dataset(out) as old:

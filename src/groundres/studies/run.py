@@ -21,6 +21,7 @@ import numpy as np
 
 from ..version import __version__
 from ..errors import ModelError
+from ..io.files import is_netcdf
 from ..model.ground import as_model, model_speeds
 from ..status import Status
 from ..validation import check_bool, check_int, check_options
@@ -246,6 +247,9 @@ def load_sweep(out):
                              {c: store.read(c) for c in store.done()}, manifest["attrs"])
     if not os.path.exists(out):
         raise ModelError(f"out {out!r}: no sweep results found")
+    if not is_netcdf(out):
+        raise ModelError(f"out {out!r}: not a netCDF file of sweep results (it does not "
+                         f"start as a netCDF file does)")
     try:        # a file of another kind (or a folder) raised xarray's ValueError, OSError
         ds = xr.load_dataset(out)
     except (OSError, ValueError) as exc:

@@ -156,6 +156,13 @@ def test_lag_angles_without_azimuth_need_the_speed(tmp_path, capsys):
     assert code == 0, err
     m = min(json.loads(out)["modes"], key=lambda m: abs(m["frequency_rad_s"] - RL.imag))
     assert abs(m["frequency_rad_s"] - RL.imag) / RL.imag < 0.005
+    # the text gives the record's speed in the unit typed (it said 248.28 rpm for --rad-s
+    # 26): 26 rad/s is the typed number itself, 250 rpm in rpm
+    for option, value, shown in (("--rad-s", "26", "at 26 rad/s:"),
+                                 ("--rpm", "250", "at 250 rpm:")):
+        code, out, err = _run(capsys, "identify", "--data", path, option, value,
+                              "--bootstrap", "0", "--max-order", "12")
+        assert code == 0 and shown in out.splitlines()[0], (out, err)
 
 
 @pytest.mark.parametrize("speed, words", [

@@ -256,7 +256,7 @@ def run(args) -> int:
     if args.json:
         emit_json(out)
     else:
-        _print(out, sweep, fit)
+        _print(out, sweep, fit, _speed_text(args, example))
     if not found:
         return exit_status(False, out["message"], "identify")
     return exit_status(fit is None or fit.success, fit.message if fit is not None else "",
@@ -341,9 +341,19 @@ def _plot(path, sweep, comparison, amplitude=()) -> None:
     save_figure(fig, path, dpi=110)
 
 
-def _print(out, sweep, fit) -> None:
+def _speed_text(args, example):
+    """A record's rotor speed (rad/s) as the text shows it: in the unit of the speed option
+    typed (rpm without one: a record's own speed column is in rpm)."""
+    if args.rad_s is not None:
+        return lambda w: f"{w:.5g} rad/s"
+    if args.omega is not None:
+        return lambda w: f"omega~ {float(example.to_omega(w)):.5g}"
+    return lambda w: f"{w * 30 / math.pi:.5g} rpm"
+
+
+def _print(out, sweep, fit, speed_text) -> None:
     for ident in sweep.identifications:
-        speed = "" if ident.speed is None else f" at {ident.speed * 30 / math.pi:.5g} rpm"
+        speed = "" if ident.speed is None else f" at {speed_text(ident.speed)}"
         print(f"{ident.source}{speed}: {ident.frame} channels {', '.join(ident.channels)}")
         print(f"  {'f rad/s':>9} {'95% interval':>21} {'zeta':>8} {'95% interval':>19} "
               f"{'sigma 1/s':>9}  moving block (zeta)")

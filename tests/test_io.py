@@ -11,7 +11,10 @@ round trip ``load(dump(model)) == model`` (exact: floats are written with repr).
 """
 
 import math
+import os
+import stat
 
+import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
@@ -455,3 +458,30 @@ def test_a_helicopter_field_that_is_no_sequence_is_named(field, value, match):
                                  blade_mass=90.0)
     with pytest.raises(ModelError, match=match):
         dataclasses.replace(base, **{field: value})
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_a_writer_never_replaces_what_is_not_a_regular_file(tmp_path):
+    """``save_model(model, '/dev/null')`` renamed its temporary file onto the device node
+    (as root, /dev/null became a regular file), and onto a FIFO the same; ``write_record``
+    too. Every writer goes through ``io.files.replacing``, which now refuses, naming the
+    path and what it is. Property checked on FIFOs in a temporary folder (never on a real
+    device): the call is refused and the FIFO is still a FIFO; a regular file is still
+    written."""
+    from groundres.identify.records import Record, write_record
+    from groundres.io.writer import save_model
+
+    model = example("hammond1974")
+    rec = Record(time=np.arange(5) * 0.01, channels={"x": np.zeros(5)}, source="test")
+    for name, call in (("m.toml", lambda p: save_model(model, p)),
+                       ("r.csv", lambda p: write_record(rec, p)),
+                       ("r.nc", lambda p: write_record(rec, p))):
+        fifo = tmp_path / f"fifo-{name}"
+        os.mkfifo(fifo)
+        with pytest.raises(ModelError, match="is a FIFO .named pipe.: groundres never "
+                                             "replaces anything but a regular file"):
+            call(fifo)
+        assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+        assert os.path.isfile(call(tmp_path / name))
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["fifo-m.toml", "fifo-r.csv", "fifo-r.nc", "m.toml", "r.csv", "r.nc"])

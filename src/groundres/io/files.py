@@ -170,15 +170,33 @@ def temporary_path(path) -> str:
     return os.path.join(head, f".tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}-{tail}")
 
 
+def _regular_or_absent(path, option: str | None = None) -> None:
+    """ModelError unless ``path`` is absent or a regular file: what a writer may replace
+    (``save_model(model, '/dev/null')`` renamed a regular file onto the device node)."""
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        return
+    except OSError as exc:
+        raise ModelError(f"{option + ' ' if option else ''}{path!r}: cannot use it: "
+                         f"{exc.strerror}") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise ModelError(f"{option + ' ' if option else ''}{path!r} is "
+                         f"{kind_of(info.st_mode)}: groundres never replaces anything but a "
+                         f"regular file")
+
+
 @contextlib.contextmanager
 def replacing(path):
     """A :func:`temporary_path` of ``path``, renamed onto ``path`` when the block ends and
     removed if it raises: an interrupted or failed write (Ctrl-C, SIGTERM, a full disk)
     leaves the old file or none, never part of a new one."""
     path = os.fspath(path)
+    _regular_or_absent(path)
     tmp = temporary_path(path)
     try:
         yield tmp
+        _regular_or_absent(path)
         os.replace(tmp, path)
     finally:
         with contextlib.suppress(FileNotFoundError):
@@ -212,16 +230,8 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
     kind = ("an " if suffixes[0][1:2] in "aeiouh" else "a ") + " or ".join(suffixes)
     if not text.strip() or not text.lower().endswith(tuple(suffixes)):
         raise ModelError(f"{option} must name {kind} file, got {text!r}")
-    try:
-        info = os.stat(text)
-    except FileNotFoundError:
-        info = None
-    except OSError as exc:
-        raise ModelError(f"{option} {text!r}: cannot use it: {exc.strerror}") from None
-    if info is not None:
-        if not stat.S_ISREG(info.st_mode):
-            raise ModelError(f"{option} {text!r} is {kind_of(info.st_mode)}: groundres never "
-                             f"replaces anything but a regular file")
+    _regular_or_absent(text, option)
+    if os.path.exists(text):
         if not overwrite and not (own is not None and own(text)):
             who = "this command" if option.startswith("-") else "this function"
             how = f"give {overwrite_option} to replace it" if overwrite_option else \

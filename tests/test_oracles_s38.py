@@ -1,0 +1,447 @@
+"""Independent oracles for user-written model files (checker s38).
+
+The shipped examples are checked in ``test_oracles_s37.py``; these tests write model files
+of kinds the examples do not cover (3 and 5 blades, roll and pitch with a hub height, a
+dissimilar rotor with nonlinear gear dampers, other damper laws) from the shipped
+``hammond1974_hydraulic`` file and check groundres's answers on them against an oracle
+derived and coded here, never from groundres's equations:
+
+* one blade's Lagrangian (sympy) on a hub at ``(x + h theta, y - h phi)`` (roll phi about
+  x, pitch theta about y, hub height h), blade points at ``hub + e u(psi) + r u(psi + z)``,
+  ``u(a) = (cos a, sin a)``, ``psi = W t + 2 pi (k - 1) / n``; blade mass m, first moment S
+  and inertia I about the hinge; Lagrange's equations linearised in the motion (linear
+  blade kinematics, as the docs state the equations are), each entry ``a0 + ac cos psi +
+  as sin psi``. The fuselage masses and the roll/pitch inertias are the file's, without
+  the blades (the blades' m, m h, m h^2 come out of the Lagrangian): this reading of the
+  keys reproduces groundres to 1e-13; the other reading (inertia with the blades) is off
+  by 0.5 % at the band edge and 13 % in peak growth;
+* the gear and lag dampers as generalised forces: linear ``C q'`` plus each element's law
+  of ``docs/nonlinear_elements.md`` written out here;
+* stability: the eigenvalues of the Coleman-transformed equations (applied numerically,
+  checked constant in time) for identical blades, Floquet multipliers over one revolution
+  (scipy DOP853, rtol 1e-10) for dissimilar ones;
+* steady states: scipy ``solve_ivp(DOP853, rtol 1e-10, atol 1e-12)`` of the autonomous
+  multiblade form (identical blades, laws on fuselage coordinates) or of the individual-
+  blade equations. Long runs (150 s from 0.05 m for periodic cycles, 500 s for the tori)
+  were made by the checker (report); here each run starts from harmonic balance's own
+  state (``LimitCycle.state``) and runs long enough for the stable cycle to attract any
+  error in that start (the cycles' multipliers 0.80-0.95 per period, their rates
+  -0.2 to -0.6 1/s), so the answer is the oracle's, not the start's.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, minimize_scalar
+
+import groundres as gr
+
+DATA = Path(gr.__file__).parent / "data"
+BASE = (DATA / "hammond1974_hydraulic.toml").read_text()
+COORDS = ("x", "y", "roll", "pitch")
+
+
+# -- the oracle's equations ---------------------------------------------------------
+def _derive():
+    t = sp.symbols("t")
+    W, h, e, S, I, m, p0, tau, eps = sp.symbols("W h e S I m psi0 tau eps")
+    f = [sp.Function(nm)(t) for nm in ("x", "y", "ph", "th", "z")]
+    x, y, ph, th, z = f
+    psi = W * t + p0
+    vx, vy = sp.diff(x + h * th, t), sp.diff(y - h * ph, t)
+    zd = sp.diff(z, t)
+    T = (sp.Rational(1, 2) * m * (vx ** 2 + vy ** 2)
+         + m * e * W * (-vx * sp.sin(psi) + vy * sp.cos(psi))
+         + S * (W + zd) * (-vx * sp.sin(psi + z) + vy * sp.cos(psi + z))
+         + sp.Rational(1, 2) * (m * e ** 2 * W ** 2 + 2 * S * e * W * (W + zd) * sp.cos(z)
+                                + I * (W + zd) ** 2))
+    Q, Qd, Qdd = sp.symbols("q0:5"), sp.symbols("qd0:5"), sp.symbols("qdd0:5")
+    mats = [[], [], []]
+    for q in f:
+        E = sp.diff(sp.diff(T, sp.diff(q, t)), t) - sp.diff(T, q)
+        E = E.subs({sp.diff(a, t, 2): eps * b for a, b in zip(f, Qdd)})
+        E = E.subs({sp.diff(a, t): eps * b for a, b in zip(f, Qd)})
+        E = E.subs({a: eps * b for a, b in zip(f, Q)}).subs(psi, tau)
+        E1 = sp.diff(E, eps).subs(eps, 0)
+        for out, sym in zip(mats, (Qdd, Qd, Q)):
+            out.append([sp.diff(E1, s) for s in sym])
+    args = (tau, W, h, e, S, I, m)
+    return [sp.lambdify(args, sp.Matrix(M), "numpy") for M in mats]
+
+
+FM, FC, FK = _derive()
+
+
+def _law(d):
+    name = d["law"]
+    if name == "quadratic":
+        return lambda v: d["g"] * v * abs(v)
+    if name == "linear":
+        return lambda v: d["c"] * v
+    if name in ("coulomb", "friction"):
+        return lambda v: d["f"] * np.sign(v)
+    if name == "smooth_friction":
+        return lambda v: d["f"] * np.tanh(v / d["v0"])
+    if name in ("powerlaw", "power"):
+        return lambda v: d["c"] * abs(v) ** d["p"] * np.sign(v)
+    if name in ("reliefvalve", "relief_valve"):
+        c1, vr, c2 = d["c1"], d["v_relief"], d["c2"]
+        return lambda v: c1 * v if abs(v) <= vr else np.sign(v) * (c1 * vr + c2 * (abs(v) - vr))
+    if name == "sum":
+        parts = [_law(p) for p in d["parts"]]
+        return lambda v: sum(p(v) for p in parts)
+    raise ValueError(name)
+
+
+class Heli:
+    """The helicopter as its model file states it (keys of docs/index.md)."""
+
+    def __init__(self, text):
+        import tomllib
+        d = tomllib.loads(text)
+        h = d["helicopter"]
+        self.n = n = h["n_blades"]
+        self.m, self.S, self.I = h["blade_mass_kg"], h["first_moment_kg_m"], h["lag_inertia_kg_m2"]
+        self.e, self.hh = h["hinge_offset_m"], h.get("hub_height_m", 0.0)
+        self.Cz = np.broadcast_to(np.asarray(h.get("lag_dampers_N_m_s_per_rad",
+                                                   h.get("lag_damper_N_m_s_per_rad")), float), (n,))
+        self.Kz = h.get("lag_spring_N_m_per_rad", 0.0)
+        act, Mf, Kf, Cf = [0], [h["fuselage_mass_kg"]], [h["gear_stiffness_N_per_m"]], [h["gear_damping_N_s_per_m"]]
+        laws = {}
+        if h.get("hydraulic_coefficient_N_s2_per_m2"):
+            laws["x"] = [_law({"law": "quadratic", "g": h["hydraulic_coefficient_N_s2_per_m2"]})]
+        if "fuselage_mass_y_kg" in h:
+            act.append(1)
+            Mf.append(h["fuselage_mass_y_kg"]); Kf.append(h["gear_stiffness_y_N_per_m"])
+            Cf.append(h.get("gear_damping_y_N_s_per_m", 0.0))
+            if h.get("hydraulic_coefficient_y_N_s2_per_m2"):
+                laws["y"] = [_law({"law": "quadratic", "g": h["hydraulic_coefficient_y_N_s2_per_m2"]})]
+        for j, nm in ((2, "roll"), (3, "pitch")):
+            if nm in h:
+                act.append(j)
+                Mf.append(h[nm]["inertia_kg_m2"]); Kf.append(h[nm]["stiffness_N_m_per_rad"])
+                Cf.append(h[nm]["damping_N_m_s_per_rad"])
+        self.act, self.nf, self.N = act, len(act), len(act) + n
+        self.Mf, self.Kf, self.Cf = map(np.array, (Mf, Kf, Cf))
+        assert not h.get("lag_damper_quadratic_N_m_s2_per_rad2")
+        self.laws = [(act.index(COORDS.index(c)), law) for c, ls in laws.items() for law in ls]
+        for el in d.get("element", []):
+            assert el["at"] != "lag"
+            self.laws.append((act.index(COORDS.index(el["at"])), _law(el["law"])))
+
+    def parts(self, W):
+        """M, C, K = const + sum_k (cos psi_k Xc_k + sin psi_k Xs_k), stacked (2n+1, 3, N, N)."""
+        n, nf, N = self.n, self.nf, self.N
+        a = lambda tt: [np.asarray(F(tt, W, self.hh, self.e, self.S, self.I, self.m), float)
+                        for F in (FM, FC, FK)]
+        v0, v1, v2, v3 = a(0.0), a(np.pi / 2), a(np.pi), a(0.7)
+        a0 = [(p + q) / 2 for p, q in zip(v0, v2)]
+        ac = [(p - q) / 2 for p, q in zip(v0, v2)]
+        as_ = [p - q for p, q in zip(v1, a0)]
+        for j in range(3):   # every entry is a0 + ac cos + as sin
+            assert np.allclose(v3[j], a0[j] + ac[j] * math.cos(0.7) + as_[j] * math.sin(0.7),
+                               rtol=1e-13, atol=1e-9)
+        st = np.zeros((2 * n + 1, 3, N, N))
+        idx = self.act + [4]
+        for k in range(n):
+            sel = list(range(nf)) + [nf + k]
+            for j in range(3):
+                for ii, ri in zip(sel, idx):
+                    for jj, cj in zip(sel, idx):
+                        st[0, j, ii, jj] += a0[j][ri, cj]
+                        st[1 + k, j, ii, jj] += ac[j][ri, cj]
+                        st[1 + n + k, j, ii, jj] += as_[j][ri, cj]
+        for i in range(nf):
+            st[0, 0, i, i] += self.Mf[i]; st[0, 1, i, i] += self.Cf[i]; st[0, 2, i, i] += self.Kf[i]
+        for k in range(n):
+            st[0, 1, nf + k, nf + k] += self.Cz[k]; st[0, 2, nf + k, nf + k] += self.Kz
+        return st
+
+    def mck(self, W, t, st=None):
+        st = self.parts(W) if st is None else st
+        psi = W * t + 2 * np.pi * np.arange(self.n) / self.n
+        coef = np.concatenate([[1.0], np.cos(psi), np.sin(psi)])
+        return np.tensordot(coef, st, 1)
+
+    def coleman(self, W, t=0.0):
+        """Multiblade mass, damping, stiffness and state matrix by q = P(t) b."""
+        n, nf, N = self.n, self.nf, self.N
+        P = coleman_P(self, W, t, derivs=True)
+        M, C, K = self.mck(W, t)
+        Mb = P[0].T @ M @ P[0]
+        Cb = P[0].T @ (2 * M @ P[1] + C @ P[0])
+        Kb = P[0].T @ (M @ P[2] + C @ P[1] + K @ P[0])
+        Mi = np.linalg.inv(Mb)
+        return Mi, np.block([[np.zeros((N, N)), np.eye(N)], [-Mi @ Kb, -Mi @ Cb]])
+
+    def growth(self, W):
+        return float(np.max(np.linalg.eigvals(self.coleman(W)[1]).real))
+
+    def floquet(self, W):
+        N, st = self.N, self.parts(W)
+        N2 = 2 * N
+
+        def f(t, y):
+            M, C, K = self.mck(W, t, st)
+            Mi = np.linalg.inv(M)
+            A = np.block([[np.zeros((N, N)), np.eye(N)], [-Mi @ K, -Mi @ C]])
+            return (A @ y.reshape(N2, N2)).ravel()
+        T = 2 * np.pi / W
+        sol = solve_ivp(f, (0, T), np.eye(N2).ravel(), method="DOP853", rtol=1e-10, atol=1e-13)
+        return float(np.log(np.max(np.abs(np.linalg.eigvals(sol.y[:, -1].reshape(N2, N2))))) / T)
+
+
+def coleman_P(h, W, t, derivs=False):
+    n, nf, N = h.n, h.nf, h.N
+    psi = W * t + 2 * np.pi * np.arange(n) / n
+    z = np.zeros(n)
+    cols = [(np.ones(n), z, z)]
+    for j in range(1, (n - 1) // 2 + 1):
+        c, s = np.cos(j * psi), np.sin(j * psi)
+        cols += [(c, -j * W * s, -(j * W) ** 2 * c), (s, j * W * c, -(j * W) ** 2 * s)]
+    if n % 2 == 0:
+        cols.append(((-1.0) ** np.arange(n), z, z))
+    P = [np.zeros((N, N)) for _ in range(3)]
+    P[0][:nf, :nf] = np.eye(nf)
+    for j, col in enumerate(cols):
+        for d in range(3):
+            P[d][nf:, nf + j] = col[d]
+    return P if derivs else P[0]
+
+
+def steady_multiblade(h, W, state, t_settle, n_periods=1, freq_guess=None):
+    """Integrate the autonomous multiblade form from the individual-blade ``state`` at t=0;
+    after ``t_settle`` measure one period of the fuselage motion (dense output): half
+    peak-to-peak of each fuselage coordinate, the largest blade's half peak-to-peak over
+    the torus (blade angle at every azimuth of the rotor for each phase of the cycle), and
+    the frequency from successive upward zero crossings of the largest coordinate."""
+    N, nf = h.N, h.nf
+    Mi, A = h.coleman(W, 0.0)
+    P0, P1, _ = coleman_P(h, W, 0.0, derivs=True)
+    laws = h.laws
+
+    def f(t, s):
+        ds = A @ s
+        F = np.zeros(N)
+        for i, law in laws:
+            F[i] += law(s[N + i])
+        ds[N:] -= Mi @ F
+        return ds
+    q, qd = np.asarray(state[:N]), np.asarray(state[N:])
+    b = np.linalg.solve(P0, q)
+    bd = np.linalg.solve(P0, qd - P1 @ b)
+    T = 2 * np.pi / freq_guess
+    sol = solve_ivp(f, (0, t_settle + (n_periods + 2) * T), np.concatenate([b, bd]),
+                    method="DOP853", rtol=1e-10, atol=1e-12, dense_output=True)
+    tt = np.linspace(t_settle, t_settle + (n_periods + 2) * T, 4000 * (n_periods + 2))
+    y = sol.sol(tt)
+    j = int(np.argmax(y[:nf].max(axis=1) - y[:nf].min(axis=1)))
+    u = y[j] - y[j].mean()
+    i = np.nonzero((u[:-1] < 0) & (u[1:] >= 0))[0]
+    tc = tt[i] - u[i] * (tt[i + 1] - tt[i]) / (u[i + 1] - u[i])
+    freq = 2 * np.pi * (len(tc) - 1) / (tc[-1] - tc[0])
+    win = (tt >= tc[0]) & (tt <= tc[-1])
+    amps = 0.5 * (y[:nf, win].max(axis=1) - y[:nf, win].min(axis=1))
+    # blade angle over the torus: z(theta, psi) = row(psi) . b(theta)
+    ps = np.linspace(0, 2 * np.pi, 721)
+    rows = [np.ones_like(ps)]
+    for m in range(1, (h.n - 1) // 2 + 1):
+        rows += [np.cos(m * ps), np.sin(m * ps)]
+    lag = 0.0
+    for sign in ((1.0, -1.0) if h.n % 2 == 0 else (1.0,)):
+        R = np.array(rows + ([sign * np.ones_like(ps)] if h.n % 2 == 0 else []))
+        Z = R.T @ y[nf:N, win]
+        lag = max(lag, 0.5 * (Z.max() - Z.min()))
+    return amps, math.degrees(lag), freq
+
+
+def write(tmp_path, name, n=None, rep=(), extra=""):
+    s = BASE.replace('name = "hammond1974_hydraulic"', f'name = "{name}"')
+    if n is not None:
+        s = s.replace("n_blades = 4", f"n_blades = {n}")
+    for a, b in rep:
+        assert a in s, a
+        s = s.replace(a, b)
+    s = s.replace("[speeds]", extra + "\n[speeds]")
+    p = tmp_path / f"{name}.toml"
+    p.write_text(s)
+    return p, s
+
+
+HUB = ("lag_damper_N_m_s_per_rad = 4067.5\n", "lag_damper_N_m_s_per_rad = 4067.5\nhub_height_m = 1.8\n")
+ROLL = ("[helicopter.roll]\ninertia_kg_m2 = 9000.0\nstiffness_N_m_per_rad = 3.0e6\n"
+        "damping_N_m_s_per_rad = 2.0e4\n")
+PITCH = ("\n[helicopter.pitch]\ninertia_kg_m2 = 20000.0\nstiffness_N_m_per_rad = 6.0e6\n"
+         "damping_N_m_s_per_rad = 3.0e4\n")
+rad_s = lambda rpm: rpm * math.pi / 30.0
+
+
+def bands_against_oracle(path, text):
+    h = Heli(text)
+    got = gr.unstable_bands(gr.load_model(path)).bands
+    out = []
+    for b in got:
+        lo = brentq(h.growth, b.low - 0.2, b.low + 0.2, xtol=1e-12)
+        hi = brentq(h.growth, b.high - 0.2, b.high + 0.2, xtol=1e-12)
+        mid = 0.5 * (lo + hi)
+        r = minimize_scalar(lambda w: -h.growth(w), bounds=(lo, hi), method="bounded",
+                            options={"xatol": 1e-9})
+        w = np.linspace(lo, hi, 60)
+        g = np.array([h.growth(x) for x in w])
+        peak = max(-r.fun, g.max())
+        out.append((b, lo, hi, peak, mid))
+    return h, out
+
+
+# -- 1. linear: bands of 3- and 5-blade rotors, roll and pitch ------------------------
+def test_oracle_self_checks_coleman_constant_and_floquet():
+    """Oracle self-check (no groundres numbers): the numerically transformed matrices of
+    the 5-blade rotor and of the roll-pitch fuselage do not depend on time (1e-12), and the
+    Floquet exponent of the 3-blade rotor's individual-blade equations equals the Coleman
+    eigenvalues' largest real part (1e-8 1/s)."""
+    import tomllib  # noqa: F401
+    s5 = BASE.replace("n_blades = 4", "n_blades = 5")
+    s3 = BASE.replace("n_blades = 4", "n_blades = 3")
+    srp = BASE.replace(*HUB).replace("[speeds]", ROLL + PITCH + "\n[speeds]")
+    for s in (s5, srp):
+        h = Heli(s)
+        W = rad_s(240.0)
+        A0, A1 = h.coleman(W, 0.0)[1], h.coleman(W, 0.37)[1]
+        assert np.max(np.abs(A0 - A1)) < 1e-12 * np.max(np.abs(A0))
+    h = Heli(s3)
+    assert h.floquet(rad_s(250.0)) == pytest.approx(h.growth(rad_s(250.0)), abs=1e-8)
+
+
+@pytest.mark.parametrize("n", [3, 5])
+def test_band_edges_three_and_five_blades_against_lagrange_coleman(tmp_path, n):
+    """``groundres linear --model FILE`` for hammond1974_hydraulic with 3 or 5 blades
+    (3: 135.631-168.247 and 188.688-304.318 rpm, peaks 0.0720 and 0.814 1/s; 5:
+    117.633-314.232 rpm, peak 1.120 1/s). Oracle: Brent roots (xtol 1e-12 rad/s) of the
+    largest real part of the Coleman-transformed Lagrange equations, peak by a grid and a
+    bounded maximisation. Agreement found 1e-13 (edges), 1e-14 (peaks); asserted 1e-9, 1e-8."""
+    path, text = write(tmp_path, f"b{n}", n=n)
+    _, rows = bands_against_oracle(path, text)
+    assert len(rows) == (2 if n == 3 else 1)
+    for b, lo, hi, peak, _ in rows:
+        assert b.low == pytest.approx(lo, rel=1e-9)
+        assert b.high == pytest.approx(hi, rel=1e-9)
+        assert b.peak_growth == pytest.approx(peak, rel=1e-8)
+
+
+@pytest.mark.parametrize("pitch", [False, True])
+def test_band_edges_roll_pitch_hub_height_against_lagrange_coleman(tmp_path, pitch):
+    """``groundres linear`` for hammond1974_hydraulic with a hub 1.8 m above the roll axis,
+    roll 9000 kg m^2, 3e6 N m/rad, 2e4 N m s/rad (and pitch 20000, 6e6, 3e4): bands
+    115.556-295.286 rpm, peak 1.1602 1/s (roll), 111.282-304.582 rpm, peak 1.3651 (roll and
+    pitch). Oracle: the Lagrange equations with the hub at (x + h theta, y - h phi) and the
+    roll/pitch inertias without the blades; Brent roots; agreement found 1e-13, asserted
+    1e-9 (edges) and 1e-8 (peaks)."""
+    path, text = write(tmp_path, "rollpitch" if pitch else "roll", rep=[HUB],
+                       extra=ROLL + (PITCH if pitch else ""))
+    _, rows = bands_against_oracle(path, text)
+    assert len(rows) == 1
+    for b, lo, hi, peak, _ in rows:
+        assert b.low == pytest.approx(lo, rel=1e-9)
+        assert b.high == pytest.approx(hi, rel=1e-9)
+        assert b.peak_growth == pytest.approx(peak, rel=1e-8)
+
+
+def test_dissimilar_rotor_band_edges_against_own_floquet(tmp_path):
+    """``groundres linear --model FILE`` (method floquet) for hammond1974_hydraulic with
+    blade 1's lag damper at 30 % (``lag_dampers_N_m_s_per_rad = [1220.25, 4067.5, 4067.5,
+    4067.5]``): bands 127.910-178.512 and 183.790-307.083 rpm. Oracle: Floquet multipliers
+    of the individual-blade Lagrange equations, monodromy over one revolution by scipy
+    DOP853 (rtol 1e-10): the largest log-modulus changes sign within 2e-4 rpm of the upper
+    band's edges (the checker's Brent roots agree to 4e-12 relative, all four edges)."""
+    path, text = write(tmp_path, "dis", rep=[("lag_damper_N_m_s_per_rad = 4067.5",
+                                              "lag_dampers_N_m_s_per_rad = [1220.25, 4067.5, 4067.5, 4067.5]")])
+    h = Heli(text)
+    model = gr.load_model(path)
+    lo = gr.unstable_bands(model, rpm=(180.0, 190.0)).bands[0].low
+    hi = gr.unstable_bands(model, rpm=(300.0, 312.0)).bands[0].high
+    d = rad_s(2e-4)
+    assert h.floquet(lo - d) < 0 < h.floquet(lo + d)
+    assert h.floquet(hi - d) > 0 > h.floquet(hi + d)
+
+
+# -- 2. limit cycles and simulations of user models ---------------------------------
+def blades_window(h, W, state, t_end, t_from):
+    """Individual-blade equations from ``state`` (q, q') to ``t_end``; half peak-to-peak of
+    each coordinate (fuselage, then blades) over [t_from, t_end], sampled at 0.5 ms."""
+    N, nf, n = h.N, h.nf, h.n
+    st = h.parts(W).reshape(2 * n + 1, -1)
+    ph = 2 * np.pi * np.arange(n) / n
+    coef = np.empty(2 * n + 1)
+    coef[0] = 1.0
+
+    def f(t, s):
+        psi = W * t + ph
+        coef[1:n + 1] = np.cos(psi)
+        coef[n + 1:] = np.sin(psi)
+        M, C, K = (coef @ st).reshape(3, N, N)
+        v = s[N:]
+        r = -C @ v - K @ s[:N]
+        for i, law in h.laws:
+            r[i] -= law(v[i])
+        return np.concatenate([v, np.linalg.solve(M, r)])
+    tt = np.arange(t_from, t_end, 5e-4)
+    sol = solve_ivp(f, (0, t_end), np.asarray(state, float), method="DOP853", rtol=1e-10,
+                    atol=1e-12, t_eval=tt)
+    y = sol.y[:N]
+    return 0.5 * (y.max(axis=1) - y.min(axis=1))
+
+
+CASES = {
+    "b3": dict(n=3),
+    "b5": dict(n=5),
+    "relief_y": dict(rep=[("hydraulic_coefficient_y_N_s2_per_m2 = 1.0e5",
+                           "hydraulic_coefficient_y_N_s2_per_m2 = 0.0")],
+                     extra='[[element]]\nat = "y"\nlaw = {law = "relief_valve", c1 = 2000.0, '
+                           'v_relief = 0.05, c2 = 1.5e5}\n'),
+    "power_x": dict(rep=[("hydraulic_coefficient_N_s2_per_m2 = 2.0e5",
+                          "hydraulic_coefficient_N_s2_per_m2 = 0.0")],
+                    extra='[[element]]\nat = "x"\nlaw = {law = "powerlaw", c = 1.0e5, p = 1.5}\n'),
+    "smfric_y": dict(extra='[[element]]\nat = "y"\nlaw = {law = "smooth_friction", f = 100.0, '
+                           'v0 = 0.01}\n'),
+    "fric_y": dict(extra='[[element]]\nat = "y"\nlaw = {law = "sum", parts = [{law = "coulomb", '
+                         'f = 100.0}, {law = "linear", c = 2000.0}]}\n'),
+    "roll_nl": dict(rep=[HUB], extra=ROLL + '\n[[element]]\nat = "roll"\nlaw = {law = "quadratic", '
+                                            'g = 5.8e5}\n'),
+}
+
+
+@pytest.mark.parametrize("name,rpm,tol", [
+    ("b3", 250.0, 1e-4), ("b5", 220.0, 1e-4), ("relief_y", 250.0, 5e-4),
+    ("power_x", 250.0, 2e-4), ("smfric_y", 250.0, 2e-4), ("fric_y", 250.0, 3e-3),
+    ("roll_nl", 250.0, 2e-4)])
+def test_lco_harmonic_balance_against_own_multiblade_simulation(tmp_path, name, rpm, tol):
+    """``groundres lco --model FILE --rpm R --json``: the stable cycle's amplitude_x_m,
+    amplitude_y_m (and roll), lag_amplitude_deg and frequency_rad_s, on user models: 3 and
+    5 blades (hydraulic gear dampers), a relief valve on the y gear (c1 2000, 0.05 m/s, c2
+    1.5e5), a power law 1e5 |v|^1.5 in x, smooth friction 100 tanh(v/0.01) and Coulomb 100
+    N plus 2000 N s/m in y, a quadratic roll damper 5.8e5 with the roll fuselage. Oracle:
+    the autonomous multiblade form of the Lagrange equations (scipy DOP853, rtol 1e-10)
+    from harmonic balance's state, 8 s (the checker's 150 s runs from 0.05 m gave the same
+    to 2e-7), measured over one period, the blade angle over the whole torus. Found
+    (relative): 3e-6-1.3e-5 (hydraulic), 2e-4 (relief valve, frequency 4e-5), 5e-5 (power
+    law, smooth friction), 1.2e-3-1.6e-3 (Coulomb: the law's jump at v = 0, 15 harmonics;
+    docs: HB within 0.3 % of simulation for periodic cycles). Asserted: ``tol`` per case."""
+    path, text = write(tmp_path, name, **CASES[name])
+    h = Heli(text)
+    W = rad_s(rpm)
+    cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=rpm).cycles if c.stable]
+    assert len(cyc) == 1
+    c = cyc[0]
+    assert c.method == "hb" and not c.quasi_periodic
+    amps, lag, freq = steady_multiblade(h, W, c.state, 8.0, freq_guess=c.frequency)
+    names = [COORDS[j] for j in h.act]
+    for i, nm in enumerate(names):
+        assert c.amplitudes[nm] == pytest.approx(amps[i], rel=tol), nm
+    assert math.degrees(np.max(c.lag_amplitudes)) == pytest.approx(lag, rel=tol)
+    assert c.frequency == pytest.approx(freq, rel=tol)

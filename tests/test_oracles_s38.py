@@ -445,3 +445,47 @@ def test_lco_harmonic_balance_against_own_multiblade_simulation(tmp_path, name, 
         assert c.amplitudes[nm] == pytest.approx(amps[i], rel=tol), nm
     assert math.degrees(np.max(c.lag_amplitudes)) == pytest.approx(lag, rel=tol)
     assert c.frequency == pytest.approx(freq, rel=tol)
+
+
+DISSIMILAR = dict(rep=[("lag_damper_N_m_s_per_rad = 4067.5",
+                        "lag_dampers_N_m_s_per_rad = [1220.25, 4067.5, 4067.5, 4067.5]")])
+
+
+def test_dissimilar_rotor_torus_against_own_blade_simulation(tmp_path):
+    """``groundres lco --model FILE --rpm 260 --json`` for hammond1974_hydraulic with
+    blade 1's lag damper at 30 % (a quasi-periodic torus, harmonics (7, 5)): x 3.7551 mm,
+    y 14.1815 mm, blade lags 2.8194, 1.4961, 1.1136, 1.4961 deg. Oracle: the individual-
+    blade Lagrange equations (scipy DOP853, rtol 1e-10) from harmonic balance's state, half
+    peak-to-peak over 3-10 s (the checker's 500 s run from 0.05 m, measured over its last
+    250 s: x 3.75501, y 14.1810 mm, lags 2.81922, 1.49601, 1.11356 deg, all within 7e-5 of
+    HB at 240, 260, 280 rpm). The short window covers 30 revolutions of the torus; asserted
+    within 1 % (docs: HB within 2 % on a torus)."""
+    path, text = write(tmp_path, "dis", **DISSIMILAR)
+    h = Heli(text)
+    rpm = 260.0
+    cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=rpm).cycles if c.stable]
+    assert len(cyc) == 1 and cyc[0].quasi_periodic
+    c = cyc[0]
+    amps = blades_window(h, rad_s(rpm), c.state, 10.0, 3.0)
+    assert c.amplitudes["x"] == pytest.approx(amps[0], rel=1e-2)
+    assert c.amplitudes["y"] == pytest.approx(amps[1], rel=1e-2)
+    np.testing.assert_allclose(c.lag_amplitudes, amps[2:], rtol=1e-2)
+
+
+@pytest.mark.xfail(strict=True, reason="lco finds no cycle where the critical Floquet multiplier "
+                   "is real (a 2-blade rotor's rotor-locked band) and says the motion grows; "
+                   "simulate and the oracle settle on a 2.53 mm periodic motion at the rotor speed")
+def test_two_blade_rotor_locked_cycle_found_by_lco(tmp_path):
+    """``groundres lco --model FILE --rpm 175`` for hammond1974_hydraulic with 2 blades:
+    the rest state is unstable there (band 164.179-180.091 rpm, which ``linear`` gets right
+    to 1e-13 against the oracle's Floquet multipliers; the largest multiplier is real,
+    1.1657 per revolution at 175 rpm), and ``lco`` reports "no stable limit cycle was found:
+    the motion grows". Oracle: the individual-blade Lagrange equations (scipy DOP853, rtol
+    1e-10) from 0.05 m in x and y, 400 s, measured over the last 150 s: periodic at the
+    rotor speed 18.32596 rad/s, x 0.243653 mm, y 2.526902 mm, blade lags 0.005304 deg
+    (``groundres simulate`` agrees: x 0.2436535, y 2.526902 mm, periodic). The same at
+    113.8 rpm (real multiplier 1.0449; simulate settles at x 0.87 mm)."""
+    path, _ = write(tmp_path, "b2", n=2)
+    cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=175.0).cycles if c.stable]
+    assert len(cyc) == 1
+    assert cyc[0].amplitudes["y"] == pytest.approx(2.526902e-3, rel=2e-2)

@@ -489,3 +489,131 @@ def test_two_blade_rotor_locked_cycle_found_by_lco(tmp_path):
     cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=175.0).cycles if c.stable]
     assert len(cyc) == 1
     assert cyc[0].amplitudes["y"] == pytest.approx(2.526902e-3, rel=2e-2)
+
+
+# -- 3. a fuselage given by its modes ------------------------------------------------
+MODAL = """[groundres]
+kind = "helicopter"
+name = "modal2"
+
+[helicopter]
+n_blades = 4
+blade_mass_kg = 94.9
+first_moment_kg_m = 289.1
+lag_inertia_kg_m2 = 1084.7
+hinge_offset_m = 0.3048
+lag_damper_N_m_s_per_rad = 4067.5
+
+[[helicopter.mode]]
+mass_kg = 8026.6
+stiffness_N_per_m = 1240481.8
+damping_N_s_per_m = 5107.87
+hub_x = 1.0
+hub_y = 0.25
+
+[[helicopter.mode]]
+mass_kg = 3283.6
+stiffness_N_per_m = 1.5e6
+damping_N_s_per_m = 2553.93
+hub_x = -0.2
+hub_y = 1.0
+
+[[element]]
+at = "hub x"
+law = {law = "quadratic", g = 2.0e5}
+
+[[element]]
+at = "hub y"
+law = {law = "quadratic", g = 1.0e5}
+
+[speeds]
+rpm = [100.0, 350.0]
+"""
+
+
+class Modal:
+    """Modal fuselage (modal masses without the blades), the hub at T eta, the blades'
+    Lagrange equations on the hub as in :class:`Heli`, the laws on the hub's velocity."""
+
+    def __init__(self, text):
+        import tomllib
+        d = tomllib.loads(text)
+        modes = d["helicopter"]["mode"]
+        hub = "\n".join(line for line in text.split("[[helicopter.mode]]")[0].splitlines()
+                        if not line.startswith("[groundres]") and "kind" not in line)
+        hub = hub.replace("[helicopter]", "[helicopter]\nfuselage_mass_kg = 0.0\n"
+                          "gear_stiffness_N_per_m = 0.0\ngear_damping_N_s_per_m = 0.0\n"
+                          "fuselage_mass_y_kg = 0.0\ngear_stiffness_y_N_per_m = 0.0")
+        self.blades = Heli(hub)
+        self.n, self.nf = self.blades.n, len(modes)
+        self.N = self.nf + self.n
+        self.T = np.array([[m["hub_x"] for m in modes], [m["hub_y"] for m in modes]])
+        self.G = np.zeros((2 + self.n, self.N))
+        self.G[:2, :self.nf] = self.T
+        self.G[2:, self.nf:] = np.eye(self.n)
+        self.diag = [np.array([m[k] for m in modes]) for k in
+                     ("mass_kg", "damping_N_s_per_m", "stiffness_N_per_m")]
+        self.laws = [({"hub x": 0, "hub y": 1}[el["at"]], _law(el["law"])) for el in d["element"]]
+
+    def parts(self, W):
+        st = self.blades.parts(W)
+        out = np.einsum("ai,kjab,bl->kjil", self.G, st, self.G)
+        for j in range(3):
+            out[0, j, :self.nf, :self.nf] += np.diag(self.diag[j])
+        return out
+
+    def mck(self, W, t, st=None):
+        return Heli.mck(self, W, t, self.parts(W) if st is None else st)
+
+    floquet = Heli.floquet
+
+
+def test_modal_fuselage_bands_and_cycle_against_own_equations(tmp_path):
+    """``groundres linear`` and ``groundres lco --rpm 250`` for a user fuselage of two modes
+    (8026.6 kg, 1.2405e6 N/m, hub (1, 0.25); 3283.6 kg, 1.5e6 N/m, hub (-0.2, 1)) with
+    quadratic dampers on the hub's x (2e5) and y (1e5) motion, Hammond's 4 blades: bands
+    124.443-176.628 and 195.133-343.149 rpm; at 250 rpm a periodic cycle, modes 1.75288 and
+    8.91658 mm, hub 0.44093 and 9.34359 mm. Oracle: the blades' Lagrange equations on the
+    hub, transformed by the modes' participations (modal masses without the blades, the
+    reading that reproduces groundres); Floquet multipliers change sign within 2e-4 rpm of
+    each edge (the checker's Brent roots: 4e-13 relative); the individual-blade equations
+    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 3-10 s (the checker's
+    20-60 s window: modes within 7e-6, hub 1e-4); asserted 1e-3."""
+    p = tmp_path / "modal2.toml"
+    p.write_text(MODAL)
+    h = Modal(MODAL)
+    model = gr.load_model(p)
+    bands = gr.unstable_bands(model).bands
+    assert len(bands) == 2
+    d = rad_s(2e-4)
+    for b in bands:
+        assert h.floquet(b.low - d) < 0 < h.floquet(b.low + d)
+        assert h.floquet(b.high - d) > 0 > h.floquet(b.high + d)
+    rpm = 250.0
+    W = rad_s(rpm)
+    cyc = [c for c in gr.limit_cycles(model, rpm=rpm).cycles if c.stable]
+    assert len(cyc) == 1
+    c = cyc[0]
+    N, nf, n = h.N, h.nf, h.n
+    st = h.parts(W).reshape(2 * n + 1, -1)
+    ph = 2 * np.pi * np.arange(n) / n
+
+    def f(t, s):
+        coef = np.concatenate([[1.0], np.cos(W * t + ph), np.sin(W * t + ph)])
+        M, C, K = (coef @ st).reshape(3, N, N)
+        v = s[N:]
+        vh = h.T @ v[:nf]
+        Fh = np.zeros(2)
+        for i, law in h.laws:
+            Fh[i] += law(vh[i])
+        r = -C @ v - K @ s[:N]
+        r[:nf] -= h.T.T @ Fh
+        return np.concatenate([v, np.linalg.solve(M, r)])
+    tt = np.arange(3.0, 10.0, 5e-4)
+    y = solve_ivp(f, (0, 10.0), c.state, method="DOP853", rtol=1e-10, atol=1e-12, t_eval=tt).y
+    half = lambda u: 0.5 * (u.max(axis=-1) - u.min(axis=-1))
+    modes, hub = half(y[:nf]), half(h.T @ y[:nf])
+    assert c.amplitudes["mode 1"] == pytest.approx(modes[0], rel=1e-3)
+    assert c.amplitudes["mode 2"] == pytest.approx(modes[1], rel=1e-3)
+    np.testing.assert_allclose(c.hub_amplitudes, hub, rtol=1e-3)
+    assert math.degrees(np.max(c.lag_amplitudes)) == pytest.approx(math.degrees(half(y[nf:N]).max()), rel=2e-3)

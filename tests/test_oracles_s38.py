@@ -617,3 +617,84 @@ def test_modal_fuselage_bands_and_cycle_against_own_equations(tmp_path):
     assert c.amplitudes["mode 2"] == pytest.approx(modes[1], rel=1e-3)
     np.testing.assert_allclose(c.hub_amplitudes, hub, rtol=1e-3)
     assert math.degrees(np.max(c.lag_amplitudes)) == pytest.approx(math.degrees(half(y[nf:N]).max()), rel=2e-3)
+
+
+# -- 4. exact blade kinematics: trajectories -----------------------------------------
+def _derive_exact():
+    """The same blade Lagrangian on a hub at (x, y), not linearised: E = M(tau, z) qdd + r."""
+    t = sp.symbols("t")
+    W, e, S, I, m, p0 = sp.symbols("W e S I m psi0")
+    f = [sp.Function(nm)(t) for nm in ("x", "y", "z")]
+    x, y, z = f
+    psi = W * t + p0
+    vx, vy, zd = sp.diff(x, t), sp.diff(y, t), sp.diff(z, t)
+    T = (sp.Rational(1, 2) * m * (vx ** 2 + vy ** 2)
+         + m * e * W * (-vx * sp.sin(psi) + vy * sp.cos(psi))
+         + S * (W + zd) * (-vx * sp.sin(psi + z) + vy * sp.cos(psi + z))
+         + sp.Rational(1, 2) * (m * e ** 2 * W ** 2 + 2 * S * e * W * (W + zd) * sp.cos(z)
+                                + I * (W + zd) ** 2))
+    tau, zz, xd, yd, zdd = sp.symbols("tau zz xd yd zd")
+    Qdd = sp.symbols("qdd0:3")
+    Ms, rs = [], []
+    for q in f:
+        E = sp.diff(sp.diff(T, sp.diff(q, t)), t) - sp.diff(T, q)
+        E = E.subs({sp.diff(a, t, 2): b for a, b in zip(f, Qdd)})
+        E = sp.expand(E.subs({vx: xd, vy: yd, zd: zdd}).subs(z, zz).subs(psi, tau))
+        Ms.append([E.coeff(a) for a in Qdd])
+        rs.append(E - sum(E.coeff(a) * a for a in Qdd))
+    args = (tau, zz, xd, yd, zdd, W, e, S, I, m)
+    return sp.lambdify(args, sp.Matrix(Ms), "numpy"), sp.lambdify(args, sp.Matrix(rs), "numpy")
+
+
+def test_exact_and_linear_kinematics_trajectories_dissimilar_rotor(tmp_path):
+    """``groundres simulate --model FILE --rpm 260 --equations blades`` (exact kinematics,
+    (A1)) and the default linear kinematics, blade 1's lag damper at 30 %, from x 10 mm, y
+    20 mm, blade 1 at 20 deg: the recorded states over the first 2 s. Oracle: the blade
+    Lagrangian on an x-y hub without linearisation (sympy), and its linearisation, scipy
+    DOP853 (rtol 1e-10) from the recorded first state. Found: 1.8e-7 (exact) and 3.2e-8
+    (linear) of each state's largest value; the two kinematics differ by 0.21 (so the
+    check discriminates); asserted 1e-6. (Steady state, checker's 150 s exact run from HB's state at 260 rpm:
+    x 3.75802, y 14.2093 mm, lags 2.81816, 1.49481, 1.11361, 1.49530 deg; ``simulate
+    --equations blades`` 3.75802, 14.2094 mm, 2.81816, 1.49481, 1.11361, 1.49531 deg.)"""
+    path, text = write(tmp_path, "dis", **DISSIMILAR)
+    h = Heli(text)
+    model = gr.load_model(path)
+    rpm = 260.0
+    W = rad_s(rpm)
+    FMe, Fre = _derive_exact()
+    N, n = h.N, h.n
+    gx, gy = 2.0e5, 1.0e5
+
+    def exact(t, s):
+        q, v = s[:N], s[N:]
+        M, r = np.zeros((N, N)), np.zeros(N)
+        M[0, 0], M[1, 1] = h.Mf[0], h.Mf[1]
+        r[:2] = h.Cf[:2] * v[:2] + h.Kf[:2] * q[:2] + np.array([gx, gy]) * v[:2] * np.abs(v[:2])
+        for k in range(n):
+            a = (W * t + 2 * np.pi * k / n, q[2 + k], v[0], v[1], v[2 + k], W, h.e, h.S, h.I, h.m)
+            sel = [0, 1, 2 + k]
+            M[np.ix_(sel, sel)] += np.asarray(FMe(*a), float)
+            r[sel] += np.asarray(Fre(*a), float).ravel()
+            r[2 + k] += h.Cz[k] * v[2 + k] + h.Kz * q[2 + k]
+        return np.concatenate([v, np.linalg.solve(M, -r)])
+    st = h.parts(W)
+
+    def linear(t, s):
+        M, C, K = h.mck(W, t, st)
+        v = s[N:]
+        r = -C @ v - K @ s[:N]
+        r[:2] -= np.array([gx, gy]) * v[:2] * np.abs(v[:2])
+        return np.concatenate([v, np.linalg.solve(M, r)])
+    runs = {}
+    for kin, rhs in (("exact", exact), ("linear", linear)):
+        sim = gr.simulate(model, rpm=rpm, kinematics=kin, method="blades", t_end=2.0, t_max=2.0,
+                          init="x=0.01,y=0.02,lag1=20")
+        keep = sim.t <= 2.0
+        tt, ys = sim.t[keep], sim.states[keep]
+        assert ys[0, 2] == pytest.approx(math.radians(20.0))
+        mine = solve_ivp(rhs, (0, tt[-1]), ys[0], method="DOP853", rtol=1e-10, atol=1e-12,
+                         t_eval=tt).y.T
+        scale = np.max(np.abs(mine), axis=0)
+        assert np.max(np.abs(ys - mine) / scale) < 1e-6, kin
+        runs[kin] = ys
+    assert np.max(np.abs(runs["exact"] - runs["linear"]) / scale) > 0.05

@@ -698,3 +698,65 @@ def test_exact_and_linear_kinematics_trajectories_dissimilar_rotor(tmp_path):
         assert np.max(np.abs(ys - mine) / scale) < 1e-6, kin
         runs[kin] = ys
     assert np.max(np.abs(runs["exact"] - runs["linear"]) / scale) > 0.05
+
+
+# -- 5. a nondimensional file with other damper laws: the describing function --------
+@pytest.mark.parametrize("law,params,X", [
+    ("powerlaw", dict(c=1.0, p=1.5), 0.5711419164063543),
+    ("reliefvalve", dict(c1=0.02, v_relief=0.3, c2=1.0), 1.198675371381952),
+    ("coulomb", dict(f=0.02), 0.037859772956579905)])
+def test_nondimensional_other_laws_describing_function_against_own_determinant(tmp_path, law, params, X):
+    """``groundres lco --model FILE --omega 1.3`` for tongue1984's groups with the gear law
+    replaced (``[damper] law = "powerlaw"``, c 1, p 1.5; ``"reliefvalve"`` c1 0.02, v_relief
+    0.3, c2 1; ``"coulomb"`` f 0.02): one cycle each, X~ 0.571142, 1.198675, 0.0378598 at
+    a~ 0.981478 (the coulomb cycle unstable). Oracle: the Coleman-transformed Lagrange
+    equations of the paper's model (p0 = M = I = 1, S = sqrt(2 eps / n), e = nu0^2 / S)
+    with a linear x damper c: the c whose largest real part is zero (Brent), a~ its
+    eigenvalue's imaginary part; X~ = V / a~ with V the root of the law's first-harmonic
+    gain (quadrature of F(V sin t) sin t, written here) equal to c - 2 n0. Agreement found
+    1e-13; asserted 1e-9. (Not the exact answer: the checker's simulation of the power-law
+    model, 3000 tau, gives X~ 0.573630 at 0.981149, as ``groundres simulate`` does,
+    0.573628; DF 0.43 % low, docs: 5 % away from folds.)"""
+    import tomllib
+    from scipy.integrate import quad
+    text = (DATA / "tongue1984.toml").read_text()
+    d = tomllib.loads(text)["model"]
+    lines = "\n".join(f"{k} = {v}" for k, v in params.items())
+    head, damper = text.split("[damper]")
+    rest = damper.split("[speeds]")[1]
+    text = f'{head}[damper]\nlaw = "{law}"\n{lines}\n\n[speeds]{rest}'
+    p = tmp_path / f"nd_{law}.toml"
+    p.write_text(text)
+    n = d["n_blades"]
+    S = math.sqrt(2 * d["epsilon"] / n)
+    h = Heli(f"""[helicopter]
+n_blades = {n}
+blade_mass_kg = 0.0
+first_moment_kg_m = {S!r}
+lag_inertia_kg_m2 = 1.0
+hinge_offset_m = {d['nu0'] ** 2 / S!r}
+lag_damper_N_m_s_per_rad = {2 * d['nb']!r}
+lag_spring_N_m_per_rad = {d['pb0'] ** 2!r}
+fuselage_mass_kg = 1.0
+gear_stiffness_N_per_m = 1.0
+gear_damping_N_s_per_m = 0.0
+""")
+    w = 1.3
+
+    def g(c):
+        h.Cf[0] = c
+        return h.growth(w)
+    c = brentq(g, 0.5, 1.0, xtol=1e-15)
+    h.Cf[0] = c
+    ev = np.linalg.eigvals(h.coleman(w)[1])
+    a = abs(ev[np.argmax(ev.real)].imag)
+    F = _law(dict(law=law, **params))
+    gain = lambda V: 4 / (math.pi * V) * quad(lambda t: F(V * math.sin(t)) * math.sin(t), 0,
+                                              math.pi / 2, epsabs=1e-15, epsrel=1e-13, limit=200)[0]
+    V = brentq(lambda V: gain(V) - (c - 2 * d["n0"]), 1e-3, 10.0, xtol=1e-15)
+    cyc = gr.limit_cycles(gr.load_model(p), w).cycles
+    assert len(cyc) == 1
+    assert cyc[0].amplitude == pytest.approx(V / a, rel=1e-9)
+    assert cyc[0].frequency == pytest.approx(a, rel=1e-9)
+    assert cyc[0].amplitude == pytest.approx(X, rel=1e-9)
+    assert cyc[0].stable is (law != "coulomb")

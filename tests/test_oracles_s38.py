@@ -129,8 +129,10 @@ class Heli:
                 Cf.append(h[nm]["damping_N_m_s_per_rad"])
         self.act, self.nf, self.N = act, len(act), len(act) + n
         self.Mf, self.Kf, self.Cf = map(np.array, (Mf, Kf, Cf))
-        assert not h.get("lag_damper_quadratic_N_m_s2_per_rad2")
         self.laws = [(act.index(COORDS.index(c)), law) for c, ls in laws.items() for law in ls]
+        if h.get("lag_damper_quadratic_N_m_s2_per_rad2"):
+            g = h["lag_damper_quadratic_N_m_s2_per_rad2"]
+            self.laws += [(self.nf + k, _law({"law": "quadratic", "g": g})) for k in range(n)]
         for el in d.get("element", []):
             assert el["at"] != "lag"
             self.laws.append((act.index(COORDS.index(el["at"])), _law(el["law"])))
@@ -222,6 +224,7 @@ def steady_multiblade(h, W, state, t_settle, n_periods=1, freq_guess=None):
     the torus (blade angle at every azimuth of the rotor for each phase of the cycle), and
     the frequency from successive upward zero crossings of the largest coordinate."""
     N, nf = h.N, h.nf
+    assert all(i < nf for i, _ in h.laws)   # laws on fuselage coordinates: autonomous
     Mi, A = h.coleman(W, 0.0)
     P0, P1, _ = coleman_P(h, W, 0.0, derivs=True)
     laws = h.laws
@@ -760,3 +763,57 @@ gear_damping_N_s_per_m = 0.0
     assert cyc[0].frequency == pytest.approx(a, rel=1e-9)
     assert cyc[0].amplitude == pytest.approx(X, rel=1e-9)
     assert cyc[0].stable is (law != "coulomb")
+
+
+LAGQ3 = dict(n=3, rep=[("lag_damper_N_m_s_per_rad = 4067.5",
+                        "lag_damper_N_m_s_per_rad = 1500.0\n"
+                        "lag_damper_quadratic_N_m_s2_per_rad2 = 2.0e4")])
+
+
+@pytest.mark.xfail(strict=True, reason="lco calls the 3-blade rotor's torus (nonlinear lag "
+                   "dampers, anisotropic fuselage) periodic: quasi_periodic false, route torus; "
+                   "the oracle's x cycle maxima spread by 1.1e-3, its torus amplitude 5.4e-4 above HB's")
+def test_three_blade_nonlinear_lag_dampers_torus_flagged_quasi_periodic(tmp_path):
+    """``groundres lco --model FILE --rpm 250 --json`` for hammond1974_hydraulic with 3
+    blades and lag dampers 1500 N m s/rad + 2e4 N m s^2/rad^2 (quadratic): one stable cycle,
+    route "torus", harmonics (7, 5), but ``quasi_periodic: false`` (the same rotor with 4
+    or 5 blades: true; 6 blades: false; ``--method el`` says true; ``simulate`` says
+    quasi_periodic). Oracle: the individual-blade Lagrange equations (DOP853, rtol 1e-10)
+    from HB's state, 10-60 s: the x cycle maxima range over 1.40059-1.40212 mm (spread
+    1.1e-3), y over 8.02798-8.03133 mm, so the motion is quasi-periodic; its half
+    peak-to-peak (400 s run, the last 200 s) x 1.402122, y 8.031331 mm, lags 0.884189 deg,
+    against HB's x 1.401372 (-5.4e-4), y 8.029417 mm (-2.4e-4), lag 0.884264 deg (+8.6e-5):
+    inside the documented 2 % but ten times HB's error on the 4-blade example."""
+    path, _ = write(tmp_path, "b3lagq", **LAGQ3)
+    cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=250.0).cycles if c.stable]
+    assert len(cyc) == 1
+    assert cyc[0].quasi_periodic
+
+
+@pytest.mark.parametrize("name,rpm", [("b3lagq", 250.0), ("disroll", 260.0)])
+def test_tori_nonlinear_lag_dampers_and_dissimilar_roll_against_own_blade_simulation(tmp_path, name, rpm):
+    """``groundres lco --model FILE --rpm R --json`` on two tori: (a) 3 blades with lag
+    dampers 1500 + 2e4 v|v| (x 1.40137, y 8.02942 mm, lag 0.88426 deg); (b) blade 1's lag
+    damper at 30 %, a rolling fuselage (hub 1.8 m, 9000 kg m^2, 3e6, 2e4) with a quadratic
+    roll damper 5.8e5 N m s^2/rad^2 (x 12.4613, y 27.7827 mm, roll 0.015082 rad, lags
+    9.7953, 5.6661, 4.1829, 5.6661 deg). Oracle: the individual-blade Lagrange equations
+    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 3-10 s (the checker's
+    400 s runs, last 200 s: (a) x 1.402122, y 8.031331 mm, lag 0.884189 deg; (b) x
+    12.46153, y 27.78383 mm, roll 0.01508416, lags 9.79532, 5.66614, 4.18275, 5.66614 deg:
+    all within 5.4e-4 of HB, ``simulate`` within 2e-5 of them). Asserted 1 % (docs: 2 % on
+    a torus; the short window covers 30 revolutions)."""
+    cases = {"b3lagq": LAGQ3,
+             "disroll": dict(rep=[("lag_damper_N_m_s_per_rad = 4067.5",
+                                   "lag_dampers_N_m_s_per_rad = [1220.25, 4067.5, 4067.5, 4067.5]"
+                                   "\nhub_height_m = 1.8")],
+                             extra=ROLL + '\n[[element]]\nat = "roll"\nlaw = {law = "quadratic", '
+                                          'g = 5.8e5}\n')}
+    path, text = write(tmp_path, name, **cases[name])
+    h = Heli(text)
+    cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=rpm).cycles if c.stable]
+    assert len(cyc) == 1
+    c = cyc[0]
+    amps = blades_window(h, rad_s(rpm), c.state, 10.0, 3.0)
+    for i, j in enumerate(h.act):
+        assert c.amplitudes[COORDS[j]] == pytest.approx(amps[i], rel=1e-2)
+    np.testing.assert_allclose(c.lag_amplitudes, amps[h.nf:], rtol=1e-2)

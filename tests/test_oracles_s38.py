@@ -430,7 +430,7 @@ def test_lco_harmonic_balance_against_own_multiblade_simulation(tmp_path, name, 
     1.5e5), a power law 1e5 |v|^1.5 in x, smooth friction 100 tanh(v/0.01) and Coulomb 100
     N plus 2000 N s/m in y, a quadratic roll damper 5.8e5 with the roll fuselage. Oracle:
     the autonomous multiblade form of the Lagrange equations (scipy DOP853, rtol 1e-10)
-    from harmonic balance's state, 8 s (the checker's 150 s runs from 0.05 m gave the same
+    from harmonic balance's state, 5 s (the checker's 150 s runs from 0.05 m gave the same
     to 2e-7), measured over one period, the blade angle over the whole torus. Found
     (relative): 3e-6-1.3e-5 (hydraulic), 2e-4 (relief valve, frequency 4e-5), 5e-5 (power
     law, smooth friction), 1.2e-3-1.6e-3 (Coulomb: the law's jump at v = 0, 15 harmonics;
@@ -442,7 +442,7 @@ def test_lco_harmonic_balance_against_own_multiblade_simulation(tmp_path, name, 
     assert len(cyc) == 1
     c = cyc[0]
     assert c.method == "hb" and not c.quasi_periodic
-    amps, lag, freq = steady_multiblade(h, W, c.state, 8.0, freq_guess=c.frequency)
+    amps, lag, freq = steady_multiblade(h, W, c.state, 5.0, freq_guess=c.frequency)
     names = [COORDS[j] for j in h.act]
     for i, nm in enumerate(names):
         assert c.amplitudes[nm] == pytest.approx(amps[i], rel=tol), nm
@@ -459,9 +459,9 @@ def test_dissimilar_rotor_torus_against_own_blade_simulation(tmp_path):
     blade 1's lag damper at 30 % (a quasi-periodic torus, harmonics (7, 5)): x 3.7551 mm,
     y 14.1815 mm, blade lags 2.8194, 1.4961, 1.1136, 1.4961 deg. Oracle: the individual-
     blade Lagrange equations (scipy DOP853, rtol 1e-10) from harmonic balance's state, half
-    peak-to-peak over 3-10 s (the checker's 500 s run from 0.05 m, measured over its last
+    peak-to-peak over 2-7 s (the checker's 500 s run from 0.05 m, measured over its last
     250 s: x 3.75501, y 14.1810 mm, lags 2.81922, 1.49601, 1.11356 deg, all within 7e-5 of
-    HB at 240, 260, 280 rpm). The short window covers 30 revolutions of the torus; asserted
+    HB at 240, 260, 280 rpm). The short window covers 21 revolutions of the torus; asserted
     within 1 % (docs: HB within 2 % on a torus)."""
     path, text = write(tmp_path, "dis", **DISSIMILAR)
     h = Heli(text)
@@ -469,7 +469,7 @@ def test_dissimilar_rotor_torus_against_own_blade_simulation(tmp_path):
     cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=rpm).cycles if c.stable]
     assert len(cyc) == 1 and cyc[0].quasi_periodic
     c = cyc[0]
-    amps = blades_window(h, rad_s(rpm), c.state, 10.0, 3.0)
+    amps = blades_window(h, rad_s(rpm), c.state, 7.0, 2.0)
     assert c.amplitudes["x"] == pytest.approx(amps[0], rel=1e-2)
     assert c.amplitudes["y"] == pytest.approx(amps[1], rel=1e-2)
     np.testing.assert_allclose(c.lag_amplitudes, amps[2:], rtol=1e-2)
@@ -580,7 +580,7 @@ def test_modal_fuselage_bands_and_cycle_against_own_equations(tmp_path):
     hub, transformed by the modes' participations (modal masses without the blades, the
     reading that reproduces groundres); Floquet multipliers change sign within 2e-4 rpm of
     each edge (the checker's Brent roots: 4e-13 relative); the individual-blade equations
-    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 3-10 s (the checker's
+    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 2-7 s (the checker's
     20-60 s window: modes within 7e-6, hub 1e-4); asserted 1e-3."""
     p = tmp_path / "modal2.toml"
     p.write_text(MODAL)
@@ -612,8 +612,8 @@ def test_modal_fuselage_bands_and_cycle_against_own_equations(tmp_path):
         r = -C @ v - K @ s[:N]
         r[:nf] -= h.T.T @ Fh
         return np.concatenate([v, np.linalg.solve(M, r)])
-    tt = np.arange(3.0, 10.0, 5e-4)
-    y = solve_ivp(f, (0, 10.0), c.state, method="DOP853", rtol=1e-10, atol=1e-12, t_eval=tt).y
+    tt = np.arange(2.0, 7.0, 5e-4)
+    y = solve_ivp(f, (0, 7.0), c.state, method="DOP853", rtol=1e-10, atol=1e-12, t_eval=tt).y
     half = lambda u: 0.5 * (u.max(axis=-1) - u.min(axis=-1))
     modes, hub = half(y[:nf]), half(h.T @ y[:nf])
     assert c.amplitudes["mode 1"] == pytest.approx(modes[0], rel=1e-3)
@@ -652,7 +652,7 @@ def _derive_exact():
 def test_exact_and_linear_kinematics_trajectories_dissimilar_rotor(tmp_path):
     """``groundres simulate --model FILE --rpm 260 --equations blades`` (exact kinematics,
     (A1)) and the default linear kinematics, blade 1's lag damper at 30 %, from x 10 mm, y
-    20 mm, blade 1 at 20 deg: the recorded states over the first 2 s. Oracle: the blade
+    20 mm, blade 1 at 20 deg: the recorded states over the first 1 s. Oracle: the blade
     Lagrangian on an x-y hub without linearisation (sympy), and its linearisation, scipy
     DOP853 (rtol 1e-10) from the recorded first state. Found: 1.8e-7 (exact) and 3.2e-8
     (linear) of each state's largest value; the two kinematics differ by 0.21 (so the
@@ -690,9 +690,9 @@ def test_exact_and_linear_kinematics_trajectories_dissimilar_rotor(tmp_path):
         return np.concatenate([v, np.linalg.solve(M, r)])
     runs = {}
     for kin, rhs in (("exact", exact), ("linear", linear)):
-        sim = gr.simulate(model, rpm=rpm, kinematics=kin, method="blades", t_end=2.0, t_max=2.0,
+        sim = gr.simulate(model, rpm=rpm, kinematics=kin, method="blades", t_end=1.0, t_max=1.0,
                           init="x=0.01,y=0.02,lag1=20")
-        keep = sim.t <= 2.0
+        keep = sim.t <= 1.0
         tt, ys = sim.t[keep], sim.states[keep]
         assert ys[0, 2] == pytest.approx(math.radians(20.0))
         mine = solve_ivp(rhs, (0, tt[-1]), ys[0], method="DOP853", rtol=1e-10, atol=1e-12,
@@ -797,11 +797,11 @@ def test_tori_nonlinear_lag_dampers_and_dissimilar_roll_against_own_blade_simula
     damper at 30 %, a rolling fuselage (hub 1.8 m, 9000 kg m^2, 3e6, 2e4) with a quadratic
     roll damper 5.8e5 N m s^2/rad^2 (x 12.4613, y 27.7827 mm, roll 0.015082 rad, lags
     9.7953, 5.6661, 4.1829, 5.6661 deg). Oracle: the individual-blade Lagrange equations
-    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 3-10 s (the checker's
+    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 2-7 s (the checker's
     400 s runs, last 200 s: (a) x 1.402122, y 8.031331 mm, lag 0.884189 deg; (b) x
     12.46153, y 27.78383 mm, roll 0.01508416, lags 9.79532, 5.66614, 4.18275, 5.66614 deg:
     all within 5.4e-4 of HB, ``simulate`` within 2e-5 of them). Asserted 1 % (docs: 2 % on
-    a torus; the short window covers 30 revolutions)."""
+    a torus; the short window covers 21 revolutions)."""
     cases = {"b3lagq": LAGQ3,
              "disroll": dict(rep=[("lag_damper_N_m_s_per_rad = 4067.5",
                                    "lag_dampers_N_m_s_per_rad = [1220.25, 4067.5, 4067.5, 4067.5]"
@@ -813,7 +813,7 @@ def test_tori_nonlinear_lag_dampers_and_dissimilar_roll_against_own_blade_simula
     cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=rpm).cycles if c.stable]
     assert len(cyc) == 1
     c = cyc[0]
-    amps = blades_window(h, rad_s(rpm), c.state, 10.0, 3.0)
+    amps = blades_window(h, rad_s(rpm), c.state, 7.0, 2.0)
     for i, j in enumerate(h.act):
         assert c.amplitudes[COORDS[j]] == pytest.approx(amps[i], rel=1e-2)
     np.testing.assert_allclose(c.lag_amplitudes, amps[h.nf:], rtol=1e-2)

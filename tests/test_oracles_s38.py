@@ -817,3 +817,38 @@ def test_tori_nonlinear_lag_dampers_and_dissimilar_roll_against_own_blade_simula
     for i, j in enumerate(h.act):
         assert c.amplitudes[COORDS[j]] == pytest.approx(amps[i], rel=1e-2)
     np.testing.assert_allclose(c.lag_amplitudes, amps[h.nf:], rtol=1e-2)
+
+
+# -- 6. design answers of a user model -----------------------------------------------
+def test_design_three_blade_rotor_against_lagrange_coleman(tmp_path):
+    """``groundres design --model FILE`` for hammond1974_hydraulic with 3 blades: least gear
+    damping factor 5.2452428 (both linear gear dampers scaled) on 100-350 rpm; no lag
+    damping up to 1000 times the model's stabilises every speed (peak growth 0.00954 1/s at
+    174.88 rpm). Oracle: the peak over 100-350 rpm (grid of 120, bounded refinement) of the
+    largest real part of the Coleman-transformed Lagrange equations: with the gear dampers
+    scaled by the answer times 1 -+ 1e-5 it is +8.2e-6 and -8.2e-6 1/s (asserted: a sign
+    change); with 1000 times the lag damper 0.00954201 1/s at 174.880 rpm (asserted 1e-5, the growth and its speed).
+    (Also checked, not here: the one-blade degraded-damper bands of the same answer, 50 %
+    and 25 %, against own Floquet multipliers: every edge within 2.3e-12.)"""
+    path, text = write(tmp_path, "b3", n=3)
+    h = Heli(text)
+    d = gr.design(gr.load_model(path), parts=("lag", "gear"))
+    assert d.lag.status == "none_suffices" and math.isnan(d.lag.value)
+
+    def worst():
+        w = np.linspace(rad_s(100.0), rad_s(350.0), 120)
+        g = np.array([h.growth(x) for x in w])
+        i = int(np.argmax(g))
+        r = minimize_scalar(lambda x: -h.growth(x), bounds=(w[max(i - 1, 0)], w[min(i + 1, 119)]),
+                            method="bounded", options={"xatol": 1e-10})
+        return max(-r.fun, g[i]), r.x
+    Cf, Cz = h.Cf.copy(), h.Cz.copy()
+    s = d.gear.value
+    h.Cf = Cf * s * (1 - 1e-5)
+    assert worst()[0] > 0
+    h.Cf = Cf * s * (1 + 1e-5)
+    assert worst()[0] < 0
+    h.Cf, h.Cz = Cf, Cz * 1000.0
+    g, w = worst()
+    assert g == pytest.approx(0.00954201, rel=1e-5)
+    assert d.lag.peak_speed == pytest.approx(w, rel=1e-5)

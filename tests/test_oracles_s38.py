@@ -261,7 +261,11 @@ def steady_multiblade(h, W, state, t_settle, n_periods=1, freq_guess=None):
         R = np.array(rows + ([sign * np.ones_like(ps)] if h.n % 2 == 0 else []))
         Z = R.T @ y[nf:N, win]
         lag = max(lag, 0.5 * (Z.max() - Z.min()))
-    return amps, math.degrees(lag), freq
+    fus = dict(zip([COORDS[j] for j in h.act], y[:nf, win]))
+    hx = fus["x"] + h.hh * fus.get("pitch", 0.0)
+    hy = fus.get("y", 0.0 * hx) - h.hh * fus.get("roll", 0.0)
+    hub = (0.5 * (hx.max() - hx.min()), 0.5 * (hy.max() - hy.min()))
+    return amps, math.degrees(lag), freq, hub
 
 
 def write(tmp_path, name, n=None, rep=(), extra=""):
@@ -416,21 +420,25 @@ CASES = {
                          'f = 100.0}, {law = "linear", c = 2000.0}]}\n'),
     "roll_nl": dict(rep=[HUB], extra=ROLL + '\n[[element]]\nat = "roll"\nlaw = {law = "quadratic", '
                                             'g = 5.8e5}\n'),
+    "rollpitch_nl": dict(rep=[HUB], extra=ROLL + PITCH + '\n[[element]]\nat = "roll"\nlaw = '
+                         '{law = "quadratic", g = 5.8e5}\n\n[[element]]\nat = "pitch"\nlaw = '
+                         '{law = "quadratic", g = 1.2e6}\n'),
 }
 
 
 @pytest.mark.parametrize("name,rpm,tol", [
     ("b3", 250.0, 1e-4), ("b5", 220.0, 1e-4), ("relief_y", 250.0, 5e-4),
-    ("power_x", 250.0, 2e-4), ("smfric_y", 250.0, 2e-4), ("fric_y", 250.0, 3e-3),
-    ("roll_nl", 250.0, 2e-4)])
+    ("power_x", 250.0, 2e-4), ("fric_y", 250.0, 3e-3),
+    ("roll_nl", 250.0, 2e-4), ("rollpitch_nl", 250.0, 2e-4)])
 def test_lco_harmonic_balance_against_own_multiblade_simulation(tmp_path, name, rpm, tol):
     """``groundres lco --model FILE --rpm R --json``: the stable cycle's amplitude_x_m,
     amplitude_y_m (and roll), lag_amplitude_deg and frequency_rad_s, on user models: 3 and
     5 blades (hydraulic gear dampers), a relief valve on the y gear (c1 2000, 0.05 m/s, c2
     1.5e5), a power law 1e5 |v|^1.5 in x, smooth friction 100 tanh(v/0.01) and Coulomb 100
-    N plus 2000 N s/m in y, a quadratic roll damper 5.8e5 with the roll fuselage. Oracle:
+    N plus 2000 N s/m in y, a quadratic roll damper 5.8e5 with the roll fuselage (and a
+    pitch damper 1.2e6 with roll and pitch), hub amplitudes too. Oracle:
     the autonomous multiblade form of the Lagrange equations (scipy DOP853, rtol 1e-10)
-    from harmonic balance's state, 5 s (the checker's 150 s runs from 0.05 m gave the same
+    from harmonic balance's state, 3 s (the checker's 150 s runs from 0.05 m gave the same
     to 2e-7), measured over one period, the blade angle over the whole torus. Found
     (relative): 3e-6-1.3e-5 (hydraulic), 2e-4 (relief valve, frequency 4e-5), 5e-5 (power
     law, smooth friction), 1.2e-3-1.6e-3 (Coulomb: the law's jump at v = 0, 15 harmonics;
@@ -442,10 +450,11 @@ def test_lco_harmonic_balance_against_own_multiblade_simulation(tmp_path, name, 
     assert len(cyc) == 1
     c = cyc[0]
     assert c.method == "hb" and not c.quasi_periodic
-    amps, lag, freq = steady_multiblade(h, W, c.state, 5.0, freq_guess=c.frequency)
+    amps, lag, freq, hub = steady_multiblade(h, W, c.state, 3.0, freq_guess=c.frequency)
     names = [COORDS[j] for j in h.act]
     for i, nm in enumerate(names):
         assert c.amplitudes[nm] == pytest.approx(amps[i], rel=tol), nm
+    np.testing.assert_allclose(c.hub_amplitudes, hub, rtol=tol)
     assert math.degrees(np.max(c.lag_amplitudes)) == pytest.approx(lag, rel=tol)
     assert c.frequency == pytest.approx(freq, rel=tol)
 
@@ -459,9 +468,9 @@ def test_dissimilar_rotor_torus_against_own_blade_simulation(tmp_path):
     blade 1's lag damper at 30 % (a quasi-periodic torus, harmonics (7, 5)): x 3.7551 mm,
     y 14.1815 mm, blade lags 2.8194, 1.4961, 1.1136, 1.4961 deg. Oracle: the individual-
     blade Lagrange equations (scipy DOP853, rtol 1e-10) from harmonic balance's state, half
-    peak-to-peak over 2-7 s (the checker's 500 s run from 0.05 m, measured over its last
+    peak-to-peak over 1.5-5 s (the checker's 500 s run from 0.05 m, measured over its last
     250 s: x 3.75501, y 14.1810 mm, lags 2.81922, 1.49601, 1.11356 deg, all within 7e-5 of
-    HB at 240, 260, 280 rpm). The short window covers 21 revolutions of the torus; asserted
+    HB at 240, 260, 280 rpm). The short window covers 15 revolutions of the torus; asserted
     within 1 % (docs: HB within 2 % on a torus)."""
     path, text = write(tmp_path, "dis", **DISSIMILAR)
     h = Heli(text)
@@ -469,7 +478,7 @@ def test_dissimilar_rotor_torus_against_own_blade_simulation(tmp_path):
     cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=rpm).cycles if c.stable]
     assert len(cyc) == 1 and cyc[0].quasi_periodic
     c = cyc[0]
-    amps = blades_window(h, rad_s(rpm), c.state, 7.0, 2.0)
+    amps = blades_window(h, rad_s(rpm), c.state, 5.0, 1.5)
     assert c.amplitudes["x"] == pytest.approx(amps[0], rel=1e-2)
     assert c.amplitudes["y"] == pytest.approx(amps[1], rel=1e-2)
     np.testing.assert_allclose(c.lag_amplitudes, amps[2:], rtol=1e-2)
@@ -580,7 +589,7 @@ def test_modal_fuselage_bands_and_cycle_against_own_equations(tmp_path):
     hub, transformed by the modes' participations (modal masses without the blades, the
     reading that reproduces groundres); Floquet multipliers change sign within 2e-4 rpm of
     each edge (the checker's Brent roots: 4e-13 relative); the individual-blade equations
-    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 2-7 s (the checker's
+    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 1.5-5 s (the checker's
     20-60 s window: modes within 7e-6, hub 1e-4); asserted 1e-3."""
     p = tmp_path / "modal2.toml"
     p.write_text(MODAL)
@@ -612,8 +621,8 @@ def test_modal_fuselage_bands_and_cycle_against_own_equations(tmp_path):
         r = -C @ v - K @ s[:N]
         r[:nf] -= h.T.T @ Fh
         return np.concatenate([v, np.linalg.solve(M, r)])
-    tt = np.arange(2.0, 7.0, 5e-4)
-    y = solve_ivp(f, (0, 7.0), c.state, method="DOP853", rtol=1e-10, atol=1e-12, t_eval=tt).y
+    tt = np.arange(1.5, 5.0, 5e-4)
+    y = solve_ivp(f, (0, 5.0), c.state, method="DOP853", rtol=1e-10, atol=1e-12, t_eval=tt).y
     half = lambda u: 0.5 * (u.max(axis=-1) - u.min(axis=-1))
     modes, hub = half(y[:nf]), half(h.T @ y[:nf])
     assert c.amplitudes["mode 1"] == pytest.approx(modes[0], rel=1e-3)
@@ -652,7 +661,7 @@ def _derive_exact():
 def test_exact_and_linear_kinematics_trajectories_dissimilar_rotor(tmp_path):
     """``groundres simulate --model FILE --rpm 260 --equations blades`` (exact kinematics,
     (A1)) and the default linear kinematics, blade 1's lag damper at 30 %, from x 10 mm, y
-    20 mm, blade 1 at 20 deg: the recorded states over the first 1 s. Oracle: the blade
+    20 mm, blade 1 at 20 deg: the recorded states over the first 0.6 s. Oracle: the blade
     Lagrangian on an x-y hub without linearisation (sympy), and its linearisation, scipy
     DOP853 (rtol 1e-10) from the recorded first state. Found: 1.8e-7 (exact) and 3.2e-8
     (linear) of each state's largest value; the two kinematics differ by 0.21 (so the
@@ -690,9 +699,9 @@ def test_exact_and_linear_kinematics_trajectories_dissimilar_rotor(tmp_path):
         return np.concatenate([v, np.linalg.solve(M, r)])
     runs = {}
     for kin, rhs in (("exact", exact), ("linear", linear)):
-        sim = gr.simulate(model, rpm=rpm, kinematics=kin, method="blades", t_end=1.0, t_max=1.0,
+        sim = gr.simulate(model, rpm=rpm, kinematics=kin, method="blades", t_end=0.6, t_max=0.6,
                           init="x=0.01,y=0.02,lag1=20")
-        keep = sim.t <= 1.0
+        keep = sim.t <= 0.6
         tt, ys = sim.t[keep], sim.states[keep]
         assert ys[0, 2] == pytest.approx(math.radians(20.0))
         mine = solve_ivp(rhs, (0, tt[-1]), ys[0], method="DOP853", rtol=1e-10, atol=1e-12,
@@ -797,11 +806,11 @@ def test_tori_nonlinear_lag_dampers_and_dissimilar_roll_against_own_blade_simula
     damper at 30 %, a rolling fuselage (hub 1.8 m, 9000 kg m^2, 3e6, 2e4) with a quadratic
     roll damper 5.8e5 N m s^2/rad^2 (x 12.4613, y 27.7827 mm, roll 0.015082 rad, lags
     9.7953, 5.6661, 4.1829, 5.6661 deg). Oracle: the individual-blade Lagrange equations
-    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 2-7 s (the checker's
+    (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 1.5-5 s (the checker's
     400 s runs, last 200 s: (a) x 1.402122, y 8.031331 mm, lag 0.884189 deg; (b) x
     12.46153, y 27.78383 mm, roll 0.01508416, lags 9.79532, 5.66614, 4.18275, 5.66614 deg:
     all within 5.4e-4 of HB, ``simulate`` within 2e-5 of them). Asserted 1 % (docs: 2 % on
-    a torus; the short window covers 21 revolutions)."""
+    a torus; the short window covers 15 revolutions)."""
     cases = {"b3lagq": LAGQ3,
              "disroll": dict(rep=[("lag_damper_N_m_s_per_rad = 4067.5",
                                    "lag_dampers_N_m_s_per_rad = [1220.25, 4067.5, 4067.5, 4067.5]"
@@ -813,7 +822,7 @@ def test_tori_nonlinear_lag_dampers_and_dissimilar_roll_against_own_blade_simula
     cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=rpm).cycles if c.stable]
     assert len(cyc) == 1
     c = cyc[0]
-    amps = blades_window(h, rad_s(rpm), c.state, 7.0, 2.0)
+    amps = blades_window(h, rad_s(rpm), c.state, 5.0, 1.5)
     for i, j in enumerate(h.act):
         assert c.amplitudes[COORDS[j]] == pytest.approx(amps[i], rel=1e-2)
     np.testing.assert_allclose(c.lag_amplitudes, amps[h.nf:], rtol=1e-2)

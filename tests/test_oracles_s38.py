@@ -432,17 +432,18 @@ CASES = {
     ("roll_nl", 250.0, 2e-4), ("rollpitch_nl", 250.0, 2e-4)])
 def test_lco_harmonic_balance_against_own_multiblade_simulation(tmp_path, name, rpm, tol):
     """``groundres lco --model FILE --rpm R --json``: the stable cycle's amplitude_x_m,
-    amplitude_y_m (and roll), lag_amplitude_deg and frequency_rad_s, on user models: 3 and
-    5 blades (hydraulic gear dampers), a relief valve on the y gear (c1 2000, 0.05 m/s, c2
-    1.5e5), a power law 1e5 |v|^1.5 in x, smooth friction 100 tanh(v/0.01) and Coulomb 100
-    N plus 2000 N s/m in y, a quadratic roll damper 5.8e5 with the roll fuselage (and a
-    pitch damper 1.2e6 with roll and pitch), hub amplitudes too. Oracle:
-    the autonomous multiblade form of the Lagrange equations (scipy DOP853, rtol 1e-10)
-    from harmonic balance's state, 3 s (the checker's 150 s runs from 0.05 m gave the same
-    to 2e-7), measured over one period, the blade angle over the whole torus. Found
-    (relative): 3e-6-1.3e-5 (hydraulic), 2e-4 (relief valve, frequency 4e-5), 5e-5 (power
-    law, smooth friction), 1.2e-3-1.6e-3 (Coulomb: the law's jump at v = 0, 15 harmonics;
-    docs: HB within 0.3 % of simulation for periodic cycles). Asserted: ``tol`` per case."""
+    amplitude_y_m (roll, pitch), hub amplitudes, lag_amplitude_deg and frequency_rad_s on
+    user models: 3 and 5 blades (hydraulic gear dampers), a relief valve on the y gear (c1
+    2000, 0.05 m/s, c2 1.5e5), a power law 1e5 |v|^1.5 in x, Coulomb 100 N plus 2000 N s/m
+    in y, a quadratic roll damper 5.8e5 with the roll fuselage (and a pitch damper 1.2e6
+    with roll and pitch). Oracle: the autonomous multiblade form of the Lagrange equations
+    (scipy DOP853, rtol 1e-10) from harmonic balance's state, 3 s, then one period measured,
+    the blade angle over the whole torus (the checker's 150 s runs from 0.05 m agree with
+    these within 7e-6, 3e-4 for the Coulomb law). Found (HB against it, relative): 2e-6 to
+    2e-5 (hydraulic, roll, roll and pitch), 2e-4 (relief valve; frequency 4e-5), 5e-5 (power
+    law; smooth friction 100 tanh(v/0.01), not run here, too), 1.0e-3 to 1.3e-3 (Coulomb:
+    the law's jump at v = 0; 15 harmonics); docs: HB within 0.3 % of simulation for periodic
+    cycles. Asserted: ``tol`` per case."""
     path, text = write(tmp_path, name, **CASES[name])
     h = Heli(text)
     W = rad_s(rpm)

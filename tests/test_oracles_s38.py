@@ -486,8 +486,9 @@ def test_dissimilar_rotor_torus_against_own_blade_simulation(tmp_path):
 
 
 @pytest.mark.xfail(strict=True, reason="lco finds no cycle where the critical Floquet multiplier "
-                   "is real (a 2-blade rotor's rotor-locked band) and says the motion grows; "
-                   "simulate and the oracle settle on a 2.53 mm periodic motion at the rotor speed")
+                   "is real (a 2-blade rotor's rotor-locked band; it says so since s38, status "
+                   "failed); simulate and the oracle settle on a 2.53 mm periodic motion at the "
+                   "rotor speed")
 def test_two_blade_rotor_locked_cycle_found_by_lco(tmp_path):
     """``groundres lco --model FILE --rpm 175`` for hammond1974_hydraulic with 2 blades:
     the rest state is unstable there (band 164.179-180.091 rpm, which ``linear`` gets right
@@ -502,6 +503,28 @@ def test_two_blade_rotor_locked_cycle_found_by_lco(tmp_path):
     cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=175.0).cycles if c.stable]
     assert len(cyc) == 1
     assert cyc[0].amplitudes["y"] == pytest.approx(2.526902e-3, rel=2e-2)
+
+
+def test_two_blade_rotor_locked_band_is_not_answered_as_growing(tmp_path):
+    """Until lco can find the rotor-locked cycle (the xfail above), it must not answer the
+    question wrongly: it said "no stable limit cycle was found: the motion grows", with
+    success, where a simulation settles. Oracle: groundres.simulate (time integration, an
+    independent method) settles there on a periodic motion of y 2.527 mm, the helper's own
+    Lagrange equations' 2.526902 mm within 1e-4; the rest state's largest Floquet
+    multiplier is real (1.1657 a revolution, the oracle's Floquet multipliers). Property:
+    limit_cycles at that speed is not a success, by either method, and its note names the
+    real multiplier and simulate, never 'the motion grows'."""
+    path, _ = write(tmp_path, "b2", n=2)
+    model = gr.load_model(path)
+    for method in ("hb", "el"):
+        res = gr.limit_cycles(model, rpm=175.0, method=method)
+        assert not res.success and not [c for c in res.cycles if c.stable]
+        text = " ".join(res.messages)
+        assert "real Floquet multiplier (1.166 a revolution)" in text and "simulate" in text
+        assert "the motion grows" not in text
+    sim = gr.simulate(model, rpm=175.0)
+    assert sim.status.code == "periodic"
+    assert sim.amplitudes["y"] == pytest.approx(2.526902e-3, rel=1e-4)
 
 
 # -- 3. a fuselage given by its modes ------------------------------------------------

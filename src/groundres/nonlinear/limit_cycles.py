@@ -374,13 +374,13 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
         res = equivalent_cycles(em, float(w), **options)
         found = [_from_equivalent(g, c, float(w)) for c in res.cycles]
         cycles += found
-        messages += list(res.messages) + _unbounded(em, float(w), found) + \
-            _large_lag(g, float(w), found)
+        notes, locked = _unbounded(em, float(w), found)
+        messages += list(res.messages) + notes + _large_lag(g, float(w), found)
         bad = [c.status.code for c in res.cycles if not c.status.success]
         if bad:                     # FAILED says where
             messages.append(at_speed(g, float(w), f"{len(bad)} cycle(s) did not converge "
                                              f"({', '.join(bad)})"))
-        ok = ok and res.success
+        ok = ok and res.success and not locked
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="el",
                        messages=tuple(messages),
                        status=Status.SUCCESS if ok else Status.FAILED)
@@ -434,33 +434,54 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
         cycles += found
         messages += [at_speed(g, float(w), c.message) for c in res.failed] + \
             list(res.messages)
+        locked = False
         if not res.failed:
-            messages += _unbounded(solver.equivalent_model, float(w), found)
+            notes, locked = _unbounded(solver.equivalent_model, float(w), found)
+            messages += notes
         messages += _large_lag(g, float(w), found)
-        ok = ok and res.success
+        ok = ok and res.success and not locked
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="hb",
                        messages=tuple(messages),
                        status=Status.SUCCESS if ok else Status.FAILED)
 
 
-def _unbounded(em, speed: float, found) -> list:
-    """A note where the rest state is unstable and no stable cycle bounds the motion (the
-    rest state's exponents with every law at its small-amplitude limit)."""
+def _unbounded(em, speed: float, found) -> tuple:
+    """``(notes, locked)``: a note where the rest state is unstable and no stable cycle
+    bounds the motion (the rest state's exponents with every law at its small-amplitude
+    limit); ``locked`` where its least stable Floquet multiplier is real, a motion locked
+    to the rotor's frequency that neither harmonic balance's torus nor equivalent
+    linearisation's Floquet mode (a frequency of its own beside the rotor's) holds: the
+    question is not answered there (a 2-blade rotor at 175 rpm: multiplier
+    1.166 a revolution, 'the motion grows' where a simulation settles on a 2.5 mm cycle)."""
     if any(c.stable for c in found):
-        return []
+        return [], False
     from ..linear.modes import growing
 
     lam, _ = em.eigen(speed, em.at_rest())
-    growth = float(np.max(np.real(lam)))
+    j = int(np.argmax(np.real(lam)))
+    growth = float(np.real(lam[j]))
     # round-off is no growth: the bands' neutral threshold (7.7e-22 1/s at 1e-10 rpm was
     # "the rest state is unstable" beside linear's "stable")
     if not growing([growth], "multiblade" if em.multiblade else "floquet")[0]:
-        return []
+        return [], False
     g = em.model
-    return [at_speed(g, speed, f"the rest state is unstable (growth rate {growth:.3g} "
-                     f"{'1/s' if g.units == 'SI' else '1/tau'}) and no stable limit cycle "
-                     f"was found: the motion grows (a simulation diverges, or settles "
-                     f"beyond the amplitudes searched)")]
+    rate = f"growth rate {growth:.3g} {'1/s' if g.units == 'SI' else '1/tau'}"
+    if not em.multiblade:
+        # the exponents are log(mu) / T over one revolution T = 2 pi / W: a real multiplier
+        # has Im 0 (positive) or pi / T (negative)
+        phase = abs(float(np.imag(lam[j]))) * 2.0 * math.pi / speed
+        if min(phase, abs(math.pi - phase)) < 1e-6:
+            mu = math.exp(growth * 2.0 * math.pi / speed) * (1.0 if phase < 1.0 else -1.0)
+            period = "one revolution" if mu > 0 else "two revolutions"
+            return [at_speed(g, speed, f"the rest state is unstable ({rate}) with a real "
+                             f"Floquet multiplier ({mu:.4g} a revolution): the motion locks "
+                             f"to the rotor (a period of {period}), which the cycles this "
+                             f"method searches (a frequency of their own beside the "
+                             f"rotor's) do not include; its limit cycles are not known here: "
+                             f"simulate finds where the motion settles")], True
+    return [at_speed(g, speed, f"the rest state is unstable ({rate}) and no stable limit "
+                     f"cycle was found: the motion grows (a simulation diverges, or settles "
+                     f"beyond the amplitudes searched)")], False
 
 
 #: lag amplitude (rad) above which a cycle is noted as beyond the equations' small angles

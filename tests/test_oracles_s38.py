@@ -173,7 +173,7 @@ class Heli:
 
     def coleman(self, W, t=0.0):
         """Multiblade mass, damping, stiffness and state matrix by q = P(t) b."""
-        n, nf, N = self.n, self.nf, self.N
+        N = self.N
         P = coleman_P(self, W, t, derivs=True)
         M, C, K = self.mck(W, t)
         Mb = P[0].T @ M @ P[0]
@@ -312,7 +312,6 @@ def test_oracle_self_checks_coleman_constant_and_floquet():
     the 5-blade rotor and of the roll-pitch fuselage do not depend on time (1e-12), and the
     Floquet exponent of the 3-blade rotor's individual-blade equations equals the Coleman
     eigenvalues' largest real part (1e-8 1/s)."""
-    import tomllib  # noqa: F401
     s5 = BASE.replace("n_blades = 4", "n_blades = 5")
     s3 = BASE.replace("n_blades = 4", "n_blades = 3")
     srp = BASE.replace(*HUB).replace("[speeds]", ROLL + PITCH + "\n[speeds]")
@@ -381,7 +380,7 @@ def test_dissimilar_rotor_band_edges_against_own_floquet(tmp_path):
 def blades_window(h, W, state, t_end, t_from):
     """Individual-blade equations from ``state`` (q, q') to ``t_end``; half peak-to-peak of
     each coordinate (fuselage, then blades) over [t_from, t_end], sampled at 0.5 ms."""
-    N, nf, n = h.N, h.nf, h.n
+    N, n = h.N, h.n
     st = h.parts(W).reshape(2 * n + 1, -1)
     ph = 2 * np.pi * np.arange(n) / n
     coef = np.empty(2 * n + 1)

@@ -277,8 +277,10 @@ def _helicopter(f: _File, data: dict) -> GroundModel:
             kwargs[field] = value
         else:
             kwargs[field] = _number(f, f"[helicopter] {key}", value)
-    if "lag_damper" not in kwargs and kwargs.get("lag_dampers"):
-        kwargs["lag_damper"] = sum(kwargs["lag_dampers"]) / len(kwargs["lag_dampers"])
+    if "lag_damper" not in kwargs and "lag_dampers" in kwargs:
+        # an empty list has no mean: Helicopter then says how many entries it needs
+        dampers = kwargs["lag_dampers"]
+        kwargs["lag_damper"] = sum(dampers) / len(dampers) if dampers else 0.0
     kwargs["elements"] = _elements(f, data.get("element", []))
     heli = _build(f, "[helicopter]", Helicopter, kwargs,
                   _field_keys(len(extra.get("modes", ()))))

@@ -137,6 +137,13 @@ def targets(model) -> tuple:
             continue
         if e.at in ("hub x", "hub y"):
             vec = np.array(model.fuselage.hub[0 if e.at == "hub x" else 1], dtype=float)
+            if not np.any(vec):
+                # a force on a hub motion no coordinate has would do nothing; the paper's
+                # form took such an element for the gear damper in x
+                raise _element_error(i, f"element {i + 1}",
+                                     f"at = {e.at!r}: no coordinate of this fuselage "
+                                     f"({', '.join(names)}) moves the hub in {e.at[-1]}, so "
+                                     f"the element would have no effect")
         elif e.at in names:
             vec = np.zeros(len(names))
             vec[names.index(e.at)] = 1.0

@@ -459,7 +459,10 @@ def _paper_elements_ok(model) -> bool:
     """The model's elements are the paper's one gear damper in x."""
     if len(model.elements) != 1:
         return False
-    (target,) = targets(model)
+    expanded = targets(model)
+    if len(expanded) != 1:                  # one element at "lag" is one per blade
+        return False
+    (target,) = expanded
     law = target.law
     if target.vector is None or not law.velocity_only:
         return False

@@ -38,3 +38,20 @@ def test_an_empty_per_blade_lag_damper_list_in_a_file_is_a_model_error(tmp_path)
     with pytest.raises(g.ModelError, match=r"lag_dampers_N_m_s_per_rad.*4 entries.*got 0"):
         g.load_model(path)
 
+
+def test_a_record_of_a_rotor_with_more_than_64_blades_reads_as_its_model_does(tmp_path):
+    # models have 2 to 100 blades (MAX_BLADES); identify refused the '# n_blades = 100'
+    # header that simulate --save wrote for such a model ("a rotor has 2 to 64 blades")
+    import numpy as np
+
+    t = np.arange(2000) * 0.01
+    x = 0.01 * np.exp(-0.2 * t) * np.cos(12.0 * t)
+    lags = "".join(f",lag{k}_deg" for k in range(1, 5))
+    rows = "\n".join(f"{a:.6g},{b:.6g}" + ",0.1" * 4 + ",250" for a, b in zip(t, x))
+    path = tmp_path / "rec.csv"
+    path.write_text(f"# n_blades = 100\ntime_s,x_m{lags},rpm\n{rows}\n")
+    result = g.identify_modes(g.read_record(path), max_order=8)
+    assert result.modes
+    path.write_text(path.read_text().replace("n_blades = 100", "n_blades = 101"))
+    with pytest.raises(g.ModelError, match=r"2 to 100 blades"):
+        g.identify_modes(g.read_record(path), max_order=8)

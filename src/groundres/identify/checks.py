@@ -34,6 +34,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import ModelError
+from ..validation import MAX_BLADES
 from .multiblade import blade_columns_problem
 from .records import Record
 
@@ -123,9 +124,9 @@ def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
         except ValueError:
             raise ModelError(f"{rec.source}: header line 'n_blades = "
                              f"{rec.metadata['n_blades']}': not an integer") from None
-        if not 2 <= n_blades <= 64:
+        if not 2 <= n_blades <= MAX_BLADES:     # a model's range: its records read back
             raise ModelError(f"{rec.source}: header line 'n_blades = {n_blades}': a rotor "
-                             f"has 2 to 64 blades")
+                             f"has 2 to {MAX_BLADES} blades")
     why = blade_columns_problem(lags, n_blades)
     if why is None:
         return rec

@@ -55,3 +55,24 @@ def test_a_record_of_a_rotor_with_more_than_64_blades_reads_as_its_model_does(tm
     path.write_text(path.read_text().replace("n_blades = 100", "n_blades = 101"))
     with pytest.raises(g.ModelError, match=r"2 to 100 blades"):
         g.identify_modes(g.read_record(path), max_order=8)
+
+
+@pytest.mark.parametrize("names,taken", [(("x", "lag"), "lag"), (("hub x", "y"), "hub x"),
+                                         (("x", "hub y"), "hub y")])
+def test_a_fuselage_coordinate_may_not_take_the_name_of_another_element_target(names, taken):
+    # Element(at="lag") goes to the blades and at="hub x" to the hub's motion: a
+    # coordinate so named was accepted and could never take an element
+    import numpy as np
+
+    with pytest.raises(g.ModelError, match=rf"must not be .*got '{taken}'"):
+        g.Fuselage(mass=np.eye(2), damping=np.eye(2), stiffness=np.eye(2),
+                   hub=np.eye(2), names=names)
+
+
+def test_a_non_finite_fuselage_matrix_says_so_not_that_its_shape_is_wrong():
+    import numpy as np
+
+    # was "must be a finite (1, 1) matrix, got shape (1, 1)"
+    with pytest.raises(g.ModelError, match=r"1 non-finite entries \(the first nan\)"):
+        g.Fuselage(mass=np.array([[np.nan]]), damping=np.eye(1), stiffness=np.eye(1),
+                   hub=np.array([[1.0], [0.0]]), names=("x",))

@@ -20,6 +20,9 @@ import numpy as np
 from ..errors import ModelError
 from ..validation import MAX_BLADES, check_blades, check_int, check_real, sequence_items
 
+#: element targets that are not fuselage coordinates (groundres.model.elements)
+RESERVED_TARGETS = ("lag", "hub x", "hub y")
+
 __all__ = ["Blade", "Rotor", "Fuselage", "frozen_array"]
 
 
@@ -169,9 +172,13 @@ class Fuselage:
         m = _matrix("mass", self.mass).shape[0]
         for name in ("mass", "damping", "stiffness"):
             a = _matrix(name, getattr(self, name))
-            if a.shape != (m, m) or not np.all(np.isfinite(a)):
+            if a.shape != (m, m):
                 raise ModelError(f"fuselage {name} must be a finite ({m}, {m}) matrix, got "
                                  f"shape {a.shape}")
+            if not np.all(np.isfinite(a)):      # the shape is right: name what is wrong
+                raise ModelError(f"fuselage {name} must be a finite ({m}, {m}) matrix, got "
+                                 f"{np.count_nonzero(~np.isfinite(a))} non-finite entries "
+                                 f"(the first {a[~np.isfinite(a)][0]})")
             if not np.allclose(a, a.T, rtol=1e-12, atol=0.0):
                 raise ModelError(f"fuselage {name} matrix must be symmetric")
             set_(self, name, frozen_array(a))
@@ -197,6 +204,12 @@ class Fuselage:
                 not all(isinstance(n, str) and n for n in names) or len(set(names)) != m:
             raise ModelError(f"fuselage names must be {m} distinct coordinate names "
                              f"(strings), got {self.names!r}"[:200])
+        taken = [n for n in names if n in RESERVED_TARGETS]
+        if taken:
+            # an Element(at="lag") goes to the blades, at="hub x" to the hub's motion: a
+            # coordinate of that name could never take an element
+            raise ModelError(f"fuselage names must not be {', '.join(map(repr, RESERVED_TARGETS))} "
+                             f"(an element's other targets), got {taken[0]!r}")
         set_(self, "names", names)
 
     @property

@@ -1,0 +1,48 @@
+"""Command-line review (s38): unusual model files and records, one test each.
+
+Oracle: the command-line contract of README.md and ``groundres --help`` ("exit
+status"): bad input exits 2 with ONE line naming the file and key, its value and
+the allowed range, before anything is computed (never exit 3 "solver failed" for what
+the input decided, nor a traceback).
+"""
+
+from __future__ import annotations
+
+from groundres.cli import main
+from groundres.io.reader import shipped_model_path
+
+
+def _one_line_error(capsys, argv) -> str:
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    assert (code, out, err.count("\n")) == (2, "", 1), (code, out[:200], err)
+    assert "Traceback" not in err
+    return err
+
+
+def _model(tmp_path, name, old, new, extra=""):
+    text = open(shipped_model_path(name), encoding="utf-8").read()
+    assert old in text
+    path = tmp_path / f"{name}_edited.toml"
+    path.write_text(text.replace(old, new) + extra, encoding="utf-8")
+    return path
+
+
+def test_an_element_on_the_hub_y_of_an_x_only_fuselage_is_bad_input(tmp_path, capsys):
+    """``lco`` and ``orbit`` of hammond1974_x with an ``[[element]] at = "hub y"`` ended
+    "groundres: solver failed: ZeroDivisionError: float division by zero", exit 3
+    (``linear``, ``simulate``, ``design`` ran with exit 0, the element doing nothing)."""
+    path = _model(tmp_path, "hammond1974_x", "[speeds]", "[speeds]",
+                  '\n[[element]]\nat = "hub y"\nlaw = {law = "quadratic", g = 1000.0}\n')
+    for cmd in (["lco", "--rpm", "200:300:4"], ["orbit", "--rpm", "250"], ["linear"]):
+        err = _one_line_error(capsys, [cmd[0], "--model", path] + cmd[1:])
+        assert "[[element]] 1" in err and "hub y" in err and "no effect" in err, err
+
+
+def test_an_empty_per_blade_lag_damper_list_is_one_line(tmp_path, capsys):
+    """``lag_dampers_N_m_s_per_rad = []`` (with no single lag damper): a TypeError
+    traceback ("Helicopter.__init__() missing 1 required positional argument")."""
+    path = _model(tmp_path, "hammond1974", "lag_damper_N_m_s_per_rad = 4067.5",
+                  "lag_dampers_N_m_s_per_rad = []")
+    err = _one_line_error(capsys, ["linear", "--model", path])
+    assert "lag_dampers_N_m_s_per_rad" in err and "4 entries" in err and "got 0" in err, err

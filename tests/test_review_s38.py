@@ -76,3 +76,42 @@ def test_a_non_finite_fuselage_matrix_says_so_not_that_its_shape_is_wrong():
     with pytest.raises(g.ModelError, match=r"1 non-finite entries \(the first nan\)"):
         g.Fuselage(mass=np.array([[np.nan]]), damping=np.eye(1), stiffness=np.eye(1),
                    hub=np.array([[1.0], [0.0]]), names=("x",))
+
+
+def _edited(tmp_path, name, old, new):
+    text = open(shipped_model_path(name), encoding="utf-8").read()
+    assert old in text
+    path = tmp_path / f"{name}_edited.toml"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    return g.load_model(path)
+
+
+@pytest.mark.parametrize("name,old,new,section", [
+    # a two-bladed rotor of the paper's form: branch_junction's ModelError (n >= 3)
+    ("tongue1984", "n_blades = 4", "n_blades = 2", "junction"),
+    # a Coulomb gear damper: compare's shooting ModelError (laws must be continuous)
+    ("tongue1984", 'law = "quadratic"  # the hydraulic damper x~\'|x~\'| of Eq. (21)\ng = 1.0',
+     'law = "coulomb"\nf = 0.1', "check"),
+])
+def test_a_report_section_that_cannot_apply_says_so_and_does_not_fail(tmp_path, name, old, new,
+                                                                       section):
+    # report --model of these files ended 'section ... failed: ModelError', exit 3
+    from groundres.report.page import build_report
+
+    report = build_report(_edited(tmp_path, name, old, new), sections=[section])
+    assert report.sections == {section: g.Status.NOT_APPLICABLE}
+    assert report.status is g.Status.SUCCESS
+
+
+def test_the_check_figure_of_a_report_with_nothing_to_draw_warns_nothing(tmp_path):
+    # lag_damper 0: matplotlib's "No artists with labels found to put in legend" on stderr
+    import warnings
+
+    from groundres.report.page import build_report
+
+    model = _edited(tmp_path, "hammond1974", "lag_damper_N_m_s_per_rad = 4067.5",
+                    "lag_damper_N_m_s_per_rad = 0.0")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        report = build_report(model, sections=["check"], check_speeds=2, n_speeds=50)
+    assert report.sections == {"check": g.Status.SUCCESS}

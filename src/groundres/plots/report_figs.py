@@ -166,7 +166,9 @@ def check_figure(comparison, diagram, units):
         ax.set_ylabel(_amplitude_label(name, units))
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)
-    panels[0][1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    if panels[0][1].get_legend_handles_labels()[0]:    # nothing drawn: no legend (and no
+        panels[0][1].legend(fontsize=8, loc="upper left",   # matplotlib warning on stderr)
+                            bbox_to_anchor=(1.01, 1.0))
     panels[-1][1].set_xlabel(f"rotor speed, {units.speed_unit}")
     fig.tight_layout()
     return fig

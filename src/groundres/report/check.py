@@ -89,6 +89,14 @@ def check_section(ctx: Context):
     linear = linear_note(g)
     if linear is not None:
         raise NotApplicable(f"No limit cycle to check: {linear}.")
+    jumps = [e for e in g.elements if not e.law.continuous]
+    if jumps:
+        # compare's shooting raised ModelError here: the section, and the report, failed
+        raise NotApplicable(f"The exact periodic orbits (shooting) need continuous damper "
+                            f"laws; element {jumps[0].label} "
+                            f"({type(jumps[0].law).__name__.lower()}) jumps at zero "
+                            f"velocity, where the orbit's variational equations do not "
+                            f"exist: its motion is groundres simulate's.")
     method = methods_for(g)[0]          # the method of the limit-cycle section
     speeds = _speeds(ctx, method)
     cmp = compare(g, speeds, method=method, cycles=_known_cycles(ctx, speeds))

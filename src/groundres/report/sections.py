@@ -286,6 +286,12 @@ def junction_section(ctx: Context):
                             "right limit-cycle branches join, Tongue 1984, Figs. 9, 12, 13) "
                             "is a question of the paper's form: a fuselage in x only with "
                             "identical blades and one gear damper; this model has none.")
+    if paper.n_blades < 3:
+        # branch_junction's ModelError failed the report (exit 3) for a two-bladed rotor
+        raise NotApplicable("The branch junction (Tongue 1984, Figs. 9, 12, 13) is a "
+                            "question of the paper's multiblade equations, n >= 3 identical "
+                            f"blades; this rotor has {paper.n_blades}, its equations have "
+                            "periodic coefficients and no such curve.")
     j = branch_junction(paper)
     if not j.success:
         return f'<p class="warn">Junction not found: {html.escape(j.message)}</p>', {

@@ -315,7 +315,7 @@ ROLL = ("\n[helicopter.roll]\ninertia_kg_m2 = 9000.0\nstiffness_N_m_per_rad = 3e
     ((), "hub_height_m = 1.8\n", "[helicopter] hub_height_m: acts only through roll or pitch"),
     ((), "hub_height_m = 1.8\n" + ROLL.replace("9000.0", "-9000.0"),
      "[helicopter.roll] inertia_kg_m2: roll inertia must be in (0, inf), got -9000"),
-    ((), ROLL.replace("3e6", "-3e6").replace("roll", "pitch"),
+    ((), "hub_height_m = 1.8\n" + ROLL.replace("3e6", "-3e6").replace("roll", "pitch"),
      "[helicopter.pitch] stiffness_N_m_per_rad: pitch stiffness must be in [0, inf)"),
     ((), ROLL.replace("roll", "rol"), "[helicopter] rol: unknown key; allowed keys: "
                                       "[[helicopter.mode]], [helicopter.pitch], "

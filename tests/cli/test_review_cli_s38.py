@@ -46,3 +46,19 @@ def test_an_empty_per_blade_lag_damper_list_is_one_line(tmp_path, capsys):
                   "lag_dampers_N_m_s_per_rad = []")
     err = _one_line_error(capsys, ["linear", "--model", path])
     assert "lag_dampers_N_m_s_per_rad" in err and "4 entries" in err and "got 0" in err, err
+
+
+def test_a_roll_table_without_a_hub_height_is_refused_not_left_without_effect(tmp_path,
+                                                                              capsys):
+    """``[helicopter.roll]`` with no ``hub_height_m`` ran with the height 0: the roll never
+    moved the hub, a table with no effect on the rotor (as ``hub_height_m`` without roll
+    or pitch is refused)."""
+    roll = ("\n[helicopter.roll]\ninertia_kg_m2 = 9000.0\nstiffness_N_m_per_rad = 3.0e6\n"
+            "damping_N_m_s_per_rad = 2.0e4\n")
+    path = _model(tmp_path, "hammond1974", "[speeds]", "[speeds]", roll)
+    err = _one_line_error(capsys, ["linear", "--model", path])
+    assert "[helicopter] hub_height_m: required with [helicopter.roll]" in err, err
+    # with the height (0 too, given explicitly) the file reads
+    text = path.read_text().replace("n_blades = 4", "n_blades = 4\nhub_height_m = 0.0")
+    path.write_text(text)
+    assert main(["linear", "--model", str(path)]) == 0

@@ -220,6 +220,14 @@ def _check_dependent_keys(f: _File, table: dict, extra: dict) -> None:
             raise f.error(f"[helicopter] {key}",
                           f"needs fuselage_mass_y_kg (the fuselage in y), got {table[key]!r} "
                           f"without it")
+    rotations = [name for name in ("roll", "pitch") if name in extra]
+    if rotations and "hub_height_m" not in table:
+        # without it the hub height was 0: the rotation never moved the hub, a table with
+        # no effect on the rotor (a key that would have none is refused, not dropped)
+        raise f.error("[helicopter] hub_height_m",
+                      f"required with [helicopter.{rotations[0]}] (the height of the hub "
+                      f"above the roll/pitch axis, >= 0 m, is how the rotation moves the "
+                      f"hub; no default)")
     if "hub_height_m" in table and "roll" not in extra and "pitch" not in extra:
         raise f.error("[helicopter] hub_height_m",
                       f"acts only through roll or pitch; give [helicopter.roll] or "

@@ -115,3 +115,29 @@ def test_the_check_figure_of_a_report_with_nothing_to_draw_warns_nothing(tmp_pat
         warnings.simplefilter("error")
         report = build_report(model, sections=["check"], check_speeds=2, n_speeds=50)
     assert report.sections == {"check": g.Status.SUCCESS}
+
+
+def _elastomer_paper():
+    law = g.Elastomer(amplitudes=[0.1, 1.0], storage=[1.0, 0.5], loss=[0.3, 0.2],
+                      frequency=1.0)
+    return g.example("tongue1984").paper.with_(damper=law)
+
+
+def test_a_paper_form_with_an_elastomer_is_not_the_polynomials_case():
+    # lco of such a nondimensional file stopped at every speed with the law's own
+    # "an elastomer's force depends on displacement and velocity: use force_xv(x, v)"
+    from groundres.nonlinear.limit_cycles import methods_for
+
+    paper = _elastomer_paper()
+    assert "polynomial" not in methods_for(paper)
+    assert g.limit_cycles(paper, speed=[1.0]).method == "hb"
+
+
+def test_the_junction_of_an_elastomer_says_why_it_does_not_apply(tmp_path):
+    # critical said only "use force_xv(x, v)"; report's junction section failed, exit 3
+    from groundres.report.page import build_report
+
+    with pytest.raises(g.ModelError, match=r"velocity damper law; the elastomer"):
+        g.junction(_elastomer_paper())
+    report = build_report(_elastomer_paper(), sections=["junction"], speed_range=(0.5, 8.0))
+    assert report.sections == {"junction": g.Status.NOT_APPLICABLE}

@@ -162,6 +162,12 @@ def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
                          f"equations (n >= 3 identical blades); a rotor of "
                          f"{model.n_blades} blades has periodic coefficients, and no such "
                          f"curve")
+    if not model.damper.velocity_only:
+        raise ModelError(f"the branch junction is a question of the paper's describing "
+                         f"function of a velocity damper law; the "
+                         f"{type(model.damper).__name__.lower()}'s force depends on the "
+                         f"displacement too (its limit cycles are limit_cycles(model, "
+                         f"speed, method='hb'))")
     if model.damper.constant_damping is not None:
         return BranchJunction(
             nb=np.nan, omega=np.nan, frequency=np.nan, amplitude=np.nan, c_total=np.nan,

@@ -232,7 +232,10 @@ def methods_for(model) -> tuple:
     g = as_model(model)
     out = []
     paper = g.paper
-    if paper is not None and paper.is_isotropic and paper.n_blades >= 3:
+    # the paper's describing function takes a velocity law (an elastomer's force, of
+    # displacement too, stopped every speed with "use force_xv(x, v)")
+    if paper is not None and paper.is_isotropic and paper.n_blades >= 3 and \
+            paper.damper.velocity_only:
         out.append("polynomial")
     if g.elements:
         out += ["hb", "el"]

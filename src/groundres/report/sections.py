@@ -292,6 +292,11 @@ def junction_section(ctx: Context):
                             "question of the paper's multiblade equations, n >= 3 identical "
                             f"blades; this rotor has {paper.n_blades}, its equations have "
                             "periodic coefficients and no such curve.")
+    if not paper.damper.velocity_only:
+        raise NotApplicable("The branch junction (Tongue 1984, Figs. 9, 12, 13) is a "
+                            "question of the paper's describing function of a velocity "
+                            f"damper law; this model's {type(paper.damper).__name__.lower()} "
+                            "depends on the displacement too.")
     j = branch_junction(paper)
     if not j.success:
         return f'<p class="warn">Junction not found: {html.escape(j.message)}</p>', {

@@ -62,3 +62,17 @@ def test_a_roll_table_without_a_hub_height_is_refused_not_left_without_effect(tm
     text = path.read_text().replace("n_blades = 4", "n_blades = 4\nhub_height_m = 0.0")
     path.write_text(text)
     assert main(["linear", "--model", str(path)]) == 0
+
+
+def test_a_junction_sweep_of_an_elastomer_is_refused_before_computing(tmp_path, capsys):
+    """``sweep --analysis junction`` of a nondimensional file whose [damper] is an
+    elastomer computed every point to a failure (exit 3, 'points without success')."""
+    path = _model(tmp_path, "tongue1984",
+                  'law = "quadratic"  # the hydraulic damper x~\'|x~\'| of Eq. (21)\ng = 1.0',
+                  'law = "elastomer"\namplitudes = [0.1, 1.0]\nstorage = [1.0, 0.5]\n'
+                  'loss = [0.3, 0.2]\nfrequency = 1.0')
+    out = tmp_path / "j.nc"
+    err = _one_line_error(capsys, ["sweep", "--model", path, "--analysis", "junction",
+                                   "--grid", "n0=0.01,0.02", "--out", out, "--quiet"])
+    assert "velocity damper law" in err and "elastomer" in err, err
+    assert not out.exists() and not (tmp_path / "j.nc.parts").exists()

@@ -169,6 +169,11 @@ def junction_check(model):
         raise ModelError(f"the junction analysis needs the paper's form with identical blades "
                          f"(fuselage in x only, one gear damper in x); {model.name!r} has "
                          f"none: sweep it with the lco analysis instead")
+    if not paper.damper.velocity_only:      # every point failed with branch_junction's
+        raise ModelError(f"the junction analysis needs a velocity damper law (the paper's "
+                         f"describing function); {model.name!r} has the law "
+                         f"{type(paper.damper).__name__.lower()!r}, whose force depends on the "
+                         f"displacement too: sweep it with the lco analysis instead")
     return paper
 
 

@@ -141,3 +141,18 @@ def test_the_junction_of_an_elastomer_says_why_it_does_not_apply(tmp_path):
         g.junction(_elastomer_paper())
     report = build_report(_elastomer_paper(), sections=["junction"], speed_range=(0.5, 8.0))
     assert report.sections == {"junction": g.Status.NOT_APPLICABLE}
+
+
+def test_a_model_with_a_modal_fuselage_is_written_and_reads_back(tmp_path):
+    # save_model (and identify --fit --out) of a [[helicopter.mode]] model: KeyError
+    # 'gear_damping_y_N_s_per_m' (the y keys were dropped twice)
+    text = open(shipped_model_path("hammond1974"), encoding="utf-8").read()
+    physical = ("fuselage_mass", "gear_", "hydraulic")
+    text = "\n".join(line for line in text.splitlines() if not line.startswith(physical))
+    text += ("\n[[helicopter.mode]]\nmass_kg = 8026.6\nstiffness_N_per_m = 1240481.8\n"
+             "damping_N_s_per_m = 51078.7\nhub_x = 1.0\nhub_y = 0.0\n")
+    source = tmp_path / "modal.toml"
+    source.write_text(text, encoding="utf-8")
+    model = g.load_model(source)
+    written = g.save_model(model, tmp_path / "written.toml")
+    assert repr(g.load_model(written)) == repr(model)

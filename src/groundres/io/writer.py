@@ -81,7 +81,7 @@ def dumps_model(model) -> str:
         items = {k: v for k, v in items.items() if k not in PHYSICAL_FUSELAGE}
     if desc.fuselage_mass_y is None:
         for key in ("gear_damping_y_N_s_per_m", "hydraulic_coefficient_y_N_s2_per_m2"):
-            items.pop(key)
+            items.pop(key, None)        # a modal fuselage's were dropped above (KeyError)
     if desc.roll is None and desc.pitch is None:
         items.pop("hub_height_m", None)
     items.pop("elements", None)

@@ -156,3 +156,17 @@ def test_a_model_with_a_modal_fuselage_is_written_and_reads_back(tmp_path):
     model = g.load_model(source)
     written = g.save_model(model, tmp_path / "written.toml")
     assert repr(g.load_model(written)) == repr(model)
+
+
+@pytest.mark.parametrize("name,key", [
+    ("hammond1974_x", "gear_damping_y_N_s_per_m"),          # no fuselage in y
+    ("hammond1974", "hub_height_m"),                       # no roll or pitch
+    ("hammond1974_failed", "lag_damper_N_m_s_per_rad"),    # the per-blade list overrides it
+])
+def test_model_updating_offers_no_key_without_effect_on_the_model(name, key):
+    # fitting such a key 'succeeded': the value unchanged, its interval nan (a modal
+    # fuselage's gear_stiffness_N_per_m: "fitted = 1.24048e+06 +- nan (from 1.24048e+06)")
+    from groundres.identify.model_link import fit_keys
+
+    assert key not in fit_keys(g.example(name))
+    assert "lag_spring_N_m_per_rad" in fit_keys(g.example(name))

@@ -170,3 +170,21 @@ def test_model_updating_offers_no_key_without_effect_on_the_model(name, key):
 
     assert key not in fit_keys(g.example(name))
     assert "lag_spring_N_m_per_rad" in fit_keys(g.example(name))
+
+
+def test_a_study_of_a_modal_fuselage_may_not_vary_the_physical_fuselage_it_replaced(tmp_path):
+    # sweep --grid gear_stiffness=... and an uncertain gear_stiffness_N_per_m of a
+    # [[helicopter.mode]] file ran, every point the same model (the modes replace it)
+    from groundres.studies.spec import sweep_parameters
+
+    text = open(shipped_model_path("hammond1974"), encoding="utf-8").read()
+    physical = ("fuselage_mass", "gear_", "hydraulic")
+    text = "\n".join(line for line in text.splitlines() if not line.startswith(physical))
+    text += ("\n[[helicopter.mode]]\nmass_kg = 8026.6\nstiffness_N_per_m = 1240481.8\n"
+             "damping_N_s_per_m = 51078.7\nhub_x = 1.0\nhub_y = 0.0\n")
+    source = tmp_path / "modal.toml"
+    source.write_text(text, encoding="utf-8")
+    names = sweep_parameters(g.load_model(source))
+    assert "lag_damper" in names
+    assert not {"fuselage_mass", "gear_stiffness", "gear_damping", "hub_height",
+                "hydraulic_coefficient"} & set(names)

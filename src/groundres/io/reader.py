@@ -220,6 +220,14 @@ def _check_dependent_keys(f: _File, table: dict, extra: dict) -> None:
             raise f.error(f"[helicopter] {key}",
                           f"needs fuselage_mass_y_kg (the fuselage in y), got {table[key]!r} "
                           f"without it")
+    rotations = [name for name in ("roll", "pitch") if name in extra]
+    if rotations and "hub_height_m" not in table:
+        # without it the hub height was 0: the rotation never moved the hub, a table with
+        # no effect on the rotor (a key that would have none is refused, not dropped)
+        raise f.error("[helicopter] hub_height_m",
+                      f"required with [helicopter.{rotations[0]}] (the height of the hub "
+                      f"above the roll/pitch axis, >= 0 m, is how the rotation moves the "
+                      f"hub; no default)")
     if "hub_height_m" in table and "roll" not in extra and "pitch" not in extra:
         raise f.error("[helicopter] hub_height_m",
                       f"acts only through roll or pitch; give [helicopter.roll] or "
@@ -277,8 +285,10 @@ def _helicopter(f: _File, data: dict) -> GroundModel:
             kwargs[field] = value
         else:
             kwargs[field] = _number(f, f"[helicopter] {key}", value)
-    if "lag_damper" not in kwargs and kwargs.get("lag_dampers"):
-        kwargs["lag_damper"] = sum(kwargs["lag_dampers"]) / len(kwargs["lag_dampers"])
+    if "lag_damper" not in kwargs and "lag_dampers" in kwargs:
+        # an empty list has no mean: Helicopter then says how many entries it needs
+        dampers = kwargs["lag_dampers"]
+        kwargs["lag_damper"] = sum(dampers) / len(dampers) if dampers else 0.0
     kwargs["elements"] = _elements(f, data.get("element", []))
     heli = _build(f, "[helicopter]", Helicopter, kwargs,
                   _field_keys(len(extra.get("modes", ()))))

@@ -143,9 +143,8 @@ def test_the_junction_of_an_elastomer_says_why_it_does_not_apply(tmp_path):
     assert report.sections == {"junction": g.Status.NOT_APPLICABLE}
 
 
-def test_a_model_with_a_modal_fuselage_is_written_and_reads_back(tmp_path):
-    # save_model (and identify --fit --out) of a [[helicopter.mode]] model: KeyError
-    # 'gear_damping_y_N_s_per_m' (the y keys were dropped twice)
+def _modal_file(tmp_path):
+    """hammond1974's file with its physical fuselage replaced by one [[helicopter.mode]]."""
     text = open(shipped_model_path("hammond1974"), encoding="utf-8").read()
     physical = ("fuselage_mass", "gear_", "hydraulic")
     text = "\n".join(line for line in text.splitlines() if not line.startswith(physical))
@@ -153,6 +152,13 @@ def test_a_model_with_a_modal_fuselage_is_written_and_reads_back(tmp_path):
              "damping_N_s_per_m = 51078.7\nhub_x = 1.0\nhub_y = 0.0\n")
     source = tmp_path / "modal.toml"
     source.write_text(text, encoding="utf-8")
+    return source
+
+
+def test_a_model_with_a_modal_fuselage_is_written_and_reads_back(tmp_path):
+    # save_model (and identify --fit --out) of a [[helicopter.mode]] model: KeyError
+    # 'gear_damping_y_N_s_per_m' (the y keys were dropped twice)
+    source = _modal_file(tmp_path)
     model = g.load_model(source)
     written = g.save_model(model, tmp_path / "written.toml")
     assert repr(g.load_model(written)) == repr(model)
@@ -177,13 +183,7 @@ def test_a_study_of_a_modal_fuselage_may_not_vary_the_physical_fuselage_it_repla
     # [[helicopter.mode]] file ran, every point the same model (the modes replace it)
     from groundres.studies.spec import sweep_parameters
 
-    text = open(shipped_model_path("hammond1974"), encoding="utf-8").read()
-    physical = ("fuselage_mass", "gear_", "hydraulic")
-    text = "\n".join(line for line in text.splitlines() if not line.startswith(physical))
-    text += ("\n[[helicopter.mode]]\nmass_kg = 8026.6\nstiffness_N_per_m = 1240481.8\n"
-             "damping_N_s_per_m = 51078.7\nhub_x = 1.0\nhub_y = 0.0\n")
-    source = tmp_path / "modal.toml"
-    source.write_text(text, encoding="utf-8")
+    source = _modal_file(tmp_path)
     names = sweep_parameters(g.load_model(source))
     assert "lag_damper" in names
     assert not {"fuselage_mass", "gear_stiffness", "gear_damping", "hub_height",

@@ -25,3 +25,15 @@ method = "mc"
 [uncertainty.parameters]
 lag_damper_N_m_s_per_rad = {{distribution = "uniform", low = 3000.0, high = 5000.0}}
 """
+
+
+def one_line_error(capsys, argv) -> str:
+    """``groundres.cli.main(argv)`` refused: exit 2, nothing on stdout and one line on
+    stderr, no traceback; returns that line."""
+    from groundres.cli import main
+
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    assert (code, out, err.count("\n")) == (2, "", 1), (code, out[:200], err)
+    assert "Traceback" not in err
+    return err

@@ -17,7 +17,7 @@ import pytest
 
 import groundres
 
-from .conftest import uncertainty_table
+from .conftest import one_line_error, uncertainty_table
 
 #: the source tree of the groundres under test (the one imported here)
 SRC = str(Path(groundres.__file__).resolve().parents[1])
@@ -66,16 +66,6 @@ def test_a_ctrl_c_while_numpy_imports_is_one_line_and_130(mode):
 _UNCERTAINTY = uncertainty_table(16)
 
 
-def _one_line_error(capsys, argv) -> str:
-    from groundres.cli import main
-
-    code = main(argv)
-    out, err = capsys.readouterr()
-    assert (code, out, err.count("\n")) == (2, "", 1), (code, out, err)
-    assert "Traceback" not in err
-    return err
-
-
 def test_reliability_overwrite_without_out_is_refused(tmp_path, capsys):
     """``reliability --model M --overwrite`` without ``--out`` ran the study and ignored
     ``--overwrite`` (it discards the chunks stored for ``--out``; nothing is stored
@@ -84,7 +74,7 @@ def test_reliability_overwrite_without_out_is_refused(tmp_path, capsys):
 
     model = tmp_path / "m.toml"
     model.write_text(Path(shipped_model_path("hammond1974")).read_text() + _UNCERTAINTY)
-    err = _one_line_error(capsys, ["reliability", "--model", str(model), "--overwrite",
+    err = one_line_error(capsys, ["reliability", "--model", str(model), "--overwrite",
                                    "--sobol", "0", "--rpm", "200:300:2"])
     assert "--overwrite" in err and "--out" in err, err
 
@@ -120,9 +110,9 @@ def test_a_ctrl_c_while_the_command_line_loads_is_one_line_and_130():
 def test_an_empty_model_path_is_shown_in_its_message(capsys):
     """``linear --model ""`` said "groundres: error: : model file not found": the value
     typed, empty, vanished from the one line; it is quoted now."""
-    err = _one_line_error(capsys, ["linear", "--model", ""])
+    err = one_line_error(capsys, ["linear", "--model", ""])
     assert err == "groundres: error: '': model file not found\n", err
-    err = _one_line_error(capsys, ["identify", "--data", ""])        # a record's path too
+    err = one_line_error(capsys, ["identify", "--data", ""])        # a record's path too
     assert err == "groundres: error: '': a record must be a .csv or .nc file\n", err
 
 
@@ -159,7 +149,7 @@ def test_a_plot_path_over_a_file_that_is_not_a_png_names_no_missing_option(tmp_p
     --overwrite to replace it"; no command has ``--overwrite`` for ``--plot``."""
     target = tmp_path / "x.png"
     target.write_text("not a picture\n")
-    err = _one_line_error(capsys, ["linear", "--example", "hammond1974", "--rpm", "260",
+    err = one_line_error(capsys, ["linear", "--example", "hammond1974", "--rpm", "260",
                                    "--plot", str(target)])
     assert "--plot" in err and "x.png" in err and "--overwrite" not in err, err
     assert "remove it or name another file" in err, err

@@ -18,15 +18,7 @@ import pytest
 from groundres.cli import main
 from groundres.io.reader import shipped_model_path
 
-from .conftest import uncertainty_table
-
-
-def _one_line_error(capsys, argv) -> str:
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    assert (code, out, err.count("\n")) == (2, "", 1), (code, out[:200], err)
-    assert "Traceback" not in err
-    return err
+from .conftest import one_line_error, uncertainty_table
 
 
 #: a helicopter file of the paper's form with an [[element]] whose law is a 'sum' (its
@@ -69,7 +61,7 @@ def test_a_written_model_file_reads_back(case, tmp_path):
 def test_the_speed_cap_of_a_slow_lco_method_names_the_option(capsys):
     """``lco --example hammond1974 --rpm 150:350:20000`` said "at most 400 speeds here, got
     20000": neither the option nor why (harmonic balance costs seconds a speed)."""
-    err = _one_line_error(capsys, ["lco", "--example", "hammond1974", "--rpm",
+    err = one_line_error(capsys, ["lco", "--example", "hammond1974", "--rpm",
                                    "150:350:401"])
     assert err.startswith("groundres: error: --rpm must give at most 400 speeds for lco by "
                           "hb"), err
@@ -89,13 +81,13 @@ def test_a_model_option_out_of_range_is_named_as_typed(capsys, argv, start):
     """``linear --example tongue1984 --damper powerlaw:c=1,p=-1`` said "p must be in (0,
     10], got -1" and ``--epsilon 1`` "epsilon must be in (0, 1), got 1": the model's own
     check, naming a parameter (p) the user never typed, not the option."""
-    err = _one_line_error(capsys, ["linear", "--example", "tongue1984", *argv])
+    err = one_line_error(capsys, ["linear", "--example", "tongue1984", *argv])
     assert err.startswith(f"groundres: error: {start}"), err
 
 
 def test_an_si_model_damping_out_of_range_is_named_as_typed(capsys):
     """The same on a helicopter of the paper's form, whose --nb changes its SI damper."""
-    err = _one_line_error(capsys, ["linear", "--example", "hammond1974_x", "--nb", "-1"])
+    err = one_line_error(capsys, ["linear", "--example", "hammond1974_x", "--nb", "-1"])
     assert err == "groundres: error: --nb must be in [0, inf), got -1\n", err
 
 
@@ -108,7 +100,7 @@ def test_the_sobol_bound_names_the_option(tmp_path, capsys):
     started)."""
     model = tmp_path / "m.toml"
     model.write_text(Path(shipped_model_path("hammond1974_x")).read_text() + _UNCERTAINTY)
-    err = _one_line_error(capsys, ["reliability", "--model", model, "--sobol", "1000000000",
+    err = one_line_error(capsys, ["reliability", "--model", model, "--sobol", "1000000000",
                                    "--rpm", "200:300:2"])
     assert err == "groundres: error: --sobol must be at most 1562500, got 1000000000\n", err
 
@@ -129,7 +121,7 @@ def test_an_existing_out_that_is_no_netcdf_file_needs_overwrite(command, tmp_pat
             "nb=0.02,0.04", "--omega", "1:2:2", "--quiet", "--out", out] \
         if command == "sweep" else \
         ["reliability", "--model", model, "--sobol", "0", "--rpm", "200:300:2", "--out", out]
-    err = _one_line_error(capsys, argv)
+    err = one_line_error(capsys, argv)
     assert err == (f"groundres: error: --out '{out}' exists and is not an output of this "
                    f"command; give --overwrite to replace it\n"), err
     assert out.read_text() == "not a netCDF file\n"
@@ -223,7 +215,7 @@ def test_a_record_too_short_for_the_model_order_names_the_option(tmp_path, capsy
     record = tmp_path / "short.csv"
     record.write_text("time_s,x_m\n" + "".join(
         f"{0.01 * i!r},{math.exp(-0.01 * i) * math.sin(0.12 * i)!r}\n" for i in range(100)))
-    err = _one_line_error(capsys, ["identify", "--data", record, "--rpm", "250",
+    err = one_line_error(capsys, ["identify", "--data", record, "--rpm", "250",
                                    "--max-order", "200", "--bootstrap", "0"])
     assert err.endswith("too short for model order 200: lower --max-order (given 200)\n"), err
 

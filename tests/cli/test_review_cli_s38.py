@@ -11,13 +11,7 @@ from __future__ import annotations
 from groundres.cli import main
 from groundres.io.reader import shipped_model_path
 
-
-def _one_line_error(capsys, argv) -> str:
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    assert (code, out, err.count("\n")) == (2, "", 1), (code, out[:200], err)
-    assert "Traceback" not in err
-    return err
+from .conftest import one_line_error
 
 
 def _model(tmp_path, name, old, new, extra=""):
@@ -35,7 +29,7 @@ def test_an_element_on_the_hub_y_of_an_x_only_fuselage_is_bad_input(tmp_path, ca
     path = _model(tmp_path, "hammond1974_x", "[speeds]", "[speeds]",
                   '\n[[element]]\nat = "hub y"\nlaw = {law = "quadratic", g = 1000.0}\n')
     for cmd in (["lco", "--rpm", "200:300:4"], ["orbit", "--rpm", "250"], ["linear"]):
-        err = _one_line_error(capsys, [cmd[0], "--model", path] + cmd[1:])
+        err = one_line_error(capsys, [cmd[0], "--model", path] + cmd[1:])
         assert "[[element]] 1" in err and "hub y" in err and "no effect" in err, err
 
 
@@ -44,7 +38,7 @@ def test_an_empty_per_blade_lag_damper_list_is_one_line(tmp_path, capsys):
     traceback ("Helicopter.__init__() missing 1 required positional argument")."""
     path = _model(tmp_path, "hammond1974", "lag_damper_N_m_s_per_rad = 4067.5",
                   "lag_dampers_N_m_s_per_rad = []")
-    err = _one_line_error(capsys, ["linear", "--model", path])
+    err = one_line_error(capsys, ["linear", "--model", path])
     assert "lag_dampers_N_m_s_per_rad" in err and "4 entries" in err and "got 0" in err, err
 
 
@@ -56,7 +50,7 @@ def test_a_roll_table_without_a_hub_height_is_refused_not_left_without_effect(tm
     roll = ("\n[helicopter.roll]\ninertia_kg_m2 = 9000.0\nstiffness_N_m_per_rad = 3.0e6\n"
             "damping_N_m_s_per_rad = 2.0e4\n")
     path = _model(tmp_path, "hammond1974", "[speeds]", "[speeds]", roll)
-    err = _one_line_error(capsys, ["linear", "--model", path])
+    err = one_line_error(capsys, ["linear", "--model", path])
     assert "[helicopter] hub_height_m: required with [helicopter.roll]" in err, err
     # with the height (0 too, given explicitly) the file reads
     text = path.read_text().replace("n_blades = 4", "n_blades = 4\nhub_height_m = 0.0")
@@ -72,7 +66,7 @@ def test_a_junction_sweep_of_an_elastomer_is_refused_before_computing(tmp_path, 
                   'law = "elastomer"\namplitudes = [0.1, 1.0]\nstorage = [1.0, 0.5]\n'
                   'loss = [0.3, 0.2]\nfrequency = 1.0')
     out = tmp_path / "j.nc"
-    err = _one_line_error(capsys, ["sweep", "--model", path, "--analysis", "junction",
+    err = one_line_error(capsys, ["sweep", "--model", path, "--analysis", "junction",
                                    "--grid", "n0=0.01,0.02", "--out", out, "--quiet"])
     assert "velocity damper law" in err and "elastomer" in err, err
     assert not out.exists() and not (tmp_path / "j.nc.parts").exists()

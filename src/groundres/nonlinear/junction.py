@@ -29,7 +29,7 @@ from ..status import Status, json_number
 from ..model.paper_form import PaperForm
 
 __all__ = ["BranchJunction", "JunctionCurve", "junction", "branch_junction", "junction_curve",
-           "junction_system"]
+           "junction_system", "junction_problem"]
 
 _CS = 1e-30
 
@@ -132,6 +132,22 @@ def _regressive_speed(a, nu0, pb0):
     return (-qb + np.sqrt(disc)) / (2 * qa)
 
 
+def junction_problem(model: PaperForm) -> str | None:
+    """Why the branch junction is no question of ``model`` (an isotropic paper form), or
+    None: the one statement :func:`branch_junction`, the report's section and a junction
+    sweep each refuse with."""
+    if model.n_blades < 3:
+        return (f"the branch junction is a question of the paper's multiblade equations "
+                f"(n >= 3 identical blades); a rotor of {model.n_blades} blades has "
+                f"periodic coefficients, and no such curve")
+    if not model.damper.velocity_only:
+        return (f"the branch junction is a question of the paper's describing function of "
+                f"a velocity damper law; the {type(model.damper).__name__.lower()}'s force "
+                f"depends on the displacement too (its limit cycles are limit_cycles(model, "
+                f"speed, method='hb'))")
+    return None
+
+
 def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
                     max_iter: int = 60) -> BranchJunction:
     """The blade damping nb~ at which the left and right branches join.
@@ -157,17 +173,9 @@ def branch_junction(model: PaperForm, *, seed=None, tol: float = 1e-13,
     tol = check_real("tol", tol, 0.0, MAX_TOL, low_open=True)
     max_iter = check_int("max_iter", max_iter, 1, 10000)
     starts = [_checked_seed(seed)] if seed is not None else None
-    if model.n_blades < 3:
-        raise ModelError(f"the branch junction is a question of the paper's multiblade "
-                         f"equations (n >= 3 identical blades); a rotor of "
-                         f"{model.n_blades} blades has periodic coefficients, and no such "
-                         f"curve")
-    if not model.damper.velocity_only:
-        raise ModelError(f"the branch junction is a question of the paper's describing "
-                         f"function of a velocity damper law; the "
-                         f"{type(model.damper).__name__.lower()}'s force depends on the "
-                         f"displacement too (its limit cycles are limit_cycles(model, "
-                         f"speed, method='hb'))")
+    why = junction_problem(model)
+    if why is not None:
+        raise ModelError(why)
     if model.damper.constant_damping is not None:
         return BranchJunction(
             nb=np.nan, omega=np.nan, frequency=np.nan, amplitude=np.nan, c_total=np.nan,

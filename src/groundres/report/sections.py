@@ -278,7 +278,7 @@ def _cycles_table(ctx, cycles, count: int = 8, every: bool = False):
 
 # -- the junction -----------------------------------------------------------------------------
 def junction_section(ctx: Context):
-    from ..nonlinear.junction import branch_junction, junction_curve
+    from ..nonlinear.junction import branch_junction, junction_curve, junction_problem
 
     paper = ctx.model.paper
     if paper is None or not paper.is_isotropic:
@@ -286,17 +286,11 @@ def junction_section(ctx: Context):
                             "right limit-cycle branches join, Tongue 1984, Figs. 9, 12, 13) "
                             "is a question of the paper's form: a fuselage in x only with "
                             "identical blades and one gear damper; this model has none.")
-    if paper.n_blades < 3:
-        # branch_junction's ModelError failed the report (exit 3) for a two-bladed rotor
-        raise NotApplicable("The branch junction (Tongue 1984, Figs. 9, 12, 13) is a "
-                            "question of the paper's multiblade equations, n >= 3 identical "
-                            f"blades; this rotor has {paper.n_blades}, its equations have "
-                            "periodic coefficients and no such curve.")
-    if not paper.damper.velocity_only:
-        raise NotApplicable("The branch junction (Tongue 1984, Figs. 9, 12, 13) is a "
-                            "question of the paper's describing function of a velocity "
-                            f"damper law; this model's {type(paper.damper).__name__.lower()} "
-                            "depends on the displacement too.")
+    why = junction_problem(paper)
+    if why is not None:
+        # branch_junction's ModelError failed the report (exit 3): a two-bladed rotor, an
+        # elastomer
+        raise NotApplicable(f"{why[0].upper()}{why[1:]} (Tongue 1984, Figs. 9, 12, 13).")
     j = branch_junction(paper)
     if not j.success:
         return f'<p class="warn">Junction not found: {html.escape(j.message)}</p>', {

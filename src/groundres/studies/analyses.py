@@ -40,7 +40,7 @@ from ..errors import ModelError
 from ..linear.bands import growth_rate, method_for
 from ..linear.modes import MODE_VOCABULARY, growing, modal_response
 from ..model.multiblade import inverse_coleman
-from ..nonlinear.junction import branch_junction
+from ..nonlinear.junction import branch_junction, junction_problem
 from ..nonlinear.limit_cycles import limit_cycles, methods_for
 from ..timedomain.forms import multiblade_applies
 
@@ -169,11 +169,10 @@ def junction_check(model):
         raise ModelError(f"the junction analysis needs the paper's form with identical blades "
                          f"(fuselage in x only, one gear damper in x); {model.name!r} has "
                          f"none: sweep it with the lco analysis instead")
-    if not paper.damper.velocity_only:      # every point failed with branch_junction's
-        raise ModelError(f"the junction analysis needs a velocity damper law (the paper's "
-                         f"describing function); {model.name!r} has the law "
-                         f"{type(paper.damper).__name__.lower()!r}, whose force depends on the "
-                         f"displacement too: sweep it with the lco analysis instead")
+    why = junction_problem(paper)
+    if why is not None:                     # every point failed with branch_junction's
+        raise ModelError(f"the junction analysis of {model.name!r} does not apply: {why}; "
+                         f"sweep it with the lco analysis instead")
     return paper
 
 

@@ -188,3 +188,23 @@ def test_a_study_of_a_modal_fuselage_may_not_vary_the_physical_fuselage_it_repla
     assert "lag_damper" in names
     assert not {"fuselage_mass", "gear_stiffness", "gear_damping", "hub_height",
                 "hydraulic_coefficient"} & set(names)
+
+
+@pytest.mark.parametrize("name,field", [
+    ("hammond1974", "hub_height"),               # no roll or pitch
+    ("hammond1974_x", "gear_damping_y"),          # no fuselage in y
+    ("hammond1974_x", "hydraulic_coefficient_y"),
+])
+def test_a_study_offers_no_field_that_acts_on_nothing(name, field):
+    # model updating and studies ask the same question (Helicopter.idle_fields): a sweep
+    # of hub_height on hammond1974, which has no roll or pitch, varied nothing. Property:
+    # the field is offered to neither, and a sweep grid naming it is refused
+    from groundres.identify.model_link import fit_keys
+    from groundres.io.keys import HELICOPTER_KEYS
+    from groundres.studies.spec import sweep_parameters
+
+    model = g.example(name)
+    assert field not in sweep_parameters(model)
+    assert field not in {HELICOPTER_KEYS[k.split("[")[0]][0] for k in fit_keys(model)}
+    with pytest.raises(g.ModelError, match=field):
+        g.sweep(model, "linear", speeds=[20.0], grid={field: [0.0, 1.0]})

@@ -60,31 +60,18 @@ def helicopter_of(model):
 def fit_keys(model) -> tuple:
     """The numeric ``[helicopter]`` keys of a dimensional model file that model updating
     can set (``lag_damper_N_m_s_per_rad``, ``gear_damping_N_s_per_m`` ...)."""
-    from ..io.keys import HELICOPTER_KEYS, LIST_FIELDS, PHYSICAL_FUSELAGE
+    from ..io.keys import HELICOPTER_KEYS, LIST_FIELDS
 
     g = _model(model)
     heli = helicopter_of(g)
     if heli is None:
         raise ModelError(f"{g.name}: model updating needs a dimensional model "
                          f"(kind = 'helicopter')")
-    # keys with no effect on this model are not offered (fitting one 'succeeded' with the
-    # value unchanged and an interval of nan): a modal fuselage's physical keys, the y
-    # gear's without the fuselage in y, the hub height without roll or pitch, a single lag
-    # damper where the per-blade list overrides it
-    idle = set(PHYSICAL_FUSELAGE) | {"hydraulic_coefficient_N_s2_per_m2"} \
-        if heli.modes is not None else set()
-    if heli.fuselage_mass_y is None:
-        idle |= {"gear_damping_y_N_s_per_m", "hydraulic_coefficient_y_N_s2_per_m2"}
-    if heli.roll is None and heli.pitch is None:
-        idle.add("hub_height_m")
-    if heli.lag_dampers is not None:
-        idle.add("lag_damper_N_m_s_per_rad")
-    if heli.lag_dampers_quadratic is not None:
-        idle.add("lag_damper_quadratic_N_m_s2_per_rad2")
+    idle = heli.idle_fields()           # keys with no effect on this model: not offered
     out = []
     for key, (name, _) in HELICOPTER_KEYS.items():
         value = getattr(heli, name)
-        if key in idle:
+        if name in idle:
             continue
         if name in LIST_FIELDS:
             if value is not None:

@@ -224,6 +224,28 @@ class Helicopter:
                 f"first moment), got {eps:g}")
 
     # -- the general model -------------------------------------------------------
+    def idle_fields(self) -> frozenset:
+        """The fields that act on nothing in this description, so that a fit or a study
+        varying one changes no model (one 'succeeded' unchanged with a nan interval): a
+        modal fuselage's physical fields (the modes replace them), the y gear's without the
+        fuselage in y, the hub height without roll or pitch, a single lag damper beside the
+        per-blade list that overrides it."""
+        from .keys import HELICOPTER_KEYS, PHYSICAL_FUSELAGE
+
+        idle = set()
+        if self.modes is not None:
+            idle |= {HELICOPTER_KEYS[k][0] for k in PHYSICAL_FUSELAGE}
+            idle.add("hydraulic_coefficient")
+        if self.fuselage_mass_y is None:
+            idle |= {"gear_damping_y", "hydraulic_coefficient_y"}
+        if self.roll is None and self.pitch is None:
+            idle.add("hub_height")
+        if self.lag_dampers is not None:
+            idle.add("lag_damper")
+        if self.lag_dampers_quadratic is not None:
+            idle.add("lag_damper_quadratic")
+        return frozenset(idle)
+
     @property
     def is_paper_form(self) -> bool:
         """Tongue's model: x-only fuselage (no y, roll, pitch or modes) whose one nonlinear

@@ -59,13 +59,9 @@ def sweep_parameters(model: GroundModel) -> tuple[str, ...]:
                          f"so it has no parameters to sweep or sample: build it from a "
                          f"helicopter description or the paper's groups (a model file, "
                          f"Helicopter.build, GroundModel.from_paper)")
-    # a modal fuselage's modes replace the physical fuselage's fields (the stand-ins the
-    # file reader sets): varying one changed nothing, and a study reported on it
-    idle = set()
-    if getattr(desc, "modes", None) is not None:
-        from ..io.keys import HELICOPTER_KEYS, PHYSICAL_FUSELAGE
-
-        idle = {HELICOPTER_KEYS[k][0] for k in PHYSICAL_FUSELAGE} | {"hydraulic_coefficient"}
+    # the fields that act on nothing here (a modal fuselage's physical ones, ...): varying
+    # one changed nothing, and a study reported on it
+    idle = desc.idle_fields() if hasattr(desc, "idle_fields") else frozenset()
     names = []
     for f in dataclasses.fields(desc):
         value = getattr(desc, f.name)

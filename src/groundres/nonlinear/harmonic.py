@@ -23,9 +23,14 @@ or by 2 in each angle on the torus) until every fuselage and blade amplitude cha
 than ``tol`` relative (default 1e-3), each solve seeded by the last; the count, the last
 change and the history are in the result.
 
-**Stability.** Periodic: the monodromy of the variational equations over one period
-(eighth-order Runge-Kutta steps); quasi-periodic: the normal multipliers of the torus's
-invariant curve of the once-per-revolution map (Jorba 2001), :mod:`groundres.numerics.hill`.
+**Rotor-locked steady states** (route ``"locked"``,
+:mod:`groundres.nonlinear.harmonic_locked`): where the rest state's critical Floquet
+multiplier is real, periodic in the azimuth alone, seeded by the rest state's mode.
+
+**Stability.** Periodic (the multiblade and locked routes): the monodromy of the
+variational equations over one period (eighth-order Runge-Kutta steps); quasi-periodic:
+the normal multipliers of the torus's invariant curve of the once-per-revolution map (Jorba
+2001), :mod:`groundres.numerics.hill`.
 """
 
 from __future__ import annotations
@@ -40,7 +45,7 @@ from ..numerics.harmonic_balance import harmonic_balance
 from ..numerics.harmonic_equations import HarmonicEquations
 from ..numerics.hill import monodromy_multipliers, torus_multipliers
 from ..validation import MAX_SPEED, check_real
-from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, half_turn, \
+from .harmonic_model import LOCKED, MULTIBLADE, TORUS, basis_for, ground_system, half_turn, \
     harmonic_route, signal_names
 from .harmonic_results import HarmonicCycle, cycle_amplitudes
 from ..numerics.threads import single_blas_thread
@@ -48,8 +53,8 @@ from ..numerics.threads import single_blas_thread
 __all__ = ["START", "LARGEST", "HarmonicSolver", "harmonic_cycle", "solver_for"]
 
 #: first harmonic count of each route, and the largest one the raising goes to
-START = {MULTIBLADE: (7,), TORUS: (5, 3)}
-LARGEST = {MULTIBLADE: (41,), TORUS: (15, 13)}
+START = {MULTIBLADE: (7,), TORUS: (5, 3), LOCKED: (7,)}
+LARGEST = {MULTIBLADE: (41,), TORUS: (15, 13), LOCKED: (41,)}
 
 
 def harmonic_counts(harmonics, route: str | None = None) -> tuple:
@@ -73,8 +78,8 @@ def harmonic_counts(harmonics, route: str | None = None) -> tuple:
     if route == TORUS and len(h) == 1:      # the second two fewer, as START (the CLI's N)
         h = (h[0], max(h[0] - 2, 1))
     top = LARGEST[route]
-    if route == MULTIBLADE and len(h) != 1:
-        raise ModelError(f"harmonics must be one count on the multiblade route (a periodic "
+    if route != TORUS and len(h) != 1:
+        raise ModelError(f"harmonics must be one count on the {route} route (a periodic "
                          f"steady state), got {harmonics!r}")
     if any(v > t for v, t in zip(h, top)):         # h has the route's length here
         raise ModelError(f"harmonics must be at most {top if len(top) > 1 else top[0]} on "
@@ -83,7 +88,13 @@ def harmonic_counts(harmonics, route: str | None = None) -> tuple:
 
 
 def _raised(route, h):
-    return (h[0] + 4,) if route == MULTIBLADE else (h[0] + 2, h[1] + 2)
+    return (h[0] + 2, h[1] + 2) if route == TORUS else (h[0] + 4,)
+
+
+def revolutions(speed, omega) -> int:
+    """The period in revolutions of a locked-route solution at rotor speed ``speed`` of base
+    frequency ``omega[0]`` (= ``speed / s``)."""
+    return max(1, int(round(float(speed) / float(np.atleast_1d(omega)[0]))))
 
 
 class HarmonicSolver:
@@ -108,20 +119,22 @@ class HarmonicSolver:
         self._equivalent = None
         self._half_turn = half_turn(self.model, self.route)
 
-    def equations(self, harmonics, coefficients=None) -> HarmonicEquations:
+    def equations(self, harmonics, coefficients=None, revolutions: int = 1) -> HarmonicEquations:
         """The equations of ``harmonics``; on the half-turn's invariant subspace
         (:func:`~groundres.nonlinear.harmonic_model.half_turn`) when the start
-        ``coefficients`` (every signal, this basis) lie in it."""
+        ``coefficients`` (every signal, this basis) lie in it; on the locked route, of a
+        period of ``revolutions`` revolutions."""
         h = harmonic_counts(harmonics)
         basis = self.basis(h)
         sym = self._half_turn is not None and coefficients is not None and \
             self._half_turn.contains(basis, coefficients)
-        if (h, sym) not in self._eqs:
-            system = ground_system(self.model, basis, self.route, sym)
-            shared = self._template._eqs.get((h, sym)) if self._template else None
-            self._eqs[h, sym] = HarmonicEquations(system) if shared is None else \
+        key = (h, sym) if self.route != LOCKED else (h, sym, int(revolutions))
+        if key not in self._eqs:
+            system = ground_system(self.model, basis, self.route, sym, *key[2:])
+            shared = self._template._eqs.get(key) if self._template else None
+            self._eqs[key] = HarmonicEquations(system) if shared is None else \
                 shared.rebound(system)
-        return self._eqs[h, sym]
+        return self._eqs[key]
 
     def basis(self, harmonics):
         """The route's basis of ``harmonics`` (kept: the equations of one count share it)."""
@@ -131,6 +144,8 @@ class HarmonicSolver:
         return self._bases[h]
 
     def omega(self, a, speed):
+        """The base frequencies of a self-excited frequency ``a`` (on the locked route, ``a``
+        is the known ``speed / s``)."""
         return np.array([a, speed]) if self.route == TORUS else np.array([a])
 
     # -- seeds -------------------------------------------------------------------
@@ -143,8 +158,13 @@ class HarmonicSolver:
                 raise ModelError(f"a HarmonicCycle seed must have this route's coordinates "
                                  f"({', '.join(self.names)}), got ({', '.join(source.coordinates)}"
                                  f"): route {source.route!r} against {self.route!r}")
-            return source.basis.transfer(source.coefficients, basis), \
-                self.omega(source.frequencies[0], speed)
+            a = source.frequencies[0] if self.route != LOCKED else \
+                speed / revolutions(source.speed, source.frequencies)
+            return source.basis.transfer(source.coefficients, basis), self.omega(a, speed)
+        if self.route == LOCKED:
+            raise ModelError("the locked route is seeded by the rest state's real Floquet "
+                             "mode (harmonic_locked.locked_cycles) or by a locked "
+                             f"HarmonicCycle, not by {type(source).__name__}")
         if getattr(source, "unknowns", None) is None:
             raise ModelError(f"seed must be an EquivalentCycle or a HarmonicCycle, got "
                              f"{type(source).__name__}")
@@ -152,7 +172,7 @@ class HarmonicSolver:
         h = int(np.flatnonzero(np.all(basis.harmonics == unit, axis=1))[0])
         x, _ = self.equations(harmonics).linear_null_vector(
             self.omega(source.frequency, speed), speed, h,
-            extra=self._equivalent_terms(source))
+            extra=self.equivalent_terms(source.unknowns))
         m = self.model.n_body
         lo, hi = basis.extremes(x[:m])
         j = int(np.argmax(hi - lo))
@@ -169,13 +189,14 @@ class HarmonicSolver:
             self._equivalent = EquivalentModel(self.model)
         return self._equivalent
 
-    def _equivalent_terms(self, cycle):
-        """Each element group's equivalent stiffness and damping as (n, n) matrices on the
-        route's signals (added to ``P_0`` and ``P_1``: the equivalent linear model)."""
+    def equivalent_terms(self, unknowns):
+        """Each element group's equivalent stiffness and damping (the equivalent model's
+        ``unknowns``) as (n, n) matrices on the route's signals (added to ``P_0`` and
+        ``P_1``: the equivalent linear model)."""
         em = self.equivalent_model
         n, m = len(self.names), self.model.n_body
         extra = [np.zeros((n, n)), np.zeros((n, n))]          # stiffness, damping
-        for grp, (k, c) in zip(em.groups, em.split_unknowns(np.asarray(cycle.unknowns))):
+        for grp, (k, c) in zip(em.groups, em.split_unknowns(np.asarray(unknowns))):
             if grp.vector is not None:
                 b = np.zeros(n)
                 b[:m] = grp.vector
@@ -188,6 +209,13 @@ class HarmonicSolver:
 
     # -- one solve, the raising, the result ------------------------------------------
     def solve(self, speed, harmonics, x0, omega0, tol=1e-8):
+        """Newton from ``x0``, ``omega0``: the self-excited frequency free with its phase
+        condition, or on the locked route every frequency known (the parameter is the base
+        frequency ``speed / s``, :func:`~groundres.nonlinear.harmonic_model.ground_system`)."""
+        if self.route == LOCKED:
+            eq = self.equations(harmonics, x0, revolutions(speed, omega0))
+            return harmonic_balance(eq.system, x0, omega0, free=(), parameter=omega0[0],
+                                    tol=tol, equations=eq)
         eq = self.equations(harmonics, x0)
         return harmonic_balance(eq.system, x0, omega0, free=(0,), parameter=speed, tol=tol,
                                 equations=eq)
@@ -247,7 +275,7 @@ class HarmonicSolver:
     def _frequency(self, solution) -> float:
         """Fixed-frame fundamental: ``|a + j W|`` for the fuselage's strongest (1, j)."""
         a = float(solution.frequencies[0])
-        if self.route == MULTIBLADE:
+        if self.route != TORUS:
             return abs(a)
         b, x = solution.basis, solution.coefficients[:self.model.n_body]
         m, kk = int(b.mean), b.n_harmonics
@@ -279,7 +307,7 @@ def _multipliers(route, solution, harmonics):
     eigenvalues: on hammond1974_failed's branch at 309.93 rpm, H = 7 gave 1.0035 and 1.0029
     (trivial 1.00071) between neighbours of 0.9944 and 0.9951, H = 5 gave 0.9955 (trivial
     0.99996)."""
-    if route == MULTIBLADE:
+    if route != TORUS:
         return monodromy_multipliers(solution)
     n = min(int(harmonics[0]), 7)
 
@@ -349,7 +377,7 @@ def harmonic_cycle(model, speed: float, seed, *, harmonics=None, tol: float | No
         The (first) harmonic count; default :data:`START` (or the seed's own).
     tol : float or None
         Relative amplitude tolerance of the raising; None: solve at ``harmonics`` only.
-    route : {"multiblade", "torus"}, optional
+    route : {"multiblade", "torus", "locked"}, optional
         Default: multiblade where it holds (module docstring).
     stability : bool
         Compute the multipliers (monodromy / invariant curve).

@@ -14,7 +14,8 @@ from ..status import at_speed
 from ..validation import MAX_SPEED, check_real
 from .harmonic import START, HarmonicSolver, harmonic_counts, harmonic_cycle, solver_for
 from .harmonic_branch import harmonic_branch
-from .harmonic_results import HarmonicCycle, HarmonicCycles
+from .harmonic_model import LOCKED
+from .harmonic_results import HarmonicCycle, HarmonicCycles, same_cycle
 
 __all__ = ["harmonic_cycles"]
 
@@ -50,14 +51,6 @@ def _fold_partner(solver, cycle, harmonics):
     return branch.cycles[min(far, key=lambda i: abs(v[i] - w))]
 
 
-def _same(a: HarmonicCycle, b: HarmonicCycle, rtol: float = 1e-4) -> bool:
-    if abs(a.frequency - b.frequency) > rtol * max(a.frequency, 1e-300):
-        return False
-    big = max(max(a.body_amplitudes.values()), 1e-300)
-    return all(abs(a.body_amplitudes[c] - b.body_amplitudes[c]) <= rtol * big
-               for c in a.body_amplitudes)
-
-
 #: starts of a retried solve, times the approximation's cycle: near a band edge its
 #: amplitude is far below the exact one's, and Newton stalls from it (hammond1974_failed
 #: at 210.45 rpm: equivalent linearisation 0.227 mm in x, the torus 0.401 mm; from 1.5
@@ -80,9 +73,17 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
     state it reaches is continued through its fold back to this speed for the other
     (:func:`_fold_partner`). Returns the distinct converged steady states by ascending
     amplitude and the failed solves. A ``solver`` of this model (and route) carries its
-    equations and its equivalent model from one speed to the next.
+    equations and its equivalent model from one speed to the next. On the locked route
+    (``route="locked"``), the rotor-locked steady states seeded by the rest state
+    (:func:`~groundres.nonlinear.harmonic_locked.locked_cycles`; ``seeds`` and ``cycles``
+    unused).
     """
     s = solver_for(model, route, solver)
+    if s.route == LOCKED:           # seeded by the rest state, not by the approximation
+        from .harmonic_locked import locked_cycles
+
+        return locked_cycles(s.model, speed, harmonics=harmonics, tol=tol,
+                             stability=stability, solver=s)
     w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
     if harmonics is not None:
         harmonics = harmonic_counts(harmonics, s.route)
@@ -113,7 +114,7 @@ def harmonic_cycles(model, speed: float, *, harmonics=None, tol: float | None = 
         return c
 
     def new(c) -> bool:
-        return c.success and not any(_same(c, d) for d in found)
+        return c.success and not any(same_cycle(c, d) for d in found)
 
     for seed in seeds:
         c = retried(seed)

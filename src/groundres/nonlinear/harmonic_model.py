@@ -26,6 +26,14 @@ steady states the seeds reach have that symmetry (the fuselage's harmonics have 
 the blades' odd ``k_2``); a solve from a symmetric start is done on that half of the
 unknowns (:meth:`~groundres.nonlinear.harmonic.HarmonicSolver.equations`).
 
+**Locked route** (the rotor-locked steady state): where the rest state's critical Floquet
+multiplier is real, the motion locks to the rotor and the steady state is periodic in the
+azimuth alone, of period ``s`` revolutions (s = 1 for a positive multiplier, 2 for a
+negative one: period-doubled): the same individual-blade equations on one angle
+``theta = W t / s`` (``psi = s theta``), polynomial in its base frequency ``p = W / s``
+(``C = C_0 + s p C_1``, ``K = K_0 + s^2 p^2 K_2``). Every frequency is known: no phase
+condition, the solution is isolated (the equations are not autonomous in psi).
+
 **Multiblade route** (identical blades, n >= 3, velocity laws on fuselage coordinates only:
 the condition of the simulation's multiblade route): in the Coleman coordinates of
 :meth:`~groundres.model.ground.GroundModel.multiblade_matrices` the equations have constant
@@ -50,11 +58,11 @@ from ..model.ground import GroundModel, as_model
 from ..numerics.fourier import TorusBasis
 from ..numerics.harmonic_system import HalfTurn, HarmonicSystem
 
-__all__ = ["MULTIBLADE", "TORUS", "multiblade_form", "harmonic_route", "law_slopes",
+__all__ = ["MULTIBLADE", "TORUS", "LOCKED", "multiblade_form", "harmonic_route", "law_slopes",
            "has_imbalance",
            "ground_system", "signal_names", "basis_for", "is_odd", "half_turn"]
 
-MULTIBLADE, TORUS = "multiblade", "torus"
+MULTIBLADE, TORUS, LOCKED = "multiblade", "torus", "locked"
 
 
 def multiblade_form(model) -> bool:
@@ -71,8 +79,9 @@ def harmonic_route(model, route: str | None = None) -> str:
     applies = multiblade_form(model)
     if route is None:
         return MULTIBLADE if applies else TORUS
-    if route not in (MULTIBLADE, TORUS):
-        raise ModelError(f"route must be {MULTIBLADE!r} or {TORUS!r}, got {route!r}")
+    if route not in (MULTIBLADE, TORUS, LOCKED):
+        raise ModelError(f"route must be {MULTIBLADE!r}, {TORUS!r} or {LOCKED!r}, got "
+                         f"{route!r}")
     if route == MULTIBLADE and not applies:
         raise ModelError("route 'multiblade' needs identical blades (n >= 3) and velocity "
                          "laws on fuselage coordinates only")
@@ -174,8 +183,11 @@ def has_imbalance(model: GroundModel) -> bool:
 
 def basis_for(model: GroundModel, route: str, harmonics) -> TorusBasis:
     """The basis of ``route`` with ``harmonics`` (H, or (H1, H2) on the torus): odd in the
-    self-excited angle unless the blades' imbalance forces the rotor frequency."""
+    self-excited angle unless the blades' imbalance forces the rotor frequency; every
+    harmonic of the azimuth and the mean on the locked route (no self-excited angle)."""
     g = as_model(model)
+    if route == LOCKED:
+        return TorusBasis.periodic(int(np.atleast_1d(harmonics)[0]))
     odd = all(is_odd(t.law) for t in targets(g)) and not (route == TORUS and has_imbalance(g))
     if route == MULTIBLADE:
         h = int(np.atleast_1d(harmonics)[0])
@@ -195,37 +207,44 @@ def half_turn(model, route: str) -> HalfTurn | None:
     return HalfTurn(1, (1,) * g.n_body + (-1,) * g.n_blades)
 
 
-def ground_system(model, basis: TorusBasis, route: str,
-                  symmetric: bool = False) -> HarmonicSystem:
+def ground_system(model, basis: TorusBasis, route: str, symmetric: bool = False,
+                  revolutions: int = 1) -> HarmonicSystem:
     """The harmonic-balance system of ``model`` (module docstring), polynomial in the rotor
-    speed ``p = W``: one system serves every speed. ``symmetric``: declare the rotor's
-    half-turn (:func:`half_turn`) where the model has it."""
+    speed ``p = W`` (``p = W / revolutions`` on the locked route, ``revolutions`` its
+    period in revolutions): one system serves every speed. ``symmetric``: declare the
+    rotor's half-turn (:func:`half_turn`) where the model has it."""
     g = as_model(model)
-    system = _system(g, basis, route)
+    system = _system(g, basis, route, int(revolutions))
     sym = half_turn(g, route) if symmetric else None
     if sym is not None and sym.holds(system.linear, system.forcing, basis.grid):
         return dataclasses.replace(system, symmetry=sym)
     return system
 
 
-def _system(g, basis, route):
+def _system(g, basis, route, revolutions):
     fun, kept = _elements(g, route)
     if route == MULTIBLADE:
         mass, c0, c1, k0, k1, k2, _ = g.multiblade_matrices()
         return HarmonicSystem(basis, linear=((k0, k1, k2), (c0, c1), mass), nonlinear=fun,
                               nonlinear_signals=kept)
-    psi = basis.angles()[1]
+    # the azimuth is the torus's second angle, or s times the locked route's one angle,
+    # whose base frequency p = W / s the coefficients are then polynomial in
+    locked = route == LOCKED
+    s = revolutions if locked else 1
+    psi = s * basis.angles()[0] if locked else basis.angles()[1]
     m0, c0, k0 = g.periodic_matrices(0.0, psi)
     _, c1, k1 = g.periodic_matrices(1.0, psi)
     shape = basis.grid + m0.shape[1:]
 
     def grid(a):
-        return np.broadcast_to(a[None], shape).copy()
+        """Samples along the azimuth (N2, ...) on the basis grid."""
+        return a.copy() if locked else np.broadcast_to(a[None], basis.grid + a.shape[1:]).copy()
 
-    linear = ((grid(k0), np.zeros(shape), grid(k1 - k0)), (grid(c0), grid(c1 - c0)), grid(m0))
+    linear = ((grid(k0), np.zeros(shape), s * s * grid(k1 - k0)),
+              (grid(c0), s * grid(c1 - c0)), grid(m0))
     forcing = ()
     if has_imbalance(g):
-        f = np.broadcast_to(_imbalance(g, psi)[None], basis.grid + (m0.shape[1],)).copy()
+        f = s * s * grid(_imbalance(g, psi))
         forcing = (np.zeros(m0.shape[1]), np.zeros(m0.shape[1]), f)
     return HarmonicSystem(basis, linear=linear, nonlinear=fun, nonlinear_signals=kept,
-                          forcing=forcing, parameter_angles=(1,))
+                          forcing=forcing, parameter_angles=(0,) if locked else (1,))

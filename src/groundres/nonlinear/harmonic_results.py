@@ -20,9 +20,9 @@ from ..model.multiblade import inverse_coleman
 from ..model.units import rad_s_to_rpm
 from ..numerics.fourier import TorusBasis
 from ..status import Items, Status
-from .harmonic_model import MULTIBLADE
+from .harmonic_model import LOCKED, MULTIBLADE
 
-__all__ = ["HarmonicCycle", "HarmonicCycles", "cycle_amplitudes"]
+__all__ = ["HarmonicCycle", "HarmonicCycles", "cycle_amplitudes", "same_cycle"]
 
 
 def _half(basis, x):
@@ -57,6 +57,8 @@ def cycle_amplitudes(model: GroundModel, route: str, solution):
         tb, blades = _blade_torus(model, b, x[m:])
         lag = _half(tb, blades)
         quasi = False
+    elif route == LOCKED:           # periodic in the azimuth alone
+        lag, quasi = half[m + 2:], False
     else:
         lag = half[m + 2:]
         off = np.flatnonzero(b.harmonics[:, 1] != 0)
@@ -78,7 +80,8 @@ class HarmonicCycle:
     frequency : float
         Fixed-frame fundamental ``a`` of the fuselage motion (same unit).
     frequencies : ndarray
-        Base frequencies: ``(a,)`` (multiblade route) or ``(a, W)`` (torus).
+        Base frequencies: ``(a,)`` (multiblade route), ``(a, W)`` (torus) or ``(W / s,)``
+        (locked).
     body_amplitudes : dict
         Fuselage coordinate -> half peak-to-peak over the whole steady state (m or rad).
     hub_amplitudes : (float, float)
@@ -102,7 +105,9 @@ class HarmonicCycle:
     history : tuple
         ``(harmonics, largest body amplitude, largest lag amplitude)`` per count tried.
     route : str
-        ``"multiblade"`` (Coleman coordinates, periodic) or ``"torus"``.
+        ``"multiblade"`` (Coleman coordinates, periodic), ``"torus"`` or ``"locked"``
+        (individual-blade coordinates, periodic in the azimuth: the rotor-locked steady
+        state, ``frequencies`` ``(W / s,)`` for a period of s revolutions).
     coordinates : tuple
         Names of the signals of ``coefficients``.
     coefficients : ndarray (signals, nc)
@@ -225,3 +230,13 @@ class HarmonicCycles(Items):
         return {"speed": self.speed, "status": self.status.code, "success": self.success,
                 "message": self.message, "cycles": [c.to_dict() for c in self.cycles],
                 "failed": [c.to_dict() for c in self.failed]}
+
+
+def same_cycle(a: HarmonicCycle, b: HarmonicCycle, rtol: float = 1e-4) -> bool:
+    """One steady state twice: the same frequency and fuselage amplitudes to ``rtol`` (of
+    the largest amplitude)."""
+    if abs(a.frequency - b.frequency) > rtol * max(a.frequency, 1e-300):
+        return False
+    big = max(max(a.body_amplitudes.values()), 1e-300)
+    return all(abs(a.body_amplitudes[c] - b.body_amplitudes[c]) <= rtol * big
+               for c in a.body_amplitudes)

@@ -383,7 +383,7 @@ def _equivalent(g: GroundModel, speeds, **options) -> LimitCycles:
         if bad:                     # FAILED says where
             messages.append(at_speed(g, float(w), f"{len(bad)} cycle(s) did not converge "
                                              f"({', '.join(bad)})"))
-        ok = ok and res.success and not locked
+        ok = ok and res.success and locked is None
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="el",
                        messages=tuple(messages),
                        status=Status.SUCCESS if ok else Status.FAILED)
@@ -424,67 +424,90 @@ def _from_equivalent(g: GroundModel, c, speed: float) -> LimitCycle:
 def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
     from .harmonic import HarmonicSolver
     from .harmonic_cycles import harmonic_cycles
+    from .harmonic_model import LOCKED
 
     # None is the default, not every falsy value: solver=0 or [] was taken for it (harmonic
     # cycles checks whatever else is given to be a solver of this model)
     solver = options.pop("solver", None)
     if solver is None:
         solver = HarmonicSolver(g, options.pop("route", None))
-    cycles, messages, ok = [], [], True
+    cycles, messages, ok, locked_solver = [], [], True, [None]
     for w in speeds:
         res = harmonic_cycles(g, float(w), solver=solver, **options)
         found = [from_harmonic(c, float(w)) for c in res.cycles]
-        cycles += found
         messages += [at_speed(g, float(w), c.message) for c in res.failed] + \
             list(res.messages)
-        locked = False
+        locked = None
         if not res.failed:
             notes, locked = _unbounded(solver.equivalent_model, float(w), found)
+            if locked is not None and solver.route != LOCKED:
+                more, extra = _locked(g, float(w), locked, locked_solver, options)
+                found += more
+                notes, locked = _unbounded(solver.equivalent_model, float(w), found)
+                notes = extra + notes
             messages += notes
+        cycles += found
         messages += _large_lag(g, float(w), found)
-        ok = ok and res.success and not locked
+        ok = ok and res.success and locked is None
     return LimitCycles(model=g, speeds=speeds, cycles=tuple(cycles), method="hb",
                        messages=tuple(messages),
                        status=Status.SUCCESS if ok else Status.FAILED)
 
 
+def _locked(g: GroundModel, speed: float, multiplier: float, cache: list, options) -> tuple:
+    """``(cycles, notes)``: the rotor-locked steady states where the rest state's critical
+    multiplier is real (:func:`~groundres.nonlinear.harmonic_locked.locked_cycles`, its
+    first harmonic count that of ``options``, its solver kept in ``cache[0]``), and the
+    notes of a search that found none."""
+    from .harmonic import HarmonicSolver
+    from .harmonic_locked import locked_cycles
+    from .harmonic_model import LOCKED
+
+    if cache[0] is None:
+        cache[0] = HarmonicSolver(g, LOCKED)
+    h = options.get("harmonics")
+    res = locked_cycles(g, speed, harmonics=None if h is None else np.atleast_1d(h)[0],
+                        tol=options.get("tol", 1e-3),
+                        stability=options.get("stability", True), solver=cache[0],
+                        multiplier=multiplier)
+    return [from_harmonic(c, speed) for c in res.cycles], \
+        [] if res.cycles else list(res.messages)
+
+
 def _unbounded(em, speed: float, found) -> tuple:
     """``(notes, locked)``: a note where the rest state is unstable and no stable cycle
     bounds the motion (the rest state's exponents with every law at its small-amplitude
-    limit); ``locked`` where its least stable Floquet multiplier is real, a motion locked
-    to the rotor's frequency that neither harmonic balance's torus nor equivalent
-    linearisation's Floquet mode (a frequency of its own beside the rotor's) holds: the
-    question is not answered there (a 2-blade rotor at 175 rpm: multiplier
-    1.166 a revolution, 'the motion grows' where a simulation settles on a 2.5 mm cycle)."""
+    limit); ``locked``, the multiplier a revolution where its least stable Floquet
+    multiplier is real (else None), a motion locked to the rotor's frequency that neither
+    harmonic balance's torus nor equivalent linearisation's Floquet mode (a frequency of its
+    own beside the rotor's) holds; harmonic balance answers it on its locked route
+    (:mod:`~groundres.nonlinear.harmonic_locked`), where it finds no stable cycle the
+    question is not answered (a 2-blade rotor at 175 rpm: multiplier 1.166 a revolution,
+    'the motion grows' where a simulation settles on a 2.5 mm cycle)."""
     if any(c.stable for c in found):
-        return [], False
+        return [], None
     from ..linear.modes import growing
+    from .harmonic_locked import rest_multiplier
 
-    lam, _ = em.eigen(speed, em.at_rest())
-    j = int(np.argmax(np.real(lam)))
-    growth = float(np.real(lam[j]))
+    growth, mu = rest_multiplier(em, speed)
     # round-off is no growth: the bands' neutral threshold (7.7e-22 1/s at 1e-10 rpm was
     # "the rest state is unstable" beside linear's "stable")
     if not growing([growth], "multiblade" if em.multiblade else "floquet")[0]:
-        return [], False
+        return [], None
     g = em.model
     rate = f"growth rate {growth:.3g} {'1/s' if g.units == 'SI' else '1/tau'}"
-    if not em.multiblade:
-        # the exponents are log(mu) / T over one revolution T = 2 pi / W: a real multiplier
-        # has Im 0 (positive) or pi / T (negative)
-        phase = abs(float(np.imag(lam[j]))) * 2.0 * math.pi / speed
-        if min(phase, abs(math.pi - phase)) < 1e-6:
-            mu = math.exp(growth * 2.0 * math.pi / speed) * (1.0 if phase < 1.0 else -1.0)
-            period = "one revolution" if mu > 0 else "two revolutions"
-            return [at_speed(g, speed, f"the rest state is unstable ({rate}) with a real "
-                             f"Floquet multiplier ({mu:.4g} a revolution): the motion locks "
-                             f"to the rotor (a period of {period}), which the cycles this "
-                             f"method searches (a frequency of their own beside the "
-                             f"rotor's) do not include; its limit cycles are not known here: "
-                             f"simulate finds where the motion settles")], True
+    if mu is not None:
+        period = "one revolution" if mu > 0 else "two revolutions"
+        return [at_speed(g, speed, f"the rest state is unstable ({rate}) with a real "
+                         f"Floquet multiplier ({mu:.4g} a revolution): the motion locks "
+                         f"to the rotor (a period of {period}), and no stable cycle of that "
+                         f"period was found (harmonic balance searches them, equivalent "
+                         f"linearisation does not: its cycles have a frequency of their own "
+                         f"beside the rotor's); its limit cycles are not known here: "
+                         f"simulate finds where the motion settles")], mu
     return [at_speed(g, speed, f"the rest state is unstable ({rate}) and no stable limit "
                      f"cycle was found: the motion grows (a simulation diverges, or settles "
-                     f"beyond the amplitudes searched)")], False
+                     f"beyond the amplitudes searched)")], None
 
 
 #: lag amplitude (rad) above which a cycle is noted as beyond the equations' small angles

@@ -31,6 +31,7 @@ derived and coded here, never from groundres's equations:
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -484,46 +485,68 @@ def test_dissimilar_rotor_torus_against_own_blade_simulation(tmp_path):
     np.testing.assert_allclose(c.lag_amplitudes, amps[2:], rtol=1e-2)
 
 
-@pytest.mark.xfail(strict=True, reason="lco finds no cycle where the critical Floquet multiplier "
-                   "is real (a 2-blade rotor's rotor-locked band; it says so since s38, status "
-                   "failed); simulate and the oracle settle on a 2.53 mm periodic motion at the "
-                   "rotor speed")
-def test_two_blade_rotor_locked_cycle_found_by_lco(tmp_path):
-    """``groundres lco --model FILE --rpm 175`` for hammond1974_hydraulic with 2 blades:
+def test_two_blade_rotor_locked_cycle_found_by_lco(tmp_path, capsys):
+    """``groundres lco --model FILE --rpm 175 --json`` for hammond1974_hydraulic with 2 blades:
     the rest state is unstable there (band 164.179-180.091 rpm, which ``linear`` gets right
     to 1e-13 against the oracle's Floquet multipliers; the largest multiplier is real,
-    1.1657 per revolution at 175 rpm), and ``lco`` reports "no stable limit cycle was found:
-    the motion grows". Oracle: the individual-blade Lagrange equations (scipy DOP853, rtol
-    1e-10) from 0.05 m in x and y, 400 s, measured over the last 150 s: periodic at the
-    rotor speed 18.32596 rad/s, x 0.243653 mm, y 2.526902 mm, blade lags 0.005304 deg
-    (``groundres simulate`` agrees: x 0.2436535, y 2.526902 mm, periodic). The same at
-    113.8 rpm (real multiplier 1.0449; simulate settles at x 0.87 mm)."""
+    1.1657 per revolution at 175 rpm), and until s39 ``lco`` answered "no stable limit cycle
+    was found: the motion grows", then a failure naming the real multiplier. Oracle: the
+    individual-blade Lagrange equations (scipy DOP853, rtol 1e-10) from 0.05 m in x and y,
+    400 s, measured over the last 150 s: periodic at the rotor speed 18.32596 rad/s, x
+    0.243653 mm, y 2.526902 mm, blade lags 0.005304 deg (``groundres simulate`` agrees: x
+    0.2436535, y 2.526902 mm, periodic). Harmonic balance's locked route (found: x 2.2e-5, y
+    1.3e-5, lag 1e-4 relative off at 11 harmonics) asserted within the 0.3 % the docs give
+    for periodic cycles; the frequency is the rotor's, the motion periodic (not a torus)."""
+    from groundres.cli import main
+
     path, _ = write(tmp_path, "b2", n=2)
-    cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=175.0).cycles if c.stable]
-    assert len(cyc) == 1
-    assert cyc[0].amplitudes["y"] == pytest.approx(2.526902e-3, rel=2e-2)
+    res = gr.limit_cycles(gr.load_model(path), rpm=175.0)
+    assert res.success
+    cyc = [c for c in res.cycles if c.stable]
+    assert len(cyc) == 1 and len(res.cycles) == 1
+    c = cyc[0]
+    assert c.method == "hb" and not c.quasi_periodic and c.details["route"] == "locked"
+    assert c.frequency == pytest.approx(rad_s(175.0), rel=1e-12)
+    assert c.amplitudes["x"] == pytest.approx(0.2436535e-3, rel=3e-3)
+    assert c.amplitudes["y"] == pytest.approx(2.526902e-3, rel=3e-3)
+    assert math.degrees(c.lag_amplitude) == pytest.approx(0.005304, rel=3e-3)
+    assert main(["lco", "--model", str(path), "--rpm", "175", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["success"] and len(out["solutions"]) == 1
+    sol = out["solutions"][0]
+    assert sol["amplitude_y_m"] == pytest.approx(2.526902e-3, rel=3e-3)
+    assert sol["amplitude_x_m"] == pytest.approx(0.2436535e-3, rel=3e-3)
+    assert sol["frequency_rad_s"] == pytest.approx(rad_s(175.0), rel=1e-12)
+    assert sol["stable"] is True and sol["quasi_periodic"] is False and sol["method"] == "hb"
+    assert sol["lag_amplitude_deg"] == pytest.approx(0.005304, rel=3e-3)
 
 
 def test_two_blade_rotor_locked_band_is_not_answered_as_growing(tmp_path):
-    """Until lco can find the rotor-locked cycle (the xfail above), it must not answer the
-    question wrongly: it said "no stable limit cycle was found: the motion grows", with
+    """Where the motion locks to the rotor, no method may answer 'the motion grows', with
     success, where a simulation settles. Oracle: groundres.simulate (time integration, an
     independent method) settles there on a periodic motion of y 2.527 mm, the helper's own
     Lagrange equations' 2.526902 mm within 1e-4; the rest state's largest Floquet
     multiplier is real (1.1657 a revolution, the oracle's Floquet multipliers). Property:
-    limit_cycles at that speed is not a success, by either method, and its note names the
-    real multiplier and simulate, never 'the motion grows'."""
+    equivalent linearisation, which searches no cycle locked to the rotor, is not a success
+    there and its note names the real multiplier and simulate; harmonic balance answers
+    with one stable cycle of the rotor's frequency, the one simulate settles on (within
+    1e-4), and no note; never 'the motion grows'."""
     path, _ = write(tmp_path, "b2", n=2)
     model = gr.load_model(path)
-    for method in ("hb", "el"):
-        res = gr.limit_cycles(model, rpm=175.0, method=method)
-        assert not res.success and not [c for c in res.cycles if c.stable]
-        text = " ".join(res.messages)
-        assert "real Floquet multiplier (1.166 a revolution)" in text and "simulate" in text
-        assert "the motion grows" not in text
+    el = gr.limit_cycles(model, rpm=175.0, method="el")
+    assert not el.success and not [c for c in el.cycles if c.stable]
+    text = " ".join(el.messages)
+    assert "real Floquet multiplier (1.166 a revolution)" in text and "simulate" in text
+    assert "the motion grows" not in text
+    hb = gr.limit_cycles(model, rpm=175.0, method="hb")
+    assert hb.success and not hb.messages
+    assert [(c.stable, c.quasi_periodic) for c in hb.cycles] == [(True, False)]
+    assert hb.cycles[0].frequency == pytest.approx(rad_s(175.0), rel=1e-12)
     sim = gr.simulate(model, rpm=175.0)
     assert sim.status.code == "periodic"
     assert sim.amplitudes["y"] == pytest.approx(2.526902e-3, rel=1e-4)
+    assert hb.cycles[0].amplitudes["y"] == pytest.approx(sim.amplitudes["y"], rel=1e-4)
+    assert sim.frequency == pytest.approx(hb.cycles[0].frequency, rel=1e-9)
 
 
 # -- 3. a fuselage given by its modes ------------------------------------------------

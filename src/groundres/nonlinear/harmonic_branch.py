@@ -36,7 +36,7 @@ from ..numerics.harmonic_equations import HarmonicEquations
 from ..status import Status
 from ..validation import check_bool, check_int, check_real
 from .harmonic import HarmonicSolver
-from .harmonic_model import basis_for, ground_system
+from .harmonic_model import LOCKED, basis_for, ground_system
 from .harmonic_results import HarmonicCycle, cycle_amplitudes
 from ..numerics.threads import single_blas_thread
 
@@ -279,6 +279,9 @@ def harmonic_branch(model, start: HarmonicCycle, lo: float, hi: float, *, model_
     """
     if not isinstance(start, HarmonicCycle) or not start.success:
         raise ModelError("start must be a converged HarmonicCycle (harmonic_cycles)")
+    if start.route == LOCKED:       # its curve would free a frequency it does not have
+        raise ModelError("a rotor-locked steady state (route 'locked') is not continued "
+                         "here: solve it speed by speed (limit_cycles, locked_cycles)")
     lo, hi = check_real("lo", lo), check_real("hi", hi)
     if not hi > lo:
         raise ModelError(f"hi must be greater than lo, got [{lo:g}, {hi:g}]")

@@ -1,5 +1,6 @@
 """What are a GroundModel's equations as a harmonic-balance system: periodic in multiblade
-coordinates, or on a 2-torus in individual-blade coordinates?
+coordinates, on a 2-torus in individual-blade coordinates, or periodic in the azimuth
+(locked to the rotor)?
 
 The equations are those :func:`groundres.timedomain.simulate.simulate` integrates with
 ``kinematics="linear"`` (:mod:`groundres.timedomain.kernel`, LINEAR): the linear

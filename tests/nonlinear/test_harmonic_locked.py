@@ -1,0 +1,131 @@
+"""Harmonic balance's locked route: the rotor-locked periodic steady state where the rest
+state's critical Floquet multiplier is real (:mod:`groundres.nonlinear.harmonic_locked`).
+
+The case: ``hammond1974_hydraulic`` with 2 blades, whose rest state loses stability through
+a real multiplier (1.045 a revolution at 113.8 rpm, 1.166 at 175 rpm). Oracles and
+tolerance policy:
+
+* an independent method, the time simulation (``simulate``, compiled kernel, another
+  integrator) started on the HB cycle settles periodic at the rotor frequency on it:
+  amplitudes within 1e-4 (measured 3e-6 and 9e-6 at 113.8 rpm, 11 harmonics); the
+  individual-blade Lagrange oracle of ``tests/test_oracles_s38.py`` at 175 rpm (y
+  2.526902 mm) there;
+* a convergence property: the amplitude approaches the oracle's as the harmonic count
+  rises (``v|v|`` has a jump in its second derivative: algebraic, not geometric, measured
+  relative errors 2.0e-4, 1.3e-5, 3.2e-6 at 5, 11, 23 harmonics);
+* two formulations of one solution: the period-doubled equations (s = 2, ``theta = W t /
+  2``, the same azimuths sampled) hold the one-revolution cycle as their even harmonics:
+  Newton from it stays on it (coefficients 1e-9 of the largest) and its multipliers over
+  two revolutions are the squares of those over one (1e-6; both monodromies, 48 steps a
+  revolution);
+* the trivial solution: starts that fall onto ``u = 0`` give no cycle, a failure that says
+  so.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import groundres as gr
+from groundres.errors import ModelError
+from groundres.nonlinear import harmonic_locked
+from groundres.nonlinear.harmonic import HarmonicSolver
+from groundres.nonlinear.harmonic_cycles import harmonic_cycles
+from groundres.nonlinear.harmonic_locked import locked_cycles
+from groundres.nonlinear.harmonic_model import ground_system
+from groundres.numerics.fourier import TorusBasis
+from groundres.numerics.harmonic_balance import harmonic_balance
+from groundres.numerics.hill import monodromy_multipliers
+
+DATA = Path(gr.__file__).parent / "data"
+Y_175 = 2.526902e-3                 # the Lagrange oracle's y amplitude at 175 rpm, m
+
+
+def rad_s(rpm):
+    return rpm * math.pi / 30.0
+
+
+@pytest.fixture(scope="module")
+def two_blades(tmp_path_factory):
+    text = (DATA / "hammond1974_hydraulic.toml").read_text().replace(
+        "n_blades = 4", "n_blades = 2")
+    path = tmp_path_factory.mktemp("locked") / "b2.toml"
+    path.write_text(text)
+    return gr.load_model(path)
+
+
+def test_locked_cycle_is_where_a_simulation_settles(two_blades):
+    w = rad_s(113.8)
+    res = gr.limit_cycles(two_blades, rpm=113.8)
+    assert res.success and len(res.cycles) == 1
+    c = res.cycles[0]
+    assert c.stable and not c.quasi_periodic and c.details["route"] == "locked"
+    assert c.frequency == pytest.approx(w, rel=1e-12)
+    sim = gr.simulate(two_blades, rpm=113.8, init=c.state)
+    assert sim.status.code == "periodic"
+    assert sim.frequency == pytest.approx(w, rel=1e-9)
+    for k in ("x", "y"):
+        assert c.amplitudes[k] == pytest.approx(sim.amplitudes[k], rel=1e-4), k
+    np.testing.assert_allclose(c.lag_amplitudes, sim.lag_amplitudes, rtol=1e-4)
+
+
+def test_amplitude_converges_with_the_harmonic_count(two_blades):
+    w = rad_s(175.0)
+    err = []
+    for h in (5, 11, 23):
+        res = locked_cycles(two_blades, w, harmonics=h, tol=None, stability=False)
+        assert len(res.cycles) == 1 and res.cycles[0].harmonics == (h,)
+        err.append(abs(res.cycles[0].body_amplitudes["y"] / Y_175 - 1.0))
+    assert err[0] > err[1] > err[2] and err[2] < 1e-5, err
+
+
+def test_period_doubled_equations_hold_the_one_revolution_cycle(two_blades):
+    # the same azimuths (32 a revolution) in both: the law's aliasing is the same
+    w = rad_s(175.0)
+    one = locked_cycles(two_blades, w, harmonics=7, tol=None).cycles[0]
+    assert one.basis.grid == (32,)
+    basis2 = TorusBasis.periodic(14, grid=64)
+    x2 = np.zeros((one.coefficients.shape[0], basis2.n_coefficients))
+    kk1, kk2 = one.basis.n_harmonics, basis2.n_harmonics
+    x2[:, 0] = one.coefficients[:, 0]
+    for i, k in enumerate(one.basis.harmonics[:, 0]):      # harmonic k of W t: 2k of W t / 2
+        j = int(np.flatnonzero(basis2.harmonics[:, 0] == 2 * k)[0])
+        x2[:, 1 + j] = one.coefficients[:, 1 + i]
+        x2[:, 1 + kk2 + j] = one.coefficients[:, 1 + kk1 + i]
+    system = ground_system(two_blades, basis2, "locked", revolutions=2)
+    sol = harmonic_balance(system, x2, [w / 2.0], parameter=w / 2.0)
+    assert sol.success
+    np.testing.assert_allclose(sol.coefficients, x2, rtol=0, atol=1e-9 * np.abs(x2).max())
+    two = monodromy_multipliers(sol, n_steps=96)         # 48 a revolution, as the one
+    assert two.period == pytest.approx(2.0 * one.stability_period, rel=1e-12)
+    squared = np.sort(np.abs(one.multipliers) ** 2)
+    np.testing.assert_allclose(np.sort(np.abs(two.multipliers)), squared, rtol=1e-6,
+                               atol=1e-9)
+
+
+def test_starts_falling_onto_the_rest_state_give_no_cycle(two_blades, monkeypatch):
+    # below 1e-3 m of fuselage amplitude every start falls onto u = 0 at 175 rpm
+    monkeypatch.setattr(harmonic_locked, "SEED_AMPLITUDES", np.array([1e-6, 1e-5]))
+    res = locked_cycles(two_blades, rad_s(175.0))
+    assert not res.cycles and len(res.failed) == 1 and not res.success
+    assert "fell onto the rest state" in res.message
+
+
+def test_no_lock_no_locked_cycle_and_the_route_is_asked_for_by_name(two_blades):
+    # at 150 rpm the rest state is stable: nothing branches from it
+    res = locked_cycles(two_blades, rad_s(150.0))
+    assert res.success and not res.cycles
+    assert "no growing real Floquet multiplier" in res.message
+    # harmonic_cycles on the locked route is locked_cycles
+    w = rad_s(175.0)
+    a = harmonic_cycles(two_blades, w, route="locked")
+    b = locked_cycles(two_blades, w)
+    assert [c.body_amplitudes for c in a.cycles] == [c.body_amplitudes for c in b.cycles]
+    # an approximation's cycle (a frequency of its own) is no seed of it
+    s = HarmonicSolver(two_blades, "locked")
+    with pytest.raises(ModelError, match="locked route is seeded"):
+        s.seed(type("Cycle", (), {"unknowns": np.zeros(2), "frequency": w})(), w, (7,))

@@ -16,8 +16,10 @@ chosen from the model (``method="auto"``) and recorded in the result:
     Harmonic balance of the exact equations (:mod:`groundres.nonlinear.harmonic`):
     periodic and quasi-periodic steady states, exact to the harmonic count (raised until
     the amplitudes settle), each seeded by an equivalent-linearisation cycle, with its
-    stability (the monodromy's multipliers, or the torus's invariant curve's). The default for
-    a model without the paper's form.
+    stability (the monodromy's multipliers, or the torus's invariant curve's); where the
+    rest state's critical Floquet multiplier is real and no stable cycle was found, the
+    rotor-locked periodic steady state (:mod:`groundres.nonlinear.harmonic_locked`, route
+    ``"locked"``). The default for a model without the paper's form.
 
 Every method gives :class:`LimitCycle` objects with the same fields, in the model's
 units: speed and frequency (rad/s, or omega~ and a~ in the paper's scaled units), the

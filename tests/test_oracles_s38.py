@@ -549,6 +549,27 @@ def test_two_blade_rotor_locked_band_is_not_answered_as_growing(tmp_path):
     assert sim.frequency == pytest.approx(hb.cycles[0].frequency, rel=1e-9)
 
 
+def test_two_blade_rotor_slow_locked_cycle_against_own_blade_simulation(tmp_path):
+    """The same rotor at 113.8 rpm, near its lower locked band's peak (real multiplier 1.0449
+    a revolution): ``lco`` answers one stable cycle periodic at the rotor speed (harmonic
+    balance's locked route, 11 harmonics). Oracle: the individual-blade Lagrange equations
+    (scipy DOP853, rtol 1e-10) from harmonic balance's state, half peak-to-peak over 4-12 s
+    (``groundres simulate`` from rest settles there too, at x 0.87094 mm); found: x 5e-7, y
+    6e-6, lags 3e-5 relative; asserted within 1e-4 (the cycle's multiplier 0.957 a
+    revolution: a start off the cycle would drift in 23 revolutions by more)."""
+    path, text = write(tmp_path, "b2", n=2)
+    rpm = 113.8
+    res = gr.limit_cycles(gr.load_model(path), rpm=rpm)
+    assert res.success and len(res.cycles) == 1
+    c = res.cycles[0]
+    assert c.stable and not c.quasi_periodic and c.details["route"] == "locked"
+    assert c.frequency == pytest.approx(rad_s(rpm), rel=1e-12)
+    amps = blades_window(Heli(text), rad_s(rpm), c.state, 12.0, 4.0)
+    assert c.amplitudes["x"] == pytest.approx(amps[0], rel=1e-4)
+    assert c.amplitudes["y"] == pytest.approx(amps[1], rel=1e-4)
+    np.testing.assert_allclose(c.lag_amplitudes, amps[2:], rtol=1e-4)
+
+
 # -- 3. a fuselage given by its modes ------------------------------------------------
 MODAL = """[groundres]
 kind = "helicopter"

@@ -78,6 +78,8 @@ def _interrupt_once(cmd, parts, delay, wait_s):
 
 
 def _interrupt_and_resume(tmp_path, reference, extra, delays, wait_s):
+    """Interrupt ``cmd + extra`` at each delay, then finish the sweep without ``extra``: the
+    stored chunks are the same whichever scheduler computed them."""
     out, parts = tmp_path / "r.nc", tmp_path / "r.nc.parts"
     cmd = _command(out, *extra)
     effective = 0
@@ -93,7 +95,7 @@ def _interrupt_and_resume(tmp_path, reference, extra, delays, wait_s):
     assert effective >= 2, "the sweep ended before it could be interrupted twice"
     stored = _n_chunks(parts)
     assert 0 < stored < N_CHUNKS
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    done = subprocess.run(_command(out), capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     # a SIGINT between a chunk's rename and its checksum line leaves it unrecorded:
     # computed again, and said on one line

@@ -802,38 +802,57 @@ LAGQ3 = dict(n=3, rep=[("lag_damper_N_m_s_per_rad = 4067.5",
                         "lag_damper_quadratic_N_m_s2_per_rad2 = 2.0e4")])
 
 
-@pytest.mark.xfail(strict=True, reason="lco calls the 3-blade rotor's torus (nonlinear lag "
-                   "dampers, anisotropic fuselage) periodic: quasi_periodic false, route torus; "
-                   "the oracle's x cycle maxima spread by 1.1e-3, its torus amplitude 5.4e-4 above HB's")
 def test_three_blade_nonlinear_lag_dampers_torus_flagged_quasi_periodic(tmp_path):
     """``groundres lco --model FILE --rpm 250 --json`` for hammond1974_hydraulic with 3
-    blades and lag dampers 1500 N m s/rad + 2e4 N m s^2/rad^2 (quadratic): one stable cycle,
-    route "torus", harmonics (7, 5), but ``quasi_periodic: false`` (the same rotor with 4
-    or 5 blades: true; 6 blades: false; ``--method el`` says true; ``simulate`` says
-    quasi_periodic). Oracle: the individual-blade Lagrange equations (DOP853, rtol 1e-10)
-    from HB's state, 10-60 s: the x cycle maxima range over 1.40059-1.40212 mm (spread
-    1.1e-3), y over 8.02798-8.03133 mm, so the motion is quasi-periodic; its half
-    peak-to-peak (400 s run, the last 200 s) x 1.402122, y 8.031331 mm, lags 0.884189 deg,
-    against HB's x 1.401372 (-5.4e-4), y 8.029417 mm (-2.4e-4), lag 0.884264 deg (+8.6e-5):
-    inside the documented 2 % but ten times HB's error on the 4-blade example."""
+    blades and lag dampers 1500 N m s/rad + 2e4 N m s^2/rad^2 (quadratic): one stable
+    cycle, quasi-periodic, as ``simulate`` says. Until s39 it said ``quasi_periodic: false``
+    at harmonics (7, 5): the fuselage of a 3-bladed rotor with identical blades moves in the
+    rotor harmonics k2 = 0, +-6 only (cyclic symmetry and the half-turn), which (7, 5)
+    cannot hold, and its amplitudes settled to 1e-3 without them (x 5.4e-4 low). Oracle: the
+    individual-blade Lagrange equations (DOP853, rtol 1e-10) from HB's state, 10-60 s: the x
+    cycle maxima range over 1.40059-1.40212 mm (spread 1.1e-3): quasi-periodic; its half
+    peak-to-peak (400 s run, the last 200 s) x 1.402122, y 8.031331 mm, lags 0.884189 deg
+    (HB now: x 1.402138, y 8.031227 mm, lag 0.884183 deg at (9, 7), within 1.3e-5)."""
     path, _ = write(tmp_path, "b3lagq", **LAGQ3)
     cyc = [c for c in gr.limit_cycles(gr.load_model(path), rpm=250.0).cycles if c.stable]
     assert len(cyc) == 1
-    assert cyc[0].quasi_periodic
+    c = cyc[0]
+    assert c.quasi_periodic
+    assert c.amplitudes["x"] == pytest.approx(1.402122e-3, rel=1e-4)
+    assert c.amplitudes["y"] == pytest.approx(8.031331e-3, rel=1e-4)
+    assert math.degrees(float(np.max(c.lag_amplitudes))) == pytest.approx(0.884189, rel=1e-4)
+
+
+def test_five_blade_torus_holds_the_fuselage_modulation_and_agrees_with_simulate(tmp_path):
+    """The same rotor with 5 blades: the fuselage's first modulation harmonic is k2 = 10
+    (a multiple of n by the cyclic symmetry, even by the half-turn: the physics of
+    identical blades), so the default raising must reach H2 >= 10 before it stops. At
+    (7, 5) and (9, 7) the fuselage had no admissible k2 != 0 and its "quasi-periodic"
+    verdict came from aliasing of k2 = 10 onto -4 (and (11, 9) said periodic). Oracle:
+    ``groundres.simulate`` (time integration, an independent method) from HB's own state,
+    10 s: quasi_periodic (modulation 1.8e-5), x and y within 1e-5 of HB's."""
+    path, _ = write(tmp_path, "b5lagq", **dict(LAGQ3, n=5))
+    model = gr.load_model(path)
+    (c,) = [c for c in gr.limit_cycles(model, rpm=250.0).cycles if c.stable]
+    assert c.quasi_periodic and c.details["harmonics"][1] >= 10
+    sim = gr.simulate(model, rpm=250.0, init=c.state, t_end=10.0)
+    assert sim.status.code == "quasi_periodic"
+    for k in ("x", "y"):
+        assert c.amplitudes[k] == pytest.approx(sim.amplitudes[k], rel=1e-5)
 
 
 @pytest.mark.parametrize("name,rpm", [("b3lagq", 250.0), ("disroll", 260.0)])
 def test_tori_nonlinear_lag_dampers_and_dissimilar_roll_against_own_blade_simulation(tmp_path, name, rpm):
     """``groundres lco --model FILE --rpm R --json`` on two tori: (a) 3 blades with lag
-    dampers 1500 + 2e4 v|v| (x 1.40137, y 8.02942 mm, lag 0.88426 deg); (b) blade 1's lag
+    dampers 1500 + 2e4 v|v| (x 1.40214, y 8.03123 mm, lag 0.88418 deg); (b) blade 1's lag
     damper at 30 %, a rolling fuselage (hub 1.8 m, 9000 kg m^2, 3e6, 2e4) with a quadratic
     roll damper 5.8e5 N m s^2/rad^2 (x 12.4613, y 27.7827 mm, roll 0.015082 rad, lags
     9.7953, 5.6661, 4.1829, 5.6661 deg). Oracle: the individual-blade Lagrange equations
     (DOP853, rtol 1e-10) from HB's state, half peak-to-peak over 1.5-5 s (the checker's
     400 s runs, last 200 s: (a) x 1.402122, y 8.031331 mm, lag 0.884189 deg; (b) x
     12.46153, y 27.78383 mm, roll 0.01508416, lags 9.79532, 5.66614, 4.18275, 5.66614 deg:
-    all within 5.4e-4 of HB, ``simulate`` within 2e-5 of them). Asserted 1 % (docs: 2 % on
-    a torus; the short window covers 15 revolutions)."""
+    within 1.3e-5 of HB for (a), 1.5e-4 for (b) (its roll), ``simulate`` within 2e-5 of
+    them). Asserted 1 % (docs: 2 % on a torus; the short window covers 15 revolutions)."""
     cases = {"b3lagq": LAGQ3,
              "disroll": dict(rep=[("lag_damper_N_m_s_per_rad = 4067.5",
                                    "lag_dampers_N_m_s_per_rad = [1220.25, 4067.5, 4067.5, 4067.5]"

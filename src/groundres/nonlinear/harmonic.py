@@ -41,7 +41,7 @@ from ..numerics.harmonic_equations import HarmonicEquations
 from ..numerics.hill import monodromy_multipliers, torus_multipliers
 from ..validation import MAX_SPEED, check_real
 from .harmonic_model import MULTIBLADE, TORUS, basis_for, ground_system, half_turn, \
-    harmonic_route, signal_names
+    harmonic_route, modulation_order, signal_names
 from .harmonic_results import HarmonicCycle, cycle_amplitudes
 from ..numerics.threads import single_blas_thread
 
@@ -107,6 +107,9 @@ class HarmonicSolver:
             self._template, self._bases = template, template._bases
         self._equivalent = None
         self._half_turn = half_turn(self.model, self.route)
+        #: the fuselage's lowest modulation harmonic on a cyclic-symmetric rotor's torus
+        #: (:func:`~groundres.nonlinear.harmonic_model.modulation_order`), or None
+        self.modulation = modulation_order(self.model, self.route)
 
     def equations(self, harmonics, coefficients=None) -> HarmonicEquations:
         """The equations of ``harmonics``; on the half-turn's invariant subspace
@@ -193,12 +196,16 @@ class HarmonicSolver:
                                 equations=eq)
 
     def converge(self, speed, start, x0, omega0, tol):
-        """Solve at ``start`` and raise the count until the amplitudes settle."""
+        """Solve at ``start`` and raise the count until the amplitudes settle, and on a
+        cyclic-symmetric rotor's torus at least until the basis holds the fuselage's
+        modulation (:attr:`modulation`): below it the amplitudes cannot show it missing."""
         h = harmonic_counts(start)
         sol = self.solve(speed, h, x0, omega0)
-        history = [(h, cycle_amplitudes(self.model, self.route, sol))] if sol.success else []
+        history = [(h, self.amplitudes(sol))] if sol.success else []
         change = math.nan
-        while sol.success and tol is not None and _change_above(change, tol):
+        reach = self.modulation is not None and self.modulation <= LARGEST[self.route][1]
+        while sol.success and tol is not None and (_change_above(change, tol) or
+                                                   (reach and self.short_of_modulation(h))):
             nxt = _raised(self.route, h)
             if any(a > b for a, b in zip(nxt, LARGEST[self.route])):
                 break
@@ -206,11 +213,26 @@ class HarmonicSolver:
             new = self.solve(speed, nxt, x1, sol.frequencies)
             if not new.success:
                 break
-            amps = cycle_amplitudes(self.model, self.route, new)
+            amps = self.amplitudes(new)
             change = _relative_change(history[-1][1], amps)
             history.append((nxt, amps))
             h, sol = nxt, new
         return sol, h, change, history
+
+    def amplitudes(self, solution):
+        """:func:`~groundres.nonlinear.harmonic_results.cycle_amplitudes` of ``solution``."""
+        return cycle_amplitudes(self.model, self.route, solution, self.modulation)
+
+    def short_of_modulation(self, harmonics) -> bool:
+        """The basis of ``harmonics`` cannot hold the fuselage's modulation."""
+        return self.modulation is not None and harmonic_counts(harmonics)[1] < self.modulation
+
+    def modulation_note(self, harmonics) -> str:
+        """What a solution at ``harmonics`` short of the modulation cannot tell."""
+        return (f"the fuselage's modulation (rotor harmonic {self.modulation} of this "
+                f"{self.model.n_blades}-bladed rotor) is beyond harmonics {tuple(harmonics)}: "
+                f"quasi_periodic cannot be told, the amplitudes are those of the fuselage's "
+                f"periodic part")
 
     def cycle(self, speed, solution, harmonics, change, history, tol, stability=True,
               seed=None, amplitudes=None) -> HarmonicCycle:
@@ -219,7 +241,7 @@ class HarmonicSolver:
         if amplitudes is None:
             amplitudes = history[-1][1] if history and \
                 tuple(history[-1][0]) == tuple(harmonics) else \
-                cycle_amplitudes(self.model, self.route, solution)
+                self.amplitudes(solution)
         body, hub, lag, quasi = amplitudes
         stable, top, period, mult = False, math.nan, math.nan, np.zeros(0, complex)
         if stability and solution.success:
@@ -232,6 +254,8 @@ class HarmonicSolver:
             message = (f"the amplitudes still changed by {change:.2g} (relative) at "
                        f"harmonics {harmonics}" if math.isfinite(change) else
                        f"the harmonic count was not raised past {harmonics}")
+        if solution.success and tol is not None and self.short_of_modulation(harmonics):
+            message = f"{message}; {self.modulation_note(harmonics)}"
         return HarmonicCycle(
             model=self.model, speed=float(speed), frequency=self._frequency(solution),
             frequencies=solution.frequencies.copy(), body_amplitudes=body, hub_amplitudes=hub,

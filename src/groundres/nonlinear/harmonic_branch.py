@@ -36,7 +36,7 @@ from ..numerics.harmonic_equations import HarmonicEquations
 from ..status import Status
 from ..validation import check_bool, check_int, check_real
 from .harmonic import HarmonicSolver
-from .harmonic_model import basis_for, ground_system
+from .harmonic_model import basis_for, ground_system, modulation_order
 from .harmonic_results import HarmonicCycle, cycle_amplitudes
 from ..numerics.threads import single_blas_thread
 
@@ -376,8 +376,10 @@ def _amplitudes(solver, curve, u):
     """``(solution, amplitudes)`` of point ``u`` (as
     :func:`~groundres.nonlinear.harmonic_results.cycle_amplitudes` gives them)."""
     sol = curve.solution(u)
-    model = solver.model if curve.model_at is None else curve.model_at(curve.parameter(u))
-    return sol, cycle_amplitudes(model, solver.route, sol)
+    if curve.model_at is None:
+        return sol, solver.amplitudes(sol)
+    model = curve.model_at(curve.parameter(u))
+    return sol, cycle_amplitudes(model, solver.route, sol, modulation_order(model, solver.route))
 
 
 def _cycle(solver, curve, u, sol, amps, start, stability) -> HarmonicCycle:

@@ -52,7 +52,8 @@ from ..numerics.harmonic_system import HalfTurn, HarmonicSystem
 
 __all__ = ["MULTIBLADE", "TORUS", "multiblade_form", "harmonic_route", "law_slopes",
            "has_imbalance",
-           "ground_system", "signal_names", "basis_for", "is_odd", "half_turn"]
+           "ground_system", "signal_names", "basis_for", "is_odd", "half_turn",
+           "modulation_order"]
 
 MULTIBLADE, TORUS = "multiblade", "torus"
 
@@ -193,6 +194,40 @@ def half_turn(model, route: str) -> HalfTurn | None:
                                                       if t.on_blade):
         return None
     return HalfTurn(1, (1,) * g.n_body + (-1,) * g.n_blades)
+
+
+def _same_law(a, b) -> bool:
+    try:
+        return a is b or bool(a == b)
+    except (TypeError, ValueError):         # a law holding arrays: the same object only
+        return False
+
+
+def modulation_order(model, route: str) -> int | None:
+    """The lowest rotor harmonic ``k2 != 0`` of the fuselage's motion on a cyclic-symmetric
+    rotor's torus, or None where the rotor is not cyclic-symmetric (every ``k2`` may appear).
+
+    Identical blades carrying the same laws: turning the rotor by one blade spacing and
+    renumbering the blades leaves the torus equations as they were, and the torus the
+    seeds reach (its fuselage motion led by the harmonic (1, 0)) is invariant under that
+    turn, so the fuselage's harmonics have ``k2`` a multiple of n; with the half-turn
+    (:func:`half_turn`) also even: ``2 n`` for an odd n. The fuselage's motion is
+    quasi-periodic through these harmonics only (``(k1, 0)`` are multiples of one
+    frequency), so a truncation ``H2 < modulation_order`` cannot hold the modulation at
+    all, and its amplitudes cannot show that it is missing (3 blades with quadratic lag
+    dampers at 250 rpm: (7, 5) settled to 1e-3 with a periodic fuselage, 5.4e-4 below the
+    simulated x; (9, 7), which holds k2 = 6, is within 1.3e-5 of it and quasi-periodic, as
+    the simulation is); any other harmonic of the fuselage is aliasing of the time grid."""
+    g = as_model(model)
+    n = g.n_blades
+    if route != TORUS or n < 2 or not g.is_identical or has_imbalance(g):
+        return None
+    per_blade = [[t.law for t in targets(g) if t.blade == k] for k in range(n)]
+    first = per_blade[0]
+    if any(len(laws) != len(first) or not all(map(_same_law, laws, first))
+           for laws in per_blade[1:]):
+        return None
+    return 2 * n if n % 2 and half_turn(g, route) is not None else n
 
 
 def ground_system(model, basis: TorusBasis, route: str,

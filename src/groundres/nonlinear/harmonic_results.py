@@ -44,8 +44,12 @@ def _blade_torus(model, basis, z):
     return tb, tb.analysis(vals)
 
 
-def cycle_amplitudes(model: GroundModel, route: str, solution):
-    """``(body dict, hub (x, y), lag (n,), quasi_periodic)`` of a harmonic-balance solution."""
+def cycle_amplitudes(model: GroundModel, route: str, solution, modulation: int | None = None):
+    """``(body dict, hub (x, y), lag (n,), quasi_periodic)`` of a harmonic-balance solution.
+
+    ``quasi_periodic``: the fuselage moves in a harmonic ``k2 != 0`` (a multiple of
+    ``modulation`` where it is given: :func:`~groundres.nonlinear.harmonic_model.
+    modulation_order`; the others are then aliasing)."""
     b, x = solution.basis, solution.coefficients
     m = model.n_body
     # the fuselage, the hub (and on the torus the blades) in one search: each row's
@@ -59,7 +63,8 @@ def cycle_amplitudes(model: GroundModel, route: str, solution):
         quasi = False
     else:
         lag = half[m + 2:]
-        off = np.flatnonzero(b.harmonics[:, 1] != 0)
+        k2 = b.harmonics[:, 1]
+        off = np.flatnonzero((k2 != 0) & (k2 % (modulation or 1) == 0))
         pos = np.concatenate([b.positions(off, mean=False)])
         energy = float(np.sum(x[:m] ** 2))
         quasi = bool(energy > 0 and np.sum(x[:m][:, pos] ** 2) > 1e-12 * energy)

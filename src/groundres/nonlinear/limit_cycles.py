@@ -437,6 +437,9 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
         cycles += found
         messages += [at_speed(g, float(w), c.message) for c in res.failed] + \
             list(res.messages)
+        short = sorted({tuple(c.harmonics) for c in res.cycles
+                        if solver.short_of_modulation(c.harmonics)})
+        messages += [at_speed(g, float(w), solver.modulation_note(h)) for h in short]
         locked = False
         if not res.failed:
             notes, locked = _unbounded(solver.equivalent_model, float(w), found)

@@ -172,9 +172,9 @@ def test_a_foreign_file_is_refused_in_the_callers_words(tmp_path, monkeypatch, c
             f"--overwrite to replace it") in capsys.readouterr().err
     late = tmp_path / "late.html"
 
-    def appears(*a, **k):                   # the computation; a foreign file appears
-        late.write_text("mine")
-        return build(*a, **k)
+    def appears(*a, **k):                   # the computation (of one section: the command
+        late.write_text("mine")             # line has no --sections); a file appears
+        return build(*a, **dict(k, sections=["model"]))
     build = page.build_report
     monkeypatch.setattr(page, "build_report", appears)
     with pytest.raises(ModelError, match=r"^out .* give overwrite=True to replace it$"):

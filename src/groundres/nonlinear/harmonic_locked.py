@@ -34,7 +34,7 @@ import numpy as np
 from ..errors import ModelError
 from ..status import at_speed
 from ..validation import MAX_SPEED, check_real
-from .harmonic import START, HarmonicSolver, harmonic_counts
+from .harmonic import START, HarmonicSolver, harmonic_counts, solver_for
 from .harmonic_model import LOCKED
 from .harmonic_results import HarmonicCycles, same_cycle
 
@@ -111,10 +111,10 @@ def locked_cycles(model, speed: float, *, harmonics=None, tol: float | None = 1e
         The distinct steady states by ascending amplitude; where none is found, no cycle,
         the last start's failure in ``failed`` and a message saying why.
     """
-    s = HarmonicSolver(model, LOCKED) if solver is None else solver
-    if not isinstance(s, HarmonicSolver) or s.route != LOCKED:
-        raise ModelError(f"solver must be a HarmonicSolver of this model on the locked route, "
-                         f"got {s!r}"[:200])
+    s = solver_for(model, LOCKED, solver)
+    if s.route != LOCKED:
+        raise ModelError(f"solver must be a HarmonicSolver on the locked route, got one on "
+                         f"the {s.route} route")
     w = check_real("speed", speed, 0.0, MAX_SPEED, low_open=True)
     if tol is not None:
         tol = check_real("tol", tol, 0.0, 1.0, low_open=True)

@@ -267,6 +267,35 @@ def test_the_glance_line_states_the_fuselage_error_over_cycles_and_speeds():
             f" (largest blade lag: {chk['max_lag_error_percent']:.1f} %)" in rep.html)
 
 
+def test_the_glance_error_counts_only_exact_answers_that_settled(monkeypatch):
+    """On the 2-bladed hammond1974_hydraulic the summary said "fuselage amplitude error up
+    to 6.0 %": the row at 266 rpm, whose simulation was still drifting at its 920 s cap
+    (NOT_SETTLED, growth -5.6e-6 1/s), where harmonic balance is within 4e-5 of settled
+    simulations at 240 and 300 rpm. Oracle: the comparison's own row statuses: here the
+    rows of tongue1984's check plus one copy of its first row marked NOT_SETTLED with a 50 %
+    error; the stated error is that of the settled rows, and the unsettled one is said."""
+    import dataclasses
+
+    from groundres.status import Status
+    from groundres.timedomain import compare as compare_module
+
+    real = compare_module.compare
+
+    def with_unsettled(*a, **k):
+        cmp = real(*a, **k)
+        bad = dataclasses.replace(cmp.rows[0], status=Status.NOT_SETTLED,
+                                  errors=dict(cmp.rows[0].errors, x=0.5))
+        return dataclasses.replace(cmp, rows=cmp.rows + (bad,))
+
+    monkeypatch.setattr(compare_module, "compare", with_unsettled)
+    rep = build_report(example("tongue1984"), figures=False, sections=["lco", "check"],
+                       check_speeds=2)
+    chk = rep.summary["check"]
+    assert chk["n_unsettled"] == 1
+    assert chk["max_error_percent"] < 20.0
+    assert "(1 whose exact answer did not settle not counted)" in rep.html
+
+
 def test_the_check_figure_draws_only_converged_orbits_and_says_decay():
     """At omega~ 1.872 both shootings stall (the table says 'no exact orbit'), yet the check
     figure drew two 'exact periodic orbit' circles at the stalled iterates, and a run that

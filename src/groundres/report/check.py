@@ -109,9 +109,15 @@ def check_section(ctx: Context):
         [f"{c} error, %" for c in names] + ["exact answer from", "verdict"]
     # the fuselage amplitudes' errors apart from the blade lag's (a lag error is not an
     # amplitude error of the machine, and is the larger one on tongue1984: 12.3 % against 5.4 %)
-    errors = [abs(e) for r in cmp.rows for k, e in r.errors.items() if e is not None
+    # and only against an exact answer that settled: a simulation still drifting at its
+    # time cap is no reference (the 2-bladed hammond1974_hydraulic at 266 rpm: growth
+    # -5.6e-6 1/s, 920 s, "error 6.0 %" in the summary where harmonic balance is within
+    # 4e-5 of settled simulations on either side); such a row is counted and stated apart
+    settled = [r for r in cmp.rows if r.success]
+    errors = [abs(e) for r in settled for k, e in r.errors.items() if e is not None
               and k not in ("frequency", "lag")]
-    lag_errors = [abs(r.errors["lag"]) for r in cmp.rows if r.errors.get("lag") is not None]
+    lag_errors = [abs(r.errors["lag"]) for r in settled if r.errors.get("lag") is not None]
+    unsettled = sum(1 for r in cmp.rows if not r.success and r.reference is not None)
     # a stable approximate cycle the exact equations do not have (no orbit, and the
     # simulation started on it does not settle on a cycle): no error to measure, a
     # disagreement to state (tongue1984 at omega~ 1.872, near the fold, decays to rest)
@@ -141,6 +147,7 @@ def check_section(ctx: Context):
                           "max_error_percent": 100.0 * max(errors) if errors else None,
                           "max_lag_error_percent": 100.0 * max(lag_errors) if lag_errors
                           else None,
+                          "n_unsettled": unsettled,
                           "verdicts": [r.verdict for r in cmp.rows],
                           "no_exact_cycle": absent,
                           "thresholds": summary_thr}

@@ -154,7 +154,9 @@ def glance(summary: dict, labels: dict, ctx: Context) -> str:
         items.append(f"Approximation against the exact answer: fuselage amplitude error up "
                      f"to {chk['max_error_percent']:.1f} %"
                      + (f" (largest blade lag: {lag:.1f} %)" if lag is not None else "")
-                     + f", {chk['n_compared']} cycles at {chk['n_speeds']} speeds checked.")
+                     + f", {chk['n_compared']} cycles at {chk['n_speeds']} speeds checked"
+                     + (f" ({chk['n_unsettled']} whose exact answer did not settle not "
+                        f"counted)" if chk.get("n_unsettled") else "") + ".")
     if chk.get("no_exact_cycle"):
         where = ", ".join(f"{ctx.speed(w):.4g}" for w in chk["no_exact_cycle"])
         items.append(f"The approximation's stable cycle at {where} {unit} has no counterpart in "

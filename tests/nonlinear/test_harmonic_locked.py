@@ -129,3 +129,27 @@ def test_no_lock_no_locked_cycle_and_the_route_is_asked_for_by_name(two_blades):
     s = HarmonicSolver(two_blades, "locked")
     with pytest.raises(ModelError, match="locked route is seeded"):
         s.seed(type("Cycle", (), {"unknowns": np.zeros(2), "frequency": w})(), w, (7,))
+
+
+def test_branches_follow_the_locked_cycle_across_its_band(two_blades):
+    """``branches`` over 160-185 rpm (the band 164.18-180.09 rpm, a real multiplier): it
+    drew no branch there and read both band edges as jumps up to a motion that grows,
+    beside ``limit_cycles``' stable locked cycle at every speed inside. Oracle: the
+    individual-blade Lagrange simulation's y amplitude at 175 rpm (2.526902 mm), read off
+    the branch by linear interpolation (24 points: 5e-3; measured 2.9e-3); each point is
+    the cycle ``limit_cycles`` finds at its speed from its own seeds (the branch's fixed 11
+    harmonics against the raised count: 2e-4); the physics of a supercritical band: the
+    branch's ends meet rest at the band's edges (the linear neutral points,
+    ``unstable_bands``) and nothing jumps."""
+    lo, hi = rad_s(160.0), rad_s(185.0)
+    (band,) = gr.unstable_bands(two_blades, lo, hi).bands
+    br = gr.branches(two_blades, lo, hi)
+    assert br.success and not br.jumps
+    (b,) = br.branches
+    assert b.stable.all() and b.edges == (band.low, band.high)
+    assert float(np.interp(rad_s(175.0), b.speed, b.amplitudes["y"])) == \
+        pytest.approx(Y_175, rel=5e-3)
+    for k in (3, 12, 20):
+        (c,) = gr.limit_cycles(two_blades, float(b.speed[k])).cycles
+        for name in ("x", "y"):
+            assert b.amplitudes[name][k] == pytest.approx(c.amplitudes[name], rel=2e-4)

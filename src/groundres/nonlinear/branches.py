@@ -287,7 +287,7 @@ def _equivalent(g: GroundModel, lo, hi, **options) -> Branches:
 
 #: harmonic counts of a branch (fixed along it): x and lag within 0.4 % of the converged
 #: answer on hammond1974_failed (docs/nonlinear_elements.md)
-BRANCH_HARMONICS = {"multiblade": (11,), "torus": (7, 5)}
+BRANCH_HARMONICS = {"multiblade": (11,), "torus": (7, 5), "locked": (11,)}
 
 
 #: lag amplitude (rad) at which a branch of a model in SI units ends (harmonic_branch's
@@ -362,6 +362,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
         (len(other.cycles), j) > (len(hb.cycles), k) and all(_on(other, c) for c in hb.cycles)
         for j, other in enumerate(traced))]
     traced, out = [traced[k] for k in keep], [out[k] for k in keep]
+    out += _locked(g, bands, bad)
     status = Status.FAILED if bad else Status.SUCCESS
     return Branches(model=g, speed_range=(lo, hi), method="hb", branches=tuple(out),
                     status=status, message="; ".join(bad), raw=tuple(traced))
@@ -373,13 +374,48 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
 EDGE_SNAP = 0.01
 
 
+def _locked(g: GroundModel, bands, bad) -> list:
+    """The rotor-locked branch of each band whose rest state's critical Floquet multiplier
+    is real at its centre (:func:`~groundres.nonlinear.harmonic_locked.locked_branch`:
+    harmonic balance's torus has none there, and without it the band's edges read as jumps
+    to a motion that grows where :func:`~groundres.nonlinear.limit_cycles.limit_cycles`
+    finds a stable locked cycle); a band whose search finds none adds its reason to
+    ``bad``."""
+    from .harmonic import HarmonicSolver
+    from .harmonic_locked import locked_branch, rest_multiplier
+    from .harmonic_model import LOCKED, harmonic_route
+
+    if harmonic_route(g) != "torus":
+        return []
+    solver, out = None, []
+    for b in bands:
+        if solver is None:
+            solver = HarmonicSolver(g, LOCKED)
+        _, mu = rest_multiplier(solver.equivalent_model, 0.5 * (b.low + b.high))
+        if mu is None or abs(mu) <= 1.0:
+            continue
+        cycles, message = locked_branch(g, b.low, b.high, solver=solver,
+                                        harmonics=BRANCH_HARMONICS[LOCKED])
+        if not cycles:
+            bad.append(message)
+            continue
+        out.append(_branch_of(g, np.array([c.speed for c in cycles]), cycles, [], bands,
+                              Status.SUCCESS, message))
+    return out
+
+
 def _from_harmonic_branch(g, hb, bands=()) -> Branch:
+    return _branch_of(g, np.asarray(hb.values, dtype=float), hb.cycles, hb.folds, bands,
+                      hb.status, hb.message)
+
+
+def _branch_of(g, speed, cyc, hb_folds, bands, status, message) -> Branch:
+    """A Branch of harmonic-balance cycles ``cyc`` at ``speed`` with the continuation's
+    folds ``(value, cycle)``."""
     names = g.fuselage.names
-    cyc = hb.cycles
-    speed = np.asarray(hb.values, dtype=float)
     amps = {n: np.array([c.body_amplitudes[n] for c in cyc]) for n in names}
     folds = []
-    for value, c in hb.folds:
+    for value, c in hb_folds:
         k = int(np.argmin(np.abs(speed - value) + np.abs(np.array(
             [c2.frequency for c2 in cyc]) - c.frequency) / max(c.frequency, 1e-300)))
         folds.append(Fold(speed=float(value), frequency=float(c.frequency),
@@ -398,4 +434,4 @@ def _from_harmonic_branch(g, hb, bands=()) -> Branch:
     return Branch(speed=speed, frequency=np.array([c.frequency for c in cyc]), amplitudes=amps,
                   lag_amplitude=np.array([c.lag_amplitude for c in cyc]),
                   stable=np.array([c.stable for c in cyc]), folds=tuple(folds), edges=edges,
-                  status=hb.status, message=hb.message)
+                  status=status, message=message)

@@ -34,11 +34,12 @@ import numpy as np
 from ..errors import ModelError
 from ..status import at_speed
 from ..validation import MAX_SPEED, check_real
-from .harmonic import START, HarmonicSolver, harmonic_counts, solver_for
+from .harmonic import START, HarmonicSolver, harmonic_counts, revolutions, solver_for
 from .harmonic_model import LOCKED
 from .harmonic_results import HarmonicCycles, same_cycle
 
-__all__ = ["SEED_AMPLITUDES", "TRIVIAL", "rest_multiplier", "rest_seed", "locked_cycles"]
+__all__ = ["SEED_AMPLITUDES", "TRIVIAL", "rest_multiplier", "rest_seed", "locked_cycles",
+           "locked_branch"]
 
 #: largest fuselage amplitudes of the starts, in the model's units (m or rad; scaled x~):
 #: half-decades from 1e-6 to 10 (2-blade hammond1974_hydraulic at 175 rpm: starts below
@@ -160,3 +161,47 @@ def _largest(solver, solution) -> float:
     """The largest fuselage half peak-to-peak of ``solution``."""
     lo, hi = solution.basis.extremes(solution.coefficients[:solver.model.n_body])
     return float(np.max(hi - lo)) / 2.0
+
+
+#: speeds a locked branch is sampled at across its band (clustered at the edges, where the
+#: amplitude grows as the square root of the distance to the neutral point)
+BRANCH_POINTS = 24
+
+
+def locked_branch(model, lo: float, hi: float, *, harmonics=None, n_points: int = BRANCH_POINTS,
+                  solver: HarmonicSolver | None = None) -> tuple:
+    """The rotor-locked steady states across an unstable band ``lo``-``hi`` whose rest
+    state's critical multiplier is real: ``(cycles by speed, message)``.
+
+    Each steady state found at the band's centre (:func:`locked_cycles`, ``harmonics``
+    fixed) is followed to either edge over ``n_points`` speeds clustered at the edges, each
+    solve started from its neighbour's coefficients (natural continuation: the locked
+    steady state has no fold inside such a band; one that fails or shrinks onto rest ends
+    that side, said in ``message``), each with its multipliers. The branch a sweep draws
+    where harmonic balance's torus has none."""
+    s = solver_for(model, LOCKED, solver)
+    lo, hi = float(lo), float(hi)
+    h = START[LOCKED] if harmonics is None else harmonic_counts(harmonics, LOCKED)
+    centre = 0.5 * (lo + hi)
+    first = locked_cycles(s.model, centre, harmonics=h, tol=None, solver=s)
+    if not first.cycles:
+        return (), " ".join(first.messages)
+    t = 0.5 * (1.0 - np.cos(np.pi * np.linspace(0.0, 1.0, int(n_points) + 2)[1:-1]))
+    grid = lo + (hi - lo) * t
+    out, notes = [], []
+    for start in first.cycles:
+        out.append(start)
+        for side in (grid[grid < centre][::-1], grid[grid > centre]):
+            prev = start
+            for w in side:
+                w = float(w)
+                revs = revolutions(prev.speed, prev.frequencies)
+                sol = s.solve(w, h, prev.coefficients, s.omega(w / revs, w))
+                if not sol.success or _largest(s, sol) <= TRIVIAL * _largest(s, prev):
+                    notes.append(f"the locked steady state from {centre:.6g} ended short of "
+                                 f"{w:.6g} ({'fell onto rest' if sol.success else sol.message})")
+                    break
+                prev = s.cycle(w, sol, h, math.nan, [], None, stability=True)
+                out.append(prev)
+    out.sort(key=lambda c: c.speed)
+    return tuple(out), "; ".join(notes)

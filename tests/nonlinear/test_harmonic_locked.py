@@ -153,3 +153,19 @@ def test_branches_follow_the_locked_cycle_across_its_band(two_blades):
         (c,) = gr.limit_cycles(two_blades, float(b.speed[k])).cycles
         for name in ("x", "y"):
             assert b.amplitudes[name][k] == pytest.approx(c.amplitudes[name], rel=2e-4)
+
+
+def test_simulate_from_rest_calls_the_locked_motion_periodic(two_blades):
+    """``simulate`` from rest at 113.8 rpm said ``quasi_periodic`` (modulation 1.1e-6
+    against its noise, 1e-6): its final window began while the transient still faded, 2.1e-6
+    above the cycle, within 1e-8 of it after 60 of 1163 cycles. Oracle: harmonic balance's
+    class and amplitudes of the same steady state (the locked cycle, periodic at the rotor
+    speed; an independent method), and the physics: a motion at the rotor's frequency
+    exactly (1e-9) is periodic."""
+    (c,) = gr.limit_cycles(two_blades, rpm=113.8).cycles
+    sim = gr.simulate(two_blades, rpm=113.8)
+    assert not c.quasi_periodic and sim.status.code == "periodic"
+    assert sim.frequency == pytest.approx(rad_s(113.8), rel=1e-9)
+    assert sim.modulation < 1e-6
+    for k in ("x", "y"):
+        assert sim.amplitudes[k] == pytest.approx(c.amplitudes[k], rel=1e-4), k

@@ -169,3 +169,21 @@ def test_simulate_from_rest_calls_the_locked_motion_periodic(two_blades):
     assert sim.modulation < 1e-6
     for k in ("x", "y"):
         assert sim.amplitudes[k] == pytest.approx(c.amplitudes[k], rel=1e-4), k
+
+
+def test_a_torus_branch_is_solved_again_where_its_count_is_short(two_blades):
+    """The same rotor's torus at 266.4 rpm: the branch's fixed (7, 5) harmonics gave y 6 %
+    high (2.831 against 2.670 mm; the outermost harmonics held 0.67 % of the fuselage's
+    motion, a resonance of its two frequencies near 2:3), a spike in the report's branch.
+    Oracle: ``simulate`` (an independent method) started on the raised count's cycle at
+    that speed stays on it (50 s): the branch, read off by interpolation, within 1 % of it,
+    and the branch says which points it solved again."""
+    w = rad_s(266.4)
+    br = gr.branches(two_blades, rad_s(263.0), rad_s(270.0))
+    (b,) = [b for b in br.branches if b.speed.min() < w < b.speed.max()]
+    assert "solved again with the harmonic count raised" in b.message
+    (c,) = [c for c in gr.limit_cycles(two_blades, w).cycles if c.stable]
+    sim = gr.simulate(two_blades, w, init=c.state, t_end=50.0)
+    order = np.argsort(b.speed)
+    on_branch = float(np.interp(w, b.speed[order], b.amplitudes["y"][order]))
+    assert on_branch == pytest.approx(sim.amplitudes["y"], rel=1e-2)

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.ground import GroundModel, as_model, model_range
-from ..status import Items, Outcome, Status
+from ..status import Items, Outcome, SpeedMessage, Status
 from ..validation import check_bool, check_count, check_options, check_real, check_text
 from .limit_cycles import METHODS, linear_note, methods_for
 
@@ -342,6 +342,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     limit = math.inf if options["max_lag"] is None else options["max_lag"]
     bands = unstable_bands(g, lo, hi)
     traced, out, bad = [], [], []
+    raised = _Raised(g)
     for first, fallbacks in _seed_speeds(lo, hi, n_seeds, bands):
         for i, w in enumerate([first] + fallbacks):
             found = harmonic_cycles(g, float(w), harmonics=h, tol=None).cycles
@@ -350,7 +351,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
                     continue            # traced, or outside the small-angle equations
                 hb = harmonic_branch(g, start, lo, hi, **options)
                 traced.append(hb)
-                out.append(_from_harmonic_branch(g, hb, bands))
+                out.append(_from_harmonic_branch(g, hb, bands, raised))
                 if not hb.success:
                     bad.append(hb.message)
             if i == 0 and found:
@@ -404,9 +405,56 @@ def _locked(g: GroundModel, bands, bad) -> list:
     return out
 
 
-def _from_harmonic_branch(g, hb, bands=()) -> Branch:
-    return _branch_of(g, np.asarray(hb.values, dtype=float), hb.cycles, hb.folds, bands,
-                      hb.status, hb.message)
+#: a branch point whose fixed count holds more than this of the fuselage's motion in its
+#: outermost harmonics (:attr:`HarmonicCycle.truncation
+#: <groundres.nonlinear.harmonic_results.HarmonicCycle.truncation>`) is solved again with
+#: the count raised: every shipped example's branch stays below 1.5e-5; a 2-bladed rotor's
+#: torus meeting a resonance of its two frequencies reached 6.7e-3, its (7, 5) amplitude a
+#: 6 % spike in the report's branch
+TRUNCATION = 1e-4
+
+
+class _Raised:
+    """Branch points solved again at raised harmonic counts where the branch's fixed one
+    is short (:data:`TRUNCATION`), with one solver for the model."""
+
+    def __init__(self, g):
+        self.g, self.solver = g, None
+
+    def __call__(self, cycles) -> tuple:
+        """``(cycles, note)``: ``cycles`` with the short ones replaced by the raised count's
+        answer from themselves (where it converges), and a note of the speeds."""
+        from .harmonic import HarmonicSolver, harmonic_cycle
+
+        out, redone, top = [], [], 0.0
+        for c in cycles:
+            short = c.truncation
+            if short > TRUNCATION:
+                if self.solver is None:
+                    self.solver = HarmonicSolver(self.g, c.route)
+                new = harmonic_cycle(self.g, c.speed, c, solver=self.solver)
+                if new.success:
+                    out.append(new)
+                    redone.append(c.speed)
+                    top = max(top, short)
+                    continue
+            out.append(c)
+        if not redone:
+            return tuple(out), ""
+        note = SpeedMessage(
+            f"{len(redone)} point(s) at {{lo:.6g}}-{{hi:.6g}} {{unit}} solved again with the "
+            f"harmonic count raised: the branch's fixed {tuple(cycles[0].harmonics)} held up "
+            f"to {100 * top:.2g} % of the fuselage's motion in its outermost harmonics there "
+            f"(a resonance of the motion's frequencies)", self.g, lo=min(redone),
+            hi=max(redone))
+        return tuple(out), note
+
+
+def _from_harmonic_branch(g, hb, bands=(), raised=None) -> Branch:
+    cycles, note = raised(hb.cycles) if raised is not None else (hb.cycles, "")
+    message = "; ".join(m for m in (hb.message, note) if m)
+    return _branch_of(g, np.asarray(hb.values, dtype=float), cycles, hb.folds, bands,
+                      hb.status, message)
 
 
 def _branch_of(g, speed, cyc, hb_folds, bands, status, message) -> Branch:

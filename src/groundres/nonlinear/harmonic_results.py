@@ -156,6 +156,15 @@ class HarmonicCycle:
         return self.status.success
 
     @property
+    def truncation(self) -> float:
+        """The fraction of the fuselage's motion in the outermost harmonics of this count
+        (:meth:`TorusBasis.outer_fraction <groundres.numerics.fourier.TorusBasis.
+        outer_fraction>`): below 1.5e-5 on every shipped example's branch at the branches'
+        counts, 6.7e-3 where a 2-bladed rotor's torus meets a resonance of its two
+        frequencies (its (7, 5) amplitude 6 % off the converged count's)."""
+        return self.basis.outer_fraction(self.coefficients[:self.model.n_body])
+
+    @property
     def lag_amplitude(self) -> float:
         """The largest blade lag amplitude (rad)."""
         return float(np.max(self.lag_amplitudes)) if self.lag_amplitudes.size else 0.0

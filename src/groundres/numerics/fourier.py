@@ -351,6 +351,19 @@ class TorusBasis:
             out[..., 0] = x[..., 0]
         return out
 
+    def outer_fraction(self, coefficients) -> float:
+        """The fraction of the series' energy (every row, the mean left out) in its outermost
+        harmonics, those whose ``|k_d|`` is the largest kept in some dimension d: where the
+        coefficients have fallen, small; a truncation too short for the series (the
+        harmonics still rising at its edge) holds much there."""
+        x = np.asarray(coefficients, dtype=float)
+        m, kk = int(self.mean), self.n_harmonics
+        k = np.abs(self.harmonics)
+        outer = np.any(k == k.max(axis=0), axis=1)
+        e = x[..., m:m + kk] ** 2 + x[..., m + kk:m + 2 * kk] ** 2
+        total = float(e.sum())
+        return float(e[..., outer].sum()) / total if total > 0 else 0.0
+
     def extremes(self, coefficients, *, refine: int = 4) -> tuple:
         """``(min, max)`` of each signal over the whole torus, shape (n,) each.
 

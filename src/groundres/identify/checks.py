@@ -11,6 +11,7 @@ NaN or inf in a channel, or a spike (a value  the channel is dropped with a warn
 over 1000 times its 99th-percentile           lag channels, for a lag angle) while
 distance from the median)                     another remains; else error
 time not increasing                           error (the line)
+a sample interval outside [1e-7, 10] s        error (the times' unit, or corrupt)
 a gap (a step over 1.5 times the median)      error (where, how long)
 uneven steps (jitter over 0.1 %, no gap)      resampled to the median step by cubic
                                               spline, with a warning
@@ -18,7 +19,7 @@ fewer than 64 samples                         error
 a channel clipped (runs of samples at its     the record starts after the last clipped
 extreme value: two runs, or one at the        sample, with a warning, if that keeps 60 %
 start)                                        of it; else error
-rotor speed <= 0 in ``rpm``                   error
+rotor speed in ``rpm`` not in (0, 954929]     error
 a constant channel (no motion)                dropped with a warning; error if every
                                               channel is
 ============================================  =========================================
@@ -34,11 +35,11 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import MAX_BLADES
+from ..validation import MAX_BLADES, MAX_RPM
 from .multiblade import blade_columns_problem
 from .records import Record
 
-__all__ = ["check_record", "MIN_SAMPLES", "clipped_span"]
+__all__ = ["check_record", "MIN_SAMPLES", "STEP_RANGE", "clipped_span"]
 
 #: fewest samples of a record
 MIN_SAMPLES = 64
@@ -48,6 +49,11 @@ _GAP = 1.5
 _JITTER = 1e-3
 #: a clipped channel: at least this many runs of >= 3 samples at its extreme
 _CLIP_RUN = 3
+#: sample intervals taken, s: a ground-resonance record resolves modes of about 0.1 to
+#: 100 Hz, which a step of 10 s (Nyquist 0.05 Hz) already cannot, and no recorder samples
+#: faster than every 1e-7 s (10 MHz); a step outside is a time column in another unit, or
+#: corrupt (times scaled by 1e300 gave eight modes at 1e-299 rad/s, exit status 0)
+STEP_RANGE = (1e-7, 10.0)
 
 
 def _where(rec: Record, i: int) -> str:
@@ -148,6 +154,12 @@ def _time_steps(rec: Record) -> Record:
         raise ModelError(f"{rec.source}: column {rec.column('time')!r}: time does not "
                          f"increase at {_where(rec, i)}")
     med = float(np.median(step))
+    low, high = STEP_RANGE
+    if not low * (1 - 1e-9) <= med <= high * (1 + 1e-9):      # a step of 1e-7 has round-off
+        raise ModelError(f"{rec.source}: column {rec.column('time')!r}: a sample interval "
+                         f"of {med:.4g} s (the median step); it must be in "
+                         f"[{low:g}, {high:g}] s: are the times in "
+                         f"seconds?")
     if np.any(step > _GAP * med):
         i = int(np.flatnonzero(step > _GAP * med)[0])
         raise ModelError(f"{rec.source}: column {rec.column('time')!r}: a gap of "
@@ -237,10 +249,12 @@ def check_record(rec: Record, n_blades: int | None = None) -> Record:
     rec = _rotor_columns(rec, n_blades)
     rec = _finite(rec)
     rec = _time_steps(rec)
-    if rec.rpm is not None and np.any(rec.rpm <= 0):
-        i = int(np.flatnonzero(rec.rpm <= 0)[0])
+    # the range of --rpm and of a model's speeds (2.6e302 rpm was analysed and echoed)
+    outside = None if rec.rpm is None else ~((rec.rpm > 0) & (rec.rpm <= MAX_RPM))
+    if outside is not None and np.any(outside):
+        i = int(np.flatnonzero(outside)[0])
         raise ModelError(f"{rec.source}: column {rec.column('rpm')!r}: rotor speed "
-                         f"{rec.rpm[i]:g} at {_where(rec, i)}; it must be > 0")
+                         f"{rec.rpm[i]:g} at {_where(rec, i)}; it must be in (0, {MAX_RPM}]")
     rec = _clipping(rec)
     rec = _constant(rec)
     if not rec.channels:

@@ -59,3 +59,86 @@ def test_a_record_whose_rpm_column_is_beyond_any_rotor_speed_is_refused(rpm):
     with pytest.raises(g.ModelError, match=r"rec\.csv: column 'rpm': rotor speed .* "
                        r"must be in \(0, 954929\]"):
         check_record(_decay(rpm=rpm))
+
+
+# -- written files through symbolic links -------------------------------------------------
+
+def _writers():
+    """Each writer of the package, as ``(suffix, write(path))``: every one goes through
+    ``io.files.replacing``."""
+    from groundres.studies.store import atomic_write
+
+    rec = _decay()
+    return [(".toml", lambda p: g.save_model(g.example("hammond1974_x"), p)),
+            (".csv", lambda p: write_record(rec, p)),
+            (".nc", lambda p: write_record(rec, p)),
+            (".json", lambda p: atomic_write(str(p), b"{}\n"))]
+
+
+@pytest.mark.parametrize("suffix,write", _writers(), ids=lambda v: v if isinstance(v, str)
+                         else "")
+def test_a_write_through_a_symlink_replaces_its_target_and_keeps_the_link(tmp_path, suffix,
+                                                                           write):
+    # the rename replaced the link itself by a regular file; the target kept its content
+    (tmp_path / "data").mkdir()
+    target = tmp_path / "data" / f"real{suffix}"
+    target.write_bytes(b"old")
+    link = tmp_path / f"link{suffix}"
+    link.symlink_to(target)
+    write(link)
+    assert link.is_symlink() and link.resolve() == target.resolve()
+    assert target.read_bytes() != b"old"
+    assert sorted(p.name for p in (tmp_path / "data").iterdir()) == [f"real{suffix}"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["data", f"link{suffix}"]
+
+
+def test_a_write_through_a_chain_of_links_and_a_dangling_link_writes_the_last_target(
+        tmp_path):
+    target = tmp_path / "real.toml"
+    link2 = tmp_path / "b.toml"
+    link2.symlink_to(target)                    # dangling: real.toml does not exist yet
+    link1 = tmp_path / "a.toml"
+    link1.symlink_to(link2)
+    g.save_model(g.example("hammond1974_x"), link1)
+    assert link1.is_symlink() and link2.is_symlink()
+    assert g.load_model(target).n_blades == 4
+    g.save_model(g.example("tongue1984"), link1)      # and again, now that it exists
+    assert link1.is_symlink() and g.load_model(target).name == "tongue1984"
+
+
+def test_a_write_through_a_symlink_to_a_fifo_or_a_folder_is_refused(tmp_path):
+    import os
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    (tmp_path / "folder.csv").mkdir()
+    for target, kind in ((fifo, "a FIFO"), (tmp_path / "folder.csv", "a folder")):
+        link = tmp_path / f"to_{target.name}.csv"
+        link.symlink_to(target)
+        with pytest.raises(g.ModelError,
+                           match=rf"to_.*\.csv. \(a link to .*{target.name}.\) is {kind}"):
+            write_record(_decay(), link)
+        assert link.is_symlink()
+    assert fifo.is_fifo() and (tmp_path / "folder.csv").is_dir()
+
+
+def test_a_dangling_link_into_a_missing_folder_and_a_link_loop_are_model_errors(tmp_path):
+    link = tmp_path / "r.csv"
+    link.symlink_to(tmp_path / "no" / "such" / "r.csv")
+    with pytest.raises(g.ModelError, match=r"its folder .*such' does not exist"):
+        write_record(_decay(), link)
+    loop = tmp_path / "loop.csv"
+    loop.symlink_to(tmp_path / "loop2.csv")
+    (tmp_path / "loop2.csv").symlink_to(loop)
+    with pytest.raises(g.ModelError, match=r"loop.*cannot use it: Too many levels"):
+        write_record(_decay(), loop)
+    assert loop.is_symlink() and link.is_symlink()
+
+
+def test_check_output_judges_the_folder_of_a_links_target(tmp_path):
+    from groundres.io.files import check_output
+
+    link = tmp_path / "out.html"
+    link.symlink_to(tmp_path / "missing" / "out.html")
+    with pytest.raises(g.ModelError, match=r"--out folder must exist, got .*missing'"):
+        check_output("--out", link, (".html",))

@@ -33,3 +33,36 @@ def test_identify_refuses_a_record_whose_times_are_scaled_by_1e300(tmp_path, cap
     err = one_line_error(capsys, ["identify", "--data", path, "--bootstrap", "0"])
     assert "r.csv: column 'time_s': a sample interval of 2e+297 s" in err, err
     assert "[1e-07, 10] s" in err, err
+
+
+def test_simulate_save_through_a_symlink_writes_its_target_and_keeps_the_link(tmp_path,
+                                                                               capsys):
+    """``--save link.csv --overwrite`` with link.csv -> data/real.csv: the rename replaced
+    the link by a regular file and data/real.csv kept its old content."""
+    from groundres.cli import main
+
+    (tmp_path / "data").mkdir()
+    target = tmp_path / "data" / "real.csv"
+    target.write_text("old\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(target)
+    main(["simulate", "--example", "hammond1974_x", "--rpm", "200", "--time", "0.5",
+          "--time-max", "0.5", "--save", str(link), "--overwrite"])
+    capsys.readouterr()
+    assert link.is_symlink() and link.resolve() == target.resolve()
+    assert target.read_text().startswith("# groundres record")
+    assert [p.name for p in (tmp_path / "data").iterdir()] == ["real.csv"]
+
+
+def test_an_output_through_a_symlink_to_a_fifo_is_refused_and_the_fifo_kept(tmp_path,
+                                                                            capsys):
+    import os
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    link = tmp_path / "out.csv"
+    link.symlink_to(fifo)
+    err = one_line_error(capsys, ["simulate", "--example", "hammond1974_x", "--rpm", "200",
+                                  "--save", link])
+    assert "out.csv" in err and "FIFO" in err, err
+    assert link.is_symlink() and fifo.is_fifo()

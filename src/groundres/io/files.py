@@ -8,7 +8,8 @@ nesting of arrays and tables bounded.
 
 Every file groundres writes follows one rule (:func:`check_output`, before anything is
 computed, and again when the file is replaced): nothing that is not a regular file is
-ever replaced (a device node, a FIFO, a folder); an existing regular file is replaced
+ever replaced (a device node, a FIFO, a folder; through a symbolic link, the file it
+points at is replaced and the link kept); an existing regular file is replaced
 only when the writer recognises it as its own kind of output (``own``), or when the user
 says ``--overwrite``; the folder must exist and be writable.
 """
@@ -29,7 +30,7 @@ except ModuleNotFoundError:  # Python 3.10: the same parser as the tomli package
 from ..errors import ModelError
 
 __all__ = ["file_path", "read_regular_file", "read_regular_text", "read_toml", "check_output",
-           "temporary_path", "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
+           "temporary_path", "final_target", "replacing", "MAX_MODEL_BYTES", "MAX_DEPTH",
            "kind_of", "is_netcdf"]
 
 #: the largest model file read (a model with every optional table is a few kB)
@@ -170,9 +171,10 @@ def temporary_path(path) -> str:
     return os.path.join(head, f".tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}-{tail}")
 
 
-def _regular_or_absent(path, option: str | None = None) -> None:
+def _regular_or_absent(path, option: str | None = None, given=None) -> None:
     """ModelError unless ``path`` is absent or a regular file: what a writer may replace
-    (``save_model(model, '/dev/null')`` renamed a regular file onto the device node)."""
+    (``save_model(model, '/dev/null')`` renamed a regular file onto the device node).
+    ``given``: the link the user named, whose target ``path`` is (named in the message)."""
     try:
         info = os.stat(path)
     except FileNotFoundError:
@@ -181,22 +183,39 @@ def _regular_or_absent(path, option: str | None = None) -> None:
         raise ModelError(f"{option + ' ' if option else ''}{path!r}: cannot use it: "
                          f"{exc.strerror}") from None
     if not stat.S_ISREG(info.st_mode):
-        raise ModelError(f"{option + ' ' if option else ''}{path!r} is "
+        link = f" (a link to {path!r})" if given is not None and given != path else ""
+        raise ModelError(f"{option + ' ' if option else ''}{given or path!r}{link} is "
                          f"{kind_of(info.st_mode)}: groundres never replaces anything but a "
                          f"regular file")
+
+
+def final_target(path) -> str:
+    """The file a write to ``path`` replaces: ``path`` itself, or where ``path`` is a
+    symbolic link, the file its chain of links ends at (as an editor writes through a link:
+    the rename onto the link replaced the link itself by a regular file, and the file it
+    pointed at kept its old content). A dangling link's target is the file created; a loop
+    of links is left as it is, for the stat that follows to refuse (ELOOP)."""
+    path = os.fspath(path)
+    return os.path.realpath(path) if os.path.islink(path) else path
 
 
 @contextlib.contextmanager
 def replacing(path):
     """A :func:`temporary_path` of ``path``, renamed onto ``path`` when the block ends and
     removed if it raises: an interrupted or failed write (Ctrl-C, SIGTERM, a full disk)
-    leaves the old file or none, never part of a new one."""
-    path = os.fspath(path)
-    _regular_or_absent(path)
+    leaves the old file or none, never part of a new one. Through a symbolic link, the
+    file it points at is replaced (:func:`final_target`), the temporary next to it (a
+    rename is atomic within one folder only) and the link kept."""
+    given = os.fspath(path)
+    path = final_target(given)
+    _regular_or_absent(path, given=given)
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):       # the open of the temporary named only itself
+        raise ModelError(f"{path!r}: cannot write it: its folder {folder!r} does not exist")
     tmp = temporary_path(path)
     try:
         yield tmp
-        _regular_or_absent(path)
+        _regular_or_absent(path, given=given)
         os.replace(tmp, path)
     finally:
         with contextlib.suppress(FileNotFoundError):
@@ -237,7 +256,7 @@ def check_output(option: str, path, suffixes: tuple, *, own=None,
             how = f"give {overwrite_option} to replace it" if overwrite_option else \
                 "remove it or name another file"
             raise ModelError(f"{option} {text!r} exists and is not an output of {who}; {how}")
-    folder = os.path.dirname(os.path.abspath(text))
+    folder = os.path.dirname(os.path.abspath(final_target(text)))   # a link's target's
     if not os.path.isdir(folder):
         what = "is a file, not a folder" if os.path.exists(folder) else "does not exist"
         raise ModelError(f"{option} folder must exist, got {folder!r} (it {what})")

@@ -108,13 +108,13 @@ def save_model(model, path, *, tables: dict | None = None) -> str:
     import os
 
     from ..model.ground import GroundModel
-    from .files import file_path, replacing
+    from .files import file_path, final_target, replacing
 
     if not isinstance(model, GroundModel):
         raise ModelError(f"model must be a GroundModel (load_model, example), got "
                          f"{type(model).__name__} {model!r}"[:200])
     text_path = file_path(path, "model file")
-    folder = os.path.dirname(os.path.abspath(text_path))
+    folder = os.path.dirname(os.path.abspath(final_target(text_path)))   # a link's target's
     if os.path.isdir(text_path) or not os.path.isdir(folder):
         raise ModelError(f"{text_path}: " + ("is a folder, not a model file" if
                                              os.path.isdir(text_path) else

@@ -291,7 +291,7 @@ def atomic_write(path: str, content: bytes) -> None:
         fh.write(content)
         fh.flush()
         os.fsync(fh.fileno())
-    fsync_folder(os.path.dirname(path))
+    fsync_folder(os.path.dirname(tmp))      # where the rename was (a link's target's folder)
 
 
 def write_netcdf(dataset, path) -> str:
@@ -304,7 +304,7 @@ def write_netcdf(dataset, path) -> str:
         dataset.to_netcdf(tmp, engine="netcdf4")
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
-    fsync_folder(os.path.dirname(path))
+    fsync_folder(os.path.dirname(tmp))      # where the rename was (a link's target's folder)
     return path
 
 

@@ -142,3 +142,58 @@ def test_check_output_judges_the_folder_of_a_links_target(tmp_path):
     link.symlink_to(tmp_path / "missing" / "out.html")
     with pytest.raises(g.ModelError, match=r"--out folder must exist, got .*missing'"):
         check_output("--out", link, (".html",))
+
+
+# -- a record's blade count stored as a float ------------------------------------------------
+
+def _lag_record(tmp_path, n_blades_attr):
+    """A netCDF record of four blades' lag angles and x, its ``n_blades`` attribute as
+    given (a float, as a netCDF writer other than groundres's may store it)."""
+    import xarray as xr
+
+    k = np.arange(400)
+    t = k * 0.01
+    data = {"x_m": ("time", 0.01 * np.exp(-0.003 * k) * np.cos(0.12 * k))}
+    for b in range(4):
+        data[f"lag{b + 1}_deg"] = ("time", np.cos(0.2 * k + b * np.pi / 2))
+    data["azimuth_deg"] = ("time", (1500.0 * t) % 360.0)
+    path = tmp_path / "r.nc"
+    xr.Dataset(data, coords={"time": ("time", t, {"units": "s"})},
+               attrs={"n_blades": n_blades_attr}).to_netcdf(path)
+    return path
+
+
+@pytest.mark.parametrize("value", [4.0, np.float32(4.0), "4.0", 4])
+def test_an_integral_float_n_blades_attribute_is_that_integer(tmp_path, value):
+    # 4.0 was refused: "header line 'n_blades = 4.0': not an integer"
+    rec = check_record(read_record(_lag_record(tmp_path, value)))
+    assert rec.lag_names == ("lag1", "lag2", "lag3", "lag4")
+    assert not any("lag" in w for w in rec.warnings), rec.warnings
+
+
+@pytest.mark.parametrize("value,why", [(4.5, "must be an integer in \\[2, 100\\]"),
+                                       (np.nan, "must be an integer"),
+                                       ("four", "must be an integer"),
+                                       (1e300, "a rotor has 2 to 100 blades")])
+def test_a_non_integral_n_blades_attribute_is_refused_naming_the_attribute(tmp_path, value,
+                                                                           why):
+    with pytest.raises(g.ModelError, match=r"r\.nc: attribute n_blades = .*: .*" + why):
+        check_record(read_record(_lag_record(tmp_path, value)))
+
+
+def test_a_csv_header_line_of_4_0_blades_is_4_and_of_4_5_refused(tmp_path):
+    k = np.arange(400)
+    lags = {f"lag{b + 1}": 0.01 * np.cos(0.2 * k + b * np.pi / 2) for b in range(4)}
+    rec = Record(time=k * 0.01, channels={"x": _decay().channels["x"]} | lags,
+                 rpm=np.full(k.size, 260.0))
+    path = write_record(rec, tmp_path / "r.csv")
+    text = open(path).read()
+    for value, ok in (("4.0", True), ("4.5", False)):
+        open(path, "w").write(f"# n_blades = {value}\n" + text)
+        rec = read_record(path)
+        if ok:
+            assert check_record(rec).lag_names == ("lag1", "lag2", "lag3", "lag4")
+        else:
+            with pytest.raises(g.ModelError, match=r"r\.csv: header line 'n_blades = 4\.5': "
+                               r"the number of blades must be an integer in \[2, 100\]"):
+                check_record(rec)

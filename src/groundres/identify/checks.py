@@ -30,6 +30,7 @@ judged where the modes are known (:mod:`groundres.identify.analysis`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -114,6 +115,27 @@ def _dropped(rec: Record, bad, what: str, none_left: str) -> Record:
     return rec.without(drop).with_warning(f"{rec.source}: {what}: dropped{lags}")
 
 
+def _header_blades(rec: Record) -> int:
+    """The blade count of a record's ``# n_blades = N`` header line (CSV) or ``n_blades``
+    attribute (netCDF), read as text: an integral number in any form (``4``, ``4.0``, a
+    netCDF writer's float attribute) is that integer; anything else, or a count outside a
+    model's range, ModelError naming the file, the line or attribute and the value
+    (``4.0`` was refused as "not an integer", ``4.5`` would have been)."""
+    text = str(rec.metadata["n_blades"]).strip()
+    where = (f"attribute n_blades = {text!r}" if rec.source.lower().endswith(".nc") else
+             f"header line 'n_blades = {text}'")
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not value.is_integer():
+        raise ModelError(f"{rec.source}: {where}: the number of blades must be an integer "
+                         f"in [2, {MAX_BLADES}]")
+    if not 2 <= value <= MAX_BLADES:            # a model's range: its records read back
+        raise ModelError(f"{rec.source}: {where}: a rotor has 2 to {MAX_BLADES} blades")
+    return int(value)
+
+
 def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
     """The lag columns must be every blade's, lag1 .. lagN with N >= 3, for the multiblade
     transform (N is ``n_blades``, else the record's ``# n_blades = N`` header line, else
@@ -124,15 +146,8 @@ def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
     lags = rec.lag_names
     if not lags:
         return rec
-    if n_blades is None and "n_blades" in rec.metadata:          # a '# n_blades = N' line
-        try:
-            n_blades = int(rec.metadata["n_blades"])
-        except ValueError:
-            raise ModelError(f"{rec.source}: header line 'n_blades = "
-                             f"{rec.metadata['n_blades']}': not an integer") from None
-        if not 2 <= n_blades <= MAX_BLADES:     # a model's range: its records read back
-            raise ModelError(f"{rec.source}: header line 'n_blades = {n_blades}': a rotor "
-                             f"has 2 to {MAX_BLADES} blades")
+    if n_blades is None and "n_blades" in rec.metadata:
+        n_blades = _header_blades(rec)
     why = blade_columns_problem(lags, n_blades)
     if why is None:
         return rec

@@ -400,6 +400,10 @@ def test_blade_counts_seeds_and_threads_beyond_any_use_are_refused(hydraulic_unc
         Rotor((blade,) * (MAX_BLADES + 1))
     path = hydraulic_uncertain_path
     model, unc = gr.load_model(path), gr.read_uncertainty(path)
-    for key, value in (("seed", 1e300), ("threads", 1e300), ("threads", 1025)):
+    for key, value in (("threads", 1e300), ("threads", 1025)):
         with pytest.raises(ModelError, match=rf"^{key} must be at most"):
             gr.reliability(model, unc, rpm=(200.0, 300.0), **{key: value})
+    # every seed's one range since s39 (validation.check_seed)
+    with pytest.raises(ModelError, match=r"^seed must be an integer in "
+                       r"\[0, 9223372036854775807\], got 1e\+300$"):
+        gr.reliability(model, unc, rpm=(200.0, 300.0), seed=1e300)

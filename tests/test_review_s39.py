@@ -197,3 +197,58 @@ def test_a_csv_header_line_of_4_0_blades_is_4_and_of_4_5_refused(tmp_path):
             with pytest.raises(g.ModelError, match=r"r\.csv: header line 'n_blades = 4\.5': "
                                r"the number of blades must be an integer in \[2, 100\]"):
                 check_record(rec)
+
+
+# -- seeds: one range everywhere ----------------------------------------------------------
+
+def test_every_seed_takes_the_one_range_and_names_the_value_exactly(tmp_path):
+    from groundres.identify.analysis import identify_modes
+    from groundres.validation import MAX_SEED, check_seed
+
+    assert MAX_SEED == 2 ** 63 - 1 and check_seed("seed", MAX_SEED) == MAX_SEED
+    # 9223372036854775808 read "9.22e+18", which is no more than the limit it broke
+    with pytest.raises(g.ModelError, match=r"seed must be an integer in "
+                       r"\[0, 9223372036854775807\], got 9223372036854775808$"):
+        check_seed("seed", 2 ** 63)
+    rec = check_record(_decay())
+    with pytest.raises(g.ModelError, match=r"seed must be an integer in \[0, 922337"):
+        identify_modes(rec, seed=-1)
+    with pytest.raises(g.ModelError, match=r"got 99999999999999999999999$"):
+        identify_modes(rec, seed=99999999999999999999999)
+
+
+def test_an_integer_beyond_a_float_is_a_model_error_not_an_overflow():
+    # 10**400 raised OverflowError ("int too large to convert to float") in the message's
+    # '.3g' format: `linear --n-blades 1000...0` ended "solver failed", exit 3
+    from groundres.validation import check_count, check_int
+
+    for call in (lambda: check_int("n_blades", 10 ** 400, 2, 100),
+                 lambda: check_count("n_grid", 10 ** 400, 2, 100),
+                 lambda: check_int("n", -10 ** 400, 0)):
+        with pytest.raises(g.ModelError, match=r"integer of about 401 digits"):
+            call()
+    with pytest.raises(g.ModelError, match=r"n_blades must be an integer in \[2, 100\], "
+                       r"got 1000000000000000000000"):
+        check_int("n_blades", 10 ** 21, 2, 100)
+
+
+@pytest.mark.parametrize("value,shown", [(2 ** 64, "18446744073709551616"), (-1, "-1"),
+                                         (2.5, "2.5"), ('"7"', "'7'")])
+def test_an_uncertainty_tables_seed_outside_the_range_is_refused(tmp_path, value, shown):
+    # seed = 2**64 in the file was taken (the --seed option stopped at 2**63 - 1)
+    from groundres.io.reader import shipped_model_path
+    from groundres.studies.uncertainty import read_uncertainty
+
+    path = tmp_path / "m.toml"
+    path.write_text(open(shipped_model_path("hammond1974")).read() + f"""
+[uncertainty]
+samples = 8
+seed = {value}
+
+[uncertainty.parameters]
+lag_damper_N_m_s_per_rad = {{distribution = "uniform", low = 3000.0, high = 5000.0}}
+""")
+    with pytest.raises(g.ModelError, match=rf"m\.toml: \[uncertainty\]: seed must be an "
+                       rf"integer in \[0, 9223372036854775807\], got {shown}$"):
+        read_uncertainty(path)
+

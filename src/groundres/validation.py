@@ -16,7 +16,7 @@ from .errors import ModelError
 
 __all__ = ["check_real", "check_int", "check_count", "check_bool", "check_speeds",
            "check_blades", "check_text", "check_options", "sequence_items", "LARGE",
-           "MAX_BLADES", "MAX_GRID"]
+           "MAX_BLADES", "MAX_GRID", "MAX_SEED", "check_seed"]
 
 #: Largest magnitude of any real input whose range is otherwise unbounded. Beyond it
 #: squares and products of the model's coefficients overflow double precision
@@ -38,6 +38,10 @@ MAX_GRID = 100_000
 #: Most blades of any rotor groundres builds (real rotors have 2 to 8); the
 #: individual-blade equations grow as the square of the count.
 MAX_BLADES = 100
+#: The largest seed of a random stream (sampling, the bootstrap): numpy's SeedSequence takes
+#: any integer >= 0, and 2**63 - 1 is the largest a TOML integer and a netCDF int64
+#: attribute hold, so that a study's file can record the seed it ran with
+MAX_SEED = 2 ** 63 - 1
 
 
 def _fmt(value) -> str:
@@ -125,9 +129,20 @@ def check_bool(name: str, value) -> bool:
     return bool(value)
 
 
+def _int_text(v: int) -> str:
+    """An integer in a message: its digits, up to 30 (9223372036854775808 read "9.22e+18",
+    below the limit it broke); beyond, its size (10**400 raised OverflowError in a '.3g'
+    format, a traceback at the command line)."""
+    if abs(v) < 10 ** 30:
+        return str(v)
+    digits = int(abs(v).bit_length() * math.log10(2)) + 1
+    return f"{'a negative' if v < 0 else 'an'} integer of about {digits} digits"
+
+
 def check_int(name: str, value, low: int, high: int | None = None) -> int:
     """Return ``value`` as an int after checking it is an integer in ``[low, high]``."""
     allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"
+    given = value
     if isinstance(value, bool) or not isinstance(value, Integral):
         if isinstance(value, float) and value.is_integer():
             value = int(value)
@@ -135,8 +150,15 @@ def check_int(name: str, value, low: int, high: int | None = None) -> int:
             raise ModelError(f"{name} must be {allowed}, got {_fmt(value)}")
     v = int(value)
     if v < low or (high is not None and v > high):
-        raise ModelError(f"{name} must be {allowed}, got {v if abs(v) < 1e15 else f'{v:.3g}'}")
+        shown = f"{given:g}" if isinstance(given, float) else _int_text(v)   # 1e+300 as given
+        raise ModelError(f"{name} must be {allowed}, got {shown}")
     return v
+
+
+def check_seed(name: str, value) -> int:
+    """Return a seed of a random stream, an integer in ``[0, MAX_SEED]`` (every seed's one
+    range: --seed, an [uncertainty] table's seed, the functions' ``seed``)."""
+    return check_int(name, value, 0, MAX_SEED)
 
 
 def check_count(name: str, value, low: int, high: int) -> int:
@@ -145,7 +167,8 @@ def check_count(name: str, value, low: int, high: int) -> int:
     rather than run (``n_grid must be at most 100000, got 1e+09``)."""
     v = check_int(name, value, low)
     if v > high:
-        raise ModelError(f"{name} must be at most {high}, got {v:.3g}")
+        raise ModelError(f"{name} must be at most {high}, got "
+                         f"{f'{v:.3g}' if v.bit_length() < 1000 else _int_text(v)}")
     return v
 
 

@@ -66,3 +66,40 @@ def test_an_output_through_a_symlink_to_a_fifo_is_refused_and_the_fifo_kept(tmp_
                                   "--save", link])
     assert "out.csv" in err and "FIFO" in err, err
     assert link.is_symlink() and fifo.is_fifo()
+
+
+def _uncertain_model(tmp_path):
+    from groundres.io.reader import shipped_model_path
+
+    from .conftest import uncertainty_table
+
+    path = tmp_path / "unc.toml"
+    path.write_text(open(shipped_model_path("hammond1974")).read() + uncertainty_table(8))
+    return path
+
+
+def test_seed_options_outside_numpys_range_are_one_line_naming_the_range(tmp_path, capsys):
+    """``reliability --seed 99999999999999999999999`` said "seed must be at most
+    9223372036854775807, got 1e+23" (not the option, not the value typed), and ``--seed
+    9223372036854775808`` "got 9.22e+18"; ``--seed 1e23`` did not say the range;
+    ``identify --seed`` stopped at 2**32 - 1 where the bootstrap takes 2**63 - 1."""
+    path = _uncertain_model(tmp_path)
+    allowed = "--seed must be an integer in [0, 9223372036854775807], got "
+    for seed, shown in (("1e23", "'1e23'"), ("99999999999999999999999",
+                                            "99999999999999999999999"),
+                        ("9223372036854775808", "9223372036854775808"), ("-1", "-1")):
+        err = one_line_error(capsys, ["reliability", "--model", path, "--seed", seed])
+        assert err == f"groundres: error: {allowed}{shown}\n", err
+        err = one_line_error(capsys, ["identify", "--data", tmp_path / "none.csv",
+                                      "--seed", seed])
+        assert err == f"groundres: error: {allowed}{shown}\n", err
+
+
+def test_a_number_of_blades_of_400_digits_is_bad_input_not_a_solver_failure(capsys):
+    """``linear --n-blades 10**400``: "solver failed: OverflowError: int too large to
+    convert to float", exit 3."""
+    err = one_line_error(capsys, ["linear", "--example", "tongue1984", "--n-blades",
+                                  str(10 ** 400)])
+    assert "--n-blades must be an integer in [2, 100], got an integer of about 401 digits" \
+        in err, err
+

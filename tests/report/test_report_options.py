@@ -62,7 +62,8 @@ BAD = [
     ("reliability = {samples = 2.5}", UNCERTAINTY,
      r"\[report\] reliability samples must be an integer >= 1, got 2.5"),
     ("reliability = {seed = -3}", UNCERTAINTY,
-     r"\[report\] reliability seed must be an integer >= 0, got -3"),
+     r"\[report\] reliability seed must be an integer in \[0, 9223372036854775807\], "
+     r"got -3"),
     ("reliability = {samples = 64}", "",
      r"\[report\] reliability needs a valid \[uncertainty\] table: \[uncertainty\]: table "
      r"is missing"),

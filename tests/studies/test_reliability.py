@@ -601,8 +601,8 @@ n0 = {distribution = "uniform", low = 0.01, high = 0.04}
 @pytest.mark.parametrize("options, match", [
     ({"samples": 0}, "samples must be an integer >= 1, got 0"),
     ({"samples": -3}, "samples must be an integer >= 1, got -3"),
-    ({"seed": -1}, "seed must be an integer >= 0, got -1"),
-    ({"seed": "a"}, "seed must be an integer >= 0, got 'a'"),
+    ({"seed": -1}, r"seed must be an integer in \[0, 9223372036854775807\], got -1"),
+    ({"seed": "a"}, r"seed must be an integer in \[0, 9223372036854775807\], got 'a'"),
     ({"threads": 0}, "threads must be an integer >= 1, got 0"),
     ({"uncertainty": {}}, r"uncertainty must be an Uncertainty \(from read_uncertainty\), "
                           r"got dict"),

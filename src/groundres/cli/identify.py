@@ -30,9 +30,9 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.units import coordinate_unit
-from ..validation import (MAX_RPM, MAX_SPEED, check_distinct, check_int, check_real,
-                          split_items)
-from ._model import parse_float, source_model
+from ..validation import (MAX_RPM, MAX_SEED, MAX_SPEED, check_distinct, check_int,
+                          check_real, split_items)
+from ._model import int_option, parse_float, source_model
 from ._output import check_plot_path, emit_json, exit_status, save_figure
 
 __all__ = ["register", "run"]
@@ -67,7 +67,8 @@ def register(sub) -> None:
     p.add_argument("--bootstrap", default="200", metavar="B",
                    help="bootstrap repeats of the moving-block analysis, in [0, 10000] "
                         "(default 200; 0: no moving block)")
-    p.add_argument("--seed", default="0", metavar="S", help="bootstrap seed (default 0)")
+    p.add_argument("--seed", default="0", metavar="S",
+                   help=f"bootstrap seed, an integer in [0, {MAX_SEED}] (default 0)")
     p.add_argument("--start", metavar="S", help="where the free decay starts, s of record "
                                                 "time (default: where the response peaks)")
     p.add_argument("--no-windows", action="store_true",
@@ -113,7 +114,7 @@ def _options(args):
     if order % 2:
         raise ModelError(f"--max-order must be even, got {order}")
     boot = check_int("--bootstrap", _int("--bootstrap", args.bootstrap), 0, 10000)
-    seed = check_int("--seed", _int("--seed", args.seed), 0, 2 ** 32 - 1)
+    seed = int_option("seed", args.seed, 0, MAX_SEED)
     start = None if args.start is None else check_real(
         "--start", parse_float("--start", args.start), 0.0, 1e7)
     return dict(max_order=order, n_boot=boot if boot > 0 else None, seed=seed,

@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..io.units import Units, model_summary
+from ..validation import MAX_SEED
 from ._model import int_option, parse_float
 from ._output import check_store_path, emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -58,7 +59,8 @@ def register(sub) -> None:
     p.add_argument("--method", choices=("qmc", "mc"), help="scrambled Sobol' (qmc) or Monte "
                                                            "Carlo (mc) (default: the file's, "
                                                            "else qmc)")
-    p.add_argument("--seed", metavar="S", help="integer seed >= 0 (default: the file's, else 0)")
+    p.add_argument("--seed", metavar="S",
+                   help=f"integer seed in [0, {MAX_SEED}] (default: the file's, else 0)")
     add_speed_options(p, help_extra="; default: the file's [speeds], 36 speeds, 9 with "
                                     "--disturbance")
     p.add_argument("--confidence", metavar="C", default="0.95",
@@ -167,7 +169,7 @@ def run(args) -> int:
     speeds = speeds_from_args(args, model, default_count=_DEFAULT_SPEEDS if limit_cycle is None
                               else _DEFAULT_SPEEDS_LC)
     samples = int_option("samples", args.samples, 1)
-    seed = int_option("seed", args.seed, 0)
+    seed = int_option("seed", args.seed, 0, MAX_SEED)
     seed = seed if seed is not None else (uncertainty.seed if uncertainty.seed is not None
                                           else 0)
     confidence = parse_float("--confidence", args.confidence)

@@ -197,14 +197,14 @@ def _checked_options(max_order, n_boot, seed, start_s, n_blades) -> tuple:
     """identify_modes' numbers checked at its edge (ModelError naming the one out of range):
     max_order=0 reached an IndexError in the ERA, n_boot=2.5 numpy's TypeError, n_blades=3.5
     or True was taken as 3 or 1 blades, n_boot=-1, seed=-1 and start_s=-1 were taken."""
-    from ..validation import MAX_BLADES, check_int, check_real
+    from ..validation import MAX_BLADES, check_int, check_real, check_seed
 
     max_order = check_int("max_order", max_order, 2, MAX_ORDER)
     if max_order % 2:
         raise ModelError(f"max_order must be even (model orders are pairs of poles), got "
                          f"{max_order}")
     return (max_order, None if n_boot is None else check_int("n_boot", n_boot, 0, MAX_BOOT),
-            None if seed is None else check_int("seed", seed, 0, 2 ** 32 - 1),
+            None if seed is None else check_seed("seed", seed),
             None if start_s is None else check_real("start_s", start_s, 0.0, 1e7),
             None if n_blades is None else check_int("n_blades", n_blades, 2, MAX_BLADES))
 

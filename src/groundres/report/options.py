@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 
 from ..errors import ModelError
-from ..validation import check_int, check_real
+from ..validation import check_int, check_real, check_seed
 
 __all__ = ["read_report_options", "REPORT_KEYS"]
 
@@ -33,7 +33,7 @@ def read_report_options(path, model=None) -> dict:
     Keys, types and values are checked here, before anything is computed: the
     ramp's speeds and rate in the ranges of ``groundres spinup`` (speeds in
     ``(0, 1e5]`` rpm or ``(0, 1e3]`` omega~, rate in ``(0, 1e6]``, the two speeds
-    different), ``samples`` an integer >= 1 and ``seed`` >= 0 as
+    different), ``samples`` an integer >= 1 and ``seed`` in [0, 2**63 - 1] as
     :func:`~groundres.studies.reliability.reliability` takes them. With
     ``model`` (the file's) the ramp's units must be the model's, and
     ``reliability`` needs the file's ``[uncertainty]`` table
@@ -101,7 +101,7 @@ def _check_sampling(path, value) -> dict:
     if "samples" in out:
         out["samples"] = check_int(f"{where} samples", out["samples"], 1)
     if "seed" in out:
-        out["seed"] = check_int(f"{where} seed", out["seed"], 0)
+        out["seed"] = check_seed(f"{where} seed", out["seed"])     # 2**64 failed late
     return out
 
 

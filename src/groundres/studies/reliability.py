@@ -47,7 +47,7 @@ from ..numerics.sampling import sample
 from ..numerics.sobol import sobol_indices
 from ..status import Status
 from ..model.ground import as_model, model_speeds
-from ..validation import check_bool, check_count, check_int, check_real
+from ..validation import check_bool, check_count, check_int, check_real, check_seed
 from ..version import __version__
 from .chunks import open_store, run_chunks
 from .cluster import check_client
@@ -253,7 +253,7 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
                          f"{limit_cycle!r}"[:200])
     n = check_int("samples", (uncertainty.samples or 1024) if samples is None else samples, 1)
     method = uncertainty.method if method is None else method
-    seed = uncertainty.seed if seed is None else check_count("seed", seed, 0, 2**63 - 1)
+    seed = uncertainty.seed if seed is None else check_seed("seed", seed)
     threads = None if threads is None else check_count("threads", threads, 1, MAX_THREADS)
     confidence = check_real("confidence", confidence, 0.0, 1.0, low_open=True, high_open=True)
     sobol_samples = check_sobol_samples(sobol_samples)

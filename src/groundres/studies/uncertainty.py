@@ -6,7 +6,7 @@ A TOML model file (:mod:`groundres.io`) may carry a table that
     [uncertainty]
     samples = 1024            # optional: default sample count of a study
     method = "qmc"            # optional: "qmc" (scrambled Sobol', default) or "mc"
-    seed = 1                  # optional: integer >= 0 (default: fresh entropy)
+    seed = 1                  # optional: integer in [0, 2**63 - 1] (default: fresh entropy)
 
     [uncertainty.parameters]  # any numeric key of [helicopter] ([model] in a nondimensional file)
     gear_damping_N_s_per_m = {distribution = "normal", mean = 51078.7, std = 5000.0}
@@ -62,6 +62,7 @@ from ..model.ground import PER_BLADE, GroundModel, as_model
 from ..model.paper_form import PaperForm
 from ..numerics.distributions import Bernoulli, Distribution, distribution_from_dict
 from ..numerics.sampling import U_MAX, U_MIN
+from ..validation import MAX_SEED, check_int
 
 __all__ = ["Uncertainty", "read_uncertainty", "SampledModels", "FAILURE_PREFIX"]
 
@@ -180,7 +181,7 @@ def read_uncertainty(path, model=None) -> Uncertainty:
         if key not in allowed:
             raise _error(path, "", f"unknown key {key!r}; allowed keys: {', '.join(allowed)}")
     samples = _int(path, table, "samples", 1)
-    seed = _int(path, table, "seed", 0)
+    seed = _int(path, table, "seed", 0, MAX_SEED)     # --seed's range (2**64 was taken)
     method = table.get("method", "qmc")
     if method not in ("qmc", "mc"):
         raise _error(path, "", f"method must be 'qmc' or 'mc', got {method!r}")
@@ -201,13 +202,15 @@ def read_uncertainty(path, model=None) -> Uncertainty:
     return out
 
 
-def _int(path, table, key, low):
+def _int(path, table, key, low, high=None):
+    """``table[key]``, an integer in ``[low, high]`` (validation.check_int's rule and
+    message, the file and table named), or None when the table has no such key."""
     if key not in table:
         return None
-    value = table[key]
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise _error(path, "", f"{key} must be an integer >= {low}, got {value!r}")
-    return value
+    try:
+        return check_int(key, table[key], low, high)
+    except ModelError as exc:
+        raise _error(path, "", str(exc)) from None
 
 
 def _failure(path, table) -> float:

@@ -252,3 +252,46 @@ lag_damper_N_m_s_per_rad = {{distribution = "uniform", low = 3000.0, high = 5000
                        rf"integer in \[0, 9223372036854775807\], got {shown}$"):
         read_uncertainty(path)
 
+
+# -- a [report] spin-up rate far below any use ---------------------------------------------
+
+def _report_file(tmp_path, spinup, model="hammond1974_hydraulic"):
+    from groundres.io.reader import shipped_model_path
+
+    path = tmp_path / "m.toml"
+    path.write_text(open(shipped_model_path(model)).read() + f"\n[report]\nspinup = {spinup}\n")
+    return path
+
+
+@pytest.mark.parametrize("model,spinup,key,unit", [
+    ("hammond1974_hydraulic", "{rpm_from = 150.0, rpm_to = 350.0, rate_rpm_s = 1e-300}",
+     "rate_rpm_s", "rpm/s"),
+    ("tongue1984", "{omega_from = 0.8, omega_to = 2.2, rate = 1e-300}", "rate",
+     "omega~ per unit tau")])
+def test_a_report_spinup_rate_of_1e_300_is_refused_when_the_file_is_read(tmp_path, model,
+                                                                         spinup, key, unit):
+    # the report computed its model, linear, lco and check sections, then its spin-up
+    # section failed: "a ramp of 2e+302 time units ... would store 5.61e+304 output samples"
+    from groundres.report.options import read_report_options
+
+    path = _report_file(tmp_path, spinup, model)
+    with pytest.raises(g.ModelError, match=rf"m\.toml: \[report\] spinup {key} must be in "
+                       rf"\[[0-9.e-]+, 1e\+06\] {unit} for this model from .* got 1e-300$"):
+        read_report_options(path, g.load_model(path))
+
+
+def test_the_least_rate_a_message_names_is_taken():
+    import re
+
+    from groundres.timedomain.ramp import check_rates, least_rate
+
+    model = g.example("hammond1974_x")
+    w0, w1 = 15.0, 35.0
+    with pytest.raises(g.ModelError) as info:
+        check_rates("rate", [1e-300], model, w0, w1)
+    shown = float(re.search(r"\[([0-9.e+-]+),", str(info.value)).group(1))
+    assert least_rate(model, w0, w1) <= shown <= 1.01 * least_rate(model, w0, w1)
+    check_rates("rate", [shown], model, w0, w1)             # no error at the edge shown
+    # below it, spinup itself refuses before integrating, naming the least rate
+    with pytest.raises(g.ModelError, match=r"would store .* at least [0-9.e-]+ in the model"):
+        g.spinup(model, w0, w1, 0.5 * least_rate(model, w0, w1))

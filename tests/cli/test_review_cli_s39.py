@@ -103,3 +103,30 @@ def test_a_number_of_blades_of_400_digits_is_bad_input_not_a_solver_failure(caps
     assert "--n-blades must be an integer in [2, 100], got an integer of about 401 digits" \
         in err, err
 
+
+def test_spinup_rates_far_below_any_use_are_refused_naming_the_least(capsys):
+    """``spinup --rate 1e-300``: "a ramp of 2e+302 time units ... would store 4.97e+304
+    output samples", no range; ``--rates 1e-300,5`` the same, from inside the study."""
+    base = ["spinup", "--example", "hammond1974_x", "--rpm-from", "150", "--rpm-to", "350"]
+    for option in (["--rate", "1e-300"], ["--rates", "1e-300,5"]):
+        err = one_line_error(capsys, base + option)
+        assert f"{option[0]} must be in [0.000995, 1e+06] rpm/s for this model from 150 " \
+               "to 350 rpm" in err and err.endswith("got 1e-300\n"), err
+
+
+def test_report_refuses_a_spinup_rate_of_1e_300_before_computing(tmp_path, capsys,
+                                                                 monkeypatch):
+    """The report computed its model, linear, lco and check sections (14 s), then said
+    "section spinup failed: ModelError: a ramp of 2e+302 time units ..."."""
+    from groundres.io.reader import shipped_model_path
+    import groundres.report.page as page
+
+    def boom(*a, **k):
+        raise AssertionError("a section computed before the [report] table was checked")
+    monkeypatch.setattr(page, "_run_section", boom)
+    path = tmp_path / "m.toml"
+    path.write_text(open(shipped_model_path("hammond1974_hydraulic")).read() + "\n[report]\n"
+                    "spinup = {rpm_from = 150.0, rpm_to = 350.0, rate_rpm_s = 1e-300}\n")
+    err = one_line_error(capsys, ["report", "--model", path, "--out", tmp_path / "r.html"])
+    assert "m.toml: [report] spinup rate_rpm_s must be in [" in err and \
+        "got 1e-300" in err, err

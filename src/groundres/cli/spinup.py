@@ -213,7 +213,20 @@ def _ramp(args, unit: str, model):
         raise ModelError(f"{names[1]} must differ from {names[0]}, got {b:g} for both")
     rate = None if study else _rate("--rate", args.rate)
     speed, per = _to_model(model, unit)
+    if rate is not None:
+        _check_slowest("--rate", [per(rate)], model, speed(a), speed(b), unit)
     return speed(a), speed(b), None if rate is None else per(rate)
+
+
+def _check_slowest(name, rates, model, w0, w1, unit):
+    """:func:`~groundres.timedomain.ramp.check_rates` of the rates ``rates`` and speeds
+    (model units), said in the unit typed."""
+    from ..timedomain.ramp import check_rates
+
+    speed, per = _to_model(model, unit)
+    check_rates(name, rates, model, w0, w1, per=per(1.0), speed=speed(1.0),
+                rate_unit="rpm/s" if unit == "rpm" else "omega~ per unit tau",
+                speed_unit="rpm" if unit == "rpm" else "omega~")
 
 
 def _rate(name, text):
@@ -342,6 +355,8 @@ def _study(args, model, units, ramp, rtol) -> int:
     if args.plot:
         raise ModelError("--plot draws one ramp; not with --rates/--peak-bound")
     rates, bracket = _rates(args, units.typed, model)
+    if rates is not None:
+        _check_slowest("--rates", rates, model, *ramp, units.typed)
     bound = None if args.peak_bound is None else check_real(
         "--peak-bound", parse_float("--peak-bound", args.peak_bound), 0.0, 1e6,
         low_open=True)

@@ -35,7 +35,8 @@ def read_report_options(path, model=None) -> dict:
     ``(0, 1e5]`` rpm or ``(0, 1e3]`` omega~, rate in ``(0, 1e6]``, the two speeds
     different), ``samples`` an integer >= 1 and ``seed`` in [0, 2**63 - 1] as
     :func:`~groundres.studies.reliability.reliability` takes them. With
-    ``model`` (the file's) the ramp's units must be the model's, and
+    ``model`` (the file's) the ramp's units must be the model's, its rate at least
+    :func:`~groundres.timedomain.ramp.least_rate` (as ``groundres spinup --rate``), and
     ``reliability`` needs the file's ``[uncertainty]`` table
     (:func:`~groundres.studies.uncertainty.read_uncertainty`, read here; the
     section uses it from the context's ``options``).
@@ -105,6 +106,23 @@ def _check_sampling(path, value) -> dict:
     return out
 
 
+def _check_ramp_rate(path, ramp, model) -> None:
+    """The ramp's rate at least the least :func:`~groundres.timedomain.ramp.spinup` takes
+    from its first to its last speed (``groundres spinup``'s ``--rate`` check, the same
+    function): 1e-300 rpm/s failed only when the report reached its spin-up section,
+    after computing the others."""
+    from ..model.units import rpm_to_rad_s
+    from ..timedomain.ramp import check_rates
+
+    si = "rpm_from" in ramp
+    a, b, key = ("rpm_from", "rpm_to", "rate_rpm_s") if si else ("omega_from", "omega_to",
+                                                                 "rate")
+    per = float(rpm_to_rad_s(1.0)) if si else 1.0
+    check_rates(f"{path}: [report] spinup {key}", [ramp[key] * per], model, ramp[a] * per,
+                ramp[b] * per, per=per, speed=per, rate_unit="rpm/s" if si else
+                "omega~ per unit tau", speed_unit="rpm" if si else "omega~")
+
+
 def _check_against_model(path, options, model) -> None:
     """The ramp in the model's units; the ``[uncertainty]`` table read (into ``options``)."""
     from ..studies.uncertainty import read_uncertainty
@@ -118,6 +136,7 @@ def _check_against_model(path, options, model) -> None:
                     "omega_from, omega_to, rate (a nondimensional file)")
             raise ModelError(f"{path}: [report] spinup: {given} do not fit this model; "
                              f"give {want}")
+        _check_ramp_rate(path, ramp, model)
     if "reliability" in options:
         try:
             unc = read_uncertainty(path, model)

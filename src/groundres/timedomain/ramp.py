@@ -52,7 +52,7 @@ from .kernel import check_atol, check_rtol, integrate
 from .speed_profile import ramp_profile, speed_history
 from .starts import default_init, initial_state
 
-__all__ = ["SpinUp", "spinup"]
+__all__ = ["SpinUp", "spinup", "least_rate", "check_rates"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -185,6 +185,57 @@ def _linear_rate(model, w):
 
 
 # -- the spin-up --------------------------------------------------------------------------
+def _output_step(g, spd, w0, w1, samples_per_period, hold) -> tuple:
+    """``(dt, period, hold)``: the output step of a spin-up of ``g`` along the profile
+    ``spd`` (``samples_per_period`` samples of its fastest motion), the fuselage mode's
+    period, and the time held at the final speed (default 20 periods)."""
+    w2 = np.linalg.eigvals(np.linalg.solve(g.body_mass, g.fuselage.stiffness)).real
+    high = float(np.sqrt(max(np.max(w2), 0.0)))
+    spp = check_int("samples_per_period", samples_per_period, 8, 4096)
+    w_max = max(w0, w1, float(np.max(spd[1][1])) if spd[0] == 2 else 0.0)
+    dt = 2.0 * math.pi / (spp * (high + w_max))
+    period = 2.0 * math.pi / high
+    hold = 20.0 * period if hold is None else check_real("hold", hold, 0.0, 1e8, low_open=True)
+    return dt, period, hold
+
+
+def _longest_ramp(dt: float, hold: float) -> float:
+    """The longest ramp whose history (and ``hold``) can be stored at the step ``dt``."""
+    return storable_end(math.inf, dt) - hold
+
+
+def least_rate(model, speed_from: float, speed_to: float, *,
+               samples_per_period: int = 32, hold: float | None = None) -> float:
+    """The least ``|rate|`` (the model's units) of a :func:`spinup` from ``speed_from`` to
+    ``speed_to``: a slower ramp's history, sampled at the output step, would not fit the
+    output's :data:`~groundres.numerics.integrate.MAX_SAMPLES` (inf where the hold alone
+    does not). The command line's ``--rate`` and a ``[report] spinup`` table's rate are
+    refused below it where they are read, before anything is computed (a rate of 1e-300
+    rpm/s failed only when the report reached its spin-up section)."""
+    g = as_model(model)
+    spd, _, w0, w1 = ramp_profile(speed_from, speed_to, 1.0, None)
+    dt, _, hold = _output_step(g, spd, w0, w1, samples_per_period, hold)
+    longest = _longest_ramp(dt, hold)
+    return abs(w1 - w0) / longest if longest > 0 else math.inf
+
+
+def check_rates(name: str, rates, model, speed_from: float, speed_to: float, *,
+                per: float = 1.0, speed: float = 1.0, rate_unit: str = "",
+                speed_unit: str = "") -> None:
+    """ModelError unless every ramp rate of ``rates`` from ``speed_from`` to ``speed_to``
+    (the model's units) is at least :func:`least_rate`, naming ``name`` and the range in
+    the unit the rate was given in (``per``, ``speed``: model units per unit given)."""
+    least, low = least_rate(model, speed_from, speed_to), min(rates)
+    if not low >= least:
+        shown = least / per
+        shown = math.ceil(shown / 10 ** (math.floor(math.log10(shown)) - 2)) * \
+            10 ** (math.floor(math.log10(shown)) - 2) if math.isfinite(shown) else shown
+        raise ModelError(f"{name} must be in [{shown:.3g}, 1e+06] {rate_unit} for this model "
+                         f"from {speed_from / speed:g} to {speed_to / speed:g} {speed_unit} "
+                         f"(a slower ramp's history would not fit the output), got "
+                         f"{low / per:g}")
+
+
 def spinup(model, speed_from: float | None = None, speed_to: float | None = None,
            rate: float | None = None, *, rpm=None, profile=None, init=None,
            kinematics: str = "linear",
@@ -244,13 +295,7 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     y0, parsed = initial_state(g, w0, default_init(g, 0.001) if init is None else init)
     form = form_for(g, w0, kinematics=kinematics, method=method, start=y0, profile=spd)
     m = g.n_body
-    w2 = np.linalg.eigvals(np.linalg.solve(g.body_mass, g.fuselage.stiffness)).real
-    high = float(np.sqrt(max(np.max(w2), 0.0)))
-    spp = check_int("samples_per_period", samples_per_period, 8, 4096)
-    w_max = max(w0, w1, float(np.max(spd[1][1])) if spd[0] == 2 else 0.0)
-    dt = 2.0 * math.pi / (spp * (high + w_max))
-    period = 2.0 * math.pi / high
-    hold = 20.0 * period if hold is None else check_real("hold", hold, 0.0, 1e8, low_open=True)
+    dt, period, hold = _output_step(g, spd, w0, w1, samples_per_period, hold)
     hold_max = 2000.0 * period if hold_max is None else check_real("hold_max", hold_max, hold)
     floor = check_real("floor", floor, 0.0, 1.0, low_open=True, high_open=True)
     settle_tol = check_real("settle_tol", settle_tol, 0.0, low_open=True)
@@ -259,9 +304,12 @@ def spinup(model, speed_from: float | None = None, speed_to: float | None = None
     identify = check_bool("identify", identify)
     ceiling = 1e3 if ceiling is None else check_real("ceiling", ceiling, 0.0, 1e300,
                                                      low_open=True)
+    least = abs(w1 - w0) / _longest_ramp(dt, hold) if spd[0] == 1 else math.nan
     output_grid(0.0, t_ramp + hold, dt, what=f"a ramp of {t_ramp:g} time units (and "
                 f"{hold:g} held at the end)",
-                hint="raise the rate (--rate), or narrow the speed range")
+                hint="raise the rate (--rate" + (f"; at least {least:.3g} in the model's "
+                                                 f"units" if least > 0 else "")
+                + "), or narrow the speed range")
     hold_max = max(storable_end(t_ramp + hold_max, dt) - t_ramp, hold)
     n_ramp = max(int(math.ceil(t_ramp / dt)), 8)
     run = _Ramp(form, spd, y0, dict(rtol=rtol, atol=atol))

@@ -295,3 +295,84 @@ def test_the_least_rate_a_message_names_is_taken():
     # below it, spinup itself refuses before integrating, naming the least rate
     with pytest.raises(g.ModelError, match=r"would store .* at least [0-9.e-]+ in the model"):
         g.spinup(model, w0, w1, 0.5 * least_rate(model, w0, w1))
+
+
+# -- design answers by the Floquet analysis of many-bladed rotors --------------------------
+
+class _Computed(Exception):
+    """Raised by the patched engines: the answer was being computed, not refused."""
+
+
+@pytest.fixture
+def no_design_engines(monkeypatch):
+    import groundres.linear.bands as bands
+    import groundres.linear.design as design
+    import groundres.linear.modes as modes
+
+    def computed(*a, **k):
+        raise _Computed
+    monkeypatch.setattr(design, "peak_growth", computed)
+    monkeypatch.setattr(design, "_floquet_margin", computed)
+    monkeypatch.setattr(bands, "unstable_bands", computed)
+    monkeypatch.setattr(modes, "modal_response", computed)
+
+
+def _tongue(n, dissimilar=False):
+    model = g.example("tongue1984").with_parameters(n_blades=n)
+    if dissimilar:
+        nb = model.paper.nb
+        model = model.with_parameters(blade_damping=(0.5 * nb,) + (nb,) * (n - 1))
+    return model
+
+
+def test_design_refuses_the_failed_damper_study_of_32_blades_before_computing(
+        no_design_engines):
+    # 32 blades took 43 s (the study's Floquet analysis, as n^3), 100 more than 900 s;
+    # the study came third, after the lag and gear answers
+    with pytest.raises(g.ModelError, match=r"^n_blades must be in \[2, 16\] for the "
+                       r"failed-damper study, got 32: .*n\^3.*\(--only lag,gear,margin\)$"):
+        g.design(_tongue(32))
+    with pytest.raises(g.ModelError, match=r"for the failed-damper study, got 17"):
+        g.design(_tongue(17), parts="failed")
+    from groundres.linear.design import failed_damper_study
+
+    with pytest.raises(g.ModelError, match=r"for the failed-damper study, got 100"):
+        failed_damper_study(_tongue(100), 0.5, 8.0)
+
+
+def test_design_computes_what_the_multiblade_equations_answer_for_100_blades(
+        no_design_engines):
+    # the identical blades' lag, gear and margin answers are multiblade: any rotor
+    for parts in ("lag", "gear", "margin"):
+        with pytest.raises(_Computed):
+            g.design(_tongue(100), parts=parts)
+    with pytest.raises(_Computed):              # 16 blades: the study is computed
+        g.design(_tongue(16), parts="failed")
+
+
+def test_design_of_a_dissimilar_rotor_of_17_blades_is_refused_for_every_part(
+        no_design_engines):
+    from groundres.linear.design import stabilising_damping, stability_margin
+
+    for parts in ("lag", "gear", "margin", ("lag", "failed")):
+        with pytest.raises(g.ModelError, match=r"^n_blades must be in \[2, 16\] for the "
+                           r".*, got 17: [^;]*$"):
+            g.design(_tongue(17, dissimilar=True), parts=parts)
+    with pytest.raises(g.ModelError, match=r"least lag damping by the Floquet"):
+        stabilising_damping(_tongue(17, dissimilar=True), "lag", 0.5, 8.0)
+    with pytest.raises(g.ModelError, match=r"stability margin by the Floquet"):
+        stability_margin(_tongue(17, dissimilar=True), [1.0, 2.0])
+    with pytest.raises(_Computed):
+        g.design(_tongue(16, dissimilar=True), parts="margin")
+
+
+def test_the_report_notes_the_failed_damper_study_it_does_not_compute(no_design_engines):
+    from types import SimpleNamespace
+
+    from groundres.report.linear import _damping_needed, _failed_dampers
+
+    text, summary = _failed_dampers(SimpleNamespace(model=_tongue(32)), 0.5, 8.0, [])
+    assert summary is None and "Not computed: n_blades must be in [2, 16]" in text
+    text, summary = _damping_needed(SimpleNamespace(model=_tongue(17, dissimilar=True)),
+                                    0.5, 8.0)
+    assert summary["lag_needed"] is None and "least lag and gear damping" in text

@@ -130,3 +130,20 @@ def test_report_refuses_a_spinup_rate_of_1e_300_before_computing(tmp_path, capsy
     err = one_line_error(capsys, ["report", "--model", path, "--out", tmp_path / "r.html"])
     assert "m.toml: [report] spinup rate_rpm_s must be in [" in err and \
         "got 1e-300" in err, err
+
+
+def test_design_of_32_blades_is_refused_in_one_line_before_computing(capsys, monkeypatch):
+    """``design --example tongue1984 --n-blades 32`` took 43 s (its failed-damper study by
+    the Floquet analysis, as n^3) and 100 blades more than 900 s; ``--only lag,margin``
+    (the multiblade answers) still takes them."""
+    import groundres.linear.bands as bands
+    import groundres.linear.design as design
+
+    def computed(*a, **k):
+        raise AssertionError("computed before the blade count was checked")
+    monkeypatch.setattr(design, "peak_growth", computed)
+    monkeypatch.setattr(bands, "unstable_bands", computed)
+    err = one_line_error(capsys, ["design", "--example", "tongue1984", "--n-blades", "32"])
+    assert err.startswith("groundres: error: n_blades must be in [2, 16] for the "
+                          "failed-damper study, got 32") and \
+        err.endswith("(--only lag,gear,margin)\n"), err

@@ -37,7 +37,8 @@ from ..validation import (MAX_GRID, check_count, check_distinct, check_int, chec
 
 __all__ = ["Design", "design", "design_method", "PARTS", "StabilisingDamping",
            "stabilising_damping", "FailedDamperStudy", "failed_damper_study",
-           "StabilityMargin", "stability_margin", "peak_growth", "DEGRADATION"]
+           "StabilityMargin", "stability_margin", "peak_growth", "DEGRADATION",
+           "MAX_FLOQUET_BLADES", "floquet_problem"]
 
 #: remaining fractions of one lag damper in the failed-damper study
 DEGRADATION = (0.5, 0.25, 0.1, 0.0)
@@ -62,6 +63,36 @@ def design_method(model, method: str = "auto") -> str:
         raise ModelError(f"method must be 'auto' or one of {', '.join(METHODS)}, got "
                          f"{method!r}")
     return method_for(model, method)
+
+
+#: Most blades of a rotor whose design answers integrate its individual-blade equations (a
+#: Floquet analysis of 2 (m + n) states over each rotor period): the failed-damper study,
+#: and a dissimilar rotor's lag, gear and margin answers. Each takes hundreds to thousands
+#: of speeds, each speed's work growing as n^3 (the study of a dissimilar rotor, blade by
+#: blade, as n^4): 16 blades, twice any helicopter's, take about 10 s for identical blades;
+#: 32 took 43 s and 100 more than 15 minutes, with nothing to show meanwhile. The
+#: multiblade answers (identical blades) take any rotor, up to MAX_BLADES.
+MAX_FLOQUET_BLADES = 16
+
+
+def floquet_problem(model, what: str) -> str | None:
+    """Why ``what`` (a design answer by the individual-blade equations) is not computed
+    for ``model``: None, or the reason (more than :data:`MAX_FLOQUET_BLADES` blades), the
+    one statement that :func:`design`, the study's functions and the report's
+    failed-damper paragraph give."""
+    n = _ground(model).n_blades
+    if n <= MAX_FLOQUET_BLADES:
+        return None
+    return (f"n_blades must be in [2, {MAX_FLOQUET_BLADES}] for {what}, got {n}: it "
+            f"integrates the individual-blade equations of the whole rotor at each of "
+            f"hundreds of speeds, work that grows as n^3 (32 blades took 43 s, 100 more "
+            f"than 15 minutes)")
+
+
+def _check_floquet(model, what: str) -> None:
+    problem = floquet_problem(model, what)
+    if problem is not None:
+        raise ModelError(problem)
 
 
 def _growth_function(ground, route: str):
@@ -186,6 +217,8 @@ def stabilising_damping(model, parameter: str, lo: float, hi: float, *, upper: f
     lo = check_real("speed range low", lo, 0.0, low_open=True)
     hi = check_real("speed range high", hi, lo, low_open=True)
     ground = _ground(model)
+    if design_method(ground, method) == "floquet":
+        _check_floquet(ground, f"the least {parameter} damping by the Floquet analysis")
     blades = np.asarray(ground.rotor.column("lag_damper"), dtype=float)
     current = float(blades.min()) if parameter == "lag" else 1.0
     weakest = int(np.argmin(blades)) if parameter == "lag" and np.ptp(blades) > 0 else None
@@ -353,6 +386,7 @@ def failed_damper_study(model, lo: float, hi: float, *, fractions=DEGRADATION,
     from .bands import unstable_bands
 
     ground = _ground(model)
+    _check_floquet(ground, "the failed-damper study")
     fr = tuple(check_real(f"fractions[{k}]", f, 0.0, 1.0) for k, f in enumerate(fractions))
     symmetric = ground.is_identical
     dampers = [b.lag_damper for b in ground.rotor.blades]
@@ -433,6 +467,7 @@ def stability_margin(model, speeds, *, method: str = "auto") -> StabilityMargin:
     ground = _ground(model)
     grid = check_speeds("speeds", speeds)
     if design_method(ground, method) == "floquet":
+        _check_floquet(ground, "the stability margin by the Floquet analysis")
         return _floquet_margin(ground, grid)
     from .modes import modal_response, state_matrix_of
 
@@ -552,6 +587,17 @@ def design(model, lo: float | None = None, hi: float | None = None, *, rpm=None,
         raise ModelError(f"parts must be from {', '.join(PARTS)}, got {list(parts)!r}")
     check_distinct("parts", parts, list(parts), "names a part")
     grid = np.linspace(lo, hi, check_count("n_speeds", n_speeds, 2, MAX_GRID))
+    # refused before any part is computed (the study came third, after lag and gear)
+    floquet = [p for p in parts if p == "failed" or method == "floquet"]
+    problem = floquet_problem(g, "the " + ", ".join(
+        {"failed": "failed-damper study", "lag": "least lag damping", "gear":
+         "least gear damping", "margin": "stability margin"}[p] for p in floquet)) \
+        if floquet else None
+    if problem is not None:
+        rest = [p for p in PARTS if p not in floquet and p in parts] or \
+            ([p for p in PARTS if p != "failed"] if method == "multiblade" else [])
+        raise ModelError(problem + (f"; the other parts take it: {', '.join(rest)} "
+                                    f"(--only {','.join(rest)})" if rest else ""))
     return Design(model=g, speed_range=(lo, hi),
                   lag=stabilising_damping(g, "lag", lo, hi, method=method)
                   if "lag" in parts else None,

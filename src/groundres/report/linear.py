@@ -7,6 +7,7 @@ unstable bands, :mod:`groundres.linear.design`). Speeds are in the model's unit
 
 from __future__ import annotations
 
+import html
 import math
 
 import numpy as np
@@ -36,9 +37,21 @@ def _band_rows(ctx, bands):
     return head, rows
 
 
-def _damping_needed(ctx, lo, hi):
-    from ..linear.design import stabilising_damping
+def _skipped(problem: str) -> str:
+    """The note a design paragraph leaves where its answer is not computed (the rotor has
+    more blades than its Floquet analysis takes): the section keeps its bands."""
+    return f'<p class="note">Not computed: {html.escape(problem)}.</p>'
 
+
+def _damping_needed(ctx, lo, hi):
+    from ..linear.design import design_method, floquet_problem, stabilising_damping
+
+    problem = floquet_problem(ctx.model, "the least lag and gear damping by the Floquet "
+                                         "analysis") \
+        if design_method(ctx.model) == "floquet" else None
+    if problem is not None:
+        return _skipped(problem), {"lag_needed": None, "gear_needed": None,
+                                   "nb_needed": None, "n0_needed": None}
     paper = ctx.model.paper if ctx.model.units == "scaled" else None
     lag = stabilising_damping(ctx.model, "lag", lo, hi)
     gear = stabilising_damping(ctx.model, "gear", lo, hi)
@@ -79,8 +92,11 @@ def _damping_needed(ctx, lo, hi):
 
 
 def _failed_dampers(ctx, lo, hi, nominal_bands):
-    from ..linear.design import DEGRADATION, failed_damper_study
+    from ..linear.design import DEGRADATION, failed_damper_study, floquet_problem
 
+    problem = floquet_problem(ctx.model, "the failed-damper study")
+    if problem is not None:
+        return "<h3>Failed and degraded lag dampers</h3>" + _skipped(problem), None
     study = failed_damper_study(ctx.model, lo, hi)
     si = ctx.si
     unit = "rpm" if si else "omega~"

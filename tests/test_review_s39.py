@@ -376,3 +376,31 @@ def test_the_report_notes_the_failed_damper_study_it_does_not_compute(no_design_
     text, summary = _damping_needed(SimpleNamespace(model=_tongue(17, dissimilar=True)),
                                     0.5, 8.0)
     assert summary["lag_needed"] is None and "least lag and gear damping" in text
+
+
+@pytest.mark.parametrize("name,n", [("tongue1984", 3), ("tongue1984", 8), ("tongue1984", 33),
+                                    ("hammond1974", 4), ("hammond1974", 7),
+                                    ("hammond1974_x", 6)])
+def test_the_multiblade_growth_rate_is_the_whole_matrixs_from_its_coupled_block(name, n):
+    # oracle: the largest real part of the eigenvalues of the whole multiblade matrix
+    from groundres.linear.modes import growth_rate, state_matrix_of
+    from groundres.model.components import Rotor
+
+    base = g.example(name)
+    model = base.with_rotor(Rotor.identical(n, base.rotor.blades[0]))
+    for w in np.linspace(*model.speed_range, 23):
+        whole = np.linalg.eigvals(state_matrix_of(*model.multiblade_mck(w))).real.max()
+        assert growth_rate(model, w) == pytest.approx(whole, rel=1e-9, abs=1e-12)
+
+
+def test_the_multiblade_growth_rate_solves_no_eigenproblem_growing_with_the_blades(
+        monkeypatch):
+    # design's least lag damping of 100 blades took 54 s: every trial speed solved the
+    # whole 2 (m + n) = 202-state eigenproblem; the coupled block has 2 (m + 2) = 6
+    from groundres.linear.modes import growth_rate
+
+    sizes, eigvals = [], np.linalg.eigvals
+    monkeypatch.setattr(np.linalg, "eigvals", lambda a: sizes.append(a.shape[-1]) or
+                        eigvals(a))
+    growth_rate(_tongue(100), 1.3)
+    assert sizes and max(sizes) <= 6, sizes

@@ -67,9 +67,24 @@ def _as_ground(model) -> GroundModel:
 
 
 def growth_rate(model, omega: float) -> float:
-    """Largest real part of the multiblade eigenvalues at rotor speed ``omega`` (1/s)."""
+    """Largest real part of the multiblade eigenvalues at rotor speed ``omega`` (1/s).
+
+    Only the fuselage and the cyclic pair ``lag 1c, lag 1s`` are coupled: the other
+    multiblade coordinates (the collective, the higher cyclic pairs, the differential)
+    are each one blade's own equation seen from the fixed frame, their roots those of
+    ``I s^2 + c s + k + e S W^2 = 0`` shifted by multiples of ``i W``, with the same real
+    parts. So the roots of that block of ``2 (m + 2)`` states and the blade's own give the
+    whole matrix's largest real part at a cost that does not grow with the blade count
+    (100 blades: design's least lag damping took 54 s by the whole matrix).
+    """
     ground = _as_ground(model)
-    return float(np.linalg.eigvals(state_matrix_of(*ground.multiblade_mck(omega))).real.max())
+    mass, damp, stiff = ground.multiblade_mck(omega)
+    m = ground.n_body
+    keep = np.r_[np.arange(m), m + 1, m + 2]                # the fuselage, lag 1c, lag 1s
+    block = np.ix_(keep, keep)
+    coupled = np.linalg.eigvals(state_matrix_of(mass[block], damp[block], stiff[block]))
+    own = np.roots([mass[m, m], damp[m, m], stiff[m, m]])   # lag 0: the blade's own roots
+    return float(max(coupled.real.max(), own.real.max()))
 
 
 def _whirl(vec, m: int):

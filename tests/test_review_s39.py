@@ -404,3 +404,28 @@ def test_the_multiblade_growth_rate_solves_no_eigenproblem_growing_with_the_blad
                         eigvals(a))
     growth_rate(_tongue(100), 1.3)
     assert sizes and max(sizes) <= 6, sizes
+
+
+def test_report_reliability_samples_beyond_the_sections_reach_are_refused_when_read(
+        tmp_path):
+    # 1e8 samples passed the table's check and failed when the report reached the section
+    # ("samples x speeds must be at most 100000000"), after computing the others
+    from groundres.io.reader import shipped_model_path
+    from groundres.report.options import read_report_options
+
+    text = open(shipped_model_path("hammond1974_hydraulic")).read() + """
+[uncertainty]
+samples = 100000000
+[uncertainty.parameters]
+lag_damper_N_m_s_per_rad = {distribution = "normal", mean = 4067.5, std = 80.0}
+"""
+    path = tmp_path / "m.toml"
+    for table, match in (("reliability = {samples = 100000000}",
+                          r"\[report\] reliability samples must be at most 2777777, got 1e\+08"),
+                         ("reliability = {seed = 1}",
+                          r"\[uncertainty\] samples must be at most 2777777 .*got 1e\+08")):
+        path.write_text(text + f"\n[report]\n{table}\n")
+        with pytest.raises(g.ModelError, match=match):
+            read_report_options(path, g.load_model(path))
+    path.write_text(text + "\n[report]\nreliability = {samples = 64}\n")
+    assert read_report_options(path, g.load_model(path))["reliability"]["samples"] == 64

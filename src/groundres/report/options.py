@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 
 from ..errors import ModelError
-from ..validation import check_int, check_real, check_seed
+from ..validation import check_count, check_real, check_seed
 
 __all__ = ["read_report_options", "REPORT_KEYS"]
 
@@ -96,11 +96,24 @@ def _check_ramp(path, value) -> dict:
     return out
 
 
+#: speeds of the report's reliability section (:mod:`groundres.report.requested`)
+RELIABILITY_SPEEDS = 36
+
+
+def _most_samples() -> int:
+    """The most samples the reliability section takes: its samples x speeds within
+    reliability's MAX_VALUES (1e8 samples were read here and refused only when the report
+    reached the section, after computing the others)."""
+    from ..studies.reliability import MAX_VALUES
+
+    return MAX_VALUES // RELIABILITY_SPEEDS
+
+
 def _check_sampling(path, value) -> dict:
     where = f"{path}: [report] reliability"
     out = dict(value)
     if "samples" in out:
-        out["samples"] = check_int(f"{where} samples", out["samples"], 1)
+        out["samples"] = check_count(f"{where} samples", out["samples"], 1, _most_samples())
     if "seed" in out:
         out["seed"] = check_seed(f"{where} seed", out["seed"])     # 2**64 failed late
     return out
@@ -144,4 +157,9 @@ def _check_against_model(path, options, model) -> None:
             reason = str(exc).removeprefix(f"{path}: ")
             raise ModelError(f"{path}: [report] reliability needs a valid [uncertainty] "
                              f"table: {reason}") from None
+        if "samples" not in options["reliability"] and (unc.samples or 0) > _most_samples():
+            raise ModelError(f"{path}: [uncertainty] samples must be at most "
+                             f"{_most_samples()} for the report's reliability section "
+                             f"({RELIABILITY_SPEEDS} speeds), got {unc.samples:.3g}; give "
+                             f"[report] reliability samples")
         options["reliability"] = options["reliability"] | {"uncertainty": unc}

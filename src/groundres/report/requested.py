@@ -16,6 +16,7 @@ import numpy as np
 
 from ..model.units import rpm_to_rad_s
 from .common import NotApplicable, figure, table
+from .options import RELIABILITY_SPEEDS
 
 __all__ = ["spinup_section", "reliability_section"]
 
@@ -77,7 +78,7 @@ def reliability_section(ctx):
         unc = read_uncertainty(ctx.model_file, ctx.model)
     lo, hi = ctx.speed_range
     unit = "rpm" if ctx.si else "omega~"
-    speeds = np.linspace(lo, hi, 36)
+    speeds = np.linspace(lo, hi, RELIABILITY_SPEEDS)
     samples = int(opts.get("samples", unc.samples or 1024))
     seed = opts.get("seed", unc.seed if unc.seed is not None else 0)
     with warnings.catch_warnings(record=True) as caught:    # a note on the page instead

@@ -251,7 +251,8 @@ def reliability(model, uncertainty: Uncertainty, speeds=None, *, rpm=None,
         raise ModelError(f"limit_cycle must be a LimitCycleBound (disturbance, bound, "
                          f"coordinate, method), got {type(limit_cycle).__name__} "
                          f"{limit_cycle!r}"[:200])
-    n = check_int("samples", (uncertainty.samples or 1024) if samples is None else samples, 1)
+    n = check_count("samples", (uncertainty.samples or 1024) if samples is None else samples,
+                    1, MAX_VALUES)          # 10**400 was printed whole, twice, in one line
     method = uncertainty.method if method is None else method
     seed = uncertainty.seed if seed is None else check_seed("seed", seed)
     threads = None if threads is None else check_count("threads", threads, 1, MAX_THREADS)

@@ -147,3 +147,22 @@ def test_design_of_32_blades_is_refused_in_one_line_before_computing(capsys, mon
     assert err.startswith("groundres: error: n_blades must be in [2, 16] for the "
                           "failed-damper study, got 32") and \
         err.endswith("(--only lag,gear,margin)\n"), err
+
+
+def test_workers_beyond_a_local_cluster_are_refused_before_starting_one(tmp_path, capsys,
+                                                                        monkeypatch):
+    """``--workers 99999999999999999999`` was taken by sweep and reliability, and the
+    local cluster's start hung."""
+    import groundres.studies.cluster as cluster
+
+    def started(*a, **k):
+        raise AssertionError("a cluster was started before --workers was checked")
+    monkeypatch.setattr(cluster, "dask_client", started)
+    path = _uncertain_model(tmp_path)
+    for workers in ("99999999999999999999", "257"):
+        for argv in (["reliability", "--model", path, "--samples", "8"],
+                     ["sweep", "--example", "tongue1984", "--analysis", "linear", "--grid",
+                      "nb=0.02:0.04:2", "--out", tmp_path / "s.nc"]):
+            err = one_line_error(capsys, argv + ["--workers", workers])
+            assert err == ("groundres: error: --workers must be an integer in [1, 256], "
+                           f"got {workers}\n"), err

@@ -96,7 +96,7 @@ def test_the_unit_typed_changes_neither_the_file_nor_the_keys(tmp_path, capsys):
     (["--analysis", "lco", "--grid", "lag_damper=1"], "grid parameter must be one of"),
     (["--analysis", "lco", "--rpm", "100", "--omega", "1"], "give one of --omega, --rpm"),
     (["--analysis", "lco", "--chunk-size", "0"], "--chunk-size must be an integer >= 1"),
-    (["--analysis", "lco", "--workers", "x"], "--workers must be an integer >= 1"),
+    (["--analysis", "lco", "--workers", "x"], "--workers must be an integer in [1, 256]"),
     (["--analysis", "lco", "--scheduler", "nohost"], "scheduler must be an address like"),
     (["--analysis", "junction", "--omega", "1:2:3"], "does not depend on the rotor speed"),
     # the junction solves for nb: a grid over it stored the same nb_critical twice

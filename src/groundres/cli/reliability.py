@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..io.units import Units, model_summary
+from ..studies.cluster import MAX_WORKERS
 from ..validation import MAX_SEED
 from ._model import int_option, parse_float
 from ._output import check_store_path, emit_json, exit_status
@@ -88,7 +89,7 @@ def register(sub) -> None:
                                                      "32 / speeds)")
     p.add_argument("--dask", action="store_true", help="run the chunks on a local Dask cluster")
     p.add_argument("--workers", metavar="N", help="workers of the local cluster, an integer "
-                                                  ">= 1 (default: CPUs)")
+                                                  f"in [1, {MAX_WORKERS}] (default: CPUs)")
     p.add_argument("--out", metavar="FILE.nc",
                    help="netCDF output; each finished chunk is stored in FILE.nc.parts, so the "
                         "same command resumes an interrupted run; the folder is kept after "
@@ -179,7 +180,7 @@ def run(args) -> int:
                    interval=args.interval, sobol_samples=_sobol(args.sobol),
                    chunk_size=int_option("chunk-size", args.chunk_size, 1), out=args.out,
                    overwrite=args.overwrite, limit_cycle=limit_cycle)
-    workers = int_option("workers", args.workers, 1)
+    workers = int_option("workers", args.workers, 1, MAX_WORKERS)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)       # power of two: said in --help
         if args.dask or workers is not None:

@@ -31,6 +31,7 @@ import numpy as np
 from ..errors import ModelError
 from ..io.units import Units, model_summary
 from ..status import Status
+from ..studies.cluster import MAX_WORKERS
 from ..validation import check_distinct, check_int, split_items
 from ._model import add_source_options, int_option, parse_float, source_model
 from ._output import check_store_path, emit_json
@@ -98,7 +99,7 @@ def register(sub) -> None:
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on this running Dask scheduler instead of a local cluster")
     p.add_argument("--workers", metavar="N", help="workers of the local cluster, an integer "
-                                                  ">= 1 (default: CPUs)")
+                                                  f"in [1, {MAX_WORKERS}] (default: CPUs)")
     p.add_argument("--overwrite", action="store_true", help="discard an existing output and "
                    "recompute (also when its OUT.parts folder is gone)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -159,7 +160,7 @@ def run(args) -> int:
                          f"at every value; drop --grid {solved[0]}")
     spec = make_spec(model, args.analysis, speeds, grid)
     chunk_size = int_option("chunk-size", args.chunk_size, 1)
-    workers = int_option("workers", args.workers, 1)
+    workers = int_option("workers", args.workers, 1, MAX_WORKERS)
     if args.scheduler and workers is not None:
         raise ModelError("--workers applies to a local cluster, not to --scheduler")
     if args.scheduler is not None:

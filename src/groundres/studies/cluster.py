@@ -18,12 +18,16 @@ import os
 import uuid
 
 from ..errors import ModelError
+from ..validation import check_count
 
 __all__ = ["dask_client", "check_scheduler", "check_client", "tasks"]
 
 
 #: the address schemes a Dask scheduler listens on
 SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+#: Most workers of a local cluster (one process each, on this machine): --workers
+#: 99999999999999999999 was taken and the cluster's start hung
+MAX_WORKERS = 256
 
 
 def check_client(client):
@@ -81,9 +85,10 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
         with contextlib.closing(client):
             yield client
         return
-    n = workers if workers is not None else (os.cpu_count() or 1)
+    n = workers if workers is not None else min(os.cpu_count() or 1, MAX_WORKERS)
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ModelError(f"workers must be an integer >= 1, got {workers!r}")
+    n = check_count("workers", n, 1, MAX_WORKERS)
     # the workers' statistical profiler samples every 10 ms: CPU taken from the sweep
     with dask.config.set({"distributed.worker.profile.enabled": False}):
         # worker processes log at CRITICAL only: a task's failure reaches the caller as its

@@ -37,6 +37,8 @@ import numpy as np
 
 from ..errors import ModelError
 from ..io.units import Units, model_summary
+from ..studies.cluster import MAX_WORKERS
+from ..validation import MAX_SEED
 from ._model import int_option, parse_float
 from ._output import check_store_path, emit_json, exit_status
 from ._speeds import add_speed_options, speeds_from_args, typed_unit
@@ -58,7 +60,8 @@ def register(sub) -> None:
     p.add_argument("--method", choices=("qmc", "mc"), help="scrambled Sobol' (qmc) or Monte "
                                                            "Carlo (mc) (default: the file's, "
                                                            "else qmc)")
-    p.add_argument("--seed", metavar="S", help="integer seed >= 0 (default: the file's, else 0)")
+    p.add_argument("--seed", metavar="S",
+                   help=f"integer seed in [0, {MAX_SEED}] (default: the file's, else 0)")
     add_speed_options(p, help_extra="; default: the file's [speeds], 36 speeds, 9 with "
                                     "--disturbance")
     p.add_argument("--confidence", metavar="C", default="0.95",
@@ -86,7 +89,7 @@ def register(sub) -> None:
                                                      "32 / speeds)")
     p.add_argument("--dask", action="store_true", help="run the chunks on a local Dask cluster")
     p.add_argument("--workers", metavar="N", help="workers of the local cluster, an integer "
-                                                  ">= 1 (default: CPUs)")
+                                                  f"in [1, {MAX_WORKERS}] (default: CPUs)")
     p.add_argument("--out", metavar="FILE.nc",
                    help="netCDF output; each finished chunk is stored in FILE.nc.parts, so the "
                         "same command resumes an interrupted run; the folder is kept after "
@@ -167,7 +170,7 @@ def run(args) -> int:
     speeds = speeds_from_args(args, model, default_count=_DEFAULT_SPEEDS if limit_cycle is None
                               else _DEFAULT_SPEEDS_LC)
     samples = int_option("samples", args.samples, 1)
-    seed = int_option("seed", args.seed, 0)
+    seed = int_option("seed", args.seed, 0, MAX_SEED)
     seed = seed if seed is not None else (uncertainty.seed if uncertainty.seed is not None
                                           else 0)
     confidence = parse_float("--confidence", args.confidence)
@@ -177,7 +180,7 @@ def run(args) -> int:
                    interval=args.interval, sobol_samples=_sobol(args.sobol),
                    chunk_size=int_option("chunk-size", args.chunk_size, 1), out=args.out,
                    overwrite=args.overwrite, limit_cycle=limit_cycle)
-    workers = int_option("workers", args.workers, 1)
+    workers = int_option("workers", args.workers, 1, MAX_WORKERS)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)       # power of two: said in --help
         if args.dask or workers is not None:

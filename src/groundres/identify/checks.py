@@ -11,6 +11,7 @@ NaN or inf in a channel, or a spike (a value  the channel is dropped with a warn
 over 1000 times its 99th-percentile           lag channels, for a lag angle) while
 distance from the median)                     another remains; else error
 time not increasing                           error (the line)
+a sample interval outside [1e-7, 10] s        error (the times' unit, or corrupt)
 a gap (a step over 1.5 times the median)      error (where, how long)
 uneven steps (jitter over 0.1 %, no gap)      resampled to the median step by cubic
                                               spline, with a warning
@@ -18,7 +19,7 @@ fewer than 64 samples                         error
 a channel clipped (runs of samples at its     the record starts after the last clipped
 extreme value: two runs, or one at the        sample, with a warning, if that keeps 60 %
 start)                                        of it; else error
-rotor speed <= 0 in ``rpm``                   error
+rotor speed in ``rpm`` not in (0, 954929]     error
 a constant channel (no motion)                dropped with a warning; error if every
                                               channel is
 ============================================  =========================================
@@ -29,16 +30,17 @@ judged where the modes are known (:mod:`groundres.identify.analysis`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import MAX_BLADES
+from ..validation import MAX_BLADES, MAX_RPM
 from .multiblade import blade_columns_problem
 from .records import Record
 
-__all__ = ["check_record", "MIN_SAMPLES", "clipped_span"]
+__all__ = ["check_record", "MIN_SAMPLES", "STEP_RANGE", "clipped_span"]
 
 #: fewest samples of a record
 MIN_SAMPLES = 64
@@ -48,6 +50,11 @@ _GAP = 1.5
 _JITTER = 1e-3
 #: a clipped channel: at least this many runs of >= 3 samples at its extreme
 _CLIP_RUN = 3
+#: sample intervals taken, s: a ground-resonance record resolves modes of about 0.1 to
+#: 100 Hz, which a step of 10 s (Nyquist 0.05 Hz) already cannot, and no recorder samples
+#: faster than every 1e-7 s (10 MHz); a step outside is a time column in another unit, or
+#: corrupt (times scaled by 1e300 gave eight modes at 1e-299 rad/s, exit status 0)
+STEP_RANGE = (1e-7, 10.0)
 
 
 def _where(rec: Record, i: int) -> str:
@@ -108,6 +115,27 @@ def _dropped(rec: Record, bad, what: str, none_left: str) -> Record:
     return rec.without(drop).with_warning(f"{rec.source}: {what}: dropped{lags}")
 
 
+def _header_blades(rec: Record) -> int:
+    """The blade count of a record's ``# n_blades = N`` header line (CSV) or ``n_blades``
+    attribute (netCDF), read as text: an integral number in any form (``4``, ``4.0``, a
+    netCDF writer's float attribute) is that integer; anything else, or a count outside a
+    model's range, ModelError naming the file, the line or attribute and the value
+    (``4.0`` was refused as "not an integer", ``4.5`` would have been)."""
+    text = str(rec.metadata["n_blades"]).strip()
+    where = (f"attribute n_blades = {text!r}" if rec.source.lower().endswith(".nc") else
+             f"header line 'n_blades = {text}'")
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not value.is_integer():
+        raise ModelError(f"{rec.source}: {where}: the number of blades must be an integer "
+                         f"in [2, {MAX_BLADES}]")
+    if not 2 <= value <= MAX_BLADES:            # a model's range: its records read back
+        raise ModelError(f"{rec.source}: {where}: a rotor has 2 to {MAX_BLADES} blades")
+    return int(value)
+
+
 def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
     """The lag columns must be every blade's, lag1 .. lagN with N >= 3, for the multiblade
     transform (N is ``n_blades``, else the record's ``# n_blades = N`` header line, else
@@ -118,15 +146,8 @@ def _rotor_columns(rec: Record, n_blades: int | None) -> Record:
     lags = rec.lag_names
     if not lags:
         return rec
-    if n_blades is None and "n_blades" in rec.metadata:          # a '# n_blades = N' line
-        try:
-            n_blades = int(rec.metadata["n_blades"])
-        except ValueError:
-            raise ModelError(f"{rec.source}: header line 'n_blades = "
-                             f"{rec.metadata['n_blades']}': not an integer") from None
-        if not 2 <= n_blades <= MAX_BLADES:     # a model's range: its records read back
-            raise ModelError(f"{rec.source}: header line 'n_blades = {n_blades}': a rotor "
-                             f"has 2 to {MAX_BLADES} blades")
+    if n_blades is None and "n_blades" in rec.metadata:
+        n_blades = _header_blades(rec)
     why = blade_columns_problem(lags, n_blades)
     if why is None:
         return rec
@@ -148,6 +169,12 @@ def _time_steps(rec: Record) -> Record:
         raise ModelError(f"{rec.source}: column {rec.column('time')!r}: time does not "
                          f"increase at {_where(rec, i)}")
     med = float(np.median(step))
+    low, high = STEP_RANGE
+    if not low * (1 - 1e-9) <= med <= high * (1 + 1e-9):      # a step of 1e-7 has round-off
+        raise ModelError(f"{rec.source}: column {rec.column('time')!r}: a sample interval "
+                         f"of {med:.4g} s (the median step); it must be in "
+                         f"[{low:g}, {high:g}] s: are the times in "
+                         f"seconds?")
     if np.any(step > _GAP * med):
         i = int(np.flatnonzero(step > _GAP * med)[0])
         raise ModelError(f"{rec.source}: column {rec.column('time')!r}: a gap of "
@@ -237,10 +264,12 @@ def check_record(rec: Record, n_blades: int | None = None) -> Record:
     rec = _rotor_columns(rec, n_blades)
     rec = _finite(rec)
     rec = _time_steps(rec)
-    if rec.rpm is not None and np.any(rec.rpm <= 0):
-        i = int(np.flatnonzero(rec.rpm <= 0)[0])
+    # the range of --rpm and of a model's speeds (2.6e302 rpm was analysed and echoed)
+    outside = None if rec.rpm is None else ~((rec.rpm > 0) & (rec.rpm <= MAX_RPM))
+    if outside is not None and np.any(outside):
+        i = int(np.flatnonzero(outside)[0])
         raise ModelError(f"{rec.source}: column {rec.column('rpm')!r}: rotor speed "
-                         f"{rec.rpm[i]:g} at {_where(rec, i)}; it must be > 0")
+                         f"{rec.rpm[i]:g} at {_where(rec, i)}; it must be in (0, {MAX_RPM}]")
     rec = _clipping(rec)
     rec = _constant(rec)
     if not rec.channels:

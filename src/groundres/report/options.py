@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 
 from ..errors import ModelError
-from ..validation import check_int, check_real
+from ..validation import check_count, check_real, check_seed
 
 __all__ = ["read_report_options", "REPORT_KEYS"]
 
@@ -33,9 +33,10 @@ def read_report_options(path, model=None) -> dict:
     Keys, types and values are checked here, before anything is computed: the
     ramp's speeds and rate in the ranges of ``groundres spinup`` (speeds in
     ``(0, 1e5]`` rpm or ``(0, 1e3]`` omega~, rate in ``(0, 1e6]``, the two speeds
-    different), ``samples`` an integer >= 1 and ``seed`` >= 0 as
+    different), ``samples`` an integer >= 1 and ``seed`` in [0, 2**63 - 1] as
     :func:`~groundres.studies.reliability.reliability` takes them. With
-    ``model`` (the file's) the ramp's units must be the model's, and
+    ``model`` (the file's) the ramp's units must be the model's, its rate at least
+    :func:`~groundres.timedomain.ramp.least_rate` (as ``groundres spinup --rate``), and
     ``reliability`` needs the file's ``[uncertainty]`` table
     (:func:`~groundres.studies.uncertainty.read_uncertainty`, read here; the
     section uses it from the context's ``options``).
@@ -95,14 +96,44 @@ def _check_ramp(path, value) -> dict:
     return out
 
 
+#: speeds of the report's reliability section (:mod:`groundres.report.requested`)
+RELIABILITY_SPEEDS = 36
+
+
+def _most_samples() -> int:
+    """The most samples the reliability section takes: its samples x speeds within
+    reliability's MAX_VALUES (1e8 samples were read here and refused only when the report
+    reached the section, after computing the others)."""
+    from ..studies.reliability import MAX_VALUES
+
+    return MAX_VALUES // RELIABILITY_SPEEDS
+
+
 def _check_sampling(path, value) -> dict:
     where = f"{path}: [report] reliability"
     out = dict(value)
     if "samples" in out:
-        out["samples"] = check_int(f"{where} samples", out["samples"], 1)
+        out["samples"] = check_count(f"{where} samples", out["samples"], 1, _most_samples())
     if "seed" in out:
-        out["seed"] = check_int(f"{where} seed", out["seed"], 0)
+        out["seed"] = check_seed(f"{where} seed", out["seed"])     # 2**64 failed late
     return out
+
+
+def _check_ramp_rate(path, ramp, model) -> None:
+    """The ramp's rate at least the least :func:`~groundres.timedomain.ramp.spinup` takes
+    from its first to its last speed (``groundres spinup``'s ``--rate`` check, the same
+    function): 1e-300 rpm/s failed only when the report reached its spin-up section,
+    after computing the others."""
+    from ..model.units import rpm_to_rad_s
+    from ..timedomain.ramp import check_rates
+
+    si = "rpm_from" in ramp
+    a, b, key = ("rpm_from", "rpm_to", "rate_rpm_s") if si else ("omega_from", "omega_to",
+                                                                 "rate")
+    per = float(rpm_to_rad_s(1.0)) if si else 1.0
+    check_rates(f"{path}: [report] spinup {key}", [ramp[key] * per], model, ramp[a] * per,
+                ramp[b] * per, per=per, speed=per, rate_unit="rpm/s" if si else
+                "omega~ per unit tau", speed_unit="rpm" if si else "omega~")
 
 
 def _check_against_model(path, options, model) -> None:
@@ -118,6 +149,7 @@ def _check_against_model(path, options, model) -> None:
                     "omega_from, omega_to, rate (a nondimensional file)")
             raise ModelError(f"{path}: [report] spinup: {given} do not fit this model; "
                              f"give {want}")
+        _check_ramp_rate(path, ramp, model)
     if "reliability" in options:
         try:
             unc = read_uncertainty(path, model)
@@ -125,4 +157,9 @@ def _check_against_model(path, options, model) -> None:
             reason = str(exc).removeprefix(f"{path}: ")
             raise ModelError(f"{path}: [report] reliability needs a valid [uncertainty] "
                              f"table: {reason}") from None
+        if "samples" not in options["reliability"] and (unc.samples or 0) > _most_samples():
+            raise ModelError(f"{path}: [uncertainty] samples must be at most "
+                             f"{_most_samples()} for the report's reliability section "
+                             f"({RELIABILITY_SPEEDS} speeds), got {unc.samples:.3g}; give "
+                             f"[report] reliability samples")
         options["reliability"] = options["reliability"] | {"uncertainty": unc}

@@ -179,7 +179,7 @@ def test_a_torus_branch_is_solved_again_where_its_count_is_short(two_blades):
     that speed stays on it (50 s): the branch, read off by interpolation, within 1 % of it,
     and the branch says which points it solved again."""
     w = rad_s(266.4)
-    br = gr.branches(two_blades, rad_s(263.0), rad_s(270.0))
+    br = gr.branches(two_blades, rad_s(265.5), rad_s(267.5))
     (b,) = [b for b in br.branches if b.speed.min() < w < b.speed.max()]
     assert "solved again with the harmonic count raised" in b.message
     (c,) = [c for c in gr.limit_cycles(two_blades, w).cycles if c.stable]

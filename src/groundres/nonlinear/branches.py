@@ -13,6 +13,7 @@ Tongue 1984, Fig. 10) are found from them by one rule for every method.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -341,7 +342,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
         options["max_lag"] = check_real("max_lag", options["max_lag"], 0.0, low_open=True)
     limit = math.inf if options["max_lag"] is None else options["max_lag"]
     bands = unstable_bands(g, lo, hi)
-    traced, out, bad = [], [], []
+    traced, out, bad, points = [], [], [], []
     raised = _Raised(g)
     for first, fallbacks in _seed_speeds(lo, hi, n_seeds, bands):
         for i, w in enumerate([first] + fallbacks):
@@ -351,7 +352,9 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
                     continue            # traced, or outside the small-angle equations
                 hb = harmonic_branch(g, start, lo, hi, **options)
                 traced.append(hb)
-                out.append(_from_harmonic_branch(g, hb, bands, raised))
+                branch, final = _from_harmonic_branch(g, hb, bands, raised)
+                out.append(branch)
+                points.append(final)
                 if not hb.success:
                     bad.append(hb.message)
             if i == 0 and found:
@@ -362,11 +365,15 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     keep = [k for k, hb in enumerate(traced) if not any(
         (len(other.cycles), j) > (len(hb.cycles), k) and all(_on(other, c) for c in hb.cycles)
         for j, other in enumerate(traced))]
-    traced, out = [traced[k] for k in keep], [out[k] for k in keep]
-    out += _locked(g, bands, bad)
+    out, points = [out[k] for k in keep], [points[k] for k in keep]
+    for branch, final in _locked(g, bands, bad):
+        out.append(branch)
+        points.append(final)
     status = Status.FAILED if bad else Status.SUCCESS
+    # raw: each branch's HarmonicBranch with the cycles it draws (the raised points', the
+    # locked branches' too), from which the report's tables and check take their cycles
     return Branches(model=g, speed_range=(lo, hi), method="hb", branches=tuple(out),
-                    status=status, message="; ".join(bad), raw=tuple(traced))
+                    status=status, message="; ".join(bad), raw=tuple(points))
 
 
 #: how near (relative speed) a branch end that shrank onto rest must lie to a band edge to
@@ -381,8 +388,9 @@ def _locked(g: GroundModel, bands, bad) -> list:
     harmonic balance's torus has none there, and without it the band's edges read as jumps
     to a motion that grows where :func:`~groundres.nonlinear.limit_cycles.limit_cycles`
     finds a stable locked cycle); a band whose search finds none adds its reason to
-    ``bad``."""
+    ``bad``. Each as ``(Branch, HarmonicBranch)``, the latter holding its cycles."""
     from .harmonic import HarmonicSolver
+    from .harmonic_branch import HarmonicBranch
     from .harmonic_locked import locked_branch, rest_multiplier
     from .harmonic_model import LOCKED, harmonic_route
 
@@ -400,8 +408,10 @@ def _locked(g: GroundModel, bands, bad) -> list:
         if not cycles:
             bad.append(message)
             continue
-        out.append(_branch_of(g, np.array([c.speed for c in cycles]), cycles, [], bands,
-                              Status.SUCCESS, message))
+        speed = np.array([c.speed for c in cycles])
+        out.append((_branch_of(g, speed, cycles, [], bands, Status.SUCCESS, message),
+                    HarmonicBranch(model=g, parameter="speed", values=speed, cycles=cycles,
+                                   status=Status.SUCCESS, message=message)))
     return out
 
 
@@ -450,11 +460,14 @@ class _Raised:
         return tuple(out), note
 
 
-def _from_harmonic_branch(g, hb, bands=(), raised=None) -> Branch:
+def _from_harmonic_branch(g, hb, bands=(), raised=None) -> tuple:
+    """``(Branch, HarmonicBranch)`` of the continuation ``hb``: its short points solved
+    again (``raised``), the second ``hb`` holding the cycles the first draws."""
     cycles, note = raised(hb.cycles) if raised is not None else (hb.cycles, "")
     message = "; ".join(m for m in (hb.message, note) if m)
-    return _branch_of(g, np.asarray(hb.values, dtype=float), cycles, hb.folds, bands,
-                      hb.status, message)
+    branch = _branch_of(g, np.asarray(hb.values, dtype=float), cycles, hb.folds, bands,
+                        hb.status, message)
+    return branch, dataclasses.replace(hb, cycles=tuple(cycles))
 
 
 def _branch_of(g, speed, cyc, hb_folds, bands, status, message) -> Branch:

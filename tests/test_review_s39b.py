@@ -1,0 +1,44 @@
+"""Review of s39 (10e6916..a719a29): the rotor-locked branches in ``branches`` and what the
+report takes from them. The case: tongue1984 with 2 blades, whose band 0.7806-1.0007
+omega~ loses stability through a real Floquet multiplier (1.57 a revolution at its
+centre); ``lco`` there finds a stable locked cycle (x 0.311 x~ at 0.89 omega~, which
+``simulate`` started from rest settles on)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+
+import groundres as gr
+
+DATA = Path(gr.__file__).parent / "data"
+
+
+@pytest.fixture(scope="module")
+def locked_band(tmp_path_factory):
+    """branches (hb) over the locked band of the 2-bladed tongue1984 only (2.3 s)."""
+    text = (DATA / "tongue1984.toml").read_text().replace("n_blades = 4", "n_blades = 2")
+    path = tmp_path_factory.mktemp("s39b") / "t2.toml"
+    path.write_text(text)
+    g = gr.load_model(path)
+    return g, gr.branches(g, 0.77, 1.01, method="hb")
+
+
+def test_raw_holds_the_locked_branch_points(locked_band):
+    # the report's cycle table and check section take their harmonic-balance cycles from
+    # Branches.raw: the locked branch was drawn but missing there, so the check said 'the
+    # approximation has rest, the simulation is periodic' at 0.7814 and 0.87 omega~
+    from groundres.report.check import _known_cycles
+    from groundres.report.sections import _branch_points
+
+    g, b = locked_band
+    (branch,) = b.branches
+    assert branch.stable.all() and branch.speed.size >= 20
+    points = _branch_points(g, b)
+    assert [c.speed for c in points] == list(branch.speed)
+    at = [float(branch.speed[3]), float(branch.speed[12])]
+    known = _known_cycles(SimpleNamespace(cache={"branches": b}, model=g), at)
+    assert sorted(c.speed for c in known.cycles) == sorted(at)
+    assert all(c.stable and c.amplitudes["x"] > 0.01 for c in known.cycles)

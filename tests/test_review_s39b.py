@@ -42,3 +42,16 @@ def test_raw_holds_the_locked_branch_points(locked_band):
     known = _known_cycles(SimpleNamespace(cache={"branches": b}, model=g), at)
     assert sorted(c.speed for c in known.cycles) == sorted(at)
     assert all(c.stable and c.amplitudes["x"] > 0.01 for c in known.cycles)
+
+
+def test_the_locked_branch_meets_rest_at_both_band_edges(locked_band):
+    # its first point (0.78145 omega~, 0.4 % of the band's width in) is 6 % of the branch's
+    # largest amplitude, above the continuation's 5 % rule for an end that shrank onto
+    # rest: the band's lower edge read as a jump up to a motion that grows (the report's
+    # glance: 'Jump with speed increasing at 0.7806 omega~: 0 x~ (scaled) to a motion that
+    # grows (no stable state known)') beside the stable branch
+    g, b = locked_band
+    (band,) = gr.unstable_bands(g, 0.77, 1.01)
+    (branch,) = b.branches
+    assert branch.edges == pytest.approx((band.low, band.high), rel=1e-12)
+    assert b.jumps == ()

@@ -409,10 +409,25 @@ def _locked(g: GroundModel, bands, bad) -> list:
             bad.append(message)
             continue
         speed = np.array([c.speed for c in cycles])
-        out.append((_branch_of(g, speed, cycles, [], bands, Status.SUCCESS, message),
+        out.append((_branch_of(g, speed, cycles, [], bands, Status.SUCCESS, message,
+                               edges=_locked_edges(b, speed, cycles)),
                     HarmonicBranch(model=g, parameter="speed", values=speed, cycles=cycles,
                                    status=Status.SUCCESS, message=message)))
     return out
+
+
+def _locked_edges(band, speed, cycles) -> tuple:
+    """The band edges a locked branch meets rest at: each end its continuation reached
+    (the outermost of locked_branch's speeds, within 1 % of the band's width of the edge:
+    0.4 % at 24 points) at an amplitude still falling towards it (below a quarter of the
+    branch's largest; the square-root growth off the neutral point gives about 9 % there).
+    The continuation's rule (an end below 5 % of the largest) missed one: tongue1984 with 2
+    blades, its locked branch from 0.78145 omega~ (6 %) beside the band's 0.78058, read as
+    a jump up to a motion that grows there."""
+    size = np.array([max(c.body_amplitudes.values()) for c in cycles])
+    reach = 0.01 * (band.high - band.low)
+    return tuple(float(e) for e, k in ((band.low, 0), (band.high, -1))
+                 if abs(speed[k] - e) <= reach and size[k] < 0.25 * size.max())
 
 
 #: a branch point whose fixed count holds more than this of the fuselage's motion in its
@@ -470,9 +485,10 @@ def _from_harmonic_branch(g, hb, bands=(), raised=None) -> tuple:
     return branch, dataclasses.replace(hb, cycles=tuple(cycles))
 
 
-def _branch_of(g, speed, cyc, hb_folds, bands, status, message) -> Branch:
+def _branch_of(g, speed, cyc, hb_folds, bands, status, message, edges=None) -> Branch:
     """A Branch of harmonic-balance cycles ``cyc`` at ``speed`` with the continuation's
-    folds ``(value, cycle)``."""
+    folds ``(value, cycle)``; ``edges`` where they are known (else the ends that shrank
+    onto rest)."""
     names = g.fuselage.names
     amps = {n: np.array([c.body_amplitudes[n] for c in cyc]) for n in names}
     folds = []
@@ -491,7 +507,8 @@ def _branch_of(g, speed, cyc, hb_folds, bands, status, message) -> Branch:
         return float(near) if near is not None and abs(near - w) <= EDGE_SNAP * abs(w) \
             else float(w)
 
-    edges = tuple(edge(speed[k]) for k in (0, -1) if size[k] < 0.05 * size.max())
+    if edges is None:
+        edges = tuple(edge(speed[k]) for k in (0, -1) if size[k] < 0.05 * size.max())
     return Branch(speed=speed, frequency=np.array([c.frequency for c in cyc]), amplitudes=amps,
                   lag_amplitude=np.array([c.lag_amplitude for c in cyc]),
                   stable=np.array([c.stable for c in cyc]), folds=tuple(folds), edges=edges,

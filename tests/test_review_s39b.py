@@ -55,3 +55,19 @@ def test_the_locked_branch_meets_rest_at_both_band_edges(locked_band):
     (branch,) = b.branches
     assert branch.edges == pytest.approx((band.low, band.high), rel=1e-12)
     assert b.jumps == ()
+
+
+def test_the_glance_says_the_check_measured_nothing_where_no_exact_answer_settled():
+    # s39's n_unsettled left the unsettled rows out of the error; where every row was
+    # unsettled the glance then said nothing of the check at all (its section 'success')
+    from groundres.report.common import glance
+
+    ctx = SimpleNamespace(si=True, speed=lambda w: w, length_label="m")
+    check = {"method": "hb", "n_compared": 3, "n_speeds": 3, "max_error_percent": None,
+             "max_lag_error_percent": None, "n_unsettled": 3, "no_exact_cycle": []}
+    text = glance({"check": check}, {}, ctx)
+    assert "not measured, the exact answer did not settle at any of the 3 cycles" in text
+    settled = dict(check, max_error_percent=0.5, n_unsettled=1)
+    assert "error up to 0.5 %, 3 cycles at 3 speeds checked (1 whose" in glance(
+        {"check": settled}, {}, ctx)
+    assert "Approximation" not in glance({"check": dict(check, n_unsettled=0)}, {}, ctx)

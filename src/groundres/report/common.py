@@ -157,6 +157,11 @@ def glance(summary: dict, labels: dict, ctx: Context) -> str:
                      + f", {chk['n_compared']} cycles at {chk['n_speeds']} speeds checked"
                      + (f" ({chk['n_unsettled']} whose exact answer did not settle not "
                         f"counted)" if chk.get("n_unsettled") else "") + ".")
+    elif chk.get("n_unsettled"):
+        # every exact answer was still drifting: no error counted, and none may be implied
+        items.append(f"Approximation against the exact answer: not measured, the exact "
+                     f"answer did not settle at any of the {chk['n_unsettled']} cycles "
+                     f"checked; see the check section.")
     if chk.get("no_exact_cycle"):
         where = ", ".join(f"{ctx.speed(w):.4g}" for w in chk["no_exact_cycle"])
         items.append(f"The approximation's stable cycle at {where} {unit} has no counterpart in "

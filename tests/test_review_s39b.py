@@ -71,3 +71,51 @@ def test_the_glance_says_the_check_measured_nothing_where_no_exact_answer_settle
     assert "error up to 0.5 %, 3 cycles at 3 speeds checked (1 whose" in glance(
         {"check": settled}, {}, ctx)
     assert "Approximation" not in glance({"check": dict(check, n_unsettled=0)}, {}, ctx)
+
+
+@pytest.fixture(scope="module")
+def two_blade_locked(tmp_path_factory):
+    """The 2-bladed hammond1974_hydraulic and its locked cycle at 17.8 rad/s (0.3 s)."""
+    from groundres.nonlinear.harmonic_locked import locked_cycles
+
+    text = (DATA / "hammond1974_hydraulic.toml").read_text().replace("n_blades = 4",
+                                                                     "n_blades = 2")
+    path = tmp_path_factory.mktemp("s39b") / "b2.toml"
+    path.write_text(text)
+    g = gr.load_model(path)
+    (cycle,) = locked_cycles(g, 17.8).cycles
+    return g, cycle
+
+
+def test_a_locked_cycle_does_not_seed_the_torus_and_says_which_route_it_does(
+        two_blade_locked):
+    # the torus (a 2-blade rotor's default route) shares the locked route's coordinates:
+    # the seed was taken, transferred onto the torus as zeros, and Newton failed 'singular:
+    # the Jacobian is singular' (limit_cycles(seeds=[it]): FAILED, the locked search skipped)
+    from groundres.errors import ModelError
+    from groundres.nonlinear.harmonic import harmonic_cycle
+    from groundres.nonlinear.harmonic_cycles import harmonic_cycles
+
+    g, locked = two_blade_locked
+    assert locked.route == "locked"
+    with pytest.raises(ModelError, match=r"route 'locked' does not seed the 'torus' route.*"
+                                         r"give route='locked'"):
+        harmonic_cycle(g, 17.8, locked)
+    with pytest.raises(ModelError, match="does not seed the 'torus' route"):
+        harmonic_cycles(g, 17.8, cycles=[locked])
+    on = harmonic_cycle(g, 18.0, locked, route="locked")
+    assert on.success and on.route == "locked" and on.frequency == pytest.approx(18.0)
+
+
+def test_a_torus_cycle_does_not_seed_the_locked_route(two_blade_locked):
+    # the converse: the torus's coefficients read as one revolution's, its period taken
+    # from round(W / a)
+    from groundres.errors import ModelError
+    from groundres.nonlinear.harmonic import harmonic_cycle
+    from groundres.nonlinear.harmonic_cycles import harmonic_cycles
+
+    g, _ = two_blade_locked
+    (torus,) = harmonic_cycles(g, 27.0, harmonics=(5, 3), tol=None).cycles
+    assert torus.route == "torus"
+    with pytest.raises(ModelError, match="route 'torus' does not seed the 'locked' route"):
+        harmonic_cycle(g, 27.0, torus, route="locked")

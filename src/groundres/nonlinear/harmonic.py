@@ -161,6 +161,16 @@ class HarmonicSolver:
                 raise ModelError(f"a HarmonicCycle seed must have this route's coordinates "
                                  f"({', '.join(self.names)}), got ({', '.join(source.coordinates)}"
                                  f"): route {source.route!r} against {self.route!r}")
+            if (source.route == LOCKED) != (self.route == LOCKED):
+                # the torus and the locked route share their coordinates, not their bases:
+                # a locked seed went onto the torus as zeros (a singular Jacobian at once)
+                raise ModelError(
+                    f"a HarmonicCycle of route {source.route!r} does not seed the "
+                    f"{self.route!r} route: a rotor-locked steady state has no frequency of "
+                    f"its own beside the rotor's, a torus has one"
+                    + ("; give route='locked' to follow it" if source.route == LOCKED else
+                       "; the locked route is seeded by a locked cycle or by the rest "
+                       "state's mode (harmonic_locked.locked_cycles)"))
             a = source.frequencies[0] if self.route != LOCKED else \
                 speed / revolutions(source.speed, source.frequencies)
             return source.basis.transfer(source.coefficients, basis), self.omega(a, speed)

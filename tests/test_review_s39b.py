@@ -119,3 +119,35 @@ def test_a_torus_cycle_does_not_seed_the_locked_route(two_blade_locked):
     assert torus.route == "torus"
     with pytest.raises(ModelError, match="route 'torus' does not seed the 'locked' route"):
         harmonic_cycle(g, 27.0, torus, route="locked")
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"multiplier": "a"}, "multiplier must be a real number"),
+    ({"multiplier": float("nan")}, "multiplier must be a finite number"),
+])
+def test_locked_cycles_checks_a_given_multiplier(two_blade_locked, kwargs, match):
+    # 'a' reached abs() as a TypeError; nan passed 'abs(mu) <= 1' and was solved as a
+    # period-doubled (negative) multiplier
+    from groundres.errors import ModelError
+    from groundres.nonlinear.harmonic_locked import locked_cycles
+
+    g, _ = two_blade_locked
+    with pytest.raises(ModelError, match=match):
+        locked_cycles(g, 17.8, **kwargs)
+
+
+@pytest.mark.parametrize("args, kwargs, match", [
+    (("x", 18.8), {}, "lo must be a real number"),
+    ((18.8, 17.2), {}, r"hi must be greater than lo, got \[18.8, 17.2\]"),
+    ((17.2, 18.8), {"n_points": 2.5}, "n_points must be an integer"),
+    ((17.2, 18.8), {"n_points": 0}, "n_points must be an integer >= 1"),
+])
+def test_locked_branch_checks_its_band_and_points(two_blade_locked, args, kwargs, match):
+    # 'x' was a ValueError from float(); an inverted band was followed (14 points, 'ended
+    # short'), 2.5 points taken as 2 and 0 as the centre alone
+    from groundres.errors import ModelError
+    from groundres.nonlinear.harmonic_locked import locked_branch
+
+    g, _ = two_blade_locked
+    with pytest.raises(ModelError, match=match):
+        locked_branch(g, *args, **kwargs)

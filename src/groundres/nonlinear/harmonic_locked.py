@@ -33,7 +33,7 @@ import numpy as np
 
 from ..errors import ModelError
 from ..status import at_speed
-from ..validation import MAX_SPEED, check_real
+from ..validation import MAX_SPEED, check_count, check_real
 from .harmonic import START, HarmonicSolver, harmonic_counts, revolutions, solver_for
 from .harmonic_model import LOCKED
 from .harmonic_results import HarmonicCycles, same_cycle
@@ -121,6 +121,8 @@ def locked_cycles(model, speed: float, *, harmonics=None, tol: float | None = 1e
         tol = check_real("tol", tol, 0.0, 1.0, low_open=True)
     if multiplier is None:
         multiplier = rest_multiplier(s.equivalent_model, w)[1]
+    else:                   # nan went on as period-doubled, 'a' a TypeError from abs
+        multiplier = check_real("multiplier", multiplier)
     if multiplier is None or abs(multiplier) <= 1.0:
         return HarmonicCycles(model=s.model, speed=w, cycles=(), messages=(at_speed(
             s.model, w, "the rest state has no growing real Floquet multiplier: no "
@@ -180,13 +182,18 @@ def locked_branch(model, lo: float, hi: float, *, harmonics=None, n_points: int 
     that side, said in ``message``), each with its multipliers. The branch a sweep draws
     where harmonic balance's torus has none."""
     s = solver_for(model, LOCKED, solver)
-    lo, hi = float(lo), float(hi)
+    # float() took 'x' as a ValueError and hi < lo as a band, 2.5 points as 2
+    lo = check_real("lo", lo, 0.0, MAX_SPEED, low_open=True)
+    hi = check_real("hi", hi, 0.0, MAX_SPEED, low_open=True)
+    if not hi > lo:
+        raise ModelError(f"hi must be greater than lo, got [{lo:g}, {hi:g}]")
+    n_points = check_count("n_points", n_points, 1, 10_000)
     h = START[LOCKED] if harmonics is None else harmonic_counts(harmonics, LOCKED)
     centre = 0.5 * (lo + hi)
     first = locked_cycles(s.model, centre, harmonics=h, tol=None, solver=s)
     if not first.cycles:
         return (), " ".join(first.messages)
-    t = 0.5 * (1.0 - np.cos(np.pi * np.linspace(0.0, 1.0, int(n_points) + 2)[1:-1]))
+    t = 0.5 * (1.0 - np.cos(np.pi * np.linspace(0.0, 1.0, n_points + 2)[1:-1]))
     grid = lo + (hi - lo) * t
     out, notes = [], []
     for start in first.cycles:

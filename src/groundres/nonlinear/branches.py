@@ -13,6 +13,7 @@ Tongue 1984, Fig. 10) are found from them by one rule for every method.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -341,7 +342,7 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
         options["max_lag"] = check_real("max_lag", options["max_lag"], 0.0, low_open=True)
     limit = math.inf if options["max_lag"] is None else options["max_lag"]
     bands = unstable_bands(g, lo, hi)
-    traced, out, bad = [], [], []
+    traced, out, bad, points = [], [], [], []
     raised = _Raised(g)
     for first, fallbacks in _seed_speeds(lo, hi, n_seeds, bands):
         for i, w in enumerate([first] + fallbacks):
@@ -351,7 +352,9 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
                     continue            # traced, or outside the small-angle equations
                 hb = harmonic_branch(g, start, lo, hi, **options)
                 traced.append(hb)
-                out.append(_from_harmonic_branch(g, hb, bands, raised))
+                branch, final = _from_harmonic_branch(g, hb, bands, raised)
+                out.append(branch)
+                points.append(final)
                 if not hb.success:
                     bad.append(hb.message)
             if i == 0 and found:
@@ -362,11 +365,15 @@ def _harmonic(g: GroundModel, lo, hi, *, n_seeds: int = 3, **options) -> Branche
     keep = [k for k, hb in enumerate(traced) if not any(
         (len(other.cycles), j) > (len(hb.cycles), k) and all(_on(other, c) for c in hb.cycles)
         for j, other in enumerate(traced))]
-    traced, out = [traced[k] for k in keep], [out[k] for k in keep]
-    out += _locked(g, bands, bad)
+    out, points = [out[k] for k in keep], [points[k] for k in keep]
+    for branch, final in _locked(g, bands, bad):
+        out.append(branch)
+        points.append(final)
     status = Status.FAILED if bad else Status.SUCCESS
+    # raw: each branch's HarmonicBranch with the cycles it draws (the raised points', the
+    # locked branches' too), from which the report's tables and check take their cycles
     return Branches(model=g, speed_range=(lo, hi), method="hb", branches=tuple(out),
-                    status=status, message="; ".join(bad), raw=tuple(traced))
+                    status=status, message="; ".join(bad), raw=tuple(points))
 
 
 #: how near (relative speed) a branch end that shrank onto rest must lie to a band edge to
@@ -381,8 +388,9 @@ def _locked(g: GroundModel, bands, bad) -> list:
     harmonic balance's torus has none there, and without it the band's edges read as jumps
     to a motion that grows where :func:`~groundres.nonlinear.limit_cycles.limit_cycles`
     finds a stable locked cycle); a band whose search finds none adds its reason to
-    ``bad``."""
+    ``bad``. Each as ``(Branch, HarmonicBranch)``, the latter holding its cycles."""
     from .harmonic import HarmonicSolver
+    from .harmonic_branch import HarmonicBranch
     from .harmonic_locked import locked_branch, rest_multiplier
     from .harmonic_model import LOCKED, harmonic_route
 
@@ -400,9 +408,26 @@ def _locked(g: GroundModel, bands, bad) -> list:
         if not cycles:
             bad.append(message)
             continue
-        out.append(_branch_of(g, np.array([c.speed for c in cycles]), cycles, [], bands,
-                              Status.SUCCESS, message))
+        speed = np.array([c.speed for c in cycles])
+        out.append((_branch_of(g, speed, cycles, [], bands, Status.SUCCESS, message,
+                               edges=_locked_edges(b, speed, cycles)),
+                    HarmonicBranch(model=g, parameter="speed", values=speed, cycles=cycles,
+                                   status=Status.SUCCESS, message=message)))
     return out
+
+
+def _locked_edges(band, speed, cycles) -> tuple:
+    """The band edges a locked branch meets rest at: each end its continuation reached
+    (the outermost of locked_branch's speeds, within 1 % of the band's width of the edge:
+    0.4 % at 24 points) at an amplitude still falling towards it (below a quarter of the
+    branch's largest; the square-root growth off the neutral point gives about 9 % there).
+    The continuation's rule (an end below 5 % of the largest) missed one: tongue1984 with 2
+    blades, its locked branch from 0.78145 omega~ (6 %) beside the band's 0.78058, read as
+    a jump up to a motion that grows there."""
+    size = np.array([max(c.body_amplitudes.values()) for c in cycles])
+    reach = 0.01 * (band.high - band.low)
+    return tuple(float(e) for e, k in ((band.low, 0), (band.high, -1))
+                 if abs(speed[k] - e) <= reach and size[k] < 0.25 * size.max())
 
 
 #: a branch point whose fixed count holds more than this of the fuselage's motion in its
@@ -450,16 +475,20 @@ class _Raised:
         return tuple(out), note
 
 
-def _from_harmonic_branch(g, hb, bands=(), raised=None) -> Branch:
+def _from_harmonic_branch(g, hb, bands=(), raised=None) -> tuple:
+    """``(Branch, HarmonicBranch)`` of the continuation ``hb``: its short points solved
+    again (``raised``), the second ``hb`` holding the cycles the first draws."""
     cycles, note = raised(hb.cycles) if raised is not None else (hb.cycles, "")
     message = "; ".join(m for m in (hb.message, note) if m)
-    return _branch_of(g, np.asarray(hb.values, dtype=float), cycles, hb.folds, bands,
-                      hb.status, message)
+    branch = _branch_of(g, np.asarray(hb.values, dtype=float), cycles, hb.folds, bands,
+                        hb.status, message)
+    return branch, dataclasses.replace(hb, cycles=tuple(cycles))
 
 
-def _branch_of(g, speed, cyc, hb_folds, bands, status, message) -> Branch:
+def _branch_of(g, speed, cyc, hb_folds, bands, status, message, edges=None) -> Branch:
     """A Branch of harmonic-balance cycles ``cyc`` at ``speed`` with the continuation's
-    folds ``(value, cycle)``."""
+    folds ``(value, cycle)``; ``edges`` where they are known (else the ends that shrank
+    onto rest)."""
     names = g.fuselage.names
     amps = {n: np.array([c.body_amplitudes[n] for c in cyc]) for n in names}
     folds = []
@@ -478,7 +507,8 @@ def _branch_of(g, speed, cyc, hb_folds, bands, status, message) -> Branch:
         return float(near) if near is not None and abs(near - w) <= EDGE_SNAP * abs(w) \
             else float(w)
 
-    edges = tuple(edge(speed[k]) for k in (0, -1) if size[k] < 0.05 * size.max())
+    if edges is None:
+        edges = tuple(edge(speed[k]) for k in (0, -1) if size[k] < 0.05 * size.max())
     return Branch(speed=speed, frequency=np.array([c.frequency for c in cyc]), amplitudes=amps,
                   lag_amplitude=np.array([c.lag_amplitude for c in cyc]),
                   stable=np.array([c.stable for c in cyc]), folds=tuple(folds), edges=edges,

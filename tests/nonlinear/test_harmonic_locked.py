@@ -187,3 +187,16 @@ def test_a_torus_branch_is_solved_again_where_its_count_is_short(two_blades):
     order = np.argsort(b.speed)
     on_branch = float(np.interp(w, b.speed[order], b.amplitudes["y"][order]))
     assert on_branch == pytest.approx(sim.amplitudes["y"], rel=1e-2)
+
+
+def test_simulate_on_the_locked_cycle_near_the_band_edge_is_periodic(two_blades):
+    """At 11.6806 rad/s (0.03 rad/s inside the 111.24 rpm band edge) ``simulate`` started
+    on the locked cycle said ``quasi_periodic`` (modulation 1.4e-6): a transient fading in
+    the window's first eighth, the window's halves spreading 1.4e-6 and 4.7e-7 (the
+    review of s39). Oracle: harmonic balance's class of the same motion (periodic at the
+    rotor speed) and its amplitudes."""
+    w = 11.680592706636542
+    (c,) = gr.limit_cycles(two_blades, w).cycles
+    sim = gr.simulate(two_blades, w, init=c.state)
+    assert sim.status.code == "periodic" and sim.modulation < 1e-6
+    assert sim.amplitudes["x"] == pytest.approx(c.amplitudes["x"], rel=1e-4)

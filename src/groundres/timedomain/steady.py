@@ -124,20 +124,21 @@ def growth(t, x) -> float:
 def modulation(t, x) -> float:
     """``(max - min) / (max + min)`` of the cycle amplitudes of ``x`` (nan below 2 cycles).
 
-    Where that of the window's second half is below a tenth of its first half's, the spread
-    is a transient fading inside the window, not a modulation (a torus's cycle amplitudes
-    spread alike over either half of the window that covers it; half a slow beat spreads
-    half as much as the whole): the second half's is the motion's. The 2-bladed
-    hammond1974_hydraulic at 113.8 rpm, locked to the rotor, entered its window 2.1e-6
-    above its cycle and within 1e-8 of it after 60 of 1163 cycles: 1.1e-6 against the noise
-    1e-6, "quasi_periodic" where the motion is periodic at the rotor speed."""
+    Where that of the window's second half is below half its first half's, the spread is a
+    transient fading inside the window, not a modulation (a torus's cycle amplitudes spread
+    alike over either half of the window that covers it, a beat's maximum and minimum in
+    each): the second half's is the motion's. The 2-bladed hammond1974_hydraulic at 113.8
+    rpm, locked to the rotor, entered its window 2.1e-6 above its cycle and within 1e-8 of
+    it after 60 of 1163 cycles: 1.1e-6 against the noise 1e-6, "quasi_periodic" where the
+    motion is periodic at the rotor speed; at 11.6806 rad/s from its locked cycle, near the
+    band's edge, the halves spread 1.4e-6 and 4.7e-7 (0.33)."""
     a = cycles(t, x).amplitude
     if a.size < 2 or not a.max() > 0:
         return math.nan
     whole = _spread(a)
     if a.size >= 16:
         first, second = _spread(a[:a.size // 2]), _spread(a[a.size // 2:])
-        if second < 0.1 * first:
+        if second < 0.5 * first:
             return second
     return whole
 

@@ -9,14 +9,11 @@ claim); bad input gives exit status 2 and one line on stderr, nothing on stdout;
 """
 
 import json
-import pathlib
 
-import jsonschema
 import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
 
-from referencing import Registry, Resource
 
 from groundres.cli import main
 from groundres.nonlinear.junction import branch_junction
@@ -90,33 +87,6 @@ def test_the_junction_is_refused_where_its_branches_do_not_exist(capsys):
         data.append(json.loads(capsys.readouterr().out))
     assert codes == [3, 3] and data[0]["status"] == data[1]["status"] == "not_isolated"
     assert data[0]["nb_critical"] is None
-
-
-def test_exact_names_the_method_of_its_keys_and_fits_the_schema(capsys):
-    """``--exact`` said only ``method: polynomial`` (true of nb_critical, which the
-    polynomial curve still gives) and nothing of the exact_* keys' route, and its output
-    failed the schema (exact_* undescribed). Oracle: the schema file, and the library's
-    exact_junction seeded as the command seeds it. On the paper's groups at epsilon 0.04,
-    nu0 0.25, n0 0.05 (tests/timedomain/test_exact_junction.py's PAPER04): its exact
-    junction takes a third of tongue1984's 11 s, and the keys are the same."""
-    from groundres import PaperForm
-    from groundres.timedomain.orbit_junction import exact_junction
-
-    rc, out, _ = _run(capsys, "critical", "--epsilon", "0.04", "--nu0", "0.25", "--n0", "0.05",
-                      "--exact", "--json")
-    data = json.loads(out)
-    assert rc == 0 and data["method"] == "polynomial" and data["exact_method"] == "shooting"
-    paper = PaperForm(epsilon=0.04, nu0=0.25, n0=0.05, nb=0.04)
-    ref = exact_junction(paper, seed=branch_junction(paper))
-    assert data["exact_nb_critical"] == pytest.approx(ref.nb, rel=1e-12)
-    schemas = pathlib.Path(__file__).parents[2] / "docs" / "schemas"
-    docs = [json.loads(p.read_text()) for p in schemas.glob("*.json")]
-    registry = Registry().with_resources([(d["$id"], Resource.from_contents(d)) for d in docs])
-    schema = json.loads((schemas / "critical.json").read_text())
-    jsonschema.Draft202012Validator(schema, registry=registry).validate(data)
-    del data["exact_method"]                  # the old output: exact keys with no route
-    with pytest.raises(jsonschema.ValidationError, match="exact_method"):
-        jsonschema.Draft202012Validator(schema, registry=registry).validate(data)
 
 
 def test_a_failed_exact_junction_makes_the_command_fail(capsys):

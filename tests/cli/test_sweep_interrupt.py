@@ -77,7 +77,7 @@ def _interrupt_once(cmd, parts, delay, wait_s):
     return proc.returncode, out, err, interrupted
 
 
-def _interrupt_and_resume(tmp_path, reference, extra, delays, wait_s):
+def _interrupt_and_resume(tmp_path, reference, extra, delays, wait_s, least=2):
     """Interrupt ``cmd + extra`` at each delay, then finish the sweep without ``extra``: the
     stored chunks are the same whichever scheduler computed them."""
     out, parts = tmp_path / "r.nc", tmp_path / "r.nc.parts"
@@ -92,7 +92,7 @@ def _interrupt_and_resume(tmp_path, reference, extra, delays, wait_s):
         assert status == 130, (status, stderr)
         assert stderr == "groundres: interrupted\n" and stdout == "", (stdout, stderr)
         assert not out.exists() and not list(parts.glob(".tmp-*"))
-    assert effective >= 2, "the sweep ended before it could be interrupted twice"
+    assert effective >= least, "the sweep ended before it could be interrupted enough"
     stored = _n_chunks(parts)
     assert 0 < stored < N_CHUNKS
     done = subprocess.run(_command(out), capture_output=True, text=True, timeout=120)
@@ -114,9 +114,11 @@ def test_sigint_at_random_instants_never_changes_the_result(tmp_path, reference)
 
 def test_sigint_on_a_dask_cluster_never_changes_the_result(tmp_path, reference):
     pytest.importorskip("distributed")
+    # one interrupt of the cluster (each start of one costs seconds); a resumed store
+    # interrupted again is the serial test's
     rng = np.random.default_rng(1984)
     _interrupt_and_resume(tmp_path, reference, ["--dask", "--workers", "2"],
-                          rng.uniform(0.0, 0.4, 2), wait_s=30)
+                          rng.uniform(0.0, 0.4, 1), wait_s=30, least=1)
 
 
 SMALL = ["sweep", "--example", "tongue1984", "--analysis", "linear", "--omega", "0.5:8:30",

@@ -116,6 +116,17 @@ def test_issue9_case_finishes_and_agrees_with_continuation(paper04):
 
 
 def test_cli_exact_json_matches_the_library(paper04, capsys):
+    """The command's exact junction is the library's (seeded as the command seeds it), and
+    its output names the method of its keys and fits its schema: ``--exact`` said only
+    ``method: polynomial`` (true of nb_critical, which the polynomial curve still gives)
+    and nothing of the exact_* keys' route, and its output failed the schema (exact_*
+    undescribed). Oracles: the library's exact_junction, the schema file (moved here from
+    tests/cli/test_critical.py in s39: one run of the command for both)."""
+    import pathlib
+
+    import jsonschema
+    from referencing import Registry, Resource
+
     _, jn = paper04
     rc = main(["critical", "--epsilon", "0.04", "--nu0", "0.25", "--n0", "0.05", "--exact",
                "--json"])
@@ -128,6 +139,15 @@ def test_cli_exact_json_matches_the_library(paper04, capsys):
                        ("exact_max_abs_x", jn.max_abs_x)):
         assert data[key] == pytest.approx(value, rel=1e-9), key
     assert data["nb_critical"] == pytest.approx(jn.df_nb, rel=1e-12)
+    assert data["method"] == "polynomial" and data["exact_method"] == "shooting"
+    schemas = pathlib.Path(__file__).parents[2] / "docs" / "schemas"
+    docs = [json.loads(p.read_text()) for p in schemas.glob("*.json")]
+    registry = Registry().with_resources([(d["$id"], Resource.from_contents(d)) for d in docs])
+    schema = json.loads((schemas / "critical.json").read_text())
+    jsonschema.Draft202012Validator(schema, registry=registry).validate(data)
+    del data["exact_method"]                  # the old output: exact keys with no route
+    with pytest.raises(jsonschema.ValidationError, match="exact_method"):
+        jsonschema.Draft202012Validator(schema, registry=registry).validate(data)
 
 
 def test_cli_exact_failure_is_exit_3_with_json(capsys):

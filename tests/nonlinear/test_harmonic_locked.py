@@ -200,3 +200,18 @@ def test_simulate_on_the_locked_cycle_near_the_band_edge_is_periodic(two_blades)
     sim = gr.simulate(two_blades, w, init=c.state)
     assert sim.status.code == "periodic" and sim.modulation < 1e-6
     assert sim.amplitudes["x"] == pytest.approx(c.amplitudes["x"], rel=1e-4)
+
+
+def test_without_stability_the_locked_cycle_is_an_answer(two_blades):
+    """``limit_cycles(..., stability=False)`` at 175 rpm found the locked cycle and still
+    ended FAILED with "no stable cycle of that period was found" (the review of s39): a
+    cycle whose stability was not computed may bound the motion. Property of the contract:
+    the answer is a success with the cycle (its amplitude the stable one's, the Lagrange
+    oracle's 2.526902 mm) and no note; equivalent linearisation's note names the method
+    that searches locked cycles."""
+    res = gr.limit_cycles(two_blades, rpm=175.0, stability=False)
+    assert res.success and not res.messages
+    (c,) = res.cycles
+    assert c.amplitudes["y"] == pytest.approx(Y_175, rel=3e-3)
+    el = gr.limit_cycles(two_blades, rpm=175.0, method="el")
+    assert not el.success and "method 'hb'" in " ".join(el.messages)

@@ -489,7 +489,11 @@ def _unbounded(em, speed: float, found) -> tuple:
     (:mod:`~groundres.nonlinear.harmonic_locked`), where it finds no stable cycle the
     question is not answered (a 2-blade rotor at 175 rpm: multiplier 1.166 a revolution,
     'the motion grows' where a simulation settles on a 2.5 mm cycle)."""
-    if any(c.stable for c in found):
+    # a cycle whose stability was not computed (stability=False: no multipliers) may be the
+    # one that bounds the motion: nothing to note (limit_cycles(..., stability=False) in a
+    # locked band said "no stable cycle of that period was found", FAILED, beside it)
+    if any(c.stable or (c.method == "hb" and c.details.get("max_multiplier") is None)
+           for c in found):
         return [], None
     from ..linear.modes import growing
     from .harmonic_locked import rest_multiplier
@@ -506,10 +510,10 @@ def _unbounded(em, speed: float, found) -> tuple:
         return [at_speed(g, speed, f"the rest state is unstable ({rate}) with a real "
                          f"Floquet multiplier ({mu:.4g} a revolution): the motion locks "
                          f"to the rotor (a period of {period}), and no stable cycle of that "
-                         f"period was found (harmonic balance searches them, equivalent "
-                         f"linearisation does not: its cycles have a frequency of their own "
-                         f"beside the rotor's); its limit cycles are not known here: "
-                         f"simulate finds where the motion settles")], mu
+                         f"period was found (harmonic balance, method 'hb', searches them; "
+                         f"equivalent linearisation does not: its cycles have a frequency of "
+                         f"their own beside the rotor's); its limit cycles are not known "
+                         f"here: simulate finds where the motion settles")], mu
     return [at_speed(g, speed, f"the rest state is unstable ({rate}) and no stable limit "
                      f"cycle was found: the motion grows (a simulation diverges, or settles "
                      f"beyond the amplitudes searched)")], None

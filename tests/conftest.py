@@ -46,3 +46,20 @@ def hydraulic_uncertain_path(tmp_path):
                     '{distribution = "uniform", low = 4000.0, high = 6000.0}\n',
                     encoding="utf-8")
     return path
+
+
+@pytest.fixture
+def scale_record_times():
+    """A function that multiplies the times of a CSV record file (``write_record``'s, its
+    ``time_s`` column first) by ``factor`` in place: a record corrupted after it was
+    written."""
+    def scale(path, factor):
+        with open(path, encoding="utf-8") as f:
+            lines = f.read().splitlines()
+        head = [k for k, line in enumerate(lines) if line.startswith("time_s")][0]
+        for k in range(head + 1, len(lines)):
+            t, rest = lines[k].split(",", 1)
+            lines[k] = f"{float(t) * factor!r},{rest}"
+        with open(path, "w", encoding="utf-8") as f:
+            f.write("\n".join(lines) + "\n")
+    return scale

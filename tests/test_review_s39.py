@@ -40,14 +40,10 @@ def test_a_record_at_the_edges_of_the_sample_intervals_is_taken():
         assert check_record(_decay(dt=dt)).n_samples == 400
 
 
-def test_a_record_written_then_its_times_scaled_by_1e300_is_refused_when_read(tmp_path):
+def test_a_record_written_then_its_times_scaled_by_1e300_is_refused_when_read(
+        tmp_path, scale_record_times):
     path = write_record(_decay(), tmp_path / "r.csv")
-    lines = open(path).read().splitlines()
-    head = [k for k, line in enumerate(lines) if line.startswith("time_s")][0]
-    for k in range(head + 1, len(lines)):
-        t, rest = lines[k].split(",", 1)
-        lines[k] = f"{float(t) * 1e300!r},{rest}"
-    open(path, "w").write("\n".join(lines) + "\n")
+    scale_record_times(path, 1e300)
     with pytest.raises(g.ModelError, match=r"r\.csv: column 'time_s': a sample interval of "
                        r"1e\+298 s"):
         check_record(read_record(path))

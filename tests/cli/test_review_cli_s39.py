@@ -16,7 +16,8 @@ from groundres.identify.records import Record, write_record
 from .conftest import one_line_error
 
 
-def test_identify_refuses_a_record_whose_times_are_scaled_by_1e300(tmp_path, capsys):
+def test_identify_refuses_a_record_whose_times_are_scaled_by_1e300(tmp_path, capsys,
+                                                                   scale_record_times):
     """Times scaled by 1e300 (a record of simulate --save, corrupted) gave eight modes of
     0.0000 rad/s ("8.1544e-300 rad/s: an ERA pole"), exit status 0."""
     k = np.arange(2000)
@@ -24,12 +25,7 @@ def test_identify_refuses_a_record_whose_times_are_scaled_by_1e300(tmp_path, cap
                                            "y": 0.01 * np.exp(-0.003 * k) * np.sin(0.05 * k)},
                  rpm=np.full(k.size, 260.0))
     path = write_record(rec, tmp_path / "r.csv")
-    lines = open(path).read().splitlines()
-    head = [j for j, line in enumerate(lines) if line.startswith("time_s")][0]
-    for j in range(head + 1, len(lines)):
-        t, rest = lines[j].split(",", 1)
-        lines[j] = f"{float(t) * 1e300!r},{rest}"
-    open(path, "w").write("\n".join(lines) + "\n")
+    scale_record_times(path, 1e300)
     err = one_line_error(capsys, ["identify", "--data", path, "--bootstrap", "0"])
     assert "r.csv: column 'time_s': a sample interval of 2e+297 s" in err, err
     assert "[1e-07, 10] s" in err, err

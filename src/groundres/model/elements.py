@@ -27,7 +27,8 @@ from ..errors import ModelError
 from .damper_law import DamperLaw
 from .dampers import damper_from_dict
 
-__all__ = ["Element", "Target", "element_from_dict", "targets", "linearised"]
+__all__ = ["Element", "Target", "element_from_dict", "targets", "linearised",
+           "same_laws_on_every_blade"]
 
 
 @dataclass(frozen=True)
@@ -153,6 +154,28 @@ def targets(model) -> tuple:
                                  f"coordinate ({', '.join(names)}), got {e.at!r}")
         out.append(Target(law=e.law, element=i, vector=vec))
     return tuple(out)
+
+
+def _same_law(a, b) -> bool:
+    try:
+        return a is b or bool(a == b)
+    except (TypeError, ValueError):         # a law holding arrays: the same object only
+        return False
+
+
+def same_laws_on_every_blade(model, expanded=None) -> bool:
+    """Identical blades carrying the same laws, in the same order, on every blade: the rotor
+    is cyclic-symmetric, its equations unchanged by turning it one blade spacing and
+    renumbering the blades. ``expanded``: the model's :func:`targets`, when known."""
+    if not model.is_identical:
+        return False
+    per_blade = [[] for _ in range(model.n_blades)]
+    for t in (targets(model) if expanded is None else expanded):
+        if t.on_blade:
+            per_blade[t.blade].append(t.law)
+    first = per_blade[0]
+    return all(len(laws) == len(first) and all(map(_same_law, laws, first))
+               for laws in per_blade[1:])
 
 
 def linearised(model):

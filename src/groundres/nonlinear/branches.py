@@ -392,9 +392,9 @@ def _locked(g: GroundModel, bands, bad) -> list:
     from .harmonic import HarmonicSolver
     from .harmonic_branch import HarmonicBranch
     from .harmonic_locked import locked_branch, rest_multiplier
-    from .harmonic_model import LOCKED, harmonic_route
+    from .harmonic_model import LOCKED, TORUS, harmonic_route
 
-    if harmonic_route(g) != "torus":
+    if harmonic_route(g) != TORUS:
         return []
     solver, out = None, []
     for b in bands:
@@ -403,7 +403,7 @@ def _locked(g: GroundModel, bands, bad) -> list:
         _, mu = rest_multiplier(solver.equivalent_model, 0.5 * (b.low + b.high))
         if mu is None or abs(mu) <= 1.0:
             continue
-        cycles, message = locked_branch(g, b.low, b.high, solver=solver,
+        cycles, message = locked_branch(g, b.low, b.high, solver=solver, multiplier=mu,
                                         harmonics=BRANCH_HARMONICS[LOCKED])
         if not cycles:
             bad.append(message)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError
-from ..model.elements import targets
+from ..model.elements import same_laws_on_every_blade, targets
 from ..model.ground import GroundModel, as_model
 from ..model.multiblade import inverse_coleman
 from .equivalent_floquet import floquet_eigen, floquet_phasors, floquet_setup
@@ -111,10 +111,7 @@ class EquivalentModel:
     @staticmethod
     def _symmetric(ground, tg) -> bool:
         """Multiblade form: identical blades, n >= 3 and the same laws on every blade."""
-        if not ground.has_multiblade_form:
-            return False
-        per_blade = [[t.law for t in tg if t.blade == k] for k in range(ground.n_blades)]
-        return all(laws == per_blade[0] for laws in per_blade[1:])
+        return ground.has_multiblade_form and same_laws_on_every_blade(ground, tg)
 
     def _groups(self, ground, tg):
         fus = ground.fuselage

@@ -171,7 +171,8 @@ BRANCH_POINTS = 24
 
 
 def locked_branch(model, lo: float, hi: float, *, harmonics=None, n_points: int = BRANCH_POINTS,
-                  solver: HarmonicSolver | None = None) -> tuple:
+                  solver: HarmonicSolver | None = None,
+                  multiplier: float | None = None) -> tuple:
     """The rotor-locked steady states across an unstable band ``lo``-``hi`` whose rest
     state's critical multiplier is real: ``(cycles by speed, message)``.
 
@@ -180,7 +181,8 @@ def locked_branch(model, lo: float, hi: float, *, harmonics=None, n_points: int 
     solve started from its neighbour's coefficients (natural continuation: the locked
     steady state has no fold inside such a band; one that fails or shrinks onto rest ends
     that side, said in ``message``), each with its multipliers. The branch a sweep draws
-    where harmonic balance's torus has none."""
+    where harmonic balance's torus has none. ``multiplier``: the rest state's real critical
+    multiplier at the band's centre, when known (:func:`locked_cycles`)."""
     s = solver_for(model, LOCKED, solver)
     # float() took 'x' as a ValueError and hi < lo as a band, 2.5 points as 2
     lo = check_real("lo", lo, 0.0, MAX_SPEED, low_open=True)
@@ -190,7 +192,8 @@ def locked_branch(model, lo: float, hi: float, *, harmonics=None, n_points: int 
     n_points = check_count("n_points", n_points, 1, 10_000)
     h = START[LOCKED] if harmonics is None else harmonic_counts(harmonics, LOCKED)
     centre = 0.5 * (lo + hi)
-    first = locked_cycles(s.model, centre, harmonics=h, tol=None, solver=s)
+    first = locked_cycles(s.model, centre, harmonics=h, tol=None, solver=s,
+                          multiplier=multiplier)
     if not first.cycles:
         return (), " ".join(first.messages)
     t = 0.5 * (1.0 - np.cos(np.pi * np.linspace(0.0, 1.0, n_points + 2)[1:-1]))

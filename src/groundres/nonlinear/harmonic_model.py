@@ -54,7 +54,7 @@ import dataclasses
 import numpy as np
 
 from ..errors import ModelError
-from ..model.elements import targets
+from ..model.elements import same_laws_on_every_blade, targets
 from ..model.ground import GroundModel, as_model
 from ..numerics.fourier import TorusBasis
 from ..numerics.harmonic_system import HalfTurn, HarmonicSystem
@@ -209,13 +209,6 @@ def half_turn(model, route: str) -> HalfTurn | None:
     return HalfTurn(1, (1,) * g.n_body + (-1,) * g.n_blades)
 
 
-def _same_law(a, b) -> bool:
-    try:
-        return a is b or bool(a == b)
-    except (TypeError, ValueError):         # a law holding arrays: the same object only
-        return False
-
-
 def modulation_order(model, route: str) -> int | None:
     """The lowest rotor harmonic ``k2 != 0`` of the fuselage's motion on a cyclic-symmetric
     rotor's torus, or None where the rotor is not cyclic-symmetric (every ``k2`` may appear).
@@ -233,12 +226,7 @@ def modulation_order(model, route: str) -> int | None:
     the simulation is); any other harmonic of the fuselage is aliasing of the time grid."""
     g = as_model(model)
     n = g.n_blades
-    if route != TORUS or n < 2 or not g.is_identical or has_imbalance(g):
-        return None
-    per_blade = [[t.law for t in targets(g) if t.blade == k] for k in range(n)]
-    first = per_blade[0]
-    if any(len(laws) != len(first) or not all(map(_same_law, laws, first))
-           for laws in per_blade[1:]):
+    if route != TORUS or n < 2 or has_imbalance(g) or not same_laws_on_every_blade(g):
         return None
     return 2 * n if n % 2 and half_turn(g, route) is not None else n
 

@@ -448,8 +448,8 @@ def _harmonic(g: GroundModel, speeds, **options) -> LimitCycles:
             if locked is not None and solver.route != LOCKED:
                 more, extra = _locked(g, float(w), locked, locked_solver, options)
                 found += more
-                notes, locked = _unbounded(solver.equivalent_model, float(w), found)
-                notes = extra + notes
+                # the rest state's note stands unless a locked cycle bounds the motion
+                notes, locked = ([], None) if _bounds(more) else (extra + notes, locked)
             messages += notes
         cycles += found
         messages += _large_lag(g, float(w), found)
@@ -479,6 +479,15 @@ def _locked(g: GroundModel, speed: float, multiplier: float, cache: list, option
         [] if res.cycles else list(res.messages)
 
 
+def _bounds(found) -> bool:
+    """One of the cycles ``found`` may bound the motion: a stable one, or one whose
+    stability was not computed (stability=False: no multipliers; limit_cycles(...,
+    stability=False) in a locked band said "no stable cycle of that period was found",
+    FAILED, beside the one it found)."""
+    return any(c.stable or (c.method == "hb" and c.details.get("max_multiplier") is None)
+               for c in found)
+
+
 def _unbounded(em, speed: float, found) -> tuple:
     """``(notes, locked)``: a note where the rest state is unstable and no stable cycle
     bounds the motion (the rest state's exponents with every law at its small-amplitude
@@ -489,11 +498,7 @@ def _unbounded(em, speed: float, found) -> tuple:
     (:mod:`~groundres.nonlinear.harmonic_locked`), where it finds no stable cycle the
     question is not answered (a 2-blade rotor at 175 rpm: multiplier 1.166 a revolution,
     'the motion grows' where a simulation settles on a 2.5 mm cycle)."""
-    # a cycle whose stability was not computed (stability=False: no multipliers) may be the
-    # one that bounds the motion: nothing to note (limit_cycles(..., stability=False) in a
-    # locked band said "no stable cycle of that period was found", FAILED, beside it)
-    if any(c.stable or (c.method == "hb" and c.details.get("max_multiplier") is None)
-           for c in found):
+    if _bounds(found):
         return [], None
     from ..linear.modes import growing
     from .harmonic_locked import rest_multiplier
